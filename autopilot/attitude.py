@@ -1,0 +1,87 @@
+"""Attitude and heading control: angle P -> body-rate PID -> angular acceleration.
+
+The paper's attitude controller (section VI-C) maps roll/pitch error to U2, U3
+and its heading controller (VI-B) yaw error to U4.  As a real autopilot does
+it, each is split into an angle loop (P on the angle error, limited rate
+target) and a faster body-rate PID loop (ArduCopter's ATC_ANG_* / ATC_RAT_*).
+The rate loops output angular accelerations [rad/s^2]; the firmware scales them
+by the model inertia into U2..U4.
+"""
+
+from __future__ import annotations
+
+import math
+
+from autopilot.estimator import Estimator
+from autopilot.pid import PID
+
+_DEG = math.pi / 180.0
+
+
+def wrap_pi(angle: float) -> float:
+    """Wrap to (-pi, pi]: the shortest way round."""
+    a = math.fmod(angle + math.pi, 2.0 * math.pi)
+    if a <= 0.0:
+        a += 2.0 * math.pi
+    return a - math.pi
+
+
+def _limit(value: float, limit: float) -> float:
+    if limit <= 0.0:
+        return value
+    return max(-limit, min(limit, value))
+
+
+class AttitudeController:
+    def __init__(self) -> None:
+        self.rate_roll = PID()
+        self.rate_pitch = PID()
+        self.rate_yaw = PID()
+        self.angle_p = (0.0, 0.0, 0.0)
+        self.rate_max = (0.0, 0.0, 0.0)          # [rad/s], 0 = unlimited
+        self.rate_target_frd = (0.0, 0.0, 0.0)   # [rad/s]
+        self.accel_target_frd = (0.0, 0.0, 0.0)  # [rad/s^2]
+
+    def configure(self, params) -> None:
+        for pid, axis in ((self.rate_roll, "RLL"), (self.rate_pitch, "PIT"), (self.rate_yaw, "YAW")):
+            g = f"ATC_RAT_{axis}_"
+            pid.set_gains(params[g + "P"], params[g + "I"], params[g + "D"], params[g + "FF"],
+                          params[g + "IMAX"], params[g + "FLTD"])
+        self.angle_p = (params["ATC_ANG_RLL_P"], params["ATC_ANG_PIT_P"], params["ATC_ANG_YAW_P"])
+        self.rate_max = (params["ATC_RATE_R_MAX"] * _DEG, params["ATC_RATE_P_MAX"] * _DEG,
+                         params["ATC_RATE_Y_MAX"] * _DEG)
+
+    def reset(self) -> None:
+        for pid in (self.rate_roll, self.rate_pitch, self.rate_yaw):
+            pid.reset()
+        self.rate_target_frd = (0.0, 0.0, 0.0)
+        self.accel_target_frd = (0.0, 0.0, 0.0)
+
+    def update_angle(self, est: Estimator, roll_t: float, pitch_t: float, yaw_t: float,
+                     yaw_rate_ff: float = 0.0) -> None:
+        """Angle loop: Euler-angle errors -> Euler-rate targets -> body-rate targets (2)."""
+        kr, kp, ky = self.angle_p
+        rmax, pmax, ymax = self.rate_max
+        roll_rate = _limit(kr * (roll_t - est.roll), rmax)
+        pitch_rate = _limit(kp * (pitch_t - est.pitch), pmax)
+        yaw_rate = _limit(ky * wrap_pi(yaw_t - est.yaw) + yaw_rate_ff, ymax)
+        self.set_euler_rate_target(est, roll_rate, pitch_rate, yaw_rate)
+
+    def set_euler_rate_target(self, est: Estimator, roll_rate: float, pitch_rate: float, yaw_rate: float) -> None:
+        # omega = R_r @ eta_dot, equation (2)
+        cr, sr, cp, sp = est.cos_roll, est.sin_roll, est.cos_pitch, est.sin_pitch
+        self.rate_target_frd = (
+            roll_rate - sp * yaw_rate,
+            cr * pitch_rate + sr * cp * yaw_rate,
+            -sr * pitch_rate + cr * cp * yaw_rate,
+        )
+
+    def update_rate(self, est: Estimator, dt: float, limit_rp: bool, limit_yaw: bool) -> tuple[float, float, float]:
+        """Rate loop: body-rate errors -> angular-acceleration command [rad/s^2]."""
+        pt, qt, rt = self.rate_target_frd
+        self.accel_target_frd = (
+            self.rate_roll.update(pt, est.p, dt, limit_rp),
+            self.rate_pitch.update(qt, est.q, dt, limit_rp),
+            self.rate_yaw.update(rt, est.r, dt, limit_yaw),
+        )
+        return self.accel_target_frd

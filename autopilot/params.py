@@ -1,0 +1,278 @@
+"""The typed parameter registry (ArduPilot-style names, metadata from YAML).
+
+Defaults and metadata live in ``params/*.yaml`` (installed as the package
+``xquad_params``).  A YAML file holds two sections:
+
+``params``
+    one entry per parameter: ``{type, default, min, max, unit, description}``.
+``pid_groups``
+    a PID controller group ``PREFIX`` expands into ``PREFIX_P``, ``_I``, ``_D``,
+    ``_FF``, ``_IMAX`` and ``_FLTD`` (ArduPilot's AC_PID names), with units
+    derived from the group's ``unit_in`` / ``unit_out``.
+
+Every value is stored exactly as MAVLink will carry it: REAL32 values are
+rounded to float32 on the way in, integers are Python ints, so a PARAM_VALUE
+echo is bit-identical to what was stored.  :meth:`ParameterRegistry.set`
+validates (name known, finite, type, range) and raises a specific error,
+leaving the stored value untouched.  Controllers read values between ticks:
+:attr:`ParameterRegistry.version` increments on every change.
+"""
+
+from __future__ import annotations
+
+import math
+import struct
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Iterable, Mapping
+
+import yaml
+
+MAX_NAME_LEN = 16
+
+#: MAVLink MAV_PARAM_TYPE numbers of the supported types.
+PARAM_TYPES = {"UINT8": 1, "INT8": 2, "UINT16": 3, "INT16": 4, "UINT32": 5, "INT32": 6, "REAL32": 9}
+_INT_RANGES = {
+    "UINT8": (0, 2**8 - 1), "INT8": (-(2**7), 2**7 - 1),
+    "UINT16": (0, 2**16 - 1), "INT16": (-(2**15), 2**15 - 1),
+    "UINT32": (0, 2**32 - 1), "INT32": (-(2**31), 2**31 - 1),
+}
+
+# PID group members: suffix -> (unit template, description template, default range)
+_PID_TERMS = {
+    "P": ("{out}/({in_})", "proportional gain", (0.0, 1000.0)),
+    "I": ("{out}/({in_} s)", "integral gain", (0.0, 10000.0)),
+    "D": ("{out} s/({in_})", "derivative gain (on measurement)", (0.0, 100.0)),
+    "FF": ("{out}/({in_})", "feed-forward gain on the target", (0.0, 1000.0)),
+    "IMAX": ("{out}", "integrator limit (magnitude)", (0.0, 10000.0)),
+    "FLTD": ("Hz", "derivative low-pass cut-off, 0 = unfiltered", (0.0, 1000.0)),
+}
+
+
+class ParameterError(ValueError):
+    """Base class of every rejected parameter operation."""
+
+
+class UnknownParameterError(ParameterError, KeyError):
+    """No parameter has this name (or index)."""
+
+    def __str__(self) -> str:  # KeyError would repr() the message
+        return str(self.args[0]) if self.args else ""
+
+
+class ParameterValueError(ParameterError):
+    """The value is not finite, of the wrong type or outside the documented range."""
+
+
+class ParameterFileError(ParameterError):
+    """A parameter definition file is malformed; the message names file and key."""
+
+
+def to_float32(value: float) -> float:
+    """Round ``value`` to the nearest IEEE-754 single (what MAVLink carries)."""
+    return struct.unpack("<f", struct.pack("<f", value))[0]
+
+
+@dataclass(frozen=True, slots=True)
+class ParamSpec:
+    """Metadata of one parameter."""
+
+    name: str
+    type: str          # one of PARAM_TYPES
+    default: float | int
+    min: float
+    max: float
+    unit: str
+    description: str
+
+    @property
+    def mav_type(self) -> int:
+        return PARAM_TYPES[self.type]
+
+    @property
+    def is_integer(self) -> bool:
+        return self.type != "REAL32"
+
+    def coerce(self, value: object) -> float | int:
+        """Return ``value`` as it would be stored, or raise ParameterValueError."""
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParameterValueError(f"{self.name}: value {value!r} is not a number")
+        if not math.isfinite(value):
+            raise ParameterValueError(f"{self.name}: value {value!r} is not finite")
+        if self.is_integer:
+            if float(value) != math.floor(value):
+                raise ParameterValueError(f"{self.name}: {self.type} parameter needs a whole number, got {value!r}")
+            stored: float | int = int(value)
+        else:
+            stored = to_float32(float(value))
+        if not (self.min <= stored <= self.max):
+            raise ParameterValueError(
+                f"{self.name}: {value!r} is outside its range {self.min:g} .. {self.max:g}"
+                + (f" {self.unit}" if self.unit else "")
+            )
+        return stored
+
+
+def _spec_from_entry(name: str, entry: Mapping, origin: str) -> ParamSpec:
+    if not isinstance(entry, Mapping):
+        raise ParameterFileError(f"{origin}: {name}: expected a mapping of type/default/min/max/unit/description")
+    if len(name) > MAX_NAME_LEN or not name.replace("_", "").isalnum() or name.upper() != name:
+        raise ParameterFileError(f"{origin}: {name}: names are upper case, [A-Z0-9_], at most {MAX_NAME_LEN} characters")
+    missing = [k for k in ("type", "default", "min", "max", "description") if k not in entry]
+    if missing:
+        raise ParameterFileError(f"{origin}: {name}: missing {', '.join(missing)}")
+    ptype = entry["type"]
+    if ptype not in PARAM_TYPES:
+        raise ParameterFileError(f"{origin}: {name}: type {ptype!r} is not one of {', '.join(PARAM_TYPES)}")
+    lo, hi = entry["min"], entry["max"]
+    if ptype in _INT_RANGES:
+        tlo, thi = _INT_RANGES[ptype]
+        if lo < tlo or hi > thi:
+            raise ParameterFileError(f"{origin}: {name}: range {lo}..{hi} does not fit {ptype}")
+    if not (isinstance(lo, (int, float)) and isinstance(hi, (int, float)) and lo <= hi):
+        raise ParameterFileError(f"{origin}: {name}: min {lo!r} must be a number not above max {hi!r}")
+    spec = ParamSpec(name, ptype, 0, float(lo), float(hi), str(entry.get("unit", "")), str(entry["description"]))
+    try:
+        default = spec.coerce(entry["default"])
+    except ParameterValueError as exc:
+        raise ParameterFileError(f"{origin}: {name}: default: {exc}") from None
+    return ParamSpec(name, ptype, default, spec.min, spec.max, spec.unit, spec.description)
+
+
+def _expand_pid_group(prefix: str, group: Mapping, origin: str) -> list[ParamSpec]:
+    if not isinstance(group, Mapping) or "description" not in group:
+        raise ParameterFileError(f"{origin}: pid group {prefix}: needs description, unit_in, unit_out and term defaults")
+    unit_in, unit_out = group.get("unit_in", ""), group.get("unit_out", "")
+    specs = []
+    for term, (unit_t, desc_t, (lo, hi)) in _PID_TERMS.items():
+        term_entry = group.get(term, {})
+        if not isinstance(term_entry, Mapping):
+            term_entry = {"default": term_entry}
+        entry = {
+            "type": "REAL32",
+            "default": term_entry.get("default", 0.0),
+            "min": term_entry.get("min", lo),
+            "max": term_entry.get("max", hi),
+            "unit": unit_t.format(in_=unit_in, out=unit_out),
+            "description": f"{group['description']}: {desc_t}",
+        }
+        specs.append(_spec_from_entry(f"{prefix}_{term}", entry, origin))
+    unknown = set(group) - set(_PID_TERMS) - {"description", "unit_in", "unit_out"}
+    if unknown:
+        raise ParameterFileError(f"{origin}: pid group {prefix}: unknown keys {sorted(unknown)}")
+    return specs
+
+
+def load_specs(path: Path | str, text: str | None = None) -> list[ParamSpec]:
+    """Parse one parameter definition file into specs (in file order)."""
+    origin = str(path)
+    try:
+        doc = yaml.safe_load(text if text is not None else Path(path).read_text())
+    except yaml.YAMLError as exc:
+        raise ParameterFileError(f"{origin}: not valid YAML: {exc}") from None
+    if not isinstance(doc, Mapping):
+        raise ParameterFileError(f"{origin}: expected a mapping with 'params' and/or 'pid_groups'")
+    unknown = set(doc) - {"params", "pid_groups", "group", "description"}
+    if unknown:
+        raise ParameterFileError(f"{origin}: unknown top-level keys {sorted(unknown)}")
+    specs: list[ParamSpec] = []
+    for prefix, group in (doc.get("pid_groups") or {}).items():
+        specs.extend(_expand_pid_group(prefix, group, origin))
+    for name, entry in (doc.get("params") or {}).items():
+        specs.append(_spec_from_entry(name, entry, origin))
+    return specs
+
+
+def default_spec_files() -> list[tuple[str, str]]:
+    """(name, text) of every shipped ``params/*.yaml``, sorted by file name."""
+    root = resources.files("xquad_params")
+    return sorted(
+        (entry.name, entry.read_text()) for entry in root.iterdir() if entry.name.endswith(".yaml") and entry.is_file()
+    )
+
+
+class ParameterRegistry:
+    """Every firmware parameter: ordered, typed, validated.
+
+    Names and indices are fixed at construction (they never change while
+    running, as MAVLink clients cache them).
+    """
+
+    def __init__(self, specs: Iterable[ParamSpec]):
+        self._specs: dict[str, ParamSpec] = {}
+        for spec in specs:
+            if spec.name in self._specs:
+                raise ParameterFileError(f"parameter {spec.name} is defined twice")
+            self._specs[spec.name] = spec
+        self._names = list(self._specs)
+        self._index = {name: i for i, name in enumerate(self._names)}
+        self._values: dict[str, float | int] = {n: s.default for n, s in self._specs.items()}
+        self.version = 0
+
+    @classmethod
+    def from_defaults(cls) -> "ParameterRegistry":
+        specs: list[ParamSpec] = []
+        for fname, text in default_spec_files():
+            specs.extend(load_specs(f"params/{fname}", text))
+        return cls(specs)
+
+    # --- lookup -----------------------------------------------------------
+    def __contains__(self, name: object) -> bool:
+        return name in self._specs
+
+    def __len__(self) -> int:
+        return len(self._names)
+
+    def names(self) -> list[str]:
+        return list(self._names)
+
+    def spec(self, name: str) -> ParamSpec:
+        try:
+            return self._specs[name]
+        except KeyError:
+            raise UnknownParameterError(f"unknown parameter {name!r}") from None
+
+    def index(self, name: str) -> int:
+        self.spec(name)
+        return self._index[name]
+
+    def name_at(self, index: int) -> str:
+        if not 0 <= index < len(self._names):
+            raise UnknownParameterError(f"no parameter at index {index} (there are {len(self._names)})")
+        return self._names[index]
+
+    def get(self, name: str) -> float | int:
+        self.spec(name)
+        return self._values[name]
+
+    def __getitem__(self, name: str) -> float | int:
+        return self.get(name)
+
+    def values(self) -> dict[str, float | int]:
+        return dict(self._values)
+
+    # --- change -----------------------------------------------------------
+    def set(self, name: str, value: object) -> float | int:
+        """Validate and store ``value``; return what was stored.
+
+        Raises UnknownParameterError or ParameterValueError and changes
+        nothing when the value is rejected.
+        """
+        stored = self.spec(name).coerce(value)
+        if stored != self._values[name]:
+            self._values[name] = stored
+            self.version += 1
+        return stored
+
+    def update(self, values: Mapping[str, object]) -> None:
+        """Set several values atomically: all are validated before any is stored."""
+        coerced = {name: self.spec(name).coerce(v) for name, v in values.items()}
+        for name, stored in coerced.items():
+            if stored != self._values[name]:
+                self._values[name] = stored
+                self.version += 1
+
+    def reset_to_defaults(self) -> None:
+        self._values = {n: s.default for n, s in self._specs.items()}
+        self.version += 1

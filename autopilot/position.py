@@ -1,0 +1,115 @@
+"""Position and altitude control (the paper's section VI-A and VI-D, cascaded).
+
+Horizontal: position error -> velocity target (P, limited to WPNAV_SPEED) ->
+velocity PID -> NED acceleration, limited by the lean-angle limit, -> desired
+roll and pitch after rotating by the current yaw from the inertial into the
+heading frame (the paper's "conversion from the inertial frame to body frame").
+
+Vertical: altitude error -> climb-rate target (P, limited by WPNAV_SPEED_UP/DN)
+-> velocity PID -> vertical acceleration target -> acceleration PID on the
+measured acceleration -> acceleration command, which the firmware turns into
+thrust U1 = m (g - a_z) / (cos(roll) cos(pitch)): hover-thrust feed-forward
+plus tilt compensation.
+"""
+
+from __future__ import annotations
+
+import math
+
+from autopilot.estimator import GRAVITY, Estimator
+from autopilot.pid import PID, lowpass_alpha
+
+
+def _pid_from(pid: PID, params, group: str) -> None:
+    pid.set_gains(params[group + "_P"], params[group + "_I"], params[group + "_D"], params[group + "_FF"],
+                  params[group + "_IMAX"], params[group + "_FLTD"])
+
+
+class HorizontalController:
+    def __init__(self) -> None:
+        self.vel_n = PID()
+        self.vel_e = PID()
+        self.pos_p = 0.0
+        self.speed_max = 0.0                  # [m/s]
+        self.lean_max = 0.0                   # [rad]
+        self.vel_target = (0.0, 0.0)          # NE [m/s]
+        self.accel_target = (0.0, 0.0)        # NE [m/s^2]
+        self.roll_target = 0.0                # [rad]
+        self.pitch_target = 0.0
+        self.limited = False
+
+    def configure(self, params) -> None:
+        _pid_from(self.vel_n, params, "PSC_VELXY")
+        _pid_from(self.vel_e, params, "PSC_VELXY")
+        self.pos_p = params["PSC_POSXY_P"]
+        self.speed_max = params["WPNAV_SPEED"] * 0.01
+        self.lean_max = math.radians(params["ANGLE_MAX"] * 0.01)
+
+    def reset(self) -> None:
+        self.vel_n.reset()
+        self.vel_e.reset()
+        self.limited = False
+
+    def update(self, est: Estimator, pos_target: tuple[float, float],
+               vel_ff: tuple[float, float], dt: float) -> None:
+        vn = self.pos_p * (pos_target[0] - est.x) + vel_ff[0]
+        ve = self.pos_p * (pos_target[1] - est.y) + vel_ff[1]
+        speed = math.hypot(vn, ve)
+        if speed > self.speed_max > 0.0:
+            vn, ve = vn * self.speed_max / speed, ve * self.speed_max / speed
+        self.vel_target = (vn, ve)
+        an = self.vel_n.update(vn, est.vx, dt, self.limited)
+        ae = self.vel_e.update(ve, est.vy, dt, self.limited)
+        accel_max = GRAVITY * math.tan(self.lean_max)
+        accel = math.hypot(an, ae)
+        self.limited = accel > accel_max
+        if self.limited:
+            an, ae = an * accel_max / accel, ae * accel_max / accel
+        self.accel_target = (an, ae)
+        # inertial -> heading frame by the current yaw
+        cy, sy = est.cos_yaw, est.sin_yaw
+        a_fwd = cy * an + sy * ae
+        a_right = -sy * an + cy * ae
+        # lean angles that tilt the thrust vector to give that acceleration (ArduPilot's accel_to_lean_angles)
+        pitch = math.atan(-a_fwd / GRAVITY)
+        roll = math.atan(a_right * math.cos(pitch) / GRAVITY)
+        self.pitch_target, self.roll_target = pitch, roll
+
+
+class VerticalController:
+    def __init__(self) -> None:
+        self.vel = PID()
+        self.acc = PID()
+        self.pos_p = 0.0
+        self.speed_up = 0.0                  # [m/s], climb limit
+        self.speed_dn = 0.0                  # [m/s], descent limit
+        self.acc_filter_hz = 0.0
+        self.accel_meas = 0.0                # filtered measured a_z (NED) [m/s^2]
+        self.vel_target = 0.0                # NED, down positive [m/s]
+        self.accel_target = 0.0              # NED [m/s^2]
+        self.accel_cmd = 0.0                 # what the thrust must produce [m/s^2]
+
+    def configure(self, params) -> None:
+        _pid_from(self.vel, params, "PSC_VELZ")
+        _pid_from(self.acc, params, "PSC_ACCZ")
+        self.pos_p = params["PSC_POSZ_P"]
+        self.speed_up = params["WPNAV_SPEED_UP"] * 0.01
+        self.speed_dn = params["WPNAV_SPEED_DN"] * 0.01
+        self.acc_filter_hz = params["PSC_ACCZ_FLTE"]
+
+    def reset(self, accel_meas: float = 0.0) -> None:
+        self.vel.reset()
+        self.acc.reset()
+        self.accel_meas = accel_meas
+
+    def update(self, est: Estimator, z_target: float, vz_ff: float, dt: float, limit_thrust: int) -> float:
+        vz = self.pos_p * (z_target - est.z) + vz_ff
+        vz = max(-self.speed_up, min(self.speed_dn, vz))
+        self.vel_target = vz
+        # limit_thrust +1: cannot push harder (cannot accelerate up = more negative a_z)
+        az_t = self.vel.update(vz, est.vz, dt, limit_thrust != 0)
+        self.accel_target = az_t
+        self.accel_meas += lowpass_alpha(self.acc_filter_hz, dt) * (est.az - self.accel_meas)
+        # positive correction means "more downward acceleration" (less thrust)
+        self.accel_cmd = az_t + self.acc.update(az_t, self.accel_meas, dt, limit_thrust != 0)
+        return self.accel_cmd

@@ -1,0 +1,136 @@
+"""Rigid-body dynamics of the quadcopter: pure functions of (state, wrench, airframe).
+
+Frames and units: inertial frame NED (x north, y east, z down) [m], body frame
+FRD, ZYX Euler angles (phi roll, theta pitch, psi yaw) [rad], SI throughout.
+
+The state is the 12-vector of equation (18), in the paper's order::
+
+    X = (phi, w_x, theta, w_y, psi, w_z, x, vx, y, vy, z, vz)
+
+where ``w`` are the angular rates: body rates (p, q, r) [rad/s] in the
+``rigid_body`` fidelity, Euler rates (phi_dot, theta_dot, psi_dot) in the
+``paper`` fidelity, which -- like the paper -- assumes R_r = I of (2) and
+treats the two as the same.
+
+The wrench comes from :meth:`sitl.rotors.RotorSet.wrench`: thrust U1 [N] along
+-z_frd, body moments (M_x, M_y, M_z) [N m] and the rotors' net speed Omega_r
+[rad/s].  Rotor speeds are held over an integration step (zero-order hold).
+
+Two fidelities:
+
+``paper``
+    Equations (36)-(38) and (44)-(46) exactly as printed: Euler-rate states,
+    drag coefficients used as printed (k_t and k_r multiply the rates without
+    division by mass or inertia, K_r = diag(0.1, 0, 0.15) with its 0), and the
+    gyroscopic term of (37) with the printed sign (-a4 phi_dot Omega_r).
+    (35) prints 1/I_xx for U4; (38) prints b3 = 1/I_zz, which is used.
+
+``rigid_body``
+    The physically correct form: Euler's equation (4),
+    J w' = M_B - w x (J w) - w x (0, 0, J_r Omega_r) - K_r w, in body rates,
+    with the full Euler-rate kinematics (inverse of R_r in (2)); the drag of
+    (16)-(17) divided by mass and inertia as the N s/m and N m s units of Table 1
+    imply, the rotational drag taken on the body rates (the moment opposes the
+    body's angular velocity), and K_r's pitch entry corrected to the roll value
+    (symmetric frame).  Departures from the print, each marked below:
+    (40)'s rotation matrix has misprints in entries (1,2) and (2,3) (only its
+    third column, which (41)-(43) use correctly, matters for thrust); (34)
+    prints the gyroscopic term with the wrong sign (expanding (32) gives
+    +J_r/I_yy phi_dot Omega_r); (35) prints 1/I_xx where 1/I_zz belongs.
+"""
+
+from __future__ import annotations
+
+from math import cos, sin
+from typing import Callable, NamedTuple
+
+from sitl.airframe import Airframe
+
+
+class State(NamedTuple):
+    """The 12-state vector X of (18)."""
+
+    phi: float = 0.0
+    p: float = 0.0       # roll rate (body p in rigid_body, phi_dot in paper)
+    theta: float = 0.0
+    q: float = 0.0       # pitch rate
+    psi: float = 0.0
+    r: float = 0.0       # yaw rate
+    x: float = 0.0
+    vx: float = 0.0
+    y: float = 0.0
+    vy: float = 0.0
+    z: float = 0.0
+    vz: float = 0.0
+
+
+Derivative = Callable[[tuple, tuple, Airframe], tuple]
+
+
+def derivatives_rigid_body(s: tuple, wrench: tuple, af: Airframe) -> tuple:
+    """dX/dt of the rigid-body model (Euler's equation (4) and Newton's (14))."""
+    phi, p, theta, q, psi, r, x, vx, y, vy, z, vz = s
+    thrust, mx, my, mz, omega_r = wrench
+    ixx, iyy, izz = af.inertia_xx, af.inertia_yy, af.inertia_zz
+    krx, kry, krz = af.drag_rotational
+    ktx, kty, ktz = af.drag_translational
+    m = af.mass
+    sphi, cphi = sin(phi), cos(phi)
+    sth, cth = sin(theta), cos(theta)
+    spsi, cpsi = sin(psi), cos(psi)
+    # Euler rates from body rates: inverse of R_r in (2)
+    qr = sphi * q + cphi * r
+    phi_d = p + qr * sth / cth
+    theta_d = cphi * q - sphi * r
+    psi_d = qr / cth
+    # (4): J w' = M_B - w x J w - w x (0,0,J_r Omega_r) - K_r w   (gyro sign per (32), not (34))
+    h = af.rotor_inertia * omega_r
+    p_d = (mx - (izz - iyy) * q * r - q * h - krx * p) / ixx
+    q_d = (my - (ixx - izz) * r * p + p * h - kry * q) / iyy
+    r_d = (mz - (iyy - ixx) * p * q - krz * r) / izz
+    # (14) with (39): m a = m g e_z + R_ned_frd (0, 0, -U1) - K_t v ; third column of R as in (41)-(43)
+    tm = thrust / m
+    ax = -tm * (cphi * sth * cpsi + sphi * spsi) - ktx * vx / m
+    ay = -tm * (cphi * sth * spsi - sphi * cpsi) - kty * vy / m
+    az = af.gravity - tm * cphi * cth - ktz * vz / m
+    return (phi_d, p_d, theta_d, q_d, psi_d, r_d, vx, ax, vy, ay, vz, az)
+
+
+def derivatives_paper(s: tuple, wrench: tuple, af: Airframe) -> tuple:
+    """dX/dt exactly as printed in (36)-(38) and (44)-(46)."""
+    x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11, x12 = s
+    thrust, mx, my, mz, omega_r = wrench
+    ixx, iyy, izz = af.inertia_xx, af.inertia_yy, af.inertia_zz
+    a1 = (iyy - izz) / ixx
+    a2 = af.rotor_inertia / ixx
+    a3 = (izz - ixx) / iyy
+    a4 = af.rotor_inertia / iyy
+    a5 = (ixx - iyy) / izz
+    krx, kry, krz = af.drag_rotational_as_printed
+    ktx, kty, ktz = af.drag_translational
+    # b1 U2 = (l / I_xx) U2 = M_x / I_xx, likewise b2 U3 and b3 U4 (30)
+    phi_dd = mx / ixx - a2 * x4 * omega_r + a1 * x4 * x6 - krx * x2            # (36)
+    theta_dd = my / iyy - a4 * x2 * omega_r + a3 * x2 * x6 - kry * x4          # (37)
+    psi_dd = mz / izz + a5 * x2 * x4 - krz * x6                                # (38)
+    s1, c1, s3, c3, s5, c5 = sin(x1), cos(x1), sin(x3), cos(x3), sin(x5), cos(x5)
+    tm = thrust / af.mass
+    x_dd = -tm * (s1 * s5 + c1 * c5 * s3) - ktx * x8                          # (44)
+    y_dd = -tm * (c1 * s5 * s3 - c5 * s1) - kty * x10                         # (45)
+    z_dd = af.gravity - tm * (c1 * c3) - ktz * x12                             # (46)
+    return (x2, phi_dd, x4, theta_dd, x6, psi_dd, x8, x_dd, x10, y_dd, x12, z_dd)
+
+
+DERIVATIVES: dict[str, Derivative] = {"rigid_body": derivatives_rigid_body, "paper": derivatives_paper}
+
+
+def rk4_step(f: Derivative, s: tuple, wrench: tuple, af: Airframe, dt: float) -> tuple:
+    """One classical Runge-Kutta step of dX/dt = f(X) with the wrench held constant."""
+    k1 = f(s, wrench, af)
+    h2 = 0.5 * dt
+    k2 = f(tuple([a + h2 * b for a, b in zip(s, k1)]), wrench, af)
+    k3 = f(tuple([a + h2 * b for a, b in zip(s, k2)]), wrench, af)
+    k4 = f(tuple([a + dt * b for a, b in zip(s, k3)]), wrench, af)
+    h6 = dt / 6.0
+    return tuple([a + h6 * (b1 + 2.0 * (b2 + b3) + b4) for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4)])
+
+

@@ -1,0 +1,108 @@
+"""The composition root: runs the emulated firmware against the simulated vehicle.
+
+``Harness.step()`` advances one firmware loop period (2.5 ms at 400 Hz):
+sensors are read from the vehicle, the firmware answers with rotor commands,
+and the physics integrates ``physics_multiple`` fixed sub-steps with those
+commands held.  The same ``step()`` serves both drivers of
+:mod:`sitl.clock`: lockstep (as fast as possible, or paced at N x real time)
+and real-time pacing.  Simulated time is an integer count of microseconds.
+"""
+
+from __future__ import annotations
+
+import math
+
+from autopilot.firmware import Firmware
+from autopilot.hal import ActuatorCommands
+from autopilot.params import ParameterRegistry
+from sitl.airframe import Airframe, load_airframe
+from sitl.dynamics import State
+from sitl.sensors import Sensors
+from sitl.vehicle import Vehicle
+
+
+def firmware_params_for(airframe: Airframe, params: ParameterRegistry | None = None) -> ParameterRegistry:
+    """Configure the firmware's frame and model parameters for ``airframe``.
+
+    This is what a user does when setting up a real flight controller for a
+    frame (FRAME_TYPE, mass, motor constants).  Returns ``params`` (a new
+    default registry if None).
+    """
+    params = params if params is not None else ParameterRegistry.from_defaults()
+    params.update({
+        "FRAME_TYPE": 1 if airframe.geometry == "x" else 0,
+        "MDL_MASS": airframe.mass,
+        "MDL_IXX": airframe.inertia_xx,
+        "MDL_IYY": airframe.inertia_yy,
+        "MDL_IZZ": airframe.inertia_zz,
+        "MDL_ARM_LEN": airframe.arm_length,
+        "MDL_KF": airframe.thrust_coefficient,
+        "MDL_KM": airframe.moment_coefficient,
+        "MOT_OMEGA_MIN": airframe.rotor_speed_min,
+        "MOT_OMEGA_MAX": airframe.rotor_speed_max,
+    })
+    return params
+
+
+class Harness:
+    """One vehicle in lockstep with its firmware.
+
+    ``firmware_airframe`` is the airframe the firmware is configured for
+    (default: the simulated one); set it to the nominal airframe to fly a
+    perturbed vehicle with unchanged firmware settings.
+    """
+
+    def __init__(self, airframe: Airframe | None = None, params: ParameterRegistry | None = None,
+                 physics_multiple: int = 1, initial_state: State | None = None,
+                 firmware_airframe: Airframe | None = None, configure_firmware: bool = True,
+                 sensors: Sensors | None = None):
+        self.airframe = airframe if airframe is not None else load_airframe()
+        if configure_firmware:
+            params = firmware_params_for(firmware_airframe or self.airframe, params)
+        self.firmware = Firmware(params)
+        if not isinstance(physics_multiple, int) or physics_multiple < 1:
+            raise ValueError(f"physics_multiple must be a whole number >= 1, got {physics_multiple!r}")
+        self.physics_multiple = physics_multiple
+        self.period_us = self.firmware.scheduler.period_us
+        self.physics_dt = self.period_us * 1e-6 / physics_multiple
+        self.vehicle = Vehicle(self.airframe, initial_state)
+        self.sensors = sensors if sensors is not None else Sensors()
+        self.time_us = 0
+        self.commands = ActuatorCommands(0, (0.0, 0.0, 0.0, 0.0), False)
+
+    @property
+    def params(self) -> ParameterRegistry:
+        return self.firmware.params
+
+    def start_hover(self, pos_ned=(0.0, 0.0, -10.0), yaw: float = 0.0) -> None:
+        """Place the vehicle in hover equilibrium at ``pos_ned``, armed, holding there."""
+        w = self.airframe.hover_rotor_speed
+        self.vehicle = Vehicle(self.airframe, State(psi=yaw, x=pos_ned[0], y=pos_ned[1], z=pos_ned[2]),
+                               rotor_speed=(w, w, w, w))
+        self.vehicle.accel_ned = (0.0, 0.0, 0.0)
+        self.firmware.est.update(self.sensors.read(self.vehicle, self.time_us))
+        self.firmware.set_position_target(pos_ned, yaw)
+        self.firmware.arm()
+
+    def step(self) -> None:
+        """Advance one firmware loop period."""
+        readings = self.sensors.read(self.vehicle, self.time_us)
+        self.commands = cmds = self.firmware.update(readings)
+        dt = self.physics_dt
+        for _ in range(self.physics_multiple):
+            self.vehicle.step(cmds.rotor_speed, dt)
+        self.time_us += self.period_us
+
+    def run_for(self, seconds: float, every_step=None) -> None:
+        """Lockstep for ``seconds`` of simulated time, calling ``every_step(self)`` after each step."""
+        end = self.time_us + int(round(seconds * 1e6))
+        while self.time_us < end:
+            self.step()
+            if every_step is not None:
+                every_step(self)
+
+    def max_rotor_command(self) -> float:
+        return max(self.commands.rotor_speed)
+
+    def is_finite(self) -> bool:
+        return all(math.isfinite(v) for v in self.vehicle.state)

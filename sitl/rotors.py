@@ -1,0 +1,73 @@
+"""Rotors: where they sit, which way they spin, and what they push.
+
+Physical layout of each geometry (rotor order as the airframe's motor
+outputs; the ASCII diagrams are in ``autopilot/mixer.py``, which the firmware
+must match; ``tests/test_mixer.py`` checks that it does):
+
+* ``plus``: rotors 1, 3 on the body x axis (front, back), 2, 4 on the y axis
+  (right, left); 1 and 3 spin CCW, 2 and 4 CW -- equations (10)-(13).
+* ``x``: ArduCopter quad-X: 1 front-right CCW, 2 back-left CCW, 3 front-left
+  CW, 4 back-right CW, each arm at 45 degrees.
+"""
+
+from __future__ import annotations
+
+import math
+
+from sitl.airframe import Airframe
+
+_S = 1.0 / math.sqrt(2.0)
+#: (x_frd, y_frd) in arm lengths and spin (+1 CW seen from above, -1 CCW), per rotor.
+ROTOR_LAYOUTS = {
+    "plus": ((1.0, 0.0, -1), (0.0, 1.0, 1), (-1.0, 0.0, -1), (0.0, -1.0, 1)),
+    "x": ((_S, _S, -1), (-_S, -_S, -1), (_S, -_S, 1), (-_S, _S, 1)),
+}
+
+Wrench = tuple[float, float, float, float, float]   # thrust [N], M_x, M_y, M_z [N m], Omega_r [rad/s]
+
+
+class RotorSet:
+    """Four rotors: speed limits, first-order motor lag and the forces they make."""
+
+    __slots__ = ("k_f", "k_m", "arm", "layout", "omega_min", "omega_max", "tau", "speed")
+
+    def __init__(self, airframe: Airframe):
+        self.k_f = airframe.thrust_coefficient
+        self.k_m = airframe.moment_coefficient
+        self.arm = airframe.arm_length
+        self.layout = ROTOR_LAYOUTS[airframe.geometry]
+        self.omega_min = airframe.rotor_speed_min
+        self.omega_max = airframe.rotor_speed_max
+        self.tau = airframe.motor_time_constant
+        self.speed = (0.0, 0.0, 0.0, 0.0)      # actual rotor speeds [rad/s]
+
+    def clamp_command(self, cmd: float) -> float:
+        """What a motor can do with a command: 0 (or less, or NaN) stops it, else clamp to [min, max]."""
+        if not cmd > 0.0:
+            return 0.0
+        return min(self.omega_max, max(self.omega_min, cmd))
+
+    def advance(self, commands, dt: float) -> tuple[float, float, float, float]:
+        """First-order lag towards the (clamped) commands over ``dt``, exact for a command held over dt."""
+        alpha = 1.0 - math.exp(-dt / self.tau)
+        clamp = self.clamp_command
+        self.speed = tuple(w + alpha * (clamp(c) - w) for w, c in zip(self.speed, commands))
+        return self.speed
+
+    def wrench(self, speeds=None) -> Wrench:
+        """Thrust and body moments of the rotors, equations (8), (9), (13) and Omega_r of (4).
+
+        Thrust acts along -z_frd.  A rotor at (x, y) adds M_x = -y F, M_y = x F;
+        a CCW rotor adds M_z = +k_M Omega^2, a CW one -k_M Omega^2.
+        """
+        kf, km, arm = self.k_f, self.k_m, self.arm
+        thrust = mx = my = mz = omega_r = 0.0
+        for (x, y, spin), w in zip(self.layout, speeds if speeds is not None else self.speed):
+            w2 = w * w
+            f = kf * w2
+            thrust += f
+            mx -= y * f
+            my += x * f
+            mz -= spin * km * w2
+            omega_r += spin * w
+        return thrust, mx * arm, my * arm, mz, omega_r

@@ -1,0 +1,51 @@
+"""Sensors: turn the simulated vehicle's ground truth into firmware readings.
+
+Perfect for now (no noise, no delay).  An optional noise model takes a seeded
+``numpy.random.Generator`` so that runs stay reproducible.
+"""
+
+from __future__ import annotations
+
+import math
+
+from autopilot.hal import SensorReadings
+from sitl.vehicle import Vehicle
+
+
+def wrap_pi(angle: float) -> float:
+    return math.atan2(math.sin(angle), math.cos(angle))
+
+
+class Sensors:
+    def __init__(self, rng=None, gyro_noise: float = 0.0, accel_noise: float = 0.0):
+        """``gyro_noise`` [rad/s] and ``accel_noise`` [m/s^2] are white-noise standard deviations."""
+        if (gyro_noise or accel_noise) and rng is None:
+            raise ValueError("sensor noise needs a seeded numpy.random.Generator (rng=...)")
+        self.rng = rng
+        self.gyro_noise = gyro_noise
+        self.accel_noise = accel_noise
+
+    def read(self, vehicle: Vehicle, time_us: int) -> SensorReadings:
+        s = vehicle.state
+        g = vehicle.airframe.gravity
+        ax, ay, az = vehicle.accel_ned
+        # specific force f = a - g e_z, in the body frame: f_frd = R_ned_frd^T f_ned
+        r = vehicle.rotation_ned_frd()
+        fz_ned = az - g
+        accel = (
+            r[0][0] * ax + r[1][0] * ay + r[2][0] * fz_ned,
+            r[0][1] * ax + r[1][1] * ay + r[2][1] * fz_ned,
+            r[0][2] * ax + r[1][2] * ay + r[2][2] * fz_ned,
+        )
+        rates = vehicle.body_rates()
+        if self.rng is not None:
+            if self.gyro_noise:
+                rates = tuple(v + n for v, n in zip(rates, self.rng.normal(0.0, self.gyro_noise, 3)))
+            if self.accel_noise:
+                accel = tuple(v + n for v, n in zip(accel, self.rng.normal(0.0, self.accel_noise, 3)))
+        return SensorReadings(
+            time_us=time_us,
+            roll=s.phi, pitch=s.theta, yaw=wrap_pi(s.psi),
+            rate_frd=rates, accel_frd=accel,
+            pos_ned=(s.x, s.y, s.z), vel_ned=(s.vx, s.vy, s.vz),
+        )
