@@ -39,6 +39,7 @@ class AttitudeController:
         self.rate_yaw = PID()
         self.angle_p = (0.0, 0.0, 0.0)
         self.rate_max = (0.0, 0.0, 0.0)          # [rad/s], 0 = unlimited
+        self.accel_max = (0.0, 0.0, 0.0)         # [rad/s^2] slew limit of the rate targets, 0 = unlimited
         self.rate_target_frd = (0.0, 0.0, 0.0)   # [rad/s]
         self.accel_target_frd = (0.0, 0.0, 0.0)  # [rad/s^2]
 
@@ -50,6 +51,8 @@ class AttitudeController:
         self.angle_p = (params["ATC_ANG_RLL_P"], params["ATC_ANG_PIT_P"], params["ATC_ANG_YAW_P"])
         self.rate_max = (params["ATC_RATE_R_MAX"] * _DEG, params["ATC_RATE_P_MAX"] * _DEG,
                          params["ATC_RATE_Y_MAX"] * _DEG)
+        self.accel_max = (params["ATC_ACCEL_R_MAX"] * 0.01 * _DEG, params["ATC_ACCEL_P_MAX"] * 0.01 * _DEG,
+                          params["ATC_ACCEL_Y_MAX"] * 0.01 * _DEG)
 
     def reset(self) -> None:
         for pid in (self.rate_roll, self.rate_pitch, self.rate_yaw):
@@ -57,7 +60,7 @@ class AttitudeController:
         self.rate_target_frd = (0.0, 0.0, 0.0)
         self.accel_target_frd = (0.0, 0.0, 0.0)
 
-    def update_angle(self, est: Estimator, roll_t: float, pitch_t: float, yaw_t: float,
+    def update_angle(self, est: Estimator, roll_t: float, pitch_t: float, yaw_t: float, dt: float,
                      yaw_rate_ff: float = 0.0) -> None:
         """Angle loop: Euler-angle errors -> Euler-rate targets -> body-rate targets (2)."""
         kr, kp, ky = self.angle_p
@@ -65,15 +68,20 @@ class AttitudeController:
         roll_rate = _limit(kr * (roll_t - est.roll), rmax)
         pitch_rate = _limit(kp * (pitch_t - est.pitch), pmax)
         yaw_rate = _limit(ky * wrap_pi(yaw_t - est.yaw) + yaw_rate_ff, ymax)
-        self.set_euler_rate_target(est, roll_rate, pitch_rate, yaw_rate)
+        self.set_euler_rate_target(est, roll_rate, pitch_rate, yaw_rate, dt)
 
-    def set_euler_rate_target(self, est: Estimator, roll_rate: float, pitch_rate: float, yaw_rate: float) -> None:
-        # omega = R_r @ eta_dot, equation (2)
+    def set_euler_rate_target(self, est: Estimator, roll_rate: float, pitch_rate: float, yaw_rate: float,
+                              dt: float) -> None:
+        """Body-rate targets from Euler-rate targets, omega = R_r @ eta_dot (2), slew-limited by ATC_ACCEL_*_MAX."""
         cr, sr, cp, sp = est.cos_roll, est.sin_roll, est.cos_pitch, est.sin_pitch
-        self.rate_target_frd = (
+        wanted = (
             roll_rate - sp * yaw_rate,
             cr * pitch_rate + sr * cp * yaw_rate,
             -sr * pitch_rate + cr * cp * yaw_rate,
+        )
+        self.rate_target_frd = tuple(
+            w if amax <= 0.0 else max(prev - amax * dt, min(prev + amax * dt, w))
+            for w, prev, amax in zip(wanted, self.rate_target_frd, self.accel_max)
         )
 
     def update_rate(self, est: Estimator, dt: float, limit_rp: bool, limit_yaw: bool) -> tuple[float, float, float]:

@@ -112,7 +112,7 @@ class Firmware:
 
     def _task_attitude(self, dt: float) -> None:
         h = self.horizontal
-        self.attitude.update_angle(self.est, h.roll_target, h.pitch_target, self.yaw_target)
+        self.attitude.update_angle(self.est, h.roll_target, h.pitch_target, self.yaw_target, dt)
 
     def _task_rate(self, dt: float) -> None:
         est = self.est

@@ -83,6 +83,7 @@ class VerticalController:
         self.pos_p = 0.0
         self.speed_up = 0.0                  # [m/s], climb limit
         self.speed_dn = 0.0                  # [m/s], descent limit
+        self.accel_max = 0.0                 # [m/s^2], limit of the vertical acceleration target
         self.acc_filter_hz = 0.0
         self.accel_meas = 0.0                # filtered measured a_z (NED) [m/s^2]
         self.vel_target = 0.0                # NED, down positive [m/s]
@@ -96,6 +97,7 @@ class VerticalController:
         self.speed_up = params["WPNAV_SPEED_UP"] * 0.01
         self.speed_dn = params["WPNAV_SPEED_DN"] * 0.01
         self.acc_filter_hz = params["PSC_ACCZ_FLTE"]
+        self.accel_max = params["WPNAV_ACCEL_Z"] * 0.01
 
     def reset(self, accel_meas: float = 0.0) -> None:
         self.vel.reset()
@@ -107,6 +109,7 @@ class VerticalController:
         vz = max(-self.speed_up, min(self.speed_dn, vz))
         self.vel_target = vz
         # limit_thrust +1: cannot push harder (cannot accelerate up = more negative a_z)
+        self.vel.set_output_limits(-self.accel_max, self.accel_max)
         az_t = self.vel.update(vz, est.vz, dt, limit_thrust != 0)
         self.accel_target = az_t
         self.accel_meas += lowpass_alpha(self.acc_filter_hz, dt) * (est.az - self.accel_meas)

@@ -55,3 +55,12 @@ params:
   ANGLE_MAX:
     {type: INT16, default: 3000, min: 1000, max: 8000, unit: cdeg,
      description: "maximum lean angle (roll and pitch) in every mode"}
+  ATC_ACCEL_R_MAX:
+    {type: REAL32, default: 110000.0, min: 0.0, max: 720000.0, unit: cdeg/s^2,
+     description: "roll acceleration limit: slew limit of the roll-rate target, 0 = unlimited"}
+  ATC_ACCEL_P_MAX:
+    {type: REAL32, default: 110000.0, min: 0.0, max: 720000.0, unit: cdeg/s^2,
+     description: "pitch acceleration limit: slew limit of the pitch-rate target, 0 = unlimited"}
+  ATC_ACCEL_Y_MAX:
+    {type: REAL32, default: 27000.0, min: 0.0, max: 720000.0, unit: cdeg/s^2,
+     description: "yaw acceleration limit: slew limit of the yaw-rate target, 0 = unlimited"}

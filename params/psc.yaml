@@ -52,3 +52,6 @@ params:
   WPNAV_SPEED_DN:
     {type: REAL32, default: 150.0, min: 10.0, max: 500.0, unit: cm/s,
      description: "descent-rate limit of the position controller"}
+  WPNAV_ACCEL_Z:
+    {type: REAL32, default: 500.0, min: 50.0, max: 2000.0, unit: cm/s^2,
+     description: "limit of the vertical acceleration target of the position controller"}

@@ -101,8 +101,10 @@ class Harness:
             if every_step is not None:
                 every_step(self)
 
-    def max_rotor_command(self) -> float:
-        return max(self.commands.rotor_speed)
+    def mixer_saturated(self) -> bool:
+        """True when the firmware's mixer limited any demand in the last loop period."""
+        out = self.firmware.mixer_out
+        return bool(out.limit_rp or out.limit_yaw or out.limit_thrust)
 
     def is_finite(self) -> bool:
         return all(math.isfinite(v) for v in self.vehicle.state)

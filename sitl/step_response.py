@@ -128,8 +128,7 @@ def run_step(axis: str, airframe: Airframe | None = None, params: ParameterRegis
         speeds = hh.commands.rotor_speed
         run.rotor_min = min(run.rotor_min, min(speeds))
         run.rotor_max = max(run.rotor_max, max(speeds))
-        out = hh.firmware.mixer_out
-        if out.limit_rp or out.limit_yaw or out.limit_thrust:
+        if hh.mixer_saturated():
             run.saturated_steps += 1
 
     h.run_for(duration, record)

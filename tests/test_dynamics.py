@@ -1,0 +1,159 @@
+import math
+
+import pytest
+
+from autopilot.mixer import Mixer
+from sitl.airframe import AirframeError, load_airframe
+from sitl.dynamics import DERIVATIVES, State, derivatives_paper, derivatives_rigid_body, rk4_step
+from sitl.rotors import RotorSet
+from sitl.vehicle import Vehicle
+
+FIDELITIES = ["rigid_body", "paper"]
+
+
+def test_table1_values_exactly(table1, table1_plus):
+    for af in (table1, table1_plus):
+        assert (af.inertia_xx, af.inertia_yy, af.inertia_zz) == (0.01, 0.01, 0.01)
+        assert (af.mass, af.arm_length, af.rotor_inertia) == (0.62, 0.187, 6e-5)
+        assert (af.thrust_coefficient, af.moment_coefficient) == (3.13e-5, 7.5e-7)
+        assert af.drag_translational == (0.1, 0.1, 0.15)
+        assert af.drag_rotational_as_printed == (0.1, 0.0, 0.15)
+        assert (af.motor_resistance, af.motor_torque_constant) == (0.6, 5.2)
+    assert (table1.geometry, table1_plus.geometry) == ("x", "plus")
+    assert table1.thrust_to_weight == pytest.approx(2.0, abs=0.02)
+
+
+def test_airframe_errors_name_file_and_key(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text((load_airframe.__globals__["resources"].files("xquad_params") / "airframes" / "table1_x.yaml")
+                   .read_text().replace("mass: {value: 0.62", "mass: {value: -1"))
+    with pytest.raises(AirframeError, match=r"bad\.yaml: mass"):
+        load_airframe(bad)
+    with pytest.raises(AirframeError, match="geometry"):
+        load_airframe().replace(geometry="hexa")
+    with pytest.raises(AirframeError, match="no such airframe"):
+        load_airframe("nonexistent")
+
+
+@pytest.mark.parametrize("fidelity", FIDELITIES)
+@pytest.mark.parametrize("geometry", ["x", "plus"])
+def test_hover_speed_gives_zero_acceleration(fidelity, geometry, table1):
+    af = table1.replace(fidelity=fidelity, geometry=geometry)
+    w = math.sqrt(af.mass * af.gravity / (4 * af.thrust_coefficient))
+    assert w == pytest.approx(af.hover_rotor_speed)
+    rotors = RotorSet(af)
+    d = DERIVATIVES[fidelity](tuple(State(z=-10.0)), rotors.wrench((w,) * 4), af)
+    assert d == pytest.approx((0.0,) * 12, abs=1e-12)
+
+
+@pytest.mark.parametrize("fidelity", FIDELITIES)
+@pytest.mark.parametrize("geometry", ["x", "plus"])
+def test_positive_u2_u3_u4_give_positive_roll_pitch_yaw_acceleration(fidelity, geometry, table1):
+    """Firmware mixer -> physics rotors -> dynamics: the sign of every control channel."""
+    af = table1.replace(fidelity=fidelity, geometry=geometry)
+    mixer = Mixer(geometry, af.thrust_coefficient, af.moment_coefficient, 0.0, 1e4)
+    rotors = RotorSet(af)
+    f = DERIVATIVES[fidelity]
+    hover = af.mass * af.gravity
+    for channel, index in ((1, 1), (2, 3), (3, 5)):        # U2 -> p_dot, U3 -> q_dot, U4 -> r_dot
+        u = [hover, 0.0, 0.0, 0.0]
+        u[channel] = 0.05
+        d = f(tuple(State(z=-10.0)), rotors.wrench(mixer.mix(*u).rotor_speed), af)
+        assert d[index] > 0.0
+        others = [d[i] for i in (1, 3, 5) if i != index]
+        assert others == pytest.approx([0.0, 0.0], abs=1e-9)
+
+
+def test_free_fall_without_drag_is_exact(table1):
+    af = table1.replace(drag_translational=(0.0, 0.0, 0.0))
+    v = Vehicle(af, State(z=-1000.0))
+    for _ in range(400):
+        v.step((0.0,) * 4, 0.0025)
+    assert v.state.vz == pytest.approx(af.gravity * 1.0, rel=1e-12)
+    assert v.state.z == pytest.approx(-1000.0 + 0.5 * af.gravity, rel=1e-12)
+
+
+@pytest.mark.parametrize("fidelity,expected", [("rigid_body", 0.62 * 9.81 / 0.15), ("paper", 9.81 / 0.15)])
+def test_drag_limits_the_fall_to_terminal_velocity(fidelity, expected, table1):
+    """rigid_body: v = m g / k_t (drag divided by mass); paper: v = g / k_t, as (46) is printed."""
+    v = Vehicle(table1.replace(fidelity=fidelity), State(z=-1e6))
+    for _ in range(int(80 / 0.01)):
+        v.step((0.0,) * 4, 0.01)
+    assert v.state.vz == pytest.approx(expected, rel=1e-3)
+
+
+def test_gyroscopic_coupling_sign(table1):
+    """Rotor angular momentum h along +z_frd (CW rotors faster): rolling right pitches up, w' = -w x h / J."""
+    af = table1.replace(drag_rotational=(0.0, 0.0, 0.0))
+    omega_r = 100.0
+    h = af.rotor_inertia * omega_r
+    d = derivatives_rigid_body(tuple(State(p=1.0, z=-10)), (0.0, 0.0, 0.0, 0.0, omega_r), af)
+    assert d[3] == pytest.approx(h / af.inertia_yy) and d[3] > 0
+    d = derivatives_rigid_body(tuple(State(q=1.0, z=-10)), (0.0, 0.0, 0.0, 0.0, omega_r), af)
+    assert d[1] == pytest.approx(-h / af.inertia_xx) and d[1] < 0
+    # the paper's (37) as printed has the opposite pitch sign (documented misprint)
+    d = derivatives_paper(tuple(State(p=1.0, z=-10)), (0.0, 0.0, 0.0, 0.0, omega_r), af)
+    assert d[3] < 0
+
+
+def test_rotor_net_speed_follows_spin_directions(table1, table1_plus):
+    w = (100.0, 110.0, 120.0, 130.0)
+    assert RotorSet(table1_plus).wrench(w)[4] == pytest.approx(-100 + 110 - 120 + 130)   # (4)
+    assert RotorSet(table1).wrench(w)[4] == pytest.approx(-100 - 110 + 120 + 130)        # quad-X spins
+
+
+def _coast(af, state, seconds=0.5, dt=0.0025):
+    rotors = RotorSet(af)
+    wrench = rotors.wrench((af.hover_rotor_speed,) * 4)
+    s = tuple(state)
+    f = DERIVATIVES[af.fidelity]
+    for _ in range(int(seconds / dt)):
+        s = rk4_step(f, s, wrench, af, dt)
+    return State._make(s)
+
+
+def test_fidelities_agree_near_hover_and_diverge_at_large_angles(table1):
+    no_drag = dict(drag_translational=(0.0, 0.0, 0.0), drag_rotational=(0.0, 0.0, 0.0),
+                   drag_rotational_as_printed=(0.0, 0.0, 0.0))
+    rigid = table1.replace(fidelity="rigid_body", **no_drag)
+    paper = table1.replace(fidelity="paper", **no_drag)
+
+    def attitude_gap(angle):
+        start = State(phi=angle, theta=angle, q=0.05, r=0.05, z=-100)
+        a, b = _coast(rigid, start), _coast(paper, start)
+        return max(abs(a.phi - b.phi), abs(a.theta - b.theta), abs(a.psi - b.psi))
+
+    assert attitude_gap(0.0) < 2e-3
+    assert attitude_gap(0.9) > 0.02
+    assert attitude_gap(0.9) > 10 * attitude_gap(0.0)
+
+
+def test_ground_contact_rest_no_sinking_lift_off_only_above_weight(table1):
+    v = Vehicle(table1)
+    assert v.on_ground
+    weight_speed = table1.hover_rotor_speed
+    for _ in range(400):
+        v.step((weight_speed * 0.99,) * 4, 0.0025)
+    assert v.state.z == 0.0 and v.state.vz == 0.0 and v.on_ground
+    for _ in range(400):
+        v.step((weight_speed * 1.05,) * 4, 0.0025)
+    assert v.state.z < -0.01 and not v.on_ground
+    # cut the motors: it falls back and stops on the ground without going below it
+    lowest = 0.0
+    for _ in range(2000):
+        v.step((0.0,) * 4, 0.0025)
+        lowest = max(lowest, v.state.z)
+    assert lowest == 0.0 and v.on_ground and v.state.vz == 0.0
+
+
+def test_motor_lag_and_limits(table1):
+    rotors = RotorSet(table1)
+    tau = table1.motor_time_constant
+    rotors.advance((200.0,) * 4, tau)
+    assert rotors.speed[0] == pytest.approx(200.0 * (1 - math.exp(-1)))
+    rotors.advance((1e6,) * 4, 10.0)
+    assert rotors.speed[0] == pytest.approx(table1.rotor_speed_max)
+    rotors.advance((1.0,) * 4, 10.0)
+    assert rotors.speed[0] == pytest.approx(table1.rotor_speed_min)
+    rotors.advance((math.nan, -5.0, 0.0, 0.0), 10.0)
+    assert rotors.speed == pytest.approx((0.0,) * 4, abs=1e-6)

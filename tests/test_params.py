@@ -1,0 +1,86 @@
+import math
+
+import pytest
+
+from autopilot.params import (MAX_NAME_LEN, ParameterFileError, ParameterRegistry, ParameterValueError,
+                              UnknownParameterError, load_specs, to_float32)
+
+
+@pytest.fixture
+def reg():
+    return ParameterRegistry.from_defaults()
+
+
+def test_defaults_load_with_arducopter_names(reg):
+    for name in ("ATC_RAT_RLL_P", "ATC_RAT_RLL_I", "ATC_RAT_RLL_D", "ATC_RAT_RLL_IMAX", "ATC_ANG_RLL_P",
+                 "ATC_RAT_PIT_P", "ATC_ANG_PIT_P", "ATC_RAT_YAW_P", "ATC_ANG_YAW_P", "PSC_POSXY_P", "PSC_VELXY_P",
+                 "PSC_POSZ_P", "PSC_VELZ_P", "PSC_ACCZ_P", "PSC_ACCZ_I", "ANGLE_MAX", "FRAME_TYPE"):
+        assert name in reg
+    for name in reg.names():
+        assert len(name) <= MAX_NAME_LEN
+        spec = reg.spec(name)
+        assert spec.description and spec.min <= reg[name] <= spec.max
+
+
+def test_set_validates_and_rejections_leave_the_old_value(reg):
+    old = reg["ATC_RAT_RLL_P"]
+    version = reg.version
+    for bad in (math.nan, math.inf, -1.0, 1e9, "fast", None, True):
+        with pytest.raises(ParameterValueError):
+            reg.set("ATC_RAT_RLL_P", bad)
+        assert reg["ATC_RAT_RLL_P"] == old
+    assert reg.version == version
+    with pytest.raises(UnknownParameterError):
+        reg.set("NO_SUCH_PARAM", 1.0)
+    with pytest.raises(ParameterValueError, match="whole number"):
+        reg.set("ANGLE_MAX", 3000.5)
+    with pytest.raises(ParameterValueError, match="range"):
+        reg.set("ANGLE_MAX", 9000)
+    assert reg["ANGLE_MAX"] == 3000
+
+
+def test_stored_values_are_exact_float32_and_ints(reg):
+    stored = reg.set("ATC_RAT_RLL_P", 0.1)
+    assert stored == to_float32(0.1) and stored != 0.1
+    assert reg["ATC_RAT_RLL_P"] == stored
+    assert reg.set("ANGLE_MAX", 4500.0) == 4500 and isinstance(reg["ANGLE_MAX"], int)
+    v = reg.version
+    reg.set("ANGLE_MAX", 4500)
+    assert reg.version == v          # unchanged value: no new version
+
+
+def test_update_is_atomic(reg):
+    before = reg.values()
+    with pytest.raises(ParameterValueError):
+        reg.update({"ATC_RAT_RLL_P": 1.0, "ANGLE_MAX": -5})
+    assert reg.values() == before
+
+
+def test_index_lookup_is_stable(reg):
+    names = reg.names()
+    assert [reg.name_at(i) for i in range(len(reg))] == names
+    assert reg.index(names[3]) == 3
+    with pytest.raises(UnknownParameterError):
+        reg.name_at(len(reg))
+
+
+@pytest.mark.parametrize("text,message", [
+    ("params: {TOO_LONG_NAME_FOR_MAV: {type: REAL32, default: 1, min: 0, max: 2, description: x}}", "16"),
+    ("params: {A: {type: REAL64, default: 1, min: 0, max: 2, description: x}}", "REAL64"),
+    ("params: {A: {type: REAL32, default: 5, min: 0, max: 2, description: x}}", "default"),
+    ("params: {A: {type: REAL32, default: 1, min: 0, max: 2}}", "description"),
+    ("params: {A: {type: INT8, default: 1, min: 0, max: 300, description: x}}", "INT8"),
+    ("params: [1, 2", "YAML"),
+    ("bogus: 1", "bogus"),
+])
+def test_bad_definition_files_name_file_and_key(text, message):
+    with pytest.raises(ParameterFileError, match=message) as exc:
+        load_specs("params/broken.yaml", text)
+    assert "params/broken.yaml" in str(exc.value)
+
+
+def test_pid_groups_expand_to_arducopter_suffixes():
+    specs = load_specs("x.yaml", "pid_groups: {ATC_RAT_RLL: {description: roll, unit_in: rad/s, unit_out: rad/s^2, P: 2}}")
+    names = [s.name for s in specs]
+    assert names == ["ATC_RAT_RLL_" + t for t in ("P", "I", "D", "FF", "IMAX", "FLTD")]
+    assert specs[0].default == 2.0 and specs[0].type == "REAL32"
