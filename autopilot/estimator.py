@@ -33,8 +33,9 @@ class Estimator:
 
     def update(self, s: SensorReadings) -> bool:
         """Take new readings; returns False (and keeps the old estimate) if any is not finite."""
-        values = (s.roll, s.pitch, s.yaw, *s.rate_frd, *s.accel_frd, *s.pos_ned, *s.vel_ned)
-        if not all(math.isfinite(v) for v in values):
+        # one NaN or infinity anywhere makes the sum non-finite (finite values this large do not occur)
+        if not math.isfinite(s.roll + s.pitch + s.yaw + sum(s.rate_frd) + sum(s.accel_frd)
+                             + sum(s.pos_ned) + sum(s.vel_ned)):
             return False
         self.time_us = s.time_us
         self.roll, self.pitch, self.yaw = s.roll, s.pitch, s.yaw

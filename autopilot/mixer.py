@@ -44,7 +44,7 @@ is the identity for both geometries.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -76,8 +76,7 @@ def allocation_matrix(geometry: str, k_f: float, k_m: float) -> list[list[float]
     ]
 
 
-@dataclass(frozen=True, slots=True)
-class MixerOutput:
+class MixerOutput(NamedTuple):
     rotor_speed: tuple[float, float, float, float]   # [rad/s]
     limit_rp: bool       # roll/pitch demand was scaled down
     limit_yaw: bool      # yaw demand was scaled down
@@ -115,29 +114,36 @@ class Mixer:
 
     def mix(self, u1: float, u2: float, u3: float, u4: float) -> MixerOutput:
         lo, hi = self.lo, self.hi
-        inv = self._inv
-        rp = [row[1] * u2 + row[2] * u3 for row in inv]
-        yaw = [row[3] * u4 for row in inv]
-        collective = inv[0][0] * u1
-        rp_max, rp_min = max(rp), min(rp)
+        (c, r0, p0, y0), (_, r1, p1, y1), (_, r2, p2, y2), (_, r3, p3, y3) = self._inv
+        # roll/pitch part of each rotor's squared speed
+        rp0, rp1, rp2, rp3 = r0 * u2 + p0 * u3, r1 * u2 + p1 * u3, r2 * u2 + p2 * u3, r3 * u2 + p3 * u3
+        collective = c * u1
+        rp_max = max(rp0, rp1, rp2, rp3)
+        rp_min = min(rp0, rp1, rp2, rp3)
         span = rp_max - rp_min
         limit_rp = span > hi - lo
         if limit_rp:
             scale = (hi - lo) / span
-            rp = [v * scale for v in rp]
+            rp0, rp1, rp2, rp3 = rp0 * scale, rp1 * scale, rp2 * scale, rp3 * scale
             rp_max, rp_min = rp_max * scale, rp_min * scale
         limit_thrust = 0
         if collective + rp_max > hi:
             collective, limit_thrust = hi - rp_max, 1
         if collective + rp_min < lo:
             collective, limit_thrust = lo - rp_min, -1
-        base = [collective + v for v in rp]
+        base = (collective + rp0, collective + rp1, collective + rp2, collective + rp3)
+        yaw = (y0 * u4, y1 * u4, y2 * u4, y3 * u4)
         k = 1.0
         for b, y in zip(base, yaw):
-            if y > 0.0 and b + y > hi:
-                k = min(k, (hi - b) / y)
+            if y > 0.0:
+                if b + y > hi:
+                    k = min(k, (hi - b) / y)
             elif y < 0.0 and b + y < lo:
                 k = min(k, (lo - b) / y)
-        k = max(k, 0.0)
-        speeds = tuple(math.sqrt(min(hi, max(lo, b + k * y))) for b, y in zip(base, yaw))
+        if k < 0.0:
+            k = 0.0
+        sqrt = math.sqrt
+        w0, w1, w2, w3 = (base[0] + k * yaw[0], base[1] + k * yaw[1], base[2] + k * yaw[2], base[3] + k * yaw[3])
+        speeds = (sqrt(hi if w0 > hi else lo if w0 < lo else w0), sqrt(hi if w1 > hi else lo if w1 < lo else w1),
+                  sqrt(hi if w2 > hi else lo if w2 < lo else w2), sqrt(hi if w3 > hi else lo if w3 < lo else w3))
         return MixerOutput(speeds, limit_rp, k < 1.0, limit_thrust)

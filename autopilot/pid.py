@@ -96,7 +96,9 @@ class PID:
         if limit and step * self.integrator >= 0.0:
             blocked = True                             # downstream saturated: |I| may only shrink
         if not blocked:
-            self.integrator = max(-self.imax, min(self.imax, self.integrator + step))
+            i = self.integrator + step
+            imax = self.imax
+            self.integrator = imax if i > imax else -imax if i < -imax else i
         out = base + self.integrator
         if out > self.out_max:
             out, self.saturated = self.out_max, True

@@ -124,13 +124,27 @@ DERIVATIVES: dict[str, Derivative] = {"rigid_body": derivatives_rigid_body, "pap
 
 
 def rk4_step(f: Derivative, s: tuple, wrench: tuple, af: Airframe, dt: float) -> tuple:
-    """One classical Runge-Kutta step of dX/dt = f(X) with the wrench held constant."""
-    k1 = f(s, wrench, af)
-    h2 = 0.5 * dt
-    k2 = f(tuple([a + h2 * b for a, b in zip(s, k1)]), wrench, af)
-    k3 = f(tuple([a + h2 * b for a, b in zip(s, k2)]), wrench, af)
-    k4 = f(tuple([a + dt * b for a, b in zip(s, k3)]), wrench, af)
-    h6 = dt / 6.0
-    return tuple([a + h6 * (b1 + 2.0 * (b2 + b3) + b4) for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4)])
+    """One classical Runge-Kutta step of dX/dt = f(X) with the wrench held constant.
 
-
+    Written out component by component: building the stage states with
+    ``zip`` costs ten times the derivative itself in CPython.
+    """
+    x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11 = s
+    h = 0.5 * dt
+    a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = f(s, wrench, af)
+    b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11 = f(
+        (x0 + h * a0, x1 + h * a1, x2 + h * a2, x3 + h * a3, x4 + h * a4, x5 + h * a5,
+         x6 + h * a6, x7 + h * a7, x8 + h * a8, x9 + h * a9, x10 + h * a10, x11 + h * a11), wrench, af)
+    c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11 = f(
+        (x0 + h * b0, x1 + h * b1, x2 + h * b2, x3 + h * b3, x4 + h * b4, x5 + h * b5,
+         x6 + h * b6, x7 + h * b7, x8 + h * b8, x9 + h * b9, x10 + h * b10, x11 + h * b11), wrench, af)
+    d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11 = f(
+        (x0 + dt * c0, x1 + dt * c1, x2 + dt * c2, x3 + dt * c3, x4 + dt * c4, x5 + dt * c5,
+         x6 + dt * c6, x7 + dt * c7, x8 + dt * c8, x9 + dt * c9, x10 + dt * c10, x11 + dt * c11), wrench, af)
+    k = dt / 6.0
+    return (x0 + k * (a0 + 2.0 * (b0 + c0) + d0), x1 + k * (a1 + 2.0 * (b1 + c1) + d1),
+            x2 + k * (a2 + 2.0 * (b2 + c2) + d2), x3 + k * (a3 + 2.0 * (b3 + c3) + d3),
+            x4 + k * (a4 + 2.0 * (b4 + c4) + d4), x5 + k * (a5 + 2.0 * (b5 + c5) + d5),
+            x6 + k * (a6 + 2.0 * (b6 + c6) + d6), x7 + k * (a7 + 2.0 * (b7 + c7) + d7),
+            x8 + k * (a8 + 2.0 * (b8 + c8) + d8), x9 + k * (a9 + 2.0 * (b9 + c9) + d9),
+            x10 + k * (a10 + 2.0 * (b10 + c10) + d10), x11 + k * (a11 + 2.0 * (b11 + c11) + d11))

@@ -29,7 +29,7 @@ Wrench = tuple[float, float, float, float, float]   # thrust [N], M_x, M_y, M_z 
 class RotorSet:
     """Four rotors: speed limits, first-order motor lag and the forces they make."""
 
-    __slots__ = ("k_f", "k_m", "arm", "layout", "omega_min", "omega_max", "tau", "speed")
+    __slots__ = ("k_f", "k_m", "arm", "layout", "omega_min", "omega_max", "tau", "speed", "_alpha")
 
     def __init__(self, airframe: Airframe):
         self.k_f = airframe.thrust_coefficient
@@ -40,6 +40,7 @@ class RotorSet:
         self.omega_max = airframe.rotor_speed_max
         self.tau = airframe.motor_time_constant
         self.speed = (0.0, 0.0, 0.0, 0.0)      # actual rotor speeds [rad/s]
+        self._alpha = (None, 0.0)              # (dt, 1 - exp(-dt / tau)) of the last step
 
     def clamp_command(self, cmd: float) -> float:
         """What a motor can do with a command: 0 (or less, or NaN) stops it, else clamp to [min, max]."""
@@ -49,9 +50,16 @@ class RotorSet:
 
     def advance(self, commands, dt: float) -> tuple[float, float, float, float]:
         """First-order lag towards the (clamped) commands over ``dt``, exact for a command held over dt."""
-        alpha = 1.0 - math.exp(-dt / self.tau)
-        clamp = self.clamp_command
-        self.speed = tuple(w + alpha * (clamp(c) - w) for w, c in zip(self.speed, commands))
+        last_dt, alpha = self._alpha
+        if dt != last_dt:
+            alpha = 1.0 - math.exp(-dt / self.tau)
+            self._alpha = (dt, alpha)
+        lo, hi = self.omega_min, self.omega_max
+        out = []
+        for w, c in zip(self.speed, commands):
+            c = 0.0 if not c > 0.0 else hi if c > hi else lo if c < lo else c
+            out.append(w + alpha * (c - w))
+        self.speed = tuple(out)
         return self.speed
 
     def wrench(self, speeds=None) -> Wrench:

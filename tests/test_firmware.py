@@ -1,0 +1,99 @@
+"""The firmware in closed loop (lockstep): live parameter changes, arming, bad input."""
+
+import math
+
+import pytest
+
+from autopilot.firmware import Firmware
+from autopilot.hal import SensorReadings
+from sitl.harness import Harness
+
+
+def roll_rate_response(p_gain=None, change_at=None):
+    """Step the y target and record roll rate; optionally change ATC_RAT_RLL_P mid-flight."""
+    h = Harness()
+    h.start_hover()
+    h.run_for(2.0)
+    h.firmware.set_position_target((0.0, 1.0, -10.0), 0.0)
+    trace = []
+    for i in range(400):
+        if change_at is not None and i == change_at:
+            h.params.set("ATC_RAT_RLL_P", p_gain)
+        h.step()
+        trace.append(h.vehicle.state.p)
+    return h, trace
+
+
+def test_a_rate_gain_set_in_flight_changes_the_response_from_the_next_tick():
+    _, base = roll_rate_response()
+    _, tuned = roll_rate_response(p_gain=5.0, change_at=100)
+    assert tuned[:100] == base[:100]           # identical before the change
+    assert tuned[100] != base[100]             # the very next tick flies with the new gain
+    assert max(abs(a - b) for a, b in zip(base[100:], tuned[100:])) > 0.01
+
+
+def test_rejected_parameter_leaves_the_flight_unchanged():
+    h, base = roll_rate_response()
+    h2 = Harness()
+    h2.start_hover()
+    h2.run_for(2.0)
+    h2.firmware.set_position_target((0.0, 1.0, -10.0), 0.0)
+    trace = []
+    for i in range(400):
+        if i == 100:
+            with pytest.raises(ValueError):
+                h2.params.set("ATC_RAT_RLL_P", math.nan)
+        h2.step()
+        trace.append(h2.vehicle.state.p)
+    assert trace == base
+
+
+def test_disarmed_firmware_stops_the_motors_and_the_vehicle_stays_on_the_ground():
+    h = Harness()
+    h.run_for(1.0)
+    assert h.commands.rotor_speed == (0.0, 0.0, 0.0, 0.0) and not h.commands.armed
+    assert h.vehicle.on_ground
+
+
+def test_takeoff_from_the_ground_and_hold():
+    h = Harness()
+    h.run_for(0.5)
+    h.firmware.set_position_target((0.0, 0.0, -5.0), 0.0)
+    h.firmware.arm()
+    h.run_for(10.0)
+    s = h.vehicle.state
+    assert s.z == pytest.approx(-5.0, abs=0.05)
+    assert abs(s.x) < 0.05 and abs(s.y) < 0.05
+
+
+def test_non_finite_sensor_readings_are_ignored():
+    fw = Firmware()
+    good = SensorReadings(0, 0.0, 0.0, 0.0, (0.0, 0.0, 0.0), (0.0, 0.0, -9.81), (0.0, 0.0, -10.0), (0.0, 0.0, 0.0))
+    fw.update(good)
+    fw.set_position_target((0.0, 0.0, -10.0), 0.0)
+    fw.arm()
+    out1 = fw.update(good)
+    bad = SensorReadings(2500, math.nan, 0.0, 0.0, (0.0, 0.0, 0.0), (0.0, 0.0, -9.81), (0.0, 0.0, -10.0),
+                         (0.0, 0.0, 0.0))
+    out2 = fw.update(bad)
+    assert all(math.isfinite(v) for v in out2.rotor_speed)
+    assert fw.est.roll == 0.0
+    assert out1.armed and out2.armed
+
+
+def test_invalid_setpoint_is_rejected_and_the_old_one_kept():
+    fw = Firmware()
+    fw.set_position_target((1.0, 2.0, -3.0), 0.5)
+    with pytest.raises(ValueError):
+        fw.set_position_target((math.nan, 0.0, 0.0), 0.0)
+    assert fw.pos_target == (1.0, 2.0, -3.0) and fw.yaw_target == 0.5
+
+
+def test_lockstep_is_deterministic():
+    def fly():
+        h = Harness()
+        h.start_hover()
+        h.firmware.set_position_target((3.0, -2.0, -12.0), 1.0)
+        h.run_for(3.0)
+        return tuple(h.vehicle.state)
+    assert fly() == fly()

@@ -1,0 +1,68 @@
+"""The command-line tools, run as a user runs them."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def run_tool(*args, check=True):
+    return subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True, timeout=300, check=check)
+
+
+def test_step_response_json_rows():
+    out = run_tool("tools/step_response.py", "--json", "--duration", "8").stdout
+    rows = json.loads(out)
+    assert [r["axis"] for r in rows] == ["altitude", "x", "y", "heading"]
+    for r in rows:
+        assert set(r) == {"axis", "rise_s", "settle_s", "overshoot_pct", "sse_pct"}
+        assert 0 < r["rise_s"] < r["settle_s"] < 8
+
+
+def test_step_response_table_has_table2_layout_and_the_paper_figures(tmp_path):
+    png = tmp_path / "steps.png"
+    out = run_tool("tools/step_response.py", "--geometry", "plus", "--fidelity", "paper",
+                   "--duration", "6", "--plot", str(png)).stdout
+    assert "Settling Time [sec]" in out and "Over-shooting" in out and "Rising Time [sec]" in out
+    for paper_figure in ("19.00", "90.00", "97.00", "9.22", "12.3%", "24.48"):
+        assert paper_figure in out
+    assert "geometry plus, fidelity paper" in out
+    assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_step_response_with_a_parameter_file(tmp_path):
+    parm = tmp_path / "soft.parm"
+    parm.write_text("# slower altitude\nPSC_POSZ_P 1.0\n")
+    rows = json.loads(run_tool("tools/step_response.py", "--json", "--duration", "8", "--params", str(parm)).stdout)
+    default = json.loads(run_tool("tools/step_response.py", "--json", "--duration", "8").stdout)
+    assert rows[0]["rise_s"] > default[0]["rise_s"] * 1.3     # altitude row slowed down
+    assert rows[1]["settle_s"] == pytest.approx(default[1]["settle_s"], rel=1e-3)   # x row barely coupled
+
+
+@pytest.mark.parametrize("content,suffix,message", [
+    ("PSC_POSZ_P 99999\n", ".parm", "range"),
+    ("NOT_A_PARAM 1\n", ".parm", "unknown parameter"),
+    ("PSC_POSZ_P\n", ".parm", "NAME VALUE"),
+    ("PSC_POSZ_P: fast\n", ".yaml", "not a number"),
+])
+def test_bad_parameter_files_fail_cleanly(tmp_path, content, suffix, message):
+    f = tmp_path / f"bad{suffix}"
+    f.write_text(content)
+    r = run_tool("tools/step_response.py", "--json", "--params", str(f), check=False)
+    assert r.returncode == 2
+    assert message in r.stderr and str(f) in r.stderr and "Traceback" not in r.stderr
+
+
+def test_bad_airframe_fails_cleanly(tmp_path):
+    r = run_tool("tools/step_response.py", "--airframe", str(tmp_path / "missing.yaml"), check=False)
+    assert r.returncode == 2 and "missing.yaml" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_bench_json():
+    out = json.loads(run_tool("tools/bench.py", "--json", "--duration", "5").stdout)
+    assert set(out) == {"rtf", "steps_per_s"}
+    assert out["rtf"] > 0 and out["steps_per_s"] > 0
