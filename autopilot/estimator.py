@@ -18,7 +18,7 @@ GRAVITY = 9.80665  # [m/s^2] what the firmware assumes (ArduPilot's GRAVITY_MSS)
 class Estimator:
     __slots__ = ("time_us", "roll", "pitch", "yaw", "p", "q", "r", "x", "y", "z",
                  "vx", "vy", "vz", "ax", "ay", "az", "cos_roll", "sin_roll", "cos_pitch",
-                 "sin_pitch", "cos_yaw", "sin_yaw", "valid")
+                 "sin_pitch", "cos_yaw", "sin_yaw", "valid", "accel_frd")
 
     def __init__(self) -> None:
         self.valid = False
@@ -28,6 +28,7 @@ class Estimator:
         self.x = self.y = self.z = 0.0
         self.vx = self.vy = self.vz = 0.0
         self.ax = self.ay = self.az = 0.0
+        self.accel_frd = (0.0, 0.0, -GRAVITY)
         self.cos_roll = self.cos_pitch = self.cos_yaw = 1.0
         self.sin_roll = self.sin_pitch = self.sin_yaw = 0.0
 
@@ -47,7 +48,7 @@ class Estimator:
         cy, sy = math.cos(s.yaw), math.sin(s.yaw)
         self.cos_roll, self.sin_roll, self.cos_pitch = cr, sr, cp
         self.sin_pitch, self.cos_yaw, self.sin_yaw = sp, cy, sy
-        fx, fy, fz = s.accel_frd
+        fx, fy, fz = self.accel_frd = s.accel_frd
         # a_ned = R_ned_frd @ f_frd + g e_z  (R_ned_frd = Rz(yaw) Ry(pitch) Rx(roll))
         self.ax = cp * cy * fx + (sr * sp * cy - cr * sy) * fy + (cr * sp * cy + sr * sy) * fz
         self.ay = cp * sy * fx + (sr * sp * sy + cr * cy) * fy + (cr * sp * sy - sr * cy) * fz

@@ -1,126 +1,354 @@
-"""The emulated flight controller: task table, cascade, mixer.
+"""The emulated flight controller: ArduCopter's vehicle layer over the control cascade.
 
 ``Firmware.update(readings)`` is one main-loop iteration (400 Hz): it takes the
-sensor readings, runs the due tasks of :data:`TASKS` in order and returns rotor
-speed commands.  It never reads a clock: time comes in the readings and each
-task receives its own period ``dt``.  Parameter changes made between two
-``update`` calls take effect in the second.
+sensor readings, runs the due tasks of :data:`TASKS` in table order and
+returns rotor speed commands.  It never reads a clock: time comes in the
+readings and each task receives its own period ``dt``.  Parameter changes made
+between two ``update`` calls take effect in the second.
+
+Vehicle behaviour follows ArduCopter: arming with pre-arm checks, flight modes
+by number (:mod:`autopilot.modes`), a land detector, auto-disarm, home, and a
+MAVLink ground-station interface (:mod:`autopilot.mavlink`) on any number of
+links that a HAL (the simulator) connects.
 """
 
 from __future__ import annotations
 
 import math
 
-from autopilot.attitude import AttitudeController
-from autopilot.estimator import GRAVITY, Estimator
-from autopilot.hal import ActuatorCommands, SensorReadings
-from autopilot.mixer import FRAME_TYPES, Mixer, MixerOutput
-from autopilot.params import ParameterRegistry
-from autopilot.position import HorizontalController, VerticalController
+from autopilot.battery import Battery
+from autopilot.control import STOPPED, Cascade
+from autopilot.estimator import Estimator
+from autopilot.geo import Location, ned_to_global
+from autopilot.hal import ActuatorCommands, MemoryStorage, SensorReadings, Storage
+from autopilot.mavlink.gcs import GCS
+from autopilot.mixer import MixerOutput
+from autopilot.modes import ARDUCOPTER_MODES, Guided, make_modes
+from autopilot.params import ParameterError, ParameterRegistry
 from autopilot.scheduler import Scheduler, Task
 
 LOOP_RATE_HZ = 400
 
 #: (task name, rate [Hz]) in execution order, like ArduCopter's scheduler_tasks[].
 TASKS = (
+    ("gcs_receive", 400),   # decode and handle MAVLink from every link
+    ("mode", 100),          # the flight mode writes the control targets
     ("position_xy", 50),    # position -> velocity -> acceleration -> lean angles
     ("altitude", 100),      # altitude -> climb rate -> vertical acceleration
     ("attitude", 200),      # angles -> body-rate targets
     ("rate", 400),          # body rates -> U2..U4, U1 with tilt compensation, mixer
+    ("land_detector", 100),  # touchdown detection
+    ("vehicle", 10),        # auto-disarm, battery monitor
+    ("gcs_send", 400),      # telemetry streams, parameter lists, queued replies
 )
 
-_STOPPED = (0.0, 0.0, 0.0, 0.0)
+#: the CMAC field, ArduPilot's usual SITL home
+DEFAULT_HOME = Location(-35.363261, 149.165230, 584.0)
+
+# MAV_SEVERITY
+SEV_CRITICAL, SEV_ERROR, SEV_WARNING, SEV_NOTICE, SEV_INFO = 2, 3, 4, 5, 6
+
+LAND_DETECT_S = 1.0        # ArduCopter's LAND_DETECTOR_TRIGGER_SEC
 
 
 class Firmware:
-    def __init__(self, params: ParameterRegistry | None = None, loop_rate_hz: int = LOOP_RATE_HZ):
+    def __init__(self, params: ParameterRegistry | None = None, origin: Location = DEFAULT_HOME,
+                 storage: Storage | None = None, loop_rate_hz: int = LOOP_RATE_HZ, unix_epoch_us: int = 0):
+        """``origin``: EKF origin and initial home (local NED (0, 0, 0)); ``storage``: where saved
+        parameters live (the eeprom); ``unix_epoch_us``: the real-time clock at boot, for SYSTEM_TIME."""
         self.params = params if params is not None else ParameterRegistry.from_defaults()
+        self.storage = storage if storage is not None else MemoryStorage()
+        self.boot_messages: list[str] = []
+        self._load_saved_params()
+        self.sysid = int(self.params["SYSID_THISMAV"])
+        self.origin = origin
+        self.home = origin
+        self.home_ned = (0.0, 0.0, 0.0)
+        self.unix_epoch_us = unix_epoch_us
         self.est = Estimator()
-        self.attitude = AttitudeController()
-        self.horizontal = HorizontalController()
-        self.vertical = VerticalController()
+        self.cascade = Cascade(self.est)
+        self.targets = self.cascade.targets
+        self.modes = make_modes()
+        self.guided: Guided = self.modes[4]
+        self.mode = self.guided
+        self.armed = False
+        self.land_complete = True
+        self.time_us = 0
+        self.reboot_requested = False
+        self._land_timer = 0.0
+        self._disarm_timer = 0.0
+        self._nav_override = {}
+        self.events: list[tuple[int, int, str]] = []     # (time_us, severity, text), the STATUSTEXT history
+        self.battery = Battery()
+        self.gcs = GCS(self)
         self.scheduler = Scheduler(loop_rate_hz, [Task(name, rate, getattr(self, "_task_" + name))
                                                   for name, rate in TASKS])
-        self.armed = False
-        self.time_us = 0
-        # setpoint (NED [m], yaw [rad]) and velocity feed-forward [m/s]
-        self.pos_target = (0.0, 0.0, 0.0)
-        self.vel_ff = (0.0, 0.0, 0.0)
-        self.yaw_target = 0.0
-        self.u = (0.0, 0.0, 0.0, 0.0)           # U1 [N], U2 [N], U3 [N], U4 [N m]
-        self.mixer_out = MixerOutput(_STOPPED, False, False, 0)
         self._params_version = -1
         self._apply_params()
+        self.targets.hold((0.0, 0.0, 0.0), 0.0)
 
-    # --- configuration ----------------------------------------------------
-    def _apply_params(self) -> None:
+    # --- parameters -----------------------------------------------------------
+    def _load_saved_params(self) -> None:
+        saved = self.storage.load()
+        for name, value in saved.items():
+            try:
+                self.params.set(name, value)
+            except ParameterError as exc:
+                self.boot_messages.append(f"Saved parameter ignored: {exc}")
+
+    def save_params(self) -> None:
+        """Write every value that differs from its default to storage (the eeprom)."""
         p = self.params
-        self.attitude.configure(p)
-        self.horizontal.configure(p)
-        self.vertical.configure(p)
-        self.mass = p["MDL_MASS"]
-        self.inertia = (p["MDL_IXX"], p["MDL_IYY"], p["MDL_IZZ"])
-        self.arm_length = p["MDL_ARM_LEN"]
-        self.cos_tilt_min = math.cos(self.horizontal.lean_max) * 0.9
-        key = (FRAME_TYPES[int(p["FRAME_TYPE"])], p["MDL_KF"], p["MDL_KM"], p["MOT_OMEGA_MIN"], p["MOT_OMEGA_MAX"])
-        if getattr(self, "_mixer_key", None) != key:
-            self.mixer = Mixer(*key)
-            self._mixer_key = key
-        self._params_version = p.version
+        self.storage.save({n: v for n, v in p.values().items() if v != p.spec(n).default})
 
-    # --- commands -----------------------------------------------------------
-    def arm(self) -> None:
+    def _apply_params(self) -> None:
+        self.cascade.configure(self.params)
+        self._params_version = self.params.version
+
+    # --- status ---------------------------------------------------------------
+    @property
+    def mixer_out(self) -> MixerOutput:
+        return self.cascade.out
+
+    @property
+    def flying(self) -> bool:
+        return self.armed and not self.land_complete
+
+    @property
+    def ekf_ready(self) -> bool:
+        return self.est.valid and self.time_us >= self.params["SIM_EKF_DELAY"] * 1e6
+
+    def statustext(self, severity: int, text: str) -> None:
+        self.events.append((self.time_us, severity, text))
+        del self.events[:-200]
+        self.gcs.statustext(severity, text)
+
+    def location(self) -> Location:
+        return ned_to_global(self.origin, self.est.x, self.est.y, self.est.z)
+
+    def nav_speeds(self) -> tuple[float, float, float, float, float]:
+        """(horizontal, up, down [m/s], horizontal, vertical acceleration [m/s^2]) for paths."""
+        p = self.params
+        o = self._nav_override
+        return (o.get("xy", p["WPNAV_SPEED"] * 0.01), o.get("up", p["WPNAV_SPEED_UP"] * 0.01),
+                o.get("dn", p["WPNAV_SPEED_DN"] * 0.01), p["WPNAV_ACCEL"] * 0.01, p["WPNAV_ACCEL_Z"] * 0.01)
+
+    def set_nav_speed(self, kind: str, speed: float) -> None:
+        """DO_CHANGE_SPEED: ``kind`` xy | up | dn, ``speed`` [m/s]; lasts until the next mode change."""
+        self._nav_override[kind] = speed
+
+    def reset_nav_speeds(self) -> None:
+        self._nav_override = {}
+
+    def nav_distance(self) -> float:
+        """Horizontal distance [m] to where the current mode is going."""
+        path = getattr(self.mode, "path", None)
+        goal = path.end if path is not None else self.targets.pos_ned
+        return math.hypot(goal[0] - self.est.x, goal[1] - self.est.y)
+
+    def specific_force(self) -> tuple[float, float, float]:
+        """The IMU's last specific-force reading [m/s^2], body frame."""
+        return self.est.accel_frd
+
+    # --- arming ---------------------------------------------------------------
+    def prearm_failure(self) -> str | None:
+        """Why arming would fail now, in the current mode (None: it would succeed)."""
+        if not self.ekf_ready:
+            return "PreArm: EKF still initialising"
+        if self.params["ARMING_CHECK"] == 0:
+            return None
+        if not self.mode.allows_arming:
+            return f"Arm: Mode {self.mode.name} not armable"
+        lean = math.radians(self.params["ANGLE_MAX"] * 0.01)
+        if abs(self.est.roll) > lean or abs(self.est.pitch) > lean:
+            return "PreArm: Leaning"
+        p = self.params
+        max_thrust = 4.0 * p["MDL_KF"] * p["MOT_OMEGA_MAX"] ** 2
+        if max_thrust <= self.cascade.hover_thrust:
+            return "PreArm: Check MOT_OMEGA_MAX: motors cannot lift MDL_MASS"
+        if p["MOT_OMEGA_MIN"] >= p["MOT_OMEGA_MAX"]:
+            return "PreArm: Check MOT_OMEGA_MIN: not below MOT_OMEGA_MAX"
+        return None
+
+    def arm(self, force: bool = False) -> tuple[bool, str | None]:
+        """Arm the motors; returns (armed, reason refused)."""
+        if self.armed:
+            return True, None
+        reason = self.prearm_failure()
+        if reason is not None and not (force and self.est.valid):
+            self.statustext(SEV_CRITICAL, reason)
+            return False, reason
+        self.armed = True
+        self.cascade.reset()
+        self._disarm_timer = 0.0
+        if self.land_complete:
+            self.home = self.location()
+            self.home_ned = (self.est.x, self.est.y, self.est.z)
+        self.targets.hold((self.est.x, self.est.y, self.est.z), self.est.yaw)
+        self.statustext(SEV_INFO, "Arming motors")
+        self.gcs.heartbeat_now()
+        return True, None
+
+    def disarm(self, reason: str = "", force: bool = True) -> tuple[bool, str | None]:
         if not self.armed:
-            self.armed = True
-            self.attitude.reset()
-            self.horizontal.reset()
-            self.vertical.reset(self.est.az if self.est.valid else 0.0)
-
-    def disarm(self) -> None:
+            return True, None
+        if not force and not self.land_complete:
+            why = "Disarm: vehicle is flying (force with 21196)"
+            self.statustext(SEV_WARNING, why)
+            return False, why
         self.armed = False
+        self.land_complete = True          # as ArduCopter: disarmed means landed
+        self.cascade.stop()
+        self.statustext(SEV_INFO, "Disarming motors" + (f": {reason}" if reason else ""))
+        self.gcs.heartbeat_now()
+        return True, None
+
+    # --- modes ------------------------------------------------------------------
+    def set_mode(self, number: int) -> tuple[bool, str | None]:
+        mode = self.modes.get(number)
+        if mode is None:
+            name = ARDUCOPTER_MODES.get(number)
+            why = f"Mode {name} ({number}) is not available in xquad-sitl yet" if name else f"Unknown mode {number}"
+            self.statustext(SEV_WARNING, why)
+            return False, why
+        if mode is self.mode:
+            return True, None
+        if not self.ekf_ready:
+            why = f"Mode change to {mode.name} failed: EKF still initialising"
+            self.statustext(SEV_WARNING, why)
+            return False, why
+        reason = mode.enter(self)
+        if reason is not None:
+            self.statustext(SEV_WARNING, reason)
+            return False, reason
+        self.mode.exit(self)
+        self.mode = mode
+        self.statustext(SEV_INFO, f"Mode {mode.name}")
+        self.gcs.heartbeat_now()
+        return True, None
+
+    def takeoff(self, alt_above_home: float) -> tuple[bool, str | None]:
+        if self.mode is not self.guided:
+            why = f"Takeoff: needs GUIDED (in {self.mode.name})"
+            self.statustext(SEV_WARNING, why)
+            return False, why
+        why = self.guided.start_takeoff(self, alt_above_home)
+        if why:
+            self.statustext(SEV_WARNING, why)
+            return False, why
+        return True, None
+
+    def goto(self, pos_ned, yaw: float | None = None) -> None:
+        """GUIDED position target, flown along a WPNAV-shaped path."""
+        self.guided.set_position(self, pos_ned, yaw)
 
     def set_position_target(self, pos_ned: tuple[float, float, float], yaw: float,
                             vel_ff_ned: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
+        """Give the controller a raw position target (no path shaping), as the paper's experiment does."""
         values = (*pos_ned, yaw, *vel_ff_ned)
         if not all(math.isfinite(v) for v in values):
             raise ValueError(f"position target must be finite, got {values!r}")
-        self.pos_target = tuple(float(v) for v in pos_ned)
-        self.vel_ff = tuple(float(v) for v in vel_ff_ned)
-        self.yaw_target = float(yaw)
+        if self.mode is not self.guided:
+            self.mode = self.guided
+        self.guided.set_raw(self, tuple(float(v) for v in pos_ned), float(yaw), tuple(float(v) for v in vel_ff_ned))
 
-    # --- main loop ----------------------------------------------------------
+    @property
+    def pos_target(self):
+        return self.targets.pos_ned
+
+    @property
+    def yaw_target(self) -> float:
+        return self.targets.yaw
+
+    def set_home(self, location: Location) -> None:
+        from autopilot.geo import global_to_ned
+        self.home = location
+        self.home_ned = global_to_ned(self.origin, location.lat_deg, location.lon_deg, location.alt_amsl)
+        self.statustext(SEV_INFO, f"Home set to {location.lat_deg:.7f} {location.lon_deg:.7f} "
+                                  f"{location.alt_amsl:.2f} m")
+
+    def request_reboot(self) -> None:
+        self.reboot_requested = True
+
+    # --- main loop ----------------------------------------------------------------
     def update(self, readings: SensorReadings) -> ActuatorCommands:
         if self.params.version != self._params_version:
             self._apply_params()
         self.time_us = readings.time_us
         if not self.est.update(readings) and not self.est.valid:
-            return ActuatorCommands(readings.time_us, _STOPPED, False)
-        if self.armed:
             self.scheduler.tick()
-            speeds = self.mixer_out.rotor_speed
-        else:
-            self.scheduler.ticks += 1
-            self.mixer_out = MixerOutput(_STOPPED, False, False, 0)
-            speeds = _STOPPED
-        return ActuatorCommands(readings.time_us, speeds, self.armed)
+            return ActuatorCommands(readings.time_us, STOPPED, False)
+        if not self._yaw_initialised:
+            self._yaw_initialised = True
+            self.targets.hold((self.est.x, self.est.y, self.est.z), self.est.yaw)
+            self.guided.target_pos = self.targets.pos_ned
+        self.scheduler.tick()
+        return ActuatorCommands(readings.time_us, self.cascade.out.rotor_speed, self.armed)
+
+    _yaw_initialised = False
+
+    def _task_gcs_receive(self, dt: float) -> None:
+        self.gcs.receive()
+
+    def _task_gcs_send(self, dt: float) -> None:
+        self.gcs.send()
+
+    def _task_mode(self, dt: float) -> None:
+        if self.est.valid:
+            self.mode.run(self, dt)
+
+    def _motors_active(self) -> bool:
+        """True when the cascade flies the vehicle; otherwise the motors are stopped or idling."""
+        c = self.cascade
+        if not self.armed:
+            c.stop()
+            return False
+        if self.land_complete:
+            idle = c.mixer.lo ** 0.5
+            c.reset()
+            c.out = MixerOutput((idle, idle, idle, idle), False, False, -1)
+            return False
+        return True
 
     def _task_position_xy(self, dt: float) -> None:
-        self.horizontal.update(self.est, self.pos_target[:2], self.vel_ff[:2], dt)
+        if self._motors_active():
+            self.cascade.position_xy(dt)
 
     def _task_altitude(self, dt: float) -> None:
-        self.vertical.update(self.est, self.pos_target[2], self.vel_ff[2], dt, self.mixer_out.limit_thrust)
+        if self._motors_active():
+            self.cascade.altitude(dt)
 
     def _task_attitude(self, dt: float) -> None:
-        h = self.horizontal
-        self.attitude.update_angle(self.est, h.roll_target, h.pitch_target, self.yaw_target, dt)
+        if self._motors_active():
+            self.cascade.attitude_task(dt)
 
     def _task_rate(self, dt: float) -> None:
-        est = self.est
-        out = self.mixer_out
-        ap, aq, ar = self.attitude.update_rate(est, dt, out.limit_rp, out.limit_yaw or out.limit_rp)
-        ixx, iyy, izz = self.inertia
-        tilt = max(self.cos_tilt_min, est.cos_roll * est.cos_pitch)
-        u1 = max(0.0, self.mass * (GRAVITY - self.vertical.accel_cmd) / tilt)
-        l = self.arm_length
-        self.u = (u1, ixx * ap / l, iyy * aq / l, izz * ar)
-        self.mixer_out = self.mixer.mix(*self.u)
+        if self._motors_active():
+            self.cascade.rate(dt)
+
+    def _task_land_detector(self, dt: float) -> None:
+        """ArduCopter's land detector: thrust at its lower limit and no vertical motion for 1 s."""
+        if not self.flying:
+            self._land_timer = 0.0
+            return
+        c = self.cascade
+        low_thrust = c.out.limit_thrust == -1 or c.u[0] < 0.25 * c.hover_thrust
+        still = abs(self.est.vz) < 0.5 and abs(self.est.vx) < 1.0 and abs(self.est.vy) < 1.0
+        if low_thrust and still:
+            self._land_timer += dt
+            if self._land_timer >= LAND_DETECT_S:
+                self.land_complete = True
+                self._land_timer = 0.0
+                self.statustext(SEV_INFO, "Landed")
+        else:
+            self._land_timer = 0.0
+
+    def _task_vehicle(self, dt: float) -> None:
+        self.battery.update(self.params, self.cascade.out.rotor_speed, dt)
+        delay = self.params["DISARM_DELAY"]
+        if self.armed and self.land_complete and delay > 0:
+            self._disarm_timer += dt
+            if self._disarm_timer >= delay:
+                self.disarm("auto-disarm after landing")
+        else:
+            self._disarm_timer = 0.0

@@ -19,7 +19,9 @@ Conventions (the single reference; `autopilot/mixer.py` holds the motor diagram)
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass
+from typing import Protocol
 
 Vec3 = tuple[float, float, float]
 
@@ -52,3 +54,58 @@ class ActuatorCommands:
     time_us: int
     rotor_speed: tuple[float, float, float, float]
     armed: bool
+
+
+class Link:
+    """A byte pipe between the firmware's GCS and one transport endpoint (a UART in ArduPilot's HAL).
+
+    The transport pushes what it receives with :meth:`deliver` and drains what
+    the firmware wrote with :meth:`drain`; the firmware uses :meth:`read` and
+    :meth:`write`.  ``bulk_budget`` is how many bulk messages (parameter lists)
+    the transport can take now -- like a UART's free transmit space -- or None
+    for no limit.
+    """
+
+    def __init__(self, name: str):
+        self.name = name
+        self._rx: deque[bytes] = deque()
+        self._tx: list[bytes] = []
+        self.bulk_budget: int | None = None
+
+    # transport side
+    def deliver(self, data: bytes) -> None:
+        self._rx.append(bytes(data))
+
+    def drain(self) -> list[bytes]:
+        out, self._tx = self._tx, []
+        return out
+
+    # firmware side
+    def read(self) -> list[bytes]:
+        out = list(self._rx)
+        self._rx.clear()
+        return out
+
+    def write(self, data: bytes) -> None:
+        self._tx.append(bytes(data))
+
+
+class Storage(Protocol):
+    """Where saved parameters live between boots (ArduPilot's eeprom)."""
+
+    def load(self) -> dict[str, float]: ...
+
+    def save(self, values: dict[str, float]) -> None: ...
+
+
+class MemoryStorage:
+    """Storage that lives as long as the object (the default: nothing survives the process)."""
+
+    def __init__(self, values: dict[str, float] | None = None):
+        self.values = dict(values or {})
+
+    def load(self) -> dict[str, float]:
+        return dict(self.values)
+
+    def save(self, values: dict[str, float]) -> None:
+        self.values = dict(values)

@@ -50,16 +50,20 @@ class HorizontalController:
         self.vel_e.reset()
         self.limited = False
 
-    def update(self, est: Estimator, pos_target: tuple[float, float],
-               vel_ff: tuple[float, float], dt: float) -> None:
-        vn = self.pos_p * (pos_target[0] - est.x) + vel_ff[0]
-        ve = self.pos_p * (pos_target[1] - est.y) + vel_ff[1]
+    def update(self, est: Estimator, pos_target: tuple[float, float] | None,
+               vel_ff: tuple[float, float], dt: float, accel_ff: tuple[float, float] = (0.0, 0.0)) -> None:
+        """``pos_target`` None: pure velocity control on ``vel_ff``; else position P plus ``vel_ff``."""
+        if pos_target is None:
+            vn, ve = vel_ff
+        else:
+            vn = self.pos_p * (pos_target[0] - est.x) + vel_ff[0]
+            ve = self.pos_p * (pos_target[1] - est.y) + vel_ff[1]
         speed = math.hypot(vn, ve)
         if speed > self.speed_max > 0.0:
             vn, ve = vn * self.speed_max / speed, ve * self.speed_max / speed
         self.vel_target = (vn, ve)
-        an = self.vel_n.update(vn, est.vx, dt, self.limited)
-        ae = self.vel_e.update(ve, est.vy, dt, self.limited)
+        an = self.vel_n.update(vn, est.vx, dt, self.limited) + accel_ff[0]
+        ae = self.vel_e.update(ve, est.vy, dt, self.limited) + accel_ff[1]
         accel_max = GRAVITY * math.tan(self.lean_max)
         accel = math.hypot(an, ae)
         self.limited = accel > accel_max
@@ -104,8 +108,9 @@ class VerticalController:
         self.acc.reset()
         self.accel_meas = accel_meas
 
-    def update(self, est: Estimator, z_target: float, vz_ff: float, dt: float, limit_thrust: int) -> float:
-        vz = self.pos_p * (z_target - est.z) + vz_ff
+    def update(self, est: Estimator, z_target: float | None, vz_ff: float, dt: float, limit_thrust: int) -> float:
+        """``z_target`` None: climb-rate control on ``vz_ff`` (NED, down positive)."""
+        vz = vz_ff if z_target is None else self.pos_p * (z_target - est.z) + vz_ff
         vz = max(-self.speed_up, min(self.speed_dn, vz))
         self.vel_target = vz
         # limit_thrust +1: cannot push harder (cannot accelerate up = more negative a_z)

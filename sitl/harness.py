@@ -80,9 +80,11 @@ class Harness:
         self.vehicle = Vehicle(self.airframe, State(psi=yaw, x=pos_ned[0], y=pos_ned[1], z=pos_ned[2]),
                                rotor_speed=(w, w, w, w))
         self.vehicle.accel_ned = (0.0, 0.0, 0.0)
-        self.firmware.est.update(self.sensors.read(self.vehicle, self.time_us))
-        self.firmware.set_position_target(pos_ned, yaw)
-        self.firmware.arm()
+        fw = self.firmware
+        fw.est.update(self.sensors.read(self.vehicle, self.time_us))
+        fw.arm(force=True)                 # a test set-up: the vehicle is already flying
+        fw.land_complete = pos_ned[2] >= 0.0
+        fw.set_position_target(pos_ned, yaw)
 
     def step(self) -> None:
         """Advance one firmware loop period."""

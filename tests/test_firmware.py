@@ -57,13 +57,17 @@ def test_disarmed_firmware_stops_the_motors_and_the_vehicle_stays_on_the_ground(
 
 def test_takeoff_from_the_ground_and_hold():
     h = Harness()
-    h.run_for(0.5)
-    h.firmware.set_position_target((0.0, 0.0, -5.0), 0.0)
-    h.firmware.arm()
-    h.run_for(10.0)
+    h.run_for(1.0)
+    fw = h.firmware
+    assert fw.arm() == (True, None)
+    h.run_for(1.0)
+    assert h.vehicle.on_ground                         # armed, idling: no takeoff without a command
+    assert fw.takeoff(5.0) == (True, None)
+    h.run_for(8.0)
     s = h.vehicle.state
     assert s.z == pytest.approx(-5.0, abs=0.05)
     assert abs(s.x) < 0.05 and abs(s.y) < 0.05
+    assert "Takeoff complete" in [text for _, _, text in fw.events]
 
 
 def test_non_finite_sensor_readings_are_ignored():
@@ -71,7 +75,8 @@ def test_non_finite_sensor_readings_are_ignored():
     good = SensorReadings(0, 0.0, 0.0, 0.0, (0.0, 0.0, 0.0), (0.0, 0.0, -9.81), (0.0, 0.0, -10.0), (0.0, 0.0, 0.0))
     fw.update(good)
     fw.set_position_target((0.0, 0.0, -10.0), 0.0)
-    fw.arm()
+    fw.arm(force=True)
+    fw.land_complete = False
     out1 = fw.update(good)
     bad = SensorReadings(2500, math.nan, 0.0, 0.0, (0.0, 0.0, 0.0), (0.0, 0.0, -9.81), (0.0, 0.0, -10.0),
                          (0.0, 0.0, 0.0))

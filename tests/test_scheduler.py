@@ -36,4 +36,6 @@ def test_duplicate_task_names_are_rejected():
 
 def test_firmware_task_table_is_valid_and_rate_loop_runs_every_tick():
     assert dict(TASKS)["rate"] == LOOP_RATE_HZ == 400
-    assert all(LOOP_RATE_HZ % rate == 0 and rate < LOOP_RATE_HZ for name, rate in TASKS if name != "rate")
+    assert all(LOOP_RATE_HZ % rate == 0 for name, rate in TASKS)
+    control = [dict(TASKS)[n] for n in ("position_xy", "altitude", "attitude")]
+    assert all(rate < LOOP_RATE_HZ for rate in control)          # outer loops at lower integer divisions

@@ -34,13 +34,20 @@ SCRIPT = (
 
 def fly(duration: float = 60.0, physics_multiple: int = 1) -> dict:
     h = Harness(physics_multiple=physics_multiple)
-    h.firmware.arm()
+    fw = h.firmware
     steps = 0
     t_wall = time.perf_counter()
     for i, (t_s, target, yaw_deg) in enumerate(SCRIPT):
         if t_s >= duration:
             break
-        h.firmware.set_position_target(target, math.radians(yaw_deg))
+        if i == 0:
+            while not fw.ekf_ready:
+                h.step()
+                steps += 1
+            fw.arm()
+            fw.takeoff(-target[2])
+        else:
+            fw.goto(target, math.radians(yaw_deg))
         end_s = SCRIPT[i + 1][0] if i + 1 < len(SCRIPT) else duration
         end_us = int(min(end_s, duration) * 1e6)
         while h.time_us < end_us:

@@ -1,0 +1,50 @@
+"""Local NED <-> global (WGS-84 latitude/longitude) on a local tangent plane.
+
+The firmware's EKF origin is home: local NED (0, 0, 0) is home on the ground.
+Offsets use ArduPilot's flat-earth scaling (``Location::offset``): metres per
+degree of latitude from the mean earth radius, longitude scaled by cos(lat).
+Good to a few centimetres within tens of kilometres.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+EARTH_RADIUS = 6378137.0                              # [m] WGS-84 equatorial radius
+LAT_M_PER_DEG = EARTH_RADIUS * math.pi / 180.0        # [m/deg] (ArduPilot's LOCATION_SCALING_FACTOR ~ 111318.84)
+
+
+@dataclass(frozen=True, slots=True)
+class Location:
+    lat_deg: float
+    lon_deg: float
+    alt_amsl: float        # [m] above mean sea level
+
+    def __post_init__(self):
+        if not (math.isfinite(self.lat_deg) and -90.0 <= self.lat_deg <= 90.0):
+            raise ValueError(f"latitude must be within -90..90 degrees, got {self.lat_deg!r}")
+        if not (math.isfinite(self.lon_deg) and -180.0 <= self.lon_deg <= 180.0):
+            raise ValueError(f"longitude must be within -180..180 degrees, got {self.lon_deg!r}")
+        if not (math.isfinite(self.alt_amsl) and -1000.0 <= self.alt_amsl <= 100000.0):
+            raise ValueError(f"altitude must be within -1000..100000 m AMSL, got {self.alt_amsl!r}")
+
+
+def _lon_scale(lat_deg: float) -> float:
+    return max(math.cos(math.radians(lat_deg)), 0.01)
+
+
+def ned_to_global(origin: Location, north: float, east: float, down: float) -> Location:
+    """The location ``(north, east, down)`` metres from ``origin``."""
+    lat = origin.lat_deg + north / LAT_M_PER_DEG
+    lon = origin.lon_deg + east / (LAT_M_PER_DEG * _lon_scale(origin.lat_deg))
+    lon = (lon + 180.0) % 360.0 - 180.0
+    return Location(max(-90.0, min(90.0, lat)), lon, origin.alt_amsl - down)
+
+
+def global_to_ned(origin: Location, lat_deg: float, lon_deg: float, alt_amsl: float) -> tuple[float, float, float]:
+    """NED offset [m] of a location from ``origin``."""
+    dlon = (lon_deg - origin.lon_deg + 180.0) % 360.0 - 180.0
+    north = (lat_deg - origin.lat_deg) * LAT_M_PER_DEG
+    east = dlon * LAT_M_PER_DEG * _lon_scale(origin.lat_deg)
+    return north, east, origin.alt_amsl - alt_amsl

@@ -1,0 +1,43 @@
+"""One MAVLink channel: a link, its decoder, its encoder and its own stream rates."""
+
+from __future__ import annotations
+
+from collections import deque
+
+from autopilot.hal import Link
+from autopilot.mavlink import codec
+from autopilot.mavlink.streams import StreamState
+
+
+class Channel:
+    def __init__(self, index: int, link: Link, sysid: int, stream_defaults: dict[int, int], now_us: int):
+        self.index = index
+        self.link = link
+        self.parser = codec.new_parser()
+        self.encoder = codec.new_encoder(sysid, link.write)
+        self.streams = StreamState(stream_defaults, now_us)
+        self.param_queue: deque[int] = deque()      # parameter indices still to send for a list request
+        self.peers: dict[tuple[int, int], int] = {}   # (sysid, compid) -> time_us last heard
+        self.bad_packets = 0
+        self.packets_in = 0
+        self.packets_out = 0
+
+    def decode(self, data: bytes) -> list:
+        try:
+            msgs = self.parser.parse_buffer(data) or []
+        except Exception:  # noqa: BLE001 - a malformed datagram must never reach the loop
+            self.parser = codec.new_parser()
+            self.bad_packets += 1
+            return []
+        good = []
+        for m in msgs:
+            if m.get_type() == "BAD_DATA":
+                self.bad_packets += 1
+            else:
+                good.append(m)
+        self.packets_in += len(good)
+        return good
+
+    def send(self, msg) -> None:
+        self.encoder.send(msg)
+        self.packets_out += 1

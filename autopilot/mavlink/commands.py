@@ -1,0 +1,319 @@
+"""Command microservice: COMMAND_LONG and COMMAND_INT, each answered by exactly one
+COMMAND_ACK addressed to the requester, and the SET_MODE message.
+
+A retransmission (``confirmation`` > 0) of a command this sender had executed
+in the last few seconds is acknowledged again with the stored result, not
+executed twice.  Unknown commands get UNSUPPORTED; commands invalid in the
+current state get DENIED (or TEMPORARILY_REJECTED while booting) plus a
+STATUSTEXT saying why.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from autopilot.geo import Location, global_to_ned
+from autopilot.mavlink import telemetry
+from autopilot.mavlink.codec import (MAV_RESULT_ACCEPTED, MAV_RESULT_DENIED, MAV_RESULT_FAILED,
+                                     MAV_RESULT_TEMPORARILY_REJECTED, MAV_RESULT_UNSUPPORTED, mavlink)
+
+FORCE_ARM = (2989, 21196)        # MAVProxy's "arm throttle force", MAVSDK's kill/force
+FORCE_DISARM = 21196
+RETRY_WINDOW_US = 5_000_000
+MAX_HOME_DISTANCE = 50_000.0     # [m] from the EKF origin, as ArduPilot
+
+
+@dataclass(frozen=True)
+class Command:
+    """COMMAND_LONG and COMMAND_INT in one shape; for COMMAND_INT, x and y are lat/lon * 1e7 (or local)."""
+
+    command: int
+    p1: float
+    p2: float
+    p3: float
+    p4: float
+    x: float          # param5 (COMMAND_LONG) or x (COMMAND_INT)
+    y: float
+    z: float
+    frame: int | None  # None for COMMAND_LONG
+    confirmation: int
+    sender: tuple[int, int]
+
+    @property
+    def is_int(self) -> bool:
+        return self.frame is not None
+
+
+def _ack(ctx, cmd: Command, result: int):
+    return mavlink.MAVLink_command_ack_message(cmd.command, result, 0, 0, cmd.sender[0], cmd.sender[1])
+
+
+def _refuse(ctx, why: str, result: int = MAV_RESULT_DENIED) -> int:
+    ctx.fw.statustext(4, why[:50])
+    return result
+
+
+def _state_result(ctx) -> int:
+    return MAV_RESULT_TEMPORARILY_REJECTED if not ctx.fw.ekf_ready else MAV_RESULT_DENIED
+
+
+# --- the commands ---------------------------------------------------------------------
+
+def cmd_component_arm_disarm(ctx, cmd: Command, out: list) -> int:
+    fw = ctx.fw
+    if cmd.p1 == 1.0:
+        if not fw.ekf_ready and cmd.p2 not in FORCE_ARM:
+            fw.statustext(2, "PreArm: EKF still initialising")
+            return MAV_RESULT_TEMPORARILY_REJECTED
+        ok, _why = fw.arm(force=cmd.p2 in FORCE_ARM)
+        return MAV_RESULT_ACCEPTED if ok else MAV_RESULT_FAILED
+    if cmd.p1 == 0.0:
+        ok, _why = fw.disarm(force=cmd.p2 == FORCE_DISARM)
+        return MAV_RESULT_ACCEPTED if ok else MAV_RESULT_DENIED
+    return _refuse(ctx, f"Arm/disarm: param1 must be 0 or 1, got {cmd.p1:g}", MAV_RESULT_FAILED)
+
+
+def _set_mode_common(ctx, base: float, custom: float) -> int:
+    if not (math.isfinite(base) and math.isfinite(custom)):
+        return _refuse(ctx, "Set mode: non-finite parameters", MAV_RESULT_FAILED)
+    if not int(base) & mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
+        return _refuse(ctx, "Set mode: only custom modes (base_mode bit 1) are supported", MAV_RESULT_UNSUPPORTED)
+    ok, _why = ctx.fw.set_mode(int(custom))
+    if ok:
+        return MAV_RESULT_ACCEPTED
+    return MAV_RESULT_FAILED if int(custom) not in ctx.fw.modes else _state_result(ctx)
+
+
+def cmd_do_set_mode(ctx, cmd: Command, out: list) -> int:
+    # p1's SAFETY_ARMED bit (copied by some clients) is not an arming request: only bit 1 is read
+    return _set_mode_common(ctx, cmd.p1, cmd.p2)
+
+
+def cmd_nav_takeoff(ctx, cmd: Command, out: list) -> int:
+    alt = cmd.z
+    if not math.isfinite(alt) or not 0.0 < alt <= 10000.0:
+        return _refuse(ctx, f"Takeoff: altitude {alt:g} m is not in 0..10000", MAV_RESULT_DENIED)
+    if cmd.is_int and cmd.frame in (mavlink.MAV_FRAME_GLOBAL, mavlink.MAV_FRAME_GLOBAL_INT):
+        alt = alt - ctx.fw.home.alt_amsl
+    ok, _why = ctx.fw.takeoff(alt)
+    return MAV_RESULT_ACCEPTED if ok else _state_result(ctx)
+
+
+def cmd_nav_land(ctx, cmd: Command, out: list) -> int:
+    ok, _ = ctx.fw.set_mode(9)
+    return MAV_RESULT_ACCEPTED if ok else _state_result(ctx)
+
+
+def cmd_nav_return_to_launch(ctx, cmd: Command, out: list) -> int:
+    ok, _ = ctx.fw.set_mode(6)
+    return MAV_RESULT_ACCEPTED if ok else _state_result(ctx)
+
+
+def _location(ctx, cmd: Command) -> tuple[float, float, float] | str:
+    """Target of a global command as local NED, or why it cannot be one."""
+    fw = ctx.fw
+    if cmd.is_int:
+        lat, lon = cmd.x * 1e-7, cmd.y * 1e-7
+        frame = cmd.frame
+    else:
+        lat, lon = cmd.x, cmd.y
+        frame = mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT
+    if not all(math.isfinite(v) for v in (lat, lon, cmd.z)):
+        return "non-finite position"
+    if not (-90 <= lat <= 90 and -180 <= lon <= 180):
+        return f"latitude/longitude {lat:g}, {lon:g} out of range"
+    if frame in (mavlink.MAV_FRAME_GLOBAL, mavlink.MAV_FRAME_GLOBAL_INT):
+        alt_amsl = cmd.z
+    elif frame in (mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
+                   mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT, mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT_INT):
+        alt_amsl = fw.home.alt_amsl + cmd.z          # flat terrain at home's altitude
+    else:
+        return f"frame {frame} not supported"
+    n, e, d = global_to_ned(fw.origin, lat, lon, alt_amsl)
+    if math.hypot(n, e) > MAX_HOME_DISTANCE:
+        return f"target {math.hypot(n, e) / 1000:.0f} km away"
+    return n, e, d
+
+
+def cmd_do_reposition(ctx, cmd: Command, out: list) -> int:
+    fw = ctx.fw
+    if not cmd.is_int:
+        return MAV_RESULT_UNSUPPORTED                 # as ArduPilot: lat/lon need COMMAND_INT precision
+    change_mode = int(cmd.p2) & mavlink.MAV_DO_REPOSITION_FLAGS_CHANGE_MODE if math.isfinite(cmd.p2) else 0
+    target = _location(ctx, cmd)
+    if isinstance(target, str):
+        return _refuse(ctx, f"Reposition: {target}", MAV_RESULT_DENIED)
+    if target[2] > 0.0:
+        return _refuse(ctx, "Reposition: target below home", MAV_RESULT_DENIED)
+    if fw.mode is not fw.guided:
+        if not change_mode:
+            return _refuse(ctx, "Reposition: not in GUIDED", MAV_RESULT_DENIED)
+        ok, _ = fw.set_mode(4)
+        if not ok:
+            return _state_result(ctx)
+    if math.isfinite(cmd.p1) and cmd.p1 > 0:
+        fw.set_nav_speed("xy", cmd.p1)
+    yaw = cmd.p4 if math.isfinite(cmd.p4) else None
+    fw.guided.set_position(fw, target, yaw)
+    return MAV_RESULT_ACCEPTED
+
+
+def cmd_do_change_speed(ctx, cmd: Command, out: list) -> int:
+    speed_type, speed = cmd.p1, cmd.p2
+    if not math.isfinite(speed) or speed == -1.0:
+        return MAV_RESULT_ACCEPTED                     # -1: no change
+    if not 0.0 < speed <= 50.0:
+        return _refuse(ctx, f"Change speed: {speed:g} m/s not in 0..50", MAV_RESULT_DENIED)
+    kind = {0: "xy", 1: "xy", 2: "up", 3: "dn"}.get(int(speed_type) if math.isfinite(speed_type) else -1)
+    if kind is None:
+        return _refuse(ctx, f"Change speed: speed type {speed_type:g} unknown", MAV_RESULT_DENIED)
+    ctx.fw.set_nav_speed(kind, speed)
+    return MAV_RESULT_ACCEPTED
+
+
+def cmd_condition_yaw(ctx, cmd: Command, out: list) -> int:
+    fw = ctx.fw
+    angle, rate, direction, relative = cmd.p1, cmd.p2, cmd.p3, cmd.p4
+    if not all(math.isfinite(v) for v in (angle, rate, direction, relative)) or not 0 <= angle <= 360:
+        return _refuse(ctx, "Condition yaw: angle must be 0..360 deg", MAV_RESULT_DENIED)
+    if fw.mode is not fw.guided or not fw.flying:
+        return _refuse(ctx, "Condition yaw: needs GUIDED and flying", _state_result(ctx))
+    if relative:
+        sign = -1.0 if direction < 0 else 1.0
+        yaw = fw.est.yaw + sign * math.radians(angle)
+    else:
+        yaw = math.radians(angle)
+    fw.guided.set_yaw(fw, yaw, math.radians(rate) if rate > 0 else 0.0)
+    return MAV_RESULT_ACCEPTED
+
+
+def cmd_do_set_home(ctx, cmd: Command, out: list) -> int:
+    fw = ctx.fw
+    if cmd.p1 == 1.0:
+        fw.set_home(fw.location())
+        return MAV_RESULT_ACCEPTED
+    if cmd.is_int:
+        lat, lon = cmd.x * 1e-7, cmd.y * 1e-7
+    else:
+        lat, lon = cmd.x, cmd.y
+    try:
+        loc = Location(lat, lon, cmd.z)
+    except ValueError as exc:
+        return _refuse(ctx, f"Set home: {exc}", MAV_RESULT_DENIED)
+    n, e, _ = global_to_ned(fw.origin, lat, lon, cmd.z)
+    if math.hypot(n, e) > MAX_HOME_DISTANCE:
+        return _refuse(ctx, "Set home: too far from the EKF origin", MAV_RESULT_DENIED)
+    fw.set_home(loc)
+    return MAV_RESULT_ACCEPTED
+
+
+def cmd_set_message_interval(ctx, cmd: Command, out: list) -> int:
+    msgid, interval = cmd.p1, cmd.p2
+    if not (math.isfinite(msgid) and math.isfinite(interval)):
+        return MAV_RESULT_DENIED
+    msgid = int(msgid)
+    if msgid not in telemetry.BUILDERS:
+        return _refuse(ctx, f"Message interval: message {msgid} not streamed", MAV_RESULT_FAILED)
+    if interval > 0 and interval < 1e6 / 400:
+        interval = 1e6 / 400                           # the loop rate is the fastest we can stream
+    ctx.channel.streams.set_interval(msgid, int(interval), ctx.fw.time_us)
+    return MAV_RESULT_ACCEPTED
+
+
+def cmd_get_message_interval(ctx, cmd: Command, out: list) -> int:
+    if not math.isfinite(cmd.p1):
+        return MAV_RESULT_DENIED
+    msgid = int(cmd.p1)
+    interval = ctx.channel.streams.interval(msgid) if msgid in telemetry.BUILDERS else 0
+    out.append(mavlink.MAVLink_message_interval_message(msgid, interval))
+    return MAV_RESULT_ACCEPTED
+
+
+def cmd_request_message(ctx, cmd: Command, out: list) -> int:
+    if not math.isfinite(cmd.p1):
+        return MAV_RESULT_DENIED
+    builder = telemetry.BUILDERS.get(int(cmd.p1))
+    if builder is None:
+        return _refuse(ctx, f"Request message: {int(cmd.p1)} not available", MAV_RESULT_FAILED)
+    out.append(builder(ctx.fw))
+    return MAV_RESULT_ACCEPTED
+
+
+def cmd_request_autopilot_capabilities(ctx, cmd: Command, out: list) -> int:
+    out.append(telemetry.msg_AUTOPILOT_VERSION(ctx.fw))
+    return MAV_RESULT_ACCEPTED
+
+
+def cmd_get_home_position(ctx, cmd: Command, out: list) -> int:
+    out.append(telemetry.msg_HOME_POSITION(ctx.fw))
+    return MAV_RESULT_ACCEPTED
+
+
+def cmd_preflight_reboot_shutdown(ctx, cmd: Command, out: list) -> int:
+    fw = ctx.fw
+    if cmd.p1 not in (1.0, 3.0):
+        return MAV_RESULT_UNSUPPORTED if cmd.p1 == 2.0 else MAV_RESULT_ACCEPTED   # 0: do nothing
+    if fw.armed:
+        return _refuse(ctx, "Reboot: disarm first", MAV_RESULT_DENIED)
+    fw.statustext(6, "Rebooting")
+    fw.request_reboot()
+    return MAV_RESULT_ACCEPTED
+
+
+COMMANDS = {
+    mavlink.MAV_CMD_COMPONENT_ARM_DISARM: cmd_component_arm_disarm,
+    mavlink.MAV_CMD_DO_SET_MODE: cmd_do_set_mode,
+    mavlink.MAV_CMD_NAV_TAKEOFF: cmd_nav_takeoff,
+    mavlink.MAV_CMD_NAV_LAND: cmd_nav_land,
+    mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH: cmd_nav_return_to_launch,
+    mavlink.MAV_CMD_DO_REPOSITION: cmd_do_reposition,
+    mavlink.MAV_CMD_DO_CHANGE_SPEED: cmd_do_change_speed,
+    mavlink.MAV_CMD_CONDITION_YAW: cmd_condition_yaw,
+    mavlink.MAV_CMD_DO_SET_HOME: cmd_do_set_home,
+    mavlink.MAV_CMD_SET_MESSAGE_INTERVAL: cmd_set_message_interval,
+    mavlink.MAV_CMD_GET_MESSAGE_INTERVAL: cmd_get_message_interval,
+    mavlink.MAV_CMD_REQUEST_MESSAGE: cmd_request_message,
+    mavlink.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES: cmd_request_autopilot_capabilities,
+    mavlink.MAV_CMD_GET_HOME_POSITION: cmd_get_home_position,
+    mavlink.MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN: cmd_preflight_reboot_shutdown,
+}
+
+
+def execute(ctx, cmd: Command) -> list:
+    """Run (or recognise a retry of) a command; returns the ACK and any replies."""
+    key = (cmd.sender, cmd.command)
+    done = ctx.gcs.executed_commands
+    now = ctx.fw.time_us
+    if cmd.confirmation > 0 and key in done and now - done[key][0] <= RETRY_WINDOW_US:
+        return [_ack(ctx, cmd, done[key][1])]
+    handler = COMMANDS.get(cmd.command)
+    out: list = []
+    if handler is None:
+        result = MAV_RESULT_UNSUPPORTED
+    else:
+        result = handler(ctx, cmd, out)
+    done[key] = (now, result)
+    return [_ack(ctx, cmd, result)] + out
+
+
+def handle_COMMAND_LONG(ctx, msg) -> list:
+    cmd = Command(msg.command, msg.param1, msg.param2, msg.param3, msg.param4, msg.param5, msg.param6,
+                  msg.param7, None, msg.confirmation, (msg.get_srcSystem(), msg.get_srcComponent()))
+    return execute(ctx, cmd)
+
+
+def handle_COMMAND_INT(ctx, msg) -> list:
+    cmd = Command(msg.command, msg.param1, msg.param2, msg.param3, msg.param4, msg.x, msg.y, msg.z,
+                  msg.frame, 0, (msg.get_srcSystem(), msg.get_srcComponent()))
+    return execute(ctx, cmd)
+
+
+def handle_SET_MODE(ctx, msg) -> list:
+    """The SET_MODE message (older scripts); ArduPilot acknowledges it with COMMAND_ACK(11)."""
+    result = _set_mode_common(ctx, msg.base_mode, msg.custom_mode)
+    return [mavlink.MAVLink_command_ack_message(mavlink.MAVLINK_MSG_ID_SET_MODE, result, 0, 0,
+                                                msg.get_srcSystem(), msg.get_srcComponent())]
+
+
+HANDLERS = {"COMMAND_LONG": handle_COMMAND_LONG, "COMMAND_INT": handle_COMMAND_INT, "SET_MODE": handle_SET_MODE}

@@ -1,0 +1,117 @@
+"""The ground-station side of the firmware: channels, dispatch, streams, queued output.
+
+``receive()`` (task ``gcs_receive``) decodes what every link delivered and
+hands each message addressed to us to the handler named after it;
+``send()`` (task ``gcs_send``) emits the heartbeat, the due stream messages,
+paced parameter lists and queued status texts.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from autopilot.hal import Link
+from autopilot.mavlink import (commands, ftp, heartbeat, parameters, setpoints, stream_requests, streams, telemetry,
+                               timesync)
+from autopilot.mavlink.channel import Channel
+from autopilot.mavlink.codec import COMPONENT_ID, mavlink
+from autopilot.mavlink.context import Context
+
+if TYPE_CHECKING:  # pragma: no cover
+    from autopilot.firmware import Firmware
+
+#: message type -> handler, gathered from the microservice modules
+HANDLERS = {}
+for _module in (heartbeat, parameters, commands, setpoints, stream_requests, timesync, ftp):
+    HANDLERS.update(_module.HANDLERS)
+
+HEARTBEAT_INTERVAL_US = 1_000_000
+PARAMS_PER_TICK = 2          # parameter-list pacing per channel per loop tick (800/s of simulated time)
+
+
+class GCS:
+    def __init__(self, fw: "Firmware"):
+        self.fw = fw
+        self.channels: list[Channel] = []
+        self._next_heartbeat = 0
+        self._heartbeat_now = False
+        self._texts: list[tuple[int, str]] = []
+        self.executed_commands: dict = {}     # (sender, command) -> (time_us, result), for retries
+        self.setpoint_texts: dict = {}        # reason -> time_us of its last STATUSTEXT
+
+    # --- links ------------------------------------------------------------------
+    def add_link(self, link: Link) -> Channel:
+        index = len(self.channels)
+        ch = Channel(index, link, self.fw.sysid, streams.default_intervals(self.fw.params, index), self.fw.time_us)
+        self.channels.append(ch)
+        return ch
+
+    # --- output helpers used by the firmware --------------------------------------
+    def statustext(self, severity: int, text: str) -> None:
+        self._texts.append((severity, text))
+
+    def heartbeat_now(self) -> None:
+        self._heartbeat_now = True
+
+    def broadcast(self, msg) -> None:
+        for ch in self.channels:
+            ch.send(msg)
+
+    # --- tasks ------------------------------------------------------------------
+    def receive(self) -> None:
+        fw = self.fw
+        for ch in self.channels:
+            for data in ch.link.read():
+                for msg in ch.decode(data):
+                    self.dispatch(ch, msg)
+        if self._texts:
+            self._flush_texts()
+
+    def dispatch(self, ch: Channel, msg) -> list:
+        """Handle one decoded message; returns (and sends on ``ch``) the replies."""
+        fw = self.fw
+        src = (msg.get_srcSystem(), msg.get_srcComponent())
+        if src[0] == fw.sysid and src[1] == COMPONENT_ID:
+            return []                                   # our own echo
+        ch.peers[src] = fw.time_us
+        ts = getattr(msg, "target_system", 0)
+        tc = getattr(msg, "target_component", 0)
+        if ts not in (0, fw.sysid) or tc not in (0, COMPONENT_ID):
+            return []                                   # for someone else
+        handler = HANDLERS.get(msg.get_type())
+        if handler is None:
+            return []
+        try:
+            replies = handler(Context(fw, self, ch), msg) or []
+        except Exception as exc:  # noqa: BLE001 - bad input must never stop the loop
+            fw.statustext(3, f"{msg.get_type()}: rejected ({type(exc).__name__}: {exc})"[:50])
+            replies = []
+        for r in replies:
+            ch.send(r)
+        return replies
+
+    def _flush_texts(self) -> None:
+        texts, self._texts = self._texts, []
+        for severity, text in texts:
+            self.broadcast(telemetry.msg_STATUSTEXT(severity, text))
+
+    def send(self) -> None:
+        fw = self.fw
+        now = fw.time_us
+        if self._texts:
+            self._flush_texts()
+        if self._heartbeat_now or now >= self._next_heartbeat:
+            self.broadcast(telemetry.msg_HEARTBEAT(fw))
+            if now >= self._next_heartbeat:
+                self._next_heartbeat += HEARTBEAT_INTERVAL_US
+                if self._next_heartbeat <= now:
+                    self._next_heartbeat = now + HEARTBEAT_INTERVAL_US
+            self._heartbeat_now = False
+        builders = telemetry.BUILDERS
+        for ch in self.channels:
+            due = ch.streams.due(now)
+            for msgid in due:
+                ch.send(builders[msgid](fw))
+            if ch.param_queue:
+                parameters.send_queued(fw, ch, PARAMS_PER_TICK)
+

@@ -1,0 +1,84 @@
+"""Parameter microservice: PARAM_REQUEST_LIST, PARAM_REQUEST_READ, PARAM_SET.
+
+Values travel as ArduPilot sends them (C-cast): an integer parameter is the
+float of its value.  A PARAM_SET is validated by the registry; a rejected set
+of a known parameter is answered with the unchanged value and a STATUSTEXT
+saying why, an unknown name with a STATUSTEXT only.  Accepted values are saved
+to storage and echoed on every channel with exactly the float32 stored.
+Lists are paced (see ``GCS.PARAMS_PER_TICK`` and the link's bulk budget).
+"""
+
+from __future__ import annotations
+
+from autopilot.mavlink.codec import decode_text, encode_text, mavlink
+from autopilot.params import ParameterError, UnknownParameterError
+
+ECHO_INDEX = 65535           # ArduPilot echoes reads and sets with index 65535
+
+
+def param_value_msg(fw, name: str, index: int):
+    spec = fw.params.spec(name)
+    return mavlink.MAVLink_param_value_message(encode_text(name, 16), float(fw.params[name]), spec.mav_type,
+                                               len(fw.params), index)
+
+
+def send_queued(fw, ch, limit: int) -> None:
+    budget = ch.link.bulk_budget
+    n = limit if budget is None else min(limit, budget)
+    names = fw.params
+    for _ in range(n):
+        if not ch.param_queue:
+            break
+        index = ch.param_queue.popleft()
+        ch.send(param_value_msg(fw, names.name_at(index), index))
+        if ch.link.bulk_budget is not None:
+            ch.link.bulk_budget -= 1
+
+
+def handle_PARAM_REQUEST_LIST(ctx, msg) -> list:
+    ch = ctx.channel
+    ch.param_queue.clear()
+    ch.param_queue.extend(range(len(ctx.fw.params)))
+    return []
+
+
+def handle_PARAM_REQUEST_READ(ctx, msg) -> list:
+    params = ctx.fw.params
+    try:
+        if msg.param_index >= 0:
+            name = params.name_at(msg.param_index)
+        else:
+            name = decode_text(msg.param_id)
+            params.spec(name)
+    except UnknownParameterError as exc:
+        ctx.fw.statustext(4, f"Param read: {exc}"[:50])
+        return []
+    return [param_value_msg(ctx.fw, name, ECHO_INDEX)]
+
+
+def handle_PARAM_SET(ctx, msg) -> list:
+    fw = ctx.fw
+    name = decode_text(msg.param_id)
+    try:
+        spec = fw.params.spec(name)
+    except UnknownParameterError:
+        fw.statustext(4, f"Param set: unknown parameter {name}"[:50])
+        return []
+    value = msg.param_value
+    if spec.is_integer and value == value and abs(value) != float("inf") and value == int(value):
+        value = int(value)                     # C-cast integer encoding
+    try:
+        fw.params.set(name, value)
+    except ParameterError as exc:
+        fw.statustext(4, f"Param set rejected: {exc}"[:50])
+        return [param_value_msg(fw, name, ECHO_INDEX)]
+    fw.save_params()
+    ctx.gcs.broadcast(param_value_msg(fw, name, ECHO_INDEX))
+    return []
+
+
+HANDLERS = {
+    "PARAM_REQUEST_LIST": handle_PARAM_REQUEST_LIST,
+    "PARAM_REQUEST_READ": handle_PARAM_REQUEST_READ,
+    "PARAM_SET": handle_PARAM_SET,
+}

@@ -1,0 +1,120 @@
+"""Telemetry streams: per-channel message intervals in simulated time.
+
+ArduPilot's stream groups (REQUEST_DATA_STREAM ids and SRn_* parameters) set
+the rate of every message in a group; SET_MESSAGE_INTERVAL sets one message.
+Sending is scheduled on absolute due times (``due += interval``), so a
+requested rate is delivered exactly over simulated time, on the loop's tick
+grid.
+"""
+
+from __future__ import annotations
+
+from autopilot.mavlink import codec
+from autopilot.mavlink.codec import mavlink
+
+#: REQUEST_DATA_STREAM id -> (SRn_ suffix, message names), as ArduCopter groups them.
+STREAM_GROUPS = {
+    mavlink.MAV_DATA_STREAM_RAW_SENSORS: ("RAW_SENS", ("RAW_IMU", "SCALED_PRESSURE")),
+    mavlink.MAV_DATA_STREAM_EXTENDED_STATUS: ("EXT_STAT", ("SYS_STATUS", "EXTENDED_SYS_STATE", "POWER_STATUS",
+                                                          "MEMINFO", "GPS_RAW_INT", "NAV_CONTROLLER_OUTPUT")),
+    mavlink.MAV_DATA_STREAM_RC_CHANNELS: ("RC_CHAN", ("SERVO_OUTPUT_RAW",)),
+    mavlink.MAV_DATA_STREAM_RAW_CONTROLLER: ("RAW_CTRL", ()),
+    mavlink.MAV_DATA_STREAM_POSITION: ("POSITION", ("GLOBAL_POSITION_INT", "LOCAL_POSITION_NED",
+                                                   "POSITION_TARGET_LOCAL_NED")),
+    mavlink.MAV_DATA_STREAM_EXTRA1: ("EXTRA1", ("ATTITUDE", "ATTITUDE_QUATERNION")),
+    mavlink.MAV_DATA_STREAM_EXTRA2: ("EXTRA2", ("VFR_HUD",)),
+    mavlink.MAV_DATA_STREAM_EXTRA3: ("EXTRA3", ("SYSTEM_TIME", "BATTERY_STATUS", "EKF_STATUS_REPORT",
+                                               "VIBRATION", "HOME_POSITION")),
+}
+STREAM_ALL = mavlink.MAV_DATA_STREAM_ALL
+SR_GROUPS = ("RAW_SENS", "EXT_STAT", "RC_CHAN", "RAW_CTRL", "POSITION", "EXTRA1", "EXTRA2", "EXTRA3",
+             "PARAMS", "ADSB")
+SR_CHANNELS = 4
+
+
+def group_of(msg_name: str) -> int | None:
+    for sid, (_, names) in STREAM_GROUPS.items():
+        if msg_name in names:
+            return sid
+    return None
+
+
+def default_intervals(params, channel_index: int) -> dict[int, int]:
+    """Message id -> interval [us] from the SRn_* parameters of a channel."""
+    n = min(channel_index, SR_CHANNELS - 1)
+    out: dict[int, int] = {}
+    for _, (suffix, names) in STREAM_GROUPS.items():
+        rate = params[f"SR{n}_{suffix}"]
+        if rate > 0:
+            for name in names:
+                msgid = codec.message_id(name)
+                interval = int(round(1e6 / rate))
+                out[msgid] = min(out.get(msgid, interval), interval)
+    return out
+
+
+class StreamState:
+    """The active intervals of one channel and when each message is next due."""
+
+    def __init__(self, defaults: dict[int, int], now_us: int = 0):
+        self.defaults = dict(defaults)
+        self.intervals: dict[int, int] = {}
+        self.next_due: dict[int, int] = {}
+        self._earliest = 0
+        for msgid, interval in self.defaults.items():
+            self._set(msgid, interval, now_us)
+
+    def _set(self, msgid: int, interval_us: int | None, now_us: int) -> None:
+        if interval_us is None or interval_us <= 0:
+            self.intervals.pop(msgid, None)
+            self.next_due.pop(msgid, None)
+        else:
+            self.intervals[msgid] = interval_us
+            self.next_due[msgid] = now_us
+        self._earliest = min(self.next_due.values(), default=1 << 62)
+
+    def set_interval(self, msgid: int, interval_us: int, now_us: int) -> None:
+        """SET_MESSAGE_INTERVAL semantics: -1 stops, 0 restores the default, > 0 sets [us]."""
+        if interval_us == 0:
+            self._set(msgid, self.defaults.get(msgid), now_us)
+        elif interval_us < 0:
+            self._set(msgid, None, now_us)
+        else:
+            self._set(msgid, interval_us, now_us)
+
+    def interval(self, msgid: int) -> int:
+        """MESSAGE_INTERVAL semantics: the interval [us], or -1 when not streamed."""
+        return self.intervals.get(msgid, -1)
+
+    def set_group_rate(self, stream_id: int, rate_hz: float, now_us: int) -> bool:
+        """REQUEST_DATA_STREAM: set every message of a group (or all) to ``rate_hz`` (0 stops)."""
+        if stream_id == STREAM_ALL:
+            groups = list(STREAM_GROUPS.values())
+            if rate_hz <= 0:
+                for msgid in list(self.intervals):
+                    self._set(msgid, None, now_us)
+        elif stream_id in STREAM_GROUPS:
+            groups = [STREAM_GROUPS[stream_id]]
+        else:
+            return False
+        interval = int(round(1e6 / rate_hz)) if rate_hz > 0 else None
+        for _, names in groups:
+            for name in names:
+                self._set(codec.message_id(name), interval, now_us)
+        return True
+
+    def due(self, now_us: int) -> list[int]:
+        """Message ids due now; each one's next due time moves on by its interval."""
+        if now_us < self._earliest:
+            return []
+        out = []
+        for msgid, t in self.next_due.items():
+            if t <= now_us:
+                out.append(msgid)
+                interval = self.intervals[msgid]
+                t += interval
+                if t <= now_us:               # fell more than one interval behind: resynchronise
+                    t = now_us + interval
+                self.next_due[msgid] = t
+        self._earliest = min(self.next_due.values(), default=1 << 62)
+        return out

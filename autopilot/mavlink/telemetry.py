@@ -1,0 +1,249 @@
+"""Telemetry message builders, one per message, from the firmware's state.
+
+Every time stamp follows simulated time (``time_boot_ms`` from the firmware's
+clock), so what clients measure does not depend on the speed-up.
+"""
+
+from __future__ import annotations
+
+import math
+
+from autopilot.estimator import GRAVITY
+from autopilot.mavlink.codec import encode_text, mavlink
+from autopilot.modes import LANDED_ON_GROUND
+
+# MAV_SYS_STATUS_SENSOR bits
+S_GYRO, S_ACCEL, S_MAG, S_BARO, S_GPS = 1, 2, 4, 8, 32
+S_RATE_CTRL, S_ATT_CTRL, S_YAW_CTRL, S_Z_CTRL, S_XY_CTRL, S_MOTORS = 0x400, 0x800, 0x1000, 0x2000, 0x4000, 0x8000
+S_GEOFENCE, S_AHRS, S_BATTERY, S_PREARM = 0x100000, 0x200000, 0x2000000, 0x10000000
+SENSORS_PRESENT = (S_GYRO | S_ACCEL | S_MAG | S_BARO | S_GPS | S_RATE_CTRL | S_ATT_CTRL | S_YAW_CTRL | S_Z_CTRL
+                   | S_XY_CTRL | S_MOTORS | S_GEOFENCE | S_AHRS | S_BATTERY | S_PREARM)
+SENSORS_ENABLED = SENSORS_PRESENT & ~S_GEOFENCE      # no fence yet: present and healthy, not enabled
+
+# EKF_STATUS_FLAGS when converged: everything but CONST_POS_MODE and GPS_GLITCH / UNINITIALIZED
+EKF_OK = 1 | 2 | 4 | 8 | 16 | 32 | 64 | 256 | 512
+
+#: AUTOPILOT_VERSION capability bits that are true of this firmware
+CAPABILITIES = (mavlink.MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT | mavlink.MAV_PROTOCOL_CAPABILITY_COMMAND_INT
+                | mavlink.MAV_PROTOCOL_CAPABILITY_SET_ATTITUDE_TARGET
+                | mavlink.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_LOCAL_NED
+                | mavlink.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_GLOBAL_INT
+                | mavlink.MAV_PROTOCOL_CAPABILITY_MAVLINK2
+                | mavlink.MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_C_CAST)
+#: reported as ArduCopter 4.5.0 (official): the ArduCopter behaviour emulated
+FLIGHT_SW_VERSION = (4 << 24) | (5 << 16) | (0 << 8) | 255
+
+# a magnetic field like Canberra's [gauss], NED
+_MAG_NED = (0.23, 0.05, -0.52)
+
+
+def _boot_ms(fw) -> int:
+    return (fw.time_us // 1000) & 0xFFFFFFFF
+
+
+def _cdeg(rad: float) -> int:
+    return int(round(math.degrees(rad) * 100.0)) % 36000
+
+
+def base_mode(fw) -> int:
+    m = mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | mavlink.MAV_MODE_FLAG_STABILIZE_ENABLED \
+        | mavlink.MAV_MODE_FLAG_MANUAL_INPUT_ENABLED
+    if fw.mode.autonomous:
+        m |= mavlink.MAV_MODE_FLAG_GUIDED_ENABLED
+    if fw.armed:
+        m |= mavlink.MAV_MODE_FLAG_SAFETY_ARMED
+    return m
+
+
+def system_status(fw) -> int:
+    if not fw.ekf_ready:
+        return mavlink.MAV_STATE_BOOT
+    return mavlink.MAV_STATE_ACTIVE if fw.armed else mavlink.MAV_STATE_STANDBY
+
+
+def msg_HEARTBEAT(fw):
+    return mavlink.MAVLink_heartbeat_message(mavlink.MAV_TYPE_QUADROTOR, mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA,
+                                             base_mode(fw), fw.mode.number, system_status(fw), 3)
+
+
+def msg_SYS_STATUS(fw):
+    health = SENSORS_PRESENT & ~S_PREARM
+    if not fw.ekf_ready:
+        health &= ~S_AHRS
+    if fw.prearm_failure() is None:
+        health |= S_PREARM
+    b = fw.battery
+    return mavlink.MAVLink_sys_status_message(
+        SENSORS_PRESENT, SENSORS_ENABLED, health, 150, int(b.voltage * 1000), int(b.current * 100),
+        int(round(b.remaining_fraction(fw.params) * 100)), 0, 0, 0, 0, 0, 0)
+
+
+def msg_SYSTEM_TIME(fw):
+    unix = fw.unix_epoch_us + fw.time_us if fw.unix_epoch_us else 0
+    return mavlink.MAVLink_system_time_message(unix, _boot_ms(fw))
+
+
+def msg_ATTITUDE(fw):
+    e = fw.est
+    return mavlink.MAVLink_attitude_message(_boot_ms(fw), e.roll, e.pitch, e.yaw, e.p, e.q, e.r)
+
+
+def msg_ATTITUDE_QUATERNION(fw):
+    e = fw.est
+    cr, sr = math.cos(e.roll / 2), math.sin(e.roll / 2)
+    cp, sp = math.cos(e.pitch / 2), math.sin(e.pitch / 2)
+    cy, sy = math.cos(e.yaw / 2), math.sin(e.yaw / 2)
+    w = cr * cp * cy + sr * sp * sy
+    x = sr * cp * cy - cr * sp * sy
+    y = cr * sp * cy + sr * cp * sy
+    z = cr * cp * sy - sr * sp * cy
+    return mavlink.MAVLink_attitude_quaternion_message(_boot_ms(fw), w, x, y, z, e.p, e.q, e.r, [0.0] * 4)
+
+
+def msg_LOCAL_POSITION_NED(fw):
+    e = fw.est
+    return mavlink.MAVLink_local_position_ned_message(_boot_ms(fw), e.x, e.y, e.z, e.vx, e.vy, e.vz)
+
+
+def msg_GLOBAL_POSITION_INT(fw):
+    e = fw.est
+    loc = fw.location()
+    rel = fw.home_ned[2] - e.z
+    return mavlink.MAVLink_global_position_int_message(
+        _boot_ms(fw), int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7)),
+        int(round(loc.alt_amsl * 1000)), int(round(rel * 1000)),
+        int(round(e.vx * 100)), int(round(e.vy * 100)), int(round(e.vz * 100)), _cdeg(e.yaw))
+
+
+def msg_GPS_RAW_INT(fw):
+    e = fw.est
+    loc = fw.location()
+    speed = math.hypot(e.vx, e.vy)
+    cog = _cdeg(math.atan2(e.vy, e.vx)) if speed > 0.2 else 65535
+    return mavlink.MAVLink_gps_raw_int_message(
+        fw.time_us, mavlink.GPS_FIX_TYPE_3D_FIX, int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7)),
+        int(round(loc.alt_amsl * 1000)), 121, 200, int(round(speed * 100)), cog, 10,
+        int(round(loc.alt_amsl * 1000)), 300, 500, 100, 0, 0)
+
+
+def msg_VFR_HUD(fw):
+    e = fw.est
+    speed = math.hypot(e.vx, e.vy)
+    p = fw.params
+    max_thrust = 4.0 * p["MDL_KF"] * p["MOT_OMEGA_MAX"] ** 2
+    throttle = int(round(100.0 * fw.cascade.u[0] / max_thrust)) if fw.armed else 0
+    heading = int(round(math.degrees(e.yaw))) % 360
+    return mavlink.MAVLink_vfr_hud_message(speed, speed, heading, max(0, min(100, throttle)),
+                                           fw.location().alt_amsl, -e.vz)
+
+
+def msg_HOME_POSITION(fw):
+    h = fw.home
+    x, y, z = fw.home_ned
+    return mavlink.MAVLink_home_position_message(
+        int(round(h.lat_deg * 1e7)), int(round(h.lon_deg * 1e7)), int(round(h.alt_amsl * 1000)),
+        x, y, z, [1.0, 0.0, 0.0, 0.0], 0.0, 0.0, 0.0, fw.time_us)
+
+
+def msg_EXTENDED_SYS_STATE(fw):
+    return mavlink.MAVLink_extended_sys_state_message(mavlink.MAV_VTOL_STATE_UNDEFINED, fw.mode.landed_state(fw))
+
+
+def msg_SERVO_OUTPUT_RAW(fw):
+    w_max = fw.params["MOT_OMEGA_MAX"]
+    pwm = [int(round(1000 + 1000 * min(1.0, w / w_max))) for w in fw.cascade.out.rotor_speed]
+    return mavlink.MAVLink_servo_output_raw_message(fw.time_us & 0xFFFFFFFF, 0, *pwm, 0, 0, 0, 0,
+                                                    0, 0, 0, 0, 0, 0, 0, 0)
+
+
+def msg_BATTERY_STATUS(fw):
+    b = fw.battery
+    cells = int(fw.params["BATT_CELLS"])
+    per_cell = int(b.voltage * 1000 / cells)
+    voltages = [per_cell] * min(cells, 10) + [65535] * (10 - min(cells, 10))
+    return mavlink.MAVLink_battery_status_message(
+        0, mavlink.MAV_BATTERY_FUNCTION_ALL, mavlink.MAV_BATTERY_TYPE_LIPO, 32767, voltages,
+        int(b.current * 100), int(b.consumed_mah), -1, int(round(b.remaining_fraction(fw.params) * 100)),
+        0, mavlink.MAV_BATTERY_CHARGE_STATE_OK, [0, 0, 0, 0], 0, 0)
+
+
+def msg_EKF_STATUS_REPORT(fw):
+    flags = EKF_OK if fw.ekf_ready else mavlink.EKF_UNINITIALIZED
+    return mavlink.MAVLink_ekf_status_report_message(flags, 0.01, 0.01, 0.01, 0.01, 0.0, 0.0)
+
+
+def msg_VIBRATION(fw):
+    return mavlink.MAVLink_vibration_message(fw.time_us, 0.0, 0.0, 0.0, 0, 0, 0)
+
+
+def msg_POSITION_TARGET_LOCAL_NED(fw):
+    t = fw.targets
+    c = fw.cascade
+    mask = 0
+    if t.xy == "angle":
+        mask |= 0b111111
+    return mavlink.MAVLink_position_target_local_ned_message(
+        _boot_ms(fw), mavlink.MAV_FRAME_LOCAL_NED, mask, *t.pos_ned,
+        c.horizontal.vel_target[0], c.horizontal.vel_target[1], c.vertical.vel_target,
+        c.horizontal.accel_target[0], c.horizontal.accel_target[1], c.vertical.accel_target,
+        t.yaw, t.yaw_rate)
+
+
+def msg_NAV_CONTROLLER_OUTPUT(fw):
+    e = fw.est
+    t = fw.targets
+    c = fw.cascade
+    dn, de = t.pos_ned[0] - e.x, t.pos_ned[1] - e.y
+    dist = fw.nav_distance()
+    bearing = int(round(math.degrees(math.atan2(de, dn)))) % 360 if math.hypot(dn, de) > 0.01 else \
+        int(round(math.degrees(e.yaw))) % 360
+    return mavlink.MAVLink_nav_controller_output_message(
+        math.degrees(c.horizontal.roll_target), math.degrees(c.horizontal.pitch_target),
+        int(round(math.degrees(t.yaw))), bearing, min(65535, int(round(dist))),
+        (e.z - t.pos_ned[2]), 0.0, 0.0)
+
+
+def msg_RAW_IMU(fw):
+    e = fw.est
+    f = fw.specific_force()
+    # magnetometer: the earth field seen in the body frame (R_ned_frd^T @ B_ned)
+    cr, sr, cp, sp, cy, sy = e.cos_roll, e.sin_roll, e.cos_pitch, e.sin_pitch, e.cos_yaw, e.sin_yaw
+    bn, be, bd = _MAG_NED
+    mx = cp * cy * bn + cp * sy * be - sp * bd
+    my = (sr * sp * cy - cr * sy) * bn + (sr * sp * sy + cr * cy) * be + sr * cp * bd
+    mz = (cr * sp * cy + sr * sy) * bn + (cr * sp * sy - sr * cy) * be + cr * cp * bd
+    mg = 1000.0 / GRAVITY
+    return mavlink.MAVLink_raw_imu_message(
+        fw.time_us, int(f[0] * mg), int(f[1] * mg), int(f[2] * mg),
+        int(e.p * 1000), int(e.q * 1000), int(e.r * 1000),
+        int(mx * 1000), int(my * 1000), int(mz * 1000), 0, 0)
+
+
+def msg_SCALED_PRESSURE(fw):
+    alt = fw.location().alt_amsl
+    # ISA troposphere
+    pressure_pa = 101325.0 * (1.0 - 2.25577e-5 * alt) ** 5.25588
+    temp_c = 15.0 - 0.0065 * alt
+    return mavlink.MAVLink_scaled_pressure_message(_boot_ms(fw), pressure_pa / 100.0, 0.0, int(temp_c * 100), 0)
+
+
+def msg_POWER_STATUS(fw):
+    return mavlink.MAVLink_power_status_message(5000, 0, 0)
+
+
+def msg_MEMINFO(fw):
+    return mavlink.MAVLink_meminfo_message(0, 65535, 0)
+
+
+def msg_AUTOPILOT_VERSION(fw):
+    return mavlink.MAVLink_autopilot_version_message(
+        CAPABILITIES, FLIGHT_SW_VERSION, 0, 0, 0, [0] * 8, [0] * 8, [0] * 8, 0, 0, fw.sysid, [0] * 18)
+
+
+def msg_STATUSTEXT(severity: int, text: str):
+    return mavlink.MAVLink_statustext_message(severity, encode_text(text, 50), 0, 0)
+
+
+#: message id -> builder, for streams and MAV_CMD_REQUEST_MESSAGE
+BUILDERS = {getattr(mavlink, "MAVLINK_MSG_ID_" + name[4:]): fn
+            for name, fn in list(globals().items()) if name.startswith("msg_") and name != "msg_STATUSTEXT"}

@@ -1,0 +1,411 @@
+"""Flight modes with ArduCopter's numbers and behaviour.
+
+Each mode's ``run`` is called by the firmware's ``mode`` task (100 Hz) and
+writes the cascade's :class:`~autopilot.control.Targets`.  While the vehicle
+is landed (``fw.land_complete``) the motors idle and no mode flies it until a
+takeoff starts.  A mode refusing entry returns the reason (for STATUSTEXT).
+"""
+
+from __future__ import annotations
+
+import math
+
+from autopilot.attitude import wrap_pi
+from autopilot.navigation import StraightLinePath
+
+# MAV_LANDED_STATE
+LANDED_UNDEFINED, LANDED_ON_GROUND, LANDED_IN_AIR, LANDED_TAKEOFF, LANDED_LANDING = 0, 1, 2, 3, 4
+
+
+class Mode:
+    number = -1
+    name = "?"
+    allows_arming = False
+    autonomous = False          # MAV_MODE_FLAG_GUIDED_ENABLED in the heartbeat
+
+    def enter(self, fw) -> str | None:
+        """Prepare the mode; return None on success or the reason it cannot be entered."""
+        return None
+
+    def exit(self, fw) -> None:
+        pass
+
+    def run(self, fw, dt: float) -> None:
+        raise NotImplementedError
+
+    def landed_state(self, fw) -> int:
+        if not fw.armed or fw.land_complete:
+            return LANDED_ON_GROUND
+        return LANDED_IN_AIR
+
+
+def _face(fw, start, end, current_yaw: float) -> float:
+    """Heading from ``start`` to ``end`` if the move is long enough to have one, else ``current_yaw``."""
+    dn, de = end[0] - start[0], end[1] - start[1]
+    if math.hypot(dn, de) < 2.0:
+        return current_yaw
+    return math.atan2(de, dn)
+
+
+class _Stopper:
+    """Brings the vehicle to rest at a fixed deceleration, then holds where it stopped."""
+
+    def __init__(self, fw, decel: float):
+        self.decel = decel
+        self.vel = [fw.est.vx, fw.est.vy, fw.est.vz]
+        self.stopped = False
+        self.yaw = fw.est.yaw
+
+    def run(self, fw, dt: float) -> None:
+        t = fw.targets
+        if not self.stopped:
+            speed = math.sqrt(sum(v * v for v in self.vel))
+            new_speed = max(0.0, speed - self.decel * dt)
+            scale = new_speed / speed if speed > 1e-6 else 0.0
+            self.vel = [v * scale for v in self.vel]
+            if new_speed == 0.0:
+                self.stopped = True
+                t.hold((fw.est.x, fw.est.y, fw.est.z), self.yaw)
+                return
+            t.xy = t.z = "vel"
+            t.vel_ned = tuple(self.vel)
+            t.accel_ne = (0.0, 0.0)
+            t.yaw, t.yaw_rate = self.yaw, 0.0
+
+
+class Guided(Mode):
+    """GUIDED (4): targets from the ground station (position, velocity, acceleration, attitude)."""
+
+    number, name, allows_arming, autonomous = 4, "GUIDED", True, True
+
+    def __init__(self) -> None:
+        self.sub = "idle"
+        self.path: StraightLinePath | None = None
+        self.target_pos = (0.0, 0.0, 0.0)
+        self.target_vel = (0.0, 0.0, 0.0)
+        self.target_accel = (0.0, 0.0, 0.0)
+        self.yaw_mode = "hold"         # hold | fixed | rate | face
+        self.yaw_target = 0.0
+        self.yaw_rate = 0.0
+        self.last_update_us = 0
+        self.takeoff_alt = 0.0
+        self.stopper: _Stopper | None = None
+        self.attitude = (0.0, 0.0, 0.0)
+        self.attitude_rates: tuple | None = None
+        self.climb_rate = 0.0
+
+    def enter(self, fw) -> str | None:
+        fw.reset_nav_speeds()
+        self.yaw_mode, self.yaw_target, self.yaw_rate = "hold", fw.est.yaw, 0.0
+        self._hold_here(fw)
+        return None
+
+    def _hold_here(self, fw) -> None:
+        self.sub = "hold"
+        self.path = None
+        self.target_pos = (fw.est.x, fw.est.y, fw.est.z)
+        fw.targets.hold(self.target_pos, fw.est.yaw)
+
+    # --- requests from the ground station (validated by the caller) -----------------
+    def start_takeoff(self, fw, alt_above_home: float) -> str | None:
+        if not fw.armed:
+            return "Takeoff: vehicle is not armed"
+        if not fw.land_complete:
+            return "Takeoff: already flying"
+        if alt_above_home <= 0.0:
+            return "Takeoff: altitude must be above home"
+        fw.land_complete = False
+        start = (fw.est.x, fw.est.y, fw.est.z)
+        end = (start[0], start[1], fw.home_ned[2] - alt_above_home)
+        self.takeoff_alt = alt_above_home
+        self.sub = "takeoff"
+        self.yaw_mode, self.yaw_target = "fixed", fw.est.yaw
+        self.target_pos = end
+        self.path = StraightLinePath(start, end, *fw.nav_speeds())
+        fw.statustext(6, f"Takeoff to {alt_above_home:.1f} m")
+        return None
+
+    def set_position(self, fw, pos_ned, yaw: float | None = None, yaw_rate: float | None = None,
+                     vel_ned=None) -> None:
+        """Fly to ``pos_ned`` along a shaped path, or (with ``vel_ned``) track a moving position."""
+        start = (fw.targets.pos_ned if self.sub == "pos" and self.path is not None and not self.path.done
+                 else (fw.est.x, fw.est.y, fw.est.z))
+        self.target_pos = tuple(pos_ned)
+        self._set_yaw(fw, yaw, yaw_rate, start, self.target_pos)
+        self.last_update_us = fw.time_us
+        if vel_ned is None:
+            self.sub = "pos"
+            self.target_vel = (0.0, 0.0, 0.0)
+            self.path = StraightLinePath(start, self.target_pos, *fw.nav_speeds(),
+                                         initial_speed=self._speed_towards(fw, start, self.target_pos))
+        else:
+            self.sub = "posvel"
+            self.target_vel = tuple(vel_ned)
+            self.path = None
+
+    def set_raw(self, fw, pos_ned, yaw: float, vel_ned=(0.0, 0.0, 0.0)) -> None:
+        """Hand a position target to the controller as it is, without path shaping (experiments)."""
+        self.sub = "raw"
+        self.path = None
+        self.target_pos = tuple(pos_ned)
+        self.yaw_mode, self.yaw_target, self.yaw_rate = "fixed", wrap_pi(yaw), 0.0
+        t = fw.targets
+        t.hold(pos_ned, yaw)
+        t.vel_ned = tuple(vel_ned)
+
+    def set_velocity(self, fw, vel_ned, accel_ned=None, yaw: float | None = None,
+                     yaw_rate: float | None = None) -> None:
+        self.target_vel = tuple(vel_ned) if vel_ned is not None else (fw.est.vx, fw.est.vy, fw.est.vz)
+        self.target_accel = tuple(accel_ned) if accel_ned is not None else (0.0, 0.0, 0.0)
+        self.sub = "vel"
+        self.path = None
+        self._set_yaw(fw, yaw, yaw_rate, None, None)
+        self.last_update_us = fw.time_us
+
+    def set_attitude(self, fw, roll: float, pitch: float, yaw: float, climb_rate: float,
+                     body_rates: tuple | None = None) -> None:
+        self.attitude = (roll, pitch, yaw)
+        self.attitude_rates = body_rates
+        self.climb_rate = climb_rate
+        self.sub = "angle"
+        self.path = None
+        self.last_update_us = fw.time_us
+
+    def set_yaw(self, fw, yaw: float, rate: float = 0.0) -> None:
+        """CONDITION_YAW: turn to ``yaw`` [rad] (at ``rate`` [rad/s] if > 0)."""
+        self.yaw_mode, self.yaw_target, self.yaw_rate = "fixed", wrap_pi(yaw), abs(rate)
+
+    def _speed_towards(self, fw, start, end) -> float:
+        d = [e - s for s, e in zip(start, end)]
+        n = math.sqrt(sum(v * v for v in d))
+        if n < 1e-6:
+            return 0.0
+        return max(0.0, (fw.est.vx * d[0] + fw.est.vy * d[1] + fw.est.vz * d[2]) / n)
+
+    def _set_yaw(self, fw, yaw, yaw_rate, start, end) -> None:
+        if yaw is not None:
+            self.yaw_mode, self.yaw_target, self.yaw_rate = "fixed", wrap_pi(yaw), 0.0
+        elif yaw_rate is not None:
+            self.yaw_mode, self.yaw_target, self.yaw_rate = "rate", fw.est.yaw, yaw_rate
+        elif start is not None and fw.params["WP_YAW_BEHAVIOR"] in (1, 2):
+            self.yaw_mode, self.yaw_target = "fixed", _face(fw, start, end, fw.targets.yaw)
+            self.yaw_rate = 0.0
+        elif fw.params["WP_YAW_BEHAVIOR"] == 3 and start is not None:
+            self.yaw_mode = "face"
+        elif self.yaw_mode in ("rate", "face"):
+            self.yaw_mode, self.yaw_target = "hold", fw.est.yaw
+
+    # --- the 100 Hz loop ------------------------------------------------------------
+    def run(self, fw, dt: float) -> None:
+        t = fw.targets
+        if fw.land_complete:
+            return
+        timeout_us = int(fw.params["GUID_TIMEOUT"] * 1e6)
+        stale = fw.time_us - self.last_update_us > timeout_us
+        if self.sub in ("vel", "posvel", "angle") and stale:
+            self.sub = "stopping"
+            self.stopper = _Stopper(fw, fw.params["BRAKE_DECEL"] * 0.01)
+        if self.sub == "stopping":
+            self.stopper.run(fw, dt)
+            if self.stopper.stopped:
+                self.sub = "hold"
+                self.target_pos = t.pos_ned
+            return
+        if self.sub in ("takeoff", "pos"):
+            pos, vel = self.path.advance(dt)
+            t.xy = t.z = "pos"
+            t.pos_ned, t.vel_ned, t.accel_ne = pos, vel, (0.0, 0.0)
+            if self.sub == "takeoff" and self.path.done and abs(fw.est.z - self.target_pos[2]) < 0.1:
+                self.sub = "hold"
+                fw.statustext(6, "Takeoff complete")
+        elif self.sub == "posvel":
+            v = self.target_vel
+            self.target_pos = tuple(p + vi * dt for p, vi in zip(self.target_pos, v))
+            t.xy = t.z = "pos"
+            t.pos_ned, t.vel_ned, t.accel_ne = self.target_pos, v, (0.0, 0.0)
+        elif self.sub == "vel":
+            t.xy = t.z = "vel"
+            t.vel_ned = self.target_vel
+            t.accel_ne = self.target_accel[:2]
+        elif self.sub == "angle":
+            roll, pitch, yaw = self.attitude
+            if self.attitude_rates is not None:
+                p, q, r = self.attitude_rates
+                roll, pitch, yaw = roll + p * dt, pitch + q * dt, wrap_pi(yaw + r * dt)
+                self.attitude = (roll, pitch, yaw)
+            lean = math.radians(fw.params["ANGLE_MAX"] * 0.01)
+            t.xy, t.z = "angle", "vel"
+            t.roll, t.pitch = max(-lean, min(lean, roll)), max(-lean, min(lean, pitch))
+            t.vel_ned = (0.0, 0.0, -self.climb_rate)
+            t.yaw, t.yaw_rate = yaw, 0.0
+            return
+        elif self.sub == "raw":
+            return
+        else:  # hold
+            t.hold(self.target_pos, t.yaw)
+        self._run_yaw(fw, dt)
+
+    def _run_yaw(self, fw, dt: float) -> None:
+        t = fw.targets
+        if self.yaw_mode == "fixed":
+            if self.yaw_rate > 0.0:
+                err = wrap_pi(self.yaw_target - t.yaw)
+                step = self.yaw_rate * dt
+                t.yaw = wrap_pi(t.yaw + max(-step, min(step, err)))
+            else:
+                t.yaw = self.yaw_target
+            t.yaw_rate = 0.0
+        elif self.yaw_mode == "rate":
+            t.yaw = wrap_pi(t.yaw + self.yaw_rate * dt)
+            t.yaw_rate = self.yaw_rate
+        elif self.yaw_mode == "face":
+            vn, ve = t.vel_ned[0], t.vel_ned[1]
+            if math.hypot(vn, ve) > 1.0:
+                t.yaw = math.atan2(ve, vn)
+            t.yaw_rate = 0.0
+
+    def landed_state(self, fw) -> int:
+        if fw.armed and self.sub == "takeoff":
+            return LANDED_TAKEOFF
+        return super().landed_state(fw)
+
+
+def _descend(fw, hold_xy, dt: float) -> None:
+    """Descend over ``hold_xy`` at LAND_SPEED_HIGH / WPNAV_SPEED_DN, then LAND_SPEED below LAND_ALT_LOW."""
+    t = fw.targets
+    p = fw.params
+    alt = fw.home_ned[2] - fw.est.z           # above home [m]
+    high = p["LAND_SPEED_HIGH"] * 0.01 or p["WPNAV_SPEED_DN"] * 0.01
+    speed = high if alt > p["LAND_ALT_LOW"] * 0.01 else p["LAND_SPEED"] * 0.01
+    t.xy, t.z = "pos", "vel"
+    t.pos_ned = (hold_xy[0], hold_xy[1], fw.est.z)
+    t.vel_ned = (0.0, 0.0, speed)
+    t.accel_ne = (0.0, 0.0)
+
+
+class Land(Mode):
+    """LAND (9): descend where we are, detect touchdown, disarm."""
+
+    number, name = 9, "LAND"
+
+    def enter(self, fw) -> str | None:
+        self.hold_xy = (fw.est.x, fw.est.y)
+        fw.targets.yaw = fw.est.yaw
+        if fw.armed and not fw.land_complete:
+            fw.statustext(6, "Landing")
+        return None
+
+    def run(self, fw, dt: float) -> None:
+        if fw.land_complete:
+            if fw.armed:
+                fw.disarm("Landed")
+            return
+        _descend(fw, self.hold_xy, dt)
+
+    def landed_state(self, fw) -> int:
+        if fw.armed and not fw.land_complete:
+            return LANDED_LANDING
+        return LANDED_ON_GROUND
+
+
+class RTL(Mode):
+    """RTL (6): climb to RTL_ALT, return home at WPNAV_SPEED (RTL_SPEED), loiter, descend, land, disarm."""
+
+    number, name, autonomous = 6, "RTL", True
+
+    def enter(self, fw) -> str | None:
+        fw.reset_nav_speeds()
+        p = fw.params
+        alt_now = fw.home_ned[2] - fw.est.z
+        self.return_alt = max(alt_now, p["RTL_ALT"] * 0.01)
+        self.final_alt = p["RTL_ALT_FINAL"] * 0.01
+        self.stage = "climb"
+        self.yaw = fw.est.yaw
+        start = (fw.est.x, fw.est.y, fw.est.z)
+        self.path = StraightLinePath(start, (start[0], start[1], fw.home_ned[2] - self.return_alt),
+                                     *fw.nav_speeds())
+        self.loiter_until_us = 0
+        if fw.armed and not fw.land_complete:
+            fw.statustext(6, "RTL: returning home")
+        return None
+
+    def _speeds(self, fw):
+        xy, up, dn, acc_xy, acc_z = fw.nav_speeds()
+        rtl = fw.params["RTL_SPEED"] * 0.01
+        return (rtl or xy), up, dn, acc_xy, acc_z
+
+    def run(self, fw, dt: float) -> None:
+        t = fw.targets
+        if fw.land_complete:
+            if fw.armed and self.stage == "land":
+                fw.disarm("Landed")
+            return
+        home = fw.home_ned
+        if self.stage in ("climb", "return", "final"):
+            pos, vel = self.path.advance(dt)
+            t.xy = t.z = "pos"
+            t.pos_ned, t.vel_ned, t.accel_ne = pos, vel, (0.0, 0.0)
+            t.yaw = self.yaw
+            t.yaw_rate = 0.0
+            if self.path.done:
+                if self.stage == "climb":
+                    self.stage = "return"
+                    here = self.path.end
+                    goal = (home[0], home[1], here[2])
+                    self.path = StraightLinePath(here, goal, *self._speeds(fw))
+                    if fw.params["WP_YAW_BEHAVIOR"] == 1:
+                        self.yaw = _face(fw, here, goal, self.yaw)
+                elif self.stage == "return":
+                    self.stage = "loiter"
+                    self.loiter_until_us = fw.time_us + int(fw.params["RTL_LOIT_TIME"]) * 1000
+                elif self.stage == "final":
+                    self.stage = "hold"
+        elif self.stage == "loiter":
+            t.hold(self.path.end, self.yaw)
+            if fw.time_us >= self.loiter_until_us:
+                if self.final_alt > 0.0:
+                    self.stage = "final"
+                    here = self.path.end
+                    self.path = StraightLinePath(here, (home[0], home[1], home[2] - self.final_alt),
+                                                 *fw.nav_speeds())
+                else:
+                    self.stage = "land"
+                    fw.statustext(6, "RTL: landing")
+        elif self.stage == "land":
+            _descend(fw, (home[0], home[1]), dt)
+        else:
+            t.hold(self.path.end, self.yaw)
+
+    def landed_state(self, fw) -> int:
+        if fw.armed and not fw.land_complete and self.stage == "land":
+            return LANDED_LANDING
+        return super().landed_state(fw)
+
+
+class Brake(Mode):
+    """BRAKE (17): stop as fast as BRAKE_DECEL allows and hold the position."""
+
+    number, name, autonomous = 17, "BRAKE", True
+
+    def enter(self, fw) -> str | None:
+        self.stopper = _Stopper(fw, fw.params["BRAKE_DECEL"] * 0.01)
+        return None
+
+    def run(self, fw, dt: float) -> None:
+        if fw.land_complete:
+            return
+        self.stopper.run(fw, dt)
+        if self.stopper.stopped:
+            fw.targets.hold(fw.targets.pos_ned, self.stopper.yaw)
+
+
+#: ArduCopter mode numbers that exist in ArduCopter but are not provided here yet.
+ARDUCOPTER_MODES = {0: "STABILIZE", 1: "ACRO", 2: "ALT_HOLD", 3: "AUTO", 4: "GUIDED", 5: "LOITER", 6: "RTL",
+                    7: "CIRCLE", 9: "LAND", 11: "DRIFT", 13: "SPORT", 14: "FLIP", 15: "AUTOTUNE",
+                    16: "POSHOLD", 17: "BRAKE", 18: "THROW", 19: "AVOID_ADSB", 20: "GUIDED_NOGPS",
+                    21: "SMART_RTL", 22: "FLOWHOLD", 23: "FOLLOW", 24: "ZIGZAG", 25: "SYSTEMID",
+                    26: "AUTOROTATE", 27: "AUTO_RTL", 28: "TURTLE"}
+
+
+def make_modes() -> dict[int, Mode]:
+    return {m.number: m for m in (Guided(), Land(), RTL(), Brake())}

@@ -1,0 +1,69 @@
+group: COPTER
+description: >
+  Vehicle-level behaviour of the emulated ArduCopter: identity, arming, flight
+  modes, landing and return to launch.  Names, units and defaults follow
+  ArduCopter where it has the parameter.
+params:
+  SYSID_THISMAV:
+    {type: INT16, default: 1, min: 1, max: 255, unit: "",
+     description: "MAVLink system id of this vehicle (takes effect after a reboot)"}
+  SYSID_MYGCS:
+    {type: INT16, default: 255, min: 1, max: 255, unit: "",
+     description: "MAVLink system id of the ground station (informational)"}
+  ARMING_CHECK:
+    {type: INT32, default: 1, min: 0, max: 1, unit: "",
+     description: "pre-arm checks: 1 = all enabled, 0 = none (arming is then always allowed)"}
+  DISARM_DELAY:
+    {type: INT8, default: 10, min: 0, max: 127, unit: s,
+     description: "disarm after this long armed on the ground without flying, 0 = never"}
+  SIM_EKF_DELAY:
+    {type: REAL32, default: 0.5, min: 0.0, max: 120.0, unit: s,
+     description: "simulated boot and EKF convergence time before the vehicle can arm"}
+  WPNAV_ACCEL:
+    {type: REAL32, default: 250.0, min: 50.0, max: 500.0, unit: cm/s^2,
+     description: "horizontal acceleration of position-target paths"}
+  WP_YAW_BEHAVIOR:
+    {type: INT8, default: 2, min: 0, max: 3, unit: "",
+     description: "yaw on position targets without a yaw: 0 never change, 1 face the target, 2 face the target except in RTL, 3 face the direction of travel"}
+  GUID_TIMEOUT:
+    {type: REAL32, default: 3.0, min: 0.1, max: 5.0, unit: s,
+     description: "GUIDED: velocity, acceleration and attitude targets older than this stop the vehicle"}
+  LAND_SPEED:
+    {type: REAL32, default: 50.0, min: 30.0, max: 200.0, unit: cm/s,
+     description: "descent speed of the final stage of landing"}
+  LAND_SPEED_HIGH:
+    {type: REAL32, default: 0.0, min: 0.0, max: 500.0, unit: cm/s,
+     description: "descent speed above LAND_ALT_LOW, 0 = WPNAV_SPEED_DN"}
+  LAND_ALT_LOW:
+    {type: REAL32, default: 1000.0, min: 100.0, max: 10000.0, unit: cm,
+     description: "altitude below which landing slows to LAND_SPEED"}
+  RTL_ALT:
+    {type: REAL32, default: 1500.0, min: 30.0, max: 300000.0, unit: cm,
+     description: "RTL: altitude above home to return at (a higher vehicle keeps its altitude)"}
+  RTL_ALT_FINAL:
+    {type: REAL32, default: 0.0, min: 0.0, max: 100000.0, unit: cm,
+     description: "RTL: altitude to hold above home at the end, 0 = land"}
+  RTL_LOIT_TIME:
+    {type: INT32, default: 5000, min: 0, max: 60000, unit: ms,
+     description: "RTL: time to hover above home before the final descent"}
+  RTL_SPEED:
+    {type: REAL32, default: 0.0, min: 0.0, max: 2000.0, unit: cm/s,
+     description: "RTL: horizontal return speed, 0 = WPNAV_SPEED"}
+  BRAKE_DECEL:
+    {type: REAL32, default: 750.0, min: 100.0, max: 2000.0, unit: cm/s^2,
+     description: "BRAKE: deceleration used to stop"}
+  BATT_CAPACITY:
+    {type: INT32, default: 3300, min: 0, max: 100000, unit: mAh,
+     description: "battery capacity, 0 = do not estimate the remaining charge"}
+  BATT_CELLS:
+    {type: INT8, default: 3, min: 1, max: 14, unit: "",
+     description: "lithium cells in series (4.2 V full, 3.5 V empty each)"}
+  BATT_EFFICIENCY:
+    {type: REAL32, default: 0.6, min: 0.1, max: 1.0, unit: "",
+     description: "motor and ESC efficiency used to estimate current from rotor power"}
+  BATT_IDLE_W:
+    {type: REAL32, default: 2.0, min: 0.0, max: 100.0, unit: W,
+     description: "electronics power drawn with the motors stopped"}
+  BATT_RESISTANCE:
+    {type: REAL32, default: 0.02, min: 0.0, max: 1.0, unit: ohm,
+     description: "battery internal resistance (voltage sag under load)"}
