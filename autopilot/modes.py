@@ -214,7 +214,7 @@ class Guided(Mode):
         if self.sub in ("takeoff", "pos"):
             pos, vel = self.path.advance(dt)
             t.xy = t.z = "pos"
-            t.pos_ned, t.vel_ned, t.accel_ne = pos, vel, (0.0, 0.0)
+            t.pos_ned, t.vel_ned, t.accel_ne = pos, vel, self.path.accel[:2]
             if self.sub == "takeoff" and self.path.done and abs(fw.est.z - self.target_pos[2]) < 0.1:
                 self.sub = "hold"
                 fw.statustext(6, "Takeoff complete")
@@ -344,7 +344,7 @@ class RTL(Mode):
         if self.stage in ("climb", "return", "final"):
             pos, vel = self.path.advance(dt)
             t.xy = t.z = "pos"
-            t.pos_ned, t.vel_ned, t.accel_ne = pos, vel, (0.0, 0.0)
+            t.pos_ned, t.vel_ned, t.accel_ne = pos, vel, self.path.accel[:2]
             t.yaw = self.yaw
             t.yaw_rate = 0.0
             if self.path.done:

@@ -1,54 +1,75 @@
-"""Path shaping for position targets (ArduCopter's WPNAV limits).
+"""Path shaping for position targets (ArduCopter's WPNAV / PSC limits).
 
 A position target is not handed to the position controller as a step: a
 kinematic reference moves from where the vehicle was towards the target along
-a straight line, accelerating at no more than WPNAV_ACCEL, cruising at no more
-than WPNAV_SPEED horizontally and WPNAV_SPEED_UP / WPNAV_SPEED_DN vertically,
-and braking so that it arrives at rest (speed = sqrt(2 a d) near the end).
-The controller tracks the reference position with its velocity as
-feed-forward, so long moves are flown at the limit speed without overshoot.
+a straight line.  Its speed along the line follows ArduPilot's square-root
+controller on the remaining distance (linear near the end, sqrt(2 a d)
+further away), capped at the cruise speed; its acceleration is limited by
+WPNAV_ACCEL / WPNAV_ACCEL_Z so the reference arrives at rest with an exponential tail.  The
+controller tracks the reference position with the reference velocity and
+acceleration as feed-forward, so long moves are flown at the limit speed and
+short ones arrive without overshoot.  Each limit applies to its own component
+of the motion (horizontal or vertical) along the line.
 """
 
 from __future__ import annotations
 
 import math
 
+ARRIVED_M = 0.005          # the reference snaps to the end this close, once slow
+ARRIVED_MPS = 0.01
+
+
+def sqrt_controller(error: float, p: float, accel_max: float) -> float:
+    """ArduPilot's sqrt_controller: a P controller whose output is limited so that the
+    implied deceleration never exceeds ``accel_max`` (linear for small errors)."""
+    if accel_max <= 0.0 or p <= 0.0:
+        return p * error
+    linear = accel_max / (p * p)
+    e = abs(error)
+    if e <= linear:
+        out = p * e
+    else:
+        out = math.sqrt(2.0 * accel_max * (e - linear / 2.0))
+    return math.copysign(out, error)
+
+
+def _component_limit(unit, horizontal: float, up: float, down: float) -> float:
+    horiz = math.hypot(unit[0], unit[1])
+    limits = []
+    if horiz > 1e-9:
+        limits.append(horizontal / horiz)
+    if unit[2] < -1e-9:
+        limits.append(up / -unit[2])
+    elif unit[2] > 1e-9:
+        limits.append(down / unit[2])
+    return min(limits) if limits else horizontal
+
 
 class StraightLinePath:
-    __slots__ = ("start", "end", "unit", "length", "speed_max", "accel_max", "s", "v")
+    __slots__ = ("start", "end", "unit", "length", "speed_max", "accel_max", "s", "v", "a", "accel", "p")
 
     def __init__(self, start, end, speed_xy: float, speed_up: float, speed_dn: float, accel_xy: float,
-                 accel_z: float, initial_speed: float = 0.0):
-        """``start``/``end`` NED [m]; speeds [m/s] and accelerations [m/s^2] (> 0), each limiting its own
-        component of the motion along the line."""
+                 accel_z: float, initial_speed: float = 0.0, p: float = 2.0):
+        """``start``/``end`` NED [m]; speeds [m/s] and accelerations [m/s^2] > 0; ``p`` [1/s] is the
+        square-root controller's gain (the time constant of the final approach is 1/p)."""
         d = (end[0] - start[0], end[1] - start[1], end[2] - start[2])
         length = math.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
         self.start = tuple(start)
         self.end = tuple(end)
         self.length = length
+        self.p = p
         if length < 1e-9:
             self.unit = (0.0, 0.0, 0.0)
-            self.speed_max = 0.0
+            self.speed_max = self.accel_max = 0.0
         else:
             self.unit = (d[0] / length, d[1] / length, d[2] / length)
-            horiz = math.hypot(self.unit[0], self.unit[1])
-            vert = self.unit[2]
-            limits = []
-            if horiz > 1e-9:
-                limits.append(speed_xy / horiz)
-            if vert < -1e-9:
-                limits.append(speed_up / -vert)
-            elif vert > 1e-9:
-                limits.append(speed_dn / vert)
-            self.speed_max = min(limits)
-        horiz = math.hypot(self.unit[0], self.unit[1])
-        vert = abs(self.unit[2])
-        accels = [accel_xy / horiz] if horiz > 1e-9 else []
-        if vert > 1e-9:
-            accels.append(accel_z / vert)
-        self.accel_max = min(accels) if accels else accel_xy
+            self.speed_max = _component_limit(self.unit, speed_xy, speed_up, speed_dn)
+            self.accel_max = _component_limit(self.unit, accel_xy, accel_z, accel_z)
         self.s = 0.0                       # distance travelled along the line [m]
         self.v = max(0.0, min(initial_speed, self.speed_max))   # speed along the line [m/s]
+        self.a = 0.0                       # acceleration along the line [m/s^2]
+        self.accel = (0.0, 0.0, 0.0)       # the reference's acceleration, NED [m/s^2]
 
     @property
     def done(self) -> bool:
@@ -57,20 +78,21 @@ class StraightLinePath:
     def advance(self, dt: float) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """Move the reference by ``dt``; return (position NED, velocity NED)."""
         remaining = self.length - self.s
-        if remaining <= 0.0:
-            self.s, self.v = self.length, 0.0
+        if remaining <= ARRIVED_M and self.v <= ARRIVED_MPS:
+            self.s, self.v, self.a = self.length, 0.0, 0.0
+            self.accel = (0.0, 0.0, 0.0)
             return self.end, (0.0, 0.0, 0.0)
-        a = self.accel_max
-        # the fastest speed from which we can still stop at the end
-        v_stop = math.sqrt(2.0 * a * remaining)
-        v_wanted = min(self.speed_max, v_stop)
-        if self.v < v_wanted:
-            self.v = min(v_wanted, self.v + a * dt)
+        a_max = self.accel_max
+        v_old = self.v
+        v_wanted = min(self.speed_max, sqrt_controller(remaining, self.p, a_max))
+        if v_old < v_wanted:
+            v = min(v_wanted, v_old + a_max * dt)
         else:
-            self.v = max(v_wanted, self.v - a * dt)
-        self.s = min(self.length, self.s + self.v * dt)
-        if self.s >= self.length:
-            self.v = 0.0
+            v = max(v_wanted, v_old - 2.0 * a_max * dt)
+        self.v = v
+        self.a = (v - v_old) / dt
+        self.s = min(self.length, self.s + v * dt)
         u = self.unit
+        self.accel = (u[0] * self.a, u[1] * self.a, u[2] * self.a)
         pos = (self.start[0] + u[0] * self.s, self.start[1] + u[1] * self.s, self.start[2] + u[2] * self.s)
         return pos, (u[0] * self.v, u[1] * self.v, u[2] * self.v)

@@ -273,6 +273,17 @@ class ParameterRegistry:
                 self._values[name] = stored
                 self.version += 1
 
+    def override_defaults(self, values: Mapping[str, object]) -> None:
+        """Make ``values`` the defaults (ArduPilot SITL's ``--defaults``): validated all first, then
+        set; values equal to a default are not saved as changes."""
+        coerced = {name: self.spec(name).coerce(v) for name, v in values.items()}
+        for name, stored in coerced.items():
+            spec = self._specs[name]
+            self._specs[name] = ParamSpec(spec.name, spec.type, stored, spec.min, spec.max, spec.unit,
+                                          spec.description)
+            self._values[name] = stored
+        self.version += 1
+
     def reset_to_defaults(self) -> None:
         self._values = {n: s.default for n, s in self._specs.items()}
         self.version += 1

@@ -17,7 +17,7 @@ params:
     {type: INT8, default: 10, min: 0, max: 127, unit: s,
      description: "disarm after this long armed on the ground without flying, 0 = never"}
   SIM_EKF_DELAY:
-    {type: REAL32, default: 0.5, min: 0.0, max: 120.0, unit: s,
+    {type: REAL32, default: 0.0, min: 0.0, max: 120.0, unit: s,
      description: "simulated boot and EKF convergence time before the vehicle can arm"}
   WPNAV_ACCEL:
     {type: REAL32, default: 250.0, min: 50.0, max: 500.0, unit: cm/s^2,

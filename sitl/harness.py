@@ -21,7 +21,8 @@ from sitl.sensors import Sensors
 from sitl.vehicle import Vehicle
 
 
-def firmware_params_for(airframe: Airframe, params: ParameterRegistry | None = None) -> ParameterRegistry:
+def firmware_params_for(airframe: Airframe, params: ParameterRegistry | None = None,
+                        as_defaults: bool = False) -> ParameterRegistry:
     """Configure the firmware's frame and model parameters for ``airframe``.
 
     This is what a user does when setting up a real flight controller for a
@@ -29,7 +30,7 @@ def firmware_params_for(airframe: Airframe, params: ParameterRegistry | None = N
     default registry if None).
     """
     params = params if params is not None else ParameterRegistry.from_defaults()
-    params.update({
+    (params.override_defaults if as_defaults else params.update)({
         "FRAME_TYPE": 1 if airframe.geometry == "x" else 0,
         "MDL_MASS": airframe.mass,
         "MDL_IXX": airframe.inertia_xx,
@@ -55,11 +56,11 @@ class Harness:
     def __init__(self, airframe: Airframe | None = None, params: ParameterRegistry | None = None,
                  physics_multiple: int = 1, initial_state: State | None = None,
                  firmware_airframe: Airframe | None = None, configure_firmware: bool = True,
-                 sensors: Sensors | None = None):
+                 sensors: Sensors | None = None, **firmware_options):
         self.airframe = airframe if airframe is not None else load_airframe()
         if configure_firmware:
-            params = firmware_params_for(firmware_airframe or self.airframe, params)
-        self.firmware = Firmware(params)
+            params = firmware_params_for(firmware_airframe or self.airframe, params, as_defaults=True)
+        self.firmware = Firmware(params, **firmware_options)
         if not isinstance(physics_multiple, int) or physics_multiple < 1:
             raise ValueError(f"physics_multiple must be a whole number >= 1, got {physics_multiple!r}")
         self.physics_multiple = physics_multiple

@@ -53,11 +53,17 @@ def load_param_file(path: str | Path) -> dict[str, float]:
     return values
 
 
-def apply_param_file(registry: ParameterRegistry, path: str | Path) -> dict[str, float]:
-    """Validate every value of the file against ``registry``, then set them all (or none)."""
+def apply_param_file(registry: ParameterRegistry, path: str | Path, as_defaults: bool = False) -> dict[str, float]:
+    """Validate every value of the file against ``registry``, then set them all (or none).
+
+    ``as_defaults``: the values become the defaults (not saved as changes), as ArduPilot's ``--defaults``.
+    """
     values = load_param_file(path)
     try:
-        registry.update(values)
+        if as_defaults:
+            registry.override_defaults(values)
+        else:
+            registry.update(values)
     except ParameterError as exc:
         raise ParamFileError(f"{path}: {exc}") from None
     return values

@@ -1,0 +1,102 @@
+"""``xquad-sitl``: run the emulated ArduCopter-like vehicle over MAVLink/UDP."""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+
+from autopilot.params import ParameterError
+from sitl.airframe import AirframeError
+from sitl.emulator import DEFAULT_HOME, Emulator, EmulatorConfig
+from sitl.network import EndpointError, parse_endpoint
+
+
+def _home(text: str) -> tuple[float, float, float, float]:
+    parts = text.split(",")
+    if len(parts) != 4:
+        raise argparse.ArgumentTypeError("expected LAT,LON,ALT,HDG (degrees, degrees, metres AMSL, degrees)")
+    try:
+        lat, lon, alt, hdg = (float(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: LAT,LON,ALT,HDG must be numbers") from None
+    if not (-90 <= lat <= 90 and -180 <= lon <= 180 and -1000 <= alt <= 100000 and -360 <= hdg <= 360):
+        raise argparse.ArgumentTypeError(f"{text!r}: out of range (lat -90..90, lon -180..180, alt, hdg -360..360)")
+    return lat, lon, alt, hdg
+
+
+def _positive(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not v > 0 or v != v or v == float("inf"):
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a positive number")
+    return v
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog="xquad-sitl",
+        description="MAVLink SITL emulator of an ArduCopter-like X-quadcopter.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    ap.add_argument("--speedup", type=_positive, default=1.0,
+                    help="pace simulated time at N x wall time")
+    ap.add_argument("--home", type=_home, default=DEFAULT_HOME, metavar="LAT,LON,ALT,HDG",
+                    help="home and EKF origin: latitude, longitude [deg], altitude AMSL [m], heading [deg]")
+    ap.add_argument("--airframe", default=None, help="airframe YAML file or shipped name (default: table1_x)")
+    ap.add_argument("--params", default=None, metavar="FILE",
+                    help="parameter defaults to use (YAML mapping or MAVProxy .parm); saved values still win")
+    ap.add_argument("--sysid", type=int, default=None, help="MAVLink system id (default: instance + 1)")
+    ap.add_argument("--instance", type=int, default=0,
+                    help="instance number N: shifts every default port by 10*N and uses system id N+1")
+    ap.add_argument("--out", action="append", default=None, metavar="udp:HOST:PORT",
+                    help="send to a listening client (repeatable; default udp:127.0.0.1:14550 and "
+                         "udp:127.0.0.1:14540, shifted by the instance)")
+    ap.add_argument("--in", dest="ins", action="append", default=[], metavar="udp:HOST:PORT",
+                    help="listen here and answer whoever sends (repeatable)")
+    ap.add_argument("--workdir", default=".", help="folder of the saved parameters (eeprom-N.parm)")
+    ap.add_argument("--wipe", action="store_true", help="forget saved parameters and start from defaults")
+    return ap
+
+
+def main(argv=None) -> int:
+    ap = build_parser()
+    args = ap.parse_args(argv)
+    if args.sysid is not None and not 1 <= args.sysid <= 255:
+        ap.error("--sysid must be 1..255")
+    if not 0 <= args.instance <= 100:
+        ap.error("--instance must be 0..100")
+    try:
+        outs = None if args.out is None else [parse_endpoint(o, "--out") for o in args.out]
+        ins = [parse_endpoint(i, "--in") for i in args.ins]
+        config = EmulatorConfig(airframe=args.airframe, params_file=args.params, home=args.home, sysid=args.sysid,
+                                instance=args.instance, outs=outs, ins=ins, speedup=args.speedup,
+                                workdir=args.workdir, wipe=args.wipe)
+        emu = Emulator(config, log=lambda text: print(text, flush=True))
+    except (AirframeError, ParameterError, EndpointError, OSError, ValueError) as exc:
+        print(f"xquad-sitl: error: {exc}", file=sys.stderr)
+        return 2
+
+    def on_signal(signum, frame):
+        emu.stop()
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    fw = emu.firmware
+    print(f"xquad-sitl: vehicle {fw.sysid} ({emu.airframe.name}, {emu.airframe.geometry}, "
+          f"{emu.airframe.fidelity}) at {config.home[0]:.6f},{config.home[1]:.6f},{config.home[2]:g} "
+          f"heading {config.home[3]:g}, speed-up {config.speedup:g}x", flush=True)
+    for text in emu.describe_endpoints():
+        print(f"xquad-sitl: MAVLink {text}", flush=True)
+    try:
+        emu.run()
+    finally:
+        emu.close()
+    print(f"xquad-sitl: stopped after {emu.harness.time_us / 1e6:.1f} s of simulated time "
+          f"(achieved {emu.pacer.achieved_speedup():.2f}x)", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

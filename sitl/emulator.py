@@ -1,0 +1,145 @@
+"""The running emulator: vehicle + firmware + UDP endpoints, paced in simulated time.
+
+One loop iteration: receive datagrams into the links, advance the harness one
+firmware period (the GCS tasks run inside it, in simulated time), send what
+the firmware wrote, then wait for the wall clock (real time or N x).  A reboot
+requested over MAVLink rebuilds vehicle and firmware on the ground with the
+saved parameters; the endpoints stay open so clients keep their connection.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from autopilot.geo import Location
+from autopilot.params import ParameterRegistry
+from sitl.airframe import Airframe, load_airframe
+from sitl.clock import Pacer
+from sitl.dynamics import State
+from sitl.harness import Harness, firmware_params_for
+from sitl.network import UdpIn, UdpOut
+from sitl.paramfile import apply_param_file
+from sitl.storage import FileStorage
+
+DEFAULT_HOME = (-35.363261, 149.165230, 584.0, 353.0)
+DEFAULT_OUTS = (("127.0.0.1", 14550), ("127.0.0.1", 14540))
+
+
+@dataclass
+class EmulatorConfig:
+    airframe: str | None = None
+    params_file: str | None = None
+    home: tuple[float, float, float, float] = DEFAULT_HOME   # lat [deg], lon [deg], alt AMSL [m], heading [deg]
+    sysid: int | None = None
+    instance: int = 0
+    outs: list[tuple[str, int]] | None = None                # None: the defaults, shifted by the instance
+    ins: list[tuple[str, int]] = field(default_factory=list)
+    speedup: float | None = 1.0                               # None: as fast as possible
+    workdir: str = "."
+    wipe: bool = False
+
+    def out_endpoints(self) -> list[tuple[str, int]]:
+        if self.outs is not None:
+            return list(self.outs)
+        return [(h, p + 10 * self.instance) for h, p in DEFAULT_OUTS]
+
+    def system_id(self) -> int:
+        return self.sysid if self.sysid is not None else self.instance + 1
+
+
+class Emulator:
+    def __init__(self, config: EmulatorConfig, log=print):
+        self.config = config
+        self.log = log
+        self.airframe: Airframe = load_airframe(config.airframe)
+        lat, lon, alt, heading = config.home
+        self.origin = Location(lat, lon, alt)
+        self.heading = math.radians(heading)
+        self.storage = FileStorage(Path(config.workdir) / f"eeprom-{config.instance}.parm")
+        if config.wipe:
+            self.storage.wipe()
+        self._check_params()                    # fail early, before any socket is opened
+        self.endpoints = [UdpOut(h, p) for h, p in config.out_endpoints()]
+        try:
+            self.endpoints += [UdpIn(h, p) for h, p in config.ins]
+        except Exception:
+            self.close()
+            raise
+        self.boots = 0
+        self.harness = self._boot()
+        self.ready_announced = False
+        self.stop_requested = False
+        self.pacer = Pacer(config.speedup)
+
+    def _registry(self) -> ParameterRegistry:
+        reg = firmware_params_for(self.airframe, ParameterRegistry.from_defaults(), as_defaults=True)
+        if self.config.params_file:
+            apply_param_file(reg, self.config.params_file, as_defaults=True)
+        reg.override_defaults({"SYSID_THISMAV": self.config.system_id()})
+        return reg
+
+    def _check_params(self) -> None:
+        self._registry()
+
+    def _boot(self) -> Harness:
+        params = self._registry()
+        harness = Harness(self.airframe, params, configure_firmware=False,
+                          initial_state=State(psi=self.heading), origin=self.origin, storage=self.storage,
+                          unix_epoch_us=int(time.time() * 1e6))
+        fw = harness.firmware
+        if self.config.sysid is not None and fw.sysid != self.config.sysid:
+            fw.params.set("SYSID_THISMAV", self.config.sysid)     # --sysid wins over a saved value
+            fw.sysid = self.config.sysid
+        for ep in self.endpoints:
+            fw.gcs.add_link(ep.link)
+        for text in self.storage.warnings + fw.boot_messages:
+            self.log(f"warning: {text}")
+        self.storage.warnings.clear()
+        self.boots += 1
+        return harness
+
+    @property
+    def firmware(self):
+        return self.harness.firmware
+
+    def describe_endpoints(self) -> list[str]:
+        return [ep.describe() for ep in self.endpoints]
+
+    def step(self) -> None:
+        """One firmware period: receive, simulate, send."""
+        for ep in self.endpoints:
+            ep.poll()
+        self.harness.step()
+        for ep in self.endpoints:
+            ep.flush()
+        fw = self.harness.firmware
+        if not self.ready_announced and fw.prearm_failure() is None:
+            self.ready_announced = True
+            self.log(f"vehicle {fw.sysid} ready to arm (simulated time {fw.time_us / 1e6:.2f} s)")
+        if fw.reboot_requested:
+            self.log("reboot requested: restarting the vehicle on the ground with its saved parameters")
+            for ep in self.endpoints:
+                ep.link.read()       # drop what arrived for the old firmware
+            self.harness = self._boot()
+            self.ready_announced = False
+            self.pacer.start(self.harness.time_us)      # simulated time starts again at boot
+
+    def run(self, duration: float | None = None) -> None:
+        """Run until :meth:`stop` (or for ``duration`` simulated seconds)."""
+        steps = None if duration is None else int(duration * 1e6) // self.harness.period_us
+        self.pacer.start(self.harness.time_us)
+        while not self.stop_requested and (steps is None or steps > 0):
+            self.step()
+            self.pacer.wait(self.harness.time_us)
+            if steps is not None:
+                steps -= 1
+
+    def stop(self) -> None:
+        self.stop_requested = True
+
+    def close(self) -> None:
+        for ep in getattr(self, "endpoints", []):
+            ep.close()

@@ -1,0 +1,149 @@
+"""UDP endpoints: the SITL HAL's serial ports for MAVLink.
+
+* :class:`UdpOut` (``--out udp:HOST:PORT``) sends to a listening client from its
+  own socket and takes whatever comes back to that socket (clients that
+  ``udpin`` reply to the address they heard from).
+* :class:`UdpIn` (``--in udp:HOST:PORT``) binds the port and answers every peer
+  that has sent to it (clients that ``udpout``).
+
+A client that is not listening yet, has gone or comes back (ICMP port
+unreachable, ECONNREFUSED) never disturbs the vehicle: send and receive errors
+are counted and ignored.  Whole datagrams are handed over; the firmware's
+decoder parses them with pymavlink's ``parse_buffer``.
+"""
+
+from __future__ import annotations
+
+import errno
+import socket
+import time
+
+from autopilot.hal import Link
+
+MAX_DATAGRAM = 65535
+BULK_RATE = 2000.0         # bulk messages (parameter lists) per wall second a link accepts
+BULK_BURST = 64
+PEER_TIMEOUT_S = 60.0
+MAX_PEERS = 16
+
+
+class EndpointError(ValueError):
+    """An endpoint string is malformed or its address cannot be used."""
+
+
+def parse_endpoint(text: str, option: str) -> tuple[str, int]:
+    """``udp:HOST:PORT`` (or ``HOST:PORT``) -> (host, port)."""
+    spec = text[4:] if text.startswith("udp:") else text
+    host, sep, port = spec.rpartition(":")
+    if not sep or not host:
+        raise EndpointError(f"{option} {text!r}: expected udp:HOST:PORT")
+    try:
+        port_n = int(port)
+    except ValueError:
+        raise EndpointError(f"{option} {text!r}: port {port!r} is not a number") from None
+    if not 0 < port_n < 65536:
+        raise EndpointError(f"{option} {text!r}: port must be 1..65535")
+    return host, port_n
+
+
+class _Endpoint:
+    kind = "?"
+
+    def __init__(self, host: str, port: int):
+        self.host, self.port = host, port
+        self.link = Link(f"{self.kind}:{host}:{port}")
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.sock.setblocking(False)
+        self.errors = 0
+        self._bulk_tokens = float(BULK_BURST)
+        self._bulk_time = time.monotonic()
+        self.link.bulk_budget = BULK_BURST
+
+    def describe(self) -> str:
+        return f"{self.kind} udp:{self.host}:{self.port}"
+
+    def _recv_all(self):
+        while True:
+            try:
+                data, addr = self.sock.recvfrom(MAX_DATAGRAM)
+            except BlockingIOError:
+                return
+            except OSError as exc:        # ECONNREFUSED and friends: the peer is not there (yet)
+                if exc.errno in (errno.EAGAIN, errno.EWOULDBLOCK):
+                    return
+                self.errors += 1
+                continue
+            yield data, addr
+
+    def poll(self) -> None:
+        now = time.monotonic()
+        self._bulk_tokens = min(BULK_BURST, self._bulk_tokens + (now - self._bulk_time) * BULK_RATE)
+        self._bulk_time = now
+        self.link.bulk_budget = int(self._bulk_tokens)
+        for data, addr in self._recv_all():
+            self._heard(addr, now)
+            self.link.deliver(data)
+
+    def flush(self) -> None:
+        out = self.link.drain()
+        if self.link.bulk_budget is not None:
+            self._bulk_tokens = max(0.0, min(self._bulk_tokens, float(self.link.bulk_budget)))
+        if not out:
+            return
+        for addr in self._destinations():
+            for data in out:
+                try:
+                    self.sock.sendto(data, addr)
+                except OSError:
+                    self.errors += 1
+
+    def _heard(self, addr, now: float) -> None:
+        pass
+
+    def _destinations(self):
+        return ()
+
+    def close(self) -> None:
+        self.sock.close()
+
+
+class UdpOut(_Endpoint):
+    kind = "out"
+
+    def __init__(self, host: str, port: int):
+        super().__init__(host, port)
+        try:
+            self.sock.bind(("0.0.0.0", 0))
+            self.addr = socket.getaddrinfo(host, port, socket.AF_INET, socket.SOCK_DGRAM)[0][4]
+        except OSError as exc:
+            self.sock.close()
+            raise EndpointError(f"--out udp:{host}:{port}: {exc.strerror or exc}") from None
+
+    def _destinations(self):
+        return (self.addr,)
+
+
+class UdpIn(_Endpoint):
+    kind = "in"
+
+    def __init__(self, host: str, port: int):
+        super().__init__(host, port)
+        self.peers: dict[tuple, float] = {}
+        try:
+            self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            self.sock.bind((host, port))
+        except OSError as exc:
+            self.sock.close()
+            raise EndpointError(f"--in udp:{host}:{port}: {exc.strerror or exc}") from None
+
+    def _heard(self, addr, now: float) -> None:
+        self.peers[addr] = now
+        if len(self.peers) > MAX_PEERS:
+            oldest = min(self.peers, key=self.peers.get)
+            del self.peers[oldest]
+
+    def _destinations(self):
+        now = time.monotonic()
+        for addr in [a for a, t in self.peers.items() if now - t > PEER_TIMEOUT_S]:
+            del self.peers[addr]
+        return tuple(self.peers)
