@@ -66,8 +66,9 @@ class Link:
     for no limit.
     """
 
-    def __init__(self, name: str):
+    def __init__(self, name: str, datagram: bool = True):
         self.name = name
+        self.datagram = datagram          # True: every delivery holds whole packets (UDP); False: a byte stream
         self._rx: deque[bytes] = deque()
         self._tx: list[bytes] = []
         self.bulk_budget: int | None = None

@@ -62,7 +62,14 @@ class UnknownParameterError(ParameterError, KeyError):
 
 
 class ParameterValueError(ParameterError):
-    """The value is not finite, of the wrong type or outside the documented range."""
+    """The value is not finite, of the wrong type or outside the documented range.
+
+    ``reason`` is the short form (``"out of range 0..1000"``) for a STATUSTEXT.
+    """
+
+    def __init__(self, message: str, reason: str = ""):
+        super().__init__(message)
+        self.reason = reason or message
 
 
 class ParameterFileError(ParameterError):
@@ -97,20 +104,20 @@ class ParamSpec:
     def coerce(self, value: object) -> float | int:
         """Return ``value`` as it would be stored, or raise ParameterValueError."""
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ParameterValueError(f"{self.name}: value {value!r} is not a number")
+            raise ParameterValueError(f"{self.name}: value {value!r} is not a number", "not a number")
         if not math.isfinite(value):
-            raise ParameterValueError(f"{self.name}: value {value!r} is not finite")
+            raise ParameterValueError(f"{self.name}: value {value!r} is not finite", "not finite")
         if self.is_integer:
             if float(value) != math.floor(value):
-                raise ParameterValueError(f"{self.name}: {self.type} parameter needs a whole number, got {value!r}")
+                raise ParameterValueError(f"{self.name}: {self.type} parameter needs a whole number, got {value!r}",
+                                          "needs a whole number")
             stored: float | int = int(value)
         else:
             stored = to_float32(float(value))
         if not (self.min <= stored <= self.max):
             raise ParameterValueError(
                 f"{self.name}: {value!r} is outside its range {self.min:g} .. {self.max:g}"
-                + (f" {self.unit}" if self.unit else "")
-            )
+                + (f" {self.unit}" if self.unit else ""), f"out of range {self.min:g}..{self.max:g}")
         return stored
 
 

@@ -83,8 +83,8 @@ class Harness:
         self.vehicle.accel_ned = (0.0, 0.0, 0.0)
         fw = self.firmware
         fw.est.update(self.sensors.read(self.vehicle, self.time_us))
-        fw.arm(force=True)                 # a test set-up: the vehicle is already flying
-        fw.land_complete = pos_ned[2] >= 0.0
+        fw.land_complete = pos_ned[2] >= 0.0     # a test set-up: the vehicle is already flying
+        fw.arm(force=True)
         fw.set_position_target(pos_ned, yaw)
 
     def step(self) -> None:

@@ -23,6 +23,9 @@ class Channel:
         self.packets_out = 0
 
     def decode(self, data: bytes) -> list:
+        if self.link.datagram and self.parser.buf_len():
+            # a datagram link never splits a packet: what a bad datagram left behind must not eat the next one
+            self.parser = codec.new_parser()
         try:
             msgs = self.parser.parse_buffer(data) or []
         except Exception:  # noqa: BLE001 - a malformed datagram must never reach the loop

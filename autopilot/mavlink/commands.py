@@ -50,7 +50,7 @@ def _ack(ctx, cmd: Command, result: int):
 
 
 def _refuse(ctx, why: str, result: int = MAV_RESULT_DENIED) -> int:
-    ctx.fw.statustext(4, why[:50])
+    ctx.fw.statustext(4, why)
     return result
 
 

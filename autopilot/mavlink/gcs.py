@@ -36,6 +36,7 @@ class GCS:
         self._next_heartbeat = 0
         self._heartbeat_now = False
         self._texts: list[tuple[int, str]] = []
+        self._text_id = 0
         self.executed_commands: dict = {}     # (sender, command) -> (time_us, result), for retries
         self.setpoint_texts: dict = {}        # reason -> time_us of its last STATUSTEXT
 
@@ -84,7 +85,7 @@ class GCS:
         try:
             replies = handler(Context(fw, self, ch), msg) or []
         except Exception as exc:  # noqa: BLE001 - bad input must never stop the loop
-            fw.statustext(3, f"{msg.get_type()}: rejected ({type(exc).__name__}: {exc})"[:50])
+            fw.statustext(3, f"{msg.get_type()}: rejected ({type(exc).__name__}: {exc})")
             replies = []
         for r in replies:
             ch.send(r)
@@ -93,7 +94,9 @@ class GCS:
     def _flush_texts(self) -> None:
         texts, self._texts = self._texts, []
         for severity, text in texts:
-            self.broadcast(telemetry.msg_STATUSTEXT(severity, text))
+            self._text_id = self._text_id % 65535 + 1
+            for msg in telemetry.msg_STATUSTEXT(severity, text, self._text_id):
+                self.broadcast(msg)
 
     def send(self) -> None:
         fw = self.fw

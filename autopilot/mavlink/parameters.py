@@ -11,7 +11,7 @@ Lists are paced (see ``GCS.PARAMS_PER_TICK`` and the link's bulk budget).
 from __future__ import annotations
 
 from autopilot.mavlink.codec import decode_text, encode_text, mavlink
-from autopilot.params import ParameterError, UnknownParameterError
+from autopilot.params import ParameterValueError, UnknownParameterError
 
 ECHO_INDEX = 65535           # ArduPilot echoes reads and sets with index 65535
 
@@ -51,7 +51,7 @@ def handle_PARAM_REQUEST_READ(ctx, msg) -> list:
             name = decode_text(msg.param_id)
             params.spec(name)
     except UnknownParameterError as exc:
-        ctx.fw.statustext(4, f"Param read: {exc}"[:50])
+        ctx.fw.statustext(4, f"Param read: {exc}")
         return []
     return [param_value_msg(ctx.fw, name, ECHO_INDEX)]
 
@@ -62,15 +62,15 @@ def handle_PARAM_SET(ctx, msg) -> list:
     try:
         spec = fw.params.spec(name)
     except UnknownParameterError:
-        fw.statustext(4, f"Param set: unknown parameter {name}"[:50])
+        fw.statustext(4, f"Param set: unknown parameter {name}")
         return []
     value = msg.param_value
     if spec.is_integer and value == value and abs(value) != float("inf") and value == int(value):
         value = int(value)                     # C-cast integer encoding
     try:
         fw.params.set(name, value)
-    except ParameterError as exc:
-        fw.statustext(4, f"Param set rejected: {exc}"[:50])
+    except ParameterValueError as exc:
+        fw.statustext(4, f"Param {name}: {exc.reason}")
         return [param_value_msg(fw, name, ECHO_INDEX)]
     fw.save_params()
     ctx.gcs.broadcast(param_value_msg(fw, name, ECHO_INDEX))

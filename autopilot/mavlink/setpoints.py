@@ -47,7 +47,7 @@ def _ignore(ctx, why: str) -> list:
     now = ctx.fw.time_us
     if now - last.get(why, -TEXT_INTERVAL_US) >= TEXT_INTERVAL_US:
         last[why] = now
-        ctx.fw.statustext(4, f"Setpoint ignored: {why}"[:50])
+        ctx.fw.statustext(4, f"Setpoint ignored: {why}")
     return []
 
 

@@ -240,8 +240,14 @@ def msg_AUTOPILOT_VERSION(fw):
         CAPABILITIES, FLIGHT_SW_VERSION, 0, 0, 0, [0] * 8, [0] * 8, [0] * 8, 0, 0, fw.sysid, [0] * 18)
 
 
-def msg_STATUSTEXT(severity: int, text: str):
-    return mavlink.MAVLink_statustext_message(severity, encode_text(text, 50), 0, 0)
+def msg_STATUSTEXT(severity: int, text: str, text_id: int = 0) -> list:
+    """STATUSTEXT; a text longer than 50 characters goes out in MAVLink 2 chunks (``id``, ``chunk_seq``),
+    as ArduPilot sends them, ``text_id`` (non-zero) tying the chunks together."""
+    data = text.encode("ascii", "replace")
+    if len(data) <= 50:
+        return [mavlink.MAVLink_statustext_message(severity, data, 0, 0)]
+    chunks = [data[i:i + 50] for i in range(0, len(data), 50)]
+    return [mavlink.MAVLink_statustext_message(severity, chunk, text_id, seq) for seq, chunk in enumerate(chunks)]
 
 
 #: message id -> builder, for streams and MAV_CMD_REQUEST_MESSAGE

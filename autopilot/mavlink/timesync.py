@@ -9,7 +9,7 @@ def handle_TIMESYNC(ctx, msg) -> list:
     if msg.tc1 != 0:
         return []                                  # a reply to someone else's request
     now_ns = ctx.fw.time_us * 1000
-    return [mavlink.MAVLink_timesync_message(now_ns, msg.ts1, msg.get_srcSystem(), msg.get_srcComponent())]
+    return [mavlink.MAVLink_timesync_message(now_ns, msg.ts1)]
 
 
 HANDLERS = {"TIMESYNC": handle_TIMESYNC}

@@ -1,0 +1,208 @@
+"""Heartbeat, telemetry streams and intervals, TIMESYNC, AUTOPILOT_VERSION -- without sockets."""
+
+import pytest
+from mavclient import Client
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
+REQUIRED_DEFAULT_STREAMS = ("SYS_STATUS", "SYSTEM_TIME", "ATTITUDE", "ATTITUDE_QUATERNION", "LOCAL_POSITION_NED",
+                            "GLOBAL_POSITION_INT", "GPS_RAW_INT", "VFR_HUD", "HOME_POSITION", "EXTENDED_SYS_STATE",
+                            "SERVO_OUTPUT_RAW", "BATTERY_STATUS", "EKF_STATUS_REPORT", "POSITION_TARGET_LOCAL_NED",
+                            "NAV_CONTROLLER_OUTPUT")
+
+
+def test_heartbeat_identity_and_rate():
+    c = Client()
+    c.run(10.0)
+    hbs = c.of_type("HEARTBEAT")
+    assert 10 <= len(hbs) <= 11
+    hb = hbs[-1]
+    assert (hb.type, hb.autopilot, hb.mavlink_version) == (2, 3, 3)
+    assert hb.get_srcSystem() == 1 and hb.get_srcComponent() == 1
+    assert hb.base_mode & mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
+    assert not hb.base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED
+    assert hb.custom_mode == 4 and hb.system_status == mavlink.MAV_STATE_STANDBY
+
+
+def test_mavlink2_from_the_very_first_packet():
+    c = Client()
+    c.step()
+    assert c.raw and all(b[0] == 0xFD for b in c.raw)
+
+
+def test_extra_heartbeat_right_after_arming_and_mode_change():
+    c = Client()
+    c.run(1.2)
+    c.received.clear()
+    c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    new = c.step(2)
+    hbs = [m for m in new if m.get_type() == "HEARTBEAT"]
+    assert hbs and hbs[0].base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED
+    assert hbs[0].system_status == mavlink.MAV_STATE_ACTIVE
+    c.command_long(mavlink.MAV_CMD_DO_SET_MODE, 1, 9)
+    hbs = [m for m in c.step(2) if m.get_type() == "HEARTBEAT"]
+    assert hbs and hbs[0].custom_mode == 9
+
+
+def test_default_streams_arrive_without_any_request():
+    c = Client()
+    c.run(3.0)
+    seen = {m.get_type() for m in c.received}
+    missing = [t for t in REQUIRED_DEFAULT_STREAMS if t not in seen]
+    assert not missing
+
+
+def test_sys_status_and_ekf_report_readiness():
+    c = Client()
+    c.fw.params.set("SIM_EKF_DELAY", 2.0)
+    c.run(1.0)
+    s = c.of_type("SYS_STATUS")[-1]
+    assert s.onboard_control_sensors_present & 0x10000000
+    assert not s.onboard_control_sensors_health & 0x10000000          # not armable yet
+    for bit in (1, 2, 4, 8, 32):
+        assert s.onboard_control_sensors_present & bit and s.onboard_control_sensors_health & bit
+    assert not c.of_type("EKF_STATUS_REPORT")[-1].flags & 512
+    assert c.of_type("HEARTBEAT")[-1].system_status == mavlink.MAV_STATE_BOOT
+    c.run(2.0)
+    assert c.of_type("SYS_STATUS")[-1].onboard_control_sensors_health & 0x10000000
+    assert c.of_type("EKF_STATUS_REPORT")[-1].flags & 512
+    assert c.of_type("SYS_STATUS")[-1].voltage_battery > 10000
+
+
+@pytest.mark.parametrize("rate_hz", [50, 30, 7])
+def test_set_message_interval_is_delivered_within_2_percent(rate_hz):
+    c = Client()
+    c.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mavlink.MAVLINK_MSG_ID_ATTITUDE, 1e6 / rate_hz)
+    c.step(1)
+    assert c.acks(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL)[-1].result == mavlink.MAV_RESULT_ACCEPTED
+    c.received.clear()
+    c.run(20.0)
+    n = len(c.of_type("ATTITUDE"))
+    assert abs(n - 20.0 * rate_hz) <= 0.02 * 20.0 * rate_hz + 1
+
+
+def test_get_message_interval_and_stop():
+    c = Client()
+    c.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mavlink.MAVLINK_MSG_ID_VFR_HUD, 100000)
+    c.command_long(mavlink.MAV_CMD_GET_MESSAGE_INTERVAL, mavlink.MAVLINK_MSG_ID_VFR_HUD)
+    c.step(1)
+    mi = c.of_type("MESSAGE_INTERVAL")[-1]
+    assert (mi.message_id, mi.interval_us) == (mavlink.MAVLINK_MSG_ID_VFR_HUD, 100000)
+    c.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mavlink.MAVLINK_MSG_ID_VFR_HUD, -1)
+    c.step(1)
+    c.received.clear()
+    c.run(2.0)
+    assert not c.of_type("VFR_HUD")
+    c.command_long(mavlink.MAV_CMD_GET_MESSAGE_INTERVAL, mavlink.MAVLINK_MSG_ID_VFR_HUD)
+    c.step(1)
+    assert c.of_type("MESSAGE_INTERVAL")[-1].interval_us == -1
+
+
+def test_unknown_message_interval_is_refused():
+    c = Client()
+    c.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, 9999, 1000)
+    c.step(1)
+    assert c.acks()[-1].result == mavlink.MAV_RESULT_FAILED
+
+
+def test_request_data_stream_groups_and_all_zero_stops_everything():
+    c = Client()
+    c.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mavlink.MAVLINK_MSG_ID_ATTITUDE, 20000)
+    c.send(mavlink.MAVLink_request_data_stream_message(1, 1, mavlink.MAV_DATA_STREAM_POSITION, 10, 1))
+    c.step(1)
+    c.received.clear()
+    c.run(10.0)
+    assert abs(len(c.of_type("GLOBAL_POSITION_INT")) - 100) <= 3
+    c.send(mavlink.MAVLink_request_data_stream_message(1, 1, mavlink.MAV_DATA_STREAM_ALL, 0, 0))
+    c.step(1)
+    c.received.clear()
+    c.run(3.0)
+    types = {m.get_type() for m in c.received}
+    assert types <= {"HEARTBEAT", "STATUSTEXT"} and "HEARTBEAT" in types
+    c.send(mavlink.MAVLink_request_data_stream_message(1, 1, mavlink.MAV_DATA_STREAM_ALL, 4, 1))
+    c.step(1)
+    c.received.clear()
+    c.run(5.0)
+    assert abs(len(c.of_type("ATTITUDE")) - 20) <= 2 and abs(len(c.of_type("SYS_STATUS")) - 20) <= 2
+
+
+def test_each_channel_has_its_own_rates():
+    a = Client()
+    b = Client(a.h)
+    a.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mavlink.MAVLINK_MSG_ID_ATTITUDE, 10000)
+    a.step(1)
+    a.received.clear()
+    b.received.clear()
+    for _ in range(2000):                # 5 s; both clients drain their own links
+        a.step(1)
+        for data in b.link.drain():
+            b.received.extend(b.parser.parse_buffer(data) or [])
+    assert abs(len(a.of_type("ATTITUDE")) - 500) <= 10
+    assert abs(len(b.of_type("ATTITUDE")) - 20) <= 2
+
+
+def test_request_message_autopilot_version_capabilities_are_truthful():
+    c = Client()
+    c.command_long(mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAVLINK_MSG_ID_AUTOPILOT_VERSION)
+    c.step(1)
+    assert c.acks()[-1].result == mavlink.MAV_RESULT_ACCEPTED
+    av = c.of_type("AUTOPILOT_VERSION")[-1]
+    cap = av.capabilities
+    for bit in (mavlink.MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT, mavlink.MAV_PROTOCOL_CAPABILITY_COMMAND_INT,
+                mavlink.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_LOCAL_NED,
+                mavlink.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_GLOBAL_INT,
+                mavlink.MAV_PROTOCOL_CAPABILITY_MAVLINK2):
+        assert cap & bit
+    assert not cap & mavlink.MAV_PROTOCOL_CAPABILITY_FTP            # FTP is refused, so not claimed
+    c.command_long(mavlink.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES, 1)
+    c.command_long(mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAVLINK_MSG_ID_HOME_POSITION)
+    c.step(1)
+    assert len(c.of_type("AUTOPILOT_VERSION")) == 2 and c.of_type("HOME_POSITION")
+    c.command_long(mavlink.MAV_CMD_REQUEST_MESSAGE, 12345)
+    c.step(1)
+    assert c.acks()[-1].result == mavlink.MAV_RESULT_FAILED
+
+
+def test_timesync_is_answered_in_simulated_time():
+    c = Client()
+    c.run(1.0)
+    c.send(mavlink.MAVLink_timesync_message(0, 123456789))
+    reply = c.wait("TIMESYNC", 0.1)
+    assert reply.ts1 == 123456789
+    assert reply.tc1 == 1_000_000_000          # handled in the tick at simulated t = 1.000 s, in ns
+
+
+def test_positions_local_and_global_agree():
+    c = Client()
+    c.h.start_hover((100.0, -50.0, -20.0))
+    c.run(1.0)
+    lp = c.of_type("LOCAL_POSITION_NED")[-1]
+    gp = c.of_type("GLOBAL_POSITION_INT")[-1]
+    gps = c.of_type("GPS_RAW_INT")[-1]
+    assert (lp.x, lp.y, lp.z) == pytest.approx((100.0, -50.0, -20.0), abs=0.05)
+    assert gp.relative_alt == pytest.approx(20000, abs=50)
+    assert gp.alt == pytest.approx(584000 + 20000, abs=50)
+    # 100 m north is 100 / 111319.5 deg of latitude; 50 m west scales with cos(lat)
+    assert (gp.lat * 1e-7 - -35.363261) * 111319.49 == pytest.approx(100.0, abs=0.1)
+    import math
+    assert (gp.lon * 1e-7 - 149.165230) * 111319.49 * math.cos(math.radians(-35.363261)) == pytest.approx(-50.0, abs=0.1)
+    assert gps.fix_type >= 3 and gps.satellites_visible > 5 and gps.lat == gp.lat
+
+
+def test_mavlink1_input_is_understood():
+    c = Client(mavlink1=True)
+    c.command_long(mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAVLINK_MSG_ID_AUTOPILOT_VERSION)
+    c.step(1)
+    assert c.acks() and c.acks()[-1].result == mavlink.MAV_RESULT_ACCEPTED
+
+
+def test_messages_for_other_systems_are_ignored_and_garbage_is_harmless():
+    c = Client()
+    c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1, target=(7, 1))
+    c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1, target=(1, 42))
+    c.link.deliver(b"\xfd\x09garbage\x00\x01\x02" * 10)
+    c.link.deliver(bytes(range(256)))
+    c.step(2)
+    assert not c.acks() and not c.fw.armed
+    c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1, target=(0, 0))
+    c.step(1)
+    assert c.acks()[-1].result == mavlink.MAV_RESULT_ACCEPTED and c.fw.armed

@@ -1,0 +1,165 @@
+"""Parameter microservice and live tuning -- without sockets."""
+
+import math
+import struct
+
+import pytest
+from mavclient import Client
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
+from autopilot.hal import MemoryStorage
+from sitl.harness import Harness
+
+
+def f32(x):
+    return struct.unpack("<f", struct.pack("<f", x))[0]
+
+
+def param_set(c, name, value, ptype=mavlink.MAV_PARAM_TYPE_REAL32):
+    c.send(mavlink.MAVLink_param_set_message(1, 1, name.encode(), value, ptype))
+    return c.step(1)
+
+
+def test_request_list_sends_every_parameter_once_with_index_and_count():
+    c = Client()
+    c.send(mavlink.MAVLink_param_request_list_message(1, 1))
+    c.run(2.0)
+    values = c.of_type("PARAM_VALUE")
+    n = len(c.fw.params)
+    assert n > 100
+    assert len(values) == n
+    assert sorted(v.param_index for v in values) == list(range(n))
+    assert {v.param_count for v in values} == {n}
+    assert [v.param_id for v in values] == c.fw.params.names()
+
+
+def test_request_list_is_paced():
+    c = Client()
+    c.send(mavlink.MAVLink_param_request_list_message(1, 1))
+    per_tick = [sum(m.get_type() == "PARAM_VALUE" for m in c.step(1)) for _ in range(20)]
+    assert max(per_tick) <= 2
+
+
+def test_bulk_budget_of_the_link_is_respected():
+    c = Client()
+    c.link.bulk_budget = 0
+    c.send(mavlink.MAVLink_param_request_list_message(1, 1))
+    c.run(0.5)
+    assert not c.of_type("PARAM_VALUE")
+    c.link.bulk_budget = 5
+    c.run(0.5)
+    assert len(c.of_type("PARAM_VALUE")) == 5
+
+
+def test_read_by_name_and_by_index():
+    c = Client()
+    c.send(mavlink.MAVLink_param_request_read_message(1, 1, b"ATC_RAT_RLL_P", -1))
+    c.send(mavlink.MAVLink_param_request_read_message(1, 1, b"", 3))
+    c.step(1)
+    a, b = c.of_type("PARAM_VALUE")
+    assert a.param_id == "ATC_RAT_RLL_P" and a.param_value == c.fw.params["ATC_RAT_RLL_P"]
+    assert b.param_id == c.fw.params.name_at(3)
+    c.send(mavlink.MAVLink_param_request_read_message(1, 1, b"NOPE", -1))
+    c.step(1)
+    assert len(c.of_type("PARAM_VALUE")) == 2 and any("NOPE" in t for t in c.texts())
+
+
+def test_set_echoes_exactly_the_float32_stored_and_saves_it():
+    storage = MemoryStorage()
+    c = Client(Harness(storage=storage))
+    param_set(c, "ATC_RAT_RLL_P", 0.1234567891)
+    echo = c.of_type("PARAM_VALUE")[-1]
+    assert echo.param_id == "ATC_RAT_RLL_P" and echo.param_type == mavlink.MAV_PARAM_TYPE_REAL32
+    assert echo.param_value == f32(0.1234567891) == c.fw.params["ATC_RAT_RLL_P"]
+    assert storage.values["ATC_RAT_RLL_P"] == f32(0.1234567891)
+
+
+def test_integer_parameters_use_the_c_cast_encoding():
+    c = Client()
+    param_set(c, "ANGLE_MAX", 4500.0)                       # pymavlink sends every value as REAL32
+    echo = c.of_type("PARAM_VALUE")[-1]
+    assert echo.param_type == mavlink.MAV_PARAM_TYPE_INT16 and echo.param_value == 4500.0
+    assert c.fw.params["ANGLE_MAX"] == 4500 and isinstance(c.fw.params["ANGLE_MAX"], int)
+
+
+@pytest.mark.parametrize("name,value,why", [
+    ("ATC_RAT_RLL_P", -5.0, "range"),
+    ("ATC_RAT_RLL_P", math.nan, "finite"),
+    ("ATC_RAT_RLL_P", math.inf, "finite"),
+    ("ANGLE_MAX", 3000.5, "whole"),
+    ("ANGLE_MAX", 20000.0, "range"),
+])
+def test_a_rejected_set_answers_the_unchanged_value_and_says_why(name, value, why):
+    storage = MemoryStorage()
+    c = Client(Harness(storage=storage))
+    before = c.fw.params[name]
+    param_set(c, name, value)
+    echo = c.of_type("PARAM_VALUE")[-1]
+    assert echo.param_id == name and echo.param_value == before
+    assert c.fw.params[name] == before
+    assert any(why in t for t in c.texts())
+    assert name not in storage.values
+
+
+def test_unknown_parameter_gets_a_statustext_and_changes_nothing():
+    c = Client()
+    before = c.fw.params.values()
+    param_set(c, "NOT_A_PARAM", 1.0)
+    assert not c.of_type("PARAM_VALUE")
+    assert any("NOT_A_PARAM" in t for t in c.texts())
+    assert c.fw.params.values() == before
+
+
+def test_saved_parameters_survive_a_new_firmware_on_the_same_storage():
+    storage = MemoryStorage()
+    c = Client(Harness(storage=storage))
+    param_set(c, "PSC_POSZ_P", 1.5)
+    param_set(c, "DISARM_DELAY", 7.0)
+    h2 = Harness(storage=storage)
+    assert h2.firmware.params["PSC_POSZ_P"] == 1.5 and h2.firmware.params["DISARM_DELAY"] == 7
+
+
+def test_a_gain_set_in_flight_changes_the_flying_controller():
+    def roll_response(new_p=None):
+        c = Client()
+        c.h.start_hover()
+        c.run(1.0)
+        if new_p is not None:
+            param_set(c, "ATC_RAT_RLL_P", new_p)
+        c.fw.set_position_target((0.0, 2.0, -10.0), 0.0)
+        trace = []
+        for _ in range(800):
+            c.step(1)
+            trace.append(c.h.vehicle.state.p)
+        return max(trace)
+    base, tuned = roll_response(), roll_response(5.0)
+    assert abs(tuned - base) > 0.05 * base
+
+
+def test_names_and_indices_never_change_while_running():
+    c = Client()
+    names = c.fw.params.names()
+    param_set(c, "ATC_RAT_RLL_P", 0.3)
+    param_set(c, "NOT_A_PARAM", 1.0)
+    assert c.fw.params.names() == names
+
+
+def test_stream_rate_and_identity_parameters_exist():
+    c = Client()
+    for name in ("SYSID_THISMAV", "SR0_POSITION", "SR1_EXTRA1", "LAND_SPEED", "RTL_ALT", "DISARM_DELAY",
+                 "WPNAV_SPEED", "WPNAV_SPEED_UP", "WPNAV_SPEED_DN", "WPNAV_ACCEL"):
+        assert name in c.fw.params
+
+
+def test_ftp_requests_are_refused_at_once():
+    c = Client()
+    payload = [0] * 251
+    payload[3] = 4                    # opcode OpenFileRO (seq 0-1, session 2, opcode 3, size 4)
+    payload[4] = 21
+    payload[12:33] = list(b"@PARAM/param.pck?with")
+    c.send(mavlink.MAVLink_file_transfer_protocol_message(0, 1, 1, payload))
+    reply = c.wait("FILE_TRANSFER_PROTOCOL", 0.01)
+    assert reply is not None
+    p = bytes(reply.payload)
+    assert p[3] == 129 and p[5] == 4 and p[12] == 10          # NAK of OpenFileRO: file not found
+    assert (reply.target_system, reply.target_component) == (255, 190)
