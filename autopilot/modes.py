@@ -224,9 +224,13 @@ class Guided(Mode):
             t.xy = t.z = "pos"
             t.pos_ned, t.vel_ned, t.accel_ne = self.target_pos, v, (0.0, 0.0)
         elif self.sub == "vel":
+            # an acceleration target moves the velocity target (kinematically, as ArduCopter's set_accel)
+            a = self.target_accel
+            if a != (0.0, 0.0, 0.0):
+                self.target_vel = tuple(v + ai * dt for v, ai in zip(self.target_vel, a))
             t.xy = t.z = "vel"
             t.vel_ned = self.target_vel
-            t.accel_ne = self.target_accel[:2]
+            t.accel_ne = a[:2]
         elif self.sub == "angle":
             roll, pitch, yaw = self.attitude
             if self.attitude_rates is not None:
