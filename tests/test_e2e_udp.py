@@ -1,0 +1,258 @@
+"""End to end over loopback UDP: the `xquad-sitl` program, faster than real time, with
+pymavlink's mavutil as the client -- as a user's script would fly it."""
+
+import math
+import os
+import signal
+import socket
+import struct
+import subprocess
+import sys
+import time
+
+import pytest
+from pymavlink import mavutil
+
+from sitl.emulator import EmulatorConfig
+
+SPEEDUP = 10
+WALL_TIMEOUT = 60.0
+
+
+def free_udp_port() -> int:
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+class Emu:
+    def __init__(self, tmp_path, *extra, out_port=None, speedup=SPEEDUP):
+        self.port = out_port or free_udp_port()
+        self.in_port = free_udp_port()
+        self.workdir = tmp_path
+        self.args = [sys.executable, "-m", "sitl", "--speedup", str(speedup), "--workdir", str(tmp_path),
+                     "--out", f"udp:127.0.0.1:{self.port}", "--in", f"udp:127.0.0.1:{self.in_port}", *extra]
+        self.proc = subprocess.Popen(self.args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                     start_new_session=True)
+
+    def stop(self) -> tuple[int, str, str]:
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+        try:
+            out, err = self.proc.communicate(timeout=20)
+        except subprocess.TimeoutExpired:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+            out, err = self.proc.communicate()
+        return self.proc.returncode, out, err
+
+
+@pytest.fixture
+def emu(tmp_path):
+    e = Emu(tmp_path)
+    yield e
+    rc, out, err = e.stop()
+    assert rc == 0, err
+    assert "Traceback" not in err
+
+
+def connect(port: int):
+    m = mavutil.mavlink_connection(f"udpin:127.0.0.1:{port}", source_system=255)
+    hb = m.wait_heartbeat(timeout=WALL_TIMEOUT)
+    assert hb is not None, "no heartbeat from the emulator"
+    return m
+
+
+def wait_for(m, msg_type, cond=lambda msg: True, timeout=WALL_TIMEOUT):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        msg = m.recv_match(type=msg_type, blocking=True, timeout=1.0)
+        if msg is not None and cond(msg):
+            return msg
+    raise AssertionError(f"timed out waiting for {msg_type}")
+
+
+def command(m, cmd, *params, expect=mavutil.mavlink.MAV_RESULT_ACCEPTED):
+    p = list(params) + [0] * (7 - len(params))
+    m.mav.command_long_send(m.target_system, m.target_component, cmd, 0, *p)
+    ack = wait_for(m, "COMMAND_ACK", lambda a: a.command == cmd, timeout=10)
+    if expect is not None:
+        assert ack.result == expect, f"command {cmd}: result {ack.result}, expected {expect}"
+    return ack
+
+
+def goto_local(m, n, e, d):
+    m.mav.set_position_target_local_ned_send(0, m.target_system, m.target_component,
+                                             mavutil.mavlink.MAV_FRAME_LOCAL_NED, 3576, n, e, d,
+                                             0, 0, 0, 0, 0, 0, 0, 0)
+
+
+def test_arm_takeoff_fly_a_square_land_and_disarm(emu):
+    m = connect(emu.port)
+    assert m.mode_mapping()["GUIDED"] == 4
+    m.set_mode("GUIDED")
+    wait_for(m, "HEARTBEAT", lambda h: h.custom_mode == 4)
+    m.arducopter_arm()
+    m.motors_armed_wait()
+    command(m, mavutil.mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, 5)
+    wait_for(m, "LOCAL_POSITION_NED", lambda p: p.z < -4.9)
+    for n, e in ((10, 0), (10, 10), (0, 10), (0, 0)):
+        goto_local(m, n, e, -5)
+        p = wait_for(m, "LOCAL_POSITION_NED",
+                     lambda p: math.hypot(p.x - n, p.y - e) < 0.2 and math.hypot(p.vx, p.vy) < 0.2)
+        assert p.z == pytest.approx(-5.0, abs=0.2)
+    m.set_mode("LAND")
+    wait_for(m, "HEARTBEAT", lambda h: not h.base_mode & mavutil.mavlink.MAV_MODE_FLAG_SAFETY_ARMED)
+    p = wait_for(m, "LOCAL_POSITION_NED")
+    assert p.z == pytest.approx(0.0, abs=0.05) and math.hypot(p.x, p.y) < 0.3
+    assert wait_for(m, "EXTENDED_SYS_STATE").landed_state == mavutil.mavlink.MAV_LANDED_STATE_ON_GROUND
+    assert m.flightmode == "LAND"
+
+
+def test_fetch_all_parameters_and_tune_a_gain_in_flight(emu):
+    m = connect(emu.port)
+    m.param_fetch_all()
+    seen = {}
+    count = None
+    end = time.monotonic() + WALL_TIMEOUT
+    while (count is None or len(seen) < count) and time.monotonic() < end:
+        pv = m.recv_match(type="PARAM_VALUE", blocking=True, timeout=2.0)
+        if pv is None:
+            break
+        count = pv.param_count
+        seen[pv.param_index] = pv.param_id
+    assert count and len(seen) == count and sorted(seen) == list(range(count))
+    assert "ATC_RAT_RLL_P" in seen.values() and "SYSID_THISMAV" in seen.values()
+
+    m.set_mode("GUIDED")
+    m.arducopter_arm()
+    m.motors_armed_wait()
+    command(m, mavutil.mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, 5)
+    wait_for(m, "LOCAL_POSITION_NED", lambda p: p.z < -4.9)
+    m.param_set_send("ATC_RAT_RLL_P", 0.1)
+    pv = wait_for(m, "PARAM_VALUE", lambda p: p.param_id == "ATC_RAT_RLL_P")
+    assert pv.param_value == struct.unpack("<f", struct.pack("<f", 0.1))[0]
+    goto_local(m, 0, 5, -5)                      # still flies with the soft gain
+    wait_for(m, "LOCAL_POSITION_NED", lambda p: abs(p.y - 5) < 0.3)
+
+
+def test_rejections_over_the_wire(emu):
+    m = connect(emu.port)
+    command(m, 42424, expect=mavutil.mavlink.MAV_RESULT_UNSUPPORTED)
+    command(m, mavutil.mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, 5, expect=mavutil.mavlink.MAV_RESULT_DENIED)
+    m.param_set_send("ANGLE_MAX", 99999)
+    pv = wait_for(m, "PARAM_VALUE", lambda p: p.param_id == "ANGLE_MAX")
+    assert pv.param_value == 3000
+    text = wait_for(m, "STATUSTEXT", lambda s: "ANGLE_MAX" in s.text)
+    assert "range" in text.text
+    m.set_mode("GUIDED")
+    m.arducopter_arm()
+    m.motors_armed_wait()
+    command(m, mavutil.mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, 5)
+    wait_for(m, "LOCAL_POSITION_NED", lambda p: p.z < -4.9)
+    goto_local(m, float("nan"), 0, -5)
+    wait_for(m, "STATUSTEXT", lambda s: s.text.startswith("Setpoint ignored"))
+    goto_local(m, 3e6, 0, -5)
+    wait_for(m, "STATUSTEXT", lambda s: "km away" in s.text)
+    m.mav.command_long_send(m.target_system, m.target_component, mavutil.mavlink.MAV_CMD_COMPONENT_ARM_DISARM,
+                            0, 0, 0, 0, 0, 0, 0, 0)
+    ack = wait_for(m, "COMMAND_ACK", lambda a: a.command == mavutil.mavlink.MAV_CMD_COMPONENT_ARM_DISARM)
+    assert ack.result == mavutil.mavlink.MAV_RESULT_DENIED       # flying: disarm needs force
+    p = wait_for(m, "LOCAL_POSITION_NED")
+    assert math.hypot(p.x, p.y) < 0.2 and p.z == pytest.approx(-5.0, abs=0.2)
+    m.mav.sendbuf = None
+    m.write(b"\xfe\x05garbage-that-is-not-mavlink" * 5)          # malformed datagrams do no harm
+    wait_for(m, "HEARTBEAT")
+
+
+def test_reboot_restarts_on_the_ground_with_saved_parameters(emu):
+    m = connect(emu.port)
+    m.param_set_send("PSC_POSZ_P", 1.25)
+    wait_for(m, "PARAM_VALUE", lambda p: p.param_id == "PSC_POSZ_P" and p.param_value == 1.25)
+    assert "PSC_POSZ_P 1.25" in (emu.workdir / "eeprom-0.parm").read_text()
+    before = wait_for(m, "SYSTEM_TIME").time_boot_ms
+    assert before > 0
+    command(m, mavutil.mavlink.MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN, 1)
+    after = wait_for(m, "SYSTEM_TIME", lambda s: s.time_boot_ms < before)
+    assert after.time_boot_ms < before
+    m.param_fetch_one("PSC_POSZ_P")
+    pv = wait_for(m, "PARAM_VALUE", lambda p: p.param_id == "PSC_POSZ_P")
+    assert pv.param_value == 1.25
+
+
+def test_saved_parameters_survive_a_restart_and_wipe_forgets_them(tmp_path):
+    e = Emu(tmp_path)
+    m = connect(e.port)
+    m.param_set_send("DISARM_DELAY", 4)
+    wait_for(m, "PARAM_VALUE", lambda p: p.param_id == "DISARM_DELAY" and p.param_value == 4)
+    m.close()
+    assert e.stop()[0] == 0
+    for extra, expected in (((), 4), (("--wipe",), 10)):
+        e = Emu(tmp_path, *extra, out_port=e.port)
+        m = connect(e.port)
+        m.param_fetch_one("DISARM_DELAY")
+        assert wait_for(m, "PARAM_VALUE", lambda p: p.param_id == "DISARM_DELAY").param_value == expected
+        m.close()
+        assert e.stop()[0] == 0
+
+
+def test_clients_may_come_late_go_away_and_come_back(emu):
+    time.sleep(1.0)                            # nobody listening: ICMP port unreachable for a while
+    assert emu.proc.poll() is None
+    for _ in range(2):
+        m = connect(emu.port)
+        command(m, mavutil.mavlink.MAV_CMD_REQUEST_MESSAGE, mavutil.mavlink.MAVLINK_MSG_ID_AUTOPILOT_VERSION)
+        m.close()
+        time.sleep(0.5)
+        assert emu.proc.poll() is None
+
+
+def test_udpout_clients_are_answered_on_the_in_endpoint(emu):
+    connect(emu.port).close()                  # the emulator is up (its --in port is bound)
+    m = mavutil.mavlink_connection(f"udpout:127.0.0.1:{emu.in_port}", source_system=255)
+    m.mav.heartbeat_send(mavutil.mavlink.MAV_TYPE_GCS, mavutil.mavlink.MAV_AUTOPILOT_INVALID, 0, 0, 0)
+    hb = m.wait_heartbeat(timeout=WALL_TIMEOUT)
+    assert hb is not None and hb.get_srcSystem() == 1
+    command(m, mavutil.mavlink.MAV_CMD_REQUEST_MESSAGE, mavutil.mavlink.MAVLINK_MSG_ID_HOME_POSITION)
+    home = wait_for(m, "HOME_POSITION")
+    assert home.latitude == -353632610 and home.longitude == 1491652300
+
+
+def test_sigterm_stops_cleanly_and_announces_readiness(tmp_path):
+    e = Emu(tmp_path)
+    connect(e.port)
+    rc, out, err = e.stop()
+    assert rc == 0 and "Traceback" not in err
+    assert "ready to arm" in out and f"udp:127.0.0.1:{e.port}" in out and "stopped after" in out
+
+
+def test_instance_shifts_ports_and_system_id(tmp_path):
+    cfg = EmulatorConfig(instance=2)
+    assert cfg.out_endpoints() == [("127.0.0.1", 14570), ("127.0.0.1", 14560)]
+    assert cfg.system_id() == 3
+    e = Emu(tmp_path, "--instance", "4")
+    m = connect(e.port)
+    assert m.target_system == 5
+    assert e.stop()[0] == 0
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--home", "1,2,3"], "LAT,LON,ALT,HDG"),
+    (["--out", "udp:localhost"], "udp:HOST:PORT"),
+    (["--airframe", "no_such_frame"], "no_such_frame"),
+    (["--speedup", "-3"], "positive"),
+    (["--params", "/nonexistent/file.parm"], "/nonexistent/file.parm"),
+])
+def test_bad_arguments_exit_with_a_clear_error(args, message, tmp_path):
+    r = subprocess.run([sys.executable, "-m", "sitl", "--workdir", str(tmp_path), *args], capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr
+
+
+def test_help_documents_every_option():
+    r = subprocess.run([sys.executable, "-m", "sitl", "--help"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0
+    for opt in ("--speedup", "--home", "--airframe", "--params", "--sysid", "--instance", "--out", "--in",
+                "--workdir", "--wipe"):
+        assert opt in r.stdout
