@@ -256,3 +256,14 @@ def test_help_documents_every_option():
     for opt in ("--speedup", "--home", "--airframe", "--params", "--sysid", "--instance", "--out", "--in",
                 "--workdir", "--wipe"):
         assert opt in r.stdout
+
+
+def test_the_readme_quickstart_script_flies(emu):
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    r = subprocess.run([sys.executable, os.path.join(root, "examples", "quickstart.py"),
+                        f"udpin:127.0.0.1:{emu.port}"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert "arrived at north 20" in r.stdout or "arrived at north 19" in r.stdout
+    readme = open(os.path.join(root, "README.md")).read()
+    script = open(os.path.join(root, "examples", "quickstart.py")).read()
+    assert script.split('"""', 2)[2].strip() in readme          # the README shows exactly this script

@@ -61,12 +61,37 @@ def fly(duration: float = 60.0, physics_multiple: int = 1) -> dict:
             "final_position_ned": [round(v, 3) for v in (h.vehicle.state.x, h.vehicle.state.y, h.vehicle.state.z)]}
 
 
+def pacing(speedup: float, duration: float) -> dict:
+    """Run the whole emulator (firmware, GCS, no endpoints) paced at ``speedup``; measure what it achieved."""
+    import tempfile
+
+    from sitl.emulator import Emulator, EmulatorConfig
+    with tempfile.TemporaryDirectory() as workdir:
+        emu = Emulator(EmulatorConfig(outs=[], speedup=speedup, workdir=workdir), log=lambda text: None)
+        t0 = time.perf_counter()
+        emu.run(duration)
+        wall = time.perf_counter() - t0
+        emu.close()
+    achieved = duration / wall
+    return {"speedup": speedup, "achieved": achieved, "error_pct": (achieved / speedup - 1.0) * 100.0}
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print {rtf, steps_per_s} as JSON")
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds (default 60)")
     ap.add_argument("--physics-multiple", type=int, default=1, help="physics steps per firmware loop (default 1)")
+    ap.add_argument("--pacing", type=float, metavar="N",
+                    help="instead: run the emulator paced at N x real time and report the speed-up achieved")
     args = ap.parse_args(argv)
+    if args.pacing:
+        r = pacing(args.pacing, args.duration)
+        if args.json:
+            print(json.dumps(r))
+        else:
+            print(f"paced at {r['speedup']:g}x for {args.duration:g} simulated s: achieved {r['achieved']:.3f}x "
+                  f"({r['error_pct']:+.2f} %)")
+        return 0
     r = fly(args.duration, args.physics_multiple)
     if args.json:
         print(json.dumps({"rtf": r["rtf"], "steps_per_s": r["steps_per_s"]}))
