@@ -9,7 +9,7 @@ import sys
 from autopilot.params import ParameterError
 from sitl.airframe import AirframeError
 from sitl.emulator import DEFAULT_HOME, Emulator, EmulatorConfig
-from sitl.network import EndpointError, parse_endpoint
+from sitl.network import EndpointError, parse_endpoint, parse_tcp_endpoint
 
 
 def _home(text: str) -> tuple[float, float, float, float]:
@@ -55,6 +55,9 @@ def build_parser() -> argparse.ArgumentParser:
                          "udp:127.0.0.1:14540, shifted by the instance)")
     ap.add_argument("--in", dest="ins", action="append", default=[], metavar="udp:HOST:PORT",
                     help="listen here and answer whoever sends (repeatable)")
+    ap.add_argument("--serve", action="append", default=None, metavar="tcp:HOST:PORT",
+                    help="TCP server for any number of clients (repeatable; default tcp:127.0.0.1:5760, "
+                         "shifted by the instance; --serve none disables it)")
     ap.add_argument("--workdir", default=".", help="folder of the saved parameters (eeprom-N.parm)")
     ap.add_argument("--wipe", action="store_true", help="forget saved parameters and start from defaults")
     return ap
@@ -70,8 +73,12 @@ def main(argv=None) -> int:
     try:
         outs = None if args.out is None else [parse_endpoint(o, "--out") for o in args.out]
         ins = [parse_endpoint(i, "--in") for i in args.ins]
+        if args.serve is None:
+            serves = None
+        else:
+            serves = [parse_tcp_endpoint(s, "--serve") for s in args.serve if s != "none"]
         config = EmulatorConfig(airframe=args.airframe, params_file=args.params, home=args.home, sysid=args.sysid,
-                                instance=args.instance, outs=outs, ins=ins, speedup=args.speedup,
+                                instance=args.instance, outs=outs, ins=ins, serves=serves, speedup=args.speedup,
                                 workdir=args.workdir, wipe=args.wipe)
         emu = Emulator(config, log=lambda text: print(text, flush=True))
     except (AirframeError, ParameterError, EndpointError, OSError, ValueError) as exc:

@@ -20,12 +20,13 @@ from sitl.airframe import Airframe, load_airframe
 from sitl.clock import Pacer
 from sitl.dynamics import State
 from sitl.harness import Harness, firmware_params_for
-from sitl.network import UdpIn, UdpOut
+from sitl.network import TcpServer, UdpIn, UdpOut
 from sitl.paramfile import apply_param_file
 from sitl.storage import FileStorage
 
 DEFAULT_HOME = (-35.363261, 149.165230, 584.0, 353.0)
 DEFAULT_OUTS = (("127.0.0.1", 14550), ("127.0.0.1", 14540))
+DEFAULT_SERVE = ("127.0.0.1", 5760)
 
 
 @dataclass
@@ -37,6 +38,7 @@ class EmulatorConfig:
     instance: int = 0
     outs: list[tuple[str, int]] | None = None                # None: the defaults, shifted by the instance
     ins: list[tuple[str, int]] = field(default_factory=list)
+    serves: list[tuple[str, int]] | None = None              # None: 127.0.0.1:5760 shifted by the instance
     speedup: float | None = 1.0                               # None: as fast as possible
     workdir: str = "."
     wipe: bool = False
@@ -45,6 +47,11 @@ class EmulatorConfig:
         if self.outs is not None:
             return list(self.outs)
         return [(h, p + 10 * self.instance) for h, p in DEFAULT_OUTS]
+
+    def serve_endpoints(self) -> list[tuple[str, int]]:
+        if self.serves is not None:
+            return list(self.serves)
+        return [(DEFAULT_SERVE[0], DEFAULT_SERVE[1] + 10 * self.instance)]
 
     def system_id(self) -> int:
         return self.sysid if self.sysid is not None else self.instance + 1
@@ -62,9 +69,12 @@ class Emulator:
         if config.wipe:
             self.storage.wipe()
         self._check_params()                    # fail early, before any socket is opened
-        self.endpoints = [UdpOut(h, p) for h, p in config.out_endpoints()]
+        self.endpoints = []
+        self.servers: list[TcpServer] = []
         try:
+            self.endpoints += [UdpOut(h, p) for h, p in config.out_endpoints()]
             self.endpoints += [UdpIn(h, p) for h, p in config.ins]
+            self.servers += [TcpServer(h, p) for h, p in config.serve_endpoints()]
         except Exception:
             self.close()
             raise
@@ -95,6 +105,9 @@ class Emulator:
             fw.sysid = self.config.sysid
         for ep in self.endpoints:
             fw.gcs.add_link(ep.link)
+        for server in self.servers:
+            for link in server.links():
+                fw.gcs.add_link(link)
         for text in self.storage.warnings + fw.boot_messages:
             self.log(f"warning: {text}")
         self.storage.warnings.clear()
@@ -106,16 +119,24 @@ class Emulator:
         return self.harness.firmware
 
     def describe_endpoints(self) -> list[str]:
-        return [ep.describe() for ep in self.endpoints]
+        return [ep.describe() for ep in self.endpoints] + [s.describe() for s in self.servers]
 
     def step(self) -> None:
         """One firmware period: receive, simulate, send."""
+        fw = self.harness.firmware
+        for server in self.servers:
+            for client in server.accept():
+                fw.gcs.add_link(client.link)
+            server.poll()
         for ep in self.endpoints:
             ep.poll()
         self.harness.step()
         for ep in self.endpoints:
             ep.flush()
-        fw = self.harness.firmware
+        for server in self.servers:
+            server.flush()
+            for client in server.reap():
+                fw.gcs.remove_link(client.link)
         if not self.ready_announced and fw.prearm_failure() is None:
             self.ready_announced = True
             self.log(f"vehicle {fw.sysid} ready to arm (simulated time {fw.time_us / 1e6:.2f} s)")
@@ -123,6 +144,9 @@ class Emulator:
             self.log("reboot requested: restarting the vehicle on the ground with its saved parameters")
             for ep in self.endpoints:
                 ep.link.read()       # drop what arrived for the old firmware
+            for server in self.servers:
+                for link in server.links():
+                    link.read()
             self.harness = self._boot()
             self.ready_announced = False
             self.pacer.start(self.harness.time_us)      # simulated time starts again at boot
@@ -141,5 +165,5 @@ class Emulator:
         self.stop_requested = True
 
     def close(self) -> None:
-        for ep in getattr(self, "endpoints", []):
+        for ep in getattr(self, "endpoints", []) + getattr(self, "servers", []):
             ep.close()

@@ -147,3 +147,130 @@ class UdpIn(_Endpoint):
         for addr in [a for a, t in self.peers.items() if now - t > PEER_TIMEOUT_S]:
             del self.peers[addr]
         return tuple(self.peers)
+
+
+class TcpClient:
+    """One accepted TCP connection: a byte-stream link of its own (its own MAVLink channel)."""
+
+    def __init__(self, sock: socket.socket, addr):
+        self.sock = sock
+        self.addr = addr
+        self.sock.setblocking(False)
+        self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        self.link = Link(f"tcp:{addr[0]}:{addr[1]}", datagram=False)
+        self.link.bulk_budget = BULK_BURST
+        self._pending = b""
+        self.closed = False
+
+    def poll(self, tokens: int) -> None:
+        self.link.bulk_budget = tokens
+        while not self.closed:
+            try:
+                data = self.sock.recv(65536)
+            except BlockingIOError:
+                return
+            except OSError:
+                self.close()
+                return
+            if not data:
+                self.close()
+                return
+            self.link.deliver(data)
+
+    def flush(self) -> None:
+        out = self.link.drain()
+        if self.closed:
+            return
+        self._pending += b"".join(out)
+        while self._pending:
+            try:
+                sent = self.sock.send(self._pending)
+            except BlockingIOError:
+                break
+            except OSError:
+                self.close()
+                return
+            self._pending = self._pending[sent:]
+        if len(self._pending) > 4 * 1024 * 1024:      # a client that stopped reading: drop the oldest bytes
+            self._pending = b""
+
+    def close(self) -> None:
+        if not self.closed:
+            self.closed = True
+            try:
+                self.sock.close()
+            except OSError:
+                pass
+
+
+class TcpServer:
+    """``--serve tcp:HOST:PORT``: accepts any number of clients, each its own channel (like ArduPilot's 5760)."""
+
+    kind = "serve"
+
+    def __init__(self, host: str, port: int):
+        self.host, self.port = host, port
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            self.sock.bind((host, port))
+            self.sock.listen(8)
+        except OSError as exc:
+            self.sock.close()
+            raise EndpointError(f"--serve tcp:{host}:{port}: {exc.strerror or exc}") from None
+        self.sock.setblocking(False)
+        self.clients: list[TcpClient] = []
+        self._bulk_tokens = float(BULK_BURST)
+        self._bulk_time = time.monotonic()
+
+    def describe(self) -> str:
+        return f"serve tcp:{self.host}:{self.port}"
+
+    def accept(self) -> list[TcpClient]:
+        """New connections since the last call."""
+        new = []
+        while True:
+            try:
+                sock, addr = self.sock.accept()
+            except (BlockingIOError, InterruptedError):
+                break
+            except OSError:
+                break
+            client = TcpClient(sock, addr)
+            self.clients.append(client)
+            new.append(client)
+        return new
+
+    def poll(self) -> None:
+        now = time.monotonic()
+        self._bulk_tokens = min(BULK_BURST, self._bulk_tokens + (now - self._bulk_time) * BULK_RATE)
+        self._bulk_time = now
+        for c in self.clients:
+            c.poll(int(self._bulk_tokens))
+
+    def flush(self) -> None:
+        for c in self.clients:
+            before = c.link.bulk_budget
+            c.flush()
+            if before is not None and c.link.bulk_budget is not None:
+                self._bulk_tokens = max(0.0, self._bulk_tokens - (before - c.link.bulk_budget))
+
+    def reap(self) -> list[TcpClient]:
+        """Connections that have closed (removed from the server)."""
+        gone = [c for c in self.clients if c.closed]
+        self.clients = [c for c in self.clients if not c.closed]
+        return gone
+
+    def links(self) -> list[Link]:
+        return [c.link for c in self.clients]
+
+    def close(self) -> None:
+        for c in self.clients:
+            c.close()
+        self.sock.close()
+
+
+def parse_tcp_endpoint(text: str, option: str) -> tuple[str, int]:
+    if not text.startswith("tcp:"):
+        raise EndpointError(f"{option} {text!r}: expected tcp:HOST:PORT")
+    return parse_endpoint("udp:" + text[4:], option)

@@ -27,13 +27,23 @@ def free_udp_port() -> int:
     return port
 
 
+def free_tcp_port() -> int:
+    s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
 class Emu:
     def __init__(self, tmp_path, *extra, out_port=None, speedup=SPEEDUP):
         self.port = out_port or free_udp_port()
         self.in_port = free_udp_port()
+        self.tcp_port = free_tcp_port()
         self.workdir = tmp_path
         self.args = [sys.executable, "-m", "sitl", "--speedup", str(speedup), "--workdir", str(tmp_path),
-                     "--out", f"udp:127.0.0.1:{self.port}", "--in", f"udp:127.0.0.1:{self.in_port}", *extra]
+                     "--out", f"udp:127.0.0.1:{self.port}", "--in", f"udp:127.0.0.1:{self.in_port}",
+                     "--serve", f"tcp:127.0.0.1:{self.tcp_port}", *extra]
         self.proc = subprocess.Popen(self.args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                      start_new_session=True)
 
@@ -231,7 +241,7 @@ def test_instance_shifts_ports_and_system_id(tmp_path):
     cfg = EmulatorConfig(instance=2)
     assert cfg.out_endpoints() == [("127.0.0.1", 14570), ("127.0.0.1", 14560)]
     assert cfg.system_id() == 3
-    e = Emu(tmp_path, "--instance", "4")
+    e = Emu(tmp_path, "--instance", "4")               # --serve given: 5800 is not needed
     m = connect(e.port)
     assert m.target_system == 5
     assert e.stop()[0] == 0
@@ -267,3 +277,20 @@ def test_the_readme_quickstart_script_flies(emu):
     readme = open(os.path.join(root, "README.md")).read()
     script = open(os.path.join(root, "examples", "quickstart.py")).read()
     assert script.split('"""', 2)[2].strip() in readme          # the README shows exactly this script
+
+
+def test_tcp_server_serves_several_clients_and_udp_at_once(emu):
+    udp = connect(emu.port)
+    tcp = [mavutil.mavlink_connection(f"tcp:127.0.0.1:{emu.tcp_port}", source_system=250 + i) for i in range(2)]
+    for m in tcp:
+        assert m.wait_heartbeat(timeout=WALL_TIMEOUT) is not None
+    command(tcp[0], mavutil.mavlink.MAV_CMD_DO_SET_MODE, 1, 4)
+    tcp[1].arducopter_arm()
+    wait_for(tcp[1], "COMMAND_ACK", lambda a: a.command == mavutil.mavlink.MAV_CMD_COMPONENT_ARM_DISARM)
+    wait_for(udp, "HEARTBEAT", lambda h: h.base_mode & mavutil.mavlink.MAV_MODE_FLAG_SAFETY_ARMED)
+    for m in tcp:
+        wait_for(m, "ATTITUDE")
+    tcp[0].close()                                 # one client leaves; the others carry on
+    wait_for(tcp[1], "SYS_STATUS")
+    wait_for(udp, "SYS_STATUS")
+    assert emu.proc.poll() is None

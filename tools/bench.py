@@ -67,7 +67,7 @@ def pacing(speedup: float, duration: float) -> dict:
 
     from sitl.emulator import Emulator, EmulatorConfig
     with tempfile.TemporaryDirectory() as workdir:
-        emu = Emulator(EmulatorConfig(outs=[], speedup=speedup, workdir=workdir), log=lambda text: None)
+        emu = Emulator(EmulatorConfig(outs=[], serves=[], speedup=speedup, workdir=workdir), log=lambda text: None)
         t0 = time.perf_counter()
         emu.run(duration)
         wall = time.perf_counter() - t0

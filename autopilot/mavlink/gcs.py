@@ -47,6 +47,10 @@ class GCS:
         self.channels.append(ch)
         return ch
 
+    def remove_link(self, link: Link) -> None:
+        """Forget the channel of a link that has gone (a closed TCP connection)."""
+        self.channels = [ch for ch in self.channels if ch.link is not link]
+
     # --- output helpers used by the firmware --------------------------------------
     def statustext(self, severity: int, text: str) -> None:
         self._texts.append((severity, text))
