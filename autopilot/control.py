@@ -24,11 +24,12 @@ class Targets:
     and ``accel_ne`` as feed-forward; ``"vel"`` -- fly ``vel_ned[:2]`` plus
     ``accel_ne``; ``"angle"`` -- fly ``roll``/``pitch`` [rad] directly.
     Vertical (``z``): ``"pos"`` -- hold ``pos_ned[2]`` with ``vel_ned[2]`` as
-    feed-forward; ``"vel"`` -- climb at ``vel_ned[2]`` (NED, down positive).
+    feed-forward; ``"vel"`` -- climb at ``vel_ned[2]`` (NED, down positive);
+    ``"thrust"`` -- the pilot's ``thrust`` [N] (tilt-compensated), no altitude control.
     Heading: ``yaw`` [rad] with ``yaw_rate`` [rad/s] as feed-forward.
     """
 
-    __slots__ = ("xy", "z", "pos_ned", "vel_ned", "accel_ne", "roll", "pitch", "yaw", "yaw_rate")
+    __slots__ = ("xy", "z", "pos_ned", "vel_ned", "accel_ne", "roll", "pitch", "yaw", "yaw_rate", "thrust")
 
     def __init__(self) -> None:
         self.xy = "pos"
@@ -40,6 +41,7 @@ class Targets:
         self.pitch = 0.0
         self.yaw = 0.0
         self.yaw_rate = 0.0
+        self.thrust = 0.0
 
     def hold(self, pos_ned, yaw: float) -> None:
         """Hold a position and heading, at rest."""
@@ -104,6 +106,9 @@ class Cascade:
 
     def altitude(self, dt: float) -> None:
         t = self.targets
+        if t.z == "thrust":
+            self.vertical.reset(self.est.az)
+            return
         z = t.pos_ned[2] if t.z == "pos" else None
         self.vertical.update(self.est, z, t.vel_ned[2], dt, self.out.limit_thrust)
 
@@ -118,7 +123,10 @@ class Cascade:
         ap, aq, ar = self.attitude.update_rate(est, dt, out.limit_rp, out.limit_yaw or out.limit_rp)
         ixx, iyy, izz = self.inertia
         tilt = max(self.cos_tilt_min, est.cos_roll * est.cos_pitch)
-        u1 = max(0.0, self.mass * (GRAVITY - self.vertical.accel_cmd) / tilt)
+        if self.targets.z == "thrust":
+            u1 = max(0.0, self.targets.thrust / tilt)
+        else:
+            u1 = max(0.0, self.mass * (GRAVITY - self.vertical.accel_cmd) / tilt)
         arm = self.arm_length
         self.u = (u1, ixx * ap / arm, iyy * aq / arm, izz * ar)
         self.out = self.mixer.mix(*self.u)

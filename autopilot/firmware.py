@@ -23,7 +23,11 @@ from autopilot.geo import Location, ned_to_global
 from autopilot.hal import ActuatorCommands, MemoryStorage, SensorReadings, Storage
 from autopilot.mavlink.gcs import GCS
 from autopilot.mixer import MixerOutput
+from autopilot.auto import Auto
+from autopilot.mission import MissionStore
 from autopilot.modes import ARDUCOPTER_MODES, Guided, make_modes
+from autopilot.modes_manual import make_stick_modes
+from autopilot.rc import RCInput
 from autopilot.params import ParameterError, ParameterRegistry
 from autopilot.scheduler import Scheduler, Task
 
@@ -53,9 +57,11 @@ LAND_DETECT_S = 1.0        # ArduCopter's LAND_DETECTOR_TRIGGER_SEC
 
 class Firmware:
     def __init__(self, params: ParameterRegistry | None = None, origin: Location = DEFAULT_HOME,
-                 storage: Storage | None = None, loop_rate_hz: int = LOOP_RATE_HZ, unix_epoch_us: int = 0):
+                 storage: Storage | None = None, loop_rate_hz: int = LOOP_RATE_HZ, unix_epoch_us: int = 0,
+                 mission_storage=None):
         """``origin``: EKF origin and initial home (local NED (0, 0, 0)); ``storage``: where saved
-        parameters live (the eeprom); ``unix_epoch_us``: the real-time clock at boot, for SYSTEM_TIME."""
+        parameters live (the eeprom); ``mission_storage``: where missions live (default: ``storage``
+        if it keeps missions too); ``unix_epoch_us``: the real-time clock at boot, for SYSTEM_TIME."""
         self.params = params if params is not None else ParameterRegistry.from_defaults()
         self.storage = storage if storage is not None else MemoryStorage()
         self.boot_messages: list[str] = []
@@ -68,8 +74,16 @@ class Firmware:
         self.est = Estimator()
         self.cascade = Cascade(self.est)
         self.targets = self.cascade.targets
+        self.rc = RCInput()
+        if mission_storage is None and hasattr(self.storage, "load_missions"):
+            mission_storage = self.storage
+        self.missions = MissionStore(mission_storage)
+        self.boot_messages.extend(self.missions.warnings)
         self.modes = make_modes()
+        for mode in (Auto(), *make_stick_modes()):
+            self.modes[mode.number] = mode
         self.guided: Guided = self.modes[4]
+        self._rc_failsafe = False
         self.mode = self.guided
         self.armed = False
         self.land_complete = True
@@ -157,8 +171,11 @@ class Firmware:
             return "PreArm: EKF still initialising"
         if self.params["ARMING_CHECK"] == 0:
             return None
-        if not self.mode.allows_arming:
+        if not self.mode.arming_allowed(self):
             return f"Arm: Mode {self.mode.name} not armable"
+        throttle_check = getattr(self.mode, "throttle_check", None)
+        if throttle_check is not None and throttle_check(self):
+            return throttle_check(self)
         lean = math.radians(self.params["ANGLE_MAX"] * 0.01)
         if abs(self.est.roll) > lean or abs(self.est.pitch) > lean:
             return "PreArm: Leaning"
@@ -294,6 +311,7 @@ class Firmware:
         self.gcs.send()
 
     def _task_mode(self, dt: float) -> None:
+        self.rc.update(self.time_us)
         if self.est.valid:
             self.mode.run(self, dt)
 
@@ -343,8 +361,35 @@ class Firmware:
         else:
             self._land_timer = 0.0
 
+    def _check_rc_failsafe(self) -> None:
+        """ArduCopter's radio failsafe: RC seen, then lost (overrides expired) or throttle below FS_THR_VALUE."""
+        p = self.params
+        action = int(p["FS_THR_ENABLE"])
+        if not action or not self.rc.ever_seen:
+            self._rc_failsafe = False
+            return
+        throttle = self.rc.channel_pwm(p, int(p["RCMAP_THROTTLE"]))
+        lost = not self.rc.present() or (self.rc.throttle_present(p) and throttle < p["FS_THR_VALUE"])
+        if lost and not self._rc_failsafe:
+            self._rc_failsafe = True
+            self.statustext(SEV_CRITICAL, "Radio failsafe")
+            if not self.armed:
+                return
+            if self.land_complete:
+                self.disarm("radio failsafe")
+            elif action == 2 and self.mode.number == 3:
+                pass                                            # continue the mission
+            elif action in (3, 5, 7):
+                self.set_mode(9)
+            elif not self.set_mode(6)[0]:
+                self.set_mode(9)
+        elif not lost and self._rc_failsafe:
+            self._rc_failsafe = False
+            self.statustext(SEV_INFO, "Radio failsafe cleared")
+
     def _task_vehicle(self, dt: float) -> None:
         self.battery.update(self.params, self.cascade.out.rotor_speed, dt)
+        self._check_rc_failsafe()
         delay = self.params["DISARM_DELAY"]
         if self.armed and self.land_complete and delay > 0:
             self._disarm_timer += dt

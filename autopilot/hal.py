@@ -99,14 +99,29 @@ class Storage(Protocol):
     def save(self, values: dict[str, float]) -> None: ...
 
 
+class MissionStorage(Protocol):
+    """Where stored missions, fences and rally points live between boots."""
+
+    def load_missions(self) -> dict[str, list[dict]]: ...
+
+    def save_missions(self, missions: dict[str, list[dict]]) -> None: ...
+
+
 class MemoryStorage:
     """Storage that lives as long as the object (the default: nothing survives the process)."""
 
     def __init__(self, values: dict[str, float] | None = None):
         self.values = dict(values or {})
+        self.missions: dict[str, list[dict]] = {}
 
     def load(self) -> dict[str, float]:
         return dict(self.values)
 
     def save(self, values: dict[str, float]) -> None:
         self.values = dict(values)
+
+    def load_missions(self) -> dict[str, list[dict]]:
+        return {k: list(v) for k, v in self.missions.items()}
+
+    def save_missions(self, missions: dict[str, list[dict]]) -> None:
+        self.missions = {k: list(v) for k, v in missions.items()}

@@ -27,6 +27,9 @@ class Mode:
         """Prepare the mode; return None on success or the reason it cannot be entered."""
         return None
 
+    def arming_allowed(self, fw) -> bool:
+        return self.allows_arming
+
     def exit(self, fw) -> None:
         pass
 
@@ -73,7 +76,51 @@ class _Stopper:
             t.yaw, t.yaw_rate = self.yaw, 0.0
 
 
-class Guided(Mode):
+class YawControl:
+    """Heading for the autonomous modes: hold, a fixed target (at a rate), a rate, or face the travel."""
+
+    yaw_mode = "hold"          # hold | fixed | rate | face
+    yaw_target = 0.0
+    yaw_rate = 0.0
+
+    def set_yaw(self, fw, yaw: float, rate: float = 0.0) -> None:
+        """CONDITION_YAW: turn to ``yaw`` [rad] (at ``rate`` [rad/s] if > 0)."""
+        self.yaw_mode, self.yaw_target, self.yaw_rate = "fixed", wrap_pi(yaw), abs(rate)
+
+    def _set_yaw(self, fw, yaw, yaw_rate, start, end) -> None:
+        if yaw is not None:
+            self.yaw_mode, self.yaw_target, self.yaw_rate = "fixed", wrap_pi(yaw), 0.0
+        elif yaw_rate is not None:
+            self.yaw_mode, self.yaw_target, self.yaw_rate = "rate", fw.est.yaw, yaw_rate
+        elif start is not None and fw.params["WP_YAW_BEHAVIOR"] in (1, 2):
+            self.yaw_mode, self.yaw_target = "fixed", _face(fw, start, end, fw.targets.yaw)
+            self.yaw_rate = 0.0
+        elif fw.params["WP_YAW_BEHAVIOR"] == 3 and start is not None:
+            self.yaw_mode = "face"
+        elif self.yaw_mode in ("rate", "face"):
+            self.yaw_mode, self.yaw_target = "hold", fw.est.yaw
+
+    def _run_yaw(self, fw, dt: float) -> None:
+        t = fw.targets
+        if self.yaw_mode == "fixed":
+            if self.yaw_rate > 0.0:
+                err = wrap_pi(self.yaw_target - t.yaw)
+                step = self.yaw_rate * dt
+                t.yaw = wrap_pi(t.yaw + max(-step, min(step, err)))
+            else:
+                t.yaw = self.yaw_target
+            t.yaw_rate = 0.0
+        elif self.yaw_mode == "rate":
+            t.yaw = wrap_pi(t.yaw + self.yaw_rate * dt)
+            t.yaw_rate = self.yaw_rate
+        elif self.yaw_mode == "face":
+            vn, ve = t.vel_ned[0], t.vel_ned[1]
+            if math.hypot(vn, ve) > 1.0:
+                t.yaw = math.atan2(ve, vn)
+            t.yaw_rate = 0.0
+
+
+class Guided(YawControl, Mode):
     """GUIDED (4): targets from the ground station (position, velocity, acceleration, attitude)."""
 
     number, name, allows_arming, autonomous = 4, "GUIDED", True, True
@@ -171,29 +218,12 @@ class Guided(Mode):
         self.path = None
         self.last_update_us = fw.time_us
 
-    def set_yaw(self, fw, yaw: float, rate: float = 0.0) -> None:
-        """CONDITION_YAW: turn to ``yaw`` [rad] (at ``rate`` [rad/s] if > 0)."""
-        self.yaw_mode, self.yaw_target, self.yaw_rate = "fixed", wrap_pi(yaw), abs(rate)
-
     def _speed_towards(self, fw, start, end) -> float:
         d = [e - s for s, e in zip(start, end)]
         n = math.sqrt(sum(v * v for v in d))
         if n < 1e-6:
             return 0.0
         return max(0.0, (fw.est.vx * d[0] + fw.est.vy * d[1] + fw.est.vz * d[2]) / n)
-
-    def _set_yaw(self, fw, yaw, yaw_rate, start, end) -> None:
-        if yaw is not None:
-            self.yaw_mode, self.yaw_target, self.yaw_rate = "fixed", wrap_pi(yaw), 0.0
-        elif yaw_rate is not None:
-            self.yaw_mode, self.yaw_target, self.yaw_rate = "rate", fw.est.yaw, yaw_rate
-        elif start is not None and fw.params["WP_YAW_BEHAVIOR"] in (1, 2):
-            self.yaw_mode, self.yaw_target = "fixed", _face(fw, start, end, fw.targets.yaw)
-            self.yaw_rate = 0.0
-        elif fw.params["WP_YAW_BEHAVIOR"] == 3 and start is not None:
-            self.yaw_mode = "face"
-        elif self.yaw_mode in ("rate", "face"):
-            self.yaw_mode, self.yaw_target = "hold", fw.est.yaw
 
     # --- the 100 Hz loop ------------------------------------------------------------
     def run(self, fw, dt: float) -> None:
@@ -248,25 +278,6 @@ class Guided(Mode):
         else:  # hold
             t.hold(self.target_pos, t.yaw)
         self._run_yaw(fw, dt)
-
-    def _run_yaw(self, fw, dt: float) -> None:
-        t = fw.targets
-        if self.yaw_mode == "fixed":
-            if self.yaw_rate > 0.0:
-                err = wrap_pi(self.yaw_target - t.yaw)
-                step = self.yaw_rate * dt
-                t.yaw = wrap_pi(t.yaw + max(-step, min(step, err)))
-            else:
-                t.yaw = self.yaw_target
-            t.yaw_rate = 0.0
-        elif self.yaw_mode == "rate":
-            t.yaw = wrap_pi(t.yaw + self.yaw_rate * dt)
-            t.yaw_rate = self.yaw_rate
-        elif self.yaw_mode == "face":
-            vn, ve = t.vel_ned[0], t.vel_ned[1]
-            if math.hypot(vn, ve) > 1.0:
-                t.yaw = math.atan2(ve, vn)
-            t.yaw_rate = 0.0
 
     def landed_state(self, fw) -> int:
         if fw.armed and self.sub == "takeoff":

@@ -34,7 +34,7 @@ def sqrt_controller(error: float, p: float, accel_max: float) -> float:
     return math.copysign(out, error)
 
 
-def _component_limit(unit, horizontal: float, up: float, down: float) -> float:
+def component_limit(unit, horizontal: float, up: float, down: float) -> float:
     horiz = math.hypot(unit[0], unit[1])
     limits = []
     if horiz > 1e-9:
@@ -47,12 +47,14 @@ def _component_limit(unit, horizontal: float, up: float, down: float) -> float:
 
 
 class StraightLinePath:
-    __slots__ = ("start", "end", "unit", "length", "speed_max", "accel_max", "s", "v", "a", "accel", "p")
+    __slots__ = ("start", "end", "unit", "length", "speed_max", "accel_max", "s", "v", "a", "accel", "p",
+                 "end_speed")
 
     def __init__(self, start, end, speed_xy: float, speed_up: float, speed_dn: float, accel_xy: float,
-                 accel_z: float, initial_speed: float = 0.0, p: float = 2.0):
+                 accel_z: float, initial_speed: float = 0.0, p: float = 2.0, end_speed: float = 0.0):
         """``start``/``end`` NED [m]; speeds [m/s] and accelerations [m/s^2] > 0; ``p`` [1/s] is the
-        square-root controller's gain (the time constant of the final approach is 1/p)."""
+        square-root controller's gain (the time constant of the final approach is 1/p); ``end_speed``
+        [m/s] is the speed to pass the end at (waypoints flown through), 0 to stop there."""
         d = (end[0] - start[0], end[1] - start[1], end[2] - start[2])
         length = math.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
         self.start = tuple(start)
@@ -64,8 +66,9 @@ class StraightLinePath:
             self.speed_max = self.accel_max = 0.0
         else:
             self.unit = (d[0] / length, d[1] / length, d[2] / length)
-            self.speed_max = _component_limit(self.unit, speed_xy, speed_up, speed_dn)
-            self.accel_max = _component_limit(self.unit, accel_xy, accel_z, accel_z)
+            self.speed_max = component_limit(self.unit, speed_xy, speed_up, speed_dn)
+            self.accel_max = component_limit(self.unit, accel_xy, accel_z, accel_z)
+        self.end_speed = min(max(0.0, end_speed), self.speed_max)
         self.s = 0.0                       # distance travelled along the line [m]
         self.v = max(0.0, min(initial_speed, self.speed_max))   # speed along the line [m/s]
         self.a = 0.0                       # acceleration along the line [m/s^2]
@@ -78,13 +81,17 @@ class StraightLinePath:
     def advance(self, dt: float) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """Move the reference by ``dt``; return (position NED, velocity NED)."""
         remaining = self.length - self.s
-        if remaining <= ARRIVED_M and self.v <= ARRIVED_MPS:
-            self.s, self.v, self.a = self.length, 0.0, 0.0
+        if remaining <= ARRIVED_M and (self.v <= ARRIVED_MPS or self.end_speed > 0.0):
+            self.s, self.v, self.a = self.length, self.end_speed, 0.0
             self.accel = (0.0, 0.0, 0.0)
-            return self.end, (0.0, 0.0, 0.0)
+            u = self.unit
+            return self.end, (u[0] * self.v, u[1] * self.v, u[2] * self.v)
         a_max = self.accel_max
         v_old = self.v
-        v_wanted = min(self.speed_max, sqrt_controller(remaining, self.p, a_max))
+        if self.end_speed > 0.0:
+            v_wanted = min(self.speed_max, math.sqrt(self.end_speed ** 2 + 2.0 * a_max * remaining))
+        else:
+            v_wanted = min(self.speed_max, sqrt_controller(remaining, self.p, a_max))
         if v_old < v_wanted:
             v = min(v_wanted, v_old + a_max * dt)
         else:

@@ -107,6 +107,7 @@ class VerticalController:
         self.vel.reset()
         self.acc.reset()
         self.accel_meas = accel_meas
+        self.accel_cmd = 0.0
 
     def update(self, est: Estimator, z_target: float | None, vz_ff: float, dt: float, limit_thrust: int) -> float:
         """``z_target`` None: climb-rate control on ``vz_ff`` (NED, down positive)."""

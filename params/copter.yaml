@@ -67,3 +67,44 @@ params:
   BATT_RESISTANCE:
     {type: REAL32, default: 0.02, min: 0.0, max: 1.0, unit: ohm,
      description: "battery internal resistance (voltage sag under load)"}
+  AUTO_OPTIONS:
+    {type: INT32, default: 0, min: 0, max: 3, unit: "",
+     description: "AUTO bitmask: 1 = allow arming in AUTO, 2 = start the mission without raising the throttle"}
+  WPNAV_RADIUS:
+    {type: REAL32, default: 200.0, min: 5.0, max: 1000.0, unit: cm,
+     description: "waypoint acceptance radius when the mission item gives none"}
+  RC_OVERRIDE_TIME:
+    {type: REAL32, default: 3.0, min: 0.1, max: 120.0, unit: s,
+     description: "an RC override not refreshed for this long is released"}
+  FS_THR_ENABLE:
+    {type: INT8, default: 1, min: 0, max: 7, unit: "",
+     description: "RC (throttle) failsafe once RC has been seen: 0 off, 1 RTL, 2 continue in AUTO else RTL, 3 LAND, 4 RTL, 5 LAND, 6 RTL, 7 BRAKE then LAND"}
+  FS_THR_VALUE:
+    {type: INT16, default: 975, min: 910, max: 1100, unit: PWM,
+     description: "throttle PWM below which the RC failsafe triggers"}
+  PILOT_SPEED_UP:
+    {type: REAL32, default: 250.0, min: 50.0, max: 500.0, unit: cm/s,
+     description: "ALT_HOLD, LOITER, POSHOLD: climb rate at full throttle"}
+  PILOT_SPEED_DN:
+    {type: REAL32, default: 0.0, min: 0.0, max: 500.0, unit: cm/s,
+     description: "ALT_HOLD, LOITER, POSHOLD: descent rate at zero throttle, 0 = PILOT_SPEED_UP"}
+  PILOT_Y_RATE:
+    {type: REAL32, default: 202.5, min: 1.0, max: 500.0, unit: deg/s,
+     description: "yaw rate at full yaw stick"}
+  THR_DZ:
+    {type: INT16, default: 100, min: 0, max: 300, unit: PWM,
+     description: "throttle dead zone around mid stick in ALT_HOLD, LOITER and POSHOLD"}
+  LOIT_SPEED:
+    {type: REAL32, default: 1250.0, min: 20.0, max: 3500.0, unit: cm/s,
+     description: "LOITER: horizontal speed at full stick"}
+  LOIT_ACC_MAX:
+    {type: REAL32, default: 500.0, min: 100.0, max: 981.0, unit: cm/s^2,
+     description: "LOITER: horizontal acceleration limit"}
+  RCMAP_ROLL:
+    {type: INT8, default: 1, min: 1, max: 8, unit: "", description: "RC channel of roll"}
+  RCMAP_PITCH:
+    {type: INT8, default: 2, min: 1, max: 8, unit: "", description: "RC channel of pitch"}
+  RCMAP_THROTTLE:
+    {type: INT8, default: 3, min: 1, max: 8, unit: "", description: "RC channel of throttle"}
+  RCMAP_YAW:
+    {type: INT8, default: 4, min: 1, max: 8, unit: "", description: "RC channel of yaw"}

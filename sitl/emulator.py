@@ -22,7 +22,7 @@ from sitl.dynamics import State
 from sitl.harness import Harness, firmware_params_for
 from sitl.network import TcpServer, UdpIn, UdpOut
 from sitl.paramfile import apply_param_file
-from sitl.storage import FileStorage
+from sitl.storage import FileStorage, MissionFile
 
 DEFAULT_HOME = (-35.363261, 149.165230, 584.0, 353.0)
 DEFAULT_OUTS = (("127.0.0.1", 14550), ("127.0.0.1", 14540))
@@ -66,8 +66,10 @@ class Emulator:
         self.origin = Location(lat, lon, alt)
         self.heading = math.radians(heading)
         self.storage = FileStorage(Path(config.workdir) / f"eeprom-{config.instance}.parm")
+        self.mission_file = MissionFile(Path(config.workdir) / f"mission-{config.instance}.json")
         if config.wipe:
             self.storage.wipe()
+            self.mission_file.wipe()
         self._check_params()                    # fail early, before any socket is opened
         self.endpoints = []
         self.servers: list[TcpServer] = []
@@ -98,6 +100,7 @@ class Emulator:
         params = self._registry()
         harness = Harness(self.airframe, params, configure_firmware=False,
                           initial_state=State(psi=self.heading), origin=self.origin, storage=self.storage,
+                          mission_storage=self.mission_file,
                           unix_epoch_us=int(time.time() * 1e6))
         fw = harness.firmware
         if self.config.sysid is not None and fw.sysid != self.config.sysid:

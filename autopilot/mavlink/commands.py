@@ -261,7 +261,34 @@ def cmd_preflight_reboot_shutdown(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
+def cmd_mission_start(ctx, cmd: Command, out: list) -> int:
+    fw = ctx.fw
+    from autopilot.mission import MISSION
+    count = fw.missions.count(MISSION)
+    if count <= 1:
+        return _refuse(ctx, "Mission start: no mission loaded", MAV_RESULT_DENIED)
+    first = int(cmd.p1) if math.isfinite(cmd.p1) and 0 < cmd.p1 < count else None
+    auto = fw.modes[3]
+    if fw.mode is not auto:
+        ok, _ = fw.set_mode(3)
+        if not ok:
+            return _state_result(ctx)
+    if not fw.armed:
+        return _refuse(ctx, "Mission start: arm first", MAV_RESULT_DENIED)
+    auto.start(fw, first)
+    return MAV_RESULT_ACCEPTED
+
+
+def cmd_do_set_mission_current(ctx, cmd: Command, out: list) -> int:
+    from autopilot.mavlink.missions import set_current
+    if not math.isfinite(cmd.p1) or not set_current(ctx.fw, int(cmd.p1)):
+        return _refuse(ctx, f"Set mission current: no item {cmd.p1:g}", MAV_RESULT_DENIED)
+    return MAV_RESULT_ACCEPTED
+
+
 COMMANDS = {
+    mavlink.MAV_CMD_MISSION_START: cmd_mission_start,
+    mavlink.MAV_CMD_DO_SET_MISSION_CURRENT: cmd_do_set_mission_current,
     mavlink.MAV_CMD_COMPONENT_ARM_DISARM: cmd_component_arm_disarm,
     mavlink.MAV_CMD_DO_SET_MODE: cmd_do_set_mode,
     mavlink.MAV_CMD_NAV_TAKEOFF: cmd_nav_takeoff,

@@ -11,8 +11,8 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from autopilot.hal import Link
-from autopilot.mavlink import (commands, ftp, heartbeat, parameters, setpoints, stream_requests, streams, telemetry,
-                               timesync)
+from autopilot.mavlink import (commands, ftp, heartbeat, missions, parameters, rc_input, setpoints, stream_requests,
+                               streams, telemetry, timesync)
 from autopilot.mavlink.channel import Channel
 from autopilot.mavlink.codec import COMPONENT_ID, mavlink
 from autopilot.mavlink.context import Context
@@ -22,7 +22,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
 #: message type -> handler, gathered from the microservice modules
 HANDLERS = {}
-for _module in (heartbeat, parameters, commands, setpoints, stream_requests, timesync, ftp):
+for _module in (heartbeat, parameters, commands, setpoints, stream_requests, timesync, ftp, missions, rc_input):
     HANDLERS.update(_module.HANDLERS)
 
 HEARTBEAT_INTERVAL_US = 1_000_000
@@ -37,6 +37,7 @@ class GCS:
         self._heartbeat_now = False
         self._texts: list[tuple[int, str]] = []
         self._text_id = 0
+        self.build_errors = 0
         self.executed_commands: dict = {}     # (sender, command) -> (time_us, result), for retries
         self.setpoint_texts: dict = {}        # reason -> time_us of its last STATUSTEXT
 
@@ -57,6 +58,13 @@ class GCS:
 
     def heartbeat_now(self) -> None:
         self._heartbeat_now = True
+
+    def mission_item_reached(self, seq: int) -> None:
+        self.broadcast(mavlink.MAVLink_mission_item_reached_message(seq))
+        self.mission_current_now()
+
+    def mission_current_now(self) -> None:
+        self.broadcast(telemetry.msg_MISSION_CURRENT(self.fw))
 
     def broadcast(self, msg) -> None:
         for ch in self.channels:
@@ -118,7 +126,14 @@ class GCS:
         for ch in self.channels:
             due = ch.streams.due(now)
             for msgid in due:
-                ch.send(builders[msgid](fw))
+                try:
+                    ch.send(builders[msgid](fw))
+                except Exception as exc:  # noqa: BLE001 - a faulty message must never stop the vehicle
+                    self.build_errors += 1
+                    if self.build_errors == 1:
+                        fw.statustext(3, f"telemetry message {msgid} failed: {type(exc).__name__}")
             if ch.param_queue:
                 parameters.send_queued(fw, ch, PARAMS_PER_TICK)
+            if getattr(ch, "mission_uploads", None):
+                missions.update(Context(fw, self, ch))
 

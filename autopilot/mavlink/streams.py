@@ -16,8 +16,9 @@ from autopilot.mavlink.codec import mavlink
 STREAM_GROUPS = {
     mavlink.MAV_DATA_STREAM_RAW_SENSORS: ("RAW_SENS", ("RAW_IMU", "SCALED_PRESSURE")),
     mavlink.MAV_DATA_STREAM_EXTENDED_STATUS: ("EXT_STAT", ("SYS_STATUS", "EXTENDED_SYS_STATE", "POWER_STATUS",
-                                                          "MEMINFO", "GPS_RAW_INT", "NAV_CONTROLLER_OUTPUT")),
-    mavlink.MAV_DATA_STREAM_RC_CHANNELS: ("RC_CHAN", ("SERVO_OUTPUT_RAW",)),
+                                                          "MEMINFO", "GPS_RAW_INT", "NAV_CONTROLLER_OUTPUT",
+                                                          "MISSION_CURRENT")),
+    mavlink.MAV_DATA_STREAM_RC_CHANNELS: ("RC_CHAN", ("SERVO_OUTPUT_RAW", "RC_CHANNELS", "RC_CHANNELS_RAW")),
     mavlink.MAV_DATA_STREAM_RAW_CONTROLLER: ("RAW_CTRL", ()),
     mavlink.MAV_DATA_STREAM_POSITION: ("POSITION", ("GLOBAL_POSITION_INT", "LOCAL_POSITION_NED",
                                                    "POSITION_TARGET_LOCAL_NED")),

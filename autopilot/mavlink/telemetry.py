@@ -24,7 +24,9 @@ SENSORS_ENABLED = SENSORS_PRESENT & ~S_GEOFENCE      # no fence yet: present and
 EKF_OK = 1 | 2 | 4 | 8 | 16 | 32 | 64 | 256 | 512
 
 #: AUTOPILOT_VERSION capability bits that are true of this firmware
-CAPABILITIES = (mavlink.MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT | mavlink.MAV_PROTOCOL_CAPABILITY_COMMAND_INT
+CAPABILITIES = (mavlink.MAV_PROTOCOL_CAPABILITY_MISSION_FLOAT | mavlink.MAV_PROTOCOL_CAPABILITY_MISSION_INT
+                | mavlink.MAV_PROTOCOL_CAPABILITY_MISSION_FENCE | mavlink.MAV_PROTOCOL_CAPABILITY_MISSION_RALLY
+                | mavlink.MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT | mavlink.MAV_PROTOCOL_CAPABILITY_COMMAND_INT
                 | mavlink.MAV_PROTOCOL_CAPABILITY_SET_ATTITUDE_TARGET
                 | mavlink.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_LOCAL_NED
                 | mavlink.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_GLOBAL_INT
@@ -233,6 +235,27 @@ def msg_POWER_STATUS(fw):
 
 def msg_MEMINFO(fw):
     return mavlink.MAVLink_meminfo_message(0, 65535, 0)
+
+
+def msg_MISSION_CURRENT(fw):
+    auto = fw.modes.get(3)
+    total = max(0, fw.missions.count(0) - 1)
+    if total == 0:
+        state = mavlink.MISSION_STATE_NO_MISSION
+    else:
+        state = auto.mission_state() if fw.mode is auto else mavlink.MISSION_STATE_NOT_STARTED
+    return mavlink.MAVLink_mission_current_message(fw.missions.current, total, state, int(fw.mode is auto))
+
+
+def msg_RC_CHANNELS(fw):
+    values = [fw.rc.channel_pwm(fw.params, ch) for ch in range(1, 19)]
+    rssi = 255 if not fw.rc.present(fw.params) else 254
+    return mavlink.MAVLink_rc_channels_message(_boot_ms(fw), 16, *values, rssi)
+
+
+def msg_RC_CHANNELS_RAW(fw):
+    values = [fw.rc.channel_pwm(fw.params, ch) for ch in range(1, 9)]
+    return mavlink.MAVLink_rc_channels_raw_message(_boot_ms(fw), 0, *values, 255 if not fw.rc.present(fw.params) else 254)
 
 
 def msg_AUTOPILOT_VERSION(fw):

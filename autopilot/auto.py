@@ -1,0 +1,352 @@
+"""AUTO (3): fly the stored flight plan, as ArduCopter's ModeAuto and AP_Mission do.
+
+Execution follows AP_Mission: one navigation command is active at a time;
+the DO and CONDITION commands that follow it run once it has started, a
+CONDITION command holding back the DO commands after it until it is
+satisfied (CONDITION_DELAY does not delay the flight, as in ArduPilot).
+DO_JUMP is resolved while looking for the next navigation command, with its
+repeat count.  MISSION_ITEM_REACHED is sent as each navigation command
+completes, and MISSION_CURRENT follows the active one.
+
+Landed and armed in AUTO, the mission starts on MISSION_START, with
+AUTO_OPTIONS bit 1, or once the pilot raises the throttle (ArduCopter's
+auto-armed rule); already flying, it starts at once.
+"""
+
+from __future__ import annotations
+
+import math
+
+from autopilot.attitude import wrap_pi
+from autopilot.geo import Location, global_to_ned
+from autopilot.mission import MISSION, MissionItem
+from autopilot.modes import LANDED_LANDING, LANDED_TAKEOFF, RTL, Mode, YawControl, _descend
+from autopilot.navigation import StraightLinePath, component_limit
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
+c = mavlink
+AUTO_OPTION_ALLOW_ARMING = 1
+AUTO_OPTION_TAKEOFF_WITHOUT_THROTTLE = 2
+
+
+class Auto(YawControl, Mode):
+    number, name, autonomous = 3, "AUTO", True
+
+    def __init__(self) -> None:
+        self.nav: MissionItem | None = None
+        self.stage = "idle"
+        self.path: StraightLinePath | None = None
+        self.started = False
+        self.complete = False
+        self.jumps: dict[int, int] = {}
+        self.pending: list[MissionItem] = []        # DO / CONDITION commands after the active nav command
+        self.condition: tuple | None = None
+        self.hold_until_us = 0
+        self.rtl: RTL | None = None
+        self.target = (0.0, 0.0, 0.0)
+
+    def arming_allowed(self, fw) -> bool:
+        return bool(fw.params["AUTO_OPTIONS"] & AUTO_OPTION_ALLOW_ARMING)
+
+    def items(self, fw) -> list[MissionItem]:
+        return fw.missions.items[MISSION]
+
+    def enter(self, fw) -> str | None:
+        if len(self.items(fw)) <= 1:
+            return "Mode AUTO: no mission loaded"
+        fw.reset_nav_speeds()
+        self.jumps = {}
+        self.complete = False
+        self.started = False
+        self.nav = None
+        self.stage = "idle"
+        self.path = None
+        self.rtl = None
+        self.pending, self.condition = [], None
+        self.yaw_mode, self.yaw_target, self.yaw_rate = "hold", fw.est.yaw, 0.0
+        fw.targets.hold((fw.est.x, fw.est.y, fw.est.z), fw.est.yaw)
+        self.target = (fw.est.x, fw.est.y, fw.est.z)
+        if fw.flying:
+            self.start(fw)
+        return None
+
+    def start(self, fw, first: int | None = None) -> None:
+        """Begin (or restart) at the current mission item."""
+        self.started = True
+        self.complete = False
+        seq = first if first is not None else max(1, fw.missions.current)
+        self._begin_nav_from(fw, seq)
+
+    # --- locating items ---------------------------------------------------------------
+    def _location(self, fw, item: MissionItem) -> tuple[float, float, float]:
+        """NED target of a positional item; latitude/longitude 0 means 'here', as in ArduPilot."""
+        here = (fw.est.x, fw.est.y, fw.est.z)
+        if item.frame == c.MAV_FRAME_LOCAL_NED:
+            return item.x * 1e-4, item.y * 1e-4, fw.home_ned[2] + item.z
+        if item.frame in (c.MAV_FRAME_GLOBAL_INT, c.MAV_FRAME_GLOBAL):
+            alt_amsl = item.z
+        else:
+            alt_amsl = fw.home.alt_amsl + item.z
+        if item.x == 0 and item.y == 0:
+            n, e = here[0], here[1]
+            d = global_to_ned(fw.origin, fw.origin.lat_deg, fw.origin.lon_deg, alt_amsl)[2]
+            return n, e, d
+        return global_to_ned(fw.origin, item.x * 1e-7, item.y * 1e-7, alt_amsl)
+
+    def _next_nav_seq(self, fw, seq: int) -> tuple[int | None, list[MissionItem]]:
+        """The next navigation command at or after ``seq`` (following DO_JUMPs) and the commands before it."""
+        items = self.items(fw)
+        between: list[MissionItem] = []
+        guard = 0
+        while 0 < seq < len(items) and guard < 10000:
+            guard += 1
+            item = items[seq]
+            if item.command == c.MAV_CMD_DO_JUMP:
+                repeats = int(item.param2)
+                done = self.jumps.get(seq, 0)
+                if repeats < 0 or done < repeats:
+                    self.jumps[seq] = done + 1
+                    seq = int(item.param1)
+                    continue
+                seq += 1
+                continue
+            if item.is_nav:
+                return seq, between
+            between.append(item)
+            seq += 1
+        return None, between
+
+    # --- running commands ----------------------------------------------------------------
+    def _begin_nav_from(self, fw, seq: int) -> None:
+        nav_seq, before = self._next_nav_seq(fw, seq)
+        for item in before:                     # DO commands found before the first nav command run now
+            self._do(fw, item)
+        if nav_seq is None:
+            self._finish(fw)
+            return
+        self.nav = self.items(fw)[nav_seq]
+        fw.missions.current = nav_seq
+        # the commands after this nav command, up to the next one, run once it has started
+        self.pending = []
+        seq = nav_seq + 1
+        items = self.items(fw)
+        while seq < len(items) and not items[seq].is_nav and items[seq].command != c.MAV_CMD_DO_JUMP:
+            self.pending.append(items[seq])
+            seq += 1
+        self.condition = None
+        self._start_nav(fw, self.nav)
+
+    def _start_nav(self, fw, item: MissionItem) -> None:
+        cmd = item.command
+        here = (fw.est.x, fw.est.y, fw.est.z)
+        start = fw.targets.pos_ned if self.path is not None and not fw.land_complete else here
+        if cmd == c.MAV_CMD_NAV_TAKEOFF:
+            alt = item.z if item.frame not in (c.MAV_FRAME_GLOBAL_INT, c.MAV_FRAME_GLOBAL) \
+                else item.z - fw.home.alt_amsl
+            goal_d = fw.home_ned[2] - alt
+            self.target = (here[0], here[1], min(goal_d, here[2]))
+            self.stage = "takeoff"
+            if fw.land_complete:
+                fw.land_complete = False
+                fw.statustext(6, f"AUTO: takeoff to {alt:.1f} m")
+            self.path = StraightLinePath(here, self.target, *fw.nav_speeds())
+            self.yaw_mode, self.yaw_target = "fixed", fw.est.yaw
+        elif cmd == c.MAV_CMD_NAV_RETURN_TO_LAUNCH:
+            self.stage = "rtl"
+            self.rtl = RTL()
+            self.rtl.enter(fw)
+        elif cmd == c.MAV_CMD_NAV_LAND:
+            if item.x == 0 and item.y == 0:
+                self.stage = "land"
+                self.land_xy = (here[0], here[1])
+                fw.statustext(6, "AUTO: landing")
+            else:
+                goal = self._location(fw, item)
+                self.target = (goal[0], goal[1], here[2])
+                self.stage = "to_land"
+                self.path = StraightLinePath(start, self.target, *fw.nav_speeds())
+                self._set_yaw(fw, None, None, start, self.target)
+        else:   # waypoint, spline waypoint, loiter time, loiter unlimited
+            self.target = self._location(fw, item)
+            self.stage = "fly"
+            speed = self._speed_along(fw, start, self.target)
+            self.path = StraightLinePath(start, self.target, *fw.nav_speeds(), initial_speed=speed,
+                                         end_speed=self._corner_speed(fw, item, start, self.target))
+            yaw = item.param4 if cmd in (c.MAV_CMD_NAV_WAYPOINT, c.MAV_CMD_NAV_SPLINE_WAYPOINT) else math.nan
+            if math.isfinite(yaw) and yaw != 0.0:
+                self.yaw_mode, self.yaw_target, self.yaw_rate = "fixed", wrap_pi(math.radians(yaw)), 0.0
+            else:
+                self._set_yaw(fw, None, None, start, self.target)
+        self.hold_until_us = 0
+
+    def _corner_speed(self, fw, item: MissionItem, start, end) -> float:
+        """Speed to pass a waypoint at: the cruise speed times the cosine of the turn onto the next leg,
+        when the next navigation command is a waypoint flown through (no hold); otherwise stop."""
+        if item.command not in (c.MAV_CMD_NAV_WAYPOINT, c.MAV_CMD_NAV_SPLINE_WAYPOINT) or item.param1 > 0:
+            return 0.0
+        saved = dict(self.jumps)
+        nxt, _ = self._next_nav_seq(fw, item.seq + 1)
+        self.jumps = saved                       # only looking ahead: do not count the jump
+        if nxt is None:
+            return 0.0
+        nxt_item = self.items(fw)[nxt]
+        if nxt_item.command not in (c.MAV_CMD_NAV_WAYPOINT, c.MAV_CMD_NAV_SPLINE_WAYPOINT):
+            return 0.0
+        after = self._location(fw, nxt_item)
+        a = [e - s for s, e in zip(start, end)]
+        b = [n - e for e, n in zip(end, after)]
+        na, nb = math.sqrt(sum(v * v for v in a)), math.sqrt(sum(v * v for v in b))
+        if na < 1e-6 or nb < 1e-6:
+            return 0.0
+        cos_turn = sum(x * y for x, y in zip(a, b)) / (na * nb)
+        return fw.nav_speeds()[0] * max(0.0, cos_turn) ** 2
+
+    def _speed_along(self, fw, start, end) -> float:
+        d = [e - s for s, e in zip(start, end)]
+        n = math.sqrt(sum(v * v for v in d))
+        if n < 1e-6:
+            return 0.0
+        return max(0.0, (fw.est.vx * d[0] + fw.est.vy * d[1] + fw.est.vz * d[2]) / n)
+
+    def _do(self, fw, item: MissionItem) -> None:
+        cmd = item.command
+        if cmd == c.MAV_CMD_DO_CHANGE_SPEED:
+            kind = {0: "xy", 1: "xy", 2: "up", 3: "dn"}.get(int(item.param1))
+            if kind and item.param2 > 0:
+                fw.set_nav_speed(kind, item.param2)
+                if self.path is not None and kind == "xy":
+                    xy, up, dn, _, _ = fw.nav_speeds()
+                    self.path.speed_max = component_limit(self.path.unit, xy, up, dn)
+        elif cmd == c.MAV_CMD_DO_SET_HOME:
+            if item.param1 == 1:
+                fw.set_home(fw.location())
+            else:
+                fw.set_home(Location(item.x * 1e-7, item.y * 1e-7, item.z))
+
+    def _start_condition(self, fw, item: MissionItem) -> None:
+        if item.command == c.MAV_CMD_CONDITION_DELAY:
+            self.condition = ("delay", fw.time_us + int(item.param1 * 1e6))
+        elif item.command == c.MAV_CMD_CONDITION_YAW:
+            angle, rate, direction, relative = item.param1, item.param2, item.param3, item.param4
+            yaw = fw.est.yaw + (-1 if direction < 0 else 1) * math.radians(angle) if relative else math.radians(angle)
+            self.yaw_mode, self.yaw_target, self.yaw_rate = "fixed", wrap_pi(yaw), math.radians(rate) if rate > 0 else 0
+            self.condition = ("yaw", wrap_pi(yaw))
+
+    def _run_commands(self, fw) -> None:
+        """DO / CONDITION commands after the active nav command, a condition gating those after it."""
+        while True:
+            if self.condition is not None:
+                kind, value = self.condition
+                if kind == "delay" and fw.time_us < value:
+                    return
+                if kind == "yaw" and abs(wrap_pi(value - fw.est.yaw)) > math.radians(2.0):
+                    return
+                self.condition = None
+            if not self.pending:
+                return
+            item = self.pending.pop(0)
+            if item.command in (c.MAV_CMD_CONDITION_DELAY, c.MAV_CMD_CONDITION_YAW):
+                self._start_condition(fw, item)
+            else:
+                self._do(fw, item)
+
+    def _radius(self, fw, item: MissionItem) -> float:
+        return item.param2 if item.command == c.MAV_CMD_NAV_WAYPOINT and item.param2 > 0 \
+            else fw.params["WPNAV_RADIUS"] * 0.01
+
+    def _nav_complete(self, fw) -> None:
+        seq = fw.missions.current
+        fw.gcs.mission_item_reached(seq)
+        fw.statustext(6, f"Reached command #{seq}")
+        self.pending = []
+        self._begin_nav_from(fw, seq + 1)
+
+    def _finish(self, fw) -> None:
+        self.complete = True
+        self.nav = None
+        self.stage = "done"
+        fw.statustext(6, "Mission complete")
+        if fw.land_complete and fw.armed:
+            fw.disarm("Mission complete")
+        else:
+            self.target = (fw.est.x, fw.est.y, fw.est.z) if self.path is None else self.path.end
+            self.path = None
+
+    # --- the 100 Hz loop -----------------------------------------------------------------
+    def run(self, fw, dt: float) -> None:
+        t = fw.targets
+        if fw.missions.version != self._version:
+            self._version = fw.missions.version
+            if self.started and len(self.items(fw)) <= 1:
+                self._finish(fw)
+        if not self.started:
+            if fw.armed and (fw.flying or fw.params["AUTO_OPTIONS"] & AUTO_OPTION_TAKEOFF_WITHOUT_THROTTLE
+                             or fw.rc.throttle_raised(fw.params)):
+                self.start(fw)
+            else:
+                return
+        if self.stage == "done":
+            if not fw.land_complete:
+                t.hold(self.target, t.yaw)
+            return
+        if fw.land_complete and self.stage not in ("takeoff",):
+            if self.stage in ("land", "rtl") and fw.armed:
+                fw.disarm("Landed")
+                self._nav_complete(fw)
+            return
+        self._run_commands(fw)
+        item = self.nav
+        if self.stage == "rtl":
+            self.rtl.run(fw, dt)
+            return
+        if self.stage == "land":
+            _descend(fw, self.land_xy, dt)
+            self._run_yaw(fw, dt)
+            return
+        pos, vel = self.path.advance(dt)
+        t.xy = t.z = "pos"
+        t.pos_ned, t.vel_ned, t.accel_ne = pos, vel, self.path.accel[:2]
+        self._run_yaw(fw, dt)
+        e = fw.est
+        dist = math.sqrt((e.x - self.target[0]) ** 2 + (e.y - self.target[1]) ** 2 + (e.z - self.target[2]) ** 2)
+        if self.stage == "takeoff":
+            if self.path.done and abs(e.z - self.target[2]) < 0.2:
+                self._nav_complete(fw)
+        elif self.stage == "to_land":
+            if self.path.done and dist < 0.5:
+                self.stage = "land"
+                self.land_xy = (self.target[0], self.target[1])
+                fw.statustext(6, "AUTO: landing")
+        elif self.stage == "fly":
+            cmd = item.command
+            radius = self._radius(fw, item)
+            if cmd == c.MAV_CMD_NAV_LOITER_UNLIM:
+                return
+            hold_s = item.param1 if cmd in (c.MAV_CMD_NAV_WAYPOINT, c.MAV_CMD_NAV_SPLINE_WAYPOINT,
+                                             c.MAV_CMD_NAV_LOITER_TIME) else 0.0
+            if self.hold_until_us:
+                if fw.time_us >= self.hold_until_us:
+                    self._nav_complete(fw)
+                return
+            if hold_s <= 0.0 and cmd != c.MAV_CMD_NAV_LOITER_TIME:
+                if dist <= radius:               # pass through at speed
+                    self._nav_complete(fw)
+            elif self.path.done and dist <= min(radius, 1.0):
+                self.hold_until_us = fw.time_us + int(hold_s * 1e6)
+                if hold_s <= 0.0:
+                    self._nav_complete(fw)
+
+    _version = -1
+
+    def landed_state(self, fw) -> int:
+        if fw.armed and not fw.land_complete:
+            if self.stage == "takeoff":
+                return LANDED_TAKEOFF
+            if self.stage == "land" or (self.stage == "rtl" and self.rtl and self.rtl.stage == "land"):
+                return LANDED_LANDING
+        return super().landed_state(fw)
+
+    def mission_state(self) -> int:
+        if self.complete:
+            return c.MISSION_STATE_COMPLETE
+        return c.MISSION_STATE_ACTIVE if self.started else c.MISSION_STATE_NOT_STARTED

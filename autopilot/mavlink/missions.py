@@ -1,0 +1,260 @@
+"""Mission microservice: upload, download, clear and current item, for missions, fences and rally points.
+
+Upload: MISSION_COUNT -> (MISSION_REQUEST_INT -> MISSION_ITEM_INT) * count ->
+MISSION_ACK.  Each item is checked as it arrives; the first one that cannot
+be flown ends the upload with its MAV_MISSION_RESULT and the stored plan is
+left whole (uploads are atomic).  A request not answered within
+REQUEST_TIMEOUT_US is sent again -- alternating with the legacy MISSION_REQUEST
+for clients that only know MISSION_ITEM -- and an upload that makes no
+progress for UPLOAD_TIMEOUT_US is abandoned (MAV_MISSION_OPERATION_CANCELLED).
+Download: MISSION_REQUEST_LIST -> MISSION_COUNT, then each MISSION_REQUEST_INT
+(or MISSION_REQUEST) is answered with MISSION_ITEM_INT (or MISSION_ITEM).
+MISSION_ITEM with current = 2 is a guided "go to" (DroneKit's simple_goto).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from autopilot.mission import (FENCE, MAX_ITEMS, MISSION, MISSION_TYPES, RALLY, MissionItem, from_float_item,
+                               from_int_item, validate)
+from autopilot.mavlink.codec import mavlink
+
+REQUEST_TIMEOUT_US = 1_000_000
+UPLOAD_TIMEOUT_US = 30_000_000
+
+
+@dataclass
+class Upload:
+    mission_type: int
+    count: int
+    partner: tuple[int, int]
+    items: list = field(default_factory=list)
+    last_request_us: int = 0
+    last_progress_us: int = 0
+    retries: int = 0
+    legacy: bool = False
+
+    @property
+    def next_seq(self) -> int:
+        return len(self.items)
+
+
+def _ack(partner, mission_type: int, result: int):
+    return mavlink.MAVLink_mission_ack_message(partner[0], partner[1], result, mission_type)
+
+
+def _request(up: Upload):
+    cls = mavlink.MAVLink_mission_request_message if up.legacy else mavlink.MAVLink_mission_request_int_message
+    return cls(up.partner[0], up.partner[1], up.next_seq, up.mission_type)
+
+
+def _sender(msg) -> tuple[int, int]:
+    return msg.get_srcSystem(), msg.get_srcComponent()
+
+
+def _uploads(ctx) -> dict:
+    ch = ctx.channel
+    if not hasattr(ch, "mission_uploads"):
+        ch.mission_uploads = {}
+    return ch.mission_uploads
+
+
+def handle_MISSION_COUNT(ctx, msg) -> list:
+    mtype = getattr(msg, "mission_type", MISSION)
+    partner = _sender(msg)
+    if mtype not in MISSION_TYPES:
+        return [_ack(partner, mtype, mavlink.MAV_MISSION_UNSUPPORTED)]
+    if msg.count > MAX_ITEMS:
+        return [_ack(partner, mtype, mavlink.MAV_MISSION_NO_SPACE)]
+    uploads = _uploads(ctx)
+    if msg.count == 0:
+        uploads.pop(mtype, None)
+        ctx.fw.missions.replace(mtype, [])
+        return [_ack(partner, mtype, mavlink.MAV_MISSION_ACCEPTED)]
+    now = ctx.fw.time_us
+    up = Upload(mtype, msg.count, partner, last_request_us=now, last_progress_us=now)
+    uploads[mtype] = up
+    return [_request(up)]
+
+
+def _receive_item(ctx, item: MissionItem) -> list:
+    uploads = _uploads(ctx)
+    up = uploads.get(item.mission_type)
+    if up is None:
+        return []                                      # not uploading: a stray or repeated item
+    now = ctx.fw.time_us
+    if item.seq != up.next_seq:
+        up.last_request_us = now
+        return [_request(up)]                          # out of order: ask again for the one we need
+    result = validate(item, up.count)
+    if result != mavlink.MAV_MISSION_ACCEPTED:
+        del uploads[item.mission_type]
+        ctx.fw.statustext(4, f"Mission upload: item {item.seq} refused ({_result_name(result)})")
+        return [_ack(up.partner, up.mission_type, result)]
+    up.items.append(item)
+    up.last_request_us = up.last_progress_us = now
+    up.retries = 0
+    if up.next_seq < up.count:
+        return [_request(up)]
+    del uploads[item.mission_type]
+    ctx.fw.missions.replace(up.mission_type, up.items)
+    name = {MISSION: "mission", FENCE: "fence", RALLY: "rally"}[up.mission_type]
+    ctx.fw.statustext(6, f"Flight plan received: {up.count} {name} items")
+    return [_ack(up.partner, up.mission_type, mavlink.MAV_MISSION_ACCEPTED)]
+
+
+def _result_name(result: int) -> str:
+    entry = mavlink.enums["MAV_MISSION_RESULT"].get(result)
+    return entry.name.replace("MAV_MISSION_", "") if entry else str(result)
+
+
+def handle_MISSION_ITEM_INT(ctx, msg) -> list:
+    return _receive_item(ctx, from_int_item(msg))
+
+
+def handle_MISSION_ITEM(ctx, msg) -> list:
+    if msg.current == 2:
+        return _guided_goto(ctx, msg)
+    return _receive_item(ctx, from_float_item(msg))
+
+
+def _guided_goto(ctx, msg) -> list:
+    """MISSION_ITEM with current = 2: fly there in GUIDED (DroneKit's simple_goto, ArduPilot's 'guided WP')."""
+    from autopilot.mavlink.commands import Command, _location
+    fw = ctx.fw
+    partner = _sender(msg)
+    if fw.mode is not fw.guided:
+        fw.statustext(4, "Guided go-to refused: not in GUIDED")
+        return [_ack(partner, MISSION, mavlink.MAV_MISSION_ERROR)]
+    cmd = Command(msg.command, msg.param1, msg.param2, msg.param3, msg.param4, msg.x, msg.y, msg.z,
+                  None, 0, partner)
+    if msg.frame in (mavlink.MAV_FRAME_GLOBAL, mavlink.MAV_FRAME_GLOBAL_INT):
+        cmd = Command(msg.command, 0, 0, 0, 0, int(msg.x * 1e7), int(msg.y * 1e7), msg.z,
+                      mavlink.MAV_FRAME_GLOBAL_INT, 0, partner)
+    target = _location(ctx, cmd)
+    if isinstance(target, str) or target[2] > 0.0:
+        fw.statustext(4, f"Guided go-to refused: {target if isinstance(target, str) else 'below home'}")
+        return [_ack(partner, MISSION, mavlink.MAV_MISSION_INVALID)]
+    fw.guided.set_position(fw, target)
+    return [_ack(partner, MISSION, mavlink.MAV_MISSION_ACCEPTED)]
+
+
+def handle_MISSION_REQUEST_LIST(ctx, msg) -> list:
+    mtype = getattr(msg, "mission_type", MISSION)
+    partner = _sender(msg)
+    if mtype not in MISSION_TYPES:
+        return [_ack(partner, mtype, mavlink.MAV_MISSION_UNSUPPORTED)]
+    count = ctx.fw.missions.count(mtype)
+    if mtype == MISSION:
+        count = max(1, count)                           # item 0, home, is always there
+    return [mavlink.MAVLink_mission_count_message(partner[0], partner[1], count, mtype)]
+
+
+def item_at(fw, mtype: int, seq: int) -> MissionItem | None:
+    items = fw.missions.items[mtype]
+    if mtype == MISSION and seq == 0:
+        h = fw.home
+        return MissionItem(0, mavlink.MAV_FRAME_GLOBAL_INT, mavlink.MAV_CMD_NAV_WAYPOINT, 0, 1, 0, 0, 0, 0,
+                           int(round(h.lat_deg * 1e7)), int(round(h.lon_deg * 1e7)), h.alt_amsl, MISSION)
+    if 0 <= seq < len(items):
+        return items[seq]
+    return None
+
+
+def _send_item(ctx, msg, legacy: bool) -> list:
+    mtype = getattr(msg, "mission_type", MISSION)
+    partner = _sender(msg)
+    item = item_at(ctx.fw, mtype, msg.seq) if mtype in MISSION_TYPES else None
+    if item is None:
+        return [_ack(partner, mtype, mavlink.MAV_MISSION_INVALID_SEQUENCE)]
+    current = 1 if mtype == MISSION and item.seq == ctx.fw.missions.current else 0
+    if legacy:
+        scale = 1e-4 if item.frame == mavlink.MAV_FRAME_LOCAL_NED else 1e-7
+        frame = {mavlink.MAV_FRAME_GLOBAL_INT: mavlink.MAV_FRAME_GLOBAL,
+                 mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT: mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT,
+                 mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT_INT: mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT}.get(item.frame,
+                                                                                                     item.frame)
+        return [mavlink.MAVLink_mission_item_message(
+            partner[0], partner[1], item.seq, frame, item.command, current, item.autocontinue, item.param1,
+            item.param2, item.param3, item.param4, item.x * scale, item.y * scale, item.z, mtype)]
+    return [mavlink.MAVLink_mission_item_int_message(
+        partner[0], partner[1], item.seq, item.frame, item.command, current, item.autocontinue, item.param1,
+        item.param2, item.param3, item.param4, item.x, item.y, item.z, mtype)]
+
+
+def handle_MISSION_REQUEST_INT(ctx, msg) -> list:
+    return _send_item(ctx, msg, legacy=False)
+
+
+def handle_MISSION_REQUEST(ctx, msg) -> list:
+    return _send_item(ctx, msg, legacy=True)
+
+
+def handle_MISSION_ACK(ctx, msg) -> list:
+    """A client's ACK ends a download; a non-accepted ACK during an upload cancels it."""
+    mtype = getattr(msg, "mission_type", MISSION)
+    up = _uploads(ctx).get(mtype)
+    if up is not None and up.partner == _sender(msg) and msg.type != mavlink.MAV_MISSION_ACCEPTED:
+        del _uploads(ctx)[mtype]
+    return []
+
+
+def handle_MISSION_CLEAR_ALL(ctx, msg) -> list:
+    mtype = getattr(msg, "mission_type", MISSION)
+    partner = _sender(msg)
+    if mtype not in MISSION_TYPES and mtype != mavlink.MAV_MISSION_TYPE_ALL:
+        return [_ack(partner, mtype, mavlink.MAV_MISSION_UNSUPPORTED)]
+    ctx.fw.missions.clear(mtype)
+    return [_ack(partner, mtype, mavlink.MAV_MISSION_ACCEPTED)]
+
+
+def set_current(fw, seq: int) -> bool:
+    """MISSION_SET_CURRENT / DO_SET_MISSION_CURRENT: jump to ``seq`` (restarting there in AUTO)."""
+    items = fw.missions.items[MISSION]
+    if not 0 < seq < len(items):
+        return False
+    fw.missions.current = seq
+    auto = fw.modes.get(3)
+    if fw.mode is auto and auto.started:
+        auto.start(fw, seq)
+    fw.gcs.mission_current_now()
+    return True
+
+
+def handle_MISSION_SET_CURRENT(ctx, msg) -> list:
+    if not set_current(ctx.fw, msg.seq):
+        ctx.fw.statustext(4, f"Mission: no item {msg.seq} to make current")
+    from autopilot.mavlink.telemetry import msg_MISSION_CURRENT
+    return [msg_MISSION_CURRENT(ctx.fw)]
+
+
+def update(ctx) -> None:
+    """Resend unanswered requests; abandon stalled uploads (called every loop tick)."""
+    uploads = getattr(ctx.channel, "mission_uploads", None)
+    if not uploads:
+        return
+    now = ctx.fw.time_us
+    for mtype, up in list(uploads.items()):
+        if now - up.last_progress_us > UPLOAD_TIMEOUT_US:
+            del uploads[mtype]
+            ctx.fw.statustext(4, "Mission upload timed out; the stored plan is unchanged")
+            ctx.channel.send(_ack(up.partner, mtype, mavlink.MAV_MISSION_OPERATION_CANCELLED))
+        elif now - up.last_request_us >= REQUEST_TIMEOUT_US:
+            up.retries += 1
+            up.legacy = up.retries % 2 == 0            # alternate with the legacy request
+            up.last_request_us = now
+            ctx.channel.send(_request(up))
+
+
+HANDLERS = {
+    "MISSION_COUNT": handle_MISSION_COUNT,
+    "MISSION_ITEM_INT": handle_MISSION_ITEM_INT,
+    "MISSION_ITEM": handle_MISSION_ITEM,
+    "MISSION_REQUEST_LIST": handle_MISSION_REQUEST_LIST,
+    "MISSION_REQUEST_INT": handle_MISSION_REQUEST_INT,
+    "MISSION_REQUEST": handle_MISSION_REQUEST,
+    "MISSION_ACK": handle_MISSION_ACK,
+    "MISSION_CLEAR_ALL": handle_MISSION_CLEAR_ALL,
+    "MISSION_SET_CURRENT": handle_MISSION_SET_CURRENT,
+}

@@ -1,0 +1,189 @@
+"""Mission storage and validation (ArduPilot's AP_Mission, for the three mission types).
+
+Items are kept in MISSION_ITEM_INT form: ``x``/``y`` are latitude/longitude
+in 1e-7 degrees for global frames, metres * 1e4 for MAV_FRAME_LOCAL_NED
+(north/east of home, as ArduPilot accepts it), and unused for MAV_FRAME_MISSION.
+Item 0 of the flight plan is home: on upload it is accepted and ignored, on
+download it is the current home.  Everything that cannot be flown is
+refused at upload with the MAV_MISSION_RESULT that says why.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
+MISSION, FENCE, RALLY = mavlink.MAV_MISSION_TYPE_MISSION, mavlink.MAV_MISSION_TYPE_FENCE, mavlink.MAV_MISSION_TYPE_RALLY
+MISSION_TYPES = (MISSION, FENCE, RALLY)
+MAX_ITEMS = 700            # ArduPilot SITL's flight-plan capacity
+
+NAV_COMMANDS = {
+    mavlink.MAV_CMD_NAV_WAYPOINT, mavlink.MAV_CMD_NAV_LOITER_UNLIM, mavlink.MAV_CMD_NAV_LOITER_TIME,
+    mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH, mavlink.MAV_CMD_NAV_LAND, mavlink.MAV_CMD_NAV_TAKEOFF,
+    mavlink.MAV_CMD_NAV_SPLINE_WAYPOINT,
+}
+DO_COMMANDS = {mavlink.MAV_CMD_DO_CHANGE_SPEED, mavlink.MAV_CMD_DO_JUMP, mavlink.MAV_CMD_DO_SET_HOME}
+CONDITION_COMMANDS = {mavlink.MAV_CMD_CONDITION_YAW, mavlink.MAV_CMD_CONDITION_DELAY}
+#: commands that need a position (x, y, z)
+POSITIONAL = NAV_COMMANDS - {mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH}
+FENCE_COMMANDS = {
+    mavlink.MAV_CMD_NAV_FENCE_RETURN_POINT, mavlink.MAV_CMD_NAV_FENCE_POLYGON_VERTEX_INCLUSION,
+    mavlink.MAV_CMD_NAV_FENCE_POLYGON_VERTEX_EXCLUSION, mavlink.MAV_CMD_NAV_FENCE_CIRCLE_INCLUSION,
+    mavlink.MAV_CMD_NAV_FENCE_CIRCLE_EXCLUSION,
+}
+RALLY_COMMANDS = {mavlink.MAV_CMD_NAV_RALLY_POINT}
+
+GLOBAL_FRAMES = {mavlink.MAV_FRAME_GLOBAL, mavlink.MAV_FRAME_GLOBAL_INT}
+RELATIVE_FRAMES = {mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
+                   mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT, mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT_INT}
+POSITION_FRAMES = GLOBAL_FRAMES | RELATIVE_FRAMES | {mavlink.MAV_FRAME_LOCAL_NED}
+
+
+@dataclass(frozen=True)
+class MissionItem:
+    seq: int
+    frame: int
+    command: int
+    current: int
+    autocontinue: int
+    param1: float
+    param2: float
+    param3: float
+    param4: float
+    x: int
+    y: int
+    z: float
+    mission_type: int = MISSION
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "MissionItem":
+        return cls(**{k: d[k] for k in cls.__dataclass_fields__})
+
+    @property
+    def is_nav(self) -> bool:
+        return self.command in NAV_COMMANDS
+
+
+def from_float_item(msg) -> MissionItem:
+    """A legacy MISSION_ITEM (float degrees / metres) in MISSION_ITEM_INT form."""
+    frame = msg.frame
+    if frame == mavlink.MAV_FRAME_LOCAL_NED:
+        x, y = _to_int(msg.x * 1e4), _to_int(msg.y * 1e4)
+    else:
+        x, y = _to_int(msg.x * 1e7), _to_int(msg.y * 1e7)
+    return MissionItem(msg.seq, _int_frame(frame), msg.command, msg.current, msg.autocontinue, msg.param1,
+                       msg.param2, msg.param3, msg.param4, x, y, msg.z, getattr(msg, "mission_type", 0))
+
+
+def _int_frame(frame: int) -> int:
+    """The *_INT twin of a float-coordinate global frame (stored form)."""
+    return {mavlink.MAV_FRAME_GLOBAL: mavlink.MAV_FRAME_GLOBAL_INT,
+            mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT: mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
+            mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT: mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT_INT}.get(frame, frame)
+
+
+def _to_int(v: float) -> int:
+    if not math.isfinite(v) or abs(v) > 2**31 - 1:
+        return 2**31 - 1          # flagged invalid by validate()
+    return int(round(v))
+
+
+def from_int_item(msg) -> MissionItem:
+    return MissionItem(msg.seq, _int_frame(msg.frame), msg.command, msg.current, msg.autocontinue, msg.param1,
+                       msg.param2, msg.param3, msg.param4, msg.x, msg.y, msg.z, getattr(msg, "mission_type", 0))
+
+
+def validate(item: MissionItem, count: int) -> int:
+    """MAV_MISSION_ACCEPTED, or the MAV_MISSION_RESULT that refuses the item."""
+    r = mavlink
+    if item.mission_type == MISSION:
+        allowed = NAV_COMMANDS | DO_COMMANDS | CONDITION_COMMANDS
+    elif item.mission_type == FENCE:
+        allowed = FENCE_COMMANDS
+    elif item.mission_type == RALLY:
+        allowed = RALLY_COMMANDS
+    else:
+        return r.MAV_MISSION_UNSUPPORTED
+    if item.mission_type == MISSION and item.seq == 0:
+        return r.MAV_MISSION_ACCEPTED               # home: accepted and ignored
+    if item.command not in allowed:
+        return r.MAV_MISSION_UNSUPPORTED
+    for i, p in enumerate((item.param1, item.param2, item.param3, item.param4)):
+        if not math.isfinite(p) and not (i == 3 or (item.command == r.MAV_CMD_NAV_LAND and i in (0, 1, 2))):
+            return (r.MAV_MISSION_INVALID_PARAM1, r.MAV_MISSION_INVALID_PARAM2, r.MAV_MISSION_INVALID_PARAM3,
+                    r.MAV_MISSION_INVALID_PARAM4)[i]
+    positional = item.command in POSITIONAL or item.mission_type != MISSION
+    if positional:
+        if item.frame not in POSITION_FRAMES:
+            return r.MAV_MISSION_UNSUPPORTED_FRAME
+        if item.frame == r.MAV_FRAME_LOCAL_NED:
+            if abs(item.x) > 50_000 * 1e4:
+                return r.MAV_MISSION_INVALID_PARAM5_X
+            if abs(item.y) > 50_000 * 1e4:
+                return r.MAV_MISSION_INVALID_PARAM6_Y
+        else:
+            if not -90e7 <= item.x <= 90e7:
+                return r.MAV_MISSION_INVALID_PARAM5_X
+            if not -180e7 <= item.y <= 180e7:
+                return r.MAV_MISSION_INVALID_PARAM6_Y
+        if not (math.isfinite(item.z) and -1000.0 <= item.z <= 100_000.0):
+            return r.MAV_MISSION_INVALID_PARAM7
+    elif item.frame not in POSITION_FRAMES | {r.MAV_FRAME_MISSION}:
+        return r.MAV_MISSION_UNSUPPORTED_FRAME
+    if item.command == r.MAV_CMD_NAV_LOITER_TIME and item.param1 < 0:
+        return r.MAV_MISSION_INVALID_PARAM1
+    if item.command in (r.MAV_CMD_NAV_WAYPOINT, r.MAV_CMD_NAV_SPLINE_WAYPOINT) and (item.param1 < 0 or item.param2 < 0):
+        return r.MAV_MISSION_INVALID_PARAM1 if item.param1 < 0 else r.MAV_MISSION_INVALID_PARAM2
+    if item.command == r.MAV_CMD_DO_JUMP and not (1 <= item.param1 < count and item.param1 == int(item.param1)):
+        return r.MAV_MISSION_INVALID_PARAM1
+    if item.command == r.MAV_CMD_CONDITION_DELAY and item.param1 < 0:
+        return r.MAV_MISSION_INVALID_PARAM1
+    if item.command == r.MAV_CMD_CONDITION_YAW and not 0 <= item.param1 <= 360:
+        return r.MAV_MISSION_INVALID_PARAM1
+    return r.MAV_MISSION_ACCEPTED
+
+
+class MissionStore:
+    """The stored flight plan, fence and rally points, with the current mission item."""
+
+    def __init__(self, storage=None):
+        self.storage = storage
+        self.items: dict[int, list[MissionItem]] = {t: [] for t in MISSION_TYPES}
+        self.current = 0          # seq of the current mission item (0 = none yet)
+        self.version = 0          # bumps on every change (AUTO restarts from the new plan)
+        self.warnings: list[str] = []
+        if storage is not None:
+            self._load()
+
+    def _load(self) -> None:
+        try:
+            data = self.storage.load_missions()
+            for t in MISSION_TYPES:
+                self.items[t] = [MissionItem.from_dict(d) for d in data.get(str(t), [])]
+        except Exception as exc:  # noqa: BLE001 - a bad file must not stop the boot
+            self.warnings.append(f"saved missions ignored: {exc}")
+            self.items = {t: [] for t in MISSION_TYPES}
+
+    def _save(self) -> None:
+        if self.storage is not None:
+            self.storage.save_missions({str(t): [i.to_dict() for i in items] for t, items in self.items.items()})
+
+    def replace(self, mission_type: int, items: list[MissionItem]) -> None:
+        self.items[mission_type] = list(items)
+        if mission_type == MISSION:
+            self.current = 1 if len(items) > 1 else 0
+        self.version += 1
+        self._save()
+
+    def clear(self, mission_type: int) -> None:
+        types = MISSION_TYPES if mission_type == mavlink.MAV_MISSION_TYPE_ALL else (mission_type,)
+        for t in types:
+            self.replace(t, [])
+
+    def count(self, mission_type: int) -> int:
+        return len(self.items[mission_type])

@@ -1,0 +1,225 @@
+"""Stick-driven modes: STABILIZE (0), ALT_HOLD (2), LOITER (5), POSHOLD (16).
+
+The pilot is RC input from the ground station (:mod:`autopilot.rc`).  Roll and
+pitch sticks command lean angles up to ANGLE_MAX (LOITER: a velocity up to
+LOIT_SPEED), the yaw stick a yaw rate up to PILOT_Y_RATE, and the throttle
+either thrust (STABILIZE: mid stick = hover) or a climb rate up to
+PILOT_SPEED_UP / PILOT_SPEED_DN outside a THR_DZ dead zone around mid stick.
+With the sticks centred the vehicle holds its attitude (STABILIZE), altitude
+(ALT_HOLD) or position (LOITER, POSHOLD).
+"""
+
+from __future__ import annotations
+
+import math
+
+from autopilot.attitude import wrap_pi
+from autopilot.modes import Mode, _Stopper
+
+
+def pilot_yaw(fw, dt: float) -> None:
+    """Integrate the yaw stick into the heading target."""
+    t = fw.targets
+    rate = fw.rc.stick(fw.params, "yaw") * math.radians(fw.params["PILOT_Y_RATE"])
+    t.yaw = wrap_pi(t.yaw + rate * dt)
+    t.yaw_rate = rate
+
+
+def pilot_lean(fw) -> tuple[float, float]:
+    lean = math.radians(fw.params["ANGLE_MAX"] * 0.01)
+    return fw.rc.stick(fw.params, "roll") * lean, fw.rc.stick(fw.params, "pitch") * lean
+
+
+def pilot_climb_rate(fw) -> float:
+    """Climb rate [m/s, up positive] from the throttle stick; 0 with no RC input."""
+    p = fw.params
+    if not fw.rc.throttle_present(p):
+        return 0.0
+    thr = fw.rc.stick(p, "throttle")
+    span = fw.params[f"RC{int(p['RCMAP_THROTTLE'])}_MAX"] - fw.params[f"RC{int(p['RCMAP_THROTTLE'])}_MIN"]
+    dz = p["THR_DZ"] / max(1.0, span)
+    up = p["PILOT_SPEED_UP"] * 0.01
+    down = (p["PILOT_SPEED_DN"] or p["PILOT_SPEED_UP"]) * 0.01
+    if thr > 0.5 + dz:
+        return up * (thr - 0.5 - dz) / (0.5 - dz)
+    if thr < 0.5 - dz:
+        return -down * (0.5 - dz - thr) / (0.5 - dz)
+    return 0.0
+
+
+class _StickMode(Mode):
+    allows_arming = True
+
+    def arming_allowed(self, fw) -> bool:
+        return True
+
+    def enter(self, fw) -> str | None:
+        t = fw.targets
+        t.yaw, t.yaw_rate = fw.est.yaw, 0.0
+        self.hold = None
+        return None
+
+    def throttle_check(self, fw) -> str | None:
+        """ArduCopter refuses to arm with the throttle up."""
+        if fw.rc.throttle_raised(fw.params):
+            return "Arm: Throttle too high"
+        return None
+
+    def _climb(self, fw) -> None:
+        t = fw.targets
+        climb = pilot_climb_rate(fw)
+        if fw.land_complete:
+            if climb > 0.0 and fw.armed:
+                fw.land_complete = False          # the pilot takes off
+            else:
+                return
+        t.z = "vel"
+        t.vel_ned = (t.vel_ned[0], t.vel_ned[1], -climb)
+
+
+class Stabilize(_StickMode):
+    """STABILIZE (0): sticks to lean angles and yaw rate, throttle to thrust (mid stick = hover)."""
+
+    number, name = 0, "STABILIZE"
+
+    def run(self, fw, dt: float) -> None:
+        t = fw.targets
+        p = fw.params
+        thr = fw.rc.stick(p, "throttle") if fw.rc.throttle_present(p) else 0.0
+        hover = fw.cascade.hover_thrust
+        max_thrust = 4.0 * p["MDL_KF"] * p["MOT_OMEGA_MAX"] ** 2
+        thrust = hover * thr / 0.5 if thr <= 0.5 else hover + (max_thrust - hover) * (thr - 0.5) / 0.5
+        if fw.land_complete:
+            if fw.armed and thrust > 0.8 * hover:
+                fw.land_complete = False
+            else:
+                return
+        t.xy, t.z = "angle", "thrust"
+        t.roll, t.pitch = pilot_lean(fw)
+        t.thrust = thrust
+        pilot_yaw(fw, dt)
+
+
+class AltHold(_StickMode):
+    """ALT_HOLD (2): sticks to lean angles, throttle to climb rate; centred throttle holds altitude."""
+
+    number, name = 2, "ALT_HOLD"
+
+    def run(self, fw, dt: float) -> None:
+        self._climb(fw)
+        if fw.land_complete:
+            return
+        t = fw.targets
+        t.xy = "angle"
+        t.roll, t.pitch = pilot_lean(fw)
+        if t.vel_ned[2] == 0.0:
+            if self.hold is None:
+                self.hold = fw.est.z
+            t.z = "pos"
+            t.pos_ned = (t.pos_ned[0], t.pos_ned[1], self.hold)
+        else:
+            self.hold = None
+        pilot_yaw(fw, dt)
+
+
+class Loiter(_StickMode):
+    """LOITER (5): sticks to horizontal velocity (LOIT_SPEED), released sticks brake and hold position."""
+
+    number, name = 5, "LOITER"
+
+    def enter(self, fw) -> str | None:
+        super().enter(fw)
+        self.vel = [fw.est.vx, fw.est.vy]
+        self.hold_xy = None
+        self.hold = None
+        return None
+
+    def run(self, fw, dt: float) -> None:
+        self._climb(fw)
+        if fw.land_complete:
+            return
+        t = fw.targets
+        p = fw.params
+        speed = p["LOIT_SPEED"] * 0.01
+        fwd = -fw.rc.stick(p, "pitch") * speed
+        right = fw.rc.stick(p, "roll") * speed
+        cy, sy = fw.est.cos_yaw, fw.est.sin_yaw
+        want = (cy * fwd - sy * right, sy * fwd + cy * right)
+        step = p["LOIT_ACC_MAX"] * 0.01 * dt
+        for i in (0, 1):
+            self.vel[i] += max(-step, min(step, want[i] - self.vel[i]))
+        moving = any(abs(v) > 1e-3 for v in self.vel) or any(want)
+        if moving:
+            self.hold_xy = None
+            t.xy = "vel"
+            t.vel_ned = (self.vel[0], self.vel[1], t.vel_ned[2])
+            t.accel_ne = (0.0, 0.0)
+        else:
+            self.vel = [0.0, 0.0]
+            if self.hold_xy is None:
+                self.hold_xy = (fw.est.x, fw.est.y)
+            t.xy = "pos"
+            t.pos_ned = (self.hold_xy[0], self.hold_xy[1], t.pos_ned[2])
+            t.vel_ned = (0.0, 0.0, t.vel_ned[2])
+            t.accel_ne = (0.0, 0.0)
+        if t.vel_ned[2] == 0.0:
+            if self.hold is None:
+                self.hold = fw.est.z
+            t.z = "pos"
+            t.pos_ned = (t.pos_ned[0], t.pos_ned[1], self.hold)
+        else:
+            self.hold = None
+        pilot_yaw(fw, dt)
+
+
+class PosHold(_StickMode):
+    """POSHOLD (16): sticks to lean angles; released sticks brake (BRAKE_DECEL) and hold position."""
+
+    number, name = 16, "POSHOLD"
+
+    def enter(self, fw) -> str | None:
+        super().enter(fw)
+        self.stopper = None
+        self.hold_xy = (fw.est.x, fw.est.y)
+        return None
+
+    def run(self, fw, dt: float) -> None:
+        self._climb(fw)
+        if fw.land_complete:
+            return
+        t = fw.targets
+        roll, pitch = pilot_lean(fw)
+        climb_vel = t.vel_ned[2]
+        if roll or pitch:
+            self.stopper, self.hold_xy = None, None
+            t.xy = "angle"
+            t.roll, t.pitch = roll, pitch
+        elif self.hold_xy is None:
+            if self.stopper is None:
+                self.stopper = _Stopper(fw, fw.params["BRAKE_DECEL"] * 0.01)
+                self.stopper.vel[2] = 0.0
+            speed = math.hypot(*self.stopper.vel[:2])
+            new = max(0.0, speed - self.stopper.decel * dt)
+            scale = new / speed if speed > 1e-6 else 0.0
+            self.stopper.vel = [self.stopper.vel[0] * scale, self.stopper.vel[1] * scale, 0.0]
+            t.xy = "vel"
+            t.vel_ned = (self.stopper.vel[0], self.stopper.vel[1], climb_vel)
+            if new == 0.0:
+                self.hold_xy = (fw.est.x, fw.est.y)
+        else:
+            t.xy = "pos"
+            t.pos_ned = (self.hold_xy[0], self.hold_xy[1], t.pos_ned[2])
+            t.vel_ned = (0.0, 0.0, climb_vel)
+            t.accel_ne = (0.0, 0.0)
+        if climb_vel == 0.0:
+            if self.hold is None:
+                self.hold = fw.est.z
+            t.z = "pos"
+            t.pos_ned = (t.pos_ned[0], t.pos_ned[1], self.hold)
+        else:
+            self.hold = None
+        pilot_yaw(fw, dt)
+
+
+def make_stick_modes() -> list[Mode]:
+    return [Stabilize(), AltHold(), Loiter(), PosHold()]

@@ -1,0 +1,298 @@
+"""Mission microservice and AUTO -- without sockets (lockstep)."""
+
+import math
+
+import pytest
+from mavclient import Client
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
+from autopilot.geo import ned_to_global
+from autopilot.hal import MemoryStorage
+from sitl.harness import Harness
+
+C = mavlink
+REL = C.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT
+
+
+def item(c, seq, command, n=0.0, e=0.0, alt=0.0, p1=0.0, p2=0.0, p3=0.0, p4=0.0, frame=REL, mtype=0):
+    loc = ned_to_global(c.fw.origin, n, e, 0.0)
+    x, y = (int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7))) if (n or e) else (0, 0)
+    if frame == C.MAV_FRAME_MISSION:
+        x = y = 0
+    return C.MAVLink_mission_item_int_message(1, 1, seq, frame, command, 0, 1, p1, p2, p3, p4, x, y, alt, mtype)
+
+
+def upload(c, items, mtype=0, answer=True):
+    """Run the upload protocol as a ground station; returns the final MISSION_ACK (or None)."""
+    c.send(C.MAVLink_mission_count_message(1, 1, len(items), mtype))
+    for _ in range(400 * 5):
+        for m in c.step(1):
+            if m.get_type() in ("MISSION_REQUEST_INT", "MISSION_REQUEST") and answer:
+                c.send(items[m.seq])
+            elif m.get_type() == "MISSION_ACK":
+                return m
+    return None
+
+
+def download(c, mtype=0, legacy=False):
+    c.send(C.MAVLink_mission_request_list_message(1, 1, mtype))
+    count = c.wait("MISSION_COUNT", 0.1).count
+    out = []
+    for seq in range(count):
+        if legacy:
+            c.send(C.MAVLink_mission_request_message(1, 1, seq, mtype))
+            out.append(c.wait("MISSION_ITEM", 0.1))
+        else:
+            c.send(C.MAVLink_mission_request_int_message(1, 1, seq, mtype))
+            out.append(c.wait("MISSION_ITEM_INT", 0.1))
+    c.send(C.MAVLink_mission_ack_message(1, 1, 0, mtype))
+    return out
+
+
+def plan(c):
+    return [item(c, 0, C.MAV_CMD_NAV_WAYPOINT),
+            item(c, 1, C.MAV_CMD_NAV_TAKEOFF, alt=10),
+            item(c, 2, C.MAV_CMD_NAV_WAYPOINT, 20, 0, 10),
+            item(c, 3, C.MAV_CMD_NAV_WAYPOINT, 20, 20, 12, p1=2.0, p2=1.0),
+            item(c, 4, C.MAV_CMD_NAV_RETURN_TO_LAUNCH)]
+
+
+def test_upload_download_round_trip_with_home_at_zero():
+    c = Client()
+    items = plan(c)
+    ack = upload(c, items)
+    assert ack.type == C.MAV_MISSION_ACCEPTED and (ack.target_system, ack.target_component) == (255, 190)
+    got = download(c)
+    assert len(got) == 5
+    home = got[0]
+    assert (home.x, home.y) == (-353632610, 1491652300) and home.z == pytest.approx(584.0)
+    for sent, back in zip(items[1:], got[1:]):
+        assert (back.command, back.x, back.y, back.z, back.param1, back.param2) == \
+            (sent.command, sent.x, sent.y, sent.z, sent.param1, sent.param2)
+    legacy = download(c, legacy=True)
+    assert legacy[2].x == pytest.approx(items[2].x * 1e-7, abs=5e-6)      # float32 degrees
+    assert legacy[2].frame == C.MAV_FRAME_GLOBAL_RELATIVE_ALT
+
+
+def test_legacy_mission_item_upload():
+    c = Client()
+    loc = ned_to_global(c.fw.origin, 30.0, 0.0, 0.0)
+    items = [C.MAVLink_mission_item_message(1, 1, 0, 0, 16, 0, 1, 0, 0, 0, 0, 0, 0, 0),
+             C.MAVLink_mission_item_message(1, 1, 1, 3, 22, 0, 1, 0, 0, 0, 0, 0, 0, 10),
+             C.MAVLink_mission_item_message(1, 1, 2, 3, 16, 0, 1, 0, 0, 0, 0, loc.lat_deg, loc.lon_deg, 10)]
+    assert upload(c, items).type == C.MAV_MISSION_ACCEPTED
+    assert c.fw.missions.items[0][2].x == pytest.approx(loc.lat_deg * 1e7, abs=50)   # float32 degrees
+
+
+@pytest.mark.parametrize("bad,result", [
+    ("command", C.MAV_MISSION_UNSUPPORTED),
+    ("frame", C.MAV_MISSION_UNSUPPORTED_FRAME),
+    ("lat", C.MAV_MISSION_INVALID_PARAM5_X),
+    ("alt", C.MAV_MISSION_INVALID_PARAM7),
+    ("jump", C.MAV_MISSION_INVALID_PARAM1),
+])
+def test_items_that_cannot_be_flown_are_refused_at_upload_and_the_old_plan_kept(bad, result):
+    c = Client()
+    assert upload(c, plan(c)).type == C.MAV_MISSION_ACCEPTED
+    before = list(c.fw.missions.items[0])
+    items = plan(c)
+    if bad == "command":
+        items[2] = item(c, 2, C.MAV_CMD_DO_DIGICAM_CONTROL, frame=C.MAV_FRAME_MISSION)
+    elif bad == "frame":
+        items[2] = item(c, 2, C.MAV_CMD_NAV_WAYPOINT, 20, 0, 10, frame=C.MAV_FRAME_BODY_FRD)
+    elif bad == "lat":
+        items[2] = C.MAVLink_mission_item_int_message(1, 1, 2, REL, 16, 0, 1, 0, 0, 0, 0, 1_000_000_000, 0, 10, 0)
+    elif bad == "alt":
+        items[2] = item(c, 2, C.MAV_CMD_NAV_WAYPOINT, 20, 0, math.nan)
+    elif bad == "jump":
+        items[2] = item(c, 2, C.MAV_CMD_DO_JUMP, p1=99, p2=1, frame=C.MAV_FRAME_MISSION)
+    assert upload(c, items).type == result
+    assert c.fw.missions.items[0] == before
+
+
+def test_unanswered_requests_are_repeated_then_the_upload_is_abandoned():
+    c = Client()
+    assert upload(c, plan(c)).type == C.MAV_MISSION_ACCEPTED
+    before = list(c.fw.missions.items[0])
+    c.received.clear()
+    c.send(C.MAVLink_mission_count_message(1, 1, 3, 0))
+    c.run(5.0)
+    requests = [m for m in c.received if m.get_type() in ("MISSION_REQUEST_INT", "MISSION_REQUEST")]
+    assert 5 <= len(requests) <= 7 and all(m.seq == 0 for m in requests)
+    assert {m.get_type() for m in requests} == {"MISSION_REQUEST_INT", "MISSION_REQUEST"}
+    c.run(27.0)
+    ack = c.of_type("MISSION_ACK")[-1]
+    assert ack.type == C.MAV_MISSION_OPERATION_CANCELLED
+    assert c.fw.missions.items[0] == before
+
+
+def test_an_out_of_order_item_is_asked_for_again():
+    c = Client()
+    items = plan(c)
+    c.send(C.MAVLink_mission_count_message(1, 1, len(items), 0))
+    c.step(1)
+    c.send(items[1])                          # seq 1 while 0 is expected
+    assert c.wait("MISSION_REQUEST_INT", 0.01).seq == 0
+
+
+def test_clear_all_count_zero_and_fence_rally_types():
+    c = Client()
+    upload(c, plan(c))
+    c.send(C.MAVLink_mission_clear_all_message(1, 1, 0))
+    assert c.wait("MISSION_ACK", 0.01).type == C.MAV_MISSION_ACCEPTED
+    assert len(download(c)) == 1                               # home only
+    fence = [item(c, i, C.MAV_CMD_NAV_FENCE_POLYGON_VERTEX_INCLUSION, n, e, 0, p1=4, mtype=1)
+             for i, (n, e) in enumerate([(50, 50), (50, -50), (-50, -50), (-50, 50)])]
+    assert upload(c, fence, mtype=1).type == C.MAV_MISSION_ACCEPTED
+    rally = [item(c, 0, C.MAV_CMD_NAV_RALLY_POINT, 10, 10, 20, mtype=2)]
+    assert upload(c, rally, mtype=2).type == C.MAV_MISSION_ACCEPTED
+    assert len(download(c, mtype=1)) == 4 and len(download(c, mtype=2)) == 1
+    bad_fence = [item(c, 0, C.MAV_CMD_NAV_WAYPOINT, 1, 1, 10, mtype=1)]
+    assert upload(c, bad_fence, mtype=1).type == C.MAV_MISSION_UNSUPPORTED
+    c.send(C.MAVLink_mission_count_message(1, 1, 2, 7))
+    assert c.wait("MISSION_ACK", 0.01).type == C.MAV_MISSION_UNSUPPORTED
+    assert upload(c, [], mtype=1).type == C.MAV_MISSION_ACCEPTED and c.fw.missions.count(1) == 0
+
+
+def test_missions_survive_a_restart():
+    storage = MemoryStorage()
+    c = Client(Harness(storage=storage))
+    upload(c, plan(c))
+    h2 = Harness(storage=storage)
+    assert [i.command for i in h2.firmware.missions.items[0]] == [16, 22, 16, 16, 20]
+
+
+def run_until_disarmed(c, seconds):
+    for _ in range(int(seconds)):
+        c.run(1.0)
+        if not c.fw.armed:
+            return True
+    return False
+
+
+def test_auto_flies_takeoff_waypoints_hold_and_rtl():
+    c = Client()
+    upload(c, plan(c))
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.step(1)
+    c.command_long(C.MAV_CMD_MISSION_START)
+    c.step(1)
+    assert c.acks(C.MAV_CMD_MISSION_START)[-1].result == 0 and c.fw.mode.name == "AUTO"
+    closest = {2: 1e9, 3: 1e9}
+    hold_seen = 0
+    for _ in range(int(120 * 400)):
+        c.step(1)
+        e = c.fw.est
+        for seq, (n, east, alt) in ((2, (20, 0, 10)), (3, (20, 20, 12))):
+            closest[seq] = min(closest[seq], math.sqrt((e.x - n) ** 2 + (e.y - east) ** 2 + (-e.z - alt) ** 2))
+        if c.fw.missions.current == 3 and math.hypot(e.vx, e.vy) < 0.05 and math.hypot(e.x - 20, e.y - 20) < 1:
+            hold_seen += 1
+        if not c.fw.armed:
+            break
+    assert not c.fw.armed and c.h.vehicle.on_ground
+    reached = [m.seq for m in c.of_type("MISSION_ITEM_REACHED")]
+    assert reached == [1, 2, 3, 4]
+    assert closest[2] <= 2.0 and closest[3] <= 1.0           # within each item's acceptance radius
+    assert hold_seen / 400 >= 1.5                              # held ~2 s at item 3
+    assert math.hypot(c.fw.est.x, c.fw.est.y) < 0.5            # RTL brought it home
+    assert "Mission complete" in c.texts() or any("Reached command #4" in t for t in c.texts())
+
+
+def test_waypoints_are_passed_through_at_wpnav_speed():
+    c = Client()
+    items = [item(c, 0, 16), item(c, 1, 22, alt=10), item(c, 2, 16, 100, 0, 10), item(c, 3, 16, 200, 0, 10),
+             item(c, 4, 16, 200, 10, 10)]
+    upload(c, items)
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(C.MAV_CMD_MISSION_START)
+    speed_at_wp2 = None
+    for _ in range(60 * 400):
+        c.step(1)
+        if speed_at_wp2 is None and c.fw.est.x >= 100.0:
+            speed_at_wp2 = c.fw.est.vx
+    assert speed_at_wp2 == pytest.approx(10.0, rel=0.05)           # WPNAV_SPEED 1000 cm/s, not stopping
+    assert [m.seq for m in c.of_type("MISSION_ITEM_REACHED")][:3] == [1, 2, 3]
+
+
+def test_do_jump_repeats_and_change_speed_and_condition_yaw():
+    c = Client()
+    items = [item(c, 0, 16), item(c, 1, 22, alt=10),
+             item(c, 2, C.MAV_CMD_DO_CHANGE_SPEED, p1=1, p2=3.0, frame=C.MAV_FRAME_MISSION),
+             item(c, 3, 16, 15, 0, 10),
+             item(c, 4, C.MAV_CMD_CONDITION_YAW, p1=90, p2=45, p3=1, p4=0, frame=C.MAV_FRAME_MISSION),
+             item(c, 5, 16, 0, 0, 10),
+             item(c, 6, C.MAV_CMD_DO_JUMP, p1=3, p2=1, frame=C.MAV_FRAME_MISSION),
+             item(c, 7, C.MAV_CMD_NAV_LOITER_TIME, 0, 0, 10, p1=3)]
+    upload(c, items)
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(C.MAV_CMD_MISSION_START)
+    vmax = 0.0
+    for _ in range(80 * 400):
+        c.step(1)
+        vmax = max(vmax, math.hypot(c.fw.est.vx, c.fw.est.vy))
+        if "Mission complete" in c.texts():
+            break
+    reached = [m.seq for m in c.of_type("MISSION_ITEM_REACHED")]
+    assert reached == [1, 3, 5, 3, 5, 7]                      # the jump repeated 3 -> 5 once
+    assert 2.7 < vmax < 3.6                                   # DO_CHANGE_SPEED (default is 10 m/s)
+    assert math.degrees(c.fw.est.yaw) == pytest.approx(90.0, abs=2.0)
+    assert c.fw.armed and c.fw.flying                         # mission ended in the air: it hovers
+    c.run(3.0)
+    assert math.hypot(c.fw.est.vx, c.fw.est.vy) < 0.1
+
+
+def test_auto_on_the_ground_waits_for_mission_start_and_land_item_disarms():
+    c = Client()
+    items = [item(c, 0, 16), item(c, 1, 22, alt=5), item(c, 2, C.MAV_CMD_NAV_LAND, 10, 0, 0)]
+    upload(c, items)
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(C.MAV_CMD_DO_SET_MODE, 1, 3)
+    c.run(3.0)
+    assert c.fw.mode.name == "AUTO" and c.fw.armed and c.h.vehicle.on_ground   # no throttle, no start
+    c.command_long(C.MAV_CMD_MISSION_START)
+    assert run_until_disarmed(c, 60)
+    e = c.h.vehicle.state
+    assert (e.x, e.y, e.z) == pytest.approx((10.0, 0.0, 0.0), abs=0.3)
+    assert [m.seq for m in c.of_type("MISSION_ITEM_REACHED")] == [1, 2]
+
+
+def test_arming_in_auto_follows_auto_options():
+    c = Client()
+    upload(c, plan(c))
+    c.command_long(C.MAV_CMD_DO_SET_MODE, 1, 3)
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.step(2)
+    assert not c.fw.armed and any("not armable" in t for t in c.texts())
+    c.fw.params.set("AUTO_OPTIONS", 3)
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.run(3.0)
+    assert c.fw.armed and c.fw.est.z < -1.0                 # option 2: takes off without throttle
+
+
+def test_set_current_and_mission_current_stream():
+    c = Client()
+    upload(c, plan(c))
+    c.send(C.MAVLink_mission_set_current_message(1, 1, 3))
+    mc = c.wait("MISSION_CURRENT", 0.01)
+    assert mc.seq == 3 and mc.total == 4
+    c.command_long(C.MAV_CMD_DO_SET_MISSION_CURRENT, 2)
+    c.step(1)
+    assert c.acks(C.MAV_CMD_DO_SET_MISSION_CURRENT)[-1].result == 0 and c.fw.missions.current == 2
+    c.command_long(C.MAV_CMD_DO_SET_MISSION_CURRENT, 42)
+    c.step(1)
+    assert c.acks(C.MAV_CMD_DO_SET_MISSION_CURRENT)[-1].result == C.MAV_RESULT_DENIED
+    c.received.clear()
+    c.run(3.0)
+    assert len(c.of_type("MISSION_CURRENT")) >= 3
+
+
+def test_dronekit_simple_goto_mission_item_current_2():
+    c = Client()
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(C.MAV_CMD_NAV_TAKEOFF, p7=10)
+    c.run(8.0)
+    loc = ned_to_global(c.fw.origin, 15.0, -5.0, 0.0)
+    c.send(C.MAVLink_mission_item_message(1, 1, 0, 3, 16, 2, 0, 0, 0, 0, 0, loc.lat_deg, loc.lon_deg, 10))
+    assert c.wait("MISSION_ACK", 0.01).type == C.MAV_MISSION_ACCEPTED
+    c.run(10.0)
+    assert (c.fw.est.x, c.fw.est.y) == pytest.approx((15.0, -5.0), abs=1.0)   # float32 lat/lon: ~1 m
