@@ -58,9 +58,11 @@ class HorizontalController:
         else:
             vn = self.pos_p * (pos_target[0] - est.x) + vel_ff[0]
             ve = self.pos_p * (pos_target[1] - est.y) + vel_ff[1]
-        speed = math.hypot(vn, ve)
-        if speed > self.speed_max > 0.0:
-            vn, ve = vn * self.speed_max / speed, ve * self.speed_max / speed
+            # position control: capped at WPNAV_SPEED, or above a faster path (DO_CHANGE_SPEED)
+            cap = max(self.speed_max, 1.5 * math.hypot(vel_ff[0], vel_ff[1]))
+            speed = math.hypot(vn, ve)
+            if speed > cap > 0.0:
+                vn, ve = vn * cap / speed, ve * cap / speed
         self.vel_target = (vn, ve)
         an = self.vel_n.update(vn, est.vx, dt, self.limited) + accel_ff[0]
         ae = self.vel_e.update(ve, est.vy, dt, self.limited) + accel_ff[1]

@@ -1,0 +1,145 @@
+"""RC input and the stick-driven modes -- without sockets (lockstep)."""
+
+import math
+
+import pytest
+from mavclient import Client
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
+C = mavlink
+IGNORE = 65535
+
+
+def rc(c, roll=IGNORE, pitch=IGNORE, throttle=IGNORE, yaw=IGNORE):
+    c.send(C.MAVLink_rc_channels_override_message(1, 1, roll, pitch, throttle, yaw, IGNORE, IGNORE, IGNORE, IGNORE))
+
+
+def hold_rc(c, seconds, **sticks):
+    """Keep sending the overrides at 10 Hz (as MAVProxy and joysticks do) while time passes."""
+    for _ in range(int(seconds * 10)):
+        rc(c, **sticks)
+        c.run(0.1)
+
+
+def mode(c, number):
+    c.command_long(C.MAV_CMD_DO_SET_MODE, 1, number)
+    c.step(1)
+    assert c.fw.mode.number == number
+
+
+def airborne(c, number, alt=10.0):
+    """Take off in GUIDED, then switch to the stick mode with the sticks centred."""
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(C.MAV_CMD_NAV_TAKEOFF, p7=alt)
+    c.run(alt / 2.5 + 4.0)
+    hold_rc(c, 0.2, roll=1500, pitch=1500, throttle=1500, yaw=1500)
+    mode(c, number)
+
+
+def test_no_rc_reads_centred_sticks_and_zero_throttle():
+    c = Client()
+    c.run(1.0)
+    ch = c.of_type("RC_CHANNELS")[-1]
+    assert (ch.chan1_raw, ch.chan2_raw, ch.chan4_raw) == (1500, 1500, 1500) and ch.chan3_raw == 1100
+    rc(c, throttle=1300)
+    c.run(0.6)
+    assert c.of_type("RC_CHANNELS")[-1].chan3_raw == 1300
+    c.run(3.0)                                     # RC_OVERRIDE_TIME: the override expires
+    assert c.of_type("RC_CHANNELS")[-1].chan3_raw == 1100
+
+
+def test_stabilize_arming_needs_throttle_low_then_throttle_flies():
+    c = Client()
+    mode(c, 0)
+    rc(c, throttle=1600)
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.step(2)
+    assert not c.fw.armed and any("Throttle too high" in t for t in c.texts())
+    rc(c, throttle=1100)
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.step(2)
+    assert c.fw.armed
+    hold_rc(c, 2.0, throttle=1100)
+    assert c.h.vehicle.on_ground
+    hold_rc(c, 2.0, throttle=1750)
+    assert c.fw.est.z < -1.0 and c.fw.est.vz < 0                 # climbing on throttle above hover
+    hold_rc(c, 1.0, roll=1900, throttle=1500)
+    assert math.degrees(c.fw.est.roll) == pytest.approx(30.0, abs=2.0)   # full stick = ANGLE_MAX
+
+
+def test_alt_hold_holds_altitude_centred_and_climbs_on_throttle():
+    c = Client()
+    airborne(c, 2)
+    z0 = c.fw.est.z
+    hold_rc(c, 4.0, roll=1700, throttle=1500)
+    assert c.fw.est.z == pytest.approx(z0, abs=0.3)
+    assert c.fw.est.roll > math.radians(10) and c.fw.est.vy > 1.0
+    hold_rc(c, 4.0, roll=1500, throttle=1900)
+    assert -c.fw.est.vz == pytest.approx(2.5, rel=0.05)          # PILOT_SPEED_UP at full throttle
+
+
+def test_loiter_flies_stick_velocity_and_holds_when_released():
+    c = Client()
+    airborne(c, 5)
+    hold_rc(c, 6.0, pitch=1100, throttle=1500)                   # full forward stick
+    assert c.fw.est.vx == pytest.approx(12.5, rel=0.05)         # LOIT_SPEED 1250 cm/s, heading north
+    hold_rc(c, 6.0, pitch=1500, throttle=1500)
+    x = c.fw.est.x
+    assert math.hypot(c.fw.est.vx, c.fw.est.vy) < 0.1
+    hold_rc(c, 3.0, pitch=1500, throttle=1500)
+    assert c.fw.est.x == pytest.approx(x, abs=0.2) and c.fw.est.z == pytest.approx(-10.0, abs=0.3)
+
+
+def test_poshold_leans_on_stick_and_brakes_to_a_hold():
+    c = Client()
+    airborne(c, 16)
+    hold_rc(c, 3.0, roll=1900, throttle=1500)
+    assert math.degrees(c.fw.est.roll) == pytest.approx(30.0, abs=3.0)
+    hold_rc(c, 5.0, roll=1500, throttle=1500)
+    y = c.fw.est.y
+    hold_rc(c, 3.0, roll=1500, throttle=1500)
+    assert abs(c.fw.est.vy) < 0.1 and c.fw.est.y == pytest.approx(y, abs=0.3)
+
+
+def test_yaw_stick_turns_at_a_rate():
+    c = Client()
+    airborne(c, 2)
+    yaw0 = c.fw.est.yaw
+    hold_rc(c, 1.0, yaw=1700, throttle=1500)
+    assert c.fw.est.r > 0.3 and c.fw.est.yaw != yaw0
+
+
+def test_manual_control_drives_the_sticks():
+    c = Client()
+    airborne(c, 5)
+    for _ in range(50):
+        c.send(C.MAVLink_manual_control_message(1, 1000, 0, 500, 0, 0))   # full forward, throttle mid
+        c.run(0.1)
+    assert c.fw.est.vx > 10.0
+
+
+def test_rc_failsafe_rtl_when_the_pilot_goes_away():
+    c = Client()
+    airborne(c, 5)
+    hold_rc(c, 1.0, throttle=1500)
+    c.run(4.0)                                   # overrides expire: RC lost
+    assert "Radio failsafe" in c.texts() and c.fw.mode.name == "RTL"
+
+
+def test_low_throttle_pwm_triggers_failsafe_land_when_configured():
+    c = Client()
+    c.fw.params.set("FS_THR_ENABLE", 3)
+    airborne(c, 2)
+    hold_rc(c, 1.0, throttle=950)
+    assert c.fw.mode.name == "LAND"
+
+
+def test_stick_modes_take_off_only_when_the_pilot_climbs():
+    c = Client()
+    mode(c, 2)
+    rc(c, throttle=1100)
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    hold_rc(c, 2.0, throttle=1500)
+    assert c.h.vehicle.on_ground
+    hold_rc(c, 3.0, throttle=1900)
+    assert c.fw.est.z < -2.0
