@@ -52,7 +52,7 @@ class Auto(YawControl, Mode):
         return fw.missions.items[MISSION]
 
     def enter(self, fw) -> str | None:
-        if len(self.items(fw)) <= 1:
+        if not fw.missions.flight_items():
             return "Mode AUTO: no mission loaded"
         fw.reset_nav_speeds()
         self.jumps = {}
@@ -74,7 +74,7 @@ class Auto(YawControl, Mode):
         """Begin (or restart) at the current mission item."""
         self.started = True
         self.complete = False
-        seq = first if first is not None else max(1, fw.missions.current)
+        seq = first if first is not None else max(fw.missions.first_seq(), fw.missions.current)
         self._begin_nav_from(fw, seq)
 
     # --- locating items ---------------------------------------------------------------
@@ -98,7 +98,7 @@ class Auto(YawControl, Mode):
         items = self.items(fw)
         between: list[MissionItem] = []
         guard = 0
-        while 0 < seq < len(items) and guard < 10000:
+        while 0 <= seq < len(items) and guard < 10000:
             guard += 1
             item = items[seq]
             if item.command == c.MAV_CMD_DO_JUMP:
@@ -277,7 +277,7 @@ class Auto(YawControl, Mode):
         t = fw.targets
         if fw.missions.version != self._version:
             self._version = fw.missions.version
-            if self.started and len(self.items(fw)) <= 1:
+            if self.started and not fw.missions.flight_items():
                 self._finish(fw)
         if not self.started:
             if fw.armed and (fw.flying or fw.params["AUTO_OPTIONS"] & AUTO_OPTION_TAKEOFF_WITHOUT_THROTTLE

@@ -3,8 +3,11 @@
 Items are kept in MISSION_ITEM_INT form: ``x``/``y`` are latitude/longitude
 in 1e-7 degrees for global frames, metres * 1e4 for MAV_FRAME_LOCAL_NED
 (north/east of home, as ArduPilot accepts it), and unused for MAV_FRAME_MISSION.
-Item 0 of the flight plan is home: on upload it is accepted and ignored, on
-download it is the current home.  Everything that cannot be flown is
+Item 0 of the flight plan is home, as in ArduPilot: on upload it is accepted
+and ignored, on download it is the current home.  One departure: an item 0
+that cannot be a home position -- a waypoint above the ground in a relative
+frame -- is what MAVSDK's Mission plugin sends as its first waypoint (MAVSDK
+issue 2023); it is kept and flown first rather than silently dropped.  Everything that cannot be flown is
 refused at upload with the MAV_MISSION_RESULT that says why.
 """
 
@@ -98,6 +101,18 @@ def from_int_item(msg) -> MissionItem:
                        msg.param2, msg.param3, msg.param4, msg.x, msg.y, msg.z, getattr(msg, "mission_type", 0))
 
 
+def is_home_slot(item: MissionItem) -> bool:
+    """True when item 0 of a flight plan is the home placeholder ArduPilot ignores.
+
+    False only for what MAVSDK's Mission plugin sends there: a NAV_WAYPOINT in a
+    relative frame, at a real latitude/longitude and above the ground -- which
+    no ground station sends as a home position.
+    """
+    mavsdk_first_waypoint = (item.command == mavlink.MAV_CMD_NAV_WAYPOINT and item.frame in RELATIVE_FRAMES
+                             and (item.x, item.y) != (0, 0) and item.z > 0.5)
+    return not mavsdk_first_waypoint
+
+
 def validate(item: MissionItem, count: int) -> int:
     """MAV_MISSION_ACCEPTED, or the MAV_MISSION_RESULT that refuses the item."""
     r = mavlink
@@ -109,7 +124,7 @@ def validate(item: MissionItem, count: int) -> int:
         allowed = RALLY_COMMANDS
     else:
         return r.MAV_MISSION_UNSUPPORTED
-    if item.mission_type == MISSION and item.seq == 0:
+    if item.mission_type == MISSION and item.seq == 0 and is_home_slot(item):
         return r.MAV_MISSION_ACCEPTED               # home: accepted and ignored
     if item.command not in allowed:
         return r.MAV_MISSION_UNSUPPORTED
@@ -139,7 +154,8 @@ def validate(item: MissionItem, count: int) -> int:
         return r.MAV_MISSION_INVALID_PARAM1
     if item.command in (r.MAV_CMD_NAV_WAYPOINT, r.MAV_CMD_NAV_SPLINE_WAYPOINT) and (item.param1 < 0 or item.param2 < 0):
         return r.MAV_MISSION_INVALID_PARAM1 if item.param1 < 0 else r.MAV_MISSION_INVALID_PARAM2
-    if item.command == r.MAV_CMD_DO_JUMP and not (1 <= item.param1 < count and item.param1 == int(item.param1)):
+    if item.command == r.MAV_CMD_DO_JUMP and not (0 <= item.param1 < count and item.param1 == int(item.param1)
+                                                  and item.param1 != item.seq):
         return r.MAV_MISSION_INVALID_PARAM1
     if item.command == r.MAV_CMD_CONDITION_DELAY and item.param1 < 0:
         return r.MAV_MISSION_INVALID_PARAM1
@@ -176,7 +192,7 @@ class MissionStore:
     def replace(self, mission_type: int, items: list[MissionItem]) -> None:
         self.items[mission_type] = list(items)
         if mission_type == MISSION:
-            self.current = 1 if len(items) > 1 else 0
+            self.current = self.first_seq() if self.flight_items() else 0
         self.version += 1
         self._save()
 
@@ -187,3 +203,12 @@ class MissionStore:
 
     def count(self, mission_type: int) -> int:
         return len(self.items[mission_type])
+
+    def first_seq(self) -> int:
+        """Seq of the first item to fly: 1 after a home placeholder, else 0."""
+        items = self.items[MISSION]
+        return 1 if items and is_home_slot(items[0]) else 0
+
+    def flight_items(self) -> int:
+        """How many items there are to fly (the home placeholder excluded)."""
+        return max(0, len(self.items[MISSION]) - self.first_seq())

@@ -296,3 +296,23 @@ def test_dronekit_simple_goto_mission_item_current_2():
     assert c.wait("MISSION_ACK", 0.01).type == C.MAV_MISSION_ACCEPTED
     c.run(10.0)
     assert (c.fw.est.x, c.fw.est.y) == pytest.approx((15.0, -5.0), abs=1.0)   # float32 lat/lon: ~1 m
+
+
+def test_a_first_waypoint_in_slot_zero_is_flown_not_dropped():
+    """MAVSDK's Mission plugin puts its first waypoint at seq 0 (MAVSDK issue 2023)."""
+    c = Client()
+    items = [item(c, 0, 16, 0, 20, 10), item(c, 1, 16, 20, 20, 10), item(c, 2, 20)]
+    assert upload(c, items).type == C.MAV_MISSION_ACCEPTED
+    got = download(c)
+    assert (got[0].x, got[0].y) == (items[0].x, items[0].y)        # not replaced by home
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(C.MAV_CMD_NAV_TAKEOFF, p7=10)
+    c.run(8.0)
+    c.command_long(C.MAV_CMD_DO_SET_MODE, 1, 3)
+    assert run_until_disarmed(c, 120)
+    assert [m.seq for m in c.of_type("MISSION_ITEM_REACHED")] == [0, 1, 2]
+    # an ordinary home placeholder (absolute frame) at seq 0 is still ignored, as ArduPilot does
+    c2 = Client()
+    home = item(c2, 0, 16, 0, 20, 10, frame=C.MAV_FRAME_GLOBAL_INT)
+    upload(c2, [home, item(c2, 1, 16, 20, 20, 10)])
+    assert c2.fw.missions.first_seq() == 1

@@ -265,9 +265,10 @@ def cmd_mission_start(ctx, cmd: Command, out: list) -> int:
     fw = ctx.fw
     from autopilot.mission import MISSION
     count = fw.missions.count(MISSION)
-    if count <= 1:
+    if not fw.missions.flight_items():
         return _refuse(ctx, "Mission start: no mission loaded", MAV_RESULT_DENIED)
-    first = int(cmd.p1) if math.isfinite(cmd.p1) and 0 < cmd.p1 < count else None
+    first = int(cmd.p1) if math.isfinite(cmd.p1) and fw.missions.first_seq() <= cmd.p1 < count and cmd.p1 >= 1 \
+        else None
     auto = fw.modes[3]
     if fw.mode is not auto:
         ok, _ = fw.set_mode(3)

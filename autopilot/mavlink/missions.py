@@ -153,7 +153,7 @@ def handle_MISSION_REQUEST_LIST(ctx, msg) -> list:
 
 def item_at(fw, mtype: int, seq: int) -> MissionItem | None:
     items = fw.missions.items[mtype]
-    if mtype == MISSION and seq == 0:
+    if mtype == MISSION and seq == 0 and (not items or fw.missions.first_seq() == 1):
         h = fw.home
         return MissionItem(0, mavlink.MAV_FRAME_GLOBAL_INT, mavlink.MAV_CMD_NAV_WAYPOINT, 0, 1, 0, 0, 0, 0,
                            int(round(h.lat_deg * 1e7)), int(round(h.lon_deg * 1e7)), h.alt_amsl, MISSION)
@@ -212,7 +212,7 @@ def handle_MISSION_CLEAR_ALL(ctx, msg) -> list:
 def set_current(fw, seq: int) -> bool:
     """MISSION_SET_CURRENT / DO_SET_MISSION_CURRENT: jump to ``seq`` (restarting there in AUTO)."""
     items = fw.missions.items[MISSION]
-    if not 0 < seq < len(items):
+    if not fw.missions.first_seq() <= seq < len(items):
         return False
     fw.missions.current = seq
     auto = fw.modes.get(3)

@@ -239,7 +239,7 @@ def msg_MEMINFO(fw):
 
 def msg_MISSION_CURRENT(fw):
     auto = fw.modes.get(3)
-    total = max(0, fw.missions.count(0) - 1)
+    total = fw.missions.flight_items()
     if total == 0:
         state = mavlink.MISSION_STATE_NO_MISSION
     else:

@@ -1,0 +1,71 @@
+"""Running the emulator as a user does (a subprocess on loopback ports) for end-to-end tests."""
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+import pytest
+from pymavlink import mavutil
+
+SPEEDUP = 10
+WALL_TIMEOUT = 60.0
+
+
+def free_udp_port() -> int:
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def free_tcp_port() -> int:
+    s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+class Emu:
+    def __init__(self, tmp_path, *extra, out_port=None, speedup=SPEEDUP):
+        self.port = out_port or free_udp_port()
+        self.in_port = free_udp_port()
+        self.tcp_port = free_tcp_port()
+        self.workdir = tmp_path
+        self.args = [sys.executable, "-m", "sitl", "--speedup", str(speedup), "--workdir", str(tmp_path),
+                     "--out", f"udp:127.0.0.1:{self.port}", "--in", f"udp:127.0.0.1:{self.in_port}",
+                     "--serve", f"tcp:127.0.0.1:{self.tcp_port}", *extra]
+        self.proc = subprocess.Popen(self.args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                     start_new_session=True)
+
+    def stop(self) -> tuple[int, str, str]:
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+        try:
+            out, err = self.proc.communicate(timeout=20)
+        except subprocess.TimeoutExpired:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+            out, err = self.proc.communicate()
+        return self.proc.returncode, out, err
+
+
+def connect(port: int):
+    m = mavutil.mavlink_connection(f"udpin:127.0.0.1:{port}", source_system=255)
+    hb = m.wait_heartbeat(timeout=WALL_TIMEOUT)
+    assert hb is not None, "no heartbeat from the emulator"
+    return m
+
+
+def wait_for(m, msg_type, cond=lambda msg: True, timeout=WALL_TIMEOUT):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        msg = m.recv_match(type=msg_type, blocking=True, timeout=1.0)
+        if msg is not None and cond(msg):
+            return msg
+    raise AssertionError(f"timed out waiting for {msg_type}")
+
+

@@ -1,0 +1,119 @@
+"""MAVProxy, run as a user runs it (interactive commands on its standard input), against the emulator."""
+
+import os
+import queue
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+from emuproc import Emu
+
+MAVPROXY = shutil.which("mavproxy.py") or os.path.join(os.path.dirname(sys.executable), "mavproxy.py")
+
+
+class MAVProxy:
+    def __init__(self, master: str, cwd):
+        self.proc = subprocess.Popen([sys.executable, MAVPROXY, "--master", master, "--nowait"], cwd=cwd,
+                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                     text=True, bufsize=1, start_new_session=True)
+        self.lines: "queue.Queue[str]" = queue.Queue()
+        self.seen: list[str] = []
+        threading.Thread(target=self._read, daemon=True).start()
+
+    def _read(self):
+        for line in self.proc.stdout:
+            self.lines.put(line.rstrip("\n"))
+
+    def send(self, command: str) -> None:
+        self.proc.stdin.write(command + "\n")
+        self.proc.stdin.flush()
+
+    def expect(self, pattern: str, timeout: float = 60.0) -> str:
+        rx = re.compile(pattern)
+        for line in self.seen:
+            if rx.search(line):
+                self.seen.remove(line)
+                return line
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            try:
+                line = self.lines.get(timeout=0.2)
+            except queue.Empty:
+                continue
+            if rx.search(line):
+                return line
+            self.seen.append(line)
+        raise AssertionError(f"MAVProxy never printed {pattern!r}; last lines:\n" + "\n".join(self.seen[-30:]))
+
+    def close(self) -> None:
+        # a MAVProxy child ignores 'exit' and SIGTERM and keeps its port: kill the whole group
+        try:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        self.proc.wait(timeout=10)
+
+
+WAYPOINTS = """QGC WPL 110
+0\t1\t0\t16\t0\t0\t0\t0\t-35.363261\t149.165230\t584.000000\t1
+1\t0\t3\t22\t0\t0\t0\t0\t0\t0\t10.000000\t1
+2\t0\t3\t16\t0\t0\t0\t0\t-35.363171\t149.165230\t10.000000\t1
+3\t0\t3\t16\t0\t0\t0\t0\t-35.363171\t149.165340\t12.000000\t1
+4\t0\t3\t20\t0\t0\t0\t0\t0\t0\t0\t1
+"""
+
+
+@pytest.fixture
+def mavproxy(tmp_path):
+    emu = Emu(tmp_path, speedup=5)
+    mp = MAVProxy(f"udpin:127.0.0.1:{emu.port}", tmp_path)
+    yield emu, mp
+    mp.close()
+    rc, out, err = emu.stop()
+    assert rc == 0 and "Traceback" not in err
+
+
+def test_mavproxy_detects_flies_tunes_and_runs_a_mission(mavproxy, tmp_path):
+    emu, mp = mavproxy
+    mp.expect(r"Detected vehicle 1:1")
+    mp.expect(r"Received \d+ parameters", timeout=60)          # FTP refused at once: parameter protocol
+    mp.send("mode GUIDED")
+    mp.expect(r"Got COMMAND_ACK: DO_SET_MODE: ACCEPTED")
+    mp.send("arm throttle")
+    mp.expect(r"Got COMMAND_ACK: COMPONENT_ARM_DISARM: ACCEPTED")
+    mp.expect(r"^ARMED")
+    mp.send("takeoff 10")
+    mp.expect(r"Got COMMAND_ACK: NAV_TAKEOFF: ACCEPTED")
+    mp.expect(r"Takeoff complete")
+    mp.send("param set ATC_RAT_RLL_P 33")
+    time.sleep(1.0)                                           # MAVProxy checks the echo before the fetch
+    mp.send("param fetch ATC_RAT_RLL_P")
+    mp.expect(r"ATC_RAT_RLL_P = 33")
+    assert not any("Failed to set" in line for line in mp.seen)
+    (tmp_path / "square.txt").write_text(WAYPOINTS)
+    mp.send(f"wp load {tmp_path / 'square.txt'}")
+    mp.expect(r"Sent all 5 waypoints")
+    mp.expect(r"Got MISSION_ACK: TYPE_MISSION: ACCEPTED")
+    mp.send("wp list")
+    mp.expect(r"Saved 5 waypoints|Requesting 5 waypoints")
+    mp.send("mode AUTO")
+    mp.expect(r"AUTO>|Mode AUTO")
+    mp.expect(r"Reached command #2", timeout=90)
+    mp.expect(r"Reached command #3", timeout=90)
+    mp.expect(r"^DISARMED", timeout=120)                      # the mission ends with RTL: landed, disarmed
+    mp.send("mode LOITER")
+    mp.expect(r"LOITER>|Mode LOITER")
+    mp.send("rc 3 1100")
+    mp.send("arm throttle")
+    mp.expect(r"^ARMED")
+    mp.send("rc 3 1800")                                      # the pilot climbs in LOITER
+    mp.expect(r"height [1-9]", timeout=60)
+    mp.send("rc 3 1500")
+    mp.send("mode RTL")
+    mp.expect(r"RTL>|Mode RTL")
+    mp.expect(r"^DISARMED", timeout=120)
