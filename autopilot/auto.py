@@ -20,7 +20,7 @@ import math
 from autopilot.attitude import wrap_pi
 from autopilot.geo import Location, global_to_ned
 from autopilot.mission import MISSION, MissionItem
-from autopilot.modes import LANDED_LANDING, LANDED_TAKEOFF, RTL, Mode, YawControl, _descend
+from autopilot.modes import LANDED_LANDING, LANDED_TAKEOFF, RTL, Mode, YawControl, _descend, speed_towards
 from autopilot.navigation import StraightLinePath, component_limit
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
@@ -169,7 +169,7 @@ class Auto(YawControl, Mode):
         else:   # waypoint, spline waypoint, loiter time, loiter unlimited
             self.target = self._location(fw, item)
             self.stage = "fly"
-            speed = self._speed_along(fw, start, self.target)
+            speed = speed_towards(fw, start, self.target)
             self.path = StraightLinePath(start, self.target, *fw.nav_speeds(), initial_speed=speed,
                                          end_speed=self._corner_speed(fw, item, start, self.target))
             yaw = item.param4 if cmd in (c.MAV_CMD_NAV_WAYPOINT, c.MAV_CMD_NAV_SPLINE_WAYPOINT) else math.nan
@@ -200,13 +200,6 @@ class Auto(YawControl, Mode):
             return 0.0
         cos_turn = sum(x * y for x, y in zip(a, b)) / (na * nb)
         return fw.nav_speeds()[0] * max(0.0, cos_turn) ** 2
-
-    def _speed_along(self, fw, start, end) -> float:
-        d = [e - s for s, e in zip(start, end)]
-        n = math.sqrt(sum(v * v for v in d))
-        if n < 1e-6:
-            return 0.0
-        return max(0.0, (fw.est.vx * d[0] + fw.est.vy * d[1] + fw.est.vz * d[2]) / n)
 
     def _do(self, fw, item: MissionItem) -> None:
         cmd = item.command

@@ -42,6 +42,15 @@ class Mode:
         return LANDED_IN_AIR
 
 
+def speed_towards(fw, start, end) -> float:
+    """The vehicle's speed along the line from ``start`` to ``end`` (0 if moving away) [m/s]."""
+    d = [e - s for s, e in zip(start, end)]
+    n = math.sqrt(sum(v * v for v in d))
+    if n < 1e-6:
+        return 0.0
+    return max(0.0, (fw.est.vx * d[0] + fw.est.vy * d[1] + fw.est.vz * d[2]) / n)
+
+
 def _face(fw, start, end, current_yaw: float) -> float:
     """Heading from ``start`` to ``end`` if the move is long enough to have one, else ``current_yaw``."""
     dn, de = end[0] - start[0], end[1] - start[1]
@@ -184,7 +193,7 @@ class Guided(YawControl, Mode):
             self.sub = "pos"
             self.target_vel = (0.0, 0.0, 0.0)
             self.path = StraightLinePath(start, self.target_pos, *fw.nav_speeds(),
-                                         initial_speed=self._speed_towards(fw, start, self.target_pos))
+                                         initial_speed=speed_towards(fw, start, self.target_pos))
         else:
             self.sub = "posvel"
             self.target_vel = tuple(vel_ned)
@@ -217,13 +226,6 @@ class Guided(YawControl, Mode):
         self.sub = "angle"
         self.path = None
         self.last_update_us = fw.time_us
-
-    def _speed_towards(self, fw, start, end) -> float:
-        d = [e - s for s, e in zip(start, end)]
-        n = math.sqrt(sum(v * v for v in d))
-        if n < 1e-6:
-            return 0.0
-        return max(0.0, (fw.est.vx * d[0] + fw.est.vy * d[1] + fw.est.vz * d[2]) / n)
 
     # --- the 100 Hz loop ------------------------------------------------------------
     def run(self, fw, dt: float) -> None:

@@ -65,6 +65,17 @@ class _StickMode(Mode):
             return "Arm: Throttle too high"
         return None
 
+    def _hold_altitude_when_centred(self, fw) -> None:
+        """With the throttle in its dead zone, hold the altitude where the climb stopped."""
+        t = fw.targets
+        if t.vel_ned[2] == 0.0:
+            if self.hold is None:
+                self.hold = fw.est.z
+            t.z = "pos"
+            t.pos_ned = (t.pos_ned[0], t.pos_ned[1], self.hold)
+        else:
+            self.hold = None
+
     def _climb(self, fw) -> None:
         t = fw.targets
         climb = pilot_climb_rate(fw)
@@ -112,13 +123,7 @@ class AltHold(_StickMode):
         t = fw.targets
         t.xy = "angle"
         t.roll, t.pitch = pilot_lean(fw)
-        if t.vel_ned[2] == 0.0:
-            if self.hold is None:
-                self.hold = fw.est.z
-            t.z = "pos"
-            t.pos_ned = (t.pos_ned[0], t.pos_ned[1], self.hold)
-        else:
-            self.hold = None
+        self._hold_altitude_when_centred(fw)
         pilot_yaw(fw, dt)
 
 
@@ -162,13 +167,7 @@ class Loiter(_StickMode):
             t.pos_ned = (self.hold_xy[0], self.hold_xy[1], t.pos_ned[2])
             t.vel_ned = (0.0, 0.0, t.vel_ned[2])
             t.accel_ne = (0.0, 0.0)
-        if t.vel_ned[2] == 0.0:
-            if self.hold is None:
-                self.hold = fw.est.z
-            t.z = "pos"
-            t.pos_ned = (t.pos_ned[0], t.pos_ned[1], self.hold)
-        else:
-            self.hold = None
+        self._hold_altitude_when_centred(fw)
         pilot_yaw(fw, dt)
 
 
@@ -211,13 +210,7 @@ class PosHold(_StickMode):
             t.pos_ned = (self.hold_xy[0], self.hold_xy[1], t.pos_ned[2])
             t.vel_ned = (0.0, 0.0, climb_vel)
             t.accel_ne = (0.0, 0.0)
-        if climb_vel == 0.0:
-            if self.hold is None:
-                self.hold = fw.est.z
-            t.z = "pos"
-            t.pos_ned = (t.pos_ned[0], t.pos_ned[1], self.hold)
-        else:
-            self.hold = None
+        self._hold_altitude_when_centred(fw)
         pilot_yaw(fw, dt)
 
 
