@@ -37,8 +37,8 @@ def test_mavsdk_grpc_actions_offboard_params_and_telemetry(emulator):
         await drone.connect(system_address=f"udpin://0.0.0.0:{emulator.port}")
         await first(drone.core.connection_state(), lambda s: s.is_connected)
         assert await first(drone.telemetry.health_all_ok(), lambda ok: ok)
-        health = await first(drone.telemetry.health(), lambda h: h.is_armable)
-        assert health.is_global_position_ok and health.is_home_position_ok and health.is_local_position_ok
+        health = await first(drone.telemetry.health(), lambda h: h.is_armable and h.is_home_position_ok)
+        assert health.is_global_position_ok and health.is_local_position_ok
         home = await first(drone.telemetry.home())
         assert home.latitude_deg == pytest.approx(-35.363261) and home.absolute_altitude_m == pytest.approx(584.0)
 
@@ -161,8 +161,9 @@ def test_mavsdk_native_actions_params_and_telemetry(emulator):
         system = await sdk.first_autopilot(30.0)
         assert system is not None
         tel, act, par, off = TelemetryAsync(system), ActionAsync(system), ParamAsync(system), OffboardAsync(system)
-        health = await first(tel.subscribe_health(), lambda h: h.is_armable)
-        assert health.is_global_position_ok and health.is_home_position_ok
+        # HOME_POSITION (1 Hz, and on MAVSDK's request) may come after the first armable SYS_STATUS
+        health = await first(tel.subscribe_health(), lambda h: h.is_armable and h.is_home_position_ok)
+        assert health.is_global_position_ok and health.is_local_position_ok
         await par.set_param_float("PSC_POSXY_P", 1.25)
         assert await par.get_param_float("PSC_POSXY_P") == 1.25
         await act.set_takeoff_altitude(6.0)
