@@ -66,3 +66,12 @@ def test_bench_json():
     out = json.loads(run_tool("tools/bench.py", "--json", "--duration", "5").stdout)
     assert set(out) == {"rtf", "steps_per_s"}
     assert out["rtf"] > 0 and out["steps_per_s"] > 0
+
+
+def test_readme_parameter_table_matches_the_yaml_files():
+    r = run_tool("tools/params_doc.py", "--check", check=False)
+    assert r.returncode == 0, r.stderr
+    from autopilot.params import ParameterRegistry
+    readme = (ROOT / "README.md").read_text()
+    for name in ParameterRegistry.from_defaults().names():
+        assert f"| `{name}` |" in readme
