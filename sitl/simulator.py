@@ -1,0 +1,129 @@
+"""A Python API beside MAVLink: one vehicle and its firmware in lockstep, without sockets.
+
+    from sitl import Simulator
+    sim = Simulator()                      # Table 1 airframe, X geometry, default parameters
+    sim.arm()
+    sim.takeoff(10.0)
+    sim.run(8.0)                           # simulated seconds, as fast as the machine goes
+    sim.goto(20.0, 10.0, -10.0)            # local NED [m], flown like a GUIDED position target
+    sim.run(10.0)
+    print(sim.state.x, sim.state.y, -sim.state.z)
+
+Everything is deterministic: the same calls give the same flight, bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from autopilot.geo import Location
+from autopilot.modes import ARDUCOPTER_MODES
+from autopilot.params import ParameterRegistry
+from sitl.airframe import Airframe, load_airframe
+from sitl.dynamics import State
+from sitl.emulator import DEFAULT_HOME
+from sitl.harness import Harness, firmware_params_for
+from sitl.paramfile import apply_param_file
+
+_MODE_NUMBERS = {name: number for number, name in ARDUCOPTER_MODES.items()}
+
+
+class Simulator:
+    def __init__(self, airframe: str | Path | Airframe | None = None, params: dict | str | Path | None = None,
+                 home: tuple[float, float, float, float] = DEFAULT_HOME, physics_multiple: int = 1):
+        """``airframe``: a file, a shipped name or an :class:`Airframe`; ``params``: a mapping of
+        parameter values or a YAML / ``.parm`` file; ``home``: latitude, longitude [deg], altitude AMSL [m],
+        heading [deg]."""
+        self.airframe = airframe if isinstance(airframe, Airframe) else load_airframe(airframe)
+        registry = firmware_params_for(self.airframe, ParameterRegistry.from_defaults(), as_defaults=True)
+        if isinstance(params, (str, Path)):
+            apply_param_file(registry, params, as_defaults=True)
+        elif params:
+            registry.update(params)
+        lat, lon, alt, heading = home
+        self.harness = Harness(self.airframe, registry, physics_multiple, configure_firmware=False,
+                               initial_state=State(psi=math.radians(heading)), origin=Location(lat, lon, alt))
+        self.firmware = self.harness.firmware
+        self.harness.step()                  # boot: the firmware has its first sensor readings
+
+    # --- time ---------------------------------------------------------------------------
+    @property
+    def time_s(self) -> float:
+        return self.harness.time_us * 1e-6
+
+    def step(self, n: int = 1) -> None:
+        """Advance ``n`` firmware loop periods (2.5 ms each)."""
+        for _ in range(n):
+            self.harness.step()
+
+    def run(self, seconds: float, until=None) -> bool:
+        """Advance ``seconds`` of simulated time, or until ``until(sim)`` is true (returns whether it was)."""
+        steps = int(round(seconds * 1e6 / self.harness.period_us))
+        for _ in range(steps):
+            self.harness.step()
+            if until is not None and until(self):
+                return True
+        return until is None
+
+    # --- ground truth ---------------------------------------------------------------------
+    @property
+    def state(self) -> State:
+        """The simulated vehicle's true state (NED [m], [m/s]; ZYX Euler angles [rad]; body rates [rad/s])."""
+        return self.harness.vehicle.state
+
+    @property
+    def rotor_speeds(self) -> tuple[float, float, float, float]:
+        return self.harness.vehicle.rotors.speed
+
+    @property
+    def on_ground(self) -> bool:
+        return self.harness.vehicle.on_ground
+
+    @property
+    def armed(self) -> bool:
+        return self.firmware.armed
+
+    @property
+    def mode(self) -> str:
+        return self.firmware.mode.name
+
+    # --- commands (the same paths MAVLink commands take) ---------------------------------------
+    def arm(self, force: bool = False) -> None:
+        ok, why = self.firmware.arm(force)
+        if not ok:
+            raise RuntimeError(why)
+
+    def disarm(self, force: bool = False) -> None:
+        ok, why = self.firmware.disarm(force=force)
+        if not ok:
+            raise RuntimeError(why)
+
+    def set_mode(self, mode: str | int) -> None:
+        number = _MODE_NUMBERS.get(mode.upper()) if isinstance(mode, str) else mode
+        if number is None:
+            raise ValueError(f"unknown mode {mode!r}")
+        ok, why = self.firmware.set_mode(number)
+        if not ok:
+            raise RuntimeError(why)
+
+    def takeoff(self, altitude: float) -> None:
+        ok, why = self.firmware.takeoff(altitude)
+        if not ok:
+            raise RuntimeError(why)
+
+    def goto(self, north: float, east: float, down: float, yaw_deg: float | None = None) -> None:
+        """GUIDED position target, local NED relative to home [m]."""
+        values = (north, east, down) + (() if yaw_deg is None else (yaw_deg,))
+        if not all(math.isfinite(v) for v in values):
+            raise ValueError(f"target must be finite, got {values!r}")
+        if self.firmware.mode is not self.firmware.guided:
+            raise RuntimeError(f"goto needs GUIDED (in {self.mode})")
+        self.firmware.goto((north, east, down), None if yaw_deg is None else math.radians(yaw_deg))
+
+    def set_param(self, name: str, value: float) -> float:
+        """Validate and set a parameter (raises ParameterError); returns the stored value."""
+        return self.firmware.params.set(name, value)
+
+    def get_param(self, name: str) -> float:
+        return self.firmware.params[name]

@@ -1,0 +1,60 @@
+"""The Python API: Simulator (lockstep, no sockets) and the background emulator for users' tests."""
+
+import pytest
+from pymavlink import mavutil
+
+from autopilot.params import ParameterValueError
+from sitl import Simulator
+from sitl.testing import running_emulator
+
+
+def fly(sim):
+    sim.arm()
+    sim.takeoff(10.0)
+    sim.run(8.0)
+    sim.goto(20.0, 10.0, -12.0)
+    sim.run(15.0)
+    return sim.state
+
+
+def test_simulator_takes_off_and_flies_to_a_point_deterministically():
+    a, b = fly(Simulator()), fly(Simulator())
+    assert a == b
+    assert (a.x, a.y, a.z) == pytest.approx((20.0, 10.0, -12.0), abs=0.05)
+
+
+def test_simulator_modes_params_and_errors(tmp_path):
+    sim = Simulator("table1_plus", params={"WPNAV_SPEED": 500})
+    assert sim.get_param("WPNAV_SPEED") == 500 and sim.airframe.geometry == "plus"
+    with pytest.raises(ParameterValueError):
+        sim.set_param("WPNAV_SPEED", -1)
+    with pytest.raises(RuntimeError, match="not armed"):
+        sim.takeoff(5.0)
+    sim.arm()
+    sim.takeoff(5.0)
+    assert sim.run(10.0, until=lambda s: -s.state.z > 4.9)
+    sim.set_mode("LAND")
+    assert sim.run(30.0, until=lambda s: not s.armed) and sim.on_ground
+    with pytest.raises(ValueError):
+        sim.set_mode("NOT_A_MODE")
+    parm = tmp_path / "fast.parm"
+    parm.write_text("WPNAV_SPEED 1500\n")
+    assert Simulator(params=parm).get_param("WPNAV_SPEED") == 1500
+
+
+def test_running_emulator_serves_pymavlink_on_free_ports():
+    with running_emulator(speedup=10) as emu:
+        m = mavutil.mavlink_connection(emu.udp_url)
+        assert m.wait_heartbeat(timeout=30) is not None
+        t = mavutil.mavlink_connection(emu.tcp_url)
+        assert t.wait_heartbeat(timeout=30) is not None
+        m.close()
+        t.close()
+    assert emu.emulator.stop_requested
+
+
+def test_the_pytest_fixture(xquad_emulator):
+    m = mavutil.mavlink_connection(xquad_emulator.udp_url)
+    hb = m.wait_heartbeat(timeout=30)
+    assert hb.type == mavutil.mavlink.MAV_TYPE_QUADROTOR
+    m.close()
