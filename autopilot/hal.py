@@ -72,9 +72,13 @@ class Link:
         self._rx: deque[bytes] = deque()
         self._tx: list[bytes] = []
         self.bulk_budget: int | None = None
+        self.on_deliver = None            # transport-side taps (flight logs): called with the bytes
+        self.on_write = None
 
     # transport side
     def deliver(self, data: bytes) -> None:
+        if self.on_deliver is not None:
+            self.on_deliver(data)
         self._rx.append(bytes(data))
 
     def drain(self) -> list[bytes]:
@@ -88,6 +92,8 @@ class Link:
         return out
 
     def write(self, data: bytes) -> None:
+        if self.on_write is not None:
+            self.on_write(data)
         self._tx.append(bytes(data))
 
 

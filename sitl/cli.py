@@ -60,6 +60,9 @@ def build_parser() -> argparse.ArgumentParser:
                          "shifted by the instance; --serve none disables it)")
     ap.add_argument("--workdir", default=".", help="folder of the saved parameters (eeprom-N.parm)")
     ap.add_argument("--wipe", action="store_true", help="forget saved parameters and start from defaults")
+    ap.add_argument("--log", default=None, metavar="DIR",
+                    help="folder of the flight logs, one .tlog and one -truth.csv per run (default: --workdir)")
+    ap.add_argument("--no-log", action="store_true", help="write no flight logs")
     return ap
 
 
@@ -79,7 +82,8 @@ def main(argv=None) -> int:
             serves = [parse_tcp_endpoint(s, "--serve") for s in args.serve if s != "none"]
         config = EmulatorConfig(airframe=args.airframe, params_file=args.params, home=args.home, sysid=args.sysid,
                                 instance=args.instance, outs=outs, ins=ins, serves=serves, speedup=args.speedup,
-                                workdir=args.workdir, wipe=args.wipe)
+                                workdir=args.workdir, wipe=args.wipe,
+                                log_dir=None if args.no_log else (args.log or args.workdir))
         emu = Emulator(config, log=lambda text: print(text, flush=True))
     except (AirframeError, ParameterError, EndpointError, OSError, ValueError) as exc:
         print(f"xquad-sitl: error: {exc}", file=sys.stderr)
@@ -96,6 +100,9 @@ def main(argv=None) -> int:
           f"heading {config.home[3]:g}, speed-up {config.speedup:g}x", flush=True)
     for text in emu.describe_endpoints():
         print(f"xquad-sitl: MAVLink {text}", flush=True)
+    if emu.flight_log is not None:
+        log = emu.flight_log
+        print(f"xquad-sitl: logging to {log.tlog_path} and {log.truth_path.name}", flush=True)
     try:
         emu.run()
     finally:

@@ -20,6 +20,7 @@ from sitl.airframe import Airframe, load_airframe
 from sitl.clock import Pacer
 from sitl.dynamics import State
 from sitl.harness import Harness, firmware_params_for
+from sitl.logs import FlightLog
 from sitl.network import TcpServer, UdpIn, UdpOut
 from sitl.paramfile import apply_param_file
 from sitl.storage import FileStorage, MissionFile
@@ -42,6 +43,7 @@ class EmulatorConfig:
     speedup: float | None = 1.0                               # None: as fast as possible
     workdir: str = "."
     wipe: bool = False
+    log_dir: str | None = None                                # None: no flight logs
 
     def out_endpoints(self) -> list[tuple[str, int]]:
         if self.outs is not None:
@@ -81,6 +83,10 @@ class Emulator:
             self.close()
             raise
         self.boots = 0
+        self.flight_log = FlightLog(config.log_dir) if config.log_dir else None
+        if self.flight_log is not None:
+            for ep in self.endpoints:
+                self._tap(ep.link)
         self.harness = self._boot()
         self.ready_announced = False
         self.stop_requested = False
@@ -117,6 +123,10 @@ class Emulator:
         self.boots += 1
         return harness
 
+    def _tap(self, link) -> None:
+        link.on_deliver = self.flight_log.incoming
+        link.on_write = self.flight_log.outgoing
+
     @property
     def firmware(self):
         return self.harness.firmware
@@ -129,11 +139,18 @@ class Emulator:
         fw = self.harness.firmware
         for server in self.servers:
             for client in server.accept():
+                if self.flight_log is not None:
+                    self._tap(client.link)
                 fw.gcs.add_link(client.link)
             server.poll()
+        log = self.flight_log
+        if log is not None:
+            log.sim_us = self.harness.time_us
         for ep in self.endpoints:
             ep.poll()
         self.harness.step()
+        if log is not None:
+            log.truth(self.harness)
         for ep in self.endpoints:
             ep.flush()
         for server in self.servers:
@@ -170,3 +187,5 @@ class Emulator:
     def close(self) -> None:
         for ep in getattr(self, "endpoints", []) + getattr(self, "servers", []):
             ep.close()
+        if getattr(self, "flight_log", None) is not None:
+            self.flight_log.close()

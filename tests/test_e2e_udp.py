@@ -227,3 +227,28 @@ def test_tcp_server_serves_several_clients_and_udp_at_once(emu):
     wait_for(tcp[1], "SYS_STATUS")
     wait_for(udp, "SYS_STATUS")
     assert emu.proc.poll() is None
+
+
+def test_flight_logs_tlog_for_mavlogdump_and_truth_csv(tmp_path):
+    import numpy as np
+    e = Emu(tmp_path)
+    m = connect(e.port)
+    m.set_mode("GUIDED")
+    m.arducopter_arm()
+    m.motors_armed_wait()
+    command(m, mavutil.mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, 5)
+    wait_for(m, "LOCAL_POSITION_NED", lambda p: p.z < -4.9)
+    m.close()
+    rc, out, err = e.stop()
+    assert rc == 0
+    tlogs = list(tmp_path.glob("*.tlog"))
+    truths = list(tmp_path.glob("*-truth.csv"))
+    assert len(tlogs) == 1 and len(truths) == 1 and "logging to" in out
+    dump = subprocess.run([sys.executable, "-m", "pymavlink.tools.mavlogdump", "--types",
+                           "HEARTBEAT,COMMAND_LONG,COMMAND_ACK", str(tlogs[0])],
+                          capture_output=True, text=True, timeout=120)
+    assert dump.returncode == 0, dump.stderr
+    assert "COMMAND_ACK" in dump.stdout and "COMMAND_LONG" in dump.stdout and "HEARTBEAT" in dump.stdout
+    data = np.genfromtxt(truths[0], delimiter=",", names=True, dtype=None, encoding="utf-8")
+    assert data["z_m"].min() < -4.9 and data["time_s"][-1] > 2.0
+    assert np.all(np.diff(data["time_s"]) > 0) and set(data["armed"]) <= {0, 1}

@@ -1,0 +1,88 @@
+"""Flight logs of one run: a MAVLink telemetry log (.tlog) and a ground-truth log (CSV).
+
+``<stamp>.tlog`` holds every MAVLink message in and out, each preceded by its
+time stamp (8 bytes, big-endian microseconds since the Unix epoch), the
+format pymavlink's ``mavlogdump.py`` and MAVExplorer read.  The stamps are
+the run's start time plus simulated time, like the messages' own
+``time_boot_ms``.
+
+``<stamp>-truth.csv`` holds the simulated vehicle's true state, the
+controller's targets and the rotor speeds at every firmware loop (400 Hz).
+Columns and units are in :data:`TRUTH_COLUMNS` and in the README.
+"""
+
+from __future__ import annotations
+
+import struct
+import time
+from pathlib import Path
+
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
+#: (column, unit) of the ground-truth CSV, in order.
+TRUTH_COLUMNS = (
+    ("time_s", "s"), ("x_m", "m"), ("y_m", "m"), ("z_m", "m"), ("vx_mps", "m/s"), ("vy_mps", "m/s"),
+    ("vz_mps", "m/s"), ("roll_rad", "rad"), ("pitch_rad", "rad"), ("yaw_rad", "rad"), ("p_radps", "rad/s"),
+    ("q_radps", "rad/s"), ("r_radps", "rad/s"), ("target_x_m", "m"), ("target_y_m", "m"), ("target_z_m", "m"),
+    ("target_yaw_rad", "rad"), ("target_roll_rad", "rad"), ("target_pitch_rad", "rad"),
+    ("rotor1_radps", "rad/s"), ("rotor2_radps", "rad/s"), ("rotor3_radps", "rad/s"), ("rotor4_radps", "rad/s"),
+    ("cmd1_radps", "rad/s"), ("cmd2_radps", "rad/s"), ("cmd3_radps", "rad/s"), ("cmd4_radps", "rad/s"),
+    ("mode", ""), ("armed", ""),
+)
+
+
+class FlightLog:
+    def __init__(self, directory: str | Path, start_unix: float | None = None):
+        self.start_unix = time.time() if start_unix is None else start_unix
+        stamp = time.strftime("%Y-%m-%d_%H-%M-%S", time.localtime(self.start_unix))
+        self.directory = Path(directory)
+        self.directory.mkdir(parents=True, exist_ok=True)
+        self.tlog_path = self._unique(stamp, ".tlog")
+        self.truth_path = self.tlog_path.with_name(self.tlog_path.stem + "-truth.csv")
+        self._tlog = open(self.tlog_path, "wb")
+        self._truth = open(self.truth_path, "w", buffering=1 << 16)
+        self._truth.write(",".join(name for name, _ in TRUTH_COLUMNS) + "\n")
+        self._parser = mavlink.MAVLink(None)
+        self._parser.robust_parsing = True
+        self.sim_us = 0
+
+    def _unique(self, stamp: str, suffix: str) -> Path:
+        path = self.directory / f"{stamp}{suffix}"
+        n = 1
+        while path.exists():
+            path = self.directory / f"{stamp}-{n}{suffix}"
+            n += 1
+        return path
+
+    def _stamp(self) -> bytes:
+        return struct.pack(">Q", int(self.start_unix * 1e6) + self.sim_us)
+
+    def outgoing(self, packet: bytes) -> None:
+        """One packet the vehicle sent."""
+        self._tlog.write(self._stamp() + packet)
+
+    def incoming(self, datagram: bytes) -> None:
+        """Whatever arrived: split into whole packets (bad bytes are not logged)."""
+        try:
+            msgs = self._parser.parse_buffer(datagram) or []
+        except Exception:  # noqa: BLE001 - a malformed datagram is simply not logged
+            self._parser = mavlink.MAVLink(None)
+            self._parser.robust_parsing = True
+            return
+        for m in msgs:
+            if m.get_type() != "BAD_DATA":
+                self._tlog.write(self._stamp() + bytes(m.get_msgbuf()))
+
+    def truth(self, harness) -> None:
+        s = harness.vehicle.state
+        fw = harness.firmware
+        t = fw.targets
+        h = fw.cascade.horizontal
+        row = (harness.time_us * 1e-6, s.x, s.y, s.z, s.vx, s.vy, s.vz, s.phi, s.theta, s.psi, s.p, s.q, s.r,
+               *t.pos_ned, t.yaw, h.roll_target, h.pitch_target, *harness.vehicle.rotors.speed,
+               *harness.commands.rotor_speed)
+        self._truth.write(",".join(f"{v:.6g}" for v in row) + f",{fw.mode.name},{int(fw.armed)}\n")
+
+    def close(self) -> None:
+        self._tlog.close()
+        self._truth.close()
