@@ -65,6 +65,14 @@ class _StickMode(Mode):
             return "Arm: Throttle too high"
         return None
 
+    def _hold_xy(self, fw) -> None:
+        """Hold the horizontal position ``self.hold_xy``, keeping the vertical target as it is."""
+        t = fw.targets
+        t.xy = "pos"
+        t.pos_ned = (self.hold_xy[0], self.hold_xy[1], t.pos_ned[2])
+        t.vel_ned = (0.0, 0.0, t.vel_ned[2])
+        t.accel_ne = (0.0, 0.0)
+
     def _hold_altitude_when_centred(self, fw) -> None:
         """With the throttle in its dead zone, hold the altitude where the climb stopped."""
         t = fw.targets
@@ -163,10 +171,7 @@ class Loiter(_StickMode):
             self.vel = [0.0, 0.0]
             if self.hold_xy is None:
                 self.hold_xy = (fw.est.x, fw.est.y)
-            t.xy = "pos"
-            t.pos_ned = (self.hold_xy[0], self.hold_xy[1], t.pos_ned[2])
-            t.vel_ned = (0.0, 0.0, t.vel_ned[2])
-            t.accel_ne = (0.0, 0.0)
+            self._hold_xy(fw)
         self._hold_altitude_when_centred(fw)
         pilot_yaw(fw, dt)
 
@@ -206,10 +211,7 @@ class PosHold(_StickMode):
             if new == 0.0:
                 self.hold_xy = (fw.est.x, fw.est.y)
         else:
-            t.xy = "pos"
-            t.pos_ned = (self.hold_xy[0], self.hold_xy[1], t.pos_ned[2])
-            t.vel_ned = (0.0, 0.0, climb_vel)
-            t.accel_ne = (0.0, 0.0)
+            self._hold_xy(fw)
         self._hold_altitude_when_centred(fw)
         pilot_yaw(fw, dt)
 
