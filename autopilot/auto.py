@@ -21,7 +21,7 @@ from autopilot.attitude import wrap_pi
 from autopilot.geo import Location, global_to_ned
 from autopilot.mission import MISSION, MissionItem
 from autopilot.modes import LANDED_LANDING, LANDED_TAKEOFF, RTL, Mode, YawControl, _descend, speed_towards
-from autopilot.navigation import StraightLinePath, component_limit
+from autopilot.navigation import SPEED_KINDS, StraightLinePath, component_limit
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 c = mavlink
@@ -204,7 +204,7 @@ class Auto(YawControl, Mode):
     def _do(self, fw, item: MissionItem) -> None:
         cmd = item.command
         if cmd == c.MAV_CMD_DO_CHANGE_SPEED:
-            kind = {0: "xy", 1: "xy", 2: "up", 3: "dn"}.get(int(item.param1))
+            kind = SPEED_KINDS.get(int(item.param1))
             if kind and item.param2 > 0:
                 fw.set_nav_speed(kind, item.param2)
                 if self.path is not None and kind == "xy":

@@ -19,7 +19,7 @@ import math
 from autopilot.battery import Battery
 from autopilot.control import STOPPED, Cascade
 from autopilot.estimator import Estimator
-from autopilot.geo import Location, ned_to_global
+from autopilot.geo import Location, global_to_ned, ned_to_global
 from autopilot.hal import ActuatorCommands, MemoryStorage, SensorReadings, Storage
 from autopilot.mavlink.gcs import GCS
 from autopilot.mixer import MixerOutput
@@ -89,6 +89,7 @@ class Firmware:
         self.land_complete = True
         self.time_us = 0
         self.reboot_requested = False
+        self._yaw_initialised = False      # heading target taken from the first valid readings
         self._land_timer = 0.0
         self._disarm_timer = 0.0
         self._nav_override = {}
@@ -278,7 +279,6 @@ class Firmware:
         return self.targets.yaw
 
     def set_home(self, location: Location) -> None:
-        from autopilot.geo import global_to_ned
         self.home = location
         self.home_ned = global_to_ned(self.origin, location.lat_deg, location.lon_deg, location.alt_amsl)
         self.statustext(SEV_INFO, f"Home set to {location.lat_deg:.7f} {location.lon_deg:.7f} "
@@ -301,8 +301,6 @@ class Firmware:
             self.guided.target_pos = self.targets.pos_ned
         self.scheduler.tick()
         return ActuatorCommands(readings.time_us, self.cascade.out.rotor_speed, self.armed)
-
-    _yaw_initialised = False
 
     def _task_gcs_receive(self, dt: float) -> None:
         self.gcs.receive()

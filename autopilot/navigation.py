@@ -16,6 +16,10 @@ from __future__ import annotations
 
 import math
 
+#: DO_CHANGE_SPEED speed type (param1) -> which path speed it sets: 0 airspeed and 1 ground speed are
+#: horizontal, 2 climb, 3 descent.
+SPEED_KINDS = {0: "xy", 1: "xy", 2: "up", 3: "dn"}
+
 ARRIVED_M = 0.005          # the reference snaps to the end this close, once slow
 ARRIVED_MPS = 0.01
 

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 from autopilot.geo import Location, global_to_ned
 from autopilot.mavlink import telemetry
+from autopilot.navigation import SPEED_KINDS
 from autopilot.mavlink.codec import (MAV_RESULT_ACCEPTED, MAV_RESULT_DENIED, MAV_RESULT_FAILED,
                                      MAV_RESULT_TEMPORARILY_REJECTED, MAV_RESULT_UNSUPPORTED, mavlink)
 
@@ -165,7 +166,7 @@ def cmd_do_change_speed(ctx, cmd: Command, out: list) -> int:
         return MAV_RESULT_ACCEPTED                     # -1: no change
     if not 0.0 < speed <= 50.0:
         return _refuse(ctx, f"Change speed: {speed:g} m/s not in 0..50", MAV_RESULT_DENIED)
-    kind = {0: "xy", 1: "xy", 2: "up", 3: "dn"}.get(int(speed_type) if math.isfinite(speed_type) else -1)
+    kind = SPEED_KINDS.get(int(speed_type) if math.isfinite(speed_type) else -1)
     if kind is None:
         return _refuse(ctx, f"Change speed: speed type {speed_type:g} unknown", MAV_RESULT_DENIED)
     ctx.fw.set_nav_speed(kind, speed)
