@@ -9,8 +9,9 @@ from autopilot.hal import SensorReadings
 from sitl.harness import Harness
 
 
-def roll_rate_response(p_gain=None, change_at=None):
-    """Step the y target and record roll rate; optionally change ATC_RAT_RLL_P mid-flight."""
+def roll_rate_response(p_gain=None, change_at=None, at_tick_100=None):
+    """Step the y target and record roll rate; optionally change ATC_RAT_RLL_P mid-flight
+    or call ``at_tick_100(harness)`` before the 100th tick."""
     h = Harness()
     h.start_hover()
     h.run_for(2.0)
@@ -19,6 +20,8 @@ def roll_rate_response(p_gain=None, change_at=None):
     for i in range(400):
         if change_at is not None and i == change_at:
             h.params.set("ATC_RAT_RLL_P", p_gain)
+        if at_tick_100 is not None and i == 100:
+            at_tick_100(h)
         h.step()
         trace.append(h.vehicle.state.p)
     return h, trace
@@ -33,18 +36,12 @@ def test_a_rate_gain_set_in_flight_changes_the_response_from_the_next_tick():
 
 
 def test_rejected_parameter_leaves_the_flight_unchanged():
-    h, base = roll_rate_response()
-    h2 = Harness()
-    h2.start_hover()
-    h2.run_for(2.0)
-    h2.firmware.set_position_target((0.0, 1.0, -10.0), 0.0)
-    trace = []
-    for i in range(400):
-        if i == 100:
-            with pytest.raises(ValueError):
-                h2.params.set("ATC_RAT_RLL_P", math.nan)
-        h2.step()
-        trace.append(h2.vehicle.state.p)
+    _, base = roll_rate_response()
+
+    def reject(h):
+        with pytest.raises(ValueError):
+            h.params.set("ATC_RAT_RLL_P", math.nan)
+    _, trace = roll_rate_response(at_tick_100=reject)
     assert trace == base
 
 
