@@ -31,15 +31,44 @@ TRUTH_COLUMNS = (
 )
 
 
+def read_truth(path: str | Path) -> dict:
+    """A ground-truth CSV as columns: numpy float arrays, ``mode`` as strings, ``armed`` as bools.
+
+    Raises ``ValueError`` naming the file when it is not a ground-truth log.
+    """
+    import numpy as np
+
+    path = Path(path)
+    with open(path, encoding="utf-8") as f:
+        header = f.readline().strip().split(",")
+        names = [name for name, _ in TRUTH_COLUMNS]
+        if header != names:
+            missing = [n for n in names if n not in header]
+            raise ValueError(f"{path}: not a ground-truth log (columns missing: {', '.join(missing) or 'none'}, "
+                             f"or in another order)")
+        rows = [line.rstrip("\n").split(",") for line in f if line.strip()]
+    rows = [r for r in rows if len(r) == len(names)]          # a run killed mid-line leaves a short last row
+    if not rows:
+        raise ValueError(f"{path}: ground-truth log has no rows")
+    cols = list(zip(*rows))
+    out = {name: np.array(col, dtype=float) for name, col in zip(names[:-2], cols[:-2])}
+    out["mode"] = np.array(cols[-2], dtype=str)
+    out["armed"] = np.array(cols[-1], dtype=int).astype(bool)
+    return out
+
+
 class FlightLog:
-    def __init__(self, directory: str | Path, start_unix: float | None = None):
+    def __init__(self, directory: str | Path, start_unix: float | None = None, tlog: bool = True):
+        """``tlog=False``: the ground-truth log only (a socket-free :class:`sitl.Simulator` has no MAVLink)."""
         self.start_unix = time.time() if start_unix is None else start_unix
         stamp = time.strftime("%Y-%m-%d_%H-%M-%S", time.localtime(self.start_unix))
         self.directory = Path(directory)
         self.directory.mkdir(parents=True, exist_ok=True)
         self.tlog_path = self._unique(stamp, ".tlog")
         self.truth_path = self.tlog_path.with_name(self.tlog_path.stem + "-truth.csv")
-        self._tlog = open(self.tlog_path, "wb")
+        self._tlog = open(self.tlog_path, "wb") if tlog else None
+        if not tlog:
+            self.tlog_path = None
         self._truth = open(self.truth_path, "w", buffering=1 << 16)
         self._truth.write(",".join(name for name, _ in TRUTH_COLUMNS) + "\n")
         self._parser = mavlink.MAVLink(None)
@@ -49,7 +78,7 @@ class FlightLog:
     def _unique(self, stamp: str, suffix: str) -> Path:
         path = self.directory / f"{stamp}{suffix}"
         n = 1
-        while path.exists():
+        while path.exists() or path.with_name(path.stem + "-truth.csv").exists():
             path = self.directory / f"{stamp}-{n}{suffix}"
             n += 1
         return path
@@ -84,5 +113,6 @@ class FlightLog:
         self._truth.write(",".join(f"{v:.6g}" for v in row) + f",{fw.mode.name},{int(fw.armed)}\n")
 
     def close(self) -> None:
-        self._tlog.close()
+        if self._tlog is not None:
+            self._tlog.close()
         self._truth.close()

@@ -24,6 +24,7 @@ from sitl.airframe import Airframe, load_airframe
 from sitl.dynamics import State
 from sitl.emulator import DEFAULT_HOME
 from sitl.harness import Harness, firmware_params_for
+from sitl.logs import FlightLog
 from sitl.paramfile import apply_param_file
 
 _MODE_NUMBERS = {name: number for number, name in ARDUCOPTER_MODES.items()}
@@ -31,10 +32,13 @@ _MODE_NUMBERS = {name: number for number, name in ARDUCOPTER_MODES.items()}
 
 class Simulator:
     def __init__(self, airframe: str | Path | Airframe | None = None, params: dict | str | Path | None = None,
-                 home: tuple[float, float, float, float] = DEFAULT_HOME, physics_multiple: int = 1):
+                 home: tuple[float, float, float, float] = DEFAULT_HOME, physics_multiple: int = 1,
+                 log_dir: str | Path | None = None):
         """``airframe``: a file, a shipped name or an :class:`Airframe`; ``params``: a mapping of
         parameter values or a YAML / ``.parm`` file; ``home``: latitude, longitude [deg], altitude AMSL [m],
-        heading [deg]."""
+        heading [deg]; ``log_dir``: write the ground-truth log (``<date>-truth.csv``, the emulator's format,
+        read by ``tools/plot_flight.py`` and :func:`sitl.logs.read_truth`) there; close the simulator (or use
+        it in a ``with`` block) to flush it."""
         self.airframe = airframe if isinstance(airframe, Airframe) else load_airframe(airframe)
         registry = firmware_params_for(self.airframe, ParameterRegistry.from_defaults(), as_defaults=True)
         if isinstance(params, (str, Path)):
@@ -45,7 +49,25 @@ class Simulator:
         self.harness = Harness(self.airframe, registry, physics_multiple, configure_firmware=False,
                                initial_state=State(psi=math.radians(heading)), origin=Location(lat, lon, alt))
         self.firmware = self.harness.firmware
-        self.harness.step()                  # boot: the firmware has its first sensor readings
+        self.flight_log = FlightLog(log_dir, tlog=False) if log_dir is not None else None
+        self._advance()                      # boot: the firmware has its first sensor readings
+
+    def __enter__(self) -> "Simulator":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Flush and close the ground-truth log (if any)."""
+        if self.flight_log is not None:
+            self.flight_log.close()
+            self.flight_log = None
+
+    def _advance(self) -> None:
+        self.harness.step()
+        if self.flight_log is not None:
+            self.flight_log.truth(self.harness)
 
     # --- time ---------------------------------------------------------------------------
     @property
@@ -55,13 +77,13 @@ class Simulator:
     def step(self, n: int = 1) -> None:
         """Advance ``n`` firmware loop periods (2.5 ms each)."""
         for _ in range(n):
-            self.harness.step()
+            self._advance()
 
     def run(self, seconds: float, until=None) -> bool:
         """Advance ``seconds`` of simulated time, or until ``until(sim)`` is true (returns whether it was)."""
         steps = int(round(seconds * 1e6 / self.harness.period_us))
         for _ in range(steps):
-            self.harness.step()
+            self._advance()
             if until is not None and until(self):
                 return True
         return until is None

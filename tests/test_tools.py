@@ -75,3 +75,54 @@ def test_readme_parameter_table_matches_the_yaml_files():
     readme = (ROOT / "README.md").read_text()
     for name in ParameterRegistry.from_defaults().names():
         assert f"| `{name}` |" in readme
+
+
+@pytest.fixture(scope="module")
+def square_log(tmp_path_factory):
+    """A short logged flight: take off, a 10 m leg north, land (socket-free, lockstep)."""
+    from sitl import Simulator
+    folder = tmp_path_factory.mktemp("flight")
+    with Simulator(log_dir=folder) as sim:
+        sim.run(0.5)
+        sim.arm()
+        sim.takeoff(5.0)
+        sim.run(5.0)
+        sim.goto(10.0, 0.0, -5.0)
+        sim.run(6.0)
+        sim.set_mode("LAND")
+        sim.run(4.0)
+    (log,) = folder.glob("*-truth.csv")
+    return log
+
+
+def test_truth_log_reads_back_as_the_flight(square_log):
+    from sitl.logs import TRUTH_COLUMNS, read_truth
+    d = read_truth(square_log)
+    assert set(d) == {name for name, _ in TRUTH_COLUMNS}
+    assert len(d["time_s"]) == pytest.approx(15.5 * 400, abs=2)          # one row per 400 Hz loop
+    assert d["x_m"].max() == pytest.approx(10.0, abs=0.3) and -d["z_m"].max() < 0.05
+    assert list(dict.fromkeys(d["mode"])) == ["GUIDED", "LAND"] and d["armed"][-1] and not d["armed"][0]
+    assert not list(square_log.parent.glob("*.tlog"))                    # a Simulator has no MAVLink to log
+
+
+def test_plot_flight_draws_a_png_from_the_log_or_its_folder(square_log, tmp_path):
+    out = tmp_path / "flight.png"
+    r = run_tool("tools/plot_flight.py", str(square_log), "-o", str(out), "--start", "1", "--end", "12")
+    assert f"wrote {out}" in r.stdout
+    assert out.read_bytes()[:4] == b"\x89PNG" and out.stat().st_size > 30_000
+    r = run_tool("tools/plot_flight.py", str(square_log.parent))          # the folder: its latest run
+    default = square_log.with_name(square_log.name.replace("-truth.csv", ".png"))
+    assert f"wrote {default}" in r.stdout and default.exists()
+
+
+@pytest.mark.parametrize("name,content,message", [
+    ("missing-truth.csv", None, "no such file"),
+    ("", None, "no flight logs"),
+    ("run.tlog", "", "run-truth.csv is not beside it"),
+    ("x.csv", "a,b\n1,2\n", "not a ground-truth log"),
+])
+def test_plot_flight_bad_logs_fail_cleanly(tmp_path, name, content, message):
+    if content is not None:
+        (tmp_path / name).write_text(content)
+    r = run_tool("tools/plot_flight.py", str(tmp_path / name), check=False)
+    assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr
