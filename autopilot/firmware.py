@@ -94,6 +94,7 @@ class Firmware:
         self._disarm_timer = 0.0
         self._nav_override = {}
         self.events: list[tuple[int, int, str]] = []     # (time_us, severity, text), the STATUSTEXT history
+        self.events_total = 0                              # STATUSTEXTs ever sent (the history keeps 200)
         self.battery = Battery()
         self.gcs = GCS(self)
         self.scheduler = Scheduler(loop_rate_hz, [Task(name, rate, getattr(self, "_task_" + name))
@@ -135,6 +136,7 @@ class Firmware:
 
     def statustext(self, severity: int, text: str) -> None:
         self.events.append((self.time_us, severity, text))
+        self.events_total += 1
         del self.events[:-200]
         self.gcs.statustext(severity, text)
 

@@ -8,6 +8,7 @@ import sys
 
 from autopilot.params import ParameterError
 from sitl.airframe import AirframeError
+from sitl.console import NORMAL, QUIET, VERBOSE, Console
 from sitl.emulator import DEFAULT_HOME, Emulator, EmulatorConfig
 from sitl.network import EndpointError, parse_endpoint, parse_tcp_endpoint
 
@@ -63,6 +64,14 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--log", default=None, metavar="DIR",
                     help="folder of the flight logs, one .tlog and one -truth.csv per run (default: --workdir)")
     ap.add_argument("--no-log", action="store_true", help="write no flight logs")
+    talk = ap.add_mutually_exclusive_group()
+    talk.add_argument("-q", "--quiet", action="store_true", help="print warnings and errors only")
+    talk.add_argument("-v", "--verbose", action="store_true",
+                      help="also print every STATUSTEXT the vehicle sends, and a status line every 5 s when "
+                           "the output is not a terminal")
+    ap.epilog = ("On a terminal a status line (mode, armed, altitude, position, achieved speed-up) refreshes "
+                 "in place; `kill -USR1 <pid>` prints a status report (timing, achieved real-time factor, "
+                 "vehicle state), as does stopping with Ctrl-C.")
     return ap
 
 
@@ -73,6 +82,7 @@ def main(argv=None) -> int:
         ap.error("--sysid must be 1..255")
     if not 0 <= args.instance <= 100:
         ap.error("--instance must be 0..100")
+    console = Console(verbosity=QUIET if args.quiet else VERBOSE if args.verbose else NORMAL)
     try:
         outs = None if args.out is None else [parse_endpoint(o, "--out") for o in args.out]
         ins = [parse_endpoint(i, "--in") for i in args.ins]
@@ -84,31 +94,46 @@ def main(argv=None) -> int:
                                 instance=args.instance, outs=outs, ins=ins, serves=serves, speedup=args.speedup,
                                 workdir=args.workdir, wipe=args.wipe,
                                 log_dir=None if args.no_log else (args.log or args.workdir))
-        emu = Emulator(config, log=lambda text: print(text, flush=True))
+        emu = Emulator(config, log=console.info, warn=console.warning)
     except (AirframeError, ParameterError, EndpointError, OSError, ValueError) as exc:
-        print(f"xquad-sitl: error: {exc}", file=sys.stderr)
+        console.error(str(exc))
         return 2
+
+    report_requested = []
 
     def on_signal(signum, frame):
         emu.stop()
 
     signal.signal(signal.SIGINT, on_signal)
     signal.signal(signal.SIGTERM, on_signal)
+    if hasattr(signal, "SIGUSR1"):
+        signal.signal(signal.SIGUSR1, lambda signum, frame: report_requested.append(True))
+
+    def monitor(emu: Emulator) -> None:
+        for time_us, severity, text in emu.new_events():
+            console.vehicle_text(time_us, severity, text)
+        if report_requested:
+            report_requested.clear()
+            console.info(emu.report())
+        if console.status_due():
+            console.status(emu.status_line())
+
     fw = emu.firmware
-    print(f"xquad-sitl: vehicle {fw.sysid} ({emu.airframe.name}, {emu.airframe.geometry}, "
-          f"{emu.airframe.fidelity}) at {config.home[0]:.6f},{config.home[1]:.6f},{config.home[2]:g} "
-          f"heading {config.home[3]:g}, speed-up {config.speedup:g}x", flush=True)
+    console.info(f"vehicle {fw.sysid} ({emu.airframe.name}, {emu.airframe.geometry}, {emu.airframe.fidelity}) at "
+                 f"{config.home[0]:.6f},{config.home[1]:.6f},{config.home[2]:g} heading {config.home[3]:g}, "
+                 f"speed-up {config.speedup:g}x")
     for text in emu.describe_endpoints():
-        print(f"xquad-sitl: MAVLink {text}", flush=True)
+        console.info(f"MAVLink {text}")
     if emu.flight_log is not None:
         log = emu.flight_log
-        print(f"xquad-sitl: logging to {log.tlog_path} and {log.truth_path.name}", flush=True)
+        console.info(f"logging to {log.tlog_path} and {log.truth_path.name}")
     try:
-        emu.run()
+        emu.run(monitor=monitor)
     finally:
         emu.close()
-    print(f"xquad-sitl: stopped after {emu.harness.time_us / 1e6:.1f} s of simulated time "
-          f"(achieved {emu.pacer.achieved_speedup():.2f}x)", flush=True)
+        console.close()
+    console.info(f"stopped after {emu.harness.time_us / 1e6:.1f} s of simulated time")
+    console.info(emu.report())
     return 0
 
 

@@ -14,7 +14,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from autopilot.geo import Location
+from autopilot.geo import Location, ned_to_global
 from autopilot.params import ParameterRegistry
 from sitl.airframe import Airframe, load_airframe
 from sitl.clock import Pacer
@@ -60,9 +60,13 @@ class EmulatorConfig:
 
 
 class Emulator:
-    def __init__(self, config: EmulatorConfig, log=print):
+    MONITOR_STEPS = 40      # run(monitor=...) calls the monitor every 40 loop periods (0.1 s simulated)
+
+    def __init__(self, config: EmulatorConfig, log=print, warn=None):
+        """``log(text)`` receives the emulator's messages, ``warn(text)`` its warnings (default: ``log``)."""
         self.config = config
         self.log = log
+        self.warn = warn if warn is not None else (lambda text: log(f"warning: {text}"))
         self.airframe: Airframe = load_airframe(config.airframe)
         lat, lon, alt, heading = config.home
         self.origin = Location(lat, lon, alt)
@@ -118,9 +122,10 @@ class Emulator:
             for link in server.links():
                 fw.gcs.add_link(link)
         for text in self.storage.warnings + fw.boot_messages:
-            self.log(f"warning: {text}")
+            self.warn(text)
         self.storage.warnings.clear()
         self.boots += 1
+        self._events_seen = 0
         return harness
 
     def _tap(self, link) -> None:
@@ -142,6 +147,7 @@ class Emulator:
                 if self.flight_log is not None:
                     self._tap(client.link)
                 fw.gcs.add_link(client.link)
+                self.log(f"TCP client {client.addr[0]}:{client.addr[1]} connected to port {server.port}")
             server.poll()
         log = self.flight_log
         if log is not None:
@@ -157,6 +163,7 @@ class Emulator:
             server.flush()
             for client in server.reap():
                 fw.gcs.remove_link(client.link)
+                self.log(f"TCP client {client.addr[0]}:{client.addr[1]} disconnected")
         if not self.ready_announced and fw.prearm_failure() is None:
             self.ready_announced = True
             self.log(f"vehicle {fw.sysid} ready to arm (simulated time {fw.time_us / 1e6:.2f} s)")
@@ -171,15 +178,72 @@ class Emulator:
             self.ready_announced = False
             self.pacer.start(self.harness.time_us)      # simulated time starts again at boot
 
-    def run(self, duration: float | None = None) -> None:
-        """Run until :meth:`stop` (or for ``duration`` simulated seconds)."""
+    def run(self, duration: float | None = None, monitor=None) -> None:
+        """Run until :meth:`stop` (or for ``duration`` simulated seconds).
+
+        ``monitor(emulator)``, if given, is called every :attr:`MONITOR_STEPS` loop periods (the console's
+        status line and messages), and once more at the end; it must be quick.
+        """
         steps = None if duration is None else int(duration * 1e6) // self.harness.period_us
         self.pacer.start(self.harness.time_us)
+        countdown = self.MONITOR_STEPS
         while not self.stop_requested and (steps is None or steps > 0):
             self.step()
             self.pacer.wait(self.harness.time_us)
             if steps is not None:
                 steps -= 1
+            countdown -= 1
+            if countdown == 0:
+                countdown = self.MONITOR_STEPS
+                if monitor is not None:
+                    monitor(self)
+        if monitor is not None:
+            monitor(self)                # what happened since the last call, before the caller reports the end
+
+    # --- what the console shows -------------------------------------------------------------
+    def new_events(self) -> list[tuple[int, int, str]]:
+        """The vehicle's STATUSTEXTs (time_us, severity, text) since the last call."""
+        fw = self.harness.firmware
+        n = min(fw.events_total - self._events_seen, len(fw.events))
+        self._events_seen = fw.events_total
+        return fw.events[-n:] if n > 0 else []
+
+    def _where(self):
+        s = self.harness.vehicle.state
+        return s, math.degrees(s.psi) % 360.0, math.hypot(s.vx, s.vy)
+
+    def status_line(self) -> str:
+        """One line: simulated time, mode, armed, altitude, position, heading, ground speed, speed-up."""
+        fw = self.harness.firmware
+        s, heading, speed = self._where()
+        return (f"t {self.harness.time_us / 1e6:7.1f} s {self.pacer.recent_speedup():6.2f}x | {fw.mode.name:<9s} "
+                f"{'ARMED' if fw.armed else 'disarmed':8s} | alt {0.0 - s.z:6.1f} m | N {s.x:7.1f} E {s.y:7.1f} m"
+                f" | hdg {heading:3.0f} | gs {speed:4.1f} m/s")
+
+    def report(self) -> str:
+        """The run's timing and the vehicle's state, like PX4's ``sih status``."""
+        fw, h, pacer = self.harness.firmware, self.harness, self.pacer
+        s, heading, speed = self._where()
+        here = ned_to_global(self.origin, s.x, s.y, s.z)
+        target = "as fast as possible (lockstep)" if self.config.speedup is None else \
+            f"lockstep paced at {self.config.speedup:g}x real time"
+        clients = sum(len(server.clients) for server in self.servers)
+        links = ", ".join(self.describe_endpoints()) or "none"
+        return "\n".join((
+            f"status of vehicle {fw.sysid} ({self.airframe.name}, {self.airframe.geometry}, "
+            f"{self.airframe.fidelity} physics)",
+            f"  timing:   {target}; achieved {pacer.achieved_speedup():.2f}x over {pacer.wall_elapsed():.1f} s "
+            f"of wall time, {pacer.recent_speedup():.2f}x recently",
+            f"  clock:    simulated {h.time_us / 1e6:.2f} s, loop {1e6 / h.period_us:.0f} Hz, physics "
+            f"{1e6 / h.period_us * h.physics_multiple:.0f} Hz RK4, boot {self.boots}",
+            f"  vehicle:  {fw.mode.name}, {'armed' if fw.armed else 'disarmed'}, "
+            f"{'flying' if not self.harness.vehicle.on_ground else 'on the ground'}, "
+            f"battery {fw.battery.voltage:.2f} V {fw.battery.consumed_mah:.0f} mAh used",
+            f"  position: N {s.x:.2f} E {s.y:.2f} D {s.z:.2f} m from home, lat {here.lat_deg:.7f} "
+            f"lon {here.lon_deg:.7f} alt {here.alt_amsl:.2f} m AMSL, heading {heading:.1f} deg, "
+            f"ground speed {speed:.2f} m/s",
+            f"  links:    {links}; {clients} TCP client(s)",
+        ))
 
     def stop(self) -> None:
         self.stop_requested = True
