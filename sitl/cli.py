@@ -50,10 +50,11 @@ def build_parser() -> argparse.ArgumentParser:
                     help="parameter defaults to use (YAML mapping or MAVProxy .parm); saved values still win")
     ap.add_argument("--sysid", type=int, default=None, help="MAVLink system id (default: instance + 1)")
     ap.add_argument("--instance", type=int, default=0,
-                    help="instance number N: shifts every default port by 10*N and uses system id N+1")
+                    help="instance number N: telemetry to 14550+10N and 14540+N, TCP server on 5760+10N, "
+                         "system id N+1, eeprom-N.parm")
     ap.add_argument("--out", action="append", default=None, metavar="udp:HOST:PORT",
-                    help="send to a listening client (repeatable; default udp:127.0.0.1:14550 and "
-                         "udp:127.0.0.1:14540, shifted by the instance)")
+                    help="send to a listening client (repeatable; default udp:127.0.0.1:14550+10N for ground "
+                         "stations and udp:127.0.0.1:14540+N for MAVSDK, N the instance)")
     ap.add_argument("--in", dest="ins", action="append", default=[], metavar="udp:HOST:PORT",
                     help="listen here and answer whoever sends (repeatable)")
     ap.add_argument("--serve", action="append", default=None, metavar="tcp:HOST:PORT",

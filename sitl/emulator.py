@@ -26,7 +26,11 @@ from sitl.paramfile import apply_param_file
 from sitl.storage import FileStorage, MissionFile
 
 DEFAULT_HOME = (-35.363261, 149.165230, 584.0, 353.0)
-DEFAULT_OUTS = (("127.0.0.1", 14550), ("127.0.0.1", 14540))
+# Default telemetry outputs of instance N: the ground-station port shifts by 10 N (ArduPilot's sim_vehicle -I N),
+# the MAVSDK / offboard-API port by N (PX4's multi-vehicle rule).  Shifting both by 10 N would make instance
+# N + 1's 14540 + 10 (N + 1) the same port as instance N's 14550 + 10 N: one client would see two vehicles.
+GCS_PORT, API_PORT, DEFAULT_HOST = 14550, 14540, "127.0.0.1"
+MAX_DEFAULT_INSTANCE = 9        # from 10 on, 14540 + N would meet the GCS ports of lower instances
 DEFAULT_SERVE = ("127.0.0.1", 5760)
 
 
@@ -48,7 +52,10 @@ class EmulatorConfig:
     def out_endpoints(self) -> list[tuple[str, int]]:
         if self.outs is not None:
             return list(self.outs)
-        return [(h, p + 10 * self.instance) for h, p in DEFAULT_OUTS]
+        if not 0 <= self.instance <= MAX_DEFAULT_INSTANCE:
+            raise ValueError(f"instance {self.instance}: the default telemetry ports exist for instances 0.."
+                             f"{MAX_DEFAULT_INSTANCE} (14550+10N and 14540+N); give --out udp:HOST:PORT for more")
+        return [(DEFAULT_HOST, GCS_PORT + 10 * self.instance), (DEFAULT_HOST, API_PORT + self.instance)]
 
     def serve_endpoints(self) -> list[tuple[str, int]]:
         if self.serves is not None:

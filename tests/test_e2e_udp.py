@@ -2,7 +2,6 @@
 pymavlink's mavutil as the client -- as a user's script would fly it."""
 
 import math
-import os
 import struct
 import subprocess
 import sys
@@ -172,8 +171,13 @@ def test_sigterm_stops_cleanly_and_announces_readiness(tmp_path):
 
 def test_instance_shifts_ports_and_system_id(tmp_path):
     cfg = EmulatorConfig(instance=2)
-    assert cfg.out_endpoints() == [("127.0.0.1", 14570), ("127.0.0.1", 14560)]
-    assert cfg.system_id() == 3
+    assert cfg.out_endpoints() == [("127.0.0.1", 14570), ("127.0.0.1", 14542)]
+    assert cfg.serve_endpoints() == [("127.0.0.1", 5780)] and cfg.system_id() == 3
+    ports = [p for n in range(10) for _, p in EmulatorConfig(instance=n).out_endpoints()]
+    assert len(set(ports)) == len(ports)                # no two instances send to the same port
+    with pytest.raises(ValueError, match="--out"):
+        EmulatorConfig(instance=10).out_endpoints()
+    assert EmulatorConfig(instance=10, outs=[("127.0.0.1", 20000)]).out_endpoints() == [("127.0.0.1", 20000)]
     e = Emu(tmp_path, "--instance", "4")               # --serve given: 5800 is not needed
     m = connect(e.port)
     assert m.target_system == 5
@@ -186,6 +190,7 @@ def test_instance_shifts_ports_and_system_id(tmp_path):
     (["--airframe", "no_such_frame"], "no_such_frame"),
     (["--speedup", "-3"], "positive"),
     (["--params", "/nonexistent/file.parm"], "/nonexistent/file.parm"),
+    (["--instance", "12"], "give --out"),
 ])
 def test_bad_arguments_exit_with_a_clear_error(args, message, tmp_path):
     r = subprocess.run([sys.executable, "-m", "sitl", "--workdir", str(tmp_path), *args], capture_output=True,
@@ -199,17 +204,6 @@ def test_help_documents_every_option():
     for opt in ("--speedup", "--home", "--airframe", "--params", "--sysid", "--instance", "--out", "--in",
                 "--workdir", "--wipe"):
         assert opt in r.stdout
-
-
-def test_the_readme_quickstart_script_flies(emu):
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    r = subprocess.run([sys.executable, os.path.join(root, "examples", "quickstart.py"),
-                        f"udpin:127.0.0.1:{emu.port}"], capture_output=True, text=True, timeout=120)
-    assert r.returncode == 0, r.stderr
-    assert "arrived at north 20" in r.stdout or "arrived at north 19" in r.stdout
-    readme = open(os.path.join(root, "README.md")).read()
-    script = open(os.path.join(root, "examples", "quickstart.py")).read()
-    assert script.split('"""', 2)[2].strip() in readme          # the README shows exactly this script
 
 
 def test_tcp_server_serves_several_clients_and_udp_at_once(emu):

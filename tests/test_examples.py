@@ -1,0 +1,110 @@
+"""Every script in examples/ runs, against the emulator at 10x, and does what its docstring says."""
+
+import os
+import re
+import signal
+import socket
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLES = ROOT / "examples"
+
+
+def run_example(name, *args, timeout=240):
+    """Run one example in a process group of its own, killed whole (with any emulators it started) on timeout."""
+    proc = subprocess.Popen([sys.executable, str(EXAMPLES / name), *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, cwd=ROOT, start_new_session=True)
+    try:
+        out, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        out, err = proc.communicate()
+        raise AssertionError(f"{name} timed out:\n{out}\n{err}") from None
+    assert proc.returncode == 0, f"{name} failed:\n{out}\n{err}"
+    assert "Traceback" not in err
+    return out
+
+
+def corners(out):
+    return [(float(n), float(e), float(a)) for n, e, a in
+            re.findall(r"at north\s+(-?[\d.]+) m, east\s+(-?[\d.]+) m, altitude\s+(-?[\d.]+) m", out)]
+
+
+def flat(rows):
+    return [v for row in rows for v in row]
+
+
+def test_every_example_is_tested():
+    here = Path(__file__).read_text()
+    for script in EXAMPLES.glob("*.py"):
+        assert f'"{script.name}"' in here, f"{script.name} has no test"
+
+
+def test_the_readme_quickstart_script_flies(emu):
+    out = run_example("quickstart.py", f"udpin:127.0.0.1:{emu.port}")
+    north, east = (float(v) for v in re.search(r"arrived at north (-?[\d.]+) m, east (-?[\d.]+) m", out).groups())
+    assert abs(north - 20) < 0.6 and abs(east - 10) < 0.6
+    readme = (ROOT / "README.md").read_text()
+    script = (EXAMPLES / "quickstart.py").read_text()
+    assert script.split('"""', 2)[2].strip() in readme          # the README shows exactly this script
+
+
+def test_fly_square_with_pymavlink(emu):
+    out = run_example("fly_square.py", f"udpin:127.0.0.1:{emu.port}")
+    assert flat(corners(out)) == pytest.approx(flat([(20, 0, 10), (20, 20, 10), (0, 20, 10), (0, 0, 10)]), abs=0.3)
+    assert out.strip().endswith("landed and disarmed")
+
+
+def test_fly_square_with_mavsdk(emu):
+    out = run_example("fly_square_mavsdk.py", f"udpin://0.0.0.0:{emu.port}")
+    assert flat(corners(out)) == pytest.approx(flat([(20, 0, 10), (20, 20, 10), (0, 20, 10), (0, 0, 10)]), abs=0.3)
+    assert out.strip().endswith("landed and disarmed")
+
+
+def test_mission_upload_and_auto(emu):
+    out = run_example("mission.py", f"udpin:127.0.0.1:{emu.port}")
+    assert "uploaded 7 items" in out
+    assert [int(s) for s in re.findall(r"reached item (\d+)", out)] == [1, 2, 3, 5, 6]   # DO items are not "reached"
+    assert "vehicle says: Mission complete" in out and "landed and disarmed" in out
+
+
+def test_tune_pid_live_changes_the_step_response(emu, tmp_path):
+    png = tmp_path / "roll.png"
+    out = run_example("tune_pid.py", f"udpin:127.0.0.1:{emu.port}", "--plot", str(png))
+    rows = [(float(g), float(r), float(o)) for g, r, o in
+            re.findall(r"^\s+([\d.]+) \|\s+([\d.]+) s \|\s+([\d.]+) %$", out, re.M)]
+    assert [g for g, _, _ in rows] == [3.0, 8.0, 16.0]
+    rises = [r for _, r, _ in rows]
+    assert rises[0] > 2 * rises[1] > 2 * rises[2] > 0          # a higher gain answers faster ...
+    assert rows[0][2] < 2.0 and rows[2][2] > 5.0               # ... and overshoots
+    assert "ATC_ANG_RLL_P back to 8" in out
+    assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def _ports_free(instance: int) -> bool:
+    for port, kind in ((14550 + 10 * instance, socket.SOCK_DGRAM), (14540 + instance, socket.SOCK_DGRAM),
+                       (5760 + 10 * instance, socket.SOCK_STREAM)):
+        s = socket.socket(socket.AF_INET, kind)
+        try:
+            s.bind(("127.0.0.1", port))
+        except OSError:
+            return False
+        finally:
+            s.close()
+    return True
+
+
+def test_several_vehicles_with_instances():
+    first = next(n for n in range(0, 8) if all(_ports_free(n + k) for k in range(3)))
+    out = run_example("several_vehicles.py", "--speedup", "10", "--first-instance", str(first))
+    for k in range(3):
+        n = first + k
+        assert f"instance {n}: system id {n + 1} on port {14550 + 10 * n}" in out
+        assert f"instance {n}: landed and disarmed" in out
+    positions = [(float(e), float(a)) for e, a in re.findall(r"in position, north [\d.]+ m, east (-?[\d.]+) m, "
+                                                             r"altitude ([\d.]+) m", out)]
+    assert flat(positions) == pytest.approx([0, 5, 8, 7, 16, 9], abs=0.3)
