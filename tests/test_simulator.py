@@ -58,3 +58,15 @@ def test_the_pytest_fixture(xquad_emulator):
     hb = m.wait_heartbeat(timeout=30)
     assert hb.type == mavutil.mavlink.MAV_TYPE_QUADROTOR
     m.close()
+
+
+def test_the_readme_python_api_snippets_run(capsys):
+    from pathlib import Path
+    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    section = readme.split("## Python API", 1)[1].split("\n## ", 1)[0]
+    blocks = [b.split("```", 1)[0] for b in section.split("```python\n")[1:]]
+    assert len(blocks) == 2
+    for block in blocks:
+        exec(compile(block, "README.md", "exec"), {})
+    out = capsys.readouterr().out
+    assert "State(" in out and "GUIDED" in out and "HEARTBEAT" in out
