@@ -78,6 +78,10 @@ class Emulator:
         lat, lon, alt, heading = config.home
         self.origin = Location(lat, lon, alt)
         self.heading = math.radians(heading)
+        try:
+            Path(config.workdir).mkdir(parents=True, exist_ok=True)     # saved parameters must have a home
+        except OSError as exc:
+            raise OSError(f"--workdir {config.workdir}: cannot create it: {exc.strerror}") from None
         self.storage = FileStorage(Path(config.workdir) / f"eeprom-{config.instance}.parm")
         self.mission_file = MissionFile(Path(config.workdir) / f"mission-{config.instance}.json")
         if config.wipe:

@@ -162,9 +162,10 @@ def test_udpout_clients_are_answered_on_the_in_endpoint(emu):
 
 
 def test_sigterm_stops_cleanly_and_announces_readiness(tmp_path):
-    e = Emu(tmp_path)
+    e = Emu(tmp_path / "a" / "new" / "workdir")          # created if missing
     connect(e.port)
     rc, out, err = e.stop()
+    assert (tmp_path / "a" / "new" / "workdir").is_dir()
     assert rc == 0 and "Traceback" not in err
     assert "ready to arm" in out and f"udp:127.0.0.1:{e.port}" in out and "stopped after" in out
 
@@ -191,6 +192,7 @@ def test_instance_shifts_ports_and_system_id(tmp_path):
     (["--speedup", "-3"], "positive"),
     (["--params", "/nonexistent/file.parm"], "/nonexistent/file.parm"),
     (["--instance", "12"], "give --out"),
+    (["--workdir", "/proc/no/such/place"], "--workdir /proc/no/such/place: cannot create it"),
 ])
 def test_bad_arguments_exit_with_a_clear_error(args, message, tmp_path):
     r = subprocess.run([sys.executable, "-m", "sitl", "--workdir", str(tmp_path), *args], capture_output=True,
