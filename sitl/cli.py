@@ -26,6 +26,12 @@ def _home(text: str) -> tuple[float, float, float, float]:
     return lat, lon, alt, hdg
 
 
+def _speedup(text: str) -> float | None:
+    if text.strip().lower() == "max":
+        return None
+    return _positive(text)
+
+
 def _positive(text: str) -> float:
     try:
         v = float(text)
@@ -36,20 +42,34 @@ def _positive(text: str) -> float:
     return v
 
 
+class _DefaultsFormatter(argparse.HelpFormatter):
+    """Appends "(default: X)" to an option's help unless the help already says its default or there is none."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        d = action.default
+        if "default" in text or d is None or d is False or d == [] or d == argparse.SUPPRESS \
+                or not action.option_strings:
+            return text
+        return f"{text} (default: {action.default})"
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog="xquad-sitl",
         description="MAVLink SITL emulator of an ArduCopter-like X-quadcopter.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    ap.add_argument("--speedup", type=_positive, default=1.0,
-                    help="pace simulated time at N x wall time")
+        formatter_class=_DefaultsFormatter)
+    ap.add_argument("--speedup", type=_speedup, default=1.0, metavar="N",
+                    help="pace simulated time at N x wall time; `max`: as fast as the machine goes (lockstep "
+                         "unpaced; mind that clients' own timeouts then pass in wall time) (default: 1.0)")
     ap.add_argument("--home", type=_home, default=DEFAULT_HOME, metavar="LAT,LON,ALT,HDG",
-                    help="home and EKF origin: latitude, longitude [deg], altitude AMSL [m], heading [deg]")
-    ap.add_argument("--airframe", default=None, help="airframe YAML file or shipped name (default: table1_x)")
+                    help="home and EKF origin: latitude, longitude [deg], altitude AMSL [m], heading [deg] "
+                         "(default: %s, ArduPilot's CMAC field)" % ",".join(str(v) for v in DEFAULT_HOME))
+    ap.add_argument("--airframe", default=None, metavar="FILE|NAME", help="airframe YAML file or shipped name (default: table1_x)")
     ap.add_argument("--params", default=None, metavar="FILE",
                     help="parameter defaults to use (YAML mapping or MAVProxy .parm); saved values still win")
-    ap.add_argument("--sysid", type=int, default=None, help="MAVLink system id (default: instance + 1)")
-    ap.add_argument("--instance", type=int, default=0,
+    ap.add_argument("--sysid", type=int, default=None, metavar="ID", help="MAVLink system id (default: instance + 1)")
+    ap.add_argument("--instance", type=int, default=0, metavar="N",
                     help="instance number N: telemetry to 14550+10N and 14540+N, TCP server on 5760+10N, "
                          "system id N+1, eeprom-N.parm")
     ap.add_argument("--out", action="append", default=None, metavar="udp:HOST:PORT",
@@ -60,8 +80,10 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--serve", action="append", default=None, metavar="tcp:HOST:PORT",
                     help="TCP server for any number of clients (repeatable; default tcp:127.0.0.1:5760, "
                          "shifted by the instance; --serve none disables it)")
-    ap.add_argument("--workdir", default=".", help="folder of the saved parameters (eeprom-N.parm)")
-    ap.add_argument("--wipe", action="store_true", help="forget saved parameters and start from defaults")
+    ap.add_argument("--workdir", default=".", metavar="DIR",
+                    help="folder of the saved parameters (eeprom-N.parm) and mission (mission-N.json), "
+                         "created if missing")
+    ap.add_argument("--wipe", action="store_true", help="forget saved parameters and mission, start from defaults")
     ap.add_argument("--log", default=None, metavar="DIR",
                     help="folder of the flight logs, one .tlog and one -truth.csv per run (default: --workdir)")
     ap.add_argument("--no-log", action="store_true", help="write no flight logs")
@@ -122,7 +144,7 @@ def main(argv=None) -> int:
     fw = emu.firmware
     console.info(f"vehicle {fw.sysid} ({emu.airframe.name}, {emu.airframe.geometry}, {emu.airframe.fidelity}) at "
                  f"{config.home[0]:.6f},{config.home[1]:.6f},{config.home[2]:g} heading {config.home[3]:g}, "
-                 f"speed-up {config.speedup:g}x")
+                 f"speed-up {'max' if config.speedup is None else f'{config.speedup:g}x'}")
     for text in emu.describe_endpoints():
         console.info(f"MAVLink {text}")
     if emu.flight_log is not None:

@@ -107,3 +107,13 @@ def test_help_documents_the_feedback_options():
     r = subprocess.run([sys.executable, "-m", "sitl", "--quiet", "--verbose"], capture_output=True, text=True,
                        timeout=60)
     assert r.returncode == 2 and "not allowed with" in r.stderr
+
+
+def test_speedup_max_runs_unpaced(tmp_path):
+    e = Emu(tmp_path, "--no-log", speedup="max")
+    m = connect(e.port)
+    wait_for(m, "SYSTEM_TIME", lambda t: t.time_boot_ms > 20_000)     # clients see it: the vehicle is running
+    rc, out, err = e.stop()
+    assert rc == 0 and "speed-up max" in out and "as fast as possible (lockstep)" in out
+    r = subprocess.run([sys.executable, "-m", "sitl", "--speedup", "fast"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "'fast' is not a number" in r.stderr
