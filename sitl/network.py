@@ -134,7 +134,8 @@ class UdpIn(_Endpoint):
             self.sock.bind((host, port))
         except OSError as exc:
             self.sock.close()
-            raise EndpointError(f"--in udp:{host}:{port}: {exc.strerror or exc}") from None
+            hint = " (something else is listening there)" if exc.errno == errno.EADDRINUSE else ""
+            raise EndpointError(f"--in udp:{host}:{port}: {exc.strerror or exc}{hint}") from None
 
     def _heard(self, addr, now: float) -> None:
         self.peers[addr] = now
@@ -217,7 +218,10 @@ class TcpServer:
             self.sock.listen(8)
         except OSError as exc:
             self.sock.close()
-            raise EndpointError(f"--serve tcp:{host}:{port}: {exc.strerror or exc}") from None
+            hint = ""
+            if exc.errno == errno.EADDRINUSE:
+                hint = " (another emulator or SITL is running there: stop it, or start this one with --instance N)"
+            raise EndpointError(f"--serve tcp:{host}:{port}: {exc.strerror or exc}{hint}") from None
         self.sock.setblocking(False)
         self.clients: list[TcpClient] = []
         self._bulk_tokens = float(BULK_BURST)

@@ -117,3 +117,14 @@ def test_speedup_max_runs_unpaced(tmp_path):
     assert rc == 0 and "speed-up max" in out and "as fast as possible (lockstep)" in out
     r = subprocess.run([sys.executable, "-m", "sitl", "--speedup", "fast"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "'fast' is not a number" in r.stderr
+
+
+def test_a_second_emulator_on_the_same_tcp_port_says_what_to_do(tmp_path):
+    e = Emu(tmp_path / "one")
+    connect(e.port)
+    r = subprocess.run([sys.executable, "-m", "sitl", "--workdir", str(tmp_path / "two"), "--no-log",
+                        "--out", "udp:127.0.0.1:9", "--serve", f"tcp:127.0.0.1:{e.tcp_port}"],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "Address already in use" in r.stderr and "--instance N" in r.stderr
+    assert "Traceback" not in r.stderr
+    assert e.stop()[0] == 0                              # the first one is not disturbed
