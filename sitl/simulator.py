@@ -137,11 +137,33 @@ class Simulator:
     def goto(self, north: float, east: float, down: float, yaw_deg: float | None = None) -> None:
         """GUIDED position target, local NED relative to home [m]."""
         values = (north, east, down) + (() if yaw_deg is None else (yaw_deg,))
-        if not all(math.isfinite(v) for v in values):
-            raise ValueError(f"target must be finite, got {values!r}")
-        if self.firmware.mode is not self.firmware.guided:
-            raise RuntimeError(f"goto needs GUIDED (in {self.mode})")
+        self._check_guided("goto", values)
         self.firmware.goto((north, east, down), None if yaw_deg is None else math.radians(yaw_deg))
+
+    def set_velocity(self, north: float, east: float, down: float, yaw_deg: float | None = None) -> None:
+        """GUIDED velocity target, local NED [m/s] (as SET_POSITION_TARGET_LOCAL_NED with a velocity mask).
+
+        Like ArduCopter, the vehicle stops if it is not refreshed for ``GUID_TIMEOUT`` (3 s) of simulated time.
+        """
+        values = (north, east, down) + (() if yaw_deg is None else (yaw_deg,))
+        self._check_guided("set_velocity", values)
+        self.firmware.guided.set_velocity(self.firmware, (north, east, down),
+                                          yaw=None if yaw_deg is None else math.radians(yaw_deg))
+
+    def set_attitude(self, roll_deg: float, pitch_deg: float, yaw_deg: float, climb_rate: float = 0.0) -> None:
+        """GUIDED attitude target [deg] with a climb rate [m/s, up positive] (as SET_ATTITUDE_TARGET).
+
+        Lean is limited to ``ANGLE_MAX``; not refreshed for ``GUID_TIMEOUT`` the vehicle stops.
+        """
+        self._check_guided("set_attitude", (roll_deg, pitch_deg, yaw_deg, climb_rate))
+        self.firmware.guided.set_attitude(self.firmware, math.radians(roll_deg), math.radians(pitch_deg),
+                                          math.radians(yaw_deg), climb_rate)
+
+    def _check_guided(self, what: str, values: tuple) -> None:
+        if not all(isinstance(v, (int, float)) and math.isfinite(v) for v in values):
+            raise ValueError(f"{what}: values must be finite numbers, got {values!r}")
+        if self.firmware.mode is not self.firmware.guided:
+            raise RuntimeError(f"{what} needs GUIDED (in {self.mode})")
 
     def set_param(self, name: str, value: float) -> float:
         """Validate and set a parameter (raises ParameterError); returns the stored value."""

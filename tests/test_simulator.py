@@ -1,5 +1,7 @@
 """The Python API: Simulator (lockstep, no sockets) and the background emulator for users' tests."""
 
+import math
+
 import pytest
 from pymavlink import mavutil
 
@@ -40,6 +42,31 @@ def test_simulator_modes_params_and_errors(tmp_path):
     parm = tmp_path / "fast.parm"
     parm.write_text("WPNAV_SPEED 1500\n")
     assert Simulator(params=parm).get_param("WPNAV_SPEED") == 1500
+
+
+def test_simulator_velocity_and_attitude_setpoints():
+    sim = Simulator()
+    sim.arm()
+    sim.takeoff(10.0)
+    sim.run(10.0)
+    sim.set_velocity(2.0, 0.0, 0.0, yaw_deg=0.0)
+    sim.run(2.5)                                          # refreshed within GUID_TIMEOUT (3 s) ...
+    sim.set_velocity(2.0, 0.0, 0.0, yaw_deg=0.0)
+    sim.run(2.5)
+    assert sim.state.vx == pytest.approx(2.0, abs=0.05) and abs(sim.state.vy) < 0.05
+    sim.run(6.0)                                          # ... or it stops, as ArduCopter does
+    assert abs(sim.state.vx) < 0.1
+    sim.set_attitude(10.0, 0.0, 0.0, climb_rate=0.0)
+    sim.run(1.0)
+    assert math.degrees(sim.state.phi) == pytest.approx(10.0, abs=0.3) and abs(sim.state.vz) < 0.2
+    assert sim.state.vy > 0.5                             # rolled right: accelerating east
+    with pytest.raises(ValueError, match="finite"):
+        sim.set_velocity(float("nan"), 0.0, 0.0)
+    with pytest.raises(ValueError, match="finite"):
+        sim.set_attitude(0.0, float("inf"), 0.0)
+    sim.set_mode("LAND")
+    with pytest.raises(RuntimeError, match="needs GUIDED"):
+        sim.set_velocity(1.0, 0.0, 0.0)
 
 
 def test_running_emulator_serves_pymavlink_on_free_ports():
