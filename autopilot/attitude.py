@@ -26,6 +26,14 @@ def wrap_pi(angle: float) -> float:
     return a - math.pi
 
 
+def _slew(wanted: float, previous: float, step: float) -> float:
+    """``wanted``, moved at most ``step`` from ``previous`` (``step`` <= 0: no limit)."""
+    if step <= 0.0:
+        return wanted
+    lo, hi = previous - step, previous + step
+    return lo if wanted < lo else hi if wanted > hi else wanted
+
+
 def _limit(value: float, limit: float) -> float:
     if limit <= 0.0:
         return value
@@ -74,15 +82,13 @@ class AttitudeController:
                               dt: float) -> None:
         """Body-rate targets from Euler-rate targets, omega = R_r @ eta_dot (2), slew-limited by ATC_ACCEL_*_MAX."""
         cr, sr, cp, sp = est.cos_roll, est.sin_roll, est.cos_pitch, est.sin_pitch
-        wanted = (
-            roll_rate - sp * yaw_rate,
-            cr * pitch_rate + sr * cp * yaw_rate,
-            -sr * pitch_rate + cr * cp * yaw_rate,
-        )
-        self.rate_target_frd = tuple(
-            w if amax <= 0.0 else max(prev - amax * dt, min(prev + amax * dt, w))
-            for w, prev, amax in zip(wanted, self.rate_target_frd, self.accel_max)
-        )
+        p_want = roll_rate - sp * yaw_rate
+        q_want = cr * pitch_rate + sr * cp * yaw_rate
+        r_want = -sr * pitch_rate + cr * cp * yaw_rate
+        p_prev, q_prev, r_prev = self.rate_target_frd
+        pa, qa, ra = self.accel_max
+        self.rate_target_frd = (_slew(p_want, p_prev, pa * dt), _slew(q_want, q_prev, qa * dt),
+                                _slew(r_want, r_prev, ra * dt))
 
     def update_rate(self, est: Estimator, dt: float, limit_rp: bool, limit_yaw: bool) -> tuple[float, float, float]:
         """Rate loop: body-rate errors -> angular-acceleration command [rad/s^2]."""

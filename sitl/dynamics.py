@@ -67,33 +67,62 @@ class State(NamedTuple):
 Derivative = Callable[[tuple, tuple, Airframe], tuple]
 
 
-def derivatives_rigid_body(s: tuple, wrench: tuple, af: Airframe) -> tuple:
-    """dX/dt of the rigid-body model (Euler's equation (4) and Newton's (14))."""
-    phi, p, theta, q, psi, r, x, vx, y, vy, z, vz = s
-    thrust, mx, my, mz, omega_r = wrench
+class RigidBodyCoefficients(NamedTuple):
+    """What the rigid-body equations need of an airframe, precomputed once (the physics runs 400+ times a second)."""
+
+    inv_ixx: float      # 1 / I_xx [1/(kg m^2)]
+    inv_iyy: float
+    inv_izz: float
+    izz_iyy: float      # I_zz - I_yy [kg m^2], of w x J w
+    ixx_izz: float      # I_xx - I_zz
+    iyy_ixx: float      # I_yy - I_xx
+    krx: float          # rotational drag K_r [N m s]
+    kry: float
+    krz: float
+    ktx_m: float        # translational drag K_t / m [1/s]
+    kty_m: float
+    ktz_m: float
+    inv_m: float        # 1 / m [1/kg]
+    j_r: float          # rotor inertia J_r [kg m^2]
+    g: float            # gravity [m/s^2]
+
+
+def rigid_body_coefficients(af: Airframe) -> RigidBodyCoefficients:
     ixx, iyy, izz = af.inertia_xx, af.inertia_yy, af.inertia_zz
     krx, kry, krz = af.drag_rotational
     ktx, kty, ktz = af.drag_translational
     m = af.mass
+    return RigidBodyCoefficients(1.0 / ixx, 1.0 / iyy, 1.0 / izz, izz - iyy, ixx - izz, iyy - ixx, krx, kry, krz,
+                                 ktx / m, kty / m, ktz / m, 1.0 / m, af.rotor_inertia, af.gravity)
+
+
+def rigid_body_derivatives(s: tuple, wrench: tuple, k: RigidBodyCoefficients) -> tuple:
+    """dX/dt of the rigid-body model (Euler's equation (4) and Newton's (14)), from precomputed coefficients."""
+    phi, p, theta, q, psi, r, x, vx, y, vy, z, vz = s
+    thrust, mx, my, mz, omega_r = wrench
     sphi, cphi = sin(phi), cos(phi)
     sth, cth = sin(theta), cos(theta)
     spsi, cpsi = sin(psi), cos(psi)
     # Euler rates from body rates: inverse of R_r in (2)
     qr = sphi * q + cphi * r
-    phi_d = p + qr * sth / cth
-    theta_d = cphi * q - sphi * r
-    psi_d = qr / cth
     # (4): J w' = M_B - w x J w - w x (0,0,J_r Omega_r) - K_r w   (gyro sign per (32), not (34))
-    h = af.rotor_inertia * omega_r
-    p_d = (mx - (izz - iyy) * q * r - q * h - krx * p) / ixx
-    q_d = (my - (ixx - izz) * r * p + p * h - kry * q) / iyy
-    r_d = (mz - (iyy - ixx) * p * q - krz * r) / izz
+    h = k.j_r * omega_r
     # (14) with (39): m a = m g e_z + R_ned_frd (0, 0, -U1) - K_t v ; third column of R as in (41)-(43)
-    tm = thrust / m
-    ax = -tm * (cphi * sth * cpsi + sphi * spsi) - ktx * vx / m
-    ay = -tm * (cphi * sth * spsi - sphi * cpsi) - kty * vy / m
-    az = af.gravity - tm * cphi * cth - ktz * vz / m
-    return (phi_d, p_d, theta_d, q_d, psi_d, r_d, vx, ax, vy, ay, vz, az)
+    tm = thrust * k.inv_m
+    return (p + qr * sth / cth,
+            (mx - k.izz_iyy * q * r - q * h - k.krx * p) * k.inv_ixx,
+            cphi * q - sphi * r,
+            (my - k.ixx_izz * r * p + p * h - k.kry * q) * k.inv_iyy,
+            qr / cth,
+            (mz - k.iyy_ixx * p * q - k.krz * r) * k.inv_izz,
+            vx, -tm * (cphi * sth * cpsi + sphi * spsi) - k.ktx_m * vx,
+            vy, -tm * (cphi * sth * spsi - sphi * cpsi) - k.kty_m * vy,
+            vz, k.g - tm * cphi * cth - k.ktz_m * vz)
+
+
+def derivatives_rigid_body(s: tuple, wrench: tuple, af: Airframe) -> tuple:
+    """dX/dt of the rigid-body model (Euler's equation (4) and Newton's (14)) for an airframe."""
+    return rigid_body_derivatives(s, wrench, rigid_body_coefficients(af))
 
 
 def derivatives_paper(s: tuple, wrench: tuple, af: Airframe) -> tuple:
@@ -123,8 +152,18 @@ def derivatives_paper(s: tuple, wrench: tuple, af: Airframe) -> tuple:
 DERIVATIVES: dict[str, Derivative] = {"rigid_body": derivatives_rigid_body, "paper": derivatives_paper}
 
 
-def rk4_step(f: Derivative, s: tuple, wrench: tuple, af: Airframe, dt: float) -> tuple:
-    """One classical Runge-Kutta step of dX/dt = f(X) with the wrench held constant.
+def integrand(af: Airframe) -> tuple[Callable, object]:
+    """(f, k) for :func:`rk4_step` such that f(X, wrench, k) is dX/dt of ``af``'s fidelity, with what f
+    needs of the airframe precomputed where that pays (the rigid-body model)."""
+    if af.fidelity == "rigid_body":
+        return rigid_body_derivatives, rigid_body_coefficients(af)
+    return DERIVATIVES[af.fidelity], af
+
+
+def rk4_step(f: Derivative, s: tuple, wrench: tuple, af, dt: float) -> tuple:
+    """One classical Runge-Kutta step of dX/dt = f(X, wrench, af) with the wrench held constant.
+
+    ``af`` is passed through to ``f``: an :class:`Airframe`, or what :func:`integrand` precomputed of it.
 
     Written out component by component: building the stage states with
     ``zip`` costs ten times the derivative itself in CPython.

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from sitl.airframe import Airframe
-from sitl.dynamics import DERIVATIVES, State, rk4_step
+from sitl.dynamics import State, integrand, rk4_step
 from sitl.rotors import RotorSet
 
 
@@ -21,7 +21,7 @@ class Vehicle:
     def __init__(self, airframe: Airframe, state: State | None = None, rotor_speed=None):
         self.airframe = airframe
         self.rotors = RotorSet(airframe)
-        self._f = DERIVATIVES[airframe.fidelity]
+        self._f, self._k = integrand(airframe)
         self.state = State() if state is None else State(*state)
         if rotor_speed is not None:
             self.rotors.speed = tuple(float(w) for w in rotor_speed)
@@ -46,7 +46,7 @@ class Vehicle:
                 self.accel_ned = (0.0, 0.0, 0.0)
                 return
             self.on_ground = False
-        new = rk4_step(self._f, s, wrench, af, dt)
+        new = rk4_step(self._f, s, wrench, self._k, dt)
         if new[10] >= 0.0 and new[11] >= 0.0:
             # touchdown (or still pressed on the ground): stop on the ground plane
             new = self._rest(State._make(new))

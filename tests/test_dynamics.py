@@ -157,3 +157,17 @@ def test_motor_lag_and_limits(table1):
     assert rotors.speed[0] == pytest.approx(table1.rotor_speed_min)
     rotors.advance((math.nan, -5.0, 0.0, 0.0), 10.0)
     assert rotors.speed == pytest.approx((0.0,) * 4, abs=1e-6)
+
+
+def test_the_precomputed_integrand_is_the_reference_model(table1):
+    import random
+    from sitl.dynamics import integrand
+    f, k = integrand(table1)
+    assert f is not derivatives_rigid_body                # the fast form the vehicle integrates ...
+    rnd = random.Random(7)
+    for _ in range(200):
+        s = tuple(rnd.uniform(-1.2, 1.2) for _ in range(12))
+        wrench = (rnd.uniform(0, 40), rnd.uniform(-2, 2), rnd.uniform(-2, 2), rnd.uniform(-0.5, 0.5),
+                  rnd.uniform(-300, 300))
+        fast, ref = f(s, wrench, k), derivatives_rigid_body(s, wrench, table1)
+        assert fast == pytest.approx(ref, rel=1e-12, abs=1e-12)   # ... is the same equations
