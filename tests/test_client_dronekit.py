@@ -1,0 +1,30 @@
+"""DroneKit 2.9.2 (the client many published scripts still use) flying the emulator over loopback UDP."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from emuproc import Emu
+
+SCRIPT = Path(__file__).resolve().parent / "clients" / "dronekit_flight.py"
+
+
+def test_dronekit_connects_arms_takes_off_goes_to_sets_a_parameter_and_returns(tmp_path):
+    e = Emu(tmp_path, speedup=5)
+    try:
+        r = subprocess.run([sys.executable, str(SCRIPT), f"udpin:127.0.0.1:{e.port}"], capture_output=True,
+                           text=True, timeout=300)
+    finally:
+        rc, _, err = e.stop()
+    assert r.returncode == 0, r.stdout + r.stderr
+    out = json.loads(r.stdout.strip().splitlines()[-1])
+    assert out["version"] == "APM:Copter-4.5.0" and out["gps_fix"] == 3
+    assert out["param_count"] > 150 and out["rate_roll_p"] == pytest.approx(40.0)
+    assert out["north_m"] == pytest.approx(22.26, abs=0.5)
+    assert out["local_north_m"] == pytest.approx(22.26, abs=0.5)         # LOCAL_POSITION_NED from home
+    assert out["rate_roll_p_after"] == 35.5
+    assert out["final_alt"] < 0.2 and max(abs(v) for v in out["final_local"]) < 1.0
+    assert out["modes"] == ["RTL"]                   # boot mode is GUIDED: setting it is no change to hear of
+    assert rc == 0 and "Traceback" not in err
