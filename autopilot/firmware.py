@@ -19,12 +19,13 @@ import math
 from autopilot.battery import Battery
 from autopilot.control import STOPPED, Cascade
 from autopilot.estimator import Estimator
+from autopilot.fence import ALT_MAX, GIVE_UP_DISTANCE, Fence, kind_names
 from autopilot.geo import Location, global_to_ned, ned_to_global
 from autopilot.hal import ActuatorCommands, MemoryStorage, SensorReadings, Storage
 from autopilot.mavlink.gcs import GCS
 from autopilot.mixer import MixerOutput
 from autopilot.auto import Auto
-from autopilot.mission import MissionStore
+from autopilot.mission import FENCE, MissionStore
 from autopilot.modes import ARDUCOPTER_MODES, Guided, make_modes
 from autopilot.modes_manual import make_stick_modes
 from autopilot.rc import RCInput
@@ -42,6 +43,7 @@ TASKS = (
     ("attitude", 200),      # angles -> body-rate targets
     ("rate", 400),          # body rates -> U2..U4, U1 with tilt compensation, mixer
     ("land_detector", 100),  # touchdown detection
+    ("fence", 25),          # geofence breaches and their action
     ("vehicle", 10),        # auto-disarm, battery monitor
     ("gcs_send", 400),      # telemetry streams, parameter lists, queued replies
 )
@@ -96,6 +98,8 @@ class Firmware:
         self.events: list[tuple[int, int, str]] = []     # (time_us, severity, text), the STATUSTEXT history
         self.events_total = 0                              # STATUSTEXTs ever sent (the history keeps 200)
         self.battery = Battery()
+        self.fence = Fence()
+        self._fence_plan_version = -1      # the mission store's version the fence zones were loaded from
         self.gcs = GCS(self)
         self.scheduler = Scheduler(loop_rate_hz, [Task(name, rate, getattr(self, "_task_" + name))
                                                   for name, rate in TASKS])
@@ -119,6 +123,7 @@ class Firmware:
 
     def _apply_params(self) -> None:
         self.cascade.configure(self.params)
+        self.fence.configure(self.params)
         self._params_version = self.params.version
 
     # --- status ---------------------------------------------------------------
@@ -177,8 +182,9 @@ class Firmware:
         if not self.mode.arming_allowed(self):
             return f"Arm: Mode {self.mode.name} not armable"
         throttle_check = getattr(self.mode, "throttle_check", None)
-        if throttle_check is not None and throttle_check(self):
-            return throttle_check(self)
+        why = throttle_check(self) if throttle_check is not None else None
+        if why:
+            return why
         lean = math.radians(self.params["ANGLE_MAX"] * 0.01)
         if abs(self.est.roll) > lean or abs(self.est.pitch) > lean:
             return "PreArm: Leaning"
@@ -188,6 +194,9 @@ class Firmware:
             return "PreArm: Check MOT_OMEGA_MAX: motors cannot lift MDL_MASS"
         if p["MOT_OMEGA_MIN"] >= p["MOT_OMEGA_MAX"]:
             return "PreArm: Check MOT_OMEGA_MIN: not below MOT_OMEGA_MAX"
+        why = self._fence_synced().prearm_failure()
+        if why:
+            return f"PreArm: Fence: {why}"
         return None
 
     def arm(self, force: bool = False) -> tuple[bool, str | None]:
@@ -245,6 +254,8 @@ class Firmware:
         self.mode = mode
         self.statustext(SEV_INFO, f"Mode {mode.name}")
         self.gcs.heartbeat_now()
+        # as ArduCopter: any mode change during a breach may be someone flying back, so give them 10 s
+        self.fence.manual_recovery_start(self.time_us)
         return True, None
 
     def takeoff(self, alt_above_home: float) -> tuple[bool, str | None]:
@@ -258,9 +269,17 @@ class Firmware:
             return False, why
         return True, None
 
-    def goto(self, pos_ned, yaw: float | None = None) -> None:
-        """GUIDED position target, flown along a WPNAV-shaped path."""
-        self.guided.set_position(self, pos_ned, yaw)
+    def goto(self, pos_ned, yaw: float | None = None) -> str | None:
+        """GUIDED position target, flown along a WPNAV-shaped path; returns why it was refused (outside the fence)."""
+        return self.guided.set_position(self, pos_ned, yaw)
+
+    def fence_refuses(self, pos_ned) -> str | None:
+        """Why a GUIDED destination (local NED from the origin) is refused: outside an active fence."""
+        hn, he, hd = self.home_ned
+        n, e, d = pos_ned
+        if self.fence.destination_allowed(n - hn, e - he, hd - d, n, e):
+            return None
+        return "Guided target outside the fence"
 
     def set_position_target(self, pos_ned: tuple[float, float, float], yaw: float,
                             vel_ff_ned: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
@@ -386,6 +405,41 @@ class Firmware:
         elif not lost and self._rc_failsafe:
             self._rc_failsafe = False
             self.statustext(SEV_INFO, "Radio failsafe cleared")
+
+    def _fence_synced(self) -> Fence:
+        """The fence, with the zones of the stored FENCE plan (reloaded when the plan has changed)."""
+        if self._fence_plan_version != self.missions.version:
+            self._fence_plan_version = self.missions.version
+            why = self.fence.load(self.missions.items[FENCE], self.origin)
+            if why:
+                self.statustext(SEV_WARNING, f"Fence: {why}")
+        return self.fence
+
+    def _task_fence(self, dt: float) -> None:
+        """ArduCopter's fence_check: breaches are tracked armed or not (pre-arm needs them); acted on armed."""
+        fence = self._fence_synced()
+        if not fence.enabled or not self.est.valid:
+            return
+        hn, he, hd = self.home_ned
+        est = self.est
+        new = fence.check(est.x - hn, est.y - he, hd - est.z, est.x, est.y, self.time_us)
+        if not new or not self.armed:
+            return
+        if not self.land_complete:
+            self.statustext(SEV_CRITICAL, f"Fence breached: {kind_names(new)}")
+        if fence.action == 0:
+            return
+        manual_idle = (self.mode.number == 0 and not self.rc.throttle_raised(self.params) and not self._rc_failsafe
+                       and not fence.breaches & ALT_MAX)
+        if self.land_complete or manual_idle:
+            self.disarm("fence breach")
+        elif fence.action in (2, 5) or fence.breach_distance(new) > GIVE_UP_DISTANCE:
+            self.set_mode(9)
+        elif fence.action == 4:
+            if not self.set_mode(17)[0]:
+                self.set_mode(9)
+        elif not self.set_mode(6)[0]:
+            self.set_mode(9)
 
     def _task_vehicle(self, dt: float) -> None:
         self.battery.update(self.params, self.cascade.out.rotor_speed, dt)

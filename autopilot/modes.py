@@ -182,8 +182,14 @@ class Guided(YawControl, Mode):
         return None
 
     def set_position(self, fw, pos_ned, yaw: float | None = None, yaw_rate: float | None = None,
-                     vel_ned=None) -> None:
-        """Fly to ``pos_ned`` along a shaped path, or (with ``vel_ned``) track a moving position."""
+                     vel_ned=None) -> str | None:
+        """Fly to ``pos_ned`` along a shaped path, or (with ``vel_ned``) track a moving position.
+
+        Returns why the target is refused (outside an enabled fence, as ArduCopter's set_destination), else None.
+        """
+        why = fw.fence_refuses(pos_ned)
+        if why:
+            return why
         start = (fw.targets.pos_ned if self.sub == "pos" and self.path is not None and not self.path.done
                  else (fw.est.x, fw.est.y, fw.est.z))
         self.target_pos = tuple(pos_ned)
@@ -198,6 +204,7 @@ class Guided(YawControl, Mode):
             self.sub = "posvel"
             self.target_vel = tuple(vel_ned)
             self.path = None
+        return None
 
     def set_raw(self, fw, pos_ned, yaw: float, vel_ned=(0.0, 0.0, 0.0)) -> None:
         """Hand a position target to the controller as it is, without path shaping (experiments)."""

@@ -138,7 +138,9 @@ class Simulator:
         """GUIDED position target, local NED relative to home [m]."""
         values = (north, east, down) + (() if yaw_deg is None else (yaw_deg,))
         self._check_guided("goto", values)
-        self.firmware.goto((north, east, down), None if yaw_deg is None else math.radians(yaw_deg))
+        why = self.firmware.goto((north, east, down), None if yaw_deg is None else math.radians(yaw_deg))
+        if why:
+            raise RuntimeError(why)
 
     def set_velocity(self, north: float, east: float, down: float, yaw_deg: float | None = None) -> None:
         """GUIDED velocity target, local NED [m/s] (as SET_POSITION_TARGET_LOCAL_NED with a velocity mask).

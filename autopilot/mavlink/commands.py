@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from autopilot.fence import ALT_MIN
 from autopilot.geo import Location, global_to_ned
 from autopilot.mavlink import telemetry
 from autopilot.navigation import SPEED_KINDS
@@ -147,6 +148,9 @@ def cmd_do_reposition(ctx, cmd: Command, out: list) -> int:
         return _refuse(ctx, f"Reposition: {target}", MAV_RESULT_DENIED)
     if target[2] > 0.0:
         return _refuse(ctx, "Reposition: target below home", MAV_RESULT_DENIED)
+    why = fw.fence_refuses(target)
+    if why:
+        return _refuse(ctx, f"Reposition: {why}", MAV_RESULT_FAILED)
     if fw.mode is not fw.guided:
         if not change_mode:
             return _refuse(ctx, "Reposition: not in GUIDED", MAV_RESULT_DENIED)
@@ -237,7 +241,25 @@ def cmd_request_message(ctx, cmd: Command, out: list) -> int:
     builder = telemetry.BUILDERS.get(int(cmd.p1))
     if builder is None:
         return _refuse(ctx, f"Request message: {int(cmd.p1)} not available", MAV_RESULT_FAILED)
-    out.append(builder(ctx.fw))
+    msg = builder(ctx.fw)
+    if msg is None:
+        return _refuse(ctx, f"Request message: {int(cmd.p1)} not available now", MAV_RESULT_FAILED)
+    out.append(msg)
+    return MAV_RESULT_ACCEPTED
+
+
+def cmd_do_fence_enable(ctx, cmd: Command, out: list) -> int:
+    """param1: 0 disable, 1 enable, 2 disable the floor (minimum altitude) only; like ArduPilot, not saved."""
+    fw = ctx.fw
+    if cmd.p1 not in (0.0, 1.0, 2.0):
+        return MAV_RESULT_DENIED
+    if cmd.p1 == 2.0:
+        fw.fence.floor_enabled = False
+        fw.fence.breaches &= ~ALT_MIN
+        return MAV_RESULT_ACCEPTED
+    fw.params.set("FENCE_ENABLE", int(cmd.p1))
+    fw.fence.floor_enabled = True
+    fw.statustext(6, "Fence enabled" if cmd.p1 else "Fence disabled")
     return MAV_RESULT_ACCEPTED
 
 
@@ -290,6 +312,7 @@ def cmd_do_set_mission_current(ctx, cmd: Command, out: list) -> int:
 
 COMMANDS = {
     mavlink.MAV_CMD_MISSION_START: cmd_mission_start,
+    mavlink.MAV_CMD_DO_FENCE_ENABLE: cmd_do_fence_enable,
     mavlink.MAV_CMD_DO_SET_MISSION_CURRENT: cmd_do_set_mission_current,
     mavlink.MAV_CMD_COMPONENT_ARM_DISARM: cmd_component_arm_disarm,
     mavlink.MAV_CMD_DO_SET_MODE: cmd_do_set_mode,

@@ -127,7 +127,9 @@ class GCS:
             due = ch.streams.due(now)
             for msgid in due:
                 try:
-                    ch.send(builders[msgid](fw))
+                    msg = builders[msgid](fw)
+                    if msg is not None:              # None: nothing to say now (FENCE_STATUS, fence disabled)
+                        ch.send(msg)
                 except Exception as exc:  # noqa: BLE001 - a faulty message must never stop the vehicle
                     self.build_errors += 1
                     if self.build_errors == 1:

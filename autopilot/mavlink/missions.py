@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from autopilot.fence import FenceError, zones_from_items
 from autopilot.mission import (FENCE, MAX_ITEMS, MISSION, MISSION_TYPES, RALLY, MissionItem, from_float_item,
                                from_int_item, validate)
 from autopilot.mavlink.codec import mavlink
@@ -98,6 +99,12 @@ def _receive_item(ctx, item: MissionItem) -> list:
     if up.next_seq < up.count:
         return [_request(up)]
     del uploads[item.mission_type]
+    if up.mission_type == FENCE:
+        try:
+            zones_from_items(up.items, ctx.fw.origin)       # polygons whole, circles with a radius
+        except FenceError as exc:
+            ctx.fw.statustext(4, f"Fence upload refused: {exc}")
+            return [_ack(up.partner, up.mission_type, mavlink.MAV_MISSION_INVALID)]
     ctx.fw.missions.replace(up.mission_type, up.items)
     name = {MISSION: "mission", FENCE: "fence", RALLY: "rally"}[up.mission_type]
     ctx.fw.statustext(6, f"Flight plan received: {up.count} {name} items")
@@ -136,7 +143,10 @@ def _guided_goto(ctx, msg) -> list:
     if isinstance(target, str) or target[2] > 0.0:
         fw.statustext(4, f"Guided go-to refused: {target if isinstance(target, str) else 'below home'}")
         return [_ack(partner, MISSION, mavlink.MAV_MISSION_INVALID)]
-    fw.guided.set_position(fw, target)
+    why = fw.guided.set_position(fw, target)
+    if why:
+        fw.statustext(4, f"Guided go-to refused: {why}")
+        return [_ack(partner, MISSION, mavlink.MAV_MISSION_DENIED)]
     return [_ack(partner, MISSION, mavlink.MAV_MISSION_ACCEPTED)]
 
 

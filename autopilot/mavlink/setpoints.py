@@ -93,10 +93,10 @@ def _apply(ctx, pos, vel, acc, yaw, rate) -> list:
     fw = ctx.fw
     _check_limits(fw, pos, vel, acc)
     g = fw.guided
-    if pos is not None and vel is None and acc is None:
-        g.set_position(fw, pos, yaw, rate)
-    elif pos is not None and vel is not None:
-        g.set_position(fw, pos, yaw, rate, vel_ned=vel)
+    if pos is not None and (vel is not None or acc is None):
+        why = g.set_position(fw, pos, yaw, rate, vel_ned=vel)
+        if why:
+            raise Rejected(why)
     elif pos is None and (vel is not None or acc is not None):
         g.set_velocity(fw, vel, acc, yaw, rate)
     else:

@@ -17,7 +17,7 @@ STREAM_GROUPS = {
     mavlink.MAV_DATA_STREAM_RAW_SENSORS: ("RAW_SENS", ("RAW_IMU", "SCALED_PRESSURE")),
     mavlink.MAV_DATA_STREAM_EXTENDED_STATUS: ("EXT_STAT", ("SYS_STATUS", "EXTENDED_SYS_STATE", "POWER_STATUS",
                                                           "MEMINFO", "GPS_RAW_INT", "NAV_CONTROLLER_OUTPUT",
-                                                          "MISSION_CURRENT")),
+                                                          "MISSION_CURRENT", "FENCE_STATUS")),
     mavlink.MAV_DATA_STREAM_RC_CHANNELS: ("RC_CHAN", ("SERVO_OUTPUT_RAW", "RC_CHANNELS", "RC_CHANNELS_RAW")),
     mavlink.MAV_DATA_STREAM_RAW_CONTROLLER: ("RAW_CTRL", ()),
     mavlink.MAV_DATA_STREAM_POSITION: ("POSITION", ("GLOBAL_POSITION_INT", "LOCAL_POSITION_NED",

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 from autopilot.estimator import GRAVITY
+from autopilot.fence import ALT_MAX, ALT_MIN, CIRCLE, POLYGON
 from autopilot.mavlink.codec import encode_text, mavlink
 from autopilot.modes import LANDED_ON_GROUND
 
@@ -18,7 +19,7 @@ S_RATE_CTRL, S_ATT_CTRL, S_YAW_CTRL, S_Z_CTRL, S_XY_CTRL, S_MOTORS = 0x400, 0x80
 S_GEOFENCE, S_AHRS, S_BATTERY, S_PREARM = 0x100000, 0x200000, 0x2000000, 0x10000000
 SENSORS_PRESENT = (S_GYRO | S_ACCEL | S_MAG | S_BARO | S_GPS | S_RATE_CTRL | S_ATT_CTRL | S_YAW_CTRL | S_Z_CTRL
                    | S_XY_CTRL | S_MOTORS | S_GEOFENCE | S_AHRS | S_BATTERY | S_PREARM)
-SENSORS_ENABLED = SENSORS_PRESENT & ~S_GEOFENCE      # no fence yet: present and healthy, not enabled
+SENSORS_ENABLED = SENSORS_PRESENT & ~S_GEOFENCE      # the geofence bits follow the fence (msg_SYS_STATUS)
 
 # EKF_STATUS_FLAGS when converged: everything but CONST_POS_MODE and GPS_GLITCH / UNINITIALIZED
 EKF_OK = 1 | 2 | 4 | 8 | 16 | 32 | 64 | 256 | 512
@@ -70,14 +71,38 @@ def msg_HEARTBEAT(fw):
 
 def msg_SYS_STATUS(fw):
     health = SENSORS_PRESENT & ~S_PREARM
+    enabled = SENSORS_ENABLED
     if not fw.ekf_ready:
         health &= ~S_AHRS
     if fw.prearm_failure() is None:
         health |= S_PREARM
+    # geofence as ArduPilot reports it: present once configured, enabled when it acts, unhealthy when breached
+    fence = fw.fence
+    if fence.enabled and fence.present() and fence.action != 0:
+        enabled |= S_GEOFENCE
+    if fence.breaches:
+        health &= ~S_GEOFENCE
     b = fw.battery
     return mavlink.MAVLink_sys_status_message(
-        SENSORS_PRESENT, SENSORS_ENABLED, health, 150, int(b.voltage * 1000), int(b.current * 100),
+        SENSORS_PRESENT, enabled, health, 150, int(b.voltage * 1000), int(b.current * 100),
         int(round(b.remaining_fraction(fw.params) * 100)), 0, 0, 0, 0, 0, 0)
+
+
+def msg_FENCE_STATUS(fw):
+    """Only while the fence is enabled (None: nothing to send), as ArduCopter."""
+    fence = fw.fence
+    if not fence.enabled:
+        return None
+    kind = mavlink.FENCE_BREACH_NONE
+    if fence.breaches & ALT_MIN:
+        kind = mavlink.FENCE_BREACH_MINALT
+    if fence.breaches & ALT_MAX:
+        kind = mavlink.FENCE_BREACH_MAXALT
+    if fence.breaches & (CIRCLE | POLYGON):
+        kind = mavlink.FENCE_BREACH_BOUNDARY
+    return mavlink.MAVLink_fence_status_message(int(fence.breaches != 0), fence.breach_count, kind,
+                                                fence.breach_time_us // 1000 & 0xFFFFFFFF,
+                                                mavlink.FENCE_MITIGATE_NONE)
 
 
 def msg_SYSTEM_TIME(fw):
