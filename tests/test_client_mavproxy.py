@@ -117,3 +117,23 @@ def test_mavproxy_detects_flies_tunes_and_runs_a_mission(mavproxy, tmp_path):
     mp.send("mode RTL")
     mp.expect(r"RTL>|Mode RTL")
     mp.expect(r"^DISARMED", timeout=120)
+
+
+def test_mavproxy_fence_enable_and_a_breach(mavproxy):
+    emu, mp = mavproxy
+    mp.expect(r"Detected vehicle 1:1")
+    mp.expect(r"Received \d+ parameters", timeout=60)
+    mp.send("param set FENCE_ALT_MAX 15")
+    mp.send("fence enable")
+    mp.expect(r"Got COMMAND_ACK: DO_FENCE_ENABLE: ACCEPTED")
+    mp.send("mode GUIDED")
+    mp.send("arm throttle")
+    mp.expect(r"^ARMED")
+    mp.send("takeoff 10")
+    mp.expect(r"Takeoff complete")
+    mp.send("rc 3 1800")                                       # the pilot climbs through the ceiling in ALT_HOLD
+    mp.send("mode ALT_HOLD")
+    mp.expect(r"Fence breached: max altitude", timeout=60)
+    mp.expect(r"RTL>|Mode RTL")
+    mp.send("rc 3 1500")
+    mp.expect(r"^DISARMED", timeout=120)
