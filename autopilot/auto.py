@@ -18,8 +18,8 @@ from __future__ import annotations
 import math
 
 from autopilot.attitude import wrap_pi
-from autopilot.geo import Location, global_to_ned
-from autopilot.mission import MISSION, MissionItem
+from autopilot.geo import Location
+from autopilot.mission import MISSION, MissionItem, position_ned
 from autopilot.modes import LANDED_LANDING, LANDED_TAKEOFF, RTL, Mode, YawControl, _descend, speed_towards
 from autopilot.navigation import SPEED_KINDS, StraightLinePath, component_limit
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
@@ -80,18 +80,7 @@ class Auto(YawControl, Mode):
     # --- locating items ---------------------------------------------------------------
     def _location(self, fw, item: MissionItem) -> tuple[float, float, float]:
         """NED target of a positional item; latitude/longitude 0 means 'here', as in ArduPilot."""
-        here = (fw.est.x, fw.est.y, fw.est.z)
-        if item.frame == c.MAV_FRAME_LOCAL_NED:
-            return item.x * 1e-4, item.y * 1e-4, fw.home_ned[2] + item.z
-        if item.frame in (c.MAV_FRAME_GLOBAL_INT, c.MAV_FRAME_GLOBAL):
-            alt_amsl = item.z
-        else:
-            alt_amsl = fw.home.alt_amsl + item.z
-        if item.x == 0 and item.y == 0:
-            n, e = here[0], here[1]
-            d = global_to_ned(fw.origin, fw.origin.lat_deg, fw.origin.lon_deg, alt_amsl)[2]
-            return n, e, d
-        return global_to_ned(fw.origin, item.x * 1e-7, item.y * 1e-7, alt_amsl)
+        return position_ned(item, fw.origin, fw.home, fw.home_ned, (fw.est.x, fw.est.y))
 
     def _next_nav_seq(self, fw, seq: int) -> tuple[int | None, list[MissionItem]]:
         """The next navigation command at or after ``seq`` (following DO_JUMPs) and the commands before it."""

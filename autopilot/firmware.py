@@ -25,7 +25,7 @@ from autopilot.hal import ActuatorCommands, MemoryStorage, SensorReadings, Stora
 from autopilot.mavlink.gcs import GCS
 from autopilot.mixer import MixerOutput
 from autopilot.auto import Auto
-from autopilot.mission import FENCE, MissionStore
+from autopilot.mission import FENCE, RALLY, MissionStore, position_ned
 from autopilot.modes import ARDUCOPTER_MODES, Guided, make_modes
 from autopilot.modes_manual import make_stick_modes
 from autopilot.rc import RCInput
@@ -272,6 +272,25 @@ class Firmware:
     def goto(self, pos_ned, yaw: float | None = None) -> str | None:
         """GUIDED position target, flown along a WPNAV-shaped path; returns why it was refused (outside the fence)."""
         return self.guided.set_position(self, pos_ned, yaw)
+
+    def rtl_destination(self) -> tuple[tuple[float, float], float, str]:
+        """Where RTL returns: ((north, east) from the origin [m], altitude of the rally point above home [m], 0 for
+        home, and a name), as ArduPilot's calc_best_rally_or_home_location."""
+        hn, he, hd = self.home_ned
+        x, y = self.est.x, self.est.y
+        limit_m = self.params["RALLY_LIMIT_KM"] * 1000.0
+        best = None
+        for item in self.missions.items[RALLY]:
+            n, e, d = position_ned(item, self.origin, self.home, self.home_ned, (x, y))
+            alt = hd - d
+            if limit_m > 0.0 and math.hypot(n - hn, e - he) > limit_m:
+                continue                                  # too far from home to be meant for this flight
+            distance = math.hypot(n - x, e - y)
+            if best is None or distance < best[0]:
+                best = (distance, (n, e), alt, f"rally point {item.seq + 1}")
+        if best is not None and (not self.params["RALLY_INCL_HOME"] or best[0] < math.hypot(hn - x, he - y)):
+            return best[1], best[2], best[3]
+        return (hn, he), 0.0, "home"
 
     def fence_refuses(self, pos_ned) -> str | None:
         """Why a GUIDED destination (local NED from the origin) is refused: outside an active fence."""

@@ -18,6 +18,8 @@ from dataclasses import asdict, dataclass
 
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
+from autopilot.geo import global_to_ned
+
 MISSION, FENCE, RALLY = mavlink.MAV_MISSION_TYPE_MISSION, mavlink.MAV_MISSION_TYPE_FENCE, mavlink.MAV_MISSION_TYPE_RALLY
 MISSION_TYPES = (MISSION, FENCE, RALLY)
 MAX_ITEMS = 700            # ArduPilot SITL's flight-plan capacity
@@ -111,6 +113,18 @@ def is_home_slot(item: MissionItem) -> bool:
     mavsdk_first_waypoint = (item.command == mavlink.MAV_CMD_NAV_WAYPOINT and item.frame in RELATIVE_FRAMES
                              and (item.x, item.y) != (0, 0) and item.z > 0.5)
     return not mavsdk_first_waypoint
+
+
+def position_ned(item: MissionItem, origin, home, home_ned, here_ne) -> tuple[float, float, float]:
+    """Local NED [m] from ``origin`` of a positional item (mission, fence or rally) in any position frame:
+    LOCAL_NED (metres * 1e4 north and east, z down from home), GLOBAL (AMSL) or relative to home (terrain:
+    flat at home).  Latitude and longitude 0 mean ``here_ne``, as in ArduPilot."""
+    if item.frame == mavlink.MAV_FRAME_LOCAL_NED:
+        return item.x * 1e-4, item.y * 1e-4, home_ned[2] + item.z
+    alt_amsl = item.z if item.frame in GLOBAL_FRAMES else home.alt_amsl + item.z
+    if item.x == 0 and item.y == 0:
+        return here_ne[0], here_ne[1], global_to_ned(origin, origin.lat_deg, origin.lon_deg, alt_amsl)[2]
+    return global_to_ned(origin, item.x * 1e-7, item.y * 1e-7, alt_amsl)
 
 
 def validate(item: MissionItem, count: int) -> int:

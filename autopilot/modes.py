@@ -341,7 +341,9 @@ class RTL(Mode):
         fw.reset_nav_speeds()
         p = fw.params
         alt_now = fw.home_ned[2] - fw.est.z
-        self.return_alt = max(alt_now, p["RTL_ALT"] * 0.01)
+        # home, or the nearest rally point (at its altitude if that is higher), as ArduCopter's return target
+        self.dest, rally_alt, where = fw.rtl_destination()
+        self.return_alt = max(alt_now, p["RTL_ALT"] * 0.01, rally_alt)
         self.final_alt = p["RTL_ALT_FINAL"] * 0.01
         self.stage = "climb"
         self.yaw = fw.est.yaw
@@ -350,7 +352,7 @@ class RTL(Mode):
                                      *fw.nav_speeds())
         self.loiter_until_us = 0
         if fw.armed and not fw.land_complete:
-            fw.statustext(6, "RTL: returning home")
+            fw.statustext(6, f"RTL: returning {'home' if where == 'home' else 'to ' + where}")
         return None
 
     def _speeds(self, fw):
@@ -365,6 +367,7 @@ class RTL(Mode):
                 fw.disarm("Landed")
             return
         home = fw.home_ned
+        dest = self.dest
         if self.stage in ("climb", "return", "final"):
             pos, vel = self.path.advance(dt)
             t.xy = t.z = "pos"
@@ -375,7 +378,7 @@ class RTL(Mode):
                 if self.stage == "climb":
                     self.stage = "return"
                     here = self.path.end
-                    goal = (home[0], home[1], here[2])
+                    goal = (dest[0], dest[1], here[2])
                     self.path = StraightLinePath(here, goal, *self._speeds(fw))
                     if fw.params["WP_YAW_BEHAVIOR"] == 1:
                         self.yaw = _face(fw, here, goal, self.yaw)
@@ -390,13 +393,13 @@ class RTL(Mode):
                 if self.final_alt > 0.0:
                     self.stage = "final"
                     here = self.path.end
-                    self.path = StraightLinePath(here, (home[0], home[1], home[2] - self.final_alt),
+                    self.path = StraightLinePath(here, (dest[0], dest[1], home[2] - self.final_alt),
                                                  *fw.nav_speeds())
                 else:
                     self.stage = "land"
                     fw.statustext(6, "RTL: landing")
         elif self.stage == "land":
-            _descend(fw, (home[0], home[1]), dt)
+            _descend(fw, dest, dt)
         else:
             t.hold(self.path.end, self.yaw)
 

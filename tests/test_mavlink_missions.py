@@ -316,3 +316,51 @@ def test_a_first_waypoint_in_slot_zero_is_flown_not_dropped():
     home = item(c2, 0, 16, 0, 20, 10, frame=C.MAV_FRAME_GLOBAL_INT)
     upload(c2, [home, item(c2, 1, 16, 20, 20, 10)])
     assert c2.fw.missions.first_seq() == 1
+
+
+def _fly_to(c, n, e, alt):
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.step(1)
+    c.command_long(C.MAV_CMD_NAV_TAKEOFF, p7=alt)
+    c.run(8.0)
+    c.fw.goto((n, e, -alt))
+    c.run(20.0)
+    assert math.hypot(c.fw.est.x - n, c.fw.est.y - e) < 0.5
+
+
+@pytest.mark.parametrize("params,expected", [
+    ({}, (30.0, 40.0)),                                   # the rally point is nearer than home: land there
+    ({"RALLY_LIMIT_KM": 0.01}, (0.0, 0.0)),               # 50 m from home, beyond a 10 m limit: home
+])
+def test_rtl_returns_to_the_nearest_rally_point_and_lands_there(params, expected):
+    c = Client()
+    rally = [item(c, 0, C.MAV_CMD_NAV_RALLY_POINT, 30.0, 40.0, 25.0, mtype=2),
+             item(c, 1, C.MAV_CMD_NAV_RALLY_POINT, -200.0, 0.0, 25.0, mtype=2)]
+    assert upload(c, rally, mtype=2).type == C.MAV_MISSION_ACCEPTED
+    c.fw.params.update(params)
+    _fly_to(c, 40.0, 40.0, 10.0)
+    c.command_long(C.MAV_CMD_NAV_RETURN_TO_LAUNCH)
+    peak = 0.0
+    for _ in range(120 * 4):
+        c.step(100)
+        peak = max(peak, -c.fw.est.z)
+        if not c.fw.armed:
+            break
+    assert not c.fw.armed and c.h.vehicle.on_ground
+    assert (c.fw.est.x, c.fw.est.y) == pytest.approx(expected, abs=0.5)
+    texts = c.texts()
+    if expected == (0.0, 0.0):
+        assert "RTL: returning home" in texts and peak == pytest.approx(15.0, abs=0.3)   # RTL_ALT
+    else:
+        assert "RTL: returning to rally point 1" in texts and peak == pytest.approx(25.0, abs=0.3)  # its altitude
+
+
+def test_rtl_goes_home_when_home_is_nearer_than_any_rally_point_unless_told_not_to():
+    c = Client()
+    rally = [item(c, 0, C.MAV_CMD_NAV_RALLY_POINT, 100.0, 0.0, 10.0, mtype=2)]
+    assert upload(c, rally, mtype=2).type == C.MAV_MISSION_ACCEPTED
+    _fly_to(c, 20.0, 0.0, 10.0)
+    assert c.fw.rtl_destination()[2] == "home"
+    c.fw.params.set("RALLY_INCL_HOME", 0)
+    (n, e), alt, where = c.fw.rtl_destination()
+    assert where == "rally point 1" and (n, e) == pytest.approx((100.0, 0.0), abs=0.01) and alt == pytest.approx(10.0)
