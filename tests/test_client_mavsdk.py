@@ -186,3 +186,32 @@ def test_mavsdk_native_actions_params_and_telemetry(emulator):
         sdk.destroy()
 
     asyncio.run(fly())
+
+
+def test_mavsdk_grpc_geofence_upload_is_enforced(emulator):
+    from mavsdk_grpc import System
+    from mavsdk_grpc.action import ActionError
+    from mavsdk_grpc.geofence import FenceType, GeofenceData, Point, Polygon
+
+    async def fly():
+        drone = System(port=free_tcp_port())
+        await drone.connect(system_address=f"udpin://0.0.0.0:{emulator.port}")
+        await first(drone.telemetry.health(), lambda h: h.is_armable and h.is_home_position_ok)
+        home = await first(drone.telemetry.home())
+        lat, lon, d = home.latitude_deg, home.longitude_deg, 0.0003          # a square of about 67 m
+        square = Polygon([Point(lat + d, lon + d), Point(lat + d, lon - d), Point(lat - d, lon - d),
+                          Point(lat - d, lon + d)], FenceType.INCLUSION)
+        await drone.geofence.upload_geofence(GeofenceData([square], []))
+        await drone.param.set_param_int("FENCE_TYPE", 4)
+        await drone.param.set_param_int("FENCE_ENABLE", 1)
+        await drone.action.arm()
+        await drone.action.takeoff()
+        pos = await first(drone.telemetry.position(), lambda p: p.relative_altitude_m > 1.9)
+        with pytest.raises(ActionError, match="FAILED"):                  # outside the fence: refused
+            await drone.action.goto_location(lat + 0.001, lon, pos.absolute_altitude_m, 0)
+        await drone.action.goto_location(lat + 0.0002, lon, pos.absolute_altitude_m, 0)   # inside: flown
+        await first(drone.telemetry.position_velocity_ned(), lambda pv: abs(pv.position.north_m - 22.26) < 0.5)
+        await drone.action.land()
+        await first(drone.telemetry.armed(), lambda a: not a, timeout=120)
+
+    asyncio.run(fly())
