@@ -220,21 +220,23 @@ class Emulator:
         return fw.events[-n:] if n > 0 else []
 
     def _where(self):
+        """True state, (north, east, up) [m] from home, heading [deg], ground speed [m/s]."""
         s = self.harness.vehicle.state
-        return s, math.degrees(s.psi) % 360.0, math.hypot(s.vx, s.vy)
+        hn, he, hd = self.harness.firmware.home_ned
+        return s, (s.x - hn, s.y - he, hd - s.z), math.degrees(s.psi) % 360.0, math.hypot(s.vx, s.vy)
 
     def status_line(self) -> str:
         """One line: simulated time, mode, armed, altitude, position, heading, ground speed, speed-up."""
         fw = self.harness.firmware
-        s, heading, speed = self._where()
+        _, (north, east, up), heading, speed = self._where()
         return (f"t {self.harness.time_us / 1e6:7.1f} s {self.pacer.recent_speedup():6.2f}x | {fw.mode.name:<9s} "
-                f"{'ARMED' if fw.armed else 'disarmed':8s} | alt {0.0 - s.z:6.1f} m | N {s.x:7.1f} E {s.y:7.1f} m"
+                f"{'ARMED' if fw.armed else 'disarmed':8s} | alt {up:6.1f} m | N {north:7.1f} E {east:7.1f} m"
                 f" | hdg {heading:3.0f} | gs {speed:4.1f} m/s")
 
     def report(self) -> str:
         """The run's timing and the vehicle's state, like PX4's ``sih status``."""
         fw, h, pacer = self.harness.firmware, self.harness, self.pacer
-        s, heading, speed = self._where()
+        s, (north, east, up), heading, speed = self._where()
         here = ned_to_global(self.origin, s.x, s.y, s.z)
         target = "as fast as possible (lockstep)" if self.config.speedup is None else \
             f"lockstep paced at {self.config.speedup:g}x real time"
@@ -250,7 +252,7 @@ class Emulator:
             f"  vehicle:  {fw.mode.name}, {'armed' if fw.armed else 'disarmed'}, "
             f"{'flying' if not self.harness.vehicle.on_ground else 'on the ground'}, "
             f"battery {fw.battery.voltage:.2f} V {fw.battery.consumed_mah:.0f} mAh used",
-            f"  position: N {s.x:.2f} E {s.y:.2f} D {s.z:.2f} m from home, lat {here.lat_deg:.7f} "
+            f"  position: N {north:.2f} E {east:.2f} D {0.0 - up:.2f} m from home, lat {here.lat_deg:.7f} "
             f"lon {here.lon_deg:.7f} alt {here.alt_amsl:.2f} m AMSL, heading {heading:.1f} deg, "
             f"ground speed {speed:.2f} m/s",
             f"  links:    {links}; {clients} TCP client(s)",

@@ -76,7 +76,8 @@ def msg_SYS_STATUS(fw):
         health &= ~S_AHRS
     if fw.prearm_failure() is None:
         health |= S_PREARM
-    # geofence as ArduPilot reports it: present once configured, enabled when it acts, unhealthy when breached
+    # geofence: always present (as MAVProxy expects; it reads a missing bit as a breach), enabled when it is
+    # on and acts, unhealthy while breached
     fence = fw.fence
     if fence.enabled and fence.present() and fence.action != 0:
         enabled |= S_GEOFENCE
