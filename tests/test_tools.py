@@ -64,8 +64,8 @@ def test_bad_airframe_fails_cleanly(tmp_path):
 
 def test_bench_json():
     out = json.loads(run_tool("tools/bench.py", "--json", "--duration", "5").stdout)
-    assert set(out) == {"rtf", "steps_per_s"}
-    assert out["rtf"] > 0 and out["steps_per_s"] > 0
+    assert set(out) == {"rtf", "steps_per_s", "peak_rss_mb"}
+    assert out["rtf"] > 0 and out["steps_per_s"] > 0 and out["peak_rss_mb"] > 1
 
 
 def test_readme_parameter_table_matches_the_yaml_files():

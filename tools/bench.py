@@ -4,7 +4,7 @@
 Takeoff to 5 m, steps in x, y, altitude and heading, hover.  Prints the
 real-time factor (simulated seconds per wall second) and firmware loop steps
 (each with its physics) per wall second.  ``--json`` prints
-``{"rtf": ..., "steps_per_s": ...}``.  A benchmark, not a test: the figures
+``{"rtf": ..., "steps_per_s": ..., "peak_rss_mb": ...}`` (peak resident memory of the process).  A benchmark, not a test: the figures
 depend on the machine and its load.
 """
 
@@ -61,6 +61,13 @@ def fly(duration: float = 60.0, physics_multiple: int = 1) -> dict:
             "final_position_ned": [round(v, 3) for v in (h.vehicle.state.x, h.vehicle.state.y, h.vehicle.state.z)]}
 
 
+def peak_rss_mb() -> float:
+    """Peak resident memory of this process [MB] (interpreter, numpy, pymavlink and the vehicle)."""
+    import resource
+    kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss      # kilobytes on Linux
+    return kb / 1024.0
+
+
 def pacing(speedup: float, duration: float) -> dict:
     """Run the whole emulator (firmware, GCS, no endpoints) paced at ``speedup``; measure what it achieved."""
     import tempfile
@@ -78,7 +85,7 @@ def pacing(speedup: float, duration: float) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--json", action="store_true", help="print {rtf, steps_per_s} as JSON")
+    ap.add_argument("--json", action="store_true", help="print {rtf, steps_per_s, peak_rss_mb} as JSON")
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds (default 60)")
     ap.add_argument("--physics-multiple", type=int, default=1, help="physics steps per firmware loop (default 1)")
     ap.add_argument("--pacing", type=float, metavar="N",
@@ -93,14 +100,16 @@ def main(argv=None) -> int:
                   f"({r['error_pct']:+.2f} %)")
         return 0
     r = fly(args.duration, args.physics_multiple)
+    r["peak_rss_mb"] = peak_rss_mb()
     if args.json:
-        print(json.dumps({"rtf": r["rtf"], "steps_per_s": r["steps_per_s"]}))
+        print(json.dumps({"rtf": r["rtf"], "steps_per_s": r["steps_per_s"], "peak_rss_mb": r["peak_rss_mb"]}))
     else:
         print(f"simulated {r['sim_s']:.1f} s in {r['wall_s']:.3f} s wall "
               f"(firmware {r['loop_hz']} Hz, physics {r['physics_hz']} Hz)")
         print(f"real-time factor: {r['rtf']:.1f}x")
         print(f"steps per second: {r['steps_per_s']:.0f}")
         print(f"final position NED [m]: {r['final_position_ned']}")
+        print(f"peak memory (RSS) of the process: {r['peak_rss_mb']:.1f} MB")
     return 0
 
 
