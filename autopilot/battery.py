@@ -9,12 +9,37 @@ used, minus a sag over BATT_RESISTANCE.
 
 from __future__ import annotations
 
+OK, LOW, CRITICAL = 0, 1, 2
+LEVEL_NAMES = {LOW: "low", CRITICAL: "critical"}
+
 
 class Battery:
     def __init__(self) -> None:
         self.consumed_mah = 0.0
         self.current = 0.0          # [A]
         self.voltage = 0.0          # [V]
+        self.failsafe = OK          # as AP_BattMonitor: never goes back down while powered
+        self._below_s = {LOW: 0.0, CRITICAL: 0.0}    # how long the voltage has been under each threshold
+
+    def check_failsafe(self, params, dt: float) -> int:
+        """Update the failsafe level (ArduPilot's voltage-with-timer and remaining-mAh rules); returns a newly
+        reached level (LOW or CRITICAL), else OK."""
+        remaining_mah = params["BATT_CAPACITY"] - self.consumed_mah
+        level = OK
+        for lvl, volt, mah in ((LOW, params["BATT_LOW_VOLT"], params["BATT_LOW_MAH"]),
+                               (CRITICAL, params["BATT_CRT_VOLT"], params["BATT_CRT_MAH"])):
+            if volt > 0.0 and self.voltage < volt:
+                self._below_s[lvl] += dt
+            else:
+                self._below_s[lvl] = 0.0
+            voltage_failed = volt > 0.0 and self._below_s[lvl] >= max(params["BATT_LOW_TIMER"], dt)
+            mah_failed = mah > 0.0 and params["BATT_CAPACITY"] > 0 and remaining_mah < mah
+            if voltage_failed or mah_failed:
+                level = lvl
+        if level > self.failsafe:
+            self.failsafe = level
+            return level
+        return OK
 
     def update(self, params, rotor_speed, dt: float) -> None:
         k_m = params["MDL_KM"]

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 
-from autopilot.battery import Battery
+from autopilot.battery import CRITICAL, LEVEL_NAMES, Battery
 from autopilot.control import STOPPED, Cascade
 from autopilot.estimator import Estimator
 from autopilot.fence import ALT_MAX, GIVE_UP_DISTANCE, Fence, kind_names
@@ -194,6 +194,8 @@ class Firmware:
             return "PreArm: Check MOT_OMEGA_MAX: motors cannot lift MDL_MASS"
         if p["MOT_OMEGA_MIN"] >= p["MOT_OMEGA_MAX"]:
             return "PreArm: Check MOT_OMEGA_MIN: not below MOT_OMEGA_MAX"
+        if self.battery.failsafe:
+            return f"PreArm: Battery failsafe (battery 1 {LEVEL_NAMES[self.battery.failsafe]})"
         why = self._fence_synced().prearm_failure()
         if why:
             return f"PreArm: Fence: {why}"
@@ -425,6 +427,27 @@ class Firmware:
             self._rc_failsafe = False
             self.statustext(SEV_INFO, "Radio failsafe cleared")
 
+    def _check_battery_failsafe(self, dt: float) -> None:
+        """ArduCopter's battery failsafe: warn, then BATT_FS_LOW_ACT / BATT_FS_CRT_ACT once per level."""
+        b = self.battery
+        level = b.check_failsafe(self.params, dt)
+        if not level:
+            return
+        self.statustext(SEV_CRITICAL, f"Battery 1 is {LEVEL_NAMES[level]} {b.voltage:.2f}V used "
+                                      f"{b.consumed_mah:.0f} mAh")
+        action = int(self.params["BATT_FS_CRT_ACT" if level == CRITICAL else "BATT_FS_LOW_ACT"])
+        if not self.armed or not action:
+            return
+        if self.land_complete or action == 5:
+            self.disarm("battery failsafe")
+        elif action in (1, 4):
+            self.set_mode(9)
+        elif action == 7:
+            if not self.set_mode(17)[0]:
+                self.set_mode(9)
+        elif not self.set_mode(6)[0]:
+            self.set_mode(9)
+
     def _fence_synced(self) -> Fence:
         """The fence, with the zones of the stored FENCE plan (reloaded when the plan has changed)."""
         if self._fence_plan_version != self.missions.version:
@@ -462,6 +485,7 @@ class Firmware:
 
     def _task_vehicle(self, dt: float) -> None:
         self.battery.update(self.params, self.cascade.out.rotor_speed, dt)
+        self._check_battery_failsafe(dt)
         self._check_rc_failsafe()
         delay = self.params["DISARM_DELAY"]
         if self.armed and self.land_complete and delay > 0:

@@ -67,6 +67,27 @@ params:
   BATT_RESISTANCE:
     {type: REAL32, default: 0.02, min: 0.0, max: 1.0, unit: ohm,
      description: "battery internal resistance (voltage sag under load)"}
+  BATT_LOW_VOLT:
+    {type: REAL32, default: 10.5, min: 0.0, max: 100.0, unit: V,
+     description: "battery failsafe: below this voltage for BATT_LOW_TIMER the battery is low, 0 = unused"}
+  BATT_CRT_VOLT:
+    {type: REAL32, default: 0.0, min: 0.0, max: 100.0, unit: V,
+     description: "battery failsafe: below this voltage for BATT_LOW_TIMER the battery is critical, 0 = unused"}
+  BATT_LOW_MAH:
+    {type: REAL32, default: 0.0, min: 0.0, max: 100000.0, unit: mAh,
+     description: "battery failsafe: less charge than this left is low, 0 = unused"}
+  BATT_CRT_MAH:
+    {type: REAL32, default: 0.0, min: 0.0, max: 100000.0, unit: mAh,
+     description: "battery failsafe: less charge than this left is critical, 0 = unused"}
+  BATT_LOW_TIMER:
+    {type: INT32, default: 10, min: 0, max: 120, unit: s,
+     description: "battery failsafe: how long the voltage must stay below a threshold (sag under load is not a failsafe)"}
+  BATT_FS_LOW_ACT:
+    {type: INT8, default: 0, min: 0, max: 7, unit: "",
+     description: "on a low battery: 0 warn only, 1 LAND, 2 RTL, 3 SmartRTL or RTL (as 2), 4 SmartRTL or LAND (as 1), 5 terminate (disarm), 6 DO_LAND_START or RTL (as 2), 7 BRAKE or LAND"}
+  BATT_FS_CRT_ACT:
+    {type: INT8, default: 0, min: 0, max: 7, unit: "",
+     description: "on a critical battery: as BATT_FS_LOW_ACT"}
   AUTO_OPTIONS:
     {type: INT32, default: 0, min: 0, max: 3, unit: "",
      description: "AUTO bitmask: 1 = allow arming in AUTO, 2 = start the mission without raising the throttle"}

@@ -84,6 +84,8 @@ def msg_SYS_STATUS(fw):
     if fence.breaches:
         health &= ~S_GEOFENCE
     b = fw.battery
+    if b.failsafe:
+        health &= ~S_BATTERY
     return mavlink.MAVLink_sys_status_message(
         SENSORS_PRESENT, enabled, health, 150, int(b.voltage * 1000), int(b.current * 100),
         int(round(b.remaining_fraction(fw.params) * 100)), 0, 0, 0, 0, 0, 0)
@@ -184,6 +186,10 @@ def msg_SERVO_OUTPUT_RAW(fw):
                                                     0, 0, 0, 0, 0, 0, 0, 0)
 
 
+CHARGE_STATES = (mavlink.MAV_BATTERY_CHARGE_STATE_OK, mavlink.MAV_BATTERY_CHARGE_STATE_LOW,
+                 mavlink.MAV_BATTERY_CHARGE_STATE_CRITICAL)
+
+
 def msg_BATTERY_STATUS(fw):
     b = fw.battery
     cells = int(fw.params["BATT_CELLS"])
@@ -192,7 +198,7 @@ def msg_BATTERY_STATUS(fw):
     return mavlink.MAVLink_battery_status_message(
         0, mavlink.MAV_BATTERY_FUNCTION_ALL, mavlink.MAV_BATTERY_TYPE_LIPO, 32767, voltages,
         int(b.current * 100), int(b.consumed_mah), -1, int(round(b.remaining_fraction(fw.params) * 100)),
-        0, mavlink.MAV_BATTERY_CHARGE_STATE_OK, [0, 0, 0, 0], 0, 0)
+        0, CHARGE_STATES[b.failsafe], [0, 0, 0, 0], 0, 0)
 
 
 def msg_EKF_STATUS_REPORT(fw):
