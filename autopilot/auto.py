@@ -39,7 +39,7 @@ class Auto(YawControl, Mode):
         self.started = False
         self.complete = False
         self.jumps: dict[int, int] = {}
-        self.pending: list[MissionItem] = []        # DO / CONDITION commands after the active nav command
+        self.pending: list[MissionItem] = []        # DO / CONDITION commands before the active nav command
         self.condition: tuple | None = None
         self.hold_until_us = 0
         self.rtl: RTL | None = None
@@ -107,23 +107,25 @@ class Auto(YawControl, Mode):
 
     # --- running commands ----------------------------------------------------------------
     def _begin_nav_from(self, fw, seq: int) -> None:
-        nav_seq, before = self._next_nav_seq(fw, seq)
-        for item in before:                     # DO commands found before the first nav command run now
-            self._do(fw, item)
+        """Start the next navigation command at or after ``seq``.
+
+        As AP_Mission: the DO / CONDITION commands between the previous navigation command and this one
+        start with this one -- that is, once the previous one has completed (a DO_SET_SERVO after a waypoint
+        acts on arrival there); those before the first navigation command start with the mission.
+        """
+        nav_seq, between = self._next_nav_seq(fw, seq)
         if nav_seq is None:
+            for item in between:                 # after the last navigation command: run, then finish
+                if item.command not in (c.MAV_CMD_CONDITION_DELAY, c.MAV_CMD_CONDITION_YAW):
+                    self._do(fw, item)
             self._finish(fw)
             return
         self.nav = self.items(fw)[nav_seq]
         fw.missions.current = nav_seq
-        # the commands after this nav command, up to the next one, run once it has started
-        self.pending = []
-        seq = nav_seq + 1
-        items = self.items(fw)
-        while seq < len(items) and not items[seq].is_nav and items[seq].command != c.MAV_CMD_DO_JUMP:
-            self.pending.append(items[seq])
-            seq += 1
+        self.pending = list(between)
         self.condition = None
         self._start_nav(fw, self.nav)
+        self._run_commands(fw)
 
     def _start_nav(self, fw, item: MissionItem) -> None:
         cmd = item.command
@@ -204,6 +206,21 @@ class Auto(YawControl, Mode):
                 fw.set_home(fw.location())
             else:
                 fw.set_home(Location(item.x * 1e-7, item.y * 1e-7, item.z))
+        elif cmd == c.MAV_CMD_DO_SET_SERVO:
+            why = fw.set_servo(int(item.param1), int(item.param2))
+            if why:
+                fw.statustext(4, f"Mission: {why}")
+        elif cmd == c.MAV_CMD_DO_SET_RELAY:
+            why = fw.set_relay(int(item.param1), item.param2 == 1.0)
+            if why:
+                fw.statustext(4, f"Mission: {why}")
+        elif cmd == c.MAV_CMD_DO_SET_ROI_NONE or (cmd == c.MAV_CMD_DO_SET_ROI and item.param1 == c.MAV_ROI_NONE):
+            self.set_roi(fw, None)
+        elif cmd in (c.MAV_CMD_DO_SET_ROI_LOCATION, c.MAV_CMD_DO_SET_ROI):
+            if item.x == 0 and item.y == 0:                # as ArduCopter: no location means no ROI
+                self.set_roi(fw, None)
+            else:
+                self.set_roi(fw, self._location(fw, item)[:2])
 
     def _start_condition(self, fw, item: MissionItem) -> None:
         if item.command == c.MAV_CMD_CONDITION_DELAY:
@@ -215,7 +232,7 @@ class Auto(YawControl, Mode):
             self.condition = ("yaw", wrap_pi(yaw))
 
     def _run_commands(self, fw) -> None:
-        """DO / CONDITION commands after the active nav command, a condition gating those after it."""
+        """DO / CONDITION commands started with the active nav command, a condition gating those after it."""
         while True:
             if self.condition is not None:
                 kind, value = self.condition
@@ -311,7 +328,9 @@ class Auto(YawControl, Mode):
                     self._nav_complete(fw)
                 return
             if hold_s <= 0.0 and cmd != c.MAV_CMD_NAV_LOITER_TIME:
-                if dist <= radius:               # pass through at speed
+                # as AC_WPNav: reached once the target has run its path to the waypoint -- at the corner
+                # speed when flown through, else stopped there with the vehicle within the radius
+                if self.path.done and (self.path.end_speed > 0.0 or dist <= radius):
                     self._nav_complete(fw)
             elif self.path.done and dist <= min(radius, 1.0):
                 self.hold_until_us = fw.time_us + int(hold_s * 1e6)

@@ -48,6 +48,8 @@ TASKS = (
     ("gcs_send", 400),      # telemetry streams, parameter lists, queued replies
 )
 
+MOTORS, SERVO_CHANNELS, RELAYS = 4, 16, 6     # outputs 1-4 drive the motors; ArduPilot's relay count
+
 #: the CMAC field, ArduPilot's usual SITL home
 DEFAULT_HOME = Location(-35.363261, 149.165230, 584.0)
 
@@ -98,6 +100,8 @@ class Firmware:
         self.events: list[tuple[int, int, str]] = []     # (time_us, severity, text), the STATUSTEXT history
         self.events_total = 0                              # STATUSTEXTs ever sent (the history keeps 200)
         self.battery = Battery()
+        self.servo_pwm = [0] * SERVO_CHANNELS          # outputs 1..16 [us]; 1-4 are the motors (0 = not driven)
+        self.relays = [False] * RELAYS
         self.fence = Fence()
         self._fence_plan_version = -1      # the mission store's version the fence zones were loaded from
         self.gcs = GCS(self)
@@ -274,6 +278,22 @@ class Firmware:
     def goto(self, pos_ned, yaw: float | None = None) -> str | None:
         """GUIDED position target, flown along a WPNAV-shaped path; returns why it was refused (outside the fence)."""
         return self.guided.set_position(self, pos_ned, yaw)
+
+    def set_servo(self, channel: int, pwm: int) -> str | None:
+        """DO_SET_SERVO: drive output ``channel`` (1-based) at ``pwm`` [us]; returns why refused."""
+        if not MOTORS < channel <= SERVO_CHANNELS:
+            return f"servo {channel}: outputs 1-{MOTORS} are the motors, {MOTORS + 1}-{SERVO_CHANNELS} are free"
+        if not 0 <= pwm <= 65535:
+            return f"servo {channel}: PWM {pwm} out of range"
+        self.servo_pwm[channel - 1] = pwm
+        return None
+
+    def set_relay(self, instance: int, on: bool) -> str | None:
+        """DO_SET_RELAY: switch relay ``instance`` (0-based); returns why refused."""
+        if not 0 <= instance < RELAYS:
+            return f"relay {instance}: there are relays 0-{RELAYS - 1}"
+        self.relays[instance] = on
+        return None
 
     def rtl_destination(self) -> tuple[tuple[float, float], float, str]:
         """Where RTL returns: ((north, east) from the origin [m], altitude of the rally point above home [m], 0 for

@@ -88,15 +88,26 @@ class _Stopper:
 class YawControl:
     """Heading for the autonomous modes: hold, a fixed target (at a rate), a rate, or face the travel."""
 
-    yaw_mode = "hold"          # hold | fixed | rate | face
+    yaw_mode = "hold"          # hold | fixed | rate | face | roi
     yaw_target = 0.0
     yaw_rate = 0.0
+    roi_ne = (0.0, 0.0)        # the region of interest to face [m], local NE from the origin
 
     def set_yaw(self, fw, yaw: float, rate: float = 0.0) -> None:
         """CONDITION_YAW: turn to ``yaw`` [rad] (at ``rate`` [rad/s] if > 0)."""
         self.yaw_mode, self.yaw_target, self.yaw_rate = "fixed", wrap_pi(yaw), abs(rate)
 
+    def set_roi(self, fw, roi_ne: tuple[float, float] | None) -> None:
+        """DO_SET_ROI_LOCATION: keep facing ``roi_ne`` (None: DO_SET_ROI_NONE, hold the heading)."""
+        if roi_ne is None:
+            if self.yaw_mode == "roi":
+                self.yaw_mode, self.yaw_target = "hold", fw.targets.yaw
+            return
+        self.yaw_mode, self.roi_ne, self.yaw_rate = "roi", tuple(roi_ne), 0.0
+
     def _set_yaw(self, fw, yaw, yaw_rate, start, end) -> None:
+        if yaw is None and yaw_rate is None and self.yaw_mode == "roi":
+            return                                      # as ArduCopter: a region of interest outlasts new targets
         if yaw is not None:
             self.yaw_mode, self.yaw_target, self.yaw_rate = "fixed", wrap_pi(yaw), 0.0
         elif yaw_rate is not None:
@@ -127,6 +138,11 @@ class YawControl:
             if math.hypot(vn, ve) > 1.0:
                 t.yaw = math.atan2(ve, vn)
             t.yaw_rate = 0.0
+        elif self.yaw_mode == "roi":
+            dn, de = self.roi_ne[0] - fw.est.x, self.roi_ne[1] - fw.est.y
+            if math.hypot(dn, de) > 1.0:                # right above it the bearing means nothing: keep it
+                t.yaw = math.atan2(de, dn)
+            t.yaw_rate = 0.0
 
 
 class Guided(YawControl, Mode):
@@ -140,7 +156,7 @@ class Guided(YawControl, Mode):
         self.target_pos = (0.0, 0.0, 0.0)
         self.target_vel = (0.0, 0.0, 0.0)
         self.target_accel = (0.0, 0.0, 0.0)
-        self.yaw_mode = "hold"         # hold | fixed | rate | face
+        self.yaw_mode = "hold"         # hold | fixed | rate | face | roi
         self.yaw_target = 0.0
         self.yaw_rate = 0.0
         self.last_update_us = 0

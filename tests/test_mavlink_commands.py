@@ -270,3 +270,42 @@ def test_non_finite_command_parameters_never_crash_the_loop():
     assert len(c.acks()) == 8 and all(a.result != 0 or a.command == mavlink.MAV_CMD_DO_CHANGE_SPEED
                                       for a in c.acks())
     assert not c.fw.armed and c.h.is_finite()
+
+
+def test_set_servo_and_relay_drive_the_spare_outputs():
+    c = Client()
+    c.command_long(mavlink.MAV_CMD_DO_SET_SERVO, 9, 1900)
+    c.command_long(mavlink.MAV_CMD_DO_SET_SERVO, 5, 1100)
+    c.command_long(mavlink.MAV_CMD_DO_SET_SERVO, 2, 1500)            # a motor output: refused
+    c.command_long(mavlink.MAV_CMD_DO_SET_RELAY, 0, 1)
+    c.command_long(mavlink.MAV_CMD_DO_SET_RELAY, 9, 1)
+    c.step(1)
+    assert [a.result for a in c.acks()] == [mavlink.MAV_RESULT_ACCEPTED, mavlink.MAV_RESULT_ACCEPTED,
+                                            mavlink.MAV_RESULT_FAILED, mavlink.MAV_RESULT_ACCEPTED,
+                                            mavlink.MAV_RESULT_FAILED]
+    out = c.wait("SERVO_OUTPUT_RAW", 1.0)
+    assert (out.servo5_raw, out.servo9_raw, out.servo10_raw) == (1100, 1900, 0)
+    assert c.fw.relays[0] and not any(c.fw.relays[1:])
+    assert any("outputs 1-4 are the motors" in t for t in c.texts())
+
+
+def test_roi_keeps_the_vehicle_facing_a_location_while_it_moves():
+    c = flying_client()
+    roi = c.fw.location()
+    lat, lon = roi.lat_deg, roi.lon_deg + 30.0 / (111319.49 * math.cos(math.radians(roi.lat_deg)))   # 30 m east
+    c.command_long(mavlink.MAV_CMD_DO_SET_ROI_LOCATION, p5=lat, p6=lon, p7=0.0)
+    c.run(4.0)
+    assert c.acks()[-1].result == mavlink.MAV_RESULT_ACCEPTED
+    assert math.degrees(c.fw.est.yaw) == pytest.approx(90.0, abs=1.0)
+    c.send(mavlink.MAVLink_set_position_target_local_ned_message(0, 1, 1, mavlink.MAV_FRAME_LOCAL_NED, 3576,
+                                                                 -30.0, 0, -10, 0, 0, 0, 0, 0, 0, 0, 0))
+    c.run(15.0)
+    assert c.fw.est.x == pytest.approx(-30.0, abs=0.3)
+    assert math.degrees(c.fw.est.yaw) == pytest.approx(45.0, abs=1.5)         # still looking at the ROI
+    c.command_long(mavlink.MAV_CMD_DO_SET_ROI, mavlink.MAV_ROI_NONE)
+    c.run(3.0)
+    assert math.degrees(c.fw.est.yaw) == pytest.approx(45.0, abs=1.5)         # released: the heading holds
+    c.command_long(MODE, 1, 9)                                                # LAND has no ROI
+    c.command_long(mavlink.MAV_CMD_DO_SET_ROI_LOCATION, p5=lat, p6=lon)
+    c.step(1)
+    assert c.acks()[-1].result == mavlink.MAV_RESULT_DENIED

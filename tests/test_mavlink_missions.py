@@ -220,7 +220,7 @@ def test_do_jump_repeats_and_change_speed_and_condition_yaw():
              item(c, 2, C.MAV_CMD_DO_CHANGE_SPEED, p1=1, p2=3.0, frame=C.MAV_FRAME_MISSION),
              item(c, 3, 16, 15, 0, 10),
              item(c, 4, C.MAV_CMD_CONDITION_YAW, p1=90, p2=45, p3=1, p4=0, frame=C.MAV_FRAME_MISSION),
-             item(c, 5, 16, 0, 0, 10),
+             item(c, 5, 16, 0.01, 0, 10),                     # home (0, 0 would mean "here")
              item(c, 6, C.MAV_CMD_DO_JUMP, p1=3, p2=1, frame=C.MAV_FRAME_MISSION),
              item(c, 7, C.MAV_CMD_NAV_LOITER_TIME, 0, 0, 10, p1=3)]
     upload(c, items)
@@ -364,3 +364,30 @@ def test_rtl_goes_home_when_home_is_nearer_than_any_rally_point_unless_told_not_
     c.fw.params.set("RALLY_INCL_HOME", 0)
     (n, e), alt, where = c.fw.rtl_destination()
     assert where == "rally point 1" and (n, e) == pytest.approx((100.0, 0.0), abs=0.01) and alt == pytest.approx(10.0)
+
+
+def test_auto_runs_servo_relay_and_roi_items():
+    c = Client()
+    items = [item(c, 0, C.MAV_CMD_NAV_WAYPOINT),
+             item(c, 1, C.MAV_CMD_NAV_TAKEOFF, alt=10),
+             item(c, 2, C.MAV_CMD_DO_SET_ROI_LOCATION, 0.0, 40.0, 0.0),            # look 40 m east
+             item(c, 3, C.MAV_CMD_NAV_WAYPOINT, 30, 0, 10, p1=3.0),
+             item(c, 4, C.MAV_CMD_DO_SET_SERVO, p1=10, p2=1800, frame=C.MAV_FRAME_MISSION),   # drop the payload
+             item(c, 5, C.MAV_CMD_DO_SET_RELAY, p1=1, p2=1, frame=C.MAV_FRAME_MISSION),
+             item(c, 6, C.MAV_CMD_DO_SET_ROI_NONE, frame=C.MAV_FRAME_MISSION),
+             item(c, 7, C.MAV_CMD_NAV_WAYPOINT, 30, 30, 10)]
+    assert upload(c, items).type == C.MAV_MISSION_ACCEPTED
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.step(1)
+    c.command_long(C.MAV_CMD_MISSION_START)
+    arrived = None
+    for _ in range(60 * 40):
+        c.step(10)
+        if arrived is None and c.fw.missions.current == 3 and math.hypot(c.fw.est.x - 30, c.fw.est.y) < 0.3:
+            arrived = math.degrees(c.fw.est.yaw)
+            assert c.fw.servo_pwm[9] == 0                       # not before the waypoint is reached
+        if c.fw.missions.current == 7:
+            break
+    assert arrived == pytest.approx(math.degrees(math.atan2(40, -30)), abs=2.0)     # facing the ROI
+    assert c.fw.servo_pwm[9] == 1800 and c.fw.relays[1]
+    assert c.wait("SERVO_OUTPUT_RAW", 1.0).servo10_raw == 1800

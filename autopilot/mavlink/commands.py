@@ -263,6 +263,50 @@ def cmd_do_fence_enable(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
+def cmd_do_set_servo(ctx, cmd: Command, out: list) -> int:
+    """param1: output channel (1-based, 5-16: 1-4 are the motors), param2: PWM [us]; seen in SERVO_OUTPUT_RAW."""
+    if not (math.isfinite(cmd.p1) and math.isfinite(cmd.p2)):
+        return MAV_RESULT_DENIED
+    why = ctx.fw.set_servo(int(cmd.p1), int(cmd.p2))
+    return _refuse(ctx, f"Set servo: {why}", MAV_RESULT_FAILED) if why else MAV_RESULT_ACCEPTED
+
+
+def cmd_do_set_relay(ctx, cmd: Command, out: list) -> int:
+    """param1: relay instance (0-based), param2: 0 off, 1 on."""
+    if not (math.isfinite(cmd.p1) and cmd.p2 in (0.0, 1.0)):
+        return MAV_RESULT_DENIED
+    why = ctx.fw.set_relay(int(cmd.p1), cmd.p2 == 1.0)
+    return _refuse(ctx, f"Set relay: {why}", MAV_RESULT_FAILED) if why else MAV_RESULT_ACCEPTED
+
+
+def cmd_do_set_roi_location(ctx, cmd: Command, out: list) -> int:
+    """Face a location (param5-7, or x/y/z of COMMAND_INT) in GUIDED and AUTO until DO_SET_ROI_NONE."""
+    fw = ctx.fw
+    if not hasattr(fw.mode, "set_roi"):
+        return _refuse(ctx, f"ROI: needs GUIDED or AUTO (in {fw.mode.name})", MAV_RESULT_DENIED)
+    target = _location(ctx, cmd)
+    if isinstance(target, str):
+        return _refuse(ctx, f"ROI: {target}", MAV_RESULT_DENIED)
+    fw.mode.set_roi(fw, target[:2])
+    return MAV_RESULT_ACCEPTED
+
+
+def cmd_do_set_roi_none(ctx, cmd: Command, out: list) -> int:
+    fw = ctx.fw
+    if hasattr(fw.mode, "set_roi"):
+        fw.mode.set_roi(fw, None)
+    return MAV_RESULT_ACCEPTED
+
+
+def cmd_do_set_roi(ctx, cmd: Command, out: list) -> int:
+    """The older form: param1 MAV_ROI_LOCATION (location in param5-7) or MAV_ROI_NONE."""
+    if cmd.p1 == mavlink.MAV_ROI_NONE:
+        return cmd_do_set_roi_none(ctx, cmd, out)
+    if cmd.p1 == mavlink.MAV_ROI_LOCATION:
+        return cmd_do_set_roi_location(ctx, cmd, out)
+    return MAV_RESULT_UNSUPPORTED
+
+
 def cmd_request_autopilot_capabilities(ctx, cmd: Command, out: list) -> int:
     out.append(telemetry.msg_AUTOPILOT_VERSION(ctx.fw))
     return MAV_RESULT_ACCEPTED
@@ -313,6 +357,11 @@ def cmd_do_set_mission_current(ctx, cmd: Command, out: list) -> int:
 COMMANDS = {
     mavlink.MAV_CMD_MISSION_START: cmd_mission_start,
     mavlink.MAV_CMD_DO_FENCE_ENABLE: cmd_do_fence_enable,
+    mavlink.MAV_CMD_DO_SET_SERVO: cmd_do_set_servo,
+    mavlink.MAV_CMD_DO_SET_RELAY: cmd_do_set_relay,
+    mavlink.MAV_CMD_DO_SET_ROI_LOCATION: cmd_do_set_roi_location,
+    mavlink.MAV_CMD_DO_SET_ROI_NONE: cmd_do_set_roi_none,
+    mavlink.MAV_CMD_DO_SET_ROI: cmd_do_set_roi,
     mavlink.MAV_CMD_DO_SET_MISSION_CURRENT: cmd_do_set_mission_current,
     mavlink.MAV_CMD_COMPONENT_ARM_DISARM: cmd_component_arm_disarm,
     mavlink.MAV_CMD_DO_SET_MODE: cmd_do_set_mode,

@@ -181,9 +181,9 @@ def msg_EXTENDED_SYS_STATE(fw):
 
 def msg_SERVO_OUTPUT_RAW(fw):
     w_max = fw.params["MOT_OMEGA_MAX"]
-    pwm = [int(round(1000 + 1000 * min(1.0, w / w_max))) for w in fw.cascade.out.rotor_speed]
-    return mavlink.MAVLink_servo_output_raw_message(fw.time_us & 0xFFFFFFFF, 0, *pwm, 0, 0, 0, 0,
-                                                    0, 0, 0, 0, 0, 0, 0, 0)
+    motors = [int(round(1000 + 1000 * min(1.0, w / w_max))) for w in fw.cascade.out.rotor_speed]
+    servos = fw.servo_pwm[len(motors):]                 # outputs 5-16 as DO_SET_SERVO left them
+    return mavlink.MAVLink_servo_output_raw_message(fw.time_us & 0xFFFFFFFF, 0, *motors, *servos)
 
 
 CHARGE_STATES = (mavlink.MAV_BATTERY_CHARGE_STATE_OK, mavlink.MAV_BATTERY_CHARGE_STATE_LOW,
