@@ -21,7 +21,7 @@ from autopilot.attitude import wrap_pi
 from autopilot.geo import Location
 from autopilot.mission import MISSION, MissionItem, position_ned
 from autopilot.modes import LANDED_LANDING, LANDED_TAKEOFF, RTL, Mode, YawControl, _descend, speed_towards
-from autopilot.navigation import SPEED_KINDS, StraightLinePath, component_limit
+from autopilot.navigation import SPEED_KINDS, CirclePath, StraightLinePath, component_limit
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 c = mavlink
@@ -157,6 +157,18 @@ class Auto(YawControl, Mode):
                 self.stage = "to_land"
                 self.path = StraightLinePath(start, self.target, *fw.nav_speeds())
                 self._set_yaw(fw, None, None, start, self.target)
+        elif cmd == c.MAV_CMD_NAV_LOITER_TURNS:
+            # as ArduCopter: fly to the nearest point of the circle's edge, then go round param1 times
+            center = self._location(fw, item)
+            radius = abs(item.param3) or fw.params["CIRCLE_RADIUS"] * 0.01
+            dn, de = here[0] - center[0], here[1] - center[1]
+            self.circle_angle = math.atan2(de, dn) if math.hypot(dn, de) > 0.1 else fw.est.yaw + math.pi
+            self.circle_center, self.circle_radius = center, radius
+            self.target = (center[0] + radius * math.cos(self.circle_angle),
+                           center[1] + radius * math.sin(self.circle_angle), center[2])
+            self.stage = "to_circle"
+            self.path = StraightLinePath(start, self.target, *fw.nav_speeds())
+            self._set_yaw(fw, None, None, start, self.target)
         else:   # waypoint, spline waypoint, loiter time, loiter unlimited
             self.target = self._location(fw, item)
             self.stage = "fly"
@@ -249,6 +261,17 @@ class Auto(YawControl, Mode):
             else:
                 self._do(fw, item)
 
+    def _run_circle(self, fw, item: MissionItem, dt: float) -> None:
+        circle = self.circle
+        (n, e), vel, accel = circle.advance(dt)
+        t = fw.targets
+        t.xy = t.z = "pos"
+        t.pos_ned, t.vel_ned, t.accel_ne = (n, e, self.circle_center[2]), (vel[0], vel[1], 0.0), accel
+        t.yaw = wrap_pi(circle.angle + (math.pi if circle.radius > 0.0 else 0.0))      # facing the centre
+        t.yaw_rate = circle.rate
+        if abs(circle.angle_total) >= item.param1 * 2.0 * math.pi:
+            self._nav_complete(fw)
+
     def _radius(self, fw, item: MissionItem) -> float:
         return item.param2 if item.command == c.MAV_CMD_NAV_WAYPOINT and item.param2 > 0 \
             else fw.params["WPNAV_RADIUS"] * 0.01
@@ -302,6 +325,9 @@ class Auto(YawControl, Mode):
             _descend(fw, self.land_xy, dt)
             self._run_yaw(fw, dt)
             return
+        if self.stage == "circle":
+            self._run_circle(fw, item, dt)
+            return
         pos, vel = self.path.advance(dt)
         t.xy = t.z = "pos"
         t.pos_ned, t.vel_ned, t.accel_ne = pos, vel, self.path.accel[:2]
@@ -311,6 +337,14 @@ class Auto(YawControl, Mode):
         if self.stage == "takeoff":
             if self.path.done and abs(e.z - self.target[2]) < 0.2:
                 self._nav_complete(fw)
+        elif self.stage == "to_circle":
+            if self.path.done and dist < 0.5:
+                self.stage = "circle"
+                xy, _, _, accel, _ = fw.nav_speeds()
+                direction = -1.0 if item.param3 < 0 else 1.0          # a negative radius: counter-clockwise
+                self.circle = CirclePath(self.circle_center[:2], self.circle_radius,
+                                         direction * abs(math.radians(fw.params["CIRCLE_RATE"])), xy, accel,
+                                         start_angle=self.circle_angle)
         elif self.stage == "to_land":
             if self.path.done and dist < 0.5:
                 self.stage = "land"

@@ -27,7 +27,7 @@ MAX_ITEMS = 700            # ArduPilot SITL's flight-plan capacity
 NAV_COMMANDS = {
     mavlink.MAV_CMD_NAV_WAYPOINT, mavlink.MAV_CMD_NAV_LOITER_UNLIM, mavlink.MAV_CMD_NAV_LOITER_TIME,
     mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH, mavlink.MAV_CMD_NAV_LAND, mavlink.MAV_CMD_NAV_TAKEOFF,
-    mavlink.MAV_CMD_NAV_SPLINE_WAYPOINT,
+    mavlink.MAV_CMD_NAV_SPLINE_WAYPOINT, mavlink.MAV_CMD_NAV_LOITER_TURNS,
 }
 DO_COMMANDS = {mavlink.MAV_CMD_DO_CHANGE_SPEED, mavlink.MAV_CMD_DO_JUMP, mavlink.MAV_CMD_DO_SET_HOME,
                mavlink.MAV_CMD_DO_SET_SERVO, mavlink.MAV_CMD_DO_SET_RELAY, mavlink.MAV_CMD_DO_SET_ROI,
@@ -166,7 +166,7 @@ def validate(item: MissionItem, count: int) -> int:
             return r.MAV_MISSION_INVALID_PARAM7
     elif item.frame not in POSITION_FRAMES | {r.MAV_FRAME_MISSION}:
         return r.MAV_MISSION_UNSUPPORTED_FRAME
-    if item.command == r.MAV_CMD_NAV_LOITER_TIME and item.param1 < 0:
+    if item.command in (r.MAV_CMD_NAV_LOITER_TIME, r.MAV_CMD_NAV_LOITER_TURNS) and item.param1 < 0:
         return r.MAV_MISSION_INVALID_PARAM1
     if item.command in (r.MAV_CMD_NAV_WAYPOINT, r.MAV_CMD_NAV_SPLINE_WAYPOINT) and (item.param1 < 0 or item.param2 < 0):
         return r.MAV_MISSION_INVALID_PARAM1 if item.param1 < 0 else r.MAV_MISSION_INVALID_PARAM2

@@ -1,4 +1,5 @@
-"""Stick-driven modes: STABILIZE (0), ALT_HOLD (2), LOITER (5), POSHOLD (16).
+"""Stick-driven modes: STABILIZE (0), ALT_HOLD (2), LOITER (5), POSHOLD (16), and CIRCLE (7), whose
+altitude the throttle stick moves.
 
 The pilot is RC input from the ground station (:mod:`autopilot.rc`).  Roll and
 pitch sticks command lean angles up to ANGLE_MAX (LOITER: a velocity up to
@@ -15,6 +16,7 @@ import math
 
 from autopilot.attitude import wrap_pi
 from autopilot.modes import Mode, _Stopper
+from autopilot.navigation import CirclePath
 
 
 def pilot_yaw(fw, dt: float) -> None:
@@ -216,5 +218,37 @@ class PosHold(_StickMode):
         pilot_yaw(fw, dt)
 
 
+class Circle(Mode):
+    """CIRCLE (7), as ArduCopter: circle a centre CIRCLE_RADIUS ahead of the vehicle at CIRCLE_RATE,
+    facing the centre (radius 0: turn on the spot); the throttle stick climbs or descends (centred, or
+    no RC: hold the altitude).  Speeds within WPNAV_SPEED and WPNAV_ACCEL.  Not an arming mode."""
+
+    number, name, autonomous = 7, "CIRCLE", True
+
+    def enter(self, fw) -> str | None:
+        e = fw.est
+        radius = fw.params["CIRCLE_RADIUS"] * 0.01
+        center = (e.x + radius * math.cos(e.yaw), e.y + radius * math.sin(e.yaw))
+        xy, _, _, accel, _ = fw.nav_speeds()
+        self.path = CirclePath(center, radius, math.radians(fw.params["CIRCLE_RATE"]), xy, accel,
+                               start_angle=e.yaw + math.pi)
+        self.down = e.z
+        return None
+
+    def run(self, fw, dt: float) -> None:
+        if fw.land_complete:
+            return
+        path = self.path
+        (n, e), vel, accel = path.advance(dt)
+        climb = pilot_climb_rate(fw)
+        self.down -= climb * dt
+        t = fw.targets
+        t.xy = t.z = "pos"
+        t.pos_ned, t.vel_ned, t.accel_ne = (n, e, self.down), (vel[0], vel[1], -climb), accel
+        # facing the centre is facing back along the bearing the reference sits at; radius 0: the bearing
+        t.yaw = wrap_pi(path.angle + (math.pi if path.radius > 0.0 else 0.0))
+        t.yaw_rate = path.rate
+
+
 def make_stick_modes() -> list[Mode]:
-    return [Stabilize(), AltHold(), Loiter(), PosHold()]
+    return [Stabilize(), AltHold(), Loiter(), PosHold(), Circle()]

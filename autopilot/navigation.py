@@ -107,3 +107,45 @@ class StraightLinePath:
         self.accel = (u[0] * self.a, u[1] * self.a, u[2] * self.a)
         pos = (self.start[0] + u[0] * self.s, self.start[1] + u[1] * self.s, self.start[2] + u[2] * self.s)
         return pos, (u[0] * self.v, u[1] * self.v, u[2] * self.v)
+
+
+class CirclePath:
+    """ArduCopter's AC_Circle: a reference moving round ``center_ne`` [m, local NE] at ``radius`` [m].
+
+    Angles are bearings from the centre (0 north, clockwise positive, so a positive ``rate`` [rad/s]
+    circles clockwise seen from above).  The angular speed ramps from ``initial_rate`` to ``rate`` at the
+    angular acceleration ``accel_max / radius`` and is capped so that the speed stays within ``speed_max``
+    [m/s] and the centripetal acceleration within ``accel_max`` [m/s^2].  With radius 0 the reference
+    stays on the centre and only ``angle`` turns (ArduCopter's panorama).
+    """
+
+    def __init__(self, center_ne, radius: float, rate: float, speed_max: float, accel_max: float,
+                 start_angle: float, initial_rate: float = 0.0):
+        if not radius >= 0.0:
+            raise ValueError(f"circle radius must be >= 0, got {radius!r}")
+        self.center = (float(center_ne[0]), float(center_ne[1]))
+        self.radius = radius
+        limit = abs(rate)
+        if radius > 0.0:
+            limit = min(limit, speed_max / radius, math.sqrt(max(accel_max, 0.0) / radius))
+        self.rate_target = math.copysign(limit, rate)
+        self.angular_accel = accel_max / radius if radius > 0.0 else math.radians(30.0)
+        self.rate = max(-limit, min(limit, initial_rate))
+        self.angle = start_angle
+        self.angle_total = 0.0            # how far round it has gone [rad], signed with the direction
+
+    def point(self, angle: float) -> tuple[float, float]:
+        return self.center[0] + self.radius * math.cos(angle), self.center[1] + self.radius * math.sin(angle)
+
+    def advance(self, dt: float):
+        """Step ``dt`` [s]; returns the reference (position NE, velocity NE, acceleration NE)."""
+        step = self.angular_accel * dt
+        previous = self.rate
+        self.rate += max(-step, min(step, self.rate_target - self.rate))
+        alpha = (self.rate - previous) / dt if dt > 0.0 else 0.0
+        self.angle += self.rate * dt
+        self.angle_total += self.rate * dt
+        c, s, r, w = math.cos(self.angle), math.sin(self.angle), self.radius, self.rate
+        vel = (-r * w * s, r * w * c)
+        accel = (-r * w * w * c - r * alpha * s, -r * w * w * s + r * alpha * c)
+        return self.point(self.angle), vel, accel

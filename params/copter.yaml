@@ -49,6 +49,12 @@ params:
   RTL_SPEED:
     {type: REAL32, default: 0.0, min: 0.0, max: 2000.0, unit: cm/s,
      description: "RTL: horizontal return speed, 0 = WPNAV_SPEED"}
+  CIRCLE_RADIUS:
+    {type: REAL32, default: 1000.0, min: 0.0, max: 200000.0, unit: cm,
+     description: "CIRCLE mode and NAV_LOITER_TURNS without a radius: circle radius, 0 = turn on the spot"}
+  CIRCLE_RATE:
+    {type: REAL32, default: 20.0, min: -90.0, max: 90.0, unit: deg/s,
+     description: "CIRCLE: angular rate round the circle, positive clockwise seen from above"}
   BRAKE_DECEL:
     {type: REAL32, default: 750.0, min: 100.0, max: 2000.0, unit: cm/s^2,
      description: "BRAKE: deceleration used to stop"}

@@ -391,3 +391,31 @@ def test_auto_runs_servo_relay_and_roi_items():
     assert arrived == pytest.approx(math.degrees(math.atan2(40, -30)), abs=2.0)     # facing the ROI
     assert c.fw.servo_pwm[9] == 1800 and c.fw.relays[1]
     assert c.wait("SERVO_OUTPUT_RAW", 1.0).servo10_raw == 1800
+
+
+def test_loiter_turns_flies_to_the_edge_and_goes_round_counter_clockwise():
+    c = Client()
+    items = [item(c, 0, C.MAV_CMD_NAV_WAYPOINT),
+             item(c, 1, C.MAV_CMD_NAV_TAKEOFF, alt=10),
+             item(c, 2, C.MAV_CMD_NAV_LOITER_TURNS, 30, 0, 10, p1=2, p3=-8.0),     # 2 turns CCW, 8 m
+             item(c, 3, C.MAV_CMD_NAV_WAYPOINT, 0.01, 0, 10)]
+    assert upload(c, items).type == C.MAV_MISSION_ACCEPTED
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.step(1)
+    c.command_long(C.MAV_CMD_MISSION_START)
+    radii, angle, swept = [], None, 0.0
+    for _ in range(120 * 40):
+        c.step(10)
+        e = c.fw.est
+        if c.fw.mode.stage == "circle":
+            radii.append(math.hypot(e.x - 30.0, e.y))
+            a = math.atan2(e.y, e.x - 30.0)
+            if angle is not None:
+                swept += math.remainder(a - angle, 2 * math.pi)
+            angle = a
+        if c.fw.missions.current == 3:
+            break
+    assert c.fw.missions.current == 3
+    assert radii and max(abs(r - 8.0) for r in radii[20:]) < 0.3
+    assert swept == pytest.approx(-4 * math.pi, abs=0.3)          # two turns, counter-clockwise
+    assert [m.seq for m in c.of_type("MISSION_ITEM_REACHED")] == [1, 2]

@@ -143,3 +143,42 @@ def test_stick_modes_take_off_only_when_the_pilot_climbs():
     assert c.h.vehicle.on_ground
     hold_rc(c, 3.0, throttle=1900)
     assert c.fw.est.z < -2.0
+
+
+def test_circle_mode_circles_a_centre_ahead_facing_it_and_the_throttle_climbs():
+    import math
+    from mavclient import Client
+    from pymavlink.dialects.v20 import ardupilotmega as mavlink
+    c = Client()
+    c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(mavlink.MAV_CMD_NAV_TAKEOFF, p7=10)
+    c.run(8.0)
+    c.command_long(mavlink.MAV_CMD_DO_SET_MODE, 1, 7)                   # CIRCLE
+    c.step(1)
+    assert c.fw.mode.name == "CIRCLE"
+    center = c.fw.mode.path.center
+    yaw0 = c.fw.est.yaw
+    assert center == pytest.approx((10.0 * math.cos(yaw0), 10.0 * math.sin(yaw0)), abs=0.2)   # CIRCLE_RADIUS ahead
+    radii, speeds, facing = [], [], []
+    for _ in range(40):
+        c.run(0.5)
+        e = c.fw.est
+        radii.append(math.hypot(e.x - center[0], e.y - center[1]))
+        speeds.append(math.hypot(e.vx, e.vy))
+        bearing_to_centre = math.atan2(center[1] - e.y, center[0] - e.x)
+        facing.append(abs(math.remainder(e.yaw - bearing_to_centre, 2 * math.pi)))
+    assert max(abs(r - 10.0) for r in radii[6:]) < 0.3
+    assert speeds[-1] == pytest.approx(10.0 * math.radians(20.0), abs=0.1)    # CIRCLE_RATE 20 deg/s
+    assert max(facing[6:]) < math.radians(3.0)
+    assert c.fw.est.z == pytest.approx(-10.0, abs=0.2)                        # no RC: the altitude holds
+    for _ in range(8):                                                         # throttle up: it climbs
+        c.send(mavlink.MAVLink_rc_channels_override_message(1, 1, 1500, 1500, 1800, 1500, 0, 0, 0, 0))
+        c.run(0.5)
+    assert c.fw.est.z < -11.0
+    c.command_long(mavlink.MAV_CMD_DO_SET_MODE, 1, 9)
+    c.step(1)
+    c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0, 21196)
+    c.command_long(mavlink.MAV_CMD_DO_SET_MODE, 1, 7)
+    c.step(1)
+    c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)                   # CIRCLE is not an arming mode
+    assert c.wait("COMMAND_ACK", 0.1).result == mavlink.MAV_RESULT_FAILED
