@@ -43,6 +43,9 @@ class Auto(YawControl, Mode):
         self.condition: tuple | None = None
         self.hold_until_us = 0
         self.rtl: RTL | None = None
+        self.circle: CirclePath | None = None        # NAV_LOITER_TURNS: the circle, once at its edge
+        self.circle_center = (0.0, 0.0, 0.0)
+        self.circle_radius = self.circle_angle = 0.0
         self.target = (0.0, 0.0, 0.0)
 
     def arming_allowed(self, fw) -> bool:
@@ -267,7 +270,7 @@ class Auto(YawControl, Mode):
         t = fw.targets
         t.xy = t.z = "pos"
         t.pos_ned, t.vel_ned, t.accel_ne = (n, e, self.circle_center[2]), (vel[0], vel[1], 0.0), accel
-        t.yaw = wrap_pi(circle.angle + (math.pi if circle.radius > 0.0 else 0.0))      # facing the centre
+        t.yaw = wrap_pi(circle.heading)                  # facing the centre
         t.yaw_rate = circle.rate
         if abs(circle.angle_total) >= item.param1 * 2.0 * math.pi:
             self._nav_complete(fw)

@@ -245,8 +245,7 @@ class Circle(Mode):
         t = fw.targets
         t.xy = t.z = "pos"
         t.pos_ned, t.vel_ned, t.accel_ne = (n, e, self.down), (vel[0], vel[1], -climb), accel
-        # facing the centre is facing back along the bearing the reference sits at; radius 0: the bearing
-        t.yaw = wrap_pi(path.angle + (math.pi if path.radius > 0.0 else 0.0))
+        t.yaw = wrap_pi(path.heading)                    # facing the centre
         t.yaw_rate = path.rate
 
 

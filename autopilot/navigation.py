@@ -134,6 +134,11 @@ class CirclePath:
         self.angle = start_angle
         self.angle_total = 0.0            # how far round it has gone [rad], signed with the direction
 
+    @property
+    def heading(self) -> float:
+        """The yaw [rad] that faces the centre from the reference (radius 0: the turning bearing)."""
+        return self.angle + math.pi if self.radius > 0.0 else self.angle
+
     def point(self, angle: float) -> tuple[float, float]:
         return self.center[0] + self.radius * math.cos(angle), self.center[1] + self.radius * math.sin(angle)
 
