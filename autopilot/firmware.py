@@ -48,6 +48,7 @@ TASKS = (
     ("gcs_send", 400),      # telemetry streams, parameter lists, queued replies
 )
 
+RTL, LAND, BRAKE = 6, 9, 17                   # the mode numbers failsafes switch to
 MOTORS, SERVO_CHANNELS, RELAYS = 4, 16, 6     # outputs 1-4 drive the motors; ArduPilot's relay count
 
 #: the CMAC field, ArduPilot's usual SITL home
@@ -439,13 +440,17 @@ class Firmware:
                 self.disarm("radio failsafe")
             elif action == 2 and self.mode.number == 3:
                 pass                                            # continue the mission
-            elif action in (3, 5, 7):
-                self.set_mode(9)
-            elif not self.set_mode(6)[0]:
-                self.set_mode(9)
+            else:
+                self._set_mode_or_land(LAND if action in (3, 5, 7) else RTL)
         elif not lost and self._rc_failsafe:
             self._rc_failsafe = False
             self.statustext(SEV_INFO, "Radio failsafe cleared")
+
+    def _set_mode_or_land(self, number: int) -> None:
+        """A failsafe's mode change: ``number``, or LAND if that mode cannot be entered (ArduCopter's
+        set_mode_RTL_or_land_with_pause and friends)."""
+        if number == LAND or not self.set_mode(number)[0]:
+            self.set_mode(LAND)
 
     def _check_battery_failsafe(self, dt: float) -> None:
         """ArduCopter's battery failsafe: warn, then BATT_FS_LOW_ACT / BATT_FS_CRT_ACT once per level."""
@@ -460,13 +465,8 @@ class Firmware:
             return
         if self.land_complete or action == 5:
             self.disarm("battery failsafe")
-        elif action in (1, 4):
-            self.set_mode(9)
-        elif action == 7:
-            if not self.set_mode(17)[0]:
-                self.set_mode(9)
-        elif not self.set_mode(6)[0]:
-            self.set_mode(9)
+        else:
+            self._set_mode_or_land(LAND if action in (1, 4) else BRAKE if action == 7 else RTL)
 
     def _fence_synced(self) -> Fence:
         """The fence, with the zones of the stored FENCE plan (reloaded when the plan has changed)."""
@@ -496,12 +496,9 @@ class Firmware:
         if self.land_complete or manual_idle:
             self.disarm("fence breach")
         elif fence.action in (2, 5) or fence.breach_distance(new) > GIVE_UP_DISTANCE:
-            self.set_mode(9)
-        elif fence.action == 4:
-            if not self.set_mode(17)[0]:
-                self.set_mode(9)
-        elif not self.set_mode(6)[0]:
-            self.set_mode(9)
+            self._set_mode_or_land(LAND)
+        else:
+            self._set_mode_or_land(BRAKE if fence.action == 4 else RTL)
 
     def _task_vehicle(self, dt: float) -> None:
         self.battery.update(self.params, self.cascade.out.rotor_speed, dt)
