@@ -1,4 +1,4 @@
-"""Rigid-body dynamics of the quadcopter: pure functions of (state, wrench, airframe).
+"""Rigid-body dynamics of the quadcopter: pure functions of (state, inputs, airframe).
 
 Frames and units: inertial frame NED (x north, y east, z down) [m], body frame
 FRD, ZYX Euler angles (phi roll, theta pitch, psi yaw) [rad], SI throughout.
@@ -12,9 +12,13 @@ where ``w`` are the angular rates: body rates (p, q, r) [rad/s] in the
 ``paper`` fidelity, which -- like the paper -- assumes R_r = I of (2) and
 treats the two as the same.
 
-The wrench comes from :meth:`sitl.rotors.RotorSet.wrench`: thrust U1 [N] along
--z_frd, body moments (M_x, M_y, M_z) [N m] and the rotors' net speed Omega_r
-[rad/s].  Rotor speeds are held over an integration step (zero-order hold).
+The inputs are the rotors' wrench from :meth:`sitl.rotors.RotorSet.wrench` --
+thrust U1 [N] along -z_frd, body moments (M_x, M_y, M_z) [N m] and the rotors'
+net speed Omega_r [rad/s] -- followed by the wind (north, east, down) [m/s]
+(:func:`inputs`).  Both are held over an integration step (zero-order hold).
+Departure from the paper: its drag (16) is K_t times the velocity over the
+ground, which is the velocity through the air only in still air; here the drag
+acts on the velocity relative to the wind, v - v_wind (the same in still air).
 
 Two fidelities:
 
@@ -66,6 +70,13 @@ class State(NamedTuple):
 
 Derivative = Callable[[tuple, tuple, Airframe], tuple]
 
+NO_WIND = (0.0, 0.0, 0.0)
+
+
+def inputs(wrench: tuple, wind_ned: tuple = NO_WIND) -> tuple:
+    """(U1, M_x, M_y, M_z, Omega_r, wind_n, wind_e, wind_d): what the derivatives take besides the state."""
+    return tuple(wrench) + tuple(wind_ned)
+
 
 class RigidBodyCoefficients(NamedTuple):
     """What the rigid-body equations need of an airframe, precomputed once (the physics runs 400+ times a second)."""
@@ -96,10 +107,11 @@ def rigid_body_coefficients(af: Airframe) -> RigidBodyCoefficients:
                                  ktx / m, kty / m, ktz / m, 1.0 / m, af.rotor_inertia, af.gravity)
 
 
-def rigid_body_derivatives(s: tuple, wrench: tuple, k: RigidBodyCoefficients) -> tuple:
-    """dX/dt of the rigid-body model (Euler's equation (4) and Newton's (14)), from precomputed coefficients."""
+def rigid_body_derivatives(s: tuple, u: tuple, k: RigidBodyCoefficients) -> tuple:
+    """dX/dt of the rigid-body model (Euler's equation (4) and Newton's (14)), from precomputed coefficients;
+    ``u`` as :func:`inputs` builds it."""
     phi, p, theta, q, psi, r, x, vx, y, vy, z, vz = s
-    thrust, mx, my, mz, omega_r = wrench
+    thrust, mx, my, mz, omega_r, wind_n, wind_e, wind_d = u
     sphi, cphi = sin(phi), cos(phi)
     sth, cth = sin(theta), cos(theta)
     spsi, cpsi = sin(psi), cos(psi)
@@ -107,7 +119,7 @@ def rigid_body_derivatives(s: tuple, wrench: tuple, k: RigidBodyCoefficients) ->
     qr = sphi * q + cphi * r
     # (4): J w' = M_B - w x J w - w x (0,0,J_r Omega_r) - K_r w   (gyro sign per (32), not (34))
     h = k.j_r * omega_r
-    # (14) with (39): m a = m g e_z + R_ned_frd (0, 0, -U1) - K_t v ; third column of R as in (41)-(43)
+    # (14) with (39): m a = m g e_z + R_ned_frd (0, 0, -U1) - K_t (v - v_wind) ; third column of R as in (41)-(43)
     tm = thrust * k.inv_m
     return (p + qr * sth / cth,
             (mx - k.izz_iyy * q * r - q * h - k.krx * p) * k.inv_ixx,
@@ -115,20 +127,20 @@ def rigid_body_derivatives(s: tuple, wrench: tuple, k: RigidBodyCoefficients) ->
             (my - k.ixx_izz * r * p + p * h - k.kry * q) * k.inv_iyy,
             qr / cth,
             (mz - k.iyy_ixx * p * q - k.krz * r) * k.inv_izz,
-            vx, -tm * (cphi * sth * cpsi + sphi * spsi) - k.ktx_m * vx,
-            vy, -tm * (cphi * sth * spsi - sphi * cpsi) - k.kty_m * vy,
-            vz, k.g - tm * cphi * cth - k.ktz_m * vz)
+            vx, -tm * (cphi * sth * cpsi + sphi * spsi) - k.ktx_m * (vx - wind_n),
+            vy, -tm * (cphi * sth * spsi - sphi * cpsi) - k.kty_m * (vy - wind_e),
+            vz, k.g - tm * cphi * cth - k.ktz_m * (vz - wind_d))
 
 
-def derivatives_rigid_body(s: tuple, wrench: tuple, af: Airframe) -> tuple:
+def derivatives_rigid_body(s: tuple, u: tuple, af: Airframe) -> tuple:
     """dX/dt of the rigid-body model (Euler's equation (4) and Newton's (14)) for an airframe."""
-    return rigid_body_derivatives(s, wrench, rigid_body_coefficients(af))
+    return rigid_body_derivatives(s, u, rigid_body_coefficients(af))
 
 
-def derivatives_paper(s: tuple, wrench: tuple, af: Airframe) -> tuple:
-    """dX/dt exactly as printed in (36)-(38) and (44)-(46)."""
+def derivatives_paper(s: tuple, u: tuple, af: Airframe) -> tuple:
+    """dX/dt exactly as printed in (36)-(38) and (44)-(46) (drag on the velocity relative to the wind)."""
     x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11, x12 = s
-    thrust, mx, my, mz, omega_r = wrench
+    thrust, mx, my, mz, omega_r, wind_n, wind_e, wind_d = u
     ixx, iyy, izz = af.inertia_xx, af.inertia_yy, af.inertia_zz
     a1 = (iyy - izz) / ixx
     a2 = af.rotor_inertia / ixx
@@ -143,9 +155,9 @@ def derivatives_paper(s: tuple, wrench: tuple, af: Airframe) -> tuple:
     psi_dd = mz / izz + a5 * x2 * x4 - krz * x6                                # (38)
     s1, c1, s3, c3, s5, c5 = sin(x1), cos(x1), sin(x3), cos(x3), sin(x5), cos(x5)
     tm = thrust / af.mass
-    x_dd = -tm * (s1 * s5 + c1 * c5 * s3) - ktx * x8                          # (44)
-    y_dd = -tm * (c1 * s5 * s3 - c5 * s1) - kty * x10                         # (45)
-    z_dd = af.gravity - tm * (c1 * c3) - ktz * x12                             # (46)
+    x_dd = -tm * (s1 * s5 + c1 * c5 * s3) - ktx * (x8 - wind_n)               # (44)
+    y_dd = -tm * (c1 * s5 * s3 - c5 * s1) - kty * (x10 - wind_e)              # (45)
+    z_dd = af.gravity - tm * (c1 * c3) - ktz * (x12 - wind_d)                  # (46)
     return (x2, phi_dd, x4, theta_dd, x6, psi_dd, x8, x_dd, x10, y_dd, x12, z_dd)
 
 
@@ -153,15 +165,15 @@ DERIVATIVES: dict[str, Derivative] = {"rigid_body": derivatives_rigid_body, "pap
 
 
 def integrand(af: Airframe) -> tuple[Callable, object]:
-    """(f, k) for :func:`rk4_step` such that f(X, wrench, k) is dX/dt of ``af``'s fidelity, with what f
+    """(f, k) for :func:`rk4_step` such that f(X, u, k) is dX/dt of ``af``'s fidelity, with what f
     needs of the airframe precomputed where that pays (the rigid-body model)."""
     if af.fidelity == "rigid_body":
         return rigid_body_derivatives, rigid_body_coefficients(af)
     return DERIVATIVES[af.fidelity], af
 
 
-def rk4_step(f: Derivative, s: tuple, wrench: tuple, af, dt: float) -> tuple:
-    """One classical Runge-Kutta step of dX/dt = f(X, wrench, af) with the wrench held constant.
+def rk4_step(f: Derivative, s: tuple, u: tuple, af, dt: float) -> tuple:
+    """One classical Runge-Kutta step of dX/dt = f(X, u, af) with the inputs ``u`` held constant.
 
     ``af`` is passed through to ``f``: an :class:`Airframe`, or what :func:`integrand` precomputed of it.
 
@@ -170,16 +182,16 @@ def rk4_step(f: Derivative, s: tuple, wrench: tuple, af, dt: float) -> tuple:
     """
     x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11 = s
     h = 0.5 * dt
-    a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = f(s, wrench, af)
+    a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = f(s, u, af)
     b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11 = f(
         (x0 + h * a0, x1 + h * a1, x2 + h * a2, x3 + h * a3, x4 + h * a4, x5 + h * a5,
-         x6 + h * a6, x7 + h * a7, x8 + h * a8, x9 + h * a9, x10 + h * a10, x11 + h * a11), wrench, af)
+         x6 + h * a6, x7 + h * a7, x8 + h * a8, x9 + h * a9, x10 + h * a10, x11 + h * a11), u, af)
     c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11 = f(
         (x0 + h * b0, x1 + h * b1, x2 + h * b2, x3 + h * b3, x4 + h * b4, x5 + h * b5,
-         x6 + h * b6, x7 + h * b7, x8 + h * b8, x9 + h * b9, x10 + h * b10, x11 + h * b11), wrench, af)
+         x6 + h * b6, x7 + h * b7, x8 + h * b8, x9 + h * b9, x10 + h * b10, x11 + h * b11), u, af)
     d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11 = f(
         (x0 + dt * c0, x1 + dt * c1, x2 + dt * c2, x3 + dt * c3, x4 + dt * c4, x5 + dt * c5,
-         x6 + dt * c6, x7 + dt * c7, x8 + dt * c8, x9 + dt * c9, x10 + dt * c10, x11 + dt * c11), wrench, af)
+         x6 + dt * c6, x7 + dt * c7, x8 + dt * c8, x9 + dt * c9, x10 + dt * c10, x11 + dt * c11), u, af)
     k = dt / 6.0
     return (x0 + k * (a0 + 2.0 * (b0 + c0) + d0), x1 + k * (a1 + 2.0 * (b1 + c1) + d1),
             x2 + k * (a2 + 2.0 * (b2 + c2) + d2), x3 + k * (a3 + 2.0 * (b3 + c3) + d3),

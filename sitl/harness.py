@@ -17,6 +17,7 @@ from autopilot.hal import ActuatorCommands
 from autopilot.params import ParameterRegistry
 from sitl.airframe import Airframe, load_airframe
 from sitl.dynamics import State
+from sitl.environment import Wind
 from sitl.sensors import Sensors
 from sitl.vehicle import Vehicle
 
@@ -56,7 +57,7 @@ class Harness:
     def __init__(self, airframe: Airframe | None = None, params: ParameterRegistry | None = None,
                  physics_multiple: int = 1, initial_state: State | None = None,
                  firmware_airframe: Airframe | None = None, configure_firmware: bool = True,
-                 sensors: Sensors | None = None, **firmware_options):
+                 sensors: Sensors | None = None, rng=None, **firmware_options):
         self.airframe = airframe if airframe is not None else load_airframe()
         if configure_firmware:
             params = firmware_params_for(firmware_airframe or self.airframe, params, as_defaults=True)
@@ -68,6 +69,8 @@ class Harness:
         self.physics_dt = self.period_us * 1e-6 / physics_multiple
         self.vehicle = Vehicle(self.airframe, initial_state)
         self.sensors = sensors if sensors is not None else Sensors()
+        self.wind = Wind(rng)                 # SIM_WIND_* from the parameters; rng: the gusts' numpy Generator
+        self._world_version = -1
         self.time_us = 0
         self.commands = ActuatorCommands(0, (0.0, 0.0, 0.0, 0.0), False)
 
@@ -87,8 +90,16 @@ class Harness:
         fw.arm(force=True)
         fw.set_position_target(pos_ned, yaw)
 
+    def _update_world(self) -> None:
+        p = self.firmware.params
+        if p.version != self._world_version:      # the weather is a parameter: scripts change it in flight
+            self._world_version = p.version
+            self.wind.configure(p["SIM_WIND_SPD"], p["SIM_WIND_DIR"], p["SIM_WIND_TURB"])
+        self.vehicle.wind_ned = self.wind.step(self.period_us * 1e-6)
+
     def step(self) -> None:
         """Advance one firmware loop period."""
+        self._update_world()
         readings = self.sensors.read(self.vehicle, self.time_us)
         self.commands = cmds = self.firmware.update(readings)
         dt = self.physics_dt

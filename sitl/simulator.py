@@ -17,6 +17,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import numpy as np
+
 from autopilot.geo import Location
 from autopilot.modes import ARDUCOPTER_MODES
 from autopilot.params import ParameterRegistry
@@ -33,12 +35,13 @@ _MODE_NUMBERS = {name: number for number, name in ARDUCOPTER_MODES.items()}
 class Simulator:
     def __init__(self, airframe: str | Path | Airframe | None = None, params: dict | str | Path | None = None,
                  home: tuple[float, float, float, float] = DEFAULT_HOME, physics_multiple: int = 1,
-                 log_dir: str | Path | None = None):
+                 log_dir: str | Path | None = None, seed: int = 0):
         """``airframe``: a file, a shipped name or an :class:`Airframe`; ``params``: a mapping of
         parameter values or a YAML / ``.parm`` file; ``home``: latitude, longitude [deg], altitude AMSL [m],
         heading [deg]; ``log_dir``: write the ground-truth log (``<date>-truth.csv``, the emulator's format,
         read by ``tools/plot_flight.py`` and :func:`sitl.logs.read_truth`) there; close the simulator (or use
-        it in a ``with`` block) to flush it."""
+        it in a ``with`` block) to flush it; ``seed``: of the numpy Generator behind the simulated gusts
+        (``SIM_WIND_TURB``), so a flight repeats exactly."""
         self.airframe = airframe if isinstance(airframe, Airframe) else load_airframe(airframe)
         registry = firmware_params_for(self.airframe, ParameterRegistry.from_defaults(), as_defaults=True)
         if isinstance(params, (str, Path)):
@@ -47,7 +50,8 @@ class Simulator:
             registry.update(params)
         lat, lon, alt, heading = home
         self.harness = Harness(self.airframe, registry, physics_multiple, configure_firmware=False,
-                               initial_state=State(psi=math.radians(heading)), origin=Location(lat, lon, alt))
+                               initial_state=State(psi=math.radians(heading)), origin=Location(lat, lon, alt),
+                               rng=np.random.default_rng(seed))
         self.firmware = self.harness.firmware
         self.flight_log = FlightLog(log_dir, tlog=False) if log_dir is not None else None
         self._advance()                      # boot: the firmware has its first sensor readings

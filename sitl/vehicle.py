@@ -29,6 +29,7 @@ class Vehicle:
         if self.on_ground:
             self.state = self._rest(self.state)
         self.accel_ned = (0.0, 0.0, 0.0)    # mean acceleration over the last step [m/s^2]
+        self.wind_ned = (0.0, 0.0, 0.0)     # the air's velocity [m/s] (sitl.environment.Wind sets it)
 
     @staticmethod
     def _rest(s: State) -> State:
@@ -46,7 +47,7 @@ class Vehicle:
                 self.accel_ned = (0.0, 0.0, 0.0)
                 return
             self.on_ground = False
-        new = rk4_step(self._f, s, wrench, self._k, dt)
+        new = rk4_step(self._f, s, wrench + self.wind_ned, self._k, dt)
         if new[10] >= 0.0 and new[11] >= 0.0:
             # touchdown (or still pressed on the ground): stop on the ground plane
             new = self._rest(State._make(new))

@@ -4,7 +4,7 @@ import pytest
 
 from autopilot.mixer import Mixer
 from sitl.airframe import AirframeError, load_airframe
-from sitl.dynamics import DERIVATIVES, State, derivatives_paper, derivatives_rigid_body, rk4_step
+from sitl.dynamics import DERIVATIVES, State, derivatives_paper, derivatives_rigid_body, inputs, rk4_step
 from sitl.rotors import RotorSet
 from sitl.vehicle import Vehicle
 
@@ -42,7 +42,7 @@ def test_hover_speed_gives_zero_acceleration(fidelity, geometry, table1):
     w = math.sqrt(af.mass * af.gravity / (4 * af.thrust_coefficient))
     assert w == pytest.approx(af.hover_rotor_speed)
     rotors = RotorSet(af)
-    d = DERIVATIVES[fidelity](tuple(State(z=-10.0)), rotors.wrench((w,) * 4), af)
+    d = DERIVATIVES[fidelity](tuple(State(z=-10.0)), inputs(rotors.wrench((w,) * 4)), af)
     assert d == pytest.approx((0.0,) * 12, abs=1e-12)
 
 
@@ -58,7 +58,7 @@ def test_positive_u2_u3_u4_give_positive_roll_pitch_yaw_acceleration(fidelity, g
     for channel, index in ((1, 1), (2, 3), (3, 5)):        # U2 -> p_dot, U3 -> q_dot, U4 -> r_dot
         u = [hover, 0.0, 0.0, 0.0]
         u[channel] = 0.05
-        d = f(tuple(State(z=-10.0)), rotors.wrench(mixer.mix(*u).rotor_speed), af)
+        d = f(tuple(State(z=-10.0)), inputs(rotors.wrench(mixer.mix(*u).rotor_speed)), af)
         assert d[index] > 0.0
         others = [d[i] for i in (1, 3, 5) if i != index]
         assert others == pytest.approx([0.0, 0.0], abs=1e-9)
@@ -87,12 +87,12 @@ def test_gyroscopic_coupling_sign(table1):
     af = table1.replace(drag_rotational=(0.0, 0.0, 0.0))
     omega_r = 100.0
     h = af.rotor_inertia * omega_r
-    d = derivatives_rigid_body(tuple(State(p=1.0, z=-10)), (0.0, 0.0, 0.0, 0.0, omega_r), af)
+    d = derivatives_rigid_body(tuple(State(p=1.0, z=-10)), (0.0, 0.0, 0.0, 0.0, omega_r, 0.0, 0.0, 0.0), af)
     assert d[3] == pytest.approx(h / af.inertia_yy) and d[3] > 0
-    d = derivatives_rigid_body(tuple(State(q=1.0, z=-10)), (0.0, 0.0, 0.0, 0.0, omega_r), af)
+    d = derivatives_rigid_body(tuple(State(q=1.0, z=-10)), (0.0, 0.0, 0.0, 0.0, omega_r, 0.0, 0.0, 0.0), af)
     assert d[1] == pytest.approx(-h / af.inertia_xx) and d[1] < 0
     # the paper's (37) as printed has the opposite pitch sign (documented misprint)
-    d = derivatives_paper(tuple(State(p=1.0, z=-10)), (0.0, 0.0, 0.0, 0.0, omega_r), af)
+    d = derivatives_paper(tuple(State(p=1.0, z=-10)), (0.0, 0.0, 0.0, 0.0, omega_r, 0.0, 0.0, 0.0), af)
     assert d[3] < 0
 
 
@@ -104,7 +104,7 @@ def test_rotor_net_speed_follows_spin_directions(table1, table1_plus):
 
 def _coast(af, state, seconds=0.5, dt=0.0025):
     rotors = RotorSet(af)
-    wrench = rotors.wrench((af.hover_rotor_speed,) * 4)
+    wrench = inputs(rotors.wrench((af.hover_rotor_speed,) * 4))
     s = tuple(state)
     f = DERIVATIVES[af.fidelity]
     for _ in range(int(seconds / dt)):
@@ -167,7 +167,7 @@ def test_the_precomputed_integrand_is_the_reference_model(table1):
     rnd = random.Random(7)
     for _ in range(200):
         s = tuple(rnd.uniform(-1.2, 1.2) for _ in range(12))
-        wrench = (rnd.uniform(0, 40), rnd.uniform(-2, 2), rnd.uniform(-2, 2), rnd.uniform(-0.5, 0.5),
-                  rnd.uniform(-300, 300))
-        fast, ref = f(s, wrench, k), derivatives_rigid_body(s, wrench, table1)
+        u = (rnd.uniform(0, 40), rnd.uniform(-2, 2), rnd.uniform(-2, 2), rnd.uniform(-0.5, 0.5),
+             rnd.uniform(-300, 300), rnd.uniform(-10, 10), rnd.uniform(-10, 10), rnd.uniform(-2, 2))
+        fast, ref = f(s, u, k), derivatives_rigid_body(s, u, table1)
         assert fast == pytest.approx(ref, rel=1e-12, abs=1e-12)   # ... is the same equations

@@ -1,0 +1,15 @@
+group: SIM
+description: >
+  The simulated world (ArduPilot SITL's SIM_* names): read by the simulator,
+  not by the firmware, and settable over MAVLink like any parameter so that a
+  script can change the weather in flight.
+params:
+  SIM_WIND_SPD:
+    {type: REAL32, default: 0.0, min: 0.0, max: 50.0, unit: m/s,
+     description: "steady wind speed"}
+  SIM_WIND_DIR:
+    {type: REAL32, default: 180.0, min: 0.0, max: 360.0, unit: deg,
+     description: "direction the wind blows from (180: from the south, towards the north)"}
+  SIM_WIND_TURB:
+    {type: REAL32, default: 0.0, min: 0.0, max: 10.0, unit: m/s,
+     description: "gust strength: standard deviation of the turbulence on each horizontal axis (half vertically), 2 s correlation time"}

@@ -1,0 +1,56 @@
+"""The air around the vehicle: a steady wind with optional turbulence, as ArduPilot SITL's SIM_WIND_*.
+
+``SIM_WIND_SPD`` [m/s] blowing from ``SIM_WIND_DIR`` [deg, the direction it comes from, as a weather
+report gives it: 180 is a southerly wind blowing north], plus on each horizontal axis and (half as
+strong) vertically a first-order Gauss-Markov gust of standard deviation ``SIM_WIND_TURB`` [m/s] and
+correlation time :data:`GUST_TIME_S`.  The gust noise comes from a seeded ``numpy.random.Generator``,
+drawn in blocks, so runs repeat exactly.  The wind reaches the physics as the air velocity in the drag
+term (:mod:`sitl.dynamics`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+GUST_TIME_S = 2.0          # correlation time of the turbulence [s]
+_BLOCK = 1024              # normal samples drawn at a time (a call per step would cost more than the physics)
+
+
+class Wind:
+    def __init__(self, rng: np.random.Generator | None = None):
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.mean_ned = (0.0, 0.0, 0.0)
+        self.turbulence = 0.0
+        self.gust = [0.0, 0.0, 0.0]
+        self._noise = None
+        self._next = _BLOCK
+
+    def configure(self, speed: float, from_deg: float, turbulence: float) -> None:
+        """Steady wind ``speed`` [m/s] from ``from_deg`` [deg], gusts of ``turbulence`` [m/s] (std)."""
+        if not (speed >= 0.0 and turbulence >= 0.0 and math.isfinite(from_deg)):
+            raise ValueError(f"wind needs speed >= 0, turbulence >= 0 and a direction, got "
+                             f"{speed!r}, {turbulence!r}, {from_deg!r}")
+        towards = math.radians(from_deg) + math.pi
+        self.mean_ned = (speed * math.cos(towards), speed * math.sin(towards), 0.0)
+        self.turbulence = turbulence
+        if turbulence == 0.0:
+            self.gust = [0.0, 0.0, 0.0]
+
+    def step(self, dt: float) -> tuple[float, float, float]:
+        """Advance the gusts by ``dt`` [s]; returns the air velocity NED [m/s]."""
+        if self.turbulence == 0.0:
+            return self.mean_ned
+        if self._next >= _BLOCK:
+            self._noise = self.rng.standard_normal((_BLOCK, 3)).tolist()
+            self._next = 0
+        noise = self._noise[self._next]
+        self._next += 1
+        decay = math.exp(-dt / GUST_TIME_S)
+        kick = self.turbulence * math.sqrt(1.0 - decay * decay)
+        g = self.gust
+        for i, scale in enumerate((1.0, 1.0, 0.5)):
+            g[i] = decay * g[i] + scale * kick * noise[i]
+        m = self.mean_ned
+        return m[0] + g[0], m[1] + g[1], m[2] + g[2]
