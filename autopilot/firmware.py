@@ -31,6 +31,7 @@ from autopilot.modes_manual import make_stick_modes
 from autopilot.rc import RCInput
 from autopilot.params import ParameterError, ParameterRegistry
 from autopilot.scheduler import Scheduler, Task
+from autopilot.smartrtl import Breadcrumbs, SmartRTL
 
 LOOP_RATE_HZ = 400
 
@@ -44,11 +45,16 @@ TASKS = (
     ("rate", 400),          # body rates -> U2..U4, U1 with tilt compensation, mixer
     ("land_detector", 100),  # touchdown detection
     ("fence", 25),          # geofence breaches and their action
+    ("smart_rtl", 4),       # the breadcrumbs of the path flown, for SMART_RTL
     ("vehicle", 10),        # auto-disarm, battery monitor
     ("gcs_send", 400),      # telemetry streams, parameter lists, queued replies
 )
 
-RTL, LAND, BRAKE = 6, 9, 17                   # the mode numbers failsafes switch to
+RTL, LAND, BRAKE, SMART_RTL = 6, 9, 17, 21    # the mode numbers failsafes switch to
+# failsafe action -> the modes to try in order (LAND if none can be entered), as ArduCopter's parameter docs
+FS_THR_MODES = {1: (RTL,), 3: (LAND,), 4: (SMART_RTL, RTL), 5: (SMART_RTL,), 6: (RTL,), 7: (BRAKE,)}
+BATT_FS_MODES = {1: (LAND,), 2: (RTL,), 3: (SMART_RTL, RTL), 4: (SMART_RTL,), 6: (RTL,), 7: (BRAKE,)}
+FENCE_ACTION_MODES = {1: (RTL,), 2: (LAND,), 3: (SMART_RTL, RTL), 4: (BRAKE,), 5: (SMART_RTL,)}
 MOTORS, SERVO_CHANNELS, RELAYS = 4, 16, 6     # outputs 1-4 drive the motors; ArduPilot's relay count
 
 #: the CMAC field, ArduPilot's usual SITL home
@@ -85,7 +91,7 @@ class Firmware:
         self.missions = MissionStore(mission_storage)
         self.boot_messages.extend(self.missions.warnings)
         self.modes = make_modes()
-        for mode in (Auto(), *make_stick_modes()):
+        for mode in (Auto(), *make_stick_modes(), SmartRTL()):
             self.modes[mode.number] = mode
         self.guided: Guided = self.modes[4]
         self._rc_failsafe = False
@@ -104,6 +110,7 @@ class Firmware:
         self.servo_pwm = [0] * SERVO_CHANNELS          # outputs 1..16 [us]; 1-4 are the motors (0 = not driven)
         self.relays = [False] * RELAYS
         self.fence = Fence()
+        self.breadcrumbs = Breadcrumbs()
         self._fence_plan_version = -1      # the mission store's version the fence zones were loaded from
         self.gcs = GCS(self)
         self.scheduler = Scheduler(loop_rate_hz, [Task(name, rate, getattr(self, "_task_" + name))
@@ -220,6 +227,8 @@ class Firmware:
         if self.land_complete:
             self.home = self.location()
             self.home_ned = (self.est.x, self.est.y, self.est.z)
+        if self.params["SRTL_POINTS"] > 0:
+            self.breadcrumbs.start((self.est.x, self.est.y, self.est.z))
         self.targets.hold((self.est.x, self.est.y, self.est.z), self.est.yaw)
         self.statustext(SEV_INFO, "Arming motors")
         self.gcs.heartbeat_now()
@@ -441,16 +450,18 @@ class Firmware:
             elif action == 2 and self.mode.number == 3:
                 pass                                            # continue the mission
             else:
-                self._set_mode_or_land(LAND if action in (3, 5, 7) else RTL)
+                self._set_mode_or_land(*FS_THR_MODES.get(action, (RTL,)))
         elif not lost and self._rc_failsafe:
             self._rc_failsafe = False
             self.statustext(SEV_INFO, "Radio failsafe cleared")
 
-    def _set_mode_or_land(self, number: int) -> None:
-        """A failsafe's mode change: ``number``, or LAND if that mode cannot be entered (ArduCopter's
-        set_mode_RTL_or_land_with_pause and friends)."""
-        if number == LAND or not self.set_mode(number)[0]:
-            self.set_mode(LAND)
+    def _set_mode_or_land(self, *numbers: int) -> None:
+        """A failsafe's mode change: the first of ``numbers`` that can be entered, else LAND (ArduCopter's
+        set_mode_SmartRTL_or_RTL and friends)."""
+        for number in numbers:
+            if number != LAND and self.set_mode(number)[0]:
+                return
+        self.set_mode(LAND)
 
     def _check_battery_failsafe(self, dt: float) -> None:
         """ArduCopter's battery failsafe: warn, then BATT_FS_LOW_ACT / BATT_FS_CRT_ACT once per level."""
@@ -466,7 +477,7 @@ class Firmware:
         if self.land_complete or action == 5:
             self.disarm("battery failsafe")
         else:
-            self._set_mode_or_land(LAND if action in (1, 4) else BRAKE if action == 7 else RTL)
+            self._set_mode_or_land(*BATT_FS_MODES.get(action, (RTL,)))
 
     def _fence_synced(self) -> Fence:
         """The fence, with the zones of the stored FENCE plan (reloaded when the plan has changed)."""
@@ -495,10 +506,20 @@ class Firmware:
                        and not fence.breaches & ALT_MAX)
         if self.land_complete or manual_idle:
             self.disarm("fence breach")
-        elif fence.action in (2, 5) or fence.breach_distance(new) > GIVE_UP_DISTANCE:
+        elif fence.breach_distance(new) > GIVE_UP_DISTANCE:
             self._set_mode_or_land(LAND)
         else:
-            self._set_mode_or_land(BRAKE if fence.action == 4 else RTL)
+            self._set_mode_or_land(*FENCE_ACTION_MODES.get(fence.action, (RTL,)))
+
+    def _task_smart_rtl(self, dt: float) -> None:
+        """Keep the path flown while armed and flying (AP_SmartRTL's update, at 4 Hz here, 3 Hz there)."""
+        if not self.armed or self.land_complete or not self.est.valid or self.mode is self.modes[SMART_RTL]:
+            return
+        p = self.params
+        why = self.breadcrumbs.record((self.est.x, self.est.y, self.est.z), p["SRTL_ACCURACY"],
+                                      int(p["SRTL_POINTS"]))
+        if why:
+            self.statustext(SEV_WARNING, why)
 
     def _task_vehicle(self, dt: float) -> None:
         self.battery.update(self.params, self.cascade.out.rotor_speed, dt)

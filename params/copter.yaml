@@ -90,7 +90,7 @@ params:
      description: "battery failsafe: how long the voltage must stay below a threshold (sag under load is not a failsafe)"}
   BATT_FS_LOW_ACT:
     {type: INT8, default: 0, min: 0, max: 7, unit: "",
-     description: "on a low battery: 0 warn only, 1 LAND, 2 RTL, 3 SmartRTL or RTL (as 2), 4 SmartRTL or LAND (as 1), 5 terminate (disarm), 6 DO_LAND_START or RTL (as 2), 7 BRAKE or LAND"}
+     description: "on a low battery: 0 warn only, 1 LAND, 2 RTL, 3 SmartRTL or RTL, 4 SmartRTL or LAND, 5 terminate (disarm), 6 DO_LAND_START or RTL (as 2), 7 BRAKE or LAND"}
   BATT_FS_CRT_ACT:
     {type: INT8, default: 0, min: 0, max: 7, unit: "",
      description: "on a critical battery: as BATT_FS_LOW_ACT"}
@@ -105,7 +105,7 @@ params:
      description: "an RC override not refreshed for this long is released"}
   FS_THR_ENABLE:
     {type: INT8, default: 1, min: 0, max: 7, unit: "",
-     description: "RC (throttle) failsafe once RC has been seen: 0 off, 1 RTL, 2 continue in AUTO else RTL, 3 LAND, 4 RTL, 5 LAND, 6 RTL, 7 BRAKE then LAND"}
+     description: "RC (throttle) failsafe once RC has been seen: 0 off, 1 RTL, 2 continue in AUTO else RTL, 3 LAND, 4 SmartRTL or RTL, 5 SmartRTL or LAND, 6 RTL, 7 BRAKE or LAND"}
   FS_THR_VALUE:
     {type: INT16, default: 975, min: 910, max: 1100, unit: PWM,
      description: "throttle PWM below which the RC failsafe triggers"}

@@ -14,7 +14,7 @@ params:
      description: "enabled fence kinds, a bitmask: 1 maximum altitude, 2 circle around home, 4 uploaded polygons and circles, 8 minimum altitude"}
   FENCE_ACTION:
     {type: INT8, default: 1, min: 0, max: 5, unit: "",
-     description: "on a breach: 0 report only, 1 RTL or LAND, 2 always LAND, 3 SmartRTL or RTL or LAND (as 1: no SmartRTL), 4 BRAKE or LAND, 5 SmartRTL or LAND (as 2)"}
+     description: "on a breach: 0 report only, 1 RTL or LAND, 2 always LAND, 3 SmartRTL or RTL or LAND, 4 BRAKE or LAND, 5 SmartRTL or LAND"}
   FENCE_ALT_MAX:
     {type: REAL32, default: 100.0, min: 10.0, max: 1000.0, unit: m,
      description: "maximum altitude above home"}
