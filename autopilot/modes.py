@@ -149,6 +149,7 @@ class Guided(YawControl, Mode):
     """GUIDED (4): targets from the ground station (position, velocity, acceleration, attitude)."""
 
     number, name, allows_arming, autonomous = 4, "GUIDED", True, True
+    no_gps = False
 
     def __init__(self) -> None:
         self.sub = "idle"
@@ -254,9 +255,15 @@ class Guided(YawControl, Mode):
     def run(self, fw, dt: float) -> None:
         t = fw.targets
         if fw.land_complete:
-            return
+            if not (fw.armed and self.sub == "angle" and self.climb_rate > 0.0):
+                return
+            fw.land_complete = False           # as ArduCopter's angle control: a climb rate takes off
         timeout_us = int(fw.params["GUID_TIMEOUT"] * 1e6)
         stale = fw.time_us - self.last_update_us > timeout_us
+        if self.sub == "angle" and stale and self.no_gps:
+            # nothing to brake against without a position: level out and stop climbing, as GUIDED_NOGPS
+            self.set_attitude(fw, 0.0, 0.0, self.attitude[2], 0.0)
+            stale = False
         if self.sub in ("vel", "posvel", "angle") and stale:
             self.sub = "stopping"
             self.stopper = _Stopper(fw, fw.params["BRAKE_DECEL"] * 0.01)
@@ -308,6 +315,20 @@ class Guided(YawControl, Mode):
         if fw.armed and self.sub == "takeoff":
             return LANDED_TAKEOFF
         return super().landed_state(fw)
+
+
+class GuidedNoGPS(Guided):
+    """GUIDED_NOGPS (20): attitude targets only (SET_ATTITUDE_TARGET, thrust as climb rate); on entry and
+    when the targets stop coming (GUID_TIMEOUT) it holds level with no climb.  Position and velocity
+    targets and NAV_TAKEOFF are refused, as in ArduCopter."""
+
+    number, name = 20, "GUIDED_NOGPS"
+    no_gps = True
+
+    def enter(self, fw) -> str | None:
+        super().enter(fw)
+        self.set_attitude(fw, 0.0, 0.0, fw.est.yaw, 0.0)
+        return None
 
 
 def _descend(fw, hold_xy, dt: float) -> None:
@@ -451,4 +472,4 @@ ARDUCOPTER_MODES = {0: "STABILIZE", 1: "ACRO", 2: "ALT_HOLD", 3: "AUTO", 4: "GUI
 
 
 def make_modes() -> dict[int, Mode]:
-    return {m.number: m for m in (Guided(), Land(), RTL(), Brake())}
+    return {m.number: m for m in (Guided(), GuidedNoGPS(), Land(), RTL(), Brake())}

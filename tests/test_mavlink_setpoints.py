@@ -185,3 +185,37 @@ def test_repeated_bad_setpoints_are_reported_at_a_limited_rate():
         local(c, mavlink.MAV_FRAME_LOCAL_NED, POS_ONLY, math.nan, 0, -10)
         c.run(0.05)
     assert 1 <= sum(t.startswith("Setpoint ignored") for t in c.texts()) <= 2
+
+
+def test_guided_nogps_flies_attitude_targets_from_the_ground_and_levels_when_they_stop():
+    import math
+    from mavclient import Client
+    from pymavlink.dialects.v20 import ardupilotmega as mavlink
+    c = Client()
+    c.command_long(mavlink.MAV_CMD_DO_SET_MODE, 1, 20)
+    c.step(1)
+    assert c.fw.mode.name == "GUIDED_NOGPS"
+    c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(mavlink.MAV_CMD_NAV_TAKEOFF, p7=5)                 # no takeoff command without GUIDED
+    c.step(2)
+    assert [a.result for a in c.acks()[-2:]] == [mavlink.MAV_RESULT_ACCEPTED, mavlink.MAV_RESULT_DENIED]
+
+    def attitude(roll_deg, thrust):
+        half = math.radians(roll_deg) / 2
+        q = [math.cos(half), math.sin(half), 0.0, 0.0]
+        c.send(mavlink.MAVLink_set_attitude_target_message(0, 1, 1, 0b0000_0111, q, 0, 0, 0, thrust))
+
+    for _ in range(10):                                                # thrust above 0.5: climb off the ground
+        attitude(0.0, 0.8)
+        c.run(0.5)
+    assert c.fw.est.z < -3.0 and not c.fw.land_complete
+    for _ in range(4):
+        attitude(8.0, 0.5)                                             # roll 8 deg, hold the altitude
+        c.run(0.5)
+    assert math.degrees(c.fw.est.roll) == pytest.approx(8.0, abs=0.5) and c.fw.est.vy > 0.5
+    z = c.fw.est.z
+    c.send(mavlink.MAVLink_set_position_target_local_ned_message(0, 1, 1, mavlink.MAV_FRAME_LOCAL_NED, 3576,
+                                                                 0, 0, -20, 0, 0, 0, 0, 0, 0, 0, 0))
+    c.run(4.0)                                                         # ignored; then GUID_TIMEOUT: level out
+    assert "Setpoint ignored: not in GUIDED (GUIDED_NOGPS)" in c.texts()
+    assert abs(math.degrees(c.fw.est.roll)) < 0.5 and c.fw.est.z == pytest.approx(z, abs=0.5)

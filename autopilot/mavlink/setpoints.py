@@ -15,6 +15,7 @@ import math
 
 from autopilot.geo import global_to_ned
 from autopilot.mavlink.codec import mavlink
+from autopilot.modes import Guided
 
 POS_IGNORE = 0b000000111
 VEL_IGNORE = 0b000111000
@@ -184,7 +185,8 @@ def handle_SET_ATTITUDE_TARGET(ctx, msg) -> list:
     """Attitude (quaternion) and/or body rates with thrust read as a climb rate, as ArduCopter's default:
     thrust 0.5 holds altitude, 1 climbs at WPNAV_SPEED_UP, 0 descends at WPNAV_SPEED_DN."""
     fw = ctx.fw
-    if fw.mode is not fw.guided:
+    g = fw.mode
+    if not isinstance(g, Guided):                  # GUIDED or GUIDED_NOGPS
         return _ignore(ctx, f"not in GUIDED ({fw.mode.name})")
     mask = msg.type_mask
     rates_given = [not mask & b for b in (ROLL_RATE_IGNORE, PITCH_RATE_IGNORE, YAW_RATE_IGNORE_ATT)]
@@ -197,7 +199,7 @@ def handle_SET_ATTITUDE_TARGET(ctx, msg) -> list:
             raise Rejected("thrust must be 0..1")
         if mask & ATTITUDE_IGNORE:
             roll, pitch, yaw = fw.targets.roll, fw.targets.pitch, fw.targets.yaw
-            if fw.guided.sub != "angle":
+            if g.sub != "angle":
                 roll, pitch, yaw = fw.est.roll, fw.est.pitch, fw.est.yaw
         else:
             w, x, y, z = msg.q
@@ -214,7 +216,7 @@ def handle_SET_ATTITUDE_TARGET(ctx, msg) -> list:
             raise Rejected("body rate above 20 rad/s")
         xy, up, dn, _, _ = fw.nav_speeds()
         climb = (thrust - 0.5) * 2.0 * (up if thrust >= 0.5 else dn)
-        fw.guided.set_attitude(fw, roll, pitch, yaw, climb, rates if mask & ATTITUDE_IGNORE else None)
+        g.set_attitude(fw, roll, pitch, yaw, climb, rates if mask & ATTITUDE_IGNORE else None)
         return []
     except Rejected as exc:
         return _ignore(ctx, str(exc))
