@@ -262,14 +262,23 @@ def test_reboot_is_refused_when_armed_and_requested_when_disarmed():
 
 
 def test_non_finite_command_parameters_never_crash_the_loop():
+    from autopilot.mavlink.commands import COMMANDS
     c = Client()
-    for cmd in (ARM, MODE, TAKEOFF, mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mavlink.MAV_CMD_CONDITION_YAW,
-                mavlink.MAV_CMD_DO_SET_HOME, mavlink.MAV_CMD_DO_CHANGE_SPEED, mavlink.MAV_CMD_REQUEST_MESSAGE):
-        c.command_long(cmd, math.nan, math.inf, math.nan, math.nan, math.nan, math.nan, math.nan)
+    before = dict(c.fw.params.values())
+    for cmd in COMMANDS:                                         # every command the vehicle knows
+        c.command_long(cmd, math.nan, math.inf, math.nan, math.nan, math.nan, -math.inf, math.nan)
+        c.command_int(cmd, 0, math.nan, math.inf, math.nan, math.nan, 0, 0, math.nan)
     c.run(1.0)
-    assert len(c.acks()) == 8 and all(a.result != 0 or a.command == mavlink.MAV_CMD_DO_CHANGE_SPEED
-                                      for a in c.acks())
-    assert not c.fw.armed and c.h.is_finite()
+    acks = c.acks()
+    assert sorted(a.command for a in acks) == sorted(list(COMMANDS) * 2)      # one answer each
+    accepted = {a.command for a in acks if a.result == mavlink.MAV_RESULT_ACCEPTED}
+    assert accepted <= {mavlink.MAV_CMD_DO_CHANGE_SPEED, mavlink.MAV_CMD_DO_SET_ROI_NONE, mavlink.MAV_CMD_NAV_LAND,
+                        mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH,
+                        mavlink.MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN, mavlink.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES,
+                        mavlink.MAV_CMD_GET_HOME_POSITION}          # those that read no number (or ignore NaN)
+    assert not c.fw.armed and c.h.is_finite() and not c.fw.reboot_requested
+    assert c.fw.params.values() == before                        # nothing changed
+    assert c.fw.home_ned == (0.0, 0.0, 0.0) and c.fw.servo_pwm == [0] * 16
 
 
 def test_set_servo_and_relay_drive_the_spare_outputs():
