@@ -369,7 +369,28 @@ class Land(Mode):
         return LANDED_ON_GROUND
 
 
-class RTL(Mode):
+class _Returning(Mode):
+    """What RTL and SMART_RTL share at the end of the way back: land over ``self.dest`` (stage "land") or
+    hold the end of the last path, and report LANDING while landing."""
+
+    stage = "idle"
+    dest = (0.0, 0.0)
+    path = None
+    yaw = 0.0
+
+    def _land_or_hold(self, fw, dt: float) -> None:
+        if self.stage == "land":
+            _descend(fw, self.dest, dt)
+        else:
+            fw.targets.hold(self.path.end, self.yaw)
+
+    def landed_state(self, fw) -> int:
+        if fw.armed and not fw.land_complete and self.stage == "land":
+            return LANDED_LANDING
+        return super().landed_state(fw)
+
+
+class RTL(_Returning):
     """RTL (6): climb to RTL_ALT, return home at WPNAV_SPEED (RTL_SPEED), loiter, descend, land, disarm."""
 
     number, name, autonomous = 6, "RTL", True
@@ -435,15 +456,8 @@ class RTL(Mode):
                 else:
                     self.stage = "land"
                     fw.statustext(6, "RTL: landing")
-        elif self.stage == "land":
-            _descend(fw, dest, dt)
         else:
-            t.hold(self.path.end, self.yaw)
-
-    def landed_state(self, fw) -> int:
-        if fw.armed and not fw.land_complete and self.stage == "land":
-            return LANDED_LANDING
-        return super().landed_state(fw)
+            self._land_or_hold(fw, dt)
 
 
 class Brake(Mode):

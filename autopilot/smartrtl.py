@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 
-from autopilot.modes import LANDED_LANDING, Mode, _descend, _face
+from autopilot.modes import _face, _Returning
 from autopilot.navigation import StraightLinePath
 
 PRE_LAND_HEIGHT = 2.0      # [m] the path ends this far above where it began; the landing does the rest
@@ -107,7 +107,7 @@ class Breadcrumbs:
         return route
 
 
-class SmartRTL(Mode):
+class SmartRTL(_Returning):
     """SMART_RTL (21): retrace the recorded path to the arming point, then land (or hold RTL_ALT_FINAL)."""
 
     number, name, autonomous = 21, "SMART_RTL", True
@@ -164,7 +164,7 @@ class SmartRTL(Mode):
             elif self.stage == "path":
                 end = self.path.end
                 final = fw.params["RTL_ALT_FINAL"] * 0.01
-                self.home_xy = end[:2]
+                self.dest = end[:2]
                 if final > 0.0:                  # as RTL: hold RTL_ALT_FINAL above the start instead of landing
                     self.stage = "final"
                     self.path = StraightLinePath(end, (end[0], end[1], fw.home_ned[2] - final), *fw.nav_speeds())
@@ -173,12 +173,5 @@ class SmartRTL(Mode):
                     fw.statustext(6, "SmartRTL: landing")
             else:
                 self.stage = "hold"
-        elif self.stage == "land":
-            _descend(fw, self.home_xy, dt)
         else:
-            t.hold(self.path.end, self.yaw)
-
-    def landed_state(self, fw) -> int:
-        if fw.armed and not fw.land_complete and self.stage == "land":
-            return LANDED_LANDING
-        return super().landed_state(fw)
+            self._land_or_hold(fw, dt)
