@@ -9,6 +9,9 @@ params:
   FRAME_CLASS:
     {type: INT8, default: 1, min: 1, max: 1, unit: "",
      description: "frame class, 1 = quad (the only class simulated)"}
+  FRAME_CLASS:
+    {type: INT8, default: 1, min: 1, max: 1, unit: "",
+     description: "airframe class as ArduCopter numbers it (ground stations read it): 1 = quad, the only one simulated"}
   FRAME_TYPE:
     {type: INT8, default: 1, min: 0, max: 1, unit: "",
      description: "motor layout, 0 = plus (paper equations (10)-(13)), 1 = X (ArduCopter quad-X order)"}
