@@ -176,8 +176,9 @@ class Firmware:
 
     def nav_distance(self) -> float:
         """Horizontal distance [m] to where the current mode is going."""
-        path = getattr(self.mode, "path", None)
-        goal = path.end if path is not None else self.targets.pos_ned
+        goal = getattr(getattr(self.mode, "path", None), "end", None)     # a circle has no end: its target
+        if goal is None:
+            goal = self.targets.pos_ned
         return math.hypot(goal[0] - self.est.x, goal[1] - self.est.y)
 
     def specific_force(self) -> tuple[float, float, float]:

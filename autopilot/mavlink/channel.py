@@ -41,6 +41,20 @@ class Channel:
         self.packets_in += len(good)
         return good
 
-    def send(self, msg) -> None:
-        self.encoder.send(msg)
+    def pack(self, msg) -> bytes:
+        """``msg`` as bytes on this channel (sequence number and signature included), not yet sent.
+
+        Raises whatever packing raises (a field that does not fit its type): callers pack replies inside
+        their error boundary and only then write them.
+        """
+        enc = self.encoder
+        buf = msg.pack(enc)
+        enc.seq = (enc.seq + 1) % 256
+        return bytes(buf)
+
+    def write(self, packet: bytes) -> None:
+        self.link.write(packet)
         self.packets_out += 1
+
+    def send(self, msg) -> None:
+        self.write(self.pack(msg))

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from autopilot.fence import ALT_MIN
 from autopilot.geo import Location, global_to_ned
 from autopilot.mavlink import telemetry
+from autopilot.mavlink.setpoints import MAX_ALTITUDE
 from autopilot.navigation import SPEED_KINDS
 from autopilot.mavlink.codec import (MAV_RESULT_ACCEPTED, MAV_RESULT_DENIED, MAV_RESULT_FAILED,
                                      MAV_RESULT_TEMPORARILY_REJECTED, MAV_RESULT_UNSUPPORTED, mavlink)
@@ -132,6 +133,8 @@ def _location(ctx, cmd: Command) -> tuple[float, float, float] | str:
         alt_amsl = fw.home.alt_amsl + cmd.z          # flat terrain at home's altitude
     else:
         return f"frame {frame} not supported"
+    if abs(alt_amsl - fw.home.alt_amsl) > MAX_ALTITUDE:
+        return f"altitude {alt_amsl - fw.home.alt_amsl:g} m from home's is out of range"
     n, e, d = global_to_ned(fw.origin, lat, lon, alt_amsl)
     if math.hypot(n, e) > MAX_HOME_DISTANCE:
         return f"target {math.hypot(n, e) / 1000:.0f} km away"
@@ -159,7 +162,7 @@ def cmd_do_reposition(ctx, cmd: Command, out: list) -> int:
             return _state_result(ctx)
     if math.isfinite(cmd.p1) and cmd.p1 > 0:
         fw.set_nav_speed("xy", cmd.p1)
-    yaw = cmd.p4 if math.isfinite(cmd.p4) else None
+    yaw = math.radians(cmd.p4) if math.isfinite(cmd.p4) else None     # param4: yaw [deg], as the spec says
     fw.guided.set_position(fw, target, yaw)
     return MAV_RESULT_ACCEPTED
 
@@ -213,37 +216,57 @@ def cmd_do_set_home(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
+MAX_INTERVAL_US = 65_535_000     # ArduPilot keeps intervals in uint16 milliseconds and clips longer ones
+
+
+def _message_id(value: float) -> int | None:
+    """A MAVLink message id from a float parameter, or None when it is not a whole number in 0..2^24-1."""
+    if not math.isfinite(value) or value != int(value) or not 0 <= value < 1 << 24:
+        return None
+    return int(value)
+
+
+def _no_message(ctx, value: float) -> int:
+    shown = int(value) & 0xFFFFFFFF if math.isfinite(value) else value   # as ArduPilot's (uint32_t) cast
+    return _refuse(ctx, f"No ap_message for mavlink id ({shown})", MAV_RESULT_FAILED)
+
+
 def cmd_set_message_interval(ctx, cmd: Command, out: list) -> int:
-    msgid, interval = cmd.p1, cmd.p2
-    if not (math.isfinite(msgid) and math.isfinite(interval)):
+    """ArduPilot's set_message_interval: -1 stops, 0 restores the default, < -1 is DENIED, longer than
+    65535 ms is clipped; here the loop rate (400 Hz) is the fastest a message can stream."""
+    msgid, interval = _message_id(cmd.p1), cmd.p2
+    if msgid is None or msgid not in telemetry.BUILDERS:
+        return _no_message(ctx, cmd.p1)
+    if not math.isfinite(interval) or interval < -1:
         return MAV_RESULT_DENIED
-    msgid = int(msgid)
-    if msgid not in telemetry.BUILDERS:
-        return _refuse(ctx, f"Message interval: message {msgid} not streamed", MAV_RESULT_FAILED)
-    if interval > 0 and interval < 1e6 / 400:
-        interval = 1e6 / 400                           # the loop rate is the fastest we can stream
-    ctx.channel.streams.set_interval(msgid, int(interval), ctx.fw.time_us)
+    interval = -1 if interval < 0 else min(int(interval), MAX_INTERVAL_US)
+    if 0 < interval < 1e6 / 400:
+        interval = int(1e6 / 400)
+    ctx.channel.streams.set_interval(msgid, interval, ctx.fw.time_us)
     return MAV_RESULT_ACCEPTED
 
 
 def cmd_get_message_interval(ctx, cmd: Command, out: list) -> int:
-    if not math.isfinite(cmd.p1):
-        return MAV_RESULT_DENIED
-    msgid = int(cmd.p1)
-    interval = ctx.channel.streams.interval(msgid) if msgid in telemetry.BUILDERS else 0
-    out.append(mavlink.MAVLink_message_interval_message(msgid, interval))
+    """MESSAGE_INTERVAL (message_id is uint16): the interval, -1 when not streamed; an id we cannot stream
+    is answered with interval 0 and FAILED, as ArduPilot."""
+    msgid = _message_id(cmd.p1)
+    if msgid is None or msgid > 0xFFFF:
+        return _no_message(ctx, cmd.p1)
+    if msgid not in telemetry.BUILDERS:
+        out.append(mavlink.MAVLink_message_interval_message(msgid, 0))
+        return MAV_RESULT_FAILED
+    out.append(mavlink.MAVLink_message_interval_message(msgid, ctx.channel.streams.interval(msgid)))
     return MAV_RESULT_ACCEPTED
 
 
 def cmd_request_message(ctx, cmd: Command, out: list) -> int:
-    if not math.isfinite(cmd.p1):
-        return MAV_RESULT_DENIED
-    builder = telemetry.BUILDERS.get(int(cmd.p1))
+    msgid = _message_id(cmd.p1)
+    builder = telemetry.BUILDERS.get(msgid) if msgid is not None else None
     if builder is None:
-        return _refuse(ctx, f"Request message: {int(cmd.p1)} not available", MAV_RESULT_FAILED)
+        return _refuse(ctx, f"Request message: {cmd.p1:g} not available", MAV_RESULT_FAILED)
     msg = builder(ctx.fw)
     if msg is None:
-        return _refuse(ctx, f"Request message: {int(cmd.p1)} not available now", MAV_RESULT_FAILED)
+        return _refuse(ctx, f"Request message: {msgid} not available now", MAV_RESULT_FAILED)
     out.append(msg)
     return MAV_RESULT_ACCEPTED
 

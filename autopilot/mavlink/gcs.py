@@ -8,6 +8,7 @@ paced parameter lists and queued status texts.
 
 from __future__ import annotations
 
+import logging
 from typing import TYPE_CHECKING
 
 from autopilot.hal import Link
@@ -25,6 +26,8 @@ HANDLERS = {}
 for _module in (heartbeat, parameters, commands, setpoints, stream_requests, timesync, ftp, missions, rc_input):
     HANDLERS.update(_module.HANDLERS)
 
+log = logging.getLogger("xquad.gcs")
+
 HEARTBEAT_INTERVAL_US = 1_000_000
 PARAMS_PER_TICK = 2          # parameter-list pacing per channel per loop tick (800/s of simulated time)
 
@@ -38,6 +41,7 @@ class GCS:
         self._texts: list[tuple[int, str]] = []
         self._text_id = 0
         self.build_errors = 0
+        self.internal_errors = 0              # messages refused because handling them raised (a bug, logged)
         self.executed_commands: dict = {}     # (sender, command) -> (time_us, result), for retries
         self.setpoint_texts: dict = {}        # reason -> time_us of its last STATUSTEXT
 
@@ -94,14 +98,31 @@ class GCS:
         handler = HANDLERS.get(msg.get_type())
         if handler is None:
             return []
+        # The error boundary: the handler runs and every reply is packed (a field that does not fit its type
+        # raises here, not in the loop) before anything is written; an internal error refuses this message.
         try:
             replies = handler(Context(fw, self, ch), msg) or []
-        except Exception as exc:  # noqa: BLE001 - bad input must never stop the loop
-            fw.statustext(3, f"{msg.get_type()}: rejected ({type(exc).__name__}: {exc})")
-            replies = []
-        for r in replies:
-            ch.send(r)
+            packets = [ch.pack(r) for r in replies]
+        except Exception as exc:  # noqa: BLE001 - counted, logged with its traceback, answered
+            replies = self._internal_error(ch, msg, exc)
+            packets = [ch.pack(r) for r in replies]
+        for p in packets:
+            ch.write(p)
         return replies
+
+    def _internal_error(self, ch: Channel, msg, exc: Exception) -> list:
+        """An exception while handling ``msg``: count it, log it, refuse the message (COMMAND_ACK FAILED for
+        a command, a STATUSTEXT otherwise).  Nothing the handler changed before it raised is undone, which
+        is why handlers validate every field before they change anything."""
+        self.internal_errors += 1
+        name = msg.get_type()
+        log.warning("internal error handling %s: %s: %s", name, type(exc).__name__, exc,
+                    exc_info=log.isEnabledFor(logging.DEBUG))
+        self.fw.statustext(3, f"{name}: internal error ({type(exc).__name__})")
+        if name in ("COMMAND_LONG", "COMMAND_INT"):
+            return [mavlink.MAVLink_command_ack_message(msg.command, mavlink.MAV_RESULT_FAILED, 0, 0,
+                                                        msg.get_srcSystem(), msg.get_srcComponent())]
+        return []
 
     def _flush_texts(self) -> None:
         texts, self._texts = self._texts, []
@@ -132,6 +153,8 @@ class GCS:
                         ch.send(msg)
                 except Exception as exc:  # noqa: BLE001 - a faulty message must never stop the vehicle
                     self.build_errors += 1
+                    log.warning("telemetry message %d failed: %s: %s", msgid, type(exc).__name__, exc,
+                                exc_info=log.isEnabledFor(logging.DEBUG))
                     if self.build_errors == 1:
                         fw.statustext(3, f"telemetry message {msgid} failed: {type(exc).__name__}")
             if ch.param_queue:
