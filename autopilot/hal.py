@@ -72,14 +72,16 @@ class Link:
         self._rx: deque[bytes] = deque()
         self._tx: list[bytes] = []
         self.bulk_budget: int | None = None
-        self.on_deliver = None            # transport-side taps (flight logs): called with the bytes
-        self.on_write = None
+        self.on_accept = None             # transport-side taps (flight logs): called with the bytes of each
+        self.on_write = None              # packet the firmware accepted, and of each packet it wrote
 
     # transport side
     def deliver(self, data: bytes) -> None:
-        if self.on_deliver is not None:
-            self.on_deliver(data)
         self._rx.append(bytes(data))
+
+    def pending(self) -> int:
+        """Deliveries the firmware has not read yet (a transport stops reading its socket past a few)."""
+        return len(self._rx)
 
     def drain(self) -> list[bytes]:
         out, self._tx = self._tx, []
@@ -90,6 +92,14 @@ class Link:
         out = list(self._rx)
         self._rx.clear()
         return out
+
+    def read_one(self) -> bytes | None:
+        return self._rx.popleft() if self._rx else None
+
+    def accepted(self, packet: bytes) -> None:
+        """The firmware took ``packet`` (a whole, checked MAVLink frame) as input."""
+        if self.on_accept is not None:
+            self.on_accept(packet)
 
     def write(self, data: bytes) -> None:
         if self.on_write is not None:

@@ -140,7 +140,7 @@ class Emulator:
         return harness
 
     def _tap(self, link) -> None:
-        link.on_deliver = self.flight_log.incoming
+        link.on_accept = self.flight_log.incoming
         link.on_write = self.flight_log.outgoing
 
     @property

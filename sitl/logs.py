@@ -17,7 +17,6 @@ import struct
 import time
 from pathlib import Path
 
-from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 #: (column, unit) of the ground-truth CSV, in order.
 TRUTH_COLUMNS = (
@@ -71,8 +70,6 @@ class FlightLog:
             self.tlog_path = None
         self._truth = open(self.truth_path, "w", buffering=1 << 16)
         self._truth.write(",".join(name for name, _ in TRUTH_COLUMNS) + "\n")
-        self._parser = mavlink.MAVLink(None)
-        self._parser.robust_parsing = True
         self.sim_us = 0
 
     def _unique(self, stamp: str, suffix: str) -> Path:
@@ -90,17 +87,9 @@ class FlightLog:
         """One packet the vehicle sent."""
         self._tlog.write(self._stamp() + packet)
 
-    def incoming(self, datagram: bytes) -> None:
-        """Whatever arrived: split into whole packets (bad bytes are not logged)."""
-        try:
-            msgs = self._parser.parse_buffer(datagram) or []
-        except Exception:  # noqa: BLE001 - a malformed datagram is simply not logged
-            self._parser = mavlink.MAVLink(None)
-            self._parser.robust_parsing = True
-            return
-        for m in msgs:
-            if m.get_type() != "BAD_DATA":
-                self._tlog.write(self._stamp() + bytes(m.get_msgbuf()))
+    def incoming(self, packet: bytes) -> None:
+        """One packet the vehicle accepted (whole, CRC checked, of a known message; never SETUP_SIGNING)."""
+        self._tlog.write(self._stamp() + packet)
 
     def truth(self, harness) -> None:
         s = harness.vehicle.state

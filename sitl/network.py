@@ -9,22 +9,37 @@
 A client that is not listening yet, has gone or comes back (ICMP port
 unreachable, ECONNREFUSED) never disturbs the vehicle: send and receive errors
 are counted and ignored.  Whole datagrams are handed over; the firmware's
-decoder parses them with pymavlink's ``parse_buffer``.
+decoder splits them into frames.
+
+Exposure and bounds: an ``--out`` socket is bound to the loopback interface when its destination is on
+loopback and takes datagrams only from that destination; an ``--in`` socket answers at most
+:data:`MAX_PEERS` peers (a new one is refused while the table is full, never at the expense of one that
+is talking); a TCP server takes at most :data:`MAX_TCP_CLIENTS` connections (more are closed at once, with
+a log line).  No socket is read while its link has a backlog, so a flood waits in the kernel's buffers
+(and overflows them there), never in the emulator's memory.
 """
 
 from __future__ import annotations
 
 import errno
+import ipaddress
+import logging
 import socket
 import time
 
 from autopilot.hal import Link
+
+log = logging.getLogger("xquad.network")
 
 MAX_DATAGRAM = 65535
 BULK_RATE = 2000.0         # bulk messages (parameter lists) per wall second a link accepts
 BULK_BURST = 64
 PEER_TIMEOUT_S = 60.0
 MAX_PEERS = 16
+RX_BACKLOG = 32            # deliveries a link may hold unread before its socket is left alone
+MAX_TCP_CLIENTS = 8
+TCP_READ = 4096            # bytes read from one TCP client per poll
+LISTEN_BACKLOG = 64
 
 
 class EndpointError(ValueError):
@@ -55,6 +70,7 @@ class _Endpoint:
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.setblocking(False)
         self.errors = 0
+        self.refused = 0               # datagrams from sources this endpoint does not answer
         self._bulk_tokens = float(BULK_BURST)
         self._bulk_time = time.monotonic()
         self.link.bulk_budget = BULK_BURST
@@ -63,7 +79,7 @@ class _Endpoint:
         return f"{self.kind} udp:{self.host}:{self.port}"
 
     def _recv_all(self):
-        while True:
+        while self.link.pending() < RX_BACKLOG:
             try:
                 data, addr = self.sock.recvfrom(MAX_DATAGRAM)
             except BlockingIOError:
@@ -81,8 +97,10 @@ class _Endpoint:
         self._bulk_time = now
         self.link.bulk_budget = int(self._bulk_tokens)
         for data, addr in self._recv_all():
-            self._heard(addr, now)
-            self.link.deliver(data)
+            if self._heard(addr, now):
+                self.link.deliver(data)
+            else:
+                self.refused += 1
 
     def flush(self) -> None:
         out = self.link.drain()
@@ -97,8 +115,9 @@ class _Endpoint:
                 except OSError:
                     self.errors += 1
 
-    def _heard(self, addr, now: float) -> None:
-        pass
+    def _heard(self, addr, now: float) -> bool:
+        """True when a datagram from ``addr`` is taken."""
+        return True
 
     def _destinations(self):
         return ()
@@ -113,11 +132,15 @@ class UdpOut(_Endpoint):
     def __init__(self, host: str, port: int):
         super().__init__(host, port)
         try:
-            self.sock.bind(("0.0.0.0", 0))
             self.addr = socket.getaddrinfo(host, port, socket.AF_INET, socket.SOCK_DGRAM)[0][4]
+            # on loopback the socket is reachable from this machine only; elsewhere from the route's interface
+            self.sock.bind(("127.0.0.1" if ipaddress.ip_address(self.addr[0]).is_loopback else "0.0.0.0", 0))
         except OSError as exc:
             self.sock.close()
             raise EndpointError(f"--out udp:{host}:{port}: {exc.strerror or exc}") from None
+
+    def _heard(self, addr, now: float) -> bool:
+        return addr == self.addr          # only the client we send to may talk back (it listens there)
 
     def _destinations(self):
         return (self.addr,)
@@ -137,16 +160,24 @@ class UdpIn(_Endpoint):
             hint = " (something else is listening there)" if exc.errno == errno.EADDRINUSE else ""
             raise EndpointError(f"--in udp:{host}:{port}: {exc.strerror or exc}{hint}") from None
 
-    def _heard(self, addr, now: float) -> None:
+    def _heard(self, addr, now: float) -> bool:
+        if addr not in self.peers:
+            self._expire(now)
+            if len(self.peers) >= MAX_PEERS:       # full: the newcomer waits for a silent peer to expire
+                if not self.refused:
+                    log.warning("--in udp:%s:%d: %d peers already; datagrams from %s:%d refused (a peer "
+                                "silent for %.0f s frees its place)", self.host, self.port, MAX_PEERS,
+                                addr[0], addr[1], PEER_TIMEOUT_S)
+                return False
         self.peers[addr] = now
-        if len(self.peers) > MAX_PEERS:
-            oldest = min(self.peers, key=self.peers.get)
-            del self.peers[oldest]
+        return True
 
-    def _destinations(self):
-        now = time.monotonic()
+    def _expire(self, now: float) -> None:
         for addr in [a for a, t in self.peers.items() if now - t > PEER_TIMEOUT_S]:
             del self.peers[addr]
+
+    def _destinations(self):
+        self._expire(time.monotonic())
         return tuple(self.peers)
 
 
@@ -165,9 +196,9 @@ class TcpClient:
 
     def poll(self, tokens: int) -> None:
         self.link.bulk_budget = tokens
-        while not self.closed:
+        while not self.closed and self.link.pending() < RX_BACKLOG:
             try:
-                data = self.sock.recv(65536)
+                data = self.sock.recv(TCP_READ)
             except BlockingIOError:
                 return
             except OSError:
@@ -192,7 +223,8 @@ class TcpClient:
                 self.close()
                 return
             self._pending = self._pending[sent:]
-        if len(self._pending) > 4 * 1024 * 1024:      # a client that stopped reading: drop the oldest bytes
+        if len(self._pending) > 4 * 1024 * 1024:
+            # a client that stopped reading: drop everything unsent (it resynchronises on the next frame)
             self._pending = b""
 
     def close(self) -> None:
@@ -215,7 +247,7 @@ class TcpServer:
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         try:
             self.sock.bind((host, port))
-            self.sock.listen(8)
+            self.sock.listen(LISTEN_BACKLOG)
         except OSError as exc:
             self.sock.close()
             hint = ""
@@ -224,6 +256,7 @@ class TcpServer:
             raise EndpointError(f"--serve tcp:{host}:{port}: {exc.strerror or exc}{hint}") from None
         self.sock.setblocking(False)
         self.clients: list[TcpClient] = []
+        self.refused = 0
         self._bulk_tokens = float(BULK_BURST)
         self._bulk_time = time.monotonic()
 
@@ -240,6 +273,12 @@ class TcpServer:
                 break
             except OSError:
                 break
+            if len(self.clients) >= MAX_TCP_CLIENTS:
+                self.refused += 1
+                log.warning("TCP client %s:%d refused: %d clients already connected to port %d (the limit)",
+                            addr[0], addr[1], MAX_TCP_CLIENTS, self.port)
+                sock.close()
+                continue
             client = TcpClient(sock, addr)
             self.clients.append(client)
             new.append(client)

@@ -1,4 +1,11 @@
-"""One MAVLink channel: a link, its decoder, its encoder and its own stream rates."""
+"""One MAVLink channel: a link, its decoder, its encoder and its own stream rates.
+
+Input is taken under a budget: at most :data:`MESSAGES_PER_TICK` messages a loop tick.  What a byte
+stream (TCP) delivered beyond it stays buffered for the next tick -- nothing a client sent in order is
+lost -- and the transport stops reading its socket while the link has a backlog, so a flood waits in
+(and overflows) the kernel's buffers, never in ours.  A datagram link takes whole datagrams; messages of a
+datagram beyond the budget are kept for the next tick too.
+"""
 
 from __future__ import annotations
 
@@ -8,38 +15,43 @@ from autopilot.hal import Link
 from autopilot.mavlink import codec
 from autopilot.mavlink.streams import StreamState
 
+MESSAGES_PER_TICK = 32        # per channel: 12,800 messages a second of simulated time at 400 Hz
+STREAM_MESSAGES_PER_TICK = 4  # telemetry a channel sends per tick at most (1,600/s; the defaults are ~60/s)
+
 
 class Channel:
     def __init__(self, index: int, link: Link, sysid: int, stream_defaults: dict[int, int], now_us: int):
         self.index = index
         self.link = link
-        self.parser = codec.new_parser()
+        self.decoder = codec.FrameDecoder()
         self.encoder = codec.new_encoder(sysid, link.write)
-        self.streams = StreamState(stream_defaults, now_us)
+        self.streams = StreamState(stream_defaults, now_us, STREAM_MESSAGES_PER_TICK)
         self.param_queue: deque[int] = deque()      # parameter indices still to send for a list request
         self.peers: dict[tuple[int, int], int] = {}   # (sysid, compid) -> time_us last heard
-        self.bad_packets = 0
         self.packets_in = 0
-        self.packets_out = 0
+        self.rejected_in = 0                          # good frames refused by policy (signing, sender)
 
-    def decode(self, data: bytes) -> list:
-        if self.link.datagram and self.parser.buf_len():
-            # a datagram link never splits a packet: what a bad datagram left behind must not eat the next one
-            self.parser = codec.new_parser()
-        try:
-            msgs = self.parser.parse_buffer(data) or []
-        except Exception:  # noqa: BLE001 - a malformed datagram must never reach the loop
-            self.parser = codec.new_parser()
-            self.bad_packets += 1
-            return []
-        good = []
-        for m in msgs:
-            if m.get_type() == "BAD_DATA":
-                self.bad_packets += 1
-            else:
-                good.append(m)
-        self.packets_in += len(good)
-        return good
+    @property
+    def bad_packets(self) -> int:
+        return self.decoder.bad_frames
+
+    def messages(self, budget: int = MESSAGES_PER_TICK):
+        """Up to ``budget`` decoded ``(message, frame)`` pairs that arrived on the link."""
+        dec = self.decoder
+        datagram = self.link.datagram
+        while budget > 0:
+            got = dec.next()
+            if got is None:
+                if datagram:
+                    dec.clear()                # a datagram never splits a packet: its tail is garbage
+                data = self.link.read_one()
+                if data is None:
+                    return
+                dec.feed(data)
+                continue
+            budget -= 1
+            self.packets_in += 1
+            yield got
 
     def pack(self, msg) -> bytes:
         """``msg`` as bytes on this channel (sequence number and signature included), not yet sent.
@@ -54,7 +66,6 @@ class Channel:
 
     def write(self, packet: bytes) -> None:
         self.link.write(packet)
-        self.packets_out += 1
 
     def send(self, msg) -> None:
         self.write(self.pack(msg))

@@ -22,11 +22,91 @@ def message_name(msgid: int) -> str | None:
     return cls.msgname if cls is not None else None
 
 
-def new_parser() -> mavlink.MAVLink:
-    """A decoder for one link: MAVLink 1 and 2, bad bytes skipped rather than raised."""
-    parser = mavlink.MAVLink(None)
-    parser.robust_parsing = True
-    return parser
+STX_V1, STX_V2 = mavlink.PROTOCOL_MARKER_V1, mavlink.PROTOCOL_MARKER_V2      # 0xFE, 0xFD
+SIGNED = mavlink.MAVLINK_IFLAG_SIGNED
+SIGNATURE_LEN = mavlink.MAVLINK_SIGNATURE_BLOCK_LEN                           # 13
+MAX_FRAME = 10 + 255 + 2 + SIGNATURE_LEN                                       # 280 bytes
+
+
+class FrameDecoder:
+    """MAVLink 1 and 2 frames out of bytes, resynchronising one byte at a time.
+
+    pymavlink's ``parse_buffer`` drops a whole frame's worth of bytes when a frame fails its CRC, so one
+    stray STX byte on a TCP stream swallows the start of the real packet behind it.  Here a candidate
+    frame that does not check out costs its first byte only: the search for the next STX restarts one byte
+    on.  A frame is accepted only when its message id is known (the CRC needs its CRC_EXTRA) and its CRC
+    matches; pymavlink's own decoder unpacks the fields.  ``next()`` yields ``(message, frame bytes)``
+    one at a time, so a caller with a budget leaves the rest buffered.  The buffer never holds more than
+    what was fed since the last complete frame plus one frame.
+    """
+
+    def __init__(self):
+        self._mav = mavlink.MAVLink(None)       # signing is checked by the channel, on the frame bytes
+        self._buf = bytearray()
+        self.bad_bytes = 0                      # bytes skipped while resynchronising
+        self.bad_frames = 0                     # candidate frames that failed their checks
+
+    def feed(self, data: bytes) -> None:
+        self._buf += data
+
+    def clear(self) -> int:
+        """Forget what is buffered (a datagram's incomplete tail); returns how many bytes that was."""
+        n = len(self._buf)
+        if n:
+            self.bad_bytes += n
+            self._buf = bytearray()
+        return n
+
+    @property
+    def buffered(self) -> int:
+        return len(self._buf)
+
+    def next(self):
+        """The next good ``(message, frame)``, or None when no complete frame is buffered."""
+        buf = self._buf
+        while buf:
+            start = _find_stx(buf)
+            if start < 0:
+                self.bad_bytes += len(buf)
+                buf.clear()
+                return None
+            if start:
+                self.bad_bytes += start
+                del buf[:start]
+            if len(buf) < 3:
+                return None
+            if buf[0] == STX_V2:
+                if buf[2] & ~SIGNED:                # an incompatibility flag we do not know: not a frame
+                    self._skip(buf)
+                    continue
+                size = 12 + buf[1] + (SIGNATURE_LEN if buf[2] & SIGNED else 0)
+            else:
+                size = 8 + buf[1]
+            if len(buf) < size:
+                return None
+            frame = bytes(buf[:size])
+            try:
+                msg = self._mav.decode(bytearray(frame))
+            except Exception:  # noqa: BLE001 - CRC, length, payload: any failure means not a frame here
+                msg = None
+            if msg is None or isinstance(msg, mavlink.MAVLink_unknown) or msg.get_type() == "BAD_DATA":
+                self._skip(buf)
+                continue
+            del buf[:size]
+            return msg, frame
+        return None
+
+    def _skip(self, buf: bytearray) -> None:
+        self.bad_frames += 1
+        self.bad_bytes += 1
+        del buf[:1]
+
+
+def _find_stx(buf: bytearray) -> int:
+    a, b = buf.find(STX_V2), buf.find(STX_V1)
+    if a < 0:
+        return b
+    return a if b < 0 else min(a, b)
 
 
 class _Writer:

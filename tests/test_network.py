@@ -1,0 +1,148 @@
+"""Transport endpoints and framing under bad input (issue 9): loopback sockets on OS-assigned ports."""
+
+import socket
+import time
+
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
+from autopilot.mavlink.codec import FrameDecoder
+from sitl import network
+from sitl.network import TcpServer, UdpIn, UdpOut
+
+
+def frames(n, start=0):
+    enc = mavlink.MAVLink(None, srcSystem=255, srcComponent=190)
+    return [mavlink.MAVLink_command_long_message(1, 1, 400, 0, i, 0, 0, 0, 0, 0, 0).pack(enc)
+            for i in range(start, start + n)]
+
+
+def drain(dec):
+    out = []
+    while (got := dec.next()) is not None:
+        out.append(got[0])
+    return out
+
+
+def test_a_stray_stx_byte_costs_one_byte_not_the_packets_behind_it():
+    for stray in (b"\xfd", b"\xfe", b"\xfd\x09", b"\xfe\xfe\xfd"):
+        dec = FrameDecoder()
+        dec.feed(stray + b"".join(frames(10)))
+        got = drain(dec)
+        assert [int(m.param1) for m in got] == list(range(10)), stray
+        assert dec.bad_bytes == len(stray)
+
+
+def test_frames_split_anywhere_in_a_stream_come_out_whole_and_in_order():
+    data = b"garbage" + b"".join(frames(20)) + b"\xfd\x05"
+    dec, got = FrameDecoder(), []
+    for i in range(0, len(data), 7):
+        dec.feed(data[i:i + 7])
+        got += drain(dec)
+    assert [int(m.param1) for m in got] == list(range(20))
+    assert dec.buffered <= 2                        # only the incomplete tail waits
+
+
+def test_a_corrupted_frame_is_dropped_and_its_neighbours_kept():
+    f = frames(3)
+    bad = bytearray(f[1])
+    bad[12] ^= 0xFF                                  # payload byte: CRC fails
+    dec = FrameDecoder()
+    dec.feed(f[0] + bytes(bad) + f[2])
+    assert [int(m.param1) for m in drain(dec)] == [0, 2]
+
+
+def test_unknown_message_ids_are_not_frames():
+    f = bytearray(frames(1)[0])
+    f[7] = 0x42                                      # message id 0x42004c: unknown, CRC cannot be checked
+    dec = FrameDecoder()
+    dec.feed(bytes(f) + frames(1, 5)[0])
+    assert [int(m.param1) for m in drain(dec)] == [5]
+
+
+def _udp_client():
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    s.settimeout(2.0)
+    return s
+
+
+def test_out_endpoint_binds_loopback_and_hears_only_its_client():
+    client = _udp_client()
+    ep = UdpOut("127.0.0.1", client.getsockname()[1])
+    try:
+        assert ep.sock.getsockname()[0] == "127.0.0.1"
+        stranger = _udp_client()
+        stranger.sendto(b"from a stranger", ep.sock.getsockname())
+        client.sendto(b"from the client", ep.sock.getsockname())
+        time.sleep(0.05)
+        ep.poll()
+        assert ep.link.read() == [b"from the client"]
+        assert ep.refused == 1
+    finally:
+        ep.close()
+
+
+def test_in_endpoint_keeps_its_talking_peers_when_strangers_flood_the_table():
+    ep = UdpIn("127.0.0.1", 0)
+    addr = ep.sock.getsockname()
+    gcs = _udp_client()
+    try:
+        gcs.sendto(b"gcs", addr)
+        time.sleep(0.02)
+        ep.poll()
+        strangers = [_udp_client() for _ in range(network.MAX_PEERS + 4)]
+        for s in strangers:
+            s.sendto(b"x", addr)
+        time.sleep(0.05)
+        ep.poll()
+        ep.link.read()
+        assert gcs.getsockname() in ep.peers and len(ep.peers) == network.MAX_PEERS
+        assert ep.refused == 5                       # the table was full for the last five
+        ep.link.write(b"telemetry")
+        ep.flush()
+        assert gcs.recv(100) == b"telemetry"         # the ground station is still answered
+    finally:
+        ep.close()
+
+
+def test_a_socket_is_not_read_while_its_link_has_a_backlog():
+    client = _udp_client()
+    ep = UdpOut("127.0.0.1", client.getsockname()[1])
+    try:
+        for _ in range(3 * network.RX_BACKLOG):
+            client.sendto(b"m", ep.sock.getsockname())
+        time.sleep(0.05)
+        ep.poll()
+        assert ep.link.pending() == network.RX_BACKLOG
+        ep.poll()
+        assert ep.link.pending() == network.RX_BACKLOG     # nothing more until the firmware reads
+        ep.link.read()
+        ep.poll()
+        assert ep.link.pending() == network.RX_BACKLOG
+    finally:
+        ep.close()
+
+
+def test_tcp_connections_beyond_the_limit_are_closed_at_once():
+    server = TcpServer("127.0.0.1", 0)
+    port = server.sock.getsockname()[1]
+    socks = []
+    try:
+        for _ in range(network.MAX_TCP_CLIENTS + 3):
+            socks.append(socket.create_connection(("127.0.0.1", port), timeout=2.0))
+        time.sleep(0.05)
+        server.accept()
+        assert len(server.clients) == network.MAX_TCP_CLIENTS and server.refused == 3
+        for s in socks[-3:]:
+            assert s.recv(10) == b""                 # closed by the emulator
+        socks[0].close()
+        time.sleep(0.05)
+        server.poll()
+        server.reap()
+        socks.append(socket.create_connection(("127.0.0.1", port), timeout=2.0))
+        time.sleep(0.05)
+        assert len(server.accept()) == 1            # a freed place is taken again
+    finally:
+        for s in socks:
+            s.close()
+        server.close()
