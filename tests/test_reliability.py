@@ -99,3 +99,120 @@ def test_nav_controller_output_is_built_in_circle():
     assert c.acks(mavlink.MAV_CMD_REQUEST_MESSAGE)[-1].result == mavlink.MAV_RESULT_ACCEPTED
     assert c.of_type("NAV_CONTROLLER_OUTPUT")
     assert c.fw.gcs.build_errors == 0
+
+
+def _acks_on(link, parser):
+    return [m for data in link.drain() for m in (parser.parse_buffer(data) or []) if m.get_type() == "COMMAND_ACK"]
+
+
+def test_a_tcp_stream_after_a_stray_byte_loses_no_command_and_a_burst_waits_for_its_budget():
+    from autopilot.hal import Link
+    from autopilot.mavlink.channel import MESSAGES_PER_TICK
+    from sitl.harness import Harness
+
+    h = Harness()
+    link = Link("tcp:test", datagram=False)
+    h.firmware.gcs.add_link(link)
+    enc = mavlink.MAVLink(None, srcSystem=255, srcComponent=190)
+    n = 3 * MESSAGES_PER_TICK
+    burst = b"".join(mavlink.MAVLink_command_long_message(1, 1, mavlink.MAV_CMD_REQUEST_MESSAGE, 0, 0, 0, 0, 0,
+                                                          0, 0, 0).pack(enc) for _ in range(n))
+    link.deliver(b"\xfd" + burst)
+    parser = mavlink.MAVLink(None)
+    per_tick = []
+    for _ in range(5):
+        h.step()
+        per_tick.append(len(_acks_on(link, parser)))
+    assert per_tick == [MESSAGES_PER_TICK, MESSAGES_PER_TICK, MESSAGES_PER_TICK, 0, 0]
+
+
+def test_the_retry_table_stays_bounded_under_many_senders():
+    from autopilot.mavlink.commands import MAX_REMEMBERED
+    c = Client()
+    enc = mavlink.MAVLink(None)
+    for sysid in range(2, 202):             # not 1: that is the vehicle itself
+        for compid in (1, 2, 3):
+            enc.srcSystem, enc.srcComponent = sysid, compid
+            c.link.deliver(mavlink.MAVLink_command_long_message(
+                1, 1, mavlink.MAV_CMD_REQUEST_MESSAGE, 0, 0, 0, 0, 0, 0, 0, 0).pack(enc))
+    c.run(0.2)
+    assert len(c.fw.gcs.executed_commands) == MAX_REMEMBERED
+    assert len(c.acks()) == 600
+
+
+def test_texts_differing_only_in_a_number_share_one_rate_limit():
+    c = flying()
+    before = len(c.texts())
+    for i in range(300):
+        # a local target further than 50 km, a different distance each time
+        c.send(mavlink.MAVLink_set_position_target_local_ned_message(
+            0, 1, 1, mavlink.MAV_FRAME_LOCAL_NED, 0b110111111000, 60_000.0 + 1000 * i, 0, -10, 0, 0, 0, 0, 0, 0, 0,
+            0))
+        c.step(1)
+    ignored = [t for t in c.texts()[before:] if t.startswith("Setpoint ignored")]
+    assert len(ignored) == 1                        # 0.75 s of them: one text
+    assert len(c.fw.gcs.setpoint_texts) == 1
+
+
+def test_a_flood_of_refused_commands_cannot_flood_the_links_with_texts():
+    from autopilot.mavlink.gcs import TEXT_BURST, TEXTS_PER_S
+    c = Client()
+    for i in range(2000):
+        c.command_long(mavlink.MAV_CMD_DO_SET_SERVO, 2, 1500 + i)      # motor output: refused with a text
+    c.run(10.0)
+    sent = [t for t in c.texts() if t.startswith("Set servo")]
+    assert 0 < len(sent) <= TEXT_BURST + TEXTS_PER_S * 10 + 1
+    assert c.fw.gcs.texts_dropped == 2000 - len(sent)
+    assert len(c.acks(mavlink.MAV_CMD_DO_SET_SERVO)) == 2000            # every command still answered
+
+
+def test_repeated_stream_requests_do_not_send_faster_than_the_rate_asked_for():
+    c = Client()
+    c.run(1.0)
+    start = len(c.of_type("ATTITUDE"))
+    for i in range(400):                             # one request a tick for a second, toggling on and off
+        c.send(mavlink.MAVLink_request_data_stream_message(1, 1, mavlink.MAV_DATA_STREAM_ALL, 4, 1 if i % 3 else 0))
+        c.step(1)
+    assert len(c.of_type("ATTITUDE")) - start <= 5
+
+
+def test_every_message_at_the_fastest_interval_is_capped_per_tick():
+    from autopilot.mavlink.channel import STREAM_MESSAGES_PER_TICK
+    c = Client()
+    for msgid in telemetry.BUILDERS:
+        c.command_long(SET_INTERVAL, msgid, 1)
+    c.run(0.5)
+    ticks = []
+    for _ in range(100):
+        ticks.append(sum(1 for m in c.step(1) if m.get_type() not in ("COMMAND_ACK", "HEARTBEAT", "STATUSTEXT")))
+    assert max(ticks) == STREAM_MESSAGES_PER_TICK
+
+
+def _item(seq, x=-353632610, y=1491652300, z=10.0):
+    return mavlink.MAVLink_mission_item_int_message(1, 1, seq, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
+                                                    mavlink.MAV_CMD_NAV_WAYPOINT, 0, 1, 0, 0, 0, 0, x, y, z, 0)
+
+
+def test_an_upload_belongs_to_whoever_sent_its_count():
+    c = Client(sysid=255)
+    other = mavlink.MAVLink(None, srcSystem=200, srcComponent=190)
+    third = mavlink.MAVLink(None, srcSystem=254, srcComponent=190)
+    c.send(mavlink.MAVLink_mission_count_message(1, 1, 3, 0))
+    c.step(1)
+    c.send(_item(0))
+    c.step(1)
+    c.link.deliver(_item(1, z=99.0).pack(other))                    # the next item, from a stranger
+    c.link.deliver(mavlink.MAVLink_mission_count_message(1, 1, 1, 0).pack(third))   # a takeover attempt
+    c.step(1)
+    denied = [m for m in c.of_type("MISSION_ACK") if m.type == mavlink.MAV_MISSION_DENIED]
+    assert sorted(m.target_system for m in denied) == [200, 254]
+    c.send(mavlink.MAVLink_mission_request_list_message(1, 1, 0))    # no download during an upload
+    c.step(1)
+    assert c.of_type("MISSION_ACK")[-1].type == mavlink.MAV_MISSION_DENIED
+    c.send(_item(1))
+    c.send(_item(2))
+    c.step(3)
+    acks = [m for m in c.of_type("MISSION_ACK") if m.target_system == 255]
+    assert acks[-1].type == mavlink.MAV_MISSION_ACCEPTED
+    items = c.fw.missions.items[0]
+    assert len(items) == 3 and all(i.z == 10.0 for i in items)

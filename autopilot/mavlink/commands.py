@@ -24,6 +24,7 @@ from autopilot.mavlink.codec import (MAV_RESULT_ACCEPTED, MAV_RESULT_DENIED, MAV
 FORCE_ARM = (2989, 21196)        # MAVProxy's "arm throttle force", MAVSDK's kill/force
 FORCE_DISARM = 21196
 RETRY_WINDOW_US = 5_000_000
+MAX_REMEMBERED = 64              # (sender, command) results kept for retries; the oldest go first
 MAX_HOME_DISTANCE = 50_000.0     # [m] from the EKF origin, as ArduPilot
 
 
@@ -417,7 +418,10 @@ def execute(ctx, cmd: Command) -> list:
         result = MAV_RESULT_UNSUPPORTED
     else:
         result = handler(ctx, cmd, out)
-    done[key] = (now, result)
+    done.pop(key, None)
+    done[key] = (now, result)                          # newest last: the table forgets its oldest
+    while len(done) > MAX_REMEMBERED:
+        del done[next(iter(done))]
     return [_ack(ctx, cmd, result)] + out
 
 

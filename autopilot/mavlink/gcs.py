@@ -12,6 +12,7 @@ import logging
 from typing import TYPE_CHECKING
 
 from autopilot.hal import Link
+from autopilot.ratelimit import ReasonLimiter, TokenBucket
 from autopilot.mavlink import (commands, ftp, heartbeat, missions, parameters, rc_input, setpoints, stream_requests,
                                streams, telemetry, timesync)
 from autopilot.mavlink.channel import Channel
@@ -29,6 +30,8 @@ for _module in (heartbeat, parameters, commands, setpoints, stream_requests, tim
 log = logging.getLogger("xquad.gcs")
 
 HEARTBEAT_INTERVAL_US = 1_000_000
+SETUP_SIGNING = mavlink.MAVLINK_MSG_ID_SETUP_SIGNING
+TEXTS_PER_S, TEXT_BURST = 20.0, 30   # STATUSTEXTs a second of simulated time, and saved up (ArduPilot queues 30)
 PARAMS_PER_TICK = 2          # parameter-list pacing per channel per loop tick (800/s of simulated time)
 
 
@@ -42,8 +45,11 @@ class GCS:
         self._text_id = 0
         self.build_errors = 0
         self.internal_errors = 0              # messages refused because handling them raised (a bug, logged)
-        self.executed_commands: dict = {}     # (sender, command) -> (time_us, result), for retries
-        self.setpoint_texts: dict = {}        # reason -> time_us of its last STATUSTEXT
+        self.executed_commands: dict = {}     # (sender, command) -> (time_us, result), for retries (bounded)
+        self.setpoint_texts = ReasonLimiter(setpoints.TEXT_INTERVAL_US)
+        self.text_budget = TokenBucket(TEXTS_PER_S, TEXT_BURST)     # STATUSTEXTs on the links
+        self.texts_dropped = 0
+        self.mission_uploads = missions.Uploads()
 
     # --- links ------------------------------------------------------------------
     def add_link(self, link: Link) -> Channel:
@@ -53,12 +59,20 @@ class GCS:
         return ch
 
     def remove_link(self, link: Link) -> None:
-        """Forget the channel of a link that has gone (a closed TCP connection)."""
+        """Forget the channel of a link that has gone (a closed TCP connection), and its uploads."""
         self.channels = [ch for ch in self.channels if ch.link is not link]
+        for mtype, up in list(self.mission_uploads.items()):
+            if up.channel.link is link:
+                del self.mission_uploads[mtype]
 
     # --- output helpers used by the firmware --------------------------------------
     def statustext(self, severity: int, text: str) -> None:
-        self._texts.append((severity, text))
+        """Queue a STATUSTEXT for every link; past the text budget (a flood of refused commands) it is
+        dropped and counted, so a sender cannot make the vehicle amplify its flood onto every link."""
+        if self.text_budget.take(self.fw.time_us):
+            self._texts.append((severity, text))
+        else:
+            self.texts_dropped += 1
 
     def heartbeat_now(self) -> None:
         self._heartbeat_now = True
@@ -76,11 +90,11 @@ class GCS:
 
     # --- tasks ------------------------------------------------------------------
     def receive(self) -> None:
-        fw = self.fw
         for ch in self.channels:
-            for data in ch.link.read():
-                for msg in ch.decode(data):
-                    self.dispatch(ch, msg)
+            for msg, frame in ch.messages():
+                if msg.get_msgId() != SETUP_SIGNING:       # the secret key never reaches a log
+                    ch.link.accepted(frame)
+                self.dispatch(ch, msg)
         if self._texts:
             self._flush_texts()
 
@@ -143,6 +157,8 @@ class GCS:
                 if self._next_heartbeat <= now:
                     self._next_heartbeat = now + HEARTBEAT_INTERVAL_US
             self._heartbeat_now = False
+        if self.mission_uploads:
+            missions.update(fw, self.mission_uploads)
         builders = telemetry.BUILDERS
         for ch in self.channels:
             due = ch.streams.due(now)
@@ -159,6 +175,5 @@ class GCS:
                         fw.statustext(3, f"telemetry message {msgid} failed: {type(exc).__name__}")
             if ch.param_queue:
                 parameters.send_queued(fw, ch, PARAMS_PER_TICK)
-            if getattr(ch, "mission_uploads", None):
-                missions.update(Context(fw, self, ch))
+
 

@@ -10,6 +10,11 @@ progress for UPLOAD_TIMEOUT_US is abandoned (MAV_MISSION_OPERATION_CANCELLED).
 Download: MISSION_REQUEST_LIST -> MISSION_COUNT, then each MISSION_REQUEST_INT
 (or MISSION_REQUEST) is answered with MISSION_ITEM_INT (or MISSION_ITEM).
 MISSION_ITEM with current = 2 is a guided "go to" (DroneKit's simple_goto).
+
+As ArduPilot's MissionItemProtocol, an upload belongs to the system and component that sent its
+MISSION_COUNT (one upload per mission type, whatever the link): a MISSION_COUNT from anyone else is
+DENIED while it lasts, and so is an item of the requested sequence number from anyone else; downloads
+of that type are DENIED until it ends, and clearing it fails with MAV_MISSION_ERROR.
 """
 
 from __future__ import annotations
@@ -30,6 +35,7 @@ class Upload:
     mission_type: int
     count: int
     partner: tuple[int, int]
+    channel: object                       # the Channel it came on: requests and the final ACK go there
     items: list = field(default_factory=list)
     last_request_us: int = 0
     last_progress_us: int = 0
@@ -54,11 +60,18 @@ def _sender(msg) -> tuple[int, int]:
     return msg.get_srcSystem(), msg.get_srcComponent()
 
 
-def _uploads(ctx) -> dict:
-    ch = ctx.channel
-    if not hasattr(ch, "mission_uploads"):
-        ch.mission_uploads = {}
-    return ch.mission_uploads
+class Uploads(dict):
+    """mission type -> the :class:`Upload` under way (the GCS keeps one of these for all its links)."""
+
+
+def _uploads(ctx) -> Uploads:
+    return ctx.gcs.mission_uploads
+
+
+def _busy(ctx, mtype: int, partner) -> bool:
+    """True when someone other than ``partner`` is uploading ``mtype``."""
+    up = _uploads(ctx).get(mtype)
+    return up is not None and up.partner != partner
 
 
 def handle_MISSION_COUNT(ctx, msg) -> list:
@@ -66,28 +79,34 @@ def handle_MISSION_COUNT(ctx, msg) -> list:
     partner = _sender(msg)
     if mtype not in MISSION_TYPES:
         return [_ack(partner, mtype, mavlink.MAV_MISSION_UNSUPPORTED)]
+    if _busy(ctx, mtype, partner):
+        return [_ack(partner, mtype, mavlink.MAV_MISSION_DENIED)]
+    uploads = _uploads(ctx)
+    uploads.pop(mtype, None)                           # the same sender starting again
     if msg.count > MAX_ITEMS:
         return [_ack(partner, mtype, mavlink.MAV_MISSION_NO_SPACE)]
-    uploads = _uploads(ctx)
     if msg.count == 0:
-        uploads.pop(mtype, None)
         ctx.fw.missions.replace(mtype, [])
         return [_ack(partner, mtype, mavlink.MAV_MISSION_ACCEPTED)]
     now = ctx.fw.time_us
-    up = Upload(mtype, msg.count, partner, last_request_us=now, last_progress_us=now)
+    up = Upload(mtype, msg.count, partner, ctx.channel, last_request_us=now, last_progress_us=now)
     uploads[mtype] = up
     return [_request(up)]
 
 
-def _receive_item(ctx, item: MissionItem) -> list:
+def _receive_item(ctx, item: MissionItem, sender) -> list:
     uploads = _uploads(ctx)
     up = uploads.get(item.mission_type)
     if up is None:
         return []                                      # not uploading: a stray or repeated item
     now = ctx.fw.time_us
     if item.seq != up.next_seq:
+        if sender != up.partner:
+            return [_ack(sender, up.mission_type, mavlink.MAV_MISSION_INVALID_SEQUENCE)]
         up.last_request_us = now
         return [_request(up)]                          # out of order: ask again for the one we need
+    if sender != up.partner:
+        return [_ack(sender, up.mission_type, mavlink.MAV_MISSION_DENIED)]
     result = validate(item, up.count)
     if result != mavlink.MAV_MISSION_ACCEPTED:
         del uploads[item.mission_type]
@@ -117,13 +136,13 @@ def _result_name(result: int) -> str:
 
 
 def handle_MISSION_ITEM_INT(ctx, msg) -> list:
-    return _receive_item(ctx, from_int_item(msg))
+    return _receive_item(ctx, from_int_item(msg), _sender(msg))
 
 
 def handle_MISSION_ITEM(ctx, msg) -> list:
     if msg.current == 2:
         return _guided_goto(ctx, msg)
-    return _receive_item(ctx, from_float_item(msg))
+    return _receive_item(ctx, from_float_item(msg), _sender(msg))
 
 
 def _guided_goto(ctx, msg) -> list:
@@ -155,6 +174,8 @@ def handle_MISSION_REQUEST_LIST(ctx, msg) -> list:
     partner = _sender(msg)
     if mtype not in MISSION_TYPES:
         return [_ack(partner, mtype, mavlink.MAV_MISSION_UNSUPPORTED)]
+    if mtype in _uploads(ctx):
+        return [_ack(partner, mtype, mavlink.MAV_MISSION_DENIED)]     # downloads wait for the upload
     count = ctx.fw.missions.count(mtype)
     if mtype == MISSION:
         count = max(1, count)                           # item 0, home, is always there
@@ -175,6 +196,8 @@ def item_at(fw, mtype: int, seq: int) -> MissionItem | None:
 def _send_item(ctx, msg, legacy: bool) -> list:
     mtype = getattr(msg, "mission_type", MISSION)
     partner = _sender(msg)
+    if mtype in _uploads(ctx):
+        return [_ack(partner, mtype, mavlink.MAV_MISSION_DENIED)]
     item = item_at(ctx.fw, mtype, msg.seq) if mtype in MISSION_TYPES else None
     if item is None:
         return [_ack(partner, mtype, mavlink.MAV_MISSION_INVALID_SEQUENCE)]
@@ -215,6 +238,8 @@ def handle_MISSION_CLEAR_ALL(ctx, msg) -> list:
     partner = _sender(msg)
     if mtype not in MISSION_TYPES and mtype != mavlink.MAV_MISSION_TYPE_ALL:
         return [_ack(partner, mtype, mavlink.MAV_MISSION_UNSUPPORTED)]
+    if (mtype in _uploads(ctx)) or (mtype == mavlink.MAV_MISSION_TYPE_ALL and _uploads(ctx)):
+        return [_ack(partner, mtype, mavlink.MAV_MISSION_ERROR)]       # not while an upload is under way
     ctx.fw.missions.clear(mtype)
     return [_ack(partner, mtype, mavlink.MAV_MISSION_ACCEPTED)]
 
@@ -239,22 +264,19 @@ def handle_MISSION_SET_CURRENT(ctx, msg) -> list:
     return [msg_MISSION_CURRENT(ctx.fw)]
 
 
-def update(ctx) -> None:
+def update(fw, uploads: Uploads) -> None:
     """Resend unanswered requests; abandon stalled uploads (called every loop tick)."""
-    uploads = getattr(ctx.channel, "mission_uploads", None)
-    if not uploads:
-        return
-    now = ctx.fw.time_us
+    now = fw.time_us
     for mtype, up in list(uploads.items()):
         if now - up.last_progress_us > UPLOAD_TIMEOUT_US:
             del uploads[mtype]
-            ctx.fw.statustext(4, "Mission upload timed out; the stored plan is unchanged")
-            ctx.channel.send(_ack(up.partner, mtype, mavlink.MAV_MISSION_OPERATION_CANCELLED))
+            fw.statustext(4, "Mission upload timed out; the stored plan is unchanged")
+            up.channel.send(_ack(up.partner, mtype, mavlink.MAV_MISSION_OPERATION_CANCELLED))
         elif now - up.last_request_us >= REQUEST_TIMEOUT_US:
             up.retries += 1
             up.legacy = up.retries % 2 == 0            # alternate with the legacy request
             up.last_request_us = now
-            ctx.channel.send(_request(up))
+            up.channel.send(_request(up))
 
 
 HANDLERS = {

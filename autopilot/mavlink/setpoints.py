@@ -44,10 +44,7 @@ class Rejected(Exception):
 
 def _ignore(ctx, why: str) -> list:
     """STATUSTEXT about an ignored setpoint, at most one per reason every 2 s (offboard streams at 20 Hz)."""
-    last = ctx.gcs.setpoint_texts
-    now = ctx.fw.time_us
-    if now - last.get(why, -TEXT_INTERVAL_US) >= TEXT_INTERVAL_US:
-        last[why] = now
+    if ctx.gcs.setpoint_texts.allow(why, ctx.fw.time_us):
         ctx.fw.statustext(4, f"Setpoint ignored: {why}")
     return []
 

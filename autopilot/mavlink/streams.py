@@ -57,21 +57,27 @@ def default_intervals(params, channel_index: int) -> dict[int, int]:
 class StreamState:
     """The active intervals of one channel and when each message is next due."""
 
-    def __init__(self, defaults: dict[int, int], now_us: int = 0):
+    def __init__(self, defaults: dict[int, int], now_us: int = 0, per_tick: int = 0):
+        """``per_tick``: at most this many messages due at once (0: no limit); the rest wait a tick."""
         self.defaults = dict(defaults)
         self.intervals: dict[int, int] = {}
         self.next_due: dict[int, int] = {}
+        self.last_sent: dict[int, int] = {}      # message id -> when it was last due (ids of the dialect only)
+        self.per_tick = per_tick
         self._earliest = 0
         for msgid, interval in self.defaults.items():
             self._set(msgid, interval, now_us)
 
     def _set(self, msgid: int, interval_us: int | None, now_us: int) -> None:
+        """A request never makes a message due sooner than one new interval after it was last sent, so
+        repeating a rate request (or toggling a stream) cannot send faster than the rate asked for."""
         if interval_us is None or interval_us <= 0:
             self.intervals.pop(msgid, None)
             self.next_due.pop(msgid, None)
-        else:
+        elif self.intervals.get(msgid) != interval_us or msgid not in self.next_due:
             self.intervals[msgid] = interval_us
-            self.next_due[msgid] = now_us
+            last = self.last_sent.get(msgid)
+            self.next_due[msgid] = now_us if last is None else max(now_us, last + interval_us)
         self._earliest = min(self.next_due.values(), default=1 << 62)
 
     def set_interval(self, msgid: int, interval_us: int, now_us: int) -> None:
@@ -108,14 +114,18 @@ class StreamState:
         """Message ids due now; each one's next due time moves on by its interval."""
         if now_us < self._earliest:
             return []
+        due = [(t, msgid) for msgid, t in self.next_due.items() if t <= now_us]
+        if self.per_tick and len(due) > self.per_tick:
+            due.sort()                        # the longest waiting first; the others stay due
+            del due[self.per_tick:]
         out = []
-        for msgid, t in self.next_due.items():
-            if t <= now_us:
-                out.append(msgid)
-                interval = self.intervals[msgid]
-                t += interval
-                if t <= now_us:               # fell more than one interval behind: resynchronise
-                    t = now_us + interval
-                self.next_due[msgid] = t
+        for t, msgid in due:
+            out.append(msgid)
+            self.last_sent[msgid] = now_us
+            interval = self.intervals[msgid]
+            t += interval
+            if t <= now_us:                   # fell more than one interval behind: resynchronise
+                t = now_us + interval
+            self.next_due[msgid] = t
         self._earliest = min(self.next_due.values(), default=1 << 62)
         return out
