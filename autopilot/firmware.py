@@ -30,6 +30,7 @@ from autopilot.modes import ARDUCOPTER_MODES, Guided, make_modes
 from autopilot.modes_manual import make_stick_modes
 from autopilot.rc import RCInput
 from autopilot.params import ParameterError, ParameterRegistry
+from autopilot.persistence import Persistence
 from autopilot.scheduler import Scheduler, Task
 from autopilot.smartrtl import Breadcrumbs, SmartRTL
 
@@ -75,6 +76,9 @@ class Firmware:
         if it keeps missions too); ``unix_epoch_us``: the real-time clock at boot, for SYSTEM_TIME."""
         self.params = params if params is not None else ParameterRegistry.from_defaults()
         self.storage = storage if storage is not None else MemoryStorage()
+        self.persistence = Persistence()
+        self._param_pending: dict[str, float | int] = {}      # validated, being saved, not yet applied
+        self._plan_pending: dict[int, list] = {}              # mission type -> items being saved
         self.boot_messages: list[str] = []
         self._load_saved_params()
         self.sysid = int(self.params["SYSID_THISMAV"])
@@ -121,17 +125,78 @@ class Firmware:
 
     # --- parameters -----------------------------------------------------------
     def _load_saved_params(self) -> None:
+        """Saved values go through the same validation as a PARAM_SET; one refused value makes the whole
+        file suspect: it is set aside and the vehicle starts at its defaults.  Names this version does not
+        have are ignored with a warning (ArduPilot does the same after an upgrade)."""
         saved = self.storage.load()
-        for name, value in saved.items():
-            try:
-                self.params.set(name, value)
-            except ParameterError as exc:
-                self.boot_messages.append(f"Saved parameter ignored: {exc}")
+        unknown = sorted(n for n in saved if n not in self.params)
+        for name in unknown:
+            self.boot_messages.append(f"Saved parameter {name} is unknown here: ignored")
+        try:
+            self.params.update({n: v for n, v in saved.items() if n in self.params})
+        except ParameterError as exc:
+            why = f"saved parameters not loaded ({exc}); starting at the defaults"
+            set_aside = getattr(self.storage, "set_aside", None)
+            if set_aside is not None:
+                set_aside(why)
+            else:
+                self.boot_messages.append(why)
 
-    def save_params(self) -> None:
-        """Write every value that differs from its default to storage (the eeprom)."""
+    def _saved_values(self) -> dict[str, float | int]:
+        """What the eeprom should hold: every applied or pending value that differs from its default."""
         p = self.params
-        self.storage.save({n: v for n, v in p.values().items() if v != p.spec(n).default})
+        values = {**p.values(), **self._param_pending}
+        return {n: v for n, v in values.items() if v != p.spec(n).default}
+
+    def save_params(self, done=None) -> None:
+        """Write every value that differs from its default to storage (the eeprom); ``done(error)`` after."""
+        self.persistence.save(self.storage, "save", self._saved_values(), done or self._log_save_error)
+
+    def _log_save_error(self, error: str | None) -> None:
+        if error is not None:
+            self.statustext(SEV_WARNING, f"Parameters not saved: {error}")
+
+    def param_pending(self, name: str) -> bool:
+        return name in self._param_pending
+
+    def set_param_durably(self, name: str, value: float | int, done) -> None:
+        """Save ``name = value`` (already validated) and only then apply it; ``done(error)`` runs after,
+        with None when the value is applied, or why it was not saved (memory then stays unchanged)."""
+        self._param_pending[name] = value
+
+        def finished(error: str | None) -> None:
+            if self._param_pending.get(name) == value:
+                del self._param_pending[name]
+            if error is None:
+                self.params.set(name, value)
+            else:
+                self.save_params()           # the disk must not keep what memory refused
+            done(error)
+
+        self.save_params(finished)
+
+    def store_plans(self, plans: dict[int, list], done) -> None:
+        """Save flight plans (mission type -> items) and only then make them current; ``done(error)``."""
+        store = self.missions.storage
+        if store is None:
+            for t, items in plans.items():
+                self.missions.replace(t, items)
+            done(None)
+            return
+        self._plan_pending.update(plans)
+
+        def finished(error: str | None) -> None:
+            for t, items in plans.items():
+                if self._plan_pending.get(t) is items:
+                    del self._plan_pending[t]
+                if error is None:
+                    self.missions.replace(t, items)
+            if error is not None:
+                self.persistence.save(store, "save_missions", self.missions.snapshot(self._plan_pending),
+                                      lambda e: None)
+            done(error)
+
+        self.persistence.save(store, "save_missions", self.missions.snapshot(self._plan_pending), finished)
 
     def _apply_params(self) -> None:
         self.cascade.configure(self.params)
@@ -379,6 +444,7 @@ class Firmware:
         self.gcs.receive()
 
     def _task_gcs_send(self, dt: float) -> None:
+        self.persistence.poll()
         self.gcs.send()
 
     def _task_mode(self, dt: float) -> None:

@@ -108,7 +108,13 @@ class Link:
 
 
 class Storage(Protocol):
-    """Where saved parameters live between boots (ArduPilot's eeprom)."""
+    """Where saved parameters live between boots (ArduPilot's eeprom).
+
+    ``save`` either completes before it returns (raising OSError when it cannot) or, when the store's
+    ``asynchronous`` is true, takes a ``token`` and reports ``(token, error or None)`` later from
+    ``finished()`` (see :mod:`autopilot.persistence`).  ``set_aside(why)``, where a store has it, keeps
+    a saved copy the firmware found invalid under another name, so it is never overwritten.
+    """
 
     def load(self) -> dict[str, float]: ...
 
@@ -116,7 +122,7 @@ class Storage(Protocol):
 
 
 class MissionStorage(Protocol):
-    """Where stored missions, fences and rally points live between boots."""
+    """Where stored missions, fences and rally points live between boots (saved as :class:`Storage`)."""
 
     def load_missions(self) -> dict[str, list[dict]]: ...
 
@@ -125,6 +131,8 @@ class MissionStorage(Protocol):
 
 class MemoryStorage:
     """Storage that lives as long as the object (the default: nothing survives the process)."""
+
+    asynchronous = False
 
     def __init__(self, values: dict[str, float] | None = None):
         self.values = dict(values or {})

@@ -180,6 +180,42 @@ def validate(item: MissionItem, count: int) -> int:
     return r.MAV_MISSION_ACCEPTED
 
 
+_INT_FIELDS = {"seq": (0, 65535), "frame": (0, 255), "command": (0, 65535), "current": (0, 255),
+               "autocontinue": (0, 255), "x": (-2**31, 2**31 - 1), "y": (-2**31, 2**31 - 1),
+               "mission_type": (0, 255)}
+_FLOAT_FIELDS = ("param1", "param2", "param3", "param4", "z")
+
+
+def items_from_stored(raw, mission_type: int) -> list[MissionItem]:
+    """Stored items (dicts of MISSION_ITEM_INT fields) as MissionItems, each checked as an upload would be
+    (field types and ranges, then :func:`validate`); raises ValueError naming the item and the field."""
+    if not isinstance(raw, list):
+        raise ValueError(f"type {mission_type}: expected a list of items")
+    if len(raw) > MAX_ITEMS:
+        raise ValueError(f"type {mission_type}: {len(raw)} items, at most {MAX_ITEMS}")
+    items = []
+    for index, d in enumerate(raw):
+        where = f"type {mission_type} item {index}"
+        if not isinstance(d, dict) or set(d) != set(MissionItem.__dataclass_fields__):
+            raise ValueError(f"{where}: expected exactly the fields {', '.join(MissionItem.__dataclass_fields__)}")
+        for name, (lo, hi) in _INT_FIELDS.items():
+            v = d[name]
+            if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+                raise ValueError(f"{where}: {name} {v!r} is not a whole number in {lo}..{hi}")
+        for name in _FLOAT_FIELDS:
+            if isinstance(d[name], bool) or not isinstance(d[name], (int, float)):
+                raise ValueError(f"{where}: {name} {d[name]!r} is not a number")
+        item = MissionItem.from_dict(d)
+        if item.seq != index or item.mission_type != mission_type:
+            raise ValueError(f"{where}: seq {item.seq} / mission_type {item.mission_type} out of place")
+        result = validate(item, len(raw))
+        if result != mavlink.MAV_MISSION_ACCEPTED:
+            entry = mavlink.enums["MAV_MISSION_RESULT"].get(result)
+            raise ValueError(f"{where}: refused as an upload would be ({entry.name if entry else result})")
+        items.append(item)
+    return items
+
+
 class MissionStore:
     """The stored flight plan, fence and rally points, with the current mission item."""
 
@@ -193,29 +229,35 @@ class MissionStore:
             self._load()
 
     def _load(self) -> None:
+        """Read the stored plans back through the upload's validators; a bad store is set aside whole."""
+        data = self.storage.load_missions()
         try:
-            data = self.storage.load_missions()
-            for t in MISSION_TYPES:
-                self.items[t] = [MissionItem.from_dict(d) for d in data.get(str(t), [])]
-        except Exception as exc:  # noqa: BLE001 - a bad file must not stop the boot
-            self.warnings.append(f"saved missions ignored: {exc}")
-            self.items = {t: [] for t in MISSION_TYPES}
+            loaded = {t: items_from_stored(data.get(str(t), []), t) for t in MISSION_TYPES}
+            unknown = set(data) - {str(t) for t in MISSION_TYPES}
+            if unknown:
+                raise ValueError(f"unknown mission types {sorted(unknown)}")
+        except ValueError as exc:
+            why = f"saved missions not loaded ({exc}); starting with none"
+            set_aside = getattr(self.storage, "set_aside", None)
+            if set_aside is not None:
+                set_aside(why)
+            else:
+                self.warnings.append(why)
+            return
+        self.items = loaded
+        self.current = self.first_seq() if self.flight_items() else 0
 
-    def _save(self) -> None:
-        if self.storage is not None:
-            self.storage.save_missions({str(t): [i.to_dict() for i in items] for t, items in self.items.items()})
+    def snapshot(self, changes: dict[int, list[MissionItem]] | None = None) -> dict[str, list[dict]]:
+        """What the store holds, with ``changes`` (mission type -> items) applied, in stored form."""
+        plans = {**self.items, **(changes or {})}
+        return {str(t): [i.to_dict() for i in plans[t]] for t in MISSION_TYPES}
 
     def replace(self, mission_type: int, items: list[MissionItem]) -> None:
+        """Make ``items`` the plan of ``mission_type`` in memory (saving it is the firmware's business)."""
         self.items[mission_type] = list(items)
         if mission_type == MISSION:
             self.current = self.first_seq() if self.flight_items() else 0
         self.version += 1
-        self._save()
-
-    def clear(self, mission_type: int) -> None:
-        types = MISSION_TYPES if mission_type == mavlink.MAV_MISSION_TYPE_ALL else (mission_type,)
-        for t in types:
-            self.replace(t, [])
 
     def count(self, mission_type: int) -> int:
         return len(self.items[mission_type])

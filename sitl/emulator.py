@@ -23,7 +23,7 @@ from sitl.harness import Harness, firmware_params_for
 from sitl.logs import FlightLog
 from sitl.network import TcpServer, UdpIn, UdpOut
 from sitl.paramfile import apply_param_file
-from sitl.storage import FileStorage, MissionFile
+from sitl.storage import BackgroundWriter, FileStorage, MissionFile
 
 DEFAULT_HOME = (-35.363261, 149.165230, 584.0, 353.0)
 # Default telemetry outputs of instance N: the ground-station port shifts by 10 N (ArduPilot's sim_vehicle -I N),
@@ -82,8 +82,9 @@ class Emulator:
             Path(config.workdir).mkdir(parents=True, exist_ok=True)     # saved parameters must have a home
         except OSError as exc:
             raise OSError(f"--workdir {config.workdir}: cannot create it: {exc.strerror}") from None
-        self.storage = FileStorage(Path(config.workdir) / f"eeprom-{config.instance}.parm")
-        self.mission_file = MissionFile(Path(config.workdir) / f"mission-{config.instance}.json")
+        self.writer = BackgroundWriter()        # saves run off the loop; acknowledged once durable
+        self.storage = FileStorage(Path(config.workdir) / f"eeprom-{config.instance}.parm", self.writer)
+        self.mission_file = MissionFile(Path(config.workdir) / f"mission-{config.instance}.json", self.writer)
         if config.wipe:
             self.storage.wipe()
             self.mission_file.wipe()
@@ -132,9 +133,10 @@ class Emulator:
         for server in self.servers:
             for link in server.links():
                 fw.gcs.add_link(link)
-        for text in self.storage.warnings + fw.boot_messages:
+        for text in self.storage.warnings + self.mission_file.warnings + fw.boot_messages:
             self.warn(text)
         self.storage.warnings.clear()
+        self.mission_file.warnings.clear()
         self.boots += 1
         self._events_seen = 0
         return harness
@@ -180,6 +182,7 @@ class Emulator:
             self.log(f"vehicle {fw.sysid} ready to arm (simulated time {fw.time_us / 1e6:.2f} s)")
         if fw.reboot_requested:
             self.log("reboot requested: restarting the vehicle on the ground with its saved parameters")
+            self.writer.flush()      # what the old firmware saved is on disk before the new one reads it
             for ep in self.endpoints:
                 ep.link.read()       # drop what arrived for the old firmware
             for server in self.servers:
@@ -264,5 +267,7 @@ class Emulator:
     def close(self) -> None:
         for ep in getattr(self, "endpoints", []) + getattr(self, "servers", []):
             ep.close()
+        if getattr(self, "writer", None) is not None:
+            self.writer.close()          # every submitted save completes before the process ends
         if getattr(self, "flight_log", None) is not None:
             self.flight_log.close()

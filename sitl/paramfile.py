@@ -18,26 +18,35 @@ class ParamFileError(ParameterError):
     """A parameter file cannot be used; the message names the file, line or key."""
 
 
+def parse_parm(text: str, path: str | Path) -> dict[str, float]:
+    """The one ``.parm`` reader: ``NAME VALUE`` or ``NAME,VALUE`` per line, ``#`` comments; a malformed
+    line raises ParamFileError naming ``path`` and the line."""
+    values: dict[str, float] = {}
+    for lineno, line in enumerate(text.splitlines(), 1):
+        line = line.split("#", 1)[0].strip()
+        if not line:
+            continue
+        parts = line.replace(",", " ").split()
+        if len(parts) != 2:
+            raise ParamFileError(f"{path}:{lineno}: expected 'NAME VALUE', got {line!r}")
+        try:
+            values[parts[0]] = float(parts[1])
+        except ValueError:
+            raise ParamFileError(f"{path}:{lineno}: {parts[0]}: {parts[1]!r} is not a number") from None
+    return values
+
+
 def load_param_file(path: str | Path) -> dict[str, float]:
     p = Path(path)
     try:
-        text = p.read_text()
+        text = p.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise ParamFileError(f"{p}: not UTF-8 text (byte {exc.start})") from None
     except OSError as exc:
         raise ParamFileError(f"{p}: cannot read: {exc.strerror}") from None
     values: dict[str, float] = {}
     if p.suffix.lower() in (".parm", ".param", ".params"):
-        for lineno, line in enumerate(text.splitlines(), 1):
-            line = line.split("#", 1)[0].strip()
-            if not line:
-                continue
-            parts = line.replace(",", " ").split()
-            if len(parts) != 2:
-                raise ParamFileError(f"{p}:{lineno}: expected 'NAME VALUE', got {line!r}")
-            try:
-                values[parts[0]] = float(parts[1])
-            except ValueError:
-                raise ParamFileError(f"{p}:{lineno}: {parts[0]}: {parts[1]!r} is not a number") from None
-        return values
+        return parse_parm(text, p)
     try:
         doc = yaml.safe_load(text)
     except yaml.YAMLError as exc:

@@ -1,17 +1,32 @@
-"""Saved parameters on disk, as ArduPilot SITL's eeprom: survives restarts, never half-written.
+"""Saved parameters and missions on disk, as ArduPilot SITL's eeprom: survives restarts, never half-written.
 
-The file is MAVProxy ``.parm`` text (``NAME VALUE`` per line), so a user can
-read it or load it elsewhere.  It is written to a temporary file in the same
-folder, flushed and fsynced, then renamed over the old one (atomic on POSIX):
-a crash mid-write leaves the previous file whole.
+* Parameters are MAVProxy ``.parm`` text (``NAME VALUE`` per line, read by :mod:`sitl.paramfile`'s one
+  reader), so a user can read them or load them elsewhere; missions, fences and rally points are JSON.
+* Every write goes to a temporary file in the same folder, is flushed and fsynced, then renamed over the
+  old file (atomic on POSIX): a crash mid-write leaves the previous file whole.  Temporary files a killed
+  run left behind are removed at start (:func:`remove_stale_temp_files`).
+* Writes run on one background thread (:class:`BackgroundWriter`), never in the 400 Hz loop.  The
+  firmware submits a snapshot with a token and learns from :meth:`finished` when it is durable, or why
+  not; only then does it acknowledge.  Writes of the same file coalesce: a flood of PARAM_SETs costs one
+  write per round of the writer, each of the latest state.
+* A file that cannot be read back (not UTF-8, a malformed line, bad JSON, a value the firmware's
+  validators refuse) is renamed aside to ``NAME.bad-N`` -- never overwritten -- with a warning naming the
+  file and line, and the vehicle starts with that store empty or at its defaults.
 """
 
 from __future__ import annotations
 
 import json
+import logging
 import os
 import tempfile
+import threading
+from collections import deque
 from pathlib import Path
+
+from sitl.paramfile import ParamFileError, parse_parm
+
+log = logging.getLogger("xquad.storage")
 
 
 def atomic_write(path: Path, text: str) -> None:
@@ -19,7 +34,7 @@ def atomic_write(path: Path, text: str) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
     try:
-        with os.fdopen(fd, "w") as f:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
             f.write(text)
             f.flush()
             os.fsync(f.fileno())
@@ -40,67 +55,182 @@ def atomic_write(path: Path, text: str) -> None:
         pass
 
 
-class FileStorage:
-    def __init__(self, path: str | Path):
+def remove_stale_temp_files(path: Path) -> list[Path]:
+    """Remove the ``NAME.*.tmp`` files an interrupted :func:`atomic_write` of ``path`` left; returns them."""
+    removed = []
+    for tmp in path.parent.glob(path.name + ".*.tmp"):
+        try:
+            tmp.unlink()
+            removed.append(tmp)
+        except OSError:
+            pass
+    return removed
+
+
+def set_aside(path: Path) -> Path | None:
+    """Rename a bad ``path`` to the first free ``path.bad-N``; returns the new name (None if it failed)."""
+    n = 1
+    while path.with_name(f"{path.name}.bad-{n}").exists():
+        n += 1
+    target = path.with_name(f"{path.name}.bad-{n}")
+    try:
+        os.replace(path, target)
+    except OSError:
+        return None
+    return target
+
+
+class BackgroundWriter:
+    """One daemon thread that writes files atomically; the latest text per file, tokens reported back."""
+
+    def __init__(self):
+        self._cond = threading.Condition()
+        self._jobs: dict[Path, tuple[str, list]] = {}      # path -> (latest text, tokens it answers)
+        self._done: deque = deque()                           # (token, error or None)
+        self._busy = False
+        self._closed = False
+        self._thread = threading.Thread(target=self._run, name="xquad-storage", daemon=True)
+        self._thread.start()
+
+    def submit(self, path: Path, text: str, token) -> None:
+        with self._cond:
+            if self._closed:
+                raise RuntimeError("storage writer is closed")
+            _, tokens = self._jobs.get(path, ("", []))
+            self._jobs[path] = (text, tokens + [token])
+            self._cond.notify_all()
+
+    def finished(self) -> list:
+        """``(token, error)`` of every write completed since the last call (error None: durable)."""
+        out = []
+        while self._done:
+            out.append(self._done.popleft())
+        return out
+
+    def flush(self, timeout: float = 10.0) -> bool:
+        """Wait until every submitted write is done; False on timeout."""
+        with self._cond:
+            return self._cond.wait_for(lambda: not self._jobs and not self._busy, timeout)
+
+    def close(self) -> None:
+        self.flush()
+        with self._cond:
+            self._closed = True
+            self._cond.notify_all()
+        self._thread.join(timeout=5.0)
+
+    def _run(self) -> None:
+        while True:
+            with self._cond:
+                self._cond.wait_for(lambda: self._jobs or self._closed)
+                if not self._jobs:
+                    return
+                path, (text, tokens) = self._jobs.popitem()
+                self._busy = True
+            try:
+                atomic_write(path, text)
+                error = None
+            except OSError as exc:
+                error = f"{path}: {exc.strerror or exc}"
+                log.warning("cannot save %s", error)
+            except Exception as exc:  # noqa: BLE001 - the writer must outlive anything a write raises
+                error = f"{path}: {type(exc).__name__}: {exc}"
+                log.warning("cannot save %s", error, exc_info=True)
+            for token in tokens:
+                self._done.append((token, error))
+            with self._cond:
+                self._busy = False
+                self._cond.notify_all()
+
+
+class _File:
+    """What the two stores share: a path, an optional background writer, wipe, set-aside and warnings."""
+
+    def __init__(self, path: str | Path, writer: BackgroundWriter | None = None):
         self.path = Path(path)
+        self.writer = writer
         self.warnings: list[str] = []
+        for tmp in remove_stale_temp_files(self.path):
+            self.warnings.append(f"{tmp}: removed (left by a run that was killed while saving)")
+
+    def _read(self) -> str | None:
+        try:
+            return self.path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            return None
+        except UnicodeDecodeError as exc:
+            self.set_aside(f"not UTF-8 text (byte {exc.start})")
+        except OSError as exc:
+            self.warnings.append(f"{self.path}: cannot read: {exc.strerror}; starting without it")
+        return None
+
+    def set_aside(self, why: str) -> None:
+        """The file cannot be used: keep it under another name and say so."""
+        moved = set_aside(self.path)
+        where = f"kept as {moved.name}" if moved else "could not be renamed aside"
+        if not why.startswith(str(self.path)):
+            why = f"{self.path}: {why}"
+        self.warnings.append(f"{why}; {where}")
+
+    def _write(self, text: str, token) -> None:
+        if self.writer is None:
+            atomic_write(self.path, text)
+        else:
+            self.writer.submit(self.path, text, token)
+
+    @property
+    def asynchronous(self) -> bool:
+        return self.writer is not None
+
+    def finished(self) -> list:
+        return self.writer.finished() if self.writer is not None else []
+
+    def wipe(self) -> None:
+        try:
+            self.path.unlink()
+        except FileNotFoundError:
+            pass
+
+
+class FileStorage(_File):
+    """The saved parameters (``eeprom-N.parm``)."""
 
     def load(self) -> dict[str, float]:
+        text = self._read()
+        if text is None:
+            return {}
         try:
-            text = self.path.read_text()
-        except FileNotFoundError:
+            return parse_parm(text, self.path)
+        except ParamFileError as exc:
+            self.set_aside(f"{exc}: saved parameters not loaded, starting at the defaults")
             return {}
-        except OSError as exc:
-            self.warnings.append(f"{self.path}: cannot read saved parameters: {exc.strerror}")
-            return {}
-        values: dict[str, float] = {}
-        for lineno, line in enumerate(text.splitlines(), 1):
-            line = line.split("#", 1)[0].strip()
-            if not line:
-                continue
-            parts = line.split()
-            try:
-                if len(parts) != 2:
-                    raise ValueError
-                values[parts[0]] = float(parts[1])
-            except ValueError:
-                self.warnings.append(f"{self.path}:{lineno}: ignored malformed line {line!r}")
-        return values
 
-    def save(self, values: dict[str, float]) -> None:
+    def save(self, values: dict[str, float], token=None) -> None:
+        """Write ``values`` (synchronously, raising OSError; or, with a writer, in the background:
+        :meth:`finished` reports ``token``)."""
         lines = ["# xquad-sitl saved parameters (values that differ from the defaults)\n"]
         lines += [f"{name} {value!r}\n" for name, value in sorted(values.items())]
-        atomic_write(self.path, "".join(lines))
-
-    def wipe(self) -> None:
-        try:
-            self.path.unlink()
-        except FileNotFoundError:
-            pass
+        self._write("".join(lines), token)
 
 
-class MissionFile:
-    """Stored missions, fences and rally points (JSON, one list of MISSION_ITEM_INT fields per type),
-    written atomically like the parameters."""
-
-    def __init__(self, path: str | Path):
-        self.path = Path(path)
+class MissionFile(_File):
+    """Stored missions, fences and rally points (``mission-N.json``: one list of MISSION_ITEM_INT fields
+    per mission type)."""
 
     def load_missions(self) -> dict[str, list[dict]]:
-        try:
-            text = self.path.read_text()
-        except FileNotFoundError:
+        text = self._read()
+        if text is None:
             return {}
-        data = json.loads(text)
+        try:
+            data = json.loads(text)
+        except ValueError as exc:
+            line = f":{exc.lineno}" if hasattr(exc, "lineno") else ""
+            self.set_aside(f"{self.path}{line}: not valid JSON ({exc}): missions not loaded, starting with none")
+            return {}
         if not isinstance(data, dict):
-            raise ValueError(f"{self.path}: expected a JSON object of mission types")
+            self.set_aside(f"{self.path}: expected a JSON object of mission types: missions not loaded")
+            return {}
         return data
 
-    def save_missions(self, missions: dict[str, list[dict]]) -> None:
-        atomic_write(self.path, json.dumps(missions, indent=1) + "\n")
-
-    def wipe(self) -> None:
-        try:
-            self.path.unlink()
-        except FileNotFoundError:
-            pass
+    def save_missions(self, missions: dict[str, list[dict]], token=None) -> None:
+        self._write(json.dumps(missions, indent=1) + "\n", token)

@@ -79,12 +79,14 @@ def test_not_a_terminal_no_status_line_and_quiet_prints_only_warnings(tmp_path):
     connect(e.port)
     rc, out, err = e.stop()
     assert rc == 0 and "ready to arm" in out and "| GUIDED" not in out and "\r" not in out
-    assert "ignored malformed line" in err
+    assert "eeprom-0.parm:2: expected 'NAME VALUE'" in err and "starting at the defaults" in err
+    assert (tmp_path / "eeprom-0.parm.bad-1").read_text().endswith("this line is broken\n")   # kept aside
+    (tmp_path / "eeprom-0.parm").write_text("PSC_POSZ_P 1.5\nthis line is broken too\n")
     e = Emu(tmp_path, "--quiet")
     connect(e.port)
     rc, out, err = e.stop()
     assert rc == 0 and out == ""
-    assert "warning:" in err and "ignored malformed line" in err
+    assert "warning:" in err and "kept as eeprom-0.parm.bad-2" in err      # the first one is not overwritten
 
 
 def test_verbose_prints_what_the_vehicle_says_and_a_periodic_status_line(tmp_path):

@@ -86,8 +86,7 @@ def handle_MISSION_COUNT(ctx, msg) -> list:
     if msg.count > MAX_ITEMS:
         return [_ack(partner, mtype, mavlink.MAV_MISSION_NO_SPACE)]
     if msg.count == 0:
-        ctx.fw.missions.replace(mtype, [])
-        return [_ack(partner, mtype, mavlink.MAV_MISSION_ACCEPTED)]
+        return _store(ctx, {mtype: []}, partner, mtype, "")
     now = ctx.fw.time_us
     up = Upload(mtype, msg.count, partner, ctx.channel, last_request_us=now, last_progress_us=now)
     uploads[mtype] = up
@@ -124,10 +123,27 @@ def _receive_item(ctx, item: MissionItem, sender) -> list:
         except FenceError as exc:
             ctx.fw.statustext(4, f"Fence upload refused: {exc}")
             return [_ack(up.partner, up.mission_type, mavlink.MAV_MISSION_INVALID)]
-    ctx.fw.missions.replace(up.mission_type, up.items)
     name = {MISSION: "mission", FENCE: "fence", RALLY: "rally"}[up.mission_type]
-    ctx.fw.statustext(6, f"Flight plan received: {up.count} {name} items")
-    return [_ack(up.partner, up.mission_type, mavlink.MAV_MISSION_ACCEPTED)]
+    return _store(ctx, {up.mission_type: up.items}, up.partner, up.mission_type,
+                  f"Flight plan received: {up.count} {name} items")
+
+
+def _store(ctx, plans: dict, partner, mtype: int, text: str) -> list:
+    """Save ``plans`` and only then make them current and ACCEPT; a plan that cannot be saved is not
+    taken (MAV_MISSION_ERROR, and the stored plan stays as it was)."""
+    fw, channel = ctx.fw, ctx.channel
+
+    def saved(error: str | None) -> None:
+        if error is None:
+            if text:
+                fw.statustext(6, text)
+            channel.send(_ack(partner, mtype, mavlink.MAV_MISSION_ACCEPTED))
+        else:
+            fw.statustext(4, f"Flight plan not saved ({error}); the stored plan is unchanged")
+            channel.send(_ack(partner, mtype, mavlink.MAV_MISSION_ERROR))
+
+    fw.store_plans(plans, saved)
+    return []
 
 
 def _result_name(result: int) -> str:
@@ -240,8 +256,8 @@ def handle_MISSION_CLEAR_ALL(ctx, msg) -> list:
         return [_ack(partner, mtype, mavlink.MAV_MISSION_UNSUPPORTED)]
     if (mtype in _uploads(ctx)) or (mtype == mavlink.MAV_MISSION_TYPE_ALL and _uploads(ctx)):
         return [_ack(partner, mtype, mavlink.MAV_MISSION_ERROR)]       # not while an upload is under way
-    ctx.fw.missions.clear(mtype)
-    return [_ack(partner, mtype, mavlink.MAV_MISSION_ACCEPTED)]
+    types = MISSION_TYPES if mtype == mavlink.MAV_MISSION_TYPE_ALL else (mtype,)
+    return _store(ctx, {t: [] for t in types}, partner, mtype, "")
 
 
 def set_current(fw, seq: int) -> bool:

@@ -3,8 +3,11 @@
 Values travel as ArduPilot sends them (C-cast): an integer parameter is the
 float of its value.  A PARAM_SET is validated by the registry; a rejected set
 of a known parameter is answered with the unchanged value and a STATUSTEXT
-saying why, an unknown name with a STATUSTEXT only.  Accepted values are saved
-to storage and echoed on every channel with exactly the float32 stored.
+saying why, an unknown name with a STATUSTEXT only.  An accepted value is saved
+to storage first and applied and echoed on every channel (with exactly the float32
+stored) only once it is durable; a value that cannot be saved is not applied, and the
+echo of the unchanged value with a STATUSTEXT says so.  Setting a value it already
+has is echoed at once.
 Lists are paced (see ``GCS.PARAMS_PER_TICK`` and the link's bulk budget).
 """
 
@@ -68,12 +71,22 @@ def handle_PARAM_SET(ctx, msg) -> list:
     if spec.is_integer and value == value and abs(value) != float("inf") and value == int(value):
         value = int(value)                     # C-cast integer encoding
     try:
-        fw.params.set(name, value)
+        stored = spec.coerce(value)
     except ParameterValueError as exc:
         fw.statustext(4, f"Param {name}: {exc.reason}")
         return [param_value_msg(fw, name, ECHO_INDEX)]
-    fw.save_params()
-    ctx.gcs.broadcast(param_value_msg(fw, name, ECHO_INDEX))
+    if stored == fw.params[name] and not fw.param_pending(name):
+        return [param_value_msg(fw, name, ECHO_INDEX)]        # unchanged: nothing to save, echoed at once
+    channel = ctx.channel
+
+    def saved(error: str | None) -> None:
+        if error is None:
+            ctx.gcs.broadcast(param_value_msg(fw, name, ECHO_INDEX))
+        else:                                  # not durable: memory unchanged, the echo says so
+            fw.statustext(4, f"Param {name}: not saved ({error})")
+            channel.send(param_value_msg(fw, name, ECHO_INDEX))
+
+    fw.set_param_durably(name, stored, saved)
     return []
 
 

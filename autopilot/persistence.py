@@ -1,0 +1,62 @@
+"""Durable changes: a parameter or a flight plan is acknowledged only once it is saved.
+
+The HAL's stores (:class:`autopilot.hal.Storage`, :class:`autopilot.hal.MissionStorage`) either save at
+once (``asynchronous`` false: :class:`autopilot.hal.MemoryStorage`, raising OSError when they cannot) or
+in the background (the simulator's files: they report ``(token, error)`` from ``finished()``).  Either way
+the caller's ``done(error)`` runs in the firmware loop, after the save, with ``None`` or why it failed:
+only then is the change applied and acknowledged, so a value the ground station saw accepted survives a
+restart, and one it saw refused never reaches memory.
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Callable
+
+log = logging.getLogger("xquad.persistence")
+
+Done = Callable[[str | None], None]
+
+
+class Persistence:
+    def __init__(self):
+        self._next_token = 0
+        self._waiting: dict[int, Done] = {}
+        self._async_stores: list = []
+
+    @property
+    def pending(self) -> int:
+        """Saves submitted and not yet reported."""
+        return len(self._waiting)
+
+    def save(self, store, method: str, payload, done: Done) -> None:
+        """``store.<method>(payload)``, then ``done(error)`` once durable (or not)."""
+        save = getattr(store, method)
+        if not getattr(store, "asynchronous", False):
+            try:
+                save(payload)
+                error = None
+            except OSError as exc:
+                error = f"{exc.strerror or exc}"
+            done(error)
+            return
+        token = self._next_token
+        self._next_token += 1
+        self._waiting[token] = done
+        if store not in self._async_stores:
+            self._async_stores.append(store)
+        try:
+            save(payload, token)
+        except (OSError, RuntimeError) as exc:
+            del self._waiting[token]
+            done(str(exc))
+
+    def poll(self) -> None:
+        """Run the callbacks of the saves that have finished (every loop tick)."""
+        if not self._waiting:
+            return
+        for store in self._async_stores:
+            for token, error in store.finished():
+                done = self._waiting.pop(token, None)
+                if done is not None:
+                    done(error)
