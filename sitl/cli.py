@@ -87,6 +87,8 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--log", default=None, metavar="DIR",
                     help="folder of the flight logs, one .tlog and one -truth.csv per run (default: --workdir)")
     ap.add_argument("--no-log", action="store_true", help="write no flight logs")
+    ap.add_argument("--log-max-mb", type=_positive, default=1000.0, metavar="MB",
+                    help="stop logging (the flight goes on) once a run's .tlog and truth CSV reach this size")
     talk = ap.add_mutually_exclusive_group()
     talk.add_argument("-q", "--quiet", action="store_true", help="print warnings and errors only")
     talk.add_argument("-v", "--verbose", action="store_true",
@@ -116,7 +118,8 @@ def main(argv=None) -> int:
         config = EmulatorConfig(airframe=args.airframe, params_file=args.params, home=args.home, sysid=args.sysid,
                                 instance=args.instance, outs=outs, ins=ins, serves=serves, speedup=args.speedup,
                                 workdir=args.workdir, wipe=args.wipe,
-                                log_dir=None if args.no_log else (args.log or args.workdir))
+                                log_dir=None if args.no_log else (args.log or args.workdir),
+                                log_max_mb=args.log_max_mb)
         emu = Emulator(config, log=console.info, warn=console.warning)
     except (AirframeError, ParameterError, EndpointError, OSError, ValueError) as exc:
         console.error(str(exc))

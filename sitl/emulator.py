@@ -14,13 +14,14 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from autopilot.firmware import SEV_WARNING
 from autopilot.geo import Location, ned_to_global
 from autopilot.params import ParameterRegistry
 from sitl.airframe import Airframe, load_airframe
 from sitl.clock import Pacer
 from sitl.dynamics import State
 from sitl.harness import Harness, firmware_params_for
-from sitl.logs import FlightLog
+from sitl.logs import DEFAULT_MAX_BYTES, FlightLog
 from sitl.network import TcpServer, UdpIn, UdpOut
 from sitl.paramfile import apply_param_file
 from sitl.storage import BackgroundWriter, FileStorage, MissionFile
@@ -48,6 +49,7 @@ class EmulatorConfig:
     workdir: str = "."
     wipe: bool = False
     log_dir: str | None = None                                # None: no flight logs
+    log_max_mb: float = DEFAULT_MAX_BYTES / 1e6               # both logs of a run together
 
     def out_endpoints(self) -> list[tuple[str, int]]:
         if self.outs is not None:
@@ -99,7 +101,9 @@ class Emulator:
             self.close()
             raise
         self.boots = 0
-        self.flight_log = FlightLog(config.log_dir) if config.log_dir else None
+        self.flight_log = FlightLog(config.log_dir, max_bytes=int(config.log_max_mb * 1e6)) \
+            if config.log_dir else None
+        self._log_stop_reported = False
         if self.flight_log is not None:
             for ep in self.endpoints:
                 self._tap(ep.link)
@@ -170,6 +174,10 @@ class Emulator:
         self.harness.step()
         if log is not None:
             log.truth(self.harness)
+            if log.stopped is not None and not self._log_stop_reported:
+                self._log_stop_reported = True       # the flight goes on; say so once, to the GCS too
+                fw.statustext(SEV_WARNING, f"Logging stopped: {log.stopped}")
+                self.warn(f"flight logging stopped: {log.stopped}; the flight goes on")
         for ep in self.endpoints:
             ep.flush()
         for server in self.servers:

@@ -9,13 +9,22 @@ the run's start time plus simulated time, like the messages' own
 ``<stamp>-truth.csv`` holds the simulated vehicle's true state, the
 controller's targets and the rotor speeds at every firmware loop (400 Hz).
 Columns and units are in :data:`TRUTH_COLUMNS` and in the README.
+
+Both logs together stop growing at ``max_bytes`` (``--log-max-mb``); a write that fails (a full disk, a
+folder that went away) stops logging too.  Either way the files written so far stay readable, the flight
+goes on, and :attr:`FlightLog.stopped` says why (the emulator reports it once, as a STATUSTEXT).
 """
 
 from __future__ import annotations
 
+import logging
 import struct
 import time
 from pathlib import Path
+
+log = logging.getLogger("xquad.logs")
+
+DEFAULT_MAX_BYTES = 1_000_000_000    # 1 GB of .tlog and truth CSV per run (--log-max-mb)
 
 
 #: (column, unit) of the ground-truth CSV, in order.
@@ -57,8 +66,12 @@ def read_truth(path: str | Path) -> dict:
 
 
 class FlightLog:
-    def __init__(self, directory: str | Path, start_unix: float | None = None, tlog: bool = True):
+    def __init__(self, directory: str | Path, start_unix: float | None = None, tlog: bool = True,
+                 max_bytes: int = DEFAULT_MAX_BYTES):
         """``tlog=False``: the ground-truth log only (a socket-free :class:`sitl.Simulator` has no MAVLink)."""
+        self.max_bytes = max_bytes
+        self.bytes_written = 0
+        self.stopped: str | None = None
         self.start_unix = time.time() if start_unix is None else start_unix
         stamp = time.strftime("%Y-%m-%d_%H-%M-%S", time.localtime(self.start_unix))
         self.directory = Path(directory)
@@ -83,15 +96,39 @@ class FlightLog:
     def _stamp(self) -> bytes:
         return struct.pack(">Q", int(self.start_unix * 1e6) + self.sim_us)
 
+    def _write(self, f, data) -> None:
+        if self.stopped is not None:
+            return
+        try:
+            f.write(data)
+        except OSError as exc:
+            self._stop(f"cannot write ({exc.strerror or exc})")
+            return
+        self.bytes_written += len(data)
+        if self.bytes_written >= self.max_bytes:
+            self._stop(f"size limit of {self.max_bytes / 1e6:.0f} MB reached")
+
+    def _stop(self, why: str) -> None:
+        self.stopped = why
+        log.warning("flight logging stopped: %s", why)
+        for f in (self._tlog, self._truth):
+            if f is not None:
+                try:
+                    f.close()
+                except OSError:
+                    pass
+
     def outgoing(self, packet: bytes) -> None:
         """One packet the vehicle sent."""
-        self._tlog.write(self._stamp() + packet)
+        self._write(self._tlog, self._stamp() + packet)
 
     def incoming(self, packet: bytes) -> None:
         """One packet the vehicle accepted (whole, CRC checked, of a known message; never SETUP_SIGNING)."""
-        self._tlog.write(self._stamp() + packet)
+        self._write(self._tlog, self._stamp() + packet)
 
     def truth(self, harness) -> None:
+        if self.stopped is not None:
+            return
         s = harness.vehicle.state
         fw = harness.firmware
         t = fw.targets
@@ -99,9 +136,14 @@ class FlightLog:
         row = (harness.time_us * 1e-6, s.x, s.y, s.z, s.vx, s.vy, s.vz, s.phi, s.theta, s.psi, s.p, s.q, s.r,
                *t.pos_ned, t.yaw, h.roll_target, h.pitch_target, *harness.vehicle.rotors.speed,
                *harness.commands.rotor_speed)
-        self._truth.write(",".join(f"{v:.6g}" for v in row) + f",{fw.mode.name},{int(fw.armed)}\n")
+        self._write(self._truth, ",".join(f"{v:.6g}" for v in row) + f",{fw.mode.name},{int(fw.armed)}\n")
 
     def close(self) -> None:
-        if self._tlog is not None:
-            self._tlog.close()
-        self._truth.close()
+        if self.stopped is None:
+            self.stopped = "closed"
+            for f in (self._tlog, self._truth):
+                if f is not None:
+                    try:
+                        f.close()
+                    except OSError as exc:
+                        log.warning("flight log not closed cleanly: %s", exc.strerror or exc)

@@ -1,0 +1,66 @@
+"""Flight logs under a size limit and a full disk: logging stops, the flight goes on (issue 9)."""
+
+import errno
+
+from emuproc import free_udp_port
+
+from sitl.emulator import Emulator, EmulatorConfig
+from sitl.logs import FlightLog, read_truth
+
+
+def _emulator(tmp_path, **kw):
+    cfg = EmulatorConfig(outs=[("127.0.0.1", free_udp_port())], serves=[], speedup=None, workdir=str(tmp_path),
+                         log_dir=str(tmp_path / "logs"), **kw)
+    return Emulator(cfg, log=lambda text: None, warn=lambda text: None)
+
+
+def test_logging_stops_at_its_size_limit_and_the_flight_goes_on(tmp_path):
+    emu = _emulator(tmp_path, log_max_mb=0.05)
+    try:
+        emu.run(duration=4.0)
+        fw = emu.firmware
+        log = emu.flight_log
+        assert log.stopped and "size limit" in log.stopped
+        assert any("Logging stopped" in text for _, _, text in fw.events)
+        assert fw.time_us >= 3_900_000                         # the loop ran on
+        size = log.truth_path.stat().st_size + log.tlog_path.stat().st_size
+        assert 50_000 <= size < 60_000
+        assert len(read_truth(log.truth_path)["time_s"]) > 10   # what was written stays readable
+    finally:
+        emu.close()
+
+
+class FullDisk:
+    """A file on a disk that fills up after ``room`` bytes."""
+
+    def __init__(self, room):
+        self.room = room
+
+    def write(self, data):
+        self.room -= len(data)
+        if self.room < 0:
+            raise OSError(errno.ENOSPC, "No space left on device")
+
+    def close(self):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+
+def test_a_full_disk_stops_logging_without_an_exception(tmp_path):
+    emu = _emulator(tmp_path)
+    try:
+        emu.flight_log._truth = FullDisk(5000)
+        emu.run(duration=2.0)
+        assert "No space left" in emu.flight_log.stopped
+        assert any("Logging stopped" in text for _, _, text in emu.firmware.events)
+        assert emu.firmware.time_us >= 1_900_000
+    finally:
+        emu.close()
+
+
+def test_a_stopped_log_ignores_further_writes(tmp_path):
+    log = FlightLog(tmp_path, max_bytes=100)
+    log.outgoing(b"x" * 200)
+    assert log.stopped
+    log.outgoing(b"y" * 10)
+    log.close()
+    assert log.tlog_path.stat().st_size == 208                 # stamp + the first packet only
