@@ -22,6 +22,7 @@ from autopilot.estimator import Estimator
 from autopilot.fence import ALT_MAX, GIVE_UP_DISTANCE, Fence, kind_names
 from autopilot.geo import Location, global_to_ned, ned_to_global
 from autopilot.hal import ActuatorCommands, MemoryStorage, SensorReadings, Storage
+from autopilot.mavlink import signing
 from autopilot.mavlink.gcs import GCS
 from autopilot.mixer import MixerOutput
 from autopilot.auto import Auto
@@ -70,10 +71,12 @@ LAND_DETECT_S = 1.0        # ArduCopter's LAND_DETECTOR_TRIGGER_SEC
 class Firmware:
     def __init__(self, params: ParameterRegistry | None = None, origin: Location = DEFAULT_HOME,
                  storage: Storage | None = None, loop_rate_hz: int = LOOP_RATE_HZ, unix_epoch_us: int = 0,
-                 mission_storage=None):
+                 mission_storage=None, key_storage=None, signing_key: bytes | None = None):
         """``origin``: EKF origin and initial home (local NED (0, 0, 0)); ``storage``: where saved
         parameters live (the eeprom); ``mission_storage``: where missions live (default: ``storage``
-        if it keeps missions too); ``unix_epoch_us``: the real-time clock at boot, for SYSTEM_TIME."""
+        if it keeps missions too); ``unix_epoch_us``: the real-time clock at boot, for SYSTEM_TIME and
+        signing; ``key_storage``: where the MAVLink signing key lives (default: ``storage`` if it keeps one);
+        ``signing_key``: a key to sign with from boot on (the command line's ``--signing-key``)."""
         self.params = params if params is not None else ParameterRegistry.from_defaults()
         self.storage = storage if storage is not None else MemoryStorage()
         self.persistence = Persistence()
@@ -117,6 +120,10 @@ class Firmware:
         self.breadcrumbs = Breadcrumbs()
         self._fence_plan_version = -1      # the mission store's version the fence zones were loaded from
         self.gcs = GCS(self)
+        if key_storage is None and hasattr(self.storage, "load_key"):
+            key_storage = self.storage
+        self.key_storage = key_storage
+        self._load_signing_key(signing_key)
         self.scheduler = Scheduler(loop_rate_hz, [Task(name, rate, getattr(self, "_task_" + name))
                                                   for name, rate in TASKS])
         self._params_version = -1
@@ -174,6 +181,38 @@ class Firmware:
             done(error)
 
         self.save_params(finished)
+
+    # --- MAVLink signing ------------------------------------------------------------
+    def _load_signing_key(self, given: bytes | None) -> None:
+        stored = self.key_storage.load_key() if self.key_storage is not None else None
+        # ArduPilot restarts a minute past the stored timestamp (saved every 30 s): no replay window
+        ts = stored[1] + signing.ONE_MINUTE if stored else 0
+        ts = max(ts, signing.timestamp_of(self.unix_epoch_us))
+        key = given if given is not None else (stored[0] if stored else None)
+        if key is not None:
+            self.gcs.signing.activate(key, ts)
+            if self.gcs.signing.active:
+                self.boot_messages.append("MAVLink signing on: unsigned messages are refused"
+                                          + (" (key from the command line)" if given is not None else ""))
+
+    def setup_signing(self, key: bytes, timestamp: int) -> None:
+        """SETUP_SIGNING: save the key, then sign with it (all zeros and timestamp 0: signing off)."""
+        def saved(error: str | None) -> None:
+            if error is not None:
+                self.statustext(SEV_WARNING, f"Signing key not saved ({error}); signing unchanged")
+                return
+            self.gcs.signing.activate(key, timestamp)
+            self.gcs.heartbeat_now()
+        if self.key_storage is None:
+            saved(None)
+        else:
+            self.persistence.save(self.key_storage, "save_key", (key, timestamp), saved)
+
+    def save_signing_key(self) -> None:
+        """Save the current key with its timestamp (every 30 s, so a restart cannot reopen old timestamps)."""
+        s = self.gcs.signing
+        if self.key_storage is not None and s.key is not None:
+            self.persistence.save(self.key_storage, "save_key", (s.key, s.timestamp), lambda error: None)
 
     def store_plans(self, plans: dict[int, list], done) -> None:
         """Save flight plans (mission type -> items) and only then make them current; ``done(error)``."""

@@ -72,6 +72,7 @@ class Link:
         self._rx: deque[bytes] = deque()
         self._tx: list[bytes] = []
         self.bulk_budget: int | None = None
+        self.signing_exempt = False       # True: unsigned messages are taken here even with signing on
         self.on_accept = None             # transport-side taps (flight logs): called with the bytes of each
         self.on_write = None              # packet the firmware accepted, and of each packet it wrote
 
@@ -129,6 +130,14 @@ class MissionStorage(Protocol):
     def save_missions(self, missions: dict[str, list[dict]]) -> None: ...
 
 
+class KeyStorage(Protocol):
+    """Where the MAVLink signing key and its timestamp live between boots (saved as :class:`Storage`)."""
+
+    def load_key(self) -> tuple[bytes, int] | None: ...
+
+    def save_key(self, key_and_timestamp: tuple[bytes, int]) -> None: ...
+
+
 class MemoryStorage:
     """Storage that lives as long as the object (the default: nothing survives the process)."""
 
@@ -137,6 +146,7 @@ class MemoryStorage:
     def __init__(self, values: dict[str, float] | None = None):
         self.values = dict(values or {})
         self.missions: dict[str, list[dict]] = {}
+        self.signing_key: tuple[bytes, int] | None = None
 
     def load(self) -> dict[str, float]:
         return dict(self.values)
@@ -149,3 +159,9 @@ class MemoryStorage:
 
     def save_missions(self, missions: dict[str, list[dict]]) -> None:
         self.missions = {k: list(v) for k, v in missions.items()}
+
+    def load_key(self) -> tuple[bytes, int] | None:
+        return self.signing_key
+
+    def save_key(self, key_and_timestamp: tuple[bytes, int]) -> None:
+        self.signing_key = key_and_timestamp

@@ -9,7 +9,10 @@ params:
      description: "MAVLink system id of this vehicle (takes effect after a reboot)"}
   SYSID_MYGCS:
     {type: INT16, default: 255, min: 1, max: 255, unit: "",
-     description: "MAVLink system id of the ground station (informational)"}
+     description: "MAVLink system id of the ground station: RC_CHANNELS_OVERRIDE and MANUAL_CONTROL are taken from it only, and with SYSID_ENFORCE everything else too"}
+  SYSID_ENFORCE:
+    {type: INT8, default: 0, min: 0, max: 1, unit: "",
+     description: "1 = accept MAVLink only from SYSID_MYGCS and this vehicle's own system id (RADIO_STATUS excepted), as ArduPilot"}
   ARMING_CHECK:
     {type: INT32, default: 1, min: 0, max: 1, unit: "",
      description: "pre-arm checks: 1 = all enabled, 0 = none (arming is then always allowed)"}

@@ -6,6 +6,9 @@ import argparse
 import signal
 import sys
 
+from pathlib import Path
+
+from autopilot.mavlink.signing import key_from_text
 from autopilot.params import ParameterError
 from sitl.airframe import AirframeError
 from sitl.console import NORMAL, QUIET, VERBOSE, Console
@@ -40,6 +43,19 @@ def _positive(text: str) -> float:
     if not v > 0 or v != v or v == float("inf"):
         raise argparse.ArgumentTypeError(f"{text!r}: must be a positive number")
     return v
+
+
+def _signing_key(value: str) -> bytes:
+    """``--signing-key``: a file holding a key or passphrase, or the key or passphrase itself."""
+    path = Path(value)
+    if path.is_file():
+        try:
+            value = path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ValueError(f"--signing-key {path}: cannot read it as text: {exc}") from None
+        if not value.strip():
+            raise ValueError(f"--signing-key {path}: the file is empty")
+    return key_from_text(value)
 
 
 class _DefaultsFormatter(argparse.HelpFormatter):
@@ -89,6 +105,13 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--no-log", action="store_true", help="write no flight logs")
     ap.add_argument("--log-max-mb", type=_positive, default=1000.0, metavar="MB",
                     help="stop logging (the flight goes on) once a run's .tlog and truth CSV reach this size")
+    ap.add_argument("--signing-key", default=None, metavar="KEY|FILE",
+                    help="sign MAVLink 2 with this key from boot on and refuse unsigned messages: 64 hex digits "
+                         "or a passphrase (hashed with SHA-256, as MAVProxy's `signing setup`), or a file "
+                         "holding either (default: the key a SETUP_SIGNING stored in --workdir, if any)")
+    ap.add_argument("--signing-exempt", action="append", default=[], metavar="udp:HOST:PORT|tcp:HOST:PORT",
+                    help="an endpoint (as given to --out, --in or --serve) that takes unsigned messages even "
+                         "with signing on, as ArduPilot's USB channel (repeatable; default: none)")
     talk = ap.add_mutually_exclusive_group()
     talk.add_argument("-q", "--quiet", action="store_true", help="print warnings and errors only")
     talk.add_argument("-v", "--verbose", action="store_true",
@@ -119,7 +142,9 @@ def main(argv=None) -> int:
                                 instance=args.instance, outs=outs, ins=ins, serves=serves, speedup=args.speedup,
                                 workdir=args.workdir, wipe=args.wipe,
                                 log_dir=None if args.no_log else (args.log or args.workdir),
-                                log_max_mb=args.log_max_mb)
+                                log_max_mb=args.log_max_mb,
+                                signing_key=None if args.signing_key is None else _signing_key(args.signing_key),
+                                signing_exempt=args.signing_exempt)
         emu = Emulator(config, log=console.info, warn=console.warning)
     except (AirframeError, ParameterError, EndpointError, OSError, ValueError) as exc:
         console.error(str(exc))

@@ -24,7 +24,7 @@ from sitl.harness import Harness, firmware_params_for
 from sitl.logs import DEFAULT_MAX_BYTES, FlightLog
 from sitl.network import TcpServer, UdpIn, UdpOut
 from sitl.paramfile import apply_param_file
-from sitl.storage import BackgroundWriter, FileStorage, MissionFile
+from sitl.storage import BackgroundWriter, FileStorage, KeyFile, MissionFile
 
 DEFAULT_HOME = (-35.363261, 149.165230, 584.0, 353.0)
 # Default telemetry outputs of instance N: the ground-station port shifts by 10 N (ArduPilot's sim_vehicle -I N),
@@ -50,6 +50,8 @@ class EmulatorConfig:
     wipe: bool = False
     log_dir: str | None = None                                # None: no flight logs
     log_max_mb: float = DEFAULT_MAX_BYTES / 1e6               # both logs of a run together
+    signing_key: bytes | None = None                          # sign from boot on with this key
+    signing_exempt: list[str] = field(default_factory=list)   # endpoint specs that take unsigned messages
 
     def out_endpoints(self) -> list[tuple[str, int]]:
         if self.outs is not None:
@@ -87,9 +89,10 @@ class Emulator:
         self.writer = BackgroundWriter()        # saves run off the loop; acknowledged once durable
         self.storage = FileStorage(Path(config.workdir) / f"eeprom-{config.instance}.parm", self.writer)
         self.mission_file = MissionFile(Path(config.workdir) / f"mission-{config.instance}.json", self.writer)
+        self.key_file = KeyFile(Path(config.workdir) / f"signing-{config.instance}.key", self.writer)
         if config.wipe:
             self.storage.wipe()
-            self.mission_file.wipe()
+            self.mission_file.wipe()          # the signing key stays: --wipe is no way around signing
         self._check_params()                    # fail early, before any socket is opened
         self.endpoints = []
         self.servers: list[TcpServer] = []
@@ -97,6 +100,7 @@ class Emulator:
             self.endpoints += [UdpOut(h, p) for h, p in config.out_endpoints()]
             self.endpoints += [UdpIn(h, p) for h, p in config.ins]
             self.servers += [TcpServer(h, p) for h, p in config.serve_endpoints()]
+            self._mark_signing_exempt(config.signing_exempt)
         except Exception:
             self.close()
             raise
@@ -112,6 +116,16 @@ class Emulator:
         self.stop_requested = False
         self.pacer = Pacer(config.speedup)
 
+    def _mark_signing_exempt(self, specs: list[str]) -> None:
+        """The links the user named take unsigned messages even with signing on (ArduPilot's channel 0)."""
+        for spec in specs:
+            hits = [ep.link for ep in self.endpoints if spec == f"udp:{ep.host}:{ep.port}"]
+            hits += [s for s in self.servers if spec == f"tcp:{s.host}:{s.port}"]
+            if not hits:
+                raise ValueError(f"--signing-exempt {spec}: no --out, --in or --serve endpoint is {spec}")
+            for hit in hits:
+                hit.signing_exempt = True
+
     def _registry(self) -> ParameterRegistry:
         reg = firmware_params_for(self.airframe, ParameterRegistry.from_defaults(), as_defaults=True)
         if self.config.params_file:
@@ -126,7 +140,8 @@ class Emulator:
         params = self._registry()
         harness = Harness(self.airframe, params, configure_firmware=False,
                           initial_state=State(psi=self.heading), origin=self.origin, storage=self.storage,
-                          mission_storage=self.mission_file,
+                          mission_storage=self.mission_file, key_storage=self.key_file,
+                          signing_key=self.config.signing_key,
                           unix_epoch_us=int(time.time() * 1e6))
         fw = harness.firmware
         if self.config.sysid is not None and fw.sysid != self.config.sysid:
@@ -137,10 +152,11 @@ class Emulator:
         for server in self.servers:
             for link in server.links():
                 fw.gcs.add_link(link)
-        for text in self.storage.warnings + self.mission_file.warnings + fw.boot_messages:
+        files = (self.storage, self.mission_file, self.key_file)
+        for text in [w for f in files for w in f.warnings] + fw.boot_messages:
             self.warn(text)
-        self.storage.warnings.clear()
-        self.mission_file.warnings.clear()
+        for f in files:
+            f.warnings.clear()
         self.boots += 1
         self._events_seen = 0
         return harness

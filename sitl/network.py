@@ -257,6 +257,7 @@ class TcpServer:
         self.sock.setblocking(False)
         self.clients: list[TcpClient] = []
         self.refused = 0
+        self.signing_exempt = False            # its clients' links take unsigned messages
         self._bulk_tokens = float(BULK_BURST)
         self._bulk_time = time.monotonic()
 
@@ -280,6 +281,7 @@ class TcpServer:
                 sock.close()
                 continue
             client = TcpClient(sock, addr)
+            client.link.signing_exempt = self.signing_exempt
             self.clients.append(client)
             new.append(client)
         return new

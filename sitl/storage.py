@@ -234,3 +234,27 @@ class MissionFile(_File):
 
     def save_missions(self, missions: dict[str, list[dict]], token=None) -> None:
         self._write(json.dumps(missions, indent=1) + "\n", token)
+
+
+class KeyFile(_File):
+    """The MAVLink signing key and its timestamp (``signing-N.key``, JSON, created readable by its owner
+    only, as every file :func:`atomic_write` makes)."""
+
+    def load_key(self) -> tuple[bytes, int] | None:
+        text = self._read()
+        if text is None:
+            return None
+        try:
+            data = json.loads(text)
+            key = bytes.fromhex(data["secret_key"])
+            ts = data["timestamp"]
+            if len(key) != 32 or isinstance(ts, bool) or not isinstance(ts, int) or not 0 <= ts < 1 << 48:
+                raise ValueError("expected secret_key: 64 hex digits, timestamp: 0 .. 2^48-1")
+        except (ValueError, KeyError, TypeError, AttributeError) as exc:
+            self.set_aside(f"not a signing key ({exc}): signing is off until a key is set")
+            return None
+        return key, ts
+
+    def save_key(self, key_and_timestamp: tuple[bytes, int], token=None) -> None:
+        key, ts = key_and_timestamp
+        self._write(json.dumps({"secret_key": key.hex(), "timestamp": ts}) + "\n", token)

@@ -62,7 +62,8 @@ def test_mavsdk_grpc_actions_offboard_params_and_telemetry(emulator):
         pv = await first(drone.telemetry.position_velocity_ned(),
                          lambda pv: abs(pv.position.north_m - 11.13) < 0.3 and abs(pv.velocity.north_m_s) < 0.1)
         assert pv.position.down_m == pytest.approx(-10.0, abs=0.3)
-        att = await first(drone.telemetry.attitude_euler(), lambda a: abs(a.yaw_deg - 90) < 2)
+        # ArduCopter ignores DO_REPOSITION's yaw: the vehicle faces the target it flew to (north)
+        att = await first(drone.telemetry.attitude_euler(), lambda a: abs(a.yaw_deg) < 2)
         assert abs(att.roll_deg) < 2
 
         await drone.action.hold()

@@ -79,14 +79,16 @@ def test_reposition_to_an_absurd_altitude_is_refused():
     assert c.fw.est.z == pytest.approx(-10.0, abs=0.2)
 
 
-def test_reposition_yaw_is_in_degrees():
+def test_reposition_ignores_yaw_and_speed_as_arducopter():
     c = flying()
     here = c.fw.location()
-    c.command_int(REPOSITION, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, -1, 1, 0, 90.0,
-                  int(here.lat_deg * 1e7), int(here.lon_deg * 1e7), 10.0)
-    c.run(8.0)
+    c.command_int(REPOSITION, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, 30.0, 1, 0, 90.0,
+                  int(here.lat_deg * 1e7) + 1000, int(here.lon_deg * 1e7), 10.0)     # 11 m north
+    c.run(10.0)
     assert c.acks(REPOSITION)[-1].result == mavlink.MAV_RESULT_ACCEPTED
-    assert math.degrees(c.fw.est.yaw) % 360 == pytest.approx(90.0, abs=2.0)
+    assert math.degrees(c.fw.est.yaw) % 360 == pytest.approx(0.0, abs=2.0) or \
+        math.degrees(c.fw.est.yaw) % 360 == pytest.approx(360.0, abs=2.0)        # faced the target, not 90
+    assert c.fw.nav_speeds()[0] == c.fw.params["WPNAV_SPEED"] * 0.01                 # param1 not taken
 
 
 def test_nav_controller_output_is_built_in_circle():

@@ -161,10 +161,9 @@ def cmd_do_reposition(ctx, cmd: Command, out: list) -> int:
         ok, _ = fw.set_mode(4)
         if not ok:
             return _state_result(ctx)
-    if math.isfinite(cmd.p1) and cmd.p1 > 0:
-        fw.set_nav_speed("xy", cmd.p1)
-    yaw = math.radians(cmd.p4) if math.isfinite(cmd.p4) else None     # param4: yaw [deg], as the spec says
-    fw.guided.set_position(fw, target, yaw)
+    # ArduCopter's handle_command_int_do_reposition reads neither param1 (speed) nor param4 (yaw): the
+    # vehicle yaws by WP_YAW_BEHAVIOR at WPNAV_SPEED (MAVSDK sends param4 in radians, the spec says degrees)
+    fw.guided.set_position(fw, target, None)
     return MAV_RESULT_ACCEPTED
 
 

@@ -13,8 +13,8 @@ from typing import TYPE_CHECKING
 
 from autopilot.hal import Link
 from autopilot.ratelimit import ReasonLimiter, TokenBucket
-from autopilot.mavlink import (commands, ftp, heartbeat, missions, parameters, rc_input, setpoints, stream_requests,
-                               streams, telemetry, timesync)
+from autopilot.mavlink import (commands, ftp, heartbeat, missions, parameters, rc_input, setpoints, signing,
+                               stream_requests, streams, telemetry, timesync)
 from autopilot.mavlink.channel import Channel
 from autopilot.mavlink.codec import COMPONENT_ID, mavlink
 from autopilot.mavlink.context import Context
@@ -24,14 +24,18 @@ if TYPE_CHECKING:  # pragma: no cover
 
 #: message type -> handler, gathered from the microservice modules
 HANDLERS = {}
-for _module in (heartbeat, parameters, commands, setpoints, stream_requests, timesync, ftp, missions, rc_input):
+for _module in (heartbeat, parameters, commands, setpoints, stream_requests, timesync, ftp, missions, rc_input,
+                signing):
     HANDLERS.update(_module.HANDLERS)
 
 log = logging.getLogger("xquad.gcs")
 
 HEARTBEAT_INTERVAL_US = 1_000_000
 SETUP_SIGNING = mavlink.MAVLINK_MSG_ID_SETUP_SIGNING
+#: messages ArduPilot's accept_packet takes from any system even with SYSID_ENFORCE (radios report on links)
+ENFORCE_EXEMPT = (mavlink.MAVLINK_MSG_ID_RADIO_STATUS, mavlink.MAVLINK_MSG_ID_RADIO)
 TEXTS_PER_S, TEXT_BURST = 20.0, 30   # STATUSTEXTs a second of simulated time, and saved up (ArduPilot queues 30)
+MAX_PEERS = 64               # systems/components remembered per channel
 PARAMS_PER_TICK = 2          # parameter-list pacing per channel per loop tick (800/s of simulated time)
 
 
@@ -50,11 +54,14 @@ class GCS:
         self.text_budget = TokenBucket(TEXTS_PER_S, TEXT_BURST)     # STATUSTEXTs on the links
         self.texts_dropped = 0
         self.mission_uploads = missions.Uploads()
+        self.signing = signing.Signing()
+        self._signing_key = None              # the key the encoders were last configured with
 
     # --- links ------------------------------------------------------------------
     def add_link(self, link: Link) -> Channel:
         index = len(self.channels)
         ch = Channel(index, link, self.fw.sysid, streams.default_intervals(self.fw.params, index), self.fw.time_us)
+        self.signing.configure(ch.encoder, ch.index)
         self.channels.append(ch)
         return ch
 
@@ -90,8 +97,12 @@ class GCS:
 
     # --- tasks ------------------------------------------------------------------
     def receive(self) -> None:
+        sign = self.signing
         for ch in self.channels:
             for msg, frame in ch.messages():
+                if not sign.accept(msg, frame, ch.link.signing_exempt):
+                    ch.rejected_in += 1
+                    continue
                 if msg.get_msgId() != SETUP_SIGNING:       # the secret key never reaches a log
                     ch.link.accepted(frame)
                 self.dispatch(ch, msg)
@@ -104,7 +115,12 @@ class GCS:
         src = (msg.get_srcSystem(), msg.get_srcComponent())
         if src[0] == fw.sysid and src[1] == COMPONENT_ID:
             return []                                   # our own echo
-        ch.peers[src] = fw.time_us
+        if fw.params["SYSID_ENFORCE"] and src[0] not in (fw.sysid, fw.params["SYSID_MYGCS"]) \
+                and msg.get_msgId() not in ENFORCE_EXEMPT:
+            ch.rejected_in += 1
+            return []                                   # ArduPilot's accept_packet with SYSID_ENFORCE
+        if len(ch.peers) < MAX_PEERS or src in ch.peers:
+            ch.peers[src] = fw.time_us
         ts = getattr(msg, "target_system", 0)
         tc = getattr(msg, "target_component", 0)
         if ts not in (0, fw.sysid) or tc not in (0, COMPONENT_ID):
@@ -145,9 +161,25 @@ class GCS:
             for msg in telemetry.msg_STATUSTEXT(severity, text, self._text_id):
                 self.broadcast(msg)
 
+    def _update_signing(self) -> None:
+        """Sign what each channel sends with the current key and timestamp (nothing when signing is off)."""
+        sign, fw = self.signing, self.fw
+        if sign.key is None and self._signing_key is None:
+            return
+        if fw.unix_epoch_us:
+            sign.advance(fw.unix_epoch_us + fw.time_us)
+        for ch in self.channels:
+            sign.note_sent(ch.encoder)
+        for ch in self.channels:
+            sign.configure(ch.encoder, ch.index)
+        self._signing_key = sign.key
+        if sign.save_due(fw.time_us):
+            fw.save_signing_key()
+
     def send(self) -> None:
         fw = self.fw
         now = fw.time_us
+        self._update_signing()
         if self._texts:
             self._flush_texts()
         if self._heartbeat_now or now >= self._next_heartbeat:

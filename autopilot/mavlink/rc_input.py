@@ -12,15 +12,15 @@ def _timeout_us(fw) -> int:
 def handle_RC_CHANNELS_OVERRIDE(ctx, msg) -> list:
     fw = ctx.fw
     values = [getattr(msg, f, 65535) for f in _FIELDS]
-    if msg.get_srcSystem() == fw.sysid:
-        return []
+    if msg.get_srcSystem() != fw.params["SYSID_MYGCS"]:
+        return []                            # ArduPilot: "Only accept control from our gcs"
     fw.rc.override(values, fw.time_us, _timeout_us(fw))
     return []
 
 
 def handle_MANUAL_CONTROL(ctx, msg) -> list:
     fw = ctx.fw
-    if msg.target not in (0, fw.sysid):
+    if msg.target not in (0, fw.sysid) or msg.get_srcSystem() != fw.params["SYSID_MYGCS"]:
         return []
     fw.rc.manual_control(fw.params, msg.x, msg.y, msg.z, msg.r, fw.time_us, _timeout_us(fw))
     return []
