@@ -82,6 +82,7 @@ class Firmware:
         self.persistence = Persistence()
         self._param_pending: dict[str, float | int] = {}      # validated, being saved, not yet applied
         self._plan_pending: dict[int, list] = {}              # mission type -> items being saved
+        self._saved_view: dict[str, float | int] = {}         # what the eeprom holds (loaded, then saved)
         self.boot_messages: list[str] = []
         self._load_saved_params()
         self.sysid = int(self.params["SYSID_THISMAV"])
@@ -140,7 +141,9 @@ class Firmware:
         for name in unknown:
             self.boot_messages.append(f"Saved parameter {name} is unknown here: ignored")
         try:
-            self.params.update({n: v for n, v in saved.items() if n in self.params})
+            known = {n: v for n, v in saved.items() if n in self.params}
+            self.params.update(known)
+            self._saved_view = {n: self.params[n] for n in known}
         except ParameterError as exc:
             why = f"saved parameters not loaded ({exc}); starting at the defaults"
             set_aside = getattr(self.storage, "set_aside", None)
@@ -150,9 +153,10 @@ class Firmware:
                 self.boot_messages.append(why)
 
     def _saved_values(self) -> dict[str, float | int]:
-        """What the eeprom should hold: every applied or pending value that differs from its default."""
+        """What the eeprom should hold: what it holds, with the pending PARAM_SETs, less the defaults.
+        Values changed in memory only (DO_FENCE_ENABLE's FENCE_ENABLE, as in ArduPilot) are not saved."""
         p = self.params
-        values = {**p.values(), **self._param_pending}
+        values = {**self._saved_view, **self._param_pending}
         return {n: v for n, v in values.items() if v != p.spec(n).default}
 
     def save_params(self, done=None) -> None:
@@ -176,6 +180,7 @@ class Firmware:
                 del self._param_pending[name]
             if error is None:
                 self.params.set(name, value)
+                self._saved_view[name] = value
             else:
                 self.save_params()           # the disk must not keep what memory refused
             done(error)

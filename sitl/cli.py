@@ -8,12 +8,12 @@ import sys
 
 from pathlib import Path
 
-from autopilot.mavlink.signing import key_from_text
 from autopilot.params import ParameterError
 from sitl.airframe import AirframeError
 from sitl.console import NORMAL, QUIET, VERBOSE, Console
 from sitl.emulator import DEFAULT_HOME, Emulator, EmulatorConfig
 from sitl.network import EndpointError, parse_endpoint, parse_tcp_endpoint
+from sitl.storage import signing_key_from_text
 
 
 def _home(text: str) -> tuple[float, float, float, float]:
@@ -55,7 +55,7 @@ def _signing_key(value: str) -> bytes:
             raise ValueError(f"--signing-key {path}: cannot read it as text: {exc}") from None
         if not value.strip():
             raise ValueError(f"--signing-key {path}: the file is empty")
-    return key_from_text(value)
+    return signing_key_from_text(value)
 
 
 class _DefaultsFormatter(argparse.HelpFormatter):

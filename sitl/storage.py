@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import logging
 import os
@@ -258,3 +259,15 @@ class KeyFile(_File):
     def save_key(self, key_and_timestamp: tuple[bytes, int], token=None) -> None:
         key, ts = key_and_timestamp
         self._write(json.dumps({"secret_key": key.hex(), "timestamp": ts}) + "\n", token)
+
+
+def signing_key_from_text(text: str) -> bytes:
+    """A 32-byte signing key from 64 hexadecimal digits, or else SHA-256 of the passphrase (as MAVProxy's
+    ``signing setup PASSPHRASE`` and pymavlink users make it)."""
+    t = text.strip()
+    if len(t) == 64:
+        try:
+            return bytes.fromhex(t)
+        except ValueError:
+            pass
+    return hashlib.sha256(t.encode("utf-8")).digest()

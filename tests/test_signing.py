@@ -8,9 +8,9 @@ from mavclient import Client
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot.hal import MemoryStorage
-from autopilot.mavlink.signing import ONE_MINUTE, key_from_text, timestamp_of
+from autopilot.mavlink.signing import ONE_MINUTE, timestamp_of
 from sitl.harness import Harness
-from sitl.storage import KeyFile
+from sitl.storage import KeyFile, signing_key_from_text
 
 KEY = hashlib.sha256(b"correct horse").digest()
 ARM = mavlink.MAV_CMD_COMPONENT_ARM_DISARM
@@ -143,5 +143,5 @@ def test_a_bad_key_file_is_set_aside(tmp_path, content):
 
 
 def test_passphrases_hash_as_mavproxy_and_hex_is_taken_as_is():
-    assert key_from_text("secret") == hashlib.sha256(b"secret").digest()
-    assert key_from_text(KEY.hex()) == KEY
+    assert signing_key_from_text("secret") == hashlib.sha256(b"secret").digest()
+    assert signing_key_from_text(KEY.hex()) == KEY

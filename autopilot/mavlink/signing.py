@@ -39,18 +39,6 @@ def timestamp_of(unix_us: int) -> int:
     return max(0, (unix_us - EPOCH_2015_US) // 10)
 
 
-def key_from_text(text: str) -> bytes:
-    """A 32-byte key from 64 hexadecimal digits, or else SHA-256 of the passphrase (as MAVProxy's
-    ``signing setup PASSPHRASE`` and QGroundControl make it)."""
-    t = text.strip()
-    if len(t) == 64:
-        try:
-            return bytes.fromhex(t)
-        except ValueError:
-            pass
-    return hashlib.sha256(t.encode("utf-8")).digest()
-
-
 class Signing:
     def __init__(self, key: bytes | None = None, timestamp: int = 0):
         self.key: bytes | None = None
