@@ -243,9 +243,14 @@ class Firmware:
         self.persistence.save(store, "save_missions", self.missions.snapshot(self._plan_pending), finished)
 
     def _apply_params(self) -> None:
-        self.cascade.configure(self.params)
-        self.fence.configure(self.params)
+        """Each value is valid alone; a combination that is not (MOT_OMEGA_MIN above MOT_OMEGA_MAX) keeps
+        the controller as it was, says so once, and blocks arming through the pre-arm checks."""
         self._params_version = self.params.version
+        try:
+            self.cascade.configure(self.params)
+        except ValueError as exc:
+            self.statustext(SEV_WARNING, f"Parameters not applied: {exc}")
+        self.fence.configure(self.params)
 
     # --- status ---------------------------------------------------------------
     @property

@@ -9,7 +9,10 @@ parameter names mostly ones the vehicle knows, so that their validation is what 
 
 from __future__ import annotations
 
+import math
 import random
+import time
+from dataclasses import dataclass, field
 
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
@@ -23,12 +26,14 @@ MESSAGE_CLASSES = sorted(mavlink.mavlink_map.values(), key=lambda c: c.id)
 
 
 class Fuzzer:
-    def __init__(self, seed: int, sysid: int = 1, commands=(), param_names=(), exclude=()):
+    def __init__(self, seed: int, sysid: int = 1, commands=(), param_names=(), exclude=(), favour=()):
+        """``favour``: message names (those the vehicle handles) that make up 60 % of the messages."""
         self.rng = random.Random(seed)
         self.sysid = sysid
         self.commands = sorted(commands)
         self.param_names = sorted(param_names)
         self.classes = [c for c in MESSAGE_CLASSES if c.msgname not in set(exclude)]
+        self.favoured = [c for c in self.classes if c.msgname in set(favour)]
         self.encoder = mavlink.MAVLink(None, srcSystem=255, srcComponent=190)
 
     # --- values -----------------------------------------------------------------------------
@@ -60,20 +65,22 @@ class Fuzzer:
             if name == "param_id" and self.param_names and self.rng.random() < 0.6:
                 return self.rng.choice(self.param_names).encode()
             return bytes(self.rng.randrange(256) for _ in range(self.rng.randint(0, length)))
+        if length and ftype != "char":
+            one = self._float if ftype in ("float", "double") else (lambda: self._int(ftype))
+            return [one() for _ in range(length)]
         if name in ("target_system", "target") and self.rng.random() < 0.8:
             return self.rng.choice((0, self.sysid))
         if name == "target_component" and self.rng.random() < 0.8:
             return self.rng.choice((0, 1))
         if name == "command" and self.commands and self.rng.random() < 0.7:
             return self.rng.choice(self.commands)
-        one = self._float if ftype in ("float", "double") else (lambda: self._int(ftype))
-        if length:
-            return [one() for _ in range(length)]
-        return one()
+        return self._float() if ftype in ("float", "double") else self._int(ftype)
 
     # --- messages and frames ------------------------------------------------------------------
     def message(self, cls=None):
-        cls = cls or self.rng.choice(self.classes)
+        if cls is None:
+            pool = self.favoured if self.favoured and self.rng.random() < 0.6 else self.classes
+            cls = self.rng.choice(pool)
         lengths = dict(zip(cls.ordered_fieldnames, cls.array_lengths))
         args = [self._value(f, t, lengths.get(f, 0)) for f, t in zip(cls.fieldnames, cls.fieldtypes)]
         return cls(*args)
@@ -86,7 +93,10 @@ class Fuzzer:
         enc.srcComponent = self.rng.choice((190, 0, 1, 191, 250))
         enc.seq = (enc.seq + 1) % 256
         v1 = self.rng.random() < 0.1 and msg.id < 256
-        return bytes(msg.pack(enc, force_mavlink1=v1))
+        try:
+            return bytes(msg.pack(enc, force_mavlink1=v1))
+        except Exception:  # noqa: BLE001 - no MAVLink 1 form (payload over 255 bytes): send it as MAVLink 2
+            return bytes(msg.pack(enc))
 
     def mutate(self, frame: bytes) -> bytes:
         """A valid frame bitten: bytes flipped, cut, repeated, inserted or glued to another."""
@@ -116,3 +126,112 @@ class Fuzzer:
         if r < 0.95:
             return self.mutate(self.frame())
         return bytes(self.rng.randrange(256) for _ in range(self.rng.randint(0, 300)))
+
+
+# --- a lockstep fuzz run: what the suite asserts and tools/fuzz.py prints -----------------------------------
+
+def _stored(storage):
+    return dict(storage.values), repr(storage.missions), storage.signing_key
+
+
+def _finite(h) -> bool:
+    fw = h.firmware
+    e, t = fw.est, fw.targets
+    values = [*h.vehicle.state, e.x, e.y, e.z, e.vx, e.vy, e.vz, e.roll, e.pitch, e.yaw, *t.pos_ned, t.yaw]
+    return all(math.isfinite(v) for v in values)
+
+
+def unexplained_change(before, after, sent, replies) -> str | None:
+    """Why a stored change is not the acknowledged effect of a message sent in the same tick (None: it is)."""
+    params0, missions0, key0 = before
+    params1, missions1, key1 = after
+    names = {k for k in set(params0) | set(params1) if params0.get(k) != params1.get(k)}
+    set_names = {m.param_id for m in sent if m.get_type() == "PARAM_SET"}
+    echoes = {(m.param_id, m.param_value) for m in replies if m.get_type() == "PARAM_VALUE"}
+    for name in sorted(names):
+        if name not in set_names:
+            return f"{name} changed on disk without a PARAM_SET"
+        if name in params1 and (name, params1[name]) not in echoes:
+            return f"{name} saved as {params1[name]} without its echo"
+    if missions0 != missions1 and not any(m.get_type() == "MISSION_ACK" and m.type == mavlink.MAV_MISSION_ACCEPTED
+                                          for m in replies):
+        return "missions changed without an ACCEPTED MISSION_ACK"
+    key_of = lambda stored: stored[0] if stored else None       # noqa: E731 - the timestamp is saved every 30 s
+    if key_of(key0) != key_of(key1) and not any(m.get_type() == "SETUP_SIGNING" for m in sent):
+        return "signing key changed without a SETUP_SIGNING"
+    return None
+
+
+@dataclass
+class FuzzReport:
+    frames: int = 0
+    messages: int = 0                   # good frames the sender's bytes held (before any refusal)
+    replies: int = 0
+    stored_changes: int = 0             # acknowledged changes to what is stored
+    problems: list[str] = field(default_factory=list)
+    internal_errors: int = 0
+    build_errors: int = 0
+    sim_s: float = 0.0
+    heartbeats: int = 0
+    wall_s: float = 0.0
+
+
+def fuzz_lockstep(seed: int, frames: int, fly: bool = True, max_problems: int = 20) -> FuzzReport:
+    """``frames`` fuzzed datagrams, one a loop tick, into a vehicle flying at 10 m (or on the ground)."""
+    from autopilot.hal import Link, MemoryStorage
+    from autopilot.mavlink.codec import FrameDecoder
+    from autopilot.mavlink.commands import COMMANDS
+    from autopilot.mavlink.gcs import HANDLERS
+    from sitl.harness import Harness
+
+    t0 = time.perf_counter()
+    storage = MemoryStorage()
+    h = Harness(storage=storage, unix_epoch_us=int(time.time() * 1e6))
+    fw = h.firmware
+    link = Link("fuzz")
+    link.signing_exempt = True          # a random SETUP_SIGNING must not shut the fuzzer out
+    fw.gcs.add_link(link)
+    parser = mavlink.MAVLink(None)
+    parser.robust_parsing = True
+    if fly:
+        enc = mavlink.MAVLink(None, srcSystem=255, srcComponent=190)
+        for cmd, p7 in ((mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0), (mavlink.MAV_CMD_NAV_TAKEOFF, 10)):
+            link.deliver(mavlink.MAVLink_command_long_message(1, 1, cmd, 0, 1 if p7 == 0 else 0, 0, 0, 0, 0, 0,
+                                                              p7).pack(enc))
+        h.run_for(6.0)
+        link.drain()
+    fz = Fuzzer(seed, sysid=fw.sysid, commands=COMMANDS, param_names=fw.params.names(), favour=HANDLERS)
+    decoder = FrameDecoder()
+    report = FuzzReport()
+    start_us = h.time_us
+    for i in range(frames):
+        data = fz.datagram()
+        decoder.clear()
+        decoder.feed(data)
+        sent = []
+        while (got := decoder.next()) is not None:
+            sent.append(got[0])
+        before = _stored(storage)
+        link.deliver(data)
+        h.step()
+        replies = [m for out in link.drain() for m in (parser.parse_buffer(out) or [])]
+        report.frames += 1
+        report.messages += len(sent)
+        report.replies += len(replies)
+        report.heartbeats += sum(1 for m in replies if m.get_type() == "HEARTBEAT")
+        after = _stored(storage)
+        if after != before:
+            report.stored_changes += 1
+            why = unexplained_change(before, after, sent, replies)
+            if why:
+                report.problems.append(f"frame {i}: {why} ({[m.get_type() for m in sent]})")
+        if i % 25 == 0 and not _finite(h):
+            report.problems.append(f"frame {i}: state not finite after {[str(m) for m in sent]}")
+        if len(report.problems) >= max_problems:
+            break
+    if h.time_us - start_us != report.frames * h.period_us:
+        report.problems.append("the loop did not advance one period a frame")
+    report.internal_errors, report.build_errors = fw.gcs.internal_errors, fw.gcs.build_errors
+    report.sim_s = (h.time_us - start_us) / 1e6
+    report.wall_s = time.perf_counter() - t0
+    return report

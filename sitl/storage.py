@@ -126,7 +126,8 @@ class BackgroundWriter:
                 self._cond.wait_for(lambda: self._jobs or self._closed)
                 if not self._jobs:
                     return
-                path, (text, tokens) = self._jobs.popitem()
+                path = next(iter(self._jobs))                 # the file waiting longest first
+                text, tokens = self._jobs.pop(path)
                 self._busy = True
             try:
                 atomic_write(path, text)

@@ -131,7 +131,7 @@ def test_an_acknowledged_plan_and_value_survive_a_restart(tmp_path):
         c, st, mf = _file_client(tmp_path, writer)
         param_set(c, "ATC_ANG_RLL_P", 7.5)
         upload(c)
-        assert _step_until(c, lambda: c.of_type("MISSION_ACK"))
+        assert _step_until(c, lambda: c.of_type("MISSION_ACK") and c.fw.persistence.pending == 0)
         assert c.of_type("MISSION_ACK")[-1].type == mavlink.MAV_MISSION_ACCEPTED
         assert c.fw.params["ATC_ANG_RLL_P"] == 7.5
     finally:

@@ -40,6 +40,15 @@ FLIGHT_SW_VERSION = (4 << 24) | (5 << 16) | (0 << 8) | 255
 _MAG_NED = (0.23, 0.05, -0.52)
 
 
+def _sat(value: float, bits: int, signed: bool = True) -> int:
+    """``value`` rounded and saturated to a MAVLink integer field (a crash's accelerations, a runaway
+    speed must reach the ground station as the field's limit, never stop the message)."""
+    lo, hi = (-(1 << (bits - 1)), (1 << (bits - 1)) - 1) if signed else (0, (1 << bits) - 1)
+    if value != value:
+        return 0
+    return lo if value <= lo else hi if value >= hi else int(round(value))
+
+
 def _boot_ms(fw) -> int:
     return (fw.time_us // 1000) & 0xFFFFFFFF
 
@@ -141,8 +150,8 @@ def msg_GLOBAL_POSITION_INT(fw):
     rel = fw.home_ned[2] - e.z
     return mavlink.MAVLink_global_position_int_message(
         _boot_ms(fw), int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7)),
-        int(round(loc.alt_amsl * 1000)), int(round(rel * 1000)),
-        int(round(e.vx * 100)), int(round(e.vy * 100)), int(round(e.vz * 100)), _cdeg(e.yaw))
+        _sat(loc.alt_amsl * 1000, 32), _sat(rel * 1000, 32),
+        _sat(e.vx * 100, 16), _sat(e.vy * 100, 16), _sat(e.vz * 100, 16), _cdeg(e.yaw))
 
 
 def msg_GPS_RAW_INT(fw):
@@ -152,8 +161,8 @@ def msg_GPS_RAW_INT(fw):
     cog = _cdeg(math.atan2(e.vy, e.vx)) if speed > 0.2 else 65535
     return mavlink.MAVLink_gps_raw_int_message(
         fw.time_us, mavlink.GPS_FIX_TYPE_3D_FIX, int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7)),
-        int(round(loc.alt_amsl * 1000)), 121, 200, int(round(speed * 100)), cog, 10,
-        int(round(loc.alt_amsl * 1000)), 300, 500, 100, 0, 0)
+        _sat(loc.alt_amsl * 1000, 32), 121, 200, _sat(speed * 100, 16, False), cog, 10,
+        _sat(loc.alt_amsl * 1000, 32), 300, 500, 100, 0, 0)
 
 
 def msg_VFR_HUD(fw):
@@ -171,7 +180,7 @@ def msg_HOME_POSITION(fw):
     h = fw.home
     x, y, z = fw.home_ned
     return mavlink.MAVLink_home_position_message(
-        int(round(h.lat_deg * 1e7)), int(round(h.lon_deg * 1e7)), int(round(h.alt_amsl * 1000)),
+        int(round(h.lat_deg * 1e7)), int(round(h.lon_deg * 1e7)), _sat(h.alt_amsl * 1000, 32),
         x, y, z, [1.0, 0.0, 0.0, 0.0], 0.0, 0.0, 0.0, fw.time_us)
 
 
@@ -197,7 +206,8 @@ def msg_BATTERY_STATUS(fw):
     voltages = [per_cell] * min(cells, 10) + [65535] * (10 - min(cells, 10))
     return mavlink.MAVLink_battery_status_message(
         0, mavlink.MAV_BATTERY_FUNCTION_ALL, mavlink.MAV_BATTERY_TYPE_LIPO, 32767, voltages,
-        int(b.current * 100), int(b.consumed_mah), -1, int(round(b.remaining_fraction(fw.params) * 100)),
+        _sat(b.current * 100, 16), _sat(b.consumed_mah, 32), -1,
+        _sat(b.remaining_fraction(fw.params) * 100, 8),
         0, CHARGE_STATES[b.failsafe], [0, 0, 0, 0], 0, 0)
 
 
@@ -233,7 +243,7 @@ def msg_NAV_CONTROLLER_OUTPUT(fw):
         int(round(math.degrees(e.yaw))) % 360
     return mavlink.MAVLink_nav_controller_output_message(
         math.degrees(c.horizontal.roll_target), math.degrees(c.horizontal.pitch_target),
-        int(round(math.degrees(t.yaw))), bearing, min(65535, int(round(dist))),
+        _sat(math.degrees(t.yaw), 16), bearing, _sat(dist, 16, False),
         (e.z - t.pos_ned[2]), 0.0, 0.0)
 
 
@@ -248,9 +258,9 @@ def msg_RAW_IMU(fw):
     mz = (cr * sp * cy + sr * sy) * bn + (cr * sp * sy - sr * cy) * be + cr * cp * bd
     mg = 1000.0 / GRAVITY
     return mavlink.MAVLink_raw_imu_message(
-        fw.time_us, int(f[0] * mg), int(f[1] * mg), int(f[2] * mg),
-        int(e.p * 1000), int(e.q * 1000), int(e.r * 1000),
-        int(mx * 1000), int(my * 1000), int(mz * 1000), 0, 0)
+        fw.time_us, _sat(f[0] * mg, 16), _sat(f[1] * mg, 16), _sat(f[2] * mg, 16),
+        _sat(e.p * 1000, 16), _sat(e.q * 1000, 16), _sat(e.r * 1000, 16),
+        _sat(mx * 1000, 16), _sat(my * 1000, 16), _sat(mz * 1000, 16), 0, 0)
 
 
 def msg_SCALED_PRESSURE(fw):
@@ -258,7 +268,7 @@ def msg_SCALED_PRESSURE(fw):
     # ISA troposphere
     pressure_pa = 101325.0 * (1.0 - 2.25577e-5 * alt) ** 5.25588
     temp_c = 15.0 - 0.0065 * alt
-    return mavlink.MAVLink_scaled_pressure_message(_boot_ms(fw), pressure_pa / 100.0, 0.0, int(temp_c * 100), 0)
+    return mavlink.MAVLink_scaled_pressure_message(_boot_ms(fw), pressure_pa / 100.0, 0.0, _sat(temp_c * 100, 16), 0)
 
 
 def msg_POWER_STATUS(fw):
