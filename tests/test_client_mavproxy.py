@@ -137,3 +137,23 @@ def test_mavproxy_fence_enable_and_a_breach(mavproxy):
     mp.expect(r"RTL>|Mode RTL")
     mp.send("rc 3 1500")
     mp.expect(r"^DISARMED", timeout=120)
+
+
+def test_mavproxy_signing_setup_then_unsigned_clients_are_refused(mavproxy):
+    emu, mp = mavproxy
+    mp.expect(r"Detected vehicle 1:1")
+    mp.expect(r"Received \d+ parameters", timeout=60)
+    mp.send("signing setup correct-horse")
+    mp.expect(r"Sent secret_key")
+    time.sleep(1.0)
+    mp.send("mode GUIDED")                                   # MAVProxy now signs: obeyed
+    mp.expect(r"Got COMMAND_ACK: DO_SET_MODE: ACCEPTED")
+    from pymavlink import mavutil
+    intruder = mavutil.mavlink_connection(f"tcp:127.0.0.1:{emu.tcp_port}", source_system=255)
+    assert intruder.wait_heartbeat(timeout=30) is not None
+    intruder.mav.command_long_send(1, 1, 400, 0, 1, 0, 0, 0, 0, 0, 0)     # an unsigned arm
+    assert intruder.recv_match(type="COMMAND_ACK", blocking=True, timeout=3) is None
+    intruder.close()
+    mp.send("arm throttle")
+    mp.expect(r"Got COMMAND_ACK: COMPONENT_ARM_DISARM: ACCEPTED")
+    assert (emu.workdir / "signing-0.key").exists()
