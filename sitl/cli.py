@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import logging
 import signal
 import sys
 
@@ -131,6 +132,11 @@ def main(argv=None) -> int:
     if not 0 <= args.instance <= 100:
         ap.error("--instance must be 0..100")
     console = Console(verbosity=QUIET if args.quiet else VERBOSE if args.verbose else NORMAL)
+    # diagnostics (refused peers and connections, failed saves, internal errors: with their tracebacks
+    # under --verbose) go to standard error beside the console's own warnings
+    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.WARNING,
+                        format="xquad-sitl: %(levelname)s: %(name)s: %(message)s")
+    logging.getLogger("pymavlink").setLevel(logging.WARNING)
     try:
         outs = None if args.out is None else [parse_endpoint(o, "--out") for o in args.out]
         ins = [parse_endpoint(i, "--in") for i in args.ins]
