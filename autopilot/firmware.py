@@ -31,7 +31,7 @@ from autopilot.modes import ARDUCOPTER_MODES, Guided, make_modes
 from autopilot.modes_manual import make_stick_modes
 from autopilot.rc import RCInput
 from autopilot.params import ParameterError, ParameterRegistry
-from autopilot.persistence import Persistence
+from autopilot.persistence import Persistence, reject_stored
 from autopilot.scheduler import Scheduler, Task
 from autopilot.smartrtl import Breadcrumbs, SmartRTL
 
@@ -145,12 +145,8 @@ class Firmware:
             self.params.update(known)
             self._saved_view = {n: self.params[n] for n in known}
         except ParameterError as exc:
-            why = f"saved parameters not loaded ({exc}); starting at the defaults"
-            set_aside = getattr(self.storage, "set_aside", None)
-            if set_aside is not None:
-                set_aside(why)
-            else:
-                self.boot_messages.append(why)
+            reject_stored(self.storage, f"saved parameters not loaded ({exc}); starting at the defaults",
+                          self.boot_messages)
 
     def _saved_values(self) -> dict[str, float | int]:
         """What the eeprom should hold: what it holds, with the pending PARAM_SETs, less the defaults.

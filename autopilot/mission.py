@@ -19,6 +19,7 @@ from dataclasses import asdict, dataclass
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot.geo import global_to_ned
+from autopilot.persistence import reject_stored
 
 MISSION, FENCE, RALLY = mavlink.MAV_MISSION_TYPE_MISSION, mavlink.MAV_MISSION_TYPE_FENCE, mavlink.MAV_MISSION_TYPE_RALLY
 MISSION_TYPES = (MISSION, FENCE, RALLY)
@@ -237,12 +238,7 @@ class MissionStore:
             if unknown:
                 raise ValueError(f"unknown mission types {sorted(unknown)}")
         except ValueError as exc:
-            why = f"saved missions not loaded ({exc}); starting with none"
-            set_aside = getattr(self.storage, "set_aside", None)
-            if set_aside is not None:
-                set_aside(why)
-            else:
-                self.warnings.append(why)
+            reject_stored(self.storage, f"saved missions not loaded ({exc}); starting with none", self.warnings)
             return
         self.items = loaded
         self.current = self.first_seq() if self.flight_items() else 0

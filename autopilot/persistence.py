@@ -60,3 +60,13 @@ class Persistence:
                 done = self._waiting.pop(token, None)
                 if done is not None:
                     done(error)
+
+
+def reject_stored(store, why: str, warnings: list[str]) -> None:
+    """A saved copy the firmware's validators refuse: the store keeps it aside (never overwritten) and
+    says so when it can, else ``why`` joins ``warnings``."""
+    set_aside = getattr(store, "set_aside", None)
+    if set_aside is not None:
+        set_aside(why)
+    else:
+        warnings.append(why)

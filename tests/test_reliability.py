@@ -230,3 +230,42 @@ def test_parameters_valid_alone_but_not_together_keep_the_controller_and_block_a
     assert c.fw.armed and c.fw.est.z == pytest.approx(-10.0, abs=0.2)       # still hovering as before
     c.fw.disarm()
     assert "MOT_OMEGA" in (c.fw.prearm_failure() or "")
+
+
+def test_sysid_enforce_takes_only_the_ground_station_and_radios():
+    c = Client(sysid=200)
+    c.fw.params.set("SYSID_ENFORCE", 1)
+    c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.send(mavlink.MAVLink_radio_status_message(200, 190, 0, 0, 100, 0, 0))
+    c.step(2)
+    assert not c.acks() and not c.fw.armed and c.channel.rejected_in == 1     # RADIO_STATUS not refused
+    gcs = Client(c.h, sysid=255)
+    gcs.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    gcs.step(2)
+    assert gcs.acks()[-1].result == mavlink.MAV_RESULT_ACCEPTED
+
+
+def test_rc_override_is_taken_from_sysid_mygcs_only():
+    c = Client(sysid=200)
+    c.send(mavlink.MAVLink_rc_channels_override_message(1, 1, 1500, 1500, 1900, 1500, 0, 0, 0, 0))
+    c.step(2)
+    assert not c.fw.rc.ever_seen
+    gcs = Client(c.h, sysid=255)
+    gcs.send(mavlink.MAVLink_rc_channels_override_message(1, 1, 1500, 1500, 1900, 1500, 0, 0, 0, 0))
+    gcs.step(2)
+    assert c.fw.rc.ever_seen
+
+
+def test_only_whole_known_frames_reach_the_log():
+    c = Client()
+    logged = []
+    c.link.on_accept = logged.append
+    enc = mavlink.MAVLink(None, srcSystem=255, srcComponent=190)
+    good = mavlink.MAVLink_heartbeat_message(6, 8, 0, 0, 0, 3).pack(enc)
+    unknown = bytearray(good)
+    unknown[7] = 0x7F                                   # an id nobody knows: its CRC cannot be checked
+    c.link.deliver(bytes(unknown))
+    c.link.deliver(b"\xfd\x05garbage")
+    c.link.deliver(good)
+    c.step(1)
+    assert logged == [bytes(good)]

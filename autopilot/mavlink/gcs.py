@@ -201,11 +201,11 @@ class GCS:
                         ch.send(msg)
                 except Exception as exc:  # noqa: BLE001 - a faulty message must never stop the vehicle
                     self.build_errors += 1
-                    log.warning("telemetry message %d failed: %s: %s", msgid, type(exc).__name__, exc,
-                                exc_info=log.isEnabledFor(logging.DEBUG))
+                    if self.build_errors <= 10 or self.build_errors % 1000 == 0:    # a bug, not a flood of logs
+                        log.warning("telemetry message %d failed (%d so far): %s: %s", msgid, self.build_errors,
+                                    type(exc).__name__, exc, exc_info=log.isEnabledFor(logging.DEBUG))
                     if self.build_errors == 1:
                         fw.statustext(3, f"telemetry message {msgid} failed: {type(exc).__name__}")
             if ch.param_queue:
                 parameters.send_queued(fw, ch, PARAMS_PER_TICK)
-
 
