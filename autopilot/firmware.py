@@ -178,7 +178,7 @@ class Firmware:
                 self.params.set(name, value)
                 self._saved_view[name] = value
             else:
-                self.save_params()           # the disk must not keep what memory refused
+                self.save_params(lambda e: None)     # the disk must not keep what memory refused (said once)
             done(error)
 
         self.save_params(finished)

@@ -1,6 +1,7 @@
-"""Rate limits in simulated time: a token bucket, and a bounded table of per-reason limits.
+"""Rate limits: a token bucket, and a bounded table of per-reason limits.
 
-The firmware never reads a clock: callers pass ``now_us``, the simulated time of the loop.
+They never read a clock: callers pass ``now_us`` -- the firmware its simulated time, the simulator's
+transports the wall clock (what a flood costs is wall time).
 """
 
 from __future__ import annotations
@@ -19,15 +20,20 @@ class TokenBucket:
         self._t_us = now_us
         self.refused = 0
 
-    def take(self, now_us: int) -> bool:
+    def take(self, now_us: int, n: float = 1.0) -> bool:
+        """Spend ``n`` tokens if there are that many (True), else spend none (False)."""
         if now_us > self._t_us:
             self.tokens = min(self.burst, self.tokens + (now_us - self._t_us) * 1e-6 * self.rate)
         self._t_us = max(self._t_us, now_us)
-        if self.tokens >= 1.0:
-            self.tokens -= 1.0
+        if self.tokens >= n:
+            self.tokens -= n
             return True
         self.refused += 1
         return False
+
+    def refund(self, n: float) -> None:
+        """Give back what a :meth:`take` reserved and did not use."""
+        self.tokens = min(self.burst, self.tokens + n)
 
 
 _NUMBER = re.compile(r"-?\d+(\.\d+)?(e[-+]?\d+)?")

@@ -28,6 +28,7 @@ import socket
 import time
 
 from autopilot.hal import Link
+from autopilot.ratelimit import TokenBucket
 
 log = logging.getLogger("xquad.network")
 
@@ -37,9 +38,25 @@ BULK_BURST = 64
 PEER_TIMEOUT_S = 60.0
 MAX_PEERS = 16
 RX_BACKLOG = 32            # deliveries a link may hold unread before its socket is left alone
+# What one endpoint (or TCP client) takes per second of wall time, with a burst for a parameter load or a
+# 700-item mission: a flood then costs the loop at most this much, also unpaced (--speedup max), and the
+# rest waits (TCP) or overflows (UDP) in the kernel's buffers.
+RX_DATAGRAMS_PER_S, RX_DATAGRAM_BURST = 3000.0, 1500
+RX_BYTES_PER_S, RX_BYTE_BURST = 200_000.0, 64_000
 MAX_TCP_CLIENTS = 8
 TCP_READ = 4096            # bytes read from one TCP client per poll
 LISTEN_BACKLOG = 64
+
+
+def _wall_us() -> int:
+    return int(time.monotonic() * 1e6)
+
+
+def _decade(n: int) -> bool:
+    """True for 1, 10, 100, 1000...: how often a repeated refusal is logged."""
+    while n >= 10 and n % 10 == 0:
+        n //= 10
+    return n == 1
 
 
 class EndpointError(ValueError):
@@ -71,6 +88,8 @@ class _Endpoint:
         self.sock.setblocking(False)
         self.errors = 0
         self.refused = 0               # datagrams from sources this endpoint does not answer
+        self.dropped = 0               # datagrams read past the input budget (a flood) and dropped
+        self._rx_budget = TokenBucket(RX_DATAGRAMS_PER_S, RX_DATAGRAM_BURST, _wall_us())
         self._bulk_tokens = float(BULK_BURST)
         self._bulk_time = time.monotonic()
         self.link.bulk_budget = BULK_BURST
@@ -79,6 +98,7 @@ class _Endpoint:
         return f"{self.kind} udp:{self.host}:{self.port}"
 
     def _recv_all(self):
+        now_us = _wall_us()
         while self.link.pending() < RX_BACKLOG:
             try:
                 data, addr = self.sock.recvfrom(MAX_DATAGRAM)
@@ -89,6 +109,9 @@ class _Endpoint:
                     return
                 self.errors += 1
                 continue
+            if not self._rx_budget.take(now_us):
+                self.dropped += 1
+                return
             yield data, addr
 
     def poll(self) -> None:
@@ -164,10 +187,10 @@ class UdpIn(_Endpoint):
         if addr not in self.peers:
             self._expire(now)
             if len(self.peers) >= MAX_PEERS:       # full: the newcomer waits for a silent peer to expire
-                if not self.refused:
+                if _decade(self.refused + 1):
                     log.warning("--in udp:%s:%d: %d peers already; datagrams from %s:%d refused (a peer "
-                                "silent for %.0f s frees its place)", self.host, self.port, MAX_PEERS,
-                                addr[0], addr[1], PEER_TIMEOUT_S)
+                                "silent for %.0f s frees its place; %d refused so far)", self.host, self.port,
+                                MAX_PEERS, addr[0], addr[1], PEER_TIMEOUT_S, self.refused + 1)
                 return False
         self.peers[addr] = now
         return True
@@ -193,13 +216,16 @@ class TcpClient:
         self.link.bulk_budget = BULK_BURST
         self._pending = b""
         self.closed = False
+        self._rx_budget = TokenBucket(RX_BYTES_PER_S, RX_BYTE_BURST, _wall_us())
 
     def poll(self, tokens: int) -> None:
         self.link.bulk_budget = tokens
-        while not self.closed and self.link.pending() < RX_BACKLOG:
+        now_us = _wall_us()
+        while not self.closed and self.link.pending() < RX_BACKLOG and self._rx_budget.take(now_us, TCP_READ):
             try:
                 data = self.sock.recv(TCP_READ)
             except BlockingIOError:
+                self._rx_budget.refund(TCP_READ)            # nothing there: nothing spent
                 return
             except OSError:
                 self.close()
@@ -207,6 +233,7 @@ class TcpClient:
             if not data:
                 self.close()
                 return
+            self._rx_budget.refund(TCP_READ - len(data))
             self.link.deliver(data)
 
     def flush(self) -> None:
@@ -276,8 +303,9 @@ class TcpServer:
                 break
             if len(self.clients) >= MAX_TCP_CLIENTS:
                 self.refused += 1
-                log.warning("TCP client %s:%d refused: %d clients already connected to port %d (the limit)",
-                            addr[0], addr[1], MAX_TCP_CLIENTS, self.port)
+                if _decade(self.refused):                 # 1st, 10th, 100th...: a flood of connects is no log flood
+                    log.warning("TCP client %s:%d refused: %d clients already connected to port %d (the limit; "
+                                "%d refused so far)", addr[0], addr[1], MAX_TCP_CLIENTS, self.port, self.refused)
                 sock.close()
                 continue
             client = TcpClient(sock, addr)

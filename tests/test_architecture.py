@@ -28,7 +28,7 @@ def test_firmware_never_imports_the_simulation():
 
 def test_simulation_sees_only_the_hal_except_the_composition_root():
     # the HAL structures and the parameter registry are the firmware's public interface
-    allowed_everywhere = {"autopilot.hal", "autopilot.params"}
+    allowed_everywhere = {"autopilot.hal", "autopilot.params", "autopilot.ratelimit"}   # (a utility)
     composition_roots = {"harness.py", "emulator.py", "simulator.py",   # they build the firmware and its HAL
                          "fuzzing.py"}                                  # (fuzzing: to count what it refused)
     files = sorted((ROOT / "sitl").rglob("*.py"))

@@ -123,7 +123,7 @@ def test_a_socket_is_not_read_while_its_link_has_a_backlog():
         ep.close()
 
 
-def test_tcp_connections_beyond_the_limit_are_closed_at_once():
+def test_tcp_connections_beyond_the_limit_are_closed_at_once(caplog):
     server = TcpServer("127.0.0.1", 0)
     port = server.sock.getsockname()[1]
     socks = []
@@ -133,6 +133,7 @@ def test_tcp_connections_beyond_the_limit_are_closed_at_once():
         time.sleep(0.05)
         server.accept()
         assert len(server.clients) == network.MAX_TCP_CLIENTS and server.refused == 3
+        assert len([r for r in caplog.records if "refused" in r.getMessage()]) == 1    # logged once, not 3 times
         for s in socks[-3:]:
             assert s.recv(10) == b""                 # closed by the emulator
         socks[0].close()
@@ -146,3 +147,21 @@ def test_tcp_connections_beyond_the_limit_are_closed_at_once():
         for s in socks:
             s.close()
         server.close()
+
+
+def test_a_flood_is_read_at_most_at_the_wall_clock_budget(monkeypatch):
+    monkeypatch.setattr(network, "RX_DATAGRAM_BURST", 50)      # small enough for the kernel's buffer to hold
+    monkeypatch.setattr(network, "RX_DATAGRAMS_PER_S", 1.0)
+    client = _udp_client()
+    ep = UdpOut("127.0.0.1", client.getsockname()[1])
+    try:
+        for _ in range(150):
+            client.sendto(b"m", ep.sock.getsockname())
+        time.sleep(0.05)
+        got = 0
+        for _ in range(20):                          # the firmware reads every tick; the burst runs out
+            ep.poll()
+            got += len(ep.link.read())
+        assert 50 <= got <= 52 and ep.dropped >= 1
+    finally:
+        ep.close()

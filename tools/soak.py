@@ -3,7 +3,8 @@
 disk, many clients.  Each prints what was tried and what was lost.  A tool, not a test: figures depend on
 the machine and its load.
 
-  tools/soak.py flood [--rate 25000] [--seconds 30]   every flood kind while a GCS holds a 10 m hover
+  tools/soak.py flood [--rate 25000] [--seconds 30] [--speedup 1|max]
+                                                      every flood kind while a GCS holds a 10 m hover
   tools/soak.py kill9 [--runs 100]                    kill -9 during PARAM_SET and mission-upload storms
   tools/soak.py disk-full                             the work folder on a 256 kB tmpfs (needs root)
   tools/soak.py clients [--connects 1000]             idle TCP connections beyond the limit
@@ -47,7 +48,8 @@ class Vehicle:
             [sys.executable, "-m", "sitl", "--speedup", speedup, "--workdir", str(workdir), "--quiet",
              "--out", f"udp:127.0.0.1:{self.gcs_port}", "--in", f"udp:127.0.0.1:{self.in_port}",
              "--serve", f"tcp:127.0.0.1:{self.tcp_port}", *extra],
-            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            stdout=open(workdir.parent / f"{workdir.name}.out", "w"), stderr=subprocess.STDOUT, text=True)
+        self.output = workdir.parent / f"{workdir.name}.out"      # never a pipe nobody reads
         self.gcs = mavutil.mavlink_connection(f"udpin:127.0.0.1:{self.gcs_port}", source_system=255)
         if self.gcs.wait_heartbeat(timeout=30) is None:
             raise SystemExit("no heartbeat from the emulator")
@@ -68,8 +70,8 @@ class Vehicle:
 
     def take_off(self, alt=10.0):
         self.command(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
-        time.sleep(0.3)
-        self.command(mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, alt)
+        self.gcs.recv_match(type="COMMAND_ACK", blocking=True, timeout=10)   # at --speedup max, no sleeping:
+        self.command(mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, alt)   # DISARM_DELAY passes in 0.1 s
         end = time.monotonic() + 30
         while time.monotonic() < end:
             m = self.gcs.recv_match(type="GLOBAL_POSITION_INT", blocking=True, timeout=1)
@@ -105,13 +107,15 @@ class Vehicle:
                 "rss_mb": round(self.rss_mb(), 1)}
 
     def stop(self):
+        """Stop it; returns (exit code, what it printed)."""
         if self.proc.poll() is None:
             self.proc.send_signal(signal.SIGTERM)
         try:
-            return self.proc.communicate(timeout=30)
+            self.proc.wait(timeout=30)
         except subprocess.TimeoutExpired:
             self.proc.kill()
-            return self.proc.communicate()
+            self.proc.wait()
+        return self.proc.returncode, self.output.read_text()
 
 
 def flood_frames(kind: str, n: int) -> list[bytes]:
@@ -142,7 +146,7 @@ FLOOD_KINDS = ("heartbeat", "param_set", "param_request_list", "command_long", "
 
 def flood(args) -> None:
     workdir = Path(tempfile.mkdtemp(prefix="xquad-soak-"))
-    v = Vehicle(workdir)
+    v = Vehicle(workdir, speedup=args.speedup)
     try:
         v.take_off()
         base = v.watch(5.0)
@@ -177,8 +181,8 @@ def flood(args) -> None:
             v.watch(2.0)                     # let it settle before the next kind
         print(f"alive after all floods: {v.proc.poll() is None}")
     finally:
-        out, err = v.stop()
-        print(f"exit code {v.proc.returncode}; traceback: {'Traceback' in err}")
+        rc, printed = v.stop()
+        print(f"exit code {rc}; traceback: {'Traceback' in printed}")
 
 
 def kill9(args) -> None:
@@ -189,7 +193,7 @@ def kill9(args) -> None:
     bases = {"RTL_LOIT_TIME": 1000, "CIRCLE_RADIUS": 100, "LAND_SPEED_HIGH": 0, "RTL_ALT_FINAL": 0,
              "WPNAV_SPEED": 100}
     last_plan = 0
-    lost = corrupt = 0
+    lost = corrupt = acks = plans_acked = 0
     rng = random.Random(9)
     for run in range(args.runs):
         v = Vehicle(workdir)
@@ -212,8 +216,10 @@ def kill9(args) -> None:
                     continue
                 if m.get_type() == "PARAM_VALUE" and m.param_id in acked:
                     acked[m.param_id] = max(acked[m.param_id] or 0, m.param_value)
+                    acks += 1
                 elif m.get_type() == "MISSION_ACK" and m.type == 0:
                     plan_acked = 10.0 + run
+                    plans_acked += 1
         os.kill(v.proc.pid, signal.SIGKILL)
         v.proc.wait()
         try:
@@ -231,7 +237,8 @@ def kill9(args) -> None:
             corrupt += 1
             print(f"run {run}: saved files unreadable: {exc}")
     bad = sorted(p.name for p in workdir.iterdir() if ".bad-" in p.name or p.name.endswith(".tmp"))
-    print(f"kill -9 x {args.runs} during PARAM_SET and mission storms: {corrupt} unreadable files, "
+    print(f"kill -9 x {args.runs} during PARAM_SET and mission storms ({acks} PARAM_SETs and {plans_acked} "
+          f"uploads acknowledged): {corrupt} unreadable files, "
           f"{lost} acknowledged values lost, files set aside or left as temporaries: {bad or 'none'}")
 
 
@@ -244,11 +251,10 @@ def disk_full(args) -> None:
     try:
         v = Vehicle(mnt)
         v.take_off()
-        with open(mnt / "filler", "wb") as f:          # fill what is left
+        with open(mnt / "filler", "wb", buffering=0) as f:          # fill what is left
             try:
                 while True:
-                    f.write(b"\0" * 4096)
-                    f.flush()
+                    f.write(b"\0" * 512)
             except OSError:
                 pass
         v.gcs.mav.param_set_send(1, 1, b"RTL_LOIT_TIME", 7777, 6)
@@ -263,22 +269,26 @@ def disk_full(args) -> None:
             elif m.param_id == "RTL_LOIT_TIME":
                 echo = m.param_value
         hover = v.watch(3.0)
-        print(f"disk full: logging texts {[t for t in texts if 'Logging' in t]}; PARAM_SET echo {echo} "
-              f"(7777 would be a lie); texts {[t for t in texts if 'not saved' in t]}; hover {json.dumps(hover)}; "
-              f"alive {v.proc.poll() is None}")
-        out, err = v.stop()
-        print(f"exit code {v.proc.returncode}; traceback: {'Traceback' in err}")
+        alive = v.proc.poll() is None
+        rc, printed = v.stop()
+        stopped = [line for line in printed.splitlines() if "logging stopped" in line]
+        print(f"disk full: {stopped or 'logging never stopped'}; PARAM_SET echo {echo} (7777 would be a lie); "
+              f"texts {[t for t in texts if 'not saved' in t]}; hover {json.dumps(hover)}; alive {alive}")
+        print(f"exit code {rc}; traceback: {'Traceback' in printed}")
     finally:
         subprocess.run(["umount", str(mnt)], capture_output=True)
 
 
 def clients(args) -> None:
+    """Idle TCP clients up to the limit (each a full telemetry channel: that costs), then ``--connects``
+    more attempts, which must be refused at no cost."""
+    from sitl.network import MAX_TCP_CLIENTS
     workdir = Path(tempfile.mkdtemp(prefix="xquad-clients-"))
     v = Vehicle(workdir, speedup="max", extra=("--no-log",))
-    try:
-        base = v.watch(5.0)
+
+    def connect(n):
         socks, refused = [], 0
-        for _ in range(args.connects):
+        for _ in range(n):
             try:
                 s = socket.create_connection(("127.0.0.1", v.tcp_port), timeout=2)
                 s.setblocking(False)
@@ -289,17 +299,28 @@ def clients(args) -> None:
         closed = 0
         for s in socks:
             try:
-                if s.recv(1) == b"":
-                    closed += 1
+                while True:
+                    data = s.recv(65536)
+                    if data == b"":
+                        closed += 1
+                        break
             except BlockingIOError:
                 pass
             except OSError:
                 closed += 1
+        return socks, refused + closed
+
+    try:
+        alone = v.watch(5.0)
+        kept, _ = connect(MAX_TCP_CLIENTS)
+        full = v.watch(5.0)
+        extra, refused = connect(args.connects)
         after = v.watch(5.0)
-        print(f"{args.connects} TCP connects: {closed + refused} refused or closed by the emulator, "
-              f"{args.connects - closed - refused} kept; real-time factor {base['rtf']} before, {after['rtf']} after; "
-              f"RSS {after['rss_mb']} MB")
-        for s in socks:
+        print(f"real-time factor at --speedup max, --no-log: {alone['rtf']} with one UDP ground station; "
+              f"{full['rtf']} with {MAX_TCP_CLIENTS} idle TCP clients too (the limit, each a telemetry channel); "
+              f"{after['rtf']} after {args.connects} more connects, of which {refused} were refused or closed "
+              f"by the emulator; RSS {after['rss_mb']} MB")
+        for s in kept + extra:
             s.close()
     finally:
         v.stop()
@@ -312,6 +333,7 @@ def main() -> int:
     f.add_argument("--rate", type=float, default=25000.0)
     f.add_argument("--seconds", type=float, default=30.0)
     f.add_argument("--kinds", nargs="*", choices=FLOOD_KINDS)
+    f.add_argument("--speedup", default="1", help="the emulator's --speedup (max: throughput under a flood)")
     k = sub.add_parser("kill9")
     k.add_argument("--runs", type=int, default=100)
     sub.add_parser("disk-full")
