@@ -41,8 +41,8 @@ RX_BACKLOG = 32            # deliveries a link may hold unread before its socket
 # What one endpoint (or TCP client) takes per second of wall time, with a burst for a parameter load or a
 # 700-item mission: a flood then costs the loop at most this much, also unpaced (--speedup max), and the
 # rest waits (TCP) or overflows (UDP) in the kernel's buffers.
-RX_DATAGRAMS_PER_S, RX_DATAGRAM_BURST = 3000.0, 1500
-RX_BYTES_PER_S, RX_BYTE_BURST = 200_000.0, 64_000
+RX_DATAGRAMS_PER_S, RX_DATAGRAM_BURST = 1000.0, 1500
+RX_BYTES_PER_S, RX_BYTE_BURST = 100_000.0, 64_000
 MAX_TCP_CLIENTS = 8
 TCP_READ = 4096            # bytes read from one TCP client per poll
 LISTEN_BACKLOG = 64

@@ -145,13 +145,19 @@ FLOOD_KINDS = ("heartbeat", "param_set", "param_request_list", "command_long", "
 
 
 def flood(args) -> None:
-    workdir = Path(tempfile.mkdtemp(prefix="xquad-soak-"))
-    v = Vehicle(workdir, speedup=args.speedup)
-    try:
-        v.take_off()
-        base = v.watch(5.0)
-        print(f"no flood: {json.dumps(base)}", flush=True)
-        for kind in (args.kinds or FLOOD_KINDS):
+    """Each kind against a fresh vehicle (what one flood asked for, streams at 400 Hz say, must not weigh on
+    the next measurement), hovering at 10 m, from a second socket on the --in port."""
+    base = None
+    for kind in ["none", *(args.kinds or FLOOD_KINDS)]:
+        workdir = Path(tempfile.mkdtemp(prefix="xquad-soak-"))
+        v = Vehicle(workdir, speedup=args.speedup)
+        try:
+            v.take_off()
+            v.watch(1.0)
+            if kind == "none":
+                base = v.watch(args.seconds)
+                print(f"no flood: {json.dumps(base)}", flush=True)
+                continue
             frames = flood_frames(kind, 5000)
             stop = threading.Event()
             sent = [0]
@@ -176,13 +182,13 @@ def flood(args) -> None:
             stop.set()
             th.join()
             ok = got["hb_per_sim_s"] >= 0.9 and got["hover_dev_m"] <= 0.1 and got["rtf"] >= 0.8 * base["rtf"]
-            print(f"flood {kind}: {sent[0] / args.seconds:.0f} msg/s for {args.seconds:g} s -> {json.dumps(got)} "
-                  f"{'ok' if ok else 'BELOW GOAL'}", flush=True)
-            v.watch(2.0)                     # let it settle before the next kind
-        print(f"alive after all floods: {v.proc.poll() is None}")
-    finally:
-        rc, printed = v.stop()
-        print(f"exit code {rc}; traceback: {'Traceback' in printed}")
+            print(f"flood {kind}: {sent[0] / args.seconds:.0f} msg/s for {args.seconds:g} s -> {json.dumps(got)}, "
+                  f"{100 * got['rtf'] / base['rtf']:.0f} % of the unflooded speed, alive "
+                  f"{v.proc.poll() is None}: {'ok' if ok else 'BELOW GOAL'}", flush=True)
+        finally:
+            rc, printed = v.stop()
+            if rc != 0 or "Traceback" in printed:
+                print(f"   exit code {rc}; traceback: {'Traceback' in printed}")
 
 
 def kill9(args) -> None:
