@@ -84,11 +84,11 @@ def from_float_item(msg) -> MissionItem:
         x, y = _to_int(msg.x * 1e4), _to_int(msg.y * 1e4)
     else:
         x, y = _to_int(msg.x * 1e7), _to_int(msg.y * 1e7)
-    return MissionItem(msg.seq, _int_frame(frame), msg.command, msg.current, msg.autocontinue, msg.param1,
+    return MissionItem(msg.seq, int_frame(frame), msg.command, msg.current, msg.autocontinue, msg.param1,
                        msg.param2, msg.param3, msg.param4, x, y, msg.z, getattr(msg, "mission_type", 0))
 
 
-def _int_frame(frame: int) -> int:
+def int_frame(frame: int) -> int:
     """The *_INT twin of a float-coordinate global frame (stored form)."""
     return {mavlink.MAV_FRAME_GLOBAL: mavlink.MAV_FRAME_GLOBAL_INT,
             mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT: mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
@@ -102,7 +102,7 @@ def _to_int(v: float) -> int:
 
 
 def from_int_item(msg) -> MissionItem:
-    return MissionItem(msg.seq, _int_frame(msg.frame), msg.command, msg.current, msg.autocontinue, msg.param1,
+    return MissionItem(msg.seq, int_frame(msg.frame), msg.command, msg.current, msg.autocontinue, msg.param1,
                        msg.param2, msg.param3, msg.param4, msg.x, msg.y, msg.z, getattr(msg, "mission_type", 0))
 
 

@@ -124,9 +124,26 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
+#: options whose value may start with '-' (a southern latitude): argparse would take it for an option
+_NEGATIVE_VALUES = ("--home",)
+
+
+def _join_negative_values(argv: list[str]) -> list[str]:
+    """``--home -35.36,149.16,584,353`` -> ``--home=-35.36,...``, as ArduPilot's sim_vehicle.py accepts."""
+    out, i = [], 0
+    while i < len(argv):
+        if argv[i] in _NEGATIVE_VALUES and i + 1 < len(argv) and argv[i + 1].startswith("-"):
+            out.append(f"{argv[i]}={argv[i + 1]}")
+            i += 2
+        else:
+            out.append(argv[i])
+            i += 1
+    return out
+
+
 def main(argv=None) -> int:
     ap = build_parser()
-    args = ap.parse_args(argv)
+    args = ap.parse_args(_join_negative_values(list(sys.argv[1:] if argv is None else argv)))
     if args.sysid is not None and not 1 <= args.sysid <= 255:
         ap.error("--sysid must be 1..255")
     if not 0 <= args.instance <= 100:

@@ -108,6 +108,7 @@ class Emulator:
         self.flight_log = FlightLog(config.log_dir, max_bytes=int(config.log_max_mb * 1e6)) \
             if config.log_dir else None
         self._log_stop_reported = False
+        self._tlog_out_link = None
         if self.flight_log is not None:
             for ep in self.endpoints:
                 self._tap(ep.link)
@@ -162,8 +163,13 @@ class Emulator:
         return harness
 
     def _tap(self, link) -> None:
+        """Log what ``link`` accepted; and what the vehicle sent on it if no other link's output is logged
+        yet: the .tlog shows one link's telemetry (as the ground station's own log would), not every copy of
+        each message with the same time stamp, which would double the rates and break mavloss's count."""
         link.on_accept = self.flight_log.incoming
-        link.on_write = self.flight_log.outgoing
+        if self._tlog_out_link is None or self._tlog_out_link.closed_for_log:
+            self._tlog_out_link = link
+            link.on_write = self.flight_log.outgoing
 
     @property
     def firmware(self):
@@ -199,6 +205,7 @@ class Emulator:
         for server in self.servers:
             server.flush()
             for client in server.reap():
+                client.link.closed_for_log = True          # its successor may take over the .tlog's output
                 fw.gcs.remove_link(client.link)
                 self.log(f"TCP client {client.addr[0]}:{client.addr[1]} disconnected")
         if not self.ready_announced and fw.prearm_failure() is None:

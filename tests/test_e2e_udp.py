@@ -245,6 +245,16 @@ def test_flight_logs_tlog_for_mavlogdump_and_truth_csv(tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert dump.returncode == 0, dump.stderr
     assert "COMMAND_ACK" in dump.stdout and "COMMAND_LONG" in dump.stdout and "HEARTBEAT" in dump.stdout
+    # one link's output, not one copy per endpoint: the vehicle's sequence numbers run without a gap
+    log = mavutil.mavlink_connection(str(tlogs[0]))
+    seqs, beats = [], []
+    while (msg := log.recv_match()) is not None:
+        if msg.get_srcSystem() == 1 and msg.get_type() != "BAD_DATA":
+            seqs.append(msg.get_seq())
+            if msg.get_type() == "HEARTBEAT":
+                beats.append(msg._timestamp)
+    assert len(seqs) > 100 and all((b - a) % 256 == 1 for a, b in zip(seqs, seqs[1:]))
+    assert len(set(beats)) == len(beats) > 2                              # no heartbeat logged twice
     data = np.genfromtxt(truths[0], delimiter=",", names=True, dtype=None, encoding="utf-8")
     assert data["z_m"].min() < -4.9 and data["time_s"][-1] > 2.0
     assert np.all(np.diff(data["time_s"]) > 0) and set(data["armed"]) <= {0, 1}

@@ -269,3 +269,26 @@ def test_only_whole_known_frames_reach_the_log():
     c.link.deliver(good)
     c.step(1)
     assert logged == [bytes(good)]
+
+
+# --- from the persona issue: small protocol gaps found on the way --------------------------------------------
+
+def test_a_read_by_index_is_answered_with_that_index_and_by_name_with_65535():
+    c = Client()
+    c.send(mavlink.MAVLink_param_request_read_message(1, 1, b"", 7))
+    c.send(mavlink.MAVLink_param_request_read_message(1, 1, b"ATC_ANG_RLL_P", -1))
+    c.step(1)
+    by_index, by_name = c.of_type("PARAM_VALUE")[-2:]
+    assert by_index.param_index == 7 and by_index.param_id == c.fw.params.name_at(7)
+    assert by_name.param_index == 65535
+
+
+def test_mission_item_int_with_current_2_is_a_guided_goto():
+    c = flying()
+    here = c.fw.location()
+    c.send(mavlink.MAVLink_mission_item_int_message(
+        1, 1, 0, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, mavlink.MAV_CMD_NAV_WAYPOINT, 2, 0, 0, 0, 0, 0,
+        int(here.lat_deg * 1e7) + 900, int(here.lon_deg * 1e7), 12.0, 0))
+    c.run(12.0)
+    assert c.of_type("MISSION_ACK")[-1].type == mavlink.MAV_MISSION_ACCEPTED
+    assert c.fw.est.x == pytest.approx(10.0, abs=0.3) and c.fw.est.z == pytest.approx(-12.0, abs=0.2)

@@ -22,8 +22,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from autopilot.fence import FenceError, zones_from_items
-from autopilot.mission import (FENCE, MAX_ITEMS, MISSION, MISSION_TYPES, RALLY, MissionItem, from_float_item,
-                               from_int_item, validate)
+from autopilot.mission import (FENCE, MAX_ITEMS, MISSION, MISSION_TYPES, RALLY, MissionItem, int_frame,
+                               from_float_item, from_int_item, validate)
 from autopilot.mavlink.codec import mavlink
 
 REQUEST_TIMEOUT_US = 1_000_000
@@ -152,6 +152,8 @@ def _result_name(result: int) -> str:
 
 
 def handle_MISSION_ITEM_INT(ctx, msg) -> list:
+    if msg.current == 2:                               # ArduPilot takes the guided go-to in both forms
+        return _guided_goto(ctx, msg, int_form=True)
     return _receive_item(ctx, from_int_item(msg), _sender(msg))
 
 
@@ -161,8 +163,9 @@ def handle_MISSION_ITEM(ctx, msg) -> list:
     return _receive_item(ctx, from_float_item(msg), _sender(msg))
 
 
-def _guided_goto(ctx, msg) -> list:
-    """MISSION_ITEM with current = 2: fly there in GUIDED (DroneKit's simple_goto, ArduPilot's 'guided WP')."""
+def _guided_goto(ctx, msg, int_form: bool = False) -> list:
+    """MISSION_ITEM(_INT) with current = 2: fly there in GUIDED (DroneKit's simple_goto, ArduPilot's
+    'guided WP')."""
     from autopilot.mavlink.commands import Command, _location
     fw = ctx.fw
     partner = _sender(msg)
@@ -171,7 +174,9 @@ def _guided_goto(ctx, msg) -> list:
         return [_ack(partner, MISSION, mavlink.MAV_MISSION_ERROR)]
     cmd = Command(msg.command, msg.param1, msg.param2, msg.param3, msg.param4, msg.x, msg.y, msg.z,
                   None, 0, partner)
-    if msg.frame in (mavlink.MAV_FRAME_GLOBAL, mavlink.MAV_FRAME_GLOBAL_INT):
+    if int_form:                                       # x, y: degrees * 1e7 in the item's own frame
+        cmd = Command(msg.command, 0, 0, 0, 0, msg.x, msg.y, msg.z, int_frame(msg.frame), 0, partner)
+    elif msg.frame in (mavlink.MAV_FRAME_GLOBAL, mavlink.MAV_FRAME_GLOBAL_INT):
         cmd = Command(msg.command, 0, 0, 0, 0, int(msg.x * 1e7), int(msg.y * 1e7), msg.z,
                       mavlink.MAV_FRAME_GLOBAL_INT, 0, partner)
     target = _location(ctx, cmd)

@@ -16,7 +16,7 @@ from __future__ import annotations
 from autopilot.mavlink.codec import decode_text, encode_text, mavlink
 from autopilot.params import ParameterValueError, UnknownParameterError
 
-ECHO_INDEX = 65535           # ArduPilot echoes reads and sets with index 65535
+ECHO_INDEX = 65535           # ArduPilot echoes sets and reads by name with index 65535
 
 
 def param_value_msg(fw, name: str, index: int):
@@ -56,7 +56,8 @@ def handle_PARAM_REQUEST_READ(ctx, msg) -> list:
     except UnknownParameterError as exc:
         ctx.fw.statustext(4, f"Param read: {exc}")
         return []
-    return [param_value_msg(ctx.fw, name, ECHO_INDEX)]
+    # as GCS_Param.cpp: the reply carries the index asked for (-1, sent as 65535, for a read by name)
+    return [param_value_msg(ctx.fw, name, msg.param_index if msg.param_index >= 0 else ECHO_INDEX)]
 
 
 def handle_PARAM_SET(ctx, msg) -> list:
