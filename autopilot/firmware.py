@@ -284,6 +284,16 @@ class Firmware:
     def reset_nav_speeds(self) -> None:
         self._nav_override = {}
 
+    def waypoint_ned(self) -> tuple[float, float, float] | None:
+        """Where the current mode is flying to (local NED), as ArduCopter's ``flightmode->get_wp``: the end
+        of a path (GUIDED, AUTO, RTL), a GUIDED position target; None when the mode has no waypoint."""
+        end = getattr(getattr(self.mode, "path", None), "end", None)
+        if end is not None:
+            return end
+        if self.mode is self.guided and self.guided.sub in ("pos", "takeoff", "raw"):
+            return self.guided.target_pos
+        return None
+
     def nav_distance(self) -> float:
         """Horizontal distance [m] to where the current mode is going."""
         goal = getattr(getattr(self.mode, "path", None), "end", None)     # a circle has no end: its target

@@ -292,3 +292,19 @@ def test_mission_item_int_with_current_2_is_a_guided_goto():
     c.run(12.0)
     assert c.of_type("MISSION_ACK")[-1].type == mavlink.MAV_MISSION_ACCEPTED
     assert c.fw.est.x == pytest.approx(10.0, abs=0.3) and c.fw.est.z == pytest.approx(-12.0, abs=0.2)
+
+
+def test_position_target_global_int_is_streamed_where_the_mode_has_a_waypoint():
+    c = flying()
+    here = c.fw.location()
+    c.command_int(REPOSITION, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, -1, 1, 0, 0,
+                  int(here.lat_deg * 1e7) + 900, int(here.lon_deg * 1e7), 15.0)
+    c.run(1.0)
+    t = c.of_type("POSITION_TARGET_GLOBAL_INT")[-1]
+    assert t.lat_int == int(here.lat_deg * 1e7) + 900 and t.alt == pytest.approx(c.fw.home.alt_amsl + 15, abs=0.01)
+    assert t.coordinate_frame == mavlink.MAV_FRAME_GLOBAL and t.type_mask == 0xFDF8
+    c.command_long(mavlink.MAV_CMD_DO_SET_MODE, 1, 2)      # ALT_HOLD: no waypoint, nothing streamed
+    c.run(0.1)
+    n = len(c.of_type("POSITION_TARGET_GLOBAL_INT"))
+    c.run(2.0)
+    assert len(c.of_type("POSITION_TARGET_GLOBAL_INT")) == n

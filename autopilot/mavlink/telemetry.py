@@ -10,6 +10,7 @@ import math
 
 from autopilot.estimator import GRAVITY
 from autopilot.fence import ALT_MAX, ALT_MIN, CIRCLE, POLYGON
+from autopilot.geo import ned_to_global
 from autopilot.mavlink.codec import encode_text, mavlink
 from autopilot.modes import LANDED_ON_GROUND
 
@@ -231,6 +232,22 @@ def msg_POSITION_TARGET_LOCAL_NED(fw):
         c.horizontal.vel_target[0], c.horizontal.vel_target[1], c.vertical.vel_target,
         c.horizontal.accel_target[0], c.horizontal.accel_target[1], c.vertical.accel_target,
         t.yaw, t.yaw_rate)
+
+
+# ArduCopter's TYPE_MASK: velocities, accelerations, yaw and yaw rate ignored, and the top four bits set
+_POSITION_ONLY = 0b1101_1111_1000 | 0xF000
+
+
+def msg_POSITION_TARGET_GLOBAL_INT(fw):
+    """The waypoint of the current mode, AMSL in MAV_FRAME_GLOBAL, position only, as ArduCopter's
+    send_position_target_global_int; nothing in a mode without one (STABILIZE, LOITER, ...)."""
+    wp = fw.waypoint_ned()
+    if wp is None:
+        return None
+    loc = ned_to_global(fw.origin, *wp)
+    return mavlink.MAVLink_position_target_global_int_message(
+        _boot_ms(fw), mavlink.MAV_FRAME_GLOBAL, _POSITION_ONLY, int(round(loc.lat_deg * 1e7)),
+        int(round(loc.lon_deg * 1e7)), loc.alt_amsl, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def msg_NAV_CONTROLLER_OUTPUT(fw):
