@@ -308,3 +308,13 @@ def test_position_target_global_int_is_streamed_where_the_mode_has_a_waypoint():
     n = len(c.of_type("POSITION_TARGET_GLOBAL_INT"))
     c.run(2.0)
     assert len(c.of_type("POSITION_TARGET_GLOBAL_INT")) == n
+
+
+def test_condition_yaw_is_accepted_on_the_ground_and_bad_parameters_failed_as_arducopter():
+    c = Client()
+    c.command_long(mavlink.MAV_CMD_CONDITION_YAW, 90, 30, 1, 0)       # on the ground, GUIDED
+    c.command_long(mavlink.MAV_CMD_CONDITION_YAW, 400, 30, 1, 0)      # angle out of 0..360
+    c.command_long(mavlink.MAV_CMD_CONDITION_YAW, 90, 30, 1, 0.5)     # param4 neither 0 nor 1
+    c.step(2)
+    assert [a.result for a in c.acks(mavlink.MAV_CMD_CONDITION_YAW)] == [
+        mavlink.MAV_RESULT_ACCEPTED, mavlink.MAV_RESULT_FAILED, mavlink.MAV_RESULT_FAILED]

@@ -181,18 +181,20 @@ def cmd_do_change_speed(ctx, cmd: Command, out: list) -> int:
 
 
 def cmd_condition_yaw(ctx, cmd: Command, out: list) -> int:
+    """As ArduCopter's handle_MAV_CMD_CONDITION_YAW: param1 0..360 and param4 0 or 1, else FAILED; accepted
+    in any mode, on the ground too, and acted on by the modes that steer the yaw (GUIDED, AUTO)."""
     fw = ctx.fw
     angle, rate, direction, relative = cmd.p1, cmd.p2, cmd.p3, cmd.p4
-    if not all(math.isfinite(v) for v in (angle, rate, direction, relative)) or not 0 <= angle <= 360:
-        return _refuse(ctx, "Condition yaw: angle must be 0..360 deg", MAV_RESULT_DENIED)
-    if fw.mode is not fw.guided or not fw.flying:
-        return _refuse(ctx, "Condition yaw: needs GUIDED and flying", _state_result(ctx))
+    if not (math.isfinite(angle) and 0 <= angle <= 360 and relative in (0.0, 1.0)
+            and math.isfinite(rate) and math.isfinite(direction)):
+        return _refuse(ctx, "Condition yaw: angle must be 0..360 deg, param4 0 or 1", MAV_RESULT_FAILED)
     if relative:
-        sign = -1.0 if direction < 0 else 1.0
-        yaw = fw.est.yaw + sign * math.radians(angle)
+        yaw = fw.est.yaw + (-1.0 if direction < 0 else 1.0) * math.radians(angle)
     else:
         yaw = math.radians(angle)
-    fw.guided.set_yaw(fw, yaw, math.radians(rate) if rate > 0 else 0.0)
+    set_yaw = getattr(fw.mode, "set_yaw", None)
+    if set_yaw is not None:
+        set_yaw(fw, yaw, math.radians(rate) if rate > 0 else 0.0)
     return MAV_RESULT_ACCEPTED
 
 
