@@ -47,7 +47,7 @@ def test_a_huge_interval_is_clipped_so_that_reading_it_back_fits_int32():
 
 def test_get_message_interval_of_an_unknown_message_answers_zero_and_failed():
     c = Client()
-    c.command_long(GET_INTERVAL, 105)                   # HIGHRES_IMU: not streamed here
+    c.command_long(GET_INTERVAL, 230)                   # ESTIMATOR_STATUS: not streamed here
     c.step(1)
     assert c.acks(GET_INTERVAL)[-1].result == mavlink.MAV_RESULT_FAILED
     assert c.of_type("MESSAGE_INTERVAL")[-1].interval_us == 0
@@ -318,3 +318,21 @@ def test_condition_yaw_is_accepted_on_the_ground_and_bad_parameters_failed_as_ar
     c.step(2)
     assert [a.result for a in c.acks(mavlink.MAV_CMD_CONDITION_YAW)] == [
         mavlink.MAV_RESULT_ACCEPTED, mavlink.MAV_RESULT_FAILED, mavlink.MAV_RESULT_FAILED]
+
+
+def test_highres_imu_on_request():
+    c = Client()
+    c.command_long(SET_INTERVAL, mavlink.MAVLINK_MSG_ID_HIGHRES_IMU, 20_000)    # 50 Hz
+    c.run(1.0)
+    assert c.acks(SET_INTERVAL)[-1].result == mavlink.MAV_RESULT_ACCEPTED
+    imu = c.of_type("HIGHRES_IMU")
+    assert 49 <= len(imu) <= 51
+    assert imu[-1].zacc == pytest.approx(-9.81, abs=0.05) and imu[-1].abs_pressure == pytest.approx(944.0, abs=2.0)
+
+
+def test_do_send_banner_names_the_firmware_and_frame():
+    c = Client()
+    c.command_long(mavlink.MAV_CMD_DO_SEND_BANNER)
+    c.step(2)
+    assert c.acks()[-1].result == mavlink.MAV_RESULT_ACCEPTED
+    assert c.texts()[-2:] == ["ArduCopter V4.5.0 (xquad-sitl)", "Frame: QUAD/X"]

@@ -337,6 +337,13 @@ def cmd_request_autopilot_capabilities(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
+def cmd_do_send_banner(ctx, cmd: Command, out: list) -> int:
+    """MAV_CMD_DO_SEND_BANNER: the firmware and frame as STATUSTEXTs, as ArduCopter's send_banner."""
+    for text in telemetry.banner(ctx.fw):
+        ctx.fw.statustext(6, text)
+    return MAV_RESULT_ACCEPTED
+
+
 def cmd_get_home_position(ctx, cmd: Command, out: list) -> int:
     out.append(telemetry.msg_HOME_POSITION(ctx.fw))
     return MAV_RESULT_ACCEPTED
@@ -402,6 +409,7 @@ COMMANDS = {
     mavlink.MAV_CMD_REQUEST_MESSAGE: cmd_request_message,
     mavlink.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES: cmd_request_autopilot_capabilities,
     mavlink.MAV_CMD_GET_HOME_POSITION: cmd_get_home_position,
+    mavlink.MAV_CMD_DO_SEND_BANNER: cmd_do_send_banner,
     mavlink.MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN: cmd_preflight_reboot_shutdown,
 }
 

@@ -36,6 +36,12 @@ CAPABILITIES = (mavlink.MAV_PROTOCOL_CAPABILITY_MISSION_FLOAT | mavlink.MAV_PROT
                 | mavlink.MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_C_CAST)
 #: reported as ArduCopter 4.5.0 (official): the ArduCopter behaviour emulated
 FLIGHT_SW_VERSION = (4 << 24) | (5 << 16) | (0 << 8) | 255
+FW_STRING = "ArduCopter V4.5.0 (xquad-sitl)"      # the banner's first line, as AP_FWVersion's fw_string
+
+
+def banner(fw) -> list[str]:
+    """The texts of ArduCopter's send_banner: the firmware string and the frame."""
+    return [FW_STRING, f"Frame: QUAD/{'X' if fw.params['FRAME_TYPE'] == 1 else 'PLUS'}"]
 
 # a magnetic field like Canberra's [gauss], NED
 _MAG_NED = (0.23, 0.05, -0.52)
@@ -264,15 +270,37 @@ def msg_NAV_CONTROLLER_OUTPUT(fw):
         (e.z - t.pos_ned[2]), 0.0, 0.0)
 
 
+def _mag_frd(fw) -> tuple[float, float, float]:
+    """The earth field [gauss] seen in the body frame (R_ned_frd^T @ B_ned)."""
+    e = fw.est
+    cr, sr, cp, sp, cy, sy = e.cos_roll, e.sin_roll, e.cos_pitch, e.sin_pitch, e.cos_yaw, e.sin_yaw
+    bn, be, bd = _MAG_NED
+    return (cp * cy * bn + cp * sy * be - sp * bd,
+            (sr * sp * cy - cr * sy) * bn + (sr * sp * sy + cr * cy) * be + sr * cp * bd,
+            (cr * sp * cy + sr * sy) * bn + (cr * sp * sy - sr * cy) * be + cr * cp * bd)
+
+
+def _pressure(fw) -> tuple[float, float]:
+    """Static pressure [hPa] and temperature [degC] at the vehicle (ISA troposphere)."""
+    alt = fw.location().alt_amsl
+    return 1013.25 * (1.0 - 2.25577e-5 * alt) ** 5.25588, 15.0 - 0.0065 * alt
+
+
+def msg_HIGHRES_IMU(fw):
+    """Not streamed by default; on SET_MESSAGE_INTERVAL / REQUEST_MESSAGE (ArduPilot sends it on SITL)."""
+    e = fw.est
+    f = fw.specific_force()
+    mx, my, mz = _mag_frd(fw)
+    hpa, temp_c = _pressure(fw)
+    return mavlink.MAVLink_highres_imu_message(
+        fw.time_us, f[0], f[1], f[2], e.p, e.q, e.r, mx, my, mz, hpa, 0.0, fw.location().alt_amsl, temp_c,
+        0x1FFF, 0)
+
+
 def msg_RAW_IMU(fw):
     e = fw.est
     f = fw.specific_force()
-    # magnetometer: the earth field seen in the body frame (R_ned_frd^T @ B_ned)
-    cr, sr, cp, sp, cy, sy = e.cos_roll, e.sin_roll, e.cos_pitch, e.sin_pitch, e.cos_yaw, e.sin_yaw
-    bn, be, bd = _MAG_NED
-    mx = cp * cy * bn + cp * sy * be - sp * bd
-    my = (sr * sp * cy - cr * sy) * bn + (sr * sp * sy + cr * cy) * be + sr * cp * bd
-    mz = (cr * sp * cy + sr * sy) * bn + (cr * sp * sy - sr * cy) * be + cr * cp * bd
+    mx, my, mz = _mag_frd(fw)
     mg = 1000.0 / GRAVITY
     return mavlink.MAVLink_raw_imu_message(
         fw.time_us, _sat(f[0] * mg, 16), _sat(f[1] * mg, 16), _sat(f[2] * mg, 16),
@@ -281,11 +309,8 @@ def msg_RAW_IMU(fw):
 
 
 def msg_SCALED_PRESSURE(fw):
-    alt = fw.location().alt_amsl
-    # ISA troposphere
-    pressure_pa = 101325.0 * (1.0 - 2.25577e-5 * alt) ** 5.25588
-    temp_c = 15.0 - 0.0065 * alt
-    return mavlink.MAVLink_scaled_pressure_message(_boot_ms(fw), pressure_pa / 100.0, 0.0, _sat(temp_c * 100, 16), 0)
+    hpa, temp_c = _pressure(fw)
+    return mavlink.MAVLink_scaled_pressure_message(_boot_ms(fw), hpa, 0.0, _sat(temp_c * 100, 16), 0)
 
 
 def msg_POWER_STATUS(fw):
