@@ -6,8 +6,9 @@ Lockstep (default): fuzzed datagrams (every message of the dialect with random a
 frames, noise), one a loop tick, into a vehicle flying at 10 m and one on the ground, several seeds.  Prints
 per run: frames, messages decoded, stored changes (each acknowledged), internal errors, problems.
 
-``--process N``: start ``xquad-sitl --speedup 1`` and send N fuzzed datagrams to its ``--in`` UDP port and
-over a TCP connection while a ground station watches its heartbeat; prints whether it lived, the
+``--process N``: start ``xquad-sitl --speedup 1`` and send N fuzzed datagrams (900 a second, within the
+endpoint's input budget) to its ``--in`` UDP port and a quarter of them over a TCP connection while a
+ground station watches its heartbeat; prints whether it lived, the
 heartbeats seen and the saved files' state.  A tool, not a test: it exits 1 when anything went wrong.
 """
 
@@ -52,7 +53,7 @@ def _free_port(kind) -> int:
         return s.getsockname()[1]
 
 
-def process(frames: int) -> bool:
+def process(frames: int, rate: float = 900.0) -> bool:
     from pymavlink import mavutil
     workdir = Path(tempfile.mkdtemp(prefix="xquad-fuzz-"))
     gcs_port, in_port, tcp_port = _free_port(socket.SOCK_DGRAM), _free_port(socket.SOCK_DGRAM), \
@@ -69,7 +70,8 @@ def process(frames: int) -> bool:
     udp = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     tcp = socket.create_connection(("127.0.0.1", tcp_port))
     tcp.setblocking(False)
-    fz = Fuzzer(4242)
+    # no SETUP_SIGNING: a random key would (rightly) shut the fuzzer out after its first few seconds
+    fz = Fuzzer(4242, exclude=("SETUP_SIGNING",))
     t0 = time.monotonic()
     first_ms = last_ms = None
     heartbeats = 0
@@ -88,8 +90,8 @@ def process(frames: int) -> bool:
             if hasattr(m, "time_boot_ms"):
                 first_ms = m.time_boot_ms if first_ms is None else first_ms
                 last_ms = m.time_boot_ms
-        if i % 2000 == 0:
-            time.sleep(0.01)
+        while time.monotonic() < t0 + i / rate:       # within the endpoint's input budget: every one is read
+            time.sleep(0.0005)
     wall = time.monotonic() - t0
     alive = proc.poll() is None
     proc.terminate()
