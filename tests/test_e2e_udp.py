@@ -82,7 +82,7 @@ def test_fetch_all_parameters_and_tune_a_gain_in_flight(emu):
 def test_rejections_over_the_wire(emu):
     m = connect(emu.port)
     command(m, 42424, expect=mavutil.mavlink.MAV_RESULT_UNSUPPORTED)
-    command(m, mavutil.mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, 5, expect=mavutil.mavlink.MAV_RESULT_DENIED)
+    command(m, mavutil.mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, 5, expect=mavutil.mavlink.MAV_RESULT_FAILED)
     m.param_set_send("ANGLE_MAX", 99999)
     pv = wait_for(m, "PARAM_VALUE", lambda p: p.param_id == "ANGLE_MAX")
     assert pv.param_value == 3000

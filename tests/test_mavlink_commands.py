@@ -76,7 +76,7 @@ def test_set_mode_message_is_acknowledged_like_arducopter():
 
 
 @pytest.mark.parametrize("mode,result", [(1, mavlink.MAV_RESULT_FAILED), (99, mavlink.MAV_RESULT_FAILED),
-                                         (3, mavlink.MAV_RESULT_DENIED)])   # AUTO without a mission
+                                         (3, mavlink.MAV_RESULT_FAILED)])   # AUTO without a mission
 def test_unavailable_and_unknown_modes_are_refused_with_a_reason(mode, result):
     c = Client()
     c.command_long(MODE, 1, mode)
@@ -91,7 +91,7 @@ def test_prearm_failure_refuses_arming_with_the_reason():
     c.fw.params.set("SIM_EKF_DELAY", 5.0)
     c.command_long(ARM, 1)
     c.step(2)
-    assert c.acks(ARM)[-1].result == mavlink.MAV_RESULT_TEMPORARILY_REJECTED and not c.fw.armed
+    assert c.acks(ARM)[-1].result == mavlink.MAV_RESULT_FAILED and not c.fw.armed    # as AP_Arming
     assert any(t.startswith("PreArm:") for t in c.texts())
     c.command_long(ARM, 1, 21196)        # forced arming bypasses the checks
     c.step(1)
@@ -110,12 +110,12 @@ def test_takeoff_is_denied_unless_guided_armed_and_on_the_ground():
     c = Client()
     c.command_long(TAKEOFF, p7=5)
     c.step(2)
-    assert c.acks(TAKEOFF)[-1].result == mavlink.MAV_RESULT_DENIED
+    assert c.acks(TAKEOFF)[-1].result == mavlink.MAV_RESULT_FAILED          # as ArduCopter's handler
     assert any("not armed" in t for t in c.texts())
     c = flying_client(5.0)
     c.command_long(TAKEOFF, p7=8)
     c.step(1)
-    assert c.acks(TAKEOFF)[-1].result == mavlink.MAV_RESULT_DENIED
+    assert c.acks(TAKEOFF)[-1].result == mavlink.MAV_RESULT_FAILED
 
 
 def test_takeoff_reports_landed_states():
@@ -275,7 +275,7 @@ def test_non_finite_command_parameters_never_crash_the_loop():
     assert accepted <= {mavlink.MAV_CMD_DO_CHANGE_SPEED, mavlink.MAV_CMD_DO_SET_ROI_NONE, mavlink.MAV_CMD_NAV_LAND,
                         mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH,
                         mavlink.MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN, mavlink.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES,
-                        mavlink.MAV_CMD_GET_HOME_POSITION}          # those that read no number (or ignore NaN)
+                        mavlink.MAV_CMD_GET_HOME_POSITION, mavlink.MAV_CMD_DO_SEND_BANNER}  # read no number
     assert not c.fw.armed and c.h.is_finite() and not c.fw.reboot_requested
     assert c.fw.params.values() == before                        # nothing changed
     assert c.fw.home_ned == (0.0, 0.0, 0.0) and c.fw.servo_pwm == [0] * 16

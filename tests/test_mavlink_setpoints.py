@@ -198,7 +198,7 @@ def test_guided_nogps_flies_attitude_targets_from_the_ground_and_levels_when_the
     c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
     c.command_long(mavlink.MAV_CMD_NAV_TAKEOFF, p7=5)                 # no takeoff command without GUIDED
     c.step(2)
-    assert [a.result for a in c.acks()[-2:]] == [mavlink.MAV_RESULT_ACCEPTED, mavlink.MAV_RESULT_DENIED]
+    assert [a.result for a in c.acks()[-2:]] == [mavlink.MAV_RESULT_ACCEPTED, mavlink.MAV_RESULT_FAILED]
 
     def attitude(roll_deg, thrust):
         half = math.radians(roll_deg) / 2

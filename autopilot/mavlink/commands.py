@@ -3,9 +3,10 @@ COMMAND_ACK addressed to the requester, and the SET_MODE message.
 
 A retransmission (``confirmation`` > 0) of a command this sender had executed
 in the last few seconds is acknowledged again with the stored result, not
-executed twice.  Unknown commands get UNSUPPORTED; commands invalid in the
-current state get DENIED (or TEMPORARILY_REJECTED while booting) plus a
-STATUSTEXT saying why.
+executed twice.  Unknown commands get UNSUPPORTED; a mode change, takeoff,
+land, RTL or mission start the vehicle refuses gets FAILED, as ArduCopter
+answers them; other commands invalid in the current state DENIED; each
+refusal comes with a STATUSTEXT saying why.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from autopilot.mavlink import telemetry
 from autopilot.mavlink.setpoints import MAX_ALTITUDE
 from autopilot.navigation import SPEED_KINDS
 from autopilot.mavlink.codec import (MAV_RESULT_ACCEPTED, MAV_RESULT_DENIED, MAV_RESULT_FAILED,
-                                     MAV_RESULT_TEMPORARILY_REJECTED, MAV_RESULT_UNSUPPORTED, mavlink)
+                                     MAV_RESULT_UNSUPPORTED, mavlink)
 
 FORCE_ARM = (2989, 21196)        # MAVProxy's "arm throttle force", MAVSDK's kill/force
 FORCE_DISARM = 21196
@@ -58,8 +59,9 @@ def _refuse(ctx, why: str, result: int = MAV_RESULT_DENIED) -> int:
     return result
 
 
-def _state_result(ctx) -> int:
-    return MAV_RESULT_TEMPORARILY_REJECTED if not ctx.fw.ekf_ready else MAV_RESULT_DENIED
+# ArduCopter answers a mode change, takeoff, land, RTL or mission start that the vehicle refuses -- booting
+# or not -- with MAV_RESULT_FAILED (GCS_Common's _set_mode_common, GCS_MAVLINK_Copter's handlers)
+REFUSED = MAV_RESULT_FAILED
 
 
 # --- the commands ---------------------------------------------------------------------
@@ -69,7 +71,7 @@ def cmd_component_arm_disarm(ctx, cmd: Command, out: list) -> int:
     if cmd.p1 == 1.0:
         if not fw.ekf_ready and cmd.p2 not in FORCE_ARM:
             fw.statustext(2, "PreArm: EKF still initialising")
-            return MAV_RESULT_TEMPORARILY_REJECTED
+            return MAV_RESULT_FAILED                      # a pre-arm failure, as AP_Arming's
         ok, _why = fw.arm(force=cmd.p2 in FORCE_ARM)
         return MAV_RESULT_ACCEPTED if ok else MAV_RESULT_FAILED
     if cmd.p1 == 0.0:
@@ -84,9 +86,7 @@ def _set_mode_common(ctx, base: float, custom: float) -> int:
     if not int(base) & mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
         return _refuse(ctx, "Set mode: only custom modes (base_mode bit 1) are supported", MAV_RESULT_UNSUPPORTED)
     ok, _why = ctx.fw.set_mode(int(custom))
-    if ok:
-        return MAV_RESULT_ACCEPTED
-    return MAV_RESULT_FAILED if int(custom) not in ctx.fw.modes else _state_result(ctx)
+    return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
 def cmd_do_set_mode(ctx, cmd: Command, out: list) -> int:
@@ -97,21 +97,21 @@ def cmd_do_set_mode(ctx, cmd: Command, out: list) -> int:
 def cmd_nav_takeoff(ctx, cmd: Command, out: list) -> int:
     alt = cmd.z
     if not math.isfinite(alt) or not 0.0 < alt <= 10000.0:
-        return _refuse(ctx, f"Takeoff: altitude {alt:g} m is not in 0..10000", MAV_RESULT_DENIED)
+        return _refuse(ctx, f"Takeoff: altitude {alt:g} m is not in 0..10000", REFUSED)
     if cmd.is_int and cmd.frame in (mavlink.MAV_FRAME_GLOBAL, mavlink.MAV_FRAME_GLOBAL_INT):
         alt = alt - ctx.fw.home.alt_amsl
     ok, _why = ctx.fw.takeoff(alt)
-    return MAV_RESULT_ACCEPTED if ok else _state_result(ctx)
+    return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
 def cmd_nav_land(ctx, cmd: Command, out: list) -> int:
     ok, _ = ctx.fw.set_mode(9)
-    return MAV_RESULT_ACCEPTED if ok else _state_result(ctx)
+    return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
 def cmd_nav_return_to_launch(ctx, cmd: Command, out: list) -> int:
     ok, _ = ctx.fw.set_mode(6)
-    return MAV_RESULT_ACCEPTED if ok else _state_result(ctx)
+    return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
 def _location(ctx, cmd: Command) -> tuple[float, float, float] | str:
@@ -160,7 +160,7 @@ def cmd_do_reposition(ctx, cmd: Command, out: list) -> int:
             return _refuse(ctx, "Reposition: not in GUIDED", MAV_RESULT_DENIED)
         ok, _ = fw.set_mode(4)
         if not ok:
-            return _state_result(ctx)
+            return REFUSED
     # ArduCopter's handle_command_int_do_reposition reads neither param1 (speed) nor param4 (yaw): the
     # vehicle yaws by WP_YAW_BEHAVIOR at WPNAV_SPEED (MAVSDK sends param4 in radians, the spec says degrees)
     fw.guided.set_position(fw, target, None)
@@ -372,7 +372,7 @@ def cmd_mission_start(ctx, cmd: Command, out: list) -> int:
     if fw.mode is not auto:
         ok, _ = fw.set_mode(3)
         if not ok:
-            return _state_result(ctx)
+            return REFUSED
     if not fw.armed:
         return _refuse(ctx, "Mission start: arm first", MAV_RESULT_DENIED)
     auto.start(fw, first)
