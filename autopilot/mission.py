@@ -263,6 +263,14 @@ class MissionStore:
         items = self.items[MISSION]
         return 1 if items and is_home_slot(items[0]) else 0
 
+    def starts_with_takeoff(self) -> bool:
+        """AP_Mission::starts_with_takeoff_cmd: the next navigation item from the current one (DO and
+        CONDITION items skipped; NAV_DELAY, which AP_Mission also skips, is not flown here) is a NAV_TAKEOFF."""
+        for item in self.items[MISSION][max(self.first_seq(), self.current):]:
+            if item.is_nav:
+                return item.command == mavlink.MAV_CMD_NAV_TAKEOFF
+        return False
+
     def flight_items(self) -> int:
         """How many items there are to fly (the home placeholder excluded)."""
         return max(0, len(self.items[MISSION]) - self.first_seq())

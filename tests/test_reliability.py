@@ -336,3 +336,22 @@ def test_do_send_banner_names_the_firmware_and_frame():
     c.step(2)
     assert c.acks()[-1].result == mavlink.MAV_RESULT_ACCEPTED
     assert c.texts()[-2:] == ["ArduCopter V4.5.0 (xquad-sitl)", "Frame: QUAD/X"]
+
+
+def test_auto_armed_on_the_ground_needs_a_takeoff_first_as_arducopter():
+    c = Client()
+    for seq in range(3):                                  # home, then two waypoints: no takeoff
+        if seq == 0:
+            c.send(mavlink.MAVLink_mission_count_message(1, 1, 3, 0))
+        c.send(_item(seq))
+    c.step(5)
+    assert c.of_type("MISSION_ACK")[-1].type == mavlink.MAV_MISSION_ACCEPTED
+    c.command_long(mavlink.MAV_CMD_DO_SET_MODE, 1, 3)      # disarmed: AUTO is taken
+    c.step(1)
+    assert c.fw.mode.name == "AUTO"
+    c.command_long(mavlink.MAV_CMD_DO_SET_MODE, 1, 4)
+    c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(mavlink.MAV_CMD_DO_SET_MODE, 1, 3)      # armed on the ground: refused
+    c.step(2)
+    assert c.acks(mavlink.MAV_CMD_DO_SET_MODE)[-1].result == mavlink.MAV_RESULT_FAILED
+    assert c.fw.mode.name == "GUIDED" and "Auto: Missing Takeoff Cmd" in c.texts()
