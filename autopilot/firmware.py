@@ -156,7 +156,7 @@ class Firmware:
         return {n: v for n, v in values.items() if v != p.spec(n).default}
 
     def save_params(self, done=None) -> None:
-        """Write every value that differs from its default to storage (the eeprom); ``done(error)`` after."""
+        """Write :meth:`_saved_values` to storage (the eeprom); ``done(error)`` after."""
         self.persistence.save(self.storage, "save", self._saved_values(), done or self._log_save_error)
 
     def _log_save_error(self, error: str | None) -> None:

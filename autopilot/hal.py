@@ -73,7 +73,6 @@ class Link:
         self._tx: list[bytes] = []
         self.bulk_budget: int | None = None
         self.signing_exempt = False       # True: unsigned messages are taken here even with signing on
-        self.closed_for_log = False       # the transport has gone (a closed TCP connection)
         self.on_accept = None             # transport-side taps (flight logs): called with the bytes of each
         self.on_write = None              # packet the firmware accepted, and of each packet it wrote
 

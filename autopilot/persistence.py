@@ -10,10 +10,7 @@ restart, and one it saw refused never reaches memory.
 
 from __future__ import annotations
 
-import logging
 from typing import Callable
-
-log = logging.getLogger("xquad.persistence")
 
 Done = Callable[[str | None], None]
 

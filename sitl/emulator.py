@@ -167,7 +167,7 @@ class Emulator:
         yet: the .tlog shows one link's telemetry (as the ground station's own log would), not every copy of
         each message with the same time stamp, which would double the rates and break mavloss's count."""
         link.on_accept = self.flight_log.incoming
-        if self._tlog_out_link is None or self._tlog_out_link.closed_for_log:
+        if self._tlog_out_link is None:
             self._tlog_out_link = link
             link.on_write = self.flight_log.outgoing
 
@@ -205,7 +205,8 @@ class Emulator:
         for server in self.servers:
             server.flush()
             for client in server.reap():
-                client.link.closed_for_log = True          # its successor may take over the .tlog's output
+                if client.link is self._tlog_out_link:
+                    self._tlog_out_link = None                # the next link to connect takes over the .tlog
                 fw.gcs.remove_link(client.link)
                 self.log(f"TCP client {client.addr[0]}:{client.addr[1]} disconnected")
         if not self.ready_announced and fw.prearm_failure() is None:

@@ -26,6 +26,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from sitl.fuzzing import Fuzzer, fuzz_lockstep  # noqa: E402
+from sitl.testing import free_port  # noqa: E402
 
 
 def lockstep(frames: int, seeds: int) -> bool:
@@ -47,17 +48,10 @@ def lockstep(frames: int, seeds: int) -> bool:
     return ok
 
 
-def _free_port(kind) -> int:
-    with socket.socket(socket.AF_INET, kind) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 def process(frames: int, rate: float = 900.0) -> bool:
     from pymavlink import mavutil
     workdir = Path(tempfile.mkdtemp(prefix="xquad-fuzz-"))
-    gcs_port, in_port, tcp_port = _free_port(socket.SOCK_DGRAM), _free_port(socket.SOCK_DGRAM), \
-        _free_port(socket.SOCK_STREAM)
+    gcs_port, in_port, tcp_port = free_port(), free_port(), free_port(socket.SOCK_STREAM)
     proc = subprocess.Popen([sys.executable, "-m", "sitl", "--speedup", "1", "--workdir", str(workdir),
                              "--out", f"udp:127.0.0.1:{gcs_port}", "--in", f"udp:127.0.0.1:{in_port}",
                              "--serve", f"tcp:127.0.0.1:{tcp_port}", "--quiet"],

@@ -25,7 +25,6 @@ def message_name(msgid: int) -> str | None:
 STX_V1, STX_V2 = mavlink.PROTOCOL_MARKER_V1, mavlink.PROTOCOL_MARKER_V2      # 0xFE, 0xFD
 SIGNED = mavlink.MAVLINK_IFLAG_SIGNED
 SIGNATURE_LEN = mavlink.MAVLINK_SIGNATURE_BLOCK_LEN                           # 13
-MAX_FRAME = 10 + 255 + 2 + SIGNATURE_LEN                                       # 280 bytes
 
 
 class FrameDecoder:
@@ -49,13 +48,11 @@ class FrameDecoder:
     def feed(self, data: bytes) -> None:
         self._buf += data
 
-    def clear(self) -> int:
-        """Forget what is buffered (a datagram's incomplete tail); returns how many bytes that was."""
-        n = len(self._buf)
-        if n:
-            self.bad_bytes += n
+    def clear(self) -> None:
+        """Forget what is buffered (a datagram's incomplete tail), counting it as bad bytes."""
+        if self._buf:
+            self.bad_bytes += len(self._buf)
             self._buf = bytearray()
-        return n
 
     @property
     def buffered(self) -> int:

@@ -280,10 +280,9 @@ def _mag_frd(fw) -> tuple[float, float, float]:
             (cr * sp * cy + sr * sy) * bn + (cr * sp * sy - sr * cy) * be + cr * cp * bd)
 
 
-def _pressure(fw) -> tuple[float, float]:
-    """Static pressure [hPa] and temperature [degC] at the vehicle (ISA troposphere)."""
-    alt = fw.location().alt_amsl
-    return 1013.25 * (1.0 - 2.25577e-5 * alt) ** 5.25588, 15.0 - 0.0065 * alt
+def _pressure(alt_amsl: float) -> tuple[float, float]:
+    """Static pressure [hPa] and temperature [degC] at ``alt_amsl`` [m] (ISA troposphere)."""
+    return 1013.25 * (1.0 - 2.25577e-5 * alt_amsl) ** 5.25588, 15.0 - 0.0065 * alt_amsl
 
 
 def msg_HIGHRES_IMU(fw):
@@ -291,10 +290,10 @@ def msg_HIGHRES_IMU(fw):
     e = fw.est
     f = fw.specific_force()
     mx, my, mz = _mag_frd(fw)
-    hpa, temp_c = _pressure(fw)
+    alt = fw.location().alt_amsl
+    hpa, temp_c = _pressure(alt)
     return mavlink.MAVLink_highres_imu_message(
-        fw.time_us, f[0], f[1], f[2], e.p, e.q, e.r, mx, my, mz, hpa, 0.0, fw.location().alt_amsl, temp_c,
-        0x1FFF, 0)
+        fw.time_us, f[0], f[1], f[2], e.p, e.q, e.r, mx, my, mz, hpa, 0.0, alt, temp_c, 0x1FFF, 0)
 
 
 def msg_RAW_IMU(fw):
@@ -309,7 +308,7 @@ def msg_RAW_IMU(fw):
 
 
 def msg_SCALED_PRESSURE(fw):
-    hpa, temp_c = _pressure(fw)
+    hpa, temp_c = _pressure(fw.location().alt_amsl)
     return mavlink.MAVLink_scaled_pressure_message(_boot_ms(fw), hpa, 0.0, _sat(temp_c * 100, 16), 0)
 
 
