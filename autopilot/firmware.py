@@ -52,7 +52,9 @@ TASKS = (
     ("gcs_send", 400),      # telemetry streams, parameter lists, queued replies
 )
 
-RTL, LAND, BRAKE, SMART_RTL = 6, 9, 17, 21    # the mode numbers failsafes switch to
+STABILIZE, RTL, LAND, BRAKE, SMART_RTL = 0, 6, 9, 17, 21    # the boot mode, the modes failsafes switch to
+MODE_SWITCH_TOPS = (1230, 1360, 1490, 1620, 1749)       # upper PWM of switch positions 1-5 (6 above)
+MODE_SWITCH_DEBOUNCE_US = 200_000                        # RC_Channel's SWITCH_DEBOUNCE_TIME_MS
 # failsafe action -> the modes to try in order (LAND if none can be entered), as ArduCopter's parameter docs
 FS_THR_MODES = {1: (RTL,), 3: (LAND,), 4: (SMART_RTL, RTL), 5: (SMART_RTL,), 6: (RTL,), 7: (BRAKE,)}
 BATT_FS_MODES = {1: (LAND,), 2: (RTL,), 3: (SMART_RTL, RTL), 4: (SMART_RTL,), 6: (RTL,), 7: (BRAKE,)}
@@ -103,7 +105,9 @@ class Firmware:
             self.modes[mode.number] = mode
         self.guided: Guided = self.modes[4]
         self._rc_failsafe = False
-        self.mode = self.guided
+        self.mode = self._boot = self._boot_mode()
+        self._switch_position = -1         # the flight-mode switch: last position acted on, and the one
+        self._switch_debounce = (-1, 0)    # being debounced (position, since when [us])
         self.armed = False
         self.land_complete = True
         self.time_us = 0
@@ -312,6 +316,10 @@ class Firmware:
             return "PreArm: EKF still initialising"
         if self.params["ARMING_CHECK"] == 0:
             return None
+        if not self.rc.ever_seen:
+            return "PreArm: RC not found"                  # AP_Arming::rc_calibration_checks
+        if self._rc_failsafe:
+            return "PreArm: Radio failsafe on"             # AP_Arming::manual_transmitter_checks
         if not self.mode.arming_allowed(self):
             return f"Arm: Mode {self.mode.name} not armable"
         throttle_check = getattr(self.mode, "throttle_check", None)
@@ -379,8 +387,8 @@ class Firmware:
             return False, why
         if mode is self.mode:
             return True, None
-        if not self.ekf_ready:
-            why = f"Mode change to {mode.name} failed: EKF still initialising"
+        if not self.est.valid or (mode.requires_position and not self.ekf_ready):
+            why = f"Mode change to {mode.name} failed: requires position"     # ArduCopter's Copter::set_mode
             self.statustext(SEV_WARNING, why)
             return False, why
         reason = mode.enter(self)
@@ -485,6 +493,8 @@ class Firmware:
         if self.params.version != self._params_version:
             self._apply_params()
         self.time_us = readings.time_us
+        if readings.rc_pwm:
+            self.rc.receive(readings.rc_pwm, readings.time_us)
         if not self.est.update(readings) and not self.est.valid:
             self.scheduler.tick()
             return ActuatorCommands(readings.time_us, STOPPED, False)
@@ -504,8 +514,45 @@ class Firmware:
 
     def _task_mode(self, dt: float) -> None:
         self.rc.update(self.time_us)
+        self._read_mode_switch()
         if self.est.valid:
             self.mode.run(self, dt)
+
+    def _boot_mode(self):
+        """INITIAL_MODE if it can be entered without a position (ArduCopter's init_ardupilot: a mode that
+        needs one fails there, the EKF not being ready at boot), else STABILIZE."""
+        mode = self.modes.get(int(self.params["INITIAL_MODE"]))
+        if mode is None or mode.requires_position:
+            mode = self.modes[STABILIZE]
+        return mode
+
+    def _read_mode_switch(self) -> None:
+        """The flight-mode switch on FLTMODE_CH (RC_Channel::read_mode_switch): a position held 200 ms that
+        differs from the last one acted on selects FLTMODEn; the position at boot is acted on at once."""
+        channel = int(self.params["FLTMODE_CH"])
+        if not channel or not self.rc.present():
+            return
+        pwm = self.rc.pwm[channel - 1]
+        if pwm <= 900 or pwm >= 2200:
+            return
+        position = next((i for i, top in enumerate(MODE_SWITCH_TOPS) if pwm <= top), 5)
+        if position == self._switch_position:
+            self._switch_debounce = (position, self.time_us)
+            return
+        if self._switch_position < 0:
+            # ArduPilot reads the switch during boot (reset_mode_switch), before a ground station can talk;
+            # here the first frame can come after a mode was set (a test harness): that mode then stays
+            self._switch_position = position
+            if self.mode is self._boot:
+                self.set_mode(int(self.params[f"FLTMODE{position + 1}"]))
+            return
+        if position != self._switch_debounce[0]:
+            self._switch_debounce = (position, self.time_us)
+            return
+        if self.time_us - self._switch_debounce[1] < MODE_SWITCH_DEBOUNCE_US:
+            return
+        self._switch_position = position
+        self.set_mode(int(self.params[f"FLTMODE{position + 1}"]))
 
     def _motors_active(self) -> bool:
         """True when the cascade flies the vehicle; otherwise the motors are stopped or idling."""
@@ -554,14 +601,15 @@ class Firmware:
             self._land_timer = 0.0
 
     def _check_rc_failsafe(self) -> None:
-        """ArduCopter's radio failsafe: RC seen, then lost (overrides expired) or throttle below FS_THR_VALUE."""
+        """ArduCopter's radio failsafe: RC seen, then no new input (receiver or override) or the throttle below
+        FS_THR_VALUE."""
         p = self.params
         action = int(p["FS_THR_ENABLE"])
         if not action or not self.rc.ever_seen:
             self._rc_failsafe = False
             return
         throttle = self.rc.channel_pwm(p, int(p["RCMAP_THROTTLE"]))
-        lost = not self.rc.present() or (self.rc.throttle_present(p) and throttle < p["FS_THR_VALUE"])
+        lost = self.rc.lost() or (self.rc.throttle_present(p) and throttle < p["FS_THR_VALUE"])
         if lost and not self._rc_failsafe:
             self._rc_failsafe = True
             self.statustext(SEV_CRITICAL, "Radio failsafe")

@@ -42,6 +42,7 @@ class SensorReadings:
     accel_frd: Vec3      # specific force measured by the IMU [m/s^2] (level at rest: (0, 0, -g))
     pos_ned: Vec3        # position relative to home [m]
     vel_ned: Vec3        # velocity [m/s]
+    rc_pwm: tuple[int, ...] = ()   # a new RC receiver frame, PWM per channel from 1 [us]; () = none this tick
 
 
 @dataclass(frozen=True, slots=True)

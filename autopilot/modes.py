@@ -22,6 +22,7 @@ class Mode:
     name = "?"
     allows_arming = False
     autonomous = False          # MAV_MODE_FLAG_GUIDED_ENABLED in the heartbeat
+    requires_position = True    # ArduCopter's requires_GPS(): refused until the EKF has a position
 
     def enter(self, fw) -> str | None:
         """Prepare the mode; return None on success or the reason it cannot be entered."""
@@ -324,6 +325,7 @@ class GuidedNoGPS(Guided):
 
     number, name = 20, "GUIDED_NOGPS"
     no_gps = True
+    requires_position = False
 
     def enter(self, fw) -> str | None:
         super().enter(fw)
@@ -348,6 +350,7 @@ class Land(Mode):
     """LAND (9): descend where we are, detect touchdown, disarm."""
 
     number, name = 9, "LAND"
+    requires_position = False     # lands where it is, level (ArduCopter's land_run_vertical_control)
 
     def enter(self, fw) -> str | None:
         self.hold_xy = (fw.est.x, fw.est.y)

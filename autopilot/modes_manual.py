@@ -102,6 +102,7 @@ class Stabilize(_StickMode):
     """STABILIZE (0): sticks to lean angles and yaw rate, throttle to thrust (mid stick = hover)."""
 
     number, name = 0, "STABILIZE"
+    requires_position = False
 
     def run(self, fw, dt: float) -> None:
         t = fw.targets
@@ -125,6 +126,7 @@ class AltHold(_StickMode):
     """ALT_HOLD (2): sticks to lean angles, throttle to climb rate; centred throttle holds altitude."""
 
     number, name = 2, "ALT_HOLD"
+    requires_position = False
 
     def run(self, fw, dt: float) -> None:
         self._climb(fw)

@@ -1,26 +1,47 @@
-"""RC input from the ground station: RC_CHANNELS_OVERRIDE and MANUAL_CONTROL, as ArduPilot takes them.
+"""RC input: the receiver (through the HAL) and the ground station's RC_CHANNELS_OVERRIDE and
+MANUAL_CONTROL, as ArduPilot's RC_Channels takes them.
 
-There is no simulated radio: the ground station's overrides are the pilot.
-Each overridden channel expires RC_OVERRIDE_TIME seconds after its last
-refresh.  Channels are mapped to roll, pitch, throttle and yaw by RCMAP_*,
-scaled by RCn_MIN / RCn_TRIM / RCn_MAX with a dead zone RCn_DZ.  With no
-input at all, the sticks read centred and the throttle reads zero (no pilot
-thrust, no climb), which is what ArduCopter does before it has ever seen a
-receiver.
+A channel reads its override while one is active, else the receiver.  Each
+overridden channel expires RC_OVERRIDE_TIME seconds after its last refresh and
+falls back to the receiver (ArduPilot SITL's simulated receiver holds the
+sticks centred and the throttle low, so a lapsed override is no failsafe).
+RC input is lost when the receiver has sent nothing for 500 ms
+and no override is active; the radio failsafe looks at *new* input, as
+ArduCopter's read_radio: none for 500 ms (1 s while overrides are active).  Channels are mapped to roll,
+pitch, throttle and yaw by RCMAP_*, scaled by RCn_MIN / RCn_TRIM / RCn_MAX with
+a dead zone RCn_DZ.  With no input at all, the sticks read centred and the
+throttle reads zero (no pilot thrust, no climb), which is what ArduCopter does
+before it has ever seen a receiver.
 """
 
 from __future__ import annotations
 
 CHANNELS = 18
 UINT16_MAX = 65535
+RADIO_TIMEOUT_US = 500_000            # ArduCopter's FS_RADIO_TIMEOUT_MS: no new input for this long
+OVERRIDE_RADIO_TIMEOUT_US = 1_000_000  # FS_RADIO_RC_OVERRIDE_TIMEOUT_MS, while overrides are active
 
 
 class RCInput:
     def __init__(self) -> None:
-        self.pwm = [0] * CHANNELS              # current override values (0 = none)
+        self.override_pwm = [0] * CHANNELS     # current override values (0 = none)
         self.expires_us = [0] * CHANNELS
+        self.receiver_pwm = [0] * CHANNELS     # the receiver's last frame (0 = channel not sent)
+        self.receiver_us: int | None = None    # when the receiver last sent a frame
+        self.pwm = [0] * CHANNELS              # what each channel reads: its override, else the receiver
+        self.last_input_us: int | None = None  # the last receiver frame or override message
         self.ever_seen = False
         self.time_us = 0
+
+    def receive(self, frame, now_us: int) -> None:
+        """A receiver frame from the HAL: PWM per channel [us]; empty when the receiver sends nothing."""
+        if not frame:
+            return
+        n = min(len(frame), CHANNELS)
+        self.receiver_pwm[:n] = [int(v) if 800 <= v <= 2200 else 0 for v in frame[:n]]
+        self.receiver_us = self.last_input_us = now_us
+        self.ever_seen = True
+        self._merge()
 
     # --- inputs ---------------------------------------------------------------------
     def override(self, values, now_us: int, timeout_us: int) -> None:
@@ -36,12 +57,14 @@ class RCInput:
                     continue
                 release = v == UINT16_MAX - 1
             if release:
-                self.pwm[i] = 0
+                self.override_pwm[i] = 0
                 self.expires_us[i] = 0
             elif 800 <= v <= 2200:
-                self.pwm[i] = int(v)
+                self.override_pwm[i] = int(v)
                 self.expires_us[i] = now_us + timeout_us
                 self.ever_seen = True
+                self.last_input_us = now_us
+        self._merge()
 
     def manual_control(self, params, x: int, y: int, z: int, r: int, now_us: int, timeout_us: int) -> None:
         """MANUAL_CONTROL (x pitch, y roll, r yaw in -1000..1000; z throttle 0..1000) as RC overrides."""
@@ -66,8 +89,25 @@ class RCInput:
     def update(self, now_us: int) -> None:
         self.time_us = now_us
         for i in range(CHANNELS):
-            if self.pwm[i] and now_us >= self.expires_us[i]:
-                self.pwm[i] = 0
+            if self.override_pwm[i] and now_us >= self.expires_us[i]:
+                self.override_pwm[i] = 0
+        if self.receiver_us is not None and now_us - self.receiver_us >= RADIO_TIMEOUT_US:
+            self.receiver_pwm = [0] * CHANNELS
+            self.receiver_us = None
+        self._merge()
+
+    def _merge(self) -> None:
+        self.pwm = [o or r for o, r in zip(self.override_pwm, self.receiver_pwm)]
+
+    def overridden(self) -> bool:
+        return any(self.override_pwm)
+
+    def lost(self) -> bool:
+        """No new input for FS_RADIO_TIMEOUT_MS (ArduCopter's read_radio, the radio failsafe's trigger)."""
+        if self.last_input_us is None:
+            return True
+        timeout = OVERRIDE_RADIO_TIMEOUT_US if self.overridden() else RADIO_TIMEOUT_US
+        return self.time_us - self.last_input_us >= timeout
 
     # --- reading ----------------------------------------------------------------------
     @staticmethod
@@ -76,8 +116,8 @@ class RCInput:
                 "throttle": int(params["RCMAP_THROTTLE"]), "yaw": int(params["RCMAP_YAW"])}
 
     def present(self, params=None) -> bool:
-        """True while any channel is being received."""
-        return any(self.pwm)
+        """True while the receiver sends or any override is active (ArduPilot's has_valid_input)."""
+        return self.receiver_us is not None or any(self.override_pwm)
 
     def throttle_present(self, params) -> bool:
         """True while the throttle channel is being received."""

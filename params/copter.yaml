@@ -13,6 +13,30 @@ params:
   SYSID_ENFORCE:
     {type: INT8, default: 0, min: 0, max: 1, unit: "",
      description: "1 = accept MAVLink only from SYSID_MYGCS and this vehicle's own system id (RADIO_STATUS excepted), as ArduPilot"}
+  INITIAL_MODE:
+    {type: INT8, default: 0, min: 0, max: 29, unit: "",
+     description: "flight mode at boot; one that needs a position (GUIDED, LOITER, AUTO...) falls back to STABILIZE, as ArduCopter"}
+  FLTMODE_CH:
+    {type: INT8, default: 5, min: 0, max: 16, unit: "",
+     description: "RC channel of the flight-mode switch (0 = none); a new position held 200 ms selects FLTMODE1-6"}
+  FLTMODE1:
+    {type: INT8, default: 0, min: 0, max: 29, unit: "",
+     description: "flight mode at switch position 1 (PWM 0-1230)"}
+  FLTMODE2:
+    {type: INT8, default: 0, min: 0, max: 29, unit: "",
+     description: "flight mode at switch position 2 (PWM 1231-1360)"}
+  FLTMODE3:
+    {type: INT8, default: 0, min: 0, max: 29, unit: "",
+     description: "flight mode at switch position 3 (PWM 1361-1490)"}
+  FLTMODE4:
+    {type: INT8, default: 0, min: 0, max: 29, unit: "",
+     description: "flight mode at switch position 4 (PWM 1491-1620)"}
+  FLTMODE5:
+    {type: INT8, default: 0, min: 0, max: 29, unit: "",
+     description: "flight mode at switch position 5 (PWM 1621-1749)"}
+  FLTMODE6:
+    {type: INT8, default: 0, min: 0, max: 29, unit: "",
+     description: "flight mode at switch position 6 (PWM 1750+)"}
   ARMING_CHECK:
     {type: INT32, default: 1, min: 0, max: 1, unit: "",
      description: "pre-arm checks: 1 = all enabled, 0 = none (arming is then always allowed)"}

@@ -13,3 +13,6 @@ params:
   SIM_WIND_TURB:
     {type: REAL32, default: 0.0, min: 0.0, max: 10.0, unit: m/s,
      description: "gust strength: standard deviation of the turbulence on each horizontal axis (half vertically), 2 s correlation time"}
+  SIM_RC_FAIL:
+    {type: INT8, default: 0, min: 0, max: 2, unit: "",
+     description: "simulated RC receiver: 0 normal (sticks centred, throttle low), 1 no pulses (transmitter lost), 2 all channels neutral (1500)"}

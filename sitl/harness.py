@@ -95,6 +95,7 @@ class Harness:
         if p.version != self._world_version:      # the weather is a parameter: scripts change it in flight
             self._world_version = p.version
             self.wind.configure(p["SIM_WIND_SPD"], p["SIM_WIND_DIR"], p["SIM_WIND_TURB"])
+            self.sensors.receiver.fail = int(p["SIM_RC_FAIL"])
         self.vehicle.wind_ned = self.wind.step(self.period_us * 1e-6)
 
     def step(self) -> None:

@@ -16,6 +16,36 @@ def wrap_pi(angle: float) -> float:
     return math.atan2(math.sin(angle), math.cos(angle))
 
 
+#: ArduPilot SITL's receiver at rest (SITL_State::init): roll, pitch, yaw centred, throttle low,
+#: channels 5 and 8 (the flight-mode switch: its position 6) at 1800, 6 and 7 low
+RC_REST_PWM = (1500, 1500, 1000, 1500, 1800, 1000, 1000, 1800)
+RC_FRAME_US = 20_000                  # ArduPilot SITL sends a receiver frame at 50 Hz
+RC_FAIL_NONE, RC_FAIL_NO_PULSES, RC_FAIL_NEUTRAL = 0, 1, 2     # SIM_RC_FAIL
+
+
+class RCReceiver:
+    """The simulated RC receiver (ArduPilot SITL's): a frame every 20 ms with the sticks at rest.
+
+    ``fail`` is SIM_RC_FAIL: 1 stops the frames (the transmitter is lost: the
+    firmware's radio failsafe), 2 sends every channel at 1500 (neutral, throttle
+    included).  The ground station's RC overrides act in the firmware, on top.
+    """
+
+    def __init__(self) -> None:
+        self.fail = RC_FAIL_NONE
+        self._next_us = 0
+
+    def read(self, time_us: int) -> tuple[int, ...]:
+        if time_us < self._next_us:
+            return ()
+        self._next_us = time_us + RC_FRAME_US
+        if self.fail == RC_FAIL_NO_PULSES:
+            return ()
+        if self.fail == RC_FAIL_NEUTRAL:
+            return (1500,) * len(RC_REST_PWM)
+        return RC_REST_PWM
+
+
 class Sensors:
     def __init__(self, rng=None, gyro_noise: float = 0.0, accel_noise: float = 0.0):
         """``gyro_noise`` [rad/s] and ``accel_noise`` [m/s^2] are white-noise standard deviations."""
@@ -24,6 +54,7 @@ class Sensors:
         self.rng = rng
         self.gyro_noise = gyro_noise
         self.accel_noise = accel_noise
+        self.receiver = RCReceiver()
 
     def read(self, vehicle: Vehicle, time_us: int) -> SensorReadings:
         s = vehicle.state
@@ -48,4 +79,5 @@ class Sensors:
             roll=s.phi, pitch=s.theta, yaw=wrap_pi(s.psi),
             rate_frd=rates, accel_frd=accel,
             pos_ned=(s.x, s.y, s.z), vel_ned=(s.vx, s.vy, s.vz),
+            rc_pwm=self.receiver.read(time_us),
         )

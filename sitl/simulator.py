@@ -2,6 +2,7 @@
 
     from sitl import Simulator
     sim = Simulator()                      # Table 1 airframe, X geometry, default parameters
+    sim.set_mode("GUIDED")                 # it boots in STABILIZE, as ArduCopter
     sim.arm()
     sim.takeoff(10.0)
     sim.run(8.0)                           # simulated seconds, as fast as the machine goes

@@ -17,7 +17,10 @@ class _Capture:
 
 
 class Client:
-    def __init__(self, harness: Harness | None = None, sysid: int = 255, compid: int = 190, mavlink1: bool = False):
+    def __init__(self, harness: Harness | None = None, sysid: int = 255, compid: int = 190, mavlink1: bool = False,
+                 mode: int | None = 4):
+        """``mode``: switched to once the vehicle has booted, as a script's first command does (default
+        GUIDED; None keeps the boot mode, STABILIZE)."""
         self.h = harness if harness is not None else Harness()
         self.fw = self.h.firmware
         self.link = Link("test")
@@ -28,6 +31,10 @@ class Client:
         self.parser = mavlink.MAVLink(None)
         self.received: list = []
         self.raw: list[bytes] = []
+        if mode is not None:
+            self.step()
+            ok, why = self.fw.set_mode(mode)
+            assert ok, why
 
     # sending
     def send(self, msg) -> None:

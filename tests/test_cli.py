@@ -54,9 +54,9 @@ def test_on_a_terminal_a_status_line_refreshes_and_sigusr1_prints_the_report(tmp
     buf = bytearray()
     try:
         read_until(master, b"ready to arm", buf)
-        read_until(master, b"x | GUIDED", buf)
+        read_until(master, b"x | STABILIZE", buf)
         out = read_for(master, buf, 0.8)
-        lines = [part for part in out.split(b"\r") if b"| GUIDED" in part]
+        lines = [part for part in out.split(b"\r") if b"| STABILIZE" in part]
         assert len(lines) >= 2 and all(b"\n" not in line for line in lines)     # redrawn in place
         assert b"disarmed | alt    0.0 m | N     0.0 E     0.0 m | hdg 353" in lines[-1]
         proc.send_signal(signal.SIGUSR1)
@@ -99,7 +99,7 @@ def test_verbose_prints_what_the_vehicle_says_and_a_periodic_status_line(tmp_pat
     assert rc == 0
     texts = [line for line in out.splitlines() if "PSC_POSZ_P" in line]
     assert texts and "WARNING   Param PSC_POSZ_P: out of range" in texts[0], out
-    assert "x | GUIDED    disarmed | alt" in out
+    assert "x | STABILIZE disarmed | alt" in out
 
 
 def test_help_documents_the_feedback_options():

@@ -26,5 +26,5 @@ def test_dronekit_connects_arms_takes_off_goes_to_sets_a_parameter_and_returns(t
     assert out["local_north_m"] == pytest.approx(22.26, abs=0.5)         # LOCAL_POSITION_NED from home
     assert out["rate_roll_p_after"] == 35.5
     assert out["final_alt"] < 0.2 and max(abs(v) for v in out["final_local"]) < 1.0
-    assert out["modes"] == ["RTL"]                   # boot mode is GUIDED: setting it is no change to hear of
+    assert out["modes"] == ["GUIDED", "RTL"]         # from STABILIZE, the boot mode
     assert rc == 0 and "Traceback" not in err

@@ -36,6 +36,7 @@ def test_gusts_have_the_asked_strength_and_repeat_with_the_seed():
 
 def test_a_hovering_vehicle_leans_into_a_steady_wind_and_holds_its_position():
     sim = Simulator()
+    sim.set_mode("GUIDED")
     sim.arm()
     sim.takeoff(10.0)
     sim.run(8.0)
@@ -56,6 +57,7 @@ def test_a_hovering_vehicle_leans_into_a_steady_wind_and_holds_its_position():
 def test_in_gusts_the_vehicle_stays_near_its_hover_point_and_runs_repeat():
     def fly():
         sim = Simulator(params={"SIM_WIND_SPD": 3.0, "SIM_WIND_TURB": 1.5})
+        sim.set_mode("GUIDED")
         sim.arm()
         sim.takeoff(10.0)
         sim.run(8.0)

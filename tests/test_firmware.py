@@ -56,6 +56,8 @@ def test_takeoff_from_the_ground_and_hold():
     h = Harness()
     h.run_for(1.0)
     fw = h.firmware
+    assert fw.mode.name == "STABILIZE"                 # ArduCopter's boot mode
+    assert fw.set_mode(4) == (True, None)
     assert fw.arm() == (True, None)
     h.run_for(1.0)
     assert h.vehicle.on_ground                         # armed, idling: no takeoff without a command

@@ -11,7 +11,7 @@ REQUIRED_DEFAULT_STREAMS = ("SYS_STATUS", "SYSTEM_TIME", "ATTITUDE", "ATTITUDE_Q
 
 
 def test_heartbeat_identity_and_rate():
-    c = Client()
+    c = Client(mode=None)
     c.run(10.0)
     hbs = c.of_type("HEARTBEAT")
     assert 10 <= len(hbs) <= 11
@@ -20,7 +20,7 @@ def test_heartbeat_identity_and_rate():
     assert hb.get_srcSystem() == 1 and hb.get_srcComponent() == 1
     assert hb.base_mode & mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
     assert not hb.base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED
-    assert hb.custom_mode == 4 and hb.system_status == mavlink.MAV_STATE_STANDBY
+    assert hb.custom_mode == 0 and hb.system_status == mavlink.MAV_STATE_STANDBY
 
 
 def test_mavlink2_from_the_very_first_packet():
@@ -163,7 +163,7 @@ def test_request_message_autopilot_version_capabilities_are_truthful():
 
 
 def test_timesync_is_answered_in_simulated_time():
-    c = Client()
+    c = Client(mode=None)
     c.run(1.0)
     c.send(mavlink.MAVLink_timesync_message(0, 123456789))
     reply = c.wait("TIMESYNC", 0.1)

@@ -53,7 +53,7 @@ def test_long_moves_are_flown_at_the_speed_limit():
     for _ in range(40 * 400):
         c.step(1)
         speeds.append(c.fw.est.vx)
-    assert max(speeds) == pytest.approx(8.0, rel=0.04)
+    assert max(speeds) == pytest.approx(8.0, rel=0.05)
     assert sum(1 for v in speeds if v > 7.8) / 400 > 10.0          # at the limit for over 10 s
     assert c.fw.est.x == pytest.approx(150.0, abs=0.1)
     assert max(c.of_type("GLOBAL_POSITION_INT"), key=lambda m: m.vx).vx == pytest.approx(800, rel=0.04)

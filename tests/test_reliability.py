@@ -249,11 +249,11 @@ def test_rc_override_is_taken_from_sysid_mygcs_only():
     c = Client(sysid=200)
     c.send(mavlink.MAVLink_rc_channels_override_message(1, 1, 1500, 1500, 1900, 1500, 0, 0, 0, 0))
     c.step(2)
-    assert not c.fw.rc.ever_seen
+    assert not c.fw.rc.overridden() and c.fw.rc.pwm[2] == 1000          # the receiver's low throttle
     gcs = Client(c.h, sysid=255)
     gcs.send(mavlink.MAVLink_rc_channels_override_message(1, 1, 1500, 1500, 1900, 1500, 0, 0, 0, 0))
     gcs.step(2)
-    assert c.fw.rc.ever_seen
+    assert c.fw.rc.overridden() and c.fw.rc.pwm[2] == 1900
 
 
 def test_only_whole_known_frames_reach_the_log():

@@ -62,6 +62,7 @@ def test_the_vehicle_signs_what_it_sends():
     c = signed_client()
     c.parser.signing.secret_key = KEY                    # a client with the key verifies every packet
     c.parser.signing.timestamp = timestamp_of(NOW_US)
+    c.received.clear()                                   # what came before the client had the key
     c.run(1.0)
     assert c.of_type("HEARTBEAT") and c.parser.signing.badsig_count == 0
     assert all(m._signed for m in c.received)

@@ -11,6 +11,7 @@ from sitl.testing import running_emulator
 
 
 def fly(sim):
+    sim.set_mode("GUIDED")
     sim.arm()
     sim.takeoff(10.0)
     sim.run(8.0)
@@ -30,8 +31,12 @@ def test_simulator_modes_params_and_errors(tmp_path):
     assert sim.get_param("WPNAV_SPEED") == 500 and sim.airframe.geometry == "plus"
     with pytest.raises(ParameterValueError):
         sim.set_param("WPNAV_SPEED", -1)
+    with pytest.raises(RuntimeError, match="needs GUIDED"):
+        sim.takeoff(5.0)
+    sim.set_mode("GUIDED")
     with pytest.raises(RuntimeError, match="not armed"):
         sim.takeoff(5.0)
+    sim.set_mode("GUIDED")
     sim.arm()
     sim.takeoff(5.0)
     assert sim.run(10.0, until=lambda s: -s.state.z > 4.9)
@@ -46,6 +51,7 @@ def test_simulator_modes_params_and_errors(tmp_path):
 
 def test_simulator_velocity_and_attitude_setpoints():
     sim = Simulator()
+    sim.set_mode("GUIDED")
     sim.arm()
     sim.takeoff(10.0)
     sim.run(10.0)

@@ -41,6 +41,7 @@ def test_breadcrumbs_space_points_and_deactivate_when_no_room_can_be_made():
 
 def fly_pattern(params=None):
     sim = Simulator(params=params)
+    sim.set_mode("GUIDED")
     sim.arm()
     sim.takeoff(10.0)
     sim.run(8.0)

@@ -36,16 +36,70 @@ def airborne(c, number, alt=10.0):
     mode(c, number)
 
 
-def test_no_rc_reads_centred_sticks_and_zero_throttle():
-    c = Client()
+def test_the_receiver_reads_sticks_centred_throttle_low_and_a_lapsed_override_falls_back_to_it():
+    c = Client(mode=None)
     c.run(1.0)
     ch = c.of_type("RC_CHANNELS")[-1]
-    assert (ch.chan1_raw, ch.chan2_raw, ch.chan4_raw) == (1500, 1500, 1500) and ch.chan3_raw == 1100
+    assert (ch.chan1_raw, ch.chan2_raw, ch.chan4_raw) == (1500, 1500, 1500) and ch.chan3_raw == 1000
+    assert (ch.chan5_raw, ch.chan8_raw) == (1800, 1800) and ch.rssi == 254     # ArduPilot SITL's receiver
     rc(c, throttle=1300)
     c.run(0.6)
     assert c.of_type("RC_CHANNELS")[-1].chan3_raw == 1300
     c.run(3.0)                                     # RC_OVERRIDE_TIME: the override expires
-    assert c.of_type("RC_CHANNELS")[-1].chan3_raw == 1100
+    assert c.of_type("RC_CHANNELS")[-1].chan3_raw == 1000
+    assert "Radio failsafe" not in c.texts()
+
+
+def test_the_vehicle_boots_in_stabilize_and_the_mode_switch_selects_fltmode():
+    c = Client(mode=None)
+    c.run(0.5)
+    assert c.fw.mode.name == "STABILIZE"
+    c.command_long(C.MAV_CMD_NAV_TAKEOFF, p7=10)             # ArduCopter: takeoff needs GUIDED
+    c.step(2)
+    assert c.acks()[-1].result == C.MAV_RESULT_FAILED
+    c.fw.params.set("FLTMODE2", 2)                           # ALT_HOLD on switch position 2 (1231-1360)
+    c.send(C.MAVLink_rc_channels_override_message(1, 1, IGNORE, IGNORE, IGNORE, IGNORE, 1300, IGNORE, IGNORE,
+                                                  IGNORE))
+    c.run(0.1)
+    assert c.fw.mode.name == "STABILIZE"                    # debounced: held 200 ms first
+    c.run(0.2)
+    assert c.fw.mode.name == "ALT_HOLD"
+    c.command_long(C.MAV_CMD_DO_SET_MODE, 1, 4)
+    c.run(1.0)
+    assert c.fw.mode.name == "GUIDED"                        # the switch acts only when it moves
+
+
+def test_initial_mode_that_needs_a_position_falls_back_to_stabilize():
+    from autopilot.params import ParameterRegistry
+    from sitl.harness import Harness
+    for initial, expected in ((2, "ALT_HOLD"), (4, "STABILIZE")):
+        p = ParameterRegistry.from_defaults()
+        p.update({"INITIAL_MODE": initial, "FLTMODE_CH": 0})
+        c = Client(Harness(params=p), mode=None)
+        c.run(0.1)
+        assert c.fw.mode.name == expected
+
+
+def test_arming_needs_a_receiver():
+    c = Client(mode=None)
+    c.fw.params.set("SIM_RC_FAIL", 1)                        # no transmitter from boot on
+    c.run(1.0)
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.step(2)
+    assert not c.fw.armed and "PreArm: RC not found" in c.texts() and "Radio failsafe" not in c.texts()
+    c1 = Client(mode=None)
+    c1.run(0.5)
+    c1.fw.params.set("SIM_RC_FAIL", 1)                       # seen, then lost
+    c1.run(1.0)
+    c1.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c1.step(2)
+    assert not c1.fw.armed and "PreArm: Radio failsafe on" in c1.texts()
+    c2 = Client(mode=None)
+    c2.fw.params.set("FS_THR_VALUE", 1050)                   # the receiver's throttle (1000) is below it
+    c2.run(0.1)
+    c2.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c2.step(2)
+    assert not c2.fw.armed and c2.texts() == ["Radio failsafe", "PreArm: Radio failsafe on"]
 
 
 def test_stabilize_arming_needs_throttle_low_then_throttle_flies():
@@ -122,8 +176,14 @@ def test_rc_failsafe_rtl_when_the_pilot_goes_away():
     c = Client()
     airborne(c, 5)
     hold_rc(c, 1.0, throttle=1500)
-    c.run(4.0)                                   # overrides expire: RC lost
+    c.fw.params.set("SIM_RC_FAIL", 1)            # the transmitter is switched off: no pulses
+    c.run(0.9)
+    assert "Radio failsafe" not in c.texts()     # with overrides active: 1 s without new input
+    c.run(0.2)
     assert "Radio failsafe" in c.texts() and c.fw.mode.name == "RTL"
+    c.fw.params.set("SIM_RC_FAIL", 0)
+    c.run(0.1)
+    assert "Radio failsafe cleared" in c.texts()
 
 
 def test_low_throttle_pwm_triggers_failsafe_land_when_configured():
@@ -160,7 +220,8 @@ def test_circle_mode_circles_a_centre_ahead_facing_it_and_the_throttle_climbs():
     yaw0 = c.fw.est.yaw
     assert center == pytest.approx((10.0 * math.cos(yaw0), 10.0 * math.sin(yaw0)), abs=0.2)   # CIRCLE_RADIUS ahead
     radii, speeds, facing = [], [], []
-    for _ in range(40):
+    for _ in range(40):                         # throttle centred: the altitude holds (low, it would descend)
+        c.send(mavlink.MAVLink_rc_channels_override_message(1, 1, 1500, 1500, 1500, 1500, 0, 0, 0, 0))
         c.run(0.5)
         e = c.fw.est
         radii.append(math.hypot(e.x - center[0], e.y - center[1]))
@@ -170,7 +231,7 @@ def test_circle_mode_circles_a_centre_ahead_facing_it_and_the_throttle_climbs():
     assert max(abs(r - 10.0) for r in radii[6:]) < 0.3
     assert speeds[-1] == pytest.approx(10.0 * math.radians(20.0), abs=0.1)    # CIRCLE_RATE 20 deg/s
     assert max(facing[6:]) < math.radians(3.0)
-    assert c.fw.est.z == pytest.approx(-10.0, abs=0.2)                        # no RC: the altitude holds
+    assert c.fw.est.z == pytest.approx(-10.0, abs=0.2)
     for _ in range(8):                                                         # throttle up: it climbs
         c.send(mavlink.MAVLink_rc_channels_override_message(1, 1, 1500, 1500, 1800, 1500, 0, 0, 0, 0))
         c.run(0.5)

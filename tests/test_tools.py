@@ -84,6 +84,7 @@ def square_log(tmp_path_factory):
     folder = tmp_path_factory.mktemp("flight")
     with Simulator(log_dir=folder) as sim:
         sim.run(0.5)
+        sim.set_mode("GUIDED")
         sim.arm()
         sim.takeoff(5.0)
         sim.run(5.0)
@@ -101,7 +102,7 @@ def test_truth_log_reads_back_as_the_flight(square_log):
     assert set(d) == {name for name, _ in TRUTH_COLUMNS}
     assert len(d["time_s"]) == pytest.approx(15.5 * 400, abs=2)          # one row per 400 Hz loop
     assert d["x_m"].max() == pytest.approx(10.0, abs=0.3) and -d["z_m"].max() < 0.05
-    assert list(dict.fromkeys(d["mode"])) == ["GUIDED", "LAND"] and d["armed"][-1] and not d["armed"][0]
+    assert list(dict.fromkeys(d["mode"])) == ["STABILIZE", "GUIDED", "LAND"] and d["armed"][-1] and not d["armed"][0]
     assert not list(square_log.parent.glob("*.tlog"))                    # a Simulator has no MAVLink to log
 
 

@@ -44,6 +44,7 @@ def fly(duration: float = 60.0, physics_multiple: int = 1) -> dict:
             while not fw.ekf_ready:
                 h.step()
                 steps += 1
+            fw.set_mode(4)                 # GUIDED: the vehicle boots in STABILIZE
             fw.arm()
             fw.takeoff(-target[2])
         else:
