@@ -4,8 +4,8 @@ The paper's attitude controller (section VI-C) maps roll/pitch error to U2, U3
 and its heading controller (VI-B) yaw error to U4.  As a real autopilot does
 it, each is split into an angle loop (P on the angle error, limited rate
 target) and a faster body-rate PID loop (ArduCopter's ATC_ANG_* / ATC_RAT_*).
-The rate loops output angular accelerations [rad/s^2]; the firmware scales them
-by the model inertia into U2..U4.
+The rate loops output ArduCopter's normalised roll, pitch and yaw commands
+(-1..1), which the motors mix (:class:`autopilot.mixer.Motors`).
 """
 
 from __future__ import annotations
@@ -47,6 +47,7 @@ class AttitudeController:
         self.rate_yaw = PID()
         self.angle_p = (0.0, 0.0, 0.0)
         self.rate_max = (0.0, 0.0, 0.0)          # [rad/s], 0 = unlimited
+        self.slew_yaw = 0.0                      # [rad/s] limit of the heading correction, 0 = unlimited
         self.accel_max = (0.0, 0.0, 0.0)         # [rad/s^2] slew limit of the rate targets, 0 = unlimited
         self.rate_target_frd = (0.0, 0.0, 0.0)   # [rad/s]
         self.accel_target_frd = (0.0, 0.0, 0.0)  # [rad/s^2]
@@ -59,6 +60,7 @@ class AttitudeController:
         self.angle_p = (params["ATC_ANG_RLL_P"], params["ATC_ANG_PIT_P"], params["ATC_ANG_YAW_P"])
         self.rate_max = (params["ATC_RATE_R_MAX"] * _DEG, params["ATC_RATE_P_MAX"] * _DEG,
                          params["ATC_RATE_Y_MAX"] * _DEG)
+        self.slew_yaw = params["ATC_SLEW_YAW"] * 0.01 * _DEG
         self.accel_max = (params["ATC_ACCEL_R_MAX"] * 0.01 * _DEG, params["ATC_ACCEL_P_MAX"] * 0.01 * _DEG,
                           params["ATC_ACCEL_Y_MAX"] * 0.01 * _DEG)
 
@@ -75,7 +77,9 @@ class AttitudeController:
         rmax, pmax, ymax = self.rate_max
         roll_rate = _limit(kr * (roll_t - est.roll), rmax)
         pitch_rate = _limit(kp * (pitch_t - est.pitch), pmax)
-        yaw_rate = _limit(ky * wrap_pi(yaw_t - est.yaw) + yaw_rate_ff, ymax)
+        # the heading correction is slewed at ATC_SLEW_YAW (AC_AttitudeControl's slew_yaw), a commanded
+        # yaw rate is not; ATC_RATE_Y_MAX (0: none) limits both
+        yaw_rate = _limit(_limit(ky * wrap_pi(yaw_t - est.yaw), self.slew_yaw) + yaw_rate_ff, ymax)
         self.set_euler_rate_target(est, roll_rate, pitch_rate, yaw_rate, dt)
 
     def set_euler_rate_target(self, est: Estimator, roll_rate: float, pitch_rate: float, yaw_rate: float,
@@ -91,7 +95,7 @@ class AttitudeController:
                                 _slew(r_want, r_prev, ra * dt))
 
     def update_rate(self, est: Estimator, dt: float, limit_rp: bool, limit_yaw: bool) -> tuple[float, float, float]:
-        """Rate loop: body-rate errors -> angular-acceleration command [rad/s^2]."""
+        """Rate loop: body-rate errors -> normalised roll, pitch, yaw commands."""
         pt, qt, rt = self.rate_target_frd
         self.accel_target_frd = (
             self.rate_roll.update(pt, est.p, dt, limit_rp),

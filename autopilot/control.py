@@ -1,4 +1,10 @@
-"""The control cascade of the paper's section VI: targets in, U1..U4 and rotor speeds out.
+"""The control cascade of the paper's section VI, in ArduCopter's units: targets in, rotor speeds out.
+
+The rate loops output normalised roll, pitch and yaw commands and the altitude
+loop a throttle (0..1, ArduCopter's AC_PosControl), which the motors
+(:class:`~autopilot.mixer.Motors`, AP_MotorsMatrix) mix into rotor-speed
+commands; no mass or inertia model is used (the hover throttle MOT_THST_HOVER
+is learned in flight, as ArduCopter's MOT_HOVER_LEARN).
 
 :class:`Targets` is what the flight mode asks for each tick; :class:`Cascade`
 owns the controllers and runs the four control tasks of the firmware's task
@@ -10,8 +16,8 @@ from __future__ import annotations
 import math
 
 from autopilot.attitude import AttitudeController, wrap_pi
-from autopilot.estimator import GRAVITY, Estimator
-from autopilot.mixer import FRAME_TYPES, Mixer, MixerOutput
+from autopilot.estimator import Estimator
+from autopilot.mixer import FRAME_TYPES, MixerOutput, Motors
 from autopilot.position import HorizontalController, VerticalController
 
 STOPPED = (0.0, 0.0, 0.0, 0.0)
@@ -25,7 +31,7 @@ class Targets:
     ``accel_ne``; ``"angle"`` -- fly ``roll``/``pitch`` [rad] directly.
     Vertical (``z``): ``"pos"`` -- hold ``pos_ned[2]`` with ``vel_ned[2]`` as
     feed-forward; ``"vel"`` -- climb at ``vel_ned[2]`` (NED, down positive);
-    ``"thrust"`` -- the pilot's ``thrust`` [N] (tilt-compensated), no altitude control.
+    ``"thrust"`` -- the pilot's ``thrust`` (throttle 0..1, tilt-compensated), no altitude control.
     Heading: ``yaw`` [rad] with ``yaw_rate`` [rad/s] as feed-forward.
     """
 
@@ -53,6 +59,11 @@ class Targets:
         self.yaw_rate = 0.0
 
 
+THR_MIX_MAX = 0.5            # ArduCopter's ATC_THR_MIX_MAX: attitude over throttle while flying
+HOVER_TC_S = 10.0            # AP_MOTORS_THST_HOVER_TC: time constant of the hover-throttle learning
+HOVER_MIN, HOVER_MAX = 0.125, 0.6875     # AP_MOTORS_THST_HOVER_MIN / _MAX
+
+
 class Cascade:
     def __init__(self, est: Estimator) -> None:
         self.est = est
@@ -60,27 +71,26 @@ class Cascade:
         self.attitude = AttitudeController()
         self.horizontal = HorizontalController()
         self.vertical = VerticalController()
-        self.u = (0.0, 0.0, 0.0, 0.0)           # U1 [N], U2 [N], U3 [N], U4 [N m]
+        self.rpy = (0.0, 0.0, 0.0)              # the rate loops' normalised roll, pitch, yaw commands
+        self.throttle = 0.0                     # the throttle sent to the motors (after the angle boost)
+        self.throttle_hover = 0.35
+        self._hover_param = None
         self.out = MixerOutput(STOPPED, False, False, 0)
-        self._mixer_key = None
-        self.mixer: Mixer | None = None
+        self.motors: Motors | None = None
 
     def configure(self, p) -> None:
+        geometry = FRAME_TYPES[int(p["FRAME_TYPE"])]
+        motors = self.motors if self.motors is not None and self.motors.geometry == geometry else Motors(geometry)
+        motors.configure(p["MOT_THST_EXPO"], p["MOT_SPIN_MIN"], p["MOT_SPIN_MAX"], p["MOT_SPIN_ARM"],
+                         p["MOT_YAW_HEADROOM"] * 0.001, p["MOT_OMEGA_MAX"])
         self.attitude.configure(p)
         self.horizontal.configure(p)
         self.vertical.configure(p)
-        self.mass = p["MDL_MASS"]
-        self.inertia = (p["MDL_IXX"], p["MDL_IYY"], p["MDL_IZZ"])
-        self.arm_length = p["MDL_ARM_LEN"]
+        self.motors = motors
+        if p["MOT_THST_HOVER"] != self._hover_param:        # a new value replaces what was learned
+            self._hover_param = p["MOT_THST_HOVER"]
+            self.throttle_hover = min(HOVER_MAX, max(HOVER_MIN, self._hover_param))
         self.cos_tilt_min = math.cos(self.horizontal.lean_max) * 0.9
-        key = (FRAME_TYPES[int(p["FRAME_TYPE"])], p["MDL_KF"], p["MDL_KM"], p["MOT_OMEGA_MIN"], p["MOT_OMEGA_MAX"])
-        if self._mixer_key != key:
-            self.mixer = Mixer(*key)
-            self._mixer_key = key
-
-    @property
-    def hover_thrust(self) -> float:
-        return self.mass * GRAVITY
 
     def reset(self) -> None:
         """Forget integrators and filters (on arming)."""
@@ -91,7 +101,13 @@ class Cascade:
 
     def stop(self) -> None:
         self.out = MixerOutput(STOPPED, False, False, 0)
-        self.u = (0.0, 0.0, 0.0, 0.0)
+        self.rpy = (0.0, 0.0, 0.0)
+        self.throttle = 0.0
+
+    def learn_hover(self, dt: float) -> None:
+        """AP_MotorsMulticopter::update_throttle_hover: follow the throttle while hovering steadily."""
+        self.throttle_hover = min(HOVER_MAX, max(HOVER_MIN, self.throttle_hover + dt / (dt + HOVER_TC_S)
+                                                 * (self.throttle - self.throttle_hover)))
 
     # --- tasks --------------------------------------------------------------
     def position_xy(self, dt: float) -> None:
@@ -110,7 +126,7 @@ class Cascade:
             self.vertical.reset(self.est.az)
             return
         z = t.pos_ned[2] if t.z == "pos" else None
-        self.vertical.update(self.est, z, t.vel_ned[2], dt, self.out.limit_thrust)
+        self.vertical.update(self.est, z, t.vel_ned[2], dt, self.out.limit_thrust, self.throttle_hover)
 
     def attitude_task(self, dt: float) -> None:
         h = self.horizontal
@@ -120,13 +136,9 @@ class Cascade:
     def rate(self, dt: float) -> None:
         est = self.est
         out = self.out
-        ap, aq, ar = self.attitude.update_rate(est, dt, out.limit_rp, out.limit_yaw or out.limit_rp)
-        ixx, iyy, izz = self.inertia
+        self.rpy = roll, pitch, yaw = self.attitude.update_rate(est, dt, out.limit_rp, out.limit_yaw or out.limit_rp)
         tilt = max(self.cos_tilt_min, est.cos_roll * est.cos_pitch)
-        if self.targets.z == "thrust":
-            u1 = max(0.0, self.targets.thrust / tilt)
-        else:
-            u1 = max(0.0, self.mass * (GRAVITY - self.vertical.accel_cmd) / tilt)
-        arm = self.arm_length
-        self.u = (u1, ixx * ap / arm, iyy * aq / arm, izz * ar)
-        self.out = self.mixer.mix(*self.u)
+        throttle_in = self.targets.thrust if self.targets.z == "thrust" else self.vertical.throttle
+        self.throttle = throttle = max(0.0, throttle_in) / tilt      # the angle boost
+        avg_max = max(throttle, throttle * (1.0 - THR_MIX_MAX) + self.throttle_hover * THR_MIX_MAX)
+        self.out = self.motors.output(roll, pitch, yaw, throttle, avg_max)

@@ -44,7 +44,7 @@ TASKS = (
     ("position_xy", 50),    # position -> velocity -> acceleration -> lean angles
     ("altitude", 100),      # altitude -> climb rate -> vertical acceleration
     ("attitude", 200),      # angles -> body-rate targets
-    ("rate", 400),          # body rates -> U2..U4, U1 with tilt compensation, mixer
+    ("rate", 400),          # body rates -> normalised roll/pitch/yaw, throttle with the angle boost, motors
     ("land_detector", 100),  # touchdown detection
     ("fence", 25),          # geofence breaches and their action
     ("smart_rtl", 4),       # the breadcrumbs of the path flown, for SMART_RTL
@@ -68,6 +68,7 @@ DEFAULT_HOME = Location(-35.363261, 149.165230, 584.0)
 SEV_CRITICAL, SEV_ERROR, SEV_WARNING, SEV_NOTICE, SEV_INFO = 2, 3, 4, 5, 6
 
 LAND_DETECT_S = 1.0        # ArduCopter's LAND_DETECTOR_TRIGGER_SEC
+HOVER_LEVEL_RAD = math.radians(5.0)     # update_throttle_hover learns only within 5 deg of level
 
 
 class Firmware:
@@ -243,7 +244,7 @@ class Firmware:
         self.persistence.save(store, "save_missions", self.missions.snapshot(self._plan_pending), finished)
 
     def _apply_params(self) -> None:
-        """Each value is valid alone; a combination that is not (MOT_OMEGA_MIN above MOT_OMEGA_MAX) keeps
+        """Each value is valid alone; a combination that is not (MOT_SPIN_MIN above MOT_SPIN_MAX) keeps
         the controller as it was, says so once, and blocks arming through the pre-arm checks."""
         self._params_version = self.params.version
         try:
@@ -330,11 +331,10 @@ class Firmware:
         if abs(self.est.roll) > lean or abs(self.est.pitch) > lean:
             return "PreArm: Leaning"
         p = self.params
-        max_thrust = 4.0 * p["MDL_KF"] * p["MOT_OMEGA_MAX"] ** 2
-        if max_thrust <= self.cascade.hover_thrust:
-            return "PreArm: Check MOT_OMEGA_MAX: motors cannot lift MDL_MASS"
-        if p["MOT_OMEGA_MIN"] >= p["MOT_OMEGA_MAX"]:
-            return "PreArm: Check MOT_OMEGA_MIN: not below MOT_OMEGA_MAX"
+        if p["MOT_SPIN_ARM"] > p["MOT_SPIN_MIN"]:                       # AP_MotorsMulticopter::arming_checks
+            return "PreArm: Motors: MOT_SPIN_ARM > MOT_SPIN_MIN"
+        if p["MOT_SPIN_MIN"] >= p["MOT_SPIN_MAX"]:
+            return "PreArm: Motors: MOT_SPIN_MIN >= MOT_SPIN_MAX"
         if self.battery.failsafe:
             return f"PreArm: Battery failsafe (battery 1 {LEVEL_NAMES[self.battery.failsafe]})"
         why = self._fence_synced().prearm_failure()
@@ -373,6 +373,7 @@ class Firmware:
         self.armed = False
         self.land_complete = True          # as ArduCopter: disarmed means landed
         self.cascade.stop()
+        self._save_learned_hover()         # AP_MotorsMulticopter::save_params_on_disarm
         self.statustext(SEV_INFO, "Disarming motors" + (f": {reason}" if reason else ""))
         self.gcs.heartbeat_now()
         return True, None
@@ -561,9 +562,8 @@ class Firmware:
             c.stop()
             return False
         if self.land_complete:
-            idle = c.mixer.lo ** 0.5
             c.reset()
-            c.out = MixerOutput((idle, idle, idle, idle), False, False, -1)
+            c.out = c.motors.idle()
             return False
         return True
 
@@ -574,6 +574,22 @@ class Firmware:
     def _task_altitude(self, dt: float) -> None:
         if self._motors_active():
             self.cascade.altitude(dt)
+            self._learn_hover(dt)
+
+    def _learn_hover(self, dt: float) -> None:
+        """Copter::update_throttle_hover: in a steady level hover under altitude control, the hover
+        throttle follows the throttle (MOT_HOVER_LEARN); saved on disarm with MOT_HOVER_LEARN 2."""
+        c, t, e = self.cascade, self.targets, self.est
+        if (not self.params["MOT_HOVER_LEARN"] or t.z == "thrust" or t.vel_ned[2] != 0.0 or abs(e.vz) >= 0.6
+                or abs(e.roll) >= HOVER_LEVEL_RAD or abs(e.pitch) >= HOVER_LEVEL_RAD or c.throttle <= 0.0):
+            return
+        c.learn_hover(dt)
+
+    def _save_learned_hover(self) -> None:
+        p = self.params
+        value = round(self.cascade.throttle_hover, 4)
+        if p["MOT_HOVER_LEARN"] == 2 and value != p["MOT_THST_HOVER"]:
+            self.set_param_durably("MOT_THST_HOVER", p.spec("MOT_THST_HOVER").coerce(value), lambda error: None)
 
     def _task_attitude(self, dt: float) -> None:
         if self._motors_active():
@@ -589,7 +605,7 @@ class Firmware:
             self._land_timer = 0.0
             return
         c = self.cascade
-        low_thrust = c.out.limit_thrust == -1 or c.u[0] < 0.25 * c.hover_thrust
+        low_thrust = c.out.limit_thrust == -1 or c.throttle < 0.25 * c.throttle_hover
         still = abs(self.est.vz) < 0.5 and abs(self.est.vx) < 1.0 and abs(self.est.vy) < 1.0
         if low_thrust and still:
             self._land_timer += dt

@@ -1,11 +1,14 @@
-"""Motor layouts and the mixer from control inputs U to rotor speeds Omega.
+"""Motor layouts and the motors' mixer (ArduCopter's AP_MotorsMatrix) from normalised commands to rotor speeds.
 
-Control inputs, as in the paper (20)-(23) and (30):
-
-* ``U1`` total thrust [N] (upwards, along -z_frd);
-* ``U2`` roll input [N]: the roll moment is ``M_x = l * U2``;
-* ``U3`` pitch input [N]: the pitch moment is ``M_y = l * U3``;
-* ``U4`` yaw moment [N m].
+The paper turns its control inputs U1..U4 (thrust [N], roll and pitch inputs
+[N], yaw moment [N m], (20)-(23)) into rotor speeds with the inverse
+allocation (25) and a model of mass, inertia and rotor coefficients.
+ArduCopter, and this firmware, have no such model: the rate loops give
+normalised roll, pitch and yaw commands and the altitude loop a throttle,
+mixed per motor with fixed factors (:class:`Motors`).  At hover the two agree
+to first order: a roll command r moves each X-frame motor's thrust by
++-0.5 r T_max, i.e. ``U2 = sqrt(2) T_max r`` (plus frame: ``U2 = T_max r``),
+T_max the thrust of one motor at full throttle.
 
 A rotor at body position (x, y) [m] pushing up with F = k_f Omega^2 adds
 ``M_x = -y F`` and ``M_y = +x F`` (FRD: positive roll = right side down,
@@ -36,17 +39,15 @@ at 45 degrees and contributes l/sqrt(2) to roll and pitch::
             /    \\
       2 (CCW)      4 (CW)
 
-The physics (``sitl/rotors.py``) builds the same allocation from the airframe
-file; ``tests/test_mixer.py`` checks that physics (24) after this mixer (25)
-is the identity for both geometries.
+The physics (``sitl/rotors.py``) builds the same layout from the airframe
+file; ``tests/test_mixer.py`` checks that each command turns the simulated
+vehicle about its own axis only, for both geometries.
 """
 
 from __future__ import annotations
 
 import math
 from typing import NamedTuple
-
-import numpy as np
 
 #: (x_frd [in units of arm length], y_frd [arm lengths], spin) per rotor, in motor order.
 #: spin = +1 for CW seen from above, -1 for CCW.
@@ -59,91 +60,136 @@ LAYOUTS = {
 FRAME_TYPES = {0: "plus", 1: "x"}
 
 
-def allocation_matrix(geometry: str, k_f: float, k_m: float) -> list[list[float]]:
-    """The 4x4 matrix A of (24): ``U = A @ Omega^2`` with U = (U1, U2, U3, U4).
-
-    Rows 2 and 3 are moments divided by the arm length l (so l cancels).
-    """
-    try:
-        layout = LAYOUTS[geometry]
-    except KeyError:
-        raise ValueError(f"unknown geometry {geometry!r}; expected one of {', '.join(LAYOUTS)}") from None
-    return [
-        [k_f] * 4,
-        [-y * k_f for x, y, s in layout],
-        [x * k_f for x, y, s in layout],
-        [-s * k_m for x, y, s in layout],
-    ]
-
-
 class MixerOutput(NamedTuple):
-    rotor_speed: tuple[float, float, float, float]   # [rad/s]
+    rotor_speed: tuple[float, float, float, float]   # [rad/s], the ESC commands sent through the HAL
     limit_rp: bool       # roll/pitch demand was scaled down
-    limit_yaw: bool      # yaw demand was scaled down
-    limit_thrust: int    # +1: thrust capped below demand, -1: thrust raised above demand, 0: none
+    limit_yaw: bool      # yaw demand was cut
+    limit_thrust: int    # +1: throttle capped below demand, -1: throttle at its lower limit, 0: none
+    actuator: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)   # 0..1 of the PWM range, per motor
 
 
-class Mixer:
-    """Turns (U1..U4) into rotor speeds with priorities roll/pitch > thrust > yaw.
+def thrust_curve(thrust: float, expo: float) -> float:
+    """AP_MotorsMulticopter::apply_thrust_curve_and_volt_scaling (no voltage scaling): the throttle
+    ratio that gives the thrust fraction ``thrust`` (0..1) of a motor whose thrust is
+    ``(1 - expo) * r + expo * r^2`` of its range."""
+    thrust = 0.0 if thrust < 0.0 else 1.0 if thrust > 1.0 else thrust
+    if expo == 0.0:
+        return thrust
+    return ((expo - 1.0) + math.sqrt((1.0 - expo) * (1.0 - expo) + 4.0 * expo * thrust)) / (2.0 * expo)
 
-    1. Roll and pitch are kept whole if their spread fits between the rotor
-       limits, else scaled down (``limit_rp``).
-    2. The collective (thrust) is then moved as little as needed to fit them
-       (``limit_thrust``).
-    3. Yaw gets the largest fraction of its demand that the remaining headroom
-       allows (``limit_yaw``).
-    Squared speeds are clamped to [Omega_min^2, Omega_max^2] before the square
-    root, so a negative square is never rooted.
+
+class Motors:
+    """ArduCopter's AP_MotorsMatrix for the quad layouts: normalised inputs, rotor-speed commands out.
+
+    Inputs, as ArduCopter's rate and position controllers give them: ``roll``, ``pitch``, ``yaw``
+    (normalised, -1..1: the rate PIDs' outputs) and ``throttle`` (0..1, the fraction of full thrust,
+    MOT_THST_HOVER at hover).  Each motor's thrust is ``throttle + roll * roll_factor + pitch *
+    pitch_factor + yaw * yaw_factor``, with the factors of AP_MotorsMatrix::normalise_rpy_factors
+    (each axis scaled to +-0.5), mixed by output_armed_stabilizing: roll and pitch first, yaw in the
+    headroom left (at least MOT_YAW_HEADROOM), the throttle moved as little as needed to fit them.
+    Thrust -> actuator: the thrust curve (MOT_THST_EXPO) over MOT_SPIN_MIN..MOT_SPIN_MAX
+    (thrust_to_actuator).  Actuator -> rotor speed: this emulator's ESC, ``actuator * MOT_OMEGA_MAX``
+    (a speed-controlled ESC calibrated to the full PWM range).
     """
 
-    def __init__(self, geometry: str, k_f: float, k_m: float, omega_min: float, omega_max: float):
-        if not 0.0 <= omega_min < omega_max:
-            raise ValueError(f"rotor speed limits need 0 <= min < max, got {omega_min!r}, {omega_max!r}")
-        if not (k_f > 0.0 and k_m > 0.0):
-            raise ValueError("k_f and k_M must be positive")
-        inverse = np.linalg.inv(np.array(allocation_matrix(geometry, k_f, k_m)))
-        # column 0 is the collective (equal for all rotors), columns 1-3 roll/pitch/yaw
-        self._inv = tuple(tuple(float(v) for v in row) for row in inverse)
+    def __init__(self, geometry: str):
+        try:
+            layout = LAYOUTS[geometry]
+        except KeyError:
+            raise ValueError(f"unknown geometry {geometry!r}; expected one of {', '.join(LAYOUTS)}") from None
         self.geometry = geometry
-        self.lo = omega_min * omega_min
-        self.hi = omega_max * omega_max
 
-    def inverse_matrix(self) -> tuple[tuple[float, ...], ...]:
-        """The matrix of (25): ``Omega^2 = inverse @ U``."""
-        return self._inv
+        def normalised(values):
+            top = max(abs(v) for v in values)
+            return tuple(0.5 * v / top for v in values)
+        self.roll_factor = normalised([-y for x, y, s in layout])     # right side down: left motors up
+        self.pitch_factor = normalised([x for x, y, s in layout])     # nose up: front motors up
+        self.yaw_factor = normalised([float(-s) for x, y, s in layout])   # nose right: CCW motors up
+        self.configure(0.65, 0.15, 0.95, 0.10, 0.2, 1.0)
 
-    def mix(self, u1: float, u2: float, u3: float, u4: float) -> MixerOutput:
-        lo, hi = self.lo, self.hi
-        (c, r0, p0, y0), (_, r1, p1, y1), (_, r2, p2, y2), (_, r3, p3, y3) = self._inv
-        # roll/pitch part of each rotor's squared speed
-        rp0, rp1, rp2, rp3 = r0 * u2 + p0 * u3, r1 * u2 + p1 * u3, r2 * u2 + p2 * u3, r3 * u2 + p3 * u3
-        collective = c * u1
-        rp_max = max(rp0, rp1, rp2, rp3)
-        rp_min = min(rp0, rp1, rp2, rp3)
-        span = rp_max - rp_min
-        limit_rp = span > hi - lo
-        if limit_rp:
-            scale = (hi - lo) / span
-            rp0, rp1, rp2, rp3 = rp0 * scale, rp1 * scale, rp2 * scale, rp3 * scale
-            rp_max, rp_min = rp_max * scale, rp_min * scale
+    def configure(self, expo: float, spin_min: float, spin_max: float, spin_arm: float, yaw_headroom: float,
+                  omega_max: float) -> None:
+        if not 0.0 <= spin_arm <= spin_min < spin_max <= 1.0:
+            raise ValueError("motor outputs need 0 <= MOT_SPIN_ARM <= MOT_SPIN_MIN < MOT_SPIN_MAX <= 1")
+        if not omega_max > 0.0:
+            raise ValueError("MOT_OMEGA_MAX must be positive")
+        self.expo, self.spin_min, self.spin_max, self.spin_arm = expo, spin_min, spin_max, spin_arm
+        self.yaw_headroom, self.omega_max = yaw_headroom, omega_max
+
+    def actuator(self, thrust: float) -> float:
+        """AP_MotorsMulticopter::thrust_to_actuator."""
+        return self.spin_min + (self.spin_max - self.spin_min) * thrust_curve(thrust, self.expo)
+
+    def motor_thrust(self, actuator: float) -> float:
+        """The thrust fraction a motor gives at ``actuator``, as this emulator's ESC and a k_f Omega^2 rotor
+        make it (thrust at actuator 1 = 1): the inverse the thrust curve approximates."""
+        return actuator * actuator
+
+    def idle(self) -> MixerOutput:
+        """Armed on the ground: the motors spin at MOT_SPIN_ARM."""
+        a = self.spin_arm
+        w = a * self.omega_max
+        return MixerOutput((w, w, w, w), False, False, -1, (a, a, a, a))
+
+    def output(self, roll: float, pitch: float, yaw: float, throttle: float, throttle_avg_max: float) -> MixerOutput:
+        """AP_MotorsMatrix::output_armed_stabilizing (no voltage compensation, no lost-motor handling)."""
         limit_thrust = 0
-        if collective + rp_max > hi:
-            collective, limit_thrust = hi - rp_max, 1
-        if collective + rp_min < lo:
-            collective, limit_thrust = lo - rp_min, -1
-        base = (collective + rp0, collective + rp1, collective + rp2, collective + rp3)
-        yaw = (y0 * u4, y1 * u4, y2 * u4, y3 * u4)
-        k = 1.0
-        for b, y in zip(base, yaw):
-            if y > 0.0:
-                if b + y > hi:
-                    k = min(k, (hi - b) / y)
-            elif y < 0.0 and b + y < lo:
-                k = min(k, (lo - b) / y)
-        if k < 0.0:
-            k = 0.0
-        sqrt = math.sqrt
-        w0, w1, w2, w3 = (base[0] + k * yaw[0], base[1] + k * yaw[1], base[2] + k * yaw[2], base[3] + k * yaw[3])
-        speeds = (sqrt(hi if w0 > hi else lo if w0 < lo else w0), sqrt(hi if w1 > hi else lo if w1 < lo else w1),
-                  sqrt(hi if w2 > hi else lo if w2 < lo else w2), sqrt(hi if w3 > hi else lo if w3 < lo else w3))
-        return MixerOutput(speeds, limit_rp, k < 1.0, limit_thrust)
+        if throttle <= 0.0:
+            throttle, limit_thrust = 0.0, -1
+        elif throttle >= 1.0:
+            throttle, limit_thrust = 1.0, 1
+        throttle_avg_max = min(max(throttle_avg_max, throttle), 1.0)
+        best_rpy = min(0.5, throttle_avg_max)
+        rf, pf, yf = self.roll_factor, self.pitch_factor, self.yaw_factor
+        rp = [roll * rf[i] + pitch * pf[i] for i in range(4)]
+        yaw_allowed = 1.0
+        for i in range(4):
+            if yf[i] != 0.0:
+                if yaw * yf[i] > 0.0:
+                    room = max(1.0 - (best_rpy + rp[i]), 0.0)
+                else:
+                    room = max(best_rpy + rp[i], 0.0)
+                yaw_allowed = min(yaw_allowed, abs(room / yf[i]))
+        yaw_allowed = max(yaw_allowed, self.yaw_headroom)
+        limit_yaw = False
+        if abs(yaw) > yaw_allowed:
+            yaw = yaw_allowed if yaw > 0.0 else -yaw_allowed
+            limit_yaw = True
+        rpy = [rp[i] + yaw * yf[i] for i in range(4)]
+        low, high = min(rpy), max(rpy)
+        scale = 1.0
+        if high - low > 1.0:
+            scale = 1.0 / (high - low)
+        if throttle_avg_max + low < 0.0:
+            scale = min(scale, -throttle_avg_max / low)
+        high, low = high * scale, low * scale
+        best_rpy = -low
+        adjust = throttle - best_rpy
+        limit_rp = False
+        if scale < 1.0:
+            limit_rp = limit_yaw = True
+            if adjust > 0.0:
+                limit_thrust = 1
+            adjust = 0.0
+        elif adjust < 0.0:
+            adjust = 0.0                                    # the throttle cannot go as low as asked
+        elif adjust > 1.0 - (best_rpy + high):
+            adjust = 1.0 - (best_rpy + high)
+            limit_thrust = 1
+        base = best_rpy + adjust
+        act = tuple(self.actuator(base + scale * v) for v in rpy)
+        w = self.omega_max
+        return MixerOutput((act[0] * w, act[1] * w, act[2] * w, act[3] * w), limit_rp, limit_yaw, limit_thrust,
+                           act)
+
+    def hover_throttle(self, hover_fraction: float) -> float:
+        """The throttle at which each motor gives ``hover_fraction`` of its full thrust (a vehicle's
+        MOT_THST_HOVER, as ArduCopter learns it), by bisection of :meth:`motor_thrust` after :meth:`actuator`."""
+        lo, hi = 0.0, 1.0
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            if self.motor_thrust(self.actuator(mid)) < hover_fraction:
+                lo = mid
+            else:
+                hi = mid
+        return 0.5 * (lo + hi)

@@ -296,15 +296,17 @@ class Guided(YawControl, Mode):
             t.accel_ne = a[:2]
         elif self.sub == "angle":
             roll, pitch, yaw = self.attitude
+            yaw_rate = 0.0
             if self.attitude_rates is not None:
                 p, q, r = self.attitude_rates
                 roll, pitch, yaw = roll + p * dt, pitch + q * dt, wrap_pi(yaw + r * dt)
                 self.attitude = (roll, pitch, yaw)
+                yaw_rate = r                  # fed forward, as ArduCopter's body-rate input
             lean = math.radians(fw.params["ANGLE_MAX"] * 0.01)
             t.xy, t.z = "angle", "vel"
             t.roll, t.pitch = max(-lean, min(lean, roll)), max(-lean, min(lean, pitch))
             t.vel_ned = (0.0, 0.0, -self.climb_rate)
-            t.yaw, t.yaw_rate = yaw, 0.0
+            t.yaw, t.yaw_rate = yaw, yaw_rate
             return
         elif self.sub == "raw":
             return

@@ -99,7 +99,7 @@ class _StickMode(Mode):
 
 
 class Stabilize(_StickMode):
-    """STABILIZE (0): sticks to lean angles and yaw rate, throttle to thrust (mid stick = hover)."""
+    """STABILIZE (0): sticks to lean angles and yaw rate, throttle stick to throttle (mid stick = hover)."""
 
     number, name = 0, "STABILIZE"
     requires_position = False
@@ -108,9 +108,10 @@ class Stabilize(_StickMode):
         t = fw.targets
         p = fw.params
         thr = fw.rc.stick(p, "throttle") if fw.rc.throttle_present(p) else 0.0
-        hover = fw.cascade.hover_thrust
-        max_thrust = 4.0 * p["MDL_KF"] * p["MOT_OMEGA_MAX"] ** 2
-        thrust = hover * thr / 0.5 if thr <= 0.5 else hover + (max_thrust - hover) * (thr - 0.5) / 0.5
+        hover = fw.cascade.throttle_hover
+        # Copter::get_pilot_desired_throttle: an expo curve putting mid stick at the hover throttle
+        expo = max(-0.5, min(1.0, -(hover - 0.5) / 0.375))
+        thrust = thr * (1.0 - expo) + expo * thr * thr * thr
         if fw.land_complete:
             if fw.armed and thrust > 0.8 * hover:
                 fw.land_complete = False

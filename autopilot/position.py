@@ -7,9 +7,13 @@ heading frame (the paper's "conversion from the inertial frame to body frame").
 
 Vertical: altitude error -> climb-rate target (P, limited by WPNAV_SPEED_UP/DN)
 -> velocity PID -> vertical acceleration target -> acceleration PID on the
-measured acceleration -> acceleration command, which the firmware turns into
-thrust U1 = m (g - a_z) / (cos(roll) cos(pitch)): hover-thrust feed-forward
-plus tilt compensation.
+measured acceleration -> throttle, as AC_PosControl: ``throttle = hover +
+0.001 * PID(accel target, accel measured)`` in cm/s^2 (PSC_ACCZ_* in
+ArduCopter's units), the hover throttle MOT_THST_HOVER as feed-forward; the
+motors add the tilt compensation (angle boost).
+
+The velocity PIDs run in cm/s -> cm/s^2 as ArduCopter's (PSC_VELXY_IMAX,
+PSC_VELZ_IMAX in cm/s^2; P, I, D do not depend on the unit).
 """
 
 from __future__ import annotations
@@ -18,6 +22,8 @@ import math
 
 from autopilot.estimator import GRAVITY, Estimator
 from autopilot.pid import PID, lowpass_alpha
+
+CM = 100.0          # ArduCopter's position controller works in cm
 
 
 def _pid_from(pid: PID, params, group: str) -> None:
@@ -64,8 +70,8 @@ class HorizontalController:
             if speed > cap > 0.0:
                 vn, ve = vn * cap / speed, ve * cap / speed
         self.vel_target = (vn, ve)
-        an = self.vel_n.update(vn, est.vx, dt, self.limited) + accel_ff[0]
-        ae = self.vel_e.update(ve, est.vy, dt, self.limited) + accel_ff[1]
+        an = self.vel_n.update(vn * CM, est.vx * CM, dt, self.limited) / CM + accel_ff[0]
+        ae = self.vel_e.update(ve * CM, est.vy * CM, dt, self.limited) / CM + accel_ff[1]
         accel_max = GRAVITY * math.tan(self.lean_max)
         accel = math.hypot(an, ae)
         self.limited = accel > accel_max
@@ -94,7 +100,7 @@ class VerticalController:
         self.accel_meas = 0.0                # filtered measured a_z (NED) [m/s^2]
         self.vel_target = 0.0                # NED, down positive [m/s]
         self.accel_target = 0.0              # NED [m/s^2]
-        self.accel_cmd = 0.0                 # what the thrust must produce [m/s^2]
+        self.throttle = 0.0                  # 0..1, before the angle boost
 
     def configure(self, params) -> None:
         _pid_from(self.vel, params, "PSC_VELZ")
@@ -109,18 +115,18 @@ class VerticalController:
         self.vel.reset()
         self.acc.reset()
         self.accel_meas = accel_meas
-        self.accel_cmd = 0.0
+        self.throttle = 0.0
 
-    def update(self, est: Estimator, z_target: float | None, vz_ff: float, dt: float, limit_thrust: int) -> float:
-        """``z_target`` None: climb-rate control on ``vz_ff`` (NED, down positive)."""
+    def update(self, est: Estimator, z_target: float | None, vz_ff: float, dt: float, limit_thrust: int,
+               throttle_hover: float) -> float:
+        """``z_target`` None: climb-rate control on ``vz_ff`` (NED, down positive).  Returns the throttle."""
         vz = vz_ff if z_target is None else self.pos_p * (z_target - est.z) + vz_ff
         vz = max(-self.speed_up, min(self.speed_dn, vz))
         self.vel_target = vz
-        # limit_thrust +1: cannot push harder (cannot accelerate up = more negative a_z)
-        self.vel.set_output_limits(-self.accel_max, self.accel_max)
-        az_t = self.vel.update(vz, est.vz, dt, limit_thrust != 0)
-        self.accel_target = az_t
+        limited = limit_thrust != 0
+        # AC_PosControl::update_z_controller, up positive, in cm/s and cm/s^2
+        self.vel.set_output_limits(-self.accel_max * CM, self.accel_max * CM)
+        self.accel_target = az_t = -self.vel.update(-vz * CM, -est.vz * CM, dt, limited) / CM
         self.accel_meas += lowpass_alpha(self.acc_filter_hz, dt) * (est.az - self.accel_meas)
-        # positive correction means "more downward acceleration" (less thrust)
-        self.accel_cmd = az_t + self.acc.update(az_t, self.accel_meas, dt, limit_thrust != 0)
-        return self.accel_cmd
+        self.throttle = throttle_hover + 0.001 * self.acc.update(-az_t * CM, -self.accel_meas * CM, dt, limited)
+        return self.throttle

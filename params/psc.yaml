@@ -1,37 +1,38 @@
 group: PSC
 description: >
-  Position controller (ArduCopter AC_PosControl names).  Horizontal: position
-  P -> velocity target -> velocity PID -> acceleration -> lean angles in the
-  heading frame.  Vertical: position P -> climb-rate target -> velocity PID ->
-  acceleration target -> acceleration PID -> thrust, with hover-thrust
-  feed-forward (MDL_MASS * g) and tilt compensation.  SI units throughout.
+  Position controller (ArduCopter AC_PosControl names and units).  Horizontal:
+  position P -> velocity target -> velocity PID (cm/s -> cm/s^2) ->
+  acceleration -> lean angles in the heading frame.  Vertical: position P ->
+  climb-rate target -> velocity PID (cm/s -> cm/s^2) -> acceleration target ->
+  acceleration PID (cm/s^2 -> throttle x 1000) on top of the hover throttle
+  MOT_THST_HOVER; the motors add the tilt compensation.
 pid_groups:
   PSC_VELXY:
     description: horizontal velocity PID (north and east alike)
-    unit_in: m/s
-    unit_out: m/s^2
+    unit_in: cm/s
+    unit_out: cm/s^2
     P: 3.0
     I: 1.0
     D: 0.0
-    IMAX: {default: 3.0}
+    IMAX: {default: 300.0}
     FLTD: 5.0
   PSC_VELZ:
     description: vertical velocity PID
-    unit_in: m/s
-    unit_out: m/s^2
-    P: 5.0
+    unit_in: cm/s
+    unit_out: cm/s^2
+    P: 8.0
     I: 0.0
     D: 0.0
-    IMAX: {default: 5.0}
+    IMAX: {default: 500.0}
     FLTD: 5.0
   PSC_ACCZ:
-    description: vertical acceleration PID, on top of the feed-forward of the target
-    unit_in: m/s^2
-    unit_out: m/s^2
-    P: 0.5
-    I: 5.0
+    description: vertical acceleration PID, output in thousandths of throttle on top of MOT_THST_HOVER
+    unit_in: cm/s^2
+    unit_out: "0.1 %"
+    P: 0.75
+    I: 3.0
     D: 0.0
-    IMAX: {default: 6.0}
+    IMAX: {default: 800.0}
     FLTD: 10.0
 params:
   PSC_POSXY_P:

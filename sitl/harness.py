@@ -14,6 +14,7 @@ import math
 
 from autopilot.firmware import Firmware
 from autopilot.hal import ActuatorCommands
+from autopilot.mixer import Motors
 from autopilot.params import ParameterRegistry
 from sitl.airframe import Airframe, load_airframe
 from sitl.dynamics import State
@@ -24,24 +25,24 @@ from sitl.vehicle import Vehicle
 
 def firmware_params_for(airframe: Airframe, params: ParameterRegistry | None = None,
                         as_defaults: bool = False) -> ParameterRegistry:
-    """Configure the firmware's frame and model parameters for ``airframe``.
+    """Configure the firmware's frame and motor parameters for ``airframe``.
 
     This is what a user does when setting up a real flight controller for a
-    frame (FRAME_TYPE, mass, motor constants).  Returns ``params`` (a new
-    default registry if None).
+    frame (FRAME_TYPE, the ESC range) and what ArduCopter learns on its first
+    hover (MOT_THST_HOVER).  Returns ``params`` (a new default registry if None).
     """
     params = params if params is not None else ParameterRegistry.from_defaults()
+    geometry = airframe.geometry
+    motors = Motors(geometry)
+    motors.configure(params["MOT_THST_EXPO"], params["MOT_SPIN_MIN"], params["MOT_SPIN_MAX"],
+                     params["MOT_SPIN_ARM"], 0.2, airframe.rotor_speed_max)
+    hover_fraction = airframe.mass * airframe.gravity / (4.0 * airframe.thrust_coefficient
+                                                          * airframe.rotor_speed_max ** 2)
     (params.override_defaults if as_defaults else params.update)({
-        "FRAME_TYPE": 1 if airframe.geometry == "x" else 0,
-        "MDL_MASS": airframe.mass,
-        "MDL_IXX": airframe.inertia_xx,
-        "MDL_IYY": airframe.inertia_yy,
-        "MDL_IZZ": airframe.inertia_zz,
-        "MDL_ARM_LEN": airframe.arm_length,
-        "MDL_KF": airframe.thrust_coefficient,
-        "MDL_KM": airframe.moment_coefficient,
-        "MOT_OMEGA_MIN": airframe.rotor_speed_min,
+        "FRAME_TYPE": 1 if geometry == "x" else 0,
         "MOT_OMEGA_MAX": airframe.rotor_speed_max,
+        "MOT_THST_HOVER": round(min(0.6875, max(0.125, motors.hover_throttle(hover_fraction))), 4),
+        "MDL_KM": airframe.moment_coefficient,
     })
     return params
 

@@ -221,15 +221,15 @@ def test_an_upload_belongs_to_whoever_sent_its_count():
 
 
 def test_parameters_valid_alone_but_not_together_keep_the_controller_and_block_arming():
-    """Found by the fuzzer: MOT_OMEGA_MAX set below MOT_OMEGA_MIN made the mixer raise inside the loop."""
+    """Found by the fuzzer: limits set the wrong way round made the mixer raise inside the loop."""
     c = flying()
-    for name, value in (("MOT_OMEGA_MAX", 37.0), ("MOT_OMEGA_MIN", 40.0)):
+    for name, value in (("MOT_SPIN_MAX", 0.5), ("MOT_SPIN_MIN", 0.5)):
         c.send(mavlink.MAVLink_param_set_message(1, 1, name.encode(), value, mavlink.MAV_PARAM_TYPE_REAL32))
     c.run(2.0)
     assert any(t.startswith("Parameters not applied") for t in c.texts())
     assert c.fw.armed and c.fw.est.z == pytest.approx(-10.0, abs=0.2)       # still hovering as before
     c.fw.disarm()
-    assert "MOT_OMEGA" in (c.fw.prearm_failure() or "")
+    assert "MOT_SPIN" in (c.fw.prearm_failure() or "")
 
 
 def test_sysid_enforce_takes_only_the_ground_station_and_radios():

@@ -50,7 +50,7 @@ def table(runs, params: ParameterRegistry) -> str:
             f"{_fmt(m.overshoot_pct, '7.1f')}% {p['overshoot_pct']:9.1f}% | "
             f"{_fmt(m.rise_s, '8.2f')} {p['rise_s']:10.2f} | {m.sse_pct:7.2f}%")
     lines.append("")
-    lines.append("Gains (ours: cascaded loops, SI units; the paper's single-loop k_p, k_i, k_d):")
+    lines.append("Gains (ours: cascaded loops in ArduCopter's units; the paper's single-loop k_p, k_i, k_d):")
     for r in runs:
         ours = ", ".join(f"{n}={params[n]:g}" for n in GAINS[r.axis])
         p = PAPER_TABLE2[r.axis]

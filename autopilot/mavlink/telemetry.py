@@ -175,9 +175,7 @@ def msg_GPS_RAW_INT(fw):
 def msg_VFR_HUD(fw):
     e = fw.est
     speed = math.hypot(e.vx, e.vy)
-    p = fw.params
-    max_thrust = 4.0 * p["MDL_KF"] * p["MOT_OMEGA_MAX"] ** 2
-    throttle = int(round(100.0 * fw.cascade.u[0] / max_thrust)) if fw.armed else 0
+    throttle = int(round(100.0 * fw.cascade.throttle)) if fw.armed else 0     # motors->get_throttle()
     heading = int(round(math.degrees(e.yaw))) % 360
     return mavlink.MAVLink_vfr_hud_message(speed, speed, heading, max(0, min(100, throttle)),
                                            fw.location().alt_amsl, -e.vz)
@@ -196,8 +194,8 @@ def msg_EXTENDED_SYS_STATE(fw):
 
 
 def msg_SERVO_OUTPUT_RAW(fw):
-    w_max = fw.params["MOT_OMEGA_MAX"]
-    motors = [int(round(1000 + 1000 * min(1.0, w / w_max))) for w in fw.cascade.out.rotor_speed]
+    lo, hi = fw.params["MOT_PWM_MIN"], fw.params["MOT_PWM_MAX"]
+    motors = [int(round(lo + (hi - lo) * a)) if fw.armed else 0 for a in fw.cascade.out.actuator]
     servos = fw.servo_pwm[len(motors):]                 # outputs 5-16 as DO_SET_SERVO left them
     return mavlink.MAVLink_servo_output_raw_message(fw.time_us & 0xFFFFFFFF, 0, *motors, *servos)
 
