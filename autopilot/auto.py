@@ -85,7 +85,7 @@ class Auto(YawControl, Mode):
     # --- locating items ---------------------------------------------------------------
     def _location(self, fw, item: MissionItem) -> tuple[float, float, float]:
         """NED target of a positional item; latitude/longitude 0 means 'here', as in ArduPilot."""
-        return position_ned(item, fw.origin, fw.home, fw.home_ned, (fw.est.x, fw.est.y))
+        return position_ned(item, fw.origin, fw.home, fw.home_ned, (fw.est.x, fw.est.y), fw.est.z)
 
     def _next_nav_seq(self, fw, seq: int) -> tuple[int | None, list[MissionItem]]:
         """The next navigation command at or after ``seq`` (following DO_JUMPs) and the commands before it."""

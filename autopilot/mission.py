@@ -118,16 +118,25 @@ def is_home_slot(item: MissionItem) -> bool:
     return not mavsdk_first_waypoint
 
 
-def position_ned(item: MissionItem, origin, home, home_ned, here_ne) -> tuple[float, float, float]:
+def position_ned(item: MissionItem, origin, home, home_ned, here_ne,
+                 here_d: float | None = None) -> tuple[float, float, float]:
     """Local NED [m] from ``origin`` of a positional item (mission, fence or rally) in any position frame:
     LOCAL_NED (metres * 1e4 north and east, z down from home), GLOBAL (AMSL) or relative to home (terrain:
-    flat at home).  Latitude and longitude 0 mean ``here_ne``, as in ArduPilot."""
+    flat at home).  Latitude and longitude 0 mean ``here_ne``, as in ArduPilot; with ``here_d`` (missions), an
+    altitude of 0 means the current altitude (ArduCopter's ModeAuto::loc_from_cmd)."""
     if item.frame == mavlink.MAV_FRAME_LOCAL_NED:
         return item.x * 1e-4, item.y * 1e-4, home_ned[2] + item.z
     alt_amsl = item.z if item.frame in GLOBAL_FRAMES else home.alt_amsl + item.z
     if item.x == 0 and item.y == 0:
-        return here_ne[0], here_ne[1], global_to_ned(origin, origin.lat_deg, origin.lon_deg, alt_amsl)[2]
-    return global_to_ned(origin, item.x * 1e-7, item.y * 1e-7, alt_amsl)
+        n, e, d = here_ne[0], here_ne[1], global_to_ned(origin, origin.lat_deg, origin.lon_deg, alt_amsl)[2]
+    else:
+        n, e, d = global_to_ned(origin, item.x * 1e-7, item.y * 1e-7, alt_amsl)
+    if item.z == 0 and here_d is not None:
+        d = here_d
+    return n, e, d
+
+
+LOCATION_ALT_MAX_M = 83886.07      # ArduPilot's LOCATION_ALT_MAX_M: an altitude in cm must fit 24 bits
 
 
 def validate(item: MissionItem, count: int) -> int:
@@ -145,8 +154,10 @@ def validate(item: MissionItem, count: int) -> int:
         return r.MAV_MISSION_ACCEPTED               # home: accepted and ignored
     if item.command not in allowed:
         return r.MAV_MISSION_UNSUPPORTED
+    # AP_Mission::sanity_check_params: NaN only in param4 of WAYPOINT, LAND, TAKEOFF; infinity never
+    nan_param4 = item.command in (r.MAV_CMD_NAV_WAYPOINT, r.MAV_CMD_NAV_LAND, r.MAV_CMD_NAV_TAKEOFF)
     for i, p in enumerate((item.param1, item.param2, item.param3, item.param4)):
-        if not math.isfinite(p) and not (i == 3 or (item.command == r.MAV_CMD_NAV_LAND and i in (0, 1, 2))):
+        if math.isinf(p) or (math.isnan(p) and not (i == 3 and nan_param4)):
             return (r.MAV_MISSION_INVALID_PARAM1, r.MAV_MISSION_INVALID_PARAM2, r.MAV_MISSION_INVALID_PARAM3,
                     r.MAV_MISSION_INVALID_PARAM4)[i]
     positional = item.command in POSITIONAL or item.mission_type != MISSION
@@ -163,21 +174,12 @@ def validate(item: MissionItem, count: int) -> int:
                 return r.MAV_MISSION_INVALID_PARAM5_X
             if not -180e7 <= item.y <= 180e7:
                 return r.MAV_MISSION_INVALID_PARAM6_Y
-        if not (math.isfinite(item.z) and -1000.0 <= item.z <= 100_000.0):
+        if not (math.isfinite(item.z) and abs(item.z) < LOCATION_ALT_MAX_M):
             return r.MAV_MISSION_INVALID_PARAM7
     elif item.frame not in POSITION_FRAMES | {r.MAV_FRAME_MISSION}:
         return r.MAV_MISSION_UNSUPPORTED_FRAME
-    if item.command in (r.MAV_CMD_NAV_LOITER_TIME, r.MAV_CMD_NAV_LOITER_TURNS) and item.param1 < 0:
-        return r.MAV_MISSION_INVALID_PARAM1
-    if item.command in (r.MAV_CMD_NAV_WAYPOINT, r.MAV_CMD_NAV_SPLINE_WAYPOINT) and (item.param1 < 0 or item.param2 < 0):
-        return r.MAV_MISSION_INVALID_PARAM1 if item.param1 < 0 else r.MAV_MISSION_INVALID_PARAM2
-    if item.command == r.MAV_CMD_DO_JUMP and not (0 <= item.param1 < count and item.param1 == int(item.param1)
-                                                  and item.param1 != item.seq):
-        return r.MAV_MISSION_INVALID_PARAM1
-    if item.command == r.MAV_CMD_CONDITION_DELAY and item.param1 < 0:
-        return r.MAV_MISSION_INVALID_PARAM1
-    if item.command == r.MAV_CMD_CONDITION_YAW and not 0 <= item.param1 <= 360:
-        return r.MAV_MISSION_INVALID_PARAM1
+    # nothing stricter: AP_Mission stores what mavlink_int_to_mission_cmd can convert (a CONDITION_YAW of
+    # 640 deg, a negative delay, a DO_JUMP past the end); the executor copes with such values
     return r.MAV_MISSION_ACCEPTED
 
 

@@ -21,10 +21,10 @@ def test_dronekit_connects_arms_takes_off_goes_to_sets_a_parameter_and_returns(t
     assert r.returncode == 0, r.stdout + r.stderr
     out = json.loads(r.stdout.strip().splitlines()[-1])
     assert out["version"] == "APM:Copter-4.5.0" and out["gps_fix"] == 3
-    assert out["param_count"] > 150 and out["rate_roll_p"] == pytest.approx(40.0)
+    assert out["param_count"] > 150 and out["rate_roll_p"] == pytest.approx(0.4)
     assert out["north_m"] == pytest.approx(22.26, abs=0.5)
     assert out["local_north_m"] == pytest.approx(22.26, abs=0.5)         # LOCAL_POSITION_NED from home
-    assert out["rate_roll_p_after"] == 35.5
+    assert out["rate_roll_p_after"] == 0.25
     assert out["final_alt"] < 0.2 and max(abs(v) for v in out["final_local"]) < 1.0
     assert out["modes"] == ["GUIDED", "RTL"]         # from STABILIZE, the boot mode
     assert rc == 0 and "Traceback" not in err

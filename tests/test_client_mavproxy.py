@@ -90,10 +90,10 @@ def test_mavproxy_detects_flies_tunes_and_runs_a_mission(mavproxy, tmp_path):
     mp.send("takeoff 10")
     mp.expect(r"Got COMMAND_ACK: NAV_TAKEOFF: ACCEPTED")
     mp.expect(r"Takeoff complete")
-    mp.send("param set ATC_RAT_RLL_P 33")
+    mp.send("param set ATC_RAT_RLL_P 0.25")
     time.sleep(1.0)                                           # MAVProxy checks the echo before the fetch
     mp.send("param fetch ATC_RAT_RLL_P")
-    mp.expect(r"ATC_RAT_RLL_P = 33")
+    mp.expect(r"ATC_RAT_RLL_P = 0\.25")
     assert not any("Failed to set" in line for line in mp.seen)
     (tmp_path / "square.txt").write_text(WAYPOINTS)
     mp.send(f"wp load {tmp_path / 'square.txt'}")

@@ -42,9 +42,9 @@ def test_mavsdk_grpc_actions_offboard_params_and_telemetry(emulator):
         home = await first(drone.telemetry.home())
         assert home.latitude_deg == pytest.approx(-35.363261) and home.absolute_altitude_m == pytest.approx(584.0)
 
-        assert await drone.param.get_param_float("ATC_RAT_RLL_P") == pytest.approx(40.0)
-        await drone.param.set_param_float("ATC_RAT_RLL_P", 35.5)
-        assert await drone.param.get_param_float("ATC_RAT_RLL_P") == 35.5
+        assert await drone.param.get_param_float("ATC_RAT_RLL_P") == pytest.approx(0.4)
+        await drone.param.set_param_float("ATC_RAT_RLL_P", 0.25)
+        assert await drone.param.get_param_float("ATC_RAT_RLL_P") == 0.25
         assert await drone.param.get_param_int("DISARM_DELAY") == 10
         everything = await drone.param.get_all_params()
         assert len(everything.float_params) + len(everything.int_params) > 150
@@ -129,8 +129,9 @@ def test_mavsdk_grpc_mission_and_mission_raw(emulator):
                     lambda pv: math.hypot(pv.position.north_m, pv.position.east_m - 9.08) < 0.3, timeout=20)
 
         # mission_raw with a home item at seq 0, as ArduPilot expects
-        def raw(seq, command, x, y, z, frame=6):
-            return RawItem(seq, frame, command, int(seq == 0), 1, 0.0, 0.0, 0.0, float("nan"), x, y, z, 0)
+        def raw(seq, command, x, y, z, frame=6):             # NaN yaw: only waypoints may (sanity_check_params)
+            yaw = float("nan") if command == 16 else 0.0
+            return RawItem(seq, frame, command, int(seq == 0), 1, 0.0, 0.0, 0.0, yaw, x, y, z, 0)
         items = [raw(0, 16, int(lat * 1e7), int(lon * 1e7), 584.0, frame=0),
                  raw(1, 16, int((lat + 2e-4) * 1e7), int(lon * 1e7), 15.0),
                  raw(2, 20, 0, 0, 0.0, frame=2)]

@@ -2,7 +2,7 @@ import math
 
 import pytest
 
-from autopilot.mixer import Mixer
+from autopilot.mixer import Motors
 from sitl.airframe import AirframeError, load_airframe
 from sitl.dynamics import DERIVATIVES, State, derivatives_paper, derivatives_rigid_body, inputs, rk4_step
 from sitl.rotors import RotorSet
@@ -48,17 +48,17 @@ def test_hover_speed_gives_zero_acceleration(fidelity, geometry, table1):
 
 @pytest.mark.parametrize("fidelity", FIDELITIES)
 @pytest.mark.parametrize("geometry", ["x", "plus"])
-def test_positive_u2_u3_u4_give_positive_roll_pitch_yaw_acceleration(fidelity, geometry, table1):
-    """Firmware mixer -> physics rotors -> dynamics: the sign of every control channel."""
+def test_positive_roll_pitch_yaw_commands_give_positive_roll_pitch_yaw_acceleration(fidelity, geometry, table1):
+    """Firmware motors -> physics rotors -> dynamics: the sign of every control channel."""
     af = table1.replace(fidelity=fidelity, geometry=geometry)
-    mixer = Mixer(geometry, af.thrust_coefficient, af.moment_coefficient, 0.0, 1e4)
+    motors = Motors(geometry)
+    motors.configure(1.0, 0.0, 1.0, 0.0, 0.2, af.rotor_speed_max)      # a thrust curve exact for these rotors
     rotors = RotorSet(af)
     f = DERIVATIVES[fidelity]
-    hover = af.mass * af.gravity
-    for channel, index in ((1, 1), (2, 3), (3, 5)):        # U2 -> p_dot, U3 -> q_dot, U4 -> r_dot
-        u = [hover, 0.0, 0.0, 0.0]
-        u[channel] = 0.05
-        d = f(tuple(State(z=-10.0)), inputs(rotors.wrench(mixer.mix(*u).rotor_speed)), af)
+    for channel, index in ((0, 1), (1, 3), (2, 5)):        # roll -> p_dot, pitch -> q_dot, yaw -> r_dot
+        cmd = [0.0, 0.0, 0.0]
+        cmd[channel] = 0.05
+        d = f(tuple(State(z=-10.0)), inputs(rotors.wrench(motors.output(*cmd, 0.5, 0.5).rotor_speed)), af)
         assert d[index] > 0.0
         others = [d[i] for i in (1, 3, 5) if i != index]
         assert others == pytest.approx([0.0, 0.0], abs=1e-9)

@@ -206,3 +206,18 @@ def test_messages_for_other_systems_are_ignored_and_garbage_is_harmless():
     c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1, target=(0, 0))
     c.step(1)
     assert c.acks()[-1].result == mavlink.MAV_RESULT_ACCEPTED and c.fw.armed
+
+
+def test_terrain_check_is_answered_over_flat_terrain_and_terrain_report_streams():
+    c = Client()
+    c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(mavlink.MAV_CMD_NAV_TAKEOFF, p7=10)
+    c.run(8.0)
+    c.send(mavlink.MAVLink_terrain_check_message(-353600000, 1491700000))
+    r = c.wait("TERRAIN_REPORT", 0.1, lambda m: m.lat == -353600000)
+    assert r is not None and (r.lon, r.spacing, r.pending) == (1491700000, 100, 0)
+    assert r.terrain_height == pytest.approx(c.fw.origin.alt_amsl)
+    assert r.current_height == pytest.approx(10.0, abs=0.2)
+    c.send(mavlink.MAVLink_terrain_check_message(950000000, 0))             # not a place: no answer
+    assert c.wait("TERRAIN_REPORT", 0.05, lambda m: m.lat == 950000000) is None
+    assert c.wait("TERRAIN_REPORT", 2.0) is not None                        # EXTRA3 stream

@@ -89,7 +89,8 @@ def test_legacy_mission_item_upload():
     ("frame", C.MAV_MISSION_UNSUPPORTED_FRAME),
     ("lat", C.MAV_MISSION_INVALID_PARAM5_X),
     ("alt", C.MAV_MISSION_INVALID_PARAM7),
-    ("jump", C.MAV_MISSION_INVALID_PARAM1),
+    ("nan", C.MAV_MISSION_INVALID_PARAM1),
+    ("inf", C.MAV_MISSION_INVALID_PARAM4),
 ])
 def test_items_that_cannot_be_flown_are_refused_at_upload_and_the_old_plan_kept(bad, result):
     c = Client()
@@ -104,8 +105,10 @@ def test_items_that_cannot_be_flown_are_refused_at_upload_and_the_old_plan_kept(
         items[2] = C.MAVLink_mission_item_int_message(1, 1, 2, REL, 16, 0, 1, 0, 0, 0, 0, 1_000_000_000, 0, 10, 0)
     elif bad == "alt":
         items[2] = item(c, 2, C.MAV_CMD_NAV_WAYPOINT, 20, 0, math.nan)
-    elif bad == "jump":
-        items[2] = item(c, 2, C.MAV_CMD_DO_JUMP, p1=99, p2=1, frame=C.MAV_FRAME_MISSION)
+    elif bad == "nan":                                   # NaN only in param4 of WAYPOINT, LAND, TAKEOFF
+        items[2] = item(c, 2, C.MAV_CMD_DO_JUMP, p1=math.nan, p2=1, frame=C.MAV_FRAME_MISSION)
+    elif bad == "inf":                                   # infinity nowhere
+        items[2] = item(c, 2, C.MAV_CMD_NAV_WAYPOINT, 20, 0, 10, p4=math.inf)
     assert upload(c, items).type == result
     assert c.fw.missions.items[0] == before
 
@@ -119,20 +122,23 @@ def test_unanswered_requests_are_repeated_then_the_upload_is_abandoned():
     c.run(5.0)
     requests = [m for m in c.received if m.get_type() in ("MISSION_REQUEST_INT", "MISSION_REQUEST")]
     assert 5 <= len(requests) <= 7 and all(m.seq == 0 for m in requests)
-    assert {m.get_type() for m in requests} == {"MISSION_REQUEST_INT", "MISSION_REQUEST"}
+    assert {m.get_type() for m in requests} == {"MISSION_REQUEST"}     # as MissionItemProtocol sends them
     c.run(27.0)
     ack = c.of_type("MISSION_ACK")[-1]
     assert ack.type == C.MAV_MISSION_OPERATION_CANCELLED
     assert c.fw.missions.items[0] == before
 
 
-def test_an_out_of_order_item_is_asked_for_again():
+def test_an_out_of_order_item_is_refused_and_asked_for_again():
     c = Client()
     items = plan(c)
     c.send(C.MAVLink_mission_count_message(1, 1, len(items), 0))
     c.step(1)
     c.send(items[1])                          # seq 1 while 0 is expected
-    assert c.wait("MISSION_REQUEST_INT", 0.01).seq == 0
+    assert c.wait("MISSION_ACK", 0.01).type == C.MAV_MISSION_INVALID_SEQUENCE     # as MissionItemProtocol
+    assert c.wait("MISSION_REQUEST", 1.1).seq == 0                               # and asked for again
+    c.send(items[0])
+    assert c.wait("MISSION_REQUEST", 0.01).seq == 1
 
 
 def test_clear_all_count_zero_and_fence_rally_types():
@@ -419,3 +425,28 @@ def test_loiter_turns_flies_to_the_edge_and_goes_round_counter_clockwise():
     assert radii and max(abs(r - 8.0) for r in radii[20:]) < 0.3
     assert swept == pytest.approx(-4 * math.pi, abs=0.3)          # two turns, counter-clockwise
     assert [m.seq for m in c.of_type("MISSION_ITEM_REACHED")] == [1, 2]
+
+
+def test_missions_arducopter_stores_are_stored_and_altitude_0_keeps_the_altitude():
+    """AP_Mission's sanity_check_params and nothing stricter (a CONDITION_YAW of 640 deg from ArduPilot's own
+    copter_mission.txt, a DO_JUMP past the end, NaN yaw of a waypoint), and loc_from_cmd's altitude 0."""
+    c = Client()
+    items = [item(c, 0, 16), item(c, 1, 22, alt=10),
+             item(c, 2, C.MAV_CMD_CONDITION_YAW, p1=640, p2=20, p3=1, p4=0, frame=C.MAV_FRAME_MISSION),
+             item(c, 3, 16, 20, 0, 0.0, p4=math.nan),              # altitude 0: keep the current one
+             item(c, 4, C.MAV_CMD_CONDITION_DELAY, p1=-1, frame=C.MAV_FRAME_MISSION),
+             item(c, 5, 16, 20, 20, 0.0),
+             item(c, 6, C.MAV_CMD_DO_JUMP, p1=50, p2=1, frame=C.MAV_FRAME_MISSION)]
+    assert upload(c, items).type == C.MAV_MISSION_ACCEPTED
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(C.MAV_CMD_MISSION_START)
+    lowest = -math.inf                                             # the greatest z (NED) once under way
+    for _ in range(90 * 400):
+        c.step(1)
+        if 5 in [m.seq for m in c.of_type("MISSION_ITEM_REACHED")]:
+            break
+        if c.fw.est.x > 1.0:
+            lowest = max(lowest, c.fw.est.z)
+    assert [m.seq for m in c.of_type("MISSION_ITEM_REACHED")][:3] == [1, 3, 5]
+    assert lowest < -9.5                                           # never flown down towards the ground
+    assert (c.fw.est.x, c.fw.est.y, c.fw.est.z) == pytest.approx((20.0, 20.0, -10.0), abs=0.5)

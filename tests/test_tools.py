@@ -127,3 +127,21 @@ def test_plot_flight_bad_logs_fail_cleanly(tmp_path, name, content, message):
         (tmp_path / name).write_text(content)
     r = run_tool("tools/plot_flight.py", str(tmp_path / name), check=False)
     assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr
+
+
+def test_readme_compatibility_table_is_generated_and_true_of_the_code(monkeypatch):
+    r = run_tool("tools/compat_doc.py", "--check", check=False)
+    assert r.returncode == 0, r.stderr
+    sys.path.insert(0, str(ROOT / "tools"))
+    try:
+        import compat_doc
+    finally:
+        sys.path.remove(str(ROOT / "tools"))
+    assert compat_doc.problems() == []
+    monkeypatch.setitem(compat_doc.MODES, "ACRO", (compat_doc.YES, ""))          # a claim the code does not back
+    monkeypatch.setitem(compat_doc.COMMAND_ROWS, "DO_SET_MODE", (compat_doc.NO, ""))
+    monkeypatch.delitem(compat_doc.MISSION_ROWS, "DO_JUMP")
+    assert set(compat_doc.problems()) == {
+        "mode ACRO: row says ✓, the firmware lacks it",
+        "command DO_SET_MODE: row says ✗, the handlers have it",
+        "mission item DO_JUMP: accepted, no row"}

@@ -1,11 +1,11 @@
 """Mission microservice: upload, download, clear and current item, for missions, fences and rally points.
 
-Upload: MISSION_COUNT -> (MISSION_REQUEST_INT -> MISSION_ITEM_INT) * count ->
-MISSION_ACK.  Each item is checked as it arrives; the first one that cannot
+Upload: MISSION_COUNT -> (MISSION_REQUEST -> MISSION_ITEM_INT or MISSION_ITEM) *
+count -> MISSION_ACK.  The requests are the legacy MISSION_REQUEST, as ArduPilot's
+MissionItemProtocol::queued_request_send sends them (clients answer either form).  Each item is checked as it arrives; the first one that cannot
 be flown ends the upload with its MAV_MISSION_RESULT and the stored plan is
 left whole (uploads are atomic).  A request not answered within
-REQUEST_TIMEOUT_US is sent again -- alternating with the legacy MISSION_REQUEST
-for clients that only know MISSION_ITEM -- and an upload that makes no
+REQUEST_TIMEOUT_US (1 s, as ArduPilot) is sent again, and an upload that makes no
 progress for UPLOAD_TIMEOUT_US is abandoned (MAV_MISSION_OPERATION_CANCELLED).
 Download: MISSION_REQUEST_LIST -> MISSION_COUNT, then each MISSION_REQUEST_INT
 (or MISSION_REQUEST) is answered with MISSION_ITEM_INT (or MISSION_ITEM).
@@ -40,7 +40,6 @@ class Upload:
     last_request_us: int = 0
     last_progress_us: int = 0
     retries: int = 0
-    legacy: bool = False
 
     @property
     def next_seq(self) -> int:
@@ -52,8 +51,7 @@ def _ack(partner, mission_type: int, result: int):
 
 
 def _request(up: Upload):
-    cls = mavlink.MAVLink_mission_request_message if up.legacy else mavlink.MAVLink_mission_request_int_message
-    return cls(up.partner[0], up.partner[1], up.next_seq, up.mission_type)
+    return mavlink.MAVLink_mission_request_message(up.partner[0], up.partner[1], up.next_seq, up.mission_type)
 
 
 def _sender(msg) -> tuple[int, int]:
@@ -99,11 +97,8 @@ def _receive_item(ctx, item: MissionItem, sender) -> list:
     if up is None:
         return []                                      # not uploading: a stray or repeated item
     now = ctx.fw.time_us
-    if item.seq != up.next_seq:
-        if sender != up.partner:
-            return [_ack(sender, up.mission_type, mavlink.MAV_MISSION_INVALID_SEQUENCE)]
-        up.last_request_us = now
-        return [_request(up)]                          # out of order: ask again for the one we need
+    if item.seq != up.next_seq:                        # as MissionItemProtocol: refused, the request repeats
+        return [_ack(sender, up.mission_type, mavlink.MAV_MISSION_INVALID_SEQUENCE)]
     if sender != up.partner:
         return [_ack(sender, up.mission_type, mavlink.MAV_MISSION_DENIED)]
     result = validate(item, up.count)
@@ -295,7 +290,6 @@ def update(fw, uploads: Uploads) -> None:
             up.channel.send(_ack(up.partner, mtype, mavlink.MAV_MISSION_OPERATION_CANCELLED))
         elif now - up.last_request_us >= REQUEST_TIMEOUT_US:
             up.retries += 1
-            up.legacy = up.retries % 2 == 0            # alternate with the legacy request
             up.last_request_us = now
             up.channel.send(_request(up))
 

@@ -26,7 +26,7 @@ STREAM_GROUPS = {
     mavlink.MAV_DATA_STREAM_EXTRA1: ("EXTRA1", ("ATTITUDE", "ATTITUDE_QUATERNION")),
     mavlink.MAV_DATA_STREAM_EXTRA2: ("EXTRA2", ("VFR_HUD",)),
     mavlink.MAV_DATA_STREAM_EXTRA3: ("EXTRA3", ("SYSTEM_TIME", "BATTERY_STATUS", "EKF_STATUS_REPORT",
-                                               "VIBRATION", "HOME_POSITION")),
+                                               "VIBRATION", "HOME_POSITION", "TERRAIN_REPORT")),
 }
 STREAM_ALL = mavlink.MAV_DATA_STREAM_ALL
 SR_GROUPS = ("RAW_SENS", "EXT_STAT", "RC_CHAN", "RAW_CTRL", "POSITION", "EXTRA1", "EXTRA2", "EXTRA3",

@@ -12,6 +12,7 @@ from autopilot.estimator import GRAVITY
 from autopilot.fence import ALT_MAX, ALT_MIN, CIRCLE, POLYGON
 from autopilot.geo import ned_to_global
 from autopilot.mavlink.codec import encode_text, mavlink
+from autopilot.mavlink.terrain import terrain_report
 from autopilot.modes import LANDED_ON_GROUND
 
 # MAV_SYS_STATUS_SENSOR bits
@@ -337,6 +338,11 @@ def msg_RC_CHANNELS(fw):
 def msg_RC_CHANNELS_RAW(fw):
     values = [fw.rc.channel_pwm(fw.params, ch) for ch in range(1, 9)]
     return mavlink.MAVLink_rc_channels_raw_message(_boot_ms(fw), 0, *values, 255 if not fw.rc.present(fw.params) else 254)
+
+
+def msg_TERRAIN_REPORT(fw):
+    loc = fw.location()
+    return terrain_report(fw, int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7)))
 
 
 def msg_AUTOPILOT_VERSION(fw):

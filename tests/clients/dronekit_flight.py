@@ -40,8 +40,8 @@ v.simple_goto(LocationGlobalRelative(home.lat + 0.0002, home.lon, 10))   # MISSI
 wait(lambda: abs((v.location.global_frame.lat - home.lat) * 111319.49 - 22.26) < 0.5 and v.groundspeed < 0.2)
 out["north_m"] = (v.location.global_frame.lat - home.lat) * 111319.49
 out["local_north_m"] = v.location.local_frame.north
-v.parameters["ATC_RAT_RLL_P"] = 35.5                              # retried until the echo matches
-wait(lambda: v.parameters["ATC_RAT_RLL_P"] == 35.5)
+v.parameters["ATC_RAT_RLL_P"] = 0.25                              # retried until the echo matches
+wait(lambda: v.parameters["ATC_RAT_RLL_P"] == 0.25)
 out["rate_roll_p_after"] = v.parameters["ATC_RAT_RLL_P"]
 v.mode = VehicleMode("RTL")
 wait(lambda: not v.armed, timeout=180)

@@ -1,0 +1,29 @@
+"""Terrain microservice (AP_Terrain's TERRAIN_CHECK -> TERRAIN_REPORT), over flat terrain.
+
+The simulated ground is the plane z = 0 of the local frame: the EKF origin's
+altitude everywhere, so every grid is known at once (nothing pending, no
+TERRAIN_REQUEST to the ground station).  TERRAIN_REPORT also streams in
+EXTRA3, as ArduCopter's MSG_TERRAIN.
+"""
+
+from __future__ import annotations
+
+from autopilot.mavlink.codec import mavlink
+
+TERRAIN_SPACING_M = 100          # AP_Terrain's TERRAIN_SPACING default
+
+
+def terrain_report(fw, lat_e7: int, lon_e7: int):
+    """TERRAIN_REPORT for (lat, lon): terrain height AMSL there, and the vehicle's height above the terrain."""
+    ground_amsl = fw.origin.alt_amsl
+    current = fw.location().alt_amsl - ground_amsl
+    return mavlink.MAVLink_terrain_report_message(lat_e7, lon_e7, TERRAIN_SPACING_M, ground_amsl, current, 0, 1)
+
+
+def handle_TERRAIN_CHECK(ctx, msg) -> list:
+    if not (-900_000_000 <= msg.lat <= 900_000_000 and -1_800_000_000 <= msg.lon <= 1_800_000_000):
+        return []                                    # AP_Terrain answers only a valid location
+    return [terrain_report(ctx.fw, msg.lat, msg.lon)]
+
+
+HANDLERS = {"TERRAIN_CHECK": handle_TERRAIN_CHECK}

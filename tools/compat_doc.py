@@ -1,0 +1,250 @@
+#!/usr/bin/env python3
+"""Generate the README's ArduCopter compatibility table, and check it against the code.
+
+    python tools/compat_doc.py           # rewrite the table in README.md
+    python tools/compat_doc.py --check   # exit 1 if README.md is out of date or a row disagrees with the code
+
+Every row says what ArduCopter does and how far the emulator follows it: ✓ (as
+ArduCopter), partial (what differs is said), ✗ (refused: the ACK or STATUSTEXT
+ArduCopter gives for something it lacks).  The status of modes, commands,
+mission items, messages handled and streams is checked against the firmware
+itself: a row claiming support for something the code lacks, or missing
+something the code has, fails the check.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from pymavlink.dialects.v20 import ardupilotmega as mavlink  # noqa: E402
+
+from autopilot import mission  # noqa: E402
+from autopilot.firmware import Firmware  # noqa: E402
+from autopilot.mavlink import gcs, streams  # noqa: E402
+from autopilot.mavlink.commands import COMMANDS  # noqa: E402
+from autopilot.modes import ARDUCOPTER_MODES  # noqa: E402
+
+BEGIN, END = "<!-- compat:begin -->", "<!-- compat:end -->"
+YES, PARTIAL, NO = "✓", "partial", "✗"
+
+#: mode name -> (status, what differs); the status is checked against the firmware's modes
+MODES = {
+    "STABILIZE": (YES, "boot mode; throttle curve with mid stick at the hover throttle"),
+    "ACRO": (NO, "refused"),
+    "ALT_HOLD": (YES, ""),
+    "AUTO": (YES, "the mission items below"),
+    "GUIDED": (YES, "position, velocity, acceleration and attitude targets, takeoff"),
+    "LOITER": (PARTIAL, "sticks to velocity; no LOIT_BRK_* braking shape"),
+    "RTL": (YES, "rally points; no terrain following"),
+    "CIRCLE": (YES, ""),
+    "LAND": (YES, "no precision landing"),
+    "DRIFT": (NO, "refused"),
+    "SPORT": (NO, "refused"),
+    "FLIP": (NO, "refused"),
+    "AUTOTUNE": (NO, "refused (its own issue)"),
+    "POSHOLD": (YES, ""),
+    "BRAKE": (YES, ""),
+    "THROW": (NO, "refused"),
+    "AVOID_ADSB": (NO, "refused (no ADS-B)"),
+    "GUIDED_NOGPS": (YES, ""),
+    "SMART_RTL": (YES, ""),
+    "FLOWHOLD": (NO, "refused (no optical flow)"),
+    "FOLLOW": (NO, "refused"),
+    "ZIGZAG": (NO, "refused"),
+    "SYSTEMID": (NO, "refused"),
+    "AUTOROTATE": (NO, "refused (helicopters only)"),
+    "AUTO_RTL": (NO, "refused"),
+    "TURTLE": (NO, "refused"),
+}
+
+#: MAV_CMD name -> (status, what differs) for COMMAND_LONG / COMMAND_INT; checked against the handlers
+COMMAND_ROWS = {
+    "COMPONENT_ARM_DISARM": (YES, "force codes 21196 and 2989"),
+    "DO_SET_MODE": (YES, ""),
+    "NAV_TAKEOFF": (YES, "GUIDED only, as ArduCopter"),
+    "NAV_LAND": (YES, ""),
+    "NAV_RETURN_TO_LAUNCH": (YES, ""),
+    "DO_REPOSITION": (YES, "param1 and param4 ignored, as ArduCopter"),
+    "DO_CHANGE_SPEED": (YES, ""),
+    "CONDITION_YAW": (YES, ""),
+    "DO_SET_HOME": (YES, ""),
+    "MISSION_START": (YES, ""),
+    "DO_SET_MISSION_CURRENT": (YES, ""),
+    "DO_FENCE_ENABLE": (YES, "not saved, as ArduPilot"),
+    "DO_SET_SERVO": (YES, "outputs 5-16"),
+    "DO_SET_RELAY": (YES, ""),
+    "DO_SET_ROI_LOCATION": (YES, ""),
+    "DO_SET_ROI": (YES, ""),
+    "DO_SET_ROI_NONE": (YES, ""),
+    "SET_MESSAGE_INTERVAL": (YES, ""),
+    "GET_MESSAGE_INTERVAL": (YES, ""),
+    "REQUEST_MESSAGE": (YES, "the messages this firmware builds"),
+    "REQUEST_AUTOPILOT_CAPABILITIES": (YES, ""),
+    "GET_HOME_POSITION": (YES, ""),
+    "DO_SEND_BANNER": (YES, ""),
+    "PREFLIGHT_REBOOT_SHUTDOWN": (YES, "reboot only"),
+    "DO_PAUSE_CONTINUE": (NO, "UNSUPPORTED"),
+    "DO_REPEAT_SERVO": (NO, "UNSUPPORTED"),
+    "DO_REPEAT_RELAY": (NO, "UNSUPPORTED"),
+    "DO_MOTOR_TEST": (NO, "UNSUPPORTED"),
+    "DO_FLIGHTTERMINATION": (NO, "UNSUPPORTED"),
+    "DO_AUX_FUNCTION": (NO, "UNSUPPORTED"),
+    "DO_SET_ROI_SYSID": (NO, "UNSUPPORTED"),
+    "DO_LAND_START": (NO, "UNSUPPORTED"),
+    "DO_GRIPPER": (NO, "UNSUPPORTED"),
+    "DO_PARACHUTE": (NO, "UNSUPPORTED"),
+    "DO_WINCH": (NO, "UNSUPPORTED"),
+    "DO_DIGICAM_CONTROL": (NO, "UNSUPPORTED (no camera)"),
+    "DO_MOUNT_CONTROL": (NO, "UNSUPPORTED (no gimbal)"),
+    "NAV_LOITER_UNLIM": (NO, "UNSUPPORTED"),
+    "PREFLIGHT_CALIBRATION": (NO, "UNSUPPORTED"),
+    "PREFLIGHT_STORAGE": (NO, "UNSUPPORTED"),
+    "RUN_PREARM_CHECKS": (NO, "UNSUPPORTED"),
+    "BATTERY_RESET": (NO, "UNSUPPORTED"),
+    "DO_SET_GLOBAL_ORIGIN": (NO, "UNSUPPORTED"),
+}
+
+#: mission item name -> (status, what differs); checked against what an upload accepts
+MISSION_ROWS = {
+    "NAV_WAYPOINT": (YES, "hold time, acceptance radius; altitude 0 keeps the current altitude"),
+    "NAV_SPLINE_WAYPOINT": (PARTIAL, "flown as a straight waypoint"),
+    "NAV_TAKEOFF": (YES, ""),
+    "NAV_LAND": (YES, ""),
+    "NAV_RETURN_TO_LAUNCH": (YES, ""),
+    "NAV_LOITER_TIME": (YES, ""),
+    "NAV_LOITER_TURNS": (YES, ""),
+    "NAV_LOITER_UNLIM": (YES, ""),
+    "DO_JUMP": (YES, ""),
+    "DO_CHANGE_SPEED": (YES, ""),
+    "DO_SET_HOME": (YES, ""),
+    "DO_SET_SERVO": (YES, ""),
+    "DO_SET_RELAY": (YES, ""),
+    "DO_SET_ROI_LOCATION": (YES, ""),
+    "DO_SET_ROI": (YES, ""),
+    "DO_SET_ROI_NONE": (YES, ""),
+    "CONDITION_DELAY": (YES, ""),
+    "CONDITION_YAW": (YES, ""),
+    "CONDITION_DISTANCE": (NO, "MAV_MISSION_UNSUPPORTED"),
+    "NAV_DELAY": (NO, "MAV_MISSION_UNSUPPORTED"),
+    "NAV_PAYLOAD_PLACE": (NO, "MAV_MISSION_UNSUPPORTED"),
+    "DO_LAND_START": (NO, "MAV_MISSION_UNSUPPORTED"),
+    "DO_REPEAT_SERVO": (NO, "MAV_MISSION_UNSUPPORTED"),
+    "DO_REPEAT_RELAY": (NO, "MAV_MISSION_UNSUPPORTED"),
+    "DO_DIGICAM_CONTROL": (NO, "MAV_MISSION_UNSUPPORTED"),
+    "DO_SET_CAM_TRIGG_DIST": (NO, "MAV_MISSION_UNSUPPORTED"),
+    "DO_GRIPPER": (NO, "MAV_MISSION_UNSUPPORTED"),
+}
+
+#: microservice -> (status, what differs, the messages it handles); the handled set is checked
+SERVICES = {
+    "Heartbeat": (YES, "", ("HEARTBEAT",)),
+    "Commands": (PARTIAL, "the commands above", ("COMMAND_LONG", "COMMAND_INT", "SET_MODE")),
+    "Parameters": (YES, "MAVLink 4.7 names (MAV_SYSID, MAVn_*) not yet",
+                   ("PARAM_REQUEST_LIST", "PARAM_REQUEST_READ", "PARAM_SET")),
+    "Missions, fences, rally": (PARTIAL, "no MISSION_WRITE_PARTIAL_LIST",
+                                ("MISSION_COUNT", "MISSION_ITEM", "MISSION_ITEM_INT", "MISSION_REQUEST",
+                                 "MISSION_REQUEST_INT", "MISSION_REQUEST_LIST", "MISSION_ACK",
+                                 "MISSION_CLEAR_ALL", "MISSION_SET_CURRENT")),
+    "Offboard setpoints": (YES, "", ("SET_POSITION_TARGET_LOCAL_NED", "SET_POSITION_TARGET_GLOBAL_INT",
+                                     "SET_ATTITUDE_TARGET")),
+    "RC input": (YES, "simulated receiver (SIM_RC_FAIL) plus overrides", ("RC_CHANNELS_OVERRIDE",
+                                                                          "MANUAL_CONTROL")),
+    "Stream rates": (YES, "", ("REQUEST_DATA_STREAM",)),
+    "Time sync": (YES, "", ("TIMESYNC",)),
+    "Signing": (YES, "", ("SETUP_SIGNING",)),
+    "MAVLink FTP": (NO, "every request NAKed at once, so clients fall back without waiting",
+                    ("FILE_TRANSFER_PROTOCOL",)),
+    "Log download": (NO, "LOG_REQUEST_LIST unanswered; flight logs are files (.tlog, truth CSV)", ()),
+    "Terrain": (PARTIAL, "flat terrain at the origin's altitude; TERRAIN_REPORT in EXTRA3", ("TERRAIN_CHECK",)),
+}
+
+
+def _name(prefix: str, number: int) -> str:
+    for key, value in vars(mavlink).items():
+        if key.startswith(prefix) and value == number and not key.endswith("_ENUM_END"):
+            return key[len(prefix):]
+    return str(number)
+
+
+def problems() -> list[str]:
+    """Rows that disagree with the code."""
+    out = []
+    fw = Firmware()
+    have_modes = {m.name for m in fw.modes.values()}
+    for name in ARDUCOPTER_MODES.values():
+        if name not in MODES:
+            out.append(f"mode {name}: no row")
+    for name, (status, _) in MODES.items():
+        if (status != NO) != (name in have_modes):
+            out.append(f"mode {name}: row says {status}, the firmware {'has' if name in have_modes else 'lacks'} it")
+    handled = {_name("MAV_CMD_", c) for c in COMMANDS}
+    for name in handled - set(COMMAND_ROWS):
+        out.append(f"command {name}: handled, no row")
+    for name, (status, _) in COMMAND_ROWS.items():
+        if (status != NO) != (name in handled):
+            out.append(f"command {name}: row says {status}, the handlers {'have' if name in handled else 'lack'} it")
+    accepted = {_name("MAV_CMD_", c) for c in mission.NAV_COMMANDS | mission.DO_COMMANDS | mission.CONDITION_COMMANDS}
+    for name in accepted - set(MISSION_ROWS):
+        out.append(f"mission item {name}: accepted, no row")
+    for name, (status, _) in MISSION_ROWS.items():
+        if (status != NO) != (name in accepted):
+            out.append(f"mission item {name}: row says {status}, uploads {'take' if name in accepted else 'refuse'} it")
+    listed = {m for _, _, msgs in SERVICES.values() for m in msgs}
+    for name in set(gcs.HANDLERS) - listed:
+        out.append(f"message {name}: handled, in no microservice row")
+    for name in listed - set(gcs.HANDLERS):
+        out.append(f"message {name}: listed, not handled")
+    return out
+
+
+def table() -> str:
+    lines = ["| Kind | ArduCopter | Here | What differs |", "|---|---|---|---|"]
+    for name, (status, note) in MODES.items():
+        number = next(n for n, m in ARDUCOPTER_MODES.items() if m == name)
+        lines.append(f"| mode | {name} ({number}) | {status} | {note} |")
+    for name, (status, note) in COMMAND_ROWS.items():
+        lines.append(f"| command | MAV_CMD_{name} | {status} | {note} |")
+    for name, (status, note) in MISSION_ROWS.items():
+        lines.append(f"| mission item | MAV_CMD_{name} | {status} | {note} |")
+    for name, (status, note, msgs) in SERVICES.items():
+        what = ", ".join(msgs) if msgs else ""
+        lines.append(f"| microservice | {name}{f' ({what})' if what else ''} | {status} | {note} |")
+    for stream_id, (suffix, msgs) in streams.STREAM_GROUPS.items():
+        lines.append(f"| stream | SRn_{suffix} | {YES if msgs else NO} | {', '.join(msgs) or 'no messages'} |")
+    return "\n".join(lines)
+
+
+def render(readme: str) -> str:
+    if BEGIN not in readme or END not in readme:
+        raise SystemExit(f"README.md lacks the {BEGIN} / {END} markers")
+    head, rest = readme.split(BEGIN, 1)
+    _, tail = rest.split(END, 1)
+    return f"{head}{BEGIN}\n{table()}\n{END}{tail}"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--check", action="store_true", help="only check: README.md up to date, rows true of the code")
+    args = ap.parse_args(argv)
+    wrong = problems()
+    for line in wrong:
+        print(f"compatibility table: {line}", file=sys.stderr)
+    path = ROOT / "README.md"
+    current = path.read_text()
+    wanted = render(current)
+    if args.check:
+        if wanted != current:
+            print("README.md compatibility table is out of date: run python tools/compat_doc.py", file=sys.stderr)
+            return 1
+        return 1 if wrong else 0
+    path.write_text(wanted)
+    return 1 if wrong else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
