@@ -288,6 +288,19 @@ class Auto(YawControl, Mode):
         self.pending = []
         self._begin_nav_from(fw, seq + 1)
 
+    def pause(self, fw) -> bool:
+        """ModeAuto::pause: only between waypoints (not already paused, the destination not reached)."""
+        if self.stage != "fly" or self.path is None or self.path.paused or self.path.done:
+            return False
+        self.path.paused = True
+        return True
+
+    def resume(self, fw) -> bool:
+        if self.stage != "fly" or self.path is None or not self.path.paused:
+            return False
+        self.path.paused = False
+        return True
+
     def _finish(self, fw) -> None:
         self.complete = True
         self.nav = None

@@ -37,6 +37,14 @@ class Mode:
     def run(self, fw, dt: float) -> None:
         raise NotImplementedError
 
+    def pause(self, fw) -> bool:
+        """DO_PAUSE_CONTINUE 0 (ArduCopter's Mode::pause): True if the mode stopped to hold."""
+        return False
+
+    def resume(self, fw) -> bool:
+        """DO_PAUSE_CONTINUE 1: True if a paused movement goes on."""
+        return False
+
     def landed_state(self, fw) -> int:
         if not fw.armed or fw.land_complete:
             return LANDED_ON_GROUND
@@ -179,6 +187,20 @@ class Guided(YawControl, Mode):
         self.path = None
         self.target_pos = (fw.est.x, fw.est.y, fw.est.z)
         fw.targets.hold(self.target_pos, fw.est.yaw)
+
+    def pause(self, fw) -> bool:
+        """ModeGuided::pause: a path slows to a stop on its line; any other target is held where it is."""
+        if self.path is not None:
+            self.path.paused = True
+        elif self.sub not in ("hold", "raw"):
+            self._hold_here(fw)
+        return True
+
+    def resume(self, fw) -> bool:
+        if self.path is None or not self.path.paused:
+            return False
+        self.path.paused = False
+        return True
 
     # --- requests from the ground station (validated by the caller) -----------------
     def start_takeoff(self, fw, alt_above_home: float) -> str | None:

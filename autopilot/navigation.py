@@ -52,7 +52,7 @@ def component_limit(unit, horizontal: float, up: float, down: float) -> float:
 
 class StraightLinePath:
     __slots__ = ("start", "end", "unit", "length", "speed_max", "accel_max", "s", "v", "a", "accel", "p",
-                 "end_speed")
+                 "end_speed", "paused")
 
     def __init__(self, start, end, speed_xy: float, speed_up: float, speed_dn: float, accel_xy: float,
                  accel_z: float, initial_speed: float = 0.0, p: float = 2.0, end_speed: float = 0.0):
@@ -77,6 +77,7 @@ class StraightLinePath:
         self.v = max(0.0, min(initial_speed, self.speed_max))   # speed along the line [m/s]
         self.a = 0.0                       # acceleration along the line [m/s^2]
         self.accel = (0.0, 0.0, 0.0)       # the reference's acceleration, NED [m/s^2]
+        self.paused = False                # AC_WPNav::set_pause: slow to a stop on the line, hold there
 
     @property
     def done(self) -> bool:
@@ -92,14 +93,16 @@ class StraightLinePath:
             return self.end, (u[0] * self.v, u[1] * self.v, u[2] * self.v)
         a_max = self.accel_max
         v_old = self.v
-        if self.end_speed > 0.0:
+        if self.paused:
+            v_wanted = 0.0
+        elif self.end_speed > 0.0:
             v_wanted = min(self.speed_max, math.sqrt(self.end_speed ** 2 + 2.0 * a_max * remaining))
         else:
             v_wanted = min(self.speed_max, sqrt_controller(remaining, self.p, a_max))
         if v_old < v_wanted:
             v = min(v_wanted, v_old + a_max * dt)
         else:
-            v = max(v_wanted, v_old - 2.0 * a_max * dt)
+            v = max(v_wanted, v_old - (a_max if self.paused else 2.0 * a_max) * dt)
         self.v = v
         self.a = (v - v_old) / dt
         self.s = min(self.length, self.s + v * dt)

@@ -450,3 +450,34 @@ def test_missions_arducopter_stores_are_stored_and_altitude_0_keeps_the_altitude
     assert [m.seq for m in c.of_type("MISSION_ITEM_REACHED")][:3] == [1, 3, 5]
     assert lowest < -9.5                                           # never flown down towards the ground
     assert (c.fw.est.x, c.fw.est.y, c.fw.est.z) == pytest.approx((20.0, 20.0, -10.0), abs=0.5)
+
+
+def test_do_pause_continue_stops_auto_between_waypoints_and_resumes():
+    c = Client()
+    items = [item(c, 0, 16), item(c, 1, 22, alt=10), item(c, 2, 16, 100, 0, 10)]
+    assert upload(c, items).type == C.MAV_MISSION_ACCEPTED
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(C.MAV_CMD_MISSION_START)
+    c.run(12.0)
+    assert 5.0 < c.fw.est.x < 60.0 and c.fw.est.vx > 3.0                 # on the way to waypoint 2
+    c.command_long(C.MAV_CMD_DO_PAUSE_CONTINUE, 0)
+    c.step(2)
+    assert c.acks(C.MAV_CMD_DO_PAUSE_CONTINUE)[-1].result == C.MAV_RESULT_ACCEPTED
+    c.run(8.0)
+    stopped_at = c.fw.est.x
+    c.run(3.0)
+    assert abs(c.fw.est.vx) < 0.05 and c.fw.est.x == pytest.approx(stopped_at, abs=0.15) and stopped_at < 95.0
+    c.command_long(C.MAV_CMD_DO_PAUSE_CONTINUE, 0)                       # already paused
+    c.step(2)
+    assert c.acks(C.MAV_CMD_DO_PAUSE_CONTINUE)[-1].result == C.MAV_RESULT_FAILED and "Failed to pause" in c.texts()
+    c.command_long(C.MAV_CMD_DO_PAUSE_CONTINUE, 2)
+    c.step(2)
+    assert c.acks(C.MAV_CMD_DO_PAUSE_CONTINUE)[-1].result == C.MAV_RESULT_DENIED
+    c.command_long(C.MAV_CMD_DO_PAUSE_CONTINUE, 1)
+    c.step(2)
+    assert c.acks(C.MAV_CMD_DO_PAUSE_CONTINUE)[-1].result == C.MAV_RESULT_ACCEPTED
+    assert c.wait("MISSION_ITEM_REACHED", 40.0, lambda m: m.seq == 2) is not None
+    c.command_long(C.MAV_CMD_DO_SET_MODE, 1, 0)                          # STABILIZE has nothing to pause
+    c.command_long(C.MAV_CMD_DO_PAUSE_CONTINUE, 0)
+    c.step(2)
+    assert c.acks(C.MAV_CMD_DO_PAUSE_CONTINUE)[-1].result == C.MAV_RESULT_FAILED

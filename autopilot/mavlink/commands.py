@@ -386,7 +386,27 @@ def cmd_do_set_mission_current(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
+def cmd_do_pause_continue(ctx, cmd: Command, out: list) -> int:
+    """GCS_MAVLINK_Copter::handle_command_pause_continue: 0 pauses, 1 resumes the current mode's movement."""
+    fw = ctx.fw
+    if not math.isfinite(cmd.p1):
+        return MAV_RESULT_DENIED
+    action = int(cmd.p1) & 0xFF                          # ArduCopter reads (uint8_t) param1
+    if action == 0:
+        if fw.mode.pause(fw):
+            return MAV_RESULT_ACCEPTED
+        fw.statustext(6, "Failed to pause")
+        return MAV_RESULT_FAILED
+    if action == 1:
+        if fw.mode.resume(fw):
+            return MAV_RESULT_ACCEPTED
+        fw.statustext(6, "Failed to resume")
+        return MAV_RESULT_FAILED
+    return MAV_RESULT_DENIED
+
+
 COMMANDS = {
+    mavlink.MAV_CMD_DO_PAUSE_CONTINUE: cmd_do_pause_continue,
     mavlink.MAV_CMD_MISSION_START: cmd_mission_start,
     mavlink.MAV_CMD_DO_FENCE_ENABLE: cmd_do_fence_enable,
     mavlink.MAV_CMD_DO_SET_SERVO: cmd_do_set_servo,
