@@ -231,6 +231,15 @@ class Auto(YawControl, Mode):
             why = fw.set_relay(int(item.param1), item.param2 == 1.0)
             if why:
                 fw.statustext(4, f"Mission: {why}")
+        elif cmd == c.MAV_CMD_DO_REPEAT_SERVO:
+            why = fw.repeat_servo(int(item.param1), int(max(0.0, min(65535.0, item.param2))), int(item.param3),
+                                  max(0.0, item.param4))
+            if why:
+                fw.statustext(4, f"Mission: {why}")
+        elif cmd == c.MAV_CMD_DO_REPEAT_RELAY:
+            why = fw.repeat_relay(int(item.param1), int(item.param2), max(0.0, item.param3))
+            if why:
+                fw.statustext(4, f"Mission: {why}")
         elif cmd == c.MAV_CMD_DO_SET_ROI_NONE or (cmd == c.MAV_CMD_DO_SET_ROI and item.param1 == c.MAV_ROI_NONE):
             self.set_roi(fw, None)
         elif cmd in (c.MAV_CMD_DO_SET_ROI_LOCATION, c.MAV_CMD_DO_SET_ROI):

@@ -30,6 +30,7 @@ from autopilot.mission import FENCE, RALLY, MissionStore, position_ned
 from autopilot.modes import ARDUCOPTER_MODES, Guided, make_modes
 from autopilot.modes_manual import make_stick_modes
 from autopilot.rc import RCInput
+from autopilot.servo_events import ServoRelayEvents
 from autopilot.params import ParameterError, ParameterRegistry
 from autopilot.persistence import Persistence, reject_stored
 from autopilot.scheduler import Scheduler, Task
@@ -48,6 +49,7 @@ TASKS = (
     ("land_detector", 100),  # touchdown detection
     ("fence", 25),          # geofence breaches and their action
     ("smart_rtl", 4),       # the breadcrumbs of the path flown, for SMART_RTL
+    ("servo_relay_events", 50),   # DO_REPEAT_SERVO / DO_REPEAT_RELAY toggles
     ("vehicle", 10),        # auto-disarm, battery monitor
     ("gcs_send", 400),      # telemetry streams, parameter lists, queued replies
 )
@@ -122,6 +124,7 @@ class Firmware:
         self.battery = Battery()
         self.servo_pwm = [0] * SERVO_CHANNELS          # outputs 1..16 [us]; 1-4 are the motors (0 = not driven)
         self.relays = [False] * RELAYS
+        self.servo_events = ServoRelayEvents()
         self.fence = Fence()
         self.breadcrumbs = Breadcrumbs()
         self._fence_plan_version = -1      # the mission store's version the fence zones were loaded from
@@ -435,6 +438,24 @@ class Firmware:
         self.relays[instance] = on
         return None
 
+    def repeat_servo(self, channel: int, pwm: int, cycles: int, cycle_time_s: float) -> str | None:
+        """DO_REPEAT_SERVO (AP_ServoRelayEvents::do_repeat_servo); returns why refused."""
+        why = self.set_servo(channel, pwm) if MOTORS < channel <= SERVO_CHANNELS else \
+            f"servo {channel}: outputs 1-{MOTORS} are the motors, {MOTORS + 1}-{SERVO_CHANNELS} are free"
+        if why:
+            return why
+        self.servo_events.start("servo", channel, pwm, cycles, int(cycle_time_s * 1e6))
+        self.servo_events.update(self, self.time_us)
+        return None
+
+    def repeat_relay(self, instance: int, cycles: int, cycle_time_s: float) -> str | None:
+        """DO_REPEAT_RELAY (AP_ServoRelayEvents::do_repeat_relay); returns why refused."""
+        if not 0 <= instance < RELAYS:
+            return f"relay {instance}: there are relays 0-{RELAYS - 1}"
+        self.servo_events.start("relay", instance, 0, cycles, int(cycle_time_s * 1e6))
+        self.servo_events.update(self, self.time_us)
+        return None
+
     def rtl_destination(self) -> tuple[tuple[float, float], float, str]:
         """Where RTL returns: ((north, east) from the origin [m], altitude of the rally point above home [m], 0 for
         home, and a name), as ArduPilot's calc_best_rally_or_home_location."""
@@ -706,6 +727,9 @@ class Firmware:
                                       int(p["SRTL_POINTS"]))
         if why:
             self.statustext(SEV_WARNING, why)
+
+    def _task_servo_relay_events(self, dt: float) -> None:
+        self.servo_events.update(self, self.time_us)
 
     def _task_vehicle(self, dt: float) -> None:
         self.battery.update(self.params, self.cascade.out.rotor_speed, dt)

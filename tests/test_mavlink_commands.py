@@ -318,3 +318,28 @@ def test_roi_keeps_the_vehicle_facing_a_location_while_it_moves():
     c.command_long(mavlink.MAV_CMD_DO_SET_ROI_LOCATION, p5=lat, p6=lon)
     c.step(1)
     assert c.acks()[-1].result == mavlink.MAV_RESULT_DENIED
+
+
+def test_do_repeat_servo_and_relay_toggle_as_ap_servo_relay_events():
+    c = Client()
+    c.command_long(mavlink.MAV_CMD_DO_REPEAT_SERVO, 6, 1900, 3, 1.0)      # output 6, 3 cycles of 1 s
+    c.step(1)
+    assert c.acks(mavlink.MAV_CMD_DO_REPEAT_SERVO)[-1].result == mavlink.MAV_RESULT_ACCEPTED
+    seen = []
+    for _ in range(40):
+        c.run(0.1)
+        seen.append(c.fw.servo_pwm[5])
+    changes = [b for a, b in zip(seen, seen[1:]) if a != b]
+    assert seen[0] == 1900 and changes == [1500, 1900, 1500, 1900, 1500] and seen[-1] == 1500
+    c.command_long(mavlink.MAV_CMD_DO_REPEAT_SERVO, 2, 1900, 3, 1.0)      # a motor output: refused
+    c.step(1)
+    assert c.acks(mavlink.MAV_CMD_DO_REPEAT_SERVO)[-1].result == mavlink.MAV_RESULT_FAILED
+    c.command_long(mavlink.MAV_CMD_DO_REPEAT_RELAY, 1, 2, 0.4)           # relay 1, 2 cycles of 0.4 s
+    states = []
+    for _ in range(12):
+        c.run(0.1)
+        states.append(c.fw.relays[1])
+    assert sum(1 for a, b in zip(states, states[1:]) if a != b) == 3 and states[-1] is False
+    c.command_long(mavlink.MAV_CMD_DO_REPEAT_RELAY, 9, 2, 0.4)
+    c.step(1)
+    assert c.acks(mavlink.MAV_CMD_DO_REPEAT_RELAY)[-1].result == mavlink.MAV_RESULT_FAILED

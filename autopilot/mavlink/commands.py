@@ -304,6 +304,22 @@ def cmd_do_set_relay(ctx, cmd: Command, out: list) -> int:
     return _refuse(ctx, f"Set relay: {why}", MAV_RESULT_FAILED) if why else MAV_RESULT_ACCEPTED
 
 
+def cmd_do_repeat_servo(ctx, cmd: Command, out: list) -> int:
+    """param1: output (5-16), param2: PWM [us], param3: cycles, param4: cycle time [s]."""
+    if not all(math.isfinite(v) for v in (cmd.p1, cmd.p2, cmd.p3, cmd.p4)) or not 0 <= cmd.p2 <= 65535:
+        return MAV_RESULT_DENIED
+    why = ctx.fw.repeat_servo(int(cmd.p1), int(cmd.p2), int(cmd.p3), max(0.0, cmd.p4))
+    return _refuse(ctx, f"Repeat servo: {why}", MAV_RESULT_FAILED) if why else MAV_RESULT_ACCEPTED
+
+
+def cmd_do_repeat_relay(ctx, cmd: Command, out: list) -> int:
+    """param1: relay instance (0-based), param2: cycles, param3: cycle time [s]."""
+    if not all(math.isfinite(v) for v in (cmd.p1, cmd.p2, cmd.p3)):
+        return MAV_RESULT_DENIED
+    why = ctx.fw.repeat_relay(int(cmd.p1), int(cmd.p2), max(0.0, cmd.p3))
+    return _refuse(ctx, f"Repeat relay: {why}", MAV_RESULT_FAILED) if why else MAV_RESULT_ACCEPTED
+
+
 def cmd_do_set_roi_location(ctx, cmd: Command, out: list) -> int:
     """Face a location (param5-7, or x/y/z of COMMAND_INT) in GUIDED and AUTO until DO_SET_ROI_NONE."""
     fw = ctx.fw
@@ -411,6 +427,8 @@ COMMANDS = {
     mavlink.MAV_CMD_DO_FENCE_ENABLE: cmd_do_fence_enable,
     mavlink.MAV_CMD_DO_SET_SERVO: cmd_do_set_servo,
     mavlink.MAV_CMD_DO_SET_RELAY: cmd_do_set_relay,
+    mavlink.MAV_CMD_DO_REPEAT_SERVO: cmd_do_repeat_servo,
+    mavlink.MAV_CMD_DO_REPEAT_RELAY: cmd_do_repeat_relay,
     mavlink.MAV_CMD_DO_SET_ROI_LOCATION: cmd_do_set_roi_location,
     mavlink.MAV_CMD_DO_SET_ROI_NONE: cmd_do_set_roi_none,
     mavlink.MAV_CMD_DO_SET_ROI: cmd_do_set_roi,
