@@ -481,3 +481,25 @@ def test_do_pause_continue_stops_auto_between_waypoints_and_resumes():
     c.command_long(C.MAV_CMD_DO_PAUSE_CONTINUE, 0)
     c.step(2)
     assert c.acks(C.MAV_CMD_DO_PAUSE_CONTINUE)[-1].result == C.MAV_RESULT_FAILED
+
+
+def test_mission_write_partial_list_replaces_a_range_and_keeps_the_rest():
+    c = Client()
+    items = plan(c)
+    assert upload(c, items).type == C.MAV_MISSION_ACCEPTED
+    before = list(c.fw.missions.items[0])
+    new = item(c, 2, 16, 33, 0, 12)
+    c.send(C.MAVLink_mission_write_partial_list_message(1, 1, 2, 2, 0))
+    req = c.wait("MISSION_REQUEST", 0.01)
+    assert req is not None and req.seq == 2
+    c.send(new)
+    ack = c.wait("MISSION_ACK", 0.1)
+    assert ack.type == C.MAV_MISSION_ACCEPTED
+    after = c.fw.missions.items[0]
+    assert len(after) == len(before) and after[2].z == 12.0
+    assert [a for i, a in enumerate(after) if i != 2] == [b for i, b in enumerate(before) if i != 2]
+    c.send(C.MAVLink_mission_write_partial_list_message(1, 1, 3, 2, 0))          # end before start
+    assert c.wait("MISSION_ACK", 0.01).type == C.MAV_MISSION_ERROR
+    c.send(C.MAVLink_mission_write_partial_list_message(1, 1, 1, len(after) + 1, 0))   # past the end
+    assert c.wait("MISSION_ACK", 0.01).type == C.MAV_MISSION_ERROR
+    assert "Flight plan update rejected" in c.texts() and c.fw.missions.items[0] == after

@@ -10,6 +10,7 @@ progress for UPLOAD_TIMEOUT_US is abandoned (MAV_MISSION_OPERATION_CANCELLED).
 Download: MISSION_REQUEST_LIST -> MISSION_COUNT, then each MISSION_REQUEST_INT
 (or MISSION_REQUEST) is answered with MISSION_ITEM_INT (or MISSION_ITEM).
 MISSION_ITEM with current = 2 is a guided "go to" (DroneKit's simple_goto).
+MISSION_WRITE_PARTIAL_LIST replaces a range of the stored items the same way.
 
 As ArduPilot's MissionItemProtocol, an upload belongs to the system and component that sent its
 MISSION_COUNT (one upload per mission type, whatever the link): a MISSION_COUNT from anyone else is
@@ -37,6 +38,7 @@ class Upload:
     partner: tuple[int, int]
     channel: object                       # the Channel it came on: requests and the final ACK go there
     items: list = field(default_factory=list)
+    tail: list = field(default_factory=list)     # MISSION_WRITE_PARTIAL_LIST: the stored items after the part
     last_request_us: int = 0
     last_progress_us: int = 0
     retries: int = 0
@@ -91,6 +93,29 @@ def handle_MISSION_COUNT(ctx, msg) -> list:
     return [_request(up)]
 
 
+def handle_MISSION_WRITE_PARTIAL_LIST(ctx, msg) -> list:
+    """Replace items start_index..end_index of the stored plan (end_index may be one past its end: append),
+    as MissionItemProtocol::handle_mission_write_partial_list; the plan is stored whole when the part is in."""
+    mtype = getattr(msg, "mission_type", MISSION)
+    partner = _sender(msg)
+    if mtype not in MISSION_TYPES:
+        return [_ack(partner, mtype, mavlink.MAV_MISSION_UNSUPPORTED)]
+    if _busy(ctx, mtype, partner):
+        return [_ack(partner, mtype, mavlink.MAV_MISSION_DENIED)]
+    stored = list(ctx.fw.missions.items[mtype])
+    start, end = msg.start_index, msg.end_index
+    if not (0 <= start <= end <= len(stored)) or end + 1 > MAX_ITEMS:
+        ctx.fw.statustext(4, "Flight plan update rejected")
+        return [_ack(partner, mtype, mavlink.MAV_MISSION_ERROR)]
+    uploads = _uploads(ctx)
+    uploads.pop(mtype, None)
+    now = ctx.fw.time_us
+    up = Upload(mtype, end + 1, partner, ctx.channel, items=stored[:start], tail=stored[end + 1:],
+                last_request_us=now, last_progress_us=now)
+    uploads[mtype] = up
+    return [_request(up)]
+
+
 def _receive_item(ctx, item: MissionItem, sender) -> list:
     uploads = _uploads(ctx)
     up = uploads.get(item.mission_type)
@@ -112,6 +137,7 @@ def _receive_item(ctx, item: MissionItem, sender) -> list:
     if up.next_seq < up.count:
         return [_request(up)]
     del uploads[item.mission_type]
+    up.items.extend(up.tail)
     if up.mission_type == FENCE:
         try:
             zones_from_items(up.items, ctx.fw.origin)       # polygons whole, circles with a radius
@@ -120,7 +146,7 @@ def _receive_item(ctx, item: MissionItem, sender) -> list:
             return [_ack(up.partner, up.mission_type, mavlink.MAV_MISSION_INVALID)]
     name = {MISSION: "mission", FENCE: "fence", RALLY: "rally"}[up.mission_type]
     return _store(ctx, {up.mission_type: up.items}, up.partner, up.mission_type,
-                  f"Flight plan received: {up.count} {name} items")
+                  f"Flight plan received: {len(up.items)} {name} items")
 
 
 def _store(ctx, plans: dict, partner, mtype: int, text: str) -> list:
@@ -296,6 +322,7 @@ def update(fw, uploads: Uploads) -> None:
 
 HANDLERS = {
     "MISSION_COUNT": handle_MISSION_COUNT,
+    "MISSION_WRITE_PARTIAL_LIST": handle_MISSION_WRITE_PARTIAL_LIST,
     "MISSION_ITEM_INT": handle_MISSION_ITEM_INT,
     "MISSION_ITEM": handle_MISSION_ITEM,
     "MISSION_REQUEST_LIST": handle_MISSION_REQUEST_LIST,
