@@ -94,6 +94,15 @@ class AttitudeController:
         self.rate_target_frd = (_slew(p_want, p_prev, pa * dt), _slew(q_want, q_prev, qa * dt),
                                 _slew(r_want, r_prev, ra * dt))
 
+    def set_body_rate_target(self, rate_frd, dt: float) -> None:
+        """Body-rate targets given directly (ACRO), slew-limited by ATC_ACCEL_*_MAX and ATC_RATE_*_MAX."""
+        rmax, pmax, ymax = self.rate_max
+        p_prev, q_prev, r_prev = self.rate_target_frd
+        pa, qa, ra = self.accel_max
+        self.rate_target_frd = (_slew(_limit(rate_frd[0], rmax), p_prev, pa * dt),
+                                _slew(_limit(rate_frd[1], pmax), q_prev, qa * dt),
+                                _slew(_limit(rate_frd[2], ymax), r_prev, ra * dt))
+
     def update_rate(self, est: Estimator, dt: float, limit_rp: bool, limit_yaw: bool) -> tuple[float, float, float]:
         """Rate loop: body-rate errors -> normalised roll, pitch, yaw commands."""
         pt, qt, rt = self.rate_target_frd

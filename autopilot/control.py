@@ -31,11 +31,13 @@ class Targets:
     ``accel_ne``; ``"angle"`` -- fly ``roll``/``pitch`` [rad] directly.
     Vertical (``z``): ``"pos"`` -- hold ``pos_ned[2]`` with ``vel_ned[2]`` as
     feed-forward; ``"vel"`` -- climb at ``vel_ned[2]`` (NED, down positive);
-    ``"thrust"`` -- the pilot's ``thrust`` (throttle 0..1, tilt-compensated), no altitude control.
+    ``"thrust"`` -- the pilot's ``thrust`` (throttle 0..1, tilt-compensated unless ``boost`` is False), no
+    altitude control.  ``xy`` ``"rate"``: fly the body rates ``rate_frd`` [rad/s] (ACRO), no angle loop.
     Heading: ``yaw`` [rad] with ``yaw_rate`` [rad/s] as feed-forward.
     """
 
-    __slots__ = ("xy", "z", "pos_ned", "vel_ned", "accel_ne", "roll", "pitch", "yaw", "yaw_rate", "thrust")
+    __slots__ = ("xy", "z", "pos_ned", "vel_ned", "accel_ne", "roll", "pitch", "yaw", "yaw_rate", "thrust",
+                 "rate_frd", "boost")
 
     def __init__(self) -> None:
         self.xy = "pos"
@@ -48,6 +50,8 @@ class Targets:
         self.yaw = 0.0
         self.yaw_rate = 0.0
         self.thrust = 0.0
+        self.rate_frd = (0.0, 0.0, 0.0)
+        self.boost = True
 
     def hold(self, pos_ned, yaw: float) -> None:
         """Hold a position and heading, at rest."""
@@ -57,6 +61,7 @@ class Targets:
         self.accel_ne = (0.0, 0.0)
         self.yaw = wrap_pi(yaw)
         self.yaw_rate = 0.0
+        self.boost = True
 
 
 THR_MIX_MAX = 0.5            # ArduCopter's ATC_THR_MIX_MAX: attitude over throttle while flying
@@ -113,6 +118,9 @@ class Cascade:
     def position_xy(self, dt: float) -> None:
         t = self.targets
         h = self.horizontal
+        if t.xy == "rate":
+            h.vel_target = (self.est.vx, self.est.vy)
+            return
         if t.xy == "angle":
             h.roll_target, h.pitch_target = t.roll, t.pitch
             h.vel_target = (self.est.vx, self.est.vy)
@@ -131,13 +139,17 @@ class Cascade:
     def attitude_task(self, dt: float) -> None:
         h = self.horizontal
         t = self.targets
+        if t.xy == "rate":
+            self.attitude.set_body_rate_target(t.rate_frd, dt)
+            return
         self.attitude.update_angle(self.est, h.roll_target, h.pitch_target, t.yaw, dt, t.yaw_rate)
 
     def rate(self, dt: float) -> None:
         est = self.est
         out = self.out
         self.rpy = roll, pitch, yaw = self.attitude.update_rate(est, dt, out.limit_rp, out.limit_yaw or out.limit_rp)
-        tilt = max(self.cos_tilt_min, est.cos_roll * est.cos_pitch)
+        boost = self.targets.boost or self.targets.z != "thrust"       # only ACRO's pilot throttle goes without
+        tilt = max(self.cos_tilt_min, est.cos_roll * est.cos_pitch) if boost else 1.0
         throttle_in = self.targets.thrust if self.targets.z == "thrust" else self.vertical.throttle
         self.throttle = throttle = max(0.0, throttle_in) / tilt      # the angle boost
         avg_max = max(throttle, throttle * (1.0 - THR_MIX_MAX) + self.throttle_hover * THR_MIX_MAX)

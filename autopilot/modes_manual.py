@@ -49,6 +49,15 @@ def pilot_climb_rate(fw) -> float:
     return 0.0
 
 
+def pilot_throttle(fw, mid: float) -> float:
+    """Copter::get_pilot_desired_throttle: the throttle stick through an expo curve putting mid stick at
+    ``mid`` (the hover throttle)."""
+    p = fw.params
+    thr = fw.rc.stick(p, "throttle") if fw.rc.throttle_present(p) else 0.0
+    expo = max(-0.5, min(1.0, -(mid - 0.5) / 0.375))
+    return thr * (1.0 - expo) + expo * thr * thr * thr
+
+
 class _StickMode(Mode):
     allows_arming = True
 
@@ -106,12 +115,8 @@ class Stabilize(_StickMode):
 
     def run(self, fw, dt: float) -> None:
         t = fw.targets
-        p = fw.params
-        thr = fw.rc.stick(p, "throttle") if fw.rc.throttle_present(p) else 0.0
         hover = fw.cascade.throttle_hover
-        # Copter::get_pilot_desired_throttle: an expo curve putting mid stick at the hover throttle
-        expo = max(-0.5, min(1.0, -(hover - 0.5) / 0.375))
-        thrust = thr * (1.0 - expo) + expo * thr * thr * thr
+        thrust = pilot_throttle(fw, hover)
         if fw.land_complete:
             if fw.armed and thrust > 0.8 * hover:
                 fw.land_complete = False
@@ -120,6 +125,7 @@ class Stabilize(_StickMode):
         t.xy, t.z = "angle", "thrust"
         t.roll, t.pitch = pilot_lean(fw)
         t.thrust = thrust
+        t.boost = True
         pilot_yaw(fw, dt)
 
 

@@ -37,6 +37,30 @@ params:
   FLTMODE6:
     {type: INT8, default: 0, min: 0, max: 29, unit: "",
      description: "flight mode at switch position 6 (PWM 1750+)"}
+  ACRO_RP_RATE:
+    {type: REAL32, default: 360.0, min: 1.0, max: 1080.0, unit: deg/s,
+     description: "ACRO: roll and pitch rate at full stick"}
+  ACRO_Y_RATE:
+    {type: REAL32, default: 202.5, min: 1.0, max: 1080.0, unit: deg/s,
+     description: "ACRO: yaw rate at full stick"}
+  ACRO_RP_EXPO:
+    {type: REAL32, default: 0.3, min: -0.5, max: 0.95, unit: "",
+     description: "ACRO: roll and pitch stick expo (0 linear)"}
+  ACRO_Y_EXPO:
+    {type: REAL32, default: 0.0, min: -0.5, max: 0.95, unit: "",
+     description: "ACRO: yaw stick expo (0 linear)"}
+  ACRO_TRAINER:
+    {type: INT8, default: 2, min: 0, max: 2, unit: "",
+     description: "ACRO trainer: 0 off, 1 automatic leveling with the sticks released, 2 leveling and lean limited to ANGLE_MAX"}
+  ACRO_BAL_ROLL:
+    {type: REAL32, default: 1.0, min: 0.0, max: 3.0, unit: 1/s,
+     description: "ACRO trainer: rate at which roll returns to level"}
+  ACRO_BAL_PITCH:
+    {type: REAL32, default: 1.0, min: 0.0, max: 3.0, unit: 1/s,
+     description: "ACRO trainer: rate at which pitch returns to level"}
+  ACRO_THR_MID:
+    {type: REAL32, default: 0.0, min: 0.0, max: 1.0, unit: "",
+     description: "ACRO: throttle at mid stick, 0 = the hover throttle"}
   ARMING_CHECK:
     {type: INT32, default: 1, min: 0, max: 1, unit: "",
      description: "pre-arm checks: 1 = all enabled, 0 = none (arming is then always allowed)"}

@@ -243,3 +243,31 @@ def test_circle_mode_circles_a_centre_ahead_facing_it_and_the_throttle_climbs():
     c.step(1)
     c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)                   # CIRCLE is not an arming mode
     assert c.wait("COMMAND_ACK", 0.1).result == mavlink.MAV_RESULT_FAILED
+
+
+def test_acro_sticks_command_body_rates_and_the_trainer_levels_and_limits():
+    c = Client()
+    airborne(c, 1, alt=40.0)                               # ACRO, sticks centred, throttle mid
+    assert c.fw.mode.name == "ACRO"
+    hold_rc(c, 0.3, roll=1700, pitch=1500, throttle=1500, yaw=1500)
+    stick = (1700 - 1500 - 20) / (1900 - 1500 - 20)         # past the dead zone
+    expo = 0.3
+    want = (1 - expo) * stick / (1 - expo * stick) * 360.0
+    p_deg = math.degrees(c.fw.est.p)
+    assert p_deg == pytest.approx(want, rel=0.25) or math.degrees(abs(c.fw.est.roll)) > 25.0
+    hold_rc(c, 1.5, roll=1900, pitch=1500, throttle=1500, yaw=1500)   # full stick: the trainer's limit stops the
+    # (ACRO_LEVEL_MAX_OVERSHOOT's square-root pull-back at ATC_ACCEL_R_MAX balances 360 deg/s near 80 deg)
+    assert 60.0 < math.degrees(abs(c.fw.est.roll)) < 85.0 and abs(c.fw.est.p) < 0.2
+    hold_rc(c, 4.0, roll=1500, pitch=1500, throttle=1500, yaw=1500)   # released: the trainer levels it
+    assert abs(math.degrees(c.fw.est.roll)) < 3.0 and abs(math.degrees(c.fw.est.pitch)) < 3.0
+    mode(c, 2)                                             # the banks cost height: climb back in ALT_HOLD
+    hold_rc(c, 8.0, roll=1500, pitch=1500, throttle=1900, yaw=1500)
+    hold_rc(c, 2.0, roll=1500, pitch=1500, throttle=1500, yaw=1500)
+    mode(c, 1)
+    c.fw.params.set("ACRO_TRAINER", 0)                     # trainer off: an attitude stays where it is put
+    hold_rc(c, 0.25, roll=1700, pitch=1500, throttle=1500, yaw=1500)
+    hold_rc(c, 1.0, roll=1500, pitch=1500, throttle=1500, yaw=1500)
+    kept = c.fw.est.roll
+    hold_rc(c, 1.0, roll=1500, pitch=1500, throttle=1500, yaw=1500)
+    assert abs(math.degrees(kept)) > 10.0 and c.fw.est.roll == pytest.approx(kept, abs=math.radians(2.0))
+    assert c.fw.flying

@@ -35,7 +35,7 @@ YES, PARTIAL, NO = "✓", "partial", "✗"
 #: mode name -> (status, what differs); the status is checked against the firmware's modes
 MODES = {
     "STABILIZE": (YES, "boot mode; throttle curve with mid stick at the hover throttle"),
-    "ACRO": (NO, "refused"),
+    "ACRO": (PARTIAL, "body-rate sticks, trainer, expo; no air mode, no ACRO_OPTIONS"),
     "ALT_HOLD": (YES, ""),
     "AUTO": (YES, "the mission items below"),
     "GUIDED": (YES, "position, velocity, acceleration and attitude targets, takeoff"),
