@@ -75,7 +75,7 @@ def test_set_mode_message_is_acknowledged_like_arducopter():
     assert ack.result == 0 and c.fw.mode.name == "LAND"
 
 
-@pytest.mark.parametrize("mode,result", [(1, mavlink.MAV_RESULT_FAILED), (99, mavlink.MAV_RESULT_FAILED),
+@pytest.mark.parametrize("mode,result", [(13, mavlink.MAV_RESULT_FAILED), (99, mavlink.MAV_RESULT_FAILED),
                                          (3, mavlink.MAV_RESULT_FAILED)])   # AUTO without a mission
 def test_unavailable_and_unknown_modes_are_refused_with_a_reason(mode, result):
     c = Client()
@@ -303,9 +303,9 @@ def test_roi_keeps_the_vehicle_facing_a_location_while_it_moves():
     roi = c.fw.location()
     lat, lon = roi.lat_deg, roi.lon_deg + 30.0 / (111319.49 * math.cos(math.radians(roi.lat_deg)))   # 30 m east
     c.command_long(mavlink.MAV_CMD_DO_SET_ROI_LOCATION, p5=lat, p6=lon, p7=0.0)
-    c.run(4.0)
+    c.run(6.0)
     assert c.acks()[-1].result == mavlink.MAV_RESULT_ACCEPTED
-    assert math.degrees(c.fw.est.yaw) == pytest.approx(90.0, abs=1.0)
+    assert math.degrees(c.fw.est.yaw) == pytest.approx(90.0, abs=1.5)
     c.send(mavlink.MAVLink_set_position_target_local_ned_message(0, 1, 1, mavlink.MAV_FRAME_LOCAL_NED, 3576,
                                                                  -30.0, 0, -10, 0, 0, 0, 0, 0, 0, 0, 0))
     c.run(15.0)

@@ -151,15 +151,62 @@ def test_stream_rate_and_identity_parameters_exist():
         assert name in c.fw.params
 
 
-def test_ftp_requests_are_refused_at_once():
+def ftp(c, opcode, data=b"", session=0, size=None, offset=0, seq=7):
+    """Send one FTP request; returns the decoded replies (seq, session, opcode, size, req_opcode, burst, offset,
+    data)."""
+    body = bytes(data)
+    header = struct.pack("<HBBBBBBI", seq, session, opcode, len(body) if size is None else size, 0, 0, 0, offset)
+    c.send(mavlink.MAVLink_file_transfer_protocol_message(0, 1, 1, list(header + body.ljust(239, b"\0"))))
+    replies = []
+    for m in c.step(1):
+        if m.get_type() == "FILE_TRANSFER_PROTOCOL":
+            p = bytes(m.payload)
+            fields = struct.unpack_from("<HBBBBBBI", p)
+            replies.append((*fields[:6], fields[7], p[12:12 + fields[3]]))
+    return replies
+
+
+def test_ftp_serves_param_pck_as_arducopter_and_pymavlink_decodes_it():
+    from pymavlink.mavftp import MAVFTP
     c = Client()
-    payload = [0] * 251
-    payload[3] = 4                    # opcode OpenFileRO (seq 0-1, session 2, opcode 3, size 4)
-    payload[4] = 21
-    payload[12:33] = list(b"@PARAM/param.pck?with")
-    c.send(mavlink.MAVLink_file_transfer_protocol_message(0, 1, 1, payload))
-    reply = c.wait("FILE_TRANSFER_PROTOCOL", 0.01)
-    assert reply is not None
-    p = bytes(reply.payload)
-    assert p[3] == 129 and p[5] == 4 and p[12] == 10          # NAK of OpenFileRO: file not found
-    assert (reply.target_system, reply.target_component) == (255, 190)
+    (open_reply,) = ftp(c, 4, b"@PARAM/param.pck?withdefaults=1")
+    seq, session, opcode, size, req, _burst, _offset, data = open_reply
+    assert (seq, opcode, size, req) == (8, 128, 4, 4)                # ACK of OpenFileRO with the file size
+    file_size = struct.unpack("<I", data)[0]
+    replies = ftp(c, 15, session=session, size=239)                 # BurstReadFile
+    assert all(r[2] == 128 and r[4] == 15 for r in replies) and replies[-1][5] == 1   # the last completes it
+    blob = b"".join(r[7] for r in replies)
+    assert len(blob) == file_size and [r[6] for r in replies] == list(range(0, file_size, 239))
+    decoded = MAVFTP.ftp_param_decode(blob)
+    values = {name.decode() if isinstance(name, bytes) else name: v for name, v, _t in decoded.params}
+    assert len(values) == len(c.fw.params.names())
+    for name in c.fw.params.names():
+        assert values[name] == pytest.approx(c.fw.params[name], rel=1e-6)
+    assert ftp(c, 5, session=session, size=100, offset=0)[0][2:4] == (129, 1)   # another read size: refused
+    assert ftp(c, 5, session=session, size=239, offset=file_size)[0][7] == bytes([6])   # EOF
+    assert ftp(c, 1, session=session)[0][2] == 128                             # TerminateSession
+    assert ftp(c, 5, session=session, size=239)[0][7] == bytes([4])           # the session is gone
+
+
+def test_ftp_range_query_and_block_padding():
+    from pymavlink.mavftp import MAVFTP
+    c = Client()
+    session = ftp(c, 4, b"@PARAM/param.pck?start=10&count=5")[0][1]
+    blob = b"".join(r[7] for r in ftp(c, 15, session=session, size=40))
+    names = [n.decode() if isinstance(n, bytes) else n for n, _v, _t in MAVFTP.ftp_param_decode(blob).params]
+    assert names == c.fw.params.names()[10:15]
+    assert struct.unpack_from("<HHH", blob) == (0x671B, 5, len(c.fw.params.names()))
+
+
+def test_ftp_refuses_what_arducopter_refuses():
+    c = Client()
+    assert ftp(c, 4, b"/APM/LOGS/00000001.BIN")[0][7] == bytes([10])     # not a file here: FileNotFound
+    assert ftp(c, 6, b"@PARAM/x")[0][2:4] == (129, 1)                     # CreateFile: nothing is writable
+    assert ftp(c, 99)[0][7] == bytes([7])                                 # UnknownCommand
+    assert ftp(c, 3, b"@PARAM")[0][7].startswith(b"Fparam.pck\t")        # ListDirectory
+    other = Client(c.h, sysid=254)
+    assert ftp(c, 4, b"@PARAM/param.pck")[0][2] == 128
+    assert ftp(other, 4, b"@PARAM/param.pck")[0][7] == bytes([5])         # one session at a time
+    assert ftp(other, 2)[0][2] == 128                                     # ResetSessions
+    assert ftp(other, 4, b"@PARAM/param.pck")[0][2] == 128
+    assert (c.fw.armed, c.fw.mode.name) == (False, "GUIDED")

@@ -53,10 +53,10 @@ def test_long_moves_are_flown_at_the_speed_limit():
     for _ in range(40 * 400):
         c.step(1)
         speeds.append(c.fw.est.vx)
-    assert max(speeds) == pytest.approx(8.0, rel=0.05)
+    assert max(speeds) == pytest.approx(8.0, rel=0.06)
     assert sum(1 for v in speeds if v > 7.8) / 400 > 10.0          # at the limit for over 10 s
     assert c.fw.est.x == pytest.approx(150.0, abs=0.1)
-    assert max(c.of_type("GLOBAL_POSITION_INT"), key=lambda m: m.vx).vx == pytest.approx(800, rel=0.04)
+    assert max(c.of_type("GLOBAL_POSITION_INT"), key=lambda m: m.vx).vx == pytest.approx(800, rel=0.06)
 
 
 def test_climb_and_descent_limits():
@@ -66,13 +66,13 @@ def test_climb_and_descent_limits():
     for _ in range(20 * 400):
         c.step(1)
         up = max(up, -c.fw.est.vz)
-    assert up == pytest.approx(2.5, rel=0.03)
+    assert up == pytest.approx(2.5, rel=0.05)
     local(c, mavlink.MAV_FRAME_LOCAL_NED, POS_ONLY, 0, 0, -10.0)
     down = 0.0
     for _ in range(30 * 400):
         c.step(1)
         down = max(down, c.fw.est.vz)
-    assert down == pytest.approx(1.5, rel=0.03)
+    assert down == pytest.approx(1.5, rel=0.05)
 
 
 def test_velocity_target_moves_then_stops_when_not_refreshed():

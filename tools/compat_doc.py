@@ -157,7 +157,7 @@ SERVICES = {
     "Stream rates": (YES, "", ("REQUEST_DATA_STREAM",)),
     "Time sync": (YES, "", ("TIMESYNC",)),
     "Signing": (YES, "", ("SETUP_SIGNING",)),
-    "MAVLink FTP": (NO, "every request NAKed at once, so clients fall back without waiting",
+    "MAVLink FTP": (PARTIAL, "@PARAM/param.pck (no defaults), read-only; no @MISSION, @SYS or log files",
                     ("FILE_TRANSFER_PROTOCOL",)),
     "Log download": (NO, "LOG_REQUEST_LIST unanswered; flight logs are files (.tlog, truth CSV)", ()),
     "Terrain": (PARTIAL, "flat terrain at the origin's altitude; TERRAIN_REPORT in EXTRA3", ("TERRAIN_CHECK",)),

@@ -1,33 +1,207 @@
-"""MAVLink FTP: not provided.  Every request is answered at once with a NAK, so
-that clients (MAVProxy's parameter download tries ``@PARAM/param.pck`` first)
-fall back to the parameter protocol instead of waiting for a timeout."""
+"""MAVLink FTP, as ArduPilot's GCS_FTP serves it: the @PARAM virtual filesystem (``@PARAM/param.pck``).
+
+Read-only: OpenFileRO, ReadFile, BurstReadFile, ListDirectory (``@PARAM``),
+TerminateSession and ResetSessions.  ``@PARAM/param.pck`` is AP_Filesystem_Param's
+packed parameter list (libraries/AP_Filesystem/README.md): a header (magic
+0x671b, parameters in the file, parameters in all), then per parameter a type
+nibble, the number of name bytes shared with the previous name and the length
+of the rest minus one, the rest of the name and the value; zero padding keeps
+every parameter inside one read block, so every read of a session must have the
+size of the first (a read of another size fails).  ``?start=N&count=M`` selects
+a range (other query keys, such as ``withdefaults``, are ignored: the file then
+has no defaults, which clients accept).  One session at a time, as ArduPilot;
+a session idle for SESSION_IDLE_US may be taken over.  Any other path or
+operation is refused with ArduPilot's error codes.
+"""
 
 from __future__ import annotations
 
 import struct
+from dataclasses import dataclass
 
 from autopilot.mavlink.codec import mavlink
 
-OP_NAK = 129
-ERR_FAIL = 1
-ERR_UNKNOWN_COMMAND = 7
-ERR_FILE_NOT_FOUND = 10
-_OPEN_OPS = {4, 6, 11}          # OpenFileRO, CreateFile, OpenFileWO: the file does not exist here
+OP_TERMINATE, OP_RESET, OP_LIST, OP_OPEN_RO, OP_READ, OP_BURST_READ = 1, 2, 3, 4, 5, 15
+OP_ACK, OP_NAK = 128, 129
+ERR_FAIL, ERR_INVALID_SESSION, ERR_NO_SESSIONS, ERR_EOF, ERR_UNKNOWN_COMMAND, ERR_FILE_NOT_FOUND = 1, 4, 5, 6, 7, 10
 _HEADER = struct.Struct("<HBBBBBBI")
+HEADER_LEN = _HEADER.size          # 12
+MAX_DATA = 239                     # payload bytes after the header
+PARAM_FILE = "@PARAM/param.pck"
+PARAM_MAGIC = 0x671B
+SESSION_IDLE_US = 3_000_000
+#: registry type -> (AP_Param type of param.pck, struct format)
+PCK_TYPES = {"INT8": (1, "<b"), "INT16": (2, "<h"), "INT32": (3, "<i"), "REAL32": (4, "<f")}
 
 
-def nak_payload(request: bytes) -> list[int]:
-    seq, session, opcode, _size, _req, _burst, _pad, offset = _HEADER.unpack_from(bytes(request).ljust(12, b"\0"))
-    error = ERR_FILE_NOT_FOUND if opcode in _OPEN_OPS else ERR_UNKNOWN_COMMAND if opcode else ERR_FAIL
-    header = _HEADER.pack((seq + 1) & 0xFFFF, session, OP_NAK, 1, opcode, 0, 0, 0)
-    return list(header + bytes([error])) + [0] * (251 - 13)
+def pack_params(entries, total: int, block: int) -> bytes:
+    """param.pck of ``entries`` ((name, registry type, value) in order) for reads of ``block`` bytes."""
+    out = bytearray(struct.pack("<HHH", PARAM_MAGIC, len(entries), total))
+    last = b""
+    for name, ptype, value in entries:
+        code, fmt = PCK_TYPES[ptype]
+        raw = name.encode("ascii")
+        common = 0
+        while common < min(len(raw) - 1, len(last), 15) and raw[common] == last[common]:
+            common += 1
+        rest = raw[common:]
+        record = bytes([code, common | ((len(rest) - 1) << 4)]) + rest + struct.pack(fmt, value)
+        room = block - len(out) % block
+        if len(record) > room:
+            out.extend(b"\0" * room)              # never split a parameter across two read blocks
+        out.extend(record)
+        last = raw
+    return bytes(out)
+
+
+@dataclass
+class Session:
+    sid: int
+    owner: tuple[int, int]
+    entries: list
+    total: int
+    block: int = 0                  # the read size, fixed by the first read (0: none yet)
+    data: bytes = b""
+    last_us: int = 0
+
+    def content(self, block: int) -> bytes | None:
+        """The file for reads of ``block`` bytes; None when a session's reads change size."""
+        if self.block == 0:
+            self.block = block
+            self.data = pack_params(self.entries, self.total, block)
+        elif block != self.block:
+            return None
+        return self.data
+
+
+class FtpServer:
+    """The FTP state of the vehicle (one per GCS: ArduPilot keeps one FTP server for all links)."""
+
+    def __init__(self) -> None:
+        self.session: Session | None = None
+        self._next_sid = 1
+
+
+def _parse_query(path: str) -> tuple[str, dict[str, str]]:
+    base, _, query = path.partition("?")
+    args = {}
+    for part in query.split("&") if query else ():
+        key, _, value = part.partition("=")
+        args[key] = value
+    return base, args
+
+
+def _reply(request, opcode: int, data: bytes = b"", session: int | None = None, offset: int | None = None,
+           burst_complete: int = 0) -> list[int]:
+    seq, req_session, req_opcode, _size, _r, _b, _p, req_offset = request
+    header = _HEADER.pack((seq + 1) & 0xFFFF, req_session if session is None else session, opcode, len(data),
+                          req_opcode, burst_complete, 0, req_offset if offset is None else offset)
+    return list(header + data) + [0] * (MAX_DATA - len(data))
+
+
+def _nak(request, error: int) -> list[int]:
+    return _reply(request, OP_NAK, bytes([error]))
+
+
+def _open(ctx, server: FtpServer, request, path: str, sender) -> list[int]:
+    base, args = _parse_query(path)
+    if base != PARAM_FILE:
+        return _nak(request, ERR_FILE_NOT_FOUND)
+    now = ctx.fw.time_us
+    s = server.session
+    if s is not None and s.owner != sender and now - s.last_us < SESSION_IDLE_US:
+        return _nak(request, ERR_NO_SESSIONS)
+    params = ctx.fw.params
+    names = params.names()
+    try:
+        start = int(args.get("start", 0))
+        count = int(args.get("count", len(names)))
+    except ValueError:
+        return _nak(request, ERR_FAIL)
+    if start < 0 or count < 0:
+        return _nak(request, ERR_FAIL)
+    entries = [(n, params.spec(n).type, params[n]) for n in names[start:start + count]]
+    sid = server._next_sid
+    server._next_sid = server._next_sid % 255 + 1
+    server.session = Session(sid, sender, entries, len(names), last_us=now)
+    size = len(server.session.content(MAX_DATA))
+    server.session.block = 0                       # the size reported for full reads; the first read decides
+    return _reply(request, OP_ACK, struct.pack("<I", size), session=sid, offset=0)
+
+
+def _session_for(server: FtpServer, request, now: int) -> Session | None:
+    s = server.session
+    if s is None or s.sid != request[1]:
+        return None
+    s.last_us = now
+    return s
+
+
+def _read(server: FtpServer, request, now: int, burst: bool) -> list[list[int]]:
+    s = _session_for(server, request, now)
+    if s is None:
+        return [_nak(request, ERR_INVALID_SESSION)]
+    size = request[3] or MAX_DATA
+    if not 0 < size <= MAX_DATA:
+        return [_nak(request, ERR_FAIL)]
+    data = s.content(size)
+    if data is None:
+        return [_nak(request, ERR_FAIL)]           # AP_Filesystem_Param: every read the size of the first
+    offset = request[7]
+    if offset >= len(data):
+        return [_nak(request, ERR_EOF)]
+    if not burst:
+        return [_reply(request, OP_ACK, data[offset:offset + size])]
+    out = []
+    while offset < len(data):
+        chunk = data[offset:offset + size]
+        last = offset + size >= len(data)
+        out.append(_reply(request, OP_ACK, chunk, offset=offset, burst_complete=int(last)))
+        offset += size
+    return out
+
+
+def _list(request, path: str, ctx) -> list[int]:
+    if path.rstrip("/") != "@PARAM":
+        return _nak(request, ERR_FILE_NOT_FOUND)
+    if request[7] > 0:
+        return _nak(request, ERR_EOF)
+    params = ctx.fw.params
+    names = params.names()
+    size = len(pack_params([(n, params.spec(n).type, params[n]) for n in names], len(names), MAX_DATA))
+    return _reply(request, OP_ACK, f"F{PARAM_FILE.split('/')[1]}\t{size}\0".encode("ascii"))
 
 
 def handle_FILE_TRANSFER_PROTOCOL(ctx, msg) -> list:
-    if msg.target_network not in (0,):
+    if msg.target_network != 0:
         return []
-    payload = nak_payload(bytes(msg.payload))
-    return [mavlink.MAVLink_file_transfer_protocol_message(0, msg.get_srcSystem(), msg.get_srcComponent(), payload)]
+    payload = bytes(msg.payload).ljust(HEADER_LEN, b"\0")
+    request = _HEADER.unpack_from(payload)
+    opcode, size = request[2], request[3]
+    data = payload[HEADER_LEN:HEADER_LEN + min(size, MAX_DATA)]
+    server: FtpServer = ctx.gcs.ftp
+    sender = (msg.get_srcSystem(), msg.get_srcComponent())
+    now = ctx.fw.time_us
+    if opcode == OP_OPEN_RO:
+        replies = [_open(ctx, server, request, data.split(b"\0")[0].decode("ascii", "replace"), sender)]
+    elif opcode in (OP_READ, OP_BURST_READ):
+        replies = _read(server, request, now, burst=opcode == OP_BURST_READ)
+    elif opcode == OP_TERMINATE:
+        if _session_for(server, request, now) is None:
+            replies = [_nak(request, ERR_INVALID_SESSION)]
+        else:
+            server.session = None
+            replies = [_reply(request, OP_ACK)]
+    elif opcode == OP_RESET:
+        server.session = None
+        replies = [_reply(request, OP_ACK)]
+    elif opcode == OP_LIST:
+        replies = [_list(request, data.split(b"\0")[0].decode("ascii", "replace"), ctx)]
+    elif opcode in (6, 7, 8, 9, 10, 11, 12, 13):   # create, write, remove, mkdir, rmdir, open-write, truncate, rename
+        replies = [_nak(request, ERR_FAIL)]         # nothing here is writable
+    else:
+        replies = [_nak(request, ERR_UNKNOWN_COMMAND)]
+    return [mavlink.MAVLink_file_transfer_protocol_message(0, sender[0], sender[1], r) for r in replies]
 
 
 HANDLERS = {"FILE_TRANSFER_PROTOCOL": handle_FILE_TRANSFER_PROTOCOL}

@@ -54,6 +54,7 @@ class GCS:
         self.text_budget = TokenBucket(TEXTS_PER_S, TEXT_BURST)     # STATUSTEXTs on the links
         self.texts_dropped = 0
         self.mission_uploads = missions.Uploads()
+        self.ftp = ftp.FtpServer()
         self.signing = signing.Signing()
         self._signing_key = None              # the key the encoders were last configured with
 
