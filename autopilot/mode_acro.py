@@ -30,6 +30,25 @@ def input_expo(value: float, expo: float) -> float:
     return value
 
 
+def level_rates(fw, limited: bool) -> list[float]:
+    """The trainer's earth-frame roll and pitch rates [rad/s] back towards level (ACRO_BAL_ROLL/PITCH, at most
+    ACRO_LEVEL_MAX_ANGLE's worth) and, ``limited``, a square-root pull back inside ANGLE_MAX (ModeAcro's
+    get_pilot_desired_angle_rates, ModeSport::run)."""
+    p, e = fw.params, fw.est
+    level = [-max(-LEVEL_MAX_ANGLE, min(LEVEL_MAX_ANGLE, e.roll)) * p["ACRO_BAL_ROLL"],
+             -max(-LEVEL_MAX_ANGLE, min(LEVEL_MAX_ANGLE, e.pitch)) * p["ACRO_BAL_PITCH"]]
+    if limited:
+        angle_max = math.radians(p["ANGLE_MAX"] * 0.01)
+        gain = math.radians(p["ACRO_RP_RATE"]) / LEVEL_MAX_OVERSHOOT
+        accel = (math.radians(p["ATC_ACCEL_R_MAX"] * 0.01), math.radians(p["ATC_ACCEL_P_MAX"] * 0.01))
+        for i, angle in enumerate((e.roll, e.pitch)):
+            if angle > angle_max:
+                level[i] += sqrt_controller(angle_max - angle, gain, accel[i])
+            elif angle < -angle_max:
+                level[i] += sqrt_controller(-angle_max - angle, gain, accel[i])
+    return level
+
+
 class Acro(_StickMode):
     number, name = 1, "ACRO"
     requires_position = False
@@ -51,17 +70,8 @@ class Acro(_StickMode):
         trainer = int(p["ACRO_TRAINER"])
         if trainer != TRAINER_OFF:
             e = fw.est
-            level = [-max(-LEVEL_MAX_ANGLE, min(LEVEL_MAX_ANGLE, e.roll)) * p["ACRO_BAL_ROLL"],
-                     -max(-LEVEL_MAX_ANGLE, min(LEVEL_MAX_ANGLE, e.pitch)) * p["ACRO_BAL_PITCH"]]
+            level = level_rates(fw, limited=trainer == TRAINER_LIMITED)
             if trainer == TRAINER_LIMITED:
-                angle_max = math.radians(p["ANGLE_MAX"] * 0.01)
-                gain = rp_rate / LEVEL_MAX_OVERSHOOT
-                accel = (math.radians(p["ATC_ACCEL_R_MAX"] * 0.01), math.radians(p["ATC_ACCEL_P_MAX"] * 0.01))
-                for i, angle in enumerate((e.roll, e.pitch)):
-                    if angle > angle_max:
-                        level[i] += sqrt_controller(angle_max - angle, gain, accel[i])
-                    elif angle < -angle_max:
-                        level[i] += sqrt_controller(-angle_max - angle, gain, accel[i])
                 mix = 1.0
             else:
                 mix = max(0.0, min(1.0, 1.0 - max(abs(roll_in), abs(pitch_in), abs(yaw_in)))) * e.cos_pitch

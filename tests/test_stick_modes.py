@@ -271,3 +271,19 @@ def test_acro_sticks_command_body_rates_and_the_trainer_levels_and_limits():
     hold_rc(c, 1.0, roll=1500, pitch=1500, throttle=1500, yaw=1500)
     assert abs(math.degrees(kept)) > 10.0 and c.fw.est.roll == pytest.approx(kept, abs=math.radians(2.0))
     assert c.fw.flying
+
+
+def test_sport_sticks_roll_at_a_rate_levels_when_released_and_holds_the_altitude():
+    c = Client()
+    airborne(c, 13, alt=20.0)                             # SPORT
+    assert c.fw.mode.name == "SPORT"
+    hold_rc(c, 0.2, roll=1700, pitch=1500, throttle=1500, yaw=1500)
+    assert math.degrees(c.fw.est.p) > 60.0                 # a rate, not an angle: still rolling
+    hold_rc(c, 2.0, roll=1900, pitch=1500, throttle=1500, yaw=1500)
+    assert 30.0 < math.degrees(c.fw.est.roll) < 85.0 and abs(c.fw.est.p) < 0.2   # held by the lean limit
+    hold_rc(c, 5.0, roll=1500, pitch=1500, throttle=1500, yaw=1500)
+    assert abs(math.degrees(c.fw.est.roll)) < 3.0          # released: it levels itself
+    hold_rc(c, 10.0, roll=1500, pitch=1500, throttle=1500, yaw=1500)   # the height the bank cost comes back:
+    assert c.fw.est.z == pytest.approx(-20.0, abs=0.5) and c.fw.flying  # centred throttle holds the altitude
+    hold_rc(c, 2.0, roll=1500, pitch=1500, throttle=1900, yaw=1500)
+    assert c.fw.est.vz < -1.0                              # throttle up: it climbs

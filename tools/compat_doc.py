@@ -28,6 +28,7 @@ from autopilot.firmware import Firmware  # noqa: E402
 from autopilot.mavlink import gcs, streams  # noqa: E402
 from autopilot.mavlink.commands import COMMANDS  # noqa: E402
 from autopilot.modes import ARDUCOPTER_MODES  # noqa: E402
+from readme_section import write_or_check  # noqa: E402
 
 BEGIN, END = "<!-- compat:begin -->", "<!-- compat:end -->"
 YES, PARTIAL, NO = "✓", "partial", "✗"
@@ -44,7 +45,7 @@ MODES = {
     "CIRCLE": (YES, ""),
     "LAND": (YES, "no precision landing"),
     "DRIFT": (NO, "refused"),
-    "SPORT": (NO, "refused"),
+    "SPORT": (YES, "no SIMPLE mode"),
     "FLIP": (NO, "refused"),
     "AUTOTUNE": (NO, "refused (its own issue)"),
     "POSHOLD": (YES, ""),
@@ -219,14 +220,6 @@ def table() -> str:
     return "\n".join(lines)
 
 
-def render(readme: str) -> str:
-    if BEGIN not in readme or END not in readme:
-        raise SystemExit(f"README.md lacks the {BEGIN} / {END} markers")
-    head, rest = readme.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    return f"{head}{BEGIN}\n{table()}\n{END}{tail}"
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true", help="only check: README.md up to date, rows true of the code")
@@ -234,16 +227,8 @@ def main(argv=None) -> int:
     wrong = problems()
     for line in wrong:
         print(f"compatibility table: {line}", file=sys.stderr)
-    path = ROOT / "README.md"
-    current = path.read_text()
-    wanted = render(current)
-    if args.check:
-        if wanted != current:
-            print("README.md compatibility table is out of date: run python tools/compat_doc.py", file=sys.stderr)
-            return 1
-        return 1 if wrong else 0
-    path.write_text(wanted)
-    return 1 if wrong else 0
+    stale = write_or_check(BEGIN, END, table(), args.check, "compatibility table", "compat_doc.py")
+    return 1 if wrong or stale else 0
 
 
 if __name__ == "__main__":

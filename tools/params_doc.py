@@ -15,6 +15,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from autopilot.params import ParameterRegistry  # noqa: E402
+from readme_section import write_or_check  # noqa: E402
 
 BEGIN, END = "<!-- params:begin -->", "<!-- params:end -->"
 
@@ -33,28 +34,11 @@ def table() -> str:
     return "\n".join(lines)
 
 
-def render(readme: str) -> str:
-    if BEGIN not in readme or END not in readme:
-        raise SystemExit(f"README.md lacks the {BEGIN} / {END} markers")
-    head, rest = readme.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    return f"{head}{BEGIN}\n{table()}\n{END}{tail}"
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true", help="only check that README.md is up to date")
     args = ap.parse_args(argv)
-    path = ROOT / "README.md"
-    current = path.read_text()
-    wanted = render(current)
-    if args.check:
-        if wanted != current:
-            print("README.md parameter table is out of date: run python tools/params_doc.py", file=sys.stderr)
-            return 1
-        return 0
-    path.write_text(wanted)
-    return 0
+    return write_or_check(BEGIN, END, table(), args.check, "parameter table", "params_doc.py")
 
 
 if __name__ == "__main__":

@@ -74,15 +74,24 @@ def _busy(ctx, mtype: int, partner) -> bool:
     return up is not None and up.partner != partner
 
 
-def handle_MISSION_COUNT(ctx, msg) -> list:
-    mtype = getattr(msg, "mission_type", MISSION)
-    partner = _sender(msg)
+def _upload_refused(ctx, mtype: int, partner) -> list | None:
+    """The MISSION_ACK refusing an upload of ``mtype`` from ``partner`` (unknown type, someone else's upload
+    under way), or None; the same sender starting again drops its own upload."""
     if mtype not in MISSION_TYPES:
         return [_ack(partner, mtype, mavlink.MAV_MISSION_UNSUPPORTED)]
     if _busy(ctx, mtype, partner):
         return [_ack(partner, mtype, mavlink.MAV_MISSION_DENIED)]
+    _uploads(ctx).pop(mtype, None)
+    return None
+
+
+def handle_MISSION_COUNT(ctx, msg) -> list:
+    mtype = getattr(msg, "mission_type", MISSION)
+    partner = _sender(msg)
+    refused = _upload_refused(ctx, mtype, partner)
+    if refused:
+        return refused
     uploads = _uploads(ctx)
-    uploads.pop(mtype, None)                           # the same sender starting again
     if msg.count > MAX_ITEMS:
         return [_ack(partner, mtype, mavlink.MAV_MISSION_NO_SPACE)]
     if msg.count == 0:
@@ -98,17 +107,15 @@ def handle_MISSION_WRITE_PARTIAL_LIST(ctx, msg) -> list:
     as MissionItemProtocol::handle_mission_write_partial_list; the plan is stored whole when the part is in."""
     mtype = getattr(msg, "mission_type", MISSION)
     partner = _sender(msg)
-    if mtype not in MISSION_TYPES:
-        return [_ack(partner, mtype, mavlink.MAV_MISSION_UNSUPPORTED)]
-    if _busy(ctx, mtype, partner):
-        return [_ack(partner, mtype, mavlink.MAV_MISSION_DENIED)]
+    refused = _upload_refused(ctx, mtype, partner)
+    if refused:
+        return refused
     stored = list(ctx.fw.missions.items[mtype])
     start, end = msg.start_index, msg.end_index
     if not (0 <= start <= end <= len(stored)) or end + 1 > MAX_ITEMS:
         ctx.fw.statustext(4, "Flight plan update rejected")
         return [_ack(partner, mtype, mavlink.MAV_MISSION_ERROR)]
     uploads = _uploads(ctx)
-    uploads.pop(mtype, None)
     now = ctx.fw.time_us
     up = Upload(mtype, end + 1, partner, ctx.channel, items=stored[:start], tail=stored[end + 1:],
                 last_request_us=now, last_progress_us=now)
