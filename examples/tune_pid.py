@@ -15,7 +15,7 @@ import math
 from pymavlink import mavutil
 
 L = mavutil.mavlink
-GAIN, VALUES = "ATC_ANG_RLL_P", (3.0, 8.0, 16.0)
+GAIN, VALUES = "ATC_ANG_RLL_P", (3.0, 6.0, 12.0)           # within ArduCopter's range, 3-12
 STEP_DEG, STEP_S = 10.0, 1.5
 
 ap = argparse.ArgumentParser()

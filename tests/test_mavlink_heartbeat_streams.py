@@ -150,9 +150,9 @@ def test_request_message_autopilot_version_capabilities_are_truthful():
     for bit in (mavlink.MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT, mavlink.MAV_PROTOCOL_CAPABILITY_COMMAND_INT,
                 mavlink.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_LOCAL_NED,
                 mavlink.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_GLOBAL_INT,
-                mavlink.MAV_PROTOCOL_CAPABILITY_MAVLINK2):
+                mavlink.MAV_PROTOCOL_CAPABILITY_MAVLINK2, mavlink.MAV_PROTOCOL_CAPABILITY_FTP):   # @PARAM served
         assert cap & bit
-    assert not cap & mavlink.MAV_PROTOCOL_CAPABILITY_FTP            # FTP is refused, so not claimed
+    assert not cap & mavlink.MAV_PROTOCOL_CAPABILITY_TERRAIN        # no terrain data over MAVLink
     c.command_long(mavlink.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES, 1)
     c.command_long(mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAVLINK_MSG_ID_HOME_POSITION)
     c.step(1)
