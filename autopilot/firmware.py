@@ -442,8 +442,7 @@ class Firmware:
 
     def repeat_servo(self, channel: int, pwm: int, cycles: int, cycle_time_s: float) -> str | None:
         """DO_REPEAT_SERVO (AP_ServoRelayEvents::do_repeat_servo); returns why refused."""
-        why = self.set_servo(channel, pwm) if MOTORS < channel <= SERVO_CHANNELS else \
-            f"servo {channel}: outputs 1-{MOTORS} are the motors, {MOTORS + 1}-{SERVO_CHANNELS} are free"
+        why = self.set_servo(channel, pwm)
         if why:
             return why
         self.servo_events.start("servo", channel, pwm, cycles, int(cycle_time_s * 1e6))

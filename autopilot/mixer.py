@@ -132,39 +132,48 @@ class Motors:
         return MixerOutput((w, w, w, w), False, False, -1, (a, a, a, a))
 
     def output(self, roll: float, pitch: float, yaw: float, throttle: float, throttle_avg_max: float) -> MixerOutput:
-        """AP_MotorsMatrix::output_armed_stabilizing (no voltage compensation, no lost-motor handling)."""
+        """AP_MotorsMatrix::output_armed_stabilizing (no voltage compensation, no lost-motor handling).
+
+        Written out for the four motors: this runs every 2.5 ms."""
         limit_thrust = 0
         if throttle <= 0.0:
             throttle, limit_thrust = 0.0, -1
         elif throttle >= 1.0:
             throttle, limit_thrust = 1.0, 1
-        throttle_avg_max = min(max(throttle_avg_max, throttle), 1.0)
-        best_rpy = min(0.5, throttle_avg_max)
-        rf, pf, yf = self.roll_factor, self.pitch_factor, self.yaw_factor
-        rp = [roll * rf[i] + pitch * pf[i] for i in range(4)]
+        if throttle_avg_max < throttle:
+            throttle_avg_max = throttle
+        elif throttle_avg_max > 1.0:
+            throttle_avg_max = 1.0
+        best = 0.5 if throttle_avg_max > 0.5 else throttle_avg_max
+        r0, r1, r2, r3 = self.roll_factor
+        p0, p1, p2, p3 = self.pitch_factor
+        y0, y1, y2, y3 = self.yaw_factor
+        rp0, rp1, rp2, rp3 = roll * r0 + pitch * p0, roll * r1 + pitch * p1, roll * r2 + pitch * p2, roll * r3 + pitch * p3
+        # the yaw each motor leaves room for (AP: at most 1, at least MOT_YAW_HEADROOM)
         yaw_allowed = 1.0
-        for i in range(4):
-            if yf[i] != 0.0:
-                if yaw * yf[i] > 0.0:
-                    room = max(1.0 - (best_rpy + rp[i]), 0.0)
-                else:
-                    room = max(best_rpy + rp[i], 0.0)
-                yaw_allowed = min(yaw_allowed, abs(room / yf[i]))
-        yaw_allowed = max(yaw_allowed, self.yaw_headroom)
+        for rp, yf in ((rp0, y0), (rp1, y1), (rp2, y2), (rp3, y3)):
+            if yf != 0.0:
+                room = 1.0 - (best + rp) if yaw * yf > 0.0 else best + rp
+                room = abs((room if room > 0.0 else 0.0) / yf)
+                if room < yaw_allowed:
+                    yaw_allowed = room
+        if yaw_allowed < self.yaw_headroom:
+            yaw_allowed = self.yaw_headroom
         limit_yaw = False
-        if abs(yaw) > yaw_allowed:
-            yaw = yaw_allowed if yaw > 0.0 else -yaw_allowed
-            limit_yaw = True
-        rpy = [rp[i] + yaw * yf[i] for i in range(4)]
-        low, high = min(rpy), max(rpy)
+        if yaw > yaw_allowed:
+            yaw, limit_yaw = yaw_allowed, True
+        elif yaw < -yaw_allowed:
+            yaw, limit_yaw = -yaw_allowed, True
+        m0, m1, m2, m3 = rp0 + yaw * y0, rp1 + yaw * y1, rp2 + yaw * y2, rp3 + yaw * y3
+        low, high = min(m0, m1, m2, m3), max(m0, m1, m2, m3)
         scale = 1.0
         if high - low > 1.0:
             scale = 1.0 / (high - low)
         if throttle_avg_max + low < 0.0:
             scale = min(scale, -throttle_avg_max / low)
         high, low = high * scale, low * scale
-        best_rpy = -low
-        adjust = throttle - best_rpy
+        best = -low
+        adjust = throttle - best
         limit_rp = False
         if scale < 1.0:
             limit_rp = limit_yaw = True
@@ -173,14 +182,14 @@ class Motors:
             adjust = 0.0
         elif adjust < 0.0:
             adjust = 0.0                                    # the throttle cannot go as low as asked
-        elif adjust > 1.0 - (best_rpy + high):
-            adjust = 1.0 - (best_rpy + high)
+        elif adjust > 1.0 - (best + high):
+            adjust = 1.0 - (best + high)
             limit_thrust = 1
-        base = best_rpy + adjust
-        act = tuple(self.actuator(base + scale * v) for v in rpy)
+        base = best + adjust
+        a0, a1, a2, a3 = (self.actuator(base + scale * m0), self.actuator(base + scale * m1),
+                          self.actuator(base + scale * m2), self.actuator(base + scale * m3))
         w = self.omega_max
-        return MixerOutput((act[0] * w, act[1] * w, act[2] * w, act[3] * w), limit_rp, limit_yaw, limit_thrust,
-                           act)
+        return MixerOutput((a0 * w, a1 * w, a2 * w, a3 * w), limit_rp, limit_yaw, limit_thrust, (a0, a1, a2, a3))
 
     def hover_throttle(self, hover_fraction: float) -> float:
         """The throttle at which each motor gives ``hover_fraction`` of its full thrust (a vehicle's
