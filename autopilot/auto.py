@@ -211,6 +211,8 @@ class Auto(YawControl, Mode):
 
     def _do(self, fw, item: MissionItem) -> None:
         cmd = item.command
+        if cmd == c.MAV_CMD_DO_LAND_START:
+            return                                   # a marker: where a landing sequence begins
         if cmd == c.MAV_CMD_DO_CHANGE_SPEED:
             kind = SPEED_KINDS.get(int(item.param1))
             if kind and item.param2 > 0:
@@ -412,3 +414,32 @@ class Auto(YawControl, Mode):
         if self.complete:
             return c.MISSION_STATE_COMPLETE
         return c.MISSION_STATE_ACTIVE if self.started else c.MISSION_STATE_NOT_STARTED
+
+
+class AutoRTL(Auto):
+    """AUTO_RTL (27): AUTO flown from the mission's landing sequence, the DO_LAND_START nearest the vehicle
+    (ModeAuto::jump_to_landing_sequence_auto_RTL); refused when the mission has none."""
+
+    number, name = 27, "AUTO_RTL"
+
+    def landing_sequence(self, fw) -> int | None:
+        """The seq of the DO_LAND_START nearest the vehicle (one without a location counts as here)."""
+        best = None
+        for item in self.items(fw):
+            if item.command != c.MAV_CMD_DO_LAND_START:
+                continue
+            n, e, _ = self._location(fw, item)
+            d = math.hypot(n - fw.est.x, e - fw.est.y)
+            if best is None or d < best[0]:
+                best = (d, item.seq)
+        return None if best is None else best[1]
+
+    def enter(self, fw) -> str | None:
+        seq = self.landing_sequence(fw)
+        if seq is None:
+            return "Mode change to AUTO RTL failed: No landing sequence found"
+        before, fw.missions.current = fw.missions.current, seq      # AUTO then starts from there
+        why = super().enter(fw)
+        if why:
+            fw.missions.current = before
+        return why

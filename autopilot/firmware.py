@@ -25,7 +25,7 @@ from autopilot.hal import ActuatorCommands, MemoryStorage, SensorReadings, Stora
 from autopilot.mavlink import signing
 from autopilot.mavlink.gcs import GCS
 from autopilot.mixer import MixerOutput
-from autopilot.auto import Auto
+from autopilot.auto import Auto, AutoRTL
 from autopilot.mission import FENCE, RALLY, MissionStore, position_ned
 from autopilot.modes import ARDUCOPTER_MODES, Guided, make_modes
 from autopilot.modes_manual import make_stick_modes
@@ -106,7 +106,7 @@ class Firmware:
         self.missions = MissionStore(mission_storage)
         self.boot_messages.extend(self.missions.warnings)
         self.modes = make_modes()
-        for mode in (Auto(), *make_stick_modes(), SmartRTL(), Acro(), Sport()):
+        for mode in (Auto(), AutoRTL(), *make_stick_modes(), SmartRTL(), Acro(), Sport()):
             self.modes[mode.number] = mode
         self.guided: Guided = self.modes[4]
         self._rc_failsafe = False

@@ -33,7 +33,7 @@ NAV_COMMANDS = {
 DO_COMMANDS = {mavlink.MAV_CMD_DO_CHANGE_SPEED, mavlink.MAV_CMD_DO_JUMP, mavlink.MAV_CMD_DO_SET_HOME,
                mavlink.MAV_CMD_DO_SET_SERVO, mavlink.MAV_CMD_DO_SET_RELAY, mavlink.MAV_CMD_DO_SET_ROI,
                mavlink.MAV_CMD_DO_SET_ROI_LOCATION, mavlink.MAV_CMD_DO_SET_ROI_NONE,
-               mavlink.MAV_CMD_DO_REPEAT_SERVO, mavlink.MAV_CMD_DO_REPEAT_RELAY}
+               mavlink.MAV_CMD_DO_REPEAT_SERVO, mavlink.MAV_CMD_DO_REPEAT_RELAY, mavlink.MAV_CMD_DO_LAND_START}
 CONDITION_COMMANDS = {mavlink.MAV_CMD_CONDITION_YAW, mavlink.MAV_CMD_CONDITION_DELAY}
 #: commands that need a position (x, y, z)
 POSITIONAL = NAV_COMMANDS - {mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH}

@@ -503,3 +503,29 @@ def test_mission_write_partial_list_replaces_a_range_and_keeps_the_rest():
     c.send(C.MAVLink_mission_write_partial_list_message(1, 1, 1, len(after) + 1, 0))   # past the end
     assert c.wait("MISSION_ACK", 0.01).type == C.MAV_MISSION_ERROR
     assert "Flight plan update rejected" in c.texts() and c.fw.missions.items[0] == after
+
+
+def test_auto_rtl_flies_the_landing_sequence_nearest_the_vehicle():
+    c = Client()
+    plain = [item(c, 0, 16), item(c, 1, 22, alt=10), item(c, 2, 16, 40, 0, 10)]
+    assert upload(c, plain).type == C.MAV_MISSION_ACCEPTED
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(C.MAV_CMD_NAV_TAKEOFF, p7=10)
+    c.run(6.0)
+    c.command_long(C.MAV_CMD_DO_SET_MODE, 1, 27)                         # no DO_LAND_START: refused
+    c.step(2)
+    assert c.fw.mode.name == "GUIDED" and c.acks(C.MAV_CMD_DO_SET_MODE)[-1].result == C.MAV_RESULT_FAILED
+    assert "Mode change to AUTO RTL failed: No landing sequence found" in [t for _, _, t in c.fw.events]
+    items = [item(c, 0, 16), item(c, 1, 22, alt=10), item(c, 2, 16, 40, 0, 10),
+             item(c, 3, C.MAV_CMD_DO_LAND_START, 60, 0, 0),              # far away
+             item(c, 4, 16, 60, 10, 10), item(c, 5, C.MAV_CMD_NAV_LAND, 60, 10, 0),
+             item(c, 6, C.MAV_CMD_DO_LAND_START, 5, 0, 0),               # near
+             item(c, 7, 16, 0, 15, 10), item(c, 8, C.MAV_CMD_NAV_LAND, 0, 15, 0)]
+    assert upload(c, items).type == C.MAV_MISSION_ACCEPTED
+    c.command_long(C.MAV_CMD_DO_LAND_START)                              # the command: AUTO_RTL
+    c.step(2)
+    assert c.acks(C.MAV_CMD_DO_LAND_START)[-1].result == C.MAV_RESULT_ACCEPTED and c.fw.mode.number == 27
+    assert c.wait("HEARTBEAT", 1.5).custom_mode == 27
+    assert c.wait("HEARTBEAT", 60.0, lambda h: not h.base_mode & C.MAV_MODE_FLAG_SAFETY_ARMED) is not None
+    assert (c.fw.est.x, c.fw.est.y) == pytest.approx((0.0, 15.0), abs=0.5)       # landed where item 8 says
+    assert [m.seq for m in c.of_type("MISSION_ITEM_REACHED")][-2:] == [7, 8]

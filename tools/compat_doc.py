@@ -59,7 +59,7 @@ MODES = {
     "ZIGZAG": (NO, "refused"),
     "SYSTEMID": (NO, "refused"),
     "AUTOROTATE": (NO, "refused (helicopters only)"),
-    "AUTO_RTL": (NO, "refused"),
+    "AUTO_RTL": (YES, "the DO_LAND_START nearest the vehicle"),
     "TURTLE": (NO, "refused"),
 }
 
@@ -96,7 +96,7 @@ COMMAND_ROWS = {
     "DO_FLIGHTTERMINATION": (NO, "UNSUPPORTED"),
     "DO_AUX_FUNCTION": (NO, "UNSUPPORTED"),
     "DO_SET_ROI_SYSID": (NO, "UNSUPPORTED"),
-    "DO_LAND_START": (NO, "UNSUPPORTED"),
+    "DO_LAND_START": (YES, "switches to AUTO_RTL"),
     "DO_GRIPPER": (NO, "UNSUPPORTED"),
     "DO_PARACHUTE": (NO, "UNSUPPORTED"),
     "DO_WINCH": (NO, "UNSUPPORTED"),
@@ -133,7 +133,7 @@ MISSION_ROWS = {
     "CONDITION_DISTANCE": (NO, "MAV_MISSION_UNSUPPORTED"),
     "NAV_DELAY": (NO, "MAV_MISSION_UNSUPPORTED"),
     "NAV_PAYLOAD_PLACE": (NO, "MAV_MISSION_UNSUPPORTED"),
-    "DO_LAND_START": (NO, "MAV_MISSION_UNSUPPORTED"),
+    "DO_LAND_START": (YES, "marks a landing sequence for AUTO_RTL"),
     "DO_REPEAT_SERVO": (YES, ""),
     "DO_REPEAT_RELAY": (YES, ""),
     "DO_DIGICAM_CONTROL": (NO, "MAV_MISSION_UNSUPPORTED"),

@@ -114,6 +114,12 @@ def cmd_nav_return_to_launch(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
+def cmd_do_land_start(ctx, cmd: Command, out: list) -> int:
+    """Fly the mission's landing sequence: AUTO_RTL (ArduCopter's jump_to_landing_sequence_auto_RTL)."""
+    ok, _ = ctx.fw.set_mode(27)
+    return MAV_RESULT_ACCEPTED if ok else REFUSED
+
+
 def _location(ctx, cmd: Command) -> tuple[float, float, float] | str:
     """Target of a global command as local NED, or why it cannot be one."""
     fw = ctx.fw
@@ -438,6 +444,7 @@ COMMANDS = {
     mavlink.MAV_CMD_NAV_TAKEOFF: cmd_nav_takeoff,
     mavlink.MAV_CMD_NAV_LAND: cmd_nav_land,
     mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH: cmd_nav_return_to_launch,
+    mavlink.MAV_CMD_DO_LAND_START: cmd_do_land_start,
     mavlink.MAV_CMD_DO_REPOSITION: cmd_do_reposition,
     mavlink.MAV_CMD_DO_CHANGE_SPEED: cmd_do_change_speed,
     mavlink.MAV_CMD_CONDITION_YAW: cmd_condition_yaw,
