@@ -219,3 +219,19 @@ def test_guided_nogps_flies_attitude_targets_from_the_ground_and_levels_when_the
     c.run(4.0)                                                         # ignored; then GUID_TIMEOUT: level out
     assert "Setpoint ignored: not in GUIDED (GUIDED_NOGPS)" in c.texts()
     assert abs(math.degrees(c.fw.est.roll)) < 0.5 and c.fw.est.z == pytest.approx(z, abs=0.5)
+
+
+def test_do_pause_continue_in_guided_stops_on_the_line_and_goes_on():
+    c = flying(10.0)
+    local(c, mavlink.MAV_FRAME_LOCAL_NED, POS_YAW, 60.0, 0.0, -10.0, yaw=0.0)
+    c.run(5.0)
+    assert 5.0 < c.fw.est.x < 50.0
+    c.command_long(mavlink.MAV_CMD_DO_PAUSE_CONTINUE, 0)
+    c.run(8.0)
+    held = c.fw.est.x
+    c.run(2.0)
+    assert abs(c.fw.est.vx) < 0.05 and c.fw.est.x == pytest.approx(held, abs=0.15) and held < 59.0
+    c.command_long(mavlink.MAV_CMD_DO_PAUSE_CONTINUE, 1)
+    c.run(20.0)
+    assert c.fw.est.x == pytest.approx(60.0, abs=0.1)
+    assert [a.result for a in c.acks(mavlink.MAV_CMD_DO_PAUSE_CONTINUE)] == [mavlink.MAV_RESULT_ACCEPTED] * 2
