@@ -52,6 +52,7 @@ def level_rates(fw, limited: bool) -> list[float]:
 class Acro(_StickMode):
     number, name = 1, "ACRO"
     requires_position = False
+    allows_flip = True
 
     def run(self, fw, dt: float) -> None:
         p = fw.params

@@ -23,6 +23,7 @@ class Mode:
     allows_arming = False
     autonomous = False          # MAV_MODE_FLAG_GUIDED_ENABLED in the heartbeat
     requires_position = True    # ArduCopter's requires_GPS(): refused until the EKF has a position
+    allows_flip = False         # ArduCopter's allows_flip(): FLIP can be entered from this mode
 
     def enter(self, fw) -> str | None:
         """Prepare the mode; return None on success or the reason it cannot be entered."""

@@ -112,6 +112,7 @@ class Stabilize(_StickMode):
 
     number, name = 0, "STABILIZE"
     requires_position = False
+    allows_flip = True
 
     def run(self, fw, dt: float) -> None:
         t = fw.targets
@@ -134,6 +135,7 @@ class AltHold(_StickMode):
 
     number, name = 2, "ALT_HOLD"
     requires_position = False
+    allows_flip = True
 
     def run(self, fw, dt: float) -> None:
         self._climb(fw)

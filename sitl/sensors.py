@@ -76,7 +76,7 @@ class Sensors:
                 accel = tuple(v + n for v, n in zip(accel, self.rng.normal(0.0, self.accel_noise, 3)))
         return SensorReadings(
             time_us=time_us,
-            roll=s.phi, pitch=s.theta, yaw=wrap_pi(s.psi),
+            roll=wrap_pi(s.phi), pitch=s.theta, yaw=wrap_pi(s.psi),     # an AHRS reports angles in (-pi, pi]
             rate_frd=rates, accel_frd=accel,
             pos_ned=(s.x, s.y, s.z), vel_ned=(s.vx, s.vy, s.vz),
             rc_pwm=self.receiver.read(time_us),

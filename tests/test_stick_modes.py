@@ -287,3 +287,29 @@ def test_sport_sticks_roll_at_a_rate_levels_when_released_and_holds_the_altitude
     assert c.fw.est.z == pytest.approx(-20.0, abs=0.5) and c.fw.flying  # centred throttle holds the altitude
     hold_rc(c, 2.0, roll=1500, pitch=1500, throttle=1900, yaw=1500)
     assert c.fw.est.vz < -1.0                              # throttle up: it climbs
+
+
+def test_flip_rolls_a_full_turn_and_returns_to_the_mode_it_came_from():
+    c = Client()
+    c.command_long(C.MAV_CMD_DO_SET_MODE, 1, 14)                       # from GUIDED on the ground: refused
+    c.step(2)
+    assert c.fw.mode.name == "GUIDED" and "Mode change to FLIP failed: init failed" in [t for _, _, t in c.fw.events]
+    airborne(c, 2, alt=30.0)                                          # ALT_HOLD, sticks centred
+    hold_rc(c, 1.0, roll=1500, pitch=1500, throttle=1500, yaw=1500)
+    mode(c, 14)
+    rolls, modes = [], []
+    for _ in range(30):
+        rc(c, roll=1500, pitch=1500, throttle=1500, yaw=1500)
+        c.run(0.1)
+        rolls.append(math.degrees(c.fw.est.roll))
+        modes.append(c.fw.mode.name)
+    assert max(abs(r) for r in rolls) > 150.0                         # it went over the top ...
+    assert "FLIP" in modes and modes[-1] == "ALT_HOLD"                 # ... and came back to ALT_HOLD
+    assert modes.index("ALT_HOLD") * 0.1 <= 2.5                        # within FLIP_TIMEOUT_MS
+    hold_rc(c, 3.0, roll=1500, pitch=1500, throttle=1500, yaw=1500)
+    assert abs(math.degrees(c.fw.est.roll)) < 3.0 and c.fw.flying and c.fw.est.z < -10.0     # some height lost
+    rc(c, roll=1500, pitch=1700, throttle=1500, yaw=1500)           # a pitch flip: not in this model
+    c.step(1)
+    c.command_long(C.MAV_CMD_DO_SET_MODE, 1, 14)
+    c.step(2)
+    assert c.fw.mode.name == "ALT_HOLD" and any("pitch flips cannot be simulated" in t for t in c.texts())

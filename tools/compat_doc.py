@@ -46,7 +46,7 @@ MODES = {
     "LAND": (YES, "no precision landing"),
     "DRIFT": (NO, "refused"),
     "SPORT": (YES, "no SIMPLE mode"),
-    "FLIP": (NO, "refused"),
+    "FLIP": (PARTIAL, "roll flips, entered by mode change (no aux switch); pitch flips refused: the Euler model is singular at 90 deg pitch"),
     "AUTOTUNE": (NO, "refused (its own issue)"),
     "POSHOLD": (YES, ""),
     "BRAKE": (YES, ""),
