@@ -30,6 +30,7 @@ from autopilot.mission import FENCE, RALLY, MissionStore, position_ned
 from autopilot.modes import ARDUCOPTER_MODES, Guided, make_modes
 from autopilot.modes_manual import make_stick_modes
 from autopilot.mode_acro import Acro
+from autopilot.mode_drift import Drift
 from autopilot.mode_flip import Flip
 from autopilot.mode_sport import Sport
 from autopilot.rc import RCInput
@@ -107,7 +108,7 @@ class Firmware:
         self.missions = MissionStore(mission_storage)
         self.boot_messages.extend(self.missions.warnings)
         self.modes = make_modes()
-        for mode in (Auto(), AutoRTL(), *make_stick_modes(), SmartRTL(), Acro(), Sport(), Flip()):
+        for mode in (Auto(), AutoRTL(), *make_stick_modes(), SmartRTL(), Acro(), Sport(), Flip(), Drift()):
             self.modes[mode.number] = mode
         self.guided: Guided = self.modes[4]
         self._rc_failsafe = False

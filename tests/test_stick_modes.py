@@ -313,3 +313,22 @@ def test_flip_rolls_a_full_turn_and_returns_to_the_mode_it_came_from():
     c.command_long(C.MAV_CMD_DO_SET_MODE, 1, 14)
     c.step(2)
     assert c.fw.mode.name == "ALT_HOLD" and any("pitch flips cannot be simulated" in t for t in c.texts())
+
+
+def test_drift_turns_with_the_roll_stick_and_brakes_when_released():
+    c = Client()
+    airborne(c, 11, alt=20.0)                                        # DRIFT
+    assert c.fw.mode.name == "DRIFT"
+    yaw0 = c.fw.est.yaw
+    hold_rc(c, 3.0, roll=1500, pitch=1300, throttle=1500, yaw=1500)   # pitch forward: speed up
+    fwd = c.fw.est.vx * math.cos(c.fw.est.yaw) + c.fw.est.vy * math.sin(c.fw.est.yaw)
+    assert fwd > 3.0
+    hold_rc(c, 2.0, roll=1700, pitch=1300, throttle=1500, yaw=1500)   # roll stick: it turns right ...
+    turned = math.remainder(c.fw.est.yaw - yaw0, 2 * math.pi)
+    assert math.degrees(turned) > 20.0
+    right = -c.fw.est.vx * math.sin(c.fw.est.yaw) + c.fw.est.vy * math.cos(c.fw.est.yaw)
+    fwd = c.fw.est.vx * math.cos(c.fw.est.yaw) + c.fw.est.vy * math.sin(c.fw.est.yaw)
+    assert math.degrees(turned) > 60.0 and fwd > 2.0 and abs(right) < fwd     # ... banked, a drift, not a skid
+    hold_rc(c, 8.0, roll=1500, pitch=1500, throttle=1500, yaw=1500)   # released: brakes to a stop
+    assert math.hypot(c.fw.est.vx, c.fw.est.vy) < 0.5 and c.fw.flying
+    assert abs(c.fw.est.z + 20.0) < 3.0                              # the throttle assist holds roughly level

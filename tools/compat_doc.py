@@ -44,7 +44,7 @@ MODES = {
     "RTL": (YES, "rally points; no terrain following"),
     "CIRCLE": (YES, ""),
     "LAND": (YES, "no precision landing"),
-    "DRIFT": (NO, "refused"),
+    "DRIFT": (YES, ""),
     "SPORT": (YES, "no SIMPLE mode"),
     "FLIP": (PARTIAL, "roll flips, entered by mode change (no aux switch); pitch flips refused: the Euler model is singular at 90 deg pitch"),
     "AUTOTUNE": (NO, "refused (its own issue)"),
