@@ -1,4 +1,4 @@
-"""FLIP (14): a 360 degree roll or pitch flip, then back to the mode it came from (ArduCopter's ModeFlip).
+"""FLIP (14): a 360 degree roll, then back to the mode it came from (ArduCopter's ModeFlip, mode_flip.cpp).
 
 Entered from STABILIZE, ACRO or ALT_HOLD only, armed and flying, with the
 throttle up in STABILIZE and ACRO and the roll stick within 40 degrees'

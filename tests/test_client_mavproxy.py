@@ -81,7 +81,7 @@ def mavproxy(tmp_path):
 def test_mavproxy_detects_flies_tunes_and_runs_a_mission(mavproxy, tmp_path):
     emu, mp = mavproxy
     mp.expect(r"Detected vehicle 1:1")
-    mp.expect(r"Received \d+ parameters", timeout=60)          # FTP refused at once: parameter protocol
+    mp.expect(r"Received \d+ parameters \(ftp\)", timeout=60)  # over MAVLink FTP, @PARAM/param.pck
     mp.send("mode GUIDED")
     mp.expect(r"Got COMMAND_ACK: DO_SET_MODE: ACCEPTED")
     mp.send("arm throttle")

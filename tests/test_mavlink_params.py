@@ -169,12 +169,19 @@ def ftp(c, opcode, data=b"", session=0, size=None, offset=0, seq=7):
 def test_ftp_serves_param_pck_as_arducopter_and_pymavlink_decodes_it():
     from pymavlink.mavftp import MAVFTP
     c = Client()
-    (open_reply,) = ftp(c, 4, b"@PARAM/param.pck?withdefaults=1")
+    (open_reply,) = ftp(c, 4, b"@PARAM/param.pck?withdefaults=1", session=19)
     seq, session, opcode, size, req, _burst, _offset, data = open_reply
-    assert (seq, opcode, size, req) == (8, 128, 4, 4)                # ACK of OpenFileRO with the file size
+    assert (seq, session, opcode, size, req) == (8, 19, 128, 4, 4)   # ACK in the client's session, with the size
     file_size = struct.unpack("<I", data)[0]
-    replies = ftp(c, 15, session=session, size=239)                 # BurstReadFile
-    assert all(r[2] == 128 and r[4] == 15 for r in replies) and replies[-1][5] == 1   # the last completes it
+    replies = []
+    while not replies or (replies[-1][2] == 128 and len(replies[-1][7]) == 239):   # as a client: burst on
+        offset = replies[-1][6] + len(replies[-1][7]) if replies else 0
+        burst = ftp(c, 15, session=session, size=239, offset=offset)                # BurstReadFile
+        assert len(burst) <= 8 and burst[-1][5] == 1 or burst[-1][2] == 129       # each burst completes
+        replies += [r for r in burst if r[2] == 128]
+        if burst[-1][2] == 129:
+            break
+    assert all(r[4] == 15 for r in replies)
     blob = b"".join(r[7] for r in replies)
     assert len(blob) == file_size and [r[6] for r in replies] == list(range(0, file_size, 239))
     decoded = MAVFTP.ftp_param_decode(blob)
@@ -191,7 +198,7 @@ def test_ftp_serves_param_pck_as_arducopter_and_pymavlink_decodes_it():
 def test_ftp_range_query_and_block_padding():
     from pymavlink.mavftp import MAVFTP
     c = Client()
-    session = ftp(c, 4, b"@PARAM/param.pck?start=10&count=5")[0][1]
+    session = ftp(c, 4, b"@PARAM/param.pck?start=10&count=5", session=3)[0][1]
     blob = b"".join(r[7] for r in ftp(c, 15, session=session, size=40))
     names = [n.decode() if isinstance(n, bytes) else n for n, _v, _t in MAVFTP.ftp_param_decode(blob).params]
     assert names == c.fw.params.names()[10:15]
@@ -205,8 +212,8 @@ def test_ftp_refuses_what_arducopter_refuses():
     assert ftp(c, 99)[0][7] == bytes([7])                                 # UnknownCommand
     assert ftp(c, 3, b"@PARAM")[0][7].startswith(b"Fparam.pck\t")        # ListDirectory
     other = Client(c.h, sysid=254)
-    assert ftp(c, 4, b"@PARAM/param.pck")[0][2] == 128
-    assert ftp(other, 4, b"@PARAM/param.pck")[0][7] == bytes([5])         # one session at a time
-    assert ftp(other, 2)[0][2] == 128                                     # ResetSessions
-    assert ftp(other, 4, b"@PARAM/param.pck")[0][2] == 128
+    assert ftp(c, 4, b"@PARAM/param.pck", session=1)[0][2] == 128
+    assert ftp(other, 4, b"@PARAM/param.pck", session=2)[0][7] == bytes([5])   # one session at a time
+    assert ftp(other, 2)[0][2] == 128                                          # ResetSessions
+    assert ftp(other, 4, b"@PARAM/param.pck", session=2)[0][2] == 128
     assert (c.fw.armed, c.fw.mode.name) == (False, "GUIDED")

@@ -9,8 +9,9 @@ of the rest minus one, the rest of the name and the value; zero padding keeps
 every parameter inside one read block, so every read of a session must have the
 size of the first (a read of another size fails).  ``?start=N&count=M`` selects
 a range (other query keys, such as ``withdefaults``, are ignored: the file then
-has no defaults, which clients accept).  One session at a time, as ArduPilot;
-a session idle for SESSION_IDLE_US may be taken over.  Any other path or
+has no defaults, which clients accept).  One session at a time, numbered by the
+client as ArduPilot takes it (reopening in the same session closes the old
+file); a session idle for SESSION_IDLE_US may be taken over.  Any other path or
 operation is refused with ArduPilot's error codes.
 """
 
@@ -30,6 +31,7 @@ MAX_DATA = 239                     # payload bytes after the header
 PARAM_FILE = "@PARAM/param.pck"
 PARAM_MAGIC = 0x671B
 SESSION_IDLE_US = 3_000_000
+BURST_PACKETS = 8                  # per BurstReadFile request; the client asks on (a request is never amplified more)
 #: registry type -> (AP_Param type of param.pck, struct format)
 PCK_TYPES = {"INT8": (1, "<b"), "INT16": (2, "<h"), "INT32": (3, "<i"), "REAL32": (4, "<f")}
 
@@ -79,7 +81,6 @@ class FtpServer:
 
     def __init__(self) -> None:
         self.session: Session | None = None
-        self._next_sid = 1
 
 
 def _parse_query(path: str) -> tuple[str, dict[str, str]]:
@@ -109,7 +110,8 @@ def _open(ctx, server: FtpServer, request, path: str, sender) -> list[int]:
         return _nak(request, ERR_FILE_NOT_FOUND)
     now = ctx.fw.time_us
     s = server.session
-    if s is not None and s.owner != sender and now - s.last_us < SESSION_IDLE_US:
+    sid = request[1]                                   # the client names the session, as GCS_FTP takes it
+    if s is not None and s.sid != sid and now - s.last_us < SESSION_IDLE_US:
         return _nak(request, ERR_NO_SESSIONS)
     params = ctx.fw.params
     names = params.names()
@@ -121,8 +123,6 @@ def _open(ctx, server: FtpServer, request, path: str, sender) -> list[int]:
     if start < 0 or count < 0:
         return _nak(request, ERR_FAIL)
     entries = [(n, params.spec(n).type, params[n]) for n in names[start:start + count]]
-    sid = server._next_sid
-    server._next_sid = server._next_sid % 255 + 1
     server.session = Session(sid, sender, entries, len(names), last_us=now)
     size = len(server.session.content(MAX_DATA))
     server.session.block = 0                       # the size reported for full reads; the first read decides
@@ -153,9 +153,9 @@ def _read(server: FtpServer, request, now: int, burst: bool) -> list[list[int]]:
     if not burst:
         return [_reply(request, OP_ACK, data[offset:offset + size])]
     out = []
-    while offset < len(data):
+    while offset < len(data) and len(out) < BURST_PACKETS:
         chunk = data[offset:offset + size]
-        last = offset + size >= len(data)
+        last = offset + size >= len(data) or len(out) == BURST_PACKETS - 1
         out.append(_reply(request, OP_ACK, chunk, offset=offset, burst_complete=int(last)))
         offset += size
     return out
