@@ -59,11 +59,8 @@ class Acro(_StickMode):
         t = fw.targets
         mid = p["ACRO_THR_MID"] or fw.cascade.throttle_hover
         throttle = pilot_throttle(fw, mid)
-        if fw.land_complete:
-            if fw.armed and throttle > 0.8 * fw.cascade.throttle_hover:
-                fw.land_complete = False
-            else:
-                return
+        if not self._flying_on_manual_throttle(fw, throttle):
+            return
         rp_rate, y_rate = math.radians(p["ACRO_RP_RATE"]), math.radians(p["ACRO_Y_RATE"])
         roll_in, pitch_in, yaw_in = (fw.rc.stick(p, axis) for axis in ("roll", "pitch", "yaw"))
         rate = [input_expo(roll_in, p["ACRO_RP_EXPO"]) * rp_rate, input_expo(pitch_in, p["ACRO_RP_EXPO"]) * rp_rate,

@@ -59,13 +59,9 @@ class Drift(_StickMode):
             target_pitch = pitch_vel * self.braker
         else:
             self.braker = 0.0
-        hover = fw.cascade.throttle_hover
-        throttle = throttle_assist(-e.vz * 100.0, pilot_throttle(fw, hover))
-        if fw.land_complete:
-            if fw.armed and throttle > 0.8 * hover:
-                fw.land_complete = False
-            else:
-                return
+        throttle = throttle_assist(-e.vz * 100.0, pilot_throttle(fw, fw.cascade.throttle_hover))
+        if not self._flying_on_manual_throttle(fw, throttle):
+            return
         t.xy, t.z = "angle", "thrust"
         t.roll, t.pitch = target_roll / CDEG, target_pitch / CDEG
         t.thrust, t.boost = throttle, True

@@ -76,6 +76,15 @@ class _StickMode(Mode):
             return "Arm: Throttle too high"
         return None
 
+    @staticmethod
+    def _flying_on_manual_throttle(fw, throttle: float) -> bool:
+        """Manual-throttle modes: landed, the pilot takes off by raising the throttle past 80 % of hover."""
+        if fw.land_complete:
+            if not (fw.armed and throttle > 0.8 * fw.cascade.throttle_hover):
+                return False
+            fw.land_complete = False
+        return True
+
     def _hold_xy(self, fw) -> None:
         """Hold the horizontal position ``self.hold_xy``, keeping the vertical target as it is."""
         t = fw.targets
@@ -116,13 +125,9 @@ class Stabilize(_StickMode):
 
     def run(self, fw, dt: float) -> None:
         t = fw.targets
-        hover = fw.cascade.throttle_hover
-        thrust = pilot_throttle(fw, hover)
-        if fw.land_complete:
-            if fw.armed and thrust > 0.8 * hover:
-                fw.land_complete = False
-            else:
-                return
+        thrust = pilot_throttle(fw, fw.cascade.throttle_hover)
+        if not self._flying_on_manual_throttle(fw, thrust):
+            return
         t.xy, t.z = "angle", "thrust"
         t.roll, t.pitch = pilot_lean(fw)
         t.thrust = thrust
