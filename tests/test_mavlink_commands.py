@@ -343,3 +343,20 @@ def test_do_repeat_servo_and_relay_toggle_as_ap_servo_relay_events():
     c.command_long(mavlink.MAV_CMD_DO_REPEAT_RELAY, 9, 2, 0.4)
     c.step(1)
     assert c.acks(mavlink.MAV_CMD_DO_REPEAT_RELAY)[-1].result == mavlink.MAV_RESULT_FAILED
+
+
+def test_modes_that_need_a_position_wait_for_the_ekf_others_do_not():
+    c = Client(mode=None)
+    c.fw.params.set("SIM_EKF_DELAY", 5.0)
+    c.run(1.0)
+    c.command_long(MODE, 1, 4)                                  # GUIDED needs a position (requires_GPS)
+    c.step(2)
+    assert c.acks(MODE)[-1].result == mavlink.MAV_RESULT_FAILED and c.fw.mode.name == "STABILIZE"
+    assert "Mode change to GUIDED failed: requires position" in c.texts()
+    c.command_long(MODE, 1, 2)                                  # ALT_HOLD does not
+    c.step(2)
+    assert c.acks(MODE)[-1].result == mavlink.MAV_RESULT_ACCEPTED and c.fw.mode.name == "ALT_HOLD"
+    c.run(4.5)
+    c.command_long(MODE, 1, 4)
+    c.step(2)
+    assert c.acks(MODE)[-1].result == mavlink.MAV_RESULT_ACCEPTED and c.fw.mode.name == "GUIDED"
