@@ -59,28 +59,55 @@ def pack_params(entries, total: int, block: int) -> bytes:
 @dataclass
 class Session:
     sid: int
-    owner: tuple[int, int]
-    entries: list
-    total: int
+    listing: tuple                  # (parameter version, start, count): which parameters, as they were at open
+    entries: list                   # those parameters: (name, type, value)
+    total: int                      # how many parameters the vehicle has
     block: int = 0                  # the read size, fixed by the first read (0: none yet)
-    data: bytes = b""
     last_us: int = 0
-
-    def content(self, block: int) -> bytes | None:
-        """The file for reads of ``block`` bytes; None when a session's reads change size."""
-        if self.block == 0:
-            self.block = block
-            self.data = pack_params(self.entries, self.total, block)
-        elif block != self.block:
-            return None
-        return self.data
 
 
 class FtpServer:
-    """The FTP state of the vehicle (one per GCS: ArduPilot keeps one FTP server for all links)."""
+    """The FTP state of the vehicle (one per GCS: ArduPilot keeps one FTP server for all links).
+
+    Captures and packed files are kept by parameter version, range and block size: a client
+    reopening, or a flood of opens, costs a dictionary lookup, not a repack of every parameter."""
+
+    CACHE_ENTRIES = 8
 
     def __init__(self) -> None:
         self.session: Session | None = None
+        self._captures: dict[tuple, tuple[list, int]] = {}
+        self._packed: dict[tuple, bytes] = {}
+
+    def capture(self, params, start: int, count: int) -> tuple[tuple, list, int]:
+        """Parameters start..start+count as they are now: (key, (name, type, value) list, total count)."""
+        listing = (params.version, start, count)
+        capture = self._captures.get(listing)
+        if capture is None:
+            if len(self._captures) >= self.CACHE_ENTRIES:
+                self._captures.clear()
+            names = params.names()
+            capture = self._captures[listing] = (
+                [(n, params.spec(n).type, params[n]) for n in names[start:start + count]], len(names))
+        return listing, capture[0], capture[1]
+
+    def packed(self, listing: tuple, entries: list, total: int, block: int) -> bytes:
+        """param.pck of a capture for reads of ``block`` bytes."""
+        key = (*listing, block)
+        data = self._packed.get(key)
+        if data is None:
+            if len(self._packed) >= self.CACHE_ENTRIES:
+                self._packed.clear()
+            data = self._packed[key] = pack_params(entries, total, block)
+        return data
+
+    def content(self, s: Session, block: int) -> bytes | None:
+        """The file of session ``s`` for reads of ``block`` bytes; None when its reads change size."""
+        if s.block == 0:
+            s.block = block
+        elif block != s.block:
+            return None
+        return self.packed(s.listing, s.entries, s.total, block)
 
 
 def _parse_query(path: str) -> tuple[str, dict[str, str]]:
@@ -104,7 +131,7 @@ def _nak(request, error: int) -> list[int]:
     return _reply(request, OP_NAK, bytes([error]))
 
 
-def _open(ctx, server: FtpServer, request, path: str, sender) -> list[int]:
+def _open(ctx, server: FtpServer, request, path: str) -> list[int]:
     base, args = _parse_query(path)
     if base != PARAM_FILE:
         return _nak(request, ERR_FILE_NOT_FOUND)
@@ -122,10 +149,9 @@ def _open(ctx, server: FtpServer, request, path: str, sender) -> list[int]:
         return _nak(request, ERR_FAIL)
     if start < 0 or count < 0:
         return _nak(request, ERR_FAIL)
-    entries = [(n, params.spec(n).type, params[n]) for n in names[start:start + count]]
-    server.session = Session(sid, sender, entries, len(names), last_us=now)
-    size = len(server.session.content(MAX_DATA))
-    server.session.block = 0                       # the size reported for full reads; the first read decides
+    capture = server.capture(params, start, count)
+    server.session = Session(sid, *capture, last_us=now)
+    size = len(server.packed(*capture, MAX_DATA))      # the size of full-size reads; the first read decides
     return _reply(request, OP_ACK, struct.pack("<I", size), session=sid, offset=0)
 
 
@@ -144,7 +170,7 @@ def _read(server: FtpServer, request, now: int, burst: bool) -> list[list[int]]:
     size = request[3] or MAX_DATA
     if not 0 < size <= MAX_DATA:
         return [_nak(request, ERR_FAIL)]
-    data = s.content(size)
+    data = server.content(s, size)
     if data is None:
         return [_nak(request, ERR_FAIL)]           # AP_Filesystem_Param: every read the size of the first
     offset = request[7]
@@ -161,14 +187,13 @@ def _read(server: FtpServer, request, now: int, burst: bool) -> list[list[int]]:
     return out
 
 
-def _list(request, path: str, ctx) -> list[int]:
+def _list(server: FtpServer, request, path: str, ctx) -> list[int]:
     if path.rstrip("/") != "@PARAM":
         return _nak(request, ERR_FILE_NOT_FOUND)
     if request[7] > 0:
         return _nak(request, ERR_EOF)
     params = ctx.fw.params
-    names = params.names()
-    size = len(pack_params([(n, params.spec(n).type, params[n]) for n in names], len(names), MAX_DATA))
+    size = len(server.packed(*server.capture(params, 0, len(params.names())), MAX_DATA))
     return _reply(request, OP_ACK, f"F{PARAM_FILE.split('/')[1]}\t{size}\0".encode("ascii"))
 
 
@@ -183,7 +208,7 @@ def handle_FILE_TRANSFER_PROTOCOL(ctx, msg) -> list:
     sender = (msg.get_srcSystem(), msg.get_srcComponent())
     now = ctx.fw.time_us
     if opcode == OP_OPEN_RO:
-        replies = [_open(ctx, server, request, data.split(b"\0")[0].decode("ascii", "replace"), sender)]
+        replies = [_open(ctx, server, request, data.split(b"\0")[0].decode("ascii", "replace"))]
     elif opcode in (OP_READ, OP_BURST_READ):
         replies = _read(server, request, now, burst=opcode == OP_BURST_READ)
     elif opcode == OP_TERMINATE:
@@ -196,7 +221,7 @@ def handle_FILE_TRANSFER_PROTOCOL(ctx, msg) -> list:
         server.session = None
         replies = [_reply(request, OP_ACK)]
     elif opcode == OP_LIST:
-        replies = [_list(request, data.split(b"\0")[0].decode("ascii", "replace"), ctx)]
+        replies = [_list(server, request, data.split(b"\0")[0].decode("ascii", "replace"), ctx)]
     elif opcode in (6, 7, 8, 9, 10, 11, 12, 13):   # create, write, remove, mkdir, rmdir, open-write, truncate, rename
         replies = [_nak(request, ERR_FAIL)]         # nothing here is writable
     else:
