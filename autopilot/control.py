@@ -76,7 +76,6 @@ class Cascade:
         self.attitude = AttitudeController()
         self.horizontal = HorizontalController()
         self.vertical = VerticalController()
-        self.rpy = (0.0, 0.0, 0.0)              # the rate loops' normalised roll, pitch, yaw commands
         self.throttle = 0.0                     # the throttle sent to the motors (after the angle boost)
         self.throttle_hover = 0.35
         self._hover_param = None
@@ -86,8 +85,7 @@ class Cascade:
     def configure(self, p) -> None:
         geometry = FRAME_TYPES[int(p["FRAME_TYPE"])]
         motors = self.motors if self.motors is not None and self.motors.geometry == geometry else Motors(geometry)
-        motors.configure(p["MOT_THST_EXPO"], p["MOT_SPIN_MIN"], p["MOT_SPIN_MAX"], p["MOT_SPIN_ARM"],
-                         p["MOT_YAW_HEADROOM"] * 0.001, p["MOT_OMEGA_MAX"])
+        motors.configure_from(p, p["MOT_OMEGA_MAX"])
         self.attitude.configure(p)
         self.horizontal.configure(p)
         self.vertical.configure(p)
@@ -106,7 +104,6 @@ class Cascade:
 
     def stop(self) -> None:
         self.out = MixerOutput(STOPPED, False, False, 0)
-        self.rpy = (0.0, 0.0, 0.0)
         self.throttle = 0.0
 
     def learn_hover(self, dt: float) -> None:
@@ -147,7 +144,7 @@ class Cascade:
     def rate(self, dt: float) -> None:
         est = self.est
         out = self.out
-        self.rpy = roll, pitch, yaw = self.attitude.update_rate(est, dt, out.limit_rp, out.limit_yaw or out.limit_rp)
+        roll, pitch, yaw = self.attitude.update_rate(est, dt, out.limit_rp, out.limit_yaw or out.limit_rp)
         boost = self.targets.boost or self.targets.z != "thrust"       # only ACRO's pilot throttle goes without
         tilt = max(self.cos_tilt_min, est.cos_roll * est.cos_pitch) if boost else 1.0
         throttle_in = self.targets.thrust if self.targets.z == "thrust" else self.vertical.throttle

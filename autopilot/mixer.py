@@ -116,6 +116,11 @@ class Motors:
         self.expo, self.spin_min, self.spin_max, self.spin_arm = expo, spin_min, spin_max, spin_arm
         self.yaw_headroom, self.omega_max = yaw_headroom, omega_max
 
+    def configure_from(self, params, omega_max: float) -> None:
+        """:meth:`configure` from the MOT_* parameters, with the ESC's full-scale rotor speed ``omega_max``."""
+        self.configure(params["MOT_THST_EXPO"], params["MOT_SPIN_MIN"], params["MOT_SPIN_MAX"],
+                       params["MOT_SPIN_ARM"], params["MOT_YAW_HEADROOM"] * 0.001, omega_max)
+
     def actuator(self, thrust: float) -> float:
         """AP_MotorsMulticopter::thrust_to_actuator."""
         return self.spin_min + (self.spin_max - self.spin_min) * thrust_curve(thrust, self.expo)

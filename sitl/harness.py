@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 
+from autopilot.control import HOVER_MAX, HOVER_MIN
 from autopilot.firmware import Firmware
 from autopilot.hal import ActuatorCommands
 from autopilot.mixer import Motors
@@ -34,14 +35,13 @@ def firmware_params_for(airframe: Airframe, params: ParameterRegistry | None = N
     params = params if params is not None else ParameterRegistry.from_defaults()
     geometry = airframe.geometry
     motors = Motors(geometry)
-    motors.configure(params["MOT_THST_EXPO"], params["MOT_SPIN_MIN"], params["MOT_SPIN_MAX"],
-                     params["MOT_SPIN_ARM"], 0.2, airframe.rotor_speed_max)
+    motors.configure_from(params, airframe.rotor_speed_max)
     hover_fraction = airframe.mass * airframe.gravity / (4.0 * airframe.thrust_coefficient
                                                           * airframe.rotor_speed_max ** 2)
     (params.override_defaults if as_defaults else params.update)({
         "FRAME_TYPE": 1 if geometry == "x" else 0,
         "MOT_OMEGA_MAX": airframe.rotor_speed_max,
-        "MOT_THST_HOVER": round(min(0.6875, max(0.125, motors.hover_throttle(hover_fraction))), 4),
+        "MOT_THST_HOVER": round(min(HOVER_MAX, max(HOVER_MIN, motors.hover_throttle(hover_fraction))), 4),
         "MDL_KM": airframe.moment_coefficient,
     })
     return params
