@@ -422,6 +422,9 @@ class AutoRTL(Auto):
 
     number, name = 27, "AUTO_RTL"
 
+    def arming_allowed(self, fw) -> bool:
+        return False                           # ModeAutoRTL::allows_arming, whatever AUTO_OPTIONS says
+
     def landing_sequence(self, fw) -> int | None:
         """The seq of the DO_LAND_START nearest the vehicle (one without a location counts as here)."""
         best = None

@@ -221,3 +221,17 @@ def test_terrain_check_is_answered_over_flat_terrain_and_terrain_report_streams(
     c.send(mavlink.MAVLink_terrain_check_message(950000000, 0))             # not a place: no answer
     assert c.wait("TERRAIN_REPORT", 0.05, lambda m: m.lat == 950000000) is None
     assert c.wait("TERRAIN_REPORT", 2.0) is not None                        # EXTRA3 stream
+
+
+def test_servo_output_raw_reports_the_motor_pwm_disarmed_idle_and_flying():
+    c = Client()
+    out = c.wait("SERVO_OUTPUT_RAW", 2.0)
+    assert (out.servo1_raw, out.servo4_raw) == (1000, 1000)                  # disarmed: MOT_PWM_MIN
+    c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.run(1.0)
+    out = c.wait("SERVO_OUTPUT_RAW", 2.0)
+    assert out.servo1_raw == out.servo4_raw == 1100                          # armed on the ground: MOT_SPIN_ARM
+    c.command_long(mavlink.MAV_CMD_NAV_TAKEOFF, p7=10)
+    c.run(8.0)
+    out = c.wait("SERVO_OUTPUT_RAW", 2.0)
+    assert 1150 < out.servo1_raw < 1950                                      # between MOT_SPIN_MIN and _MAX

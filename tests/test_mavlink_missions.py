@@ -529,3 +529,8 @@ def test_auto_rtl_flies_the_landing_sequence_nearest_the_vehicle():
     assert c.wait("HEARTBEAT", 60.0, lambda h: not h.base_mode & C.MAV_MODE_FLAG_SAFETY_ARMED) is not None
     assert (c.fw.est.x, c.fw.est.y) == pytest.approx((0.0, 15.0), abs=0.5)       # landed where item 8 says
     assert [m.seq for m in c.of_type("MISSION_ITEM_REACHED")][-2:] == [7, 8]
+    c.fw.params.set("AUTO_OPTIONS", 1)                                   # arming in AUTO allowed, not AUTO_RTL
+    c.command_long(C.MAV_CMD_DO_SET_MODE, 1, 27)
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.step(2)
+    assert c.fw.mode.number == 27 and not c.fw.armed and "Arm: Mode AUTO_RTL not armable" in c.texts()

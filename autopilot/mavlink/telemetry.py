@@ -196,7 +196,7 @@ def msg_EXTENDED_SYS_STATE(fw):
 
 def msg_SERVO_OUTPUT_RAW(fw):
     lo, hi = fw.params["MOT_PWM_MIN"], fw.params["MOT_PWM_MAX"]
-    motors = [int(round(lo + (hi - lo) * a)) if fw.armed else 0 for a in fw.cascade.out.actuator]
+    motors = [int(round(lo + (hi - lo) * a)) for a in fw.cascade.out.actuator]   # disarmed: MOT_PWM_MIN
     servos = fw.servo_pwm[len(motors):]                 # outputs 5-16 as DO_SET_SERVO left them
     return mavlink.MAVLink_servo_output_raw_message(fw.time_us & 0xFFFFFFFF, 0, *motors, *servos)
 
