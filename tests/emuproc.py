@@ -36,6 +36,21 @@ class Emu:
         self.proc = subprocess.Popen(self.args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                      start_new_session=True)
 
+    def tcp_connection(self, source_system: int = 255):
+        """A pymavlink TCP client, once the emulator listens (its start-up, imports included, can outlast
+        pymavlink's own three one-second connect retries on a loaded machine)."""
+        end = time.monotonic() + WALL_TIMEOUT
+        while True:
+            assert self.proc.poll() is None, "the emulator exited before it listened"
+            try:
+                socket.create_connection(("127.0.0.1", self.tcp_port), timeout=1.0).close()
+                break
+            except OSError:
+                if time.monotonic() > end:
+                    raise
+                time.sleep(0.1)
+        return mavutil.mavlink_connection(f"tcp:127.0.0.1:{self.tcp_port}", source_system=source_system)
+
     def stop(self) -> tuple[int, str, str]:
         if self.proc.poll() is None:
             self.proc.send_signal(signal.SIGTERM)

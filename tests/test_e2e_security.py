@@ -16,14 +16,14 @@ def ack(m, timeout=3.0):
 def test_pymavlink_setup_signing_interoperates_with_signing_key(tmp_path):
     e = Emu(tmp_path, "--signing-key", "correct horse")
     try:
-        m = mavutil.mavlink_connection(f"tcp:127.0.0.1:{e.tcp_port}", source_system=255)
+        m = e.tcp_connection()
         assert m.wait_heartbeat(timeout=60) is not None       # (pymavlink switches to MAVLink 2 here)
         m.setup_signing(hashlib.sha256(b"correct horse").digest(), sign_outgoing=True)
         hb = m.recv_match(type="HEARTBEAT", blocking=True, timeout=10)
         assert hb is not None and hb._signed and m.mav.signing.badsig_count == 0    # the vehicle signs
         m.mav.command_long_send(1, 1, 512, 0, 0, 0, 0, 0, 0, 0, 0)
         assert ack(m).result == 0
-        plain = mavutil.mavlink_connection(f"tcp:127.0.0.1:{e.tcp_port}", source_system=255)
+        plain = e.tcp_connection()
         plain.mav.command_long_send(1, 1, ARM, 0, 1, 0, 0, 0, 0, 0, 0)
         assert ack(plain) is None                             # unsigned: refused
         plain.close()
