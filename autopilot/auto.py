@@ -133,6 +133,7 @@ class Auto(YawControl, Mode):
         self._run_commands(fw)
 
     def _start_nav(self, fw, item: MissionItem) -> None:
+        fw.logger.mission_command(fw, item)
         cmd = item.command
         here = (fw.est.x, fw.est.y, fw.est.z)
         start = fw.targets.pos_ned if self.path is not None and not fw.land_complete else here
@@ -210,6 +211,7 @@ class Auto(YawControl, Mode):
         return fw.nav_speeds()[0] * max(0.0, cos_turn) ** 2
 
     def _do(self, fw, item: MissionItem) -> None:
+        fw.logger.mission_command(fw, item)
         cmd = item.command
         if cmd == c.MAV_CMD_DO_LAND_START:
             return                                   # a marker: where a landing sequence begins
@@ -251,6 +253,7 @@ class Auto(YawControl, Mode):
                 self.set_roi(fw, self._location(fw, item)[:2])
 
     def _start_condition(self, fw, item: MissionItem) -> None:
+        fw.logger.mission_command(fw, item)
         if item.command == c.MAV_CMD_CONDITION_DELAY:
             self.condition = ("delay", fw.time_us + int(item.param1 * 1e6))
         elif item.command == c.MAV_CMD_CONDITION_YAW:

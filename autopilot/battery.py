@@ -16,6 +16,7 @@ LEVEL_NAMES = {LOW: "low", CRITICAL: "critical"}
 class Battery:
     def __init__(self) -> None:
         self.consumed_mah = 0.0
+        self.consumed_wh = 0.0      # energy drawn [Wh] (BAT.EnrgTot)
         self.current = 0.0          # [A]
         self.voltage = 0.0          # [V]
         self.failsafe = OK          # as AP_BattMonitor: never goes back down while powered
@@ -51,6 +52,7 @@ class Battery:
         self.current = power / max(open_circuit, 1e-3)
         self.voltage = max(0.0, open_circuit - self.current * params["BATT_RESISTANCE"])
         self.consumed_mah += self.current * dt / 3.6
+        self.consumed_wh += self.voltage * self.current * dt / 3600.0
 
     def remaining_fraction(self, params) -> float:
         capacity = params["BATT_CAPACITY"]

@@ -21,7 +21,8 @@ from autopilot.control import STOPPED, Cascade
 from autopilot.estimator import Estimator
 from autopilot.fence import ALT_MAX, GIVE_UP_DISTANCE, Fence, kind_names
 from autopilot.geo import Location, global_to_ned, ned_to_global
-from autopilot.hal import ActuatorCommands, MemoryStorage, SensorReadings, Storage
+from autopilot.hal import ActuatorCommands, LogStore, MemoryStorage, SensorReadings, Storage
+from autopilot.logger import EV_LAND_COMPLETE, Logger
 from autopilot.mavlink import signing
 from autopilot.mavlink.gcs import GCS
 from autopilot.mixer import MixerOutput
@@ -55,6 +56,7 @@ TASKS = (
     ("smart_rtl", 4),       # the breadcrumbs of the path flown, for SMART_RTL
     ("servo_relay_events", 50),   # DO_REPEAT_SERVO / DO_REPEAT_RELAY toggles
     ("vehicle", 10),        # auto-disarm, battery monitor
+    ("logger", 10),         # the onboard log's periodic records (ArduCopter's ten_hz_logging_loop)
     ("gcs_send", 400),      # telemetry streams, parameter lists, queued replies
 )
 
@@ -80,12 +82,14 @@ HOVER_LEVEL_RAD = math.radians(5.0)     # update_throttle_hover learns only with
 class Firmware:
     def __init__(self, params: ParameterRegistry | None = None, origin: Location = DEFAULT_HOME,
                  storage: Storage | None = None, loop_rate_hz: int = LOOP_RATE_HZ, unix_epoch_us: int = 0,
-                 mission_storage=None, key_storage=None, signing_key: bytes | None = None):
+                 mission_storage=None, key_storage=None, signing_key: bytes | None = None,
+                 log_store: LogStore | None = None):
         """``origin``: EKF origin and initial home (local NED (0, 0, 0)); ``storage``: where saved
         parameters live (the eeprom); ``mission_storage``: where missions live (default: ``storage``
         if it keeps missions too); ``unix_epoch_us``: the real-time clock at boot, for SYSTEM_TIME and
         signing; ``key_storage``: where the MAVLink signing key lives (default: ``storage`` if it keeps one);
-        ``signing_key``: a key to sign with from boot on (the command line's ``--signing-key``)."""
+        ``signing_key``: a key to sign with from boot on (the command line's ``--signing-key``);
+        ``log_store``: where the onboard DataFlash logs go (None: no onboard logs)."""
         self.params = params if params is not None else ParameterRegistry.from_defaults()
         self.storage = storage if storage is not None else MemoryStorage()
         self.persistence = Persistence()
@@ -125,6 +129,7 @@ class Firmware:
         self._nav_override = {}
         self.events: list[tuple[int, int, str]] = []     # (time_us, severity, text), the STATUSTEXT history
         self.events_total = 0                              # STATUSTEXTs ever sent (the history keeps 200)
+        self.logger = Logger(log_store)
         self.battery = Battery()
         self.servo_pwm = [0] * SERVO_CHANNELS          # outputs 1..16 [us]; 1-4 are the motors (0 = not driven)
         self.relays = [False] * RELAYS
@@ -189,6 +194,7 @@ class Firmware:
             if error is None:
                 self.params.set(name, value)
                 self._saved_view[name] = value
+                self.logger.param(self, name)
             else:
                 self.save_params(lambda e: None)     # the disk must not keep what memory refused (said once)
             done(error)
@@ -277,6 +283,7 @@ class Firmware:
         self.events.append((self.time_us, severity, text))
         self.events_total += 1
         del self.events[:-200]
+        self.logger.message(self.time_us, text)
         self.gcs.statustext(severity, text)
 
     def location(self) -> Location:
@@ -358,6 +365,7 @@ class Firmware:
             self.statustext(SEV_CRITICAL, reason)
             return False, reason
         self.armed = True
+        self.logger.armed(self, True, force and reason is not None)
         self.cascade.reset()
         self._disarm_timer = 0.0
         if self.land_complete:
@@ -378,6 +386,7 @@ class Firmware:
             self.statustext(SEV_WARNING, why)
             return False, why
         self.armed = False
+        self.logger.armed(self, False, force and not self.land_complete)
         self.land_complete = True          # as ArduCopter: disarmed means landed
         self.cascade.stop()
         self._save_learned_hover()         # AP_MotorsMulticopter::save_params_on_disarm
@@ -405,6 +414,7 @@ class Firmware:
             return False, reason
         self.mode.exit(self)
         self.mode = mode
+        self.logger.mode(self)
         self.statustext(SEV_INFO, f"Mode {mode.name}")
         self.gcs.heartbeat_now()
         # as ArduCopter: any mode change during a breach may be someone flying back, so give them 10 s
@@ -636,6 +646,7 @@ class Firmware:
             if self._land_timer >= LAND_DETECT_S:
                 self.land_complete = True
                 self._land_timer = 0.0
+                self.logger.event(self, EV_LAND_COMPLETE)
                 self.statustext(SEV_INFO, "Landed")
         else:
             self._land_timer = 0.0
@@ -733,6 +744,20 @@ class Firmware:
 
     def _task_servo_relay_events(self, dt: float) -> None:
         self.servo_events.update(self, self.time_us)
+
+    def _task_logger(self, dt: float) -> None:
+        self.logger.update(self)
+
+    def shutdown(self) -> None:
+        """Before the process exits or the vehicle reboots: what the log buffered reaches its store."""
+        self.logger.finish(self)
+
+    def output_pwm(self) -> list[int]:
+        """Outputs 1-16 [us]: the motors between MOT_PWM_MIN and MOT_PWM_MAX (disarmed: MOT_PWM_MIN), then
+        the servos as DO_SET_SERVO left them."""
+        lo, hi = self.params["MOT_PWM_MIN"], self.params["MOT_PWM_MAX"]
+        motors = [int(round(lo + (hi - lo) * a)) for a in self.cascade.out.actuator]
+        return motors + self.servo_pwm[len(motors):]
 
     def _task_vehicle(self, dt: float) -> None:
         self.battery.update(self.params, self.cascade.out.rotor_speed, dt)

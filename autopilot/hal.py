@@ -166,3 +166,61 @@ class MemoryStorage:
 
     def save_key(self, key_and_timestamp: tuple[bytes, int]) -> None:
         self.signing_key = key_and_timestamp
+
+
+class LogStore(Protocol):
+    """Where the onboard (DataFlash) logs live, oldest first, numbered from 1 (ArduPilot's log directory).
+
+    ``start()`` begins a new log, which becomes the newest and the one ``append`` writes to; ``finish()``
+    closes it.  ``logs()`` lists ``(size [bytes], time_utc [s])`` per log; ``read(n, offset, count)`` returns
+    up to ``count`` bytes of log ``n`` from ``offset`` (fewer at its end); ``erase()`` deletes them all.
+    Writing and erasing raise OSError when the store cannot do it.
+    """
+
+    def logs(self) -> list[tuple[int, int]]: ...
+
+    def start(self, time_utc: int) -> None: ...
+
+    def append(self, data: bytes, time_utc: int) -> None: ...
+
+    def finish(self) -> None: ...
+
+    def read(self, number: int, offset: int, count: int) -> bytes: ...
+
+    def erase(self) -> None: ...
+
+
+class MemoryLogStore:
+    """Logs kept in memory (for tests and the in-process harness), at most ``max_logs`` of them."""
+
+    def __init__(self, max_logs: int = 500):
+        self.max_logs = max_logs
+        self._logs: list[bytearray] = []
+        self._times: list[int] = []
+        self._open = False
+
+    def logs(self) -> list[tuple[int, int]]:
+        return [(len(data), t) for data, t in zip(self._logs, self._times)]
+
+    def start(self, time_utc: int) -> None:
+        self._logs.append(bytearray())
+        self._times.append(time_utc)
+        del self._logs[:-self.max_logs], self._times[:-self.max_logs]
+        self._open = True
+
+    def append(self, data: bytes, time_utc: int) -> None:
+        if not self._open:
+            raise OSError("no log open")
+        self._logs[-1] += data
+        self._times[-1] = time_utc
+
+    def finish(self) -> None:
+        self._open = False
+
+    def read(self, number: int, offset: int, count: int) -> bytes:
+        return bytes(self._logs[number - 1][offset:offset + count])
+
+    def erase(self) -> None:
+        self._logs.clear()
+        self._times.clear()
+        self._open = False

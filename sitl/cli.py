@@ -98,12 +98,13 @@ def build_parser() -> argparse.ArgumentParser:
                     help="TCP server for any number of clients (repeatable; default tcp:127.0.0.1:5760, "
                          "shifted by the instance; --serve none disables it)")
     ap.add_argument("--workdir", default=".", metavar="DIR",
-                    help="folder of the saved parameters (eeprom-N.parm) and mission (mission-N.json), "
-                         "created if missing")
+                    help="folder of the saved parameters (eeprom-N.parm), mission (mission-N.json) and the "
+                         "vehicle's onboard DataFlash logs (logs/00000001.BIN ...), created if missing")
     ap.add_argument("--wipe", action="store_true", help="forget saved parameters and mission, start from defaults")
     ap.add_argument("--log", default=None, metavar="DIR",
                     help="folder of the flight logs, one .tlog and one -truth.csv per run (default: --workdir)")
-    ap.add_argument("--no-log", action="store_true", help="write no flight logs")
+    ap.add_argument("--no-log", action="store_true",
+                    help="write no .tlog or truth CSV (the onboard .BIN logs follow LOG_BACKEND_TYPE)")
     ap.add_argument("--log-max-mb", type=_positive, default=1000.0, metavar="MB",
                     help="stop logging (the flight goes on) once a run's .tlog and truth CSV reach this size")
     ap.add_argument("--signing-key", default=None, metavar="KEY|FILE",

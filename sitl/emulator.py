@@ -24,7 +24,7 @@ from sitl.harness import Harness, firmware_params_for
 from sitl.logs import DEFAULT_MAX_BYTES, FlightLog
 from sitl.network import TcpServer, UdpIn, UdpOut
 from sitl.paramfile import apply_param_file
-from sitl.storage import BackgroundWriter, FileStorage, KeyFile, MissionFile
+from sitl.storage import BackgroundWriter, FileLogStore, FileStorage, KeyFile, MissionFile
 
 DEFAULT_HOME = (-35.363261, 149.165230, 584.0, 353.0)
 # Default telemetry outputs of instance N: the ground-station port shifts by 10 N (ArduPilot's sim_vehicle -I N),
@@ -90,6 +90,8 @@ class Emulator:
         self.storage = FileStorage(Path(config.workdir) / f"eeprom-{config.instance}.parm", self.writer)
         self.mission_file = MissionFile(Path(config.workdir) / f"mission-{config.instance}.json", self.writer)
         self.key_file = KeyFile(Path(config.workdir) / f"signing-{config.instance}.key", self.writer)
+        logs = "logs" if config.instance == 0 else f"logs-{config.instance}"
+        self.log_store = FileLogStore(Path(config.workdir) / logs)     # the onboard .BIN logs, as ArduPilot SITL
         if config.wipe:
             self.storage.wipe()
             self.mission_file.wipe()          # the signing key stays: --wipe is no way around signing
@@ -142,7 +144,7 @@ class Emulator:
         harness = Harness(self.airframe, params, configure_firmware=False,
                           initial_state=State(psi=self.heading), origin=self.origin, storage=self.storage,
                           mission_storage=self.mission_file, key_storage=self.key_file,
-                          signing_key=self.config.signing_key,
+                          signing_key=self.config.signing_key, log_store=self.log_store,
                           unix_epoch_us=int(time.time() * 1e6))
         fw = harness.firmware
         if self.config.sysid is not None and fw.sysid != self.config.sysid:
@@ -215,6 +217,7 @@ class Emulator:
         if fw.reboot_requested:
             self.log("reboot requested: restarting the vehicle on the ground with its saved parameters")
             self.writer.flush()      # what the old firmware saved is on disk before the new one reads it
+            fw.shutdown()            # and its onboard log is complete
             for ep in self.endpoints:
                 ep.link.read()       # drop what arrived for the old firmware
             for server in self.servers:
@@ -297,6 +300,8 @@ class Emulator:
         self.stop_requested = True
 
     def close(self) -> None:
+        if getattr(self, "harness", None) is not None:
+            self.harness.firmware.shutdown()
         for ep in getattr(self, "endpoints", []) + getattr(self, "servers", []):
             ep.close()
         if getattr(self, "writer", None) is not None:

@@ -272,3 +272,101 @@ def signing_key_from_text(text: str) -> bytes:
         except ValueError:
             pass
     return hashlib.sha256(t.encode("utf-8")).digest()
+
+
+LOG_NAME = "{:08d}.BIN"           # AP_Logger_File's names: logs/00000001.BIN ..., LASTLOG.TXT the newest number
+MAX_LOG_FILES = 500               # AP_Logger_File's MAX_LOG_FILES: past it the oldest log is deleted
+
+
+class FileLogStore:
+    """The onboard DataFlash logs as ArduPilot SITL keeps them: one ``NNNNNNNN.BIN`` per log in a folder,
+    ``LASTLOG.TXT`` holding the newest number, so MAVExplorer or UAV Log Viewer open them in place.
+
+    Appends go through a buffered file (the firmware hands over about a second of log at a time); a log's
+    time is its file's modification time, as AP_Logger_File reports it.
+    """
+
+    def __init__(self, directory: str | Path, max_logs: int = MAX_LOG_FILES):
+        self.directory = Path(directory)
+        self.max_logs = max_logs
+        self._file = None
+        self._reader = None               # (file number, open file) of the log being downloaded
+
+    def _numbers(self) -> list[int]:
+        if not self.directory.is_dir():
+            return []
+        numbers = []
+        for path in self.directory.glob("*.BIN"):
+            stem = path.stem
+            if len(stem) == 8 and stem.isdigit():
+                numbers.append(int(stem))
+        return sorted(numbers)
+
+    def _path(self, number: int) -> Path:
+        return self.directory / LOG_NAME.format(number)
+
+    def logs(self) -> list[tuple[int, int]]:
+        out = []
+        for n in self._numbers():
+            try:
+                st = self._path(n).stat()
+            except OSError:
+                continue
+            out.append((st.st_size, int(st.st_mtime)))
+        return out
+
+    def start(self, time_utc: int) -> None:
+        self.finish()
+        self._close_reader()
+        self.directory.mkdir(parents=True, exist_ok=True)
+        numbers = self._numbers()
+        try:
+            last = int((self.directory / "LASTLOG.TXT").read_text().strip() or 0)
+        except (OSError, ValueError):
+            last = 0
+        number = max([last, *numbers]) + 1
+        for old in numbers[:max(0, len(numbers) + 1 - self.max_logs)]:
+            self._path(old).unlink(missing_ok=True)
+        self._file = open(self._path(number), "wb")         # noqa: SIM115 - open until finish()
+        (self.directory / "LASTLOG.TXT").write_text(f"{number}\r\n")
+
+    def append(self, data: bytes, time_utc: int) -> None:
+        if self._file is None:
+            raise OSError("no log open")
+        self._file.write(data)
+        self._file.flush()
+
+    def finish(self) -> None:
+        if self._file is not None:
+            f, self._file = self._file, None
+            try:
+                f.close()
+            except OSError as exc:
+                log.warning("closing the log: %s", exc)
+
+    def read(self, number: int, offset: int, count: int) -> bytes:
+        if self._reader is not None and self._reader[0] == number:
+            f = self._reader[1]                # a download reads one log in 90-byte pieces: keep it open
+            f.seek(offset)
+            return f.read(count)
+        numbers = self._numbers()
+        if not 1 <= number <= len(numbers):
+            return b""
+        file_number = numbers[number - 1]
+        self._close_reader()
+        self._reader = (number, open(self._path(file_number), "rb"))     # noqa: SIM115
+        f = self._reader[1]
+        f.seek(offset)
+        return f.read(count)
+
+    def _close_reader(self) -> None:
+        if self._reader is not None:
+            self._reader[1].close()
+            self._reader = None
+
+    def erase(self) -> None:
+        self.finish()
+        self._close_reader()
+        for n in self._numbers():
+            self._path(n).unlink(missing_ok=True)
+        (self.directory / "LASTLOG.TXT").unlink(missing_ok=True)

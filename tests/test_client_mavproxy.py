@@ -119,7 +119,7 @@ def test_mavproxy_detects_flies_tunes_and_runs_a_mission(mavproxy, tmp_path):
     mp.expect(r"^DISARMED", timeout=120)
 
 
-def test_mavproxy_fence_enable_and_a_breach(mavproxy):
+def test_mavproxy_fence_enable_a_breach_and_the_flight_log(mavproxy):
     emu, mp = mavproxy
     mp.expect(r"Detected vehicle 1:1")
     mp.expect(r"Received \d+ parameters", timeout=60)
@@ -137,6 +137,17 @@ def test_mavproxy_fence_enable_and_a_breach(mavproxy):
     mp.expect(r"RTL>|Mode RTL")
     mp.send("rc 3 1500")
     mp.expect(r"^DISARMED", timeout=120)
+    # the flight's onboard log, listed and downloaded with MAVProxy's log module
+    mp.send("log list")
+    size = int(re.search(r"size (\d+)", mp.expect(r"Log 1  numLogs 1 lastLog 1 size \d+")).group(1))
+    mp.send("log download 1 flight.bin")
+    mp.expect(r"Finished downloading flight.bin \(\d+ bytes", timeout=60)
+    got = (emu.workdir / "flight.bin").read_bytes()
+    assert len(got) == size and got == (emu.workdir / "logs" / "00000001.BIN").read_bytes()[:size]
+    from pymavlink import DFReader
+    log = DFReader.DFReader_binary(str(emu.workdir / "flight.bin"))
+    texts = [m.Message for m in iter(lambda: log.recv_match(type="MSG"), None)]
+    assert "Fence breached: max altitude" in texts and "Mode RTL" in texts
 
 
 def test_mavproxy_signing_setup_then_unsigned_clients_are_refused(mavproxy):

@@ -94,7 +94,7 @@ def test_mavsdk_grpc_actions_offboard_params_and_telemetry(emulator):
     asyncio.run(fly())
 
 
-def test_mavsdk_grpc_mission_and_mission_raw(emulator):
+def test_mavsdk_grpc_mission_mission_raw_and_log_files(emulator):
     from mavsdk_grpc import System
     from mavsdk_grpc.mission import MissionItem, MissionPlan
     from mavsdk_grpc.mission_raw import MissionItem as RawItem
@@ -143,6 +143,16 @@ def test_mavsdk_grpc_mission_and_mission_raw(emulator):
         await first(drone.telemetry.armed(), lambda a: not a, timeout=120)   # ends with RTL and landing
         pv = await first(drone.telemetry.position_velocity_ned())
         assert math.hypot(pv.position.north_m, pv.position.east_m) < 1.0
+
+        # the flight's onboard log through MAVSDK's log_files plugin (LOG_REQUEST_LIST / LOG_REQUEST_DATA)
+        (entry,) = await drone.log_files.get_entries()
+        assert entry.id == 1 and entry.size_bytes > 10_000
+        path = emulator.workdir / "mavsdk.bin"
+        async for progress in drone.log_files.download_log_file(entry, str(path)):
+            if progress.progress >= 1.0:
+                break
+        on_disk = (emulator.workdir / "logs" / "00000001.BIN").read_bytes()
+        assert path.read_bytes() == on_disk[:entry.size_bytes]
 
     asyncio.run(fly())
 

@@ -160,7 +160,8 @@ SERVICES = {
     "Signing": (YES, "", ("SETUP_SIGNING",)),
     "MAVLink FTP": (PARTIAL, "@PARAM/param.pck (no defaults), read-only; no @MISSION, @SYS or log files",
                     ("FILE_TRANSFER_PROTOCOL",)),
-    "Log download": (NO, "LOG_REQUEST_LIST unanswered; flight logs are files (.tlog, truth CSV)", ()),
+    "Log download": (YES, "DataFlash .BIN logs (logs/NNNNNNNN.BIN) with ArduCopter's common records; no EKF, PID or "
+                     "vibration records", ("LOG_REQUEST_LIST", "LOG_REQUEST_DATA", "LOG_ERASE", "LOG_REQUEST_END")),
     "Terrain": (PARTIAL, "flat terrain at the origin's altitude; TERRAIN_REPORT in EXTRA3", ("TERRAIN_CHECK",)),
 }
 

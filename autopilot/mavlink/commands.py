@@ -19,6 +19,7 @@ from autopilot.geo import Location, global_to_ned
 from autopilot.mavlink import telemetry
 from autopilot.mavlink.setpoints import MAX_ALTITUDE
 from autopilot.navigation import SPEED_KINDS
+from autopilot.version import banner
 from autopilot.mavlink.codec import (MAV_RESULT_ACCEPTED, MAV_RESULT_DENIED, MAV_RESULT_FAILED,
                                      MAV_RESULT_UNSUPPORTED, mavlink)
 
@@ -361,7 +362,7 @@ def cmd_request_autopilot_capabilities(ctx, cmd: Command, out: list) -> int:
 
 def cmd_do_send_banner(ctx, cmd: Command, out: list) -> int:
     """MAV_CMD_DO_SEND_BANNER: the firmware and frame as STATUSTEXTs, as ArduCopter's send_banner."""
-    for text in telemetry.banner(ctx.fw):
+    for text in banner(ctx.fw.params):
         ctx.fw.statustext(6, text)
     return MAV_RESULT_ACCEPTED
 

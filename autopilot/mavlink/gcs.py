@@ -13,8 +13,8 @@ from typing import TYPE_CHECKING
 
 from autopilot.hal import Link
 from autopilot.ratelimit import ReasonLimiter, TokenBucket
-from autopilot.mavlink import (commands, ftp, heartbeat, missions, parameters, rc_input, setpoints, signing,
-                               stream_requests, streams, telemetry, terrain, timesync)
+from autopilot.mavlink import (commands, ftp, heartbeat, log_transfer, missions, parameters, rc_input, setpoints,
+                               signing, stream_requests, streams, telemetry, terrain, timesync)
 from autopilot.mavlink.channel import Channel
 from autopilot.mavlink.codec import COMPONENT_ID, mavlink
 from autopilot.mavlink.context import Context
@@ -25,7 +25,7 @@ if TYPE_CHECKING:  # pragma: no cover
 #: message type -> handler, gathered from the microservice modules
 HANDLERS = {}
 for _module in (heartbeat, parameters, commands, setpoints, stream_requests, timesync, ftp, missions, rc_input,
-                signing, terrain):
+                signing, terrain, log_transfer):
     HANDLERS.update(_module.HANDLERS)
 
 log = logging.getLogger("xquad.gcs")
@@ -55,6 +55,7 @@ class GCS:
         self.texts_dropped = 0
         self.mission_uploads = missions.Uploads()
         self.ftp = ftp.FtpServer()
+        self.log_transfer = log_transfer.LogTransfer()
         self.signing = signing.Signing()
         self._signing_key = None              # the key the encoders were last configured with
 
@@ -69,6 +70,8 @@ class GCS:
     def remove_link(self, link: Link) -> None:
         """Forget the channel of a link that has gone (a closed TCP connection), and its uploads."""
         self.channels = [ch for ch in self.channels if ch.link is not link]
+        if self.log_transfer.channel is not None and self.log_transfer.channel.link is link:
+            self.log_transfer.end()
         for mtype, up in list(self.mission_uploads.items()):
             if up.channel.link is link:
                 del self.mission_uploads[mtype]
@@ -209,4 +212,6 @@ class GCS:
                         fw.statustext(3, f"telemetry message {msgid} failed: {type(exc).__name__}")
             if ch.param_queue:
                 parameters.send_queued(fw, ch, PARAMS_PER_TICK)
+        if self.log_transfer.channel is not None:
+            log_transfer.send_pending(fw, self.log_transfer)
 

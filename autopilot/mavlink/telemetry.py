@@ -14,6 +14,7 @@ from autopilot.geo import ned_to_global
 from autopilot.mavlink.codec import encode_text, mavlink
 from autopilot.mavlink.terrain import terrain_report
 from autopilot.modes import LANDED_ON_GROUND
+from autopilot.version import FLIGHT_SW_VERSION
 
 # MAV_SYS_STATUS_SENSOR bits
 S_GYRO, S_ACCEL, S_MAG, S_BARO, S_GPS = 1, 2, 4, 8, 32
@@ -195,10 +196,7 @@ def msg_EXTENDED_SYS_STATE(fw):
 
 
 def msg_SERVO_OUTPUT_RAW(fw):
-    lo, hi = fw.params["MOT_PWM_MIN"], fw.params["MOT_PWM_MAX"]
-    motors = [int(round(lo + (hi - lo) * a)) for a in fw.cascade.out.actuator]   # disarmed: MOT_PWM_MIN
-    servos = fw.servo_pwm[len(motors):]                 # outputs 5-16 as DO_SET_SERVO left them
-    return mavlink.MAVLink_servo_output_raw_message(fw.time_us & 0xFFFFFFFF, 0, *motors, *servos)
+    return mavlink.MAVLink_servo_output_raw_message(fw.time_us & 0xFFFFFFFF, 0, *fw.output_pwm())
 
 
 CHARGE_STATES = (mavlink.MAV_BATTERY_CHARGE_STATE_OK, mavlink.MAV_BATTERY_CHARGE_STATE_LOW,

@@ -1,0 +1,292 @@
+"""The onboard log: ArduPilot DataFlash (.BIN) records in a :class:`~autopilot.hal.LogStore` (AP_Logger).
+
+A log is a stream of records ``0xA3 0x95 <type> <fields>``; FMT records (type 128) describe every other
+type, so any DataFlash reader (pymavlink's DFReader, MAVExplorer, UAV Log Viewer) opens it.  Names, field
+labels and format characters are ArduCopter's (LogStructure.h, ArduCopter/Log.cpp); the type numbers are
+this file's own, which the FMT records make self-describing.
+
+When, as ArduCopter with its defaults (LOG_BACKEND_TYPE 1, LOG_DISARMED 0, LOG_FILE_DSRMROT 0): a log
+starts at the first arming and stays open until the next boot (disarmed, only events are written);
+LOG_DISARMED 1 starts it at boot and logs the periodic records disarmed too; LOG_FILE_DSRMROT 1 closes it
+at disarm, so each flight gets its own log.  A log starts with the formats, every parameter (PARM), the
+firmware's banner (MSG) and the mode; then, at 10 Hz as ArduCopter's ten_hz_logging_loop, the records
+LOG_BITMASK selects (ATT, CTUN, NTUN-style POS, RCIN, RCOU, IMU, BAT, GPS at 5 Hz), and as they happen
+MODE, MSG (every STATUSTEXT), ARM, EV, PARM (changes) and CMD (mission commands started).
+
+What differs: no EKF, PID or vibration records; BAlt in CTUN is the estimated altitude (the firmware has
+no barometer reading yet); GPS and IMU records hold what the firmware's estimate holds.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import struct
+from typing import TYPE_CHECKING
+
+from autopilot.version import FLIGHT_SW_VERSION, banner
+
+if TYPE_CHECKING:  # pragma: no cover
+    from autopilot.firmware import Firmware
+    from autopilot.hal import LogStore
+
+log = logging.getLogger("xquad.logger")
+
+HEAD = b"\xa3\x95"
+FORMAT_TYPE = 128
+#: DataFlash format character -> struct code (LogStructure.h's table)
+_STRUCT = {"b": "b", "B": "B", "h": "h", "H": "H", "i": "i", "I": "I", "f": "f", "d": "d", "n": "4s",
+           "N": "16s", "Z": "64s", "c": "h", "C": "H", "e": "i", "E": "I", "L": "i", "M": "B", "q": "q", "Q": "Q"}
+
+#: name -> (type, format, labels), ArduCopter's definitions
+FORMATS = {
+    "FMT": (128, "BBnNZ", "Type,Length,Name,Format,Columns"),
+    "PARM": (64, "QNff", "TimeUS,Name,Value,Default"),
+    "MSG": (65, "QZ", "TimeUS,Message"),
+    "MODE": (66, "QMBB", "TimeUS,Mode,ModeNum,Rsn"),
+    "EV": (67, "QB", "TimeUS,Id"),
+    "ARM": (68, "QBIBB", "TimeUS,ArmState,ArmChecks,Forced,Method"),
+    "CMD": (69, "QHHHffffLLfB", "TimeUS,CTot,CNum,CId,Prm1,Prm2,Prm3,Prm4,Lat,Lng,Alt,Frame"),
+    "ATT": (70, "QffffffB", "TimeUS,DesRoll,Roll,DesPitch,Pitch,DesYaw,Yaw,AEKF"),
+    "CTUN": (71, "Qffffffefffhh", "TimeUS,ThI,ABst,ThO,ThH,DAlt,Alt,BAlt,DSAlt,SAlt,TAlt,DCRt,CRt"),
+    "POS": (72, "QLLfff", "TimeUS,Lat,Lng,Alt,RelHomeAlt,RelOriginAlt"),
+    "GPS": (73, "QBBIHBcLLeffffB", "TimeUS,I,Status,GMS,GWk,NSats,HDop,Lat,Lng,Alt,Spd,GCrs,VZ,Yaw,U"),
+    "IMU": (74, "QBffffffIIfBBHH", "TimeUS,I,GyrX,GyrY,GyrZ,AccX,AccY,AccZ,EG,EA,T,GH,AH,GHz,AHz"),
+    "BAT": (75, "QBfffffcB", "TimeUS,Inst,Volt,VoltR,Curr,CurrTot,EnrgTot,Temp,RemPct"),
+    "RCIN": (76, "Q" + "H" * 14, "TimeUS," + ",".join(f"C{i}" for i in range(1, 15))),
+    "RCOU": (77, "Q" + "H" * 14, "TimeUS," + ",".join(f"C{i}" for i in range(1, 15))),
+    "VER": (78, "QBHBBBBIZH", "TimeUS,BT,BST,Maj,Min,Pat,FWT,GH,FWS,APJ"),
+}
+
+#: LOG_BITMASK bits (ArduCopter's defines.h MASK_LOG_*)
+MASK_ATTITUDE_MED, MASK_GPS, MASK_CTUN, MASK_NTUN, MASK_RCIN, MASK_IMU, MASK_CMD, MASK_CURRENT, MASK_RCOUT = (
+    1 << 1, 1 << 2, 1 << 4, 1 << 5, 1 << 6, 1 << 7, 1 << 8, 1 << 9, 1 << 10)
+#: LogEvent ids (AP_Logger.h)
+EV_ARMED, EV_DISARMED, EV_LAND_COMPLETE, EV_NOT_LANDED = 10, 11, 18, 28
+ARM_METHOD_MAVLINK, ARM_METHOD_UNKNOWN = 1, 100      # AP_Arming::Method
+FLUSH_US = 1_000_000                  # hand the buffered records to the store once a simulated second
+FLUSH_BYTES = 64 * 1024               # or sooner, past this much
+GPS_EPOCH_UNIX_S = 315_964_800        # 1980-01-06
+GPS_LEAP_S = 18                       # GPS - UTC since 2017
+WEEK_MS = 604_800_000
+
+
+def _pack_format(name: str, type_id: int, fmt: str, labels: str) -> bytes:
+    length = 3 + struct.calcsize("<" + "".join(_STRUCT[c] for c in fmt))
+    return HEAD + struct.pack("<BBB4s16s64s", FORMAT_TYPE, type_id, length, name.encode(), fmt.encode(),
+                              labels.encode())
+
+
+class _Record:
+    __slots__ = ("prefix", "struct")
+
+    def __init__(self, type_id: int, fmt: str):
+        self.prefix = HEAD + bytes([type_id])
+        self.struct = struct.Struct("<" + "".join(_STRUCT[c] for c in fmt))
+
+
+_RECORDS = {name: _Record(t, fmt) for name, (t, fmt, _labels) in FORMATS.items() if name != "FMT"}
+
+
+def _text(s: str, size: int) -> bytes:
+    return s.encode("ascii", "replace")[:size]
+
+
+def _deg360(rad: float) -> float:
+    return math.degrees(rad) % 360.0
+
+
+class Logger:
+    """AP_Logger for the firmware: decides when a log is open, formats records, buffers them for the store."""
+
+    def __init__(self, store: "LogStore | None"):
+        self.store = store
+        self.open = False                 # a log is being written
+        self.failed = False               # the store refused a write: logging stopped until the next log
+        self._buf = bytearray()
+        self._last_flush_us = 0
+        self._tick = 0
+        self.records_written = 0
+
+    # --- lifecycle ----------------------------------------------------------------
+    def enabled(self, fw: "Firmware") -> bool:
+        return self.store is not None and int(fw.params["LOG_BACKEND_TYPE"]) & 1 == 1
+
+    def _utc(self, fw: "Firmware") -> int:
+        return (fw.unix_epoch_us + fw.time_us) // 1_000_000 if fw.unix_epoch_us else 0
+
+    def start(self, fw: "Firmware") -> None:
+        """Begin a new log: the formats, every parameter, the banner and the current mode (AP_Logger's
+        LoggerMessageWriter_DFLogStart)."""
+        if not self.enabled(fw) or self.open:
+            return
+        try:
+            self.store.start(self._utc(fw))
+        except OSError as exc:
+            self._fail(fw, exc)
+            return
+        self.open, self.failed = True, False
+        self._buf.clear()
+        for name, (t, fmt, labels) in FORMATS.items():
+            self._buf += _pack_format(name, t, fmt, labels)
+        now = fw.time_us
+        texts = banner(fw.params)
+        for text in texts:
+            self.message(now, text)
+        v = FLIGHT_SW_VERSION
+        self._write("VER", now, 0, 0, v >> 24 & 0xFF, v >> 16 & 0xFF, v >> 8 & 0xFF, v & 0xFF, 0,
+                    _text(texts[0], 64), 0)
+        p = fw.params
+        for name in p.names():
+            self._write("PARM", now, _text(name, 16), float(p[name]), float(p.spec(name).default))
+        self.mode(fw)
+        self.flush(fw)
+
+    def finish(self, fw: "Firmware") -> None:
+        if self.open:
+            self.flush(fw)
+            self.open = False
+            if self.store is not None:
+                self.store.finish()
+
+    def erase(self, fw: "Firmware") -> str | None:
+        """LOG_ERASE: every log deleted; a new one starts when logging next would (returns why not erased)."""
+        if self.store is None:
+            return None
+        self._buf.clear()
+        self.open = False
+        try:
+            self.store.erase()
+        except OSError as exc:
+            return f"Log erase failed: {exc.strerror or exc}"
+        return None
+
+    def _fail(self, fw: "Firmware", exc: OSError) -> None:
+        self.open, self.failed = False, True
+        self._buf.clear()
+        fw.statustext(3, f"Logging failed: {exc.strerror or exc}")
+
+    def flush(self, fw: "Firmware") -> None:
+        self._last_flush_us = fw.time_us
+        if not self.open or not self._buf:
+            return
+        data, self._buf = bytes(self._buf), bytearray()
+        try:
+            self.store.append(data, self._utc(fw))
+        except OSError as exc:
+            try:
+                self.store.finish()
+            except OSError:
+                pass
+            self._fail(fw, exc)
+
+    def _write(self, name: str, *values) -> None:
+        r = _RECORDS[name]
+        self._buf += r.prefix
+        self._buf += r.struct.pack(*values)
+        self.records_written += 1
+
+    # --- events ---------------------------------------------------------------------
+    def message(self, time_us: int, text: str) -> None:
+        if self.open:
+            self._write("MSG", time_us, _text(text, 64))
+
+    def mode(self, fw: "Firmware", reason: int = 0) -> None:
+        if self.open:
+            n = fw.mode.number
+            self._write("MODE", fw.time_us, n, n, reason)
+
+    def armed(self, fw: "Firmware", armed: bool, forced: bool) -> None:
+        if armed:
+            self.start(fw)
+        if self.open:
+            self._write("ARM", fw.time_us, int(armed), int(fw.params["ARMING_CHECK"]) & 0xFFFFFFFF, int(forced),
+                        ARM_METHOD_MAVLINK if armed else ARM_METHOD_UNKNOWN)
+            self._write("EV", fw.time_us, EV_ARMED if armed else EV_DISARMED)
+        if not armed and fw.params["LOG_FILE_DSRMROT"]:
+            self.finish(fw)
+            if fw.params["LOG_DISARMED"]:
+                self.start(fw)
+
+    def event(self, fw: "Firmware", event_id: int) -> None:
+        if self.open:
+            self._write("EV", fw.time_us, event_id)
+
+    def param(self, fw: "Firmware", name: str) -> None:
+        if self.open:
+            p = fw.params
+            self._write("PARM", fw.time_us, _text(name, 16), float(p[name]), float(p.spec(name).default))
+
+    def mission_command(self, fw: "Firmware", item) -> None:
+        """A mission command starting (Copter::start_command's Write_Mission_Cmd)."""
+        if self.open and int(fw.params["LOG_BITMASK"]) & MASK_CMD:
+            total = len(fw.missions.items[item.mission_type])
+            self._write("CMD", fw.time_us, total & 0xFFFF, item.seq & 0xFFFF, item.command & 0xFFFF,
+                        float(item.param1), float(item.param2), float(item.param3), float(item.param4),
+                        _i32(item.x), _i32(item.y), float(item.z), item.frame & 0xFF)
+
+    # --- the 10 Hz task ----------------------------------------------------------------
+    def update(self, fw: "Firmware") -> None:
+        """ArduCopter's ten_hz_logging_loop (GPS every other call: SITL's GPS runs at 5 Hz)."""
+        if not self.enabled(fw):
+            if self.open:
+                self.finish(fw)
+            return
+        if not self.open and not self.failed and fw.params["LOG_DISARMED"]:
+            self.start(fw)
+        if not self.open:
+            return
+        self._tick += 1
+        if fw.armed or fw.params["LOG_DISARMED"]:
+            self._periodic(fw, int(fw.params["LOG_BITMASK"]))
+        if fw.time_us - self._last_flush_us >= FLUSH_US or len(self._buf) >= FLUSH_BYTES:
+            self.flush(fw)
+
+    def _periodic(self, fw: "Firmware", mask: int) -> None:
+        now = fw.time_us
+        e, c, t = fw.est, fw.cascade, fw.targets
+        h = c.horizontal
+        if mask & MASK_ATTITUDE_MED:
+            self._write("ATT", now, math.degrees(h.roll_target), math.degrees(e.roll), math.degrees(h.pitch_target),
+                        math.degrees(e.pitch), _deg360(t.yaw), _deg360(e.yaw), 3)
+        if mask & MASK_CTUN:
+            throttle_in = t.thrust if t.z == "thrust" else c.vertical.throttle
+            alt = -e.z
+            self._write("CTUN", now, throttle_in, c.throttle - max(0.0, throttle_in), c.throttle, c.throttle_hover,
+                        -t.pos_ned[2], alt, int(round(alt * 100)), 0.0, 0.0, 0.0,
+                        _i16(-c.vertical.vel_target * 100), _i16(-e.vz * 100))
+        loc = fw.location()
+        lat_e7, lon_e7 = int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7))
+        if mask & MASK_NTUN:
+            self._write("POS", now, lat_e7, lon_e7, loc.alt_amsl, fw.home_ned[2] - e.z, -e.z)
+        if mask & MASK_GPS and self._tick % 2 == 0:
+            gms, gwk = self._gps_time(fw)
+            speed = math.hypot(e.vx, e.vy)
+            self._write("GPS", now, 0, 3, gms, gwk, 10, 121, lat_e7, lon_e7, int(round(loc.alt_amsl * 100)),
+                        speed, _deg360(math.atan2(e.vy, e.vx)) if speed > 0.2 else 0.0, e.vz, 0.0, 1)
+        if mask & MASK_IMU:
+            ax, ay, az = e.accel_frd
+            self._write("IMU", now, 0, e.p, e.q, e.r, ax, ay, az, 0, 0, 25.0, 1, 1, 400, 400)
+        if mask & MASK_CURRENT:
+            b = fw.battery
+            self._write("BAT", now, 0, b.voltage, b.voltage, b.current, b.consumed_mah, b.consumed_wh, 0,
+                        max(0, min(100, int(round(b.remaining_fraction(fw.params) * 100)))))
+        if mask & MASK_RCIN:
+            p = fw.params
+            self._write("RCIN", now, *(max(0, min(65535, fw.rc.channel_pwm(p, ch))) for ch in range(1, 15)))
+        if mask & MASK_RCOUT:
+            self._write("RCOU", now, *fw.output_pwm()[:14])
+
+    def _gps_time(self, fw: "Firmware") -> tuple[int, int]:
+        if not fw.unix_epoch_us:
+            return fw.time_us // 1000 % WEEK_MS, 0
+        gps_ms = (fw.unix_epoch_us + fw.time_us) // 1000 - GPS_EPOCH_UNIX_S * 1000 + GPS_LEAP_S * 1000
+        return gps_ms % WEEK_MS, gps_ms // WEEK_MS
+
+
+def _i32(x: int) -> int:
+    return max(-2**31, min(2**31 - 1, int(x)))
+
+
+def _i16(x: float) -> int:
+    return max(-32768, min(32767, int(round(x))))

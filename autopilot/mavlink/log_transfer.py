@@ -1,0 +1,161 @@
+"""Log download: LOG_REQUEST_LIST / LOG_ENTRY, LOG_REQUEST_DATA / LOG_DATA, LOG_ERASE, LOG_REQUEST_END.
+
+As ArduPilot's AP_Logger_MAVLinkLogTransfer.cpp: refused while armed ("Disarm for log download", said once
+until a request comes disarmed); one transfer at a time, on one channel ("Log download in progress" to the
+others); logs numbered 1..N oldest first, LOG_ENTRY id 0 with num_logs 0 when there are none; LOG_DATA in
+90-byte pieces, up to 40 a loop as on SITL (and what the link can take), a short or empty piece ending the
+transfer; a request for a log that does not exist ends the current transfer and is not answered.
+"""
+
+from __future__ import annotations
+
+from autopilot.mavlink.codec import mavlink
+from autopilot.mavlink.telemetry import msg_STATUSTEXT
+
+DATA_LEN = 90                 # MAVLINK_MSG_LOG_DATA_FIELD_DATA_LEN
+SENDS_PER_TICK = 40           # handle_log_sending's num_sends on SITL
+SEV_ERROR, SEV_INFO = 3, 6
+IDLE, LISTING, SENDING = 0, 1, 2
+
+
+class LogTransfer:
+    """One download in progress (AP_Logger's _log_sending_link and friends)."""
+
+    def __init__(self) -> None:
+        self.activity = IDLE
+        self.channel = None
+        self.warned_disarm = False
+        self.num_logs = 0
+        self.next_entry = self.last_entry = 0
+        self.entries: list[tuple[int, int]] = []       # (size, time_utc) per log, as listed
+        self.log_id = 0
+        self.size = 0
+        self.offset = 0
+        self.remaining = 0
+
+    def end(self) -> None:
+        self.activity = IDLE
+        self.channel = None
+
+
+def _disarmed_only(handler):
+    """AP_Logger::handle_log_message: armed, every log request is dropped, the first one with a text."""
+    def guarded(ctx, msg) -> list:
+        lt = ctx.gcs.log_transfer
+        if ctx.fw.armed:
+            if not lt.warned_disarm:
+                lt.warned_disarm = True
+                return msg_STATUSTEXT(SEV_ERROR, "Disarm for log download")
+            return []
+        lt.warned_disarm = False
+        return handler(ctx, lt, msg)
+    guarded.__name__ = handler.__name__
+    return guarded
+
+
+def _logs(fw) -> list[tuple[int, int]]:
+    fw.logger.flush(fw)                   # what is buffered counts: sizes are the bytes a download gets
+    store = fw.logger.store
+    return store.logs() if store is not None else []
+
+
+@_disarmed_only
+def handle_LOG_REQUEST_LIST(ctx, lt: LogTransfer, msg) -> list:
+    if lt.channel is not None:
+        return msg_STATUSTEXT(SEV_INFO, "Log download in progress")
+    lt.entries = _logs(ctx.fw)
+    lt.num_logs = len(lt.entries)
+    if lt.num_logs == 0:
+        lt.next_entry = lt.last_entry = 0
+    else:
+        lt.next_entry = max(1, msg.start)
+        lt.last_entry = min(msg.end, lt.num_logs)
+    lt.activity, lt.channel = LISTING, ctx.channel
+    _send_listing(lt)
+    return []
+
+
+@_disarmed_only
+def handle_LOG_REQUEST_DATA(ctx, lt: LogTransfer, msg) -> list:
+    if lt.channel is not None:
+        # MAVProxy streams requests while it fills gaps: only another channel is told (as ArduPilot)
+        return [] if lt.channel is ctx.channel else msg_STATUSTEXT(SEV_INFO, "Log download in progress")
+    if lt.activity != SENDING or lt.log_id != msg.id:
+        entries = _logs(ctx.fw)
+        if not 1 <= msg.id <= len(entries):
+            lt.end()                      # a log that is not there: the current transfer ends, no answer
+            return []
+        lt.log_id = msg.id
+        lt.size = entries[msg.id - 1][0]
+    lt.offset = msg.ofs
+    lt.remaining = min(max(0, lt.size - msg.ofs), msg.count)
+    lt.activity, lt.channel = SENDING, ctx.channel
+    send_pending(ctx.fw, lt, SENDS_PER_TICK)
+    return []
+
+
+@_disarmed_only
+def handle_LOG_ERASE(ctx, lt: LogTransfer, msg) -> list:
+    fw = ctx.fw
+    was_logging = fw.logger.open
+    why = fw.logger.erase(fw)
+    if why:
+        fw.statustext(SEV_ERROR, why)
+    elif was_logging:
+        fw.logger.start(fw)               # AP_Logger_File::EraseAll: a log that was open starts anew
+    return []
+
+
+@_disarmed_only
+def handle_LOG_REQUEST_END(ctx, lt: LogTransfer, msg) -> list:
+    lt.end()
+    return []
+
+
+def _send_listing(lt: LogTransfer) -> None:
+    size, time_utc = lt.entries[lt.next_entry - 1] if lt.next_entry else (0, 0)
+    lt.channel.send(mavlink.MAVLink_log_entry_message(lt.next_entry, lt.num_logs, lt.last_entry,
+                                                      time_utc & 0xFFFFFFFF, size & 0xFFFFFFFF))
+    if lt.next_entry >= lt.last_entry:
+        lt.end()
+    else:
+        lt.next_entry += 1
+
+
+def send_pending(fw, lt: LogTransfer, limit: int = SENDS_PER_TICK) -> None:
+    """Once a loop (gcs_send): the next LOG_ENTRY, or up to ``limit`` LOG_DATA as the link has room."""
+    ch = lt.channel
+    if ch is None or fw.armed:
+        return
+    link = ch.link
+    if lt.activity == LISTING:
+        if link.bulk_budget is None or link.bulk_budget > 0:
+            _send_listing(lt)
+            if link.bulk_budget is not None:
+                link.bulk_budget -= 1
+        return
+    store = fw.logger.store
+    for _ in range(limit):
+        if lt.activity != SENDING or (link.bulk_budget is not None and link.bulk_budget <= 0):
+            return
+        n = min(lt.remaining, DATA_LEN)
+        try:
+            data = store.read(lt.log_id, lt.offset, n) if store is not None and n else b""
+        except OSError:
+            data = b""                    # reported as the end of the log, as ArduPilot does on a read error
+        ch.send(mavlink.MAVLink_log_data_message(lt.log_id, lt.offset & 0xFFFFFFFF, len(data),
+                                                 data.ljust(DATA_LEN, b"\0")))
+        if link.bulk_budget is not None:
+            link.bulk_budget -= 1
+        lt.offset += len(data)
+        lt.remaining -= len(data)
+        if len(data) < DATA_LEN or lt.remaining == 0:
+            lt.end()
+
+
+HANDLERS = {
+    "LOG_REQUEST_LIST": handle_LOG_REQUEST_LIST,
+    "LOG_REQUEST_DATA": handle_LOG_REQUEST_DATA,
+    "LOG_ERASE": handle_LOG_ERASE,
+    "LOG_REQUEST_END": handle_LOG_REQUEST_END,
+}

@@ -1,0 +1,151 @@
+"""The onboard DataFlash log (autopilot/logger.py): what a log holds, when it starts and ends, a failing store."""
+
+import pytest
+from mavclient import Client
+from pymavlink import DFReader
+
+from autopilot.hal import MemoryLogStore
+from sitl.harness import Harness
+from sitl.storage import FileLogStore
+
+
+def fly_and_land(c: Client, climb_s: float = 6.0) -> None:
+    fw = c.fw
+    c.run(2.0)
+    assert fw.set_mode(4) == (True, None)
+    assert fw.arm() == (True, None)
+    assert fw.takeoff(4.0) == (True, None)
+    c.run(climb_s)
+    assert fw.set_mode(9) == (True, None)
+    for _ in range(30):
+        c.run(1.0)
+        if not fw.armed:
+            break
+    assert not fw.armed
+
+
+def records(tmp_path, data: bytes) -> dict:
+    path = tmp_path / "log.BIN"
+    path.write_bytes(data)
+    r = DFReader.DFReader_binary(str(path))
+    out: dict = {}
+    while (m := r.recv_msg()) is not None:
+        out.setdefault(m.get_type(), []).append(m)
+    return out
+
+
+def test_a_flight_log_opens_in_dfreader_with_arducopter_records(tmp_path):
+    store = MemoryLogStore()
+    c = Client(Harness(log_store=store))
+    fly_and_land(c)
+    c.fw.shutdown()
+    ((size, _),) = store.logs()
+    recs = records(tmp_path, store.read(1, 0, size))
+    assert [m.Message for m in recs["MSG"]][:2] == ["ArduCopter V4.5.0 (xquad-sitl)", "Frame: QUAD/X"]
+    assert "Arming motors" in [m.Message for m in recs["MSG"]]
+    parms = {m.Name: m.Value for m in recs["PARM"]}
+    assert parms["ATC_RAT_RLL_P"] == pytest.approx(0.4) and len(parms) == len(c.fw.params)
+    assert [m.Mode for m in recs["MODE"]] == [4, 9]                  # GUIDED when the log began, then LAND
+    assert [m.ArmState for m in recs["ARM"]] == [1, 0]
+    assert {10, 11, 18} <= {m.Id for m in recs["EV"]}               # armed, disarmed, land complete
+    top = max(m.Alt for m in recs["CTUN"])
+    assert top == pytest.approx(4.0, abs=0.3)                       # the takeoff to 4 m, in metres
+    assert max(m.DAlt for m in recs["CTUN"]) == pytest.approx(4.0, abs=0.05)
+    ctun_times = [m.TimeUS for m in recs["CTUN"]]
+    assert all(b - a == 100_000 for a, b in zip(ctun_times, ctun_times[1:]))      # 10 Hz, while armed
+    assert len(recs["GPS"]) == pytest.approx(len(recs["CTUN"]) / 2, abs=1)       # 5 Hz
+    assert all(m.Lat == pytest.approx(-35.363261, abs=1e-4) for m in recs["POS"])
+    assert max(m.C1 for m in recs["RCOU"]) > 1100 and min(m.C3 for m in recs["RCIN"]) == 1000
+
+
+def test_one_log_per_boot_by_default_and_one_per_flight_with_log_file_dsrmrot():
+    store = MemoryLogStore()
+    c = Client(Harness(log_store=store))
+    c.run(1.0)
+    assert store.logs() == []                            # LOG_DISARMED 0: nothing before the first arming
+    fly_and_land(c, 2.0)
+    fly_and_land(c, 2.0)
+    assert len(store.logs()) == 1
+    c.fw.params.set("LOG_FILE_DSRMROT", 1)
+    fly_and_land(c, 2.0)
+    fly_and_land(c, 2.0)
+    assert len(store.logs()) == 2        # the boot's log (flights 1-3) closed at the third disarm, then flight 4's
+
+
+def test_log_disarmed_logs_from_boot_and_log_backend_type_0_logs_nothing():
+    store = MemoryLogStore()
+    h = Harness(log_store=store)
+    h.firmware.params.set("LOG_DISARMED", 1)
+    h.run_for(2.0)
+    h.firmware.logger.flush(h.firmware)
+    ((size, _),) = store.logs()
+    assert size > 10_000                                   # the periodic records, disarmed
+    quiet = MemoryLogStore()
+    c = Client(Harness(log_store=quiet))
+    c.fw.params.set("LOG_BACKEND_TYPE", 0)
+    fly_and_land(c, 2.0)
+    assert quiet.logs() == []
+
+
+def test_bitmask_selects_the_periodic_records(tmp_path):
+    store = MemoryLogStore()
+    c = Client(Harness(log_store=store))
+    c.fw.params.set("LOG_BITMASK", 2 | 16)               # ATT and CTUN only
+    fly_and_land(c, 2.0)
+    c.fw.shutdown()
+    recs = records(tmp_path, store.read(1, 0, store.logs()[0][0]))
+    assert "ATT" in recs and "CTUN" in recs
+    assert not {"GPS", "IMU", "BAT", "RCIN", "RCOU", "POS"} & set(recs)
+
+
+class FullDisk(MemoryLogStore):
+    def append(self, data, time_utc):
+        raise OSError(28, "No space left on device")
+
+
+def test_a_store_that_fails_stops_logging_with_a_message_and_the_flight_goes_on():
+    c = Client(Harness(log_store=FullDisk()))
+    fly_and_land(c, 3.0)
+    texts = [text for _, _, text in c.fw.events]
+    assert texts.count("Logging failed: No space left on device") == 1
+    assert "Landed" in texts
+
+
+def test_file_log_store_numbers_logs_as_arducopter_sitl_and_keeps_at_most_max(tmp_path):
+    store = FileLogStore(tmp_path / "logs", max_logs=3)
+    for i in range(5):
+        store.start(0)
+        store.append(bytes([i]) * (10 + i), 0)
+    store.finish()
+    names = sorted(p.name for p in (tmp_path / "logs").iterdir())
+    assert names == ["00000003.BIN", "00000004.BIN", "00000005.BIN", "LASTLOG.TXT"]
+    assert (tmp_path / "logs" / "LASTLOG.TXT").read_text().strip() == "5"
+    assert [size for size, _ in store.logs()] == [12, 13, 14]
+    assert store.read(1, 0, 100) == bytes([2]) * 12 and store.read(3, 10, 100) == bytes([4]) * 4
+    assert store.read(4, 0, 10) == b""
+    again = FileLogStore(tmp_path / "logs", max_logs=3)     # a restart goes on numbering
+    again.start(0)
+    again.finish()
+    assert (tmp_path / "logs" / "00000006.BIN").exists()
+    again.erase()
+    assert list((tmp_path / "logs").iterdir()) == [] and again.logs() == []
+
+
+def test_mission_commands_are_logged_as_they_start(tmp_path):
+    from test_mavlink_missions import C, item, upload
+    store = MemoryLogStore()
+    c = Client(Harness(log_store=store))
+    plan = [item(c, 0, C.MAV_CMD_NAV_WAYPOINT), item(c, 1, C.MAV_CMD_NAV_TAKEOFF, alt=5),
+            item(c, 2, C.MAV_CMD_NAV_WAYPOINT, 10, 0, 5), item(c, 3, C.MAV_CMD_NAV_LAND)]
+    assert upload(c, plan).type == 0
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.step(1)
+    c.command_long(C.MAV_CMD_MISSION_START)
+    for _ in range(60):
+        c.run(1.0)
+        if not c.fw.armed:
+            break
+    c.fw.shutdown()
+    cmds = records(tmp_path, store.read(1, 0, store.logs()[0][0]))["CMD"]
+    assert [(m.CNum, m.CId) for m in cmds] == [(1, 22), (2, 16), (3, 21)]
+    assert all(m.CTot == 4 for m in cmds) and cmds[1].Alt == pytest.approx(5.0)
