@@ -178,7 +178,7 @@ class FuzzReport:
 
 def fuzz_lockstep(seed: int, frames: int, fly: bool = True, max_problems: int = 20) -> FuzzReport:
     """``frames`` fuzzed datagrams, one a loop tick, into a vehicle flying at 10 m (or on the ground)."""
-    from autopilot.hal import Link, MemoryStorage
+    from autopilot.hal import Link, MemoryLogStore, MemoryStorage
     from autopilot.mavlink.codec import FrameDecoder
     from autopilot.mavlink.commands import COMMANDS
     from autopilot.mavlink.gcs import HANDLERS
@@ -186,7 +186,7 @@ def fuzz_lockstep(seed: int, frames: int, fly: bool = True, max_problems: int = 
 
     t0 = time.perf_counter()
     storage = MemoryStorage()
-    h = Harness(storage=storage, unix_epoch_us=int(time.time() * 1e6))
+    h = Harness(storage=storage, unix_epoch_us=int(time.time() * 1e6), log_store=MemoryLogStore(max_logs=5))
     fw = h.firmware
     link = Link("fuzz")
     link.signing_exempt = True          # a random SETUP_SIGNING must not shut the fuzzer out

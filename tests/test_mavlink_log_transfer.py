@@ -48,6 +48,8 @@ def test_the_list_numbers_logs_from_1_and_clamps_the_range():
     assert [e.size for e in es] == [size for size, _ in store.logs()]
     assert [(e.id, e.last_log_num) for e in entries(c, 2, 2)] == [(2, 2)]
     assert [e.id for e in entries(c, 0, 1)] == [1]                 # start 0 counts as 1
+    assert [(e.id, e.size) for e in entries(c, 5, 2)] == [(5, 0)]  # start past end: one empty entry, then done
+    assert c.fw.gcs.log_transfer.channel is None
 
 
 def test_a_download_returns_the_log_byte_for_byte_and_ends_with_a_short_piece():

@@ -113,7 +113,9 @@ def handle_LOG_REQUEST_END(ctx, lt: LogTransfer, msg) -> list:
 
 
 def _send_listing(lt: LogTransfer) -> None:
-    size, time_utc = lt.entries[lt.next_entry - 1] if lt.next_entry else (0, 0)
+    # a start past the end (start > end) gets one entry for that number, empty, as get_log_info gives it; then
+    # the listing ends (ArduPilot would count on through 65535 to reach the end)
+    size, time_utc = lt.entries[lt.next_entry - 1] if 1 <= lt.next_entry <= len(lt.entries) else (0, 0)
     lt.channel.send(mavlink.MAVLink_log_entry_message(lt.next_entry, lt.num_logs, lt.last_entry,
                                                       time_utc & 0xFFFFFFFF, size & 0xFFFFFFFF))
     if lt.next_entry >= lt.last_entry:
