@@ -33,6 +33,7 @@ from autopilot.modes_manual import make_stick_modes
 from autopilot.mode_acro import Acro
 from autopilot.mode_drift import Drift
 from autopilot.mode_flip import Flip
+from autopilot.mode_follow import Follow, FollowTarget
 from autopilot.mode_sport import Sport
 from autopilot.rc import RCInput
 from autopilot.servo_events import ServoRelayEvents
@@ -112,9 +113,10 @@ class Firmware:
         self.missions = MissionStore(mission_storage)
         self.boot_messages.extend(self.missions.warnings)
         self.modes = make_modes()
-        for mode in (Auto(), AutoRTL(), *make_stick_modes(), SmartRTL(), Acro(), Sport(), Flip(), Drift()):
+        for mode in (Auto(), AutoRTL(), *make_stick_modes(), SmartRTL(), Acro(), Sport(), Flip(), Drift(), Follow()):
             self.modes[mode.number] = mode
         self.guided: Guided = self.modes[4]
+        self.follow = FollowTarget()       # AP_Follow: the lead vehicle FOLLOW flies after
         self._rc_failsafe = False
         self.mode = self._boot = self._boot_mode()
         self._switch_position = -1         # the flight-mode switch: last position acted on, and the one
@@ -306,6 +308,9 @@ class Firmware:
     def waypoint_ned(self) -> tuple[float, float, float] | None:
         """Where the current mode is flying to (local NED), as ArduCopter's ``flightmode->get_wp``: the end
         of a path (GUIDED, AUTO, RTL), a GUIDED position target; None when the mode has no waypoint."""
+        wp = self.mode.wp_ned(self)
+        if wp is not None:
+            return wp
         end = getattr(getattr(self.mode, "path", None), "end", None)
         if end is not None:
             return end
@@ -315,8 +320,8 @@ class Firmware:
 
     def nav_distance(self) -> float:
         """Horizontal distance [m] to where the current mode is going."""
-        goal = getattr(getattr(self.mode, "path", None), "end", None)     # a circle has no end: its target
-        if goal is None:
+        goal = self.mode.wp_ned(self) or getattr(getattr(self.mode, "path", None), "end", None)
+        if goal is None:                                                   # a circle has no end: its target
             goal = self.targets.pos_ned
         return math.hypot(goal[0] - self.est.x, goal[1] - self.est.y)
 

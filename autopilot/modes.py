@@ -35,6 +35,10 @@ class Mode:
     def exit(self, fw) -> None:
         pass
 
+    def wp_ned(self, fw) -> tuple[float, float, float] | None:
+        """Where the mode is going, if it says so itself (ArduCopter's get_wp); None: see the path."""
+        return None
+
     def run(self, fw, dt: float) -> None:
         raise NotImplementedError
 

@@ -55,7 +55,8 @@ MODES = {
     "GUIDED_NOGPS": (YES, ""),
     "SMART_RTL": (YES, ""),
     "FLOWHOLD": (NO, "refused (no optical flow)"),
-    "FOLLOW": (NO, "refused"),
+    "FOLLOW": (YES, "4.5's velocity follower (AP_Follow): GLOBAL_POSITION_INT or FOLLOW_TARGET from FOLL_SYSID, "
+                    "FOLL_OFS_*, FOLL_YAW_BEHAVE; no FOLL log record"),
     "ZIGZAG": (NO, "refused"),
     "SYSTEMID": (NO, "refused"),
     "AUTOROTATE": (NO, "refused (helicopters only)"),
@@ -162,6 +163,7 @@ SERVICES = {
                     ("FILE_TRANSFER_PROTOCOL",)),
     "Log download": (YES, "DataFlash .BIN logs (logs/NNNNNNNN.BIN) with ArduCopter's common records; no EKF, PID or "
                      "vibration records", ("LOG_REQUEST_LIST", "LOG_REQUEST_DATA", "LOG_ERASE", "LOG_REQUEST_END")),
+    "Follow target": (YES, "the lead's own position reports, for FOLLOW", ("GLOBAL_POSITION_INT", "FOLLOW_TARGET")),
     "Terrain": (PARTIAL, "flat terrain at the origin's altitude; TERRAIN_REPORT in EXTRA3", ("TERRAIN_CHECK",)),
 }
 

@@ -13,8 +13,8 @@ from typing import TYPE_CHECKING
 
 from autopilot.hal import Link
 from autopilot.ratelimit import ReasonLimiter, TokenBucket
-from autopilot.mavlink import (commands, ftp, heartbeat, log_transfer, missions, parameters, rc_input, setpoints,
-                               signing, stream_requests, streams, telemetry, terrain, timesync)
+from autopilot.mavlink import (commands, follow, ftp, heartbeat, log_transfer, missions, parameters, rc_input,
+                               setpoints, signing, stream_requests, streams, telemetry, terrain, timesync)
 from autopilot.mavlink.channel import Channel
 from autopilot.mavlink.codec import COMPONENT_ID, mavlink
 from autopilot.mavlink.context import Context
@@ -25,7 +25,7 @@ if TYPE_CHECKING:  # pragma: no cover
 #: message type -> handler, gathered from the microservice modules
 HANDLERS = {}
 for _module in (heartbeat, parameters, commands, setpoints, stream_requests, timesync, ftp, missions, rc_input,
-                signing, terrain, log_transfer):
+                signing, terrain, log_transfer, follow):
     HANDLERS.update(_module.HANDLERS)
 
 log = logging.getLogger("xquad.gcs")
