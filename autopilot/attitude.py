@@ -51,6 +51,7 @@ class AttitudeController:
         self.accel_max = (0.0, 0.0, 0.0)         # [rad/s^2] slew limit of the rate targets, 0 = unlimited
         self.rate_target_frd = (0.0, 0.0, 0.0)   # [rad/s]
         self.accel_target_frd = (0.0, 0.0, 0.0)  # [rad/s^2]
+        self.sysid_rate_frd = (0.0, 0.0, 0.0)    # [rad/s] added to the rate targets (SYSTEMID's rate axes)
 
     def configure(self, params) -> None:
         for pid, axis in ((self.rate_roll, "RLL"), (self.rate_pitch, "PIT"), (self.rate_yaw, "YAW")):
@@ -106,6 +107,9 @@ class AttitudeController:
     def update_rate(self, est: Estimator, dt: float, limit_rp: bool, limit_yaw: bool) -> tuple[float, float, float]:
         """Rate loop: body-rate errors -> normalised roll, pitch, yaw commands."""
         pt, qt, rt = self.rate_target_frd
+        if self.sysid_rate_frd != (0.0, 0.0, 0.0):      # AC_AttitudeControl's rate_bf_*_sysid
+            sp, sq, sr = self.sysid_rate_frd
+            pt, qt, rt = pt + sp, qt + sq, rt + sr
         self.accel_target_frd = (
             self.rate_roll.update(pt, est.p, dt, limit_rp),
             self.rate_pitch.update(qt, est.q, dt, limit_rp),

@@ -56,7 +56,7 @@ class Auto(YawControl, Mode):
 
     def enter(self, fw) -> str | None:
         if not fw.missions.flight_items():
-            return "Mode AUTO: no mission loaded"
+            return ""                   # ModeAuto::init fails silently: "Mode change to AUTO failed: init failed"
         if fw.armed and fw.land_complete and not fw.missions.starts_with_takeoff():
             return "Auto: Missing Takeoff Cmd"          # ModeAuto::init: armed on the ground, no takeoff first
         fw.reset_nav_speeds()

@@ -81,6 +81,7 @@ class Cascade:
         self._hover_param = None
         self.out = MixerOutput(STOPPED, False, False, 0)
         self.motors: Motors | None = None
+        self.sysid_mix = (0.0, 0.0, 0.0)        # added to the roll, pitch, yaw commands (SYSTEMID's mixer axes)
 
     def configure(self, p) -> None:
         geometry = FRAME_TYPES[int(p["FRAME_TYPE"])]
@@ -145,6 +146,8 @@ class Cascade:
         est = self.est
         out = self.out
         roll, pitch, yaw = self.attitude.update_rate(est, dt, out.limit_rp, out.limit_yaw or out.limit_rp)
+        if self.sysid_mix != (0.0, 0.0, 0.0):           # AC_AttitudeControl's actuator_*_sysid
+            roll, pitch, yaw = roll + self.sysid_mix[0], pitch + self.sysid_mix[1], yaw + self.sysid_mix[2]
         boost = self.targets.boost or self.targets.z != "thrust"       # only ACRO's pilot throttle goes without
         tilt = max(self.cos_tilt_min, est.cos_roll * est.cos_pitch) if boost else 1.0
         throttle_in = self.targets.thrust if self.targets.z == "thrust" else self.vertical.throttle

@@ -34,6 +34,7 @@ from autopilot.mode_acro import Acro
 from autopilot.mode_drift import Drift
 from autopilot.mode_flip import Flip
 from autopilot.mode_follow import Follow, FollowTarget
+from autopilot.mode_systemid import SystemId
 from autopilot.mode_sport import Sport
 from autopilot.rc import RCInput
 from autopilot.servo_events import ServoRelayEvents
@@ -113,7 +114,8 @@ class Firmware:
         self.missions = MissionStore(mission_storage)
         self.boot_messages.extend(self.missions.warnings)
         self.modes = make_modes()
-        for mode in (Auto(), AutoRTL(), *make_stick_modes(), SmartRTL(), Acro(), Sport(), Flip(), Drift(), Follow()):
+        for mode in (Auto(), AutoRTL(), *make_stick_modes(), SmartRTL(), Acro(), Sport(), Flip(), Drift(), Follow(),
+                     SystemId()):
             self.modes[mode.number] = mode
         self.guided: Guided = self.modes[4]
         self.follow = FollowTarget()       # AP_Follow: the lead vehicle FOLLOW flies after
@@ -415,8 +417,15 @@ class Firmware:
             return False, why
         reason = mode.enter(self)
         if reason is not None:
-            self.statustext(SEV_WARNING, reason)
-            return False, reason
+            # Copter::set_mode: a mode whose init fails says why if it does ("" : silent), then
+            # "Mode change to X failed: init failed"
+            failed = f"Mode change to {mode.name} failed: init failed"
+            if reason.startswith("Mode change to"):
+                failed, reason = reason, ""
+            if reason:
+                self.statustext(SEV_WARNING, reason)
+            self.statustext(SEV_WARNING, failed)
+            return False, reason or failed
         self.mode.exit(self)
         self.mode = mode
         self.logger.mode(self)

@@ -56,6 +56,8 @@ FORMATS = {
     "RCIN": (76, "Q" + "H" * 14, "TimeUS," + ",".join(f"C{i}" for i in range(1, 15))),
     "RCOU": (77, "Q" + "H" * 14, "TimeUS," + ",".join(f"C{i}" for i in range(1, 15))),
     "VER": (78, "QBHBBBBIZH", "TimeUS,BT,BST,Maj,Min,Pat,FWT,GH,FWS,APJ"),
+    "SIDS": (79, "QBfffffff", "TimeUS,Ax,Mag,FSt,FSp,TFin,TC,TR,TFout"),
+    "SIDD": (80, "Qfffffffff", "TimeUS,Time,Targ,F,Gx,Gy,Gz,Ax,Ay,Az"),
 }
 
 #: LOG_BITMASK bits (ArduCopter's defines.h MASK_LOG_*)
@@ -208,6 +210,18 @@ class Logger:
             if fw.params["LOG_DISARMED"]:
                 self.start(fw)
 
+    def record(self, name: str, time_us: int, *values) -> None:
+        """A record of type ``name`` (one of :data:`FORMATS`), if a log is open (a mode's own records)."""
+        if self.open:
+            self._write(name, time_us, *values)
+
+    def attitude(self, fw: "Firmware") -> None:
+        """ATT (Copter::Log_Write_Attitude)."""
+        if self.open:
+            e, t, h = fw.est, fw.targets, fw.cascade.horizontal
+            self._write("ATT", fw.time_us, math.degrees(h.roll_target), math.degrees(e.roll),
+                        math.degrees(h.pitch_target), math.degrees(e.pitch), _deg360(t.yaw), _deg360(e.yaw), 3)
+
     def event(self, fw: "Firmware", event_id: int) -> None:
         if self.open:
             self._write("EV", fw.time_us, event_id)
@@ -245,10 +259,8 @@ class Logger:
     def _periodic(self, fw: "Firmware", mask: int) -> None:
         now = fw.time_us
         e, c, t = fw.est, fw.cascade, fw.targets
-        h = c.horizontal
         if mask & MASK_ATTITUDE_MED:
-            self._write("ATT", now, math.degrees(h.roll_target), math.degrees(e.roll), math.degrees(h.pitch_target),
-                        math.degrees(e.pitch), _deg360(t.yaw), _deg360(e.yaw), 3)
+            self.attitude(fw)
         if mask & MASK_CTUN:
             throttle_in = t.thrust if t.z == "thrust" else c.vertical.throttle
             alt = -e.z

@@ -53,6 +53,7 @@ class Acro(_StickMode):
     number, name = 1, "ACRO"
     requires_position = False
     allows_flip = True
+    has_manual_throttle = True
 
     def run(self, fw, dt: float) -> None:
         p = fw.params

@@ -35,7 +35,7 @@ class Flip(Mode):
 
     def enter(self, fw) -> str | None:
         p = fw.params
-        failed = "Mode change to FLIP failed: init failed"          # Copter::set_mode's text for a failed init
+        failed = ""                         # a silent init failure: "Mode change to FLIP failed: init failed"
         if not fw.mode.allows_flip:
             return failed
         if fw.mode.number in (0, 1) and not fw.rc.throttle_raised(p):

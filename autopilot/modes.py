@@ -24,9 +24,11 @@ class Mode:
     autonomous = False          # MAV_MODE_FLAG_GUIDED_ENABLED in the heartbeat
     requires_position = True    # ArduCopter's requires_GPS(): refused until the EKF has a position
     allows_flip = False         # ArduCopter's allows_flip(): FLIP can be entered from this mode
+    has_manual_throttle = False  # ArduCopter's has_manual_throttle(): the pilot's stick is the throttle
 
     def enter(self, fw) -> str | None:
-        """Prepare the mode; return None on success or the reason it cannot be entered."""
+        """Prepare the mode; return None on success, else what the mode says of it ("" for nothing; the firmware
+        then says "Mode change to NAME failed: init failed", as Copter::set_mode)."""
         return None
 
     def arming_allowed(self, fw) -> bool:

@@ -121,6 +121,7 @@ class Stabilize(_StickMode):
 
     number, name = 0, "STABILIZE"
     requires_position = False
+    has_manual_throttle = True
     allows_flip = True
 
     def run(self, fw, dt: float) -> None:

@@ -58,7 +58,8 @@ MODES = {
     "FOLLOW": (YES, "4.5's velocity follower (AP_Follow): GLOBAL_POSITION_INT or FOLLOW_TARGET from FOLL_SYSID, "
                     "FOLL_OFS_*, FOLL_YAW_BEHAVE; no FOLL log record"),
     "ZIGZAG": (NO, "refused"),
-    "SYSTEMID": (NO, "refused"),
+    "SYSTEMID": (PARTIAL, "axes 1-13 (angle, rate, mixer, throttle chirps), SIDS/SIDD logged; the recovery axes 4-6 "
+                          "fly as 1-3 (no body-frame feed-forward to switch off); no position axes (14+)"),
     "AUTOROTATE": (NO, "refused (helicopters only)"),
     "AUTO_RTL": (YES, "the DO_LAND_START nearest the vehicle"),
     "TURTLE": (NO, "refused"),
