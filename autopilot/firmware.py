@@ -35,6 +35,7 @@ from autopilot.mode_drift import Drift
 from autopilot.mode_flip import Flip
 from autopilot.mode_follow import Follow, FollowTarget
 from autopilot.mode_systemid import SystemId
+from autopilot.mode_throw import Throw
 from autopilot.mode_sport import Sport
 from autopilot.rc import RCInput
 from autopilot.servo_events import ServoRelayEvents
@@ -115,7 +116,7 @@ class Firmware:
         self.boot_messages.extend(self.missions.warnings)
         self.modes = make_modes()
         for mode in (Auto(), AutoRTL(), *make_stick_modes(), SmartRTL(), Acro(), Sport(), Flip(), Drift(), Follow(),
-                     SystemId()):
+                     SystemId(), Throw()):
             self.modes[mode.number] = mode
         self.guided: Guided = self.modes[4]
         self.follow = FollowTarget()       # AP_Follow: the lead vehicle FOLLOW flies after
@@ -606,7 +607,7 @@ class Firmware:
     def _motors_active(self) -> bool:
         """True when the cascade flies the vehicle; otherwise the motors are stopped or idling."""
         c = self.cascade
-        if not self.armed:
+        if not self.armed or self.mode.motors_stopped(self):
             c.stop()
             return False
         if self.land_complete:
@@ -778,7 +779,7 @@ class Firmware:
         self._check_battery_failsafe(dt)
         self._check_rc_failsafe()
         delay = self.params["DISARM_DELAY"]
-        if self.armed and self.land_complete and delay > 0:
+        if self.armed and self.land_complete and delay > 0 and self.mode.auto_disarm:
             self._disarm_timer += dt
             if self._disarm_timer >= delay:
                 self.disarm("auto-disarm after landing")

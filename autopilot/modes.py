@@ -25,6 +25,7 @@ class Mode:
     requires_position = True    # ArduCopter's requires_GPS(): refused until the EKF has a position
     allows_flip = False         # ArduCopter's allows_flip(): FLIP can be entered from this mode
     has_manual_throttle = False  # ArduCopter's has_manual_throttle(): the pilot's stick is the throttle
+    auto_disarm = True           # armed on the ground, disarm after DISARM_DELAY (THROW: never)
 
     def enter(self, fw) -> str | None:
         """Prepare the mode; return None on success, else what the mode says of it ("" for nothing; the firmware
@@ -36,6 +37,10 @@ class Mode:
 
     def exit(self, fw) -> None:
         pass
+
+    def motors_stopped(self, fw) -> bool:
+        """True while the mode keeps the armed motors stopped (THROW waiting for its throw)."""
+        return False
 
     def wp_ned(self, fw) -> tuple[float, float, float] | None:
         """Where the mode is going, if it says so itself (ArduCopter's get_wp); None: see the path."""

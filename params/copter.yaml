@@ -64,6 +64,15 @@ params:
   ARMING_CHECK:
     {type: INT32, default: 1, min: 0, max: 1, unit: "",
      description: "pre-arm checks: 1 = all enabled, 0 = none (arming is then always allowed)"}
+  THROW_MOT_START:
+    {type: INT8, default: 0, min: 0, max: 1, unit: "",
+     description: "THROW mode: motors 0 stopped, 1 idling while waiting for the throw"}
+  THROW_NEXTMODE:
+    {type: INT8, default: 18, min: 0, max: 29, unit: "",
+     description: "THROW mode: the mode once the throw is caught and holding (AUTO, GUIDED, RTL, LAND, BRAKE or LOITER; 18 = stay in THROW)"}
+  THROW_TYPE:
+    {type: INT8, default: 0, min: 0, max: 1, unit: "",
+     description: "THROW mode: 0 thrown upwards, 1 dropped"}
   DISARM_DELAY:
     {type: INT8, default: 10, min: 0, max: 127, unit: s,
      description: "disarm after this long armed on the ground without flying, 0 = never"}

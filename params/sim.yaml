@@ -16,3 +16,15 @@ params:
   SIM_RC_FAIL:
     {type: INT8, default: 0, min: 0, max: 2, unit: "",
      description: "simulated RC receiver: 0 normal (sticks centred, throttle low), 1 no pulses (transmitter lost), 2 all channels neutral (1500)"}
+  SIM_SHOVE_X:
+    {type: REAL32, default: 0.0, min: -1000.0, max: 1000.0, unit: m/s^2,
+     description: "a push (a hand throwing the vehicle): acceleration forward, body frame, for SIM_SHOVE_TIME"}
+  SIM_SHOVE_Y:
+    {type: REAL32, default: 0.0, min: -1000.0, max: 1000.0, unit: m/s^2,
+     description: "the push's acceleration to the right, body frame"}
+  SIM_SHOVE_Z:
+    {type: REAL32, default: 0.0, min: -1000.0, max: 1000.0, unit: m/s^2,
+     description: "the push's acceleration down, body frame (negative: up; ArduPilot's autotest throws with -30)"}
+  SIM_SHOVE_TIME:
+    {type: INT32, default: 0, min: 0, max: 100000, unit: ms,
+     description: "setting it starts the push for this long; it returns to 0 when the push ends, as ArduPilot SITL"}

@@ -72,6 +72,7 @@ class Harness:
         self.sensors = sensors if sensors is not None else Sensors()
         self.wind = Wind(rng)                 # SIM_WIND_* from the parameters; rng: the gusts' numpy Generator
         self._world_version = -1
+        self._shove_end_us = 0                # while a SIM_SHOVE_* push lasts: when it ends [us]
         self.time_us = 0
         self.commands = ActuatorCommands(0, (0.0, 0.0, 0.0, 0.0), False)
 
@@ -97,6 +98,16 @@ class Harness:
             self._world_version = p.version
             self.wind.configure(p["SIM_WIND_SPD"], p["SIM_WIND_DIR"], p["SIM_WIND_TURB"])
             self.sensors.receiver.fail = int(p["SIM_RC_FAIL"])
+            if p["SIM_SHOVE_TIME"] and not self._shove_end_us:
+                self._shove_end_us = self.time_us + int(p["SIM_SHOVE_TIME"]) * 1000
+        if self._shove_end_us:
+            # the push lasts SIM_SHOVE_TIME, then SIM_SHOVE_TIME goes back to 0 (SIM_Aircraft::add_shove_forces)
+            if self.time_us < self._shove_end_us:
+                self.vehicle.shove_frd = (p["SIM_SHOVE_X"], p["SIM_SHOVE_Y"], p["SIM_SHOVE_Z"])
+            else:
+                self.vehicle.shove_frd = (0.0, 0.0, 0.0)
+                self._shove_end_us = 0
+                p.set("SIM_SHOVE_TIME", 0)
         self.vehicle.wind_ned = self.wind.step(self.period_us * 1e-6)
 
     def step(self) -> None:

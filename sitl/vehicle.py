@@ -30,6 +30,7 @@ class Vehicle:
             self.state = self._rest(self.state)
         self.accel_ned = (0.0, 0.0, 0.0)    # mean acceleration over the last step [m/s^2]
         self.wind_ned = (0.0, 0.0, 0.0)     # the air's velocity [m/s] (sitl.environment.Wind sets it)
+        self.shove_frd = (0.0, 0.0, 0.0)    # a push [m/s^2], body frame (SIM_SHOVE_*: a hand throwing it)
 
     @staticmethod
     def _rest(s: State) -> State:
@@ -41,13 +42,23 @@ class Vehicle:
         self.rotors.advance(rotor_commands, dt)
         wrench = self.rotors.wrench()
         s = self.state
+        shove = self.shove_frd != (0.0, 0.0, 0.0)
         if self.on_ground:
-            # resting level: lift off only if thrust exceeds weight
-            if wrench[0] <= af.mass * af.gravity:
+            # resting level: lift off only if thrust exceeds weight (or a push lifts it)
+            if wrench[0] <= af.mass * af.gravity and not (shove and self.shove_frd[2] < 0.0):
                 self.accel_ned = (0.0, 0.0, 0.0)
                 return
             self.on_ground = False
         new = rk4_step(self._f, s, wrench + self.wind_ned, self._k, dt)
+        if shove:
+            # ArduPilot SITL's add_shove_forces: a body-frame acceleration besides the rotors', integrated here as
+            # the velocity change it makes over the step (the IMU feels it through the step's acceleration)
+            (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = self.rotation_ned_frd()
+            fx, fy, fz = self.shove_frd
+            new = list(new)
+            new[7] += (r00 * fx + r01 * fy + r02 * fz) * dt
+            new[9] += (r10 * fx + r11 * fy + r12 * fz) * dt
+            new[11] += (r20 * fx + r21 * fy + r22 * fz) * dt
         if new[10] >= 0.0 and new[11] >= 0.0:
             # touchdown (or still pressed on the ground): stop on the ground plane
             new = self._rest(State._make(new))

@@ -50,7 +50,8 @@ MODES = {
     "AUTOTUNE": (NO, "refused (its own issue)"),
     "POSHOLD": (YES, ""),
     "BRAKE": (YES, ""),
-    "THROW": (NO, "refused"),
+    "THROW": (YES, "throw detection, uprighting, height and position hold, THROW_NEXTMODE, THROW_MOT_START, "
+                   "THROW_TYPE; SIM_SHOVE_* throws the simulated vehicle; no THRO log record"),
     "AVOID_ADSB": (NO, "refused (no ADS-B)"),
     "GUIDED_NOGPS": (YES, ""),
     "SMART_RTL": (YES, ""),
