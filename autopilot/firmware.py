@@ -36,6 +36,9 @@ from autopilot.mode_flip import Flip
 from autopilot.mode_follow import Follow, FollowTarget
 from autopilot.mode_systemid import SystemId
 from autopilot.mode_throw import Throw
+from autopilot.mode_avoid_adsb import AvoidADSB
+from autopilot.mode_flowhold import FlowHold
+from autopilot.mode_turtle import Turtle
 from autopilot.mode_sport import Sport
 from autopilot.rc import RCInput
 from autopilot.servo_events import ServoRelayEvents
@@ -116,7 +119,7 @@ class Firmware:
         self.boot_messages.extend(self.missions.warnings)
         self.modes = make_modes()
         for mode in (Auto(), AutoRTL(), *make_stick_modes(), SmartRTL(), Acro(), Sport(), Flip(), Drift(), Follow(),
-                     SystemId(), Throw()):
+                     SystemId(), Throw(), AvoidADSB(), FlowHold(), Turtle()):
             self.modes[mode.number] = mode
         self.guided: Guided = self.modes[4]
         self.follow = FollowTarget()       # AP_Follow: the lead vehicle FOLLOW flies after
@@ -407,7 +410,9 @@ class Firmware:
         mode = self.modes.get(number)
         if mode is None:
             name = ARDUCOPTER_MODES.get(number)
-            why = f"Mode {name} ({number}) is not available in xquad-sitl yet" if name else f"Unknown mode {number}"
+            # AP_Vehicle::notify_no_such_mode for numbers ArduCopter SITL has no mode for (AUTOROTATE is helicopters')
+            why = f"Mode {name} ({number}) is not available in xquad-sitl yet" if name and number != 26 \
+                else f"No such mode {number}"
             self.statustext(SEV_WARNING, why)
             return False, why
         if mode is self.mode:

@@ -138,10 +138,10 @@ def test_readme_compatibility_table_is_generated_and_true_of_the_code(monkeypatc
     finally:
         sys.path.remove(str(ROOT / "tools"))
     assert compat_doc.problems() == []
-    monkeypatch.setitem(compat_doc.MODES, "FLOWHOLD", (compat_doc.YES, ""))      # a claim the code does not back
+    monkeypatch.setitem(compat_doc.MODES, "AUTOROTATE", (compat_doc.YES, ""))    # a claim the code does not back
     monkeypatch.setitem(compat_doc.COMMAND_ROWS, "DO_SET_MODE", (compat_doc.NO, ""))
     monkeypatch.delitem(compat_doc.MISSION_ROWS, "DO_JUMP")
     assert set(compat_doc.problems()) == {
-        "mode FLOWHOLD: row says ✓, the firmware lacks it",
+        "mode AUTOROTATE: row says ✓, the firmware lacks it",
         "command DO_SET_MODE: row says ✗, the handlers have it",
         "mission item DO_JUMP: accepted, no row"}

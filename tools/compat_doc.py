@@ -52,18 +52,21 @@ MODES = {
     "BRAKE": (YES, ""),
     "THROW": (YES, "throw detection, uprighting, height and position hold, THROW_NEXTMODE, THROW_MOT_START, "
                    "THROW_TYPE; SIM_SHOVE_* throws the simulated vehicle; no THRO log record"),
-    "AVOID_ADSB": (NO, "refused (no ADS-B)"),
+    "AVOID_ADSB": (PARTIAL, "entered from a ground station it holds (GUIDED's controller, GUIDED targets refused); "
+                            "no ADS-B traffic is simulated, so nothing to avoid"),
     "GUIDED_NOGPS": (YES, ""),
     "SMART_RTL": (YES, ""),
-    "FLOWHOLD": (NO, "refused (no optical flow)"),
+    "FLOWHOLD": (PARTIAL, "refused ('init failed') as on ArduCopter SITL without a flow sensor; no optical flow "
+                          "is simulated"),
     "FOLLOW": (YES, "4.5's velocity follower (AP_Follow): GLOBAL_POSITION_INT or FOLLOW_TARGET from FOLL_SYSID, "
                     "FOLL_OFS_*, FOLL_YAW_BEHAVE; no FOLL log record"),
     "ZIGZAG": (NO, "refused"),
     "SYSTEMID": (PARTIAL, "axes 1-13 (angle, rate, mixer, throttle chirps), SIDS/SIDD logged; the recovery axes 4-6 "
                           "fly as 1-3 (no body-frame feed-forward to switch off); no position axes (14+)"),
-    "AUTOROTATE": (NO, "refused (helicopters only)"),
+    "AUTOROTATE": (NO, "\"No such mode 26\", as ArduCopter SITL (a helicopter mode)"),
     "AUTO_RTL": (YES, "the DO_LAND_START nearest the vehicle"),
-    "TURTLE": (NO, "refused"),
+    "TURTLE": (PARTIAL, "refused ('init failed') as on ArduCopter SITL with SERVO_DSHOT_ESC 0, its default; the "
+                        "flip-over is not simulated (the vehicle cannot lie upside down)"),
 }
 
 #: MAV_CMD name -> (status, what differs) for COMMAND_LONG / COMMAND_INT; checked against the handlers
