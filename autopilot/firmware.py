@@ -39,8 +39,10 @@ from autopilot.mode_throw import Throw
 from autopilot.mode_avoid_adsb import AvoidADSB
 from autopilot.mode_flowhold import FlowHold
 from autopilot.mode_turtle import Turtle
+from autopilot.mode_zigzag import ZigZag
 from autopilot.mode_sport import Sport
 from autopilot.rc import RCInput
+from autopilot.rc_aux import AuxSwitches
 from autopilot.servo_events import ServoRelayEvents
 from autopilot.params import ParameterError, ParameterRegistry
 from autopilot.persistence import Persistence, reject_stored
@@ -69,6 +71,7 @@ TASKS = (
 STABILIZE, RTL, LAND, BRAKE, SMART_RTL = 0, 6, 9, 17, 21    # the boot mode, the modes failsafes switch to
 MODE_SWITCH_TOPS = (1230, 1360, 1490, 1620, 1749)       # upper PWM of switch positions 1-5 (6 above)
 MODE_SWITCH_DEBOUNCE_US = 200_000                        # RC_Channel's SWITCH_DEBOUNCE_TIME_MS
+NO_SWITCH_POSITION = 99                                  # after reset_mode_switch: any position is a new one
 # failsafe action -> the modes to try in order (LAND if none can be entered), as ArduCopter's parameter docs
 FS_THR_MODES = {1: (RTL,), 3: (LAND,), 4: (SMART_RTL, RTL), 5: (SMART_RTL,), 6: (RTL,), 7: (BRAKE,)}
 BATT_FS_MODES = {1: (LAND,), 2: (RTL,), 3: (SMART_RTL, RTL), 4: (SMART_RTL,), 6: (RTL,), 7: (BRAKE,)}
@@ -113,13 +116,14 @@ class Firmware:
         self.cascade = Cascade(self.est)
         self.targets = self.cascade.targets
         self.rc = RCInput()
+        self.aux_switches = AuxSwitches()
         if mission_storage is None and hasattr(self.storage, "load_missions"):
             mission_storage = self.storage
         self.missions = MissionStore(mission_storage)
         self.boot_messages.extend(self.missions.warnings)
         self.modes = make_modes()
         for mode in (Auto(), AutoRTL(), *make_stick_modes(), SmartRTL(), Acro(), Sport(), Flip(), Drift(), Follow(),
-                     SystemId(), Throw(), AvoidADSB(), FlowHold(), Turtle()):
+                     SystemId(), Throw(), AvoidADSB(), FlowHold(), Turtle(), ZigZag()):
             self.modes[mode.number] = mode
         self.guided: Guided = self.modes[4]
         self.follow = FollowTarget()       # AP_Follow: the lead vehicle FOLLOW flies after
@@ -570,6 +574,7 @@ class Firmware:
     def _task_mode(self, dt: float) -> None:
         self.rc.update(self.time_us)
         self._read_mode_switch()
+        self.aux_switches.update(self)
         if self.est.valid:
             self.mode.run(self, dt)
 
@@ -580,6 +585,11 @@ class Firmware:
         if mode is None or mode.requires_position:
             mode = self.modes[STABILIZE]
         return mode
+
+    def reset_mode_switch(self) -> None:
+        """RC_Channel::reset_mode_switch: the flight-mode switch's position is acted on again (once debounced)."""
+        self._switch_position = NO_SWITCH_POSITION
+        self._switch_debounce = (-1, 0)
 
     def _read_mode_switch(self) -> None:
         """The flight-mode switch on FLTMODE_CH (RC_Channel::read_mode_switch): a position held 200 ms that

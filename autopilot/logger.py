@@ -65,6 +65,7 @@ MASK_ATTITUDE_MED, MASK_GPS, MASK_CTUN, MASK_NTUN, MASK_RCIN, MASK_IMU, MASK_CMD
     1 << 1, 1 << 2, 1 << 4, 1 << 5, 1 << 6, 1 << 7, 1 << 8, 1 << 9, 1 << 10)
 #: LogEvent ids (AP_Logger.h)
 EV_ARMED, EV_DISARMED, EV_LAND_COMPLETE, EV_NOT_LANDED = 10, 11, 18, 28
+EV_ZIGZAG_STORE_A, EV_ZIGZAG_STORE_B = 71, 72
 ARM_METHOD_MAVLINK, ARM_METHOD_UNKNOWN = 1, 100      # AP_Arming::Method
 FLUSH_US = 1_000_000                  # hand the buffered records to the store once a simulated second
 FLUSH_BYTES = 64 * 1024               # or sooner, past this much

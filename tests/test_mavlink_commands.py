@@ -75,7 +75,7 @@ def test_set_mode_message_is_acknowledged_like_arducopter():
     assert ack.result == 0 and c.fw.mode.name == "LAND"
 
 
-@pytest.mark.parametrize("mode,result", [(18, mavlink.MAV_RESULT_FAILED), (99, mavlink.MAV_RESULT_FAILED),
+@pytest.mark.parametrize("mode,result", [(15, mavlink.MAV_RESULT_FAILED), (99, mavlink.MAV_RESULT_FAILED),
                                          (3, mavlink.MAV_RESULT_FAILED)])   # AUTO without a mission
 def test_unavailable_and_unknown_modes_are_refused_with_a_reason(mode, result):
     c = Client()

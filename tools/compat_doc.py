@@ -60,7 +60,8 @@ MODES = {
                           "is simulated"),
     "FOLLOW": (YES, "4.5's velocity follower (AP_Follow): GLOBAL_POSITION_INT or FOLLOW_TARGET from FOLL_SYSID, "
                     "FOLL_OFS_*, FOLL_YAW_BEHAVE; no FOLL log record"),
-    "ZIGZAG": (NO, "refused"),
+    "ZIGZAG": (PARTIAL, "points A/B by RCn_OPTION 61, the automatic pattern by RCn_OPTION 83 (ZIGZ_*); no "
+                        "sprayer, no rangefinder altitude"),
     "SYSTEMID": (PARTIAL, "axes 1-13 (angle, rate, mixer, throttle chirps), SIDS/SIDD logged; the recovery axes 4-6 "
                           "fly as 1-3 (no body-frame feed-forward to switch off); no position axes (14+)"),
     "AUTOROTATE": (NO, "\"No such mode 26\", as ArduCopter SITL (a helicopter mode)"),
@@ -100,7 +101,8 @@ COMMAND_ROWS = {
     "DO_REPEAT_RELAY": (YES, ""),
     "DO_MOTOR_TEST": (NO, "UNSUPPORTED"),
     "DO_FLIGHTTERMINATION": (NO, "UNSUPPORTED"),
-    "DO_AUX_FUNCTION": (NO, "UNSUPPORTED"),
+    "DO_AUX_FUNCTION": (PARTIAL, "mode changes, relays, arm/disarm, disarm, mode-switch reset, ZigZag SaveWP and "
+                                 "Auto; other functions FAILED with 'Invalid channel option (N)'"),
     "DO_SET_ROI_SYSID": (NO, "UNSUPPORTED"),
     "DO_LAND_START": (YES, "switches to AUTO_RTL"),
     "DO_GRIPPER": (NO, "UNSUPPORTED"),

@@ -18,6 +18,7 @@ from autopilot.fence import ALT_MIN
 from autopilot.geo import Location, global_to_ned
 from autopilot.mavlink import telemetry
 from autopilot.mavlink.setpoints import MAX_ALTITUDE
+from autopilot import rc_aux
 from autopilot.navigation import SPEED_KINDS
 from autopilot.version import banner
 from autopilot.mavlink.codec import (MAV_RESULT_ACCEPTED, MAV_RESULT_DENIED, MAV_RESULT_FAILED,
@@ -311,6 +312,14 @@ def cmd_do_set_relay(ctx, cmd: Command, out: list) -> int:
     return _refuse(ctx, f"Set relay: {why}", MAV_RESULT_FAILED) if why else MAV_RESULT_ACCEPTED
 
 
+def cmd_do_aux_function(ctx, cmd: Command, out: list) -> int:
+    """param1: the aux function (RCn_OPTION numbers), param2: switch position 0 low, 1 middle, 2 high
+    (GCS_MAVLINK::handle_command_do_aux_function)."""
+    if not (math.isfinite(cmd.p1) and math.isfinite(cmd.p2)) or not 0 <= cmd.p2 <= 2 or not 0 <= cmd.p1 <= 65535:
+        return MAV_RESULT_DENIED
+    return MAV_RESULT_ACCEPTED if rc_aux.run(ctx.fw, int(cmd.p1), int(cmd.p2)) else MAV_RESULT_FAILED
+
+
 def cmd_do_repeat_servo(ctx, cmd: Command, out: list) -> int:
     """param1: output (5-16), param2: PWM [us], param3: cycles, param4: cycle time [s]."""
     if not all(math.isfinite(v) for v in (cmd.p1, cmd.p2, cmd.p3, cmd.p4)) or not 0 <= cmd.p2 <= 65535:
@@ -434,6 +443,7 @@ COMMANDS = {
     mavlink.MAV_CMD_DO_FENCE_ENABLE: cmd_do_fence_enable,
     mavlink.MAV_CMD_DO_SET_SERVO: cmd_do_set_servo,
     mavlink.MAV_CMD_DO_SET_RELAY: cmd_do_set_relay,
+    mavlink.MAV_CMD_DO_AUX_FUNCTION: cmd_do_aux_function,
     mavlink.MAV_CMD_DO_REPEAT_SERVO: cmd_do_repeat_servo,
     mavlink.MAV_CMD_DO_REPEAT_RELAY: cmd_do_repeat_relay,
     mavlink.MAV_CMD_DO_SET_ROI_LOCATION: cmd_do_set_roi_location,

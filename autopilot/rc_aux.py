@@ -1,0 +1,103 @@
+"""RC auxiliary functions: RCn_OPTION switches and MAV_CMD_DO_AUX_FUNCTION (ArduPilot's RC_Channel aux code,
+RC_Channel_Copter::do_aux_function).
+
+A channel with an option is read 10 times a second (RC_Channels::read_aux_all) as a three-position switch,
+low below 1200 us, high above 1800, middle between; a new position held for 200 ms runs the function.
+The position at the first frame is only remembered (init_aux_function acts on none of the emulated
+functions).  DO_AUX_FUNCTION runs one at once: param1 the function, param2 the position (0 low, 1 middle,
+2 high).  A function not emulated says "Invalid channel option (N)", as ArduCopter does for one it lacks.
+"""
+
+from __future__ import annotations
+
+LOW, MIDDLE, HIGH = 0, 1, 2
+TRIGGER_LOW, TRIGGER_HIGH = 1200, 1800      # AUX_SWITCH_PWM_TRIGGER_LOW / _HIGH
+DEBOUNCE_US = 200_000                       # SWITCH_DEBOUNCE_TIME_MS
+CHANNELS = 16
+
+DO_NOTHING, RELAY, DISARM, ARMDISARM, MODE_SWITCH_RESET = 0, 28, 81, 153, 96
+ZIGZAG_SAVE_WP, ZIGZAG_AUTO = 61, 83
+#: aux function -> the mode it selects (do_aux_function_change_mode)
+MODE_FUNCTIONS = {2: 14, 4: 6, 16: 3, 18: 9, 33: 17, 37: 18, 38: 19, 42: 21, 52: 1, 55: 4, 56: 5, 57: 23, 60: 24,
+                  68: 0, 69: 16, 70: 2, 71: 22, 72: 7, 73: 11, 99: 27, 151: 28}
+#: aux function -> relay instance (RELAY, RELAY2..RELAY6)
+RELAY_FUNCTIONS = {28: 0, 34: 1, 35: 2, 36: 3, 66: 4, 67: 5}
+EMULATED = {DO_NOTHING, DISARM, ARMDISARM, MODE_SWITCH_RESET, ZIGZAG_SAVE_WP, ZIGZAG_AUTO, *MODE_FUNCTIONS,
+            *RELAY_FUNCTIONS}
+
+
+def switch_position(pwm: int) -> int:
+    return LOW if pwm < TRIGGER_LOW else HIGH if pwm > TRIGGER_HIGH else MIDDLE
+
+
+class AuxSwitches:
+    """The RCn_OPTION channels' last acted-on positions and their debounce."""
+
+    def __init__(self) -> None:
+        self.position: dict[int, int] = {}          # channel -> position acted on (or found at the first frame)
+        self.debounce: dict[int, tuple[int, int]] = {}     # channel -> (position, since [us])
+        self._tick = 0
+
+    def update(self, fw) -> None:
+        """From the 100 Hz mode task: every tenth call, read the switches (read_aux_all at 10 Hz)."""
+        self._tick += 1
+        if self._tick % 10 or not fw.rc.present():
+            return
+        p = fw.params
+        now = fw.time_us
+        for ch in range(1, CHANNELS + 1):
+            option = int(p[f"RC{ch}_OPTION"])
+            if not option:
+                continue
+            pwm = fw.rc.pwm[ch - 1]
+            if not pwm:
+                continue
+            pos = switch_position(pwm)
+            if ch not in self.position:
+                self.position[ch] = pos
+                continue
+            if self.debounce.get(ch, (None, 0))[0] != pos:
+                self.debounce[ch] = (pos, now)
+                continue
+            if now - self.debounce[ch][1] < DEBOUNCE_US or pos == self.position[ch]:
+                continue
+            self.position[ch] = pos
+            run(fw, option, pos)
+
+
+def run(fw, function: int, pos: int) -> bool:
+    """do_aux_function: True if the function ran (the ACK of DO_AUX_FUNCTION)."""
+    if function not in EMULATED:
+        fw.statustext(6, f"Invalid channel option ({function})")
+        return False
+    if function in MODE_FUNCTIONS:
+        mode = MODE_FUNCTIONS[function]
+        if pos == HIGH:
+            fw.set_mode(mode)
+        elif fw.mode.number == mode:
+            fw.reset_mode_switch()          # leaving the switch's mode: back to the flight-mode switch's
+    elif function in RELAY_FUNCTIONS:
+        fw.set_relay(RELAY_FUNCTIONS[function], pos == HIGH)
+    elif function == ARMDISARM:
+        if pos == HIGH:
+            fw.arm()
+        elif pos == LOW:
+            fw.disarm("aux switch")             # an arming switch disarms in flight too (a kill switch)
+    elif function == DISARM and pos == HIGH:
+        fw.disarm("aux switch", force=True)
+    elif function == MODE_SWITCH_RESET:
+        fw.reset_mode_switch()
+    elif function in (ZIGZAG_SAVE_WP, ZIGZAG_AUTO) and fw.mode.number == 24:
+        zigzag = fw.mode
+        if function == ZIGZAG_SAVE_WP:
+            if pos == LOW:
+                zigzag.save_or_move_to(fw, "A")
+            elif pos == MIDDLE:
+                zigzag.return_to_manual_control(fw, False)
+            else:
+                zigzag.save_or_move_to(fw, "B")
+        elif pos == HIGH:
+            zigzag.run_auto(fw)
+        else:
+            zigzag.suspend_auto(fw)
+    return True
