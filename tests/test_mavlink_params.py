@@ -217,3 +217,31 @@ def test_ftp_refuses_what_arducopter_refuses():
     assert ftp(other, 2)[0][2] == 128                                          # ResetSessions
     assert ftp(other, 4, b"@PARAM/param.pck", session=2)[0][2] == 128
     assert (c.fw.armed, c.fw.mode.name) == (False, "GUIDED")
+
+
+def test_ftp_serves_the_mission_as_ap_filesystem_mission_does():
+    from test_mavlink_missions import C, item, upload
+    c = Client()
+    plan = [item(c, 0, C.MAV_CMD_NAV_WAYPOINT), item(c, 1, C.MAV_CMD_NAV_TAKEOFF, alt=10),
+            item(c, 2, C.MAV_CMD_NAV_WAYPOINT, 20, 0, 10), item(c, 3, C.MAV_CMD_NAV_RETURN_TO_LAUNCH)]
+    assert upload(c, plan).type == 0
+    (open_reply,) = ftp(c, 4, b"@MISSION/mission.dat", session=3)
+    assert open_reply[2] == 128 and struct.unpack("<I", open_reply[7])[0] == 1024 * 1024   # stat's fixed size
+    blob, offset = b"", 0
+    while True:
+        (r,) = ftp(c, 5, session=3, size=239, offset=offset)
+        if r[2] == 129:
+            assert r[7] == bytes([6])                          # read to the EOF error
+            break
+        blob += r[7]
+        offset += len(r[7])
+    magic, mtype, options, start, count = struct.unpack_from("<HHHHH", blob)
+    assert (magic, mtype, options, start, count) == (0x763D, 0, 0, 0, 4) and len(blob) == 10 + 4 * 38
+    unpack = mavlink.MAVLink_mission_item_int_message.unpacker.unpack     # the MISSION_ITEM_INT payload, packed
+    items = [unpack(blob[10 + 38 * i:10 + 38 * (i + 1)]) for i in range(4)]
+    # fields in wire order: param1-4, x, y, z, seq, command, target system/component, frame, current, ...
+    assert [(it[7], it[8]) for it in items] == [(0, 16), (1, 22), (2, 16), (3, 20)]
+    assert items[2][4:7] == (plan[2].x, plan[2].y, pytest.approx(10.0))
+    (fence,) = ftp(c, 4, b"@MISSION/fence.dat", session=3)            # reopening in the session: another file
+    (r,) = ftp(c, 5, session=3, size=239, offset=0)
+    assert struct.unpack_from("<HHHHH", r[7]) == (0x763D, 1, 0, 0, 0)

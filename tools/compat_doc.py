@@ -166,7 +166,8 @@ SERVICES = {
     "Stream rates": (YES, "", ("REQUEST_DATA_STREAM",)),
     "Time sync": (YES, "", ("TIMESYNC",)),
     "Signing": (YES, "", ("SETUP_SIGNING",)),
-    "MAVLink FTP": (PARTIAL, "@PARAM/param.pck (no defaults), read-only; no @MISSION, @SYS or log files",
+    "MAVLink FTP": (PARTIAL, "@PARAM/param.pck (no defaults) and @MISSION/mission.dat, fence.dat, rally.dat, read-only "
+                                 "(uploads by FTP refused); no @SYS, no log files by FTP (LOG_REQUEST_* serves them)",
                     ("FILE_TRANSFER_PROTOCOL",)),
     "Log download": (YES, "DataFlash .BIN logs (logs/NNNNNNNN.BIN) with ArduCopter's common records; no EKF, PID or "
                      "vibration records", ("LOG_REQUEST_LIST", "LOG_REQUEST_DATA", "LOG_ERASE", "LOG_REQUEST_END")),

@@ -1,4 +1,4 @@
-"""MAVLink FTP, as ArduPilot's GCS_FTP serves it: the @PARAM virtual filesystem (``@PARAM/param.pck``).
+"""MAVLink FTP, as ArduPilot's GCS_FTP serves it: the @PARAM and @MISSION virtual filesystems.
 
 Read-only: OpenFileRO, ReadFile, BurstReadFile, ListDirectory (``@PARAM``),
 TerminateSession and ResetSessions.  ``@PARAM/param.pck`` is AP_Filesystem_Param's
@@ -13,6 +13,11 @@ has no defaults, which clients accept).  One session at a time, numbered by the
 client as ArduPilot takes it (reopening in the same session closes the old
 file); a session idle for SESSION_IDLE_US may be taken over.  Any other path or
 operation is refused with ArduPilot's error codes.
+
+``@MISSION/mission.dat``, ``fence.dat`` and ``rally.dat`` are AP_Filesystem_Mission's files, read-only
+here: a header (magic 0x763d, mission type, options, start, item count; uint16 each) then every item as a
+packed MISSION_ITEM_INT payload (38 bytes; the mission's item 0 is home), taken when the file is opened.
+Their size at open is 1 MiB, as AP_Filesystem_Mission's stat says: a client reads to the EOF error.
 """
 
 from __future__ import annotations
@@ -21,6 +26,7 @@ import struct
 from dataclasses import dataclass
 
 from autopilot.mavlink.codec import mavlink
+from autopilot.mavlink.missions import item_at
 
 OP_TERMINATE, OP_RESET, OP_LIST, OP_OPEN_RO, OP_READ, OP_BURST_READ = 1, 2, 3, 4, 5, 15
 OP_ACK, OP_NAK = 128, 129
@@ -33,6 +39,11 @@ PARAM_MAGIC = 0x671B
 SESSION_IDLE_US = 3_000_000
 BURST_PACKETS = 8                  # per BurstReadFile request; the client asks on (a request is never amplified more)
 #: registry type -> (AP_Param type of param.pck, struct format)
+MISSION_FILES = {"@MISSION/mission.dat": 0, "@MISSION/fence.dat": 1, "@MISSION/rally.dat": 2}
+MISSION_MAGIC = 0x763D
+MISSION_STAT_SIZE = 1024 * 1024            # AP_Filesystem_Mission::stat's fixed size
+_PLAN_HEADER = struct.Struct("<HHHHH")
+_PLAN_ITEM = struct.Struct("<ffffiifHHBBBBBB")     # mavlink_mission_item_int_t, wire order (38 bytes)
 PCK_TYPES = {"INT8": (1, "<b"), "INT16": (2, "<h"), "INT32": (3, "<i"), "REAL32": (4, "<f")}
 
 
@@ -56,6 +67,19 @@ def pack_params(entries, total: int, block: int) -> bytes:
     return bytes(out)
 
 
+def pack_plan(fw, mission_type: int) -> bytes:
+    """AP_Filesystem_Mission's file of one stored plan, as it is now."""
+    count = fw.missions.count(mission_type)
+    if mission_type == 0:
+        count = max(1, count)                        # item 0, home, is always there
+    out = bytearray(_PLAN_HEADER.pack(MISSION_MAGIC, mission_type, 0, 0, count))
+    for seq in range(count):
+        i = item_at(fw, mission_type, seq)
+        out += _PLAN_ITEM.pack(i.param1, i.param2, i.param3, i.param4, i.x, i.y, i.z, i.seq, i.command, 0, 0,
+                               i.frame, 0, i.autocontinue, mission_type)
+    return bytes(out)
+
+
 @dataclass
 class Session:
     sid: int
@@ -64,6 +88,7 @@ class Session:
     total: int                      # how many parameters the vehicle has
     block: int = 0                  # the read size, fixed by the first read (0: none yet)
     last_us: int = 0
+    fixed: bytes | None = None      # a file taken whole at open (@MISSION), any read size
 
 
 class FtpServer:
@@ -103,6 +128,8 @@ class FtpServer:
 
     def content(self, s: Session, block: int) -> bytes | None:
         """The file of session ``s`` for reads of ``block`` bytes; None when its reads change size."""
+        if s.fixed is not None:
+            return s.fixed
         if s.block == 0:
             s.block = block
         elif block != s.block:
@@ -133,13 +160,16 @@ def _nak(request, error: int) -> list[int]:
 
 def _open(ctx, server: FtpServer, request, path: str) -> list[int]:
     base, args = _parse_query(path)
-    if base != PARAM_FILE:
+    if base != PARAM_FILE and base not in MISSION_FILES:
         return _nak(request, ERR_FILE_NOT_FOUND)
     now = ctx.fw.time_us
     s = server.session
     sid = request[1]                                   # the client names the session, as GCS_FTP takes it
     if s is not None and s.sid != sid and now - s.last_us < SESSION_IDLE_US:
         return _nak(request, ERR_NO_SESSIONS)
+    if base in MISSION_FILES:
+        server.session = Session(sid, (), [], 0, last_us=now, fixed=pack_plan(ctx.fw, MISSION_FILES[base]))
+        return _reply(request, OP_ACK, struct.pack("<I", MISSION_STAT_SIZE), session=sid, offset=0)
     params = ctx.fw.params
     names = params.names()
     try:
