@@ -153,7 +153,8 @@ MISSION_ROWS = {
 SERVICES = {
     "Heartbeat": (YES, "", ("HEARTBEAT",)),
     "Commands": (PARTIAL, "the commands above", ("COMMAND_LONG", "COMMAND_INT", "SET_MODE")),
-    "Parameters": (YES, "MAVLink 4.7 names (MAV_SYSID, MAVn_*) not yet",
+    "Parameters": (YES, "4.5's names, as the version the vehicle reports (4.5.0): 4.7's renamed ones (MAV_SYSID, "
+                        "MAVn_*) are absent, as on a 4.5 vehicle",
                    ("PARAM_REQUEST_LIST", "PARAM_REQUEST_READ", "PARAM_SET")),
     "Missions, fences, rally": (YES, "uploads stored whole when complete (ArduPilot writes item by item)",
                                 ("MISSION_COUNT", "MISSION_WRITE_PARTIAL_LIST", "MISSION_ITEM", "MISSION_ITEM_INT", "MISSION_REQUEST",
