@@ -35,11 +35,13 @@ def _lon_scale(lat_deg: float) -> float:
 
 
 def ned_to_global(origin: Location, north: float, east: float, down: float) -> Location:
-    """The location ``(north, east, down)`` metres from ``origin``."""
+    """The location ``(north, east, down)`` metres from ``origin``; a point beyond the range a Location holds
+    (a vehicle flung out of the world by SIM_SHOVE_*) is given at its edge, never an error in the loop."""
     lat = origin.lat_deg + north / LAT_M_PER_DEG
     lon = origin.lon_deg + east / (LAT_M_PER_DEG * _lon_scale(origin.lat_deg))
     lon = (lon + 180.0) % 360.0 - 180.0
-    return Location(max(-90.0, min(90.0, lat)), lon, origin.alt_amsl - down)
+    alt = origin.alt_amsl - down
+    return Location(max(-90.0, min(90.0, lat)), lon, max(-1000.0, min(100000.0, alt)) if alt == alt else 0.0)
 
 
 def global_to_ned(origin: Location, lat_deg: float, lon_deg: float, alt_amsl: float) -> tuple[float, float, float]:

@@ -110,6 +110,7 @@ class Logger:
         self._last_flush_us = 0
         self._tick = 0
         self.records_written = 0
+        self.records_dropped = 0
 
     # --- lifecycle ----------------------------------------------------------------
     def enabled(self, fw: "Firmware") -> bool:
@@ -185,8 +186,13 @@ class Logger:
 
     def _write(self, name: str, *values) -> None:
         r = _RECORDS[name]
+        try:
+            packed = r.struct.pack(*values)
+        except (struct.error, TypeError, OverflowError):
+            self.records_dropped += 1        # a value its field cannot hold (a runaway vehicle): that record only
+            return
         self._buf += r.prefix
-        self._buf += r.struct.pack(*values)
+        self._buf += packed
         self.records_written += 1
 
     # --- events ---------------------------------------------------------------------

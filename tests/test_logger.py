@@ -149,3 +149,15 @@ def test_mission_commands_are_logged_as_they_start(tmp_path):
     cmds = records(tmp_path, store.read(1, 0, store.logs()[0][0]))["CMD"]
     assert [(m.CNum, m.CId) for m in cmds] == [(1, 22), (2, 16), (3, 21)]
     assert all(m.CTot == 4 for m in cmds) and cmds[1].Alt == pytest.approx(5.0)
+
+
+def test_a_value_a_field_cannot_hold_drops_that_record_only():
+    store = MemoryLogStore()
+    c = Client(Harness(log_store=store))
+    fly_and_land(c, 1.0)
+    lg = c.fw.logger
+    lg.start(c.fw) if not lg.open else None
+    written = lg.records_written
+    lg.record("CMD", c.fw.time_us, 1, 2, 3, 0.0, 0.0, 0.0, 0.0, 2**40, 0, 0.0, 0)    # latitude past int32
+    lg.message(c.fw.time_us, "still logging")
+    assert lg.records_dropped == 1 and lg.records_written == written + 1

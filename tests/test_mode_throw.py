@@ -67,3 +67,18 @@ def test_throw_nextmode_takes_over_once_holding():
     hold_rc(c, 10.0, throttle=1500)                    # LOITER's throttle stick centred (the receiver's is low)
     assert c.fw.mode.name == "LOITER" and c.fw.armed and -c.h.vehicle.state.z > 5.0
     assert abs(c.h.vehicle.state.vz) < 0.1
+
+
+def test_a_shove_that_flings_the_vehicle_out_of_the_world_never_stops_the_loop():
+    from autopilot.hal import MemoryLogStore
+    from sitl.harness import Harness
+    c = Client(Harness(log_store=MemoryLogStore()))
+    c.run(1.0)
+    assert c.fw.arm() == (True, None) and c.fw.takeoff(5.0) == (True, None)
+    c.run(5.0)
+    for name, value in (("SIM_SHOVE_Z", -1000.0), ("SIM_SHOVE_X", 1000.0), ("SIM_SHOVE_TIME", 100000)):
+        c.fw.params.set(name, value)
+    c.run(30.0)                                   # past 100 km up: positions at the edge of the world
+    assert -c.h.vehicle.state.z > 100_000 and c.h.is_finite()
+    assert c.fw.gcs.build_errors == 0 and c.fw.gcs.internal_errors == 0
+    assert c.of_type("GLOBAL_POSITION_INT")[-1].alt == 100_000_000          # mm AMSL, the edge

@@ -279,7 +279,7 @@ def _mag_frd(fw) -> tuple[float, float, float]:
 
 def _pressure(alt_amsl: float) -> tuple[float, float]:
     """Static pressure [hPa] and temperature [degC] at ``alt_amsl`` [m] (ISA troposphere)."""
-    return 1013.25 * (1.0 - 2.25577e-5 * alt_amsl) ** 5.25588, 15.0 - 0.0065 * alt_amsl
+    return 1013.25 * max(0.0, 1.0 - 2.25577e-5 * alt_amsl) ** 5.25588, 15.0 - 0.0065 * alt_amsl   # 0 past 44 km
 
 
 def msg_HIGHRES_IMU(fw):
