@@ -22,7 +22,7 @@ from sitl.clock import Pacer
 from sitl.dynamics import State
 from sitl.harness import Harness, firmware_params_for
 from sitl.logs import DEFAULT_MAX_BYTES, FlightLog
-from sitl.network import TcpServer, UdpIn, UdpOut
+from sitl.network import Readiness, TcpServer, UdpIn, UdpOut
 from sitl.paramfile import apply_param_file
 from sitl.storage import BackgroundWriter, FileLogStore, FileStorage, KeyFile, MissionFile
 
@@ -98,15 +98,19 @@ class Emulator:
         self._check_params()                    # fail early, before any socket is opened
         self.endpoints = []
         self.servers: list[TcpServer] = []
+        self.readiness = Readiness()          # one OS call a tick says which sockets have input
         try:
             self.endpoints += [UdpOut(h, p) for h, p in config.out_endpoints()]
             self.endpoints += [UdpIn(h, p) for h, p in config.ins]
             self.servers += [TcpServer(h, p) for h, p in config.serve_endpoints()]
+            for watched in (*self.endpoints, *self.servers):
+                watched.watch(self.readiness)
             self._mark_signing_exempt(config.signing_exempt)
         except Exception:
             self.close()
             raise
         self.boots = 0
+        self.worst_step_s = 0.0
         self.flight_log = FlightLog(config.log_dir, max_bytes=int(config.log_max_mb * 1e6)) \
             if config.log_dir else None
         self._log_stop_reported = False
@@ -183,6 +187,7 @@ class Emulator:
     def step(self) -> None:
         """One firmware period: receive, simulate, send."""
         fw = self.harness.firmware
+        self.readiness.refresh()
         for server in self.servers:
             for client in server.accept():
                 if self.flight_log is not None:
@@ -236,8 +241,13 @@ class Emulator:
         steps = None if duration is None else int(duration * 1e6) // self.harness.period_us
         self.pacer.start(self.harness.time_us)
         countdown = self.MONITOR_STEPS
+        clock = time.perf_counter
         while not self.stop_requested and (steps is None or steps > 0):
+            t0 = clock()
             self.step()
+            spent = clock() - t0
+            if spent > self.worst_step_s:
+                self.worst_step_s = spent           # the longest single loop period, for the report
             self.pacer.wait(self.harness.time_us)
             if steps is not None:
                 steps -= 1
@@ -284,7 +294,7 @@ class Emulator:
             f"status of vehicle {fw.sysid} ({self.airframe.name}, {self.airframe.geometry}, "
             f"{self.airframe.fidelity} physics)",
             f"  timing:   {target}; achieved {pacer.achieved_speedup():.2f}x over {pacer.wall_elapsed():.1f} s "
-            f"of wall time, {pacer.recent_speedup():.2f}x recently",
+            f"of wall time, {pacer.recent_speedup():.2f}x recently; longest step {self.worst_step_s * 1e3:.2f} ms",
             f"  clock:    simulated {h.time_us / 1e6:.2f} s, loop {1e6 / h.period_us:.0f} Hz, physics "
             f"{1e6 / h.period_us * h.physics_multiple:.0f} Hz RK4, boot {self.boots}",
             f"  vehicle:  {fw.mode.name}, {'armed' if fw.armed else 'disarmed'}, "
@@ -308,3 +318,5 @@ class Emulator:
             self.writer.close()          # every submitted save completes before the process ends
         if getattr(self, "flight_log", None) is not None:
             self.flight_log.close()
+        if getattr(self, "readiness", None) is not None:
+            self.readiness.close()

@@ -37,6 +37,8 @@ TRUTH_COLUMNS = (
     ("cmd1_radps", "rad/s"), ("cmd2_radps", "rad/s"), ("cmd3_radps", "rad/s"), ("cmd4_radps", "rad/s"),
     ("mode", ""), ("armed", ""),
 )
+TRUTH_BATCH = 400                      # rows formatted and written together (one simulated second)
+_TRUTH_ROW = ",".join(["%.6g"] * (len(TRUTH_COLUMNS) - 2)) + ",%s,%d\n"
 
 
 def read_truth(path: str | Path) -> dict:
@@ -83,6 +85,7 @@ class FlightLog:
             self.tlog_path = None
         self._truth = open(self.truth_path, "w", buffering=1 << 16)
         self._truth.write(",".join(name for name, _ in TRUTH_COLUMNS) + "\n")
+        self._rows: list[tuple] = []          # truth rows not yet written (TRUTH_BATCH at a time)
         self.sim_us = 0
 
     def _unique(self, stamp: str, suffix: str) -> Path:
@@ -133,13 +136,30 @@ class FlightLog:
         fw = harness.firmware
         t = fw.targets
         h = fw.cascade.horizontal
-        row = (harness.time_us * 1e-6, s.x, s.y, s.z, s.vx, s.vy, s.vz, s.phi, s.theta, s.psi, s.p, s.q, s.r,
-               *t.pos_ned, t.yaw, h.roll_target, h.pitch_target, *harness.vehicle.rotors.speed,
-               *harness.commands.rotor_speed)
-        self._write(self._truth, ",".join(f"{v:.6g}" for v in row) + f",{fw.mode.name},{int(fw.armed)}\n")
+        self._rows.append((harness.time_us * 1e-6, s.x, s.y, s.z, s.vx, s.vy, s.vz, s.phi, s.theta, s.psi, s.p,
+                           s.q, s.r, *t.pos_ned, t.yaw, h.roll_target, h.pitch_target, *harness.vehicle.rotors.speed,
+                           *harness.commands.rotor_speed, fw.mode.name, int(fw.armed)))
+        if len(self._rows) >= TRUTH_BATCH:
+            self._flush_truth()
+
+    def _flush_truth(self) -> None:
+        """The batched rows, formatted with one %-format each (C speed) and written at once."""
+        rows, self._rows = self._rows, []
+        if not rows or self.stopped is not None:
+            return
+        fmt = _TRUTH_ROW
+        text = "".join([fmt % row for row in rows])
+        room = self.max_bytes - self.bytes_written
+        if len(text) > room:                  # the limit falls inside the batch: whole rows up to it, then stop
+            self._write(self._truth, text[:text.rfind("\n", 0, room) + 1])
+            if self.stopped is None:
+                self._stop(f"size limit of {self.max_bytes / 1e6:.0f} MB reached")
+            return
+        self._write(self._truth, text)
 
     def close(self) -> None:
         if self.stopped is None:
+            self._flush_truth()
             self.stopped = "closed"
             for f in (self._tlog, self._truth):
                 if f is not None:

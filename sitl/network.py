@@ -24,6 +24,7 @@ from __future__ import annotations
 import errno
 import ipaddress
 import logging
+import selectors
 import socket
 import time
 
@@ -78,8 +79,34 @@ def parse_endpoint(text: str, option: str) -> tuple[str, int]:
     return host, port_n
 
 
+class Readiness:
+    """Which sockets have something to read, asked of the OS once a loop tick (one ``selectors`` call for all
+    of them): a quiet socket then costs no ``recvfrom``/``accept`` raising BlockingIOError every 2.5 ms."""
+
+    def __init__(self) -> None:
+        self._selector = selectors.DefaultSelector()
+        self.ready: set = set()
+
+    def add(self, sock) -> None:
+        self._selector.register(sock, selectors.EVENT_READ)
+
+    def remove(self, sock) -> None:
+        """Before ``sock`` is closed."""
+        try:
+            self._selector.unregister(sock)
+        except (KeyError, ValueError):
+            pass
+
+    def refresh(self) -> None:
+        self.ready = {key.fileobj for key, _ in self._selector.select(0)}
+
+    def close(self) -> None:
+        self._selector.close()
+
+
 class _Endpoint:
     kind = "?"
+    readiness: Readiness | None = None     # set: read only when the OS says there is something
 
     def __init__(self, host: str, port: int):
         self.host, self.port = host, port
@@ -97,7 +124,13 @@ class _Endpoint:
     def describe(self) -> str:
         return f"{self.kind} udp:{self.host}:{self.port}"
 
+    def watch(self, readiness: Readiness) -> None:
+        self.readiness = readiness
+        readiness.add(self.sock)
+
     def _recv_all(self):
+        if self.readiness is not None and self.sock not in self.readiness.ready:
+            return
         now_us = _wall_us()
         while self.link.pending() < RX_BACKLOG:
             try:
@@ -146,6 +179,8 @@ class _Endpoint:
         return ()
 
     def close(self) -> None:
+        if self.readiness is not None:
+            self.readiness.remove(self.sock)
         self.sock.close()
 
 
@@ -207,9 +242,12 @@ class UdpIn(_Endpoint):
 class TcpClient:
     """One accepted TCP connection: a byte-stream link of its own (its own MAVLink channel)."""
 
-    def __init__(self, sock: socket.socket, addr):
+    def __init__(self, sock: socket.socket, addr, readiness: Readiness | None = None):
         self.sock = sock
         self.addr = addr
+        self.readiness = readiness
+        if readiness is not None:
+            readiness.add(sock)
         self.sock.setblocking(False)
         self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self.link = Link(f"tcp:{addr[0]}:{addr[1]}", datagram=False)
@@ -220,6 +258,8 @@ class TcpClient:
 
     def poll(self, tokens: int) -> None:
         self.link.bulk_budget = tokens
+        if self.readiness is not None and self.sock not in self.readiness.ready:
+            return
         now_us = _wall_us()
         while not self.closed and self.link.pending() < RX_BACKLOG and self._rx_budget.take(now_us, TCP_READ):
             try:
@@ -257,6 +297,8 @@ class TcpClient:
     def close(self) -> None:
         if not self.closed:
             self.closed = True
+            if self.readiness is not None:
+                self.readiness.remove(self.sock)
             try:
                 self.sock.close()
             except OSError:
@@ -287,6 +329,11 @@ class TcpServer:
         self.signing_exempt = False            # its clients' links take unsigned messages
         self._bulk_tokens = float(BULK_BURST)
         self._bulk_time = time.monotonic()
+        self.readiness: Readiness | None = None
+
+    def watch(self, readiness: Readiness) -> None:
+        self.readiness = readiness
+        readiness.add(self.sock)
 
     def describe(self) -> str:
         return f"serve tcp:{self.host}:{self.port}"
@@ -294,6 +341,8 @@ class TcpServer:
     def accept(self) -> list[TcpClient]:
         """New connections since the last call."""
         new = []
+        if self.readiness is not None and self.sock not in self.readiness.ready:
+            return new
         while True:
             try:
                 sock, addr = self.sock.accept()
@@ -308,7 +357,7 @@ class TcpServer:
                                 "%d refused so far)", addr[0], addr[1], MAX_TCP_CLIENTS, self.port, self.refused)
                 sock.close()
                 continue
-            client = TcpClient(sock, addr)
+            client = TcpClient(sock, addr, self.readiness)
             client.link.signing_exempt = self.signing_exempt
             self.clients.append(client)
             new.append(client)
@@ -340,6 +389,8 @@ class TcpServer:
     def close(self) -> None:
         for c in self.clients:
             c.close()
+        if self.readiness is not None:
+            self.readiness.remove(self.sock)
         self.sock.close()
 
 

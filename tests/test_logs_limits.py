@@ -64,3 +64,13 @@ def test_a_stopped_log_ignores_further_writes(tmp_path):
     log.outgoing(b"y" * 10)
     log.close()
     assert log.tlog_path.stat().st_size == 208                 # stamp + the first packet only
+
+
+def test_the_truth_log_holds_every_loop_period_once_closed(tmp_path):
+    emu = _emulator(tmp_path)
+    try:
+        emu.run(duration=2.5)                       # 1000 periods: two whole batches and a part
+    finally:
+        emu.close()
+    t = read_truth(emu.flight_log.truth_path)["time_s"]
+    assert len(t) == 1000 and abs(t[0] - 0.0025) < 1e-12 and abs(t[-1] - 2.5) < 1e-9   # after each step

@@ -165,3 +165,28 @@ def test_a_flood_is_read_at_most_at_the_wall_clock_budget(monkeypatch):
         assert 50 <= got <= 52 and ep.dropped >= 1
     finally:
         ep.close()
+
+
+def test_readiness_reads_only_sockets_the_os_says_have_input():
+    import socket
+
+    from sitl.network import Readiness, UdpIn
+    r = Readiness()
+    ep = UdpIn("127.0.0.1", 0)
+    ep.watch(r)
+    port = ep.sock.getsockname()[1]
+    r.refresh()
+    ep.poll()
+    assert ep.link.pending() == 0 and ep.sock not in r.ready
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.sendto(b"\xfd hello", ("127.0.0.1", port))
+        for _ in range(100):
+            r.refresh()
+            if ep.sock in r.ready:
+                break
+        ep.poll()
+    assert ep.link.pending() == 1
+    ep.close()                                  # unregistered before it is closed: the selector stays usable
+    r.refresh()
+    assert r.ready == set()
+    r.close()

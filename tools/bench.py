@@ -1,5 +1,12 @@
 #!/usr/bin/env python3
-"""Benchmark: a 60 s scripted flight in lockstep, without MAVLink.
+"""Benchmark: a 60 s scripted flight in lockstep, without MAVLink; ``--process``: the real emulator.
+
+``--process`` measures what users run: ``xquad-sitl --speedup max`` in a subprocess with the default
+shape (two UDP outputs, a TCP server, the .tlog, truth CSV and onboard .BIN logs), flown GUIDED by a
+pymavlink ground station in this process.  It reports the wall time to the first HEARTBEAT and to an
+accepted arm, the real-time factor on the ground and flying (the vehicle's ``time_boot_ms`` against the
+wall clock), the longest single loop step (from the emulator's closing report) and the emulator's peak
+resident memory.
 
 Takeoff to 5 m, steps in x, y, altitude and heading, hover.  Prints the
 real-time factor (simulated seconds per wall second) and firmware loop steps
@@ -84,6 +91,113 @@ def pacing(speedup: float, duration: float) -> dict:
     return {"speedup": speedup, "achieved": achieved, "error_pct": (achieved / speedup - 1.0) * 100.0}
 
 
+def _free_port(kind) -> int:
+    import socket
+    with socket.socket(socket.AF_INET, kind) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _peak_rss_of(pid: int) -> float:
+    """VmHWM of a running process [MB] (Linux)."""
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return float("nan")
+
+
+def process(ground_s: float = 4.0, flying_s: float = 8.0) -> dict:
+    """The real emulator at --speedup max, flown from a pymavlink ground station (see the module docstring)."""
+    import signal
+    import socket
+    import subprocess
+    import tempfile
+
+    from pymavlink import mavutil
+
+    gcs_port, second_port = _free_port(socket.SOCK_DGRAM), _free_port(socket.SOCK_DGRAM)
+    tcp_port = _free_port(socket.SOCK_STREAM)
+    with tempfile.TemporaryDirectory() as workdir:
+        import os
+        profile = ["-m", "cProfile", "-o", os.environ["BENCH_PROFILE"]] if os.environ.get("BENCH_PROFILE") else []
+        args = [sys.executable, *profile, "-m", "sitl", "--speedup", "max", "--workdir", workdir,
+                "--out", f"udp:127.0.0.1:{gcs_port}", "--out", f"udp:127.0.0.1:{second_port}",
+                "--serve", f"tcp:127.0.0.1:{tcp_port}"]
+        gcs = mavutil.mavlink_connection(f"udpin:127.0.0.1:{gcs_port}", source_system=255)
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            hb = gcs.wait_heartbeat(timeout=60)
+            if hb is None:
+                raise RuntimeError("no heartbeat from the emulator")
+            first_heartbeat_s = time.perf_counter() - t0
+
+            def rtf_over(seconds: float, every=None) -> float:
+                """Simulated time per wall second over ``seconds`` of wall time, from time_boot_ms."""
+                first = last = None
+                end = time.perf_counter() + seconds
+                next_call = 0.0
+                while time.perf_counter() < end:
+                    now = time.perf_counter()
+                    if every is not None and now >= next_call:
+                        every()
+                        next_call = now + 0.5
+                    m = gcs.recv_match(type=["ATTITUDE", "SYSTEM_TIME", "GLOBAL_POSITION_INT"], blocking=True,
+                                       timeout=0.2)
+                    if m is None:
+                        continue
+                    sample = (time.perf_counter(), m.time_boot_ms)
+                    if first is None:
+                        first = sample
+                    last = sample
+                if first is None or last[0] <= first[0]:
+                    return float("nan")
+                return (last[1] - first[1]) * 1e-3 / (last[0] - first[0])
+
+            def command(cmd, *params) -> int | None:
+                gcs.mav.command_long_send(1, 1, cmd, 0, *params, *([0] * (7 - len(params))))
+                ack = gcs.recv_match(type="COMMAND_ACK", blocking=True, timeout=2.0,
+                                     condition=f"COMMAND_ACK.command=={cmd}")
+                return None if ack is None else ack.result
+
+            command(mavutil.mavlink.MAV_CMD_DO_SET_MODE, 1, 4)
+            armable_s = None
+            while time.perf_counter() - t0 < 60:
+                if command(mavutil.mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1) == 0:
+                    armable_s = time.perf_counter() - t0
+                    break
+            command(mavutil.mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0)
+            ground_rtf = rtf_over(ground_s)                    # disarmed on the ground
+            command(mavutil.mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+            command(mavutil.mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, 10)
+            rtf_over(1.0)                                      # the climb (many simulated seconds)
+            legs = iter([(20, 0), (20, 20), (0, 20), (0, 0)] * 100)
+
+            def new_leg():
+                n, e = next(legs)
+                gcs.mav.set_position_target_local_ned_send(0, 1, 1, mavutil.mavlink.MAV_FRAME_LOCAL_NED,
+                                                           0b110111111000, n, e, -10, 0, 0, 0, 0, 0, 0, 0, 0)
+            flying_rtf = rtf_over(flying_s, every=new_leg)
+            rss = _peak_rss_of(proc.pid)
+        finally:
+            proc.send_signal(signal.SIGTERM)
+            try:
+                _out, err = proc.communicate(timeout=30)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                _out, err = proc.communicate()
+            gcs.close()
+    longest = float("nan")
+    for line in (_out + err).splitlines():
+        if "longest step" in line:
+            longest = float(line.rsplit("longest step", 1)[1].split()[0])
+    return {"first_heartbeat_s": first_heartbeat_s, "armable_s": armable_s, "ground_rtf": ground_rtf,
+            "flying_rtf": flying_rtf, "longest_step_ms": longest, "peak_rss_mb": rss}
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print {rtf, steps_per_s, peak_rss_mb} as JSON")
@@ -91,7 +205,20 @@ def main(argv=None) -> int:
     ap.add_argument("--physics-multiple", type=int, default=1, help="physics steps per firmware loop (default 1)")
     ap.add_argument("--pacing", type=float, metavar="N",
                     help="instead: run the emulator paced at N x real time and report the speed-up achieved")
+    ap.add_argument("--process", action="store_true",
+                    help="instead: the real xquad-sitl --speedup max process flown from a pymavlink ground station")
     args = ap.parse_args(argv)
+    if args.process:
+        r = process()
+        if args.json:
+            print(json.dumps(r))
+        else:
+            print("xquad-sitl --speedup max (two UDP outputs, a TCP server, .tlog, truth CSV and .BIN logs), "
+                  "one pymavlink ground station")
+            print(f"first HEARTBEAT after {r['first_heartbeat_s']:.2f} s wall, armable after {r['armable_s']:.2f} s")
+            print(f"real-time factor on the ground: {r['ground_rtf']:.1f}x; flying GUIDED: {r['flying_rtf']:.1f}x")
+            print(f"longest single step: {r['longest_step_ms']:.2f} ms; peak memory (RSS): {r['peak_rss_mb']:.1f} MB")
+        return 0
     if args.pacing:
         r = pacing(args.pacing, args.duration)
         if args.json:
