@@ -62,6 +62,7 @@ TASKS = (
     ("land_detector", 100),  # touchdown detection
     ("fence", 25),          # geofence breaches and their action
     ("smart_rtl", 4),       # the breadcrumbs of the path flown, for SMART_RTL
+    ("smart_rtl_cleanup", 100),   # their clean-up, a slice at a time (AP_SmartRTL's background thread)
     ("servo_relay_events", 50),   # DO_REPEAT_SERVO / DO_REPEAT_RELAY toggles
     ("vehicle", 10),        # auto-disarm, battery monitor
     ("logger", 10),         # the onboard log's periodic records (ArduCopter's ten_hz_logging_loop)
@@ -771,6 +772,9 @@ class Firmware:
                                       int(p["SRTL_POINTS"]))
         if why:
             self.statustext(SEV_WARNING, why)
+
+    def _task_smart_rtl_cleanup(self, dt: float) -> None:
+        self.breadcrumbs.work()
 
     def _task_servo_relay_events(self, dt: float) -> None:
         self.servo_events.update(self, self.time_us)

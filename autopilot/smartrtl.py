@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 
-from autopilot.modes import _face, _Returning
+from autopilot.modes import _face, _Returning, _Stopper
 from autopilot.navigation import StraightLinePath
 
 PRE_LAND_HEIGHT = 2.0      # [m] the path ends this far above where it began; the landing does the rest
@@ -23,51 +23,163 @@ PRE_LAND_HEIGHT = 2.0      # [m] the path ends this far above where it began; th
 
 def _segment_distance(p, a, b) -> float:
     """Distance [m] from point ``p`` to the segment a-b (3-D)."""
-    ab = [y - x for x, y in zip(a, b)]
-    ap = [y - x for x, y in zip(a, p)]
-    length2 = sum(v * v for v in ab)
-    t = 0.0 if length2 == 0.0 else max(0.0, min(1.0, sum(u * v for u, v in zip(ab, ap)) / length2))
-    return math.dist(p, [x + t * v for x, v in zip(a, ab)])
+    ax, ay, az = a
+    abx, aby, abz = b[0] - ax, b[1] - ay, b[2] - az
+    apx, apy, apz = p[0] - ax, p[1] - ay, p[2] - az
+    length2 = abx * abx + aby * aby + abz * abz
+    t = 0.0 if length2 == 0.0 else max(0.0, min(1.0, (abx * apx + aby * apy + abz * apz) / length2))
+    dx, dy, dz = apx - t * abx, apy - t * aby, apz - t * abz
+    return math.sqrt(dx * dx + dy * dy + dz * dz)
 
 
-def _segments_distance(a, b, c, d, samples: int = 8) -> float:
-    """Closest approach [m] of segments a-b and c-d (sampled along a-b, exact to c-d)."""
-    return min(_segment_distance([x + (y - x) * i / samples for x, y in zip(a, b)], c, d)
-               for i in range(samples + 1))
+def _segments_distance(a, b, c, d) -> float:
+    """Closest approach [m] of segments a-b and c-d, exact (the closest points of two segments, as
+    AP_SmartRTL's segment_segment_dist)."""
+    ux, uy, uz = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+    vx, vy, vz = d[0] - c[0], d[1] - c[1], d[2] - c[2]
+    wx, wy, wz = a[0] - c[0], a[1] - c[1], a[2] - c[2]
+    uu, uv, vv = ux * ux + uy * uy + uz * uz, ux * vx + uy * vy + uz * vz, vx * vx + vy * vy + vz * vz
+    uw, vw = ux * wx + uy * wy + uz * wz, vx * wx + vy * wy + vz * wz
+    den = uu * vv - uv * uv
+    sn, sd, tn, td = 0.0, den, 0.0, den
+    if den < 1e-12:                        # parallel (or a degenerate segment): any s, the nearest t
+        sn, sd, tn, td = 0.0, 1.0, vw, vv
+    else:
+        sn, tn = uv * vw - vv * uw, uu * vw - uv * uw
+        if sn < 0.0:
+            sn, tn, td = 0.0, vw, vv
+        elif sn > sd:
+            sn, tn, td = sd, vw + uv, vv
+    if tn < 0.0:
+        tn = 0.0
+        if -uw < 0.0:
+            sn = 0.0
+        elif -uw > uu:
+            sn = sd
+        else:
+            sn, sd = -uw, uu
+    elif tn > td:
+        tn = td
+        if -uw + uv < 0.0:
+            sn = 0.0
+        elif -uw + uv > uu:
+            sn = sd
+        else:
+            sn, sd = -uw + uv, uu
+    sc = 0.0 if abs(sn) < 1e-12 or sd == 0.0 else sn / sd
+    tc = 0.0 if abs(tn) < 1e-12 or td == 0.0 else tn / td
+    dx, dy, dz = wx + sc * ux - tc * vx, wy + sc * uy - tc * vy, wz + sc * uz - tc * vz
+    return math.sqrt(dx * dx + dy * dy + dz * dz)
+
+
+def _far_apart(a, b, c, d, tolerance: float) -> bool:
+    """True when the boxes around segments a-b and c-d, grown by ``tolerance``, do not meet (then neither do
+    the segments): the cheap test that spares most exact distances."""
+    for k in (0, 1, 2):
+        lo1, hi1 = (a[k], b[k]) if a[k] <= b[k] else (b[k], a[k])
+        lo2, hi2 = (c[k], d[k]) if c[k] <= d[k] else (d[k], c[k])
+        if lo1 > hi2 + tolerance or lo2 > hi1 + tolerance:
+            return True
+    return False
+
+
+WORK_PER_YIELD = 64        # distance tests between two yields of a clean-up
+
+
+def _simplify_steps(points: list, tolerance: float, out: list):
+    """Ramer-Douglas-Peucker, yielding every WORK_PER_YIELD distance tests; the kept points go to ``out``."""
+    if len(points) < 3:
+        out.extend(points)
+        return
+    keep = [False] * len(points)
+    keep[0] = keep[-1] = True
+    stack = [(0, len(points) - 1)]
+    work = 0
+    while stack:
+        first, last = stack.pop()
+        worst, index = 0.0, None
+        a, b = points[first], points[last]
+        for i in range(first + 1, last):
+            d = _segment_distance(points[i], a, b)
+            if d > worst:
+                worst, index = d, i
+            work += 1
+            if work >= WORK_PER_YIELD:
+                work = 0
+                yield
+        if index is not None and worst > tolerance:
+            keep[index] = True
+            stack += [(first, index), (index, last)]
+    out.extend(p for p, k in zip(points, keep) if k)
+
+
+def _prune_steps(points: list, tolerance: float, out: list):
+    """Cut the loops, yielding every WORK_PER_YIELD segment pairs; the result goes to ``out``."""
+    pts = list(points)
+    i = 0
+    work = 0
+    while i < len(pts) - 3:
+        a, b = pts[i], pts[i + 1]
+        for j in range(len(pts) - 2, i + 1, -1):          # the furthest shortcut first
+            c, d = pts[j], pts[j + 1]
+            work += 1
+            if work >= WORK_PER_YIELD:
+                work = 0
+                yield
+            if not _far_apart(a, b, c, d, tolerance) and _segments_distance(a, b, c, d) <= tolerance:
+                del pts[i + 1:j + 1]
+                break
+        i += 1
+    out.extend(pts)
+
+
+def _run(steps) -> None:
+    for _ in steps:
+        pass
 
 
 def simplify(points: list, tolerance: float) -> list:
     """Ramer-Douglas-Peucker: drop the points within ``tolerance`` [m] of the line through their neighbours."""
-    if len(points) < 3:
-        return list(points)
-    keep = [False] * len(points)
-    keep[0] = keep[-1] = True
-    stack = [(0, len(points) - 1)]
-    while stack:
-        first, last = stack.pop()
-        worst, index = 0.0, None
-        for i in range(first + 1, last):
-            d = _segment_distance(points[i], points[first], points[last])
-            if d > worst:
-                worst, index = d, i
-        if index is not None and worst > tolerance:
-            keep[index] = True
-            stack += [(first, index), (index, last)]
-    return [p for p, k in zip(points, keep) if k]
+    out: list = []
+    _run(_simplify_steps(points, tolerance, out))
+    return out
 
 
 def prune_loops(points: list, tolerance: float) -> list:
     """Cut the loops: where segment j passes within ``tolerance`` [m] of an earlier segment i, the points
     between them are flown no more."""
-    out = list(points)
-    i = 0
-    while i < len(out) - 3:
-        for j in range(len(out) - 2, i + 1, -1):          # the furthest shortcut first
-            if _segments_distance(out[i], out[i + 1], out[j], out[j + 1]) <= tolerance:
-                del out[i + 1:j + 1]
-                break
-        i += 1
+    out: list = []
+    _run(_prune_steps(points, tolerance, out))
     return out
+
+
+class Cleanup:
+    """A clean-up of a snapshot of the path (simplify, then cut loops), done a slice at a time, as
+    AP_SmartRTL's background clean-up: a slice is at most WORK_PER_YIELD distance tests."""
+
+    def __init__(self, points: list, accuracy: float):
+        self.taken = len(points)              # the points of the path it replaces when done
+        self.result: list | None = None
+        self._steps = self._all(list(points), accuracy)
+
+    def _all(self, points, accuracy):
+        simplified: list = []
+        yield from _simplify_steps(points, accuracy * 0.5, simplified)
+        pruned: list = []
+        yield from _prune_steps(simplified, accuracy, pruned)
+        self.result = pruned
+
+    def work(self, slices: int) -> bool:
+        """Do up to ``slices`` slices; True once the result is ready."""
+        for _ in range(slices):
+            if next(self._steps, StopIteration) is StopIteration:
+                return True
+        return self.result is not None
+
+
+CLEANUP_MARGIN = 50        # SMARTRTL_CLEANUP_POINT_TRIGGER: a clean-up starts this many points before the buffer is full
+ROUTINE_SLICES = 4         # clean-up slices per call of the 100 Hz clean-up task (~0.3 ms)
+CLEANUP_SLICES_WAITING = 8  # per 100 Hz mode run while SMART_RTL waits for its path (about a second at most)
 
 
 class Breadcrumbs:
@@ -75,36 +187,83 @@ class Breadcrumbs:
         self.points: list[tuple[float, float, float]] = []
         self.active = False
         self.failed: str | None = None         # why SmartRTL was deactivated this flight
+        self.cleanup: Cleanup | None = None    # a clean-up under way, a slice at a time
+        self.route_ready: list | None = None   # a thorough clean-up for SMART_RTL, once done
+        self._for_route = False
+        self._cleaned = 0                      # the path's length after the last clean-up
 
     def start(self, pos_ned) -> None:
         """Arming: the path begins here (the place SmartRTL returns to)."""
         self.points = [tuple(pos_ned)]
         self.active, self.failed = True, None
+        self.cleanup, self.route_ready, self._for_route, self._cleaned = None, None, False, 1
 
     def record(self, pos_ned, accuracy: float, max_points: int) -> str | None:
-        """Add the position if it has moved far enough; returns a message if SmartRTL just got deactivated."""
-        if not self.active:
+        """Add the position if it has moved far enough; returns a message if SmartRTL just got deactivated.
+
+        A clean-up starts CLEANUP_MARGIN points before the buffer is full and runs a slice at a time
+        (:meth:`work`); only a buffer that fills before it is done waits for it here."""
+        if not self.active or self._for_route:
             return None
         if math.dist(pos_ned, self.points[-1]) <= accuracy:
             return None
         self.points.append(tuple(pos_ned))
-        if len(self.points) <= max_points:
+        n = len(self.points)
+        if self.cleanup is None and n >= max_points - CLEANUP_MARGIN and n - self._cleaned >= CLEANUP_MARGIN // 2:
+            self.cleanup = Cleanup(self.points, accuracy)
+        if n <= max_points:
             return None
-        self.points = prune_loops(simplify(self.points, accuracy * 0.5), accuracy)
+        if self.cleanup is None:
+            self.cleanup = Cleanup(self.points, accuracy)
+        self.cleanup.work(1 << 30)
+        self._apply()
         if len(self.points) >= max_points:
             self.active, self.failed = False, "buffer full"
             return "SmartRTL deactivated: buffer full"
         return None
 
-    def route(self, here, accuracy: float) -> list:
-        """The points to fly back through, from ``here`` to the start (cleaned up), or [] if unavailable."""
+    def _apply(self) -> None:
+        c, self.cleanup = self.cleanup, None
+        self.points = c.result + self.points[c.taken:]     # what was recorded meanwhile follows on
+        self._cleaned = len(self.points)
+
+    def work(self, slices: int = ROUTINE_SLICES) -> None:
+        """Advance the clean-up under way (the firmware's 100 Hz clean-up task)."""
+        if self.cleanup is None or not self.cleanup.work(slices):
+            return
+        if self._for_route:
+            self.route_ready, self.cleanup, self._for_route = self.cleanup.result, None, False
+        else:
+            self._apply()
+
+    def request_route(self, here, accuracy: float) -> bool:
+        """SMART_RTL's thorough clean-up of the path and ``here`` (ModeSmartRTL waits for it); False if none."""
         if not self.active or not self.points:
-            return []
-        path = prune_loops(simplify(self.points + [tuple(here)], accuracy * 0.5), accuracy)
+            return False
+        self.cleanup = Cleanup(self.points + [tuple(here)], accuracy)
+        self._for_route, self.route_ready = True, None
+        return True
+
+    def cancel_route(self) -> None:
+        """SMART_RTL left before its clean-up finished: recording goes on from the path as it was."""
+        if self._for_route:
+            self.cleanup, self._for_route = None, False
+        self.route_ready = None
+
+    @staticmethod
+    def to_route(path: list) -> list:
+        """The cleaned-up path (ending where the vehicle is) as points to fly back through, to the start."""
         route = list(reversed(path[:-1]))
         n, e, d = route[-1]
         route[-1] = (n, e, d - PRE_LAND_HEIGHT)        # as ArduPilot: 2 m above the start, then land
         return route
+
+    def route(self, here, accuracy: float) -> list:
+        """The points to fly back through, from ``here`` to the start (cleaned up at once), or [] if unavailable."""
+        if not self.request_route(here, accuracy):
+            return []
+        self.work(1 << 30)
+        return self.to_route(self.route_ready)
 
 
 class SmartRTL(_Returning):
@@ -116,19 +275,26 @@ class SmartRTL(_Returning):
         if fw.land_complete or not fw.armed:
             return "SmartRTL: not flying"
         here = (fw.est.x, fw.est.y, fw.est.z)
-        accuracy = fw.params["SRTL_ACCURACY"]
-        self.route = fw.breadcrumbs.route(here, accuracy)
-        if not self.route:
+        if not fw.breadcrumbs.request_route(here, fw.params["SRTL_ACCURACY"]):
             why = fw.breadcrumbs.failed or "no path recorded"
             return f"SmartRTL unavailable: {why}"
         fw.reset_nav_speeds()
-        self.index = -1
-        self.stage = "path"
+        self.stage = "cleanup"               # ModeSmartRTL's WAIT_FOR_PATH_CLEANUP: brake and wait for the path
+        self.stopper = _Stopper(fw, fw.params["BRAKE_DECEL"] * 0.01)
         self.yaw = fw.est.yaw
         self.path = None
-        self._next_leg(fw, here)
-        fw.statustext(6, f"SmartRTL: returning along {len(self.route)} points")
         return None
+
+    def exit(self, fw) -> None:
+        fw.breadcrumbs.cancel_route()
+
+    def _start_route(self, fw) -> None:
+        self.route = fw.breadcrumbs.to_route(fw.breadcrumbs.route_ready)
+        fw.breadcrumbs.route_ready = None
+        self.index = -1
+        self.stage = "path"
+        self._next_leg(fw, (fw.est.x, fw.est.y, fw.est.z))
+        fw.statustext(6, f"SmartRTL: returning along {len(self.route)} points")
 
     def _next_leg(self, fw, start) -> None:
         self.index += 1
@@ -152,6 +318,12 @@ class SmartRTL(_Returning):
             if fw.armed:
                 fw.disarm("Landed")
             return
+        if self.stage == "cleanup":
+            self.stopper.run(fw, dt)
+            fw.breadcrumbs.work(CLEANUP_SLICES_WAITING)
+            if fw.breadcrumbs.route_ready is None:
+                return
+            self._start_route(fw)
         if self.stage in ("path", "final"):
             pos, vel = self.path.advance(dt)
             t.xy = t.z = "pos"

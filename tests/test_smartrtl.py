@@ -77,3 +77,37 @@ def test_without_a_path_smart_rtl_is_refused_and_a_failsafe_falls_back_to_rtl():
     sim.set_param("BATT_FS_LOW_ACT", 3)                         # SmartRTL or RTL
     sim.run(1.0)
     assert sim.mode == "RTL"
+
+
+def test_segment_distance_is_exact_closest_approach():
+    import random
+
+    from autopilot.smartrtl import _segment_distance, _segments_distance
+    rnd = random.Random(4)
+    for _ in range(300):
+        a, b, c, d = ([rnd.uniform(-10, 10) for _ in range(3)] for _ in range(4))
+        fine = min(_segment_distance([x + (y - x) * i / 400 for x, y in zip(a, b)], c, d) for i in range(401))
+        exact = _segments_distance(a, b, c, d)
+        assert exact <= fine + 1e-9 and exact >= fine - 0.05     # never more than the sampled, barely less
+    assert _segments_distance((0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 1, 0)) == pytest.approx(1.0)   # parallel
+    assert _segments_distance((0, 0, 0), (0, 0, 0), (1, 0, 0), (1, 0, 0)) == pytest.approx(1.0)   # two points
+
+
+def test_the_clean_up_runs_in_slices_from_the_task_not_all_at_once_in_record():
+    from autopilot.smartrtl import CLEANUP_MARGIN, Breadcrumbs
+    b = Breadcrumbs()
+    b.start((0.0, 0.0, -10.0))
+    max_points = 120
+    angle = 0.0
+    for _ in range(max_points - CLEANUP_MARGIN + 5):           # a spiral: nothing to simplify away, few loops
+        r = 5.0 + angle
+        angle += 0.6
+        b.record((r * math.cos(angle), r * math.sin(angle), -10.0), 2.0, max_points)
+    assert b.cleanup is not None and b.cleanup.result is None  # started, not run inside record()
+    before = len(b.points)
+    calls = 0
+    while b.cleanup is not None:
+        b.work(1)
+        calls += 1
+    assert calls > 10 and len(b.points) <= before               # many small slices, then applied
+    assert b.active

@@ -91,6 +91,37 @@ def pacing(speedup: float, duration: float) -> dict:
     return {"speedup": speedup, "achieved": achieved, "error_pct": (achieved / speedup - 1.0) * 100.0}
 
 
+def spiral(minutes: float = 10.0) -> dict:
+    """The worst single step while SmartRTL keeps the path of a slow outward spiral (GUIDED targets every second,
+    1 m further out per turn): its clean-up must never stall the loop."""
+    h = Harness()
+    fw = h.firmware
+    while not fw.ekf_ready:
+        h.step()
+    fw.set_mode(4)
+    fw.arm()
+    fw.takeoff(10.0)
+    h.run_for(8.0)
+    worst = 0.0
+    clock = time.perf_counter
+    steps = 0
+    t_end = h.time_us + int(minutes * 60e6)
+    angle = 0.0
+    while h.time_us < t_end:
+        radius = 5.0 + angle / (2 * math.pi) * 3.0
+        fw.goto((radius * math.cos(angle), radius * math.sin(angle), -10.0))
+        angle += 4.0 / max(radius, 1.0)              # about 4 m along the spiral a second
+        for _ in range(400):
+            t0 = clock()
+            h.step()
+            spent = clock() - t0
+            if spent > worst:
+                worst = spent
+            steps += 1
+    return {"minutes": minutes, "worst_step_ms": worst * 1e3, "points": len(fw.breadcrumbs.points),
+            "smartrtl_active": fw.breadcrumbs.active, "steps": steps}
+
+
 def _free_port(kind) -> int:
     import socket
     with socket.socket(socket.AF_INET, kind) as s:
@@ -198,6 +229,12 @@ def process(ground_s: float = 4.0, flying_s: float = 8.0) -> dict:
             "flying_rtf": flying_rtf, "longest_step_ms": longest, "peak_rss_mb": rss}
 
 
+def _emit(args, result: dict, lines) -> int:
+    """``result`` as JSON with --json, else the lines ``lines(result)`` makes of it."""
+    print(json.dumps(result) if args.json else "\n".join(lines(result)))
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print {rtf, steps_per_s, peak_rss_mb} as JSON")
@@ -205,28 +242,26 @@ def main(argv=None) -> int:
     ap.add_argument("--physics-multiple", type=int, default=1, help="physics steps per firmware loop (default 1)")
     ap.add_argument("--pacing", type=float, metavar="N",
                     help="instead: run the emulator paced at N x real time and report the speed-up achieved")
+    ap.add_argument("--spiral", type=float, metavar="MIN",
+                    help="instead: the worst single step over a MIN-minute outward spiral (SmartRTL's clean-up)")
     ap.add_argument("--process", action="store_true",
                     help="instead: the real xquad-sitl --speedup max process flown from a pymavlink ground station")
     args = ap.parse_args(argv)
+    if args.spiral:
+        return _emit(args, spiral(args.spiral), lambda r: [
+            f"{r['minutes']:g} min outward spiral: worst single step {r['worst_step_ms']:.2f} ms "
+            f"(SmartRTL {'active' if r['smartrtl_active'] else 'deactivated'}, {r['points']} points kept)"])
     if args.process:
-        r = process()
-        if args.json:
-            print(json.dumps(r))
-        else:
-            print("xquad-sitl --speedup max (two UDP outputs, a TCP server, .tlog, truth CSV and .BIN logs), "
-                  "one pymavlink ground station")
-            print(f"first HEARTBEAT after {r['first_heartbeat_s']:.2f} s wall, armable after {r['armable_s']:.2f} s")
-            print(f"real-time factor on the ground: {r['ground_rtf']:.1f}x; flying GUIDED: {r['flying_rtf']:.1f}x")
-            print(f"longest single step: {r['longest_step_ms']:.2f} ms; peak memory (RSS): {r['peak_rss_mb']:.1f} MB")
-        return 0
+        return _emit(args, process(), lambda r: [
+            "xquad-sitl --speedup max (two UDP outputs, a TCP server, .tlog, truth CSV and .BIN logs), "
+            "one pymavlink ground station",
+            f"first HEARTBEAT after {r['first_heartbeat_s']:.2f} s wall, armable after {r['armable_s']:.2f} s",
+            f"real-time factor on the ground: {r['ground_rtf']:.1f}x; flying GUIDED: {r['flying_rtf']:.1f}x",
+            f"longest single step: {r['longest_step_ms']:.2f} ms; peak memory (RSS): {r['peak_rss_mb']:.1f} MB"])
     if args.pacing:
-        r = pacing(args.pacing, args.duration)
-        if args.json:
-            print(json.dumps(r))
-        else:
-            print(f"paced at {r['speedup']:g}x for {args.duration:g} simulated s: achieved {r['achieved']:.3f}x "
-                  f"({r['error_pct']:+.2f} %)")
-        return 0
+        return _emit(args, pacing(args.pacing, args.duration), lambda r: [
+            f"paced at {r['speedup']:g}x for {args.duration:g} simulated s: achieved {r['achieved']:.3f}x "
+            f"({r['error_pct']:+.2f} %)"])
     r = fly(args.duration, args.physics_multiple)
     r["peak_rss_mb"] = peak_rss_mb()
     if args.json:
