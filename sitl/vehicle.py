@@ -4,9 +4,16 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
+from sitl import kernel
 from sitl.airframe import Airframe
 from sitl.dynamics import State, integrand, rk4_step
 from sitl.rotors import RotorSet
+
+
+_STOPPED = (0.0, 0.0, 0.0, 0.0)
+_NONE3 = (0.0, 0.0, 0.0)
 
 
 class Vehicle:
@@ -31,6 +38,39 @@ class Vehicle:
         self.accel_ned = (0.0, 0.0, 0.0)    # mean acceleration over the last step [m/s^2]
         self.wind_ned = (0.0, 0.0, 0.0)     # the air's velocity [m/s] (sitl.environment.Wind sets it)
         self.shove_frd = (0.0, 0.0, 0.0)    # a push [m/s^2], body frame (SIM_SHOVE_*: a hand throwing it)
+        # the rigid-body model steps through sitl.kernel (compiled when numba is there); the paper's keeps
+        # the object path below
+        self._flat_k = kernel.coefficients(airframe).tolist() if airframe.fidelity == "rigid_body" else None
+        self._flat_k_np = None
+        self._alpha = (None, 0.0)
+        if self._flat_k is not None:
+            kernel.start_compiling()
+
+    def _flat_step(self, rotor_commands, dt: float) -> None:
+        """One step of :func:`sitl.kernel.physics_step`, the same arithmetic as the object path."""
+        if self.on_ground and self.rotors.speed == _STOPPED and self.shove_frd == _NONE3 \
+                and not any(c > 0.0 for c in rotor_commands):
+            self.accel_ned = _NONE3           # at rest, motors off: the step would change nothing
+            return
+        last_dt, alpha = self._alpha
+        if dt != last_dt:
+            alpha = 1.0 - math.exp(-dt / self.airframe.motor_time_constant)
+            self._alpha = (dt, alpha)
+        s = [*self.state, *self.rotors.speed, 1.0 if self.on_ground else 0.0, *self.accel_ned]
+        u = [*rotor_commands, *self.wind_ned, *self.shove_frd, alpha, dt]
+        fast = kernel.compiled_step
+        if fast is not None:
+            if self._flat_k_np is None:
+                self._flat_k_np = np.array(self._flat_k)
+            arr = np.array(s)
+            fast(arr, np.array(u), self._flat_k_np, 1)
+            s = arr.tolist()
+        else:
+            kernel.physics_step(s, u, self._flat_k, 1)
+        self.state = State._make(s[:12])
+        self.rotors.speed = tuple(s[12:16])
+        self.on_ground = s[16] != 0.0
+        self.accel_ned = (s[17], s[18], s[19])
 
     @staticmethod
     def _rest(s: State) -> State:
@@ -38,6 +78,9 @@ class Vehicle:
 
     def step(self, rotor_commands, dt: float) -> None:
         """Advance by ``dt`` seconds with the rotor speed commands held."""
+        if self._flat_k is not None:
+            self._flat_step(rotor_commands, dt)
+            return
         af = self.airframe
         self.rotors.advance(rotor_commands, dt)
         wrench = self.rotors.wrench()

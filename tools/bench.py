@@ -26,6 +26,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from sitl import kernel  # noqa: E402
 from sitl.harness import Harness  # noqa: E402
 
 #: (time [s], NED target [m], yaw [deg]) of the scripted flight
@@ -40,6 +41,7 @@ SCRIPT = (
 
 
 def fly(duration: float = 60.0, physics_multiple: int = 1) -> dict:
+    kernel.start_compiling(wait=True)      # the compiled physics step, when numba is there (not timed)
     h = Harness(physics_multiple=physics_multiple)
     fw = h.firmware
     steps = 0
@@ -140,7 +142,7 @@ def _peak_rss_of(pid: int) -> float:
     return float("nan")
 
 
-def process(ground_s: float = 4.0, flying_s: float = 8.0) -> dict:
+def process(ground_s: float = 4.0, flying_s: float = 8.0, settle_s: float = 2.0) -> dict:
     """The real emulator at --speedup max, flown from a pymavlink ground station (see the module docstring)."""
     import signal
     import socket
@@ -201,6 +203,7 @@ def process(ground_s: float = 4.0, flying_s: float = 8.0) -> dict:
                     armable_s = time.perf_counter() - t0
                     break
             command(mavutil.mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0)
+            rtf_over(settle_s)           # the first seconds: numba loads (or compiles) the physics step meanwhile
             ground_rtf = rtf_over(ground_s)                    # disarmed on the ground
             command(mavutil.mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
             command(mavutil.mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, 10)

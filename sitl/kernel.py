@@ -1,0 +1,196 @@
+"""The physics step over flat arrays -- rotor lag, rotor wrench, ground contact, a push, rigid-body RK4 --
+as one function that runs as plain Python and, when numba is installed, compiled (issue 11's flight core,
+its world half).
+
+It is the arithmetic of :class:`sitl.rotors.RotorSet`, :func:`sitl.dynamics.rigid_body_derivatives`,
+:func:`sitl.dynamics.rk4_step` and :meth:`sitl.vehicle.Vehicle.step`, operation for operation in the same
+order, so both paths give the same numbers (a test flies them side by side).  Only the ``rigid_body``
+fidelity is here; the ``paper`` one keeps the object path.
+
+``XQUAD_JIT=0`` in the environment keeps it plain Python.  numba compiles it on a background thread
+(:func:`start_compiling`; a few seconds the first time after an install, cached on disk after that) while
+the plain step runs: as both give the same numbers, when the switch happens changes nothing.
+
+Layouts (float64 arrays):
+
+* state ``s``: the 12-vector of (18) (``sitl.dynamics.State`` order), then the four rotor speeds [rad/s],
+  the on-ground flag (1.0 / 0.0) and the last step's mean acceleration NED [m/s^2]: :data:`STATE_LEN`.
+* coefficients ``k``: :func:`coefficients` of an airframe, :data:`K_LEN` values.
+* inputs ``u``: rotor commands [rad/s] (4), wind NED [m/s] (3), push FRD [m/s^2] (3), motor-lag alpha,
+  dt [s]: :data:`U_LEN`.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import logging
+import math
+import os
+import threading
+import types
+
+import numpy as np
+
+from sitl.airframe import Airframe
+from sitl.rotors import ROTOR_LAYOUTS
+
+log = logging.getLogger("xquad.kernel")
+
+STATE_LEN = 20             # 12 rigid-body states, 4 rotor speeds, on-ground, 3 accelerations
+S_ROTOR, S_GROUND, S_ACCEL = 12, 16, 17
+K_LEN = 34
+U_LEN = 12
+U_WIND, U_SHOVE, U_ALPHA, U_DT = 4, 7, 10, 11
+
+
+def coefficients(af: Airframe) -> np.ndarray:
+    """What the step needs of an airframe, in :data:`K_LEN` floats (the rigid-body coefficients of
+    :func:`sitl.dynamics.rigid_body_coefficients`, the rotors' constants and layout, the weight)."""
+    ixx, iyy, izz = af.inertia_xx, af.inertia_yy, af.inertia_zz
+    krx, kry, krz = af.drag_rotational
+    ktx, kty, ktz = af.drag_translational
+    m = af.mass
+    layout = [v for x, y, spin in ROTOR_LAYOUTS[af.geometry] for v in (x, y, float(spin))]
+    return np.array([1.0 / ixx, 1.0 / iyy, 1.0 / izz, izz - iyy, ixx - izz, iyy - ixx, krx, kry, krz,
+                     ktx / m, kty / m, ktz / m, 1.0 / m, af.rotor_inertia, af.gravity,
+                     af.thrust_coefficient, af.moment_coefficient, af.arm_length, af.rotor_speed_min,
+                     af.rotor_speed_max, af.mass * af.gravity, 0.0, *layout], dtype=np.float64)
+
+
+def _derivatives(phi, p, theta, q, psi, r, vx, vy, vz, thrust, mx, my, mz, omega_r, wn, we, wd, k):
+    """:func:`sitl.dynamics.rigid_body_derivatives`, term for term (the positions do not enter)."""
+    sphi, cphi = math.sin(phi), math.cos(phi)
+    sth, cth = math.sin(theta), math.cos(theta)
+    spsi, cpsi = math.sin(psi), math.cos(psi)
+    qr = sphi * q + cphi * r
+    h = k[13] * omega_r
+    tm = thrust * k[12]
+    return (p + qr * sth / cth,
+            (mx - k[3] * q * r - q * h - k[6] * p) * k[0],
+            cphi * q - sphi * r,
+            (my - k[4] * r * p + p * h - k[7] * q) * k[1],
+            qr / cth,
+            (mz - k[5] * p * q - k[8] * r) * k[2],
+            vx, -tm * (cphi * sth * cpsi + sphi * spsi) - k[9] * (vx - wn),
+            vy, -tm * (cphi * sth * spsi - sphi * cpsi) - k[10] * (vy - we),
+            vz, k[14] - tm * cphi * cth - k[11] * (vz - wd))
+
+
+def physics_step(s, u, k, n):
+    """Advance state ``s`` in place by ``n`` steps of ``u[U_DT]`` seconds with the inputs ``u`` held."""
+    dt = u[U_DT]
+    alpha = u[U_ALPHA]
+    lo, hi = k[18], k[19]
+    kf, km, arm = k[15], k[16], k[17]
+    wn, we, wd = u[U_WIND], u[U_WIND + 1], u[U_WIND + 2]
+    fx, fy, fz = u[U_SHOVE], u[U_SHOVE + 1], u[U_SHOVE + 2]
+    shove = fx != 0.0 or fy != 0.0 or fz != 0.0
+    for _ in range(n):
+        # RotorSet.advance: first-order lag towards the clamped commands
+        for i in range(4):
+            c = u[i]
+            w = s[S_ROTOR + i]
+            if not c > 0.0:
+                c = 0.0
+            elif c > hi:
+                c = hi
+            elif c < lo:
+                c = lo
+            s[S_ROTOR + i] = w + alpha * (c - w)
+        # RotorSet.wrench
+        thrust = mx = my = mz = omega_r = 0.0
+        for i in range(4):
+            x, y, spin = k[22 + 3 * i], k[23 + 3 * i], k[24 + 3 * i]
+            w = s[S_ROTOR + i]
+            w2 = w * w
+            f = kf * w2
+            thrust += f
+            mx -= y * f
+            my += x * f
+            mz -= spin * km * w2
+            omega_r += spin * w
+        mx, my = mx * arm, my * arm
+        # Vehicle.step: resting level on the ground until thrust (or a push up) lifts it
+        if s[S_GROUND] != 0.0:
+            if thrust <= k[20] and not (shove and fz < 0.0):
+                s[S_ACCEL] = s[S_ACCEL + 1] = s[S_ACCEL + 2] = 0.0
+                continue
+            s[S_GROUND] = 0.0
+        x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11 = (s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8],
+                                                              s[9], s[10], s[11])
+        hh = 0.5 * dt
+        a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = _derivatives(
+            x0, x1, x2, x3, x4, x5, x7, x9, x11, thrust, mx, my, mz, omega_r, wn, we, wd, k)
+        b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11 = _derivatives(
+            x0 + hh * a0, x1 + hh * a1, x2 + hh * a2, x3 + hh * a3, x4 + hh * a4, x5 + hh * a5,
+            x7 + hh * a7, x9 + hh * a9, x11 + hh * a11, thrust, mx, my, mz, omega_r, wn, we, wd, k)
+        c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11 = _derivatives(
+            x0 + hh * b0, x1 + hh * b1, x2 + hh * b2, x3 + hh * b3, x4 + hh * b4, x5 + hh * b5,
+            x7 + hh * b7, x9 + hh * b9, x11 + hh * b11, thrust, mx, my, mz, omega_r, wn, we, wd, k)
+        d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11 = _derivatives(
+            x0 + dt * c0, x1 + dt * c1, x2 + dt * c2, x3 + dt * c3, x4 + dt * c4, x5 + dt * c5,
+            x7 + dt * c7, x9 + dt * c9, x11 + dt * c11, thrust, mx, my, mz, omega_r, wn, we, wd, k)
+        kk = dt / 6.0
+        n0 = x0 + kk * (a0 + 2.0 * (b0 + c0) + d0)
+        n1 = x1 + kk * (a1 + 2.0 * (b1 + c1) + d1)
+        n2 = x2 + kk * (a2 + 2.0 * (b2 + c2) + d2)
+        n3 = x3 + kk * (a3 + 2.0 * (b3 + c3) + d3)
+        n4 = x4 + kk * (a4 + 2.0 * (b4 + c4) + d4)
+        n5 = x5 + kk * (a5 + 2.0 * (b5 + c5) + d5)
+        n6 = x6 + kk * (a6 + 2.0 * (b6 + c6) + d6)
+        n7 = x7 + kk * (a7 + 2.0 * (b7 + c7) + d7)
+        n8 = x8 + kk * (a8 + 2.0 * (b8 + c8) + d8)
+        n9 = x9 + kk * (a9 + 2.0 * (b9 + c9) + d9)
+        n10 = x10 + kk * (a10 + 2.0 * (b10 + c10) + d10)
+        n11 = x11 + kk * (a11 + 2.0 * (b11 + c11) + d11)
+        if shove:
+            # the push's velocity change over the step, through R_ned_frd of the state at its start
+            cr, sr = math.cos(x0), math.sin(x0)
+            cp, sp = math.cos(x2), math.sin(x2)
+            cy, sy = math.cos(x4), math.sin(x4)
+            n7 += ((cp * cy) * fx + (sr * sp * cy - cr * sy) * fy + (cr * sp * cy + sr * sy) * fz) * dt
+            n9 += ((cp * sy) * fx + (sr * sp * sy + cr * cy) * fy + (cr * sp * sy - sr * cy) * fz) * dt
+            n11 += ((-sp) * fx + (sr * cp) * fy + (cr * cp) * fz) * dt
+        if n10 >= 0.0 and n11 >= 0.0:
+            # touchdown: stop on the ground plane, level, keeping the heading and the position
+            n0 = n1 = n2 = n3 = n5 = n7 = n9 = n10 = n11 = 0.0
+            s[S_GROUND] = 1.0
+        inv = 1.0 / dt
+        s[S_ACCEL] = (n7 - x7) * inv
+        s[S_ACCEL + 1] = (n9 - x9) * inv
+        s[S_ACCEL + 2] = (n11 - x11) * inv
+        s[0], s[1], s[2], s[3], s[4], s[5] = n0, n1, n2, n3, n4, n5
+        s[6], s[7], s[8], s[9], s[10], s[11] = n6, n7, n8, n9, n10, n11
+
+
+SIGNATURE = "void(float64[::1], float64[::1], float64[::1], int64)"
+compiled_step = None          # the compiled step once ready (the plain one until then: the same numbers)
+_compiling = None
+
+
+def _compile() -> None:
+    """Compile the step with numba (cached on disk by numba): the same source, its helper compiled too."""
+    global compiled_step
+    try:
+        import numba
+        namespace = dict(globals())
+        namespace["_derivatives"] = numba.njit(cache=True)(_derivatives)
+        source = types.FunctionType(physics_step.__code__, namespace, "physics_step")
+        compiled_step = numba.njit(SIGNATURE, cache=True)(source)
+    except Exception as exc:  # noqa: BLE001 - no accelerator is no error: the plain step runs on
+        log.info("the physics step stays plain Python: %s: %s", type(exc).__name__, exc)
+
+
+def start_compiling(wait: bool = False) -> None:
+    """Compile the step on a background thread, once per process, unless XQUAD_JIT=0 or numba is missing:
+    the first loop periods run the plain step, so the vehicle is up at once even when numba compiles
+    (the first run after an install).  ``wait``: block until done (tests and benchmarks)."""
+    global _compiling
+    if _compiling is None:
+        if os.environ.get("XQUAD_JIT", "1") == "0" or importlib.util.find_spec("numba") is None:
+            _compiling = False
+        else:
+            _compiling = threading.Thread(target=_compile, name="xquad-jit", daemon=True)
+            _compiling.start()
+    if wait and _compiling:
+        _compiling.join()

@@ -1,0 +1,78 @@
+"""sitl/kernel.py: the flat physics step gives the object path's numbers, compiled or not (issue 11)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from sitl import kernel
+from sitl.airframe import load_airframe
+from sitl.harness import Harness
+from sitl.vehicle import Vehicle
+
+
+def drive(v: Vehicle, steps: int = 6000) -> list:
+    """Commands that climb, roll and yaw, wind, and a push up from the ground: every branch of the step."""
+    w = v.airframe.hover_rotor_speed
+    out = []
+    for i in range(steps):
+        v.wind_ned = (1.0, -0.5, 0.2 * math.sin(i * 0.003))
+        v.shove_frd = (0.0, 5.0, -25.0) if 50 <= i < 90 else (0.0, 0.0, 0.0)
+        cmds = [w * (1.04 + 0.06 * math.sin(i * 0.01 + j)) if i < 4000 else 0.0 for j in range(4)]
+        v.step(cmds, 0.0025)
+        out.append((*v.state, *v.rotors.speed, v.on_ground, *v.accel_ned))
+    return out
+
+
+def object_path(af) -> Vehicle:
+    v = Vehicle(af)
+    v._flat_k = None                   # the RotorSet / rk4_step path the kernel transcribes
+    return v
+
+
+def test_the_plain_kernel_is_the_object_path_number_for_number(monkeypatch):
+    af = load_airframe()
+    monkeypatch.setattr(kernel, "compiled_step", None)
+    flat, ref = drive(Vehicle(af)), drive(object_path(af))
+    assert flat == ref                                     # bit for bit
+    assert any(r[16] for r in ref) and not all(r[16] for r in ref)   # it left the ground and came back down
+
+
+def test_the_compiled_kernel_gives_the_same_numbers():
+    kernel.start_compiling(wait=True)
+    if kernel.compiled_step is None:
+        pytest.fail("numba is a dependency: the compiled step must be there")
+    af = load_airframe()
+    ref = drive(object_path(af))
+    fast = drive(Vehicle(af))
+    diff = max(abs(a - b) for r, f in zip(ref, fast) for a, b in zip(r, f))
+    assert diff <= 1e-9
+
+
+def test_a_closed_loop_flight_is_the_same_with_and_without_the_compiled_step(monkeypatch):
+    kernel.start_compiling(wait=True)
+
+    def flight():
+        h = Harness()
+        fw = h.firmware
+        h.run_for(1.0)
+        fw.set_mode(4)
+        fw.arm()
+        fw.takeoff(5.0)
+        h.run_for(6.0)
+        fw.goto((10.0, -5.0, -8.0))
+        h.run_for(8.0)
+        return h.vehicle.state
+
+    compiled = flight()
+    monkeypatch.setattr(kernel, "compiled_step", None)
+    plain = flight()
+    assert max(abs(a - b) for a, b in zip(compiled, plain)) <= 1e-9
+    assert compiled.x == pytest.approx(10.0, abs=0.3)
+
+
+def test_coefficients_hold_the_airframe():
+    af = load_airframe()
+    k = kernel.coefficients(af)
+    assert k.shape == (kernel.K_LEN,) and k.dtype == np.float64
+    assert k[20] == pytest.approx(af.mass * af.gravity) and k[19] == af.rotor_speed_max
