@@ -173,12 +173,18 @@ def _compile() -> None:
     global compiled_step
     try:
         import numba
-        namespace = dict(globals())
-        namespace["_derivatives"] = numba.njit(cache=True)(_derivatives)
-        source = types.FunctionType(physics_step.__code__, namespace, "physics_step")
-        compiled_step = numba.njit(SIGNATURE, cache=True)(source)
     except Exception as exc:  # noqa: BLE001 - no accelerator is no error: the plain step runs on
         log.info("the physics step stays plain Python: %s: %s", type(exc).__name__, exc)
+        return
+    for cache in (True, False):           # an install whose folder cannot be written compiles every run
+        try:
+            namespace = dict(globals())
+            namespace["_derivatives"] = numba.njit(cache=cache)(_derivatives)
+            source = types.FunctionType(physics_step.__code__, namespace, "physics_step")
+            compiled_step = numba.njit(SIGNATURE, cache=cache)(source)
+            return
+        except Exception as exc:  # noqa: BLE001
+            log.info("compiling the physics step (cache=%s) failed: %s: %s", cache, type(exc).__name__, exc)
 
 
 def start_compiling(wait: bool = False) -> None:
