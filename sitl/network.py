@@ -152,6 +152,8 @@ class _Endpoint:
         self._bulk_tokens = min(BULK_BURST, self._bulk_tokens + (now - self._bulk_time) * BULK_RATE)
         self._bulk_time = now
         self.link.bulk_budget = int(self._bulk_tokens)
+        if self.readiness is not None and self.sock not in self.readiness.ready:
+            return
         for data, addr in self._recv_all():
             if self._heard(addr, now):
                 self.link.deliver(data)

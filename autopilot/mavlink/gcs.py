@@ -103,6 +103,8 @@ class GCS:
     def receive(self) -> None:
         sign = self.signing
         for ch in self.channels:
+            if not ch.link.pending() and not ch.decoder.buffered:
+                continue                                 # nothing arrived: no decoder work this tick
             for msg, frame in ch.messages():
                 if not sign.accept(msg, frame, ch.link.signing_exempt):
                     ch.rejected_in += 1
@@ -196,11 +198,12 @@ class GCS:
         if self.mission_uploads:
             missions.update(fw, self.mission_uploads)
         builders = telemetry.BUILDERS
+        built: dict = {}                  # a message due on several channels this tick is built once
         for ch in self.channels:
             due = ch.streams.due(now)
             for msgid in due:
                 try:
-                    msg = builders[msgid](fw)
+                    msg = built[msgid] if msgid in built else built.setdefault(msgid, builders[msgid](fw))
                     if msg is not None:              # None: nothing to say now (FENCE_STATUS, fence disabled)
                         ch.send(msg)
                 except Exception as exc:  # noqa: BLE001 - a faulty message must never stop the vehicle
