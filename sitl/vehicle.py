@@ -43,8 +43,40 @@ class Vehicle:
         self._flat_k = kernel.coefficients(airframe).tolist() if airframe.fidelity == "rigid_body" else None
         self._flat_k_np = None
         self._alpha = (None, 0.0)
+        self._arr = None               # the compiled step's state array, while nothing else has changed it
+        self._u = None
+        self._speed_seen = None
         if self._flat_k is not None:
             kernel.start_compiling()
+
+    # the state, the ground flag and the acceleration: setting one from outside the step (a test set-up,
+    # start_hover) makes the compiled step take it afresh
+    @property
+    def state(self) -> State:
+        return self._state
+
+    @state.setter
+    def state(self, value) -> None:
+        self._state = value
+        self._arr = None
+
+    @property
+    def on_ground(self) -> bool:
+        return self._on_ground
+
+    @on_ground.setter
+    def on_ground(self, value: bool) -> None:
+        self._on_ground = value
+        self._arr = None
+
+    @property
+    def accel_ned(self) -> tuple[float, float, float]:
+        return self._accel_ned
+
+    @accel_ned.setter
+    def accel_ned(self, value) -> None:
+        self._accel_ned = tuple(value)
+        self._arr = None
 
     def _flat_step(self, rotor_commands, dt: float) -> None:
         """One step of :func:`sitl.kernel.physics_step`, the same arithmetic as the object path."""
@@ -56,21 +88,32 @@ class Vehicle:
         if dt != last_dt:
             alpha = 1.0 - math.exp(-dt / self.airframe.motor_time_constant)
             self._alpha = (dt, alpha)
-        s = [*self.state, *self.rotors.speed, 1.0 if self.on_ground else 0.0, *self.accel_ned]
-        u = [*rotor_commands, *self.wind_ned, *self.shove_frd, alpha, dt]
         fast = kernel.compiled_step
         if fast is not None:
-            if self._flat_k_np is None:
-                self._flat_k_np = np.array(self._flat_k)
-            arr = np.array(s)
-            fast(arr, np.array(u), self._flat_k_np, 1)
+            arr = self._arr
+            if arr is None or self.rotors.speed is not self._speed_seen:
+                arr = self._arr = np.array([*self._state, *self.rotors.speed, 1.0 if self._on_ground else 0.0,
+                                            *self._accel_ned])
+                self._u = np.zeros(kernel.U_LEN)
+                if self._flat_k_np is None:
+                    self._flat_k_np = np.array(self._flat_k)
+            u = self._u
+            u[0:4] = rotor_commands
+            u[4:7] = self.wind_ned
+            u[7:10] = self.shove_frd
+            u[10] = alpha
+            u[11] = dt
+            fast(arr, u, self._flat_k_np, 1)
             s = arr.tolist()
         else:
-            kernel.physics_step(s, u, self._flat_k, 1)
-        self.state = State._make(s[:12])
-        self.rotors.speed = tuple(s[12:16])
-        self.on_ground = s[16] != 0.0
-        self.accel_ned = (s[17], s[18], s[19])
+            s = [*self._state, *self.rotors.speed, 1.0 if self._on_ground else 0.0, *self._accel_ned]
+            kernel.physics_step(s, [*rotor_commands, *self.wind_ned, *self.shove_frd, alpha, dt], self._flat_k, 1)
+            self._arr = None
+        # written past the setters: the array, when there is one, already holds them
+        self._state = State._make(s[:12])
+        self.rotors.speed = self._speed_seen = tuple(s[12:16])
+        self._on_ground = s[16] != 0.0
+        self._accel_ned = (s[17], s[18], s[19])
 
     @staticmethod
     def _rest(s: State) -> State:
