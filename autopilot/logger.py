@@ -11,7 +11,8 @@ LOG_DISARMED 1 starts it at boot and logs the periodic records disarmed too; LOG
 at disarm, so each flight gets its own log.  A log starts with the formats, every parameter (PARM), the
 firmware's banner (MSG) and the mode; then, at 10 Hz as ArduCopter's ten_hz_logging_loop, the records
 LOG_BITMASK selects (ATT, CTUN, NTUN-style POS, RCIN, RCOU, IMU, BAT, GPS at 5 Hz), and as they happen
-MODE, MSG (every STATUSTEXT), ARM, EV, PARM (changes) and CMD (mission commands started).
+MODE, MSG (every STATUSTEXT), ARM, EV, PARM (changes) and CMD (mission commands started); the modes add
+their own (SIDS/SIDD in SYSTEMID, THRO in THROW, FOLL for each report of FOLLOW's lead).
 
 What differs: no EKF, PID or vibration records; BAlt in CTUN is the estimated altitude (the firmware has
 no barometer reading yet); GPS and IMU records hold what the firmware's estimate holds.
@@ -58,6 +59,8 @@ FORMATS = {
     "VER": (78, "QBHBBBBIZH", "TimeUS,BT,BST,Maj,Min,Pat,FWT,GH,FWS,APJ"),
     "SIDS": (79, "QBfffffff", "TimeUS,Ax,Mag,FSt,FSp,TFin,TC,TR,TFout"),
     "SIDD": (80, "Qfffffffff", "TimeUS,Time,Targ,F,Gx,Gy,Gz,Ax,Ay,Az"),
+    "FOLL": (81, "QLLifffLLi", "TimeUS,Lat,Lon,Alt,VelN,VelE,VelD,LatE,LonE,AltE"),
+    "THRO": (82, "QBffffbbbb", "TimeUS,Stage,Vel,VelZ,Acc,AccEfZ,Throw,AttOk,HgtOk,PosOk"),
 }
 
 #: LOG_BITMASK bits (ArduCopter's defines.h MASK_LOG_*)

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 
-from autopilot.geo import global_to_ned
+from autopilot.geo import global_to_ned, ned_to_global
 from autopilot.modes import Guided
 
 TIMEOUT_US = 3_000_000             # AP_FOLLOW_TIMEOUT_MS
@@ -65,6 +65,7 @@ class FollowTarget:
         return not p["FOLL_SYSID"] or sysid == p["FOLL_SYSID"]
 
     def _heard(self, fw, sysid: int) -> None:
+        self._log(fw)
         if not fw.params["FOLL_SYSID"]:
             fw.params.set("FOLL_SYSID", sysid)     # in memory, as AP_Follow's _sysid.set
             self.automatic_sysid = True
@@ -98,6 +99,15 @@ class FollowTarget:
             self.heading_deg = math.degrees(math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)))
             self.heading_us = fw.time_us
         self._heard(fw, sysid)
+
+    def _log(self, fw) -> None:
+        """FOLL (AP_Follow::Log_Write_FOLL): the lead's reported position and velocity [cm AMSL]; the estimate
+        columns hold the same (the estimate is the report projected by no time at all)."""
+        if not fw.logger.open:
+            return
+        loc = ned_to_global(fw.origin, *self.pos_ned)
+        lat, lon, alt_cm = int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7)), int(round(loc.alt_amsl * 100))
+        fw.logger.record("FOLL", fw.time_us, lat, lon, alt_cm, *self.vel_ned, lat, lon, alt_cm)
 
     def heading(self, fw) -> float | None:
         if not fw.params["FOLL_ENABLE"] or not self.heading_us or fw.time_us - self.heading_us > TIMEOUT_US:

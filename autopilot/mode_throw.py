@@ -38,6 +38,7 @@ class Throw(Mode):
         if fw.armed:
             return ""                # "Mode change to THROW failed: init failed"
         self.stage = DISARMED
+        self._logged_stage, self._logged_us = None, 0
         self.next_attempted = False
         self.free_fall_us = -CONFIRM_US - 1
         self.free_fall_vz_up = 0.0
@@ -61,7 +62,25 @@ class Throw(Mode):
             self.free_fall_us, self.free_fall_vz_up = fw.time_us, vz_up
         return fw.time_us - self.free_fall_us < CONFIRM_US and vz_up - self.free_fall_vz_up < -CONFIRM_DROP
 
+    def _log(self, fw) -> None:
+        """THRO (ModeThrow::run's log, 10 Hz or on a stage change)."""
+        if not fw.logger.open or (self.stage == self._logged_stage and fw.time_us - self._logged_us < 100_000):
+            return
+        self._logged_stage, self._logged_us = self.stage, fw.time_us
+        e = fw.est
+        order = (DISARMED, DETECTING, UPRIGHTING, HGT_STABILISE, POSHOLD)
+        n = order.index(self.stage)
+        speed = math.sqrt(e.vx * e.vx + e.vy * e.vy + e.vz * e.vz)
+        accel = math.sqrt(sum(a * a for a in e.accel_frd))
+        fw.logger.record("THRO", fw.time_us, n, speed, -e.vz, accel, e.az - GRAVITY, int(n > 1), int(n > 2),
+                         int(n > 3), 0)
+
     def run(self, fw, dt: float) -> None:
+        self._run(fw, dt)
+        if fw.mode is self:
+            self._log(fw)
+
+    def _run(self, fw, dt: float) -> None:
         e, t = fw.est, fw.targets
         alt = -e.z
         if not fw.armed:

@@ -161,3 +161,25 @@ def test_a_value_a_field_cannot_hold_drops_that_record_only():
     lg.record("CMD", c.fw.time_us, 1, 2, 3, 0.0, 0.0, 0.0, 0.0, 2**40, 0, 0.0, 0)    # latitude past int32
     lg.message(c.fw.time_us, "still logging")
     assert lg.records_dropped == 1 and lg.records_written == written + 1
+
+
+def test_throw_and_follow_write_their_records(tmp_path):
+    from test_mode_follow import Lead
+    from test_mode_throw import throw
+    store = MemoryLogStore()
+    c = Client(Harness(log_store=store), mode=None)
+    c.fw.params.set("LOG_DISARMED", 1)
+    c.run(1.0)
+    assert c.fw.set_mode(18) == (True, None) and c.fw.arm() == (True, None)
+    c.run(1.0)
+    throw(c)
+    c.run(8.0)
+    c.fw.params.set("FOLL_ENABLE", 1)
+    lead = Lead(c)
+    lead.fly(1.0)
+    c.fw.shutdown()
+    recs = records(tmp_path, store.read(1, 0, store.logs()[0][0]))
+    assert {m.Stage for m in recs["THRO"]} == {1, 2, 3, 4}                  # detecting .. position hold
+    foll = recs["FOLL"]
+    assert len(foll) == 10 and foll[-1].VelE == pytest.approx(3.0)
+    assert foll[-1].Lat == pytest.approx(-35.363261 + 20.0 / 111319.5, abs=1e-6)

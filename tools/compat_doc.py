@@ -51,7 +51,7 @@ MODES = {
     "POSHOLD": (YES, ""),
     "BRAKE": (YES, ""),
     "THROW": (YES, "throw detection, uprighting, height and position hold, THROW_NEXTMODE, THROW_MOT_START, "
-                   "THROW_TYPE; SIM_SHOVE_* throws the simulated vehicle; no THRO log record"),
+                   "THROW_TYPE, THRO logged; SIM_SHOVE_* throws the simulated vehicle"),
     "AVOID_ADSB": (PARTIAL, "entered from a ground station it holds (GUIDED's controller, GUIDED targets refused); "
                             "no ADS-B traffic is simulated, so nothing to avoid"),
     "GUIDED_NOGPS": (YES, ""),
@@ -59,7 +59,7 @@ MODES = {
     "FLOWHOLD": (PARTIAL, "refused ('init failed') as on ArduCopter SITL without a flow sensor; no optical flow "
                           "is simulated"),
     "FOLLOW": (YES, "4.5's velocity follower (AP_Follow): GLOBAL_POSITION_INT or FOLLOW_TARGET from FOLL_SYSID, "
-                    "FOLL_OFS_*, FOLL_YAW_BEHAVE; no FOLL log record"),
+                    "FOLL_OFS_*, FOLL_YAW_BEHAVE, FOLL logged"),
     "ZIGZAG": (PARTIAL, "points A/B by RCn_OPTION 61, the automatic pattern by RCn_OPTION 83 (ZIGZ_*); no "
                         "sprayer, no rangefinder altitude"),
     "SYSTEMID": (PARTIAL, "axes 1-13 (angle, rate, mixer, throttle chirps), SIDS/SIDD logged; the recovery axes 4-6 "
