@@ -143,7 +143,9 @@ def test_mavproxy_fence_enable_a_breach_and_the_flight_log(mavproxy):
     mp.send("log download 1 flight.bin")
     mp.expect(r"Finished downloading flight.bin \(\d+ bytes", timeout=60)
     got = (emu.workdir / "flight.bin").read_bytes()
-    assert len(got) == size and got == (emu.workdir / "logs" / "00000001.BIN").read_bytes()[:size]
+    # the open log may have grown since the listing (the learned hover throttle saved after disarm is logged):
+    # the download has what the file had when it was asked for, as ArduPilot's get_log_info
+    assert len(got) >= size and got == (emu.workdir / "logs" / "00000001.BIN").read_bytes()[:len(got)]
     from pymavlink import DFReader
     log = DFReader.DFReader_binary(str(emu.workdir / "flight.bin"))
     texts = [m.Message for m in iter(lambda: log.recv_match(type="MSG"), None)]
