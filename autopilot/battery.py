@@ -54,6 +54,14 @@ class Battery:
         self.consumed_mah += self.current * dt / 3.6
         self.consumed_wh += self.voltage * self.current * dt / 3600.0
 
+    def reset_remaining(self, params, percentage: float) -> None:
+        """AP_BattMonitor_Backend::reset_remaining: ``percentage`` [%] left; the failsafe is judged afresh."""
+        pct = max(0.0, min(100.0, percentage))
+        self.consumed_mah = (100.0 - pct) * 0.01 * params["BATT_CAPACITY"]
+        self.consumed_wh = self.consumed_mah * 0.001 * self.voltage
+        self.failsafe = OK
+        self._below_s = {LOW: 0.0, CRITICAL: 0.0}
+
     def remaining_fraction(self, params) -> float:
         capacity = params["BATT_CAPACITY"]
         return max(0.0, 1.0 - self.consumed_mah / capacity) if capacity > 0 else 1.0

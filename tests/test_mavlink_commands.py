@@ -275,7 +275,8 @@ def test_non_finite_command_parameters_never_crash_the_loop():
     assert accepted <= {mavlink.MAV_CMD_DO_CHANGE_SPEED, mavlink.MAV_CMD_DO_SET_ROI_NONE, mavlink.MAV_CMD_NAV_LAND,
                         mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH,
                         mavlink.MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN, mavlink.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES,
-                        mavlink.MAV_CMD_GET_HOME_POSITION, mavlink.MAV_CMD_DO_SEND_BANNER}  # read no number
+                        mavlink.MAV_CMD_GET_HOME_POSITION, mavlink.MAV_CMD_DO_SEND_BANNER,
+                        mavlink.MAV_CMD_RUN_PREARM_CHECKS}  # read no number
     assert not c.fw.armed and c.h.is_finite() and not c.fw.reboot_requested
     assert c.fw.params.values() == before                        # nothing changed
     assert c.fw.home_ned == (0.0, 0.0, 0.0) and c.fw.servo_pwm == [0] * 16
@@ -360,3 +361,42 @@ def test_modes_that_need_a_position_wait_for_the_ekf_others_do_not():
     c.command_long(MODE, 1, 4)
     c.step(2)
     assert c.acks(MODE)[-1].result == mavlink.MAV_RESULT_ACCEPTED and c.fw.mode.name == "GUIDED"
+
+
+def test_run_prearm_checks_says_why_arming_would_fail_and_is_rejected_armed():
+    c = Client()
+    c.fw.params.set("SIM_EKF_DELAY", 5.0)
+    c.command_long(mavlink.MAV_CMD_RUN_PREARM_CHECKS)
+    c.step(2)
+    assert c.acks(mavlink.MAV_CMD_RUN_PREARM_CHECKS)[-1].result == mavlink.MAV_RESULT_ACCEPTED
+    assert "PreArm: EKF still initialising" in c.texts() and not c.fw.armed
+    c.run(5.0)
+    assert c.fw.arm() == (True, None)
+    c.command_long(mavlink.MAV_CMD_RUN_PREARM_CHECKS)
+    c.step(2)
+    assert c.acks(mavlink.MAV_CMD_RUN_PREARM_CHECKS)[-1].result == mavlink.MAV_RESULT_TEMPORARILY_REJECTED
+
+
+def test_flight_termination_disarms_at_once_even_flying():
+    c = Client()
+    c.run(1.0)
+    assert c.fw.arm() == (True, None) and c.fw.takeoff(10.0) == (True, None)
+    c.run(6.0)
+    c.command_long(mavlink.MAV_CMD_DO_FLIGHTTERMINATION, 0.0)
+    c.step(2)
+    assert c.acks(mavlink.MAV_CMD_DO_FLIGHTTERMINATION)[-1].result == mavlink.MAV_RESULT_FAILED and c.fw.armed
+    c.command_long(mavlink.MAV_CMD_DO_FLIGHTTERMINATION, 1.0)
+    c.step(2)
+    assert c.acks(mavlink.MAV_CMD_DO_FLIGHTTERMINATION)[-1].result == mavlink.MAV_RESULT_ACCEPTED
+    assert not c.fw.armed and c.h.vehicle.state.z < -5.0           # motors off in the air: it falls
+
+
+def test_battery_reset_sets_the_charge_left():
+    c = Client()
+    c.fw.battery.consumed_mah = 3000.0
+    c.command_long(mavlink.MAV_CMD_BATTERY_RESET, 1, 80.0)
+    c.command_long(mavlink.MAV_CMD_BATTERY_RESET, 2, 50.0)          # no second battery
+    c.step(2)
+    assert [a.result for a in c.acks(mavlink.MAV_CMD_BATTERY_RESET)] == [mavlink.MAV_RESULT_ACCEPTED,
+                                                                         mavlink.MAV_RESULT_FAILED]
+    assert c.fw.battery.consumed_mah == pytest.approx(0.2 * c.fw.params["BATT_CAPACITY"])

@@ -100,7 +100,7 @@ COMMAND_ROWS = {
     "DO_REPEAT_SERVO": (YES, "toggles against a trim of 1500"),
     "DO_REPEAT_RELAY": (YES, ""),
     "DO_MOTOR_TEST": (NO, "UNSUPPORTED"),
-    "DO_FLIGHTTERMINATION": (NO, "UNSUPPORTED"),
+    "DO_FLIGHTTERMINATION": (YES, "param1 > 0.5 disarms at once, flying or not, as ArduCopter without advanced failsafe"),
     "DO_AUX_FUNCTION": (PARTIAL, "mode changes, relays, arm/disarm, disarm, mode-switch reset, ZigZag SaveWP and "
                                  "Auto; other functions FAILED with 'Invalid channel option (N)'"),
     "DO_SET_ROI_SYSID": (NO, "UNSUPPORTED"),
@@ -113,8 +113,8 @@ COMMAND_ROWS = {
     "NAV_LOITER_UNLIM": (NO, "UNSUPPORTED"),
     "PREFLIGHT_CALIBRATION": (NO, "UNSUPPORTED"),
     "PREFLIGHT_STORAGE": (NO, "UNSUPPORTED"),
-    "RUN_PREARM_CHECKS": (NO, "UNSUPPORTED"),
-    "BATTERY_RESET": (NO, "UNSUPPORTED"),
+    "RUN_PREARM_CHECKS": (YES, "the checks run and a failure is said; armed: TEMPORARILY_REJECTED"),
+    "BATTERY_RESET": (YES, "battery mask bit 0 (the one battery), charge left [%]; the failsafe judged afresh"),
     "DO_SET_GLOBAL_ORIGIN": (NO, "UNSUPPORTED"),
 }
 

@@ -312,6 +312,37 @@ def cmd_do_set_relay(ctx, cmd: Command, out: list) -> int:
     return _refuse(ctx, f"Set relay: {why}", MAV_RESULT_FAILED) if why else MAV_RESULT_ACCEPTED
 
 
+def cmd_run_prearm_checks(ctx, cmd: Command, out: list) -> int:
+    """GCS_MAVLINK::handle_command_run_prearm_checks: armed, TEMPORARILY_REJECTED; else the checks run and a
+    failure is said (as arming would say it)."""
+    fw = ctx.fw
+    if fw.armed:
+        return mavlink.MAV_RESULT_TEMPORARILY_REJECTED
+    why = fw.prearm_failure()
+    if why is not None:
+        fw.statustext(2, why)
+    return MAV_RESULT_ACCEPTED
+
+
+def cmd_do_flighttermination(ctx, cmd: Command, out: list) -> int:
+    """GCS_MAVLINK_Copter::handle_flight_termination: param1 > 0.5 disarms at once, flying or not."""
+    if not (math.isfinite(cmd.p1) and cmd.p1 > 0.5):
+        return MAV_RESULT_FAILED
+    ctx.fw.disarm("flight termination", force=True)
+    return MAV_RESULT_ACCEPTED
+
+
+def cmd_battery_reset(ctx, cmd: Command, out: list) -> int:
+    """AP_BattMonitor::reset_remaining_mask: param1 the battery mask (bit 0: the one battery), param2 the charge
+    left [%]; the consumed charge and energy are set from it and the battery failsafe re-evaluated."""
+    if not (math.isfinite(cmd.p1) and math.isfinite(cmd.p2)) or not 0 <= cmd.p1 <= 65535:
+        return MAV_RESULT_FAILED
+    if not int(cmd.p1) & 1:
+        return MAV_RESULT_FAILED                          # no battery of the mask here
+    ctx.fw.battery.reset_remaining(ctx.fw.params, cmd.p2)
+    return MAV_RESULT_ACCEPTED
+
+
 def cmd_do_aux_function(ctx, cmd: Command, out: list) -> int:
     """param1: the aux function (RCn_OPTION numbers), param2: switch position 0 low, 1 middle, 2 high
     (GCS_MAVLINK::handle_command_do_aux_function)."""
@@ -444,6 +475,9 @@ COMMANDS = {
     mavlink.MAV_CMD_DO_SET_SERVO: cmd_do_set_servo,
     mavlink.MAV_CMD_DO_SET_RELAY: cmd_do_set_relay,
     mavlink.MAV_CMD_DO_AUX_FUNCTION: cmd_do_aux_function,
+    mavlink.MAV_CMD_RUN_PREARM_CHECKS: cmd_run_prearm_checks,
+    mavlink.MAV_CMD_DO_FLIGHTTERMINATION: cmd_do_flighttermination,
+    mavlink.MAV_CMD_BATTERY_RESET: cmd_battery_reset,
     mavlink.MAV_CMD_DO_REPEAT_SERVO: cmd_do_repeat_servo,
     mavlink.MAV_CMD_DO_REPEAT_RELAY: cmd_do_repeat_relay,
     mavlink.MAV_CMD_DO_SET_ROI_LOCATION: cmd_do_set_roi_location,
