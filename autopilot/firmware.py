@@ -41,6 +41,7 @@ from autopilot.mode_flowhold import FlowHold
 from autopilot.mode_turtle import Turtle
 from autopilot.mode_zigzag import ZigZag
 from autopilot.mode_sport import Sport
+from autopilot.motor_test import MotorTest
 from autopilot.rc import RCInput
 from autopilot.rc_aux import AuxSwitches
 from autopilot.servo_events import ServoRelayEvents
@@ -147,6 +148,7 @@ class Firmware:
         self.servo_pwm = [0] * SERVO_CHANNELS          # outputs 1..16 [us]; 1-4 are the motors (0 = not driven)
         self.relays = [False] * RELAYS
         self.servo_events = ServoRelayEvents()
+        self.motor_test = MotorTest()
         self.fence = Fence()
         self.breadcrumbs = Breadcrumbs()
         self._fence_plan_version = -1      # the mission store's version the fence zones were loaded from
@@ -563,7 +565,7 @@ class Firmware:
             self.targets.hold((self.est.x, self.est.y, self.est.z), self.est.yaw)
             self.guided.target_pos = self.targets.pos_ned
         self.scheduler.tick()
-        return ActuatorCommands(readings.time_us, self.cascade.out.rotor_speed, self.armed)
+        return ActuatorCommands(readings.time_us, self.cascade.out.rotor_speed, self.motors_armed())
 
     def _task_gcs_receive(self, dt: float) -> None:
         self.gcs.receive()
@@ -661,8 +663,26 @@ class Firmware:
             self.cascade.attitude_task(dt)
 
     def _task_rate(self, dt: float) -> None:
+        if self.motor_test.active and self._motor_test_output():
+            return
         if self._motors_active():
             self.cascade.rate(dt)
+
+    def _motor_test_output(self) -> bool:
+        """MAV_CMD_DO_MOTOR_TEST's PWM to the motors this loop (True), or the test just ended (False)."""
+        pwm = self.motor_test.output(self)
+        if pwm is None:
+            self.cascade.stop()
+            return False
+        lo, hi = self.params["MOT_PWM_MIN"], self.params["MOT_PWM_MAX"]
+        actuator = tuple(min(1.0, max(0.0, (v - lo) / (hi - lo))) if hi > lo else 0.0 for v in pwm)
+        w = self.params["MOT_OMEGA_MAX"]
+        self.cascade.out = MixerOutput(tuple(a * w for a in actuator), False, False, 0, actuator)
+        return True
+
+    def motors_armed(self) -> bool:
+        """The motors are armed: the vehicle is, or a motor test runs (what the HEARTBEAT reports)."""
+        return self.armed or self.motor_test.active
 
     def _task_land_detector(self, dt: float) -> None:
         """ArduCopter's land detector: thrust at its lower limit and no vertical motion for 1 s."""

@@ -400,3 +400,36 @@ def test_battery_reset_sets_the_charge_left():
     assert [a.result for a in c.acks(mavlink.MAV_CMD_BATTERY_RESET)] == [mavlink.MAV_RESULT_ACCEPTED,
                                                                          mavlink.MAV_RESULT_FAILED]
     assert c.fw.battery.consumed_mah == pytest.approx(0.2 * c.fw.params["BATT_CAPACITY"])
+
+
+def test_motor_test_spins_one_motor_in_test_order_then_the_next():
+    c = Client(mode=None)
+    c.run(1.0)
+    c.command_long(mavlink.MAV_CMD_DO_MOTOR_TEST, 2, 0, 30, 1.0, 2)      # from test-order motor 2, 30 %, 1 s, two
+    c.step(2)
+    assert c.acks(mavlink.MAV_CMD_DO_MOTOR_TEST)[-1].result == mavlink.MAV_RESULT_ACCEPTED
+    c.run(0.5)
+    speeds = c.h.vehicle.rotors.speed
+    assert speeds[3] > 50.0 and speeds[0] == speeds[1] == speeds[2] == 0.0   # quad X test order 2: back right
+    assert c.of_type("HEARTBEAT")[-1].base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED and not c.fw.armed
+    pwm = c.of_type("SERVO_OUTPUT_RAW")[-1]
+    assert pwm.servo4_raw == 1000 + 300 and pwm.servo1_raw == 1000
+    c.run(1.0)                                                            # half the time at minimum, then no. 3
+    c.run(0.3)
+    speeds = c.h.vehicle.rotors.speed
+    assert speeds[1] > 50.0 and speeds[3] < 10.0                         # test order 3: back left
+    c.run(1.5)
+    assert "finished motor test" in c.texts() and not c.fw.motor_test.active
+    assert c.h.vehicle.rotors.speed[1] < 1.0 and c.h.vehicle.on_ground
+    assert not c.of_type("HEARTBEAT")[-1].base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED
+
+
+def test_motor_test_is_refused_in_the_air():
+    c = Client()
+    c.run(1.0)
+    assert c.fw.arm() == (True, None) and c.fw.takeoff(5.0) == (True, None)
+    c.run(5.0)
+    c.command_long(mavlink.MAV_CMD_DO_MOTOR_TEST, 1, 0, 30, 1.0, 1)
+    c.step(2)
+    assert c.acks(mavlink.MAV_CMD_DO_MOTOR_TEST)[-1].result == mavlink.MAV_RESULT_FAILED
+    assert "Motor Test: vehicle not landed" in c.texts() and c.fw.armed

@@ -99,7 +99,7 @@ COMMAND_ROWS = {
     "DO_PAUSE_CONTINUE": (YES, "AUTO between waypoints, GUIDED"),
     "DO_REPEAT_SERVO": (YES, "toggles against a trim of 1500"),
     "DO_REPEAT_RELAY": (YES, ""),
-    "DO_MOTOR_TEST": (NO, "UNSUPPORTED"),
+    "DO_MOTOR_TEST": (YES, "landed only; one motor at a time in test order, percent / PWM / pilot throttle, count and timeout; the HEARTBEAT says armed meanwhile"),
     "DO_FLIGHTTERMINATION": (YES, "param1 > 0.5 disarms at once, flying or not, as ArduCopter without advanced failsafe"),
     "DO_AUX_FUNCTION": (PARTIAL, "mode changes, relays, arm/disarm, disarm, mode-switch reset, ZigZag SaveWP and "
                                  "Auto; other functions FAILED with 'Invalid channel option (N)'"),

@@ -312,6 +312,17 @@ def cmd_do_set_relay(ctx, cmd: Command, out: list) -> int:
     return _refuse(ctx, f"Set relay: {why}", MAV_RESULT_FAILED) if why else MAV_RESULT_ACCEPTED
 
 
+def cmd_do_motor_test(ctx, cmd: Command, out: list) -> int:
+    """GCS_MAVLINK_Copter's DO_MOTOR_TEST: param1 motor (test order), param2 throttle type, param3 throttle,
+    param4 timeout [s], param5 motor count (autopilot/motor_test.py)."""
+    values = (cmd.p1, cmd.p2, cmd.p3, cmd.p4, cmd.x)
+    if not all(math.isfinite(v) and v >= 0.0 for v in values) or cmd.p3 > 65535:
+        return MAV_RESULT_FAILED
+    ok = ctx.fw.motor_test.start(ctx.fw, int(cmd.p1) & 0xFF, int(cmd.p2) & 0xFF, int(cmd.p3), cmd.p4,
+                                 int(cmd.x) & 0xFF)
+    return MAV_RESULT_ACCEPTED if ok else MAV_RESULT_FAILED
+
+
 def cmd_run_prearm_checks(ctx, cmd: Command, out: list) -> int:
     """GCS_MAVLINK::handle_command_run_prearm_checks: armed, TEMPORARILY_REJECTED; else the checks run and a
     failure is said (as arming would say it)."""
@@ -476,6 +487,7 @@ COMMANDS = {
     mavlink.MAV_CMD_DO_SET_RELAY: cmd_do_set_relay,
     mavlink.MAV_CMD_DO_AUX_FUNCTION: cmd_do_aux_function,
     mavlink.MAV_CMD_RUN_PREARM_CHECKS: cmd_run_prearm_checks,
+    mavlink.MAV_CMD_DO_MOTOR_TEST: cmd_do_motor_test,
     mavlink.MAV_CMD_DO_FLIGHTTERMINATION: cmd_do_flighttermination,
     mavlink.MAV_CMD_BATTERY_RESET: cmd_battery_reset,
     mavlink.MAV_CMD_DO_REPEAT_SERVO: cmd_do_repeat_servo,

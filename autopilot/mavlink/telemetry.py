@@ -71,7 +71,7 @@ def base_mode(fw) -> int:
         | mavlink.MAV_MODE_FLAG_MANUAL_INPUT_ENABLED
     if fw.mode.autonomous:
         m |= mavlink.MAV_MODE_FLAG_GUIDED_ENABLED
-    if fw.armed:
+    if fw.motors_armed():
         m |= mavlink.MAV_MODE_FLAG_SAFETY_ARMED
     return m
 
