@@ -32,6 +32,7 @@ import types
 import numpy as np
 
 from sitl.airframe import Airframe
+from sitl.dynamics import rigid_body_coefficients
 from sitl.rotors import ROTOR_LAYOUTS
 
 log = logging.getLogger("xquad.kernel")
@@ -44,17 +45,12 @@ U_WIND, U_SHOVE, U_ALPHA, U_DT = 4, 7, 10, 11
 
 
 def coefficients(af: Airframe) -> np.ndarray:
-    """What the step needs of an airframe, in :data:`K_LEN` floats (the rigid-body coefficients of
-    :func:`sitl.dynamics.rigid_body_coefficients`, the rotors' constants and layout, the weight)."""
-    ixx, iyy, izz = af.inertia_xx, af.inertia_yy, af.inertia_zz
-    krx, kry, krz = af.drag_rotational
-    ktx, kty, ktz = af.drag_translational
-    m = af.mass
+    """What the step needs of an airframe, in :data:`K_LEN` floats: the rigid-body coefficients of
+    :func:`sitl.dynamics.rigid_body_coefficients` in their order (0-14), the rotors' constants, the weight and
+    the layout."""
     layout = [v for x, y, spin in ROTOR_LAYOUTS[af.geometry] for v in (x, y, float(spin))]
-    return np.array([1.0 / ixx, 1.0 / iyy, 1.0 / izz, izz - iyy, ixx - izz, iyy - ixx, krx, kry, krz,
-                     ktx / m, kty / m, ktz / m, 1.0 / m, af.rotor_inertia, af.gravity,
-                     af.thrust_coefficient, af.moment_coefficient, af.arm_length, af.rotor_speed_min,
-                     af.rotor_speed_max, af.mass * af.gravity, 0.0, *layout], dtype=np.float64)
+    return np.array([*rigid_body_coefficients(af), af.thrust_coefficient, af.moment_coefficient, af.arm_length,
+                     af.rotor_speed_min, af.rotor_speed_max, af.mass * af.gravity, 0.0, *layout], dtype=np.float64)
 
 
 def _derivatives(phi, p, theta, q, psi, r, vx, vy, vz, thrust, mx, my, mz, omega_r, wn, we, wd, k):

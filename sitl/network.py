@@ -129,8 +129,6 @@ class _Endpoint:
         readiness.add(self.sock)
 
     def _recv_all(self):
-        if self.readiness is not None and self.sock not in self.readiness.ready:
-            return
         now_us = _wall_us()
         while self.link.pending() < RX_BACKLOG:
             try:

@@ -48,12 +48,17 @@ class RotorSet:
             return 0.0
         return min(self.omega_max, max(self.omega_min, cmd))
 
-    def advance(self, commands, dt: float) -> tuple[float, float, float, float]:
-        """First-order lag towards the (clamped) commands over ``dt``, exact for a command held over dt."""
+    def lag_alpha(self, dt: float) -> float:
+        """The motor lag's step factor over ``dt``: 1 - exp(-dt / tau) (kept for the last dt)."""
         last_dt, alpha = self._alpha
         if dt != last_dt:
             alpha = 1.0 - math.exp(-dt / self.tau)
             self._alpha = (dt, alpha)
+        return alpha
+
+    def advance(self, commands, dt: float) -> tuple[float, float, float, float]:
+        """First-order lag towards the (clamped) commands over ``dt``, exact for a command held over dt."""
+        alpha = self.lag_alpha(dt)
         lo, hi = self.omega_min, self.omega_max
         out = []
         for w, c in zip(self.speed, commands):

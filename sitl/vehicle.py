@@ -42,7 +42,6 @@ class Vehicle:
         # the object path below
         self._flat_k = kernel.coefficients(airframe).tolist() if airframe.fidelity == "rigid_body" else None
         self._flat_k_np = None
-        self._alpha = (None, 0.0)
         self._arr = None               # the compiled step's state array, while nothing else has changed it
         self._u = None
         self._speed_seen = None
@@ -82,12 +81,9 @@ class Vehicle:
         """One step of :func:`sitl.kernel.physics_step`, the same arithmetic as the object path."""
         if self.on_ground and self.rotors.speed == _STOPPED and self.shove_frd == _NONE3 \
                 and not any(c > 0.0 for c in rotor_commands):
-            self.accel_ned = _NONE3           # at rest, motors off: the step would change nothing
+            self._accel_ned = _NONE3          # at rest, motors off: the step would change nothing (nor the array)
             return
-        last_dt, alpha = self._alpha
-        if dt != last_dt:
-            alpha = 1.0 - math.exp(-dt / self.airframe.motor_time_constant)
-            self._alpha = (dt, alpha)
+        alpha = self.rotors.lag_alpha(dt)
         fast = kernel.compiled_step
         if fast is not None:
             arr = self._arr
