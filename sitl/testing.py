@@ -18,8 +18,20 @@ import contextlib
 import socket
 import tempfile
 import threading
+from pathlib import Path
 
 from sitl.emulator import Emulator, EmulatorConfig
+
+
+def process_status_mb(pid: int, field: str) -> float:
+    """A memory figure of a running process from /proc/PID/status (``VmRSS``, ``VmHWM``) [MB]; NaN off Linux."""
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith(field + ":"):
+                return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return float("nan")
 
 
 def free_port(kind: int = socket.SOCK_DGRAM) -> int:

@@ -124,24 +124,6 @@ def spiral(minutes: float = 10.0) -> dict:
             "smartrtl_active": fw.breadcrumbs.active, "steps": steps}
 
 
-def _free_port(kind) -> int:
-    import socket
-    with socket.socket(socket.AF_INET, kind) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def _peak_rss_of(pid: int) -> float:
-    """VmHWM of a running process [MB] (Linux)."""
-    try:
-        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
-            if line.startswith("VmHWM:"):
-                return int(line.split()[1]) / 1024.0
-    except OSError:
-        pass
-    return float("nan")
-
-
 def process(ground_s: float = 4.0, flying_s: float = 8.0, settle_s: float = 2.0) -> dict:
     """The real emulator at --speedup max, flown from a pymavlink ground station (see the module docstring)."""
     import signal
@@ -151,8 +133,10 @@ def process(ground_s: float = 4.0, flying_s: float = 8.0, settle_s: float = 2.0)
 
     from pymavlink import mavutil
 
-    gcs_port, second_port = _free_port(socket.SOCK_DGRAM), _free_port(socket.SOCK_DGRAM)
-    tcp_port = _free_port(socket.SOCK_STREAM)
+    from sitl.testing import free_port, process_status_mb
+
+    gcs_port, second_port = free_port(socket.SOCK_DGRAM), free_port(socket.SOCK_DGRAM)
+    tcp_port = free_port(socket.SOCK_STREAM)
     with tempfile.TemporaryDirectory() as workdir:
         import os
         profile = ["-m", "cProfile", "-o", os.environ["BENCH_PROFILE"]] if os.environ.get("BENCH_PROFILE") else []
@@ -215,7 +199,7 @@ def process(ground_s: float = 4.0, flying_s: float = 8.0, settle_s: float = 2.0)
                 gcs.mav.set_position_target_local_ned_send(0, 1, 1, mavutil.mavlink.MAV_FRAME_LOCAL_NED,
                                                            0b110111111000, n, e, -10, 0, 0, 0, 0, 0, 0, 0, 0)
             flying_rtf = rtf_over(flying_s, every=new_leg)
-            rss = _peak_rss_of(proc.pid)
+            rss = process_status_mb(proc.pid, "VmHWM")
         finally:
             proc.send_signal(signal.SIGTERM)
             try:

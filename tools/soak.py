@@ -31,7 +31,7 @@ from pymavlink import mavutil  # noqa: E402
 from pymavlink.dialects.v20 import ardupilotmega as mavlink  # noqa: E402
 
 from sitl.paramfile import parse_parm  # noqa: E402
-from sitl.testing import free_port  # noqa: E402
+from sitl.testing import free_port, process_status_mb  # noqa: E402
 
 
 class Vehicle:
@@ -51,13 +51,7 @@ class Vehicle:
         self.gcs.target_system, self.gcs.target_component = 1, 1
 
     def rss_mb(self) -> float:
-        try:
-            for line in Path(f"/proc/{self.proc.pid}/status").read_text().splitlines():
-                if line.startswith("VmRSS:"):
-                    return int(line.split()[1]) / 1024
-        except OSError:
-            pass
-        return float("nan")
+        return process_status_mb(self.proc.pid, "VmRSS")
 
     def command(self, cmd, *p):
         p = list(p) + [0] * (7 - len(p))
