@@ -25,6 +25,7 @@ import math
 import struct
 from typing import TYPE_CHECKING
 
+from autopilot.fields import saturate
 from autopilot.version import FLIGHT_SW_VERSION, banner
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -67,7 +68,7 @@ FORMATS = {
 MASK_ATTITUDE_MED, MASK_GPS, MASK_CTUN, MASK_NTUN, MASK_RCIN, MASK_IMU, MASK_CMD, MASK_CURRENT, MASK_RCOUT = (
     1 << 1, 1 << 2, 1 << 4, 1 << 5, 1 << 6, 1 << 7, 1 << 8, 1 << 9, 1 << 10)
 #: LogEvent ids (AP_Logger.h)
-EV_ARMED, EV_DISARMED, EV_LAND_COMPLETE, EV_NOT_LANDED = 10, 11, 18, 28
+EV_ARMED, EV_DISARMED, EV_LAND_COMPLETE = 10, 11, 18
 EV_ZIGZAG_STORE_A, EV_ZIGZAG_STORE_B = 71, 72
 ARM_METHOD_MAVLINK, ARM_METHOD_UNKNOWN = 1, 100      # AP_Arming::Method
 FLUSH_US = 1_000_000                  # hand the buffered records to the store once a simulated second
@@ -247,7 +248,7 @@ class Logger:
             total = len(fw.missions.items[item.mission_type])
             self._write("CMD", fw.time_us, total & 0xFFFF, item.seq & 0xFFFF, item.command & 0xFFFF,
                         float(item.param1), float(item.param2), float(item.param3), float(item.param4),
-                        _i32(item.x), _i32(item.y), float(item.z), item.frame & 0xFF)
+                        saturate(item.x, 32), saturate(item.y, 32), float(item.z), item.frame & 0xFF)
 
     # --- the 10 Hz task ----------------------------------------------------------------
     def update(self, fw: "Firmware") -> None:
@@ -276,7 +277,7 @@ class Logger:
             alt = -e.z
             self._write("CTUN", now, throttle_in, c.throttle - max(0.0, throttle_in), c.throttle, c.throttle_hover,
                         -t.pos_ned[2], alt, int(round(alt * 100)), 0.0, 0.0, 0.0,
-                        _i16(-c.vertical.vel_target * 100), _i16(-e.vz * 100))
+                        saturate(-c.vertical.vel_target * 100, 16), saturate(-e.vz * 100, 16))
         loc = fw.location()
         lat_e7, lon_e7 = int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7))
         if mask & MASK_NTUN:
@@ -304,11 +305,3 @@ class Logger:
             return fw.time_us // 1000 % WEEK_MS, 0
         gps_ms = (fw.unix_epoch_us + fw.time_us) // 1000 - GPS_EPOCH_UNIX_S * 1000 + GPS_LEAP_S * 1000
         return gps_ms % WEEK_MS, gps_ms // WEEK_MS
-
-
-def _i32(x: int) -> int:
-    return max(-2**31, min(2**31 - 1, int(x)))
-
-
-def _i16(x: float) -> int:
-    return max(-32768, min(32767, int(round(x))))

@@ -26,7 +26,7 @@ import struct
 from dataclasses import dataclass
 
 from autopilot.mavlink.codec import mavlink
-from autopilot.mavlink.missions import item_at
+from autopilot.mavlink.missions import download_count, item_at
 
 OP_TERMINATE, OP_RESET, OP_LIST, OP_OPEN_RO, OP_READ, OP_BURST_READ = 1, 2, 3, 4, 5, 15
 OP_ACK, OP_NAK = 128, 129
@@ -69,9 +69,7 @@ def pack_params(entries, total: int, block: int) -> bytes:
 
 def pack_plan(fw, mission_type: int) -> bytes:
     """AP_Filesystem_Mission's file of one stored plan, as it is now."""
-    count = fw.missions.count(mission_type)
-    if mission_type == 0:
-        count = max(1, count)                        # item 0, home, is always there
+    count = download_count(fw, mission_type)
     out = bytearray(_PLAN_HEADER.pack(MISSION_MAGIC, mission_type, 0, 0, count))
     for seq in range(count):
         i = item_at(fw, mission_type, seq)

@@ -203,7 +203,10 @@ class GCS:
             due = ch.streams.due(now)
             for msgid in due:
                 try:
-                    msg = built[msgid] if msgid in built else built.setdefault(msgid, builders[msgid](fw))
+                    if msgid in built:
+                        msg = built[msgid]
+                    else:
+                        msg = built[msgid] = builders[msgid](fw)
                     if msg is not None:              # None: nothing to say now (FENCE_STATUS, fence disabled)
                         ch.send(msg)
                 except Exception as exc:  # noqa: BLE001 - a faulty message must never stop the vehicle

@@ -225,10 +225,13 @@ def handle_MISSION_REQUEST_LIST(ctx, msg) -> list:
         return [_ack(partner, mtype, mavlink.MAV_MISSION_UNSUPPORTED)]
     if mtype in _uploads(ctx):
         return [_ack(partner, mtype, mavlink.MAV_MISSION_DENIED)]     # downloads wait for the upload
-    count = ctx.fw.missions.count(mtype)
-    if mtype == MISSION:
-        count = max(1, count)                           # item 0, home, is always there
-    return [mavlink.MAVLink_mission_count_message(partner[0], partner[1], count, mtype)]
+    return [mavlink.MAVLink_mission_count_message(partner[0], partner[1], download_count(ctx.fw, mtype), mtype)]
+
+
+def download_count(fw, mtype: int) -> int:
+    """Items a download of plan ``mtype`` holds: the mission's item 0, home, is always there."""
+    count = fw.missions.count(mtype)
+    return max(1, count) if mtype == MISSION else count
 
 
 def item_at(fw, mtype: int, seq: int) -> MissionItem | None:

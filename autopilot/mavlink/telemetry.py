@@ -10,6 +10,7 @@ import math
 
 from autopilot.estimator import GRAVITY
 from autopilot.fence import ALT_MAX, ALT_MIN, CIRCLE, POLYGON
+from autopilot.fields import saturate
 from autopilot.geo import ned_to_global
 from autopilot.mavlink.codec import encode_text, mavlink
 from autopilot.mavlink.terrain import terrain_report
@@ -47,15 +48,6 @@ def banner(fw) -> list[str]:
 
 # a magnetic field like Canberra's [gauss], NED
 _MAG_NED = (0.23, 0.05, -0.52)
-
-
-def _sat(value: float, bits: int, signed: bool = True) -> int:
-    """``value`` rounded and saturated to a MAVLink integer field (a crash's accelerations, a runaway
-    speed must reach the ground station as the field's limit, never stop the message)."""
-    lo, hi = (-(1 << (bits - 1)), (1 << (bits - 1)) - 1) if signed else (0, (1 << bits) - 1)
-    if value != value:
-        return 0
-    return lo if value <= lo else hi if value >= hi else int(round(value))
 
 
 def _boot_ms(fw) -> int:
@@ -159,8 +151,8 @@ def msg_GLOBAL_POSITION_INT(fw):
     rel = fw.home_ned[2] - e.z
     return mavlink.MAVLink_global_position_int_message(
         _boot_ms(fw), int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7)),
-        _sat(loc.alt_amsl * 1000, 32), _sat(rel * 1000, 32),
-        _sat(e.vx * 100, 16), _sat(e.vy * 100, 16), _sat(e.vz * 100, 16), _cdeg(e.yaw))
+        saturate(loc.alt_amsl * 1000, 32), saturate(rel * 1000, 32),
+        saturate(e.vx * 100, 16), saturate(e.vy * 100, 16), saturate(e.vz * 100, 16), _cdeg(e.yaw))
 
 
 def msg_GPS_RAW_INT(fw):
@@ -170,8 +162,8 @@ def msg_GPS_RAW_INT(fw):
     cog = _cdeg(math.atan2(e.vy, e.vx)) if speed > 0.2 else 65535
     return mavlink.MAVLink_gps_raw_int_message(
         fw.time_us, mavlink.GPS_FIX_TYPE_3D_FIX, int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7)),
-        _sat(loc.alt_amsl * 1000, 32), 121, 200, _sat(speed * 100, 16, False), cog, 10,
-        _sat(loc.alt_amsl * 1000, 32), 300, 500, 100, 0, 0)
+        saturate(loc.alt_amsl * 1000, 32), 121, 200, saturate(speed * 100, 16, False), cog, 10,
+        saturate(loc.alt_amsl * 1000, 32), 300, 500, 100, 0, 0)
 
 
 def msg_VFR_HUD(fw):
@@ -187,7 +179,7 @@ def msg_HOME_POSITION(fw):
     h = fw.home
     x, y, z = fw.home_ned
     return mavlink.MAVLink_home_position_message(
-        int(round(h.lat_deg * 1e7)), int(round(h.lon_deg * 1e7)), _sat(h.alt_amsl * 1000, 32),
+        int(round(h.lat_deg * 1e7)), int(round(h.lon_deg * 1e7)), saturate(h.alt_amsl * 1000, 32),
         x, y, z, [1.0, 0.0, 0.0, 0.0], 0.0, 0.0, 0.0, fw.time_us)
 
 
@@ -210,8 +202,8 @@ def msg_BATTERY_STATUS(fw):
     voltages = [per_cell] * min(cells, 10) + [65535] * (10 - min(cells, 10))
     return mavlink.MAVLink_battery_status_message(
         0, mavlink.MAV_BATTERY_FUNCTION_ALL, mavlink.MAV_BATTERY_TYPE_LIPO, 32767, voltages,
-        _sat(b.current * 100, 16), _sat(b.consumed_mah, 32), -1,
-        _sat(b.remaining_fraction(fw.params) * 100, 8),
+        saturate(b.current * 100, 16), saturate(b.consumed_mah, 32), -1,
+        saturate(b.remaining_fraction(fw.params) * 100, 8),
         0, CHARGE_STATES[b.failsafe], [0, 0, 0, 0], 0, 0)
 
 
@@ -263,7 +255,7 @@ def msg_NAV_CONTROLLER_OUTPUT(fw):
         int(round(math.degrees(e.yaw))) % 360
     return mavlink.MAVLink_nav_controller_output_message(
         math.degrees(c.horizontal.roll_target), math.degrees(c.horizontal.pitch_target),
-        _sat(math.degrees(t.yaw), 16), bearing, _sat(dist, 16, False),
+        saturate(math.degrees(t.yaw), 16), bearing, saturate(dist, 16, False),
         (e.z - t.pos_ned[2]), 0.0, 0.0)
 
 
@@ -299,14 +291,14 @@ def msg_RAW_IMU(fw):
     mx, my, mz = _mag_frd(fw)
     mg = 1000.0 / GRAVITY
     return mavlink.MAVLink_raw_imu_message(
-        fw.time_us, _sat(f[0] * mg, 16), _sat(f[1] * mg, 16), _sat(f[2] * mg, 16),
-        _sat(e.p * 1000, 16), _sat(e.q * 1000, 16), _sat(e.r * 1000, 16),
-        _sat(mx * 1000, 16), _sat(my * 1000, 16), _sat(mz * 1000, 16), 0, 0)
+        fw.time_us, saturate(f[0] * mg, 16), saturate(f[1] * mg, 16), saturate(f[2] * mg, 16),
+        saturate(e.p * 1000, 16), saturate(e.q * 1000, 16), saturate(e.r * 1000, 16),
+        saturate(mx * 1000, 16), saturate(my * 1000, 16), saturate(mz * 1000, 16), 0, 0)
 
 
 def msg_SCALED_PRESSURE(fw):
     hpa, temp_c = _pressure(fw.location().alt_amsl)
-    return mavlink.MAVLink_scaled_pressure_message(_boot_ms(fw), hpa, 0.0, _sat(temp_c * 100, 16), 0)
+    return mavlink.MAVLink_scaled_pressure_message(_boot_ms(fw), hpa, 0.0, saturate(temp_c * 100, 16), 0)
 
 
 def msg_POWER_STATUS(fw):
