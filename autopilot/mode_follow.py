@@ -18,6 +18,7 @@ import math
 
 from autopilot.geo import global_to_ned, ned_to_global
 from autopilot.modes import Guided
+from autopilot.navigation import sqrt_controller
 
 TIMEOUT_US = 3_000_000             # AP_FOLLOW_TIMEOUT_MS
 SYSID_TIMEOUT_US = 10_000_000      # AP_FOLLOW_SYSID_TIMEOUT_MS: an automatic FOLL_SYSID is forgotten
@@ -36,8 +37,7 @@ def max_speed(kp: float, accel: float, distance: float, dt: float) -> float:
     """AC_Avoid::get_max_speed: the speed from which ``accel`` stops in ``distance`` (sqrt_controller)."""
     if kp <= 0.0:
         return math.sqrt(max(0.0, 2.0 * distance * accel))
-    linear = accel / (kp * kp) if accel > 0.0 else math.inf
-    speed = kp * distance if distance <= linear else math.sqrt(2.0 * accel * (distance - linear / 2.0))
+    speed = sqrt_controller(distance, kp, accel)
     return min(speed, distance / dt) if dt > 0.0 else speed
 
 

@@ -15,8 +15,7 @@ from __future__ import annotations
 
 import math
 
-from autopilot.attitude import wrap_pi
-from autopilot.modes_manual import Stabilize, pilot_lean, pilot_throttle
+from autopilot.modes_manual import Stabilize, pilot_lean, pilot_throttle, pilot_yaw_rate
 
 DELAY_S = 1.0                   # SYSTEM_ID_DELAY: the chirp starts this long after entry
 NONE, INPUT_ROLL, INPUT_PITCH, INPUT_YAW, RECOVER_ROLL, RECOVER_PITCH, RECOVER_YAW = range(7)
@@ -93,9 +92,9 @@ class SystemId(Stabilize):
         fw.cascade.sysid_mix = tuple(mix)
 
     def run(self, fw, dt: float) -> None:
-        p, t = fw.params, fw.targets
+        p = fw.params
         roll, pitch = pilot_lean(fw)
-        yaw_rate = fw.rc.stick(p, "yaw") * math.radians(p["PILOT_Y_RATE"])
+        yaw_rate = pilot_yaw_rate(fw)
         thrust = pilot_throttle(fw, fw.cascade.throttle_hover)
         if self.state == TESTING and (self.f_start <= 0.0 or self.f_stop <= 0.0 or self.fade_in < 0.0
                                       or self.record <= 0.0 or self.fade_out < 0.0
@@ -127,11 +126,4 @@ class SystemId(Stabilize):
             fw.logger.record("SIDD", fw.time_us, self.time, sample, freq / (2.0 * math.pi), math.degrees(e.p),
                              math.degrees(e.q), math.degrees(e.r), ax, ay, az)
             fw.logger.attitude(fw)
-        if not self._flying_on_manual_throttle(fw, thrust):
-            return
-        t.xy, t.z = "angle", "thrust"
-        t.roll, t.pitch = roll, pitch
-        t.thrust = max(0.0, thrust)
-        t.boost = True
-        t.yaw = wrap_pi(t.yaw + yaw_rate * dt)
-        t.yaw_rate = yaw_rate
+        self._fly(fw, roll, pitch, yaw_rate, max(0.0, thrust), dt)

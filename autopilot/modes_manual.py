@@ -19,12 +19,21 @@ from autopilot.modes import Mode, _Stopper
 from autopilot.navigation import CirclePath
 
 
-def pilot_yaw(fw, dt: float) -> None:
-    """Integrate the yaw stick into the heading target."""
+def pilot_yaw_rate(fw) -> float:
+    """The yaw stick's rate [rad/s] (PILOT_Y_RATE at full stick)."""
+    return fw.rc.stick(fw.params, "yaw") * math.radians(fw.params["PILOT_Y_RATE"])
+
+
+def turn(fw, rate: float, dt: float) -> None:
+    """Integrate a yaw rate [rad/s] into the heading target, fed forward."""
     t = fw.targets
-    rate = fw.rc.stick(fw.params, "yaw") * math.radians(fw.params["PILOT_Y_RATE"])
     t.yaw = wrap_pi(t.yaw + rate * dt)
     t.yaw_rate = rate
+
+
+def pilot_yaw(fw, dt: float) -> None:
+    """Integrate the yaw stick into the heading target."""
+    turn(fw, pilot_yaw_rate(fw), dt)
 
 
 def pilot_lean(fw) -> tuple[float, float]:
@@ -125,15 +134,19 @@ class Stabilize(_StickMode):
     allows_flip = True
 
     def run(self, fw, dt: float) -> None:
-        t = fw.targets
-        thrust = pilot_throttle(fw, fw.cascade.throttle_hover)
+        roll, pitch = pilot_lean(fw)
+        self._fly(fw, roll, pitch, pilot_yaw_rate(fw), pilot_throttle(fw, fw.cascade.throttle_hover), dt)
+
+    def _fly(self, fw, roll: float, pitch: float, yaw_rate: float, thrust: float, dt: float) -> None:
+        """Lean angles, a yaw rate and the throttle out as they are (the pilot raising it takes off)."""
         if not self._flying_on_manual_throttle(fw, thrust):
             return
+        t = fw.targets
         t.xy, t.z = "angle", "thrust"
-        t.roll, t.pitch = pilot_lean(fw)
+        t.roll, t.pitch = roll, pitch
         t.thrust = thrust
         t.boost = True
-        pilot_yaw(fw, dt)
+        turn(fw, yaw_rate, dt)
 
 
 class AltHold(_StickMode):
