@@ -42,7 +42,7 @@ from autopilot.mode_turtle import Turtle
 from autopilot.mode_zigzag import ZigZag
 from autopilot.mode_sport import Sport
 from autopilot.motor_test import MotorTest
-from autopilot.rc import RCInput
+from autopilot.rc import RCInput, SwitchDebounce
 from autopilot.rc_aux import AuxSwitches
 from autopilot.servo_events import ServoRelayEvents
 from autopilot.params import ParameterError, ParameterRegistry
@@ -72,8 +72,6 @@ TASKS = (
 
 STABILIZE, RTL, LAND, BRAKE, SMART_RTL = 0, 6, 9, 17, 21    # the boot mode, the modes failsafes switch to
 MODE_SWITCH_TOPS = (1230, 1360, 1490, 1620, 1749)       # upper PWM of switch positions 1-5 (6 above)
-MODE_SWITCH_DEBOUNCE_US = 200_000                        # RC_Channel's SWITCH_DEBOUNCE_TIME_MS
-NO_SWITCH_POSITION = 99                                  # after reset_mode_switch: any position is a new one
 # failsafe action -> the modes to try in order (LAND if none can be entered), as ArduCopter's parameter docs
 FS_THR_MODES = {1: (RTL,), 3: (LAND,), 4: (SMART_RTL, RTL), 5: (SMART_RTL,), 6: (RTL,), 7: (BRAKE,)}
 BATT_FS_MODES = {1: (LAND,), 2: (RTL,), 3: (SMART_RTL, RTL), 4: (SMART_RTL,), 6: (RTL,), 7: (BRAKE,)}
@@ -131,8 +129,7 @@ class Firmware:
         self.follow = FollowTarget()       # AP_Follow: the lead vehicle FOLLOW flies after
         self._rc_failsafe = False
         self.mode = self._boot = self._boot_mode()
-        self._switch_position = -1         # the flight-mode switch: last position acted on, and the one
-        self._switch_debounce = (-1, 0)    # being debounced (position, since when [us])
+        self._mode_switch = SwitchDebounce()    # the flight-mode switch (not read yet)
         self.armed = False
         self.land_complete = True
         self.time_us = 0
@@ -591,8 +588,7 @@ class Firmware:
 
     def reset_mode_switch(self) -> None:
         """RC_Channel::reset_mode_switch: the flight-mode switch's position is acted on again (once debounced)."""
-        self._switch_position = NO_SWITCH_POSITION
-        self._switch_debounce = (-1, 0)
+        self._mode_switch.reset()
 
     def _read_mode_switch(self) -> None:
         """The flight-mode switch on FLTMODE_CH (RC_Channel::read_mode_switch): a position held 200 ms that
@@ -604,23 +600,16 @@ class Firmware:
         if pwm <= 900 or pwm >= 2200:
             return
         position = next((i for i, top in enumerate(MODE_SWITCH_TOPS) if pwm <= top), 5)
-        if position == self._switch_position:
-            self._switch_debounce = (position, self.time_us)
-            return
-        if self._switch_position < 0:
+        switch = self._mode_switch
+        if switch.position is None:
             # ArduPilot reads the switch during boot (reset_mode_switch), before a ground station can talk;
             # here the first frame can come after a mode was set (a test harness): that mode then stays
-            self._switch_position = position
+            switch.position = position
             if self.mode is self._boot:
                 self.set_mode(int(self.params[f"FLTMODE{position + 1}"]))
             return
-        if position != self._switch_debounce[0]:
-            self._switch_debounce = (position, self.time_us)
-            return
-        if self.time_us - self._switch_debounce[1] < MODE_SWITCH_DEBOUNCE_US:
-            return
-        self._switch_position = position
-        self.set_mode(int(self.params[f"FLTMODE{position + 1}"]))
+        if switch.settled(position, self.time_us):
+            self.set_mode(int(self.params[f"FLTMODE{position + 1}"]))
 
     def _motors_active(self) -> bool:
         """True when the cascade flies the vehicle; otherwise the motors are stopped or idling."""

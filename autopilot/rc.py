@@ -18,6 +18,34 @@ from __future__ import annotations
 
 CHANNELS = 18
 UINT16_MAX = 65535
+SWITCH_DEBOUNCE_US = 200_000          # RC_Channel's SWITCH_DEBOUNCE_TIME_MS
+ANY_POSITION = -1                     # after a reset: whatever position the switch is in is a new one
+
+
+class SwitchDebounce:
+    """RC_Channel::debounce_completed, for the flight-mode switch and the aux switches: a new position counts
+    once it has held SWITCH_DEBOUNCE_US; a bounce back to the position acted on restarts the wait."""
+
+    __slots__ = ("position", "_candidate", "_since")
+
+    def __init__(self, position: int | None = None):
+        self.position = position      # the position last acted on (None: the switch has not been read yet)
+        self._candidate: int | None = None
+        self._since = 0
+
+    def settled(self, position: int, now_us: int) -> bool:
+        """True when ``position`` is new and has now held long enough: it becomes the one acted on."""
+        if position == self.position or position != self._candidate:
+            self._candidate, self._since = position, now_us
+            return False
+        if now_us - self._since < SWITCH_DEBOUNCE_US:
+            return False
+        self.position = position
+        return True
+
+    def reset(self) -> None:
+        """RC_Channel::reset_mode_switch: the position the switch is in is acted on again, once debounced."""
+        self.position, self._candidate = ANY_POSITION, None
 RADIO_TIMEOUT_US = 500_000            # ArduCopter's FS_RADIO_TIMEOUT_MS: no new input for this long
 OVERRIDE_RADIO_TIMEOUT_US = 1_000_000  # FS_RADIO_RC_OVERRIDE_TIMEOUT_MS, while overrides are active
 

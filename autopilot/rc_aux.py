@@ -10,9 +10,10 @@ functions).  DO_AUX_FUNCTION runs one at once: param1 the function, param2 the p
 
 from __future__ import annotations
 
+from autopilot.rc import SwitchDebounce
+
 LOW, MIDDLE, HIGH = 0, 1, 2
 TRIGGER_LOW, TRIGGER_HIGH = 1200, 1800      # AUX_SWITCH_PWM_TRIGGER_LOW / _HIGH
-DEBOUNCE_US = 200_000                       # SWITCH_DEBOUNCE_TIME_MS
 CHANNELS = 16
 
 DO_NOTHING, RELAY, DISARM, ARMDISARM, MODE_SWITCH_RESET = 0, 28, 81, 153, 96
@@ -34,8 +35,7 @@ class AuxSwitches:
     """The RCn_OPTION channels' last acted-on positions and their debounce."""
 
     def __init__(self) -> None:
-        self.position: dict[int, int] = {}          # channel -> position acted on (or found at the first frame)
-        self.debounce: dict[int, tuple[int, int]] = {}     # channel -> (position, since [us])
+        self.switches: dict[int, SwitchDebounce] = {}   # channel -> its switch (from the first frame it was read)
         self._tick = 0
 
     def update(self, fw) -> None:
@@ -53,16 +53,11 @@ class AuxSwitches:
             if not pwm:
                 continue
             pos = switch_position(pwm)
-            if ch not in self.position:
-                self.position[ch] = pos
-                continue
-            if self.debounce.get(ch, (None, 0))[0] != pos:
-                self.debounce[ch] = (pos, now)
-                continue
-            if now - self.debounce[ch][1] < DEBOUNCE_US or pos == self.position[ch]:
-                continue
-            self.position[ch] = pos
-            run(fw, option, pos)
+            switch = self.switches.get(ch)
+            if switch is None:
+                self.switches[ch] = SwitchDebounce(pos)      # the first frame: noted, not acted on
+            elif switch.settled(pos, now):
+                run(fw, option, pos)
 
 
 def run(fw, function: int, pos: int) -> bool:
