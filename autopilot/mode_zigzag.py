@@ -27,6 +27,11 @@ FORWARD, RIGHT, BACKWARD, LEFT = 0, 1, 2, 3
 DIRECTIONS = ("forward", "right", "backward", "left")
 
 
+def _direction(fw) -> int:
+    """ZIGZ_DIRECTION as ModeZigZag constrains it (0 forward .. 3 left)."""
+    return max(0, min(3, int(fw.params["ZIGZ_DIRECTION"])))
+
+
 def _closest_point(p, a, b):
     """The point of segment a-b closest to p (Vector2f::closest_point)."""
     dx, dy = b[0] - a[0], b[1] - a[1]
@@ -119,7 +124,7 @@ class ZigZag(Loiter):
         """calculate_side_dest: ZIGZ_SIDE_DIST across AB, on the side ZIGZ_DIRECTION gives from the heading."""
         a, b = self.dest_a, self.dest_b
         abx, aby = b[0] - a[0], b[1] - a[1]
-        direction = max(0, min(3, int(fw.params["ZIGZ_DIRECTION"])))
+        direction = _direction(fw)
         cy, sy = fw.est.cos_yaw, fw.est.sin_yaw
         if direction in (RIGHT, LEFT):
             sign = -sy * aby + cy * -abx
@@ -141,11 +146,13 @@ class ZigZag(Loiter):
         dest = self._side_dest(fw)
         if dest is None:
             return
-        self._fly_to(fw, dest)
         self.auto_stage = SIDEWAYS
         self.side_dest = dest
-        direction = max(0, min(3, int(fw.params["ZIGZ_DIRECTION"])))
-        fw.statustext(6, f"{self.name}: moving to {DIRECTIONS[direction]}")
+        self._fly_sideways(fw)
+
+    def _fly_sideways(self, fw) -> None:
+        self._fly_to(fw, self.side_dest)
+        fw.statustext(6, f"{self.name}: moving to {DIRECTIONS[_direction(fw)]}")
 
     def return_to_manual_control(self, fw, maintain_target: bool) -> None:
         if self.stage != AUTO:
@@ -171,9 +178,7 @@ class ZigZag(Loiter):
                 self.line_count -= 1
                 self.save_or_move_to(fw, self.ab_dest)
             elif self.auto_stage == SIDEWAYS:
-                self._fly_to(fw, self.side_dest)
-                direction = max(0, min(3, int(fw.params["ZIGZ_DIRECTION"])))
-                fw.statustext(6, f"{self.name}: moving to {DIRECTIONS[direction]}")
+                self._fly_sideways(fw)
         else:
             self.move_to_side(fw)
 

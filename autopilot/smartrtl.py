@@ -258,13 +258,6 @@ class Breadcrumbs:
         route[-1] = (n, e, d - PRE_LAND_HEIGHT)        # as ArduPilot: 2 m above the start, then land
         return route
 
-    def route(self, here, accuracy: float) -> list:
-        """The points to fly back through, from ``here`` to the start (cleaned up at once), or [] if unavailable."""
-        if not self.request_route(here, accuracy):
-            return []
-        self.work(1 << 30)
-        return self.to_route(self.route_ready)
-
 
 class SmartRTL(_Returning):
     """SMART_RTL (21): retrace the recorded path to the arming point, then land (or hold RTL_ALT_FINAL)."""

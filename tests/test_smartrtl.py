@@ -36,7 +36,7 @@ def test_breadcrumbs_space_points_and_deactivate_when_no_room_can_be_made():
     for i in range(1, 40):                                      # a zig-zag: every point is a corner
         said = b.record((i * 5.0, 10.0 * (i % 2), -5.0), accuracy=2.0, max_points=10) or said
     assert not b.active and said == "SmartRTL deactivated: buffer full"
-    assert b.route((0, 0, -5), 2.0) == []
+    assert not b.request_route((0, 0, -5), 2.0)                 # no route to fly back: SMART_RTL is refused
 
 
 def fly_pattern(params=None):
