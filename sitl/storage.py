@@ -22,6 +22,7 @@ import logging
 import os
 import tempfile
 import threading
+import time
 from collections import deque
 from pathlib import Path
 
@@ -283,7 +284,9 @@ class FileLogStore:
     ``LASTLOG.TXT`` holding the newest number, so MAVExplorer or UAV Log Viewer open them in place.
 
     Appends go through a buffered file (the firmware hands over about a second of log at a time); a log's
-    time is its file's modification time, as AP_Logger_File reports it.
+    time is its file's modification time, as AP_Logger_File reports it.  The folder is read once and the
+    listing kept up to date by this store's own writes, so a flood of LOG_REQUEST_LIST / _DATA costs no
+    directory scan each (a log deleted behind its back is found at the next start or erase).
     """
 
     def __init__(self, directory: str | Path, max_logs: int = MAX_LOG_FILES):
@@ -291,6 +294,19 @@ class FileLogStore:
         self.max_logs = max_logs
         self._file = None
         self._reader = None               # (file number, open file) of the log being downloaded
+        self._listing: list[list[int]] | None = None    # [file number, size, mtime] per log, oldest first
+
+    def _scan(self) -> list[list[int]]:
+        if self._listing is None:
+            listing = []
+            for n in self._numbers():
+                try:
+                    st = self._path(n).stat()
+                except OSError:
+                    continue
+                listing.append([n, st.st_size, int(st.st_mtime)])
+            self._listing = listing
+        return self._listing
 
     def _numbers(self) -> list[int]:
         if not self.directory.is_dir():
@@ -306,14 +322,7 @@ class FileLogStore:
         return self.directory / LOG_NAME.format(number)
 
     def logs(self) -> list[tuple[int, int]]:
-        out = []
-        for n in self._numbers():
-            try:
-                st = self._path(n).stat()
-            except OSError:
-                continue
-            out.append((st.st_size, int(st.st_mtime)))
-        return out
+        return [(size, mtime) for _n, size, mtime in self._scan()]
 
     def start(self, time_utc: int) -> None:
         self.finish()
@@ -329,12 +338,17 @@ class FileLogStore:
             self._path(old).unlink(missing_ok=True)
         self._file = open(self._path(number), "wb")         # noqa: SIM115 - open until finish()
         (self.directory / "LASTLOG.TXT").write_text(f"{number}\r\n")
+        self._listing = None
 
     def append(self, data: bytes, time_utc: int) -> None:
         if self._file is None:
             raise OSError("no log open")
         self._file.write(data)
         self._file.flush()
+        if self._listing:
+            newest = self._listing[-1]
+            newest[1] += len(data)
+            newest[2] = int(time.time())
 
     def finish(self) -> None:
         if self._file is not None:
@@ -349,10 +363,10 @@ class FileLogStore:
             f = self._reader[1]                # a download reads one log in 90-byte pieces: keep it open
             f.seek(offset)
             return f.read(count)
-        numbers = self._numbers()
-        if not 1 <= number <= len(numbers):
+        listing = self._scan()
+        if not 1 <= number <= len(listing):
             return b""
-        file_number = numbers[number - 1]
+        file_number = listing[number - 1][0]
         self._close_reader()
         self._reader = (number, open(self._path(file_number), "rb"))     # noqa: SIM115
         f = self._reader[1]
@@ -370,3 +384,4 @@ class FileLogStore:
         for n in self._numbers():
             self._path(n).unlink(missing_ok=True)
         (self.directory / "LASTLOG.TXT").unlink(missing_ok=True)
+        self._listing = None

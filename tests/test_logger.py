@@ -183,3 +183,18 @@ def test_throw_and_follow_write_their_records(tmp_path):
     foll = recs["FOLL"]
     assert len(foll) == 10 and foll[-1].VelE == pytest.approx(3.0)
     assert foll[-1].Lat == pytest.approx(-35.363261 + 20.0 / 111319.5, abs=1e-6)
+
+
+def test_file_log_store_lists_from_its_own_writes_not_a_folder_scan_each_time(tmp_path, monkeypatch):
+    store = FileLogStore(tmp_path / "logs")
+    store.start(0)
+    store.append(b"x" * 10, 0)
+    scans = []
+    real = FileLogStore._numbers
+    monkeypatch.setattr(FileLogStore, "_numbers", lambda self: scans.append(1) or real(self))
+    for _ in range(100):                                   # a flood of LOG_REQUEST_LIST / LOG_REQUEST_DATA
+        assert [size for size, _ in store.logs()] == [10]
+        assert store.read(1, 0, 4) == b"xxxx"
+    assert len(scans) == 1
+    store.append(b"y" * 5, 0)                              # the open log grows: its listed size follows
+    assert [size for size, _ in store.logs()] == [15] and store.read(1, 10, 5) == b"yyyyy"
