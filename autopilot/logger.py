@@ -115,6 +115,7 @@ class Logger:
         self._tick = 0
         self.records_written = 0
         self.records_dropped = 0
+        self._erased = False              # erased, and nothing recorded since but the fresh log's header
 
     # --- lifecycle ----------------------------------------------------------------
     def enabled(self, fw: "Firmware") -> bool:
@@ -158,15 +159,21 @@ class Logger:
                 self.store.finish()
 
     def erase(self, fw: "Firmware") -> str | None:
-        """LOG_ERASE: every log deleted; a new one starts when logging next would (returns why not erased)."""
-        if self.store is None:
+        """LOG_ERASE (AP_Logger_File::EraseAll): every log deleted, and a log that was open starts anew; returns
+        why not erased.  Nothing logged since the last erase: there is nothing to erase (a flood of LOG_ERASE
+        costs one erase, not a folder of deletions and a fresh log header each)."""
+        if self.store is None or self._erased:
             return None
+        was_logging = self.open
         self._buf.clear()
         self.open = False
         try:
             self.store.erase()
         except OSError as exc:
             return f"Log erase failed: {exc.strerror or exc}"
+        if was_logging:
+            self.start(fw)
+        self._erased = True
         return None
 
     def _fail(self, fw: "Firmware", exc: OSError) -> None:
@@ -198,6 +205,7 @@ class Logger:
         self._buf += r.prefix
         self._buf += packed
         self.records_written += 1
+        self._erased = False
 
     # --- events ---------------------------------------------------------------------
     def message(self, time_us: int, text: str) -> None:

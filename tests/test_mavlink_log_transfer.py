@@ -102,3 +102,20 @@ def test_erase_deletes_every_log():
     assert store.logs() == []
     (e,) = entries(c)
     assert e.num_logs == 0
+
+
+def test_a_flood_of_log_erase_erases_once_until_something_is_logged_again():
+    c, store = vehicle(1)
+    c.fw.params.set("LOG_DISARMED", 1)
+    c.run(0.5)                                          # logging disarmed: a log is open
+    erased = []
+    real = store.erase
+    store.erase = lambda: erased.append(1) or real()
+    for _ in range(50):
+        c.send(mavlink.MAVLink_log_erase_message(1, 1))
+    c.step(2)
+    assert len(erased) == 1 and len(store.logs()) == 1 and c.fw.logger.open   # one fresh log, as after one erase
+    c.run(0.5)                                          # records again: the next erase erases
+    c.send(mavlink.MAVLink_log_erase_message(1, 1))
+    c.step(2)
+    assert len(erased) == 2

@@ -96,13 +96,9 @@ def handle_LOG_REQUEST_DATA(ctx, lt: LogTransfer, msg) -> list:
 
 @_disarmed_only
 def handle_LOG_ERASE(ctx, lt: LogTransfer, msg) -> list:
-    fw = ctx.fw
-    was_logging = fw.logger.open
-    why = fw.logger.erase(fw)
+    why = ctx.fw.logger.erase(ctx.fw)
     if why:
-        fw.statustext(SEV_ERROR, why)
-    elif was_logging:
-        fw.logger.start(fw)               # AP_Logger_File::EraseAll: a log that was open starts anew
+        ctx.fw.statustext(SEV_ERROR, why)
     return []
 
 
