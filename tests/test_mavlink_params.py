@@ -245,3 +245,22 @@ def test_ftp_serves_the_mission_as_ap_filesystem_mission_does():
     (fence,) = ftp(c, 4, b"@MISSION/fence.dat", session=3)            # reopening in the session: another file
     (r,) = ftp(c, 5, session=3, size=239, offset=0)
     assert struct.unpack_from("<HHHHH", r[7]) == (0x763D, 1, 0, 0, 0)
+
+
+def test_ftp_mission_file_follows_a_new_upload_and_a_new_home():
+    from autopilot.geo import Location
+    from test_mavlink_missions import C, item, upload
+
+    def count_and_home():
+        (r,) = ftp(c, 4, b"@MISSION/mission.dat", session=2)
+        (r,) = ftp(c, 5, session=2, size=239, offset=0)
+        home = mavlink.MAVLink_mission_item_int_message.unpacker.unpack(r[7][10:48])
+        return struct.unpack_from("<HHHHH", r[7])[4], home[4]
+
+    c = Client()
+    assert count_and_home() == (1, int(round(c.fw.home.lat_deg * 1e7)))
+    assert count_and_home() == (1, int(round(c.fw.home.lat_deg * 1e7)))      # the kept copy, the same
+    upload(c, [item(c, 0, C.MAV_CMD_NAV_WAYPOINT), item(c, 1, C.MAV_CMD_NAV_TAKEOFF, alt=10)])
+    assert count_and_home()[0] == 2
+    c.fw.set_home(Location(-35.0, 149.0, 584.0))
+    assert count_and_home() == (2, -350000000)

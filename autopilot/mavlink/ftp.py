@@ -101,6 +101,18 @@ class FtpServer:
         self.session: Session | None = None
         self._captures: dict[tuple, tuple[list, int]] = {}
         self._packed: dict[tuple, bytes] = {}
+        self._plans: dict[tuple, bytes] = {}
+
+    def plan(self, fw, mission_type: int) -> bytes:
+        """:func:`pack_plan`, kept while the stored plans and home are unchanged (a flood of opens of
+        ``@MISSION/mission.dat`` costs a lookup, not a repack of every item)."""
+        key = (fw.missions.version, mission_type, fw.home)
+        data = self._plans.get(key)
+        if data is None:
+            if len(self._plans) >= self.CACHE_ENTRIES:
+                self._plans.clear()
+            data = self._plans[key] = pack_plan(fw, mission_type)
+        return data
 
     def capture(self, params, start: int, count: int) -> tuple[tuple, list, int]:
         """Parameters start..start+count as they are now: (key, (name, type, value) list, total count)."""
@@ -166,7 +178,7 @@ def _open(ctx, server: FtpServer, request, path: str) -> list[int]:
     if s is not None and s.sid != sid and now - s.last_us < SESSION_IDLE_US:
         return _nak(request, ERR_NO_SESSIONS)
     if base in MISSION_FILES:
-        server.session = Session(sid, (), [], 0, last_us=now, fixed=pack_plan(ctx.fw, MISSION_FILES[base]))
+        server.session = Session(sid, (), [], 0, last_us=now, fixed=server.plan(ctx.fw, MISSION_FILES[base]))
         return _reply(request, OP_ACK, struct.pack("<I", MISSION_STAT_SIZE), session=sid, offset=0)
     params = ctx.fw.params
     names = params.names()
