@@ -424,6 +424,7 @@ class AutoRTL(Auto):
     (ModeAuto::jump_to_landing_sequence_auto_RTL); refused when the mission has none."""
 
     number, name = 27, "AUTO_RTL"
+    init_failure_is_final = True   # Copter::set_mode's special case: AUTO in disguise, jumped to, no init
 
     def arming_allowed(self, fw) -> bool:
         return False                           # ModeAutoRTL::allows_arming, whatever AUTO_OPTIONS says

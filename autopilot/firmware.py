@@ -429,11 +429,11 @@ class Firmware:
         if reason is not None:
             # Copter::set_mode: a mode whose init fails says why if it does ("" : silent), then
             # "Mode change to X failed: init failed"
-            failed = f"Mode change to {mode.name} failed: init failed"
-            if reason.startswith("Mode change to"):
-                failed, reason = reason, ""
             if reason:
                 self.statustext(SEV_WARNING, reason)
+            if mode.init_failure_is_final:
+                return False, reason
+            failed = f"Mode change to {mode.name} failed: init failed"
             self.statustext(SEV_WARNING, failed)
             return False, reason or failed
         self.mode.exit(self)

@@ -26,6 +26,7 @@ class Mode:
     allows_flip = False         # ArduCopter's allows_flip(): FLIP can be entered from this mode
     has_manual_throttle = False  # ArduCopter's has_manual_throttle(): the pilot's stick is the throttle
     auto_disarm = True           # armed on the ground, disarm after DISARM_DELAY (THROW: never)
+    init_failure_is_final = False  # a refusal of enter() is the whole text (no "init failed" after it)
 
     def enter(self, fw) -> str | None:
         """Prepare the mode; return None on success, else what the mode says of it ("" for nothing; the firmware
