@@ -277,6 +277,7 @@ def signing_key_from_text(text: str) -> bytes:
 
 LOG_NAME = "{:08d}.BIN"           # AP_Logger_File's names: logs/00000001.BIN ..., LASTLOG.TXT the newest number
 MAX_LOG_FILES = 500               # AP_Logger_File's MAX_LOG_FILES: past it the oldest log is deleted
+MAX_LOG_NUMBER = 99_999_999       # the largest number an 8-digit name holds
 
 
 class FileLogStore:
@@ -333,6 +334,8 @@ class FileLogStore:
             last = int((self.directory / "LASTLOG.TXT").read_text().strip() or 0)
         except (OSError, ValueError):
             last = 0
+        if not 0 <= last < MAX_LOG_NUMBER:
+            last = 0                      # a number no 8-digit name can follow: the files decide
         number = max([last, *numbers]) + 1
         for old in numbers[:max(0, len(numbers) + 1 - self.max_logs)]:
             self._path(old).unlink(missing_ok=True)

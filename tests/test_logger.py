@@ -198,3 +198,17 @@ def test_file_log_store_lists_from_its_own_writes_not_a_folder_scan_each_time(tm
     assert len(scans) == 1
     store.append(b"y" * 5, 0)                              # the open log grows: its listed size follows
     assert [size for size, _ in store.logs()] == [15] and store.read(1, 10, 5) == b"yyyyy"
+
+
+def test_a_corrupt_lastlog_cannot_make_the_next_log_invisible(tmp_path):
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    (logs / "00000003.BIN").write_bytes(b"old")
+    for text in ("4000000000", "-7", "banana"):
+        (logs / "LASTLOG.TXT").write_text(text)
+        store = FileLogStore(logs)
+        store.start(0)
+        store.append(b"new", 0)
+        store.finish()
+        assert store.logs()[-1][0] == 3 and store.read(len(store.logs()), 0, 3) == b"new"
+    assert (logs / "00000006.BIN").exists()                # numbered after the files, as if LASTLOG were absent
