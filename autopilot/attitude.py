@@ -19,8 +19,9 @@ _DEG = math.pi / 180.0
 
 
 def wrap_pi(angle: float) -> float:
-    """Wrap to (-pi, pi]: the shortest way round."""
-    a = math.fmod(angle + math.pi, 2.0 * math.pi)
+    """Wrap to (-pi, pi]: the shortest way round.  (Python's float ``%`` is fmod moved into [0, 2 pi) by the
+    same addition this did after math.fmod, so the bits are fmod's; numba compiles ``%``, not math.fmod.)"""
+    a = (angle + math.pi) % (2.0 * math.pi)
     if a <= 0.0:
         a += 2.0 * math.pi
     return a - math.pi

@@ -47,6 +47,7 @@ from autopilot.rc_aux import AuxSwitches
 from autopilot.servo_events import ServoRelayEvents
 from autopilot.params import ParameterError, ParameterRegistry
 from autopilot.persistence import Persistence, reject_stored
+from autopilot import core
 from autopilot.scheduler import Scheduler, Task
 from autopilot.smartrtl import Breadcrumbs, SmartRTL
 
@@ -69,6 +70,11 @@ TASKS = (
     ("logger", 10),         # the onboard log's periodic records (ArduCopter's ten_hz_logging_loop)
     ("gcs_send", 400),      # telemetry streams, parameter lists, queued replies
 )
+
+#: the tasks the compiled flight core runs in a quiet loop period (autopilot/core.py), and those that may be
+#: left out of one when they have nothing to do (GCS.quiet_until_us)
+CORE_TASKS = frozenset({"attitude", "rate"})
+IDLE_TASKS = frozenset({"gcs_receive", "gcs_send"})
 
 STABILIZE, RTL, LAND, BRAKE, SMART_RTL = 0, 6, 9, 17, 21    # the boot mode, the modes failsafes switch to
 MODE_SWITCH_TOPS = (1230, 1360, 1490, 1620, 1749)       # upper PWM of switch positions 1-5 (6 above)
@@ -563,6 +569,46 @@ class Firmware:
             self.guided.target_pos = self.targets.pos_ned
         self.scheduler.tick()
         return ActuatorCommands(readings.time_us, self.cascade.out.rotor_speed, self.motors_armed())
+
+    # --- the compiled flight core's quiet loop periods ---------------------------------------------------
+    def quiet_ticks(self, limit: int) -> int:
+        """How many of the next loop periods (at most ``limit``) are quiet: only the estimate and the
+        attitude and rate loops have work, which the flight core can run (:func:`autopilot.core.fast_tick`)
+        with exactly the arithmetic of the tasks; every other task is not due or has nothing to do."""
+        if (limit <= 0 or self.motor_test.active or not self.est.valid or not self._yaw_initialised
+                or self.params.version != self._params_version or self.persistence.busy
+                or self.reboot_requested):
+            return 0
+        quiet = self.scheduler.quiet_ticks(CORE_TASKS | IDLE_TASKS, limit)
+        if quiet:
+            period = self.scheduler.period_us
+            idle_for = (self.gcs.quiet_until_us() - self.time_us + period - 1) // period - 1
+            quiet = min(quiet, max(0, idle_for))
+        return quiet
+
+    def core_arrays(self) -> tuple[list, list]:
+        """The flight core's state and configuration (:mod:`autopilot.core`) for the quiet loop periods to
+        come: what the objects hold now."""
+        c, t, sched = self.cascade, self.targets, self.scheduler
+        active = self.armed and not self.land_complete and not self.mode.motors_stopped(self)
+        h = c.horizontal
+        thrust = t.z == "thrust"
+        g = core.configuration(c, active, t.xy == "rate", h.roll_target, h.pitch_target, t.boost or not thrust,
+                               t.thrust if thrust else c.vertical.throttle, sched.dt("rate"), sched.dt("attitude"),
+                               sched.divider("attitude"))
+        return core.load(c, self.est), g
+
+    def core_done(self, f: list, ticks: int) -> None:
+        """After ``ticks`` quiet loop periods in the flight core: its state (``f``, a list) back into the
+        objects, the clock moved on."""
+        if not ticks:
+            return
+        self.scheduler.ticks += ticks
+        self.time_us += ticks * self.scheduler.period_us
+        active = self.armed and not self.land_complete and not self.mode.motors_stopped(self)
+        core.store(f, self.cascade, self.est, self.time_us, active, MixerOutput)
+        if not active:
+            self._motors_active()       # the tasks' resets, redone with the last estimate as each period did
 
     def _task_gcs_receive(self, dt: float) -> None:
         self.gcs.receive()

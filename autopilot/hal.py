@@ -45,6 +45,13 @@ class SensorReadings:
     rc_pwm: tuple[int, ...] = ()   # a new RC receiver frame, PWM per channel from 1 [us]; () = none this tick
 
 
+#: The readings as one flat float array (the compiled flight core's, ``autopilot/core.py``): the offsets of
+#: roll, pitch, yaw [rad], the rates p, q, r [rad/s], the specific force FRD [m/s^2], the position and the
+#: velocity NED [m, m/s] -- :class:`SensorReadings`' fields in their order, RC frames apart.
+R_ROLL, R_PITCH, R_YAW, R_RATE, R_ACCEL, R_POS, R_VEL = 0, 1, 2, 3, 6, 9, 12
+READINGS_LEN = 15
+
+
 @dataclass(frozen=True, slots=True)
 class ActuatorCommands:
     """Rotor speed commands [rad/s] in the motor order of :mod:`autopilot.mixer`.

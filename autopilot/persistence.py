@@ -48,6 +48,11 @@ class Persistence:
             del self._waiting[token]
             done(str(exc))
 
+    @property
+    def busy(self) -> bool:
+        """A save is under way (:meth:`poll` has callbacks to run when it finishes)."""
+        return bool(self._waiting)
+
     def poll(self) -> None:
         """Run the callbacks of the saves that have finished (every loop tick)."""
         if not self._waiting:

@@ -49,6 +49,32 @@ class Scheduler:
         self._plan = tuple(plan)
         self.ticks = 0
 
+    def quiet_ticks(self, core: frozenset[str], limit: int) -> int:
+        """How many loop ticks from the next one (at most ``limit``) have no task due but those named in
+        ``core``."""
+        n = self.ticks
+        quiet = limit
+        for task, (divider, _, _) in zip(self.tasks, self._plan):
+            if task.name not in core:
+                wait = -n % divider             # ticks until its next turn (0: the next tick)
+                if wait < quiet:
+                    quiet = wait
+        return quiet
+
+    def divider(self, name: str) -> int:
+        """The task's turn comes every this many ticks."""
+        for task, (divider, _, _) in zip(self.tasks, self._plan):
+            if task.name == name:
+                return divider
+        raise KeyError(name)
+
+    def dt(self, name: str) -> float:
+        """The period ``dt`` [s] the task is called with."""
+        for task, (_, _, dt) in zip(self.tasks, self._plan):
+            if task.name == name:
+                return dt
+        raise KeyError(name)
+
     def tick(self) -> None:
         """Run one loop iteration: every task whose turn it is, in table order."""
         n = self.ticks

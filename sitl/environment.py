@@ -38,6 +38,17 @@ class Wind:
         if turbulence == 0.0:
             self.gust = [0.0, 0.0, 0.0]
 
+    def snapshot(self):
+        """The gusts' state, to :meth:`restore` (a run of steps taken back)."""
+        rng_state = self.rng.bit_generator.state if self.turbulence else None    # a new block may be drawn
+        return (list(self.gust), self._noise, self._next, rng_state)
+
+    def restore(self, saved) -> None:
+        gust, self._noise, self._next, rng_state = saved
+        self.gust = list(gust)
+        if rng_state is not None:
+            self.rng.bit_generator.state = rng_state
+
     def step(self, dt: float) -> tuple[float, float, float]:
         """Advance the gusts by ``dt`` [s]; returns the air velocity NED [m/s]."""
         if self.turbulence == 0.0:

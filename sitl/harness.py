@@ -14,10 +14,13 @@ import math
 
 from autopilot.control import HOVER_MAX, HOVER_MIN
 from autopilot.firmware import Firmware
-from autopilot.hal import ActuatorCommands
+import numpy as np
+
+from autopilot.hal import READINGS_LEN, ActuatorCommands
 from autopilot.mixer import Motors
 from autopilot.params import ParameterRegistry
 from sitl.airframe import Airframe, load_airframe
+from sitl import flightcore, kernel
 from sitl.dynamics import State
 from sitl.environment import Wind
 from sitl.sensors import Sensors
@@ -45,6 +48,9 @@ def firmware_params_for(airframe: Airframe, params: ParameterRegistry | None = N
         "MDL_KM": airframe.moment_coefficient,
     })
     return params
+
+
+CHUNK_STEPS = 4          # loop periods per advance(): the mode task's period, the longest run without Python
 
 
 class Harness:
@@ -75,6 +81,7 @@ class Harness:
         self._shove_end_us = 0                # while a SIM_SHOVE_* push lasts: when it ends [us]
         self.time_us = 0
         self.commands = ActuatorCommands(0, (0.0, 0.0, 0.0, 0.0), False)
+        self.recorded: list | tuple = ()     # the truth of the quiet periods of the last advance(record=True)
 
     @property
     def params(self) -> ParameterRegistry:
@@ -120,13 +127,74 @@ class Harness:
             self.vehicle.step(cmds.rotor_speed, dt)
         self.time_us += self.period_us
 
+    def advance(self, max_steps: int = CHUNK_STEPS, record: bool = False) -> int:
+        """:meth:`step`, then the quiet loop periods after it (at most ``max_steps`` - 1) in the flight core
+        (:mod:`sitl.flightcore`): the same flight as that many :meth:`step` calls, faster.  Returns the loop
+        periods advanced.  ``record``: keep each quiet period's truth in :attr:`recorded` (rows of
+        :data:`sitl.flightcore.ROW_LEN` values: the 12 states, rotor speeds, rotor commands)."""
+        self.step()
+        self.recorded = ()
+        n = self._quiet_steps(max_steps - 1)
+        return 1 + (self._run_core(n, record) if n else 0)
+
+    def _quiet_steps(self, limit: int) -> int:
+        """How many of the next loop periods the flight core may run (0: the next needs the objects)."""
+        v = self.vehicle
+        sensors = self.sensors
+        if (limit <= 0 or v._flat_k is None or self._shove_end_us or v.shove_frd != (0.0, 0.0, 0.0)
+                or (sensors.rng is not None and (sensors.gyro_noise or sensors.accel_noise))):
+            return 0
+        period = self.period_us
+        frame_in = (sensors.receiver.next_frame_us - self.time_us + period - 1) // period
+        return self.firmware.quiet_ticks(min(limit, frame_in))
+
+    def _run_core(self, n: int, record: bool) -> int:
+        fw = self.firmware
+        compiled = flightcore.compiled_run
+        run = compiled if compiled is not None else flightcore.run_quiet
+        v = self.vehicle
+        wind = self.wind
+        saved = wind.snapshot()
+        dt = self.period_us * 1e-6
+        winds = [w for _ in range(n) for w in wind.step(dt)]
+        f, g = fw.core_arrays()
+        s = v.flat_state(compiled is not None)
+        k = v.flat_coefficients(compiled is not None)
+        u = [0.0] * kernel.U_LEN
+        u[kernel.U_ALPHA] = v.rotors.lag_alpha(self.physics_dt)
+        u[kernel.U_DT] = self.physics_dt
+        rows = [0.0] * (flightcore.ROW_LEN * n) if record else [0.0]
+        rd = [0.0] * READINGS_LEN
+        if compiled is not None:
+            f, g, rd, u, winds, rows = (np.array(a) for a in (f, g, rd, u, winds, rows))
+        done = run(s, k, f, g, rd, u, winds, n, fw.scheduler.ticks, self.physics_multiple, rows, record)
+        if done < n:                       # the readings went bad: those periods go through the objects
+            wind.restore(saved)
+            for _ in range(done):
+                wind.step(dt)
+        if done:
+            v.adopt_flat_state(s)
+            v.wind_ned = tuple(winds[3 * done - 3:3 * done])
+            fw.core_done(f.tolist() if compiled is not None else f, done)
+            self.time_us += done * self.period_us
+            self.commands = ActuatorCommands(fw.time_us, fw.cascade.out.rotor_speed, fw.motors_armed())
+            if record:
+                flat = rows.tolist() if compiled is not None else rows
+                self.recorded = [flat[i:i + flightcore.ROW_LEN] for i in range(0, done * flightcore.ROW_LEN,
+                                                                                 flightcore.ROW_LEN)]
+        return done
+
     def run_for(self, seconds: float, every_step=None) -> None:
-        """Lockstep for ``seconds`` of simulated time, calling ``every_step(self)`` after each step."""
+        """Lockstep for ``seconds`` of simulated time, calling ``every_step(self)`` after each step (without
+        it, the quiet periods run in the flight core: the same flight)."""
         end = self.time_us + int(round(seconds * 1e6))
+        period = self.period_us
         while self.time_us < end:
-            self.step()
             if every_step is not None:
+                self.step()
                 every_step(self)
+            else:
+                self.advance(min(CHUNK_STEPS, (end - self.time_us + period - 1) // period))
 
     def mixer_saturated(self) -> bool:
         """True when the firmware's mixer limited any demand in the last loop period."""

@@ -50,7 +50,31 @@ def coefficients(af: Airframe) -> np.ndarray:
     the layout."""
     layout = [v for x, y, spin in ROTOR_LAYOUTS[af.geometry] for v in (x, y, float(spin))]
     return np.array([*rigid_body_coefficients(af), af.thrust_coefficient, af.moment_coefficient, af.arm_length,
-                     af.rotor_speed_min, af.rotor_speed_max, af.mass * af.gravity, 0.0, *layout], dtype=np.float64)
+                     af.rotor_speed_min, af.rotor_speed_max, af.mass * af.gravity, af.gravity, *layout],
+                    dtype=np.float64)
+
+
+def sense(s, k, rd) -> None:
+    """:meth:`sitl.sensors.Sensors.read` without noise, into the HAL's flat readings ``rd``
+    (:data:`autopilot.hal.READINGS_LEN`): the same arithmetic."""
+    phi, theta, psi = s[0], s[2], s[4]
+    cr, sr = math.cos(phi), math.sin(phi)
+    cp, sp = math.cos(theta), math.sin(theta)
+    cy, sy = math.cos(psi), math.sin(psi)
+    r00, r01, r02 = cp * cy, sr * sp * cy - cr * sy, cr * sp * cy + sr * sy
+    r10, r11, r12 = cp * sy, sr * sp * sy + cr * cy, cr * sp * sy - sr * cy
+    r20, r21, r22 = -sp, sr * cp, cr * cp
+    ax, ay = s[S_ACCEL], s[S_ACCEL + 1]
+    fz_ned = s[S_ACCEL + 2] - k[21]
+    rd[0] = math.atan2(math.sin(phi), math.cos(phi))
+    rd[1] = theta
+    rd[2] = math.atan2(math.sin(psi), math.cos(psi))
+    rd[3], rd[4], rd[5] = s[1], s[3], s[5]
+    rd[6] = r00 * ax + r10 * ay + r20 * fz_ned
+    rd[7] = r01 * ax + r11 * ay + r21 * fz_ned
+    rd[8] = r02 * ax + r12 * ay + r22 * fz_ned
+    rd[9], rd[10], rd[11] = s[6], s[8], s[10]
+    rd[12], rd[13], rd[14] = s[7], s[9], s[11]
 
 
 def _derivatives(phi, p, theta, q, psi, r, vx, vy, vz, thrust, mx, my, mz, omega_r, wn, we, wd, k):
@@ -164,29 +188,55 @@ compiled_step = None          # the compiled step once ready (the plain one unti
 _compiling = None
 
 
-def _compile() -> None:
-    """Compile the step with numba (cached on disk by numba): the same source, its helper compiled too."""
+class CompileJob:
+    """A function to compile, with the plain functions it calls (callees before callers): each is compiled
+    from its own source with its callees' compiled versions in its globals, so one source serves both."""
+
+    def __init__(self, entry, helpers, signature: str, done) -> None:
+        self.entry, self.helpers, self.signature, self.done = entry, tuple(helpers), signature, done
+
+    def compile(self, numba, cache: bool) -> None:
+        compiled: dict = {}
+        for fn in (*self.helpers, self.entry):
+            namespace = dict(fn.__globals__)
+            namespace.update(compiled)
+            source = types.FunctionType(fn.__code__, namespace, fn.__name__)
+            if fn is self.entry:
+                self.done(numba.njit(self.signature, cache=cache)(source))
+            else:
+                compiled[fn.__name__] = numba.njit(cache=cache)(source)
+
+
+def _set_compiled_step(fn) -> None:
     global compiled_step
+    compiled_step = fn
+
+
+#: what the background thread compiles, in order (sitl.flightcore adds the whole flight core)
+JOBS = [CompileJob(physics_step, (_derivatives,), SIGNATURE, _set_compiled_step)]
+
+
+def _compile() -> None:
+    """Compile every job with numba (cached on disk by numba)."""
     try:
         import numba
     except Exception as exc:  # noqa: BLE001 - no accelerator is no error: the plain step runs on
-        log.info("the physics step stays plain Python: %s: %s", type(exc).__name__, exc)
+        log.info("the flight core stays plain Python: %s: %s", type(exc).__name__, exc)
         return
-    for cache in (True, False):           # an install whose folder cannot be written compiles every run
-        try:
-            namespace = dict(globals())
-            namespace["_derivatives"] = numba.njit(cache=cache)(_derivatives)
-            source = types.FunctionType(physics_step.__code__, namespace, "physics_step")
-            compiled_step = numba.njit(SIGNATURE, cache=cache)(source)
-            return
-        except Exception as exc:  # noqa: BLE001
-            log.info("compiling the physics step (cache=%s) failed: %s: %s", cache, type(exc).__name__, exc)
+    for job in list(JOBS):
+        for cache in (True, False):       # an install whose folder cannot be written compiles every run
+            try:
+                job.compile(numba, cache)
+                break
+            except Exception as exc:  # noqa: BLE001
+                log.info("compiling %s (cache=%s) failed: %s: %s", job.entry.__name__, cache,
+                         type(exc).__name__, exc)
 
 
 def start_compiling(wait: bool = False) -> None:
-    """Compile the step on a background thread, once per process, unless XQUAD_JIT=0 or numba is missing:
-    the first loop periods run the plain step, so the vehicle is up at once even when numba compiles
-    (the first run after an install).  ``wait``: block until done (tests and benchmarks)."""
+    """Compile the flight core on a background thread, once per process, unless XQUAD_JIT=0 or numba is
+    missing: the first loop periods run the plain functions, so the vehicle is up at once even when numba
+    compiles (the first run after an install).  ``wait``: block until done (tests and benchmarks)."""
     global _compiling
     if _compiling is None:
         if os.environ.get("XQUAD_JIT", "1") == "0" or importlib.util.find_spec("numba") is None:

@@ -35,6 +35,11 @@ class RCReceiver:
         self.fail = RC_FAIL_NONE
         self._next_us = 0
 
+    @property
+    def next_frame_us(self) -> int:
+        """When the next frame is due [us of simulated time]."""
+        return self._next_us
+
     def read(self, time_us: int) -> tuple[int, ...]:
         if time_us < self._next_us:
             return ()

@@ -86,30 +86,49 @@ class Vehicle:
         alpha = self.rotors.lag_alpha(dt)
         fast = kernel.compiled_step
         if fast is not None:
-            arr = self._arr
-            if arr is None or self.rotors.speed is not self._speed_seen:
-                arr = self._arr = np.array([*self._state, *self.rotors.speed, 1.0 if self._on_ground else 0.0,
-                                            *self._accel_ned])
-                self._u = np.zeros(kernel.U_LEN)
-                if self._flat_k_np is None:
-                    self._flat_k_np = np.array(self._flat_k)
+            arr = self.flat_state(True)
             u = self._u
             u[0:4] = rotor_commands
             u[4:7] = self.wind_ned
             u[7:10] = self.shove_frd
             u[10] = alpha
             u[11] = dt
-            fast(arr, u, self._flat_k_np, 1)
-            s = arr.tolist()
+            fast(arr, u, self.flat_coefficients(True), 1)
         else:
-            s = [*self._state, *self.rotors.speed, 1.0 if self._on_ground else 0.0, *self._accel_ned]
-            kernel.physics_step(s, [*rotor_commands, *self.wind_ned, *self.shove_frd, alpha, dt], self._flat_k, 1)
+            arr = self.flat_state(False)
+            kernel.physics_step(arr, [*rotor_commands, *self.wind_ned, *self.shove_frd, alpha, dt], self._flat_k, 1)
+        self.adopt_flat_state(arr)     # written past the setters: the array, when there is one, holds them
+
+    def flat_state(self, compiled: bool):
+        """The kernel's state array of the vehicle (:data:`sitl.kernel.STATE_LEN`): a numpy array for
+        compiled code (the one the compiled step keeps, while nothing else changed the state), else a list.
+        Write it back with :meth:`adopt_flat_state`."""
+        if not compiled:
+            return [*self._state, *self.rotors.speed, 1.0 if self._on_ground else 0.0, *self._accel_ned]
+        arr = self._arr
+        if arr is None or self.rotors.speed is not self._speed_seen:
+            arr = self._arr = np.array([*self._state, *self.rotors.speed, 1.0 if self._on_ground else 0.0,
+                                        *self._accel_ned])
+            self._u = np.zeros(kernel.U_LEN)
+        return arr
+
+    def flat_coefficients(self, compiled: bool):
+        """The kernel's coefficients of the airframe (None: the paper's fidelity, not in the kernel)."""
+        if self._flat_k is None or not compiled:
+            return self._flat_k
+        if self._flat_k_np is None:
+            self._flat_k_np = np.array(self._flat_k)
+        return self._flat_k_np
+
+    def adopt_flat_state(self, s) -> None:
+        """Take the state the kernel advanced (from :meth:`flat_state`)."""
+        values = s.tolist() if isinstance(s, np.ndarray) else s
+        self._state = State._make(values[:12])
+        self.rotors.speed = self._speed_seen = tuple(values[12:16])
+        self._on_ground = values[16] != 0.0
+        self._accel_ned = (values[17], values[18], values[19])
+        if not isinstance(s, np.ndarray):
             self._arr = None
-        # written past the setters: the array, when there is one, already holds them
-        self._state = State._make(s[:12])
-        self.rotors.speed = self._speed_seen = tuple(s[12:16])
-        self._on_ground = s[16] != 0.0
-        self._accel_ned = (s[17], s[18], s[19])
 
     @staticmethod
     def _rest(s: State) -> State:

@@ -182,6 +182,22 @@ class GCS:
         if sign.save_due(fw.time_us):
             fw.save_signing_key()
 
+    def quiet_until_us(self) -> int:
+        """Until when [us of simulated time] receive() and send() would do nothing: no input waiting, nothing
+        queued or in progress, no heartbeat or stream message due (0: they have work now).  The loop periods
+        before it may run in the compiled flight core without the GCS tasks."""
+        if (self._texts or self._heartbeat_now or self.mission_uploads or self.log_transfer.channel is not None
+                or self.signing.key is not None or self._signing_key is not None):
+            return 0
+        until = self._next_heartbeat
+        for ch in self.channels:
+            if ch.param_queue or ch.link.pending() or ch.decoder.buffered:
+                return 0
+            due = ch.streams.next_due_us
+            if due < until:
+                until = due
+        return until
+
     def send(self) -> None:
         fw = self.fw
         now = fw.time_us

@@ -111,6 +111,11 @@ class StreamState:
                 self._set(codec.message_id(name), interval, now_us)
         return True
 
+    @property
+    def next_due_us(self) -> int:
+        """When the first message is due [us of simulated time] (far in the future if none is streamed)."""
+        return self._earliest
+
     def due(self, now_us: int) -> list[int]:
         """Message ids due now; each one's next due time moves on by its interval."""
         if now_us < self._earliest:

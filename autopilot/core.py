@@ -1,0 +1,378 @@
+"""The firmware's 400 Hz path over flat arrays -- estimate, attitude (angle) loop, rate PIDs, angle boost,
+mixer -- as plain functions that run as Python and, compiled with the world's step into one flight core
+(``sitl/flightcore.py``), under numba (issue 11).
+
+They are the arithmetic of :meth:`autopilot.estimator.Estimator.update`,
+:class:`autopilot.attitude.AttitudeController`, :meth:`autopilot.pid.PID.update`,
+:meth:`autopilot.control.Cascade.rate` and :meth:`autopilot.mixer.Motors.output`, operation for operation
+in the same order (Python's ``min``/``max`` included: ``min(a, b)`` is ``b if b < a else a``), so a loop
+period run here gives the same bits as one run by those objects; ``tests/test_flightcore.py`` flies both.
+The objects stay the firmware's reference and run every loop period in which a Python task has work;
+:class:`CoreState` moves their state into the arrays before a run of quiet periods (only the estimate, the
+attitude and the rate loop due) and back after it.
+
+Layouts (float64):
+
+* readings ``rd`` (:data:`autopilot.hal.READINGS_LEN`): the HAL's flat readings.
+* state ``f`` (:data:`F_LEN`): the estimate (``E_*``), the attitude loop's rate and acceleration targets,
+  the three rate PIDs (integrator, derivative, output, last measurement, has-last flag, saturated), the
+  mixer's output and the throttle.
+* configuration ``g`` (:data:`G_LEN`): the rate PIDs' gains and limits, the angle loop's, the mixer's, the
+  hover throttle, and what the mode and the slower loops asked for (constant over a run of quiet periods).
+"""
+
+from __future__ import annotations
+
+import math
+
+from autopilot.attitude import wrap_pi
+from autopilot.estimator import GRAVITY
+from autopilot.hal import (R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_VEL, R_YAW)
+
+# --- f: the state ---------------------------------------------------------------------------------------
+E_ROLL, E_PITCH, E_YAW, E_P, E_Q, E_R, E_X, E_Y, E_Z, E_VX, E_VY, E_VZ, E_AX, E_AY, E_AZ = range(15)
+E_CR, E_SR, E_CP, E_SP, E_CY, E_SY = range(15, 21)
+E_FX = 21                        # the specific force FRD the estimate was made from (3)
+A_RATE_T = 24                    # the attitude loop's body-rate targets [rad/s] (3)
+A_ACCEL_T = 27                   # the rate loop's outputs, normalised (3)
+PID0 = 30                        # three rate PIDs, PID_SIZE values each
+P_I, P_D, P_OUT, P_LAST, P_HAS_LAST, P_SAT = range(6)
+PID_SIZE = 6
+O_ROTOR = 48                     # the mixer: rotor-speed commands [rad/s] (4)
+O_ACT = 52                       # actuator 0..1 (4)
+O_LIMIT_RP, O_LIMIT_YAW, O_LIMIT_THRUST, O_THROTTLE = 56, 57, 58, 59
+F_LEN = 60
+
+# --- g: the configuration -------------------------------------------------------------------------------
+G_PID0 = 0                       # three rate PIDs' kp, ki, kd, ff, imax, fltd, out_min, out_max
+G_PID_SIZE = 8
+G_ANGLE_P, G_RATE_MAX, G_SLEW_YAW, G_ACCEL_MAX = 24, 27, 30, 31
+G_ROLL_F, G_PITCH_F, G_YAW_F = 34, 38, 42
+G_EXPO, G_SPIN_MIN, G_SPIN_MAX, G_YAW_HEADROOM, G_OMEGA_MAX = 46, 47, 48, 49, 50
+G_COS_TILT_MIN, G_HOVER = 51, 52
+G_BODY_RATE = 53                 # 1: the mode flies body rates (ACRO) -- no angle loop
+G_ROLL_T, G_PITCH_T, G_YAW_T, G_YAW_RATE_FF = 54, 55, 56, 57
+G_RATE_FRD = 58                  # ACRO's body-rate targets (3)
+G_BOOST, G_THROTTLE_IN = 61, 62  # the angle boost applies (1/0); the throttle asked for
+G_SYSID_RATE, G_SYSID_MIX = 63, 66   # SYSTEMID's injections (3 each)
+G_ACTIVE = 69                    # 1: the cascade flies the vehicle (armed, not landed, motors not stopped)
+G_DT = 70                        # the loop period: the rate task's dt [s]
+G_DT_ATT, G_ATT_DIV = 71, 72     # the attitude task's dt [s] and its divider of the loop rate
+G_LEN = 73
+
+THR_MIX_MAX = 0.5                # ArduCopter's ATC_THR_MIX_MAX (autopilot.control's)
+
+
+def estimate(f, rd) -> bool:
+    """Estimator.update from the flat readings; False (the estimate untouched) if any is not finite."""
+    roll, pitch, yaw = rd[R_ROLL], rd[R_PITCH], rd[R_YAW]
+    p, q, r = rd[R_RATE], rd[R_RATE + 1], rd[R_RATE + 2]
+    fx, fy, fz = rd[R_ACCEL], rd[R_ACCEL + 1], rd[R_ACCEL + 2]
+    if not math.isfinite(roll + pitch + yaw + (0 + p + q + r) + (0 + fx + fy + fz)
+                         + (0 + rd[R_POS] + rd[R_POS + 1] + rd[R_POS + 2])
+                         + (0 + rd[R_VEL] + rd[R_VEL + 1] + rd[R_VEL + 2])):
+        return False
+    f[E_ROLL], f[E_PITCH], f[E_YAW] = roll, pitch, yaw
+    f[E_P], f[E_Q], f[E_R] = p, q, r
+    f[E_X], f[E_Y], f[E_Z] = rd[R_POS], rd[R_POS + 1], rd[R_POS + 2]
+    f[E_VX], f[E_VY], f[E_VZ] = rd[R_VEL], rd[R_VEL + 1], rd[R_VEL + 2]
+    cr, sr = math.cos(roll), math.sin(roll)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    f[E_CR], f[E_SR], f[E_CP], f[E_SP], f[E_CY], f[E_SY] = cr, sr, cp, sp, cy, sy
+    f[E_FX], f[E_FX + 1], f[E_FX + 2] = fx, fy, fz
+    f[E_AX] = cp * cy * fx + (sr * sp * cy - cr * sy) * fy + (cr * sp * cy + sr * sy) * fz
+    f[E_AY] = cp * sy * fx + (sr * sp * sy + cr * cy) * fy + (cr * sp * sy - sr * cy) * fz
+    f[E_AZ] = -sp * fx + sr * cp * fy + cr * cp * fz + GRAVITY
+    return True
+
+
+def _limit(value, limit):
+    """autopilot.attitude._limit: max(-limit, min(limit, value))."""
+    if limit <= 0.0:
+        return value
+    v = value if value < limit else limit
+    return v if v > -limit else -limit
+
+
+def _slew(wanted, previous, step):
+    """autopilot.attitude._slew."""
+    if step <= 0.0:
+        return wanted
+    lo, hi = previous - step, previous + step
+    return lo if wanted < lo else hi if wanted > hi else wanted
+
+
+def _euler_rate_target(f, g, roll_rate, pitch_rate, yaw_rate, dt):
+    """AttitudeController.set_euler_rate_target."""
+    cr, sr, cp, sp = f[E_CR], f[E_SR], f[E_CP], f[E_SP]
+    p_want = roll_rate - sp * yaw_rate
+    q_want = cr * pitch_rate + sr * cp * yaw_rate
+    r_want = -sr * pitch_rate + cr * cp * yaw_rate
+    f[A_RATE_T] = _slew(p_want, f[A_RATE_T], g[G_ACCEL_MAX] * dt)
+    f[A_RATE_T + 1] = _slew(q_want, f[A_RATE_T + 1], g[G_ACCEL_MAX + 1] * dt)
+    f[A_RATE_T + 2] = _slew(r_want, f[A_RATE_T + 2], g[G_ACCEL_MAX + 2] * dt)
+
+
+def attitude(f, g, dt) -> None:
+    """Cascade.attitude_task: AttitudeController.update_angle, or set_body_rate_target in ACRO."""
+    if g[G_BODY_RATE] != 0.0:
+        for i in range(3):
+            f[A_RATE_T + i] = _slew(_limit(g[G_RATE_FRD + i], g[G_RATE_MAX + i]), f[A_RATE_T + i],
+                                    g[G_ACCEL_MAX + i] * dt)
+        return
+    roll_rate = _limit(g[G_ANGLE_P] * (g[G_ROLL_T] - f[E_ROLL]), g[G_RATE_MAX])
+    pitch_rate = _limit(g[G_ANGLE_P + 1] * (g[G_PITCH_T] - f[E_PITCH]), g[G_RATE_MAX + 1])
+    yaw_rate = _limit(_limit(g[G_ANGLE_P + 2] * wrap_pi(g[G_YAW_T] - f[E_YAW]), g[G_SLEW_YAW]) + g[G_YAW_RATE_FF],
+                      g[G_RATE_MAX + 2])
+    _euler_rate_target(f, g, roll_rate, pitch_rate, yaw_rate, dt)
+
+
+def pid_update(f, b, g, gb, target, measurement, dt, limit):
+    """PID.update of the PID whose state starts at ``f[b]`` and gains at ``g[gb]``."""
+    if not (dt > 0.0 and math.isfinite(dt) and math.isfinite(target) and math.isfinite(measurement)):
+        return f[b + P_OUT]
+    error = target - measurement
+    kd = g[gb + 2]
+    if f[b + P_HAS_LAST] != 0.0 and kd != 0.0:
+        raw = (f[b + P_LAST] - measurement) / dt
+        cutoff = g[gb + 5]
+        if cutoff <= 0.0:
+            alpha = 1.0
+        else:
+            rc = 1.0 / (2.0 * math.pi * cutoff)
+            alpha = dt / (dt + rc)
+        f[b + P_D] += alpha * (raw - f[b + P_D])
+    f[b + P_LAST] = measurement
+    f[b + P_HAS_LAST] = 1.0
+    base = g[gb + 3] * target + g[gb] * error + kd * f[b + P_D]
+    step = g[gb + 1] * error * dt
+    integrator = f[b + P_I]
+    unclamped = base + integrator + step
+    out_min, out_max = g[gb + 6], g[gb + 7]
+    if unclamped > out_max:
+        blocked = step > 0.0
+    elif unclamped < out_min:
+        blocked = step < 0.0
+    else:
+        blocked = False
+    if limit and step * integrator >= 0.0:
+        blocked = True
+    if not blocked:
+        i = integrator + step
+        imax = g[gb + 4]
+        integrator = imax if i > imax else -imax if i < -imax else i
+        f[b + P_I] = integrator
+    out = base + integrator
+    if out > out_max:
+        out = out_max
+        f[b + P_SAT] = 1.0
+    elif out < out_min:
+        out = out_min
+        f[b + P_SAT] = 1.0
+    else:
+        f[b + P_SAT] = 0.0
+    f[b + P_OUT] = out
+    return out
+
+
+def _actuator(g, thrust):
+    """Motors.actuator (thrust_curve inside)."""
+    expo = g[G_EXPO]
+    thrust = 0.0 if thrust < 0.0 else 1.0 if thrust > 1.0 else thrust
+    if expo != 0.0:
+        thrust = ((expo - 1.0) + math.sqrt((1.0 - expo) * (1.0 - expo) + 4.0 * expo * thrust)) / (2.0 * expo)
+    return g[G_SPIN_MIN] + (g[G_SPIN_MAX] - g[G_SPIN_MIN]) * thrust
+
+
+def mix(f, g, roll, pitch, yaw, throttle, throttle_avg_max) -> None:
+    """Motors.output into ``f``'s output fields."""
+    limit_thrust = 0.0
+    if throttle <= 0.0:
+        throttle, limit_thrust = 0.0, -1.0
+    elif throttle >= 1.0:
+        throttle, limit_thrust = 1.0, 1.0
+    if throttle_avg_max < throttle:
+        throttle_avg_max = throttle
+    elif throttle_avg_max > 1.0:
+        throttle_avg_max = 1.0
+    best = 0.5 if throttle_avg_max > 0.5 else throttle_avg_max
+    rp0 = roll * g[G_ROLL_F] + pitch * g[G_PITCH_F]
+    rp1 = roll * g[G_ROLL_F + 1] + pitch * g[G_PITCH_F + 1]
+    rp2 = roll * g[G_ROLL_F + 2] + pitch * g[G_PITCH_F + 2]
+    rp3 = roll * g[G_ROLL_F + 3] + pitch * g[G_PITCH_F + 3]
+    y0, y1, y2, y3 = g[G_YAW_F], g[G_YAW_F + 1], g[G_YAW_F + 2], g[G_YAW_F + 3]
+    yaw_allowed = 1.0
+    for i in range(4):
+        rp = rp0 if i == 0 else rp1 if i == 1 else rp2 if i == 2 else rp3
+        yf = g[G_YAW_F + i]
+        if yf != 0.0:
+            room = 1.0 - (best + rp) if yaw * yf > 0.0 else best + rp
+            room = abs((room if room > 0.0 else 0.0) / yf)
+            if room < yaw_allowed:
+                yaw_allowed = room
+    if yaw_allowed < g[G_YAW_HEADROOM]:
+        yaw_allowed = g[G_YAW_HEADROOM]
+    limit_yaw = 0.0
+    if yaw > yaw_allowed:
+        yaw, limit_yaw = yaw_allowed, 1.0
+    elif yaw < -yaw_allowed:
+        yaw, limit_yaw = -yaw_allowed, 1.0
+    m0, m1, m2, m3 = rp0 + yaw * y0, rp1 + yaw * y1, rp2 + yaw * y2, rp3 + yaw * y3
+    low = m0
+    if m1 < low:
+        low = m1
+    if m2 < low:
+        low = m2
+    if m3 < low:
+        low = m3
+    high = m0
+    if m1 > high:
+        high = m1
+    if m2 > high:
+        high = m2
+    if m3 > high:
+        high = m3
+    scale = 1.0
+    if high - low > 1.0:
+        scale = 1.0 / (high - low)
+    if throttle_avg_max + low < 0.0:
+        v = -throttle_avg_max / low
+        if v < scale:
+            scale = v
+    high, low = high * scale, low * scale
+    best = -low
+    adjust = throttle - best
+    limit_rp = 0.0
+    if scale < 1.0:
+        limit_rp = limit_yaw = 1.0
+        if adjust > 0.0:
+            limit_thrust = 1.0
+        adjust = 0.0
+    elif adjust < 0.0:
+        adjust = 0.0
+    elif adjust > 1.0 - (best + high):
+        adjust = 1.0 - (best + high)
+        limit_thrust = 1.0
+    base = best + adjust
+    a0, a1, a2, a3 = (_actuator(g, base + scale * m0), _actuator(g, base + scale * m1),
+                      _actuator(g, base + scale * m2), _actuator(g, base + scale * m3))
+    w = g[G_OMEGA_MAX]
+    f[O_ROTOR], f[O_ROTOR + 1], f[O_ROTOR + 2], f[O_ROTOR + 3] = a0 * w, a1 * w, a2 * w, a3 * w
+    f[O_ACT], f[O_ACT + 1], f[O_ACT + 2], f[O_ACT + 3] = a0, a1, a2, a3
+    f[O_LIMIT_RP], f[O_LIMIT_YAW], f[O_LIMIT_THRUST] = limit_rp, limit_yaw, limit_thrust
+
+
+def rate(f, g, dt) -> None:
+    """Cascade.rate: the rate PIDs (AttitudeController.update_rate), SYSTEMID's injections, the angle boost,
+    the mixer."""
+    limit_rp = f[O_LIMIT_RP] != 0.0
+    limit_yaw = f[O_LIMIT_YAW] != 0.0 or limit_rp
+    pt, qt, rt = f[A_RATE_T], f[A_RATE_T + 1], f[A_RATE_T + 2]
+    sp, sq, sr = g[G_SYSID_RATE], g[G_SYSID_RATE + 1], g[G_SYSID_RATE + 2]
+    if sp != 0.0 or sq != 0.0 or sr != 0.0:
+        pt, qt, rt = pt + sp, qt + sq, rt + sr
+    roll = pid_update(f, PID0, g, G_PID0, pt, f[E_P], dt, limit_rp)
+    pitch = pid_update(f, PID0 + PID_SIZE, g, G_PID0 + G_PID_SIZE, qt, f[E_Q], dt, limit_rp)
+    yaw = pid_update(f, PID0 + 2 * PID_SIZE, g, G_PID0 + 2 * G_PID_SIZE, rt, f[E_R], dt, limit_yaw)
+    f[A_ACCEL_T], f[A_ACCEL_T + 1], f[A_ACCEL_T + 2] = roll, pitch, yaw
+    mr, mp, my = g[G_SYSID_MIX], g[G_SYSID_MIX + 1], g[G_SYSID_MIX + 2]
+    if mr != 0.0 or mp != 0.0 or my != 0.0:
+        roll, pitch, yaw = roll + mr, pitch + mp, yaw + my
+    tilt = 1.0
+    if g[G_BOOST] != 0.0:
+        tilt = g[G_COS_TILT_MIN]
+        c = f[E_CR] * f[E_CP]
+        if c > tilt:
+            tilt = c
+    throttle_in = g[G_THROTTLE_IN]
+    throttle = (throttle_in if throttle_in > 0.0 else 0.0) / tilt
+    f[O_THROTTLE] = throttle
+    avg = throttle * (1.0 - THR_MIX_MAX) + g[G_HOVER] * THR_MIX_MAX
+    mix(f, g, roll, pitch, yaw, throttle, avg if avg > throttle else throttle)
+
+
+def fast_tick(f, g, rd, tick) -> bool:
+    """Loop period number ``tick`` of the firmware, a quiet one: the estimate, the attitude loop when due,
+    the rate loop (when the cascade flies the vehicle).  False, nothing changed, if the readings are not
+    finite."""
+    if not estimate(f, rd):
+        return False
+    if g[G_ACTIVE] != 0.0:
+        if tick % int(g[G_ATT_DIV]) == 0:
+            attitude(f, g, g[G_DT_ATT])
+        rate(f, g, g[G_DT])
+    return True
+
+
+#: the functions of this module the flight core compiles, callees before callers
+COMPILED = (estimate, wrap_pi, _limit, _slew, _euler_rate_target, attitude, pid_update, _actuator, mix, rate,
+            fast_tick)
+
+
+# --- the objects' state in and out of the arrays (Python, once per run of quiet periods) ------------------
+def _pid_state(pid) -> list:
+    last = pid._last_measurement
+    return [pid.integrator, pid.derivative, pid.output, 0.0 if last is None else last,
+            0.0 if last is None else 1.0, 1.0 if pid.saturated else 0.0]
+
+
+def _pid_gains(pid) -> list:
+    return [pid.kp, pid.ki, pid.kd, pid.ff, pid.imax, pid.d_cutoff_hz, pid.out_min, pid.out_max]
+
+
+def load(cascade, est) -> list:
+    """The state array's values from the estimator and the cascade's attitude controller and mixer output."""
+    a = cascade.attitude
+    out = cascade.out
+    return [est.roll, est.pitch, est.yaw, est.p, est.q, est.r, est.x, est.y, est.z, est.vx, est.vy, est.vz,
+            est.ax, est.ay, est.az, est.cos_roll, est.sin_roll, est.cos_pitch, est.sin_pitch, est.cos_yaw,
+            est.sin_yaw, *est.accel_frd, *a.rate_target_frd, *a.accel_target_frd,
+            *_pid_state(a.rate_roll), *_pid_state(a.rate_pitch), *_pid_state(a.rate_yaw),
+            *out.rotor_speed, *out.actuator, 1.0 if out.limit_rp else 0.0, 1.0 if out.limit_yaw else 0.0,
+            float(out.limit_thrust), cascade.throttle]
+
+
+def configuration(cascade, active: bool, body_rate: bool, roll_t: float, pitch_t: float, boost: bool,
+                  throttle_in: float, dt: float, dt_att: float, att_div: int) -> list:
+    """The configuration array's values: the controllers' gains and limits, and what the mode and the slower
+    loops asked for."""
+    a = cascade.attitude
+    m = cascade.motors
+    t = cascade.targets
+    return [*_pid_gains(a.rate_roll), *_pid_gains(a.rate_pitch), *_pid_gains(a.rate_yaw),
+            *a.angle_p, *a.rate_max, a.slew_yaw, *a.accel_max,
+            *m.roll_factor, *m.pitch_factor, *m.yaw_factor, m.expo, m.spin_min, m.spin_max, m.yaw_headroom,
+            m.omega_max, cascade.cos_tilt_min, cascade.throttle_hover,
+            1.0 if body_rate else 0.0, roll_t, pitch_t, t.yaw, t.yaw_rate, *t.rate_frd,
+            1.0 if boost else 0.0, throttle_in, *a.sysid_rate_frd, *cascade.sysid_mix,
+            1.0 if active else 0.0, dt, dt_att, float(att_div)]
+
+
+def _set_pid(pid, v, b) -> None:
+    pid.integrator, pid.derivative, pid.output = v[b + P_I], v[b + P_D], v[b + P_OUT]
+    pid._last_measurement = v[b + P_LAST] if v[b + P_HAS_LAST] != 0.0 else None
+    pid.saturated = v[b + P_SAT] != 0.0
+
+
+def store(v: list, cascade, est, time_us: int, active: bool, mixer_output) -> None:
+    """The state array's values (a list) back into the estimator and, when the cascade ran, the attitude
+    controller, the mixer output (``mixer_output``: its NamedTuple type) and the throttle."""
+    (est.roll, est.pitch, est.yaw, est.p, est.q, est.r, est.x, est.y, est.z, est.vx, est.vy, est.vz,
+     est.ax, est.ay, est.az, est.cos_roll, est.sin_roll, est.cos_pitch, est.sin_pitch, est.cos_yaw,
+     est.sin_yaw) = v[:21]
+    est.accel_frd = (v[E_FX], v[E_FX + 1], v[E_FX + 2])
+    est.time_us = time_us
+    est.valid = True
+    if not active:
+        return
+    a = cascade.attitude
+    a.rate_target_frd = (v[A_RATE_T], v[A_RATE_T + 1], v[A_RATE_T + 2])
+    a.accel_target_frd = (v[A_ACCEL_T], v[A_ACCEL_T + 1], v[A_ACCEL_T + 2])
+    _set_pid(a.rate_roll, v, PID0)
+    _set_pid(a.rate_pitch, v, PID0 + PID_SIZE)
+    _set_pid(a.rate_yaw, v, PID0 + 2 * PID_SIZE)
+    cascade.out = mixer_output((v[O_ROTOR], v[O_ROTOR + 1], v[O_ROTOR + 2], v[O_ROTOR + 3]),
+                               v[O_LIMIT_RP] != 0.0, v[O_LIMIT_YAW] != 0.0, int(v[O_LIMIT_THRUST]),
+                               (v[O_ACT], v[O_ACT + 1], v[O_ACT + 2], v[O_ACT + 3]))
+    cascade.throttle = v[O_THROTTLE]
