@@ -6,114 +6,74 @@ it, each is split into an angle loop (P on the angle error, limited rate
 target) and a faster body-rate PID loop (ArduCopter's ATC_ANG_* / ATC_RAT_*).
 The rate loops output ArduCopter's normalised roll, pitch and yaw commands
 (-1..1), which the motors mix (:class:`autopilot.mixer.Motors`).
+
+The loops' arithmetic is :func:`autopilot.core.attitude` and :func:`autopilot.core.rate` (they run
+compiled in the flight core); their state and gains live in the firmware's :class:`autopilot.core.FastLoop`.
+This class configures them from the parameters, resets them and shows their state.
 """
 
 from __future__ import annotations
 
 import math
 
-from autopilot.estimator import Estimator
-from autopilot.pid import PID
+from autopilot import core
+from autopilot.core import wrap_pi
+from autopilot.pid import check_gains
+
+__all__ = ["AttitudeController", "wrap_pi"]
 
 _DEG = math.pi / 180.0
-
-
-def wrap_pi(angle: float) -> float:
-    """Wrap to (-pi, pi]: the shortest way round.  (Python's float ``%`` is fmod moved into [0, 2 pi) by the
-    same addition this did after math.fmod, so the bits are fmod's; numba compiles ``%``, not math.fmod.)"""
-    a = (angle + math.pi) % (2.0 * math.pi)
-    if a <= 0.0:
-        a += 2.0 * math.pi
-    return a - math.pi
-
-
-def _slew(wanted: float, previous: float, step: float) -> float:
-    """``wanted``, moved at most ``step`` from ``previous`` (``step`` <= 0: no limit)."""
-    if step <= 0.0:
-        return wanted
-    lo, hi = previous - step, previous + step
-    return lo if wanted < lo else hi if wanted > hi else wanted
-
-
-def _limit(value: float, limit: float) -> float:
-    if limit <= 0.0:
-        return value
-    return max(-limit, min(limit, value))
+_AXES = ("RLL", "PIT", "YAW")
 
 
 class AttitudeController:
-    def __init__(self) -> None:
-        self.rate_roll = PID()
-        self.rate_pitch = PID()
-        self.rate_yaw = PID()
-        self.angle_p = (0.0, 0.0, 0.0)
-        self.rate_max = (0.0, 0.0, 0.0)          # [rad/s], 0 = unlimited
-        self.slew_yaw = 0.0                      # [rad/s] limit of the heading correction, 0 = unlimited
-        self.accel_max = (0.0, 0.0, 0.0)         # [rad/s^2] slew limit of the rate targets, 0 = unlimited
-        self.rate_target_frd = (0.0, 0.0, 0.0)   # [rad/s]
-        self.accel_target_frd = (0.0, 0.0, 0.0)  # [rad/s^2]
-        self.sysid_rate_frd = (0.0, 0.0, 0.0)    # [rad/s] added to the rate targets (SYSTEMID's rate axes)
+    def __init__(self, fast: core.FastLoop) -> None:
+        self.fast = fast
 
     def configure(self, params) -> None:
-        for pid, axis in ((self.rate_roll, "RLL"), (self.rate_pitch, "PIT"), (self.rate_yaw, "YAW")):
+        gains = []
+        for axis in _AXES:
             g = f"ATC_RAT_{axis}_"
-            pid.set_gains(params[g + "P"], params[g + "I"], params[g + "D"], params[g + "FF"],
-                          params[g + "IMAX"], params[g + "FLTD"])
-        self.angle_p = (params["ATC_ANG_RLL_P"], params["ATC_ANG_PIT_P"], params["ATC_ANG_YAW_P"])
-        self.rate_max = (params["ATC_RATE_R_MAX"] * _DEG, params["ATC_RATE_P_MAX"] * _DEG,
-                         params["ATC_RATE_Y_MAX"] * _DEG)
-        self.slew_yaw = params["ATC_SLEW_YAW"] * 0.01 * _DEG
-        self.accel_max = (params["ATC_ACCEL_R_MAX"] * 0.01 * _DEG, params["ATC_ACCEL_P_MAX"] * 0.01 * _DEG,
-                          params["ATC_ACCEL_Y_MAX"] * 0.01 * _DEG)
+            kp, ki, kd, ff, imax, fltd = (params[g + "P"], params[g + "I"], params[g + "D"], params[g + "FF"],
+                                          params[g + "IMAX"], params[g + "FLTD"])
+            check_gains(kp, ki, kd, ff, imax, fltd)
+            gains += [kp, ki, kd, ff, imax, fltd, -math.inf, math.inf]
+        fast = self.fast
+        fast.configure(core.G_PID0, gains)
+        fast.configure(core.G_ANGLE_P, (params["ATC_ANG_RLL_P"], params["ATC_ANG_PIT_P"], params["ATC_ANG_YAW_P"]))
+        fast.configure(core.G_RATE_MAX, (params["ATC_RATE_R_MAX"] * _DEG, params["ATC_RATE_P_MAX"] * _DEG,
+                                         params["ATC_RATE_Y_MAX"] * _DEG))
+        fast.configure(core.G_SLEW_YAW, (params["ATC_SLEW_YAW"] * 0.01 * _DEG,))
+        fast.configure(core.G_ACCEL_MAX, (params["ATC_ACCEL_R_MAX"] * 0.01 * _DEG,
+                                          params["ATC_ACCEL_P_MAX"] * 0.01 * _DEG,
+                                          params["ATC_ACCEL_Y_MAX"] * 0.01 * _DEG))
 
     def reset(self) -> None:
-        for pid in (self.rate_roll, self.rate_pitch, self.rate_yaw):
-            pid.reset()
-        self.rate_target_frd = (0.0, 0.0, 0.0)
-        self.accel_target_frd = (0.0, 0.0, 0.0)
+        """Forget the rate PIDs' integrators, filters and last measurements, and the rate targets."""
+        self.fast.set(core.A_RATE_T, [0.0] * (core.PID0 + 3 * core.PID_SIZE - core.A_RATE_T))
 
-    def update_angle(self, est: Estimator, roll_t: float, pitch_t: float, yaw_t: float, dt: float,
-                     yaw_rate_ff: float = 0.0) -> None:
-        """Angle loop: Euler-angle errors -> Euler-rate targets -> body-rate targets (2)."""
-        kr, kp, ky = self.angle_p
-        rmax, pmax, ymax = self.rate_max
-        roll_rate = _limit(kr * (roll_t - est.roll), rmax)
-        pitch_rate = _limit(kp * (pitch_t - est.pitch), pmax)
-        # the heading correction is slewed at ATC_SLEW_YAW (AC_AttitudeControl's slew_yaw), a commanded
-        # yaw rate is not; ATC_RATE_Y_MAX (0: none) limits both
-        yaw_rate = _limit(_limit(ky * wrap_pi(yaw_t - est.yaw), self.slew_yaw) + yaw_rate_ff, ymax)
-        self.set_euler_rate_target(est, roll_rate, pitch_rate, yaw_rate, dt)
+    @property
+    def rate_target_frd(self) -> tuple[float, float, float]:
+        """The body-rate targets [rad/s] the angle loop (or ACRO) last set."""
+        return tuple(self.fast.values(core.A_RATE_T, core.A_RATE_T + 3))
 
-    def set_euler_rate_target(self, est: Estimator, roll_rate: float, pitch_rate: float, yaw_rate: float,
-                              dt: float) -> None:
-        """Body-rate targets from Euler-rate targets, omega = R_r @ eta_dot (2), slew-limited by ATC_ACCEL_*_MAX."""
-        cr, sr, cp, sp = est.cos_roll, est.sin_roll, est.cos_pitch, est.sin_pitch
-        p_want = roll_rate - sp * yaw_rate
-        q_want = cr * pitch_rate + sr * cp * yaw_rate
-        r_want = -sr * pitch_rate + cr * cp * yaw_rate
-        p_prev, q_prev, r_prev = self.rate_target_frd
-        pa, qa, ra = self.accel_max
-        self.rate_target_frd = (_slew(p_want, p_prev, pa * dt), _slew(q_want, q_prev, qa * dt),
-                                _slew(r_want, r_prev, ra * dt))
+    @property
+    def accel_target_frd(self) -> tuple[float, float, float]:
+        """The rate PIDs' last outputs (normalised roll, pitch, yaw)."""
+        return tuple(self.fast.values(core.A_ACCEL_T, core.A_ACCEL_T + 3))
 
-    def set_body_rate_target(self, rate_frd, dt: float) -> None:
-        """Body-rate targets given directly (ACRO), slew-limited by ATC_ACCEL_*_MAX and ATC_RATE_*_MAX."""
-        rmax, pmax, ymax = self.rate_max
-        p_prev, q_prev, r_prev = self.rate_target_frd
-        pa, qa, ra = self.accel_max
-        self.rate_target_frd = (_slew(_limit(rate_frd[0], rmax), p_prev, pa * dt),
-                                _slew(_limit(rate_frd[1], pmax), q_prev, qa * dt),
-                                _slew(_limit(rate_frd[2], ymax), r_prev, ra * dt))
+    def pid_state(self, axis: int) -> dict:
+        """One rate PID's state (0 roll, 1 pitch, 2 yaw): integrator, derivative, output, saturated."""
+        v = self.fast.values(core.PID0 + axis * core.PID_SIZE, core.PID0 + (axis + 1) * core.PID_SIZE)
+        return {"integrator": v[core.P_I], "derivative": v[core.P_D], "output": v[core.P_OUT],
+                "saturated": v[core.P_SAT] != 0.0}
 
-    def update_rate(self, est: Estimator, dt: float, limit_rp: bool, limit_yaw: bool) -> tuple[float, float, float]:
-        """Rate loop: body-rate errors -> normalised roll, pitch, yaw commands."""
-        pt, qt, rt = self.rate_target_frd
-        if self.sysid_rate_frd != (0.0, 0.0, 0.0):      # AC_AttitudeControl's rate_bf_*_sysid
-            sp, sq, sr = self.sysid_rate_frd
-            pt, qt, rt = pt + sp, qt + sq, rt + sr
-        self.accel_target_frd = (
-            self.rate_roll.update(pt, est.p, dt, limit_rp),
-            self.rate_pitch.update(qt, est.q, dt, limit_rp),
-            self.rate_yaw.update(rt, est.r, dt, limit_yaw),
-        )
-        return self.accel_target_frd
+    @property
+    def sysid_rate_frd(self) -> tuple[float, float, float]:
+        """[rad/s] added to the rate targets (SYSTEMID's rate axes)."""
+        g = self.fast.g
+        return (float(g[core.G_SYSID_RATE]), float(g[core.G_SYSID_RATE + 1]), float(g[core.G_SYSID_RATE + 2]))
+
+    @sysid_rate_frd.setter
+    def sysid_rate_frd(self, value) -> None:
+        self.fast.configure(core.G_SYSID_RATE, value)

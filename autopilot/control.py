@@ -15,9 +15,10 @@ from __future__ import annotations
 
 import math
 
+from autopilot import core
 from autopilot.attitude import AttitudeController, wrap_pi
 from autopilot.estimator import Estimator
-from autopilot.mixer import FRAME_TYPES, MixerOutput, Motors
+from autopilot.mixer import FRAME_TYPES, MixerOutput, Motors, output_from, write_output
 from autopilot.position import HorizontalController, VerticalController
 
 STOPPED = (0.0, 0.0, 0.0, 0.0)
@@ -64,24 +65,66 @@ class Targets:
         self.boost = True
 
 
-THR_MIX_MAX = 0.5            # ArduCopter's ATC_THR_MIX_MAX: attitude over throttle while flying
+THR_MIX_MAX = core.THR_MIX_MAX   # ArduCopter's ATC_THR_MIX_MAX: attitude over throttle while flying
 HOVER_TC_S = 10.0            # AP_MOTORS_THST_HOVER_TC: time constant of the hover-throttle learning
 HOVER_MIN, HOVER_MAX = 0.125, 0.6875     # AP_MOTORS_THST_HOVER_MIN / _MAX
 
 
 class Cascade:
+    """The controllers, their state and the mixer output.  The attitude and rate loops and the mixer run on
+    the firmware's flight-core arrays (:class:`autopilot.core.FastLoop`, shared with the estimator); the
+    position and altitude loops are objects."""
+
     def __init__(self, est: Estimator) -> None:
         self.est = est
+        self.fast = est.fast
         self.targets = Targets()
-        self.attitude = AttitudeController()
+        self.attitude = AttitudeController(self.fast)
         self.horizontal = HorizontalController()
         self.vertical = VerticalController()
-        self.throttle = 0.0                     # the throttle sent to the motors (after the angle boost)
         self.throttle_hover = 0.35
         self._hover_param = None
-        self.out = MixerOutput(STOPPED, False, False, 0)
+        self.cos_tilt_min = 0.9
         self.motors: Motors | None = None
-        self.sysid_mix = (0.0, 0.0, 0.0)        # added to the roll, pitch, yaw commands (SYSTEMID's mixer axes)
+        self.stop()
+
+    # the mixer's output and the throttle (after the angle boost) live in the flight-core state
+    @property
+    def out(self) -> MixerOutput:
+        return output_from(self.fast.f)
+
+    @out.setter
+    def out(self, value: MixerOutput) -> None:
+        write_output(self.fast.f, value)
+
+    @property
+    def limit_thrust(self) -> int:
+        """The mixer's thrust limit in the last loop period (:attr:`MixerOutput.limit_thrust`)."""
+        return int(self.fast.f[core.O_LIMIT_THRUST])
+
+    @property
+    def rotor_speed(self) -> tuple[float, float, float, float]:
+        """The rotor-speed commands of the last loop period (:attr:`MixerOutput.rotor_speed`)."""
+        return tuple(self.fast.values(core.O_ROTOR, core.O_ROTOR + 4))
+
+    @property
+    def throttle(self) -> float:
+        """The throttle sent to the motors (after the angle boost)."""
+        return float(self.fast.f[core.O_THROTTLE])
+
+    @throttle.setter
+    def throttle(self, value: float) -> None:
+        self.fast.f[core.O_THROTTLE] = value
+
+    @property
+    def sysid_mix(self) -> tuple[float, float, float]:
+        """Added to the roll, pitch, yaw commands (SYSTEMID's mixer axes)."""
+        g = self.fast.g
+        return (float(g[core.G_SYSID_MIX]), float(g[core.G_SYSID_MIX + 1]), float(g[core.G_SYSID_MIX + 2]))
+
+    @sysid_mix.setter
+    def sysid_mix(self, value) -> None:
+        self.fast.configure(core.G_SYSID_MIX, value)
 
     def configure(self, p) -> None:
         geometry = FRAME_TYPES[int(p["FRAME_TYPE"])]
@@ -91,10 +134,16 @@ class Cascade:
         self.horizontal.configure(p)
         self.vertical.configure(p)
         self.motors = motors
+        motors.write_config(self.fast.g)
         if p["MOT_THST_HOVER"] != self._hover_param:        # a new value replaces what was learned
             self._hover_param = p["MOT_THST_HOVER"]
             self.throttle_hover = min(HOVER_MAX, max(HOVER_MIN, self._hover_param))
         self.cos_tilt_min = math.cos(self.horizontal.lean_max) * 0.9
+        self.fast.g[core.G_COS_TILT_MIN] = self.cos_tilt_min
+
+    def set_periods(self, rate_dt: float, attitude_dt: float, attitude_divider: int) -> None:
+        """The rate and attitude tasks' periods [s] and the attitude task's divider of the loop rate."""
+        self.fast.configure(core.G_DT, (rate_dt, attitude_dt, float(attitude_divider)))
 
     def reset(self) -> None:
         """Forget integrators and filters (on arming)."""
@@ -132,25 +181,38 @@ class Cascade:
             self.vertical.reset(self.est.az)
             return
         z = t.pos_ned[2] if t.z == "pos" else None
-        self.vertical.update(self.est, z, t.vel_ned[2], dt, self.out.limit_thrust, self.throttle_hover)
+        self.vertical.update(self.est, z, t.vel_ned[2], dt, self.limit_thrust, self.throttle_hover)
+
+    def prepare(self, active: bool) -> None:
+        """What the attitude and rate loops take from the mode and the slower loops, into the flight-core
+        configuration: the hover throttle, the angle or body-rate targets, the throttle asked for and whether
+        the angle boost applies (only ACRO's pilot throttle goes without); ``active``: the cascade flies."""
+        t = self.targets
+        h = self.horizontal
+        thrust = t.z == "thrust"
+        r = t.rate_frd
+        g = self.fast.g
+        g[core.G_HOVER] = self.throttle_hover
+        g[core.G_BODY_RATE] = 1.0 if t.xy == "rate" else 0.0
+        g[core.G_ROLL_T] = h.roll_target
+        g[core.G_PITCH_T] = h.pitch_target
+        g[core.G_YAW_T] = t.yaw
+        g[core.G_YAW_RATE_FF] = t.yaw_rate
+        g[core.G_RATE_FRD] = r[0]
+        g[core.G_RATE_FRD + 1] = r[1]
+        g[core.G_RATE_FRD + 2] = r[2]
+        g[core.G_BOOST] = 1.0 if t.boost or not thrust else 0.0
+        g[core.G_THROTTLE_IN] = t.thrust if thrust else self.vertical.throttle
+        g[core.G_ACTIVE] = 1.0 if active else 0.0
 
     def attitude_task(self, dt: float) -> None:
-        h = self.horizontal
-        t = self.targets
-        if t.xy == "rate":
-            self.attitude.set_body_rate_target(t.rate_frd, dt)
-            return
-        self.attitude.update_angle(self.est, h.roll_target, h.pitch_target, t.yaw, dt, t.yaw_rate)
+        """Angles -> body-rate targets (:func:`autopilot.core.attitude`)."""
+        self.prepare(True)
+        fast = self.fast
+        fast.attitude(fast.f, fast.g, dt)
 
     def rate(self, dt: float) -> None:
-        est = self.est
-        out = self.out
-        roll, pitch, yaw = self.attitude.update_rate(est, dt, out.limit_rp, out.limit_yaw or out.limit_rp)
-        if self.sysid_mix != (0.0, 0.0, 0.0):           # AC_AttitudeControl's actuator_*_sysid
-            roll, pitch, yaw = roll + self.sysid_mix[0], pitch + self.sysid_mix[1], yaw + self.sysid_mix[2]
-        boost = self.targets.boost or self.targets.z != "thrust"       # only ACRO's pilot throttle goes without
-        tilt = max(self.cos_tilt_min, est.cos_roll * est.cos_pitch) if boost else 1.0
-        throttle_in = self.targets.thrust if self.targets.z == "thrust" else self.vertical.throttle
-        self.throttle = throttle = max(0.0, throttle_in) / tilt      # the angle boost
-        avg_max = max(throttle, throttle * (1.0 - THR_MIX_MAX) + self.throttle_hover * THR_MIX_MAX)
-        self.out = self.motors.output(roll, pitch, yaw, throttle, avg_max)
+        """Body rates -> the mixer (:func:`autopilot.core.rate`)."""
+        self.prepare(True)
+        fast = self.fast
+        fast.rate(fast.f, fast.g, dt)

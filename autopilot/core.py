@@ -25,9 +25,9 @@ from __future__ import annotations
 
 import math
 
-from autopilot.attitude import wrap_pi
-from autopilot.estimator import GRAVITY
-from autopilot.hal import (R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_VEL, R_YAW)
+from autopilot.hal import READINGS_LEN, R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_VEL, R_YAW
+
+GRAVITY = 9.80665  # [m/s^2] what the firmware assumes (ArduPilot's GRAVITY_MSS)
 
 # --- f: the state ---------------------------------------------------------------------------------------
 E_ROLL, E_PITCH, E_YAW, E_P, E_Q, E_R, E_X, E_Y, E_Z, E_VX, E_VY, E_VZ, E_AX, E_AY, E_AZ = range(15)
@@ -87,6 +87,15 @@ def estimate(f, rd) -> bool:
     return True
 
 
+def wrap_pi(angle):
+    """Wrap to (-pi, pi]: the shortest way round, the firmware's one angle wrap.  (Python's float ``%`` is
+    C's fmod moved into [0, 2 pi) by an addition of 2 pi, exactly as numba compiles it.)"""
+    a = (angle + math.pi) % (2.0 * math.pi)
+    if a <= 0.0:
+        a += 2.0 * math.pi
+    return a - math.pi
+
+
 def _limit(value, limit):
     """autopilot.attitude._limit: max(-limit, min(limit, value))."""
     if limit <= 0.0:
@@ -128,6 +137,14 @@ def attitude(f, g, dt) -> None:
     _euler_rate_target(f, g, roll_rate, pitch_rate, yaw_rate, dt)
 
 
+def lowpass_alpha(cutoff_hz, dt):
+    """Smoothing factor of a first-order low-pass at ``cutoff_hz`` sampled every ``dt`` s (1 = no filter)."""
+    if cutoff_hz <= 0.0:
+        return 1.0
+    rc = 1.0 / (2.0 * math.pi * cutoff_hz)
+    return dt / (dt + rc)
+
+
 def pid_update(f, b, g, gb, target, measurement, dt, limit):
     """PID.update of the PID whose state starts at ``f[b]`` and gains at ``g[gb]``."""
     if not (dt > 0.0 and math.isfinite(dt) and math.isfinite(target) and math.isfinite(measurement)):
@@ -136,13 +153,7 @@ def pid_update(f, b, g, gb, target, measurement, dt, limit):
     kd = g[gb + 2]
     if f[b + P_HAS_LAST] != 0.0 and kd != 0.0:
         raw = (f[b + P_LAST] - measurement) / dt
-        cutoff = g[gb + 5]
-        if cutoff <= 0.0:
-            alpha = 1.0
-        else:
-            rc = 1.0 / (2.0 * math.pi * cutoff)
-            alpha = dt / (dt + rc)
-        f[b + P_D] += alpha * (raw - f[b + P_D])
+        f[b + P_D] += lowpass_alpha(g[gb + 5], dt) * (raw - f[b + P_D])
     f[b + P_LAST] = measurement
     f[b + P_HAS_LAST] = 1.0
     base = g[gb + 3] * target + g[gb] * error + kd * f[b + P_D]
@@ -176,13 +187,19 @@ def pid_update(f, b, g, gb, target, measurement, dt, limit):
     return out
 
 
-def _actuator(g, thrust):
-    """Motors.actuator (thrust_curve inside)."""
-    expo = g[G_EXPO]
+def thrust_curve(thrust, expo):
+    """AP_MotorsMulticopter::apply_thrust_curve_and_volt_scaling (no voltage scaling): the throttle
+    ratio that gives the thrust fraction ``thrust`` (0..1) of a motor whose thrust is
+    ``(1 - expo) * r + expo * r^2`` of its range."""
     thrust = 0.0 if thrust < 0.0 else 1.0 if thrust > 1.0 else thrust
-    if expo != 0.0:
-        thrust = ((expo - 1.0) + math.sqrt((1.0 - expo) * (1.0 - expo) + 4.0 * expo * thrust)) / (2.0 * expo)
-    return g[G_SPIN_MIN] + (g[G_SPIN_MAX] - g[G_SPIN_MIN]) * thrust
+    if expo == 0.0:
+        return thrust
+    return ((expo - 1.0) + math.sqrt((1.0 - expo) * (1.0 - expo) + 4.0 * expo * thrust)) / (2.0 * expo)
+
+
+def _actuator(g, thrust):
+    """Motors.actuator: AP_MotorsMulticopter::thrust_to_actuator."""
+    return g[G_SPIN_MIN] + (g[G_SPIN_MAX] - g[G_SPIN_MIN]) * thrust_curve(thrust, g[G_EXPO])
 
 
 def mix(f, g, roll, pitch, yaw, throttle, throttle_avg_max) -> None:
@@ -292,87 +309,78 @@ def rate(f, g, dt) -> None:
     mix(f, g, roll, pitch, yaw, throttle, avg if avg > throttle else throttle)
 
 
-def fast_tick(f, g, rd, tick) -> bool:
-    """Loop period number ``tick`` of the firmware, a quiet one: the estimate, the attitude loop when due,
-    the rate loop (when the cascade flies the vehicle).  False, nothing changed, if the readings are not
-    finite."""
-    if not estimate(f, rd):
-        return False
+def core_tasks(f, g, tick) -> None:
+    """The attitude task (when loop period number ``tick`` is its turn) and the rate task, when the cascade
+    flies the vehicle (``G_ACTIVE``; else the mixer output stays what the firmware set)."""
     if g[G_ACTIVE] != 0.0:
         if tick % int(g[G_ATT_DIV]) == 0:
             attitude(f, g, g[G_DT_ATT])
         rate(f, g, g[G_DT])
+
+
+def fast_tick(f, g, rd, tick) -> bool:
+    """Loop period number ``tick`` of the firmware, a quiet one: the estimate, then :func:`core_tasks`.
+    False, nothing changed, if the readings are not finite."""
+    if not estimate(f, rd):
+        return False
+    core_tasks(f, g, tick)
     return True
 
 
 #: the functions of this module the flight core compiles, callees before callers
-COMPILED = (estimate, wrap_pi, _limit, _slew, _euler_rate_target, attitude, pid_update, _actuator, mix, rate,
-            fast_tick)
+COMPILED = (estimate, wrap_pi, _limit, _slew, _euler_rate_target, attitude, lowpass_alpha, pid_update, thrust_curve, _actuator, mix, rate,
+            core_tasks, fast_tick)
 
 
-# --- the objects' state in and out of the arrays (Python, once per run of quiet periods) ------------------
-def _pid_state(pid) -> list:
-    last = pid._last_measurement
-    return [pid.integrator, pid.derivative, pid.output, 0.0 if last is None else last,
-            0.0 if last is None else 1.0, 1.0 if pid.saturated else 0.0]
 
 
-def _pid_gains(pid) -> list:
-    return [pid.kp, pid.ki, pid.kd, pid.ff, pid.imax, pid.d_cutoff_hz, pid.out_min, pid.out_max]
+class FastLoop:
+    """The arrays of the 400 Hz path -- the firmware owns its estimate, attitude, rate and mixer state here
+    (:data:`F_LEN` values ``f``) with their configuration (:data:`G_LEN` values ``g``) -- and the functions
+    that advance them: this module's, plain Python over lists, until :meth:`use_compiled` hands over their
+    compiled versions and numpy arrays with the same values (the same numbers either way)."""
 
+    def __init__(self) -> None:
+        f = [0.0] * F_LEN
+        f[E_CR] = f[E_CP] = f[E_CY] = 1.0
+        f[E_FX + 2] = -GRAVITY
+        self.f = f
+        self.g = [0.0] * G_LEN
+        self.estimate = estimate
+        self.attitude = attitude
+        self.rate = rate
+        self.compiled = False
+        self._readings = None
 
-def load(cascade, est) -> list:
-    """The state array's values from the estimator and the cascade's attitude controller and mixer output."""
-    a = cascade.attitude
-    out = cascade.out
-    return [est.roll, est.pitch, est.yaw, est.p, est.q, est.r, est.x, est.y, est.z, est.vx, est.vy, est.vz,
-            est.ax, est.ay, est.az, est.cos_roll, est.sin_roll, est.cos_pitch, est.sin_pitch, est.cos_yaw,
-            est.sin_yaw, *est.accel_frd, *a.rate_target_frd, *a.accel_target_frd,
-            *_pid_state(a.rate_roll), *_pid_state(a.rate_pitch), *_pid_state(a.rate_yaw),
-            *out.rotor_speed, *out.actuator, 1.0 if out.limit_rp else 0.0, 1.0 if out.limit_yaw else 0.0,
-            float(out.limit_thrust), cascade.throttle]
+    def use_compiled(self, functions: dict, array) -> None:
+        """Run on ``functions`` (name -> compiled function of this module) over ``array(values)`` arrays."""
+        self.f = array(self.values(0, F_LEN))
+        self.g = array(list(self.g) if not isinstance(self.g, list) else self.g)
+        self._readings = array([0.0] * READINGS_LEN)
+        self.estimate, self.attitude, self.rate = functions["estimate"], functions["attitude"], functions["rate"]
+        self.compiled = True
 
+    def values(self, lo: int, hi: int) -> list:
+        """``f[lo:hi]`` as a list of Python floats."""
+        part = self.f[lo:hi]
+        return part if isinstance(part, list) else part.tolist()
 
-def configuration(cascade, active: bool, body_rate: bool, roll_t: float, pitch_t: float, boost: bool,
-                  throttle_in: float, dt: float, dt_att: float, att_div: int) -> list:
-    """The configuration array's values: the controllers' gains and limits, and what the mode and the slower
-    loops asked for."""
-    a = cascade.attitude
-    m = cascade.motors
-    t = cascade.targets
-    return [*_pid_gains(a.rate_roll), *_pid_gains(a.rate_pitch), *_pid_gains(a.rate_yaw),
-            *a.angle_p, *a.rate_max, a.slew_yaw, *a.accel_max,
-            *m.roll_factor, *m.pitch_factor, *m.yaw_factor, m.expo, m.spin_min, m.spin_max, m.yaw_headroom,
-            m.omega_max, cascade.cos_tilt_min, cascade.throttle_hover,
-            1.0 if body_rate else 0.0, roll_t, pitch_t, t.yaw, t.yaw_rate, *t.rate_frd,
-            1.0 if boost else 0.0, throttle_in, *a.sysid_rate_frd, *cascade.sysid_mix,
-            1.0 if active else 0.0, dt, dt_att, float(att_div)]
+    def readings(self, values: list):
+        """Flat readings (:data:`autopilot.hal.READINGS_LEN` values) in the form the functions take."""
+        rd = self._readings
+        if rd is None:
+            return values
+        rd[:] = values
+        return rd
 
+    def set(self, offset: int, values) -> None:
+        """Write consecutive values of ``f`` from ``offset``."""
+        f = self.f
+        for i, v in enumerate(values):
+            f[offset + i] = v
 
-def _set_pid(pid, v, b) -> None:
-    pid.integrator, pid.derivative, pid.output = v[b + P_I], v[b + P_D], v[b + P_OUT]
-    pid._last_measurement = v[b + P_LAST] if v[b + P_HAS_LAST] != 0.0 else None
-    pid.saturated = v[b + P_SAT] != 0.0
-
-
-def store(v: list, cascade, est, time_us: int, active: bool, mixer_output) -> None:
-    """The state array's values (a list) back into the estimator and, when the cascade ran, the attitude
-    controller, the mixer output (``mixer_output``: its NamedTuple type) and the throttle."""
-    (est.roll, est.pitch, est.yaw, est.p, est.q, est.r, est.x, est.y, est.z, est.vx, est.vy, est.vz,
-     est.ax, est.ay, est.az, est.cos_roll, est.sin_roll, est.cos_pitch, est.sin_pitch, est.cos_yaw,
-     est.sin_yaw) = v[:21]
-    est.accel_frd = (v[E_FX], v[E_FX + 1], v[E_FX + 2])
-    est.time_us = time_us
-    est.valid = True
-    if not active:
-        return
-    a = cascade.attitude
-    a.rate_target_frd = (v[A_RATE_T], v[A_RATE_T + 1], v[A_RATE_T + 2])
-    a.accel_target_frd = (v[A_ACCEL_T], v[A_ACCEL_T + 1], v[A_ACCEL_T + 2])
-    _set_pid(a.rate_roll, v, PID0)
-    _set_pid(a.rate_pitch, v, PID0 + PID_SIZE)
-    _set_pid(a.rate_yaw, v, PID0 + 2 * PID_SIZE)
-    cascade.out = mixer_output((v[O_ROTOR], v[O_ROTOR + 1], v[O_ROTOR + 2], v[O_ROTOR + 3]),
-                               v[O_LIMIT_RP] != 0.0, v[O_LIMIT_YAW] != 0.0, int(v[O_LIMIT_THRUST]),
-                               (v[O_ACT], v[O_ACT + 1], v[O_ACT + 2], v[O_ACT + 3]))
-    cascade.throttle = v[O_THROTTLE]
+    def configure(self, offset: int, values) -> None:
+        """Write consecutive values of ``g`` from ``offset``."""
+        g = self.g
+        for i, v in enumerate(values):
+            g[offset + i] = v

@@ -59,8 +59,6 @@ TASKS = (
     ("mode", 100),          # the flight mode writes the control targets
     ("position_xy", 50),    # position -> velocity -> acceleration -> lean angles
     ("altitude", 100),      # altitude -> climb rate -> vertical acceleration
-    ("attitude", 200),      # angles -> body-rate targets
-    ("rate", 400),          # body rates -> normalised roll/pitch/yaw, throttle with the angle boost, motors
     ("land_detector", 100),  # touchdown detection
     ("fence", 25),          # geofence breaches and their action
     ("smart_rtl", 4),       # the breadcrumbs of the path flown, for SMART_RTL
@@ -69,6 +67,11 @@ TASKS = (
     ("vehicle", 10),        # auto-disarm, battery monitor
     ("logger", 10),         # the onboard log's periodic records (ArduCopter's ten_hz_logging_loop)
     ("gcs_send", 400),      # telemetry streams, parameter lists, queued replies
+    # last, so that the compiled flight core can run them with the physics (autopilot/core.py): the tasks
+    # above see the motors' output of the period before, as ArduCopter's, whose fast loop runs the rate
+    # controller and the motors first
+    ("attitude", 200),      # angles -> body-rate targets
+    ("rate", 400),          # body rates -> normalised roll/pitch/yaw, throttle with the angle boost, motors
 )
 
 #: the tasks the compiled flight core runs in a quiet loop period (autopilot/core.py), and those that may be
@@ -162,6 +165,8 @@ class Firmware:
         self._load_signing_key(signing_key)
         self.scheduler = Scheduler(loop_rate_hz, [Task(name, rate, getattr(self, "_task_" + name))
                                                   for name, rate in TASKS])
+        self.cascade.set_periods(self.scheduler.dt("rate"), self.scheduler.dt("attitude"),
+                                 self.scheduler.divider("attitude"))
         self._params_version = -1
         self._apply_params()
         self.targets.hold((0.0, 0.0, 0.0), 0.0)
@@ -568,7 +573,7 @@ class Firmware:
             self.targets.hold((self.est.x, self.est.y, self.est.z), self.est.yaw)
             self.guided.target_pos = self.targets.pos_ned
         self.scheduler.tick()
-        return ActuatorCommands(readings.time_us, self.cascade.out.rotor_speed, self.motors_armed())
+        return ActuatorCommands(readings.time_us, self.cascade.rotor_speed, self.motors_armed())
 
     # --- the compiled flight core's quiet loop periods ---------------------------------------------------
     def quiet_ticks(self, limit: int) -> int:
@@ -586,28 +591,43 @@ class Firmware:
             quiet = min(quiet, max(0, idle_for))
         return quiet
 
-    def core_arrays(self) -> tuple[list, list]:
-        """The flight core's state and configuration (:mod:`autopilot.core`) for the quiet loop periods to
-        come: what the objects hold now."""
-        c, t, sched = self.cascade, self.targets, self.scheduler
-        active = self.armed and not self.land_complete and not self.mode.motors_stopped(self)
-        h = c.horizontal
-        thrust = t.z == "thrust"
-        g = core.configuration(c, active, t.xy == "rate", h.roll_target, h.pitch_target, t.boost or not thrust,
-                               t.thrust if thrust else c.vertical.throttle, sched.dt("rate"), sched.dt("attitude"),
-                               sched.divider("attitude"))
-        return core.load(c, self.est), g
+    @property
+    def fast(self) -> core.FastLoop:
+        """The 400 Hz path's state and configuration arrays (the estimate, attitude, rate and mixer)."""
+        return self.cascade.fast
 
-    def core_done(self, f: list, ticks: int) -> None:
-        """After ``ticks`` quiet loop periods in the flight core: its state (``f``, a list) back into the
-        objects, the clock moved on."""
+    def update_sensed(self, time_us: int, rc_pwm: tuple[int, ...]) -> bool:
+        """:meth:`update` for a loop period whose readings the flight core has already turned into the
+        estimate (in :attr:`fast`): every due task but the attitude and rate loops, which the core runs next
+        (True) with the cascade's targets prepared -- or which this ran too (False: a motor test drives
+        the motors)."""
+        if self.params.version != self._params_version:
+            self._apply_params()
+        self.time_us = time_us
+        if rc_pwm:
+            self.rc.receive(rc_pwm, time_us)
+        self.est.take(time_us)
+        if not self._yaw_initialised:
+            self._yaw_initialised = True
+            self.targets.hold((self.est.x, self.est.y, self.est.z), self.est.yaw)
+            self.guided.target_pos = self.targets.pos_ned
+        sched = self.scheduler
+        sched.tick(skip=CORE_TASKS)
+        if self.motor_test.active:
+            sched.run_due(CORE_TASKS, sched.ticks - 1)
+            return False
+        self.cascade.prepare(self._motors_active())
+        return True
+
+    def core_done(self, ticks: int) -> None:
+        """After the flight core ran the attitude and rate loops of the last loop period and ``ticks`` quiet
+        ones after it (:meth:`quiet_ticks`): the clock moved on, the estimate shown."""
         if not ticks:
             return
         self.scheduler.ticks += ticks
         self.time_us += ticks * self.scheduler.period_us
-        active = self.armed and not self.land_complete and not self.mode.motors_stopped(self)
-        core.store(f, self.cascade, self.est, self.time_us, active, MixerOutput)
-        if not active:
+        self.est.take(self.time_us)
+        if self.fast.g[core.G_ACTIVE] == 0.0:
             self._motors_active()       # the tasks' resets, redone with the last estimate as each period did
 
     def _task_gcs_receive(self, dt: float) -> None:
@@ -725,7 +745,7 @@ class Firmware:
             self._land_timer = 0.0
             return
         c = self.cascade
-        low_thrust = c.out.limit_thrust == -1 or c.throttle < 0.25 * c.throttle_hover
+        low_thrust = c.limit_thrust == -1 or c.throttle < 0.25 * c.throttle_hover
         still = abs(self.est.vz) < 0.5 and abs(self.est.vx) < 1.0 and abs(self.est.vy) < 1.0
         if low_thrust and still:
             self._land_timer += dt
@@ -849,7 +869,7 @@ class Firmware:
         return motors + self.servo_pwm[len(motors):]
 
     def _task_vehicle(self, dt: float) -> None:
-        self.battery.update(self.params, self.cascade.out.rotor_speed, dt)
+        self.battery.update(self.params, self.cascade.rotor_speed, dt)
         self._check_battery_failsafe(dt)
         self._check_rc_failsafe()
         delay = self.params["DISARM_DELAY"]

@@ -49,6 +49,9 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+from autopilot import core
+from autopilot.core import thrust_curve
+
 #: (x_frd [in units of arm length], y_frd [arm lengths], spin) per rotor, in motor order.
 #: spin = +1 for CW seen from above, -1 for CCW.
 _S = 1.0 / math.sqrt(2.0)
@@ -68,14 +71,20 @@ class MixerOutput(NamedTuple):
     actuator: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)   # 0..1 of the PWM range, per motor
 
 
-def thrust_curve(thrust: float, expo: float) -> float:
-    """AP_MotorsMulticopter::apply_thrust_curve_and_volt_scaling (no voltage scaling): the throttle
-    ratio that gives the thrust fraction ``thrust`` (0..1) of a motor whose thrust is
-    ``(1 - expo) * r + expo * r^2`` of its range."""
-    thrust = 0.0 if thrust < 0.0 else 1.0 if thrust > 1.0 else thrust
-    if expo == 0.0:
-        return thrust
-    return ((expo - 1.0) + math.sqrt((1.0 - expo) * (1.0 - expo) + 4.0 * expo * thrust)) / (2.0 * expo)
+def output_from(f) -> MixerOutput:
+    """The mixer output held in a flight-core state array (:mod:`autopilot.core`)."""
+    v = f[core.O_ROTOR:core.O_LIMIT_THRUST + 1]
+    if not isinstance(v, list):
+        v = v.tolist()
+    return MixerOutput((v[0], v[1], v[2], v[3]), v[8] != 0.0, v[9] != 0.0, int(v[10]), (v[4], v[5], v[6], v[7]))
+
+
+def write_output(f, out: MixerOutput) -> None:
+    """Put ``out`` into a flight-core state array."""
+    values = (*out.rotor_speed, *out.actuator, 1.0 if out.limit_rp else 0.0, 1.0 if out.limit_yaw else 0.0,
+              float(out.limit_thrust))
+    for i, v in enumerate(values):
+        f[core.O_ROTOR + i] = v
 
 
 class Motors:
@@ -136,65 +145,22 @@ class Motors:
         w = a * self.omega_max
         return MixerOutput((w, w, w, w), False, False, -1, (a, a, a, a))
 
-    def output(self, roll: float, pitch: float, yaw: float, throttle: float, throttle_avg_max: float) -> MixerOutput:
-        """AP_MotorsMatrix::output_armed_stabilizing (no voltage compensation, no lost-motor handling).
+    def write_config(self, g) -> None:
+        """This mixer's factors and motor settings into a flight-core configuration array
+        (:mod:`autopilot.core`)."""
+        values = (*self.roll_factor, *self.pitch_factor, *self.yaw_factor, self.expo, self.spin_min, self.spin_max,
+                  self.yaw_headroom, self.omega_max)
+        for i, v in enumerate(values):
+            g[core.G_ROLL_F + i] = v
 
-        Written out for the four motors: this runs every 2.5 ms."""
-        limit_thrust = 0
-        if throttle <= 0.0:
-            throttle, limit_thrust = 0.0, -1
-        elif throttle >= 1.0:
-            throttle, limit_thrust = 1.0, 1
-        if throttle_avg_max < throttle:
-            throttle_avg_max = throttle
-        elif throttle_avg_max > 1.0:
-            throttle_avg_max = 1.0
-        best = 0.5 if throttle_avg_max > 0.5 else throttle_avg_max
-        r0, r1, r2, r3 = self.roll_factor
-        p0, p1, p2, p3 = self.pitch_factor
-        y0, y1, y2, y3 = self.yaw_factor
-        rp0, rp1, rp2, rp3 = roll * r0 + pitch * p0, roll * r1 + pitch * p1, roll * r2 + pitch * p2, roll * r3 + pitch * p3
-        # the yaw each motor leaves room for (AP: at most 1, at least MOT_YAW_HEADROOM)
-        yaw_allowed = 1.0
-        for rp, yf in ((rp0, y0), (rp1, y1), (rp2, y2), (rp3, y3)):
-            if yf != 0.0:
-                room = 1.0 - (best + rp) if yaw * yf > 0.0 else best + rp
-                room = abs((room if room > 0.0 else 0.0) / yf)
-                if room < yaw_allowed:
-                    yaw_allowed = room
-        if yaw_allowed < self.yaw_headroom:
-            yaw_allowed = self.yaw_headroom
-        limit_yaw = False
-        if yaw > yaw_allowed:
-            yaw, limit_yaw = yaw_allowed, True
-        elif yaw < -yaw_allowed:
-            yaw, limit_yaw = -yaw_allowed, True
-        m0, m1, m2, m3 = rp0 + yaw * y0, rp1 + yaw * y1, rp2 + yaw * y2, rp3 + yaw * y3
-        low, high = min(m0, m1, m2, m3), max(m0, m1, m2, m3)
-        scale = 1.0
-        if high - low > 1.0:
-            scale = 1.0 / (high - low)
-        if throttle_avg_max + low < 0.0:
-            scale = min(scale, -throttle_avg_max / low)
-        high, low = high * scale, low * scale
-        best = -low
-        adjust = throttle - best
-        limit_rp = False
-        if scale < 1.0:
-            limit_rp = limit_yaw = True
-            if adjust > 0.0:
-                limit_thrust = 1
-            adjust = 0.0
-        elif adjust < 0.0:
-            adjust = 0.0                                    # the throttle cannot go as low as asked
-        elif adjust > 1.0 - (best + high):
-            adjust = 1.0 - (best + high)
-            limit_thrust = 1
-        base = best + adjust
-        a0, a1, a2, a3 = (self.actuator(base + scale * m0), self.actuator(base + scale * m1),
-                          self.actuator(base + scale * m2), self.actuator(base + scale * m3))
-        w = self.omega_max
-        return MixerOutput((a0 * w, a1 * w, a2 * w, a3 * w), limit_rp, limit_yaw, limit_thrust, (a0, a1, a2, a3))
+    def output(self, roll: float, pitch: float, yaw: float, throttle: float, throttle_avg_max: float) -> MixerOutput:
+        """AP_MotorsMatrix::output_armed_stabilizing (no voltage compensation, no lost-motor handling): the
+        arithmetic of :func:`autopilot.core.mix`, which the rate loop runs."""
+        g = [0.0] * core.G_LEN
+        self.write_config(g)
+        f = [0.0] * core.F_LEN
+        core.mix(f, g, roll, pitch, yaw, throttle, throttle_avg_max)
+        return output_from(f)
 
     def hover_throttle(self, hover_fraction: float) -> float:
         """The throttle at which each motor gives ``hover_fraction`` of its full thrust (a vehicle's

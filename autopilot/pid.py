@@ -15,59 +15,68 @@ from __future__ import annotations
 
 import math
 
+from autopilot import core
+from autopilot.core import lowpass_alpha
+
+__all__ = ["PID", "check_gains", "lowpass_alpha"]
+
 _INF = math.inf
 
 
-def lowpass_alpha(cutoff_hz: float, dt: float) -> float:
-    """Smoothing factor of a first-order low-pass at ``cutoff_hz`` sampled every ``dt`` s (1 = no filter)."""
-    if cutoff_hz <= 0.0:
-        return 1.0
-    rc = 1.0 / (2.0 * math.pi * cutoff_hz)
-    return dt / (dt + rc)
+def check_gains(kp: float, ki: float, kd: float, ff: float, imax: float, d_cutoff_hz: float) -> None:
+    """ValueError unless the gains are finite, the integrator limit >= 0 and the cut-off finite and >= 0."""
+    for name, value in (("kp", kp), ("ki", ki), ("kd", kd), ("ff", ff)):
+        if not math.isfinite(value):
+            raise ValueError(f"PID gain {name} must be finite, got {value!r}")
+    if not imax >= 0.0:
+        raise ValueError(f"PID imax must be >= 0, got {imax!r}")
+    if not (d_cutoff_hz >= 0.0 and math.isfinite(d_cutoff_hz)):
+        raise ValueError(f"PID derivative cut-off must be finite and >= 0, got {d_cutoff_hz!r}")
 
 
 class PID:
-    """One PID loop; gains may be changed between calls with :meth:`set_gains`."""
+    """One PID loop; gains may be changed between calls with :meth:`set_gains`.  The arithmetic is
+    :func:`autopilot.core.pid_update`'s (the rate loops' in the flight core), over this PID's own state."""
 
-    __slots__ = ("kp", "ki", "kd", "ff", "imax", "d_cutoff_hz", "out_min", "out_max",
-                 "integrator", "derivative", "output", "_last_measurement", "saturated")
+    __slots__ = ("_s", "_g")
 
     def __init__(self, kp: float = 0.0, ki: float = 0.0, kd: float = 0.0, ff: float = 0.0,
                  imax: float = _INF, d_cutoff_hz: float = 0.0,
                  out_min: float = -_INF, out_max: float = _INF):
+        self._s = [0.0] * core.PID_SIZE            # integrator, derivative, output, last, has-last, saturated
+        self._g = [0.0] * core.G_PID_SIZE          # kp, ki, kd, ff, imax, cut-off, out_min, out_max
         self.set_gains(kp, ki, kd, ff, imax, d_cutoff_hz)
         self.set_output_limits(out_min, out_max)
-        self.integrator = 0.0
-        self.derivative = 0.0
-        self.output = 0.0
-        self.saturated = False
-        self._last_measurement: float | None = None
 
     def set_gains(self, kp: float, ki: float, kd: float = 0.0, ff: float = 0.0,
                   imax: float = _INF, d_cutoff_hz: float = 0.0) -> None:
-        for name, value in (("kp", kp), ("ki", ki), ("kd", kd), ("ff", ff)):
-            if not math.isfinite(value):
-                raise ValueError(f"PID gain {name} must be finite, got {value!r}")
-        if not imax >= 0.0:
-            raise ValueError(f"PID imax must be >= 0, got {imax!r}")
-        if not (d_cutoff_hz >= 0.0 and math.isfinite(d_cutoff_hz)):
-            raise ValueError(f"PID derivative cut-off must be finite and >= 0, got {d_cutoff_hz!r}")
-        self.kp, self.ki, self.kd, self.ff = kp, ki, kd, ff
-        self.imax = imax
-        self.d_cutoff_hz = d_cutoff_hz
+        check_gains(kp, ki, kd, ff, imax, d_cutoff_hz)
+        self._g[0:6] = [kp, ki, kd, ff, imax, d_cutoff_hz]
 
     def set_output_limits(self, out_min: float, out_max: float) -> None:
         if not out_min <= out_max:
             raise ValueError(f"PID output limits need min <= max, got {out_min!r} > {out_max!r}")
-        self.out_min, self.out_max = out_min, out_max
+        g = self._g
+        g[6] = out_min
+        g[7] = out_max
+
+    kp = property(lambda self: self._g[0])
+    ki = property(lambda self: self._g[1])
+    kd = property(lambda self: self._g[2])
+    ff = property(lambda self: self._g[3])
+    imax = property(lambda self: self._g[4])
+    d_cutoff_hz = property(lambda self: self._g[5])
+    out_min = property(lambda self: self._g[6])
+    out_max = property(lambda self: self._g[7])
+    integrator = property(lambda self: self._s[core.P_I])
+    derivative = property(lambda self: self._s[core.P_D])
+    output = property(lambda self: self._s[core.P_OUT])
+    saturated = property(lambda self: self._s[core.P_SAT] != 0.0)
 
     def reset(self, integrator: float = 0.0) -> None:
         """Forget the past (on arming, mode change); optionally preload the integrator."""
-        self.integrator = max(-self.imax, min(self.imax, integrator))
-        self.derivative = 0.0
-        self.output = 0.0
-        self.saturated = False
-        self._last_measurement = None
+        imax = self._g[4]
+        self._s[:] = [max(-imax, min(imax, integrator)), 0.0, 0.0, 0.0, 0.0, 0.0]
 
     def update(self, target: float, measurement: float, dt: float, limit: bool = False) -> float:
         """Advance the loop by ``dt`` seconds and return the new output.
@@ -75,36 +84,4 @@ class PID:
         ``limit`` tells the PID that what it drives is saturated in the
         direction it is pushing: the integrator then only shrinks.
         """
-        if not (dt > 0.0 and math.isfinite(dt) and math.isfinite(target) and math.isfinite(measurement)):
-            return self.output
-        error = target - measurement
-        last = self._last_measurement
-        if last is not None and self.kd != 0.0:
-            raw = (last - measurement) / dt
-            self.derivative += lowpass_alpha(self.d_cutoff_hz, dt) * (raw - self.derivative)
-        self._last_measurement = measurement
-
-        base = self.ff * target + self.kp * error + self.kd * self.derivative
-        step = self.ki * error * dt
-        unclamped = base + self.integrator + step
-        if unclamped > self.out_max:
-            blocked = step > 0.0                       # own output saturated high
-        elif unclamped < self.out_min:
-            blocked = step < 0.0                       # own output saturated low
-        else:
-            blocked = False
-        if limit and step * self.integrator >= 0.0:
-            blocked = True                             # downstream saturated: |I| may only shrink
-        if not blocked:
-            i = self.integrator + step
-            imax = self.imax
-            self.integrator = imax if i > imax else -imax if i < -imax else i
-        out = base + self.integrator
-        if out > self.out_max:
-            out, self.saturated = self.out_max, True
-        elif out < self.out_min:
-            out, self.saturated = self.out_min, True
-        else:
-            self.saturated = False
-        self.output = out
-        return out
+        return core.pid_update(self._s, 0, self._g, 0, target, measurement, dt, limit)

@@ -47,6 +47,7 @@ class Scheduler:
         self.period_us = 1_000_000 // loop_rate_hz
         self.tasks = tuple(tasks)
         self._plan = tuple(plan)
+        self._cache: dict = {}
         self.ticks = 0
 
     def quiet_ticks(self, core: frozenset[str], limit: int) -> int:
@@ -54,12 +55,25 @@ class Scheduler:
         ``core``."""
         n = self.ticks
         quiet = limit
-        for task, (divider, _, _) in zip(self.tasks, self._plan):
-            if task.name not in core:
-                wait = -n % divider             # ticks until its next turn (0: the next tick)
-                if wait < quiet:
-                    quiet = wait
+        for divider in self._dividers_except(core):
+            wait = -n % divider                 # ticks until its next turn (0: the next tick)
+            if wait < quiet:
+                quiet = wait
         return quiet
+
+    def _dividers_except(self, names: frozenset[str]) -> tuple[int, ...]:
+        found = self._cache.get(("dividers", names))
+        if found is None:
+            found = self._cache[("dividers", names)] = tuple(
+                {divider for task, (divider, _, _) in zip(self.tasks, self._plan) if task.name not in names})
+        return found
+
+    def _plan_except(self, names: frozenset[str]) -> tuple:
+        found = self._cache.get(("plan", names))
+        if found is None:
+            found = self._cache[("plan", names)] = tuple(
+                step for task, step in zip(self.tasks, self._plan) if task.name not in names)
+        return found
 
     def divider(self, name: str) -> int:
         """The task's turn comes every this many ticks."""
@@ -75,10 +89,17 @@ class Scheduler:
                 return dt
         raise KeyError(name)
 
-    def tick(self) -> None:
-        """Run one loop iteration: every task whose turn it is, in table order."""
+    def tick(self, skip: frozenset[str] = frozenset()) -> None:
+        """Run one loop iteration: every task whose turn it is, in table order (but those named in
+        ``skip``: the caller runs them, :meth:`run_due`)."""
         n = self.ticks
-        for divider, run, dt in self._plan:
+        for divider, run, dt in (self._plan_except(skip) if skip else self._plan):
             if n % divider == 0:
                 run(dt)
         self.ticks = n + 1
+
+    def run_due(self, names: frozenset[str], tick: int) -> None:
+        """Run the tasks named in ``names`` whose turn tick number ``tick`` is, in table order."""
+        for task, (divider, run, dt) in zip(self.tasks, self._plan):
+            if tick % divider == 0 and task.name in names:
+                run(dt)

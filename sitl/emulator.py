@@ -20,7 +20,7 @@ from autopilot.params import ParameterRegistry
 from sitl.airframe import Airframe, load_airframe
 from sitl.clock import Pacer
 from sitl.dynamics import State
-from sitl.harness import Harness, firmware_params_for
+from sitl.harness import CHUNK_STEPS, Harness, firmware_params_for
 from sitl.logs import DEFAULT_MAX_BYTES, FlightLog
 from sitl.network import Readiness, TcpServer, UdpIn, UdpOut
 from sitl.paramfile import apply_param_file
@@ -184,8 +184,9 @@ class Emulator:
     def describe_endpoints(self) -> list[str]:
         return [ep.describe() for ep in self.endpoints] + [s.describe() for s in self.servers]
 
-    def step(self) -> None:
-        """One firmware period: receive, simulate, send."""
+    def step(self, max_steps: int = CHUNK_STEPS) -> int:
+        """Receive, simulate up to ``max_steps`` loop periods (:meth:`sitl.harness.Harness.advance`: one,
+        and the quiet ones after it), send.  Returns the loop periods simulated."""
         fw = self.harness.firmware
         self.readiness.refresh()
         for server in self.servers:
@@ -200,9 +201,12 @@ class Emulator:
             log.sim_us = self.harness.time_us
         for ep in self.endpoints:
             ep.poll()
-        self.harness.step()
+        done = self.harness.advance(max_steps, record=log is not None)
         if log is not None:
-            log.truth(self.harness)
+            if self.harness.recorded:
+                log.truth_rows(self.harness, self.harness.recorded)
+            else:
+                log.truth(self.harness)
             if log.stopped is not None and not self._log_stop_reported:
                 self._log_stop_reported = True       # the flight goes on; say so once, to the GCS too
                 fw.statustext(SEV_WARNING, f"Logging stopped: {log.stopped}")
@@ -231,6 +235,7 @@ class Emulator:
             self.harness = self._boot()
             self.ready_announced = False
             self.pacer.start(self.harness.time_us)      # simulated time starts again at boot
+        return done
 
     def run(self, duration: float | None = None, monitor=None) -> None:
         """Run until :meth:`stop` (or for ``duration`` simulated seconds).
@@ -244,15 +249,15 @@ class Emulator:
         clock = time.perf_counter
         while not self.stop_requested and (steps is None or steps > 0):
             t0 = clock()
-            self.step()
+            done = self.step(CHUNK_STEPS if steps is None else min(CHUNK_STEPS, steps))
             spent = clock() - t0
             if spent > self.worst_step_s:
-                self.worst_step_s = spent           # the longest single loop period, for the report
+                self.worst_step_s = spent           # the longest single step (<= 10 ms simulated), for the report
             self.pacer.wait(self.harness.time_us)
             if steps is not None:
-                steps -= 1
-            countdown -= 1
-            if countdown == 0:
+                steps -= done
+            countdown -= done
+            if countdown <= 0:
                 countdown = self.MONITOR_STEPS
                 if monitor is not None:
                     monitor(self)

@@ -17,8 +17,7 @@ root, as the harness is.
 from __future__ import annotations
 
 from autopilot import core
-from autopilot.core import O_ROTOR, fast_tick
-from autopilot.hal import READINGS_LEN
+from autopilot.core import O_ROTOR, core_tasks, estimate, fast_tick
 from sitl import kernel
 from sitl.kernel import U_WIND, physics_step, sense
 
@@ -26,11 +25,20 @@ from sitl.kernel import U_WIND, physics_step, sense
 ROW_LEN = 20
 SIGNATURE = ("int64(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], "
              "float64[::1], int64, int64, int64, float64[::1], int64)")
+SENSE_SIGNATURE = "boolean(float64[::1], float64[::1], float64[::1], float64[::1])"
 
 
-def run_quiet(s, k, f, g, rd, u, winds, n, tick0, multiple, rows, record):
-    """Run ``n`` quiet loop periods from period number ``tick0``; returns how many ran (fewer when the
-    readings stop being finite: that period is left to the objects, nothing of it changed).
+def sense_estimate(s, k, f, rd) -> bool:
+    """The noise-free sensors' readings of the world's state ``s`` turned into the firmware's estimate in
+    ``f`` (False, ``f`` untouched, if they are not finite)."""
+    sense(s, k, rd)
+    return estimate(f, rd)
+
+
+def run_chunk(s, k, f, g, rd, u, winds, n, tick0, multiple, rows, record):
+    """Loop period number ``tick0`` from its attitude and rate tasks on (its estimate made and its other
+    tasks run by the firmware) and the ``n`` - 1 quiet periods after it; returns how many periods ran
+    (fewer when the readings stop being finite: that period is left to the objects, nothing of it changed).
 
     ``s``: the world's state (:data:`sitl.kernel.STATE_LEN`), ``k`` its coefficients; ``f``, ``g``: the
     firmware's state and configuration (:mod:`autopilot.core`); ``rd``: room for the readings; ``u``: the
@@ -38,9 +46,12 @@ def run_quiet(s, k, f, g, rd, u, winds, n, tick0, multiple, rows, record):
     ``winds``: the air's velocity NED per period (3 values each); ``multiple``: physics steps per period;
     ``rows``: with ``record``, :data:`ROW_LEN` values per period for the truth log."""
     for j in range(n):
-        sense(s, k, rd)
-        if not fast_tick(f, g, rd, tick0 + j):
-            return j
+        if j == 0:
+            core_tasks(f, g, tick0)
+        else:
+            sense(s, k, rd)
+            if not fast_tick(f, g, rd, tick0 + j):
+                return j
         for i in range(4):
             u[i] = f[O_ROTOR + i]
         for i in range(3):
@@ -55,14 +66,26 @@ def run_quiet(s, k, f, g, rd, u, winds, n, tick0, multiple, rows, record):
     return n
 
 
-compiled_run = None           # run_quiet compiled, once ready
+compiled: dict = {}          # name -> compiled function, once ready: run_chunk, sense_estimate and the firmware's
+                             # core functions (for autopilot.core.FastLoop.use_compiled)
+_HELPERS = (kernel._derivatives, kernel.physics_step, kernel.sense, *core.COMPILED)
+_ENTRIES = ((sense_estimate, SENSE_SIGNATURE), (run_chunk, SIGNATURE))
 
 
-def _set_compiled_run(fn) -> None:
-    global compiled_run
-    compiled_run = fn
+class _Job(kernel.CompileJob):
+    """The helpers once, then both entries over them; published together when all are compiled."""
+
+    def __init__(self) -> None:
+        super().__init__(run_chunk, _HELPERS, SIGNATURE, None)
+
+    def compile(self, numba, cache: bool) -> None:
+        done: dict = {}
+        for fn in self.helpers:
+            done[fn.__name__] = numba.njit(cache=cache)(kernel.plain_copy(fn, done))
+        for fn, signature in _ENTRIES:
+            done[fn.__name__] = numba.njit(signature, cache=cache)(kernel.plain_copy(fn, done))
+        global compiled
+        compiled = done
 
 
-kernel.JOBS.append(kernel.CompileJob(run_quiet, (kernel._derivatives, kernel.physics_step, kernel.sense,
-                                              *core.COMPILED), SIGNATURE, _set_compiled_run))
-
+kernel.JOBS.append(_Job())

@@ -51,6 +51,7 @@ def firmware_params_for(airframe: Airframe, params: ParameterRegistry | None = N
 
 
 CHUNK_STEPS = 4          # loop periods per advance(): the mode task's period, the longest run without Python
+MAX_CHUNK = 64           # the most advance() runs at once
 
 
 class Harness:
@@ -81,7 +82,8 @@ class Harness:
         self._shove_end_us = 0                # while a SIM_SHOVE_* push lasts: when it ends [us]
         self.time_us = 0
         self.commands = ActuatorCommands(0, (0.0, 0.0, 0.0, 0.0), False)
-        self.recorded: list | tuple = ()     # the truth of the quiet periods of the last advance(record=True)
+        self.recorded: list | tuple = ()     # the truth of the periods of the last advance(record=True)
+        self._bufs = None
 
     @property
     def params(self) -> ParameterRegistry:
@@ -120,6 +122,10 @@ class Harness:
     def step(self) -> None:
         """Advance one firmware loop period."""
         self._update_world()
+        self._step_objects()
+
+    def _step_objects(self) -> None:
+        """The loop period through the objects: sensors, firmware, physics."""
         readings = self.sensors.read(self.vehicle, self.time_us)
         self.commands = cmds = self.firmware.update(readings)
         dt = self.physics_dt
@@ -127,61 +133,86 @@ class Harness:
             self.vehicle.step(cmds.rotor_speed, dt)
         self.time_us += self.period_us
 
+    def _compiled(self) -> dict | None:
+        """The compiled flight core once ready, the firmware's arrays handed over to it."""
+        compiled = flightcore.compiled
+        if not compiled:
+            return None
+        fast = self.firmware.fast
+        if not fast.compiled:
+            fast.use_compiled(compiled, np.array)
+        return compiled
+
+    def _buffers(self, compiled: bool) -> tuple:
+        """The readings, physics inputs, winds and truth rows the flight core works in, kept between calls."""
+        if self._bufs is None or self._bufs[0] != compiled:
+            make = np.zeros if compiled else (lambda n: [0.0] * n)
+            self._bufs = (compiled, make(READINGS_LEN), make(kernel.U_LEN), make(3 * MAX_CHUNK),
+                          make(flightcore.ROW_LEN * MAX_CHUNK))
+        return self._bufs[1:]
+
     def advance(self, max_steps: int = CHUNK_STEPS, record: bool = False) -> int:
-        """:meth:`step`, then the quiet loop periods after it (at most ``max_steps`` - 1) in the flight core
-        (:mod:`sitl.flightcore`): the same flight as that many :meth:`step` calls, faster.  Returns the loop
-        periods advanced.  ``record``: keep each quiet period's truth in :attr:`recorded` (rows of
+        """Up to ``max_steps`` loop periods (at most :data:`MAX_CHUNK`): this one, its attitude and rate
+        loops and physics in the flight core (:mod:`sitl.flightcore`), and the quiet periods after it
+        there too -- the same flight as that many :meth:`step` calls, faster.  Returns the loop periods
+        advanced.  ``record``: keep each period's truth in :attr:`recorded` (rows of
         :data:`sitl.flightcore.ROW_LEN` values: the 12 states, rotor speeds, rotor commands)."""
-        self.step()
         self.recorded = ()
-        n = self._quiet_steps(max_steps - 1)
-        return 1 + (self._run_core(n, record) if n else 0)
-
-    def _quiet_steps(self, limit: int) -> int:
-        """How many of the next loop periods the flight core may run (0: the next needs the objects)."""
-        v = self.vehicle
-        sensors = self.sensors
-        if (limit <= 0 or v._flat_k is None or self._shove_end_us or v.shove_frd != (0.0, 0.0, 0.0)
-                or (sensors.rng is not None and (sensors.gyro_noise or sensors.accel_noise))):
-            return 0
-        period = self.period_us
-        frame_in = (sensors.receiver.next_frame_us - self.time_us + period - 1) // period
-        return self.firmware.quiet_ticks(min(limit, frame_in))
-
-    def _run_core(self, n: int, record: bool) -> int:
-        fw = self.firmware
-        compiled = flightcore.compiled_run
-        run = compiled if compiled is not None else flightcore.run_quiet
-        v = self.vehicle
-        wind = self.wind
-        saved = wind.snapshot()
-        dt = self.period_us * 1e-6
-        winds = [w for _ in range(n) for w in wind.step(dt)]
-        f, g = fw.core_arrays()
+        v, sensors, fw = self.vehicle, self.sensors, self.firmware
+        if v._flat_k is None or (sensors.rng is not None and (sensors.gyro_noise or sensors.accel_noise)):
+            self.step()                       # the paper's fidelity and sensor noise: the objects only
+            return 1
+        compiled = self._compiled()
+        self._update_world()
+        if self._shove_end_us or v.shove_frd != (0.0, 0.0, 0.0):
+            self._step_objects()
+            return 1
+        fast = fw.fast
+        rd, u, winds, rows = self._buffers(compiled is not None)
         s = v.flat_state(compiled is not None)
         k = v.flat_coefficients(compiled is not None)
-        u = [0.0] * kernel.U_LEN
+        sense = compiled["sense_estimate"] if compiled else flightcore.sense_estimate
+        if not sense(s, k, fast.f, rd):       # readings not finite: the firmware's own handling
+            self._step_objects()
+            return 1
+        period = self.period_us
+        if not fw.update_sensed(self.time_us, sensors.receiver.read(self.time_us)):
+            for _ in range(self.physics_multiple):          # a motor test: the firmware drove the motors
+                v.step(fw.cascade.rotor_speed, self.physics_dt)
+            self.time_us += period
+            self.commands = ActuatorCommands(fw.time_us, fw.cascade.rotor_speed, fw.motors_armed())
+            return 1
+        # the quiet periods after this one: before the next RC frame, and as the firmware allows
+        limit = min(max_steps, MAX_CHUNK) - 1
+        frame_in = (sensors.receiver.next_frame_us - self.time_us + period - 1) // period - 1
+        quiet = fw.quiet_ticks(min(limit, frame_in))
+        wind = self.wind
+        saved = wind.snapshot() if quiet else None
+        w = v.wind_ned
+        winds[0], winds[1], winds[2] = w
+        dt = period * 1e-6
+        for j in range(1, quiet + 1):
+            winds[3 * j], winds[3 * j + 1], winds[3 * j + 2] = wind.step(dt)
         u[kernel.U_ALPHA] = v.rotors.lag_alpha(self.physics_dt)
         u[kernel.U_DT] = self.physics_dt
-        rows = [0.0] * (flightcore.ROW_LEN * n) if record else [0.0]
-        rd = [0.0] * READINGS_LEN
-        if compiled is not None:
-            f, g, rd, u, winds, rows = (np.array(a) for a in (f, g, rd, u, winds, rows))
-        done = run(s, k, f, g, rd, u, winds, n, fw.scheduler.ticks, self.physics_multiple, rows, record)
-        if done < n:                       # the readings went bad: those periods go through the objects
+        run = compiled["run_chunk"] if compiled else flightcore.run_chunk
+        n = quiet + 1
+        done = run(s, k, fast.f, fast.g, rd, u, winds, n, fw.scheduler.ticks - 1, self.physics_multiple, rows,
+                   record)
+        if done < n:                       # the readings went bad: that period goes through the objects
             wind.restore(saved)
-            for _ in range(done):
+            for _ in range(done - 1):
                 wind.step(dt)
-        if done:
-            v.adopt_flat_state(s)
-            v.wind_ned = tuple(winds[3 * done - 3:3 * done])
-            fw.core_done(f.tolist() if compiled is not None else f, done)
-            self.time_us += done * self.period_us
-            self.commands = ActuatorCommands(fw.time_us, fw.cascade.out.rotor_speed, fw.motors_armed())
-            if record:
-                flat = rows.tolist() if compiled is not None else rows
-                self.recorded = [flat[i:i + flightcore.ROW_LEN] for i in range(0, done * flightcore.ROW_LEN,
-                                                                                 flightcore.ROW_LEN)]
+        v.adopt_flat_state(s)
+        v.wind_ned = (float(winds[3 * done - 3]), float(winds[3 * done - 2]), float(winds[3 * done - 1]))
+        fw.core_done(done - 1)
+        self.time_us += done * period
+        self.commands = ActuatorCommands(fw.time_us, fw.cascade.rotor_speed, fw.motors_armed())
+        if record:
+            flat = rows[:done * flightcore.ROW_LEN]
+            if compiled is not None:
+                flat = flat.tolist()
+            self.recorded = [flat[i:i + flightcore.ROW_LEN] for i in range(0, len(flat), flightcore.ROW_LEN)]
         return done
 
     def run_for(self, seconds: float, every_step=None) -> None:

@@ -188,23 +188,25 @@ compiled_step = None          # the compiled step once ready (the plain one unti
 _compiling = None
 
 
+def plain_copy(fn, compiled: dict):
+    """``fn`` from its own source with the compiled versions of the functions it calls (``compiled``: by
+    name) in its globals, for numba to compile: one source serves both paths."""
+    namespace = dict(fn.__globals__)
+    namespace.update(compiled)
+    return types.FunctionType(fn.__code__, namespace, fn.__name__)
+
+
 class CompileJob:
-    """A function to compile, with the plain functions it calls (callees before callers): each is compiled
-    from its own source with its callees' compiled versions in its globals, so one source serves both."""
+    """A function to compile, with the plain functions it calls (callees before callers)."""
 
     def __init__(self, entry, helpers, signature: str, done) -> None:
         self.entry, self.helpers, self.signature, self.done = entry, tuple(helpers), signature, done
 
     def compile(self, numba, cache: bool) -> None:
         compiled: dict = {}
-        for fn in (*self.helpers, self.entry):
-            namespace = dict(fn.__globals__)
-            namespace.update(compiled)
-            source = types.FunctionType(fn.__code__, namespace, fn.__name__)
-            if fn is self.entry:
-                self.done(numba.njit(self.signature, cache=cache)(source))
-            else:
-                compiled[fn.__name__] = numba.njit(cache=cache)(source)
+        for fn in self.helpers:
+            compiled[fn.__name__] = numba.njit(cache=cache)(plain_copy(fn, compiled))
+        self.done(numba.njit(self.signature, cache=cache)(plain_copy(self.entry, compiled)))
 
 
 def _set_compiled_step(fn) -> None:

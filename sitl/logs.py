@@ -142,6 +142,24 @@ class FlightLog:
         if len(self._rows) >= TRUTH_BATCH:
             self._flush_truth()
 
+    def truth_rows(self, harness, recorded) -> None:
+        """The rows of the loop periods the flight core just ran (:attr:`sitl.harness.Harness.recorded`:
+        per period the 12 states, rotor speeds and commands after it), as :meth:`truth` would have written
+        them period by period (the targets, mode and arming do not change within them)."""
+        if self.stopped is not None:
+            return
+        fw = harness.firmware
+        t = fw.targets
+        h = fw.cascade.horizontal
+        tail = (*t.pos_ned, t.yaw, h.roll_target, h.pitch_target)
+        end = (fw.mode.name, int(fw.armed))
+        first_us = harness.time_us - (len(recorded) - 1) * harness.period_us
+        for i, r in enumerate(recorded):
+            self._rows.append(((first_us + i * harness.period_us) * 1e-6, r[6], r[8], r[10], r[7], r[9], r[11],
+                               r[0], r[2], r[4], r[1], r[3], r[5], *tail, *r[12:20], *end))
+        if len(self._rows) >= TRUTH_BATCH:
+            self._flush_truth()
+
     def _flush_truth(self) -> None:
         """The batched rows, formatted with one %-format each (C speed) and written at once."""
         rows, self._rows = self._rows, []

@@ -26,7 +26,7 @@ from autopilot.params import ParameterRegistry
 from sitl.airframe import Airframe, load_airframe
 from sitl.dynamics import State
 from sitl.emulator import DEFAULT_HOME
-from sitl.harness import Harness, firmware_params_for
+from sitl.harness import CHUNK_STEPS, Harness, firmware_params_for
 from sitl.logs import FlightLog
 from sitl.paramfile import apply_param_file
 
@@ -69,10 +69,16 @@ class Simulator:
             self.flight_log.close()
             self.flight_log = None
 
-    def _advance(self) -> None:
-        self.harness.step()
-        if self.flight_log is not None:
-            self.flight_log.truth(self.harness)
+    def _advance(self, max_steps: int = 1) -> int:
+        """Up to ``max_steps`` loop periods (the quiet ones in the flight core); returns how many."""
+        log = self.flight_log
+        done = self.harness.advance(max_steps, record=log is not None)
+        if log is not None:
+            if self.harness.recorded:
+                log.truth_rows(self.harness, self.harness.recorded)
+            else:
+                log.truth(self.harness)
+        return done
 
     # --- time ---------------------------------------------------------------------------
     @property
@@ -81,17 +87,21 @@ class Simulator:
 
     def step(self, n: int = 1) -> None:
         """Advance ``n`` firmware loop periods (2.5 ms each)."""
-        for _ in range(n):
-            self._advance()
+        while n > 0:
+            n -= self._advance(min(n, CHUNK_STEPS))
 
     def run(self, seconds: float, until=None) -> bool:
         """Advance ``seconds`` of simulated time, or until ``until(sim)`` is true (returns whether it was)."""
         steps = int(round(seconds * 1e6 / self.harness.period_us))
+        if until is None:
+            while steps > 0:
+                steps -= self._advance(min(steps, CHUNK_STEPS))
+            return True
         for _ in range(steps):
             self._advance()
-            if until is not None and until(self):
+            if until(self):
                 return True
-        return until is None
+        return False
 
     # --- ground truth ---------------------------------------------------------------------
     @property

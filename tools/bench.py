@@ -27,7 +27,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from sitl import kernel  # noqa: E402
-from sitl.harness import Harness  # noqa: E402
+from sitl.harness import CHUNK_STEPS, Harness  # noqa: E402
 
 #: (time [s], NED target [m], yaw [deg]) of the scripted flight
 SCRIPT = (
@@ -41,7 +41,7 @@ SCRIPT = (
 
 
 def fly(duration: float = 60.0, physics_multiple: int = 1) -> dict:
-    kernel.start_compiling(wait=True)      # the compiled physics step, when numba is there (not timed)
+    kernel.start_compiling(wait=True)      # the compiled flight core, when numba is there (not timed)
     h = Harness(physics_multiple=physics_multiple)
     fw = h.firmware
     steps = 0
@@ -61,8 +61,7 @@ def fly(duration: float = 60.0, physics_multiple: int = 1) -> dict:
         end_s = SCRIPT[i + 1][0] if i + 1 < len(SCRIPT) else duration
         end_us = int(min(end_s, duration) * 1e6)
         while h.time_us < end_us:
-            h.step()
-            steps += 1
+            steps += h.advance(min(CHUNK_STEPS, (end_us - h.time_us) // h.period_us))
     wall = time.perf_counter() - t_wall
     sim = h.time_us * 1e-6
     return {"rtf": sim / wall, "steps_per_s": steps / wall, "sim_s": sim, "wall_s": wall,
@@ -113,13 +112,14 @@ def spiral(minutes: float = 10.0) -> dict:
         radius = 5.0 + angle / (2 * math.pi) * 3.0
         fw.goto((radius * math.cos(angle), radius * math.sin(angle), -10.0))
         angle += 4.0 / max(radius, 1.0)              # about 4 m along the spiral a second
-        for _ in range(400):
+        end = h.time_us + 1_000_000
+        while h.time_us < end:
             t0 = clock()
-            h.step()
+            done = h.advance(min(CHUNK_STEPS, (end - h.time_us) // h.period_us))
             spent = clock() - t0
             if spent > worst:
                 worst = spent
-            steps += 1
+            steps += done
     return {"minutes": minutes, "worst_step_ms": worst * 1e3, "points": len(fw.breadcrumbs.points),
             "smartrtl_active": fw.breadcrumbs.active, "steps": steps}
 

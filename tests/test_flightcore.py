@@ -1,0 +1,164 @@
+"""sitl/flightcore.py + autopilot/core.py: the flight core flies the same flight, bit for bit, as the objects
+stepped one loop period at a time -- plain Python or compiled (issue 11)."""
+
+import math
+
+import numpy as np
+
+from autopilot.hal import Link
+from sitl import flightcore, kernel
+from sitl.harness import Harness
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
+
+def _script(h, go):
+    """Take off in GUIDED, fly a square with a heading change, fly ACRO a moment, LAND."""
+    fw = h.firmware
+    while not fw.ekf_ready:
+        h.step()
+    assert fw.set_mode(4)[0] and fw.arm()[0] and fw.takeoff(5.0)[0]
+    go(6.0)
+    fw.goto((4.0, 0.0, -6.0), math.radians(90.0))
+    go(5.0)
+    fw.goto((4.0, 3.0, -6.0), None)
+    go(4.0)
+    assert fw.set_mode(9)[0]          # LAND
+    go(18.0)
+
+
+def _fly(advance: bool, compiled: bool, monkeypatch, wind=False):
+    kernel.start_compiling(wait=True)      # (not while flightcore.compiled is patched)
+    if not compiled:
+        monkeypatch.setattr(flightcore, "compiled", {})
+    h = Harness()
+    if wind:
+        h.params.update({"SIM_WIND_SPD": 3.0, "SIM_WIND_DIR": 200.0, "SIM_WIND_TURB": 1.0})
+    chunks = []
+
+    def go(seconds):
+        end = h.time_us + int(round(seconds * 1e6))
+        while h.time_us < end:
+            if advance:
+                chunks.append(h.advance(min(4, (end - h.time_us) // h.period_us)))
+            else:
+                h.step()
+
+    _script(h, go)
+    monkeypatch.undo()
+    return h, chunks
+
+
+def _same(a: Harness, b: Harness) -> None:
+    assert a.time_us == b.time_us
+    assert tuple(a.vehicle.state) == tuple(b.vehicle.state)
+    assert a.vehicle.rotors.speed == b.vehicle.rotors.speed
+    assert a.firmware.cascade.out == b.firmware.cascade.out
+    assert a.firmware.est.x == b.firmware.est.x and a.firmware.est.yaw == b.firmware.est.yaw
+    assert a.firmware.mode.name == b.firmware.mode.name and a.firmware.land_complete == b.firmware.land_complete
+
+
+def test_the_plain_flight_core_flies_the_objects_flight_bit_for_bit(monkeypatch):
+    objects, _ = _fly(False, False, monkeypatch)
+    core, chunks = _fly(True, False, monkeypatch)
+    _same(objects, core)
+    assert objects.firmware.land_complete and max(chunks) == 4 and sum(chunks) / len(chunks) > 3.0
+
+
+def test_the_compiled_flight_core_flies_the_same_flight(monkeypatch):
+    kernel.start_compiling(wait=True)
+    assert flightcore.compiled, "numba is a dependency: the flight core must compile"
+    plain, _ = _fly(True, False, monkeypatch)
+    fast, chunks = _fly(True, True, monkeypatch)
+    assert fast.firmware.fast.compiled and max(chunks) == 4
+    _same(plain, fast)
+    assert abs(fast.vehicle.state.x - plain.vehicle.state.x) <= 1e-9
+
+
+def test_gusts_are_drawn_in_the_same_order(monkeypatch):
+    objects, _ = _fly(False, False, monkeypatch, wind=True)
+    core, _ = _fly(True, True, monkeypatch, wind=True)
+    _same(objects, core)
+    assert objects.vehicle.wind_ned == core.vehicle.wind_ned != (0.0, 0.0, 0.0)
+
+
+def heartbeat_bytes() -> bytes:
+    enc = mavlink.MAVLink(None, srcSystem=255, srcComponent=190)
+    return enc.heartbeat_encode(mavlink.MAV_TYPE_GCS, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, 0).pack(enc)
+
+
+def _hovering():
+    h = Harness()
+    h.start_hover((0.0, 0.0, -5.0))
+    h.firmware.set_mode(4)
+    h.run_for(1.0)
+    return h
+
+
+def test_a_message_waiting_for_the_firmware_ends_the_quiet_periods():
+    h = _hovering()
+    assert h.advance(4) > 1                         # nothing to do but fly: the core runs on
+    link = Link("test")
+    h.firmware.gcs.add_link(link)
+    for _ in range(10):
+        h.advance(4)
+    link.deliver(heartbeat_bytes())
+    assert h.advance(4) == 1 or link.pending() == 0     # the message is read in the first period
+    assert link.pending() == 0
+
+
+def test_an_rc_frame_is_never_skipped():
+    h = _hovering()
+    frames = []
+    receiver = h.sensors.receiver
+    read = receiver.read
+
+    def spy(time_us):
+        got = read(time_us)
+        if got:
+            frames.append(time_us)
+        return got
+    receiver.read = spy
+    for _ in range(200):
+        h.advance(4)
+    assert len(frames) >= 10 and all(b - a == 20_000 for a, b in zip(frames, frames[1:]))
+
+
+def test_a_non_finite_state_goes_back_to_the_objects(monkeypatch):
+    h = _hovering()
+    h.vehicle.state = h.vehicle.state._replace(vx=math.nan)
+    assert h.advance(4) == 1                       # the firmware's own handling of bad readings
+    assert h.firmware.est.valid and math.isfinite(h.firmware.est.vx)
+
+
+def test_truth_rows_of_a_chunk_are_the_periods_rows(tmp_path):
+    from sitl.logs import FlightLog, read_truth
+
+    rows = {}
+    for name, advance in (("steps", False), ("core", True)):
+        h = _hovering()
+        log = FlightLog(tmp_path / name, tlog=False)
+        end = h.time_us + 400 * h.period_us
+        h.firmware.goto((3.0, 1.0, -6.0), 0.5)
+        while h.time_us < end:
+            if advance:
+                h.advance(4, record=True)
+                log.truth_rows(h, h.recorded) if h.recorded else log.truth(h)
+            else:
+                h.step()
+                log.truth(h)
+        log.close()
+        rows[name] = read_truth(log.truth_path)
+    a, b = rows["steps"], rows["core"]
+    assert len(a["x_m"]) == len(b["x_m"]) >= 400
+    for name in a:
+        assert (a[name] == b[name]).all(), name
+
+
+def test_the_firmware_arrays_hand_over_without_changing_a_value():
+    kernel.start_compiling(wait=True)
+    h = _hovering()
+    before = (list(h.firmware.fast.f), list(h.firmware.fast.g))
+    h.firmware.fast.use_compiled(flightcore.compiled, np.array)
+    assert (h.firmware.fast.f.tolist(), h.firmware.fast.g.tolist()) == before
+    h.run_for(0.5)
+    assert abs(h.vehicle.state.z + 5.0) < 0.05
