@@ -66,8 +66,7 @@ class Targets:
 
 
 THR_MIX_MAX = core.THR_MIX_MAX   # ArduCopter's ATC_THR_MIX_MAX: attitude over throttle while flying
-HOVER_TC_S = 10.0            # AP_MOTORS_THST_HOVER_TC: time constant of the hover-throttle learning
-HOVER_MIN, HOVER_MAX = 0.125, 0.6875     # AP_MOTORS_THST_HOVER_MIN / _MAX
+HOVER_MIN, HOVER_MAX = core.HOVER_MIN, core.HOVER_MAX     # AP_MOTORS_THST_HOVER_MIN / _MAX
 
 
 class Cascade:
@@ -80,8 +79,8 @@ class Cascade:
         self.fast = est.fast
         self.targets = Targets()
         self.attitude = AttitudeController(self.fast)
-        self.horizontal = HorizontalController()
-        self.vertical = VerticalController()
+        self.horizontal = HorizontalController(self.fast)
+        self.vertical = VerticalController(self.fast)
         self.throttle_hover = 0.35
         self._hover_param = None
         self.cos_tilt_min = 0.9
@@ -106,6 +105,15 @@ class Cascade:
     def rotor_speed(self) -> tuple[float, float, float, float]:
         """The rotor-speed commands of the last loop period (:attr:`MixerOutput.rotor_speed`)."""
         return tuple(self.fast.values(core.O_ROTOR, core.O_ROTOR + 4))
+
+    @property
+    def throttle_hover(self) -> float:
+        """The hover throttle: MOT_THST_HOVER, then what the altitude loop learned (MOT_HOVER_LEARN)."""
+        return float(self.fast.f[core.HOVER])
+
+    @throttle_hover.setter
+    def throttle_hover(self, value: float) -> None:
+        self.fast.f[core.HOVER] = value
 
     @property
     def throttle(self) -> float:
@@ -140,10 +148,14 @@ class Cascade:
             self.throttle_hover = min(HOVER_MAX, max(HOVER_MIN, self._hover_param))
         self.cos_tilt_min = math.cos(self.horizontal.lean_max) * 0.9
         self.fast.g[core.G_COS_TILT_MIN] = self.cos_tilt_min
+        self.fast.g[core.G_HOVER_LEARN] = p["MOT_HOVER_LEARN"]
 
-    def set_periods(self, rate_dt: float, attitude_dt: float, attitude_divider: int) -> None:
-        """The rate and attitude tasks' periods [s] and the attitude task's divider of the loop rate."""
-        self.fast.configure(core.G_DT, (rate_dt, attitude_dt, float(attitude_divider)))
+    def set_periods(self, scheduler) -> None:
+        """The control tasks' periods [s] and dividers of the loop rate, from the firmware's scheduler."""
+        self.fast.configure(core.G_DT, (scheduler.dt("rate"), scheduler.dt("attitude"),
+                                        float(scheduler.divider("attitude")), scheduler.dt("position_xy"),
+                                        float(scheduler.divider("position_xy")), scheduler.dt("altitude"),
+                                        float(scheduler.divider("altitude"))))
 
     def reset(self) -> None:
         """Forget integrators and filters (on arming)."""
@@ -156,54 +168,39 @@ class Cascade:
         self.out = MixerOutput(STOPPED, False, False, 0)
         self.throttle = 0.0
 
-    def learn_hover(self, dt: float) -> None:
-        """AP_MotorsMulticopter::update_throttle_hover: follow the throttle while hovering steadily."""
-        self.throttle_hover = min(HOVER_MAX, max(HOVER_MIN, self.throttle_hover + dt / (dt + HOVER_TC_S)
-                                                 * (self.throttle - self.throttle_hover)))
-
-    # --- tasks --------------------------------------------------------------
-    def position_xy(self, dt: float) -> None:
-        t = self.targets
-        h = self.horizontal
-        if t.xy == "rate":
-            h.vel_target = (self.est.vx, self.est.vy)
-            return
-        if t.xy == "angle":
-            h.roll_target, h.pitch_target = t.roll, t.pitch
-            h.vel_target = (self.est.vx, self.est.vy)
-            return
-        pos = t.pos_ned[:2] if t.xy == "pos" else None
-        h.update(self.est, pos, t.vel_ned[:2], dt, t.accel_ne)
-
-    def altitude(self, dt: float) -> None:
-        t = self.targets
-        if t.z == "thrust":
-            self.vertical.reset(self.est.az)
-            return
-        z = t.pos_ned[2] if t.z == "pos" else None
-        self.vertical.update(self.est, z, t.vel_ned[2], dt, self.limit_thrust, self.throttle_hover)
-
+    # --- tasks: autopilot/core.py's arithmetic over the flight-core arrays --------------------------------
     def prepare(self, active: bool) -> None:
-        """What the attitude and rate loops take from the mode and the slower loops, into the flight-core
-        configuration: the hover throttle, the angle or body-rate targets, the throttle asked for and whether
-        the angle boost applies (only ACRO's pilot throttle goes without); ``active``: the cascade flies."""
+        """What the control loops take from the mode, into the flight-core configuration: the kinds of
+        target, the targets, whether the angle boost applies (only ACRO's pilot throttle goes without);
+        ``active``: the cascade flies the vehicle."""
         t = self.targets
-        h = self.horizontal
-        thrust = t.z == "thrust"
-        r = t.rate_frd
         g = self.fast.g
-        g[core.G_HOVER] = self.throttle_hover
-        g[core.G_BODY_RATE] = 1.0 if t.xy == "rate" else 0.0
-        g[core.G_ROLL_T] = h.roll_target
-        g[core.G_PITCH_T] = h.pitch_target
+        g[core.G_XY] = _XY[t.xy]
+        g[core.G_Z] = z = _Z[t.z]
+        pos, vel, accel, rate = t.pos_ned, t.vel_ned, t.accel_ne, t.rate_frd
+        g[core.G_POS_T], g[core.G_POS_T + 1], g[core.G_POS_T + 2] = pos
+        g[core.G_VEL_FF], g[core.G_VEL_FF + 1], g[core.G_VEL_FF + 2] = vel
+        g[core.G_ACCEL_FF], g[core.G_ACCEL_FF + 1] = accel
+        g[core.G_ROLL_T] = t.roll
+        g[core.G_PITCH_T] = t.pitch
         g[core.G_YAW_T] = t.yaw
         g[core.G_YAW_RATE_FF] = t.yaw_rate
-        g[core.G_RATE_FRD] = r[0]
-        g[core.G_RATE_FRD + 1] = r[1]
-        g[core.G_RATE_FRD + 2] = r[2]
-        g[core.G_BOOST] = 1.0 if t.boost or not thrust else 0.0
-        g[core.G_THROTTLE_IN] = t.thrust if thrust else self.vertical.throttle
+        g[core.G_RATE_FRD], g[core.G_RATE_FRD + 1], g[core.G_RATE_FRD + 2] = rate
+        g[core.G_BOOST] = 1.0 if t.boost or z != core.Z_THRUST else 0.0
+        g[core.G_THRUST] = t.thrust
         g[core.G_ACTIVE] = 1.0 if active else 0.0
+
+    def position_xy(self, dt: float) -> None:
+        """Position -> velocity -> acceleration -> lean angles (:func:`autopilot.core.position_xy`)."""
+        self.prepare(True)
+        fast = self.fast
+        fast.position_xy(fast.f, fast.g, dt)
+
+    def altitude(self, dt: float) -> None:
+        """Altitude -> climb rate -> acceleration -> throttle, hover learning (:func:`autopilot.core.altitude`)."""
+        self.prepare(True)
+        fast = self.fast
+        fast.altitude(fast.f, fast.g, dt)
 
     def attitude_task(self, dt: float) -> None:
         """Angles -> body-rate targets (:func:`autopilot.core.attitude`)."""
@@ -216,3 +213,7 @@ class Cascade:
         self.prepare(True)
         fast = self.fast
         fast.rate(fast.f, fast.g, dt)
+
+
+_XY = {"pos": core.XY_POS, "vel": core.XY_VEL, "angle": core.XY_ANGLE, "rate": core.XY_RATE}
+_Z = {"pos": core.Z_POS, "vel": core.Z_VEL, "thrust": core.Z_THRUST}

@@ -41,7 +41,13 @@ PID_SIZE = 6
 O_ROTOR = 48                     # the mixer: rotor-speed commands [rad/s] (4)
 O_ACT = 52                       # actuator 0..1 (4)
 O_LIMIT_RP, O_LIMIT_YAW, O_LIMIT_THRUST, O_THROTTLE = 56, 57, 58, 59
-F_LEN = 60
+H_PID_N, H_PID_E = 60, 66        # the horizontal velocity PIDs (cm/s -> cm/s^2), PID_SIZE values each
+H_VEL_T, H_ACCEL_T = 72, 74      # the horizontal velocity [m/s] and acceleration [m/s^2] targets NE (2 each)
+H_ROLL_T, H_PITCH_T, H_LIMITED = 76, 77, 78     # the lean-angle targets [rad]; the lean limit was hit
+V_PID_VEL, V_PID_ACC = 79, 85    # the vertical velocity and acceleration PIDs
+V_ACCEL_MEAS, V_VEL_T, V_ACCEL_T, V_THROTTLE = 91, 92, 93, 94   # filtered a_z, targets (NED), throttle
+HOVER = 95                       # the hover throttle, learned in flight (MOT_HOVER_LEARN)
+F_LEN = 96
 
 # --- g: the configuration -------------------------------------------------------------------------------
 G_PID0 = 0                       # three rate PIDs' kp, ki, kd, ff, imax, fltd, out_min, out_max
@@ -49,17 +55,31 @@ G_PID_SIZE = 8
 G_ANGLE_P, G_RATE_MAX, G_SLEW_YAW, G_ACCEL_MAX = 24, 27, 30, 31
 G_ROLL_F, G_PITCH_F, G_YAW_F = 34, 38, 42
 G_EXPO, G_SPIN_MIN, G_SPIN_MAX, G_YAW_HEADROOM, G_OMEGA_MAX = 46, 47, 48, 49, 50
-G_COS_TILT_MIN, G_HOVER = 51, 52
-G_BODY_RATE = 53                 # 1: the mode flies body rates (ACRO) -- no angle loop
-G_ROLL_T, G_PITCH_T, G_YAW_T, G_YAW_RATE_FF = 54, 55, 56, 57
-G_RATE_FRD = 58                  # ACRO's body-rate targets (3)
-G_BOOST, G_THROTTLE_IN = 61, 62  # the angle boost applies (1/0); the throttle asked for
+G_COS_TILT_MIN = 51
+G_XY = 52                        # the horizontal target: XY_POS, XY_VEL, XY_ANGLE or XY_RATE
+G_ROLL_T, G_PITCH_T, G_YAW_T, G_YAW_RATE_FF = 53, 54, 55, 56   # XY_ANGLE's lean angles; the heading [rad]
+G_RATE_FRD = 57                  # XY_RATE's body-rate targets (3)
+G_Z = 60                         # the vertical target: Z_POS, Z_VEL or Z_THRUST
+G_BOOST, G_THRUST = 61, 62       # the angle boost applies (1/0); Z_THRUST's throttle
 G_SYSID_RATE, G_SYSID_MIX = 63, 66   # SYSTEMID's injections (3 each)
 G_ACTIVE = 69                    # 1: the cascade flies the vehicle (armed, not landed, motors not stopped)
 G_DT = 70                        # the loop period: the rate task's dt [s]
 G_DT_ATT, G_ATT_DIV = 71, 72     # the attitude task's dt [s] and its divider of the loop rate
-G_LEN = 73
+G_DT_XY, G_XY_DIV, G_DT_Z, G_Z_DIV = 73, 74, 75, 76   # the same of the position_xy and altitude tasks
+G_POS_T, G_VEL_FF, G_ACCEL_FF = 77, 80, 83   # the position target NED [m], velocity [m/s] (3 each), accel NE (2)
+G_HPID = 85                      # the horizontal velocity PIDs' gains (both axes), G_PID_SIZE values
+G_HPOS_P, G_SPEED_MAX, G_LEAN_MAX = 93, 94, 95   # PSC_POSXY_P, WPNAV_SPEED [m/s], ANGLE_MAX [rad]
+G_VPID_VEL, G_VPID_ACC = 96, 104     # the vertical PIDs' gains
+G_VPOS_P, G_SPEED_UP, G_SPEED_DN, G_ACC_FILTER = 112, 113, 114, 115   # PSC_POSZ_P, [m/s], [m/s], PSC_ACCZ_FLTE
+G_HOVER_LEARN = 116              # MOT_HOVER_LEARN
+G_LEN = 117
 
+XY_POS, XY_VEL, XY_ANGLE, XY_RATE = 0.0, 1.0, 2.0, 3.0    # autopilot.control.Targets.xy
+Z_POS, Z_VEL, Z_THRUST = 0.0, 1.0, 2.0                     # autopilot.control.Targets.z
+CM = 100.0                       # ArduCopter's position controller works in cm
+HOVER_TC_S = 10.0                # AP_MOTORS_THST_HOVER_TC: time constant of the hover-throttle learning
+HOVER_MIN, HOVER_MAX = 0.125, 0.6875     # AP_MOTORS_THST_HOVER_MIN / _MAX
+HOVER_LEVEL_RAD = math.radians(5.0)      # update_throttle_hover learns only within 5 deg of level
 THR_MIX_MAX = 0.5                # ArduCopter's ATC_THR_MIX_MAX (autopilot.control's)
 
 
@@ -125,13 +145,13 @@ def _euler_rate_target(f, g, roll_rate, pitch_rate, yaw_rate, dt):
 
 def attitude(f, g, dt) -> None:
     """Cascade.attitude_task: AttitudeController.update_angle, or set_body_rate_target in ACRO."""
-    if g[G_BODY_RATE] != 0.0:
+    if g[G_XY] == XY_RATE:
         for i in range(3):
             f[A_RATE_T + i] = _slew(_limit(g[G_RATE_FRD + i], g[G_RATE_MAX + i]), f[A_RATE_T + i],
                                     g[G_ACCEL_MAX + i] * dt)
         return
-    roll_rate = _limit(g[G_ANGLE_P] * (g[G_ROLL_T] - f[E_ROLL]), g[G_RATE_MAX])
-    pitch_rate = _limit(g[G_ANGLE_P + 1] * (g[G_PITCH_T] - f[E_PITCH]), g[G_RATE_MAX + 1])
+    roll_rate = _limit(g[G_ANGLE_P] * (f[H_ROLL_T] - f[E_ROLL]), g[G_RATE_MAX])
+    pitch_rate = _limit(g[G_ANGLE_P + 1] * (f[H_PITCH_T] - f[E_PITCH]), g[G_RATE_MAX + 1])
     yaw_rate = _limit(_limit(g[G_ANGLE_P + 2] * wrap_pi(g[G_YAW_T] - f[E_YAW]), g[G_SLEW_YAW]) + g[G_YAW_RATE_FF],
                       g[G_RATE_MAX + 2])
     _euler_rate_target(f, g, roll_rate, pitch_rate, yaw_rate, dt)
@@ -302,17 +322,109 @@ def rate(f, g, dt) -> None:
         c = f[E_CR] * f[E_CP]
         if c > tilt:
             tilt = c
-    throttle_in = g[G_THROTTLE_IN]
+    throttle_in = g[G_THRUST] if g[G_Z] == Z_THRUST else f[V_THROTTLE]
     throttle = (throttle_in if throttle_in > 0.0 else 0.0) / tilt
     f[O_THROTTLE] = throttle
-    avg = throttle * (1.0 - THR_MIX_MAX) + g[G_HOVER] * THR_MIX_MAX
+    avg = throttle * (1.0 - THR_MIX_MAX) + f[HOVER] * THR_MIX_MAX
     mix(f, g, roll, pitch, yaw, throttle, avg if avg > throttle else throttle)
 
 
+def pid_reset(f, b) -> None:
+    """PID.reset() of the PID whose state starts at ``f[b]`` (the integrator preloaded with 0)."""
+    for i in range(PID_SIZE):
+        f[b + i] = 0.0
+
+
+def position_xy(f, g, dt) -> None:
+    """Cascade.position_xy: HorizontalController.update -- position error -> velocity target (P, capped at
+    WPNAV_SPEED) -> velocity PIDs -> NE acceleration within the lean limit -> lean angles in the heading
+    frame (ArduPilot's accel_to_lean_angles); in XY_ANGLE the mode's lean angles, in XY_RATE none."""
+    mode = g[G_XY]
+    if mode == XY_RATE or mode == XY_ANGLE:
+        if mode == XY_ANGLE:
+            f[H_ROLL_T], f[H_PITCH_T] = g[G_ROLL_T], g[G_PITCH_T]
+        f[H_VEL_T], f[H_VEL_T + 1] = f[E_VX], f[E_VY]
+        return
+    ffn, ffe = g[G_VEL_FF], g[G_VEL_FF + 1]
+    if mode == XY_VEL:
+        vn, ve = ffn, ffe
+    else:
+        p = g[G_HPOS_P]
+        vn = p * (g[G_POS_T] - f[E_X]) + ffn
+        ve = p * (g[G_POS_T + 1] - f[E_Y]) + ffe
+        # position control: capped at WPNAV_SPEED, or above a faster path (DO_CHANGE_SPEED)
+        cap = 1.5 * math.hypot(ffn, ffe)
+        if not cap > g[G_SPEED_MAX]:
+            cap = g[G_SPEED_MAX]
+        speed = math.hypot(vn, ve)
+        if speed > cap > 0.0:
+            vn, ve = vn * cap / speed, ve * cap / speed
+    f[H_VEL_T], f[H_VEL_T + 1] = vn, ve
+    limited = f[H_LIMITED] != 0.0
+    an = pid_update(f, H_PID_N, g, G_HPID, vn * CM, f[E_VX] * CM, dt, limited) / CM + g[G_ACCEL_FF]
+    ae = pid_update(f, H_PID_E, g, G_HPID, ve * CM, f[E_VY] * CM, dt, limited) / CM + g[G_ACCEL_FF + 1]
+    accel_max = GRAVITY * math.tan(g[G_LEAN_MAX])
+    accel = math.hypot(an, ae)
+    if accel > accel_max:
+        f[H_LIMITED] = 1.0
+        an, ae = an * accel_max / accel, ae * accel_max / accel
+    else:
+        f[H_LIMITED] = 0.0
+    f[H_ACCEL_T], f[H_ACCEL_T + 1] = an, ae
+    cy, sy = f[E_CY], f[E_SY]
+    a_fwd = cy * an + sy * ae
+    a_right = -sy * an + cy * ae
+    pitch = math.atan(-a_fwd / GRAVITY)
+    f[H_PITCH_T] = pitch
+    f[H_ROLL_T] = math.atan(a_right * math.cos(pitch) / GRAVITY)
+
+
+def vertical_reset(f, accel_meas) -> None:
+    """VerticalController.reset: the PIDs forgotten, the measured acceleration taken, no throttle."""
+    pid_reset(f, V_PID_VEL)
+    pid_reset(f, V_PID_ACC)
+    f[V_ACCEL_MEAS] = accel_meas
+    f[V_THROTTLE] = 0.0
+
+
+def altitude(f, g, dt) -> None:
+    """Cascade.altitude and Firmware._learn_hover: VerticalController.update -- altitude error -> climb
+    rate (P, within WPNAV_SPEED_UP/DN) -> velocity PID -> acceleration target -> acceleration PID on the
+    filtered measured acceleration -> throttle = hover + 0.001 PID (AC_PosControl::update_z_controller, in
+    cm), then AP_MotorsMulticopter::update_throttle_hover in a steady level hover."""
+    mode = g[G_Z]
+    if mode == Z_THRUST:
+        vertical_reset(f, f[E_AZ])
+        return
+    vz_ff = g[G_VEL_FF + 2]
+    vz = vz_ff if mode == Z_VEL else g[G_VPOS_P] * (g[G_POS_T + 2] - f[E_Z]) + vz_ff
+    v = vz if vz < g[G_SPEED_DN] else g[G_SPEED_DN]
+    vz = v if v > -g[G_SPEED_UP] else -g[G_SPEED_UP]
+    f[V_VEL_T] = vz
+    limited = f[O_LIMIT_THRUST] != 0.0
+    az_t = -pid_update(f, V_PID_VEL, g, G_VPID_VEL, -vz * CM, -f[E_VZ] * CM, dt, limited) / CM
+    f[V_ACCEL_T] = az_t
+    f[V_ACCEL_MEAS] += lowpass_alpha(g[G_ACC_FILTER], dt) * (f[E_AZ] - f[V_ACCEL_MEAS])
+    f[V_THROTTLE] = f[HOVER] + 0.001 * pid_update(f, V_PID_ACC, g, G_VPID_ACC, -az_t * CM, -f[V_ACCEL_MEAS] * CM,
+                                                  dt, limited)
+    if (g[G_HOVER_LEARN] == 0.0 or vz_ff != 0.0 or abs(f[E_VZ]) >= 0.6 or abs(f[E_ROLL]) >= HOVER_LEVEL_RAD
+            or abs(f[E_PITCH]) >= HOVER_LEVEL_RAD or f[O_THROTTLE] <= 0.0):
+        return
+    hover = f[HOVER]
+    h = hover + dt / (dt + HOVER_TC_S) * (f[O_THROTTLE] - hover)
+    h = h if h > HOVER_MIN else HOVER_MIN
+    f[HOVER] = h if h < HOVER_MAX else HOVER_MAX
+
+
 def core_tasks(f, g, tick) -> None:
-    """The attitude task (when loop period number ``tick`` is its turn) and the rate task, when the cascade
-    flies the vehicle (``G_ACTIVE``; else the mixer output stays what the firmware set)."""
+    """The position_xy, altitude and attitude tasks (when loop period number ``tick`` is their turn) and the
+    rate task, when the cascade flies the vehicle (``G_ACTIVE``; else the mixer output stays what the
+    firmware set)."""
     if g[G_ACTIVE] != 0.0:
+        if tick % int(g[G_XY_DIV]) == 0:
+            position_xy(f, g, g[G_DT_XY])
+        if tick % int(g[G_Z_DIV]) == 0:
+            altitude(f, g, g[G_DT_Z])
         if tick % int(g[G_ATT_DIV]) == 0:
             attitude(f, g, g[G_DT_ATT])
         rate(f, g, g[G_DT])
@@ -329,9 +441,13 @@ def fast_tick(f, g, rd, tick) -> bool:
 
 #: the functions of this module the flight core compiles, callees before callers
 COMPILED = (estimate, wrap_pi, _limit, _slew, _euler_rate_target, attitude, lowpass_alpha, pid_update, thrust_curve, _actuator, mix, rate,
-            core_tasks, fast_tick)
+            pid_reset, position_xy, vertical_reset, altitude, core_tasks, fast_tick)
 
 
+
+
+#: what the firmware's tasks call of this module (FastLoop attributes: plain, or compiled)
+FAST_FUNCTIONS = ("estimate", "position_xy", "altitude", "attitude", "rate")
 
 
 class FastLoop:
@@ -346,9 +462,8 @@ class FastLoop:
         f[E_FX + 2] = -GRAVITY
         self.f = f
         self.g = [0.0] * G_LEN
-        self.estimate = estimate
-        self.attitude = attitude
-        self.rate = rate
+        self.estimate, self.position_xy, self.altitude = estimate, position_xy, altitude
+        self.attitude, self.rate = attitude, rate
         self.compiled = False
         self._readings = None
 
@@ -357,7 +472,8 @@ class FastLoop:
         self.f = array(self.values(0, F_LEN))
         self.g = array(list(self.g) if not isinstance(self.g, list) else self.g)
         self._readings = array([0.0] * READINGS_LEN)
-        self.estimate, self.attitude, self.rate = functions["estimate"], functions["attitude"], functions["rate"]
+        for name in FAST_FUNCTIONS:
+            setattr(self, name, functions[name])
         self.compiled = True
 
     def values(self, lo: int, hi: int) -> list:

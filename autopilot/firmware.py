@@ -57,8 +57,6 @@ LOOP_RATE_HZ = 400
 TASKS = (
     ("gcs_receive", 400),   # decode and handle MAVLink from every link
     ("mode", 100),          # the flight mode writes the control targets
-    ("position_xy", 50),    # position -> velocity -> acceleration -> lean angles
-    ("altitude", 100),      # altitude -> climb rate -> vertical acceleration
     ("land_detector", 100),  # touchdown detection
     ("fence", 25),          # geofence breaches and their action
     ("smart_rtl", 4),       # the breadcrumbs of the path flown, for SMART_RTL
@@ -68,15 +66,17 @@ TASKS = (
     ("logger", 10),         # the onboard log's periodic records (ArduCopter's ten_hz_logging_loop)
     ("gcs_send", 400),      # telemetry streams, parameter lists, queued replies
     # last, so that the compiled flight core can run them with the physics (autopilot/core.py): the tasks
-    # above see the motors' output of the period before, as ArduCopter's, whose fast loop runs the rate
-    # controller and the motors first
+    # above see the controllers' output of the period before, as ArduCopter's, whose fast loop runs the
+    # rate controller and the motors first
+    ("position_xy", 50),    # position -> velocity -> acceleration -> lean angles
+    ("altitude", 100),      # altitude -> climb rate -> vertical acceleration -> throttle; hover learning
     ("attitude", 200),      # angles -> body-rate targets
     ("rate", 400),          # body rates -> normalised roll/pitch/yaw, throttle with the angle boost, motors
 )
 
 #: the tasks the compiled flight core runs in a quiet loop period (autopilot/core.py), and those that may be
 #: left out of one when they have nothing to do (GCS.quiet_until_us)
-CORE_TASKS = frozenset({"attitude", "rate"})
+CORE_TASKS = frozenset({"position_xy", "altitude", "attitude", "rate"})
 IDLE_TASKS = frozenset({"gcs_receive", "gcs_send"})
 
 STABILIZE, RTL, LAND, BRAKE, SMART_RTL = 0, 6, 9, 17, 21    # the boot mode, the modes failsafes switch to
@@ -94,7 +94,6 @@ DEFAULT_HOME = Location(-35.363261, 149.165230, 584.0)
 SEV_CRITICAL, SEV_ERROR, SEV_WARNING, SEV_NOTICE, SEV_INFO = 2, 3, 4, 5, 6
 
 LAND_DETECT_S = 1.0        # ArduCopter's LAND_DETECTOR_TRIGGER_SEC
-HOVER_LEVEL_RAD = math.radians(5.0)     # update_throttle_hover learns only within 5 deg of level
 
 
 class Firmware:
@@ -165,8 +164,7 @@ class Firmware:
         self._load_signing_key(signing_key)
         self.scheduler = Scheduler(loop_rate_hz, [Task(name, rate, getattr(self, "_task_" + name))
                                                   for name, rate in TASKS])
-        self.cascade.set_periods(self.scheduler.dt("rate"), self.scheduler.dt("attitude"),
-                                 self.scheduler.divider("attitude"))
+        self.cascade.set_periods(self.scheduler)
         self._params_version = -1
         self._apply_params()
         self.targets.hold((0.0, 0.0, 0.0), 0.0)
@@ -578,7 +576,7 @@ class Firmware:
     # --- the compiled flight core's quiet loop periods ---------------------------------------------------
     def quiet_ticks(self, limit: int) -> int:
         """How many of the next loop periods (at most ``limit``) are quiet: only the estimate and the
-        attitude and rate loops have work, which the flight core can run (:func:`autopilot.core.fast_tick`)
+        control loops have work, which the flight core can run (:func:`autopilot.core.fast_tick`)
         with exactly the arithmetic of the tasks; every other task is not due or has nothing to do."""
         if (limit <= 0 or self.motor_test.active or not self.est.valid or not self._yaw_initialised
                 or self.params.version != self._params_version or self.persistence.busy
@@ -598,7 +596,7 @@ class Firmware:
 
     def update_sensed(self, time_us: int, rc_pwm: tuple[int, ...]) -> bool:
         """:meth:`update` for a loop period whose readings the flight core has already turned into the
-        estimate (in :attr:`fast`): every due task but the attitude and rate loops, which the core runs next
+        estimate (in :attr:`fast`): every due task but the control loops (CORE_TASKS), which the core runs next
         (True) with the cascade's targets prepared -- or which this ran too (False: a motor test drives
         the motors)."""
         if self.params.version != self._params_version:
@@ -620,7 +618,7 @@ class Firmware:
         return True
 
     def core_done(self, ticks: int) -> None:
-        """After the flight core ran the attitude and rate loops of the last loop period and ``ticks`` quiet
+        """After the flight core ran the control loops of the last loop period and ``ticks`` quiet
         ones after it (:meth:`quiet_ticks`): the clock moved on, the estimate shown."""
         if not ticks:
             return
@@ -696,16 +694,6 @@ class Firmware:
     def _task_altitude(self, dt: float) -> None:
         if self._motors_active():
             self.cascade.altitude(dt)
-            self._learn_hover(dt)
-
-    def _learn_hover(self, dt: float) -> None:
-        """Copter::update_throttle_hover: in a steady level hover under altitude control, the hover
-        throttle follows the throttle (MOT_HOVER_LEARN); saved on disarm with MOT_HOVER_LEARN 2."""
-        c, t, e = self.cascade, self.targets, self.est
-        if (not self.params["MOT_HOVER_LEARN"] or t.z == "thrust" or t.vel_ned[2] != 0.0 or abs(e.vz) >= 0.6
-                or abs(e.roll) >= HOVER_LEVEL_RAD or abs(e.pitch) >= HOVER_LEVEL_RAD or c.throttle <= 0.0):
-            return
-        c.learn_hover(dt)
 
     def _save_learned_hover(self) -> None:
         p = self.params

@@ -80,10 +80,11 @@ class _Job(kernel.CompileJob):
 
     def compile(self, numba, cache: bool) -> None:
         done: dict = {}
+        digest = kernel.sources_digest((*self.helpers, *(fn for fn, _ in _ENTRIES)))
         for fn in self.helpers:
-            done[fn.__name__] = numba.njit(cache=cache)(kernel.plain_copy(fn, done))
+            done[fn.__name__] = numba.njit(cache=cache)(kernel.plain_copy(fn, done, digest))
         for fn, signature in _ENTRIES:
-            done[fn.__name__] = numba.njit(signature, cache=cache)(kernel.plain_copy(fn, done))
+            done[fn.__name__] = numba.njit(signature, cache=cache)(kernel.plain_copy(fn, done, digest))
         global compiled
         compiled = done
 

@@ -22,7 +22,9 @@ Layouts (float64 arrays):
 
 from __future__ import annotations
 
+import hashlib
 import importlib.util
+import inspect
 import logging
 import math
 import os
@@ -31,6 +33,7 @@ import types
 
 import numpy as np
 
+import autopilot.hal as hal
 from sitl.airframe import Airframe
 from sitl.dynamics import rigid_body_coefficients
 from sitl.rotors import ROTOR_LAYOUTS
@@ -188,12 +191,27 @@ compiled_step = None          # the compiled step once ready (the plain one unti
 _compiling = None
 
 
-def plain_copy(fn, compiled: dict):
+def sources_digest(functions) -> str:
+    """A digest of the source files of ``functions`` and of the HAL (the readings' layout).  numba's disk
+    cache checks only the file of the function it compiles, not of those compiled into it: the digest in
+    each compiled copy's name makes a change to any of them compile afresh, never load stale machine code."""
+    digest = hashlib.sha1()
+    for path in sorted({inspect.getsourcefile(fn) for fn in functions} | {inspect.getsourcefile(hal)}):
+        with open(path, "rb") as f:
+            digest.update(f.read())
+    return digest.hexdigest()[:12]
+
+
+def plain_copy(fn, compiled: dict, digest: str = ""):
     """``fn`` from its own source with the compiled versions of the functions it calls (``compiled``: by
-    name) in its globals, for numba to compile: one source serves both paths."""
+    name) in its globals, for numba to compile: one source serves both paths.  ``digest``:
+    :func:`sources_digest`, in the copy's name."""
     namespace = dict(fn.__globals__)
     namespace.update(compiled)
-    return types.FunctionType(fn.__code__, namespace, fn.__name__)
+    copy = types.FunctionType(fn.__code__, namespace, fn.__name__)
+    if digest:
+        copy.__qualname__ = f"{fn.__qualname__}_{digest}"
+    return copy
 
 
 class CompileJob:
@@ -204,9 +222,10 @@ class CompileJob:
 
     def compile(self, numba, cache: bool) -> None:
         compiled: dict = {}
+        digest = sources_digest((*self.helpers, self.entry))
         for fn in self.helpers:
-            compiled[fn.__name__] = numba.njit(cache=cache)(plain_copy(fn, compiled))
-        self.done(numba.njit(self.signature, cache=cache)(plain_copy(self.entry, compiled)))
+            compiled[fn.__name__] = numba.njit(cache=cache)(plain_copy(fn, compiled, digest))
+        self.done(numba.njit(self.signature, cache=cache)(plain_copy(self.entry, compiled, digest)))
 
 
 def _set_compiled_step(fn) -> None:
