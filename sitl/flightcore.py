@@ -66,10 +66,37 @@ def run_chunk(s, k, f, g, rd, u, winds, n, tick0, multiple, rows, record):
     return n
 
 
+BATCH_SIGNATURE = ("void(float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, ::1], "
+                   "float64[:, ::1], float64[:, ::1], float64[::1], int64, int64, int64)")
+
+
+def run_batch(S, K, F, G, RD, U, W, ok, n, tick0, multiple):
+    """``n`` loop periods from period number ``tick0`` of every vehicle ``i`` with ``ok[i]`` != 0: per
+    period the noise-free sensors, the firmware's estimate and control loops (:func:`autopilot.core.fast_tick`)
+    and the physics, each vehicle in its rows of the (vehicles, ...) arrays -- ``S`` the world's state,
+    ``K`` its coefficients, ``F``/``G`` the firmware's state and configuration, ``RD`` room for the readings,
+    ``U`` the physics inputs (lag and step set), ``W`` the steady wind NED.  A vehicle whose readings stop
+    being finite stops there, ``ok[i]`` = 0."""
+    for i in range(S.shape[0]):
+        if ok[i] == 0.0:
+            continue
+        s, k, f, g, rd, u = S[i], K[i], F[i], G[i], RD[i], U[i]
+        for q in range(3):
+            u[U_WIND + q] = W[i, q]
+        for j in range(n):
+            sense(s, k, rd)
+            if not fast_tick(f, g, rd, tick0 + j):
+                ok[i] = 0.0
+                break
+            for q in range(4):
+                u[q] = f[O_ROTOR + q]
+            physics_step(s, u, k, multiple)
+
+
 compiled: dict = {}          # name -> compiled function, once ready: run_chunk, sense_estimate and the firmware's
                              # core functions (for autopilot.core.FastLoop.use_compiled)
 _HELPERS = (kernel._derivatives, kernel.physics_step, kernel.sense, *core.COMPILED)
-_ENTRIES = ((sense_estimate, SENSE_SIGNATURE), (run_chunk, SIGNATURE))
+_ENTRIES = ((sense_estimate, SENSE_SIGNATURE), (run_chunk, SIGNATURE), (run_batch, BATCH_SIGNATURE))
 
 
 class _Job(kernel.CompileJob):
@@ -82,9 +109,9 @@ class _Job(kernel.CompileJob):
         done: dict = {}
         digest = kernel.sources_digest((*self.helpers, *(fn for fn, _ in _ENTRIES)))
         for fn in self.helpers:
-            done[fn.__name__] = numba.njit(cache=cache)(kernel.plain_copy(fn, done, digest))
+            done[fn.__name__] = numba.njit(cache=cache, error_model="numpy")(kernel.plain_copy(fn, done, digest))
         for fn, signature in _ENTRIES:
-            done[fn.__name__] = numba.njit(signature, cache=cache)(kernel.plain_copy(fn, done, digest))
+            done[fn.__name__] = numba.njit(signature, cache=cache, error_model="numpy")(kernel.plain_copy(fn, done, digest))
         global compiled
         compiled = done
 

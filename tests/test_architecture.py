@@ -31,7 +31,7 @@ def test_simulation_sees_only_the_hal_except_the_composition_root():
     allowed_everywhere = {"autopilot.hal", "autopilot.params", "autopilot.ratelimit"}   # (a utility)
     composition_roots = {"harness.py", "emulator.py", "simulator.py",   # they build the firmware and its HAL
                          "fuzzing.py",                                  # (fuzzing: to count what it refused)
-                         "flightcore.py"}     # (the compiled flight core: the firmware's fast path with the physics)
+                         "flightcore.py", "batch.py"}   # (the compiled flight core: the firmware's fast path with the physics)
     files = sorted((ROOT / "sitl").rglob("*.py"))
     assert files
     for f in files:

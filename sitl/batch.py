@@ -1,0 +1,199 @@
+"""N vehicles in lockstep on the flight core: the firmware's whole cascade (position, altitude, attitude
+and rate loops, hover learning, the mixer) and the world's physics per vehicle, for sweeps, Monte Carlo
+and learning (issue 11).
+
+Each vehicle is what :class:`sitl.harness.Harness` flies in GUIDED with a raw position target
+(``Firmware.set_position_target``), without the rest of the firmware (modes, failsafes, MAVLink): the
+same functions (:func:`sitl.flightcore.run_batch` calls, per vehicle, the single vehicle's
+:func:`autopilot.core.fast_tick` and :func:`sitl.kernel.physics_step`), so a batch of one flies that
+harness's flight bit for bit (``tests/test_batch.py``), and each vehicle of a batch the flight it would
+fly alone.  Compiled by numba when available (as the flight core); plain Python otherwise (slow: for
+checking).
+
+>>> from sitl.batch import Batch
+>>> b = Batch(1000, positions=[(0.0, 0.0, -10.0)] * 1000)
+>>> b.set_targets([(5.0, 0.0, -10.0)] * 1000)
+>>> b.run(3.0)            # simulated seconds, every vehicle
+>>> b.positions_ned       # (1000, 3) array
+
+Vehicles differ by airframe (mass, inertia, geometry: ``airframes``), parameters (gains: ``params``), start
+position and heading, and a steady wind each; a vehicle whose state stops being finite is frozen and
+flagged in :attr:`failed`.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+from autopilot import core
+from autopilot.hal import READINGS_LEN
+from sitl import flightcore, kernel
+from sitl.airframe import Airframe, load_airframe
+from sitl.dynamics import State
+from sitl.harness import Harness
+
+
+class Batch:
+    """``n`` vehicles hovering at ``positions`` (NED [m], default 10 m up over home) with headings ``yaws``
+    [rad], each holding its position until :meth:`set_targets`.
+
+    ``airframes``: one :class:`~sitl.airframe.Airframe` for all or one per vehicle (default: the default
+    airframe); the firmware is configured for ``firmware_airframe`` when given (a nominal airframe flying
+    perturbed vehicles), else for each vehicle's own.  ``params``: parameter values (a dict) for all, or one
+    dict per vehicle.  ``winds_ned``: the steady air velocity NED [m/s] per vehicle.
+    """
+
+    def __init__(self, n: int, *, airframes: Airframe | Sequence[Airframe] | None = None,
+                 params: dict | Sequence[dict] | None = None, positions=None, yaws=None, winds_ned=None,
+                 firmware_airframe: Airframe | None = None, physics_multiple: int = 1, compiled: bool = True):
+        if not isinstance(n, int) or n < 1:
+            raise ValueError(f"a batch needs a whole number >= 1 of vehicles, got {n!r}")
+        airframe_list = _per_vehicle(airframes if airframes is not None else load_airframe(), n, "airframes")
+        params_list = _per_vehicle(params if params is not None else {}, n, "params")
+        positions = np.broadcast_to(np.asarray((0.0, 0.0, -10.0) if positions is None else positions, float),
+                                    (n, 3))
+        yaws = np.broadcast_to(np.asarray(0.0 if yaws is None else yaws, float), (n,))
+        winds = np.broadcast_to(np.asarray((0.0, 0.0, 0.0) if winds_ned is None else winds_ned, float), (n, 3))
+        if not (np.isfinite(positions).all() and np.isfinite(yaws).all() and np.isfinite(winds).all()):
+            raise ValueError("positions, yaws and winds must be finite")
+        if (positions[:, 2] >= 0.0).any():
+            raise ValueError("a batch starts in the air: every position needs z < 0 (NED, up is negative)")
+        self.n = n
+        self.physics_multiple = physics_multiple
+        templates: dict = {}
+        rows = []
+        for i in range(n):
+            key = (id(airframe_list[i]), id(params_list[i]))
+            if key not in templates:
+                templates[key] = _template(airframe_list[i], params_list[i], firmware_airframe, physics_multiple)
+            rows.append(templates[key])
+        h0 = rows[0]["harness"]
+        self.period_us = h0.period_us
+        self.physics_dt = h0.physics_dt
+        self.S = np.array([r["s"] for r in rows])
+        self.K = np.array([r["k"] for r in rows])
+        self.F = np.array([r["f"] for r in rows])
+        self.G = np.array([r["g"] for r in rows])
+        self.U = np.array([r["u"] for r in rows])
+        self.W = np.array(winds, order="C")
+        self.RD = np.zeros((n, READINGS_LEN))
+        self.failed = np.zeros(n, dtype=bool)
+        self.tick = 0                     # loop periods flown (the scheduler's count: the tasks' turns)
+        # each vehicle where it starts: the state, the estimate, the hold target
+        for i in range(n):
+            self._place(i, positions[i], float(yaws[i]))
+        self._compiled = compiled
+
+    def _place(self, i: int, pos, yaw: float) -> None:
+        s, f, g = self.S[i], self.F[i], self.G[i]
+        s[6], s[8], s[10] = pos
+        s[4] = yaw
+        readings = np.zeros(READINGS_LEN)
+        kernel.sense(s, self.K[i], readings)
+        core.estimate(f, readings)
+        g[core.G_POS_T:core.G_POS_T + 3] = pos
+        g[core.G_YAW_T] = core.wrap_pi(f[core.E_YAW])      # Targets.hold of the estimate's heading
+
+    # --- targets ---------------------------------------------------------------------------------------
+    def set_targets(self, pos_ned, yaw=None, vel_ff_ned=None) -> None:
+        """Raw position targets NED [m] (one per vehicle, or one for all), headings [rad] and velocity
+        feed-forward [m/s], as ``Firmware.set_position_target``: the position loop tracks them directly."""
+        pos = np.broadcast_to(np.asarray(pos_ned, float), (self.n, 3))
+        if not np.isfinite(pos).all():
+            raise ValueError("position targets must be finite")
+        g = self.G
+        g[:, core.G_POS_T:core.G_POS_T + 3] = pos
+        if yaw is not None:
+            yaws = np.broadcast_to(np.asarray(yaw, float), (self.n,))
+            if not np.isfinite(yaws).all():
+                raise ValueError("headings must be finite")
+            g[:, core.G_YAW_T] = [core.wrap_pi(y) for y in yaws.tolist()]     # as Targets.hold
+        if vel_ff_ned is not None:
+            vel = np.broadcast_to(np.asarray(vel_ff_ned, float), (self.n, 3))
+            if not np.isfinite(vel).all():
+                raise ValueError("velocity feed-forward must be finite")
+            g[:, core.G_VEL_FF:core.G_VEL_FF + 3] = vel
+
+    # --- time --------------------------------------------------------------------------------------------
+    @property
+    def time_s(self) -> float:
+        return self.tick * self.period_us * 1e-6
+
+    def step(self, periods: int = 1) -> None:
+        """Advance every vehicle ``periods`` loop periods (2.5 ms each)."""
+        if periods <= 0:
+            return
+        fn = flightcore.compiled.get("run_batch") if self._compiled else None
+        if self._compiled and fn is None:
+            kernel.start_compiling(wait=True)
+            fn = flightcore.compiled.get("run_batch")
+        run = fn if fn is not None else flightcore.run_batch
+        ok = np.ones(self.n, dtype=np.float64)
+        ok[self.failed] = 0.0
+        run(self.S, self.K, self.F, self.G, self.RD, self.U, self.W, ok, periods, self.tick, self.physics_multiple)
+        self.failed |= ok == 0.0
+        self.tick += periods
+
+    def run(self, seconds: float) -> None:
+        """Advance ``seconds`` of simulated time."""
+        self.step(int(round(seconds * 1e6 / self.period_us)))
+
+    # --- state -------------------------------------------------------------------------------------------
+    @property
+    def states(self) -> np.ndarray:
+        """(n, 12) true states in :class:`sitl.dynamics.State` order (a copy)."""
+        return self.S[:, :12].copy()
+
+    def state(self, i: int) -> State:
+        return State._make(self.S[i, :12].tolist())
+
+    @property
+    def positions_ned(self) -> np.ndarray:
+        return self.S[:, [6, 8, 10]].copy()
+
+    @property
+    def velocities_ned(self) -> np.ndarray:
+        return self.S[:, [7, 9, 11]].copy()
+
+    @property
+    def attitudes(self) -> np.ndarray:
+        """(n, 3) roll, pitch, yaw [rad]."""
+        return self.S[:, [0, 2, 4]].copy()
+
+    @property
+    def rotor_speeds(self) -> np.ndarray:
+        return self.S[:, kernel.S_ROTOR:kernel.S_ROTOR + 4].copy()
+
+
+def _per_vehicle(value, n: int, what: str) -> list:
+    if isinstance(value, (Airframe, dict)):
+        return [value] * n
+    values = list(value)
+    if len(values) != n:
+        raise ValueError(f"{what}: {len(values)} given for {n} vehicles")
+    return values
+
+
+def _template(airframe: Airframe, params: dict, firmware_airframe, physics_multiple: int) -> dict:
+    """A vehicle as the harness starts it hovering, armed, holding its position: the flight core's rows."""
+    h = Harness(airframe, physics_multiple=physics_multiple, firmware_airframe=firmware_airframe)
+    if params:
+        h.params.update(params)
+    h.start_hover((0.0, 0.0, -10.0))
+    fw = h.firmware
+    if fw.params.version != fw._params_version:
+        fw._apply_params()
+    fw.targets.hold((0.0, 0.0, -10.0), 0.0)
+    fw.cascade.prepare(True)
+    v = h.vehicle
+    u = [0.0] * kernel.U_LEN
+    u[kernel.U_ALPHA] = v.rotors.lag_alpha(h.physics_dt)
+    u[kernel.U_DT] = h.physics_dt
+    fast = fw.fast
+    return {"harness": h, "s": v.flat_state(False), "k": list(v.flat_coefficients(False)),
+            "f": fast.values(0, core.F_LEN), "g": list(fast.g), "u": u}
+
+
+__all__ = ["Batch"]
