@@ -115,14 +115,20 @@ class RCInput:
         self.override(values, now_us, timeout_us)
 
     def update(self, now_us: int) -> None:
+        """Expire overrides past their timeout and a receiver gone silent (the merged PWM follows)."""
         self.time_us = now_us
-        for i in range(CHANNELS):
-            if self.override_pwm[i] and now_us >= self.expires_us[i]:
-                self.override_pwm[i] = 0
+        changed = False
+        if any(self.override_pwm):
+            for i in range(CHANNELS):
+                if self.override_pwm[i] and now_us >= self.expires_us[i]:
+                    self.override_pwm[i] = 0
+                    changed = True
         if self.receiver_us is not None and now_us - self.receiver_us >= RADIO_TIMEOUT_US:
             self.receiver_pwm = [0] * CHANNELS
             self.receiver_us = None
-        self._merge()
+            changed = True
+        if changed:
+            self._merge()
 
     def _merge(self) -> None:
         self.pwm = [o or r for o, r in zip(self.override_pwm, self.receiver_pwm)]

@@ -102,11 +102,11 @@ def build_parser() -> argparse.ArgumentParser:
                          "vehicle's onboard DataFlash logs (logs/00000001.BIN ...), created if missing")
     ap.add_argument("--wipe", action="store_true", help="forget saved parameters and mission, start from defaults")
     ap.add_argument("--log", default=None, metavar="DIR",
-                    help="folder of the flight logs, one .tlog and one -truth.csv per run (default: --workdir)")
+                    help="folder of the flight logs, one .tlog and one -truth.f64 per run (default: --workdir)")
     ap.add_argument("--no-log", action="store_true",
-                    help="write no .tlog or truth CSV (the onboard .BIN logs follow LOG_BACKEND_TYPE)")
+                    help="write no .tlog or truth log (the onboard .BIN logs follow LOG_BACKEND_TYPE)")
     ap.add_argument("--log-max-mb", type=_positive, default=1000.0, metavar="MB",
-                    help="stop logging (the flight goes on) once a run's .tlog and truth CSV reach this size")
+                    help="stop logging (the flight goes on) once a run's .tlog and truth log reach this size")
     ap.add_argument("--signing-key", default=None, metavar="KEY|FILE",
                     help="sign MAVLink 2 with this key from boot on and refuse unsigned messages: 64 hex digits "
                          "or a passphrase (hashed with SHA-256, as MAVProxy's `signing setup`), or a file "

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from autopilot.firmware import SEV_WARNING
 from autopilot.geo import Location, ned_to_global
+from autopilot.modes import ARDUCOPTER_MODES
 from autopilot.params import ParameterRegistry
 from sitl.airframe import Airframe, load_airframe
 from sitl.clock import Pacer
@@ -111,7 +112,8 @@ class Emulator:
             raise
         self.boots = 0
         self.worst_step_s = 0.0
-        self.flight_log = FlightLog(config.log_dir, max_bytes=int(config.log_max_mb * 1e6)) \
+        self.flight_log = FlightLog(config.log_dir, max_bytes=int(config.log_max_mb * 1e6),
+                                    mode_names=ARDUCOPTER_MODES) \
             if config.log_dir else None
         self._log_stop_reported = False
         self._tlog_out_link = None
@@ -201,12 +203,10 @@ class Emulator:
             log.sim_us = self.harness.time_us
         for ep in self.endpoints:
             ep.poll()
-        done = self.harness.advance(max_steps, record=log is not None)
-        if log is not None:
-            if self.harness.recorded:
-                log.truth_rows(self.harness, self.harness.recorded)
-            else:
-                log.truth(self.harness)
+        truth = log.truth_room(max_steps) if log is not None and log.stopped is None else None
+        done = self.harness.advance(max_steps, truth)
+        if truth is not None:
+            log.truth_written(done)
             if log.stopped is not None and not self._log_stop_reported:
                 self._log_stop_reported = True       # the flight goes on; say so once, to the GCS too
                 fw.statustext(SEV_WARNING, f"Logging stopped: {log.stopped}")

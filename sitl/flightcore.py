@@ -17,14 +17,15 @@ root, as the harness is.
 from __future__ import annotations
 
 from autopilot import core
-from autopilot.core import O_ROTOR, core_tasks, estimate, fast_tick
+from autopilot.core import G_POS_T, G_YAW_T, H_PITCH_T, H_ROLL_T, O_ROTOR, core_tasks, estimate, fast_tick
 from sitl import kernel
-from sitl.kernel import U_WIND, physics_step, sense
+from sitl.kernel import S_ROTOR, U_WIND, physics_step, sense
 
-#: values recorded per period for the truth log: the 12 states, the 4 rotor speeds, the 4 commands
-ROW_LEN = 20
+#: values per truth-log row (sitl.logs.TRUTH_COLUMNS: time, state, targets, rotor speeds and commands, mode
+#: number, armed)
+TRUTH_LEN = 29
 SIGNATURE = ("int64(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], "
-             "float64[::1], int64, int64, int64, float64[::1], int64)")
+             "float64[::1], int64, int64, int64, float64[::1], int64, int64, int64, int64, float64, float64)")
 SENSE_SIGNATURE = "boolean(float64[::1], float64[::1], float64[::1], float64[::1])"
 
 
@@ -35,16 +36,36 @@ def sense_estimate(s, k, f, rd) -> bool:
     return estimate(f, rd)
 
 
-def run_chunk(s, k, f, g, rd, u, winds, n, tick0, multiple, rows, record):
-    """Loop period number ``tick0`` from its attitude and rate tasks on (its estimate made and its other
-    tasks run by the firmware) and the ``n`` - 1 quiet periods after it; returns how many periods ran
-    (fewer when the readings stop being finite: that period is left to the objects, nothing of it changed).
+def truth_row(rows, b, time_us, s, f, g, commands, mode_number, armed) -> None:
+    """One truth-log row (:data:`TRUTH_LEN` values from ``rows[b]``): after the loop period ending at
+    ``time_us``, the world's state ``s``, the firmware's targets (``g``) and lean targets (``f``), the
+    rotor speeds and the ``commands`` (4 values)."""
+    rows[b] = time_us * 1e-6
+    rows[b + 1], rows[b + 2], rows[b + 3] = s[6], s[8], s[10]
+    rows[b + 4], rows[b + 5], rows[b + 6] = s[7], s[9], s[11]
+    rows[b + 7], rows[b + 8], rows[b + 9] = s[0], s[2], s[4]
+    rows[b + 10], rows[b + 11], rows[b + 12] = s[1], s[3], s[5]
+    rows[b + 13], rows[b + 14], rows[b + 15] = g[G_POS_T], g[G_POS_T + 1], g[G_POS_T + 2]
+    rows[b + 16], rows[b + 17], rows[b + 18] = g[G_YAW_T], f[H_ROLL_T], f[H_PITCH_T]
+    for i in range(4):
+        rows[b + 19 + i] = s[S_ROTOR + i]
+        rows[b + 23 + i] = commands[i]
+    rows[b + 27] = mode_number
+    rows[b + 28] = armed
+
+
+def run_chunk(s, k, f, g, rd, u, winds, n, tick0, multiple, rows, record, row0, time_us, period_us,
+              mode_number, armed):
+    """Loop period number ``tick0`` from its control tasks on (its estimate made and its other tasks run
+    by the firmware) and the ``n`` - 1 quiet periods after it; returns how many periods ran (fewer when the
+    readings stop being finite: that period is left to the objects, nothing of it changed).
 
     ``s``: the world's state (:data:`sitl.kernel.STATE_LEN`), ``k`` its coefficients; ``f``, ``g``: the
     firmware's state and configuration (:mod:`autopilot.core`); ``rd``: room for the readings; ``u``: the
     physics inputs (:data:`sitl.kernel.U_LEN`) with the motor lag and the physics step set, no push;
-    ``winds``: the air's velocity NED per period (3 values each); ``multiple``: physics steps per period;
-    ``rows``: with ``record``, :data:`ROW_LEN` values per period for the truth log."""
+    ``winds``: the air's velocity NED per period (3 values each); ``multiple``: physics steps per period.
+    With ``record``, a truth-log row per period (:func:`truth_row`) into ``rows`` from row ``row0``:
+    ``time_us`` is when the first period starts, ``mode_number`` and ``armed`` the firmware's."""
     for j in range(n):
         if j == 0:
             core_tasks(f, g, tick0)
@@ -58,12 +79,17 @@ def run_chunk(s, k, f, g, rd, u, winds, n, tick0, multiple, rows, record):
             u[U_WIND + i] = winds[3 * j + i]
         physics_step(s, u, k, multiple)
         if record:
-            b = ROW_LEN * j
-            for i in range(16):
-                rows[b + i] = s[i]
-            for i in range(4):
-                rows[b + 16 + i] = u[i]
+            truth_row(rows, (row0 + j) * TRUTH_LEN, time_us + (j + 1) * period_us, s, f, g, u, mode_number, armed)
     return n
+
+
+def truth_row_of(rows, b: int, harness) -> None:
+    """:func:`truth_row` of the harness after a loop period the objects ran."""
+    fw = harness.firmware
+    v = harness.vehicle
+    state = [*v.state, *v.rotors.speed]
+    truth_row(rows, b, harness.time_us, state, fw.fast.f, fw.fast.g, harness.commands.rotor_speed,
+              float(fw.mode.number), 1.0 if fw.armed else 0.0)
 
 
 BATCH_SIGNATURE = ("void(float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, ::1], "
@@ -95,7 +121,7 @@ def run_batch(S, K, F, G, RD, U, W, ok, n, tick0, multiple):
 
 compiled: dict = {}          # name -> compiled function, once ready: run_chunk, sense_estimate and the firmware's
                              # core functions (for autopilot.core.FastLoop.use_compiled)
-_HELPERS = (kernel._derivatives, kernel.physics_step, kernel.sense, *core.COMPILED)
+_HELPERS = (kernel._derivatives, kernel.physics_step, kernel.sense, *core.COMPILED, truth_row)
 _ENTRIES = ((sense_estimate, SENSE_SIGNATURE), (run_chunk, SIGNATURE), (run_batch, BATCH_SIGNATURE))
 
 

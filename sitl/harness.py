@@ -81,9 +81,17 @@ class Harness:
         self._world_version = -1
         self._shove_end_us = 0                # while a SIM_SHOVE_* push lasts: when it ends [us]
         self.time_us = 0
-        self.commands = ActuatorCommands(0, (0.0, 0.0, 0.0, 0.0), False)
-        self.recorded: list | tuple = ()     # the truth of the periods of the last advance(record=True)
+        self._commands: ActuatorCommands | None = ActuatorCommands(0, (0.0, 0.0, 0.0, 0.0), False)
         self._bufs = None
+        self._no_rows = np.zeros(1)          # (the rows argument when no truth is written)
+
+    @property
+    def commands(self) -> ActuatorCommands:
+        """What the firmware commanded in the last loop period."""
+        if self._commands is None:
+            fw = self.firmware
+            self._commands = ActuatorCommands(fw.time_us, fw.cascade.rotor_speed, fw.motors_armed())
+        return self._commands
 
     @property
     def params(self) -> ParameterRegistry:
@@ -127,7 +135,7 @@ class Harness:
     def _step_objects(self) -> None:
         """The loop period through the objects: sensors, firmware, physics."""
         readings = self.sensors.read(self.vehicle, self.time_us)
-        self.commands = cmds = self.firmware.update(readings)
+        self._commands = cmds = self.firmware.update(readings)
         dt = self.physics_dt
         for _ in range(self.physics_multiple):
             self.vehicle.step(cmds.rotor_speed, dt)
@@ -144,44 +152,41 @@ class Harness:
         return compiled
 
     def _buffers(self, compiled: bool) -> tuple:
-        """The readings, physics inputs, winds and truth rows the flight core works in, kept between calls."""
+        """The readings, physics inputs and winds the flight core works in, kept between calls."""
         if self._bufs is None or self._bufs[0] != compiled:
             make = np.zeros if compiled else (lambda n: [0.0] * n)
-            self._bufs = (compiled, make(READINGS_LEN), make(kernel.U_LEN), make(3 * MAX_CHUNK),
-                          make(flightcore.ROW_LEN * MAX_CHUNK))
+            self._bufs = (compiled, make(READINGS_LEN), make(kernel.U_LEN), make(3 * MAX_CHUNK))
         return self._bufs[1:]
 
-    def advance(self, max_steps: int = CHUNK_STEPS, record: bool = False) -> int:
-        """Up to ``max_steps`` loop periods (at most :data:`MAX_CHUNK`): this one, its attitude and rate
-        loops and physics in the flight core (:mod:`sitl.flightcore`), and the quiet periods after it
-        there too -- the same flight as that many :meth:`step` calls, faster.  Returns the loop periods
-        advanced.  ``record``: keep each period's truth in :attr:`recorded` (rows of
-        :data:`sitl.flightcore.ROW_LEN` values: the 12 states, rotor speeds, rotor commands)."""
-        self.recorded = ()
+    def advance(self, max_steps: int = CHUNK_STEPS, truth=None) -> int:
+        """Up to ``max_steps`` loop periods (at most :data:`MAX_CHUNK`): this one, its control loops and
+        physics in the flight core (:mod:`sitl.flightcore`), and the quiet periods after it there too --
+        the same flight as that many :meth:`step` calls, faster.  Returns the loop periods advanced.
+        ``truth``: ``(rows, row)``, a flat float64 array and the row from which to write a truth-log row per
+        period (:func:`sitl.flightcore.truth_row`; room for ``max_steps`` rows)."""
         v, sensors, fw = self.vehicle, self.sensors, self.firmware
         if v._flat_k is None or (sensors.rng is not None and (sensors.gyro_noise or sensors.accel_noise)):
-            self.step()                       # the paper's fidelity and sensor noise: the objects only
-            return 1
+            return self._one_step(truth, self.step)   # the paper's fidelity and sensor noise: the objects only
         compiled = self._compiled()
         self._update_world()
         if self._shove_end_us or v.shove_frd != (0.0, 0.0, 0.0):
-            self._step_objects()
-            return 1
+            return self._one_step(truth, self._step_objects)
         fast = fw.fast
-        rd, u, winds, rows = self._buffers(compiled is not None)
+        rd, u, winds = self._buffers(compiled is not None)
         s = v.flat_state(compiled is not None)
         k = v.flat_coefficients(compiled is not None)
         sense = compiled["sense_estimate"] if compiled else flightcore.sense_estimate
         if not sense(s, k, fast.f, rd):       # readings not finite: the firmware's own handling
-            self._step_objects()
-            return 1
+            return self._one_step(truth, self._step_objects)
         period = self.period_us
         if not fw.update_sensed(self.time_us, sensors.receiver.read(self.time_us)):
-            for _ in range(self.physics_multiple):          # a motor test: the firmware drove the motors
-                v.step(fw.cascade.rotor_speed, self.physics_dt)
-            self.time_us += period
-            self.commands = ActuatorCommands(fw.time_us, fw.cascade.rotor_speed, fw.motors_armed())
-            return 1
+
+            def motor_test():                 # the firmware drove the motors itself
+                for _ in range(self.physics_multiple):
+                    v.step(fw.cascade.rotor_speed, self.physics_dt)
+                self.time_us += period
+                self._commands = None
+            return self._one_step(truth, motor_test)
         # the quiet periods after this one: before the next RC frame, and as the firmware allows
         limit = min(max_steps, MAX_CHUNK) - 1
         frame_in = (sensors.receiver.next_frame_us - self.time_us + period - 1) // period - 1
@@ -197,8 +202,10 @@ class Harness:
         u[kernel.U_DT] = self.physics_dt
         run = compiled["run_chunk"] if compiled else flightcore.run_chunk
         n = quiet + 1
+        rows, row0 = truth if truth is not None else (self._no_rows, 0)
         done = run(s, k, fast.f, fast.g, rd, u, winds, n, fw.scheduler.ticks - 1, self.physics_multiple, rows,
-                   record)
+                   0 if truth is None else 1, row0, self.time_us, period, float(fw.mode.number),
+                   1.0 if fw.armed else 0.0)
         if done < n:                       # the readings went bad: that period goes through the objects
             wind.restore(saved)
             for _ in range(done - 1):
@@ -207,13 +214,16 @@ class Harness:
         v.wind_ned = (float(winds[3 * done - 3]), float(winds[3 * done - 2]), float(winds[3 * done - 1]))
         fw.core_done(done - 1)
         self.time_us += done * period
-        self.commands = ActuatorCommands(fw.time_us, fw.cascade.rotor_speed, fw.motors_armed())
-        if record:
-            flat = rows[:done * flightcore.ROW_LEN]
-            if compiled is not None:
-                flat = flat.tolist()
-            self.recorded = [flat[i:i + flightcore.ROW_LEN] for i in range(0, len(flat), flightcore.ROW_LEN)]
+        self._commands = None                # made when asked for: the firmware's output of the last period
         return done
+
+    def _one_step(self, truth, step) -> int:
+        """One loop period through ``step``, its truth-log row written (``truth``: see :meth:`advance`)."""
+        step()
+        if truth is not None:
+            rows, row = truth
+            flightcore.truth_row_of(rows, row * flightcore.TRUTH_LEN, self)
+        return 1
 
     def run_for(self, seconds: float, every_step=None) -> None:
         """Lockstep for ``seconds`` of simulated time, calling ``every_step(self)`` after each step (without

@@ -1,4 +1,4 @@
-"""Flight logs of one run: a MAVLink telemetry log (.tlog) and a ground-truth log (CSV).
+"""Flight logs of one run: a MAVLink telemetry log (.tlog) and a ground-truth log.
 
 ``<stamp>.tlog`` holds every MAVLink message in and out, each preceded by its
 time stamp (8 bytes, big-endian microseconds since the Unix epoch), the
@@ -6,9 +6,14 @@ format pymavlink's ``mavlogdump.py`` and MAVExplorer read.  The stamps are
 the run's start time plus simulated time, like the messages' own
 ``time_boot_ms``.
 
-``<stamp>-truth.csv`` holds the simulated vehicle's true state, the
-controller's targets and the rotor speeds at every firmware loop (400 Hz).
-Columns and units are in :data:`TRUTH_COLUMNS` and in the README.
+``<stamp>-truth.f64`` holds the simulated vehicle's true state, the
+controller's targets and the rotor speeds at every firmware loop (400 Hz):
+one header line (``xquad-truth 1`` and JSON: the columns with their units, the
+mode names), then one row of :data:`TRUTH_COLUMNS` per loop period as
+little-endian float64 (the mode as its number, armed as 0/1) -- written 400 rows
+at a time straight from the flight core, no text formatting on the loop.
+:func:`read_truth` reads it (and the CSV of earlier versions) into columns;
+``pandas.DataFrame(read_truth(path))`` makes a frame of them.
 
 Both logs together stop growing at ``max_bytes`` (``--log-max-mb``); a write that fails (a full disk, a
 folder that went away) stops logging too.  Either way the files written so far stay readable, the flight
@@ -17,17 +22,24 @@ goes on, and :attr:`FlightLog.stopped` says why (the emulator reports it once, a
 
 from __future__ import annotations
 
+import json
 import logging
 import struct
 import time
 from pathlib import Path
 
+import numpy as np
+
+from sitl import flightcore
+
 log = logging.getLogger("xquad.logs")
 
-DEFAULT_MAX_BYTES = 1_000_000_000    # 1 GB of .tlog and truth CSV per run (--log-max-mb)
+DEFAULT_MAX_BYTES = 1_000_000_000    # 1 GB of .tlog and truth log per run (--log-max-mb)
+TRUTH_MAGIC = b"xquad-truth"
+TRUTH_SUFFIX = "-truth.f64"
 
 
-#: (column, unit) of the ground-truth CSV, in order.
+#: (column, unit) of the ground-truth log, in order.
 TRUTH_COLUMNS = (
     ("time_s", "s"), ("x_m", "m"), ("y_m", "m"), ("z_m", "m"), ("vx_mps", "m/s"), ("vy_mps", "m/s"),
     ("vz_mps", "m/s"), ("roll_rad", "rad"), ("pitch_rad", "rad"), ("yaw_rad", "rad"), ("p_radps", "rad/s"),
@@ -37,21 +49,46 @@ TRUTH_COLUMNS = (
     ("cmd1_radps", "rad/s"), ("cmd2_radps", "rad/s"), ("cmd3_radps", "rad/s"), ("cmd4_radps", "rad/s"),
     ("mode", ""), ("armed", ""),
 )
-TRUTH_BATCH = 400                      # rows formatted and written together (one simulated second)
-_TRUTH_ROW = ",".join(["%.6g"] * (len(TRUTH_COLUMNS) - 2)) + ",%s,%d\n"
+TRUTH_BATCH = 400                      # rows written together (one simulated second)
+TRUTH_ROOM = 64                        # rows one call may add at most (the harness's MAX_CHUNK)
+assert len(TRUTH_COLUMNS) == flightcore.TRUTH_LEN
 
 
 def read_truth(path: str | Path) -> dict:
-    """A ground-truth CSV as columns: numpy float arrays, ``mode`` as strings, ``armed`` as bools.
+    """A ground-truth log as columns: numpy float arrays, ``mode`` as strings, ``armed`` as bools (the
+    binary log, or the CSV earlier versions wrote).
 
     Raises ``ValueError`` naming the file when it is not a ground-truth log.
     """
-    import numpy as np
-
     path = Path(path)
-    with open(path, encoding="utf-8") as f:
+    names = [name for name, _ in TRUTH_COLUMNS]
+    with open(path, "rb") as f:
+        first = f.readline()
+    if first.startswith(TRUTH_MAGIC):
+        try:
+            header = json.loads(first.split(b" ", 2)[2])
+            columns = [name for name, _ in header["columns"]]
+            modes = {int(k): v for k, v in header.get("modes", {}).items()}
+        except (ValueError, KeyError, IndexError, TypeError) as exc:
+            raise ValueError(f"{path}: ground-truth log with a damaged header ({exc})") from None
+        if columns != names:
+            raise ValueError(f"{path}: ground-truth log of other columns ({', '.join(columns)})")
+        data = np.fromfile(path, dtype="<f8", offset=len(first))
+        rows = data[:len(data) // len(names) * len(names)].reshape(-1, len(names))   # a killed run: whole rows
+        if not len(rows):
+            raise ValueError(f"{path}: ground-truth log has no rows")
+        out = {name: rows[:, i].copy() for i, name in enumerate(names[:-2])}
+        numbers = rows[:, -2].astype(int)
+        names_of = {n: modes.get(n, str(n)) for n in np.unique(numbers).tolist()}
+        out["mode"] = np.array([names_of[n] for n in numbers.tolist()], dtype=str)
+        out["armed"] = rows[:, -1] != 0.0
+        return out
+    return _read_truth_csv(path, names)
+
+
+def _read_truth_csv(path: Path, names: list[str]) -> dict:
+    with open(path, encoding="utf-8", errors="replace") as f:
         header = f.readline().strip().split(",")
-        names = [name for name, _ in TRUTH_COLUMNS]
         if header != names:
             missing = [n for n in names if n not in header]
             raise ValueError(f"{path}: not a ground-truth log (columns missing: {', '.join(missing) or 'none'}, "
@@ -69,8 +106,9 @@ def read_truth(path: str | Path) -> dict:
 
 class FlightLog:
     def __init__(self, directory: str | Path, start_unix: float | None = None, tlog: bool = True,
-                 max_bytes: int = DEFAULT_MAX_BYTES):
-        """``tlog=False``: the ground-truth log only (a socket-free :class:`sitl.Simulator` has no MAVLink)."""
+                 max_bytes: int = DEFAULT_MAX_BYTES, mode_names: dict[int, str] | None = None):
+        """``tlog=False``: the ground-truth log only (a socket-free :class:`sitl.Simulator` has no MAVLink);
+        ``mode_names``: mode number -> name, for the truth log's readers."""
         self.max_bytes = max_bytes
         self.bytes_written = 0
         self.stopped: str | None = None
@@ -79,19 +117,23 @@ class FlightLog:
         self.directory = Path(directory)
         self.directory.mkdir(parents=True, exist_ok=True)
         self.tlog_path = self._unique(stamp, ".tlog")
-        self.truth_path = self.tlog_path.with_name(self.tlog_path.stem + "-truth.csv")
+        self.truth_path = self.tlog_path.with_name(self.tlog_path.stem + TRUTH_SUFFIX)
         self._tlog = open(self.tlog_path, "wb") if tlog else None
         if not tlog:
             self.tlog_path = None
-        self._truth = open(self.truth_path, "w", buffering=1 << 16)
-        self._truth.write(",".join(name for name, _ in TRUTH_COLUMNS) + "\n")
-        self._rows: list[tuple] = []          # truth rows not yet written (TRUTH_BATCH at a time)
+        self._truth = open(self.truth_path, "wb", buffering=1 << 16)
+        header = {"format": "after this line, rows of the columns as little-endian float64",
+                  "columns": [list(c) for c in TRUTH_COLUMNS],
+                  "modes": {str(k): v for k, v in sorted((mode_names or {}).items())}}
+        self._truth.write(TRUTH_MAGIC + b" 1 " + json.dumps(header).encode() + b"\n")   # (outside the size budget)
+        self._rows = np.zeros((TRUTH_BATCH + TRUTH_ROOM) * flightcore.TRUTH_LEN, dtype="<f8")
+        self._n = 0                           # truth rows in the buffer, not yet written
         self.sim_us = 0
 
     def _unique(self, stamp: str, suffix: str) -> Path:
         path = self.directory / f"{stamp}{suffix}"
         n = 1
-        while path.exists() or path.with_name(path.stem + "-truth.csv").exists():
+        while path.exists() or path.with_name(path.stem + TRUTH_SUFFIX).exists():
             path = self.directory / f"{stamp}-{n}{suffix}"
             n += 1
         return path
@@ -129,51 +171,41 @@ class FlightLog:
         """One packet the vehicle accepted (whole, CRC checked, of a known message; never SETUP_SIGNING)."""
         self._write(self._tlog, self._stamp() + packet)
 
-    def truth(self, harness) -> None:
-        if self.stopped is not None:
-            return
-        s = harness.vehicle.state
-        fw = harness.firmware
-        t = fw.targets
-        h = fw.cascade.horizontal
-        self._rows.append((harness.time_us * 1e-6, s.x, s.y, s.z, s.vx, s.vy, s.vz, s.phi, s.theta, s.psi, s.p,
-                           s.q, s.r, *t.pos_ned, t.yaw, h.roll_target, h.pitch_target, *harness.vehicle.rotors.speed,
-                           *harness.commands.rotor_speed, fw.mode.name, int(fw.armed)))
-        if len(self._rows) >= TRUTH_BATCH:
+    def truth_room(self, rows: int) -> tuple[np.ndarray, int]:
+        """Where the next ``rows`` (at most :data:`TRUTH_ROOM`) truth rows go: the flat buffer and the
+        first row, for :meth:`sitl.harness.Harness.advance`; then :meth:`truth_written`."""
+        if self._n + rows > TRUTH_BATCH + TRUTH_ROOM:
+            self._flush_truth()
+        return self._rows, self._n
+
+    def truth_written(self, rows: int) -> None:
+        """``rows`` rows were written where :meth:`truth_room` said."""
+        self._n += rows
+        if self._n >= TRUTH_BATCH:
             self._flush_truth()
 
-    def truth_rows(self, harness, recorded) -> None:
-        """The rows of the loop periods the flight core just ran (:attr:`sitl.harness.Harness.recorded`:
-        per period the 12 states, rotor speeds and commands after it), as :meth:`truth` would have written
-        them period by period (the targets, mode and arming do not change within them)."""
+    def truth(self, harness) -> None:
+        """The truth-log row of the harness as it is now (after a loop period)."""
         if self.stopped is not None:
             return
-        fw = harness.firmware
-        t = fw.targets
-        h = fw.cascade.horizontal
-        tail = (*t.pos_ned, t.yaw, h.roll_target, h.pitch_target)
-        end = (fw.mode.name, int(fw.armed))
-        first_us = harness.time_us - (len(recorded) - 1) * harness.period_us
-        for i, r in enumerate(recorded):
-            self._rows.append(((first_us + i * harness.period_us) * 1e-6, r[6], r[8], r[10], r[7], r[9], r[11],
-                               r[0], r[2], r[4], r[1], r[3], r[5], *tail, *r[12:20], *end))
-        if len(self._rows) >= TRUTH_BATCH:
-            self._flush_truth()
+        rows, row = self.truth_room(1)
+        flightcore.truth_row_of(rows, row * flightcore.TRUTH_LEN, harness)
+        self.truth_written(1)
 
     def _flush_truth(self) -> None:
-        """The batched rows, formatted with one %-format each (C speed) and written at once."""
-        rows, self._rows = self._rows, []
-        if not rows or self.stopped is not None:
+        """The buffered rows, written at once."""
+        n, self._n = self._n, 0
+        if not n or self.stopped is not None:
             return
-        fmt = _TRUTH_ROW
-        text = "".join([fmt % row for row in rows])
+        data = self._rows[:n * flightcore.TRUTH_LEN].tobytes()
         room = self.max_bytes - self.bytes_written
-        if len(text) > room:                  # the limit falls inside the batch: whole rows up to it, then stop
-            self._write(self._truth, text[:text.rfind("\n", 0, room) + 1])
+        if len(data) > room:                  # the limit falls inside the batch: whole rows up to it, then stop
+            row_bytes = 8 * flightcore.TRUTH_LEN
+            self._write(self._truth, data[:room // row_bytes * row_bytes])
             if self.stopped is None:
                 self._stop(f"size limit of {self.max_bytes / 1e6:.0f} MB reached")
             return
-        self._write(self._truth, text)
+        self._write(self._truth, data)
 
     def close(self) -> None:
         if self.stopped is None:

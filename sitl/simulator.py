@@ -39,7 +39,7 @@ class Simulator:
                  log_dir: str | Path | None = None, seed: int = 0):
         """``airframe``: a file, a shipped name or an :class:`Airframe`; ``params``: a mapping of
         parameter values or a YAML / ``.parm`` file; ``home``: latitude, longitude [deg], altitude AMSL [m],
-        heading [deg]; ``log_dir``: write the ground-truth log (``<date>-truth.csv``, the emulator's format,
+        heading [deg]; ``log_dir``: write the ground-truth log (``<date>-truth.f64``, the emulator's format,
         read by ``tools/plot_flight.py`` and :func:`sitl.logs.read_truth`) there; close the simulator (or use
         it in a ``with`` block) to flush it; ``seed``: of the numpy Generator behind the simulated gusts
         (``SIM_WIND_TURB``), so a flight repeats exactly."""
@@ -54,7 +54,7 @@ class Simulator:
                                initial_state=State(psi=math.radians(heading)), origin=Location(lat, lon, alt),
                                rng=np.random.default_rng(seed))
         self.firmware = self.harness.firmware
-        self.flight_log = FlightLog(log_dir, tlog=False) if log_dir is not None else None
+        self.flight_log = FlightLog(log_dir, tlog=False, mode_names=ARDUCOPTER_MODES) if log_dir is not None else None
         self._advance()                      # boot: the firmware has its first sensor readings
 
     def __enter__(self) -> "Simulator":
@@ -72,12 +72,10 @@ class Simulator:
     def _advance(self, max_steps: int = 1) -> int:
         """Up to ``max_steps`` loop periods (the quiet ones in the flight core); returns how many."""
         log = self.flight_log
-        done = self.harness.advance(max_steps, record=log is not None)
-        if log is not None:
-            if self.harness.recorded:
-                log.truth_rows(self.harness, self.harness.recorded)
-            else:
-                log.truth(self.harness)
+        truth = log.truth_room(max_steps) if log is not None and log.stopped is None else None
+        done = self.harness.advance(max_steps, truth)
+        if truth is not None:
+            log.truth_written(done)
         return done
 
     # --- time ---------------------------------------------------------------------------

@@ -225,7 +225,7 @@ def test_tcp_server_serves_several_clients_and_udp_at_once(emu):
     assert emu.proc.poll() is None
 
 
-def test_flight_logs_tlog_for_mavlogdump_and_truth_csv(tmp_path):
+def test_flight_logs_tlog_for_mavlogdump_and_truth_log(tmp_path):
     import numpy as np
     e = Emu(tmp_path)
     m = connect(e.port)
@@ -238,7 +238,7 @@ def test_flight_logs_tlog_for_mavlogdump_and_truth_csv(tmp_path):
     rc, out, err = e.stop()
     assert rc == 0
     tlogs = list(tmp_path.glob("*.tlog"))
-    truths = list(tmp_path.glob("*-truth.csv"))
+    truths = list(tmp_path.glob("*-truth.f64"))
     assert len(tlogs) == 1 and len(truths) == 1 and "logging to" in out
     dump = subprocess.run([sys.executable, "-m", "pymavlink.tools.mavlogdump", "--types",
                            "HEARTBEAT,COMMAND_LONG,COMMAND_ACK", str(tlogs[0])],
@@ -255,6 +255,13 @@ def test_flight_logs_tlog_for_mavlogdump_and_truth_csv(tmp_path):
                 beats.append(msg._timestamp)
     assert len(seqs) > 100 and all((b - a) % 256 == 1 for a, b in zip(seqs, seqs[1:]))
     assert len(set(beats)) == len(beats) > 2                              # no heartbeat logged twice
-    data = np.genfromtxt(truths[0], delimiter=",", names=True, dtype=None, encoding="utf-8")
+    from sitl.logs import read_truth
+    data = read_truth(truths[0])
     assert data["z_m"].min() < -4.9 and data["time_s"][-1] > 2.0
-    assert np.all(np.diff(data["time_s"]) > 0) and set(data["armed"]) <= {0, 1}
+    assert np.all(np.diff(data["time_s"]) > 0) and data["armed"].any() and "GUIDED" in set(data["mode"])
+    # the format: a header line, then float64 rows, as the README tells a reader without this package
+    raw = truths[0].read_bytes()
+    header = raw[:raw.index(b"\n") + 1]
+    assert header.startswith(b"xquad-truth 1 ")
+    rows = np.frombuffer(raw[len(header):len(header) + (len(raw) - len(header)) // 232 * 232], "<f8")
+    assert (rows.reshape(-1, 29)[:, 3] == data["z_m"]).all()

@@ -4,6 +4,7 @@ stepped one loop period at a time -- plain Python or compiled (issue 11)."""
 import math
 
 import numpy as np
+import pytest
 
 from autopilot.hal import Link
 from sitl import flightcore, kernel
@@ -136,22 +137,23 @@ def test_truth_rows_of_a_chunk_are_the_periods_rows(tmp_path):
     rows = {}
     for name, advance in (("steps", False), ("core", True)):
         h = _hovering()
-        log = FlightLog(tmp_path / name, tlog=False)
+        log = FlightLog(tmp_path / name, tlog=False, mode_names={4: "GUIDED"})
         end = h.time_us + 400 * h.period_us
         h.firmware.goto((3.0, 1.0, -6.0), 0.5)
         while h.time_us < end:
             if advance:
-                h.advance(4, record=True)
-                log.truth_rows(h, h.recorded) if h.recorded else log.truth(h)
+                log.truth_written(h.advance(4, log.truth_room(4)))
             else:
                 h.step()
                 log.truth(h)
         log.close()
         rows[name] = read_truth(log.truth_path)
     a, b = rows["steps"], rows["core"]
-    assert len(a["x_m"]) == len(b["x_m"]) >= 400
+    assert len(a["x_m"]) == len(b["x_m"]) == 400
     for name in a:
         assert (a[name] == b[name]).all(), name
+    assert set(a["mode"]) == {"GUIDED"} and a["armed"].all() and a["x_m"][-1] > 0.5
+    assert (np.diff(a["time_s"]) > 0).all() and a["time_s"][-1] == pytest.approx(h.time_us * 1e-6)
 
 
 def test_the_firmware_arrays_hand_over_without_changing_a_value():

@@ -24,7 +24,7 @@ def test_logging_stops_at_its_size_limit_and_the_flight_goes_on(tmp_path):
         assert any("Logging stopped" in text for _, _, text in fw.events)
         assert fw.time_us >= 3_900_000                         # the loop ran on
         size = log.truth_path.stat().st_size + log.tlog_path.stat().st_size
-        assert 50_000 <= size < 60_000
+        assert 50_000 - 8 * 29 <= size < 60_000                 # (the truth log stops at a whole row)
         assert len(read_truth(log.truth_path)["time_s"]) > 10   # what was written stays readable
     finally:
         emu.close()

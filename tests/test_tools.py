@@ -63,9 +63,12 @@ def test_bad_airframe_fails_cleanly(tmp_path):
 
 
 def test_bench_json():
-    out = json.loads(run_tool("tools/bench.py", "--json", "--duration", "5").stdout)
-    assert set(out) == {"rtf", "steps_per_s", "peak_rss_mb"}
-    assert out["rtf"] > 0 and out["steps_per_s"] > 0 and out["peak_rss_mb"] > 1
+    out = json.loads(run_tool("tools/bench.py", "--json", "--duration", "8", "--batch-sizes", "1,3").stdout)
+    assert {"rtf", "steps_per_s", "peak_rss_mb", "batch", "final_position_ned"} <= set(out)
+    assert out["sim_s"] == pytest.approx(8.0) and out["steps_per_s"] == pytest.approx(out["rtf"] * 400, rel=0.01)
+    assert out["final_position_ned"][2] == pytest.approx(-5.0, abs=0.3)      # the script flew: took off to 5 m
+    assert set(out["batch"]) == {"1", "3"} and all(v > 0 for v in out["batch"].values())
+    assert out["peak_rss_mb"] > 1
 
 
 def test_readme_parameter_table_matches_the_yaml_files():
@@ -92,7 +95,7 @@ def square_log(tmp_path_factory):
         sim.run(6.0)
         sim.set_mode("LAND")
         sim.run(4.0)
-    (log,) = folder.glob("*-truth.csv")
+    (log,) = folder.glob("*-truth.f64")
     return log
 
 
@@ -112,14 +115,14 @@ def test_plot_flight_draws_a_png_from_the_log_or_its_folder(square_log, tmp_path
     assert f"wrote {out}" in r.stdout
     assert out.read_bytes()[:4] == b"\x89PNG" and out.stat().st_size > 30_000
     r = run_tool("tools/plot_flight.py", str(square_log.parent))          # the folder: its latest run
-    default = square_log.with_name(square_log.name.replace("-truth.csv", ".png"))
+    default = square_log.with_name(square_log.name.replace("-truth.f64", ".png"))
     assert f"wrote {default}" in r.stdout and default.exists()
 
 
 @pytest.mark.parametrize("name,content,message", [
-    ("missing-truth.csv", None, "no such file"),
+    ("missing-truth.f64", None, "no such file"),
     ("", None, "no flight logs"),
-    ("run.tlog", "", "run-truth.csv is not beside it"),
+    ("run.tlog", "", "run-truth.f64 is not beside it"),
     ("x.csv", "a,b\n1,2\n", "not a ground-truth log"),
 ])
 def test_plot_flight_bad_logs_fail_cleanly(tmp_path, name, content, message):

@@ -1,18 +1,20 @@
 #!/usr/bin/env python3
-"""Benchmark: a 60 s scripted flight in lockstep, without MAVLink; ``--process``: the real emulator.
+"""Benchmark: what the flight core buys, in the configurations users run.
+
+Default: the in-process figures -- a 60 s scripted GUIDED flight of a :class:`sitl.Simulator` in lockstep
+(no MAVLink, no sockets) and :class:`sitl.batch.Batch` at N = 1, 10, 100, 1000 and 10000 vehicles
+(vehicle loop periods per wall second, the whole cascade and physics each).  Takeoff to 5 m, steps in
+x, y, altitude and heading, hover.
 
 ``--process`` measures what users run: ``xquad-sitl --speedup max`` in a subprocess with the default
-shape (two UDP outputs, a TCP server, the .tlog, truth CSV and onboard .BIN logs), flown GUIDED by a
+shape (two UDP outputs, a TCP server, the .tlog, truth log and onboard .BIN logs), flown GUIDED by a
 pymavlink ground station in this process.  It reports the wall time to the first HEARTBEAT and to an
 accepted arm, the real-time factor on the ground and flying (the vehicle's ``time_boot_ms`` against the
 wall clock), the longest single loop step (from the emulator's closing report) and the emulator's peak
-resident memory.
-
-Takeoff to 5 m, steps in x, y, altitude and heading, hover.  Prints the
-real-time factor (simulated seconds per wall second) and firmware loop steps
-(each with its physics) per wall second.  ``--json`` prints
-``{"rtf": ..., "steps_per_s": ..., "peak_rss_mb": ...}`` (peak resident memory of the process).  A benchmark, not a test: the figures
-depend on the machine and its load.
+resident memory.  ``--clients``: the cost of each more UDP client (µs per loop period); ``--spiral``:
+the worst step over a SmartRTL spiral; ``--pacing N``: the speed-up achieved when paced; ``--all``: every
+figure.  ``--json`` prints them as JSON.  A benchmark, not a test: the figures depend on the machine and
+its load.
 """
 
 from __future__ import annotations
@@ -41,33 +43,48 @@ SCRIPT = (
 
 
 def fly(duration: float = 60.0, physics_multiple: int = 1) -> dict:
+    """The scripted flight of a Simulator in lockstep (the compiled flight core ready beforehand)."""
+    from sitl import Simulator
     kernel.start_compiling(wait=True)      # the compiled flight core, when numba is there (not timed)
-    h = Harness(physics_multiple=physics_multiple)
-    fw = h.firmware
-    steps = 0
+    sim = Simulator(physics_multiple=physics_multiple)
+    fw = sim.firmware
     t_wall = time.perf_counter()
     for i, (t_s, target, yaw_deg) in enumerate(SCRIPT):
         if t_s >= duration:
             break
         if i == 0:
-            while not fw.ekf_ready:
-                h.step()
-                steps += 1
-            fw.set_mode(4)                 # GUIDED: the vehicle boots in STABILIZE
-            fw.arm()
-            fw.takeoff(-target[2])
+            sim.run(2.0, until=lambda s: s.firmware.ekf_ready)
+            sim.set_mode("GUIDED")                 # the vehicle boots in STABILIZE
+            sim.arm()
+            sim.takeoff(-target[2])
         else:
-            fw.goto(target, math.radians(yaw_deg))
-        end_s = SCRIPT[i + 1][0] if i + 1 < len(SCRIPT) else duration
-        end_us = int(min(end_s, duration) * 1e6)
-        while h.time_us < end_us:
-            steps += h.advance(min(CHUNK_STEPS, (end_us - h.time_us) // h.period_us))
+            sim.goto(*target, yaw_deg)
+        end_s = min(SCRIPT[i + 1][0] if i + 1 < len(SCRIPT) else duration, duration)
+        sim.run(end_s - sim.time_s)
     wall = time.perf_counter() - t_wall
-    sim = h.time_us * 1e-6
-    return {"rtf": sim / wall, "steps_per_s": steps / wall, "sim_s": sim, "wall_s": wall,
-            "loop_hz": h.firmware.scheduler.loop_rate_hz,
-            "physics_hz": h.firmware.scheduler.loop_rate_hz * physics_multiple,
+    h = sim.harness
+    steps = h.firmware.scheduler.ticks
+    return {"rtf": sim.time_s / wall, "steps_per_s": steps / wall, "sim_s": sim.time_s, "wall_s": wall,
+            "loop_hz": fw.scheduler.loop_rate_hz, "physics_hz": fw.scheduler.loop_rate_hz * physics_multiple,
             "final_position_ned": [round(v, 3) for v in (h.vehicle.state.x, h.vehicle.state.y, h.vehicle.state.z)]}
+
+
+def batch(sizes=(1, 10, 100, 1000, 10000), vehicle_steps: int = 2_000_000) -> dict:
+    """Vehicle loop periods per wall second of :class:`sitl.batch.Batch` at each size: every vehicle
+    flies a 3 m step from hover (``vehicle_steps`` in all per size, at least 100 periods)."""
+    from sitl.batch import Batch
+    kernel.start_compiling(wait=True)
+    out = {}
+    for n in sizes:
+        b = Batch(n, positions=[(0.0, 0.0, -10.0)] * n)
+        b.set_targets((3.0, 1.0, -11.0), 0.5)
+        b.step(4)                               # (the first call of a size is not timed)
+        periods = max(100, vehicle_steps // n)
+        t0 = time.perf_counter()
+        b.step(periods)
+        wall = time.perf_counter() - t0
+        out[n] = n * periods / wall
+    return out
 
 
 def peak_rss_mb() -> float:
@@ -216,51 +233,121 @@ def process(ground_s: float = 4.0, flying_s: float = 8.0, settle_s: float = 2.0)
             "flying_rtf": flying_rtf, "longest_step_ms": longest, "peak_rss_mb": rss}
 
 
+def clients(counts=(1, 5), seconds: float = 30.0) -> dict:
+    """The wall time per loop period of the emulator (in this process, lockstep, logs off, hovering in
+    GUIDED) with each number of UDP clients in ``counts`` (sockets bound here, never read: the sending is
+    what costs); the cost of each additional client [us per loop period] from the first and last count."""
+    import socket
+    import tempfile
+
+    from sitl.emulator import Emulator, EmulatorConfig
+    kernel.start_compiling(wait=True)
+    per_step = {}
+    for count in counts:
+        sinks = [socket.socket(socket.AF_INET, socket.SOCK_DGRAM) for _ in range(count)]
+        for sink in sinks:
+            sink.bind(("127.0.0.1", 0))
+        outs = [("127.0.0.1", sink.getsockname()[1]) for sink in sinks]
+        with tempfile.TemporaryDirectory() as workdir:
+            emu = Emulator(EmulatorConfig(outs=outs, serves=[], speedup=None, workdir=workdir),
+                           log=lambda text: None)
+            emu.run(1.0)
+            fw = emu.firmware
+            fw.set_mode(4)
+            fw.arm()
+            fw.takeoff(5.0)
+            emu.run(5.0)
+            t0 = time.perf_counter()
+            emu.run(seconds)
+            wall = time.perf_counter() - t0
+            emu.close()
+        for sink in sinks:
+            sink.close()
+        per_step[count] = wall / (seconds * 1e6 / emu.harness.period_us) * 1e6
+    lo, hi = counts[0], counts[-1]
+    return {"us_per_step": per_step, "us_per_extra_client": (per_step[hi] - per_step[lo]) / (hi - lo)}
+
+
 def _emit(args, result: dict, lines) -> int:
     """``result`` as JSON with --json, else the lines ``lines(result)`` makes of it."""
     print(json.dumps(result) if args.json else "\n".join(lines(result)))
     return 0
 
 
+def _lines_in_process(r: dict) -> list[str]:
+    return [f"Simulator in lockstep (no MAVLink): {r['sim_s']:.1f} simulated s in {r['wall_s']:.3f} s wall "
+            f"(firmware {r['loop_hz']} Hz, physics {r['physics_hz']} Hz): real-time factor {r['rtf']:.0f}x, "
+            f"{r['steps_per_s']:.0f} loop periods/s; final position NED [m] {r['final_position_ned']}",
+            "Batch (the whole cascade and physics per vehicle, one core): " + ", ".join(
+                f"N={n}: {rate / 1e6:.2f}M" for n, rate in r["batch"].items()) + " vehicle-steps/s",
+            f"peak memory (RSS) of this process: {r['peak_rss_mb']:.1f} MB"]
+
+
+def _lines_process(r: dict) -> list[str]:
+    return ["xquad-sitl --speedup max (two UDP outputs, a TCP server, .tlog, truth log and .BIN logs), "
+            "one pymavlink ground station",
+            f"first HEARTBEAT after {r['first_heartbeat_s']:.2f} s wall, armable after {r['armable_s']:.2f} s",
+            f"real-time factor on the ground: {r['ground_rtf']:.1f}x; flying GUIDED: {r['flying_rtf']:.1f}x",
+            f"longest single step: {r['longest_step_ms']:.2f} ms; peak memory (RSS): {r['peak_rss_mb']:.1f} MB"]
+
+
+def _lines_clients(r: dict) -> list[str]:
+    return [f"emulator with {n} UDP client(s): {us:.2f} us per loop period" for n, us in r["us_per_step"].items()] \
+        + [f"each additional UDP client (its default telemetry included): {r['us_per_extra_client']:.2f} us per "
+           f"loop period"]
+
+
+def _lines_spiral(r: dict) -> list[str]:
+    return [f"{r['minutes']:g} min outward spiral: worst single step {r['worst_step_ms']:.2f} ms "
+            f"(SmartRTL {'active' if r['smartrtl_active'] else 'deactivated'}, {r['points']} points kept)"]
+
+
+def _lines_pacing(r: dict) -> list[str]:
+    return [f"paced at {r['speedup']:g}x for {r['duration_s']:g} simulated s: achieved {r['achieved']:.3f}x "
+            f"({r['error_pct']:+.2f} %)"]
+
+
+def in_process(duration: float, physics_multiple: int, sizes=(1, 10, 100, 1000, 10000)) -> dict:
+    r = fly(duration, physics_multiple)
+    r["batch"] = batch(sizes)
+    r["peak_rss_mb"] = peak_rss_mb()
+    return r
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--json", action="store_true", help="print {rtf, steps_per_s, peak_rss_mb} as JSON")
+    ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds (default 60)")
     ap.add_argument("--physics-multiple", type=int, default=1, help="physics steps per firmware loop (default 1)")
+    ap.add_argument("--batch-sizes", default="1,10,100,1000,10000", help="batch sizes (default 1,10,100,1000,10000)")
     ap.add_argument("--pacing", type=float, metavar="N",
                     help="instead: run the emulator paced at N x real time and report the speed-up achieved")
     ap.add_argument("--spiral", type=float, metavar="MIN",
                     help="instead: the worst single step over a MIN-minute outward spiral (SmartRTL's clean-up)")
     ap.add_argument("--process", action="store_true",
                     help="instead: the real xquad-sitl --speedup max process flown from a pymavlink ground station")
+    ap.add_argument("--clients", action="store_true", help="instead: the cost of each additional UDP client")
+    ap.add_argument("--all", action="store_true",
+                    help="every figure: process, in-process, clients, a 10-minute spiral, pacing at 1x and 10x")
     args = ap.parse_args(argv)
+    sizes = tuple(int(v) for v in args.batch_sizes.split(","))
+    if args.all:
+        results = {"process": process(), "in_process": in_process(args.duration, args.physics_multiple, sizes),
+                   "clients": clients(), "spiral": spiral(10.0),
+                   "pacing": [dict(pacing(x, 20.0), duration_s=20.0) for x in (1.0, 10.0)]}
+        lines = [*_lines_process(results["process"]), *_lines_in_process(results["in_process"]),
+                 *_lines_clients(results["clients"]), *_lines_spiral(results["spiral"]),
+                 *(line for r in results["pacing"] for line in _lines_pacing(r))]
+        return _emit(args, results, lambda r: lines)
     if args.spiral:
-        return _emit(args, spiral(args.spiral), lambda r: [
-            f"{r['minutes']:g} min outward spiral: worst single step {r['worst_step_ms']:.2f} ms "
-            f"(SmartRTL {'active' if r['smartrtl_active'] else 'deactivated'}, {r['points']} points kept)"])
+        return _emit(args, spiral(args.spiral), _lines_spiral)
     if args.process:
-        return _emit(args, process(), lambda r: [
-            "xquad-sitl --speedup max (two UDP outputs, a TCP server, .tlog, truth CSV and .BIN logs), "
-            "one pymavlink ground station",
-            f"first HEARTBEAT after {r['first_heartbeat_s']:.2f} s wall, armable after {r['armable_s']:.2f} s",
-            f"real-time factor on the ground: {r['ground_rtf']:.1f}x; flying GUIDED: {r['flying_rtf']:.1f}x",
-            f"longest single step: {r['longest_step_ms']:.2f} ms; peak memory (RSS): {r['peak_rss_mb']:.1f} MB"])
+        return _emit(args, process(), _lines_process)
+    if args.clients:
+        return _emit(args, clients(), _lines_clients)
     if args.pacing:
-        return _emit(args, pacing(args.pacing, args.duration), lambda r: [
-            f"paced at {r['speedup']:g}x for {args.duration:g} simulated s: achieved {r['achieved']:.3f}x "
-            f"({r['error_pct']:+.2f} %)"])
-    r = fly(args.duration, args.physics_multiple)
-    r["peak_rss_mb"] = peak_rss_mb()
-    if args.json:
-        print(json.dumps({"rtf": r["rtf"], "steps_per_s": r["steps_per_s"], "peak_rss_mb": r["peak_rss_mb"]}))
-    else:
-        print(f"simulated {r['sim_s']:.1f} s in {r['wall_s']:.3f} s wall "
-              f"(firmware {r['loop_hz']} Hz, physics {r['physics_hz']} Hz)")
-        print(f"real-time factor: {r['rtf']:.1f}x")
-        print(f"steps per second: {r['steps_per_s']:.0f}")
-        print(f"final position NED [m]: {r['final_position_ned']}")
-        print(f"peak memory (RSS) of the process: {r['peak_rss_mb']:.1f} MB")
-    return 0
+        return _emit(args, dict(pacing(args.pacing, args.duration), duration_s=args.duration), _lines_pacing)
+    return _emit(args, in_process(args.duration, args.physics_multiple, sizes), _lines_in_process)
 
 
 if __name__ == "__main__":

@@ -2,7 +2,7 @@
 """Plot one flight from its ground-truth log: position, attitude, targets and rotor speeds against
 time, and the top-down track, to a PNG (needs the `plot` extra: pip install 'xquad-sitl[plot]').
 
-    python tools/plot_flight.py LOG                  # LOG: a -truth.csv, its .tlog, or a folder (latest run)
+    python tools/plot_flight.py LOG                  # LOG: a -truth.f64 (or an older -truth.csv), its .tlog, or a folder (latest run)
     python tools/plot_flight.py LOG -o flight.png    # default: beside the log, <log>.png
     python tools/plot_flight.py LOG --start 10 --end 40
 
@@ -18,23 +18,24 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))   # run from a checkout without installing
 
-from sitl.logs import read_truth  # noqa: E402
+from sitl.logs import TRUTH_SUFFIX, read_truth  # noqa: E402
 
 MODE_COLOURS = ("#4c72b0", "#dd8452", "#55a868", "#c44e52", "#8172b3", "#937860", "#da8bc3", "#8c8c8c")
 
 
 def find_truth(log: Path) -> Path:
-    """The ground-truth CSV a user means by ``log`` (raises ``FileNotFoundError`` saying what it looked for)."""
+    """The ground-truth log a user means by ``log`` (raises ``FileNotFoundError`` saying what it looked for)."""
     if log.is_dir():
-        runs = sorted(log.glob("*-truth.csv"), key=lambda p: p.stat().st_mtime)
+        runs = sorted([*log.glob(f"*{TRUTH_SUFFIX}"), *log.glob("*-truth.csv")], key=lambda p: p.stat().st_mtime)
         if not runs:
-            raise FileNotFoundError(f"{log}: no flight logs (*-truth.csv) in this folder")
+            raise FileNotFoundError(f"{log}: no flight logs (*{TRUTH_SUFFIX}) in this folder")
         return runs[-1]
     if log.suffix == ".tlog":
-        truth = log.with_name(log.stem + "-truth.csv")
-        if not truth.exists():
-            raise FileNotFoundError(f"{log}: its ground-truth log {truth.name} is not beside it")
-        return truth
+        for suffix in (TRUTH_SUFFIX, "-truth.csv"):
+            truth = log.with_name(log.stem + suffix)
+            if truth.exists():
+                return truth
+        raise FileNotFoundError(f"{log}: its ground-truth log {log.stem + TRUTH_SUFFIX} is not beside it")
     if not log.exists():
         raise FileNotFoundError(f"{log}: no such file")
     return log
@@ -157,7 +158,7 @@ def plot(d: dict, path: Path, title: str) -> None:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    ap.add_argument("log", type=Path, help="a -truth.csv, its .tlog, or a folder of logs (the latest run)")
+    ap.add_argument("log", type=Path, help="a -truth.f64 (or -truth.csv), its .tlog, or a folder of logs (the latest run)")
     ap.add_argument("-o", "--output", type=Path, default=None, help="PNG to write (default: <log>.png)")
     ap.add_argument("--start", type=float, default=None, help="first simulated second to plot")
     ap.add_argument("--end", type=float, default=None, help="last simulated second to plot")
@@ -176,7 +177,10 @@ def main(argv=None) -> int:
               f"(the log spans {t[0]:.2f}..{t[-1]:.2f} s)", file=sys.stderr)
         return 2
     d = {k: v[keep] for k, v in d.items()}
-    out = args.output or truth.with_name(truth.name.removesuffix("-truth.csv").removesuffix(".csv") + ".png")
+    stem = truth.name
+    for suffix in (TRUTH_SUFFIX, "-truth.csv", ".f64", ".csv"):
+        stem = stem.removesuffix(suffix)
+    out = args.output or truth.with_name(stem + ".png")
     plot(d, out, f"{truth.name}: {d['time_s'][0]:.1f}..{d['time_s'][-1]:.1f} s")
     print(f"wrote {out}")
     return 0
