@@ -64,6 +64,18 @@ class Channel:
         enc.seq = (enc.seq + 1) % 256
         return bytes(buf)
 
+    def pack_as(self, msg, packet: bytes) -> bytes:
+        """:meth:`pack` of ``msg``, which another channel packed as ``packet``: the same bytes with this
+        channel's sequence number (packed afresh when that cannot be done: signing, MAVLink 1)."""
+        enc = self.encoder
+        if enc.signing.sign_outgoing:
+            return self.pack(msg)
+        out = codec.resequenced(packet, enc.seq, msg.crc_extra)
+        if out is None:
+            return self.pack(msg)
+        enc.seq = (enc.seq + 1) % 256
+        return out
+
     def write(self, packet: bytes) -> None:
         self.link.write(packet)
 

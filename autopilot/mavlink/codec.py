@@ -113,6 +113,22 @@ class _Writer:
         self.write = write
 
 
+_MCRF4XX = getattr(mavlink, "mcrf4xx", None)      # pymavlink's fast CRC (fastcrc), when installed
+
+
+def resequenced(packet: bytes, seq: int, crc_extra: int) -> bytes | None:
+    """An unsigned MAVLink 2 ``packet`` as the same sender would have packed it with sequence number
+    ``seq``: the byte replaced and the checksum made anew -- the bytes ``pack`` gives, for a fraction of
+    its cost (a message due on several channels is packed once).  None when it cannot (MAVLink 1, a
+    signed packet, no fast CRC): pack it then."""
+    if _MCRF4XX is None or packet[0] != mavlink.PROTOCOL_MARKER_V2 or packet[2] & mavlink.MAVLINK_IFLAG_SIGNED:
+        return None
+    body = bytearray(packet[1:-2])
+    body[3] = seq
+    crc = _MCRF4XX(bytes(body) + bytes((crc_extra,)), 0xFFFF)
+    return b"\xfd" + bytes(body) + bytes((crc & 0xFF, crc >> 8))
+
+
 def new_encoder(sysid: int, write) -> mavlink.MAVLink:
     """An encoder whose ``send(msg)`` packs MAVLink 2 from the first packet and calls ``write(bytes)``."""
     return mavlink.MAVLink(_Writer(write), srcSystem=sysid, srcComponent=COMPONENT_ID)

@@ -214,17 +214,22 @@ class GCS:
         if self.mission_uploads:
             missions.update(fw, self.mission_uploads)
         builders = telemetry.BUILDERS
-        built: dict = {}                  # a message due on several channels this tick is built once
+        built: dict = {}                  # a message due on several channels this tick is built and packed once
         for ch in self.channels:
             due = ch.streams.due(now)
             for msgid in due:
                 try:
                     if msgid in built:
-                        msg = built[msgid]
+                        msg, packet = built[msgid]
+                        if msg is not None:
+                            ch.write(ch.pack_as(msg, packet))
                     else:
-                        msg = built[msgid] = builders[msgid](fw)
-                    if msg is not None:              # None: nothing to say now (FENCE_STATUS, fence disabled)
-                        ch.send(msg)
+                        msg = builders[msgid](fw)
+                        packet = None
+                        if msg is not None:          # None: nothing to say now (FENCE_STATUS, fence disabled)
+                            packet = ch.pack(msg)
+                            ch.write(packet)
+                        built[msgid] = (msg, packet)
                 except Exception as exc:  # noqa: BLE001 - a faulty message must never stop the vehicle
                     self.build_errors += 1
                     if self.build_errors <= 10 or self.build_errors % 1000 == 0:    # a bug, not a flood of logs
