@@ -204,6 +204,7 @@ def fuzz_lockstep(seed: int, frames: int, fly: bool = True, max_problems: int = 
     decoder = FrameDecoder()
     report = FuzzReport()
     start_us = h.time_us
+    periods = 0
     for i in range(frames):
         data = fz.datagram()
         decoder.clear()
@@ -213,7 +214,7 @@ def fuzz_lockstep(seed: int, frames: int, fly: bool = True, max_problems: int = 
             sent.append(got[0])
         before = _stored(storage)
         link.deliver(data)
-        h.step()
+        periods += h.advance(4)         # its period, and the quiet ones after it in the flight core
         replies = [m for out in link.drain() for m in (parser.parse_buffer(out) or [])]
         report.frames += 1
         report.messages += len(sent)
@@ -229,8 +230,8 @@ def fuzz_lockstep(seed: int, frames: int, fly: bool = True, max_problems: int = 
             report.problems.append(f"frame {i}: state not finite after {[str(m) for m in sent]}")
         if len(report.problems) >= max_problems:
             break
-    if h.time_us - start_us != report.frames * h.period_us:
-        report.problems.append("the loop did not advance one period a frame")
+    if h.time_us - start_us != periods * h.period_us or periods < report.frames:
+        report.problems.append("the loop did not advance a period or more a frame")
     report.internal_errors, report.build_errors = fw.gcs.internal_errors, fw.gcs.build_errors
     report.sim_s = (h.time_us - start_us) / 1e6
     report.wall_s = time.perf_counter() - t0
