@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 
-from autopilot.hal import READINGS_LEN, R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_VEL, R_YAW
+from autopilot.hal import READINGS_LEN, R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_VEL, R_YAW, wrap_pi
 
 GRAVITY = 9.80665  # [m/s^2] what the firmware assumes (ArduPilot's GRAVITY_MSS)
 
@@ -105,15 +105,6 @@ def estimate(f, rd) -> bool:
     f[E_AY] = cp * sy * fx + (sr * sp * sy + cr * cy) * fy + (cr * sp * sy - sr * cy) * fz
     f[E_AZ] = -sp * fx + sr * cp * fy + cr * cp * fz + GRAVITY
     return True
-
-
-def wrap_pi(angle):
-    """Wrap to (-pi, pi]: the shortest way round, the firmware's one angle wrap.  (Python's float ``%`` is
-    C's fmod moved into [0, 2 pi) by an addition of 2 pi, exactly as numba compiles it.)"""
-    a = (angle + math.pi) % (2.0 * math.pi)
-    if a <= 0.0:
-        a += 2.0 * math.pi
-    return a - math.pi
 
 
 def _limit(value, limit):

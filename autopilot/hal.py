@@ -19,6 +19,7 @@ Conventions (the single reference; `autopilot/mixer.py` holds the motor diagram)
 
 from __future__ import annotations
 
+import math
 from collections import deque
 from dataclasses import dataclass
 from typing import Protocol
@@ -43,6 +44,18 @@ class SensorReadings:
     pos_ned: Vec3        # position relative to home [m]
     vel_ned: Vec3        # velocity [m/s]
     rc_pwm: tuple[int, ...] = ()   # a new RC receiver frame, PWM per channel from 1 [us]; () = none this tick
+
+
+def wrap_pi(angle):
+    """An angle [rad] in (-pi, pi], the shortest way round: the one angle wrap of both sides (the
+    firmware's loops, the simulated AHRS).  An angle already in range comes back unchanged; another goes
+    through Python's float ``%`` (C's fmod moved into [0, 2 pi)), which numba compiles the same."""
+    if -math.pi < angle <= math.pi:
+        return angle
+    a = (angle + math.pi) % (2.0 * math.pi)
+    if a <= 0.0:
+        a += 2.0 * math.pi
+    return a - math.pi
 
 
 #: The readings as one flat float array (the compiled flight core's, ``autopilot/core.py``): the offsets of

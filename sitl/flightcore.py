@@ -121,7 +121,7 @@ def run_batch(S, K, F, G, RD, U, W, ok, n, tick0, multiple):
 
 compiled: dict = {}          # name -> compiled function, once ready: run_chunk, sense_estimate and the firmware's
                              # core functions (for autopilot.core.FastLoop.use_compiled)
-_HELPERS = (kernel._derivatives, kernel.physics_step, kernel.sense, *core.COMPILED, truth_row)
+_HELPERS = (core.wrap_pi, kernel._derivatives, kernel.physics_step, kernel.sense, *core.COMPILED, truth_row)
 _ENTRIES = ((sense_estimate, SENSE_SIGNATURE), (run_chunk, SIGNATURE), (run_batch, BATCH_SIGNATURE))
 
 

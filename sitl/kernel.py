@@ -34,6 +34,7 @@ import types
 import numpy as np
 
 import autopilot.hal as hal
+from autopilot.hal import wrap_pi
 from sitl.airframe import Airframe
 from sitl.dynamics import rigid_body_coefficients
 from sitl.rotors import ROTOR_LAYOUTS
@@ -69,9 +70,9 @@ def sense(s, k, rd) -> None:
     r20, r21, r22 = -sp, sr * cp, cr * cp
     ax, ay = s[S_ACCEL], s[S_ACCEL + 1]
     fz_ned = s[S_ACCEL + 2] - k[21]
-    rd[0] = math.atan2(math.sin(phi), math.cos(phi))
+    rd[0] = wrap_pi(phi)          # an AHRS reports angles in (-pi, pi]
     rd[1] = theta
-    rd[2] = math.atan2(math.sin(psi), math.cos(psi))
+    rd[2] = wrap_pi(psi)
     rd[3], rd[4], rd[5] = s[1], s[3], s[5]
     rd[6] = r00 * ax + r10 * ay + r20 * fz_ned
     rd[7] = r01 * ax + r11 * ay + r21 * fz_ned

@@ -6,14 +6,8 @@ Perfect for now (no noise, no delay).  An optional noise model takes a seeded
 
 from __future__ import annotations
 
-import math
-
-from autopilot.hal import SensorReadings
+from autopilot.hal import SensorReadings, wrap_pi
 from sitl.vehicle import Vehicle
-
-
-def wrap_pi(angle: float) -> float:
-    return math.atan2(math.sin(angle), math.cos(angle))
 
 
 #: ArduPilot SITL's receiver at rest (SITL_State::init): roll, pitch, yaw centred, throttle low,
