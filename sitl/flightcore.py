@@ -131,13 +131,16 @@ class _Job(kernel.CompileJob):
     def __init__(self) -> None:
         super().__init__(run_chunk, _HELPERS, SIGNATURE, None)
 
-    def compile(self, numba, cache: bool) -> None:
+    def functions(self) -> tuple:
+        return (*self.helpers, *(fn for fn, _ in _ENTRIES))
+
+    def compile(self, numba, cache: bool, digest: str) -> None:
         done: dict = {}
-        digest = kernel.sources_digest((*self.helpers, *(fn for fn, _ in _ENTRIES)))
         for fn in self.helpers:
             done[fn.__name__] = numba.njit(cache=cache, error_model="numpy")(kernel.plain_copy(fn, done, digest))
         for fn, signature in _ENTRIES:
-            done[fn.__name__] = numba.njit(signature, cache=cache, error_model="numpy")(kernel.plain_copy(fn, done, digest))
+            done[fn.__name__] = numba.njit(signature, cache=cache, error_model="numpy")(
+                kernel.plain_copy(fn, done, digest))
         global compiled
         compiled = done
 

@@ -28,6 +28,7 @@ import inspect
 import logging
 import math
 import os
+import re
 import threading
 import types
 
@@ -203,6 +204,26 @@ def sources_digest(functions) -> str:
     return digest.hexdigest()[:12]
 
 
+def prune_stale_caches(functions, digest: str) -> None:
+    """Delete numba's cache files of these functions compiled from other sources (names with another
+    digest: an upgraded or edited install), which would otherwise pile up beside the sources."""
+    pattern = re.compile(r"^(\w+)\.(\w+?)(_[0-9a-f]{12})?-\d+\.py\d+(\.\d+)?\.nb[ci]$")
+    names_of = {fn.__name__ for fn in functions}
+    for source in {inspect.getsourcefile(fn) for fn in functions}:
+        folder = os.path.join(os.path.dirname(source), "__pycache__")
+        try:
+            names = os.listdir(folder)
+        except OSError:
+            continue
+        for name in names:
+            m = pattern.match(name)
+            if m and m.group(2) in names_of and m.group(3) != "_" + digest:     # (no digest: before there was one)
+                try:
+                    os.unlink(os.path.join(folder, name))
+                except OSError:
+                    pass
+
+
 def plain_copy(fn, compiled: dict, digest: str = ""):
     """``fn`` from its own source with the compiled versions of the functions it calls (``compiled``: by
     name) in its globals, for numba to compile: one source serves both paths.  ``digest``:
@@ -221,12 +242,15 @@ class CompileJob:
     def __init__(self, entry, helpers, signature: str, done) -> None:
         self.entry, self.helpers, self.signature, self.done = entry, tuple(helpers), signature, done
 
-    def compile(self, numba, cache: bool) -> None:
+    def functions(self) -> tuple:
+        return (*self.helpers, self.entry)
+
+    def compile(self, numba, cache: bool, digest: str) -> None:
         compiled: dict = {}
-        digest = sources_digest((*self.helpers, self.entry))
         for fn in self.helpers:
-            compiled[fn.__name__] = numba.njit(cache=cache)(plain_copy(fn, compiled, digest))
-        self.done(numba.njit(self.signature, cache=cache)(plain_copy(self.entry, compiled, digest)))
+            compiled[fn.__name__] = numba.njit(cache=cache, error_model="numpy")(plain_copy(fn, compiled, digest))
+        self.done(numba.njit(self.signature, cache=cache, error_model="numpy")(
+            plain_copy(self.entry, compiled, digest)))
 
 
 def _set_compiled_step(fn) -> None:
@@ -245,14 +269,21 @@ def _compile() -> None:
     except Exception as exc:  # noqa: BLE001 - no accelerator is no error: the plain step runs on
         log.info("the flight core stays plain Python: %s: %s", type(exc).__name__, exc)
         return
-    for job in list(JOBS):
+    jobs = list(JOBS)
+    functions = [fn for job in jobs for fn in job.functions()]
+    digest = sources_digest(functions)        # one for all: a function two jobs compile shares its cache
+    cached = True
+    for job in jobs:
         for cache in (True, False):       # an install whose folder cannot be written compiles every run
             try:
-                job.compile(numba, cache)
+                job.compile(numba, cache, digest)
+                cached = cached and cache
                 break
             except Exception as exc:  # noqa: BLE001
                 log.info("compiling %s (cache=%s) failed: %s: %s", job.entry.__name__, cache,
                          type(exc).__name__, exc)
+    if cached:
+        prune_stale_caches(functions, digest)
 
 
 def start_compiling(wait: bool = False) -> None:
