@@ -76,3 +76,32 @@ def test_coefficients_hold_the_airframe():
     k = kernel.coefficients(af)
     assert k.shape == (kernel.K_LEN,) and k.dtype == np.float64
     assert k[20] == pytest.approx(af.mass * af.gravity) and k[19] == af.rotor_speed_max
+
+
+def _function_in(path, source: str):
+    path.write_text(source)
+    namespace: dict = {}
+    exec(compile(source, str(path), "exec"), namespace)
+    return namespace["f"]
+
+
+def test_the_cache_digest_follows_every_source_compiled_in(tmp_path):
+    f = _function_in(tmp_path / "mod.py", "def f(x):\n    return x\n")
+    before = kernel.sources_digest([f])
+    assert kernel.sources_digest([f]) == before and len(before) == 12
+    (tmp_path / "mod.py").write_text("def f(x):\n    return x + 1\n")       # an edited helper
+    assert kernel.sources_digest([f]) != before
+
+
+def test_cache_files_of_other_sources_are_pruned(tmp_path):
+    f = _function_in(tmp_path / "mod.py", "def f(x):\n    return x\n")
+    cache = tmp_path / "__pycache__"
+    cache.mkdir()
+    keep = cache / "mod.f_aaaaaaaaaaaa-1.py311.nbi"
+    stale = cache / "mod.f_bbbbbbbbbbbb-1.py311.1.nbc"
+    undigested = cache / "mod.f-1.py311.nbi"
+    not_ours = cache / "mod.g_bbbbbbbbbbbb-1.py311.nbi"
+    for p in (keep, stale, undigested, not_ours):
+        p.write_bytes(b"")
+    kernel.prune_stale_caches([f], "aaaaaaaaaaaa")
+    assert keep.exists() and not_ours.exists() and not stale.exists() and not undigested.exists()
