@@ -58,6 +58,7 @@ class RCInput:
         self.receiver_us: int | None = None    # when the receiver last sent a frame
         self.pwm = [0] * CHANNELS              # what each channel reads: its override, else the receiver
         self.last_input_us: int | None = None  # the last receiver frame or override message
+        self._last_frame: tuple | None = None   # the last receiver frame taken (an immutable tuple)
         self.ever_seen = False
         self.time_us = 0
 
@@ -65,10 +66,14 @@ class RCInput:
         """A receiver frame from the HAL: PWM per channel [us]; empty when the receiver sends nothing."""
         if not frame:
             return
+        if frame is self._last_frame and self.receiver_us is not None:
+            self.receiver_us = self.last_input_us = now_us     # the same frame again: the same PWM
+            return
         n = min(len(frame), CHANNELS)
         self.receiver_pwm[:n] = [int(v) if 800 <= v <= 2200 else 0 for v in frame[:n]]
         self.receiver_us = self.last_input_us = now_us
         self.ever_seen = True
+        self._last_frame = frame if isinstance(frame, tuple) else None
         self._merge()
 
     # --- inputs ---------------------------------------------------------------------
