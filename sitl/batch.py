@@ -62,16 +62,10 @@ class Batch:
             raise ValueError("a batch starts in the air: every position needs z < 0 (NED, up is negative)")
         self.n = n
         self.physics_multiple = physics_multiple
-        templates: dict = {}
-        rows = []
-        for i in range(n):
-            key = (id(airframe_list[i]), id(params_list[i]))
-            if key not in templates:
-                templates[key] = _template(airframe_list[i], params_list[i], firmware_airframe, physics_multiple)
-            rows.append(templates[key])
-        h0 = rows[0]["harness"]
-        self.period_us = h0.period_us
-        self.physics_dt = h0.physics_dt
+        templates = _Templates(firmware_airframe, physics_multiple)
+        rows = [templates.rows(airframe_list[i], params_list[i]) for i in range(n)]
+        self.period_us = templates.period_us
+        self.physics_dt = templates.physics_dt
         self.S = np.array([r["s"] for r in rows])
         self.K = np.array([r["k"] for r in rows])
         self.F = np.array([r["f"] for r in rows])
@@ -176,24 +170,46 @@ def _per_vehicle(value, n: int, what: str) -> list:
     return values
 
 
-def _template(airframe: Airframe, params: dict, firmware_airframe, physics_multiple: int) -> dict:
-    """A vehicle as the harness starts it hovering, armed, holding its position: the flight core's rows."""
-    h = Harness(airframe, physics_multiple=physics_multiple, firmware_airframe=firmware_airframe)
-    if params:
-        h.params.update(params)
-    h.start_hover((0.0, 0.0, -10.0))
-    fw = h.firmware
-    if fw.params.version != fw._params_version:
-        fw._apply_params()
-    fw.targets.hold((0.0, 0.0, -10.0), 0.0)
-    fw.cascade.prepare(True)
-    v = h.vehicle
-    u = [0.0] * kernel.U_LEN
-    u[kernel.U_ALPHA] = v.rotors.lag_alpha(h.physics_dt)
-    u[kernel.U_DT] = h.physics_dt
-    fast = fw.fast
-    return {"harness": h, "s": v.flat_state(False), "k": list(v.flat_coefficients(False)),
-            "f": fast.values(0, core.F_LEN), "g": list(fast.g), "u": u}
+class _Templates:
+    """Each vehicle's rows as the harness starts it hovering, armed, holding its position: one harness per
+    airframe, configured in turn with each vehicle's parameters (restored after), the rows copied."""
+
+    def __init__(self, firmware_airframe, physics_multiple: int) -> None:
+        self.firmware_airframe, self.physics_multiple = firmware_airframe, physics_multiple
+        self._harnesses: dict = {}
+        self._rows: dict = {}
+        self.period_us = 0
+        self.physics_dt = 0.0
+
+    def rows(self, airframe: Airframe, params: dict) -> dict:
+        key = (id(airframe), tuple(sorted(params.items())))
+        found = self._rows.get(key)
+        if found is not None:
+            return found
+        h = self._harnesses.get(id(airframe))
+        if h is None:
+            h = self._harnesses[id(airframe)] = Harness(airframe, physics_multiple=self.physics_multiple,
+                                                        firmware_airframe=self.firmware_airframe)
+            h.start_hover((0.0, 0.0, -10.0))
+            self.period_us, self.physics_dt = h.period_us, h.physics_dt
+        fw = h.firmware
+        before = {name: fw.params[name] for name in params}       # (unknown names: ParameterError here)
+        fw.params.update(params)
+        try:
+            fw._apply_params()
+            fw.targets.hold((0.0, 0.0, -10.0), 0.0)
+            fw.cascade.prepare(True)
+            v = h.vehicle
+            u = [0.0] * kernel.U_LEN
+            u[kernel.U_ALPHA] = v.rotors.lag_alpha(h.physics_dt)
+            u[kernel.U_DT] = h.physics_dt
+            found = {"s": v.flat_state(False), "k": list(v.flat_coefficients(False)),
+                     "f": fw.fast.values(0, core.F_LEN), "g": list(fw.fast.g), "u": u}
+        finally:
+            fw.params.update(before)
+            fw._apply_params()
+        self._rows[key] = found
+        return found
 
 
 __all__ = ["Batch"]

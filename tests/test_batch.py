@@ -77,6 +77,10 @@ def test_bad_batch_arguments_are_refused():
         Batch(2, positions=[(0.0, 0.0, 1.0)] * 2)        # under ground
     with pytest.raises(ValueError):
         Batch(2, params=[{}])                           # one dict for two vehicles
+    with pytest.raises(ValueError):
+        Batch(2, params={"NO_SUCH_PARAM": 1.0})
+    with pytest.raises(ValueError):
+        Batch(2, params={"PSC_POSXY_P": float("nan")})
     b = Batch(2)
     with pytest.raises(ValueError):
         b.set_targets([(np.inf, 0.0, -10.0)] * 2)

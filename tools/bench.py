@@ -233,24 +233,36 @@ def process(ground_s: float = 4.0, flying_s: float = 8.0, settle_s: float = 2.0)
             "flying_rtf": flying_rtf, "longest_step_ms": longest, "peak_rss_mb": rss}
 
 
-def clients(counts=(1, 5), seconds: float = 30.0) -> dict:
+def clients(counts=(1, 5), seconds: float = 30.0, kind: str = "udp") -> dict:
     """The wall time per loop period of the emulator (in this process, lockstep, logs off, hovering in
-    GUIDED) with each number of UDP clients in ``counts`` (sockets bound here, never read: the sending is
-    what costs); the cost of each additional client [us per loop period] from the first and last count."""
+    GUIDED) with each number of clients in ``counts`` -- UDP outputs to sockets bound here, or TCP
+    connections to its server (``kind``), never read: the sending is what costs -- and the cost of each
+    additional client [us per loop period] from the first and last count."""
     import socket
     import tempfile
 
     from sitl.emulator import Emulator, EmulatorConfig
+    from sitl.testing import free_port
     kernel.start_compiling(wait=True)
     per_step = {}
     for count in counts:
-        sinks = [socket.socket(socket.AF_INET, socket.SOCK_DGRAM) for _ in range(count)]
-        for sink in sinks:
-            sink.bind(("127.0.0.1", 0))
-        outs = [("127.0.0.1", sink.getsockname()[1]) for sink in sinks]
+        sockets = []
         with tempfile.TemporaryDirectory() as workdir:
-            emu = Emulator(EmulatorConfig(outs=outs, serves=[], speedup=None, workdir=workdir),
-                           log=lambda text: None)
+            if kind == "udp":
+                sockets = [socket.socket(socket.AF_INET, socket.SOCK_DGRAM) for _ in range(count)]
+                for sink in sockets:
+                    sink.bind(("127.0.0.1", 0))
+                config = EmulatorConfig(outs=[("127.0.0.1", sink.getsockname()[1]) for sink in sockets], serves=[],
+                                        speedup=None, workdir=workdir)
+            else:
+                port = free_port(socket.SOCK_STREAM)
+                config = EmulatorConfig(outs=[], serves=[("127.0.0.1", port)], speedup=None, workdir=workdir)
+            emu = Emulator(config, log=lambda text: None)
+            if kind == "tcp":
+                for _ in range(count):
+                    client = socket.create_connection(("127.0.0.1", port))
+                    client.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 22)
+                    sockets.append(client)
             emu.run(1.0)
             fw = emu.firmware
             fw.set_mode(4)
@@ -260,12 +272,15 @@ def clients(counts=(1, 5), seconds: float = 30.0) -> dict:
             t0 = time.perf_counter()
             emu.run(seconds)
             wall = time.perf_counter() - t0
+            channels = len(fw.gcs.channels)
             emu.close()
-        for sink in sinks:
-            sink.close()
+        for sock in sockets:
+            sock.close()
+        if channels != count:
+            raise RuntimeError(f"{count} {kind} clients asked for, {channels} channels served")
         per_step[count] = wall / (seconds * 1e6 / emu.harness.period_us) * 1e6
     lo, hi = counts[0], counts[-1]
-    return {"us_per_step": per_step, "us_per_extra_client": (per_step[hi] - per_step[lo]) / (hi - lo)}
+    return {"kind": kind, "us_per_step": per_step, "us_per_extra_client": (per_step[hi] - per_step[lo]) / (hi - lo)}
 
 
 def _emit(args, result: dict, lines) -> int:
@@ -291,10 +306,14 @@ def _lines_process(r: dict) -> list[str]:
             f"longest single step: {r['longest_step_ms']:.2f} ms; peak memory (RSS): {r['peak_rss_mb']:.1f} MB"]
 
 
-def _lines_clients(r: dict) -> list[str]:
-    return [f"emulator with {n} UDP client(s): {us:.2f} us per loop period" for n, us in r["us_per_step"].items()] \
-        + [f"each additional UDP client (its default telemetry included): {r['us_per_extra_client']:.2f} us per "
-           f"loop period"]
+def _lines_clients(results: list) -> list[str]:
+    lines = []
+    for r in results:
+        kind = r["kind"].upper()
+        lines += [f"emulator with {n} {kind} client(s): {us:.2f} us per loop period" for n, us in r["us_per_step"].items()]
+        lines.append(f"each additional {kind} client (its default telemetry included): "
+                     f"{r['us_per_extra_client']:.2f} us per loop period")
+    return lines
 
 
 def _lines_spiral(r: dict) -> list[str]:
@@ -326,14 +345,14 @@ def main(argv=None) -> int:
                     help="instead: the worst single step over a MIN-minute outward spiral (SmartRTL's clean-up)")
     ap.add_argument("--process", action="store_true",
                     help="instead: the real xquad-sitl --speedup max process flown from a pymavlink ground station")
-    ap.add_argument("--clients", action="store_true", help="instead: the cost of each additional UDP client")
+    ap.add_argument("--clients", action="store_true", help="instead: the cost of each additional UDP and TCP client")
     ap.add_argument("--all", action="store_true",
                     help="every figure: process, in-process, clients, a 10-minute spiral, pacing at 1x and 10x")
     args = ap.parse_args(argv)
     sizes = tuple(int(v) for v in args.batch_sizes.split(","))
     if args.all:
         results = {"process": process(), "in_process": in_process(args.duration, args.physics_multiple, sizes),
-                   "clients": clients(), "spiral": spiral(10.0),
+                   "clients": [clients(kind="udp"), clients(kind="tcp")], "spiral": spiral(10.0),
                    "pacing": [dict(pacing(x, 20.0), duration_s=20.0) for x in (1.0, 10.0)]}
         lines = [*_lines_process(results["process"]), *_lines_in_process(results["in_process"]),
                  *_lines_clients(results["clients"]), *_lines_spiral(results["spiral"]),
@@ -344,7 +363,7 @@ def main(argv=None) -> int:
     if args.process:
         return _emit(args, process(), _lines_process)
     if args.clients:
-        return _emit(args, clients(), _lines_clients)
+        return _emit(args, [clients(kind="udp"), clients(kind="tcp")], _lines_clients)
     if args.pacing:
         return _emit(args, dict(pacing(args.pacing, args.duration), duration_s=args.duration), _lines_pacing)
     return _emit(args, in_process(args.duration, args.physics_multiple, sizes), _lines_in_process)
