@@ -591,7 +591,7 @@ class Firmware:
 
     @property
     def fast(self) -> core.FastLoop:
-        """The 400 Hz path's state and configuration arrays (the estimate, attitude, rate and mixer)."""
+        """The 400 Hz path's state and configuration arrays (the estimate, the control loops, the mixer)."""
         return self.cascade.fast
 
     def update_sensed(self, time_us: int, rc_pwm: tuple[int, ...]) -> bool:

@@ -1,14 +1,15 @@
 """The flight core: the firmware's quiet loop periods and the world's physics as one function over flat
 arrays, plain Python or compiled by numba (issue 11).
 
-A loop period is *quiet* when only the estimate and the attitude and rate loops have work
-(:meth:`autopilot.firmware.Firmware.quiet_ticks`): no other task due, nothing arrived or queued for the
-ground station.  Between two of the firmware's Python tasks -- at most a mode period, 10 ms -- the
-harness runs those periods here: per period the noise-free sensors (:func:`sitl.kernel.sense`), the
-firmware's fast path (:func:`autopilot.core.fast_tick`) and the physics (:func:`sitl.kernel.physics_step`),
-with the gusts of :class:`sitl.environment.Wind` drawn beforehand.  Every function is the arithmetic of
-the objects it stands for, so a flight gives the same bits run this way, period by period through the
-objects, or compiled (``tests/test_flightcore.py``).
+:func:`run_chunk` runs a loop period's control tasks (the firmware ran its other tasks in Python) and
+physics, then the *quiet* periods after it (:meth:`autopilot.firmware.Firmware.quiet_ticks`: only the
+estimate and the control loops have work -- no other task due, nothing arrived or queued for the ground
+station), at most up to the next mode period (10 ms): per period the noise-free sensors
+(:func:`sitl.kernel.sense`), the firmware's fast path (:func:`autopilot.core.fast_tick`) and the physics
+(:func:`sitl.kernel.physics_step`), with the gusts of :class:`sitl.environment.Wind` drawn beforehand,
+and the truth log's rows.  :func:`run_batch` steps many vehicles the same way, without the Python tasks.
+Every function is the arithmetic of the objects it stands for, so a flight gives the same bits run this
+way, period by period through the objects, or compiled (``tests/test_flightcore.py``).
 
 This module couples the two sides (it imports the firmware's core and the world's kernel): a composition
 root, as the harness is.

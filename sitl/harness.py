@@ -1,21 +1,23 @@
 """The composition root: runs the emulated firmware against the simulated vehicle.
 
-``Harness.step()`` advances one firmware loop period (2.5 ms at 400 Hz):
+``Harness.step()`` advances one firmware loop period (2.5 ms at 400 Hz) through the objects:
 sensors are read from the vehicle, the firmware answers with rotor commands,
 and the physics integrates ``physics_multiple`` fixed sub-steps with those
-commands held.  The same ``step()`` serves both drivers of
-:mod:`sitl.clock`: lockstep (as fast as possible, or paced at N x real time)
-and real-time pacing.  Simulated time is an integer count of microseconds.
+commands held.  ``Harness.advance()`` gives the same flight faster: the firmware's Python tasks of a
+period, then its control loops, the physics and the quiet periods after it in the compiled flight core
+(:mod:`sitl.flightcore`).  Both serve both drivers of :mod:`sitl.clock`: lockstep (as fast as
+possible, or paced at N x real time) and real-time pacing.  Simulated time is an integer count of
+microseconds.
 """
 
 from __future__ import annotations
 
 import math
 
-from autopilot.control import HOVER_MAX, HOVER_MIN
-from autopilot.firmware import Firmware
 import numpy as np
 
+from autopilot.control import HOVER_MAX, HOVER_MIN
+from autopilot.firmware import Firmware
 from autopilot.hal import READINGS_LEN, ActuatorCommands
 from autopilot.mixer import Motors
 from autopilot.params import ParameterRegistry
