@@ -164,3 +164,49 @@ def test_the_firmware_arrays_hand_over_without_changing_a_value():
     assert (h.firmware.fast.f.tolist(), h.firmware.fast.g.tolist()) == before
     h.run_for(0.5)
     assert abs(h.vehicle.state.z + 5.0) < 0.05
+
+
+def test_the_emulator_answers_a_command_in_the_step_that_reads_it(tmp_path):
+    """Chunks of quiet periods never delay the ground station: a message is handled (and answered) in the
+    first period of the step that finds it, and the quiet periods come after."""
+    import socket
+    import time
+
+    from pymavlink import mavutil
+
+    from sitl.emulator import Emulator, EmulatorConfig
+    kernel.start_compiling(wait=True)
+    gcs = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    gcs.bind(("127.0.0.1", 0))
+    emu = Emulator(EmulatorConfig(outs=[("127.0.0.1", gcs.getsockname()[1])], serves=[], speedup=None,
+                                  workdir=str(tmp_path)), log=lambda text: None)
+    try:
+        emu.run(2.0)
+        gcs.settimeout(2.0)
+        _, vehicle = gcs.recvfrom(4096)
+        gcs.setblocking(False)
+        periods = [emu.step() for _ in range(100)]
+        assert max(periods) == 4 and sum(periods) > 300          # idle on the ground: mostly whole chunks
+        parser = mavutil.mavlink.MAVLink(None)
+        while True:
+            try:
+                gcs.recv(65536)
+            except BlockingIOError:
+                break
+        enc = mavutil.mavlink.MAVLink(None, srcSystem=255, srcComponent=190)
+        ask = enc.command_long_encode(1, 1, mavutil.mavlink.MAV_CMD_REQUEST_MESSAGE, 0,
+                                      mavutil.mavlink.MAVLINK_MSG_ID_AUTOPILOT_VERSION, 0, 0, 0, 0, 0, 0)
+        gcs.sendto(ask.pack(enc), vehicle)
+        time.sleep(0.05)                                        # (loopback delivery)
+        emu.step()
+        got = []
+        while True:
+            try:
+                got += parser.parse_buffer(gcs.recv(65536)) or []
+            except BlockingIOError:
+                break
+        names = [m.get_type() for m in got]
+        assert "COMMAND_ACK" in names and "AUTOPILOT_VERSION" in names       # after that one step
+    finally:
+        emu.close()
+        gcs.close()
