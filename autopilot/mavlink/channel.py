@@ -60,9 +60,9 @@ class Channel:
         their error boundary and only then write them.
         """
         enc = self.encoder
-        buf = msg.pack(enc)
+        buf = codec.pack_unsigned(msg, enc)
         enc.seq = (enc.seq + 1) % 256
-        return bytes(buf)
+        return buf
 
     def pack_as(self, msg, packet: bytes) -> bytes:
         """:meth:`pack` of ``msg``, which another channel packed as ``packet``: the same bytes with this

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import struct
+
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 COMPONENT_ID = mavlink.MAV_COMP_ID_AUTOPILOT1   # 1
@@ -127,6 +129,36 @@ def resequenced(packet: bytes, seq: int, crc_extra: int) -> bytes | None:
     body[3] = seq
     crc = _MCRF4XX(bytes(body) + bytes((crc_extra,)), 0xFFFF)
     return b"\xfd" + bytes(body) + bytes((crc & 0xFF, crc >> 8))
+
+
+_HEADER_V2 = struct.Struct("<BBBBBBBHB")
+
+
+def _keep_payload(box: list):
+    def pack_tail(mav, crc_extra, payload, force_mavlink1=False):
+        box.append(payload)
+        return b""
+    return pack_tail
+
+
+def pack_unsigned(msg, mav: mavlink.MAVLink) -> bytes:
+    """``msg.pack(mav)`` of an unsigned MAVLink 2 encoder, the same bytes at under half the cost: the
+    message's own ``pack`` makes the payload (and raises for a field that does not fit), the frame is
+    put together here (pymavlink's ``_pack`` builds objects and a CRC accumulator for every packet)."""
+    if _MCRF4XX is None or mav.signing.sign_outgoing:
+        return bytes(msg.pack(mav))
+    box: list = []
+    msg._pack = _keep_payload(box)
+    try:
+        msg.pack(mav)
+    finally:
+        del msg._pack
+    payload = box[0].rstrip(b"\0") or box[0][:1]        # MAVLink 2 drops trailing zeros, keeps one byte
+    msgid = msg.get_msgId()        # (not msg.id: RAW_IMU, LOG_ENTRY, ... have a field of that name)
+    header = _HEADER_V2.pack(mavlink.PROTOCOL_MARKER_V2, len(payload), 0, 0, mav.seq, mav.srcSystem,
+                             mav.srcComponent, msgid & 0xFFFF, msgid >> 16)
+    crc = _MCRF4XX(header[1:] + payload + bytes((msg.crc_extra,)), 0xFFFF)
+    return header + payload + bytes((crc & 0xFF, crc >> 8))
 
 
 def new_encoder(sysid: int, write) -> mavlink.MAVLink:
