@@ -156,6 +156,7 @@ class Cascade:
                                         float(scheduler.divider("attitude")), scheduler.dt("position_xy"),
                                         float(scheduler.divider("position_xy")), scheduler.dt("altitude"),
                                         float(scheduler.divider("altitude"))))
+        self.fast.g[core.G_LAND_DIV] = float(scheduler.divider("land_detector"))
 
     def reset(self) -> None:
         """Forget integrators and filters (on arming)."""

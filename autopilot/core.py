@@ -72,7 +72,8 @@ G_HPOS_P, G_SPEED_MAX, G_LEAN_MAX = 93, 94, 95   # PSC_POSXY_P, WPNAV_SPEED [m/s
 G_VPID_VEL, G_VPID_ACC = 96, 104     # the vertical PIDs' gains
 G_VPOS_P, G_SPEED_UP, G_SPEED_DN, G_ACC_FILTER = 112, 113, 114, 115   # PSC_POSZ_P, [m/s], [m/s], PSC_ACCZ_FLTE
 G_HOVER_LEARN = 116              # MOT_HOVER_LEARN
-G_LEN = 117
+G_LAND_WATCH, G_LAND_DIV = 117, 118   # 1: stop quiet periods at the land detector's trigger; its divider
+G_LEN = 119
 
 XY_POS, XY_VEL, XY_ANGLE, XY_RATE = 0.0, 1.0, 2.0, 3.0    # autopilot.control.Targets.xy
 Z_POS, Z_VEL, Z_THRUST = 0.0, 1.0, 2.0                     # autopilot.control.Targets.z
@@ -407,6 +408,16 @@ def altitude(f, g, dt) -> None:
     f[HOVER] = h if h < HOVER_MAX else HOVER_MAX
 
 
+def land_trigger(f, g, rd, tick) -> bool:
+    """Firmware._task_land_detector would count towards touchdown in loop period ``tick`` (its turn, the
+    vehicle flying, thrust low and the vehicle still by the readings ``rd``): a quiet run of periods must
+    end before it (``G_LAND_WATCH``)."""
+    if g[G_LAND_WATCH] == 0.0 or tick % int(g[G_LAND_DIV]) != 0:
+        return False
+    low_thrust = f[O_LIMIT_THRUST] == -1.0 or f[O_THROTTLE] < 0.25 * f[HOVER]
+    return low_thrust and abs(rd[R_VEL + 2]) < 0.5 and abs(rd[R_VEL]) < 1.0 and abs(rd[R_VEL + 1]) < 1.0
+
+
 def core_tasks(f, g, tick) -> None:
     """The position_xy, altitude and attitude tasks (when loop period number ``tick`` is their turn) and the
     rate task, when the cascade flies the vehicle (``G_ACTIVE``; else the mixer output stays what the
@@ -432,7 +443,7 @@ def fast_tick(f, g, rd, tick) -> bool:
 
 #: the functions of this module the flight core compiles, callees before callers
 COMPILED = (estimate, wrap_pi, _limit, _slew, _euler_rate_target, attitude, lowpass_alpha, pid_update, thrust_curve, _actuator, mix, rate,
-            pid_reset, position_xy, vertical_reset, altitude, core_tasks, fast_tick)
+            pid_reset, position_xy, vertical_reset, altitude, land_trigger, core_tasks, fast_tick)
 
 
 

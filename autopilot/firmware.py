@@ -42,7 +42,8 @@ from autopilot.mode_turtle import Turtle
 from autopilot.mode_zigzag import ZigZag
 from autopilot.mode_sport import Sport
 from autopilot.motor_test import MotorTest
-from autopilot.rc import RCInput, SwitchDebounce
+from autopilot.rc import RADIO_TIMEOUT_US, RCInput, SwitchDebounce
+from autopilot import rc_aux
 from autopilot.rc_aux import AuxSwitches
 from autopilot.servo_events import ServoRelayEvents
 from autopilot.params import ParameterError, ParameterRegistry
@@ -582,12 +583,55 @@ class Firmware:
                 or self.params.version != self._params_version or self.persistence.busy
                 or self.reboot_requested):
             return 0
-        quiet = self.scheduler.quiet_ticks(CORE_TASKS | IDLE_TASKS, limit)
+        idle, until, watch = self._idle_tasks()
+        quiet = self.scheduler.quiet_ticks(CORE_TASKS | IDLE_TASKS | idle, limit)
         if quiet:
             period = self.scheduler.period_us
-            idle_for = (self.gcs.quiet_until_us() - self.time_us + period - 1) // period - 1
+            until = min(until, self.gcs.quiet_until_us())
+            idle_for = (until - self.time_us + period - 1) // period - 1
             quiet = min(quiet, max(0, idle_for))
+        # the flight core stops before a land-detector period in which it would see touchdown
+        self.fast.g[core.G_LAND_WATCH] = 1.0 if watch else 0.0
         return quiet
+
+    def _idle_tasks(self) -> tuple[frozenset[str], int, bool]:
+        """The tasks that would do nothing in the loop periods to come (while only the flight core runs),
+        until when [us] at most, and whether the flight core must watch for the land detector's trigger."""
+        idle = set()
+        until = 1 << 62
+        rc = self.rc
+        if self._mode_task_idle():
+            idle.add("mode")
+            if rc.receiver_us is not None:          # (until the receiver would time out)
+                until = rc.receiver_us + RADIO_TIMEOUT_US
+        watch = False
+        if self._land_timer == 0.0:
+            idle.add("land_detector")             # not flying: nothing; flying: nothing until it sees touchdown
+            watch = self.flying
+        if not self.fence.enabled and self._fence_plan_version == self.missions.version:
+            idle.add("fence")
+        if not self.armed or self.land_complete or self.mode is self.modes[SMART_RTL]:
+            idle.add("smart_rtl")
+        if self.breadcrumbs.cleanup is None:
+            idle.add("smart_rtl_cleanup")
+        if self.servo_events.idle:
+            idle.add("servo_relay_events")
+        return frozenset(idle), until, watch
+
+    def _mode_task_idle(self) -> bool:
+        """_task_mode would change nothing: no RC override to expire, the mode switch where it was acted on,
+        the aux switches too, and a mode whose run writes what is there (Mode.quiet)."""
+        rc = self.rc
+        if any(rc.override_pwm):
+            return False
+        channel = int(self.params["FLTMODE_CH"])
+        if channel and rc.present():
+            pwm = rc.pwm[channel - 1]
+            if 900 < pwm < 2200:
+                position = next((i for i, top in enumerate(MODE_SWITCH_TOPS) if pwm <= top), 5)
+                if self._mode_switch.position != position:
+                    return False
+        return rc_aux.quiet(self) and (not self.est.valid or self.mode.quiet(self))
 
     @property
     def fast(self) -> core.FastLoop:
@@ -616,6 +660,11 @@ class Firmware:
             return False
         self.cascade.prepare(self._motors_active())
         return True
+
+    def rc_frame(self, frame: tuple[int, ...], time_us: int) -> None:
+        """An RC receiver frame that arrived at ``time_us`` (at or before the firmware's time): the one a run
+        of quiet loop periods took last, delivered before the next period the firmware runs."""
+        self.rc.receive(frame, time_us)
 
     def core_done(self, ticks: int) -> None:
         """After the flight core ran the control loops of the last loop period and ``ticks`` quiet

@@ -47,6 +47,11 @@ class Mode:
         """Where the mode is going, if it says so itself (ArduCopter's get_wp); None: see the path."""
         return None
 
+    def quiet(self, fw) -> bool:
+        """True when :meth:`run` would change nothing now and in the loop periods that follow while only the
+        flight core runs (the firmware may then leave it out of those periods; see Firmware.quiet_ticks)."""
+        return False
+
     def run(self, fw, dt: float) -> None:
         raise NotImplementedError
 
@@ -288,6 +293,33 @@ class Guided(YawControl, Mode):
         self.last_update_us = fw.time_us
 
     # --- the 100 Hz loop ------------------------------------------------------------
+    def quiet(self, fw) -> bool:
+        """On the ground (but for an angle target that climbs), a raw target, or a hold whose targets are
+        written already with a settled heading: run() would write what is there."""
+        if fw.land_complete:
+            return not (fw.armed and self.sub == "angle" and self.climb_rate > 0.0)
+        if self.sub == "raw":
+            return True
+        t = fw.targets
+        if self.sub == "hold":
+            if not (t.xy == "pos" and t.z == "pos" and t.pos_ned == tuple(self.target_pos) and t.yaw_rate == 0.0
+                    and t.vel_ned == (0.0, 0.0, 0.0) and t.accel_ne == (0.0, 0.0) and t.boost):
+                return False
+        elif self.sub == "pos":                   # a path flown to its end: advance() gives its end again
+            p = self.path
+            if p is None or not (p.arrived() and p.s == p.length and p.v == p.end_speed and p.a == 0.0
+                                 and p.accel == (0.0, 0.0, 0.0)):
+                return False                      # (not yet the state advance() leaves at the end)
+            u = p.unit
+            if not (t.xy == "pos" and t.z == "pos" and t.pos_ned == tuple(p.end) and t.accel_ne == (0.0, 0.0)
+                    and t.vel_ned == (u[0] * p.v, u[1] * p.v, u[2] * p.v)):
+                return False
+        else:
+            return False
+        if self.yaw_mode in ("hold", "face"):
+            return True
+        return self.yaw_mode == "fixed" and t.yaw == self.yaw_target
+
     def run(self, fw, dt: float) -> None:
         t = fw.targets
         if fw.land_complete:

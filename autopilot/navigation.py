@@ -83,10 +83,14 @@ class StraightLinePath:
     def done(self) -> bool:
         return self.s >= self.length
 
+    def arrived(self) -> bool:
+        """The reference is at the end (advance() keeps it there, at the end speed)."""
+        return self.length - self.s <= ARRIVED_M and (self.v <= ARRIVED_MPS or self.end_speed > 0.0)
+
     def advance(self, dt: float) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """Move the reference by ``dt``; return (position NED, velocity NED)."""
         remaining = self.length - self.s
-        if remaining <= ARRIVED_M and (self.v <= ARRIVED_MPS or self.end_speed > 0.0):
+        if remaining <= ARRIVED_M and (self.v <= ARRIVED_MPS or self.end_speed > 0.0):      # arrived()
             self.s, self.v, self.a = self.length, self.end_speed, 0.0
             self.accel = (0.0, 0.0, 0.0)
             u = self.unit

@@ -31,24 +31,32 @@ def switch_position(pwm: int) -> int:
     return LOW if pwm < TRIGGER_LOW else HIGH if pwm > TRIGGER_HIGH else MIDDLE
 
 
+READ_PERIOD_US, READ_PHASE_US = 100_000, 90_000    # the switches are read at 10 Hz, 90 ms into each 100 ms
+
+
 class AuxSwitches:
     """The RCn_OPTION channels' last acted-on positions and their debounce."""
 
     def __init__(self) -> None:
         self.switches: dict[int, SwitchDebounce] = {}   # channel -> its switch (from the first frame it was read)
-        self._tick = 0
+        self._options: list[tuple[int, int]] = []        # (channel, RCn_OPTION) of the channels with one
+        self._options_version = -1
+
+    def options(self, params) -> list[tuple[int, int]]:
+        """(channel, function) of every channel with an RCn_OPTION (kept while the parameters are unchanged)."""
+        if params.version != self._options_version:
+            self._options_version = params.version
+            self._options = [(ch, int(params[f"RC{ch}_OPTION"])) for ch in range(1, CHANNELS + 1)
+                             if int(params[f"RC{ch}_OPTION"])]
+        return self._options
 
     def update(self, fw) -> None:
-        """From the 100 Hz mode task: every tenth call, read the switches (read_aux_all at 10 Hz)."""
-        self._tick += 1
-        if self._tick % 10 or not fw.rc.present():
+        """From the 100 Hz mode task: every tenth call (at 90 ms past each 100 ms of the firmware's clock, the
+        mode task running every 10 ms from boot), read the switches (read_aux_all at 10 Hz)."""
+        if fw.time_us % READ_PERIOD_US != READ_PHASE_US or not fw.rc.present():
             return
-        p = fw.params
         now = fw.time_us
-        for ch in range(1, CHANNELS + 1):
-            option = int(p[f"RC{ch}_OPTION"])
-            if not option:
-                continue
+        for ch, option in self.options(fw.params):
             pwm = fw.rc.pwm[ch - 1]
             if not pwm:
                 continue
@@ -58,6 +66,24 @@ class AuxSwitches:
                 self.switches[ch] = SwitchDebounce(pos)      # the first frame: noted, not acted on
             elif switch.settled(pos, now):
                 run(fw, option, pos)
+
+
+def quiet(fw) -> bool:
+    """Reading the switches now would change nothing: no RCn_OPTION channel, or each one's switch is where
+    it was last acted on (a new position, or the first frame, is work)."""
+    aux = fw.aux_switches
+    options = aux.options(fw.params)
+    if not options or not fw.rc.present():
+        return True
+    switches = aux.switches
+    for ch, _ in options:
+        pwm = fw.rc.pwm[ch - 1]
+        if not pwm:
+            continue
+        switch = switches.get(ch)
+        if switch is None or switch_position(pwm) != switch.position:
+            return False
+    return True
 
 
 def run(fw, function: int, pos: int) -> bool:

@@ -26,6 +26,11 @@ class ServoRelayEvents:
         self.half_cycle_us = cycle_time_us // 2
         self.last_us = None                  # the first toggle at once
 
+    @property
+    def idle(self) -> bool:
+        """No repeat under way: :meth:`update` does nothing."""
+        return self.kind is None or self.toggles_left == 0
+
     def update(self, fw, now_us: int) -> None:
         if self.kind is None or self.toggles_left == 0:
             return

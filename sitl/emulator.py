@@ -21,7 +21,7 @@ from autopilot.params import ParameterRegistry
 from sitl.airframe import Airframe, load_airframe
 from sitl.clock import Pacer
 from sitl.dynamics import State
-from sitl.harness import CHUNK_STEPS, Harness, firmware_params_for
+from sitl.harness import MAX_CHUNK, Harness, firmware_params_for
 from sitl.logs import DEFAULT_MAX_BYTES, FlightLog
 from sitl.network import Readiness, TcpServer, UdpIn, UdpOut
 from sitl.paramfile import apply_param_file
@@ -186,7 +186,15 @@ class Emulator:
     def describe_endpoints(self) -> list[str]:
         return [ep.describe() for ep in self.endpoints] + [s.describe() for s in self.servers]
 
-    def step(self, max_steps: int = CHUNK_STEPS) -> int:
+    @property
+    def chunk_steps(self) -> int:
+        """Loop periods one step may simulate: in lockstep as fast as possible, up to MAX_CHUNK (the flight core
+        runs the quiet ones); paced at N x real time, N (at least 1): the sockets are read every 2.5 ms of
+        wall time, as ArduCopter SITL reads them every loop."""
+        speedup = self.config.speedup
+        return MAX_CHUNK if speedup is None else max(1, min(MAX_CHUNK, int(speedup)))
+
+    def step(self, max_steps: int = MAX_CHUNK) -> int:
         """Receive, simulate up to ``max_steps`` loop periods (:meth:`sitl.harness.Harness.advance`: one,
         and the quiet ones after it), send.  Returns the loop periods simulated."""
         fw = self.harness.firmware
@@ -249,7 +257,8 @@ class Emulator:
         clock = time.perf_counter
         while not self.stop_requested and (steps is None or steps > 0):
             t0 = clock()
-            done = self.step(CHUNK_STEPS if steps is None else min(CHUNK_STEPS, steps))
+            chunk = self.chunk_steps
+            done = self.step(chunk if steps is None else min(chunk, steps))
             spent = clock() - t0
             if spent > self.worst_step_s:
                 self.worst_step_s = spent           # the longest single step (<= 10 ms simulated), for the report

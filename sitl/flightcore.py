@@ -18,7 +18,8 @@ root, as the harness is.
 from __future__ import annotations
 
 from autopilot import core
-from autopilot.core import G_POS_T, G_YAW_T, H_PITCH_T, H_ROLL_T, O_ROTOR, core_tasks, estimate, fast_tick
+from autopilot.core import (G_POS_T, G_YAW_T, H_PITCH_T, H_ROLL_T, O_ROTOR, core_tasks, estimate, fast_tick,
+                            land_trigger)
 from sitl import kernel
 from sitl.kernel import S_ROTOR, U_WIND, physics_step, sense
 
@@ -72,7 +73,7 @@ def run_chunk(s, k, f, g, rd, u, winds, n, tick0, multiple, rows, record, row0, 
             core_tasks(f, g, tick0)
         else:
             sense(s, k, rd)
-            if not fast_tick(f, g, rd, tick0 + j):
+            if land_trigger(f, g, rd, tick0 + j) or not fast_tick(f, g, rd, tick0 + j):
                 return j
         for i in range(4):
             u[i] = f[O_ROTOR + i]

@@ -25,7 +25,7 @@ from sitl.airframe import Airframe, load_airframe
 from sitl import flightcore, kernel
 from sitl.dynamics import State
 from sitl.environment import Wind
-from sitl.sensors import Sensors
+from sitl.sensors import RC_FAIL_NEUTRAL, RC_FAIL_NO_PULSES, RC_NEUTRAL, RC_REST_PWM, Sensors
 from sitl.vehicle import Vehicle
 
 
@@ -52,8 +52,7 @@ def firmware_params_for(airframe: Airframe, params: ParameterRegistry | None = N
     return params
 
 
-CHUNK_STEPS = 4          # loop periods per advance(): the mode task's period, the longest run without Python
-MAX_CHUNK = 64           # the most advance() runs at once
+MAX_CHUNK = 64           # the most loop periods advance() runs at once (the 10 Hz tasks end a run at 40)
 
 
 class Harness:
@@ -86,6 +85,8 @@ class Harness:
         self._commands: ActuatorCommands | None = ActuatorCommands(0, (0.0, 0.0, 0.0, 0.0), False)
         self._bufs = None
         self._no_rows = np.zeros(1)          # (the rows argument when no truth is written)
+        self._frame_sent = None              # the last RC frame the firmware got
+        self._folded = None                  # (frame, time) the last quiet periods took, for the firmware
 
     @property
     def commands(self) -> ActuatorCommands:
@@ -134,9 +135,20 @@ class Harness:
         self._update_world()
         self._step_objects()
 
+    def _deliver_folded_frame(self) -> None:
+        """The last RC frame the quiet periods took at once (identical to the one before: only its time is
+        news), to the firmware before its next period, as reading it in its own period would have left it."""
+        if self._folded is not None:
+            frame, time_us = self._folded
+            self._folded = None
+            self.firmware.rc_frame(frame, time_us)
+
     def _step_objects(self) -> None:
         """The loop period through the objects: sensors, firmware, physics."""
+        self._deliver_folded_frame()
         readings = self.sensors.read(self.vehicle, self.time_us)
+        if readings.rc_pwm:
+            self._frame_sent = readings.rc_pwm
         self._commands = cmds = self.firmware.update(readings)
         dt = self.physics_dt
         for _ in range(self.physics_multiple):
@@ -160,7 +172,7 @@ class Harness:
             self._bufs = (compiled, make(READINGS_LEN), make(kernel.U_LEN), make(3 * MAX_CHUNK))
         return self._bufs[1:]
 
-    def advance(self, max_steps: int = CHUNK_STEPS, truth=None) -> int:
+    def advance(self, max_steps: int = MAX_CHUNK, truth=None) -> int:
         """Up to ``max_steps`` loop periods (at most :data:`MAX_CHUNK`): this one, its control loops and
         physics in the flight core (:mod:`sitl.flightcore`), and the quiet periods after it there too --
         the same flight as that many :meth:`step` calls, faster.  Returns the loop periods advanced.
@@ -181,7 +193,12 @@ class Harness:
         if not sense(s, k, fast.f, rd):       # readings not finite: the firmware's own handling
             return self._one_step(truth, self._step_objects)
         period = self.period_us
-        if not fw.update_sensed(self.time_us, sensors.receiver.read(self.time_us)):
+        self._deliver_folded_frame()
+        receiver = sensors.receiver
+        frame = receiver.read(self.time_us)
+        if frame:
+            self._frame_sent = frame
+        if not fw.update_sensed(self.time_us, frame):
 
             def motor_test():                 # the firmware drove the motors itself
                 for _ in range(self.physics_multiple):
@@ -189,10 +206,12 @@ class Harness:
                 self.time_us += period
                 self._commands = None
             return self._one_step(truth, motor_test)
-        # the quiet periods after this one: before the next RC frame, and as the firmware allows
+        # the quiet periods after this one, as the firmware allows; the RC frames due meanwhile are taken at
+        # once when they repeat the last one (only their time is news), else the next one ends them
         limit = min(max_steps, MAX_CHUNK) - 1
-        frame_in = (sensors.receiver.next_frame_us - self.time_us + period - 1) // period - 1
-        quiet = fw.quiet_ticks(min(limit, frame_in))
+        if not self._frames_repeat():
+            limit = min(limit, (receiver.next_frame_us - self.time_us + period - 1) // period - 1)
+        quiet = fw.quiet_ticks(limit)
         wind = self.wind
         saved = wind.snapshot() if quiet else None
         w = v.wind_ned
@@ -214,10 +233,19 @@ class Harness:
                 wind.step(dt)
         v.adopt_flat_state(s)
         v.wind_ned = (float(winds[3 * done - 3]), float(winds[3 * done - 2]), float(winds[3 * done - 1]))
+        if done > 1:
+            self._folded = receiver.fold(self.time_us + (done - 1) * period)
         fw.core_done(done - 1)
         self.time_us += done * period
         self._commands = None                # made when asked for: the firmware's output of the last period
         return done
+
+    def _frames_repeat(self) -> bool:
+        """The receiver's next frames repeat the last one the firmware got (or there are none)."""
+        receiver = self.sensors.receiver
+        if receiver.fail == RC_FAIL_NO_PULSES:
+            return True
+        return (RC_NEUTRAL if receiver.fail == RC_FAIL_NEUTRAL else RC_REST_PWM) is self._frame_sent
 
     def _one_step(self, truth, step) -> int:
         """One loop period through ``step``, its truth-log row written (``truth``: see :meth:`advance`)."""
@@ -237,7 +265,7 @@ class Harness:
                 self.step()
                 every_step(self)
             else:
-                self.advance(min(CHUNK_STEPS, (end - self.time_us + period - 1) // period))
+                self.advance(min(MAX_CHUNK, (end - self.time_us + period - 1) // period))
 
     def mixer_saturated(self) -> bool:
         """True when the firmware's mixer limited any demand in the last loop period."""

@@ -13,6 +13,7 @@ from sitl.vehicle import Vehicle
 #: ArduPilot SITL's receiver at rest (SITL_State::init): roll, pitch, yaw centred, throttle low,
 #: channels 5 and 8 (the flight-mode switch: its position 6) at 1800, 6 and 7 low
 RC_REST_PWM = (1500, 1500, 1000, 1500, 1800, 1000, 1000, 1800)
+RC_NEUTRAL = (1500,) * len(RC_REST_PWM)   # SIM_RC_FAIL 2: every channel at 1500, throttle included
 RC_FRAME_US = 20_000                  # ArduPilot SITL sends a receiver frame at 50 Hz
 RC_FAIL_NONE, RC_FAIL_NO_PULSES, RC_FAIL_NEUTRAL = 0, 1, 2     # SIM_RC_FAIL
 
@@ -34,6 +35,17 @@ class RCReceiver:
         """When the next frame is due [us of simulated time]."""
         return self._next_us
 
+    def fold(self, last_us: int):
+        """The frames due up to loop period time ``last_us`` taken at once, as reads every period would take
+        them: the last one's content and time, or None if none fell due (or the receiver sends nothing)."""
+        if last_us < self._next_us:
+            return None
+        last = self._next_us + (last_us - self._next_us) // RC_FRAME_US * RC_FRAME_US
+        self._next_us = last + RC_FRAME_US
+        if self.fail == RC_FAIL_NO_PULSES:
+            return None
+        return (RC_NEUTRAL if self.fail == RC_FAIL_NEUTRAL else RC_REST_PWM), last
+
     def read(self, time_us: int) -> tuple[int, ...]:
         if time_us < self._next_us:
             return ()
@@ -41,7 +53,7 @@ class RCReceiver:
         if self.fail == RC_FAIL_NO_PULSES:
             return ()
         if self.fail == RC_FAIL_NEUTRAL:
-            return (1500,) * len(RC_REST_PWM)
+            return RC_NEUTRAL
         return RC_REST_PWM
 
 

@@ -26,7 +26,7 @@ from autopilot.params import ParameterRegistry
 from sitl.airframe import Airframe, load_airframe
 from sitl.dynamics import State
 from sitl.emulator import DEFAULT_HOME
-from sitl.harness import CHUNK_STEPS, Harness, firmware_params_for
+from sitl.harness import MAX_CHUNK, Harness, firmware_params_for
 from sitl.logs import FlightLog
 from sitl.paramfile import apply_param_file
 
@@ -86,14 +86,14 @@ class Simulator:
     def step(self, n: int = 1) -> None:
         """Advance ``n`` firmware loop periods (2.5 ms each)."""
         while n > 0:
-            n -= self._advance(min(n, CHUNK_STEPS))
+            n -= self._advance(min(n, MAX_CHUNK))
 
     def run(self, seconds: float, until=None) -> bool:
         """Advance ``seconds`` of simulated time, or until ``until(sim)`` is true (returns whether it was)."""
         steps = int(round(seconds * 1e6 / self.harness.period_us))
         if until is None:
             while steps > 0:
-                steps -= self._advance(min(steps, CHUNK_STEPS))
+                steps -= self._advance(min(steps, MAX_CHUNK))
             return True
         for _ in range(steps):
             self._advance()

@@ -210,3 +210,59 @@ def test_the_emulator_answers_a_command_in_the_step_that_reads_it(tmp_path):
     finally:
         emu.close()
         gcs.close()
+
+
+def _long_flight(advance: bool):
+    """On the ground in STABILIZE and GUIDED, takeoff, hold, a raw target, a goto that arrives, LAND and
+    disarm, then the ground again: the periods in which the Python tasks are idle go by in long runs."""
+    h = Harness()
+    fw = h.firmware
+    sizes = []
+
+    def go(seconds):
+        end = h.time_us + int(round(seconds * 1e6))
+        while h.time_us < end:
+            if advance:
+                sizes.append(h.advance(min(64, (end - h.time_us) // h.period_us)))
+            else:
+                h.step()
+    go(2.0)
+    assert fw.set_mode(4)[0]
+    go(2.0)
+    assert fw.arm()[0] and fw.takeoff(5.0)[0]
+    go(12.0)
+    fw.set_position_target((2.0, 1.0, -6.0), 0.4)
+    go(4.0)
+    fw.goto((0.0, 0.0, -5.0), 0.0)
+    go(10.0)
+    assert fw.set_mode(9)[0]
+    go(16.0)
+    go(2.0)
+    return h, sizes
+
+
+def test_idle_python_tasks_leave_long_runs_to_the_flight_core_bit_for_bit():
+    kernel.start_compiling(wait=True)
+    objects, _ = _long_flight(False)
+    core, sizes = _long_flight(True)
+    _same(objects, core)
+    assert objects.firmware.events[-6:] == core.firmware.events[-6:]
+    assert not core.firmware.armed and "Disarming motors: Landed" in core.firmware.events[-1][2]
+    assert max(sizes) == 40 and sum(s for s in sizes if s >= 20) > 0.3 * sum(sizes)   # the 10 Hz tasks end them
+
+
+def test_the_land_detector_is_never_skipped_into_touchdown():
+    """Hovering with the land-detector watch on, a descent to the ground: the quiet run stops where the
+    detector starts counting, so touchdown is declared when stepping would declare it."""
+    kernel.start_compiling(wait=True)
+    times = []
+    for advance in (False, True):
+        h = Harness()
+        h.start_hover((0.0, 0.0, -3.0))
+        h.step()                                                    # (the first period holds where it is)
+        h.firmware.set_position_target((0.0, 0.0, 1.0), 0.0)        # below the ground: it descends onto it
+        end = h.time_us + 8_000_000
+        while h.time_us < end:
+            h.advance(min(64, (end - h.time_us) // h.period_us)) if advance else h.step()
+        times.append((h.firmware.land_complete, h.firmware.events[-1], tuple(h.vehicle.state)))
+    assert times[0] == times[1] and times[0][0] and times[0][1][2] == "Landed"

@@ -29,7 +29,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from sitl import kernel  # noqa: E402
-from sitl.harness import CHUNK_STEPS, Harness  # noqa: E402
+from sitl.harness import MAX_CHUNK, Harness  # noqa: E402
 
 #: (time [s], NED target [m], yaw [deg]) of the scripted flight
 SCRIPT = (
@@ -132,7 +132,7 @@ def spiral(minutes: float = 10.0) -> dict:
         end = h.time_us + 1_000_000
         while h.time_us < end:
             t0 = clock()
-            done = h.advance(min(CHUNK_STEPS, (end - h.time_us) // h.period_us))
+            done = h.advance(min(MAX_CHUNK, (end - h.time_us) // h.period_us))
             spent = clock() - t0
             if spent > worst:
                 worst = spent
