@@ -9,9 +9,10 @@ x, y, altitude and heading, hover.
 ``--process`` measures what users run: ``xquad-sitl --speedup max`` in a subprocess with the default
 shape (two UDP outputs, a TCP server, the .tlog, truth log and onboard .BIN logs), flown GUIDED by a
 pymavlink ground station in this process.  It reports the wall time to the first HEARTBEAT and to an
-accepted arm, the real-time factor on the ground and flying (the vehicle's ``time_boot_ms`` against the
-wall clock), the longest single loop step (from the emulator's closing report) and the emulator's peak
-resident memory.  ``--clients``: the cost of each more UDP client (µs per loop period); ``--spiral``:
+accepted arm, the real-time factor (the vehicle's ``time_boot_ms`` against the wall clock) on the ground,
+flying to a new target every 0.5 s of wall time (at these speeds mostly holding at it) and always on a
+path (a target moved along a circle every 0.5 s of simulated time), the longest single step (from the
+emulator's closing report) and the emulator's peak resident memory.  ``--clients``: the cost of each more UDP client (µs per loop period); ``--spiral``:
 the worst step over a SmartRTL spiral; ``--pacing N``: the speed-up achieved when paced; ``--all``: every
 figure.  ``--json`` prints them as JSON.  A benchmark, not a test: the figures depend on the machine and
 its load.
@@ -169,11 +170,13 @@ def process(ground_s: float = 4.0, flying_s: float = 8.0, settle_s: float = 2.0)
                 raise RuntimeError("no heartbeat from the emulator")
             first_heartbeat_s = time.perf_counter() - t0
 
-            def rtf_over(seconds: float, every=None) -> float:
-                """Simulated time per wall second over ``seconds`` of wall time, from time_boot_ms."""
+            def rtf_over(seconds: float, every=None, every_sim=None) -> float:
+                """Simulated time per wall second over ``seconds`` of wall time, from time_boot_ms;
+                ``every()`` called every 0.5 s of wall time, ``every_sim(ms)`` every 0.5 s of simulated time."""
                 first = last = None
                 end = time.perf_counter() + seconds
                 next_call = 0.0
+                next_sim_ms = None
                 while time.perf_counter() < end:
                     now = time.perf_counter()
                     if every is not None and now >= next_call:
@@ -183,6 +186,9 @@ def process(ground_s: float = 4.0, flying_s: float = 8.0, settle_s: float = 2.0)
                                        timeout=0.2)
                     if m is None:
                         continue
+                    if every_sim is not None and (next_sim_ms is None or m.time_boot_ms >= next_sim_ms):
+                        every_sim(m.time_boot_ms)
+                        next_sim_ms = m.time_boot_ms + 500
                     sample = (time.perf_counter(), m.time_boot_ms)
                     if first is None:
                         first = sample
@@ -216,6 +222,14 @@ def process(ground_s: float = 4.0, flying_s: float = 8.0, settle_s: float = 2.0)
                 gcs.mav.set_position_target_local_ned_send(0, 1, 1, mavutil.mavlink.MAV_FRAME_LOCAL_NED,
                                                            0b110111111000, n, e, -10, 0, 0, 0, 0, 0, 0, 0, 0)
             flying_rtf = rtf_over(flying_s, every=new_leg)
+
+            def along_a_circle(time_ms: int) -> None:
+                """A target 8 m ahead on a circle of 30 m flown at 5 m/s: the vehicle never arrives."""
+                angle = time_ms * 1e-3 * 5.0 / 30.0 + 8.0 / 30.0
+                gcs.mav.set_position_target_local_ned_send(0, 1, 1, mavutil.mavlink.MAV_FRAME_LOCAL_NED,
+                                                           0b110111111000, 30 * math.cos(angle),
+                                                           30 * math.sin(angle), -10, 0, 0, 0, 0, 0, 0, 0, 0)
+            path_rtf = rtf_over(flying_s, every_sim=along_a_circle)
             rss = process_status_mb(proc.pid, "VmHWM")
         finally:
             proc.send_signal(signal.SIGTERM)
@@ -230,7 +244,7 @@ def process(ground_s: float = 4.0, flying_s: float = 8.0, settle_s: float = 2.0)
         if "longest step" in line:
             longest = float(line.rsplit("longest step", 1)[1].split()[0])
     return {"first_heartbeat_s": first_heartbeat_s, "armable_s": armable_s, "ground_rtf": ground_rtf,
-            "flying_rtf": flying_rtf, "longest_step_ms": longest, "peak_rss_mb": rss}
+            "flying_rtf": flying_rtf, "path_rtf": path_rtf, "longest_step_ms": longest, "peak_rss_mb": rss}
 
 
 def clients(counts=(1, 5), seconds: float = 30.0, kind: str = "udp") -> dict:
@@ -302,7 +316,9 @@ def _lines_process(r: dict) -> list[str]:
     return ["xquad-sitl --speedup max (two UDP outputs, a TCP server, .tlog, truth log and .BIN logs), "
             "one pymavlink ground station",
             f"first HEARTBEAT after {r['first_heartbeat_s']:.2f} s wall, armable after {r['armable_s']:.2f} s",
-            f"real-time factor on the ground: {r['ground_rtf']:.1f}x; flying GUIDED: {r['flying_rtf']:.1f}x",
+            f"real-time factor on the ground: {r['ground_rtf']:.1f}x; flying GUIDED to a new target every 0.5 s "
+            f"of wall time: {r['flying_rtf']:.1f}x; always on a path (a new target every 0.5 s of simulated "
+            f"time): {r['path_rtf']:.1f}x",
             f"longest single step: {r['longest_step_ms']:.2f} ms; peak memory (RSS): {r['peak_rss_mb']:.1f} MB"]
 
 
