@@ -3,8 +3,8 @@ arrays, plain Python or compiled by numba (issue 11).
 
 :func:`run_chunk` runs a loop period's control tasks (the firmware ran its other tasks in Python) and
 physics, then the *quiet* periods after it (:meth:`autopilot.firmware.Firmware.quiet_ticks`: only the
-estimate and the control loops have work -- no other task due, nothing arrived or queued for the ground
-station), at most up to the next mode period (10 ms): per period the noise-free sensors
+estimate and the control loops have work -- every other task due would do nothing, nothing arrived or is
+queued for the ground station), up to the harness's limit: per period the noise-free sensors
 (:func:`sitl.kernel.sense`), the firmware's fast path (:func:`autopilot.core.fast_tick`) and the physics
 (:func:`sitl.kernel.physics_step`), with the gusts of :class:`sitl.environment.Wind` drawn beforehand,
 and the truth log's rows.  :func:`run_batch` steps many vehicles the same way, without the Python tasks.
@@ -59,8 +59,9 @@ def truth_row(rows, b, time_us, s, f, g, commands, mode_number, armed) -> None:
 def run_chunk(s, k, f, g, rd, u, winds, n, tick0, multiple, rows, record, row0, time_us, period_us,
               mode_number, armed):
     """Loop period number ``tick0`` from its control tasks on (its estimate made and its other tasks run
-    by the firmware) and the ``n`` - 1 quiet periods after it; returns how many periods ran (fewer when the
-    readings stop being finite: that period is left to the objects, nothing of it changed).
+    by the firmware) and the ``n`` - 1 quiet periods after it; returns how many periods ran: fewer when the
+    readings stop being finite, or the land detector would start counting (:func:`autopilot.core.land_trigger`)
+    -- that period is left to the firmware, nothing of it changed.
 
     ``s``: the world's state (:data:`sitl.kernel.STATE_LEN`), ``k`` its coefficients; ``f``, ``g``: the
     firmware's state and configuration (:mod:`autopilot.core`); ``rd``: room for the readings; ``u``: the
