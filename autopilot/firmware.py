@@ -597,13 +597,13 @@ class Firmware:
     def _idle_tasks(self) -> tuple[frozenset[str], int, bool]:
         """The tasks that would do nothing in the loop periods to come (while only the flight core runs),
         until when [us] at most, and whether the flight core must watch for the land detector's trigger."""
-        idle = set()
         until = 1 << 62
+        if not self._mode_task_idle():
+            return frozenset(), until, False      # the mode task every 10 ms: no slower task is due before it
+        idle = {"mode"}
         rc = self.rc
-        if self._mode_task_idle():
-            idle.add("mode")
-            if rc.receiver_us is not None:          # (until the receiver would time out)
-                until = rc.receiver_us + RADIO_TIMEOUT_US
+        if rc.receiver_us is not None:              # (until the receiver would time out)
+            until = rc.receiver_us + RADIO_TIMEOUT_US
         watch = False
         if self._land_timer == 0.0:
             idle.add("land_detector")             # not flying: nothing; flying: nothing until it sees touchdown
@@ -621,6 +621,8 @@ class Firmware:
     def _mode_task_idle(self) -> bool:
         """_task_mode would change nothing: no RC override to expire, the mode switch where it was acted on,
         the aux switches too, and a mode whose run writes what is there (Mode.quiet)."""
+        if self.est.valid and not self.mode.quiet(self):
+            return False
         rc = self.rc
         if any(rc.override_pwm):
             return False
@@ -631,7 +633,7 @@ class Firmware:
                 position = next((i for i, top in enumerate(MODE_SWITCH_TOPS) if pwm <= top), 5)
                 if self._mode_switch.position != position:
                     return False
-        return rc_aux.quiet(self) and (not self.est.valid or self.mode.quiet(self))
+        return rc_aux.quiet(self)
 
     @property
     def fast(self) -> core.FastLoop:
