@@ -189,10 +189,11 @@ class Emulator:
     @property
     def chunk_steps(self) -> int:
         """Loop periods one step may simulate: in lockstep as fast as possible, up to MAX_CHUNK (the flight core
-        runs the quiet ones); paced at N x real time, N (at least 1): the sockets are read every 2.5 ms of
-        wall time, as ArduCopter SITL reads them every loop."""
+        runs the quiet ones); paced at N x real time, one up to 20x -- the sockets are read every loop period,
+        as ArduCopter SITL reads them, so a command reaches the vehicle within 2.5 ms of its own time -- then
+        N / 10 (a quarter of a millisecond of wall time)."""
         speedup = self.config.speedup
-        return MAX_CHUNK if speedup is None else max(1, min(MAX_CHUNK, int(speedup)))
+        return MAX_CHUNK if speedup is None else max(1, min(MAX_CHUNK, int(speedup // 10)))
 
     def step(self, max_steps: int = MAX_CHUNK) -> int:
         """Receive, simulate up to ``max_steps`` loop periods (:meth:`sitl.harness.Harness.advance`: one,
