@@ -1,24 +1,24 @@
-"""The firmware's 400 Hz path over flat arrays -- estimate, attitude (angle) loop, rate PIDs, angle boost,
-mixer -- as plain functions that run as Python and, compiled with the world's step into one flight core
-(``sitl/flightcore.py``), under numba (issue 11).
+"""The firmware's 400 Hz path over flat arrays -- estimate, position and altitude loops (hover learning
+included), attitude loop, rate PIDs, angle boost, mixer -- as plain functions that run as Python and,
+compiled with the world's sensors and physics into one flight core (``sitl/flightcore.py``), under numba
+(issue 11).
 
-They are the arithmetic of :meth:`autopilot.estimator.Estimator.update`,
-:class:`autopilot.attitude.AttitudeController`, :meth:`autopilot.pid.PID.update`,
-:meth:`autopilot.control.Cascade.rate` and :meth:`autopilot.mixer.Motors.output`, operation for operation
-in the same order (Python's ``min``/``max`` included: ``min(a, b)`` is ``b if b < a else a``), so a loop
-period run here gives the same bits as one run by those objects; ``tests/test_flightcore.py`` flies both.
-The objects stay the firmware's reference and run every loop period in which a Python task has work;
-:class:`CoreState` moves their state into the arrays before a run of quiet periods (only the estimate, the
-attitude and the rate loop due) and back after it.
+This is the only copy of that arithmetic: :class:`autopilot.pid.PID`, :class:`autopilot.mixer.Motors`,
+:class:`autopilot.estimator.Estimator` and the controllers of ``attitude.py``, ``position.py`` and
+``control.py`` call these functions (or configure, reset and show the arrays they work on), so a flight
+gives the same bits stepped through the objects, advanced through the flight core, or compiled
+(``tests/test_flightcore.py``).  Python's ``min``/``max`` are written out as they compare
+(``min(a, b)`` is ``b if b < a else a``) so that numba gives the same numbers.
 
-Layouts (float64):
+The firmware owns the arrays (:class:`FastLoop`), float64:
 
 * readings ``rd`` (:data:`autopilot.hal.READINGS_LEN`): the HAL's flat readings.
-* state ``f`` (:data:`F_LEN`): the estimate (``E_*``), the attitude loop's rate and acceleration targets,
-  the three rate PIDs (integrator, derivative, output, last measurement, has-last flag, saturated), the
-  mixer's output and the throttle.
-* configuration ``g`` (:data:`G_LEN`): the rate PIDs' gains and limits, the angle loop's, the mixer's, the
-  hover throttle, and what the mode and the slower loops asked for (constant over a run of quiet periods).
+* state ``f`` (:data:`F_LEN`): the estimate (``E_*``), the attitude loop's rate targets and the rate PIDs'
+  outputs, the three rate PIDs (integrator, derivative, output, last measurement, has-last flag,
+  saturated: ``P_*``), the mixer's output and the throttle (``O_*``), the position and altitude loops'
+  PIDs, targets and throttle (``H_*``, ``V_*``) and the hover throttle.
+* configuration ``g`` (:data:`G_LEN`): gains and limits from the parameters, the task periods, and what the
+  mode asked for (the kinds of target and the targets: constant over a run of quiet periods).
 """
 
 from __future__ import annotations
