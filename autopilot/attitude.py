@@ -71,8 +71,7 @@ class AttitudeController:
     @property
     def sysid_rate_frd(self) -> tuple[float, float, float]:
         """[rad/s] added to the rate targets (SYSTEMID's rate axes)."""
-        g = self.fast.g
-        return (float(g[core.G_SYSID_RATE]), float(g[core.G_SYSID_RATE + 1]), float(g[core.G_SYSID_RATE + 2]))
+        return self.fast.settings(core.G_SYSID_RATE, core.G_SYSID_RATE + 3)
 
     @sysid_rate_frd.setter
     def sysid_rate_frd(self, value) -> None:

@@ -83,7 +83,6 @@ class Cascade:
         self.vertical = VerticalController(self.fast)
         self.throttle_hover = 0.35
         self._hover_param = None
-        self.cos_tilt_min = 0.9
         self.motors: Motors | None = None
         self.stop()
 
@@ -127,8 +126,7 @@ class Cascade:
     @property
     def sysid_mix(self) -> tuple[float, float, float]:
         """Added to the roll, pitch, yaw commands (SYSTEMID's mixer axes)."""
-        g = self.fast.g
-        return (float(g[core.G_SYSID_MIX]), float(g[core.G_SYSID_MIX + 1]), float(g[core.G_SYSID_MIX + 2]))
+        return self.fast.settings(core.G_SYSID_MIX, core.G_SYSID_MIX + 3)
 
     @sysid_mix.setter
     def sysid_mix(self, value) -> None:
@@ -146,8 +144,7 @@ class Cascade:
         if p["MOT_THST_HOVER"] != self._hover_param:        # a new value replaces what was learned
             self._hover_param = p["MOT_THST_HOVER"]
             self.throttle_hover = min(HOVER_MAX, max(HOVER_MIN, self._hover_param))
-        self.cos_tilt_min = math.cos(self.horizontal.lean_max) * 0.9
-        self.fast.g[core.G_COS_TILT_MIN] = self.cos_tilt_min
+        self.fast.g[core.G_COS_TILT_MIN] = math.cos(self.horizontal.lean_max) * 0.9
         self.fast.g[core.G_HOVER_LEARN] = p["MOT_HOVER_LEARN"]
 
     def set_periods(self, scheduler) -> None:
@@ -173,7 +170,8 @@ class Cascade:
     def prepare(self, active: bool) -> None:
         """What the control loops take from the mode, into the flight-core configuration: the kinds of
         target, the targets, whether the angle boost applies (only ACRO's pilot throttle goes without);
-        ``active``: the cascade flies the vehicle."""
+        ``active``: the cascade flies the vehicle.  Once a loop period, before its control tasks (the
+        firmware's task table runs them last: nothing changes the targets between them)."""
         t = self.targets
         g = self.fast.g
         g[core.G_XY] = _XY[t.xy]
@@ -193,25 +191,21 @@ class Cascade:
 
     def position_xy(self, dt: float) -> None:
         """Position -> velocity -> acceleration -> lean angles (:func:`autopilot.core.position_xy`)."""
-        self.prepare(True)
         fast = self.fast
         fast.position_xy(fast.f, fast.g, dt)
 
     def altitude(self, dt: float) -> None:
         """Altitude -> climb rate -> acceleration -> throttle, hover learning (:func:`autopilot.core.altitude`)."""
-        self.prepare(True)
         fast = self.fast
         fast.altitude(fast.f, fast.g, dt)
 
     def attitude_task(self, dt: float) -> None:
         """Angles -> body-rate targets (:func:`autopilot.core.attitude`)."""
-        self.prepare(True)
         fast = self.fast
         fast.attitude(fast.f, fast.g, dt)
 
     def rate(self, dt: float) -> None:
         """Body rates -> the mixer (:func:`autopilot.core.rate`)."""
-        self.prepare(True)
         fast = self.fast
         fast.rate(fast.f, fast.g, dt)
 

@@ -483,6 +483,11 @@ class FastLoop:
         part = self.f[lo:hi]
         return part if isinstance(part, list) else part.tolist()
 
+    def settings(self, lo: int, hi: int) -> tuple:
+        """``g[lo:hi]`` as a tuple of Python floats."""
+        part = self.g[lo:hi]
+        return tuple(part if isinstance(part, list) else part.tolist())
+
     def readings(self, values: list):
         """Flat readings (:data:`autopilot.hal.READINGS_LEN` values) in the form the functions take."""
         rd = self._readings

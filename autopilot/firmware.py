@@ -559,20 +559,41 @@ class Firmware:
 
     # --- main loop ----------------------------------------------------------------
     def update(self, readings: SensorReadings) -> ActuatorCommands:
+        self._start_period(readings.time_us, readings.rc_pwm)
+        if not self.est.update(readings) and not self.est.valid:
+            self._run_tasks(controls=True)
+            return ActuatorCommands(readings.time_us, STOPPED, False)
+        self._initialise_yaw()
+        self._run_tasks(controls=True)
+        return ActuatorCommands(readings.time_us, self.cascade.rotor_speed, self.motors_armed())
+
+    def _start_period(self, time_us: int, rc_pwm: tuple[int, ...]) -> None:
+        """A loop period begins: parameters changed since the last one applied, the clock, an RC frame."""
         if self.params.version != self._params_version:
             self._apply_params()
-        self.time_us = readings.time_us
-        if readings.rc_pwm:
-            self.rc.receive(readings.rc_pwm, readings.time_us)
-        if not self.est.update(readings) and not self.est.valid:
-            self.scheduler.tick()
-            return ActuatorCommands(readings.time_us, STOPPED, False)
+        self.time_us = time_us
+        if rc_pwm:
+            self.rc.receive(rc_pwm, time_us)
+
+    def _initialise_yaw(self) -> None:
+        """The heading target taken from the first valid estimate (and the position held there)."""
         if not self._yaw_initialised:
             self._yaw_initialised = True
             self.targets.hold((self.est.x, self.est.y, self.est.z), self.est.yaw)
             self.guided.target_pos = self.targets.pos_ned
-        self.scheduler.tick()
-        return ActuatorCommands(readings.time_us, self.cascade.rotor_speed, self.motors_armed())
+
+    def _run_tasks(self, controls: bool) -> bool:
+        """The loop period's due tasks in table order: those before the control loops, then the mode's
+        targets prepared for the control loops (CORE_TASKS, last in the table), then -- with ``controls``, or
+        during a motor test -- those too.  Returns True when the control loops are left to the caller (the
+        flight core)."""
+        sched = self.scheduler
+        sched.tick(skip=CORE_TASKS)
+        self.cascade.prepare(self._motors_active())
+        if controls or self.motor_test.active:
+            sched.run_due(CORE_TASKS, sched.ticks - 1)
+            return False
+        return True
 
     # --- the compiled flight core's quiet loop periods ---------------------------------------------------
     def quiet_ticks(self, limit: int) -> int:
@@ -626,13 +647,9 @@ class Firmware:
         rc = self.rc
         if any(rc.override_pwm):
             return False
-        channel = int(self.params["FLTMODE_CH"])
-        if channel and rc.present():
-            pwm = rc.pwm[channel - 1]
-            if 900 < pwm < 2200:
-                position = next((i for i, top in enumerate(MODE_SWITCH_TOPS) if pwm <= top), 5)
-                if self._mode_switch.position != position:
-                    return False
+        position = self._mode_switch_position()
+        if position is not None and self._mode_switch.position != position:
+            return False
         return rc_aux.quiet(self)
 
     @property
@@ -645,23 +662,10 @@ class Firmware:
         estimate (in :attr:`fast`): every due task but the control loops (CORE_TASKS), which the core runs next
         (True) with the cascade's targets prepared -- or which this ran too (False: a motor test drives
         the motors)."""
-        if self.params.version != self._params_version:
-            self._apply_params()
-        self.time_us = time_us
-        if rc_pwm:
-            self.rc.receive(rc_pwm, time_us)
+        self._start_period(time_us, rc_pwm)
         self.est.take(time_us)
-        if not self._yaw_initialised:
-            self._yaw_initialised = True
-            self.targets.hold((self.est.x, self.est.y, self.est.z), self.est.yaw)
-            self.guided.target_pos = self.targets.pos_ned
-        sched = self.scheduler
-        sched.tick(skip=CORE_TASKS)
-        if self.motor_test.active:
-            sched.run_due(CORE_TASKS, sched.ticks - 1)
-            return False
-        self.cascade.prepare(self._motors_active())
-        return True
+        self._initialise_yaw()
+        return self._run_tasks(controls=False)
 
     def rc_frame(self, frame: tuple[int, ...], time_us: int) -> None:
         """An RC receiver frame that arrived at ``time_us`` (at or before the firmware's time): the one a run
@@ -705,16 +709,23 @@ class Firmware:
         """RC_Channel::reset_mode_switch: the flight-mode switch's position is acted on again (once debounced)."""
         self._mode_switch.reset()
 
+    def _mode_switch_position(self) -> int | None:
+        """Where the flight-mode switch on FLTMODE_CH is (0-5), or None: no such channel, no RC input, or a
+        PWM out of 900..2200."""
+        channel = int(self.params["FLTMODE_CH"])
+        if not channel or not self.rc.present():
+            return None
+        pwm = self.rc.pwm[channel - 1]
+        if pwm <= 900 or pwm >= 2200:
+            return None
+        return next((i for i, top in enumerate(MODE_SWITCH_TOPS) if pwm <= top), 5)
+
     def _read_mode_switch(self) -> None:
         """The flight-mode switch on FLTMODE_CH (RC_Channel::read_mode_switch): a position held 200 ms that
         differs from the last one acted on selects FLTMODEn; the position at boot is acted on at once."""
-        channel = int(self.params["FLTMODE_CH"])
-        if not channel or not self.rc.present():
+        position = self._mode_switch_position()
+        if position is None:
             return
-        pwm = self.rc.pwm[channel - 1]
-        if pwm <= 900 or pwm >= 2200:
-            return
-        position = next((i for i, top in enumerate(MODE_SWITCH_TOPS) if pwm <= top), 5)
         switch = self._mode_switch
         if switch.position is None:
             # ArduPilot reads the switch during boot (reset_mode_switch), before a ground station can talk;
