@@ -85,7 +85,7 @@ class Batch:
         s[6], s[8], s[10] = pos
         s[4] = yaw
         readings = np.zeros(READINGS_LEN)
-        kernel.sense(s, self.K[i], readings)
+        kernel.sense(s, self.K[i][kernel.K_GRAVITY], readings)
         core.estimate(f, readings)
         g[core.G_POS_T:core.G_POS_T + 3] = pos
         g[core.G_YAW_T] = core.wrap_pi(f[core.E_YAW])      # Targets.hold of the estimate's heading

@@ -21,7 +21,7 @@ from autopilot import core
 from autopilot.core import (G_POS_T, G_YAW_T, H_PITCH_T, H_ROLL_T, O_ROTOR, core_tasks, estimate, fast_tick,
                             land_trigger)
 from sitl import kernel
-from sitl.kernel import S_ROTOR, U_WIND, physics_step, sense
+from sitl.kernel import K_GRAVITY, S_ROTOR, U_WIND, physics_step, sense
 
 #: values per truth-log row (sitl.logs.TRUTH_COLUMNS: time, state, targets, rotor speeds and commands, mode
 #: number, armed)
@@ -34,7 +34,7 @@ SENSE_SIGNATURE = "boolean(float64[::1], float64[::1], float64[::1], float64[::1
 def sense_estimate(s, k, f, rd) -> bool:
     """The noise-free sensors' readings of the world's state ``s`` turned into the firmware's estimate in
     ``f`` (False, ``f`` untouched, if they are not finite)."""
-    sense(s, k, rd)
+    sense(s, k[K_GRAVITY], rd)
     return estimate(f, rd)
 
 
@@ -73,7 +73,7 @@ def run_chunk(s, k, f, g, rd, u, winds, n, tick0, multiple, rows, record, row0, 
         if j == 0:
             core_tasks(f, g, tick0)
         else:
-            sense(s, k, rd)
+            sense(s, k[K_GRAVITY], rd)
             if land_trigger(f, g, rd, tick0 + j) or not fast_tick(f, g, rd, tick0 + j):
                 return j
         for i in range(4):
@@ -113,7 +113,7 @@ def run_batch(S, K, F, G, RD, U, W, ok, n, tick0, multiple):
         for q in range(3):
             u[U_WIND + q] = W[i, q]
         for j in range(n):
-            sense(s, k, rd)
+            sense(s, k[K_GRAVITY], rd)
             if not fast_tick(f, g, rd, tick0 + j):
                 ok[i] = 0.0
                 break

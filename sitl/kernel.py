@@ -42,6 +42,7 @@ from sitl.rotors import ROTOR_LAYOUTS
 
 log = logging.getLogger("xquad.kernel")
 
+K_GRAVITY = 21             # the airframe's gravity in the coefficients
 STATE_LEN = 20             # 12 rigid-body states, 4 rotor speeds, on-ground, 3 accelerations
 S_ROTOR, S_GROUND, S_ACCEL = 12, 16, 17
 K_LEN = 34
@@ -59,9 +60,10 @@ def coefficients(af: Airframe) -> np.ndarray:
                     dtype=np.float64)
 
 
-def sense(s, k, rd) -> None:
-    """:meth:`sitl.sensors.Sensors.read` without noise, into the HAL's flat readings ``rd``
-    (:data:`autopilot.hal.READINGS_LEN`): the same arithmetic."""
+def sense(s, gravity, rd) -> None:
+    """The noise-free sensors' readings of the state ``s`` (``gravity`` [m/s^2] the airframe's, ``k[21]``)
+    into the HAL's flat readings ``rd`` (:data:`autopilot.hal.READINGS_LEN`); :meth:`sitl.sensors.Sensors.read`
+    reads through it too."""
     phi, theta, psi = s[0], s[2], s[4]
     cr, sr = math.cos(phi), math.sin(phi)
     cp, sp = math.cos(theta), math.sin(theta)
@@ -70,11 +72,11 @@ def sense(s, k, rd) -> None:
     r10, r11, r12 = cp * sy, sr * sp * sy + cr * cy, cr * sp * sy - sr * cy
     r20, r21, r22 = -sp, sr * cp, cr * cp
     ax, ay = s[S_ACCEL], s[S_ACCEL + 1]
-    fz_ned = s[S_ACCEL + 2] - k[21]
+    fz_ned = s[S_ACCEL + 2] - gravity
     rd[0] = wrap_pi(phi)          # an AHRS reports angles in (-pi, pi]
     rd[1] = theta
     rd[2] = wrap_pi(psi)
-    rd[3], rd[4], rd[5] = s[1], s[3], s[5]
+    rd[3], rd[4], rd[5] = s[1], s[3], s[5]      # (in the paper's fidelity its Euler rates, as the paper assumes)
     rd[6] = r00 * ax + r10 * ay + r20 * fz_ned
     rd[7] = r01 * ax + r11 * ay + r21 * fz_ned
     rd[8] = r02 * ax + r12 * ay + r22 * fz_ned

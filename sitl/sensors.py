@@ -6,7 +6,8 @@ Perfect for now (no noise, no delay).  An optional noise model takes a seeded
 
 from __future__ import annotations
 
-from autopilot.hal import SensorReadings, wrap_pi
+from autopilot.hal import READINGS_LEN, R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_VEL, R_YAW, SensorReadings
+from sitl import kernel
 from sitl.vehicle import Vehicle
 
 
@@ -68,18 +69,12 @@ class Sensors:
         self.receiver = RCReceiver()
 
     def read(self, vehicle: Vehicle, time_us: int) -> SensorReadings:
-        s = vehicle.state
-        g = vehicle.airframe.gravity
-        ax, ay, az = vehicle.accel_ned
-        # specific force f = a - g e_z, in the body frame: f_frd = R_ned_frd^T f_ned
-        r = vehicle.rotation_ned_frd()
-        fz_ned = az - g
-        accel = (
-            r[0][0] * ax + r[1][0] * ay + r[2][0] * fz_ned,
-            r[0][1] * ax + r[1][1] * ay + r[2][1] * fz_ned,
-            r[0][2] * ax + r[1][2] * ay + r[2][2] * fz_ned,
-        )
-        rates = vehicle.body_rates()
+        """The readings at ``time_us``: the noise-free ones of :func:`sitl.kernel.sense` (the flight core's),
+        then the noise."""
+        rd = [0.0] * READINGS_LEN
+        kernel.sense(vehicle.flat_state(False), vehicle.airframe.gravity, rd)
+        rates = (rd[R_RATE], rd[R_RATE + 1], rd[R_RATE + 2])
+        accel = (rd[R_ACCEL], rd[R_ACCEL + 1], rd[R_ACCEL + 2])
         if self.rng is not None:
             if self.gyro_noise:
                 rates = tuple(v + n for v, n in zip(rates, self.rng.normal(0.0, self.gyro_noise, 3)))
@@ -87,8 +82,8 @@ class Sensors:
                 accel = tuple(v + n for v, n in zip(accel, self.rng.normal(0.0, self.accel_noise, 3)))
         return SensorReadings(
             time_us=time_us,
-            roll=wrap_pi(s.phi), pitch=s.theta, yaw=wrap_pi(s.psi),     # an AHRS reports angles in (-pi, pi]
+            roll=rd[R_ROLL], pitch=rd[R_PITCH], yaw=rd[R_YAW],     # an AHRS reports angles in (-pi, pi]
             rate_frd=rates, accel_frd=accel,
-            pos_ned=(s.x, s.y, s.z), vel_ned=(s.vx, s.vy, s.vz),
+            pos_ned=(rd[R_POS], rd[R_POS + 1], rd[R_POS + 2]), vel_ned=(rd[R_VEL], rd[R_VEL + 1], rd[R_VEL + 2]),
             rc_pwm=self.receiver.read(time_us),
         )

@@ -179,8 +179,3 @@ class Vehicle:
             (cp * sy, sr * sp * sy + cr * cy, cr * sp * sy - sr * cy),
             (-sp, sr * cp, cr * cp),
         )
-
-    def body_rates(self) -> tuple[float, float, float]:
-        """(p, q, r) [rad/s]; in the paper fidelity the Euler rates, as the paper assumes (R_r = I)."""
-        s = self.state
-        return (s.p, s.q, s.r)
