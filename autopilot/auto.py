@@ -20,7 +20,8 @@ import math
 from autopilot.attitude import wrap_pi
 from autopilot.geo import Location
 from autopilot.mission import MISSION, MissionItem, position_ned
-from autopilot.modes import LANDED_LANDING, LANDED_TAKEOFF, RTL, Mode, YawControl, _descend, speed_towards
+from autopilot.modes import (LANDED_LANDING, LANDED_TAKEOFF, RTL, Mode, YawControl, descend, descent_in_core,
+                             path_in_core, speed_towards)
 from autopilot.navigation import SPEED_KINDS, CirclePath, StraightLinePath, component_limit
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
@@ -327,6 +328,26 @@ class Auto(YawControl, Mode):
             self.path = None
 
     # --- the 100 Hz loop -----------------------------------------------------------------
+    def quiet(self, fw) -> bool:
+        """Disarmed on the ground with the mission as run() last saw it: run() returns at once (its mission
+        not started, or done; a takeoff's stage excepted)."""
+        return (not fw.armed and fw.land_complete and fw.missions.version == self._version
+                and self.stage != "takeoff")
+
+    def core_path(self, fw):
+        """Flying a leg -- to a waypoint, a takeoff's altitude, a loiter circle's edge, a landing point or
+        RTL's -- or landing, with no command or condition waiting and no hold begun: run() advances the leg
+        until its end (the descent until touchdown)."""
+        if (not self.started or self.stage not in ("fly", "takeoff", "to_circle", "to_land", "rtl", "land")
+                or self.pending or self.condition is not None or self.hold_until_us
+                or fw.missions.version != self._version):
+            return None
+        if self.stage == "rtl":
+            return self.rtl.core_path(fw) if self.rtl is not None else None      # run() runs the RTL's
+        if self.stage == "land":
+            return descent_in_core(fw, self.land_xy, self._yaw_quiet(fw, True))
+        return path_in_core(fw, self.path, self._yaw_quiet(fw, True))
+
     def run(self, fw, dt: float) -> None:
         t = fw.targets
         if fw.missions.version != self._version:
@@ -354,7 +375,7 @@ class Auto(YawControl, Mode):
             self.rtl.run(fw, dt)
             return
         if self.stage == "land":
-            _descend(fw, self.land_xy, dt)
+            descend(fw, self.land_xy, dt)
             self._run_yaw(fw, dt)
             return
         if self.stage == "circle":

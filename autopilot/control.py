@@ -154,6 +154,8 @@ class Cascade:
                                         float(scheduler.divider("position_xy")), scheduler.dt("altitude"),
                                         float(scheduler.divider("altitude"))))
         self.fast.g[core.G_LAND_DIV] = float(scheduler.divider("land_detector"))
+        self.fast.g[core.G_MODE_DIV] = float(scheduler.divider("mode"))
+        self.fast.g[core.G_DT_MODE] = scheduler.dt("mode")
 
     def reset(self) -> None:
         """Forget integrators and filters (on arming)."""

@@ -16,9 +16,11 @@ The firmware owns the arrays (:class:`FastLoop`), float64:
 * state ``f`` (:data:`F_LEN`): the estimate (``E_*``), the attitude loop's rate targets and the rate PIDs'
   outputs, the three rate PIDs (integrator, derivative, output, last measurement, has-last flag,
   saturated: ``P_*``), the mixer's output and the throttle (``O_*``), the position and altitude loops'
-  PIDs, targets and throttle (``H_*``, ``V_*``) and the hover throttle.
+  PIDs, targets and throttle (``H_*``, ``V_*``), the hover throttle, and the mode's straight-line path
+  while the flight core flies it (``PATH0``, laid out as ``Q_*``).
 * configuration ``g`` (:data:`G_LEN`): gains and limits from the parameters, the task periods, and what the
-  mode asked for (the kinds of target and the targets: constant over a run of quiet periods).
+  mode asked for (the kinds of target and the targets: constant over a run of quiet periods, but for the
+  position, velocity and acceleration a path flown in the flight core gives at the mode's turns).
 """
 
 from __future__ import annotations
@@ -47,7 +49,8 @@ H_ROLL_T, H_PITCH_T, H_LIMITED = 76, 77, 78     # the lean-angle targets [rad]; 
 V_PID_VEL, V_PID_ACC = 79, 85    # the vertical velocity and acceleration PIDs
 V_ACCEL_MEAS, V_VEL_T, V_ACCEL_T, V_THROTTLE = 91, 92, 93, 94   # filtered a_z, targets (NED), throttle
 HOVER = 95                       # the hover throttle, learned in flight (MOT_HOVER_LEARN)
-F_LEN = 96
+PATH0 = 96                       # the mode's straight-line path while the flight core flies it (PATH_LEN: Q_*)
+F_LEN = PATH0 + 27
 
 # --- g: the configuration -------------------------------------------------------------------------------
 G_PID0 = 0                       # three rate PIDs' kp, ki, kd, ff, imax, fltd, out_min, out_max
@@ -73,7 +76,20 @@ G_VPID_VEL, G_VPID_ACC = 96, 104     # the vertical PIDs' gains
 G_VPOS_P, G_SPEED_UP, G_SPEED_DN, G_ACC_FILTER = 112, 113, 114, 115   # PSC_POSZ_P, [m/s], [m/s], PSC_ACCZ_FLTE
 G_HOVER_LEARN = 116              # MOT_HOVER_LEARN
 G_LAND_WATCH, G_LAND_DIV = 117, 118   # 1: stop quiet periods at the land detector's trigger; its divider
-G_LEN = 119
+G_PATH, G_MODE_DIV, G_DT_MODE = 119, 120, 121   # what the core flies for the mode at its turns: PATH_*
+G_DESCENT = 122                  # PATH_DESCENT's home down [m], LAND_ALT_LOW [m], speeds above, below [m/s]
+G_LEN = 126
+
+PATH_NONE, PATH_LINE, PATH_DESCENT = 0.0, 1.0, 2.0   # G_PATH: nothing; a straight line (f[PATH0]); a landing
+
+# --- a straight-line path (autopilot.navigation.StraightLinePath): PATH_LEN values from an offset ----------
+Q_START, Q_END, Q_UNIT = 0, 3, 6             # NED [m], NED [m], the unit vector along it (3 each)
+Q_LENGTH, Q_SPEED_MAX, Q_ACCEL_MAX, Q_P, Q_END_SPEED, Q_PAUSED = 9, 10, 11, 12, 13, 14
+Q_S, Q_V, Q_A = 15, 16, 17                   # the reference: distance along [m], speed [m/s], accel [m/s^2]
+Q_POS, Q_VEL, Q_ACCEL = 18, 21, 24           # the reference NED: position, velocity, acceleration (3 each)
+PATH_LEN = 27
+ARRIVED_M = 0.005          # the reference snaps to the end this close, once slow
+ARRIVED_MPS = 0.01
 
 XY_POS, XY_VEL, XY_ANGLE, XY_RATE = 0.0, 1.0, 2.0, 3.0    # autopilot.control.Targets.xy
 Z_POS, Z_VEL, Z_THRUST = 0.0, 1.0, 2.0                     # autopilot.control.Targets.z
@@ -408,6 +424,95 @@ def altitude(f, g, dt) -> None:
     f[HOVER] = h if h < HOVER_MAX else HOVER_MAX
 
 
+def sqrt_controller(error, p, accel_max):
+    """ArduPilot's sqrt_controller: a P controller whose output is limited so that the implied deceleration
+    never exceeds ``accel_max`` (linear for small errors)."""
+    if accel_max <= 0.0 or p <= 0.0:
+        return p * error
+    linear = accel_max / (p * p)
+    e = abs(error)
+    if e <= linear:
+        out = p * e
+    else:
+        out = math.sqrt(2.0 * accel_max * (e - linear / 2.0))
+    return math.copysign(out, error)
+
+
+def path_advance(q, b, dt) -> None:
+    """StraightLinePath.advance of the path whose values start at ``q[b]`` (Q_*): the reference moves by
+    ``dt`` -- its speed along the line ArduPilot's square-root controller on the remaining distance (or
+    towards the end speed), within the speed limit, accelerating at most at the limit (braking twice it);
+    paused it slows to a stop -- and the position, velocity and acceleration it gives are written."""
+    length, end_speed = q[b + Q_LENGTH], q[b + Q_END_SPEED]
+    remaining = length - q[b + Q_S]
+    v_old = q[b + Q_V]
+    if remaining <= ARRIVED_M and (v_old <= ARRIVED_MPS or end_speed > 0.0):      # arrived: at the end
+        q[b + Q_S], q[b + Q_V], q[b + Q_A] = length, end_speed, 0.0
+        for i in range(3):
+            q[b + Q_POS + i] = q[b + Q_END + i]
+            q[b + Q_VEL + i] = q[b + Q_UNIT + i] * end_speed
+            q[b + Q_ACCEL + i] = 0.0
+        return
+    a_max, speed_max = q[b + Q_ACCEL_MAX], q[b + Q_SPEED_MAX]
+    paused = q[b + Q_PAUSED] != 0.0
+    if paused:
+        v_wanted = 0.0
+    else:
+        if end_speed > 0.0:
+            w = math.sqrt(end_speed * end_speed + 2.0 * a_max * remaining)
+        else:
+            w = sqrt_controller(remaining, q[b + Q_P], a_max)
+        v_wanted = w if w < speed_max else speed_max
+    if v_old < v_wanted:
+        x = v_old + a_max * dt
+        v = x if x < v_wanted else v_wanted
+    else:
+        x = v_old - (a_max if paused else 2.0 * a_max) * dt
+        v = x if x > v_wanted else v_wanted
+    a = (v - v_old) / dt
+    s = q[b + Q_S] + v * dt
+    s = s if s < length else length
+    q[b + Q_V], q[b + Q_A], q[b + Q_S] = v, a, s
+    for i in range(3):
+        u = q[b + Q_UNIT + i]
+        q[b + Q_ACCEL + i] = u * a
+        q[b + Q_POS + i] = q[b + Q_START + i] + u * s
+        q[b + Q_VEL + i] = u * v
+
+
+def descent_speed(alt, high, low_alt, slow):
+    """The landing descent's speed [m/s, down] at ``alt`` [m] above home: ``high`` above ``low_alt``, else
+    ``slow`` (ArduCopter's land_run_vertical_control with LAND_SPEED_HIGH / LAND_ALT_LOW / LAND_SPEED)."""
+    return high if alt > low_alt else slow
+
+
+def mode_path(f, g, tick) -> None:
+    """The mode task's turn in loop period ``tick`` while the flight core flies for the mode (``G_PATH``):
+    what the mode's run would do -- along a straight line :func:`path_advance`, the reference its position,
+    velocity and (NE) acceleration targets; in a landing descent the altitude target where the vehicle is
+    and the descent speed -- for autopilot.control.Cascade.prepare's targets."""
+    kind = g[G_PATH]
+    if kind == PATH_NONE or tick % int(g[G_MODE_DIV]) != 0:
+        return
+    if kind == PATH_DESCENT:
+        g[G_POS_T + 2] = f[E_Z]
+        g[G_VEL_FF + 2] = descent_speed(g[G_DESCENT] - f[E_Z], g[G_DESCENT + 2], g[G_DESCENT + 1],
+                                        g[G_DESCENT + 3])
+        return
+    path_advance(f, PATH0, g[G_DT_MODE])
+    for i in range(3):
+        g[G_POS_T + i] = f[PATH0 + Q_POS + i]
+        g[G_VEL_FF + i] = f[PATH0 + Q_VEL + i]
+    g[G_ACCEL_FF], g[G_ACCEL_FF + 1] = f[PATH0 + Q_ACCEL], f[PATH0 + Q_ACCEL + 1]
+
+
+def path_ended(f, g) -> bool:
+    """The straight line the flight core flies (``G_PATH``) is at its end (or so close that the next
+    advance snaps there): what follows is the mode's to decide, so a run of quiet periods stops.  (A descent
+    ends at touchdown: the land detector's watch stops the run.)"""
+    return g[G_PATH] == PATH_LINE and f[PATH0 + Q_LENGTH] - f[PATH0 + Q_S] <= ARRIVED_M
+
+
 def land_trigger(f, g, rd, tick) -> bool:
     """Firmware._task_land_detector would count towards touchdown in loop period ``tick`` (its turn, the
     vehicle flying, thrust low and the vehicle still by the readings ``rd``): a quiet run of periods must
@@ -433,17 +538,21 @@ def core_tasks(f, g, tick) -> None:
 
 
 def fast_tick(f, g, rd, tick) -> bool:
-    """Loop period number ``tick`` of the firmware, a quiet one: the estimate, then :func:`core_tasks`.
+    """Loop period number ``tick`` of the firmware, a quiet one: the estimate, the mode's path
+    (:func:`mode_path`), then :func:`core_tasks`.
     False, nothing changed, if the readings are not finite."""
     if not estimate(f, rd):
         return False
+    mode_path(f, g, tick)
     core_tasks(f, g, tick)
     return True
 
 
 #: the functions of this module the flight core compiles, callees before callers
 COMPILED = (estimate, wrap_pi, _limit, _slew, _euler_rate_target, attitude, lowpass_alpha, pid_update, thrust_curve, _actuator, mix, rate,
-            pid_reset, position_xy, vertical_reset, altitude, land_trigger, core_tasks, fast_tick)
+            pid_reset, position_xy, vertical_reset, altitude, sqrt_controller, path_advance, descent_speed, mode_path,
+            path_ended,
+            land_trigger, core_tasks, fast_tick)
 
 
 

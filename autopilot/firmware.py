@@ -41,6 +41,7 @@ from autopilot.mode_flowhold import FlowHold
 from autopilot.mode_turtle import Turtle
 from autopilot.mode_zigzag import ZigZag
 from autopilot.mode_sport import Sport
+from autopilot.navigation import Descent, descent_speeds
 from autopilot.motor_test import MotorTest
 from autopilot.rc import RADIO_TIMEOUT_US, RCInput, SwitchDebounce
 from autopilot import rc_aux
@@ -145,6 +146,7 @@ class Firmware:
         self.reboot_requested = False
         self._yaw_initialised = False      # heading target taken from the first valid readings
         self._land_timer = 0.0
+        self._core_path = None          # the mode's path the flight core flies in the quiet periods to come
         self._disarm_timer = 0.0
         self._nav_override = {}
         self.events: list[tuple[int, int, str]] = []     # (time_us, severity, text), the STATUSTEXT history
@@ -611,8 +613,21 @@ class Firmware:
             until = min(until, self.gcs.quiet_until_us())
             idle_for = (until - self.time_us + period - 1) // period - 1
             quiet = min(quiet, max(0, idle_for))
+        fast = self.fast
         # the flight core stops before a land-detector period in which it would see touchdown
-        self.fast.g[core.G_LAND_WATCH] = 1.0 if watch else 0.0
+        fast.g[core.G_LAND_WATCH] = 1.0 if watch else 0.0
+        # and flies the mode's path or descent at the mode task's turns, if that is all the mode would do
+        path = self._core_path if quiet else None
+        self._core_path = path
+        if path is None:
+            fast.g[core.G_PATH] = core.PATH_NONE
+        elif isinstance(path, Descent):
+            fast.g[core.G_PATH] = core.PATH_DESCENT
+            high, low_alt, slow = descent_speeds(self.params)
+            fast.configure(core.G_DESCENT, (self.home_ned[2], low_alt, high, slow))
+        else:
+            fast.g[core.G_PATH] = core.PATH_LINE
+            fast.set(core.PATH0, path.q)
         return quiet
 
     def _idle_tasks(self) -> tuple[frozenset[str], int, bool]:
@@ -640,10 +655,14 @@ class Firmware:
         return frozenset(idle), until, watch
 
     def _mode_task_idle(self) -> bool:
-        """_task_mode would change nothing: no RC override to expire, the mode switch where it was acted on,
-        the aux switches too, and a mode whose run writes what is there (Mode.quiet)."""
+        """_task_mode would change nothing -- or only advance the mode's path, which the flight core can do
+        (Mode.core_path, kept in ``_core_path``): no RC override to expire, the mode switch where it was acted
+        on, the aux switches too, and a mode whose run writes what is there (Mode.quiet) or flies a path."""
+        self._core_path = None
         if self.est.valid and not self.mode.quiet(self):
-            return False
+            self._core_path = self.mode.core_path(self)
+            if self._core_path is None:
+                return False
         rc = self.rc
         if any(rc.override_pwm):
             return False
@@ -680,8 +699,25 @@ class Firmware:
         self.scheduler.ticks += ticks
         self.time_us += ticks * self.scheduler.period_us
         self.est.take(self.time_us)
+        if self._core_path is not None:
+            self._take_core_path()
         if self.fast.g[core.G_ACTIVE] == 0.0:
             self._motors_active()       # the tasks' resets, redone with the last estimate as each period did
+
+    def _take_core_path(self) -> None:
+        """The mode's path as the flight core left it, and the targets it gave (:meth:`quiet_ticks`)."""
+        path, self._core_path = self._core_path, None
+        fast = self.fast
+        t = self.targets
+        if isinstance(path, Descent):
+            t.pos_ned = (t.pos_ned[0], t.pos_ned[1], fast.settings(core.G_POS_T + 2, core.G_POS_T + 3)[0])
+            t.vel_ned = (0.0, 0.0, fast.settings(core.G_VEL_FF + 2, core.G_VEL_FF + 3)[0])
+            return
+        q = path.q
+        q[:] = fast.values(core.PATH0, core.PATH0 + core.PATH_LEN)
+        t.pos_ned = (q[core.Q_POS], q[core.Q_POS + 1], q[core.Q_POS + 2])
+        t.vel_ned = (q[core.Q_VEL], q[core.Q_VEL + 1], q[core.Q_VEL + 2])
+        t.accel_ne = (q[core.Q_ACCEL], q[core.Q_ACCEL + 1])
 
     def _task_gcs_receive(self, dt: float) -> None:
         self.gcs.receive()

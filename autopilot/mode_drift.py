@@ -33,6 +33,7 @@ def throttle_assist(vel_up_cms: float, throttle: float) -> float:
 
 class Drift(_StickMode):
     number, name = 11, "DRIFT"
+    idle_when_landed = False      # its roll input is filtered every run
 
     def enter(self, fw) -> str | None:
         super().enter(fw)

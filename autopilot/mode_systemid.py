@@ -51,6 +51,7 @@ def chirp(t: float, magnitude: float, f_start: float, f_stop: float, fade_in: fl
 
 class SystemId(Stabilize):
     number, name = 25, "SYSTEMID"
+    idle_when_landed = False      # its clock runs every run
     allows_flip = False
     has_manual_throttle = True
 

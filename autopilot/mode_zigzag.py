@@ -44,6 +44,7 @@ def _closest_point(p, a, b):
 
 class ZigZag(Loiter):
     number, name = 24, "ZIGZAG"
+    idle_when_landed = False      # its AUTO stage hands back to the pilot when landed
 
     def enter(self, fw) -> str | None:
         super().enter(fw)

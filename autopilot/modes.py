@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import math
 
+from autopilot import core
 from autopilot.attitude import wrap_pi
-from autopilot.navigation import StraightLinePath
+from autopilot.navigation import Descent, StraightLinePath, descent_speeds
 
 # MAV_LANDED_STATE
 LANDED_UNDEFINED, LANDED_ON_GROUND, LANDED_IN_AIR, LANDED_TAKEOFF, LANDED_LANDING = 0, 1, 2, 3, 4
@@ -47,10 +48,22 @@ class Mode:
         """Where the mode is going, if it says so itself (ArduCopter's get_wp); None: see the path."""
         return None
 
+    #: run() does nothing while the vehicle is disarmed on the ground (it returns before touching anything)
+    idle_when_landed = False
+
     def quiet(self, fw) -> bool:
         """True when :meth:`run` would change nothing now and in the loop periods that follow while only the
-        flight core runs (the firmware may then leave it out of those periods; see Firmware.quiet_ticks)."""
-        return False
+        flight core runs (the firmware may then leave it out of those periods; see Firmware.quiet_ticks).
+        By default: disarmed on the ground, in a mode that does nothing there (:attr:`idle_when_landed`) --
+        neither changes without a task or a message, which end the quiet periods."""
+        return self.idle_when_landed and fw.land_complete and not fw.armed
+
+    def core_path(self, fw):
+        """The straight-line path (:class:`autopilot.navigation.StraightLinePath`) whose advance, with the
+        targets it gives, is all that :meth:`run` would do now and until the path's end -- the flight core
+        may then fly it in the loop periods that follow (the run stops at its end: the mode decides what
+        comes next); None if there is none."""
+        return None
 
     def run(self, fw, dt: float) -> None:
         raise NotImplementedError
@@ -112,6 +125,15 @@ class _Stopper:
             t.yaw, t.yaw_rate = self.yaw, 0.0
 
 
+def path_in_core(fw, path, heading_settled: bool):
+    """``path``, when the flight core may fly it for a mode (:meth:`Mode.core_path`): flying, position targets
+    from it, the heading settled (the mode's run leaves it as it is), not yet at its end; else None."""
+    t = fw.targets
+    if path is None or not heading_settled or fw.land_complete or t.xy != "pos" or t.z != "pos" or path.near_end():
+        return None
+    return path
+
+
 class YawControl:
     """Heading for the autonomous modes: hold, a fixed target (at a rate), a rate, or face the travel."""
 
@@ -146,6 +168,17 @@ class YawControl:
             self.yaw_mode = "face"
         elif self.yaw_mode in ("rate", "face"):
             self.yaw_mode, self.yaw_target = "hold", fw.est.yaw
+
+    def _yaw_quiet(self, fw, moving: bool) -> bool:
+        """:meth:`_run_yaw` would leave the heading targets as they are (``moving``: along a path)."""
+        t = fw.targets
+        if self.yaw_mode == "hold":
+            return True
+        if t.yaw_rate != 0.0:
+            return False
+        if self.yaw_mode == "fixed":
+            return t.yaw == self.yaw_target
+        return self.yaw_mode == "face" and not moving and math.hypot(t.vel_ned[0], t.vel_ned[1]) <= 1.0
 
     def _run_yaw(self, fw, dt: float) -> None:
         t = fw.targets
@@ -316,9 +349,13 @@ class Guided(YawControl, Mode):
                 return False
         else:
             return False
-        if self.yaw_mode in ("hold", "face"):
-            return True
-        return self.yaw_mode == "fixed" and t.yaw == self.yaw_target
+        return self._yaw_quiet(fw, False)
+
+    def core_path(self, fw):
+        """Flying a position target's or a takeoff's path (run() would only advance it until its end)."""
+        if self.sub not in ("pos", "takeoff"):
+            return None
+        return path_in_core(fw, self.path, self._yaw_quiet(fw, True))
 
     def run(self, fw, dt: float) -> None:
         t = fw.targets
@@ -402,21 +439,31 @@ class GuidedNoGPS(Guided):
         return None
 
 
-def _descend(fw, hold_xy, dt: float) -> None:
+def descend(fw, hold_xy, dt: float) -> None:
     """Descend over ``hold_xy`` at LAND_SPEED_HIGH / WPNAV_SPEED_DN, then LAND_SPEED below LAND_ALT_LOW."""
     t = fw.targets
-    p = fw.params
-    alt = fw.home_ned[2] - fw.est.z           # above home [m]
-    high = p["LAND_SPEED_HIGH"] * 0.01 or p["WPNAV_SPEED_DN"] * 0.01
-    speed = high if alt > p["LAND_ALT_LOW"] * 0.01 else p["LAND_SPEED"] * 0.01
+    high, low_alt, slow = descent_speeds(fw.params)
     t.xy, t.z = "pos", "vel"
     t.pos_ned = (hold_xy[0], hold_xy[1], fw.est.z)
-    t.vel_ned = (0.0, 0.0, speed)
+    t.vel_ned = (0.0, 0.0, core.descent_speed(fw.home_ned[2] - fw.est.z, high, low_alt, slow))
     t.accel_ne = (0.0, 0.0)
+
+
+def descent_in_core(fw, hold_xy, heading_settled: bool):
+    """A :class:`Descent` over ``hold_xy`` when the flight core may fly it for a mode (:meth:`Mode.core_path`):
+    flying, descending there already (the mode's run wrote its targets), the heading settled; else None."""
+    t = fw.targets
+    if (not heading_settled or fw.land_complete or t.xy != "pos" or t.z != "vel" or t.accel_ne != (0.0, 0.0)
+            or t.pos_ned[0] != hold_xy[0] or t.pos_ned[1] != hold_xy[1] or t.vel_ned[0] != 0.0
+            or t.vel_ned[1] != 0.0):
+        return None
+    return Descent((hold_xy[0], hold_xy[1]))
 
 
 class Land(Mode):
     """LAND (9): descend where we are, detect touchdown, disarm."""
+
+    idle_when_landed = True
 
     number, name = 9, "LAND"
     requires_position = False     # lands where it is, level (ArduCopter's land_run_vertical_control)
@@ -428,12 +475,15 @@ class Land(Mode):
             fw.statustext(6, "Landing")
         return None
 
+    def core_path(self, fw):
+        return descent_in_core(fw, self.hold_xy, True)
+
     def run(self, fw, dt: float) -> None:
         if fw.land_complete:
             if fw.armed:
                 fw.disarm("Landed")
             return
-        _descend(fw, self.hold_xy, dt)
+        descend(fw, self.hold_xy, dt)
 
     def landed_state(self, fw) -> int:
         if fw.armed and not fw.land_complete:
@@ -445,14 +495,27 @@ class _Returning(Mode):
     """What RTL and SMART_RTL share at the end of the way back: land over ``self.dest`` (stage "land") or
     hold the end of the last path, and report LANDING while landing."""
 
+    idle_when_landed = True
+
     stage = "idle"
     dest = (0.0, 0.0)
     path = None
     yaw = 0.0
 
+    path_stages: tuple[str, ...] = ()    # the stages in which run() flies ``self.path`` facing ``self.yaw``
+
+    def core_path(self, fw):
+        """A leg of the way back (run() advances it until its end), or the landing descent."""
+        if self.stage == "land":
+            return descent_in_core(fw, self.dest, True)
+        if self.stage not in self.path_stages:
+            return None
+        t = fw.targets
+        return path_in_core(fw, self.path, t.yaw == self.yaw and t.yaw_rate == 0.0)
+
     def _land_or_hold(self, fw, dt: float) -> None:
         if self.stage == "land":
-            _descend(fw, self.dest, dt)
+            descend(fw, self.dest, dt)
         else:
             fw.targets.hold(self.path.end, self.yaw)
 
@@ -466,6 +529,7 @@ class RTL(_Returning):
     """RTL (6): climb to RTL_ALT, return home at WPNAV_SPEED (RTL_SPEED), loiter, descend, land, disarm."""
 
     number, name, autonomous = 6, "RTL", True
+    path_stages = ("climb", "return", "final")
 
     def enter(self, fw) -> str | None:
         fw.reset_nav_speeds()
@@ -534,6 +598,8 @@ class RTL(_Returning):
 
 class Brake(Mode):
     """BRAKE (17): stop as fast as BRAKE_DECEL allows and hold the position."""
+
+    idle_when_landed = True
 
     number, name, autonomous = 17, "BRAKE", True
 

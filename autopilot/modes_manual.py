@@ -69,6 +69,7 @@ def pilot_throttle(fw, mid: float) -> float:
 
 class _StickMode(Mode):
     allows_arming = True
+    idle_when_landed = True       # disarmed: no throttle takes off (the modes that filter sticks say False)
 
     def arming_allowed(self, fw) -> bool:
         return True
@@ -254,6 +255,7 @@ class Circle(Mode):
     no RC: hold the altitude).  Speeds within WPNAV_SPEED and WPNAV_ACCEL.  Not an arming mode."""
 
     number, name, autonomous = 7, "CIRCLE", True
+    idle_when_landed = True
 
     def enter(self, fw) -> str | None:
         e = fw.est

@@ -15,27 +15,14 @@ of the motion (horizontal or vertical) along the line.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
+
+from autopilot import core
+from autopilot.core import sqrt_controller  # noqa: F401 - ArduPilot's, for the modes (one copy: the core's)
 
 #: DO_CHANGE_SPEED speed type (param1) -> which path speed it sets: 0 airspeed and 1 ground speed are
 #: horizontal, 2 climb, 3 descent.
 SPEED_KINDS = {0: "xy", 1: "xy", 2: "up", 3: "dn"}
-
-ARRIVED_M = 0.005          # the reference snaps to the end this close, once slow
-ARRIVED_MPS = 0.01
-
-
-def sqrt_controller(error: float, p: float, accel_max: float) -> float:
-    """ArduPilot's sqrt_controller: a P controller whose output is limited so that the
-    implied deceleration never exceeds ``accel_max`` (linear for small errors)."""
-    if accel_max <= 0.0 or p <= 0.0:
-        return p * error
-    linear = accel_max / (p * p)
-    e = abs(error)
-    if e <= linear:
-        out = p * e
-    else:
-        out = math.sqrt(2.0 * accel_max * (e - linear / 2.0))
-    return math.copysign(out, error)
 
 
 def component_limit(unit, horizontal: float, up: float, down: float) -> float:
@@ -51,69 +38,97 @@ def component_limit(unit, horizontal: float, up: float, down: float) -> float:
 
 
 class StraightLinePath:
-    __slots__ = ("start", "end", "unit", "length", "speed_max", "accel_max", "s", "v", "a", "accel", "p",
-                 "end_speed", "paused")
+    """The reference along a straight line (see the module's docstring), its values laid out as the flight
+    core's (:data:`autopilot.core.PATH_LEN` values ``q``, offsets ``autopilot.core.Q_*``) so that
+    :func:`autopilot.core.path_advance` -- the one copy of the arithmetic -- moves it here and, while the
+    flight core flies the path, there (:meth:`autopilot.modes.Mode.core_path`)."""
+
+    __slots__ = ("q",)
 
     def __init__(self, start, end, speed_xy: float, speed_up: float, speed_dn: float, accel_xy: float,
                  accel_z: float, initial_speed: float = 0.0, p: float = 2.0, end_speed: float = 0.0):
         """``start``/``end`` NED [m]; speeds [m/s] and accelerations [m/s^2] > 0; ``p`` [1/s] is the
         square-root controller's gain (the time constant of the final approach is 1/p); ``end_speed``
         [m/s] is the speed to pass the end at (waypoints flown through), 0 to stop there."""
+        q = self.q = [0.0] * core.PATH_LEN
         d = (end[0] - start[0], end[1] - start[1], end[2] - start[2])
         length = math.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
-        self.start = tuple(start)
-        self.end = tuple(end)
-        self.length = length
-        self.p = p
-        if length < 1e-9:
-            self.unit = (0.0, 0.0, 0.0)
-            self.speed_max = self.accel_max = 0.0
-        else:
-            self.unit = (d[0] / length, d[1] / length, d[2] / length)
-            self.speed_max = component_limit(self.unit, speed_xy, speed_up, speed_dn)
-            self.accel_max = component_limit(self.unit, accel_xy, accel_z, accel_z)
-        self.end_speed = min(max(0.0, end_speed), self.speed_max)
-        self.s = 0.0                       # distance travelled along the line [m]
-        self.v = max(0.0, min(initial_speed, self.speed_max))   # speed along the line [m/s]
-        self.a = 0.0                       # acceleration along the line [m/s^2]
-        self.accel = (0.0, 0.0, 0.0)       # the reference's acceleration, NED [m/s^2]
-        self.paused = False                # AC_WPNav::set_pause: slow to a stop on the line, hold there
+        q[core.Q_START:core.Q_START + 3] = (float(start[0]), float(start[1]), float(start[2]))
+        q[core.Q_END:core.Q_END + 3] = (float(end[0]), float(end[1]), float(end[2]))
+        q[core.Q_LENGTH] = length
+        q[core.Q_P] = p
+        if not length < 1e-9:
+            unit = (d[0] / length, d[1] / length, d[2] / length)
+            q[core.Q_UNIT:core.Q_UNIT + 3] = unit
+            q[core.Q_SPEED_MAX] = component_limit(unit, speed_xy, speed_up, speed_dn)
+            q[core.Q_ACCEL_MAX] = component_limit(unit, accel_xy, accel_z, accel_z)
+        speed_max = q[core.Q_SPEED_MAX]
+        q[core.Q_END_SPEED] = min(max(0.0, end_speed), speed_max)
+        q[core.Q_V] = max(0.0, min(initial_speed, speed_max))
+        q[core.Q_POS:core.Q_POS + 3] = q[core.Q_START:core.Q_START + 3]   # (the reference, until advanced)
+
+    start = property(lambda self: tuple(self.q[core.Q_START:core.Q_START + 3]))
+    end = property(lambda self: tuple(self.q[core.Q_END:core.Q_END + 3]))
+    unit = property(lambda self: tuple(self.q[core.Q_UNIT:core.Q_UNIT + 3]))
+    length = property(lambda self: self.q[core.Q_LENGTH])
+    accel_max = property(lambda self: self.q[core.Q_ACCEL_MAX])
+    p = property(lambda self: self.q[core.Q_P])
+    end_speed = property(lambda self: self.q[core.Q_END_SPEED])
+    s = property(lambda self: self.q[core.Q_S], doc="distance travelled along the line [m]")
+    v = property(lambda self: self.q[core.Q_V], doc="speed along the line [m/s]")
+    a = property(lambda self: self.q[core.Q_A], doc="acceleration along the line [m/s^2]")
+    accel = property(lambda self: tuple(self.q[core.Q_ACCEL:core.Q_ACCEL + 3]),
+                     doc="the reference's acceleration, NED [m/s^2]")
+
+    @property
+    def speed_max(self) -> float:
+        return self.q[core.Q_SPEED_MAX]
+
+    @speed_max.setter
+    def speed_max(self, value: float) -> None:
+        self.q[core.Q_SPEED_MAX] = value
+
+    @property
+    def paused(self) -> bool:
+        """AC_WPNav::set_pause: slow to a stop on the line, hold there."""
+        return self.q[core.Q_PAUSED] != 0.0
+
+    @paused.setter
+    def paused(self, value: bool) -> None:
+        self.q[core.Q_PAUSED] = 1.0 if value else 0.0
 
     @property
     def done(self) -> bool:
         return self.s >= self.length
 
+    def near_end(self) -> bool:
+        """The reference is at the end, or so close that the next advance may put it there."""
+        return self.length - self.s <= core.ARRIVED_M
+
     def arrived(self) -> bool:
         """The reference is at the end (advance() keeps it there, at the end speed)."""
-        return self.length - self.s <= ARRIVED_M and (self.v <= ARRIVED_MPS or self.end_speed > 0.0)
+        q = self.q
+        return self.near_end() and (q[core.Q_V] <= core.ARRIVED_MPS or q[core.Q_END_SPEED] > 0.0)
 
     def advance(self, dt: float) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """Move the reference by ``dt``; return (position NED, velocity NED)."""
-        remaining = self.length - self.s
-        if remaining <= ARRIVED_M and (self.v <= ARRIVED_MPS or self.end_speed > 0.0):      # arrived()
-            self.s, self.v, self.a = self.length, self.end_speed, 0.0
-            self.accel = (0.0, 0.0, 0.0)
-            u = self.unit
-            return self.end, (u[0] * self.v, u[1] * self.v, u[2] * self.v)
-        a_max = self.accel_max
-        v_old = self.v
-        if self.paused:
-            v_wanted = 0.0
-        elif self.end_speed > 0.0:
-            v_wanted = min(self.speed_max, math.sqrt(self.end_speed ** 2 + 2.0 * a_max * remaining))
-        else:
-            v_wanted = min(self.speed_max, sqrt_controller(remaining, self.p, a_max))
-        if v_old < v_wanted:
-            v = min(v_wanted, v_old + a_max * dt)
-        else:
-            v = max(v_wanted, v_old - (a_max if self.paused else 2.0 * a_max) * dt)
-        self.v = v
-        self.a = (v - v_old) / dt
-        self.s = min(self.length, self.s + v * dt)
-        u = self.unit
-        self.accel = (u[0] * self.a, u[1] * self.a, u[2] * self.a)
-        pos = (self.start[0] + u[0] * self.s, self.start[1] + u[1] * self.s, self.start[2] + u[2] * self.s)
-        return pos, (u[0] * self.v, u[1] * self.v, u[2] * self.v)
+        q = self.q
+        core.path_advance(q, 0, dt)
+        return ((q[core.Q_POS], q[core.Q_POS + 1], q[core.Q_POS + 2]),
+                (q[core.Q_VEL], q[core.Q_VEL + 1], q[core.Q_VEL + 2]))
+
+
+class Descent(NamedTuple):
+    """A landing descent over ``hold_xy`` [m, local NE] (:func:`autopilot.modes.descend`), for the flight
+    core to fly at the mode's turns (:meth:`autopilot.modes.Mode.core_path`)."""
+    hold_xy: tuple[float, float]
+
+
+def descent_speeds(params) -> tuple[float, float, float]:
+    """The landing descent's speed above LAND_ALT_LOW (LAND_SPEED_HIGH, or WPNAV_SPEED_DN if 0) [m/s],
+    LAND_ALT_LOW [m] and the speed below it (LAND_SPEED) [m/s]: :func:`autopilot.core.descent_speed`'s."""
+    high = params["LAND_SPEED_HIGH"] * 0.01 or params["WPNAV_SPEED_DN"] * 0.01
+    return high, params["LAND_ALT_LOW"] * 0.01, params["LAND_SPEED"] * 0.01
 
 
 class CirclePath:

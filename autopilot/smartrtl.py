@@ -263,6 +263,7 @@ class SmartRTL(_Returning):
     """SMART_RTL (21): retrace the recorded path to the arming point, then land (or hold RTL_ALT_FINAL)."""
 
     number, name, autonomous = 21, "SMART_RTL", True
+    path_stages = ("path", "final")
 
     def enter(self, fw) -> str | None:
         if fw.land_complete or not fw.armed:

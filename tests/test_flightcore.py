@@ -186,7 +186,7 @@ def test_the_emulator_answers_a_command_in_the_step_that_reads_it(tmp_path):
         _, vehicle = gcs.recvfrom(4096)
         gcs.setblocking(False)
         periods = [emu.step() for _ in range(100)]
-        assert max(periods) == 4 and sum(periods) > 300          # idle on the ground: mostly whole chunks
+        assert max(periods) == 40 and sum(periods) > 1000     # idle on the ground: runs to the 10 Hz tasks
         parser = mavutil.mavlink.MAVLink(None)
         while True:
             try:
@@ -266,3 +266,57 @@ def test_the_land_detector_is_never_skipped_into_touchdown():
             h.advance(min(64, (end - h.time_us) // h.period_us)) if advance else h.step()
         times.append((h.firmware.land_complete, h.firmware.events[-1], tuple(h.vehicle.state)))
     assert times[0] == times[1] and times[0][0] and times[0][1][2] == "Landed"
+
+
+def _path_flight(advance: bool, compiled: bool, monkeypatch):
+    """GUIDED: a takeoff, gotos with and without a heading, then an AUTO mission (takeoff, waypoints, a
+    held one, RTL home): the flight core flies the legs' paths at the mode's turns."""
+    from autopilot.geo import ned_to_global
+    from autopilot.mission import MISSION, MissionItem
+
+    kernel.start_compiling(wait=True)
+    if not compiled:
+        monkeypatch.setattr(flightcore, "compiled", {})
+    h = Harness()
+    fw = h.firmware
+    sizes = []
+
+    def go(seconds):
+        end = h.time_us + int(round(seconds * 1e6))
+        while h.time_us < end:
+            if advance:
+                sizes.append(h.advance(min(64, (end - h.time_us) // h.period_us)))
+            else:
+                h.step()
+
+    def wp(seq, command, n=0.0, e=0.0, alt=0.0, p1=0.0):
+        loc = ned_to_global(fw.origin, n, e, 0.0)
+        x, y = (int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7))) if (n or e) else (0, 0)
+        return MissionItem(seq, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, command, 0, 1, p1, 0.0, 0.0, 0.0,
+                           x, y, alt)
+    go(2.0)
+    assert fw.set_mode(4)[0] and fw.arm()[0] and fw.takeoff(8.0)[0]
+    go(10.0)
+    fw.goto((25.0, 0.0, -8.0), math.radians(30.0))
+    go(12.0)
+    fw.goto((25.0, 20.0, -12.0), None)
+    go(12.0)
+    fw.missions.replace(MISSION, [wp(0, 16), wp(1, 22, alt=10.0), wp(2, 16, 30.0, 0.0, 10.0),
+                                  wp(3, 16, 30.0, 25.0, 14.0, p1=2.0), wp(4, 20)])
+    assert fw.set_mode(3)[0]
+    go(70.0)
+    monkeypatch.undo()
+    return h, sizes
+
+
+@pytest.mark.parametrize("compiled", [False, True])
+def test_paths_flown_in_the_flight_core_give_the_modes_flight_bit_for_bit(monkeypatch, compiled):
+    objects, _ = _path_flight(False, False, monkeypatch)
+    core, sizes = _path_flight(True, compiled, monkeypatch)
+    _same(objects, core)
+    assert objects.firmware.events == core.firmware.events
+    assert objects.firmware.targets.pos_ned == core.firmware.targets.pos_ned
+    texts = [text for _, _, text in core.firmware.events]
+    assert "Reached command #3" in texts and not core.firmware.armed and core.firmware.land_complete
+    # the legs went by in runs to the 10 Hz tasks, not one mode turn (4 periods) at a time
+    assert sum(s for s in sizes if s > 4) > 0.6 * sum(sizes)
