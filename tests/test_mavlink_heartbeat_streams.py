@@ -235,3 +235,22 @@ def test_servo_output_raw_reports_the_motor_pwm_disarmed_idle_and_flying():
     c.run(8.0)
     out = c.wait("SERVO_OUTPUT_RAW", 2.0)
     assert 1150 < out.servo1_raw < 1950                                      # between MOT_SPIN_MIN and _MAX
+
+
+def test_streams_fall_due_on_their_intervals_grid_whenever_they_start():
+    """The first message goes when it is due, the next ones on multiples of the interval since boot: the
+    streams of channels opened at different times fall due together (and with the 10 Hz tasks)."""
+    from autopilot.mavlink.streams import StreamState
+    early = StreamState({30: 250_000}, now_us=0)
+    late = StreamState({30: 250_000}, now_us=1_235_000)
+    sent = {"early": [], "late": []}
+    for now in range(1_235_000, 3_000_000, 2_500):
+        for name, streams in (("early", early), ("late", late)):
+            if streams.due(now):
+                sent[name].append(now)
+    assert sent["late"][0] == 1_235_000                       # at once
+    assert sent["late"][1:] == sent["early"][1:] == list(range(1_250_000, 3_000_000, 250_000))
+    # a request repeated cannot make it come sooner than one interval after the last
+    late.set_interval(30, 500_000, 2_997_500)
+    assert late.next_due_us == 2_750_000 + 500_000
+    assert late.due(3_250_000) == [30] and late.next_due_us == 3_500_000       # and back on the grid

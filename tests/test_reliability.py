@@ -178,16 +178,27 @@ def test_repeated_stream_requests_do_not_send_faster_than_the_rate_asked_for():
     assert len(c.of_type("ATTITUDE")) - start <= 5
 
 
-def test_every_message_at_the_fastest_interval_is_capped_per_tick():
-    from autopilot.mavlink.channel import STREAM_MESSAGES_PER_TICK
+def test_every_message_at_the_fastest_interval_is_capped_per_tick(monkeypatch):
+    from autopilot.mavlink import channel
+    monkeypatch.setattr(channel, "STREAM_MESSAGES_PER_TICK", 8)     # (fewer than the messages there are)
     c = Client()
     for msgid in telemetry.BUILDERS:
         c.command_long(SET_INTERVAL, msgid, 1)
     c.run(0.5)
-    ticks = []
+    ticks, names = [], set()
     for _ in range(100):
-        ticks.append(sum(1 for m in c.step(1) if m.get_type() not in ("COMMAND_ACK", "HEARTBEAT", "STATUSTEXT")))
-    assert max(ticks) == STREAM_MESSAGES_PER_TICK
+        got = [m.get_type() for m in c.step(1) if m.get_type() not in ("COMMAND_ACK", "HEARTBEAT", "STATUSTEXT")]
+        ticks.append(len(got))
+        names.update(got)
+    assert max(ticks) == 8
+    assert len(names) >= 20                         # the longest waiting go first: none is starved
+
+
+def test_the_default_streams_fit_in_one_tick():
+    from autopilot.mavlink.channel import STREAM_MESSAGES_PER_TICK
+    from autopilot.mavlink.streams import default_intervals
+    params = Client().fw.params
+    assert all(len(default_intervals(params, n)) <= STREAM_MESSAGES_PER_TICK for n in range(4))
 
 
 def _item(seq, x=-353632610, y=1491652300, z=10.0):

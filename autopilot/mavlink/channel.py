@@ -16,7 +16,8 @@ from autopilot.mavlink import codec
 from autopilot.mavlink.streams import StreamState
 
 MESSAGES_PER_TICK = 32        # per channel: 12,800 messages a second of simulated time at 400 Hz
-STREAM_MESSAGES_PER_TICK = 4  # telemetry a channel sends per tick at most (1,600/s; the defaults are ~60/s)
+STREAM_MESSAGES_PER_TICK = 32  # telemetry a channel sends per tick at most (12,800/s; the defaults are ~60/s,
+                               # 27 of them due together once a second)
 
 
 class Channel:

@@ -208,8 +208,8 @@ class GCS:
             self.broadcast(telemetry.msg_HEARTBEAT(fw))
             if now >= self._next_heartbeat:
                 self._next_heartbeat += HEARTBEAT_INTERVAL_US
-                if self._next_heartbeat <= now:
-                    self._next_heartbeat = now + HEARTBEAT_INTERVAL_US
+                if self._next_heartbeat <= now:      # (on the 1 s grid since boot, as the streams' grids)
+                    self._next_heartbeat = (now // HEARTBEAT_INTERVAL_US + 1) * HEARTBEAT_INTERVAL_US
             self._heartbeat_now = False
         if self.mission_uploads:
             missions.update(fw, self.mission_uploads)

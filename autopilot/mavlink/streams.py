@@ -4,7 +4,12 @@ ArduPilot's stream groups (REQUEST_DATA_STREAM ids and SRn_* parameters) set
 the rate of every message in a group; SET_MESSAGE_INTERVAL sets one message.
 Sending is scheduled on absolute due times (``due += interval``), so a
 requested rate is delivered exactly over simulated time, on the loop's tick
-grid.
+grid -- and on each interval's own grid of simulated time since boot
+(multiples of the interval), whatever the message's first one (sent as soon
+as it is due): every channel's streams and the firmware's 10 Hz tasks then
+fall due together, which leaves the periods between them to the flight core
+in one run (issue 11).  ArduPilot's phases are its scheduler's; no client
+sees them.
 """
 
 from __future__ import annotations
@@ -130,8 +135,8 @@ class StreamState:
             self.last_sent[msgid] = now_us
             interval = self.intervals[msgid]
             t += interval
-            if t <= now_us:                   # fell more than one interval behind: resynchronise
-                t = now_us + interval
+            if t <= now_us or t % interval:   # on the interval's grid (behind by more than one: resynchronised)
+                t = (now_us // interval + 1) * interval
             self.next_due[msgid] = t
         self._earliest = min(self.next_due.values(), default=1 << 62)
         return out
