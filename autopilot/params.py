@@ -171,11 +171,21 @@ def _expand_pid_group(prefix: str, group: Mapping, origin: str) -> list[ParamSpe
     return specs
 
 
+#: PyYAML's libyaml-backed loader where its wheel has it (about 10x faster: the defaults are read at every
+#: start), else the pure-Python one -- the same documents either way
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+def load_yaml(text: str):
+    """``yaml.safe_load`` of ``text`` (raises ``yaml.YAMLError``), with libyaml when it is there."""
+    return yaml.load(text, Loader=_SAFE_LOADER)  # noqa: S506 - a safe loader
+
+
 def load_specs(path: Path | str, text: str | None = None) -> list[ParamSpec]:
     """Parse one parameter definition file into specs (in file order)."""
     origin = str(path)
     try:
-        doc = yaml.safe_load(text if text is not None else Path(path).read_text())
+        doc = load_yaml(text if text is not None else Path(path).read_text())
     except yaml.YAMLError as exc:
         raise ParameterFileError(f"{origin}: not valid YAML: {exc}") from None
     if not isinstance(doc, Mapping):

@@ -14,6 +14,8 @@ from pathlib import Path
 
 import yaml
 
+from autopilot.params import load_yaml
+
 GEOMETRIES = ("x", "plus")
 FIDELITIES = ("rigid_body", "paper")
 
@@ -106,7 +108,7 @@ def load_airframe(path: str | Path | None = None) -> Airframe:
         except OSError as exc:
             raise AirframeError(f"{p}: cannot read: {exc.strerror}") from None
     try:
-        doc = yaml.safe_load(text)
+        doc = load_yaml(text)
     except yaml.YAMLError as exc:
         raise AirframeError(f"{origin}: not valid YAML: {exc}") from None
     if not isinstance(doc, dict):

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import yaml
 
-from autopilot.params import ParameterError, ParameterRegistry
+from autopilot.params import ParameterError, ParameterRegistry, load_yaml
 
 
 class ParamFileError(ParameterError):
@@ -48,7 +48,7 @@ def load_param_file(path: str | Path) -> dict[str, float]:
     if p.suffix.lower() in (".parm", ".param", ".params"):
         return parse_parm(text, p)
     try:
-        doc = yaml.safe_load(text)
+        doc = load_yaml(text)
     except yaml.YAMLError as exc:
         raise ParamFileError(f"{p}: not valid YAML: {exc}") from None
     if doc is None:
