@@ -154,6 +154,7 @@ class Cascade:
                                         float(scheduler.divider("position_xy")), scheduler.dt("altitude"),
                                         float(scheduler.divider("altitude"))))
         self.fast.g[core.G_LAND_DIV] = float(scheduler.divider("land_detector"))
+        self.fast.g[core.G_SRTL_DIV] = float(scheduler.divider("smart_rtl"))
         self.fast.g[core.G_MODE_DIV] = float(scheduler.divider("mode"))
         self.fast.g[core.G_DT_MODE] = scheduler.dt("mode")
 

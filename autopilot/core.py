@@ -78,7 +78,9 @@ G_HOVER_LEARN = 116              # MOT_HOVER_LEARN
 G_LAND_WATCH, G_LAND_DIV = 117, 118   # 1: stop quiet periods at the land detector's trigger; its divider
 G_PATH, G_MODE_DIV, G_DT_MODE = 119, 120, 121   # what the core flies for the mode at its turns: PATH_*
 G_DESCENT = 122                  # PATH_DESCENT's home down [m], LAND_ALT_LOW [m], speeds above, below [m/s]
-G_LEN = 126
+G_SRTL_WATCH, G_SRTL_DIV, G_SRTL_ACCURACY = 126, 127, 128   # 1: stop where SmartRTL would record; its divider
+G_SRTL_LAST = 129                # the last breadcrumb NED [m] (3)
+G_LEN = 132
 
 PATH_NONE, PATH_LINE, PATH_DESCENT = 0.0, 1.0, 2.0   # G_PATH: nothing; a straight line (f[PATH0]); a landing
 
@@ -523,6 +525,19 @@ def land_trigger(f, g, rd, tick) -> bool:
     return low_thrust and abs(rd[R_VEL + 2]) < 0.5 and abs(rd[R_VEL]) < 1.0 and abs(rd[R_VEL + 1]) < 1.0
 
 
+def breadcrumb_trigger(g, rd, tick) -> bool:
+    """Firmware._task_smart_rtl would record a breadcrumb in loop period ``tick`` (its turn, the position by
+    the readings ``rd`` farther than SRTL_ACCURACY from the last one -- judged a hair early, so that rounding
+    can only stop a run sooner): a quiet run of periods must end before it (``G_SRTL_WATCH``)."""
+    if g[G_SRTL_WATCH] == 0.0 or tick % int(g[G_SRTL_DIV]) != 0:
+        return False
+    dx = rd[R_POS] - g[G_SRTL_LAST]
+    dy = rd[R_POS + 1] - g[G_SRTL_LAST + 1]
+    dz = rd[R_POS + 2] - g[G_SRTL_LAST + 2]
+    accuracy = g[G_SRTL_ACCURACY]
+    return dx * dx + dy * dy + dz * dz > accuracy * accuracy * (1.0 - 1e-9)
+
+
 def core_tasks(f, g, tick) -> None:
     """The position_xy, altitude and attitude tasks (when loop period number ``tick`` is their turn) and the
     rate task, when the cascade flies the vehicle (``G_ACTIVE``; else the mixer output stays what the
@@ -551,8 +566,7 @@ def fast_tick(f, g, rd, tick) -> bool:
 #: the functions of this module the flight core compiles, callees before callers
 COMPILED = (estimate, wrap_pi, _limit, _slew, _euler_rate_target, attitude, lowpass_alpha, pid_update, thrust_curve, _actuator, mix, rate,
             pid_reset, position_xy, vertical_reset, altitude, sqrt_controller, path_advance, descent_speed, mode_path,
-            path_ended,
-            land_trigger, core_tasks, fast_tick)
+            path_ended, land_trigger, breadcrumb_trigger, core_tasks, fast_tick)
 
 
 

@@ -147,6 +147,7 @@ class Firmware:
         self._yaw_initialised = False      # heading target taken from the first valid readings
         self._land_timer = 0.0
         self._core_path = None          # the mode's path the flight core flies in the quiet periods to come
+        self._breadcrumb_watch = False  # and whether it watches for a breadcrumb to record
         self._disarm_timer = 0.0
         self._nav_override = {}
         self.events: list[tuple[int, int, str]] = []     # (time_us, severity, text), the STATUSTEXT history
@@ -614,19 +615,25 @@ class Firmware:
             idle_for = (until - self.time_us + period - 1) // period - 1
             quiet = min(quiet, max(0, idle_for))
         fast = self.fast
-        # the flight core stops before a land-detector period in which it would see touchdown
-        fast.g[core.G_LAND_WATCH] = 1.0 if watch else 0.0
+        # the flight core stops before a land-detector period in which it would see touchdown, and before a
+        # SmartRTL period that would record a breadcrumb
+        g = fast.g
+        g[core.G_LAND_WATCH] = 1.0 if watch else 0.0
+        crumbs = quiet and self._breadcrumb_watch
+        g[core.G_SRTL_WATCH] = 1.0 if crumbs else 0.0
+        if crumbs:
+            fast.configure(core.G_SRTL_ACCURACY, (self.params["SRTL_ACCURACY"], *self.breadcrumbs.points[-1]))
         # and flies the mode's path or descent at the mode task's turns, if that is all the mode would do
         path = self._core_path if quiet else None
         self._core_path = path
         if path is None:
-            fast.g[core.G_PATH] = core.PATH_NONE
+            g[core.G_PATH] = core.PATH_NONE
         elif isinstance(path, Descent):
-            fast.g[core.G_PATH] = core.PATH_DESCENT
+            g[core.G_PATH] = core.PATH_DESCENT
             high, low_alt, slow = descent_speeds(self.params)
             fast.configure(core.G_DESCENT, (self.home_ned[2], low_alt, high, slow))
         else:
-            fast.g[core.G_PATH] = core.PATH_LINE
+            g[core.G_PATH] = core.PATH_LINE
             fast.set(core.PATH0, path.q)
         return quiet
 
@@ -634,6 +641,7 @@ class Firmware:
         """The tasks that would do nothing in the loop periods to come (while only the flight core runs),
         until when [us] at most, and whether the flight core must watch for the land detector's trigger."""
         until = 1 << 62
+        self._breadcrumb_watch = False
         if not self._mode_task_idle():
             return frozenset(), until, False      # the mode task every 10 ms: no slower task is due before it
         idle = {"mode"}
@@ -646,8 +654,11 @@ class Firmware:
             watch = self.flying
         if not self.fence.enabled and self._fence_plan_version == self.missions.version:
             idle.add("fence")
-        if not self.armed or self.land_complete or self.mode is self.modes[SMART_RTL]:
-            idle.add("smart_rtl")
+        # SmartRTL's recording does nothing until the vehicle is SRTL_ACCURACY from the last point: the flight
+        # core watches for that (else it records nothing at all)
+        idle.add("smart_rtl")
+        self._breadcrumb_watch = (self.armed and not self.land_complete and self.mode is not self.modes[SMART_RTL]
+                                  and self.breadcrumbs.recording)
         if self.breadcrumbs.cleanup is None:
             idle.add("smart_rtl_cleanup")
         if self.servo_events.idle:

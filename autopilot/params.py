@@ -260,11 +260,12 @@ class ParameterRegistry:
         return self._names[index]
 
     def get(self, name: str) -> float | int:
-        self.spec(name)
-        return self._values[name]
+        try:
+            return self._values[name]       # (every parameter has a value: the lookup the tasks make most)
+        except KeyError:
+            raise UnknownParameterError(f"unknown parameter {name!r}") from None
 
-    def __getitem__(self, name: str) -> float | int:
-        return self.get(name)
+    __getitem__ = get
 
     def values(self) -> dict[str, float | int]:
         return dict(self._values)

@@ -198,12 +198,17 @@ class Breadcrumbs:
         self.active, self.failed = True, None
         self.cleanup, self.route_ready, self._for_route, self._cleaned = None, None, False, 1
 
+    @property
+    def recording(self) -> bool:
+        """:meth:`record` takes positions (the path is kept, no route is being made from it)."""
+        return self.active and not self._for_route
+
     def record(self, pos_ned, accuracy: float, max_points: int) -> str | None:
         """Add the position if it has moved far enough; returns a message if SmartRTL just got deactivated.
 
         A clean-up starts CLEANUP_MARGIN points before the buffer is full and runs a slice at a time
         (:meth:`work`); only a buffer that fills before it is done waits for it here."""
-        if not self.active or self._for_route:
+        if not self.recording:
             return None
         if math.dist(pos_ned, self.points[-1]) <= accuracy:
             return None

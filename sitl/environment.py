@@ -65,3 +65,12 @@ class Wind:
             g[i] = decay * g[i] + scale * kick * noise[i]
         m = self.mean_ned
         return m[0] + g[0], m[1] + g[1], m[2] + g[2]
+
+    def fill(self, out, first: int, n: int, dt: float) -> None:
+        """:meth:`step` ``n`` times, the air velocities into ``out[3 * first:3 * (first + n)]`` (NED, three
+        values a step); a steady wind at once."""
+        if self.turbulence == 0.0:
+            out[3 * first:3 * (first + n)] = self.mean_ned * n
+            return
+        for j in range(first, first + n):
+            out[3 * j], out[3 * j + 1], out[3 * j + 2] = self.step(dt)

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from autopilot import core
 from autopilot.core import (G_POS_T, G_YAW_T, H_PITCH_T, H_ROLL_T, O_ROTOR, core_tasks, estimate, fast_tick,
-                            land_trigger, path_ended)
+                            breadcrumb_trigger, land_trigger, path_ended)
 from sitl import kernel
 from sitl.kernel import K_GRAVITY, S_ROTOR, U_WIND, physics_step, sense
 
@@ -60,9 +60,10 @@ def run_chunk(s, k, f, g, rd, u, winds, n, tick0, multiple, rows, record, row0, 
               mode_number, armed):
     """Loop period number ``tick0`` from its control tasks on (its estimate made and its other tasks run
     by the firmware) and the ``n`` - 1 quiet periods after it; returns how many periods ran: fewer when the
-    readings stop being finite, the land detector would start counting (:func:`autopilot.core.land_trigger`)
-    or the mode's path it flies has ended (:func:`autopilot.core.path_ended`) -- that period is left to the
-    firmware, nothing of it changed.
+    readings stop being finite, the land detector would start counting (:func:`autopilot.core.land_trigger`),
+    SmartRTL would record a breadcrumb (:func:`autopilot.core.breadcrumb_trigger`) or the mode's path it
+    flies has ended (:func:`autopilot.core.path_ended`) -- that period is left to the firmware, nothing of it
+    changed.
 
     ``s``: the world's state (:data:`sitl.kernel.STATE_LEN`), ``k`` its coefficients; ``f``, ``g``: the
     firmware's state and configuration (:mod:`autopilot.core`); ``rd``: room for the readings; ``u``: the
@@ -75,7 +76,9 @@ def run_chunk(s, k, f, g, rd, u, winds, n, tick0, multiple, rows, record, row0, 
             core_tasks(f, g, tick0)
         else:
             sense(s, k[K_GRAVITY], rd)
-            if path_ended(f, g) or land_trigger(f, g, rd, tick0 + j) or not fast_tick(f, g, rd, tick0 + j):
+            tick = tick0 + j
+            if (path_ended(f, g) or land_trigger(f, g, rd, tick) or breadcrumb_trigger(g, rd, tick)
+                    or not fast_tick(f, g, rd, tick)):
                 return j
         for i in range(4):
             u[i] = f[O_ROTOR + i]

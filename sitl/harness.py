@@ -217,8 +217,7 @@ class Harness:
         w = v.wind_ned
         winds[0], winds[1], winds[2] = w
         dt = period * 1e-6
-        for j in range(1, quiet + 1):
-            winds[3 * j], winds[3 * j + 1], winds[3 * j + 2] = wind.step(dt)
+        wind.fill(winds, 1, quiet, dt)
         u[kernel.U_ALPHA] = v.rotors.lag_alpha(self.physics_dt)
         u[kernel.U_DT] = self.physics_dt
         run = compiled["run_chunk"] if compiled else flightcore.run_chunk

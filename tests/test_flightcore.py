@@ -316,6 +316,8 @@ def test_paths_flown_in_the_flight_core_give_the_modes_flight_bit_for_bit(monkey
     _same(objects, core)
     assert objects.firmware.events == core.firmware.events
     assert objects.firmware.targets.pos_ned == core.firmware.targets.pos_ned
+    assert objects.firmware.breadcrumbs.points == core.firmware.breadcrumbs.points     # (recorded as it flew)
+    assert len(core.firmware.breadcrumbs.points) > 20
     texts = [text for _, _, text in core.firmware.events]
     assert "Reached command #3" in texts and not core.firmware.armed and core.firmware.land_complete
     # the legs went by in runs to the 10 Hz tasks, not one mode turn (4 periods) at a time
