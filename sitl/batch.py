@@ -203,8 +203,11 @@ class _Templates:
             u = [0.0] * kernel.U_LEN
             u[kernel.U_ALPHA] = v.rotors.lag_alpha(h.physics_dt)
             u[kernel.U_DT] = h.physics_dt
+            g = list(fw.fast.g)
+            g[core.G_PATH] = core.PATH_NONE          # raw targets only: no mode's path, nothing watched
+            g[core.G_LAND_WATCH] = g[core.G_SRTL_WATCH] = 0.0
             found = {"s": v.flat_state(False), "k": list(v.flat_coefficients(False)),
-                     "f": fw.fast.values(0, core.F_LEN), "g": list(fw.fast.g), "u": u}
+                     "f": fw.fast.values(0, core.F_LEN), "g": g, "u": u}
         finally:
             fw.params.update(before)
             fw._apply_params()
