@@ -105,6 +105,13 @@ THR_MIX_MAX = 0.5                # ArduCopter's ATC_THR_MIX_MAX (autopilot.contr
 def estimate(f, rd) -> bool:
     """Estimator.update from the flat readings; False (the estimate untouched) if any is not finite."""
     roll, pitch, yaw = rd[R_ROLL], rd[R_PITCH], rd[R_YAW]
+    return estimate_trig(f, rd, math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch), math.cos(yaw),
+                         math.sin(yaw))
+
+
+def estimate_trig(f, rd, cr, sr, cp, sp, cy, sy) -> bool:
+    """:func:`estimate` with the cosines and sines of the readings' roll, pitch and yaw known."""
+    roll, pitch, yaw = rd[R_ROLL], rd[R_PITCH], rd[R_YAW]
     p, q, r = rd[R_RATE], rd[R_RATE + 1], rd[R_RATE + 2]
     fx, fy, fz = rd[R_ACCEL], rd[R_ACCEL + 1], rd[R_ACCEL + 2]
     if not math.isfinite(roll + pitch + yaw + (0 + p + q + r) + (0 + fx + fy + fz)
@@ -115,9 +122,6 @@ def estimate(f, rd) -> bool:
     f[E_P], f[E_Q], f[E_R] = p, q, r
     f[E_X], f[E_Y], f[E_Z] = rd[R_POS], rd[R_POS + 1], rd[R_POS + 2]
     f[E_VX], f[E_VY], f[E_VZ] = rd[R_VEL], rd[R_VEL + 1], rd[R_VEL + 2]
-    cr, sr = math.cos(roll), math.sin(roll)
-    cp, sp = math.cos(pitch), math.sin(pitch)
-    cy, sy = math.cos(yaw), math.sin(yaw)
     f[E_CR], f[E_SR], f[E_CP], f[E_SP], f[E_CY], f[E_SY] = cr, sr, cp, sp, cy, sy
     f[E_FX], f[E_FX + 1], f[E_FX + 2] = fx, fy, fz
     f[E_AX] = cp * cy * fx + (sr * sp * cy - cr * sy) * fy + (cr * sp * cy + sr * sy) * fz
@@ -553,20 +557,25 @@ def core_tasks(f, g, tick) -> None:
 
 
 def fast_tick(f, g, rd, tick) -> bool:
-    """Loop period number ``tick`` of the firmware, a quiet one: the estimate, the mode's path
-    (:func:`mode_path`), then :func:`core_tasks`.
+    """Loop period number ``tick`` of the firmware, a quiet one: the estimate, then :func:`tick_controls`.
     False, nothing changed, if the readings are not finite."""
     if not estimate(f, rd):
         return False
-    mode_path(f, g, tick)
-    core_tasks(f, g, tick)
+    tick_controls(f, g, tick)
     return True
 
 
+def tick_controls(f, g, tick) -> None:
+    """A quiet loop period's work after the estimate: the mode's path (:func:`mode_path`), then
+    :func:`core_tasks`."""
+    mode_path(f, g, tick)
+    core_tasks(f, g, tick)
+
+
 #: the functions of this module the flight core compiles, callees before callers
-COMPILED = (estimate, wrap_pi, _limit, _slew, _euler_rate_target, attitude, lowpass_alpha, pid_update, thrust_curve, _actuator, mix, rate,
+COMPILED = (estimate_trig, estimate, wrap_pi, _limit, _slew, _euler_rate_target, attitude, lowpass_alpha, pid_update, thrust_curve, _actuator, mix, rate,
             pid_reset, position_xy, vertical_reset, altitude, sqrt_controller, path_advance, descent_speed, mode_path,
-            path_ended, land_trigger, breadcrumb_trigger, core_tasks, fast_tick)
+            path_ended, land_trigger, breadcrumb_trigger, core_tasks, tick_controls, fast_tick)
 
 
 

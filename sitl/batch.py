@@ -73,6 +73,7 @@ class Batch:
         self.U = np.array([r["u"] for r in rows])
         self.W = np.array(winds, order="C")
         self.RD = np.zeros((n, READINGS_LEN))
+        self.T = np.zeros((n, kernel.T_LEN))
         self.failed = np.zeros(n, dtype=bool)
         self.tick = 0                     # loop periods flown (the scheduler's count: the tasks' turns)
         # each vehicle where it starts: the state, the estimate, the hold target
@@ -85,7 +86,7 @@ class Batch:
         s[6], s[8], s[10] = pos
         s[4] = yaw
         readings = np.zeros(READINGS_LEN)
-        kernel.sense(s, self.K[i][kernel.K_GRAVITY], readings)
+        kernel.sense(s, self.K[i][kernel.K_GRAVITY], readings, np.zeros(kernel.T_LEN))
         core.estimate(f, readings)
         g[core.G_POS_T:core.G_POS_T + 3] = pos
         g[core.G_YAW_T] = core.wrap_pi(f[core.E_YAW])      # Targets.hold of the estimate's heading
@@ -126,7 +127,8 @@ class Batch:
         run = fn if fn is not None else flightcore.run_batch
         ok = np.ones(self.n, dtype=np.float64)
         ok[self.failed] = 0.0
-        run(self.S, self.K, self.F, self.G, self.RD, self.U, self.W, ok, periods, self.tick, self.physics_multiple)
+        run(self.S, self.K, self.F, self.G, self.RD, self.U, self.T, self.W, ok, periods, self.tick,
+            self.physics_multiple)
         self.failed |= ok == 0.0
         self.tick += periods
 

@@ -5,7 +5,7 @@ arrays, plain Python or compiled by numba (issue 11).
 physics, then the *quiet* periods after it (:meth:`autopilot.firmware.Firmware.quiet_ticks`: only the
 estimate and the control loops have work -- every other task due would do nothing, nothing arrived or is
 queued for the ground station), up to the harness's limit: per period the noise-free sensors
-(:func:`sitl.kernel.sense`), the firmware's fast path (:func:`autopilot.core.fast_tick`) and the physics
+(:func:`sitl.kernel.sense`), the firmware's fast path (:func:`autopilot.core.fast_tick`'s) and the physics
 (:func:`sitl.kernel.physics_step`), with the gusts of :class:`sitl.environment.Wind` drawn beforehand,
 and the truth log's rows.  :func:`run_batch` steps many vehicles the same way, without the Python tasks.
 Every function is the arithmetic of the objects it stands for, so a flight gives the same bits run this
@@ -17,9 +17,12 @@ root, as the harness is.
 
 from __future__ import annotations
 
+import math
+
 from autopilot import core
-from autopilot.core import (G_POS_T, G_YAW_T, H_PITCH_T, H_ROLL_T, O_ROTOR, core_tasks, estimate, fast_tick,
-                            breadcrumb_trigger, land_trigger, path_ended)
+from autopilot.core import (G_POS_T, G_YAW_T, H_PITCH_T, H_ROLL_T, O_ROTOR, breadcrumb_trigger, core_tasks,
+                            estimate_trig, land_trigger, path_ended, tick_controls)
+from autopilot.hal import R_ROLL, R_YAW
 from sitl import kernel
 from sitl.kernel import K_GRAVITY, S_ROTOR, U_WIND, physics_step, sense
 
@@ -27,15 +30,29 @@ from sitl.kernel import K_GRAVITY, S_ROTOR, U_WIND, physics_step, sense
 #: number, armed)
 TRUTH_LEN = 29
 SIGNATURE = ("int64(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], "
-             "float64[::1], int64, int64, int64, float64[::1], int64, int64, int64, int64, float64, float64)")
-SENSE_SIGNATURE = "boolean(float64[::1], float64[::1], float64[::1], float64[::1])"
+             "float64[::1], float64[::1], int64, int64, int64, float64[::1], int64, int64, int64, int64, float64, "
+             "float64)")
+SENSE_SIGNATURE = "boolean(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1])"
 
 
-def sense_estimate(s, k, f, rd) -> bool:
+def estimate_sensed(f, rd, s, t) -> bool:
+    """The firmware's estimate (:func:`autopilot.core.estimate`) from the readings :func:`sitl.kernel.sense`
+    made of the state ``s``, with the trigonometry it found (``t``): the readings' angles are the state's --
+    the same cosines and sines -- but where an angle was wrapped into (-pi, pi]."""
+    cr, sr, cy, sy = t[0], t[1], t[4], t[5]
+    roll, yaw = rd[R_ROLL], rd[R_YAW]
+    if roll != s[0]:
+        cr, sr = math.cos(roll), math.sin(roll)
+    if yaw != s[4]:
+        cy, sy = math.cos(yaw), math.sin(yaw)
+    return estimate_trig(f, rd, cr, sr, t[2], t[3], cy, sy)
+
+
+def sense_estimate(s, k, f, rd, t) -> bool:
     """The noise-free sensors' readings of the world's state ``s`` turned into the firmware's estimate in
-    ``f`` (False, ``f`` untouched, if they are not finite)."""
-    sense(s, k[K_GRAVITY], rd)
-    return estimate(f, rd)
+    ``f`` (False, ``f`` untouched, if they are not finite); ``t``: room for the state's trigonometry."""
+    sense(s, k[K_GRAVITY], rd, t)
+    return estimate_sensed(f, rd, s, t)
 
 
 def truth_row(rows, b, time_us, s, f, g, commands, mode_number, armed) -> None:
@@ -56,7 +73,7 @@ def truth_row(rows, b, time_us, s, f, g, commands, mode_number, armed) -> None:
     rows[b + 28] = armed
 
 
-def run_chunk(s, k, f, g, rd, u, winds, n, tick0, multiple, rows, record, row0, time_us, period_us,
+def run_chunk(s, k, f, g, rd, u, t, winds, n, tick0, multiple, rows, record, row0, time_us, period_us,
               mode_number, armed):
     """Loop period number ``tick0`` from its control tasks on (its estimate made and its other tasks run
     by the firmware) and the ``n`` - 1 quiet periods after it; returns how many periods ran: fewer when the
@@ -67,24 +84,26 @@ def run_chunk(s, k, f, g, rd, u, winds, n, tick0, multiple, rows, record, row0, 
 
     ``s``: the world's state (:data:`sitl.kernel.STATE_LEN`), ``k`` its coefficients; ``f``, ``g``: the
     firmware's state and configuration (:mod:`autopilot.core`); ``rd``: room for the readings; ``u``: the
-    physics inputs (:data:`sitl.kernel.U_LEN`) with the motor lag and the physics step set, no push;
-    ``winds``: the air's velocity NED per period (3 values each); ``multiple``: physics steps per period.
+    physics inputs (:data:`sitl.kernel.U_LEN`) with the motor lag and the physics step set, no push; ``t``:
+    the state's trigonometry (:data:`sitl.kernel.T_LEN`, as :func:`sense_estimate` left it); ``winds``: the
+    air's velocity NED per period (3 values each); ``multiple``: physics steps per period.
     With ``record``, a truth-log row per period (:func:`truth_row`) into ``rows`` from row ``row0``:
     ``time_us`` is when the first period starts, ``mode_number`` and ``armed`` the firmware's."""
     for j in range(n):
         if j == 0:
             core_tasks(f, g, tick0)
         else:
-            sense(s, k[K_GRAVITY], rd)
+            sense(s, k[K_GRAVITY], rd, t)
             tick = tick0 + j
             if (path_ended(f, g) or land_trigger(f, g, rd, tick) or breadcrumb_trigger(g, rd, tick)
-                    or not fast_tick(f, g, rd, tick)):
+                    or not estimate_sensed(f, rd, s, t)):
                 return j
+            tick_controls(f, g, tick)
         for i in range(4):
             u[i] = f[O_ROTOR + i]
         for i in range(3):
             u[U_WIND + i] = winds[3 * j + i]
-        physics_step(s, u, k, multiple)
+        physics_step(s, u, k, multiple, t)
         if record:
             truth_row(rows, (row0 + j) * TRUTH_LEN, time_us + (j + 1) * period_us, s, f, g, u, mode_number, armed)
     return n
@@ -100,35 +119,38 @@ def truth_row_of(rows, b: int, harness) -> None:
 
 
 BATCH_SIGNATURE = ("void(float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, ::1], "
-                   "float64[:, ::1], float64[:, ::1], float64[::1], int64, int64, int64)")
+                   "float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[::1], int64, int64, int64)")
 
 
-def run_batch(S, K, F, G, RD, U, W, ok, n, tick0, multiple):
+def run_batch(S, K, F, G, RD, U, T, W, ok, n, tick0, multiple):
     """``n`` loop periods from period number ``tick0`` of every vehicle ``i`` with ``ok[i]`` != 0: per
-    period the noise-free sensors, the firmware's estimate and control loops (:func:`autopilot.core.fast_tick`)
+    period the noise-free sensors, the firmware's estimate and control loops (:func:`autopilot.core.fast_tick`'s)
     and the physics, each vehicle in its rows of the (vehicles, ...) arrays -- ``S`` the world's state,
     ``K`` its coefficients, ``F``/``G`` the firmware's state and configuration, ``RD`` room for the readings,
-    ``U`` the physics inputs (lag and step set), ``W`` the steady wind NED.  A vehicle whose readings stop
+    ``U`` the physics inputs (lag and step set), ``T`` room for the trigonometry, ``W`` the steady wind
+    NED.  A vehicle whose readings stop
     being finite stops there, ``ok[i]`` = 0."""
     for i in range(S.shape[0]):
         if ok[i] == 0.0:
             continue
-        s, k, f, g, rd, u = S[i], K[i], F[i], G[i], RD[i], U[i]
+        s, k, f, g, rd, u, t = S[i], K[i], F[i], G[i], RD[i], U[i], T[i]
         for q in range(3):
             u[U_WIND + q] = W[i, q]
         for j in range(n):
-            sense(s, k[K_GRAVITY], rd)
-            if not fast_tick(f, g, rd, tick0 + j):
+            sense(s, k[K_GRAVITY], rd, t)
+            if not estimate_sensed(f, rd, s, t):
                 ok[i] = 0.0
                 break
+            tick_controls(f, g, tick0 + j)
             for q in range(4):
                 u[q] = f[O_ROTOR + q]
-            physics_step(s, u, k, multiple)
+            physics_step(s, u, k, multiple, t)
 
 
 compiled: dict = {}          # name -> compiled function, once ready: run_chunk, sense_estimate and the firmware's
                              # core functions (for autopilot.core.FastLoop.use_compiled)
-_HELPERS = (core.wrap_pi, kernel._derivatives, kernel.physics_step, kernel.sense, *core.COMPILED, truth_row)
+_HELPERS = (core.wrap_pi, kernel._derivatives_trig, kernel._derivatives, kernel.physics_step, kernel.sense,
+            *core.COMPILED, truth_row, estimate_sensed)
 _ENTRIES = ((sense_estimate, SENSE_SIGNATURE), (run_chunk, SIGNATURE), (run_batch, BATCH_SIGNATURE))
 
 

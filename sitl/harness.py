@@ -166,10 +166,11 @@ class Harness:
         return compiled
 
     def _buffers(self, compiled: bool) -> tuple:
-        """The readings, physics inputs and winds the flight core works in, kept between calls."""
+        """The readings, physics inputs, trigonometry and winds the flight core works in, kept between calls."""
         if self._bufs is None or self._bufs[0] != compiled:
             make = np.zeros if compiled else (lambda n: [0.0] * n)
-            self._bufs = (compiled, make(READINGS_LEN), make(kernel.U_LEN), make(3 * MAX_CHUNK))
+            self._bufs = (compiled, make(READINGS_LEN), make(kernel.U_LEN), make(kernel.T_LEN),
+                          make(3 * MAX_CHUNK))
         return self._bufs[1:]
 
     def advance(self, max_steps: int = MAX_CHUNK, truth=None) -> int:
@@ -186,11 +187,11 @@ class Harness:
         if self._shove_end_us or v.shove_frd != (0.0, 0.0, 0.0):
             return self._one_step(truth, self._step_objects)
         fast = fw.fast
-        rd, u, winds = self._buffers(compiled is not None)
+        rd, u, t, winds = self._buffers(compiled is not None)
         s = v.flat_state(compiled is not None)
         k = v.flat_coefficients(compiled is not None)
         sense = compiled["sense_estimate"] if compiled else flightcore.sense_estimate
-        if not sense(s, k, fast.f, rd):       # readings not finite: the firmware's own handling
+        if not sense(s, k, fast.f, rd, t):    # readings not finite: the firmware's own handling
             return self._one_step(truth, self._step_objects)
         period = self.period_us
         self._deliver_folded_frame()
@@ -223,7 +224,7 @@ class Harness:
         run = compiled["run_chunk"] if compiled else flightcore.run_chunk
         n = quiet + 1
         rows, row0 = truth if truth is not None else (self._no_rows, 0)
-        done = run(s, k, fast.f, fast.g, rd, u, winds, n, fw.scheduler.ticks - 1, self.physics_multiple, rows,
+        done = run(s, k, fast.f, fast.g, rd, u, t, winds, n, fw.scheduler.ticks - 1, self.physics_multiple, rows,
                    0 if truth is None else 1, row0, self.time_us, period, float(fw.mode.number),
                    1.0 if fw.armed else 0.0)
         if done < n:                       # the readings went bad: that period goes through the objects

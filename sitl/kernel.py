@@ -18,6 +18,9 @@ Layouts (float64 arrays):
 * coefficients ``k``: :func:`coefficients` of an airframe, :data:`K_LEN` values.
 * inputs ``u``: rotor commands [rad/s] (4), wind NED [m/s] (3), push FRD [m/s^2] (3), motor-lag alpha,
   dt [s]: :data:`U_LEN`.
+* trigonometry ``t``: the cosines and sines of the state's three angles, written by :func:`sense`, valid
+  (``t[T_VALID]`` = 1) until the state moves: the estimate and the first RK4 stage of the physics step
+  take them instead of computing the same six numbers again (:data:`T_LEN`).
 """
 
 from __future__ import annotations
@@ -48,6 +51,8 @@ S_ROTOR, S_GROUND, S_ACCEL = 12, 16, 17
 K_LEN = 34
 U_LEN = 12
 U_WIND, U_SHOVE, U_ALPHA, U_DT = 4, 7, 10, 11
+T_LEN = 7                  # trig: cos, sin of the state's roll, pitch, yaw as sense found them; 1.0: still so
+T_VALID = 6
 
 
 def coefficients(af: Airframe) -> np.ndarray:
@@ -60,14 +65,15 @@ def coefficients(af: Airframe) -> np.ndarray:
                     dtype=np.float64)
 
 
-def sense(s, gravity, rd) -> None:
+def sense(s, gravity, rd, t) -> None:
     """The noise-free sensors' readings of the state ``s`` (``gravity`` [m/s^2] the airframe's, ``k[21]``)
-    into the HAL's flat readings ``rd`` (:data:`autopilot.hal.READINGS_LEN`); :meth:`sitl.sensors.Sensors.read`
-    reads through it too."""
+    into the HAL's flat readings ``rd`` (:data:`autopilot.hal.READINGS_LEN`), the angles' cosines and sines
+    into ``t`` (:data:`T_LEN`); :meth:`sitl.sensors.Sensors.read` reads through it too."""
     phi, theta, psi = s[0], s[2], s[4]
     cr, sr = math.cos(phi), math.sin(phi)
     cp, sp = math.cos(theta), math.sin(theta)
     cy, sy = math.cos(psi), math.sin(psi)
+    t[0], t[1], t[2], t[3], t[4], t[5], t[T_VALID] = cr, sr, cp, sp, cy, sy, 1.0
     r00, r01, r02 = cp * cy, sr * sp * cy - cr * sy, cr * sp * cy + sr * sy
     r10, r11, r12 = cp * sy, sr * sp * sy + cr * cy, cr * sp * sy - sr * cy
     r20, r21, r22 = -sp, sr * cp, cr * cp
@@ -86,9 +92,13 @@ def sense(s, gravity, rd) -> None:
 
 def _derivatives(phi, p, theta, q, psi, r, vx, vy, vz, thrust, mx, my, mz, omega_r, wn, we, wd, k):
     """:func:`sitl.dynamics.rigid_body_derivatives`, term for term (the positions do not enter)."""
-    sphi, cphi = math.sin(phi), math.cos(phi)
-    sth, cth = math.sin(theta), math.cos(theta)
-    spsi, cpsi = math.sin(psi), math.cos(psi)
+    return _derivatives_trig(math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta), math.sin(psi),
+                             math.cos(psi), p, q, r, vx, vy, vz, thrust, mx, my, mz, omega_r, wn, we, wd, k)
+
+
+def _derivatives_trig(sphi, cphi, sth, cth, spsi, cpsi, p, q, r, vx, vy, vz, thrust, mx, my, mz, omega_r,
+                      wn, we, wd, k):
+    """:func:`_derivatives` with the angles' sines and cosines known."""
     qr = sphi * q + cphi * r
     h = k[13] * omega_r
     tm = thrust * k[12]
@@ -103,8 +113,9 @@ def _derivatives(phi, p, theta, q, psi, r, vx, vy, vz, thrust, mx, my, mz, omega
             vz, k[14] - tm * cphi * cth - k[11] * (vz - wd))
 
 
-def physics_step(s, u, k, n):
-    """Advance state ``s`` in place by ``n`` steps of ``u[U_DT]`` seconds with the inputs ``u`` held."""
+def physics_step(s, u, k, n, t):
+    """Advance state ``s`` in place by ``n`` steps of ``u[U_DT]`` seconds with the inputs ``u`` held (``t``:
+    the state's trigonometry, taken where still valid, invalid afterwards)."""
     dt = u[U_DT]
     alpha = u[U_ALPHA]
     lo, hi = k[18], k[19]
@@ -146,8 +157,14 @@ def physics_step(s, u, k, n):
         x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11 = (s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8],
                                                               s[9], s[10], s[11])
         hh = 0.5 * dt
-        a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = _derivatives(
-            x0, x1, x2, x3, x4, x5, x7, x9, x11, thrust, mx, my, mz, omega_r, wn, we, wd, k)
+        if t[T_VALID] != 0.0:              # sense's: the same numbers
+            t[T_VALID] = 0.0
+            a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = _derivatives_trig(
+                t[1], t[0], t[3], t[2], t[5], t[4], x1, x3, x5, x7, x9, x11, thrust, mx, my, mz, omega_r, wn, we,
+                wd, k)
+        else:
+            a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = _derivatives(
+                x0, x1, x2, x3, x4, x5, x7, x9, x11, thrust, mx, my, mz, omega_r, wn, we, wd, k)
         b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11 = _derivatives(
             x0 + hh * a0, x1 + hh * a1, x2 + hh * a2, x3 + hh * a3, x4 + hh * a4, x5 + hh * a5,
             x7 + hh * a7, x9 + hh * a9, x11 + hh * a11, thrust, mx, my, mz, omega_r, wn, we, wd, k)
@@ -190,7 +207,7 @@ def physics_step(s, u, k, n):
         s[6], s[7], s[8], s[9], s[10], s[11] = n6, n7, n8, n9, n10, n11
 
 
-SIGNATURE = "void(float64[::1], float64[::1], float64[::1], int64)"
+SIGNATURE = "void(float64[::1], float64[::1], float64[::1], int64, float64[::1])"
 compiled_step = None          # the compiled step once ready (the plain one until then: the same numbers)
 _compiling = None
 
@@ -261,7 +278,7 @@ def _set_compiled_step(fn) -> None:
 
 
 #: what the background thread compiles, in order (sitl.flightcore adds the whole flight core)
-JOBS = [CompileJob(physics_step, (_derivatives,), SIGNATURE, _set_compiled_step)]
+JOBS = [CompileJob(physics_step, (_derivatives_trig, _derivatives), SIGNATURE, _set_compiled_step)]
 
 
 def _compile() -> None:

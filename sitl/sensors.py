@@ -72,7 +72,7 @@ class Sensors:
         """The readings at ``time_us``: the noise-free ones of :func:`sitl.kernel.sense` (the flight core's),
         then the noise."""
         rd = [0.0] * READINGS_LEN
-        kernel.sense(vehicle.flat_state(False), vehicle.airframe.gravity, rd)
+        kernel.sense(vehicle.flat_state(False), vehicle.airframe.gravity, rd, [0.0] * kernel.T_LEN)
         rates = (rd[R_RATE], rd[R_RATE + 1], rd[R_RATE + 2])
         accel = (rd[R_ACCEL], rd[R_ACCEL + 1], rd[R_ACCEL + 2])
         if self.rng is not None:

@@ -13,6 +13,7 @@ from sitl.rotors import RotorSet
 
 
 _STOPPED = (0.0, 0.0, 0.0, 0.0)
+_NO_TRIG = np.zeros(kernel.T_LEN)    # the physics step's trigonometry, never valid here: it computes its own
 _NONE3 = (0.0, 0.0, 0.0)
 
 
@@ -93,10 +94,11 @@ class Vehicle:
             u[7:10] = self.shove_frd
             u[10] = alpha
             u[11] = dt
-            fast(arr, u, self.flat_coefficients(True), 1)
+            fast(arr, u, self.flat_coefficients(True), 1, _NO_TRIG)
         else:
             arr = self.flat_state(False)
-            kernel.physics_step(arr, [*rotor_commands, *self.wind_ned, *self.shove_frd, alpha, dt], self._flat_k, 1)
+            kernel.physics_step(arr, [*rotor_commands, *self.wind_ned, *self.shove_frd, alpha, dt], self._flat_k, 1,
+                                _NO_TRIG)
         self.adopt_flat_state(arr)     # written past the setters: the array, when there is one, holds them
 
     def flat_state(self, compiled: bool):
