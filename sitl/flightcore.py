@@ -152,6 +152,11 @@ compiled: dict = {}          # name -> compiled function, once ready: run_chunk,
 _HELPERS = (core.wrap_pi, kernel._derivatives_trig, kernel._derivatives, kernel.physics_step, kernel.sense,
             *core.COMPILED, truth_row, estimate_sensed)
 _ENTRIES = ((sense_estimate, SENSE_SIGNATURE), (run_chunk, SIGNATURE), (run_batch, BATCH_SIGNATURE))
+#: autopilot.core.FAST_FUNCTIONS (the firmware's tasks call them one by one) and their signatures
+FAST_SIGNATURES = {"estimate": "boolean(float64[::1], float64[::1])",
+                   **{name: "void(float64[::1], float64[::1], float64)"
+                      for name in ("position_xy", "altitude", "attitude", "rate")}}
+assert set(FAST_SIGNATURES) == set(core.FAST_FUNCTIONS)
 
 
 class _Job(kernel.CompileJob):
@@ -163,10 +168,15 @@ class _Job(kernel.CompileJob):
     def functions(self) -> tuple:
         return (*self.helpers, *(fn for fn, _ in _ENTRIES))
 
+    def cached(self) -> tuple:
+        return (*(fn for fn, _ in _ENTRIES), *(getattr(core, name) for name in FAST_SIGNATURES))
+
     def compile(self, numba, cache: bool, digest: str) -> None:
         done: dict = {}
         for fn in self.helpers:
             done[fn.__name__] = numba.njit(cache=cache, error_model="numpy")(kernel.plain_copy(fn, done, digest))
+        for name, signature in FAST_SIGNATURES.items():     # the firmware's tasks call these: ready (and cached)
+            done[name].compile(signature)                     # now, not at their first call on the loop thread
         for fn, signature in _ENTRIES:
             done[fn.__name__] = numba.njit(signature, cache=cache, error_model="numpy")(
                 kernel.plain_copy(fn, done, digest))

@@ -32,6 +32,8 @@ import logging
 import math
 import os
 import re
+import subprocess
+import sys
 import threading
 import types
 
@@ -264,6 +266,10 @@ class CompileJob:
     def functions(self) -> tuple:
         return (*self.helpers, self.entry)
 
+    def cached(self) -> tuple:
+        """The functions compiled for a signature, which numba's disk cache keeps."""
+        return (self.entry,)
+
     def compile(self, numba, cache: bool, digest: str) -> None:
         compiled: dict = {}
         for fn in self.helpers:
@@ -281,8 +287,48 @@ def _set_compiled_step(fn) -> None:
 JOBS = [CompileJob(physics_step, (_derivatives_trig, _derivatives), SIGNATURE, _set_compiled_step)]
 
 
-def _compile() -> None:
-    """Compile every job with numba (cached on disk by numba)."""
+def caches_present(functions, digest: str) -> bool:
+    """numba's disk cache holds every one of ``functions`` compiled from these sources (an index file
+    ``module.name_digest-line.pyXY.nbi`` beside its source): a start only has to load them."""
+    tag = f".py{sys.version_info[0]}{sys.version_info[1]}.nbi"
+    for fn in functions:
+        source = inspect.getsourcefile(fn)
+        folder = os.path.join(os.path.dirname(source), "__pycache__")
+        prefix = f"{os.path.splitext(os.path.basename(source))[0]}.{fn.__name__}_{digest}-"
+        try:
+            names = os.listdir(folder)
+        except OSError:
+            return False
+        if not any(name.startswith(prefix) and name.endswith(tag) for name in names):
+            return False
+    return True
+
+
+def _compile_in_child(functions) -> bool:
+    """Compile into the disk cache in a child process (nothing cached yet: the first run after an install
+    or an edit), so that the compiler -- seconds of work -- never holds this process's interpreter lock
+    while the vehicle flies on the plain functions; True if it did.  Skipped where the cache could not be
+    written beside the sources (numba would then compile in each process anyway)."""
+    folders = {os.path.join(os.path.dirname(inspect.getsourcefile(fn)), "__pycache__") for fn in functions}
+    if not sys.executable or not all(os.access(f if os.path.isdir(f) else os.path.dirname(f), os.W_OK)
+                                     for f in folders):
+        return False
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))     # where sitl/ and autopilot/ are
+    env = dict(os.environ)
+    env["PYTHONPATH"] = root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    try:
+        done = subprocess.run([sys.executable, "-c", "import sitl.flightcore, sitl.kernel; sitl.kernel._compile(False)"],
+                              env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL, timeout=900, check=False)
+    except (OSError, subprocess.SubprocessError) as exc:
+        log.info("compiling in a child process failed: %s: %s", type(exc).__name__, exc)
+        return False
+    return done.returncode == 0
+
+
+def _compile(child_first: bool = True) -> None:
+    """Compile every job with numba (cached on disk by numba); with ``child_first``, what is not cached
+    yet is compiled in a child process first (:func:`_compile_in_child`) and then loaded here."""
     try:
         import numba
     except Exception as exc:  # noqa: BLE001 - no accelerator is no error: the plain step runs on
@@ -291,6 +337,8 @@ def _compile() -> None:
     jobs = list(JOBS)
     functions = [fn for job in jobs for fn in job.functions()]
     digest = sources_digest(functions)        # one for all: a function two jobs compile shares its cache
+    if child_first and not caches_present([fn for job in jobs for fn in job.cached()], digest):
+        _compile_in_child(functions)
     cached = True
     for job in jobs:
         for cache in (True, False):       # an install whose folder cannot be written compiles every run
@@ -305,6 +353,18 @@ def _compile() -> None:
         prune_stale_caches(functions, digest)
 
 
+def _compile_in_background() -> None:
+    """:func:`_compile` on the background thread.  The loop thread holds Python's lock between its switch
+    intervals (5 ms by default) while numba's loading gives it up at every file read and LLVM call: at the
+    default interval a busy loop stretched a 0.5 s load to 15 s, so the interval is short meanwhile."""
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(min(interval, 0.0002))
+    try:
+        _compile()
+    finally:
+        sys.setswitchinterval(interval)
+
+
 def start_compiling(wait: bool = False) -> None:
     """Compile the flight core on a background thread, once per process, unless XQUAD_JIT=0 or numba is
     missing: the first loop periods run the plain functions, so the vehicle is up at once even when numba
@@ -314,7 +374,7 @@ def start_compiling(wait: bool = False) -> None:
         if os.environ.get("XQUAD_JIT", "1") == "0" or importlib.util.find_spec("numba") is None:
             _compiling = False
         else:
-            _compiling = threading.Thread(target=_compile, name="xquad-jit", daemon=True)
+            _compiling = threading.Thread(target=_compile_in_background, name="xquad-jit", daemon=True)
             _compiling.start()
     if wait and _compiling:
         _compiling.join()

@@ -1,6 +1,7 @@
 """sitl/kernel.py: the flat physics step gives the object path's numbers, compiled or not (issue 11)."""
 
 import math
+import sys
 
 import numpy as np
 import pytest
@@ -105,3 +106,29 @@ def test_cache_files_of_other_sources_are_pruned(tmp_path):
         p.write_bytes(b"")
     kernel.prune_stale_caches([f], "aaaaaaaaaaaa")
     assert keep.exists() and not_ours.exists() and not stale.exists() and not undigested.exists()
+
+
+def test_caches_are_found_only_for_these_sources(tmp_path):
+    f = _function_in(tmp_path / "mod.py", "def f(x):\n    return x\n")
+    cache = tmp_path / "__pycache__"
+    cache.mkdir()
+    tag = f"py{sys.version_info[0]}{sys.version_info[1]}"
+    assert not kernel.caches_present([f], "aaaaaaaaaaaa")
+    (cache / f"mod.f_bbbbbbbbbbbb-1.{tag}.nbi").write_bytes(b"")          # another version's
+    assert not kernel.caches_present([f], "aaaaaaaaaaaa")
+    (cache / f"mod.f_aaaaaaaaaaaa-1.{tag}.nbi").write_bytes(b"")
+    assert kernel.caches_present([f], "aaaaaaaaaaaa")
+
+
+def test_every_function_compiled_for_a_signature_is_looked_for_in_the_cache():
+    from sitl import flightcore
+    cached = {fn.__name__ for job in kernel.JOBS for fn in job.cached()}
+    assert cached == {"physics_step", "sense_estimate", "run_chunk", "run_batch", *flightcore.core.FAST_FUNCTIONS}
+
+
+def test_the_child_process_that_compiles_into_the_cache_runs():
+    """(With the cache warm it only loads: what matters is that the child starts and finds the package.)"""
+    kernel.start_compiling(wait=True)
+    functions = [fn for job in kernel.JOBS for fn in job.functions()]
+    assert kernel.caches_present([fn for job in kernel.JOBS for fn in job.cached()], kernel.sources_digest(functions))
+    assert kernel._compile_in_child(functions)
