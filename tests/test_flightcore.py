@@ -27,6 +27,19 @@ def _script(h, go):
     go(18.0)
 
 
+def _go(h, advance: bool, sizes: list, chunk: int = 64):
+    """``go(seconds)``: lockstep for that long, in advance() runs of up to ``chunk`` loop periods (their
+    sizes appended to ``sizes``) or one step() at a time."""
+    def go(seconds):
+        end = h.time_us + int(round(seconds * 1e6))
+        while h.time_us < end:
+            if advance:
+                sizes.append(h.advance(min(chunk, (end - h.time_us) // h.period_us)))
+            else:
+                h.step()
+    return go
+
+
 def _fly(advance: bool, compiled: bool, monkeypatch, wind=False):
     kernel.start_compiling(wait=True)      # (not while flightcore.compiled is patched)
     if not compiled:
@@ -36,13 +49,7 @@ def _fly(advance: bool, compiled: bool, monkeypatch, wind=False):
         h.params.update({"SIM_WIND_SPD": 3.0, "SIM_WIND_DIR": 200.0, "SIM_WIND_TURB": 1.0})
     chunks = []
 
-    def go(seconds):
-        end = h.time_us + int(round(seconds * 1e6))
-        while h.time_us < end:
-            if advance:
-                chunks.append(h.advance(min(4, (end - h.time_us) // h.period_us)))
-            else:
-                h.step()
+    go = _go(h, advance, chunks, 4)
 
     _script(h, go)
     monkeypatch.undo()
@@ -219,13 +226,7 @@ def _long_flight(advance: bool):
     fw = h.firmware
     sizes = []
 
-    def go(seconds):
-        end = h.time_us + int(round(seconds * 1e6))
-        while h.time_us < end:
-            if advance:
-                sizes.append(h.advance(min(64, (end - h.time_us) // h.period_us)))
-            else:
-                h.step()
+    go = _go(h, advance, sizes)
     go(2.0)
     assert fw.set_mode(4)[0]
     go(2.0)
@@ -281,13 +282,7 @@ def _path_flight(advance: bool, compiled: bool, monkeypatch):
     fw = h.firmware
     sizes = []
 
-    def go(seconds):
-        end = h.time_us + int(round(seconds * 1e6))
-        while h.time_us < end:
-            if advance:
-                sizes.append(h.advance(min(64, (end - h.time_us) // h.period_us)))
-            else:
-                h.step()
+    go = _go(h, advance, sizes)
 
     def wp(seq, command, n=0.0, e=0.0, alt=0.0, p1=0.0):
         loc = ned_to_global(fw.origin, n, e, 0.0)
