@@ -573,9 +573,10 @@ def tick_controls(f, g, tick) -> None:
 
 
 #: the functions of this module the flight core compiles, callees before callers
-COMPILED = (estimate_trig, estimate, wrap_pi, _limit, _slew, _euler_rate_target, attitude, lowpass_alpha, pid_update, thrust_curve, _actuator, mix, rate,
-            pid_reset, position_xy, vertical_reset, altitude, sqrt_controller, path_advance, descent_speed, mode_path,
-            path_ended, land_trigger, breadcrumb_trigger, core_tasks, tick_controls, fast_tick)
+COMPILED = (estimate_trig, estimate, wrap_pi, _limit, _slew, _euler_rate_target, attitude, lowpass_alpha, pid_update,
+            thrust_curve, _actuator, mix, rate, pid_reset, position_xy, vertical_reset, altitude, sqrt_controller,
+            path_advance, descent_speed, mode_path, path_ended, land_trigger, breadcrumb_trigger, core_tasks,
+            tick_controls, fast_tick)
 
 
 

@@ -669,10 +669,10 @@ class Firmware:
         """_task_mode would change nothing -- or only advance the mode's path, which the flight core can do
         (Mode.core_path, kept in ``_core_path``): no RC override to expire, the mode switch where it was acted
         on, the aux switches too, and a mode whose run writes what is there (Mode.quiet) or flies a path."""
-        self._core_path = None
+        self._core_path = path = None
         if self.est.valid and not self.mode.quiet(self):
-            self._core_path = self.mode.core_path(self)
-            if self._core_path is None:
+            path = self.mode.core_path(self)
+            if path is None:
                 return False
         rc = self.rc
         if any(rc.override_pwm):
@@ -680,7 +680,10 @@ class Firmware:
         position = self._mode_switch_position()
         if position is not None and self._mode_switch.position != position:
             return False
-        return rc_aux.quiet(self)
+        if not rc_aux.quiet(self):
+            return False
+        self._core_path = path
+        return True
 
     @property
     def fast(self) -> core.FastLoop:

@@ -59,10 +59,10 @@ class Mode:
         return self.idle_when_landed and fw.land_complete and not fw.armed
 
     def core_path(self, fw):
-        """The straight-line path (:class:`autopilot.navigation.StraightLinePath`) whose advance, with the
-        targets it gives, is all that :meth:`run` would do now and until the path's end -- the flight core
-        may then fly it in the loop periods that follow (the run stops at its end: the mode decides what
-        comes next); None if there is none."""
+        """What the flight core may fly for the mode in the loop periods that follow, when that is all
+        :meth:`run` would do: a straight-line path (:class:`autopilot.navigation.StraightLinePath`) whose
+        advance gives the targets, until its end (where the run stops: the mode decides what comes next),
+        or a landing descent (:class:`autopilot.navigation.Descent`, until touchdown); None if neither."""
         return None
 
     def run(self, fw, dt: float) -> None:
@@ -463,10 +463,9 @@ def descent_in_core(fw, hold_xy, heading_settled: bool):
 class Land(Mode):
     """LAND (9): descend where we are, detect touchdown, disarm."""
 
-    idle_when_landed = True
-
     number, name = 9, "LAND"
     requires_position = False     # lands where it is, level (ArduCopter's land_run_vertical_control)
+    idle_when_landed = True
 
     def enter(self, fw) -> str | None:
         self.hold_xy = (fw.est.x, fw.est.y)

@@ -227,8 +227,8 @@ class Harness:
         done = run(s, k, fast.f, fast.g, rd, u, t, winds, n, fw.scheduler.ticks - 1, self.physics_multiple, rows,
                    0 if truth is None else 1, row0, self.time_us, period, float(fw.mode.number),
                    1.0 if fw.armed else 0.0)
-        if done < n:                       # the readings went bad: that period goes through the objects
-            wind.restore(saved)
+        if done < n:        # stopped early (a watched event next, or readings gone bad): the gusts not used
+            wind.restore(saved)             # are drawn again for the periods that come
             for _ in range(done - 1):
                 wind.step(dt)
         v.adopt_flat_state(s)

@@ -317,9 +317,9 @@ def _compile_in_child(functions) -> bool:
     env = dict(os.environ)
     env["PYTHONPATH"] = root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
     try:
-        done = subprocess.run([sys.executable, "-c", "import sitl.flightcore, sitl.kernel; sitl.kernel._compile(False)"],
-                              env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                              stderr=subprocess.DEVNULL, timeout=900, check=False)
+        code = "import sitl.flightcore, sitl.kernel; sitl.kernel._compile(False)"
+        done = subprocess.run([sys.executable, "-c", code], env=env, stdin=subprocess.DEVNULL,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=900, check=False)
     except (OSError, subprocess.SubprocessError) as exc:
         log.info("compiling in a child process failed: %s: %s", type(exc).__name__, exc)
         return False
