@@ -20,8 +20,8 @@ import math
 from autopilot.attitude import wrap_pi
 from autopilot.geo import Location
 from autopilot.mission import MISSION, MissionItem, position_ned
-from autopilot.modes import (LANDED_LANDING, LANDED_TAKEOFF, RTL, Mode, YawControl, descend, descent_in_core,
-                             path_in_core, speed_towards)
+from autopilot.modes import (LANDED_LANDING, LANDED_TAKEOFF, NEVER_US, RTL, Mode, YawControl, descend,
+                             descent_in_core, path_at_end, path_in_core, speed_towards)
 from autopilot.navigation import SPEED_KINDS, CirclePath, StraightLinePath, component_limit
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
@@ -329,10 +329,24 @@ class Auto(YawControl, Mode):
 
     # --- the 100 Hz loop -----------------------------------------------------------------
     def quiet(self, fw) -> bool:
-        """Disarmed on the ground with the mission as run() last saw it: run() returns at once (its mission
-        not started, or done; a takeoff's stage excepted)."""
-        return (not fw.armed and fw.land_complete and fw.missions.version == self._version
-                and self.stage != "takeoff")
+        """With the mission as run() last saw it: disarmed on the ground (run() returns at once: its mission
+        not started, or done; a takeoff's stage excepted); holding at a waypoint reached until its time is
+        up; in RTL's stage, as RTL is quiet."""
+        if fw.missions.version != self._version:
+            return False
+        if not fw.armed and fw.land_complete and self.stage != "takeoff":
+            return True
+        if not self.started or fw.land_complete or self.pending or self.condition is not None:
+            return False
+        if self.stage == "rtl":
+            return self.rtl is not None and self.rtl.quiet(fw)
+        return (self.stage == "fly" and 0 < fw.time_us < self.hold_until_us and path_at_end(fw, self.path)
+                and self._yaw_quiet(fw, False))
+
+    def quiet_until_us(self, fw) -> int:
+        if self.stage == "rtl" and self.rtl is not None:
+            return self.rtl.quiet_until_us(fw)
+        return self.hold_until_us if self.stage == "fly" and self.hold_until_us else NEVER_US
 
     def core_path(self, fw):
         """Flying a leg -- to a waypoint, a takeoff's altitude, a loiter circle's edge, a landing point or

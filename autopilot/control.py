@@ -64,6 +64,12 @@ class Targets:
         self.yaw_rate = 0.0
         self.boost = True
 
+    def holds(self, pos_ned, yaw: float) -> bool:
+        """:meth:`hold` of these would change nothing."""
+        return (self.xy == "pos" and self.z == "pos" and self.pos_ned == tuple(pos_ned)
+                and self.vel_ned == (0.0, 0.0, 0.0) and self.accel_ne == (0.0, 0.0) and self.yaw == wrap_pi(yaw)
+                and self.yaw_rate == 0.0 and self.boost)
+
 
 THR_MIX_MAX = core.THR_MIX_MAX   # ArduCopter's ATC_THR_MIX_MAX: attitude over throttle while flying
 HOVER_MIN, HOVER_MAX = core.HOVER_MIN, core.HOVER_MAX     # AP_MOTORS_THST_HOVER_MIN / _MAX

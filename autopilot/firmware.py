@@ -644,10 +644,12 @@ class Firmware:
         self._breadcrumb_watch = False
         if not self._mode_task_idle():
             return frozenset(), until, False      # the mode task every 10 ms: no slower task is due before it
+        if self._core_path is None and self.est.valid:
+            until = self.mode.quiet_until_us(self)     # (a hold that ends)
         idle = {"mode"}
         rc = self.rc
         if rc.receiver_us is not None:              # (until the receiver would time out)
-            until = rc.receiver_us + RADIO_TIMEOUT_US
+            until = min(until, rc.receiver_us + RADIO_TIMEOUT_US)
         watch = False
         if self._land_timer == 0.0:
             idle.add("land_detector")             # not flying: nothing; flying: nothing until it sees touchdown

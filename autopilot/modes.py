@@ -14,6 +14,8 @@ from autopilot import core
 from autopilot.attitude import wrap_pi
 from autopilot.navigation import Descent, StraightLinePath, descent_speeds
 
+NEVER_US = 1 << 62           # a time that never comes [us]
+
 # MAV_LANDED_STATE
 LANDED_UNDEFINED, LANDED_ON_GROUND, LANDED_IN_AIR, LANDED_TAKEOFF, LANDED_LANDING = 0, 1, 2, 3, 4
 
@@ -57,6 +59,10 @@ class Mode:
         By default: disarmed on the ground, in a mode that does nothing there (:attr:`idle_when_landed`) --
         neither changes without a task or a message, which end the quiet periods."""
         return self.idle_when_landed and fw.land_complete and not fw.armed
+
+    def quiet_until_us(self, fw) -> int:
+        """While :meth:`quiet`: the time [us] from which :meth:`run` would act again (a hold that ends)."""
+        return NEVER_US
 
     def core_path(self, fw):
         """What the flight core may fly for the mode in the loop periods that follow, when that is all
@@ -123,6 +129,17 @@ class _Stopper:
             t.vel_ned = tuple(self.vel)
             t.accel_ne = (0.0, 0.0)
             t.yaw, t.yaw_rate = self.yaw, 0.0
+
+
+def path_at_end(fw, path) -> bool:
+    """``path`` is at its end as advance() leaves it there (advancing it gives its end again) and the
+    position targets are what it gives."""
+    if path is None or not (path.arrived() and path.s == path.length and path.v == path.end_speed
+                            and path.a == 0.0 and path.accel == (0.0, 0.0, 0.0)):
+        return False                      # (not yet the state advance() leaves at the end)
+    t, u, v = fw.targets, path.unit, path.v
+    return (t.xy == "pos" and t.z == "pos" and t.pos_ned == path.end and t.accel_ne == (0.0, 0.0)
+            and t.vel_ned == (u[0] * v, u[1] * v, u[2] * v))
 
 
 def path_in_core(fw, path, heading_settled: bool):
@@ -335,19 +352,9 @@ class Guided(YawControl, Mode):
             return True
         t = fw.targets
         if self.sub == "hold":
-            if not (t.xy == "pos" and t.z == "pos" and t.pos_ned == tuple(self.target_pos) and t.yaw_rate == 0.0
-                    and t.vel_ned == (0.0, 0.0, 0.0) and t.accel_ne == (0.0, 0.0) and t.boost):
+            if not t.holds(self.target_pos, t.yaw):
                 return False
-        elif self.sub == "pos":                   # a path flown to its end: advance() gives its end again
-            p = self.path
-            if p is None or not (p.arrived() and p.s == p.length and p.v == p.end_speed and p.a == 0.0
-                                 and p.accel == (0.0, 0.0, 0.0)):
-                return False                      # (not yet the state advance() leaves at the end)
-            u = p.unit
-            if not (t.xy == "pos" and t.z == "pos" and t.pos_ned == tuple(p.end) and t.accel_ne == (0.0, 0.0)
-                    and t.vel_ned == (u[0] * p.v, u[1] * p.v, u[2] * p.v)):
-                return False
-        else:
+        elif self.sub != "pos" or not path_at_end(fw, self.path):
             return False
         return self._yaw_quiet(fw, False)
 
@@ -503,6 +510,13 @@ class _Returning(Mode):
 
     path_stages: tuple[str, ...] = ()    # the stages in which run() flies ``self.path`` facing ``self.yaw``
 
+    def quiet(self, fw) -> bool:
+        """Landed and disarmed, or holding the end of the way back (RTL_ALT_FINAL) where it holds already."""
+        if super().quiet(fw):
+            return True
+        return (self.stage == "hold" and not fw.land_complete and self.path is not None
+                and fw.targets.holds(self.path.end, self.yaw))
+
     def core_path(self, fw):
         """A leg of the way back (run() advances it until its end), or the landing descent."""
         if self.stage == "land":
@@ -547,6 +561,16 @@ class RTL(_Returning):
         if fw.armed and not fw.land_complete:
             fw.statustext(6, f"RTL: returning {'home' if where == 'home' else 'to ' + where}")
         return None
+
+    def quiet(self, fw) -> bool:
+        """As :class:`_Returning`, and loitering over home where it loiters already, until RTL_LOIT_TIME is up."""
+        if super().quiet(fw):
+            return True
+        return (self.stage == "loiter" and not fw.land_complete and fw.time_us < self.loiter_until_us
+                and fw.targets.holds(self.path.end, self.yaw))
+
+    def quiet_until_us(self, fw) -> int:
+        return self.loiter_until_us if self.stage == "loiter" else NEVER_US
 
     def _speeds(self, fw):
         xy, up, dn, acc_xy, acc_z = fw.nav_speeds()

@@ -316,4 +316,4 @@ def test_paths_flown_in_the_flight_core_give_the_modes_flight_bit_for_bit(monkey
     texts = [text for _, _, text in core.firmware.events]
     assert "Reached command #3" in texts and not core.firmware.armed and core.firmware.land_complete
     # the legs went by in runs to the 10 Hz tasks, not one mode turn (4 periods) at a time
-    assert sum(s for s in sizes if s > 4) > 0.6 * sum(sizes)
+    assert sum(s for s in sizes if s > 4) > 0.9 * sum(sizes)
