@@ -64,12 +64,13 @@ class EndpointError(ValueError):
     """An endpoint string is malformed or its address cannot be used."""
 
 
-def parse_endpoint(text: str, option: str) -> tuple[str, int]:
-    """``udp:HOST:PORT`` (or ``HOST:PORT``) -> (host, port)."""
-    spec = text[4:] if text.startswith("udp:") else text
+def parse_endpoint(text: str, option: str, scheme: str = "udp") -> tuple[str, int]:
+    """``udp:HOST:PORT`` (or ``HOST:PORT``) -> (host, port); ``scheme`` names the one the option takes."""
+    prefix = scheme + ":"
+    spec = text[len(prefix):] if text.startswith(prefix) else text
     host, sep, port = spec.rpartition(":")
     if not sep or not host:
-        raise EndpointError(f"{option} {text!r}: expected udp:HOST:PORT")
+        raise EndpointError(f"{option} {text!r}: expected {scheme}:HOST:PORT")
     try:
         port_n = int(port)
     except ValueError:
@@ -397,4 +398,4 @@ class TcpServer:
 def parse_tcp_endpoint(text: str, option: str) -> tuple[str, int]:
     if not text.startswith("tcp:"):
         raise EndpointError(f"{option} {text!r}: expected tcp:HOST:PORT")
-    return parse_endpoint("udp:" + text[4:], option)
+    return parse_endpoint(text, option, "tcp")

@@ -190,3 +190,15 @@ def test_readiness_reads_only_sockets_the_os_says_have_input():
     r.refresh()
     assert r.ready == set()
     r.close()
+
+
+def test_an_endpoint_without_a_port_is_refused_naming_the_form_the_option_takes():
+    import pytest
+    assert network.parse_tcp_endpoint("tcp:localhost:5760", "--serve") == ("localhost", 5760)
+    assert network.parse_endpoint("udp:127.0.0.1:14550", "--out") == ("127.0.0.1", 14550)
+    with pytest.raises(network.EndpointError, match=r"--serve 'tcp:localhost': expected tcp:HOST:PORT"):
+        network.parse_tcp_endpoint("tcp:localhost", "--serve")
+    with pytest.raises(network.EndpointError, match=r"--out 'localhost': expected udp:HOST:PORT"):
+        network.parse_endpoint("localhost", "--out")
+    with pytest.raises(network.EndpointError, match="expected tcp:HOST:PORT"):
+        network.parse_tcp_endpoint("udp:localhost:5760", "--serve")
