@@ -225,24 +225,39 @@ def sources_digest(functions) -> str:
     return digest.hexdigest()[:12]
 
 
-def prune_stale_caches(functions, digest: str) -> None:
-    """Delete numba's cache files of these functions compiled from other sources (names with another
-    digest: an upgraded or edited install), which would otherwise pile up beside the sources."""
-    pattern = re.compile(r"^(\w+)\.(\w+?)(_[0-9a-f]{12})?-\d+\.py\d+(\.\d+)?\.nb[ci]$")
-    names_of = {fn.__name__ for fn in functions}
-    for source in {inspect.getsourcefile(fn) for fn in functions}:
-        folder = os.path.join(os.path.dirname(source), "__pycache__")
+#: numba's cache file names: module.function[_digest]-line.pyXY[.N].nbi|nbc
+_CACHE_FILE = re.compile(r"^(\w+)\.(\w+?)(?:_([0-9a-f]{12}))?-\d+\.(py\d+)(?:\.\d+)?\.(nb[ci])$")
+
+
+def _cache_folder(fn) -> str:
+    """Where numba caches ``fn``: the ``__pycache__`` beside its source."""
+    return os.path.join(os.path.dirname(inspect.getsourcefile(fn)), "__pycache__")
+
+
+def _cache_files(functions):
+    """numba's cache files beside the sources of ``functions``: (folder, file name, (module, function,
+    digest or None, Python tag, extension))."""
+    for folder in sorted({_cache_folder(fn) for fn in functions}):
         try:
             names = os.listdir(folder)
         except OSError:
             continue
         for name in names:
-            m = pattern.match(name)
-            if m and m.group(2) in names_of and m.group(3) != "_" + digest:     # (no digest: before there was one)
-                try:
-                    os.unlink(os.path.join(folder, name))
-                except OSError:
-                    pass
+            m = _CACHE_FILE.match(name)
+            if m:
+                yield folder, name, m.groups()
+
+
+def prune_stale_caches(functions, digest: str) -> None:
+    """Delete numba's cache files of these functions compiled from other sources (names with another
+    digest: an upgraded or edited install), which would otherwise pile up beside the sources."""
+    names_of = {fn.__name__ for fn in functions}
+    for folder, name, (_, function, file_digest, _, _) in list(_cache_files(functions)):
+        if function in names_of and file_digest != digest:     # (no digest: from before there was one)
+            try:
+                os.unlink(os.path.join(folder, name))
+            except OSError:
+                pass
 
 
 def plain_copy(fn, compiled: dict, digest: str = ""):
@@ -290,18 +305,11 @@ JOBS = [CompileJob(physics_step, (_derivatives_trig, _derivatives), SIGNATURE, _
 def caches_present(functions, digest: str) -> bool:
     """numba's disk cache holds every one of ``functions`` compiled from these sources (an index file
     ``module.name_digest-line.pyXY.nbi`` beside its source): a start only has to load them."""
-    tag = f".py{sys.version_info[0]}{sys.version_info[1]}.nbi"
-    for fn in functions:
-        source = inspect.getsourcefile(fn)
-        folder = os.path.join(os.path.dirname(source), "__pycache__")
-        prefix = f"{os.path.splitext(os.path.basename(source))[0]}.{fn.__name__}_{digest}-"
-        try:
-            names = os.listdir(folder)
-        except OSError:
-            return False
-        if not any(name.startswith(prefix) and name.endswith(tag) for name in names):
-            return False
-    return True
+    tag = f"py{sys.version_info[0]}{sys.version_info[1]}"
+    found = {(module, function) for _, _, (module, function, file_digest, python, kind) in _cache_files(functions)
+             if file_digest == digest and python == tag and kind == "nbi"}
+    return all((os.path.splitext(os.path.basename(inspect.getsourcefile(fn)))[0], fn.__name__) in found
+               for fn in functions)
 
 
 def _compile_in_child(functions) -> bool:
@@ -309,7 +317,7 @@ def _compile_in_child(functions) -> bool:
     or an edit), so that the compiler -- seconds of work -- never holds this process's interpreter lock
     while the vehicle flies on the plain functions; True if it did.  Skipped where the cache could not be
     written beside the sources (numba would then compile in each process anyway)."""
-    folders = {os.path.join(os.path.dirname(inspect.getsourcefile(fn)), "__pycache__") for fn in functions}
+    folders = {_cache_folder(fn) for fn in functions}
     if not sys.executable or not all(os.access(f if os.path.isdir(f) else os.path.dirname(f), os.W_OK)
                                      for f in folders):
         return False
