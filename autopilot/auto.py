@@ -336,12 +336,17 @@ class Auto(YawControl, Mode):
             return False
         if not fw.armed and fw.land_complete and self.stage != "takeoff":
             return True
-        if not self.started or fw.land_complete or self.pending or self.condition is not None:
+        if not self._flying_its_item(fw):
             return False
         if self.stage == "rtl":
             return self.rtl is not None and self.rtl.quiet(fw)
         return (self.stage == "fly" and 0 < fw.time_us < self.hold_until_us and path_at_end(fw, self.path)
                 and self._yaw_quiet(fw, False))
+
+    def _flying_its_item(self, fw) -> bool:
+        """run() gets past its checks to the active nav command: started, flying, no DO command or
+        condition waiting (the caller checks that the mission is as run() last saw it)."""
+        return self.started and not fw.land_complete and not self.pending and self.condition is None
 
     def quiet_until_us(self, fw) -> int:
         if self.stage == "rtl" and self.rtl is not None:
@@ -352,9 +357,8 @@ class Auto(YawControl, Mode):
         """Flying a leg -- to a waypoint, a takeoff's altitude, a loiter circle's edge, a landing point or
         RTL's -- or landing, with no command or condition waiting and no hold begun: run() advances the leg
         until its end (the descent until touchdown)."""
-        if (not self.started or self.stage not in ("fly", "takeoff", "to_circle", "to_land", "rtl", "land")
-                or self.pending or self.condition is not None or self.hold_until_us
-                or fw.missions.version != self._version):
+        if (fw.missions.version != self._version or not self._flying_its_item(fw) or self.hold_until_us
+                or self.stage not in ("fly", "takeoff", "to_circle", "to_land", "rtl", "land")):
             return None
         if self.stage == "rtl":
             return self.rtl.core_path(fw) if self.rtl is not None else None      # run() runs the RTL's

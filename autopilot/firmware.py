@@ -28,7 +28,7 @@ from autopilot.mavlink.gcs import GCS
 from autopilot.mixer import MixerOutput
 from autopilot.auto import Auto, AutoRTL
 from autopilot.mission import FENCE, RALLY, MissionStore, position_ned
-from autopilot.modes import ARDUCOPTER_MODES, Guided, make_modes
+from autopilot.modes import ARDUCOPTER_MODES, NEVER_US, Guided, make_modes
 from autopilot.modes_manual import make_stick_modes
 from autopilot.mode_acro import Acro
 from autopilot.mode_drift import Drift
@@ -640,7 +640,7 @@ class Firmware:
     def _idle_tasks(self) -> tuple[frozenset[str], int, bool]:
         """The tasks that would do nothing in the loop periods to come (while only the flight core runs),
         until when [us] at most, and whether the flight core must watch for the land detector's trigger."""
-        until = 1 << 62
+        until = NEVER_US
         self._breadcrumb_watch = False
         if not self._mode_task_idle():
             return frozenset(), until, False      # the mode task every 10 ms: no slower task is due before it
