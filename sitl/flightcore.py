@@ -26,6 +26,7 @@ from autopilot.hal import R_ROLL, R_YAW
 from sitl import kernel
 from sitl.kernel import K_GRAVITY, S_ROTOR, U_WIND, physics_step, sense
 
+MAX_CHUNK = 64           # the most loop periods one run_chunk call runs (the 10 Hz tasks end a run at 40)
 #: values per truth-log row (sitl.logs.TRUTH_COLUMNS: time, state, targets, rotor speeds and commands, mode
 #: number, armed)
 TRUTH_LEN = 29

@@ -52,7 +52,7 @@ def firmware_params_for(airframe: Airframe, params: ParameterRegistry | None = N
     return params
 
 
-MAX_CHUNK = 64           # the most loop periods advance() runs at once (the 10 Hz tasks end a run at 40)
+MAX_CHUNK = flightcore.MAX_CHUNK      # the most loop periods advance() runs at once
 
 
 class Harness:

@@ -50,7 +50,7 @@ TRUTH_COLUMNS = (
     ("mode", ""), ("armed", ""),
 )
 TRUTH_BATCH = 400                      # rows written together (one simulated second)
-TRUTH_ROOM = 64                        # rows one call may add at most (the harness's MAX_CHUNK)
+TRUTH_ROOM = flightcore.MAX_CHUNK      # rows one call may add at most
 assert len(TRUTH_COLUMNS) == flightcore.TRUTH_LEN
 
 
