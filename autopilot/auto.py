@@ -17,13 +17,25 @@ from __future__ import annotations
 
 import math
 
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
 from autopilot.attitude import wrap_pi
 from autopilot.geo import Location
 from autopilot.mission import MISSION, MissionItem, position_ned
-from autopilot.modes import (LANDED_LANDING, LANDED_TAKEOFF, NEVER_US, RTL, Mode, YawControl, descend,
-                             descent_in_core, path_at_end, path_in_core, speed_towards)
+from autopilot.modes import (
+    LANDED_LANDING,
+    LANDED_TAKEOFF,
+    NEVER_US,
+    RTL,
+    Mode,
+    YawControl,
+    descend,
+    descent_in_core,
+    path_at_end,
+    path_in_core,
+    speed_towards,
+)
 from autopilot.navigation import SPEED_KINDS, CirclePath, StraightLinePath, component_limit
-from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 c = mavlink
 AUTO_OPTION_ALLOW_ARMING = 1

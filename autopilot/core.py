@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 
-from autopilot.hal import READINGS_LEN, R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_VEL, R_YAW, wrap_pi
+from autopilot.hal import R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_VEL, R_YAW, READINGS_LEN, wrap_pi
 
 GRAVITY = 9.80665  # [m/s^2] what the firmware assumes (ArduPilot's GRAVITY_MSS)
 

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import math
 
+from autopilot import core, rc_aux
+from autopilot.auto import Auto, AutoRTL
 from autopilot.battery import CRITICAL, LEVEL_NAMES, Battery
 from autopilot.control import STOPPED, Cascade
 from autopilot.estimator import Estimator
@@ -25,32 +27,29 @@ from autopilot.hal import ActuatorCommands, LogStore, MemoryStorage, SensorReadi
 from autopilot.logger import EV_LAND_COMPLETE, Logger
 from autopilot.mavlink import signing
 from autopilot.mavlink.gcs import GCS
-from autopilot.mixer import MixerOutput
-from autopilot.auto import Auto, AutoRTL
 from autopilot.mission import FENCE, RALLY, MissionStore, position_ned
-from autopilot.modes import ARDUCOPTER_MODES, NEVER_US, Guided, make_modes
-from autopilot.modes_manual import make_stick_modes
+from autopilot.mixer import MixerOutput
 from autopilot.mode_acro import Acro
+from autopilot.mode_avoid_adsb import AvoidADSB
 from autopilot.mode_drift import Drift
 from autopilot.mode_flip import Flip
+from autopilot.mode_flowhold import FlowHold
 from autopilot.mode_follow import Follow, FollowTarget
+from autopilot.mode_sport import Sport
 from autopilot.mode_systemid import SystemId
 from autopilot.mode_throw import Throw
-from autopilot.mode_avoid_adsb import AvoidADSB
-from autopilot.mode_flowhold import FlowHold
 from autopilot.mode_turtle import Turtle
 from autopilot.mode_zigzag import ZigZag
-from autopilot.mode_sport import Sport
-from autopilot.navigation import Descent, descent_speeds
+from autopilot.modes import ARDUCOPTER_MODES, NEVER_US, Guided, make_modes
+from autopilot.modes_manual import make_stick_modes
 from autopilot.motor_test import MotorTest
-from autopilot.rc import RADIO_TIMEOUT_US, RCInput, SwitchDebounce
-from autopilot import rc_aux
-from autopilot.rc_aux import AuxSwitches
-from autopilot.servo_events import ServoRelayEvents
+from autopilot.navigation import Descent, descent_speeds
 from autopilot.params import ParameterError, ParameterRegistry
 from autopilot.persistence import Persistence, reject_stored
-from autopilot import core
+from autopilot.rc import RADIO_TIMEOUT_US, RCInput, SwitchDebounce
+from autopilot.rc_aux import AuxSwitches
 from autopilot.scheduler import Scheduler, Task
+from autopilot.servo_events import ServoRelayEvents
 from autopilot.smartrtl import Breadcrumbs, SmartRTL
 
 LOOP_RATE_HZ = 400

@@ -106,7 +106,7 @@ def _deg360(rad: float) -> float:
 class Logger:
     """AP_Logger for the firmware: decides when a log is open, formats records, buffers them for the store."""
 
-    def __init__(self, store: "LogStore | None"):
+    def __init__(self, store: LogStore | None):
         self.store = store
         self.open = False                 # a log is being written
         self.failed = False               # the store refused a write: logging stopped until the next log
@@ -118,13 +118,13 @@ class Logger:
         self._erased = False              # erased, and nothing recorded since but the fresh log's header
 
     # --- lifecycle ----------------------------------------------------------------
-    def enabled(self, fw: "Firmware") -> bool:
+    def enabled(self, fw: Firmware) -> bool:
         return self.store is not None and int(fw.params["LOG_BACKEND_TYPE"]) & 1 == 1
 
-    def _utc(self, fw: "Firmware") -> int:
+    def _utc(self, fw: Firmware) -> int:
         return (fw.unix_epoch_us + fw.time_us) // 1_000_000 if fw.unix_epoch_us else 0
 
-    def start(self, fw: "Firmware") -> None:
+    def start(self, fw: Firmware) -> None:
         """Begin a new log: the formats, every parameter, the banner and the current mode (AP_Logger's
         LoggerMessageWriter_DFLogStart)."""
         if not self.enabled(fw) or self.open:
@@ -151,14 +151,14 @@ class Logger:
         self.mode(fw)
         self.flush(fw)
 
-    def finish(self, fw: "Firmware") -> None:
+    def finish(self, fw: Firmware) -> None:
         if self.open:
             self.flush(fw)
             self.open = False
             if self.store is not None:
                 self.store.finish()
 
-    def erase(self, fw: "Firmware") -> str | None:
+    def erase(self, fw: Firmware) -> str | None:
         """LOG_ERASE (AP_Logger_File::EraseAll): every log deleted, and a log that was open starts anew; returns
         why not erased.  Nothing logged since the last erase: there is nothing to erase (a flood of LOG_ERASE
         costs one erase, not a folder of deletions and a fresh log header each)."""
@@ -176,12 +176,12 @@ class Logger:
         self._erased = True
         return None
 
-    def _fail(self, fw: "Firmware", exc: OSError) -> None:
+    def _fail(self, fw: Firmware, exc: OSError) -> None:
         self.open, self.failed = False, True
         self._buf.clear()
         fw.statustext(3, f"Logging failed: {exc.strerror or exc}")
 
-    def flush(self, fw: "Firmware") -> None:
+    def flush(self, fw: Firmware) -> None:
         self._last_flush_us = fw.time_us
         if not self.open or not self._buf:
             return
@@ -212,12 +212,12 @@ class Logger:
         if self.open:
             self._write("MSG", time_us, _text(text, 64))
 
-    def mode(self, fw: "Firmware", reason: int = 0) -> None:
+    def mode(self, fw: Firmware, reason: int = 0) -> None:
         if self.open:
             n = fw.mode.number
             self._write("MODE", fw.time_us, n, n, reason)
 
-    def armed(self, fw: "Firmware", armed: bool, forced: bool) -> None:
+    def armed(self, fw: Firmware, armed: bool, forced: bool) -> None:
         if armed:
             self.start(fw)
         if self.open:
@@ -234,23 +234,23 @@ class Logger:
         if self.open:
             self._write(name, time_us, *values)
 
-    def attitude(self, fw: "Firmware") -> None:
+    def attitude(self, fw: Firmware) -> None:
         """ATT (Copter::Log_Write_Attitude)."""
         if self.open:
             e, t, h = fw.est, fw.targets, fw.cascade.horizontal
             self._write("ATT", fw.time_us, math.degrees(h.roll_target), math.degrees(e.roll),
                         math.degrees(h.pitch_target), math.degrees(e.pitch), _deg360(t.yaw), _deg360(e.yaw), 3)
 
-    def event(self, fw: "Firmware", event_id: int) -> None:
+    def event(self, fw: Firmware, event_id: int) -> None:
         if self.open:
             self._write("EV", fw.time_us, event_id)
 
-    def param(self, fw: "Firmware", name: str) -> None:
+    def param(self, fw: Firmware, name: str) -> None:
         if self.open:
             p = fw.params
             self._write("PARM", fw.time_us, _text(name, 16), float(p[name]), float(p.spec(name).default))
 
-    def mission_command(self, fw: "Firmware", item) -> None:
+    def mission_command(self, fw: Firmware, item) -> None:
         """A mission command starting (Copter::start_command's Write_Mission_Cmd)."""
         if self.open and int(fw.params["LOG_BITMASK"]) & MASK_CMD:
             total = len(fw.missions.items[item.mission_type])
@@ -259,7 +259,7 @@ class Logger:
                         saturate(item.x, 32), saturate(item.y, 32), float(item.z), item.frame & 0xFF)
 
     # --- the 10 Hz task ----------------------------------------------------------------
-    def update(self, fw: "Firmware") -> None:
+    def update(self, fw: Firmware) -> None:
         """ArduCopter's ten_hz_logging_loop (GPS every other call: SITL's GPS runs at 5 Hz)."""
         if not self.enabled(fw):
             if self.open:
@@ -275,7 +275,7 @@ class Logger:
         if fw.time_us - self._last_flush_us >= FLUSH_US or len(self._buf) >= FLUSH_BYTES:
             self.flush(fw)
 
-    def _periodic(self, fw: "Firmware", mask: int) -> None:
+    def _periodic(self, fw: Firmware, mask: int) -> None:
         now = fw.time_us
         e, c, t = fw.est, fw.cascade, fw.targets
         if mask & MASK_ATTITUDE_MED:
@@ -308,7 +308,7 @@ class Logger:
         if mask & MASK_RCOUT:
             self._write("RCOU", now, *fw.output_pwm()[:14])
 
-    def _gps_time(self, fw: "Firmware") -> tuple[int, int]:
+    def _gps_time(self, fw: Firmware) -> tuple[int, int]:
         if not fw.unix_epoch_us:
             return fw.time_us // 1000 % WEEK_MS, 0
         gps_ms = (fw.unix_epoch_us + fw.time_us) // 1000 - GPS_EPOCH_UNIX_S * 1000 + GPS_LEAP_S * 1000

@@ -70,7 +70,7 @@ class MissionItem:
         return asdict(self)
 
     @classmethod
-    def from_dict(cls, d: dict) -> "MissionItem":
+    def from_dict(cls, d: dict) -> MissionItem:
         return cls(**{k: d[k] for k in cls.__dataclass_fields__})
 
     @property

@@ -22,10 +22,10 @@ from __future__ import annotations
 
 import math
 import struct
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Iterable, Mapping
 
 import yaml
 
@@ -228,7 +228,7 @@ class ParameterRegistry:
         self.version = 0
 
     @classmethod
-    def from_defaults(cls) -> "ParameterRegistry":
+    def from_defaults(cls) -> ParameterRegistry:
         specs: list[ParamSpec] = []
         for fname, text in default_spec_files():
             specs.extend(load_specs(f"params/{fname}", text))

@@ -10,7 +10,7 @@ restart, and one it saw refused never reaches memory.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 Done = Callable[[str | None], None]
 

@@ -9,8 +9,8 @@ Nothing here reads the wall clock.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Callable, Sequence
 
 
 class SchedulerConfigError(ValueError):

@@ -1,5 +1,6 @@
 """Take off to 10 m and fly to a point 20 m north, 10 m east -- an ordinary pymavlink script."""
 import sys
+
 from pymavlink import mavutil
 
 m = mavutil.mavlink_connection(sys.argv[1] if len(sys.argv) > 1 else "udpin:0.0.0.0:14550")

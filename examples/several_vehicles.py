@@ -38,7 +38,7 @@ try:
         print(f"instance {n}: system id {m.target_system} on port {14550 + 10 * n}")
         fleet[n] = m
 
-    for i, (n, m) in enumerate(fleet.items()):   # each vehicle has its own link: commands reach one vehicle only
+    for i, m in enumerate(fleet.values()):   # each vehicle has its own link: commands reach one vehicle only
         m.recv_match(type="SYS_STATUS", blocking=True,
                      condition=f"SYS_STATUS.onboard_control_sensors_health & {PREARM}")
         m.set_mode("GUIDED")
@@ -47,7 +47,7 @@ try:
         m.mav.command_long_send(m.target_system, m.target_component, L.MAV_CMD_NAV_TAKEOFF,
                                 0, 0, 0, 0, 0, 0, 0, 5 + 2 * i)          # staggered altitudes
 
-    for i, (n, m) in enumerate(fleet.items()):
+    for i, m in enumerate(fleet.values()):
         alt = 5 + 2 * i
         m.recv_match(type="LOCAL_POSITION_NED", blocking=True, condition=f"LOCAL_POSITION_NED.z < {-(alt - 0.3)}")
         # line abreast: all 15 m north, 8 m apart east-west (each vehicle's NED origin is its own home)

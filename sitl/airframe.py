@@ -56,7 +56,7 @@ class Airframe:
     def thrust_to_weight(self) -> float:
         return 4.0 * self.thrust_coefficient * self.rotor_speed_max ** 2 / (self.mass * self.gravity)
 
-    def replace(self, **changes) -> "Airframe":
+    def replace(self, **changes) -> Airframe:
         """A copy with some fields changed, validated like a loaded file."""
         return _validated(dataclasses.replace(self, **changes), "<override>")
 

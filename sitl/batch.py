@@ -23,7 +23,7 @@ flagged in :attr:`failed`.
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

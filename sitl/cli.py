@@ -6,7 +6,6 @@ import argparse
 import logging
 import signal
 import sys
-
 from pathlib import Path
 
 from autopilot.params import ParameterError
@@ -81,7 +80,7 @@ def build_parser() -> argparse.ArgumentParser:
                          "unpaced; mind that clients' own timeouts then pass in wall time) (default: 1.0)")
     ap.add_argument("--home", type=_home, default=DEFAULT_HOME, metavar="LAT,LON,ALT,HDG",
                     help="home and EKF origin: latitude, longitude [deg], altitude AMSL [m], heading [deg] "
-                         "(default: %s, ArduPilot's CMAC field)" % ",".join(str(v) for v in DEFAULT_HOME))
+                         "(default: {}, ArduPilot's CMAC field)".format(",".join(str(v) for v in DEFAULT_HOME)))
     ap.add_argument("--airframe", default=None, metavar="FILE|NAME", help="airframe YAML file or shipped name (default: table1_x)")
     ap.add_argument("--params", default=None, metavar="FILE",
                     help="parameter defaults to use (YAML mapping or MAVProxy .parm); saved values still win")

@@ -45,8 +45,9 @@ Two fidelities:
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from math import cos, sin
-from typing import Callable, NamedTuple
+from typing import NamedTuple
 
 from sitl.airframe import Airframe
 

@@ -20,8 +20,19 @@ from __future__ import annotations
 import math
 
 from autopilot import core
-from autopilot.core import (G_POS_T, G_YAW_T, H_PITCH_T, H_ROLL_T, O_ROTOR, breadcrumb_trigger, core_tasks,
-                            estimate_trig, land_trigger, path_ended, tick_controls)
+from autopilot.core import (
+    G_POS_T,
+    G_YAW_T,
+    H_PITCH_T,
+    H_ROLL_T,
+    O_ROTOR,
+    breadcrumb_trigger,
+    core_tasks,
+    estimate_trig,
+    land_trigger,
+    path_ended,
+    tick_controls,
+)
 from autopilot.hal import R_ROLL, R_YAW
 from sitl import kernel
 from sitl.kernel import K_GRAVITY, S_ROTOR, U_WIND, physics_step, sense

@@ -21,8 +21,8 @@ from autopilot.firmware import Firmware
 from autopilot.hal import READINGS_LEN, ActuatorCommands
 from autopilot.mixer import Motors
 from autopilot.params import ParameterRegistry
-from sitl.airframe import Airframe, load_airframe
 from sitl import flightcore, kernel
+from sitl.airframe import Airframe, load_airframe
 from sitl.dynamics import State
 from sitl.environment import Wind
 from sitl.sensors import RC_FAIL_NEUTRAL, RC_FAIL_NO_PULSES, RC_NEUTRAL, RC_REST_PWM, Sensors

@@ -6,10 +6,9 @@ Perfect for now (no noise, no delay).  An optional noise model takes a seeded
 
 from __future__ import annotations
 
-from autopilot.hal import READINGS_LEN, R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_VEL, R_YAW, SensorReadings
+from autopilot.hal import R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_VEL, R_YAW, READINGS_LEN, SensorReadings
 from sitl import kernel
 from sitl.vehicle import Vehicle
-
 
 #: ArduPilot SITL's receiver at rest (SITL_State::init): roll, pitch, yaw centred, throttle low,
 #: channels 5 and 8 (the flight-mode switch: its position 6) at 1800, 6 and 7 low

@@ -57,7 +57,7 @@ class Simulator:
         self.flight_log = FlightLog(log_dir, tlog=False, mode_names=ARDUCOPTER_MODES) if log_dir is not None else None
         self._advance()                      # boot: the firmware has its first sensor readings
 
-    def __enter__(self) -> "Simulator":
+    def __enter__(self) -> Simulator:
         return self
 
     def __exit__(self, *exc) -> None:

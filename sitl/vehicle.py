@@ -11,7 +11,6 @@ from sitl.airframe import Airframe
 from sitl.dynamics import State, integrand, rk4_step
 from sitl.rotors import RotorSet
 
-
 _STOPPED = (0.0, 0.0, 0.0, 0.0)
 _NO_TRIG = np.zeros(kernel.T_LEN)    # the physics step's trigonometry, never valid here: it computes its own
 _NONE3 = (0.0, 0.0, 0.0)

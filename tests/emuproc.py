@@ -7,7 +7,6 @@ import subprocess
 import sys
 import time
 
-import pytest
 from pymavlink import mavutil
 
 from sitl.testing import free_port

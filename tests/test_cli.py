@@ -11,9 +11,8 @@ import sys
 import termios
 import time
 
-from pymavlink import mavutil
-
 from emuproc import Emu, connect, wait_for
+from pymavlink import mavutil
 
 
 def read_until(fd, needle: bytes, buf: bytearray, timeout=30.0) -> bytes:

@@ -54,7 +54,7 @@ def test_a_field_that_does_not_fit_raises_as_pymavlink_does():
         codec.pack_unsigned(msg, enc)
     with pytest.raises(type(ours.value)):
         mavlink.MAVLink_heartbeat_message(2, 3, 300, 0, 0, 3).pack(enc)
-    assert not hasattr(msg, "_pack") or callable(getattr(type(msg), "_pack"))   # the message is left as it was
+    assert not hasattr(msg, "_pack") or callable(type(msg)._pack)   # the message is left as it was
 
 
 def test_resequenced_is_the_packet_the_same_sender_packs_with_that_number():

@@ -161,6 +161,7 @@ def test_motor_lag_and_limits(table1):
 
 def test_the_precomputed_integrand_is_the_reference_model(table1):
     import random
+
     from sitl.dynamics import integrand
     f, k = integrand(table1)
     assert f is not derivatives_rigid_body                # the fast form the vehicle integrates ...

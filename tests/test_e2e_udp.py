@@ -8,11 +8,10 @@ import sys
 import time
 
 import pytest
+from emuproc import SPEEDUP, WALL_TIMEOUT, Emu, connect, free_udp_port, wait_for  # noqa: E402,F401
 from pymavlink import mavutil
 
 from sitl.emulator import EmulatorConfig
-
-from emuproc import SPEEDUP, WALL_TIMEOUT, Emu, connect, free_udp_port, wait_for  # noqa: E402,F401
 
 
 def command(m, cmd, *params, expect=mavutil.mavlink.MAV_RESULT_ACCEPTED):

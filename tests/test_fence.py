@@ -7,8 +7,17 @@ from mavclient import Client
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 from test_mavlink_missions import item, upload
 
-from autopilot.fence import ALT_MAX, ALT_MIN, CIRCLE, POLYGON, Fence, FenceError, Zones, inside_polygon, \
-    zones_from_items
+from autopilot.fence import (
+    ALT_MAX,
+    ALT_MIN,
+    CIRCLE,
+    POLYGON,
+    Fence,
+    FenceError,
+    Zones,
+    inside_polygon,
+    zones_from_items,
+)
 from autopilot.geo import Location
 from autopilot.mission import FENCE, MissionItem
 from autopilot.params import ParameterRegistry

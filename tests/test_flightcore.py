@@ -5,11 +5,11 @@ import math
 
 import numpy as np
 import pytest
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot.hal import Link
 from sitl import flightcore, kernel
 from sitl.harness import Harness
-from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 
 def _script(h, go):

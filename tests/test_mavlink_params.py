@@ -248,8 +248,9 @@ def test_ftp_serves_the_mission_as_ap_filesystem_mission_does():
 
 
 def test_ftp_mission_file_follows_a_new_upload_and_a_new_home():
-    from autopilot.geo import Location
     from test_mavlink_missions import C, item, upload
+
+    from autopilot.geo import Location
 
     def count_and_home():
         (r,) = ftp(c, 4, b"@MISSION/mission.dat", session=2)

@@ -189,6 +189,7 @@ def test_repeated_bad_setpoints_are_reported_at_a_limited_rate():
 
 def test_guided_nogps_flies_attitude_targets_from_the_ground_and_levels_when_they_stop():
     import math
+
     from mavclient import Client
     from pymavlink.dialects.v20 import ardupilotmega as mavlink
     c = Client()

@@ -2,8 +2,15 @@ import math
 
 import pytest
 
-from autopilot.params import (MAX_NAME_LEN, ParameterFileError, ParameterRegistry, ParameterValueError,
-                              UnknownParameterError, load_specs, to_float32)
+from autopilot.params import (
+    MAX_NAME_LEN,
+    ParameterFileError,
+    ParameterRegistry,
+    ParameterValueError,
+    UnknownParameterError,
+    load_specs,
+    to_float32,
+)
 
 
 @pytest.fixture

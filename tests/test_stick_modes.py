@@ -207,6 +207,7 @@ def test_stick_modes_take_off_only_when_the_pilot_climbs():
 
 def test_circle_mode_circles_a_centre_ahead_facing_it_and_the_throttle_climbs():
     import math
+
     from mavclient import Client
     from pymavlink.dialects.v20 import ardupilotmega as mavlink
     c = Client()

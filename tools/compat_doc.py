@@ -22,13 +22,13 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from pymavlink.dialects.v20 import ardupilotmega as mavlink  # noqa: E402
+from readme_section import write_or_check  # noqa: E402
 
 from autopilot import mission  # noqa: E402
 from autopilot.firmware import Firmware  # noqa: E402
 from autopilot.mavlink import gcs, streams  # noqa: E402
 from autopilot.mavlink.commands import COMMANDS  # noqa: E402
 from autopilot.modes import ARDUCOPTER_MODES  # noqa: E402
-from readme_section import write_or_check  # noqa: E402
 
 BEGIN, END = "<!-- compat:begin -->", "<!-- compat:end -->"
 YES, PARTIAL, NO = "✓", "partial", "✗"
@@ -227,7 +227,7 @@ def table() -> str:
     for name, (status, note, msgs) in SERVICES.items():
         what = ", ".join(msgs) if msgs else ""
         lines.append(f"| microservice | {name}{f' ({what})' if what else ''} | {status} | {note} |")
-    for stream_id, (suffix, msgs) in streams.STREAM_GROUPS.items():
+    for _stream_id, (suffix, msgs) in streams.STREAM_GROUPS.items():
         lines.append(f"| stream | SRn_{suffix} | {YES if msgs else NO} | {', '.join(msgs) or 'no messages'} |")
     return "\n".join(lines)
 

@@ -14,8 +14,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from autopilot.params import ParameterRegistry  # noqa: E402
 from readme_section import write_or_check  # noqa: E402
+
+from autopilot.params import ParameterRegistry  # noqa: E402
 
 BEGIN, END = "<!-- params:begin -->", "<!-- params:end -->"
 

@@ -151,14 +151,14 @@ def flood(args) -> None:
             stop = threading.Event()
             sent = [0]
 
-            def sender():
+            def sender(stop=stop, frames=frames, sent=sent, port=v.in_port):
                 s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
                 t0, i = time.monotonic(), 0
                 while not stop.is_set():
                     due = int((time.monotonic() - t0) * args.rate)
                     while i < due:
                         try:
-                            s.sendto(frames[i % len(frames)], ("127.0.0.1", v.in_port))
+                            s.sendto(frames[i % len(frames)], ("127.0.0.1", port))
                         except OSError:
                             pass
                         i += 1

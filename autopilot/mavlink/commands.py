@@ -14,15 +14,20 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from autopilot import rc_aux
 from autopilot.fence import ALT_MIN
 from autopilot.geo import Location, global_to_ned
 from autopilot.mavlink import telemetry
+from autopilot.mavlink.codec import (
+    MAV_RESULT_ACCEPTED,
+    MAV_RESULT_DENIED,
+    MAV_RESULT_FAILED,
+    MAV_RESULT_UNSUPPORTED,
+    mavlink,
+)
 from autopilot.mavlink.setpoints import MAX_ALTITUDE
-from autopilot import rc_aux
 from autopilot.navigation import SPEED_KINDS
 from autopilot.version import banner
-from autopilot.mavlink.codec import (MAV_RESULT_ACCEPTED, MAV_RESULT_DENIED, MAV_RESULT_FAILED,
-                                     MAV_RESULT_UNSUPPORTED, mavlink)
 
 FORCE_ARM = (2989, 21196)        # MAVProxy's "arm throttle force", MAVSDK's kill/force
 FORCE_DISARM = 21196

@@ -13,6 +13,6 @@ if TYPE_CHECKING:  # pragma: no cover
 
 @dataclass
 class Context:
-    fw: "Firmware"
-    gcs: "GCS"
-    channel: "Channel"
+    fw: Firmware
+    gcs: GCS
+    channel: Channel

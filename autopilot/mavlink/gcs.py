@@ -12,12 +12,27 @@ import logging
 from typing import TYPE_CHECKING
 
 from autopilot.hal import Link
-from autopilot.ratelimit import ReasonLimiter, TokenBucket
-from autopilot.mavlink import (commands, follow, ftp, heartbeat, log_transfer, missions, parameters, rc_input,
-                               setpoints, signing, stream_requests, streams, telemetry, terrain, timesync)
+from autopilot.mavlink import (
+    commands,
+    follow,
+    ftp,
+    heartbeat,
+    log_transfer,
+    missions,
+    parameters,
+    rc_input,
+    setpoints,
+    signing,
+    stream_requests,
+    streams,
+    telemetry,
+    terrain,
+    timesync,
+)
 from autopilot.mavlink.channel import Channel
 from autopilot.mavlink.codec import COMPONENT_ID, mavlink
 from autopilot.mavlink.context import Context
+from autopilot.ratelimit import ReasonLimiter, TokenBucket
 
 if TYPE_CHECKING:  # pragma: no cover
     from autopilot.firmware import Firmware
@@ -40,7 +55,7 @@ PARAMS_PER_TICK = 2          # parameter-list pacing per channel per loop tick (
 
 
 class GCS:
-    def __init__(self, fw: "Firmware"):
+    def __init__(self, fw: Firmware):
         self.fw = fw
         self.channels: list[Channel] = []
         self._next_heartbeat = 0

@@ -23,9 +23,19 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from autopilot.fence import FenceError, zones_from_items
-from autopilot.mission import (FENCE, MAX_ITEMS, MISSION, MISSION_TYPES, RALLY, MissionItem, int_frame,
-                               from_float_item, from_int_item, validate)
 from autopilot.mavlink.codec import mavlink
+from autopilot.mission import (
+    FENCE,
+    MAX_ITEMS,
+    MISSION,
+    MISSION_TYPES,
+    RALLY,
+    MissionItem,
+    from_float_item,
+    from_int_item,
+    int_frame,
+    validate,
+)
 
 REQUEST_TIMEOUT_US = 1_000_000
 UPLOAD_TIMEOUT_US = 30_000_000

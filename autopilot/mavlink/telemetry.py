@@ -12,9 +12,8 @@ from autopilot.estimator import GRAVITY
 from autopilot.fence import ALT_MAX, ALT_MIN, CIRCLE, POLYGON
 from autopilot.fields import saturate
 from autopilot.geo import ned_to_global
-from autopilot.mavlink.codec import encode_text, mavlink
+from autopilot.mavlink.codec import mavlink
 from autopilot.mavlink.terrain import terrain_report
-from autopilot.modes import LANDED_ON_GROUND
 from autopilot.version import FLIGHT_SW_VERSION
 
 # MAV_SYS_STATUS_SENSOR bits
@@ -37,17 +36,10 @@ CAPABILITIES = (mavlink.MAV_PROTOCOL_CAPABILITY_MISSION_FLOAT | mavlink.MAV_PROT
                 | mavlink.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_GLOBAL_INT
                 | mavlink.MAV_PROTOCOL_CAPABILITY_MAVLINK2 | mavlink.MAV_PROTOCOL_CAPABILITY_FTP
                 | mavlink.MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_C_CAST)
-#: reported as ArduCopter 4.5.0 (official): the ArduCopter behaviour emulated
-FLIGHT_SW_VERSION = (4 << 24) | (5 << 16) | (0 << 8) | 255
-FW_STRING = "ArduCopter V4.5.0 (xquad-sitl)"      # the banner's first line, as AP_FWVersion's fw_string
-
-
-def banner(fw) -> list[str]:
-    """The texts of ArduCopter's send_banner: the firmware string and the frame."""
-    return [FW_STRING, f"Frame: QUAD/{'X' if fw.params['FRAME_TYPE'] == 1 else 'PLUS'}"]
 
 # a magnetic field like Canberra's [gauss], NED
 _MAG_NED = (0.23, 0.05, -0.52)
+
 
 
 def _boot_ms(fw) -> int:
