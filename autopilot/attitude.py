@@ -43,10 +43,10 @@ class AttitudeController:
         fast.configure(core.G_ANGLE_P, (params["ATC_ANG_RLL_P"], params["ATC_ANG_PIT_P"], params["ATC_ANG_YAW_P"]))
         fast.configure(core.G_RATE_MAX, (params["ATC_RATE_R_MAX"] * _DEG, params["ATC_RATE_P_MAX"] * _DEG,
                                          params["ATC_RATE_Y_MAX"] * _DEG))
-        fast.configure(core.G_SLEW_YAW, (params["ATC_SLEW_YAW"] * 0.01 * _DEG,))
-        fast.configure(core.G_ACCEL_MAX, (params["ATC_ACCEL_R_MAX"] * 0.01 * _DEG,
-                                          params["ATC_ACCEL_P_MAX"] * 0.01 * _DEG,
-                                          params["ATC_ACCEL_Y_MAX"] * 0.01 * _DEG))
+        fast.configure(core.G_SLEW_YAW, (params.scaled("ATC_SLEW_YAW") * _DEG,))
+        fast.configure(core.G_ACCEL_MAX, (params.scaled("ATC_ACCEL_R_MAX") * _DEG,
+                                          params.scaled("ATC_ACCEL_P_MAX") * _DEG,
+                                          params.scaled("ATC_ACCEL_Y_MAX") * _DEG))
 
     def reset(self) -> None:
         """Forget the rate PIDs' integrators, filters and last measurements, and the rate targets."""

@@ -14,6 +14,7 @@ table (``position_xy``, ``altitude``, ``attitude``, ``rate``).
 from __future__ import annotations
 
 import math
+from enum import IntEnum
 
 from autopilot import core
 from autopilot.attitude import AttitudeController, wrap_pi
@@ -24,16 +25,31 @@ from autopilot.position import HorizontalController, VerticalController
 STOPPED = (0.0, 0.0, 0.0, 0.0)
 
 
+class XY(IntEnum):
+    """The horizontal target's kind (:attr:`Targets.xy`), numbered as the flight core's ``G_XY``."""
+    POS = int(core.XY_POS)
+    VEL = int(core.XY_VEL)
+    ANGLE = int(core.XY_ANGLE)
+    RATE = int(core.XY_RATE)
+
+
+class Z(IntEnum):
+    """The vertical target's kind (:attr:`Targets.z`), numbered as the flight core's ``G_Z``."""
+    POS = int(core.Z_POS)
+    VEL = int(core.Z_VEL)
+    THRUST = int(core.Z_THRUST)
+
+
 class Targets:
     """What the flight mode wants.  Mutable, rewritten by the mode each tick.
 
-    Horizontal (``xy``): ``"pos"`` -- track ``pos_ned[:2]`` with ``vel_ned[:2]``
-    and ``accel_ne`` as feed-forward; ``"vel"`` -- fly ``vel_ned[:2]`` plus
-    ``accel_ne``; ``"angle"`` -- fly ``roll``/``pitch`` [rad] directly.
-    Vertical (``z``): ``"pos"`` -- hold ``pos_ned[2]`` with ``vel_ned[2]`` as
-    feed-forward; ``"vel"`` -- climb at ``vel_ned[2]`` (NED, down positive);
-    ``"thrust"`` -- the pilot's ``thrust`` (throttle 0..1, tilt-compensated unless ``boost`` is False), no
-    altitude control.  ``xy`` ``"rate"``: fly the body rates ``rate_frd`` [rad/s] (ACRO), no angle loop.
+    Horizontal (``xy``): ``XY.POS`` -- track ``pos_ned[:2]`` with ``vel_ned[:2]``
+    and ``accel_ne`` as feed-forward; ``XY.VEL`` -- fly ``vel_ned[:2]`` plus
+    ``accel_ne``; ``XY.ANGLE`` -- fly ``roll``/``pitch`` [rad] directly.
+    Vertical (``z``): ``Z.POS`` -- hold ``pos_ned[2]`` with ``vel_ned[2]`` as
+    feed-forward; ``Z.VEL`` -- climb at ``vel_ned[2]`` (NED, down positive);
+    ``Z.THRUST`` -- the pilot's ``thrust`` (throttle 0..1, tilt-compensated unless ``boost`` is False), no
+    altitude control.  ``XY.RATE``: fly the body rates ``rate_frd`` [rad/s] (ACRO), no angle loop.
     Heading: ``yaw`` [rad] with ``yaw_rate`` [rad/s] as feed-forward.
     """
 
@@ -41,8 +57,8 @@ class Targets:
                  "rate_frd", "boost")
 
     def __init__(self) -> None:
-        self.xy = "pos"
-        self.z = "pos"
+        self.xy: XY = XY.POS
+        self.z: Z = Z.POS
         self.pos_ned = (0.0, 0.0, 0.0)
         self.vel_ned = (0.0, 0.0, 0.0)
         self.accel_ne = (0.0, 0.0)
@@ -56,7 +72,7 @@ class Targets:
 
     def hold(self, pos_ned, yaw: float) -> None:
         """Hold a position and heading, at rest."""
-        self.xy = self.z = "pos"
+        self.xy, self.z = XY.POS, Z.POS
         self.pos_ned = tuple(pos_ned)
         self.vel_ned = (0.0, 0.0, 0.0)
         self.accel_ne = (0.0, 0.0)
@@ -66,7 +82,7 @@ class Targets:
 
     def holds(self, pos_ned, yaw: float) -> bool:
         """:meth:`hold` of these would change nothing."""
-        return (self.xy == "pos" and self.z == "pos" and self.pos_ned == tuple(pos_ned)
+        return (self.xy is XY.POS and self.z is Z.POS and self.pos_ned == tuple(pos_ned)
                 and self.vel_ned == (0.0, 0.0, 0.0) and self.accel_ne == (0.0, 0.0) and self.yaw == wrap_pi(yaw)
                 and self.yaw_rate == 0.0 and self.boost)
 
@@ -88,7 +104,7 @@ class Cascade:
         self.horizontal = HorizontalController(self.fast)
         self.vertical = VerticalController(self.fast)
         self.throttle_hover = 0.35
-        self._hover_param = None
+        self._hover_param: float | None = None   # MOT_THST_HOVER when last applied
         self.motors: Motors | None = None
         self.stop()
 
@@ -147,9 +163,10 @@ class Cascade:
         self.vertical.configure(p)
         self.motors = motors
         motors.write_config(self.fast.g)
-        if p["MOT_THST_HOVER"] != self._hover_param:        # a new value replaces what was learned
-            self._hover_param = p["MOT_THST_HOVER"]
-            self.throttle_hover = min(HOVER_MAX, max(HOVER_MIN, self._hover_param))
+        hover = float(p["MOT_THST_HOVER"])
+        if hover != self._hover_param:                      # a new value replaces what was learned
+            self._hover_param = hover
+            self.throttle_hover = min(HOVER_MAX, max(HOVER_MIN, hover))
         self.fast.g[core.G_COS_TILT_MIN] = math.cos(self.horizontal.lean_max) * 0.9
         self.fast.g[core.G_HOVER_LEARN] = p["MOT_HOVER_LEARN"]
 
@@ -183,8 +200,8 @@ class Cascade:
         firmware's task table runs them last: nothing changes the targets between them)."""
         t = self.targets
         g = self.fast.g
-        g[core.G_XY] = _XY[t.xy]
-        g[core.G_Z] = z = _Z[t.z]
+        g[core.G_XY] = float(t.xy)
+        g[core.G_Z] = z = float(t.z)
         pos, vel, accel, rate = t.pos_ned, t.vel_ned, t.accel_ne, t.rate_frd
         g[core.G_POS_T], g[core.G_POS_T + 1], g[core.G_POS_T + 2] = pos
         g[core.G_VEL_FF], g[core.G_VEL_FF + 1], g[core.G_VEL_FF + 2] = vel
@@ -219,5 +236,3 @@ class Cascade:
         fast.rate(fast.f, fast.g, dt)
 
 
-_XY = {"pos": core.XY_POS, "vel": core.XY_VEL, "angle": core.XY_ANGLE, "rate": core.XY_RATE}
-_Z = {"pos": core.Z_POS, "vel": core.Z_VEL, "thrust": core.Z_THRUST}

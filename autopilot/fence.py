@@ -20,8 +20,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
 from autopilot.geo import Location, global_to_ned
-from autopilot.mavlink.codec import mavlink
 
 ALT_MAX, CIRCLE, POLYGON, ALT_MIN = 1, 2, 4, 8
 KIND_NAMES = ((ALT_MAX, "max altitude"), (CIRCLE, "circle"), (POLYGON, "polygon"), (ALT_MIN, "min altitude"))
@@ -97,7 +98,7 @@ def _ne(item, origin: Location) -> tuple[float, float]:
 def zones_from_items(items, origin: Location) -> Zones:
     """The zones of a FENCE plan: runs of polygon vertices (param1 = the polygon's vertex count), circles
     (param1 = radius [m]); the return point is a fixed-wing item and is ignored.  Raises :class:`FenceError`."""
-    zones = {"inc_poly": [], "exc_poly": [], "inc_circ": [], "exc_circ": []}
+    zones: dict[str, list] = {"inc_poly": [], "exc_poly": [], "inc_circ": [], "exc_circ": []}
     i = 0
     while i < len(items):
         item = items[i]

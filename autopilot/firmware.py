@@ -15,42 +15,36 @@ links that a HAL (the simulator) connects.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 from autopilot import core, rc_aux
-from autopilot.auto import Auto, AutoRTL
 from autopilot.battery import CRITICAL, LEVEL_NAMES, Battery
 from autopilot.control import STOPPED, Cascade
 from autopilot.estimator import Estimator
 from autopilot.fence import ALT_MAX, GIVE_UP_DISTANCE, Fence, kind_names
 from autopilot.geo import Location, global_to_ned, ned_to_global
 from autopilot.hal import ActuatorCommands, LogStore, MemoryStorage, SensorReadings, Storage
-from autopilot.logger import EV_LAND_COMPLETE, Logger
+from autopilot.interfaces import Vehicle
+from autopilot.logger import EV_LAND_COMPLETE, LoggedVehicle, Logger
 from autopilot.mavlink import signing
 from autopilot.mavlink.gcs import GCS
 from autopilot.mission import FENCE, RALLY, MissionStore, position_ned
 from autopilot.mixer import MixerOutput
-from autopilot.mode_acro import Acro
-from autopilot.mode_avoid_adsb import AvoidADSB
-from autopilot.mode_drift import Drift
-from autopilot.mode_flip import Flip
-from autopilot.mode_flowhold import FlowHold
-from autopilot.mode_follow import Follow, FollowTarget
-from autopilot.mode_sport import Sport
-from autopilot.mode_systemid import SystemId
-from autopilot.mode_throw import Throw
-from autopilot.mode_turtle import Turtle
-from autopilot.mode_zigzag import ZigZag
-from autopilot.modes import ARDUCOPTER_MODES, NEVER_US, Guided, make_modes
-from autopilot.modes_manual import make_stick_modes
+from autopilot.modes.base import NEVER_US, Mode
+from autopilot.modes.follow import FollowTarget
+from autopilot.modes.guided import Guided, GuidedSub
+from autopilot.modes.numbers import ARDUCOPTER_MODES, ModeNumber
+from autopilot.modes.registry import make_modes
 from autopilot.motor_test import MotorTest
-from autopilot.navigation import Descent, descent_speeds
+from autopilot.navigation import Descent, StraightLinePath, descent_speeds
 from autopilot.params import ParameterError, ParameterRegistry
 from autopilot.persistence import Persistence, reject_stored
 from autopilot.rc import RADIO_TIMEOUT_US, RCInput, SwitchDebounce
 from autopilot.rc_aux import AuxSwitches
 from autopilot.scheduler import Scheduler, Task
 from autopilot.servo_events import ServoRelayEvents
-from autopilot.smartrtl import Breadcrumbs, SmartRTL
+from autopilot.severity import SEV_CRITICAL, SEV_INFO, SEV_WARNING
+from autopilot.smartrtl import Breadcrumbs
 
 LOOP_RATE_HZ = 400
 
@@ -80,7 +74,9 @@ TASKS = (
 CORE_TASKS = frozenset({"position_xy", "altitude", "attitude", "rate"})
 IDLE_TASKS = frozenset({"gcs_receive", "gcs_send"})
 
-STABILIZE, RTL, LAND, BRAKE, SMART_RTL = 0, 6, 9, 17, 21    # the boot mode, the modes failsafes switch to
+# the boot mode, the modes failsafes switch to
+STABILIZE, RTL, LAND, BRAKE, SMART_RTL = (ModeNumber.STABILIZE, ModeNumber.RTL, ModeNumber.LAND, ModeNumber.BRAKE,
+                                         ModeNumber.SMART_RTL)
 MODE_SWITCH_TOPS = (1230, 1360, 1490, 1620, 1749)       # upper PWM of switch positions 1-5 (6 above)
 # failsafe action -> the modes to try in order (LAND if none can be entered), as ArduCopter's parameter docs
 FS_THR_MODES = {1: (RTL,), 3: (LAND,), 4: (SMART_RTL, RTL), 5: (SMART_RTL,), 6: (RTL,), 7: (BRAKE,)}
@@ -92,7 +88,6 @@ MOTORS, SERVO_CHANNELS, RELAYS = 4, 16, 6     # outputs 1-4 drive the motors; Ar
 DEFAULT_HOME = Location(-35.363261, 149.165230, 584.0)
 
 # MAV_SEVERITY
-SEV_CRITICAL, SEV_ERROR, SEV_WARNING, SEV_NOTICE, SEV_INFO = 2, 3, 4, 5, 6
 
 LAND_DETECT_S = 1.0        # ArduCopter's LAND_DETECTOR_TRIGGER_SEC
 
@@ -131,10 +126,9 @@ class Firmware:
         self.missions = MissionStore(mission_storage)
         self.boot_messages.extend(self.missions.warnings)
         self.modes = make_modes()
-        for mode in (Auto(), AutoRTL(), *make_stick_modes(), SmartRTL(), Acro(), Sport(), Flip(), Drift(), Follow(),
-                     SystemId(), Throw(), AvoidADSB(), FlowHold(), Turtle(), ZigZag()):
-            self.modes[mode.number] = mode
-        self.guided: Guided = self.modes[4]
+        guided = self.modes[ModeNumber.GUIDED]
+        assert isinstance(guided, Guided)
+        self.guided: Guided = guided
         self.follow = FollowTarget()       # AP_Follow: the lead vehicle FOLLOW flies after
         self._rc_failsafe = False
         self.mode = self._boot = self._boot_mode()
@@ -145,10 +139,10 @@ class Firmware:
         self.reboot_requested = False
         self._yaw_initialised = False      # heading target taken from the first valid readings
         self._land_timer = 0.0
-        self._core_path = None          # the mode's path the flight core flies in the quiet periods to come
+        self._core_path: StraightLinePath | Descent | None = None   # the mode's path the flight core flies in the quiet periods to come
         self._breadcrumb_watch = False  # and whether it watches for a breadcrumb to record
         self._disarm_timer = 0.0
-        self._nav_override = {}
+        self._nav_override: dict[str, float] = {}
         self.events: list[tuple[int, int, str]] = []     # (time_us, severity, text), the STATUSTEXT history
         self.events_total = 0                              # STATUSTEXTs ever sent (the history keeps 200)
         self.logger = Logger(log_store)
@@ -165,11 +159,18 @@ class Firmware:
             key_storage = self.storage
         self.key_storage = key_storage
         self._load_signing_key(signing_key)
-        self.scheduler = Scheduler(loop_rate_hz, [Task(name, rate, getattr(self, "_task_" + name))
-                                                  for name, rate in TASKS])
+        functions = self._task_functions()
+        if set(functions) != {name for name, _ in TASKS}:
+            raise ValueError(f"the task table and the task functions differ: {sorted(set(functions) ^ {n for n, _ in TASKS})}")
+        self.scheduler = Scheduler(loop_rate_hz, [Task(name, rate, functions[name]) for name, rate in TASKS])
         self.cascade.set_periods(self.scheduler)
         self._params_version = -1
-        self._apply_params()
+        # what a parameter change reconfigures: only the subsystems whose names changed (each callback runs
+        # when a name it read the last time has changed); the modes and tasks read theirs when they run
+        self._param_subscriptions = [self.params.subscribe(self._configure_cascade),
+                                     self.params.subscribe(self.fence.configure),
+                                     *self.gcs.param_subscriptions()]
+        self.apply_param_changes()
         self.targets.hold((0.0, 0.0, 0.0), 0.0)
 
     # --- parameters -----------------------------------------------------------
@@ -280,15 +281,19 @@ class Firmware:
 
         self.persistence.save(store, "save_missions", self.missions.snapshot(self._plan_pending), finished)
 
-    def _apply_params(self) -> None:
+    def apply_param_changes(self) -> None:
+        """Reconfigure the subsystems whose parameters changed since the last call (all of them at the first)."""
+        self._params_version = self.params.version
+        for sub in self._param_subscriptions:
+            sub.apply()
+
+    def _configure_cascade(self, params) -> None:
         """Each value is valid alone; a combination that is not (MOT_SPIN_MIN above MOT_SPIN_MAX) keeps
         the controller as it was, says so once, and blocks arming through the pre-arm checks."""
-        self._params_version = self.params.version
         try:
-            self.cascade.configure(self.params)
+            self.cascade.configure(params)
         except ValueError as exc:
             self.statustext(SEV_WARNING, f"Parameters not applied: {exc}")
-        self.fence.configure(self.params)
 
     # --- status ---------------------------------------------------------------
     @property
@@ -317,8 +322,8 @@ class Firmware:
         """(horizontal, up, down [m/s], horizontal, vertical acceleration [m/s^2]) for paths."""
         p = self.params
         o = self._nav_override
-        return (o.get("xy", p["WPNAV_SPEED"] * 0.01), o.get("up", p["WPNAV_SPEED_UP"] * 0.01),
-                o.get("dn", p["WPNAV_SPEED_DN"] * 0.01), p["WPNAV_ACCEL"] * 0.01, p["WPNAV_ACCEL_Z"] * 0.01)
+        return (o.get("xy", p.scaled("WPNAV_SPEED")), o.get("up", p.scaled("WPNAV_SPEED_UP")),
+                o.get("dn", p.scaled("WPNAV_SPEED_DN")), p.scaled("WPNAV_ACCEL"), p.scaled("WPNAV_ACCEL_Z"))
 
     def set_nav_speed(self, kind: str, speed: float) -> None:
         """DO_CHANGE_SPEED: ``kind`` xy | up | dn, ``speed`` [m/s]; lasts until the next mode change."""
@@ -333,16 +338,16 @@ class Firmware:
         wp = self.mode.wp_ned(self)
         if wp is not None:
             return wp
-        end = getattr(getattr(self.mode, "path", None), "end", None)
+        end = self.mode.path_end()
         if end is not None:
             return end
-        if self.mode is self.guided and self.guided.sub in ("pos", "takeoff", "raw"):
+        if self.mode is self.guided and self.guided.sub in (GuidedSub.POS, GuidedSub.TAKEOFF, GuidedSub.RAW):
             return self.guided.target_pos
         return None
 
     def nav_distance(self) -> float:
         """Horizontal distance [m] to where the current mode is going."""
-        goal = self.mode.wp_ned(self) or getattr(getattr(self.mode, "path", None), "end", None)
+        goal = self.mode.wp_ned(self) or self.mode.path_end()
         if goal is None:                                                   # a circle has no end: its target
             goal = self.targets.pos_ned
         return math.hypot(goal[0] - self.est.x, goal[1] - self.est.y)
@@ -364,11 +369,10 @@ class Firmware:
             return "PreArm: Radio failsafe on"             # AP_Arming::manual_transmitter_checks
         if not self.mode.arming_allowed(self):
             return f"Arm: Mode {self.mode.name} not armable"
-        throttle_check = getattr(self.mode, "throttle_check", None)
-        why = throttle_check(self) if throttle_check is not None else None
+        why = self.mode.throttle_check(self)
         if why:
             return why
-        lean = math.radians(self.params["ANGLE_MAX"] * 0.01)
+        lean = math.radians(self.params.scaled("ANGLE_MAX"))
         if abs(self.est.roll) > lean or abs(self.est.pitch) > lean:
             return "PreArm: Leaning"
         p = self.params
@@ -448,14 +452,18 @@ class Firmware:
             failed = f"Mode change to {mode.name} failed: init failed"
             self.statustext(SEV_WARNING, failed)
             return False, reason or failed
-        self.mode.exit(self)
-        self.mode = mode
-        self.logger.mode(self)
+        self._switch_to(mode)
         self.statustext(SEV_INFO, f"Mode {mode.name}")
         self.gcs.heartbeat_now()
         # as ArduCopter: any mode change during a breach may be someone flying back, so give them 10 s
         self.fence.manual_recovery_start(self.time_us)
         return True, None
+
+    def _switch_to(self, mode: Mode) -> None:
+        """The mode entered (its ``enter`` done) takes over: the old one exits (ArduCopter's exit_mode)."""
+        self.mode.exit(self)
+        self.mode = mode
+        self.logger.mode(self)
 
     def takeoff(self, alt_above_home: float) -> tuple[bool, str | None]:
         if self.mode is not self.guided:
@@ -532,6 +540,14 @@ class Firmware:
             return None
         return "Guided target outside the fence"
 
+    def start_in_flight(self, readings: SensorReadings, pos_ned: tuple[float, float, float], yaw: float) -> None:
+        """A test set-up (the paper's experiment): the vehicle is already where ``readings`` put it -- the
+        estimate taken from them, in flight unless on the ground -- armed, and holding ``pos_ned``."""
+        self.est.update(readings)
+        self.land_complete = pos_ned[2] >= 0.0
+        self.arm(force=True)
+        self.set_position_target(pos_ned, yaw)
+
     def set_position_target(self, pos_ned: tuple[float, float, float], yaw: float,
                             vel_ff_ned: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
         """Give the controller a raw position target (no path shaping), as the paper's experiment does."""
@@ -539,7 +555,8 @@ class Firmware:
         if not all(math.isfinite(v) for v in values):
             raise ValueError(f"position target must be finite, got {values!r}")
         if self.mode is not self.guided:
-            self.mode = self.guided
+            self.guided.enter(self)
+            self._switch_to(self.guided)
         self.guided.set_raw(self, tuple(float(v) for v in pos_ned), float(yaw), tuple(float(v) for v in vel_ff_ned))
 
     @property
@@ -555,6 +572,10 @@ class Firmware:
         self.home_ned = global_to_ned(self.origin, location.lat_deg, location.lon_deg, location.alt_amsl)
         self.statustext(SEV_INFO, f"Home set to {location.lat_deg:.7f} {location.lon_deg:.7f} "
                                   f"{location.alt_amsl:.2f} m")
+
+    def mission_item_reached(self, seq: int) -> None:
+        """AUTO reached mission item ``seq``: MISSION_ITEM_REACHED and MISSION_CURRENT to every link."""
+        self.gcs.mission_item_reached(seq)
 
     def request_reboot(self) -> None:
         self.reboot_requested = True
@@ -572,7 +593,7 @@ class Firmware:
     def _start_period(self, time_us: int, rc_pwm: tuple[int, ...]) -> None:
         """A loop period begins: parameters changed since the last one applied, the clock, an RC frame."""
         if self.params.version != self._params_version:
-            self._apply_params()
+            self.apply_param_changes()
         self.time_us = time_us
         if rc_pwm:
             self.rc.receive(rc_pwm, time_us)
@@ -728,11 +749,22 @@ class Firmware:
             t.pos_ned = (t.pos_ned[0], t.pos_ned[1], fast.settings(core.G_POS_T + 2, core.G_POS_T + 3)[0])
             t.vel_ned = (0.0, 0.0, fast.settings(core.G_VEL_FF + 2, core.G_VEL_FF + 3)[0])
             return
+        assert path is not None, "no path was flown in the core"
         q = path.q
         q[:] = fast.values(core.PATH0, core.PATH0 + core.PATH_LEN)
         t.pos_ned = (q[core.Q_POS], q[core.Q_POS + 1], q[core.Q_POS + 2])
         t.vel_ned = (q[core.Q_VEL], q[core.Q_VEL + 1], q[core.Q_VEL + 2])
         t.accel_ne = (q[core.Q_ACCEL], q[core.Q_ACCEL + 1])
+
+    def _task_functions(self) -> dict[str, Callable[[float], None]]:
+        """The function of each task of :data:`TASKS` (each takes the task's period [s])."""
+        return {"gcs_receive": self._task_gcs_receive, "mode": self._task_mode,
+                "land_detector": self._task_land_detector, "fence": self._task_fence,
+                "smart_rtl": self._task_smart_rtl, "smart_rtl_cleanup": self._task_smart_rtl_cleanup,
+                "servo_relay_events": self._task_servo_relay_events, "vehicle": self._task_vehicle,
+                "logger": self._task_logger, "gcs_send": self._task_gcs_send,
+                "position_xy": self._task_position_xy, "altitude": self._task_altitude,
+                "attitude": self._task_attitude, "rate": self._task_rate}
 
     def _task_gcs_receive(self, dt: float) -> None:
         self.gcs.receive()
@@ -796,6 +828,7 @@ class Firmware:
             return False
         if self.land_complete:
             c.reset()
+            assert c.motors is not None, "the cascade is configured at construction"
             c.out = c.motors.idle()
             return False
         return True
@@ -831,9 +864,9 @@ class Firmware:
             self.cascade.stop()
             return False
         lo, hi = self.params["MOT_PWM_MIN"], self.params["MOT_PWM_MAX"]
-        actuator = tuple(min(1.0, max(0.0, (v - lo) / (hi - lo))) if hi > lo else 0.0 for v in pwm)
+        a1, a2, a3, a4 = (min(1.0, max(0.0, (v - lo) / (hi - lo))) if hi > lo else 0.0 for v in pwm[:4])
         w = self.params["MOT_OMEGA_MAX"]
-        self.cascade.out = MixerOutput(tuple(a * w for a in actuator), False, False, 0, actuator)
+        self.cascade.out = MixerOutput((a1 * w, a2 * w, a3 * w, a4 * w), False, False, 0, (a1, a2, a3, a4))
         return True
 
     def motors_armed(self) -> bool:
@@ -875,7 +908,7 @@ class Firmware:
                 return
             if self.land_complete:
                 self.disarm("radio failsafe")
-            elif action == 2 and self.mode.number == 3:
+            elif action == 2 and self.mode.number == ModeNumber.AUTO:
                 pass                                            # continue the mission
             else:
                 self._set_mode_or_land(*FS_THR_MODES.get(action, (RTL,)))
@@ -930,7 +963,7 @@ class Firmware:
             self.statustext(SEV_CRITICAL, f"Fence breached: {kind_names(new)}")
         if fence.action == 0:
             return
-        manual_idle = (self.mode.number == 0 and not self.rc.throttle_raised(self.params) and not self._rc_failsafe
+        manual_idle = (self.mode.number == ModeNumber.STABILIZE and not self.rc.throttle_raised(self.params) and not self._rc_failsafe
                        and not fence.breaches & ALT_MAX)
         if self.land_complete or manual_idle:
             self.disarm("fence breach")
@@ -980,3 +1013,9 @@ class Firmware:
                 self.disarm("auto-disarm after landing")
         else:
             self._disarm_timer = 0.0
+
+
+def as_vehicle(fw: Firmware) -> tuple[Vehicle, LoggedVehicle]:
+    """The firmware as the link layer and the logger see it (typed: mypy checks here that it satisfies
+    both protocols, member by member)."""
+    return fw, fw

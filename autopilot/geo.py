@@ -1,9 +1,10 @@
 """Local NED <-> global (WGS-84 latitude/longitude) on a local tangent plane.
 
-The firmware's EKF origin is home: local NED (0, 0, 0) is home on the ground.
-Offsets use ArduPilot's flat-earth scaling (``Location::offset``): metres per
-degree of latitude from the mean earth radius, longitude scaled by cos(lat).
-Good to a few centimetres within tens of kilometres.
+Local NED (0, 0, 0) is the EKF origin: where the vehicle booted, on the ground (home starts there;
+DO_SET_HOME and arming move home, never the origin).  Offsets use ArduPilot's flat-earth scaling
+(``Location::offset``, LOCATION_SCALING_FACTOR): metres per degree of latitude from the WGS-84
+equatorial radius, longitude scaled by cos(lat) of the origin.  Good to a few centimetres within tens of
+kilometres.
 """
 
 from __future__ import annotations

@@ -23,14 +23,55 @@ from __future__ import annotations
 import logging
 import math
 import struct
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
+from autopilot.battery import Battery
+from autopilot.control import Cascade, Targets, Z
+from autopilot.estimator import Estimator
 from autopilot.fields import saturate
+from autopilot.geo import Location
+from autopilot.mission import MissionStore
+from autopilot.modes.base import Mode
+from autopilot.params import ParameterRegistry
+from autopilot.rc import RCInput
+from autopilot.severity import SEV_ERROR
 from autopilot.version import FLIGHT_SW_VERSION, banner
 
 if TYPE_CHECKING:  # pragma: no cover
-    from autopilot.firmware import Firmware
     from autopilot.hal import LogStore
+
+
+class LoggedVehicle(Protocol):
+    """What the logger reads of the vehicle (the firmware satisfies it; the logger cannot import it)."""
+
+    @property
+    def time_us(self) -> int: ...
+    @property
+    def unix_epoch_us(self) -> int: ...
+    @property
+    def params(self) -> ParameterRegistry: ...
+    @property
+    def armed(self) -> bool: ...
+    @property
+    def mode(self) -> Mode: ...
+    @property
+    def est(self) -> Estimator: ...
+    @property
+    def cascade(self) -> Cascade: ...
+    @property
+    def targets(self) -> Targets: ...
+    @property
+    def battery(self) -> Battery: ...
+    @property
+    def rc(self) -> RCInput: ...
+    @property
+    def missions(self) -> MissionStore: ...
+    @property
+    def home_ned(self) -> tuple[float, float, float]: ...
+
+    def location(self) -> Location: ...
+    def output_pwm(self) -> list[int]: ...
+    def statustext(self, severity: int, text: str) -> None: ...
 
 log = logging.getLogger("xquad.logger")
 
@@ -118,19 +159,25 @@ class Logger:
         self._erased = False              # erased, and nothing recorded since but the fresh log's header
 
     # --- lifecycle ----------------------------------------------------------------
-    def enabled(self, fw: Firmware) -> bool:
+    def enabled(self, fw: LoggedVehicle) -> bool:
         return self.store is not None and int(fw.params["LOG_BACKEND_TYPE"]) & 1 == 1
 
-    def _utc(self, fw: Firmware) -> int:
+    @property
+    def _store(self) -> LogStore:
+        """The store, where a log is open (:meth:`enabled` said there is one)."""
+        assert self.store is not None, "no log store"
+        return self.store
+
+    def _utc(self, fw: LoggedVehicle) -> int:
         return (fw.unix_epoch_us + fw.time_us) // 1_000_000 if fw.unix_epoch_us else 0
 
-    def start(self, fw: Firmware) -> None:
+    def start(self, fw: LoggedVehicle) -> None:
         """Begin a new log: the formats, every parameter, the banner and the current mode (AP_Logger's
         LoggerMessageWriter_DFLogStart)."""
         if not self.enabled(fw) or self.open:
             return
         try:
-            self.store.start(self._utc(fw))
+            self._store.start(self._utc(fw))
         except OSError as exc:
             self._fail(fw, exc)
             return
@@ -151,14 +198,14 @@ class Logger:
         self.mode(fw)
         self.flush(fw)
 
-    def finish(self, fw: Firmware) -> None:
+    def finish(self, fw: LoggedVehicle) -> None:
         if self.open:
             self.flush(fw)
             self.open = False
             if self.store is not None:
                 self.store.finish()
 
-    def erase(self, fw: Firmware) -> str | None:
+    def erase(self, fw: LoggedVehicle) -> str | None:
         """LOG_ERASE (AP_Logger_File::EraseAll): every log deleted, and a log that was open starts anew; returns
         why not erased.  Nothing logged since the last erase: there is nothing to erase (a flood of LOG_ERASE
         costs one erase, not a folder of deletions and a fresh log header each)."""
@@ -176,21 +223,21 @@ class Logger:
         self._erased = True
         return None
 
-    def _fail(self, fw: Firmware, exc: OSError) -> None:
+    def _fail(self, fw: LoggedVehicle, exc: OSError) -> None:
         self.open, self.failed = False, True
         self._buf.clear()
-        fw.statustext(3, f"Logging failed: {exc.strerror or exc}")
+        fw.statustext(SEV_ERROR, f"Logging failed: {exc.strerror or exc}")
 
-    def flush(self, fw: Firmware) -> None:
+    def flush(self, fw: LoggedVehicle) -> None:
         self._last_flush_us = fw.time_us
         if not self.open or not self._buf:
             return
         data, self._buf = bytes(self._buf), bytearray()
         try:
-            self.store.append(data, self._utc(fw))
+            self._store.append(data, self._utc(fw))
         except OSError as exc:
             try:
-                self.store.finish()
+                self._store.finish()
             except OSError:
                 pass
             self._fail(fw, exc)
@@ -212,12 +259,12 @@ class Logger:
         if self.open:
             self._write("MSG", time_us, _text(text, 64))
 
-    def mode(self, fw: Firmware, reason: int = 0) -> None:
+    def mode(self, fw: LoggedVehicle, reason: int = 0) -> None:
         if self.open:
             n = fw.mode.number
             self._write("MODE", fw.time_us, n, n, reason)
 
-    def armed(self, fw: Firmware, armed: bool, forced: bool) -> None:
+    def armed(self, fw: LoggedVehicle, armed: bool, forced: bool) -> None:
         if armed:
             self.start(fw)
         if self.open:
@@ -234,23 +281,23 @@ class Logger:
         if self.open:
             self._write(name, time_us, *values)
 
-    def attitude(self, fw: Firmware) -> None:
+    def attitude(self, fw: LoggedVehicle) -> None:
         """ATT (Copter::Log_Write_Attitude)."""
         if self.open:
             e, t, h = fw.est, fw.targets, fw.cascade.horizontal
             self._write("ATT", fw.time_us, math.degrees(h.roll_target), math.degrees(e.roll),
                         math.degrees(h.pitch_target), math.degrees(e.pitch), _deg360(t.yaw), _deg360(e.yaw), 3)
 
-    def event(self, fw: Firmware, event_id: int) -> None:
+    def event(self, fw: LoggedVehicle, event_id: int) -> None:
         if self.open:
             self._write("EV", fw.time_us, event_id)
 
-    def param(self, fw: Firmware, name: str) -> None:
+    def param(self, fw: LoggedVehicle, name: str) -> None:
         if self.open:
             p = fw.params
             self._write("PARM", fw.time_us, _text(name, 16), float(p[name]), float(p.spec(name).default))
 
-    def mission_command(self, fw: Firmware, item) -> None:
+    def mission_command(self, fw: LoggedVehicle, item) -> None:
         """A mission command starting (Copter::start_command's Write_Mission_Cmd)."""
         if self.open and int(fw.params["LOG_BITMASK"]) & MASK_CMD:
             total = len(fw.missions.items[item.mission_type])
@@ -259,7 +306,7 @@ class Logger:
                         saturate(item.x, 32), saturate(item.y, 32), float(item.z), item.frame & 0xFF)
 
     # --- the 10 Hz task ----------------------------------------------------------------
-    def update(self, fw: Firmware) -> None:
+    def update(self, fw: LoggedVehicle) -> None:
         """ArduCopter's ten_hz_logging_loop (GPS every other call: SITL's GPS runs at 5 Hz)."""
         if not self.enabled(fw):
             if self.open:
@@ -275,13 +322,13 @@ class Logger:
         if fw.time_us - self._last_flush_us >= FLUSH_US or len(self._buf) >= FLUSH_BYTES:
             self.flush(fw)
 
-    def _periodic(self, fw: Firmware, mask: int) -> None:
+    def _periodic(self, fw: LoggedVehicle, mask: int) -> None:
         now = fw.time_us
         e, c, t = fw.est, fw.cascade, fw.targets
         if mask & MASK_ATTITUDE_MED:
             self.attitude(fw)
         if mask & MASK_CTUN:
-            throttle_in = t.thrust if t.z == "thrust" else c.vertical.throttle
+            throttle_in = t.thrust if t.z is Z.THRUST else c.vertical.throttle
             alt = -e.z
             self._write("CTUN", now, throttle_in, c.throttle - max(0.0, throttle_in), c.throttle, c.throttle_hover,
                         -t.pos_ned[2], alt, int(round(alt * 100)), 0.0, 0.0, 0.0,
@@ -308,7 +355,7 @@ class Logger:
         if mask & MASK_RCOUT:
             self._write("RCOU", now, *fw.output_pwm()[:14])
 
-    def _gps_time(self, fw: Firmware) -> tuple[int, int]:
+    def _gps_time(self, fw: LoggedVehicle) -> tuple[int, int]:
         if not fw.unix_epoch_us:
             return fw.time_us // 1000 % WEEK_MS, 0
         gps_ms = (fw.unix_epoch_us + fw.time_us) // 1000 - GPS_EPOCH_UNIX_S * 1000 + GPS_LEAP_S * 1000

@@ -10,6 +10,8 @@ While it runs the motors are armed (the HEARTBEAT says so), as ArduCopter's ``mo
 
 from __future__ import annotations
 
+from autopilot.severity import SEV_CRITICAL, SEV_INFO
+
 PWM_MIN, PWM_MAX = 800, 2200               # MOTOR_TEST_PWM_MIN / _MAX
 TIMEOUT_MAX_S = 600                         # MOTOR_TEST_TIMEOUT_SEC
 PERCENT, PWM, PILOT, COMPASS_CAL = 0, 1, 2, 3
@@ -31,9 +33,9 @@ class MotorTest:
         """Copter::mavlink_motor_test_start: True (ACCEPTED) or False (FAILED, said why)."""
         count = count or 1
         if not self.active:
-            fw.statustext(6, "starting motor test")
+            fw.statustext(SEV_INFO, "starting motor test")
             if not fw.land_complete:
-                fw.statustext(2, "Motor Test: vehicle not landed")
+                fw.statustext(SEV_CRITICAL, "Motor Test: vehicle not landed")
                 return False
             self.active = True
         self.start_us = fw.time_us
@@ -44,7 +46,7 @@ class MotorTest:
     def stop(self, fw) -> None:
         if self.active:
             self.active = False
-            fw.statustext(6, "finished motor test")
+            fw.statustext(SEV_INFO, "finished motor test")
 
     def output(self, fw) -> list[int] | None:
         """Copter::motor_test_output, every loop: the PWM per motor (None: the test is over)."""

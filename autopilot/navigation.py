@@ -37,6 +37,10 @@ def component_limit(unit, horizontal: float, up: float, down: float) -> float:
     return min(limits) if limits else horizontal
 
 
+#: (speed_xy, speed_up, speed_dn [m/s], accel_xy, accel_z [m/s^2]): what a path is flown at (Firmware.nav_speeds)
+NavSpeeds = tuple[float, float, float, float, float]
+
+
 class StraightLinePath:
     """The reference along a straight line (see the module's docstring), its values laid out as the flight
     core's (:data:`autopilot.core.PATH_LEN` values ``q``, offsets ``autopilot.core.Q_*``) so that
@@ -127,8 +131,8 @@ class Descent(NamedTuple):
 def descent_speeds(params) -> tuple[float, float, float]:
     """The landing descent's speed above LAND_ALT_LOW (LAND_SPEED_HIGH, or WPNAV_SPEED_DN if 0) [m/s],
     LAND_ALT_LOW [m] and the speed below it (LAND_SPEED) [m/s]: :func:`autopilot.core.descent_speed`'s."""
-    high = params["LAND_SPEED_HIGH"] * 0.01 or params["WPNAV_SPEED_DN"] * 0.01
-    return high, params["LAND_ALT_LOW"] * 0.01, params["LAND_SPEED"] * 0.01
+    high = params.scaled("LAND_SPEED_HIGH") or params.scaled("WPNAV_SPEED_DN")
+    return high, params.scaled("LAND_ALT_LOW"), params.scaled("LAND_SPEED")
 
 
 class CirclePath:

@@ -16,13 +16,19 @@ echo is bit-identical to what was stored.  :meth:`ParameterRegistry.set`
 validates (name known, finite, type, range) and raises a specific error,
 leaving the stored value untouched.  Controllers read values between ticks:
 :attr:`ParameterRegistry.version` increments on every change.
+
+A subsystem that must be reconfigured when its parameters change (the controllers' gains, the fence, the
+weather, a channel's SRn_* rates) subscribes (:meth:`ParameterRegistry.subscribe`): its owner applies the
+subscription when it chooses (the firmware at the start of a loop period), and the callback runs only when
+one of the names it read the last time it ran has changed -- the names are recorded as it reads them, so
+they cannot drift from the code.
 """
 
 from __future__ import annotations
 
 import math
 import struct
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -201,12 +207,83 @@ def load_specs(path: Path | str, text: str | None = None) -> list[ParamSpec]:
     return specs
 
 
+def shipped_data():
+    """The shipped ``params/`` folder: the installed package ``xquad_params``, or -- run from a checkout
+    that is not installed (``python tools/step_response.py``) -- the repository's ``params/``."""
+    try:
+        return resources.files("xquad_params")
+    except ModuleNotFoundError:
+        checkout = Path(__file__).resolve().parent.parent / "params"
+        if not checkout.is_dir():
+            raise
+        return checkout
+
+
 def default_spec_files() -> list[tuple[str, str]]:
     """(name, text) of every shipped ``params/*.yaml``, sorted by file name."""
-    root = resources.files("xquad_params")
+    root = shipped_data()
     return sorted(
         (entry.name, entry.read_text()) for entry in root.iterdir() if entry.name.endswith(".yaml") and entry.is_file()
     )
+
+
+#: the centi-units ArduPilot stores some parameters in, and the unit :meth:`ParameterRegistry.scaled` gives
+CENTI_UNITS = {"cm": "m", "cm/s": "m/s", "cm/s^2": "m/s^2", "cdeg": "deg", "cdeg/s": "deg/s", "cdeg/s^2": "deg/s^2"}
+
+
+class ParamReader:
+    """The registry as a subscriber's callback sees it: every name it reads is recorded."""
+
+    __slots__ = ("_registry", "read")
+
+    def __init__(self, registry: ParameterRegistry) -> None:
+        self._registry = registry
+        self.read: set[str] = set()
+
+    def get(self, name: str) -> float | int:
+        self.read.add(name)
+        return self._registry.get(name)
+
+    __getitem__ = get
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._registry
+
+    def spec(self, name: str) -> ParamSpec:
+        return self._registry.spec(name)
+
+    def scaled(self, name: str) -> float:
+        self.read.add(name)
+        return self._registry.scaled(name)
+
+
+class Subscription:
+    """A subsystem's interest in the parameters it reads (:meth:`ParameterRegistry.subscribe`)."""
+
+    def __init__(self, registry: ParameterRegistry, apply: Callable[[ParamReader], None]) -> None:
+        self._registry = registry
+        self._apply = apply
+        self.names: frozenset[str] = frozenset()     # what the callback read when it last ran
+        self.dirty = True                            # it has not run yet, or one of its names changed
+        self.runs = 0
+
+    def apply(self) -> bool:
+        """Run the callback if one of its names changed since it last ran (or it never ran): True if it ran.
+        The names it reads this time are the ones watched from now on (even if it raises)."""
+        if not self.dirty:
+            return False
+        self.dirty = False
+        reader = ParamReader(self._registry)
+        try:
+            self._apply(reader)
+        finally:
+            self.runs += 1
+            self._registry._watch(self, frozenset(reader.read))
+        return True
+
+    def cancel(self) -> None:
+        self._registry._watch(self, frozenset())
+        self.dirty = False
 
 
 class ParameterRegistry:
@@ -226,6 +303,7 @@ class ParameterRegistry:
         self._index = {name: i for i, name in enumerate(self._names)}
         self._values: dict[str, float | int] = {n: s.default for n, s in self._specs.items()}
         self.version = 0
+        self._watchers: dict[str, list[Subscription]] = {}    # name -> the subscriptions that read it
 
     @classmethod
     def from_defaults(cls) -> ParameterRegistry:
@@ -267,6 +345,14 @@ class ParameterRegistry:
 
     __getitem__ = get
 
+    def scaled(self, name: str) -> float:
+        """The value of a parameter ArduPilot stores in centi-units (:data:`CENTI_UNITS`: cm, cm/s, cdeg, ...)
+        in the unit without the prefix (m, m/s, deg, ...): the one place the firmware multiplies by 0.01."""
+        unit = self.spec(name).unit
+        if unit not in CENTI_UNITS:
+            raise ValueError(f"{name} is in {unit or 'no unit'}, not a centi-unit")
+        return self._values[name] * 0.01
+
     def values(self) -> dict[str, float | int]:
         return dict(self._values)
 
@@ -280,7 +366,7 @@ class ParameterRegistry:
         stored = self.spec(name).coerce(value)
         if stored != self._values[name]:
             self._values[name] = stored
-            self.version += 1
+            self._changed(name)
         return stored
 
     def update(self, values: Mapping[str, object]) -> None:
@@ -289,7 +375,7 @@ class ParameterRegistry:
         for name, stored in coerced.items():
             if stored != self._values[name]:
                 self._values[name] = stored
-                self.version += 1
+                self._changed(name)
 
     def override_defaults(self, values: Mapping[str, object]) -> None:
         """Make ``values`` the defaults (ArduPilot SITL's ``--defaults``): validated all first, then
@@ -300,8 +386,30 @@ class ParameterRegistry:
             self._specs[name] = ParamSpec(spec.name, spec.type, stored, spec.min, spec.max, spec.unit,
                                           spec.description)
             self._values[name] = stored
-        self.version += 1
+            self._changed(name)
 
     def reset_to_defaults(self) -> None:
-        self._values = {n: s.default for n, s in self._specs.items()}
+        for name, spec in self._specs.items():
+            if self._values[name] != spec.default:
+                self._values[name] = spec.default
+                self._changed(name)
+
+    # --- subscriptions -------------------------------------------------------
+    def subscribe(self, apply: Callable[[ParamReader], None]) -> Subscription:
+        """``apply(reader)`` reconfigures a subsystem from the values it reads through ``reader``; it runs at
+        the owner's first :meth:`Subscription.apply` and then only after one of the names it read changed."""
+        return Subscription(self, apply)
+
+    def _watch(self, sub: Subscription, names: frozenset[str]) -> None:
+        for name in sub.names - names:
+            watchers = self._watchers.get(name, [])
+            if sub in watchers:
+                watchers.remove(sub)
+        for name in names - sub.names:
+            self._watchers.setdefault(name, []).append(sub)
+        sub.names = names
+
+    def _changed(self, name: str) -> None:
         self.version += 1
+        for sub in self._watchers.get(name, ()):
+            sub.dirty = True

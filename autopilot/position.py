@@ -44,10 +44,10 @@ class HorizontalController:
         self.lean_max = 0.0                   # [rad]
 
     def configure(self, params) -> None:
-        self.lean_max = math.radians(params["ANGLE_MAX"] * 0.01)
+        self.lean_max = math.radians(params.scaled("ANGLE_MAX"))
         fast = self.fast
         fast.configure(core.G_HPID, _gains(params, "PSC_VELXY"))
-        fast.configure(core.G_HPOS_P, (params["PSC_POSXY_P"], params["WPNAV_SPEED"] * 0.01, self.lean_max))
+        fast.configure(core.G_HPOS_P, (params["PSC_POSXY_P"], params.scaled("WPNAV_SPEED"), self.lean_max))
 
     def reset(self) -> None:
         fast = self.fast
@@ -86,11 +86,11 @@ class VerticalController:
 
     def configure(self, params) -> None:
         fast = self.fast
-        accel_max = params["WPNAV_ACCEL_Z"] * 0.01               # [m/s^2], limit of the acceleration target
+        accel_max = params.scaled("WPNAV_ACCEL_Z")               # [m/s^2], limit of the acceleration target
         fast.configure(core.G_VPID_VEL, _gains(params, "PSC_VELZ", accel_max * CM))
         fast.configure(core.G_VPID_ACC, _gains(params, "PSC_ACCZ"))
-        fast.configure(core.G_VPOS_P, (params["PSC_POSZ_P"], params["WPNAV_SPEED_UP"] * 0.01,
-                                       params["WPNAV_SPEED_DN"] * 0.01, params["PSC_ACCZ_FLTE"]))
+        fast.configure(core.G_VPOS_P, (params["PSC_POSZ_P"], params.scaled("WPNAV_SPEED_UP"),
+                                       params.scaled("WPNAV_SPEED_DN"), params["PSC_ACCZ_FLTE"]))
 
     def reset(self, accel_meas: float = 0.0) -> None:
         core.vertical_reset(self.fast.f, accel_meas)

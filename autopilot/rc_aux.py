@@ -10,7 +10,9 @@ functions).  DO_AUX_FUNCTION runs one at once: param1 the function, param2 the p
 
 from __future__ import annotations
 
+from autopilot.modes.numbers import ModeNumber
 from autopilot.rc import SwitchDebounce
+from autopilot.severity import SEV_INFO
 
 LOW, MIDDLE, HIGH = 0, 1, 2
 TRIGGER_LOW, TRIGGER_HIGH = 1200, 1800      # AUX_SWITCH_PWM_TRIGGER_LOW / _HIGH
@@ -89,7 +91,7 @@ def quiet(fw) -> bool:
 def run(fw, function: int, pos: int) -> bool:
     """do_aux_function: True if the function ran (the ACK of DO_AUX_FUNCTION)."""
     if function not in EMULATED:
-        fw.statustext(6, f"Invalid channel option ({function})")
+        fw.statustext(SEV_INFO, f"Invalid channel option ({function})")
         return False
     if function in MODE_FUNCTIONS:
         mode = MODE_FUNCTIONS[function]
@@ -108,7 +110,7 @@ def run(fw, function: int, pos: int) -> bool:
         fw.disarm("aux switch", force=True)
     elif function == MODE_SWITCH_RESET:
         fw.reset_mode_switch()
-    elif function in (ZIGZAG_SAVE_WP, ZIGZAG_AUTO) and fw.mode.number == 24:
+    elif function in (ZIGZAG_SAVE_WP, ZIGZAG_AUTO) and fw.mode.number == ModeNumber.ZIGZAG:
         zigzag = fw.mode
         if function == ZIGZAG_SAVE_WP:
             if pos == LOW:

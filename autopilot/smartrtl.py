@@ -10,13 +10,9 @@ room, SmartRTL is deactivated for the flight (the failsafes then fall back to RT
 The mode flies the cleaned-up path backwards, through each point at a speed its turn allows, to 2 m
 above the arming position, then lands there (or holds ``RTL_ALT_FINAL`` above it) and disarms.
 """
-
 from __future__ import annotations
 
 import math
-
-from autopilot.modes import _face, _Returning, _Stopper
-from autopilot.navigation import StraightLinePath
 
 PRE_LAND_HEIGHT = 2.0      # [m] the path ends this far above where it began; the landing does the rest
 
@@ -178,7 +174,11 @@ class Cleanup:
 
 
 CLEANUP_MARGIN = 50        # SMARTRTL_CLEANUP_POINT_TRIGGER: a clean-up starts this many points before the buffer is full
+
+
 ROUTINE_SLICES = 4         # clean-up slices per call of the 100 Hz clean-up task (~0.3 ms)
+
+
 CLEANUP_SLICES_WAITING = 8  # per 100 Hz mode run while SMART_RTL waits for its path (about a second at most)
 
 
@@ -229,6 +229,7 @@ class Breadcrumbs:
 
     def _apply(self) -> None:
         c, self.cleanup = self.cleanup, None
+        assert c is not None and c.result is not None, "applied before the clean-up finished"
         self.points = c.result + self.points[c.taken:]     # what was recorded meanwhile follows on
         self._cleaned = len(self.points)
 
@@ -262,87 +263,3 @@ class Breadcrumbs:
         n, e, d = route[-1]
         route[-1] = (n, e, d - PRE_LAND_HEIGHT)        # as ArduPilot: 2 m above the start, then land
         return route
-
-
-class SmartRTL(_Returning):
-    """SMART_RTL (21): retrace the recorded path to the arming point, then land (or hold RTL_ALT_FINAL)."""
-
-    number, name, autonomous = 21, "SMART_RTL", True
-    path_stages = ("path", "final")
-
-    def enter(self, fw) -> str | None:
-        if fw.land_complete or not fw.armed:
-            return "SmartRTL: not flying"
-        here = (fw.est.x, fw.est.y, fw.est.z)
-        if not fw.breadcrumbs.request_route(here, fw.params["SRTL_ACCURACY"]):
-            why = fw.breadcrumbs.failed or "no path recorded"
-            return f"SmartRTL unavailable: {why}"
-        fw.reset_nav_speeds()
-        self.stage = "cleanup"               # ModeSmartRTL's WAIT_FOR_PATH_CLEANUP: brake and wait for the path
-        self.stopper = _Stopper(fw, fw.params["BRAKE_DECEL"] * 0.01)
-        self.yaw = fw.est.yaw
-        self.path = None
-        return None
-
-    def exit(self, fw) -> None:
-        fw.breadcrumbs.cancel_route()
-
-    def _start_route(self, fw) -> None:
-        self.route = fw.breadcrumbs.to_route(fw.breadcrumbs.route_ready)
-        fw.breadcrumbs.route_ready = None
-        self.index = -1
-        self.stage = "path"
-        self._next_leg(fw, (fw.est.x, fw.est.y, fw.est.z))
-        fw.statustext(6, f"SmartRTL: returning along {len(self.route)} points")
-
-    def _next_leg(self, fw, start) -> None:
-        self.index += 1
-        goal = self.route[self.index]
-        after = self.route[self.index + 1] if self.index + 1 < len(self.route) else None
-        xy = fw.nav_speeds()[0]
-        end_speed = 0.0
-        if after is not None:                    # through the corner at the speed its turn allows
-            a = [g - s for s, g in zip(start, goal)]
-            b = [n - g for g, n in zip(goal, after)]
-            na, nb = math.hypot(*a), math.hypot(*b)
-            if na > 1e-6 and nb > 1e-6:
-                end_speed = xy * max(0.0, sum(x * y for x, y in zip(a, b)) / (na * nb)) ** 2
-        initial = self.path.end_speed if self.path is not None else 0.0
-        self.path = StraightLinePath(start, goal, *fw.nav_speeds(), initial_speed=initial, end_speed=end_speed)
-        self.yaw = _face(fw, start, goal, self.yaw)
-
-    def run(self, fw, dt: float) -> None:
-        t = fw.targets
-        if fw.land_complete:
-            if fw.armed:
-                fw.disarm("Landed")
-            return
-        if self.stage == "cleanup":
-            self.stopper.run(fw, dt)
-            fw.breadcrumbs.work(CLEANUP_SLICES_WAITING)
-            if fw.breadcrumbs.route_ready is None:
-                return
-            self._start_route(fw)
-        if self.stage in ("path", "final"):
-            pos, vel = self.path.advance(dt)
-            t.xy = t.z = "pos"
-            t.pos_ned, t.vel_ned, t.accel_ne = pos, vel, self.path.accel[:2]
-            t.yaw, t.yaw_rate = self.yaw, 0.0
-            if not self.path.done:
-                return
-            if self.stage == "path" and self.index + 1 < len(self.route):
-                self._next_leg(fw, self.path.end)
-            elif self.stage == "path":
-                end = self.path.end
-                final = fw.params["RTL_ALT_FINAL"] * 0.01
-                self.dest = end[:2]
-                if final > 0.0:                  # as RTL: hold RTL_ALT_FINAL above the start instead of landing
-                    self.stage = "final"
-                    self.path = StraightLinePath(end, (end[0], end[1], fw.home_ned[2] - final), *fw.nav_speeds())
-                else:
-                    self.stage = "land"
-                    fw.statustext(6, "SmartRTL: landing")
-            else:
-                self.stage = "hold"
-        else:
-            self._land_or_hold(fw, dt)

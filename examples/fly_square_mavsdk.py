@@ -7,8 +7,11 @@
 Written for MAVSDK's classic asyncio API with its mavsdk_server: the `mavsdk-grpc` package
 (`pip install mavsdk-grpc`), which `mavsdk` <= 3 also provided under the name `mavsdk`.
 MAVSDK names ArduCopter's GUIDED "OFFBOARD" while taking off and flying offboard, and BRAKE "HOLD".
+Its mavsdk_server listens on a free gRPC port the OS gives (its default, 50051, may be taken by another
+mavsdk_server: the script would then wait for it forever).
 """
 import asyncio
+import socket
 import sys
 
 try:
@@ -22,8 +25,14 @@ SIDE_M, ALT_M = 20.0, 10.0
 CORNERS = [(SIDE_M, 0.0), (SIDE_M, SIDE_M), (0.0, SIDE_M), (0.0, 0.0)]     # north, east [m] from home
 
 
+def free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
 async def main(url: str) -> None:
-    drone = System()
+    drone = System(port=free_port())
     await drone.connect(system_address=url)
     async for state in drone.core.connection_state():
         if state.is_connected:

@@ -9,12 +9,11 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 
 import yaml
 
-from autopilot.params import load_yaml
+from autopilot.params import load_yaml, shipped_data
 
 GEOMETRIES = ("x", "plus")
 FIDELITIES = ("rigid_body", "paper")
@@ -98,7 +97,7 @@ def load_airframe(path: str | Path | None = None) -> Airframe:
         path = "table1_x"
     p = Path(path)
     if p.suffix not in (".yaml", ".yml") and not p.exists():
-        shipped = resources.files("xquad_params").joinpath("airframes", f"{path}.yaml")
+        shipped = shipped_data() / "airframes" / f"{path}.yaml"
         if not shipped.is_file():
             raise AirframeError(f"{path}: no such airframe file or shipped airframe")
         text, origin = shipped.read_text(), f"params/airframes/{path}.yaml"
@@ -117,7 +116,7 @@ def load_airframe(path: str | Path | None = None) -> Airframe:
     unknown = set(doc) - set(fields)
     if unknown:
         raise AirframeError(f"{origin}: unknown keys {sorted(unknown)}")
-    values = {}
+    values: dict[str, object] = {}
     for name, field in fields.items():
         if name not in doc:
             if field.default is not dataclasses.MISSING:
@@ -137,4 +136,4 @@ def load_airframe(path: str | Path | None = None) -> Airframe:
                 values[name] = float(raw)
         except (TypeError, ValueError):
             raise AirframeError(f"{origin}: {name}: {raw!r} is not a valid value") from None
-    return _validated(Airframe(**values), origin)
+    return _validated(Airframe(**values), origin)  # type: ignore[arg-type]   # each value checked above

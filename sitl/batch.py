@@ -198,7 +198,7 @@ class _Templates:
         before = {name: fw.params[name] for name in params}       # (unknown names: ParameterError here)
         fw.params.update(params)
         try:
-            fw._apply_params()
+            fw.apply_param_changes()
             fw.targets.hold((0.0, 0.0, -10.0), 0.0)
             fw.cascade.prepare(True)
             v = h.vehicle
@@ -212,7 +212,7 @@ class _Templates:
                      "f": fw.fast.values(0, core.F_LEN), "g": g, "u": u}
         finally:
             fw.params.update(before)
-            fw._apply_params()
+            fw.apply_param_changes()
         self._rows[key] = found
         return found
 

@@ -156,7 +156,7 @@ def main(argv=None) -> int:
     logging.getLogger("pymavlink").setLevel(logging.WARNING)
     try:
         outs = None if args.out is None else [parse_endpoint(o, "--out") for o in args.out]
-        ins = [parse_endpoint(i, "--in") for i in args.ins]
+        ins = [parse_endpoint(i, "--in", listening=True) for i in args.ins]
         if args.serve is None:
             serves = None
         else:

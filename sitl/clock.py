@@ -22,7 +22,7 @@ class Pacer:
         self.speedup = speedup
         self.clock = clock
         self.sleep = sleep
-        self._wall0 = None
+        self._wall0: float | None = None
         self._sim0 = 0
         self._first_wall = None
         self._first_sim = 0
@@ -50,6 +50,7 @@ class Pacer:
             self._win_wall, self._win_sim = now, sim_us
         if self.speedup is None:
             return
+        assert self._wall0 is not None, "paced before it started"
         deadline = self._wall0 + (sim_us - self._sim0) * 1e-6 / self.speedup
         ahead = deadline - now
         if ahead > 0.001:

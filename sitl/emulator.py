@@ -14,10 +14,11 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from autopilot.firmware import SEV_WARNING
+from autopilot.firmware import DEFAULT_HOME as FIRMWARE_HOME
 from autopilot.geo import Location, ned_to_global
-from autopilot.modes import ARDUCOPTER_MODES
+from autopilot.modes.numbers import ARDUCOPTER_MODES
 from autopilot.params import ParameterRegistry
+from autopilot.severity import SEV_WARNING
 from sitl.airframe import Airframe, load_airframe
 from sitl.clock import Pacer
 from sitl.dynamics import State
@@ -27,7 +28,9 @@ from sitl.network import Readiness, TcpServer, UdpIn, UdpOut
 from sitl.paramfile import apply_param_file
 from sitl.storage import BackgroundWriter, FileLogStore, FileStorage, KeyFile, MissionFile
 
-DEFAULT_HOME = (-35.363261, 149.165230, 584.0, 353.0)
+#: lat [deg], lon [deg], alt AMSL [m], heading [deg]: the firmware's default origin (ArduPilot's CMAC field)
+#: facing as ArduPilot SITL's CMAC location does
+DEFAULT_HOME = (FIRMWARE_HOME.lat_deg, FIRMWARE_HOME.lon_deg, FIRMWARE_HOME.alt_amsl, 353.0)
 # Default telemetry outputs of instance N: the ground-station port shifts by 10 N (ArduPilot's sim_vehicle -I N),
 # the MAVSDK / offboard-API port by N (PX4's multi-vehicle rule).  Shifting both by 10 N would make instance
 # N + 1's 14540 + 10 (N + 1) the same port as instance N's 14550 + 10 N: one client would see two vehicles.
@@ -97,7 +100,7 @@ class Emulator:
             self.storage.wipe()
             self.mission_file.wipe()          # the signing key stays: --wipe is no way around signing
         self._check_params()                    # fail early, before any socket is opened
-        self.endpoints = []
+        self.endpoints: list[UdpOut | UdpIn] = []
         self.servers: list[TcpServer] = []
         self.readiness = Readiness()          # one OS call a tick says which sockets have input
         try:
@@ -128,7 +131,7 @@ class Emulator:
     def _mark_signing_exempt(self, specs: list[str]) -> None:
         """The links the user named take unsigned messages even with signing on (ArduPilot's channel 0)."""
         for spec in specs:
-            hits = [ep.link for ep in self.endpoints if spec == f"udp:{ep.host}:{ep.port}"]
+            hits: list = [ep.link for ep in self.endpoints if spec == f"udp:{ep.host}:{ep.port}"]
             hits += [s for s in self.servers if spec == f"tcp:{s.host}:{s.port}"]
             if not hits:
                 raise ValueError(f"--signing-exempt {spec}: no --out, --in or --serve endpoint is {spec}")
@@ -174,6 +177,7 @@ class Emulator:
         """Log what ``link`` accepted; and what the vehicle sent on it if no other link's output is logged
         yet: the .tlog shows one link's telemetry (as the ground station's own log would), not every copy of
         each message with the same time stamp, which would double the rates and break mavloss's count."""
+        assert self.flight_log is not None, "tapping a link with no log"
         link.on_accept = self.flight_log.incoming
         if self._tlog_out_link is None:
             self._tlog_out_link = link
@@ -214,7 +218,7 @@ class Emulator:
             ep.poll()
         truth = log.truth_room(max_steps) if log is not None and log.stopped is None else None
         done = self.harness.advance(max_steps, truth)
-        if truth is not None:
+        if truth is not None and log is not None:
             log.truth_written(done)
             if log.stopped is not None and not self._log_stop_reported:
                 self._log_stop_reported = True       # the flight goes on; say so once, to the GCS too
@@ -319,6 +323,7 @@ class Emulator:
             f"lon {here.lon_deg:.7f} alt {here.alt_amsl:.2f} m AMSL, heading {heading:.1f} deg, "
             f"ground speed {speed:.2f} m/s",
             f"  links:    {links}; {clients} TCP client(s)",
+            f"  errors:   {fw.gcs.internal_errors} internal (messages refused), {fw.gcs.build_errors} in telemetry",
         ))
 
     def stop(self) -> None:
@@ -331,7 +336,8 @@ class Emulator:
             ep.close()
         if getattr(self, "writer", None) is not None:
             self.writer.close()          # every submitted save completes before the process ends
-        if getattr(self, "flight_log", None) is not None:
-            self.flight_log.close()
+        flight_log = getattr(self, "flight_log", None)
+        if flight_log is not None:
+            flight_log.close()
         if getattr(self, "readiness", None) is not None:
             self.readiness.close()

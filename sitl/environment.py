@@ -24,7 +24,7 @@ class Wind:
         self.mean_ned = (0.0, 0.0, 0.0)
         self.turbulence = 0.0
         self.gust = [0.0, 0.0, 0.0]
-        self._noise = None
+        self._noise: list[list[float]] = []
         self._next = _BLOCK
 
     def configure(self, speed: float, from_deg: float, turbulence: float) -> None:

@@ -80,12 +80,14 @@ class Harness:
         self.sensors = sensors if sensors is not None else Sensors()
         self.wind = Wind(rng)                 # SIM_WIND_* from the parameters; rng: the gusts' numpy Generator
         self._world_version = -1
+        # the weather, the receiver and a shove are parameters: scripts change them in flight
+        self._world_params = self.firmware.params.subscribe(self._configure_world)
         self._shove_end_us = 0                # while a SIM_SHOVE_* push lasts: when it ends [us]
         self.time_us = 0
         self._commands: ActuatorCommands | None = ActuatorCommands(0, (0.0, 0.0, 0.0, 0.0), False)
-        self._bufs = None
+        self._bufs: tuple | None = None
         self._no_rows = np.zeros(1)          # (the rows argument when no truth is written)
-        self._frame_sent = None              # the last RC frame the firmware got
+        self._frame_sent: tuple[int, ...] | None = None              # the last RC frame the firmware got
         self._folded = None                  # (frame, time) the last quiet periods took, for the firmware
 
     @property
@@ -106,20 +108,20 @@ class Harness:
         self.vehicle = Vehicle(self.airframe, State(psi=yaw, x=pos_ned[0], y=pos_ned[1], z=pos_ned[2]),
                                rotor_speed=(w, w, w, w))
         self.vehicle.accel_ned = (0.0, 0.0, 0.0)
-        fw = self.firmware
-        fw.est.update(self.sensors.read(self.vehicle, self.time_us))
-        fw.land_complete = pos_ned[2] >= 0.0     # a test set-up: the vehicle is already flying
-        fw.arm(force=True)
-        fw.set_position_target(pos_ned, yaw)
+        self.firmware.start_in_flight(self.sensors.read(self.vehicle, self.time_us), tuple(pos_ned), yaw)
+
+    def _configure_world(self, p) -> None:
+        """The SIM_* parameters of the world that a change applies to at once (only when one of them changed)."""
+        self.wind.configure(p["SIM_WIND_SPD"], p["SIM_WIND_DIR"], p["SIM_WIND_TURB"])
+        self.sensors.receiver.fail = int(p["SIM_RC_FAIL"])
+        if p["SIM_SHOVE_TIME"] and not self._shove_end_us:
+            self._shove_end_us = self.time_us + int(p["SIM_SHOVE_TIME"]) * 1000
 
     def _update_world(self) -> None:
         p = self.firmware.params
-        if p.version != self._world_version:      # the weather is a parameter: scripts change it in flight
+        if p.version != self._world_version:
             self._world_version = p.version
-            self.wind.configure(p["SIM_WIND_SPD"], p["SIM_WIND_DIR"], p["SIM_WIND_TURB"])
-            self.sensors.receiver.fail = int(p["SIM_RC_FAIL"])
-            if p["SIM_SHOVE_TIME"] and not self._shove_end_us:
-                self._shove_end_us = self.time_us + int(p["SIM_SHOVE_TIME"]) * 1000
+            self._world_params.apply()
         if self._shove_end_us:
             # the push lasts SIM_SHOVE_TIME, then SIM_SHOVE_TIME goes back to 0 (SIM_Aircraft::add_shove_forces)
             if self.time_us < self._shove_end_us:

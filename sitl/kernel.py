@@ -211,7 +211,7 @@ def physics_step(s, u, k, n, t):
 
 SIGNATURE = "void(float64[::1], float64[::1], float64[::1], int64, float64[::1])"
 compiled_step = None          # the compiled step once ready (the plain one until then: the same numbers)
-_compiling = None
+_compiling: threading.Thread | bool | None = None
 
 
 def sources_digest(functions) -> str:
@@ -219,7 +219,7 @@ def sources_digest(functions) -> str:
     cache checks only the file of the function it compiles, not of those compiled into it: the digest in
     each compiled copy's name makes a change to any of them compile afresh, never load stale machine code."""
     digest = hashlib.sha1()
-    for path in sorted({inspect.getsourcefile(fn) for fn in functions} | {inspect.getsourcefile(hal)}):
+    for path in sorted({_source(fn) for fn in functions} | {_source(hal)}):
         with open(path, "rb") as f:
             digest.update(f.read())
     return digest.hexdigest()[:12]
@@ -229,9 +229,17 @@ def sources_digest(functions) -> str:
 _CACHE_FILE = re.compile(r"^(\w+)\.(\w+?)(?:_([0-9a-f]{12}))?-\d+\.(py\d+)(?:\.\d+)?\.(nb[ci])$")
 
 
+def _source(obj) -> str:
+    """The source file of a function or module (ours all have one)."""
+    path = inspect.getsourcefile(obj)
+    if path is None:
+        raise ValueError(f"{obj!r} has no source file")
+    return path
+
+
 def _cache_folder(fn) -> str:
     """Where numba caches ``fn``: the ``__pycache__`` beside its source."""
-    return os.path.join(os.path.dirname(inspect.getsourcefile(fn)), "__pycache__")
+    return os.path.join(os.path.dirname(_source(fn)), "__pycache__")
 
 
 def _cache_files(functions):
@@ -308,7 +316,7 @@ def caches_present(functions, digest: str) -> bool:
     tag = f"py{sys.version_info[0]}{sys.version_info[1]}"
     found = {(module, function) for _, _, (module, function, file_digest, python, kind) in _cache_files(functions)
              if file_digest == digest and python == tag and kind == "nbi"}
-    return all((os.path.splitext(os.path.basename(inspect.getsourcefile(fn)))[0], fn.__name__) in found
+    return all((os.path.splitext(os.path.basename(_source(fn)))[0], fn.__name__) in found
                for fn in functions)
 
 
@@ -382,7 +390,8 @@ def start_compiling(wait: bool = False) -> None:
         if os.environ.get("XQUAD_JIT", "1") == "0" or importlib.util.find_spec("numba") is None:
             _compiling = False
         else:
-            _compiling = threading.Thread(target=_compile_in_background, name="xquad-jit", daemon=True)
-            _compiling.start()
-    if wait and _compiling:
+            thread = threading.Thread(target=_compile_in_background, name="xquad-jit", daemon=True)
+            thread.start()
+            _compiling = thread
+    if wait and isinstance(_compiling, threading.Thread):
         _compiling.join()

@@ -116,11 +116,10 @@ class FlightLog:
         stamp = time.strftime("%Y-%m-%d_%H-%M-%S", time.localtime(self.start_unix))
         self.directory = Path(directory)
         self.directory.mkdir(parents=True, exist_ok=True)
-        self.tlog_path = self._unique(stamp, ".tlog")
-        self.truth_path = self.tlog_path.with_name(self.tlog_path.stem + TRUTH_SUFFIX)
-        self._tlog = open(self.tlog_path, "wb") if tlog else None
-        if not tlog:
-            self.tlog_path = None
+        tlog_path = self._unique(stamp, ".tlog")
+        self.truth_path = tlog_path.with_name(tlog_path.stem + TRUTH_SUFFIX)
+        self._tlog = open(tlog_path, "wb") if tlog else None
+        self.tlog_path: Path | None = tlog_path if tlog else None
         self._truth = open(self.truth_path, "wb", buffering=1 << 16)
         header = {"format": "after this line, rows of the columns as little-endian float64",
                   "columns": [list(c) for c in TRUTH_COLUMNS],

@@ -64,8 +64,9 @@ class EndpointError(ValueError):
     """An endpoint string is malformed or its address cannot be used."""
 
 
-def parse_endpoint(text: str, option: str, scheme: str = "udp") -> tuple[str, int]:
-    """``udp:HOST:PORT`` (or ``HOST:PORT``) -> (host, port); ``scheme`` names the one the option takes."""
+def parse_endpoint(text: str, option: str, scheme: str = "udp", listening: bool = False) -> tuple[str, int]:
+    """``udp:HOST:PORT`` (or ``HOST:PORT``) -> (host, port); ``scheme`` names the one the option takes.
+    ``listening``: an address we bind, where port 0 asks the OS for a free one (printed once bound)."""
     prefix = scheme + ":"
     spec = text[len(prefix):] if text.startswith(prefix) else text
     host, sep, port = spec.rpartition(":")
@@ -75,8 +76,8 @@ def parse_endpoint(text: str, option: str, scheme: str = "udp") -> tuple[str, in
         port_n = int(port)
     except ValueError:
         raise EndpointError(f"{option} {text!r}: port {port!r} is not a number") from None
-    if not 0 < port_n < 65536:
-        raise EndpointError(f"{option} {text!r}: port must be 1..65535")
+    if not (0 if listening else 1) <= port_n < 65536:
+        raise EndpointError(f"{option} {text!r}: port must be {0 if listening else 1}..65535")
     return host, port_n
 
 
@@ -218,6 +219,7 @@ class UdpIn(_Endpoint):
             self.sock.close()
             hint = " (something else is listening there)" if exc.errno == errno.EADDRINUSE else ""
             raise EndpointError(f"--in udp:{host}:{port}: {exc.strerror or exc}{hint}") from None
+        self.port = self.sock.getsockname()[1]          # (port 0: the one the OS chose)
 
     def _heard(self, addr, now: float) -> bool:
         if addr not in self.peers:
@@ -324,6 +326,7 @@ class TcpServer:
             if exc.errno == errno.EADDRINUSE:
                 hint = " (another emulator or SITL is running there: stop it, or start this one with --instance N)"
             raise EndpointError(f"--serve tcp:{host}:{port}: {exc.strerror or exc}{hint}") from None
+        self.port = self.sock.getsockname()[1]          # (port 0: the one the OS chose)
         self.sock.setblocking(False)
         self.clients: list[TcpClient] = []
         self.refused = 0
@@ -341,7 +344,7 @@ class TcpServer:
 
     def accept(self) -> list[TcpClient]:
         """New connections since the last call."""
-        new = []
+        new: list[TcpClient] = []
         if self.readiness is not None and self.sock not in self.readiness.ready:
             return new
         while True:
@@ -398,4 +401,4 @@ class TcpServer:
 def parse_tcp_endpoint(text: str, option: str) -> tuple[str, int]:
     if not text.startswith("tcp:"):
         raise EndpointError(f"{option} {text!r}: expected tcp:HOST:PORT")
-    return parse_endpoint(text, option, "tcp")
+    return parse_endpoint(text, option, "tcp", listening=True)

@@ -39,8 +39,8 @@ class RotorSet:
         self.omega_min = airframe.rotor_speed_min
         self.omega_max = airframe.rotor_speed_max
         self.tau = airframe.motor_time_constant
-        self.speed = (0.0, 0.0, 0.0, 0.0)      # actual rotor speeds [rad/s]
-        self._alpha = (None, 0.0)              # (dt, 1 - exp(-dt / tau)) of the last step
+        self.speed: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)      # actual rotor speeds [rad/s]
+        self._alpha: tuple[float | None, float] = (None, 0.0)              # (dt, 1 - exp(-dt / tau)) of the last step
 
     def clamp_command(self, cmd: float) -> float:
         """What a motor can do with a command: 0 (or less, or NaN) stops it, else clamp to [min, max]."""
@@ -56,7 +56,7 @@ class RotorSet:
             self._alpha = (dt, alpha)
         return alpha
 
-    def advance(self, commands, dt: float) -> tuple[float, float, float, float]:
+    def advance(self, commands, dt: float) -> tuple[float, ...]:
         """First-order lag towards the (clamped) commands over ``dt``, exact for a command held over dt."""
         alpha = self.lag_alpha(dt)
         lo, hi = self.omega_min, self.omega_max

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from autopilot.geo import Location
-from autopilot.modes import ARDUCOPTER_MODES
+from autopilot.modes.numbers import ARDUCOPTER_MODES
 from autopilot.params import ParameterRegistry
 from sitl.airframe import Airframe, load_airframe
 from sitl.dynamics import State
@@ -74,7 +74,7 @@ class Simulator:
         log = self.flight_log
         truth = log.truth_room(max_steps) if log is not None and log.stopped is None else None
         done = self.harness.advance(max_steps, truth)
-        if truth is not None:
+        if truth is not None and log is not None:
             log.truth_written(done)
         return done
 
@@ -108,7 +108,7 @@ class Simulator:
         return self.harness.vehicle.state
 
     @property
-    def rotor_speeds(self) -> tuple[float, float, float, float]:
+    def rotor_speeds(self) -> tuple[float, ...]:
         return self.harness.vehicle.rotors.speed
 
     @property

@@ -90,7 +90,7 @@ class StepRun:
     metrics: StepMetrics | None = None
 
     def row(self) -> dict:
-        return {"axis": self.axis, **asdict(self.metrics)}
+        return {"axis": self.axis, **(asdict(self.metrics) if self.metrics is not None else {})}
 
 
 def run_step(axis: str, airframe: Airframe | None = None, params: ParameterRegistry | None = None,

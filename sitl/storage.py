@@ -25,6 +25,7 @@ import threading
 import time
 from collections import deque
 from pathlib import Path
+from typing import BinaryIO
 
 from sitl.paramfile import ParamFileError, parse_parm
 
@@ -293,8 +294,8 @@ class FileLogStore:
     def __init__(self, directory: str | Path, max_logs: int = MAX_LOG_FILES):
         self.directory = Path(directory)
         self.max_logs = max_logs
-        self._file = None
-        self._reader = None               # (file number, open file) of the log being downloaded
+        self._file: BinaryIO | None = None
+        self._reader: tuple[int, BinaryIO] | None = None               # (file number, open file) of the log being downloaded
         self._listing: list[list[int]] | None = None    # [file number, size, mtime] per log, oldest first
 
     def _scan(self) -> list[list[int]]:

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
+from autopilot.rotation import dcm_ned_frd
 from sitl import kernel
 from sitl.airframe import Airframe
 from sitl.dynamics import State, integrand, rk4_step
@@ -41,10 +40,10 @@ class Vehicle:
         # the rigid-body model steps through sitl.kernel (compiled when numba is there); the paper's keeps
         # the object path below
         self._flat_k = kernel.coefficients(airframe).tolist() if airframe.fidelity == "rigid_body" else None
-        self._flat_k_np = None
-        self._arr = None               # the compiled step's state array, while nothing else has changed it
-        self._u = None
-        self._speed_seen = None
+        self._flat_k_np: np.ndarray | None = None
+        self._arr: np.ndarray | None = None    # the compiled step's state array, while nothing else has changed it
+        self._u: np.ndarray = np.zeros(kernel.U_LEN)
+        self._speed_seen: tuple[float, ...] | None = None
         if self._flat_k is not None:
             kernel.start_compiling()
 
@@ -157,10 +156,11 @@ class Vehicle:
             # the velocity change it makes over the step (the IMU feels it through the step's acceleration)
             (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = self.rotation_ned_frd()
             fx, fy, fz = self.shove_frd
-            new = list(new)
-            new[7] += (r00 * fx + r01 * fy + r02 * fz) * dt
-            new[9] += (r10 * fx + r11 * fy + r12 * fz) * dt
-            new[11] += (r20 * fx + r21 * fy + r22 * fz) * dt
+            pushed = list(new)
+            pushed[7] += (r00 * fx + r01 * fy + r02 * fz) * dt
+            pushed[9] += (r10 * fx + r11 * fy + r12 * fz) * dt
+            pushed[11] += (r20 * fx + r21 * fy + r22 * fz) * dt
+            new = tuple(pushed)
         if new[10] >= 0.0 and new[11] >= 0.0:
             # touchdown (or still pressed on the ground): stop on the ground plane
             new = self._rest(State._make(new))
@@ -172,11 +172,4 @@ class Vehicle:
     def rotation_ned_frd(self):
         """R_ned_frd as three row tuples (v_ned = R_ned_frd @ v_frd), ZYX Euler angles."""
         s = self.state
-        cr, sr = math.cos(s.phi), math.sin(s.phi)
-        cp, sp = math.cos(s.theta), math.sin(s.theta)
-        cy, sy = math.cos(s.psi), math.sin(s.psi)
-        return (
-            (cp * cy, sr * sp * cy - cr * sy, cr * sp * cy + sr * sy),
-            (cp * sy, sr * sp * sy + cr * cy, cr * sp * sy - sr * cy),
-            (-sp, sr * cp, cr * cp),
-        )
+        return dcm_ned_frd(s.phi, s.theta, s.psi)

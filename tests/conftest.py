@@ -1,5 +1,5 @@
 import pytest
-from emuproc import Emu
+from emuproc import Emu, assert_clean_exit
 
 from sitl.airframe import load_airframe
 
@@ -19,8 +19,6 @@ def emu(tmp_path):
     """The emulator as a user runs it, on free loopback ports, stopped (SIGTERM) after the test."""
     e = Emu(tmp_path)
     yield e
-    rc, out, err = e.stop()
-    assert rc == 0, err
-    assert "Traceback" not in err
+    assert_clean_exit(*e.stop())
 
 

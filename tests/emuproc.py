@@ -1,10 +1,12 @@
 """Running the emulator as a user does (a subprocess on loopback ports) for end-to-end tests."""
 
 import os
+import re
 import signal
 import socket
 import subprocess
 import sys
+import threading
 import time
 
 from pymavlink import mavutil
@@ -24,16 +26,50 @@ def free_tcp_port() -> int:
 
 
 class Emu:
+    """``--in`` and ``--serve`` on ports the OS assigns (port 0: read back from what the emulator prints once
+    bound, so two tests can never take the same one); ``--out`` to a port a client binds itself."""
+
     def __init__(self, tmp_path, *extra, out_port=None, speedup=SPEEDUP):
         self.port = out_port or free_udp_port()
-        self.in_port = free_udp_port()
-        self.tcp_port = free_tcp_port()
         self.workdir = tmp_path
         self.args = [sys.executable, "-m", "sitl", "--speedup", str(speedup), "--workdir", str(tmp_path),
-                     "--out", f"udp:127.0.0.1:{self.port}", "--in", f"udp:127.0.0.1:{self.in_port}",
-                     "--serve", f"tcp:127.0.0.1:{self.tcp_port}", *extra]
+                     "--out", f"udp:127.0.0.1:{self.port}", "--in", "udp:127.0.0.1:0",
+                     "--serve", "tcp:127.0.0.1:0", *extra]
         self.proc = subprocess.Popen(self.args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                      start_new_session=True)
+        self._out: list[str] = []
+        self._err: list[str] = []
+        self._readers = [threading.Thread(target=self._read, args=(stream, lines), daemon=True)
+                         for stream, lines in ((self.proc.stdout, self._out), (self.proc.stderr, self._err))]
+        for t in self._readers:
+            t.start()
+
+    @staticmethod
+    def _read(stream, lines: list[str]) -> None:
+        for line in stream:
+            lines.append(line)
+
+    def _bound_port(self, what: str) -> int:
+        """The port of ``MAVLink <what>:127.0.0.1:PORT`` the emulator printed once it had bound it."""
+        pattern = re.compile(rf"MAVLink {re.escape(what)}:127\.0\.0\.1:(\d+)")
+        end = time.monotonic() + WALL_TIMEOUT
+        while time.monotonic() < end:
+            for line in list(self._out):
+                m = pattern.search(line)
+                if m:
+                    return int(m.group(1))
+            if self.proc.poll() is not None and not any(t.is_alive() for t in self._readers):
+                break                                    # exited, everything it printed read
+            time.sleep(0.02)
+        raise AssertionError(f"the emulator printed no {what} port:\n{''.join(self._out)}{''.join(self._err)}")
+
+    @property
+    def in_port(self) -> int:
+        return self._bound_port("in udp")
+
+    @property
+    def tcp_port(self) -> int:
+        return self._bound_port("serve tcp")
 
     def tcp_connection(self, source_system: int = 255):
         """A pymavlink TCP client, once the emulator listens (its start-up, imports included, can outlast
@@ -54,11 +90,23 @@ class Emu:
         if self.proc.poll() is None:
             self.proc.send_signal(signal.SIGTERM)
         try:
-            out, err = self.proc.communicate(timeout=20)
+            self.proc.wait(timeout=20)
         except subprocess.TimeoutExpired:
             os.killpg(self.proc.pid, signal.SIGKILL)
-            out, err = self.proc.communicate()
-        return self.proc.returncode, out, err
+            self.proc.wait()
+        for t in self._readers:
+            t.join(timeout=10)
+        return self.proc.returncode, "".join(self._out), "".join(self._err)
+
+
+def assert_clean_exit(rc: int, out: str, err: str) -> None:
+    """An emulator run ended well: exit code 0, no traceback, and no internal error -- the exit report's
+    count of messages refused because handling them raised, and of telemetry that failed to build."""
+    assert rc == 0, err
+    assert "Traceback" not in err and "Traceback" not in out, err
+    found = re.findall(r"errors:\s+(\d+) internal \(messages refused\), (\d+) in telemetry", out + err)
+    assert found, f"no exit report with the error counts:\n{out}\n{err}"
+    assert found[-1] == ("0", "0"), f"internal errors in the run: {found[-1]}\n{err}"
 
 
 def connect(port: int):

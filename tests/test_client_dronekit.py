@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from emuproc import Emu
+from emuproc import Emu, assert_clean_exit
 
 SCRIPT = Path(__file__).resolve().parent / "clients" / "dronekit_flight.py"
 
@@ -17,7 +17,7 @@ def test_dronekit_connects_arms_takes_off_goes_to_sets_a_parameter_and_returns(t
         r = subprocess.run([sys.executable, str(SCRIPT), f"udpin:127.0.0.1:{e.port}"], capture_output=True,
                            text=True, timeout=300)
     finally:
-        rc, _, err = e.stop()
+        ended = e.stop()
     assert r.returncode == 0, r.stdout + r.stderr
     out = json.loads(r.stdout.strip().splitlines()[-1])
     assert out["version"] == "APM:Copter-4.5.0" and out["gps_fix"] == 3
@@ -27,4 +27,4 @@ def test_dronekit_connects_arms_takes_off_goes_to_sets_a_parameter_and_returns(t
     assert out["rate_roll_p_after"] == 0.25
     assert out["final_alt"] < 0.2 and max(abs(v) for v in out["final_local"]) < 1.0
     assert out["modes"] == ["GUIDED", "RTL"]         # from STABILIZE, the boot mode
-    assert rc == 0 and "Traceback" not in err
+    assert_clean_exit(*ended)

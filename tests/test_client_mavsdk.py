@@ -5,7 +5,7 @@ import asyncio
 import math
 
 import pytest
-from emuproc import Emu, free_tcp_port
+from emuproc import Emu, assert_clean_exit, free_tcp_port
 
 TIMEOUT = 60.0
 
@@ -22,8 +22,7 @@ async def first(gen, pred=lambda v: True, timeout=TIMEOUT):
 def emulator(tmp_path):
     e = Emu(tmp_path, speedup=5)
     yield e
-    rc, out, err = e.stop()
-    assert rc == 0 and "Traceback" not in err
+    assert_clean_exit(*e.stop())
 
 
 # --- the classic gRPC API -------------------------------------------------------------------

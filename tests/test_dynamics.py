@@ -25,8 +25,9 @@ def test_table1_values_exactly(table1, table1_plus):
 
 def test_airframe_errors_name_file_and_key(tmp_path):
     bad = tmp_path / "bad.yaml"
-    bad.write_text((load_airframe.__globals__["resources"].files("xquad_params") / "airframes" / "table1_x.yaml")
-                   .read_text().replace("mass: {value: 0.62", "mass: {value: -1"))
+    from autopilot.params import shipped_data
+    bad.write_text((shipped_data() / "airframes" / "table1_x.yaml").read_text()
+                   .replace("mass: {value: 0.62", "mass: {value: -1"))
     with pytest.raises(AirframeError, match=r"bad\.yaml: mass"):
         load_airframe(bad)
     with pytest.raises(AirframeError, match="geometry"):

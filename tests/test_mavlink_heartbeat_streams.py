@@ -254,3 +254,45 @@ def test_streams_fall_due_on_their_intervals_grid_whenever_they_start():
     late.set_interval(30, 500_000, 2_997_500)
     assert late.next_due_us == 2_750_000 + 500_000
     assert late.due(3_250_000) == [30] and late.next_due_us == 3_500_000       # and back on the grid
+
+
+def test_srn_parameters_change_the_streams_of_their_channel_at_once():
+    a = Client()
+    b = Client(a.h)                                # channel 1: SR1_*
+    # a rate asked for on another group stays as asked
+    a.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mavlink.MAVLINK_MSG_ID_ATTITUDE, 100000)
+    a.send(mavlink.MAVLink_param_set_message(1, 1, b"SR0_POSITION", 20.0, mavlink.MAV_PARAM_TYPE_INT16))
+    a.step(2)
+    assert [v.param_value for v in a.of_type("PARAM_VALUE") if v.param_id == "SR0_POSITION"] == [20.0]
+    a.received.clear()
+    b.received.clear()
+    for _ in range(2000):                          # 5 s
+        a.step(1)
+        for data in b.link.drain():
+            b.received.extend(b.parser.parse_buffer(data) or [])
+    assert abs(len(a.of_type("GLOBAL_POSITION_INT")) - 100) <= 2        # SR0_POSITION 20 Hz
+    assert abs(len(a.of_type("LOCAL_POSITION_NED")) - 100) <= 2
+    assert abs(len(a.of_type("ATTITUDE")) - 50) <= 2                    # 10 Hz as set, not SR0_EXTRA1
+    assert abs(len(b.of_type("GLOBAL_POSITION_INT")) - 20) <= 2         # channel 1 keeps SR1_POSITION
+    # 0 stops the group; SET_MESSAGE_INTERVAL 0 (the default) now means the new rate
+    a.send(mavlink.MAVLink_param_set_message(1, 1, b"SR0_POSITION", 0.0, mavlink.MAV_PARAM_TYPE_INT16))
+    a.step(2)
+    a.received.clear()
+    a.run(2.0)
+    assert not a.of_type("GLOBAL_POSITION_INT") and a.of_type("ATTITUDE")
+    a.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mavlink.MAVLINK_MSG_ID_GLOBAL_POSITION_INT, 0)
+    a.run(2.0)
+    assert not a.of_type("GLOBAL_POSITION_INT")
+
+
+def test_a_channel_opened_after_an_srn_change_starts_at_the_new_rate():
+    a = Client()
+    a.fw.params.set("SR1_EXTRA1", 10)
+    a.step(1)
+    b = Client(a.h, mode=None)
+    b.received.clear()
+    for _ in range(1200):                          # 3 s
+        a.step(1)
+        for data in b.link.drain():
+            b.received.extend(b.parser.parse_buffer(data) or [])
+    assert abs(len(b.of_type("ATTITUDE")) - 30) <= 2

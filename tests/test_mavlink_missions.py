@@ -413,7 +413,7 @@ def test_loiter_turns_flies_to_the_edge_and_goes_round_counter_clockwise():
     for _ in range(120 * 40):
         c.step(10)
         e = c.fw.est
-        if c.fw.mode.stage == "circle":
+        if c.fw.mode.stage.value == "circle":
             radii.append(math.hypot(e.x - 30.0, e.y))
             a = math.atan2(e.y, e.x - 30.0)
             if angle is not None:

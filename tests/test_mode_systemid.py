@@ -8,7 +8,7 @@ from test_logger import records
 from test_stick_modes import airborne, hold_rc
 
 from autopilot.hal import MemoryLogStore
-from autopilot.mode_systemid import chirp
+from autopilot.modes.systemid import chirp
 from sitl.harness import Harness
 
 

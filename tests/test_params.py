@@ -91,3 +91,61 @@ def test_pid_groups_expand_to_arducopter_suffixes():
     names = [s.name for s in specs]
     assert names == ["ATC_RAT_RLL_" + t for t in ("P", "I", "D", "FF", "IMAX", "FLTD")]
     assert specs[0].default == 2.0 and specs[0].type == "REAL32"
+
+
+def test_a_subscription_runs_first_then_only_when_a_name_it_read_changes(reg):
+    seen = []
+    sub = reg.subscribe(lambda p: seen.append((p["FENCE_ENABLE"], p["FENCE_RADIUS"])))
+    assert sub.apply() and seen == [(0, reg["FENCE_RADIUS"])]
+    assert sub.names == {"FENCE_ENABLE", "FENCE_RADIUS"}
+    assert not sub.apply()                                   # nothing changed
+    reg.set("ATC_RAT_RLL_P", 0.2)                            # a name it does not read
+    assert not sub.apply() and len(seen) == 1
+    reg.set("FENCE_RADIUS", 120.0)
+    reg.set("FENCE_RADIUS", 130.0)                           # two changes, one run
+    assert sub.apply() and seen[-1] == (0, 130.0) and len(seen) == 2
+    reg.set("FENCE_RADIUS", 130.0)                           # the same value is no change
+    assert not sub.apply()
+
+
+def test_a_subscription_watches_what_it_read_last_time(reg):
+    # a name read only under a condition is watched from the run that read it
+    def apply(p):
+        if p["FENCE_ENABLE"]:
+            p["FENCE_ALT_MAX"]
+    sub = reg.subscribe(apply)
+    sub.apply()
+    assert sub.names == {"FENCE_ENABLE"}
+    reg.set("FENCE_ALT_MAX", 50.0)
+    assert not sub.apply()
+    reg.set("FENCE_ENABLE", 1)
+    assert sub.apply() and sub.names == {"FENCE_ENABLE", "FENCE_ALT_MAX"}
+    reg.set("FENCE_ALT_MAX", 60.0)
+    assert sub.apply()
+    sub.cancel()
+    reg.set("FENCE_ALT_MAX", 70.0)
+    assert not sub.apply()
+
+
+def test_a_refused_value_marks_no_subscription(reg):
+    sub = reg.subscribe(lambda p: p["FENCE_RADIUS"])
+    sub.apply()
+    with pytest.raises(ParameterValueError):
+        reg.set("FENCE_RADIUS", float("nan"))
+    with pytest.raises(ParameterValueError):
+        reg.update({"FENCE_RADIUS": 100.0, "FENCE_ENABLE": 7})   # all validated first: nothing stored
+    assert not sub.apply()
+
+
+def test_the_shipped_parameters_are_found_in_a_checkout_that_is_not_installed(monkeypatch):
+    from importlib import resources
+
+    from autopilot import params
+
+    def not_installed(name):
+        raise ModuleNotFoundError(f"No module named {name!r}")
+
+    installed = params.default_spec_files()
+    monkeypatch.setattr(resources, "files", not_installed)
+    assert params.shipped_data().name == "params"
+    assert params.default_spec_files() == installed

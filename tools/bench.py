@@ -173,7 +173,8 @@ def process(ground_s: float = 4.0, flying_s: float = 8.0, settle_s: float = 2.0)
             def rtf_over(seconds: float, every=None, every_sim=None) -> float:
                 """Simulated time per wall second over ``seconds`` of wall time, from time_boot_ms;
                 ``every()`` called every 0.5 s of wall time, ``every_sim(ms)`` every 0.5 s of simulated time."""
-                first = last = None
+                first: tuple[float, int] | None = None
+                last: tuple[float, int] | None = None
                 end = time.perf_counter() + seconds
                 next_call = 0.0
                 next_sim_ms = None
@@ -193,7 +194,7 @@ def process(ground_s: float = 4.0, flying_s: float = 8.0, settle_s: float = 2.0)
                     if first is None:
                         first = sample
                     last = sample
-                if first is None or last[0] <= first[0]:
+                if first is None or last is None or last[0] <= first[0]:
                     return float("nan")
                 return (last[1] - first[1]) * 1e-3 / (last[0] - first[0])
 
@@ -297,7 +298,7 @@ def clients(counts=(1, 5), seconds: float = 30.0, kind: str = "udp") -> dict:
     return {"kind": kind, "us_per_step": per_step, "us_per_extra_client": (per_step[hi] - per_step[lo]) / (hi - lo)}
 
 
-def _emit(args, result: dict, lines) -> int:
+def _emit(args, result, lines) -> int:
     """``result`` as JSON with --json, else the lines ``lines(result)`` makes of it."""
     print(json.dumps(result) if args.json else "\n".join(lines(result)))
     return 0
@@ -367,7 +368,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     sizes = tuple(int(v) for v in args.batch_sizes.split(","))
     if args.all:
-        results = {"process": process(), "in_process": in_process(args.duration, args.physics_multiple, sizes),
+        results: dict = {"process": process(), "in_process": in_process(args.duration, args.physics_multiple, sizes),
                    "clients": [clients(kind="udp"), clients(kind="tcp")], "spiral": spiral(10.0),
                    "pacing": [dict(pacing(x, 20.0), duration_s=20.0) for x in (1.0, 10.0)]}
         lines = [*_lines_process(results["process"]), *_lines_in_process(results["in_process"]),

@@ -28,7 +28,7 @@ from autopilot import mission  # noqa: E402
 from autopilot.firmware import Firmware  # noqa: E402
 from autopilot.mavlink import gcs, streams  # noqa: E402
 from autopilot.mavlink.commands import COMMANDS  # noqa: E402
-from autopilot.modes import ARDUCOPTER_MODES  # noqa: E402
+from autopilot.modes.numbers import ARDUCOPTER_MODES  # noqa: E402
 
 BEGIN, END = "<!-- compat:begin -->", "<!-- compat:end -->"
 YES, PARTIAL, NO = "✓", "partial", "✗"

@@ -78,7 +78,7 @@ def plot(d: dict, path: Path, title: str) -> None:
     axes = [fig.add_subplot(grid[i, 0], sharex=strip) for i in range(1, 5)]
     track = fig.add_subplot(grid[:, 1])
 
-    colours = {}
+    colours: dict[str, str] = {}
     for start, end, mode in mode_spans(t, d["mode"]):
         colour = colours.setdefault(mode, MODE_COLOURS[len(colours) % len(MODE_COLOURS)])
         strip.axvspan(start, end, color=colour, alpha=0.6, lw=0)

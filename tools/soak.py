@@ -136,7 +136,7 @@ FLOOD_KINDS = ("heartbeat", "param_set", "param_request_list", "command_long", "
 def flood(args) -> None:
     """Each kind against a fresh vehicle (what one flood asked for, streams at 400 Hz say, must not weigh on
     the next measurement), hovering at 10 m, from a second socket on the --in port."""
-    base = None
+    base: dict = {}
     for kind in ["none", *(args.kinds or FLOOD_KINDS)]:
         workdir = Path(tempfile.mkdtemp(prefix="xquad-soak-"))
         v = Vehicle(workdir, speedup=args.speedup)
@@ -183,7 +183,7 @@ def flood(args) -> None:
 def kill9(args) -> None:
     workdir = Path(tempfile.mkdtemp(prefix="xquad-kill9-"))
     names = ["RTL_LOIT_TIME", "CIRCLE_RADIUS", "LAND_SPEED_HIGH", "RTL_ALT_FINAL", "WPNAV_SPEED"]
-    acked = {n: None for n in names}
+    acked: dict[str, float | None] = {n: None for n in names}
     value = {n: 0 for n in names}
     bases = {"RTL_LOIT_TIME": 1000, "CIRCLE_RADIUS": 100, "LAND_SPEED_HIGH": 0, "RTL_ALT_FINAL": 0,
              "WPNAV_SPEED": 100}

@@ -19,6 +19,14 @@ def message_id(name: str) -> int | None:
     return getattr(mavlink, "MAVLINK_MSG_ID_" + name, None)
 
 
+def known_message_id(name: str) -> int:
+    """The id of a message of the dialect (a name this code spells: ValueError if the dialect has none)."""
+    msgid = message_id(name)
+    if msgid is None:
+        raise ValueError(f"no MAVLink message {name}")
+    return msgid
+
+
 def message_name(msgid: int) -> str | None:
     cls = mavlink.mavlink_map.get(msgid)
     return cls.msgname if cls is not None else None

@@ -12,7 +12,6 @@ refusal comes with a STATUSTEXT saying why.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from autopilot import rc_aux
 from autopilot.fence import ALT_MIN
@@ -25,36 +24,18 @@ from autopilot.mavlink.codec import (
     MAV_RESULT_UNSUPPORTED,
     mavlink,
 )
-from autopilot.mavlink.setpoints import MAX_ALTITUDE
+from autopilot.mavlink.command_args import MAX_HOME_DISTANCE, Command, location_ned
+from autopilot.mavlink.missions import set_current
+from autopilot.mission import MISSION
+from autopilot.modes.numbers import ModeNumber
 from autopilot.navigation import SPEED_KINDS
+from autopilot.severity import SEV_CRITICAL, SEV_INFO, SEV_WARNING
 from autopilot.version import banner
 
 FORCE_ARM = (2989, 21196)        # MAVProxy's "arm throttle force", MAVSDK's kill/force
 FORCE_DISARM = 21196
 RETRY_WINDOW_US = 5_000_000
 MAX_REMEMBERED = 64              # (sender, command) results kept for retries; the oldest go first
-MAX_HOME_DISTANCE = 50_000.0     # [m] from the EKF origin, as ArduPilot
-
-
-@dataclass(frozen=True)
-class Command:
-    """COMMAND_LONG and COMMAND_INT in one shape; for COMMAND_INT, x and y are lat/lon * 1e7 (or local)."""
-
-    command: int
-    p1: float
-    p2: float
-    p3: float
-    p4: float
-    x: float          # param5 (COMMAND_LONG) or x (COMMAND_INT)
-    y: float
-    z: float
-    frame: int | None  # None for COMMAND_LONG
-    confirmation: int
-    sender: tuple[int, int]
-
-    @property
-    def is_int(self) -> bool:
-        return self.frame is not None
 
 
 def _ack(ctx, cmd: Command, result: int):
@@ -62,7 +43,7 @@ def _ack(ctx, cmd: Command, result: int):
 
 
 def _refuse(ctx, why: str, result: int = MAV_RESULT_DENIED) -> int:
-    ctx.fw.statustext(4, why)
+    ctx.fw.statustext(SEV_WARNING, why)
     return result
 
 
@@ -77,7 +58,7 @@ def cmd_component_arm_disarm(ctx, cmd: Command, out: list) -> int:
     fw = ctx.fw
     if cmd.p1 == 1.0:
         if not fw.ekf_ready and cmd.p2 not in FORCE_ARM:
-            fw.statustext(2, "PreArm: EKF still initialising")
+            fw.statustext(SEV_CRITICAL, "PreArm: EKF still initialising")
             return MAV_RESULT_FAILED                      # a pre-arm failure, as AP_Arming's
         ok, _why = fw.arm(force=cmd.p2 in FORCE_ARM)
         return MAV_RESULT_ACCEPTED if ok else MAV_RESULT_FAILED
@@ -112,47 +93,19 @@ def cmd_nav_takeoff(ctx, cmd: Command, out: list) -> int:
 
 
 def cmd_nav_land(ctx, cmd: Command, out: list) -> int:
-    ok, _ = ctx.fw.set_mode(9)
+    ok, _ = ctx.fw.set_mode(ModeNumber.LAND)
     return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
 def cmd_nav_return_to_launch(ctx, cmd: Command, out: list) -> int:
-    ok, _ = ctx.fw.set_mode(6)
+    ok, _ = ctx.fw.set_mode(ModeNumber.RTL)
     return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
 def cmd_do_land_start(ctx, cmd: Command, out: list) -> int:
     """Fly the mission's landing sequence: AUTO_RTL (ArduCopter's jump_to_landing_sequence_auto_RTL)."""
-    ok, _ = ctx.fw.set_mode(27)
+    ok, _ = ctx.fw.set_mode(ModeNumber.AUTO_RTL)
     return MAV_RESULT_ACCEPTED if ok else REFUSED
-
-
-def _location(ctx, cmd: Command) -> tuple[float, float, float] | str:
-    """Target of a global command as local NED, or why it cannot be one."""
-    fw = ctx.fw
-    if cmd.is_int:
-        lat, lon = cmd.x * 1e-7, cmd.y * 1e-7
-        frame = cmd.frame
-    else:
-        lat, lon = cmd.x, cmd.y
-        frame = mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT
-    if not all(math.isfinite(v) for v in (lat, lon, cmd.z)):
-        return "non-finite position"
-    if not (-90 <= lat <= 90 and -180 <= lon <= 180):
-        return f"latitude/longitude {lat:g}, {lon:g} out of range"
-    if frame in (mavlink.MAV_FRAME_GLOBAL, mavlink.MAV_FRAME_GLOBAL_INT):
-        alt_amsl = cmd.z
-    elif frame in (mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
-                   mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT, mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT_INT):
-        alt_amsl = fw.home.alt_amsl + cmd.z          # flat terrain at home's altitude
-    else:
-        return f"frame {frame} not supported"
-    if abs(alt_amsl - fw.home.alt_amsl) > MAX_ALTITUDE:
-        return f"altitude {alt_amsl - fw.home.alt_amsl:g} m from home's is out of range"
-    n, e, d = global_to_ned(fw.origin, lat, lon, alt_amsl)
-    if math.hypot(n, e) > MAX_HOME_DISTANCE:
-        return f"target {math.hypot(n, e) / 1000:.0f} km away"
-    return n, e, d
 
 
 def cmd_do_reposition(ctx, cmd: Command, out: list) -> int:
@@ -160,7 +113,7 @@ def cmd_do_reposition(ctx, cmd: Command, out: list) -> int:
     if not cmd.is_int:
         return MAV_RESULT_UNSUPPORTED                 # as ArduPilot: lat/lon need COMMAND_INT precision
     change_mode = int(cmd.p2) & mavlink.MAV_DO_REPOSITION_FLAGS_CHANGE_MODE if math.isfinite(cmd.p2) else 0
-    target = _location(ctx, cmd)
+    target = location_ned(ctx, cmd)
     if isinstance(target, str):
         return _refuse(ctx, f"Reposition: {target}", MAV_RESULT_DENIED)
     if target[2] > 0.0:
@@ -168,10 +121,10 @@ def cmd_do_reposition(ctx, cmd: Command, out: list) -> int:
     why = fw.fence_refuses(target)
     if why:
         return _refuse(ctx, f"Reposition: {why}", MAV_RESULT_FAILED)
-    if fw.mode is not fw.guided:
+    if not fw.mode.accepts_position_targets:
         if not change_mode:
             return _refuse(ctx, "Reposition: not in GUIDED", MAV_RESULT_DENIED)
-        ok, _ = fw.set_mode(4)
+        ok, _ = fw.set_mode(ModeNumber.GUIDED)
         if not ok:
             return REFUSED
     # ArduCopter's handle_command_int_do_reposition reads neither param1 (speed) nor param4 (yaw): the
@@ -205,9 +158,7 @@ def cmd_condition_yaw(ctx, cmd: Command, out: list) -> int:
         yaw = fw.est.yaw + (-1.0 if direction < 0 else 1.0) * math.radians(angle)
     else:
         yaw = math.radians(angle)
-    set_yaw = getattr(fw.mode, "set_yaw", None)
-    if set_yaw is not None:
-        set_yaw(fw, yaw, math.radians(rate) if rate > 0 else 0.0)
+    fw.mode.set_yaw(fw, yaw, math.radians(rate) if rate > 0 else 0.0)
     return MAV_RESULT_ACCEPTED
 
 
@@ -297,7 +248,7 @@ def cmd_do_fence_enable(ctx, cmd: Command, out: list) -> int:
         return MAV_RESULT_ACCEPTED
     fw.params.set("FENCE_ENABLE", int(cmd.p1))
     fw.fence.floor_enabled = True
-    fw.statustext(6, "Fence enabled" if cmd.p1 else "Fence disabled")
+    fw.statustext(SEV_INFO, "Fence enabled" if cmd.p1 else "Fence disabled")
     return MAV_RESULT_ACCEPTED
 
 
@@ -336,7 +287,7 @@ def cmd_run_prearm_checks(ctx, cmd: Command, out: list) -> int:
         return mavlink.MAV_RESULT_TEMPORARILY_REJECTED
     why = fw.prearm_failure()
     if why is not None:
-        fw.statustext(2, why)
+        fw.statustext(SEV_CRITICAL, why)
     return MAV_RESULT_ACCEPTED
 
 
@@ -386,9 +337,9 @@ def cmd_do_repeat_relay(ctx, cmd: Command, out: list) -> int:
 def cmd_do_set_roi_location(ctx, cmd: Command, out: list) -> int:
     """Face a location (param5-7, or x/y/z of COMMAND_INT) in GUIDED and AUTO until DO_SET_ROI_NONE."""
     fw = ctx.fw
-    if not hasattr(fw.mode, "set_roi"):
+    if not fw.mode.accepts_yaw_targets:
         return _refuse(ctx, f"ROI: needs GUIDED or AUTO (in {fw.mode.name})", MAV_RESULT_DENIED)
-    target = _location(ctx, cmd)
+    target = location_ned(ctx, cmd)
     if isinstance(target, str):
         return _refuse(ctx, f"ROI: {target}", MAV_RESULT_DENIED)
     fw.mode.set_roi(fw, target[:2])
@@ -397,8 +348,7 @@ def cmd_do_set_roi_location(ctx, cmd: Command, out: list) -> int:
 
 def cmd_do_set_roi_none(ctx, cmd: Command, out: list) -> int:
     fw = ctx.fw
-    if hasattr(fw.mode, "set_roi"):
-        fw.mode.set_roi(fw, None)
+    fw.mode.set_roi(fw, None)
     return MAV_RESULT_ACCEPTED
 
 
@@ -419,7 +369,7 @@ def cmd_request_autopilot_capabilities(ctx, cmd: Command, out: list) -> int:
 def cmd_do_send_banner(ctx, cmd: Command, out: list) -> int:
     """MAV_CMD_DO_SEND_BANNER: the firmware and frame as STATUSTEXTs, as ArduCopter's send_banner."""
     for text in banner(ctx.fw.params):
-        ctx.fw.statustext(6, text)
+        ctx.fw.statustext(SEV_INFO, text)
     return MAV_RESULT_ACCEPTED
 
 
@@ -434,22 +384,21 @@ def cmd_preflight_reboot_shutdown(ctx, cmd: Command, out: list) -> int:
         return MAV_RESULT_UNSUPPORTED if cmd.p1 == 2.0 else MAV_RESULT_ACCEPTED   # 0: do nothing
     if fw.armed:
         return _refuse(ctx, "Reboot: disarm first", MAV_RESULT_DENIED)
-    fw.statustext(6, "Rebooting")
+    fw.statustext(SEV_INFO, "Rebooting")
     fw.request_reboot()
     return MAV_RESULT_ACCEPTED
 
 
 def cmd_mission_start(ctx, cmd: Command, out: list) -> int:
     fw = ctx.fw
-    from autopilot.mission import MISSION
     count = fw.missions.count(MISSION)
     if not fw.missions.flight_items():
         return _refuse(ctx, "Mission start: no mission loaded", MAV_RESULT_DENIED)
     first = int(cmd.p1) if math.isfinite(cmd.p1) and fw.missions.first_seq() <= cmd.p1 < count and cmd.p1 >= 1 \
         else None
-    auto = fw.modes[3]
+    auto = fw.modes[ModeNumber.AUTO]
     if fw.mode is not auto:
-        ok, _ = fw.set_mode(3)
+        ok, _ = fw.set_mode(ModeNumber.AUTO)
         if not ok:
             return REFUSED
     if not fw.armed:
@@ -459,8 +408,7 @@ def cmd_mission_start(ctx, cmd: Command, out: list) -> int:
 
 
 def cmd_do_set_mission_current(ctx, cmd: Command, out: list) -> int:
-    from autopilot.mavlink.missions import set_current
-    if not math.isfinite(cmd.p1) or not set_current(ctx.fw, int(cmd.p1)):
+    if not math.isfinite(cmd.p1) or not set_current(ctx, int(cmd.p1)):
         return _refuse(ctx, f"Set mission current: no item {cmd.p1:g}", MAV_RESULT_DENIED)
     return MAV_RESULT_ACCEPTED
 
@@ -474,12 +422,12 @@ def cmd_do_pause_continue(ctx, cmd: Command, out: list) -> int:
     if action == 0:
         if fw.mode.pause(fw):
             return MAV_RESULT_ACCEPTED
-        fw.statustext(6, "Failed to pause")
+        fw.statustext(SEV_INFO, "Failed to pause")
         return MAV_RESULT_FAILED
     if action == 1:
         if fw.mode.resume(fw):
             return MAV_RESULT_ACCEPTED
-        fw.statustext(6, "Failed to resume")
+        fw.statustext(SEV_INFO, "Failed to resume")
         return MAV_RESULT_FAILED
     return MAV_RESULT_DENIED
 

@@ -73,6 +73,7 @@ def pack_plan(fw, mission_type: int) -> bytes:
     out = bytearray(_PLAN_HEADER.pack(MISSION_MAGIC, mission_type, 0, 0, count))
     for seq in range(count):
         i = item_at(fw, mission_type, seq)
+        assert i is not None, "a plan item within the count"
         out += _PLAN_ITEM.pack(i.param1, i.param2, i.param3, i.param4, i.x, i.y, i.z, i.seq, i.command, 0, 0,
                                i.frame, 0, i.autocontinue, mission_type)
     return bytes(out)
@@ -218,7 +219,7 @@ def _read(server: FtpServer, request, now: int, burst: bool) -> list[list[int]]:
         return [_nak(request, ERR_EOF)]
     if not burst:
         return [_reply(request, OP_ACK, data[offset:offset + size])]
-    out = []
+    out: list = []
     while offset < len(data) and len(out) < BURST_PACKETS:
         chunk = data[offset:offset + size]
         last = offset + size >= len(data) or len(out) == BURST_PACKETS - 1

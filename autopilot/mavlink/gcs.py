@@ -9,9 +9,9 @@ paced parameter lists and queued status texts.
 from __future__ import annotations
 
 import logging
-from typing import TYPE_CHECKING
 
 from autopilot.hal import Link
+from autopilot.interfaces import Vehicle
 from autopilot.mavlink import (
     commands,
     follow,
@@ -32,10 +32,9 @@ from autopilot.mavlink import (
 from autopilot.mavlink.channel import Channel
 from autopilot.mavlink.codec import COMPONENT_ID, mavlink
 from autopilot.mavlink.context import Context
+from autopilot.params import ParamReader, Subscription
 from autopilot.ratelimit import ReasonLimiter, TokenBucket
-
-if TYPE_CHECKING:  # pragma: no cover
-    from autopilot.firmware import Firmware
+from autopilot.severity import SEV_ERROR
 
 #: message type -> handler, gathered from the microservice modules
 HANDLERS = {}
@@ -55,7 +54,7 @@ PARAMS_PER_TICK = 2          # parameter-list pacing per channel per loop tick (
 
 
 class GCS:
-    def __init__(self, fw: Firmware):
+    def __init__(self, fw: Vehicle):
         self.fw = fw
         self.channels: list[Channel] = []
         self._next_heartbeat = 0
@@ -63,6 +62,7 @@ class GCS:
         self._texts: list[tuple[int, str]] = []
         self._text_id = 0
         self.build_errors = 0
+        self.failed_messages: set[int] = set()   # ids of the telemetry messages whose building raised
         self.internal_errors = 0              # messages refused because handling them raised (a bug, logged)
         self.executed_commands: dict = {}     # (sender, command) -> (time_us, result), for retries (bounded)
         self.setpoint_texts = ReasonLimiter(setpoints.TEXT_INTERVAL_US)
@@ -72,12 +72,29 @@ class GCS:
         self.ftp = ftp.FtpServer()
         self.log_transfer = log_transfer.LogTransfer()
         self.signing = signing.Signing()
-        self._signing_key = None              # the key the encoders were last configured with
+        self._signing_key: bytes | None = None   # the key the encoders were last configured with
+        self._stream_defaults: list[dict[int, int]] = []   # per SRn_ channel: message id -> interval [us]
 
     # --- links ------------------------------------------------------------------
+    def param_subscriptions(self) -> list[Subscription]:
+        """What the link layer reconfigures when its parameters change: the SRn_* stream rates."""
+        return [self.fw.params.subscribe(self._apply_stream_rates)]
+
+    def _apply_stream_rates(self, params: ParamReader) -> None:
+        """SRn_* (n = channel index, the last for every later channel): a change reaches the streams of its
+        channels at once, only the messages of the groups whose rate changed."""
+        self._stream_defaults = [streams.default_intervals(params, n) for n in range(streams.SR_CHANNELS)]
+        for ch in self.channels:
+            ch.streams.set_defaults(self._channel_defaults(ch.index), self.fw.time_us)
+
+    def _channel_defaults(self, index: int) -> dict[int, int]:
+        if not self._stream_defaults:
+            return streams.default_intervals(self.fw.params, index)
+        return self._stream_defaults[min(index, streams.SR_CHANNELS - 1)]
+
     def add_link(self, link: Link) -> Channel:
         index = len(self.channels)
-        ch = Channel(index, link, self.fw.sysid, streams.default_intervals(self.fw.params, index), self.fw.time_us)
+        ch = Channel(index, link, self.fw.sysid, self._channel_defaults(index), self.fw.time_us)
         self.signing.configure(ch.encoder, ch.index)
         self.channels.append(ch)
         return ch
@@ -169,7 +186,7 @@ class GCS:
         name = msg.get_type()
         log.warning("internal error handling %s: %s: %s", name, type(exc).__name__, exc,
                     exc_info=log.isEnabledFor(logging.DEBUG))
-        self.fw.statustext(3, f"{name}: internal error ({type(exc).__name__})")
+        self.fw.statustext(SEV_ERROR, f"{name}: internal error ({type(exc).__name__})")
         if name in ("COMMAND_LONG", "COMMAND_INT"):
             return [mavlink.MAVLink_command_ack_message(msg.command, mavlink.MAV_RESULT_FAILED, 0, 0,
                                                         msg.get_srcSystem(), msg.get_srcComponent())]
@@ -250,8 +267,9 @@ class GCS:
                     if self.build_errors <= 10 or self.build_errors % 1000 == 0:    # a bug, not a flood of logs
                         log.warning("telemetry message %d failed (%d so far): %s: %s", msgid, self.build_errors,
                                     type(exc).__name__, exc, exc_info=log.isEnabledFor(logging.DEBUG))
-                    if self.build_errors == 1:
-                        fw.statustext(3, f"telemetry message {msgid} failed: {type(exc).__name__}")
+                    if msgid not in self.failed_messages:         # each failing message said once
+                        self.failed_messages.add(msgid)
+                        fw.statustext(SEV_ERROR, f"telemetry message {msgid} failed: {type(exc).__name__}")
             if ch.param_queue:
                 parameters.send_queued(fw, ch, PARAMS_PER_TICK)
         if self.log_transfer.channel is not None:

@@ -9,12 +9,13 @@ transfer; a request for a log that does not exist ends the current transfer and 
 
 from __future__ import annotations
 
+from autopilot.mavlink.channel import Channel
 from autopilot.mavlink.codec import mavlink
 from autopilot.mavlink.telemetry import msg_STATUSTEXT
+from autopilot.severity import SEV_ERROR, SEV_INFO
 
 DATA_LEN = 90                 # MAVLINK_MSG_LOG_DATA_FIELD_DATA_LEN
 SENDS_PER_TICK = 40           # handle_log_sending's num_sends on SITL
-SEV_ERROR, SEV_INFO = 3, 6
 IDLE, LISTING, SENDING = 0, 1, 2
 
 
@@ -23,7 +24,7 @@ class LogTransfer:
 
     def __init__(self) -> None:
         self.activity = IDLE
-        self.channel = None
+        self.channel: Channel | None = None      # the link the download goes to
         self.warned_disarm = False
         self.num_logs = 0
         self.next_entry = self.last_entry = 0
@@ -112,6 +113,7 @@ def _send_listing(lt: LogTransfer) -> None:
     # a start past the end (start > end) gets one entry for that number, empty, as get_log_info gives it; then
     # the listing ends (ArduPilot would count on through 65535 to reach the end)
     size, time_utc = lt.entries[lt.next_entry - 1] if 1 <= lt.next_entry <= len(lt.entries) else (0, 0)
+    assert lt.channel is not None, "a listing without a link"
     lt.channel.send(mavlink.MAVLink_log_entry_message(lt.next_entry, lt.num_logs, lt.last_entry,
                                                       time_utc & 0xFFFFFFFF, size & 0xFFFFFFFF))
     if lt.next_entry >= lt.last_entry:

@@ -24,6 +24,8 @@ from dataclasses import dataclass, field
 
 from autopilot.fence import FenceError, zones_from_items
 from autopilot.mavlink.codec import mavlink
+from autopilot.mavlink.command_args import Command, location_ned
+from autopilot.mavlink.telemetry import msg_MISSION_CURRENT
 from autopilot.mission import (
     FENCE,
     MAX_ITEMS,
@@ -36,6 +38,8 @@ from autopilot.mission import (
     int_frame,
     validate,
 )
+from autopilot.modes.numbers import ModeNumber
+from autopilot.severity import SEV_INFO, SEV_WARNING
 
 REQUEST_TIMEOUT_US = 1_000_000
 UPLOAD_TIMEOUT_US = 30_000_000
@@ -123,7 +127,7 @@ def handle_MISSION_WRITE_PARTIAL_LIST(ctx, msg) -> list:
     stored = list(ctx.fw.missions.items[mtype])
     start, end = msg.start_index, msg.end_index
     if not (0 <= start <= end <= len(stored)) or end + 1 > MAX_ITEMS:
-        ctx.fw.statustext(4, "Flight plan update rejected")
+        ctx.fw.statustext(SEV_WARNING, "Flight plan update rejected")
         return [_ack(partner, mtype, mavlink.MAV_MISSION_ERROR)]
     uploads = _uploads(ctx)
     now = ctx.fw.time_us
@@ -146,7 +150,7 @@ def _receive_item(ctx, item: MissionItem, sender) -> list:
     result = validate(item, up.count)
     if result != mavlink.MAV_MISSION_ACCEPTED:
         del uploads[item.mission_type]
-        ctx.fw.statustext(4, f"Mission upload: item {item.seq} refused ({_result_name(result)})")
+        ctx.fw.statustext(SEV_WARNING, f"Mission upload: item {item.seq} refused ({_result_name(result)})")
         return [_ack(up.partner, up.mission_type, result)]
     up.items.append(item)
     up.last_request_us = up.last_progress_us = now
@@ -159,7 +163,7 @@ def _receive_item(ctx, item: MissionItem, sender) -> list:
         try:
             zones_from_items(up.items, ctx.fw.origin)       # polygons whole, circles with a radius
         except FenceError as exc:
-            ctx.fw.statustext(4, f"Fence upload refused: {exc}")
+            ctx.fw.statustext(SEV_WARNING, f"Fence upload refused: {exc}")
             return [_ack(up.partner, up.mission_type, mavlink.MAV_MISSION_INVALID)]
     name = {MISSION: "mission", FENCE: "fence", RALLY: "rally"}[up.mission_type]
     return _store(ctx, {up.mission_type: up.items}, up.partner, up.mission_type,
@@ -174,10 +178,10 @@ def _store(ctx, plans: dict, partner, mtype: int, text: str) -> list:
     def saved(error: str | None) -> None:
         if error is None:
             if text:
-                fw.statustext(6, text)
+                fw.statustext(SEV_INFO, text)
             channel.send(_ack(partner, mtype, mavlink.MAV_MISSION_ACCEPTED))
         else:
-            fw.statustext(4, f"Flight plan not saved ({error}); the stored plan is unchanged")
+            fw.statustext(SEV_WARNING, f"Flight plan not saved ({error}); the stored plan is unchanged")
             channel.send(_ack(partner, mtype, mavlink.MAV_MISSION_ERROR))
 
     fw.store_plans(plans, saved)
@@ -204,11 +208,10 @@ def handle_MISSION_ITEM(ctx, msg) -> list:
 def _guided_goto(ctx, msg, int_form: bool = False) -> list:
     """MISSION_ITEM(_INT) with current = 2: fly there in GUIDED (DroneKit's simple_goto, ArduPilot's
     'guided WP')."""
-    from autopilot.mavlink.commands import Command, _location
     fw = ctx.fw
     partner = _sender(msg)
     if fw.mode is not fw.guided:
-        fw.statustext(4, "Guided go-to refused: not in GUIDED")
+        fw.statustext(SEV_WARNING, "Guided go-to refused: not in GUIDED")
         return [_ack(partner, MISSION, mavlink.MAV_MISSION_ERROR)]
     cmd = Command(msg.command, msg.param1, msg.param2, msg.param3, msg.param4, msg.x, msg.y, msg.z,
                   None, 0, partner)
@@ -217,13 +220,13 @@ def _guided_goto(ctx, msg, int_form: bool = False) -> list:
     elif msg.frame in (mavlink.MAV_FRAME_GLOBAL, mavlink.MAV_FRAME_GLOBAL_INT):
         cmd = Command(msg.command, 0, 0, 0, 0, int(msg.x * 1e7), int(msg.y * 1e7), msg.z,
                       mavlink.MAV_FRAME_GLOBAL_INT, 0, partner)
-    target = _location(ctx, cmd)
+    target = location_ned(ctx, cmd)
     if isinstance(target, str) or target[2] > 0.0:
-        fw.statustext(4, f"Guided go-to refused: {target if isinstance(target, str) else 'below home'}")
+        fw.statustext(SEV_WARNING, f"Guided go-to refused: {target if isinstance(target, str) else 'below home'}")
         return [_ack(partner, MISSION, mavlink.MAV_MISSION_INVALID)]
     why = fw.guided.set_position(fw, target)
     if why:
-        fw.statustext(4, f"Guided go-to refused: {why}")
+        fw.statustext(SEV_WARNING, f"Guided go-to refused: {why}")
         return [_ack(partner, MISSION, mavlink.MAV_MISSION_DENIED)]
     return [_ack(partner, MISSION, mavlink.MAV_MISSION_ACCEPTED)]
 
@@ -306,23 +309,23 @@ def handle_MISSION_CLEAR_ALL(ctx, msg) -> list:
     return _store(ctx, {t: [] for t in types}, partner, mtype, "")
 
 
-def set_current(fw, seq: int) -> bool:
+def set_current(ctx, seq: int) -> bool:
     """MISSION_SET_CURRENT / DO_SET_MISSION_CURRENT: jump to ``seq`` (restarting there in AUTO)."""
+    fw = ctx.fw
     items = fw.missions.items[MISSION]
     if not fw.missions.first_seq() <= seq < len(items):
         return False
     fw.missions.current = seq
-    auto = fw.modes.get(3)
+    auto = fw.modes.get(ModeNumber.AUTO)
     if fw.mode is auto and auto.started:
         auto.start(fw, seq)
-    fw.gcs.mission_current_now()
+    ctx.gcs.mission_current_now()
     return True
 
 
 def handle_MISSION_SET_CURRENT(ctx, msg) -> list:
-    if not set_current(ctx.fw, msg.seq):
-        ctx.fw.statustext(4, f"Mission: no item {msg.seq} to make current")
-    from autopilot.mavlink.telemetry import msg_MISSION_CURRENT
+    if not set_current(ctx, msg.seq):
+        ctx.fw.statustext(SEV_WARNING, f"Mission: no item {msg.seq} to make current")
     return [msg_MISSION_CURRENT(ctx.fw)]
 
 
@@ -332,7 +335,7 @@ def update(fw, uploads: Uploads) -> None:
     for mtype, up in list(uploads.items()):
         if now - up.last_progress_us > UPLOAD_TIMEOUT_US:
             del uploads[mtype]
-            fw.statustext(4, "Mission upload timed out; the stored plan is unchanged")
+            fw.statustext(SEV_WARNING, "Mission upload timed out; the stored plan is unchanged")
             up.channel.send(_ack(up.partner, mtype, mavlink.MAV_MISSION_OPERATION_CANCELLED))
         elif now - up.last_request_us >= REQUEST_TIMEOUT_US:
             up.retries += 1

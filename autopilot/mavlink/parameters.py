@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from autopilot.mavlink.codec import decode_text, encode_text, mavlink
 from autopilot.params import ParameterValueError, UnknownParameterError
+from autopilot.severity import SEV_WARNING
 
 ECHO_INDEX = 65535           # ArduPilot echoes sets and reads by name with index 65535
 
@@ -54,7 +55,7 @@ def handle_PARAM_REQUEST_READ(ctx, msg) -> list:
             name = decode_text(msg.param_id)
             params.spec(name)
     except UnknownParameterError as exc:
-        ctx.fw.statustext(4, f"Param read: {exc}")
+        ctx.fw.statustext(SEV_WARNING, f"Param read: {exc}")
         return []
     # as GCS_Param.cpp: the reply carries the index asked for (-1, sent as 65535, for a read by name)
     return [param_value_msg(ctx.fw, name, msg.param_index if msg.param_index >= 0 else ECHO_INDEX)]
@@ -66,7 +67,7 @@ def handle_PARAM_SET(ctx, msg) -> list:
     try:
         spec = fw.params.spec(name)
     except UnknownParameterError:
-        fw.statustext(4, f"Param set: unknown parameter {name}")
+        fw.statustext(SEV_WARNING, f"Param set: unknown parameter {name}")
         return []
     value = msg.param_value
     if spec.is_integer and value == value and abs(value) != float("inf") and value == int(value):
@@ -74,7 +75,7 @@ def handle_PARAM_SET(ctx, msg) -> list:
     try:
         stored = spec.coerce(value)
     except ParameterValueError as exc:
-        fw.statustext(4, f"Param {name}: {exc.reason}")
+        fw.statustext(SEV_WARNING, f"Param {name}: {exc.reason}")
         return [param_value_msg(fw, name, ECHO_INDEX)]
     if stored == fw.params[name] and not fw.param_pending(name):
         return [param_value_msg(fw, name, ECHO_INDEX)]        # unchanged: nothing to save, echoed at once
@@ -84,7 +85,7 @@ def handle_PARAM_SET(ctx, msg) -> list:
         if error is None:
             ctx.gcs.broadcast(param_value_msg(fw, name, ECHO_INDEX))
         else:                                  # not durable: memory unchanged, the echo says so
-            fw.statustext(4, f"Param {name}: not saved ({error})")
+            fw.statustext(SEV_WARNING, f"Param {name}: not saved ({error})")
             channel.send(param_value_msg(fw, name, ECHO_INDEX))
 
     fw.set_param_durably(name, stored, saved)

@@ -15,7 +15,9 @@ import math
 
 from autopilot.geo import global_to_ned
 from autopilot.mavlink.codec import mavlink
-from autopilot.modes import Guided
+from autopilot.modes.guided import Guided, GuidedSub
+from autopilot.rotation import quat_to_euler
+from autopilot.severity import SEV_WARNING
 
 POS_IGNORE = 0b000000111
 VEL_IGNORE = 0b000111000
@@ -45,7 +47,7 @@ class Rejected(Exception):
 def _ignore(ctx, why: str) -> list:
     """STATUSTEXT about an ignored setpoint, at most one per reason every 2 s (offboard streams at 20 Hz)."""
     if ctx.gcs.setpoint_texts.allow(why, ctx.fw.time_us):
-        ctx.fw.statustext(4, f"Setpoint ignored: {why}")
+        ctx.fw.statustext(SEV_WARNING, f"Setpoint ignored: {why}")
     return []
 
 
@@ -109,7 +111,7 @@ def _rotate_body(fw, v):
 
 def handle_SET_POSITION_TARGET_LOCAL_NED(ctx, msg) -> list:
     fw = ctx.fw
-    if fw.mode is not fw.guided:
+    if not fw.mode.accepts_position_targets:
         return _ignore(ctx, f"not in GUIDED ({fw.mode.name})")
     frame = msg.coordinate_frame
     if frame not in LOCAL_FRAMES:
@@ -143,7 +145,7 @@ def handle_SET_POSITION_TARGET_LOCAL_NED(ctx, msg) -> list:
 
 def handle_SET_POSITION_TARGET_GLOBAL_INT(ctx, msg) -> list:
     fw = ctx.fw
-    if fw.mode is not fw.guided:
+    if not fw.mode.accepts_position_targets:
         return _ignore(ctx, f"not in GUIDED ({fw.mode.name})")
     frame = msg.coordinate_frame
     if frame not in GLOBAL_FRAMES:
@@ -183,8 +185,9 @@ def handle_SET_ATTITUDE_TARGET(ctx, msg) -> list:
     thrust 0.5 holds altitude, 1 climbs at WPNAV_SPEED_UP, 0 descends at WPNAV_SPEED_DN."""
     fw = ctx.fw
     g = fw.mode
-    if not isinstance(g, Guided):                  # GUIDED or GUIDED_NOGPS
+    if not g.accepts_attitude_targets:             # GUIDED or GUIDED_NOGPS
         return _ignore(ctx, f"not in GUIDED ({fw.mode.name})")
+    assert isinstance(g, Guided)
     mask = msg.type_mask
     rates_given = [not mask & b for b in (ROLL_RATE_IGNORE, PITCH_RATE_IGNORE, YAW_RATE_IGNORE_ATT)]
     try:
@@ -196,7 +199,7 @@ def handle_SET_ATTITUDE_TARGET(ctx, msg) -> list:
             raise Rejected("thrust must be 0..1")
         if mask & ATTITUDE_IGNORE:
             roll, pitch, yaw = fw.targets.roll, fw.targets.pitch, fw.targets.yaw
-            if g.sub != "angle":
+            if g.sub is not GuidedSub.ANGLE:
                 roll, pitch, yaw = fw.est.roll, fw.est.pitch, fw.est.yaw
         else:
             w, x, y, z = msg.q
@@ -204,9 +207,7 @@ def handle_SET_ATTITUDE_TARGET(ctx, msg) -> list:
             if not 0.5 < n < 1.5:
                 raise Rejected("quaternion is not a rotation")
             w, x, y, z = w / n, x / n, y / n, z / n
-            roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-            pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
-            yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+            roll, pitch, yaw = quat_to_euler(w, x, y, z)
         rates = (msg.body_roll_rate if rates_given[0] else 0.0, msg.body_pitch_rate if rates_given[1] else 0.0,
                  msg.body_yaw_rate if rates_given[2] else 0.0)
         if any(abs(r) > MAX_YAW_RATE for r in rates):

@@ -26,6 +26,7 @@ import hmac
 from collections import OrderedDict
 
 from autopilot.mavlink.codec import SIGNATURE_LEN, SIGNED, STX_V2, mavlink
+from autopilot.severity import SEV_WARNING
 
 EPOCH_2015_US = 1_420_070_400 * 1_000_000
 ONE_MINUTE = 60 * 100_000                  # in 10 us units
@@ -93,6 +94,7 @@ class Signing:
             return False                                  # a replay, or out of order
         if last is None and (ts + ONE_MINUTE < self.timestamp or len(self.streams) >= MAX_STREAMS):
             return False
+        assert self.key is not None, "verifying without a key"
         digest = hashlib.sha256(self.key + frame[:-6]).digest()[:6]
         if not hmac.compare_digest(digest, sig[7:]):
             return False
@@ -134,7 +136,7 @@ def handle_SETUP_SIGNING(ctx, msg) -> list:
     """Save the key, then use it (ArduPilot answers nothing; a key that cannot be saved is not used)."""
     key = bytes(msg.secret_key)
     if len(key) != 32 or not 0 <= msg.initial_timestamp <= MAX_TIMESTAMP:
-        ctx.fw.statustext(4, "Signing: SETUP_SIGNING refused (key or timestamp out of range)")
+        ctx.fw.statustext(SEV_WARNING, "Signing: SETUP_SIGNING refused (key or timestamp out of range)")
         return []
     ctx.fw.setup_signing(key, msg.initial_timestamp)
     return []

@@ -54,7 +54,7 @@ def default_intervals(params, channel_index: int) -> dict[int, int]:
         rate = params[f"SR{n}_{suffix}"]
         if rate > 0:
             for name in names:
-                msgid = codec.message_id(name)
+                msgid = codec.known_message_id(name)
                 interval = int(round(1e6 / rate))
                 out[msgid] = min(out.get(msgid, interval), interval)
     return out
@@ -86,6 +86,19 @@ class StreamState:
             self.next_due[msgid] = now_us if last is None else max(now_us, last + interval_us)
         self._earliest = min(self.next_due.values(), default=1 << 62)
 
+    def set_defaults(self, defaults: dict[int, int], now_us: int) -> None:
+        """New SRn_* rates: each message whose default interval changed goes to it at once (as ArduPilot's
+        initialise_message_intervals_for_stream: a rate a client asked for that message gives way); the
+        others keep what they have."""
+        for msgid in set(self.defaults) | set(defaults):
+            new = defaults.get(msgid)
+            if self.defaults.get(msgid) != new:
+                if new is None:
+                    del self.defaults[msgid]
+                else:
+                    self.defaults[msgid] = new
+                self._set(msgid, new, now_us)
+
     def set_interval(self, msgid: int, interval_us: int, now_us: int) -> None:
         """SET_MESSAGE_INTERVAL semantics: -1 stops, 0 restores the default, > 0 sets [us]."""
         if interval_us == 0:
@@ -113,7 +126,7 @@ class StreamState:
         interval = int(round(1e6 / rate_hz)) if rate_hz > 0 else None
         for _, names in groups:
             for name in names:
-                self._set(codec.message_id(name), interval, now_us)
+                self._set(codec.known_message_id(name), interval, now_us)
         return True
 
     @property

@@ -8,12 +8,15 @@ from __future__ import annotations
 
 import math
 
+from autopilot.control import XY
 from autopilot.estimator import GRAVITY
 from autopilot.fence import ALT_MAX, ALT_MIN, CIRCLE, POLYGON
 from autopilot.fields import saturate
 from autopilot.geo import ned_to_global
 from autopilot.mavlink.codec import mavlink
 from autopilot.mavlink.terrain import terrain_report
+from autopilot.modes.numbers import ModeNumber
+from autopilot.rotation import dcm_from_trig, euler_to_quat, ned_to_frd
 from autopilot.version import FLIGHT_SW_VERSION
 
 # MAV_SYS_STATUS_SENSOR bits
@@ -53,7 +56,7 @@ def _cdeg(rad: float) -> int:
 def base_mode(fw) -> int:
     m = mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | mavlink.MAV_MODE_FLAG_STABILIZE_ENABLED \
         | mavlink.MAV_MODE_FLAG_MANUAL_INPUT_ENABLED
-    if fw.mode.autonomous:
+    if fw.mode.is_autopilot:
         m |= mavlink.MAV_MODE_FLAG_GUIDED_ENABLED
     if fw.motors_armed():
         m |= mavlink.MAV_MODE_FLAG_SAFETY_ARMED
@@ -122,13 +125,7 @@ def msg_ATTITUDE(fw):
 
 def msg_ATTITUDE_QUATERNION(fw):
     e = fw.est
-    cr, sr = math.cos(e.roll / 2), math.sin(e.roll / 2)
-    cp, sp = math.cos(e.pitch / 2), math.sin(e.pitch / 2)
-    cy, sy = math.cos(e.yaw / 2), math.sin(e.yaw / 2)
-    w = cr * cp * cy + sr * sp * sy
-    x = sr * cp * cy - cr * sp * sy
-    y = cr * sp * cy + sr * cp * sy
-    z = cr * cp * sy - sr * sp * cy
+    w, x, y, z = euler_to_quat(e.roll, e.pitch, e.yaw)
     return mavlink.MAVLink_attitude_quaternion_message(_boot_ms(fw), w, x, y, z, e.p, e.q, e.r, [0.0] * 4)
 
 
@@ -212,7 +209,7 @@ def msg_POSITION_TARGET_LOCAL_NED(fw):
     t = fw.targets
     c = fw.cascade
     mask = 0
-    if t.xy == "angle":
+    if t.xy is XY.ANGLE:
         mask |= 0b111111
     return mavlink.MAVLink_position_target_local_ned_message(
         _boot_ms(fw), mavlink.MAV_FRAME_LOCAL_NED, mask, *t.pos_ned,
@@ -254,11 +251,8 @@ def msg_NAV_CONTROLLER_OUTPUT(fw):
 def _mag_frd(fw) -> tuple[float, float, float]:
     """The earth field [gauss] seen in the body frame (R_ned_frd^T @ B_ned)."""
     e = fw.est
-    cr, sr, cp, sp, cy, sy = e.cos_roll, e.sin_roll, e.cos_pitch, e.sin_pitch, e.cos_yaw, e.sin_yaw
-    bn, be, bd = _MAG_NED
-    return (cp * cy * bn + cp * sy * be - sp * bd,
-            (sr * sp * cy - cr * sy) * bn + (sr * sp * sy + cr * cy) * be + sr * cp * bd,
-            (cr * sp * cy + sr * sy) * bn + (cr * sp * sy - sr * cy) * be + cr * cp * bd)
+    r = dcm_from_trig(e.cos_roll, e.sin_roll, e.cos_pitch, e.sin_pitch, e.cos_yaw, e.sin_yaw)
+    return ned_to_frd(r, _MAG_NED)
 
 
 def _pressure(alt_amsl: float) -> tuple[float, float]:
@@ -302,7 +296,7 @@ def msg_MEMINFO(fw):
 
 
 def msg_MISSION_CURRENT(fw):
-    auto = fw.modes.get(3)
+    auto = fw.modes.get(ModeNumber.AUTO)
     total = fw.missions.flight_items()
     if total == 0:
         state = mavlink.MISSION_STATE_NO_MISSION

@@ -6,8 +6,10 @@ mode that is not GUIDED.
 
 from __future__ import annotations
 
-from autopilot.modes import Guided
+from autopilot.modes.guided import Guided
+from autopilot.modes.numbers import ModeNumber
 
 
 class AvoidADSB(Guided):
-    number, name = 19, "AVOID_ADSB"
+    number = ModeNumber.AVOID_ADSB
+    accepts_position_targets = False   # its own targets, not the ground station's

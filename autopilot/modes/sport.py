@@ -12,12 +12,14 @@ from __future__ import annotations
 
 import math
 
-from autopilot.mode_acro import level_rates
-from autopilot.modes_manual import _StickMode
+from autopilot.control import XY
+from autopilot.modes.acro import level_rates
+from autopilot.modes.numbers import ModeNumber
+from autopilot.modes.stick import StickMode
 
 
-class Sport(_StickMode):
-    number, name = 13, "SPORT"
+class Sport(StickMode):
+    number = ModeNumber.SPORT
     requires_position = False
 
     def run(self, fw, dt: float) -> None:
@@ -31,7 +33,7 @@ class Sport(_StickMode):
         pitch_rate = fw.rc.stick(p, "pitch") * rp_rate + level[1]
         yaw_rate = fw.rc.stick(p, "yaw") * math.radians(p["PILOT_Y_RATE"])
         # input_euler_rate_roll_pitch_yaw: earth-frame (Euler) rates to body rates, (2)
-        t.xy = "rate"
+        t.xy = XY.RATE
         t.rate_frd = (roll_rate - e.sin_pitch * yaw_rate,
                       e.cos_roll * pitch_rate + e.sin_roll * e.cos_pitch * yaw_rate,
                       -e.sin_roll * pitch_rate + e.cos_roll * e.cos_pitch * yaw_rate)

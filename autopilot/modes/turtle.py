@@ -6,11 +6,12 @@ flip itself is not emulated.
 
 from __future__ import annotations
 
-from autopilot.modes import Mode
+from autopilot.modes.base import Mode
+from autopilot.modes.numbers import ModeNumber
 
 
 class Turtle(Mode):
-    number, name = 28, "TURTLE"
+    number = ModeNumber.TURTLE
     requires_position = False
 
     def enter(self, fw) -> str | None:

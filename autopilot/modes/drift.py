@@ -14,11 +14,15 @@ from __future__ import annotations
 import math
 
 from autopilot.attitude import wrap_pi
-from autopilot.modes_manual import _StickMode, pilot_throttle
+from autopilot.control import XY, Z
+from autopilot.modes.numbers import ModeNumber
+from autopilot.modes.stick import StickMode, pilot_throttle
 
 SPEEDGAIN, SPEEDLIMIT = 8.0, 560.0                  # DRIFT_SPEEDGAIN, DRIFT_SPEEDLIMIT [cm/s]
 THR_ASSIST_GAIN, THR_ASSIST_MAX = 0.0018, 0.3       # DRIFT_THR_ASSIST_GAIN, DRIFT_THR_ASSIST_MAX
 THR_MIN, THR_MAX = 0.213, 0.787                     # the throttle band the assist works in
+
+
 CDEG = 100.0 * 180.0 / math.pi                      # rad -> centidegrees
 
 
@@ -31,8 +35,8 @@ def throttle_assist(vel_up_cms: float, throttle: float) -> float:
     return max(0.0, min(1.0, throttle + assist))
 
 
-class Drift(_StickMode):
-    number, name = 11, "DRIFT"
+class Drift(StickMode):
+    number = ModeNumber.DRIFT
     idle_when_landed = False      # its roll input is filtered every run
 
     def enter(self, fw) -> str | None:
@@ -63,7 +67,7 @@ class Drift(_StickMode):
         throttle = throttle_assist(-e.vz * 100.0, pilot_throttle(fw, fw.cascade.throttle_hover))
         if not self._flying_on_manual_throttle(fw, throttle):
             return
-        t.xy, t.z = "angle", "thrust"
+        t.xy, t.z = XY.ANGLE, Z.THRUST
         t.roll, t.pitch = target_roll / CDEG, target_pitch / CDEG
         t.thrust, t.boost = throttle, True
         t.yaw_rate = yaw_rate / CDEG

@@ -17,20 +17,31 @@ from __future__ import annotations
 
 import math
 
-from autopilot.modes import Mode
-from autopilot.modes_manual import pilot_throttle
+from autopilot.control import XY, Z
+from autopilot.modes.base import Mode
+from autopilot.modes.numbers import ModeNumber
+from autopilot.modes.stick import pilot_throttle
+from autopilot.severity import SEV_WARNING
 
 THR_INC, THR_DEC = 0.20, 0.24                # FLIP_THR_INC, FLIP_THR_DEC
+
+
 ROTATION_RATE = math.radians(400.0)          # FLIP_ROTATION_RATE
+
+
 TIMEOUT_US = 2_500_000                       # FLIP_TIMEOUT_MS
+
+
 RECOVERY_ANGLE = math.radians(5.0)           # FLIP_RECOVERY_ANGLE
 STICK_40_DEG = 4000 / 4500                   # a stick past this is a pilot taking over (control_in 4000 of 4500)
+
+
 STICK_DIRECTION = 300 / 4500
 START, ROLL, RECOVER = "start", "roll", "recover"
 
 
 class Flip(Mode):
-    number, name = 14, "FLIP"
+    number = ModeNumber.FLIP
     requires_position = False
 
     def enter(self, fw) -> str | None:
@@ -51,10 +62,10 @@ class Flip(Mode):
         if abs(pitch_in) > STICK_DIRECTION:
             # ArduCopter would pitch-flip; the model's Euler-angle kinematics (the paper's (2)) are singular at
             # 90 deg of pitch, so this emulator cannot fly one: refused, and said so (compatibility table)
-            fw.statustext(4, "Flip: pitch flips cannot be simulated (Euler model); roll flips only")
+            fw.statustext(SEV_WARNING, "Flip: pitch flips cannot be simulated (Euler model); roll flips only")
             return failed
         self.roll_dir = 1 if roll_in >= 0.0 else -1
-        lean = math.radians(p["ANGLE_MAX"] * 0.01)
+        lean = math.radians(p.scaled("ANGLE_MAX"))
         e = fw.est
         self.attitude = (max(-lean, min(lean, e.roll)), max(-lean, min(lean, e.pitch)), e.yaw)
         return None
@@ -62,7 +73,7 @@ class Flip(Mode):
     def _back(self, fw) -> None:
         ok, _ = fw.set_mode(self.original)
         if not ok:
-            fw.set_mode(0)
+            fw.set_mode(ModeNumber.STABILIZE)
 
     def run(self, fw, dt: float) -> None:
         p, e, t = fw.params, fw.est, fw.targets
@@ -73,7 +84,7 @@ class Flip(Mode):
         throttle = pilot_throttle(fw, fw.cascade.throttle_hover)
         angle = e.roll * self.roll_dir
         rate = (ROTATION_RATE * self.roll_dir, 0.0, 0.0)
-        t.xy = "rate"
+        t.xy = XY.RATE
         if self.state == START:
             throttle += THR_INC
             if angle >= math.radians(45.0):
@@ -83,11 +94,11 @@ class Flip(Mode):
             if math.radians(-90.0) < angle < math.radians(45.0):
                 self.state = RECOVER
         if self.state == RECOVER:
-            t.xy = "angle"
+            t.xy = XY.ANGLE
             t.roll, t.pitch, t.yaw = self.attitude
             t.yaw_rate = 0.0
             throttle += THR_INC
             if abs(self.attitude[0] - e.roll) <= RECOVERY_ANGLE:
                 self._back(fw)
         t.rate_frd = rate
-        t.z, t.thrust, t.boost = "thrust", throttle, False
+        t.z, t.thrust, t.boost = Z.THRUST, throttle, False

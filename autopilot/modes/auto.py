@@ -16,17 +16,19 @@ auto-armed rule); already flying, it starts at once.
 from __future__ import annotations
 
 import math
+from enum import Enum
 
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot.attitude import wrap_pi
+from autopilot.control import XY, Z
 from autopilot.geo import Location
 from autopilot.mission import MISSION, MissionItem, position_ned
-from autopilot.modes import (
+from autopilot.modes.base import (
     LANDED_LANDING,
     LANDED_TAKEOFF,
     NEVER_US,
-    RTL,
+    AutoYaw,
     Mode,
     YawControl,
     descend,
@@ -35,19 +37,40 @@ from autopilot.modes import (
     path_in_core,
     speed_towards,
 )
-from autopilot.navigation import SPEED_KINDS, CirclePath, StraightLinePath, component_limit
+from autopilot.modes.numbers import ModeNumber
+from autopilot.modes.rtl import RTL, ReturnStage
+from autopilot.navigation import SPEED_KINDS, CirclePath, NavSpeeds, StraightLinePath, component_limit
+from autopilot.severity import SEV_INFO, SEV_WARNING
 
 c = mavlink
+
+
 AUTO_OPTION_ALLOW_ARMING = 1
+
+
 AUTO_OPTION_TAKEOFF_WITHOUT_THROTTLE = 2
 
 
+class AutoStage(Enum):
+    """What the active navigation command has AUTO do (ArduCopter's ModeAuto::SubMode)."""
+    IDLE = "idle"            # no command started yet
+    TAKEOFF = "takeoff"      # NAV_TAKEOFF (SubMode::TAKEOFF)
+    FLY = "fly"              # NAV_WAYPOINT, SPLINE, LOITER_TIME / UNLIM's way there (SubMode::WP)
+    TO_CIRCLE = "to_circle"  # NAV_LOITER_TURNS: to the circle's edge (SubMode::CIRCLE_MOVE_TO_EDGE)
+    CIRCLE = "circle"        # NAV_LOITER_TURNS: circling (SubMode::CIRCLE)
+    TO_LAND = "to_land"      # NAV_LAND with a position: there first (SubMode::LAND's horizontal stage)
+    LAND = "land"            # NAV_LAND's descent (SubMode::LAND)
+    RTL = "rtl"              # NAV_RETURN_TO_LAUNCH, flown as RTL (SubMode::RTL)
+    DONE = "done"            # the mission ended
+
+
 class Auto(YawControl, Mode):
-    number, name, autonomous = 3, "AUTO", True
+    number = ModeNumber.AUTO
+    is_autopilot = True
 
     def __init__(self) -> None:
         self.nav: MissionItem | None = None
-        self.stage = "idle"
+        self.stage = AutoStage.IDLE
         self.path: StraightLinePath | None = None
         self.started = False
         self.complete = False
@@ -77,11 +100,11 @@ class Auto(YawControl, Mode):
         self.complete = False
         self.started = False
         self.nav = None
-        self.stage = "idle"
+        self.stage = AutoStage.IDLE
         self.path = None
         self.rtl = None
         self.pending, self.condition = [], None
-        self.yaw_mode, self.yaw_target, self.yaw_rate = "hold", fw.est.yaw, 0.0
+        self.yaw_mode, self.yaw_target, self.yaw_rate = AutoYaw.HOLD, fw.est.yaw, 0.0
         fw.targets.hold((fw.est.x, fw.est.y, fw.est.z), fw.est.yaw)
         self.target = (fw.est.x, fw.est.y, fw.est.z)
         if fw.flying:
@@ -155,48 +178,49 @@ class Auto(YawControl, Mode):
                 else item.z - fw.home.alt_amsl
             goal_d = fw.home_ned[2] - alt
             self.target = (here[0], here[1], min(goal_d, here[2]))
-            self.stage = "takeoff"
+            self.stage = AutoStage.TAKEOFF
             if fw.land_complete:
                 fw.land_complete = False
-                fw.statustext(6, f"AUTO: takeoff to {alt:.1f} m")
+                fw.statustext(SEV_INFO, f"AUTO: takeoff to {alt:.1f} m")
             self.path = StraightLinePath(here, self.target, *fw.nav_speeds())
-            self.yaw_mode, self.yaw_target = "fixed", fw.est.yaw
+            self.yaw_mode, self.yaw_target = AutoYaw.FIXED, fw.est.yaw
         elif cmd == c.MAV_CMD_NAV_RETURN_TO_LAUNCH:
-            self.stage = "rtl"
+            self.stage = AutoStage.RTL
             self.rtl = RTL()
             self.rtl.enter(fw)
         elif cmd == c.MAV_CMD_NAV_LAND:
             if item.x == 0 and item.y == 0:
-                self.stage = "land"
+                self.stage = AutoStage.LAND
                 self.land_xy = (here[0], here[1])
-                fw.statustext(6, "AUTO: landing")
+                fw.statustext(SEV_INFO, "AUTO: landing")
             else:
                 goal = self._location(fw, item)
                 self.target = (goal[0], goal[1], here[2])
-                self.stage = "to_land"
+                self.stage = AutoStage.TO_LAND
                 self.path = StraightLinePath(start, self.target, *fw.nav_speeds())
                 self._set_yaw(fw, None, None, start, self.target)
         elif cmd == c.MAV_CMD_NAV_LOITER_TURNS:
             # as ArduCopter: fly to the nearest point of the circle's edge, then go round param1 times
             center = self._location(fw, item)
-            radius = abs(item.param3) or fw.params["CIRCLE_RADIUS"] * 0.01
+            radius = abs(item.param3) or fw.params.scaled("CIRCLE_RADIUS")
             dn, de = here[0] - center[0], here[1] - center[1]
             self.circle_angle = math.atan2(de, dn) if math.hypot(dn, de) > 0.1 else fw.est.yaw + math.pi
             self.circle_center, self.circle_radius = center, radius
             self.target = (center[0] + radius * math.cos(self.circle_angle),
                            center[1] + radius * math.sin(self.circle_angle), center[2])
-            self.stage = "to_circle"
+            self.stage = AutoStage.TO_CIRCLE
             self.path = StraightLinePath(start, self.target, *fw.nav_speeds())
             self._set_yaw(fw, None, None, start, self.target)
         else:   # waypoint, spline waypoint, loiter time, loiter unlimited
             self.target = self._location(fw, item)
-            self.stage = "fly"
+            self.stage = AutoStage.FLY
             speed = speed_towards(fw, start, self.target)
-            self.path = StraightLinePath(start, self.target, *fw.nav_speeds(), initial_speed=speed,
+            speeds: NavSpeeds = fw.nav_speeds()
+            self.path = StraightLinePath(start, self.target, *speeds, initial_speed=speed,
                                          end_speed=self._corner_speed(fw, item, start, self.target))
             yaw = item.param4 if cmd in (c.MAV_CMD_NAV_WAYPOINT, c.MAV_CMD_NAV_SPLINE_WAYPOINT) else math.nan
             if math.isfinite(yaw) and yaw != 0.0:
-                self.yaw_mode, self.yaw_target, self.yaw_rate = "fixed", wrap_pi(math.radians(yaw)), 0.0
+                self.yaw_mode, self.yaw_target, self.yaw_rate = AutoYaw.FIXED, wrap_pi(math.radians(yaw)), 0.0
             else:
                 self._set_yaw(fw, None, None, start, self.target)
         self.hold_until_us = 0
@@ -243,20 +267,20 @@ class Auto(YawControl, Mode):
         elif cmd == c.MAV_CMD_DO_SET_SERVO:
             why = fw.set_servo(int(item.param1), int(item.param2))
             if why:
-                fw.statustext(4, f"Mission: {why}")
+                fw.statustext(SEV_WARNING, f"Mission: {why}")
         elif cmd == c.MAV_CMD_DO_SET_RELAY:
             why = fw.set_relay(int(item.param1), item.param2 == 1.0)
             if why:
-                fw.statustext(4, f"Mission: {why}")
+                fw.statustext(SEV_WARNING, f"Mission: {why}")
         elif cmd == c.MAV_CMD_DO_REPEAT_SERVO:
             why = fw.repeat_servo(int(item.param1), int(max(0.0, min(65535.0, item.param2))), int(item.param3),
                                   max(0.0, item.param4))
             if why:
-                fw.statustext(4, f"Mission: {why}")
+                fw.statustext(SEV_WARNING, f"Mission: {why}")
         elif cmd == c.MAV_CMD_DO_REPEAT_RELAY:
             why = fw.repeat_relay(int(item.param1), int(item.param2), max(0.0, item.param3))
             if why:
-                fw.statustext(4, f"Mission: {why}")
+                fw.statustext(SEV_WARNING, f"Mission: {why}")
         elif cmd == c.MAV_CMD_DO_SET_ROI_NONE or (cmd == c.MAV_CMD_DO_SET_ROI and item.param1 == c.MAV_ROI_NONE):
             self.set_roi(fw, None)
         elif cmd in (c.MAV_CMD_DO_SET_ROI_LOCATION, c.MAV_CMD_DO_SET_ROI):
@@ -272,7 +296,7 @@ class Auto(YawControl, Mode):
         elif item.command == c.MAV_CMD_CONDITION_YAW:
             angle, rate, direction, relative = item.param1, item.param2, item.param3, item.param4
             yaw = fw.est.yaw + (-1 if direction < 0 else 1) * math.radians(angle) if relative else math.radians(angle)
-            self.yaw_mode, self.yaw_target, self.yaw_rate = "fixed", wrap_pi(yaw), math.radians(rate) if rate > 0 else 0
+            self.yaw_mode, self.yaw_target, self.yaw_rate = AutoYaw.FIXED, wrap_pi(yaw), math.radians(rate) if rate > 0 else 0
             self.condition = ("yaw", wrap_pi(yaw))
 
     def _run_commands(self, fw) -> None:
@@ -295,9 +319,10 @@ class Auto(YawControl, Mode):
 
     def _run_circle(self, fw, item: MissionItem, dt: float) -> None:
         circle = self.circle
+        assert circle is not None, "circling without a circle"
         (n, e), vel, accel = circle.advance(dt)
         t = fw.targets
-        t.xy = t.z = "pos"
+        t.xy, t.z = XY.POS, Z.POS
         t.pos_ned, t.vel_ned, t.accel_ne = (n, e, self.circle_center[2]), (vel[0], vel[1], 0.0), accel
         t.yaw = wrap_pi(circle.heading)                  # facing the centre
         t.yaw_rate = circle.rate
@@ -306,24 +331,24 @@ class Auto(YawControl, Mode):
 
     def _radius(self, fw, item: MissionItem) -> float:
         return item.param2 if item.command == c.MAV_CMD_NAV_WAYPOINT and item.param2 > 0 \
-            else fw.params["WPNAV_RADIUS"] * 0.01
+            else fw.params.scaled("WPNAV_RADIUS")
 
     def _nav_complete(self, fw) -> None:
         seq = fw.missions.current
-        fw.gcs.mission_item_reached(seq)
-        fw.statustext(6, f"Reached command #{seq}")
+        fw.mission_item_reached(seq)
+        fw.statustext(SEV_INFO, f"Reached command #{seq}")
         self.pending = []
         self._begin_nav_from(fw, seq + 1)
 
     def pause(self, fw) -> bool:
         """ModeAuto::pause: only between waypoints (not already paused, the destination not reached)."""
-        if self.stage != "fly" or self.path is None or self.path.paused or self.path.done:
+        if self.stage is not AutoStage.FLY or self.path is None or self.path.paused or self.path.done:
             return False
         self.path.paused = True
         return True
 
     def resume(self, fw) -> bool:
-        if self.stage != "fly" or self.path is None or not self.path.paused:
+        if self.stage is not AutoStage.FLY or self.path is None or not self.path.paused:
             return False
         self.path.paused = False
         return True
@@ -331,8 +356,8 @@ class Auto(YawControl, Mode):
     def _finish(self, fw) -> None:
         self.complete = True
         self.nav = None
-        self.stage = "done"
-        fw.statustext(6, "Mission complete")
+        self.stage = AutoStage.DONE
+        fw.statustext(SEV_INFO, "Mission complete")
         if fw.land_complete and fw.armed:
             fw.disarm("Mission complete")
         else:
@@ -346,13 +371,13 @@ class Auto(YawControl, Mode):
         up; in RTL's stage, as RTL is quiet."""
         if fw.missions.version != self._version:
             return False
-        if not fw.armed and fw.land_complete and self.stage != "takeoff":
+        if not fw.armed and fw.land_complete and self.stage is not AutoStage.TAKEOFF:
             return True
         if not self._flying_its_item(fw):
             return False
-        if self.stage == "rtl":
+        if self.stage is AutoStage.RTL:
             return self.rtl is not None and self.rtl.quiet(fw)
-        return (self.stage == "fly" and 0 < fw.time_us < self.hold_until_us and path_at_end(fw, self.path)
+        return (self.stage is AutoStage.FLY and 0 < fw.time_us < self.hold_until_us and path_at_end(fw, self.path)
                 and self._yaw_quiet(fw, False))
 
     def _flying_its_item(self, fw) -> bool:
@@ -361,20 +386,20 @@ class Auto(YawControl, Mode):
         return self.started and not fw.land_complete and not self.pending and self.condition is None
 
     def quiet_until_us(self, fw) -> int:
-        if self.stage == "rtl" and self.rtl is not None:
+        if self.stage is AutoStage.RTL and self.rtl is not None:
             return self.rtl.quiet_until_us(fw)
-        return self.hold_until_us if self.stage == "fly" and self.hold_until_us else NEVER_US
+        return self.hold_until_us if self.stage is AutoStage.FLY and self.hold_until_us else NEVER_US
 
     def core_path(self, fw):
         """Flying a leg -- to a waypoint, a takeoff's altitude, a loiter circle's edge, a landing point or
         RTL's -- or landing, with no command or condition waiting and no hold begun: run() advances the leg
         until its end (the descent until touchdown)."""
         if (fw.missions.version != self._version or not self._flying_its_item(fw) or self.hold_until_us
-                or self.stage not in ("fly", "takeoff", "to_circle", "to_land", "rtl", "land")):
+                or self.stage not in (AutoStage.FLY, AutoStage.TAKEOFF, AutoStage.TO_CIRCLE, AutoStage.TO_LAND, AutoStage.RTL, AutoStage.LAND)):
             return None
-        if self.stage == "rtl":
+        if self.stage is AutoStage.RTL:
             return self.rtl.core_path(fw) if self.rtl is not None else None      # run() runs the RTL's
-        if self.stage == "land":
+        if self.stage is AutoStage.LAND:
             return descent_in_core(fw, self.land_xy, self._yaw_quiet(fw, True))
         return path_in_core(fw, self.path, self._yaw_quiet(fw, True))
 
@@ -390,50 +415,52 @@ class Auto(YawControl, Mode):
                 self.start(fw)
             else:
                 return
-        if self.stage == "done":
+        if self.stage is AutoStage.DONE:
             if not fw.land_complete:
                 t.hold(self.target, t.yaw)
             return
-        if fw.land_complete and self.stage not in ("takeoff",):
-            if self.stage in ("land", "rtl") and fw.armed:
+        if fw.land_complete and self.stage not in (AutoStage.TAKEOFF,):
+            if self.stage in (AutoStage.LAND, AutoStage.RTL) and fw.armed:
                 fw.disarm("Landed")
                 self._nav_complete(fw)
             return
         self._run_commands(fw)
         item = self.nav
-        if self.stage == "rtl":
+        if self.stage is AutoStage.RTL:
+            assert self.rtl is not None, "AUTO's RTL stage without its RTL"
             self.rtl.run(fw, dt)
             return
-        if self.stage == "land":
+        assert item is not None, "AUTO flying without a navigation command"
+        if self.stage is AutoStage.LAND:
             descend(fw, self.land_xy, dt)
             self._run_yaw(fw, dt)
             return
-        if self.stage == "circle":
+        if self.stage is AutoStage.CIRCLE:
             self._run_circle(fw, item, dt)
             return
-        pos, vel = self.path.advance(dt)
-        t.xy = t.z = "pos"
-        t.pos_ned, t.vel_ned, t.accel_ne = pos, vel, self.path.accel[:2]
+        pos, vel = self.line.advance(dt)
+        t.xy, t.z = XY.POS, Z.POS
+        t.pos_ned, t.vel_ned, t.accel_ne = pos, vel, self.line.accel[:2]
         self._run_yaw(fw, dt)
         e = fw.est
         dist = math.sqrt((e.x - self.target[0]) ** 2 + (e.y - self.target[1]) ** 2 + (e.z - self.target[2]) ** 2)
-        if self.stage == "takeoff":
-            if self.path.done and abs(e.z - self.target[2]) < 0.2:
+        if self.stage is AutoStage.TAKEOFF:
+            if self.line.done and abs(e.z - self.target[2]) < 0.2:
                 self._nav_complete(fw)
-        elif self.stage == "to_circle":
-            if self.path.done and dist < 0.5:
-                self.stage = "circle"
+        elif self.stage is AutoStage.TO_CIRCLE:
+            if self.line.done and dist < 0.5:
+                self.stage = AutoStage.CIRCLE
                 xy, _, _, accel, _ = fw.nav_speeds()
                 direction = -1.0 if item.param3 < 0 else 1.0          # a negative radius: counter-clockwise
                 self.circle = CirclePath(self.circle_center[:2], self.circle_radius,
                                          direction * abs(math.radians(fw.params["CIRCLE_RATE"])), xy, accel,
                                          start_angle=self.circle_angle)
-        elif self.stage == "to_land":
-            if self.path.done and dist < 0.5:
-                self.stage = "land"
+        elif self.stage is AutoStage.TO_LAND:
+            if self.line.done and dist < 0.5:
+                self.stage = AutoStage.LAND
                 self.land_xy = (self.target[0], self.target[1])
-                fw.statustext(6, "AUTO: landing")
-        elif self.stage == "fly":
+                fw.statustext(SEV_INFO, "AUTO: landing")
+        elif self.stage is AutoStage.FLY:
             cmd = item.command
             radius = self._radius(fw, item)
             if cmd == c.MAV_CMD_NAV_LOITER_UNLIM:
@@ -447,9 +474,9 @@ class Auto(YawControl, Mode):
             if hold_s <= 0.0 and cmd != c.MAV_CMD_NAV_LOITER_TIME:
                 # as AC_WPNav: reached once the target has run its path to the waypoint -- at the corner
                 # speed when flown through, else stopped there with the vehicle within the radius
-                if self.path.done and (self.path.end_speed > 0.0 or dist <= radius):
+                if self.line.done and (self.line.end_speed > 0.0 or dist <= radius):
                     self._nav_complete(fw)
-            elif self.path.done and dist <= min(radius, 1.0):
+            elif self.line.done and dist <= min(radius, 1.0):
                 self.hold_until_us = fw.time_us + int(hold_s * 1e6)
                 if hold_s <= 0.0:
                     self._nav_complete(fw)
@@ -458,9 +485,9 @@ class Auto(YawControl, Mode):
 
     def landed_state(self, fw) -> int:
         if fw.armed and not fw.land_complete:
-            if self.stage == "takeoff":
+            if self.stage is AutoStage.TAKEOFF:
                 return LANDED_TAKEOFF
-            if self.stage == "land" or (self.stage == "rtl" and self.rtl and self.rtl.stage == "land"):
+            if self.stage is AutoStage.LAND or (self.stage is AutoStage.RTL and self.rtl and self.rtl.stage is ReturnStage.LAND):
                 return LANDED_LANDING
         return super().landed_state(fw)
 
@@ -468,36 +495,3 @@ class Auto(YawControl, Mode):
         if self.complete:
             return c.MISSION_STATE_COMPLETE
         return c.MISSION_STATE_ACTIVE if self.started else c.MISSION_STATE_NOT_STARTED
-
-
-class AutoRTL(Auto):
-    """AUTO_RTL (27): AUTO flown from the mission's landing sequence, the DO_LAND_START nearest the vehicle
-    (ModeAuto::jump_to_landing_sequence_auto_RTL); refused when the mission has none."""
-
-    number, name = 27, "AUTO_RTL"
-    init_failure_is_final = True   # Copter::set_mode's special case: AUTO in disguise, jumped to, no init
-
-    def arming_allowed(self, fw) -> bool:
-        return False                           # ModeAutoRTL::allows_arming, whatever AUTO_OPTIONS says
-
-    def landing_sequence(self, fw) -> int | None:
-        """The seq of the DO_LAND_START nearest the vehicle (one without a location counts as here)."""
-        best = None
-        for item in self.items(fw):
-            if item.command != c.MAV_CMD_DO_LAND_START:
-                continue
-            n, e, _ = self._location(fw, item)
-            d = math.hypot(n - fw.est.x, e - fw.est.y)
-            if best is None or d < best[0]:
-                best = (d, item.seq)
-        return None if best is None else best[1]
-
-    def enter(self, fw) -> str | None:
-        seq = self.landing_sequence(fw)
-        if seq is None:
-            return "Mode change to AUTO RTL failed: No landing sequence found"
-        before, fw.missions.current = fw.missions.current, seq      # AUTO then starts from there
-        why = super().enter(fw)
-        if why:
-            fw.missions.current = before
-        return why

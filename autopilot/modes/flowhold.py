@@ -5,11 +5,12 @@ init failed".  No optical flow is simulated.
 
 from __future__ import annotations
 
-from autopilot.modes import Mode
+from autopilot.modes.base import Mode
+from autopilot.modes.numbers import ModeNumber
 
 
 class FlowHold(Mode):
-    number, name = 22, "FLOWHOLD"
+    number = ModeNumber.FLOWHOLD
     requires_position = False
 
     def enter(self, fw) -> str | None:

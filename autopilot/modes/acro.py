@@ -13,11 +13,17 @@ from __future__ import annotations
 
 import math
 
-from autopilot.modes_manual import _StickMode, pilot_throttle
+from autopilot.control import XY, Z
+from autopilot.modes.numbers import ModeNumber
+from autopilot.modes.stick import StickMode, pilot_throttle
 from autopilot.navigation import sqrt_controller
 
 TRAINER_OFF, TRAINER_LEVELING, TRAINER_LIMITED = 0, 1, 2
+
+
 LEVEL_MAX_ANGLE = math.radians(30.0)       # ACRO_LEVEL_MAX_ANGLE (3000 cdeg)
+
+
 LEVEL_MAX_OVERSHOOT = math.radians(10.0)   # ACRO_LEVEL_MAX_OVERSHOOT (1000 cdeg)
 
 
@@ -38,9 +44,9 @@ def level_rates(fw, limited: bool) -> list[float]:
     level = [-max(-LEVEL_MAX_ANGLE, min(LEVEL_MAX_ANGLE, e.roll)) * p["ACRO_BAL_ROLL"],
              -max(-LEVEL_MAX_ANGLE, min(LEVEL_MAX_ANGLE, e.pitch)) * p["ACRO_BAL_PITCH"]]
     if limited:
-        angle_max = math.radians(p["ANGLE_MAX"] * 0.01)
+        angle_max = math.radians(p.scaled("ANGLE_MAX"))
         gain = math.radians(p["ACRO_RP_RATE"]) / LEVEL_MAX_OVERSHOOT
-        accel = (math.radians(p["ATC_ACCEL_R_MAX"] * 0.01), math.radians(p["ATC_ACCEL_P_MAX"] * 0.01))
+        accel = (math.radians(p.scaled("ATC_ACCEL_R_MAX")), math.radians(p.scaled("ATC_ACCEL_P_MAX")))
         for i, angle in enumerate((e.roll, e.pitch)):
             if angle > angle_max:
                 level[i] += sqrt_controller(angle_max - angle, gain, accel[i])
@@ -49,8 +55,8 @@ def level_rates(fw, limited: bool) -> list[float]:
     return level
 
 
-class Acro(_StickMode):
-    number, name = 1, "ACRO"
+class Acro(StickMode):
+    number = ModeNumber.ACRO
     requires_position = False
     allows_flip = True
     has_manual_throttle = True
@@ -78,7 +84,7 @@ class Acro(_StickMode):
             rate[0] += mix * level[0]
             rate[1] += mix * e.cos_roll * level[1]
             rate[2] += mix * -e.sin_roll * level[1]
-        t.xy, t.z = "rate", "thrust"
+        t.xy, t.z = XY.RATE, Z.THRUST
         t.rate_frd = (rate[0], rate[1], rate[2])
         t.thrust = throttle
         t.boost = False                      # ACRO: the pilot's throttle without angle boost

@@ -15,7 +15,10 @@ from __future__ import annotations
 
 import math
 
-from autopilot.modes_manual import Stabilize, pilot_lean, pilot_throttle, pilot_yaw_rate
+from autopilot.modes.numbers import ModeNumber
+from autopilot.modes.stabilize import Stabilize
+from autopilot.modes.stick import pilot_lean, pilot_throttle, pilot_yaw_rate
+from autopilot.severity import SEV_INFO
 
 DELAY_S = 1.0                   # SYSTEM_ID_DELAY: the chirp starts this long after entry
 NONE, INPUT_ROLL, INPUT_PITCH, INPUT_YAW, RECOVER_ROLL, RECOVER_PITCH, RECOVER_YAW = range(7)
@@ -50,7 +53,7 @@ def chirp(t: float, magnitude: float, f_start: float, f_stop: float, fade_in: fl
 
 
 class SystemId(Stabilize):
-    number, name = 25, "SYSTEMID"
+    number = ModeNumber.SYSTEMID
     idle_when_landed = False      # its clock runs every run
     allows_flip = False
     has_manual_throttle = True
@@ -69,7 +72,7 @@ class SystemId(Stabilize):
         self.const_freq = 2.0 / self.f_start if self.f_start > 0.0 else math.inf     # two cycles at the start
         self.time = 0.0
         self.state = TESTING
-        fw.statustext(6, f"SystemID Starting: axis={self.axis}")
+        fw.statustext(SEV_INFO, f"SystemID Starting: axis={self.axis}")
         fw.logger.record("SIDS", fw.time_us, self.axis, self.magnitude, self.f_start, self.f_stop, self.fade_in,
                          self.const_freq if math.isfinite(self.const_freq) else 0.0, self.record, self.fade_out)
         return None
@@ -80,7 +83,7 @@ class SystemId(Stabilize):
     def _stop(self, fw, text: str) -> None:
         self.state = STOPPED
         self._inject(fw, 0.0)
-        fw.statustext(6, text)
+        fw.statustext(SEV_INFO, text)
 
     def _inject(self, fw, sample: float) -> None:
         """The chirp into the rate target or the mixer (the angle and throttle axes go in :meth:`run`)."""

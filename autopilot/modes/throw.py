@@ -15,22 +15,35 @@ from __future__ import annotations
 
 import math
 
+from autopilot.control import XY, Z
 from autopilot.estimator import GRAVITY
-from autopilot.modes import Mode
+from autopilot.modes.base import Mode
+from autopilot.modes.numbers import ModeNumber
+from autopilot.severity import SEV_INFO
 
 HIGH_SPEED = 5.0                 # THROW_HIGH_SPEED [m/s]
+
+
 VERTICAL_SPEED = 0.5             # THROW_VERTICAL_SPEED [m/s]
+
+
 CONFIRM_US = 500_000
+
+
 CONFIRM_DROP = 2.5               # [m/s] of vertical speed lost within CONFIRM_US
+
+
 UPRIGHT_COS = 0.866              # rotMat.c.z: within 30 deg of level
 CLIMB_ABOVE, DROP_BELOW = 3.0, 1.0
 HEIGHT_OK, POSITION_OK = 0.5, 0.5
-NEXT_MODES = (3, 4, 6, 9, 17, 5)          # AUTO, GUIDED, RTL, LAND, BRAKE, LOITER
+
+
+NEXT_MODES = (ModeNumber.AUTO, ModeNumber.GUIDED, ModeNumber.RTL, ModeNumber.LAND, ModeNumber.BRAKE, ModeNumber.LOITER)
 DISARMED, DETECTING, UPRIGHTING, HGT_STABILISE, POSHOLD = "disarmed", "detecting", "uprighting", "height", "poshold"
 
 
 class Throw(Mode):
-    number, name = 18, "THROW"
+    number = ModeNumber.THROW
     allows_arming = True
     auto_disarm = False              # Copter::auto_disarm_check leaves THROW alone
 
@@ -38,7 +51,8 @@ class Throw(Mode):
         if fw.armed:
             return ""                # "Mode change to THROW failed: init failed"
         self.stage = DISARMED
-        self._logged_stage, self._logged_us = None, 0
+        self._logged_stage: str | None = None
+        self._logged_us = 0
         self.next_attempted = False
         self.free_fall_us = -CONFIRM_US - 1
         self.free_fall_vz_up = 0.0
@@ -86,19 +100,19 @@ class Throw(Mode):
         if not fw.armed:
             self.stage = DISARMED
         elif self.stage == DISARMED:
-            fw.statustext(6, "waiting for throw")
+            fw.statustext(SEV_INFO, "waiting for throw")
             self.stage = DETECTING
         elif self.stage == DETECTING and self._detected(fw):
-            fw.statustext(6, "throw detected - uprighting")
+            fw.statustext(SEV_INFO, "throw detected - uprighting")
             self.stage = UPRIGHTING
             fw.land_complete = False
         elif self.stage == UPRIGHTING and e.cos_roll * e.cos_pitch > UPRIGHT_COS:
-            fw.statustext(6, "uprighted - controlling height")
+            fw.statustext(SEV_INFO, "uprighted - controlling height")
             self.stage = HGT_STABILISE
             self.alt_target = alt - DROP_BELOW if fw.params["THROW_TYPE"] == 1 else alt + CLIMB_ABOVE
             self.climb = max(-e.vz, 0.0)         # going up: that speed at first; going down: a hard stop
         elif self.stage == HGT_STABILISE and self.alt_target - alt < HEIGHT_OK:
-            fw.statustext(6, "height achieved - controlling position")
+            fw.statustext(SEV_INFO, "height achieved - controlling position")
             self.stage = POSHOLD
             self.hold_xy = (e.x, e.y)
         elif self.stage == POSHOLD and math.hypot(t.pos_ned[0] - e.x, t.pos_ned[1] - e.y) < POSITION_OK:
@@ -114,21 +128,21 @@ class Throw(Mode):
             return
         t.yaw_rate = 0.0
         if self.stage == UPRIGHTING:
-            t.xy, t.z = "angle", "thrust"
+            t.xy, t.z = XY.ANGLE, Z.THRUST
             t.roll = t.pitch = 0.0
             t.thrust, t.boost = 0.5, False
             return
-        t.z = "pos"
+        t.z = Z.POS
         t.boost = True
         if self.stage == HGT_STABILISE:
             # the climb it had fades into the hold (set_alt_target_from_climb_rate_ff with a zero climb rate)
-            self.climb = max(0.0, self.climb - fw.params["BRAKE_DECEL"] * 0.01 * dt)
-            t.xy = "angle"
+            self.climb = max(0.0, self.climb - fw.params.scaled("BRAKE_DECEL") * dt)
+            t.xy = XY.ANGLE
             t.roll = t.pitch = 0.0
             t.pos_ned = (e.x, e.y, -self.alt_target)
             t.vel_ned = (0.0, 0.0, -self.climb)
         else:
-            t.xy = "pos"
+            t.xy = XY.POS
             t.pos_ned = (self.hold_xy[0], self.hold_xy[1], -self.alt_target)
             t.vel_ned = (0.0, 0.0, 0.0)
             t.accel_ne = (0.0, 0.0)

@@ -15,15 +15,23 @@ from __future__ import annotations
 
 import math
 
+from autopilot.control import XY, Z
 from autopilot.logger import EV_ZIGZAG_STORE_A, EV_ZIGZAG_STORE_B
-from autopilot.modes_manual import Loiter, pilot_yaw
+from autopilot.modes.loiter import Loiter
+from autopilot.modes.numbers import ModeNumber
+from autopilot.modes.stick import pilot_yaw
 from autopilot.navigation import StraightLinePath
+from autopilot.severity import SEV_INFO
 
 WP_RADIUS_M = 3.0                       # ZIGZAG_WP_RADIUS_CM
+
+
 LINE_INFINITY = -1
 STORING_POINTS, AUTO, MANUAL_REGAIN = "storing", "auto", "manual_regain"
 AB_MOVING, SIDEWAYS, MANUAL = "ab_moving", "sideways", "manual"
 FORWARD, RIGHT, BACKWARD, LEFT = 0, 1, 2, 3
+
+
 DIRECTIONS = ("forward", "right", "backward", "left")
 
 
@@ -43,15 +51,17 @@ def _closest_point(p, a, b):
 
 
 class ZigZag(Loiter):
-    number, name = 24, "ZIGZAG"
+    number = ModeNumber.ZIGZAG
     idle_when_landed = False      # its AUTO stage hands back to the pilot when landed
 
     def enter(self, fw) -> str | None:
         super().enter(fw)
         self.stage = STORING_POINTS
-        self.dest_a = self.dest_b = None
+        self.dest_a: tuple[float, float] | None = None     # the points A and B stored (local NE [m])
+        self.dest_b: tuple[float, float] | None = None
         self.path: StraightLinePath | None = None
-        self.dest = None
+        self.dest: tuple[float, float, float] | None = None
+        self.side_dest: tuple[float, float, float] | None = None
         self._init_auto()
         return None
 
@@ -78,7 +88,7 @@ class ZigZag(Loiter):
                 self.dest_a = here
             else:
                 self.dest_b = here
-            fw.statustext(6, f"{self.name}: point {which} stored")
+            fw.statustext(SEV_INFO, f"{self.name}: point {which} stored")
             fw.logger.event(fw, EV_ZIGZAG_STORE_A if which == "A" else EV_ZIGZAG_STORE_B)
             if self.dest_a is not None and self.dest_b is not None and self.dest_a != self.dest_b:
                 self.stage = MANUAL_REGAIN
@@ -90,10 +100,10 @@ class ZigZag(Loiter):
         self.auto_stage = AB_MOVING
         self.ab_dest = which
         if not self.is_auto or int(fw.params["ZIGZ_LINE_NUM"]) == LINE_INFINITY:
-            fw.statustext(6, f"{self.name}: moving to {which}")
+            fw.statustext(SEV_INFO, f"{self.name}: moving to {which}")
         else:
             self.line_count += 1
-            fw.statustext(6, f"{self.name}: moving to {which} (line {self.line_count}/{int(fw.params['ZIGZ_LINE_NUM'])})")
+            fw.statustext(SEV_INFO, f"{self.name}: moving to {which} (line {self.line_count}/{int(fw.params['ZIGZ_LINE_NUM'])})")
 
     def _fly_to(self, fw, dest) -> None:
         start = fw.targets.pos_ned
@@ -152,8 +162,9 @@ class ZigZag(Loiter):
         self._fly_sideways(fw)
 
     def _fly_sideways(self, fw) -> None:
+        assert self.side_dest is not None, "sideways to nowhere"
         self._fly_to(fw, self.side_dest)
-        fw.statustext(6, f"{self.name}: moving to {DIRECTIONS[_direction(fw)]}")
+        fw.statustext(SEV_INFO, f"{self.name}: moving to {DIRECTIONS[_direction(fw)]}")
 
     def return_to_manual_control(self, fw, maintain_target: bool) -> None:
         if self.stage != AUTO:
@@ -168,7 +179,7 @@ class ZigZag(Loiter):
             self.hold = None
         self.path = None
         self.is_auto = False
-        fw.statustext(6, f"{self.name}: manual control")
+        fw.statustext(SEV_INFO, f"{self.name}: manual control")
 
     def run_auto(self, fw) -> None:
         if not fw.params["ZIGZ_AUTO_ENABLE"] or self.stage != MANUAL_REGAIN:
@@ -192,10 +203,10 @@ class ZigZag(Loiter):
 
     # --- the 100 Hz loop ---------------------------------------------------------------
     def _reached(self, fw) -> bool:
-        if not self.path.done:
+        if not self.line.done:
             return False
         e = fw.est
-        if math.dist((e.x, e.y, e.z), self.dest) > WP_RADIUS_M:
+        if self.dest is None or math.dist((e.x, e.y, e.z), self.dest) > WP_RADIUS_M:
             return False
         if not self.reached_us:
             self.reached_us = fw.time_us
@@ -221,9 +232,9 @@ class ZigZag(Loiter):
                     self.return_to_manual_control(fw, True)
             else:
                 t = fw.targets
-                pos, vel = self.path.advance(dt)
-                t.xy = t.z = "pos"
-                t.pos_ned, t.vel_ned, t.accel_ne = pos, vel, self.path.accel[:2]
+                pos, vel = self.line.advance(dt)
+                t.xy, t.z = XY.POS, Z.POS
+                t.pos_ned, t.vel_ned, t.accel_ne = pos, vel, self.line.accel[:2]
                 pilot_yaw(fw, dt)
         if self.stage in (STORING_POINTS, MANUAL_REGAIN):
             super().run(fw, dt)

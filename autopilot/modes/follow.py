@@ -17,13 +17,20 @@ from __future__ import annotations
 import math
 
 from autopilot.geo import global_to_ned, ned_to_global
-from autopilot.modes import Guided
+from autopilot.modes.guided import Guided
+from autopilot.modes.numbers import ModeNumber
 from autopilot.navigation import sqrt_controller
+from autopilot.rotation import quat_to_euler
+from autopilot.severity import SEV_INFO
 
 TIMEOUT_US = 3_000_000             # AP_FOLLOW_TIMEOUT_MS
+
+
 SYSID_TIMEOUT_US = 10_000_000      # AP_FOLLOW_SYSID_TIMEOUT_MS: an automatic FOLL_SYSID is forgotten
 YAW_NONE, YAW_FACE_LEAD, YAW_SAME_AS_LEAD, YAW_DIR_OF_FLIGHT = 0, 1, 2, 3
 OFS_NED, OFS_RELATIVE = 0, 1
+
+
 OFFSETS = ("FOLL_OFS_X", "FOLL_OFS_Y", "FOLL_OFS_Z")
 
 
@@ -92,18 +99,18 @@ class FollowTarget:
         if not self._should_handle(fw, sysid) or (lat_e7 == 0 and lon_e7 == 0) or not capabilities & 1:
             return
         self.pos_ned = global_to_ned(fw.origin, lat_e7 * 1e-7, lon_e7 * 1e-7, alt_m)
-        self.vel_ned = tuple(float(v) for v in vel_ned) if capabilities & 2 else (0.0, 0.0, 0.0)
+        self.vel_ned = (float(vel_ned[0]), float(vel_ned[1]), float(vel_ned[2])) if capabilities & 2 else (0.0, 0.0, 0.0)
         self.location_us = fw.time_us
         if capabilities & 8:
             w, x, y, z = q
-            self.heading_deg = math.degrees(math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)))
+            self.heading_deg = math.degrees(quat_to_euler(w, x, y, z)[2])
             self.heading_us = fw.time_us
         self._heard(fw, sysid)
 
     def _log(self, fw) -> None:
         """FOLL (AP_Follow::Log_Write_FOLL): the lead's reported position and velocity [cm AMSL]; the estimate
         columns hold the same (the estimate is the report projected by no time at all)."""
-        if not fw.logger.open:
+        if not fw.logger.open or self.pos_ned is None:
             return
         loc = ned_to_global(fw.origin, *self.pos_ned)
         lat, lon, alt_cm = int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7)), int(round(loc.alt_amsl * 100))
@@ -128,11 +135,11 @@ class FollowTarget:
             hdg = self.heading(fw)
             if p["FOLL_OFS_TYPE"] == OFS_RELATIVE and hdg is not None:
                 off = _rotate_xy(tuple(-d for d in dist_ned), -hdg)
-                fw.statustext(6, "Relative follow offset loaded")
+                fw.statustext(SEV_INFO, "Relative follow offset loaded")
             else:
                 off = tuple(-d for d in dist_ned)
                 p.set("FOLL_OFS_TYPE", OFS_NED)
-                fw.statustext(6, "N-E-D follow offset loaded")
+                fw.statustext(SEV_INFO, "N-E-D follow offset loaded")
             for name, value in zip(OFFSETS, off):
                 p.set(name, p.spec(name).coerce(max(-100.0, min(100.0, value))))
             off = tuple(p[n] for n in OFFSETS)
@@ -173,7 +180,8 @@ class FollowTarget:
 class Follow(Guided):
     """FOLLOW (23), GUIDED's velocity controller fed by :class:`FollowTarget`."""
 
-    number, name = 23, "FOLLOW"
+    number = ModeNumber.FOLLOW
+    accepts_position_targets = False   # its own targets, not the ground station's
 
     def enter(self, fw) -> str | None:
         if not fw.params["FOLL_ENABLE"]:

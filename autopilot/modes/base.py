@@ -1,0 +1,284 @@
+"""The base of every flight mode (ArduCopter's mode.h / mode.cpp): the capability hooks, and the helpers
+several modes share (stopping, facing a point, straight-line paths and landing descents in the flight core).
+"""
+
+from __future__ import annotations
+
+import math
+from enum import Enum
+
+from autopilot import core
+from autopilot.attitude import wrap_pi
+from autopilot.control import XY, Z
+from autopilot.modes.numbers import ModeNumber
+from autopilot.navigation import CirclePath, Descent, StraightLinePath, descent_speeds
+
+NEVER_US = 1 << 62           # a time that never comes [us]
+# MAV_LANDED_STATE
+LANDED_UNDEFINED, LANDED_ON_GROUND, LANDED_IN_AIR, LANDED_TAKEOFF, LANDED_LANDING = 0, 1, 2, 3, 4
+
+
+class Mode:
+    number: ModeNumber            # each mode's own (ArduCopter's mode_number())
+    name = "?"                    # the number's name, set from it (ArduCopter's name())
+    # --- capability hooks (ArduCopter's Mode virtuals); the firmware and the link layer ask these, never the type
+    allows_arming = False       # ArduCopter's allows_arming(): the vehicle may be armed in this mode
+    is_autopilot = False        # ArduCopter's is_autopilot(): MAV_MODE_FLAG_GUIDED_ENABLED in the heartbeat
+    requires_position = True    # ArduCopter's requires_GPS(): refused until the EKF has a position
+    allows_flip = False         # ArduCopter's allows_flip(): FLIP can be entered from this mode
+    has_manual_throttle = False  # ArduCopter's has_manual_throttle(): the pilot's stick is the throttle
+    auto_disarm = True           # armed on the ground, disarm after DISARM_DELAY (THROW: never)
+    init_failure_is_final = False  # a refusal of enter() is the whole text (no "init failed" after it)
+    accepts_position_targets = False  # SET_POSITION_TARGET_* and DO_REPOSITION fly it (GUIDED)
+    accepts_attitude_targets = False  # SET_ATTITUDE_TARGET flies it (GUIDED, GUIDED_NOGPS)
+    accepts_yaw_targets = False       # CONDITION_YAW and DO_SET_ROI steer its heading (AutoYaw's modes)
+    #: the path the mode flies now (a straight line or a circle), if any: its end is the mode's waypoint
+    path: StraightLinePath | CirclePath | None = None
+
+    def __init_subclass__(cls, **kwargs: object) -> None:
+        super().__init_subclass__(**kwargs)
+        if "number" in cls.__dict__:
+            cls.name = cls.number.name
+
+    def enter(self, fw) -> str | None:
+        """Prepare the mode; return None on success, else what the mode says of it ("" for nothing; the firmware
+        then says "Mode change to NAME failed: init failed", as Copter::set_mode)."""
+        return None
+
+    def arming_allowed(self, fw) -> bool:
+        return self.allows_arming
+
+    def throttle_check(self, fw) -> str | None:
+        """Why arming is refused for the throttle in this mode (None: it is not)."""
+        return None
+
+    def set_yaw(self, fw, yaw: float, rate: float = 0.0) -> None:
+        """CONDITION_YAW (modes with :attr:`accepts_yaw_targets`; the others ignore it, as ArduCopter)."""
+
+    def set_roi(self, fw, roi_ne: tuple[float, float] | None) -> None:
+        """DO_SET_ROI_LOCATION / _NONE (modes with :attr:`accepts_yaw_targets`)."""
+
+    @property
+    def line(self) -> StraightLinePath:
+        """The straight-line path being flown, in a stage that flies one (an error in any other)."""
+        path = self.path
+        assert isinstance(path, StraightLinePath), f"{self.name}: no straight-line path now"
+        return path
+
+    def path_end(self) -> tuple[float, float, float] | None:
+        """Where the straight-line path being flown ends (None: no such path; a circle has no end)."""
+        path = self.path
+        return path.end if isinstance(path, StraightLinePath) else None
+
+    def exit(self, fw) -> None:
+        pass
+
+    def motors_stopped(self, fw) -> bool:
+        """True while the mode keeps the armed motors stopped (THROW waiting for its throw)."""
+        return False
+
+    def wp_ned(self, fw) -> tuple[float, float, float] | None:
+        """Where the mode is going, if it says so itself (ArduCopter's get_wp); None: see the path."""
+        return None
+
+    #: run() does nothing while the vehicle is disarmed on the ground (it returns before touching anything)
+    idle_when_landed = False
+
+    def quiet(self, fw) -> bool:
+        """True when :meth:`run` would change nothing now and in the loop periods that follow while only the
+        flight core runs (the firmware may then leave it out of those periods; see Firmware.quiet_ticks).
+        By default: disarmed on the ground, in a mode that does nothing there (:attr:`idle_when_landed`) --
+        neither changes without a task or a message, which end the quiet periods."""
+        return self.idle_when_landed and fw.land_complete and not fw.armed
+
+    def quiet_until_us(self, fw) -> int:
+        """While :meth:`quiet`: the time [us] from which :meth:`run` would act again (a hold that ends)."""
+        return NEVER_US
+
+    def core_path(self, fw):
+        """What the flight core may fly for the mode in the loop periods that follow, when that is all
+        :meth:`run` would do: a straight-line path (:class:`autopilot.navigation.StraightLinePath`) whose
+        advance gives the targets, until its end (where the run stops: the mode decides what comes next),
+        or a landing descent (:class:`autopilot.navigation.Descent`, until touchdown); None if neither."""
+        return None
+
+    def run(self, fw, dt: float) -> None:
+        raise NotImplementedError
+
+    def pause(self, fw) -> bool:
+        """DO_PAUSE_CONTINUE 0 (ArduCopter's Mode::pause): True if the mode stopped to hold."""
+        return False
+
+    def resume(self, fw) -> bool:
+        """DO_PAUSE_CONTINUE 1: True if a paused movement goes on."""
+        return False
+
+    def landed_state(self, fw) -> int:
+        if not fw.armed or fw.land_complete:
+            return LANDED_ON_GROUND
+        return LANDED_IN_AIR
+
+
+def speed_towards(fw, start, end) -> float:
+    """The vehicle's speed along the line from ``start`` to ``end`` (0 if moving away) [m/s]."""
+    d = [e - s for s, e in zip(start, end)]
+    n = math.sqrt(sum(v * v for v in d))
+    if n < 1e-6:
+        return 0.0
+    return max(0.0, (fw.est.vx * d[0] + fw.est.vy * d[1] + fw.est.vz * d[2]) / n)
+
+
+def face(fw, start, end, current_yaw: float) -> float:
+    """Heading from ``start`` to ``end`` if the move is long enough to have one, else ``current_yaw``."""
+    dn, de = end[0] - start[0], end[1] - start[1]
+    if math.hypot(dn, de) < 2.0:
+        return current_yaw
+    return math.atan2(de, dn)
+
+
+class Stopper:
+    """Brings the vehicle to rest at a fixed deceleration, then holds where it stopped."""
+
+    def __init__(self, fw, decel: float):
+        self.decel = decel
+        self.vel = [fw.est.vx, fw.est.vy, fw.est.vz]
+        self.stopped = False
+        self.yaw = fw.est.yaw
+
+    def run(self, fw, dt: float) -> None:
+        t = fw.targets
+        if not self.stopped:
+            speed = math.sqrt(sum(v * v for v in self.vel))
+            new_speed = max(0.0, speed - self.decel * dt)
+            scale = new_speed / speed if speed > 1e-6 else 0.0
+            self.vel = [v * scale for v in self.vel]
+            if new_speed == 0.0:
+                self.stopped = True
+                t.hold((fw.est.x, fw.est.y, fw.est.z), self.yaw)
+                return
+            t.xy, t.z = XY.VEL, Z.VEL
+            t.vel_ned = tuple(self.vel)
+            t.accel_ne = (0.0, 0.0)
+            t.yaw, t.yaw_rate = self.yaw, 0.0
+
+
+def path_at_end(fw, path) -> bool:
+    """``path`` is at its end as advance() leaves it there (advancing it gives its end again) and the
+    position targets are what it gives."""
+    if path is None or not (path.arrived() and path.s == path.length and path.v == path.end_speed
+                            and path.a == 0.0 and path.accel == (0.0, 0.0, 0.0)):
+        return False                      # (not yet the state advance() leaves at the end)
+    t, u, v = fw.targets, path.unit, path.v
+    return (t.xy is XY.POS and t.z is Z.POS and t.pos_ned == path.end and t.accel_ne == (0.0, 0.0)
+            and t.vel_ned == (u[0] * v, u[1] * v, u[2] * v))
+
+
+def path_in_core(fw, path, heading_settled: bool):
+    """``path``, when the flight core may fly it for a mode (:meth:`Mode.core_path`): flying, position targets
+    from it, the heading settled (the mode's run leaves it as it is), not yet at its end; else None."""
+    t = fw.targets
+    if path is None or not heading_settled or fw.land_complete or t.xy is not XY.POS or t.z is not Z.POS or path.near_end():
+        return None
+    return path
+
+
+class AutoYaw(Enum):
+    """How an autonomous mode steers its heading (ArduCopter's AutoYaw::Mode)."""
+    HOLD = "hold"          # the heading held (AutoYaw::Mode::HOLD)
+    FIXED = "fixed"        # a fixed heading, turned to at a rate (FIXED: CONDITION_YAW)
+    RATE = "rate"          # a yaw rate (RATE)
+    FACE = "face"          # face the direction of travel (LOOK_AT_NEXT_WP)
+    ROI = "roi"            # face a region of interest (ROI: DO_SET_ROI)
+
+
+class YawControl:
+    """Heading for the autonomous modes: hold, a fixed target (at a rate), a rate, or face the travel."""
+
+    accepts_yaw_targets = True
+    yaw_mode = AutoYaw.HOLD
+    yaw_target = 0.0
+    yaw_rate = 0.0
+    roi_ne = (0.0, 0.0)        # the region of interest to face [m], local NE from the origin
+
+    def set_yaw(self, fw, yaw: float, rate: float = 0.0) -> None:
+        """CONDITION_YAW: turn to ``yaw`` [rad] (at ``rate`` [rad/s] if > 0)."""
+        self.yaw_mode, self.yaw_target, self.yaw_rate = AutoYaw.FIXED, wrap_pi(yaw), abs(rate)
+
+    def set_roi(self, fw, roi_ne: tuple[float, float] | None) -> None:
+        """DO_SET_ROI_LOCATION: keep facing ``roi_ne`` (None: DO_SET_ROI_NONE, hold the heading)."""
+        if roi_ne is None:
+            if self.yaw_mode is AutoYaw.ROI:
+                self.yaw_mode, self.yaw_target = AutoYaw.HOLD, fw.targets.yaw
+            return
+        self.yaw_mode, self.roi_ne, self.yaw_rate = AutoYaw.ROI, (roi_ne[0], roi_ne[1]), 0.0
+
+    def _set_yaw(self, fw, yaw, yaw_rate, start, end) -> None:
+        if yaw is None and yaw_rate is None and self.yaw_mode is AutoYaw.ROI:
+            return                                      # as ArduCopter: a region of interest outlasts new targets
+        if yaw is not None:
+            self.yaw_mode, self.yaw_target, self.yaw_rate = AutoYaw.FIXED, wrap_pi(yaw), 0.0
+        elif yaw_rate is not None:
+            self.yaw_mode, self.yaw_target, self.yaw_rate = AutoYaw.RATE, fw.est.yaw, yaw_rate
+        elif start is not None and fw.params["WP_YAW_BEHAVIOR"] in (1, 2):
+            self.yaw_mode, self.yaw_target = AutoYaw.FIXED, face(fw, start, end, fw.targets.yaw)
+            self.yaw_rate = 0.0
+        elif fw.params["WP_YAW_BEHAVIOR"] == 3 and start is not None:
+            self.yaw_mode = AutoYaw.FACE
+        elif self.yaw_mode in (AutoYaw.RATE, AutoYaw.FACE):
+            self.yaw_mode, self.yaw_target = AutoYaw.HOLD, fw.est.yaw
+
+    def _yaw_quiet(self, fw, moving: bool) -> bool:
+        """:meth:`_run_yaw` would leave the heading targets as they are (``moving``: along a path)."""
+        t = fw.targets
+        if self.yaw_mode is AutoYaw.HOLD:
+            return True
+        if t.yaw_rate != 0.0:
+            return False
+        if self.yaw_mode is AutoYaw.FIXED:
+            return t.yaw == self.yaw_target
+        return self.yaw_mode is AutoYaw.FACE and not moving and math.hypot(t.vel_ned[0], t.vel_ned[1]) <= 1.0
+
+    def _run_yaw(self, fw, dt: float) -> None:
+        t = fw.targets
+        if self.yaw_mode is AutoYaw.FIXED:
+            if self.yaw_rate > 0.0:
+                err = wrap_pi(self.yaw_target - t.yaw)
+                step = self.yaw_rate * dt
+                t.yaw = wrap_pi(t.yaw + max(-step, min(step, err)))
+            else:
+                t.yaw = self.yaw_target
+            t.yaw_rate = 0.0
+        elif self.yaw_mode is AutoYaw.RATE:
+            t.yaw = wrap_pi(t.yaw + self.yaw_rate * dt)
+            t.yaw_rate = self.yaw_rate
+        elif self.yaw_mode is AutoYaw.FACE:
+            vn, ve = t.vel_ned[0], t.vel_ned[1]
+            if math.hypot(vn, ve) > 1.0:
+                t.yaw = math.atan2(ve, vn)
+            t.yaw_rate = 0.0
+        elif self.yaw_mode is AutoYaw.ROI:
+            dn, de = self.roi_ne[0] - fw.est.x, self.roi_ne[1] - fw.est.y
+            if math.hypot(dn, de) > 1.0:                # right above it the bearing means nothing: keep it
+                t.yaw = math.atan2(de, dn)
+            t.yaw_rate = 0.0
+
+
+def descend(fw, hold_xy, dt: float) -> None:
+    """Descend over ``hold_xy`` at LAND_SPEED_HIGH / WPNAV_SPEED_DN, then LAND_SPEED below LAND_ALT_LOW."""
+    t = fw.targets
+    high, low_alt, slow = descent_speeds(fw.params)
+    t.xy, t.z = XY.POS, Z.VEL
+    t.pos_ned = (hold_xy[0], hold_xy[1], fw.est.z)
+    t.vel_ned = (0.0, 0.0, core.descent_speed(fw.home_ned[2] - fw.est.z, high, low_alt, slow))
+    t.accel_ne = (0.0, 0.0)
+
+
+def descent_in_core(fw, hold_xy, heading_settled: bool):
+    """A :class:`Descent` over ``hold_xy`` when the flight core may fly it for a mode (:meth:`Mode.core_path`):
+    flying, descending there already (the mode's run wrote its targets), the heading settled; else None."""
+    t = fw.targets
+    if (not heading_settled or fw.land_complete or t.xy is not XY.POS or t.z is not Z.VEL or t.accel_ne != (0.0, 0.0)
+            or t.pos_ned[0] != hold_xy[0] or t.pos_ned[1] != hold_xy[1] or t.vel_ned[0] != 0.0
+            or t.vel_ned[1] != 0.0):
+        return None
+    return Descent((hold_xy[0], hold_xy[1]))

@@ -1,0 +1,38 @@
+"""LAND (9, mode_land.cpp): descend at LAND_SPEED_HIGH / LAND_SPEED, holding position, and disarm on touchdown.
+"""
+
+from __future__ import annotations
+
+from autopilot.modes.base import LANDED_LANDING, LANDED_ON_GROUND, Mode, descend, descent_in_core
+from autopilot.modes.numbers import ModeNumber
+from autopilot.severity import SEV_INFO
+
+
+class Land(Mode):
+    """LAND (9): descend where we are, detect touchdown, disarm."""
+
+    number = ModeNumber.LAND
+    requires_position = False     # lands where it is, level (ArduCopter's land_run_vertical_control)
+    idle_when_landed = True
+
+    def enter(self, fw) -> str | None:
+        self.hold_xy = (fw.est.x, fw.est.y)
+        fw.targets.yaw = fw.est.yaw
+        if fw.armed and not fw.land_complete:
+            fw.statustext(SEV_INFO, "Landing")
+        return None
+
+    def core_path(self, fw):
+        return descent_in_core(fw, self.hold_xy, True)
+
+    def run(self, fw, dt: float) -> None:
+        if fw.land_complete:
+            if fw.armed:
+                fw.disarm("Landed")
+            return
+        descend(fw, self.hold_xy, dt)
+
+    def landed_state(self, fw) -> int:
+        if fw.armed and not fw.land_complete:
+            return LANDED_LANDING
+        return LANDED_ON_GROUND
