@@ -11,7 +11,7 @@ import threading
 import time
 
 import pytest
-from emuproc import Emu
+from emuproc import Emu, assert_clean_exit, wait_for
 
 MAVPROXY = shutil.which("mavproxy.py") or os.path.join(os.path.dirname(sys.executable), "mavproxy.py")
 
@@ -22,14 +22,24 @@ class MAVProxy:
                                      stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                      text=True, bufsize=1, start_new_session=True)
         self.lines: queue.Queue[str] = queue.Queue()
-        self.seen: list[str] = []
+        self.seen: list[str] = []          # read, not yet matched, printed since the last command
+        self.history: list[str] = []       # everything it printed
         threading.Thread(target=self._read, daemon=True).start()
 
     def _read(self):
         for line in self.proc.stdout:
             self.lines.put(line.rstrip("\n"))
+            self.history.append(line.rstrip("\n"))
 
     def send(self, command: str) -> None:
+        """A command; what :meth:`expect` looks for from now on is what MAVProxy prints after it (output
+        printed before cannot answer it)."""
+        self.seen.clear()
+        while True:
+            try:
+                self.lines.get_nowait()
+            except queue.Empty:
+                break
         self.proc.stdin.write(command + "\n")
         self.proc.stdin.flush()
 
@@ -59,6 +69,7 @@ class MAVProxy:
         self.proc.wait(timeout=10)
 
 
+HOME_LAT_E7, HOME_LON_E7 = -353632610, 1491652300
 WAYPOINTS = """QGC WPL 110
 0\t1\t0\t16\t0\t0\t0\t0\t-35.363261\t149.165230\t584.000000\t1
 1\t0\t3\t22\t0\t0\t0\t0\t0\t0\t10.000000\t1
@@ -74,8 +85,20 @@ def mavproxy(tmp_path):
     mp = MAVProxy(f"udpin:127.0.0.1:{emu.port}", tmp_path)
     yield emu, mp
     mp.close()
-    rc, out, err = emu.stop()
-    assert rc == 0 and "Traceback" not in err
+    assert_clean_exit(*emu.stop())
+
+
+def observe(emu, msg_type: str, cond, timeout: float = 60.0):
+    """What the vehicle itself reports, on a link of its own (TCP): the first ``msg_type`` meeting ``cond``."""
+    m = emu.tcp_connection()
+    try:
+        return wait_for(m, msg_type, cond, timeout)
+    finally:
+        m.close()
+
+
+def _near_home(p) -> bool:
+    return abs(p.lat - HOME_LAT_E7) < 20 and abs(p.lon - HOME_LON_E7) < 20 and p.relative_alt < 300   # 2 m, 0.3 m
 
 
 def test_mavproxy_detects_flies_tunes_and_runs_a_mission(mavproxy, tmp_path):
@@ -90,22 +113,26 @@ def test_mavproxy_detects_flies_tunes_and_runs_a_mission(mavproxy, tmp_path):
     mp.send("takeoff 10")
     mp.expect(r"Got COMMAND_ACK: NAV_TAKEOFF: ACCEPTED")
     mp.expect(r"Takeoff complete")
+    observe(emu, "GLOBAL_POSITION_INT", lambda p: abs(p.relative_alt - 10_000) < 300)       # at 10 m [mm]
+    observe(emu, "HEARTBEAT", lambda h: h.custom_mode == 4 and h.base_mode & 128)            # GUIDED, armed
     mp.send("param set ATC_RAT_RLL_P 0.25")
     time.sleep(1.0)                                           # MAVProxy checks the echo before the fetch
     mp.send("param fetch ATC_RAT_RLL_P")
     mp.expect(r"ATC_RAT_RLL_P = 0\.25")
-    assert not any("Failed to set" in line for line in mp.seen)
+    assert not any("Failed to set" in line for line in mp.history)
     (tmp_path / "square.txt").write_text(WAYPOINTS)
     mp.send(f"wp load {tmp_path / 'square.txt'}")
     mp.expect(r"Sent all 5 waypoints")
     mp.expect(r"Got MISSION_ACK: TYPE_MISSION: ACCEPTED")
     mp.send("wp list")
-    mp.expect(r"Saved 5 waypoints|Requesting 5 waypoints")
+    mp.expect(r"Saved 5 waypoints")                          # downloaded: all five came back
     mp.send("mode AUTO")
     mp.expect(r"AUTO>|Mode AUTO")
     mp.expect(r"Reached command #2", timeout=90)
     mp.expect(r"Reached command #3", timeout=90)
     mp.expect(r"^DISARMED", timeout=120)                      # the mission ends with RTL: landed, disarmed
+    observe(emu, "GLOBAL_POSITION_INT", _near_home)
+    observe(emu, "HEARTBEAT", lambda h: h.custom_mode == 3 and not h.base_mode & 128)     # AUTO, disarmed
     mp.send("mode LOITER")
     mp.expect(r"LOITER>|Mode LOITER")
     mp.send("rc 3 1100")
@@ -113,10 +140,12 @@ def test_mavproxy_detects_flies_tunes_and_runs_a_mission(mavproxy, tmp_path):
     mp.expect(r"^ARMED")
     mp.send("rc 3 1800")                                      # the pilot climbs in LOITER
     mp.expect(r"height [1-9]", timeout=60)
+    observe(emu, "GLOBAL_POSITION_INT", lambda p: p.relative_alt > 1000 and p.vz < 0)        # climbing
     mp.send("rc 3 1500")
     mp.send("mode RTL")
     mp.expect(r"RTL>|Mode RTL")
     mp.expect(r"^DISARMED", timeout=120)
+    observe(emu, "GLOBAL_POSITION_INT", _near_home)
 
 
 def test_mavproxy_fence_enable_a_breach_and_the_flight_log(mavproxy):
@@ -135,8 +164,10 @@ def test_mavproxy_fence_enable_a_breach_and_the_flight_log(mavproxy):
     mp.send("mode ALT_HOLD")
     mp.expect(r"Fence breached: max altitude", timeout=60)
     mp.expect(r"RTL>|Mode RTL")
+    observe(emu, "HEARTBEAT", lambda h: h.custom_mode == 6)                                  # RTL
     mp.send("rc 3 1500")
     mp.expect(r"^DISARMED", timeout=120)
+    observe(emu, "GLOBAL_POSITION_INT", _near_home)
     # the flight's onboard log, listed and downloaded with MAVProxy's log module
     mp.send("log list")
     size = int(re.search(r"size (\d+)", mp.expect(r"Log 1  numLogs 1 lastLog 1 size \d+")).group(1))
