@@ -138,7 +138,8 @@ def test_the_retry_table_stays_bounded_under_many_senders():
             c.link.deliver(mavlink.MAVLink_command_long_message(
                 1, 1, mavlink.MAV_CMD_REQUEST_MESSAGE, 0, 0, 0, 0, 0, 0, 0, 0).pack(enc))
     c.run(0.2)
-    assert len(c.fw.gcs.executed_commands) == MAX_REMEMBERED
+    from autopilot.mavlink.commands import ExecutedCommands
+    assert len(c.fw.gcs.service(ExecutedCommands)) == MAX_REMEMBERED
     assert len(c.acks()) == 600
 
 
@@ -153,7 +154,8 @@ def test_texts_differing_only_in_a_number_share_one_rate_limit():
         c.step(1)
     ignored = [t for t in c.texts()[before:] if t.startswith("Setpoint ignored")]
     assert len(ignored) == 1                        # 0.75 s of them: one text
-    assert len(c.fw.gcs.setpoint_texts) == 1
+    from autopilot.mavlink.setpoints import SetpointTexts
+    assert len(c.fw.gcs.service(SetpointTexts)) == 1
 
 
 def test_a_flood_of_refused_commands_cannot_flood_the_links_with_texts():

@@ -38,6 +38,11 @@ RETRY_WINDOW_US = 5_000_000
 MAX_REMEMBERED = 64              # (sender, command) results kept for retries; the oldest go first
 
 
+class ExecutedCommands(dict):
+    """(sender, command) -> (time_us, result) of the commands executed lately, for the retries of them
+    (bounded: :data:`MAX_REMEMBERED`); the command microservice's state, kept for all channels."""
+
+
 def _ack(ctx, cmd: Command, result: int):
     return mavlink.MAVLink_command_ack_message(cmd.command, result, 0, 0, cmd.sender[0], cmd.sender[1])
 
@@ -472,7 +477,7 @@ COMMANDS = {
 def execute(ctx, cmd: Command) -> list:
     """Run (or recognise a retry of) a command; returns the ACK and any replies."""
     key = (cmd.sender, cmd.command)
-    done = ctx.gcs.executed_commands
+    done = ctx.gcs.service(ExecutedCommands)
     now = ctx.fw.time_us
     if cmd.confirmation > 0 and key in done and now - done[key][0] <= RETRY_WINDOW_US:
         return [_ack(ctx, cmd, done[key][1])]

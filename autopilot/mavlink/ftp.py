@@ -245,7 +245,7 @@ def handle_FILE_TRANSFER_PROTOCOL(ctx, msg) -> list:
     request = _HEADER.unpack_from(payload)
     opcode, size = request[2], request[3]
     data = payload[HEADER_LEN:HEADER_LEN + min(size, MAX_DATA)]
-    server: FtpServer = ctx.gcs.ftp
+    server = ctx.gcs.service(FtpServer)
     sender = (msg.get_srcSystem(), msg.get_srcComponent())
     now = ctx.fw.time_us
     if opcode == OP_OPEN_RO:

@@ -9,6 +9,7 @@ paced parameter lists and queued status texts.
 from __future__ import annotations
 
 import logging
+from typing import TypeVar
 
 from autopilot.hal import Link
 from autopilot.interfaces import Vehicle
@@ -33,7 +34,7 @@ from autopilot.mavlink.channel import Channel
 from autopilot.mavlink.codec import COMPONENT_ID, mavlink
 from autopilot.mavlink.context import Context
 from autopilot.params import ParamReader, Subscription
-from autopilot.ratelimit import ReasonLimiter, TokenBucket
+from autopilot.ratelimit import TokenBucket
 from autopilot.severity import SEV_ERROR
 
 #: message type -> handler, gathered from the microservice modules
@@ -41,6 +42,11 @@ HANDLERS = {}
 for _module in (heartbeat, parameters, commands, setpoints, stream_requests, timesync, ftp, missions, rc_input,
                 signing, terrain, log_transfer, follow):
     HANDLERS.update(_module.HANDLERS)
+
+#: the microservices' states, one of each for all channels (Context.gcs.service gives a handler its own)
+SERVICE_STATES: tuple[type, ...] = (commands.ExecutedCommands, setpoints.SetpointTexts, missions.Uploads,
+                                    ftp.FtpServer, log_transfer.LogTransfer)
+S = TypeVar("S")
 
 log = logging.getLogger("xquad.gcs")
 
@@ -64,16 +70,21 @@ class GCS:
         self.build_errors = 0
         self.failed_messages: set[int] = set()   # ids of the telemetry messages whose building raised
         self.internal_errors = 0              # messages refused because handling them raised (a bug, logged)
-        self.executed_commands: dict = {}     # (sender, command) -> (time_us, result), for retries (bounded)
-        self.setpoint_texts = ReasonLimiter(setpoints.TEXT_INTERVAL_US)
         self.text_budget = TokenBucket(TEXTS_PER_S, TEXT_BURST)     # STATUSTEXTs on the links
         self.texts_dropped = 0
-        self.mission_uploads = missions.Uploads()
-        self.ftp = ftp.FtpServer()
-        self.log_transfer = log_transfer.LogTransfer()
+        # each microservice's state for all channels, of the class the service module defines
+        self._services: dict[type, object] = {cls: cls() for cls in SERVICE_STATES}
+        self.mission_uploads = self.service(missions.Uploads)
+        self.log_transfer = self.service(log_transfer.LogTransfer)
         self.signing = signing.Signing()
         self._signing_key: bytes | None = None   # the key the encoders were last configured with
         self._stream_defaults: list[dict[int, int]] = []   # per SRn_ channel: message id -> interval [us]
+
+    def service(self, kind: type[S]) -> S:
+        """The state of the microservice whose class is ``kind`` (one of :data:`SERVICE_STATES`)."""
+        state = self._services[kind]
+        assert isinstance(state, kind)
+        return state
 
     # --- links ------------------------------------------------------------------
     def param_subscriptions(self) -> list[Subscription]:

@@ -42,7 +42,7 @@ class LogTransfer:
 def _disarmed_only(handler):
     """AP_Logger::handle_log_message: armed, every log request is dropped, the first one with a text."""
     def guarded(ctx, msg) -> list:
-        lt = ctx.gcs.log_transfer
+        lt = ctx.gcs.service(LogTransfer)
         if ctx.fw.armed:
             if not lt.warned_disarm:
                 lt.warned_disarm = True

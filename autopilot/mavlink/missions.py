@@ -79,7 +79,7 @@ class Uploads(dict):
 
 
 def _uploads(ctx) -> Uploads:
-    return ctx.gcs.mission_uploads
+    return ctx.gcs.service(Uploads)
 
 
 def _busy(ctx, mtype: int, partner) -> bool:

@@ -16,6 +16,7 @@ import math
 from autopilot.geo import global_to_ned
 from autopilot.mavlink.codec import mavlink
 from autopilot.modes.guided import Guided, GuidedSub
+from autopilot.ratelimit import ReasonLimiter
 from autopilot.rotation import quat_to_euler
 from autopilot.severity import SEV_WARNING
 
@@ -33,6 +34,16 @@ MAX_ACCEL = 50.0             # [m/s^2]
 MAX_YAW_RATE = 20.0          # [rad/s]
 TEXT_INTERVAL_US = 2_000_000
 
+
+
+class SetpointTexts(ReasonLimiter):
+    """The setpoint refusals said lately (one STATUSTEXT per reason every TEXT_INTERVAL_US): the setpoint
+    microservice's state, kept for all channels."""
+
+    def __init__(self) -> None:
+        super().__init__(TEXT_INTERVAL_US)
+
+
 LOCAL_FRAMES = (mavlink.MAV_FRAME_LOCAL_NED, mavlink.MAV_FRAME_LOCAL_OFFSET_NED, mavlink.MAV_FRAME_BODY_NED,
                 mavlink.MAV_FRAME_BODY_OFFSET_NED)
 GLOBAL_FRAMES = (mavlink.MAV_FRAME_GLOBAL, mavlink.MAV_FRAME_GLOBAL_INT, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT,
@@ -46,7 +57,7 @@ class Rejected(Exception):
 
 def _ignore(ctx, why: str) -> list:
     """STATUSTEXT about an ignored setpoint, at most one per reason every 2 s (offboard streams at 20 Hz)."""
-    if ctx.gcs.setpoint_texts.allow(why, ctx.fw.time_us):
+    if ctx.gcs.service(SetpointTexts).allow(why, ctx.fw.time_us):
         ctx.fw.statustext(SEV_WARNING, f"Setpoint ignored: {why}")
     return []
 
