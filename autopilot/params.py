@@ -413,3 +413,7 @@ class ParameterRegistry:
         self.version += 1
         for sub in self._watchers.get(name, ()):
             sub.dirty = True
+
+
+#: what a reader of values takes: the registry, or the recording view a subscription's callback gets
+ParamSource = ParameterRegistry | ParamReader

@@ -10,9 +10,11 @@ datagram beyond the budget are kept for the next tick too.
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Iterator
 
 from autopilot.hal import Link
 from autopilot.mavlink import codec
+from autopilot.mavlink.codec import Message
 from autopilot.mavlink.streams import StreamState
 
 MESSAGES_PER_TICK = 32        # per channel: 12,800 messages a second of simulated time at 400 Hz
@@ -36,7 +38,7 @@ class Channel:
     def bad_packets(self) -> int:
         return self.decoder.bad_frames
 
-    def messages(self, budget: int = MESSAGES_PER_TICK):
+    def messages(self, budget: int = MESSAGES_PER_TICK) -> Iterator[tuple[Message, bytes]]:
         """Up to ``budget`` decoded ``(message, frame)`` pairs that arrived on the link."""
         dec = self.decoder
         datagram = self.link.datagram
@@ -54,7 +56,7 @@ class Channel:
             self.packets_in += 1
             yield got
 
-    def pack(self, msg) -> bytes:
+    def pack(self, msg: Message) -> bytes:
         """``msg`` as bytes on this channel (sequence number and signature included), not yet sent.
 
         Raises whatever packing raises (a field that does not fit its type): callers pack replies inside
@@ -65,7 +67,7 @@ class Channel:
         enc.seq = (enc.seq + 1) % 256
         return buf
 
-    def pack_as(self, msg, packet: bytes) -> bytes:
+    def pack_as(self, msg: Message, packet: bytes) -> bytes:
         """:meth:`pack` of ``msg``, which another channel packed as ``packet``: the same bytes with this
         channel's sequence number (packed afresh when that cannot be done: signing, MAVLink 1)."""
         enc = self.encoder
@@ -80,5 +82,5 @@ class Channel:
     def write(self, packet: bytes) -> None:
         self.link.write(packet)
 
-    def send(self, msg) -> None:
+    def send(self, msg: Message) -> None:
         self.write(self.pack(msg))

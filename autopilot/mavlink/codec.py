@@ -3,16 +3,28 @@
 from __future__ import annotations
 
 import struct
+from collections.abc import Callable
+from typing import Any, TypeAlias
 
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
-COMPONENT_ID = mavlink.MAV_COMP_ID_AUTOPILOT1   # 1
+__all__ = ["mavlink"]           # the dialect, for the other modules of the link layer (re-exported)
 
-MAV_RESULT_ACCEPTED = mavlink.MAV_RESULT_ACCEPTED
-MAV_RESULT_TEMPORARILY_REJECTED = mavlink.MAV_RESULT_TEMPORARILY_REJECTED
-MAV_RESULT_DENIED = mavlink.MAV_RESULT_DENIED
-MAV_RESULT_UNSUPPORTED = mavlink.MAV_RESULT_UNSUPPORTED
-MAV_RESULT_FAILED = mavlink.MAV_RESULT_FAILED
+# pymavlink ships no type information: the constants we use are typed here
+COMPONENT_ID: int = mavlink.MAV_COMP_ID_AUTOPILOT1   # 1
+
+MAV_RESULT_ACCEPTED: int = mavlink.MAV_RESULT_ACCEPTED
+MAV_RESULT_TEMPORARILY_REJECTED: int = mavlink.MAV_RESULT_TEMPORARILY_REJECTED
+MAV_RESULT_DENIED: int = mavlink.MAV_RESULT_DENIED
+MAV_RESULT_UNSUPPORTED: int = mavlink.MAV_RESULT_UNSUPPORTED
+MAV_RESULT_FAILED: int = mavlink.MAV_RESULT_FAILED
+
+
+#: a decoded MAVLink message of the dialect, pymavlink's MAVLink_message (which ships no type information:
+#: this names it for the signatures)
+Message: TypeAlias = Any
+#: who sent a message: (system id, component id)
+Sender = tuple[int, int]
 
 
 def message_id(name: str) -> int | None:
@@ -49,7 +61,7 @@ class FrameDecoder:
     what was fed since the last complete frame plus one frame.
     """
 
-    def __init__(self):
+    def __init__(self) -> None:
         self._mav = mavlink.MAVLink(None)       # signing is checked by the channel, on the frame bytes
         self._buf = bytearray()
         self.bad_bytes = 0                      # bytes skipped while resynchronising
@@ -68,7 +80,7 @@ class FrameDecoder:
     def buffered(self) -> int:
         return len(self._buf)
 
-    def next(self):
+    def next(self) -> tuple[Message, bytes] | None:
         """The next good ``(message, frame)``, or None when no complete frame is buffered."""
         buf = self._buf
         while buf:
@@ -119,7 +131,7 @@ def _find_stx(buf: bytearray) -> int:
 class _Writer:
     __slots__ = ("write",)
 
-    def __init__(self, write):
+    def __init__(self, write: Callable[[bytes], None]):
         self.write = write
 
 
@@ -142,20 +154,20 @@ def resequenced(packet: bytes, seq: int, crc_extra: int) -> bytes | None:
 _HEADER_V2 = struct.Struct("<BBBBBBBHB")
 
 
-def _keep_payload(box: list):
-    def pack_tail(mav, crc_extra, payload, force_mavlink1=False):
+def _keep_payload(box: list[bytes]) -> Callable[..., bytes]:
+    def pack_tail(mav: mavlink.MAVLink, crc_extra: int, payload: bytes, force_mavlink1: bool = False) -> bytes:
         box.append(payload)
         return b""
     return pack_tail
 
 
-def pack_unsigned(msg, mav: mavlink.MAVLink) -> bytes:
+def pack_unsigned(msg: Message, mav: mavlink.MAVLink) -> bytes:
     """``msg.pack(mav)`` of an unsigned MAVLink 2 encoder, the same bytes at under half the cost: the
     message's own ``pack`` makes the payload (and raises for a field that does not fit), the frame is
     put together here (pymavlink's ``_pack`` builds objects and a CRC accumulator for every packet)."""
     if _MCRF4XX is None or mav.signing.sign_outgoing:
         return bytes(msg.pack(mav))
-    box: list = []
+    box: list[bytes] = []
     msg._pack = _keep_payload(box)
     try:
         msg.pack(mav)
@@ -166,10 +178,10 @@ def pack_unsigned(msg, mav: mavlink.MAVLink) -> bytes:
     header = _HEADER_V2.pack(mavlink.PROTOCOL_MARKER_V2, len(payload), 0, 0, mav.seq, mav.srcSystem,
                              mav.srcComponent, msgid & 0xFFFF, msgid >> 16)
     crc = _MCRF4XX(header[1:] + payload + bytes((msg.crc_extra,)), 0xFFFF)
-    return header + payload + bytes((crc & 0xFF, crc >> 8))
+    return bytes(header + payload + bytes((crc & 0xFF, crc >> 8)))
 
 
-def new_encoder(sysid: int, write) -> mavlink.MAVLink:
+def new_encoder(sysid: int, write: Callable[[bytes], None]) -> mavlink.MAVLink:
     """An encoder whose ``send(msg)`` packs MAVLink 2 from the first packet and calls ``write(bytes)``."""
     return mavlink.MAVLink(_Writer(write), srcSystem=sysid, srcComponent=COMPONENT_ID)
 
@@ -178,7 +190,7 @@ def encode_text(text: str, size: int) -> bytes:
     return text.encode("ascii", "replace")[:size]
 
 
-def decode_text(raw) -> str:
+def decode_text(raw: str | bytes | bytearray) -> str:
     if isinstance(raw, (bytes, bytearray)):
         raw = raw.decode("ascii", "replace")
     return raw.split("\x00", 1)[0]

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 from autopilot.geo import global_to_ned
 from autopilot.mavlink.codec import mavlink
+from autopilot.mavlink.context import Context
 from autopilot.mavlink.setpoints import MAX_ALTITUDE
 
 MAX_HOME_DISTANCE = 50_000.0     # [m] from the EKF origin, as ArduPilot
@@ -36,7 +37,7 @@ class Command:
 
 
 
-def location_ned(ctx, cmd: Command) -> tuple[float, float, float] | str:
+def location_ned(ctx: Context, cmd: Command) -> tuple[float, float, float] | str:
     """Target of a global command as local NED, or why it cannot be one."""
     fw = ctx.fw
     if cmd.is_int:

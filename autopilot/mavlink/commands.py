@@ -21,12 +21,17 @@ from autopilot.mavlink.codec import (
     MAV_RESULT_ACCEPTED,
     MAV_RESULT_DENIED,
     MAV_RESULT_FAILED,
+    MAV_RESULT_TEMPORARILY_REJECTED,
     MAV_RESULT_UNSUPPORTED,
+    Message,
+    Sender,
     mavlink,
 )
 from autopilot.mavlink.command_args import MAX_HOME_DISTANCE, Command, location_ned
+from autopilot.mavlink.context import Context
 from autopilot.mavlink.missions import set_current
 from autopilot.mission import MISSION
+from autopilot.modes.auto import Auto
 from autopilot.modes.numbers import ModeNumber
 from autopilot.navigation import SPEED_KINDS
 from autopilot.severity import SEV_CRITICAL, SEV_INFO, SEV_WARNING
@@ -38,16 +43,16 @@ RETRY_WINDOW_US = 5_000_000
 MAX_REMEMBERED = 64              # (sender, command) results kept for retries; the oldest go first
 
 
-class ExecutedCommands(dict):
+class ExecutedCommands(dict[tuple[Sender, int], tuple[int, int]]):
     """(sender, command) -> (time_us, result) of the commands executed lately, for the retries of them
     (bounded: :data:`MAX_REMEMBERED`); the command microservice's state, kept for all channels."""
 
 
-def _ack(ctx, cmd: Command, result: int):
+def _ack(ctx: Context, cmd: Command, result: int) -> Message:
     return mavlink.MAVLink_command_ack_message(cmd.command, result, 0, 0, cmd.sender[0], cmd.sender[1])
 
 
-def _refuse(ctx, why: str, result: int = MAV_RESULT_DENIED) -> int:
+def _refuse(ctx: Context, why: str, result: int = MAV_RESULT_DENIED) -> int:
     ctx.fw.statustext(SEV_WARNING, why)
     return result
 
@@ -59,7 +64,7 @@ REFUSED = MAV_RESULT_FAILED
 
 # --- the commands ---------------------------------------------------------------------
 
-def cmd_component_arm_disarm(ctx, cmd: Command, out: list) -> int:
+def cmd_component_arm_disarm(ctx: Context, cmd: Command, out: list[Message]) -> int:
     fw = ctx.fw
     if cmd.p1 == 1.0:
         if not fw.ekf_ready and cmd.p2 not in FORCE_ARM:
@@ -73,7 +78,7 @@ def cmd_component_arm_disarm(ctx, cmd: Command, out: list) -> int:
     return _refuse(ctx, f"Arm/disarm: param1 must be 0 or 1, got {cmd.p1:g}", MAV_RESULT_FAILED)
 
 
-def _set_mode_common(ctx, base: float, custom: float) -> int:
+def _set_mode_common(ctx: Context, base: float, custom: float) -> int:
     if not (math.isfinite(base) and math.isfinite(custom)):
         return _refuse(ctx, "Set mode: non-finite parameters", MAV_RESULT_FAILED)
     if not int(base) & mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
@@ -82,12 +87,12 @@ def _set_mode_common(ctx, base: float, custom: float) -> int:
     return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
-def cmd_do_set_mode(ctx, cmd: Command, out: list) -> int:
+def cmd_do_set_mode(ctx: Context, cmd: Command, out: list[Message]) -> int:
     # p1's SAFETY_ARMED bit (copied by some clients) is not an arming request: only bit 1 is read
     return _set_mode_common(ctx, cmd.p1, cmd.p2)
 
 
-def cmd_nav_takeoff(ctx, cmd: Command, out: list) -> int:
+def cmd_nav_takeoff(ctx: Context, cmd: Command, out: list[Message]) -> int:
     alt = cmd.z
     if not math.isfinite(alt) or not 0.0 < alt <= 10000.0:
         return _refuse(ctx, f"Takeoff: altitude {alt:g} m is not in 0..10000", REFUSED)
@@ -97,23 +102,23 @@ def cmd_nav_takeoff(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
-def cmd_nav_land(ctx, cmd: Command, out: list) -> int:
+def cmd_nav_land(ctx: Context, cmd: Command, out: list[Message]) -> int:
     ok, _ = ctx.fw.set_mode(ModeNumber.LAND)
     return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
-def cmd_nav_return_to_launch(ctx, cmd: Command, out: list) -> int:
+def cmd_nav_return_to_launch(ctx: Context, cmd: Command, out: list[Message]) -> int:
     ok, _ = ctx.fw.set_mode(ModeNumber.RTL)
     return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
-def cmd_do_land_start(ctx, cmd: Command, out: list) -> int:
+def cmd_do_land_start(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """Fly the mission's landing sequence: AUTO_RTL (ArduCopter's jump_to_landing_sequence_auto_RTL)."""
     ok, _ = ctx.fw.set_mode(ModeNumber.AUTO_RTL)
     return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
-def cmd_do_reposition(ctx, cmd: Command, out: list) -> int:
+def cmd_do_reposition(ctx: Context, cmd: Command, out: list[Message]) -> int:
     fw = ctx.fw
     if not cmd.is_int:
         return MAV_RESULT_UNSUPPORTED                 # as ArduPilot: lat/lon need COMMAND_INT precision
@@ -138,7 +143,7 @@ def cmd_do_reposition(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_do_change_speed(ctx, cmd: Command, out: list) -> int:
+def cmd_do_change_speed(ctx: Context, cmd: Command, out: list[Message]) -> int:
     speed_type, speed = cmd.p1, cmd.p2
     if not math.isfinite(speed) or speed == -1.0:
         return MAV_RESULT_ACCEPTED                     # -1: no change
@@ -151,7 +156,7 @@ def cmd_do_change_speed(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_condition_yaw(ctx, cmd: Command, out: list) -> int:
+def cmd_condition_yaw(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """As ArduCopter's handle_MAV_CMD_CONDITION_YAW: param1 0..360 and param4 0 or 1, else FAILED; accepted
     in any mode, on the ground too, and acted on by the modes that steer the yaw (GUIDED, AUTO)."""
     fw = ctx.fw
@@ -167,7 +172,7 @@ def cmd_condition_yaw(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_do_set_home(ctx, cmd: Command, out: list) -> int:
+def cmd_do_set_home(ctx: Context, cmd: Command, out: list[Message]) -> int:
     fw = ctx.fw
     if cmd.p1 == 1.0:
         fw.set_home(fw.location())
@@ -197,12 +202,12 @@ def _message_id(value: float) -> int | None:
     return int(value)
 
 
-def _no_message(ctx, value: float) -> int:
+def _no_message(ctx: Context, value: float) -> int:
     shown = int(value) & 0xFFFFFFFF if math.isfinite(value) else value   # as ArduPilot's (uint32_t) cast
     return _refuse(ctx, f"No ap_message for mavlink id ({shown})", MAV_RESULT_FAILED)
 
 
-def cmd_set_message_interval(ctx, cmd: Command, out: list) -> int:
+def cmd_set_message_interval(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """ArduPilot's set_message_interval: -1 stops, 0 restores the default, < -1 is DENIED, longer than
     65535 ms is clipped; here the loop rate (400 Hz) is the fastest a message can stream."""
     msgid, interval = _message_id(cmd.p1), cmd.p2
@@ -217,7 +222,7 @@ def cmd_set_message_interval(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_get_message_interval(ctx, cmd: Command, out: list) -> int:
+def cmd_get_message_interval(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """MESSAGE_INTERVAL (message_id is uint16): the interval, -1 when not streamed; an id we cannot stream
     is answered with interval 0 and FAILED, as ArduPilot."""
     msgid = _message_id(cmd.p1)
@@ -230,7 +235,7 @@ def cmd_get_message_interval(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_request_message(ctx, cmd: Command, out: list) -> int:
+def cmd_request_message(ctx: Context, cmd: Command, out: list[Message]) -> int:
     msgid = _message_id(cmd.p1)
     builder = telemetry.BUILDERS.get(msgid) if msgid is not None else None
     if builder is None:
@@ -242,7 +247,7 @@ def cmd_request_message(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_do_fence_enable(ctx, cmd: Command, out: list) -> int:
+def cmd_do_fence_enable(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """param1: 0 disable, 1 enable, 2 disable the floor (minimum altitude) only; like ArduPilot, not saved."""
     fw = ctx.fw
     if cmd.p1 not in (0.0, 1.0, 2.0):
@@ -257,7 +262,7 @@ def cmd_do_fence_enable(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_do_set_servo(ctx, cmd: Command, out: list) -> int:
+def cmd_do_set_servo(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """param1: output channel (1-based, 5-16: 1-4 are the motors), param2: PWM [us]; seen in SERVO_OUTPUT_RAW."""
     if not (math.isfinite(cmd.p1) and math.isfinite(cmd.p2)):
         return MAV_RESULT_DENIED
@@ -265,7 +270,7 @@ def cmd_do_set_servo(ctx, cmd: Command, out: list) -> int:
     return _refuse(ctx, f"Set servo: {why}", MAV_RESULT_FAILED) if why else MAV_RESULT_ACCEPTED
 
 
-def cmd_do_set_relay(ctx, cmd: Command, out: list) -> int:
+def cmd_do_set_relay(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """param1: relay instance (0-based), param2: 0 off, 1 on."""
     if not (math.isfinite(cmd.p1) and cmd.p2 in (0.0, 1.0)):
         return MAV_RESULT_DENIED
@@ -273,7 +278,7 @@ def cmd_do_set_relay(ctx, cmd: Command, out: list) -> int:
     return _refuse(ctx, f"Set relay: {why}", MAV_RESULT_FAILED) if why else MAV_RESULT_ACCEPTED
 
 
-def cmd_do_motor_test(ctx, cmd: Command, out: list) -> int:
+def cmd_do_motor_test(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """GCS_MAVLINK_Copter's DO_MOTOR_TEST: param1 motor (test order), param2 throttle type, param3 throttle,
     param4 timeout [s], param5 motor count (autopilot/motor_test.py)."""
     values = (cmd.p1, cmd.p2, cmd.p3, cmd.p4, cmd.x)
@@ -284,19 +289,19 @@ def cmd_do_motor_test(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED if ok else MAV_RESULT_FAILED
 
 
-def cmd_run_prearm_checks(ctx, cmd: Command, out: list) -> int:
+def cmd_run_prearm_checks(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """GCS_MAVLINK::handle_command_run_prearm_checks: armed, TEMPORARILY_REJECTED; else the checks run and a
     failure is said (as arming would say it)."""
     fw = ctx.fw
     if fw.armed:
-        return mavlink.MAV_RESULT_TEMPORARILY_REJECTED
+        return MAV_RESULT_TEMPORARILY_REJECTED
     why = fw.prearm_failure()
     if why is not None:
         fw.statustext(SEV_CRITICAL, why)
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_do_flighttermination(ctx, cmd: Command, out: list) -> int:
+def cmd_do_flighttermination(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """GCS_MAVLINK_Copter::handle_flight_termination: param1 > 0.5 disarms at once, flying or not."""
     if not (math.isfinite(cmd.p1) and cmd.p1 > 0.5):
         return MAV_RESULT_FAILED
@@ -304,7 +309,7 @@ def cmd_do_flighttermination(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_battery_reset(ctx, cmd: Command, out: list) -> int:
+def cmd_battery_reset(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """AP_BattMonitor::reset_remaining_mask: param1 the battery mask (bit 0: the one battery), param2 the charge
     left [%]; the consumed charge and energy are set from it and the battery failsafe re-evaluated."""
     if not (math.isfinite(cmd.p1) and math.isfinite(cmd.p2)) or not 0 <= cmd.p1 <= 65535:
@@ -315,7 +320,7 @@ def cmd_battery_reset(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_do_aux_function(ctx, cmd: Command, out: list) -> int:
+def cmd_do_aux_function(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """param1: the aux function (RCn_OPTION numbers), param2: switch position 0 low, 1 middle, 2 high
     (GCS_MAVLINK::handle_command_do_aux_function)."""
     if not (math.isfinite(cmd.p1) and math.isfinite(cmd.p2)) or not 0 <= cmd.p2 <= 2 or not 0 <= cmd.p1 <= 65535:
@@ -323,7 +328,7 @@ def cmd_do_aux_function(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED if rc_aux.run(ctx.fw, int(cmd.p1), int(cmd.p2)) else MAV_RESULT_FAILED
 
 
-def cmd_do_repeat_servo(ctx, cmd: Command, out: list) -> int:
+def cmd_do_repeat_servo(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """param1: output (5-16), param2: PWM [us], param3: cycles, param4: cycle time [s]."""
     if not all(math.isfinite(v) for v in (cmd.p1, cmd.p2, cmd.p3, cmd.p4)) or not 0 <= cmd.p2 <= 65535:
         return MAV_RESULT_DENIED
@@ -331,7 +336,7 @@ def cmd_do_repeat_servo(ctx, cmd: Command, out: list) -> int:
     return _refuse(ctx, f"Repeat servo: {why}", MAV_RESULT_FAILED) if why else MAV_RESULT_ACCEPTED
 
 
-def cmd_do_repeat_relay(ctx, cmd: Command, out: list) -> int:
+def cmd_do_repeat_relay(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """param1: relay instance (0-based), param2: cycles, param3: cycle time [s]."""
     if not all(math.isfinite(v) for v in (cmd.p1, cmd.p2, cmd.p3)):
         return MAV_RESULT_DENIED
@@ -339,7 +344,7 @@ def cmd_do_repeat_relay(ctx, cmd: Command, out: list) -> int:
     return _refuse(ctx, f"Repeat relay: {why}", MAV_RESULT_FAILED) if why else MAV_RESULT_ACCEPTED
 
 
-def cmd_do_set_roi_location(ctx, cmd: Command, out: list) -> int:
+def cmd_do_set_roi_location(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """Face a location (param5-7, or x/y/z of COMMAND_INT) in GUIDED and AUTO until DO_SET_ROI_NONE."""
     fw = ctx.fw
     if not fw.mode.accepts_yaw_targets:
@@ -351,13 +356,13 @@ def cmd_do_set_roi_location(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_do_set_roi_none(ctx, cmd: Command, out: list) -> int:
+def cmd_do_set_roi_none(ctx: Context, cmd: Command, out: list[Message]) -> int:
     fw = ctx.fw
     fw.mode.set_roi(fw, None)
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_do_set_roi(ctx, cmd: Command, out: list) -> int:
+def cmd_do_set_roi(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """The older form: param1 MAV_ROI_LOCATION (location in param5-7) or MAV_ROI_NONE."""
     if cmd.p1 == mavlink.MAV_ROI_NONE:
         return cmd_do_set_roi_none(ctx, cmd, out)
@@ -366,24 +371,24 @@ def cmd_do_set_roi(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_UNSUPPORTED
 
 
-def cmd_request_autopilot_capabilities(ctx, cmd: Command, out: list) -> int:
+def cmd_request_autopilot_capabilities(ctx: Context, cmd: Command, out: list[Message]) -> int:
     out.append(telemetry.msg_AUTOPILOT_VERSION(ctx.fw))
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_do_send_banner(ctx, cmd: Command, out: list) -> int:
+def cmd_do_send_banner(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """MAV_CMD_DO_SEND_BANNER: the firmware and frame as STATUSTEXTs, as ArduCopter's send_banner."""
     for text in banner(ctx.fw.params):
         ctx.fw.statustext(SEV_INFO, text)
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_get_home_position(ctx, cmd: Command, out: list) -> int:
+def cmd_get_home_position(ctx: Context, cmd: Command, out: list[Message]) -> int:
     out.append(telemetry.msg_HOME_POSITION(ctx.fw))
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_preflight_reboot_shutdown(ctx, cmd: Command, out: list) -> int:
+def cmd_preflight_reboot_shutdown(ctx: Context, cmd: Command, out: list[Message]) -> int:
     fw = ctx.fw
     if cmd.p1 not in (1.0, 3.0):
         return MAV_RESULT_UNSUPPORTED if cmd.p1 == 2.0 else MAV_RESULT_ACCEPTED   # 0: do nothing
@@ -394,7 +399,7 @@ def cmd_preflight_reboot_shutdown(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_mission_start(ctx, cmd: Command, out: list) -> int:
+def cmd_mission_start(ctx: Context, cmd: Command, out: list[Message]) -> int:
     fw = ctx.fw
     count = fw.missions.count(MISSION)
     if not fw.missions.flight_items():
@@ -402,6 +407,7 @@ def cmd_mission_start(ctx, cmd: Command, out: list) -> int:
     first = int(cmd.p1) if math.isfinite(cmd.p1) and fw.missions.first_seq() <= cmd.p1 < count and cmd.p1 >= 1 \
         else None
     auto = fw.modes[ModeNumber.AUTO]
+    assert isinstance(auto, Auto)
     if fw.mode is not auto:
         ok, _ = fw.set_mode(ModeNumber.AUTO)
         if not ok:
@@ -412,13 +418,13 @@ def cmd_mission_start(ctx, cmd: Command, out: list) -> int:
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_do_set_mission_current(ctx, cmd: Command, out: list) -> int:
+def cmd_do_set_mission_current(ctx: Context, cmd: Command, out: list[Message]) -> int:
     if not math.isfinite(cmd.p1) or not set_current(ctx, int(cmd.p1)):
         return _refuse(ctx, f"Set mission current: no item {cmd.p1:g}", MAV_RESULT_DENIED)
     return MAV_RESULT_ACCEPTED
 
 
-def cmd_do_pause_continue(ctx, cmd: Command, out: list) -> int:
+def cmd_do_pause_continue(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """GCS_MAVLINK_Copter::handle_command_pause_continue: 0 pauses, 1 resumes the current mode's movement."""
     fw = ctx.fw
     if not math.isfinite(cmd.p1):
@@ -474,7 +480,7 @@ COMMANDS = {
 }
 
 
-def execute(ctx, cmd: Command) -> list:
+def execute(ctx: Context, cmd: Command) -> list[Message]:
     """Run (or recognise a retry of) a command; returns the ACK and any replies."""
     key = (cmd.sender, cmd.command)
     done = ctx.gcs.service(ExecutedCommands)
@@ -482,7 +488,7 @@ def execute(ctx, cmd: Command) -> list:
     if cmd.confirmation > 0 and key in done and now - done[key][0] <= RETRY_WINDOW_US:
         return [_ack(ctx, cmd, done[key][1])]
     handler = COMMANDS.get(cmd.command)
-    out: list = []
+    out: list[Message] = []
     if handler is None:
         result = MAV_RESULT_UNSUPPORTED
     else:
@@ -494,19 +500,19 @@ def execute(ctx, cmd: Command) -> list:
     return [_ack(ctx, cmd, result)] + out
 
 
-def handle_COMMAND_LONG(ctx, msg) -> list:
+def handle_COMMAND_LONG(ctx: Context, msg: Message) -> list[Message]:
     cmd = Command(msg.command, msg.param1, msg.param2, msg.param3, msg.param4, msg.param5, msg.param6,
                   msg.param7, None, msg.confirmation, (msg.get_srcSystem(), msg.get_srcComponent()))
     return execute(ctx, cmd)
 
 
-def handle_COMMAND_INT(ctx, msg) -> list:
+def handle_COMMAND_INT(ctx: Context, msg: Message) -> list[Message]:
     cmd = Command(msg.command, msg.param1, msg.param2, msg.param3, msg.param4, msg.x, msg.y, msg.z,
                   msg.frame, 0, (msg.get_srcSystem(), msg.get_srcComponent()))
     return execute(ctx, cmd)
 
 
-def handle_SET_MODE(ctx, msg) -> list:
+def handle_SET_MODE(ctx: Context, msg: Message) -> list[Message]:
     """The SET_MODE message (older scripts); ArduPilot acknowledges it with COMMAND_ACK(11)."""
     result = _set_mode_common(ctx, msg.base_mode, msg.custom_mode)
     return [mavlink.MAVLink_command_ack_message(mavlink.MAVLINK_MSG_ID_SET_MODE, result, 0, 0,

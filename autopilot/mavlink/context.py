@@ -13,6 +13,7 @@ from typing import Protocol, TypeVar
 
 from autopilot.interfaces import Vehicle
 from autopilot.mavlink.channel import Channel
+from autopilot.mavlink.codec import Message
 
 S = TypeVar("S")
 
@@ -21,7 +22,7 @@ class LinkServices(Protocol):
     """The link layer (the GCS) as the handlers use it."""
 
     def service(self, kind: type[S]) -> S: ...          # a microservice's state, kept for all channels
-    def broadcast(self, msg) -> None: ...
+    def broadcast(self, msg: Message) -> None: ...
     def mission_current_now(self) -> None: ...
 
 

@@ -25,8 +25,12 @@ from __future__ import annotations
 import struct
 from dataclasses import dataclass
 
-from autopilot.mavlink.codec import mavlink
+from autopilot.geo import Location
+from autopilot.interfaces import Vehicle
+from autopilot.mavlink.codec import Message, mavlink
+from autopilot.mavlink.context import Context
 from autopilot.mavlink.missions import download_count, item_at
+from autopilot.params import ParameterRegistry
 
 OP_TERMINATE, OP_RESET, OP_LIST, OP_OPEN_RO, OP_READ, OP_BURST_READ = 1, 2, 3, 4, 5, 15
 OP_ACK, OP_NAK = 128, 129
@@ -37,6 +41,8 @@ MAX_DATA = 239                     # payload bytes after the header
 PARAM_FILE = "@PARAM/param.pck"
 PARAM_MAGIC = 0x671B
 SESSION_IDLE_US = 3_000_000
+#: a request's header fields: seq, session, opcode, size, req_opcode, burst_complete, padding, offset
+FtpRequest = tuple[int, int, int, int, int, int, int, int]
 BURST_PACKETS = 8                  # per BurstReadFile request; the client asks on (a request is never amplified more)
 #: registry type -> (AP_Param type of param.pck, struct format)
 MISSION_FILES = {"@MISSION/mission.dat": 0, "@MISSION/fence.dat": 1, "@MISSION/rally.dat": 2}
@@ -44,10 +50,14 @@ MISSION_MAGIC = 0x763D
 MISSION_STAT_SIZE = 1024 * 1024            # AP_Filesystem_Mission::stat's fixed size
 _PLAN_HEADER = struct.Struct("<HHHHH")
 _PLAN_ITEM = struct.Struct("<ffffiifHHBBBBBB")     # mavlink_mission_item_int_t, wire order (38 bytes)
+#: one parameter as param.pck carries it: (name, registry type, value)
+ParamEntry = tuple[str, str, float | int]
+#: (parameter version, first index, count): which parameters a listing holds
+Listing = tuple[int, int, int]
 PCK_TYPES = {"INT8": (1, "<b"), "INT16": (2, "<h"), "INT32": (3, "<i"), "REAL32": (4, "<f")}
 
 
-def pack_params(entries, total: int, block: int) -> bytes:
+def pack_params(entries: list[ParamEntry], total: int, block: int) -> bytes:
     """param.pck of ``entries`` ((name, registry type, value) in order) for reads of ``block`` bytes."""
     out = bytearray(struct.pack("<HHH", PARAM_MAGIC, len(entries), total))
     last = b""
@@ -67,7 +77,7 @@ def pack_params(entries, total: int, block: int) -> bytes:
     return bytes(out)
 
 
-def pack_plan(fw, mission_type: int) -> bytes:
+def pack_plan(fw: Vehicle, mission_type: int) -> bytes:
     """AP_Filesystem_Mission's file of one stored plan, as it is now."""
     count = download_count(fw, mission_type)
     out = bytearray(_PLAN_HEADER.pack(MISSION_MAGIC, mission_type, 0, 0, count))
@@ -82,8 +92,8 @@ def pack_plan(fw, mission_type: int) -> bytes:
 @dataclass
 class Session:
     sid: int
-    listing: tuple                  # (parameter version, start, count): which parameters, as they were at open
-    entries: list                   # those parameters: (name, type, value)
+    listing: Listing                # (parameter version, start, count): which parameters, as they were at open
+    entries: list[ParamEntry]       # those parameters: (name, type, value)
     total: int                      # how many parameters the vehicle has
     block: int = 0                  # the read size, fixed by the first read (0: none yet)
     last_us: int = 0
@@ -100,11 +110,11 @@ class FtpServer:
 
     def __init__(self) -> None:
         self.session: Session | None = None
-        self._captures: dict[tuple, tuple[list, int]] = {}
-        self._packed: dict[tuple, bytes] = {}
-        self._plans: dict[tuple, bytes] = {}
+        self._captures: dict[Listing, tuple[list[ParamEntry], int]] = {}
+        self._packed: dict[tuple[int, int, int, int], bytes] = {}
+        self._plans: dict[tuple[int, int, Location], bytes] = {}
 
-    def plan(self, fw, mission_type: int) -> bytes:
+    def plan(self, fw: Vehicle, mission_type: int) -> bytes:
         """:func:`pack_plan`, kept while the stored plans and home are unchanged (a flood of opens of
         ``@MISSION/mission.dat`` costs a lookup, not a repack of every item)."""
         key = (fw.missions.version, mission_type, fw.home)
@@ -115,7 +125,7 @@ class FtpServer:
             data = self._plans[key] = pack_plan(fw, mission_type)
         return data
 
-    def capture(self, params, start: int, count: int) -> tuple[tuple, list, int]:
+    def capture(self, params: ParameterRegistry, start: int, count: int) -> tuple[Listing, list[ParamEntry], int]:
         """Parameters start..start+count as they are now: (key, (name, type, value) list, total count)."""
         listing = (params.version, start, count)
         capture = self._captures.get(listing)
@@ -127,7 +137,7 @@ class FtpServer:
                 [(n, params.spec(n).type, params[n]) for n in names[start:start + count]], len(names))
         return listing, capture[0], capture[1]
 
-    def packed(self, listing: tuple, entries: list, total: int, block: int) -> bytes:
+    def packed(self, listing: Listing, entries: list[ParamEntry], total: int, block: int) -> bytes:
         """param.pck of a capture for reads of ``block`` bytes."""
         key = (*listing, block)
         data = self._packed.get(key)
@@ -157,7 +167,7 @@ def _parse_query(path: str) -> tuple[str, dict[str, str]]:
     return base, args
 
 
-def _reply(request, opcode: int, data: bytes = b"", session: int | None = None, offset: int | None = None,
+def _reply(request: FtpRequest, opcode: int, data: bytes = b"", session: int | None = None, offset: int | None = None,
            burst_complete: int = 0) -> list[int]:
     seq, req_session, req_opcode, _size, _r, _b, _p, req_offset = request
     header = _HEADER.pack((seq + 1) & 0xFFFF, req_session if session is None else session, opcode, len(data),
@@ -165,11 +175,11 @@ def _reply(request, opcode: int, data: bytes = b"", session: int | None = None, 
     return list(header + data) + [0] * (MAX_DATA - len(data))
 
 
-def _nak(request, error: int) -> list[int]:
+def _nak(request: FtpRequest, error: int) -> list[int]:
     return _reply(request, OP_NAK, bytes([error]))
 
 
-def _open(ctx, server: FtpServer, request, path: str) -> list[int]:
+def _open(ctx: Context, server: FtpServer, request: FtpRequest, path: str) -> list[int]:
     base, args = _parse_query(path)
     if base != PARAM_FILE and base not in MISSION_FILES:
         return _nak(request, ERR_FILE_NOT_FOUND)
@@ -179,7 +189,7 @@ def _open(ctx, server: FtpServer, request, path: str) -> list[int]:
     if s is not None and s.sid != sid and now - s.last_us < SESSION_IDLE_US:
         return _nak(request, ERR_NO_SESSIONS)
     if base in MISSION_FILES:
-        server.session = Session(sid, (), [], 0, last_us=now, fixed=server.plan(ctx.fw, MISSION_FILES[base]))
+        server.session = Session(sid, (0, 0, 0), [], 0, last_us=now, fixed=server.plan(ctx.fw, MISSION_FILES[base]))
         return _reply(request, OP_ACK, struct.pack("<I", MISSION_STAT_SIZE), session=sid, offset=0)
     params = ctx.fw.params
     names = params.names()
@@ -196,7 +206,7 @@ def _open(ctx, server: FtpServer, request, path: str) -> list[int]:
     return _reply(request, OP_ACK, struct.pack("<I", size), session=sid, offset=0)
 
 
-def _session_for(server: FtpServer, request, now: int) -> Session | None:
+def _session_for(server: FtpServer, request: FtpRequest, now: int) -> Session | None:
     s = server.session
     if s is None or s.sid != request[1]:
         return None
@@ -204,7 +214,7 @@ def _session_for(server: FtpServer, request, now: int) -> Session | None:
     return s
 
 
-def _read(server: FtpServer, request, now: int, burst: bool) -> list[list[int]]:
+def _read(server: FtpServer, request: FtpRequest, now: int, burst: bool) -> list[list[int]]:
     s = _session_for(server, request, now)
     if s is None:
         return [_nak(request, ERR_INVALID_SESSION)]
@@ -219,7 +229,7 @@ def _read(server: FtpServer, request, now: int, burst: bool) -> list[list[int]]:
         return [_nak(request, ERR_EOF)]
     if not burst:
         return [_reply(request, OP_ACK, data[offset:offset + size])]
-    out: list = []
+    out: list[list[int]] = []
     while offset < len(data) and len(out) < BURST_PACKETS:
         chunk = data[offset:offset + size]
         last = offset + size >= len(data) or len(out) == BURST_PACKETS - 1
@@ -228,7 +238,7 @@ def _read(server: FtpServer, request, now: int, burst: bool) -> list[list[int]]:
     return out
 
 
-def _list(server: FtpServer, request, path: str, ctx) -> list[int]:
+def _list(server: FtpServer, request: FtpRequest, path: str, ctx: Context) -> list[int]:
     if path.rstrip("/") != "@PARAM":
         return _nak(request, ERR_FILE_NOT_FOUND)
     if request[7] > 0:
@@ -238,7 +248,7 @@ def _list(server: FtpServer, request, path: str, ctx) -> list[int]:
     return _reply(request, OP_ACK, f"F{PARAM_FILE.split('/')[1]}\t{size}\0".encode("ascii"))
 
 
-def handle_FILE_TRANSFER_PROTOCOL(ctx, msg) -> list:
+def handle_FILE_TRANSFER_PROTOCOL(ctx: Context, msg: Message) -> list[Message]:
     if msg.target_network != 0:
         return []
     payload = bytes(msg.payload).ljust(HEADER_LEN, b"\0")

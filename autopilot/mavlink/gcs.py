@@ -31,7 +31,7 @@ from autopilot.mavlink import (
     timesync,
 )
 from autopilot.mavlink.channel import Channel
-from autopilot.mavlink.codec import COMPONENT_ID, mavlink
+from autopilot.mavlink.codec import COMPONENT_ID, Message, mavlink
 from autopilot.mavlink.context import Context
 from autopilot.params import ParamReader, Subscription
 from autopilot.ratelimit import TokenBucket
@@ -138,7 +138,7 @@ class GCS:
     def mission_current_now(self) -> None:
         self.broadcast(telemetry.msg_MISSION_CURRENT(self.fw))
 
-    def broadcast(self, msg) -> None:
+    def broadcast(self, msg: Message) -> None:
         for ch in self.channels:
             ch.send(msg)
 
@@ -158,7 +158,7 @@ class GCS:
         if self._texts:
             self._flush_texts()
 
-    def dispatch(self, ch: Channel, msg) -> list:
+    def dispatch(self, ch: Channel, msg: Message) -> list[Message]:
         """Handle one decoded message; returns (and sends on ``ch``) the replies."""
         fw = self.fw
         src = (msg.get_srcSystem(), msg.get_srcComponent())
@@ -189,7 +189,7 @@ class GCS:
             ch.write(p)
         return replies
 
-    def _internal_error(self, ch: Channel, msg, exc: Exception) -> list:
+    def _internal_error(self, ch: Channel, msg: Message, exc: Exception) -> list[Message]:
         """An exception while handling ``msg``: count it, log it, refuse the message (COMMAND_ACK FAILED for
         a command, a STATUSTEXT otherwise).  Nothing the handler changed before it raised is undone, which
         is why handlers validate every field before they change anything."""
@@ -257,14 +257,14 @@ class GCS:
         if self.mission_uploads:
             missions.update(fw, self.mission_uploads)
         builders = telemetry.BUILDERS
-        built: dict = {}                  # a message due on several channels this tick is built and packed once
+        built: dict[int, tuple[Message, bytes | None]] = {}                  # a message due on several channels this tick is built and packed once
         for ch in self.channels:
             due = ch.streams.due(now)
             for msgid in due:
                 try:
                     if msgid in built:
                         msg, packet = built[msgid]
-                        if msg is not None:
+                        if msg is not None and packet is not None:
                             ch.write(ch.pack_as(msg, packet))
                     else:
                         msg = builders[msgid](fw)

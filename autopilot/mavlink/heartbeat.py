@@ -3,8 +3,11 @@ arming, disarming or a mode change); theirs tells us a ground station is there."
 
 from __future__ import annotations
 
+from autopilot.mavlink.codec import Message
+from autopilot.mavlink.context import Context
 
-def handle_HEARTBEAT(ctx, msg) -> list:
+
+def handle_HEARTBEAT(ctx: Context, msg: Message) -> list[Message]:
     """A peer's heartbeat: nothing to answer (the peer is recorded by the dispatcher)."""
     return []
 

@@ -9,8 +9,12 @@ transfer; a request for a log that does not exist ends the current transfer and 
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
+from autopilot.interfaces import Vehicle
 from autopilot.mavlink.channel import Channel
-from autopilot.mavlink.codec import mavlink
+from autopilot.mavlink.codec import Message, mavlink
+from autopilot.mavlink.context import Context
 from autopilot.mavlink.telemetry import msg_STATUSTEXT
 from autopilot.severity import SEV_ERROR, SEV_INFO
 
@@ -39,9 +43,12 @@ class LogTransfer:
         self.channel = None
 
 
-def _disarmed_only(handler):
+LogHandler = Callable[[Context, LogTransfer, Message], list[Message]]
+
+
+def _disarmed_only(handler: LogHandler) -> Callable[[Context, Message], list[Message]]:
     """AP_Logger::handle_log_message: armed, every log request is dropped, the first one with a text."""
-    def guarded(ctx, msg) -> list:
+    def guarded(ctx: Context, msg: Message) -> list[Message]:
         lt = ctx.gcs.service(LogTransfer)
         if ctx.fw.armed:
             if not lt.warned_disarm:
@@ -49,19 +56,20 @@ def _disarmed_only(handler):
                 return msg_STATUSTEXT(SEV_ERROR, "Disarm for log download")
             return []
         lt.warned_disarm = False
-        return handler(ctx, lt, msg)
+        replies: list[Message] = handler(ctx, lt, msg)
+        return replies
     guarded.__name__ = handler.__name__
     return guarded
 
 
-def _logs(fw) -> list[tuple[int, int]]:
+def _logs(fw: Vehicle) -> list[tuple[int, int]]:
     fw.logger.flush(fw)                   # what is buffered counts: sizes are the bytes a download gets
     store = fw.logger.store
     return store.logs() if store is not None else []
 
 
 @_disarmed_only
-def handle_LOG_REQUEST_LIST(ctx, lt: LogTransfer, msg) -> list:
+def handle_LOG_REQUEST_LIST(ctx: Context, lt: LogTransfer, msg: Message) -> list[Message]:
     if lt.channel is not None:
         return msg_STATUSTEXT(SEV_INFO, "Log download in progress")
     lt.entries = _logs(ctx.fw)
@@ -77,7 +85,7 @@ def handle_LOG_REQUEST_LIST(ctx, lt: LogTransfer, msg) -> list:
 
 
 @_disarmed_only
-def handle_LOG_REQUEST_DATA(ctx, lt: LogTransfer, msg) -> list:
+def handle_LOG_REQUEST_DATA(ctx: Context, lt: LogTransfer, msg: Message) -> list[Message]:
     if lt.channel is not None:
         # MAVProxy streams requests while it fills gaps: only another channel is told (as ArduPilot)
         return [] if lt.channel is ctx.channel else msg_STATUSTEXT(SEV_INFO, "Log download in progress")
@@ -96,7 +104,7 @@ def handle_LOG_REQUEST_DATA(ctx, lt: LogTransfer, msg) -> list:
 
 
 @_disarmed_only
-def handle_LOG_ERASE(ctx, lt: LogTransfer, msg) -> list:
+def handle_LOG_ERASE(ctx: Context, lt: LogTransfer, msg: Message) -> list[Message]:
     why = ctx.fw.logger.erase(ctx.fw)
     if why:
         ctx.fw.statustext(SEV_ERROR, why)
@@ -104,7 +112,7 @@ def handle_LOG_ERASE(ctx, lt: LogTransfer, msg) -> list:
 
 
 @_disarmed_only
-def handle_LOG_REQUEST_END(ctx, lt: LogTransfer, msg) -> list:
+def handle_LOG_REQUEST_END(ctx: Context, lt: LogTransfer, msg: Message) -> list[Message]:
     lt.end()
     return []
 
@@ -122,7 +130,7 @@ def _send_listing(lt: LogTransfer) -> None:
         lt.next_entry += 1
 
 
-def send_pending(fw, lt: LogTransfer, limit: int = SENDS_PER_TICK) -> None:
+def send_pending(fw: Vehicle, lt: LogTransfer, limit: int = SENDS_PER_TICK) -> None:
     """Once a loop (gcs_send): the next LOG_ENTRY, or up to ``limit`` LOG_DATA as the link has room."""
     ch = lt.channel
     if ch is None or fw.armed:

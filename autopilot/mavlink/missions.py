@@ -23,8 +23,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from autopilot.fence import FenceError, zones_from_items
-from autopilot.mavlink.codec import mavlink
+from autopilot.interfaces import Vehicle
+from autopilot.mavlink.channel import Channel
+from autopilot.mavlink.codec import Message, Sender, mavlink
 from autopilot.mavlink.command_args import Command, location_ned
+from autopilot.mavlink.context import Context
 from autopilot.mavlink.telemetry import msg_MISSION_CURRENT
 from autopilot.mission import (
     FENCE,
@@ -38,6 +41,7 @@ from autopilot.mission import (
     int_frame,
     validate,
 )
+from autopilot.modes.auto import Auto
 from autopilot.modes.numbers import ModeNumber
 from autopilot.severity import SEV_INFO, SEV_WARNING
 
@@ -50,9 +54,9 @@ class Upload:
     mission_type: int
     count: int
     partner: tuple[int, int]
-    channel: object                       # the Channel it came on: requests and the final ACK go there
-    items: list = field(default_factory=list)
-    tail: list = field(default_factory=list)     # MISSION_WRITE_PARTIAL_LIST: the stored items after the part
+    channel: Channel                      # the Channel it came on: requests and the final ACK go there
+    items: list[MissionItem] = field(default_factory=list)
+    tail: list[MissionItem] = field(default_factory=list)     # MISSION_WRITE_PARTIAL_LIST: the stored items after the part
     last_request_us: int = 0
     last_progress_us: int = 0
     retries: int = 0
@@ -62,33 +66,33 @@ class Upload:
         return len(self.items)
 
 
-def _ack(partner, mission_type: int, result: int):
+def _ack(partner: Sender, mission_type: int, result: int) -> Message:
     return mavlink.MAVLink_mission_ack_message(partner[0], partner[1], result, mission_type)
 
 
-def _request(up: Upload):
+def _request(up: Upload) -> Message:
     return mavlink.MAVLink_mission_request_message(up.partner[0], up.partner[1], up.next_seq, up.mission_type)
 
 
-def _sender(msg) -> tuple[int, int]:
+def _sender(msg: Message) -> tuple[int, int]:
     return msg.get_srcSystem(), msg.get_srcComponent()
 
 
-class Uploads(dict):
+class Uploads(dict[int, Upload]):
     """mission type -> the :class:`Upload` under way (the GCS keeps one of these for all its links)."""
 
 
-def _uploads(ctx) -> Uploads:
+def _uploads(ctx: Context) -> Uploads:
     return ctx.gcs.service(Uploads)
 
 
-def _busy(ctx, mtype: int, partner) -> bool:
+def _busy(ctx: Context, mtype: int, partner: Sender) -> bool:
     """True when someone other than ``partner`` is uploading ``mtype``."""
     up = _uploads(ctx).get(mtype)
     return up is not None and up.partner != partner
 
 
-def _upload_refused(ctx, mtype: int, partner) -> list | None:
+def _upload_refused(ctx: Context, mtype: int, partner: Sender) -> list[Message] | None:
     """The MISSION_ACK refusing an upload of ``mtype`` from ``partner`` (unknown type, someone else's upload
     under way), or None; the same sender starting again drops its own upload."""
     if mtype not in MISSION_TYPES:
@@ -99,7 +103,7 @@ def _upload_refused(ctx, mtype: int, partner) -> list | None:
     return None
 
 
-def handle_MISSION_COUNT(ctx, msg) -> list:
+def handle_MISSION_COUNT(ctx: Context, msg: Message) -> list[Message]:
     mtype = getattr(msg, "mission_type", MISSION)
     partner = _sender(msg)
     refused = _upload_refused(ctx, mtype, partner)
@@ -116,7 +120,7 @@ def handle_MISSION_COUNT(ctx, msg) -> list:
     return [_request(up)]
 
 
-def handle_MISSION_WRITE_PARTIAL_LIST(ctx, msg) -> list:
+def handle_MISSION_WRITE_PARTIAL_LIST(ctx: Context, msg: Message) -> list[Message]:
     """Replace items start_index..end_index of the stored plan (end_index may be one past its end: append),
     as MissionItemProtocol::handle_mission_write_partial_list; the plan is stored whole when the part is in."""
     mtype = getattr(msg, "mission_type", MISSION)
@@ -137,7 +141,7 @@ def handle_MISSION_WRITE_PARTIAL_LIST(ctx, msg) -> list:
     return [_request(up)]
 
 
-def _receive_item(ctx, item: MissionItem, sender) -> list:
+def _receive_item(ctx: Context, item: MissionItem, sender: Sender) -> list[Message]:
     uploads = _uploads(ctx)
     up = uploads.get(item.mission_type)
     if up is None:
@@ -170,7 +174,7 @@ def _receive_item(ctx, item: MissionItem, sender) -> list:
                   f"Flight plan received: {len(up.items)} {name} items")
 
 
-def _store(ctx, plans: dict, partner, mtype: int, text: str) -> list:
+def _store(ctx: Context, plans: dict[int, list[MissionItem]], partner: Sender, mtype: int, text: str) -> list[Message]:
     """Save ``plans`` and only then make them current and ACCEPT; a plan that cannot be saved is not
     taken (MAV_MISSION_ERROR, and the stored plan stays as it was)."""
     fw, channel = ctx.fw, ctx.channel
@@ -193,19 +197,19 @@ def _result_name(result: int) -> str:
     return entry.name.replace("MAV_MISSION_", "") if entry else str(result)
 
 
-def handle_MISSION_ITEM_INT(ctx, msg) -> list:
+def handle_MISSION_ITEM_INT(ctx: Context, msg: Message) -> list[Message]:
     if msg.current == 2:                               # ArduPilot takes the guided go-to in both forms
         return _guided_goto(ctx, msg, int_form=True)
     return _receive_item(ctx, from_int_item(msg), _sender(msg))
 
 
-def handle_MISSION_ITEM(ctx, msg) -> list:
+def handle_MISSION_ITEM(ctx: Context, msg: Message) -> list[Message]:
     if msg.current == 2:
         return _guided_goto(ctx, msg)
     return _receive_item(ctx, from_float_item(msg), _sender(msg))
 
 
-def _guided_goto(ctx, msg, int_form: bool = False) -> list:
+def _guided_goto(ctx: Context, msg: Message, int_form: bool = False) -> list[Message]:
     """MISSION_ITEM(_INT) with current = 2: fly there in GUIDED (DroneKit's simple_goto, ArduPilot's
     'guided WP')."""
     fw = ctx.fw
@@ -231,7 +235,7 @@ def _guided_goto(ctx, msg, int_form: bool = False) -> list:
     return [_ack(partner, MISSION, mavlink.MAV_MISSION_ACCEPTED)]
 
 
-def handle_MISSION_REQUEST_LIST(ctx, msg) -> list:
+def handle_MISSION_REQUEST_LIST(ctx: Context, msg: Message) -> list[Message]:
     mtype = getattr(msg, "mission_type", MISSION)
     partner = _sender(msg)
     if mtype not in MISSION_TYPES:
@@ -241,13 +245,13 @@ def handle_MISSION_REQUEST_LIST(ctx, msg) -> list:
     return [mavlink.MAVLink_mission_count_message(partner[0], partner[1], download_count(ctx.fw, mtype), mtype)]
 
 
-def download_count(fw, mtype: int) -> int:
+def download_count(fw: Vehicle, mtype: int) -> int:
     """Items a download of plan ``mtype`` holds: the mission's item 0, home, is always there."""
     count = fw.missions.count(mtype)
     return max(1, count) if mtype == MISSION else count
 
 
-def item_at(fw, mtype: int, seq: int) -> MissionItem | None:
+def item_at(fw: Vehicle, mtype: int, seq: int) -> MissionItem | None:
     items = fw.missions.items[mtype]
     if mtype == MISSION and seq == 0 and (not items or fw.missions.first_seq() == 1):
         h = fw.home
@@ -258,7 +262,7 @@ def item_at(fw, mtype: int, seq: int) -> MissionItem | None:
     return None
 
 
-def _send_item(ctx, msg, legacy: bool) -> list:
+def _send_item(ctx: Context, msg: Message, legacy: bool) -> list[Message]:
     mtype = getattr(msg, "mission_type", MISSION)
     partner = _sender(msg)
     if mtype in _uploads(ctx):
@@ -281,15 +285,15 @@ def _send_item(ctx, msg, legacy: bool) -> list:
         item.param2, item.param3, item.param4, item.x, item.y, item.z, mtype)]
 
 
-def handle_MISSION_REQUEST_INT(ctx, msg) -> list:
+def handle_MISSION_REQUEST_INT(ctx: Context, msg: Message) -> list[Message]:
     return _send_item(ctx, msg, legacy=False)
 
 
-def handle_MISSION_REQUEST(ctx, msg) -> list:
+def handle_MISSION_REQUEST(ctx: Context, msg: Message) -> list[Message]:
     return _send_item(ctx, msg, legacy=True)
 
 
-def handle_MISSION_ACK(ctx, msg) -> list:
+def handle_MISSION_ACK(ctx: Context, msg: Message) -> list[Message]:
     """A client's ACK ends a download; a non-accepted ACK during an upload cancels it."""
     mtype = getattr(msg, "mission_type", MISSION)
     up = _uploads(ctx).get(mtype)
@@ -298,7 +302,7 @@ def handle_MISSION_ACK(ctx, msg) -> list:
     return []
 
 
-def handle_MISSION_CLEAR_ALL(ctx, msg) -> list:
+def handle_MISSION_CLEAR_ALL(ctx: Context, msg: Message) -> list[Message]:
     mtype = getattr(msg, "mission_type", MISSION)
     partner = _sender(msg)
     if mtype not in MISSION_TYPES and mtype != mavlink.MAV_MISSION_TYPE_ALL:
@@ -309,7 +313,7 @@ def handle_MISSION_CLEAR_ALL(ctx, msg) -> list:
     return _store(ctx, {t: [] for t in types}, partner, mtype, "")
 
 
-def set_current(ctx, seq: int) -> bool:
+def set_current(ctx: Context, seq: int) -> bool:
     """MISSION_SET_CURRENT / DO_SET_MISSION_CURRENT: jump to ``seq`` (restarting there in AUTO)."""
     fw = ctx.fw
     items = fw.missions.items[MISSION]
@@ -317,19 +321,19 @@ def set_current(ctx, seq: int) -> bool:
         return False
     fw.missions.current = seq
     auto = fw.modes.get(ModeNumber.AUTO)
-    if fw.mode is auto and auto.started:
+    if fw.mode is auto and isinstance(auto, Auto) and auto.started:
         auto.start(fw, seq)
     ctx.gcs.mission_current_now()
     return True
 
 
-def handle_MISSION_SET_CURRENT(ctx, msg) -> list:
+def handle_MISSION_SET_CURRENT(ctx: Context, msg: Message) -> list[Message]:
     if not set_current(ctx, msg.seq):
         ctx.fw.statustext(SEV_WARNING, f"Mission: no item {msg.seq} to make current")
     return [msg_MISSION_CURRENT(ctx.fw)]
 
 
-def update(fw, uploads: Uploads) -> None:
+def update(fw: Vehicle, uploads: Uploads) -> None:
     """Resend unanswered requests; abandon stalled uploads (called every loop tick)."""
     now = fw.time_us
     for mtype, up in list(uploads.items()):

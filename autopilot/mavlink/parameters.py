@@ -13,20 +13,23 @@ Lists are paced (see ``GCS.PARAMS_PER_TICK`` and the link's bulk budget).
 
 from __future__ import annotations
 
-from autopilot.mavlink.codec import decode_text, encode_text, mavlink
+from autopilot.interfaces import Vehicle
+from autopilot.mavlink.channel import Channel
+from autopilot.mavlink.codec import Message, decode_text, encode_text, mavlink
+from autopilot.mavlink.context import Context
 from autopilot.params import ParameterValueError, UnknownParameterError
 from autopilot.severity import SEV_WARNING
 
 ECHO_INDEX = 65535           # ArduPilot echoes sets and reads by name with index 65535
 
 
-def param_value_msg(fw, name: str, index: int):
+def param_value_msg(fw: Vehicle, name: str, index: int) -> Message:
     spec = fw.params.spec(name)
     return mavlink.MAVLink_param_value_message(encode_text(name, 16), float(fw.params[name]), spec.mav_type,
                                                len(fw.params), index)
 
 
-def send_queued(fw, ch, limit: int) -> None:
+def send_queued(fw: Vehicle, ch: Channel, limit: int) -> None:
     budget = ch.link.bulk_budget
     n = limit if budget is None else min(limit, budget)
     names = fw.params
@@ -39,14 +42,14 @@ def send_queued(fw, ch, limit: int) -> None:
             ch.link.bulk_budget -= 1
 
 
-def handle_PARAM_REQUEST_LIST(ctx, msg) -> list:
+def handle_PARAM_REQUEST_LIST(ctx: Context, msg: Message) -> list[Message]:
     ch = ctx.channel
     ch.param_queue.clear()
     ch.param_queue.extend(range(len(ctx.fw.params)))
     return []
 
 
-def handle_PARAM_REQUEST_READ(ctx, msg) -> list:
+def handle_PARAM_REQUEST_READ(ctx: Context, msg: Message) -> list[Message]:
     params = ctx.fw.params
     try:
         if msg.param_index >= 0:
@@ -61,7 +64,7 @@ def handle_PARAM_REQUEST_READ(ctx, msg) -> list:
     return [param_value_msg(ctx.fw, name, msg.param_index if msg.param_index >= 0 else ECHO_INDEX)]
 
 
-def handle_PARAM_SET(ctx, msg) -> list:
+def handle_PARAM_SET(ctx: Context, msg: Message) -> list[Message]:
     fw = ctx.fw
     name = decode_text(msg.param_id)
     try:

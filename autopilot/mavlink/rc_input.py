@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+from autopilot.interfaces import VehicleView
+from autopilot.mavlink.codec import Message
+from autopilot.mavlink.context import Context
+
 _FIELDS = [f"chan{i}_raw" for i in range(1, 19)]
 
 
-def _timeout_us(fw) -> int:
+def _timeout_us(fw: VehicleView) -> int:
     return int(fw.params["RC_OVERRIDE_TIME"] * 1e6)
 
 
-def handle_RC_CHANNELS_OVERRIDE(ctx, msg) -> list:
+def handle_RC_CHANNELS_OVERRIDE(ctx: Context, msg: Message) -> list[Message]:
     fw = ctx.fw
     values = [getattr(msg, f, 65535) for f in _FIELDS]
     if msg.get_srcSystem() != fw.params["SYSID_MYGCS"]:
@@ -18,7 +22,7 @@ def handle_RC_CHANNELS_OVERRIDE(ctx, msg) -> list:
     return []
 
 
-def handle_MANUAL_CONTROL(ctx, msg) -> list:
+def handle_MANUAL_CONTROL(ctx: Context, msg: Message) -> list[Message]:
     fw = ctx.fw
     if msg.target not in (0, fw.sysid) or msg.get_srcSystem() != fw.params["SYSID_MYGCS"]:
         return []

@@ -14,7 +14,9 @@ from __future__ import annotations
 import math
 
 from autopilot.geo import global_to_ned
-from autopilot.mavlink.codec import mavlink
+from autopilot.interfaces import Vehicle
+from autopilot.mavlink.codec import Message, mavlink
+from autopilot.mavlink.context import Context
 from autopilot.modes.guided import Guided, GuidedSub
 from autopilot.ratelimit import ReasonLimiter
 from autopilot.rotation import quat_to_euler
@@ -32,6 +34,9 @@ MAX_ALTITUDE = 10_000.0      # [m] above home
 MAX_SPEED = 100.0            # [m/s]
 MAX_ACCEL = 50.0             # [m/s^2]
 MAX_YAW_RATE = 20.0          # [rad/s]
+#: a vector [m, m/s or m/s^2], NED or body frame
+Vec3 = tuple[float, float, float]
+
 TEXT_INTERVAL_US = 2_000_000
 
 
@@ -55,14 +60,14 @@ class Rejected(Exception):
     """A setpoint that must not reach the controller; the message says why."""
 
 
-def _ignore(ctx, why: str) -> list:
+def _ignore(ctx: Context, why: str) -> list[Message]:
     """STATUSTEXT about an ignored setpoint, at most one per reason every 2 s (offboard streams at 20 Hz)."""
     if ctx.gcs.service(SetpointTexts).allow(why, ctx.fw.time_us):
         ctx.fw.statustext(SEV_WARNING, f"Setpoint ignored: {why}")
     return []
 
 
-def _finite(*values) -> None:
+def _finite(*values: float) -> None:
     if not all(math.isfinite(v) for v in values):
         raise Rejected("non-finite value")
 
@@ -71,7 +76,7 @@ def _groups(mask: int) -> tuple[bool, bool, bool]:
     return not mask & POS_IGNORE, not mask & VEL_IGNORE, not mask & ACC_IGNORE
 
 
-def _check_limits(fw, pos, vel, acc) -> None:
+def _check_limits(fw: Vehicle, pos: Vec3 | None, vel: Vec3 | None, acc: Vec3 | None) -> None:
     if pos is not None:
         if math.hypot(pos[0], pos[1]) > MAX_DISTANCE:
             raise Rejected(f"target {math.hypot(pos[0], pos[1]) / 1000:.0f} km away")
@@ -86,7 +91,7 @@ def _check_limits(fw, pos, vel, acc) -> None:
         raise Rejected("acceleration above 50 m/s/s")
 
 
-def _yaw(fw, msg, frame_relative: bool):
+def _yaw(fw: Vehicle, msg: Message, frame_relative: bool) -> tuple[float | None, float | None]:
     yaw = None if msg.type_mask & YAW_IGNORE else msg.yaw
     rate = None if msg.type_mask & YAW_RATE_IGNORE else msg.yaw_rate
     if yaw is not None:
@@ -100,7 +105,8 @@ def _yaw(fw, msg, frame_relative: bool):
     return yaw, rate
 
 
-def _apply(ctx, pos, vel, acc, yaw, rate) -> list:
+def _apply(ctx: Context, pos: Vec3 | None, vel: Vec3 | None, acc: Vec3 | None, yaw: float | None,
+           rate: float | None) -> list[Message]:
     fw = ctx.fw
     _check_limits(fw, pos, vel, acc)
     g = fw.guided
@@ -115,12 +121,12 @@ def _apply(ctx, pos, vel, acc, yaw, rate) -> list:
     return []
 
 
-def _rotate_body(fw, v):
+def _rotate_body(fw: Vehicle, v: Vec3) -> Vec3:
     c, s = fw.est.cos_yaw, fw.est.sin_yaw
     return (c * v[0] - s * v[1], s * v[0] + c * v[1], v[2])
 
 
-def handle_SET_POSITION_TARGET_LOCAL_NED(ctx, msg) -> list:
+def handle_SET_POSITION_TARGET_LOCAL_NED(ctx: Context, msg: Message) -> list[Message]:
     fw = ctx.fw
     if not fw.mode.accepts_position_targets:
         return _ignore(ctx, f"not in GUIDED ({fw.mode.name})")
@@ -154,7 +160,7 @@ def handle_SET_POSITION_TARGET_LOCAL_NED(ctx, msg) -> list:
         return _ignore(ctx, str(exc))
 
 
-def handle_SET_POSITION_TARGET_GLOBAL_INT(ctx, msg) -> list:
+def handle_SET_POSITION_TARGET_GLOBAL_INT(ctx: Context, msg: Message) -> list[Message]:
     fw = ctx.fw
     if not fw.mode.accepts_position_targets:
         return _ignore(ctx, f"not in GUIDED ({fw.mode.name})")
@@ -191,7 +197,7 @@ ROLL_RATE_IGNORE, PITCH_RATE_IGNORE, YAW_RATE_IGNORE_ATT = 1, 2, 4
 THRUST_IGNORE, ATTITUDE_IGNORE = 64, 128
 
 
-def handle_SET_ATTITUDE_TARGET(ctx, msg) -> list:
+def handle_SET_ATTITUDE_TARGET(ctx: Context, msg: Message) -> list[Message]:
     """Attitude (quaternion) and/or body rates with thrust read as a climb rate, as ArduCopter's default:
     thrust 0.5 holds altitude, 1 climbs at WPNAV_SPEED_UP, 0 descends at WPNAV_SPEED_DN."""
     fw = ctx.fw

@@ -25,7 +25,8 @@ import hashlib
 import hmac
 from collections import OrderedDict
 
-from autopilot.mavlink.codec import SIGNATURE_LEN, SIGNED, STX_V2, mavlink
+from autopilot.mavlink.codec import SIGNATURE_LEN, SIGNED, STX_V2, Message, mavlink
+from autopilot.mavlink.context import Context
 from autopilot.severity import SEV_WARNING
 
 EPOCH_2015_US = 1_420_070_400 * 1_000_000
@@ -72,7 +73,7 @@ class Signing:
         if ts > self.timestamp:
             self.timestamp = ts
 
-    def accept(self, msg, frame: bytes, exempt: bool) -> bool:
+    def accept(self, msg: Message, frame: bytes, exempt: bool) -> bool:
         """True when ``msg`` (received as ``frame``) may be handled."""
         if self.key is None or exempt:
             return True
@@ -103,7 +104,7 @@ class Signing:
             self.timestamp = ts
         return True
 
-    def configure(self, encoder, link_id: int) -> None:
+    def configure(self, encoder: mavlink.MAVLink, link_id: int) -> None:
         """Sign (or stop signing) what ``encoder`` packs, from the current timestamp on."""
         s = encoder.signing
         if self.key is None:
@@ -113,7 +114,7 @@ class Signing:
         if s.timestamp < self.timestamp:
             s.timestamp = self.timestamp
 
-    def note_sent(self, encoder) -> None:
+    def note_sent(self, encoder: mavlink.MAVLink) -> None:
         """What an encoder used is never used again (each packet it signs takes one timestamp)."""
         if encoder.signing.timestamp > self.timestamp:
             self.timestamp = encoder.signing.timestamp
@@ -132,7 +133,7 @@ class Signing:
 MAX_TIMESTAMP = (1 << 48) - 1              # the signature block carries 48 bits
 
 
-def handle_SETUP_SIGNING(ctx, msg) -> list:
+def handle_SETUP_SIGNING(ctx: Context, msg: Message) -> list[Message]:
     """Save the key, then use it (ArduPilot answers nothing; a key that cannot be saved is not used)."""
     key = bytes(msg.secret_key)
     if len(key) != 32 or not 0 <= msg.initial_timestamp <= MAX_TIMESTAMP:

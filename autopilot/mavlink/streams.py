@@ -16,9 +16,10 @@ from __future__ import annotations
 
 from autopilot.mavlink import codec
 from autopilot.mavlink.codec import mavlink
+from autopilot.params import ParamSource
 
 #: REQUEST_DATA_STREAM id -> (SRn_ suffix, message names), as ArduCopter groups them.
-STREAM_GROUPS = {
+STREAM_GROUPS: dict[int, tuple[str, tuple[str, ...]]] = {
     mavlink.MAV_DATA_STREAM_RAW_SENSORS: ("RAW_SENS", ("RAW_IMU", "SCALED_PRESSURE")),
     mavlink.MAV_DATA_STREAM_EXTENDED_STATUS: ("EXT_STAT", ("SYS_STATUS", "EXTENDED_SYS_STATE", "POWER_STATUS",
                                                           "MEMINFO", "GPS_RAW_INT", "NAV_CONTROLLER_OUTPUT",
@@ -46,7 +47,7 @@ def group_of(msg_name: str) -> int | None:
     return None
 
 
-def default_intervals(params, channel_index: int) -> dict[int, int]:
+def default_intervals(params: ParamSource, channel_index: int) -> dict[int, int]:
     """Message id -> interval [us] from the SRn_* parameters of a channel."""
     n = min(channel_index, SR_CHANNELS - 1)
     out: dict[int, int] = {}

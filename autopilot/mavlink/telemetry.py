@@ -13,8 +13,10 @@ from autopilot.estimator import GRAVITY
 from autopilot.fence import ALT_MAX, ALT_MIN, CIRCLE, POLYGON
 from autopilot.fields import saturate
 from autopilot.geo import ned_to_global
-from autopilot.mavlink.codec import mavlink
+from autopilot.interfaces import VehicleView
+from autopilot.mavlink.codec import Message, mavlink
 from autopilot.mavlink.terrain import terrain_report
+from autopilot.modes.auto import Auto
 from autopilot.modes.numbers import ModeNumber
 from autopilot.rotation import dcm_from_trig, euler_to_quat, ned_to_frd
 from autopilot.version import FLIGHT_SW_VERSION
@@ -45,7 +47,7 @@ _MAG_NED = (0.23, 0.05, -0.52)
 
 
 
-def _boot_ms(fw) -> int:
+def _boot_ms(fw: VehicleView) -> int:
     return (fw.time_us // 1000) & 0xFFFFFFFF
 
 
@@ -53,28 +55,28 @@ def _cdeg(rad: float) -> int:
     return int(round(math.degrees(rad) * 100.0)) % 36000
 
 
-def base_mode(fw) -> int:
+def base_mode(fw: VehicleView) -> int:
     m = mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | mavlink.MAV_MODE_FLAG_STABILIZE_ENABLED \
         | mavlink.MAV_MODE_FLAG_MANUAL_INPUT_ENABLED
     if fw.mode.is_autopilot:
         m |= mavlink.MAV_MODE_FLAG_GUIDED_ENABLED
     if fw.motors_armed():
         m |= mavlink.MAV_MODE_FLAG_SAFETY_ARMED
-    return m
+    return int(m)
 
 
-def system_status(fw) -> int:
+def system_status(fw: VehicleView) -> int:
     if not fw.ekf_ready:
-        return mavlink.MAV_STATE_BOOT
-    return mavlink.MAV_STATE_ACTIVE if fw.armed else mavlink.MAV_STATE_STANDBY
+        return int(mavlink.MAV_STATE_BOOT)
+    return int(mavlink.MAV_STATE_ACTIVE if fw.armed else mavlink.MAV_STATE_STANDBY)
 
 
-def msg_HEARTBEAT(fw):
+def msg_HEARTBEAT(fw: VehicleView) -> Message:
     return mavlink.MAVLink_heartbeat_message(mavlink.MAV_TYPE_QUADROTOR, mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA,
                                              base_mode(fw), fw.mode.number, system_status(fw), 3)
 
 
-def msg_SYS_STATUS(fw):
+def msg_SYS_STATUS(fw: VehicleView) -> Message:
     health = SENSORS_PRESENT & ~S_PREARM
     enabled = SENSORS_ENABLED
     if not fw.ekf_ready:
@@ -96,7 +98,7 @@ def msg_SYS_STATUS(fw):
         int(round(b.remaining_fraction(fw.params) * 100)), 0, 0, 0, 0, 0, 0)
 
 
-def msg_FENCE_STATUS(fw):
+def msg_FENCE_STATUS(fw: VehicleView) -> Message:
     """Only while the fence is enabled (None: nothing to send), as ArduCopter."""
     fence = fw.fence
     if not fence.enabled:
@@ -113,28 +115,28 @@ def msg_FENCE_STATUS(fw):
                                                 mavlink.FENCE_MITIGATE_NONE)
 
 
-def msg_SYSTEM_TIME(fw):
+def msg_SYSTEM_TIME(fw: VehicleView) -> Message:
     unix = fw.unix_epoch_us + fw.time_us if fw.unix_epoch_us else 0
     return mavlink.MAVLink_system_time_message(unix, _boot_ms(fw))
 
 
-def msg_ATTITUDE(fw):
+def msg_ATTITUDE(fw: VehicleView) -> Message:
     e = fw.est
     return mavlink.MAVLink_attitude_message(_boot_ms(fw), e.roll, e.pitch, e.yaw, e.p, e.q, e.r)
 
 
-def msg_ATTITUDE_QUATERNION(fw):
+def msg_ATTITUDE_QUATERNION(fw: VehicleView) -> Message:
     e = fw.est
     w, x, y, z = euler_to_quat(e.roll, e.pitch, e.yaw)
     return mavlink.MAVLink_attitude_quaternion_message(_boot_ms(fw), w, x, y, z, e.p, e.q, e.r, [0.0] * 4)
 
 
-def msg_LOCAL_POSITION_NED(fw):
+def msg_LOCAL_POSITION_NED(fw: VehicleView) -> Message:
     e = fw.est
     return mavlink.MAVLink_local_position_ned_message(_boot_ms(fw), e.x, e.y, e.z, e.vx, e.vy, e.vz)
 
 
-def msg_GLOBAL_POSITION_INT(fw):
+def msg_GLOBAL_POSITION_INT(fw: VehicleView) -> Message:
     e = fw.est
     loc = fw.location()
     rel = fw.home_ned[2] - e.z
@@ -144,7 +146,7 @@ def msg_GLOBAL_POSITION_INT(fw):
         saturate(e.vx * 100, 16), saturate(e.vy * 100, 16), saturate(e.vz * 100, 16), _cdeg(e.yaw))
 
 
-def msg_GPS_RAW_INT(fw):
+def msg_GPS_RAW_INT(fw: VehicleView) -> Message:
     e = fw.est
     loc = fw.location()
     speed = math.hypot(e.vx, e.vy)
@@ -155,7 +157,7 @@ def msg_GPS_RAW_INT(fw):
         saturate(loc.alt_amsl * 1000, 32), 300, 500, 100, 0, 0)
 
 
-def msg_VFR_HUD(fw):
+def msg_VFR_HUD(fw: VehicleView) -> Message:
     e = fw.est
     speed = math.hypot(e.vx, e.vy)
     throttle = int(round(100.0 * fw.cascade.throttle)) if fw.armed else 0     # motors->get_throttle()
@@ -164,7 +166,7 @@ def msg_VFR_HUD(fw):
                                            fw.location().alt_amsl, -e.vz)
 
 
-def msg_HOME_POSITION(fw):
+def msg_HOME_POSITION(fw: VehicleView) -> Message:
     h = fw.home
     x, y, z = fw.home_ned
     return mavlink.MAVLink_home_position_message(
@@ -172,11 +174,11 @@ def msg_HOME_POSITION(fw):
         x, y, z, [1.0, 0.0, 0.0, 0.0], 0.0, 0.0, 0.0, fw.time_us)
 
 
-def msg_EXTENDED_SYS_STATE(fw):
+def msg_EXTENDED_SYS_STATE(fw: VehicleView) -> Message:
     return mavlink.MAVLink_extended_sys_state_message(mavlink.MAV_VTOL_STATE_UNDEFINED, fw.mode.landed_state(fw))
 
 
-def msg_SERVO_OUTPUT_RAW(fw):
+def msg_SERVO_OUTPUT_RAW(fw: VehicleView) -> Message:
     return mavlink.MAVLink_servo_output_raw_message(fw.time_us & 0xFFFFFFFF, 0, *fw.output_pwm())
 
 
@@ -184,7 +186,7 @@ CHARGE_STATES = (mavlink.MAV_BATTERY_CHARGE_STATE_OK, mavlink.MAV_BATTERY_CHARGE
                  mavlink.MAV_BATTERY_CHARGE_STATE_CRITICAL)
 
 
-def msg_BATTERY_STATUS(fw):
+def msg_BATTERY_STATUS(fw: VehicleView) -> Message:
     b = fw.battery
     cells = int(fw.params["BATT_CELLS"])
     per_cell = int(b.voltage * 1000 / cells)
@@ -196,16 +198,16 @@ def msg_BATTERY_STATUS(fw):
         0, CHARGE_STATES[b.failsafe], [0, 0, 0, 0], 0, 0)
 
 
-def msg_EKF_STATUS_REPORT(fw):
+def msg_EKF_STATUS_REPORT(fw: VehicleView) -> Message:
     flags = EKF_OK if fw.ekf_ready else mavlink.EKF_UNINITIALIZED
     return mavlink.MAVLink_ekf_status_report_message(flags, 0.01, 0.01, 0.01, 0.01, 0.0, 0.0)
 
 
-def msg_VIBRATION(fw):
+def msg_VIBRATION(fw: VehicleView) -> Message:
     return mavlink.MAVLink_vibration_message(fw.time_us, 0.0, 0.0, 0.0, 0, 0, 0)
 
 
-def msg_POSITION_TARGET_LOCAL_NED(fw):
+def msg_POSITION_TARGET_LOCAL_NED(fw: VehicleView) -> Message:
     t = fw.targets
     c = fw.cascade
     mask = 0
@@ -222,7 +224,7 @@ def msg_POSITION_TARGET_LOCAL_NED(fw):
 _POSITION_ONLY = 0b1101_1111_1000 | 0xF000
 
 
-def msg_POSITION_TARGET_GLOBAL_INT(fw):
+def msg_POSITION_TARGET_GLOBAL_INT(fw: VehicleView) -> Message:
     """The waypoint of the current mode, AMSL in MAV_FRAME_GLOBAL, position only, as ArduCopter's
     send_position_target_global_int; nothing in a mode without one (STABILIZE, LOITER, ...)."""
     wp = fw.waypoint_ned()
@@ -234,7 +236,7 @@ def msg_POSITION_TARGET_GLOBAL_INT(fw):
         int(round(loc.lon_deg * 1e7)), loc.alt_amsl, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
-def msg_NAV_CONTROLLER_OUTPUT(fw):
+def msg_NAV_CONTROLLER_OUTPUT(fw: VehicleView) -> Message:
     e = fw.est
     t = fw.targets
     c = fw.cascade
@@ -248,7 +250,7 @@ def msg_NAV_CONTROLLER_OUTPUT(fw):
         (e.z - t.pos_ned[2]), 0.0, 0.0)
 
 
-def _mag_frd(fw) -> tuple[float, float, float]:
+def _mag_frd(fw: VehicleView) -> tuple[float, float, float]:
     """The earth field [gauss] seen in the body frame (R_ned_frd^T @ B_ned)."""
     e = fw.est
     r = dcm_from_trig(e.cos_roll, e.sin_roll, e.cos_pitch, e.sin_pitch, e.cos_yaw, e.sin_yaw)
@@ -260,7 +262,7 @@ def _pressure(alt_amsl: float) -> tuple[float, float]:
     return 1013.25 * max(0.0, 1.0 - 2.25577e-5 * alt_amsl) ** 5.25588, 15.0 - 0.0065 * alt_amsl   # 0 past 44 km
 
 
-def msg_HIGHRES_IMU(fw):
+def msg_HIGHRES_IMU(fw: VehicleView) -> Message:
     """Not streamed by default; on SET_MESSAGE_INTERVAL / REQUEST_MESSAGE (ArduPilot sends it on SITL)."""
     e = fw.est
     f = fw.specific_force()
@@ -271,7 +273,7 @@ def msg_HIGHRES_IMU(fw):
         fw.time_us, f[0], f[1], f[2], e.p, e.q, e.r, mx, my, mz, hpa, 0.0, alt, temp_c, 0x1FFF, 0)
 
 
-def msg_RAW_IMU(fw):
+def msg_RAW_IMU(fw: VehicleView) -> Message:
     e = fw.est
     f = fw.specific_force()
     mx, my, mz = _mag_frd(fw)
@@ -282,51 +284,52 @@ def msg_RAW_IMU(fw):
         saturate(mx * 1000, 16), saturate(my * 1000, 16), saturate(mz * 1000, 16), 0, 0)
 
 
-def msg_SCALED_PRESSURE(fw):
+def msg_SCALED_PRESSURE(fw: VehicleView) -> Message:
     hpa, temp_c = _pressure(fw.location().alt_amsl)
     return mavlink.MAVLink_scaled_pressure_message(_boot_ms(fw), hpa, 0.0, saturate(temp_c * 100, 16), 0)
 
 
-def msg_POWER_STATUS(fw):
+def msg_POWER_STATUS(fw: VehicleView) -> Message:
     return mavlink.MAVLink_power_status_message(5000, 0, 0)
 
 
-def msg_MEMINFO(fw):
+def msg_MEMINFO(fw: VehicleView) -> Message:
     return mavlink.MAVLink_meminfo_message(0, 65535, 0)
 
 
-def msg_MISSION_CURRENT(fw):
+def msg_MISSION_CURRENT(fw: VehicleView) -> Message:
     auto = fw.modes.get(ModeNumber.AUTO)
     total = fw.missions.flight_items()
     if total == 0:
         state = mavlink.MISSION_STATE_NO_MISSION
     else:
-        state = auto.mission_state() if fw.mode is auto else mavlink.MISSION_STATE_NOT_STARTED
+        state = auto.mission_state() if isinstance(auto, Auto) and fw.mode is auto \
+            else mavlink.MISSION_STATE_NOT_STARTED
     return mavlink.MAVLink_mission_current_message(fw.missions.current, total, state, int(fw.mode is auto))
 
 
-def msg_RC_CHANNELS(fw):
+def msg_RC_CHANNELS(fw: VehicleView) -> Message:
     values = [fw.rc.channel_pwm(fw.params, ch) for ch in range(1, 19)]
     rssi = 255 if not fw.rc.present(fw.params) else 254
     return mavlink.MAVLink_rc_channels_message(_boot_ms(fw), 16, *values, rssi)
 
 
-def msg_RC_CHANNELS_RAW(fw):
+def msg_RC_CHANNELS_RAW(fw: VehicleView) -> Message:
     values = [fw.rc.channel_pwm(fw.params, ch) for ch in range(1, 9)]
     return mavlink.MAVLink_rc_channels_raw_message(_boot_ms(fw), 0, *values, 255 if not fw.rc.present(fw.params) else 254)
 
 
-def msg_TERRAIN_REPORT(fw):
+def msg_TERRAIN_REPORT(fw: VehicleView) -> Message:
     loc = fw.location()
     return terrain_report(fw, int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7)))
 
 
-def msg_AUTOPILOT_VERSION(fw):
+def msg_AUTOPILOT_VERSION(fw: VehicleView) -> Message:
     return mavlink.MAVLink_autopilot_version_message(
         CAPABILITIES, FLIGHT_SW_VERSION, 0, 0, 0, [0] * 8, [0] * 8, [0] * 8, 0, 0, fw.sysid, [0] * 18)
 
 
-def msg_STATUSTEXT(severity: int, text: str, text_id: int = 0) -> list:
+def msg_STATUSTEXT(severity: int, text: str, text_id: int = 0) -> list[Message]:
     """STATUSTEXT; a text longer than 50 characters goes out in MAVLink 2 chunks (``id``, ``chunk_seq``),
     as ArduPilot sends them, ``text_id`` (non-zero) tying the chunks together."""
     data = text.encode("ascii", "replace")

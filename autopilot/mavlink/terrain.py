@@ -8,19 +8,21 @@ EXTRA3, as ArduCopter's MSG_TERRAIN.
 
 from __future__ import annotations
 
-from autopilot.mavlink.codec import mavlink
+from autopilot.interfaces import VehicleView
+from autopilot.mavlink.codec import Message, mavlink
+from autopilot.mavlink.context import Context
 
 TERRAIN_SPACING_M = 100          # AP_Terrain's TERRAIN_SPACING default
 
 
-def terrain_report(fw, lat_e7: int, lon_e7: int):
+def terrain_report(fw: VehicleView, lat_e7: int, lon_e7: int) -> Message:
     """TERRAIN_REPORT for (lat, lon): terrain height AMSL there, and the vehicle's height above the terrain."""
     ground_amsl = fw.origin.alt_amsl
     current = fw.location().alt_amsl - ground_amsl
     return mavlink.MAVLink_terrain_report_message(lat_e7, lon_e7, TERRAIN_SPACING_M, ground_amsl, current, 0, 1)
 
 
-def handle_TERRAIN_CHECK(ctx, msg) -> list:
+def handle_TERRAIN_CHECK(ctx: Context, msg: Message) -> list[Message]:
     if not (-900_000_000 <= msg.lat <= 900_000_000 and -1_800_000_000 <= msg.lon <= 1_800_000_000):
         return []                                    # AP_Terrain answers only a valid location
     return [terrain_report(ctx.fw, msg.lat, msg.lon)]

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-from autopilot.mavlink.codec import mavlink
+from autopilot.mavlink.codec import Message, mavlink
+from autopilot.mavlink.context import Context
 
 
-def handle_TIMESYNC(ctx, msg) -> list:
+def handle_TIMESYNC(ctx: Context, msg: Message) -> list[Message]:
     if msg.tc1 != 0:
         return []                                  # a reply to someone else's request
     now_ns = ctx.fw.time_us * 1000
