@@ -57,16 +57,6 @@ class AttitudeController:
         """The body-rate targets [rad/s] the angle loop (or ACRO) last set."""
         return tuple(self.fast.values(core.A_RATE_T, core.A_RATE_T + 3))
 
-    @property
-    def accel_target_frd(self) -> tuple[float, float, float]:
-        """The rate PIDs' last outputs (normalised roll, pitch, yaw)."""
-        return tuple(self.fast.values(core.A_ACCEL_T, core.A_ACCEL_T + 3))
-
-    def pid_state(self, axis: int) -> dict:
-        """One rate PID's state (0 roll, 1 pitch, 2 yaw): integrator, derivative, output, saturated."""
-        v = self.fast.values(core.PID0 + axis * core.PID_SIZE, core.PID0 + (axis + 1) * core.PID_SIZE)
-        return {"integrator": v[core.P_I], "derivative": v[core.P_D], "output": v[core.P_OUT],
-                "saturated": v[core.P_SAT] != 0.0}
 
     @property
     def sysid_rate_frd(self) -> tuple[float, float, float]:

@@ -388,11 +388,6 @@ class ParameterRegistry:
             self._values[name] = stored
             self._changed(name)
 
-    def reset_to_defaults(self) -> None:
-        for name, spec in self._specs.items():
-            if self._values[name] != spec.default:
-                self._values[name] = spec.default
-                self._changed(name)
 
     # --- subscriptions -------------------------------------------------------
     def subscribe(self, apply: Callable[[ParamReader], None]) -> Subscription:

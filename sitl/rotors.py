@@ -42,11 +42,6 @@ class RotorSet:
         self.speed: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)      # actual rotor speeds [rad/s]
         self._alpha: tuple[float | None, float] = (None, 0.0)              # (dt, 1 - exp(-dt / tau)) of the last step
 
-    def clamp_command(self, cmd: float) -> float:
-        """What a motor can do with a command: 0 (or less, or NaN) stops it, else clamp to [min, max]."""
-        if not cmd > 0.0:
-            return 0.0
-        return min(self.omega_max, max(self.omega_min, cmd))
 
     def lag_alpha(self, dt: float) -> float:
         """The motor lag's step factor over ``dt``: 1 - exp(-dt / tau) (kept for the last dt)."""

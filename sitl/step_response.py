@@ -136,8 +136,3 @@ def run_step(axis: str, airframe: Airframe | None = None, params: ParameterRegis
     return run
 
 
-def run_all(airframe: Airframe | None = None, params_factory=None, firmware_airframe: Airframe | None = None,
-            **kwargs) -> list[StepRun]:
-    """All four steps; ``params_factory()`` gives a fresh registry per run (default: shipped defaults)."""
-    return [run_step(axis, airframe, params_factory() if params_factory else None, firmware_airframe, **kwargs)
-            for axis in AXES]

@@ -34,9 +34,6 @@ class Channel:
         self.packets_in = 0
         self.rejected_in = 0                          # good frames refused by policy (signing, sender)
 
-    @property
-    def bad_packets(self) -> int:
-        return self.decoder.bad_frames
 
     def messages(self, budget: int = MESSAGES_PER_TICK) -> Iterator[tuple[Message, bytes]]:
         """Up to ``budget`` decoded ``(message, frame)`` pairs that arrived on the link."""

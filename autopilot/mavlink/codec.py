@@ -39,10 +39,6 @@ def known_message_id(name: str) -> int:
     return msgid
 
 
-def message_name(msgid: int) -> str | None:
-    cls = mavlink.mavlink_map.get(msgid)
-    return cls.msgname if cls is not None else None
-
 
 STX_V1, STX_V2 = mavlink.PROTOCOL_MARKER_V1, mavlink.PROTOCOL_MARKER_V2      # 0xFE, 0xFD
 SIGNED = mavlink.MAVLINK_IFLAG_SIGNED

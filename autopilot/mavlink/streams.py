@@ -35,16 +35,8 @@ STREAM_GROUPS: dict[int, tuple[str, tuple[str, ...]]] = {
                                                "VIBRATION", "HOME_POSITION", "TERRAIN_REPORT")),
 }
 STREAM_ALL = mavlink.MAV_DATA_STREAM_ALL
-SR_GROUPS = ("RAW_SENS", "EXT_STAT", "RC_CHAN", "RAW_CTRL", "POSITION", "EXTRA1", "EXTRA2", "EXTRA3",
-             "PARAMS", "ADSB")
 SR_CHANNELS = 4
 
-
-def group_of(msg_name: str) -> int | None:
-    for sid, (_, names) in STREAM_GROUPS.items():
-        if msg_name in names:
-            return sid
-    return None
 
 
 def default_intervals(params: ParamSource, channel_index: int) -> dict[int, int]:
