@@ -9,8 +9,10 @@ saved parameters; the endpoints stay open so clients keep their connection.
 
 from __future__ import annotations
 
+import logging
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -30,6 +32,8 @@ from sitl.storage import BackgroundWriter, FileLogStore, FileStorage, KeyFile, M
 
 #: lat [deg], lon [deg], alt AMSL [m], heading [deg]: the firmware's default origin (ArduPilot's CMAC field)
 #: facing as ArduPilot SITL's CMAC location does
+_log = logging.getLogger("xquad.emulator")
+
 DEFAULT_HOME = (FIRMWARE_HOME.lat_deg, FIRMWARE_HOME.lon_deg, FIRMWARE_HOME.alt_amsl, 353.0)
 # Default telemetry outputs of instance N: the ground-station port shifts by 10 N (ArduPilot's sim_vehicle -I N),
 # the MAVSDK / offboard-API port by N (PX4's multi-vehicle rule).  Shifting both by 10 N would make instance
@@ -77,11 +81,14 @@ class EmulatorConfig:
 class Emulator:
     MONITOR_STEPS = 40      # run(monitor=...) calls the monitor every 40 loop periods (0.1 s simulated)
 
-    def __init__(self, config: EmulatorConfig, log=print, warn=None):
-        """``log(text)`` receives the emulator's messages, ``warn(text)`` its warnings (default: ``log``)."""
+    def __init__(self, config: EmulatorConfig, log: Callable[[str], None] | None = None,
+                 warn: Callable[[str], None] | None = None):
+        """``log(text)`` receives the emulator's messages (a client connected, ready to arm, ...) and
+        ``warn(text)`` its warnings; by default both go to ``logging`` (the logger ``xquad.emulator``, at
+        INFO and WARNING), which the CLI's console shows and a library user configures as any other."""
         self.config = config
-        self.log = log
-        self.warn = warn if warn is not None else (lambda text: log(f"warning: {text}"))
+        self.log = log if log is not None else _log.info
+        self.warn = warn if warn is not None else _log.warning
         self.airframe: Airframe = load_airframe(config.airframe)
         lat, lon, alt, heading = config.home
         self.origin = Location(lat, lon, alt)

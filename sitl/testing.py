@@ -67,7 +67,7 @@ def running_emulator(speedup: float = 10.0, airframe: str | None = None, params_
         udp_port, tcp_port = free_port(), free_port(socket.SOCK_STREAM)
         config = EmulatorConfig(airframe=airframe, params_file=params_file, sysid=sysid, speedup=speedup,
                                 outs=[("127.0.0.1", udp_port)], serves=[("127.0.0.1", tcp_port)], workdir=workdir)
-        emu = Emulator(config, log=lambda text: None)
+        emu = Emulator(config, log=lambda text: None)   # (quiet: the caller has the emulator in hand)
         errors: list[BaseException] = []
 
         def loop():
