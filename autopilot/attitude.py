@@ -18,6 +18,7 @@ import math
 
 from autopilot import core
 from autopilot.core import wrap_pi
+from autopilot.params import ParamSource
 from autopilot.pid import check_gains
 
 __all__ = ["AttitudeController", "wrap_pi"]
@@ -30,7 +31,7 @@ class AttitudeController:
     def __init__(self, fast: core.FastLoop) -> None:
         self.fast = fast
 
-    def configure(self, params) -> None:
+    def configure(self, params: ParamSource) -> None:
         gains = []
         for axis in _AXES:
             g = f"ATC_RAT_{axis}_"
@@ -55,14 +56,16 @@ class AttitudeController:
     @property
     def rate_target_frd(self) -> tuple[float, float, float]:
         """The body-rate targets [rad/s] the angle loop (or ACRO) last set."""
-        return tuple(self.fast.values(core.A_RATE_T, core.A_RATE_T + 3))
+        v = self.fast.values(core.A_RATE_T, core.A_RATE_T + 3)
+        return v[0], v[1], v[2]
 
 
     @property
     def sysid_rate_frd(self) -> tuple[float, float, float]:
         """[rad/s] added to the rate targets (SYSTEMID's rate axes)."""
-        return self.fast.settings(core.G_SYSID_RATE, core.G_SYSID_RATE + 3)
+        v = self.fast.settings(core.G_SYSID_RATE, core.G_SYSID_RATE + 3)
+        return v[0], v[1], v[2]
 
     @sysid_rate_frd.setter
-    def sysid_rate_frd(self, value) -> None:
+    def sysid_rate_frd(self, value: tuple[float, float, float]) -> None:
         self.fast.configure(core.G_SYSID_RATE, value)

@@ -9,6 +9,10 @@ used, minus a sag over BATT_RESISTANCE.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
+from autopilot.params import ParamSource
+
 OK, LOW, CRITICAL = 0, 1, 2
 LEVEL_NAMES = {LOW: "low", CRITICAL: "critical"}
 
@@ -22,7 +26,7 @@ class Battery:
         self.failsafe = OK          # as AP_BattMonitor: never goes back down while powered
         self._below_s = {LOW: 0.0, CRITICAL: 0.0}    # how long the voltage has been under each threshold
 
-    def check_failsafe(self, params, dt: float) -> int:
+    def check_failsafe(self, params: ParamSource, dt: float) -> int:
         """Update the failsafe level (ArduPilot's voltage-with-timer and remaining-mAh rules); returns a newly
         reached level (LOW or CRITICAL), else OK."""
         remaining_mah = params["BATT_CAPACITY"] - self.consumed_mah
@@ -42,7 +46,7 @@ class Battery:
             return level
         return OK
 
-    def update(self, params, rotor_speed, dt: float) -> None:
+    def update(self, params: ParamSource, rotor_speed: Sequence[float], dt: float) -> None:
         k_m = params["MDL_KM"]
         power = sum(k_m * w * w * w for w in rotor_speed) / params["BATT_EFFICIENCY"] + params["BATT_IDLE_W"]
         cells = params["BATT_CELLS"]
@@ -54,7 +58,7 @@ class Battery:
         self.consumed_mah += self.current * dt / 3.6
         self.consumed_wh += self.voltage * self.current * dt / 3600.0
 
-    def reset_remaining(self, params, percentage: float) -> None:
+    def reset_remaining(self, params: ParamSource, percentage: float) -> None:
         """AP_BattMonitor_Backend::reset_remaining: ``percentage`` [%] left; the failsafe is judged afresh."""
         pct = max(0.0, min(100.0, percentage))
         self.consumed_mah = (100.0 - pct) * 0.01 * params["BATT_CAPACITY"]
@@ -62,6 +66,6 @@ class Battery:
         self.failsafe = OK
         self._below_s = {LOW: 0.0, CRITICAL: 0.0}
 
-    def remaining_fraction(self, params) -> float:
+    def remaining_fraction(self, params: ParamSource) -> float:
         capacity = params["BATT_CAPACITY"]
         return max(0.0, 1.0 - self.consumed_mah / capacity) if capacity > 0 else 1.0

@@ -14,13 +14,16 @@ table (``position_xy``, ``altitude``, ``attitude``, ``rate``).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from enum import IntEnum
 
 from autopilot import core
 from autopilot.attitude import AttitudeController, wrap_pi
 from autopilot.estimator import Estimator
 from autopilot.mixer import FRAME_TYPES, MixerOutput, Motors, output_from, write_output
+from autopilot.params import ParamSource
 from autopilot.position import HorizontalController, VerticalController
+from autopilot.scheduler import Scheduler
 
 STOPPED = (0.0, 0.0, 0.0, 0.0)
 
@@ -70,17 +73,17 @@ class Targets:
         self.rate_frd = (0.0, 0.0, 0.0)
         self.boost = True
 
-    def hold(self, pos_ned, yaw: float) -> None:
+    def hold(self, pos_ned: Sequence[float], yaw: float) -> None:
         """Hold a position and heading, at rest."""
         self.xy, self.z = XY.POS, Z.POS
-        self.pos_ned = tuple(pos_ned)
+        self.pos_ned = (pos_ned[0], pos_ned[1], pos_ned[2])
         self.vel_ned = (0.0, 0.0, 0.0)
         self.accel_ne = (0.0, 0.0)
         self.yaw = wrap_pi(yaw)
         self.yaw_rate = 0.0
         self.boost = True
 
-    def holds(self, pos_ned, yaw: float) -> bool:
+    def holds(self, pos_ned: Sequence[float], yaw: float) -> bool:
         """:meth:`hold` of these would change nothing."""
         return (self.xy is XY.POS and self.z is Z.POS and self.pos_ned == tuple(pos_ned)
                 and self.vel_ned == (0.0, 0.0, 0.0) and self.accel_ne == (0.0, 0.0) and self.yaw == wrap_pi(yaw)
@@ -125,7 +128,8 @@ class Cascade:
     @property
     def rotor_speed(self) -> tuple[float, float, float, float]:
         """The rotor-speed commands of the last loop period (:attr:`MixerOutput.rotor_speed`)."""
-        return tuple(self.fast.values(core.O_ROTOR, core.O_ROTOR + 4))
+        v = self.fast.values(core.O_ROTOR, core.O_ROTOR + 4)
+        return v[0], v[1], v[2], v[3]
 
     @property
     def throttle_hover(self) -> float:
@@ -148,13 +152,14 @@ class Cascade:
     @property
     def sysid_mix(self) -> tuple[float, float, float]:
         """Added to the roll, pitch, yaw commands (SYSTEMID's mixer axes)."""
-        return self.fast.settings(core.G_SYSID_MIX, core.G_SYSID_MIX + 3)
+        v = self.fast.settings(core.G_SYSID_MIX, core.G_SYSID_MIX + 3)
+        return v[0], v[1], v[2]
 
     @sysid_mix.setter
-    def sysid_mix(self, value) -> None:
+    def sysid_mix(self, value: tuple[float, float, float]) -> None:
         self.fast.configure(core.G_SYSID_MIX, value)
 
-    def configure(self, p) -> None:
+    def configure(self, p: ParamSource) -> None:
         geometry = FRAME_TYPES[int(p["FRAME_TYPE"])]
         motors = self.motors if self.motors is not None and self.motors.geometry == geometry else Motors(geometry)
         motors.configure_from(p, p["MOT_OMEGA_MAX"])
@@ -170,7 +175,7 @@ class Cascade:
         self.fast.g[core.G_COS_TILT_MIN] = math.cos(self.horizontal.lean_max) * 0.9
         self.fast.g[core.G_HOVER_LEARN] = p["MOT_HOVER_LEARN"]
 
-    def set_periods(self, scheduler) -> None:
+    def set_periods(self, scheduler: Scheduler) -> None:
         """The control tasks' periods [s] and dividers of the loop rate, from the firmware's scheduler."""
         self.fast.configure(core.G_DT, (scheduler.dt("rate"), scheduler.dt("attitude"),
                                         float(scheduler.divider("attitude")), scheduler.dt("position_xy"),

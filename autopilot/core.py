@@ -26,12 +26,18 @@ The firmware owns the arrays (:class:`FastLoop`), float64:
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterable, MutableSequence
+from typing import Any
 
-from autopilot.hal import R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_VEL, R_YAW, READINGS_LEN, wrap_pi
+from autopilot.hal import R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_VEL, R_YAW, READINGS_LEN
+from autopilot.hal import wrap_pi as wrap_pi  # (the one angle wrap, for the core's users too)
 
 GRAVITY = 9.80665  # [m/s^2] what the firmware assumes (ArduPilot's GRAVITY_MSS)
 
 # --- f: the state ---------------------------------------------------------------------------------------
+#: a flight-core array (a numpy float64 array compiled, a list plain): floats by index
+Floats = MutableSequence[float]
+
 E_ROLL, E_PITCH, E_YAW, E_P, E_Q, E_R, E_X, E_Y, E_Z, E_VX, E_VY, E_VZ, E_AX, E_AY, E_AZ = range(15)
 E_CR, E_SR, E_CP, E_SP, E_CY, E_SY = range(15, 21)
 E_FX = 21                        # the specific force FRD the estimate was made from (3)
@@ -102,14 +108,14 @@ HOVER_LEVEL_RAD = math.radians(5.0)      # update_throttle_hover learns only wit
 THR_MIX_MAX = 0.5                # ArduCopter's ATC_THR_MIX_MAX (autopilot.control's)
 
 
-def estimate(f, rd) -> bool:
+def estimate(f: Floats, rd: Floats) -> bool:
     """Estimator.update from the flat readings; False (the estimate untouched) if any is not finite."""
     roll, pitch, yaw = rd[R_ROLL], rd[R_PITCH], rd[R_YAW]
     return estimate_trig(f, rd, math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch), math.cos(yaw),
                          math.sin(yaw))
 
 
-def estimate_trig(f, rd, cr, sr, cp, sp, cy, sy) -> bool:
+def estimate_trig(f: Floats, rd: Floats, cr: float, sr: float, cp: float, sp: float, cy: float, sy: float) -> bool:
     """:func:`estimate` with the cosines and sines of the readings' roll, pitch and yaw known."""
     roll, pitch, yaw = rd[R_ROLL], rd[R_PITCH], rd[R_YAW]
     p, q, r = rd[R_RATE], rd[R_RATE + 1], rd[R_RATE + 2]
@@ -130,7 +136,7 @@ def estimate_trig(f, rd, cr, sr, cp, sp, cy, sy) -> bool:
     return True
 
 
-def _limit(value, limit):
+def _limit(value: float, limit: float) -> float:
     """autopilot.attitude._limit: max(-limit, min(limit, value))."""
     if limit <= 0.0:
         return value
@@ -138,7 +144,7 @@ def _limit(value, limit):
     return v if v > -limit else -limit
 
 
-def _slew(wanted, previous, step):
+def _slew(wanted: float, previous: float, step: float) -> float:
     """autopilot.attitude._slew."""
     if step <= 0.0:
         return wanted
@@ -146,7 +152,7 @@ def _slew(wanted, previous, step):
     return lo if wanted < lo else hi if wanted > hi else wanted
 
 
-def _euler_rate_target(f, g, roll_rate, pitch_rate, yaw_rate, dt):
+def _euler_rate_target(f: Floats, g: Floats, roll_rate: float, pitch_rate: float, yaw_rate: float, dt: float) -> None:
     """AttitudeController.set_euler_rate_target."""
     cr, sr, cp, sp = f[E_CR], f[E_SR], f[E_CP], f[E_SP]
     p_want = roll_rate - sp * yaw_rate
@@ -157,7 +163,7 @@ def _euler_rate_target(f, g, roll_rate, pitch_rate, yaw_rate, dt):
     f[A_RATE_T + 2] = _slew(r_want, f[A_RATE_T + 2], g[G_ACCEL_MAX + 2] * dt)
 
 
-def attitude(f, g, dt) -> None:
+def attitude(f: Floats, g: Floats, dt: float) -> None:
     """Cascade.attitude_task: AttitudeController.update_angle, or set_body_rate_target in ACRO."""
     if g[G_XY] == XY_RATE:
         for i in range(3):
@@ -171,7 +177,7 @@ def attitude(f, g, dt) -> None:
     _euler_rate_target(f, g, roll_rate, pitch_rate, yaw_rate, dt)
 
 
-def lowpass_alpha(cutoff_hz, dt):
+def lowpass_alpha(cutoff_hz: float, dt: float) -> float:
     """Smoothing factor of a first-order low-pass at ``cutoff_hz`` sampled every ``dt`` s (1 = no filter)."""
     if cutoff_hz <= 0.0:
         return 1.0
@@ -179,7 +185,7 @@ def lowpass_alpha(cutoff_hz, dt):
     return dt / (dt + rc)
 
 
-def pid_update(f, b, g, gb, target, measurement, dt, limit):
+def pid_update(f: Floats, b: int, g: Floats, gb: int, target: float, measurement: float, dt: float, limit: float) -> float:
     """PID.update of the PID whose state starts at ``f[b]`` and gains at ``g[gb]``."""
     if not (dt > 0.0 and math.isfinite(dt) and math.isfinite(target) and math.isfinite(measurement)):
         return f[b + P_OUT]
@@ -221,7 +227,7 @@ def pid_update(f, b, g, gb, target, measurement, dt, limit):
     return out
 
 
-def thrust_curve(thrust, expo):
+def thrust_curve(thrust: float, expo: float) -> float:
     """AP_MotorsMulticopter::apply_thrust_curve_and_volt_scaling (no voltage scaling): the throttle
     ratio that gives the thrust fraction ``thrust`` (0..1) of a motor whose thrust is
     ``(1 - expo) * r + expo * r^2`` of its range."""
@@ -231,12 +237,12 @@ def thrust_curve(thrust, expo):
     return ((expo - 1.0) + math.sqrt((1.0 - expo) * (1.0 - expo) + 4.0 * expo * thrust)) / (2.0 * expo)
 
 
-def _actuator(g, thrust):
+def _actuator(g: Floats, thrust: float) -> float:
     """Motors.actuator: AP_MotorsMulticopter::thrust_to_actuator."""
     return g[G_SPIN_MIN] + (g[G_SPIN_MAX] - g[G_SPIN_MIN]) * thrust_curve(thrust, g[G_EXPO])
 
 
-def mix(f, g, roll, pitch, yaw, throttle, throttle_avg_max) -> None:
+def mix(f: Floats, g: Floats, roll: float, pitch: float, yaw: float, throttle: float, throttle_avg_max: float) -> None:
     """Motors.output into ``f``'s output fields."""
     limit_thrust = 0.0
     if throttle <= 0.0:
@@ -314,7 +320,7 @@ def mix(f, g, roll, pitch, yaw, throttle, throttle_avg_max) -> None:
     f[O_LIMIT_RP], f[O_LIMIT_YAW], f[O_LIMIT_THRUST] = limit_rp, limit_yaw, limit_thrust
 
 
-def rate(f, g, dt) -> None:
+def rate(f: Floats, g: Floats, dt: float) -> None:
     """Cascade.rate: the rate PIDs (AttitudeController.update_rate), SYSTEMID's injections, the angle boost,
     the mixer."""
     limit_rp = f[O_LIMIT_RP] != 0.0
@@ -343,13 +349,13 @@ def rate(f, g, dt) -> None:
     mix(f, g, roll, pitch, yaw, throttle, avg if avg > throttle else throttle)
 
 
-def pid_reset(f, b) -> None:
+def pid_reset(f: Floats, b: int) -> None:
     """PID.reset() of the PID whose state starts at ``f[b]`` (the integrator preloaded with 0)."""
     for i in range(PID_SIZE):
         f[b + i] = 0.0
 
 
-def position_xy(f, g, dt) -> None:
+def position_xy(f: Floats, g: Floats, dt: float) -> None:
     """Cascade.position_xy: HorizontalController.update -- position error -> velocity target (P, capped at
     WPNAV_SPEED) -> velocity PIDs -> NE acceleration within the lean limit -> lean angles in the heading
     frame (ArduPilot's accel_to_lean_angles); in XY_ANGLE the mode's lean angles, in XY_RATE none."""
@@ -393,7 +399,7 @@ def position_xy(f, g, dt) -> None:
     f[H_ROLL_T] = math.atan(a_right * math.cos(pitch) / GRAVITY)
 
 
-def vertical_reset(f, accel_meas) -> None:
+def vertical_reset(f: Floats, accel_meas: float) -> None:
     """VerticalController.reset: the PIDs forgotten, the measured acceleration taken, no throttle."""
     pid_reset(f, V_PID_VEL)
     pid_reset(f, V_PID_ACC)
@@ -401,7 +407,7 @@ def vertical_reset(f, accel_meas) -> None:
     f[V_THROTTLE] = 0.0
 
 
-def altitude(f, g, dt) -> None:
+def altitude(f: Floats, g: Floats, dt: float) -> None:
     """Cascade.altitude and Firmware._learn_hover: VerticalController.update -- altitude error -> climb
     rate (P, within WPNAV_SPEED_UP/DN) -> velocity PID -> acceleration target -> acceleration PID on the
     filtered measured acceleration -> throttle = hover + 0.001 PID (AC_PosControl::update_z_controller, in
@@ -430,7 +436,7 @@ def altitude(f, g, dt) -> None:
     f[HOVER] = h if h < HOVER_MAX else HOVER_MAX
 
 
-def sqrt_controller(error, p, accel_max):
+def sqrt_controller(error: float, p: float, accel_max: float) -> float:
     """ArduPilot's sqrt_controller: a P controller whose output is limited so that the implied deceleration
     never exceeds ``accel_max`` (linear for small errors)."""
     if accel_max <= 0.0 or p <= 0.0:
@@ -444,7 +450,7 @@ def sqrt_controller(error, p, accel_max):
     return math.copysign(out, error)
 
 
-def path_advance(q, b, dt) -> None:
+def path_advance(q: Floats, b: int, dt: float) -> None:
     """StraightLinePath.advance of the path whose values start at ``q[b]`` (Q_*): the reference moves by
     ``dt`` -- its speed along the line ArduPilot's square-root controller on the remaining distance (or
     towards the end speed), within the speed limit, accelerating at most at the limit (braking twice it);
@@ -486,13 +492,13 @@ def path_advance(q, b, dt) -> None:
         q[b + Q_VEL + i] = u * v
 
 
-def descent_speed(alt, high, low_alt, slow):
+def descent_speed(alt: float, high: float, low_alt: float, slow: float) -> float:
     """The landing descent's speed [m/s, down] at ``alt`` [m] above home: ``high`` above ``low_alt``, else
     ``slow`` (ArduCopter's land_run_vertical_control with LAND_SPEED_HIGH / LAND_ALT_LOW / LAND_SPEED)."""
     return high if alt > low_alt else slow
 
 
-def mode_path(f, g, tick) -> None:
+def mode_path(f: Floats, g: Floats, tick: int) -> None:
     """The mode task's turn in loop period ``tick`` while the flight core flies for the mode (``G_PATH``):
     what the mode's run would do -- along a straight line :func:`path_advance`, the reference its position,
     velocity and (NE) acceleration targets; in a landing descent the altitude target where the vehicle is
@@ -512,14 +518,14 @@ def mode_path(f, g, tick) -> None:
     g[G_ACCEL_FF], g[G_ACCEL_FF + 1] = f[PATH0 + Q_ACCEL], f[PATH0 + Q_ACCEL + 1]
 
 
-def path_ended(f, g) -> bool:
+def path_ended(f: Floats, g: Floats) -> bool:
     """The straight line the flight core flies (``G_PATH``) is at its end (or so close that the next
     advance snaps there): what follows is the mode's to decide, so a run of quiet periods stops.  (A descent
     ends at touchdown: the land detector's watch stops the run.)"""
     return g[G_PATH] == PATH_LINE and f[PATH0 + Q_LENGTH] - f[PATH0 + Q_S] <= ARRIVED_M
 
 
-def land_trigger(f, g, rd, tick) -> bool:
+def land_trigger(f: Floats, g: Floats, rd: Floats, tick: int) -> bool:
     """Firmware._task_land_detector would count towards touchdown in loop period ``tick`` (its turn, the
     vehicle flying, thrust low and the vehicle still by the readings ``rd``): a quiet run of periods must
     end before it (``G_LAND_WATCH``)."""
@@ -529,7 +535,7 @@ def land_trigger(f, g, rd, tick) -> bool:
     return low_thrust and abs(rd[R_VEL + 2]) < 0.5 and abs(rd[R_VEL]) < 1.0 and abs(rd[R_VEL + 1]) < 1.0
 
 
-def breadcrumb_trigger(g, rd, tick) -> bool:
+def breadcrumb_trigger(g: Floats, rd: Floats, tick: int) -> bool:
     """Firmware._task_smart_rtl would record a breadcrumb in loop period ``tick`` (its turn, the position by
     the readings ``rd`` farther than SRTL_ACCURACY from the last one -- judged a hair early, so that rounding
     can only stop a run sooner): a quiet run of periods must end before it (``G_SRTL_WATCH``)."""
@@ -542,7 +548,7 @@ def breadcrumb_trigger(g, rd, tick) -> bool:
     return dx * dx + dy * dy + dz * dz > accuracy * accuracy * (1.0 - 1e-9)
 
 
-def core_tasks(f, g, tick) -> None:
+def core_tasks(f: Floats, g: Floats, tick: int) -> None:
     """The position_xy, altitude and attitude tasks (when loop period number ``tick`` is their turn) and the
     rate task, when the cascade flies the vehicle (``G_ACTIVE``; else the mixer output stays what the
     firmware set)."""
@@ -556,7 +562,7 @@ def core_tasks(f, g, tick) -> None:
         rate(f, g, g[G_DT])
 
 
-def fast_tick(f, g, rd, tick) -> bool:
+def fast_tick(f: Floats, g: Floats, rd: Floats, tick: int) -> bool:
     """Loop period number ``tick`` of the firmware, a quiet one: the estimate, then :func:`tick_controls`.
     False, nothing changed, if the readings are not finite."""
     if not estimate(f, rd):
@@ -565,7 +571,7 @@ def fast_tick(f, g, rd, tick) -> bool:
     return True
 
 
-def tick_controls(f, g, tick) -> None:
+def tick_controls(f: Floats, g: Floats, tick: int) -> None:
     """A quiet loop period's work after the estimate: the mode's path (:func:`mode_path`), then
     :func:`core_tasks`."""
     mode_path(f, g, tick)
@@ -602,7 +608,7 @@ class FastLoop:
         self.compiled = False
         self._readings = None
 
-    def use_compiled(self, functions: dict, array) -> None:
+    def use_compiled(self, functions: dict[str, Any], array: Callable[[list[float]], Any]) -> None:
         """Run on ``functions`` (name -> compiled function of this module) over ``array(values)`` arrays."""
         self.f = array(self.values(0, F_LEN))
         self.g = array(list(self.g) if not isinstance(self.g, list) else self.g)
@@ -611,17 +617,17 @@ class FastLoop:
             setattr(self, name, functions[name])
         self.compiled = True
 
-    def values(self, lo: int, hi: int) -> list:
+    def values(self, lo: int, hi: int) -> list[float]:
         """``f[lo:hi]`` as a list of Python floats."""
         part = self.f[lo:hi]
-        return part if isinstance(part, list) else part.tolist()
+        return part if isinstance(part, list) else list(part.tolist())
 
-    def settings(self, lo: int, hi: int) -> tuple:
+    def settings(self, lo: int, hi: int) -> tuple[float, ...]:
         """``g[lo:hi]`` as a tuple of Python floats."""
         part = self.g[lo:hi]
         return tuple(part if isinstance(part, list) else part.tolist())
 
-    def readings(self, values: list):
+    def readings(self, values: list[float]) -> Floats:
         """Flat readings (:data:`autopilot.hal.READINGS_LEN` values) in the form the functions take."""
         rd = self._readings
         if rd is None:
@@ -629,13 +635,13 @@ class FastLoop:
         rd[:] = values
         return rd
 
-    def set(self, offset: int, values) -> None:
+    def set(self, offset: int, values: Iterable[float]) -> None:
         """Write consecutive values of ``f`` from ``offset``."""
         f = self.f
         for i, v in enumerate(values):
             f[offset + i] = v
 
-    def configure(self, offset: int, values) -> None:
+    def configure(self, offset: int, values: Iterable[float]) -> None:
         """Write consecutive values of ``g`` from ``offset``."""
         g = self.g
         for i, v in enumerate(values):

@@ -18,11 +18,15 @@ the firmware's estimate is), the altitude and circle fences relative to home.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot.geo import Location, global_to_ned
+from autopilot.mission import MissionItem
+from autopilot.params import ParamSource
 
 ALT_MAX, CIRCLE, POLYGON, ALT_MIN = 1, 2, 4, 8
 KIND_NAMES = ((ALT_MAX, "max altitude"), (CIRCLE, "circle"), (POLYGON, "polygon"), (ALT_MIN, "min altitude"))
@@ -44,14 +48,17 @@ def kind_names(kinds: int) -> str:
     return ", ".join(name for bit, name in KIND_NAMES if kinds & bit)
 
 
+Polygon = tuple[tuple[float, float], ...]     # vertices (north, east) [m]
+
+
 @dataclass(frozen=True)
 class Zones:
     """Uploaded fence zones, local NE [m] from the EKF origin."""
 
-    inclusion_polygons: tuple = ()      # of tuples of (north, east)
-    exclusion_polygons: tuple = ()
-    inclusion_circles: tuple = ()       # of (north, east, radius)
-    exclusion_circles: tuple = ()
+    inclusion_polygons: tuple[Polygon, ...] = ()      # of tuples of (north, east)
+    exclusion_polygons: tuple[Polygon, ...] = ()
+    inclusion_circles: tuple[tuple[float, float, float], ...] = ()       # of (north, east, radius)
+    exclusion_circles: tuple[tuple[float, float, float], ...] = ()
 
     @property
     def count(self) -> int:
@@ -75,7 +82,7 @@ class Zones:
         return False
 
 
-def inside_polygon(north: float, east: float, poly) -> bool:
+def inside_polygon(north: float, east: float, poly: Polygon) -> bool:
     """Even-odd rule: whether (north, east) lies inside the polygon of (north, east) vertices."""
     inside = False
     n_prev, e_prev = poly[-1]
@@ -88,17 +95,17 @@ def inside_polygon(north: float, east: float, poly) -> bool:
     return inside
 
 
-def _ne(item, origin: Location) -> tuple[float, float]:
+def _ne(item: MissionItem, origin: Location) -> tuple[float, float]:
     if item.frame == mavlink.MAV_FRAME_LOCAL_NED:
         return item.x * 1e-4, item.y * 1e-4
     north, east, _ = global_to_ned(origin, item.x * 1e-7, item.y * 1e-7, origin.alt_amsl)
     return north, east
 
 
-def zones_from_items(items, origin: Location) -> Zones:
+def zones_from_items(items: Sequence[MissionItem], origin: Location) -> Zones:
     """The zones of a FENCE plan: runs of polygon vertices (param1 = the polygon's vertex count), circles
     (param1 = radius [m]); the return point is a fixed-wing item and is ignored.  Raises :class:`FenceError`."""
-    zones: dict[str, list] = {"inc_poly": [], "exc_poly": [], "inc_circ": [], "exc_circ": []}
+    zones: dict[str, list[Any]] = {"inc_poly": [], "exc_poly": [], "inc_circ": [], "exc_circ": []}
     i = 0
     while i < len(items):
         item = items[i]
@@ -142,7 +149,7 @@ class Fence:
         self._distance = {ALT_MAX: 0.0, ALT_MIN: 0.0, CIRCLE: 0.0}
         self._recovery_until_us = 0
 
-    def configure(self, params) -> None:
+    def configure(self, params: ParamSource) -> None:
         self.enabled = bool(params["FENCE_ENABLE"])
         self.kinds = int(params["FENCE_TYPE"])
         self.action = int(params["FENCE_ACTION"])
@@ -153,7 +160,7 @@ class Fence:
         if not self.enabled:
             self.breaches = 0
 
-    def load(self, items, origin: Location) -> str | None:
+    def load(self, items: Sequence[MissionItem], origin: Location) -> str | None:
         """Take the uploaded FENCE items; returns why they are unusable (the zones are then empty)."""
         try:
             self.zones, self.zones_error = zones_from_items(items, origin), None

@@ -22,23 +22,24 @@ from autopilot.battery import CRITICAL, LEVEL_NAMES, Battery
 from autopilot.control import STOPPED, Cascade
 from autopilot.estimator import Estimator
 from autopilot.fence import ALT_MAX, GIVE_UP_DISTANCE, Fence, kind_names
+from autopilot.follow import FollowTarget
 from autopilot.geo import Location, global_to_ned, ned_to_global
-from autopilot.hal import ActuatorCommands, LogStore, MemoryStorage, SensorReadings, Storage
+from autopilot.hal import ActuatorCommands, KeyStorage, LogStore, MemoryStorage, MissionStorage, SensorReadings, Storage
 from autopilot.interfaces import Vehicle
 from autopilot.logger import EV_LAND_COMPLETE, LoggedVehicle, Logger
 from autopilot.mavlink import signing
 from autopilot.mavlink.gcs import GCS
-from autopilot.mission import FENCE, RALLY, MissionStore, position_ned
+from autopilot.mission import FENCE, RALLY, MissionItem, MissionStore, position_ned
 from autopilot.mixer import MixerOutput
-from autopilot.modes.base import NEVER_US, Mode
-from autopilot.modes.follow import FollowTarget
+from autopilot.modes.auto import Auto
+from autopilot.modes.base import NEVER_US, Mode, ModeVehicle
 from autopilot.modes.guided import Guided, GuidedSub
 from autopilot.modes.numbers import ARDUCOPTER_MODES, ModeNumber
 from autopilot.modes.registry import make_modes
 from autopilot.motor_test import MotorTest
 from autopilot.navigation import Descent, StraightLinePath, descent_speeds
-from autopilot.params import ParameterError, ParameterRegistry
-from autopilot.persistence import Persistence, reject_stored
+from autopilot.params import ParameterError, ParameterRegistry, ParamSource
+from autopilot.persistence import Done, Persistence, reject_stored
 from autopilot.rc import RADIO_TIMEOUT_US, RCInput, SwitchDebounce
 from autopilot.rc_aux import AuxSwitches
 from autopilot.scheduler import Scheduler, Task
@@ -95,7 +96,8 @@ LAND_DETECT_S = 1.0        # ArduCopter's LAND_DETECTOR_TRIGGER_SEC
 class Firmware:
     def __init__(self, params: ParameterRegistry | None = None, origin: Location = DEFAULT_HOME,
                  storage: Storage | None = None, loop_rate_hz: int = LOOP_RATE_HZ, unix_epoch_us: int = 0,
-                 mission_storage=None, key_storage=None, signing_key: bytes | None = None,
+                 mission_storage: MissionStorage | None = None, key_storage: KeyStorage | None = None,
+                 signing_key: bytes | None = None,
                  log_store: LogStore | None = None):
         """``origin``: EKF origin and initial home (local NED (0, 0, 0)); ``storage``: where saved
         parameters live (the eeprom); ``mission_storage``: where missions live (default: ``storage``
@@ -107,7 +109,7 @@ class Firmware:
         self.storage = storage if storage is not None else MemoryStorage()
         self.persistence = Persistence()
         self._param_pending: dict[str, float | int] = {}      # validated, being saved, not yet applied
-        self._plan_pending: dict[int, list] = {}              # mission type -> items being saved
+        self._plan_pending: dict[int, list[MissionItem]] = {}              # mission type -> items being saved
         self._saved_view: dict[str, float | int] = {}         # what the eeprom holds (loaded, then saved)
         self.boot_messages: list[str] = []
         self._load_saved_params()
@@ -121,8 +123,8 @@ class Firmware:
         self.targets = self.cascade.targets
         self.rc = RCInput()
         self.aux_switches = AuxSwitches()
-        if mission_storage is None and hasattr(self.storage, "load_missions"):
-            mission_storage = self.storage
+        if mission_storage is None and isinstance(self.storage, MissionStorage):
+            mission_storage = self.storage     # one store for all (the emulator's files, MemoryStorage)
         self.missions = MissionStore(mission_storage)
         self.boot_messages.extend(self.missions.warnings)
         self.modes = make_modes()
@@ -155,7 +157,7 @@ class Firmware:
         self.breadcrumbs = Breadcrumbs()
         self._fence_plan_version = -1      # the mission store's version the fence zones were loaded from
         self.gcs = GCS(self)
-        if key_storage is None and hasattr(self.storage, "load_key"):
+        if key_storage is None and isinstance(self.storage, KeyStorage):
             key_storage = self.storage
         self.key_storage = key_storage
         self._load_signing_key(signing_key)
@@ -197,7 +199,7 @@ class Firmware:
         values = {**self._saved_view, **self._param_pending}
         return {n: v for n, v in values.items() if v != p.spec(n).default}
 
-    def save_params(self, done=None) -> None:
+    def save_params(self, done: Done | None = None) -> None:
         """Write :meth:`_saved_values` to storage (the eeprom); ``done(error)`` after."""
         self.persistence.save(self.storage, "save", self._saved_values(), done or self._log_save_error)
 
@@ -208,7 +210,7 @@ class Firmware:
     def param_pending(self, name: str) -> bool:
         return name in self._param_pending
 
-    def set_param_durably(self, name: str, value: float | int, done) -> None:
+    def set_param_durably(self, name: str, value: float | int, done: Done) -> None:
         """Save ``name = value`` (already validated) and only then apply it; ``done(error)`` runs after,
         with None when the value is applied, or why it was not saved (memory then stays unchanged)."""
         self._param_pending[name] = value
@@ -258,7 +260,7 @@ class Firmware:
         if self.key_storage is not None and s.key is not None:
             self.persistence.save(self.key_storage, "save_key", (s.key, s.timestamp), lambda error: None)
 
-    def store_plans(self, plans: dict[int, list], done) -> None:
+    def store_plans(self, plans: dict[int, list[MissionItem]], done: Done) -> None:
         """Save flight plans (mission type -> items) and only then make them current; ``done(error)``."""
         store = self.missions.storage
         if store is None:
@@ -287,7 +289,7 @@ class Firmware:
         for sub in self._param_subscriptions:
             sub.apply()
 
-    def _configure_cascade(self, params) -> None:
+    def _configure_cascade(self, params: ParamSource) -> None:
         """Each value is valid alone; a combination that is not (MOT_SPIN_MIN above MOT_SPIN_MAX) keeps
         the controller as it was, says so once, and blocks arming through the pre-arm checks."""
         try:
@@ -470,13 +472,13 @@ class Firmware:
             why = f"Takeoff: needs GUIDED (in {self.mode.name})"
             self.statustext(SEV_WARNING, why)
             return False, why
-        why = self.guided.start_takeoff(self, alt_above_home)
-        if why:
-            self.statustext(SEV_WARNING, why)
-            return False, why
+        refused = self.guided.start_takeoff(self, alt_above_home)
+        if refused:
+            self.statustext(SEV_WARNING, refused)
+            return False, refused
         return True, None
 
-    def goto(self, pos_ned, yaw: float | None = None) -> str | None:
+    def goto(self, pos_ned: tuple[float, float, float], yaw: float | None = None) -> str | None:
         """GUIDED position target, flown along a WPNAV-shaped path; returns why it was refused (outside the fence)."""
         return self.guided.set_position(self, pos_ned, yaw)
 
@@ -532,7 +534,7 @@ class Firmware:
             return best[1], best[2], best[3]
         return (hn, he), 0.0, "home"
 
-    def fence_refuses(self, pos_ned) -> str | None:
+    def fence_refuses(self, pos_ned: tuple[float, float, float]) -> str | None:
         """Why a GUIDED destination (local NED from the origin) is refused: outside an active fence."""
         hn, he, hd = self.home_ned
         n, e, d = pos_ned
@@ -557,10 +559,12 @@ class Firmware:
         if self.mode is not self.guided:
             self.guided.enter(self)
             self._switch_to(self.guided)
-        self.guided.set_raw(self, tuple(float(v) for v in pos_ned), float(yaw), tuple(float(v) for v in vel_ff_ned))
+        p, v = pos_ned, vel_ff_ned
+        self.guided.set_raw(self, (float(p[0]), float(p[1]), float(p[2])), float(yaw),
+                            (float(v[0]), float(v[1]), float(v[2])))
 
     @property
-    def pos_target(self):
+    def pos_target(self) -> tuple[float, float, float]:
         return self.targets.pos_ned
 
     @property
@@ -572,6 +576,67 @@ class Firmware:
         self.home_ned = global_to_ned(self.origin, location.lat_deg, location.lon_deg, location.alt_amsl)
         self.statustext(SEV_INFO, f"Home set to {location.lat_deg:.7f} {location.lon_deg:.7f} "
                                   f"{location.alt_amsl:.2f} m")
+
+    # --- the command facade (interfaces.VehicleCommands): what the link layer asks of the modes ---------
+    def guided_position(self, pos_ned: tuple[float, float, float], yaw: float | None = None,
+                        yaw_rate: float | None = None,
+                        vel_ned: tuple[float, float, float] | None = None) -> str | None:
+        """GUIDED's position target (with ``vel_ned``: a moving one); why it is refused, or None."""
+        return self.guided.set_position(self, pos_ned, yaw, yaw_rate, vel_ned=vel_ned)
+
+    def guided_velocity(self, vel_ned: tuple[float, float, float] | None,
+                        accel_ned: tuple[float, float, float] | None = None, yaw: float | None = None,
+                        yaw_rate: float | None = None) -> None:
+        """GUIDED's velocity (and acceleration) target."""
+        self.guided.set_velocity(self, vel_ned, accel_ned, yaw, yaw_rate)
+
+    def set_attitude_target(self, roll: float, pitch: float, yaw: float, climb_rate: float,
+                            body_rates: tuple[float, float, float] | None = None) -> None:
+        """SET_ATTITUDE_TARGET for the current mode, which accepts attitude targets (GUIDED, GUIDED_NOGPS)."""
+        mode = self.mode
+        assert isinstance(mode, Guided), "attitude targets in a mode that takes none"
+        mode.set_attitude(self, roll, pitch, yaw, climb_rate, body_rates)
+
+    def set_yaw_target(self, yaw: float, rate: float = 0.0) -> None:
+        """CONDITION_YAW for the current mode (ignored by a mode without yaw targets)."""
+        self.mode.set_yaw(self, yaw, rate)
+
+    def set_roi_target(self, roi_ne: tuple[float, float] | None) -> None:
+        """DO_SET_ROI_LOCATION (None: DO_SET_ROI_NONE) for the current mode."""
+        self.mode.set_roi(self, roi_ne)
+
+    def mission_start(self, first: int | None = None) -> None:
+        """AUTO (re)starts its mission, at ``first`` or the current item (the vehicle is in AUTO)."""
+        auto = self.modes[ModeNumber.AUTO]
+        assert isinstance(auto, Auto)
+        auto.start(self, first)
+
+    def mission_restart_at(self, seq: int) -> None:
+        """MISSION_SET_CURRENT in a started AUTO: fly from ``seq`` (else only the current item moves)."""
+        self.missions.current = seq
+        auto = self.modes[ModeNumber.AUTO]
+        if self.mode is auto and isinstance(auto, Auto) and auto.started:
+            auto.start(self, seq)
+
+    def motor_test_start(self, seq: int, kind: int, value: int, timeout_s: float, count: int) -> bool:
+        """MAV_CMD_DO_MOTOR_TEST (Copter::mavlink_motor_test_start): True if it started."""
+        return self.motor_test.start(self, seq, kind, value, timeout_s, count)
+
+    def aux_function(self, function: int, pos: int) -> bool:
+        """MAV_CMD_DO_AUX_FUNCTION: an RCn_OPTION function at a switch position, as an RC switch would."""
+        return rc_aux.run(self, function, pos)
+
+    def pause(self) -> bool:
+        """DO_PAUSE_CONTINUE 0: True if the current mode stopped to hold."""
+        return self.mode.pause(self)
+
+    def resume(self) -> bool:
+        """DO_PAUSE_CONTINUE 1: True if a paused movement goes on."""
+        return self.mode.resume(self)
+
+    def landed_state(self) -> int:
+        """MAV_LANDED_STATE, as the current mode says."""
+        return self.mode.landed_state(self)
 
     def mission_item_reached(self, seq: int) -> None:
         """AUTO reached mission item ``seq``: MISSION_ITEM_REACHED and MISSION_CURRENT to every link."""
@@ -780,7 +845,7 @@ class Firmware:
         if self.est.valid:
             self.mode.run(self, dt)
 
-    def _boot_mode(self):
+    def _boot_mode(self) -> Mode:
         """INITIAL_MODE if it can be entered without a position (ArduCopter's init_ardupilot: a mode that
         needs one fails there, the EKF not being ready at boot), else STABILIZE."""
         mode = self.modes.get(int(self.params["INITIAL_MODE"]))
@@ -1015,7 +1080,7 @@ class Firmware:
             self._disarm_timer = 0.0
 
 
-def as_vehicle(fw: Firmware) -> tuple[Vehicle, LoggedVehicle]:
-    """The firmware as the link layer and the logger see it (typed: mypy checks here that it satisfies
-    both protocols, member by member)."""
-    return fw, fw
+def as_vehicle(fw: Firmware) -> tuple[Vehicle, LoggedVehicle, ModeVehicle]:
+    """The firmware as the link layer, the logger and the modes see it (typed: mypy checks here that it
+    satisfies the three protocols, member by member)."""
+    return fw, fw, fw

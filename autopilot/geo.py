@@ -22,7 +22,7 @@ class Location:
     lon_deg: float
     alt_amsl: float        # [m] above mean sea level
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not (math.isfinite(self.lat_deg) and -90.0 <= self.lat_deg <= 90.0):
             raise ValueError(f"latitude must be within -90..90 degrees, got {self.lat_deg!r}")
         if not (math.isfinite(self.lon_deg) and -180.0 <= self.lon_deg <= 180.0):

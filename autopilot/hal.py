@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, Protocol, runtime_checkable
 
 Vec3 = tuple[float, float, float]
 
@@ -46,7 +46,7 @@ class SensorReadings:
     rc_pwm: tuple[int, ...] = ()   # a new RC receiver frame, PWM per channel from 1 [us]; () = none this tick
 
 
-def wrap_pi(angle):
+def wrap_pi(angle: float) -> float:
     """An angle [rad] in (-pi, pi], the shortest way round: the one angle wrap of both sides (the
     firmware's loops, the simulated AHRS).  An angle already in range comes back unchanged; another goes
     through Python's float ``%`` (C's fmod moved into [0, 2 pi)), which numba compiles the same."""
@@ -82,9 +82,10 @@ class Link:
 
     The transport pushes what it receives with :meth:`deliver` and drains what
     the firmware wrote with :meth:`drain`; the firmware uses :meth:`read` and
-    :meth:`write`.  ``bulk_budget`` is how many bulk messages (parameter lists)
-    the transport can take now -- like a UART's free transmit space -- or None
-    for no limit.
+    :meth:`write`.  Bulk messages (parameter lists, log downloads) go as fast as the transport can take
+    them -- like a UART's free transmit space, this is the link's physical capacity, not the firmware's
+    clock: the transport grants room (:meth:`grant_bulk`), the firmware takes from it (:meth:`bulk_room`,
+    :meth:`take_bulk`), and each side writes only its own count.
     """
 
     def __init__(self, name: str, datagram: bool = True):
@@ -92,7 +93,8 @@ class Link:
         self.datagram = datagram          # True: every delivery holds whole packets (UDP); False: a byte stream
         self._rx: deque[bytes] = deque()
         self._tx: list[bytes] = []
-        self.bulk_budget: int | None = None
+        self._bulk_granted: int | None = None   # (transport) room for bulk messages now; None: no limit
+        self._bulk_taken = 0                    # (firmware) bulk messages written since the grant
         self.signing_exempt = False       # True: unsigned messages are taken here even with signing on
         self.on_accept = None             # transport-side taps (flight logs): called with the bytes of each
         self.on_write = None              # packet the firmware accepted, and of each packet it wrote
@@ -100,6 +102,14 @@ class Link:
     # transport side
     def deliver(self, data: bytes) -> None:
         self._rx.append(bytes(data))
+
+    def grant_bulk(self, room: int | None) -> None:
+        """Room for ``room`` bulk messages now (None: no limit); what was taken counts from here."""
+        self._bulk_granted, self._bulk_taken = room, 0
+
+    def bulk_taken(self) -> int:
+        """Bulk messages the firmware wrote since the last grant."""
+        return self._bulk_taken
 
     def pending(self) -> int:
         """Deliveries the firmware has not read yet (a transport stops reading its socket past a few)."""
@@ -110,6 +120,14 @@ class Link:
         return out
 
     # firmware side
+    def bulk_room(self) -> int | None:
+        """How many more bulk messages the transport takes now (None: no limit)."""
+        return None if self._bulk_granted is None else self._bulk_granted - self._bulk_taken
+
+    def take_bulk(self) -> None:
+        """One bulk message written."""
+        self._bulk_taken += 1
+
     def read(self) -> list[bytes]:
         out = list(self._rx)
         self._rx.clear()
@@ -143,14 +161,16 @@ class Storage(Protocol):
     def save(self, values: dict[str, float]) -> None: ...
 
 
+@runtime_checkable
 class MissionStorage(Protocol):
     """Where stored missions, fences and rally points live between boots (saved as :class:`Storage`)."""
 
-    def load_missions(self) -> dict[str, list[dict]]: ...
+    def load_missions(self) -> dict[str, list[dict[str, Any]]]: ...
 
-    def save_missions(self, missions: dict[str, list[dict]]) -> None: ...
+    def save_missions(self, missions: dict[str, list[dict[str, Any]]]) -> None: ...
 
 
+@runtime_checkable
 class KeyStorage(Protocol):
     """Where the MAVLink signing key and its timestamp live between boots (saved as :class:`Storage`)."""
 
@@ -166,7 +186,7 @@ class MemoryStorage:
 
     def __init__(self, values: dict[str, float] | None = None):
         self.values = dict(values or {})
-        self.missions: dict[str, list[dict]] = {}
+        self.missions: dict[str, list[dict[str, Any]]] = {}
         self.signing_key: tuple[bytes, int] | None = None
 
     def load(self) -> dict[str, float]:
@@ -175,10 +195,10 @@ class MemoryStorage:
     def save(self, values: dict[str, float]) -> None:
         self.values = dict(values)
 
-    def load_missions(self) -> dict[str, list[dict]]:
+    def load_missions(self) -> dict[str, list[dict[str, Any]]]:
         return {k: list(v) for k, v in self.missions.items()}
 
-    def save_missions(self, missions: dict[str, list[dict]]) -> None:
+    def save_missions(self, missions: dict[str, list[dict[str, Any]]]) -> None:
         self.missions = {k: list(v) for k, v in missions.items()}
 
     def load_key(self) -> tuple[bytes, int] | None:

@@ -30,8 +30,7 @@ from autopilot.control import Cascade, Targets, Z
 from autopilot.estimator import Estimator
 from autopilot.fields import saturate
 from autopilot.geo import Location
-from autopilot.mission import MissionStore
-from autopilot.modes.base import Mode
+from autopilot.mission import MissionItem, MissionStore
 from autopilot.params import ParameterRegistry
 from autopilot.rc import RCInput
 from autopilot.severity import SEV_ERROR
@@ -39,6 +38,13 @@ from autopilot.version import FLIGHT_SW_VERSION, banner
 
 if TYPE_CHECKING:  # pragma: no cover
     from autopilot.hal import LogStore
+
+
+class _Numbered(Protocol):
+    """A flight mode, as the log names it (by number)."""
+
+    @property
+    def number(self) -> int: ...
 
 
 class LoggedVehicle(Protocol):
@@ -53,7 +59,7 @@ class LoggedVehicle(Protocol):
     @property
     def armed(self) -> bool: ...
     @property
-    def mode(self) -> Mode: ...
+    def mode(self) -> _Numbered: ...
     @property
     def est(self) -> Estimator: ...
     @property
@@ -242,7 +248,7 @@ class Logger:
                 pass
             self._fail(fw, exc)
 
-    def _write(self, name: str, *values) -> None:
+    def _write(self, name: str, *values: object) -> None:
         r = _RECORDS[name]
         try:
             packed = r.struct.pack(*values)
@@ -276,7 +282,7 @@ class Logger:
             if fw.params["LOG_DISARMED"]:
                 self.start(fw)
 
-    def record(self, name: str, time_us: int, *values) -> None:
+    def record(self, name: str, time_us: int, *values: object) -> None:
         """A record of type ``name`` (one of :data:`FORMATS`), if a log is open (a mode's own records)."""
         if self.open:
             self._write(name, time_us, *values)
@@ -297,7 +303,7 @@ class Logger:
             p = fw.params
             self._write("PARM", fw.time_us, _text(name, 16), float(p[name]), float(p.spec(name).default))
 
-    def mission_command(self, fw: LoggedVehicle, item) -> None:
+    def mission_command(self, fw: LoggedVehicle, item: MissionItem) -> None:
         """A mission command starting (Copter::start_command's Write_Mission_Cmd)."""
         if self.open and int(fw.params["LOG_BITMASK"]) & MASK_CMD:
             total = len(fw.missions.items[item.mission_type])

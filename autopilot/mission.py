@@ -15,10 +15,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
+from typing import Any
 
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
-from autopilot.geo import global_to_ned
+from autopilot.geo import Location, global_to_ned
+from autopilot.hal import MissionStorage
 from autopilot.persistence import reject_stored
 
 MISSION, FENCE, RALLY = mavlink.MAV_MISSION_TYPE_MISSION, mavlink.MAV_MISSION_TYPE_FENCE, mavlink.MAV_MISSION_TYPE_RALLY
@@ -66,11 +68,11 @@ class MissionItem:
     z: float
     mission_type: int = MISSION
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         return asdict(self)
 
     @classmethod
-    def from_dict(cls, d: dict) -> MissionItem:
+    def from_dict(cls, d: dict[str, Any]) -> MissionItem:
         return cls(**{k: d[k] for k in cls.__dataclass_fields__})
 
     @property
@@ -78,7 +80,7 @@ class MissionItem:
         return self.command in NAV_COMMANDS
 
 
-def from_float_item(msg) -> MissionItem:
+def from_float_item(msg: Any) -> MissionItem:
     """A legacy MISSION_ITEM (float degrees / metres) in MISSION_ITEM_INT form."""
     frame = msg.frame
     if frame == mavlink.MAV_FRAME_LOCAL_NED:
@@ -91,9 +93,9 @@ def from_float_item(msg) -> MissionItem:
 
 def int_frame(frame: int) -> int:
     """The *_INT twin of a float-coordinate global frame (stored form)."""
-    return {mavlink.MAV_FRAME_GLOBAL: mavlink.MAV_FRAME_GLOBAL_INT,
+    return int({mavlink.MAV_FRAME_GLOBAL: mavlink.MAV_FRAME_GLOBAL_INT,
             mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT: mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
-            mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT: mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT_INT}.get(frame, frame)
+            mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT: mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT_INT}.get(frame, frame))
 
 
 def _to_int(v: float) -> int:
@@ -102,7 +104,7 @@ def _to_int(v: float) -> int:
     return int(round(v))
 
 
-def from_int_item(msg) -> MissionItem:
+def from_int_item(msg: Any) -> MissionItem:
     return MissionItem(msg.seq, int_frame(msg.frame), msg.command, msg.current, msg.autocontinue, msg.param1,
                        msg.param2, msg.param3, msg.param4, msg.x, msg.y, msg.z, getattr(msg, "mission_type", 0))
 
@@ -119,7 +121,8 @@ def is_home_slot(item: MissionItem) -> bool:
     return not mavsdk_first_waypoint
 
 
-def position_ned(item: MissionItem, origin, home, home_ned, here_ne,
+def position_ned(item: MissionItem, origin: Location, home: Location, home_ned: tuple[float, float, float],
+                 here_ne: tuple[float, float],
                  here_d: float | None = None) -> tuple[float, float, float]:
     """Local NED [m] from ``origin`` of a positional item (mission, fence or rally) in any position frame:
     LOCAL_NED (metres * 1e4 north and east, z down from home), GLOBAL (AMSL) or relative to home (terrain:
@@ -142,6 +145,10 @@ LOCATION_ALT_MAX_M = 83886.07      # ArduPilot's LOCATION_ALT_MAX_M: an altitude
 
 def validate(item: MissionItem, count: int) -> int:
     """MAV_MISSION_ACCEPTED, or the MAV_MISSION_RESULT that refuses the item."""
+    return int(_validate(item, count))
+
+
+def _validate(item: MissionItem, count: int) -> Any:
     r = mavlink
     if item.mission_type == MISSION:
         allowed = NAV_COMMANDS | DO_COMMANDS | CONDITION_COMMANDS
@@ -190,7 +197,7 @@ _INT_FIELDS = {"seq": (0, 65535), "frame": (0, 255), "command": (0, 65535), "cur
 _FLOAT_FIELDS = ("param1", "param2", "param3", "param4", "z")
 
 
-def items_from_stored(raw, mission_type: int) -> list[MissionItem]:
+def items_from_stored(raw: object, mission_type: int) -> list[MissionItem]:
     """Stored items (dicts of MISSION_ITEM_INT fields) as MissionItems, each checked as an upload would be
     (field types and ranges, then :func:`validate`); raises ValueError naming the item and the field."""
     if not isinstance(raw, list):
@@ -223,7 +230,7 @@ def items_from_stored(raw, mission_type: int) -> list[MissionItem]:
 class MissionStore:
     """The stored flight plan, fence and rally points, with the current mission item."""
 
-    def __init__(self, storage=None):
+    def __init__(self, storage: MissionStorage | None = None) -> None:
         self.storage = storage
         self.items: dict[int, list[MissionItem]] = {t: [] for t in MISSION_TYPES}
         self.current = 0          # seq of the current mission item (0 = none yet)
@@ -234,6 +241,7 @@ class MissionStore:
 
     def _load(self) -> None:
         """Read the stored plans back through the upload's validators; a bad store is set aside whole."""
+        assert self.storage is not None
         data = self.storage.load_missions()
         try:
             loaded = {t: items_from_stored(data.get(str(t), []), t) for t in MISSION_TYPES}
@@ -246,7 +254,7 @@ class MissionStore:
         self.items = loaded
         self.current = self.first_seq() if self.flight_items() else 0
 
-    def snapshot(self, changes: dict[int, list[MissionItem]] | None = None) -> dict[str, list[dict]]:
+    def snapshot(self, changes: dict[int, list[MissionItem]] | None = None) -> dict[str, list[dict[str, Any]]]:
         """What the store holds, with ``changes`` (mission type -> items) applied, in stored form."""
         plans = {**self.items, **(changes or {})}
         return {str(t): [i.to_dict() for i in plans[t]] for t in MISSION_TYPES}
@@ -271,7 +279,7 @@ class MissionStore:
         CONDITION items skipped; NAV_DELAY, which AP_Mission also skips, is not flown here) is a NAV_TAKEOFF."""
         for item in self.items[MISSION][max(self.first_seq(), self.current):]:
             if item.is_nav:
-                return item.command == mavlink.MAV_CMD_NAV_TAKEOFF
+                return bool(item.command == mavlink.MAV_CMD_NAV_TAKEOFF)
         return False
 
     def flight_items(self) -> int:

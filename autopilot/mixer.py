@@ -47,10 +47,11 @@ vehicle about its own axis only, for both geometries.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 from autopilot import core
 from autopilot.core import thrust_curve
+from autopilot.params import ParamSource
 
 #: (x_frd [in units of arm length], y_frd [arm lengths], spin) per rotor, in motor order.
 #: spin = +1 for CW seen from above, -1 for CCW.
@@ -71,7 +72,7 @@ class MixerOutput(NamedTuple):
     actuator: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)   # 0..1 of the PWM range, per motor
 
 
-def output_from(f) -> MixerOutput:
+def output_from(f: Any) -> MixerOutput:
     """The mixer output held in a flight-core state array (:mod:`autopilot.core`)."""
     v = f[core.O_ROTOR:core.O_LIMIT_THRUST + 1]
     if not isinstance(v, list):
@@ -79,7 +80,7 @@ def output_from(f) -> MixerOutput:
     return MixerOutput((v[0], v[1], v[2], v[3]), v[8] != 0.0, v[9] != 0.0, int(v[10]), (v[4], v[5], v[6], v[7]))
 
 
-def write_output(f, out: MixerOutput) -> None:
+def write_output(f: Any, out: MixerOutput) -> None:
     """Put ``out`` into a flight-core state array."""
     values = (*out.rotor_speed, *out.actuator, 1.0 if out.limit_rp else 0.0, 1.0 if out.limit_yaw else 0.0,
               float(out.limit_thrust))
@@ -108,7 +109,7 @@ class Motors:
             raise ValueError(f"unknown geometry {geometry!r}; expected one of {', '.join(LAYOUTS)}") from None
         self.geometry = geometry
 
-        def normalised(values):
+        def normalised(values: list[float]) -> tuple[float, ...]:
             top = max(abs(v) for v in values)
             return tuple(0.5 * v / top for v in values)
         self.roll_factor = normalised([-y for x, y, s in layout])     # right side down: left motors up
@@ -125,14 +126,14 @@ class Motors:
         self.expo, self.spin_min, self.spin_max, self.spin_arm = expo, spin_min, spin_max, spin_arm
         self.yaw_headroom, self.omega_max = yaw_headroom, omega_max
 
-    def configure_from(self, params, omega_max: float) -> None:
+    def configure_from(self, params: ParamSource, omega_max: float) -> None:
         """:meth:`configure` from the MOT_* parameters, with the ESC's full-scale rotor speed ``omega_max``."""
         self.configure(params["MOT_THST_EXPO"], params["MOT_SPIN_MIN"], params["MOT_SPIN_MAX"],
                        params["MOT_SPIN_ARM"], params["MOT_YAW_HEADROOM"] * 0.001, omega_max)
 
     def actuator(self, thrust: float) -> float:
         """AP_MotorsMulticopter::thrust_to_actuator."""
-        return self.spin_min + (self.spin_max - self.spin_min) * thrust_curve(thrust, self.expo)
+        return float(self.spin_min + (self.spin_max - self.spin_min) * thrust_curve(thrust, self.expo))
 
     def motor_thrust(self, actuator: float) -> float:
         """The thrust fraction a motor gives at ``actuator``, as this emulator's ESC and a k_f Omega^2 rotor
@@ -145,7 +146,7 @@ class Motors:
         w = a * self.omega_max
         return MixerOutput((w, w, w, w), False, False, -1, (a, a, a, a))
 
-    def write_config(self, g) -> None:
+    def write_config(self, g: Any) -> None:
         """This mixer's factors and motor settings into a flight-core configuration array
         (:mod:`autopilot.core`)."""
         values = (*self.roll_factor, *self.pitch_factor, *self.yaw_factor, self.expo, self.spin_min, self.spin_max,

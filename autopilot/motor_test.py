@@ -10,7 +10,26 @@ While it runs the motors are armed (the HEARTBEAT says so), as ArduCopter's ``mo
 
 from __future__ import annotations
 
+from typing import Protocol
+
+from autopilot.params import ParameterRegistry
+from autopilot.rc import RCInput
 from autopilot.severity import SEV_CRITICAL, SEV_INFO
+
+
+class TestedVehicle(Protocol):
+    """What a motor test reads of the vehicle."""
+
+    land_complete: bool
+
+    @property
+    def time_us(self) -> int: ...
+    @property
+    def params(self) -> ParameterRegistry: ...
+    @property
+    def rc(self) -> RCInput: ...
+
+    def statustext(self, severity: int, text: str) -> None: ...
 
 PWM_MIN, PWM_MAX = 800, 2200               # MOTOR_TEST_PWM_MIN / _MAX
 TIMEOUT_MAX_S = 600                         # MOTOR_TEST_TIMEOUT_SEC
@@ -29,7 +48,7 @@ class MotorTest:
         self.kind = PERCENT
         self.value = 0
 
-    def start(self, fw, seq: int, kind: int, value: int, timeout_s: float, count: int) -> bool:
+    def start(self, fw: TestedVehicle, seq: int, kind: int, value: int, timeout_s: float, count: int) -> bool:
         """Copter::mavlink_motor_test_start: True (ACCEPTED) or False (FAILED, said why)."""
         count = count or 1
         if not self.active:
@@ -43,12 +62,12 @@ class MotorTest:
         self.seq, self.count, self.kind, self.value = seq, count, kind, value
         return True
 
-    def stop(self, fw) -> None:
+    def stop(self, fw: TestedVehicle) -> None:
         if self.active:
             self.active = False
             fw.statustext(SEV_INFO, "finished motor test")
 
-    def output(self, fw) -> list[int] | None:
+    def output(self, fw: TestedVehicle) -> list[int] | None:
         """Copter::motor_test_output, every loop: the PWM per motor (None: the test is over)."""
         p = fw.params
         lo, hi = int(p["MOT_PWM_MIN"]), int(p["MOT_PWM_MAX"])

@@ -20,12 +20,16 @@ from typing import NamedTuple
 from autopilot import core
 from autopilot.core import sqrt_controller  # noqa: F401 - ArduPilot's, for the modes (one copy: the core's)
 
+__all__ = ["CirclePath", "Descent", "NavSpeeds", "StraightLinePath", "component_limit", "descent_speeds",
+           "sqrt_controller"]
+from autopilot.params import ParamSource
+
 #: DO_CHANGE_SPEED speed type (param1) -> which path speed it sets: 0 airspeed and 1 ground speed are
 #: horizontal, 2 climb, 3 descent.
 SPEED_KINDS = {0: "xy", 1: "xy", 2: "up", 3: "dn"}
 
 
-def component_limit(unit, horizontal: float, up: float, down: float) -> float:
+def component_limit(unit: Vec3, horizontal: float, up: float, down: float) -> float:
     horiz = math.hypot(unit[0], unit[1])
     limits = []
     if horiz > 1e-9:
@@ -37,6 +41,7 @@ def component_limit(unit, horizontal: float, up: float, down: float) -> float:
     return min(limits) if limits else horizontal
 
 
+Vec3 = tuple[float, float, float]
 #: (speed_xy, speed_up, speed_dn [m/s], accel_xy, accel_z [m/s^2]): what a path is flown at (Firmware.nav_speeds)
 NavSpeeds = tuple[float, float, float, float, float]
 
@@ -49,7 +54,7 @@ class StraightLinePath:
 
     __slots__ = ("q",)
 
-    def __init__(self, start, end, speed_xy: float, speed_up: float, speed_dn: float, accel_xy: float,
+    def __init__(self, start: Vec3, end: Vec3, speed_xy: float, speed_up: float, speed_dn: float, accel_xy: float,
                  accel_z: float, initial_speed: float = 0.0, p: float = 2.0, end_speed: float = 0.0):
         """``start``/``end`` NED [m]; speeds [m/s] and accelerations [m/s^2] > 0; ``p`` [1/s] is the
         square-root controller's gain (the time constant of the final approach is 1/p); ``end_speed``
@@ -103,11 +108,11 @@ class StraightLinePath:
 
     @property
     def done(self) -> bool:
-        return self.s >= self.length
+        return bool(self.s >= self.length)
 
     def near_end(self) -> bool:
         """The reference is at the end, or so close that the next advance may put it there."""
-        return self.length - self.s <= core.ARRIVED_M
+        return bool(self.length - self.s <= core.ARRIVED_M)
 
     def arrived(self) -> bool:
         """The reference is at the end (advance() keeps it there, at the end speed)."""
@@ -128,7 +133,7 @@ class Descent(NamedTuple):
     hold_xy: tuple[float, float]
 
 
-def descent_speeds(params) -> tuple[float, float, float]:
+def descent_speeds(params: ParamSource) -> tuple[float, float, float]:
     """The landing descent's speed above LAND_ALT_LOW (LAND_SPEED_HIGH, or WPNAV_SPEED_DN if 0) [m/s],
     LAND_ALT_LOW [m] and the speed below it (LAND_SPEED) [m/s]: :func:`autopilot.core.descent_speed`'s."""
     high = params.scaled("LAND_SPEED_HIGH") or params.scaled("WPNAV_SPEED_DN")
@@ -145,7 +150,7 @@ class CirclePath:
     stays on the centre and only ``angle`` turns (ArduCopter's panorama).
     """
 
-    def __init__(self, center_ne, radius: float, rate: float, speed_max: float, accel_max: float,
+    def __init__(self, center_ne: tuple[float, float], radius: float, rate: float, speed_max: float, accel_max: float,
                  start_angle: float, initial_rate: float = 0.0):
         if not radius >= 0.0:
             raise ValueError(f"circle radius must be >= 0, got {radius!r}")
@@ -168,7 +173,7 @@ class CirclePath:
     def point(self, angle: float) -> tuple[float, float]:
         return self.center[0] + self.radius * math.cos(angle), self.center[1] + self.radius * math.sin(angle)
 
-    def advance(self, dt: float):
+    def advance(self, dt: float) -> tuple[tuple[float, float], tuple[float, float], tuple[float, float]]:
         """Step ``dt`` [s]; returns the reference (position NE, velocity NE, acceleration NE)."""
         step = self.angular_accel * dt
         previous = self.rate

@@ -31,7 +31,9 @@ import struct
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from importlib import resources
+from importlib.abc import Traversable
 from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -84,7 +86,7 @@ class ParameterFileError(ParameterError):
 
 def to_float32(value: float) -> float:
     """Round ``value`` to the nearest IEEE-754 single (what MAVLink carries)."""
-    return struct.unpack("<f", struct.pack("<f", value))[0]
+    return float(struct.unpack("<f", struct.pack("<f", value))[0])
 
 
 @dataclass(frozen=True, slots=True)
@@ -127,14 +129,51 @@ class ParamSpec:
         return stored
 
 
-def _spec_from_entry(name: str, entry: Mapping, origin: str) -> ParamSpec:
-    if not isinstance(entry, Mapping):
-        raise ParameterFileError(f"{origin}: {name}: expected a mapping of type/default/min/max/unit/description")
+#: The declared schema of the YAML files: for each kind of mapping, key -> (the types its value may have,
+#: required).  :func:`check_schema` holds a mapping to it before anything reads it.
+_NUMBER = (int, float)
+PARAM_ENTRY_SCHEMA: dict[str, tuple[tuple[type, ...], bool]] = {
+    "type": ((str,), True), "default": (_NUMBER, True), "min": (_NUMBER, True), "max": (_NUMBER, True),
+    "unit": ((str,), False), "description": ((str,), True),
+}
+PID_TERM_SCHEMA: dict[str, tuple[tuple[type, ...], bool]] = {
+    "default": (_NUMBER, False), "min": (_NUMBER, False), "max": (_NUMBER, False),
+}
+FILE_SCHEMA: dict[str, tuple[tuple[type, ...], bool]] = {
+    "params": ((dict, type(None)), False), "pid_groups": ((dict, type(None)), False), "group": ((str,), False),
+    "description": ((str,), False),
+}
+
+
+
+def _pid_group_schema() -> dict[str, tuple[tuple[type, ...], bool]]:
+    terms: dict[str, tuple[tuple[type, ...], bool]] = {t: ((dict, int, float), False) for t in _PID_TERMS}
+    return {"description": ((str,), True), "unit_in": ((str,), False), "unit_out": ((str,), False), **terms}
+
+def check_schema(value: object, schema: dict[str, tuple[tuple[type, ...], bool]], where: str) -> Mapping[str, Any]:
+    """``value`` as a mapping that follows ``schema`` -- no unknown key, every required one, each of its
+    declared types (a YAML boolean is no number) -- else ParameterFileError naming ``where`` and the key."""
+    if not isinstance(value, Mapping):
+        raise ParameterFileError(f"{where}: expected a mapping of {', '.join(schema)}")
+    unknown = sorted(str(k) for k in value if k not in schema)
+    if unknown:
+        raise ParameterFileError(f"{where}: unknown keys {unknown}")
+    missing = [k for k, (_, required) in schema.items() if required and k not in value]
+    if missing:
+        raise ParameterFileError(f"{where}: missing {', '.join(missing)}")
+    for key, v in value.items():
+        types = schema[key][0]
+        if isinstance(v, bool) or not isinstance(v, types):
+            kinds = " or ".join("null" if t is type(None) else "number" if t in _NUMBER else t.__name__
+                                for t in dict.fromkeys(types))
+            raise ParameterFileError(f"{where}: {key}: {v!r} is not a {kinds}")
+    return value
+
+
+def _spec_from_entry(name: str, entry: Mapping[str, Any], origin: str) -> ParamSpec:
     if len(name) > MAX_NAME_LEN or not name.replace("_", "").isalnum() or name.upper() != name:
         raise ParameterFileError(f"{origin}: {name}: names are upper case, [A-Z0-9_], at most {MAX_NAME_LEN} characters")
-    missing = [k for k in ("type", "default", "min", "max", "description") if k not in entry]
-    if missing:
-        raise ParameterFileError(f"{origin}: {name}: missing {', '.join(missing)}")
+    entry = check_schema(entry, PARAM_ENTRY_SCHEMA, f"{origin}: {name}")
     ptype = entry["type"]
     if ptype not in PARAM_TYPES:
         raise ParameterFileError(f"{origin}: {name}: type {ptype!r} is not one of {', '.join(PARAM_TYPES)}")
@@ -153,15 +192,18 @@ def _spec_from_entry(name: str, entry: Mapping, origin: str) -> ParamSpec:
     return ParamSpec(name, ptype, default, spec.min, spec.max, spec.unit, spec.description)
 
 
-def _expand_pid_group(prefix: str, group: Mapping, origin: str) -> list[ParamSpec]:
-    if not isinstance(group, Mapping) or "description" not in group:
-        raise ParameterFileError(f"{origin}: pid group {prefix}: needs description, unit_in, unit_out and term defaults")
+PID_GROUP_SCHEMA = _pid_group_schema()
+
+
+def _expand_pid_group(prefix: str, group: Mapping[str, Any], origin: str) -> list[ParamSpec]:
+    group = check_schema(group, PID_GROUP_SCHEMA, f"{origin}: pid group {prefix}")
     unit_in, unit_out = group.get("unit_in", ""), group.get("unit_out", "")
     specs = []
     for term, (unit_t, desc_t, (lo, hi)) in _PID_TERMS.items():
         term_entry = group.get(term, {})
         if not isinstance(term_entry, Mapping):
-            term_entry = {"default": term_entry}
+            term_entry = {"default": term_entry}         # a term given as its default alone
+        term_entry = check_schema(term_entry, PID_TERM_SCHEMA, f"{origin}: pid group {prefix}: {term}")
         entry = {
             "type": "REAL32",
             "default": term_entry.get("default", 0.0),
@@ -171,9 +213,6 @@ def _expand_pid_group(prefix: str, group: Mapping, origin: str) -> list[ParamSpe
             "description": f"{group['description']}: {desc_t}",
         }
         specs.append(_spec_from_entry(f"{prefix}_{term}", entry, origin))
-    unknown = set(group) - set(_PID_TERMS) - {"description", "unit_in", "unit_out"}
-    if unknown:
-        raise ParameterFileError(f"{origin}: pid group {prefix}: unknown keys {sorted(unknown)}")
     return specs
 
 
@@ -182,7 +221,7 @@ def _expand_pid_group(prefix: str, group: Mapping, origin: str) -> list[ParamSpe
 _SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
-def load_yaml(text: str):
+def load_yaml(text: str) -> Any:
     """``yaml.safe_load`` of ``text`` (raises ``yaml.YAMLError``), with libyaml when it is there."""
     return yaml.load(text, Loader=_SAFE_LOADER)  # noqa: S506 - a safe loader
 
@@ -194,11 +233,7 @@ def load_specs(path: Path | str, text: str | None = None) -> list[ParamSpec]:
         doc = load_yaml(text if text is not None else Path(path).read_text())
     except yaml.YAMLError as exc:
         raise ParameterFileError(f"{origin}: not valid YAML: {exc}") from None
-    if not isinstance(doc, Mapping):
-        raise ParameterFileError(f"{origin}: expected a mapping with 'params' and/or 'pid_groups'")
-    unknown = set(doc) - {"params", "pid_groups", "group", "description"}
-    if unknown:
-        raise ParameterFileError(f"{origin}: unknown top-level keys {sorted(unknown)}")
+    doc = check_schema(doc, FILE_SCHEMA, origin)
     specs: list[ParamSpec] = []
     for prefix, group in (doc.get("pid_groups") or {}).items():
         specs.extend(_expand_pid_group(prefix, group, origin))
@@ -207,7 +242,7 @@ def load_specs(path: Path | str, text: str | None = None) -> list[ParamSpec]:
     return specs
 
 
-def shipped_data():
+def shipped_data() -> Traversable:
     """The shipped ``params/`` folder: the installed package ``xquad_params``, or -- run from a checkout
     that is not installed (``python tools/step_response.py``) -- the repository's ``params/``."""
     try:

@@ -11,22 +11,23 @@ restart, and one it saw refused never reaches memory.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 Done = Callable[[str | None], None]
 
 
 class Persistence:
-    def __init__(self):
+    def __init__(self) -> None:
         self._next_token = 0
         self._waiting: dict[int, Done] = {}
-        self._async_stores: list = []
+        self._async_stores: list[Any] = []
 
     @property
     def pending(self) -> int:
         """Saves submitted and not yet reported."""
         return len(self._waiting)
 
-    def save(self, store, method: str, payload, done: Done) -> None:
+    def save(self, store: Any, method: str, payload: object, done: Done) -> None:
         """``store.<method>(payload)``, then ``done(error)`` once durable (or not)."""
         save = getattr(store, method)
         if not getattr(store, "asynchronous", False):
@@ -64,7 +65,7 @@ class Persistence:
                     done(error)
 
 
-def reject_stored(store, why: str, warnings: list[str]) -> None:
+def reject_stored(store: object, why: str, warnings: list[str]) -> None:
     """A saved copy the firmware's validators refuse: the store keeps it aside (never overwritten) and
     says so when it can, else ``why`` joins ``warnings``."""
     set_aside = getattr(store, "set_aside", None)

@@ -26,12 +26,13 @@ from __future__ import annotations
 import math
 
 from autopilot import core
+from autopilot.params import ParamSource
 from autopilot.pid import check_gains
 
 CM = core.CM        # ArduCopter's position controller works in cm
 
 
-def _gains(params, group: str, out_limit: float = math.inf) -> list:
+def _gains(params: ParamSource, group: str, out_limit: float = math.inf) -> list[float]:
     values = [params[group + "_P"], params[group + "_I"], params[group + "_D"], params[group + "_FF"],
               params[group + "_IMAX"], params[group + "_FLTD"]]
     check_gains(*values)
@@ -43,7 +44,7 @@ class HorizontalController:
         self.fast = fast
         self.lean_max = 0.0                   # [rad]
 
-    def configure(self, params) -> None:
+    def configure(self, params: ParamSource) -> None:
         self.lean_max = math.radians(params.scaled("ANGLE_MAX"))
         fast = self.fast
         fast.configure(core.G_HPID, _gains(params, "PSC_VELXY"))
@@ -57,12 +58,14 @@ class HorizontalController:
     @property
     def vel_target(self) -> tuple[float, float]:
         """NE [m/s]."""
-        return tuple(self.fast.values(core.H_VEL_T, core.H_VEL_T + 2))
+        v = self.fast.values(core.H_VEL_T, core.H_VEL_T + 2)
+        return v[0], v[1]
 
     @property
     def accel_target(self) -> tuple[float, float]:
         """NE [m/s^2]."""
-        return tuple(self.fast.values(core.H_ACCEL_T, core.H_ACCEL_T + 2))
+        v = self.fast.values(core.H_ACCEL_T, core.H_ACCEL_T + 2)
+        return v[0], v[1]
 
     @property
     def roll_target(self) -> float:
@@ -84,7 +87,7 @@ class VerticalController:
     def __init__(self, fast: core.FastLoop) -> None:
         self.fast = fast
 
-    def configure(self, params) -> None:
+    def configure(self, params: ParamSource) -> None:
         fast = self.fast
         accel_max = params.scaled("WPNAV_ACCEL_Z")               # [m/s^2], limit of the acceleration target
         fast.configure(core.G_VPID_VEL, _gains(params, "PSC_VELZ", accel_max * CM))

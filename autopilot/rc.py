@@ -16,6 +16,10 @@ before it has ever seen a receiver.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
+from autopilot.params import ParamSource
+
 CHANNELS = 18
 UINT16_MAX = 65535
 SWITCH_DEBOUNCE_US = 200_000          # RC_Channel's SWITCH_DEBOUNCE_TIME_MS
@@ -58,11 +62,11 @@ class RCInput:
         self.receiver_us: int | None = None    # when the receiver last sent a frame
         self.pwm = [0] * CHANNELS              # what each channel reads: its override, else the receiver
         self.last_input_us: int | None = None  # the last receiver frame or override message
-        self._last_frame: tuple | None = None   # the last receiver frame taken (an immutable tuple)
+        self._last_frame: tuple[int, ...] | None = None   # the last receiver frame taken (an immutable tuple)
         self.ever_seen = False
         self.time_us = 0
 
-    def receive(self, frame, now_us: int) -> None:
+    def receive(self, frame: Sequence[int], now_us: int) -> None:
         """A receiver frame from the HAL: PWM per channel [us]; empty when the receiver sends nothing."""
         if not frame:
             return
@@ -77,7 +81,7 @@ class RCInput:
         self._merge()
 
     # --- inputs ---------------------------------------------------------------------
-    def override(self, values, now_us: int, timeout_us: int) -> None:
+    def override(self, values: Sequence[int], now_us: int, timeout_us: int) -> None:
         """RC_CHANNELS_OVERRIDE semantics: for channels 1-8, 0 releases and UINT16_MAX ignores;
         for 9-18, 0 and UINT16_MAX ignore and UINT16_MAX - 1 releases."""
         for i, v in enumerate(values[:CHANNELS]):
@@ -99,7 +103,7 @@ class RCInput:
                 self.last_input_us = now_us
         self._merge()
 
-    def manual_control(self, params, x: int, y: int, z: int, r: int, now_us: int, timeout_us: int) -> None:
+    def manual_control(self, params: ParamSource, x: int, y: int, z: int, r: int, now_us: int, timeout_us: int) -> None:
         """MANUAL_CONTROL (x pitch, y roll, r yaw in -1000..1000; z throttle 0..1000) as RC overrides."""
         def pwm(channel: int, value: float, lo: float, hi: float, reverse: bool = False) -> int:
             frac = (value - lo) / (hi - lo)
@@ -150,19 +154,19 @@ class RCInput:
 
     # --- reading ----------------------------------------------------------------------
     @staticmethod
-    def map(params) -> dict[str, int]:
+    def map(params: ParamSource) -> dict[str, int]:
         return {"roll": int(params["RCMAP_ROLL"]), "pitch": int(params["RCMAP_PITCH"]),
                 "throttle": int(params["RCMAP_THROTTLE"]), "yaw": int(params["RCMAP_YAW"])}
 
-    def present(self, params=None) -> bool:
+    def present(self, params: ParamSource | None = None) -> bool:
         """True while the receiver sends or any override is active (ArduPilot's has_valid_input)."""
         return self.receiver_us is not None or any(self.override_pwm)
 
-    def throttle_present(self, params) -> bool:
+    def throttle_present(self, params: ParamSource) -> bool:
         """True while the throttle channel is being received."""
         return self.pwm[int(params["RCMAP_THROTTLE"]) - 1] != 0
 
-    def channel_pwm(self, params, channel: int) -> int:
+    def channel_pwm(self, params: ParamSource, channel: int) -> int:
         """What channel ``channel`` (1-based) reads: the override, or its trim (throttle: its minimum)."""
         v = self.pwm[channel - 1]
         if v:
@@ -173,7 +177,7 @@ class RCInput:
             return int(params[f"RC{channel}_TRIM"])
         return 1500
 
-    def stick(self, params, axis: str) -> float:
+    def stick(self, params: ParamSource, axis: str) -> float:
         """Roll, pitch, yaw in -1..1 (dead zone applied), throttle in 0..1; 0 with no input."""
         ch = self.map(params)[axis]
         v = self.pwm[ch - 1]
@@ -189,6 +193,6 @@ class RCInput:
             return min(1.0, (v - trim - dz) / max(1, mx - trim - dz))
         return max(-1.0, (v - trim + dz) / max(1, trim - mn - dz))
 
-    def throttle_raised(self, params) -> bool:
+    def throttle_raised(self, params: ParamSource) -> bool:
         """The pilot has raised the throttle off its minimum (ArduCopter's 'not throttle_zero')."""
         return self.throttle_present(params) and self.stick(params, "throttle") > 0.05

@@ -10,7 +10,12 @@ functions).  DO_AUX_FUNCTION runs one at once: param1 the function, param2 the p
 
 from __future__ import annotations
 
+from typing import Protocol
+
+from autopilot.modes.base import ModeVehicle
 from autopilot.modes.numbers import ModeNumber
+from autopilot.modes.zigzag import ZigZag
+from autopilot.params import ParameterRegistry
 from autopilot.rc import SwitchDebounce
 from autopilot.severity import SEV_INFO
 
@@ -29,6 +34,16 @@ EMULATED = {DO_NOTHING, DISARM, ARMDISARM, MODE_SWITCH_RESET, ZIGZAG_SAVE_WP, ZI
             *RELAY_FUNCTIONS}
 
 
+class AuxVehicle(ModeVehicle, Protocol):
+    """What the aux switches act on: the modes' view of the vehicle, arming and the mode switch."""
+
+    @property
+    def aux_switches(self) -> AuxSwitches: ...
+
+    def arm(self, force: bool = False) -> tuple[bool, str | None]: ...
+    def reset_mode_switch(self) -> None: ...
+
+
 def switch_position(pwm: int) -> int:
     return LOW if pwm < TRIGGER_LOW else HIGH if pwm > TRIGGER_HIGH else MIDDLE
 
@@ -44,7 +59,7 @@ class AuxSwitches:
         self._options: list[tuple[int, int]] = []        # (channel, RCn_OPTION) of the channels with one
         self._options_version = -1
 
-    def options(self, params) -> list[tuple[int, int]]:
+    def options(self, params: ParameterRegistry) -> list[tuple[int, int]]:
         """(channel, function) of every channel with an RCn_OPTION (kept while the parameters are unchanged)."""
         if params.version != self._options_version:
             self._options_version = params.version
@@ -52,7 +67,7 @@ class AuxSwitches:
                              if int(params[f"RC{ch}_OPTION"])]
         return self._options
 
-    def update(self, fw) -> None:
+    def update(self, fw: AuxVehicle) -> None:
         """From the 100 Hz mode task: every tenth call (at 90 ms past each 100 ms of the firmware's clock, the
         mode task running every 10 ms from boot), read the switches (read_aux_all at 10 Hz)."""
         if fw.time_us % READ_PERIOD_US != READ_PHASE_US or not fw.rc.present():
@@ -70,7 +85,7 @@ class AuxSwitches:
                 run(fw, option, pos)
 
 
-def quiet(fw) -> bool:
+def quiet(fw: AuxVehicle) -> bool:
     """Reading the switches now would change nothing: no RCn_OPTION channel, or each one's switch is where
     it was last acted on (a new position, or the first frame, is work)."""
     aux = fw.aux_switches
@@ -88,7 +103,7 @@ def quiet(fw) -> bool:
     return True
 
 
-def run(fw, function: int, pos: int) -> bool:
+def run(fw: AuxVehicle, function: int, pos: int) -> bool:
     """do_aux_function: True if the function ran (the ACK of DO_AUX_FUNCTION)."""
     if function not in EMULATED:
         fw.statustext(SEV_INFO, f"Invalid channel option ({function})")
@@ -112,6 +127,7 @@ def run(fw, function: int, pos: int) -> bool:
         fw.reset_mode_switch()
     elif function in (ZIGZAG_SAVE_WP, ZIGZAG_AUTO) and fw.mode.number == ModeNumber.ZIGZAG:
         zigzag = fw.mode
+        assert isinstance(zigzag, ZigZag)
         if function == ZIGZAG_SAVE_WP:
             if pos == LOW:
                 zigzag.save_or_move_to(fw, "A")

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 
 class SchedulerConfigError(ValueError):
@@ -47,7 +48,7 @@ class Scheduler:
         self.period_us = 1_000_000 // loop_rate_hz
         self.tasks = tuple(tasks)
         self._plan = tuple(plan)
-        self._cache: dict = {}
+        self._cache: dict[tuple[str, frozenset[str]], Any] = {}
         self.ticks = 0
 
     def quiet_ticks(self, core: frozenset[str], limit: int) -> int:
@@ -68,7 +69,7 @@ class Scheduler:
                 {divider for task, (divider, _, _) in zip(self.tasks, self._plan) if task.name not in names})
         return found
 
-    def _plan_except(self, names: frozenset[str]) -> tuple:
+    def _plan_except(self, names: frozenset[str]) -> tuple[tuple[int, Callable[[float], None], float], ...]:
         found = self._cache.get(("plan", names))
         if found is None:
             found = self._cache[("plan", names)] = tuple(

@@ -8,6 +8,18 @@ each half cycle ``cycle_time / 2`` long; updated at 50 Hz as ArduPilot's
 
 from __future__ import annotations
 
+from typing import Protocol
+
+
+class ServoVehicle(Protocol):
+    """What DO_REPEAT_SERVO / DO_REPEAT_RELAY drive."""
+
+    @property
+    def relays(self) -> list[bool]: ...
+
+    def set_servo(self, channel: int, pwm: int) -> str | None: ...
+    def set_relay(self, instance: int, on: bool) -> str | None: ...
+
 SERVO_TRIM_US = 1500          # SERVOn_TRIM's default: this firmware keeps no per-output trim
 
 
@@ -31,7 +43,7 @@ class ServoRelayEvents:
         """No repeat under way: :meth:`update` does nothing."""
         return self.kind is None or self.toggles_left == 0
 
-    def update(self, fw, now_us: int) -> None:
+    def update(self, fw: ServoVehicle, now_us: int) -> None:
         if self.kind is None or self.toggles_left == 0:
             return
         if self.last_us is not None and now_us - self.last_us < self.half_cycle_us:

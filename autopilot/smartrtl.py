@@ -13,11 +13,13 @@ above the arming position, then lands there (or holds ``RTL_ALT_FINAL`` above it
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 
+Point = tuple[float, float, float]     # a breadcrumb, local NED [m]
 PRE_LAND_HEIGHT = 2.0      # [m] the path ends this far above where it began; the landing does the rest
 
 
-def _segment_distance(p, a, b) -> float:
+def _segment_distance(p: Point, a: Point, b: Point) -> float:
     """Distance [m] from point ``p`` to the segment a-b (3-D)."""
     ax, ay, az = a
     abx, aby, abz = b[0] - ax, b[1] - ay, b[2] - az
@@ -28,7 +30,7 @@ def _segment_distance(p, a, b) -> float:
     return math.sqrt(dx * dx + dy * dy + dz * dz)
 
 
-def _segments_distance(a, b, c, d) -> float:
+def _segments_distance(a: Point, b: Point, c: Point, d: Point) -> float:
     """Closest approach [m] of segments a-b and c-d, exact (the closest points of two segments, as
     AP_SmartRTL's segment_segment_dist)."""
     ux, uy, uz = b[0] - a[0], b[1] - a[1], b[2] - a[2]
@@ -68,7 +70,7 @@ def _segments_distance(a, b, c, d) -> float:
     return math.sqrt(dx * dx + dy * dy + dz * dz)
 
 
-def _far_apart(a, b, c, d, tolerance: float) -> bool:
+def _far_apart(a: Point, b: Point, c: Point, d: Point, tolerance: float) -> bool:
     """True when the boxes around segments a-b and c-d, grown by ``tolerance``, do not meet (then neither do
     the segments): the cheap test that spares most exact distances."""
     for k in (0, 1, 2):
@@ -82,7 +84,7 @@ def _far_apart(a, b, c, d, tolerance: float) -> bool:
 WORK_PER_YIELD = 64        # distance tests between two yields of a clean-up
 
 
-def _simplify_steps(points: list, tolerance: float, out: list):
+def _simplify_steps(points: list[Point], tolerance: float, out: list[Point]) -> Iterator[None]:
     """Ramer-Douglas-Peucker, yielding every WORK_PER_YIELD distance tests; the kept points go to ``out``."""
     if len(points) < 3:
         out.extend(points)
@@ -109,7 +111,7 @@ def _simplify_steps(points: list, tolerance: float, out: list):
     out.extend(p for p, k in zip(points, keep) if k)
 
 
-def _prune_steps(points: list, tolerance: float, out: list):
+def _prune_steps(points: list[Point], tolerance: float, out: list[Point]) -> Iterator[None]:
     """Cut the loops, yielding every WORK_PER_YIELD segment pairs; the result goes to ``out``."""
     pts = list(points)
     i = 0
@@ -129,22 +131,22 @@ def _prune_steps(points: list, tolerance: float, out: list):
     out.extend(pts)
 
 
-def _run(steps) -> None:
+def _run(steps: Iterator[None]) -> None:
     for _ in steps:
         pass
 
 
-def simplify(points: list, tolerance: float) -> list:
+def simplify(points: list[Point], tolerance: float) -> list[Point]:
     """Ramer-Douglas-Peucker: drop the points within ``tolerance`` [m] of the line through their neighbours."""
-    out: list = []
+    out: list[Point] = []
     _run(_simplify_steps(points, tolerance, out))
     return out
 
 
-def prune_loops(points: list, tolerance: float) -> list:
+def prune_loops(points: list[Point], tolerance: float) -> list[Point]:
     """Cut the loops: where segment j passes within ``tolerance`` [m] of an earlier segment i, the points
     between them are flown no more."""
-    out: list = []
+    out: list[Point] = []
     _run(_prune_steps(points, tolerance, out))
     return out
 
@@ -153,15 +155,15 @@ class Cleanup:
     """A clean-up of a snapshot of the path (simplify, then cut loops), done a slice at a time, as
     AP_SmartRTL's background clean-up: a slice is at most WORK_PER_YIELD distance tests."""
 
-    def __init__(self, points: list, accuracy: float):
+    def __init__(self, points: list[Point], accuracy: float) -> None:
         self.taken = len(points)              # the points of the path it replaces when done
-        self.result: list | None = None
+        self.result: list[Point] | None = None
         self._steps = self._all(list(points), accuracy)
 
-    def _all(self, points, accuracy):
-        simplified: list = []
+    def _all(self, points: list[Point], accuracy: float) -> Iterator[None]:
+        simplified: list[Point] = []
         yield from _simplify_steps(points, accuracy * 0.5, simplified)
-        pruned: list = []
+        pruned: list[Point] = []
         yield from _prune_steps(simplified, accuracy, pruned)
         self.result = pruned
 
@@ -188,13 +190,13 @@ class Breadcrumbs:
         self.active = False
         self.failed: str | None = None         # why SmartRTL was deactivated this flight
         self.cleanup: Cleanup | None = None    # a clean-up under way, a slice at a time
-        self.route_ready: list | None = None   # a thorough clean-up for SMART_RTL, once done
+        self.route_ready: list[Point] | None = None   # a thorough clean-up for SMART_RTL, once done
         self._for_route = False
         self._cleaned = 0                      # the path's length after the last clean-up
 
-    def start(self, pos_ned) -> None:
+    def start(self, pos_ned: Point) -> None:
         """Arming: the path begins here (the place SmartRTL returns to)."""
-        self.points = [tuple(pos_ned)]
+        self.points = [(pos_ned[0], pos_ned[1], pos_ned[2])]
         self.active, self.failed = True, None
         self.cleanup, self.route_ready, self._for_route, self._cleaned = None, None, False, 1
 
@@ -203,7 +205,7 @@ class Breadcrumbs:
         """:meth:`record` takes positions (the path is kept, no route is being made from it)."""
         return self.active and not self._for_route
 
-    def record(self, pos_ned, accuracy: float, max_points: int) -> str | None:
+    def record(self, pos_ned: Point, accuracy: float, max_points: int) -> str | None:
         """Add the position if it has moved far enough; returns a message if SmartRTL just got deactivated.
 
         A clean-up starts CLEANUP_MARGIN points before the buffer is full and runs a slice at a time
@@ -212,7 +214,7 @@ class Breadcrumbs:
             return None
         if math.dist(pos_ned, self.points[-1]) <= accuracy:
             return None
-        self.points.append(tuple(pos_ned))
+        self.points.append((pos_ned[0], pos_ned[1], pos_ned[2]))
         n = len(self.points)
         if self.cleanup is None and n >= max_points - CLEANUP_MARGIN and n - self._cleaned >= CLEANUP_MARGIN // 2:
             self.cleanup = Cleanup(self.points, accuracy)
@@ -242,11 +244,11 @@ class Breadcrumbs:
         else:
             self._apply()
 
-    def request_route(self, here, accuracy: float) -> bool:
+    def request_route(self, here: Point, accuracy: float) -> bool:
         """SMART_RTL's thorough clean-up of the path and ``here`` (ModeSmartRTL waits for it); False if none."""
         if not self.active or not self.points:
             return False
-        self.cleanup = Cleanup(self.points + [tuple(here)], accuracy)
+        self.cleanup = Cleanup(self.points + [(here[0], here[1], here[2])], accuracy)
         self._for_route, self.route_ready = True, None
         return True
 
@@ -257,7 +259,7 @@ class Breadcrumbs:
         self.route_ready = None
 
     @staticmethod
-    def to_route(path: list) -> list:
+    def to_route(path: list[Point]) -> list[Point]:
         """The cleaned-up path (ending where the vehicle is) as points to fly back through, to the start."""
         route = list(reversed(path[:-1]))
         n, e, d = route[-1]

@@ -87,7 +87,7 @@ class Batch:
         s[4] = yaw
         readings = np.zeros(READINGS_LEN)
         kernel.sense(s, self.K[i][kernel.K_GRAVITY], readings, np.zeros(kernel.T_LEN))
-        core.estimate(f, readings)
+        core.estimate(f, readings)  # type: ignore[arg-type]   # (a numpy array, as the compiled core takes)
         g[core.G_POS_T:core.G_POS_T + 3] = pos
         g[core.G_YAW_T] = core.wrap_pi(f[core.E_YAW])      # Targets.hold of the estimate's heading
 

@@ -121,7 +121,7 @@ class _Endpoint:
         self._rx_budget = TokenBucket(RX_DATAGRAMS_PER_S, RX_DATAGRAM_BURST, _wall_us())
         self._bulk_tokens = float(BULK_BURST)
         self._bulk_time = time.monotonic()
-        self.link.bulk_budget = BULK_BURST
+        self.link.grant_bulk(BULK_BURST)
 
     def describe(self) -> str:
         return f"{self.kind} udp:{self.host}:{self.port}"
@@ -151,7 +151,7 @@ class _Endpoint:
         now = time.monotonic()
         self._bulk_tokens = min(BULK_BURST, self._bulk_tokens + (now - self._bulk_time) * BULK_RATE)
         self._bulk_time = now
-        self.link.bulk_budget = int(self._bulk_tokens)
+        self.link.grant_bulk(int(self._bulk_tokens))
         if self.readiness is not None and self.sock not in self.readiness.ready:
             return
         for data, addr in self._recv_all():
@@ -162,8 +162,9 @@ class _Endpoint:
 
     def flush(self) -> None:
         out = self.link.drain()
-        if self.link.bulk_budget is not None:
-            self._bulk_tokens = max(0.0, min(self._bulk_tokens, float(self.link.bulk_budget)))
+        room = self.link.bulk_room()
+        if room is not None:
+            self._bulk_tokens = max(0.0, min(self._bulk_tokens, float(room)))
         if not out:
             return
         for addr in self._destinations():
@@ -254,13 +255,13 @@ class TcpClient:
         self.sock.setblocking(False)
         self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self.link = Link(f"tcp:{addr[0]}:{addr[1]}", datagram=False)
-        self.link.bulk_budget = BULK_BURST
+        self.link.grant_bulk(BULK_BURST)
         self._pending = b""
         self.closed = False
         self._rx_budget = TokenBucket(RX_BYTES_PER_S, RX_BYTE_BURST, _wall_us())
 
     def poll(self, tokens: int) -> None:
-        self.link.bulk_budget = tokens
+        self.link.grant_bulk(tokens)
         if self.readiness is not None and self.sock not in self.readiness.ready:
             return
         now_us = _wall_us()
@@ -376,10 +377,8 @@ class TcpServer:
 
     def flush(self) -> None:
         for c in self.clients:
-            before = c.link.bulk_budget
             c.flush()
-            if before is not None and c.link.bulk_budget is not None:
-                self._bulk_tokens = max(0.0, self._bulk_tokens - (before - c.link.bulk_budget))
+            self._bulk_tokens = max(0.0, self._bulk_tokens - c.link.bulk_taken())
 
     def reap(self) -> list[TcpClient]:
         """Connections that have closed (removed from the server)."""

@@ -40,15 +40,15 @@ def test_request_list_is_paced():
     assert max(per_tick) <= 2
 
 
-def test_bulk_budget_of_the_link_is_respected():
+def test_the_links_room_for_bulk_messages_is_respected():
     c = Client()
-    c.link.bulk_budget = 0
+    c.link.grant_bulk(0)                      # the transport has no room: nothing goes
     c.send(mavlink.MAVLink_param_request_list_message(1, 1))
     c.run(0.5)
     assert not c.of_type("PARAM_VALUE")
-    c.link.bulk_budget = 5
+    c.link.grant_bulk(5)                      # room for five, taken once (the transport grants again)
     c.run(0.5)
-    assert len(c.of_type("PARAM_VALUE")) == 5
+    assert len(c.of_type("PARAM_VALUE")) == 5 and c.link.bulk_taken() == 5 and c.link.bulk_room() == 0
 
 
 def test_read_by_name_and_by_index():

@@ -79,6 +79,13 @@ def test_index_lookup_is_stable(reg):
     ("params: {A: {type: INT8, default: 1, min: 0, max: 300, description: x}}", "INT8"),
     ("params: [1, 2", "YAML"),
     ("bogus: 1", "bogus"),
+    # the declared schema: no unknown key, the declared types (a YAML boolean is no number)
+    ("params: {A: {type: REAL32, default: 1, min: 0, max: 2, description: x, descripton: y}}", "descripton"),
+    ("params: {A: {type: REAL32, default: true, min: 0, max: 2, description: x}}", "default: True is not a number"),
+    ("params: {A: {type: REAL32, default: 1, min: 0, max: 2, description: 5}}", "description: 5 is not a str"),
+    ("pid_groups: {X_P: {description: x, P: {default: 1, dflt: 2}}}", "X_P: P: unknown keys"),
+    ("pid_groups: {X_P: {unit_in: m}}", "missing description"),
+    ("params: 3", "params: 3 is not a dict"),
 ])
 def test_bad_definition_files_name_file_and_key(text, message):
     with pytest.raises(ParameterFileError, match=message) as exc:

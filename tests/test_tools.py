@@ -1,6 +1,7 @@
 """The command-line tools, run as a user runs them."""
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -28,9 +29,20 @@ def test_step_response_table_has_table2_layout_and_the_paper_figures(tmp_path):
     out = run_tool("tools/step_response.py", "--geometry", "plus", "--fidelity", "paper",
                    "--duration", "6", "--plot", str(png)).stdout
     assert "Settling Time [sec]" in out and "Over-shooting" in out and "Rising Time [sec]" in out
-    for paper_figure in ("19.00", "90.00", "97.00", "9.22", "12.3%", "24.48"):
-        assert paper_figure in out
     assert "geometry plus, fidelity paper" in out
+    # our columns are what the experiment measured (the same run as JSON), beside the paper's Table 2
+    measured = json.loads(run_tool("tools/step_response.py", "--geometry", "plus", "--fidelity", "paper",
+                                   "--duration", "6", "--json").stdout)
+    rows = re.findall(r"^(\w[\w-]*)\s+\S+ \S+ \|\s+([\d.]+)\s+([\d.]+) \|\s+([\d.]+)%\s+([\d.]+)% \|"
+                      r"\s+([\d.]+)\s+([\d.]+) \|\s+([\d.]+)%$", out, re.M)
+    assert [r[0] for r in rows] == ["Altitude", "X-Position", "Y-Position", "Heading"]
+    for r, m in zip(rows, measured):
+        assert float(r[1]) == pytest.approx(m["settle_s"], abs=0.006)
+        assert float(r[3]) == pytest.approx(m["overshoot_pct"], abs=0.06)
+        assert float(r[5]) == pytest.approx(m["rise_s"], abs=0.006)
+        assert float(r[7]) == pytest.approx(m["sse_pct"], abs=0.006)
+        assert float(r[1]) < float(r[2])                     # settles faster than the paper's controller
+    assert [(float(r[2]), float(r[6])) for r in rows] == [(19.0, 1.98), (90.0, 24.48), (97.0, 27.72), (9.22, 1.55)]
     assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
 
 

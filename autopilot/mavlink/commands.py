@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import math
 
-from autopilot import rc_aux
 from autopilot.fence import ALT_MIN
 from autopilot.geo import Location, global_to_ned
 from autopilot.mavlink import telemetry
@@ -31,7 +30,6 @@ from autopilot.mavlink.command_args import MAX_HOME_DISTANCE, Command, location_
 from autopilot.mavlink.context import Context
 from autopilot.mavlink.missions import set_current
 from autopilot.mission import MISSION
-from autopilot.modes.auto import Auto
 from autopilot.modes.numbers import ModeNumber
 from autopilot.navigation import SPEED_KINDS
 from autopilot.severity import SEV_CRITICAL, SEV_INFO, SEV_WARNING
@@ -139,7 +137,7 @@ def cmd_do_reposition(ctx: Context, cmd: Command, out: list[Message]) -> int:
             return REFUSED
     # ArduCopter's handle_command_int_do_reposition reads neither param1 (speed) nor param4 (yaw): the
     # vehicle yaws by WP_YAW_BEHAVIOR at WPNAV_SPEED (MAVSDK sends param4 in radians, the spec says degrees)
-    fw.guided.set_position(fw, target, None)
+    fw.guided_position(target, None)
     return MAV_RESULT_ACCEPTED
 
 
@@ -168,7 +166,7 @@ def cmd_condition_yaw(ctx: Context, cmd: Command, out: list[Message]) -> int:
         yaw = fw.est.yaw + (-1.0 if direction < 0 else 1.0) * math.radians(angle)
     else:
         yaw = math.radians(angle)
-    fw.mode.set_yaw(fw, yaw, math.radians(rate) if rate > 0 else 0.0)
+    fw.set_yaw_target(yaw, math.radians(rate) if rate > 0 else 0.0)
     return MAV_RESULT_ACCEPTED
 
 
@@ -284,8 +282,7 @@ def cmd_do_motor_test(ctx: Context, cmd: Command, out: list[Message]) -> int:
     values = (cmd.p1, cmd.p2, cmd.p3, cmd.p4, cmd.x)
     if not all(math.isfinite(v) and v >= 0.0 for v in values) or cmd.p3 > 65535:
         return MAV_RESULT_FAILED
-    ok = ctx.fw.motor_test.start(ctx.fw, int(cmd.p1) & 0xFF, int(cmd.p2) & 0xFF, int(cmd.p3), cmd.p4,
-                                 int(cmd.x) & 0xFF)
+    ok = ctx.fw.motor_test_start(int(cmd.p1) & 0xFF, int(cmd.p2) & 0xFF, int(cmd.p3), cmd.p4, int(cmd.x) & 0xFF)
     return MAV_RESULT_ACCEPTED if ok else MAV_RESULT_FAILED
 
 
@@ -325,7 +322,7 @@ def cmd_do_aux_function(ctx: Context, cmd: Command, out: list[Message]) -> int:
     (GCS_MAVLINK::handle_command_do_aux_function)."""
     if not (math.isfinite(cmd.p1) and math.isfinite(cmd.p2)) or not 0 <= cmd.p2 <= 2 or not 0 <= cmd.p1 <= 65535:
         return MAV_RESULT_DENIED
-    return MAV_RESULT_ACCEPTED if rc_aux.run(ctx.fw, int(cmd.p1), int(cmd.p2)) else MAV_RESULT_FAILED
+    return MAV_RESULT_ACCEPTED if ctx.fw.aux_function(int(cmd.p1), int(cmd.p2)) else MAV_RESULT_FAILED
 
 
 def cmd_do_repeat_servo(ctx: Context, cmd: Command, out: list[Message]) -> int:
@@ -352,13 +349,13 @@ def cmd_do_set_roi_location(ctx: Context, cmd: Command, out: list[Message]) -> i
     target = location_ned(ctx, cmd)
     if isinstance(target, str):
         return _refuse(ctx, f"ROI: {target}", MAV_RESULT_DENIED)
-    fw.mode.set_roi(fw, target[:2])
+    fw.set_roi_target((target[0], target[1]))
     return MAV_RESULT_ACCEPTED
 
 
 def cmd_do_set_roi_none(ctx: Context, cmd: Command, out: list[Message]) -> int:
     fw = ctx.fw
-    fw.mode.set_roi(fw, None)
+    fw.set_roi_target(None)
     return MAV_RESULT_ACCEPTED
 
 
@@ -406,15 +403,13 @@ def cmd_mission_start(ctx: Context, cmd: Command, out: list[Message]) -> int:
         return _refuse(ctx, "Mission start: no mission loaded", MAV_RESULT_DENIED)
     first = int(cmd.p1) if math.isfinite(cmd.p1) and fw.missions.first_seq() <= cmd.p1 < count and cmd.p1 >= 1 \
         else None
-    auto = fw.modes[ModeNumber.AUTO]
-    assert isinstance(auto, Auto)
-    if fw.mode is not auto:
+    if fw.mode.number != ModeNumber.AUTO:
         ok, _ = fw.set_mode(ModeNumber.AUTO)
         if not ok:
             return REFUSED
     if not fw.armed:
         return _refuse(ctx, "Mission start: arm first", MAV_RESULT_DENIED)
-    auto.start(fw, first)
+    fw.mission_start(first)
     return MAV_RESULT_ACCEPTED
 
 
@@ -431,12 +426,12 @@ def cmd_do_pause_continue(ctx: Context, cmd: Command, out: list[Message]) -> int
         return MAV_RESULT_DENIED
     action = int(cmd.p1) & 0xFF                          # ArduCopter reads (uint8_t) param1
     if action == 0:
-        if fw.mode.pause(fw):
+        if fw.pause():
             return MAV_RESULT_ACCEPTED
         fw.statustext(SEV_INFO, "Failed to pause")
         return MAV_RESULT_FAILED
     if action == 1:
-        if fw.mode.resume(fw):
+        if fw.resume():
             return MAV_RESULT_ACCEPTED
         fw.statustext(SEV_INFO, "Failed to resume")
         return MAV_RESULT_FAILED

@@ -1,5 +1,5 @@
 """What other vehicles say of themselves, for FOLLOW: GLOBAL_POSITION_INT and FOLLOW_TARGET from any system
-but ours go to AP_Follow (:class:`autopilot.modes.follow.FollowTarget`), which keeps the lead's (Copter's
+but ours go to AP_Follow (:class:`autopilot.follow.FollowTarget`), which keeps the lead's (Copter's
 GCS_MAVLINK handles both for AP::follow()).  Nothing is answered."""
 
 from __future__ import annotations

@@ -137,14 +137,15 @@ def send_pending(fw: Vehicle, lt: LogTransfer, limit: int = SENDS_PER_TICK) -> N
         return
     link = ch.link
     if lt.activity == LISTING:
-        if link.bulk_budget is None or link.bulk_budget > 0:
+        room = link.bulk_room()
+        if room is None or room > 0:
             _send_listing(lt)
-            if link.bulk_budget is not None:
-                link.bulk_budget -= 1
+            link.take_bulk()
         return
     store = fw.logger.store
     for _ in range(limit):
-        if lt.activity != SENDING or (link.bulk_budget is not None and link.bulk_budget <= 0):
+        room = link.bulk_room()
+        if lt.activity != SENDING or (room is not None and room <= 0):
             return
         n = min(lt.remaining, DATA_LEN)
         try:
@@ -153,8 +154,7 @@ def send_pending(fw: Vehicle, lt: LogTransfer, limit: int = SENDS_PER_TICK) -> N
             data = b""                    # reported as the end of the log, as ArduPilot does on a read error
         ch.send(mavlink.MAVLink_log_data_message(lt.log_id, lt.offset & 0xFFFFFFFF, len(data),
                                                  data.ljust(DATA_LEN, b"\0")))
-        if link.bulk_budget is not None:
-            link.bulk_budget -= 1
+        link.take_bulk()
         lt.offset += len(data)
         lt.remaining -= len(data)
         if len(data) < DATA_LEN or lt.remaining == 0:

@@ -41,8 +41,6 @@ from autopilot.mission import (
     int_frame,
     validate,
 )
-from autopilot.modes.auto import Auto
-from autopilot.modes.numbers import ModeNumber
 from autopilot.severity import SEV_INFO, SEV_WARNING
 
 REQUEST_TIMEOUT_US = 1_000_000
@@ -228,7 +226,7 @@ def _guided_goto(ctx: Context, msg: Message, int_form: bool = False) -> list[Mes
     if isinstance(target, str) or target[2] > 0.0:
         fw.statustext(SEV_WARNING, f"Guided go-to refused: {target if isinstance(target, str) else 'below home'}")
         return [_ack(partner, MISSION, mavlink.MAV_MISSION_INVALID)]
-    why = fw.guided.set_position(fw, target)
+    why = fw.guided_position(target)
     if why:
         fw.statustext(SEV_WARNING, f"Guided go-to refused: {why}")
         return [_ack(partner, MISSION, mavlink.MAV_MISSION_DENIED)]
@@ -319,10 +317,7 @@ def set_current(ctx: Context, seq: int) -> bool:
     items = fw.missions.items[MISSION]
     if not fw.missions.first_seq() <= seq < len(items):
         return False
-    fw.missions.current = seq
-    auto = fw.modes.get(ModeNumber.AUTO)
-    if fw.mode is auto and isinstance(auto, Auto) and auto.started:
-        auto.start(fw, seq)
+    fw.mission_restart_at(seq)
     ctx.gcs.mission_current_now()
     return True
 

@@ -30,16 +30,15 @@ def param_value_msg(fw: Vehicle, name: str, index: int) -> Message:
 
 
 def send_queued(fw: Vehicle, ch: Channel, limit: int) -> None:
-    budget = ch.link.bulk_budget
-    n = limit if budget is None else min(limit, budget)
+    room = ch.link.bulk_room()
+    n = limit if room is None else min(limit, room)
     names = fw.params
     for _ in range(n):
         if not ch.param_queue:
             break
         index = ch.param_queue.popleft()
         ch.send(param_value_msg(fw, names.name_at(index), index))
-        if ch.link.bulk_budget is not None:
-            ch.link.bulk_budget -= 1
+        ch.link.take_bulk()
 
 
 def handle_PARAM_REQUEST_LIST(ctx: Context, msg: Message) -> list[Message]:

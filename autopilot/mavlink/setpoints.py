@@ -108,13 +108,12 @@ def _apply(ctx: Context, pos: Vec3 | None, vel: Vec3 | None, acc: Vec3 | None, y
            rate: float | None) -> list[Message]:
     fw = ctx.fw
     _check_limits(fw, pos, vel, acc)
-    g = fw.guided
     if pos is not None and (vel is not None or acc is None):
-        why = g.set_position(fw, pos, yaw, rate, vel_ned=vel)
+        why = fw.guided_position(pos, yaw, rate, vel_ned=vel)
         if why:
             raise Rejected(why)
     elif pos is None and (vel is not None or acc is not None):
-        g.set_velocity(fw, vel, acc, yaw, rate)
+        fw.guided_velocity(vel, acc, yaw, rate)
     else:
         raise Rejected("type_mask asks for nothing")
     return []
@@ -230,7 +229,7 @@ def handle_SET_ATTITUDE_TARGET(ctx: Context, msg: Message) -> list[Message]:
             raise Rejected("body rate above 20 rad/s")
         xy, up, dn, _, _ = fw.nav_speeds()
         climb = (thrust - 0.5) * 2.0 * (up if thrust >= 0.5 else dn)
-        g.set_attitude(fw, roll, pitch, yaw, climb, rates if mask & ATTITUDE_IGNORE else None)
+        fw.set_attitude_target(roll, pitch, yaw, climb, rates if mask & ATTITUDE_IGNORE else None)
         return []
     except Rejected as exc:
         return _ignore(ctx, str(exc))

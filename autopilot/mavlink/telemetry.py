@@ -175,7 +175,7 @@ def msg_HOME_POSITION(fw: VehicleView) -> Message:
 
 
 def msg_EXTENDED_SYS_STATE(fw: VehicleView) -> Message:
-    return mavlink.MAVLink_extended_sys_state_message(mavlink.MAV_VTOL_STATE_UNDEFINED, fw.mode.landed_state(fw))
+    return mavlink.MAVLink_extended_sys_state_message(mavlink.MAV_VTOL_STATE_UNDEFINED, fw.landed_state())
 
 
 def msg_SERVO_OUTPUT_RAW(fw: VehicleView) -> Message:

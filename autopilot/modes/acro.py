@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 
 from autopilot.control import XY, Z
+from autopilot.modes.base import ModeVehicle
 from autopilot.modes.numbers import ModeNumber
 from autopilot.modes.stick import StickMode, pilot_throttle
 from autopilot.navigation import sqrt_controller
@@ -36,7 +37,7 @@ def input_expo(value: float, expo: float) -> float:
     return value
 
 
-def level_rates(fw, limited: bool) -> list[float]:
+def level_rates(fw: ModeVehicle, limited: bool) -> list[float]:
     """The trainer's earth-frame roll and pitch rates [rad/s] back towards level (ACRO_BAL_ROLL/PITCH, at most
     ACRO_LEVEL_MAX_ANGLE's worth) and, ``limited``, a square-root pull back inside ANGLE_MAX (ModeAcro's
     get_pilot_desired_angle_rates, ModeSport::run)."""
@@ -61,7 +62,7 @@ class Acro(StickMode):
     allows_flip = True
     has_manual_throttle = True
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         p = fw.params
         t = fw.targets
         mid = p["ACRO_THR_MID"] or fw.cascade.throttle_hover

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 from autopilot.control import XY
+from autopilot.modes.base import ModeVehicle
 from autopilot.modes.numbers import ModeNumber
 from autopilot.modes.stick import StickMode, pilot_lean, pilot_yaw
 
@@ -15,7 +16,7 @@ class AltHold(StickMode):
     requires_position = False
     allows_flip = True
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         self._climb(fw)
         if fw.land_complete:
             return

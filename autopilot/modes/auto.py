@@ -23,6 +23,7 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink
 from autopilot.attitude import wrap_pi
 from autopilot.control import XY, Z
 from autopilot.geo import Location
+from autopilot.hal import Vec3
 from autopilot.mission import MISSION, MissionItem, position_ned
 from autopilot.modes.base import (
     LANDED_LANDING,
@@ -30,6 +31,7 @@ from autopilot.modes.base import (
     NEVER_US,
     AutoYaw,
     Mode,
+    ModeVehicle,
     YawControl,
     descend,
     descent_in_core,
@@ -39,7 +41,7 @@ from autopilot.modes.base import (
 )
 from autopilot.modes.numbers import ModeNumber
 from autopilot.modes.rtl import RTL, ReturnStage
-from autopilot.navigation import SPEED_KINDS, CirclePath, NavSpeeds, StraightLinePath, component_limit
+from autopilot.navigation import SPEED_KINDS, CirclePath, Descent, NavSpeeds, StraightLinePath, component_limit
 from autopilot.severity import SEV_INFO, SEV_WARNING
 
 c = mavlink
@@ -76,7 +78,7 @@ class Auto(YawControl, Mode):
         self.complete = False
         self.jumps: dict[int, int] = {}
         self.pending: list[MissionItem] = []        # DO / CONDITION commands before the active nav command
-        self.condition: tuple | None = None
+        self.condition: tuple[str, float] | None = None
         self.hold_until_us = 0
         self.rtl: RTL | None = None
         self.circle: CirclePath | None = None        # NAV_LOITER_TURNS: the circle, once at its edge
@@ -84,13 +86,13 @@ class Auto(YawControl, Mode):
         self.circle_radius = self.circle_angle = 0.0
         self.target = (0.0, 0.0, 0.0)
 
-    def arming_allowed(self, fw) -> bool:
-        return bool(fw.params["AUTO_OPTIONS"] & AUTO_OPTION_ALLOW_ARMING)
+    def arming_allowed(self, fw: ModeVehicle) -> bool:
+        return bool(int(fw.params["AUTO_OPTIONS"]) & AUTO_OPTION_ALLOW_ARMING)
 
-    def items(self, fw) -> list[MissionItem]:
+    def items(self, fw: ModeVehicle) -> list[MissionItem]:
         return fw.missions.items[MISSION]
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         if not fw.missions.flight_items():
             return ""                   # ModeAuto::init fails silently: "Mode change to AUTO failed: init failed"
         if fw.armed and fw.land_complete and not fw.missions.starts_with_takeoff():
@@ -111,7 +113,7 @@ class Auto(YawControl, Mode):
             self.start(fw)
         return None
 
-    def start(self, fw, first: int | None = None) -> None:
+    def start(self, fw: ModeVehicle, first: int | None = None) -> None:
         """Begin (or restart) at the current mission item."""
         self.started = True
         self.complete = False
@@ -119,11 +121,11 @@ class Auto(YawControl, Mode):
         self._begin_nav_from(fw, seq)
 
     # --- locating items ---------------------------------------------------------------
-    def _location(self, fw, item: MissionItem) -> tuple[float, float, float]:
+    def _location(self, fw: ModeVehicle, item: MissionItem) -> tuple[float, float, float]:
         """NED target of a positional item; latitude/longitude 0 means 'here', as in ArduPilot."""
         return position_ned(item, fw.origin, fw.home, fw.home_ned, (fw.est.x, fw.est.y), fw.est.z)
 
-    def _next_nav_seq(self, fw, seq: int) -> tuple[int | None, list[MissionItem]]:
+    def _next_nav_seq(self, fw: ModeVehicle, seq: int) -> tuple[int | None, list[MissionItem]]:
         """The next navigation command at or after ``seq`` (following DO_JUMPs) and the commands before it."""
         items = self.items(fw)
         between: list[MissionItem] = []
@@ -147,7 +149,7 @@ class Auto(YawControl, Mode):
         return None, between
 
     # --- running commands ----------------------------------------------------------------
-    def _begin_nav_from(self, fw, seq: int) -> None:
+    def _begin_nav_from(self, fw: ModeVehicle, seq: int) -> None:
         """Start the next navigation command at or after ``seq``.
 
         As AP_Mission: the DO / CONDITION commands between the previous navigation command and this one
@@ -168,7 +170,7 @@ class Auto(YawControl, Mode):
         self._start_nav(fw, self.nav)
         self._run_commands(fw)
 
-    def _start_nav(self, fw, item: MissionItem) -> None:
+    def _start_nav(self, fw: ModeVehicle, item: MissionItem) -> None:
         fw.logger.mission_command(fw, item)
         cmd = item.command
         here = (fw.est.x, fw.est.y, fw.est.z)
@@ -225,7 +227,7 @@ class Auto(YawControl, Mode):
                 self._set_yaw(fw, None, None, start, self.target)
         self.hold_until_us = 0
 
-    def _corner_speed(self, fw, item: MissionItem, start, end) -> float:
+    def _corner_speed(self, fw: ModeVehicle, item: MissionItem, start: Vec3, end: Vec3) -> float:
         """Speed to pass a waypoint at: the cruise speed times the cosine of the turn onto the next leg,
         when the next navigation command is a waypoint flown through (no hold); otherwise stop."""
         if item.command not in (c.MAV_CMD_NAV_WAYPOINT, c.MAV_CMD_NAV_SPLINE_WAYPOINT) or item.param1 > 0:
@@ -247,7 +249,7 @@ class Auto(YawControl, Mode):
         cos_turn = sum(x * y for x, y in zip(a, b)) / (na * nb)
         return fw.nav_speeds()[0] * max(0.0, cos_turn) ** 2
 
-    def _do(self, fw, item: MissionItem) -> None:
+    def _do(self, fw: ModeVehicle, item: MissionItem) -> None:
         fw.logger.mission_command(fw, item)
         cmd = item.command
         if cmd == c.MAV_CMD_DO_LAND_START:
@@ -289,7 +291,7 @@ class Auto(YawControl, Mode):
             else:
                 self.set_roi(fw, self._location(fw, item)[:2])
 
-    def _start_condition(self, fw, item: MissionItem) -> None:
+    def _start_condition(self, fw: ModeVehicle, item: MissionItem) -> None:
         fw.logger.mission_command(fw, item)
         if item.command == c.MAV_CMD_CONDITION_DELAY:
             self.condition = ("delay", fw.time_us + int(item.param1 * 1e6))
@@ -299,7 +301,7 @@ class Auto(YawControl, Mode):
             self.yaw_mode, self.yaw_target, self.yaw_rate = AutoYaw.FIXED, wrap_pi(yaw), math.radians(rate) if rate > 0 else 0
             self.condition = ("yaw", wrap_pi(yaw))
 
-    def _run_commands(self, fw) -> None:
+    def _run_commands(self, fw: ModeVehicle) -> None:
         """DO / CONDITION commands started with the active nav command, a condition gating those after it."""
         while True:
             if self.condition is not None:
@@ -317,7 +319,7 @@ class Auto(YawControl, Mode):
             else:
                 self._do(fw, item)
 
-    def _run_circle(self, fw, item: MissionItem, dt: float) -> None:
+    def _run_circle(self, fw: ModeVehicle, item: MissionItem, dt: float) -> None:
         circle = self.circle
         assert circle is not None, "circling without a circle"
         (n, e), vel, accel = circle.advance(dt)
@@ -329,31 +331,31 @@ class Auto(YawControl, Mode):
         if abs(circle.angle_total) >= item.param1 * 2.0 * math.pi:
             self._nav_complete(fw)
 
-    def _radius(self, fw, item: MissionItem) -> float:
+    def _radius(self, fw: ModeVehicle, item: MissionItem) -> float:
         return item.param2 if item.command == c.MAV_CMD_NAV_WAYPOINT and item.param2 > 0 \
             else fw.params.scaled("WPNAV_RADIUS")
 
-    def _nav_complete(self, fw) -> None:
+    def _nav_complete(self, fw: ModeVehicle) -> None:
         seq = fw.missions.current
         fw.mission_item_reached(seq)
         fw.statustext(SEV_INFO, f"Reached command #{seq}")
         self.pending = []
         self._begin_nav_from(fw, seq + 1)
 
-    def pause(self, fw) -> bool:
+    def pause(self, fw: ModeVehicle) -> bool:
         """ModeAuto::pause: only between waypoints (not already paused, the destination not reached)."""
         if self.stage is not AutoStage.FLY or self.path is None or self.path.paused or self.path.done:
             return False
         self.path.paused = True
         return True
 
-    def resume(self, fw) -> bool:
+    def resume(self, fw: ModeVehicle) -> bool:
         if self.stage is not AutoStage.FLY or self.path is None or not self.path.paused:
             return False
         self.path.paused = False
         return True
 
-    def _finish(self, fw) -> None:
+    def _finish(self, fw: ModeVehicle) -> None:
         self.complete = True
         self.nav = None
         self.stage = AutoStage.DONE
@@ -365,7 +367,7 @@ class Auto(YawControl, Mode):
             self.path = None
 
     # --- the 100 Hz loop -----------------------------------------------------------------
-    def quiet(self, fw) -> bool:
+    def quiet(self, fw: ModeVehicle) -> bool:
         """With the mission as run() last saw it: disarmed on the ground (run() returns at once: its mission
         not started, or done; a takeoff's stage excepted); holding at a waypoint reached until its time is
         up; in RTL's stage, as RTL is quiet."""
@@ -380,17 +382,17 @@ class Auto(YawControl, Mode):
         return (self.stage is AutoStage.FLY and 0 < fw.time_us < self.hold_until_us and path_at_end(fw, self.path)
                 and self._yaw_quiet(fw, False))
 
-    def _flying_its_item(self, fw) -> bool:
+    def _flying_its_item(self, fw: ModeVehicle) -> bool:
         """run() gets past its checks to the active nav command: started, flying, no DO command or
         condition waiting (the caller checks that the mission is as run() last saw it)."""
         return self.started and not fw.land_complete and not self.pending and self.condition is None
 
-    def quiet_until_us(self, fw) -> int:
+    def quiet_until_us(self, fw: ModeVehicle) -> int:
         if self.stage is AutoStage.RTL and self.rtl is not None:
             return self.rtl.quiet_until_us(fw)
         return self.hold_until_us if self.stage is AutoStage.FLY and self.hold_until_us else NEVER_US
 
-    def core_path(self, fw):
+    def core_path(self, fw: ModeVehicle) -> StraightLinePath | Descent | None:
         """Flying a leg -- to a waypoint, a takeoff's altitude, a loiter circle's edge, a landing point or
         RTL's -- or landing, with no command or condition waiting and no hold begun: run() advances the leg
         until its end (the descent until touchdown)."""
@@ -403,14 +405,14 @@ class Auto(YawControl, Mode):
             return descent_in_core(fw, self.land_xy, self._yaw_quiet(fw, True))
         return path_in_core(fw, self.path, self._yaw_quiet(fw, True))
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         t = fw.targets
         if fw.missions.version != self._version:
             self._version = fw.missions.version
             if self.started and not fw.missions.flight_items():
                 self._finish(fw)
         if not self.started:
-            if fw.armed and (fw.flying or fw.params["AUTO_OPTIONS"] & AUTO_OPTION_TAKEOFF_WITHOUT_THROTTLE
+            if fw.armed and (fw.flying or int(fw.params["AUTO_OPTIONS"]) & AUTO_OPTION_TAKEOFF_WITHOUT_THROTTLE
                              or fw.rc.throttle_raised(fw.params)):
                 self.start(fw)
             else:
@@ -483,7 +485,7 @@ class Auto(YawControl, Mode):
 
     _version = -1
 
-    def landed_state(self, fw) -> int:
+    def landed_state(self, fw: ModeVehicle) -> int:
         if fw.armed and not fw.land_complete:
             if self.stage is AutoStage.TAKEOFF:
                 return LANDED_TAKEOFF
@@ -493,5 +495,5 @@ class Auto(YawControl, Mode):
 
     def mission_state(self) -> int:
         if self.complete:
-            return c.MISSION_STATE_COMPLETE
-        return c.MISSION_STATE_ACTIVE if self.started else c.MISSION_STATE_NOT_STARTED
+            return int(c.MISSION_STATE_COMPLETE)
+        return int(c.MISSION_STATE_ACTIVE if self.started else c.MISSION_STATE_NOT_STARTED)

@@ -8,6 +8,7 @@ import math
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot.modes.auto import Auto
+from autopilot.modes.base import ModeVehicle
 from autopilot.modes.numbers import ModeNumber
 
 
@@ -18,10 +19,10 @@ class AutoRTL(Auto):
     number = ModeNumber.AUTO_RTL
     init_failure_is_final = True   # Copter::set_mode's special case: AUTO in disguise, jumped to, no init
 
-    def arming_allowed(self, fw) -> bool:
+    def arming_allowed(self, fw: ModeVehicle) -> bool:
         return False                           # ModeAutoRTL::allows_arming, whatever AUTO_OPTIONS says
 
-    def landing_sequence(self, fw) -> int | None:
+    def landing_sequence(self, fw: ModeVehicle) -> int | None:
         """The seq of the DO_LAND_START nearest the vehicle (one without a location counts as here)."""
         best = None
         for item in self.items(fw):
@@ -33,7 +34,7 @@ class AutoRTL(Auto):
                 best = (d, item.seq)
         return None if best is None else best[1]
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         seq = self.landing_sequence(fw)
         if seq is None:
             return "Mode change to AUTO RTL failed: No landing sequence found"

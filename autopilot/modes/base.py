@@ -6,12 +6,22 @@ from __future__ import annotations
 
 import math
 from enum import Enum
+from typing import Protocol
 
 from autopilot import core
 from autopilot.attitude import wrap_pi
-from autopilot.control import XY, Z
+from autopilot.control import XY, Cascade, Targets, Z
+from autopilot.estimator import Estimator
+from autopilot.follow import FollowTarget
+from autopilot.geo import Location
+from autopilot.hal import Vec3
+from autopilot.logger import LoggedVehicle, Logger
+from autopilot.mission import MissionStore
 from autopilot.modes.numbers import ModeNumber
-from autopilot.navigation import CirclePath, Descent, StraightLinePath, descent_speeds
+from autopilot.navigation import CirclePath, Descent, NavSpeeds, StraightLinePath, descent_speeds
+from autopilot.params import ParameterRegistry
+from autopilot.rc import RCInput
+from autopilot.smartrtl import Breadcrumbs
 
 NEVER_US = 1 << 62           # a time that never comes [us]
 # MAV_LANDED_STATE
@@ -40,22 +50,22 @@ class Mode:
         if "number" in cls.__dict__:
             cls.name = cls.number.name
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         """Prepare the mode; return None on success, else what the mode says of it ("" for nothing; the firmware
         then says "Mode change to NAME failed: init failed", as Copter::set_mode)."""
         return None
 
-    def arming_allowed(self, fw) -> bool:
+    def arming_allowed(self, fw: ModeVehicle) -> bool:
         return self.allows_arming
 
-    def throttle_check(self, fw) -> str | None:
+    def throttle_check(self, fw: ModeVehicle) -> str | None:
         """Why arming is refused for the throttle in this mode (None: it is not)."""
         return None
 
-    def set_yaw(self, fw, yaw: float, rate: float = 0.0) -> None:
+    def set_yaw(self, fw: ModeVehicle, yaw: float, rate: float = 0.0) -> None:
         """CONDITION_YAW (modes with :attr:`accepts_yaw_targets`; the others ignore it, as ArduCopter)."""
 
-    def set_roi(self, fw, roi_ne: tuple[float, float] | None) -> None:
+    def set_roi(self, fw: ModeVehicle, roi_ne: tuple[float, float] | None) -> None:
         """DO_SET_ROI_LOCATION / _NONE (modes with :attr:`accepts_yaw_targets`)."""
 
     @property
@@ -70,56 +80,56 @@ class Mode:
         path = self.path
         return path.end if isinstance(path, StraightLinePath) else None
 
-    def exit(self, fw) -> None:
+    def exit(self, fw: ModeVehicle) -> None:
         pass
 
-    def motors_stopped(self, fw) -> bool:
+    def motors_stopped(self, fw: ModeVehicle) -> bool:
         """True while the mode keeps the armed motors stopped (THROW waiting for its throw)."""
         return False
 
-    def wp_ned(self, fw) -> tuple[float, float, float] | None:
+    def wp_ned(self, fw: ModeVehicle) -> tuple[float, float, float] | None:
         """Where the mode is going, if it says so itself (ArduCopter's get_wp); None: see the path."""
         return None
 
     #: run() does nothing while the vehicle is disarmed on the ground (it returns before touching anything)
     idle_when_landed = False
 
-    def quiet(self, fw) -> bool:
+    def quiet(self, fw: ModeVehicle) -> bool:
         """True when :meth:`run` would change nothing now and in the loop periods that follow while only the
         flight core runs (the firmware may then leave it out of those periods; see Firmware.quiet_ticks).
         By default: disarmed on the ground, in a mode that does nothing there (:attr:`idle_when_landed`) --
         neither changes without a task or a message, which end the quiet periods."""
         return self.idle_when_landed and fw.land_complete and not fw.armed
 
-    def quiet_until_us(self, fw) -> int:
+    def quiet_until_us(self, fw: ModeVehicle) -> int:
         """While :meth:`quiet`: the time [us] from which :meth:`run` would act again (a hold that ends)."""
         return NEVER_US
 
-    def core_path(self, fw):
+    def core_path(self, fw: ModeVehicle) -> StraightLinePath | Descent | None:
         """What the flight core may fly for the mode in the loop periods that follow, when that is all
         :meth:`run` would do: a straight-line path (:class:`autopilot.navigation.StraightLinePath`) whose
         advance gives the targets, until its end (where the run stops: the mode decides what comes next),
         or a landing descent (:class:`autopilot.navigation.Descent`, until touchdown); None if neither."""
         return None
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         raise NotImplementedError
 
-    def pause(self, fw) -> bool:
+    def pause(self, fw: ModeVehicle) -> bool:
         """DO_PAUSE_CONTINUE 0 (ArduCopter's Mode::pause): True if the mode stopped to hold."""
         return False
 
-    def resume(self, fw) -> bool:
+    def resume(self, fw: ModeVehicle) -> bool:
         """DO_PAUSE_CONTINUE 1: True if a paused movement goes on."""
         return False
 
-    def landed_state(self, fw) -> int:
+    def landed_state(self, fw: ModeVehicle) -> int:
         if not fw.armed or fw.land_complete:
             return LANDED_ON_GROUND
         return LANDED_IN_AIR
 
 
-def speed_towards(fw, start, end) -> float:
+def speed_towards(fw: ModeVehicle, start: Vec3, end: Vec3) -> float:
     """The vehicle's speed along the line from ``start`` to ``end`` (0 if moving away) [m/s]."""
     d = [e - s for s, e in zip(start, end)]
     n = math.sqrt(sum(v * v for v in d))
@@ -128,7 +138,7 @@ def speed_towards(fw, start, end) -> float:
     return max(0.0, (fw.est.vx * d[0] + fw.est.vy * d[1] + fw.est.vz * d[2]) / n)
 
 
-def face(fw, start, end, current_yaw: float) -> float:
+def face(fw: ModeVehicle, start: Vec3, end: Vec3, current_yaw: float) -> float:
     """Heading from ``start`` to ``end`` if the move is long enough to have one, else ``current_yaw``."""
     dn, de = end[0] - start[0], end[1] - start[1]
     if math.hypot(dn, de) < 2.0:
@@ -139,13 +149,13 @@ def face(fw, start, end, current_yaw: float) -> float:
 class Stopper:
     """Brings the vehicle to rest at a fixed deceleration, then holds where it stopped."""
 
-    def __init__(self, fw, decel: float):
+    def __init__(self, fw: ModeVehicle, decel: float):
         self.decel = decel
         self.vel = [fw.est.vx, fw.est.vy, fw.est.vz]
         self.stopped = False
         self.yaw = fw.est.yaw
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         t = fw.targets
         if not self.stopped:
             speed = math.sqrt(sum(v * v for v in self.vel))
@@ -157,12 +167,12 @@ class Stopper:
                 t.hold((fw.est.x, fw.est.y, fw.est.z), self.yaw)
                 return
             t.xy, t.z = XY.VEL, Z.VEL
-            t.vel_ned = tuple(self.vel)
+            t.vel_ned = (self.vel[0], self.vel[1], self.vel[2])
             t.accel_ne = (0.0, 0.0)
             t.yaw, t.yaw_rate = self.yaw, 0.0
 
 
-def path_at_end(fw, path) -> bool:
+def path_at_end(fw: ModeVehicle, path: StraightLinePath | None) -> bool:
     """``path`` is at its end as advance() leaves it there (advancing it gives its end again) and the
     position targets are what it gives."""
     if path is None or not (path.arrived() and path.s == path.length and path.v == path.end_speed
@@ -173,7 +183,7 @@ def path_at_end(fw, path) -> bool:
             and t.vel_ned == (u[0] * v, u[1] * v, u[2] * v))
 
 
-def path_in_core(fw, path, heading_settled: bool):
+def path_in_core(fw: ModeVehicle, path: StraightLinePath | None, heading_settled: bool) -> StraightLinePath | None:
     """``path``, when the flight core may fly it for a mode (:meth:`Mode.core_path`): flying, position targets
     from it, the heading settled (the mode's run leaves it as it is), not yet at its end; else None."""
     t = fw.targets
@@ -200,11 +210,11 @@ class YawControl:
     yaw_rate = 0.0
     roi_ne = (0.0, 0.0)        # the region of interest to face [m], local NE from the origin
 
-    def set_yaw(self, fw, yaw: float, rate: float = 0.0) -> None:
+    def set_yaw(self, fw: ModeVehicle, yaw: float, rate: float = 0.0) -> None:
         """CONDITION_YAW: turn to ``yaw`` [rad] (at ``rate`` [rad/s] if > 0)."""
         self.yaw_mode, self.yaw_target, self.yaw_rate = AutoYaw.FIXED, wrap_pi(yaw), abs(rate)
 
-    def set_roi(self, fw, roi_ne: tuple[float, float] | None) -> None:
+    def set_roi(self, fw: ModeVehicle, roi_ne: tuple[float, float] | None) -> None:
         """DO_SET_ROI_LOCATION: keep facing ``roi_ne`` (None: DO_SET_ROI_NONE, hold the heading)."""
         if roi_ne is None:
             if self.yaw_mode is AutoYaw.ROI:
@@ -212,14 +222,15 @@ class YawControl:
             return
         self.yaw_mode, self.roi_ne, self.yaw_rate = AutoYaw.ROI, (roi_ne[0], roi_ne[1]), 0.0
 
-    def _set_yaw(self, fw, yaw, yaw_rate, start, end) -> None:
+    def _set_yaw(self, fw: ModeVehicle, yaw: float | None, yaw_rate: float | None, start: Vec3 | None,
+                 end: Vec3 | None) -> None:
         if yaw is None and yaw_rate is None and self.yaw_mode is AutoYaw.ROI:
             return                                      # as ArduCopter: a region of interest outlasts new targets
         if yaw is not None:
             self.yaw_mode, self.yaw_target, self.yaw_rate = AutoYaw.FIXED, wrap_pi(yaw), 0.0
         elif yaw_rate is not None:
             self.yaw_mode, self.yaw_target, self.yaw_rate = AutoYaw.RATE, fw.est.yaw, yaw_rate
-        elif start is not None and fw.params["WP_YAW_BEHAVIOR"] in (1, 2):
+        elif start is not None and end is not None and fw.params["WP_YAW_BEHAVIOR"] in (1, 2):
             self.yaw_mode, self.yaw_target = AutoYaw.FIXED, face(fw, start, end, fw.targets.yaw)
             self.yaw_rate = 0.0
         elif fw.params["WP_YAW_BEHAVIOR"] == 3 and start is not None:
@@ -227,7 +238,7 @@ class YawControl:
         elif self.yaw_mode in (AutoYaw.RATE, AutoYaw.FACE):
             self.yaw_mode, self.yaw_target = AutoYaw.HOLD, fw.est.yaw
 
-    def _yaw_quiet(self, fw, moving: bool) -> bool:
+    def _yaw_quiet(self, fw: ModeVehicle, moving: bool) -> bool:
         """:meth:`_run_yaw` would leave the heading targets as they are (``moving``: along a path)."""
         t = fw.targets
         if self.yaw_mode is AutoYaw.HOLD:
@@ -238,7 +249,7 @@ class YawControl:
             return t.yaw == self.yaw_target
         return self.yaw_mode is AutoYaw.FACE and not moving and math.hypot(t.vel_ned[0], t.vel_ned[1]) <= 1.0
 
-    def _run_yaw(self, fw, dt: float) -> None:
+    def _run_yaw(self, fw: ModeVehicle, dt: float) -> None:
         t = fw.targets
         if self.yaw_mode is AutoYaw.FIXED:
             if self.yaw_rate > 0.0:
@@ -263,7 +274,7 @@ class YawControl:
             t.yaw_rate = 0.0
 
 
-def descend(fw, hold_xy, dt: float) -> None:
+def descend(fw: ModeVehicle, hold_xy: tuple[float, float], dt: float) -> None:
     """Descend over ``hold_xy`` at LAND_SPEED_HIGH / WPNAV_SPEED_DN, then LAND_SPEED below LAND_ALT_LOW."""
     t = fw.targets
     high, low_alt, slow = descent_speeds(fw.params)
@@ -273,7 +284,7 @@ def descend(fw, hold_xy, dt: float) -> None:
     t.accel_ne = (0.0, 0.0)
 
 
-def descent_in_core(fw, hold_xy, heading_settled: bool):
+def descent_in_core(fw: ModeVehicle, hold_xy: tuple[float, float], heading_settled: bool) -> Descent | None:
     """A :class:`Descent` over ``hold_xy`` when the flight core may fly it for a mode (:meth:`Mode.core_path`):
     flying, descending there already (the mode's run wrote its targets), the heading settled; else None."""
     t = fw.targets
@@ -282,3 +293,64 @@ def descent_in_core(fw, hold_xy, heading_settled: bool):
             or t.vel_ned[1] != 0.0):
         return None
     return Descent((hold_xy[0], hold_xy[1]))
+
+
+class ModeVehicle(LoggedVehicle, Protocol):
+    """The vehicle as a flight mode sees it: what it reads, the targets it writes (``targets``, and
+    ``land_complete`` when it takes off or lands) and the commands it may give.  The firmware satisfies it
+    (mypy checks so in ``autopilot.firmware.as_vehicle``)."""
+
+    land_complete: bool                           # landed (the land detector's, or a mode's takeoff/touchdown)
+
+    @property
+    def time_us(self) -> int: ...
+    @property
+    def sysid(self) -> int: ...
+    @property
+    def params(self) -> ParameterRegistry: ...
+    @property
+    def armed(self) -> bool: ...
+    @property
+    def flying(self) -> bool: ...
+    @property
+    def ekf_ready(self) -> bool: ...
+    @property
+    def mode(self) -> Mode: ...
+    @property
+    def est(self) -> Estimator: ...
+    @property
+    def rc(self) -> RCInput: ...
+    @property
+    def targets(self) -> Targets: ...
+    @property
+    def cascade(self) -> Cascade: ...
+    @property
+    def missions(self) -> MissionStore: ...
+    @property
+    def breadcrumbs(self) -> Breadcrumbs: ...
+    @property
+    def follow(self) -> FollowTarget: ...
+    @property
+    def logger(self) -> Logger: ...
+    @property
+    def origin(self) -> Location: ...
+    @property
+    def home(self) -> Location: ...
+    @property
+    def home_ned(self) -> tuple[float, float, float]: ...
+
+    def location(self) -> Location: ...
+    def nav_speeds(self) -> NavSpeeds: ...
+    def reset_nav_speeds(self) -> None: ...
+    def set_nav_speed(self, kind: str, speed: float) -> None: ...
+    def rtl_destination(self) -> tuple[tuple[float, float], float, str]: ...
+    def fence_refuses(self, pos_ned: tuple[float, float, float]) -> str | None: ...
+    def statustext(self, severity: int, text: str) -> None: ...
+    def disarm(self, reason: str = "", force: bool = True) -> tuple[bool, str | None]: ...
+    def set_mode(self, number: int) -> tuple[bool, str | None]: ...
+    def set_home(self, location: Location) -> None: ...
+    def set_servo(self, channel: int, pwm: int) -> str | None: ...
+    def set_relay(self, instance: int, on: bool) -> str | None: ...
+    def repeat_servo(self, channel: int, pwm: int, cycles: int, cycle_time_s: float) -> str | None: ...
+    def repeat_relay(self, instance: int, cycles: int, cycle_time_s: float) -> str | None: ...
+    def mission_item_reached(self, seq: int) -> None: ...

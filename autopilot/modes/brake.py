@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from autopilot.modes.base import Mode, Stopper
+from autopilot.modes.base import Mode, ModeVehicle, Stopper
 from autopilot.modes.numbers import ModeNumber
 
 
@@ -15,11 +15,11 @@ class Brake(Mode):
     number = ModeNumber.BRAKE
     is_autopilot = True
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         self.stopper = Stopper(fw, fw.params.scaled("BRAKE_DECEL"))
         return None
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         if fw.land_complete:
             return
         self.stopper.run(fw, dt)

@@ -7,7 +7,7 @@ import math
 
 from autopilot.attitude import wrap_pi
 from autopilot.control import XY, Z
-from autopilot.modes.base import Mode
+from autopilot.modes.base import Mode, ModeVehicle
 from autopilot.modes.numbers import ModeNumber
 from autopilot.modes.stick import pilot_climb_rate
 from autopilot.navigation import CirclePath
@@ -23,7 +23,7 @@ class Circle(Mode):
     path: CirclePath | None = None
     idle_when_landed = True
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         e = fw.est
         radius = fw.params.scaled("CIRCLE_RADIUS")
         center = (e.x + radius * math.cos(e.yaw), e.y + radius * math.sin(e.yaw))
@@ -33,7 +33,7 @@ class Circle(Mode):
         self.down = e.z
         return None
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         if fw.land_complete:
             return
         path = self.path

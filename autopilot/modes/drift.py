@@ -15,6 +15,7 @@ import math
 
 from autopilot.attitude import wrap_pi
 from autopilot.control import XY, Z
+from autopilot.modes.base import ModeVehicle
 from autopilot.modes.numbers import ModeNumber
 from autopilot.modes.stick import StickMode, pilot_throttle
 
@@ -39,13 +40,13 @@ class Drift(StickMode):
     number = ModeNumber.DRIFT
     idle_when_landed = False      # its roll input is filtered every run
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         super().enter(fw)
         self.braker = 0.0
         self.roll_input = 0.0
         return None
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         p, e, t = fw.params, fw.est, fw.targets
         angle_max = p["ANGLE_MAX"]                                    # cdeg
         target_roll = fw.rc.stick(p, "roll") * angle_max

@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 
 from autopilot.control import XY, Z
-from autopilot.modes.base import Mode
+from autopilot.modes.base import Mode, ModeVehicle
 from autopilot.modes.numbers import ModeNumber
 from autopilot.modes.stick import pilot_throttle
 from autopilot.severity import SEV_WARNING
@@ -44,7 +44,7 @@ class Flip(Mode):
     number = ModeNumber.FLIP
     requires_position = False
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         p = fw.params
         failed = ""                         # a silent init failure: "Mode change to FLIP failed: init failed"
         if not fw.mode.allows_flip:
@@ -70,12 +70,12 @@ class Flip(Mode):
         self.attitude = (max(-lean, min(lean, e.roll)), max(-lean, min(lean, e.pitch)), e.yaw)
         return None
 
-    def _back(self, fw) -> None:
+    def _back(self, fw: ModeVehicle) -> None:
         ok, _ = fw.set_mode(self.original)
         if not ok:
             fw.set_mode(ModeNumber.STABILIZE)
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         p, e, t = fw.params, fw.est, fw.targets
         if (not fw.armed or abs(fw.rc.stick(p, "roll")) >= STICK_40_DEG or abs(fw.rc.stick(p, "pitch")) >= STICK_40_DEG
                 or fw.time_us - self.start_us > TIMEOUT_US):

@@ -5,7 +5,7 @@ init failed".  No optical flow is simulated.
 
 from __future__ import annotations
 
-from autopilot.modes.base import Mode
+from autopilot.modes.base import Mode, ModeVehicle
 from autopilot.modes.numbers import ModeNumber
 
 
@@ -13,5 +13,5 @@ class FlowHold(Mode):
     number = ModeNumber.FLOWHOLD
     requires_position = False
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         return ""

@@ -9,10 +9,12 @@ from enum import Enum
 
 from autopilot.attitude import wrap_pi
 from autopilot.control import XY, Z
+from autopilot.hal import Vec3
 from autopilot.modes.base import (
     LANDED_TAKEOFF,
     AutoYaw,
     Mode,
+    ModeVehicle,
     Stopper,
     YawControl,
     path_at_end,
@@ -20,7 +22,7 @@ from autopilot.modes.base import (
     speed_towards,
 )
 from autopilot.modes.numbers import ModeNumber
-from autopilot.navigation import NavSpeeds, StraightLinePath
+from autopilot.navigation import Descent, NavSpeeds, StraightLinePath
 from autopilot.severity import SEV_INFO
 
 
@@ -58,22 +60,22 @@ class Guided(YawControl, Mode):
         self.takeoff_alt = 0.0
         self.stopper: Stopper | None = None
         self.attitude = (0.0, 0.0, 0.0)
-        self.attitude_rates: tuple | None = None
+        self.attitude_rates: tuple[float, float, float] | None = None
         self.climb_rate = 0.0
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         fw.reset_nav_speeds()
         self.yaw_mode, self.yaw_target, self.yaw_rate = AutoYaw.HOLD, fw.est.yaw, 0.0
         self._hold_here(fw)
         return None
 
-    def _hold_here(self, fw) -> None:
+    def _hold_here(self, fw: ModeVehicle) -> None:
         self.sub = GuidedSub.HOLD
         self.path = None
         self.target_pos = (fw.est.x, fw.est.y, fw.est.z)
         fw.targets.hold(self.target_pos, fw.est.yaw)
 
-    def pause(self, fw) -> bool:
+    def pause(self, fw: ModeVehicle) -> bool:
         """ModeGuided::pause: a path slows to a stop on its line; any other target is held where it is."""
         if self.path is not None:
             self.path.paused = True
@@ -81,14 +83,14 @@ class Guided(YawControl, Mode):
             self._hold_here(fw)
         return True
 
-    def resume(self, fw) -> bool:
+    def resume(self, fw: ModeVehicle) -> bool:
         if self.path is None or not self.path.paused:
             return False
         self.path.paused = False
         return True
 
     # --- requests from the ground station (validated by the caller) -----------------
-    def start_takeoff(self, fw, alt_above_home: float) -> str | None:
+    def start_takeoff(self, fw: ModeVehicle, alt_above_home: float) -> str | None:
         if not fw.armed:
             return "Takeoff: vehicle is not armed"
         if not fw.land_complete:
@@ -106,8 +108,8 @@ class Guided(YawControl, Mode):
         fw.statustext(SEV_INFO, f"Takeoff to {alt_above_home:.1f} m")
         return None
 
-    def set_position(self, fw, pos_ned, yaw: float | None = None, yaw_rate: float | None = None,
-                     vel_ned=None) -> str | None:
+    def set_position(self, fw: ModeVehicle, pos_ned: Vec3, yaw: float | None = None, yaw_rate: float | None = None,
+                     vel_ned: Vec3 | None = None) -> str | None:
         """Fly to ``pos_ned`` along a shaped path, or (with ``vel_ned``) track a moving position.
 
         Returns why the target is refused (outside an enabled fence, as ArduCopter's set_destination), else None.
@@ -117,7 +119,7 @@ class Guided(YawControl, Mode):
             return why
         start = (fw.targets.pos_ned if self.sub is GuidedSub.POS and self.path is not None and not self.path.done
                  else (fw.est.x, fw.est.y, fw.est.z))
-        self.target_pos = tuple(pos_ned)
+        self.target_pos = (pos_ned[0], pos_ned[1], pos_ned[2])
         self._set_yaw(fw, yaw, yaw_rate, start, self.target_pos)
         self.last_update_us = fw.time_us
         if vel_ned is None:
@@ -128,31 +130,31 @@ class Guided(YawControl, Mode):
                                          initial_speed=speed_towards(fw, start, self.target_pos))
         else:
             self.sub = GuidedSub.POSVEL
-            self.target_vel = tuple(vel_ned)
+            self.target_vel = (vel_ned[0], vel_ned[1], vel_ned[2])
             self.path = None
         return None
 
-    def set_raw(self, fw, pos_ned, yaw: float, vel_ned=(0.0, 0.0, 0.0)) -> None:
+    def set_raw(self, fw: ModeVehicle, pos_ned: Vec3, yaw: float, vel_ned: Vec3 = (0.0, 0.0, 0.0)) -> None:
         """Hand a position target to the controller as it is, without path shaping (experiments)."""
         self.sub = GuidedSub.RAW
         self.path = None
-        self.target_pos = tuple(pos_ned)
+        self.target_pos = (pos_ned[0], pos_ned[1], pos_ned[2])
         self.yaw_mode, self.yaw_target, self.yaw_rate = AutoYaw.FIXED, wrap_pi(yaw), 0.0
         t = fw.targets
         t.hold(pos_ned, yaw)
-        t.vel_ned = tuple(vel_ned)
+        t.vel_ned = (vel_ned[0], vel_ned[1], vel_ned[2])
 
-    def set_velocity(self, fw, vel_ned, accel_ned=None, yaw: float | None = None,
+    def set_velocity(self, fw: ModeVehicle, vel_ned: Vec3 | None, accel_ned: Vec3 | None = None, yaw: float | None = None,
                      yaw_rate: float | None = None) -> None:
-        self.target_vel = tuple(vel_ned) if vel_ned is not None else (fw.est.vx, fw.est.vy, fw.est.vz)
-        self.target_accel = tuple(accel_ned) if accel_ned is not None else (0.0, 0.0, 0.0)
+        self.target_vel = (vel_ned[0], vel_ned[1], vel_ned[2]) if vel_ned is not None else (fw.est.vx, fw.est.vy, fw.est.vz)
+        self.target_accel = (accel_ned[0], accel_ned[1], accel_ned[2]) if accel_ned is not None else (0.0, 0.0, 0.0)
         self.sub = GuidedSub.VEL
         self.path = None
         self._set_yaw(fw, yaw, yaw_rate, None, None)
         self.last_update_us = fw.time_us
 
-    def set_attitude(self, fw, roll: float, pitch: float, yaw: float, climb_rate: float,
-                     body_rates: tuple | None = None) -> None:
+    def set_attitude(self, fw: ModeVehicle, roll: float, pitch: float, yaw: float, climb_rate: float,
+                     body_rates: tuple[float, float, float] | None = None) -> None:
         self.attitude = (roll, pitch, yaw)
         self.attitude_rates = body_rates
         self.climb_rate = climb_rate
@@ -161,7 +163,7 @@ class Guided(YawControl, Mode):
         self.last_update_us = fw.time_us
 
     # --- the 100 Hz loop ------------------------------------------------------------
-    def quiet(self, fw) -> bool:
+    def quiet(self, fw: ModeVehicle) -> bool:
         """On the ground (but for an angle target that climbs), a raw target, or a hold whose targets are
         written already with a settled heading: run() would write what is there."""
         if fw.land_complete:
@@ -176,13 +178,13 @@ class Guided(YawControl, Mode):
             return False
         return self._yaw_quiet(fw, False)
 
-    def core_path(self, fw):
+    def core_path(self, fw: ModeVehicle) -> StraightLinePath | Descent | None:
         """Flying a position target's or a takeoff's path (run() would only advance it until its end)."""
         if self.sub not in (GuidedSub.POS, GuidedSub.TAKEOFF):
             return None
         return path_in_core(fw, self.path, self._yaw_quiet(fw, True))
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         t = fw.targets
         if fw.land_complete:
             if not (fw.armed and self.sub is GuidedSub.ANGLE and self.climb_rate > 0.0):
@@ -214,8 +216,8 @@ class Guided(YawControl, Mode):
                 fw.statustext(SEV_INFO, "Takeoff complete")
         elif self.sub is GuidedSub.POSVEL:
             v = self.target_vel
-            p = self.target_pos
-            self.target_pos = (p[0] + v[0] * dt, p[1] + v[1] * dt, p[2] + v[2] * dt)
+            pos = self.target_pos
+            self.target_pos = (pos[0] + v[0] * dt, pos[1] + v[1] * dt, pos[2] + v[2] * dt)
             t.xy, t.z = XY.POS, Z.POS
             t.pos_ned, t.vel_ned, t.accel_ne = self.target_pos, v, (0.0, 0.0)
         elif self.sub is GuidedSub.VEL:
@@ -247,7 +249,7 @@ class Guided(YawControl, Mode):
             t.hold(self.target_pos, t.yaw)
         self._run_yaw(fw, dt)
 
-    def landed_state(self, fw) -> int:
+    def landed_state(self, fw: ModeVehicle) -> int:
         if fw.armed and self.sub is GuidedSub.TAKEOFF:
             return LANDED_TAKEOFF
         return super().landed_state(fw)

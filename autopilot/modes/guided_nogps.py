@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+from autopilot.modes.base import ModeVehicle
 from autopilot.modes.guided import Guided
 from autopilot.modes.numbers import ModeNumber
 
@@ -17,7 +18,7 @@ class GuidedNoGPS(Guided):
     accepts_position_targets = False
     requires_position = False
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         super().enter(fw)
         self.set_attitude(fw, 0.0, 0.0, fw.est.yaw, 0.0)
         return None

@@ -3,8 +3,9 @@
 
 from __future__ import annotations
 
-from autopilot.modes.base import LANDED_LANDING, LANDED_ON_GROUND, Mode, descend, descent_in_core
+from autopilot.modes.base import LANDED_LANDING, LANDED_ON_GROUND, Mode, ModeVehicle, descend, descent_in_core
 from autopilot.modes.numbers import ModeNumber
+from autopilot.navigation import Descent, StraightLinePath
 from autopilot.severity import SEV_INFO
 
 
@@ -15,24 +16,24 @@ class Land(Mode):
     requires_position = False     # lands where it is, level (ArduCopter's land_run_vertical_control)
     idle_when_landed = True
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         self.hold_xy = (fw.est.x, fw.est.y)
         fw.targets.yaw = fw.est.yaw
         if fw.armed and not fw.land_complete:
             fw.statustext(SEV_INFO, "Landing")
         return None
 
-    def core_path(self, fw):
+    def core_path(self, fw: ModeVehicle) -> StraightLinePath | Descent | None:
         return descent_in_core(fw, self.hold_xy, True)
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         if fw.land_complete:
             if fw.armed:
                 fw.disarm("Landed")
             return
         descend(fw, self.hold_xy, dt)
 
-    def landed_state(self, fw) -> int:
+    def landed_state(self, fw: ModeVehicle) -> int:
         if fw.armed and not fw.land_complete:
             return LANDED_LANDING
         return LANDED_ON_GROUND

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 from autopilot.control import XY
+from autopilot.modes.base import ModeVehicle
 from autopilot.modes.numbers import ModeNumber
 from autopilot.modes.stick import StickMode, pilot_yaw
 
@@ -13,14 +14,14 @@ class Loiter(StickMode):
 
     number = ModeNumber.LOITER
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         super().enter(fw)
         self.vel = [fw.est.vx, fw.est.vy]
         self.hold_xy = None
         self.hold = None
         return None
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         self._climb(fw)
         if fw.land_complete:
             return

@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 from autopilot.control import XY
-from autopilot.modes.base import Stopper
+from autopilot.modes.base import ModeVehicle, Stopper
 from autopilot.modes.numbers import ModeNumber
 from autopilot.modes.stick import StickMode, pilot_lean, pilot_yaw
 
@@ -16,13 +16,13 @@ class PosHold(StickMode):
 
     number = ModeNumber.POSHOLD
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         super().enter(fw)
         self.stopper: Stopper | None = None
         self.hold_xy = (fw.est.x, fw.est.y)
         return None
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         self._climb(fw)
         if fw.land_complete:
             return

@@ -7,9 +7,18 @@ from __future__ import annotations
 from enum import Enum
 
 from autopilot.control import XY, Z
-from autopilot.modes.base import LANDED_LANDING, NEVER_US, Mode, descend, descent_in_core, face, path_in_core
+from autopilot.modes.base import (
+    LANDED_LANDING,
+    NEVER_US,
+    Mode,
+    ModeVehicle,
+    descend,
+    descent_in_core,
+    face,
+    path_in_core,
+)
 from autopilot.modes.numbers import ModeNumber
-from autopilot.navigation import StraightLinePath
+from autopilot.navigation import Descent, NavSpeeds, StraightLinePath
 from autopilot.severity import SEV_INFO
 
 
@@ -39,14 +48,14 @@ class Returning(Mode):
 
     path_stages: tuple[ReturnStage, ...] = ()    # the stages in which run() flies ``self.path`` facing ``self.yaw``
 
-    def quiet(self, fw) -> bool:
+    def quiet(self, fw: ModeVehicle) -> bool:
         """Landed and disarmed, or holding the end of the way back (RTL_ALT_FINAL) where it holds already."""
         if super().quiet(fw):
             return True
         return (self.stage is ReturnStage.HOLD and not fw.land_complete and self.path is not None
                 and fw.targets.holds(self.path.end, self.yaw))
 
-    def core_path(self, fw):
+    def core_path(self, fw: ModeVehicle) -> StraightLinePath | Descent | None:
         """A leg of the way back (run() advances it until its end), or the landing descent."""
         if self.stage is ReturnStage.LAND:
             return descent_in_core(fw, self.dest, True)
@@ -55,13 +64,13 @@ class Returning(Mode):
         t = fw.targets
         return path_in_core(fw, self.path, t.yaw == self.yaw and t.yaw_rate == 0.0)
 
-    def _land_or_hold(self, fw, dt: float) -> None:
+    def _land_or_hold(self, fw: ModeVehicle, dt: float) -> None:
         if self.stage is ReturnStage.LAND:
             descend(fw, self.dest, dt)
         else:
             fw.targets.hold(self.line.end, self.yaw)
 
-    def landed_state(self, fw) -> int:
+    def landed_state(self, fw: ModeVehicle) -> int:
         if fw.armed and not fw.land_complete and self.stage is ReturnStage.LAND:
             return LANDED_LANDING
         return super().landed_state(fw)
@@ -74,7 +83,7 @@ class RTL(Returning):
     is_autopilot = True
     path_stages = (ReturnStage.CLIMB, ReturnStage.RETURN, ReturnStage.FINAL)
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         fw.reset_nav_speeds()
         p = fw.params
         alt_now = fw.home_ned[2] - fw.est.z
@@ -92,22 +101,22 @@ class RTL(Returning):
             fw.statustext(SEV_INFO, f"RTL: returning {'home' if where == 'home' else 'to ' + where}")
         return None
 
-    def quiet(self, fw) -> bool:
+    def quiet(self, fw: ModeVehicle) -> bool:
         """As :class:`Returning`, and loitering over home where it loiters already, until RTL_LOIT_TIME is up."""
         if super().quiet(fw):
             return True
         return (self.stage is ReturnStage.LOITER and not fw.land_complete and fw.time_us < self.loiter_until_us
                 and fw.targets.holds(self.line.end, self.yaw))
 
-    def quiet_until_us(self, fw) -> int:
+    def quiet_until_us(self, fw: ModeVehicle) -> int:
         return self.loiter_until_us if self.stage is ReturnStage.LOITER else NEVER_US
 
-    def _speeds(self, fw):
+    def _speeds(self, fw: ModeVehicle) -> NavSpeeds:
         xy, up, dn, acc_xy, acc_z = fw.nav_speeds()
         rtl = fw.params.scaled("RTL_SPEED")
         return (rtl or xy), up, dn, acc_xy, acc_z
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         t = fw.targets
         if fw.land_complete:
             if fw.armed and self.stage is ReturnStage.LAND:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 from autopilot.control import XY, Z
-from autopilot.modes.base import Stopper, face
+from autopilot.modes.base import ModeVehicle, Stopper, face
 from autopilot.modes.numbers import ModeNumber
 from autopilot.modes.rtl import Returning, ReturnStage
 from autopilot.navigation import NavSpeeds, StraightLinePath
@@ -21,7 +21,7 @@ class SmartRTL(Returning):
     is_autopilot = True
     path_stages = (ReturnStage.PATH, ReturnStage.FINAL)
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         if fw.land_complete or not fw.armed:
             return "SmartRTL: not flying"
         here = (fw.est.x, fw.est.y, fw.est.z)
@@ -35,18 +35,20 @@ class SmartRTL(Returning):
         self.path = None
         return None
 
-    def exit(self, fw) -> None:
+    def exit(self, fw: ModeVehicle) -> None:
         fw.breadcrumbs.cancel_route()
 
-    def _start_route(self, fw) -> None:
-        self.route = fw.breadcrumbs.to_route(fw.breadcrumbs.route_ready)
+    def _start_route(self, fw: ModeVehicle) -> None:
+        ready = fw.breadcrumbs.route_ready
+        assert ready is not None, "the route is taken once it is ready"
+        self.route = fw.breadcrumbs.to_route(ready)
         fw.breadcrumbs.route_ready = None
         self.index = -1
         self.stage = ReturnStage.PATH
         self._next_leg(fw, (fw.est.x, fw.est.y, fw.est.z))
         fw.statustext(SEV_INFO, f"SmartRTL: returning along {len(self.route)} points")
 
-    def _next_leg(self, fw, start) -> None:
+    def _next_leg(self, fw: ModeVehicle, start: tuple[float, float, float]) -> None:
         self.index += 1
         goal = self.route[self.index]
         after = self.route[self.index + 1] if self.index + 1 < len(self.route) else None
@@ -63,7 +65,7 @@ class SmartRTL(Returning):
         self.path = StraightLinePath(start, goal, *speeds, initial_speed=initial, end_speed=end_speed)
         self.yaw = face(fw, start, goal, self.yaw)
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         t = fw.targets
         if fw.land_complete:
             if fw.armed:

@@ -14,6 +14,7 @@ import math
 
 from autopilot.control import XY
 from autopilot.modes.acro import level_rates
+from autopilot.modes.base import ModeVehicle
 from autopilot.modes.numbers import ModeNumber
 from autopilot.modes.stick import StickMode
 
@@ -22,7 +23,7 @@ class Sport(StickMode):
     number = ModeNumber.SPORT
     requires_position = False
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         self._climb(fw)
         if fw.land_complete:
             return

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 from autopilot.control import XY, Z
+from autopilot.modes.base import ModeVehicle
 from autopilot.modes.numbers import ModeNumber
 from autopilot.modes.stick import StickMode, pilot_lean, pilot_throttle, pilot_yaw_rate, turn
 
@@ -16,11 +17,11 @@ class Stabilize(StickMode):
     has_manual_throttle = True
     allows_flip = True
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         roll, pitch = pilot_lean(fw)
         self._fly(fw, roll, pitch, pilot_yaw_rate(fw), pilot_throttle(fw, fw.cascade.throttle_hover), dt)
 
-    def _fly(self, fw, roll: float, pitch: float, yaw_rate: float, thrust: float, dt: float) -> None:
+    def _fly(self, fw: ModeVehicle, roll: float, pitch: float, yaw_rate: float, thrust: float, dt: float) -> None:
         """Lean angles, a yaw rate and the throttle out as they are (the pilot raising it takes off)."""
         if not self._flying_on_manual_throttle(fw, thrust):
             return

@@ -8,32 +8,32 @@ import math
 
 from autopilot.attitude import wrap_pi
 from autopilot.control import XY, Z
-from autopilot.modes.base import Mode
+from autopilot.modes.base import Mode, ModeVehicle
 
 
-def pilot_yaw_rate(fw) -> float:
+def pilot_yaw_rate(fw: ModeVehicle) -> float:
     """The yaw stick's rate [rad/s] (PILOT_Y_RATE at full stick)."""
     return fw.rc.stick(fw.params, "yaw") * math.radians(fw.params["PILOT_Y_RATE"])
 
 
-def turn(fw, rate: float, dt: float) -> None:
+def turn(fw: ModeVehicle, rate: float, dt: float) -> None:
     """Integrate a yaw rate [rad/s] into the heading target, fed forward."""
     t = fw.targets
     t.yaw = wrap_pi(t.yaw + rate * dt)
     t.yaw_rate = rate
 
 
-def pilot_yaw(fw, dt: float) -> None:
+def pilot_yaw(fw: ModeVehicle, dt: float) -> None:
     """Integrate the yaw stick into the heading target."""
     turn(fw, pilot_yaw_rate(fw), dt)
 
 
-def pilot_lean(fw) -> tuple[float, float]:
+def pilot_lean(fw: ModeVehicle) -> tuple[float, float]:
     lean = math.radians(fw.params.scaled("ANGLE_MAX"))
     return fw.rc.stick(fw.params, "roll") * lean, fw.rc.stick(fw.params, "pitch") * lean
 
 
-def pilot_climb_rate(fw) -> float:
+def pilot_climb_rate(fw: ModeVehicle) -> float:
     """Climb rate [m/s, up positive] from the throttle stick; 0 with no RC input."""
     p = fw.params
     if not fw.rc.throttle_present(p):
@@ -50,7 +50,7 @@ def pilot_climb_rate(fw) -> float:
     return 0.0
 
 
-def pilot_throttle(fw, mid: float) -> float:
+def pilot_throttle(fw: ModeVehicle, mid: float) -> float:
     """Copter::get_pilot_desired_throttle: the throttle stick through an expo curve putting mid stick at
     ``mid`` (the hover throttle)."""
     p = fw.params
@@ -65,23 +65,23 @@ class StickMode(Mode):
     hold: float | None = None                     # the altitude held with the throttle centred [m, down]
     idle_when_landed = True       # disarmed: no throttle takes off (the modes that filter sticks say False)
 
-    def arming_allowed(self, fw) -> bool:
+    def arming_allowed(self, fw: ModeVehicle) -> bool:
         return True
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         t = fw.targets
         t.yaw, t.yaw_rate = fw.est.yaw, 0.0
         self.hold = None
         return None
 
-    def throttle_check(self, fw) -> str | None:
+    def throttle_check(self, fw: ModeVehicle) -> str | None:
         """ArduCopter refuses to arm with the throttle up."""
         if fw.rc.throttle_raised(fw.params):
             return "Arm: Throttle too high"
         return None
 
     @staticmethod
-    def _flying_on_manual_throttle(fw, throttle: float) -> bool:
+    def _flying_on_manual_throttle(fw: ModeVehicle, throttle: float) -> bool:
         """Manual-throttle modes: landed, the pilot takes off by raising the throttle past 80 % of hover."""
         if fw.land_complete:
             if not (fw.armed and throttle > 0.8 * fw.cascade.throttle_hover):
@@ -89,7 +89,7 @@ class StickMode(Mode):
             fw.land_complete = False
         return True
 
-    def _hold_xy(self, fw) -> None:
+    def _hold_xy(self, fw: ModeVehicle) -> None:
         """Hold the horizontal position ``self.hold_xy``, keeping the vertical target as it is."""
         t = fw.targets
         hold = self.hold_xy
@@ -99,7 +99,7 @@ class StickMode(Mode):
         t.vel_ned = (0.0, 0.0, t.vel_ned[2])
         t.accel_ne = (0.0, 0.0)
 
-    def _hold_altitude_when_centred(self, fw) -> None:
+    def _hold_altitude_when_centred(self, fw: ModeVehicle) -> None:
         """With the throttle in its dead zone, hold the altitude where the climb stopped."""
         t = fw.targets
         if t.vel_ned[2] == 0.0:
@@ -110,7 +110,7 @@ class StickMode(Mode):
         else:
             self.hold = None
 
-    def _climb(self, fw) -> None:
+    def _climb(self, fw: ModeVehicle) -> None:
         t = fw.targets
         climb = pilot_climb_rate(fw)
         if fw.land_complete:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 
+from autopilot.modes.base import ModeVehicle
 from autopilot.modes.numbers import ModeNumber
 from autopilot.modes.stabilize import Stabilize
 from autopilot.modes.stick import pilot_lean, pilot_throttle, pilot_yaw_rate
@@ -58,7 +59,7 @@ class SystemId(Stabilize):
     allows_flip = False
     has_manual_throttle = True
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         p = fw.params
         self.axis = int(p["SID_AXIS"])
         if self.axis == NONE:
@@ -77,25 +78,25 @@ class SystemId(Stabilize):
                          self.const_freq if math.isfinite(self.const_freq) else 0.0, self.record, self.fade_out)
         return None
 
-    def exit(self, fw) -> None:
+    def exit(self, fw: ModeVehicle) -> None:
         self._inject(fw, 0.0)
 
-    def _stop(self, fw, text: str) -> None:
+    def _stop(self, fw: ModeVehicle, text: str) -> None:
         self.state = STOPPED
         self._inject(fw, 0.0)
         fw.statustext(SEV_INFO, text)
 
-    def _inject(self, fw, sample: float) -> None:
+    def _inject(self, fw: ModeVehicle, sample: float) -> None:
         """The chirp into the rate target or the mixer (the angle and throttle axes go in :meth:`run`)."""
         rate, mix = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
         if RATE_ROLL <= self.axis <= RATE_YAW:
             rate[self.axis - RATE_ROLL] = math.radians(sample)
         elif MIX_ROLL <= self.axis <= MIX_YAW:
             mix[self.axis - MIX_ROLL] = sample
-        fw.cascade.attitude.sysid_rate_frd = tuple(rate)
-        fw.cascade.sysid_mix = tuple(mix)
+        fw.cascade.attitude.sysid_rate_frd = (rate[0], rate[1], rate[2])
+        fw.cascade.sysid_mix = (mix[0], mix[1], mix[2])
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         p = fw.params
         roll, pitch = pilot_lean(fw)
         yaw_rate = pilot_yaw_rate(fw)

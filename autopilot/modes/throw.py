@@ -17,7 +17,7 @@ import math
 
 from autopilot.control import XY, Z
 from autopilot.estimator import GRAVITY
-from autopilot.modes.base import Mode
+from autopilot.modes.base import Mode, ModeVehicle
 from autopilot.modes.numbers import ModeNumber
 from autopilot.severity import SEV_INFO
 
@@ -47,7 +47,7 @@ class Throw(Mode):
     allows_arming = True
     auto_disarm = False              # Copter::auto_disarm_check leaves THROW alone
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         if fw.armed:
             return ""                # "Mode change to THROW failed: init failed"
         self.stage = DISARMED
@@ -58,10 +58,10 @@ class Throw(Mode):
         self.free_fall_vz_up = 0.0
         return None
 
-    def motors_stopped(self, fw) -> bool:
+    def motors_stopped(self, fw: ModeVehicle) -> bool:
         return self.stage in (DISARMED, DETECTING) and not fw.params["THROW_MOT_START"]
 
-    def _detected(self, fw) -> bool:
+    def _detected(self, fw: ModeVehicle) -> bool:
         e = fw.est
         if not fw.ekf_ready:
             return False
@@ -76,7 +76,7 @@ class Throw(Mode):
             self.free_fall_us, self.free_fall_vz_up = fw.time_us, vz_up
         return fw.time_us - self.free_fall_us < CONFIRM_US and vz_up - self.free_fall_vz_up < -CONFIRM_DROP
 
-    def _log(self, fw) -> None:
+    def _log(self, fw: ModeVehicle) -> None:
         """THRO (ModeThrow::run's log, 10 Hz or on a stage change)."""
         if not fw.logger.open or (self.stage == self._logged_stage and fw.time_us - self._logged_us < 100_000):
             return
@@ -89,12 +89,12 @@ class Throw(Mode):
         fw.logger.record("THRO", fw.time_us, n, speed, -e.vz, accel, e.az - GRAVITY, int(n > 1), int(n > 2),
                          int(n > 3), 0)
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         self._run(fw, dt)
         if fw.mode is self:
             self._log(fw)
 
-    def _run(self, fw, dt: float) -> None:
+    def _run(self, fw: ModeVehicle, dt: float) -> None:
         e, t = fw.est, fw.targets
         alt = -e.z
         if not fw.armed:

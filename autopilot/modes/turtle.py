@@ -6,7 +6,7 @@ flip itself is not emulated.
 
 from __future__ import annotations
 
-from autopilot.modes.base import Mode
+from autopilot.modes.base import Mode, ModeVehicle
 from autopilot.modes.numbers import ModeNumber
 
 
@@ -14,5 +14,5 @@ class Turtle(Mode):
     number = ModeNumber.TURTLE
     requires_position = False
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         return ""

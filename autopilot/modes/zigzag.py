@@ -17,6 +17,7 @@ import math
 
 from autopilot.control import XY, Z
 from autopilot.logger import EV_ZIGZAG_STORE_A, EV_ZIGZAG_STORE_B
+from autopilot.modes.base import ModeVehicle
 from autopilot.modes.loiter import Loiter
 from autopilot.modes.numbers import ModeNumber
 from autopilot.modes.stick import pilot_yaw
@@ -35,12 +36,12 @@ FORWARD, RIGHT, BACKWARD, LEFT = 0, 1, 2, 3
 DIRECTIONS = ("forward", "right", "backward", "left")
 
 
-def _direction(fw) -> int:
+def _direction(fw: ModeVehicle) -> int:
     """ZIGZ_DIRECTION as ModeZigZag constrains it (0 forward .. 3 left)."""
     return max(0, min(3, int(fw.params["ZIGZ_DIRECTION"])))
 
 
-def _closest_point(p, a, b):
+def _closest_point(p: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> tuple[float, float]:
     """The point of segment a-b closest to p (Vector2f::closest_point)."""
     dx, dy = b[0] - a[0], b[1] - a[1]
     n = dx * dx + dy * dy
@@ -54,7 +55,7 @@ class ZigZag(Loiter):
     number = ModeNumber.ZIGZAG
     idle_when_landed = False      # its AUTO stage hands back to the pilot when landed
 
-    def enter(self, fw) -> str | None:
+    def enter(self, fw: ModeVehicle) -> str | None:
         super().enter(fw)
         self.stage = STORING_POINTS
         self.dest_a: tuple[float, float] | None = None     # the points A and B stored (local NE [m])
@@ -73,14 +74,14 @@ class ZigZag(Loiter):
         self.ab_dest = "A"
         self.reached_us = 0
 
-    def wp_ned(self, fw):
+    def wp_ned(self, fw: ModeVehicle) -> tuple[float, float, float] | None:
         return self.dest if self.stage == AUTO else None
 
     # --- the switches ----------------------------------------------------------------
-    def _here(self, fw) -> tuple[float, float]:
+    def _here(self, fw: ModeVehicle) -> tuple[float, float]:
         return fw.targets.pos_ned[0], fw.targets.pos_ned[1]          # pos_control's desired position
 
-    def save_or_move_to(self, fw, which: str) -> None:
+    def save_or_move_to(self, fw: ModeVehicle, which: str) -> None:
         """ModeZigZag::save_or_move_to_destination."""
         if self.stage == STORING_POINTS:
             here = self._here(fw)
@@ -105,14 +106,14 @@ class ZigZag(Loiter):
             self.line_count += 1
             fw.statustext(SEV_INFO, f"{self.name}: moving to {which} (line {self.line_count}/{int(fw.params['ZIGZ_LINE_NUM'])})")
 
-    def _fly_to(self, fw, dest) -> None:
+    def _fly_to(self, fw: ModeVehicle, dest: tuple[float, float, float]) -> None:
         start = fw.targets.pos_ned
         self.dest = dest
         self.path = StraightLinePath(start, dest, *fw.nav_speeds())
         self.stage = AUTO
         self.reached_us = 0
 
-    def _next_dest(self, fw, which: str):
+    def _next_dest(self, fw: ModeVehicle, which: str) -> tuple[float, float, float] | None:
         """calculate_next_dest: the closest point of the line through A (or B) perpendicular to AB."""
         a, b = self.dest_a, self.dest_b
         if a is None or b is None:
@@ -131,9 +132,10 @@ class ZigZag(Loiter):
         alt = self.dest[2] if self.stage == AUTO and self.dest is not None else fw.targets.pos_ned[2]
         return n, e, alt
 
-    def _side_dest(self, fw):
+    def _side_dest(self, fw: ModeVehicle) -> tuple[float, float, float] | None:
         """calculate_side_dest: ZIGZ_SIDE_DIST across AB, on the side ZIGZ_DIRECTION gives from the heading."""
         a, b = self.dest_a, self.dest_b
+        assert a is not None and b is not None, "a side step needs A and B"
         abx, aby = b[0] - a[0], b[1] - a[1]
         direction = _direction(fw)
         cy, sy = fw.est.cos_yaw, fw.est.sin_yaw
@@ -151,7 +153,7 @@ class ZigZag(Loiter):
         here = self._here(fw)
         return here[0] + side[0] * k, here[1] + side[1] * k, fw.targets.pos_ned[2]
 
-    def move_to_side(self, fw) -> None:
+    def move_to_side(self, fw: ModeVehicle) -> None:
         if self.dest_a is None or self.dest_b is None or self.dest_a == self.dest_b:
             return
         dest = self._side_dest(fw)
@@ -161,12 +163,12 @@ class ZigZag(Loiter):
         self.side_dest = dest
         self._fly_sideways(fw)
 
-    def _fly_sideways(self, fw) -> None:
+    def _fly_sideways(self, fw: ModeVehicle) -> None:
         assert self.side_dest is not None, "sideways to nowhere"
         self._fly_to(fw, self.side_dest)
         fw.statustext(SEV_INFO, f"{self.name}: moving to {DIRECTIONS[_direction(fw)]}")
 
-    def return_to_manual_control(self, fw, maintain_target: bool) -> None:
+    def return_to_manual_control(self, fw: ModeVehicle, maintain_target: bool) -> None:
         if self.stage != AUTO:
             return
         self.stage = MANUAL_REGAIN
@@ -181,7 +183,7 @@ class ZigZag(Loiter):
         self.is_auto = False
         fw.statustext(SEV_INFO, f"{self.name}: manual control")
 
-    def run_auto(self, fw) -> None:
+    def run_auto(self, fw: ModeVehicle) -> None:
         if not fw.params["ZIGZ_AUTO_ENABLE"] or self.stage != MANUAL_REGAIN:
             return
         self.is_auto = True
@@ -194,7 +196,7 @@ class ZigZag(Loiter):
         else:
             self.move_to_side(fw)
 
-    def suspend_auto(self, fw) -> None:
+    def suspend_auto(self, fw: ModeVehicle) -> None:
         if not fw.params["ZIGZ_AUTO_ENABLE"]:
             return
         if self.auto_stage != MANUAL:
@@ -202,7 +204,7 @@ class ZigZag(Loiter):
             self.return_to_manual_control(fw, True)
 
     # --- the 100 Hz loop ---------------------------------------------------------------
-    def _reached(self, fw) -> bool:
+    def _reached(self, fw: ModeVehicle) -> bool:
         if not self.line.done:
             return False
         e = fw.est
@@ -213,7 +215,7 @@ class ZigZag(Loiter):
         delay_s = max(0, min(127, int(fw.params["ZIGZ_WP_DELAY"])))
         return fw.time_us - self.reached_us >= delay_s * 1_000_000
 
-    def run(self, fw, dt: float) -> None:
+    def run(self, fw: ModeVehicle, dt: float) -> None:
         line_num = max(LINE_INFINITY, min(32767, int(fw.params["ZIGZ_LINE_NUM"])))
         if self.stage == AUTO:
             if not fw.armed or fw.land_complete:
