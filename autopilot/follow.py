@@ -14,35 +14,24 @@ import math
 from collections.abc import Sequence
 from typing import Protocol
 
-from autopilot.estimator import Estimator
 from autopilot.geo import Location, global_to_ned, ned_to_global
 from autopilot.hal import Vec3
-from autopilot.logger import Logger
+from autopilot.logger import LoggedVehicle, Logger
 from autopilot.navigation import sqrt_controller
-from autopilot.params import ParameterRegistry
 from autopilot.rotation import quat_to_euler
 from autopilot.severity import SEV_INFO
 
 
-class FollowVehicle(Protocol):
-    """What AP_Follow reads of the vehicle (the link layer's and the FOLLOW mode's views both give it)."""
+class FollowVehicle(LoggedVehicle, Protocol):
+    """What AP_Follow reads of the vehicle (the logger's view, and who we are, where the origin is, the log):
+    the link layer's and the FOLLOW mode's views both give it."""
 
-    @property
-    def time_us(self) -> int: ...
     @property
     def sysid(self) -> int: ...
     @property
-    def params(self) -> ParameterRegistry: ...
-    @property
     def origin(self) -> Location: ...
     @property
-    def est(self) -> Estimator: ...
-    @property
-    def home_ned(self) -> tuple[float, float, float]: ...
-    @property
     def logger(self) -> Logger: ...
-
-    def statustext(self, severity: int, text: str) -> None: ...
 
 
 TIMEOUT_US = 3_000_000             # AP_FOLLOW_TIMEOUT_MS

@@ -58,6 +58,8 @@ class Vehicle:
         self.gcs.mav.command_long_send(1, 1, cmd, 0, *p)
 
     def take_off(self, alt=10.0):
+        self.command(mavlink.MAV_CMD_DO_SET_MODE, 1, 4)       # GUIDED (the vehicle boots in STABILIZE)
+        self.gcs.recv_match(type="COMMAND_ACK", blocking=True, timeout=10)
         self.command(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
         self.gcs.recv_match(type="COMMAND_ACK", blocking=True, timeout=10)   # at --speedup max, no sleeping:
         self.command(mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, alt)   # DISARM_DELAY passes in 0.1 s
