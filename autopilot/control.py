@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from enum import IntEnum
+from typing import NamedTuple
 
 from autopilot import core
 from autopilot.attitude import AttitudeController, wrap_pi
@@ -43,8 +44,28 @@ class Z(IntEnum):
     THRUST = int(core.Z_THRUST)
 
 
+class Setpoint(NamedTuple):
+    """What the control loops fly for one loop period: the mode's :class:`Targets` as published to them
+    (immutable: a controller cannot change what the mode asked for, and what was flown is kept as
+    :attr:`Cascade.setpoint`).  The fields mean what :class:`Targets`' do."""
+
+    xy: XY
+    z: Z
+    pos_ned: tuple[float, float, float]
+    vel_ned: tuple[float, float, float]
+    accel_ne: tuple[float, float]
+    roll: float
+    pitch: float
+    yaw: float
+    yaw_rate: float
+    thrust: float
+    rate_frd: tuple[float, float, float]
+    boost: bool
+
+
 class Targets:
-    """What the flight mode wants.  Mutable, rewritten by the mode each tick.
+    """What the flight mode wants: the mode's builder of the :class:`Setpoint` the control loops fly.
+    Mutable, rewritten by the mode each tick; published once a loop period (:meth:`publish`).
 
     Horizontal (``xy``): ``XY.POS`` -- track ``pos_ned[:2]`` with ``vel_ned[:2]``
     and ``accel_ne`` as feed-forward; ``XY.VEL`` -- fly ``vel_ned[:2]`` plus
@@ -72,6 +93,11 @@ class Targets:
         self.thrust = 0.0
         self.rate_frd = (0.0, 0.0, 0.0)
         self.boost = True
+
+    def publish(self) -> Setpoint:
+        """The targets as they are now, frozen for the control loops."""
+        return Setpoint(self.xy, self.z, self.pos_ned, self.vel_ned, self.accel_ne, self.roll, self.pitch, self.yaw,
+                        self.yaw_rate, self.thrust, self.rate_frd, self.boost)
 
     def hold(self, pos_ned: Sequence[float], yaw: float) -> None:
         """Hold a position and heading, at rest."""
@@ -103,6 +129,7 @@ class Cascade:
         self.est = est
         self.fast = est.fast
         self.targets = Targets()
+        self.setpoint: Setpoint = self.targets.publish()   # what the control loops flew in the last period
         self.attitude = AttitudeController(self.fast)
         self.horizontal = HorizontalController(self.fast)
         self.vertical = VerticalController(self.fast)
@@ -203,7 +230,7 @@ class Cascade:
         target, the targets, whether the angle boost applies (only ACRO's pilot throttle goes without);
         ``active``: the cascade flies the vehicle.  Once a loop period, before its control tasks (the
         firmware's task table runs them last: nothing changes the targets between them)."""
-        t = self.targets
+        t = self.setpoint = self.targets.publish()
         g = self.fast.g
         g[core.G_XY] = float(t.xy)
         g[core.G_Z] = z = float(t.z)

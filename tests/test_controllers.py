@@ -93,3 +93,18 @@ def test_an_angle_error_asks_for_a_body_rate_towards_the_target():
     assert 0.0 < small < big
     fw = hovering()
     assert small == pytest.approx(fw.params["ATC_ANG_RLL_P"] * math.radians(2), rel=0.05)
+
+
+def test_the_loops_fly_a_frozen_setpoint_published_from_the_modes_targets():
+    fw = hovering()
+    t, c = fw.targets, fw.cascade
+    t.xy, t.z, t.pos_ned, t.yaw = XY.POS, Z.POS, (1.0, 2.0, -11.0), 0.3
+    c.prepare(True)
+    sp = c.setpoint
+    assert (sp.xy, sp.z, sp.pos_ned, sp.yaw) == (XY.POS, Z.POS, (1.0, 2.0, -11.0), 0.3)
+    with pytest.raises(AttributeError):
+        sp.pos_ned = (0.0, 0.0, 0.0)                                # the controllers cannot change it
+    t.pos_ned = (5.0, 5.0, -5.0)                                    # the mode's next targets ...
+    assert c.setpoint.pos_ned == (1.0, 2.0, -11.0)                  # ... reach the loops only when published
+    c.prepare(True)
+    assert c.setpoint.pos_ned == (5.0, 5.0, -5.0)

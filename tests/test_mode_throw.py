@@ -57,7 +57,7 @@ def test_a_throw_upwards_is_caught_levelled_and_held_3_m_above_where_it_was_upri
     s = c.h.vehicle.state
     assert c.fw.armed and not c.h.vehicle.on_ground and top > 8.0
     assert abs(s.vz) < 0.05 and math.hypot(s.vx, s.vy) < 0.05         # holding still
-    assert 5.0 < -s.z < top and stages[-1] == "poshold"
+    assert 5.0 < -s.z < top and stages[-1].value == "poshold"
 
 
 def test_throw_nextmode_takes_over_once_holding():

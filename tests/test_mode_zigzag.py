@@ -68,7 +68,7 @@ def test_points_stored_with_the_switch_then_flown_to_and_back_to_the_pilot():
     pilot.fly(25.0)
     e = c.fw.est
     assert math.hypot(e.x - a[0], e.y - a[1]) < 0.5 and -e.z == pytest.approx(10.0, abs=0.3)
-    assert texts(c)[-1] == "ZIGZAG: manual control" and c.fw.mode.stage == "manual_regain"
+    assert texts(c)[-1] == "ZIGZAG: manual control" and c.fw.mode.stage.value == "manual_regain"
     pilot.fly(3.0, roll=1800)                                  # the pilot has it: LOITER sideways
     assert c.fw.est.vy > 1.0
 

@@ -14,6 +14,7 @@ simulated vehicle, as in ArduPilot's autotest.
 from __future__ import annotations
 
 import math
+from enum import Enum
 
 from autopilot.control import XY, Z
 from autopilot.estimator import GRAVITY
@@ -39,7 +40,16 @@ HEIGHT_OK, POSITION_OK = 0.5, 0.5
 
 
 NEXT_MODES = (ModeNumber.AUTO, ModeNumber.GUIDED, ModeNumber.RTL, ModeNumber.LAND, ModeNumber.BRAKE, ModeNumber.LOITER)
-DISARMED, DETECTING, UPRIGHTING, HGT_STABILISE, POSHOLD = "disarmed", "detecting", "uprighting", "height", "poshold"
+class ThrowStage(Enum):
+    """ModeThrow's ThrowModeStage."""
+    DISARMED = "disarmed"            # Throw_Disarmed
+    DETECTING = "detecting"          # Throw_Detecting: armed, waiting for the throw
+    UPRIGHTING = "uprighting"        # Throw_Uprighting
+    HGT_STABILISE = "height"         # Throw_HgtStabilise
+    POSHOLD = "poshold"              # Throw_PosHold
+
+
+DISARMED, DETECTING, UPRIGHTING, HGT_STABILISE, POSHOLD = tuple(ThrowStage)
 
 
 class Throw(Mode):
@@ -51,7 +61,7 @@ class Throw(Mode):
         if fw.armed:
             return ""                # "Mode change to THROW failed: init failed"
         self.stage = DISARMED
-        self._logged_stage: str | None = None
+        self._logged_stage: ThrowStage | None = None
         self._logged_us = 0
         self.next_attempted = False
         self.free_fall_us = -CONFIRM_US - 1

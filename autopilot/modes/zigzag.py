@@ -14,6 +14,7 @@ No sprayer is emulated (ZIGZ_SPRAYER).
 from __future__ import annotations
 
 import math
+from enum import Enum
 
 from autopilot.control import XY, Z
 from autopilot.logger import EV_ZIGZAG_STORE_A, EV_ZIGZAG_STORE_B
@@ -28,8 +29,22 @@ WP_RADIUS_M = 3.0                       # ZIGZAG_WP_RADIUS_CM
 
 
 LINE_INFINITY = -1
-STORING_POINTS, AUTO, MANUAL_REGAIN = "storing", "auto", "manual_regain"
-AB_MOVING, SIDEWAYS, MANUAL = "ab_moving", "sideways", "manual"
+class ZigZagStage(Enum):
+    """ModeZigZag's zigzag_state."""
+    STORING_POINTS = "storing"       # storing points A and B (the pilot flies as in LOITER)
+    AUTO = "auto"                    # flying to a destination
+    MANUAL_REGAIN = "manual_regain"  # the pilot has it again after AUTO
+
+
+class ZigZagAuto(Enum):
+    """ModeZigZag's auto_state: what AUTO is doing."""
+    AB_MOVING = "ab_moving"          # between A and B
+    SIDEWAYS = "sideways"            # a side step
+    MANUAL = "manual"                # none (the pilot flies)
+
+
+STORING_POINTS, AUTO, MANUAL_REGAIN = tuple(ZigZagStage)
+AB_MOVING, SIDEWAYS, MANUAL = tuple(ZigZagAuto)
 FORWARD, RIGHT, BACKWARD, LEFT = 0, 1, 2, 3
 
 
