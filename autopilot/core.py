@@ -620,7 +620,10 @@ class FastLoop:
     def values(self, lo: int, hi: int) -> list[float]:
         """``f[lo:hi]`` as a list of Python floats."""
         part = self.f[lo:hi]
-        return part if isinstance(part, list) else list(part.tolist())
+        if isinstance(part, list):
+            return part
+        floats: list[float] = part.tolist()      # (numpy's own conversion: one list, no copy of it)
+        return floats
 
     def settings(self, lo: int, hi: int) -> tuple[float, ...]:
         """``g[lo:hi]`` as a tuple of Python floats."""

@@ -131,6 +131,9 @@ class Firmware:
         guided = self.modes[ModeNumber.GUIDED]
         assert isinstance(guided, Guided)
         self.guided: Guided = guided
+        auto = self.modes[ModeNumber.AUTO]
+        assert isinstance(auto, Auto)
+        self.auto: Auto = auto
         self.follow = FollowTarget()       # AP_Follow: the lead vehicle FOLLOW flies after
         self._rc_failsafe = False
         self.mode = self._boot = self._boot_mode()
@@ -607,16 +610,13 @@ class Firmware:
 
     def mission_start(self, first: int | None = None) -> None:
         """AUTO (re)starts its mission, at ``first`` or the current item (the vehicle is in AUTO)."""
-        auto = self.modes[ModeNumber.AUTO]
-        assert isinstance(auto, Auto)
-        auto.start(self, first)
+        self.auto.start(self, first)
 
     def mission_restart_at(self, seq: int) -> None:
         """MISSION_SET_CURRENT in a started AUTO: fly from ``seq`` (else only the current item moves)."""
         self.missions.current = seq
-        auto = self.modes[ModeNumber.AUTO]
-        if self.mode is auto and isinstance(auto, Auto) and auto.started:
-            auto.start(self, seq)
+        if self.mode is self.auto and self.auto.started:
+            self.auto.start(self, seq)
 
     def motor_test_start(self, seq: int, kind: int, value: int, timeout_s: float, count: int) -> bool:
         """MAV_CMD_DO_MOTOR_TEST (Copter::mavlink_motor_test_start): True if it started."""

@@ -17,6 +17,7 @@ from autopilot.fence import Fence
 from autopilot.follow import FollowTarget, FollowVehicle
 from autopilot.geo import Location
 from autopilot.mission import MissionItem
+from autopilot.modes.auto import Auto
 from autopilot.modes.base import Mode
 from autopilot.modes.guided import Guided
 
@@ -34,6 +35,8 @@ class VehicleView(FollowVehicle, Protocol):
     def modes(self) -> dict[int, Mode]: ...
     @property
     def guided(self) -> Guided: ...
+    @property
+    def auto(self) -> Auto: ...
     @property
     def home(self) -> Location: ...
     @property

@@ -337,6 +337,7 @@ class ParameterRegistry:
         self._names = list(self._specs)
         self._index = {name: i for i, name in enumerate(self._names)}
         self._values: dict[str, float | int] = {n: s.default for n, s in self._specs.items()}
+        self._centi = frozenset(n for n, s in self._specs.items() if s.unit in CENTI_UNITS)   # (units never change)
         self.version = 0
         self._watchers: dict[str, list[Subscription]] = {}    # name -> the subscriptions that read it
 
@@ -383,8 +384,8 @@ class ParameterRegistry:
     def scaled(self, name: str) -> float:
         """The value of a parameter ArduPilot stores in centi-units (:data:`CENTI_UNITS`: cm, cm/s, cdeg, ...)
         in the unit without the prefix (m, m/s, deg, ...): the one place the firmware multiplies by 0.01."""
-        unit = self.spec(name).unit
-        if unit not in CENTI_UNITS:
+        if name not in self._centi:
+            unit = self.spec(name).unit
             raise ValueError(f"{name} is in {unit or 'no unit'}, not a centi-unit")
         return self._values[name] * 0.01
 

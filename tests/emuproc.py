@@ -37,6 +37,7 @@ class Emu:
                      "--serve", "tcp:127.0.0.1:0", *extra]
         self.proc = subprocess.Popen(self.args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                      start_new_session=True)
+        self._ports: dict[str, int] = {}   # what -> the port it was bound to
         self._out: list[str] = []
         self._err: list[str] = []
         self._readers = [threading.Thread(target=self._read, args=(stream, lines), daemon=True)
@@ -50,14 +51,17 @@ class Emu:
             lines.append(line)
 
     def _bound_port(self, what: str) -> int:
-        """The port of ``MAVLink <what>:127.0.0.1:PORT`` the emulator printed once it had bound it."""
+        """The port of ``MAVLink <what>:127.0.0.1:PORT`` the emulator printed once it had bound it (read once)."""
+        if what in self._ports:
+            return self._ports[what]
         pattern = re.compile(rf"MAVLink {re.escape(what)}:127\.0\.0\.1:(\d+)")
         end = time.monotonic() + WALL_TIMEOUT
         while time.monotonic() < end:
             for line in list(self._out):
                 m = pattern.search(line)
                 if m:
-                    return int(m.group(1))
+                    port = self._ports[what] = int(m.group(1))
+                    return port
             if self.proc.poll() is not None and not any(t.is_alive() for t in self._readers):
                 break                                    # exited, everything it printed read
             time.sleep(0.02)

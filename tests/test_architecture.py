@@ -143,8 +143,6 @@ def test_layers_import_one_way():
 
 def test_the_firmware_is_the_vehicle_the_link_layer_is_typed_against():
     # structural: every member the protocols declare exists on a real firmware (mypy checks the types)
-    import inspect
-
     from autopilot.firmware import Firmware
     from autopilot.interfaces import Vehicle
     from autopilot.logger import LoggedVehicle
@@ -156,4 +154,3 @@ def test_the_firmware_is_the_vehicle_the_link_layer_is_typed_against():
         assert members, protocol
         missing = [n for n in sorted(members) if not hasattr(fw, n)]
         assert not missing, f"{protocol.__name__}: the firmware has no {missing}"
-        assert inspect.isclass(protocol)

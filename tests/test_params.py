@@ -156,3 +156,11 @@ def test_the_shipped_parameters_are_found_in_a_checkout_that_is_not_installed(mo
     monkeypatch.setattr(resources, "files", not_installed)
     assert params.shipped_data().name == "params"
     assert params.default_spec_files() == installed
+
+
+def test_centi_unit_parameters_read_scaled_and_others_refuse(reg):
+    reg.set("WPNAV_SPEED", 750)                               # cm/s
+    assert reg.scaled("WPNAV_SPEED") == pytest.approx(7.5)
+    assert reg.scaled("ANGLE_MAX") == pytest.approx(reg["ANGLE_MAX"] * 0.01)   # cdeg -> deg
+    with pytest.raises(ValueError, match="not a centi-unit"):
+        reg.scaled("ATC_RAT_RLL_P")

@@ -16,8 +16,6 @@ from autopilot.geo import ned_to_global
 from autopilot.interfaces import VehicleView
 from autopilot.mavlink.codec import Message, mavlink
 from autopilot.mavlink.terrain import terrain_report
-from autopilot.modes.auto import Auto
-from autopilot.modes.numbers import ModeNumber
 from autopilot.rotation import dcm_from_trig, euler_to_quat, ned_to_frd
 from autopilot.version import FLIGHT_SW_VERSION
 
@@ -298,13 +296,12 @@ def msg_MEMINFO(fw: VehicleView) -> Message:
 
 
 def msg_MISSION_CURRENT(fw: VehicleView) -> Message:
-    auto = fw.modes.get(ModeNumber.AUTO)
+    auto = fw.auto
     total = fw.missions.flight_items()
     if total == 0:
         state = mavlink.MISSION_STATE_NO_MISSION
     else:
-        state = auto.mission_state() if isinstance(auto, Auto) and fw.mode is auto \
-            else mavlink.MISSION_STATE_NOT_STARTED
+        state = auto.mission_state() if fw.mode is auto else mavlink.MISSION_STATE_NOT_STARTED
     return mavlink.MAVLink_mission_current_message(fw.missions.current, total, state, int(fw.mode is auto))
 
 
