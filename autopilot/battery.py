@@ -1,15 +1,9 @@
-"""Battery monitor: voltage, current and consumption estimated from the rotors.
-
-The simulator has no electrical model, so the firmware estimates the draw as a
-real ESC-telemetry monitor would from rotor speeds: the aerodynamic power of
-each rotor is its drag moment times its speed, P = k_M Omega^3, divided by
-BATT_EFFICIENCY.  Voltage falls linearly from full to empty with the charge
-used, minus a sag over BATT_RESISTANCE.
+"""Battery monitor (AP_BattMonitor's analog backend): the voltage and current the HAL measures, the charge
+and energy used integrated from them, the remaining charge against BATT_CAPACITY, and ArduCopter's
+failsafe levels.  The battery itself is the world's (``sitl/battery.py``).
 """
 
 from __future__ import annotations
-
-from collections.abc import Sequence
 
 from autopilot.params import ParamSource
 
@@ -46,17 +40,11 @@ class Battery:
             return level
         return OK
 
-    def update(self, params: ParamSource, rotor_speed: Sequence[float], dt: float) -> None:
-        k_m = params["MDL_KM"]
-        power = sum(k_m * w * w * w for w in rotor_speed) / params["BATT_EFFICIENCY"] + params["BATT_IDLE_W"]
-        cells = params["BATT_CELLS"]
-        full, empty = 4.2 * cells, 3.5 * cells
-        remaining = self.remaining_fraction(params)
-        open_circuit = empty + (full - empty) * remaining
-        self.current = power / max(open_circuit, 1e-3)
-        self.voltage = max(0.0, open_circuit - self.current * params["BATT_RESISTANCE"])
-        self.consumed_mah += self.current * dt / 3.6
-        self.consumed_wh += self.voltage * self.current * dt / 3600.0
+    def update(self, voltage: float, current: float, dt: float) -> None:
+        """A measurement: the voltage [V] and current [A] now, ``dt`` s after the last."""
+        self.voltage, self.current = voltage, current
+        self.consumed_mah += current * dt / 3.6
+        self.consumed_wh += voltage * current * dt / 3600.0
 
     def reset_remaining(self, params: ParamSource, percentage: float) -> None:
         """AP_BattMonitor_Backend::reset_remaining: ``percentage`` [%] left; the failsafe is judged afresh."""

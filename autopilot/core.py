@@ -29,7 +29,27 @@ import math
 from collections.abc import Callable, Iterable, MutableSequence
 from typing import Any
 
-from autopilot.hal import R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_VEL, R_YAW, READINGS_LEN
+from autopilot.hal import (
+    R_ACCEL,
+    R_BATTERY_A,
+    R_BATTERY_V,
+    R_GPS_FIX,
+    R_GPS_LAT,
+    R_GPS_LON,
+    R_GPS_NEW,
+    R_GPS_VEL,
+    R_GYRO,
+    R_IMU_ACCEL,
+    R_MAG,
+    R_PITCH,
+    R_POS,
+    R_PRESSURE,
+    R_RATE,
+    R_ROLL,
+    R_VEL,
+    R_YAW,
+    READINGS_LEN,
+)
 from autopilot.hal import wrap_pi as wrap_pi  # (the one angle wrap, for the core's users too)
 
 GRAVITY = 9.80665  # [m/s^2] what the firmware assumes (ArduPilot's GRAVITY_MSS)
@@ -56,7 +76,29 @@ V_PID_VEL, V_PID_ACC = 79, 85    # the vertical velocity and acceleration PIDs
 V_ACCEL_MEAS, V_VEL_T, V_ACCEL_T, V_THROTTLE = 91, 92, 93, 94   # filtered a_z, targets (NED), throttle
 HOVER = 95                       # the hover throttle, learned in flight (MOT_HOVER_LEARN)
 PATH0 = 96                       # the mode's straight-line path while the flight core flies it (PATH_LEN: Q_*)
-F_LEN = PATH0 + 27
+# the navigation filter (AHRS_EKF_TYPE 3, :func:`nav_update`)
+K_Q = 123                        # attitude quaternion, body FRD to NED (4)
+K_BIAS = 127                     # gyro bias estimate [rad/s] (3)
+K_COV = 130                      # per axis N, E, D: the position/velocity covariance pp, pv, vv (9)
+K_BARO0, K_HGT_OFS = 139, 140    # the barometer's reference pressure [Pa]; the height (down) it stands for [m]
+K_TR = 141                       # innovation test ratios (EKF3's): velocity, horizontal position, height, compass
+K_TIME = 145                     # the filter's clock [s]
+K_POS_PASS, K_VEL_PASS, K_HGT_PASS, K_GPS_LAST = 146, 147, 148, 149   # when each last passed; the last fix [s]
+K_STATE, K_AID = 150, 151        # 0 not aligned, 1 aligned; 0 no aiding (AID_NONE), 1 GPS (AID_ABSOLUTE)
+K_POS_TIMEOUT, K_VEL_TIMEOUT, K_HGT_TIMEOUT = 152, 153, 154
+K_CONST_POS, K_CONST_T = 155, 157   # AID_NONE's held position NE [m] (2); when it was last fused [s]
+K_VIBE_FLOOR, K_VIBE_SQ = 158, 161  # AP_InertialSensor's vibration: the accel's 5 Hz floor and 2 Hz mean square (3 each)
+K_SNS = 164                      # the sensors as the firmware last read them: gyro, accel, compass, pressure, temperature,
+                                 # battery voltage and current (13)
+K_GPS = 177                      # the last GPS fix: fix type, satellites, HDOP, lat, lon, alt, velocity NED (3), time [s]
+K_SIM = 187                      # the simulator's state from the readings (R_ROLL..R_VEL: SIMSTATE, AHRS2) (15)
+K_EVENTS = 202                   # counts of the filter's events, for its messages: aligned, using GPS, stopped aiding,
+                                 # position reset (4)
+K_RING_HEAD = 206
+K_PREV_GPS_V, K_PREV_INS_V = 207, 210   # the last fix's velocity, and the estimate's at its time (3 each)
+K_RING = 213                     # the estimate's history: position, velocity NED per period (RING_N rows)
+RING_N = 101                     # (0.25 s at 400 Hz: GPS1_DELAY_MS up to 250)
+F_LEN = K_RING + 6 * RING_N
 
 # --- g: the configuration -------------------------------------------------------------------------------
 G_PID0 = 0                       # three rate PIDs' kp, ki, kd, ff, imax, fltd, out_min, out_max
@@ -86,7 +128,19 @@ G_PATH, G_MODE_DIV, G_DT_MODE = 119, 120, 121   # what the core flies for the mo
 G_DESCENT = 122                  # PATH_DESCENT's home down [m], LAND_ALT_LOW [m], speeds above, below [m/s]
 G_SRTL_WATCH, G_SRTL_DIV, G_SRTL_ACCURACY = 126, 127, 128   # 1: stop where SmartRTL would record; its divider
 G_SRTL_LAST = 129                # the last breadcrumb NED [m] (3)
-G_LEN = 132
+G_EKF_TYPE = 132                 # AHRS_EKF_TYPE: 3 the navigation filter on the sensors, 10 the simulator's state
+G_GPS_LAG = 133                  # the GPS's lag the filter compensates [loop periods] (GPS1_DELAY_MS)
+G_ORIGIN, G_LAT_M, G_LON_M = 134, 137, 138   # the EKF origin (lat, lon [deg], alt [m]); metres per degree
+G_DECL = 139                     # the declination [rad] (COMPASS_DEC, or the WMM's)
+G_TILT_P, G_YAW_P, G_BIAS_I, G_GPS_TILT = 140, 141, 142, 143   # the attitude filter's gains
+G_ACC_NSE, G_VEL_NSE, G_VELD_NSE, G_POS_NSE, G_ALT_NSE = 144, 145, 146, 147, 148   # EK3_*_NSE
+G_VEL_GATE, G_POS_GATE, G_HGT_GATE, G_MAG_GATE = 149, 150, 151, 152   # EK3_*_I_GATE / 100 [sigma]
+G_MAG_NSE, G_GLITCH_RAD, G_NOAID_NSE = 153, 154, 155    # EK3_MAG_M_NSE [gauss], EK3_GLITCH_RAD [m], EK3_NOAID_M_NSE
+G_RETRY_S, G_TILT_DRIFT_S = 156, 157     # EKF3's position retry time and tilt drift limit without aiding [s]
+G_TILT_P_FREE, G_BIAS_GPS = 158, 159     # the accelerometer's pull without GPS velocities; the GPS tilt's share in the bias
+G_LEN = 160
+
+EKF_TYPE_SIM = 10.0              # AHRS_EKF_TYPE 10: fly on the simulator's state (ArduPilot SITL's SIM backend)
 
 PATH_NONE, PATH_LINE, PATH_DESCENT = 0.0, 1.0, 2.0   # G_PATH: nothing; a straight line (f[PATH0]); a landing
 
@@ -108,8 +162,21 @@ HOVER_LEVEL_RAD = math.radians(5.0)      # update_throttle_hover learns only wit
 THR_MIX_MAX = 0.5                # ArduCopter's ATC_THR_MIX_MAX (autopilot.control's)
 
 
-def estimate(f: Floats, rd: Floats) -> bool:
-    """Estimator.update from the flat readings; False (the estimate untouched) if any is not finite."""
+def estimate(f: Floats, g: Floats, rd: Floats) -> bool:
+    """Estimator.update from the flat readings: the navigation filter on the sensors (AHRS_EKF_TYPE 3,
+    :func:`nav_update`) or the simulator's state (10, :func:`estimate_sim`); False (the estimate untouched)
+    if the readings it flies on are not finite."""
+    if g[G_EKF_TYPE] == EKF_TYPE_SIM:
+        if not estimate_sim(f, rd):
+            return False
+        f[K_TIME] += g[G_DT]
+        record_sensors(f, g, rd)
+        return True
+    return nav_update(f, g, rd)
+
+
+def estimate_sim(f: Floats, rd: Floats) -> bool:
+    """The estimate is the simulator's state (AHRS_EKF_TYPE 10)."""
     roll, pitch, yaw = rd[R_ROLL], rd[R_PITCH], rd[R_YAW]
     return estimate_trig(f, rd, math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch), math.cos(yaw),
                          math.sin(yaw))
@@ -134,6 +201,402 @@ def estimate_trig(f: Floats, rd: Floats, cr: float, sr: float, cp: float, sp: fl
     f[E_AY] = cp * sy * fx + (sr * sp * sy + cr * cy) * fy + (cr * sp * sy - sr * cy) * fz
     f[E_AZ] = -sp * fx + sr * cp * fy + cr * cp * fz + GRAVITY
     return True
+
+
+def record_sensors(f: Floats, g: Floats, rd: Floats) -> None:
+    """The sensors as the firmware read them this period (for its telemetry: RAW_IMU, SCALED_PRESSURE,
+    GPS_RAW_INT; SIMSTATE and AHRS2 the simulator's state), the GPS fix when one arrived, and the IMU's
+    vibration levels (AP_InertialSensor::calc_vibration_and_clipping: the mean square, low-passed at 2 Hz, of
+    the accelerometer less its 5 Hz low-pass floor)."""
+    for i in range(11):
+        f[K_SNS + i] = rd[R_GYRO + i]
+    f[K_SNS + 11], f[K_SNS + 12] = rd[R_BATTERY_V], rd[R_BATTERY_A]
+    for i in range(15):
+        f[K_SIM + i] = rd[i]
+    if rd[R_GPS_NEW] != 0.0:
+        for i in range(9):
+            f[K_GPS + i] = rd[R_GPS_FIX + i]
+        f[K_GPS + 9] = f[K_TIME]
+    dt = g[G_DT]
+    floor_alpha = lowpass_alpha(5.0, dt)
+    vibe_alpha = lowpass_alpha(2.0, dt)
+    for i in range(3):
+        a = rd[R_IMU_ACCEL + i]
+        if math.isfinite(a):
+            f[K_VIBE_FLOOR + i] += floor_alpha * (a - f[K_VIBE_FLOOR + i])
+            d = a - f[K_VIBE_FLOOR + i]
+            f[K_VIBE_SQ + i] += vibe_alpha * (d * d - f[K_VIBE_SQ + i])
+
+
+def baro_altitude(pressure: float, reference: float) -> float:
+    """The altitude [m] of ``pressure`` above ``reference`` [Pa] (AP_Baro::get_altitude_difference, ISA)."""
+    return (1.0 - (pressure / 101325.0) ** 0.190263) / 2.25577e-5 - \
+        (1.0 - (reference / 101325.0) ** 0.190263) / 2.25577e-5
+
+
+def _fuse_position(f: Floats, axis: int, innovation: float, noise_var: float) -> float:
+    """A Kalman update of one axis's position and velocity (state ``E_X + axis``, ``E_VX + axis``; covariance
+    at ``K_COV + 3 axis``) with a position innovation of measurement variance ``noise_var``; returns the
+    velocity correction [m/s]."""
+    c = K_COV + 3 * axis
+    pp, pv, vv = f[c], f[c + 1], f[c + 2]
+    s = pp + noise_var
+    kp, kv = pp / s, pv / s
+    f[E_X + axis] += kp * innovation
+    f[E_VX + axis] += kv * innovation
+    f[c], f[c + 1], f[c + 2] = pp - kp * pp, pv - kp * pv, vv - kv * pv
+    return kv * innovation
+
+
+def _fuse_velocity(f: Floats, axis: int, innovation: float, noise_var: float) -> float:
+    """:func:`_fuse_position` with a velocity innovation; returns the velocity correction [m/s]."""
+    c = K_COV + 3 * axis
+    pp, pv, vv = f[c], f[c + 1], f[c + 2]
+    s = vv + noise_var
+    kp, kv = pv / s, vv / s
+    f[E_X + axis] += kp * innovation
+    f[E_VX + axis] += kv * innovation
+    f[c], f[c + 1], f[c + 2] = pp - kp * pv, pv - kv * pv, vv - kv * vv
+    return kv * innovation
+
+
+def _set_euler(f: Floats) -> None:
+    """The estimate's Euler angles and their trigonometry from its quaternion (K_Q)."""
+    q0, q1, q2, q3 = f[K_Q], f[K_Q + 1], f[K_Q + 2], f[K_Q + 3]
+    roll = math.atan2(2.0 * (q0 * q1 + q2 * q3), 1.0 - 2.0 * (q1 * q1 + q2 * q2))
+    sp = 2.0 * (q0 * q2 - q3 * q1)
+    pitch = math.asin(1.0 if sp > 1.0 else -1.0 if sp < -1.0 else sp)
+    yaw = math.atan2(2.0 * (q0 * q3 + q1 * q2), 1.0 - 2.0 * (q2 * q2 + q3 * q3))
+    f[E_ROLL], f[E_PITCH], f[E_YAW] = roll, pitch, yaw
+    f[E_CR], f[E_SR] = math.cos(roll), math.sin(roll)
+    f[E_CP], f[E_SP] = math.cos(pitch), math.sin(pitch)
+    f[E_CY], f[E_SY] = math.cos(yaw), math.sin(yaw)
+
+
+def _set_quaternion(f: Floats, roll: float, pitch: float, yaw: float) -> None:
+    cr, sr = math.cos(0.5 * roll), math.sin(0.5 * roll)
+    cp, sp = math.cos(0.5 * pitch), math.sin(0.5 * pitch)
+    cy, sy = math.cos(0.5 * yaw), math.sin(0.5 * yaw)
+    f[K_Q] = cr * cp * cy + sr * sp * sy
+    f[K_Q + 1] = sr * cp * cy - cr * sp * sy
+    f[K_Q + 2] = cr * sp * cy + sr * cp * sy
+    f[K_Q + 3] = cr * cp * sy - sr * sp * cy
+
+
+def _rotate_earth(f: Floats, ax: float, ay: float, az: float) -> None:
+    """Turn the attitude by the small rotation vector (ax, ay, az) [rad] about the earth frame's axes."""
+    q0, q1, q2, q3 = f[K_Q], f[K_Q + 1], f[K_Q + 2], f[K_Q + 3]
+    hx, hy, hz = 0.5 * ax, 0.5 * ay, 0.5 * az       # dq = (1, h): q <- dq (x) q
+    n0 = q0 - hx * q1 - hy * q2 - hz * q3
+    n1 = q1 + hx * q0 + hy * q3 - hz * q2
+    n2 = q2 - hx * q3 + hy * q0 + hz * q1
+    n3 = q3 + hx * q2 - hy * q1 + hz * q0
+    norm = math.sqrt(n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3)
+    f[K_Q], f[K_Q + 1], f[K_Q + 2], f[K_Q + 3] = n0 / norm, n1 / norm, n2 / norm, n3 / norm
+
+
+def _mag_yaw_error(f: Floats, g: Floats, mx: float, my: float, mz: float) -> float:
+    """The heading error (true less estimated) [rad] the compass shows: the field rotated into the earth frame
+    by the estimate points ``decl`` east of north when the heading is right."""
+    cr, sr, cp, sp, cy, sy = f[E_CR], f[E_SR], f[E_CP], f[E_SP], f[E_CY], f[E_SY]
+    north = cp * cy * mx + (sr * sp * cy - cr * sy) * my + (cr * sp * cy + sr * sy) * mz
+    east = cp * sy * mx + (sr * sp * sy + cr * cy) * my + (cr * sp * sy - sr * cy) * mz
+    return wrap_pi(g[G_DECL] - math.atan2(east, north))
+
+
+def _nav_align(f: Floats, g: Floats, rd: Floats) -> None:
+    """The first sample: tilt from the accelerometer, heading from the compass (EKF3's tilt and yaw
+    alignment), the barometer's reference where the vehicle is, the horizontal position unknown until GPS."""
+    ax, ay, az = rd[R_IMU_ACCEL], rd[R_IMU_ACCEL + 1], rd[R_IMU_ACCEL + 2]
+    roll = math.atan2(-ay, -az)
+    pitch = math.atan2(ax, math.sqrt(ay * ay + az * az))
+    _set_quaternion(f, roll, pitch, 0.0)
+    _set_euler(f)
+    mx, my, mz = rd[R_MAG], rd[R_MAG + 1], rd[R_MAG + 2]
+    yaw = 0.0
+    if math.isfinite(mx + my + mz) and mx * mx + my * my + mz * mz > 1e-6:
+        yaw = _mag_yaw_error(f, g, mx, my, mz)
+    _set_quaternion(f, roll, pitch, yaw)
+    _set_euler(f)
+    for i in range(3):
+        f[K_BIAS + i] = 0.0
+        c = K_COV + 3 * i
+        f[c], f[c + 1], f[c + 2] = (100.0 if i < 2 else 1.0), 0.0, 1.0
+    pressure = rd[R_PRESSURE]
+    f[K_BARO0] = pressure if math.isfinite(pressure) and pressure > 0.0 else 101325.0
+    f[K_HGT_OFS] = f[E_Z]
+    now = f[K_TIME]
+    f[K_POS_PASS] = f[K_VEL_PASS] = f[K_HGT_PASS] = f[K_CONST_T] = now
+    f[K_CONST_POS], f[K_CONST_POS + 1] = f[E_X], f[E_Y]
+    f[K_STATE] = 1.0
+    f[K_EVENTS] += 1.0
+
+
+def nav_converged(f: Floats, g: Floats, rd: Floats) -> None:
+    """The filter as a long flight would have left it where the readings' simulator state is (a test's start
+    in flight): the estimate that state, aligned, using the GPS, the barometer's reference here."""
+    estimate_sim(f, rd)
+    _set_quaternion(f, f[E_ROLL], f[E_PITCH], f[E_YAW])
+    _set_euler(f)
+    record_sensors(f, g, rd)
+    for i in range(3):
+        f[K_BIAS + i] = 0.0
+        c = K_COV + 3 * i
+        f[c], f[c + 1], f[c + 2] = g[G_POS_NSE] * g[G_POS_NSE], 0.0, g[G_VEL_NSE] * g[G_VEL_NSE]
+    f[K_BARO0] = rd[R_PRESSURE]
+    f[K_HGT_OFS] = f[E_Z]
+    now = f[K_TIME]
+    f[K_POS_PASS] = f[K_VEL_PASS] = f[K_HGT_PASS] = f[K_GPS_LAST] = now
+    f[K_STATE] = f[K_AID] = 1.0
+    f[K_EVENTS] += 1.0
+    f[K_EVENTS + 1] += 1.0
+    for j in range(RING_N):
+        b = K_RING + 6 * j
+        for i in range(3):
+            f[b + i] = f[E_X + i]
+            f[b + 3 + i] = f[E_VX + i]
+    for i in range(3):
+        f[K_PREV_GPS_V + i] = f[K_PREV_INS_V + i] = f[E_VX + i]
+
+
+def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
+    """One period of the navigation filter (AHRS_EKF_TYPE 3): a complementary attitude filter on the gyro
+    (its bias estimated), corrected towards gravity by the accelerometer and in heading by the compass, and
+    in tilt by the GPS velocity's innovations; position and velocity integrated from the accelerometer and
+    corrected by per-axis Kalman updates from the barometer (height) and the GPS (velocity, horizontal
+    position; its lag compensated against the estimate's history), each behind EKF3's innovation gate and
+    timeouts.  False (nothing changed) if the IMU's readings are not finite."""
+    gx, gy, gz = rd[R_GYRO], rd[R_GYRO + 1], rd[R_GYRO + 2]
+    ax, ay, az = rd[R_IMU_ACCEL], rd[R_IMU_ACCEL + 1], rd[R_IMU_ACCEL + 2]
+    if not math.isfinite(gx + gy + gz + (0 + ax + ay + az)):
+        return False
+    dt = g[G_DT]
+    f[K_TIME] += dt
+    now = f[K_TIME]
+    record_sensors(f, g, rd)
+    if f[K_STATE] == 0.0:
+        _nav_align(f, g, rd)
+        f[E_P], f[E_Q], f[E_R] = gx, gy, gz
+        f[E_VX] = f[E_VY] = f[E_VZ] = 0.0
+        f[E_FX], f[E_FX + 1], f[E_FX + 2] = ax, ay, az
+        f[E_AX] = f[E_AY] = f[E_AZ] = 0.0
+        head = int(f[K_RING_HEAD])
+        for j in range(RING_N):
+            b = K_RING + 6 * j
+            for i in range(3):
+                f[b + i] = f[E_X + i]
+                f[b + 3 + i] = 0.0
+        if rd[R_GPS_NEW] != 0.0 and rd[R_GPS_FIX] >= 3.0 and math.isfinite(
+                rd[R_GPS_LAT] + rd[R_GPS_LON] + rd[R_GPS_VEL] + rd[R_GPS_VEL + 1] + rd[R_GPS_VEL + 2]):
+            _fuse_gps(f, g, rd, head, now)          # a fix at hand: the position at once
+        return True
+    # --- attitude: the gyro, less its bias, plus the corrections -------------------------------------------
+    bx, by, bz = f[K_BIAS], f[K_BIAS + 1], f[K_BIAS + 2]
+    cr, sr, cp, sp, cy, sy = f[E_CR], f[E_SR], f[E_CP], f[E_SP], f[E_CY], f[E_SY]
+    r20, r21, r22 = -sp, sr * cp, cr * cp           # the earth's down axis in the body frame (R^T e_z)
+    ex = ey = ez = 0.0
+    norm = math.sqrt(ax * ax + ay * ay + az * az)
+    if 0.9 * GRAVITY < norm < 1.1 * GRAVITY:        # near 1 g: the accelerometer points to gravity (e = f x -g_b)
+        ux, uy, uz = ax / norm, ay / norm, az / norm
+        ex, ey, ez = uy * (-r22) - uz * (-r21), uz * (-r20) - ux * (-r22), ux * (-r21) - uy * (-r20)
+    mx, my, mz = rd[R_MAG], rd[R_MAG + 1], rd[R_MAG + 2]
+    yaw_error = 0.0
+    if math.isfinite(mx + my + mz):
+        b2 = mx * mx + my * my + mz * mz
+        if b2 > 1e-6:
+            yaw_error = _mag_yaw_error(f, g, mx, my, mz)
+            horizontal = math.sqrt(b2 - (r20 * mx + r21 * my + r22 * mz) ** 2)
+            sigma = g[G_MAG_NSE] / (horizontal if horizontal > 0.01 else 0.01)
+            ratio = yaw_error * yaw_error / (g[G_MAG_GATE] * g[G_MAG_GATE] * sigma * sigma)
+            f[K_TR + 3] = ratio
+            if ratio >= 1.0:
+                yaw_error = 0.0             # gated out
+    kp, ky, ki = g[G_TILT_P], g[G_YAW_P], g[G_BIAS_I]
+    if f[K_AID] == 0.0 or now - f[K_VEL_PASS] > 1.0:
+        kp = g[G_TILT_P_FREE]           # no GPS velocity to see the tilt by: the accelerometer alone
+    f[K_BIAS] = bx - ki * (ex + ky * yaw_error * r20) * dt
+    f[K_BIAS + 1] = by - ki * (ey + ky * yaw_error * r21) * dt
+    f[K_BIAS + 2] = bz - ki * (ez + ky * yaw_error * r22) * dt
+    wx = gx - bx + kp * ex + ky * yaw_error * r20
+    wy = gy - by + kp * ey + ky * yaw_error * r21
+    wz = gz - bz + kp * ez + ky * yaw_error * r22
+    q0, q1, q2, q3 = f[K_Q], f[K_Q + 1], f[K_Q + 2], f[K_Q + 3]
+    h = 0.5 * dt
+    n0 = q0 - h * (q1 * wx + q2 * wy + q3 * wz)
+    n1 = q1 + h * (q0 * wx + q2 * wz - q3 * wy)
+    n2 = q2 + h * (q0 * wy - q1 * wz + q3 * wx)
+    n3 = q3 + h * (q0 * wz + q1 * wy - q2 * wx)
+    qn = math.sqrt(n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3)
+    f[K_Q], f[K_Q + 1], f[K_Q + 2], f[K_Q + 3] = n0 / qn, n1 / qn, n2 / qn, n3 / qn
+    _set_euler(f)
+    f[E_P], f[E_Q], f[E_R] = gx - f[K_BIAS], gy - f[K_BIAS + 1], gz - f[K_BIAS + 2]
+    # --- inertial navigation ----------------------------------------------------------------------------------
+    cr, sr, cp, sp, cy, sy = f[E_CR], f[E_SR], f[E_CP], f[E_SP], f[E_CY], f[E_SY]
+    f[E_FX], f[E_FX + 1], f[E_FX + 2] = ax, ay, az
+    an = cp * cy * ax + (sr * sp * cy - cr * sy) * ay + (cr * sp * cy + sr * sy) * az
+    ae = cp * sy * ax + (sr * sp * sy + cr * cy) * ay + (cr * sp * sy - sr * cy) * az
+    ad = -sp * ax + sr * cp * ay + cr * cp * az + GRAVITY
+    f[E_AX], f[E_AY], f[E_AZ] = an, ae, ad
+    qa = g[G_ACC_NSE] * dt
+    for i in range(3):
+        a = an if i == 0 else ae if i == 1 else ad
+        v = f[E_VX + i]
+        f[E_X + i] += (v + 0.5 * a * dt) * dt
+        f[E_VX + i] = v + a * dt
+        c = K_COV + 3 * i
+        pp, pv, vv = f[c], f[c + 1], f[c + 2]
+        f[c] = pp + dt * (2.0 * pv + dt * vv)
+        f[c + 1] = pv + dt * vv
+        f[c + 2] = vv + qa * qa
+    head = int(f[K_RING_HEAD]) + 1
+    if head >= RING_N:
+        head = 0
+    f[K_RING_HEAD] = head
+    b = K_RING + 6 * head
+    for i in range(3):
+        f[b + i] = f[E_X + i]
+        f[b + 3 + i] = f[E_VX + i]
+    # --- height from the barometer ------------------------------------------------------------------------
+    pressure = rd[R_PRESSURE]
+    if math.isfinite(pressure) and pressure > 0.0:
+        down = f[K_HGT_OFS] - baro_altitude(pressure, f[K_BARO0])
+        y = down - f[E_Z]
+        var = g[G_ALT_NSE] * g[G_ALT_NSE]
+        gate = g[G_HGT_GATE]
+        ratio = y * y / (gate * gate * (f[K_COV + 6] + var))
+        f[K_TR + 2] = ratio
+        if ratio < 1.0 or now - f[K_HGT_PASS] > g[G_RETRY_S]:
+            _fuse_position(f, 2, y, var)
+            f[K_HGT_PASS] = now
+    # --- GPS ----------------------------------------------------------------------------------------------------
+    if rd[R_GPS_NEW] != 0.0 and rd[R_GPS_FIX] >= 3.0 and math.isfinite(
+            rd[R_GPS_LAT] + rd[R_GPS_LON] + rd[R_GPS_VEL] + rd[R_GPS_VEL + 1] + rd[R_GPS_VEL + 2]):
+        _fuse_gps(f, g, rd, head, now)
+    elif f[K_AID] == 0.0 and now - f[K_CONST_T] >= 0.2:
+        # AID_NONE: the last known position, loosely (EKF3's constant position mode, EK3_NOAID_M_NSE)
+        f[K_CONST_T] = now
+        var = g[G_NOAID_NSE] * g[G_NOAID_NSE]
+        for i in range(2):
+            _fuse_position(f, i, f[K_CONST_POS + i] - f[E_X + i], var)
+    # --- timeouts (EKF3's setAidingMode) ----------------------------------------------------------------------
+    if f[K_AID] != 0.0:
+        retry = g[G_RETRY_S]
+        f[K_POS_TIMEOUT] = 1.0 if now - f[K_POS_PASS] > retry else 0.0
+        f[K_VEL_TIMEOUT] = 1.0 if now - f[K_VEL_PASS] > retry else 0.0
+        last = f[K_POS_PASS] if f[K_POS_PASS] > f[K_VEL_PASS] else f[K_VEL_PASS]
+        if now - last > g[G_TILT_DRIFT_S]:
+            f[K_AID] = 0.0                   # "has stopped aiding": hold the position reached
+            f[K_CONST_POS], f[K_CONST_POS + 1] = f[E_X], f[E_Y]
+            f[K_CONST_T] = now
+            f[K_EVENTS + 2] += 1.0
+    f[K_HGT_TIMEOUT] = 1.0 if now - f[K_HGT_PASS] > g[G_RETRY_S] else 0.0
+    return True
+
+
+def _fuse_gps(f: Floats, g: Floats, rd: Floats, head: int, now: float) -> None:
+    """A GPS fix: its position on the EKF origin's flat-earth scaling, compared with the estimate's history
+    at the fix's time (G_GPS_LAG periods back); velocity and position each fused when their test ratio passes
+    (EKF3's FuseVelPosNED), the position reset to the GPS when it has failed for the retry time or its
+    uncertainty has grown past EK3_GLITCH_RAD; the first fix aligns the filter to the GPS."""
+    north = (rd[R_GPS_LAT] - g[G_ORIGIN]) * g[G_LAT_M]
+    east = (rd[R_GPS_LON] - g[G_ORIGIN + 1]) * g[G_LON_M]
+    lag = int(g[G_GPS_LAG])
+    if lag > RING_N - 1:
+        lag = RING_N - 1
+    old = head - lag
+    if old < 0:
+        old += RING_N
+    b = K_RING + 6 * old
+    yn, ye = north - f[b], east - f[b + 1]
+    yv0, yv1, yv2 = rd[R_GPS_VEL] - f[b + 3], rd[R_GPS_VEL + 1] - f[b + 4], rd[R_GPS_VEL + 2] - f[b + 5]
+    pos_var = g[G_POS_NSE] * g[G_POS_NSE]
+    vel_var, veld_var = g[G_VEL_NSE] * g[G_VEL_NSE], g[G_VELD_NSE] * g[G_VELD_NSE]
+    dx0 = dx1 = dx2 = dv0 = dv1 = dv2 = 0.0
+    if f[K_AID] == 0.0:
+        # the first fix (or the first after aiding stopped): the horizontal position and the velocity from it
+        dx0, dx1 = yn, ye
+        dv0, dv1, dv2 = yv0, yv1, yv2
+        for i in range(3):
+            c = K_COV + 3 * i
+            if i < 2:
+                f[c] = pos_var
+            f[c + 1], f[c + 2] = 0.0, (vel_var if i < 2 else veld_var)
+        f[K_AID] = 1.0
+        f[K_POS_PASS] = f[K_VEL_PASS] = now
+        f[K_TR] = f[K_TR + 1] = 0.0
+        f[K_EVENTS + 1] += 1.0
+    else:
+        gate_v, gate_p = g[G_VEL_GATE], g[G_POS_GATE]
+        sv = f[K_COV + 2] + f[K_COV + 5] + f[K_COV + 8] + 2.0 * vel_var + veld_var
+        vel_ratio = (yv0 * yv0 + yv1 * yv1 + yv2 * yv2) / (gate_v * gate_v * sv)
+        sp = f[K_COV] + f[K_COV + 3] + 2.0 * pos_var
+        pos_ratio = (yn * yn + ye * ye) / (gate_p * gate_p * sp)
+        f[K_TR], f[K_TR + 1] = vel_ratio, pos_ratio
+        x0, x1, x2, v0, v1, v2 = f[E_X], f[E_Y], f[E_Z], f[E_VX], f[E_VY], f[E_VZ]
+        if vel_ratio < 1.0 or f[K_VEL_TIMEOUT] != 0.0:
+            _fuse_velocity(f, 0, yv0, vel_var)
+            _fuse_velocity(f, 1, yv1, vel_var)
+            _fuse_velocity(f, 2, yv2, veld_var)
+            f[K_VEL_PASS] = now
+            # the velocity the GPS gained since its last fix against what the inertial estimate gained over the
+            # same interval (both at the fixes' times): their difference is the tilt error (g x tilt x time)
+            interval = now - f[K_GPS_LAST]
+            if interval < 1.0:
+                dn = (rd[R_GPS_VEL] - f[K_PREV_GPS_V]) - (f[b + 3] - f[K_PREV_INS_V])
+                de = (rd[R_GPS_VEL + 1] - f[K_PREV_GPS_V + 1]) - (f[b + 4] - f[K_PREV_INS_V + 1])
+                k = g[G_GPS_TILT] / (GRAVITY * (interval if interval > g[G_DT] else g[G_DT]))
+                rn, re = k * de, -k * dn
+                _rotate_earth(f, rn, re, 0.0)
+                _set_euler(f)
+                # the gyro bias that turning would have taken, in the body frame (R^T r / interval)
+                kb = g[G_BIAS_GPS] / (interval if interval > g[G_DT] else g[G_DT])
+                cr, sr, cp, sp, cy, sy = f[E_CR], f[E_SR], f[E_CP], f[E_SP], f[E_CY], f[E_SY]
+                f[K_BIAS] -= kb * (cp * cy * rn + cp * sy * re)
+                f[K_BIAS + 1] -= kb * ((sr * sp * cy - cr * sy) * rn + (sr * sp * sy + cr * cy) * re)
+                f[K_BIAS + 2] -= kb * ((cr * sp * cy + sr * sy) * rn + (cr * sp * sy - sr * cy) * re)
+        if pos_ratio < 1.0 or f[K_POS_TIMEOUT] != 0.0:
+            f[K_POS_PASS] = now
+            if f[K_POS_TIMEOUT] != 0.0 or f[K_COV] + f[K_COV + 3] > g[G_GLITCH_RAD] * g[G_GLITCH_RAD]:
+                # reset to the GPS (ResetPosition, ResetVelocity)
+                f[E_X] += yn - (f[E_X] - x0)
+                f[E_Y] += ye - (f[E_Y] - x1)
+                f[E_VX] += yv0 - (f[E_VX] - v0)
+                f[E_VY] += yv1 - (f[E_VY] - v1)
+                f[K_COV], f[K_COV + 1], f[K_COV + 3], f[K_COV + 4] = pos_var, 0.0, pos_var, 0.0
+                f[K_TR] = f[K_TR + 1] = 0.0
+                f[K_POS_TIMEOUT] = f[K_VEL_TIMEOUT] = 0.0
+                f[K_EVENTS + 3] += 1.0
+            else:
+                _fuse_position(f, 0, yn, pos_var)
+                _fuse_position(f, 1, ye, pos_var)
+        dx0, dx1, dx2 = f[E_X] - x0, f[E_Y] - x1, f[E_Z] - x2
+        dv0, dv1, dv2 = f[E_VX] - v0, f[E_VY] - v1, f[E_VZ] - v2
+        f[E_X], f[E_Y], f[E_Z], f[E_VX], f[E_VY], f[E_VZ] = x0, x1, x2, v0, v1, v2
+    f[K_GPS_LAST] = now
+    # the correction moves the estimate and its history since the fix's time alike
+    f[E_X] += dx0
+    f[E_Y] += dx1
+    f[E_Z] += dx2
+    f[E_VX] += dv0
+    f[E_VY] += dv1
+    f[E_VZ] += dv2
+    for i in range(3):
+        f[K_PREV_GPS_V + i] = rd[R_GPS_VEL + i]
+    f[K_PREV_INS_V] = f[b + 3] + dv0       # (the history's row at the fix's time, corrected as below)
+    f[K_PREV_INS_V + 1] = f[b + 4] + dv1
+    f[K_PREV_INS_V + 2] = f[b + 5] + dv2
+    i = old
+    for _ in range(lag + 1):
+        b = K_RING + 6 * i
+        f[b] += dx0
+        f[b + 1] += dx1
+        f[b + 2] += dx2
+        f[b + 3] += dv0
+        f[b + 4] += dv1
+        f[b + 5] += dv2
+        i += 1
+        if i >= RING_N:
+            i = 0
 
 
 def _limit(value: float, limit: float) -> float:
@@ -525,25 +988,25 @@ def path_ended(f: Floats, g: Floats) -> bool:
     return g[G_PATH] == PATH_LINE and f[PATH0 + Q_LENGTH] - f[PATH0 + Q_S] <= ARRIVED_M
 
 
-def land_trigger(f: Floats, g: Floats, rd: Floats, tick: int) -> bool:
+def land_trigger(f: Floats, g: Floats, tick: int) -> bool:
     """Firmware._task_land_detector would count towards touchdown in loop period ``tick`` (its turn, the
-    vehicle flying, thrust low and the vehicle still by the readings ``rd``): a quiet run of periods must
-    end before it (``G_LAND_WATCH``)."""
+    vehicle flying, thrust low and the vehicle still by the estimate): a quiet run of periods must end
+    before it (``G_LAND_WATCH``)."""
     if g[G_LAND_WATCH] == 0.0 or tick % int(g[G_LAND_DIV]) != 0:
         return False
     low_thrust = f[O_LIMIT_THRUST] == -1.0 or f[O_THROTTLE] < 0.25 * f[HOVER]
-    return low_thrust and abs(rd[R_VEL + 2]) < 0.5 and abs(rd[R_VEL]) < 1.0 and abs(rd[R_VEL + 1]) < 1.0
+    return low_thrust and abs(f[E_VZ]) < 0.5 and abs(f[E_VX]) < 1.0 and abs(f[E_VY]) < 1.0
 
 
-def breadcrumb_trigger(g: Floats, rd: Floats, tick: int) -> bool:
-    """Firmware._task_smart_rtl would record a breadcrumb in loop period ``tick`` (its turn, the position by
-    the readings ``rd`` farther than SRTL_ACCURACY from the last one -- judged a hair early, so that rounding
-    can only stop a run sooner): a quiet run of periods must end before it (``G_SRTL_WATCH``)."""
+def breadcrumb_trigger(f: Floats, g: Floats, tick: int) -> bool:
+    """Firmware._task_smart_rtl would record a breadcrumb in loop period ``tick`` (its turn, the estimated
+    position farther than SRTL_ACCURACY from the last one -- judged a hair early, so that rounding can only
+    stop a run sooner): a quiet run of periods must end before it (``G_SRTL_WATCH``)."""
     if g[G_SRTL_WATCH] == 0.0 or tick % int(g[G_SRTL_DIV]) != 0:
         return False
-    dx = rd[R_POS] - g[G_SRTL_LAST]
-    dy = rd[R_POS + 1] - g[G_SRTL_LAST + 1]
-    dz = rd[R_POS + 2] - g[G_SRTL_LAST + 2]
+    dx = f[E_X] - g[G_SRTL_LAST]
+    dy = f[E_Y] - g[G_SRTL_LAST + 1]
+    dz = f[E_Z] - g[G_SRTL_LAST + 2]
     accuracy = g[G_SRTL_ACCURACY]
     return dx * dx + dy * dy + dz * dz > accuracy * accuracy * (1.0 - 1e-9)
 
@@ -565,7 +1028,7 @@ def core_tasks(f: Floats, g: Floats, tick: int) -> None:
 def fast_tick(f: Floats, g: Floats, rd: Floats, tick: int) -> bool:
     """Loop period number ``tick`` of the firmware, a quiet one: the estimate, then :func:`tick_controls`.
     False, nothing changed, if the readings are not finite."""
-    if not estimate(f, rd):
+    if not estimate(f, g, rd):
         return False
     tick_controls(f, g, tick)
     return True
@@ -579,7 +1042,9 @@ def tick_controls(f: Floats, g: Floats, tick: int) -> None:
 
 
 #: the functions of this module the flight core compiles, callees before callers
-COMPILED = (estimate_trig, estimate, wrap_pi, _limit, _slew, _euler_rate_target, attitude, lowpass_alpha, pid_update,
+COMPILED = (wrap_pi, estimate_trig, estimate_sim, lowpass_alpha, record_sensors, baro_altitude, _fuse_position,
+            _fuse_velocity, _set_euler, _set_quaternion, _rotate_earth, _mag_yaw_error, _nav_align, _fuse_gps,
+            nav_update, estimate, _limit, _slew, _euler_rate_target, attitude, pid_update,
             thrust_curve, _actuator, mix, rate, pid_reset, position_xy, vertical_reset, altitude, sqrt_controller,
             path_advance, descent_speed, mode_path, path_ended, land_trigger, breadcrumb_trigger, core_tasks,
             tick_controls, fast_tick)

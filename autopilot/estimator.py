@@ -1,9 +1,9 @@
 """State estimate for the controllers.
 
-With perfect sensors the estimate is the readings themselves plus what the
-controllers derive from them: trigonometry of the attitude and the NED
-acceleration ``a_ned = R_ned_frd @ f_frd + g e_z`` from the IMU's specific force.
-A noisy sensor model would put a real filter here; the controllers would not change.
+The navigation filter (:func:`autopilot.core.nav_update`, AHRS_EKF_TYPE 3) makes it from the sensors: the
+attitude, its trigonometry, the body rates, the position, the velocity and the NED acceleration
+``a_ned = R_ned_frd @ f_frd + g e_z`` from the IMU's specific force; with AHRS_EKF_TYPE 10 it is the
+simulator's state (:func:`autopilot.core.estimate_sim`).
 
 The arithmetic is :func:`autopilot.core.estimate`, into the firmware's flight-core state
 (:class:`autopilot.core.FastLoop`), where the compiled flight core also writes it; this object shows it
@@ -12,9 +12,14 @@ to the rest of the firmware as attributes.
 
 from __future__ import annotations
 
+import math
+
 from autopilot import core
 from autopilot.core import GRAVITY
-from autopilot.hal import SensorReadings
+from autopilot.geo import Location, global_to_ned
+from autopilot.geomag import earth_field
+from autopilot.hal import GpsFix, SensorReadings, flat_readings
+from autopilot.params import ParamSource
 
 __all__ = ["Estimator", "GRAVITY"]
 
@@ -26,10 +31,11 @@ assert _FIELDS.index("cos_roll") == core.E_CR and len(_FIELDS) == core.E_FX
 class Estimator:
     __slots__ = ("time_us", "roll", "pitch", "yaw", "p", "q", "r", "x", "y", "z",
                  "vx", "vy", "vz", "ax", "ay", "az", "cos_roll", "sin_roll", "cos_pitch",
-                 "sin_pitch", "cos_yaw", "sin_yaw", "valid", "accel_frd", "fast")
+                 "sin_pitch", "cos_yaw", "sin_yaw", "valid", "accel_frd", "fast", "status")
 
     def __init__(self, fast: core.FastLoop | None = None) -> None:
         self.fast = fast if fast is not None else core.FastLoop()
+        self.status = FilterStatus(self.fast)
         self.valid = False
         self.take(0)
         self.valid = False
@@ -37,8 +43,8 @@ class Estimator:
     def update(self, s: SensorReadings) -> bool:
         """Take new readings; returns False (and keeps the old estimate) if any is not finite."""
         fast = self.fast
-        rd = fast.readings([s.roll, s.pitch, s.yaw, *s.rate_frd, *s.accel_frd, *s.pos_ned, *s.vel_ned])
-        if not fast.estimate(fast.f, rd):
+        rd = fast.readings(flat_readings(s))
+        if not fast.estimate(fast.f, fast.g, rd):
             return False
         self.take(s.time_us)
         return True
@@ -52,3 +58,125 @@ class Estimator:
         self.accel_frd = (v[core.E_FX], v[core.E_FX + 1], v[core.E_FX + 2])
         self.time_us = time_us
         self.valid = True
+
+
+# the attitude filter's gains (no ArduPilot parameter: EKF3 has no such constants, its covariances do this)
+TILT_P = 0.02         # [rad/s per unit] the accelerometer's pull towards gravity
+YAW_P = 0.5           # [rad/s per rad] the compass's pull on the heading
+BIAS_I = 0.01         # the gyro bias's integral gain
+GPS_TILT = 0.7        # the share of the tilt error the GPS shows between two fixes that one fix corrects
+TILT_P_FREE = 0.2     # [rad/s per unit] the accelerometer's pull while no GPS velocity shows the tilt
+BIAS_GPS = 0.1        # the share of the GPS's tilt correction taken as gyro bias
+RETRY_S = 7.0         # EKF3's gpsRetryTimeNoTAS / posRetryTimeNoVel
+TILT_DRIFT_S = 15.0   # EKF3's tiltDriftTimeMax: no aiding for this long stops it
+RECEIVER_LAG_MS = 100  # GPS1_DELAY_MS 0: the simulated receiver's lag (ArduPilot asks the driver)
+
+
+def configure_filter(fast: core.FastLoop, p: ParamSource, origin: Location) -> None:
+    """The navigation filter's configuration (``g``'s G_EKF_TYPE on) from the parameters and the EKF origin;
+    the loop period (G_DT) must be set already."""
+    dt = fast.g[core.G_DT]
+    lag_ms = p["GPS1_DELAY_MS"] or RECEIVER_LAG_MS
+    decl = earth_field(origin.lat_deg, origin.lon_deg, origin.alt_amsl)[3] if p["COMPASS_AUTODEC"] \
+        else p["COMPASS_DEC"]
+    north, east, _ = global_to_ned(origin, origin.lat_deg + 1.0, origin.lon_deg + 1.0, origin.alt_amsl)
+    fast.configure(core.G_EKF_TYPE, (
+        core.EKF_TYPE_SIM if p["AHRS_EKF_TYPE"] == 10 else 3.0, float(round(lag_ms * 1e-3 / dt)) if dt > 0 else 0.0,
+        origin.lat_deg, origin.lon_deg, origin.alt_amsl, north, east, decl,
+        TILT_P, YAW_P, BIAS_I, GPS_TILT,
+        p["EK3_ACC_P_NSE"], p["EK3_VELNE_M_NSE"], p["EK3_VELD_M_NSE"], p["EK3_POSNE_M_NSE"], p["EK3_ALT_M_NSE"],
+        p["EK3_VEL_I_GATE"] * 0.01, p["EK3_POS_I_GATE"] * 0.01, p["EK3_HGT_I_GATE"] * 0.01,
+        p["EK3_MAG_I_GATE"] * 0.01, p["EK3_MAG_M_NSE"], float(p["EK3_GLITCH_RAD"]), p["EK3_NOAID_M_NSE"],
+        RETRY_S, TILT_DRIFT_S, TILT_P_FREE, BIAS_GPS))
+
+
+# EKF_STATUS_FLAGS (MAVLink), as AP_AHRS's get_filter_status reports them
+EKF_ATTITUDE, EKF_VELOCITY_HORIZ, EKF_VELOCITY_VERT, EKF_POS_HORIZ_REL, EKF_POS_HORIZ_ABS = 1, 2, 4, 8, 16
+EKF_POS_VERT_ABS, EKF_CONST_POS_MODE, EKF_PRED_POS_HORIZ_REL, EKF_PRED_POS_HORIZ_ABS = 32, 128, 256, 512
+EKF_UNINITIALIZED = 1024
+#: what the SIM backend (AHRS_EKF_TYPE 10) reports: converged, GPS in use, no terrain
+SIM_FLAGS = (EKF_ATTITUDE | EKF_VELOCITY_HORIZ | EKF_VELOCITY_VERT | EKF_POS_HORIZ_REL | EKF_POS_HORIZ_ABS
+             | EKF_POS_VERT_ABS | EKF_PRED_POS_HORIZ_REL | EKF_PRED_POS_HORIZ_ABS)
+
+
+class FilterStatus:
+    """What the navigation filter says of itself (read from the flight-core state when asked): EKF3's
+    filter status flags, its variances (the square roots of the innovation test ratios, as EKF3's
+    getVariances) and its sensors as last read."""
+
+    def __init__(self, fast: core.FastLoop) -> None:
+        self.fast = fast
+
+    @property
+    def simulated(self) -> bool:
+        return self.fast.g[core.G_EKF_TYPE] == core.EKF_TYPE_SIM
+
+    def flags(self) -> int:
+        """EKF_STATUS_FLAGS (EKF3's getFilterStatus)."""
+        if self.simulated:
+            return SIM_FLAGS
+        f = self.fast.f
+        if f[core.K_STATE] == 0.0:
+            return EKF_UNINITIALIZED
+        flags = EKF_ATTITUDE
+        aiding = f[core.K_AID] != 0.0
+        pos_ok = aiding and f[core.K_POS_TIMEOUT] == 0.0
+        if aiding and not (f[core.K_POS_TIMEOUT] != 0.0 and f[core.K_VEL_TIMEOUT] != 0.0):
+            flags |= EKF_VELOCITY_HORIZ
+        if f[core.K_HGT_TIMEOUT] == 0.0:
+            flags |= EKF_VELOCITY_VERT | EKF_POS_VERT_ABS
+        if pos_ok:
+            flags |= EKF_POS_HORIZ_REL | EKF_POS_HORIZ_ABS | EKF_PRED_POS_HORIZ_REL | EKF_PRED_POS_HORIZ_ABS
+        if not aiding:
+            flags |= EKF_CONST_POS_MODE
+        return flags
+
+    def has_position(self) -> bool:
+        """An absolute horizontal position (ArduCopter's ekf_has_absolute_position)."""
+        flags = self.flags()
+        return bool(flags & EKF_POS_HORIZ_ABS) and not flags & EKF_CONST_POS_MODE
+
+    def variances(self) -> tuple[float, float, float, float]:
+        """Velocity, horizontal position, height and compass variances (normalised innovations)."""
+        if self.simulated:
+            return 0.0, 0.0, 0.0, 0.0
+        v = self.fast.values(core.K_TR, core.K_TR + 4)
+        return tuple(math.sqrt(max(0.0, x)) for x in v)  # type: ignore[return-value]
+
+    def sensors(self) -> tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float],
+                               float, float]:
+        """The gyro [rad/s], accelerometer [m/s^2], compass [gauss] FRD, pressure [Pa], temperature [degC]
+        as the firmware last read them."""
+        v = self.fast.values(core.K_SNS, core.K_SNS + 11)
+        return (v[0], v[1], v[2]), (v[3], v[4], v[5]), (v[6], v[7], v[8]), v[9], v[10]
+
+    def battery(self) -> tuple[float, float]:
+        """The battery's voltage [V] and current [A] as the firmware last read them."""
+        v = self.fast.values(core.K_SNS + 11, core.K_SNS + 13)
+        return v[0], v[1]
+
+    def gps(self) -> GpsFix | None:
+        """The last GPS fix (None before the first)."""
+        v = self.fast.values(core.K_GPS, core.K_GPS + 10)
+        if v[9] == 0.0 and v[0] == 0.0:
+            return None
+        return GpsFix(int(v[0]), int(v[1]), v[2], v[3], v[4], v[5], (v[6], v[7], v[8]))
+
+    def gps_age_s(self) -> float:
+        f = self.fast.f
+        return f[core.K_TIME] - f[core.K_GPS + 9]
+
+    def sim_state(self) -> tuple[float, ...]:
+        """The simulator's state the readings carried (roll, pitch, yaw, rates, specific force, position,
+        velocity: :mod:`autopilot.hal`'s R_ROLL..R_VEL)."""
+        return tuple(self.fast.values(core.K_SIM, core.K_SIM + 15))
+
+    def vibration(self) -> tuple[float, float, float]:
+        """The IMU's vibration levels [m/s^2] per axis."""
+        v = self.fast.values(core.K_VIBE_SQ, core.K_VIBE_SQ + 3)
+        return math.sqrt(max(0.0, v[0])), math.sqrt(max(0.0, v[1])), math.sqrt(max(0.0, v[2]))
+
+    def events(self) -> tuple[int, int, int, int]:
+        """How often the filter has aligned, started using the GPS, stopped aiding, reset its position."""
+        v = self.fast.values(core.K_EVENTS, core.K_EVENTS + 4)
+        return int(v[0]), int(v[1]), int(v[2]), int(v[3])

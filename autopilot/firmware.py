@@ -20,11 +20,20 @@ from collections.abc import Callable
 from autopilot import core, rc_aux
 from autopilot.battery import CRITICAL, LEVEL_NAMES, Battery
 from autopilot.control import STOPPED, Cascade
-from autopilot.estimator import Estimator
+from autopilot.estimator import EKF_UNINITIALIZED, Estimator, configure_filter
 from autopilot.fence import ALT_MAX, GIVE_UP_DISTANCE, Fence, kind_names
 from autopilot.follow import FollowTarget
 from autopilot.geo import Location, global_to_ned, ned_to_global
-from autopilot.hal import ActuatorCommands, KeyStorage, LogStore, MemoryStorage, MissionStorage, SensorReadings, Storage
+from autopilot.hal import (
+    ActuatorCommands,
+    KeyStorage,
+    LogStore,
+    MemoryStorage,
+    MissionStorage,
+    SensorReadings,
+    Storage,
+    flat_readings,
+)
 from autopilot.interfaces import Vehicle
 from autopilot.logger import EV_LAND_COMPLETE, LoggedVehicle, Logger
 from autopilot.mavlink import signing
@@ -44,7 +53,8 @@ from autopilot.rc import RADIO_TIMEOUT_US, RCInput, SwitchDebounce
 from autopilot.rc_aux import AuxSwitches
 from autopilot.scheduler import Scheduler, Task
 from autopilot.servo_events import ServoRelayEvents
-from autopilot.severity import SEV_CRITICAL, SEV_INFO, SEV_WARNING
+from autopilot.rotation import attitude_error
+from autopilot.severity import SEV_CRITICAL, SEV_EMERGENCY, SEV_INFO, SEV_WARNING
 from autopilot.smartrtl import Breadcrumbs
 
 LOOP_RATE_HZ = 400
@@ -91,6 +101,13 @@ DEFAULT_HOME = Location(-35.363261, 149.165230, 584.0)
 # MAV_SEVERITY
 
 LAND_DETECT_S = 1.0        # ArduCopter's LAND_DETECTOR_TRIGGER_SEC
+EKF_CHECK_ITERATIONS_MAX = 10          # ekf_check.cpp: 1 s of bad checks at 10 Hz is a failure
+EKF_CHECK_WARNING_US = 30_000_000      # "EKF variance" at most every 30 s
+FS_EKF_REPORT_ONLY, FS_EKF_LAND, FS_EKF_ALTHOLD, FS_EKF_LAND_ALWAYS = 0, 1, 2, 3    # FS_EKF_ACTION
+CRASH_CHECK_TRIGGER_S = 2.0            # crash_check.cpp
+CRASH_CHECK_ANGLE_DEG = 30.0
+CRASH_CHECK_ACCEL_MAX = 3.0            # [m/s^2]
+MAG_FIELD_MIN, MAG_FIELD_MAX = 185, 874   # AP_Arming's COMPASS_MIN_FIELD / COMPASS_MAX_FIELD [mGauss]
 
 
 class Firmware:
@@ -136,6 +153,14 @@ class Firmware:
         self.auto: Auto = auto
         self.follow = FollowTarget()       # AP_Follow: the lead vehicle FOLLOW flies after
         self._rc_failsafe = False
+        self._ekf_failsafe = False          # Copter's failsafe.ekf
+        self._ekf_failsafe_acted = False    # (AP_Notify's failsafe_ekf: its action was taken, say when it clears)
+        self._ekf_bad = False
+        self._ekf_fail_count = 0
+        self._ekf_warned_us: int | None = None
+        self._filter_events = (0, 0, 0, 0)
+        self._crash_s = 0.0
+        self._crash_accel = (0.0, 0.0, 0.0)
         self.mode = self._boot = self._boot_mode()
         self._mode_switch = SwitchDebounce()    # the flight-mode switch (not read yet)
         self.armed = False
@@ -173,6 +198,7 @@ class Firmware:
         # what a parameter change reconfigures: only the subsystems whose names changed (each callback runs
         # when a name it read the last time has changed); the modes and tasks read theirs when they run
         self._param_subscriptions = [self.params.subscribe(self._configure_cascade),
+                                     self.params.subscribe(self._configure_filter),
                                      self.params.subscribe(self.fence.configure),
                                      *self.gcs.param_subscriptions()]
         self.apply_param_changes()
@@ -300,6 +326,9 @@ class Firmware:
         except ValueError as exc:
             self.statustext(SEV_WARNING, f"Parameters not applied: {exc}")
 
+    def _configure_filter(self, params: ParamSource) -> None:
+        configure_filter(self.fast, params, self.origin)
+
     # --- status ---------------------------------------------------------------
     @property
     def mixer_out(self) -> MixerOutput:
@@ -311,7 +340,14 @@ class Firmware:
 
     @property
     def ekf_ready(self) -> bool:
-        return self.est.valid and self.time_us >= self.params["SIM_EKF_DELAY"] * 1e6
+        """The estimate has started (the filter aligned) and SIM_EKF_DELAY has passed."""
+        return (self.est.valid and not self.est.status.flags() & EKF_UNINITIALIZED
+                and self.time_us >= self.params["SIM_EKF_DELAY"] * 1e6)
+
+    @property
+    def position_ok(self) -> bool:
+        """An absolute horizontal position to fly on (ArduCopter's position_ok: the EKF's, not in failsafe)."""
+        return self.ekf_ready and self.est.status.has_position() and not self._ekf_failsafe
 
     def statustext(self, severity: int, text: str) -> None:
         self.events.append((self.time_us, severity, text))
@@ -387,9 +423,37 @@ class Firmware:
             return "PreArm: Motors: MOT_SPIN_MIN >= MOT_SPIN_MAX"
         if self.battery.failsafe:
             return f"PreArm: Battery failsafe (battery 1 {LEVEL_NAMES[self.battery.failsafe]})"
+        why = self._sensor_prearm_failure()
+        if why:
+            return why
         why = self._fence_synced().prearm_failure()
         if why:
             return f"PreArm: Fence: {why}"
+        return None
+
+    def _sensor_prearm_failure(self) -> str | None:
+        """AP_Arming's compass and GPS checks and AP_Arming_Copter's mandatory_gps_checks, for a mode that needs
+        a position: a 3D fix, the HDOP, a position estimate, no GPS glitch, the EKF's variances."""
+        status = self.est.status
+        _, _, mag, _, _ = status.sensors()
+        field_mgauss = 1000.0 * math.sqrt(mag[0] ** 2 + mag[1] ** 2 + mag[2] ** 2)
+        if not status.simulated and not MAG_FIELD_MIN <= field_mgauss <= MAG_FIELD_MAX:
+            return f"PreArm: Check mag field: {field_mgauss:4.0f}, max {MAG_FIELD_MAX}, min {MAG_FIELD_MIN}"
+        if not self.mode.requires_position:
+            return None
+        fix = status.gps()
+        if fix is None or fix.fix_type < 3:
+            return "PreArm: GPS 1: Bad fix"
+        if fix.hdop * 100.0 > self.params["GPS_HDOP_GOOD"]:
+            return "PreArm: High GPS HDOP"
+        if not self.position_ok:
+            return "PreArm: Need Position Estimate"
+        thresh = self.params["FS_EKF_THRESH"]
+        if thresh > 0.0:
+            vel, pos, hgt, mag_var = status.variances()
+            for value, what in ((mag_var, "compass"), (pos, "position"), (vel, "velocity"), (hgt, "height")):
+                if value >= thresh:
+                    return f"PreArm: EKF {what} variance"
         return None
 
     def arm(self, force: bool = False) -> tuple[bool, str | None]:
@@ -442,7 +506,7 @@ class Firmware:
             return False, why
         if mode is self.mode:
             return True, None
-        if not self.est.valid or (mode.requires_position and not self.ekf_ready):
+        if not self.est.valid or (mode.requires_position and not self.position_ok):
             why = f"Mode change to {mode.name} failed: requires position"     # ArduCopter's Copter::set_mode
             self.statustext(SEV_WARNING, why)
             return False, why
@@ -548,7 +612,10 @@ class Firmware:
     def start_in_flight(self, readings: SensorReadings, pos_ned: tuple[float, float, float], yaw: float) -> None:
         """A test set-up (the paper's experiment): the vehicle is already where ``readings`` put it -- the
         estimate taken from them, in flight unless on the ground -- armed, and holding ``pos_ned``."""
-        self.est.update(readings)
+        fast = self.fast
+        if self.est.update(readings) and fast.g[core.G_EKF_TYPE] != core.EKF_TYPE_SIM:
+            core.nav_converged(fast.f, fast.g, fast.readings(flat_readings(readings)))     # (the filter converged)
+            self.est.take(readings.time_us)
         self.land_complete = pos_ned[2] >= 0.0
         self.arm(force=True)
         self.set_position_target(pos_ned, yaw)
@@ -786,6 +853,10 @@ class Firmware:
         self.est.take(time_us)
         self._initialise_yaw()
         return self._run_tasks(controls=False)
+
+    def run_control_tasks(self) -> None:
+        """The control loops of a loop period :meth:`update_sensed` left to its caller, run as tasks."""
+        self.scheduler.run_due(CORE_TASKS, self.scheduler.ticks - 1)
 
     def rc_frame(self, frame: tuple[int, ...], time_us: int) -> None:
         """An RC receiver frame that arrived at ``time_us`` (at or before the firmware's time): the one a run
@@ -1067,8 +1138,119 @@ class Firmware:
         motors = [int(round(lo + (hi - lo) * a)) for a in self.cascade.out.actuator]
         return motors + self.servo_pwm[len(motors):]
 
+    def _filter_messages(self) -> None:
+        """The navigation filter's news, as EKF3 tells it."""
+        events = self.est.status.events()
+        seen, self._filter_events = self._filter_events, events
+        if events[0] > seen[0]:
+            self.statustext(SEV_INFO, "EKF3 IMU0 tilt alignment complete")
+            self.statustext(SEV_INFO, "EKF3 IMU0 MAG0 initial yaw alignment complete")
+        if events[1] > seen[1]:
+            if seen[1] == 0:
+                self.statustext(SEV_INFO, "EKF3 IMU0 origin set")
+            self.statustext(SEV_INFO, "EKF3 IMU0 is using GPS")
+        if events[2] > seen[2]:
+            self.statustext(SEV_INFO, "EKF3 IMU0 has stopped aiding")
+
+    def _ekf_over_threshold(self) -> bool:
+        """Copter::ekf_over_threshold: two of compass, velocity and position variances over FS_EKF_THRESH (the
+        velocity over twice counts as two), or the position with one of them."""
+        thresh = self.params["FS_EKF_THRESH"]
+        vel, pos, _, mag = self.est.status.variances()
+        over = 1 if mag >= thresh else 0
+        if vel >= 2.0 * thresh:
+            over += 2
+        elif vel >= thresh:
+            over += 1
+        return (pos >= thresh and over >= 1) or over >= 2
+
+    def _check_ekf(self) -> None:
+        """Copter::ekf_check at 10 Hz: 10 failed checks in a row (over the threshold, or no position) make the
+        EKF failsafe; the count coming back down to 0 clears it."""
+        if not self.ekf_ready:
+            return
+        thresh = self.params["FS_EKF_THRESH"]
+        if not self.armed or thresh <= 0.0:
+            self._ekf_fail_count = 0
+            self._ekf_bad = False
+            self._ekf_failsafe_off()
+            return
+        if self._ekf_over_threshold() or not self.est.status.has_position():
+            if not self._ekf_bad:
+                self._ekf_fail_count += 1
+                if self._ekf_fail_count >= EKF_CHECK_ITERATIONS_MAX:
+                    self._ekf_fail_count = EKF_CHECK_ITERATIONS_MAX
+                    self._ekf_bad = True
+                    if self._ekf_warned_us is None or self.time_us - self._ekf_warned_us > EKF_CHECK_WARNING_US:
+                        self.statustext(SEV_CRITICAL, "EKF variance")
+                        self._ekf_warned_us = self.time_us
+                    self._ekf_failsafe_event()
+        elif self._ekf_fail_count > 0:
+            self._ekf_fail_count -= 1
+            if self._ekf_bad and self._ekf_fail_count == 0:
+                self._ekf_bad = False
+                self._ekf_failsafe_off()
+
+    def _ekf_failsafe_event(self) -> None:
+        """Copter::failsafe_ekf_event: FS_EKF_ACTION in a mode that needs a position (or every mode with 3)."""
+        if self._ekf_failsafe:
+            return
+        self._ekf_failsafe = True
+        if not self.armed:
+            return
+        action = int(self.params["FS_EKF_ACTION"])
+        if self.mode.number == LAND:
+            return                          # LAND lands without a position from now on (do_not_use_GPS)
+        if action == FS_EKF_REPORT_ONLY or (not self.mode.requires_position and action != FS_EKF_LAND_ALWAYS):
+            return
+        if action == FS_EKF_ALTHOLD and not self._rc_failsafe and self.set_mode(ModeNumber.ALT_HOLD)[0]:
+            pass
+        else:
+            self.set_mode(LAND)
+        self._ekf_failsafe_acted = True
+        self.statustext(SEV_CRITICAL, f"EKF Failsafe: changed to {self.mode.name} Mode")
+
+    def _ekf_failsafe_off(self) -> None:
+        if not self._ekf_failsafe:
+            return
+        self._ekf_failsafe = False
+        if self._ekf_failsafe_acted:
+            self._ekf_failsafe_acted = False
+            self.statustext(SEV_CRITICAL, "EKF Failsafe Cleared")
+
+    def _crash_check(self, dt: float) -> None:
+        """Copter::crash_check: armed, not landed, in a mode that checks, the 1 Hz filtered acceleration under
+        3 m/s^2 and the attitude 30 degrees from its target for 2 s: disarm."""
+        e = self.est
+        alpha = core.lowpass_alpha(1.0, dt)
+        acc = self._crash_accel
+        acc = tuple(a + alpha * (b - a) for a, b in zip(acc, (e.ax, e.ay, e.az)))
+        self._crash_accel = acc
+        if not self.armed or self.land_complete or not self.params["FS_CRASH_CHECK"] \
+                or not self.mode.crash_check_enabled:
+            self._crash_s = 0.0
+            return
+        accel = math.sqrt(acc[0] ** 2 + acc[1] ** 2 + acc[2] ** 2)
+        if accel >= CRASH_CHECK_ACCEL_MAX:
+            self._crash_s = 0.0
+            return
+        c = self.cascade.horizontal
+        error = math.degrees(attitude_error(c.roll_target, c.pitch_target, self.targets.yaw, e.roll, e.pitch, e.yaw))
+        if error <= CRASH_CHECK_ANGLE_DEG:
+            self._crash_s = 0.0
+            return
+        self._crash_s += dt
+        if self._crash_s >= CRASH_CHECK_TRIGGER_S:
+            self.statustext(SEV_EMERGENCY, f"Crash: Disarming: AngErr={error:.0f}>{CRASH_CHECK_ANGLE_DEG:.0f}, "
+                                           f"Accel={accel:.1f}<{CRASH_CHECK_ACCEL_MAX:.1f}")
+            self.disarm()
+            self._crash_s = 0.0
+
     def _task_vehicle(self, dt: float) -> None:
-        self.battery.update(self.params, self.cascade.rotor_speed, dt)
+        self._filter_messages()
+        self._check_ekf()
+        self._crash_check(dt)
+        self.battery.update(*self.est.status.battery(), dt)
         self._check_battery_failsafe(dt)
         self._check_rc_failsafe()
         delay = self.params["DISARM_DELAY"]

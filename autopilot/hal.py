@@ -22,28 +22,51 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 Vec3 = tuple[float, float, float]
+
+
+class GpsFix(NamedTuple):
+    """A GPS receiver's solution, as AP_GPS gets it from the receiver (its fix describes the vehicle
+    ``lag`` before it arrives)."""
+
+    fix_type: int        # GPS_FIX_TYPE: 0 no GPS, 1 no fix, 2 2D, 3 3D
+    num_sats: int
+    hdop: float          # horizontal dilution of precision (1.21 in ArduPilot SITL)
+    lat_deg: float
+    lon_deg: float
+    alt_amsl: float      # [m]
+    vel_ned: Vec3        # [m/s]
 
 
 @dataclass(frozen=True, slots=True)
 class SensorReadings:
     """What the flight controller's sensors report at ``time_us``.
 
-    For now the readings are perfect (ground truth); a noise model can sit in
-    ``sitl/sensors.py`` without the firmware noticing.
+    The sensors -- IMU, compass, barometer and GPS -- are what the firmware's estimator flies on
+    (AHRS_EKF_TYPE 3).  The first fields are the simulator's own state, which ArduPilot's SITL hands its
+    firmware too (``sitl->state``): the SIM AHRS backend (AHRS_EKF_TYPE 10) flies on it, and SIMSTATE and
+    AHRS2 report it.
     """
 
     time_us: int
-    roll: float          # [rad]
+    roll: float          # [rad] the simulator's attitude
     pitch: float         # [rad]
     yaw: float           # [rad], in (-pi, pi]
-    rate_frd: Vec3       # body rates p, q, r [rad/s]
-    accel_frd: Vec3      # specific force measured by the IMU [m/s^2] (level at rest: (0, 0, -g))
-    pos_ned: Vec3        # position relative to home [m]
-    vel_ned: Vec3        # velocity [m/s]
+    rate_frd: Vec3       # body rates p, q, r [rad/s] (true)
+    accel_frd: Vec3      # true specific force [m/s^2] (level at rest: (0, 0, -g))
+    pos_ned: Vec3        # true position relative to home [m]
+    vel_ned: Vec3        # true velocity [m/s]
     rc_pwm: tuple[int, ...] = ()   # a new RC receiver frame, PWM per channel from 1 [us]; () = none this tick
+    gyro_frd: Vec3 = (0.0, 0.0, 0.0)     # the IMU's gyro [rad/s]
+    imu_accel_frd: Vec3 = (0.0, 0.0, 0.0)   # the IMU's accelerometer [m/s^2]
+    mag_frd: Vec3 = (0.0, 0.0, 0.0)      # the compass [gauss]
+    pressure_pa: float = 101325.0        # the barometer [Pa]
+    temperature_c: float = 25.0          # [degC]
+    gps: GpsFix | None = None            # a fix that arrived this period, else None
+    battery_v: float = 0.0               # the battery monitor's voltage [V] and current [A]
+    battery_a: float = 0.0
 
 
 def wrap_pi(angle: float) -> float:
@@ -59,10 +82,26 @@ def wrap_pi(angle: float) -> float:
 
 
 #: The readings as one flat float array (the compiled flight core's, ``autopilot/core.py``): the offsets of
-#: roll, pitch, yaw [rad], the rates p, q, r [rad/s], the specific force FRD [m/s^2], the position and the
-#: velocity NED [m, m/s] -- :class:`SensorReadings`' fields in their order, RC frames apart.
+#: the simulator's state -- roll, pitch, yaw [rad], the rates p, q, r [rad/s], the specific force FRD
+#: [m/s^2], the position and the velocity NED [m, m/s] -- then the sensors: gyro [rad/s] and accelerometer
+#: [m/s^2] FRD, compass FRD [gauss], pressure [Pa], temperature [degC], and the GPS: 1.0 when a fix arrived
+#: this period, its fix type, satellites, HDOP, latitude and longitude [deg], altitude AMSL [m], velocity
+#: NED [m/s]; the battery's voltage [V] and current [A] -- :class:`SensorReadings`' fields in their order, RC
+#: frames apart.
 R_ROLL, R_PITCH, R_YAW, R_RATE, R_ACCEL, R_POS, R_VEL = 0, 1, 2, 3, 6, 9, 12
-READINGS_LEN = 15
+R_GYRO, R_IMU_ACCEL, R_MAG, R_PRESSURE, R_TEMPERATURE = 15, 18, 21, 24, 25
+R_GPS_NEW, R_GPS_FIX, R_GPS_SATS, R_GPS_HDOP, R_GPS_LAT, R_GPS_LON, R_GPS_ALT, R_GPS_VEL = 26, 27, 28, 29, 30, 31, 32, 33
+R_BATTERY_V, R_BATTERY_A = 36, 37
+READINGS_LEN = 38
+
+
+def flat_readings(s: SensorReadings) -> list[float]:
+    """:class:`SensorReadings` as the flat readings (RC frames apart)."""
+    fix = s.gps
+    gps = [0.0] * 10 if fix is None else [1.0, float(fix.fix_type), float(fix.num_sats), fix.hdop, fix.lat_deg,
+                                          fix.lon_deg, fix.alt_amsl, *fix.vel_ned]
+    return [s.roll, s.pitch, s.yaw, *s.rate_frd, *s.accel_frd, *s.pos_ned, *s.vel_ned, *s.gyro_frd,
+            *s.imu_accel_frd, *s.mag_frd, s.pressure_pa, s.temperature_c, *gps, s.battery_v, s.battery_a]
 
 
 @dataclass(frozen=True, slots=True)

@@ -60,3 +60,12 @@ def frd_to_ned(r: Rows, v_frd: tuple[float, float, float]) -> tuple[float, float
     return (r[0][0] * x + r[0][1] * y + r[0][2] * z,
             r[1][0] * x + r[1][1] * y + r[1][2] * z,
             r[2][0] * x + r[2][1] * y + r[2][2] * z)
+
+
+def attitude_error(roll_t: float, pitch_t: float, yaw_t: float, roll: float, pitch: float, yaw: float) -> float:
+    """The angle [rad] of the rotation from one attitude to another (AC_AttitudeControl's
+    get_att_error_angle_deg, in radians): 2 acos |q_target . q|."""
+    a = euler_to_quat(roll_t, pitch_t, yaw_t)
+    b = euler_to_quat(roll, pitch, yaw)
+    dot = abs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3])
+    return 2.0 * math.acos(min(1.0, dot))

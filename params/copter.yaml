@@ -124,15 +124,6 @@ params:
   BATT_CELLS:
     {type: INT8, default: 3, min: 1, max: 14, unit: "",
      description: "lithium cells in series (4.2 V full, 3.5 V empty each)"}
-  BATT_EFFICIENCY:
-    {type: REAL32, default: 0.6, min: 0.1, max: 1.0, unit: "",
-     description: "motor and ESC efficiency used to estimate current from rotor power"}
-  BATT_IDLE_W:
-    {type: REAL32, default: 2.0, min: 0.0, max: 100.0, unit: W,
-     description: "electronics power drawn with the motors stopped"}
-  BATT_RESISTANCE:
-    {type: REAL32, default: 0.02, min: 0.0, max: 1.0, unit: ohm,
-     description: "battery internal resistance (voltage sag under load)"}
   BATT_LOW_VOLT:
     {type: REAL32, default: 10.5, min: 0.0, max: 100.0, unit: V,
      description: "battery failsafe: below this voltage for BATT_LOW_TIMER the battery is low, 0 = unused"}

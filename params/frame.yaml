@@ -42,6 +42,3 @@ params:
   MOT_OMEGA_MAX:
     {type: REAL32, default: 312.0, min: 1.0, max: 5000.0, unit: rad/s,
      description: "not in ArduCopter: this emulator's ESC calibration, the rotor speed commanded at actuator output 1"}
-  MDL_KM:
-    {type: REAL32, default: 7.5e-7, min: 1.0e-10, max: 1.0e-3, unit: N m s^2,
-     description: "not in ArduCopter: rotor drag-moment coefficient k_M, for the battery monitor's current estimate from rotor power"}

@@ -29,7 +29,7 @@ params:
      description: "channel 0 stream rate of VFR_HUD"}
   SR0_EXTRA3:
     {type: INT16, default: 1, min: 0, max: 400, unit: Hz,
-     description: "channel 0 stream rate of SYSTEM_TIME, BATTERY_STATUS, EKF_STATUS_REPORT, VIBRATION, HOME_POSITION"}
+     description: "channel 0 stream rate of SYSTEM_TIME, BATTERY_STATUS, EKF_STATUS_REPORT, VIBRATION, HOME_POSITION, TERRAIN_REPORT, AHRS2, SIMSTATE"}
   SR0_PARAMS:
     {type: INT16, default: 10, min: 0, max: 400, unit: Hz,
      description: "channel 0 stream rate of PARAM_VALUE (kept for ArduPilot compatibility; parameter lists are paced separately)"}
@@ -59,7 +59,7 @@ params:
      description: "channel 1 stream rate of VFR_HUD"}
   SR1_EXTRA3:
     {type: INT16, default: 1, min: 0, max: 400, unit: Hz,
-     description: "channel 1 stream rate of SYSTEM_TIME, BATTERY_STATUS, EKF_STATUS_REPORT, VIBRATION, HOME_POSITION"}
+     description: "channel 1 stream rate of SYSTEM_TIME, BATTERY_STATUS, EKF_STATUS_REPORT, VIBRATION, HOME_POSITION, TERRAIN_REPORT, AHRS2, SIMSTATE"}
   SR1_PARAMS:
     {type: INT16, default: 10, min: 0, max: 400, unit: Hz,
      description: "channel 1 stream rate of PARAM_VALUE (kept for ArduPilot compatibility; parameter lists are paced separately)"}
@@ -89,7 +89,7 @@ params:
      description: "channel 2 stream rate of VFR_HUD"}
   SR2_EXTRA3:
     {type: INT16, default: 1, min: 0, max: 400, unit: Hz,
-     description: "channel 2 stream rate of SYSTEM_TIME, BATTERY_STATUS, EKF_STATUS_REPORT, VIBRATION, HOME_POSITION"}
+     description: "channel 2 stream rate of SYSTEM_TIME, BATTERY_STATUS, EKF_STATUS_REPORT, VIBRATION, HOME_POSITION, TERRAIN_REPORT, AHRS2, SIMSTATE"}
   SR2_PARAMS:
     {type: INT16, default: 10, min: 0, max: 400, unit: Hz,
      description: "channel 2 stream rate of PARAM_VALUE (kept for ArduPilot compatibility; parameter lists are paced separately)"}
@@ -119,7 +119,7 @@ params:
      description: "channel 3 stream rate of VFR_HUD"}
   SR3_EXTRA3:
     {type: INT16, default: 1, min: 0, max: 400, unit: Hz,
-     description: "channel 3 stream rate of SYSTEM_TIME, BATTERY_STATUS, EKF_STATUS_REPORT, VIBRATION, HOME_POSITION"}
+     description: "channel 3 stream rate of SYSTEM_TIME, BATTERY_STATUS, EKF_STATUS_REPORT, VIBRATION, HOME_POSITION, TERRAIN_REPORT, AHRS2, SIMSTATE"}
   SR3_PARAMS:
     {type: INT16, default: 10, min: 0, max: 400, unit: Hz,
      description: "channel 3 stream rate of PARAM_VALUE (kept for ArduPilot compatibility; parameter lists are paced separately)"}

@@ -87,7 +87,7 @@ class Batch:
         s[4] = yaw
         readings = np.zeros(READINGS_LEN)
         kernel.sense(s, self.K[i][kernel.K_GRAVITY], readings, np.zeros(kernel.T_LEN))
-        core.estimate(f, readings)  # type: ignore[arg-type]   # (a numpy array, as the compiled core takes)
+        core.estimate(f, g, readings)  # type: ignore[arg-type]   # (a numpy array, as the compiled core takes)
         g[core.G_POS_T:core.G_POS_T + 3] = pos
         g[core.G_YAW_T] = core.wrap_pi(f[core.E_YAW])      # Targets.hold of the estimate's heading
 
@@ -205,9 +205,12 @@ class _Templates:
             u = [0.0] * kernel.U_LEN
             u[kernel.U_ALPHA] = v.rotors.lag_alpha(h.physics_dt)
             u[kernel.U_DT] = h.physics_dt
+            u[kernel.U_MOTOR:kernel.U_MOTOR + 4] = [1.0] * 4     # every motor whole
+            u[kernel.U_SUPPLY] = 1.0                            # (no battery model in a batch)
             g = list(fw.fast.g)
             g[core.G_PATH] = core.PATH_NONE          # raw targets only: no mode's path, nothing watched
             g[core.G_LAND_WATCH] = g[core.G_SRTL_WATCH] = 0.0
+            g[core.G_EKF_TYPE] = core.EKF_TYPE_SIM   # (the batch flies on the simulator's state: no sensors)
             found = {"s": v.flat_state(False), "k": list(v.flat_coefficients(False)),
                      "f": fw.fast.values(0, core.F_LEN), "g": g, "u": u}
         finally:

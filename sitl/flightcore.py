@@ -21,50 +21,69 @@ import math
 
 from autopilot import core
 from autopilot.core import (
+    EKF_TYPE_SIM,
+    G_DT,
+    G_EKF_TYPE,
     G_POS_T,
     G_YAW_T,
     H_PITCH_T,
     H_ROLL_T,
+    K_TIME,
     O_ROTOR,
     breadcrumb_trigger,
     core_tasks,
+    estimate,
     estimate_trig,
     land_trigger,
     path_ended,
+    record_sensors,
     tick_controls,
 )
 from autopilot.hal import R_ROLL, R_YAW
-from sitl import kernel
-from sitl.kernel import K_GRAVITY, S_ROTOR, U_WIND, physics_step, sense
+from sitl import kernel, sensorkernel
+from sitl.kernel import K_GRAVITY, S_ROTOR, T_AHEAD, U_WIND, physics_step, sense
+from sitl.sensorkernel import sense_sensors
+
+AHEAD_ESTIMATED, AHEAD_BAD = 1.0, 2.0     # t[T_AHEAD]: the next period sensed, its estimate made / refused
 
 MAX_CHUNK = 64           # the most loop periods one run_chunk call runs (the 10 Hz tasks end a run at 40)
 #: values per truth-log row (sitl.logs.TRUTH_COLUMNS: time, state, targets, rotor speeds and commands, mode
 #: number, armed)
 TRUTH_LEN = 29
 SIGNATURE = ("int64(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], "
-             "float64[::1], float64[::1], int64, int64, int64, float64[::1], int64, int64, int64, int64, float64, "
-             "float64)")
-SENSE_SIGNATURE = "boolean(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1])"
+             "float64[::1], float64[::1], float64[:, ::1], int64, float64[::1], int64, int64, int64, float64[::1], "
+             "int64, int64, int64, int64, float64, float64)")
+SENSE_SIGNATURE = ("boolean(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], "
+                   "float64[::1], float64[::1])")
 
 
-def estimate_sensed(f, rd, s, t) -> bool:
-    """The firmware's estimate (:func:`autopilot.core.estimate`) from the readings :func:`sitl.kernel.sense`
-    made of the state ``s``, with the trigonometry it found (``t``): the readings' angles are the state's --
-    the same cosines and sines -- but where an angle was wrapped into (-pi, pi]."""
+def estimate_sensed(f, g, rd, s, t) -> bool:
+    """The firmware's estimate (:func:`autopilot.core.estimate`) from the readings the sensors made of the
+    state ``s``.  Flying on the simulator's state (AHRS_EKF_TYPE 10) it takes the trigonometry
+    :func:`sitl.kernel.sense` found (``t``): the readings' angles are the state's -- the same cosines and
+    sines -- but where an angle was wrapped into (-pi, pi]."""
+    if g[G_EKF_TYPE] != EKF_TYPE_SIM:
+        return estimate(f, g, rd)
     cr, sr, cy, sy = t[0], t[1], t[4], t[5]
     roll, yaw = rd[R_ROLL], rd[R_YAW]
     if roll != s[0]:
         cr, sr = math.cos(roll), math.sin(roll)
     if yaw != s[4]:
         cy, sy = math.cos(yaw), math.sin(yaw)
-    return estimate_trig(f, rd, cr, sr, t[2], t[3], cy, sy)
+    if not estimate_trig(f, rd, cr, sr, t[2], t[3], cy, sy):
+        return False
+    f[K_TIME] += g[G_DT]
+    record_sensors(f, g, rd)
+    return True
 
 
-def sense_estimate(s, k, f, rd, t) -> bool:
-    """The noise-free sensors' readings of the world's state ``s`` turned into the firmware's estimate in
-    ``f`` (False, ``f`` untouched, if they are not finite); ``t``: room for the state's trigonometry."""
+def sense_estimate(s, k, w, nz, f, g, rd, t) -> bool:
+    """The sensors' readings of the world's state ``s`` (``w``: their configuration and state, ``nz``: this
+    period's random numbers) turned into the firmware's estimate in ``f`` (False, ``f`` untouched, if the
+    estimate refuses them); ``t``: room for the state's trigonometry."""
     sense(s, k[K_GRAVITY], rd, t)
-    return estimate_sensed(f, rd, s, t)
+    sense_sensors(s, w, nz, rd, t)
+    return estimate_sensed(f, g, rd, s, t)
 
 
 def truth_row(rows, b, time_us, s, f, g, commands, mode_number, armed) -> None:
@@ -85,7 +104,7 @@ def truth_row(rows, b, time_us, s, f, g, commands, mode_number, armed) -> None:
     rows[b + 28] = armed
 
 
-def run_chunk(s, k, f, g, rd, u, t, winds, n, tick0, multiple, rows, record, row0, time_us, period_us,
+def run_chunk(s, k, f, g, rd, u, t, winds, nz, nz0, w, n, tick0, multiple, rows, record, row0, time_us, period_us,
               mode_number, armed):
     """Loop period number ``tick0`` from its control tasks on (its estimate made and its other tasks run
     by the firmware) and the ``n`` - 1 quiet periods after it; returns how many periods ran: fewer when the
@@ -98,17 +117,28 @@ def run_chunk(s, k, f, g, rd, u, t, winds, n, tick0, multiple, rows, record, row
     firmware's state and configuration (:mod:`autopilot.core`); ``rd``: room for the readings; ``u``: the
     physics inputs (:data:`sitl.kernel.U_LEN`) with the motor lag and the physics step set, no push; ``t``:
     the state's trigonometry (:data:`sitl.kernel.T_LEN`, as :func:`sense_estimate` left it); ``winds``: the
-    air's velocity NED per period (3 values each); ``multiple``: physics steps per period.
+    air's velocity NED per period (3 values each); ``nz``: the sensors' random numbers, row ``nz0`` on for
+    the periods after the first; ``w``: the sensors' configuration and state; ``multiple``: physics steps
+    per period.  A run that stops at an event the firmware must see leaves that period sensed and its
+    estimate made (``t[T_AHEAD]`` = :data:`AHEAD_ESTIMATED`; :data:`AHEAD_BAD` if the estimate refused the
+    readings): the firmware's tasks are what it has left.
     With ``record``, a truth-log row per period (:func:`truth_row`) into ``rows`` from row ``row0``:
     ``time_us`` is when the first period starts, ``mode_number`` and ``armed`` the firmware's."""
+    t[T_AHEAD] = 0.0
     for j in range(n):
         if j == 0:
             core_tasks(f, g, tick0)
         else:
+            if path_ended(f, g):
+                return j
             sense(s, k[K_GRAVITY], rd, t)
+            sense_sensors(s, w, nz[nz0 + j - 1], rd, t)
             tick = tick0 + j
-            if (path_ended(f, g) or land_trigger(f, g, rd, tick) or breadcrumb_trigger(g, rd, tick)
-                    or not estimate_sensed(f, rd, s, t)):
+            if not estimate_sensed(f, g, rd, s, t):
+                t[T_AHEAD] = AHEAD_BAD
+                return j
+            if land_trigger(f, g, tick) or breadcrumb_trigger(f, g, tick):
+                t[T_AHEAD] = AHEAD_ESTIMATED
                 return j
             tick_controls(f, g, tick)
         for i in range(4):
@@ -136,7 +166,7 @@ BATCH_SIGNATURE = ("void(float64[:, ::1], float64[:, ::1], float64[:, ::1], floa
 
 def run_batch(S, K, F, G, RD, U, T, W, ok, n, tick0, multiple):
     """``n`` loop periods from period number ``tick0`` of every vehicle ``i`` with ``ok[i]`` != 0: per
-    period the noise-free sensors, the firmware's estimate and control loops (:func:`autopilot.core.fast_tick`'s)
+    period the simulator's state as the readings (the vehicles fly on it: AHRS_EKF_TYPE 10), the firmware's estimate and control loops (:func:`autopilot.core.fast_tick`'s)
     and the physics, each vehicle in its rows of the (vehicles, ...) arrays -- ``S`` the world's state,
     ``K`` its coefficients, ``F``/``G`` the firmware's state and configuration, ``RD`` room for the readings,
     ``U`` the physics inputs (lag and step set), ``T`` room for the trigonometry, ``W`` the steady wind
@@ -150,7 +180,7 @@ def run_batch(S, K, F, G, RD, U, T, W, ok, n, tick0, multiple):
             u[U_WIND + q] = W[i, q]
         for j in range(n):
             sense(s, k[K_GRAVITY], rd, t)
-            if not estimate_sensed(f, rd, s, t):
+            if not estimate_sensed(f, g, rd, s, t):
                 ok[i] = 0.0
                 break
             tick_controls(f, g, tick0 + j)
@@ -162,10 +192,11 @@ def run_batch(S, K, F, G, RD, U, T, W, ok, n, tick0, multiple):
 compiled: dict = {}          # name -> compiled function, once ready: run_chunk, sense_estimate and the firmware's
                              # core functions (for autopilot.core.FastLoop.use_compiled)
 _HELPERS = (core.wrap_pi, kernel._derivatives_trig, kernel._derivatives, kernel.physics_step, kernel.sense,
+            sensorkernel.isa_pressure, sensorkernel.isa_temperature, sensorkernel.sense_sensors,
             *core.COMPILED, truth_row, estimate_sensed)
 _ENTRIES = ((sense_estimate, SENSE_SIGNATURE), (run_chunk, SIGNATURE), (run_batch, BATCH_SIGNATURE))
 #: autopilot.core.FAST_FUNCTIONS (the firmware's tasks call them one by one) and their signatures
-FAST_SIGNATURES = {"estimate": "boolean(float64[::1], float64[::1])",
+FAST_SIGNATURES = {"estimate": "boolean(float64[::1], float64[::1], float64[::1])",
                    **{name: "void(float64[::1], float64[::1], float64)"
                       for name in ("position_xy", "altitude", "attitude", "rate")}}
 assert set(FAST_SIGNATURES) == set(core.FAST_FUNCTIONS)

@@ -22,10 +22,12 @@ from autopilot.hal import READINGS_LEN, ActuatorCommands
 from autopilot.mixer import Motors
 from autopilot.params import ParameterRegistry
 from sitl import flightcore, kernel
+from sitl import sensorkernel as sk
 from sitl.airframe import Airframe, load_airframe
+from sitl.battery import UPDATE_PERIODS, SimBattery
 from sitl.dynamics import State
 from sitl.environment import Wind
-from sitl.sensors import RC_FAIL_NEUTRAL, RC_FAIL_NO_PULSES, RC_NEUTRAL, RC_REST_PWM, Sensors
+from sitl.sensors import RC_FAIL_NEUTRAL, RC_FAIL_NO_PULSES, RC_NEUTRAL, RC_REST_PWM, Sensors, readings_from_flat
 from sitl.vehicle import Vehicle
 
 
@@ -47,12 +49,13 @@ def firmware_params_for(airframe: Airframe, params: ParameterRegistry | None = N
         "FRAME_TYPE": 1 if geometry == "x" else 0,
         "MOT_OMEGA_MAX": airframe.rotor_speed_max,
         "MOT_THST_HOVER": round(min(HOVER_MAX, max(HOVER_MIN, motors.hover_throttle(hover_fraction))), 4),
-        "MDL_KM": airframe.moment_coefficient,
     })
     return params
 
 
 MAX_CHUNK = flightcore.MAX_CHUNK      # the most loop periods advance() runs at once
+SENSOR_STREAM = 0x5E75               # (the sensors' generator: seeded by [seed, this])
+AHEAD_NONE, AHEAD_ESTIMATED, AHEAD_BAD = 0.0, 1.0, 2.0   # sitl.flightcore's T_AHEAD
 
 
 class Harness:
@@ -66,7 +69,7 @@ class Harness:
     def __init__(self, airframe: Airframe | None = None, params: ParameterRegistry | None = None,
                  physics_multiple: int = 1, initial_state: State | None = None,
                  firmware_airframe: Airframe | None = None, configure_firmware: bool = True,
-                 sensors: Sensors | None = None, rng=None, **firmware_options):
+                 sensors: Sensors | None = None, rng=None, seed: int = 0, **firmware_options):
         self.airframe = airframe if airframe is not None else load_airframe()
         if configure_firmware:
             params = firmware_params_for(firmware_airframe or self.airframe, params, as_defaults=True)
@@ -77,7 +80,12 @@ class Harness:
         self.period_us = self.firmware.scheduler.period_us
         self.physics_dt = self.period_us * 1e-6 / physics_multiple
         self.vehicle = Vehicle(self.airframe, initial_state)
-        self.sensors = sensors if sensors is not None else Sensors()
+        # the sensors' noise: its own generator, seeded by ``seed`` (the gusts draw from ``rng``)
+        self.sensors = sensors if sensors is not None else Sensors(
+            np.random.default_rng([seed, SENSOR_STREAM]), self.firmware.origin, self.period_us * 1e-6)
+        self._ahead = AHEAD_NONE             # the next loop period already sensed (and estimated) by the flight core
+        self.battery = SimBattery()
+        self._battery_update()
         self.wind = Wind(rng)                 # SIM_WIND_* from the parameters; rng: the gusts' numpy Generator
         self._world_version = -1
         # the weather, the receiver and a shove are parameters: scripts change them in flight
@@ -114,10 +122,28 @@ class Harness:
         """The SIM_* parameters of the world that a change applies to at once (only when one of them changed)."""
         self.wind.configure(p["SIM_WIND_SPD"], p["SIM_WIND_DIR"], p["SIM_WIND_TURB"])
         self.sensors.receiver.fail = int(p["SIM_RC_FAIL"])
+        self.sensors.configure(p, self.airframe.rotor_speed_max)
+        self.battery.configure(p)
+        failed, factor = int(p["SIM_ENGINE_FAIL"]), p["SIM_ENGINE_MUL"]
+        self.vehicle.motor_factor = tuple(factor if failed & (1 << i) else 1.0 for i in range(4))
         if p["SIM_SHOVE_TIME"] and not self._shove_end_us:
             self._shove_end_us = self.time_us + int(p["SIM_SHOVE_TIME"]) * 1000
 
+    def _battery_update(self, dt: float = 0.0) -> None:
+        b = self.battery
+        if dt > 0.0:
+            b.update(self.vehicle.rotors.speed, self.airframe.moment_coefficient, dt)
+        self.vehicle.supply = b.supply
+        w = self.sensors.w
+        w[sk.W_BATTERY], w[sk.W_BATTERY + 1] = b.voltage, b.current
+
+    def _periods_to_battery(self) -> int:
+        """Loop periods from this one to the next the battery is updated in (sitl.battery.UPDATE_PERIODS)."""
+        return UPDATE_PERIODS - (self.time_us // self.period_us) % UPDATE_PERIODS
+
     def _update_world(self) -> None:
+        if (self.time_us // self.period_us) % UPDATE_PERIODS == 0 and self.time_us > 0:
+            self._battery_update(UPDATE_PERIODS * self.period_us * 1e-6)
         p = self.firmware.params
         if p.version != self._world_version:
             self._world_version = p.version
@@ -148,10 +174,25 @@ class Harness:
     def _step_objects(self) -> None:
         """The loop period through the objects: sensors, firmware, physics."""
         self._deliver_folded_frame()
-        readings = self.sensors.read(self.vehicle, self.time_us)
-        if readings.rc_pwm:
-            self._frame_sent = readings.rc_pwm
-        self._commands = cmds = self.firmware.update(readings)
+        ahead, self._ahead = self._ahead, AHEAD_NONE
+        fw = self.firmware
+        if ahead == AHEAD_ESTIMATED:          # the flight core sensed this period and made its estimate
+            frame = self.sensors.receiver.read(self.time_us)
+            if frame:
+                self._frame_sent = frame
+            if fw.update_sensed(self.time_us, frame):
+                fw.run_control_tasks()
+            cmds = ActuatorCommands(self.time_us, fw.cascade.rotor_speed, fw.motors_armed())
+        else:
+            if ahead == AHEAD_BAD:            # sensed, readings the estimate refused: the firmware's own handling
+                rd, _, _, _ = self._buffers(isinstance(self._bufs, tuple) and self._bufs[0])
+                readings = readings_from_flat(rd, self.time_us, self.sensors.receiver.read(self.time_us))
+            else:
+                readings = self.sensors.read(self.vehicle, self.time_us)
+            if readings.rc_pwm:
+                self._frame_sent = readings.rc_pwm
+            cmds = fw.update(readings)
+        self._commands = cmds
         dt = self.physics_dt
         for _ in range(self.physics_multiple):
             self.vehicle.step(cmds.rotor_speed, dt)
@@ -168,11 +209,16 @@ class Harness:
         return compiled
 
     def _buffers(self, compiled: bool) -> tuple:
-        """The readings, physics inputs, trigonometry and winds the flight core works in, kept between calls."""
+        """The readings, physics inputs, trigonometry and winds the flight core works in, kept between calls
+        (the readings and the trigonometry carried over when the kind of array changes)."""
         if self._bufs is None or self._bufs[0] != compiled:
             make = np.zeros if compiled else (lambda n: [0.0] * n)
-            self._bufs = (compiled, make(READINGS_LEN), make(kernel.U_LEN), make(kernel.T_LEN),
-                          make(3 * MAX_CHUNK))
+            bufs = (compiled, make(READINGS_LEN), make(kernel.U_LEN), make(kernel.T_LEN), make(3 * MAX_CHUNK))
+            if self._bufs is not None:
+                for old, new in ((self._bufs[1], bufs[1]), (self._bufs[3], bufs[3])):
+                    for i in range(len(new)):
+                        new[i] = float(old[i])
+            self._bufs = bufs
         return self._bufs[1:]
 
     def advance(self, max_steps: int = MAX_CHUNK, truth=None) -> int:
@@ -182,19 +228,24 @@ class Harness:
         ``truth``: ``(rows, row)``, a flat float64 array and the row from which to write a truth-log row per
         period (:func:`sitl.flightcore.truth_row`; room for ``max_steps`` rows)."""
         v, sensors, fw = self.vehicle, self.sensors, self.firmware
-        if v._flat_k is None or (sensors.rng is not None and (sensors.gyro_noise or sensors.accel_noise)):
-            return self._one_step(truth, self.step)   # the paper's fidelity and sensor noise: the objects only
+        if v._flat_k is None:
+            return self._one_step(truth, self.step)   # the paper's fidelity: the objects only
         compiled = self._compiled()
         self._update_world()
-        if self._shove_end_us or v.shove_frd != (0.0, 0.0, 0.0):
+        if self._shove_end_us or v.shove_frd != (0.0, 0.0, 0.0) or self._ahead == AHEAD_BAD:
             return self._one_step(truth, self._step_objects)
         fast = fw.fast
         rd, u, t, winds = self._buffers(compiled is not None)
         s = v.flat_state(compiled is not None)
         k = v.flat_coefficients(compiled is not None)
-        sense = compiled["sense_estimate"] if compiled else flightcore.sense_estimate
-        if not sense(s, k, fast.f, rd, t):    # readings not finite: the firmware's own handling
-            return self._one_step(truth, self._step_objects)
+        row = sensors.rows(MAX_CHUNK)
+        if self._ahead == AHEAD_NONE:
+            sense = compiled["sense_estimate"] if compiled else flightcore.sense_estimate
+            sensors.cursor = row + 1
+            if not sense(s, k, sensors.w, sensors.noise[row], fast.f, fast.g, rd, t):
+                self._ahead = AHEAD_BAD           # readings the estimate refuses: the firmware's own handling
+                return self._one_step(truth, self._step_objects)
+        self._ahead = AHEAD_NONE
         period = self.period_us
         self._deliver_folded_frame()
         receiver = sensors.receiver
@@ -211,7 +262,7 @@ class Harness:
             return self._one_step(truth, motor_test)
         # the quiet periods after this one, as the firmware allows; the RC frames due meanwhile are taken at
         # once when they repeat the last one (only their time is news), else the next one ends them
-        limit = min(max_steps, MAX_CHUNK) - 1
+        limit = min(max_steps, MAX_CHUNK, self._periods_to_battery()) - 1
         if not self._frames_repeat():
             limit = min(limit, (receiver.next_frame_us - self.time_us + period - 1) // period - 1)
         quiet = fw.quiet_ticks(limit)
@@ -223,12 +274,19 @@ class Harness:
         wind.fill(winds, 1, quiet, dt)
         u[kernel.U_ALPHA] = v.rotors.lag_alpha(self.physics_dt)
         u[kernel.U_DT] = self.physics_dt
+        for i in range(4):
+            u[kernel.U_MOTOR + i] = v.motor_factor[i]
+        u[kernel.U_SUPPLY] = v.supply
         run = compiled["run_chunk"] if compiled else flightcore.run_chunk
         n = quiet + 1
         rows, row0 = truth if truth is not None else (self._no_rows, 0)
-        done = run(s, k, fast.f, fast.g, rd, u, t, winds, n, fw.scheduler.ticks - 1, self.physics_multiple, rows,
-                   0 if truth is None else 1, row0, self.time_us, period, float(fw.mode.number),
-                   1.0 if fw.armed else 0.0)
+        nz0 = sensors.cursor
+        done = run(s, k, fast.f, fast.g, rd, u, t, winds, sensors.noise, nz0, sensors.w, n, fw.scheduler.ticks - 1,
+                   self.physics_multiple, rows, 0 if truth is None else 1, row0, self.time_us, period,
+                   float(fw.mode.number), 1.0 if fw.armed else 0.0)
+        ahead = float(t[kernel.T_AHEAD])
+        sensors.cursor = nz0 + done - 1 + (1 if ahead != AHEAD_NONE else 0)
+        self._ahead = ahead
         if done < n:        # stopped early (a watched event next, or readings gone bad): the gusts not used
             wind.restore(saved)             # are drawn again for the periods that come
             for _ in range(done - 1):

@@ -14,10 +14,13 @@ the plain step runs: as both give the same numbers, when the switch happens chan
 Layouts (float64 arrays):
 
 * state ``s``: the 12-vector of (18) (``sitl.dynamics.State`` order), then the four rotor speeds [rad/s],
-  the on-ground flag (1.0 / 0.0) and the last step's mean acceleration NED [m/s^2]: :data:`STATE_LEN`.
+  the on-ground flag (1.0 / 0.0), the last step's mean acceleration NED [m/s^2] and the crashed flag: a
+  touchdown faster than :data:`CRASH_SPEED` or tilted past 60 degrees leaves the vehicle on its side, on
+  the ground for good: :data:`STATE_LEN`.
 * coefficients ``k``: :func:`coefficients` of an airframe, :data:`K_LEN` values.
 * inputs ``u``: rotor commands [rad/s] (4), wind NED [m/s] (3), push FRD [m/s^2] (3), motor-lag alpha,
-  dt [s]: :data:`U_LEN`.
+  dt [s], each motor's thrust factor (4: SIM_ENGINE_FAIL / SIM_ENGINE_MUL) and the supply's share of
+  the rotors' top speed (the battery's voltage over its full voltage): :data:`U_LEN`.
 * trigonometry ``t``: the cosines and sines of the state's three angles, written by :func:`sense`, valid
   (``t[T_VALID]`` = 1) until the state moves: the estimate and the first RK4 stage of the physics step
   take them instead of computing the same six numbers again (:data:`T_LEN`).
@@ -48,13 +51,15 @@ from sitl.rotors import ROTOR_LAYOUTS
 log = logging.getLogger("xquad.kernel")
 
 K_GRAVITY = 21             # the airframe's gravity in the coefficients
-STATE_LEN = 20             # 12 rigid-body states, 4 rotor speeds, on-ground, 3 accelerations
-S_ROTOR, S_GROUND, S_ACCEL = 12, 16, 17
+STATE_LEN = 21             # 12 rigid-body states, 4 rotor speeds, on-ground, 3 accelerations, crashed
+S_ROTOR, S_GROUND, S_ACCEL, S_CRASHED = 12, 16, 17, 20
 K_LEN = 34
-U_LEN = 12
-U_WIND, U_SHOVE, U_ALPHA, U_DT = 4, 7, 10, 11
-T_LEN = 7                  # trig: cos, sin of the state's roll, pitch, yaw as sense found them; 1.0: still so
-T_VALID = 6
+U_LEN = 17
+U_WIND, U_SHOVE, U_ALPHA, U_DT, U_MOTOR, U_SUPPLY = 4, 7, 10, 11, 12, 16
+CRASH_SPEED = 5.0          # [m/s] a touchdown faster than this (or tilted past CRASH_TILT) is a crash
+CRASH_COS_TILT = 0.5       # cos 60 deg
+T_LEN = 8                  # trig: cos, sin of the state's roll, pitch, yaw as sense found them; 1.0: still so;
+T_VALID, T_AHEAD = 6, 7    # and the flight core's note that the next loop period is sensed already (sitl.flightcore)
 
 
 def coefficients(af: Airframe) -> np.ndarray:
@@ -125,8 +130,9 @@ def physics_step(s, u, k, n, t):
     wn, we, wd = u[U_WIND], u[U_WIND + 1], u[U_WIND + 2]
     fx, fy, fz = u[U_SHOVE], u[U_SHOVE + 1], u[U_SHOVE + 2]
     shove = fx != 0.0 or fy != 0.0 or fz != 0.0
+    supply = u[U_SUPPLY]
     for _ in range(n):
-        # RotorSet.advance: first-order lag towards the clamped commands
+        # RotorSet.advance: first-order lag towards the clamped commands (a sagging supply lowers them all)
         for i in range(4):
             c = u[i]
             w = s[S_ROTOR + i]
@@ -136,13 +142,15 @@ def physics_step(s, u, k, n, t):
                 c = hi
             elif c < lo:
                 c = lo
+            if supply != 1.0:
+                c *= supply
             s[S_ROTOR + i] = w + alpha * (c - w)
         # RotorSet.wrench
         thrust = mx = my = mz = omega_r = 0.0
         for i in range(4):
             x, y, spin = k[22 + 3 * i], k[23 + 3 * i], k[24 + 3 * i]
             w = s[S_ROTOR + i]
-            w2 = w * w
+            w2 = w * w * u[U_MOTOR + i]
             f = kf * w2
             thrust += f
             mx -= y * f
@@ -152,7 +160,7 @@ def physics_step(s, u, k, n, t):
         mx, my = mx * arm, my * arm
         # Vehicle.step: resting level on the ground until thrust (or a push up) lifts it
         if s[S_GROUND] != 0.0:
-            if thrust <= k[20] and not (shove and fz < 0.0):
+            if s[S_CRASHED] != 0.0 or (thrust <= k[20] and not (shove and fz < 0.0)):
                 s[S_ACCEL] = s[S_ACCEL + 1] = s[S_ACCEL + 2] = 0.0
                 continue
             s[S_GROUND] = 0.0
@@ -198,8 +206,14 @@ def physics_step(s, u, k, n, t):
             n9 += ((cp * sy) * fx + (sr * sp * sy + cr * cy) * fy + (cr * sp * sy - sr * cy) * fz) * dt
             n11 += ((-sp) * fx + (sr * cp) * fy + (cr * cp) * fz) * dt
         if n10 >= 0.0 and n11 >= 0.0:
-            # touchdown: stop on the ground plane, level, keeping the heading and the position
-            n0 = n1 = n2 = n3 = n5 = n7 = n9 = n10 = n11 = 0.0
+            # touchdown: stop on the ground plane, level, keeping the heading and the position -- or, hitting
+            # it hard or tilted, on its side (a crash)
+            if n11 > CRASH_SPEED or math.cos(n0) * math.cos(n2) < CRASH_COS_TILT:
+                s[S_CRASHED] = 1.0
+                n0 = 0.5 * math.pi
+            else:
+                n0 = 0.0
+            n1 = n2 = n3 = n5 = n7 = n9 = n10 = n11 = 0.0
             s[S_GROUND] = 1.0
         inv = 1.0 / dt
         s[S_ACCEL] = (n7 - x7) * inv

@@ -1,13 +1,42 @@
-"""Sensors: turn the simulated vehicle's ground truth into firmware readings.
-
-Perfect for now (no noise, no delay).  An optional noise model takes a seeded
-``numpy.random.Generator`` so that runs stay reproducible.
+"""Sensors: the simulated vehicle's state into the firmware's readings -- the IMU, barometer, compass and
+GPS of :mod:`sitl.sensorkernel` (ArduPilot SITL's models and SIM_* parameters) and the RC receiver.
 """
 
 from __future__ import annotations
 
-from autopilot.hal import R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_VEL, R_YAW, READINGS_LEN, SensorReadings
+import numpy as np
+
+from autopilot.geo import Location, global_to_ned
+from autopilot.geomag import earth_field
+from autopilot.hal import (
+    R_ACCEL,
+    R_BATTERY_A,
+    R_BATTERY_V,
+    R_GPS_ALT,
+    R_GPS_FIX,
+    R_GPS_HDOP,
+    R_GPS_LAT,
+    R_GPS_LON,
+    R_GPS_NEW,
+    R_GPS_SATS,
+    R_GPS_VEL,
+    R_GYRO,
+    R_IMU_ACCEL,
+    R_MAG,
+    R_PITCH,
+    R_POS,
+    R_PRESSURE,
+    R_RATE,
+    R_ROLL,
+    R_TEMPERATURE,
+    R_VEL,
+    R_YAW,
+    READINGS_LEN,
+    GpsFix,
+    SensorReadings,
+)
 from sitl import kernel
+from sitl import sensorkernel as sk
 from sitl.vehicle import Vehicle
 
 #: ArduPilot SITL's receiver at rest (SITL_State::init): roll, pitch, yaw centred, throttle low,
@@ -57,32 +86,117 @@ class RCReceiver:
         return RC_REST_PWM
 
 
+#: rows of random numbers drawn at a time (two blocks are kept: a run of loop periods reads up to 64 at once)
+NOISE_BLOCK = 256
+
+
 class Sensors:
-    def __init__(self, rng=None, gyro_noise: float = 0.0, accel_noise: float = 0.0):
-        """``gyro_noise`` [rad/s] and ``accel_noise`` [m/s^2] are white-noise standard deviations."""
-        if (gyro_noise or accel_noise) and rng is None:
-            raise ValueError("sensor noise needs a seeded numpy.random.Generator (rng=...)")
-        self.rng = rng
-        self.gyro_noise = gyro_noise
-        self.accel_noise = accel_noise
+    """The vehicle's simulated sensors (:mod:`sitl.sensorkernel`): IMU, barometer, compass and GPS with
+    ArduPilot SITL's SIM_* models, and the RC receiver.
+
+    ``rng``: the seeded ``numpy.random.Generator`` all the sensors' noise comes from (its uniform numbers in
+    blocks of :data:`NOISE_BLOCK` periods, so the same seed gives the same readings however the loop periods
+    are run); ``origin``: where local NED (0, 0, 0) is (home at boot).  :meth:`configure` takes the SIM_*
+    parameters."""
+
+    def __init__(self, rng: np.random.Generator | None = None, origin: Location | None = None,
+                 period_s: float = 0.0025) -> None:
+        self.rng = rng if rng is not None else np.random.default_rng(0)
         self.receiver = RCReceiver()
+        self.w = np.zeros(sk.W_LEN)
+        self.origin = origin if origin is not None else Location(-35.363261, 149.165230, 584.0)
+        o = self.origin
+        north, east, _ = global_to_ned(o, o.lat_deg + 1.0, o.lon_deg + 1.0, o.alt_amsl)
+        field = earth_field(o.lat_deg, o.lon_deg, o.alt_amsl)
+        w = self.w
+        w[sk.W_ORIGIN:sk.W_ORIGIN + 3] = (o.lat_deg, o.lon_deg, o.alt_amsl)
+        w[sk.W_LAT_M], w[sk.W_LON_M] = north, east
+        w[sk.W_FIELD:sk.W_FIELD + 3] = field[:3]
+        w[sk.W_DT] = period_s
+        w[sk.W_GPS_HDOP] = sk.SITL_HDOP
+        w[sk.W_HEAD] = sk.RING_N - 1
+        self.noise = np.zeros((2 * NOISE_BLOCK, sk.NOISE_LEN))
+        self.noise[NOISE_BLOCK:] = self._draw()
+        self.cursor = NOISE_BLOCK        # the next period's row
+        self.configure(None)
+
+    def _draw(self) -> np.ndarray:
+        return self.rng.uniform(-1.0, 1.0, (NOISE_BLOCK, sk.NOISE_LEN))
+
+    def rows(self, n: int) -> int:
+        """Make ``n`` (at most :data:`NOISE_BLOCK`) rows of random numbers ready from the cursor; returns it."""
+        if self.cursor + n > 2 * NOISE_BLOCK:
+            self.noise[:NOISE_BLOCK] = self.noise[NOISE_BLOCK:]
+            self.noise[NOISE_BLOCK:] = self._draw()
+            self.cursor -= NOISE_BLOCK
+        return self.cursor
+
+    def configure(self, p, omega_max: float | None = None) -> None:
+        """The SIM_* parameters (``p``: a parameter source; None: ArduPilot SITL's defaults); ``omega_max``:
+        the rotors' top speed [rad/s] (the IMU's motor noise scales with throttle)."""
+        w = self.w
+        if omega_max is not None:
+            w[sk.W_OMEGA_MAX] = omega_max
+        if p is None:
+            w[sk.W_DRIFT_SPEED], w[sk.W_DRIFT_TIME], w[sk.W_THR_MIN] = 0.05, 5.0, 0.1
+            w[sk.W_VIB_MOT_MULT], w[sk.W_BARO_RND] = 1.0, 0.2
+            w[sk.W_GPS_ENABLE], w[sk.W_GPS_SATS] = 1.0, 10.0
+            self._gps_timing(100, 5)
+            return
+        w[sk.W_GYR_RND], w[sk.W_ACC_RND] = p["SIM_GYR1_RND"], p["SIM_ACC1_RND"]
+        w[sk.W_DRIFT_SPEED], w[sk.W_DRIFT_TIME], w[sk.W_THR_MIN] = (p["SIM_DRIFT_SPEED"], p["SIM_DRIFT_TIME"],
+                                                                      p["SIM_INS_THR_MIN"])
+        for i, axis in enumerate("XYZ"):
+            w[sk.W_ACC_BIAS + i] = p[f"SIM_ACC1_BIAS_{axis}"]
+            w[sk.W_GYR_BIAS + i] = p[f"SIM_GYR1_BIAS_{axis}"]
+            w[sk.W_VIB_FREQ + i] = p[f"SIM_VIB_FREQ_{axis}"]
+            w[sk.W_MAG_OFS + i] = p[f"SIM_MAG1_OFS_{axis}"] * 1e-3
+            w[sk.W_GPS_VERR + i] = p[f"SIM_GPS1_VERR_{axis}"]
+        w[sk.W_GPS_GLITCH:sk.W_GPS_GLITCH + 3] = (p["SIM_GPS1_GLTCH_X"], p["SIM_GPS1_GLTCH_Y"], p["SIM_GPS1_GLTCH_Z"])
+        w[sk.W_VIB_MOT_MAX], w[sk.W_VIB_MOT_MULT] = p["SIM_VIB_MOT_MAX"], p["SIM_VIB_MOT_MULT"]
+        w[sk.W_BARO_RND], w[sk.W_BARO_DRIFT] = p["SIM_BARO_RND"], p["SIM_BARO_DRIFT"]
+        w[sk.W_MAG_RND] = p["SIM_MAG_RND"] * 1e-3
+        w[sk.W_GPS_ENABLE], w[sk.W_GPS_SATS] = float(p["SIM_GPS1_ENABLE"]), float(p["SIM_GPS1_NUMSATS"])
+        w[sk.W_GPS_NOISE], w[sk.W_GPS_LOCK_S] = p["SIM_GPS1_NOISE"], p["SIM_GPS1_LCKTIME"]
+        self._gps_timing(p["SIM_GPS1_LAG_MS"], p["SIM_GPS1_HZ"])
+
+    def _gps_timing(self, lag_ms: float, hz: float) -> None:
+        w = self.w
+        dt = w[sk.W_DT]
+        w[sk.W_GPS_LAG] = min(sk.RING_N - 1, round(lag_ms * 1e-3 / dt))
+        w[sk.W_GPS_DIV] = max(1, round(1.0 / (hz * dt)))
+
+    def sense_flat(self, vehicle: Vehicle, rd, t) -> None:
+        """This loop period's flat readings of ``vehicle`` (the simulator's state, then the sensors: one row of
+        random numbers taken) into ``rd``, the state's trigonometry into ``t``."""
+        s = vehicle.flat_state(False)
+        kernel.sense(s, vehicle.airframe.gravity, rd, t)
+        row = self.rows(1)
+        sk.sense_sensors(s, self.w, self.noise[row], rd, t)
+        self.cursor = row + 1
 
     def read(self, vehicle: Vehicle, time_us: int) -> SensorReadings:
-        """The readings at ``time_us``: the noise-free ones of :func:`sitl.kernel.sense` (the flight core's),
-        then the noise."""
+        """The readings at ``time_us`` (:meth:`sense_flat`), with the receiver's frame if one is due."""
         rd = [0.0] * READINGS_LEN
-        kernel.sense(vehicle.flat_state(False), vehicle.airframe.gravity, rd, [0.0] * kernel.T_LEN)
-        rates = (rd[R_RATE], rd[R_RATE + 1], rd[R_RATE + 2])
-        accel = (rd[R_ACCEL], rd[R_ACCEL + 1], rd[R_ACCEL + 2])
-        if self.rng is not None:
-            if self.gyro_noise:
-                rates = tuple(v + n for v, n in zip(rates, self.rng.normal(0.0, self.gyro_noise, 3)))
-            if self.accel_noise:
-                accel = tuple(v + n for v, n in zip(accel, self.rng.normal(0.0, self.accel_noise, 3)))
-        return SensorReadings(
-            time_us=time_us,
-            roll=rd[R_ROLL], pitch=rd[R_PITCH], yaw=rd[R_YAW],     # an AHRS reports angles in (-pi, pi]
-            rate_frd=rates, accel_frd=accel,
-            pos_ned=(rd[R_POS], rd[R_POS + 1], rd[R_POS + 2]), vel_ned=(rd[R_VEL], rd[R_VEL + 1], rd[R_VEL + 2]),
-            rc_pwm=self.receiver.read(time_us),
-        )
+        self.sense_flat(vehicle, rd, [0.0] * kernel.T_LEN)
+        return readings_from_flat(rd, time_us, self.receiver.read(time_us))
+
+
+def readings_from_flat(rd, time_us: int, rc_pwm: tuple[int, ...]) -> SensorReadings:
+    """:class:`SensorReadings` of flat readings (:func:`autopilot.hal.flat_readings`' inverse)."""
+    v = [float(x) for x in rd]
+    gps = None
+    if v[R_GPS_NEW] != 0.0:
+        gps = GpsFix(int(v[R_GPS_FIX]), int(v[R_GPS_SATS]), v[R_GPS_HDOP], v[R_GPS_LAT], v[R_GPS_LON], v[R_GPS_ALT],
+                     (v[R_GPS_VEL], v[R_GPS_VEL + 1], v[R_GPS_VEL + 2]))
+    return SensorReadings(
+        time_us=time_us,
+        roll=v[R_ROLL], pitch=v[R_PITCH], yaw=v[R_YAW],
+        rate_frd=(v[R_RATE], v[R_RATE + 1], v[R_RATE + 2]), accel_frd=(v[R_ACCEL], v[R_ACCEL + 1], v[R_ACCEL + 2]),
+        pos_ned=(v[R_POS], v[R_POS + 1], v[R_POS + 2]), vel_ned=(v[R_VEL], v[R_VEL + 1], v[R_VEL + 2]),
+        rc_pwm=rc_pwm,
+        gyro_frd=(v[R_GYRO], v[R_GYRO + 1], v[R_GYRO + 2]),
+        imu_accel_frd=(v[R_IMU_ACCEL], v[R_IMU_ACCEL + 1], v[R_IMU_ACCEL + 2]),
+        mag_frd=(v[R_MAG], v[R_MAG + 1], v[R_MAG + 2]), pressure_pa=v[R_PRESSURE], temperature_c=v[R_TEMPERATURE],
+        gps=gps, battery_v=v[R_BATTERY_V], battery_a=v[R_BATTERY_A],
+    )

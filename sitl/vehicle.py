@@ -37,6 +37,9 @@ class Vehicle:
         self.accel_ned = (0.0, 0.0, 0.0)    # mean acceleration over the last step [m/s^2]
         self.wind_ned = (0.0, 0.0, 0.0)     # the air's velocity [m/s] (sitl.environment.Wind sets it)
         self.shove_frd = (0.0, 0.0, 0.0)    # a push [m/s^2], body frame (SIM_SHOVE_*: a hand throwing it)
+        self.motor_factor = (1.0, 1.0, 1.0, 1.0)   # each motor's thrust factor (SIM_ENGINE_FAIL / _MUL)
+        self.supply = 1.0                   # the battery's voltage over its full voltage (the rotors' top speed)
+        self.crashed = False                # hit the ground hard: on its side for good (rigid-body fidelity)
         # the rigid-body model steps through sitl.kernel (compiled when numba is there); the paper's keeps
         # the object path below
         self._flat_k = kernel.coefficients(airframe).tolist() if airframe.fidelity == "rigid_body" else None
@@ -92,11 +95,13 @@ class Vehicle:
             u[7:10] = self.shove_frd
             u[10] = alpha
             u[11] = dt
+            u[12:16] = self.motor_factor
+            u[16] = self.supply
             fast(arr, u, self.flat_coefficients(True), 1, _NO_TRIG)
         else:
             arr = self.flat_state(False)
-            kernel.physics_step(arr, [*rotor_commands, *self.wind_ned, *self.shove_frd, alpha, dt], self._flat_k, 1,
-                                _NO_TRIG)
+            kernel.physics_step(arr, [*rotor_commands, *self.wind_ned, *self.shove_frd, alpha, dt,
+                                      *self.motor_factor, self.supply], self._flat_k, 1, _NO_TRIG)
         self.adopt_flat_state(arr)     # written past the setters: the array, when there is one, holds them
 
     def flat_state(self, compiled: bool):
@@ -104,11 +109,12 @@ class Vehicle:
         compiled code (the one the compiled step keeps, while nothing else changed the state), else a list.
         Write it back with :meth:`adopt_flat_state`."""
         if not compiled:
-            return [*self._state, *self.rotors.speed, 1.0 if self._on_ground else 0.0, *self._accel_ned]
+            return [*self._state, *self.rotors.speed, 1.0 if self._on_ground else 0.0, *self._accel_ned,
+                    1.0 if self.crashed else 0.0]
         arr = self._arr
         if arr is None or self.rotors.speed is not self._speed_seen:
             arr = self._arr = np.array([*self._state, *self.rotors.speed, 1.0 if self._on_ground else 0.0,
-                                        *self._accel_ned])
+                                        *self._accel_ned, 1.0 if self.crashed else 0.0])
             self._u = np.zeros(kernel.U_LEN)
         return arr
 
@@ -127,6 +133,7 @@ class Vehicle:
         self.rotors.speed = self._speed_seen = tuple(values[12:16])
         self._on_ground = values[16] != 0.0
         self._accel_ned = (values[17], values[18], values[19])
+        self.crashed = values[20] != 0.0
         if not isinstance(s, np.ndarray):
             self._arr = None
 

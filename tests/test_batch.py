@@ -13,10 +13,10 @@ from sitl.harness import Harness
 
 
 def _harness_flight(start, target, yaw, seconds=3.0, airframe=None, params=None):
-    """The harness in GUIDED with a raw position target given after a second of hover (advance()'s chunks)."""
+    """The harness in GUIDED with a raw position target given after a second of hover (advance()'s chunks), on
+    the simulator's state as a batch flies (AHRS_EKF_TYPE 10)."""
     h = Harness(airframe)
-    if params:
-        h.params.update(params)
+    h.params.update({"AHRS_EKF_TYPE": 10, **(params or {})})
     h.start_hover(start)
     for second in range(int(seconds)):
         if second == 1:

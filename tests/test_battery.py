@@ -46,7 +46,7 @@ def test_remaining_charge_thresholds():
 def test_low_battery_returns_home_critical_lands_and_arming_is_refused_after():
     c = Client()
     c.fw.params.update({"BATT_CAPACITY": 400, "BATT_LOW_MAH": 330, "BATT_FS_LOW_ACT": 2,
-                        "BATT_CRT_MAH": 300, "BATT_FS_CRT_ACT": 1})
+                        "BATT_CRT_MAH": 300, "BATT_FS_CRT_ACT": 1, "SIM_BATT_CAP_AH": 0.4})
     c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
     c.step(1)
     c.command_long(C.MAV_CMD_NAV_TAKEOFF, p7=10)
@@ -73,3 +73,28 @@ def test_warn_only_by_default():
     c.command_long(C.MAV_CMD_NAV_TAKEOFF, p7=5)
     assert c.wait("STATUSTEXT", 60.0, lambda t: t.text.startswith("Battery 1 is low")) is not None
     assert c.fw.mode.name == "GUIDED" and c.fw.armed
+
+
+def climb(drained: bool):
+    """Full throttle in STABILIZE for 1.5 s from the ground: the height reached [m] and the voltage read."""
+    from autopilot.modes.numbers import ModeNumber
+    from sitl.harness import Harness
+    h = Harness()
+    h.params.set("SIM_BATT_CAP_AH", 1.0)
+    h.run_for(0.5)
+    if drained:
+        h.battery.used_ah = 0.9                      # (the world's battery, 90 % used)
+    fw = h.firmware
+    assert fw.set_mode(ModeNumber.STABILIZE)[0] and fw.arm()[0]
+    for _ in range(15):
+        fw.rc.override([0, 0, 2000, 0], fw.time_us, 1_000_000)
+        h.run_for(0.1)
+    return -h.vehicle.state.z, fw.battery.voltage
+
+
+def test_a_sagging_battery_loses_climb_rate():
+    fresh, fresh_v = climb(False)
+    tired, tired_v = climb(True)
+    assert fresh > 5.0
+    assert tired < 0.75 * fresh                     # the rotors' top speed follows the voltage
+    assert tired_v < fresh_v - 1.5                  # and the monitor reads the lower voltage

@@ -1,14 +1,17 @@
-"""The estimator and the cascade's loops, one loop at a time on a firmware whose estimate is set by hand:
-each answers an error in the right direction, in proportion, and within its limits."""
+"""The estimator and the cascade's loops, one loop at a time on a firmware whose estimate is set by hand (it
+flies on the readings' simulator state: AHRS_EKF_TYPE 10): each answers an error in the right direction, in
+proportion, and within its limits."""
 
 import math
 
 import pytest
 
+from autopilot import core
 from autopilot.control import XY, Z
 from autopilot.estimator import GRAVITY, Estimator
 from autopilot.firmware import Firmware
 from autopilot.hal import SensorReadings
+from autopilot.params import ParameterRegistry
 
 
 def readings(t_us=0, roll=0.0, pitch=0.0, yaw=0.0, pos=(0.0, 0.0, -10.0), vel=(0.0, 0.0, 0.0), rate=(0.0, 0.0, 0.0)):
@@ -17,6 +20,7 @@ def readings(t_us=0, roll=0.0, pitch=0.0, yaw=0.0, pos=(0.0, 0.0, -10.0), vel=(0
 
 def test_the_estimate_takes_finite_readings_and_keeps_the_last_good_one():
     e = Estimator()
+    e.fast.g[core.G_EKF_TYPE] = core.EKF_TYPE_SIM
     assert not e.valid
     assert e.update(readings(1000, roll=0.1, pitch=-0.2, yaw=3.0, pos=(1.0, 2.0, -3.0), vel=(0.5, 0.0, -0.1)))
     assert e.valid and e.time_us == 1000
@@ -26,8 +30,14 @@ def test_the_estimate_takes_finite_readings_and_keeps_the_last_good_one():
     assert e.time_us == 1000 and e.x == pytest.approx(1.0)
 
 
+def sim_firmware():
+    params = ParameterRegistry.from_defaults()
+    params.set("AHRS_EKF_TYPE", 10)
+    return Firmware(params)
+
+
 def hovering(pos=(0.0, 0.0, -10.0), yaw=0.0):
-    fw = Firmware()
+    fw = sim_firmware()
     fw.start_in_flight(readings(pos=pos, yaw=yaw), pos, yaw)
     return fw
 

@@ -6,6 +6,7 @@ import pytest
 
 from autopilot.firmware import Firmware
 from autopilot.hal import SensorReadings
+from autopilot.params import ParameterRegistry
 from sitl.harness import Harness
 
 
@@ -70,7 +71,9 @@ def test_takeoff_from_the_ground_and_hold():
 
 
 def test_non_finite_sensor_readings_are_ignored():
-    fw = Firmware()
+    params = ParameterRegistry.from_defaults()
+    params.set("AHRS_EKF_TYPE", 10)          # (the estimate is the readings' simulator state)
+    fw = Firmware(params)
     good = SensorReadings(0, 0.0, 0.0, 0.0, (0.0, 0.0, 0.0), (0.0, 0.0, -9.81), (0.0, 0.0, -10.0), (0.0, 0.0, 0.0))
     fw.update(good)
     fw.set_position_target((0.0, 0.0, -10.0), 0.0)
@@ -83,6 +86,17 @@ def test_non_finite_sensor_readings_are_ignored():
     assert all(math.isfinite(v) for v in out2.rotor_speed)
     assert fw.est.roll == 0.0
     assert out1.armed and out2.armed
+
+
+def test_non_finite_imu_readings_are_ignored_by_the_navigation_filter():
+    h = Harness()
+    h.run_for(1.0)
+    fw = h.firmware
+    before = (fw.est.roll, fw.est.x, fw.est.z)
+    bad = SensorReadings(fw.time_us + 2500, 0.0, 0.0, 0.0, (0.0, 0.0, 0.0), (0.0, 0.0, -9.81), (0.0, 0.0, 0.0),
+                         (0.0, 0.0, 0.0), gyro_frd=(math.nan, 0.0, 0.0), imu_accel_frd=(0.0, 0.0, -9.81))
+    fw.update(bad)
+    assert (fw.est.roll, fw.est.x, fw.est.z) == before and fw.est.valid
 
 
 def test_invalid_setpoint_is_rejected_and_the_old_one_kept():

@@ -32,7 +32,7 @@ STREAM_GROUPS: dict[int, tuple[str, tuple[str, ...]]] = {
     mavlink.MAV_DATA_STREAM_EXTRA1: ("EXTRA1", ("ATTITUDE", "ATTITUDE_QUATERNION")),
     mavlink.MAV_DATA_STREAM_EXTRA2: ("EXTRA2", ("VFR_HUD",)),
     mavlink.MAV_DATA_STREAM_EXTRA3: ("EXTRA3", ("SYSTEM_TIME", "BATTERY_STATUS", "EKF_STATUS_REPORT",
-                                               "VIBRATION", "HOME_POSITION", "TERRAIN_REPORT")),
+                                               "VIBRATION", "HOME_POSITION", "TERRAIN_REPORT", "AHRS2", "SIMSTATE")),
 }
 STREAM_ALL = mavlink.MAV_DATA_STREAM_ALL
 SR_CHANNELS = 4

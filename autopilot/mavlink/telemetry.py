@@ -16,7 +16,7 @@ from autopilot.geo import ned_to_global
 from autopilot.interfaces import VehicleView
 from autopilot.mavlink.codec import Message, mavlink
 from autopilot.mavlink.terrain import terrain_report
-from autopilot.rotation import dcm_from_trig, euler_to_quat, ned_to_frd
+from autopilot.rotation import euler_to_quat
 from autopilot.version import FLIGHT_SW_VERSION
 
 # MAV_SYS_STATUS_SENSOR bits
@@ -27,8 +27,6 @@ SENSORS_PRESENT = (S_GYRO | S_ACCEL | S_MAG | S_BARO | S_GPS | S_RATE_CTRL | S_A
                    | S_XY_CTRL | S_MOTORS | S_GEOFENCE | S_AHRS | S_BATTERY | S_PREARM)
 SENSORS_ENABLED = SENSORS_PRESENT & ~S_GEOFENCE      # the geofence bits follow the fence (msg_SYS_STATUS)
 
-# EKF_STATUS_FLAGS when converged: everything but CONST_POS_MODE and GPS_GLITCH / UNINITIALIZED
-EKF_OK = 1 | 2 | 4 | 8 | 16 | 32 | 64 | 256 | 512
 
 #: AUTOPILOT_VERSION capability bits that are true of this firmware
 CAPABILITIES = (mavlink.MAV_PROTOCOL_CAPABILITY_MISSION_FLOAT | mavlink.MAV_PROTOCOL_CAPABILITY_MISSION_INT
@@ -39,10 +37,6 @@ CAPABILITIES = (mavlink.MAV_PROTOCOL_CAPABILITY_MISSION_FLOAT | mavlink.MAV_PROT
                 | mavlink.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_GLOBAL_INT
                 | mavlink.MAV_PROTOCOL_CAPABILITY_MAVLINK2 | mavlink.MAV_PROTOCOL_CAPABILITY_FTP
                 | mavlink.MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_C_CAST)
-
-# a magnetic field like Canberra's [gauss], NED
-_MAG_NED = (0.23, 0.05, -0.52)
-
 
 
 def _boot_ms(fw: VehicleView) -> int:
@@ -79,6 +73,9 @@ def msg_SYS_STATUS(fw: VehicleView) -> Message:
     enabled = SENSORS_ENABLED
     if not fw.ekf_ready:
         health &= ~S_AHRS
+    fix = fw.est.status.gps()
+    if fix is None or fix.fix_type < 3:
+        health &= ~S_GPS
     if fw.prearm_failure() is None:
         health |= S_PREARM
     # geofence: always present (as MAVProxy expects; it reads a missing bit as a breach), enabled when it is
@@ -145,14 +142,19 @@ def msg_GLOBAL_POSITION_INT(fw: VehicleView) -> Message:
 
 
 def msg_GPS_RAW_INT(fw: VehicleView) -> Message:
-    e = fw.est
-    loc = fw.location()
-    speed = math.hypot(e.vx, e.vy)
-    cog = _cdeg(math.atan2(e.vy, e.vx)) if speed > 0.2 else 65535
+    """The GPS's last fix as the firmware has it (AP_GPS), not the estimate."""
+    fix = fw.est.status.gps()
+    if fix is None:
+        return mavlink.MAVLink_gps_raw_int_message(fw.time_us, mavlink.GPS_FIX_TYPE_NO_FIX, 0, 0, 0, 65535, 65535,
+                                                   0, 65535, 0, 0, 0, 0, 0, 0, 0)
+    vn, ve, _ = fix.vel_ned
+    speed = math.hypot(vn, ve)
+    cog = _cdeg(math.atan2(ve, vn)) if speed > 0.2 else 65535
+    alt_mm = saturate(fix.alt_amsl * 1000, 32)
     return mavlink.MAVLink_gps_raw_int_message(
-        fw.time_us, mavlink.GPS_FIX_TYPE_3D_FIX, int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7)),
-        saturate(loc.alt_amsl * 1000, 32), 121, 200, saturate(speed * 100, 16, False), cog, 10,
-        saturate(loc.alt_amsl * 1000, 32), 300, 500, 100, 0, 0)
+        fw.time_us, fix.fix_type, int(round(fix.lat_deg * 1e7)), int(round(fix.lon_deg * 1e7)), alt_mm,
+        saturate(fix.hdop * 100, 16, False), 200, saturate(speed * 100, 16, False), cog, fix.num_sats, alt_mm,
+        300, 500, 100, 0, 0)
 
 
 def msg_VFR_HUD(fw: VehicleView) -> Message:
@@ -197,12 +199,32 @@ def msg_BATTERY_STATUS(fw: VehicleView) -> Message:
 
 
 def msg_EKF_STATUS_REPORT(fw: VehicleView) -> Message:
-    flags = EKF_OK if fw.ekf_ready else mavlink.EKF_UNINITIALIZED
-    return mavlink.MAVLink_ekf_status_report_message(flags, 0.01, 0.01, 0.01, 0.01, 0.0, 0.0)
+    """The navigation filter's flags and variances (the normalised innovations, as EKF3's getVariances)."""
+    status = fw.est.status
+    flags = status.flags() if fw.ekf_ready else mavlink.EKF_UNINITIALIZED
+    vel, pos, hgt, mag = status.variances()
+    return mavlink.MAVLink_ekf_status_report_message(flags, vel, pos, hgt, mag, 0.0, 0.0)
 
 
 def msg_VIBRATION(fw: VehicleView) -> Message:
-    return mavlink.MAVLink_vibration_message(fw.time_us, 0.0, 0.0, 0.0, 0, 0, 0)
+    x, y, z = fw.est.status.vibration()
+    return mavlink.MAVLink_vibration_message(fw.time_us, x, y, z, 0, 0, 0)
+
+
+def msg_AHRS2(fw: VehicleView) -> Message:
+    """The simulator's attitude and position (ArduPilot SITL sends its SIM backend's here)."""
+    sim = fw.est.status.sim_state()
+    loc = ned_to_global(fw.origin, sim[9], sim[10], sim[11])
+    return mavlink.MAVLink_ahrs2_message(sim[0], sim[1], sim[2], loc.alt_amsl, int(round(loc.lat_deg * 1e7)),
+                                         int(round(loc.lon_deg * 1e7)))
+
+
+def msg_SIMSTATE(fw: VehicleView) -> Message:
+    """The simulator's true state (ArduPilot SITL's SIMSTATE): attitude, IMU truth, position."""
+    sim = fw.est.status.sim_state()
+    loc = ned_to_global(fw.origin, sim[9], sim[10], sim[11])
+    return mavlink.MAVLink_simstate_message(sim[0], sim[1], sim[2], sim[6], sim[7], sim[8], sim[3], sim[4], sim[5],
+                                            int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7)))
 
 
 def msg_POSITION_TARGET_LOCAL_NED(fw: VehicleView) -> Message:
@@ -248,43 +270,27 @@ def msg_NAV_CONTROLLER_OUTPUT(fw: VehicleView) -> Message:
         (e.z - t.pos_ned[2]), 0.0, 0.0)
 
 
-def _mag_frd(fw: VehicleView) -> tuple[float, float, float]:
-    """The earth field [gauss] seen in the body frame (R_ned_frd^T @ B_ned)."""
-    e = fw.est
-    r = dcm_from_trig(e.cos_roll, e.sin_roll, e.cos_pitch, e.sin_pitch, e.cos_yaw, e.sin_yaw)
-    return ned_to_frd(r, _MAG_NED)
-
-
-def _pressure(alt_amsl: float) -> tuple[float, float]:
-    """Static pressure [hPa] and temperature [degC] at ``alt_amsl`` [m] (ISA troposphere)."""
-    return 1013.25 * max(0.0, 1.0 - 2.25577e-5 * alt_amsl) ** 5.25588, 15.0 - 0.0065 * alt_amsl   # 0 past 44 km
-
-
 def msg_HIGHRES_IMU(fw: VehicleView) -> Message:
     """Not streamed by default; on SET_MESSAGE_INTERVAL / REQUEST_MESSAGE (ArduPilot sends it on SITL)."""
-    e = fw.est
-    f = fw.specific_force()
-    mx, my, mz = _mag_frd(fw)
-    alt = fw.location().alt_amsl
-    hpa, temp_c = _pressure(alt)
+    gyro, accel, mag, pressure, temp_c = fw.est.status.sensors()
+    hpa = pressure * 0.01
     return mavlink.MAVLink_highres_imu_message(
-        fw.time_us, f[0], f[1], f[2], e.p, e.q, e.r, mx, my, mz, hpa, 0.0, alt, temp_c, 0x1FFF, 0)
+        fw.time_us, *accel, *gyro, *mag, hpa, 0.0, fw.location().alt_amsl, temp_c, 0x1FFF, 0)
 
 
 def msg_RAW_IMU(fw: VehicleView) -> Message:
-    e = fw.est
-    f = fw.specific_force()
-    mx, my, mz = _mag_frd(fw)
+    """The IMU and compass as read (mG, mrad/s, mGauss)."""
+    gyro, accel, mag, _, _ = fw.est.status.sensors()
     mg = 1000.0 / GRAVITY
     return mavlink.MAVLink_raw_imu_message(
-        fw.time_us, saturate(f[0] * mg, 16), saturate(f[1] * mg, 16), saturate(f[2] * mg, 16),
-        saturate(e.p * 1000, 16), saturate(e.q * 1000, 16), saturate(e.r * 1000, 16),
-        saturate(mx * 1000, 16), saturate(my * 1000, 16), saturate(mz * 1000, 16), 0, 0)
+        fw.time_us, saturate(accel[0] * mg, 16), saturate(accel[1] * mg, 16), saturate(accel[2] * mg, 16),
+        saturate(gyro[0] * 1000, 16), saturate(gyro[1] * 1000, 16), saturate(gyro[2] * 1000, 16),
+        saturate(mag[0] * 1000, 16), saturate(mag[1] * 1000, 16), saturate(mag[2] * 1000, 16), 0, 0)
 
 
 def msg_SCALED_PRESSURE(fw: VehicleView) -> Message:
-    hpa, temp_c = _pressure(fw.location().alt_amsl)
-    return mavlink.MAVLink_scaled_pressure_message(_boot_ms(fw), hpa, 0.0, saturate(temp_c * 100, 16), 0)
+    _, _, _, pressure, temp_c = fw.est.status.sensors()
+    return mavlink.MAVLink_scaled_pressure_message(_boot_ms(fw), pressure * 0.01, 0.0, saturate(temp_c * 100, 16), 0)
 
 
 def msg_POWER_STATUS(fw: VehicleView) -> Message:

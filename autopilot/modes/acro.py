@@ -58,6 +58,7 @@ def level_rates(fw: ModeVehicle, limited: bool) -> list[float]:
 
 class Acro(StickMode):
     number = ModeNumber.ACRO
+    crash_check_enabled = False   # (ArduCopter's mode_acro.cpp)
     requires_position = False
     allows_flip = True
     has_manual_throttle = True

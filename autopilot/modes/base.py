@@ -31,6 +31,7 @@ class Mode:
     is_autopilot = False        # ArduCopter's is_autopilot(): MAV_MODE_FLAG_GUIDED_ENABLED in the heartbeat
     requires_position = True    # ArduCopter's requires_GPS(): refused until the EKF has a position
     allows_flip = False         # ArduCopter's allows_flip(): FLIP can be entered from this mode
+    crash_check_enabled = True  # ArduCopter's crash_check_enabled(): the crash check runs in this mode
     has_manual_throttle = False  # ArduCopter's has_manual_throttle(): the pilot's stick is the throttle
     auto_disarm = True           # armed on the ground, disarm after DISARM_DELAY (THROW: never)
     init_failure_is_final = False  # a refusal of enter() is the whole text (no "init failed" after it)
@@ -301,6 +302,8 @@ class ModeVehicle(FollowVehicle, Protocol):
     def flying(self) -> bool: ...
     @property
     def ekf_ready(self) -> bool: ...
+    @property
+    def position_ok(self) -> bool: ...
     @property
     def mode(self) -> Mode: ...
     @property

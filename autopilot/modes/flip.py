@@ -42,6 +42,7 @@ START, ROLL, RECOVER = "start", "roll", "recover"
 
 class Flip(Mode):
     number = ModeNumber.FLIP
+    crash_check_enabled = False   # (ArduCopter's mode_flip.cpp)
     requires_position = False
 
     def enter(self, fw: ModeVehicle) -> str | None:

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+from autopilot.control import XY
 from autopilot.modes.base import LANDED_LANDING, LANDED_ON_GROUND, Mode, ModeVehicle, descend, descent_in_core
 from autopilot.modes.numbers import ModeNumber
 from autopilot.navigation import Descent, StraightLinePath
@@ -31,7 +32,15 @@ class Land(Mode):
             if fw.armed:
                 fw.disarm("Landed")
             return
-        descend(fw, self.hold_xy, dt)
+        if fw.position_ok:
+            descend(fw, self.hold_xy, dt)
+            return
+        # land_nogps_run: no position to hold, so level (the pilot's sticks centred) while descending
+        descend(fw, (fw.est.x, fw.est.y), dt)
+        t = fw.targets
+        t.xy = XY.ANGLE
+        t.roll = t.pitch = 0.0
+        self.hold_xy = (fw.est.x, fw.est.y)
 
     def landed_state(self, fw: ModeVehicle) -> int:
         if fw.armed and not fw.land_complete:

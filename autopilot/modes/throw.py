@@ -54,6 +54,7 @@ DISARMED, DETECTING, UPRIGHTING, HGT_STABILISE, POSHOLD = tuple(ThrowStage)
 
 class Throw(Mode):
     number = ModeNumber.THROW
+    crash_check_enabled = False   # (ArduCopter's mode_throw.cpp)
     allows_arming = True
     auto_disarm = False              # Copter::auto_disarm_check leaves THROW alone
 

@@ -1,0 +1,193 @@
+"""The simulated sensors over flat arrays -- IMU, barometer, compass, GPS -- as ArduPilot's SITL makes
+them (AP_InertialSensor_SITL, SITL_Baro / AP_Baro_SITL, AP_Compass_SITL, SIM_GPS), one function that runs
+as plain Python and compiled into the flight core (:mod:`sitl.flightcore`).
+
+:func:`sense_sensors` writes the sensor half of the HAL's flat readings (:mod:`autopilot.hal`, ``R_GYRO``
+on) from the vehicle's state, after :func:`sitl.kernel.sense` wrote the simulator's own state and the
+attitude's trigonometry.  The SIM_* parameters are configured into the world's sensor array ``w``
+(:data:`W_LEN` floats: the configuration, then the sensors' state: the period count, the motors' vibration
+phases and the history the GPS's lag reads); the random numbers come in ``nz``, one row of
+:data:`NOISE_LEN` uniform values in [-1, 1] per loop period (ArduPilot's ``rand_float()``), drawn from the
+seeded generator by :class:`sitl.sensors.Sensors`, so the same seed gives the same flight however the
+periods are run.
+
+The models, per loop period of ``dt`` s at time ``t`` (ArduPilot's, with its names):
+
+* gyro = omega + drift(t) + 0.04 deg/s * u + SIM_GYR1_RND [deg/s] * throttle * u (with the motors on,
+  throttle > SIM_INS_THR_MIN; without vibration configured) + vibration + SIM_GYR1_BIAS; drift(t) is
+  SIM_DRIFT_SPEED [deg/s per minute] ramping up and down over SIM_DRIFT_TIME minutes.
+* accel = f + SIM_ACC1_BIAS + 0.01 m/s^2 * u + vibration: SIM_VIB_FREQ [Hz] (a sine per axis) and
+  SIM_VIB_MOT_MAX (a sine at each motor's rotation frequency), of amplitude SIM_ACC1_RND [m/s^2] (gyro:
+  its noise amplitude) scaled by SIM_VIB_MOT_MULT.
+* baro: the ISA pressure at altitude h + SIM_BARO_RND [m] * u + SIM_BARO_DRIFT [m/s] * t.
+* compass: R_ned_frd^T B_ned (the WMM field at home, :mod:`autopilot.geomag`) + SIM_MAG1_OFS + SIM_MAG_RND * u
+  [mGauss].
+* battery: the voltage and current :class:`sitl.battery.SimBattery` gives (set into ``w``).
+* GPS: every 1/SIM_GPS1_HZ s, the state SIM_GPS1_LAG_MS before, in latitude/longitude on the firmware's
+  flat-earth scaling (:mod:`autopilot.geo`), plus SIM_GPS1_GLTCH (degrees, degrees, metres), an altitude
+  error SIM_GPS1_NOISE * sin(t_ms * 0.0005), the velocity error SIM_GPS1_VERR * u; a 3D fix with
+  SIM_GPS1_NUMSATS satellites and HDOP 1.21 once SIM_GPS1_LCKTIME has passed and if SIM_GPS1_ENABLE, else
+  no fix.
+"""
+
+from __future__ import annotations
+
+import math
+
+from autopilot.hal import (
+    R_ACCEL,
+    R_BATTERY_A,
+    R_BATTERY_V,
+    R_GPS_ALT,
+    R_GPS_FIX,
+    R_GPS_HDOP,
+    R_GPS_LAT,
+    R_GPS_LON,
+    R_GPS_NEW,
+    R_GPS_SATS,
+    R_GPS_VEL,
+    R_GYRO,
+    R_IMU_ACCEL,
+    R_MAG,
+    R_PRESSURE,
+    R_RATE,
+    R_TEMPERATURE,
+    wrap_pi,
+)
+
+# --- w: configuration (SIM_* parameters) --------------------------------------------------------------
+W_GYR_RND, W_ACC_RND, W_DRIFT_SPEED, W_DRIFT_TIME, W_THR_MIN = 0, 1, 2, 3, 4
+W_ACC_BIAS, W_GYR_BIAS, W_VIB_FREQ = 5, 8, 11            # 3 each
+W_VIB_MOT_MAX, W_VIB_MOT_MULT = 14, 15
+W_BARO_RND, W_BARO_DRIFT = 16, 17
+W_MAG_RND, W_MAG_OFS, W_FIELD = 18, 19, 22                # [gauss]; offsets (3), the field NED (3)
+W_GPS_ENABLE, W_GPS_LAG, W_GPS_DIV, W_GPS_SATS = 25, 26, 27, 28   # lag and update interval in loop periods
+W_GPS_GLITCH, W_GPS_NOISE, W_GPS_LOCK_S, W_GPS_HDOP, W_GPS_VERR = 29, 32, 33, 34, 35
+W_ORIGIN = 38                                             # latitude, longitude [deg], altitude AMSL [m]
+W_LAT_M, W_LON_M = 41, 42                                 # metres per degree (autopilot.geo's scaling)
+W_DT, W_OMEGA_MAX = 43, 44                                # the loop period [s]; the rotors' top speed [rad/s]
+# --- w: state ---------------------------------------------------------------------------------------------
+W_TICK, W_HEAD, W_PHASE = 45, 46, 47                      # periods sensed; the history's newest row; phases (4)
+W_BATTERY = 51                                            # the battery's voltage [V] and current [A] (2)
+W_RING = 53                                               # the history: position, velocity NED per period
+RING_N = 401                                              # rows (1 s at 400 Hz: SIM_GPS1_LAG_MS up to 1000)
+W_LEN = W_RING + 6 * RING_N
+
+# --- nz: one period's random numbers ------------------------------------------------------------------------
+N_GYRO, N_GYRO_MOTOR, N_ACCEL, N_BARO, N_MAG, N_GPS_VEL = 0, 3, 6, 9, 10, 13
+NOISE_LEN = 16
+
+GYRO_FLOOR = math.radians(0.04)    # AP_InertialSensor_SITL: "minimum gyro noise is less than 1 bit"
+ACCEL_FLOOR = 0.01                 # "minimum noise levels are 2 bits ... around 0.01 m/s/s"
+SITL_HDOP = 1.21                   # SIM_GPS's UBLOX backend reports an HDOP of 121 cm
+SEA_LEVEL_PA = 101325.0
+
+
+def isa_pressure(alt_amsl: float) -> float:
+    """Static pressure [Pa] at ``alt_amsl`` [m] in the ISA troposphere (AP_Baro::SimpleAtmosphere)."""
+    x = 1.0 - 2.25577e-5 * alt_amsl
+    return SEA_LEVEL_PA * (x if x > 0.0 else 0.0) ** 5.25588
+
+
+def isa_temperature(alt_amsl: float) -> float:
+    """Static temperature [degC] at ``alt_amsl`` [m] in the ISA troposphere."""
+    return 15.0 - 0.0065 * alt_amsl
+
+
+def sense_sensors(s, w, nz, rd, t) -> None:
+    """The sensors' readings of the vehicle's state ``s`` (:data:`sitl.kernel.STATE_LEN`) into the flat
+    readings ``rd`` (whose first fields :func:`sitl.kernel.sense` wrote, and ``t`` its trigonometry), from
+    the configuration and state in ``w`` and this period's random numbers ``nz``."""
+    dt = w[W_DT]
+    tick = w[W_TICK]
+    time_s = tick * dt
+    w[W_TICK] = tick + 1.0
+    omega_max = w[W_OMEGA_MAX]
+    throttle = (s[12] + s[13] + s[14] + s[15]) / (4.0 * omega_max) if omega_max > 0.0 else 0.0
+    motors_on = throttle > w[W_THR_MIN]
+    # gyro drift: SIM_DRIFT_SPEED [deg/s/min] up, then down, over a SIM_DRIFT_TIME [min] cycle
+    drift = 0.0
+    speed, cycle = w[W_DRIFT_SPEED], w[W_DRIFT_TIME]
+    if speed != 0.0 and cycle != 0.0:
+        period = cycle * 2.0
+        minutes = time_s / 60.0
+        minutes -= period * math.floor(minutes / period)
+        drift = (minutes if minutes < period * 0.5 else period - minutes) * math.radians(speed)
+    gyro_noise = math.radians(w[W_GYR_RND]) * throttle if motors_on else GYRO_FLOOR
+    accel_noise = w[W_ACC_RND] if motors_on else ACCEL_FLOOR
+    p = rd[R_RATE] + drift + GYRO_FLOOR * nz[N_GYRO]
+    q = rd[R_RATE + 1] + drift + GYRO_FLOOR * nz[N_GYRO + 1]
+    r = rd[R_RATE + 2] + drift + GYRO_FLOOR * nz[N_GYRO + 2]
+    ax = rd[R_ACCEL] + w[W_ACC_BIAS] + ACCEL_FLOOR * nz[N_ACCEL]
+    ay = rd[R_ACCEL + 1] + w[W_ACC_BIAS + 1] + ACCEL_FLOOR * nz[N_ACCEL + 1]
+    az = rd[R_ACCEL + 2] + w[W_ACC_BIAS + 2] + ACCEL_FLOOR * nz[N_ACCEL + 2]
+    fx, fy, fz = w[W_VIB_FREQ], w[W_VIB_FREQ + 1], w[W_VIB_FREQ + 2]
+    vib_motor = w[W_VIB_MOT_MAX]
+    if fx == 0.0 and fy == 0.0 and fz == 0.0 and vib_motor == 0.0:
+        p += gyro_noise * nz[N_GYRO_MOTOR]        # no vibration modelled: the motors' noise as background
+        q += gyro_noise * nz[N_GYRO_MOTOR + 1]
+        r += gyro_noise * nz[N_GYRO_MOTOR + 2]
+    elif motors_on:
+        if fx != 0.0 or fy != 0.0 or fz != 0.0:
+            sx = math.sin(time_s * 2.0 * math.pi * fx)
+            sy = math.sin(time_s * 2.0 * math.pi * fy)
+            sz = math.sin(time_s * 2.0 * math.pi * fz)
+            p, q, r = p + sx * gyro_noise, q + sy * gyro_noise, r + sz * gyro_noise
+            ax, ay, az = ax + sx * accel_noise, ay + sy * accel_noise, az + sz * accel_noise
+        if vib_motor != 0.0:
+            mult = w[W_VIB_MOT_MULT]
+            for i in range(4):
+                v = math.sin(w[W_PHASE + i])
+                p, q, r = p + v * gyro_noise * mult, q + v * gyro_noise * mult, r + v * gyro_noise * mult
+                ax, ay, az = ax + v * accel_noise * mult, ay + v * accel_noise * mult, az + v * accel_noise * mult
+                w[W_PHASE + i] = wrap_pi(w[W_PHASE + i] + s[12 + i] * dt)    # (rpm / 60 Hz = omega / 2 pi)
+    rd[R_GYRO] = p + w[W_GYR_BIAS]
+    rd[R_GYRO + 1] = q + w[W_GYR_BIAS + 1]
+    rd[R_GYRO + 2] = r + w[W_GYR_BIAS + 2]
+    rd[R_IMU_ACCEL], rd[R_IMU_ACCEL + 1], rd[R_IMU_ACCEL + 2] = ax, ay, az
+    rd[R_BATTERY_V], rd[R_BATTERY_A] = w[W_BATTERY], w[W_BATTERY + 1]
+    # barometer
+    alt = w[W_ORIGIN + 2] - s[10] + w[W_BARO_RND] * nz[N_BARO] + w[W_BARO_DRIFT] * time_s
+    rd[R_PRESSURE] = isa_pressure(alt)
+    rd[R_TEMPERATURE] = isa_temperature(alt)
+    # compass: the field in the body frame, R_ned_frd^T B_ned
+    cr, sr, cp, sp, cy, sy = t[0], t[1], t[2], t[3], t[4], t[5]
+    bn, be, bd = w[W_FIELD], w[W_FIELD + 1], w[W_FIELD + 2]
+    mag_noise = w[W_MAG_RND]
+    rd[R_MAG] = (cp * cy * bn + cp * sy * be - sp * bd) + w[W_MAG_OFS] + mag_noise * nz[N_MAG]
+    rd[R_MAG + 1] = ((sr * sp * cy - cr * sy) * bn + (sr * sp * sy + cr * cy) * be + sr * cp * bd
+                     + w[W_MAG_OFS + 1] + mag_noise * nz[N_MAG + 1])
+    rd[R_MAG + 2] = ((cr * sp * cy + sr * sy) * bn + (cr * sp * sy - sr * cy) * be + cr * cp * bd
+                     + w[W_MAG_OFS + 2] + mag_noise * nz[N_MAG + 2])
+    # GPS: the state's history, then a fix every W_GPS_DIV periods, W_GPS_LAG periods old
+    head = int(w[W_HEAD]) + 1
+    if head >= RING_N:
+        head = 0
+    w[W_HEAD] = head
+    b = W_RING + 6 * head
+    w[b], w[b + 1], w[b + 2] = s[6], s[8], s[10]
+    w[b + 3], w[b + 4], w[b + 5] = s[7], s[9], s[11]
+    div = int(w[W_GPS_DIV])
+    if div < 1 or int(tick) % div != 0:
+        rd[R_GPS_NEW] = 0.0
+        return
+    lag = int(w[W_GPS_LAG])
+    if lag > int(tick):
+        lag = int(tick)
+    if lag > RING_N - 1:
+        lag = RING_N - 1
+    old = head - lag
+    if old < 0:
+        old += RING_N
+    b = W_RING + 6 * old
+    rd[R_GPS_NEW] = 1.0
+    locked = w[W_GPS_ENABLE] != 0.0 and time_s >= w[W_GPS_LOCK_S]
+    rd[R_GPS_FIX] = 3.0 if locked else 1.0
+    rd[R_GPS_SATS] = w[W_GPS_SATS]
+    rd[R_GPS_HDOP] = w[W_GPS_HDOP]
+    rd[R_GPS_LAT] = w[W_ORIGIN] + w[b] / w[W_LAT_M] + w[W_GPS_GLITCH]
+    rd[R_GPS_LON] = w[W_ORIGIN + 1] + w[b + 1] / w[W_LON_M] + w[W_GPS_GLITCH + 1]
+    rd[R_GPS_ALT] = (w[W_ORIGIN + 2] - w[b + 2] + w[W_GPS_NOISE] * math.sin(time_s * 1000.0 * 0.0005)
+                     + w[W_GPS_GLITCH + 2])
+    for i in range(3):
+        rd[R_GPS_VEL + i] = w[b + 3 + i] + w[W_GPS_VERR + i] * nz[N_GPS_VEL + i]

@@ -1,0 +1,207 @@
+"""Issue 13's scenarios, lockstep and deterministic: the firmware flies on its navigation filter over the
+simulated sensors, and faults injected with ArduPilot SITL's SIM_* parameters give ArduCopter's reactions --
+observed as a ground station would see them (modes, STATUSTEXTs, EKF_STATUS_REPORT, positions)."""
+
+import math
+
+import pytest
+
+from autopilot.estimator import EKF_CONST_POS_MODE, EKF_POS_HORIZ_ABS
+from autopilot.geo import LAT_M_PER_DEG
+from autopilot.mavlink import telemetry
+from autopilot.modes.numbers import ModeNumber
+from sitl.harness import Harness
+
+
+def texts(fw):
+    return [text for _, _, text in fw.events]
+
+
+def fly_to(h, alt, seconds=12.0):
+    fw = h.firmware
+    while not fw.ekf_ready:
+        h.step()
+    assert fw.set_mode(ModeNumber.GUIDED)[0] and fw.arm()[0] and fw.takeoff(alt)[0]
+    h.run_for(seconds)
+    assert h.vehicle.state.z == pytest.approx(-alt, abs=0.5)
+
+
+def ekf_report(fw):
+    return telemetry.msg_EKF_STATUS_REPORT(fw)
+
+
+def test_gps_lost_at_20_m_ekf_failsafe_lands():
+    h = Harness()
+    fw = h.firmware
+    fly_to(h, 20.0, 15.0)
+    assert ekf_report(fw).flags & EKF_POS_HORIZ_ABS
+    h.params.set("SIM_GPS1_ENABLE", 0)
+    lost_at = h.time_us
+    while "EKF variance" not in texts(fw) and h.time_us - lost_at < 15_000_000:
+        h.run_for(0.1)
+    waited = (h.time_us - lost_at) * 1e-6
+    # EKF3 gives the position up after 7 s without a fix (its retry time); Copter's ekf_check needs 1 s more
+    assert 7.5 < waited < 9.0
+    report = ekf_report(fw)
+    assert not report.flags & EKF_POS_HORIZ_ABS
+    assert telemetry.msg_GPS_RAW_INT(fw).fix_type < 3
+    assert fw.mode.number == ModeNumber.LAND
+    assert "EKF Failsafe: changed to LAND Mode" in texts(fw)
+    assert telemetry.msg_HEARTBEAT(fw).custom_mode == ModeNumber.LAND
+    # position modes are refused without a position
+    assert not fw.set_mode(ModeNumber.LOITER)[0]
+    assert "Mode change to LOITER failed: requires position" in texts(fw)
+    # LAND without a position: level, descending, down and disarmed
+    h.run_for(60.0)
+    assert not fw.armed and h.vehicle.state.z == 0.0
+    drift = math.hypot(h.vehicle.state.x, h.vehicle.state.y)
+    assert drift < 5.0
+
+
+def test_gps_glitch_of_30_m_is_rejected_without_a_jump():
+    h = Harness()
+    fw = h.firmware
+    fly_to(h, 10.0)
+    h.params.set("SIM_GPS1_GLTCH_X", 30.0 / LAT_M_PER_DEG)        # 30 m north, in degrees of latitude
+    worst = 0.0
+    worst_variance = 0.0
+    for _ in range(50):                                           # 5 s of glitch: inside EKF3's 7 s retry time
+        h.run_for(0.1)
+        worst = max(worst, abs(fw.est.x - h.vehicle.state.x))
+        worst_variance = max(worst_variance, ekf_report(fw).pos_horiz_variance)
+    assert worst < 0.5                                            # the estimate never followed the glitch
+    assert abs(h.vehicle.state.x) < 0.5                           # nor did the vehicle
+    assert worst_variance > 1.0                                   # rejected by the innovation gate
+    assert fw.mode.number == ModeNumber.GUIDED and "EKF variance" not in texts(fw)
+    h.params.set("SIM_GPS1_GLTCH_X", 0.0)
+    h.run_for(2.0)
+    assert ekf_report(fw).pos_horiz_variance < 0.3 and ekf_report(fw).flags & EKF_POS_HORIZ_ABS
+
+
+def test_a_long_gps_glitch_resets_to_the_gps_after_the_retry_time():
+    h = Harness()
+    fw = h.firmware
+    fly_to(h, 10.0)
+    h.params.set("SIM_GPS1_GLTCH_X", 30.0 / LAT_M_PER_DEG)
+    h.run_for(6.5)
+    assert abs(fw.est.x - h.vehicle.state.x) < 0.5                # still rejected
+    h.run_for(1.5)
+    # EKF3: rejected for 7 s, then the position is reset to the GPS -- the vehicle flies back to its target
+    # by the (wrong) GPS, so it ends up 30 m south of it
+    assert fw.est.x == pytest.approx(h.vehicle.state.x + 30.0, abs=1.0)
+    h.run_for(15.0)
+    assert h.vehicle.state.x == pytest.approx(-30.0, abs=1.0)
+
+
+def test_one_motor_out_crashes_and_disarms():
+    h = Harness()
+    fw = h.firmware
+    fly_to(h, 20.0, 15.0)
+    h.params.update({"SIM_ENGINE_FAIL": 1, "SIM_ENGINE_MUL": 0.0})
+    h.run_for(15.0)
+    assert h.vehicle.crashed and h.vehicle.state.z == 0.0
+    assert not fw.armed
+    crash = [t for t in texts(fw) if t.startswith("Crash: Disarming: AngErr=")]
+    assert crash and crash[0].endswith("<3.0")
+    # on its side: arming is refused
+    h.params.update({"SIM_ENGINE_FAIL": 0})
+    assert fw.set_mode(ModeNumber.STABILIZE)[0]
+    ok, why = fw.arm()
+    assert not ok and why == "PreArm: Leaning"
+
+
+def test_a_weakened_motor_is_flown_around():
+    h = Harness()
+    fw = h.firmware
+    fly_to(h, 10.0)
+    h.params.update({"SIM_ENGINE_FAIL": 2, "SIM_ENGINE_MUL": 0.8})
+    h.run_for(10.0)
+    s = h.vehicle.state
+    assert fw.armed and not h.vehicle.crashed
+    assert math.hypot(s.x, s.y) < 1.0 and s.z == pytest.approx(-10.0, abs=0.5)
+
+
+def test_compass_noise_keeps_the_heading_within_tolerance():
+    h = Harness()
+    h.params.update({"SIM_MAG_RND": 50.0})                  # 50 mGauss on a ~580 mGauss field
+    fw = h.firmware
+    fly_to(h, 10.0)
+    fw.goto((0.0, 0.0, -10.0), math.radians(90.0))
+    h.run_for(8.0)
+    worst = 0.0
+    for _ in range(50):
+        h.run_for(0.1)
+        worst = max(worst, abs(math.remainder(h.vehicle.state.psi - fw.est.yaw, 2 * math.pi)))
+    assert math.degrees(worst) < 3.0
+    assert h.vehicle.state.psi == pytest.approx(math.radians(90.0), abs=math.radians(3.0))
+
+
+def test_prearm_needs_a_gps_fix_in_a_position_mode_but_not_in_stabilize():
+    h = Harness()
+    h.params.set("SIM_GPS1_ENABLE", 0)
+    fw = h.firmware
+    h.run_for(2.0)
+    report = ekf_report(fw)
+    assert report.flags & EKF_CONST_POS_MODE and not report.flags & EKF_POS_HORIZ_ABS
+    assert not fw.set_mode(ModeNumber.LOITER)[0]
+    assert fw.set_mode(ModeNumber.ALT_HOLD)[0]
+    assert fw.arm()[0]
+    assert fw.disarm()[0]
+
+
+def test_prearm_gps_bad_fix_and_hdop():
+    h = Harness()
+    h.params.set("SIM_GPS1_LCKTIME", 5.0)
+    fw = h.firmware
+    h.run_for(1.0)
+    assert fw.set_mode(ModeNumber.STABILIZE)[0]
+    assert telemetry.msg_GPS_RAW_INT(fw).fix_type == 1
+    # LOITER cannot even be entered before the first fix; with it entered, arming is refused until then
+    h.run_for(5.0)
+    assert fw.set_mode(ModeNumber.LOITER)[0] and fw.arm()[0]
+    assert fw.disarm()[0]
+    h.params.set("GPS_HDOP_GOOD", 100)               # SITL's receiver reports HDOP 1.21
+    ok, why = fw.arm()
+    assert not ok and why == "PreArm: High GPS HDOP"
+
+
+def test_the_sensors_are_noisy_and_the_same_seed_flies_the_same_flight():
+    def hover(seed):
+        h = Harness(seed=seed)
+        fly_to(h, 5.0, 8.0)
+        fw = h.firmware
+        samples = []
+        for _ in range(10):
+            h.run_for(0.05)
+            samples.append((telemetry.msg_RAW_IMU(fw).zacc, telemetry.msg_SCALED_PRESSURE(fw).press_abs))
+        return samples, tuple(h.vehicle.state)
+
+    a, b, c = hover(1), hover(1), hover(2)
+    assert a == b
+    assert a != c
+    pressures = [p for _, p in a[0]]
+    assert len(set(pressures)) > 5                      # SIM_BARO_RND's 0.2 m shows in the pressure
+    report = telemetry.msg_VIBRATION(Harness().firmware)
+    assert report.vibration_x == 0.0                    # (nothing measured before the first reading)
+
+
+def test_the_simulators_state_is_reported_as_simstate_and_ahrs2():
+    h = Harness()
+    fly_to(h, 5.0, 8.0)
+    fw = h.firmware
+    sim = telemetry.msg_SIMSTATE(fw)
+    ahrs2 = telemetry.msg_AHRS2(fw)
+    s = h.vehicle.state
+    assert sim.roll == pytest.approx(s.phi, abs=1e-3) and ahrs2.yaw == pytest.approx(s.psi, abs=1e-3)
+    assert ahrs2.altitude == pytest.approx(fw.origin.alt_amsl - s.z, abs=0.05)
+
+
+def test_ekf_type_10_flies_on_the_simulators_state():
+    h = Harness()
+    h.params.set("AHRS_EKF_TYPE", 10)
+    fly_to(h, 5.0, 8.0)
+    fw = h.firmware
+    sim = fw.est.status.sim_state()                  # the simulator's state the last readings carried
+    assert (fw.est.roll, fw.est.yaw, fw.est.x, fw.est.z, fw.est.vz) == (sim[0], sim[2], sim[9], sim[11], sim[14])
+    assert ekf_report(fw).velocity_variance == 0.0
+    assert abs(fw.est.z - h.vehicle.state.z) < 0.01
