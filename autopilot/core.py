@@ -31,6 +31,7 @@ from typing import Any
 
 from autopilot.hal import (
     R_ACCEL,
+    R_BARO_NEW,
     R_BATTERY_A,
     R_BATTERY_V,
     R_GPS_FIX,
@@ -96,7 +97,8 @@ K_EVENTS = 202                   # counts of the filter's events, for its messag
                                  # position reset (4)
 K_RING_HEAD = 206
 K_PREV_GPS_V, K_PREV_INS_V = 207, 210   # the last fix's velocity, and the estimate's at its time (3 each)
-K_RING = 213                     # the estimate's history: position, velocity NED per period (RING_N rows)
+K_ACC_BIAS = 213                 # the accelerometer's vertical bias estimate (earth frame) [m/s^2]
+K_RING = 214                     # the estimate's history: position, velocity NED per period (RING_N rows)
 RING_N = 101                     # (0.25 s at 400 Hz: GPS1_DELAY_MS up to 250)
 F_LEN = K_RING + 6 * RING_N
 
@@ -138,8 +140,14 @@ G_VEL_GATE, G_POS_GATE, G_HGT_GATE, G_MAG_GATE = 149, 150, 151, 152   # EK3_*_I_
 G_MAG_NSE, G_GLITCH_RAD, G_NOAID_NSE = 153, 154, 155    # EK3_MAG_M_NSE [gauss], EK3_GLITCH_RAD [m], EK3_NOAID_M_NSE
 G_RETRY_S, G_TILT_DRIFT_S = 156, 157     # EKF3's position retry time and tilt drift limit without aiding [s]
 G_TILT_P_FREE, G_BIAS_GPS = 158, 159     # the accelerometer's pull without GPS velocities; the GPS tilt's share in the bias
-G_LEN = 160
+G_ACC_BIAS_I = 160               # the vertical accelerometer bias's integral gain on the height innovation
+G_LEN = 161
 
+VEL_NOISE_S = 0.1                # [s] the velocity's process noise per second is EK3_ACC_P_NSE^2 x this: more than the
+                                 # accelerometer's alone, for the attitude and bias errors EKF3 has states for
+BARO_SAMPLES = 8.0               # loop-rate barometer samples per sample EKF3 fuses (its 50 Hz): each is fused with
+                                 # EK3_ALT_M_NSE^2 x this, the same information per second
+BARO_CAL_HZ = 0.2                # the barometer's ground calibration, refreshed at rest on the ground
 EKF_TYPE_SIM = 10.0              # AHRS_EKF_TYPE 10: fly on the simulator's state (ArduPilot SITL's SIM backend)
 
 PATH_NONE, PATH_LINE, PATH_DESCENT = 0.0, 1.0, 2.0   # G_PATH: nothing; a straight line (f[PATH0]); a landing
@@ -228,10 +236,18 @@ def record_sensors(f: Floats, g: Floats, rd: Floats) -> None:
             f[K_VIBE_SQ + i] += vibe_alpha * (d * d - f[K_VIBE_SQ + i])
 
 
+def standard_pressure(alt_amsl: float) -> float:
+    """The ISA pressure [Pa] at ``alt_amsl`` [m] (AP_Baro's model of the atmosphere)."""
+    x = 1.0 - 2.25577e-5 * alt_amsl
+    p: float = 101325.0 * (x if x > 0.0 else 0.0) ** 5.25588
+    return p
+
+
 def baro_altitude(pressure: float, reference: float) -> float:
     """The altitude [m] of ``pressure`` above ``reference`` [Pa] (AP_Baro::get_altitude_difference, ISA)."""
-    return (1.0 - (pressure / 101325.0) ** 0.190263) / 2.25577e-5 - \
+    h: float = (1.0 - (pressure / 101325.0) ** 0.190263) / 2.25577e-5 - \
         (1.0 - (reference / 101325.0) ** 0.190263) / 2.25577e-5
+    return h
 
 
 def _fuse_position(f: Floats, axis: int, innovation: float, noise_var: float) -> float:
@@ -333,8 +349,9 @@ def _nav_align(f: Floats, g: Floats, rd: Floats) -> None:
 
 
 def nav_converged(f: Floats, g: Floats, rd: Floats) -> None:
-    """The filter as a long flight would have left it where the readings' simulator state is (a test's start
-    in flight): the estimate that state, aligned, using the GPS, the barometer's reference here."""
+    """The filter as a long, steady flight would have left it where the readings' simulator state is (a test's
+    start in flight): the estimate that state, aligned, using the GPS, the barometer calibrated on the ground
+    at the origin, the vertical accelerometer bias learnt."""
     estimate_sim(f, rd)
     _set_quaternion(f, f[E_ROLL], f[E_PITCH], f[E_YAW])
     _set_euler(f)
@@ -343,8 +360,12 @@ def nav_converged(f: Floats, g: Floats, rd: Floats) -> None:
         f[K_BIAS + i] = 0.0
         c = K_COV + 3 * i
         f[c], f[c + 1], f[c + 2] = g[G_POS_NSE] * g[G_POS_NSE], 0.0, g[G_VEL_NSE] * g[G_VEL_NSE]
-    f[K_BARO0] = rd[R_PRESSURE]
-    f[K_HGT_OFS] = f[E_Z]
+    # the vertical accelerometer bias learnt: in steady flight all the acceleration the IMU shows is bias
+    cr, sr, cp, sp = f[E_CR], f[E_SR], f[E_CP], f[E_SP]
+    bias = -sp * rd[R_IMU_ACCEL] + sr * cp * rd[R_IMU_ACCEL + 1] + cr * cp * rd[R_IMU_ACCEL + 2] + GRAVITY
+    f[K_ACC_BIAS] = bias if abs(bias) < 0.5 else 0.0
+    f[K_BARO0] = standard_pressure(g[G_ORIGIN + 2])      # (calibrated on the ground at the origin, long ago)
+    f[K_HGT_OFS] = 0.0
     now = f[K_TIME]
     f[K_POS_PASS] = f[K_VEL_PASS] = f[K_HGT_PASS] = f[K_GPS_LAST] = now
     f[K_STATE] = f[K_AID] = 1.0
@@ -435,9 +456,9 @@ def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
     f[E_FX], f[E_FX + 1], f[E_FX + 2] = ax, ay, az
     an = cp * cy * ax + (sr * sp * cy - cr * sy) * ay + (cr * sp * cy + sr * sy) * az
     ae = cp * sy * ax + (sr * sp * sy + cr * cy) * ay + (cr * sp * sy - sr * cy) * az
-    ad = -sp * ax + sr * cp * ay + cr * cp * az + GRAVITY
+    ad = -sp * ax + sr * cp * ay + cr * cp * az + GRAVITY - f[K_ACC_BIAS]
     f[E_AX], f[E_AY], f[E_AZ] = an, ae, ad
-    qa = g[G_ACC_NSE] * dt
+    qv = g[G_ACC_NSE] * g[G_ACC_NSE] * VEL_NOISE_S * dt      # the velocity's process noise
     for i in range(3):
         a = an if i == 0 else ae if i == 1 else ad
         v = f[E_VX + i]
@@ -447,7 +468,7 @@ def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
         pp, pv, vv = f[c], f[c + 1], f[c + 2]
         f[c] = pp + dt * (2.0 * pv + dt * vv)
         f[c + 1] = pv + dt * vv
-        f[c + 2] = vv + qa * qa
+        f[c + 2] = vv + qv
     head = int(f[K_RING_HEAD]) + 1
     if head >= RING_N:
         head = 0
@@ -458,15 +479,19 @@ def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
         f[b + 3 + i] = f[E_VX + i]
     # --- height from the barometer ------------------------------------------------------------------------
     pressure = rd[R_PRESSURE]
-    if math.isfinite(pressure) and pressure > 0.0:
+    if rd[R_BARO_NEW] != 0.0 and math.isfinite(pressure) and pressure > 0.0:
+        if g[G_ACTIVE] == 0.0 and abs(f[E_VZ]) < 0.2 and abs(f[E_Z] - f[K_HGT_OFS]) < 0.5:
+            # at rest where the reference was taken, not flying: the ground calibration averages on
+            f[K_BARO0] += lowpass_alpha(BARO_CAL_HZ, dt) * (pressure - f[K_BARO0])
         down = f[K_HGT_OFS] - baro_altitude(pressure, f[K_BARO0])
         y = down - f[E_Z]
-        var = g[G_ALT_NSE] * g[G_ALT_NSE]
+        var = g[G_ALT_NSE] * g[G_ALT_NSE] * BARO_SAMPLES
         gate = g[G_HGT_GATE]
         ratio = y * y / (gate * gate * (f[K_COV + 6] + var))
         f[K_TR + 2] = ratio
         if ratio < 1.0 or now - f[K_HGT_PASS] > g[G_RETRY_S]:
             _fuse_position(f, 2, y, var)
+            f[K_ACC_BIAS] -= g[G_ACC_BIAS_I] * y * dt
             f[K_HGT_PASS] = now
     # --- GPS ----------------------------------------------------------------------------------------------------
     if rd[R_GPS_NEW] != 0.0 and rd[R_GPS_FIX] >= 3.0 and math.isfinite(
@@ -1042,7 +1067,7 @@ def tick_controls(f: Floats, g: Floats, tick: int) -> None:
 
 
 #: the functions of this module the flight core compiles, callees before callers
-COMPILED = (wrap_pi, estimate_trig, estimate_sim, lowpass_alpha, record_sensors, baro_altitude, _fuse_position,
+COMPILED = (wrap_pi, estimate_trig, estimate_sim, lowpass_alpha, record_sensors, standard_pressure, baro_altitude, _fuse_position,
             _fuse_velocity, _set_euler, _set_quaternion, _rotate_earth, _mag_yaw_error, _nav_align, _fuse_gps,
             nav_update, estimate, _limit, _slew, _euler_rate_target, attitude, pid_update,
             thrust_curve, _actuator, mix, rate, pid_reset, position_xy, vertical_reset, altitude, sqrt_controller,

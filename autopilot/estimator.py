@@ -67,6 +67,7 @@ BIAS_I = 0.01         # the gyro bias's integral gain
 GPS_TILT = 0.7        # the share of the tilt error the GPS shows between two fixes that one fix corrects
 TILT_P_FREE = 0.2     # [rad/s per unit] the accelerometer's pull while no GPS velocity shows the tilt
 BIAS_GPS = 0.1        # the share of the GPS's tilt correction taken as gyro bias
+ACC_BIAS_I = 0.05     # [1/s^3] the vertical accelerometer bias's pull by the height innovation
 RETRY_S = 7.0         # EKF3's gpsRetryTimeNoTAS / posRetryTimeNoVel
 TILT_DRIFT_S = 15.0   # EKF3's tiltDriftTimeMax: no aiding for this long stops it
 RECEIVER_LAG_MS = 100  # GPS1_DELAY_MS 0: the simulated receiver's lag (ArduPilot asks the driver)
@@ -87,7 +88,7 @@ def configure_filter(fast: core.FastLoop, p: ParamSource, origin: Location) -> N
         p["EK3_ACC_P_NSE"], p["EK3_VELNE_M_NSE"], p["EK3_VELD_M_NSE"], p["EK3_POSNE_M_NSE"], p["EK3_ALT_M_NSE"],
         p["EK3_VEL_I_GATE"] * 0.01, p["EK3_POS_I_GATE"] * 0.01, p["EK3_HGT_I_GATE"] * 0.01,
         p["EK3_MAG_I_GATE"] * 0.01, p["EK3_MAG_M_NSE"], float(p["EK3_GLITCH_RAD"]), p["EK3_NOAID_M_NSE"],
-        RETRY_S, TILT_DRIFT_S, TILT_P_FREE, BIAS_GPS))
+        RETRY_S, TILT_DRIFT_S, TILT_P_FREE, BIAS_GPS, ACC_BIAS_I))
 
 
 # EKF_STATUS_FLAGS (MAVLink), as AP_AHRS's get_filter_status reports them

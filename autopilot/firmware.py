@@ -51,9 +51,9 @@ from autopilot.params import ParameterError, ParameterRegistry, ParamSource
 from autopilot.persistence import Done, Persistence, reject_stored
 from autopilot.rc import RADIO_TIMEOUT_US, RCInput, SwitchDebounce
 from autopilot.rc_aux import AuxSwitches
+from autopilot.rotation import attitude_error
 from autopilot.scheduler import Scheduler, Task
 from autopilot.servo_events import ServoRelayEvents
-from autopilot.rotation import attitude_error
 from autopilot.severity import SEV_CRITICAL, SEV_EMERGENCY, SEV_INFO, SEV_WARNING
 from autopilot.smartrtl import Breadcrumbs
 
@@ -1223,8 +1223,8 @@ class Firmware:
         3 m/s^2 and the attitude 30 degrees from its target for 2 s: disarm."""
         e = self.est
         alpha = core.lowpass_alpha(1.0, dt)
-        acc = self._crash_accel
-        acc = tuple(a + alpha * (b - a) for a, b in zip(acc, (e.ax, e.ay, e.az)))
+        a = self._crash_accel
+        acc = (a[0] + alpha * (e.ax - a[0]), a[1] + alpha * (e.ay - a[1]), a[2] + alpha * (e.az - a[2]))
         self._crash_accel = acc
         if not self.armed or self.land_complete or not self.params["FS_CRASH_CHECK"] \
                 or not self.mode.crash_check_enabled:
@@ -1234,8 +1234,10 @@ class Firmware:
         if accel >= CRASH_CHECK_ACCEL_MAX:
             self._crash_s = 0.0
             return
+        # the lean's error: ArduCopter's attitude target turns towards a new heading at the slew rate, so its
+        # error is the lean's; this controller's heading target is the mode's, reached the same way
         c = self.cascade.horizontal
-        error = math.degrees(attitude_error(c.roll_target, c.pitch_target, self.targets.yaw, e.roll, e.pitch, e.yaw))
+        error = math.degrees(attitude_error(c.roll_target, c.pitch_target, e.yaw, e.roll, e.pitch, e.yaw))
         if error <= CRASH_CHECK_ANGLE_DEG:
             self._crash_s = 0.0
             return

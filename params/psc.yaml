@@ -20,7 +20,7 @@ pid_groups:
     description: vertical velocity PID
     unit_in: cm/s
     unit_out: cm/s^2
-    P: 8.0
+    P: 10.0
     I: 0.0
     D: 0.0
     IMAX: {default: 500.0}
@@ -39,7 +39,7 @@ params:
     {type: REAL32, default: 1.0, min: 0.0, max: 50.0, unit: 1/s,
      description: "horizontal position P gain, position error [m] to velocity target [m/s]"}
   PSC_POSZ_P:
-    {type: REAL32, default: 2.0, min: 0.0, max: 50.0, unit: 1/s,
+    {type: REAL32, default: 2.5, min: 0.0, max: 50.0, unit: 1/s,
      description: "vertical position P gain, altitude error [m] to climb-rate target [m/s]"}
   PSC_ACCZ_FLTE:
     {type: REAL32, default: 20.0, min: 0.0, max: 200.0, unit: Hz,

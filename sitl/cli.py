@@ -113,6 +113,8 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--signing-exempt", action="append", default=[], metavar="udp:HOST:PORT|tcp:HOST:PORT",
                     help="an endpoint (as given to --out, --in or --serve) that takes unsigned messages even "
                          "with signing on, as ArduPilot's USB channel (repeatable; default: none)")
+    ap.add_argument("--seed", type=int, default=0, metavar="N",
+                    help="seed of the simulated sensors' noise and the wind's gusts: the same seed, the same flight")
     talk = ap.add_mutually_exclusive_group()
     talk.add_argument("-q", "--quiet", action="store_true", help="print warnings and errors only")
     talk.add_argument("-v", "--verbose", action="store_true",
@@ -167,7 +169,7 @@ def main(argv=None) -> int:
                                 log_dir=None if args.no_log else (args.log or args.workdir),
                                 log_max_mb=args.log_max_mb,
                                 signing_key=None if args.signing_key is None else _signing_key(args.signing_key),
-                                signing_exempt=args.signing_exempt)
+                                signing_exempt=args.signing_exempt, seed=args.seed)
         emu = Emulator(config, log=console.info, warn=console.warning)
     except (AirframeError, ParameterError, EndpointError, OSError, ValueError) as exc:
         console.error(str(exc))

@@ -16,6 +16,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from autopilot.firmware import DEFAULT_HOME as FIRMWARE_HOME
 from autopilot.geo import Location, ned_to_global
 from autopilot.modes.numbers import ARDUCOPTER_MODES
@@ -60,6 +62,7 @@ class EmulatorConfig:
     log_max_mb: float = DEFAULT_MAX_BYTES / 1e6               # both logs of a run together
     signing_key: bytes | None = None                          # sign from boot on with this key
     signing_exempt: list[str] = field(default_factory=list)   # endpoint specs that take unsigned messages
+    seed: int = 0                                             # of the sensors' noise and the gusts
 
     def out_endpoints(self) -> list[tuple[str, int]]:
         if self.outs is not None:
@@ -161,7 +164,8 @@ class Emulator:
                           initial_state=State(psi=self.heading), origin=self.origin, storage=self.storage,
                           mission_storage=self.mission_file, key_storage=self.key_file,
                           signing_key=self.config.signing_key, log_store=self.log_store,
-                          unix_epoch_us=int(time.time() * 1e6))
+                          unix_epoch_us=int(time.time() * 1e6), seed=self.config.seed,
+                          rng=np.random.default_rng(self.config.seed))
         fw = harness.firmware
         if self.config.sysid is not None and fw.sysid != self.config.sysid:
             fw.params.set("SYSID_THISMAV", self.config.sysid)     # --sysid wins over a saved value

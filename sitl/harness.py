@@ -125,7 +125,8 @@ class Harness:
         self.sensors.configure(p, self.airframe.rotor_speed_max)
         self.battery.configure(p)
         failed, factor = int(p["SIM_ENGINE_FAIL"]), p["SIM_ENGINE_MUL"]
-        self.vehicle.motor_factor = tuple(factor if failed & (1 << i) else 1.0 for i in range(4))
+        f = [factor if failed & (1 << i) else 1.0 for i in range(4)]
+        self.vehicle.motor_factor = (f[0], f[1], f[2], f[3])
         if p["SIM_SHOVE_TIME"] and not self._shove_end_us:
             self._shove_end_us = self.time_us + int(p["SIM_SHOVE_TIME"]) * 1000
 

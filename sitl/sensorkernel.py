@@ -19,7 +19,7 @@ The models, per loop period of ``dt`` s at time ``t`` (ArduPilot's, with its nam
 * accel = f + SIM_ACC1_BIAS + 0.01 m/s^2 * u + vibration: SIM_VIB_FREQ [Hz] (a sine per axis) and
   SIM_VIB_MOT_MAX (a sine at each motor's rotation frequency), of amplitude SIM_ACC1_RND [m/s^2] (gyro:
   its noise amplitude) scaled by SIM_VIB_MOT_MULT.
-* baro: the ISA pressure at altitude h + SIM_BARO_RND [m] * u + SIM_BARO_DRIFT [m/s] * t.
+* baro: every loop period, the ISA pressure at altitude h + SIM_BARO_RND [m] * u + SIM_BARO_DRIFT [m/s] * t.
 * compass: R_ned_frd^T B_ned (the WMM field at home, :mod:`autopilot.geomag`) + SIM_MAG1_OFS + SIM_MAG_RND * u
   [mGauss].
 * battery: the voltage and current :class:`sitl.battery.SimBattery` gives (set into ``w``).
@@ -36,6 +36,7 @@ import math
 
 from autopilot.hal import (
     R_ACCEL,
+    R_BARO_NEW,
     R_BATTERY_A,
     R_BATTERY_V,
     R_GPS_ALT,
@@ -69,7 +70,8 @@ W_DT, W_OMEGA_MAX = 43, 44                                # the loop period [s];
 # --- w: state ---------------------------------------------------------------------------------------------
 W_TICK, W_HEAD, W_PHASE = 45, 46, 47                      # periods sensed; the history's newest row; phases (4)
 W_BATTERY = 51                                            # the battery's voltage [V] and current [A] (2)
-W_RING = 53                                               # the history: position, velocity NED per period
+W_BARO = 53                                               # the barometer's last sample: pressure, temperature
+W_RING = 55                                               # the history: position, velocity NED per period
 RING_N = 401                                              # rows (1 s at 400 Hz: SIM_GPS1_LAG_MS up to 1000)
 W_LEN = W_RING + 6 * RING_N
 
@@ -79,6 +81,7 @@ NOISE_LEN = 16
 
 GYRO_FLOOR = math.radians(0.04)    # AP_InertialSensor_SITL: "minimum gyro noise is less than 1 bit"
 ACCEL_FLOOR = 0.01                 # "minimum noise levels are 2 bits ... around 0.01 m/s/s"
+BARO_DIV = 1                       # the barometer samples every loop period
 SITL_HDOP = 1.21                   # SIM_GPS's UBLOX backend reports an HDOP of 121 cm
 SEA_LEVEL_PA = 101325.0
 
@@ -146,10 +149,15 @@ def sense_sensors(s, w, nz, rd, t) -> None:
     rd[R_GYRO + 2] = r + w[W_GYR_BIAS + 2]
     rd[R_IMU_ACCEL], rd[R_IMU_ACCEL + 1], rd[R_IMU_ACCEL + 2] = ax, ay, az
     rd[R_BATTERY_V], rd[R_BATTERY_A] = w[W_BATTERY], w[W_BATTERY + 1]
-    # barometer
-    alt = w[W_ORIGIN + 2] - s[10] + w[W_BARO_RND] * nz[N_BARO] + w[W_BARO_DRIFT] * time_s
-    rd[R_PRESSURE] = isa_pressure(alt)
-    rd[R_TEMPERATURE] = isa_temperature(alt)
+    # barometer: a sample every BARO_DIV periods, held between
+    if int(tick) % BARO_DIV == 0:
+        alt = w[W_ORIGIN + 2] - s[10] + w[W_BARO_RND] * nz[N_BARO] + w[W_BARO_DRIFT] * time_s
+        w[W_BARO] = isa_pressure(alt)
+        w[W_BARO + 1] = isa_temperature(alt)
+        rd[R_BARO_NEW] = 1.0
+    else:
+        rd[R_BARO_NEW] = 0.0
+    rd[R_PRESSURE], rd[R_TEMPERATURE] = w[W_BARO], w[W_BARO + 1]
     # compass: the field in the body frame, R_ned_frd^T B_ned
     cr, sr, cp, sp, cy, sy = t[0], t[1], t[2], t[3], t[4], t[5]
     bn, be, bd = w[W_FIELD], w[W_FIELD + 1], w[W_FIELD + 2]

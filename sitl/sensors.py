@@ -10,6 +10,7 @@ from autopilot.geo import Location, global_to_ned
 from autopilot.geomag import earth_field
 from autopilot.hal import (
     R_ACCEL,
+    R_BARO_NEW,
     R_BATTERY_A,
     R_BATTERY_V,
     R_GPS_ALT,
@@ -198,5 +199,5 @@ def readings_from_flat(rd, time_us: int, rc_pwm: tuple[int, ...]) -> SensorReadi
         gyro_frd=(v[R_GYRO], v[R_GYRO + 1], v[R_GYRO + 2]),
         imu_accel_frd=(v[R_IMU_ACCEL], v[R_IMU_ACCEL + 1], v[R_IMU_ACCEL + 2]),
         mag_frd=(v[R_MAG], v[R_MAG + 1], v[R_MAG + 2]), pressure_pa=v[R_PRESSURE], temperature_c=v[R_TEMPERATURE],
-        gps=gps, battery_v=v[R_BATTERY_V], battery_a=v[R_BATTERY_A],
+        gps=gps, battery_v=v[R_BATTERY_V], battery_a=v[R_BATTERY_A], baro_new=v[R_BARO_NEW] != 0.0,
     )

@@ -41,7 +41,7 @@ class Simulator:
         parameter values or a YAML / ``.parm`` file; ``home``: latitude, longitude [deg], altitude AMSL [m],
         heading [deg]; ``log_dir``: write the ground-truth log (``<date>-truth.f64``, the emulator's format,
         read by ``tools/plot_flight.py`` and :func:`sitl.logs.read_truth`) there; close the simulator (or use
-        it in a ``with`` block) to flush it; ``seed``: of the numpy Generator behind the simulated gusts
+        it in a ``with`` block) to flush it; ``seed``: of the numpy Generators behind the simulated sensors' noise and gusts
         (``SIM_WIND_TURB``), so a flight repeats exactly."""
         self.airframe = airframe if isinstance(airframe, Airframe) else load_airframe(airframe)
         registry = firmware_params_for(self.airframe, ParameterRegistry.from_defaults(), as_defaults=True)
@@ -52,7 +52,7 @@ class Simulator:
         lat, lon, alt, heading = home
         self.harness = Harness(self.airframe, registry, physics_multiple, configure_firmware=False,
                                initial_state=State(psi=math.radians(heading)), origin=Location(lat, lon, alt),
-                               rng=np.random.default_rng(seed))
+                               rng=np.random.default_rng(seed), seed=seed)
         self.firmware = self.harness.firmware
         self.flight_log = FlightLog(log_dir, tlog=False, mode_names=ARDUCOPTER_MODES) if log_dir is not None else None
         self._advance()                      # boot: the firmware has its first sensor readings

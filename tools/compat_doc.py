@@ -176,6 +176,29 @@ SERVICES = {
     "Terrain": (PARTIAL, "flat terrain at the origin's altitude; TERRAIN_REPORT in EXTRA3", ("TERRAIN_CHECK",)),
 }
 
+#: the simulated vehicle and the firmware's reactions to it -> (status, what differs)
+VEHICLE = {
+    "Sensors (SIM_*)": (PARTIAL, "one IMU, barometer, compass and GPS with ArduPilot SITL's models and SIM_* names "
+                                 "(noise, bias, drift, vibration, lag, rate, glitch, loss, lock time); no second or "
+                                 "third instance, no rangefinder, airspeed or optical flow, no baro ground effect"),
+    "EKF3": (PARTIAL, "a smaller navigation filter (complementary attitude with gyro bias, GPS-aided tilt, per-axis "
+                      "Kalman position and velocity) with EKF3's EK3_* noises and gates, lag compensation, 7 s retry "
+                      "and glitch reset, 15 s aiding timeout, status flags, variances and messages; no lanes, no GSF "
+                      "yaw, no wind or magnetic-field states; AHRS_EKF_TYPE 10 flies on the simulator's state. "
+                      "EKF3's 10 s of GPS checks before it uses the GPS are SIM_EKF_DELAY (0 by default: a departure "
+                      "that lets tests arm at once)"),
+    "EKF failsafe": (YES, "FS_EKF_ACTION, FS_EKF_THRESH, 'EKF variance', 'EKF Failsafe: changed to LAND Mode', LAND "
+                          "without a position (level); no landing pause"),
+    "Crash check": (YES, "FS_CRASH_CHECK; a touchdown faster than 5 m/s or tilted past 60 deg leaves the simulated "
+                         "vehicle on its side"),
+    "GPS pre-arm checks": (YES, "'GPS 1: Bad fix', 'High GPS HDOP' (GPS_HDOP_GOOD), 'Need Position Estimate', the "
+                                "EKF variances, 'Check mag field'"),
+    "Battery": (PARTIAL, "SIM_BATT_VOLTAGE, SIM_BATT_CAP_AH; the rotors' top speed follows the voltage; the "
+                         "monitor measures voltage and current; SIM_BATT_RESIST, SIM_BATT_EFF and SIM_BATT_IDLE_W "
+                         "are this emulator's; no MOT_BAT_VOLT_* compensation"),
+    "Motor failure": (YES, "SIM_ENGINE_FAIL, SIM_ENGINE_MUL"),
+}
+
 
 def _name(prefix: str, number: int) -> str:
     for key, value in vars(mavlink).items():
@@ -227,6 +250,8 @@ def table() -> str:
     for name, (status, note, msgs) in SERVICES.items():
         what = ", ".join(msgs) if msgs else ""
         lines.append(f"| microservice | {name}{f' ({what})' if what else ''} | {status} | {note} |")
+    for name, (status, note) in VEHICLE.items():
+        lines.append(f"| vehicle | {name} | {status} | {note} |")
     for _stream_id, (suffix, msgs) in streams.STREAM_GROUPS.items():
         lines.append(f"| stream | SRn_{suffix} | {YES if msgs else NO} | {', '.join(msgs) or 'no messages'} |")
     return "\n".join(lines)
