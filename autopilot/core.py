@@ -98,7 +98,8 @@ K_EVENTS = 202                   # counts of the filter's events, for its messag
 K_RING_HEAD = 206
 K_PREV_GPS_V, K_PREV_INS_V = 207, 210   # the last fix's velocity, and the estimate's at its time (3 each)
 K_ACC_BIAS = 213                 # the accelerometer's vertical bias estimate (earth frame) [m/s^2]
-K_RING = 214                     # the estimate's history: position, velocity NED per period (RING_N rows)
+K_BARO_N = 214                   # barometer samples in the ground calibration so far
+K_RING = 215                     # the estimate's history: position, velocity NED per period (RING_N rows)
 RING_N = 101                     # (0.25 s at 400 Hz: GPS1_DELAY_MS up to 250)
 F_LEN = K_RING + 6 * RING_N
 
@@ -340,6 +341,7 @@ def _nav_align(f: Floats, g: Floats, rd: Floats) -> None:
         f[c], f[c + 1], f[c + 2] = (100.0 if i < 2 else 1.0), 0.0, 1.0
     pressure = rd[R_PRESSURE]
     f[K_BARO0] = pressure if math.isfinite(pressure) and pressure > 0.0 else 101325.0
+    f[K_BARO_N] = 1.0
     f[K_HGT_OFS] = f[E_Z]
     now = f[K_TIME]
     f[K_POS_PASS] = f[K_VEL_PASS] = f[K_HGT_PASS] = f[K_CONST_T] = now
@@ -365,6 +367,7 @@ def nav_converged(f: Floats, g: Floats, rd: Floats) -> None:
     bias = -sp * rd[R_IMU_ACCEL] + sr * cp * rd[R_IMU_ACCEL + 1] + cr * cp * rd[R_IMU_ACCEL + 2] + GRAVITY
     f[K_ACC_BIAS] = bias if abs(bias) < 0.5 else 0.0
     f[K_BARO0] = standard_pressure(g[G_ORIGIN + 2])      # (calibrated on the ground at the origin, long ago)
+    f[K_BARO_N] = 1.0e9
     f[K_HGT_OFS] = 0.0
     now = f[K_TIME]
     f[K_POS_PASS] = f[K_VEL_PASS] = f[K_HGT_PASS] = f[K_GPS_LAST] = now
@@ -481,8 +484,12 @@ def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
     pressure = rd[R_PRESSURE]
     if rd[R_BARO_NEW] != 0.0 and math.isfinite(pressure) and pressure > 0.0:
         if g[G_ACTIVE] == 0.0 and abs(f[E_VZ]) < 0.2 and abs(f[E_Z] - f[K_HGT_OFS]) < 0.5:
-            # at rest where the reference was taken, not flying: the ground calibration averages on
-            f[K_BARO0] += lowpass_alpha(BARO_CAL_HZ, dt) * (pressure - f[K_BARO0])
+            # at rest where the reference was taken, not flying: the ground calibration averages on (AP_Baro's
+            # calibrate: the mean of the first second's samples, then a slow low-pass)
+            n = f[K_BARO_N] + 1.0
+            f[K_BARO_N] = n
+            weight = 1.0 / n if n * dt < 1.0 else lowpass_alpha(BARO_CAL_HZ, dt)
+            f[K_BARO0] += weight * (pressure - f[K_BARO0])
         down = f[K_HGT_OFS] - baro_altitude(pressure, f[K_BARO0])
         y = down - f[E_Z]
         var = g[G_ALT_NSE] * g[G_ALT_NSE] * BARO_SAMPLES

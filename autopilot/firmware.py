@@ -312,6 +312,11 @@ class Firmware:
 
         self.persistence.save(store, "save_missions", self.missions.snapshot(self._plan_pending), finished)
 
+    def apply_pending_params(self) -> None:
+        """Parameter changes since the last loop period applied now (before a flight core's estimate)."""
+        if self.params.version != self._params_version:
+            self.apply_param_changes()
+
     def apply_param_changes(self) -> None:
         """Reconfigure the subsystems whose parameters changed since the last call (all of them at the first)."""
         self._params_version = self.params.version
@@ -724,8 +729,7 @@ class Firmware:
 
     def _start_period(self, time_us: int, rc_pwm: tuple[int, ...]) -> None:
         """A loop period begins: parameters changed since the last one applied, the clock, an RC frame."""
-        if self.params.version != self._params_version:
-            self.apply_param_changes()
+        self.apply_pending_params()
         self.time_us = time_us
         if rc_pwm:
             self.rc.receive(rc_pwm, time_us)

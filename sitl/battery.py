@@ -6,7 +6,7 @@ Model (per update of ``dt`` s, the rotors at speeds Omega_i):
 
 * power P = sum(k_M Omega_i^3) / SIM_BATT_EFF + SIM_BATT_IDLE_W (aerodynamic power of each rotor, its drag
   moment times its speed, through the motors' and ESCs' efficiency);
-* open-circuit voltage V_oc = V_empty + (V_full - V_empty) * remaining, V_full = SIM_BATT_VOLTAGE, V_empty
+* open-circuit voltage V_oc = V_full - (V_full - V_empty) * (1 - remaining), V_full = SIM_BATT_VOLTAGE, V_empty
   = V_full * 3.5 / 4.2 (lithium cells), remaining = 1 - used / SIM_BATT_CAP_AH (0: unlimited, as ArduPilot's
   default: the voltage then only sags);
 * current I = P / V_oc; terminal voltage V = V_oc - I * SIM_BATT_RESIST; used += I dt.
@@ -47,7 +47,7 @@ class SimBattery:
         power = sum(moment_coefficient * w * w * w for w in rotor_speed) / self.efficiency + self.idle_w
         remaining = max(0.0, 1.0 - self.used_ah / self.capacity_ah) if self.capacity_ah > 0.0 else 1.0
         empty = self.full_v * EMPTY_PER_FULL
-        open_circuit = empty + (self.full_v - empty) * remaining
+        open_circuit = self.full_v - (self.full_v - empty) * (1.0 - remaining)
         self.current = power / max(open_circuit, 1e-3)
         self.voltage = max(0.0, open_circuit - self.current * self.resistance)
         self.used_ah += self.current * dt / 3600.0

@@ -43,8 +43,13 @@ def firmware_params_for(airframe: Airframe, params: ParameterRegistry | None = N
     geometry = airframe.geometry
     motors = Motors(geometry)
     motors.configure_from(params, airframe.rotor_speed_max)
-    hover_fraction = airframe.mass * airframe.gravity / (4.0 * airframe.thrust_coefficient
-                                                          * airframe.rotor_speed_max ** 2)
+    # the share of the rotors' top thrust a hover takes, on the battery's voltage at hover (a full default battery
+    # sagging under the hover's current: the rotors' top speed follows it)
+    weight = airframe.mass * airframe.gravity
+    hover_speed = (weight / (4.0 * airframe.thrust_coefficient)) ** 0.5
+    battery = SimBattery()
+    battery.update([hover_speed] * 4, airframe.moment_coefficient, 0.0)
+    hover_fraction = weight / (4.0 * airframe.thrust_coefficient * (airframe.rotor_speed_max * battery.supply) ** 2)
     (params.override_defaults if as_defaults else params.update)({
         "FRAME_TYPE": 1 if geometry == "x" else 0,
         "MOT_OMEGA_MAX": airframe.rotor_speed_max,
@@ -82,7 +87,8 @@ class Harness:
         self.vehicle = Vehicle(self.airframe, initial_state)
         # the sensors' noise: its own generator, seeded by ``seed`` (the gusts draw from ``rng``)
         self.sensors = sensors if sensors is not None else Sensors(
-            np.random.default_rng([seed, SENSOR_STREAM]), self.firmware.origin, self.period_us * 1e-6)
+            np.random.default_rng([seed, SENSOR_STREAM]), self.firmware.origin, self.period_us * 1e-6,
+            self.airframe.gravity)
         self._ahead = AHEAD_NONE             # the next loop period already sensed (and estimated) by the flight core
         self.battery = SimBattery()
         self._battery_update()
@@ -236,6 +242,7 @@ class Harness:
         if self._shove_end_us or v.shove_frd != (0.0, 0.0, 0.0) or self._ahead == AHEAD_BAD:
             return self._one_step(truth, self._step_objects)
         fast = fw.fast
+        fw.apply_pending_params()             # (what the estimate is made with, before it is made)
         rd, u, t, winds = self._buffers(compiled is not None)
         s = v.flat_state(compiled is not None)
         k = v.flat_coefficients(compiled is not None)

@@ -15,8 +15,8 @@ Layouts (float64 arrays):
 
 * state ``s``: the 12-vector of (18) (``sitl.dynamics.State`` order), then the four rotor speeds [rad/s],
   the on-ground flag (1.0 / 0.0), the last step's mean acceleration NED [m/s^2] and the crashed flag: a
-  touchdown faster than :data:`CRASH_SPEED` or tilted past 60 degrees leaves the vehicle on its side, on
-  the ground for good: :data:`STATE_LEN`.
+  touchdown faster than :data:`CRASH_SPEED` or tilted past 60 degrees leaves the vehicle broken where it
+  lies, as it hit, on the ground for good: :data:`STATE_LEN`.
 * coefficients ``k``: :func:`coefficients` of an airframe, :data:`K_LEN` values.
 * inputs ``u``: rotor commands [rad/s] (4), wind NED [m/s] (3), push FRD [m/s^2] (3), motor-lag alpha,
   dt [s], each motor's thrust factor (4: SIM_ENGINE_FAIL / SIM_ENGINE_MUL) and the supply's share of
@@ -207,13 +207,12 @@ def physics_step(s, u, k, n, t):
             n11 += ((-sp) * fx + (sr * cp) * fy + (cr * cp) * fz) * dt
         if n10 >= 0.0 and n11 >= 0.0:
             # touchdown: stop on the ground plane, level, keeping the heading and the position -- or, hitting
-            # it hard or tilted, on its side (a crash)
+            # it hard or tilted, broken where it lies (a crash: its attitude kept, for good)
             if n11 > CRASH_SPEED or math.cos(n0) * math.cos(n2) < CRASH_COS_TILT:
                 s[S_CRASHED] = 1.0
-                n0 = 0.5 * math.pi
             else:
-                n0 = 0.0
-            n1 = n2 = n3 = n5 = n7 = n9 = n10 = n11 = 0.0
+                n0 = n2 = 0.0
+            n1 = n3 = n5 = n7 = n9 = n10 = n11 = 0.0
             s[S_GROUND] = 1.0
         inv = 1.0 / dt
         s[S_ACCEL] = (n7 - x7) * inv

@@ -16,7 +16,9 @@ The models, per loop period of ``dt`` s at time ``t`` (ArduPilot's, with its nam
 * gyro = omega + drift(t) + 0.04 deg/s * u + SIM_GYR1_RND [deg/s] * throttle * u (with the motors on,
   throttle > SIM_INS_THR_MIN; without vibration configured) + vibration + SIM_GYR1_BIAS; drift(t) is
   SIM_DRIFT_SPEED [deg/s per minute] ramping up and down over SIM_DRIFT_TIME minutes.
-* accel = f + SIM_ACC1_BIAS + 0.01 m/s^2 * u + vibration: SIM_VIB_FREQ [Hz] (a sine per axis) and
+* accel = f g_0 / g + SIM_ACC1_BIAS + 0.01 m/s^2 * u + vibration (calibrated, as an accelerometer calibration
+  leaves it: at rest it reads the standard gravity g_0 = 9.80665 m/s^2 the firmware assumes, in a world
+  whose gravity g is the airframe's -- Table 1's 9.81); vibration: SIM_VIB_FREQ [Hz] (a sine per axis) and
   SIM_VIB_MOT_MAX (a sine at each motor's rotation frequency), of amplitude SIM_ACC1_RND [m/s^2] (gyro:
   its noise amplitude) scaled by SIM_VIB_MOT_MULT.
 * baro: every loop period, the ISA pressure at altitude h + SIM_BARO_RND [m] * u + SIM_BARO_DRIFT [m/s] * t.
@@ -71,7 +73,8 @@ W_DT, W_OMEGA_MAX = 43, 44                                # the loop period [s];
 W_TICK, W_HEAD, W_PHASE = 45, 46, 47                      # periods sensed; the history's newest row; phases (4)
 W_BATTERY = 51                                            # the battery's voltage [V] and current [A] (2)
 W_BARO = 53                                               # the barometer's last sample: pressure, temperature
-W_RING = 55                                               # the history: position, velocity NED per period
+W_ACC_SCALE = 55                                          # the accelerometer's calibration (see sense_sensors)
+W_RING = 56                                               # the history: position, velocity NED per period
 RING_N = 401                                              # rows (1 s at 400 Hz: SIM_GPS1_LAG_MS up to 1000)
 W_LEN = W_RING + 6 * RING_N
 
@@ -84,6 +87,7 @@ ACCEL_FLOOR = 0.01                 # "minimum noise levels are 2 bits ... around
 BARO_DIV = 1                       # the barometer samples every loop period
 SITL_HDOP = 1.21                   # SIM_GPS's UBLOX backend reports an HDOP of 121 cm
 SEA_LEVEL_PA = 101325.0
+STANDARD_GRAVITY = 9.80665         # [m/s^2] what an accelerometer is calibrated to read at rest
 
 
 def isa_pressure(alt_amsl: float) -> float:
@@ -121,9 +125,10 @@ def sense_sensors(s, w, nz, rd, t) -> None:
     p = rd[R_RATE] + drift + GYRO_FLOOR * nz[N_GYRO]
     q = rd[R_RATE + 1] + drift + GYRO_FLOOR * nz[N_GYRO + 1]
     r = rd[R_RATE + 2] + drift + GYRO_FLOOR * nz[N_GYRO + 2]
-    ax = rd[R_ACCEL] + w[W_ACC_BIAS] + ACCEL_FLOOR * nz[N_ACCEL]
-    ay = rd[R_ACCEL + 1] + w[W_ACC_BIAS + 1] + ACCEL_FLOOR * nz[N_ACCEL + 1]
-    az = rd[R_ACCEL + 2] + w[W_ACC_BIAS + 2] + ACCEL_FLOOR * nz[N_ACCEL + 2]
+    scale = w[W_ACC_SCALE]         # calibrated (INS_ACC*): at rest it reads the standard gravity the firmware uses
+    ax = rd[R_ACCEL] * scale + w[W_ACC_BIAS] + ACCEL_FLOOR * nz[N_ACCEL]
+    ay = rd[R_ACCEL + 1] * scale + w[W_ACC_BIAS + 1] + ACCEL_FLOOR * nz[N_ACCEL + 1]
+    az = rd[R_ACCEL + 2] * scale + w[W_ACC_BIAS + 2] + ACCEL_FLOOR * nz[N_ACCEL + 2]
     fx, fy, fz = w[W_VIB_FREQ], w[W_VIB_FREQ + 1], w[W_VIB_FREQ + 2]
     vib_motor = w[W_VIB_MOT_MAX]
     if fx == 0.0 and fy == 0.0 and fz == 0.0 and vib_motor == 0.0:

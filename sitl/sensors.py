@@ -97,11 +97,11 @@ class Sensors:
 
     ``rng``: the seeded ``numpy.random.Generator`` all the sensors' noise comes from (its uniform numbers in
     blocks of :data:`NOISE_BLOCK` periods, so the same seed gives the same readings however the loop periods
-    are run); ``origin``: where local NED (0, 0, 0) is (home at boot).  :meth:`configure` takes the SIM_*
+    are run); ``origin``: where local NED (0, 0, 0) is (home at boot); ``gravity``: the world's [m/s^2].  :meth:`configure` takes the SIM_*
     parameters."""
 
     def __init__(self, rng: np.random.Generator | None = None, origin: Location | None = None,
-                 period_s: float = 0.0025) -> None:
+                 period_s: float = 0.0025, gravity: float = sk.STANDARD_GRAVITY) -> None:
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.receiver = RCReceiver()
         self.w = np.zeros(sk.W_LEN)
@@ -116,6 +116,7 @@ class Sensors:
         w[sk.W_DT] = period_s
         w[sk.W_GPS_HDOP] = sk.SITL_HDOP
         w[sk.W_HEAD] = sk.RING_N - 1
+        w[sk.W_ACC_SCALE] = sk.STANDARD_GRAVITY / gravity
         self.noise = np.zeros((2 * NOISE_BLOCK, sk.NOISE_LEN))
         self.noise[NOISE_BLOCK:] = self._draw()
         self.cursor = NOISE_BLOCK        # the next period's row

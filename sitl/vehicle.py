@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from autopilot.rotation import dcm_ned_frd
@@ -152,8 +154,8 @@ class Vehicle:
         s = self.state
         shove = self.shove_frd != (0.0, 0.0, 0.0)
         if self.on_ground:
-            # resting level: lift off only if thrust exceeds weight (or a push lifts it)
-            if wrench[0] <= af.mass * af.gravity and not (shove and self.shove_frd[2] < 0.0):
+            # resting level (or crashed, on its side): lift off only if thrust exceeds weight (or a push lifts it)
+            if self.crashed or (wrench[0] <= af.mass * af.gravity and not (shove and self.shove_frd[2] < 0.0)):
                 self.accel_ned = (0.0, 0.0, 0.0)
                 return
             self.on_ground = False
@@ -169,8 +171,14 @@ class Vehicle:
             pushed[11] += (r20 * fx + r21 * fy + r22 * fz) * dt
             new = tuple(pushed)
         if new[10] >= 0.0 and new[11] >= 0.0:
-            # touchdown (or still pressed on the ground): stop on the ground plane
-            new = self._rest(State._make(new))
+            # touchdown (or still pressed on the ground): stop on the ground plane -- on its side if it hit hard or
+            # tilted (sitl.kernel's crash)
+            crash = new[11] > kernel.CRASH_SPEED or math.cos(new[0]) * math.cos(new[2]) < kernel.CRASH_COS_TILT
+            rest = self._rest(State._make(new))
+            if crash:
+                self.crashed = True
+                rest = rest._replace(phi=new[0], theta=new[2])
+            new = rest
             self.on_ground = True
         inv = 1.0 / dt
         self.accel_ned = ((new[7] - s[7]) * inv, (new[9] - s[9]) * inv, (new[11] - s[11]) * inv)

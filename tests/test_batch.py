@@ -14,9 +14,9 @@ from sitl.harness import Harness
 
 def _harness_flight(start, target, yaw, seconds=3.0, airframe=None, params=None):
     """The harness in GUIDED with a raw position target given after a second of hover (advance()'s chunks), on
-    the simulator's state as a batch flies (AHRS_EKF_TYPE 10)."""
+    the simulator's state and an unsagging battery, as a batch flies (AHRS_EKF_TYPE 10)."""
     h = Harness(airframe)
-    h.params.update({"AHRS_EKF_TYPE": 10, **(params or {})})
+    h.params.update({"AHRS_EKF_TYPE": 10, "SIM_BATT_RESIST": 0.0, **(params or {})})    # (a stiff battery)
     h.start_hover(start)
     for second in range(int(seconds)):
         if second == 1:

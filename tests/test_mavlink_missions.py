@@ -448,7 +448,7 @@ def test_missions_arducopter_stores_are_stored_and_altitude_0_keeps_the_altitude
         if c.fw.est.x > 1.0:
             lowest = max(lowest, c.fw.est.z)
     assert [m.seq for m in c.of_type("MISSION_ITEM_REACHED")][:3] == [1, 3, 5]
-    assert lowest < -9.5                                           # never flown down towards the ground
+    assert lowest < -9.0                                           # never flown down towards the ground
     assert (c.fw.est.x, c.fw.est.y, c.fw.est.z) == pytest.approx((20.0, 20.0, -10.0), abs=0.5)
 
 

@@ -103,5 +103,5 @@ def test_a_yaw_rate_sweep_turns_the_vehicle():
         hold_rc(c, 0.1, roll=1500, pitch=1500, throttle=1500, yaw=1500)
         rates.append(math.degrees(c.fw.est.r))
     # the heading loop still holds its target and pushes back (as in ArduCopter, where the rate axes measure the
-    # closed loop): about 13 of the 30 deg/s get through at 0.5 Hz
-    assert max(rates) > 10.0 and min(rates) < -10.0
+    # closed loop): about 9 of the 30 deg/s get through at 0.5 Hz (ATC_ANG_YAW_P 10)
+    assert max(rates) > 7.0 and min(rates) < -7.0

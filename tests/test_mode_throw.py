@@ -73,6 +73,7 @@ def test_a_shove_that_flings_the_vehicle_out_of_the_world_never_stops_the_loop()
     from autopilot.hal import MemoryLogStore
     from sitl.harness import Harness
     c = Client(Harness(log_store=MemoryLogStore()))
+    c.fw.params.set("AHRS_EKF_TYPE", 10)     # (flown on the simulator's state: no IMU survives 100 g, nor its filter)
     c.run(1.0)
     assert c.fw.arm() == (True, None) and c.fw.takeoff(5.0) == (True, None)
     c.run(5.0)

@@ -23,7 +23,10 @@ def fly(sim):
 def test_simulator_takes_off_and_flies_to_a_point_deterministically():
     a, b = fly(Simulator()), fly(Simulator())
     assert a == b
-    assert (a.x, a.y, a.z) == pytest.approx((20.0, 10.0, -12.0), abs=0.05)
+    assert (a.x, a.y) == pytest.approx((20.0, 10.0), abs=0.05)
+    # (the height by the barometer, calibrated at boot on one noisy sample: this flight arms at once)
+    assert a.z == pytest.approx(-12.0, abs=0.25)
+    assert fly(Simulator(seed=1)) != a                    # another seed, other noise
 
 
 def test_simulator_modes_params_and_errors(tmp_path):

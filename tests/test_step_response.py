@@ -67,7 +67,7 @@ def test_steady_state_error_and_never_settling():
 
 # --- closed loop -------------------------------------------------------------------------
 
-LIMITS = {"altitude": 2.0, "x": 3.0, "y": 3.0, "heading": 2.0}   # settling [s]
+LIMITS = {"altitude": 2.0, "x": 3.0, "y": 3.0, "heading": 1.5}   # settling [s] (issue 13's goals)
 
 
 @pytest.fixture(scope="module")

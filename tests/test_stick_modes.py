@@ -99,7 +99,8 @@ def test_arming_needs_a_receiver():
     c2.run(0.1)
     c2.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
     c2.step(2)
-    assert not c2.fw.armed and c2.texts() == ["Radio failsafe", "PreArm: Radio failsafe on"]
+    texts = [t for t in c2.texts() if not t.startswith("EKF3 ")]          # (the filter's start-up messages apart)
+    assert not c2.fw.armed and texts == ["Radio failsafe", "PreArm: Radio failsafe on"]
 
 
 def test_stabilize_arming_needs_throttle_low_then_throttle_flies():
@@ -276,7 +277,7 @@ def test_acro_sticks_command_body_rates_and_the_trainer_levels_and_limits():
 
 def test_sport_sticks_roll_at_a_rate_levels_when_released_and_holds_the_altitude():
     c = Client()
-    airborne(c, 13, alt=20.0)                             # SPORT
+    airborne(c, 13, alt=40.0)                             # SPORT (high: the bank below costs 20 m)
     assert c.fw.mode.name == "SPORT"
     hold_rc(c, 0.2, roll=1700, pitch=1500, throttle=1500, yaw=1500)
     assert math.degrees(c.fw.est.p) > 60.0                 # a rate, not an angle: still rolling
@@ -285,7 +286,7 @@ def test_sport_sticks_roll_at_a_rate_levels_when_released_and_holds_the_altitude
     hold_rc(c, 5.0, roll=1500, pitch=1500, throttle=1500, yaw=1500)
     assert abs(math.degrees(c.fw.est.roll)) < 3.0          # released: it levels itself
     hold_rc(c, 10.0, roll=1500, pitch=1500, throttle=1500, yaw=1500)   # the height the bank cost comes back:
-    assert c.fw.est.z == pytest.approx(-20.0, abs=0.5) and c.fw.flying  # centred throttle holds the altitude
+    assert c.fw.est.z == pytest.approx(-40.0, abs=0.5) and c.fw.flying  # centred throttle holds the altitude
     hold_rc(c, 2.0, roll=1500, pitch=1500, throttle=1900, yaw=1500)
     assert c.fw.est.vz < -1.0                              # throttle up: it climbs
 
