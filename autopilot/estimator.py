@@ -116,17 +116,21 @@ class FilterStatus:
         """EKF_STATUS_FLAGS (EKF3's getFilterStatus)."""
         if self.simulated:
             return SIM_FLAGS
-        f = self.fast.f
-        if f[core.K_STATE] == 0.0:
+        return self._flags(self.fast.values(core.K_STATE, core.K_HGT_TIMEOUT + 1))
+
+    @staticmethod
+    def _flags(v: list[float]) -> int:
+        """The flags of the filter's state ``f[K_STATE:K_HGT_TIMEOUT + 1]``."""
+        state, aid, pos_timeout, vel_timeout, hgt_timeout = v
+        if state == 0.0:
             return EKF_UNINITIALIZED
         flags = EKF_ATTITUDE
-        aiding = f[core.K_AID] != 0.0
-        pos_ok = aiding and f[core.K_POS_TIMEOUT] == 0.0
-        if aiding and not (f[core.K_POS_TIMEOUT] != 0.0 and f[core.K_VEL_TIMEOUT] != 0.0):
+        aiding = aid != 0.0
+        if aiding and not (pos_timeout != 0.0 and vel_timeout != 0.0):
             flags |= EKF_VELOCITY_HORIZ
-        if f[core.K_HGT_TIMEOUT] == 0.0:
+        if hgt_timeout == 0.0:
             flags |= EKF_VELOCITY_VERT | EKF_POS_VERT_ABS
-        if pos_ok:
+        if aiding and pos_timeout == 0.0:
             flags |= EKF_POS_HORIZ_REL | EKF_POS_HORIZ_ABS | EKF_PRED_POS_HORIZ_REL | EKF_PRED_POS_HORIZ_ABS
         if not aiding:
             flags |= EKF_CONST_POS_MODE
@@ -137,12 +141,19 @@ class FilterStatus:
         flags = self.flags()
         return bool(flags & EKF_POS_HORIZ_ABS) and not flags & EKF_CONST_POS_MODE
 
+    def check(self) -> tuple[bool, float, float, float, float]:
+        """has_position() and variances() from one read of the filter's state (Copter's ekf_check asks both)."""
+        if self.simulated:
+            return True, 0.0, 0.0, 0.0, 0.0
+        v = self.fast.values(core.K_TR, core.K_HGT_TIMEOUT + 1)
+        flags = self._flags(v[core.K_STATE - core.K_TR:])
+        vel, pos, hgt, mag = (math.sqrt(x) if x > 0.0 else 0.0 for x in v[:4])
+        return bool(flags & EKF_POS_HORIZ_ABS) and not flags & EKF_CONST_POS_MODE, vel, pos, hgt, mag
+
     def variances(self) -> tuple[float, float, float, float]:
         """Velocity, horizontal position, height and compass variances (normalised innovations)."""
-        if self.simulated:
-            return 0.0, 0.0, 0.0, 0.0
-        v = self.fast.values(core.K_TR, core.K_TR + 4)
-        return tuple(math.sqrt(max(0.0, x)) for x in v)  # type: ignore[return-value]
+        _, vel, pos, hgt, mag = self.check()
+        return vel, pos, hgt, mag
 
     def sensors(self) -> tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float],
                                float, float]:

@@ -106,7 +106,9 @@ EKF_CHECK_WARNING_US = 30_000_000      # "EKF variance" at most every 30 s
 FS_EKF_REPORT_ONLY, FS_EKF_LAND, FS_EKF_ALTHOLD, FS_EKF_LAND_ALWAYS = 0, 1, 2, 3    # FS_EKF_ACTION
 CRASH_CHECK_TRIGGER_S = 2.0            # crash_check.cpp
 CRASH_CHECK_ANGLE_DEG = 30.0
+CRASH_CHECK_ANGLE_RAD = math.radians(CRASH_CHECK_ANGLE_DEG)
 CRASH_CHECK_ACCEL_MAX = 3.0            # [m/s^2]
+CRASH_CHECK_AIRBORNE_M = 0.5           # the check starts once the vehicle has climbed this far above home
 MAG_FIELD_MIN, MAG_FIELD_MAX = 185, 874   # AP_Arming's COMPASS_MIN_FIELD / COMPASS_MAX_FIELD [mGauss]
 
 
@@ -161,6 +163,7 @@ class Firmware:
         self._filter_events = (0, 0, 0, 0)
         self._crash_s = 0.0
         self._crash_accel = (0.0, 0.0, 0.0)
+        self._crash_airborne = False
         self.mode = self._boot = self._boot_mode()
         self._mode_switch = SwitchDebounce()    # the flight-mode switch (not read yet)
         self.armed = False
@@ -1156,11 +1159,10 @@ class Firmware:
         if events[2] > seen[2]:
             self.statustext(SEV_INFO, "EKF3 IMU0 has stopped aiding")
 
-    def _ekf_over_threshold(self) -> bool:
+    @staticmethod
+    def _ekf_over_threshold(thresh: float, vel: float, pos: float, mag: float) -> bool:
         """Copter::ekf_over_threshold: two of compass, velocity and position variances over FS_EKF_THRESH (the
         velocity over twice counts as two), or the position with one of them."""
-        thresh = self.params["FS_EKF_THRESH"]
-        vel, pos, _, mag = self.est.status.variances()
         over = 1 if mag >= thresh else 0
         if vel >= 2.0 * thresh:
             over += 2
@@ -1179,7 +1181,8 @@ class Firmware:
             self._ekf_bad = False
             self._ekf_failsafe_off()
             return
-        if self._ekf_over_threshold() or not self.est.status.has_position():
+        has_position, vel, pos, _, mag = self.est.status.check()
+        if self._ekf_over_threshold(thresh, vel, pos, mag) or not has_position:
             if not self._ekf_bad:
                 self._ekf_fail_count += 1
                 if self._ekf_fail_count >= EKF_CHECK_ITERATIONS_MAX:
@@ -1230,8 +1233,13 @@ class Firmware:
         a = self._crash_accel
         acc = (a[0] + alpha * (e.ax - a[0]), a[1] + alpha * (e.ay - a[1]), a[2] + alpha * (e.az - a[2]))
         self._crash_accel = acc
-        if not self.armed or self.land_complete or not self.params["FS_CRASH_CHECK"] \
-                or not self.mode.crash_check_enabled:
+        if self.armed and not self.land_complete and self.home_ned[2] - e.z > CRASH_CHECK_AIRBORNE_M:
+            self._crash_airborne = True
+        elif not self.armed or self.land_complete:
+            self._crash_airborne = False
+        if not self._crash_airborne or not self.params["FS_CRASH_CHECK"] or not self.mode.crash_check_enabled:
+            # (ArduCopter's land_complete stays set until its takeoff is under way; this one's clears at the
+            # takeoff command, so the check waits until the vehicle has left the ground)
             self._crash_s = 0.0
             return
         accel = math.sqrt(acc[0] ** 2 + acc[1] ** 2 + acc[2] ** 2)
@@ -1241,6 +1249,9 @@ class Firmware:
         # the lean's error: ArduCopter's attitude target turns towards a new heading at the slew rate, so its
         # error is the lean's; this controller's heading target is the mode's, reached the same way
         c = self.cascade.horizontal
+        if abs(c.roll_target - e.roll) + abs(c.pitch_target - e.pitch) <= CRASH_CHECK_ANGLE_RAD:
+            self._crash_s = 0.0                 # (the error is no more than that sum: no need to compute it)
+            return
         error = math.degrees(attitude_error(c.roll_target, c.pitch_target, e.yaw, e.roll, e.pitch, e.yaw))
         if error <= CRASH_CHECK_ANGLE_DEG:
             self._crash_s = 0.0
