@@ -112,6 +112,10 @@ class FilterStatus:
     def simulated(self) -> bool:
         return self.fast.g[core.G_EKF_TYPE] == core.EKF_TYPE_SIM
 
+    def initialised(self) -> bool:
+        """The filter has aligned (not EKF_UNINITIALIZED): one read, for the checks asked all the time."""
+        return self.simulated or self.fast.f[core.K_STATE] != 0.0
+
     def flags(self) -> int:
         """EKF_STATUS_FLAGS (EKF3's getFilterStatus)."""
         if self.simulated:

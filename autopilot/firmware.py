@@ -20,7 +20,7 @@ from collections.abc import Callable
 from autopilot import core, rc_aux
 from autopilot.battery import CRITICAL, LEVEL_NAMES, Battery
 from autopilot.control import STOPPED, Cascade
-from autopilot.estimator import EKF_UNINITIALIZED, Estimator, configure_filter
+from autopilot.estimator import Estimator, configure_filter
 from autopilot.fence import ALT_MAX, GIVE_UP_DISTANCE, Fence, kind_names
 from autopilot.follow import FollowTarget
 from autopilot.geo import Location, global_to_ned, ned_to_global
@@ -349,7 +349,7 @@ class Firmware:
     @property
     def ekf_ready(self) -> bool:
         """The estimate has started (the filter aligned) and SIM_EKF_DELAY has passed."""
-        return (self.est.valid and not self.est.status.flags() & EKF_UNINITIALIZED
+        return (self.est.valid and self.est.status.initialised()
                 and self.time_us >= self.params["SIM_EKF_DELAY"] * 1e6)
 
     @property
