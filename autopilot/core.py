@@ -29,6 +29,7 @@ import math
 from collections.abc import Callable, Iterable, MutableSequence
 from typing import Any
 
+from autopilot.atmosphere import baro_altitude, isa_pressure
 from autopilot.hal import (
     R_ACCEL,
     R_BARO_NEW,
@@ -237,20 +238,6 @@ def record_sensors(f: Floats, g: Floats, rd: Floats) -> None:
             f[K_VIBE_SQ + i] += vibe_alpha * (d * d - f[K_VIBE_SQ + i])
 
 
-def standard_pressure(alt_amsl: float) -> float:
-    """The ISA pressure [Pa] at ``alt_amsl`` [m] (AP_Baro's model of the atmosphere)."""
-    x = 1.0 - 2.25577e-5 * alt_amsl
-    p: float = 101325.0 * (x if x > 0.0 else 0.0) ** 5.25588
-    return p
-
-
-def baro_altitude(pressure: float, reference: float) -> float:
-    """The altitude [m] of ``pressure`` above ``reference`` [Pa] (AP_Baro::get_altitude_difference, ISA)."""
-    h: float = (1.0 - (pressure / 101325.0) ** 0.190263) / 2.25577e-5 - \
-        (1.0 - (reference / 101325.0) ** 0.190263) / 2.25577e-5
-    return h
-
-
 def _fuse_position(f: Floats, axis: int, innovation: float, noise_var: float) -> float:
     """A Kalman update of one axis's position and velocity (state ``E_X + axis``, ``E_VX + axis``; covariance
     at ``K_COV + 3 axis``) with a position innovation of measurement variance ``noise_var``; returns the
@@ -366,7 +353,7 @@ def nav_converged(f: Floats, g: Floats, rd: Floats) -> None:
     cr, sr, cp, sp = f[E_CR], f[E_SR], f[E_CP], f[E_SP]
     bias = -sp * rd[R_IMU_ACCEL] + sr * cp * rd[R_IMU_ACCEL + 1] + cr * cp * rd[R_IMU_ACCEL + 2] + GRAVITY
     f[K_ACC_BIAS] = bias if abs(bias) < 0.5 else 0.0
-    f[K_BARO0] = standard_pressure(g[G_ORIGIN + 2])      # (calibrated on the ground at the origin, long ago)
+    f[K_BARO0] = isa_pressure(g[G_ORIGIN + 2])      # (calibrated on the ground at the origin, long ago)
     f[K_BARO_N] = 1.0e9
     f[K_HGT_OFS] = 0.0
     now = f[K_TIME]
@@ -1074,7 +1061,7 @@ def tick_controls(f: Floats, g: Floats, tick: int) -> None:
 
 
 #: the functions of this module the flight core compiles, callees before callers
-COMPILED = (wrap_pi, estimate_trig, estimate_sim, lowpass_alpha, record_sensors, standard_pressure, baro_altitude, _fuse_position,
+COMPILED = (wrap_pi, estimate_trig, estimate_sim, lowpass_alpha, record_sensors, _fuse_position,
             _fuse_velocity, _set_euler, _set_quaternion, _rotate_earth, _mag_yaw_error, _nav_align, _fuse_gps,
             nav_update, estimate, _limit, _slew, _euler_rate_target, attitude, pid_update,
             thrust_curve, _actuator, mix, rate, pid_reset, position_xy, vertical_reset, altitude, sqrt_controller,

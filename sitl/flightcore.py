@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 
-from autopilot import core
+from autopilot import atmosphere, core
 from autopilot.core import (
     EKF_TYPE_SIM,
     G_DT,
@@ -191,8 +191,9 @@ def run_batch(S, K, F, G, RD, U, T, W, ok, n, tick0, multiple):
 
 compiled: dict = {}          # name -> compiled function, once ready: run_chunk, sense_estimate and the firmware's
                              # core functions (for autopilot.core.FastLoop.use_compiled)
-_HELPERS = (core.wrap_pi, kernel._derivatives_trig, kernel._derivatives, kernel.physics_step, kernel.sense,
-            sensorkernel.isa_pressure, sensorkernel.isa_temperature, sensorkernel.sense_sensors,
+_HELPERS = (core.wrap_pi, kernel._derivatives_trig, kernel._derivatives, kernel.is_crash, kernel.physics_step,
+            kernel.sense,
+            atmosphere.isa_pressure, atmosphere.isa_temperature, atmosphere.baro_altitude, sensorkernel.sense_sensors,
             *core.COMPILED, truth_row, estimate_sensed)
 _ENTRIES = ((sense_estimate, SENSE_SIGNATURE), (run_chunk, SIGNATURE), (run_batch, BATCH_SIGNATURE))
 #: autopilot.core.FAST_FUNCTIONS (the firmware's tasks call them one by one) and their signatures

@@ -22,7 +22,6 @@ from autopilot.hal import READINGS_LEN, ActuatorCommands
 from autopilot.mixer import Motors
 from autopilot.params import ParameterRegistry
 from sitl import flightcore, kernel
-from sitl import sensorkernel as sk
 from sitl.airframe import Airframe, load_airframe
 from sitl.battery import UPDATE_PERIODS, SimBattery
 from sitl.dynamics import State
@@ -48,6 +47,7 @@ def firmware_params_for(airframe: Airframe, params: ParameterRegistry | None = N
     weight = airframe.mass * airframe.gravity
     hover_speed = (weight / (4.0 * airframe.thrust_coefficient)) ** 0.5
     battery = SimBattery()
+    battery.configure(params)              # (the simulated battery those parameters give)
     battery.update([hover_speed] * 4, airframe.moment_coefficient, 0.0)
     hover_fraction = weight / (4.0 * airframe.thrust_coefficient * (airframe.rotor_speed_max * battery.supply) ** 2)
     (params.override_defaults if as_defaults else params.update)({
@@ -141,8 +141,7 @@ class Harness:
         if dt > 0.0:
             b.update(self.vehicle.rotors.speed, self.airframe.moment_coefficient, dt)
         self.vehicle.supply = b.supply
-        w = self.sensors.w
-        w[sk.W_BATTERY], w[sk.W_BATTERY + 1] = b.voltage, b.current
+        self.sensors.set_battery(b.voltage, b.current)
 
     def _periods_to_battery(self) -> int:
         """Loop periods from this one to the next the battery is updated in (sitl.battery.UPDATE_PERIODS)."""
@@ -192,7 +191,8 @@ class Harness:
             cmds = ActuatorCommands(self.time_us, fw.cascade.rotor_speed, fw.motors_armed())
         else:
             if ahead == AHEAD_BAD:            # sensed, readings the estimate refused: the firmware's own handling
-                rd, _, _, _ = self._buffers(isinstance(self._bufs, tuple) and self._bufs[0])
+                assert self._bufs is not None, "only the flight core (its buffers) senses ahead"
+                rd = self._bufs[1]
                 readings = readings_from_flat(rd, self.time_us, self.sensors.receiver.read(self.time_us))
             else:
                 readings = self.sensors.read(self.vehicle, self.time_us)

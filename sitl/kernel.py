@@ -120,6 +120,12 @@ def _derivatives_trig(sphi, cphi, sth, cth, spsi, cpsi, p, q, r, vx, vy, vz, thr
             vz, k[14] - tm * cphi * cth - k[11] * (vz - wd))
 
 
+def is_crash(vz, roll, pitch) -> bool:
+    """A touchdown at ``vz`` [m/s, down] and this attitude [rad] breaks the vehicle: faster than
+    :data:`CRASH_SPEED` or tilted past 60 degrees."""
+    return vz > CRASH_SPEED or math.cos(roll) * math.cos(pitch) < CRASH_COS_TILT
+
+
 def physics_step(s, u, k, n, t):
     """Advance state ``s`` in place by ``n`` steps of ``u[U_DT]`` seconds with the inputs ``u`` held (``t``:
     the state's trigonometry, taken where still valid, invalid afterwards)."""
@@ -208,7 +214,7 @@ def physics_step(s, u, k, n, t):
         if n10 >= 0.0 and n11 >= 0.0:
             # touchdown: stop on the ground plane, level, keeping the heading and the position -- or, hitting
             # it hard or tilted, broken where it lies (a crash: its attitude kept, for good)
-            if n11 > CRASH_SPEED or math.cos(n0) * math.cos(n2) < CRASH_COS_TILT:
+            if is_crash(n11, n0, n2):
                 s[S_CRASHED] = 1.0
             else:
                 n0 = n2 = 0.0
@@ -320,7 +326,7 @@ def _set_compiled_step(fn) -> None:
 
 
 #: what the background thread compiles, in order (sitl.flightcore adds the whole flight core)
-JOBS = [CompileJob(physics_step, (_derivatives_trig, _derivatives), SIGNATURE, _set_compiled_step)]
+JOBS = [CompileJob(physics_step, (_derivatives_trig, _derivatives, is_crash), SIGNATURE, _set_compiled_step)]
 
 
 def caches_present(functions, digest: str) -> bool:

@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import math
 
+from autopilot.atmosphere import isa_pressure, isa_temperature
 from autopilot.hal import (
     R_ACCEL,
     R_BARO_NEW,
@@ -86,19 +87,7 @@ GYRO_FLOOR = math.radians(0.04)    # AP_InertialSensor_SITL: "minimum gyro noise
 ACCEL_FLOOR = 0.01                 # "minimum noise levels are 2 bits ... around 0.01 m/s/s"
 BARO_DIV = 1                       # the barometer samples every loop period
 SITL_HDOP = 1.21                   # SIM_GPS's UBLOX backend reports an HDOP of 121 cm
-SEA_LEVEL_PA = 101325.0
 STANDARD_GRAVITY = 9.80665         # [m/s^2] what an accelerometer is calibrated to read at rest
-
-
-def isa_pressure(alt_amsl: float) -> float:
-    """Static pressure [Pa] at ``alt_amsl`` [m] in the ISA troposphere (AP_Baro::SimpleAtmosphere)."""
-    x = 1.0 - 2.25577e-5 * alt_amsl
-    return SEA_LEVEL_PA * (x if x > 0.0 else 0.0) ** 5.25588
-
-
-def isa_temperature(alt_amsl: float) -> float:
-    """Static temperature [degC] at ``alt_amsl`` [m] in the ISA troposphere."""
-    return 15.0 - 0.0065 * alt_amsl
 
 
 def sense_sensors(s, w, nz, rd, t) -> None:

@@ -100,13 +100,12 @@ class Sensors:
     are run); ``origin``: where local NED (0, 0, 0) is (home at boot); ``gravity``: the world's [m/s^2].  :meth:`configure` takes the SIM_*
     parameters."""
 
-    def __init__(self, rng: np.random.Generator | None = None, origin: Location | None = None,
-                 period_s: float = 0.0025, gravity: float = sk.STANDARD_GRAVITY) -> None:
-        self.rng = rng if rng is not None else np.random.default_rng(0)
+    def __init__(self, rng: np.random.Generator, origin: Location, period_s: float,
+                 gravity: float = sk.STANDARD_GRAVITY) -> None:
+        self.rng = rng
         self.receiver = RCReceiver()
         self.w = np.zeros(sk.W_LEN)
-        self.origin = origin if origin is not None else Location(-35.363261, 149.165230, 584.0)
-        o = self.origin
+        self.origin = o = origin
         north, east, _ = global_to_ned(o, o.lat_deg + 1.0, o.lon_deg + 1.0, o.alt_amsl)
         field = earth_field(o.lat_deg, o.lon_deg, o.alt_amsl)
         w = self.w
@@ -124,6 +123,10 @@ class Sensors:
 
     def _draw(self) -> np.ndarray:
         return self.rng.uniform(-1.0, 1.0, (NOISE_BLOCK, sk.NOISE_LEN))
+
+    def set_battery(self, voltage: float, current: float) -> None:
+        """What the battery monitor's sensors read from now on [V], [A]."""
+        self.w[sk.W_BATTERY], self.w[sk.W_BATTERY + 1] = voltage, current
 
     def rows(self, n: int) -> int:
         """Make ``n`` (at most :data:`NOISE_BLOCK`) rows of random numbers ready from the cursor; returns it."""

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from autopilot.rotation import dcm_ned_frd
@@ -173,7 +171,7 @@ class Vehicle:
         if new[10] >= 0.0 and new[11] >= 0.0:
             # touchdown (or still pressed on the ground): stop on the ground plane -- on its side if it hit hard or
             # tilted (sitl.kernel's crash)
-            crash = new[11] > kernel.CRASH_SPEED or math.cos(new[0]) * math.cos(new[2]) < kernel.CRASH_COS_TILT
+            crash = kernel.is_crash(new[11], new[0], new[2])
             rest = self._rest(State._make(new))
             if crash:
                 self.crashed = True
