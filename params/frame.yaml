@@ -40,5 +40,5 @@ params:
     {type: INT16, default: 2000, min: 800, max: 2200, unit: PWM,
      description: "PWM of actuator output 1 (SERVO_OUTPUT_RAW)"}
   MOT_OMEGA_MAX:
-    {type: REAL32, default: 312.0, min: 1.0, max: 5000.0, unit: rad/s,
+    {type: REAL32, default: 350.0, min: 1.0, max: 5000.0, unit: rad/s,
      description: "not in ArduCopter: this emulator's ESC calibration, the rotor speed commanded at actuator output 1"}

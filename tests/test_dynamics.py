@@ -20,7 +20,7 @@ def test_table1_values_exactly(table1, table1_plus):
         assert af.drag_rotational_as_printed == (0.1, 0.0, 0.15)
         assert (af.motor_resistance, af.motor_torque_constant) == (0.6, 5.2)
     assert (table1.geometry, table1_plus.geometry) == ("x", "plus")
-    assert table1.thrust_to_weight == pytest.approx(2.0, abs=0.02)
+    assert table1.thrust_to_weight == pytest.approx(2.52, abs=0.01)     # (rotor_speed_max: not in Table 1)
 
 
 def test_airframe_errors_name_file_and_key(tmp_path):

@@ -45,13 +45,13 @@ def test_arducopters_default_gains_fly_a_10_m_move_stably():
 
 
 def test_the_hover_throttle_is_learned_in_flight_and_saved_on_disarm():
-    sim = Simulator(params={"MOT_THST_HOVER": 0.35})       # ArduCopter's default; this airframe needs ~0.56
+    sim = Simulator(params={"MOT_THST_HOVER": 0.35})       # ArduCopter's default; this airframe needs ~0.45
     sim.set_mode("GUIDED")
     sim.arm()
     sim.takeoff(10.0)
     sim.run(60.0)
     learned = sim.firmware.cascade.throttle_hover
-    assert learned == pytest.approx(sim.firmware.cascade.throttle, abs=0.01) and learned > 0.5
+    assert learned == pytest.approx(sim.firmware.cascade.throttle, abs=0.01) and learned > 0.42
     assert sim.get_param("MOT_THST_HOVER") == pytest.approx(0.35)
     sim.set_mode("LAND")
     sim.run(30.0, until=lambda s: not s.armed)

@@ -26,9 +26,15 @@ gravity: {value: 9.81, unit: m/s^2}             # g as in the paper
 
 # Not in Table 1 -- rotor limits and dynamics, chosen here:
 # hover speed sqrt(m g / (4 k_f)) = 220.4 rad/s; the maximum below gives
-# 4 k_f Omega_max^2 / (m g) = 2.00, a thrust-to-weight ratio of 2.
+# 4 k_f Omega_max^2 / (m g) = 2.52, a thrust-to-weight ratio of 2.5 (2.05 at
+# MOT_SPIN_MAX 0.95).  It hovers at MOT_THST_HOVER 0.45, below half throttle as
+# ArduPilot's setup guide asks: at 312 rad/s (a ratio of 2.0, hover 0.566) the
+# mixer, which keeps yaw before throttle and centres on half throttle
+# (AP_MotorsMatrix::output_armed_stabilizing), left less than a hover's thrust
+# while yaw was saturated, and a long turn of this frame's weak yaw
+# (k_M and K_r,z of Table 1: about 40 deg/s at full authority) sank the vehicle.
 rotor_speed_min: {value: 40.0, unit: rad/s}     # armed idle, 3 % of hover thrust
-rotor_speed_max: {value: 312.0, unit: rad/s}
+rotor_speed_max: {value: 350.0, unit: rad/s}
 motor_time_constant: {value: 0.02, unit: s}     # first-order lag of rotor speed
 # R_mot = 0.6 (ohm) and K_mot = 5.2 of Table 1 are not used.  The paper never
 # uses them either (no motor equation appears in (1)-(46)), and they cannot be
