@@ -26,7 +26,7 @@ The firmware owns the arrays (:class:`FastLoop`), float64:
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable, MutableSequence
+from collections.abc import Callable, MutableSequence, Sequence
 from typing import Any
 
 from autopilot.atmosphere import baro_altitude, isa_pressure
@@ -1122,14 +1122,10 @@ class FastLoop:
         rd[:] = values
         return rd
 
-    def set(self, offset: int, values: Iterable[float]) -> None:
+    def set(self, offset: int, values: Sequence[float]) -> None:
         """Write consecutive values of ``f`` from ``offset``."""
-        f = self.f
-        for i, v in enumerate(values):
-            f[offset + i] = v
+        self.f[offset:offset + len(values)] = values
 
-    def configure(self, offset: int, values: Iterable[float]) -> None:
+    def configure(self, offset: int, values: Sequence[float]) -> None:
         """Write consecutive values of ``g`` from ``offset``."""
-        g = self.g
-        for i, v in enumerate(values):
-            g[offset + i] = v
+        self.g[offset:offset + len(values)] = values

@@ -192,6 +192,20 @@ class FilterStatus:
         v = self.fast.values(core.K_VIBE_SQ, core.K_VIBE_SQ + 3)
         return math.sqrt(max(0.0, v[0])), math.sqrt(max(0.0, v[1])), math.sqrt(max(0.0, v[2]))
 
+    def vehicle_checks(self) -> tuple[tuple[float, ...], tuple[bool, float, float, float, float], float, float]:
+        """What the firmware's 10 Hz vehicle task asks, from one read of the filter's state: :meth:`events`
+        (as floats), :meth:`check`, and :meth:`battery`."""
+        lo = core.K_TR
+        v = self.fast.values(lo, core.K_EVENTS + 4)
+        events = tuple(v[core.K_EVENTS - lo:])
+        battery = v[core.K_SNS + 11 - lo], v[core.K_SNS + 12 - lo]
+        if self.simulated:
+            return events, (True, 0.0, 0.0, 0.0, 0.0), battery[0], battery[1]
+        flags = self._flags(v[core.K_STATE - lo:core.K_HGT_TIMEOUT + 1 - lo])
+        vel, pos, hgt, mag = (math.sqrt(x) if x > 0.0 else 0.0 for x in v[:4])
+        position = bool(flags & EKF_POS_HORIZ_ABS) and not flags & EKF_CONST_POS_MODE
+        return events, (position, vel, pos, hgt, mag), battery[0], battery[1]
+
     def events(self) -> tuple[int, int, int, int]:
         """How often the filter has aligned, started using the GPS, stopped aiding, reset its position."""
         v = self.fast.values(core.K_EVENTS, core.K_EVENTS + 4)

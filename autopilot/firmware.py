@@ -160,7 +160,8 @@ class Firmware:
         self._ekf_bad = False
         self._ekf_fail_count = 0
         self._ekf_warned_us: int | None = None
-        self._filter_events = (0, 0, 0, 0)
+        self._filter_events: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)
+        self._ekf_ready = -1                 # the parameters' version ekf_ready was last found true with
         self._crash_s = 0.0
         self._crash_accel = (0.0, 0.0, 0.0)
         self._crash_airborne = False
@@ -348,9 +349,16 @@ class Firmware:
 
     @property
     def ekf_ready(self) -> bool:
-        """The estimate has started (the filter aligned) and SIM_EKF_DELAY has passed."""
-        return (self.est.valid and self.est.status.initialised()
-                and self.time_us >= self.params["SIM_EKF_DELAY"] * 1e6)
+        """The estimate has started (the filter aligned) and SIM_EKF_DELAY has passed: once so, so until a
+        parameter changes (the filter never goes back to uninitialised, the clock never back; asked tens of
+        thousands of times a flight)."""
+        version = self.params.version
+        if self._ekf_ready == version:
+            return True
+        ready = (self.est.valid and self.est.status.initialised()
+                 and self.time_us >= self.params["SIM_EKF_DELAY"] * 1e6)
+        self._ekf_ready = version if ready else -1
+        return ready
 
     @property
     def position_ok(self) -> bool:
@@ -944,7 +952,10 @@ class Firmware:
         pwm = self.rc.pwm[channel - 1]
         if pwm <= 900 or pwm >= 2200:
             return None
-        return next((i for i, top in enumerate(MODE_SWITCH_TOPS) if pwm <= top), 5)
+        for i, top in enumerate(MODE_SWITCH_TOPS):
+            if pwm <= top:
+                return i
+        return 5
 
     def _read_mode_switch(self) -> None:
         """The flight-mode switch on FLTMODE_CH (RC_Channel::read_mode_switch): a position held 200 ms that
@@ -1145,10 +1156,12 @@ class Firmware:
         motors = [int(round(lo + (hi - lo) * a)) for a in self.cascade.out.actuator]
         return motors + self.servo_pwm[len(motors):]
 
-    def _filter_messages(self) -> None:
-        """The navigation filter's news, as EKF3 tells it."""
-        events = self.est.status.events()
-        seen, self._filter_events = self._filter_events, events
+    def _filter_messages(self, events: tuple[float, ...]) -> None:
+        """The navigation filter's news, as EKF3 tells it (``events``: FilterStatus.events' counts)."""
+        seen = self._filter_events
+        if events == seen:
+            return
+        self._filter_events = events
         if events[0] > seen[0]:
             self.statustext(SEV_INFO, "EKF3 IMU0 tilt alignment complete")
             self.statustext(SEV_INFO, "EKF3 IMU0 MAG0 initial yaw alignment complete")
@@ -1170,18 +1183,19 @@ class Firmware:
             over += 1
         return (pos >= thresh and over >= 1) or over >= 2
 
-    def _check_ekf(self) -> None:
+    def _check_ekf(self, check: tuple[bool, float, float, float, float]) -> None:
         """Copter::ekf_check at 10 Hz: 10 failed checks in a row (over the threshold, or no position) make the
-        EKF failsafe; the count coming back down to 0 clears it."""
+        EKF failsafe; the count coming back down to 0 clears it.  ``check``: FilterStatus.check's answer."""
         if not self.ekf_ready:
             return
         thresh = self.params["FS_EKF_THRESH"]
         if not self.armed or thresh <= 0.0:
-            self._ekf_fail_count = 0
-            self._ekf_bad = False
-            self._ekf_failsafe_off()
+            if self._ekf_fail_count or self._ekf_bad or self._ekf_failsafe:
+                self._ekf_fail_count = 0
+                self._ekf_bad = False
+                self._ekf_failsafe_off()
             return
-        has_position, vel, pos, _, mag = self.est.status.check()
+        has_position, vel, pos, _, mag = check
         if self._ekf_over_threshold(thresh, vel, pos, mag) or not has_position:
             if not self._ekf_bad:
                 self._ekf_fail_count += 1
@@ -1264,10 +1278,11 @@ class Firmware:
             self._crash_s = 0.0
 
     def _task_vehicle(self, dt: float) -> None:
-        self._filter_messages()
-        self._check_ekf()
+        events, check, voltage, current = self.est.status.vehicle_checks()
+        self._filter_messages(events)
+        self._check_ekf(check)
         self._crash_check(dt)
-        self.battery.update(*self.est.status.battery(), dt)
+        self.battery.update(voltage, current, dt)
         self._check_battery_failsafe(dt)
         self._check_rc_failsafe()
         delay = self.params["DISARM_DELAY"]

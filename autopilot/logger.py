@@ -160,6 +160,8 @@ class Logger:
         self._buf = bytearray()
         self._last_flush_us = 0
         self._tick = 0
+        self._rcin_key: tuple[object, int] | None = None
+        self._rcin: tuple[int, ...] = ()
         self.records_written = 0
         self.records_dropped = 0
         self._erased = False              # erased, and nothing recorded since but the fresh log's header
@@ -357,7 +359,11 @@ class Logger:
                         max(0, min(100, int(round(b.remaining_fraction(fw.params) * 100)))))
         if mask & MASK_RCIN:
             p = fw.params
-            self._write("RCIN", now, *(max(0, min(65535, fw.rc.channel_pwm(p, ch))) for ch in range(1, 15)))
+            key = (fw.rc.pwm, p.version)          # (the channels change with a new frame or a parameter)
+            if self._rcin_key is None or key[0] is not self._rcin_key[0] or key[1] != self._rcin_key[1]:
+                self._rcin_key = key
+                self._rcin = tuple(max(0, min(65535, fw.rc.channel_pwm(p, ch))) for ch in range(1, 15))
+            self._write("RCIN", now, *self._rcin)
         if mask & MASK_RCOUT:
             self._write("RCOU", now, *fw.output_pwm()[:14])
 

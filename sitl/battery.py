@@ -44,7 +44,9 @@ class SimBattery:
         self.efficiency, self.idle_w, self.resistance = p["SIM_BATT_EFF"], p["SIM_BATT_IDLE_W"], p["SIM_BATT_RESIST"]
 
     def update(self, rotor_speed: Sequence[float], moment_coefficient: float, dt: float) -> None:
-        power = sum(moment_coefficient * w * w * w for w in rotor_speed) / self.efficiency + self.idle_w
+        w0, w1, w2, w3 = rotor_speed
+        power = moment_coefficient * (w0 * w0 * w0 + w1 * w1 * w1 + w2 * w2 * w2 + w3 * w3 * w3) / self.efficiency \
+            + self.idle_w
         remaining = max(0.0, 1.0 - self.used_ah / self.capacity_ah) if self.capacity_ah > 0.0 else 1.0
         empty = self.full_v * EMPTY_PER_FULL
         open_circuit = self.full_v - (self.full_v - empty) * (1.0 - remaining)

@@ -26,6 +26,8 @@ class Wind:
         self.gust = [0.0, 0.0, 0.0]
         self._noise: list[list[float]] = []
         self._next = _BLOCK
+        # (buffer, wind, first step, steps): where fill() wrote a steady wind last (its callers write only step 0)
+        self._calm: tuple[object, tuple[float, float, float], int, int] | None = None
 
     def configure(self, speed: float, from_deg: float, turbulence: float) -> None:
         """Steady wind ``speed`` [m/s] from ``from_deg`` [deg], gusts of ``turbulence`` [m/s] (std)."""
@@ -70,7 +72,11 @@ class Wind:
         """:meth:`step` ``n`` times, the air velocities into ``out[3 * first:3 * (first + n)]`` (NED, three
         values a step); a steady wind at once."""
         if self.turbulence == 0.0:
-            out[3 * first:3 * (first + n)] = self.mean_ned * n
+            calm = self._calm          # the same steady wind in the same steps of ``out`` already: nothing to do
+            if calm is None or calm[0] is not out or calm[1] != self.mean_ned or calm[2] != first or calm[3] < n:
+                out[3 * first:3 * (first + n)] = self.mean_ned * n
+                self._calm = (out, self.mean_ned, first, n)
             return
+        self._calm = None
         for j in range(first, first + n):
             out[3 * j], out[3 * j + 1], out[3 * j + 2] = self.step(dt)

@@ -128,6 +128,7 @@ class FlightLog:
         self._rows = np.zeros((TRUTH_BATCH + TRUTH_ROOM) * flightcore.TRUTH_LEN, dtype="<f8")
         self._n = 0                           # truth rows in the buffer, not yet written
         self.sim_us = 0
+        self._stamp_us, self._stamp_bytes = -1, b""
 
     def _unique(self, stamp: str, suffix: str) -> Path:
         path = self.directory / f"{stamp}{suffix}"
@@ -138,7 +139,11 @@ class FlightLog:
         return path
 
     def _stamp(self) -> bytes:
-        return struct.pack(">Q", int(self.start_unix * 1e6) + self.sim_us)
+        """The .tlog's time stamp of now (the packets of a loop period share it: made once for them)."""
+        if self._stamp_us != self.sim_us:
+            self._stamp_us = self.sim_us
+            self._stamp_bytes = struct.pack(">Q", int(self.start_unix * 1e6) + self.sim_us)
+        return self._stamp_bytes
 
     def _write(self, f, data) -> None:
         if self.stopped is not None:

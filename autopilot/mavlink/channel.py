@@ -70,7 +70,10 @@ class Channel:
         enc = self.encoder
         if enc.signing.sign_outgoing:
             return self.pack(msg)
-        out = codec.resequenced(packet, enc.seq, msg.crc_extra)
+        if packet[0] == codec.STX_V2 and packet[4] == enc.seq and not packet[2]:
+            out: bytes | None = packet          # (the same sequence number: the very bytes)
+        else:
+            out = codec.resequenced(packet, enc.seq, msg.crc_extra)
         if out is None:
             return self.pack(msg)
         enc.seq = (enc.seq + 1) % 256

@@ -76,7 +76,7 @@ def msg_SYS_STATUS(fw: VehicleView) -> Message:
     fix = fw.est.status.gps()
     if fix is None or fix.fix_type < 3:
         health &= ~S_GPS
-    if fw.prearm_failure() is None:
+    if fw.armed or fw.prearm_failure() is None:      # (AP_Arming_Copter::run_pre_arm_checks passes when armed)
         health |= S_PREARM
     # geofence: always present (as MAVProxy expects; it reads a missing bit as a breach), enabled when it is
     # on and acts, unhealthy while breached
