@@ -43,6 +43,7 @@ from autopilot.hal import (
     R_GYRO,
     R_IMU_ACCEL,
     R_MAG,
+    R_MAG_NEW,
     R_PITCH,
     R_POS,
     R_PRESSURE,
@@ -100,7 +101,8 @@ K_RING_HEAD = 206
 K_PREV_GPS_V, K_PREV_INS_V = 207, 210   # the last fix's velocity, and the estimate's at its time (3 each)
 K_ACC_BIAS = 213                 # the accelerometer's vertical bias estimate (earth frame) [m/s^2]
 K_BARO_N = 214                   # barometer samples in the ground calibration so far
-K_RING = 215                     # the estimate's history: position, velocity NED per period (RING_N rows)
+K_BARO_T, K_MAG_T = 215, 216     # when the barometer and the compass last gave a sample [s]
+K_RING = 217                     # the estimate's history: position, velocity NED per period (RING_N rows)
 RING_N = 101                     # (0.25 s at 400 Hz: GPS1_DELAY_MS up to 250)
 F_LEN = K_RING + 6 * RING_N
 
@@ -149,6 +151,7 @@ VEL_NOISE_S = 0.1                # [s] the velocity's process noise per second i
                                  # accelerometer's alone, for the attitude and bias errors EKF3 has states for
 BARO_SAMPLES = 8.0               # loop-rate barometer samples per sample EKF3 fuses (its 50 Hz): each is fused with
                                  # EK3_ALT_M_NSE^2 x this, the same information per second
+SAMPLE_GAP_MAX = 10.0            # a compass or barometer sample's correction counts for at most this many periods
 BARO_CAL_HZ = 0.2                # the barometer's ground calibration, refreshed at rest on the ground
 EKF_TYPE_SIM = 10.0              # AHRS_EKF_TYPE 10: fly on the simulator's state (ArduPilot SITL's SIM backend)
 
@@ -267,14 +270,22 @@ def _fuse_velocity(f: Floats, axis: int, innovation: float, noise_var: float) ->
 def _set_euler(f: Floats) -> None:
     """The estimate's Euler angles and their trigonometry from its quaternion (K_Q)."""
     q0, q1, q2, q3 = f[K_Q], f[K_Q + 1], f[K_Q + 2], f[K_Q + 3]
-    roll = math.atan2(2.0 * (q0 * q1 + q2 * q3), 1.0 - 2.0 * (q1 * q1 + q2 * q2))
+    r21, r22 = 2.0 * (q0 * q1 + q2 * q3), 1.0 - 2.0 * (q1 * q1 + q2 * q2)      # R_ned_frd's third row ...
+    r10, r00 = 2.0 * (q0 * q3 + q1 * q2), 1.0 - 2.0 * (q2 * q2 + q3 * q3)      # ... and first column
+    roll, yaw = math.atan2(r21, r22), math.atan2(r10, r00)
     sp = 2.0 * (q0 * q2 - q3 * q1)
-    pitch = math.asin(1.0 if sp > 1.0 else -1.0 if sp < -1.0 else sp)
-    yaw = math.atan2(2.0 * (q0 * q3 + q1 * q2), 1.0 - 2.0 * (q2 * q2 + q3 * q3))
+    sp = 1.0 if sp > 1.0 else -1.0 if sp < -1.0 else sp
+    pitch = math.asin(sp)
     f[E_ROLL], f[E_PITCH], f[E_YAW] = roll, pitch, yaw
-    f[E_CR], f[E_SR] = math.cos(roll), math.sin(roll)
-    f[E_CP], f[E_SP] = math.cos(pitch), math.sin(pitch)
-    f[E_CY], f[E_SY] = math.cos(yaw), math.sin(yaw)
+    cp = math.sqrt(r21 * r21 + r22 * r22)           # the angles' cosines and sines from the matrix (no trigonometry)
+    if cp > 1e-6:
+        f[E_CR], f[E_SR] = r22 / cp, r21 / cp
+        f[E_CP], f[E_SP] = cp, sp
+        f[E_CY], f[E_SY] = r00 / cp, r10 / cp
+    else:
+        f[E_CR], f[E_SR] = math.cos(roll), math.sin(roll)
+        f[E_CP], f[E_SP] = math.cos(pitch), math.sin(pitch)
+        f[E_CY], f[E_SY] = math.cos(yaw), math.sin(yaw)
 
 
 def _set_quaternion(f: Floats, roll: float, pitch: float, yaw: float) -> None:
@@ -329,6 +340,7 @@ def _nav_align(f: Floats, g: Floats, rd: Floats) -> None:
     pressure = rd[R_PRESSURE]
     f[K_BARO0] = pressure if math.isfinite(pressure) and pressure > 0.0 else 101325.0
     f[K_BARO_N] = 1.0
+    f[K_BARO_T] = f[K_MAG_T] = f[K_TIME]
     f[K_HGT_OFS] = f[E_Z]
     now = f[K_TIME]
     f[K_POS_PASS] = f[K_VEL_PASS] = f[K_HGT_PASS] = f[K_CONST_T] = now
@@ -355,6 +367,7 @@ def nav_converged(f: Floats, g: Floats, rd: Floats) -> None:
     f[K_ACC_BIAS] = bias if abs(bias) < 0.5 else 0.0
     f[K_BARO0] = isa_pressure(g[G_ORIGIN + 2])      # (calibrated on the ground at the origin, long ago)
     f[K_BARO_N] = 1.0e9
+    f[K_BARO_T] = f[K_MAG_T] = f[K_TIME]
     f[K_HGT_OFS] = 0.0
     now = f[K_TIME]
     f[K_POS_PASS] = f[K_VEL_PASS] = f[K_HGT_PASS] = f[K_GPS_LAST] = now
@@ -412,7 +425,7 @@ def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
         ex, ey, ez = uy * (-r22) - uz * (-r21), uz * (-r20) - ux * (-r22), ux * (-r21) - uy * (-r20)
     mx, my, mz = rd[R_MAG], rd[R_MAG + 1], rd[R_MAG + 2]
     yaw_error = 0.0
-    if math.isfinite(mx + my + mz):
+    if rd[R_MAG_NEW] != 0.0 and math.isfinite(mx + my + mz):
         b2 = mx * mx + my * my + mz * mz
         if b2 > 1e-6:
             yaw_error = _mag_yaw_error(f, g, mx, my, mz)
@@ -422,6 +435,10 @@ def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
             f[K_TR + 3] = ratio
             if ratio >= 1.0:
                 yaw_error = 0.0             # gated out
+            # one sample's correction for the periods since the last (at a period's rate, the same pull)
+            periods = (now - f[K_MAG_T]) / dt
+            f[K_MAG_T] = now
+            yaw_error *= periods if periods < SAMPLE_GAP_MAX else SAMPLE_GAP_MAX
     kp, ky, ki = g[G_TILT_P], g[G_YAW_P], g[G_BIAS_I]
     if f[K_AID] == 0.0 or now - f[K_VEL_PASS] > 1.0:
         kp = g[G_TILT_P_FREE]           # no GPS velocity to see the tilt by: the accelerometer alone
@@ -470,12 +487,16 @@ def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
     # --- height from the barometer ------------------------------------------------------------------------
     pressure = rd[R_PRESSURE]
     if rd[R_BARO_NEW] != 0.0 and math.isfinite(pressure) and pressure > 0.0:
+        gap = now - f[K_BARO_T]          # since the last sample [s]
+        f[K_BARO_T] = now
+        if gap > SAMPLE_GAP_MAX * dt:
+            gap = SAMPLE_GAP_MAX * dt
         if g[G_ACTIVE] == 0.0 and abs(f[E_VZ]) < 0.2 and abs(f[E_Z] - f[K_HGT_OFS]) < 0.5:
             # at rest where the reference was taken, not flying: the ground calibration averages on (AP_Baro's
             # calibrate: the mean of the first second's samples, then a slow low-pass)
             n = f[K_BARO_N] + 1.0
             f[K_BARO_N] = n
-            weight = 1.0 / n if n * dt < 1.0 else lowpass_alpha(BARO_CAL_HZ, dt)
+            weight = 1.0 / n if n * gap < 1.0 else lowpass_alpha(BARO_CAL_HZ, gap)
             f[K_BARO0] += weight * (pressure - f[K_BARO0])
         down = f[K_HGT_OFS] - baro_altitude(pressure, f[K_BARO0])
         y = down - f[E_Z]
@@ -485,7 +506,7 @@ def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
         f[K_TR + 2] = ratio
         if ratio < 1.0 or now - f[K_HGT_PASS] > g[G_RETRY_S]:
             _fuse_position(f, 2, y, var)
-            f[K_ACC_BIAS] -= g[G_ACC_BIAS_I] * y * dt
+            f[K_ACC_BIAS] -= g[G_ACC_BIAS_I] * y * gap
             f[K_HGT_PASS] = now
     # --- GPS ----------------------------------------------------------------------------------------------------
     if rd[R_GPS_NEW] != 0.0 and rd[R_GPS_FIX] >= 3.0 and math.isfinite(

@@ -202,9 +202,11 @@ class FilterStatus:
         if self.simulated:
             return events, (True, 0.0, 0.0, 0.0, 0.0), battery[0], battery[1]
         flags = self._flags(v[core.K_STATE - lo:core.K_HGT_TIMEOUT + 1 - lo])
-        vel, pos, hgt, mag = (math.sqrt(x) if x > 0.0 else 0.0 for x in v[:4])
+        vel, pos, hgt, mag = v[0], v[1], v[2], v[3]
         position = bool(flags & EKF_POS_HORIZ_ABS) and not flags & EKF_CONST_POS_MODE
-        return events, (position, vel, pos, hgt, mag), battery[0], battery[1]
+        return events, (position, math.sqrt(vel) if vel > 0.0 else 0.0, math.sqrt(pos) if pos > 0.0 else 0.0,
+                        math.sqrt(hgt) if hgt > 0.0 else 0.0, math.sqrt(mag) if mag > 0.0 else 0.0), \
+            battery[0], battery[1]
 
     def events(self) -> tuple[int, int, int, int]:
         """How often the filter has aligned, started using the GPS, stopped aiding, reset its position."""

@@ -68,6 +68,7 @@ class SensorReadings:
     battery_v: float = 0.0               # the battery monitor's voltage [V] and current [A]
     battery_a: float = 0.0
     baro_new: bool = True                # the pressure is a new sample
+    mag_new: bool = True                 # the compass reading is a new sample
 
 
 def wrap_pi(angle: float) -> float:
@@ -93,8 +94,9 @@ R_ROLL, R_PITCH, R_YAW, R_RATE, R_ACCEL, R_POS, R_VEL = 0, 1, 2, 3, 6, 9, 12
 R_GYRO, R_IMU_ACCEL, R_MAG, R_PRESSURE, R_TEMPERATURE = 15, 18, 21, 24, 25
 R_GPS_NEW, R_GPS_FIX, R_GPS_SATS, R_GPS_HDOP, R_GPS_LAT, R_GPS_LON, R_GPS_ALT, R_GPS_VEL = 26, 27, 28, 29, 30, 31, 32, 33
 R_BATTERY_V, R_BATTERY_A = 36, 37
-R_BARO_NEW = 38                  # 1.0: the barometer took a new sample this period (50 Hz, as ArduPilot SITL's)
-READINGS_LEN = 39
+R_BARO_NEW = 38                  # 1.0: the barometer took a new sample this period
+R_MAG_NEW = 39                   # 1.0: the compass took a new sample this period (100 Hz, as AP_Compass_SITL's)
+READINGS_LEN = 40
 
 
 def flat_readings(s: SensorReadings) -> list[float]:
@@ -104,7 +106,7 @@ def flat_readings(s: SensorReadings) -> list[float]:
                                           fix.lon_deg, fix.alt_amsl, *fix.vel_ned]
     return [s.roll, s.pitch, s.yaw, *s.rate_frd, *s.accel_frd, *s.pos_ned, *s.vel_ned, *s.gyro_frd,
             *s.imu_accel_frd, *s.mag_frd, s.pressure_pa, s.temperature_c, *gps, s.battery_v, s.battery_a,
-            1.0 if s.baro_new else 0.0]
+            1.0 if s.baro_new else 0.0, 1.0 if s.mag_new else 0.0]
 
 
 @dataclass(frozen=True, slots=True)

@@ -7,9 +7,9 @@ on) from the vehicle's state, after :func:`sitl.kernel.sense` wrote the simulato
 attitude's trigonometry.  The SIM_* parameters are configured into the world's sensor array ``w``
 (:data:`W_LEN` floats: the configuration, then the sensors' state: the period count, the motors' vibration
 phases and the history the GPS's lag reads); the random numbers come in ``nz``, one row of
-:data:`NOISE_LEN` uniform values in [-1, 1] per loop period (ArduPilot's ``rand_float()``), drawn from the
-seeded generator by :class:`sitl.sensors.Sensors`, so the same seed gives the same flight however the
-periods are run.
+:data:`NOISE_LEN` uniform values u in [0, 1) per loop period, each used as ArduPilot's ``rand_float()`` = 2 u - 1
+(numpy's ``uniform(-1, 1)``, to the bit), drawn from the seeded generator by :class:`sitl.sensors.Sensors`
+into its buffer, so the same seed gives the same flight however the periods are run.
 
 The models, per loop period of ``dt`` s at time ``t`` (ArduPilot's, with its names):
 
@@ -22,7 +22,7 @@ The models, per loop period of ``dt`` s at time ``t`` (ArduPilot's, with its nam
   SIM_VIB_MOT_MAX (a sine at each motor's rotation frequency), of amplitude SIM_ACC1_RND [m/s^2] (gyro:
   its noise amplitude) scaled by SIM_VIB_MOT_MULT.
 * baro: every loop period, the ISA pressure at altitude h + SIM_BARO_RND [m] * u + SIM_BARO_DRIFT [m/s] * t.
-* compass: R_ned_frd^T B_ned (the WMM field at home, :mod:`autopilot.geomag`) + SIM_MAG1_OFS + SIM_MAG_RND * u
+* compass: at 100 Hz (held between), R_ned_frd^T B_ned (the WMM field at home, :mod:`autopilot.geomag`) + SIM_MAG1_OFS + SIM_MAG_RND * u
   [mGauss].
 * battery: the voltage and current :class:`sitl.battery.SimBattery` gives (set into ``w``).
 * GPS: every 1/SIM_GPS1_HZ s, the state SIM_GPS1_LAG_MS before, in latitude/longitude on the firmware's
@@ -53,6 +53,7 @@ from autopilot.hal import (
     R_GYRO,
     R_IMU_ACCEL,
     R_MAG,
+    R_MAG_NEW,
     R_PRESSURE,
     R_RATE,
     R_TEMPERATURE,
@@ -75,7 +76,8 @@ W_TICK, W_HEAD, W_PHASE = 45, 46, 47                      # periods sensed; the 
 W_BATTERY = 51                                            # the battery's voltage [V] and current [A] (2)
 W_BARO = 53                                               # the barometer's last sample: pressure, temperature
 W_ACC_SCALE = 55                                          # the accelerometer's calibration (see sense_sensors)
-W_RING = 56                                               # the history: position, velocity NED per period
+W_MAG = 56                                                # the compass's last sample FRD [gauss] (3)
+W_RING = 59                                               # the history: position, velocity NED per period
 RING_N = 401                                              # rows (1 s at 400 Hz: SIM_GPS1_LAG_MS up to 1000)
 W_LEN = W_RING + 6 * RING_N
 
@@ -85,7 +87,7 @@ NOISE_LEN = 16
 
 GYRO_FLOOR = math.radians(0.04)    # AP_InertialSensor_SITL: "minimum gyro noise is less than 1 bit"
 ACCEL_FLOOR = 0.01                 # "minimum noise levels are 2 bits ... around 0.01 m/s/s"
-BARO_DIV = 1                       # the barometer samples every loop period
+SAMPLE_S = 0.01                    # the compass samples at 100 Hz (AP_Compass_SITL)
 SITL_HDOP = 1.21                   # SIM_GPS's UBLOX backend reports an HDOP of 121 cm
 STANDARD_GRAVITY = 9.80665         # [m/s^2] what an accelerometer is calibrated to read at rest
 
@@ -111,19 +113,19 @@ def sense_sensors(s, w, nz, rd, t) -> None:
         drift = (minutes if minutes < period * 0.5 else period - minutes) * math.radians(speed)
     gyro_noise = math.radians(w[W_GYR_RND]) * throttle if motors_on else GYRO_FLOOR
     accel_noise = w[W_ACC_RND] if motors_on else ACCEL_FLOOR
-    p = rd[R_RATE] + drift + GYRO_FLOOR * nz[N_GYRO]
-    q = rd[R_RATE + 1] + drift + GYRO_FLOOR * nz[N_GYRO + 1]
-    r = rd[R_RATE + 2] + drift + GYRO_FLOOR * nz[N_GYRO + 2]
+    p = rd[R_RATE] + drift + GYRO_FLOOR * (2.0 * nz[N_GYRO] - 1.0)
+    q = rd[R_RATE + 1] + drift + GYRO_FLOOR * (2.0 * nz[N_GYRO + 1] - 1.0)
+    r = rd[R_RATE + 2] + drift + GYRO_FLOOR * (2.0 * nz[N_GYRO + 2] - 1.0)
     scale = w[W_ACC_SCALE]         # calibrated (INS_ACC*): at rest it reads the standard gravity the firmware uses
-    ax = rd[R_ACCEL] * scale + w[W_ACC_BIAS] + ACCEL_FLOOR * nz[N_ACCEL]
-    ay = rd[R_ACCEL + 1] * scale + w[W_ACC_BIAS + 1] + ACCEL_FLOOR * nz[N_ACCEL + 1]
-    az = rd[R_ACCEL + 2] * scale + w[W_ACC_BIAS + 2] + ACCEL_FLOOR * nz[N_ACCEL + 2]
+    ax = rd[R_ACCEL] * scale + w[W_ACC_BIAS] + ACCEL_FLOOR * (2.0 * nz[N_ACCEL] - 1.0)
+    ay = rd[R_ACCEL + 1] * scale + w[W_ACC_BIAS + 1] + ACCEL_FLOOR * (2.0 * nz[N_ACCEL + 1] - 1.0)
+    az = rd[R_ACCEL + 2] * scale + w[W_ACC_BIAS + 2] + ACCEL_FLOOR * (2.0 * nz[N_ACCEL + 2] - 1.0)
     fx, fy, fz = w[W_VIB_FREQ], w[W_VIB_FREQ + 1], w[W_VIB_FREQ + 2]
     vib_motor = w[W_VIB_MOT_MAX]
     if fx == 0.0 and fy == 0.0 and fz == 0.0 and vib_motor == 0.0:
-        p += gyro_noise * nz[N_GYRO_MOTOR]        # no vibration modelled: the motors' noise as background
-        q += gyro_noise * nz[N_GYRO_MOTOR + 1]
-        r += gyro_noise * nz[N_GYRO_MOTOR + 2]
+        p += gyro_noise * (2.0 * nz[N_GYRO_MOTOR] - 1.0)        # no vibration modelled: the motors' noise as background
+        q += gyro_noise * (2.0 * nz[N_GYRO_MOTOR + 1] - 1.0)
+        r += gyro_noise * (2.0 * nz[N_GYRO_MOTOR + 2] - 1.0)
     elif motors_on:
         if fx != 0.0 or fy != 0.0 or fz != 0.0:
             sx = math.sin(time_s * 2.0 * math.pi * fx)
@@ -143,24 +145,27 @@ def sense_sensors(s, w, nz, rd, t) -> None:
     rd[R_GYRO + 2] = r + w[W_GYR_BIAS + 2]
     rd[R_IMU_ACCEL], rd[R_IMU_ACCEL + 1], rd[R_IMU_ACCEL + 2] = ax, ay, az
     rd[R_BATTERY_V], rd[R_BATTERY_A] = w[W_BATTERY], w[W_BATTERY + 1]
-    # barometer: a sample every BARO_DIV periods, held between
-    if int(tick) % BARO_DIV == 0:
-        alt = w[W_ORIGIN + 2] - s[10] + w[W_BARO_RND] * nz[N_BARO] + w[W_BARO_DRIFT] * time_s
-        w[W_BARO] = isa_pressure(alt)
-        w[W_BARO + 1] = isa_temperature(alt)
-        rd[R_BARO_NEW] = 1.0
-    else:
-        rd[R_BARO_NEW] = 0.0
+    # barometer: a sample every loop period (AP_Baro_SITL's are 100 Hz: see the README's departures); the compass
+    # every SAMPLE_S (in loop periods), held between
+    div = int(SAMPLE_S / dt + 0.5) if dt > 0.0 else 1
+    sample = int(tick) % (div if div > 1 else 1) == 0
+    alt = w[W_ORIGIN + 2] - s[10] + w[W_BARO_RND] * (2.0 * nz[N_BARO] - 1.0) + w[W_BARO_DRIFT] * time_s
+    w[W_BARO] = isa_pressure(alt)
+    w[W_BARO + 1] = isa_temperature(alt)
+    rd[R_BARO_NEW] = 1.0
     rd[R_PRESSURE], rd[R_TEMPERATURE] = w[W_BARO], w[W_BARO + 1]
     # compass: the field in the body frame, R_ned_frd^T B_ned
-    cr, sr, cp, sp, cy, sy = t[0], t[1], t[2], t[3], t[4], t[5]
-    bn, be, bd = w[W_FIELD], w[W_FIELD + 1], w[W_FIELD + 2]
-    mag_noise = w[W_MAG_RND]
-    rd[R_MAG] = (cp * cy * bn + cp * sy * be - sp * bd) + w[W_MAG_OFS] + mag_noise * nz[N_MAG]
-    rd[R_MAG + 1] = ((sr * sp * cy - cr * sy) * bn + (sr * sp * sy + cr * cy) * be + sr * cp * bd
-                     + w[W_MAG_OFS + 1] + mag_noise * nz[N_MAG + 1])
-    rd[R_MAG + 2] = ((cr * sp * cy + sr * sy) * bn + (cr * sp * sy - sr * cy) * be + cr * cp * bd
-                     + w[W_MAG_OFS + 2] + mag_noise * nz[N_MAG + 2])
+    if sample:
+        cr, sr, cp, sp, cy, sy = t[0], t[1], t[2], t[3], t[4], t[5]
+        bn, be, bd = w[W_FIELD], w[W_FIELD + 1], w[W_FIELD + 2]
+        mag_noise = w[W_MAG_RND]
+        w[W_MAG] = (cp * cy * bn + cp * sy * be - sp * bd) + w[W_MAG_OFS] + mag_noise * (2.0 * nz[N_MAG] - 1.0)
+        w[W_MAG + 1] = ((sr * sp * cy - cr * sy) * bn + (sr * sp * sy + cr * cy) * be + sr * cp * bd
+                        + w[W_MAG_OFS + 1] + mag_noise * (2.0 * nz[N_MAG + 1] - 1.0))
+        w[W_MAG + 2] = ((cr * sp * cy + sr * sy) * bn + (cr * sp * sy - sr * cy) * be + cr * cp * bd
+                        + w[W_MAG_OFS + 2] + mag_noise * (2.0 * nz[N_MAG + 2] - 1.0))
+    rd[R_MAG], rd[R_MAG + 1], rd[R_MAG + 2] = w[W_MAG], w[W_MAG + 1], w[W_MAG + 2]
+    rd[R_MAG_NEW] = 1.0 if sample else 0.0
     # GPS: the state's history, then a fix every W_GPS_DIV periods, W_GPS_LAG periods old
     head = int(w[W_HEAD]) + 1
     if head >= RING_N:
@@ -192,4 +197,4 @@ def sense_sensors(s, w, nz, rd, t) -> None:
     rd[R_GPS_ALT] = (w[W_ORIGIN + 2] - w[b + 2] + w[W_GPS_NOISE] * math.sin(time_s * 1000.0 * 0.0005)
                      + w[W_GPS_GLITCH + 2])
     for i in range(3):
-        rd[R_GPS_VEL + i] = w[b + 3 + i] + w[W_GPS_VERR + i] * nz[N_GPS_VEL + i]
+        rd[R_GPS_VEL + i] = w[b + 3 + i] + w[W_GPS_VERR + i] * (2.0 * nz[N_GPS_VEL + i] - 1.0)

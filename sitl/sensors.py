@@ -24,6 +24,7 @@ from autopilot.hal import (
     R_GYRO,
     R_IMU_ACCEL,
     R_MAG,
+    R_MAG_NEW,
     R_PITCH,
     R_POS,
     R_PRESSURE,
@@ -88,7 +89,7 @@ class RCReceiver:
 
 
 #: rows of random numbers drawn at a time (two blocks are kept: a run of loop periods reads up to 64 at once)
-NOISE_BLOCK = 256
+NOISE_BLOCK = 1024
 
 
 class Sensors:
@@ -117,12 +118,13 @@ class Sensors:
         w[sk.W_HEAD] = sk.RING_N - 1
         w[sk.W_ACC_SCALE] = sk.STANDARD_GRAVITY / gravity
         self.noise = np.zeros((2 * NOISE_BLOCK, sk.NOISE_LEN))
-        self.noise[NOISE_BLOCK:] = self._draw()
+        self._draw()
         self.cursor = NOISE_BLOCK        # the next period's row
         self.configure(None)
 
-    def _draw(self) -> np.ndarray:
-        return self.rng.uniform(-1.0, 1.0, (NOISE_BLOCK, sk.NOISE_LEN))
+    def _draw(self) -> None:
+        """The next block of uniform numbers in [0, 1) into the buffer's second half (in place)."""
+        self.rng.random(out=self.noise[NOISE_BLOCK:])
 
     def set_battery(self, voltage: float, current: float) -> None:
         """What the battery monitor's sensors read from now on [V], [A]."""
@@ -132,7 +134,7 @@ class Sensors:
         """Make ``n`` (at most :data:`NOISE_BLOCK`) rows of random numbers ready from the cursor; returns it."""
         if self.cursor + n > 2 * NOISE_BLOCK:
             self.noise[:NOISE_BLOCK] = self.noise[NOISE_BLOCK:]
-            self.noise[NOISE_BLOCK:] = self._draw()
+            self._draw()
             self.cursor -= NOISE_BLOCK
         return self.cursor
 
@@ -204,4 +206,5 @@ def readings_from_flat(rd, time_us: int, rc_pwm: tuple[int, ...]) -> SensorReadi
         imu_accel_frd=(v[R_IMU_ACCEL], v[R_IMU_ACCEL + 1], v[R_IMU_ACCEL + 2]),
         mag_frd=(v[R_MAG], v[R_MAG + 1], v[R_MAG + 2]), pressure_pa=v[R_PRESSURE], temperature_c=v[R_TEMPERATURE],
         gps=gps, battery_v=v[R_BATTERY_V], battery_a=v[R_BATTERY_A], baro_new=v[R_BARO_NEW] != 0.0,
+        mag_new=v[R_MAG_NEW] != 0.0,
     )
