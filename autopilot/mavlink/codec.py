@@ -141,20 +141,21 @@ def resequenced(packet: bytes, seq: int, crc_extra: int) -> bytes | None:
     signed packet, no fast CRC): pack it then."""
     if _MCRF4XX is None or packet[0] != mavlink.PROTOCOL_MARKER_V2 or packet[2] & mavlink.MAVLINK_IFLAG_SIGNED:
         return None
-    body = bytearray(packet[1:-2])
-    body[3] = seq
-    crc = _MCRF4XX(bytes(body) + bytes((crc_extra,)), 0xFFFF)
-    return b"\xfd" + bytes(body) + bytes((crc & 0xFF, crc >> 8))
+    body = packet[1:4] + _BYTE[seq] + packet[5:-2]
+    crc = _MCRF4XX(body + _BYTE[crc_extra], 0xFFFF)
+    return b"\xfd" + body + _CRC.pack(crc)
 
 
 _HEADER_V2 = struct.Struct("<BBBBBBBHB")
+_CRC = struct.Struct("<H")
+_BYTE = [bytes((i,)) for i in range(256)]
+_PAYLOAD: list[bytes] = [b""]         # (where _keep_payload leaves the payload the message's pack made)
 
 
-def _keep_payload(box: list[bytes]) -> Callable[..., bytes]:
-    def pack_tail(mav: mavlink.MAVLink, crc_extra: int, payload: bytes, force_mavlink1: bool = False) -> bytes:
-        box.append(payload)
-        return b""
-    return pack_tail
+def _keep_payload(mav: mavlink.MAVLink, crc_extra: int, payload: bytes, force_mavlink1: bool = False) -> bytes:
+    """Stands in for a message's ``_pack``: keeps the payload its ``pack`` made (the frame is made here)."""
+    _PAYLOAD[0] = payload
+    return b""
 
 
 def pack_unsigned(msg: Message, mav: mavlink.MAVLink) -> bytes:
@@ -163,18 +164,18 @@ def pack_unsigned(msg: Message, mav: mavlink.MAVLink) -> bytes:
     put together here (pymavlink's ``_pack`` builds objects and a CRC accumulator for every packet)."""
     if _MCRF4XX is None or mav.signing.sign_outgoing:
         return bytes(msg.pack(mav))
-    box: list[bytes] = []
-    msg._pack = _keep_payload(box)
+    msg._pack = _keep_payload
     try:
         msg.pack(mav)
     finally:
         del msg._pack
-    payload = box[0].rstrip(b"\0") or box[0][:1]        # MAVLink 2 drops trailing zeros, keeps one byte
+    raw = _PAYLOAD[0]
+    payload = raw.rstrip(b"\0") or raw[:1]        # MAVLink 2 drops trailing zeros, keeps one byte
     msgid = msg.get_msgId()        # (not msg.id: RAW_IMU, LOG_ENTRY, ... have a field of that name)
     header = _HEADER_V2.pack(mavlink.PROTOCOL_MARKER_V2, len(payload), 0, 0, mav.seq, mav.srcSystem,
                              mav.srcComponent, msgid & 0xFFFF, msgid >> 16)
-    crc = _MCRF4XX(header[1:] + payload + bytes((msg.crc_extra,)), 0xFFFF)
-    return bytes(header + payload + bytes((crc & 0xFF, crc >> 8)))
+    body = header[1:] + payload
+    return header[:1] + body + _CRC.pack(_MCRF4XX(body + _BYTE[msg.crc_extra], 0xFFFF))
 
 
 def new_encoder(sysid: int, write: Callable[[bytes], None]) -> mavlink.MAVLink:

@@ -131,18 +131,20 @@ class StreamState:
         """Message ids due now; each one's next due time moves on by its interval."""
         if now_us < self._earliest:
             return []
-        due = [(t, msgid) for msgid, t in self.next_due.items() if t <= now_us]
+        next_due = self.next_due
+        due = [(t, msgid) for msgid, t in next_due.items() if t <= now_us]
         if self.per_tick and len(due) > self.per_tick:
             due.sort()                        # the longest waiting first; the others stay due
             del due[self.per_tick:]
         out = []
+        last_sent, intervals = self.last_sent, self.intervals
         for t, msgid in due:
             out.append(msgid)
-            self.last_sent[msgid] = now_us
-            interval = self.intervals[msgid]
+            last_sent[msgid] = now_us
+            interval = intervals[msgid]
             t += interval
             if t <= now_us or t % interval:   # on the interval's grid (behind by more than one: resynchronised)
                 t = (now_us // interval + 1) * interval
-            self.next_due[msgid] = t
-        self._earliest = min(self.next_due.values(), default=1 << 62)
+            next_due[msgid] = t
+        self._earliest = min(next_due.values(), default=1 << 62)
         return out
