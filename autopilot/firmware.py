@@ -175,6 +175,8 @@ class Firmware:
         self._land_timer = 0.0
         self._core_path: StraightLinePath | Descent | None = None   # the mode's path the flight core flies in the quiet periods to come
         self._breadcrumb_watch = False  # and whether it watches for a breadcrumb to record
+        self._location_key: tuple[float, float, float, Location] | None = None   # (location()'s last question)
+        self._location = self.origin
         self._disarm_timer = 0.0
         self._nav_override: dict[str, float] = {}
         self.events: list[tuple[int, int, str]] = []     # (time_us, severity, text), the STATUSTEXT history
@@ -373,7 +375,14 @@ class Firmware:
         self.gcs.statustext(severity, text)
 
     def location(self) -> Location:
-        return ned_to_global(self.origin, self.est.x, self.est.y, self.est.z)
+        """Where the estimate is (made once per estimate: telemetry and the log ask several times a period)."""
+        e = self.est
+        key = (e.x, e.y, e.z, self.origin)
+        last = self._location_key
+        if last is None or key[3] is not last[3] or key != last:
+            self._location_key = key
+            self._location = ned_to_global(self.origin, e.x, e.y, e.z)
+        return self._location
 
     def nav_speeds(self) -> tuple[float, float, float, float, float]:
         """(horizontal, up, down [m/s], horizontal, vertical acceleration [m/s^2]) for paths."""
