@@ -8,7 +8,10 @@
 
 A client that is not listening yet, has gone or comes back (ICMP port
 unreachable, ECONNREFUSED) never disturbs the vehicle: send and receive errors
-are counted and ignored.  Whole datagrams are handed over; the firmware's
+are counted and ignored, and an ``--out`` whose client's port refuses stops that
+flush there (ArduPilot SITL's udpclient, a connected socket too, keeps what a
+refused send did not take), so a missing client costs the loop one datagram a
+flush, not the whole telemetry.  Whole datagrams are handed over; the firmware's
 decoder splits them into frames.
 
 Exposure and bounds: an ``--out`` socket is bound to the loopback interface when its destination is on
@@ -160,11 +163,16 @@ class _Endpoint:
             else:
                 self.refused += 1
 
-    def flush(self) -> None:
+    def _outgoing(self) -> list[bytes]:
+        """What the link wrote since the last flush (the bulk budget brought down to what it used)."""
         out = self.link.drain()
         room = self.link.bulk_room()
         if room is not None:
             self._bulk_tokens = max(0.0, min(self._bulk_tokens, float(room)))
+        return out
+
+    def flush(self) -> None:
+        out = self._outgoing()
         if not out:
             return
         for addr in self._destinations():
@@ -192,10 +200,14 @@ class UdpOut(_Endpoint):
 
     def __init__(self, host: str, port: int):
         super().__init__(host, port)
+        self.unheard = 0               # flushes cut short: the client's port refused (nobody listening)
         try:
             self.addr = socket.getaddrinfo(host, port, socket.AF_INET, socket.SOCK_DGRAM)[0][4]
             # on loopback the socket is reachable from this machine only; elsewhere from the route's interface
             self.sock.bind(("127.0.0.1" if ipaddress.ip_address(self.addr[0]).is_loopback else "0.0.0.0", 0))
+            # connected, as ArduPilot SITL's udpclient: the kernel takes datagrams from the client alone, and a
+            # send says when nobody listens there
+            self.sock.connect(self.addr)
         except OSError as exc:
             self.sock.close()
             raise EndpointError(f"--out udp:{host}:{port}: {exc.strerror or exc}") from None
@@ -203,8 +215,20 @@ class UdpOut(_Endpoint):
     def _heard(self, addr, now: float) -> bool:
         return addr == self.addr          # only the client we send to may talk back (it listens there)
 
-    def _destinations(self):
-        return (self.addr,)
+    def flush(self) -> None:
+        """The datagrams to the client on the connected socket; when nobody listens there (the port unreachable:
+        the send refused), the rest of them are not sent -- as ArduPilot SITL's udpclient, whose send fails and
+        whose telemetry then waits -- and the next flush tries again."""
+        out = self._outgoing()
+        send = self.sock.send
+        for data in out:
+            try:
+                send(data)
+            except ConnectionRefusedError:
+                self.unheard += 1
+                return
+            except OSError:
+                self.errors += 1
 
 
 class UdpIn(_Endpoint):

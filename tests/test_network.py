@@ -77,7 +77,34 @@ def test_out_endpoint_binds_loopback_and_hears_only_its_client():
         time.sleep(0.05)
         ep.poll()
         assert ep.link.read() == [b"from the client"]
-        assert ep.refused == 1
+        assert ep.refused == 0          # (the connected socket: the kernel drops the stranger's datagram itself)
+    finally:
+        ep.close()
+
+
+def test_out_endpoint_whose_client_is_not_listening_stops_its_flush_at_the_refusal():
+    gone = _udp_client()
+    port = gone.getsockname()[1]
+    gone.close()                                     # nobody listens there now: ICMP port unreachable
+    ep = UdpOut("127.0.0.1", port)
+    try:
+        for _ in range(3):
+            for i in range(5):
+                ep.link.write(b"telemetry %d" % i)
+            ep.flush()                               # the first datagram goes, the refusal stops the rest
+        assert ep.unheard >= 2 and ep.errors == 0
+        client = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        client.bind(("127.0.0.1", port))             # a client listens there again: every datagram reaches it
+        client.settimeout(1.0)
+        try:
+            ep.flush()                               # (a refusal still pending from before is taken here)
+            for i in range(5):
+                ep.link.write(b"again %d" % i)
+            ep.flush()
+            got = [client.recv(100) for _ in range(5)]
+            assert got == [b"again %d" % i for i in range(5)]
+        finally:
+            client.close()
     finally:
         ep.close()
 
