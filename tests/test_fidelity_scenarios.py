@@ -207,3 +207,26 @@ def test_ekf_type_10_flies_on_the_simulators_state():
     assert (fw.est.roll, fw.est.yaw, fw.est.x, fw.est.z, fw.est.vz) == (sim[0], sim[2], sim[9], sim[11], sim[14])
     assert ekf_report(fw).velocity_variance == 0.0
     assert abs(fw.est.z - h.vehicle.state.z) < 0.01
+
+
+def test_flying_around_a_circle_keeps_the_altitude():
+    """A GUIDED target on a 30 m circle round the vehicle, moved every 0.5 s (the benchmark's "always on a
+    path"): out to the circle and after the target, the heading turning all the time, this frame's weak yaw (k_M, K_r of Table 1) saturated for seconds.  The mixer
+    keeps yaw before throttle around half throttle (AP_MotorsMatrix), so with a hover above half throttle
+    (rotors topping at 312 rad/s: MOT_THST_HOVER 0.566) the vehicle sank -- 2 m here, into the ground over a
+    longer flight; with the shipped airframe (350 rad/s, hover at 0.45) it holds its 10 m all the way round."""
+    h = Harness()
+    fw = h.firmware
+    fly_to(h, 10.0)
+    start = h.time_us
+    lowest = highest = -h.vehicle.state.z
+    for _ in range(80):                     # 40 s: most of a lap
+        angle = (h.time_us - start) * 1e-6 * 5.0 / 30.0 + 8.0 / 30.0
+        assert not fw.goto((30.0 * math.cos(angle), 30.0 * math.sin(angle), -10.0), None)
+        h.run_for(0.5)
+        up = -h.vehicle.state.z
+        lowest, highest = min(lowest, up), max(highest, up)
+    s = h.vehicle.state
+    assert fw.armed and fw.mode.number == ModeNumber.GUIDED
+    assert 9.0 < lowest and highest < 11.0
+    assert math.hypot(s.vx, s.vy) > 3.0                # still going round
