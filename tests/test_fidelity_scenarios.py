@@ -211,10 +211,11 @@ def test_ekf_type_10_flies_on_the_simulators_state():
 
 def test_flying_around_a_circle_keeps_the_altitude():
     """A GUIDED target on a 30 m circle round the vehicle, moved every 0.5 s (the benchmark's "always on a
-    path"): out to the circle and after the target, the heading turning all the time, this frame's weak yaw (k_M, K_r of Table 1) saturated for seconds.  The mixer
-    keeps yaw before throttle around half throttle (AP_MotorsMatrix), so with a hover above half throttle
-    (rotors topping at 312 rad/s: MOT_THST_HOVER 0.566) the vehicle sank -- 2 m here, into the ground over a
-    longer flight; with the shipped airframe (350 rad/s, hover at 0.45) it holds its 10 m all the way round."""
+    path"): out to the circle and after the target, the heading turning all the time, this frame's weak yaw
+    (k_M, K_r of Table 1) saturated for seconds.  The mixer keeps yaw before throttle around half throttle
+    (AP_MotorsMatrix), so with a hover above half throttle (rotors topping at 312 rad/s: MOT_THST_HOVER 0.566)
+    the vehicle sank -- 2 m here, into the ground over a longer flight; with the shipped airframe (350 rad/s,
+    hover at 0.45) it holds its 10 m all the way round."""
     h = Harness()
     fw = h.firmware
     fly_to(h, 10.0)
