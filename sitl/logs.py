@@ -168,19 +168,8 @@ class FlightLog:
                     pass
 
     def outgoing(self, packet: bytes) -> None:
-        """One packet the vehicle sent (_write's work inlined: tens of packets a simulated second)."""
-        tlog = self._tlog
-        if self.stopped is not None or tlog is None:
-            return
-        data = self._stamp() + packet
-        try:
-            tlog.write(data)
-        except OSError as exc:
-            self._stop(f"cannot write ({exc.strerror or exc})")
-            return
-        self.bytes_written += len(data)
-        if self.bytes_written >= self.max_bytes:
-            self._stop(f"size limit of {self.max_bytes / 1e6:.0f} MB reached")
+        """One packet the vehicle sent."""
+        self._write(self._tlog, self._stamp() + packet)
 
     def incoming(self, packet: bytes) -> None:
         """One packet the vehicle accepted (whole, CRC checked, of a known message; never SETUP_SIGNING)."""
