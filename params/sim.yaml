@@ -70,6 +70,25 @@ params:
     {type: REAL32, default: 0.2, min: 0.0, max: 100.0, unit: m, description: "barometer noise, in height"}
   SIM_BARO_DRIFT:
     {type: REAL32, default: 0.0, min: -10.0, max: 10.0, unit: m/s, description: "barometer altitude drift rate"}
+  SIM_BARO_DISABLE:
+    {type: INT8, default: 0, min: 0, max: 1, unit: "", description: "1: the barometer gives no samples (its last pressure held)"}
+  SIM_BARO_GLITCH:
+    {type: REAL32, default: 0.0, min: -1000.0, max: 1000.0, unit: m, description: "a barometer glitch: this much height added"}
+  SIM_BARO_FREEZE:
+    {type: INT8, default: 0, min: 0, max: 1, unit: "", description: "1: the barometer reports the altitude it had when frozen"}
+  SIM_BARO_WCF_FWD:
+    {type: REAL32, default: 0.0, min: -1.0, max: 1.0, unit: "",
+     description: "static pressure error coefficient, flying forward (AP_Baro_SITL: error = coefficient x 0.5 rho v^2 [Pa], v the airspeed along the axis)"}
+  SIM_BARO_WCF_BAK:
+    {type: REAL32, default: 0.0, min: -1.0, max: 1.0, unit: "", description: "the same, flying backward"}
+  SIM_BARO_WCF_RGT:
+    {type: REAL32, default: 0.0, min: -1.0, max: 1.0, unit: "", description: "the same, moving right"}
+  SIM_BARO_WCF_LFT:
+    {type: REAL32, default: 0.0, min: -1.0, max: 1.0, unit: "", description: "the same, moving left"}
+  SIM_BARO_WCF_UP:
+    {type: REAL32, default: 0.0, min: -1.0, max: 1.0, unit: "", description: "the same, descending (down along the body z axis)"}
+  SIM_BARO_WCF_DN:
+    {type: REAL32, default: 0.0, min: -1.0, max: 1.0, unit: "", description: "the same, climbing"}
   SIM_MAG_RND:
     {type: REAL32, default: 0.0, min: 0.0, max: 1000.0, unit: mGauss, description: "compass noise"}
   SIM_MAG1_OFS_X:

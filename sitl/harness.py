@@ -127,6 +127,7 @@ class Harness:
     def _configure_world(self, p) -> None:
         """The SIM_* parameters of the world that a change applies to at once (only when one of them changed)."""
         self.wind.configure(p["SIM_WIND_SPD"], p["SIM_WIND_DIR"], p["SIM_WIND_TURB"])
+        self.sensors.set_wind(self.wind.mean_ned)
         self.sensors.receiver.fail = int(p["SIM_RC_FAIL"])
         self.sensors.configure(p, self.airframe.rotor_speed_max)
         self.battery.configure(p)

@@ -21,7 +21,9 @@ The models, per loop period of ``dt`` s at time ``t`` (ArduPilot's, with its nam
   whose gravity g is the airframe's -- Table 1's 9.81); vibration: SIM_VIB_FREQ [Hz] (a sine per axis) and
   SIM_VIB_MOT_MAX (a sine at each motor's rotation frequency), of amplitude SIM_ACC1_RND [m/s^2] (gyro:
   its noise amplitude) scaled by SIM_VIB_MOT_MULT.
-* baro: every loop period, the ISA pressure at altitude h + SIM_BARO_RND [m] * u + SIM_BARO_DRIFT [m/s] * t.
+* baro: every loop period, the ISA pressure at altitude h + SIM_BARO_RND [m] * u + SIM_BARO_DRIFT [m/s] * t
+  + SIM_BARO_GLITCH [m] (SIM_BARO_FREEZE: the last altitude; SIM_BARO_DISABLE: no sample), plus
+  0.5 rho sum(SIM_BARO_WCF_* v_i^2) [Pa] of the airspeed v FRD (against the steady wind; AP_Baro_SITL's).
 * compass: at 100 Hz (held between), R_ned_frd^T B_ned (the WMM field at home, :mod:`autopilot.geomag`) + SIM_MAG1_OFS + SIM_MAG_RND * u
   [mGauss].
 * battery: the voltage and current :class:`sitl.battery.SimBattery` gives (set into ``w``).
@@ -77,7 +79,11 @@ W_BATTERY = 51                                            # the battery's voltag
 W_BARO = 53                                               # the barometer's last sample: pressure, temperature
 W_ACC_SCALE = 55                                          # the accelerometer's calibration (see sense_sensors)
 W_MAG = 56                                                # the compass's last sample FRD [gauss] (3)
-W_RING = 59                                               # the history: position, velocity NED per period
+W_BARO_FAULT = 59                                         # SIM_BARO_DISABLE, SIM_BARO_GLITCH [m], SIM_BARO_FREEZE
+W_BARO_WCF = 62                                           # SIM_BARO_WCF_FWD, _BAK, _RGT, _LFT, _UP, _DN (6)
+W_WIND = 68                                               # the steady wind NED [m/s] (3), for the airflow
+W_BARO_ALT = 71                                           # the barometer's last altitude (SIM_BARO_FREEZE holds it)
+W_RING = 72                                               # the history: position, velocity NED per period
 RING_N = 401                                              # rows (1 s at 400 Hz: SIM_GPS1_LAG_MS up to 1000)
 W_LEN = W_RING + 6 * RING_N
 
@@ -90,6 +96,7 @@ ACCEL_FLOOR = 0.01                 # "minimum noise levels are 2 bits ... around
 SAMPLE_S = 0.01                    # the compass samples at 100 Hz (AP_Compass_SITL)
 SITL_HDOP = 1.21                   # SIM_GPS's UBLOX backend reports an HDOP of 121 cm
 STANDARD_GRAVITY = 9.80665         # [m/s^2] what an accelerometer is calibrated to read at rest
+SEA_LEVEL_DENSITY = 1.225          # [kg/m^3] ISA (ArduPilot's SSL_AIR_DENSITY)
 
 
 def sense_sensors(s, w, nz, rd, t) -> None:
@@ -149,14 +156,36 @@ def sense_sensors(s, w, nz, rd, t) -> None:
     # every SAMPLE_S (in loop periods), held between
     div = int(SAMPLE_S / dt + 0.5) if dt > 0.0 else 1
     sample = int(tick) % (div if div > 1 else 1) == 0
-    alt = w[W_ORIGIN + 2] - s[10] + w[W_BARO_RND] * (2.0 * nz[N_BARO] - 1.0) + w[W_BARO_DRIFT] * time_s
-    w[W_BARO] = isa_pressure(alt)
-    w[W_BARO + 1] = isa_temperature(alt)
-    rd[R_BARO_NEW] = 1.0
+    cr, sr, cp, sp, cy, sy = t[0], t[1], t[2], t[3], t[4], t[5]
+    if w[W_BARO_FAULT] == 0.0:          # (SIM_BARO_DISABLE: no sample, the last pressure held)
+        alt = (w[W_ORIGIN + 2] - s[10] + w[W_BARO_RND] * (2.0 * nz[N_BARO] - 1.0) + w[W_BARO_DRIFT] * time_s
+               + w[W_BARO_FAULT + 1])
+        if w[W_BARO_FAULT + 2] != 0.0:
+            alt = w[W_BARO_ALT]         # frozen at the last altitude
+        else:
+            w[W_BARO_ALT] = alt
+        pressure = isa_pressure(alt)
+        temperature = isa_temperature(alt)
+        if w[W_BARO_WCF] != 0.0 or w[W_BARO_WCF + 1] != 0.0 or w[W_BARO_WCF + 2] != 0.0 or \
+                w[W_BARO_WCF + 3] != 0.0 or w[W_BARO_WCF + 4] != 0.0 or w[W_BARO_WCF + 5] != 0.0:
+            # AP_Baro_SITL::wind_pressure_correction: the static port's error, per axis of the airspeed FRD
+            vn, ve, vd = s[7] - w[W_WIND], s[9] - w[W_WIND + 1], s[11] - w[W_WIND + 2]
+            bx = cp * cy * vn + cp * sy * ve - sp * vd
+            by = (sr * sp * cy - cr * sy) * vn + (sr * sp * sy + cr * cy) * ve + sr * cp * vd
+            bz = (cr * sp * cy + sr * sy) * vn + (cr * sp * sy - sr * cy) * ve + cr * cp * vd
+            error = ((w[W_BARO_WCF] if bx > 0.0 else w[W_BARO_WCF + 1]) * bx * bx
+                     + (w[W_BARO_WCF + 2] if by > 0.0 else w[W_BARO_WCF + 3]) * by * by
+                     + (w[W_BARO_WCF + 4] if bz > 0.0 else w[W_BARO_WCF + 5]) * bz * bz)
+            density = SEA_LEVEL_DENSITY * (pressure / 101325.0) / ((temperature + 273.15) / 288.15)
+            pressure += 0.5 * density * error
+        w[W_BARO] = pressure
+        w[W_BARO + 1] = temperature
+        rd[R_BARO_NEW] = 1.0
+    else:
+        rd[R_BARO_NEW] = 0.0
     rd[R_PRESSURE], rd[R_TEMPERATURE] = w[W_BARO], w[W_BARO + 1]
     # compass: the field in the body frame, R_ned_frd^T B_ned
     if sample:
-        cr, sr, cp, sp, cy, sy = t[0], t[1], t[2], t[3], t[4], t[5]
         bn, be, bd = w[W_FIELD], w[W_FIELD + 1], w[W_FIELD + 2]
         mag_noise = w[W_MAG_RND]
         w[W_MAG] = (cp * cy * bn + cp * sy * be - sp * bd) + w[W_MAG_OFS] + mag_noise * (2.0 * nz[N_MAG] - 1.0)

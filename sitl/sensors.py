@@ -126,6 +126,10 @@ class Sensors:
         """The next block of uniform numbers in [0, 1) into the buffer's second half (in place)."""
         self.rng.random(out=self.noise[NOISE_BLOCK:])
 
+    def set_wind(self, wind_ned: tuple[float, float, float]) -> None:
+        """The steady wind [m/s NED] the barometer's airflow error is reckoned against."""
+        self.w[sk.W_WIND:sk.W_WIND + 3] = wind_ned
+
     def set_battery(self, voltage: float, current: float) -> None:
         """What the battery monitor's sensors read from now on [V], [A]."""
         self.w[sk.W_BATTERY], self.w[sk.W_BATTERY + 1] = voltage, current
@@ -162,6 +166,9 @@ class Sensors:
         w[sk.W_GPS_GLITCH:sk.W_GPS_GLITCH + 3] = (p["SIM_GPS1_GLTCH_X"], p["SIM_GPS1_GLTCH_Y"], p["SIM_GPS1_GLTCH_Z"])
         w[sk.W_VIB_MOT_MAX], w[sk.W_VIB_MOT_MULT] = p["SIM_VIB_MOT_MAX"], p["SIM_VIB_MOT_MULT"]
         w[sk.W_BARO_RND], w[sk.W_BARO_DRIFT] = p["SIM_BARO_RND"], p["SIM_BARO_DRIFT"]
+        w[sk.W_BARO_FAULT:sk.W_BARO_FAULT + 3] = (float(p["SIM_BARO_DISABLE"]), p["SIM_BARO_GLITCH"],
+                                                  float(p["SIM_BARO_FREEZE"]))
+        w[sk.W_BARO_WCF:sk.W_BARO_WCF + 6] = [p[f"SIM_BARO_WCF_{d}"] for d in ("FWD", "BAK", "RGT", "LFT", "UP", "DN")]
         w[sk.W_MAG_RND] = p["SIM_MAG_RND"] * 1e-3
         w[sk.W_GPS_ENABLE], w[sk.W_GPS_SATS] = float(p["SIM_GPS1_ENABLE"]), float(p["SIM_GPS1_NUMSATS"])
         w[sk.W_GPS_NOISE], w[sk.W_GPS_LOCK_S] = p["SIM_GPS1_NOISE"], p["SIM_GPS1_LCKTIME"]

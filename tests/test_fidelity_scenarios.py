@@ -231,3 +231,38 @@ def test_flying_around_a_circle_keeps_the_altitude():
     assert fw.armed and fw.mode.number == ModeNumber.GUIDED
     assert 9.0 < lowest and highest < 11.0
     assert math.hypot(s.vx, s.vy) > 3.0                # still going round
+
+
+def _baro_height(h, **params):
+    """The height [m] the barometer's next reading gives (SIM_BARO_RND 0) with ``params`` set."""
+    from autopilot.atmosphere import baro_altitude
+    from autopilot.hal import R_BARO_NEW, R_PRESSURE, READINGS_LEN
+    from sitl import kernel
+
+    h.params.update({"SIM_BARO_RND": 0.0, **params})
+    h.sensors.configure(h.params, h.airframe.rotor_speed_max)
+    rd, t = [0.0] * READINGS_LEN, [0.0] * kernel.T_LEN
+    h.sensors.sense_flat(h.vehicle, rd, t)
+    return baro_altitude(rd[R_PRESSURE], 101325.0), rd[R_BARO_NEW]
+
+
+def test_barometer_glitch_freeze_disable_and_airflow_error_as_ap_baro_sitl():
+    from sitl.dynamics import State
+    from sitl.vehicle import Vehicle
+
+    h = Harness()
+    base, new = _baro_height(h)
+    assert new == 1.0
+    assert _baro_height(h, SIM_BARO_GLITCH=10.0)[0] == pytest.approx(base + 10.0, abs=0.01)
+    frozen, _ = _baro_height(h, SIM_BARO_GLITCH=0.0, SIM_BARO_FREEZE=1)
+    h.vehicle = Vehicle(h.airframe, State(z=-20.0))            # climbed 20 m: the frozen barometer did not see it
+    assert _baro_height(h)[0] == pytest.approx(frozen, abs=0.01)
+    assert _baro_height(h, SIM_BARO_FREEZE=0)[0] == pytest.approx(base + 20.0, abs=0.01)
+    assert _baro_height(h, SIM_BARO_DISABLE=1)[1] == 0.0       # no sample: the last pressure held
+    # flying forward at 10 m/s with SIM_BARO_WCF_FWD 1: 0.5 rho v^2 = 61 Pa more static pressure, ~5 m lower
+    h.params.set("SIM_BARO_DISABLE", 0)
+    h.vehicle = Vehicle(h.airframe, State(z=-20.0, vx=10.0))
+    still = _baro_height(h)[0]
+    dynamic = _baro_height(h, SIM_BARO_WCF_FWD=1.0)[0]
+    assert still - dynamic == pytest.approx(0.5 * 1.225 * 100.0 / 12.0, rel=0.1)
+    assert _baro_height(h, SIM_BARO_WCF_FWD=0.0, SIM_BARO_WCF_BAK=1.0)[0] == pytest.approx(still, abs=0.01)

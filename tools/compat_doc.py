@@ -180,7 +180,9 @@ SERVICES = {
 VEHICLE = {
     "Sensors (SIM_*)": (PARTIAL, "one IMU, barometer, compass and GPS with ArduPilot SITL's models and SIM_* names "
                                  "(noise, bias, drift, vibration, lag, rate, glitch, loss, lock time); no second or "
-                                 "third instance, no rangefinder, airspeed or optical flow, no baro ground effect; "
+                                 "third instance, no rangefinder, airspeed or optical flow; the barometer's airflow error "
+                                 "(SIM_BARO_WCF_*), glitch, freeze and loss as AP_Baro_SITL's, no ground effect (nor "
+                                 "has ArduPilot SITL's barometer); "
                                  "the compass at 100 Hz as AP_Compass_SITL, the barometer every loop period "
                                  "(AP_Baro_SITL's: 100 Hz)"),
     "EKF3": (PARTIAL, "a smaller navigation filter (complementary attitude with gyro bias, GPS-aided tilt, per-axis "
