@@ -58,7 +58,8 @@ def test_a_download_returns_the_log_byte_for_byte_and_ends_with_a_short_piece():
     data = download(c, 1)
     assert [m.ofs for m in data] == list(range(0, size + 1, 90))[:len(data)]
     assert b"".join(bytes(m.data[:m.count]) for m in data) == store.read(1, 0, size)
-    assert data[-1].count < 90 and all(m.count == 90 for m in data[:-1])
+    # the last piece the rest of the log (a whole one when the size is a multiple of 90), every other one full
+    assert data[-1].count == (size % 90 or 90) and all(m.count == 90 for m in data[:-1])
     part = download(c, 1, ofs=900, count=180)                      # a gap being filled: exactly what was asked
     assert [(m.ofs, m.count) for m in part] == [(900, 90), (990, 90)]
     assert download(c, 1, ofs=size + 500, count=90)[0].count == 0  # past the end: an empty piece
