@@ -24,8 +24,8 @@ The models, per loop period of ``dt`` s at time ``t`` (ArduPilot's, with its nam
 * baro: every loop period, the ISA pressure at altitude h + SIM_BARO_RND [m] * u + SIM_BARO_DRIFT [m/s] * t
   + SIM_BARO_GLITCH [m] (SIM_BARO_FREEZE: the last altitude; SIM_BARO_DISABLE: no sample), plus
   0.5 rho sum(SIM_BARO_WCF_* v_i^2) [Pa] of the airspeed v FRD (against the steady wind; AP_Baro_SITL's).
-* compass: at 100 Hz (held between), R_ned_frd^T B_ned (the WMM field at home, :mod:`autopilot.geomag`) + SIM_MAG1_OFS + SIM_MAG_RND * u
-  [mGauss].
+* compass: at 100 Hz (held between), R_ned_frd^T B_ned (the WMM field at home, :mod:`autopilot.geomag`)
+  + SIM_MAG1_OFS + SIM_MAG_RND * u [mGauss].
 * battery: the voltage and current :class:`sitl.battery.SimBattery` gives (set into ``w``).
 * GPS: every 1/SIM_GPS1_HZ s, the state SIM_GPS1_LAG_MS before, in latitude/longitude on the firmware's
   flat-earth scaling (:mod:`autopilot.geo`), plus SIM_GPS1_GLTCH (degrees, degrees, metres), an altitude
