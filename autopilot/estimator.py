@@ -149,10 +149,16 @@ class FilterStatus:
         """has_position() and variances() from one read of the filter's state (Copter's ekf_check asks both)."""
         if self.simulated:
             return True, 0.0, 0.0, 0.0, 0.0
-        v = self.fast.values(core.K_TR, core.K_HGT_TIMEOUT + 1)
-        flags = self._flags(v[core.K_STATE - core.K_TR:])
-        vel, pos, hgt, mag = (math.sqrt(x) if x > 0.0 else 0.0 for x in v[:4])
-        return bool(flags & EKF_POS_HORIZ_ABS) and not flags & EKF_CONST_POS_MODE, vel, pos, hgt, mag
+        return self._check(self.fast.values(core.K_TR, core.K_HGT_TIMEOUT + 1))
+
+    @classmethod
+    def _check(cls, v: list[float]) -> tuple[bool, float, float, float, float]:
+        """:meth:`check` of the filter's state ``f[K_TR:K_HGT_TIMEOUT + 1]``."""
+        flags = cls._flags(v[core.K_STATE - core.K_TR:core.K_HGT_TIMEOUT + 1 - core.K_TR])
+        vel, pos, hgt, mag = v[0], v[1], v[2], v[3]
+        return (bool(flags & EKF_POS_HORIZ_ABS) and not flags & EKF_CONST_POS_MODE,
+                math.sqrt(vel) if vel > 0.0 else 0.0, math.sqrt(pos) if pos > 0.0 else 0.0,
+                math.sqrt(hgt) if hgt > 0.0 else 0.0, math.sqrt(mag) if mag > 0.0 else 0.0)
 
     def variances(self) -> tuple[float, float, float, float]:
         """Velocity, horizontal position, height and compass variances (normalised innovations)."""
@@ -199,14 +205,8 @@ class FilterStatus:
         v = self.fast.values(lo, core.K_EVENTS + 4)
         events = tuple(v[core.K_EVENTS - lo:])
         battery = v[core.K_SNS + 11 - lo], v[core.K_SNS + 12 - lo]
-        if self.simulated:
-            return events, (True, 0.0, 0.0, 0.0, 0.0), battery[0], battery[1]
-        flags = self._flags(v[core.K_STATE - lo:core.K_HGT_TIMEOUT + 1 - lo])
-        vel, pos, hgt, mag = v[0], v[1], v[2], v[3]
-        position = bool(flags & EKF_POS_HORIZ_ABS) and not flags & EKF_CONST_POS_MODE
-        return events, (position, math.sqrt(vel) if vel > 0.0 else 0.0, math.sqrt(pos) if pos > 0.0 else 0.0,
-                        math.sqrt(hgt) if hgt > 0.0 else 0.0, math.sqrt(mag) if mag > 0.0 else 0.0), \
-            battery[0], battery[1]
+        check = (True, 0.0, 0.0, 0.0, 0.0) if self.simulated else self._check(v)
+        return events, check, battery[0], battery[1]
 
     def events(self) -> tuple[int, int, int, int]:
         """How often the filter has aligned, started using the GPS, stopped aiding, reset its position."""

@@ -193,7 +193,8 @@ compiled: dict = {}          # name -> compiled function, once ready: run_chunk,
                              # core functions (for autopilot.core.FastLoop.use_compiled)
 _HELPERS = (core.wrap_pi, kernel._derivatives_trig, kernel._derivatives, kernel.is_crash, kernel.physics_step,
             kernel.sense,
-            atmosphere.isa_pressure, atmosphere.isa_temperature, atmosphere.baro_altitude, sensorkernel.sense_sensors,
+            atmosphere.isa_pressure, atmosphere.isa_temperature, atmosphere.baro_altitude, sensorkernel.to_body,
+            sensorkernel.sense_sensors,
             *core.COMPILED, truth_row, estimate_sensed)
 _ENTRIES = ((sense_estimate, SENSE_SIGNATURE), (run_chunk, SIGNATURE), (run_batch, BATCH_SIGNATURE))
 #: autopilot.core.FAST_FUNCTIONS (the firmware's tasks call them one by one) and their signatures

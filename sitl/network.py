@@ -212,9 +212,6 @@ class UdpOut(_Endpoint):
             self.sock.close()
             raise EndpointError(f"--out udp:{host}:{port}: {exc.strerror or exc}") from None
 
-    def _heard(self, addr, now: float) -> bool:
-        return addr == self.addr          # only the client we send to may talk back (it listens there)
-
     def flush(self) -> None:
         """The datagrams to the client on the connected socket; when nobody listens there (the port unreachable:
         the send refused), the rest of them are not sent -- as ArduPilot SITL's udpclient, whose send fails and

@@ -99,6 +99,15 @@ STANDARD_GRAVITY = 9.80665         # [m/s^2] what an accelerometer is calibrated
 SEA_LEVEL_DENSITY = 1.225          # [kg/m^3] ISA (ArduPilot's SSL_AIR_DENSITY)
 
 
+def to_body(t, n: float, e: float, d: float) -> tuple[float, float, float]:
+    """R_ned_frd^T (n, e, d): an NED vector in the body frame, from the attitude's trigonometry ``t``
+    (:func:`sitl.kernel.sense`'s: cos, sin of roll, pitch, yaw)."""
+    cr, sr, cp, sp, cy, sy = t[0], t[1], t[2], t[3], t[4], t[5]
+    return (cp * cy * n + cp * sy * e - sp * d,
+            (sr * sp * cy - cr * sy) * n + (sr * sp * sy + cr * cy) * e + sr * cp * d,
+            (cr * sp * cy + sr * sy) * n + (cr * sp * sy - sr * cy) * e + cr * cp * d)
+
+
 def sense_sensors(s, w, nz, rd, t) -> None:
     """The sensors' readings of the vehicle's state ``s`` (:data:`sitl.kernel.STATE_LEN`) into the flat
     readings ``rd`` (whose first fields :func:`sitl.kernel.sense` wrote, and ``t`` its trigonometry), from
@@ -156,7 +165,6 @@ def sense_sensors(s, w, nz, rd, t) -> None:
     # every SAMPLE_S (in loop periods), held between
     div = int(SAMPLE_S / dt + 0.5) if dt > 0.0 else 1
     sample = int(tick) % (div if div > 1 else 1) == 0
-    cr, sr, cp, sp, cy, sy = t[0], t[1], t[2], t[3], t[4], t[5]
     if w[W_BARO_FAULT] == 0.0:          # (SIM_BARO_DISABLE: no sample, the last pressure held)
         alt = (w[W_ORIGIN + 2] - s[10] + w[W_BARO_RND] * (2.0 * nz[N_BARO] - 1.0) + w[W_BARO_DRIFT] * time_s
                + w[W_BARO_FAULT + 1])
@@ -169,10 +177,7 @@ def sense_sensors(s, w, nz, rd, t) -> None:
         if w[W_BARO_WCF] != 0.0 or w[W_BARO_WCF + 1] != 0.0 or w[W_BARO_WCF + 2] != 0.0 or \
                 w[W_BARO_WCF + 3] != 0.0 or w[W_BARO_WCF + 4] != 0.0 or w[W_BARO_WCF + 5] != 0.0:
             # AP_Baro_SITL::wind_pressure_correction: the static port's error, per axis of the airspeed FRD
-            vn, ve, vd = s[7] - w[W_WIND], s[9] - w[W_WIND + 1], s[11] - w[W_WIND + 2]
-            bx = cp * cy * vn + cp * sy * ve - sp * vd
-            by = (sr * sp * cy - cr * sy) * vn + (sr * sp * sy + cr * cy) * ve + sr * cp * vd
-            bz = (cr * sp * cy + sr * sy) * vn + (cr * sp * sy - sr * cy) * ve + cr * cp * vd
+            bx, by, bz = to_body(t, s[7] - w[W_WIND], s[9] - w[W_WIND + 1], s[11] - w[W_WIND + 2])
             error = ((w[W_BARO_WCF] if bx > 0.0 else w[W_BARO_WCF + 1]) * bx * bx
                      + (w[W_BARO_WCF + 2] if by > 0.0 else w[W_BARO_WCF + 3]) * by * by
                      + (w[W_BARO_WCF + 4] if bz > 0.0 else w[W_BARO_WCF + 5]) * bz * bz)
@@ -186,13 +191,11 @@ def sense_sensors(s, w, nz, rd, t) -> None:
     rd[R_PRESSURE], rd[R_TEMPERATURE] = w[W_BARO], w[W_BARO + 1]
     # compass: the field in the body frame, R_ned_frd^T B_ned
     if sample:
-        bn, be, bd = w[W_FIELD], w[W_FIELD + 1], w[W_FIELD + 2]
+        bx, by, bz = to_body(t, w[W_FIELD], w[W_FIELD + 1], w[W_FIELD + 2])
         mag_noise = w[W_MAG_RND]
-        w[W_MAG] = (cp * cy * bn + cp * sy * be - sp * bd) + w[W_MAG_OFS] + mag_noise * (2.0 * nz[N_MAG] - 1.0)
-        w[W_MAG + 1] = ((sr * sp * cy - cr * sy) * bn + (sr * sp * sy + cr * cy) * be + sr * cp * bd
-                        + w[W_MAG_OFS + 1] + mag_noise * (2.0 * nz[N_MAG + 1] - 1.0))
-        w[W_MAG + 2] = ((cr * sp * cy + sr * sy) * bn + (cr * sp * sy - sr * cy) * be + cr * cp * bd
-                        + w[W_MAG_OFS + 2] + mag_noise * (2.0 * nz[N_MAG + 2] - 1.0))
+        w[W_MAG] = bx + w[W_MAG_OFS] + mag_noise * (2.0 * nz[N_MAG] - 1.0)
+        w[W_MAG + 1] = by + w[W_MAG_OFS + 1] + mag_noise * (2.0 * nz[N_MAG + 1] - 1.0)
+        w[W_MAG + 2] = bz + w[W_MAG_OFS + 2] + mag_noise * (2.0 * nz[N_MAG + 2] - 1.0)
     rd[R_MAG], rd[R_MAG + 1], rd[R_MAG + 2] = w[W_MAG], w[W_MAG + 1], w[W_MAG + 2]
     rd[R_MAG_NEW] = 1.0 if sample else 0.0
     # GPS: the state's history, then a fix every W_GPS_DIV periods, W_GPS_LAG periods old
