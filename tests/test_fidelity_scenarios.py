@@ -266,3 +266,21 @@ def test_barometer_glitch_freeze_disable_and_airflow_error_as_ap_baro_sitl():
     dynamic = _baro_height(h, SIM_BARO_WCF_FWD=1.0)[0]
     assert still - dynamic == pytest.approx(0.5 * 1.225 * 100.0 / 12.0, rel=0.1)
     assert _baro_height(h, SIM_BARO_WCF_FWD=0.0, SIM_BARO_WCF_BAK=1.0)[0] == pytest.approx(still, abs=0.01)
+
+
+def test_the_compass_samples_at_100_hz_and_holds_between_as_ap_compass_sitl():
+    from autopilot.hal import R_MAG, R_MAG_NEW, READINGS_LEN
+    from sitl import kernel
+
+    h = Harness()
+    h.params.set("SIM_MAG_RND", 50.0)                    # (noise: every sample differs)
+    h.sensors.configure(h.params, h.airframe.rotor_speed_max)
+    rd, t = [0.0] * READINGS_LEN, [0.0] * kernel.T_LEN
+    seen = []
+    for _ in range(12):                                  # 30 ms at 400 Hz
+        h.sensors.sense_flat(h.vehicle, rd, t)
+        seen.append((rd[R_MAG_NEW], tuple(rd[R_MAG:R_MAG + 3])))
+    assert [new for new, _ in seen] == [1.0, 0.0, 0.0, 0.0] * 3
+    for i in range(0, 12, 4):
+        assert seen[i][1] == seen[i + 1][1] == seen[i + 2][1] == seen[i + 3][1]     # held
+    assert len({m for _, m in seen}) == 3

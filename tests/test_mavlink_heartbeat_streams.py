@@ -68,6 +68,19 @@ def test_sys_status_and_ekf_report_readiness():
     assert c.of_type("SYS_STATUS")[-1].voltage_battery > 10000
 
 
+def test_sys_status_prearm_bit_is_set_while_armed_even_where_arming_would_be_refused():
+    """AP_Arming_Copter::run_pre_arm_checks passes while armed: in RTL, a mode one cannot arm in, the bit stays."""
+    c = Client()
+    c.run(3.0)
+    fw = c.fw
+    assert fw.set_mode(4)[0] and fw.arm()[0] and fw.takeoff(5.0)[0]
+    c.run(5.0)
+    assert fw.set_mode(6)[0]                             # RTL
+    assert fw.prearm_failure() is not None               # (disarmed, it could not arm here)
+    c.run(1.0)
+    assert fw.armed and c.of_type("SYS_STATUS")[-1].onboard_control_sensors_health & 0x10000000
+
+
 @pytest.mark.parametrize("rate_hz", [50, 30, 7])
 def test_set_message_interval_is_delivered_within_2_percent(rate_hz):
     c = Client()
