@@ -101,7 +101,8 @@ K_RING_HEAD = 206
 K_PREV_GPS_V, K_PREV_INS_V = 207, 210   # the last fix's velocity, and the estimate's at its time (3 each)
 K_ACC_BIAS = 213                 # the accelerometer's vertical bias estimate (earth frame) [m/s^2]
 K_BARO_N = 214                   # barometer samples in the ground calibration so far
-K_BARO_T, K_MAG_T = 215, 216     # when the barometer and the compass last gave a sample [s]
+K_BARO_T, K_MAG_T = 215, 216     # when the barometer and the compass last gave a sample [s] (the barometer's
+                                 # health: a sample within BARO_TIMEOUT_S)
 K_RING = 217                     # the estimate's history: position, velocity NED per period (RING_N rows)
 RING_N = 101                     # (0.25 s at 400 Hz: GPS1_DELAY_MS up to 250)
 F_LEN = K_RING + 6 * RING_N
@@ -153,6 +154,7 @@ BARO_SAMPLES = 8.0               # loop-rate barometer samples per sample EKF3 f
                                  # EK3_ALT_M_NSE^2 x this, the same information per second
 SAMPLE_GAP_MAX = 10.0            # a compass or barometer sample's correction counts for at most this many periods
 BARO_CAL_HZ = 0.2                # the barometer's ground calibration, refreshed at rest on the ground
+BARO_TIMEOUT_S = 0.5             # AP_Baro's BARO_TIMEOUT_MS: no sample for this long, unhealthy
 EKF_TYPE_SIM = 10.0              # AHRS_EKF_TYPE 10: fly on the simulator's state (ArduPilot SITL's SIM backend)
 
 PATH_NONE, PATH_LINE, PATH_DESCENT = 0.0, 1.0, 2.0   # G_PATH: nothing; a straight line (f[PATH0]); a landing
@@ -230,6 +232,8 @@ def record_sensors(f: Floats, g: Floats, rd: Floats) -> None:
         for i in range(9):
             f[K_GPS + i] = rd[R_GPS_FIX + i]
         f[K_GPS + 9] = f[K_TIME]
+    if rd[R_BARO_NEW] != 0.0:
+        f[K_BARO_T] = f[K_TIME]
     dt = g[G_DT]
     floor_alpha = lowpass_alpha(5.0, dt)
     vibe_alpha = lowpass_alpha(2.0, dt)
@@ -340,7 +344,7 @@ def _nav_align(f: Floats, g: Floats, rd: Floats) -> None:
     pressure = rd[R_PRESSURE]
     f[K_BARO0] = pressure if math.isfinite(pressure) and pressure > 0.0 else 101325.0
     f[K_BARO_N] = 1.0
-    f[K_BARO_T] = f[K_MAG_T] = f[K_TIME]
+    f[K_MAG_T] = f[K_TIME]
     f[K_HGT_OFS] = f[E_Z]
     now = f[K_TIME]
     f[K_POS_PASS] = f[K_VEL_PASS] = f[K_HGT_PASS] = f[K_CONST_T] = now
@@ -367,7 +371,7 @@ def nav_converged(f: Floats, g: Floats, rd: Floats) -> None:
     f[K_ACC_BIAS] = bias if abs(bias) < 0.5 else 0.0
     f[K_BARO0] = isa_pressure(g[G_ORIGIN + 2])      # (calibrated on the ground at the origin, long ago)
     f[K_BARO_N] = 1.0e9
-    f[K_BARO_T] = f[K_MAG_T] = f[K_TIME]
+    f[K_MAG_T] = f[K_TIME]
     f[K_HGT_OFS] = 0.0
     now = f[K_TIME]
     f[K_POS_PASS] = f[K_VEL_PASS] = f[K_HGT_PASS] = f[K_GPS_LAST] = now
@@ -397,6 +401,7 @@ def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
     dt = g[G_DT]
     f[K_TIME] += dt
     now = f[K_TIME]
+    baro_gap = now - f[K_BARO_T]        # since the barometer's last sample [s] (record_sensors notes a new one)
     record_sensors(f, g, rd)
     if f[K_STATE] == 0.0:
         _nav_align(f, g, rd)
@@ -487,8 +492,7 @@ def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
     # --- height from the barometer ------------------------------------------------------------------------
     pressure = rd[R_PRESSURE]
     if rd[R_BARO_NEW] != 0.0 and math.isfinite(pressure) and pressure > 0.0:
-        gap = now - f[K_BARO_T]          # since the last sample [s]
-        f[K_BARO_T] = now
+        gap = baro_gap
         if gap > SAMPLE_GAP_MAX * dt:
             gap = SAMPLE_GAP_MAX * dt
         if g[G_ACTIVE] == 0.0 and abs(f[E_VZ]) < 0.2 and abs(f[E_Z] - f[K_HGT_OFS]) < 0.5:

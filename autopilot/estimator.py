@@ -184,6 +184,11 @@ class FilterStatus:
             return None
         return GpsFix(int(v[0]), int(v[1]), v[2], v[3], v[4], v[5], (v[6], v[7], v[8]))
 
+    def baro_healthy(self) -> bool:
+        """AP_Baro's health: a sample within BARO_TIMEOUT_MS (500 ms)."""
+        f = self.fast.f
+        return bool(f[core.K_TIME] - f[core.K_BARO_T] <= core.BARO_TIMEOUT_S)
+
     def gps_age_s(self) -> float:
         f = self.fast.f
         return f[core.K_TIME] - f[core.K_GPS + 9]

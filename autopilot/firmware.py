@@ -460,6 +460,8 @@ class Firmware:
         """AP_Arming's compass and GPS checks and AP_Arming_Copter's mandatory_gps_checks, for a mode that needs
         a position: a 3D fix, the HDOP, a position estimate, no GPS glitch, the EKF's variances."""
         status = self.est.status
+        if not status.baro_healthy():
+            return "PreArm: Barometer not healthy"          # AP_Arming::barometer_checks
         _, _, mag, _, _ = status.sensors()
         field_mgauss = 1000.0 * math.sqrt(mag[0] ** 2 + mag[1] ** 2 + mag[2] ** 2)
         if not status.simulated and not MAG_FIELD_MIN <= field_mgauss <= MAG_FIELD_MAX:

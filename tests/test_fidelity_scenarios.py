@@ -284,3 +284,24 @@ def test_the_compass_samples_at_100_hz_and_holds_between_as_ap_compass_sitl():
     for i in range(0, 12, 4):
         assert seen[i][1] == seen[i + 1][1] == seen[i + 2][1] == seen[i + 3][1]     # held
     assert len({m for _, m in seen}) == 3
+
+
+def test_a_disabled_barometer_is_unhealthy_after_half_a_second_and_refuses_arming():
+    """AP_Baro: no sample for BARO_TIMEOUT_MS (500 ms), unhealthy; AP_Arming::barometer_checks: "PreArm:
+    Barometer not healthy"; SYS_STATUS's absolute-pressure bit cleared."""
+    h = Harness()
+    fw = h.firmware
+    while not fw.ekf_ready:
+        h.step()
+    baro = telemetry.S_BARO
+    assert telemetry.msg_SYS_STATUS(fw).onboard_control_sensors_health & baro
+    h.params.set("SIM_BARO_DISABLE", 1)
+    h.run_for(0.4)
+    assert fw.est.status.baro_healthy()                  # (within the timeout)
+    h.run_for(0.2)
+    assert not fw.est.status.baro_healthy()
+    assert not telemetry.msg_SYS_STATUS(fw).onboard_control_sensors_health & baro
+    assert fw.arm() == (False, "PreArm: Barometer not healthy")
+    h.params.set("SIM_BARO_DISABLE", 0)
+    h.run_for(0.1)
+    assert fw.est.status.baro_healthy() and telemetry.msg_SYS_STATUS(fw).onboard_control_sensors_health & baro

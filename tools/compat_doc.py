@@ -196,7 +196,8 @@ VEHICLE = {
     "Crash check": (YES, "FS_CRASH_CHECK; a touchdown faster than 5 m/s or tilted past 60 deg leaves the simulated "
                          "vehicle on its side"),
     "GPS pre-arm checks": (YES, "'GPS 1: Bad fix', 'High GPS HDOP' (GPS_HDOP_GOOD), 'Need Position Estimate', the "
-                                "EKF variances, 'Check mag field'"),
+                                "EKF variances, 'Check mag field', 'Barometer not healthy' (no sample for 500 ms, "
+                                "also SYS_STATUS's pressure bit)"),
     "Battery": (PARTIAL, "SIM_BATT_VOLTAGE, SIM_BATT_CAP_AH; the rotors' top speed follows the voltage; the "
                          "monitor measures voltage and current; SIM_BATT_RESIST, SIM_BATT_EFF and SIM_BATT_IDLE_W "
                          "are this emulator's; no MOT_BAT_VOLT_* compensation"),

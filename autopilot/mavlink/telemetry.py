@@ -73,7 +73,10 @@ def msg_SYS_STATUS(fw: VehicleView) -> Message:
     enabled = SENSORS_ENABLED
     if not fw.ekf_ready:
         health &= ~S_AHRS
-    fix = fw.est.status.gps()
+    status = fw.est.status
+    if not status.baro_healthy():
+        health &= ~S_BARO
+    fix = status.gps()
     if fix is None or fix.fix_type < 3:
         health &= ~S_GPS
     if fw.armed or fw.prearm_failure() is None:      # (AP_Arming_Copter::run_pre_arm_checks passes when armed)
