@@ -146,7 +146,9 @@ G_MAG_NSE, G_GLITCH_RAD, G_NOAID_NSE = 153, 154, 155    # EK3_MAG_M_NSE [gauss],
 G_RETRY_S, G_TILT_DRIFT_S = 156, 157     # EKF3's position retry time and tilt drift limit without aiding [s]
 G_TILT_P_FREE, G_BIAS_GPS = 158, 159     # the accelerometer's pull without GPS velocities; the GPS tilt's share in the bias
 G_ACC_BIAS_I = 160               # the vertical accelerometer bias's integral gain on the height innovation
-G_LEN = 161
+G_TWITCH, G_TWITCH_AXIS, G_TWITCH_RATE = 161, 162, 163   # AUTOTUNE's twitch: TWITCH_*; the body axis (0-2) and
+                                 # the rate [rad/s] of TWITCH_RATE
+G_LEN = 164
 
 VEL_NOISE_S = 0.1                # [s] the velocity's process noise per second is EK3_ACC_P_NSE^2 x this: more than the
                                  # accelerometer's alone, for the attitude and bias errors EKF3 has states for
@@ -169,11 +171,18 @@ ARRIVED_M = 0.005          # the reference snaps to the end this close, once slo
 ARRIVED_MPS = 0.01
 
 XY_POS, XY_VEL, XY_ANGLE, XY_RATE = 0.0, 1.0, 2.0, 3.0    # autopilot.control.Targets.xy
+# G_TWITCH: no twitch; an angle step (the angle loop's rate targets unslewed: AC_AttitudeControl without its
+# input shaping, use_sqrt_controller(false)); a body-rate step on one axis, the others' rates held at zero
+# (input_rate_step_bf_roll_pitch_yaw)
+TWITCH_NONE, TWITCH_ANGLE, TWITCH_RATE = 0.0, 1.0, 2.0
 Z_POS, Z_VEL, Z_THRUST = 0.0, 1.0, 2.0                     # autopilot.control.Targets.z
 CM = 100.0                       # ArduCopter's position controller works in cm
 HOVER_TC_S = 10.0                # AP_MOTORS_THST_HOVER_TC: time constant of the hover-throttle learning
 HOVER_MIN, HOVER_MAX = 0.125, 0.6875     # AP_MOTORS_THST_HOVER_MIN / _MAX
 HOVER_LEVEL_RAD = math.radians(5.0)      # update_throttle_hover learns only within 5 deg of level
+# AC_ATTITUDE_ACCEL_RP_CONTROLLER_MIN/MAX_RADSS, _Y_: the square-root controller's acceleration bounds [rad/s^2]
+ACCEL_RP_MIN, ACCEL_RP_MAX = math.radians(40.0), math.radians(720.0)
+ACCEL_Y_MIN, ACCEL_Y_MAX = math.radians(10.0), math.radians(120.0)
 THR_MIX_MAX = 0.5                # ArduCopter's ATC_THR_MIX_MAX (autopilot.control's)
 
 
@@ -670,18 +679,45 @@ def _euler_rate_target(f: Floats, g: Floats, roll_rate: float, pitch_rate: float
     f[A_RATE_T + 2] = _slew(r_want, f[A_RATE_T + 2], g[G_ACCEL_MAX + 2] * dt)
 
 
+def _angle_rate(error: float, p: float, accel_max: float, accel_min_limit: float, accel_max_limit: float,
+                twitch: float, dt: float) -> float:
+    """AC_AttitudeControl::update_ang_vel_target_from_att_error, one axis: the angle error [rad] to a rate
+    [rad/s] through the square-root controller at half the axis's acceleration limit (within ArduCopter's
+    bounds), no faster than closing the error in one period; P alone in a twitch (use_sqrt_controller(false))
+    or with no acceleration limit."""
+    if twitch != TWITCH_NONE or accel_max <= 0.0:
+        return p * error
+    accel = accel_max * 0.5
+    accel = accel_min_limit if accel < accel_min_limit else accel_max_limit if accel > accel_max_limit else accel
+    rate = sqrt_controller(error, p, accel)
+    step = abs(error) / dt if dt > 0.0 else math.inf
+    return step if rate > step else -step if rate < -step else rate
+
+
 def attitude(f: Floats, g: Floats, dt: float) -> None:
-    """Cascade.attitude_task: AttitudeController.update_angle, or set_body_rate_target in ACRO."""
+    """Cascade.attitude_task: AttitudeController.update_angle, or set_body_rate_target in ACRO; AUTOTUNE's
+    twitches (G_TWITCH)."""
     if g[G_XY] == XY_RATE:
         for i in range(3):
             f[A_RATE_T + i] = _slew(_limit(g[G_RATE_FRD + i], g[G_RATE_MAX + i]), f[A_RATE_T + i],
                                     g[G_ACCEL_MAX + i] * dt)
         return
-    roll_rate = _limit(g[G_ANGLE_P] * (f[H_ROLL_T] - f[E_ROLL]), g[G_RATE_MAX])
-    pitch_rate = _limit(g[G_ANGLE_P + 1] * (f[H_PITCH_T] - f[E_PITCH]), g[G_RATE_MAX + 1])
-    yaw_rate = _limit(_limit(g[G_ANGLE_P + 2] * wrap_pi(g[G_YAW_T] - f[E_YAW]), g[G_SLEW_YAW]) + g[G_YAW_RATE_FF],
+    twitch = g[G_TWITCH]
+    roll_rate = _limit(_angle_rate(f[H_ROLL_T] - f[E_ROLL], g[G_ANGLE_P], g[G_ACCEL_MAX], ACCEL_RP_MIN, ACCEL_RP_MAX,
+                                   twitch, dt), g[G_RATE_MAX])
+    pitch_rate = _limit(_angle_rate(f[H_PITCH_T] - f[E_PITCH], g[G_ANGLE_P + 1], g[G_ACCEL_MAX + 1], ACCEL_RP_MIN,
+                                    ACCEL_RP_MAX, twitch, dt), g[G_RATE_MAX + 1])
+    yaw_rate = _limit(_limit(_angle_rate(wrap_pi(g[G_YAW_T] - f[E_YAW]), g[G_ANGLE_P + 2], g[G_ACCEL_MAX + 2],
+                                         ACCEL_Y_MIN, ACCEL_Y_MAX, twitch, dt), g[G_SLEW_YAW]) + g[G_YAW_RATE_FF],
                       g[G_RATE_MAX + 2])
-    _euler_rate_target(f, g, roll_rate, pitch_rate, yaw_rate, dt)
+    if twitch == TWITCH_NONE:
+        _euler_rate_target(f, g, roll_rate, pitch_rate, yaw_rate, dt)
+        return
+    if twitch == TWITCH_RATE:        # input_rate_step_bf_roll_pitch_yaw: the axis stepped, the others held at rest
+        f[A_RATE_T], f[A_RATE_T + 1], f[A_RATE_T + 2] = 0.0, 0.0, 0.0
+        f[A_RATE_T + int(g[G_TWITCH_AXIS])] = g[G_TWITCH_RATE]
+        return
+    _euler_rate_target(f, g, roll_rate, pitch_rate, yaw_rate, 0.0)    # (no slew: the angle step's P alone)
 
 
 def lowpass_alpha(cutoff_hz: float, dt: float) -> float:
@@ -692,16 +728,19 @@ def lowpass_alpha(cutoff_hz: float, dt: float) -> float:
     return dt / (dt + rc)
 
 
-def pid_update(f: Floats, b: int, g: Floats, gb: int, target: float, measurement: float, dt: float, limit: float) -> float:
-    """PID.update of the PID whose state starts at ``f[b]`` and gains at ``g[gb]``."""
+def pid_update(f: Floats, b: int, g: Floats, gb: int, target: float, measurement: float, dt: float, limit: float,
+               on_error: bool) -> float:
+    """PID.update of the PID whose state starts at ``f[b]`` and gains at ``g[gb]``; ``on_error``: the
+    derivative of the error (AC_PID's, the rate loops'), else of the measurement alone."""
     if not (dt > 0.0 and math.isfinite(dt) and math.isfinite(target) and math.isfinite(measurement)):
         return f[b + P_OUT]
     error = target - measurement
     kd = g[gb + 2]
+    signal = error if on_error else -measurement
     if f[b + P_HAS_LAST] != 0.0 and kd != 0.0:
-        raw = (f[b + P_LAST] - measurement) / dt
+        raw = (signal - f[b + P_LAST]) / dt
         f[b + P_D] += lowpass_alpha(g[gb + 5], dt) * (raw - f[b + P_D])
-    f[b + P_LAST] = measurement
+    f[b + P_LAST] = signal
     f[b + P_HAS_LAST] = 1.0
     base = g[gb + 3] * target + g[gb] * error + kd * f[b + P_D]
     step = g[gb + 1] * error * dt
@@ -836,9 +875,9 @@ def rate(f: Floats, g: Floats, dt: float) -> None:
     sp, sq, sr = g[G_SYSID_RATE], g[G_SYSID_RATE + 1], g[G_SYSID_RATE + 2]
     if sp != 0.0 or sq != 0.0 or sr != 0.0:
         pt, qt, rt = pt + sp, qt + sq, rt + sr
-    roll = pid_update(f, PID0, g, G_PID0, pt, f[E_P], dt, limit_rp)
-    pitch = pid_update(f, PID0 + PID_SIZE, g, G_PID0 + G_PID_SIZE, qt, f[E_Q], dt, limit_rp)
-    yaw = pid_update(f, PID0 + 2 * PID_SIZE, g, G_PID0 + 2 * G_PID_SIZE, rt, f[E_R], dt, limit_yaw)
+    roll = pid_update(f, PID0, g, G_PID0, pt, f[E_P], dt, limit_rp, True)
+    pitch = pid_update(f, PID0 + PID_SIZE, g, G_PID0 + G_PID_SIZE, qt, f[E_Q], dt, limit_rp, True)
+    yaw = pid_update(f, PID0 + 2 * PID_SIZE, g, G_PID0 + 2 * G_PID_SIZE, rt, f[E_R], dt, limit_yaw, True)
     f[A_ACCEL_T], f[A_ACCEL_T + 1], f[A_ACCEL_T + 2] = roll, pitch, yaw
     mr, mp, my = g[G_SYSID_MIX], g[G_SYSID_MIX + 1], g[G_SYSID_MIX + 2]
     if mr != 0.0 or mp != 0.0 or my != 0.0:
@@ -888,8 +927,8 @@ def position_xy(f: Floats, g: Floats, dt: float) -> None:
             vn, ve = vn * cap / speed, ve * cap / speed
     f[H_VEL_T], f[H_VEL_T + 1] = vn, ve
     limited = f[H_LIMITED] != 0.0
-    an = pid_update(f, H_PID_N, g, G_HPID, vn * CM, f[E_VX] * CM, dt, limited) / CM + g[G_ACCEL_FF]
-    ae = pid_update(f, H_PID_E, g, G_HPID, ve * CM, f[E_VY] * CM, dt, limited) / CM + g[G_ACCEL_FF + 1]
+    an = pid_update(f, H_PID_N, g, G_HPID, vn * CM, f[E_VX] * CM, dt, limited, False) / CM + g[G_ACCEL_FF]
+    ae = pid_update(f, H_PID_E, g, G_HPID, ve * CM, f[E_VY] * CM, dt, limited, False) / CM + g[G_ACCEL_FF + 1]
     accel_max = GRAVITY * math.tan(g[G_LEAN_MAX])
     accel = math.hypot(an, ae)
     if accel > accel_max:
@@ -929,11 +968,11 @@ def altitude(f: Floats, g: Floats, dt: float) -> None:
     vz = v if v > -g[G_SPEED_UP] else -g[G_SPEED_UP]
     f[V_VEL_T] = vz
     limited = f[O_LIMIT_THRUST] != 0.0
-    az_t = -pid_update(f, V_PID_VEL, g, G_VPID_VEL, -vz * CM, -f[E_VZ] * CM, dt, limited) / CM
+    az_t = -pid_update(f, V_PID_VEL, g, G_VPID_VEL, -vz * CM, -f[E_VZ] * CM, dt, limited, False) / CM
     f[V_ACCEL_T] = az_t
     f[V_ACCEL_MEAS] += lowpass_alpha(g[G_ACC_FILTER], dt) * (f[E_AZ] - f[V_ACCEL_MEAS])
     f[V_THROTTLE] = f[HOVER] + 0.001 * pid_update(f, V_PID_ACC, g, G_VPID_ACC, -az_t * CM, -f[V_ACCEL_MEAS] * CM,
-                                                  dt, limited)
+                                                  dt, limited, False)
     if (g[G_HOVER_LEARN] == 0.0 or vz_ff != 0.0 or abs(f[E_VZ]) >= 0.6 or abs(f[E_ROLL]) >= HOVER_LEVEL_RAD
             or abs(f[E_PITCH]) >= HOVER_LEVEL_RAD or f[O_THROTTLE] <= 0.0):
         return
@@ -1088,8 +1127,8 @@ def tick_controls(f: Floats, g: Floats, tick: int) -> None:
 #: the functions of this module the flight core compiles, callees before callers
 COMPILED = (wrap_pi, estimate_trig, estimate_sim, lowpass_alpha, record_sensors, _fuse_position,
             _fuse_velocity, _set_euler, _set_quaternion, _rotate_earth, _mag_yaw_error, _nav_align, _fuse_gps,
-            nav_update, estimate, _limit, _slew, _euler_rate_target, attitude, pid_update,
-            thrust_curve, _actuator, mix, rate, pid_reset, position_xy, vertical_reset, altitude, sqrt_controller,
+            nav_update, estimate, _limit, _slew, _euler_rate_target, sqrt_controller, _angle_rate, attitude,
+            pid_update, thrust_curve, _actuator, mix, rate, pid_reset, position_xy, vertical_reset, altitude,
             path_advance, descent_speed, mode_path, path_ended, land_trigger, breadcrumb_trigger, core_tasks,
             tick_controls, fast_tick)
 

@@ -84,4 +84,4 @@ class PID:
         ``limit`` tells the PID that what it drives is saturated in the
         direction it is pushing: the integrator then only shrinks.
         """
-        return float(core.pid_update(self._s, 0, self._g, 0, target, measurement, dt, limit))
+        return float(core.pid_update(self._s, 0, self._g, 0, target, measurement, dt, limit, False))

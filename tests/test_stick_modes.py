@@ -255,8 +255,9 @@ def test_acro_sticks_command_body_rates_and_the_trainer_levels_and_limits():
     stick = (1700 - 1500 - 20) / (1900 - 1500 - 20)         # past the dead zone
     expo = 0.3
     want = (1 - expo) * stick / (1 - expo * stick) * 360.0
-    p_deg = math.degrees(c.fw.est.p)
-    assert p_deg == pytest.approx(want, rel=0.25) or math.degrees(abs(c.fw.est.roll)) > 25.0
+    p_deg, command = math.degrees(c.fw.est.p), math.degrees(c.fw.cascade.attitude.rate_target_frd[0])
+    assert command == pytest.approx(want, rel=0.25)        # the stick's rate (the trainer easing it as it banks)
+    assert p_deg == pytest.approx(command, rel=0.25)       # flown (Table 1's K_r drags it below the command)
     hold_rc(c, 1.5, roll=1900, pitch=1500, throttle=1500, yaw=1500)   # full stick: the trainer's limit stops the
     # (ACRO_LEVEL_MAX_OVERSHOOT's square-root pull-back at ATC_ACCEL_R_MAX balances 360 deg/s near 80 deg)
     assert 60.0 < math.degrees(abs(c.fw.est.roll)) < 85.0 and abs(c.fw.est.p) < 0.2
