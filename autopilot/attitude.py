@@ -69,3 +69,9 @@ class AttitudeController:
     @sysid_rate_frd.setter
     def sysid_rate_frd(self, value: tuple[float, float, float]) -> None:
         self.fast.configure(core.G_SYSID_RATE, value)
+
+    def twitch(self, kind: float, axis: int = 0, rate: float = 0.0) -> None:
+        """AUTOTUNE's twitch (:data:`autopilot.core.TWITCH_NONE` / ``_ANGLE`` / ``_RATE``): the angle loop's
+        rate targets unslewed; with ``TWITCH_RATE`` the body ``axis``'s (0 roll, 1 pitch, 2 yaw) rate target
+        ``rate`` [rad/s] and the others' zero."""
+        self.fast.configure(core.G_TWITCH, (kind, float(axis), rate))

@@ -177,6 +177,11 @@ class Cascade:
         self.fast.f[core.O_THROTTLE] = value
 
     @property
+    def rate_dt(self) -> float:
+        """The rate loop's period [s] (the loop period)."""
+        return float(self.fast.g[core.G_DT])
+
+    @property
     def sysid_mix(self) -> tuple[float, float, float]:
         """Added to the roll, pitch, yaw commands (SYSTEMID's mixer axes)."""
         v = self.fast.settings(core.G_SYSID_MIX, core.G_SYSID_MIX + 3)

@@ -15,7 +15,7 @@ links that a HAL (the simulator) connects.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 
 from autopilot import core, rc_aux
 from autopilot.battery import CRITICAL, LEVEL_NAMES, Battery
@@ -248,15 +248,22 @@ class Firmware:
     def set_param_durably(self, name: str, value: float | int, done: Done) -> None:
         """Save ``name = value`` (already validated) and only then apply it; ``done(error)`` runs after,
         with None when the value is applied, or why it was not saved (memory then stays unchanged)."""
-        self._param_pending[name] = value
+        self.set_params_durably({name: value}, done)
+
+    def set_params_durably(self, values: Mapping[str, float | int], done: Done) -> None:
+        """:meth:`set_param_durably` of several values at once (validated here, all or none): one save."""
+        values = {name: self.params.spec(name).coerce(v) for name, v in values.items()}
+        self._param_pending.update(values)
 
         def finished(error: str | None) -> None:
-            if self._param_pending.get(name) == value:
-                del self._param_pending[name]
+            for name, value in values.items():
+                if self._param_pending.get(name) == value:
+                    del self._param_pending[name]
             if error is None:
-                self.params.set(name, value)
-                self._saved_view[name] = value
-                self.logger.param(self, name)
+                for name, value in values.items():
+                    self.params.set(name, value)
+                    self._saved_view[name] = value
+                    self.logger.param(self, name)
             else:
                 self.save_params(lambda e: None)     # the disk must not keep what memory refused (said once)
             done(error)
@@ -517,6 +524,8 @@ class Firmware:
         self.land_complete = True          # as ArduCopter: disarmed means landed
         self.cascade.stop()
         self._save_learned_hover()         # AP_MotorsMulticopter::save_params_on_disarm
+        for mode in self.modes.values():   # Copter's disarm: AUTOTUNE saves its gains or forgets its tune
+            mode.disarmed(self, mode is self.mode)
         self.statustext(SEV_INFO, "Disarming motors" + (f": {reason}" if reason else ""))
         self.gcs.heartbeat_now()
         return True, None

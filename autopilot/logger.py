@@ -109,6 +109,8 @@ FORMATS = {
     "SIDD": (80, "Qfffffffff", "TimeUS,Time,Targ,F,Gx,Gy,Gz,Ax,Ay,Az"),
     "FOLL": (81, "QLLifffLLi", "TimeUS,Lat,Lon,Alt,VelN,VelE,VelD,LatE,LonE,AltE"),
     "THRO": (82, "QBffffbbbb", "TimeUS,Stage,Vel,VelZ,Acc,AccEfZ,Throw,AttOk,HgtOk,PosOk"),
+    "ATUN": (83, "QBBfffffff", "TimeUS,Axis,TuneStep,Targ,Min,Max,RP,RD,SP,ddt"),
+    "ATDE": (84, "Qff", "TimeUS,Angle,Rate"),
 }
 
 #: LOG_BITMASK bits (ArduCopter's defines.h MASK_LOG_*)
@@ -117,6 +119,8 @@ MASK_ATTITUDE_MED, MASK_GPS, MASK_CTUN, MASK_NTUN, MASK_RCIN, MASK_IMU, MASK_CMD
 #: LogEvent ids (AP_Logger.h)
 EV_ARMED, EV_DISARMED, EV_LAND_COMPLETE = 10, 11, 18
 EV_ZIGZAG_STORE_A, EV_ZIGZAG_STORE_B = 71, 72
+EV_AUTOTUNE_INITIALISED, EV_AUTOTUNE_OFF, EV_AUTOTUNE_RESTART, EV_AUTOTUNE_SUCCESS = 30, 31, 32, 33
+EV_AUTOTUNE_FAILED, EV_AUTOTUNE_REACHED_LIMIT, EV_AUTOTUNE_PILOT_TESTING, EV_AUTOTUNE_SAVEDGAINS = 34, 35, 36, 37
 ARM_METHOD_MAVLINK, ARM_METHOD_UNKNOWN = 1, 100      # AP_Arming::Method
 FLUSH_US = 1_000_000                  # hand the buffered records to the store once a simulated second
 FLUSH_BYTES = 64 * 1024               # or sooner, past this much

@@ -26,7 +26,7 @@ CHANNELS = 16
 DO_NOTHING, RELAY, DISARM, ARMDISARM, MODE_SWITCH_RESET = 0, 28, 81, 153, 96
 ZIGZAG_SAVE_WP, ZIGZAG_AUTO = 61, 83
 #: aux function -> the mode it selects (do_aux_function_change_mode)
-MODE_FUNCTIONS = {2: 14, 4: 6, 16: 3, 18: 9, 33: 17, 37: 18, 38: 19, 42: 21, 52: 1, 55: 4, 56: 5, 57: 23, 60: 24,
+MODE_FUNCTIONS = {2: 14, 4: 6, 16: 3, 17: 15, 18: 9, 33: 17, 37: 18, 38: 19, 42: 21, 52: 1, 55: 4, 56: 5, 57: 23, 60: 24,
                   68: 0, 69: 16, 70: 2, 71: 22, 72: 7, 73: 11, 99: 27, 151: 28}
 #: aux function -> relay instance (RELAY, RELAY2..RELAY6)
 RELAY_FUNCTIONS = {28: 0, 34: 1, 35: 2, 36: 3, 66: 4, 67: 5}

@@ -47,7 +47,10 @@ MODES = {
     "DRIFT": (YES, ""),
     "SPORT": (YES, "no SIMPLE mode"),
     "FLIP": (PARTIAL, "roll flips, entered by mode change (no aux switch); pitch flips refused: the Euler model is singular at 90 deg pitch"),
-    "AUTOTUNE": (NO, "refused (its own issue)"),
+    "AUTOTUNE": (PARTIAL, "ArduPilot master's AC_AutoTune_Multi twitch tests (AUTOTUNE_AXES roll, pitch, Yaw(E), "
+                          "Yaw(D); _AGGR, _MIN_D, _GMBK), ATUN/ATDE logged, saved on disarm in the mode; Yaw(E)'s "
+                          "Rate D steps skipped (no ATC_RAT_YAW_FLTE to tune); tested at 100 Hz; no "
+                          "AUTOTUNE_TEST_GAINS switch"),
     "POSHOLD": (YES, ""),
     "BRAKE": (YES, ""),
     "THROW": (YES, "throw detection, uprighting, height and position hold, THROW_NEXTMODE, THROW_MOT_START, "

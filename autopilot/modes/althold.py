@@ -15,6 +15,7 @@ class AltHold(StickMode):
     number = ModeNumber.ALT_HOLD
     requires_position = False
     allows_flip = True
+    allows_autotune = True
 
     def run(self, fw: ModeVehicle, dt: float) -> None:
         self._climb(fw)

@@ -5,6 +5,7 @@ several modes share (stopping, facing a point, straight-line paths and landing d
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from enum import Enum
 from typing import Protocol
 
@@ -31,6 +32,7 @@ class Mode:
     is_autopilot = False        # ArduCopter's is_autopilot(): MAV_MODE_FLAG_GUIDED_ENABLED in the heartbeat
     requires_position = True    # ArduCopter's requires_GPS(): refused until the EKF has a position
     allows_flip = False         # ArduCopter's allows_flip(): FLIP can be entered from this mode
+    allows_autotune = False     # ArduCopter's allows_autotune(): AUTOTUNE can be entered from this mode
     crash_check_enabled = True  # ArduCopter's crash_check_enabled(): the crash check runs in this mode
     has_manual_throttle = False  # ArduCopter's has_manual_throttle(): the pilot's stick is the throttle
     auto_disarm = True           # armed on the ground, disarm after DISARM_DELAY (THROW: never)
@@ -78,6 +80,10 @@ class Mode:
 
     def exit(self, fw: ModeVehicle) -> None:
         pass
+
+    def disarmed(self, fw: ModeVehicle, in_mode: bool) -> None:
+        """The vehicle disarmed (``in_mode``: in this mode): what the mode keeps across flights (AUTOTUNE's
+        tune) is saved or forgotten."""
 
     def motors_stopped(self, fw: ModeVehicle) -> bool:
         """True while the mode keeps the armed motors stopped (THROW waiting for its throw)."""
@@ -319,6 +325,7 @@ class ModeVehicle(FollowVehicle, Protocol):
     def rtl_destination(self) -> tuple[tuple[float, float], float, str]: ...
     def fence_refuses(self, pos_ned: tuple[float, float, float]) -> str | None: ...
     def disarm(self, reason: str = "", force: bool = True) -> tuple[bool, str | None]: ...
+    def set_params_durably(self, values: dict[str, float], done: Callable[[str | None], None]) -> None: ...
     def set_mode(self, number: int) -> tuple[bool, str | None]: ...
     def set_home(self, location: Location) -> None: ...
     def set_servo(self, channel: int, pwm: int) -> str | None: ...

@@ -13,6 +13,7 @@ class Loiter(StickMode):
     """LOITER (5): sticks to horizontal velocity (LOIT_SPEED), released sticks brake and hold position."""
 
     number = ModeNumber.LOITER
+    allows_autotune = True
 
     def enter(self, fw: ModeVehicle) -> str | None:
         super().enter(fw)

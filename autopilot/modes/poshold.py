@@ -15,6 +15,7 @@ class PosHold(StickMode):
     """POSHOLD (16): sticks to lean angles; released sticks brake (BRAKE_DECEL) and hold position."""
 
     number = ModeNumber.POSHOLD
+    allows_autotune = True
 
     def enter(self, fw: ModeVehicle) -> str | None:
         super().enter(fw)

@@ -7,6 +7,7 @@ from autopilot.modes.acro import Acro
 from autopilot.modes.althold import AltHold
 from autopilot.modes.auto import Auto
 from autopilot.modes.auto_rtl import AutoRTL
+from autopilot.modes.autotune import AutoTune
 from autopilot.modes.avoid_adsb import AvoidADSB
 from autopilot.modes.base import Mode
 from autopilot.modes.brake import Brake
@@ -31,7 +32,7 @@ from autopilot.modes.zigzag import ZigZag
 
 _MODE_CLASSES: tuple[type[Mode], ...] = (
     Stabilize, Acro, AltHold, Auto, Guided, Loiter, RTL, Circle, Land, Drift, Sport, Flip, PosHold, Brake, Throw,
-    AvoidADSB, GuidedNoGPS, SmartRTL, FlowHold, Follow, ZigZag, SystemId, AutoRTL, Turtle)
+    AvoidADSB, GuidedNoGPS, SmartRTL, FlowHold, Follow, ZigZag, SystemId, AutoRTL, Turtle, AutoTune)
 
 
 def make_modes() -> dict[int, Mode]:

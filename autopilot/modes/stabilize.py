@@ -16,6 +16,7 @@ class Stabilize(StickMode):
     requires_position = False
     has_manual_throttle = True
     allows_flip = True
+    allows_autotune = True
 
     def run(self, fw: ModeVehicle, dt: float) -> None:
         roll, pitch = pilot_lean(fw)
