@@ -18,11 +18,17 @@ checking).
 
 Vehicles differ by airframe (mass, inertia, geometry: ``airframes``), parameters (gains: ``params``), start
 position and heading, and a steady wind each; a vehicle whose state stops being finite is frozen and
-flagged in :attr:`failed`.
+flagged in :attr:`failed`.  By default they fly on the simulator's state (AHRS_EKF_TYPE 10: no sensor
+noise, the fastest); with ``sensors=True`` each has the harness's sensors (the IMU, barometer, compass and
+GPS of its SIM_* parameters, ArduPilot SITL's noise by default) and flies on the firmware's navigation filter,
+as the harness and the emulator do; ``turbulence`` adds each vehicle's gusts (SIM_WIND_TURB's model,
+:class:`sitl.environment.Wind`).  The random numbers of vehicle ``i`` come from ``seeds[i]`` alone, so a
+vehicle flies the same flight in any batch.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -30,8 +36,10 @@ import numpy as np
 from autopilot import core
 from autopilot.hal import READINGS_LEN
 from sitl import flightcore, kernel
+from sitl import sensorkernel as sk
 from sitl.airframe import Airframe, load_airframe
 from sitl.dynamics import State
+from sitl.environment import GUST_TIME_S
 from sitl.harness import Harness
 
 
@@ -47,7 +55,9 @@ class Batch:
 
     def __init__(self, n: int, *, airframes: Airframe | Sequence[Airframe] | None = None,
                  params: dict | Sequence[dict] | None = None, positions=None, yaws=None, winds_ned=None,
-                 firmware_airframe: Airframe | None = None, physics_multiple: int = 1, compiled: bool = True):
+                 firmware_airframe: Airframe | Sequence[Airframe] | None = None, physics_multiple: int = 1,
+                 compiled: bool = True,
+                 sensors: bool = False, turbulence=None, seeds=None):
         if not isinstance(n, int) or n < 1:
             raise ValueError(f"a batch needs a whole number >= 1 of vehicles, got {n!r}")
         airframe_list = _per_vehicle(airframes if airframes is not None else load_airframe(), n, "airframes")
@@ -56,14 +66,23 @@ class Batch:
                                     (n, 3))
         yaws = np.broadcast_to(np.asarray(0.0 if yaws is None else yaws, float), (n,))
         winds = np.broadcast_to(np.asarray((0.0, 0.0, 0.0) if winds_ned is None else winds_ned, float), (n, 3))
+        turbulence = np.broadcast_to(np.asarray(0.0 if turbulence is None else turbulence, float), (n,))
         if not (np.isfinite(positions).all() and np.isfinite(yaws).all() and np.isfinite(winds).all()):
             raise ValueError("positions, yaws and winds must be finite")
+        if not (np.isfinite(turbulence).all() and (turbulence >= 0.0).all()):
+            raise ValueError("turbulence must be finite and >= 0")
+        seeds = list(range(n)) if seeds is None else list(seeds)
+        if len(seeds) != n:
+            raise ValueError(f"seeds: {len(seeds)} given for {n} vehicles")
         if (positions[:, 2] >= 0.0).any():
             raise ValueError("a batch starts in the air: every position needs z < 0 (NED, up is negative)")
         self.n = n
         self.physics_multiple = physics_multiple
-        templates = _Templates(firmware_airframe, physics_multiple)
-        rows = [templates.rows(airframe_list[i], params_list[i]) for i in range(n)]
+        firmware_list = [None] * n if firmware_airframe is None else _per_vehicle(firmware_airframe, n,
+                                                                                  "firmware_airframe")
+        templates = _Templates(physics_multiple, sensors)
+        rows = [templates.rows(airframe_list[i], params_list[i], firmware_list[i]) for i in range(n)]
+        self.sensors = sensors
         self.period_us = templates.period_us
         self.physics_dt = templates.physics_dt
         self.S = np.array([r["s"] for r in rows])
@@ -72,6 +91,15 @@ class Batch:
         self.G = np.array([r["g"] for r in rows])
         self.U = np.array([r["u"] for r in rows])
         self.W = np.array(winds, order="C")
+        self.turbulence = np.array(turbulence)
+        self.gust = np.zeros((n, 3))
+        self._rngs = [np.random.default_rng(seed) for seed in seeds]
+        if sensors:
+            for rng in self._rngs:
+                rng.random((1, sk.NOISE_LEN))         # (the row the start's reading took: Harness.start_hover)
+        self.WS = np.array([r["w"] for r in rows]) if sensors else np.zeros((n, 0))
+        if sensors:
+            self.WS[:, sk.W_WIND:sk.W_WIND + 3] = self.W       # (the barometer's airflow error, Sensors.set_wind)
         self.RD = np.zeros((n, READINGS_LEN))
         self.T = np.zeros((n, kernel.T_LEN))
         self.failed = np.zeros(n, dtype=bool)
@@ -127,10 +155,32 @@ class Batch:
         run = fn if fn is not None else flightcore.run_batch
         ok = np.ones(self.n, dtype=np.float64)
         ok[self.failed] = 0.0
-        run(self.S, self.K, self.F, self.G, self.RD, self.U, self.T, self.W, ok, periods, self.tick,
-            self.physics_multiple)
+        gusty = bool(self.turbulence.any())
+        while periods > 0:
+            m = min(periods, CHUNK)
+            noise = (np.stack([rng.random((m, sk.NOISE_LEN)) for rng in self._rngs]) if self.sensors
+                     else _NO_NOISE)
+            air = self._gusts(m) if gusty else _NO_AIR
+            run(self.S, self.K, self.F, self.G, self.RD, self.U, self.T, self.W, self.WS, noise, air, ok, m,
+                self.tick, self.physics_multiple)
+            self.tick += m
+            periods -= m
         self.failed |= ok == 0.0
-        self.tick += periods
+
+    def _gusts(self, m: int) -> np.ndarray:
+        """The next ``m`` periods' air velocities NED (vehicles, 3 m): the steady wind and each vehicle's
+        first-order Gauss-Markov gusts (:meth:`sitl.environment.Wind.step`'s, from its own random numbers)."""
+        dt = self.period_us * 1e-6
+        decay = math.exp(-dt / GUST_TIME_S)
+        kick = (self.turbulence * math.sqrt(1.0 - decay * decay))[:, None] * _GUST_SCALE
+        noise = np.stack([rng.standard_normal((m, 3)) for rng in self._rngs])
+        air = np.empty((self.n, m, 3))
+        gust = self.gust
+        for j in range(m):
+            gust = decay * gust + kick * noise[:, j]
+            air[:, j] = self.W + gust
+        self.gust = gust
+        return air.reshape(self.n, 3 * m)
 
     def run(self, seconds: float) -> None:
         """Advance ``seconds`` of simulated time."""
@@ -172,26 +222,35 @@ def _per_vehicle(value, n: int, what: str) -> list:
     return values
 
 
+CHUNK = 256                      # the most loop periods one kernel call runs (the random numbers' block)
+_NO_NOISE = np.zeros((1, 1, sk.NOISE_LEN))
+_NO_AIR = np.zeros((1, 0))
+_GUST_SCALE = np.array([1.0, 1.0, 0.5])     # Wind.step: the vertical gust half as strong
+
+
 class _Templates:
     """Each vehicle's rows as the harness starts it hovering, armed, holding its position: one harness per
-    airframe, configured in turn with each vehicle's parameters (restored after), the rows copied."""
+    airframe, configured in turn with each vehicle's parameters (restored after), the rows copied; with
+    ``sensors``, the sensors' row too and the firmware flying on its navigation filter."""
 
-    def __init__(self, firmware_airframe, physics_multiple: int) -> None:
-        self.firmware_airframe, self.physics_multiple = firmware_airframe, physics_multiple
+    def __init__(self, physics_multiple: int, sensors: bool) -> None:
+        self.physics_multiple = physics_multiple
+        self.sensors = sensors
         self._harnesses: dict = {}
         self._rows: dict = {}
         self.period_us = 0
         self.physics_dt = 0.0
 
-    def rows(self, airframe: Airframe, params: dict) -> dict:
-        key = (id(airframe), tuple(sorted(params.items())))
+    def rows(self, airframe: Airframe, params: dict, firmware_airframe: Airframe | None) -> dict:
+        which = (id(airframe), id(firmware_airframe))
+        key = (which, tuple(sorted(params.items())))
         found = self._rows.get(key)
         if found is not None:
             return found
-        h = self._harnesses.get(id(airframe))
+        h = self._harnesses.get(which)
         if h is None:
-            h = self._harnesses[id(airframe)] = Harness(airframe, physics_multiple=self.physics_multiple,
-                                                        firmware_airframe=self.firmware_airframe)
+            h = self._harnesses[which] = Harness(airframe, physics_multiple=self.physics_multiple,
+                                                 firmware_airframe=firmware_airframe)
             h.start_hover((0.0, 0.0, -10.0))
             self.period_us, self.physics_dt = h.period_us, h.physics_dt
         fw = h.firmware
@@ -210,9 +269,11 @@ class _Templates:
             g = list(fw.fast.g)
             g[core.G_PATH] = core.PATH_NONE          # raw targets only: no mode's path, nothing watched
             g[core.G_LAND_WATCH] = g[core.G_SRTL_WATCH] = 0.0
-            g[core.G_EKF_TYPE] = core.EKF_TYPE_SIM   # (the batch flies on the simulator's state: no sensors)
+            if not self.sensors:
+                g[core.G_EKF_TYPE] = core.EKF_TYPE_SIM   # (the simulator's state, no sensors: the fastest)
+            h.sensors.configure(fw.params, h.airframe.rotor_speed_max)
             found = {"s": v.flat_state(False), "k": list(v.flat_coefficients(False)),
-                     "f": fw.fast.values(0, core.F_LEN), "g": g, "u": u}
+                     "f": fw.fast.values(0, core.F_LEN), "g": g, "u": u, "w": h.sensors.w.copy()}
         finally:
             fw.params.update(before)
             fw.apply_param_changes()

@@ -161,17 +161,22 @@ def truth_row_of(rows, b: int, harness) -> None:
 
 
 BATCH_SIGNATURE = ("void(float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, ::1], "
-                   "float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[::1], int64, int64, int64)")
+                   "float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, :, ::1], "
+                   "float64[:, ::1], float64[::1], int64, int64, int64)")
 
 
-def run_batch(S, K, F, G, RD, U, T, W, ok, n, tick0, multiple):
+def run_batch(S, K, F, G, RD, U, T, W, WS, NZ, AIR, ok, n, tick0, multiple):
     """``n`` loop periods from period number ``tick0`` of every vehicle ``i`` with ``ok[i]`` != 0: per
-    period the simulator's state as the readings (the vehicles fly on it: AHRS_EKF_TYPE 10), the firmware's estimate and control loops (:func:`autopilot.core.fast_tick`'s)
-    and the physics, each vehicle in its rows of the (vehicles, ...) arrays -- ``S`` the world's state,
-    ``K`` its coefficients, ``F``/``G`` the firmware's state and configuration, ``RD`` room for the readings,
-    ``U`` the physics inputs (lag and step set), ``T`` room for the trigonometry, ``W`` the steady wind
-    NED.  A vehicle whose readings stop
-    being finite stops there, ``ok[i]`` = 0."""
+    period the readings of the simulator's state, the firmware's estimate and control loops
+    (:func:`autopilot.core.fast_tick`'s) and the physics, each vehicle in its rows of the (vehicles, ...)
+    arrays -- ``S`` the world's state, ``K`` its coefficients, ``F``/``G`` the firmware's state and
+    configuration, ``RD`` room for the readings, ``U`` the physics inputs (lag and step set), ``T`` room for
+    the trigonometry, ``W`` the steady wind NED.  ``WS``: each vehicle's sensors (:mod:`sitl.sensorkernel`'s
+    configuration and state) and ``NZ`` their random numbers per period, or no columns: the state read as
+    it is (AHRS_EKF_TYPE 10 flies on it).  ``AIR``: the air's velocity NED per period (3 values each, the
+    gusts), or no columns: ``W``.  A vehicle whose readings stop being finite stops there, ``ok[i]`` = 0."""
+    sensed = WS.shape[1] > 0
+    gusty = AIR.shape[1] > 0
     for i in range(S.shape[0]):
         if ok[i] == 0.0:
             continue
@@ -180,6 +185,11 @@ def run_batch(S, K, F, G, RD, U, T, W, ok, n, tick0, multiple):
             u[U_WIND + q] = W[i, q]
         for j in range(n):
             sense(s, k[K_GRAVITY], rd, t)
+            if sensed:
+                sense_sensors(s, WS[i], NZ[i, j], rd, t)
+            if gusty:
+                for q in range(3):
+                    u[U_WIND + q] = AIR[i, 3 * j + q]
             if not estimate_sensed(f, g, rd, s, t):
                 ok[i] = 0.0
                 break

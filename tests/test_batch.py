@@ -85,3 +85,41 @@ def test_bad_batch_arguments_are_refused():
     with pytest.raises(ValueError):
         b.set_targets([(np.inf, 0.0, -10.0)] * 2)
     assert (b.G[:, core.G_POS_T:core.G_POS_T + 3] == [0.0, 0.0, -10.0]).all()    # nothing changed
+
+
+def test_a_sensed_batch_of_one_flies_the_harness_flight_on_its_sensors_and_filter():
+    """With ``sensors`` a vehicle has the harness's sensors (their noise from the same generator) and flies on
+    the navigation filter: the harness's default flight (to a few millimetres: the harness's firmware also
+    runs its Python tasks on the readings, which the batch leaves out)."""
+    from sitl.harness import SENSOR_STREAM
+
+    h = Harness()
+    h.params.update({"SIM_BATT_RESIST": 0.0})
+    h.start_hover((0.0, 0.0, -10.0))
+    for second in range(3):
+        if second == 1:
+            h.firmware.set_position_target((4.0, -2.0, -12.0), 0.7)
+        end = h.time_us + 1_000_000
+        while h.time_us < end:
+            h.advance(min(4, (end - h.time_us) // h.period_us))
+    b = Batch(1, sensors=True, seeds=[[0, SENSOR_STREAM]])
+    assert b.G[0, core.G_EKF_TYPE] != core.EKF_TYPE_SIM
+    _batch_flight(b, [(4.0, -2.0, -12.0)], 0.7)
+    s, hs = b.state(0), h.vehicle.state
+    assert np.allclose((s.x, s.y, s.z), (hs.x, hs.y, hs.z), atol=0.005)
+    quiet = Batch(1)                                        # the noise-free flight is further off
+    _batch_flight(quiet, [(4.0, -2.0, -12.0)], 0.7)
+    q = quiet.state(0)
+    assert abs(q.x - hs.x) + abs(q.y - hs.y) + abs(q.z - hs.z) > abs(s.x - hs.x) + abs(s.y - hs.y) + abs(s.z - hs.z)
+
+
+def test_gusts_shake_each_vehicle_with_its_own_seed_and_the_same_seed_repeats():
+    runs = []
+    for seeds in ([1, 2], [1, 3]):
+        b = Batch(2, turbulence=[2.0, 2.0], winds_ned=[(3.0, 0.0, 0.0)] * 2, seeds=seeds)
+        b.run(2.0)
+        runs.append(b.positions_ned)
+    assert (runs[0][0] == runs[1][0]).all() and (runs[0][1] != runs[1][1]).any()    # vehicle 0: seed 1 both times
+    assert 0.01 < np.abs(runs[0][0] - (0.0, 0.0, -10.0)).max() < 2.0                   # pushed about, still holding
+    with pytest.raises(ValueError):
+        Batch(2, turbulence=[-1.0, 0.0])
