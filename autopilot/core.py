@@ -919,10 +919,10 @@ def position_xy(f: Floats, g: Floats, dt: float) -> None:
         vn = p * (g[G_POS_T] - f[E_X]) + ffn
         ve = p * (g[G_POS_T + 1] - f[E_Y]) + ffe
         # position control: capped at WPNAV_SPEED, or above a faster path (DO_CHANGE_SPEED)
-        cap = 1.5 * math.hypot(ffn, ffe)
+        cap = 1.5 * math.sqrt(ffn * ffn + ffe * ffe)     # (not hypot: numba's differs from CPython's in the last bit)
         if not cap > g[G_SPEED_MAX]:
             cap = g[G_SPEED_MAX]
-        speed = math.hypot(vn, ve)
+        speed = math.sqrt(vn * vn + ve * ve)
         if speed > cap > 0.0:
             vn, ve = vn * cap / speed, ve * cap / speed
     f[H_VEL_T], f[H_VEL_T + 1] = vn, ve
@@ -930,7 +930,7 @@ def position_xy(f: Floats, g: Floats, dt: float) -> None:
     an = pid_update(f, H_PID_N, g, G_HPID, vn * CM, f[E_VX] * CM, dt, limited, False) / CM + g[G_ACCEL_FF]
     ae = pid_update(f, H_PID_E, g, G_HPID, ve * CM, f[E_VY] * CM, dt, limited, False) / CM + g[G_ACCEL_FF + 1]
     accel_max = GRAVITY * math.tan(g[G_LEAN_MAX])
-    accel = math.hypot(an, ae)
+    accel = math.sqrt(an * an + ae * ae)
     if accel > accel_max:
         f[H_LIMITED] = 1.0
         an, ae = an * accel_max / accel, ae * accel_max / accel
