@@ -41,6 +41,7 @@ from sitl.airframe import Airframe, load_airframe
 from sitl.dynamics import State
 from sitl.environment import GUST_TIME_S
 from sitl.harness import Harness
+from sitl.vehicle import Vehicle
 
 
 class Batch:
@@ -93,6 +94,9 @@ class Batch:
         self.W = np.array(winds, order="C")
         self.turbulence = np.array(turbulence)
         self.gust = np.zeros((n, 3))
+        self._noise = _NO_NOISE
+        self._air = _NO_AIR
+        self._cursor = CHUNK               # (the next period's column of the random numbers: none drawn yet)
         self._rngs = [np.random.default_rng(seed) for seed in seeds]
         if sensors:
             for rng in self._rngs:
@@ -103,6 +107,7 @@ class Batch:
         self.RD = np.zeros((n, READINGS_LEN))
         self.T = np.zeros((n, kernel.T_LEN))
         self.failed = np.zeros(n, dtype=bool)
+        self.saturated = np.zeros(n)      # loop periods flown with a mixer limit (roll/pitch, yaw or thrust)
         self.tick = 0                     # loop periods flown (the scheduler's count: the tasks' turns)
         # each vehicle where it starts: the state, the estimate, the hold target
         for i in range(n):
@@ -157,15 +162,27 @@ class Batch:
         ok[self.failed] = 0.0
         gusty = bool(self.turbulence.any())
         while periods > 0:
-            m = min(periods, CHUNK)
-            noise = (np.stack([rng.random((m, sk.NOISE_LEN)) for rng in self._rngs]) if self.sensors
-                     else _NO_NOISE)
-            air = self._gusts(m) if gusty else _NO_AIR
-            run(self.S, self.K, self.F, self.G, self.RD, self.U, self.T, self.W, self.WS, noise, air, ok, m,
-                self.tick, self.physics_multiple)
+            if self._cursor >= CHUNK:
+                self._refill(gusty)
+            c = self._cursor
+            m = min(periods, CHUNK - c)
+            noise = np.ascontiguousarray(self._noise[:, c:c + m]) if self.sensors else _NO_NOISE
+            air = np.ascontiguousarray(self._air[:, 3 * c:3 * (c + m)]) if gusty else _NO_AIR
+            run(self.S, self.K, self.F, self.G, self.RD, self.U, self.T, self.W, self.WS, noise, air, ok,
+                self.saturated, m, self.tick, self.physics_multiple)
             self.tick += m
+            self._cursor += m
             periods -= m
         self.failed |= ok == 0.0
+
+    def _refill(self, gusty: bool) -> None:
+        """The random numbers of the next :data:`CHUNK` periods, each vehicle's from its own generator (the
+        sensors' first, then the gusts'), drawn the same however the periods are stepped."""
+        if self.sensors:
+            self._noise = np.stack([rng.random((CHUNK, sk.NOISE_LEN)) for rng in self._rngs])
+        if gusty:
+            self._air = self._gusts(CHUNK)
+        self._cursor = 0
 
     def _gusts(self, m: int) -> np.ndarray:
         """The next ``m`` periods' air velocities NED (vehicles, 3 m): the steady wind and each vehicle's
@@ -222,7 +239,8 @@ def _per_vehicle(value, n: int, what: str) -> list:
     return values
 
 
-CHUNK = 256                      # the most loop periods one kernel call runs (the random numbers' block)
+CHUNK = 256                      # the random numbers are drawn for this many periods at a time (and a kernel call
+                                 # runs at most these)
 _NO_NOISE = np.zeros((1, 1, sk.NOISE_LEN))
 _NO_AIR = np.zeros((1, 0))
 _GUST_SCALE = np.array([1.0, 1.0, 0.5])     # Wind.step: the vertical gust half as strong
@@ -246,6 +264,18 @@ class _Templates:
         key = (which, tuple(sorted(params.items())))
         found = self._rows.get(key)
         if found is not None:
+            return found
+        if firmware_airframe is not None and airframe != firmware_airframe:
+            # the firmware's rows are those of its own airframe's hover; the world's, this airframe's (one
+            # harness per firmware airframe, however many perturbed airframes fly under it)
+            found = dict(self.rows(firmware_airframe, params, firmware_airframe))
+            v = Vehicle(airframe, State(z=-10.0), rotor_speed=(airframe.hover_rotor_speed,) * 4)
+            u = list(found["u"])
+            u[kernel.U_ALPHA] = v.rotors.lag_alpha(self.physics_dt)
+            w = found["w"].copy()
+            w[sk.W_OMEGA_MAX] = airframe.rotor_speed_max
+            found.update(s=v.flat_state(False), k=list(v.flat_coefficients(False)), u=u, w=w)
+            self._rows[key] = found
             return found
         h = self._harnesses.get(which)
         if h is None:

@@ -29,6 +29,9 @@ from autopilot.core import (
     H_PITCH_T,
     H_ROLL_T,
     K_TIME,
+    O_LIMIT_RP,
+    O_LIMIT_THRUST,
+    O_LIMIT_YAW,
     O_ROTOR,
     breadcrumb_trigger,
     core_tasks,
@@ -162,10 +165,10 @@ def truth_row_of(rows, b: int, harness) -> None:
 
 BATCH_SIGNATURE = ("void(float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, ::1], "
                    "float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, :, ::1], "
-                   "float64[:, ::1], float64[::1], int64, int64, int64)")
+                   "float64[:, ::1], float64[::1], float64[::1], int64, int64, int64)")
 
 
-def run_batch(S, K, F, G, RD, U, T, W, WS, NZ, AIR, ok, n, tick0, multiple):
+def run_batch(S, K, F, G, RD, U, T, W, WS, NZ, AIR, ok, sat, n, tick0, multiple):
     """``n`` loop periods from period number ``tick0`` of every vehicle ``i`` with ``ok[i]`` != 0: per
     period the readings of the simulator's state, the firmware's estimate and control loops
     (:func:`autopilot.core.fast_tick`'s) and the physics, each vehicle in its rows of the (vehicles, ...)
@@ -174,7 +177,8 @@ def run_batch(S, K, F, G, RD, U, T, W, WS, NZ, AIR, ok, n, tick0, multiple):
     the trigonometry, ``W`` the steady wind NED.  ``WS``: each vehicle's sensors (:mod:`sitl.sensorkernel`'s
     configuration and state) and ``NZ`` their random numbers per period, or no columns: the state read as
     it is (AHRS_EKF_TYPE 10 flies on it).  ``AIR``: the air's velocity NED per period (3 values each, the
-    gusts), or no columns: ``W``.  A vehicle whose readings stop being finite stops there, ``ok[i]`` = 0."""
+    gusts), or no columns: ``W``.  ``sat[i]`` counts the periods the mixer reported a limit in (roll/pitch,
+    yaw or thrust).  A vehicle whose readings stop being finite stops there, ``ok[i]`` = 0."""
     sensed = WS.shape[1] > 0
     gusty = AIR.shape[1] > 0
     for i in range(S.shape[0]):
@@ -194,6 +198,8 @@ def run_batch(S, K, F, G, RD, U, T, W, WS, NZ, AIR, ok, n, tick0, multiple):
                 ok[i] = 0.0
                 break
             tick_controls(f, g, tick0 + j)
+            if f[O_LIMIT_RP] != 0.0 or f[O_LIMIT_YAW] != 0.0 or f[O_LIMIT_THRUST] != 0.0:
+                sat[i] += 1.0
             for q in range(4):
                 u[q] = f[O_ROTOR + q]
             physics_step(s, u, k, multiple, t)
