@@ -51,7 +51,7 @@ _INT_RANGES = {
 _PID_TERMS = {
     "P": ("{out}/({in_})", "proportional gain", (0.0, 1000.0)),
     "I": ("{out}/({in_} s)", "integral gain", (0.0, 10000.0)),
-    "D": ("{out} s/({in_})", "derivative gain (on measurement)", (0.0, 100.0)),
+    "D": ("{out} s/({in_})", "derivative gain (of the error in the ATC_RAT rate loops, as AC_PID; of the measurement in the others)", (0.0, 100.0)),
     "FF": ("{out}/({in_})", "feed-forward gain on the target", (0.0, 1000.0)),
     "IMAX": ("{out}", "integrator limit (magnitude)", (0.0, 10000.0)),
     "FLTD": ("Hz", "derivative low-pass cut-off, 0 = unfiltered", (0.0, 1000.0)),

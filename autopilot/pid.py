@@ -2,7 +2,8 @@
 
 ``output = FF * target + P * e + I + D * d`` with ``e = target - measurement``
 and ``d`` the low-pass filtered derivative of ``-measurement`` (derivative on
-measurement: a step in the target does not kick the output).
+measurement: a step in the target does not kick the output) -- or, in the flight core's rate loops, of
+``e`` itself, as ArduPilot's AC_PID (:func:`autopilot.core.pid_update`'s ``on_error``).
 
 Anti-windup: the integrator is only allowed to shrink while the output is
 saturated, either by this PID's own output limits or because a downstream

@@ -37,13 +37,13 @@ pid_groups:
     FLTD: 20.0
 params:
   ATC_ANG_RLL_P:
-    {type: REAL32, default: 8.0, min: 0.0, max: 100.0, unit: 1/s,
+    {type: REAL32, default: 8.21274, min: 0.0, max: 100.0, unit: 1/s,
      description: "roll angle P gain, angle error [rad] to roll-rate target [rad/s]"}
   ATC_ANG_PIT_P:
-    {type: REAL32, default: 8.0, min: 0.0, max: 100.0, unit: 1/s,
+    {type: REAL32, default: 8.21274, min: 0.0, max: 100.0, unit: 1/s,
      description: "pitch angle P gain, angle error [rad] to pitch-rate target [rad/s]"}
   ATC_ANG_YAW_P:
-    {type: REAL32, default: 10.0, min: 0.0, max: 100.0, unit: 1/s,
+    {type: REAL32, default: 20, min: 0.0, max: 100.0, unit: 1/s,
      description: "heading P gain, yaw error [rad] (shortest way round) to yaw-rate target [rad/s]"}
   ATC_RATE_R_MAX:
     {type: REAL32, default: 360.0, min: 0.0, max: 1080.0, unit: deg/s,

@@ -11,8 +11,8 @@ pid_groups:
     description: horizontal velocity PID (north and east alike)
     unit_in: cm/s
     unit_out: cm/s^2
-    P: 3.0
-    I: 1.0
+    P: 3.85031
+    I: 1.28344
     D: 0.0
     IMAX: {default: 300.0}
     FLTD: 5.0
@@ -20,7 +20,7 @@ pid_groups:
     description: vertical velocity PID
     unit_in: cm/s
     unit_out: cm/s^2
-    P: 10.0
+    P: 8.35995
     I: 0.0
     D: 0.0
     IMAX: {default: 500.0}
@@ -29,17 +29,17 @@ pid_groups:
     description: vertical acceleration PID, output in thousandths of throttle on top of MOT_THST_HOVER
     unit_in: cm/s^2
     unit_out: "0.1 %"
-    P: 0.75
-    I: 3.0
+    P: 0.959141
+    I: 3.83656
     D: 0.0
     IMAX: {default: 800.0}
     FLTD: 10.0
 params:
   PSC_POSXY_P:
-    {type: REAL32, default: 1.0, min: 0.0, max: 50.0, unit: 1/s,
+    {type: REAL32, default: 1.38285, min: 0.0, max: 50.0, unit: 1/s,
      description: "horizontal position P gain, position error [m] to velocity target [m/s]"}
   PSC_POSZ_P:
-    {type: REAL32, default: 2.5, min: 0.0, max: 50.0, unit: 1/s,
+    {type: REAL32, default: 2.42988, min: 0.0, max: 50.0, unit: 1/s,
      description: "vertical position P gain, altitude error [m] to climb-rate target [m/s]"}
   PSC_ACCZ_FLTE:
     {type: REAL32, default: 20.0, min: 0.0, max: 200.0, unit: Hz,

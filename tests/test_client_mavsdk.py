@@ -7,6 +7,10 @@ import math
 import pytest
 from emuproc import Emu, assert_clean_exit, free_tcp_port
 
+from autopilot.params import ParameterRegistry
+
+DEFAULT_RATE_P = ParameterRegistry.from_defaults()["ATC_RAT_RLL_P"]   # (the shipped gain)
+
 TIMEOUT = 60.0
 
 
@@ -41,7 +45,7 @@ def test_mavsdk_grpc_actions_offboard_params_and_telemetry(emulator):
         home = await first(drone.telemetry.home())
         assert home.latitude_deg == pytest.approx(-35.363261) and home.absolute_altitude_m == pytest.approx(584.0)
 
-        assert await drone.param.get_param_float("ATC_RAT_RLL_P") == pytest.approx(0.4)
+        assert await drone.param.get_param_float("ATC_RAT_RLL_P") == pytest.approx(DEFAULT_RATE_P)
         await drone.param.set_param_float("ATC_RAT_RLL_P", 0.25)
         assert await drone.param.get_param_float("ATC_RAT_RLL_P") == 0.25
         assert await drone.param.get_param_int("DISARM_DELAY") == 10

@@ -81,7 +81,9 @@ def test_tune_pid_live_changes_the_step_response(emu, tmp_path):
     rises = [r for _, r, _ in rows]
     assert rises[0] > 1.8 * rises[1] > 1.8 * rises[2] > 0      # a higher gain answers faster ...
     assert rows[0][2] < 2.5 and rows[2][2] > rows[0][2] + 0.5  # ... and overshoots more
-    assert "ATC_ANG_RLL_P back to 8" in out
+    from autopilot.params import ParameterRegistry
+    shipped = float(ParameterRegistry.from_defaults()["ATC_ANG_RLL_P"])
+    assert f"ATC_ANG_RLL_P back to {shipped:g}" in out
     assert png.read_bytes()[:4] == b"\x89PNG"
 
 

@@ -44,7 +44,7 @@ def test_a_flight_log_opens_in_dfreader_with_arducopter_records(tmp_path):
     assert [m.Message for m in recs["MSG"]][:2] == ["ArduCopter V4.5.0 (xquad-sitl)", "Frame: QUAD/X"]
     assert "Arming motors" in [m.Message for m in recs["MSG"]]
     parms = {m.Name: m.Value for m in recs["PARM"]}
-    assert parms["ATC_RAT_RLL_P"] == pytest.approx(0.4) and len(parms) == len(c.fw.params)
+    assert parms["ATC_RAT_RLL_P"] == pytest.approx(c.fw.params.spec("ATC_RAT_RLL_P").default) and len(parms) == len(c.fw.params)
     assert [m.Mode for m in recs["MODE"]] == [4, 9]                  # GUIDED when the log began, then LAND
     assert [m.ArmState for m in recs["ARM"]] == [1, 0]
     assert {10, 11, 18} <= {m.Id for m in recs["EV"]}               # armed, disarmed, land complete
