@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from sitl.step_response import AXES, STEP_SIZE
+from sitl.step_response import AXES
 
 FIGURES = ("settle_s", "overshoot_pct", "rise_s", "sse_pct", "max_tilt_deg", "saturated_pct", "failed")
 
@@ -106,7 +106,7 @@ def fly(flights: Sequence[Flight], seconds: float = 30.0, settle_before_s: float
     """Fly ``flights`` as one batch (what a worker runs for a task): their rows, in their order."""
     from sitl.airframe import load_airframe
     from sitl.batch import Batch
-    from sitl.tuning import SAMPLE_PERIODS, _reader, response_figures
+    from sitl.tuning import SAMPLE_PERIODS, response_figures, step_targets
 
     if not flights:
         return []
@@ -130,16 +130,7 @@ def fly(flights: Sequence[Flight], seconds: float = 30.0, settle_before_s: float
               turbulence=[f.gusts_mps for f in flights], seeds=[f.seed for f in flights], sensors=sensors)
     b.run(settle_before_s)
     axis_of = np.array([AXES.index(f.axis) for f in flights])
-    targets = np.tile([0.0, 0.0, -10.0], (n, 1))
-    yaws = np.zeros(n)
-    targets[axis_of == AXES.index("altitude"), 2] -= STEP_SIZE["altitude"]
-    targets[axis_of == AXES.index("x"), 0] += STEP_SIZE["x"]
-    targets[axis_of == AXES.index("y"), 1] += STEP_SIZE["y"]
-    yaws[axis_of == AXES.index("heading")] = math.radians(STEP_SIZE["heading"])
-    read = _reader(axis_of)
-    y0 = read(b.S)
-    b.set_targets(targets, yaws)
-    b.saturated[:] = 0.0
+    read, y0, step = step_targets(b, axis_of)
     samples = int(round((seconds - settle_before_s) * 1e6 / (b.period_us * SAMPLE_PERIODS)))
     ys = np.empty((n, samples))
     tilt = np.zeros(n)
@@ -148,7 +139,6 @@ def fly(flights: Sequence[Flight], seconds: float = 30.0, settle_before_s: float
         ys[:, j] = read(b.S)
         tilt = np.maximum(tilt, np.arccos(np.clip(np.cos(b.S[:, 0]) * np.cos(b.S[:, 2]), -1.0, 1.0)))
     t = (np.arange(samples) + 1) * b.period_us * SAMPLE_PERIODS * 1e-6
-    step = np.array([STEP_SIZE[f.axis] for f in flights])
     settle, overshoot, rise, sse = response_figures(t, ys, y0, step)
     failed = b.failed | ~np.isfinite(ys).all(axis=1)
     rows = []

@@ -148,19 +148,9 @@ def _fly(candidates: Sequence[dict], members: Sequence[Member], duration_s: floa
               turbulence=turb, seeds=seeds, sensors=True)
     b.run(settle_before_s)
     axis_of = np.tile(np.arange(a), c * m)
-    targets = np.tile([0.0, 0.0, -10.0], (n, 1))
-    yaws = np.zeros(n)
-    step = np.array([STEP_SIZE[AXES[i]] for i in axis_of])
-    targets[axis_of == AXES.index("altitude"), 2] -= STEP_SIZE["altitude"]
-    targets[axis_of == AXES.index("x"), 0] += STEP_SIZE["x"]
-    targets[axis_of == AXES.index("y"), 1] += STEP_SIZE["y"]
-    yaws[axis_of == AXES.index("heading")] = math.radians(STEP_SIZE["heading"])
-    read = _reader(axis_of)
-    y0 = read(b.S)
-    b.set_targets(targets, yaws)
+    read, y0, step = step_targets(b, axis_of)
     samples = int(round(duration_s * 1e6 / (b.period_us * SAMPLE_PERIODS)))
     ys = np.empty((n, samples))
-    b.saturated[:] = 0.0
     for j in range(samples):
         b.step(SAMPLE_PERIODS)
         ys[:, j] = read(b.S)
@@ -188,6 +178,23 @@ def evaluate_traces(gains: dict, member: Member, duration_s: float = 9.0, settle
     [m] or [deg]), for plotting."""
     t, ys, y0, _, _, _ = _fly([gains], [member], duration_s, settle_before_s, seed)
     return t, ys - y0[:, None]
+
+
+def step_targets(b: Batch, axis_of: np.ndarray) -> tuple[Callable[[np.ndarray], np.ndarray], np.ndarray, np.ndarray]:
+    """Step each vehicle of a batch hovering at 10 m over home on its axis (an index of :data:`AXES`):
+    (the reader of the stepped quantities, their values before the step, the steps)."""
+    n = len(axis_of)
+    targets = np.tile([0.0, 0.0, -10.0], (n, 1))
+    yaws = np.zeros(n)
+    targets[axis_of == AXES.index("altitude"), 2] -= STEP_SIZE["altitude"]
+    targets[axis_of == AXES.index("x"), 0] += STEP_SIZE["x"]
+    targets[axis_of == AXES.index("y"), 1] += STEP_SIZE["y"]
+    yaws[axis_of == AXES.index("heading")] = math.radians(STEP_SIZE["heading"])
+    read = _reader(axis_of)
+    y0 = read(b.S)
+    b.set_targets(targets, yaws)
+    b.saturated[:] = 0.0
+    return read, y0, np.array([STEP_SIZE[AXES[i]] for i in axis_of])
 
 
 def _reader(axis_of: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:

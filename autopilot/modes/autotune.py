@@ -681,44 +681,55 @@ class AutoTune(StickMode):
     def _bounce(self) -> float:
         return self.test_rate_max - self.test_rate_min
 
-    def _rate_d_up(self, fw: ModeVehicle, t: AxisGains) -> None:
-        if not self._peak_in_band(fw, t):
-            return
-        if self._bounce() > self.test_rate_max * self.aggr:
+    def _counted(self, fw: ModeVehicle, t: AxisGains, passed: bool, gain: str, step: float, top: float) -> None:
+        """The up steps' rule: a result that passes counts (and the next that does not is ignored); one that
+        does not uncounts and raises ``gain`` by ``step``, to ``top`` at most (which ends the step)."""
+        if passed:
             self.ignore_next = True
             self.counter += 1
         elif not self.ignore_next:
             self.counter = max(0, self.counter - 1)
-            t.rd += t.rd * RD_STEP * 2.0
-            if t.rd >= RD_MAX:
-                t.rd = RD_MAX
+            value = float(getattr(t, gain))
+            value += value * step
+            if value >= top:
+                value = top
                 self.counter = SUCCESS_COUNT
                 self._limit_reached(fw)
+            setattr(t, gain, value)
         else:
             self.ignore_next = False
 
-    def _rate_d_down(self, fw: ModeVehicle, t: AxisGains) -> None:
-        if not self._peak_in_band(fw, t):
-            return
-        if self._bounce() < self.test_rate_max * self.aggr:
+    def _rate_d_up(self, fw: ModeVehicle, t: AxisGains) -> None:
+        if self._peak_in_band(fw, t):
+            self._counted(fw, t, self._bounce() > self.test_rate_max * self.aggr, "rd", RD_STEP * 2.0, RD_MAX)
+
+    def _counted_down(self, t: AxisGains, passed: bool, gain: str, step: float, floor: float) -> bool:
+        """The down steps' rule: a result that passes counts (unless it is to be ignored); one that does not
+        uncounts, has the next ignored, and lowers ``gain`` by ``step``: True when that reaches ``floor``."""
+        if passed:
             if not self.ignore_next:
                 self.counter += 1
             else:
                 self.ignore_next = False
-        else:
-            self.ignore_next = True
-            self.counter = max(0, self.counter - 1)
-            t.rd -= t.rd * RD_STEP
-            if t.rd <= self.min_d:
-                self._min_d_reached(fw, t)
+            return False
+        self.ignore_next = True
+        self.counter = max(0, self.counter - 1)
+        value = float(getattr(t, gain))
+        value -= value * step
+        setattr(t, gain, value)
+        return value <= floor
+
+    def _rate_d_down(self, fw: ModeVehicle, t: AxisGains) -> None:
+        if (self._peak_in_band(fw, t)
+                and self._counted_down(t, self._bounce() < self.test_rate_max * self.aggr, "rd", RD_STEP,
+                                       self.min_d)):
+            self._min_d_reached(fw, t)
 
     def _rate_p_up_d_down(self, fw: ModeVehicle, t: AxisGains, has_d: bool) -> None:
         target, peak = self.target_rate, self.test_rate_max
-        if peak > target * (1.0 + 0.5 * self.aggr):
-            self.ignore_next = True
-            self.counter += 1
-        elif (has_d and target * (1.0 - D_UP_DOWN_MARGIN) < peak < target and self._bounce() > peak * self.aggr
-              and t.rd > self.min_d):
+        passed = peak > target * (1.0 + 0.5 * self.aggr)
+        if (not passed and has_d and target * (1.0 - D_UP_DOWN_MARGIN) < peak < target
+                and self._bounce() > peak * self.aggr and t.rd > self.min_d):
             self.counter = max(0, self.counter - 1)
             t.rd -= t.rd * RD_STEP
             if t.rd <= self.min_d:
@@ -731,47 +742,22 @@ class AutoTune(StickMode):
                 t.rp = RP_MIN
                 fw.statustext(SEV_CRITICAL, "AutoTune: Rate P Gain Determination Failed")
                 self._fail(fw)
-        elif not self.ignore_next:
-            self.counter = max(0, self.counter - 1)
-            t.rp += t.rp * RP_STEP
-            if t.rp >= RP_MAX:
-                t.rp = RP_MAX
-                self.counter = SUCCESS_COUNT
-                self._limit_reached(fw)
         else:
-            self.ignore_next = False
+            self._counted(fw, t, passed, "rp", RP_STEP, RP_MAX)
 
     def _angle_p_down(self, fw: ModeVehicle, t: AxisGains) -> None:
-        if self.test_angle_max < self.target_angle * (1.0 + 0.5 * self.aggr):
-            if not self.ignore_next:
-                self.counter += 1
-            else:
-                self.ignore_next = False
-        else:
-            self.ignore_next = True
-            self.counter = max(0, self.counter - 1)
-            t.sp -= t.sp * SP_STEP
-            if t.sp <= SP_MIN:
-                t.sp = SP_MIN
-                self._limit_reached(fw)
-                fw.statustext(SEV_CRITICAL, "AutoTune: Angle P Gain Determination Failed")
-                self._fail(fw)
+        if self._counted_down(t, self.test_angle_max < self.target_angle * (1.0 + 0.5 * self.aggr), "sp", SP_STEP,
+                              SP_MIN):
+            t.sp = SP_MIN
+            self._limit_reached(fw)
+            fw.statustext(SEV_CRITICAL, "AutoTune: Angle P Gain Determination Failed")
+            self._fail(fw)
 
     def _angle_p_up(self, fw: ModeVehicle, t: AxisGains) -> None:
         target, peak = self.target_angle, self.test_angle_max
-        if (peak > target * (1.0 + 0.5 * self.aggr)
-                or (peak > target and self.test_rate_min < -self.test_rate_max * self.aggr)):
-            self.ignore_next = True
-            self.counter += 1
-        elif not self.ignore_next:
-            self.counter = max(0, self.counter - 1)
-            t.sp += t.sp * SP_STEP
-            if t.sp >= SP_MAX:
-                t.sp = SP_MAX
-                self.counter = SUCCESS_COUNT
-                self._limit_reached(fw)
-        else:
-            self.ignore_next = False
+        passed = (peak > target * (1.0 + 0.5 * self.aggr)
+                  or (peak > target and self.test_rate_min < -self.test_rate_max * self.aggr))
+        self._counted(fw, t, passed, "sp", SP_STEP, SP_MAX)
 
     def _backoff(self, t: AxisGains, axis: Axis, tune: Tune) -> None:
         """set_tuning_gains_with_backoff: AUTOTUNE_GMBK off the rate gains after Rate P Up and off the angle P
