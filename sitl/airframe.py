@@ -59,6 +59,11 @@ class Airframe:
         """A copy with some fields changed, validated like a loaded file."""
         return _validated(dataclasses.replace(self, **changes), "<override>")
 
+    def scaled(self, mass: float = 1.0, inertia: float = 1.0) -> Airframe:
+        """A perturbed copy: the mass and the inertia (all three axes) times these factors."""
+        return self.replace(mass=self.mass * mass, inertia_xx=self.inertia_xx * inertia,
+                            inertia_yy=self.inertia_yy * inertia, inertia_zz=self.inertia_zz * inertia)
+
 
 _VECTORS = {"drag_translational", "drag_rotational", "drag_rotational_as_printed"}
 _STRINGS = {"name", "geometry", "fidelity"}

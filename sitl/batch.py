@@ -28,7 +28,6 @@ vehicle flies the same flight in any batch.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -39,7 +38,7 @@ from sitl import flightcore, kernel
 from sitl import sensorkernel as sk
 from sitl.airframe import Airframe, load_airframe
 from sitl.dynamics import State
-from sitl.environment import GUST_TIME_S
+from sitl.environment import GUST_SCALE, gust_coefficients
 from sitl.harness import Harness
 from sitl.vehicle import Vehicle
 
@@ -187,9 +186,8 @@ class Batch:
     def _gusts(self, m: int) -> np.ndarray:
         """The next ``m`` periods' air velocities NED (vehicles, 3 m): the steady wind and each vehicle's
         first-order Gauss-Markov gusts (:meth:`sitl.environment.Wind.step`'s, from its own random numbers)."""
-        dt = self.period_us * 1e-6
-        decay = math.exp(-dt / GUST_TIME_S)
-        kick = (self.turbulence * math.sqrt(1.0 - decay * decay))[:, None] * _GUST_SCALE
+        decay, kick_1 = gust_coefficients(self.period_us * 1e-6, 1.0)
+        kick = (self.turbulence * kick_1)[:, None] * _GUST_SCALE
         noise = np.stack([rng.standard_normal((m, 3)) for rng in self._rngs])
         air = np.empty((self.n, m, 3))
         gust = self.gust
@@ -243,7 +241,7 @@ CHUNK = 256                      # the random numbers are drawn for this many pe
                                  # runs at most these)
 _NO_NOISE = np.zeros((1, 1, sk.NOISE_LEN))
 _NO_AIR = np.zeros((1, 0))
-_GUST_SCALE = np.array([1.0, 1.0, 0.5])     # Wind.step: the vertical gust half as strong
+_GUST_SCALE = np.array(GUST_SCALE)
 
 
 class _Templates:

@@ -18,6 +18,22 @@ GUST_TIME_S = 2.0          # correlation time of the turbulence [s]
 _BLOCK = 1024              # normal samples drawn at a time (a call per step would cost more than the physics)
 
 
+GUST_SCALE = (1.0, 1.0, 0.5)     # the gusts' strength per NED axis: vertically half as strong
+
+
+def wind_ned(speed: float, from_deg: float) -> tuple[float, float, float]:
+    """The air's velocity NED [m/s] of a wind of ``speed`` [m/s] blowing from ``from_deg`` [deg]."""
+    towards = math.radians(from_deg) + math.pi
+    return (speed * math.cos(towards), speed * math.sin(towards), 0.0)
+
+
+def gust_coefficients(dt: float, turbulence: float) -> tuple[float, float]:
+    """(decay, kick) of the gusts' first-order Gauss-Markov step over ``dt`` [s]: ``g = decay g + kick
+    GUST_SCALE n`` with n standard normal keeps each axis's standard deviation at ``turbulence`` [m/s]."""
+    decay = math.exp(-dt / GUST_TIME_S)
+    return decay, turbulence * math.sqrt(1.0 - decay * decay)
+
+
 class Wind:
     def __init__(self, rng: np.random.Generator | None = None):
         self.rng = rng if rng is not None else np.random.default_rng(0)
@@ -34,8 +50,7 @@ class Wind:
         if not (speed >= 0.0 and turbulence >= 0.0 and math.isfinite(from_deg)):
             raise ValueError(f"wind needs speed >= 0, turbulence >= 0 and a direction, got "
                              f"{speed!r}, {turbulence!r}, {from_deg!r}")
-        towards = math.radians(from_deg) + math.pi
-        self.mean_ned = (speed * math.cos(towards), speed * math.sin(towards), 0.0)
+        self.mean_ned = wind_ned(speed, from_deg)
         self.turbulence = turbulence
         if turbulence == 0.0:
             self.gust = [0.0, 0.0, 0.0]
@@ -60,10 +75,9 @@ class Wind:
             self._next = 0
         noise = self._noise[self._next]
         self._next += 1
-        decay = math.exp(-dt / GUST_TIME_S)
-        kick = self.turbulence * math.sqrt(1.0 - decay * decay)
+        decay, kick = gust_coefficients(dt, self.turbulence)
         g = self.gust
-        for i, scale in enumerate((1.0, 1.0, 0.5)):
+        for i, scale in enumerate(GUST_SCALE):
             g[i] = decay * g[i] + scale * kick * noise[i]
         m = self.mean_ned
         return m[0] + g[0], m[1] + g[1], m[2] + g[2]

@@ -22,7 +22,6 @@ gives the same table on 1 worker or 20, in tasks of any size.
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import math
 import time
@@ -106,7 +105,8 @@ def fly(flights: Sequence[Flight], seconds: float = 30.0, settle_before_s: float
     """Fly ``flights`` as one batch (what a worker runs for a task): their rows, in their order."""
     from sitl.airframe import load_airframe
     from sitl.batch import Batch
-    from sitl.tuning import SAMPLE_PERIODS, response_figures, step_targets
+    from sitl.environment import wind_ned
+    from sitl.tuning import fly_steps, response_figures
 
     if not flights:
         return []
@@ -119,34 +119,20 @@ def fly(flights: Sequence[Flight], seconds: float = 30.0, settle_before_s: float
             raise ValueError(f"flight {f.index}: mass and inertia scales > 0, wind and gusts >= 0")
         key = (f.mass, f.inertia)
         if key not in airframes:
-            airframes[key] = dataclasses.replace(
-                nominal, mass=nominal.mass * f.mass, inertia_xx=nominal.inertia_xx * f.inertia,
-                inertia_yy=nominal.inertia_yy * f.inertia, inertia_zz=nominal.inertia_zz * f.inertia)
+            airframes[key] = nominal.scaled(f.mass, f.inertia)
     n = len(flights)
-    toward = math.radians(45.0) + math.pi          # (from the north-east)
-    winds = [(f.wind_mps * math.cos(toward), f.wind_mps * math.sin(toward), 0.0) for f in flights]
     b = Batch(n, airframes=[airframes[(f.mass, f.inertia)] for f in flights], firmware_airframe=nominal,
-              params=[dict(f.params) for f in flights], winds_ned=winds,
+              params=[dict(f.params) for f in flights], winds_ned=[wind_ned(f.wind_mps, 45.0) for f in flights],
               turbulence=[f.gusts_mps for f in flights], seeds=[f.seed for f in flights], sensors=sensors)
     b.run(settle_before_s)
-    axis_of = np.array([AXES.index(f.axis) for f in flights])
-    read, y0, step = step_targets(b, axis_of)
-    samples = int(round((seconds - settle_before_s) * 1e6 / (b.period_us * SAMPLE_PERIODS)))
-    ys = np.empty((n, samples))
-    tilt = np.zeros(n)
-    for j in range(samples):
-        b.step(SAMPLE_PERIODS)
-        ys[:, j] = read(b.S)
-        tilt = np.maximum(tilt, np.arccos(np.clip(np.cos(b.S[:, 0]) * np.cos(b.S[:, 2]), -1.0, 1.0)))
-    t = (np.arange(samples) + 1) * b.period_us * SAMPLE_PERIODS * 1e-6
-    settle, overshoot, rise, sse = response_figures(t, ys, y0, step)
-    failed = b.failed | ~np.isfinite(ys).all(axis=1)
+    r = fly_steps(b, np.array([AXES.index(f.axis) for f in flights]), seconds - settle_before_s, tilt=True)
+    assert r.max_tilt is not None
+    settle, overshoot, rise, sse = response_figures(r.t, r.ys, r.y0, r.step)
     rows = []
     for i, f in enumerate(flights):
-        bad = bool(failed[i])
-        share = float(b.saturated[i]) * 100.0 / (samples * SAMPLE_PERIODS)
+        bad = bool(r.failed[i])
         figures = dict(zip(FIGURES, (float(settle[i]), float(overshoot[i]), float(rise[i]), float(sse[i]),
-                                     math.degrees(float(tilt[i])), share, bad)))
+                                     math.degrees(float(r.max_tilt[i])), float(r.saturated_pct[i]), bad)))
         if bad:
             figures.update({k: math.inf for k in FIGURES[:5]})
         rows.append({**f.row(), **figures})

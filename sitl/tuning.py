@@ -76,9 +76,7 @@ def robust_set(kind: str = "full", wind_mps: float = 3.0, turbulence_mps: float 
     plus = load_airframe("table1_plus")
 
     def scaled(name: str, mass: float = 1.0, inertia: float = 1.0) -> Member:
-        a = dataclasses.replace(x, mass=x.mass * mass, inertia_xx=x.inertia_xx * inertia,
-                                inertia_yy=x.inertia_yy * inertia, inertia_zz=x.inertia_zz * inertia)
-        return Member(name, a, x)
+        return Member(name, x.scaled(mass, inertia), x)
 
     wind = (wind_mps * math.cos(math.radians(45.0)), wind_mps * math.sin(math.radians(45.0)), 0.0)
     if kind == "nominal":
@@ -147,17 +145,41 @@ def _fly(candidates: Sequence[dict], members: Sequence[Member], duration_s: floa
     b = Batch(n, airframes=airframes, params=params, firmware_airframe=firmware, winds_ned=winds,
               turbulence=turb, seeds=seeds, sensors=True)
     b.run(settle_before_s)
-    axis_of = np.tile(np.arange(a), c * m)
+    r = fly_steps(b, np.tile(np.arange(a), c * m), duration_s)
+    return r.t, r.ys, r.y0, r.step, r.failed, r.saturated_pct
+
+
+@dataclass
+class StepFlight:
+    """What :func:`fly_steps` recorded: times from the step [s], the responses (vehicles, samples), the values
+    before the step, the steps, the vehicles that failed, the share of the periods after the step with a
+    mixer limit [%], the largest tilt [rad] (with ``tilt``)."""
+    t: np.ndarray
+    ys: np.ndarray
+    y0: np.ndarray
+    step: np.ndarray
+    failed: np.ndarray
+    saturated_pct: np.ndarray
+    max_tilt: np.ndarray | None
+
+
+def fly_steps(b: Batch, axis_of: np.ndarray, duration_s: float, tilt: bool = False) -> StepFlight:
+    """Step each vehicle of a hovering batch on its axis (:func:`step_targets`) and record the responses
+    every :data:`SAMPLE_PERIODS` loop periods for ``duration_s``."""
     read, y0, step = step_targets(b, axis_of)
+    n = len(axis_of)
     samples = int(round(duration_s * 1e6 / (b.period_us * SAMPLE_PERIODS)))
     ys = np.empty((n, samples))
+    max_tilt = np.zeros(n) if tilt else None
     for j in range(samples):
         b.step(SAMPLE_PERIODS)
         ys[:, j] = read(b.S)
+        if max_tilt is not None:
+            np.maximum(max_tilt, np.arccos(np.clip(np.cos(b.S[:, 0]) * np.cos(b.S[:, 2]), -1.0, 1.0)),
+                       out=max_tilt)
     t = (np.arange(samples) + 1) * b.period_us * SAMPLE_PERIODS * 1e-6
     failed = b.failed | ~np.isfinite(ys).all(axis=1)
-    saturated = b.saturated * 100.0 / (samples * SAMPLE_PERIODS)
-    return t, ys, y0, step, failed, saturated
+    return StepFlight(t, ys, y0, step, failed, b.saturated * 100.0 / (samples * SAMPLE_PERIODS), max_tilt)
 
 
 def evaluate(candidates: Sequence[dict], members: Sequence[Member], duration_s: float = 9.0,

@@ -323,17 +323,20 @@ class AutoTune(StickMode):
             return
         self.loaded = kind
         values: dict[str, float] = {}
-        if kind is Gains.TEST:
+        if kind is Gains.TEST:                  # the axis under test only
             body, t = self.axis.body, self.tuned[self.axis.body]
             rd = 0.0 if self.axis is Axis.YAW else t.rd
             values = self._values(body, AxisGains(t.rp, t.rp * 0.01, rd, 0.0, t.sp, 0.0), _FIELDS[:5])
-        for body in range(3 if kind is not Gains.TEST else 0):
-            o = self.orig[body]
-            if kind is Gains.TUNED:
+        elif kind is Gains.TUNED:               # the completed axes
+            for body in range(3):
                 gains = self._tuned_gains(fw, body)
                 if gains is not None:
                     values.update(self._values(body, gains))
-            elif self._body_enabled(fw, body):
+        else:                                   # the enabled axes: as they were, or I at a tenth of P between tests
+            for body in range(3):
+                if not self._body_enabled(fw, body):
+                    continue
+                o = self.orig[body]
                 if kind is Gains.ORIGINAL:
                     values.update(self._values(body, o))
                 else:
@@ -386,6 +389,11 @@ class AutoTune(StickMode):
         t.xy = XY.ANGLE
         t.roll, t.pitch = self.desired_roll, self.desired_pitch
         turn(fw, yaw_rate, dt)
+
+    def _twitch(self, fw: ModeVehicle, kind: float, rate: float = 0.0) -> None:
+        """The attitude controller in a twitch on the axis under test (:meth:`AttitudeController.twitch`)."""
+        self.twitching = True
+        fw.cascade.attitude.twitch(kind, self.axis.body, rate)
 
     def _twitch_off(self, fw: ModeVehicle) -> None:
         if self.twitching:
@@ -531,11 +539,9 @@ class AutoTune(StickMode):
                 held[body] += sign * self.target_angle / _CD
                 self.step_target = (held[0], held[1], wrap_pi(held[2]))
             self._hold(fw, *self.step_target)
-            self.twitching = True
-            fw.cascade.attitude.twitch(core.TWITCH_ANGLE)
+            self._twitch(fw, core.TWITCH_ANGLE)
         else:
-            self.twitching = True
-            fw.cascade.attitude.twitch(core.TWITCH_RATE, body, sign * (self.target_rate + self.start_rate) / _CD)
+            self._twitch(fw, core.TWITCH_RATE, sign * (self.target_rate + self.start_rate) / _CD)
         gyro = (e.p, e.q, e.r)[body]
         if body == 2:
             self.lean_angle = sign * wrap_pi(e.yaw - self.start_angle / _CD) * _CD
