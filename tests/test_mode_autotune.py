@@ -165,3 +165,18 @@ def test_set_mode_by_name_as_pymavlink_and_mavproxy_send_it():
     c.send(mavlink.MAVLink_set_mode_message(1, mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, number))
     c.run(1.5)
     assert c.fw.mode.name == "AUTOTUNE" and c.of_type("HEARTBEAT")[-1].custom_mode == 15
+
+
+def test_gains_out_of_their_parameters_range_are_kept_within_it_and_zero_gains_size_the_biggest_twitch():
+    from autopilot.modes.autotune import max_rate_step
+
+    assert max_rate_step(0.0, 0.0, 20.0, 0.45, 0.0025) == math.inf      # (C++'s float division: the cap applies)
+    c = mistuned()
+    assert c.fw.set_mode(15) == (True, None)
+    hold_rc(c, 1.0, roll=1500, pitch=1500, throttle=1500, yaw=1500)
+    mode = c.fw.mode
+    mode.tuned[0].accel = 1e9                                  # a measured acceleration past ATC_ACCEL_R_MAX's range
+    mode.axes_completed = Axis.ROLL.bit
+    assert c.fw.disarm(force=True)[0]                          # saved in the mode: no refused value, no exception
+    top = c.fw.params.spec("ATC_ACCEL_R_MAX").max
+    assert c.fw.params["ATC_ACCEL_R_MAX"] == top and c.fw.storage.load()["ATC_ACCEL_R_MAX"] == top

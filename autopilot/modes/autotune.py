@@ -176,7 +176,8 @@ def max_rate_step(kp: float, kd: float, d_cutoff_hz: float, hover: float, dt: fl
     alpha = min(1.0, lowpass_alpha(d_cutoff_hz, dt))
     rem = 1.0 - alpha
     hover = max(0.1, min(0.5, hover))
-    return 2.0 * hover * RATE_CONTROLLER_OUT_MAX / (rem * rem * rem * alpha * kd / dt + kp)
+    den = rem * rem * rem * alpha * kd / dt + kp
+    return 2.0 * hover * RATE_CONTROLLER_OUT_MAX / den if den > 0.0 else math.inf   # (P and D 0: C++'s inf)
 
 
 class AutoTune(StickMode):
@@ -246,7 +247,7 @@ class AutoTune(StickMode):
         for body in range(3):
             gains = self._tuned_gains(fw, body)
             if gains is not None:
-                values.update(self._values(body, gains))
+                values.update(self._values(fw, body, gains))
                 self.orig[body] = gains
         fw.set_params_durably(values, lambda error: None)
         fw.statustext(SEV_NOTICE, "AutoTune: Saved gains for " + self._axes_text())
@@ -298,9 +299,15 @@ class AutoTune(StickMode):
         self.step_timeout_ms = REQUIRED_LEVEL_TIME_MS
 
     @staticmethod
-    def _values(body: int, gains: AxisGains, fields: tuple[str, ...] = _FIELDS) -> dict[str, float]:
+    def _values(fw: ModeVehicle, body: int, gains: AxisGains, fields: tuple[str, ...] = _FIELDS) -> dict[str, float]:
+        """The parameters' values of ``gains``, each within its parameter's range (a measured acceleration can
+        pass ATC_ACCEL_*_MAX's: kept within it, to fly and to save)."""
         names = gain_names(body)
-        return {names[f]: getattr(gains, f) for f in fields}
+        values = {}
+        for f in fields:
+            spec = fw.params.spec(names[f])
+            values[names[f]] = min(float(spec.max), max(float(spec.min), float(getattr(gains, f))))
+        return values
 
     def _tuned_gains(self, fw: ModeVehicle, body: int) -> AxisGains | None:
         """load_tuned_gains / save_tuning_gains: a completed axis's tuned gains (I from P; on yaw the D only if
@@ -326,24 +333,22 @@ class AutoTune(StickMode):
         if kind is Gains.TEST:                  # the axis under test only
             body, t = self.axis.body, self.tuned[self.axis.body]
             rd = 0.0 if self.axis is Axis.YAW else t.rd
-            values = self._values(body, AxisGains(t.rp, t.rp * 0.01, rd, 0.0, t.sp, 0.0), _FIELDS[:5])
+            values = self._values(fw, body, AxisGains(t.rp, t.rp * 0.01, rd, 0.0, t.sp, 0.0), _FIELDS[:5])
         elif kind is Gains.TUNED:               # the completed axes
             for body in range(3):
                 gains = self._tuned_gains(fw, body)
                 if gains is not None:
-                    values.update(self._values(body, gains))
+                    values.update(self._values(fw, body, gains))
         else:                                   # the enabled axes: as they were, or I at a tenth of P between tests
             for body in range(3):
                 if not self._body_enabled(fw, body):
                     continue
                 o = self.orig[body]
                 if kind is Gains.ORIGINAL:
-                    values.update(self._values(body, o))
+                    values.update(self._values(fw, body, o))
                 else:
-                    values.update(self._values(body, replace(o, ri=o.rp * PI_RATIO_FOR_TESTING), _FIELDS[:5]))
-        p = fw.params
-        # (a measured acceleration may pass the parameter's range: kept within it)
-        fw.params.update({n: min(float(p.spec(n).max), max(float(p.spec(n).min), v)) for n, v in values.items()})
+                    values.update(self._values(fw, body, replace(o, ri=o.rp * PI_RATIO_FOR_TESTING), _FIELDS[:5]))
+        fw.params.update(values)
 
     # --- the mode -----------------------------------------------------------------------------------------
     def run(self, fw: ModeVehicle, dt: float) -> None:
