@@ -18,7 +18,7 @@ twentieth of the mean settling ratio (to prefer the faster of two tunes within t
 softly so that the members near the worst count too, plus a hundredth of the gains' mean distance from
 where they started (in log gain; each stays within 2x of it): of two tunes within the goals the nearer one.
 A fixed seed per
-member and axis makes the figures deterministic: the same seed tunes the same gains.
+member and axis makes the figures deterministic: the same seed tunes the same gains in as many generations.
 """
 
 from __future__ import annotations

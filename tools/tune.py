@@ -11,8 +11,9 @@ goals, searched on the batch core (sitl/tuning.py), written as an ArduPilot .par
 Prints, for each member of the set, Table 2's figures before and after; the goals are settling <= 2 s
 (altitude), <= 3 s (x, y), <= 1.5 s (heading), overshoot <= 5 %, steady-state error <= 2 %, the mixer at
 a limit for at most 0.5 % of the time.  The .parm is
-read by ``xquad-sitl --params FILE`` and by MAVProxy's ``param load FILE``.  Deterministic: the same
---seed gives the same gains.
+read by ``xquad-sitl --params FILE`` and by MAVProxy's ``param load FILE``.  Deterministic generation by
+generation (the same --seed, the same candidates); --budget stops it on wall time, so --budget inf
+--generations N repeats a run exactly.
 """
 
 from __future__ import annotations
