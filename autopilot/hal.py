@@ -24,6 +24,8 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Any, NamedTuple, Protocol, runtime_checkable
 
+from autopilot.layout import Layout
+
 Vec3 = tuple[float, float, float]
 
 
@@ -90,13 +92,23 @@ def wrap_pi(angle: float) -> float:
 #: this period, its fix type, satellites, HDOP, latitude and longitude [deg], altitude AMSL [m], velocity
 #: NED [m/s]; the battery's voltage [V] and current [A] -- :class:`SensorReadings`' fields in their order, RC
 #: frames apart.
-R_ROLL, R_PITCH, R_YAW, R_RATE, R_ACCEL, R_POS, R_VEL = 0, 1, 2, 3, 6, 9, 12
-R_GYRO, R_IMU_ACCEL, R_MAG, R_PRESSURE, R_TEMPERATURE = 15, 18, 21, 24, 25
-R_GPS_NEW, R_GPS_FIX, R_GPS_SATS, R_GPS_HDOP, R_GPS_LAT, R_GPS_LON, R_GPS_ALT, R_GPS_VEL = 26, 27, 28, 29, 30, 31, 32, 33
-R_BATTERY_V, R_BATTERY_A = 36, 37
-R_BARO_NEW = 38                  # 1.0: the barometer took a new sample this period
-R_MAG_NEW = 39                   # 1.0: the compass took a new sample this period (100 Hz, as AP_Compass_SITL's)
-READINGS_LEN = 40
+READINGS = Layout("the HAL's flat readings")
+R_ROLL, R_PITCH, R_YAW = READINGS.fields_of("R_ROLL", "R_PITCH", "R_YAW")
+R_RATE = READINGS.field("R_RATE", 3)
+R_ACCEL = READINGS.field("R_ACCEL", 3)
+R_POS = READINGS.field("R_POS", 3)
+R_VEL = READINGS.field("R_VEL", 3)
+R_GYRO = READINGS.field("R_GYRO", 3)
+R_IMU_ACCEL = READINGS.field("R_IMU_ACCEL", 3)
+R_MAG = READINGS.field("R_MAG", 3)
+R_PRESSURE, R_TEMPERATURE = READINGS.fields_of("R_PRESSURE", "R_TEMPERATURE")
+R_GPS_NEW, R_GPS_FIX, R_GPS_SATS, R_GPS_HDOP, R_GPS_LAT, R_GPS_LON, R_GPS_ALT = READINGS.fields_of(
+    "R_GPS_NEW", "R_GPS_FIX", "R_GPS_SATS", "R_GPS_HDOP", "R_GPS_LAT", "R_GPS_LON", "R_GPS_ALT")
+R_GPS_VEL = READINGS.field("R_GPS_VEL", 3)
+R_BATTERY_V, R_BATTERY_A = READINGS.fields_of("R_BATTERY_V", "R_BATTERY_A")
+R_BARO_NEW = READINGS.field("R_BARO_NEW")    # 1.0: the barometer took a new sample this period
+R_MAG_NEW = READINGS.field("R_MAG_NEW")      # 1.0: the compass took a new sample this period (100 Hz, as AP_Compass_SITL's)
+READINGS_LEN = READINGS.size
 
 
 def flat_readings(s: SensorReadings) -> list[float]:

@@ -5,7 +5,7 @@ and learning (issue 11).
 Each vehicle is what :class:`sitl.harness.Harness` flies in GUIDED with a raw position target
 (``Firmware.set_position_target``), without the rest of the firmware (modes, failsafes, MAVLink): the
 same functions (:func:`sitl.flightcore.run_batch` calls, per vehicle, the single vehicle's
-:func:`autopilot.core.fast_tick` and :func:`sitl.kernel.physics_step`), so a batch of one flies that
+:func:`autopilot.core.fast_tick` and :func:`sitl.dynamics.physics_step`), so a batch of one flies that
 harness's flight bit for bit (``tests/test_batch.py``), and each vehicle of a batch the flight it would
 fly alone.  Compiled by numba when available (as the flight core); plain Python otherwise (slow: for
 checking).
@@ -34,10 +34,10 @@ import numpy as np
 
 from autopilot import core
 from autopilot.hal import READINGS_LEN
-from sitl import flightcore, kernel
+from sitl import dynamics, flightcore, kernel
 from sitl import sensorkernel as sk
 from sitl.airframe import Airframe, load_airframe
-from sitl.dynamics import State
+from sitl.dynamics import S_PHI, S_PSI, S_THETA, S_VX, S_VY, S_VZ, S_X, S_Y, S_Z, State
 from sitl.environment import GUST_SCALE, gust_coefficients
 from sitl.harness import Harness
 from sitl.vehicle import Vehicle
@@ -104,7 +104,7 @@ class Batch:
         if sensors:
             self.WS[:, sk.W_WIND:sk.W_WIND + 3] = self.W       # (the barometer's airflow error, Sensors.set_wind)
         self.RD = np.zeros((n, READINGS_LEN))
-        self.T = np.zeros((n, kernel.T_LEN))
+        self.T = np.zeros((n, dynamics.T_LEN))
         self.failed = np.zeros(n, dtype=bool)
         self.saturated = np.zeros(n)      # loop periods flown with a mixer limit (roll/pitch, yaw or thrust)
         self.tick = 0                     # loop periods flown (the scheduler's count: the tasks' turns)
@@ -115,10 +115,10 @@ class Batch:
 
     def _place(self, i: int, pos, yaw: float) -> None:
         s, f, g = self.S[i], self.F[i], self.G[i]
-        s[6], s[8], s[10] = pos
-        s[4] = yaw
+        s[S_X], s[S_Y], s[S_Z] = pos
+        s[S_PSI] = yaw
         readings = np.zeros(READINGS_LEN)
-        kernel.sense(s, self.K[i][kernel.K_GRAVITY], readings, np.zeros(kernel.T_LEN))
+        sk.sense(s, self.K[i][dynamics.K_G], readings, np.zeros(dynamics.T_LEN))
         core.estimate(f, g, readings)  # type: ignore[arg-type]   # (a numpy array, as the compiled core takes)
         g[core.G_POS_T:core.G_POS_T + 3] = pos
         g[core.G_YAW_T] = core.wrap_pi(f[core.E_YAW])      # Targets.hold of the estimate's heading
@@ -212,20 +212,20 @@ class Batch:
 
     @property
     def positions_ned(self) -> np.ndarray:
-        return self.S[:, [6, 8, 10]].copy()
+        return self.S[:, [S_X, S_Y, S_Z]].copy()
 
     @property
     def velocities_ned(self) -> np.ndarray:
-        return self.S[:, [7, 9, 11]].copy()
+        return self.S[:, [S_VX, S_VY, S_VZ]].copy()
 
     @property
     def attitudes(self) -> np.ndarray:
         """(n, 3) roll, pitch, yaw [rad]."""
-        return self.S[:, [0, 2, 4]].copy()
+        return self.S[:, [S_PHI, S_THETA, S_PSI]].copy()
 
     @property
     def rotor_speeds(self) -> np.ndarray:
-        return self.S[:, kernel.S_ROTOR:kernel.S_ROTOR + 4].copy()
+        return self.S[:, dynamics.S_ROTOR:dynamics.S_ROTOR + 4].copy()
 
 
 def _per_vehicle(value, n: int, what: str) -> list:
@@ -269,10 +269,11 @@ class _Templates:
             found = dict(self.rows(firmware_airframe, params, firmware_airframe))
             v = Vehicle(airframe, State(z=-10.0), rotor_speed=(airframe.hover_rotor_speed,) * 4)
             u = list(found["u"])
-            u[kernel.U_ALPHA] = v.rotors.lag_alpha(self.physics_dt)
+            u[dynamics.U_ALPHA] = v.lag_alpha(self.physics_dt)
             w = found["w"].copy()
             w[sk.W_OMEGA_MAX] = airframe.rotor_speed_max
-            found.update(s=v.flat_state(False), k=list(v.flat_coefficients(False)), u=u, w=w)
+            state, coefficients = v.arrays(False)
+            found.update(s=list(state), k=list(coefficients), u=u, w=w)
             self._rows[key] = found
             return found
         h = self._harnesses.get(which)
@@ -289,18 +290,19 @@ class _Templates:
             fw.targets.hold((0.0, 0.0, -10.0), 0.0)
             fw.cascade.prepare(True)
             v = h.vehicle
-            u = [0.0] * kernel.U_LEN
-            u[kernel.U_ALPHA] = v.rotors.lag_alpha(h.physics_dt)
-            u[kernel.U_DT] = h.physics_dt
-            u[kernel.U_MOTOR:kernel.U_MOTOR + 4] = [1.0] * 4     # every motor whole
-            u[kernel.U_SUPPLY] = 1.0                            # (no battery model in a batch)
+            u = [0.0] * dynamics.U_LEN
+            u[dynamics.U_ALPHA] = v.lag_alpha(h.physics_dt)
+            u[dynamics.U_DT] = h.physics_dt
+            u[dynamics.U_MOTOR:dynamics.U_MOTOR + 4] = [1.0] * 4     # every motor whole
+            u[dynamics.U_SUPPLY] = 1.0                            # (no battery model in a batch)
             g = list(fw.fast.g)
             g[core.G_PATH] = core.PATH_NONE          # raw targets only: no mode's path, nothing watched
             g[core.G_LAND_WATCH] = g[core.G_SRTL_WATCH] = 0.0
             if not self.sensors:
                 g[core.G_EKF_TYPE] = core.EKF_TYPE_SIM   # (the simulator's state, no sensors: the fastest)
             h.sensors.configure(fw.params, h.airframe.rotor_speed_max)
-            found = {"s": v.flat_state(False), "k": list(v.flat_coefficients(False)),
+            state, coefficients = v.arrays(False)
+            found = {"s": list(state), "k": list(coefficients),
                      "f": fw.fast.values(0, core.F_LEN), "g": g, "u": u, "w": h.sensors.w.copy()}
         finally:
             fw.params.update(before)

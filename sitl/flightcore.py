@@ -5,8 +5,8 @@ arrays, plain Python or compiled by numba (issue 11).
 physics, then the *quiet* periods after it (:meth:`autopilot.firmware.Firmware.quiet_ticks`: only the
 estimate and the control loops have work -- every other task due would do nothing, nothing arrived or is
 queued for the ground station), up to the harness's limit: per period the noise-free sensors
-(:func:`sitl.kernel.sense`), the firmware's fast path (:func:`autopilot.core.fast_tick`'s) and the physics
-(:func:`sitl.kernel.physics_step`), with the gusts of :class:`sitl.environment.Wind` drawn beforehand,
+(:func:`sitl.sensorkernel.sense`), the firmware's fast path (:func:`autopilot.core.fast_tick`'s) and the physics
+(:func:`sitl.dynamics.physics_step`), with the gusts of :class:`sitl.environment.Wind` drawn beforehand,
 and the truth log's rows.  :func:`run_batch` steps many vehicles the same way, without the Python tasks.
 Every function is the arithmetic of the objects it stands for, so a flight gives the same bits run this
 way, period by period through the objects, or compiled (``tests/test_flightcore.py``).
@@ -43,16 +43,54 @@ from autopilot.core import (
     tick_controls,
 )
 from autopilot.hal import R_ROLL, R_YAW
-from sitl import kernel, sensorkernel
-from sitl.kernel import K_GRAVITY, S_ROTOR, T_AHEAD, U_WIND, physics_step, sense
-from sitl.sensorkernel import sense_sensors
+from autopilot.layout import Layout
+from sitl import dynamics, kernel, sensorkernel
+from sitl.dynamics import (
+    K_G,
+    S_P,
+    S_PHI,
+    S_PSI,
+    S_Q,
+    S_R,
+    S_ROTOR,
+    S_THETA,
+    S_VX,
+    S_VY,
+    S_VZ,
+    S_X,
+    S_Y,
+    S_Z,
+    T_AHEAD,
+    T_CP,
+    T_CR,
+    T_CY,
+    T_SP,
+    T_SR,
+    T_SY,
+    U_COMMAND,
+    U_WIND,
+    physics_step,
+)
+from sitl.sensorkernel import sense, sense_sensors
 
 AHEAD_ESTIMATED, AHEAD_BAD = 1.0, 2.0     # t[T_AHEAD]: the next period sensed, its estimate made / refused
 
 MAX_CHUNK = 64           # the most loop periods one run_chunk call runs (the 10 Hz tasks end a run at 40)
-#: values per truth-log row (sitl.logs.TRUTH_COLUMNS: time, state, targets, rotor speeds and commands, mode
-#: number, armed)
-TRUTH_LEN = 29
+#: a truth-log row (sitl.logs.TRUTH_COLUMNS names its columns): time, state, targets, rotor speeds and commands,
+#: mode number, armed
+TRUTH = Layout("a truth-log row")
+TR_TIME = TRUTH.field("TR_TIME")
+TR_POS = TRUTH.field("TR_POS", 3)                # NED [m]
+TR_VEL = TRUTH.field("TR_VEL", 3)                # NED [m/s]
+TR_ATT = TRUTH.field("TR_ATT", 3)                # roll, pitch, yaw [rad]
+TR_RATE = TRUTH.field("TR_RATE", 3)              # p, q, r [rad/s]
+TR_TARGET_POS = TRUTH.field("TR_TARGET_POS", 3)
+TR_TARGET_YAW, TR_TARGET_ROLL, TR_TARGET_PITCH = TRUTH.fields_of("TR_TARGET_YAW", "TR_TARGET_ROLL",
+                                                                 "TR_TARGET_PITCH")
+TR_ROTOR = TRUTH.field("TR_ROTOR", 4)            # rotor speeds [rad/s]
+TR_COMMAND = TRUTH.field("TR_COMMAND", 4)        # rotor-speed commands [rad/s]
+TR_MODE, TR_ARMED = TRUTH.fields_of("TR_MODE", "TR_ARMED")
+TRUTH_LEN = TRUTH.size
 SIGNATURE = ("int64(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], "
              "float64[::1], float64[::1], float64[:, ::1], int64, float64[::1], int64, int64, int64, float64[::1], "
              "int64, int64, int64, int64, float64, float64)")
@@ -63,17 +101,17 @@ SENSE_SIGNATURE = ("boolean(float64[::1], float64[::1], float64[::1], float64[::
 def estimate_sensed(f, g, rd, s, t) -> bool:
     """The firmware's estimate (:func:`autopilot.core.estimate`) from the readings the sensors made of the
     state ``s``.  Flying on the simulator's state (AHRS_EKF_TYPE 10) it takes the trigonometry
-    :func:`sitl.kernel.sense` found (``t``): the readings' angles are the state's -- the same cosines and
+    :func:`sitl.sensorkernel.sense` found (``t``): the readings' angles are the state's -- the same cosines and
     sines -- but where an angle was wrapped into (-pi, pi]."""
     if g[G_EKF_TYPE] != EKF_TYPE_SIM:
         return estimate(f, g, rd)
-    cr, sr, cy, sy = t[0], t[1], t[4], t[5]
+    cr, sr, cy, sy = t[T_CR], t[T_SR], t[T_CY], t[T_SY]
     roll, yaw = rd[R_ROLL], rd[R_YAW]
-    if roll != s[0]:
+    if roll != s[S_PHI]:
         cr, sr = math.cos(roll), math.sin(roll)
-    if yaw != s[4]:
+    if yaw != s[S_PSI]:
         cy, sy = math.cos(yaw), math.sin(yaw)
-    if not estimate_trig(f, rd, cr, sr, t[2], t[3], cy, sy):
+    if not estimate_trig(f, rd, cr, sr, t[T_CP], t[T_SP], cy, sy):
         return False
     f[K_TIME] += g[G_DT]
     record_sensors(f, g, rd)
@@ -84,7 +122,7 @@ def sense_estimate(s, k, w, nz, f, g, rd, t) -> bool:
     """The sensors' readings of the world's state ``s`` (``w``: their configuration and state, ``nz``: this
     period's random numbers) turned into the firmware's estimate in ``f`` (False, ``f`` untouched, if the
     estimate refuses them); ``t``: room for the state's trigonometry."""
-    sense(s, k[K_GRAVITY], rd, t)
+    sense(s, k[K_G], rd, t)
     sense_sensors(s, w, nz, rd, t)
     return estimate_sensed(f, g, rd, s, t)
 
@@ -93,18 +131,19 @@ def truth_row(rows, b, time_us, s, f, g, commands, mode_number, armed) -> None:
     """One truth-log row (:data:`TRUTH_LEN` values from ``rows[b]``): after the loop period ending at
     ``time_us``, the world's state ``s``, the firmware's targets (``g``) and lean targets (``f``), the
     rotor speeds and the ``commands`` (4 values)."""
-    rows[b] = time_us * 1e-6
-    rows[b + 1], rows[b + 2], rows[b + 3] = s[6], s[8], s[10]
-    rows[b + 4], rows[b + 5], rows[b + 6] = s[7], s[9], s[11]
-    rows[b + 7], rows[b + 8], rows[b + 9] = s[0], s[2], s[4]
-    rows[b + 10], rows[b + 11], rows[b + 12] = s[1], s[3], s[5]
-    rows[b + 13], rows[b + 14], rows[b + 15] = g[G_POS_T], g[G_POS_T + 1], g[G_POS_T + 2]
-    rows[b + 16], rows[b + 17], rows[b + 18] = g[G_YAW_T], f[H_ROLL_T], f[H_PITCH_T]
+    rows[b + TR_TIME] = time_us * 1e-6
+    rows[b + TR_POS], rows[b + TR_POS + 1], rows[b + TR_POS + 2] = s[S_X], s[S_Y], s[S_Z]
+    rows[b + TR_VEL], rows[b + TR_VEL + 1], rows[b + TR_VEL + 2] = s[S_VX], s[S_VY], s[S_VZ]
+    rows[b + TR_ATT], rows[b + TR_ATT + 1], rows[b + TR_ATT + 2] = s[S_PHI], s[S_THETA], s[S_PSI]
+    rows[b + TR_RATE], rows[b + TR_RATE + 1], rows[b + TR_RATE + 2] = s[S_P], s[S_Q], s[S_R]
+    for i in range(3):
+        rows[b + TR_TARGET_POS + i] = g[G_POS_T + i]
+    rows[b + TR_TARGET_YAW], rows[b + TR_TARGET_ROLL], rows[b + TR_TARGET_PITCH] = g[G_YAW_T], f[H_ROLL_T], f[H_PITCH_T]
     for i in range(4):
-        rows[b + 19 + i] = s[S_ROTOR + i]
-        rows[b + 23 + i] = commands[i]
-    rows[b + 27] = mode_number
-    rows[b + 28] = armed
+        rows[b + TR_ROTOR + i] = s[S_ROTOR + i]
+        rows[b + TR_COMMAND + i] = commands[U_COMMAND + i]
+    rows[b + TR_MODE] = mode_number
+    rows[b + TR_ARMED] = armed
 
 
 def run_chunk(s, k, f, g, rd, u, t, winds, nz, nz0, w, n, tick0, multiple, rows, record, row0, time_us, period_us,
@@ -116,10 +155,10 @@ def run_chunk(s, k, f, g, rd, u, t, winds, nz, nz0, w, n, tick0, multiple, rows,
     flies has ended (:func:`autopilot.core.path_ended`) -- that period is left to the firmware, nothing of it
     changed.
 
-    ``s``: the world's state (:data:`sitl.kernel.STATE_LEN`), ``k`` its coefficients; ``f``, ``g``: the
+    ``s``: the world's state (:data:`sitl.dynamics.STATE`), ``k`` its coefficients; ``f``, ``g``: the
     firmware's state and configuration (:mod:`autopilot.core`); ``rd``: room for the readings; ``u``: the
-    physics inputs (:data:`sitl.kernel.U_LEN`) with the motor lag and the physics step set, no push; ``t``:
-    the state's trigonometry (:data:`sitl.kernel.T_LEN`, as :func:`sense_estimate` left it); ``winds``: the
+    physics inputs (:data:`sitl.dynamics.INPUTS`) with the motor lag and the physics step set, no push; ``t``:
+    the state's trigonometry (:data:`sitl.dynamics.TRIG`, as :func:`sense_estimate` left it); ``winds``: the
     air's velocity NED per period (3 values each); ``nz``: the sensors' random numbers, row ``nz0`` on for
     the periods after the first; ``w``: the sensors' configuration and state; ``multiple``: physics steps
     per period.  A run that stops at an event the firmware must see leaves that period sensed and its
@@ -134,7 +173,7 @@ def run_chunk(s, k, f, g, rd, u, t, winds, nz, nz0, w, n, tick0, multiple, rows,
         else:
             if path_ended(f, g):
                 return j
-            sense(s, k[K_GRAVITY], rd, t)
+            sense(s, k[K_G], rd, t)
             sense_sensors(s, w, nz[nz0 + j - 1], rd, t)
             tick = tick0 + j
             if not estimate_sensed(f, g, rd, s, t):
@@ -145,7 +184,7 @@ def run_chunk(s, k, f, g, rd, u, t, winds, nz, nz0, w, n, tick0, multiple, rows,
                 return j
             tick_controls(f, g, tick)
         for i in range(4):
-            u[i] = f[O_ROTOR + i]
+            u[U_COMMAND + i] = f[O_ROTOR + i]
         for i in range(3):
             u[U_WIND + i] = winds[3 * j + i]
         physics_step(s, u, k, multiple, t)
@@ -158,9 +197,10 @@ def truth_row_of(rows, b: int, harness) -> None:
     """:func:`truth_row` of the harness after a loop period the objects ran."""
     fw = harness.firmware
     v = harness.vehicle
-    state = [*v.state, *v.rotors.speed]
-    truth_row(rows, b, harness.time_us, state, fw.fast.f, fw.fast.g, harness.commands.rotor_speed,
-              float(fw.mode.number), 1.0 if fw.armed else 0.0)
+    commands = [0.0] * dynamics.U_LEN
+    commands[U_COMMAND:U_COMMAND + 4] = harness.commands.rotor_speed
+    truth_row(rows, b, harness.time_us, v.arrays(False)[0], fw.fast.f, fw.fast.g, commands, float(fw.mode.number),
+              1.0 if fw.armed else 0.0)
 
 
 BATCH_SIGNATURE = ("void(float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, ::1], "
@@ -188,7 +228,7 @@ def run_batch(S, K, F, G, RD, U, T, W, WS, NZ, AIR, ok, sat, n, tick0, multiple)
         for q in range(3):
             u[U_WIND + q] = W[i, q]
         for j in range(n):
-            sense(s, k[K_GRAVITY], rd, t)
+            sense(s, k[K_G], rd, t)
             if sensed:
                 sense_sensors(s, WS[i], NZ[i, j], rd, t)
             if gusty:
@@ -201,14 +241,13 @@ def run_batch(S, K, F, G, RD, U, T, W, WS, NZ, AIR, ok, sat, n, tick0, multiple)
             if f[O_LIMIT_RP] != 0.0 or f[O_LIMIT_YAW] != 0.0 or f[O_LIMIT_THRUST] != 0.0:
                 sat[i] += 1.0
             for q in range(4):
-                u[q] = f[O_ROTOR + q]
+                u[U_COMMAND + q] = f[O_ROTOR + q]
             physics_step(s, u, k, multiple, t)
 
 
 compiled: dict = {}          # name -> compiled function, once ready: run_chunk, sense_estimate and the firmware's
                              # core functions (for autopilot.core.FastLoop.use_compiled)
-_HELPERS = (core.wrap_pi, kernel._derivatives_trig, kernel._derivatives, kernel.is_crash, kernel.physics_step,
-            kernel.sense,
+_HELPERS = (core.wrap_pi, *dynamics.COMPILED, sensorkernel.sense,
             atmosphere.isa_pressure, atmosphere.isa_temperature, atmosphere.baro_altitude, sensorkernel.to_body,
             sensorkernel.sense_sensors,
             *core.COMPILED, truth_row, estimate_sensed)

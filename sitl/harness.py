@@ -21,7 +21,7 @@ from autopilot.firmware import Firmware
 from autopilot.hal import READINGS_LEN, ActuatorCommands
 from autopilot.mixer import Motors
 from autopilot.params import ParameterRegistry
-from sitl import flightcore, kernel
+from sitl import dynamics, flightcore
 from sitl.airframe import Airframe, load_airframe
 from sitl.battery import UPDATE_PERIODS, SimBattery
 from sitl.dynamics import State
@@ -121,7 +121,6 @@ class Harness:
         w = self.airframe.hover_rotor_speed
         self.vehicle = Vehicle(self.airframe, State(psi=yaw, x=pos_ned[0], y=pos_ned[1], z=pos_ned[2]),
                                rotor_speed=(w, w, w, w))
-        self.vehicle.accel_ned = (0.0, 0.0, 0.0)
         self.firmware.start_in_flight(self.sensors.read(self.vehicle, self.time_us), tuple(pos_ned), yaw)
 
     def _configure_world(self, p) -> None:
@@ -140,7 +139,7 @@ class Harness:
     def _battery_update(self, dt: float = 0.0) -> None:
         b = self.battery
         if dt > 0.0:
-            b.update(self.vehicle.rotors.speed, self.airframe.moment_coefficient, dt)
+            b.update(self.vehicle.rotor_speed, self.airframe.moment_coefficient, dt)
         self.vehicle.supply = b.supply
         self.sensors.set_battery(b.voltage, b.current)
 
@@ -221,7 +220,7 @@ class Harness:
         (the readings and the trigonometry carried over when the kind of array changes)."""
         if self._bufs is None or self._bufs[0] != compiled:
             make = np.zeros if compiled else (lambda n: [0.0] * n)
-            bufs = (compiled, make(READINGS_LEN), make(kernel.U_LEN), make(kernel.T_LEN), make(3 * MAX_CHUNK))
+            bufs = (compiled, make(READINGS_LEN), make(dynamics.U_LEN), make(dynamics.T_LEN), make(3 * MAX_CHUNK))
             if self._bufs is not None:
                 for old, new in ((self._bufs[1], bufs[1]), (self._bufs[3], bufs[3])):
                     for i in range(len(new)):
@@ -236,8 +235,6 @@ class Harness:
         ``truth``: ``(rows, row)``, a flat float64 array and the row from which to write a truth-log row per
         period (:func:`sitl.flightcore.truth_row`; room for ``max_steps`` rows)."""
         v, sensors, fw = self.vehicle, self.sensors, self.firmware
-        if v._flat_k is None:
-            return self._one_step(truth, self.step)   # the paper's fidelity: the objects only
         compiled = self._compiled()
         self._update_world()
         if self._shove_end_us or v.shove_frd != (0.0, 0.0, 0.0) or self._ahead == AHEAD_BAD:
@@ -245,8 +242,7 @@ class Harness:
         fast = fw.fast
         fw.apply_pending_params()             # (what the estimate is made with, before it is made)
         rd, u, t, winds = self._buffers(compiled is not None)
-        s = v.flat_state(compiled is not None)
-        k = v.flat_coefficients(compiled is not None)
+        s, k = v.arrays(compiled is not None)
         row = sensors.rows(MAX_CHUNK)
         if self._ahead == AHEAD_NONE:
             sense = compiled["sense_estimate"] if compiled else flightcore.sense_estimate
@@ -281,11 +277,12 @@ class Harness:
         winds[0], winds[1], winds[2] = w
         dt = period * 1e-6
         wind.fill(winds, 1, quiet, dt)
-        u[kernel.U_ALPHA] = v.rotors.lag_alpha(self.physics_dt)
-        u[kernel.U_DT] = self.physics_dt
+        u[dynamics.U_ALPHA] = v.lag_alpha(self.physics_dt)
+        u[dynamics.U_DT] = self.physics_dt
+        factors = v.motor_factor
         for i in range(4):
-            u[kernel.U_MOTOR + i] = v.motor_factor[i]
-        u[kernel.U_SUPPLY] = v.supply
+            u[dynamics.U_MOTOR + i] = factors[i]
+        u[dynamics.U_SUPPLY] = v.supply
         run = compiled["run_chunk"] if compiled else flightcore.run_chunk
         n = quiet + 1
         rows, row0 = truth if truth is not None else (self._no_rows, 0)
@@ -293,14 +290,13 @@ class Harness:
         done = run(s, k, fast.f, fast.g, rd, u, t, winds, sensors.noise, nz0, sensors.w, n, fw.scheduler.ticks - 1,
                    self.physics_multiple, rows, 0 if truth is None else 1, row0, self.time_us, period,
                    float(fw.mode.number), 1.0 if fw.armed else 0.0)
-        ahead = float(t[kernel.T_AHEAD])
+        ahead = float(t[dynamics.T_AHEAD])
         sensors.cursor = nz0 + done - 1 + (1 if ahead != AHEAD_NONE else 0)
         self._ahead = ahead
         if done < n:        # stopped early (a watched event next, or readings gone bad): the gusts not used
             wind.restore(saved)             # are drawn again for the periods that come
             for _ in range(done - 1):
                 wind.step(dt)
-        v.adopt_flat_state(s)
         v.wind_ned = (float(winds[3 * done - 3]), float(winds[3 * done - 2]), float(winds[3 * done - 1]))
         if done > 1:
             self._folded = receiver.fold(self.time_us + (done - 1) * period)

@@ -3,8 +3,8 @@ them (AP_InertialSensor_SITL, SITL_Baro / AP_Baro_SITL, AP_Compass_SITL, SIM_GPS
 as plain Python and compiled into the flight core (:mod:`sitl.flightcore`).
 
 :func:`sense_sensors` writes the sensor half of the HAL's flat readings (:mod:`autopilot.hal`, ``R_GYRO``
-on) from the vehicle's state, after :func:`sitl.kernel.sense` wrote the simulator's own state and the
-attitude's trigonometry.  The SIM_* parameters are configured into the world's sensor array ``w``
+on) from the vehicle's state, after :func:`sense` wrote the simulator's own state and the attitude's
+trigonometry.  The SIM_* parameters are configured into the world's sensor array ``w``
 (:data:`W_LEN` floats: the configuration, then the sensors' state: the period count, the motors' vibration
 phases and the history the GPS's lag reads); the random numbers come in ``nz``, one row of
 :data:`NOISE_LEN` uniform values u in [0, 1) per loop period, each used as ArduPilot's ``rand_float()`` = 2 u - 1
@@ -56,40 +56,88 @@ from autopilot.hal import (
     R_IMU_ACCEL,
     R_MAG,
     R_MAG_NEW,
+    R_PITCH,
+    R_POS,
     R_PRESSURE,
     R_RATE,
+    R_ROLL,
     R_TEMPERATURE,
+    R_VEL,
+    R_YAW,
     wrap_pi,
 )
+from autopilot.layout import Layout
+from sitl.dynamics import (
+    S_ACCEL,
+    S_P,
+    S_PHI,
+    S_PSI,
+    S_Q,
+    S_R,
+    S_ROTOR,
+    S_THETA,
+    S_VX,
+    S_VY,
+    S_VZ,
+    S_X,
+    S_Y,
+    S_Z,
+    T_CP,
+    T_CR,
+    T_CY,
+    T_SP,
+    T_SR,
+    T_SY,
+    T_VALID,
+)
 
-# --- w: configuration (SIM_* parameters) --------------------------------------------------------------
-W_GYR_RND, W_ACC_RND, W_DRIFT_SPEED, W_DRIFT_TIME, W_THR_MIN = 0, 1, 2, 3, 4
-W_ACC_BIAS, W_GYR_BIAS, W_VIB_FREQ = 5, 8, 11            # 3 each
-W_VIB_MOT_MAX, W_VIB_MOT_MULT = 14, 15
-W_BARO_RND, W_BARO_DRIFT = 16, 17
-W_MAG_RND, W_MAG_OFS, W_FIELD = 18, 19, 22                # [gauss]; offsets (3), the field NED (3)
-W_GPS_ENABLE, W_GPS_LAG, W_GPS_DIV, W_GPS_SATS = 25, 26, 27, 28   # lag and update interval in loop periods
-W_GPS_GLITCH, W_GPS_NOISE, W_GPS_LOCK_S, W_GPS_HDOP, W_GPS_VERR = 29, 32, 33, 34, 35
-W_ORIGIN = 38                                             # latitude, longitude [deg], altitude AMSL [m]
-W_LAT_M, W_LON_M = 41, 42                                 # metres per degree (autopilot.geo's scaling)
-W_DT, W_OMEGA_MAX = 43, 44                                # the loop period [s]; the rotors' top speed [rad/s]
-# --- w: state ---------------------------------------------------------------------------------------------
-W_TICK, W_HEAD, W_PHASE = 45, 46, 47                      # periods sensed; the history's newest row; phases (4)
-W_BATTERY = 51                                            # the battery's voltage [V] and current [A] (2)
-W_BARO = 53                                               # the barometer's last sample: pressure, temperature
-W_ACC_SCALE = 55                                          # the accelerometer's calibration (see sense_sensors)
-W_MAG = 56                                                # the compass's last sample FRD [gauss] (3)
-W_BARO_FAULT = 59                                         # SIM_BARO_DISABLE, SIM_BARO_GLITCH [m], SIM_BARO_FREEZE
-W_BARO_WCF = 62                                           # SIM_BARO_WCF_FWD, _BAK, _RGT, _LFT, _UP, _DN (6)
-W_WIND = 68                                               # the steady wind NED [m/s] (3), for the airflow
-W_BARO_ALT = 71                                           # the barometer's last altitude (SIM_BARO_FREEZE holds it)
-W_RING = 72                                               # the history: position, velocity NED per period
-RING_N = 401                                              # rows (1 s at 400 Hz: SIM_GPS1_LAG_MS up to 1000)
-W_LEN = W_RING + 6 * RING_N
+# --- w: configuration (SIM_* parameters), then the sensors' state -----------------------------------------
+SENSORS = Layout("the world's sensors")
+W_GYR_RND, W_ACC_RND, W_DRIFT_SPEED, W_DRIFT_TIME, W_THR_MIN = SENSORS.fields_of(
+    "W_GYR_RND", "W_ACC_RND", "W_DRIFT_SPEED", "W_DRIFT_TIME", "W_THR_MIN")
+W_ACC_BIAS = SENSORS.field("W_ACC_BIAS", 3)
+W_GYR_BIAS = SENSORS.field("W_GYR_BIAS", 3)
+W_VIB_FREQ = SENSORS.field("W_VIB_FREQ", 3)
+W_VIB_MOT_MAX, W_VIB_MOT_MULT, W_BARO_RND, W_BARO_DRIFT, W_MAG_RND = SENSORS.fields_of(
+    "W_VIB_MOT_MAX", "W_VIB_MOT_MULT", "W_BARO_RND", "W_BARO_DRIFT", "W_MAG_RND")   # (W_MAG_RND [gauss])
+W_MAG_OFS = SENSORS.field("W_MAG_OFS", 3)     # the compass's offsets [gauss]
+W_FIELD = SENSORS.field("W_FIELD", 3)         # the earth's field NED [gauss]
+W_GPS_ENABLE, W_GPS_LAG, W_GPS_DIV, W_GPS_SATS = SENSORS.fields_of(
+    "W_GPS_ENABLE", "W_GPS_LAG", "W_GPS_DIV", "W_GPS_SATS")   # lag and update interval in loop periods
+W_GPS_GLITCH = SENSORS.field("W_GPS_GLITCH", 3)
+W_GPS_NOISE, W_GPS_LOCK_S, W_GPS_HDOP = SENSORS.fields_of("W_GPS_NOISE", "W_GPS_LOCK_S", "W_GPS_HDOP")
+W_GPS_VERR = SENSORS.field("W_GPS_VERR", 3)
+W_ORIGIN = SENSORS.field("W_ORIGIN", 3)       # latitude, longitude [deg], altitude AMSL [m]
+W_LAT_M, W_LON_M = SENSORS.fields_of("W_LAT_M", "W_LON_M")   # metres per degree (autopilot.geo's scaling)
+W_DT, W_OMEGA_MAX = SENSORS.fields_of("W_DT", "W_OMEGA_MAX")  # the loop period [s]; the rotors' top speed [rad/s]
+W_TICK, W_HEAD = SENSORS.fields_of("W_TICK", "W_HEAD")        # periods sensed; the history's newest row
+W_PHASE = SENSORS.field("W_PHASE", 4)         # the motors' vibration phases
+W_BATTERY = SENSORS.field("W_BATTERY", 2)     # the battery's voltage [V] and current [A]
+W_BARO = SENSORS.field("W_BARO", 2)           # the barometer's last sample: pressure, temperature
+W_ACC_SCALE = SENSORS.field("W_ACC_SCALE")    # the accelerometer's calibration (see sense_sensors)
+W_MAG = SENSORS.field("W_MAG", 3)             # the compass's last sample FRD [gauss]
+W_BARO_FAULT = SENSORS.field("W_BARO_FAULT", 3)   # SIM_BARO_DISABLE, SIM_BARO_GLITCH [m], SIM_BARO_FREEZE
+W_BARO_WCF = SENSORS.field("W_BARO_WCF", 6)   # SIM_BARO_WCF_FWD, _BAK, _RGT, _LFT, _UP, _DN
+W_WIND = SENSORS.field("W_WIND", 3)           # the steady wind NED [m/s], for the airflow
+W_BARO_ALT = SENSORS.field("W_BARO_ALT")      # the barometer's last altitude (SIM_BARO_FREEZE holds it)
+#: the history the GPS's lag reads: per period a row of the position and velocity NED
+HISTORY = Layout("a row of the sensors' history")
+H_POS = HISTORY.field("H_POS", 3)
+H_VEL = HISTORY.field("H_VEL", 3)
+HISTORY_ROW = HISTORY.size
+RING_N = 401                                  # rows (1 s at 400 Hz: SIM_GPS1_LAG_MS up to 1000)
+W_RING = SENSORS.field("W_RING", HISTORY_ROW * RING_N)
+W_LEN = SENSORS.size
 
 # --- nz: one period's random numbers ------------------------------------------------------------------------
-N_GYRO, N_GYRO_MOTOR, N_ACCEL, N_BARO, N_MAG, N_GPS_VEL = 0, 3, 6, 9, 10, 13
-NOISE_LEN = 16
+NOISE = Layout("a loop period's random numbers")
+N_GYRO = NOISE.field("N_GYRO", 3)
+N_GYRO_MOTOR = NOISE.field("N_GYRO_MOTOR", 3)
+N_ACCEL = NOISE.field("N_ACCEL", 3)
+N_BARO = NOISE.field("N_BARO")
+N_MAG = NOISE.field("N_MAG", 3)
+N_GPS_VEL = NOISE.field("N_GPS_VEL", 3)
+NOISE_LEN = NOISE.size
 
 GYRO_FLOOR = math.radians(0.04)    # AP_InertialSensor_SITL: "minimum gyro noise is less than 1 bit"
 ACCEL_FLOOR = 0.01                 # "minimum noise levels are 2 bits ... around 0.01 m/s/s"
@@ -101,23 +149,48 @@ SEA_LEVEL_DENSITY = 1.225          # [kg/m^3] ISA (ArduPilot's SSL_AIR_DENSITY)
 
 def to_body(t, n: float, e: float, d: float) -> tuple[float, float, float]:
     """R_ned_frd^T (n, e, d): an NED vector in the body frame, from the attitude's trigonometry ``t``
-    (:func:`sitl.kernel.sense`'s: cos, sin of roll, pitch, yaw)."""
-    cr, sr, cp, sp, cy, sy = t[0], t[1], t[2], t[3], t[4], t[5]
+    (:func:`sense`'s: cos, sin of roll, pitch, yaw)."""
+    cr, sr, cp, sp, cy, sy = t[T_CR], t[T_SR], t[T_CP], t[T_SP], t[T_CY], t[T_SY]
     return (cp * cy * n + cp * sy * e - sp * d,
             (sr * sp * cy - cr * sy) * n + (sr * sp * sy + cr * cy) * e + sr * cp * d,
             (cr * sp * cy + sr * sy) * n + (cr * sp * sy - sr * cy) * e + cr * cp * d)
 
 
+def sense(s, gravity, rd, t) -> None:
+    """The noise-free readings of the state ``s`` (``gravity`` [m/s^2] the airframe's) -- the simulator's own
+    state, which ArduPilot's SITL hands its firmware too -- into the HAL's flat readings ``rd``
+    (:data:`autopilot.hal.READINGS_LEN`), and the angles' cosines and sines into ``t`` (:data:`sitl.dynamics.TRIG`)."""
+    phi, theta, psi = s[S_PHI], s[S_THETA], s[S_PSI]
+    cr, sr = math.cos(phi), math.sin(phi)
+    cp, sp = math.cos(theta), math.sin(theta)
+    cy, sy = math.cos(psi), math.sin(psi)
+    t[T_CR], t[T_SR], t[T_CP], t[T_SP], t[T_CY], t[T_SY], t[T_VALID] = cr, sr, cp, sp, cy, sy, 1.0
+    r00, r01, r02 = cp * cy, sr * sp * cy - cr * sy, cr * sp * cy + sr * sy
+    r10, r11, r12 = cp * sy, sr * sp * sy + cr * cy, cr * sp * sy - sr * cy
+    r20, r21, r22 = -sp, sr * cp, cr * cp
+    ax, ay = s[S_ACCEL], s[S_ACCEL + 1]
+    fz_ned = s[S_ACCEL + 2] - gravity
+    rd[R_ROLL] = wrap_pi(phi)          # an AHRS reports angles in (-pi, pi]
+    rd[R_PITCH] = theta
+    rd[R_YAW] = wrap_pi(psi)
+    rd[R_RATE], rd[R_RATE + 1], rd[R_RATE + 2] = s[S_P], s[S_Q], s[S_R]   # (the paper's fidelity: its Euler rates)
+    rd[R_ACCEL] = r00 * ax + r10 * ay + r20 * fz_ned
+    rd[R_ACCEL + 1] = r01 * ax + r11 * ay + r21 * fz_ned
+    rd[R_ACCEL + 2] = r02 * ax + r12 * ay + r22 * fz_ned
+    rd[R_POS], rd[R_POS + 1], rd[R_POS + 2] = s[S_X], s[S_Y], s[S_Z]
+    rd[R_VEL], rd[R_VEL + 1], rd[R_VEL + 2] = s[S_VX], s[S_VY], s[S_VZ]
+
+
 def sense_sensors(s, w, nz, rd, t) -> None:
-    """The sensors' readings of the vehicle's state ``s`` (:data:`sitl.kernel.STATE_LEN`) into the flat
-    readings ``rd`` (whose first fields :func:`sitl.kernel.sense` wrote, and ``t`` its trigonometry), from
+    """The sensors' readings of the vehicle's state ``s`` (:data:`sitl.dynamics.STATE`) into the flat
+    readings ``rd`` (whose first fields :func:`sense` wrote, and ``t`` its trigonometry), from
     the configuration and state in ``w`` and this period's random numbers ``nz``."""
     dt = w[W_DT]
     tick = w[W_TICK]
     time_s = tick * dt
     w[W_TICK] = tick + 1.0
     omega_max = w[W_OMEGA_MAX]
-    throttle = (s[12] + s[13] + s[14] + s[15]) / (4.0 * omega_max) if omega_max > 0.0 else 0.0
+    throttle = (s[S_ROTOR] + s[S_ROTOR + 1] + s[S_ROTOR + 2] + s[S_ROTOR + 3]) / (4.0 * omega_max) if omega_max > 0.0 else 0.0
     motors_on = throttle > w[W_THR_MIN]
     # gyro drift: SIM_DRIFT_SPEED [deg/s/min] up, then down, over a SIM_DRIFT_TIME [min] cycle
     drift = 0.0
@@ -155,7 +228,7 @@ def sense_sensors(s, w, nz, rd, t) -> None:
                 v = math.sin(w[W_PHASE + i])
                 p, q, r = p + v * gyro_noise * mult, q + v * gyro_noise * mult, r + v * gyro_noise * mult
                 ax, ay, az = ax + v * accel_noise * mult, ay + v * accel_noise * mult, az + v * accel_noise * mult
-                w[W_PHASE + i] = wrap_pi(w[W_PHASE + i] + s[12 + i] * dt)    # (rpm / 60 Hz = omega / 2 pi)
+                w[W_PHASE + i] = wrap_pi(w[W_PHASE + i] + s[S_ROTOR + i] * dt)    # (rpm / 60 Hz = omega / 2 pi)
     rd[R_GYRO] = p + w[W_GYR_BIAS]
     rd[R_GYRO + 1] = q + w[W_GYR_BIAS + 1]
     rd[R_GYRO + 2] = r + w[W_GYR_BIAS + 2]
@@ -166,7 +239,7 @@ def sense_sensors(s, w, nz, rd, t) -> None:
     div = int(SAMPLE_S / dt + 0.5) if dt > 0.0 else 1
     sample = int(tick) % (div if div > 1 else 1) == 0
     if w[W_BARO_FAULT] == 0.0:          # (SIM_BARO_DISABLE: no sample, the last pressure held)
-        alt = (w[W_ORIGIN + 2] - s[10] + w[W_BARO_RND] * (2.0 * nz[N_BARO] - 1.0) + w[W_BARO_DRIFT] * time_s
+        alt = (w[W_ORIGIN + 2] - s[S_Z] + w[W_BARO_RND] * (2.0 * nz[N_BARO] - 1.0) + w[W_BARO_DRIFT] * time_s
                + w[W_BARO_FAULT + 1])
         if w[W_BARO_FAULT + 2] != 0.0:
             alt = w[W_BARO_ALT]         # frozen at the last altitude
@@ -177,7 +250,7 @@ def sense_sensors(s, w, nz, rd, t) -> None:
         if w[W_BARO_WCF] != 0.0 or w[W_BARO_WCF + 1] != 0.0 or w[W_BARO_WCF + 2] != 0.0 or \
                 w[W_BARO_WCF + 3] != 0.0 or w[W_BARO_WCF + 4] != 0.0 or w[W_BARO_WCF + 5] != 0.0:
             # AP_Baro_SITL::wind_pressure_correction: the static port's error, per axis of the airspeed FRD
-            bx, by, bz = to_body(t, s[7] - w[W_WIND], s[9] - w[W_WIND + 1], s[11] - w[W_WIND + 2])
+            bx, by, bz = to_body(t, s[S_VX] - w[W_WIND], s[S_VY] - w[W_WIND + 1], s[S_VZ] - w[W_WIND + 2])
             error = ((w[W_BARO_WCF] if bx > 0.0 else w[W_BARO_WCF + 1]) * bx * bx
                      + (w[W_BARO_WCF + 2] if by > 0.0 else w[W_BARO_WCF + 3]) * by * by
                      + (w[W_BARO_WCF + 4] if bz > 0.0 else w[W_BARO_WCF + 5]) * bz * bz)
@@ -203,9 +276,9 @@ def sense_sensors(s, w, nz, rd, t) -> None:
     if head >= RING_N:
         head = 0
     w[W_HEAD] = head
-    b = W_RING + 6 * head
-    w[b], w[b + 1], w[b + 2] = s[6], s[8], s[10]
-    w[b + 3], w[b + 4], w[b + 5] = s[7], s[9], s[11]
+    b = W_RING + HISTORY_ROW * head
+    w[b + H_POS], w[b + H_POS + 1], w[b + H_POS + 2] = s[S_X], s[S_Y], s[S_Z]
+    w[b + H_VEL], w[b + H_VEL + 1], w[b + H_VEL + 2] = s[S_VX], s[S_VY], s[S_VZ]
     div = int(w[W_GPS_DIV])
     if div < 1 or int(tick) % div != 0:
         rd[R_GPS_NEW] = 0.0
@@ -218,15 +291,15 @@ def sense_sensors(s, w, nz, rd, t) -> None:
     old = head - lag
     if old < 0:
         old += RING_N
-    b = W_RING + 6 * old
+    b = W_RING + HISTORY_ROW * old
     rd[R_GPS_NEW] = 1.0
     locked = w[W_GPS_ENABLE] != 0.0 and time_s >= w[W_GPS_LOCK_S]
     rd[R_GPS_FIX] = 3.0 if locked else 1.0
     rd[R_GPS_SATS] = w[W_GPS_SATS]
     rd[R_GPS_HDOP] = w[W_GPS_HDOP]
-    rd[R_GPS_LAT] = w[W_ORIGIN] + w[b] / w[W_LAT_M] + w[W_GPS_GLITCH]
-    rd[R_GPS_LON] = w[W_ORIGIN + 1] + w[b + 1] / w[W_LON_M] + w[W_GPS_GLITCH + 1]
-    rd[R_GPS_ALT] = (w[W_ORIGIN + 2] - w[b + 2] + w[W_GPS_NOISE] * math.sin(time_s * 1000.0 * 0.0005)
+    rd[R_GPS_LAT] = w[W_ORIGIN] + w[b + H_POS] / w[W_LAT_M] + w[W_GPS_GLITCH]
+    rd[R_GPS_LON] = w[W_ORIGIN + 1] + w[b + H_POS + 1] / w[W_LON_M] + w[W_GPS_GLITCH + 1]
+    rd[R_GPS_ALT] = (w[W_ORIGIN + 2] - w[b + H_POS + 2] + w[W_GPS_NOISE] * math.sin(time_s * 1000.0 * 0.0005)
                      + w[W_GPS_GLITCH + 2])
     for i in range(3):
-        rd[R_GPS_VEL + i] = w[b + 3 + i] + w[W_GPS_VERR + i] * (2.0 * nz[N_GPS_VEL + i] - 1.0)
+        rd[R_GPS_VEL + i] = w[b + H_VEL + i] + w[W_GPS_VERR + i] * (2.0 * nz[N_GPS_VEL + i] - 1.0)

@@ -37,8 +37,8 @@ from autopilot.hal import (
     GpsFix,
     SensorReadings,
 )
-from sitl import kernel
 from sitl import sensorkernel as sk
+from sitl.dynamics import T_LEN
 from sitl.vehicle import Vehicle
 
 #: ArduPilot SITL's receiver at rest (SITL_State::init): roll, pitch, yaw centred, throttle low,
@@ -183,8 +183,8 @@ class Sensors:
     def sense_flat(self, vehicle: Vehicle, rd, t) -> None:
         """This loop period's flat readings of ``vehicle`` (the simulator's state, then the sensors: one row of
         random numbers taken) into ``rd``, the state's trigonometry into ``t``."""
-        s = vehicle.flat_state(False)
-        kernel.sense(s, vehicle.airframe.gravity, rd, t)
+        s = vehicle.values()
+        sk.sense(s, vehicle.airframe.gravity, rd, t)
         row = self.rows(1)
         sk.sense_sensors(s, self.w, self.noise[row], rd, t)
         self.cursor = row + 1
@@ -192,7 +192,7 @@ class Sensors:
     def read(self, vehicle: Vehicle, time_us: int) -> SensorReadings:
         """The readings at ``time_us`` (:meth:`sense_flat`), with the receiver's frame if one is due."""
         rd = [0.0] * READINGS_LEN
-        self.sense_flat(vehicle, rd, [0.0] * kernel.T_LEN)
+        self.sense_flat(vehicle, rd, [0.0] * T_LEN)
         return readings_from_flat(rd, time_us, self.receiver.read(time_us))
 
 

@@ -109,7 +109,7 @@ class Simulator:
 
     @property
     def rotor_speeds(self) -> tuple[float, ...]:
-        return self.harness.vehicle.rotors.speed
+        return self.harness.vehicle.rotor_speed
 
     @property
     def on_ground(self) -> bool:

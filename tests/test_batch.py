@@ -43,7 +43,7 @@ def test_a_batch_of_one_flies_the_harness_flight_bit_for_bit(compiled, monkeypat
     b = Batch(1, compiled=compiled)
     _batch_flight(b, [(4.0, -2.0, -12.0)], 0.7)
     assert b.state(0) == tuple(h.vehicle.state)
-    assert tuple(b.rotor_speeds[0]) == h.vehicle.rotors.speed
+    assert tuple(b.rotor_speeds[0]) == h.vehicle.rotor_speed
     assert abs(b.positions_ned[0, 0] - 4.0) < 1.0          # it flew there (2 s after the step)
 
 

@@ -237,11 +237,11 @@ def _baro_height(h, **params):
     """The height [m] the barometer's next reading gives (SIM_BARO_RND 0) with ``params`` set."""
     from autopilot.atmosphere import baro_altitude
     from autopilot.hal import R_BARO_NEW, R_PRESSURE, READINGS_LEN
-    from sitl import kernel
+    from sitl import dynamics
 
     h.params.update({"SIM_BARO_RND": 0.0, **params})
     h.sensors.configure(h.params, h.airframe.rotor_speed_max)
-    rd, t = [0.0] * READINGS_LEN, [0.0] * kernel.T_LEN
+    rd, t = [0.0] * READINGS_LEN, [0.0] * dynamics.T_LEN
     h.sensors.sense_flat(h.vehicle, rd, t)
     return baro_altitude(rd[R_PRESSURE], 101325.0), rd[R_BARO_NEW]
 
@@ -270,12 +270,12 @@ def test_barometer_glitch_freeze_disable_and_airflow_error_as_ap_baro_sitl():
 
 def test_the_compass_samples_at_100_hz_and_holds_between_as_ap_compass_sitl():
     from autopilot.hal import R_MAG, R_MAG_NEW, READINGS_LEN
-    from sitl import kernel
+    from sitl import dynamics
 
     h = Harness()
     h.params.set("SIM_MAG_RND", 50.0)                    # (noise: every sample differs)
     h.sensors.configure(h.params, h.airframe.rotor_speed_max)
-    rd, t = [0.0] * READINGS_LEN, [0.0] * kernel.T_LEN
+    rd, t = [0.0] * READINGS_LEN, [0.0] * dynamics.T_LEN
     seen = []
     for _ in range(12):                                  # 30 ms at 400 Hz
         h.sensors.sense_flat(h.vehicle, rd, t)

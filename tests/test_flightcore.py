@@ -59,7 +59,7 @@ def _fly(advance: bool, compiled: bool, monkeypatch, wind=False):
 def _same(a: Harness, b: Harness) -> None:
     assert a.time_us == b.time_us
     assert tuple(a.vehicle.state) == tuple(b.vehicle.state)
-    assert a.vehicle.rotors.speed == b.vehicle.rotors.speed
+    assert a.vehicle.rotor_speed == b.vehicle.rotor_speed
     assert a.firmware.cascade.out == b.firmware.cascade.out
     assert a.firmware.est.x == b.firmware.est.x and a.firmware.est.yaw == b.firmware.est.yaw
     assert a.firmware.mode.name == b.firmware.mode.name and a.firmware.land_complete == b.firmware.land_complete

@@ -1,4 +1,4 @@
-"""sitl/kernel.py: the flat physics step gives the object path's numbers, compiled or not (issue 11)."""
+"""sitl/kernel.py: the compiled physics and flight core give the plain functions' numbers (and its caches)."""
 
 import math
 import sys
@@ -6,7 +6,7 @@ import sys
 import numpy as np
 import pytest
 
-from sitl import kernel
+from sitl import dynamics, flightcore, kernel
 from sitl.airframe import load_airframe
 from sitl.harness import Harness
 from sitl.vehicle import Vehicle
@@ -21,37 +21,27 @@ def drive(v: Vehicle, steps: int = 6000) -> list:
         v.shove_frd = (0.0, 5.0, -25.0) if 50 <= i < 90 else (0.0, 0.0, 0.0)
         cmds = [w * (1.04 + 0.06 * math.sin(i * 0.01 + j)) if i < 4000 else 0.0 for j in range(4)]
         v.step(cmds, 0.0025)
-        out.append((*v.state, *v.rotors.speed, v.on_ground, *v.accel_ned))
+        out.append((*v.state, *v.rotor_speed, v.on_ground, *v.accel_ned))
     return out
 
 
-def object_path(af) -> Vehicle:
-    v = Vehicle(af)
-    v._flat_k = None                   # the RotorSet / rk4_step path the kernel transcribes
-    return v
-
-
-def test_the_plain_kernel_is_the_object_path_number_for_number(monkeypatch):
-    af = load_airframe()
-    monkeypatch.setattr(kernel, "compiled_step", None)
-    flat, ref = drive(Vehicle(af)), drive(object_path(af))
-    assert flat == ref                                     # bit for bit
-    assert any(r[16] for r in ref) and not all(r[16] for r in ref)   # it left the ground and came back down
-
-
-def test_the_compiled_kernel_gives_the_same_numbers():
+@pytest.mark.parametrize("fidelity", ["rigid_body", "paper"])
+def test_the_compiled_step_gives_the_plain_numbers(monkeypatch, fidelity):
     kernel.start_compiling(wait=True)
     if kernel.compiled_step is None:
         pytest.fail("numba is a dependency: the compiled step must be there")
-    af = load_airframe()
-    ref = drive(object_path(af))
+    af = load_airframe().replace(fidelity=fidelity)
     fast = drive(Vehicle(af))
-    diff = max(abs(a - b) for r, f in zip(ref, fast) for a, b in zip(r, f))
+    monkeypatch.setattr(kernel, "compiled_step", None)
+    plain = drive(Vehicle(af))
+    diff = max(abs(a - b) for r, f in zip(plain, fast) for a, b in zip(r, f))
     assert diff <= 1e-9
+    assert any(r[16] for r in plain) and not all(r[16] for r in plain)   # it left the ground and came back down
 
 
-def test_a_closed_loop_flight_is_the_same_with_and_without_the_compiled_step(monkeypatch):
+def test_a_closed_loop_flight_is_the_same_with_and_without_the_compiled_flight_core(monkeypatch):
     kernel.start_compiling(wait=True)
+    assert flightcore.compiled, "numba is a dependency: the compiled flight core must be there"
 
     def flight():
         h = Harness()
@@ -63,20 +53,24 @@ def test_a_closed_loop_flight_is_the_same_with_and_without_the_compiled_step(mon
         h.run_for(6.0)
         fw.goto((10.0, -5.0, -8.0))
         h.run_for(8.0)
-        return h.vehicle.state
+        return h, h.vehicle.state
 
-    compiled = flight()
+    h, compiled = flight()
+    assert h.firmware.fast.compiled                     # (this one flew the compiled core)
     monkeypatch.setattr(kernel, "compiled_step", None)
-    plain = flight()
+    monkeypatch.setattr(flightcore, "compiled", {})
+    h, plain = flight()
+    assert not h.firmware.fast.compiled                 # (and this one the plain functions)
     assert max(abs(a - b) for a, b in zip(compiled, plain)) <= 1e-9
     assert compiled.x == pytest.approx(10.0, abs=0.3)
 
 
 def test_coefficients_hold_the_airframe():
     af = load_airframe()
-    k = kernel.coefficients(af)
-    assert k.shape == (kernel.K_LEN,) and k.dtype == np.float64
-    assert k[20] == pytest.approx(af.mass * af.gravity) and k[19] == af.rotor_speed_max
+    k = dynamics.coefficients(af)
+    assert k.shape == (dynamics.K_LEN,) and k.dtype == np.float64
+    assert k[dynamics.K_WEIGHT] == pytest.approx(af.mass * af.gravity) and k[dynamics.K_WMAX] == af.rotor_speed_max
+    assert k[dynamics.K_PAPER] == 0.0 and dynamics.coefficients(af.replace(fidelity="paper"))[dynamics.K_PAPER] == 1.0
 
 
 def _function_in(path, source: str):

@@ -409,18 +409,18 @@ def test_motor_test_spins_one_motor_in_test_order_then_the_next():
     c.step(2)
     assert c.acks(mavlink.MAV_CMD_DO_MOTOR_TEST)[-1].result == mavlink.MAV_RESULT_ACCEPTED
     c.run(0.5)
-    speeds = c.h.vehicle.rotors.speed
+    speeds = c.h.vehicle.rotor_speed
     assert speeds[3] > 50.0 and speeds[0] == speeds[1] == speeds[2] == 0.0   # quad X test order 2: back right
     assert c.of_type("HEARTBEAT")[-1].base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED and not c.fw.armed
     pwm = c.of_type("SERVO_OUTPUT_RAW")[-1]
     assert pwm.servo4_raw == 1000 + 300 and pwm.servo1_raw == 1000
     c.run(1.0)                                                            # half the time at minimum, then no. 3
     c.run(0.3)
-    speeds = c.h.vehicle.rotors.speed
+    speeds = c.h.vehicle.rotor_speed
     assert speeds[1] > 50.0 and speeds[3] < 10.0                         # test order 3: back left
     c.run(1.5)
     assert "finished motor test" in c.texts() and not c.fw.motor_test.active
-    assert c.h.vehicle.rotors.speed[1] < 1.0 and c.h.vehicle.on_ground
+    assert c.h.vehicle.rotor_speed[1] < 1.0 and c.h.vehicle.on_ground
     assert not c.of_type("HEARTBEAT")[-1].base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED
 
 

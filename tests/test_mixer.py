@@ -3,9 +3,10 @@
 import math
 
 import pytest
+from test_dynamics import wrench
 
 from autopilot.mixer import LAYOUTS, Motors, thrust_curve
-from sitl.rotors import ROTOR_LAYOUTS, RotorSet
+from sitl.dynamics import ROTOR_LAYOUTS
 
 OMEGA_MAX = 312.0
 
@@ -38,14 +39,13 @@ def test_quad_x_factors_are_ardupilots():
 def test_each_command_turns_the_simulated_vehicle_about_its_own_axis_only(geometry, airframe, request):
     af = request.getfixturevalue(airframe)
     m = motors(geometry)
-    rotors = RotorSet(af)
-    base = rotors.wrench(m.output(0.0, 0.0, 0.0, 0.5, 0.5).rotor_speed)
+    base = wrench(af, m.output(0.0, 0.0, 0.0, 0.5, 0.5).rotor_speed)
     for axis in range(3):
         cmd = [0.0, 0.0, 0.0]
         cmd[axis] = 0.1
         out = m.output(*cmd, 0.5, 0.5)
         assert not (out.limit_rp or out.limit_yaw or out.limit_thrust)
-        _, mx, my, mz, _ = rotors.wrench(out.rotor_speed)
+        _, mx, my, mz, _ = wrench(af, out.rotor_speed)
         moments = (mx, my, mz)
         assert moments[axis] > 1e-3                                   # roll right, nose up, nose right
         for other in range(3):              # the thrust curve is not exactly linear: a trace of coupling

@@ -29,6 +29,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable
+from typing import Any
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -106,7 +107,7 @@ class Vehicle:
             args = [sys.executable, "-m", "sitl", "--speedup", "max", "--workdir", self.workdir,
                     "--out", f"udp:127.0.0.1:{port}", "--out", f"udp:127.0.0.1:{spare}",
                     "--serve", f"tcp:127.0.0.1:{tcp}", "--sysid", str(instance + 1)]
-            self.proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+            self.proc: subprocess.Popen[str] | None = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                          cwd=str(ROOT))
             self.pid = self.proc.pid
         else:
@@ -161,7 +162,7 @@ class Client:
         self.samples: list[tuple[float, int]] = []   # (wall [s], vehicle time [ms]) while measuring
         self.measuring = False
         self.messages = 0
-        self.last: dict[str, object] = {}
+        self.last: dict[str, Any] = {}        # message type -> the last one decoded
 
     def close(self) -> None:
         self.conn.close()
@@ -393,9 +394,10 @@ def measure(kind: str, workload: Workload, seconds: float = 6.0, settle_s: float
                         due = next_send[i]
                         if due is None or now_ms >= due:
                             send(client, now_ms)
-                            next_send[i] = (now_ms if due is None else due) + workload.send_interval_ms
-                            if next_send[i] < now_ms:           # (fallen behind: the grid from now)
-                                next_send[i] = now_ms + workload.send_interval_ms
+                            following = (now_ms if due is None else due) + workload.send_interval_ms
+                            if following < now_ms:              # (fallen behind: the grid from now)
+                                following = now_ms + workload.send_interval_ms
+                            next_send[i] = following
                     elif not workload.mission:
                         due = next_leg[i]
                         if due is None or now_ms >= due:       # a new GUIDED leg every 4 s simulated
