@@ -1,6 +1,6 @@
 """Battery monitor (AP_BattMonitor's analog backend): the voltage and current the HAL measures, the charge
 and energy used integrated from them, the remaining charge against BATT_CAPACITY, and ArduCopter's
-failsafe levels.  The battery itself is the world's (``sitl/battery.py``).
+failsafe levels.  The battery itself is the world's (``sitl/world/battery.py``).
 """
 
 from __future__ import annotations

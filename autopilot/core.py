@@ -1,6 +1,6 @@
 """The firmware's 400 Hz path over flat arrays -- estimate, position and altitude loops (hover learning
 included), attitude loop, rate PIDs, angle boost, mixer -- as plain functions that run as Python and,
-compiled with the world's sensors and physics into one flight core (``sitl/flightcore.py``), under numba
+compiled with the world's sensors and physics into one flight core (``sitl/core/flightcore.py``), under numba
 (issue 11).
 
 This is the only copy of that arithmetic: :class:`autopilot.pid.PID`, :class:`autopilot.mixer.Motors`,

@@ -39,7 +39,7 @@ at 45 degrees and contributes l/sqrt(2) to roll and pitch::
             /    \\
       2 (CCW)      4 (CW)
 
-The physics (``sitl/dynamics.py``: ROTOR_LAYOUTS) builds the same layout from the airframe
+The physics (``sitl/world/dynamics.py``: ROTOR_LAYOUTS) builds the same layout from the airframe
 file; ``tests/test_mixer.py`` checks that each command turns the simulated
 vehicle about its own axis only, for both geometries.
 """

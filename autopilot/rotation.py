@@ -2,7 +2,7 @@
 (w, x, y, z, Hamilton, body FRD to earth NED) and the direction-cosine matrix R_ned_frd
 (``v_ned = R_ned_frd @ v_frd``).  Plain functions over floats and tuples, for the link layer, the onboard
 log and the simulated world; the compiled flight core keeps the same arithmetic written out in its flat
-loops (autopilot/core.py, sitl/kernel.py), where a call per vector would cost more than the maths.
+loops (autopilot/core.py, sitl/core/jit.py), where a call per vector would cost more than the maths.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 import pytest
 from emuproc import Emu, assert_clean_exit
 
-from sitl.airframe import load_airframe
+from sitl.world.airframe import load_airframe
 
 
 @pytest.fixture(scope="session")

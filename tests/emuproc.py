@@ -11,7 +11,7 @@ import time
 
 from pymavlink import mavutil
 
-from sitl.testing import free_port
+from sitl.api.testing import free_port
 
 SPEEDUP = 10
 WALL_TIMEOUT = 60.0

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot.hal import Link
-from sitl.harness import Harness
+from sitl.app.harness import Harness
 
 
 class _Capture:

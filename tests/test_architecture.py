@@ -33,7 +33,8 @@ def test_firmware_never_imports_the_simulation():
 def test_simulation_sees_only_the_hal_except_the_composition_root():
     # the HAL structures and the parameter registry are the firmware's public interface
     allowed_everywhere = {"autopilot.hal", "autopilot.params", "autopilot.ratelimit", "autopilot.rotation",
-                          "autopilot.geo", "autopilot.geomag", "autopilot.atmosphere"}   # (utilities both sides share, as AP_Declination)
+                          "autopilot.geo", "autopilot.geomag", "autopilot.atmosphere",    # (utilities both sides share, as AP_Declination)
+                          "autopilot.layout"}       # (the named layouts of both sides' flat arrays)
     composition_roots = {"harness.py", "emulator.py", "simulator.py",   # they build the firmware and its HAL
                          "fuzzing.py",                                  # (fuzzing: to count what it refused)
                          "flightcore.py", "batch.py"}   # (the compiled flight core: the firmware's fast path with the physics)

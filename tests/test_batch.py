@@ -1,4 +1,4 @@
-"""sitl/batch.py: N vehicles on the flight core, each flying the flight it would fly alone (issue 11)."""
+"""sitl/core/batch.py: N vehicles on the flight core, each flying the flight it would fly alone (issue 11)."""
 
 import dataclasses
 
@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from autopilot import core
-from sitl import flightcore, kernel
-from sitl.airframe import load_airframe
-from sitl.batch import Batch
-from sitl.harness import Harness
+from sitl.app.harness import Harness
+from sitl.core import flightcore, jit
+from sitl.core.batch import Batch
+from sitl.world.airframe import load_airframe
 
 
 def _harness_flight(start, target, yaw, seconds=3.0, airframe=None, params=None):
@@ -36,7 +36,7 @@ def _batch_flight(b: Batch, targets, yaws, seconds=3.0):
 
 @pytest.mark.parametrize("compiled", [False, True])
 def test_a_batch_of_one_flies_the_harness_flight_bit_for_bit(compiled, monkeypatch):
-    kernel.start_compiling(wait=True)
+    jit.start_compiling(wait=True)
     h = _harness_flight((0.0, 0.0, -10.0), (4.0, -2.0, -12.0), 0.7)
     if not compiled:
         monkeypatch.setattr(flightcore, "compiled", {})
@@ -91,7 +91,7 @@ def test_a_sensed_batch_of_one_flies_the_harness_flight_on_its_sensors_and_filte
     """With ``sensors`` a vehicle has the harness's sensors (their noise from the same generator) and flies on
     the navigation filter: the harness's default flight (to a few millimetres: the harness's firmware also
     runs its Python tasks on the readings, which the batch leaves out)."""
-    from sitl.harness import SENSOR_STREAM
+    from sitl.app.harness import SENSOR_STREAM
 
     h = Harness()
     h.params.update({"SIM_BATT_RESIST": 0.0})

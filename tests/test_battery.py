@@ -78,7 +78,7 @@ def test_warn_only_by_default():
 def climb(drained: bool):
     """Full throttle in STABILIZE for 1.5 s from the ground: the height reached [m] and the voltage read."""
     from autopilot.modes.numbers import ModeNumber
-    from sitl.harness import Harness
+    from sitl.app.harness import Harness
     h = Harness()
     h.params.set("SIM_BATT_CAP_AH", 1.0)
     h.run_for(0.5)

@@ -132,7 +132,7 @@ def test_a_second_emulator_on_the_same_tcp_port_says_what_to_do(tmp_path):
 
 
 def test_home_with_a_southern_latitude_as_a_separate_argument():
-    from sitl.cli import _join_negative_values, build_parser
+    from sitl.app.cli import _join_negative_values, build_parser
     argv = _join_negative_values(["--home", "-35.36,149.16,584,353", "--speedup", "2"])
     args = build_parser().parse_args(argv)
     assert args.home == (-35.36, 149.16, 584.0, 353.0) and args.speedup == 2.0

@@ -2,7 +2,7 @@
 
 import pytest
 
-from sitl.clock import Pacer
+from sitl.app.clock import Pacer
 
 
 class FakeWall:

@@ -2,7 +2,7 @@
 
 import io
 
-from sitl.console import NORMAL, QUIET, VERBOSE, Console
+from sitl.app.console import NORMAL, QUIET, VERBOSE, Console
 
 
 class FakeClock:

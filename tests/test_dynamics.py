@@ -3,16 +3,16 @@ import math
 import pytest
 
 from autopilot.mixer import Motors
-from sitl import dynamics
-from sitl.airframe import AirframeError, load_airframe
-from sitl.dynamics import S_ROTOR, STATE_LEN, U_LEN, U_MOTOR, U_SUPPLY, State
-from sitl.vehicle import Vehicle
+from sitl.world import dynamics
+from sitl.world.airframe import AirframeError, load_airframe
+from sitl.world.dynamics import S_ROTOR, STATE_LEN, U_LEN, U_MOTOR, U_SUPPLY, State
+from sitl.world.vehicle import Vehicle
 
 FIDELITIES = ["rigid_body", "paper"]
 
 
 def wrench(af, speeds) -> tuple:
-    """(thrust, M_x, M_y, M_z, Omega_r) of the airframe's rotors at these speeds (sitl.dynamics.rotor_wrench)."""
+    """(thrust, M_x, M_y, M_z, Omega_r) of the airframe's rotors at these speeds (sitl.world.dynamics.rotor_wrench)."""
     s = [0.0] * STATE_LEN
     s[S_ROTOR:S_ROTOR + 4] = speeds
     u = [0.0] * U_LEN

@@ -11,7 +11,7 @@ import pytest
 from emuproc import SPEEDUP, WALL_TIMEOUT, Emu, connect, free_udp_port, wait_for  # noqa: E402,F401
 from pymavlink import mavutil
 
-from sitl.emulator import EmulatorConfig
+from sitl.app.emulator import EmulatorConfig
 
 
 def command(m, cmd, *params, expect=mavutil.mavlink.MAV_RESULT_ACCEPTED):
@@ -254,7 +254,7 @@ def test_flight_logs_tlog_for_mavlogdump_and_truth_log(tmp_path):
                 beats.append(msg._timestamp)
     assert len(seqs) > 100 and all((b - a) % 256 == 1 for a, b in zip(seqs, seqs[1:]))
     assert len(set(beats)) == len(beats) > 2                              # no heartbeat logged twice
-    from sitl.logs import read_truth
+    from sitl.link.logs import read_truth
     data = read_truth(truths[0])
     assert data["z_m"].min() < -4.7 and data["time_s"][-1] > 2.0      # (the truth: the estimate reached -4.9 m)
     assert np.all(np.diff(data["time_s"]) > 0) and data["armed"].any() and "GUIDED" in set(data["mode"])

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from sitl import Simulator
-from sitl.environment import Wind
+from sitl.world.environment import Wind
 
 
 def test_wind_direction_is_where_it_comes_from():

@@ -10,7 +10,7 @@ from autopilot.estimator import EKF_CONST_POS_MODE, EKF_POS_HORIZ_ABS
 from autopilot.geo import LAT_M_PER_DEG
 from autopilot.mavlink import telemetry
 from autopilot.modes.numbers import ModeNumber
-from sitl.harness import Harness
+from sitl.app.harness import Harness
 
 
 def texts(fw):
@@ -237,7 +237,7 @@ def _baro_height(h, **params):
     """The height [m] the barometer's next reading gives (SIM_BARO_RND 0) with ``params`` set."""
     from autopilot.atmosphere import baro_altitude
     from autopilot.hal import R_BARO_NEW, R_PRESSURE, READINGS_LEN
-    from sitl import dynamics
+    from sitl.world import dynamics
 
     h.params.update({"SIM_BARO_RND": 0.0, **params})
     h.sensors.configure(h.params, h.airframe.rotor_speed_max)
@@ -247,8 +247,8 @@ def _baro_height(h, **params):
 
 
 def test_barometer_glitch_freeze_disable_and_airflow_error_as_ap_baro_sitl():
-    from sitl.dynamics import State
-    from sitl.vehicle import Vehicle
+    from sitl.world.dynamics import State
+    from sitl.world.vehicle import Vehicle
 
     h = Harness()
     base, new = _baro_height(h)
@@ -270,7 +270,7 @@ def test_barometer_glitch_freeze_disable_and_airflow_error_as_ap_baro_sitl():
 
 def test_the_compass_samples_at_100_hz_and_holds_between_as_ap_compass_sitl():
     from autopilot.hal import R_MAG, R_MAG_NEW, READINGS_LEN
-    from sitl import dynamics
+    from sitl.world import dynamics
 
     h = Harness()
     h.params.set("SIM_MAG_RND", 50.0)                    # (noise: every sample differs)

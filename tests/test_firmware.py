@@ -7,7 +7,7 @@ import pytest
 from autopilot.firmware import Firmware
 from autopilot.hal import SensorReadings
 from autopilot.params import ParameterRegistry
-from sitl.harness import Harness
+from sitl.app.harness import Harness
 
 
 def roll_rate_response(p_gain=None, change_at=None, at_tick_100=None):

@@ -1,4 +1,4 @@
-"""sitl/flightcore.py + autopilot/core.py: the flight core flies the same flight, bit for bit, as the objects
+"""sitl/core/flightcore.py + autopilot/core.py: the flight core flies the same flight, bit for bit, as the objects
 stepped one loop period at a time -- plain Python or compiled (issue 11)."""
 
 import math
@@ -8,8 +8,8 @@ import pytest
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot.hal import Link
-from sitl import flightcore, kernel
-from sitl.harness import Harness
+from sitl.app.harness import Harness
+from sitl.core import flightcore, jit
 
 
 def _script(h, go):
@@ -41,7 +41,7 @@ def _go(h, advance: bool, sizes: list, chunk: int = 64):
 
 
 def _fly(advance: bool, compiled: bool, monkeypatch, wind=False):
-    kernel.start_compiling(wait=True)      # (not while flightcore.compiled is patched)
+    jit.start_compiling(wait=True)      # (not while flightcore.compiled is patched)
     if not compiled:
         monkeypatch.setattr(flightcore, "compiled", {})
     h = Harness()
@@ -73,7 +73,7 @@ def test_the_plain_flight_core_flies_the_objects_flight_bit_for_bit(monkeypatch)
 
 
 def test_the_compiled_flight_core_flies_the_same_flight(monkeypatch):
-    kernel.start_compiling(wait=True)
+    jit.start_compiling(wait=True)
     assert flightcore.compiled, "numba is a dependency: the flight core must compile"
     plain, _ = _fly(True, False, monkeypatch)
     fast, chunks = _fly(True, True, monkeypatch)
@@ -139,7 +139,7 @@ def test_a_non_finite_state_goes_back_to_the_objects(monkeypatch):
 
 
 def test_truth_rows_of_a_chunk_are_the_periods_rows(tmp_path):
-    from sitl.logs import FlightLog, read_truth
+    from sitl.link.logs import FlightLog, read_truth
 
     rows = {}
     for name, advance in (("steps", False), ("core", True)):
@@ -164,7 +164,7 @@ def test_truth_rows_of_a_chunk_are_the_periods_rows(tmp_path):
 
 
 def test_the_firmware_arrays_hand_over_without_changing_a_value():
-    kernel.start_compiling(wait=True)
+    jit.start_compiling(wait=True)
     h = _hovering()
     before = (list(h.firmware.fast.f), list(h.firmware.fast.g))
     h.firmware.fast.use_compiled(flightcore.compiled, np.array)
@@ -181,8 +181,8 @@ def test_the_emulator_answers_a_command_in_the_step_that_reads_it(tmp_path):
 
     from pymavlink import mavutil
 
-    from sitl.emulator import Emulator, EmulatorConfig
-    kernel.start_compiling(wait=True)
+    from sitl.app.emulator import Emulator, EmulatorConfig
+    jit.start_compiling(wait=True)
     gcs = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     gcs.bind(("127.0.0.1", 0))
     emu = Emulator(EmulatorConfig(outs=[("127.0.0.1", gcs.getsockname()[1])], serves=[], speedup=None,
@@ -243,7 +243,7 @@ def _long_flight(advance: bool):
 
 
 def test_idle_python_tasks_leave_long_runs_to_the_flight_core_bit_for_bit():
-    kernel.start_compiling(wait=True)
+    jit.start_compiling(wait=True)
     objects, _ = _long_flight(False)
     core, sizes = _long_flight(True)
     _same(objects, core)
@@ -255,7 +255,7 @@ def test_idle_python_tasks_leave_long_runs_to_the_flight_core_bit_for_bit():
 def test_the_land_detector_is_never_skipped_into_touchdown():
     """Hovering with the land-detector watch on, a descent to the ground: the quiet run stops where the
     detector starts counting, so touchdown is declared when stepping would declare it."""
-    kernel.start_compiling(wait=True)
+    jit.start_compiling(wait=True)
     times = []
     for advance in (False, True):
         h = Harness()
@@ -275,7 +275,7 @@ def _path_flight(advance: bool, compiled: bool, monkeypatch):
     from autopilot.geo import ned_to_global
     from autopilot.mission import MISSION, MissionItem
 
-    kernel.start_compiling(wait=True)
+    jit.start_compiling(wait=True)
     if not compiled:
         monkeypatch.setattr(flightcore, "compiled", {})
     h = Harness()

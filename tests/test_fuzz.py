@@ -10,8 +10,8 @@ from mavclient import Client
 
 from autopilot.hal import MemoryStorage
 from autopilot.mavlink.commands import COMMANDS
-from sitl.fuzzing import Fuzzer, _finite, _stored, fuzz_lockstep, unexplained_change
-from sitl.harness import Harness
+from sitl.analysis.fuzzing import Fuzzer, _finite, _stored, fuzz_lockstep, unexplained_change
+from sitl.app.harness import Harness
 
 
 def assert_clean(report):

@@ -5,8 +5,8 @@ from mavclient import Client
 from pymavlink import DFReader
 
 from autopilot.hal import MemoryLogStore
-from sitl.harness import Harness
-from sitl.storage import FileLogStore
+from sitl.app.harness import Harness
+from sitl.link.storage import FileLogStore
 
 
 def fly_and_land(c: Client, climb_s: float = 6.0) -> None:

@@ -4,8 +4,8 @@ import errno
 
 from emuproc import free_udp_port
 
-from sitl.emulator import Emulator, EmulatorConfig
-from sitl.logs import FlightLog, read_truth
+from sitl.app.emulator import Emulator, EmulatorConfig
+from sitl.link.logs import FlightLog, read_truth
 
 
 def _emulator(tmp_path, **kw):

@@ -4,7 +4,7 @@ from mavclient import Client, mavlink
 from test_logger import fly_and_land
 
 from autopilot.hal import Link, MemoryLogStore
-from sitl.harness import Harness
+from sitl.app.harness import Harness
 
 
 def vehicle(flights: int = 1) -> tuple[Client, MemoryLogStore]:

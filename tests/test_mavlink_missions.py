@@ -8,7 +8,7 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot.geo import ned_to_global
 from autopilot.hal import MemoryStorage
-from sitl.harness import Harness
+from sitl.app.harness import Harness
 
 C = mavlink
 REL = C.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT

@@ -8,7 +8,7 @@ from mavclient import Client
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot.hal import MemoryStorage
-from sitl.harness import Harness
+from sitl.app.harness import Harness
 
 
 def f32(x):

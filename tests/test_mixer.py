@@ -6,7 +6,7 @@ import pytest
 from test_dynamics import wrench
 
 from autopilot.mixer import LAYOUTS, Motors, thrust_curve
-from sitl.dynamics import ROTOR_LAYOUTS
+from sitl.world.dynamics import ROTOR_LAYOUTS
 
 OMEGA_MAX = 312.0
 

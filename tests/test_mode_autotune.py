@@ -10,7 +10,7 @@ from test_stick_modes import airborne, hold_rc
 
 from autopilot.modes.autotune import Axis, State, gain_names
 from autopilot.params import ParameterRegistry
-from sitl.step_response import AXES, run_step
+from sitl.analysis.step_response import AXES, run_step
 
 TUNED = [name for body in range(3) for name in gain_names(body).values()]
 GOALS = {"altitude": 2.0, "x": 3.0, "y": 3.0, "heading": 1.5}       # settling [s]; overshoot <= 5 % on all

@@ -9,7 +9,7 @@ from test_stick_modes import airborne, hold_rc
 
 from autopilot.hal import MemoryLogStore
 from autopilot.modes.systemid import chirp
-from sitl.harness import Harness
+from sitl.app.harness import Harness
 
 
 def test_the_chirp_is_ardupilots_two_cycles_then_a_log_sweep_within_the_fades():

@@ -71,7 +71,7 @@ def test_throw_nextmode_takes_over_once_holding():
 
 def test_a_shove_that_flings_the_vehicle_out_of_the_world_never_stops_the_loop():
     from autopilot.hal import MemoryLogStore
-    from sitl.harness import Harness
+    from sitl.app.harness import Harness
     c = Client(Harness(log_store=MemoryLogStore()))
     c.fw.params.set("AHRS_EKF_TYPE", 10)     # (flown on the simulator's state: no IMU survives 100 g, nor its filter)
     c.run(1.0)

@@ -6,8 +6,8 @@ import time
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot.mavlink.codec import FrameDecoder
-from sitl import network
-from sitl.network import TcpServer, UdpIn, UdpOut
+from sitl.link import network
+from sitl.link.network import TcpServer, UdpIn, UdpOut
 
 
 def frames(n, start=0):
@@ -197,7 +197,7 @@ def test_a_flood_is_read_at_most_at_the_wall_clock_budget(monkeypatch):
 def test_readiness_reads_only_sockets_the_os_says_have_input():
     import socket
 
-    from sitl.network import Readiness, UdpIn
+    from sitl.link.network import Readiness, UdpIn
     r = Readiness()
     ep = UdpIn("127.0.0.1", 0)
     ep.watch(r)

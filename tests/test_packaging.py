@@ -24,14 +24,14 @@ def test_the_wheel_holds_every_module_and_parameter_file(tmp_path):
     assert wanted and not wanted - shipped, f"missing from the wheel: {sorted(wanted - shipped)}"
     entry_points = next(n for n in shipped if n.endswith("entry_points.txt"))
     text = zipfile.ZipFile(wheel).read(entry_points).decode()
-    assert "xquad-sitl = sitl.cli:main" in text and "xquad_sitl = sitl.pytest_plugin" in text
+    assert "xquad-sitl = sitl.app.cli:main" in text and "xquad_sitl = sitl.api.pytest_plugin" in text
 
 
 def test_the_installed_program_runs_outside_the_checkout(tmp_path):
     script = Path(sys.executable).with_name("xquad-sitl")
     r = subprocess.run([str(script), "--help"], cwd=tmp_path, capture_output=True, text=True, timeout=60)
     assert r.returncode == 0 and "--speedup" in r.stdout, r.stderr
-    r = subprocess.run([sys.executable, "-c", "import autopilot.mavlink.gcs, sitl.simulator, xquad_params; "
+    r = subprocess.run([sys.executable, "-c", "import autopilot.mavlink.gcs, sitl.api.simulator, xquad_params; "
                         "from sitl import Simulator; Simulator().run(0.1); print('ok')"],
                        cwd=tmp_path, capture_output=True, text=True, timeout=60)
     assert r.stdout.strip() == "ok", r.stderr

@@ -110,7 +110,7 @@ def _acks_on(link, parser):
 def test_a_tcp_stream_after_a_stray_byte_loses_no_command_and_a_burst_waits_for_its_budget():
     from autopilot.hal import Link
     from autopilot.mavlink.channel import MESSAGES_PER_TICK
-    from sitl.harness import Harness
+    from sitl.app.harness import Harness
 
     h = Harness()
     link = Link("tcp:test", datagram=False)

@@ -9,8 +9,8 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot.hal import MemoryStorage
 from autopilot.mavlink.signing import ONE_MINUTE, timestamp_of
-from sitl.harness import Harness
-from sitl.storage import KeyFile, signing_key_from_text
+from sitl.app.harness import Harness
+from sitl.link.storage import KeyFile, signing_key_from_text
 
 KEY = hashlib.sha256(b"correct horse").digest()
 ARM = mavlink.MAV_CMD_COMPONENT_ARM_DISARM

@@ -7,7 +7,7 @@ from pymavlink import mavutil
 
 from autopilot.params import ParameterValueError
 from sitl import Simulator
-from sitl.testing import running_emulator
+from sitl.api.testing import running_emulator
 
 
 def fly(sim):

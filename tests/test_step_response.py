@@ -5,8 +5,8 @@ import math
 
 import pytest
 
-from sitl.airframe import load_airframe
-from sitl.step_response import AXES, run_step, step_metrics
+from sitl.analysis.step_response import AXES, run_step, step_metrics
+from sitl.world.airframe import load_airframe
 
 DT = 1e-3
 
@@ -88,7 +88,7 @@ def test_default_gains_meet_the_targets(axis, nominal_runs):
 
 
 def test_we_beat_the_paper(nominal_runs):
-    from sitl.step_response import PAPER_TABLE2
+    from sitl.analysis.step_response import PAPER_TABLE2
     for axis, run in nominal_runs.items():
         assert run.metrics.settle_s < PAPER_TABLE2[axis]["settle_s"]
         assert run.metrics.overshoot_pct < PAPER_TABLE2[axis]["overshoot_pct"]

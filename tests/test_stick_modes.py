@@ -71,7 +71,7 @@ def test_the_vehicle_boots_in_stabilize_and_the_mode_switch_selects_fltmode():
 
 def test_initial_mode_that_needs_a_position_falls_back_to_stabilize():
     from autopilot.params import ParameterRegistry
-    from sitl.harness import Harness
+    from sitl.app.harness import Harness
     for initial, expected in ((2, "ALT_HOLD"), (4, "STABILIZE")):
         p = ParameterRegistry.from_defaults()
         p.update({"INITIAL_MODE": initial, "FLTMODE_CH": 0})

@@ -11,9 +11,9 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink
 from autopilot.hal import MemoryStorage
 from autopilot.mission import MISSION
 from autopilot.params import to_float32
-from sitl import storage as storage_mod
-from sitl.harness import Harness
-from sitl.storage import BackgroundWriter, FileStorage, MissionFile
+from sitl.app.harness import Harness
+from sitl.link import storage as storage_mod
+from sitl.link.storage import BackgroundWriter, FileStorage, MissionFile
 
 
 class BrokenStorage(MemoryStorage):

@@ -1,4 +1,4 @@
-"""sitl/sweep.py and tools/sweep.py: sweeps on Dask's distributed scheduler (issue 14).  CI runs them on a
+"""sitl/analysis/sweep.py and tools/sweep.py: sweeps on Dask's distributed scheduler (issue 14).  CI runs them on a
 local cluster of 2 workers."""
 
 import csv
@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from sitl.sweep import FIGURES, Flight, csv_text, fly, grid, run_sweep, sample, summary
+from sitl.analysis.sweep import FIGURES, Flight, csv_text, fly, grid, run_sweep, sample, summary
 
 ROOT = Path(__file__).resolve().parent.parent
 

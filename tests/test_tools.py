@@ -112,7 +112,7 @@ def square_log(tmp_path_factory):
 
 
 def test_truth_log_reads_back_as_the_flight(square_log):
-    from sitl.logs import TRUTH_COLUMNS, read_truth
+    from sitl.link.logs import TRUTH_COLUMNS, read_truth
     d = read_truth(square_log)
     assert set(d) == {name for name, _ in TRUTH_COLUMNS}
     assert len(d["time_s"]) == pytest.approx(15.5 * 400, abs=2)          # one row per 400 Hz loop

@@ -1,4 +1,4 @@
-"""sitl/tuning.py and tools/tune.py: the robust offline tuner on the batch core (issue 14)."""
+"""sitl/analysis/tuning.py and tools/tune.py: the robust offline tuner on the batch core (issue 14)."""
 
 import math
 import subprocess
@@ -9,9 +9,19 @@ import numpy as np
 import pytest
 
 from autopilot.params import ParameterRegistry
-from sitl.paramfile import apply_param_file
-from sitl.step_response import step_metrics
-from sitl.tuning import GAINS, TUNED_NAMES, evaluate, gains_of, parm_text, ratios, response_figures, robust_set, tune
+from sitl.analysis.step_response import step_metrics
+from sitl.analysis.tuning import (
+    GAINS,
+    TUNED_NAMES,
+    evaluate,
+    gains_of,
+    parm_text,
+    ratios,
+    response_figures,
+    robust_set,
+    tune,
+)
+from sitl.link.paramfile import apply_param_file
 
 ROOT = Path(__file__).resolve().parent.parent
 

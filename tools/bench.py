@@ -2,7 +2,7 @@
 """Benchmark: what the flight core buys, in the configurations users run.
 
 Default: the in-process figures -- a 60 s scripted GUIDED flight of a :class:`sitl.Simulator` in lockstep
-(no MAVLink, no sockets) and :class:`sitl.batch.Batch` at N = 1, 10, 100, 1000 and 10000 vehicles
+(no MAVLink, no sockets) and :class:`sitl.core.batch.Batch` at N = 1, 10, 100, 1000 and 10000 vehicles
 (vehicle loop periods per wall second, the whole cascade and physics each).  Takeoff to 5 m, steps in
 x, y, altitude and heading, hover.
 
@@ -29,8 +29,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from sitl import kernel  # noqa: E402
-from sitl.harness import MAX_CHUNK, Harness  # noqa: E402
+from sitl.app.harness import MAX_CHUNK, Harness  # noqa: E402
+from sitl.core import jit  # noqa: E402
 
 #: (time [s], NED target [m], yaw [deg]) of the scripted flight
 SCRIPT = (
@@ -46,7 +46,7 @@ SCRIPT = (
 def fly(duration: float = 60.0, physics_multiple: int = 1) -> dict:
     """The scripted flight of a Simulator in lockstep (the compiled flight core ready beforehand)."""
     from sitl import Simulator
-    kernel.start_compiling(wait=True)      # the compiled flight core, when numba is there (not timed)
+    jit.start_compiling(wait=True)      # the compiled flight core, when numba is there (not timed)
     sim = Simulator(physics_multiple=physics_multiple)
     fw = sim.firmware
     t_wall = time.perf_counter()
@@ -71,10 +71,10 @@ def fly(duration: float = 60.0, physics_multiple: int = 1) -> dict:
 
 
 def batch(sizes=(1, 10, 100, 1000, 10000), vehicle_steps: int = 2_000_000) -> dict:
-    """Vehicle loop periods per wall second of :class:`sitl.batch.Batch` at each size: every vehicle
+    """Vehicle loop periods per wall second of :class:`sitl.core.batch.Batch` at each size: every vehicle
     flies a 3 m step from hover (``vehicle_steps`` in all per size, at least 100 periods)."""
-    from sitl.batch import Batch
-    kernel.start_compiling(wait=True)
+    from sitl.core.batch import Batch
+    jit.start_compiling(wait=True)
     out = {}
     for n in sizes:
         b = Batch(n, positions=[(0.0, 0.0, -10.0)] * n)
@@ -99,7 +99,7 @@ def pacing(speedup: float, duration: float) -> dict:
     """Run the whole emulator (firmware, GCS, no endpoints) paced at ``speedup``; measure what it achieved."""
     import tempfile
 
-    from sitl.emulator import Emulator, EmulatorConfig
+    from sitl.app.emulator import Emulator, EmulatorConfig
     with tempfile.TemporaryDirectory() as workdir:
         emu = Emulator(EmulatorConfig(outs=[], serves=[], speedup=speedup, workdir=workdir), log=lambda text: None)
         t0 = time.perf_counter()
@@ -151,7 +151,7 @@ def process(ground_s: float = 4.0, flying_s: float = 8.0, settle_s: float = 2.0)
 
     from pymavlink import mavutil
 
-    from sitl.testing import free_port, process_status_mb
+    from sitl.api.testing import free_port, process_status_mb
 
     gcs_port, second_port = free_port(socket.SOCK_DGRAM), free_port(socket.SOCK_DGRAM)
     tcp_port = free_port(socket.SOCK_STREAM)
@@ -256,9 +256,9 @@ def clients(counts=(1, 5), seconds: float = 30.0, kind: str = "udp") -> dict:
     import socket
     import tempfile
 
-    from sitl.emulator import Emulator, EmulatorConfig
-    from sitl.testing import free_port
-    kernel.start_compiling(wait=True)
+    from sitl.api.testing import free_port
+    from sitl.app.emulator import Emulator, EmulatorConfig
+    jit.start_compiling(wait=True)
     per_step = {}
     for count in counts:
         sockets = []

@@ -25,8 +25,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from sitl.fuzzing import Fuzzer, fuzz_lockstep  # noqa: E402
-from sitl.testing import free_port  # noqa: E402
+from sitl.analysis.fuzzing import Fuzzer, fuzz_lockstep  # noqa: E402
+from sitl.api.testing import free_port  # noqa: E402
 
 
 def lockstep(frames: int, seeds: int) -> bool:

@@ -18,7 +18,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))   # run from a checkout without installing
 
-from sitl.logs import TRUTH_SUFFIX, read_truth  # noqa: E402
+from sitl.link.logs import TRUTH_SUFFIX, read_truth  # noqa: E402
 
 MODE_COLOURS = ("#4c72b0", "#dd8452", "#55a868", "#c44e52", "#8172b3", "#937860", "#da8bc3", "#8c8c8c")
 

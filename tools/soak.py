@@ -30,8 +30,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from pymavlink import mavutil  # noqa: E402
 from pymavlink.dialects.v20 import ardupilotmega as mavlink  # noqa: E402
 
-from sitl.paramfile import parse_parm  # noqa: E402
-from sitl.testing import free_port, process_status_mb  # noqa: E402
+from sitl.api.testing import free_port, process_status_mb  # noqa: E402
+from sitl.link.paramfile import parse_parm  # noqa: E402
 
 
 class Vehicle:
@@ -279,7 +279,7 @@ def disk_full(args) -> None:
 def clients(args) -> None:
     """Idle TCP clients up to the limit (each a full telemetry channel: that costs), then ``--connects``
     more attempts, which must be refused at no cost."""
-    from sitl.network import MAX_TCP_CLIENTS
+    from sitl.link.network import MAX_TCP_CLIENTS
     workdir = Path(tempfile.mkdtemp(prefix="xquad-clients-"))
     v = Vehicle(workdir, speedup="max", extra=("--no-log",))
 

@@ -19,9 +19,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))   # run from a checkout without installing
 
 from autopilot.params import ParameterError, ParameterRegistry  # noqa: E402
-from sitl.airframe import FIDELITIES, GEOMETRIES, AirframeError, load_airframe  # noqa: E402
-from sitl.paramfile import apply_param_file  # noqa: E402
-from sitl.step_response import AXES, PAPER_TABLE2, STEP_SIZE, run_step  # noqa: E402
+from sitl.analysis.step_response import AXES, PAPER_TABLE2, STEP_SIZE, run_step  # noqa: E402
+from sitl.link.paramfile import apply_param_file  # noqa: E402
+from sitl.world.airframe import FIDELITIES, GEOMETRIES, AirframeError, load_airframe  # noqa: E402
 
 # which gains shape each row (the paper lists k_p, k_i, k_d per row; our cascade has one per loop)
 GAINS = {
@@ -120,7 +120,7 @@ def main(argv=None) -> int:
         print(f"Step responses from hover: airframe {airframe.name}, geometry {airframe.geometry}, "
               f"fidelity {airframe.fidelity}, lockstep at 400 Hz\n")
         shown = params()
-        from sitl.harness import firmware_params_for
+        from sitl.app.harness import firmware_params_for
         print(table(runs, firmware_params_for(airframe, shown)))
     if args.plot:
         plot(runs, args.plot, f"xquad-sitl step responses ({airframe.name}, {airframe.geometry}, {airframe.fidelity})")

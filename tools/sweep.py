@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Sweeps and Monte Carlo across a Dask cluster (sitl/sweep.py): a table of one row per flight and a summary.
+"""Sweeps and Monte Carlo across a Dask cluster (sitl/analysis/sweep.py): a table of one row per flight and a summary.
 
     pip install '.[sweep]'
     python tools/sweep.py --flights 10000                       # Monte Carlo on a local cluster of 2 workers
@@ -23,8 +23,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))   # run from a checkout without installing
 
 from autopilot.params import ParameterError, ParameterRegistry  # noqa: E402
-from sitl.step_response import AXES  # noqa: E402
-from sitl.sweep import csv_text, grid, run_sweep, sample, summary  # noqa: E402
+from sitl.analysis.step_response import AXES  # noqa: E402
+from sitl.analysis.sweep import csv_text, grid, run_sweep, sample, summary  # noqa: E402
 
 
 def _pair(text: str, ap: argparse.ArgumentParser, kind: str) -> tuple[str, str]:

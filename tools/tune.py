@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Robust offline tuning: the cascade's gains that keep the worst vehicle of a robust set within the flight
-goals, searched on the batch core (sitl/tuning.py), written as an ArduPilot .parm file.
+goals, searched on the batch core (sitl/analysis/tuning.py), written as an ArduPilot .parm file.
 
     python tools/tune.py                           # the full robust set, ~1.5 min; writes tuned.parm
     python tools/tune.py --params mistuned.parm    # start from a file's gains (MAVProxy .parm or YAML)
@@ -27,10 +27,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))   # run from a checkout without installing
 
 from autopilot.params import ParameterError, ParameterRegistry  # noqa: E402
-from sitl import kernel  # noqa: E402
-from sitl.paramfile import apply_param_file  # noqa: E402
-from sitl.step_response import AXES  # noqa: E402
-from sitl.tuning import (  # noqa: E402
+from sitl.analysis.step_response import AXES  # noqa: E402
+from sitl.analysis.tuning import (  # noqa: E402
     GOALS,
     OVERSHOOT_GOAL_PCT,
     SATURATION_GOAL_PCT,
@@ -43,6 +41,8 @@ from sitl.tuning import (  # noqa: E402
     robust_set,
     tune,
 )
+from sitl.core import jit  # noqa: E402
+from sitl.link.paramfile import apply_param_file  # noqa: E402
 
 LABEL = {"altitude": "Altitude", "x": "X-Position", "y": "Y-Position", "heading": "Heading"}
 STEP = {"altitude": "1 m", "x": "1 m", "y": "1 m", "heading": "45 deg"}
@@ -95,7 +95,7 @@ def plot(result: TuneResult, path: str, duration_s: float, settle_before_s: floa
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from sitl.tuning import evaluate_traces
+    from sitl.analysis.tuning import evaluate_traces
 
     r = ratios(result.best_figures)[0].max(axis=(1, 2))
     mi = int(r.argmax())
@@ -147,7 +147,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"tune: {args.params}: {exc}", file=sys.stderr)
             return 2
         start = {n: float(registry[n]) for n in TUNED_NAMES}
-    kernel.start_compiling(wait=True)
+    jit.start_compiling(wait=True)
     began = time.monotonic()
 
     def progress(g: int, c: float, step: float) -> None:

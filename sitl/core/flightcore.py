@@ -5,13 +5,13 @@ arrays, plain Python or compiled by numba (issue 11).
 physics, then the *quiet* periods after it (:meth:`autopilot.firmware.Firmware.quiet_ticks`: only the
 estimate and the control loops have work -- every other task due would do nothing, nothing arrived or is
 queued for the ground station), up to the harness's limit: per period the noise-free sensors
-(:func:`sitl.sensorkernel.sense`), the firmware's fast path (:func:`autopilot.core.fast_tick`'s) and the physics
-(:func:`sitl.dynamics.physics_step`), with the gusts of :class:`sitl.environment.Wind` drawn beforehand,
+(:func:`sitl.world.sensorkernel.sense`), the firmware's fast path (:func:`autopilot.core.fast_tick`'s) and the physics
+(:func:`sitl.world.dynamics.physics_step`), with the gusts of :class:`sitl.world.environment.Wind` drawn beforehand,
 and the truth log's rows.  :func:`run_batch` steps many vehicles the same way, without the Python tasks.
 Every function is the arithmetic of the objects it stands for, so a flight gives the same bits run this
 way, period by period through the objects, or compiled (``tests/test_flightcore.py``).
 
-This module couples the two sides (it imports the firmware's core and the world's kernel): a composition
+This module couples the two sides (it imports the firmware's core and the world's physics and sensors): a composition
 root, as the harness is.
 """
 
@@ -44,8 +44,9 @@ from autopilot.core import (
 )
 from autopilot.hal import R_ROLL, R_YAW
 from autopilot.layout import Layout
-from sitl import dynamics, kernel, sensorkernel
-from sitl.dynamics import (
+from sitl.core import jit
+from sitl.world import dynamics, sensorkernel
+from sitl.world.dynamics import (
     K_G,
     S_P,
     S_PHI,
@@ -71,12 +72,12 @@ from sitl.dynamics import (
     U_WIND,
     physics_step,
 )
-from sitl.sensorkernel import sense, sense_sensors
+from sitl.world.sensorkernel import sense, sense_sensors
 
 AHEAD_ESTIMATED, AHEAD_BAD = 1.0, 2.0     # t[T_AHEAD]: the next period sensed, its estimate made / refused
 
 MAX_CHUNK = 64           # the most loop periods one run_chunk call runs (the 10 Hz tasks end a run at 40)
-#: a truth-log row (sitl.logs.TRUTH_COLUMNS names its columns): time, state, targets, rotor speeds and commands,
+#: a truth-log row (sitl.link.logs.TRUTH_COLUMNS names its columns): time, state, targets, rotor speeds and commands,
 #: mode number, armed
 TRUTH = Layout("a truth-log row")
 TR_TIME = TRUTH.field("TR_TIME")
@@ -101,7 +102,7 @@ SENSE_SIGNATURE = ("boolean(float64[::1], float64[::1], float64[::1], float64[::
 def estimate_sensed(f, g, rd, s, t) -> bool:
     """The firmware's estimate (:func:`autopilot.core.estimate`) from the readings the sensors made of the
     state ``s``.  Flying on the simulator's state (AHRS_EKF_TYPE 10) it takes the trigonometry
-    :func:`sitl.sensorkernel.sense` found (``t``): the readings' angles are the state's -- the same cosines and
+    :func:`sitl.world.sensorkernel.sense` found (``t``): the readings' angles are the state's -- the same cosines and
     sines -- but where an angle was wrapped into (-pi, pi]."""
     if g[G_EKF_TYPE] != EKF_TYPE_SIM:
         return estimate(f, g, rd)
@@ -155,10 +156,10 @@ def run_chunk(s, k, f, g, rd, u, t, winds, nz, nz0, w, n, tick0, multiple, rows,
     flies has ended (:func:`autopilot.core.path_ended`) -- that period is left to the firmware, nothing of it
     changed.
 
-    ``s``: the world's state (:data:`sitl.dynamics.STATE`), ``k`` its coefficients; ``f``, ``g``: the
+    ``s``: the world's state (:data:`sitl.world.dynamics.STATE`), ``k`` its coefficients; ``f``, ``g``: the
     firmware's state and configuration (:mod:`autopilot.core`); ``rd``: room for the readings; ``u``: the
-    physics inputs (:data:`sitl.dynamics.INPUTS`) with the motor lag and the physics step set, no push; ``t``:
-    the state's trigonometry (:data:`sitl.dynamics.TRIG`, as :func:`sense_estimate` left it); ``winds``: the
+    physics inputs (:data:`sitl.world.dynamics.INPUTS`) with the motor lag and the physics step set, no push; ``t``:
+    the state's trigonometry (:data:`sitl.world.dynamics.TRIG`, as :func:`sense_estimate` left it); ``winds``: the
     air's velocity NED per period (3 values each); ``nz``: the sensors' random numbers, row ``nz0`` on for
     the periods after the first; ``w``: the sensors' configuration and state; ``multiple``: physics steps
     per period.  A run that stops at an event the firmware must see leaves that period sensed and its
@@ -214,7 +215,7 @@ def run_batch(S, K, F, G, RD, U, T, W, WS, NZ, AIR, ok, sat, n, tick0, multiple)
     (:func:`autopilot.core.fast_tick`'s) and the physics, each vehicle in its rows of the (vehicles, ...)
     arrays -- ``S`` the world's state, ``K`` its coefficients, ``F``/``G`` the firmware's state and
     configuration, ``RD`` room for the readings, ``U`` the physics inputs (lag and step set), ``T`` room for
-    the trigonometry, ``W`` the steady wind NED.  ``WS``: each vehicle's sensors (:mod:`sitl.sensorkernel`'s
+    the trigonometry, ``W`` the steady wind NED.  ``WS``: each vehicle's sensors (:mod:`sitl.world.sensorkernel`'s
     configuration and state) and ``NZ`` their random numbers per period, or no columns: the state read as
     it is (AHRS_EKF_TYPE 10 flies on it).  ``AIR``: the air's velocity NED per period (3 values each, the
     gusts), or no columns: ``W``.  ``sat[i]`` counts the periods the mixer reported a limit in (roll/pitch,
@@ -259,7 +260,7 @@ FAST_SIGNATURES = {"estimate": "boolean(float64[::1], float64[::1], float64[::1]
 assert set(FAST_SIGNATURES) == set(core.FAST_FUNCTIONS)
 
 
-class _Job(kernel.CompileJob):
+class _Job(jit.CompileJob):
     """The helpers once, then both entries over them; published together when all are compiled."""
 
     def __init__(self) -> None:
@@ -274,14 +275,14 @@ class _Job(kernel.CompileJob):
     def compile(self, numba, cache: bool, digest: str) -> None:
         done: dict = {}
         for fn in self.helpers:
-            done[fn.__name__] = numba.njit(cache=cache, error_model="numpy")(kernel.plain_copy(fn, done, digest))
+            done[fn.__name__] = numba.njit(cache=cache, error_model="numpy")(jit.plain_copy(fn, done, digest))
         for name, signature in FAST_SIGNATURES.items():     # the firmware's tasks call these: ready (and cached)
             done[name].compile(signature)                     # now, not at their first call on the loop thread
         for fn, signature in _ENTRIES:
             done[fn.__name__] = numba.njit(signature, cache=cache, error_model="numpy")(
-                kernel.plain_copy(fn, done, digest))
+                jit.plain_copy(fn, done, digest))
         global compiled
         compiled = done
 
 
-kernel.JOBS.append(_Job())
+jit.JOBS.append(_Job())

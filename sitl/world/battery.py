@@ -12,7 +12,7 @@ Model (per update of ``dt`` s, the rotors at speeds Omega_i):
 * current I = P / V_oc; terminal voltage V = V_oc - I * SIM_BATT_RESIST; used += I dt.
 
 The motors: an ESC drives its motor at a share of what the supply allows, and a DC motor's speed is
-proportional to its voltage, so the rotors' speeds scale with V / V_full (:data:`sitl.dynamics.U_SUPPLY`).
+proportional to its voltage, so the rotors' speeds scale with V / V_full (:data:`sitl.world.dynamics.U_SUPPLY`).
 R_mot and K_mot of Table 1 cannot serve here (see the airframe file): this is their documented equivalent.
 The firmware's battery monitor measures V and I (:mod:`autopilot.battery`).
 """

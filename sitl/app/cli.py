@@ -9,11 +9,11 @@ import sys
 from pathlib import Path
 
 from autopilot.params import ParameterError
-from sitl.airframe import AirframeError
-from sitl.console import NORMAL, QUIET, VERBOSE, Console
-from sitl.emulator import DEFAULT_HOME, Emulator, EmulatorConfig
-from sitl.network import EndpointError, parse_endpoint, parse_tcp_endpoint
-from sitl.storage import signing_key_from_text
+from sitl.app.console import NORMAL, QUIET, VERBOSE, Console
+from sitl.app.emulator import DEFAULT_HOME, Emulator, EmulatorConfig
+from sitl.link.network import EndpointError, parse_endpoint, parse_tcp_endpoint
+from sitl.link.storage import signing_key_from_text
+from sitl.world.airframe import AirframeError
 
 
 def _home(text: str) -> tuple[float, float, float, float]:

@@ -1,6 +1,6 @@
 """Run the emulator in the background of a test, on free ports, as your own ground-station code sees it.
 
-    from sitl.testing import running_emulator
+    from sitl.api.testing import running_emulator
     from pymavlink import mavutil
 
     with running_emulator(speedup=10) as emu:
@@ -20,7 +20,7 @@ import tempfile
 import threading
 from pathlib import Path
 
-from sitl.emulator import Emulator, EmulatorConfig
+from sitl.app.emulator import Emulator, EmulatorConfig
 
 
 def process_status_mb(pid: int, field: str) -> float:

@@ -23,14 +23,14 @@ from autopilot.geo import Location, ned_to_global
 from autopilot.modes.numbers import ARDUCOPTER_MODES
 from autopilot.params import ParameterRegistry
 from autopilot.severity import SEV_WARNING
-from sitl.airframe import Airframe, load_airframe
-from sitl.clock import Pacer
-from sitl.dynamics import State
-from sitl.harness import MAX_CHUNK, Harness, firmware_params_for
-from sitl.logs import DEFAULT_MAX_BYTES, FlightLog
-from sitl.network import Readiness, TcpServer, UdpIn, UdpOut
-from sitl.paramfile import apply_param_file
-from sitl.storage import BackgroundWriter, FileLogStore, FileStorage, KeyFile, MissionFile
+from sitl.app.clock import Pacer
+from sitl.app.harness import MAX_CHUNK, Harness, firmware_params_for
+from sitl.link.logs import DEFAULT_MAX_BYTES, FlightLog
+from sitl.link.network import Readiness, TcpServer, UdpIn, UdpOut
+from sitl.link.paramfile import apply_param_file
+from sitl.link.storage import BackgroundWriter, FileLogStore, FileStorage, KeyFile, MissionFile
+from sitl.world.airframe import Airframe, load_airframe
+from sitl.world.dynamics import State
 
 #: lat [deg], lon [deg], alt AMSL [m], heading [deg]: the firmware's default origin (ArduPilot's CMAC field)
 #: facing as ArduPilot SITL's CMAC location does
@@ -211,7 +211,7 @@ class Emulator:
         return MAX_CHUNK if speedup is None else max(1, min(MAX_CHUNK, int(speedup // 10)))
 
     def step(self, max_steps: int = MAX_CHUNK) -> int:
-        """Receive, simulate up to ``max_steps`` loop periods (:meth:`sitl.harness.Harness.advance`: one,
+        """Receive, simulate up to ``max_steps`` loop periods (:meth:`sitl.app.harness.Harness.advance`: one,
         and the quiet ones after it), send.  Returns the loop periods simulated."""
         fw = self.harness.firmware
         self.readiness.refresh()

@@ -12,8 +12,8 @@ import math
 from dataclasses import asdict, dataclass, field
 
 from autopilot.params import ParameterRegistry
-from sitl.airframe import Airframe
-from sitl.harness import Harness
+from sitl.app.harness import Harness
+from sitl.world.airframe import Airframe
 
 #: The paper's Table 2: axis -> (step, settling [s], overshoot [%], rise [s]).
 PAPER_TABLE2 = {

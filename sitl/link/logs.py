@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sitl import flightcore
+from sitl.core import flightcore
 
 log = logging.getLogger("xquad.logs")
 
@@ -177,7 +177,7 @@ class FlightLog:
 
     def truth_room(self, rows: int) -> tuple[np.ndarray, int]:
         """Where the next ``rows`` (at most :data:`TRUTH_ROOM`) truth rows go: the flat buffer and the
-        first row, for :meth:`sitl.harness.Harness.advance`; then :meth:`truth_written`."""
+        first row, for :meth:`sitl.app.harness.Harness.advance`; then :meth:`truth_written`."""
         if self._n + rows > TRUTH_BATCH + TRUTH_ROOM:
             self._flush_truth()
         return self._rows, self._n

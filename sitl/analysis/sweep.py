@@ -8,7 +8,7 @@ was flown with (its parameters, perturbations and seed) and Table 2's figures (s
 steady-state error) with its largest tilt, the share of the time after the step the mixer hit a limit, and
 whether it failed.
 
->>> from sitl.sweep import grid, run_sweep
+>>> from sitl.analysis.sweep import grid, run_sweep
 >>> flights = grid({"PSC_POSXY_P": [0.5, 1.0, 2.0]}, axes=["x"], mass=[0.8, 1.0, 1.2])
 >>> rows = run_sweep(flights, workers=2)        # a local cluster of 2 worker processes
 
@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from sitl.step_response import AXES
+from sitl.analysis.step_response import AXES
 
 FIGURES = ("settle_s", "overshoot_pct", "rise_s", "sse_pct", "max_tilt_deg", "saturated_pct", "failed")
 
@@ -103,10 +103,10 @@ def _seed(seed: int, index: int) -> int:
 def fly(flights: Sequence[Flight], seconds: float = 30.0, settle_before_s: float = 2.0,
         sensors: bool = False) -> list[dict]:
     """Fly ``flights`` as one batch (what a worker runs for a task): their rows, in their order."""
-    from sitl.airframe import load_airframe
-    from sitl.batch import Batch
-    from sitl.environment import wind_ned
-    from sitl.tuning import fly_steps, response_figures
+    from sitl.analysis.tuning import fly_steps, response_figures
+    from sitl.core.batch import Batch
+    from sitl.world.airframe import load_airframe
+    from sitl.world.environment import wind_ned
 
     if not flights:
         return []
@@ -141,9 +141,9 @@ def fly(flights: Sequence[Flight], seconds: float = 30.0, settle_before_s: float
 
 def _task(flights: Sequence[Flight], seconds: float, settle_before_s: float, sensors: bool) -> list[dict]:
     """A worker's task: compile the batch core once per process, then fly the task's batch."""
-    from sitl import kernel
+    from sitl.core import jit
 
-    kernel.start_compiling(wait=True)
+    jit.start_compiling(wait=True)
     return fly(flights, seconds, settle_before_s, sensors)
 
 
@@ -203,9 +203,9 @@ def run_sweep(flights: Sequence[Flight], *, seconds: float = 30.0, settle_before
 
 
 def _warm() -> bool:
-    from sitl import kernel
+    from sitl.core import jit
 
-    kernel.start_compiling(wait=True)
+    jit.start_compiling(wait=True)
     return True
 
 
@@ -239,7 +239,7 @@ def _cell(v: object) -> str:
 
 def summary(rows: Sequence[dict], goals: Mapping[str, float] | None = None) -> str:
     """Per axis: flights, failed, settling time quantiles, and the share within the settling goal."""
-    from sitl.tuning import GOALS
+    from sitl.analysis.tuning import GOALS
 
     goals = dict(goals or GOALS)
     out = [f"{'axis':10s} {'flights':>8s} {'failed':>7s} {'settle p50':>11s} {'p95':>7s} {'max':>7s} "

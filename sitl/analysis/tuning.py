@@ -4,7 +4,7 @@ robust set of vehicles within the flight-quality goals, in Table 2's four step r
 The robust set (:func:`robust_set`): the default airframe nominal, with its mass and inertia 20 % off either
 way (the firmware still set up for the nominal vehicle), in the plus geometry (the firmware set up for it), and
 in a steady wind with gusts -- every one on the default sensor models, flying on the navigation filter
-(:class:`sitl.batch.Batch` with ``sensors=True``).  Each member flies the four steps of Table 2 from a hover
+(:class:`sitl.core.batch.Batch` with ``sensors=True``).  Each member flies the four steps of Table 2 from a hover
 (altitude +1 m, x +1 m, y +1 m, heading +45 deg), one vehicle each, all members and all candidates of a
 generation in one batch.
 
@@ -32,9 +32,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from autopilot.params import ParameterRegistry
-from sitl.airframe import Airframe, load_airframe
-from sitl.batch import Batch
-from sitl.step_response import AXES, STEP_SIZE
+from sitl.analysis.step_response import AXES, STEP_SIZE
+from sitl.core.batch import Batch
+from sitl.world.airframe import Airframe, load_airframe
 
 GOALS = {"altitude": 2.0, "x": 3.0, "y": 3.0, "heading": 1.5}     # settling [s] (the issue's flight quality)
 OVERSHOOT_GOAL_PCT, SSE_GOAL_PCT = 5.0, 2.0        # (settled in the 2 % band implies the error within 2 %)
@@ -106,7 +106,7 @@ class Figures:
 
 
 def response_figures(t: np.ndarray, y: np.ndarray, y0: np.ndarray, step: np.ndarray) -> tuple:
-    """:func:`sitl.step_response.step_metrics` over many responses at once: ``y`` (vehicles, samples) from
+    """:func:`sitl.analysis.step_response.step_metrics` over many responses at once: ``y`` (vehicles, samples) from
     ``y0`` by ``step`` (vehicles,), samples at times ``t`` from the step; (settle, overshoot, rise, sse)."""
     n = (y - y0[:, None]) / step[:, None]                       # normalised: 0 -> 1
     outside = np.abs(n - 1.0) > BAND

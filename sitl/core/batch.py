@@ -2,15 +2,15 @@
 and rate loops, hover learning, the mixer) and the world's physics per vehicle, for sweeps, Monte Carlo
 and learning (issue 11).
 
-Each vehicle is what :class:`sitl.harness.Harness` flies in GUIDED with a raw position target
+Each vehicle is what :class:`sitl.app.harness.Harness` flies in GUIDED with a raw position target
 (``Firmware.set_position_target``), without the rest of the firmware (modes, failsafes, MAVLink): the
-same functions (:func:`sitl.flightcore.run_batch` calls, per vehicle, the single vehicle's
-:func:`autopilot.core.fast_tick` and :func:`sitl.dynamics.physics_step`), so a batch of one flies that
+same functions (:func:`sitl.core.flightcore.run_batch` calls, per vehicle, the single vehicle's
+:func:`autopilot.core.fast_tick` and :func:`sitl.world.dynamics.physics_step`), so a batch of one flies that
 harness's flight bit for bit (``tests/test_batch.py``), and each vehicle of a batch the flight it would
 fly alone.  Compiled by numba when available (as the flight core); plain Python otherwise (slow: for
 checking).
 
->>> from sitl.batch import Batch
+>>> from sitl.core.batch import Batch
 >>> b = Batch(1000, positions=[(0.0, 0.0, -10.0)] * 1000)
 >>> b.set_targets([(5.0, 0.0, -10.0)] * 1000)
 >>> b.run(3.0)            # simulated seconds, every vehicle
@@ -22,7 +22,7 @@ flagged in :attr:`failed`.  By default they fly on the simulator's state (AHRS_E
 noise, the fastest); with ``sensors=True`` each has the harness's sensors (the IMU, barometer, compass and
 GPS of its SIM_* parameters, ArduPilot SITL's noise by default) and flies on the firmware's navigation filter,
 as the harness and the emulator do; ``turbulence`` adds each vehicle's gusts (SIM_WIND_TURB's model,
-:class:`sitl.environment.Wind`).  The random numbers of vehicle ``i`` come from ``seeds[i]`` alone, so a
+:class:`sitl.world.environment.Wind`).  The random numbers of vehicle ``i`` come from ``seeds[i]`` alone, so a
 vehicle flies the same flight in any batch.
 """
 
@@ -34,20 +34,21 @@ import numpy as np
 
 from autopilot import core
 from autopilot.hal import READINGS_LEN
-from sitl import dynamics, flightcore, kernel
-from sitl import sensorkernel as sk
-from sitl.airframe import Airframe, load_airframe
-from sitl.dynamics import S_PHI, S_PSI, S_THETA, S_VX, S_VY, S_VZ, S_X, S_Y, S_Z, State
-from sitl.environment import GUST_SCALE, gust_coefficients
-from sitl.harness import Harness
-from sitl.vehicle import Vehicle
+from sitl.app.harness import Harness
+from sitl.core import flightcore, jit
+from sitl.world import dynamics
+from sitl.world import sensorkernel as sk
+from sitl.world.airframe import Airframe, load_airframe
+from sitl.world.dynamics import S_PHI, S_PSI, S_THETA, S_VX, S_VY, S_VZ, S_X, S_Y, S_Z, State
+from sitl.world.environment import GUST_SCALE, gust_coefficients
+from sitl.world.vehicle import Vehicle
 
 
 class Batch:
     """``n`` vehicles hovering at ``positions`` (NED [m], default 10 m up over home) with headings ``yaws``
     [rad], each holding its position until :meth:`set_targets`.
 
-    ``airframes``: one :class:`~sitl.airframe.Airframe` for all or one per vehicle (default: the default
+    ``airframes``: one :class:`~sitl.world.airframe.Airframe` for all or one per vehicle (default: the default
     airframe); the firmware is configured for ``firmware_airframe`` when given (a nominal airframe flying
     perturbed vehicles), else for each vehicle's own.  ``params``: parameter values (a dict) for all, or one
     dict per vehicle.  ``winds_ned``: the steady air velocity NED [m/s] per vehicle.
@@ -154,7 +155,7 @@ class Batch:
             return
         fn = flightcore.compiled.get("run_batch") if self._compiled else None
         if self._compiled and fn is None:
-            kernel.start_compiling(wait=True)
+            jit.start_compiling(wait=True)
             fn = flightcore.compiled.get("run_batch")
         run = fn if fn is not None else flightcore.run_batch
         ok = np.ones(self.n, dtype=np.float64)
@@ -185,7 +186,7 @@ class Batch:
 
     def _gusts(self, m: int) -> np.ndarray:
         """The next ``m`` periods' air velocities NED (vehicles, 3 m): the steady wind and each vehicle's
-        first-order Gauss-Markov gusts (:meth:`sitl.environment.Wind.step`'s, from its own random numbers)."""
+        first-order Gauss-Markov gusts (:meth:`sitl.world.environment.Wind.step`'s, from its own random numbers)."""
         decay, kick_1 = gust_coefficients(self.period_us * 1e-6, 1.0)
         kick = (self.turbulence * kick_1)[:, None] * _GUST_SCALE
         noise = np.stack([rng.standard_normal((m, 3)) for rng in self._rngs])
@@ -204,7 +205,7 @@ class Batch:
     # --- state -------------------------------------------------------------------------------------------
     @property
     def states(self) -> np.ndarray:
-        """(n, 12) true states in :class:`sitl.dynamics.State` order (a copy)."""
+        """(n, 12) true states in :class:`sitl.world.dynamics.State` order (a copy)."""
         return self.S[:, :12].copy()
 
     def state(self, i: int) -> State:
@@ -237,7 +238,7 @@ def _per_vehicle(value, n: int, what: str) -> list:
     return values
 
 
-CHUNK = 256                      # the random numbers are drawn for this many periods at a time (and a kernel call
+CHUNK = 256                      # the random numbers are drawn for this many periods at a time (and a flight-core call
                                  # runs at most these)
 _NO_NOISE = np.zeros((1, 1, sk.NOISE_LEN))
 _NO_AIR = np.zeros((1, 0))

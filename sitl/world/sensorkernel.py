@@ -1,6 +1,6 @@
 """The simulated sensors over flat arrays -- IMU, barometer, compass, GPS -- as ArduPilot's SITL makes
 them (AP_InertialSensor_SITL, SITL_Baro / AP_Baro_SITL, AP_Compass_SITL, SIM_GPS), one function that runs
-as plain Python and compiled into the flight core (:mod:`sitl.flightcore`).
+as plain Python and compiled into the flight core (:mod:`sitl.core.flightcore`).
 
 :func:`sense_sensors` writes the sensor half of the HAL's flat readings (:mod:`autopilot.hal`, ``R_GYRO``
 on) from the vehicle's state, after :func:`sense` wrote the simulator's own state and the attitude's
@@ -8,7 +8,7 @@ trigonometry.  The SIM_* parameters are configured into the world's sensor array
 (:data:`W_LEN` floats: the configuration, then the sensors' state: the period count, the motors' vibration
 phases and the history the GPS's lag reads); the random numbers come in ``nz``, one row of
 :data:`NOISE_LEN` uniform values u in [0, 1) per loop period, each used as ArduPilot's ``rand_float()`` = 2 u - 1
-(numpy's ``uniform(-1, 1)``, to the bit), drawn from the seeded generator by :class:`sitl.sensors.Sensors`
+(numpy's ``uniform(-1, 1)``, to the bit), drawn from the seeded generator by :class:`sitl.world.sensors.Sensors`
 into its buffer, so the same seed gives the same flight however the periods are run.
 
 The models, per loop period of ``dt`` s at time ``t`` (ArduPilot's, with its names):
@@ -26,7 +26,7 @@ The models, per loop period of ``dt`` s at time ``t`` (ArduPilot's, with its nam
   0.5 rho sum(SIM_BARO_WCF_* v_i^2) [Pa] of the airspeed v FRD (against the steady wind; AP_Baro_SITL's).
 * compass: at 100 Hz (held between), R_ned_frd^T B_ned (the WMM field at home, :mod:`autopilot.geomag`)
   + SIM_MAG1_OFS + SIM_MAG_RND * u [mGauss].
-* battery: the voltage and current :class:`sitl.battery.SimBattery` gives (set into ``w``).
+* battery: the voltage and current :class:`sitl.world.battery.SimBattery` gives (set into ``w``).
 * GPS: every 1/SIM_GPS1_HZ s, the state SIM_GPS1_LAG_MS before, in latitude/longitude on the firmware's
   flat-earth scaling (:mod:`autopilot.geo`), plus SIM_GPS1_GLTCH (degrees, degrees, metres), an altitude
   error SIM_GPS1_NOISE * sin(t_ms * 0.0005), the velocity error SIM_GPS1_VERR * u; a 3D fix with
@@ -67,7 +67,7 @@ from autopilot.hal import (
     wrap_pi,
 )
 from autopilot.layout import Layout
-from sitl.dynamics import (
+from sitl.world.dynamics import (
     S_ACCEL,
     S_P,
     S_PHI,
@@ -159,7 +159,7 @@ def to_body(t, n: float, e: float, d: float) -> tuple[float, float, float]:
 def sense(s, gravity, rd, t) -> None:
     """The noise-free readings of the state ``s`` (``gravity`` [m/s^2] the airframe's) -- the simulator's own
     state, which ArduPilot's SITL hands its firmware too -- into the HAL's flat readings ``rd``
-    (:data:`autopilot.hal.READINGS_LEN`), and the angles' cosines and sines into ``t`` (:data:`sitl.dynamics.TRIG`)."""
+    (:data:`autopilot.hal.READINGS_LEN`), and the angles' cosines and sines into ``t`` (:data:`sitl.world.dynamics.TRIG`)."""
     phi, theta, psi = s[S_PHI], s[S_THETA], s[S_PSI]
     cr, sr = math.cos(phi), math.sin(phi)
     cp, sp = math.cos(theta), math.sin(theta)
@@ -182,7 +182,7 @@ def sense(s, gravity, rd, t) -> None:
 
 
 def sense_sensors(s, w, nz, rd, t) -> None:
-    """The sensors' readings of the vehicle's state ``s`` (:data:`sitl.dynamics.STATE`) into the flat
+    """The sensors' readings of the vehicle's state ``s`` (:data:`sitl.world.dynamics.STATE`) into the flat
     readings ``rd`` (whose first fields :func:`sense` wrote, and ``t`` its trigonometry), from
     the configuration and state in ``w`` and this period's random numbers ``nz``."""
     dt = w[W_DT]

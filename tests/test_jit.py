@@ -1,4 +1,4 @@
-"""sitl/kernel.py: the compiled physics and flight core give the plain functions' numbers (and its caches)."""
+"""sitl/core/jit.py: the compiled physics and flight core give the plain functions' numbers (and its caches)."""
 
 import math
 import sys
@@ -6,10 +6,11 @@ import sys
 import numpy as np
 import pytest
 
-from sitl import dynamics, flightcore, kernel
-from sitl.airframe import load_airframe
-from sitl.harness import Harness
-from sitl.vehicle import Vehicle
+from sitl.app.harness import Harness
+from sitl.core import flightcore, jit
+from sitl.world import dynamics
+from sitl.world.airframe import load_airframe
+from sitl.world.vehicle import Vehicle
 
 
 def drive(v: Vehicle, steps: int = 6000) -> list:
@@ -27,12 +28,12 @@ def drive(v: Vehicle, steps: int = 6000) -> list:
 
 @pytest.mark.parametrize("fidelity", ["rigid_body", "paper"])
 def test_the_compiled_step_gives_the_plain_numbers(monkeypatch, fidelity):
-    kernel.start_compiling(wait=True)
-    if kernel.compiled_step is None:
+    jit.start_compiling(wait=True)
+    if jit.compiled_step is None:
         pytest.fail("numba is a dependency: the compiled step must be there")
     af = load_airframe().replace(fidelity=fidelity)
     fast = drive(Vehicle(af))
-    monkeypatch.setattr(kernel, "compiled_step", None)
+    monkeypatch.setattr(jit, "compiled_step", None)
     plain = drive(Vehicle(af))
     diff = max(abs(a - b) for r, f in zip(plain, fast) for a, b in zip(r, f))
     assert diff <= 1e-9
@@ -40,7 +41,7 @@ def test_the_compiled_step_gives_the_plain_numbers(monkeypatch, fidelity):
 
 
 def test_a_closed_loop_flight_is_the_same_with_and_without_the_compiled_flight_core(monkeypatch):
-    kernel.start_compiling(wait=True)
+    jit.start_compiling(wait=True)
     assert flightcore.compiled, "numba is a dependency: the compiled flight core must be there"
 
     def flight():
@@ -57,7 +58,7 @@ def test_a_closed_loop_flight_is_the_same_with_and_without_the_compiled_flight_c
 
     h, compiled = flight()
     assert h.firmware.fast.compiled                     # (this one flew the compiled core)
-    monkeypatch.setattr(kernel, "compiled_step", None)
+    monkeypatch.setattr(jit, "compiled_step", None)
     monkeypatch.setattr(flightcore, "compiled", {})
     h, plain = flight()
     assert not h.firmware.fast.compiled                 # (and this one the plain functions)
@@ -82,10 +83,10 @@ def _function_in(path, source: str):
 
 def test_the_cache_digest_follows_every_source_compiled_in(tmp_path):
     f = _function_in(tmp_path / "mod.py", "def f(x):\n    return x\n")
-    before = kernel.sources_digest([f])
-    assert kernel.sources_digest([f]) == before and len(before) == 12
+    before = jit.sources_digest([f])
+    assert jit.sources_digest([f]) == before and len(before) == 12
     (tmp_path / "mod.py").write_text("def f(x):\n    return x + 1\n")       # an edited helper
-    assert kernel.sources_digest([f]) != before
+    assert jit.sources_digest([f]) != before
 
 
 def test_cache_files_of_other_sources_are_pruned(tmp_path):
@@ -98,7 +99,7 @@ def test_cache_files_of_other_sources_are_pruned(tmp_path):
     not_ours = cache / "mod.g_bbbbbbbbbbbb-1.py311.nbi"
     for p in (keep, stale, undigested, not_ours):
         p.write_bytes(b"")
-    kernel.prune_stale_caches([f], "aaaaaaaaaaaa")
+    jit.prune_stale_caches([f], "aaaaaaaaaaaa")
     assert keep.exists() and not_ours.exists() and not stale.exists() and not undigested.exists()
 
 
@@ -107,22 +108,22 @@ def test_caches_are_found_only_for_these_sources(tmp_path):
     cache = tmp_path / "__pycache__"
     cache.mkdir()
     tag = f"py{sys.version_info[0]}{sys.version_info[1]}"
-    assert not kernel.caches_present([f], "aaaaaaaaaaaa")
+    assert not jit.caches_present([f], "aaaaaaaaaaaa")
     (cache / f"mod.f_bbbbbbbbbbbb-1.{tag}.nbi").write_bytes(b"")          # another version's
-    assert not kernel.caches_present([f], "aaaaaaaaaaaa")
+    assert not jit.caches_present([f], "aaaaaaaaaaaa")
     (cache / f"mod.f_aaaaaaaaaaaa-1.{tag}.nbi").write_bytes(b"")
-    assert kernel.caches_present([f], "aaaaaaaaaaaa")
+    assert jit.caches_present([f], "aaaaaaaaaaaa")
 
 
 def test_every_function_compiled_for_a_signature_is_looked_for_in_the_cache():
-    from sitl import flightcore
-    cached = {fn.__name__ for job in kernel.JOBS for fn in job.cached()}
+    from sitl.core import flightcore
+    cached = {fn.__name__ for job in jit.JOBS for fn in job.cached()}
     assert cached == {"physics_step", "sense_estimate", "run_chunk", "run_batch", *flightcore.core.FAST_FUNCTIONS}
 
 
 def test_the_child_process_that_compiles_into_the_cache_runs():
     """(With the cache warm it only loads: what matters is that the child starts and finds the package.)"""
-    kernel.start_compiling(wait=True)
-    functions = [fn for job in kernel.JOBS for fn in job.functions()]
-    assert kernel.caches_present([fn for job in kernel.JOBS for fn in job.cached()], kernel.sources_digest(functions))
-    assert kernel._compile_in_child(functions)
+    jit.start_compiling(wait=True)
+    functions = [fn for job in jit.JOBS for fn in job.functions()]
+    assert jit.caches_present([fn for job in jit.JOBS for fn in job.cached()], jit.sources_digest(functions))
+    assert jit._compile_in_child(functions)

@@ -1,5 +1,5 @@
 """Sensors: the simulated vehicle's state into the firmware's readings -- the IMU, barometer, compass and
-GPS of :mod:`sitl.sensorkernel` (ArduPilot SITL's models and SIM_* parameters) and the RC receiver.
+GPS of :mod:`sitl.world.sensorkernel` (ArduPilot SITL's models and SIM_* parameters) and the RC receiver.
 """
 
 from __future__ import annotations
@@ -37,9 +37,9 @@ from autopilot.hal import (
     GpsFix,
     SensorReadings,
 )
-from sitl import sensorkernel as sk
-from sitl.dynamics import T_LEN
-from sitl.vehicle import Vehicle
+from sitl.world import sensorkernel as sk
+from sitl.world.dynamics import T_LEN
+from sitl.world.vehicle import Vehicle
 
 #: ArduPilot SITL's receiver at rest (SITL_State::init): roll, pitch, yaw centred, throttle low,
 #: channels 5 and 8 (the flight-mode switch: its position 6) at 1800, 6 and 7 low
@@ -93,7 +93,7 @@ NOISE_BLOCK = 1024
 
 
 class Sensors:
-    """The vehicle's simulated sensors (:mod:`sitl.sensorkernel`): IMU, barometer, compass and GPS with
+    """The vehicle's simulated sensors (:mod:`sitl.world.sensorkernel`): IMU, barometer, compass and GPS with
     ArduPilot SITL's SIM_* models, and the RC receiver.
 
     ``rng``: the seeded ``numpy.random.Generator`` all the sensors' noise comes from (its uniform numbers in

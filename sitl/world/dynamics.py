@@ -57,7 +57,7 @@ from typing import NamedTuple
 import numpy as np
 
 from autopilot.layout import Layout
-from sitl.airframe import Airframe
+from sitl.world.airframe import Airframe
 
 # --- the state ---------------------------------------------------------------------------------------------
 STATE = Layout("the vehicle's state")

@@ -182,7 +182,7 @@ def fuzz_lockstep(seed: int, frames: int, fly: bool = True, max_problems: int = 
     from autopilot.mavlink.codec import FrameDecoder
     from autopilot.mavlink.commands import COMMANDS
     from autopilot.mavlink.gcs import HANDLERS
-    from sitl.harness import Harness
+    from sitl.app.harness import Harness
 
     t0 = time.perf_counter()
     storage = MemoryStorage()

@@ -1,5 +1,5 @@
-"""The flight core's compiler: numba compiles the plain functions of the physics (:mod:`sitl.dynamics`) and
-of the whole flight core (:mod:`sitl.flightcore` adds its job) on a background thread, caches them on disk
+"""The flight core's compiler: numba compiles the plain functions of the physics (:mod:`sitl.world.dynamics`) and
+of the whole flight core (:mod:`sitl.core.flightcore` adds its job) on a background thread, caches them on disk
 beside their sources, and hands the compiled versions over when ready; until then, and without numba, the
 plain functions run -- the same numbers either way.
 
@@ -22,9 +22,9 @@ import threading
 import types
 
 import autopilot.hal as hal
-from sitl import dynamics
+from sitl.world import dynamics
 
-log = logging.getLogger("xquad.kernel")
+log = logging.getLogger("xquad.jit")
 
 
 SIGNATURE = "void(float64[::1], float64[::1], float64[::1], int64, float64[::1])"
@@ -124,7 +124,7 @@ def _set_compiled_step(fn) -> None:
     compiled_step = fn
 
 
-#: what the background thread compiles, in order (sitl.flightcore adds the whole flight core)
+#: what the background thread compiles, in order (sitl.core.flightcore adds the whole flight core)
 JOBS = [CompileJob(dynamics.physics_step, dynamics.COMPILED[:-1], SIGNATURE, _set_compiled_step)]
 
 
@@ -147,11 +147,11 @@ def _compile_in_child(functions) -> bool:
     if not sys.executable or not all(os.access(f if os.path.isdir(f) else os.path.dirname(f), os.W_OK)
                                      for f in folders):
         return False
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))     # where sitl/ and autopilot/ are
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))   # where sitl/ and autopilot/ are
     env = dict(os.environ)
     env["PYTHONPATH"] = root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
     try:
-        code = "import sitl.flightcore, sitl.kernel; sitl.kernel._compile(False)"
+        code = "import sitl.core.flightcore, sitl.core.jit; sitl.core.jit._compile(False)"
         done = subprocess.run([sys.executable, "-c", code], env=env, stdin=subprocess.DEVNULL,
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=900, check=False)
     except (OSError, subprocess.SubprocessError) as exc:

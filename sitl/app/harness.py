@@ -5,7 +5,7 @@ sensors are read from the vehicle, the firmware answers with rotor commands,
 and the physics integrates ``physics_multiple`` fixed sub-steps with those
 commands held.  ``Harness.advance()`` gives the same flight faster: the firmware's Python tasks of a
 period, then its control loops, the physics and the quiet periods after it in the compiled flight core
-(:mod:`sitl.flightcore`).  Both serve both drivers of :mod:`sitl.clock`: lockstep (as fast as
+(:mod:`sitl.core.flightcore`).  Both serve both drivers of :mod:`sitl.app.clock`: lockstep (as fast as
 possible, or paced at N x real time) and real-time pacing.  Simulated time is an integer count of
 microseconds.
 """
@@ -21,13 +21,14 @@ from autopilot.firmware import Firmware
 from autopilot.hal import READINGS_LEN, ActuatorCommands
 from autopilot.mixer import Motors
 from autopilot.params import ParameterRegistry
-from sitl import dynamics, flightcore
-from sitl.airframe import Airframe, load_airframe
-from sitl.battery import UPDATE_PERIODS, SimBattery
-from sitl.dynamics import State
-from sitl.environment import Wind
-from sitl.sensors import RC_FAIL_NEUTRAL, RC_FAIL_NO_PULSES, RC_NEUTRAL, RC_REST_PWM, Sensors, readings_from_flat
-from sitl.vehicle import Vehicle
+from sitl.core import flightcore
+from sitl.world import dynamics
+from sitl.world.airframe import Airframe, load_airframe
+from sitl.world.battery import UPDATE_PERIODS, SimBattery
+from sitl.world.dynamics import State
+from sitl.world.environment import Wind
+from sitl.world.sensors import RC_FAIL_NEUTRAL, RC_FAIL_NO_PULSES, RC_NEUTRAL, RC_REST_PWM, Sensors, readings_from_flat
+from sitl.world.vehicle import Vehicle
 
 
 def firmware_params_for(airframe: Airframe, params: ParameterRegistry | None = None,
@@ -60,7 +61,7 @@ def firmware_params_for(airframe: Airframe, params: ParameterRegistry | None = N
 
 MAX_CHUNK = flightcore.MAX_CHUNK      # the most loop periods advance() runs at once
 SENSOR_STREAM = 0x5E75               # (the sensors' generator: seeded by [seed, this])
-AHEAD_NONE, AHEAD_ESTIMATED, AHEAD_BAD = 0.0, 1.0, 2.0   # sitl.flightcore's T_AHEAD
+AHEAD_NONE, AHEAD_ESTIMATED, AHEAD_BAD = 0.0, 1.0, 2.0   # sitl.core.flightcore's T_AHEAD
 
 
 class Harness:
@@ -144,7 +145,7 @@ class Harness:
         self.sensors.set_battery(b.voltage, b.current)
 
     def _periods_to_battery(self) -> int:
-        """Loop periods from this one to the next the battery is updated in (sitl.battery.UPDATE_PERIODS)."""
+        """Loop periods from this one to the next the battery is updated in (sitl.world.battery.UPDATE_PERIODS)."""
         return UPDATE_PERIODS - (self.time_us // self.period_us) % UPDATE_PERIODS
 
     def _update_world(self) -> None:
@@ -230,10 +231,10 @@ class Harness:
 
     def advance(self, max_steps: int = MAX_CHUNK, truth=None) -> int:
         """Up to ``max_steps`` loop periods (at most :data:`MAX_CHUNK`): this one, its control loops and
-        physics in the flight core (:mod:`sitl.flightcore`), and the quiet periods after it there too --
+        physics in the flight core (:mod:`sitl.core.flightcore`), and the quiet periods after it there too --
         the same flight as that many :meth:`step` calls, faster.  Returns the loop periods advanced.
         ``truth``: ``(rows, row)``, a flat float64 array and the row from which to write a truth-log row per
-        period (:func:`sitl.flightcore.truth_row`; room for ``max_steps`` rows)."""
+        period (:func:`sitl.core.flightcore.truth_row`; room for ``max_steps`` rows)."""
         v, sensors, fw = self.vehicle, self.sensors, self.firmware
         compiled = self._compiled()
         self._update_world()

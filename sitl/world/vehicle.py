@@ -1,13 +1,14 @@
-"""The simulated vehicle: a readable view of its flat state (:data:`sitl.dynamics.STATE`), which
-:func:`sitl.dynamics.physics_step` advances -- here one step at a time, in the flight core many."""
+"""The simulated vehicle: a readable view of its flat state (:data:`sitl.world.dynamics.STATE`), which
+:func:`sitl.world.dynamics.physics_step` advances -- here one step at a time, in the flight core many."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from sitl import dynamics, kernel
-from sitl.airframe import Airframe
-from sitl.dynamics import (
+from sitl.core import jit
+from sitl.world import dynamics
+from sitl.world.airframe import Airframe
+from sitl.world.dynamics import (
     RIGID,
     S_ACCEL,
     S_CRASHED,
@@ -32,7 +33,7 @@ _NONE3 = (0.0, 0.0, 0.0)
 
 class Vehicle:
     """One simulated quadcopter: its state array ``s``, the airframe's coefficients ``k`` and the inputs it
-    is stepped with (wind, push, motor factors, supply), all as :mod:`sitl.dynamics` lays them out.
+    is stepped with (wind, push, motor factors, supply), all as :mod:`sitl.world.dynamics` lays them out.
 
     Ground contact: the ground is the plane z = 0 (NED).  A vehicle on the ground rests there level and
     still, and starts to integrate its dynamics only when the rotors' thrust exceeds its weight (net
@@ -54,7 +55,7 @@ class Vehicle:
         if self.state.z >= 0.0:
             self.on_ground = True
             self.state = self._rest(self.state)
-        kernel.start_compiling()
+        jit.start_compiling()
 
     # --- the state, read and set by name ---------------------------------------------------------------
     @property
@@ -106,7 +107,7 @@ class Vehicle:
 
     @property
     def wind_ned(self) -> tuple[float, float, float]:
-        """The air's velocity [m/s] (sitl.environment.Wind sets it)."""
+        """The air's velocity [m/s] (sitl.world.environment.Wind sets it)."""
         w = self.u[U_WIND:U_WIND + 3].tolist()
         return w[0], w[1], w[2]
 
@@ -143,7 +144,7 @@ class Vehicle:
         self.u[U_SUPPLY] = value
 
     def lag_alpha(self, dt: float) -> float:
-        """The motor lag's factor over a step of ``dt`` (:func:`sitl.dynamics.lag_alpha`, kept for the last dt)."""
+        """The motor lag's factor over a step of ``dt`` (:func:`sitl.world.dynamics.lag_alpha`, kept for the last dt)."""
         last_dt, alpha = self._alpha
         if dt != last_dt:
             alpha = dynamics.lag_alpha(self.airframe.motor_time_constant, dt)
@@ -182,7 +183,7 @@ class Vehicle:
         u[U_COMMAND:U_COMMAND + 4] = rotor_commands
         u[U_ALPHA] = self.lag_alpha(dt)
         u[U_DT] = dt
-        fast = kernel.compiled_step
+        fast = jit.compiled_step
         if fast is not None:
             s, k = self.arrays(True)
             fast(s, u, k, 1, _NO_TRIG)

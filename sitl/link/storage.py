@@ -1,6 +1,6 @@
 """Saved parameters and missions on disk, as ArduPilot SITL's eeprom: survives restarts, never half-written.
 
-* Parameters are MAVProxy ``.parm`` text (``NAME VALUE`` per line, read by :mod:`sitl.paramfile`'s one
+* Parameters are MAVProxy ``.parm`` text (``NAME VALUE`` per line, read by :mod:`sitl.link.paramfile`'s one
   reader), so a user can read them or load them elsewhere; missions, fences and rally points are JSON.
 * Every write goes to a temporary file in the same folder, is flushed and fsynced, then renamed over the
   old file (atomic on POSIX): a crash mid-write leaves the previous file whole.  Temporary files a killed
@@ -27,7 +27,7 @@ from collections import deque
 from pathlib import Path
 from typing import BinaryIO
 
-from sitl.paramfile import ParamFileError, parse_parm
+from sitl.link.paramfile import ParamFileError, parse_parm
 
 log = logging.getLogger("xquad.storage")
 

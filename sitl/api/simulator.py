@@ -23,12 +23,12 @@ import numpy as np
 from autopilot.geo import Location
 from autopilot.modes.numbers import ARDUCOPTER_MODES
 from autopilot.params import ParameterRegistry
-from sitl.airframe import Airframe, load_airframe
-from sitl.dynamics import State
-from sitl.emulator import DEFAULT_HOME
-from sitl.harness import MAX_CHUNK, Harness, firmware_params_for
-from sitl.logs import FlightLog
-from sitl.paramfile import apply_param_file
+from sitl.app.emulator import DEFAULT_HOME
+from sitl.app.harness import MAX_CHUNK, Harness, firmware_params_for
+from sitl.link.logs import FlightLog
+from sitl.link.paramfile import apply_param_file
+from sitl.world.airframe import Airframe, load_airframe
+from sitl.world.dynamics import State
 
 _MODE_NUMBERS = {name: number for number, name in ARDUCOPTER_MODES.items()}
 
@@ -40,7 +40,7 @@ class Simulator:
         """``airframe``: a file, a shipped name or an :class:`Airframe`; ``params``: a mapping of
         parameter values or a YAML / ``.parm`` file; ``home``: latitude, longitude [deg], altitude AMSL [m],
         heading [deg]; ``log_dir``: write the ground-truth log (``<date>-truth.f64``, the emulator's format,
-        read by ``tools/plot_flight.py`` and :func:`sitl.logs.read_truth`) there; close the simulator (or use
+        read by ``tools/plot_flight.py`` and :func:`sitl.link.logs.read_truth`) there; close the simulator (or use
         it in a ``with`` block) to flush it; ``seed``: of the numpy Generators behind the simulated sensors' noise and gusts
         (``SIM_WIND_TURB``), so a flight repeats exactly."""
         self.airframe = airframe if isinstance(airframe, Airframe) else load_airframe(airframe)

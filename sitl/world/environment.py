@@ -5,7 +5,7 @@ report gives it: 180 is a southerly wind blowing north], plus on each horizontal
 strong) vertically a first-order Gauss-Markov gust of standard deviation ``SIM_WIND_TURB`` [m/s] and
 correlation time :data:`GUST_TIME_S`.  The gust noise comes from a seeded ``numpy.random.Generator``,
 drawn in blocks, so runs repeat exactly.  The wind reaches the physics as the air velocity in the drag
-term (:mod:`sitl.dynamics`).
+term (:mod:`sitl.world.dynamics`).
 """
 
 from __future__ import annotations
