@@ -32,26 +32,28 @@ class AttitudeController:
         self.fast = fast
 
     def configure(self, params: ParamSource) -> None:
-        gains = []
-        for axis in _AXES:
+        fast = self.fast
+        for axis, block in zip(_AXES, (core.G_PID_ROLL, core.G_PID_PITCH, core.G_PID_YAW)):
             g = f"ATC_RAT_{axis}_"
             kp, ki, kd, ff, imax, fltd = (params[g + "P"], params[g + "I"], params[g + "D"], params[g + "FF"],
                                           params[g + "IMAX"], params[g + "FLTD"])
             check_gains(kp, ki, kd, ff, imax, fltd)
-            gains += [kp, ki, kd, ff, imax, fltd, -math.inf, math.inf]
-        fast = self.fast
-        fast.configure(core.G_PID0, gains)
+            fast.configure(block, core.gain_set(kp, ki, kd, ff, imax, fltd))
         fast.configure(core.G_ANGLE_P, (params["ATC_ANG_RLL_P"], params["ATC_ANG_PIT_P"], params["ATC_ANG_YAW_P"]))
         fast.configure(core.G_RATE_MAX, (params["ATC_RATE_R_MAX"] * _DEG, params["ATC_RATE_P_MAX"] * _DEG,
                                          params["ATC_RATE_Y_MAX"] * _DEG))
-        fast.configure(core.G_SLEW_YAW, (params.scaled("ATC_SLEW_YAW") * _DEG,))
+        fast.g[core.G_SLEW_YAW] = params.scaled("ATC_SLEW_YAW") * _DEG
         fast.configure(core.G_ACCEL_MAX, (params.scaled("ATC_ACCEL_R_MAX") * _DEG,
                                           params.scaled("ATC_ACCEL_P_MAX") * _DEG,
                                           params.scaled("ATC_ACCEL_Y_MAX") * _DEG))
 
     def reset(self) -> None:
         """Forget the rate PIDs' integrators, filters and last measurements, and the rate targets."""
-        self.fast.set(core.A_RATE_T, [0.0] * (core.PID0 + 3 * core.PID_SIZE - core.A_RATE_T))
+        fast = self.fast
+        fast.set(core.A_RATE_T, (0.0, 0.0, 0.0))
+        fast.set(core.A_ACCEL_T, (0.0, 0.0, 0.0))
+        for block in (core.A_PID_ROLL, core.A_PID_PITCH, core.A_PID_YAW):
+            core.pid_reset(fast.f, block)
 
     @property
     def rate_target_frd(self) -> tuple[float, float, float]:
@@ -74,4 +76,5 @@ class AttitudeController:
         """AUTOTUNE's twitch (:data:`autopilot.core.TWITCH_NONE` / ``_ANGLE`` / ``_RATE``): the angle loop's
         rate targets unslewed; with ``TWITCH_RATE`` the body ``axis``'s (0 roll, 1 pitch, 2 yaw) rate target
         ``rate`` [rad/s] and the others' zero."""
-        self.fast.configure(core.G_TWITCH, (kind, float(axis), rate))
+        g = self.fast.g
+        g[core.G_TWITCH], g[core.G_TWITCH_AXIS], g[core.G_TWITCH_RATE] = kind, float(axis), rate

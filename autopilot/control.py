@@ -209,14 +209,15 @@ class Cascade:
 
     def set_periods(self, scheduler: Scheduler) -> None:
         """The control tasks' periods [s] and dividers of the loop rate, from the firmware's scheduler."""
-        self.fast.configure(core.G_DT, (scheduler.dt("rate"), scheduler.dt("attitude"),
-                                        float(scheduler.divider("attitude")), scheduler.dt("position_xy"),
-                                        float(scheduler.divider("position_xy")), scheduler.dt("altitude"),
-                                        float(scheduler.divider("altitude"))))
-        self.fast.g[core.G_LAND_DIV] = float(scheduler.divider("land_detector"))
-        self.fast.g[core.G_SRTL_DIV] = float(scheduler.divider("smart_rtl"))
-        self.fast.g[core.G_MODE_DIV] = float(scheduler.divider("mode"))
-        self.fast.g[core.G_DT_MODE] = scheduler.dt("mode")
+        g = self.fast.g
+        g[core.G_DT] = scheduler.dt("rate")
+        g[core.G_DT_ATT], g[core.G_ATT_DIV] = scheduler.dt("attitude"), float(scheduler.divider("attitude"))
+        g[core.G_DT_XY], g[core.G_XY_DIV] = scheduler.dt("position_xy"), float(scheduler.divider("position_xy"))
+        g[core.G_DT_Z], g[core.G_Z_DIV] = scheduler.dt("altitude"), float(scheduler.divider("altitude"))
+        g[core.G_LAND_DIV] = float(scheduler.divider("land_detector"))
+        g[core.G_SRTL_DIV] = float(scheduler.divider("smart_rtl"))
+        g[core.G_MODE_DIV] = float(scheduler.divider("mode"))
+        g[core.G_DT_MODE] = scheduler.dt("mode")
 
     def reset(self) -> None:
         """Forget integrators and filters (on arming)."""

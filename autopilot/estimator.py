@@ -23,9 +23,6 @@ from autopilot.params import ParamSource
 
 __all__ = ["Estimator", "GRAVITY"]
 
-_FIELDS = ("roll", "pitch", "yaw", "p", "q", "r", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az",
-           "cos_roll", "sin_roll", "cos_pitch", "sin_pitch", "cos_yaw", "sin_yaw")
-assert _FIELDS.index("cos_roll") == core.E_CR and len(_FIELDS) == core.E_FX
 
 
 class Estimator:
@@ -51,10 +48,15 @@ class Estimator:
 
     def take(self, time_us: int) -> None:
         """Show the estimate the flight-core state holds (made there at ``time_us``)."""
-        v = self.fast.values(0, core.E_FX + 3)
-        (self.roll, self.pitch, self.yaw, self.p, self.q, self.r, self.x, self.y, self.z, self.vx, self.vy,
-         self.vz, self.ax, self.ay, self.az, self.cos_roll, self.sin_roll, self.cos_pitch, self.sin_pitch,
-         self.cos_yaw, self.sin_yaw) = v[:core.E_FX]
+        v = self.fast.values(0, core.E_FX + 3)       # (one read: the estimate's fields all lie before E_FX's end)
+        self.roll, self.pitch, self.yaw = v[core.E_ROLL], v[core.E_PITCH], v[core.E_YAW]
+        self.p, self.q, self.r = v[core.E_P], v[core.E_Q], v[core.E_R]
+        self.x, self.y, self.z = v[core.E_X], v[core.E_Y], v[core.E_Z]
+        self.vx, self.vy, self.vz = v[core.E_VX], v[core.E_VY], v[core.E_VZ]
+        self.ax, self.ay, self.az = v[core.E_AX], v[core.E_AY], v[core.E_AZ]
+        self.cos_roll, self.sin_roll = v[core.E_CR], v[core.E_SR]
+        self.cos_pitch, self.sin_pitch = v[core.E_CP], v[core.E_SP]
+        self.cos_yaw, self.sin_yaw = v[core.E_CY], v[core.E_SY]
         self.accel_frd = (v[core.E_FX], v[core.E_FX + 1], v[core.E_FX + 2])
         self.time_us = time_us
         self.valid = True
@@ -81,14 +83,23 @@ def configure_filter(fast: core.FastLoop, p: ParamSource, origin: Location) -> N
     decl = earth_field(origin.lat_deg, origin.lon_deg, origin.alt_amsl)[3] if p["COMPASS_AUTODEC"] \
         else p["COMPASS_DEC"]
     north, east, _ = global_to_ned(origin, origin.lat_deg + 1.0, origin.lon_deg + 1.0, origin.alt_amsl)
-    fast.configure(core.G_EKF_TYPE, (
-        core.EKF_TYPE_SIM if p["AHRS_EKF_TYPE"] == 10 else 3.0, float(round(lag_ms * 1e-3 / dt)) if dt > 0 else 0.0,
-        origin.lat_deg, origin.lon_deg, origin.alt_amsl, north, east, decl,
-        TILT_P, YAW_P, BIAS_I, GPS_TILT,
-        p["EK3_ACC_P_NSE"], p["EK3_VELNE_M_NSE"], p["EK3_VELD_M_NSE"], p["EK3_POSNE_M_NSE"], p["EK3_ALT_M_NSE"],
-        p["EK3_VEL_I_GATE"] * 0.01, p["EK3_POS_I_GATE"] * 0.01, p["EK3_HGT_I_GATE"] * 0.01,
-        p["EK3_MAG_I_GATE"] * 0.01, p["EK3_MAG_M_NSE"], float(p["EK3_GLITCH_RAD"]), p["EK3_NOAID_M_NSE"],
-        RETRY_S, TILT_DRIFT_S, TILT_P_FREE, BIAS_GPS, ACC_BIAS_I))
+    values = {
+        core.G_EKF_TYPE: core.EKF_TYPE_SIM if p["AHRS_EKF_TYPE"] == 10 else 3.0,
+        core.G_GPS_LAG: float(round(lag_ms * 1e-3 / dt)) if dt > 0 else 0.0,
+        core.G_ORIGIN: origin.lat_deg, core.G_ORIGIN + 1: origin.lon_deg, core.G_ORIGIN + 2: origin.alt_amsl,
+        core.G_LAT_M: north, core.G_LON_M: east, core.G_DECL: decl,
+        core.G_TILT_P: TILT_P, core.G_YAW_P: YAW_P, core.G_BIAS_I: BIAS_I, core.G_GPS_TILT: GPS_TILT,
+        core.G_ACC_NSE: p["EK3_ACC_P_NSE"], core.G_VEL_NSE: p["EK3_VELNE_M_NSE"], core.G_VELD_NSE: p["EK3_VELD_M_NSE"],
+        core.G_POS_NSE: p["EK3_POSNE_M_NSE"], core.G_ALT_NSE: p["EK3_ALT_M_NSE"],
+        core.G_VEL_GATE: p["EK3_VEL_I_GATE"] * 0.01, core.G_POS_GATE: p["EK3_POS_I_GATE"] * 0.01,
+        core.G_HGT_GATE: p["EK3_HGT_I_GATE"] * 0.01, core.G_MAG_GATE: p["EK3_MAG_I_GATE"] * 0.01,
+        core.G_MAG_NSE: p["EK3_MAG_M_NSE"], core.G_GLITCH_RAD: float(p["EK3_GLITCH_RAD"]),
+        core.G_NOAID_NSE: p["EK3_NOAID_M_NSE"], core.G_RETRY_S: RETRY_S, core.G_TILT_DRIFT_S: TILT_DRIFT_S,
+        core.G_TILT_P_FREE: TILT_P_FREE, core.G_BIAS_GPS: BIAS_GPS, core.G_ACC_BIAS_I: ACC_BIAS_I,
+    }
+    g = fast.g
+    for at, value in values.items():
+        g[at] = value
 
 
 # EKF_STATUS_FLAGS (MAVLink), as AP_AHRS's get_filter_status reports them
@@ -120,16 +131,16 @@ class FilterStatus:
         """EKF_STATUS_FLAGS (EKF3's getFilterStatus)."""
         if self.simulated:
             return SIM_FLAGS
-        return self._flags(self.fast.values(core.K_STATE, core.K_HGT_TIMEOUT + 1))
+        return self._flags(self.fast.f)
 
     @staticmethod
-    def _flags(v: list[float]) -> int:
-        """The flags of the filter's state ``f[K_STATE:K_HGT_TIMEOUT + 1]``."""
-        state, aid, pos_timeout, vel_timeout, hgt_timeout = v
-        if state == 0.0:
+    def _flags(f: core.Floats) -> int:
+        """The flags of the filter's state in ``f``."""
+        if f[core.K_STATE] == 0.0:
             return EKF_UNINITIALIZED
+        pos_timeout, vel_timeout, hgt_timeout = f[core.K_POS_TIMEOUT], f[core.K_VEL_TIMEOUT], f[core.K_HGT_TIMEOUT]
         flags = EKF_ATTITUDE
-        aiding = aid != 0.0
+        aiding = f[core.K_AID] != 0.0
         if aiding and not (pos_timeout != 0.0 and vel_timeout != 0.0):
             flags |= EKF_VELOCITY_HORIZ
         if hgt_timeout == 0.0:
@@ -149,13 +160,14 @@ class FilterStatus:
         """has_position() and variances() from one read of the filter's state (Copter's ekf_check asks both)."""
         if self.simulated:
             return True, 0.0, 0.0, 0.0, 0.0
-        return self._check(self.fast.values(core.K_TR, core.K_HGT_TIMEOUT + 1))
+        return self._check(self.fast.f)
 
     @classmethod
-    def _check(cls, v: list[float]) -> tuple[bool, float, float, float, float]:
-        """:meth:`check` of the filter's state ``f[K_TR:K_HGT_TIMEOUT + 1]``."""
-        flags = cls._flags(v[core.K_STATE - core.K_TR:core.K_HGT_TIMEOUT + 1 - core.K_TR])
-        vel, pos, hgt, mag = v[0], v[1], v[2], v[3]
+    def _check(cls, f: core.Floats) -> tuple[bool, float, float, float, float]:
+        """:meth:`check` of the filter's state in ``f``."""
+        flags = cls._flags(f)
+        vel, pos, hgt, mag = (float(f[core.K_TR_VEL]), float(f[core.K_TR_POS]), float(f[core.K_TR_HGT]),
+                              float(f[core.K_TR_MAG]))
         return (bool(flags & EKF_POS_HORIZ_ABS) and not flags & EKF_CONST_POS_MODE,
                 math.sqrt(vel) if vel > 0.0 else 0.0, math.sqrt(pos) if pos > 0.0 else 0.0,
                 math.sqrt(hgt) if hgt > 0.0 else 0.0, math.sqrt(mag) if mag > 0.0 else 0.0)
@@ -165,24 +177,31 @@ class FilterStatus:
         _, vel, pos, hgt, mag = self.check()
         return vel, pos, hgt, mag
 
+    def _vector(self, at: int) -> tuple[float, float, float]:
+        v = self.fast.values(at, at + 3)
+        return v[0], v[1], v[2]
+
     def sensors(self) -> tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float],
                                float, float]:
         """The gyro [rad/s], accelerometer [m/s^2], compass [gauss] FRD, pressure [Pa], temperature [degC]
         as the firmware last read them."""
-        v = self.fast.values(core.K_SNS, core.K_SNS + 11)
-        return (v[0], v[1], v[2]), (v[3], v[4], v[5]), (v[6], v[7], v[8]), v[9], v[10]
+        f = self.fast.f
+        return (self._vector(core.K_SNS_GYRO), self._vector(core.K_SNS_ACCEL), self._vector(core.K_SNS_MAG),
+                float(f[core.K_SNS_PRESSURE]), float(f[core.K_SNS_TEMPERATURE]))
 
     def battery(self) -> tuple[float, float]:
         """The battery's voltage [V] and current [A] as the firmware last read them."""
-        v = self.fast.values(core.K_SNS + 11, core.K_SNS + 13)
-        return v[0], v[1]
+        f = self.fast.f
+        return float(f[core.K_SNS_BATTERY_V]), float(f[core.K_SNS_BATTERY_A])
 
     def gps(self) -> GpsFix | None:
         """The last GPS fix (None before the first)."""
-        v = self.fast.values(core.K_GPS, core.K_GPS + 10)
-        if v[9] == 0.0 and v[0] == 0.0:
+        f = self.fast.f
+        if f[core.K_GPS_TIME] == 0.0 and f[core.K_GPS_FIX] == 0.0:
             return None
-        return GpsFix(int(v[0]), int(v[1]), v[2], v[3], v[4], v[5], (v[6], v[7], v[8]))
+        return GpsFix(int(f[core.K_GPS_FIX]), int(f[core.K_GPS_SATS]), float(f[core.K_GPS_HDOP]),
+                      float(f[core.K_GPS_LAT]), float(f[core.K_GPS_LON]), float(f[core.K_GPS_ALT]),
+                      self._vector(core.K_GPS_VEL))
 
     def baro_healthy(self) -> bool:
         """AP_Baro's health: a sample within BARO_TIMEOUT_MS (500 ms)."""
@@ -191,29 +210,29 @@ class FilterStatus:
 
     def gps_age_s(self) -> float:
         f = self.fast.f
-        return f[core.K_TIME] - f[core.K_GPS + 9]
+        return float(f[core.K_TIME] - f[core.K_GPS_TIME])
 
     def sim_state(self) -> tuple[float, ...]:
-        """The simulator's state the readings carried (roll, pitch, yaw, rates, specific force, position,
-        velocity: :mod:`autopilot.hal`'s R_ROLL..R_VEL)."""
-        return tuple(self.fast.values(core.K_SIM, core.K_SIM + 15))
+        """The simulator's state the readings carried, laid out as the readings' R_ROLL..R_VEL (roll, pitch, yaw,
+        rates, specific force, position, velocity): index it with ``R_* - R_ROLL``."""
+        return tuple(self.fast.values(core.K_SIM, core.K_SIM + core.SIM_READINGS))
 
     def vibration(self) -> tuple[float, float, float]:
         """The IMU's vibration levels [m/s^2] per axis."""
-        v = self.fast.values(core.K_VIBE_SQ, core.K_VIBE_SQ + 3)
+        v = self._vector(core.K_VIBE_SQ)
         return math.sqrt(max(0.0, v[0])), math.sqrt(max(0.0, v[1])), math.sqrt(max(0.0, v[2]))
 
     def vehicle_checks(self) -> tuple[tuple[float, ...], tuple[bool, float, float, float, float], float, float]:
-        """What the firmware's 10 Hz vehicle task asks, from one read of the filter's state: :meth:`events`
-        (as floats), :meth:`check`, and :meth:`battery`."""
-        lo = core.K_TR
-        v = self.fast.values(lo, core.K_EVENTS + 4)
-        events = tuple(v[core.K_EVENTS - lo:])
-        battery = v[core.K_SNS + 11 - lo], v[core.K_SNS + 12 - lo]
-        check = (True, 0.0, 0.0, 0.0, 0.0) if self.simulated else self._check(v)
-        return events, check, battery[0], battery[1]
+        """What the firmware's 10 Hz vehicle task asks: :meth:`events` (as floats), :meth:`check`, and
+        :meth:`battery`."""
+        f = self.fast.f
+        events = (float(f[core.K_EV_ALIGNED]), float(f[core.K_EV_GPS]), float(f[core.K_EV_NO_AID]),
+                  float(f[core.K_EV_RESET]))
+        check = (True, 0.0, 0.0, 0.0, 0.0) if self.simulated else self._check(f)
+        voltage, current = self.battery()
+        return events, check, voltage, current
 
     def events(self) -> tuple[int, int, int, int]:
         """How often the filter has aligned, started using the GPS, stopped aiding, reset its position."""
-        v = self.fast.values(core.K_EVENTS, core.K_EVENTS + 4)
-        return int(v[0]), int(v[1]), int(v[2]), int(v[3])
+        f = self.fast.f
+        return int(f[core.K_EV_ALIGNED]), int(f[core.K_EV_GPS]), int(f[core.K_EV_NO_AID]), int(f[core.K_EV_RESET])

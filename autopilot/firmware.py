@@ -809,7 +809,8 @@ class Firmware:
         crumbs = quiet and self._breadcrumb_watch
         g[core.G_SRTL_WATCH] = 1.0 if crumbs else 0.0
         if crumbs:
-            fast.configure(core.G_SRTL_ACCURACY, (self.params["SRTL_ACCURACY"], *self.breadcrumbs.points[-1]))
+            g[core.G_SRTL_ACCURACY] = self.params["SRTL_ACCURACY"]
+            fast.configure(core.G_SRTL_LAST, self.breadcrumbs.points[-1])
         # and flies the mode's path or descent at the mode task's turns, if that is all the mode would do
         path = self._core_path if quiet else None
         self._core_path = path
@@ -818,7 +819,8 @@ class Firmware:
         elif isinstance(path, Descent):
             g[core.G_PATH] = core.PATH_DESCENT
             high, low_alt, slow = descent_speeds(self.params)
-            fast.configure(core.G_DESCENT, (self.home_ned[2], low_alt, high, slow))
+            g[core.G_DESCENT_HOME_D], g[core.G_DESCENT_LOW_ALT] = self.home_ned[2], low_alt
+            g[core.G_DESCENT_HIGH], g[core.G_DESCENT_SLOW] = high, slow
         else:
             g[core.G_PATH] = core.PATH_LINE
             fast.set(core.PATH0, path.q)

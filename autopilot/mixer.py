@@ -74,18 +74,22 @@ class MixerOutput(NamedTuple):
 
 def output_from(f: Any) -> MixerOutput:
     """The mixer output held in a flight-core state array (:mod:`autopilot.core`)."""
-    v = f[core.O_ROTOR:core.O_LIMIT_THRUST + 1]
-    if not isinstance(v, list):
-        v = v.tolist()
-    return MixerOutput((v[0], v[1], v[2], v[3]), v[8] != 0.0, v[9] != 0.0, int(v[10]), (v[4], v[5], v[6], v[7]))
+    w = f[core.O_ROTOR:core.O_ROTOR + 4]
+    a = f[core.O_ACT:core.O_ACT + 4]
+    if not isinstance(w, list):
+        w, a = w.tolist(), a.tolist()
+    return MixerOutput((w[0], w[1], w[2], w[3]), f[core.O_LIMIT_RP] != 0.0, f[core.O_LIMIT_YAW] != 0.0,
+                       int(f[core.O_LIMIT_THRUST]), (a[0], a[1], a[2], a[3]))
 
 
 def write_output(f: Any, out: MixerOutput) -> None:
     """Put ``out`` into a flight-core state array."""
-    values = (*out.rotor_speed, *out.actuator, 1.0 if out.limit_rp else 0.0, 1.0 if out.limit_yaw else 0.0,
-              float(out.limit_thrust))
-    for i, v in enumerate(values):
-        f[core.O_ROTOR + i] = v
+    for i in range(4):
+        f[core.O_ROTOR + i] = out.rotor_speed[i]
+        f[core.O_ACT + i] = out.actuator[i]
+    f[core.O_LIMIT_RP] = 1.0 if out.limit_rp else 0.0
+    f[core.O_LIMIT_YAW] = 1.0 if out.limit_yaw else 0.0
+    f[core.O_LIMIT_THRUST] = float(out.limit_thrust)
 
 
 class Motors:
@@ -149,10 +153,12 @@ class Motors:
     def write_config(self, g: Any) -> None:
         """This mixer's factors and motor settings into a flight-core configuration array
         (:mod:`autopilot.core`)."""
-        values = (*self.roll_factor, *self.pitch_factor, *self.yaw_factor, self.expo, self.spin_min, self.spin_max,
-                  self.yaw_headroom, self.omega_max)
-        for i, v in enumerate(values):
-            g[core.G_ROLL_F + i] = v
+        for i in range(4):
+            g[core.G_ROLL_F + i] = self.roll_factor[i]
+            g[core.G_PITCH_F + i] = self.pitch_factor[i]
+            g[core.G_YAW_F + i] = self.yaw_factor[i]
+        g[core.G_EXPO], g[core.G_SPIN_MIN], g[core.G_SPIN_MAX] = self.expo, self.spin_min, self.spin_max
+        g[core.G_YAW_HEADROOM], g[core.G_OMEGA_MAX] = self.yaw_headroom, self.omega_max
 
     def output(self, roll: float, pitch: float, yaw: float, throttle: float, throttle_avg_max: float) -> MixerOutput:
         """AP_MotorsMatrix::output_armed_stabilizing (no voltage compensation, no lost-motor handling): the

@@ -52,23 +52,25 @@ class PID:
     def set_gains(self, kp: float, ki: float, kd: float = 0.0, ff: float = 0.0,
                   imax: float = _INF, d_cutoff_hz: float = 0.0) -> None:
         check_gains(kp, ki, kd, ff, imax, d_cutoff_hz)
-        self._g[0:6] = [kp, ki, kd, ff, imax, d_cutoff_hz]
+        g = self._g
+        g[core.GP_KP], g[core.GP_KI], g[core.GP_KD], g[core.GP_FF] = kp, ki, kd, ff
+        g[core.GP_IMAX], g[core.GP_FLTD] = imax, d_cutoff_hz
 
     def set_output_limits(self, out_min: float, out_max: float) -> None:
         if not out_min <= out_max:
             raise ValueError(f"PID output limits need min <= max, got {out_min!r} > {out_max!r}")
         g = self._g
-        g[6] = out_min
-        g[7] = out_max
+        g[core.GP_MIN] = out_min
+        g[core.GP_MAX] = out_max
 
-    kp = property(lambda self: self._g[0])
-    ki = property(lambda self: self._g[1])
-    kd = property(lambda self: self._g[2])
-    ff = property(lambda self: self._g[3])
-    imax = property(lambda self: self._g[4])
-    d_cutoff_hz = property(lambda self: self._g[5])
-    out_min = property(lambda self: self._g[6])
-    out_max = property(lambda self: self._g[7])
+    kp = property(lambda self: self._g[core.GP_KP])
+    ki = property(lambda self: self._g[core.GP_KI])
+    kd = property(lambda self: self._g[core.GP_KD])
+    ff = property(lambda self: self._g[core.GP_FF])
+    imax = property(lambda self: self._g[core.GP_IMAX])
+    d_cutoff_hz = property(lambda self: self._g[core.GP_FLTD])
+    out_min = property(lambda self: self._g[core.GP_MIN])
+    out_max = property(lambda self: self._g[core.GP_MAX])
     integrator = property(lambda self: self._s[core.P_I])
     derivative = property(lambda self: self._s[core.P_D])
     output = property(lambda self: self._s[core.P_OUT])
@@ -76,8 +78,10 @@ class PID:
 
     def reset(self, integrator: float = 0.0) -> None:
         """Forget the past (on arming, mode change); optionally preload the integrator."""
-        imax = self._g[4]
-        self._s[:] = [max(-imax, min(imax, integrator)), 0.0, 0.0, 0.0, 0.0, 0.0]
+        imax = self._g[core.GP_IMAX]
+        state = [0.0] * core.PID_SIZE
+        state[core.P_I] = max(-imax, min(imax, integrator))
+        self._s[:] = state
 
     def update(self, target: float, measurement: float, dt: float, limit: bool = False) -> float:
         """Advance the loop by ``dt`` seconds and return the new output.

@@ -33,10 +33,10 @@ CM = core.CM        # ArduCopter's position controller works in cm
 
 
 def _gains(params: ParamSource, group: str, out_limit: float = math.inf) -> list[float]:
-    values = [params[group + "_P"], params[group + "_I"], params[group + "_D"], params[group + "_FF"],
-              params[group + "_IMAX"], params[group + "_FLTD"]]
+    values = (params[group + "_P"], params[group + "_I"], params[group + "_D"], params[group + "_FF"],
+              params[group + "_IMAX"], params[group + "_FLTD"])
     check_gains(*values)
-    return values + [-out_limit, out_limit]
+    return core.gain_set(*values, -out_limit, out_limit)
 
 
 class HorizontalController:
@@ -48,11 +48,14 @@ class HorizontalController:
         self.lean_max = math.radians(params.scaled("ANGLE_MAX"))
         fast = self.fast
         fast.configure(core.G_HPID, _gains(params, "PSC_VELXY"))
-        fast.configure(core.G_HPOS_P, (params["PSC_POSXY_P"], params.scaled("WPNAV_SPEED"), self.lean_max))
+        g = fast.g
+        g[core.G_HPOS_P], g[core.G_SPEED_MAX], g[core.G_LEAN_MAX] = (params["PSC_POSXY_P"], params.scaled("WPNAV_SPEED"),
+                                                                     self.lean_max)
 
     def reset(self) -> None:
         fast = self.fast
-        fast.set(core.H_PID_N, [0.0] * (2 * core.PID_SIZE))
+        core.pid_reset(fast.f, core.H_PID_N)
+        core.pid_reset(fast.f, core.H_PID_E)
         fast.f[core.H_LIMITED] = 0.0
 
     @property
@@ -92,8 +95,9 @@ class VerticalController:
         accel_max = params.scaled("WPNAV_ACCEL_Z")               # [m/s^2], limit of the acceleration target
         fast.configure(core.G_VPID_VEL, _gains(params, "PSC_VELZ", accel_max * CM))
         fast.configure(core.G_VPID_ACC, _gains(params, "PSC_ACCZ"))
-        fast.configure(core.G_VPOS_P, (params["PSC_POSZ_P"], params.scaled("WPNAV_SPEED_UP"),
-                                       params.scaled("WPNAV_SPEED_DN"), params["PSC_ACCZ_FLTE"]))
+        g = fast.g
+        g[core.G_VPOS_P], g[core.G_SPEED_UP] = params["PSC_POSZ_P"], params.scaled("WPNAV_SPEED_UP")
+        g[core.G_SPEED_DN], g[core.G_ACC_FILTER] = params.scaled("WPNAV_SPEED_DN"), params["PSC_ACCZ_FLTE"]
 
     def reset(self, accel_meas: float = 0.0) -> None:
         core.vertical_reset(self.fast.f, accel_meas)

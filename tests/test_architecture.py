@@ -156,3 +156,25 @@ def test_the_firmware_is_the_vehicle_the_link_layer_is_typed_against():
         assert members, protocol
         missing = [n for n in sorted(members) if not hasattr(fw, n)]
         assert not missing, f"{protocol.__name__}: the firmware has no {missing}"
+
+
+def test_every_layout_constant_names_its_field():
+    """Each flat array is declared once, by name (autopilot.layout.Layout): the module constant of every field
+    holds that field's offset, so no offset is typed by hand or drifts from its declaration."""
+    import importlib
+
+    from autopilot.layout import Layout
+
+    modules = ["autopilot.hal", "autopilot.core.layout", "sitl.world.dynamics", "sitl.world.sensorkernel",
+               "sitl.core.flightcore"]
+    seen = 0
+    for name in modules:
+        module = importlib.import_module(name)
+        layouts = [v for v in vars(module).values() if isinstance(v, Layout)]
+        assert layouts, f"{name} declares no layout"
+        for layout in layouts:
+            for field, (offset, _width) in layout.fields.items():
+                assert getattr(module, field, None) == offset, f"{name}.{field} is not the offset of {layout.what}'s {field}"
+                seen += 1
+            assert sum(w for _, w in layout.fields.values()) == layout.size
+    assert seen > 300

@@ -13,6 +13,7 @@ from autopilot.estimator import GRAVITY
 from autopilot.fence import ALT_MAX, ALT_MIN, CIRCLE, POLYGON
 from autopilot.fields import saturate
 from autopilot.geo import ned_to_global
+from autopilot.hal import R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_YAW
 from autopilot.interfaces import VehicleView
 from autopilot.mavlink.codec import Message, mavlink
 from autopilot.mavlink.terrain import terrain_report
@@ -217,16 +218,17 @@ def msg_VIBRATION(fw: VehicleView) -> Message:
 def msg_AHRS2(fw: VehicleView) -> Message:
     """The simulator's attitude and position (ArduPilot SITL sends its SIM backend's here)."""
     sim = fw.est.status.sim_state()
-    loc = ned_to_global(fw.origin, sim[9], sim[10], sim[11])
-    return mavlink.MAVLink_ahrs2_message(sim[0], sim[1], sim[2], loc.alt_amsl, int(round(loc.lat_deg * 1e7)),
+    loc = ned_to_global(fw.origin, sim[R_POS], sim[R_POS + 1], sim[R_POS + 2])
+    return mavlink.MAVLink_ahrs2_message(sim[R_ROLL], sim[R_PITCH], sim[R_YAW], loc.alt_amsl, int(round(loc.lat_deg * 1e7)),
                                          int(round(loc.lon_deg * 1e7)))
 
 
 def msg_SIMSTATE(fw: VehicleView) -> Message:
     """The simulator's true state (ArduPilot SITL's SIMSTATE): attitude, IMU truth, position."""
     sim = fw.est.status.sim_state()
-    loc = ned_to_global(fw.origin, sim[9], sim[10], sim[11])
-    return mavlink.MAVLink_simstate_message(sim[0], sim[1], sim[2], sim[6], sim[7], sim[8], sim[3], sim[4], sim[5],
+    loc = ned_to_global(fw.origin, sim[R_POS], sim[R_POS + 1], sim[R_POS + 2])
+    return mavlink.MAVLink_simstate_message(sim[R_ROLL], sim[R_PITCH], sim[R_YAW], sim[R_ACCEL], sim[R_ACCEL + 1],
+                                            sim[R_ACCEL + 2], sim[R_RATE], sim[R_RATE + 1], sim[R_RATE + 2],
                                             int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7)))
 
 

@@ -1,0 +1,215 @@
+"""The flight core's arrays, each field declared once by name (:class:`autopilot.layout.Layout`).
+
+The firmware owns them (:class:`autopilot.core.loop.FastLoop`), float64:
+
+* the state ``f`` (:data:`F`): the estimate (``E_*``), the attitude loop's rate targets and the rate PIDs'
+  outputs, the three rate PIDs (each a :data:`PID` block: integrator, derivative, output, last signal,
+  has-last flag, saturated), the mixer's output and the throttle (``O_*``), the position and altitude
+  loops' PIDs, targets and throttle (``H_*``, ``V_*``), the hover throttle, the mode's straight-line path
+  while the flight core flies it (a :data:`PATH` block), and the navigation filter's state (``K_*``,
+  its history a ring of :data:`RING` rows).
+* the configuration ``g`` (:data:`G`): gains and limits from the parameters (each PID's a :data:`GAINS`
+  block), the task periods, and what the mode asked for (the kinds of target and the targets: constant
+  over a run of quiet periods, but for the position, velocity and acceleration a path flown in the
+  flight core gives at the mode's turns).
+* the readings ``rd``: :data:`autopilot.hal.READINGS`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import MutableSequence
+
+from autopilot.hal import R_ROLL, R_VEL
+from autopilot.layout import Layout
+
+GRAVITY = 9.80665  # [m/s^2] what the firmware assumes (ArduPilot's GRAVITY_MSS)
+
+#: a flight-core array (a numpy float64 array compiled, a list plain): floats by index
+Floats = MutableSequence[float]
+
+# --- a PID's state and its gains (blocks inside f and g) ---------------------------------------------------
+PID = Layout("a PID's state")
+P_I, P_D, P_OUT, P_LAST, P_HAS_LAST, P_SAT = PID.fields_of("P_I", "P_D", "P_OUT", "P_LAST", "P_HAS_LAST", "P_SAT")
+PID_SIZE = PID.size
+
+GAINS = Layout("a PID's gains")
+GP_KP, GP_KI, GP_KD, GP_FF, GP_IMAX, GP_FLTD, GP_MIN, GP_MAX = GAINS.fields_of(
+    "GP_KP", "GP_KI", "GP_KD", "GP_FF", "GP_IMAX", "GP_FLTD", "GP_MIN", "GP_MAX")   # (GP_FLTD: the D cut-off [Hz])
+G_PID_SIZE = GAINS.size
+
+# --- a straight-line path (autopilot.navigation.StraightLinePath), a block inside f ------------------------------
+PATH = Layout("a straight-line path")
+Q_START = PATH.field("Q_START", 3)           # NED [m]
+Q_END = PATH.field("Q_END", 3)               # NED [m]
+Q_UNIT = PATH.field("Q_UNIT", 3)             # the unit vector along it
+Q_LENGTH, Q_SPEED_MAX, Q_ACCEL_MAX, Q_P, Q_END_SPEED, Q_PAUSED = PATH.fields_of(
+    "Q_LENGTH", "Q_SPEED_MAX", "Q_ACCEL_MAX", "Q_P", "Q_END_SPEED", "Q_PAUSED")
+Q_S, Q_V, Q_A = PATH.fields_of("Q_S", "Q_V", "Q_A")   # the reference: distance along [m], speed [m/s], accel [m/s^2]
+Q_POS = PATH.field("Q_POS", 3)               # the reference NED: position, velocity, acceleration
+Q_VEL = PATH.field("Q_VEL", 3)
+Q_ACCEL = PATH.field("Q_ACCEL", 3)
+PATH_LEN = PATH.size
+
+# --- one axis's position/velocity covariance (a block inside f, per axis N, E, D) -----------------------------------
+COV = Layout("an axis's covariance")
+COV_PP, COV_PV, COV_VV = COV.fields_of("COV_PP", "COV_PV", "COV_VV")
+COV_AXIS = COV.size
+
+# --- a row of the navigation filter's history ------------------------------------------------------------------
+RING = Layout("a row of the estimate's history")
+KR_POS = RING.field("KR_POS", 3)             # position NED [m]
+KR_VEL = RING.field("KR_VEL", 3)             # velocity NED [m/s]
+RING_ROW = RING.size
+RING_N = 101                                 # rows (0.25 s at 400 Hz: GPS1_DELAY_MS up to 250)
+
+#: the readings the simulator's own state fills (R_ROLL .. R_VEL: SIMSTATE, AHRS2, the SIM backend)
+SIM_READINGS = R_VEL + 3 - R_ROLL
+
+# --- f: the state ---------------------------------------------------------------------------------------
+F = Layout("the flight core's state f")
+E_ROLL, E_PITCH, E_YAW, E_P, E_Q, E_R, E_X, E_Y, E_Z, E_VX, E_VY, E_VZ, E_AX, E_AY, E_AZ = F.fields_of(
+    "E_ROLL", "E_PITCH", "E_YAW", "E_P", "E_Q", "E_R", "E_X", "E_Y", "E_Z", "E_VX", "E_VY", "E_VZ", "E_AX", "E_AY",
+    "E_AZ")
+E_CR, E_SR, E_CP, E_SP, E_CY, E_SY = F.fields_of("E_CR", "E_SR", "E_CP", "E_SP", "E_CY", "E_SY")
+E_FX = F.field("E_FX", 3)                    # the specific force FRD the estimate was made from
+A_RATE_T = F.field("A_RATE_T", 3)            # the attitude loop's body-rate targets [rad/s]
+A_ACCEL_T = F.field("A_ACCEL_T", 3)          # the rate loop's outputs, normalised
+A_PID_ROLL = F.field("A_PID_ROLL", PID_SIZE)     # the rate PIDs
+A_PID_PITCH = F.field("A_PID_PITCH", PID_SIZE)
+A_PID_YAW = F.field("A_PID_YAW", PID_SIZE)
+O_ROTOR = F.field("O_ROTOR", 4)              # the mixer: rotor-speed commands [rad/s]
+O_ACT = F.field("O_ACT", 4)                  # actuator 0..1
+O_LIMIT_RP, O_LIMIT_YAW, O_LIMIT_THRUST, O_THROTTLE = F.fields_of("O_LIMIT_RP", "O_LIMIT_YAW", "O_LIMIT_THRUST",
+                                                                 "O_THROTTLE")
+H_PID_N = F.field("H_PID_N", PID_SIZE)       # the horizontal velocity PIDs (cm/s -> cm/s^2)
+H_PID_E = F.field("H_PID_E", PID_SIZE)
+H_VEL_T = F.field("H_VEL_T", 2)              # the horizontal velocity [m/s] and acceleration [m/s^2] targets NE
+H_ACCEL_T = F.field("H_ACCEL_T", 2)
+H_ROLL_T, H_PITCH_T, H_LIMITED = F.fields_of("H_ROLL_T", "H_PITCH_T", "H_LIMITED")   # lean targets [rad]; lean limit hit
+V_PID_VEL = F.field("V_PID_VEL", PID_SIZE)   # the vertical velocity and acceleration PIDs
+V_PID_ACC = F.field("V_PID_ACC", PID_SIZE)
+V_ACCEL_MEAS, V_VEL_T, V_ACCEL_T, V_THROTTLE = F.fields_of("V_ACCEL_MEAS", "V_VEL_T", "V_ACCEL_T",
+                                                           "V_THROTTLE")   # filtered a_z, targets (NED), throttle
+HOVER = F.field("HOVER")                     # the hover throttle, learned in flight (MOT_HOVER_LEARN)
+PATH0 = F.field("PATH0", PATH_LEN)           # the mode's straight-line path while the flight core flies it
+# the navigation filter (AHRS_EKF_TYPE 3, autopilot.core.navfilter)
+K_Q = F.field("K_Q", 4)                      # attitude quaternion, body FRD to NED
+K_BIAS = F.field("K_BIAS", 3)                # gyro bias estimate [rad/s]
+K_COV = F.field("K_COV", 3 * COV_AXIS)       # per axis N, E, D: the position/velocity covariance (a COV block)
+K_BARO0, K_HGT_OFS = F.fields_of("K_BARO0", "K_HGT_OFS")   # the barometer's reference [Pa]; the height (down) it stands for [m]
+K_TR_VEL, K_TR_POS, K_TR_HGT, K_TR_MAG = F.fields_of("K_TR_VEL", "K_TR_POS", "K_TR_HGT",
+                                                     "K_TR_MAG")   # innovation test ratios (EKF3's)
+K_TIME = F.field("K_TIME")                   # the filter's clock [s]
+K_POS_PASS, K_VEL_PASS, K_HGT_PASS, K_GPS_LAST = F.fields_of("K_POS_PASS", "K_VEL_PASS", "K_HGT_PASS",
+                                                             "K_GPS_LAST")   # when each last passed; the last fix [s]
+K_STATE, K_AID = F.fields_of("K_STATE", "K_AID")   # 0 not aligned, 1 aligned; 0 no aiding (AID_NONE), 1 GPS
+K_POS_TIMEOUT, K_VEL_TIMEOUT, K_HGT_TIMEOUT = F.fields_of("K_POS_TIMEOUT", "K_VEL_TIMEOUT", "K_HGT_TIMEOUT")
+K_CONST_POS = F.field("K_CONST_POS", 2)      # AID_NONE's held position NE [m]
+K_CONST_T = F.field("K_CONST_T")             # when it was last fused [s]
+K_VIBE_FLOOR = F.field("K_VIBE_FLOOR", 3)    # AP_InertialSensor's vibration: the accel's 5 Hz floor ...
+K_VIBE_SQ = F.field("K_VIBE_SQ", 3)          # ... and its 2 Hz mean square
+# the sensors as the firmware last read them
+K_SNS_GYRO = F.field("K_SNS_GYRO", 3)        # [rad/s] FRD
+K_SNS_ACCEL = F.field("K_SNS_ACCEL", 3)      # [m/s^2] FRD
+K_SNS_MAG = F.field("K_SNS_MAG", 3)          # [gauss] FRD
+K_SNS_PRESSURE, K_SNS_TEMPERATURE = F.fields_of("K_SNS_PRESSURE", "K_SNS_TEMPERATURE")   # [Pa], [degC]
+K_SNS_BATTERY_V, K_SNS_BATTERY_A = F.fields_of("K_SNS_BATTERY_V", "K_SNS_BATTERY_A")      # [V], [A]
+# the last GPS fix
+K_GPS_FIX, K_GPS_SATS, K_GPS_HDOP, K_GPS_LAT, K_GPS_LON, K_GPS_ALT = F.fields_of(
+    "K_GPS_FIX", "K_GPS_SATS", "K_GPS_HDOP", "K_GPS_LAT", "K_GPS_LON", "K_GPS_ALT")   # ([deg], [deg], [m] AMSL)
+K_GPS_VEL = F.field("K_GPS_VEL", 3)          # [m/s] NED
+K_GPS_TIME = F.field("K_GPS_TIME")           # the filter's clock when it arrived [s]
+K_SIM = F.field("K_SIM", SIM_READINGS)       # the simulator's state from the readings (R_ROLL..R_VEL: SIMSTATE, AHRS2)
+# counts of the filter's events, for its messages
+K_EV_ALIGNED, K_EV_GPS, K_EV_NO_AID, K_EV_RESET = F.fields_of("K_EV_ALIGNED", "K_EV_GPS", "K_EV_NO_AID",
+                                                              "K_EV_RESET")
+K_RING_HEAD = F.field("K_RING_HEAD")
+K_PREV_GPS_V = F.field("K_PREV_GPS_V", 3)    # the last fix's velocity, and the estimate's at its time
+K_PREV_INS_V = F.field("K_PREV_INS_V", 3)
+K_ACC_BIAS = F.field("K_ACC_BIAS")           # the accelerometer's vertical bias estimate (earth frame) [m/s^2]
+K_BARO_N = F.field("K_BARO_N")               # barometer samples in the ground calibration so far
+K_BARO_T, K_MAG_T = F.fields_of("K_BARO_T", "K_MAG_T")   # when the barometer and the compass last gave a sample [s]
+K_RING = F.field("K_RING", RING_ROW * RING_N)   # the estimate's history, RING rows
+F_LEN = F.size
+
+# --- g: the configuration -------------------------------------------------------------------------------
+G = Layout("the flight core's configuration g")
+G_PID_ROLL = G.field("G_PID_ROLL", G_PID_SIZE)   # the rate PIDs' gains
+G_PID_PITCH = G.field("G_PID_PITCH", G_PID_SIZE)
+G_PID_YAW = G.field("G_PID_YAW", G_PID_SIZE)
+G_ANGLE_P = G.field("G_ANGLE_P", 3)          # ATC_ANG_*_P, roll pitch yaw
+G_RATE_MAX = G.field("G_RATE_MAX", 3)        # ATC_RATE_*_MAX [rad/s]
+G_SLEW_YAW = G.field("G_SLEW_YAW")           # ATC_SLEW_YAW [rad/s]
+G_ACCEL_MAX = G.field("G_ACCEL_MAX", 3)      # ATC_ACCEL_*_MAX [rad/s^2]
+G_ROLL_F = G.field("G_ROLL_F", 4)            # the mixer's factors per motor
+G_PITCH_F = G.field("G_PITCH_F", 4)
+G_YAW_F = G.field("G_YAW_F", 4)
+G_EXPO, G_SPIN_MIN, G_SPIN_MAX, G_YAW_HEADROOM, G_OMEGA_MAX = G.fields_of(
+    "G_EXPO", "G_SPIN_MIN", "G_SPIN_MAX", "G_YAW_HEADROOM", "G_OMEGA_MAX")
+G_COS_TILT_MIN = G.field("G_COS_TILT_MIN")
+G_XY = G.field("G_XY")                       # the horizontal target: XY_POS, XY_VEL, XY_ANGLE or XY_RATE
+G_ROLL_T, G_PITCH_T, G_YAW_T, G_YAW_RATE_FF = G.fields_of("G_ROLL_T", "G_PITCH_T", "G_YAW_T",
+                                                          "G_YAW_RATE_FF")   # XY_ANGLE's lean angles; the heading [rad]
+G_RATE_FRD = G.field("G_RATE_FRD", 3)        # XY_RATE's body-rate targets
+G_Z = G.field("G_Z")                         # the vertical target: Z_POS, Z_VEL or Z_THRUST
+G_BOOST, G_THRUST = G.fields_of("G_BOOST", "G_THRUST")   # the angle boost applies (1/0); Z_THRUST's throttle
+G_SYSID_RATE = G.field("G_SYSID_RATE", 3)    # SYSTEMID's injections
+G_SYSID_MIX = G.field("G_SYSID_MIX", 3)
+G_ACTIVE = G.field("G_ACTIVE")               # 1: the cascade flies the vehicle (armed, not landed, motors not stopped)
+G_DT = G.field("G_DT")                       # the loop period: the rate task's dt [s]
+G_DT_ATT, G_ATT_DIV = G.fields_of("G_DT_ATT", "G_ATT_DIV")   # the attitude task's dt [s] and its divider of the loop rate
+G_DT_XY, G_XY_DIV, G_DT_Z, G_Z_DIV = G.fields_of("G_DT_XY", "G_XY_DIV", "G_DT_Z", "G_Z_DIV")   # position_xy's, altitude's
+G_POS_T = G.field("G_POS_T", 3)              # the position target NED [m]
+G_VEL_FF = G.field("G_VEL_FF", 3)            # velocity [m/s]
+G_ACCEL_FF = G.field("G_ACCEL_FF", 2)        # acceleration NE [m/s^2]
+G_HPID = G.field("G_HPID", G_PID_SIZE)       # the horizontal velocity PIDs' gains (both axes)
+G_HPOS_P, G_SPEED_MAX, G_LEAN_MAX = G.fields_of("G_HPOS_P", "G_SPEED_MAX", "G_LEAN_MAX")   # PSC_POSXY_P, WPNAV_SPEED [m/s], ANGLE_MAX [rad]
+G_VPID_VEL = G.field("G_VPID_VEL", G_PID_SIZE)   # the vertical PIDs' gains
+G_VPID_ACC = G.field("G_VPID_ACC", G_PID_SIZE)
+G_VPOS_P, G_SPEED_UP, G_SPEED_DN, G_ACC_FILTER = G.fields_of("G_VPOS_P", "G_SPEED_UP", "G_SPEED_DN",
+                                                             "G_ACC_FILTER")   # PSC_POSZ_P, [m/s], [m/s], PSC_ACCZ_FLTE
+G_HOVER_LEARN = G.field("G_HOVER_LEARN")     # MOT_HOVER_LEARN
+G_LAND_WATCH, G_LAND_DIV = G.fields_of("G_LAND_WATCH", "G_LAND_DIV")   # 1: stop at the land detector's trigger; its divider
+G_PATH, G_MODE_DIV, G_DT_MODE = G.fields_of("G_PATH", "G_MODE_DIV", "G_DT_MODE")   # what the core flies for the mode: PATH_*
+G_DESCENT_HOME_D, G_DESCENT_LOW_ALT, G_DESCENT_HIGH, G_DESCENT_SLOW = G.fields_of(
+    "G_DESCENT_HOME_D", "G_DESCENT_LOW_ALT", "G_DESCENT_HIGH", "G_DESCENT_SLOW")   # home down, LAND_ALT_LOW [m], speeds [m/s]
+G_SRTL_WATCH, G_SRTL_DIV, G_SRTL_ACCURACY = G.fields_of("G_SRTL_WATCH", "G_SRTL_DIV", "G_SRTL_ACCURACY")
+G_SRTL_LAST = G.field("G_SRTL_LAST", 3)      # the last breadcrumb NED [m]
+G_EKF_TYPE = G.field("G_EKF_TYPE")           # AHRS_EKF_TYPE: 3 the navigation filter on the sensors, 10 the simulator's state
+G_GPS_LAG = G.field("G_GPS_LAG")             # the GPS's lag the filter compensates [loop periods] (GPS1_DELAY_MS)
+G_ORIGIN = G.field("G_ORIGIN", 3)            # the EKF origin: lat, lon [deg], alt [m]
+G_LAT_M, G_LON_M = G.fields_of("G_LAT_M", "G_LON_M")   # metres per degree
+G_DECL = G.field("G_DECL")                   # the declination [rad] (COMPASS_DEC, or the WMM's)
+G_TILT_P, G_YAW_P, G_BIAS_I, G_GPS_TILT = G.fields_of("G_TILT_P", "G_YAW_P", "G_BIAS_I", "G_GPS_TILT")
+G_ACC_NSE, G_VEL_NSE, G_VELD_NSE, G_POS_NSE, G_ALT_NSE = G.fields_of(
+    "G_ACC_NSE", "G_VEL_NSE", "G_VELD_NSE", "G_POS_NSE", "G_ALT_NSE")   # EK3_*_NSE
+G_VEL_GATE, G_POS_GATE, G_HGT_GATE, G_MAG_GATE = G.fields_of(
+    "G_VEL_GATE", "G_POS_GATE", "G_HGT_GATE", "G_MAG_GATE")   # EK3_*_I_GATE / 100 [sigma]
+G_MAG_NSE, G_GLITCH_RAD, G_NOAID_NSE = G.fields_of("G_MAG_NSE", "G_GLITCH_RAD",
+                                                   "G_NOAID_NSE")   # EK3_MAG_M_NSE [gauss], EK3_GLITCH_RAD [m], EK3_NOAID_M_NSE
+G_RETRY_S, G_TILT_DRIFT_S = G.fields_of("G_RETRY_S", "G_TILT_DRIFT_S")   # EKF3's retry and tilt drift limits [s]
+G_TILT_P_FREE, G_BIAS_GPS = G.fields_of("G_TILT_P_FREE", "G_BIAS_GPS")   # the accel's pull without GPS; the GPS tilt's bias share
+G_ACC_BIAS_I = G.field("G_ACC_BIAS_I")       # the vertical accelerometer bias's integral gain on the height innovation
+G_TWITCH, G_TWITCH_AXIS, G_TWITCH_RATE = G.fields_of("G_TWITCH", "G_TWITCH_AXIS",
+                                                     "G_TWITCH_RATE")   # AUTOTUNE's twitch: TWITCH_*; body axis (0-2); [rad/s]
+G_LEN = G.size
+
+# --- what the values of some fields mean ------------------------------------------------------------------------
+EKF_TYPE_SIM = 10.0              # AHRS_EKF_TYPE 10: fly on the simulator's state (ArduPilot SITL's SIM backend)
+PATH_NONE, PATH_LINE, PATH_DESCENT = 0.0, 1.0, 2.0   # G_PATH: nothing; a straight line (f[PATH0]); a landing
+XY_POS, XY_VEL, XY_ANGLE, XY_RATE = 0.0, 1.0, 2.0, 3.0    # G_XY (autopilot.control.Targets.xy)
+Z_POS, Z_VEL, Z_THRUST = 0.0, 1.0, 2.0                     # G_Z (autopilot.control.Targets.z)
+# G_TWITCH: no twitch; an angle step (the angle loop's rate targets unslewed: AC_AttitudeControl without its
+# input shaping, use_sqrt_controller(false)); a body-rate step on one axis, the others' rates held at zero
+# (input_rate_step_bf_roll_pitch_yaw)
+TWITCH_NONE, TWITCH_ANGLE, TWITCH_RATE = 0.0, 1.0, 2.0
+
+
+def gain_set(kp: float, ki: float, kd: float, ff: float, imax: float, fltd: float, out_min: float = -math.inf,
+             out_max: float = math.inf) -> list[float]:
+    """A PID's gains as a :data:`GAINS` block."""
+    block = [0.0] * G_PID_SIZE
+    block[GP_KP], block[GP_KI], block[GP_KD], block[GP_FF] = kp, ki, kd, ff
+    block[GP_IMAX], block[GP_FLTD], block[GP_MIN], block[GP_MAX] = imax, fltd, out_min, out_max
+    return block

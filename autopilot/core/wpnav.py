@@ -1,0 +1,124 @@
+"""AC_WPNav's straight-line paths and the landing descent over the flight core's arrays: the reference moving
+along a line (the square-root controller on the remaining distance, within the speed and acceleration
+limits), and what a mode's task does at its turns while the flight core flies for it (``G_PATH``)."""
+
+from __future__ import annotations
+
+import math
+
+from autopilot.core.control_math import sqrt_controller
+from autopilot.core.layout import (
+    E_Z,
+    G_ACCEL_FF,
+    G_DESCENT_HIGH,
+    G_DESCENT_HOME_D,
+    G_DESCENT_LOW_ALT,
+    G_DESCENT_SLOW,
+    G_DT_MODE,
+    G_MODE_DIV,
+    G_PATH,
+    G_POS_T,
+    G_VEL_FF,
+    PATH0,
+    PATH_DESCENT,
+    PATH_LINE,
+    PATH_NONE,
+    Q_A,
+    Q_ACCEL,
+    Q_ACCEL_MAX,
+    Q_END,
+    Q_END_SPEED,
+    Q_LENGTH,
+    Q_P,
+    Q_PAUSED,
+    Q_POS,
+    Q_S,
+    Q_SPEED_MAX,
+    Q_START,
+    Q_UNIT,
+    Q_V,
+    Q_VEL,
+    Floats,
+)
+
+ARRIVED_M = 0.005          # the reference snaps to the end this close, once slow
+ARRIVED_MPS = 0.01
+
+
+def path_advance(q: Floats, b: int, dt: float) -> None:
+    """StraightLinePath.advance of the path whose values start at ``q[b]`` (Q_*): the reference moves by
+    ``dt`` -- its speed along the line ArduPilot's square-root controller on the remaining distance (or
+    towards the end speed), within the speed limit, accelerating at most at the limit (braking twice it);
+    paused it slows to a stop -- and the position, velocity and acceleration it gives are written."""
+    length, end_speed = q[b + Q_LENGTH], q[b + Q_END_SPEED]
+    remaining = length - q[b + Q_S]
+    v_old = q[b + Q_V]
+    if remaining <= ARRIVED_M and (v_old <= ARRIVED_MPS or end_speed > 0.0):      # arrived: at the end
+        q[b + Q_S], q[b + Q_V], q[b + Q_A] = length, end_speed, 0.0
+        for i in range(3):
+            q[b + Q_POS + i] = q[b + Q_END + i]
+            q[b + Q_VEL + i] = q[b + Q_UNIT + i] * end_speed
+            q[b + Q_ACCEL + i] = 0.0
+        return
+    a_max, speed_max = q[b + Q_ACCEL_MAX], q[b + Q_SPEED_MAX]
+    paused = q[b + Q_PAUSED] != 0.0
+    if paused:
+        v_wanted = 0.0
+    else:
+        if end_speed > 0.0:
+            w = math.sqrt(end_speed * end_speed + 2.0 * a_max * remaining)
+        else:
+            w = sqrt_controller(remaining, q[b + Q_P], a_max)
+        v_wanted = w if w < speed_max else speed_max
+    if v_old < v_wanted:
+        x = v_old + a_max * dt
+        v = x if x < v_wanted else v_wanted
+    else:
+        x = v_old - (a_max if paused else 2.0 * a_max) * dt
+        v = x if x > v_wanted else v_wanted
+    a = (v - v_old) / dt
+    s = q[b + Q_S] + v * dt
+    s = s if s < length else length
+    q[b + Q_V], q[b + Q_A], q[b + Q_S] = v, a, s
+    for i in range(3):
+        u = q[b + Q_UNIT + i]
+        q[b + Q_ACCEL + i] = u * a
+        q[b + Q_POS + i] = q[b + Q_START + i] + u * s
+        q[b + Q_VEL + i] = u * v
+
+
+def descent_speed(alt: float, high: float, low_alt: float, slow: float) -> float:
+    """The landing descent's speed [m/s, down] at ``alt`` [m] above home: ``high`` above ``low_alt``, else
+    ``slow`` (ArduCopter's land_run_vertical_control with LAND_SPEED_HIGH / LAND_ALT_LOW / LAND_SPEED)."""
+    return high if alt > low_alt else slow
+
+
+def mode_path(f: Floats, g: Floats, tick: int) -> None:
+    """The mode task's turn in loop period ``tick`` while the flight core flies for the mode (``G_PATH``):
+    what the mode's run would do -- along a straight line :func:`path_advance`, the reference its position,
+    velocity and (NE) acceleration targets; in a landing descent the altitude target where the vehicle is
+    and the descent speed -- for autopilot.control.Cascade.prepare's targets."""
+    kind = g[G_PATH]
+    if kind == PATH_NONE or tick % int(g[G_MODE_DIV]) != 0:
+        return
+    if kind == PATH_DESCENT:
+        g[G_POS_T + 2] = f[E_Z]
+        g[G_VEL_FF + 2] = descent_speed(g[G_DESCENT_HOME_D] - f[E_Z], g[G_DESCENT_HIGH], g[G_DESCENT_LOW_ALT],
+                                        g[G_DESCENT_SLOW])
+        return
+    path_advance(f, PATH0, g[G_DT_MODE])
+    for i in range(3):
+        g[G_POS_T + i] = f[PATH0 + Q_POS + i]
+        g[G_VEL_FF + i] = f[PATH0 + Q_VEL + i]
+    g[G_ACCEL_FF], g[G_ACCEL_FF + 1] = f[PATH0 + Q_ACCEL], f[PATH0 + Q_ACCEL + 1]
+
+
+def path_ended(f: Floats, g: Floats) -> bool:
+    """The straight line the flight core flies (``G_PATH``) is at its end (or so close that the next
+    advance snaps there): what follows is the mode's to decide, so a run of quiet periods stops.  (A descent
+    ends at touchdown: the land detector's watch stops the run.)"""
+    return g[G_PATH] == PATH_LINE and f[PATH0 + Q_LENGTH] - f[PATH0 + Q_S] <= ARRIVED_M
+
+
+#: the functions of this module compiled into the flight core, callees before callers
+COMPILED = (path_advance, descent_speed, mode_path, path_ended)
