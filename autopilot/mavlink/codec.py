@@ -76,6 +76,17 @@ class FrameDecoder:
     def buffered(self) -> int:
         return len(self._buf)
 
+    def peek_id(self) -> int | None:
+        """The message id of the next frame's header, whole or not yet (None: no header buffered); nothing is
+        consumed, nothing checked -- :meth:`next` decides whether it is a frame."""
+        buf = self._buf
+        start = _find_stx(buf)
+        if start < 0:
+            return None
+        if buf[start] == STX_V2:
+            return buf[start + 7] | buf[start + 8] << 8 | buf[start + 9] << 16 if len(buf) >= start + 10 else None
+        return buf[start + 5] if len(buf) >= start + 6 else None
+
     def next(self) -> tuple[Message, bytes] | None:
         """The next good ``(message, frame)``, or None when no complete frame is buffered."""
         buf = self._buf
@@ -100,8 +111,12 @@ class FrameDecoder:
             if len(buf) < size:
                 return None
             frame = bytes(buf[:size])
+            msgid = buf[7] | buf[8] << 8 | buf[9] << 16 if buf[0] == STX_V2 else -1
+            fast = _FAST.get(msgid)
             try:
-                msg = self._mav.decode(bytearray(frame))
+                msg = fast(frame) if fast is not None else None
+                if msg is None:            # (not one of them, or not a frame the fast way reads: pymavlink decides)
+                    msg = self._mav.decode(bytearray(frame))
             except Exception:  # noqa: BLE001 - CRC, length, payload: any failure means not a frame here
                 msg = None
             if msg is None or isinstance(msg, mavlink.MAVLink_unknown) or msg.get_type() == "BAD_DATA":
@@ -115,6 +130,38 @@ class FrameDecoder:
         self.bad_frames += 1
         self.bad_bytes += 1
         del buf[:1]
+
+
+def _fast_decoder(cls: Any) -> Callable[[bytes], Message | None]:
+    """A decoder of MAVLink 2 frames of message class ``cls`` (scalar fields only) that gives what pymavlink's
+    ``decode`` gives -- the message, its header, payload, CRC and signature flag -- at a third of its cost: the
+    messages a ground station streams at the vehicle (setpoints, RC overrides) are decoded between the flight
+    core's runs.  None when it does not read the frame (its CRC, its length): pymavlink's decode then decides."""
+    size, crc_extra, orders = cls.unpacker.size, cls.crc_extra, list(cls.orders)
+    unpack = cls.unpacker.unpack
+    header = mavlink.MAVLink_header
+    extra = _BYTE[crc_extra]
+    crc16 = _MCRF4XX
+
+    def decode(frame: bytes) -> Message | None:
+        mlen, incompat = frame[1], frame[2]
+        signed = incompat & SIGNED
+        end = 10 + mlen
+        if len(frame) != end + 2 + (SIGNATURE_LEN if signed else 0) or mlen > size:
+            return None
+        if crc16(frame[1:end] + extra, 0xFFFF) != frame[end] | frame[end + 1] << 8:
+            return None
+        payload = frame[10:end]
+        t = unpack(payload + bytes(size - mlen))
+        m = cls(*[t[i] for i in orders])
+        m._signed = False          # (the channel checks signatures on the frame: Signing.accept)
+        m._msgbuf = bytearray(frame)
+        m._payload = bytearray(frame[6:end])     # (as pymavlink's decode slices it: from byte 6, a v1 header's length)
+        m._crc = frame[end] | frame[end + 1] << 8
+        m._header = header(frame[7] | frame[8] << 8 | frame[9] << 16, incompat, frame[3], mlen, frame[4], frame[5],
+                           frame[6])
+        return m
+    return decode
 
 
 def _find_stx(buf: bytearray) -> int:
@@ -156,6 +203,14 @@ def _keep_payload(mav: mavlink.MAVLink, crc_extra: int, payload: bytes, force_ma
     """Stands in for a message's ``_pack``: keeps the payload its ``pack`` made (the frame is made here)."""
     _PAYLOAD[0] = payload
     return b""
+
+
+#: message id -> its fast decoder: the messages with scalar fields only that a ground station streams at the
+#: vehicle (the rest go through pymavlink's own decode)
+_FAST: dict[int, Callable[[bytes], Message | None]] = {} if _MCRF4XX is None else {
+    int(getattr(mavlink, f"MAVLINK_MSG_ID_{name}")): _fast_decoder(getattr(mavlink, f"MAVLink_{name.lower()}_message"))
+    for name in ("SET_POSITION_TARGET_LOCAL_NED", "SET_POSITION_TARGET_GLOBAL_INT", "RC_CHANNELS_OVERRIDE",
+                 "MANUAL_CONTROL", "HEARTBEAT")}
 
 
 def pack_unsigned(msg: Message, mav: mavlink.MAVLink) -> bytes:
