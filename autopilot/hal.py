@@ -148,12 +148,14 @@ class Link:
         self.name = name
         self.datagram = datagram          # True: every delivery holds whole packets (UDP); False: a byte stream
         self._rx: deque[bytes] = deque()
-        self._tx: list[bytes] = []
+        self._tx: list[bytes] = []               # what the firmware wrote, in order: frames, or blocks of frames
+        self._blocks: dict[int, list[int]] = {}   # a block's index in _tx -> where each of its frames ends
         self._bulk_granted: int | None = None   # (transport) room for bulk messages now; None: no limit
         self._bulk_taken = 0                    # (firmware) bulk messages written since the grant
         self.signing_exempt = False       # True: unsigned messages are taken here even with signing on
         self.on_accept = None             # transport-side taps (flight logs): called with the bytes of each
         self.on_write = None              # packet the firmware accepted, and of each packet it wrote
+        self.on_write_frames = None       # (and of each block of frames: bytes, their ends, their periods' times)
 
     # transport side
     def deliver(self, data: bytes) -> None:
@@ -172,7 +174,49 @@ class Link:
         return len(self._rx)
 
     def drain(self) -> list[bytes]:
+        """What the firmware wrote since the last drain: frames, and blocks of whole frames."""
         out, self._tx = self._tx, []
+        self._blocks = {}
+        return out
+
+    def drain_datagrams(self, max_bytes: int) -> list[bytes]:
+        """:meth:`drain` as datagrams of whole frames, each as long as it can be within ``max_bytes`` (ArduPilot
+        SITL's UDP ports send what is buffered, in whole MAVLink packets, as one datagram)."""
+        chunks, blocks = self._tx, self._blocks
+        self._tx, self._blocks = [], {}
+        out: list[bytes] = []
+        parts: list[bytes] = []
+        size = 0
+        for i, chunk in enumerate(chunks):
+            ends = blocks.get(i)
+            if ends is None:
+                if size + len(chunk) > max_bytes and parts:
+                    out.append(b"".join(parts))
+                    parts, size = [], 0
+                parts.append(chunk)
+                size += len(chunk)
+                continue
+            start = 0
+            while start < len(chunk):
+                room = max_bytes - size
+                cut = start
+                for end in ends:                       # the last frame end within the room
+                    if end <= start:
+                        continue
+                    if end - start > room:
+                        break
+                    cut = end
+                if cut == start:
+                    if parts:
+                        out.append(b"".join(parts))
+                        parts, size = [], 0
+                        continue
+                    cut = next(e for e in ends if e > start)     # (a frame longer than a datagram: alone)
+                parts.append(chunk[start:cut])
+                size += cut - start
+                start = cut
+        if parts:
+            out.append(b"".join(parts))
         return out
 
     # firmware side
@@ -201,6 +245,19 @@ class Link:
         if self.on_write is not None:
             self.on_write(data)
         self._tx.append(bytes(data))
+
+    def write_frames(self, data: bytes, ends: list[int], times: list[int]) -> None:
+        """A block of whole frames (``ends``: where each ends in ``data``; ``times``: the loop period each
+        describes [us of simulated time], for the flight logs)."""
+        if self.on_write_frames is not None:
+            self.on_write_frames(data, ends, times)
+        elif self.on_write is not None:
+            start = 0
+            for end in ends:
+                self.on_write(data[start:end])
+                start = end
+        self._blocks[len(self._tx)] = ends
+        self._tx.append(data)
 
 
 class Storage(Protocol):

@@ -7,7 +7,7 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot.mavlink.codec import FrameDecoder
 from sitl.link import network
-from sitl.link.network import TcpServer, UdpIn, UdpOut
+from sitl.link.network import DATAGRAM_BYTES, TcpServer, UdpIn, UdpOut
 
 
 def frames(n, start=0):
@@ -82,15 +82,34 @@ def test_out_endpoint_binds_loopback_and_hears_only_its_client():
         ep.close()
 
 
+def test_frames_written_between_flushes_go_in_as_few_datagrams_as_fit():
+    """As ArduPilot SITL's UDP ports: whole frames, up to DATAGRAM_BYTES a datagram, never one split."""
+    client = _udp_client()
+    ep = UdpOut("127.0.0.1", client.getsockname()[1])
+    try:
+        frames = [bytes([i]) * 100 for i in range(250)]                  # 25 kB of 100-byte frames
+        for frame in frames[:50]:
+            ep.link.write(frame)
+        ep.link.write_frames(b"".join(frames[50:]), [100 * (k + 1) for k in range(200)], [0] * 200)
+        ep.flush()
+        got = [client.recv(65535) for _ in range(3)]
+        assert [len(d) for d in got] == [DATAGRAM_BYTES, DATAGRAM_BYTES, 5000]
+        assert b"".join(got) == b"".join(frames)
+    finally:
+        ep.close()
+        client.close()
+
+
 def test_out_endpoint_whose_client_is_not_listening_stops_its_flush_at_the_refusal():
     gone = _udp_client()
     port = gone.getsockname()[1]
     gone.close()                                     # nobody listens there now: ICMP port unreachable
     ep = UdpOut("127.0.0.1", port)
+    big = DATAGRAM_BYTES // 2 + 1                     # (each write a datagram of its own: frames are bundled)
     try:
         for _ in range(3):
             for i in range(5):
-                ep.link.write(b"telemetry %d" % i)
+                ep.link.write(b"telemetry %d" % i + bytes(big))
             ep.flush()                               # the first datagram goes, the refusal stops the rest
         assert ep.unheard >= 2 and ep.errors == 0
         client = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
@@ -99,10 +118,10 @@ def test_out_endpoint_whose_client_is_not_listening_stops_its_flush_at_the_refus
         try:
             ep.flush()                               # (a refusal still pending from before is taken here)
             for i in range(5):
-                ep.link.write(b"again %d" % i)
+                ep.link.write(b"again %d" % i + bytes(big))
             ep.flush()
-            got = [client.recv(100) for _ in range(5)]
-            assert got == [b"again %d" % i for i in range(5)]
+            got = [client.recv(65535) for _ in range(5)]
+            assert got == [b"again %d" % i + bytes(big) for i in range(5)]
         finally:
             client.close()
     finally:

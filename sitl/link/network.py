@@ -12,7 +12,9 @@ are counted and ignored, and an ``--out`` whose client's port refuses stops that
 flush there (ArduPilot SITL's udpclient, a connected socket too, keeps what a
 refused send did not take), so a missing client costs the loop one datagram a
 flush, not the whole telemetry.  Whole datagrams are handed over; the firmware's
-decoder splits them into frames.
+decoder splits them into frames.  What the vehicle sends goes out as ArduPilot SITL
+sends it: the frames written since the last flush, whole, up to
+:data:`DATAGRAM_BYTES` a datagram.
 
 Exposure and bounds: an ``--out`` socket is bound to the loopback interface when its destination is on
 loopback and takes datagrams only from that destination; an ``--in`` socket answers at most
@@ -37,6 +39,9 @@ from autopilot.ratelimit import TokenBucket
 log = logging.getLogger("xquad.network")
 
 MAX_DATAGRAM = 65535
+#: what one datagram carries at most [bytes]: the frames written since the last flush, whole, as ArduPilot
+#: SITL's UDP ports send them (UARTDriver::_timer_tick: up to 10000 bytes of whole MAVLink packets a datagram)
+DATAGRAM_BYTES = 10000
 BULK_RATE = 2000.0         # bulk messages (parameter lists) per wall second a link accepts
 BULK_BURST = 64
 PEER_TIMEOUT_S = 60.0
@@ -164,8 +169,9 @@ class _Endpoint:
                 self.refused += 1
 
     def _outgoing(self) -> list[bytes]:
-        """What the link wrote since the last flush (the bulk budget brought down to what it used)."""
-        out = self.link.drain()
+        """What the link wrote since the last flush, as datagrams of whole frames (the bulk budget brought down
+        to what it used)."""
+        out = self.link.drain_datagrams(DATAGRAM_BYTES)
         room = self.link.bulk_room()
         if room is not None:
             self._bulk_tokens = max(0.0, min(self._bulk_tokens, float(room)))
