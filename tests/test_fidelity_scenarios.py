@@ -138,6 +138,33 @@ def test_compass_noise_keeps_the_heading_within_tolerance():
     assert h.vehicle.state.psi == pytest.approx(math.radians(90.0), abs=math.radians(3.0))
 
 
+def test_legs_flown_round_and_round_for_five_minutes_keep_the_attitude_and_the_heading():
+    """GUIDED legs of 20 m every 4 s round a square (the vehicle never settles, always turning the same way, as
+    a ground station's probe flies it): the filter's gyro bias stays where the gyros drift, the heading and
+    the lean within a degree of the truth, the EKF's variances low -- no EKF failsafe, no crash.  (The filter
+    used to take the manoeuvres' accelerations for tilt and bias, and lost the attitude after three minutes.)"""
+    from autopilot import core
+
+    h = Harness()
+    fw = h.firmware
+    fly_to(h, 10.0, 8.0)
+    worst_tilt = worst_yaw = 0.0
+    for k in range(75):
+        n, e = ((20.0, 0.0), (20.0, 20.0), (0.0, 20.0), (0.0, 0.0))[k % 4]
+        assert fw.guided_position((n, e, -10.0)) is None
+        for _ in range(4):
+            h.run_for(1.0)
+            s = h.vehicle.state
+            worst_tilt = max(worst_tilt, abs(s.phi - fw.est.roll), abs(s.theta - fw.est.pitch))
+            worst_yaw = max(worst_yaw, abs(math.remainder(s.psi - fw.est.yaw, 2 * math.pi)))
+    assert fw.mode.number == ModeNumber.GUIDED and fw.armed and "EKF variance" not in texts(fw)
+    assert math.degrees(worst_tilt) < 1.0 and math.degrees(worst_yaw) < 1.0
+    assert max(fw.est.status.variances()) < 0.1
+    bias = [abs(math.degrees(fw.fast.f[core.K_BIAS + i])) for i in range(3)]
+    assert max(bias) < 0.5                       # [deg/s] (SIM_DRIFT_SPEED ramps the true drift to 0.25)
+    assert abs(h.vehicle.state.psi) > 8 * math.pi          # (it kept turning the same way: more than four turns)
+
+
 def test_prearm_needs_a_gps_fix_in_a_position_mode_but_not_in_stabilize():
     h = Harness()
     h.params.set("SIM_GPS1_ENABLE", 0)

@@ -162,6 +162,7 @@ BARO_SAMPLES = 8.0               # loop-rate barometer samples per sample EKF3 f
 SAMPLE_GAP_MAX = 10.0            # a compass or barometer sample's correction counts for at most this many periods
 BARO_CAL_HZ = 0.2                # the barometer's ground calibration, refreshed at rest on the ground
 BARO_TIMEOUT_S = 0.5             # AP_Baro's BARO_TIMEOUT_MS: no sample for this long, unhealthy
+ACCEL_STILL = 0.5                # [m/s^2] above this horizontal acceleration the accelerometer is no gravity reference
 
 
 def estimate(f: Floats, g: Floats, rd: Floats) -> bool:
@@ -417,7 +418,11 @@ def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
     r20, r21, r22 = -sp, sr * cp, cr * cp           # the earth's down axis in the body frame (R^T e_z)
     ex = ey = ez = 0.0
     norm = math.sqrt(ax * ax + ay * ay + az * az)
-    if 0.9 * GRAVITY < norm < 1.1 * GRAVITY:        # near 1 g: the accelerometer points to gravity (e = f x -g_b)
+    # near 1 g and not manoeuvring, the accelerometer points to gravity (e = f x -g_b); accelerating, its error is
+    # the manoeuvre's, which the 1 g gate passes one way and not the other (braking is harder than speeding
+    # up): taken as tilt and gyro bias it adds up, leg after leg, until the attitude is lost
+    accelerating = f[E_AX] * f[E_AX] + f[E_AY] * f[E_AY] > ACCEL_STILL * ACCEL_STILL
+    if 0.9 * GRAVITY < norm < 1.1 * GRAVITY and not accelerating:
         ux, uy, uz = ax / norm, ay / norm, az / norm
         ex, ey, ez = uy * (-r22) - uz * (-r21), uz * (-r20) - ux * (-r22), ux * (-r21) - uy * (-r20)
     mx, my, mz = rd[R_MAG], rd[R_MAG + 1], rd[R_MAG + 2]
@@ -587,8 +592,13 @@ def _fuse_gps(f: Floats, g: Floats, rd: Floats, head: int, now: float) -> None:
                 rn, re = k * de, -k * dn
                 _rotate_earth(f, rn, re, 0.0)
                 _set_euler(f)
-                # the gyro bias that turning would have taken, in the body frame (R^T r / interval)
-                kb = g[G_BIAS_GPS] / (interval if interval > g[G_DT] else g[G_DT])
+                # the gyro bias that turning would have taken, in the body frame (R^T r / interval) -- unless the
+                # vehicle accelerated: then a heading error shows in the velocity as a tilt would (EKF3 tells the
+                # two apart by their covariances; taken as bias, it winds the heading off)
+                ins_dn = f[b + KR_VEL] - f[K_PREV_INS_V]
+                ins_de = f[b + KR_VEL + 1] - f[K_PREV_INS_V + 1]
+                still = ins_dn * ins_dn + ins_de * ins_de <= (ACCEL_STILL * interval) * (ACCEL_STILL * interval)
+                kb = g[G_BIAS_GPS] / (interval if interval > g[G_DT] else g[G_DT]) if still else 0.0
                 cr, sr, cp, sp, cy, sy = f[E_CR], f[E_SR], f[E_CP], f[E_SP], f[E_CY], f[E_SY]
                 f[K_BIAS] -= kb * (cp * cy * rn + cp * sy * re)
                 f[K_BIAS + 1] -= kb * ((sr * sp * cy - cr * sy) * rn + (sr * sp * sy + cr * cy) * re)
