@@ -213,6 +213,37 @@ def test_a_flood_is_read_at_most_at_the_wall_clock_budget(monkeypatch):
         ep.close()
 
 
+def test_unpaced_the_input_budget_runs_on_simulated_time(monkeypatch):
+    """At --speedup max a ground station's 50 Hz stream is many datagrams a wall second: the budget's clock
+    is the simulated time then (whichever went faster), so the stream is taken whole -- and a flood still
+    costs at most the budget per simulated second."""
+    monkeypatch.setattr(network, "RX_DATAGRAM_BURST", 10)
+    monkeypatch.setattr(network, "RX_DATAGRAMS_PER_S", 100.0)
+    client = _udp_client()
+    ep = UdpOut("127.0.0.1", client.getsockname()[1])
+    try:
+        got = 0
+        sim_us = 0
+        for k in range(60):                             # 3 simulated seconds in a few wall milliseconds
+            client.sendto(b"m", ep.sock.getsockname())
+            time.sleep(0.0005)
+            sim_us += 50_000
+            ep.poll(sim_us)
+            got += len(ep.link.read())
+        assert got == 60 and ep.dropped == 0             # 20 a simulated second: within 100
+        for _ in range(300):                             # a flood, 300 in the next simulated second
+            client.sendto(b"m", ep.sock.getsockname())
+        time.sleep(0.05)
+        for _ in range(20):
+            sim_us += 50_000
+            ep.poll(sim_us)
+            got += len(ep.link.read())
+        assert 60 + 100 <= got <= 60 + 100 + 10 + 5 and ep.dropped >= 1      # (the burst left, and a poll's rounding)
+    finally:
+        ep.close()
+        client.close()
+
+
 def test_readiness_reads_only_sockets_the_os_says_have_input():
     import socket
 

@@ -47,14 +47,46 @@ BULK_BURST = 64
 PEER_TIMEOUT_S = 60.0
 MAX_PEERS = 16
 RX_BACKLOG = 32            # deliveries a link may hold unread before its socket is left alone
-# What one endpoint (or TCP client) takes per second of wall time, with a burst for a parameter load or a
-# 700-item mission: a flood then costs the loop at most this much, also unpaced (--speedup max), and the
-# rest waits (TCP) or overflows (UDP) in the kernel's buffers.
+# What one endpoint (or TCP client) takes per second -- of wall time or of simulated time, whichever has gone
+# by faster -- with a burst for a parameter load or a 700-item mission: paced, a flood costs the loop at most
+# this much of the wall clock; unpaced (--speedup max) at most this much per simulated second, as ArduPilot
+# SITL reads a bounded amount each loop (a flood then slows the vehicle's clock, never stops it), so a ground
+# station's streams are taken whole at any speed.  The rest waits (TCP) or overflows (UDP) in the kernel's
+# buffers.
 RX_DATAGRAMS_PER_S, RX_DATAGRAM_BURST = 1000.0, 1500
 RX_BYTES_PER_S, RX_BYTE_BURST = 100_000.0, 64_000
 MAX_TCP_CLIENTS = 8
 TCP_READ = 4096            # bytes read from one TCP client per poll
 LISTEN_BACKLOG = 64
+
+
+class InputBudget:
+    """A token bucket whose clock is the wall's or the simulation's, whichever has moved on further since the
+    last call (the simulated time: the endpoint's caller's; None: the wall's alone)."""
+
+    def __init__(self, rate: float, burst: float) -> None:
+        self._wall_us = _wall_us()
+        self._sim_us: int | None = None
+        self._clock_us = 0
+        self.bucket = TokenBucket(rate, burst, 0)
+
+    def _now(self, sim_us: int | None) -> int:
+        wall = _wall_us()
+        step = wall - self._wall_us
+        if sim_us is not None:
+            if self._sim_us is not None and sim_us - self._sim_us > step:
+                step = sim_us - self._sim_us
+            self._sim_us = sim_us
+        self._wall_us = wall
+        if step > 0:
+            self._clock_us += step
+        return self._clock_us
+
+    def take(self, sim_us: int | None, n: float = 1.0) -> bool:
+        return self.bucket.take(self._now(sim_us), n)
+
+    def refund(self, n: float) -> None:
+        self.bucket.refund(n)
 
 
 def _wall_us() -> int:
@@ -126,7 +158,7 @@ class _Endpoint:
         self.errors = 0
         self.refused = 0               # datagrams from sources this endpoint does not answer
         self.dropped = 0               # datagrams read past the input budget (a flood) and dropped
-        self._rx_budget = TokenBucket(RX_DATAGRAMS_PER_S, RX_DATAGRAM_BURST, _wall_us())
+        self._rx_budget = InputBudget(RX_DATAGRAMS_PER_S, RX_DATAGRAM_BURST)
         self._bulk_tokens = float(BULK_BURST)
         self._bulk_time = time.monotonic()
         self.link.grant_bulk(BULK_BURST)
@@ -138,8 +170,7 @@ class _Endpoint:
         self.readiness = readiness
         readiness.add(self.sock)
 
-    def _recv_all(self):
-        now_us = _wall_us()
+    def _recv_all(self, sim_us: int | None):
         while self.link.pending() < RX_BACKLOG:
             try:
                 data, addr = self.sock.recvfrom(MAX_DATAGRAM)
@@ -150,19 +181,20 @@ class _Endpoint:
                     return
                 self.errors += 1
                 continue
-            if not self._rx_budget.take(now_us):
+            if not self._rx_budget.take(sim_us):
                 self.dropped += 1
                 return
             yield data, addr
 
-    def poll(self) -> None:
+    def poll(self, sim_us: int | None = None) -> None:
+        """Take what arrived, within the input budget (``sim_us``: the simulated time now, for its clock)."""
         now = time.monotonic()
         self._bulk_tokens = min(BULK_BURST, self._bulk_tokens + (now - self._bulk_time) * BULK_RATE)
         self._bulk_time = now
         self.link.grant_bulk(int(self._bulk_tokens))
         if self.readiness is not None and self.sock not in self.readiness.ready:
             return
-        for data, addr in self._recv_all():
+        for data, addr in self._recv_all(sim_us):
             if self._heard(addr, now):
                 self.link.deliver(data)
             else:
@@ -285,14 +317,13 @@ class TcpClient:
         self.link.grant_bulk(BULK_BURST)
         self._pending = b""
         self.closed = False
-        self._rx_budget = TokenBucket(RX_BYTES_PER_S, RX_BYTE_BURST, _wall_us())
+        self._rx_budget = InputBudget(RX_BYTES_PER_S, RX_BYTE_BURST)
 
-    def poll(self, tokens: int) -> None:
+    def poll(self, tokens: int, sim_us: int | None = None) -> None:
         self.link.grant_bulk(tokens)
         if self.readiness is not None and self.sock not in self.readiness.ready:
             return
-        now_us = _wall_us()
-        while not self.closed and self.link.pending() < RX_BACKLOG and self._rx_budget.take(now_us, TCP_READ):
+        while not self.closed and self.link.pending() < RX_BACKLOG and self._rx_budget.take(sim_us, TCP_READ):
             try:
                 data = self.sock.recv(TCP_READ)
             except BlockingIOError:
@@ -395,12 +426,12 @@ class TcpServer:
             new.append(client)
         return new
 
-    def poll(self) -> None:
+    def poll(self, sim_us: int | None = None) -> None:
         now = time.monotonic()
         self._bulk_tokens = min(BULK_BURST, self._bulk_tokens + (now - self._bulk_time) * BULK_RATE)
         self._bulk_time = now
         for c in self.clients:
-            c.poll(int(self._bulk_tokens))
+            c.poll(int(self._bulk_tokens), sim_us)
 
     def flush(self) -> None:
         for c in self.clients:
