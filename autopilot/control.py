@@ -232,10 +232,16 @@ class Cascade:
 
     # --- tasks: autopilot/core.py's arithmetic over the flight-core arrays --------------------------------
     def prepare(self, active: bool) -> None:
-        """What the control loops take from the mode, into the flight-core configuration: the kinds of
-        target, the targets, whether the angle boost applies (only ACRO's pilot throttle goes without);
-        ``active``: the cascade flies the vehicle.  Once a loop period, before its control tasks (the
-        firmware's task table runs them last: nothing changes the targets between them)."""
+        """What the control loops take from the mode, into the flight-core configuration: the targets
+        (:meth:`publish`) and whether the cascade flies the vehicle (:meth:`set_active`)."""
+        self.publish()
+        self.set_active(active)
+
+    def publish(self) -> None:
+        """The mode's targets, frozen (:attr:`setpoint`) and into the flight-core configuration: the kinds of
+        target, the targets, whether the angle boost applies (only ACRO's pilot throttle goes without).  Once a
+        loop period, before its control tasks (the firmware's task table runs them last: nothing changes the
+        targets between them)."""
         t = self.setpoint = self.targets.publish()
         g = self.fast.g
         g[core.G_XY] = float(t.xy)
@@ -251,7 +257,10 @@ class Cascade:
         g[core.G_RATE_FRD], g[core.G_RATE_FRD + 1], g[core.G_RATE_FRD + 2] = rate
         g[core.G_BOOST] = 1.0 if t.boost or z != core.Z_THRUST else 0.0
         g[core.G_THRUST] = t.thrust
-        g[core.G_ACTIVE] = 1.0 if active else 0.0
+
+    def set_active(self, active: bool) -> None:
+        """``active``: the cascade flies the vehicle (else the mixer's output stays what the firmware set)."""
+        self.fast.g[core.G_ACTIVE] = 1.0 if active else 0.0
 
     def position_xy(self, dt: float) -> None:
         """Position -> velocity -> acceleration -> lean angles (:func:`autopilot.core.position_xy`)."""

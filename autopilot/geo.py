@@ -31,23 +31,40 @@ class Location:
             raise ValueError(f"altitude must be within -1000..100000 m AMSL, got {self.alt_amsl!r}")
 
 
-def _lon_scale(lat_deg: float) -> float:
-    return max(math.cos(math.radians(lat_deg)), 0.01)
+def lon_scale(lat_deg: float) -> float:
+    """Longitude's metres per degree over latitude's, at ``lat_deg`` (never below 0.01, near a pole)."""
+    scale = math.cos(math.radians(lat_deg))
+    return 0.01 if 0.01 > scale else scale
+
+
+def ned_to_lla(lat0: float, lon0: float, alt0: float, north: float, east: float,
+               down: float) -> tuple[float, float, float]:
+    """(latitude, longitude [deg], altitude AMSL [m]) ``(north, east, down)`` metres from the origin at
+    ``lat0, lon0, alt0``, within the range a :class:`Location` holds (a point beyond it -- a vehicle flung out of
+    the world by SIM_SHOVE_* -- is given at its edge; a NaN altitude as 0): the arithmetic of
+    :func:`ned_to_global`, plain numbers in and out, which the flight core's telemetry compiles too."""
+    lat = lat0 + north / LAT_M_PER_DEG
+    lon = lon0 + east / (LAT_M_PER_DEG * lon_scale(lat0))
+    lon = (lon + 180.0) % 360.0 - 180.0
+    alt = alt0 - down
+    lat = lat if lat < 90.0 else 90.0
+    lat = lat if lat > -90.0 else -90.0
+    if alt == alt:
+        alt = alt if alt < 100000.0 else 100000.0
+        alt = alt if alt > -1000.0 else -1000.0
+    else:
+        alt = 0.0
+    return lat, lon, alt
 
 
 def ned_to_global(origin: Location, north: float, east: float, down: float) -> Location:
-    """The location ``(north, east, down)`` metres from ``origin``; a point beyond the range a Location holds
-    (a vehicle flung out of the world by SIM_SHOVE_*) is given at its edge, never an error in the loop."""
-    lat = origin.lat_deg + north / LAT_M_PER_DEG
-    lon = origin.lon_deg + east / (LAT_M_PER_DEG * _lon_scale(origin.lat_deg))
-    lon = (lon + 180.0) % 360.0 - 180.0
-    alt = origin.alt_amsl - down
-    return Location(max(-90.0, min(90.0, lat)), lon, max(-1000.0, min(100000.0, alt)) if alt == alt else 0.0)
+    """The location ``(north, east, down)`` metres from ``origin`` (:func:`ned_to_lla`)."""
+    return Location(*ned_to_lla(origin.lat_deg, origin.lon_deg, origin.alt_amsl, north, east, down))
 
 
 def global_to_ned(origin: Location, lat_deg: float, lon_deg: float, alt_amsl: float) -> tuple[float, float, float]:
     """NED offset [m] of a location from ``origin``."""
     dlon = (lon_deg - origin.lon_deg + 180.0) % 360.0 - 180.0
     north = (lat_deg - origin.lat_deg) * LAT_M_PER_DEG
-    east = dlon * LAT_M_PER_DEG * _lon_scale(origin.lat_deg)
+    east = dlon * LAT_M_PER_DEG * lon_scale(origin.lat_deg)
     return north, east, origin.alt_amsl - alt_amsl

@@ -50,7 +50,7 @@ class StraightLinePath:
     """The reference along a straight line (see the module's docstring), its values laid out as the flight
     core's (:data:`autopilot.core.PATH_LEN` values ``q``, offsets ``autopilot.core.Q_*``) so that
     :func:`autopilot.core.path_advance` -- the one copy of the arithmetic -- moves it here and, while the
-    flight core flies the path, there (:meth:`autopilot.modes.Mode.core_path`)."""
+    flight core flies the path, there (:meth:`autopilot.modes.Mode.wake`)."""
 
     __slots__ = ("q",)
 
@@ -127,9 +127,61 @@ class StraightLinePath:
                 (q[core.Q_VEL], q[core.Q_VEL + 1], q[core.Q_VEL + 2]))
 
 
+class TargetTrack:
+    """GUIDED's moving targets: a position moving at a velocity (``posvel``: SET_POSITION_TARGET_* with
+    position and velocity) or a velocity changing at an acceleration (velocity and acceleration targets), its
+    values laid out as a path's (``q``: Q_POS, Q_VEL, Q_ACCEL) so that :func:`autopilot.core.track_advance` --
+    the one copy of the arithmetic -- moves it here and, while the flight core flies for the mode, there."""
+
+    __slots__ = ("q", "posvel")
+
+    def __init__(self, posvel: bool, pos: Vec3, vel: Vec3, accel: Vec3 = (0.0, 0.0, 0.0)):
+        q = self.q = [0.0] * core.PATH_LEN
+        self.posvel = posvel
+        q[core.Q_POS:core.Q_POS + 3] = (float(pos[0]), float(pos[1]), float(pos[2]))
+        q[core.Q_VEL:core.Q_VEL + 3] = (float(vel[0]), float(vel[1]), float(vel[2]))
+        q[core.Q_ACCEL:core.Q_ACCEL + 3] = (float(accel[0]), float(accel[1]), float(accel[2]))
+
+    pos = property(lambda self: (self.q[core.Q_POS], self.q[core.Q_POS + 1], self.q[core.Q_POS + 2]))
+    vel = property(lambda self: (self.q[core.Q_VEL], self.q[core.Q_VEL + 1], self.q[core.Q_VEL + 2]))
+    accel = property(lambda self: (self.q[core.Q_ACCEL], self.q[core.Q_ACCEL + 1], self.q[core.Q_ACCEL + 2]))
+
+    def advance(self, dt: float) -> None:
+        core.track_advance(self.q, 0, self.posvel, dt)
+
+
+class AttitudeTarget:
+    """GUIDED's attitude target (SET_ATTITUDE_TARGET): the angles, the body rates that move them (or none),
+    the climb rate, laid out as the flight core's (``q``: ``autopilot.core.AT_*``) so that
+    :func:`autopilot.core.attitude_advance` -- the one copy of the arithmetic -- moves it here and, while the
+    flight core flies for the mode, there."""
+
+    __slots__ = ("q",)
+
+    def __init__(self, angles: Vec3, rates: Vec3 | None, climb_rate: float):
+        q = self.q = [0.0] * core.PATH_LEN
+        q[core.AT_ANGLES:core.AT_ANGLES + 3] = (float(angles[0]), float(angles[1]), float(angles[2]))
+        if rates is not None:
+            q[core.AT_ROTATING] = 1.0
+            q[core.AT_RATES:core.AT_RATES + 3] = (float(rates[0]), float(rates[1]), float(rates[2]))
+        q[core.AT_CLIMB] = float(climb_rate)
+
+    angles = property(lambda self: (self.q[core.AT_ANGLES], self.q[core.AT_ANGLES + 1], self.q[core.AT_ANGLES + 2]))
+    rotating = property(lambda self: self.q[core.AT_ROTATING] != 0.0, doc="the body rates move the angles")
+    climb_rate = property(lambda self: self.q[core.AT_CLIMB], doc="[m/s, up]")
+    lean_targets = property(lambda self: (self.q[core.AT_LEAN_T], self.q[core.AT_LEAN_T + 1]),
+                            doc="the roll and pitch targets, within the lean limit [rad]")
+    yaw_rate = property(lambda self: self.q[core.AT_RATES + 2] if self.rotating else 0.0)
+
+    def advance(self, dt: float, lean: float) -> None:
+        """Move the angles by ``dt`` at the body rates; the roll and pitch targets within ``lean`` [rad]."""
+        self.q[core.AT_LEAN] = lean
+        core.attitude_advance(self.q, 0, dt)
+
+
 class Descent(NamedTuple):
     """A landing descent over ``hold_xy`` [m, local NE] (:func:`autopilot.modes.descend`), for the flight
-    core to fly at the mode's turns (:meth:`autopilot.modes.Mode.core_path`)."""
+    core to fly at the mode's turns (:meth:`autopilot.modes.Mode.wake`)."""
     hold_xy: tuple[float, float]
 
 
@@ -185,3 +237,7 @@ class CirclePath:
         vel = (-r * w * s, r * w * c)
         accel = (-r * w * w * c - r * alpha * s, -r * w * w * s + r * alpha * c)
         return self.point(self.angle), vel, accel
+
+
+#: what the flight core can fly for a mode (autopilot.modes.base.ModeWake.path)
+CoreProgram = StraightLinePath | Descent | TargetTrack | AttitudeTarget

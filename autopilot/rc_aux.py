@@ -85,7 +85,7 @@ class AuxSwitches:
                 run(fw, option, pos)
 
 
-def quiet(fw: AuxVehicle) -> bool:
+def idle(fw: AuxVehicle) -> bool:
     """Reading the switches now would change nothing: no RCn_OPTION channel, or each one's switch is where
     it was last acted on (a new position, or the first frame, is work)."""
     aux = fw.aux_switches

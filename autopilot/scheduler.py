@@ -51,30 +51,16 @@ class Scheduler:
         self._cache: dict[tuple[str, frozenset[str]], Any] = {}
         self.ticks = 0
 
-    def quiet_ticks(self, core: frozenset[str], limit: int) -> int:
-        """How many loop ticks from the next one (at most ``limit``) have no task due but those named in
-        ``core``."""
-        n = self.ticks
-        quiet = limit
-        for divider in self._dividers_except(core):
-            wait = -n % divider                 # ticks until its next turn (0: the next tick)
-            if wait < quiet:
-                quiet = wait
-        return quiet
-
-    def _dividers_except(self, names: frozenset[str]) -> tuple[int, ...]:
-        found = self._cache.get(("dividers", names))
-        if found is None:
-            found = self._cache[("dividers", names)] = tuple(
-                {divider for task, (divider, _, _) in zip(self.tasks, self._plan) if task.name not in names})
-        return found
-
     def _plan_except(self, names: frozenset[str]) -> tuple[tuple[int, Callable[[float], None], float], ...]:
         found = self._cache.get(("plan", names))
         if found is None:
             found = self._cache[("plan", names)] = tuple(
                 step for task, step in zip(self.tasks, self._plan) if task.name not in names)
         return found
+
+    def next_turns(self, tick: int) -> dict[str, int]:
+        """Each task's next turn at or after loop tick number ``tick``."""
+        return {task.name: tick + (-tick % divider) for task, (divider, _, _) in zip(self.tasks, self._plan)}
 
     def divider(self, name: str) -> int:
         """The task's turn comes every this many ticks."""

@@ -133,14 +133,19 @@ def test_no_import_cycles():
 def test_layers_import_one_way():
     graph = import_graph()
     link = {m for m in graph if m.startswith("autopilot.mavlink")}
+    # the vehicle layer: the firmware and the Copter class's files (autopilot/copter/), which compose the rest
+    vehicle = {m for m in graph if m == "autopilot.firmware" or m.startswith("autopilot.copter")}
+    assert len(vehicle) > 5
     for module, deps in graph.items():
-        if module.startswith("autopilot.modes") or (module.startswith("autopilot.") and module not in link
-                                                     and module != "autopilot.firmware"):
-            # the modes and the firmware's core: never the link layer, never the firmware that composes them
-            bad = {d for d in deps if d in link or d == "autopilot.firmware"}
+        if module.startswith("autopilot.") and module not in link and module not in vehicle:
+            # the modes and the firmware's core: never the link layer, never the vehicle layer that composes them
+            bad = {d for d in deps if d in link or d in vehicle}
             assert not bad, f"{module} imports {bad}"
         if module in link:
-            assert "autopilot.firmware" not in deps, f"{module} imports the firmware (use autopilot.interfaces)"
+            bad = deps & vehicle
+            assert not bad, f"{module} imports the vehicle layer {bad} (use autopilot.interfaces)"
+        if module in vehicle and module != "autopilot.firmware":
+            assert "autopilot.firmware" not in deps, f"{module} imports the firmware (use autopilot.copter.vehicle)"
 
 
 def test_the_firmware_is_the_vehicle_the_link_layer_is_typed_against():

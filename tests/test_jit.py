@@ -118,7 +118,8 @@ def test_caches_are_found_only_for_these_sources(tmp_path):
 def test_every_function_compiled_for_a_signature_is_looked_for_in_the_cache():
     from sitl.core import flightcore
     cached = {fn.__name__ for job in jit.JOBS for fn in job.cached()}
-    assert cached == {"physics_step", "sense_estimate", "run_chunk", "run_batch", *flightcore.core.FAST_FUNCTIONS}
+    assert cached == {"physics_step", "sense_estimate", "run_chunk", "run_batch", "pack_due", "event_due",
+                      *flightcore.core.FAST_FUNCTIONS}
 
 
 def test_the_child_process_that_compiles_into_the_cache_runs():

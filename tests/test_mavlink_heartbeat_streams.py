@@ -254,8 +254,9 @@ def test_streams_fall_due_on_their_intervals_grid_whenever_they_start():
     """The first message goes when it is due, the next ones on multiples of the interval since boot: the
     streams of channels opened at different times fall due together (and with the 10 Hz tasks)."""
     from autopilot.mavlink.streams import StreamState
-    early = StreamState({30: 250_000}, now_us=0)
-    late = StreamState({30: 250_000}, now_us=1_235_000)
+    sys_status = mavlink.MAVLINK_MSG_ID_SYS_STATUS          # (built in Python: StreamState.due gives it)
+    early = StreamState({sys_status: 250_000}, now_us=0)
+    late = StreamState({sys_status: 250_000}, now_us=1_235_000)
     sent = {"early": [], "late": []}
     for now in range(1_235_000, 3_000_000, 2_500):
         for name, streams in (("early", early), ("late", late)):
@@ -264,9 +265,32 @@ def test_streams_fall_due_on_their_intervals_grid_whenever_they_start():
     assert sent["late"][0] == 1_235_000                       # at once
     assert sent["late"][1:] == sent["early"][1:] == list(range(1_250_000, 3_000_000, 250_000))
     # a request repeated cannot make it come sooner than one interval after the last
-    late.set_interval(30, 500_000, 2_997_500)
+    late.set_interval(sys_status, 500_000, 2_997_500)
     assert late.next_due_us == 2_750_000 + 500_000
-    assert late.due(3_250_000) == [30] and late.next_due_us == 3_500_000       # and back on the grid
+    assert late.due(3_250_000) == [sys_status] and late.next_due_us == 3_500_000       # and back on the grid
+
+
+def test_streamed_messages_fall_due_on_the_same_grid_in_the_flight_cores_packer():
+    """ATTITUDE is packed by the flight core (autopilot.mavlink.streamed.pack_due), on the same grid."""
+    import numpy as np
+
+    from autopilot import core
+    from autopilot.mavlink import streamed
+    from autopilot.mavlink.streams import StreamState
+    early = StreamState({mavlink.MAVLINK_MSG_ID_ATTITUDE: 250_000}, now_us=0)
+    late = StreamState({mavlink.MAVLINK_MSG_ID_ATTITUDE: 250_000}, now_us=1_235_000)
+    f, g = np.zeros(core.F_LEN), np.zeros(core.G_LEN)
+    sent = {"early": [], "late": []}
+    for now in range(1_235_000, 3_000_000, 2_500):
+        for name, streams in (("early", early), ("late", late)):
+            t = streams.tables
+            sc = t.scratch
+            streamed.pack_due(now, f, g, t.view, t.chan, t.sched, t.buf, t.ends, t.times, t.messages, t.fields,
+                              t.values, t.built, sc.f32, sc.b32, sc.f64, sc.b64)
+            _, ends, times = t.frames(streams.row)
+            sent[name] += times
+    assert sent["late"][0] == 1_235_000
+    assert sent["late"][1:] == sent["early"][1:] == list(range(1_250_000, 3_000_000, 250_000))
 
 
 def test_srn_parameters_change_the_streams_of_their_channel_at_once():

@@ -51,6 +51,16 @@ Q_VEL = PATH.field("Q_VEL", 3)
 Q_ACCEL = PATH.field("Q_ACCEL", 3)
 PATH_LEN = PATH.size
 
+# --- GUIDED's attitude target (autopilot.navigation.AttitudeTarget), a block inside f in a path's place ---------------
+ATTITUDE_TARGET = Layout("an attitude target")
+AT_ANGLES = ATTITUDE_TARGET.field("AT_ANGLES", 3)   # roll, pitch, yaw [rad] as given, moved by the body rates
+AT_RATES = ATTITUDE_TARGET.field("AT_RATES", 3)     # body rates [rad/s] (with AT_ROTATING)
+AT_ROTATING, AT_CLIMB, AT_LEAN = ATTITUDE_TARGET.fields_of(
+    "AT_ROTATING", "AT_CLIMB", "AT_LEAN")           # 1: body rates given; climb rate [m/s, up]; ANGLE_MAX [rad]
+AT_LEAN_T = ATTITUDE_TARGET.field("AT_LEAN_T", 2)   # the roll and pitch targets, within ANGLE_MAX [rad]
+ATTITUDE_TARGET_LEN = ATTITUDE_TARGET.size
+assert ATTITUDE_TARGET_LEN <= PATH_LEN, "an attitude target takes a path's place"
+
 # --- one axis's position/velocity covariance (a block inside f, per axis N, E, D) -----------------------------------
 COV = Layout("an axis's covariance")
 COV_PP, COV_PV, COV_VV = COV.fields_of("COV_PP", "COV_PV", "COV_VV")
@@ -92,7 +102,8 @@ V_PID_ACC = F.field("V_PID_ACC", PID_SIZE)
 V_ACCEL_MEAS, V_VEL_T, V_ACCEL_T, V_THROTTLE = F.fields_of("V_ACCEL_MEAS", "V_VEL_T", "V_ACCEL_T",
                                                            "V_THROTTLE")   # filtered a_z, targets (NED), throttle
 HOVER = F.field("HOVER")                     # the hover throttle, learned in flight (MOT_HOVER_LEARN)
-PATH0 = F.field("PATH0", PATH_LEN)           # the mode's straight-line path while the flight core flies it
+PATH0 = F.field("PATH0", PATH_LEN)           # what the flight core flies for the mode (G_PATH): a path, a track
+                                             # (PATH's layout) or an attitude target (ATTITUDE_TARGET's)
 # the navigation filter (AHRS_EKF_TYPE 3, autopilot.core.navfilter)
 K_Q = F.field("K_Q", 4)                      # attitude quaternion, body FRD to NED
 K_BIAS = F.field("K_BIAS", 3)                # gyro bias estimate [rad/s]
@@ -193,11 +204,20 @@ G_TILT_P_FREE, G_BIAS_GPS = G.fields_of("G_TILT_P_FREE", "G_BIAS_GPS")   # the a
 G_ACC_BIAS_I = G.field("G_ACC_BIAS_I")       # the vertical accelerometer bias's integral gain on the height innovation
 G_TWITCH, G_TWITCH_AXIS, G_TWITCH_RATE = G.fields_of("G_TWITCH", "G_TWITCH_AXIS",
                                                      "G_TWITCH_RATE")   # AUTOTUNE's twitch: TWITCH_*; body axis (0-2); [rad/s]
+G_YAW_PROGRAM, G_YAW_GOAL, G_YAW_SLEW = G.fields_of("G_YAW_PROGRAM", "G_YAW_GOAL",
+                                                    "G_YAW_SLEW")   # the mode's heading at its turns: YAW_*; [rad]; [rad/s]
+G_ROI = G.field("G_ROI", 2)                  # YAW_ROI's region of interest NE [m]
 G_LEN = G.size
 
 # --- what the values of some fields mean ------------------------------------------------------------------------
 EKF_TYPE_SIM = 10.0              # AHRS_EKF_TYPE 10: fly on the simulator's state (ArduPilot SITL's SIM backend)
-PATH_NONE, PATH_LINE, PATH_DESCENT = 0.0, 1.0, 2.0   # G_PATH: nothing; a straight line (f[PATH0]); a landing
+# G_PATH: nothing; a straight line (f[PATH0]); a landing descent; a position moving at a velocity (GUIDED's
+# position-and-velocity targets: f[PATH0]'s Q_POS, Q_VEL); a velocity changing at an acceleration (its velocity
+# targets: Q_VEL, Q_ACCEL); an attitude target (ATTITUDE_TARGET's layout)
+PATH_NONE, PATH_LINE, PATH_DESCENT, PATH_POSVEL, PATH_VEL, PATH_ATTITUDE = 0.0, 1.0, 2.0, 3.0, 4.0, 5.0
+# G_YAW_PROGRAM (ArduCopter's AutoYaw modes): the heading as it is; a fixed heading (at a rate if G_YAW_SLEW > 0);
+# turning at a rate; facing the direction of travel; facing a region of interest
+YAW_KEEP, YAW_FIXED, YAW_RATE, YAW_FACE, YAW_ROI = 0.0, 1.0, 2.0, 3.0, 4.0
 XY_POS, XY_VEL, XY_ANGLE, XY_RATE = 0.0, 1.0, 2.0, 3.0    # G_XY (autopilot.control.Targets.xy)
 Z_POS, Z_VEL, Z_THRUST = 0.0, 1.0, 2.0                     # G_Z (autopilot.control.Targets.z)
 # G_TWITCH: no twitch; an angle step (the angle loop's rate targets unslewed: AC_AttitudeControl without its

@@ -10,6 +10,7 @@ from typing import Any
 
 from autopilot.core.attitude import COMPILED as ATTITUDE_COMPILED
 from autopilot.core.attitude import attitude, rate
+from autopilot.core.autoyaw import COMPILED as AUTOYAW_COMPILED
 from autopilot.core.control_math import limit, slew, sqrt_controller, wrap_pi
 from autopilot.core.land_detector import COMPILED as LAND_DETECTOR_COMPILED
 from autopilot.core.layout import (
@@ -73,7 +74,7 @@ def tick_controls(f: Floats, g: Floats, tick: int) -> None:
 
 #: the flight core's functions in the order numba compiles them, callees before callers
 COMPILED = (wrap_pi, limit, slew, sqrt_controller, lowpass_alpha, pid_update, pid_reset, *NAVFILTER_COMPILED,
-            *MOTORS_COMPILED, *ATTITUDE_COMPILED, *POSCONTROL_COMPILED, *WPNAV_COMPILED, *LAND_DETECTOR_COMPILED,
+            *MOTORS_COMPILED, *ATTITUDE_COMPILED, *POSCONTROL_COMPILED, *AUTOYAW_COMPILED, *WPNAV_COMPILED, *LAND_DETECTOR_COMPILED,
             *SMARTRTL_COMPILED, core_tasks, tick_controls, fast_tick)
 
 #: what the firmware's tasks call of the flight core (FastLoop attributes: plain, or compiled)

@@ -6,8 +6,17 @@ from __future__ import annotations
 
 import math
 
-from autopilot.core.control_math import sqrt_controller
+from autopilot.core.autoyaw import auto_yaw
+from autopilot.core.control_math import sqrt_controller, wrap_pi
 from autopilot.core.layout import (
+    AT_ANGLES,
+    AT_CLIMB,
+    AT_LEAN,
+    AT_LEAN_T,
+    AT_RATES,
+    AT_ROTATING,
+    E_X,
+    E_Y,
     E_Z,
     G_ACCEL_FF,
     G_DESCENT_HIGH,
@@ -17,12 +26,22 @@ from autopilot.core.layout import (
     G_DT_MODE,
     G_MODE_DIV,
     G_PATH,
+    G_PITCH_T,
     G_POS_T,
+    G_ROI,
+    G_ROLL_T,
     G_VEL_FF,
+    G_YAW_GOAL,
+    G_YAW_PROGRAM,
+    G_YAW_RATE_FF,
+    G_YAW_SLEW,
+    G_YAW_T,
     PATH0,
+    PATH_ATTITUDE,
     PATH_DESCENT,
     PATH_LINE,
-    PATH_NONE,
+    PATH_POSVEL,
+    PATH_VEL,
     Q_A,
     Q_ACCEL,
     Q_ACCEL_MAX,
@@ -38,6 +57,7 @@ from autopilot.core.layout import (
     Q_UNIT,
     Q_V,
     Q_VEL,
+    YAW_KEEP,
     Floats,
 )
 
@@ -87,6 +107,32 @@ def path_advance(q: Floats, b: int, dt: float) -> None:
         q[b + Q_VEL + i] = u * v
 
 
+def track_advance(q: Floats, b: int, posvel: bool, dt: float) -> None:
+    """GUIDED's moving targets by ``dt`` (:class:`autopilot.navigation.TargetTrack`, values from ``q[b]``):
+    with ``posvel`` the position moving at the velocity (ArduCopter's PosVelAccel), else the velocity changing
+    at the acceleration, if there is one (its VelAccel / Accel)."""
+    if posvel:
+        for i in range(3):
+            q[b + Q_POS + i] = q[b + Q_POS + i] + q[b + Q_VEL + i] * dt
+    elif q[b + Q_ACCEL] != 0.0 or q[b + Q_ACCEL + 1] != 0.0 or q[b + Q_ACCEL + 2] != 0.0:
+        for i in range(3):
+            q[b + Q_VEL + i] = q[b + Q_VEL + i] + q[b + Q_ACCEL + i] * dt
+
+
+def attitude_advance(q: Floats, b: int, dt: float) -> None:
+    """GUIDED's attitude target by ``dt`` (:class:`autopilot.navigation.AttitudeTarget`, values from ``q[b]``):
+    the angles moved by the body rates, if given (as ArduCopter's body-rate input), and the roll and pitch
+    targets within the lean limit."""
+    if q[b + AT_ROTATING] != 0.0:
+        q[b + AT_ANGLES] = q[b + AT_ANGLES] + q[b + AT_RATES] * dt
+        q[b + AT_ANGLES + 1] = q[b + AT_ANGLES + 1] + q[b + AT_RATES + 1] * dt
+        q[b + AT_ANGLES + 2] = wrap_pi(q[b + AT_ANGLES + 2] + q[b + AT_RATES + 2] * dt)
+    lean = q[b + AT_LEAN]
+    for i in range(2):
+        x = q[b + AT_ANGLES + i]
+        q[b + AT_LEAN_T + i] = -lean if x < -lean else lean if x > lean else x
+
+
 def descent_speed(alt: float, high: float, low_alt: float, slow: float) -> float:
     """The landing descent's speed [m/s, down] at ``alt`` [m] above home: ``high`` above ``low_alt``, else
     ``slow`` (ArduCopter's land_run_vertical_control with LAND_SPEED_HIGH / LAND_ALT_LOW / LAND_SPEED)."""
@@ -94,23 +140,43 @@ def descent_speed(alt: float, high: float, low_alt: float, slow: float) -> float
 
 
 def mode_path(f: Floats, g: Floats, tick: int) -> None:
-    """The mode task's turn in loop period ``tick`` while the flight core flies for the mode (``G_PATH``):
-    what the mode's run would do -- along a straight line :func:`path_advance`, the reference its position,
-    velocity and (NE) acceleration targets; in a landing descent the altitude target where the vehicle is
-    and the descent speed -- for autopilot.control.Cascade.prepare's targets."""
-    kind = g[G_PATH]
-    if kind == PATH_NONE or tick % int(g[G_MODE_DIV]) != 0:
+    """The mode task's turn in loop period ``tick`` while the flight core flies for the mode: what the mode's
+    run would do -- along a straight line (``G_PATH``) :func:`path_advance`, the reference its position,
+    velocity and (NE) acceleration targets; in a landing descent the altitude target where the vehicle is and
+    the descent speed; GUIDED's moving targets (:func:`track_advance`) their position, velocity and
+    acceleration, its attitude target (:func:`attitude_advance`) the lean, heading and climb -- for autopilot.control.Cascade.publish's targets, then its heading
+    (``G_YAW_PROGRAM``: :func:`autopilot.core.autoyaw.auto_yaw`)."""
+    if tick % int(g[G_MODE_DIV]) != 0:
         return
+    kind = g[G_PATH]
     if kind == PATH_DESCENT:
         g[G_POS_T + 2] = f[E_Z]
         g[G_VEL_FF + 2] = descent_speed(g[G_DESCENT_HOME_D] - f[E_Z], g[G_DESCENT_HIGH], g[G_DESCENT_LOW_ALT],
                                         g[G_DESCENT_SLOW])
-        return
-    path_advance(f, PATH0, g[G_DT_MODE])
-    for i in range(3):
-        g[G_POS_T + i] = f[PATH0 + Q_POS + i]
-        g[G_VEL_FF + i] = f[PATH0 + Q_VEL + i]
-    g[G_ACCEL_FF], g[G_ACCEL_FF + 1] = f[PATH0 + Q_ACCEL], f[PATH0 + Q_ACCEL + 1]
+    elif kind == PATH_LINE:
+        path_advance(f, PATH0, g[G_DT_MODE])
+        for i in range(3):
+            g[G_POS_T + i] = f[PATH0 + Q_POS + i]
+            g[G_VEL_FF + i] = f[PATH0 + Q_VEL + i]
+        g[G_ACCEL_FF], g[G_ACCEL_FF + 1] = f[PATH0 + Q_ACCEL], f[PATH0 + Q_ACCEL + 1]
+    elif kind == PATH_POSVEL or kind == PATH_VEL:
+        posvel = kind == PATH_POSVEL
+        track_advance(f, PATH0, posvel, g[G_DT_MODE])
+        for i in range(3):
+            if posvel:
+                g[G_POS_T + i] = f[PATH0 + Q_POS + i]
+            g[G_VEL_FF + i] = f[PATH0 + Q_VEL + i]
+        g[G_ACCEL_FF], g[G_ACCEL_FF + 1] = f[PATH0 + Q_ACCEL], f[PATH0 + Q_ACCEL + 1]
+    elif kind == PATH_ATTITUDE:
+        attitude_advance(f, PATH0, g[G_DT_MODE])
+        g[G_ROLL_T], g[G_PITCH_T] = f[PATH0 + AT_LEAN_T], f[PATH0 + AT_LEAN_T + 1]
+        g[G_YAW_T] = f[PATH0 + AT_ANGLES + 2]
+        g[G_YAW_RATE_FF] = f[PATH0 + AT_RATES + 2] if f[PATH0 + AT_ROTATING] != 0.0 else 0.0
+        g[G_VEL_FF], g[G_VEL_FF + 1], g[G_VEL_FF + 2] = 0.0, 0.0, -f[PATH0 + AT_CLIMB]
+    if g[G_YAW_PROGRAM] != YAW_KEEP:
+        g[G_YAW_T], g[G_YAW_RATE_FF] = auto_yaw(g[G_YAW_PROGRAM], g[G_YAW_GOAL], g[G_YAW_SLEW], g[G_ROI],
+                                                g[G_ROI + 1], f[E_X], f[E_Y], g[G_VEL_FF], g[G_VEL_FF + 1],
+                                                g[G_YAW_T], g[G_YAW_RATE_FF], g[G_DT_MODE])
 
 
 def path_ended(f: Floats, g: Floats) -> bool:
@@ -121,4 +187,4 @@ def path_ended(f: Floats, g: Floats) -> bool:
 
 
 #: the functions of this module compiled into the flight core, callees before callers
-COMPILED = (path_advance, descent_speed, mode_path, path_ended)
+COMPILED = (path_advance, track_advance, attitude_advance, descent_speed, mode_path, path_ended)

@@ -15,6 +15,7 @@ from collections.abc import Iterator
 from autopilot.hal import Link
 from autopilot.mavlink import codec
 from autopilot.mavlink.codec import Message
+from autopilot.mavlink.streamed import StreamTables
 from autopilot.mavlink.streams import StreamState
 
 MESSAGES_PER_TICK = 32        # per channel: 12,800 messages a second of simulated time at 400 Hz
@@ -23,23 +24,40 @@ STREAM_MESSAGES_PER_TICK = 32  # telemetry a channel sends per tick at most (12,
 
 
 class Channel:
-    def __init__(self, index: int, link: Link, sysid: int, stream_defaults: dict[int, int], now_us: int):
+    def __init__(self, index: int, link: Link, sysid: int, stream_defaults: dict[int, int], now_us: int,
+                 tables: StreamTables | None = None):
+        """``tables``: the vehicle's streamed telemetry, where this channel takes a row (default: its own)."""
         self.index = index
         self.link = link
         self.decoder = codec.FrameDecoder()
         self.encoder = codec.new_encoder(sysid, link.write)
-        self.streams = StreamState(stream_defaults, now_us, STREAM_MESSAGES_PER_TICK)
+        self.tables = tables if tables is not None else StreamTables(1)
+        self.row = self.tables.open(sysid, STREAM_MESSAGES_PER_TICK)
+        self.streams = StreamState(stream_defaults, now_us, STREAM_MESSAGES_PER_TICK, self.tables, self.row)
         self.param_queue: deque[int] = deque()      # parameter indices still to send for a list request
         self.peers: dict[tuple[int, int], int] = {}   # (sysid, compid) -> time_us last heard
         self.packets_in = 0
         self.rejected_in = 0                          # good frames refused by policy (signing, sender)
 
 
-    def messages(self, budget: int = MESSAGES_PER_TICK) -> Iterator[tuple[Message, bytes]]:
-        """Up to ``budget`` decoded ``(message, frame)`` pairs that arrived on the link."""
+    def messages(self, budget: int = MESSAGES_PER_TICK,
+                 only: frozenset[int] | None = None) -> Iterator[tuple[Message, bytes]]:
+        """Up to ``budget`` decoded ``(message, frame)`` pairs that arrived on the link; with ``only``, those in
+        order as long as the next one's id is in it (the rest stay buffered, in order)."""
         dec = self.decoder
         datagram = self.link.datagram
         while budget > 0:
+            if only is not None:
+                if not dec.buffered:
+                    if datagram:
+                        dec.clear()
+                    data = self.link.read_one()
+                    if data is None:
+                        return
+                    dec.feed(data)
+                msgid = dec.peek_id()
+                if msgid is not None and msgid not in only:
+                    return
             got = dec.next()
             if got is None:
                 if datagram:
@@ -52,6 +70,10 @@ class Channel:
             budget -= 1
             self.packets_in += 1
             yield got
+
+    def input_pending(self) -> bool:
+        """Input waits on the link, or in the decoder."""
+        return bool(self.link.pending() or self.decoder.buffered)
 
     def pack(self, msg: Message) -> bytes:
         """``msg`` as bytes on this channel (sequence number and signature included), not yet sent.

@@ -142,6 +142,7 @@ def _fast_decoder(cls: Any) -> Callable[[bytes], Message | None]:
     header = mavlink.MAVLink_header
     extra = _BYTE[crc_extra]
     crc16 = _MCRF4XX
+    assert crc16 is not None, "the fast decoders need pymavlink's fast CRC"
 
     def decode(frame: bytes) -> Message | None:
         mlen, incompat = frame[1], frame[2]

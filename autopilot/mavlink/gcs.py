@@ -9,7 +9,8 @@ paced parameter lists and queued status texts.
 from __future__ import annotations
 
 import logging
-from typing import TypeVar
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 from autopilot.hal import Link
 from autopilot.interfaces import Vehicle
@@ -25,6 +26,7 @@ from autopilot.mavlink import (
     setpoints,
     signing,
     stream_requests,
+    streamed,
     streams,
     telemetry,
     terrain,
@@ -51,6 +53,11 @@ S = TypeVar("S")
 log = logging.getLogger("xquad.gcs")
 
 HEARTBEAT_INTERVAL_US = 1_000_000
+#: the messages that only move a target or refresh an input: the firmware takes them between the flight core's
+#: runs without a round of its tasks (WakeTable.take_inputs), then plans anew
+INPUT_MESSAGES = frozenset(int(getattr(mavlink, f"MAVLINK_MSG_ID_{name}")) for name in (
+    "SET_POSITION_TARGET_LOCAL_NED", "SET_POSITION_TARGET_GLOBAL_INT", "SET_ATTITUDE_TARGET",
+    "RC_CHANNELS_OVERRIDE", "MANUAL_CONTROL", "HEARTBEAT"))
 SETUP_SIGNING = mavlink.MAVLINK_MSG_ID_SETUP_SIGNING
 #: messages ArduPilot's accept_packet takes from any system even with SYSID_ENFORCE (radios report on links)
 ENFORCE_EXEMPT = (mavlink.MAVLINK_MSG_ID_RADIO_STATUS, mavlink.MAVLINK_MSG_ID_RADIO)
@@ -79,6 +86,8 @@ class GCS:
         self.signing = signing.Signing()
         self._signing_key: bytes | None = None   # the key the encoders were last configured with
         self._stream_defaults: list[dict[int, int]] = []   # per SRn_ channel: message id -> interval [us]
+        self.tables = streamed.StreamTables()    # the streamed telemetry the flight core packs, every channel's
+        self._pack_due: Callable[..., bool] = streamed.pack_due   # (compiled once the flight core is)
 
     def service(self, kind: type[S]) -> S:
         """The state of the microservice whose class is ``kind`` (one of :data:`SERVICE_STATES`)."""
@@ -105,13 +114,16 @@ class GCS:
 
     def add_link(self, link: Link) -> Channel:
         index = len(self.channels)
-        ch = Channel(index, link, self.fw.sysid, self._channel_defaults(index), self.fw.time_us)
+        ch = Channel(index, link, self.fw.sysid, self._channel_defaults(index), self.fw.time_us, self.tables)
         self.signing.configure(ch.encoder, ch.index)
         self.channels.append(ch)
         return ch
 
     def remove_link(self, link: Link) -> None:
         """Forget the channel of a link that has gone (a closed TCP connection), and its uploads."""
+        for ch in self.channels:
+            if ch.link is link:
+                self.tables.close(ch.row)
         self.channels = [ch for ch in self.channels if ch.link is not link]
         if self.log_transfer.channel is not None and self.log_transfer.channel.link is link:
             self.log_transfer.end()
@@ -142,21 +154,79 @@ class GCS:
         for ch in self.channels:
             ch.send(msg)
 
+    # --- the streamed telemetry the flight core packs ----------------------------------------------------------
+    def use_compiled(self, functions: dict[str, Any]) -> None:
+        """Pack with the flight core's compiled :func:`streamed.pack_due` (the same bytes)."""
+        self._pack_due = functions["pack_due"]
+
+    def core_arguments(self) -> tuple[Any, ...]:
+        """What the flight core packs the streamed telemetry with (after :meth:`prepare_streamed`)."""
+        t = self.tables
+        sc = t.scratch
+        return (t.view, t.chan, t.sched, t.buf, t.ends, t.times, t.messages, t.fields, t.values, t.built, sc.f32,
+                sc.b32, sc.f64, sc.b64)
+
+    def prepare_streamed(self) -> None:
+        """Before the flight core packs: the firmware's state it reads, each channel's sequence number and
+        whether it signs."""
+        t = self.tables
+        streamed.sync_view(self.fw, t.view)
+        chan = t.chan
+        for ch in self.channels:
+            chan[ch.row, streamed.CH_SEQ] = ch.encoder.seq
+            chan[ch.row, streamed.CH_SIGNED] = 1 if ch.encoder.signing.sign_outgoing else 0
+
+    def pack_streamed(self) -> None:
+        """The streamed telemetry of the firmware's current loop period, packed here (a period the firmware runs
+        through its objects, or a motor test's) and sent."""
+        chan = self.tables.chan
+        now = self.fw.time_us
+        if not ((chan[:, streamed.CH_ACTIVE] != 0) & (chan[:, streamed.CH_EARLIEST] <= now)).any():
+            return                                    # (nothing due on any channel)
+        self.prepare_streamed()
+        fast = self.fw.fast
+        args = self.core_arguments()
+        self._pack_due(self.fw.time_us, fast.f, fast.g, *args)
+        self.collect_streamed()
+
+    def collect_streamed(self) -> None:
+        """The frames the flight core packed, to their links (signed on a signed link), in order after what
+        the firmware wrote before them; the channels' sequence numbers taken back."""
+        t = self.tables
+        chan = t.chan
+        for ch in self.channels:
+            enc = ch.encoder
+            enc.seq = int(chan[ch.row, streamed.CH_SEQ])
+            data, ends, times = t.frames(ch.row)
+            if not ends:
+                continue
+            if chan[ch.row, streamed.CH_SIGNED]:
+                data = self.signing.sign_frames(enc, data, ends, times, self.fw.unix_epoch_us)
+            ch.link.write_frames(data, ends, times)
+
     # --- tasks ------------------------------------------------------------------
-    def receive(self) -> None:
+    def input_pending(self) -> bool:
+        """Some channel holds input the firmware has not read."""
+        return any(ch.input_pending() for ch in self.channels)
+
+    def receive(self, only: frozenset[int] | None = None) -> bool:
+        """Decode and handle what the links delivered (each channel within its budget); with ``only``, as
+        long as each channel's next message is one of those ids.  True when no input is left."""
         sign = self.signing
         for ch in self.channels:
-            if not ch.link.pending() and not ch.decoder.buffered:
+            if not ch.input_pending():
                 continue                                 # nothing arrived: no decoder work this tick
-            for msg, frame in ch.messages():
+            for msg, frame in ch.messages(only=only):
                 if not sign.accept(msg, frame, ch.link.signing_exempt):
                     ch.rejected_in += 1
                     continue
                 if msg.get_msgId() != SETUP_SIGNING:       # the secret key never reaches a log
                     ch.link.accepted(frame)
                 self.dispatch(ch, msg)
-        if self._texts:
-            self._flush_texts()
+        left = self.input_pending()
+        if self._texts and not (only is not None and left):
+            self._flush_texts()               # (with input left for the round, its texts go with the round's)
+        return not left
 
     def dispatch(self, ch: Channel, msg: Message) -> list[Message]:
         """Handle one decoded message; returns (and sends on ``ch``) the replies."""
@@ -210,6 +280,12 @@ class GCS:
             for msg in telemetry.msg_STATUSTEXT(severity, text, self._text_id):
                 self.broadcast(msg)
 
+    def begin_period(self) -> None:
+        """A loop period the firmware runs in Python begins: what it signs from now on is signed at least at
+        this period's real-time clock (replies in gcs_receive as telemetry in gcs_send)."""
+        if self.signing.key is not None or self._signing_key is not None:
+            self._update_signing()
+
     def _update_signing(self) -> None:
         """Sign what each channel sends with the current key and timestamp (nothing when signing is off)."""
         sign, fw = self.signing, self.fw
@@ -225,14 +301,17 @@ class GCS:
         if sign.save_due(fw.time_us):
             fw.save_signing_key()
 
-    def quiet_until_us(self) -> int:
+    def wake_us(self) -> int:
         """Until when [us of simulated time] receive() and send() would do nothing: no input waiting, nothing
         queued or in progress, no heartbeat or stream message due (0: they have work now).  The loop periods
         before it may run in the compiled flight core without the GCS tasks."""
+        sign = self.signing
         if (self._texts or self._heartbeat_now or self.mission_uploads or self.log_transfer.channel is not None
-                or self.signing.key is not None or self._signing_key is not None):
+                or sign.key != self._signing_key):
             return 0
         until = self._next_heartbeat
+        if sign.key is not None and sign.next_save_us < until:
+            until = sign.next_save_us                 # (the signing timestamp saved every 30 s)
         for ch in self.channels:
             if ch.param_queue or ch.link.pending() or ch.decoder.buffered:
                 return 0

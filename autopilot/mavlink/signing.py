@@ -114,6 +114,37 @@ class Signing:
         if s.timestamp < self.timestamp:
             s.timestamp = self.timestamp
 
+    def sign_frames(self, encoder: mavlink.MAVLink, data: bytes, ends: list[int], times: list[int],
+                    unix_epoch_us: int) -> bytes:
+        """Frames the flight core packed for ``encoder``'s channel -- signed flag set, the 13 bytes of the
+        signature left zero (:func:`autopilot.mavlink.wire.pack_frame`) -- signed as pymavlink signs what the
+        encoder packs: link id, a timestamp one past the last (and never behind the real-time clock at the
+        frame's period, ``times`` [us of simulated time]), SHA-256 of key + frame.  ``ends``: where each
+        frame ends in ``data``."""
+        s = encoder.signing
+        key = s.secret_key
+        out = bytearray(data)
+        ts = max(s.timestamp, self.timestamp)
+        start = 0
+        for end, t in zip(ends, times):
+            if unix_epoch_us:
+                clock = timestamp_of(unix_epoch_us + t)
+                if clock > ts:
+                    ts = clock
+            sig = end - SIGNATURE_LEN
+            out[sig] = s.link_id
+            out[sig + 1:sig + 7] = ts.to_bytes(6, "little")
+            out[sig + 7:end] = hashlib.sha256(key + out[start:sig + 7]).digest()[:6]
+            ts += 1
+            start = end
+        s.timestamp = ts              # (the encoder's, as pymavlink's own signing leaves it: note_sent takes it up)
+        return bytes(out)
+
+    @property
+    def next_save_us(self) -> int:
+        """When :meth:`save_due` is next asked to save [us of simulated time]."""
+        return self._next_save_us
+
     def note_sent(self, encoder: mavlink.MAVLink) -> None:
         """What an encoder used is never used again (each packet it signs takes one timestamp)."""
         if encoder.signing.timestamp > self.timestamp:

@@ -14,8 +14,10 @@ sees them.
 
 from __future__ import annotations
 
-from autopilot.mavlink import codec
+from autopilot.mavlink import codec, streamed
 from autopilot.mavlink.codec import mavlink
+from autopilot.mavlink.streamed import NEVER_US
+from autopilot.mavlink.wire import M_ID
 from autopilot.params import ParamSource
 
 #: REQUEST_DATA_STREAM id -> (SRn_ suffix, message names), as ArduCopter groups them.
@@ -54,30 +56,63 @@ def default_intervals(params: ParamSource, channel_index: int) -> dict[int, int]
 
 
 class StreamState:
-    """The active intervals of one channel and when each message is next due."""
+    """The active intervals of one channel and when each message is next due.
 
-    def __init__(self, defaults: dict[int, int], now_us: int = 0, per_tick: int = 0):
-        """``per_tick``: at most this many messages due at once (0: no limit); the rest wait a tick."""
+    The streamed messages (:data:`autopilot.mavlink.streamed.NAMES`: built and packed in the flight core)
+    keep their schedule in the channel's row of the vehicle's :class:`~autopilot.mavlink.streamed.StreamTables`,
+    which the flight core reads and advances as it sends them; the others (built in Python by the
+    ``gcs_send`` task) keep theirs here.  Both follow the same rules (:func:`streamed.next_due`), and the
+    per-tick cap counts both, the longest waiting first."""
+
+    def __init__(self, defaults: dict[int, int], now_us: int = 0, per_tick: int = 0,
+                 tables: streamed.StreamTables | None = None, row: int | None = None):
+        """``per_tick``: at most this many messages due at once (0: no limit); the rest wait a tick.
+        ``tables``, ``row``: where the streamed messages' schedule lives (default: tables of its own)."""
+        if tables is None or row is None:
+            tables = streamed.StreamTables(1)
+            row = tables.open(0, per_tick)
+        self.tables = tables
+        self.row: int = row
         self.defaults = dict(defaults)
-        self.intervals: dict[int, int] = {}
-        self.next_due: dict[int, int] = {}
-        self.last_sent: dict[int, int] = {}      # message id -> when it was last due (ids of the dialect only)
+        self._intervals: dict[int, int] = {}         # the Python-built messages' intervals [us] ...
+        self._next_due: dict[int, int] = {}          # ... when each is next due ...
+        self._last_sent: dict[int, int] = {}         # ... and when it was last due (ids of the dialect only)
         self.per_tick = per_tick
-        self._earliest = 0
+        self._earliest = NEVER_US                    # the first Python-built message due
         for msgid, interval in self.defaults.items():
             self._set(msgid, interval, now_us)
 
     def _set(self, msgid: int, interval_us: int | None, now_us: int) -> None:
         """A request never makes a message due sooner than one new interval after it was last sent, so
         repeating a rate request (or toggling a stream) cannot send faster than the rate asked for."""
+        m = streamed.ROW_OF.get(msgid)
+        if m is not None:
+            sched = self.tables.sched[self.row]
+            if interval_us is None or interval_us <= 0:
+                sched[streamed.SC_INTERVAL, m] = 0
+            elif int(sched[streamed.SC_INTERVAL, m]) != interval_us:
+                sched[streamed.SC_INTERVAL, m] = interval_us
+                sent = int(sched[streamed.SC_LAST, m])
+                sched[streamed.SC_NEXT, m] = now_us if sent < 0 else max(now_us, sent + interval_us)
+            self.tables.earliest(self.row)
+            return
         if interval_us is None or interval_us <= 0:
-            self.intervals.pop(msgid, None)
-            self.next_due.pop(msgid, None)
-        elif self.intervals.get(msgid) != interval_us or msgid not in self.next_due:
-            self.intervals[msgid] = interval_us
-            last = self.last_sent.get(msgid)
-            self.next_due[msgid] = now_us if last is None else max(now_us, last + interval_us)
-        self._earliest = min(self.next_due.values(), default=1 << 62)
+            self._intervals.pop(msgid, None)
+            self._next_due.pop(msgid, None)
+        elif self._intervals.get(msgid) != interval_us or msgid not in self._next_due:
+            self._intervals[msgid] = interval_us
+            last = self._last_sent.get(msgid)
+            self._next_due[msgid] = now_us if last is None else max(now_us, last + interval_us)
+        self._earliest = min(self._next_due.values(), default=NEVER_US)
+
+    @property
+    def intervals(self) -> dict[int, int]:
+        """Message id -> interval [us] of every message streamed on this channel."""
+        sched = self.tables.sched[self.row]
+        out = {int(streamed.MESSAGES[m, M_ID]): int(sched[streamed.SC_INTERVAL, m])
+               for m in range(streamed.N_STREAMED) if sched[streamed.SC_INTERVAL, m] > 0}
+        out.update(self._intervals)
+        return out
 
     def set_defaults(self, defaults: dict[int, int], now_us: int) -> None:
         """New SRn_* rates: each message whose default interval changed goes to it at once (as ArduPilot's
@@ -124,27 +159,35 @@ class StreamState:
 
     @property
     def next_due_us(self) -> int:
-        """When the first message is due [us of simulated time] (far in the future if none is streamed)."""
+        """When the first message built in Python is due [us of simulated time] (far in the future if none is
+        streamed); the flight core sends the streamed ones in its runs, whenever they fall due."""
         return self._earliest
 
     def due(self, now_us: int) -> list[int]:
-        """Message ids due now; each one's next due time moves on by its interval."""
+        """The Python-built message ids due now, in the order they were waiting; each one's next due time
+        moves on by its interval.  The per-tick cap counts the streamed messages due now too (the longest
+        waiting first, ties by message id); how many Python took is noted for the flight core, which
+        packs the streamed ones chosen in the same period."""
         if now_us < self._earliest:
             return []
-        next_due = self.next_due
+        next_due = self._next_due
         due = [(t, msgid) for msgid, t in next_due.items() if t <= now_us]
-        if self.per_tick and len(due) > self.per_tick:
-            due.sort()                        # the longest waiting first; the others stay due
-            del due[self.per_tick:]
+        if self.per_tick:
+            sched = self.tables.sched[self.row]
+            waiting = [(int(sched[streamed.SC_NEXT, m]), int(streamed.MESSAGES[m, M_ID]))
+                       for m in range(streamed.N_STREAMED)
+                       if sched[streamed.SC_INTERVAL, m] > 0 and sched[streamed.SC_NEXT, m] <= now_us]
+            if len(due) + len(waiting) > self.per_tick:
+                chosen = set(sorted(due + waiting)[:self.per_tick])
+                due = [d for d in due if d in chosen]
+        due.sort()
         out = []
-        last_sent, intervals = self.last_sent, self.intervals
+        last_sent, intervals = self._last_sent, self._intervals
         for t, msgid in due:
             out.append(msgid)
             last_sent[msgid] = now_us
-            interval = intervals[msgid]
-            t += interval
-            if t <= now_us or t % interval:   # on the interval's grid (behind by more than one: resynchronised)
-                t = (now_us // interval + 1) * interval
-            next_due[msgid] = t
-        self._earliest = min(next_due.values(), default=1 << 62)
+            next_due[msgid] = streamed.next_due(t, intervals[msgid], now_us)
+        self._earliest = min(next_due.values(), default=NEVER_US)
+        chan = self.tables.chan[self.row]
+        chan[streamed.CH_SPENT], chan[streamed.CH_SPENT_US] = len(out), now_us
         return out

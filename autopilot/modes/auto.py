@@ -26,22 +26,25 @@ from autopilot.geo import Location
 from autopilot.hal import Vec3
 from autopilot.mission import MISSION, MissionItem, position_ned
 from autopilot.modes.base import (
+    IDLE,
     LANDED_LANDING,
     LANDED_TAKEOFF,
-    NEVER_US,
+    RUN_NOW,
     AutoYaw,
     Mode,
     ModeVehicle,
+    ModeWake,
     YawControl,
     descend,
     descent_in_core,
+    fly_in_core,
     path_at_end,
     path_in_core,
     speed_towards,
 )
 from autopilot.modes.numbers import ModeNumber
 from autopilot.modes.rtl import RTL, ReturnStage
-from autopilot.navigation import SPEED_KINDS, CirclePath, Descent, NavSpeeds, StraightLinePath, component_limit
+from autopilot.navigation import SPEED_KINDS, CirclePath, NavSpeeds, StraightLinePath, component_limit
 from autopilot.severity import SEV_INFO, SEV_WARNING
 
 c = mavlink
@@ -367,43 +370,39 @@ class Auto(YawControl, Mode):
             self.path = None
 
     # --- the 100 Hz loop -----------------------------------------------------------------
-    def quiet(self, fw: ModeVehicle) -> bool:
+    def wake(self, fw: ModeVehicle) -> ModeWake:
         """With the mission as run() last saw it: disarmed on the ground (run() returns at once: its mission
-        not started, or done; a takeoff's stage excepted); holding at a waypoint reached until its time is
-        up; in RTL's stage, as RTL is quiet."""
+        not started, or done; a takeoff's stage excepted): nothing; in RTL's stage, as RTL; holding at a
+        waypoint reached: nothing but the heading until its time is up; flying a leg -- to a waypoint, a
+        takeoff's altitude, a loiter circle's edge, a landing point -- or landing, with no command or
+        condition waiting and no hold begun: the flight core flies the leg until its end (the descent until
+        touchdown), and the heading."""
         if fw.missions.version != self._version:
-            return False
+            return RUN_NOW
         if not fw.armed and fw.land_complete and self.stage is not AutoStage.TAKEOFF:
-            return True
+            return IDLE
         if not self._flying_its_item(fw):
-            return False
-        if self.stage is AutoStage.RTL:
-            return self.rtl is not None and self.rtl.quiet(fw)
-        return (self.stage is AutoStage.FLY and 0 < fw.time_us < self.hold_until_us and path_at_end(fw, self.path)
-                and self._yaw_quiet(fw, False))
+            return RUN_NOW
+        stage = self.stage
+        if stage is AutoStage.RTL:
+            if self.rtl is None:
+                return RUN_NOW
+            wake = self.rtl.wake(fw)                     # (run() runs the RTL's)
+            return RUN_NOW if wake.path is not None and self.hold_until_us else wake
+        if self.hold_until_us:
+            if stage is AutoStage.FLY and 0 < fw.time_us < self.hold_until_us and path_at_end(fw, self.path):
+                return ModeWake(self.hold_until_us, yaw=self.yaw_program(fw))
+            return RUN_NOW
+        if stage is AutoStage.LAND:
+            return fly_in_core(descent_in_core(fw, self.land_xy), self.yaw_program(fw))
+        if stage in (AutoStage.FLY, AutoStage.TAKEOFF, AutoStage.TO_CIRCLE, AutoStage.TO_LAND):
+            return fly_in_core(path_in_core(fw, self.path), self.yaw_program(fw))
+        return RUN_NOW
 
     def _flying_its_item(self, fw: ModeVehicle) -> bool:
         """run() gets past its checks to the active nav command: started, flying, no DO command or
         condition waiting (the caller checks that the mission is as run() last saw it)."""
         return self.started and not fw.land_complete and not self.pending and self.condition is None
-
-    def quiet_until_us(self, fw: ModeVehicle) -> int:
-        if self.stage is AutoStage.RTL and self.rtl is not None:
-            return self.rtl.quiet_until_us(fw)
-        return self.hold_until_us if self.stage is AutoStage.FLY and self.hold_until_us else NEVER_US
-
-    def core_path(self, fw: ModeVehicle) -> StraightLinePath | Descent | None:
-        """Flying a leg -- to a waypoint, a takeoff's altitude, a loiter circle's edge, a landing point or
-        RTL's -- or landing, with no command or condition waiting and no hold begun: run() advances the leg
-        until its end (the descent until touchdown)."""
-        if (fw.missions.version != self._version or not self._flying_its_item(fw) or self.hold_until_us
-                or self.stage not in (AutoStage.FLY, AutoStage.TAKEOFF, AutoStage.TO_CIRCLE, AutoStage.TO_LAND, AutoStage.RTL, AutoStage.LAND)):
-            return None
-        if self.stage is AutoStage.RTL:
-            return self.rtl.core_path(fw) if self.rtl is not None else None      # run() runs the RTL's
-        if self.stage is AutoStage.LAND:
-            return descent_in_core(fw, self.land_xy, self._yaw_quiet(fw, True))
-        return path_in_core(fw, self.path, self._yaw_quiet(fw, True))
 
     def run(self, fw: ModeVehicle, dt: float) -> None:
         t = fw.targets

@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from enum import Enum
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 from autopilot import core
 from autopilot.attitude import wrap_pi
@@ -16,12 +16,43 @@ from autopilot.follow import FollowTarget, FollowVehicle
 from autopilot.geo import Location
 from autopilot.hal import Vec3
 from autopilot.modes.numbers import ModeNumber
-from autopilot.navigation import CirclePath, Descent, NavSpeeds, StraightLinePath, descent_speeds
+from autopilot.navigation import CirclePath, CoreProgram, Descent, NavSpeeds, StraightLinePath, descent_speeds
 from autopilot.smartrtl import Breadcrumbs
 
 NEVER_US = 1 << 62           # a time that never comes [us]
 # MAV_LANDED_STATE
 LANDED_UNDEFINED, LANDED_ON_GROUND, LANDED_IN_AIR, LANDED_TAKEOFF, LANDED_LANDING = 0, 1, 2, 3, 4
+
+
+class YawProgram(NamedTuple):
+    """A mode's heading at its turns (:func:`autopilot.core.auto_yaw`'s arguments): the kind (``core.YAW_*``),
+    the fixed heading [rad], the rate [rad/s] (a fixed heading's turn rate, or YAW_RATE's), the region of
+    interest NE [m]."""
+
+    kind: float
+    goal: float = 0.0
+    rate: float = 0.0
+    roi_ne: tuple[float, float] = (0.0, 0.0)
+
+
+KEEP_HEADING = YawProgram(core.YAW_KEEP)
+
+
+class ModeWake(NamedTuple):
+    """A mode's answer to the wake table (:meth:`Mode.wake`): ``at_us`` -- the time [us] from which its run
+    has work the flight core cannot do (0: its next turn; :data:`NEVER_US`: none until a task or a message
+    changes something, or ``path`` ends); ``path`` -- a straight-line path (:class:`StraightLinePath`) whose
+    advance is all the run does until its end, where the core's run stops, a landing descent
+    (:class:`Descent`, until touchdown), or GUIDED's moving target (:class:`TargetTrack`); ``yaw`` -- what the run does to the heading at its turns, which
+    the core does too."""
+
+    at_us: int = NEVER_US
+    path: CoreProgram | None = None
+    yaw: YawProgram = KEEP_HEADING
+
+
+RUN_NOW = ModeWake(0)        # the run has work at its next turn
+IDLE = ModeWake()            # the run writes what is there, until something changes
 
 
 class Mode:
@@ -96,23 +127,18 @@ class Mode:
     #: run() does nothing while the vehicle is disarmed on the ground (it returns before touching anything)
     idle_when_landed = False
 
-    def quiet(self, fw: ModeVehicle) -> bool:
-        """True when :meth:`run` would change nothing now and in the loop periods that follow while only the
-        flight core runs (the firmware may then leave it out of those periods; see Firmware.quiet_ticks).
-        By default: disarmed on the ground, in a mode that does nothing there (:attr:`idle_when_landed`) --
-        neither changes without a task or a message, which end the quiet periods."""
+    def wake(self, fw: ModeVehicle) -> ModeWake:
+        """The mode's entry in the firmware's wake table: from when its :meth:`run` has work again that the
+        flight core cannot do for it, and what the core does for it until then -- fly a path or a descent
+        (:class:`ModeWake`), turn the heading.  A wrong answer changes a flight (``tests/test_wake.py`` flies
+        the same flights running the mode at every turn and by this).  By default: nothing until a task or
+        a message changes something, while disarmed on the ground in a mode that does nothing there
+        (:attr:`idle_when_landed`); else run() now."""
+        return IDLE if self.landed_idle(fw) else RUN_NOW
+
+    def landed_idle(self, fw: ModeVehicle) -> bool:
+        """Disarmed on the ground in a mode whose run does nothing there (:attr:`idle_when_landed`)."""
         return self.idle_when_landed and fw.land_complete and not fw.armed
-
-    def quiet_until_us(self, fw: ModeVehicle) -> int:
-        """While :meth:`quiet`: the time [us] from which :meth:`run` would act again (a hold that ends)."""
-        return NEVER_US
-
-    def core_path(self, fw: ModeVehicle) -> StraightLinePath | Descent | None:
-        """What the flight core may fly for the mode in the loop periods that follow, when that is all
-        :meth:`run` would do: a straight-line path (:class:`autopilot.navigation.StraightLinePath`) whose
-        advance gives the targets, until its end (where the run stops: the mode decides what comes next),
-        or a landing descent (:class:`autopilot.navigation.Descent`, until touchdown); None if neither."""
-        return None
 
     def run(self, fw: ModeVehicle, dt: float) -> None:
         raise NotImplementedError
@@ -185,13 +211,19 @@ def path_at_end(fw: ModeVehicle, path: StraightLinePath | None) -> bool:
             and t.vel_ned == (u[0] * v, u[1] * v, u[2] * v))
 
 
-def path_in_core(fw: ModeVehicle, path: StraightLinePath | None, heading_settled: bool) -> StraightLinePath | None:
-    """``path``, when the flight core may fly it for a mode (:meth:`Mode.core_path`): flying, position targets
-    from it, the heading settled (the mode's run leaves it as it is), not yet at its end; else None."""
+def path_in_core(fw: ModeVehicle, path: StraightLinePath | None) -> StraightLinePath | None:
+    """``path``, when the flight core may fly it for a mode (a :class:`ModeWake`'s): flying, position targets
+    from it, not yet at its end; else None."""
     t = fw.targets
-    if path is None or not heading_settled or fw.land_complete or t.xy is not XY.POS or t.z is not Z.POS or path.near_end():
+    if path is None or fw.land_complete or t.xy is not XY.POS or t.z is not Z.POS or path.near_end():
         return None
     return path
+
+
+def fly_in_core(path: CoreProgram | None, yaw: YawProgram = KEEP_HEADING) -> ModeWake:
+    """The wake of a mode whose run only advances ``path`` (and turns the heading by ``yaw``): the flight core
+    flies it until its end; without a path, the run now."""
+    return RUN_NOW if path is None else ModeWake(NEVER_US, path, yaw)
 
 
 class AutoYaw(Enum):
@@ -240,40 +272,28 @@ class YawControl:
         elif self.yaw_mode in (AutoYaw.RATE, AutoYaw.FACE):
             self.yaw_mode, self.yaw_target = AutoYaw.HOLD, fw.est.yaw
 
-    def _yaw_quiet(self, fw: ModeVehicle, moving: bool) -> bool:
-        """:meth:`_run_yaw` would leave the heading targets as they are (``moving``: along a path)."""
-        t = fw.targets
-        if self.yaw_mode is AutoYaw.HOLD:
-            return True
-        if t.yaw_rate != 0.0:
-            return False
-        if self.yaw_mode is AutoYaw.FIXED:
-            return t.yaw == self.yaw_target
-        return self.yaw_mode is AutoYaw.FACE and not moving and math.hypot(t.vel_ned[0], t.vel_ned[1]) <= 1.0
+    def yaw_program(self, fw: ModeVehicle) -> YawProgram:
+        """The heading the mode's run gives at its turns (:meth:`_run_yaw`), for the flight core."""
+        mode = self.yaw_mode
+        if mode is AutoYaw.FIXED:
+            return YawProgram(core.YAW_FIXED, self.yaw_target, self.yaw_rate)
+        if mode is AutoYaw.RATE:
+            return YawProgram(core.YAW_RATE, 0.0, self.yaw_rate)
+        if mode is AutoYaw.FACE:
+            return YawProgram(core.YAW_FACE)
+        if mode is AutoYaw.ROI:
+            return YawProgram(core.YAW_ROI, roi_ne=self.roi_ne)
+        return KEEP_HEADING
 
     def _run_yaw(self, fw: ModeVehicle, dt: float) -> None:
+        """The heading targets at the mode's turn (:func:`autopilot.core.auto_yaw`, which the flight core runs
+        too)."""
+        kind, goal, rate, roi = self.yaw_program(fw)
+        if kind == core.YAW_KEEP:
+            return
         t = fw.targets
-        if self.yaw_mode is AutoYaw.FIXED:
-            if self.yaw_rate > 0.0:
-                err = wrap_pi(self.yaw_target - t.yaw)
-                step = self.yaw_rate * dt
-                t.yaw = wrap_pi(t.yaw + max(-step, min(step, err)))
-            else:
-                t.yaw = self.yaw_target
-            t.yaw_rate = 0.0
-        elif self.yaw_mode is AutoYaw.RATE:
-            t.yaw = wrap_pi(t.yaw + self.yaw_rate * dt)
-            t.yaw_rate = self.yaw_rate
-        elif self.yaw_mode is AutoYaw.FACE:
-            vn, ve = t.vel_ned[0], t.vel_ned[1]
-            if math.hypot(vn, ve) > 1.0:
-                t.yaw = math.atan2(ve, vn)
-            t.yaw_rate = 0.0
-        elif self.yaw_mode is AutoYaw.ROI:
-            dn, de = self.roi_ne[0] - fw.est.x, self.roi_ne[1] - fw.est.y
-            if math.hypot(dn, de) > 1.0:                # right above it the bearing means nothing: keep it
-                t.yaw = math.atan2(de, dn)
-            t.yaw_rate = 0.0
+        t.yaw, t.yaw_rate = core.auto_yaw(kind, goal, rate, roi[0], roi[1], fw.est.x, fw.est.y, t.vel_ned[0],
+                                          t.vel_ned[1], t.yaw, t.yaw_rate, dt)
 
 
 def descend(fw: ModeVehicle, hold_xy: tuple[float, float], dt: float) -> None:
@@ -286,11 +306,11 @@ def descend(fw: ModeVehicle, hold_xy: tuple[float, float], dt: float) -> None:
     t.accel_ne = (0.0, 0.0)
 
 
-def descent_in_core(fw: ModeVehicle, hold_xy: tuple[float, float], heading_settled: bool) -> Descent | None:
-    """A :class:`Descent` over ``hold_xy`` when the flight core may fly it for a mode (:meth:`Mode.core_path`):
-    flying, descending there already (the mode's run wrote its targets), the heading settled; else None."""
+def descent_in_core(fw: ModeVehicle, hold_xy: tuple[float, float]) -> Descent | None:
+    """A :class:`Descent` over ``hold_xy`` when the flight core may fly it for a mode (a :class:`ModeWake`'s):
+    flying, descending there already (the mode's run wrote its targets); else None."""
     t = fw.targets
-    if (not heading_settled or fw.land_complete or t.xy is not XY.POS or t.z is not Z.VEL or t.accel_ne != (0.0, 0.0)
+    if (fw.land_complete or t.xy is not XY.POS or t.z is not Z.VEL or t.accel_ne != (0.0, 0.0)
             or t.pos_ned[0] != hold_xy[0] or t.pos_ned[1] != hold_xy[1] or t.vel_ned[0] != 0.0
             or t.vel_ned[1] != 0.0):
         return None

@@ -7,22 +7,27 @@ from __future__ import annotations
 import math
 from enum import Enum
 
+from autopilot import core
 from autopilot.attitude import wrap_pi
 from autopilot.control import XY, Z
 from autopilot.hal import Vec3
 from autopilot.modes.base import (
+    IDLE,
     LANDED_TAKEOFF,
+    RUN_NOW,
     AutoYaw,
     Mode,
     ModeVehicle,
+    ModeWake,
     Stopper,
     YawControl,
+    fly_in_core,
     path_at_end,
     path_in_core,
     speed_towards,
 )
 from autopilot.modes.numbers import ModeNumber
-from autopilot.navigation import Descent, NavSpeeds, StraightLinePath
+from autopilot.navigation import AttitudeTarget, NavSpeeds, StraightLinePath, TargetTrack
 from autopilot.severity import SEV_INFO
 
 
@@ -51,17 +56,14 @@ class Guided(YawControl, Mode):
         self.sub = GuidedSub.IDLE
         self.path: StraightLinePath | None = None
         self.target_pos = (0.0, 0.0, 0.0)
-        self.target_vel = (0.0, 0.0, 0.0)
-        self.target_accel = (0.0, 0.0, 0.0)
+        self.track: TargetTrack | None = None     # POSVEL's moving position, VEL's velocity
         self.yaw_mode = AutoYaw.HOLD         # hold | fixed | rate | face | roi
         self.yaw_target = 0.0
         self.yaw_rate = 0.0
         self.last_update_us = 0
         self.takeoff_alt = 0.0
         self.stopper: Stopper | None = None
-        self.attitude = (0.0, 0.0, 0.0)
-        self.attitude_rates: tuple[float, float, float] | None = None
-        self.climb_rate = 0.0
+        self.attitude_target = AttitudeTarget((0.0, 0.0, 0.0), None, 0.0)     # ANGLE's
 
     def enter(self, fw: ModeVehicle) -> str | None:
         fw.reset_nav_speeds()
@@ -124,13 +126,13 @@ class Guided(YawControl, Mode):
         self.last_update_us = fw.time_us
         if vel_ned is None:
             self.sub = GuidedSub.POS
-            self.target_vel = (0.0, 0.0, 0.0)
+            self.track = None
             speeds: NavSpeeds = fw.nav_speeds()
             self.path = StraightLinePath(start, self.target_pos, *speeds,
                                          initial_speed=speed_towards(fw, start, self.target_pos))
         else:
             self.sub = GuidedSub.POSVEL
-            self.target_vel = (vel_ned[0], vel_ned[1], vel_ned[2])
+            self.track = TargetTrack(True, self.target_pos, vel_ned)
             self.path = None
         return None
 
@@ -146,8 +148,9 @@ class Guided(YawControl, Mode):
 
     def set_velocity(self, fw: ModeVehicle, vel_ned: Vec3 | None, accel_ned: Vec3 | None = None, yaw: float | None = None,
                      yaw_rate: float | None = None) -> None:
-        self.target_vel = (vel_ned[0], vel_ned[1], vel_ned[2]) if vel_ned is not None else (fw.est.vx, fw.est.vy, fw.est.vz)
-        self.target_accel = (accel_ned[0], accel_ned[1], accel_ned[2]) if accel_ned is not None else (0.0, 0.0, 0.0)
+        vel = vel_ned if vel_ned is not None else (fw.est.vx, fw.est.vy, fw.est.vz)
+        self.track = TargetTrack(False, (fw.est.x, fw.est.y, fw.est.z), vel,
+                                 accel_ned if accel_ned is not None else (0.0, 0.0, 0.0))
         self.sub = GuidedSub.VEL
         self.path = None
         self._set_yaw(fw, yaw, yaw_rate, None, None)
@@ -155,46 +158,67 @@ class Guided(YawControl, Mode):
 
     def set_attitude(self, fw: ModeVehicle, roll: float, pitch: float, yaw: float, climb_rate: float,
                      body_rates: tuple[float, float, float] | None = None) -> None:
-        self.attitude = (roll, pitch, yaw)
-        self.attitude_rates = body_rates
-        self.climb_rate = climb_rate
+        self.attitude_target = AttitudeTarget((roll, pitch, yaw), body_rates, climb_rate)
         self.sub = GuidedSub.ANGLE
         self.path = None
         self.last_update_us = fw.time_us
 
     # --- the 100 Hz loop ------------------------------------------------------------
-    def quiet(self, fw: ModeVehicle) -> bool:
-        """On the ground (but for an angle target that climbs), a raw target, or a hold whose targets are
-        written already with a settled heading: run() would write what is there."""
+    def wake(self, fw: ModeVehicle) -> ModeWake:
+        """On the ground (but for an angle target that climbs), a raw target: run() writes nothing; a hold
+        whose targets are written already, at the end of a position target's path: it writes what is there
+        but the heading (its yaw program); flying a position target's or a takeoff's path: it only advances
+        the path until its end (and the heading); a moving position, a velocity, an attitude target: it only
+        moves them until they go stale."""
         if fw.land_complete:
-            return not (fw.armed and self.sub is GuidedSub.ANGLE and self.climb_rate > 0.0)
-        if self.sub is GuidedSub.RAW:
-            return True
+            return RUN_NOW if self._climbing_off(fw) else IDLE
+        sub = self.sub
+        if sub is GuidedSub.RAW:
+            return IDLE
         t = fw.targets
-        if self.sub is GuidedSub.HOLD:
-            if not t.holds(self.target_pos, t.yaw):
-                return False
-        elif self.sub is not GuidedSub.POS or not path_at_end(fw, self.path):
-            return False
-        return self._yaw_quiet(fw, False)
+        if (sub is GuidedSub.HOLD and t.holds(self.target_pos, t.yaw)) or (
+                sub is GuidedSub.POS and path_at_end(fw, self.path)):
+            return ModeWake(yaw=self.yaw_program(fw))
+        if sub in (GuidedSub.POS, GuidedSub.TAKEOFF):
+            return fly_in_core(path_in_core(fw, self.path), self.yaw_program(fw))
+        # a moving target, a velocity or an attitude target: run() moves it and writes the targets (the flight
+        # core does the same), until the targets stop coming (GUID_TIMEOUT: it brakes then) -- once the kinds of
+        # target are its (the core writes the values, not the kinds)
+        stale_at = self.last_update_us + int(fw.params["GUID_TIMEOUT"] * 1e6) + 1
+        track = self.track
+        if sub is GuidedSub.POSVEL and track is not None and t.xy is XY.POS and t.z is Z.POS:
+            return ModeWake(stale_at, track, self.yaw_program(fw))
+        if sub is GuidedSub.VEL and track is not None and t.xy is XY.VEL and t.z is Z.VEL:
+            return ModeWake(stale_at, track, self.yaw_program(fw))
+        if sub is GuidedSub.ANGLE and t.xy is XY.ANGLE and t.z is Z.VEL:
+            self.attitude_target.q[core.AT_LEAN] = self._lean(fw)      # (what run() would limit the lean to)
+            return ModeWake(stale_at, self.attitude_target)
+        return RUN_NOW
 
-    def core_path(self, fw: ModeVehicle) -> StraightLinePath | Descent | None:
-        """Flying a position target's or a takeoff's path (run() would only advance it until its end)."""
-        if self.sub not in (GuidedSub.POS, GuidedSub.TAKEOFF):
-            return None
-        return path_in_core(fw, self.path, self._yaw_quiet(fw, True))
+    @property
+    def attitude(self) -> tuple[float, float, float]:
+        """The attitude target's roll, pitch, yaw [rad] (moved by its body rates, if given)."""
+        return self.attitude_target.angles
+
+    def _climbing_off(self, fw: ModeVehicle) -> bool:
+        """Armed on the ground with an attitude target that climbs: run() takes off."""
+        return fw.armed and self.sub is GuidedSub.ANGLE and self.attitude_target.climb_rate > 0.0
+
+    @staticmethod
+    def _lean(fw: ModeVehicle) -> float:
+        return math.radians(fw.params.scaled("ANGLE_MAX"))
 
     def run(self, fw: ModeVehicle, dt: float) -> None:
         t = fw.targets
         if fw.land_complete:
-            if not (fw.armed and self.sub is GuidedSub.ANGLE and self.climb_rate > 0.0):
+            if not self._climbing_off(fw):
                 return
             fw.land_complete = False           # as ArduCopter's angle control: a climb rate takes off
         timeout_us = int(fw.params["GUID_TIMEOUT"] * 1e6)
         stale = fw.time_us - self.last_update_us > timeout_us
         if self.sub is GuidedSub.ANGLE and stale and self.no_gps:
             # nothing to brake against without a position: level out and stop climbing, as GUIDED_NOGPS
-            self.set_attitude(fw, 0.0, 0.0, self.attitude[2], 0.0)
+            self.set_attitude(fw, 0.0, 0.0, self.attitude_target.angles[2], 0.0)
             stale = False
         if self.sub in (GuidedSub.VEL, GuidedSub.POSVEL, GuidedSub.ANGLE) and stale:
             self.sub = GuidedSub.STOPPING
@@ -215,33 +239,27 @@ class Guided(YawControl, Mode):
                 self.sub = GuidedSub.HOLD
                 fw.statustext(SEV_INFO, "Takeoff complete")
         elif self.sub is GuidedSub.POSVEL:
-            v = self.target_vel
-            pos = self.target_pos
-            self.target_pos = (pos[0] + v[0] * dt, pos[1] + v[1] * dt, pos[2] + v[2] * dt)
+            track = self.track
+            assert track is not None, "POSVEL without its track"
+            track.advance(dt)                     # the position moves at the velocity
             t.xy, t.z = XY.POS, Z.POS
-            t.pos_ned, t.vel_ned, t.accel_ne = self.target_pos, v, (0.0, 0.0)
+            t.pos_ned, t.vel_ned, t.accel_ne = track.pos, track.vel, (0.0, 0.0)
         elif self.sub is GuidedSub.VEL:
             # an acceleration target moves the velocity target (kinematically, as ArduCopter's set_accel)
-            a = self.target_accel
-            if a != (0.0, 0.0, 0.0):
-                v = self.target_vel
-                self.target_vel = (v[0] + a[0] * dt, v[1] + a[1] * dt, v[2] + a[2] * dt)
+            track = self.track
+            assert track is not None, "VEL without its track"
+            track.advance(dt)
             t.xy, t.z = XY.VEL, Z.VEL
-            t.vel_ned = self.target_vel
-            t.accel_ne = a[:2]
+            t.vel_ned = track.vel
+            a = track.accel
+            t.accel_ne = (a[0], a[1])
         elif self.sub is GuidedSub.ANGLE:
-            roll, pitch, yaw = self.attitude
-            yaw_rate = 0.0
-            if self.attitude_rates is not None:
-                p, q, r = self.attitude_rates
-                roll, pitch, yaw = roll + p * dt, pitch + q * dt, wrap_pi(yaw + r * dt)
-                self.attitude = (roll, pitch, yaw)
-                yaw_rate = r                  # fed forward, as ArduCopter's body-rate input
-            lean = math.radians(fw.params.scaled("ANGLE_MAX"))
+            att = self.attitude_target
+            att.advance(dt, self._lean(fw))       # the body rates move the angles; the lean limited
             t.xy, t.z = XY.ANGLE, Z.VEL
-            t.roll, t.pitch = max(-lean, min(lean, roll)), max(-lean, min(lean, pitch))
-            t.vel_ned = (0.0, 0.0, -self.climb_rate)
-            t.yaw, t.yaw_rate = yaw, yaw_rate
+            t.roll, t.pitch = att.lean_targets
+            t.vel_ned = (0.0, 0.0, -att.climb_rate)
+            t.yaw, t.yaw_rate = att.angles[2], att.yaw_rate        # (the yaw rate fed forward)
             return
         elif self.sub is GuidedSub.RAW:
             return

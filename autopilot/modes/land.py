@@ -4,9 +4,18 @@
 from __future__ import annotations
 
 from autopilot.control import XY
-from autopilot.modes.base import LANDED_LANDING, LANDED_ON_GROUND, Mode, ModeVehicle, descend, descent_in_core
+from autopilot.modes.base import (
+    IDLE,
+    LANDED_LANDING,
+    LANDED_ON_GROUND,
+    Mode,
+    ModeVehicle,
+    ModeWake,
+    descend,
+    descent_in_core,
+    fly_in_core,
+)
 from autopilot.modes.numbers import ModeNumber
-from autopilot.navigation import Descent, StraightLinePath
 from autopilot.severity import SEV_INFO
 
 
@@ -24,8 +33,9 @@ class Land(Mode):
             fw.statustext(SEV_INFO, "Landing")
         return None
 
-    def core_path(self, fw: ModeVehicle) -> StraightLinePath | Descent | None:
-        return descent_in_core(fw, self.hold_xy, True)
+    def wake(self, fw: ModeVehicle) -> ModeWake:
+        """Landed and disarmed: nothing; descending over the spot: the flight core flies the descent."""
+        return IDLE if self.landed_idle(fw) else fly_in_core(descent_in_core(fw, self.hold_xy))
 
     def run(self, fw: ModeVehicle, dt: float) -> None:
         if fw.land_complete:

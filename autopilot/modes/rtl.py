@@ -6,19 +6,24 @@ from __future__ import annotations
 
 from enum import Enum
 
+from autopilot import core
 from autopilot.control import XY, Z
 from autopilot.modes.base import (
+    IDLE,
     LANDED_LANDING,
-    NEVER_US,
+    RUN_NOW,
     Mode,
     ModeVehicle,
+    ModeWake,
+    YawProgram,
     descend,
     descent_in_core,
     face,
+    fly_in_core,
     path_in_core,
 )
 from autopilot.modes.numbers import ModeNumber
-from autopilot.navigation import Descent, NavSpeeds, StraightLinePath
+from autopilot.navigation import NavSpeeds, StraightLinePath
 from autopilot.severity import SEV_INFO
 
 
@@ -48,21 +53,21 @@ class Returning(Mode):
 
     path_stages: tuple[ReturnStage, ...] = ()    # the stages in which run() flies ``self.path`` facing ``self.yaw``
 
-    def quiet(self, fw: ModeVehicle) -> bool:
-        """Landed and disarmed, or holding the end of the way back (RTL_ALT_FINAL) where it holds already."""
-        if super().quiet(fw):
-            return True
+    def wake(self, fw: ModeVehicle) -> ModeWake:
+        """Landed and disarmed, or holding the end of the way back (RTL_ALT_FINAL) where it holds already:
+        nothing; a leg of the way back (facing ``self.yaw``, as ArduCopter's RTL) or the landing descent: the
+        flight core flies it."""
+        if self.landed_idle(fw) or self._holding(fw):
+            return IDLE
+        if self.stage is ReturnStage.LAND:
+            return fly_in_core(descent_in_core(fw, self.dest))
+        if self.stage not in self.path_stages:
+            return RUN_NOW
+        return fly_in_core(path_in_core(fw, self.path), YawProgram(core.YAW_FIXED, self.yaw))
+
+    def _holding(self, fw: ModeVehicle) -> bool:
         return (self.stage is ReturnStage.HOLD and not fw.land_complete and self.path is not None
                 and fw.targets.holds(self.path.end, self.yaw))
-
-    def core_path(self, fw: ModeVehicle) -> StraightLinePath | Descent | None:
-        """A leg of the way back (run() advances it until its end), or the landing descent."""
-        if self.stage is ReturnStage.LAND:
-            return descent_in_core(fw, self.dest, True)
-        if self.stage not in self.path_stages:
-            return None
-        t = fw.targets
-        return path_in_core(fw, self.path, t.yaw == self.yaw and t.yaw_rate == 0.0)
 
     def _land_or_hold(self, fw: ModeVehicle, dt: float) -> None:
         if self.stage is ReturnStage.LAND:
@@ -101,15 +106,13 @@ class RTL(Returning):
             fw.statustext(SEV_INFO, f"RTL: returning {'home' if where == 'home' else 'to ' + where}")
         return None
 
-    def quiet(self, fw: ModeVehicle) -> bool:
-        """As :class:`Returning`, and loitering over home where it loiters already, until RTL_LOIT_TIME is up."""
-        if super().quiet(fw):
-            return True
-        return (self.stage is ReturnStage.LOITER and not fw.land_complete and fw.time_us < self.loiter_until_us
-                and fw.targets.holds(self.line.end, self.yaw))
-
-    def quiet_until_us(self, fw: ModeVehicle) -> int:
-        return self.loiter_until_us if self.stage is ReturnStage.LOITER else NEVER_US
+    def wake(self, fw: ModeVehicle) -> ModeWake:
+        """As :class:`Returning`; loitering over home where it loiters already: nothing until RTL_LOIT_TIME
+        is up."""
+        if (self.stage is ReturnStage.LOITER and not fw.land_complete and fw.time_us < self.loiter_until_us
+                and fw.targets.holds(self.line.end, self.yaw)):
+            return ModeWake(self.loiter_until_us)
+        return super().wake(fw)
 
     def _speeds(self, fw: ModeVehicle) -> NavSpeeds:
         xy, up, dn, acc_xy, acc_z = fw.nav_speeds()

@@ -69,11 +69,12 @@ class Simulator:
             self.flight_log.close()
             self.flight_log = None
 
-    def _advance(self, max_steps: int = 1) -> int:
-        """Up to ``max_steps`` loop periods (the quiet ones in the flight core); returns how many."""
+    def _advance(self, max_steps: int = 1, resume: bool = False) -> int:
+        """Up to ``max_steps`` loop periods (all but the firmware's wakes in the flight core); returns how many.
+        ``resume``: a call of a loop that changed nothing in between (:meth:`sitl.app.harness.Harness.advance`)."""
         log = self.flight_log
         truth = log.truth_room(max_steps) if log is not None and log.stopped is None else None
-        done = self.harness.advance(max_steps, truth)
+        done = self.harness.advance(max_steps, truth, resume)
         if truth is not None and log is not None:
             log.truth_written(done)
         return done
@@ -85,15 +86,19 @@ class Simulator:
 
     def step(self, n: int = 1) -> None:
         """Advance ``n`` firmware loop periods (2.5 ms each)."""
+        resume = False
         while n > 0:
-            n -= self._advance(min(n, MAX_CHUNK))
+            n -= self._advance(min(n, MAX_CHUNK), resume)
+            resume = True
 
     def run(self, seconds: float, until=None) -> bool:
         """Advance ``seconds`` of simulated time, or until ``until(sim)`` is true (returns whether it was)."""
         steps = int(round(seconds * 1e6 / self.harness.period_us))
         if until is None:
+            resume = False
             while steps > 0:
-                steps -= self._advance(min(steps, MAX_CHUNK))
+                steps -= self._advance(min(steps, MAX_CHUNK), resume)
+                resume = True
             return True
         for _ in range(steps):
             self._advance()

@@ -134,6 +134,7 @@ class Emulator:
             for ep in self.endpoints:
                 self._tap(ep.link)
         self.harness = self._boot()
+        self._resume = False                  # (the first advance plans afresh)
         self.ready_announced = False
         self.stop_requested = False
         self.pacer = Pacer(config.speedup)
@@ -210,9 +211,10 @@ class Emulator:
         speedup = self.config.speedup
         return MAX_CHUNK if speedup is None else max(1, min(MAX_CHUNK, int(speedup // 10)))
 
-    def step(self, max_steps: int = MAX_CHUNK) -> int:
-        """Receive, simulate up to ``max_steps`` loop periods (:meth:`sitl.app.harness.Harness.advance`: one,
-        and the quiet ones after it), send.  Returns the loop periods simulated."""
+    def step(self, max_steps: int = MAX_CHUNK, resume: bool = False) -> int:
+        """Receive, simulate up to ``max_steps`` loop periods (:meth:`sitl.app.harness.Harness.advance`: the
+        firmware's Python where its wake table says, the flight core in between), send.  Returns the loop
+        periods simulated.  ``resume``: nothing but this loop changed the firmware since the last call."""
         fw = self.harness.firmware
         self.readiness.refresh()
         for server in self.servers:
@@ -220,15 +222,17 @@ class Emulator:
                 if self.flight_log is not None:
                     self._tap(client.link)
                 fw.gcs.add_link(client.link)
+                fw.wake.now()               # (a new channel: its streams, its heartbeat)
                 self.log(f"TCP client {client.addr[0]}:{client.addr[1]} connected to port {server.port}")
-            server.poll()
+            server.poll(self.harness.time_us)
         log = self.flight_log
         if log is not None:
             log.sim_us = self.harness.time_us
         for ep in self.endpoints:
-            ep.poll()
+            ep.poll(self.harness.time_us)
         truth = log.truth_room(max_steps) if log is not None and log.stopped is None else None
-        done = self.harness.advance(max_steps, truth)
+        done = self.harness.advance(max_steps, truth, resume=resume and self._resume)
+        self._resume = True
         if truth is not None and log is not None:
             log.truth_written(done)
             if log.stopped is not None and not self._log_stop_reported:
@@ -243,6 +247,7 @@ class Emulator:
                 if client.link is self._tlog_out_link:
                     self._tlog_out_link = None                # the next link to connect takes over the .tlog
                 fw.gcs.remove_link(client.link)
+                fw.wake.now()
                 self.log(f"TCP client {client.addr[0]}:{client.addr[1]} disconnected")
         if not self.ready_announced and fw.prearm_failure() is None:
             self.ready_announced = True
@@ -257,6 +262,7 @@ class Emulator:
                 for link in server.links():
                     link.read()
             self.harness = self._boot()
+            self._resume = False
             self.ready_announced = False
             self.pacer.start(self.harness.time_us)      # simulated time starts again at boot
         return done
@@ -271,10 +277,12 @@ class Emulator:
         self.pacer.start(self.harness.time_us)
         countdown = self.MONITOR_STEPS
         clock = time.perf_counter
+        resume = False                   # (the first period plans afresh: the caller may have changed the firmware)
         while not self.stop_requested and (steps is None or steps > 0):
             t0 = clock()
             chunk = self.chunk_steps
-            done = self.step(chunk if steps is None else min(chunk, steps))
+            done = self.step(chunk if steps is None else min(chunk, steps), resume)
+            resume = True
             spent = clock() - t0
             if spent > self.worst_step_s:
                 self.worst_step_s = spent           # the longest single step (<= 10 ms simulated), for the report

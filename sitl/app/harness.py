@@ -13,6 +13,7 @@ microseconds.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -169,6 +170,7 @@ class Harness:
         """Advance one firmware loop period."""
         self._update_world()
         self._step_objects()
+        self.firmware.wake.now()          # (every task ran: an advance after this plans afresh)
 
     def _deliver_folded_frame(self) -> None:
         """The last RC frame the quiet periods took at once (identical to the one before: only its time is
@@ -214,6 +216,7 @@ class Harness:
         fast = self.firmware.fast
         if not fast.compiled:
             fast.use_compiled(compiled, np.array)
+            self.firmware.gcs.use_compiled(compiled)
         return compiled
 
     def _buffers(self, compiled: bool) -> tuple:
@@ -229,16 +232,22 @@ class Harness:
             self._bufs = bufs
         return self._bufs[1:]
 
-    def advance(self, max_steps: int = MAX_CHUNK, truth=None) -> int:
-        """Up to ``max_steps`` loop periods (at most :data:`MAX_CHUNK`): this one, its control loops and
-        physics in the flight core (:mod:`sitl.core.flightcore`), and the quiet periods after it there too --
-        the same flight as that many :meth:`step` calls, faster.  Returns the loop periods advanced.
-        ``truth``: ``(rows, row)``, a flat float64 array and the row from which to write a truth-log row per
-        period (:func:`sitl.core.flightcore.truth_row`; room for ``max_steps`` rows)."""
+    def advance(self, max_steps: int = MAX_CHUNK, truth=None, resume: bool = False) -> int:
+        """Up to ``max_steps`` loop periods (at most :data:`MAX_CHUNK`) -- the same flight as that many
+        :meth:`step` calls, faster: the firmware's Python tasks only in the periods its wake table names
+        (:meth:`autopilot.copter.wake.WakeTable.plan`), everything else in the flight core
+        (:mod:`sitl.core.flightcore`).  Returns the loop periods advanced.  ``resume``: nothing changed the
+        firmware from outside since the last call (a loop of calls, as :meth:`run_for`'s), so a period the wake
+        table leaves to the flight core is the core's from its start; without it the first period is the
+        firmware's, which plans anew.  ``truth``: ``(rows, row)``, a flat float64 array and the row from which to
+        write a truth-log row per period (:func:`sitl.core.flightcore.truth_row`; room for ``max_steps`` rows)."""
         v, sensors, fw = self.vehicle, self.sensors, self.firmware
         compiled = self._compiled()
+        if not resume:
+            fw.wake.now()
         self._update_world()
         if self._shove_end_us or v.shove_frd != (0.0, 0.0, 0.0) or self._ahead == AHEAD_BAD:
+            fw.wake.now()
             return self._one_step(truth, self._step_objects)
         fast = fw.fast
         fw.apply_pending_params()             # (what the estimate is made with, before it is made)
@@ -250,58 +259,74 @@ class Harness:
             sensors.cursor = row + 1
             if not sense(s, k, sensors.w, sensors.noise[row], fast.f, fast.g, rd, t):
                 self._ahead = AHEAD_BAD           # readings the estimate refuses: the firmware's own handling
+                fw.wake.now()
                 return self._one_step(truth, self._step_objects)
         self._ahead = AHEAD_NONE
         period = self.period_us
-        self._deliver_folded_frame()
         receiver = sensors.receiver
-        frame = receiver.read(self.time_us)
-        if frame:
-            self._frame_sent = frame
-        if not fw.update_sensed(self.time_us, frame):
+        if receiver.next_frame_us <= self.time_us and not self._frames_repeat():
+            fw.wake.now("rc_frame")                # a new receiver frame: the firmware reads it
+        tick = self.time_us // period
+        if fw.gcs.input_pending() and not fw.wake.take_inputs(self.time_us):
+            fw.wake.now("input")                   # what is left is the period's round's (gcs_receive)
+        resumed = not fw.wake.needs_round()
+        if resumed and (compiled["event_due"] if compiled else flightcore.event_due)(fast.f, fast.g, tick):
+            fw.wake.now("event")                   # the firmware sees what this period holds before the core
+            resumed = False
+        if not resumed:
+            self._deliver_folded_frame()
+            frame = receiver.read(self.time_us)
+            if frame:
+                self._frame_sent = frame
+            if not fw.update_sensed(self.time_us, frame):
 
-            def motor_test():                 # the firmware drove the motors itself
-                for _ in range(self.physics_multiple):
-                    v.step(fw.cascade.rotor_speed, self.physics_dt)
-                self.time_us += period
-                self._commands = None
-            return self._one_step(truth, motor_test)
-        # the quiet periods after this one, as the firmware allows; the RC frames due meanwhile are taken at
-        # once when they repeat the last one (only their time is news), else the next one ends them
-        limit = min(max_steps, MAX_CHUNK, self._periods_to_battery()) - 1
+                def motor_test():                 # the firmware drove the motors itself
+                    for _ in range(self.physics_multiple):
+                        v.step(fw.cascade.rotor_speed, self.physics_dt)
+                    self.time_us += period
+                    self._commands = None
+                fw.wake.now()
+                return self._one_step(truth, motor_test)
+            fw.wake.plan()
+        # the periods before the firmware's next wake; the RC frames due meanwhile are taken at once when they
+        # repeat the last one (only their time is news), else the next one ends them
+        n = min(max_steps, MAX_CHUNK, self._periods_to_battery(), max(1, fw.wake.tick - tick))
         if not self._frames_repeat():
-            limit = min(limit, (receiver.next_frame_us - self.time_us + period - 1) // period - 1)
-        quiet = fw.quiet_ticks(limit)
+            n = min(n, max(1, -(-(receiver.next_frame_us - self.time_us) // period)))
         wind = self.wind
-        saved = wind.snapshot() if quiet else None
+        saved = wind.snapshot() if n > 1 else None
         w = v.wind_ned
         winds[0], winds[1], winds[2] = w
         dt = period * 1e-6
-        wind.fill(winds, 1, quiet, dt)
+        wind.fill(winds, 1, n - 1, dt)
         u[dynamics.U_ALPHA] = v.lag_alpha(self.physics_dt)
         u[dynamics.U_DT] = self.physics_dt
         factors = v.motor_factor
         for i in range(4):
             u[dynamics.U_MOTOR + i] = factors[i]
         u[dynamics.U_SUPPLY] = v.supply
-        run = compiled["run_chunk"] if compiled else flightcore.run_chunk
-        n = quiet + 1
+        run: Any = compiled["run_chunk"] if compiled else flightcore.run_chunk
         rows, row0 = truth if truth is not None else (self._no_rows, 0)
         nz0 = sensors.cursor
-        done = run(s, k, fast.f, fast.g, rd, u, t, winds, sensors.noise, nz0, sensors.w, n, fw.scheduler.ticks - 1,
+        gcs = fw.gcs
+        gcs.prepare_streamed()
+        done = run(s, k, fast.f, fast.g, rd, u, t, winds, sensors.noise, nz0, sensors.w, n, tick,
                    self.physics_multiple, rows, 0 if truth is None else 1, row0, self.time_us, period,
-                   float(fw.mode.number), 1.0 if fw.armed else 0.0)
+                   float(fw.mode.number), 1.0 if fw.armed else 0.0, *gcs.core_arguments(), resumed)
+        gcs.collect_streamed()
         ahead = float(t[dynamics.T_AHEAD])
         sensors.cursor = nz0 + done - 1 + (1 if ahead != AHEAD_NONE else 0)
         self._ahead = ahead
-        if done < n:        # stopped early (a watched event next, or readings gone bad): the gusts not used
-            wind.restore(saved)             # are drawn again for the periods that come
+        if float(t[dynamics.T_STOP]) == flightcore.STOP_EVENT:
+            fw.wake.now("event")                   # the firmware sees what stopped the run
+        if done < n and saved is not None:    # stopped early: the gusts not used are drawn again for the periods
+            wind.restore(saved)               # that come
             for _ in range(done - 1):
                 wind.step(dt)
         v.wind_ned = (float(winds[3 * done - 3]), float(winds[3 * done - 2]), float(winds[3 * done - 1]))
-        if done > 1:
+        if done > 1 or resumed:
             self._folded = receiver.fold(self.time_us + (done - 1) * period)
-        fw.core_done(done - 1)
+        fw.wake.core_done(done if resumed else done - 1)
         self.time_us += done * period
         self._commands = None                # made when asked for: the firmware's output of the last period
         return done
@@ -326,12 +351,14 @@ class Harness:
         it, the quiet periods run in the flight core: the same flight)."""
         end = self.time_us + int(round(seconds * 1e6))
         period = self.period_us
+        resumed = False                   # (the first call plans afresh: the caller may have changed the firmware)
         while self.time_us < end:
             if every_step is not None:
                 self.step()
                 every_step(self)
             else:
-                self.advance(min(MAX_CHUNK, (end - self.time_us + period - 1) // period))
+                self.advance(min(MAX_CHUNK, (end - self.time_us + period - 1) // period), resume=resumed)
+                resumed = True
 
     def mixer_saturated(self) -> bool:
         """True when the firmware's mixer limited any demand in the last loop period."""

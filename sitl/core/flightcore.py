@@ -1,10 +1,10 @@
 """The flight core: the firmware's quiet loop periods and the world's physics as one function over flat
-arrays, plain Python or compiled by numba (issue 11).
+arrays, plain Python or compiled by numba.
 
 :func:`run_chunk` runs a loop period's control tasks (the firmware ran its other tasks in Python) and
-physics, then the *quiet* periods after it (:meth:`autopilot.firmware.Firmware.quiet_ticks`: only the
-estimate and the control loops have work -- every other task due would do nothing, nothing arrived or is
-queued for the ground station), up to the harness's limit: per period the noise-free sensors
+physics, then the *quiet* periods after it, before the first entry of the firmware's wake table
+(:meth:`autopilot.copter.wake.WakeTable.table`: only the estimate, the control loops, the streamed
+telemetry and the mode's path and heading have work), up to the harness's limit: per period the noise-free sensors
 (:func:`sitl.world.sensorkernel.sense`), the firmware's fast path (:func:`autopilot.core.fast_tick`'s) and the physics
 (:func:`sitl.world.dynamics.physics_step`), with the gusts of :class:`sitl.world.environment.Wind` drawn beforehand,
 and the truth log's rows.  :func:`run_batch` steps many vehicles the same way, without the Python tasks.
@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 
-from autopilot import atmosphere, core
+from autopilot import atmosphere, core, fields, geo, rotation
 from autopilot.core import (
     EKF_TYPE_SIM,
     G_DT,
@@ -38,12 +38,15 @@ from autopilot.core import (
     estimate,
     estimate_trig,
     land_trigger,
+    mode_path,
     path_ended,
     record_sensors,
     tick_controls,
 )
 from autopilot.hal import R_ROLL, R_YAW
 from autopilot.layout import Layout
+from autopilot.mavlink import streamed, wire
+from autopilot.mavlink.streamed import pack_due
 from sitl.core import jit
 from sitl.world import dynamics, sensorkernel
 from sitl.world.dynamics import (
@@ -67,6 +70,7 @@ from sitl.world.dynamics import (
     T_CY,
     T_SP,
     T_SR,
+    T_STOP,
     T_SY,
     U_COMMAND,
     U_WIND,
@@ -75,6 +79,9 @@ from sitl.world.dynamics import (
 from sitl.world.sensorkernel import sense, sense_sensors
 
 AHEAD_ESTIMATED, AHEAD_BAD = 1.0, 2.0     # t[T_AHEAD]: the next period sensed, its estimate made / refused
+#: t[T_STOP]: the run ran all its periods; stopped where the firmware must see the next one (an event it
+#: watches, the mode's path at its end, readings gone bad); stopped for its telemetry to be sent (buffers full)
+STOP_NONE, STOP_EVENT, STOP_ROOM = 0.0, 1.0, 2.0
 
 MAX_CHUNK = 64           # the most loop periods one run_chunk call runs (the 10 Hz tasks end a run at 40)
 #: a truth-log row (sitl.link.logs.TRUTH_COLUMNS names its columns): time, state, targets, rotor speeds and commands,
@@ -94,7 +101,11 @@ TR_MODE, TR_ARMED = TRUTH.fields_of("TR_MODE", "TR_ARMED")
 TRUTH_LEN = TRUTH.size
 SIGNATURE = ("int64(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], "
              "float64[::1], float64[::1], float64[:, ::1], int64, float64[::1], int64, int64, int64, float64[::1], "
-             "int64, int64, int64, int64, float64, float64)")
+             "int64, int64, int64, int64, float64, float64, "
+             # the streamed telemetry (autopilot.mavlink.gcs.GCS.core_arguments)
+             "float64[::1], int64[:, ::1], int64[:, :, ::1], uint8[:, ::1], int64[:, ::1], int64[:, ::1], "
+             "int64[:, ::1], int64[:, ::1], float64[:, ::1], int64[::1], float32[::1], uint8[::1], float64[::1], "
+             "uint8[::1], boolean)")
 SENSE_SIGNATURE = ("boolean(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], "
                    "float64[::1], float64[::1])")
 
@@ -148,50 +159,78 @@ def truth_row(rows, b, time_us, s, f, g, commands, mode_number, armed) -> None:
 
 
 def run_chunk(s, k, f, g, rd, u, t, winds, nz, nz0, w, n, tick0, multiple, rows, record, row0, time_us, period_us,
-              mode_number, armed):
-    """Loop period number ``tick0`` from its control tasks on (its estimate made and its other tasks run
-    by the firmware) and the ``n`` - 1 quiet periods after it; returns how many periods ran: fewer when the
-    readings stop being finite, the land detector would start counting (:func:`autopilot.core.land_trigger`),
-    SmartRTL would record a breadcrumb (:func:`autopilot.core.breadcrumb_trigger`) or the mode's path it
-    flies has ended (:func:`autopilot.core.path_ended`) -- that period is left to the firmware, nothing of it
-    changed.
+              mode_number, armed, tv, chan, sched, buf, ends, times, messages, fields, values, built, s32, b32, s64,
+              b64, resume):
+    """``n`` loop periods from number ``tick0`` (its readings sensed and its estimate made already): the first
+    from its control tasks on when the firmware ran its other tasks (a round), or -- ``resume`` -- from the
+    mode's path on (its events checked by :func:`event_due` beforehand), and every period after it: the
+    watched events checked (an estimate the readings refuse, the land
+    detector about to count, SmartRTL about to record a breadcrumb, the end of the mode's path it flies:
+    :func:`autopilot.core.land_trigger`, :func:`autopilot.core.breadcrumb_trigger`,
+    :func:`autopilot.core.path_ended`), the mode's path at its turns, the streamed telemetry due
+    (:func:`autopilot.mavlink.streamed.pack_due`, the arrays from ``tv`` on:
+    :meth:`autopilot.mavlink.gcs.GCS.core_arguments`) where the firmware's ``gcs_send`` stands, the control
+    tasks, the physics.  Returns how many periods ran: fewer when an event stopped it -- that period is left
+    to the firmware, nothing of it changed (``t[T_STOP]`` = :data:`STOP_EVENT`) -- or when a period left a
+    channel's buffer short of room (:data:`STOP_ROOM`: its frames must be sent, the next period is the
+    core's again).
 
     ``s``: the world's state (:data:`sitl.world.dynamics.STATE`), ``k`` its coefficients; ``f``, ``g``: the
     firmware's state and configuration (:mod:`autopilot.core`); ``rd``: room for the readings; ``u``: the
-    physics inputs (:data:`sitl.world.dynamics.INPUTS`) with the motor lag and the physics step set, no push; ``t``:
-    the state's trigonometry (:data:`sitl.world.dynamics.TRIG`, as :func:`sense_estimate` left it); ``winds``: the
-    air's velocity NED per period (3 values each); ``nz``: the sensors' random numbers, row ``nz0`` on for
-    the periods after the first; ``w``: the sensors' configuration and state; ``multiple``: physics steps
-    per period.  A run that stops at an event the firmware must see leaves that period sensed and its
-    estimate made (``t[T_AHEAD]`` = :data:`AHEAD_ESTIMATED`; :data:`AHEAD_BAD` if the estimate refused the
-    readings): the firmware's tasks are what it has left.
+    physics inputs (:data:`sitl.world.dynamics.INPUTS`) with the motor lag and the physics step set, no push;
+    ``t``: the state's trigonometry (:data:`sitl.world.dynamics.TRIG`, as :func:`sense_estimate` left it);
+    ``winds``: the air's velocity NED per period (3 values each); ``nz``: the sensors' random numbers, row
+    ``nz0`` on for the periods after the first; ``w``: the sensors' configuration and state; ``multiple``:
+    physics steps per period.  A run that stops at an event leaves that period sensed and its estimate made
+    (``t[T_AHEAD]`` = :data:`AHEAD_ESTIMATED`; :data:`AHEAD_BAD` if the estimate refused the readings; 0 at
+    the mode's path's end, checked before the period is sensed): the firmware's tasks are what it has left.
     With ``record``, a truth-log row per period (:func:`truth_row`) into ``rows`` from row ``row0``:
     ``time_us`` is when the first period starts, ``mode_number`` and ``armed`` the firmware's."""
     t[T_AHEAD] = 0.0
+    t[T_STOP] = STOP_NONE
     for j in range(n):
-        if j == 0:
-            core_tasks(f, g, tick0)
+        now = time_us + j * period_us
+        tick = tick0 + j
+        if j == 0 and not resume:
+            room = True                           # (the firmware's round packed this period's telemetry)
+            core_tasks(f, g, tick)
         else:
-            if path_ended(f, g):
-                return j
-            sense(s, k[K_G], rd, t)
-            sense_sensors(s, w, nz[nz0 + j - 1], rd, t)
-            tick = tick0 + j
-            if not estimate_sensed(f, g, rd, s, t):
-                t[T_AHEAD] = AHEAD_BAD
-                return j
-            if land_trigger(f, g, tick) or breadcrumb_trigger(f, g, tick):
-                t[T_AHEAD] = AHEAD_ESTIMATED
-                return j
-            tick_controls(f, g, tick)
+            if j > 0:
+                if path_ended(f, g):
+                    t[T_STOP] = STOP_EVENT
+                    return j
+                sense(s, k[K_G], rd, t)
+                sense_sensors(s, w, nz[nz0 + j - 1], rd, t)
+                if not estimate_sensed(f, g, rd, s, t):
+                    t[T_AHEAD] = AHEAD_BAD
+                    t[T_STOP] = STOP_EVENT
+                    return j
+                if land_trigger(f, g, tick) or breadcrumb_trigger(f, g, tick):
+                    t[T_AHEAD] = AHEAD_ESTIMATED
+                    t[T_STOP] = STOP_EVENT
+                    return j
+            mode_path(f, g, tick)
+            room = pack_due(now, f, g, tv, chan, sched, buf, ends, times, messages, fields, values, built, s32, b32,
+                            s64, b64)
+            core_tasks(f, g, tick)
         for i in range(4):
             u[U_COMMAND + i] = f[O_ROTOR + i]
         for i in range(3):
             u[U_WIND + i] = winds[3 * j + i]
         physics_step(s, u, k, multiple, t)
         if record:
-            truth_row(rows, (row0 + j) * TRUTH_LEN, time_us + (j + 1) * period_us, s, f, g, u, mode_number, armed)
+            truth_row(rows, (row0 + j) * TRUTH_LEN, now + period_us, s, f, g, u, mode_number, armed)
+        if not room:
+            t[T_STOP] = STOP_ROOM
+            return j + 1
     return n
+
+
+def event_due(f, g, tick) -> bool:
+    """Loop period number ``tick`` (sensed, its estimate made) holds an event the firmware must see before the
+    flight core runs it: the end of the mode's path it flies, the land detector about to count, SmartRTL about
+    to record a breadcrumb."""
+    return path_ended(f, g) or land_trigger(f, g, tick) or breadcrumb_trigger(f, g, tick)
 
 
 def truth_row_of(rows, b: int, harness) -> None:
@@ -248,16 +287,23 @@ def run_batch(S, K, F, G, RD, U, T, W, WS, NZ, AIR, ok, sat, n, tick0, multiple)
 
 compiled: dict = {}          # name -> compiled function, once ready: run_chunk, sense_estimate and the firmware's
                              # core functions (for autopilot.core.FastLoop.use_compiled)
-_HELPERS = (core.wrap_pi, *dynamics.COMPILED, sensorkernel.sense,
+_HELPERS = (core.wrap_pi, *dynamics.COMPILED, sensorkernel.sense, fields.saturate, geo.lon_scale, geo.ned_to_lla,
+            rotation.euler_to_quat, *wire.COMPILED, *streamed.COMPILED,
             atmosphere.isa_pressure, atmosphere.isa_temperature, atmosphere.baro_altitude, sensorkernel.to_body,
             sensorkernel.sense_sensors,
             *core.COMPILED, truth_row, estimate_sensed)
-_ENTRIES = ((sense_estimate, SENSE_SIGNATURE), (run_chunk, SIGNATURE), (run_batch, BATCH_SIGNATURE))
+EVENT_SIGNATURE = "boolean(float64[::1], float64[::1], int64)"
+_ENTRIES = ((sense_estimate, SENSE_SIGNATURE), (run_chunk, SIGNATURE), (run_batch, BATCH_SIGNATURE),
+            (event_due, EVENT_SIGNATURE))
 #: autopilot.core.FAST_FUNCTIONS (the firmware's tasks call them one by one) and their signatures
 FAST_SIGNATURES = {"estimate": "boolean(float64[::1], float64[::1], float64[::1])",
                    **{name: "void(float64[::1], float64[::1], float64)"
                       for name in ("position_xy", "altitude", "attitude", "rate")}}
 assert set(FAST_SIGNATURES) == set(core.FAST_FUNCTIONS)
+#: the streamed telemetry's packer, which the firmware calls itself for a period it runs through its objects
+PACK_SIGNATURE = ("boolean(int64, float64[::1], float64[::1], float64[::1], int64[:, ::1], int64[:, :, ::1], "
+                  "uint8[:, ::1], int64[:, ::1], int64[:, ::1], int64[:, ::1], int64[:, ::1], float64[:, ::1], "
+                  "int64[::1], float32[::1], uint8[::1], float64[::1], uint8[::1])")
 
 
 class _Job(jit.CompileJob):
@@ -270,7 +316,7 @@ class _Job(jit.CompileJob):
         return (*self.helpers, *(fn for fn, _ in _ENTRIES))
 
     def cached(self) -> tuple:
-        return (*(fn for fn, _ in _ENTRIES), *(getattr(core, name) for name in FAST_SIGNATURES))
+        return (*(fn for fn, _ in _ENTRIES), *(getattr(core, name) for name in FAST_SIGNATURES), pack_due)
 
     def compile(self, numba, cache: bool, digest: str) -> None:
         done: dict = {}
@@ -278,6 +324,7 @@ class _Job(jit.CompileJob):
             done[fn.__name__] = numba.njit(cache=cache, error_model="numpy")(jit.plain_copy(fn, done, digest))
         for name, signature in FAST_SIGNATURES.items():     # the firmware's tasks call these: ready (and cached)
             done[name].compile(signature)                     # now, not at their first call on the loop thread
+        done["pack_due"].compile(PACK_SIGNATURE)
         for fn, signature in _ENTRIES:
             done[fn.__name__] = numba.njit(signature, cache=cache, error_model="numpy")(
                 jit.plain_copy(fn, done, digest))

@@ -92,7 +92,7 @@ def plain_copy(fn, compiled: dict, digest: str = ""):
     :func:`sources_digest`, in the copy's name."""
     namespace = dict(fn.__globals__)
     namespace.update(compiled)
-    copy = types.FunctionType(fn.__code__, namespace, fn.__name__)
+    copy = types.FunctionType(fn.__code__, namespace, fn.__name__, fn.__defaults__)
     if digest:
         copy.__qualname__ = f"{fn.__qualname__}_{digest}"
     return copy

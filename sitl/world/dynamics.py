@@ -102,6 +102,7 @@ TRIG = Layout("the state's trigonometry")
 T_CR, T_SR, T_CP, T_SP, T_CY, T_SY = TRIG.fields_of("T_CR", "T_SR", "T_CP", "T_SP", "T_CY", "T_SY")
 T_VALID = TRIG.field("T_VALID")              # 1.0: still the state's (no step since)
 T_AHEAD = TRIG.field("T_AHEAD")              # the flight core's note that the next loop period is sensed already
+T_STOP = TRIG.field("T_STOP")                # and why its run stopped (sitl.core.flightcore's STOP_*)
 T_LEN = TRIG.size
 
 CRASH_SPEED = 5.0          # [m/s] a touchdown faster than this (or tilted past 60 degrees) is a crash

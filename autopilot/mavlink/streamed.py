@@ -1,0 +1,462 @@
+"""The streamed, state-only telemetry, built and packed inside the flight core: a stream of any rate costs no
+Python round.
+
+These messages read only the flight core's arrays (the estimate, the sensors as read, the controllers'
+targets and outputs) and a small view of the rest of the firmware (:data:`VIEW`: armed, home, the
+waypoint, the servo and RC channels, the clock of the real-time clock), which the firmware refreshes after
+everything it does in Python (:func:`sync_view`).  Each channel's schedule lives in arrays
+(:class:`StreamTables`): per message its interval, when it is next due and when it was last sent -- the one
+schedule both sides keep (:class:`autopilot.mavlink.streams.StreamState` reads and writes the same rows).
+Per loop period, after the mode's targets are set and before the control loops run (where the firmware's
+``gcs_send`` task stands in the task table), :func:`pack_due` builds every message due on a channel
+(:func:`build_values`, the messages' one implementation: a message asked for with REQUEST_MESSAGE is built
+by the same function) and packs it (:func:`autopilot.mavlink.wire.pack_frame`) into the channel's buffer,
+with the channel's sequence numbers, noting where each frame ends and the period it describes; the link
+layer sends them after the run (:meth:`StreamTables.collect`), signs them on a signed link, and logs them.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from autopilot.core import layout as c
+from autopilot.fields import saturate
+from autopilot.geo import ned_to_lla
+from autopilot.hal import R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_YAW
+from autopilot.layout import Layout
+from autopilot.mavlink import wire
+from autopilot.mavlink.codec import COMPONENT_ID, Message, mavlink
+from autopilot.mavlink.wire import pack_frame
+from autopilot.rotation import euler_to_quat
+
+if TYPE_CHECKING:  # pragma: no cover
+    from autopilot.interfaces import VehicleView
+
+# --- the messages ------------------------------------------------------------------------------------------
+STREAMED = Layout("the flight core's streamed messages")
+(ATTITUDE, ATTITUDE_QUATERNION, LOCAL_POSITION_NED, GLOBAL_POSITION_INT, GPS_RAW_INT, VFR_HUD, SERVO_OUTPUT_RAW,
+ HIGHRES_IMU, RAW_IMU, SCALED_IMU, SCALED_PRESSURE, RC_CHANNELS, RC_CHANNELS_RAW, POSITION_TARGET_LOCAL_NED,
+ POSITION_TARGET_GLOBAL_INT, NAV_CONTROLLER_OUTPUT, SYSTEM_TIME, AHRS2, SIMSTATE, VIBRATION, POWER_STATUS, MEMINFO,
+ HOME_POSITION) = STREAMED.fields_of(
+    "ATTITUDE", "ATTITUDE_QUATERNION", "LOCAL_POSITION_NED", "GLOBAL_POSITION_INT", "GPS_RAW_INT", "VFR_HUD",
+    "SERVO_OUTPUT_RAW", "HIGHRES_IMU", "RAW_IMU", "SCALED_IMU", "SCALED_PRESSURE", "RC_CHANNELS", "RC_CHANNELS_RAW",
+    "POSITION_TARGET_LOCAL_NED", "POSITION_TARGET_GLOBAL_INT", "NAV_CONTROLLER_OUTPUT", "SYSTEM_TIME", "AHRS2",
+    "SIMSTATE", "VIBRATION", "POWER_STATUS", "MEMINFO", "HOME_POSITION")
+NAMES = tuple(STREAMED.fields)
+N_STREAMED = STREAMED.size
+MESSAGES, FIELDS = wire.message_table(NAMES)
+MAX_VALUES = int(MESSAGES[:, wire.M_VALUES].max())
+#: message id -> its row in the tables
+ROW_OF = {int(MESSAGES[m, wire.M_ID]): m for m in range(N_STREAMED)}
+
+# --- what they read of the rest of the firmware --------------------------------------------------------------
+VIEW = Layout("the firmware's state the streamed messages read")
+V_ARMED, V_UNIX_US = VIEW.fields_of("V_ARMED", "V_UNIX_US")   # armed (VFR_HUD's throttle); the RTC at boot [us], 0: none
+V_HOME = VIEW.field("V_HOME", 3)             # home: lat, lon [deg], alt AMSL [m]
+V_HOME_NED = VIEW.field("V_HOME_NED", 3)     # home from the EKF origin [m]
+V_WP_VALID = VIEW.field("V_WP_VALID")        # 1: the mode has a waypoint (POSITION_TARGET_GLOBAL_INT)
+V_WP_NED = VIEW.field("V_WP_NED", 3)
+V_GOAL_VALID = VIEW.field("V_GOAL_VALID")    # 1: where the mode is going, for NAV_CONTROLLER_OUTPUT's distance
+V_GOAL_NED = VIEW.field("V_GOAL_NED", 3)     # (0: the position target)
+V_PWM_MIN, V_PWM_MAX = VIEW.fields_of("V_PWM_MIN", "V_PWM_MAX")   # MOT_PWM_MIN, MOT_PWM_MAX [us]
+V_SERVO = VIEW.field("V_SERVO", 16)          # outputs 1-16 as DO_SET_SERVO left them [us] (1-4: the motors')
+V_RC = VIEW.field("V_RC", 18)                # each RC channel's PWM, its override or the receiver's (0: none)
+V_RC_DEFAULT = VIEW.field("V_RC_DEFAULT", 18)   # what a channel without input reads (trim; throttle: its minimum)
+V_RC_PRESENT = VIEW.field("V_RC_PRESENT")    # 1: the receiver sends or an override is active
+VIEW_LEN = VIEW.size
+
+# --- a channel's state, and its schedule ---------------------------------------------------------------------------
+CHANNEL = Layout("a channel of the flight core's telemetry")
+CH_ACTIVE, CH_SEQ, CH_SYSID, CH_COMPID, CH_SIGNED = CHANNEL.fields_of(
+    "CH_ACTIVE", "CH_SEQ", "CH_SYSID", "CH_COMPID", "CH_SIGNED")
+CH_BYTES, CH_FRAMES, CH_EARLIEST = CHANNEL.fields_of("CH_BYTES", "CH_FRAMES", "CH_EARLIEST")   # buffer use; next due [us]
+CH_SPENT, CH_SPENT_US = CHANNEL.fields_of("CH_SPENT", "CH_SPENT_US")   # the Python-built messages sent in a period, its time
+CH_PER_TICK = CHANNEL.field("CH_PER_TICK")   # the channel's messages a loop period at most (0: no cap)
+CHANNEL_LEN = CHANNEL.size
+SCHEDULE = Layout("a channel's schedule of a message")
+SC_INTERVAL, SC_NEXT, SC_LAST = SCHEDULE.fields_of("SC_INTERVAL", "SC_NEXT", "SC_LAST")   # [us]; 0: not streamed; -1: never sent
+SCHEDULE_LEN = SCHEDULE.size
+
+NEVER_US = 1 << 62
+BUFFER_BYTES = 1 << 16           # a channel's frames of one run
+FRAMES_MAX = 2048                # a channel's frames of one run
+ROOM = N_STREAMED * wire.MAX_FRAME   # a period's worth at most: below this much room a run ends, the frames are sent
+
+MAV_FRAME_LOCAL_NED = int(mavlink.MAV_FRAME_LOCAL_NED)
+MAV_FRAME_GLOBAL = int(mavlink.MAV_FRAME_GLOBAL)
+POSITION_ONLY = 0b1101_1111_1000 | 0xF000     # ArduCopter's TYPE_MASK: position only, the top four bits set
+ANGLE_MASK = 0b111111                          # a lean-angle target: no position, no velocity
+GPS_NO_FIX = int(mavlink.GPS_FIX_TYPE_NO_FIX)
+HIGHRES_FIELDS = 0x1FFF
+MG = 1000.0 / c.GRAVITY
+
+
+def boot_ms(time_us: int) -> int:
+    """``time_boot_ms``: the simulated clock in milliseconds, as a uint32 field."""
+    return (time_us // 1000) & 0xFFFFFFFF
+
+
+def cdeg(rad: float) -> int:
+    """A heading [rad] in centidegrees 0..35999."""
+    return int(round(math.degrees(rad) * 100.0)) % 36000
+
+
+def heading_deg(rad: float) -> int:
+    """A heading [rad] in whole degrees 0..359."""
+    return int(round(math.degrees(rad))) % 360
+
+
+def next_due(due: int, interval: int, now: int) -> int:
+    """When a message due at ``due`` and sent at ``now`` is next due: an interval on, on the interval's grid
+    of simulated time since boot (behind by more than one: from now, resynchronised)."""
+    t = due + interval
+    if t <= now or t % interval:
+        t = (now // interval + 1) * interval
+    return t
+
+
+def build_values(m: int, f: Any, g: Any, tv: Any, time_us: int, v: Any) -> int:
+    """The values of streamed message ``m`` now, in its fields' declaration order (arrays flattened) into
+    ``v``; returns how many (0: nothing to send now -- POSITION_TARGET_GLOBAL_INT without a waypoint)."""
+    ms = boot_ms(time_us)
+    if m == ATTITUDE:
+        v[0], v[1], v[2], v[3] = ms, f[c.E_ROLL], f[c.E_PITCH], f[c.E_YAW]
+        v[4], v[5], v[6] = f[c.E_P], f[c.E_Q], f[c.E_R]
+        return 7
+    if m == ATTITUDE_QUATERNION:
+        w, x, y, z = euler_to_quat(f[c.E_ROLL], f[c.E_PITCH], f[c.E_YAW])
+        v[0], v[1], v[2], v[3], v[4] = ms, w, x, y, z
+        v[5], v[6], v[7] = f[c.E_P], f[c.E_Q], f[c.E_R]
+        v[8] = v[9] = v[10] = v[11] = 0.0                       # repr_offset_q
+        return 12
+    if m == LOCAL_POSITION_NED:
+        v[0], v[1], v[2], v[3] = ms, f[c.E_X], f[c.E_Y], f[c.E_Z]
+        v[4], v[5], v[6] = f[c.E_VX], f[c.E_VY], f[c.E_VZ]
+        return 7
+    if m == GLOBAL_POSITION_INT:
+        lat, lon, alt = ned_to_lla(g[c.G_ORIGIN], g[c.G_ORIGIN + 1], g[c.G_ORIGIN + 2], f[c.E_X], f[c.E_Y], f[c.E_Z])
+        rel = tv[V_HOME_NED + 2] - f[c.E_Z]
+        v[0], v[1], v[2] = ms, int(round(lat * 1e7)), int(round(lon * 1e7))
+        v[3], v[4] = saturate(alt * 1000.0, 32), saturate(rel * 1000.0, 32)
+        v[5], v[6], v[7] = saturate(f[c.E_VX] * 100.0, 16), saturate(f[c.E_VY] * 100.0, 16), saturate(f[c.E_VZ] * 100.0, 16)
+        v[8] = cdeg(f[c.E_YAW])
+        return 9
+    if m == GPS_RAW_INT:
+        v[0] = time_us
+        if f[c.K_GPS_TIME] == 0.0 and f[c.K_GPS_FIX] == 0.0:     # no fix yet (FilterStatus.gps)
+            v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8] = GPS_NO_FIX, 0, 0, 0, 65535, 65535, 0, 65535
+            for i in range(9, 16):
+                v[i] = 0
+            return 16
+        vn, ve = f[c.K_GPS_VEL], f[c.K_GPS_VEL + 1]
+        speed = math.sqrt(vn * vn + ve * ve)
+        alt_mm = saturate(f[c.K_GPS_ALT] * 1000.0, 32)
+        v[1], v[2], v[3] = int(f[c.K_GPS_FIX]), int(round(f[c.K_GPS_LAT] * 1e7)), int(round(f[c.K_GPS_LON] * 1e7))
+        v[4], v[5], v[6] = alt_mm, saturate(f[c.K_GPS_HDOP] * 100.0, 16, False), 200
+        v[7] = saturate(speed * 100.0, 16, False)
+        v[8] = cdeg(math.atan2(ve, vn)) if speed > 0.2 else 65535
+        v[9], v[10], v[11], v[12], v[13], v[14], v[15] = int(f[c.K_GPS_SATS]), alt_mm, 300, 500, 100, 0, 0
+        return 16
+    if m == VFR_HUD:
+        vx, vy = f[c.E_VX], f[c.E_VY]
+        speed = math.sqrt(vx * vx + vy * vy)
+        throttle = int(round(100.0 * f[c.O_THROTTLE])) if tv[V_ARMED] != 0.0 else 0
+        throttle = 0 if throttle < 0 else 100 if throttle > 100 else throttle
+        _, _, alt = ned_to_lla(g[c.G_ORIGIN], g[c.G_ORIGIN + 1], g[c.G_ORIGIN + 2], f[c.E_X], f[c.E_Y], f[c.E_Z])
+        v[0], v[1], v[2], v[3], v[4], v[5] = speed, speed, heading_deg(f[c.E_YAW]), throttle, alt, -f[c.E_VZ]
+        return 6
+    if m == SERVO_OUTPUT_RAW:
+        v[0], v[1] = time_us & 0xFFFFFFFF, 0
+        lo, hi = tv[V_PWM_MIN], tv[V_PWM_MAX]
+        for i in range(4):
+            v[2 + i] = int(round(lo + (hi - lo) * f[c.O_ACT + i]))
+        for i in range(4, 16):
+            v[2 + i] = tv[V_SERVO + i]
+        return 18
+    if m == HIGHRES_IMU or m == RAW_IMU or m == SCALED_IMU or m == SCALED_PRESSURE:
+        ax, ay, az = f[c.K_SNS_ACCEL], f[c.K_SNS_ACCEL + 1], f[c.K_SNS_ACCEL + 2]
+        gx, gy, gz = f[c.K_SNS_GYRO], f[c.K_SNS_GYRO + 1], f[c.K_SNS_GYRO + 2]
+        mx, my, mz = f[c.K_SNS_MAG], f[c.K_SNS_MAG + 1], f[c.K_SNS_MAG + 2]
+        pressure, temperature = f[c.K_SNS_PRESSURE], f[c.K_SNS_TEMPERATURE]
+        if m == HIGHRES_IMU:
+            _, _, alt = ned_to_lla(g[c.G_ORIGIN], g[c.G_ORIGIN + 1], g[c.G_ORIGIN + 2], f[c.E_X], f[c.E_Y],
+                                   f[c.E_Z])
+            v[0], v[1], v[2], v[3], v[4], v[5], v[6] = time_us, ax, ay, az, gx, gy, gz
+            v[7], v[8], v[9], v[10], v[11], v[12] = mx, my, mz, pressure * 0.01, 0.0, alt
+            v[13], v[14], v[15] = temperature, HIGHRES_FIELDS, 0
+            return 16
+        if m == SCALED_PRESSURE:
+            v[0], v[1], v[2], v[3], v[4] = ms, pressure * 0.01, 0.0, saturate(temperature * 100.0, 16), 0
+            return 5
+        v[0] = time_us if m == RAW_IMU else ms
+        v[1], v[2], v[3] = saturate(ax * MG, 16), saturate(ay * MG, 16), saturate(az * MG, 16)
+        v[4], v[5], v[6] = saturate(gx * 1000.0, 16), saturate(gy * 1000.0, 16), saturate(gz * 1000.0, 16)
+        v[7], v[8], v[9] = saturate(mx * 1000.0, 16), saturate(my * 1000.0, 16), saturate(mz * 1000.0, 16)
+        if m == RAW_IMU:
+            v[10], v[11] = 0, 0                              # id; temperature (SCALED_IMU's carries it)
+            return 12
+        v[10] = saturate(temperature * 100.0, 16)
+        return 11
+    if m == RC_CHANNELS or m == RC_CHANNELS_RAW:
+        rssi = 254 if tv[V_RC_PRESENT] != 0.0 else 255
+        v[0] = ms
+        n = 18 if m == RC_CHANNELS else 8
+        v[1] = 16 if m == RC_CHANNELS else 0                 # chancount; RC_CHANNELS_RAW's port
+        for i in range(n):
+            pwm = tv[V_RC + i]
+            v[2 + i] = pwm if pwm != 0.0 else tv[V_RC_DEFAULT + i]
+        v[2 + n] = rssi
+        return 3 + n
+    if m == POSITION_TARGET_LOCAL_NED:
+        v[0], v[1], v[2] = ms, MAV_FRAME_LOCAL_NED, ANGLE_MASK if g[c.G_XY] == c.XY_ANGLE else 0
+        v[3], v[4], v[5] = g[c.G_POS_T], g[c.G_POS_T + 1], g[c.G_POS_T + 2]
+        v[6], v[7], v[8] = f[c.H_VEL_T], f[c.H_VEL_T + 1], f[c.V_VEL_T]
+        v[9], v[10], v[11] = f[c.H_ACCEL_T], f[c.H_ACCEL_T + 1], f[c.V_ACCEL_T]
+        v[12], v[13] = g[c.G_YAW_T], g[c.G_YAW_RATE_FF]
+        return 14
+    if m == POSITION_TARGET_GLOBAL_INT:
+        if tv[V_WP_VALID] == 0.0:
+            return 0
+        lat, lon, alt = ned_to_lla(g[c.G_ORIGIN], g[c.G_ORIGIN + 1], g[c.G_ORIGIN + 2], tv[V_WP_NED],
+                                   tv[V_WP_NED + 1], tv[V_WP_NED + 2])
+        v[0], v[1], v[2] = ms, MAV_FRAME_GLOBAL, POSITION_ONLY
+        v[3], v[4], v[5] = int(round(lat * 1e7)), int(round(lon * 1e7)), alt
+        for i in range(6, 14):
+            v[i] = 0.0
+        return 14
+    if m == NAV_CONTROLLER_OUTPUT:
+        x, y = f[c.E_X], f[c.E_Y]
+        dn, de = g[c.G_POS_T] - x, g[c.G_POS_T + 1] - y
+        if tv[V_GOAL_VALID] != 0.0:
+            gn, ge = tv[V_GOAL_NED] - x, tv[V_GOAL_NED + 1] - y
+        else:
+            gn, ge = dn, de
+        dist = math.sqrt(gn * gn + ge * ge)
+        bearing = heading_deg(math.atan2(de, dn)) if math.sqrt(dn * dn + de * de) > 0.01 else heading_deg(f[c.E_YAW])
+        v[0], v[1] = math.degrees(f[c.H_ROLL_T]), math.degrees(f[c.H_PITCH_T])
+        v[2], v[3], v[4] = saturate(math.degrees(g[c.G_YAW_T]), 16), bearing, saturate(dist, 16, False)
+        v[5], v[6], v[7] = f[c.E_Z] - g[c.G_POS_T + 2], 0.0, 0.0
+        return 8
+    if m == SYSTEM_TIME:
+        v[0], v[1] = tv[V_UNIX_US] + time_us if tv[V_UNIX_US] != 0.0 else 0.0, ms
+        return 2
+    if m == AHRS2 or m == SIMSTATE:
+        s = c.K_SIM - R_ROLL
+        lat, lon, alt = ned_to_lla(g[c.G_ORIGIN], g[c.G_ORIGIN + 1], g[c.G_ORIGIN + 2], f[s + R_POS],
+                                   f[s + R_POS + 1], f[s + R_POS + 2])
+        v[0], v[1], v[2] = f[s + R_ROLL], f[s + R_PITCH], f[s + R_YAW]
+        if m == AHRS2:
+            v[3], v[4], v[5] = alt, int(round(lat * 1e7)), int(round(lon * 1e7))
+            return 6
+        v[3], v[4], v[5] = f[s + R_ACCEL], f[s + R_ACCEL + 1], f[s + R_ACCEL + 2]
+        v[6], v[7], v[8] = f[s + R_RATE], f[s + R_RATE + 1], f[s + R_RATE + 2]
+        v[9], v[10] = int(round(lat * 1e7)), int(round(lon * 1e7))
+        return 11
+    if m == VIBRATION:
+        v[0] = time_us
+        for i in range(3):
+            sq = f[c.K_VIBE_SQ + i]
+            v[1 + i] = math.sqrt(sq if sq > 0.0 else 0.0)
+        v[4] = v[5] = v[6] = 0
+        return 7
+    if m == POWER_STATUS:
+        v[0], v[1], v[2] = 5000, 0, 0
+        return 3
+    if m == MEMINFO:
+        v[0], v[1], v[2] = 0, 65535, 0
+        return 3
+    if m == HOME_POSITION:
+        v[0], v[1] = int(round(tv[V_HOME] * 1e7)), int(round(tv[V_HOME + 1] * 1e7))
+        v[2] = saturate(tv[V_HOME + 2] * 1000.0, 32)
+        v[3], v[4], v[5] = tv[V_HOME_NED], tv[V_HOME_NED + 1], tv[V_HOME_NED + 2]
+        v[6], v[7], v[8], v[9] = 1.0, 0.0, 0.0, 0.0              # q
+        v[10], v[11], v[12], v[13] = 0.0, 0.0, 0.0, time_us      # approach x, y, z; time_usec
+        return 14
+    return 0
+
+
+def pack_due(time_us: int, f: Any, g: Any, tv: Any, chan: Any, sched: Any, buf: Any, ends: Any, times: Any,
+             messages: Any, fields: Any, v: Any, built: Any, s32: Any, b32: Any, s64: Any, b64: Any) -> bool:
+    """Every streamed message due at ``time_us`` on every active channel, built (once a period, whatever the
+    number of channels) and packed into that channel's buffer; False when a channel's buffer has less than a
+    period's room left (the run must end and its frames be sent)."""
+    room = True
+    for m in range(built.shape[0]):
+        built[m] = -1
+    for ch in range(chan.shape[0]):
+        if chan[ch, CH_ACTIVE] == 0 or time_us < chan[ch, CH_EARLIEST]:
+            continue
+        sent = chan[ch, CH_SPENT] if chan[ch, CH_SPENT_US] == time_us else 0   # (the Python-built ones count)
+        cap = chan[ch, CH_PER_TICK] if chan[ch, CH_PER_TICK] > 0 else NEVER_US
+        while sent < cap:
+            best, best_t, best_id = -1, NEVER_US, 0
+            for m in range(sched.shape[2]):              # the longest waiting first (ties: the lower message id)
+                t = sched[ch, SC_NEXT, m]
+                if sched[ch, SC_INTERVAL, m] > 0 and t <= time_us and (
+                        t < best_t or (t == best_t and messages[m, wire.M_ID] < best_id)):
+                    best, best_t, best_id = m, t, messages[m, wire.M_ID]
+            if best < 0:
+                break
+            m = best
+            sched[ch, SC_LAST, m] = time_us
+            sched[ch, SC_NEXT, m] = next_due(best_t, sched[ch, SC_INTERVAL, m], time_us)
+            sent += 1
+            if built[m] < 0:
+                built[m] = build_values(m, f, g, tv, time_us, v[m])
+            if built[m] == 0:
+                continue
+            n = chan[ch, CH_FRAMES]
+            pos = chan[ch, CH_BYTES]
+            seq = chan[ch, CH_SEQ]
+            end = pack_frame(buf[ch], pos, messages, fields, m, v[m], seq, chan[ch, CH_SYSID],
+                                  chan[ch, CH_COMPID], chan[ch, CH_SIGNED] != 0, s32, b32, s64, b64)
+            chan[ch, CH_SEQ] = (seq + 1) & 0xFF
+            chan[ch, CH_BYTES] = end
+            ends[ch, n] = end
+            times[ch, n] = time_us
+            chan[ch, CH_FRAMES] = n + 1
+        earliest = NEVER_US
+        for m in range(sched.shape[2]):
+            if sched[ch, SC_INTERVAL, m] > 0 and sched[ch, SC_NEXT, m] < earliest:
+                earliest = sched[ch, SC_NEXT, m]
+        chan[ch, CH_EARLIEST] = earliest
+        if chan[ch, CH_BYTES] + ROOM > buf.shape[1] or chan[ch, CH_FRAMES] + N_STREAMED > ends.shape[1]:
+            room = False
+    return room
+
+
+#: the functions of this module compiled into the flight core, callees before callers
+COMPILED = (boot_ms, cdeg, heading_deg, next_due, build_values, pack_due)
+
+
+def message_of(m: int, values: Any) -> Message:
+    """Streamed message ``m`` as a pymavlink message of these values (declaration order, arrays flattened):
+    REQUEST_MESSAGE and the telemetry builders give the message :func:`build_values` makes."""
+    cls = wire.message_class(NAMES[m])
+    args: list[Any] = []
+    k = 0
+    first = int(MESSAGES[m, wire.M_FIELD0])
+    for i in range(int(MESSAGES[m, wire.M_FIELDS])):
+        code, count = int(FIELDS[first + i, wire.FD_TYPE]), int(FIELDS[first + i, wire.FD_COUNT])
+        part = [float(x) if code in (wire.T_F32, wire.T_F64) else int(x) for x in values[k:k + count]]
+        args.append(part if count > 1 else part[0])
+        k += count
+    return cls(*args)
+
+
+class StreamTables:
+    """The arrays of one vehicle's streamed telemetry: the view of the firmware (:data:`VIEW`), per channel
+    its state (:data:`CHANNEL`), its schedule of every streamed message (:data:`SCHEDULE` planes) and its
+    buffer of frames (bytes, where each frame ends, the period it describes), the message tables and the
+    scratch the packer converts floats through.  A channel takes a free row; rows grow on demand."""
+
+    def __init__(self, channels: int = 4) -> None:
+        self.view = np.zeros(VIEW_LEN)
+        self.values = np.zeros((N_STREAMED, MAX_VALUES))
+        self.built = np.zeros(N_STREAMED, dtype=np.int64)
+        self.messages, self.fields = MESSAGES, FIELDS
+        self.scratch = wire.Scratch()
+        self._allocate(channels)
+
+    chan: np.ndarray
+    sched: np.ndarray
+    buf: np.ndarray
+    ends: np.ndarray
+    times: np.ndarray
+
+    def _allocate(self, rows: int) -> None:
+        old = getattr(self, "chan", None)
+        chan = np.zeros((rows, CHANNEL_LEN), dtype=np.int64)
+        sched = np.zeros((rows, SCHEDULE_LEN, N_STREAMED), dtype=np.int64)
+        buf = np.zeros((rows, BUFFER_BYTES), dtype=np.uint8)
+        ends = np.zeros((rows, FRAMES_MAX), dtype=np.int64)
+        times = np.zeros((rows, FRAMES_MAX), dtype=np.int64)
+        if old is not None:
+            n = old.shape[0]
+            chan[:n], sched[:n], buf[:n], ends[:n], times[:n] = old, self.sched, self.buf, self.ends, self.times
+        self.chan, self.sched, self.buf, self.ends, self.times = chan, sched, buf, ends, times
+
+    def open(self, sysid: int, per_tick: int = 0) -> int:
+        """A free row for a new channel (its schedule empty, its sequence numbers from 0; ``per_tick``: its
+        messages a loop period at most, 0 for no cap)."""
+        free = [r for r in range(self.chan.shape[0]) if self.chan[r, CH_ACTIVE] == 0]
+        if not free:
+            free = [self.chan.shape[0]]
+            self._allocate(2 * self.chan.shape[0])
+        row = free[0]
+        self.chan[row] = 0
+        self.chan[row, CH_ACTIVE], self.chan[row, CH_SYSID], self.chan[row, CH_COMPID] = 1, sysid, COMPONENT_ID
+        self.chan[row, CH_EARLIEST] = NEVER_US
+        self.chan[row, CH_PER_TICK] = per_tick
+        self.sched[row] = 0
+        self.sched[row, SC_LAST] = -1
+        return row
+
+    def close(self, row: int) -> None:
+        self.chan[row, CH_ACTIVE] = 0
+
+    def earliest(self, row: int) -> None:
+        """The channel's next due time, after its schedule changed."""
+        intervals, due = self.sched[row, SC_INTERVAL], self.sched[row, SC_NEXT]
+        active = intervals > 0
+        self.chan[row, CH_EARLIEST] = int(due[active].min()) if active.any() else NEVER_US
+
+    def frames(self, row: int) -> tuple[bytes, list[int], list[int]]:
+        """The channel's frames packed since the last call: (their bytes, where each ends, the period it
+        describes [us]); the buffer is emptied."""
+        chan = self.chan
+        n, size = int(chan[row, CH_FRAMES]), int(chan[row, CH_BYTES])
+        if not n:
+            return b"", [], []
+        data = self.buf[row, :size].tobytes()
+        ends = self.ends[row, :n].tolist()
+        times = self.times[row, :n].tolist()
+        chan[row, CH_FRAMES] = chan[row, CH_BYTES] = 0
+        return data, ends, times
+
+    def pending(self) -> bool:
+        """Some channel holds frames not yet collected."""
+        return bool(self.chan[:, CH_FRAMES].any())
+
+
+def sync_view(fw: VehicleView, tv: Any) -> None:
+    """The firmware's state the streamed messages read, into the view ``tv`` (:data:`VIEW`): after whatever
+    the firmware does in Python, before the flight core packs again."""
+    p = fw.params
+    tv[V_ARMED] = 1.0 if fw.armed else 0.0
+    tv[V_UNIX_US] = float(fw.unix_epoch_us)
+    home = fw.home
+    tv[V_HOME], tv[V_HOME + 1], tv[V_HOME + 2] = home.lat_deg, home.lon_deg, home.alt_amsl
+    tv[V_HOME_NED:V_HOME_NED + 3] = fw.home_ned
+    wp = fw.waypoint_ned()
+    tv[V_WP_VALID] = 0.0 if wp is None else 1.0
+    if wp is not None:
+        tv[V_WP_NED:V_WP_NED + 3] = wp
+    goal = fw.nav_goal_ned()
+    tv[V_GOAL_VALID] = 0.0 if goal is None else 1.0
+    if goal is not None:
+        tv[V_GOAL_NED:V_GOAL_NED + 3] = goal
+    tv[V_PWM_MIN], tv[V_PWM_MAX] = p["MOT_PWM_MIN"], p["MOT_PWM_MAX"]
+    tv[V_SERVO:V_SERVO + 16] = fw.servo_pwm
+    rc = fw.rc
+    tv[V_RC:V_RC + 18] = rc.pwm
+    throttle = int(p["RCMAP_THROTTLE"])
+    tv[V_RC_DEFAULT:V_RC_DEFAULT + 18] = [
+        (p[f"RC{ch}_MIN"] if ch == throttle else p[f"RC{ch}_TRIM"]) if ch <= 8 else 1500 for ch in range(1, 19)]
+    tv[V_RC_PRESENT] = 1.0 if rc.present(p) else 0.0
+
+
+_VIEW = np.zeros(VIEW_LEN)       # (build_message's own view: a message asked for now, not the channels' next run)
+
+
+def build_message(m: int, fw: VehicleView) -> Message | None:
+    """Streamed message ``m`` as it is now, as a pymavlink message (None: nothing to send now): what
+    REQUEST_MESSAGE answers, and the telemetry builder of ``m`` (:data:`autopilot.mavlink.telemetry.BUILDERS`)."""
+    sync_view(fw, _VIEW)
+    fast = fw.fast
+    v = np.zeros(MAX_VALUES)
+    n = build_values(m, fast.f, fast.g, _VIEW, fw.time_us, v)
+    return message_of(m, v[:n]) if n else None
