@@ -54,15 +54,18 @@ class Persistence:
         """A save is under way (:meth:`poll` has callbacks to run when it finishes)."""
         return bool(self._waiting)
 
-    def poll(self) -> None:
-        """Run the callbacks of the saves that have finished (every loop tick)."""
+    def poll(self) -> int:
+        """Run the callbacks of the saves that have finished; returns how many ran."""
         if not self._waiting:
-            return
+            return 0
+        ran = 0
         for store in self._async_stores:
             for token, error in store.finished():
                 done = self._waiting.pop(token, None)
                 if done is not None:
                     done(error)
+                    ran += 1
+        return ran
 
 
 def reject_stored(store: object, why: str, warnings: list[str]) -> None:

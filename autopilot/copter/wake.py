@@ -80,8 +80,6 @@ class WakeTable:
             return {"estimate": now}
         if fw.params.version != fw.params_applied:
             return {"parameters": now}
-        if fw.persistence.busy:
-            return {"persistence": now}
         if fw.reboot_requested:
             return {"reboot": now}
         table: dict[str, int] = {}
@@ -207,7 +205,8 @@ class WakeTable:
         fw = self.fw
         last = fw.time_us
         fw.time_us = time_us                 # (the handlers see the period they belong to, as in a round)
-        fw.est.take(time_us)
+        if fw.est.time_us != time_us:
+            fw.est.take(time_us)
         fw.gcs.begin_period()
         rc_before, changes = fw.rc.pwm, self._mode_changes
         try:
@@ -227,6 +226,19 @@ class WakeTable:
             self._table = table
             self._apply(table)
         return done
+
+    def take_saves(self, time_us: int) -> bool:
+        """Between the flight core's runs, before loop period ``time_us``: the saves under way that have
+        finished (the background writer's, in wall time), their callbacks run -- the acknowledgement, the
+        value applied -- as the period's ``gcs_send`` would run them; True if any did (the period is then the
+        firmware's).  A save in progress wakes nothing: it takes wall time, the flight core runs meanwhile."""
+        fw = self.fw
+        last = fw.time_us
+        fw.time_us = time_us
+        try:
+            return fw.persistence.poll() > 0
+        finally:
+            fw.time_us = last
 
     def now(self, reason: str = "outside") -> None:
         """The next loop period is the firmware's (something changed it from outside, or the flight core

@@ -267,6 +267,8 @@ class Harness:
         if receiver.next_frame_us <= self.time_us and not self._frames_repeat():
             fw.wake.now("rc_frame")                # a new receiver frame: the firmware reads it
         tick = self.time_us // period
+        if fw.persistence.busy and fw.wake.take_saves(self.time_us):
+            fw.wake.now("persistence")             # a save finished: its acknowledgement is the period's
         if fw.gcs.input_pending() and not fw.wake.take_inputs(self.time_us):
             fw.wake.now("input")                   # what is left is the period's round's (gcs_receive)
         resumed = not fw.wake.needs_round()
