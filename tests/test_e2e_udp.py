@@ -226,7 +226,7 @@ def test_tcp_server_serves_several_clients_and_udp_at_once(emu):
 
 def test_flight_logs_tlog_for_mavlogdump_and_truth_log(tmp_path):
     import numpy as np
-    e = Emu(tmp_path)
+    e = Emu(tmp_path, speedup="max")          # (unpaced: the flight core's runs pack many periods' telemetry)
     m = connect(e.port)
     m.set_mode("GUIDED")
     m.arducopter_arm()
@@ -246,14 +246,18 @@ def test_flight_logs_tlog_for_mavlogdump_and_truth_log(tmp_path):
     assert "COMMAND_ACK" in dump.stdout and "COMMAND_LONG" in dump.stdout and "HEARTBEAT" in dump.stdout
     # one link's output, not one copy per endpoint: the vehicle's sequence numbers run without a gap
     log = mavutil.mavlink_connection(str(tlogs[0]))
-    seqs, beats = [], []
+    seqs, beats, offsets = [], [], []
     while (msg := log.recv_match()) is not None:
         if msg.get_srcSystem() == 1 and msg.get_type() != "BAD_DATA":
             seqs.append(msg.get_seq())
             if msg.get_type() == "HEARTBEAT":
                 beats.append(msg._timestamp)
+            if msg.get_type() == "ATTITUDE":          # (packed in the flight core's runs, many periods at a time)
+                offsets.append(msg._timestamp * 1e3 - msg.time_boot_ms)
     assert len(seqs) > 100 and all((b - a) % 256 == 1 for a, b in zip(seqs, seqs[1:]))
     assert len(set(beats)) == len(beats) > 2                              # no heartbeat logged twice
+    # each record stamped with the loop period it describes: its time less its time_boot_ms is the boot's
+    assert len(offsets) > 10 and max(offsets) - min(offsets) < 1.5
     from sitl.link.logs import read_truth
     data = read_truth(truths[0])
     assert data["z_m"].min() < -4.7 and data["time_s"][-1] > 2.0      # (the truth: the estimate reached -4.9 m)

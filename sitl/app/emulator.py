@@ -194,6 +194,7 @@ class Emulator:
         if self._tlog_out_link is None:
             self._tlog_out_link = link
             link.on_write = self.flight_log.outgoing
+            link.on_write_frames = self.flight_log.outgoing_frames
 
     @property
     def firmware(self):

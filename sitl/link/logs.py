@@ -33,6 +33,7 @@ import numpy as np
 from sitl.core import flightcore
 
 log = logging.getLogger("xquad.logs")
+_STAMP = struct.Struct(">Q")        # a .tlog record's time stamp [us since the Unix epoch], big-endian
 
 DEFAULT_MAX_BYTES = 1_000_000_000    # 1 GB of .tlog and truth log per run (--log-max-mb)
 TRUTH_MAGIC = b"xquad-truth"
@@ -142,7 +143,7 @@ class FlightLog:
         """The .tlog's time stamp of now (the packets of a loop period share it: made once for them)."""
         if self._stamp_us != self.sim_us:
             self._stamp_us = self.sim_us
-            self._stamp_bytes = struct.pack(">Q", int(self.start_unix * 1e6) + self.sim_us)
+            self._stamp_bytes = _STAMP.pack(int(self.start_unix * 1e6) + self.sim_us)
         return self._stamp_bytes
 
     def _write(self, f, data) -> None:
@@ -170,6 +171,19 @@ class FlightLog:
     def outgoing(self, packet: bytes) -> None:
         """One packet the vehicle sent."""
         self._write(self._tlog, self._stamp() + packet)
+
+    def outgoing_frames(self, data: bytes, ends: list[int], times: list[int]) -> None:
+        """A block of frames the vehicle sent (the flight core's streamed telemetry): each stamped with the
+        loop period it describes (``times`` [us of simulated time]), written at once."""
+        start_us = int(self.start_unix * 1e6)
+        pack = _STAMP.pack
+        parts = []
+        begin = 0
+        for end, t in zip(ends, times):
+            parts.append(pack(start_us + t))
+            parts.append(data[begin:end])
+            begin = end
+        self._write(self._tlog, b"".join(parts))
 
     def incoming(self, packet: bytes) -> None:
         """One packet the vehicle accepted (whole, CRC checked, of a known message; never SETUP_SIGNING)."""
