@@ -25,6 +25,14 @@ __all__ = ["Estimator", "GRAVITY"]
 
 
 
+# (the estimate's fields, as module constants: Estimator.take runs between every run of the flight core)
+_E_ROLL, _E_PITCH, _E_YAW, _E_P, _E_Q, _E_R = core.E_ROLL, core.E_PITCH, core.E_YAW, core.E_P, core.E_Q, core.E_R
+_E_X, _E_Y, _E_Z, _E_VX, _E_VY, _E_VZ = core.E_X, core.E_Y, core.E_Z, core.E_VX, core.E_VY, core.E_VZ
+_E_AX, _E_AY, _E_AZ, _E_CR, _E_SR = core.E_AX, core.E_AY, core.E_AZ, core.E_CR, core.E_SR
+_E_CP, _E_SP, _E_CY, _E_SY, _E_FX = core.E_CP, core.E_SP, core.E_CY, core.E_SY, core.E_FX
+_E_END = core.E_FX + 3
+
+
 class Estimator:
     __slots__ = ("time_us", "roll", "pitch", "yaw", "p", "q", "r", "x", "y", "z",
                  "vx", "vy", "vz", "ax", "ay", "az", "cos_roll", "sin_roll", "cos_pitch",
@@ -48,16 +56,16 @@ class Estimator:
 
     def take(self, time_us: int) -> None:
         """Show the estimate the flight-core state holds (made there at ``time_us``)."""
-        v = self.fast.values(0, core.E_FX + 3)       # (one read: the estimate's fields all lie before E_FX's end)
-        self.roll, self.pitch, self.yaw = v[core.E_ROLL], v[core.E_PITCH], v[core.E_YAW]
-        self.p, self.q, self.r = v[core.E_P], v[core.E_Q], v[core.E_R]
-        self.x, self.y, self.z = v[core.E_X], v[core.E_Y], v[core.E_Z]
-        self.vx, self.vy, self.vz = v[core.E_VX], v[core.E_VY], v[core.E_VZ]
-        self.ax, self.ay, self.az = v[core.E_AX], v[core.E_AY], v[core.E_AZ]
-        self.cos_roll, self.sin_roll = v[core.E_CR], v[core.E_SR]
-        self.cos_pitch, self.sin_pitch = v[core.E_CP], v[core.E_SP]
-        self.cos_yaw, self.sin_yaw = v[core.E_CY], v[core.E_SY]
-        self.accel_frd = (v[core.E_FX], v[core.E_FX + 1], v[core.E_FX + 2])
+        v = self.fast.values(0, _E_END)       # (one read: the estimate's fields all lie before E_FX's end)
+        self.roll, self.pitch, self.yaw = v[_E_ROLL], v[_E_PITCH], v[_E_YAW]
+        self.p, self.q, self.r = v[_E_P], v[_E_Q], v[_E_R]
+        self.x, self.y, self.z = v[_E_X], v[_E_Y], v[_E_Z]
+        self.vx, self.vy, self.vz = v[_E_VX], v[_E_VY], v[_E_VZ]
+        self.ax, self.ay, self.az = v[_E_AX], v[_E_AY], v[_E_AZ]
+        self.cos_roll, self.sin_roll = v[_E_CR], v[_E_SR]
+        self.cos_pitch, self.sin_pitch = v[_E_CP], v[_E_SP]
+        self.cos_yaw, self.sin_yaw = v[_E_CY], v[_E_SY]
+        self.accel_frd = (v[_E_FX], v[_E_FX + 1], v[_E_FX + 2])
         self.time_us = time_us
         self.valid = True
 

@@ -142,9 +142,20 @@ class TargetTrack:
         q[core.Q_VEL:core.Q_VEL + 3] = (float(vel[0]), float(vel[1]), float(vel[2]))
         q[core.Q_ACCEL:core.Q_ACCEL + 3] = (float(accel[0]), float(accel[1]), float(accel[2]))
 
-    pos = property(lambda self: (self.q[core.Q_POS], self.q[core.Q_POS + 1], self.q[core.Q_POS + 2]))
-    vel = property(lambda self: (self.q[core.Q_VEL], self.q[core.Q_VEL + 1], self.q[core.Q_VEL + 2]))
-    accel = property(lambda self: (self.q[core.Q_ACCEL], self.q[core.Q_ACCEL + 1], self.q[core.Q_ACCEL + 2]))
+    @property
+    def pos(self) -> Vec3:
+        q = self.q
+        return (q[core.Q_POS], q[core.Q_POS + 1], q[core.Q_POS + 2])
+
+    @property
+    def vel(self) -> Vec3:
+        q = self.q
+        return (q[core.Q_VEL], q[core.Q_VEL + 1], q[core.Q_VEL + 2])
+
+    @property
+    def accel(self) -> Vec3:
+        q = self.q
+        return (q[core.Q_ACCEL], q[core.Q_ACCEL + 1], q[core.Q_ACCEL + 2])
 
     def advance(self, dt: float) -> None:
         core.track_advance(self.q, 0, self.posvel, dt)
@@ -166,12 +177,31 @@ class AttitudeTarget:
             q[core.AT_RATES:core.AT_RATES + 3] = (float(rates[0]), float(rates[1]), float(rates[2]))
         q[core.AT_CLIMB] = float(climb_rate)
 
-    angles = property(lambda self: (self.q[core.AT_ANGLES], self.q[core.AT_ANGLES + 1], self.q[core.AT_ANGLES + 2]))
-    rotating = property(lambda self: self.q[core.AT_ROTATING] != 0.0, doc="the body rates move the angles")
-    climb_rate = property(lambda self: self.q[core.AT_CLIMB], doc="[m/s, up]")
-    lean_targets = property(lambda self: (self.q[core.AT_LEAN_T], self.q[core.AT_LEAN_T + 1]),
-                            doc="the roll and pitch targets, within the lean limit [rad]")
-    yaw_rate = property(lambda self: self.q[core.AT_RATES + 2] if self.rotating else 0.0)
+    @property
+    def angles(self) -> Vec3:
+        """Roll, pitch, yaw [rad]."""
+        q = self.q
+        return (q[core.AT_ANGLES], q[core.AT_ANGLES + 1], q[core.AT_ANGLES + 2])
+
+    @property
+    def rotating(self) -> bool:
+        """The body rates move the angles."""
+        return self.q[core.AT_ROTATING] != 0.0
+
+    @property
+    def climb_rate(self) -> float:
+        """[m/s, up]"""
+        return self.q[core.AT_CLIMB]
+
+    @property
+    def lean_targets(self) -> tuple[float, float]:
+        """The roll and pitch targets, within the lean limit [rad]."""
+        return (self.q[core.AT_LEAN_T], self.q[core.AT_LEAN_T + 1])
+
+    @property
+    def yaw_rate(self) -> float:
+        """The yaw rate fed forward [rad/s] (the body rate's, when rotating)."""
+        return self.q[core.AT_RATES + 2] if self.rotating else 0.0
 
     def advance(self, dt: float, lean: float) -> None:
         """Move the angles by ``dt`` at the body rates; the roll and pitch targets within ``lean`` [rad]."""

@@ -224,7 +224,7 @@ def test_unpaced_the_input_budget_runs_on_simulated_time(monkeypatch):
     try:
         got = 0
         sim_us = 0
-        for k in range(60):                             # 3 simulated seconds in a few wall milliseconds
+        for _ in range(60):                             # 3 simulated seconds in a few wall milliseconds
             client.sendto(b"m", ep.sock.getsockname())
             time.sleep(0.0005)
             sim_us += 50_000
