@@ -39,6 +39,8 @@ class WakeVehicle(Copter, rc_aux.AuxVehicle, Protocol):
     def mode_switch(self) -> ModeSwitch: ...
 
 
+#: the tasks whose work is their own entries' (:meth:`WakeTable._input_wakes`), not their turns
+OWN_ENTRIES = frozenset({"gcs_receive", "gcs_send", "mode"})
 #: the entries an input can change (:meth:`WakeTable._input_wakes`)
 INPUT_ENTRIES = ("mode", "rc_receiver", "rc_override", "gcs")
 
@@ -52,6 +54,7 @@ class WakeTable:
         self._table: dict[str, int] | None = None    # the last plan's table
         self._mode_wake = IDLE          # the mode task's answer (_input_wakes)
         self._mode_divider = 1
+        self._turns: list[tuple[str, int]] = []   # (task, its divider) of the tasks whose turns are entries
         self.core_path: CoreProgram | None = None   # what the flight core flies for the mode
         self._core_yaw = False          # and whether it turns the mode's heading (ModeWake.yaw)
         self._breadcrumb_watch = False  # whether it watches for a breadcrumb to record
@@ -59,8 +62,11 @@ class WakeTable:
         self._mode_changes = 0          # the mode's targets changed by a command (a plan must read the mode again)
 
     def started(self) -> None:
-        """The task table is up (its mode task's period known)."""
-        self._mode_divider = self.fw.scheduler.divider("mode")
+        """The task table is up: each task's period (but the flight core's), in table order."""
+        sched = self.fw.scheduler
+        self._mode_divider = sched.divider("mode")
+        self._turns = [(task.name, sched.divider(task.name)) for task in sched.tasks
+                       if task.name not in self.core_tasks and task.name not in OWN_ENTRIES]
 
     def mode_changed(self) -> None:
         """A command changed the mode's targets: the mode's entry is read again before the next run."""
@@ -83,7 +89,7 @@ class WakeTable:
         if fw.reboot_requested:
             return {"reboot": now}
         table: dict[str, int] = {}
-        idle = {"gcs_receive", "gcs_send", "mode"}    # (their work is their own entries')
+        idle = set()
         self._land_watch = False
         if fw.land_detector.timer_s == 0.0:
             idle.add("land_detector")             # not flying: nothing; flying: nothing until it sees touchdown
@@ -99,9 +105,9 @@ class WakeTable:
             idle.add("smart_rtl_cleanup")
         if fw.servo_events.idle:
             idle.add("servo_relay_events")
-        for name, turn in sched.next_turns(now).items():
-            if name not in idle and name not in self.core_tasks:
-                table[name] = turn
+        for name, divider in self._turns:
+            if name not in idle:
+                table[name] = now + (-now % divider)       # (the task's next turn)
         table.update(self._input_wakes(now))
         return table
 

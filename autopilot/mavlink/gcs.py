@@ -168,7 +168,9 @@ class GCS:
 
     def prepare_streamed(self) -> None:
         """Before the flight core packs: the firmware's state it reads, each channel's sequence number and
-        whether it signs."""
+        whether it signs (nothing to do without a channel)."""
+        if not self.channels:
+            return
         t = self.tables
         streamed.sync_view(self.fw, t.view)
         chan = t.chan
@@ -179,9 +181,11 @@ class GCS:
     def pack_streamed(self) -> None:
         """The streamed telemetry of the firmware's current loop period, packed here (a period the firmware runs
         through its objects, or a motor test's) and sent."""
+        if not self.channels:
+            return
         chan = self.tables.chan
         now = self.fw.time_us
-        if not ((chan[:, streamed.CH_ACTIVE] != 0) & (chan[:, streamed.CH_EARLIEST] <= now)).any():
+        if not any(chan[ch.row, streamed.CH_EARLIEST] <= now for ch in self.channels):
             return                                    # (nothing due on any channel)
         self.prepare_streamed()
         fast = self.fw.fast

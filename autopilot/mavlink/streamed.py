@@ -66,6 +66,7 @@ V_SERVO = VIEW.field("V_SERVO", 16)          # outputs 1-16 as DO_SET_SERVO left
 V_RC = VIEW.field("V_RC", 18)                # each RC channel's PWM, its override or the receiver's (0: none)
 V_RC_DEFAULT = VIEW.field("V_RC_DEFAULT", 18)   # what a channel without input reads (trim; throttle: its minimum)
 V_RC_PRESENT = VIEW.field("V_RC_PRESENT")    # 1: the receiver sends or an override is active
+V_PARAMS = VIEW.field("V_PARAMS")            # the parameters' version the view's values were read at (-1: none)
 VIEW_LEN = VIEW.size
 
 # --- a channel's state, and its schedule ---------------------------------------------------------------------------
@@ -354,7 +355,7 @@ class StreamTables:
     scratch the packer converts floats through.  A channel takes a free row; rows grow on demand."""
 
     def __init__(self, channels: int = 4) -> None:
-        self.view = np.zeros(VIEW_LEN)
+        self.view = new_view()
         self.values = np.zeros((N_STREAMED, MAX_VALUES))
         self.built = np.zeros(N_STREAMED, dtype=np.int64)
         self.messages, self.fields = MESSAGES, FIELDS
@@ -439,17 +440,26 @@ def sync_view(fw: VehicleView, tv: Any) -> None:
     tv[V_GOAL_VALID] = 0.0 if goal is None else 1.0
     if goal is not None:
         tv[V_GOAL_NED:V_GOAL_NED + 3] = goal
-    tv[V_PWM_MIN], tv[V_PWM_MAX] = p["MOT_PWM_MIN"], p["MOT_PWM_MAX"]
+    if tv[V_PARAMS] != p.version:              # (what the parameters give, read again when they change)
+        tv[V_PARAMS] = p.version
+        tv[V_PWM_MIN], tv[V_PWM_MAX] = p["MOT_PWM_MIN"], p["MOT_PWM_MAX"]
+        throttle = int(p["RCMAP_THROTTLE"])
+        tv[V_RC_DEFAULT:V_RC_DEFAULT + 18] = [
+            (p[f"RC{ch}_MIN"] if ch == throttle else p[f"RC{ch}_TRIM"]) if ch <= 8 else 1500 for ch in range(1, 19)]
     tv[V_SERVO:V_SERVO + 16] = fw.servo_pwm
     rc = fw.rc
     tv[V_RC:V_RC + 18] = rc.pwm
-    throttle = int(p["RCMAP_THROTTLE"])
-    tv[V_RC_DEFAULT:V_RC_DEFAULT + 18] = [
-        (p[f"RC{ch}_MIN"] if ch == throttle else p[f"RC{ch}_TRIM"]) if ch <= 8 else 1500 for ch in range(1, 19)]
     tv[V_RC_PRESENT] = 1.0 if rc.present(p) else 0.0
 
 
-_VIEW = np.zeros(VIEW_LEN)       # (build_message's own view: a message asked for now, not the channels' next run)
+def new_view() -> np.ndarray:
+    """A view (:data:`VIEW`) not read yet."""
+    view = np.zeros(VIEW_LEN)
+    view[V_PARAMS] = -1.0
+    return view
+
+
+_VIEW = new_view()               # (build_message's own view: a message asked for now, not the channels' next run)
 
 
 def build_message(m: int, fw: VehicleView) -> Message | None:
