@@ -83,6 +83,31 @@ def test_bench_json():
     assert out["peak_rss_mb"] > 1
 
 
+def test_readme_benchmark_table_is_the_results_file():
+    r = run_tool("tools/bench.py", "--readme", "--check", check=False)
+    assert r.returncode == 0, r.stderr
+
+
+def test_bench_readme_table_follows_the_results_file(tmp_path):
+    """--readme writes the results file's table between the markers, and --check then agrees; a README
+    with another table fails the check."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    try:
+        import bench
+    finally:
+        sys.path.pop(0)
+    results = json.loads((ROOT / "tools" / "bench_results.json").read_text())
+    res, readme = tmp_path / "r.json", tmp_path / "README.md"
+    res.write_text(json.dumps(results))
+    readme.write_text(f"# x\n\n{bench.TABLE_BEGIN}\nold\n{bench.TABLE_END}\n\nafter\n")
+    assert bench.update_readme(res, readme, check=True) == 1
+    assert bench.update_readme(res, readme) == 0
+    text = readme.read_text()
+    assert bench.render_table(results) in text and "old" not in text and text.endswith("after\n")
+    assert bench.update_readme(res, readme, check=True) == 0
+    readme.write_text("no markers\n")
+    assert bench.update_readme(res, readme) == 2
+
 def test_readme_parameter_table_matches_the_yaml_files():
     r = run_tool("tools/params_doc.py", "--check", check=False)
     assert r.returncode == 0, r.stderr

@@ -68,7 +68,7 @@ WORKLOADS: dict[str, Workload] = {
     "mavros": Workload("REQUEST_DATA_STREAM(ALL) 10 Hz, as mavros", data_stream_hz=10.0),
     "attitude": Workload("ATTITUDE 50 Hz + LOCAL_POSITION_NED 10 Hz",
                          intervals={"ATTITUDE": 20_000, "LOCAL_POSITION_NED": 100_000}),
-    "offboard": Workload("ATTITUDE + LOCAL_POSITION_NED 50 Hz and a position target every 20 ms",
+    "offboard": Workload("ATTITUDE + LOCAL_POSITION_NED 50 Hz and a position-velocity target every 20 ms",
                          intervals={"ATTITUDE": 20_000, "LOCAL_POSITION_NED": 20_000}, send="position_target"),
     "imu": Workload("HIGHRES_IMU 200 Hz + ATTITUDE 100 Hz", intervals={"HIGHRES_IMU": 5_000, "ATTITUDE": 10_000}),
     "rc_override": Workload("RC_CHANNELS_OVERRIDE every 20 ms", send="rc_override"),
@@ -278,10 +278,12 @@ def _sender(kind: str | None) -> Callable[[Client, float], None] | None:
         return None
     if kind == "position_target":
         def position_target(client: Client, t_ms: float) -> None:
-            angle = t_ms * 1e-3 * 5.0 / 30.0           # a target on a 30 m circle moving at 5 m/s
+            # a target on a 30 m circle moving at 5 m/s, its position and velocity (an offboard controller's
+            # setpoint, as MAVSDK's set_position_velocity_ned sends it)
+            angle = t_ms * 1e-3 * 5.0 / 30.0
             client.mav.set_position_target_local_ned_send(
-                0, client.target, 1, mavlink.MAV_FRAME_LOCAL_NED, 0b110111111000, 30 * math.cos(angle) - 30,
-                30 * math.sin(angle), -TAKEOFF_ALT, 0, 0, 0, 0, 0, 0, 0, 0)
+                0, client.target, 1, mavlink.MAV_FRAME_LOCAL_NED, 0b110111000000, 30 * math.cos(angle) - 30,
+                30 * math.sin(angle), -TAKEOFF_ALT, -5 * math.sin(angle), 5 * math.cos(angle), 0, 0, 0, 0, 0, 0)
         return position_target
     if kind == "rc_override":
         def rc_override(client: Client, t_ms: float) -> None:

@@ -6,10 +6,12 @@ Sending is scheduled on absolute due times (``due += interval``), so a
 requested rate is delivered exactly over simulated time, on the loop's tick
 grid -- and on each interval's own grid of simulated time since boot
 (multiples of the interval), whatever the message's first one (sent as soon
-as it is due): every channel's streams and the firmware's 10 Hz tasks then
-fall due together, which leaves the periods between them to the flight core
-in one run (issue 11).  ArduPilot's phases are its scheduler's; no client
-sees them.
+as it is due): every channel's Python-built streams and the firmware's 10 Hz
+tasks then fall due together, which leaves the periods between them to the
+flight core in one run.  The state-only messages keep their schedule in the
+arrays the flight core reads (:mod:`autopilot.mavlink.streamed`), which packs
+them inside its runs; :class:`StreamState` keeps both kinds' schedules with
+one per-tick cap.  ArduPilot's phases are its scheduler's; no client sees them.
 """
 
 from __future__ import annotations

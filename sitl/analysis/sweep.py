@@ -1,4 +1,4 @@
-"""Sweeps and Monte Carlo on Dask's distributed scheduler (issue 14): a grid or a random sample of parameters
+"""Sweeps and Monte Carlo on Dask's distributed scheduler: a grid or a random sample of parameters
 x perturbations, each flight one vehicle of the batch core, each task a batch of flights run by a worker.
 
 A flight (:class:`Flight`) is one of Table 2's steps (altitude +1 m, x +1 m, y +1 m, heading +45 deg) from a

@@ -1,4 +1,4 @@
-"""Robust offline tuning on the batch core (issue 14): the cascade's gains that keep the worst member of a
+"""Robust offline tuning on the batch core: the cascade's gains that keep the worst member of a
 robust set of vehicles within the flight-quality goals, in Table 2's four step responses.
 
 The robust set (:func:`robust_set`): the default airframe nominal, with its mass and inertia 20 % off either

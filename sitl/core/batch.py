@@ -1,6 +1,6 @@
 """N vehicles in lockstep on the flight core: the firmware's whole cascade (position, altitude, attitude
 and rate loops, hover learning, the mixer) and the world's physics per vehicle, for sweeps, Monte Carlo
-and learning (issue 11).
+and learning.
 
 Each vehicle is what :class:`sitl.app.harness.Harness` flies in GUIDED with a raw position target
 (``Firmware.set_position_target``), without the rest of the firmware (modes, failsafes, MAVLink): the
