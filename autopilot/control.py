@@ -192,7 +192,10 @@ class Cascade:
         self.fast.configure(core.G_SYSID_MIX, value)
 
     def configure(self, p: ParamSource) -> None:
-        geometry = FRAME_TYPES[int(p["FRAME_TYPE"])]
+        frame_type = int(p["FRAME_TYPE"])
+        if frame_type not in FRAME_TYPES:
+            raise ValueError(f"FRAME_TYPE {frame_type} is not one of {', '.join(map(str, FRAME_TYPES))}")
+        geometry = FRAME_TYPES[frame_type]
         motors = self.motors if self.motors is not None and self.motors.geometry == geometry else Motors(geometry)
         motors.configure_from(p, p["MOT_OMEGA_MAX"])
         self.attitude.configure(p)

@@ -83,11 +83,24 @@ TILT_DRIFT_S = 15.0   # EKF3's tiltDriftTimeMax: no aiding for this long stops i
 RECEIVER_LAG_MS = 100  # GPS1_DELAY_MS 0: the simulated receiver's lag (ArduPilot asks the driver)
 
 
+GPS_LAG_MAX_MS = 250  # the most of a receiver's lag EKF3 allows for (its buffers' span)
+
+
+def _within(value: float, lo: float, hi: float) -> float:
+    return lo if value < lo else hi if value > hi else value
+
+
+def _gate(percent: float) -> float:
+    """An EK3_*_I_GATE [% of a standard deviation] as EKF3 takes it: MAX(0.01 * gate, 1)."""
+    return max(0.01 * percent, 1.0)
+
+
 def configure_filter(fast: core.FastLoop, p: ParamSource, origin: Location) -> None:
     """The navigation filter's configuration (``g``'s G_EKF_TYPE on) from the parameters and the EKF origin;
     the loop period (G_DT) must be set already."""
     dt = fast.g[core.G_DT]
-    lag_ms = p["GPS1_DELAY_MS"] or RECEIVER_LAG_MS
+    # AP_GPS::get_lag: GPS1_DELAY_MS above 0, else the receiver's own; EKF3 takes at most 250 ms of it
+    lag_ms = min(p["GPS1_DELAY_MS"] if p["GPS1_DELAY_MS"] > 0 else RECEIVER_LAG_MS, GPS_LAG_MAX_MS)
     decl = earth_field(origin.lat_deg, origin.lon_deg, origin.alt_amsl)[3] if p["COMPASS_AUTODEC"] \
         else p["COMPASS_DEC"]
     north, east, _ = global_to_ned(origin, origin.lat_deg + 1.0, origin.lon_deg + 1.0, origin.alt_amsl)
@@ -97,12 +110,16 @@ def configure_filter(fast: core.FastLoop, p: ParamSource, origin: Location) -> N
         core.G_ORIGIN: origin.lat_deg, core.G_ORIGIN + 1: origin.lon_deg, core.G_ORIGIN + 2: origin.alt_amsl,
         core.G_LAT_M: north, core.G_LON_M: east, core.G_DECL: decl,
         core.G_TILT_P: TILT_P, core.G_YAW_P: YAW_P, core.G_BIAS_I: BIAS_I, core.G_GPS_TILT: GPS_TILT,
-        core.G_ACC_NSE: p["EK3_ACC_P_NSE"], core.G_VEL_NSE: p["EK3_VELNE_M_NSE"], core.G_VELD_NSE: p["EK3_VELD_M_NSE"],
-        core.G_POS_NSE: p["EK3_POSNE_M_NSE"], core.G_ALT_NSE: p["EK3_ALT_M_NSE"],
-        core.G_VEL_GATE: p["EK3_VEL_I_GATE"] * 0.01, core.G_POS_GATE: p["EK3_POS_I_GATE"] * 0.01,
-        core.G_HGT_GATE: p["EK3_HGT_I_GATE"] * 0.01, core.G_MAG_GATE: p["EK3_MAG_I_GATE"] * 0.01,
-        core.G_MAG_NSE: p["EK3_MAG_M_NSE"], core.G_GLITCH_RAD: float(p["EK3_GLITCH_RAD"]),
-        core.G_NOAID_NSE: p["EK3_NOAID_M_NSE"], core.G_RETRY_S: RETRY_S, core.G_TILT_DRIFT_S: TILT_DRIFT_S,
+        # EKF3 constrains its noises and takes its gates as at least one standard deviation (NavEKF3_core's
+        # constrain_ftype(_gpsHorizVelNoise, 0.05, 5), MAX(0.01 * _gpsVelInnovGate, 1), ...): so may we
+        core.G_ACC_NSE: _within(p["EK3_ACC_P_NSE"], 0.01, 1.0),
+        core.G_VEL_NSE: _within(p["EK3_VELNE_M_NSE"], 0.05, 5.0), core.G_VELD_NSE: _within(p["EK3_VELD_M_NSE"], 0.05, 5.0),
+        core.G_POS_NSE: _within(p["EK3_POSNE_M_NSE"], 0.1, 10.0), core.G_ALT_NSE: _within(p["EK3_ALT_M_NSE"], 0.1, 100.0),
+        core.G_VEL_GATE: _gate(p["EK3_VEL_I_GATE"]), core.G_POS_GATE: _gate(p["EK3_POS_I_GATE"]),
+        core.G_HGT_GATE: _gate(p["EK3_HGT_I_GATE"]), core.G_MAG_GATE: _gate(p["EK3_MAG_I_GATE"]),
+        core.G_MAG_NSE: _within(p["EK3_MAG_M_NSE"], 0.01, 0.5), core.G_GLITCH_RAD: float(max(0, p["EK3_GLITCH_RAD"])),
+        core.G_NOAID_NSE: _within(p["EK3_NOAID_M_NSE"], 0.5, 50.0), core.G_RETRY_S: RETRY_S,
+        core.G_TILT_DRIFT_S: TILT_DRIFT_S,
         core.G_TILT_P_FREE: TILT_P_FREE, core.G_BIAS_GPS: BIAS_GPS, core.G_ACC_BIAS_I: ACC_BIAS_I,
     }
     g = fast.g

@@ -13,7 +13,7 @@ from __future__ import annotations
 from typing import Protocol
 
 from autopilot.params import ParameterRegistry
-from autopilot.rc import RCInput
+from autopilot.rc import RCInput, mapped_channel
 from autopilot.severity import SEV_CRITICAL, SEV_INFO
 
 
@@ -90,7 +90,7 @@ class MotorTest:
         elif self.kind == PWM:
             pwm = self.value
         elif self.kind == PILOT:
-            pwm = fw.rc.channel_pwm(p, int(p["RCMAP_THROTTLE"]))
+            pwm = fw.rc.channel_pwm(p, mapped_channel(p, "throttle"))
         else:
             self.stop(fw)
             return None

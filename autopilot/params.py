@@ -13,8 +13,8 @@ Defaults and metadata live in ``params/*.yaml`` (installed as the package
 Every value is stored exactly as MAVLink will carry it: REAL32 values are
 rounded to float32 on the way in, integers are Python ints, so a PARAM_VALUE
 echo is bit-identical to what was stored.  :meth:`ParameterRegistry.set`
-validates (name known, finite, type, range) and raises a specific error,
-leaving the stored value untouched.  Controllers read values between ticks:
+stores a value as AP_Param::set_float does (:meth:`ParamSpec.coerce`: finite, integers
+clamped to their type; the YAML range is documentation) or raises a specific error, leaving the stored value untouched.  Controllers read values between ticks:
 :attr:`ParameterRegistry.version` increments on every change.
 
 A subsystem that must be reconfigured when its parameters change (the controllers' gains, the fence, the
@@ -70,9 +70,9 @@ class UnknownParameterError(ParameterError, KeyError):
 
 
 class ParameterValueError(ParameterError):
-    """The value is not finite, of the wrong type or outside the documented range.
+    """The value is not a number or not finite.
 
-    ``reason`` is the short form (``"out of range 0..1000"``) for a STATUSTEXT.
+    ``reason`` is the short form (``"not finite"``) for a STATUSTEXT.
     """
 
     def __init__(self, message: str, reason: str = ""):
@@ -110,23 +110,44 @@ class ParamSpec:
         return self.type != "REAL32"
 
     def coerce(self, value: object) -> float | int:
-        """Return ``value`` as it would be stored, or raise ParameterValueError."""
+        """``value`` as AP_Param::set_float stores it (what a PARAM_SET, a ``.parm`` line or the API sets), or
+        ParameterValueError: a float parameter takes any finite value as its float32; an integer parameter
+        the value plus 0.01 away from zero (so 2.9999999 is 3), truncated and clamped to its type's range
+        (FLTMODE1 300 is 127).  The documented range (:attr:`min`, :attr:`max`) is the ground station's
+        metadata, not a limit: ArduPilot stores a value outside it as sent.  A value that is not finite
+        (NaN, infinite, or beyond float32) raises :class:`NonFiniteValueError` (ArduPilot ignores it)."""
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ParameterValueError(f"{self.name}: value {value!r} is not a number", "not a number")
         if not math.isfinite(value):
-            raise ParameterValueError(f"{self.name}: value {value!r} is not finite", "not finite")
+            raise NonFiniteValueError(f"{self.name}: value {value!r} is not finite", "not finite")
         if self.is_integer:
-            if float(value) != math.floor(value):
-                raise ParameterValueError(f"{self.name}: {self.type} parameter needs a whole number, got {value!r}",
-                                          "needs a whole number")
-            stored: float | int = int(value)
-        else:
-            stored = to_float32(float(value))
-        if not (self.min <= stored <= self.max):
-            raise ParameterValueError(
-                f"{self.name}: {value!r} is outside its range {self.min:g} .. {self.max:g}"
-                + (f" {self.unit}" if self.unit else ""), f"out of range {self.min:g}..{self.max:g}")
-        return stored
+            lo, hi = _INT_RANGES[self.type]
+            if isinstance(value, int):
+                whole = value
+            else:
+                f = _float32_or_raise(self.name, value)
+                whole = int(to_float32(f + (_ROUNDING if f >= 0.0 else -_ROUNDING)))     # truncates towards 0
+            return lo if whole < lo else hi if whole > hi else whole
+        return _float32_or_raise(self.name, float(value))
+
+    def in_documented_range(self, value: float | int) -> bool:
+        """Whether ``value`` lies within the YAML's range (what a ground station's metadata would say)."""
+        return self.min <= value <= self.max
+
+
+#: AP_Param::set_float's rounding_addition: an integer parameter is sent as a float and truncated
+_ROUNDING = 0.01
+
+
+class NonFiniteValueError(ParameterValueError):
+    """NaN, an infinity or a value beyond float32: ArduPilot's set_float ignores it (GCS_Param sends no reply)."""
+
+
+def _float32_or_raise(name: str, value: float) -> float:
+    try:
+        return to_float32(value)
+    except OverflowError:                  # beyond float32: what MAVLink would carry as an infinity
+        raise NonFiniteValueError(f"{name}: value {value!r} is beyond float32", "not finite") from None
 
 
 #: The declared schema of the YAML files: for each kind of mapping, key -> (the types its value may have,
@@ -189,6 +210,8 @@ def _spec_from_entry(name: str, entry: Mapping[str, Any], origin: str) -> ParamS
         default = spec.coerce(entry["default"])
     except ParameterValueError as exc:
         raise ParameterFileError(f"{origin}: {name}: default: {exc}") from None
+    if (spec.is_integer and default != entry["default"]) or not spec.in_documented_range(default):
+        raise ParameterFileError(f"{origin}: {name}: default {entry['default']!r} is not a {ptype} in {lo}..{hi}")
     return ParamSpec(name, ptype, default, spec.min, spec.max, spec.unit, spec.description)
 
 

@@ -24,6 +24,16 @@ CHANNELS = 18
 UINT16_MAX = 65535
 SWITCH_DEBOUNCE_US = 200_000          # RC_Channel's SWITCH_DEBOUNCE_TIME_MS
 ANY_POSITION = -1                     # after a reset: whatever position the switch is in is a new one
+#: RCMAP_*'s defaults (RCMapper): a mapping to a channel without RCn_* parameters (here 1..8) falls back to
+#: them (ArduPilot would fail its RC checks at boot: RCMAP_* take effect after a reboot there)
+RCMAP_DEFAULTS = {"roll": 1, "pitch": 2, "throttle": 3, "yaw": 4}
+MAPPED_CHANNELS = 8
+
+
+def mapped_channel(params: ParamSource, axis: str) -> int:
+    """The channel (1-based) RCMAP_<AXIS> gives ``axis`` ("roll", "pitch", "throttle", "yaw")."""
+    ch = int(params[f"RCMAP_{axis.upper()}"])
+    return ch if 1 <= ch <= MAPPED_CHANNELS else RCMAP_DEFAULTS[axis]
 
 
 class SwitchDebounce:
@@ -155,8 +165,7 @@ class RCInput:
     # --- reading ----------------------------------------------------------------------
     @staticmethod
     def map(params: ParamSource) -> dict[str, int]:
-        return {"roll": int(params["RCMAP_ROLL"]), "pitch": int(params["RCMAP_PITCH"]),
-                "throttle": int(params["RCMAP_THROTTLE"]), "yaw": int(params["RCMAP_YAW"])}
+        return {axis: mapped_channel(params, axis) for axis in RCMAP_DEFAULTS}
 
     def present(self, params: ParamSource | None = None) -> bool:
         """True while the receiver sends or any override is active (ArduPilot's has_valid_input)."""
@@ -164,15 +173,15 @@ class RCInput:
 
     def throttle_present(self, params: ParamSource) -> bool:
         """True while the throttle channel is being received."""
-        return self.pwm[int(params["RCMAP_THROTTLE"]) - 1] != 0
+        return self.pwm[mapped_channel(params, "throttle") - 1] != 0
 
     def channel_pwm(self, params: ParamSource, channel: int) -> int:
         """What channel ``channel`` (1-based) reads: the override, or its trim (throttle: its minimum)."""
         v = self.pwm[channel - 1]
         if v:
             return v
-        if channel <= 8:
-            if channel == int(params["RCMAP_THROTTLE"]):
+        if channel <= MAPPED_CHANNELS:
+            if channel == mapped_channel(params, "throttle"):
                 return int(params[f"RC{channel}_MIN"])
             return int(params[f"RC{channel}_TRIM"])
         return 1500

@@ -89,25 +89,25 @@ params:
     {type: REAL32, default: 3.0, min: 0.1, max: 5.0, unit: s,
      description: "GUIDED: velocity, acceleration and attitude targets older than this stop the vehicle"}
   LAND_SPEED:
-    {type: REAL32, default: 50.0, min: 30.0, max: 200.0, unit: cm/s,
+    {type: INT16, default: 50, min: 30, max: 200, unit: cm/s,
      description: "descent speed of the final stage of landing"}
   LAND_SPEED_HIGH:
-    {type: REAL32, default: 0.0, min: 0.0, max: 500.0, unit: cm/s,
+    {type: INT16, default: 0, min: 0, max: 500, unit: cm/s,
      description: "descent speed above LAND_ALT_LOW, 0 = WPNAV_SPEED_DN"}
   LAND_ALT_LOW:
-    {type: REAL32, default: 1000.0, min: 100.0, max: 10000.0, unit: cm,
+    {type: INT16, default: 1000, min: 100, max: 10000, unit: cm,
      description: "altitude below which landing slows to LAND_SPEED"}
   RTL_ALT:
-    {type: REAL32, default: 1500.0, min: 30.0, max: 300000.0, unit: cm,
+    {type: INT32, default: 1500, min: 30, max: 300000, unit: cm,
      description: "RTL: altitude above home to return at (a higher vehicle keeps its altitude)"}
   RTL_ALT_FINAL:
-    {type: REAL32, default: 0.0, min: 0.0, max: 100000.0, unit: cm,
+    {type: INT16, default: 0, min: 0, max: 1000, unit: cm,
      description: "RTL: altitude to hold above home at the end, 0 = land"}
   RTL_LOIT_TIME:
     {type: INT32, default: 5000, min: 0, max: 60000, unit: ms,
      description: "RTL: time to hover above home before the final descent"}
   RTL_SPEED:
-    {type: REAL32, default: 0.0, min: 0.0, max: 2000.0, unit: cm/s,
+    {type: INT16, default: 0, min: 0, max: 2000, unit: cm/s,
      description: "RTL: horizontal return speed, 0 = WPNAV_SPEED"}
   CIRCLE_RADIUS:
     {type: REAL32, default: 1000.0, min: 0.0, max: 200000.0, unit: cm,
@@ -137,7 +137,7 @@ params:
     {type: REAL32, default: 0.0, min: 0.0, max: 100000.0, unit: mAh,
      description: "battery failsafe: less charge than this left is critical, 0 = unused"}
   BATT_LOW_TIMER:
-    {type: INT32, default: 10, min: 0, max: 120, unit: s,
+    {type: INT8, default: 10, min: 0, max: 120, unit: s,
      description: "battery failsafe: how long the voltage must stay below a threshold (sag under load is not a failsafe)"}
   BATT_FS_LOW_ACT:
     {type: INT8, default: 0, min: 0, max: 7, unit: "",
@@ -161,10 +161,10 @@ params:
     {type: INT16, default: 975, min: 910, max: 1100, unit: PWM,
      description: "throttle PWM below which the RC failsafe triggers"}
   PILOT_SPEED_UP:
-    {type: REAL32, default: 250.0, min: 50.0, max: 500.0, unit: cm/s,
+    {type: INT16, default: 250, min: 50, max: 500, unit: cm/s,
      description: "ALT_HOLD, LOITER, POSHOLD: climb rate at full throttle"}
   PILOT_SPEED_DN:
-    {type: REAL32, default: 0.0, min: 0.0, max: 500.0, unit: cm/s,
+    {type: INT16, default: 0, min: 0, max: 500, unit: cm/s,
      description: "ALT_HOLD, LOITER, POSHOLD: descent rate at zero throttle, 0 = PILOT_SPEED_UP"}
   PILOT_Y_RATE:
     {type: REAL32, default: 202.5, min: 1.0, max: 500.0, unit: deg/s,

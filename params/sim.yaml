@@ -114,7 +114,7 @@ params:
   SIM_GPS1_NOISE:
     {type: REAL32, default: 0.0, min: 0.0, max: 100.0, unit: m, description: "amplitude of a slow sine error of the GPS altitude"}
   SIM_GPS1_LCKTIME:
-    {type: REAL32, default: 0.0, min: 0.0, max: 600.0, unit: s, description: "time from boot to the GPS's first fix"}
+    {type: INT16, default: 0, min: 0, max: 600, unit: s, description: "time from boot to the GPS's first fix"}
   SIM_GPS1_VERR_X:
     {type: REAL32, default: 0.0, min: 0.0, max: 10.0, unit: m/s, description: "GPS velocity error amplitude, north"}
   SIM_GPS1_VERR_Y:

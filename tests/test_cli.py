@@ -91,13 +91,13 @@ def test_not_a_terminal_no_status_line_and_quiet_prints_only_warnings(tmp_path):
 def test_verbose_prints_what_the_vehicle_says_and_a_periodic_status_line(tmp_path):
     e = Emu(tmp_path, "--verbose")
     m = connect(e.port)
-    m.mav.param_set_send(m.target_system, m.target_component, b"PSC_POSZ_P", 99999.0,
-                         mavutil.mavlink.MAV_PARAM_TYPE_REAL32)
-    wait_for(m, "STATUSTEXT", lambda t: "PSC_POSZ_P" in t.text)
+    m.mav.command_long_send(m.target_system, m.target_component, mavutil.mavlink.MAV_CMD_DO_SET_MODE, 0,
+                            mavutil.mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, 99, 0, 0, 0, 0, 0)
+    wait_for(m, "STATUSTEXT", lambda t: "No such mode 99" in t.text)
     rc, out, err = e.stop()
     assert rc == 0
-    texts = [line for line in out.splitlines() if "PSC_POSZ_P" in line]
-    assert texts and "WARNING   Param PSC_POSZ_P: out of range" in texts[0], out
+    texts = [line for line in out.splitlines() if "No such mode 99" in line]
+    assert texts and "WARNING   No such mode 99" in texts[0], out
     assert "x | STABILIZE disarmed | alt" in out
 
 

@@ -82,11 +82,13 @@ def test_rejections_over_the_wire(emu):
     m = connect(emu.port)
     command(m, 42424, expect=mavutil.mavlink.MAV_RESULT_UNSUPPORTED)
     command(m, mavutil.mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, 5, expect=mavutil.mavlink.MAV_RESULT_FAILED)
-    m.param_set_send("ANGLE_MAX", 99999)
+    m.param_set_send("ANGLE_MAX", 99999)                  # as ArduCopter: clamped to INT16, not refused
+    pv = wait_for(m, "PARAM_VALUE", lambda p: p.param_id == "ANGLE_MAX")
+    assert pv.param_value == 32767
+    m.param_set_send("ANGLE_MAX", float("nan"))           # ignored: no reply, the value stays
+    m.param_set_send("ANGLE_MAX", 3000)
     pv = wait_for(m, "PARAM_VALUE", lambda p: p.param_id == "ANGLE_MAX")
     assert pv.param_value == 3000
-    text = wait_for(m, "STATUSTEXT", lambda s: "ANGLE_MAX" in s.text)
-    assert "range" in text.text
     m.set_mode("GUIDED")
     m.arducopter_arm()
     m.motors_armed_wait()

@@ -15,8 +15,10 @@ def test_wind_direction_is_where_it_comes_from():
     assert w.step(0.0025) == pytest.approx((5.0, 0.0, 0.0), abs=1e-12)
     w.configure(5.0, 270.0, 0.0)                       # a westerly: blows east
     assert w.step(0.0025) == pytest.approx((0.0, 5.0, 0.0), abs=1e-12)
-    with pytest.raises(ValueError, match="speed >= 0"):
-        w.configure(-1.0, 0.0, 0.0)
+    w.configure(-5.0, 180.0, 0.0)                      # as SITL's SIM_WIND_SPD: negative blows the other way
+    assert w.step(0.0025) == pytest.approx((-5.0, 0.0, 0.0), abs=1e-12)
+    with pytest.raises(ValueError, match="finite"):
+        w.configure(math.nan, 0.0, 0.0)
 
 
 def test_gusts_have_the_asked_strength_and_repeat_with_the_seed():

@@ -7,6 +7,7 @@ import time
 
 import pytest
 from mavclient import Client
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot.hal import MemoryStorage
 from autopilot.mavlink.commands import COMMANDS
@@ -50,3 +51,31 @@ def test_the_checker_catches_an_unacknowledged_change():
     before = ({"A": 1.0}, "{}", None)
     assert unexplained_change(before, ({"A": 2.0}, "{}", None), [], []) is not None
     assert unexplained_change(before, ({"A": 1.0}, "{'0': []}", None), [], []) is not None
+
+
+def test_every_parameter_at_the_ends_of_its_type_by_param_set_into_a_flying_vehicle():
+    """ArduCopter stores any finite PARAM_SET (an integer clamped to its type, the documented range only
+    metadata), so every subsystem must take every such value: set each parameter to the ends of its type
+    (floats to +-3e38) and to 0 over MAVLink in flight, with the streams on, then back; nothing may fail inside, the
+    state stays finite, the loop runs on and each value is echoed."""
+    from autopilot.params import _INT_RANGES
+
+    c = Client()
+    c.send(mavlink.MAVLink_request_data_stream_message(1, 1, 0, 10, 1))
+    c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(mavlink.MAV_CMD_NAV_TAKEOFF, p7=10)
+    c.run(6.0)
+    params = c.fw.params
+    for name in params.names():
+        spec = params.spec(name)
+        lo, hi = _INT_RANGES[spec.type] if spec.is_integer else (-3e38, 3e38)
+        default = params[name]
+        for value in (lo, 0, hi, default):
+            c.send(mavlink.MAVLink_param_set_message(1, 1, name.encode(), float(value), spec.mav_type))
+            t0 = c.fw.time_us
+            echoes = [m for m in c.step(40) if m.get_type() == "PARAM_VALUE" and m.param_id == name]
+            assert c.fw.time_us > t0
+            assert echoes, f"{name} = {value}: no echo"
+        assert params[name] == default, name
+        assert c.fw.gcs.internal_errors == 0 and c.fw.gcs.build_errors == 0, name
+        assert _finite(c.h), f"{name}: the state is not finite"

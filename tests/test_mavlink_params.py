@@ -60,8 +60,10 @@ def test_read_by_name_and_by_index():
     assert a.param_id == "ATC_RAT_RLL_P" and a.param_value == c.fw.params["ATC_RAT_RLL_P"]
     assert b.param_id == c.fw.params.name_at(3)
     c.send(mavlink.MAVLink_param_request_read_message(1, 1, b"NOPE", -1))
+    c.send(mavlink.MAVLink_param_request_read_message(1, 1, b"", len(c.fw.params)))
     c.step(1)
-    assert len(c.of_type("PARAM_VALUE")) == 2 and any("NOPE" in t for t in c.texts())
+    # as ArduCopter SITL (asked): no reply and no STATUSTEXT for a name or an index it does not have
+    assert len(c.of_type("PARAM_VALUE")) == 2 and not [t for t in c.texts() if "Param" in t or "NOPE" in t]
 
 
 def test_set_echoes_exactly_the_float32_stored_and_saves_it():
@@ -82,32 +84,40 @@ def test_integer_parameters_use_the_c_cast_encoding():
     assert c.fw.params["ANGLE_MAX"] == 4500 and isinstance(c.fw.params["ANGLE_MAX"], int)
 
 
-@pytest.mark.parametrize("name,value,why", [
-    ("ATC_RAT_RLL_P", -5.0, "range"),
-    ("ATC_RAT_RLL_P", math.nan, "finite"),
-    ("ATC_RAT_RLL_P", math.inf, "finite"),
-    ("ANGLE_MAX", 3000.5, "whole"),
-    ("ANGLE_MAX", 20000.0, "range"),
+@pytest.mark.parametrize("name,value", [
+    ("ATC_RAT_RLL_P", math.nan),
+    ("ATC_RAT_RLL_P", math.inf),
+    ("ATC_RAT_RLL_P", -math.inf),
+    ("FLTMODE1", math.nan),
+    ("NOT_A_PARAM", 1.0),
 ])
-def test_a_rejected_set_answers_the_unchanged_value_and_says_why(name, value, why):
+def test_a_set_arducopter_ignores_gets_no_reply_and_changes_nothing(name, value):
+    """As GCS_MAVLINK::handle_param_set, asked of the binary: a NaN or an infinity, or an unknown name, is
+    dropped without a PARAM_VALUE or a STATUSTEXT (a client that then reads the parameter gets its real value,
+    not a stale echo taken for an answer)."""
     storage = MemoryStorage()
     c = Client(Harness(storage=storage))
-    before = c.fw.params[name]
+    before = c.fw.params.values()
+    param_set(c, name, value)
+    assert not c.of_type("PARAM_VALUE") and not [t for t in c.texts() if "Param" in t or name in t]
+    assert c.fw.params.values() == before and name not in storage.values
+
+
+@pytest.mark.parametrize("name,value,stored", [
+    ("ATC_RAT_RLL_P", -5.0, -5.0),          # beyond the documented 0.01..0.5: stored as sent
+    ("ATC_RAT_RLL_P", 1e38, 9.999999680285692e37),
+    ("FLTMODE1", 300.0, 127.0),             # INT8: clamped to the type
+    ("FLTMODE1", -2.7, -2.0),               # truncated
+    ("ANGLE_MAX", 3100.5, 3100.0),
+    ("ANGLE_MAX", 20000.0, 20000.0),
+])
+def test_a_finite_set_is_stored_as_arducopter_stores_it(name, value, stored):
+    storage = MemoryStorage()
+    c = Client(Harness(storage=storage))
     param_set(c, name, value)
     echo = c.of_type("PARAM_VALUE")[-1]
-    assert echo.param_id == name and echo.param_value == before
-    assert c.fw.params[name] == before
-    assert any(why in t for t in c.texts())
-    assert name not in storage.values
-
-
-def test_unknown_parameter_gets_a_statustext_and_changes_nothing():
-    c = Client()
-    before = c.fw.params.values()
-    param_set(c, "NOT_A_PARAM", 1.0)
-    assert not c.of_type("PARAM_VALUE")
-    assert any("NOT_A_PARAM" in t for t in c.texts())
-    assert c.fw.params.values() == before
+    assert echo.param_id == name and echo.param_value == stored == c.fw.params[name]
+    assert storage.values[name] == stored
 
 
 def test_saved_parameters_survive_a_new_firmware_on_the_same_storage():
@@ -217,6 +227,19 @@ def test_ftp_refuses_what_arducopter_refuses():
     assert ftp(other, 2)[0][2] == 128                                          # ResetSessions
     assert ftp(other, 4, b"@PARAM/param.pck", session=2)[0][2] == 128
     assert (c.fw.armed, c.fw.mode.name) == (False, "GUIDED")
+
+
+def test_ftp_lists_the_root_as_arducopter_sitl_does():
+    """Asked of the binary: ``list /`` gives ., .., terrain, @ROMFS and @SYS, then EOF at the next offset."""
+    c = Client()
+    (reply,) = ftp(c, 3, b"/")
+    assert reply[2] == 128 and reply[7].split(b"\0")[:-1] == [b"D.", b"D..", b"Dterrain", b"D@ROMFS", b"D@SYS"]
+    (more,) = ftp(c, 3, b"/", offset=5, seq=8)
+    assert more[2:4] == (129, 1) and more[7] == bytes([6])                      # EOF
+    (part,) = ftp(c, 3, b"/", offset=3, seq=9)
+    assert part[7].split(b"\0")[:-1] == [b"D@ROMFS", b"D@SYS"]
+    assert ftp(c, 3, b"@SYS", seq=10)[0][7].split(b"\0")[:-1] == [b"D.", b"D.."]
+    assert ftp(c, 3, b"/no/such/folder", seq=11)[0][7] == bytes([10])          # FileNotFound
 
 
 def test_ftp_serves_the_mission_as_ap_filesystem_mission_does():

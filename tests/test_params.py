@@ -4,6 +4,7 @@ import pytest
 
 from autopilot.params import (
     MAX_NAME_LEN,
+    NonFiniteValueError,
     ParameterFileError,
     ParameterRegistry,
     ParameterValueError,
@@ -32,18 +33,30 @@ def test_defaults_load_with_arducopter_names(reg):
 def test_set_validates_and_rejections_leave_the_old_value(reg):
     old = reg["ATC_RAT_RLL_P"]
     version = reg.version
-    for bad in (math.nan, math.inf, -1.0, 1e9, "fast", None, True):
+    for bad in (math.nan, math.inf, -math.inf, 1e39, "fast", None, True):
         with pytest.raises(ParameterValueError):
             reg.set("ATC_RAT_RLL_P", bad)
         assert reg["ATC_RAT_RLL_P"] == old
+    for bad in (math.nan, 1e39):
+        with pytest.raises(NonFiniteValueError):          # the kind a PARAM_SET ignores without a reply
+            reg.set("ATC_RAT_RLL_P", bad)
     assert reg.version == version
     with pytest.raises(UnknownParameterError):
         reg.set("NO_SUCH_PARAM", 1.0)
-    with pytest.raises(ParameterValueError, match="whole number"):
-        reg.set("ANGLE_MAX", 3000.5)
-    with pytest.raises(ParameterValueError, match="range"):
-        reg.set("ANGLE_MAX", 9000)
     assert reg["ANGLE_MAX"] == 3000
+
+
+def test_values_are_stored_as_ap_param_set_float_stores_them(reg):
+    """Asked of ArduCopter SITL: FLTMODE1 (INT8) 300 -> 127, -300 -> -128, 2.7 -> 2, -2.7 -> -2, 40 (beyond
+    its documented 0..29) -> 40; ATC_RAT_RLL_P 5.0 and -1.0 (beyond 0.01..0.5) stored as sent."""
+    for sent, stored in ((300.0, 127), (-300.0, -128), (2.7, 2), (-2.7, -2), (40.0, 40), (2.9999999, 3), (7, 7)):
+        assert reg.set("FLTMODE1", sent) == stored and reg["FLTMODE1"] == stored
+        assert isinstance(reg["FLTMODE1"], int)
+    for sent in (-1.0, 50.0, 9.999999680285692e37):
+        assert reg.set("ATC_RAT_RLL_P", sent) == to_float32(sent)
+        assert not reg.spec("ATC_RAT_RLL_P").in_documented_range(sent)
+    assert reg.set("LOG_BITMASK", 3e9) == 2**31 - 1            # INT32 (ArduCopter SITL aborts on this one)
+    assert reg.set("ANGLE_MAX", 9000) == 9000
 
 
 def test_stored_values_are_exact_float32_and_ints(reg):
@@ -59,7 +72,7 @@ def test_stored_values_are_exact_float32_and_ints(reg):
 def test_update_is_atomic(reg):
     before = reg.values()
     with pytest.raises(ParameterValueError):
-        reg.update({"ATC_RAT_RLL_P": 1.0, "ANGLE_MAX": -5})
+        reg.update({"ATC_RAT_RLL_P": 1.0, "ANGLE_MAX": math.nan})
     assert reg.values() == before
 
 
@@ -140,7 +153,7 @@ def test_a_refused_value_marks_no_subscription(reg):
     with pytest.raises(ParameterValueError):
         reg.set("FENCE_RADIUS", float("nan"))
     with pytest.raises(ParameterValueError):
-        reg.update({"FENCE_RADIUS": 100.0, "FENCE_ENABLE": 7})   # all validated first: nothing stored
+        reg.update({"FENCE_RADIUS": 100.0, "FENCE_ENABLE": math.inf})   # all validated first: nothing stored
     assert not sub.apply()
 
 
@@ -164,3 +177,16 @@ def test_centi_unit_parameters_read_scaled_and_others_refuse(reg):
     assert reg.scaled("ANGLE_MAX") == pytest.approx(reg["ANGLE_MAX"] * 0.01)   # cdeg -> deg
     with pytest.raises(ValueError, match="not a centi-unit"):
         reg.scaled("ATC_RAT_RLL_P")
+
+
+def test_the_types_are_arducopters():
+    """Each parameter ArduCopter SITL also has carries its type there (the list read off the binary with
+    PARAM_REQUEST_LIST, kept in tests/data): a ground station shows and sends the same thing."""
+    import json
+    from pathlib import Path
+
+    theirs = json.loads((Path(__file__).parent / "data" / "arducopter_param_types.json").read_text())["types"]
+    reg = ParameterRegistry.from_defaults()
+    shared = [n for n in reg.names() if n in theirs]
+    assert len(shared) > 150
+    assert {n: reg.spec(n).mav_type for n in shared} == {n: theirs[n] for n in shared}

@@ -33,7 +33,8 @@ def test_simulator_modes_params_and_errors(tmp_path):
     sim = Simulator("table1_plus", params={"WPNAV_SPEED": 500})
     assert sim.get_param("WPNAV_SPEED") == 500 and sim.airframe.geometry == "plus"
     with pytest.raises(ParameterValueError):
-        sim.set_param("WPNAV_SPEED", -1)
+        sim.set_param("WPNAV_SPEED", float("nan"))
+    assert sim.get_param("WPNAV_SPEED") == 500
     with pytest.raises(RuntimeError, match="needs GUIDED"):
         sim.takeoff(5.0)
     sim.set_mode("GUIDED")

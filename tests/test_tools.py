@@ -56,7 +56,7 @@ def test_step_response_with_a_parameter_file(tmp_path):
 
 
 @pytest.mark.parametrize("content,suffix,message", [
-    ("PSC_POSZ_P 99999\n", ".parm", "range"),
+    ("PSC_POSZ_P nan\n", ".parm", "not finite"),
     ("NOT_A_PARAM 1\n", ".parm", "unknown parameter"),
     ("PSC_POSZ_P\n", ".parm", "NAME VALUE"),
     ("PSC_POSZ_P: fast\n", ".yaml", "not a number"),

@@ -6,6 +6,7 @@ from __future__ import annotations
 from autopilot.battery import CRITICAL, LEVEL_NAMES
 from autopilot.copter.vehicle import Copter
 from autopilot.modes.numbers import ModeNumber
+from autopilot.rc import mapped_channel
 from autopilot.severity import SEV_CRITICAL, SEV_INFO
 
 RTL, LAND, BRAKE, SMART_RTL = ModeNumber.RTL, ModeNumber.LAND, ModeNumber.BRAKE, ModeNumber.SMART_RTL
@@ -30,7 +31,7 @@ class Failsafes:
         if not action or not fw.rc.ever_seen:
             self.radio = False
             return
-        throttle = fw.rc.channel_pwm(p, int(p["RCMAP_THROTTLE"]))
+        throttle = fw.rc.channel_pwm(p, mapped_channel(p, "throttle"))
         lost = fw.rc.lost() or (fw.rc.throttle_present(p) and throttle < p["FS_THR_VALUE"])
         if lost and not self.radio:
             self.radio = True

@@ -22,7 +22,7 @@ class ModeSwitch:
         PWM out of 900..2200."""
         fw = self.fw
         channel = int(fw.params["FLTMODE_CH"])
-        if not channel or not fw.rc.present():
+        if not 0 < channel < 16 or not fw.rc.present():      # RC_Channels::flight_mode_channel: 1..15
             return None
         pwm = fw.rc.pwm[channel - 1]
         if pwm <= 900 or pwm >= 2200:

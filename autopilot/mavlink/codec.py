@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import struct
 from collections.abc import Callable
 from typing import Any, TypeAlias
@@ -232,6 +233,24 @@ def pack_unsigned(msg: Message, mav: mavlink.MAVLink) -> bytes:
                              mav.srcComponent, msgid & 0xFFFF, msgid >> 16)
     body = header[1:] + payload
     return header[:1] + body + _CRC.pack(_MCRF4XX(body + _BYTE[msg.crc_extra], 0xFFFF))
+
+
+FLOAT32_MAX = 3.4028234663852886e38
+
+
+def _float32_cast(x: object) -> object:
+    if isinstance(x, float) and abs(x) > FLOAT32_MAX and math.isfinite(x):
+        return math.copysign(math.inf, x)
+    return x
+
+
+def saturate_floats(msg: Message) -> None:
+    """``msg``'s float fields as C's ``(float)`` makes them: a finite double beyond float32 an infinity
+    (pymavlink's struct refuses to pack it)."""
+    for name, ftype in zip(msg.get_fieldnames(), msg.fieldtypes):
+        if ftype == "float":
+            v = getattr(msg, name)
+            setattr(msg, name, [_float32_cast(x) for x in v] if isinstance(v, list) else _float32_cast(v))
 
 
 def new_encoder(sysid: int, write: Callable[[bytes], None]) -> mavlink.MAVLink:

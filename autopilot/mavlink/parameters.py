@@ -1,13 +1,15 @@
 """Parameter microservice: PARAM_REQUEST_LIST, PARAM_REQUEST_READ, PARAM_SET.
 
 Values travel as ArduPilot sends them (C-cast): an integer parameter is the
-float of its value.  A PARAM_SET is validated by the registry; a rejected set
-of a known parameter is answered with the unchanged value and a STATUSTEXT
-saying why, an unknown name with a STATUSTEXT only.  An accepted value is saved
-to storage first and applied and echoed on every channel (with exactly the float32
-stored) only once it is durable; a value that cannot be saved is not applied, and the
-echo of the unchanged value with a STATUSTEXT says so.  Setting a value it already
-has is echoed at once.
+float of its value.  A PARAM_SET is stored as GCS_Param and AP_Param::set_float
+store it (:meth:`autopilot.params.ParamSpec.coerce`): a float as sent, an integer
+truncated and clamped to its type, whatever the documented range; a NaN or an
+infinity, or an unknown name, is ignored without a reply (as is a
+PARAM_REQUEST_READ of an unknown name).  An accepted value is applied at once (a
+read that follows sees it, as in ArduPilot) and echoed on every channel (with
+exactly the float32 stored) once it is saved; a value that cannot be saved goes
+back to the disk's, and the echo of that value with a STATUSTEXT says so.  Setting
+a value it already has is echoed at once.
 Lists are paced (see ``GCS.PARAMS_PER_TICK`` and the link's bulk budget).
 """
 
@@ -17,7 +19,7 @@ from autopilot.interfaces import Vehicle
 from autopilot.mavlink.channel import Channel
 from autopilot.mavlink.codec import Message, decode_text, encode_text, mavlink
 from autopilot.mavlink.context import Context
-from autopilot.params import ParameterValueError, UnknownParameterError
+from autopilot.params import NonFiniteValueError, UnknownParameterError
 from autopilot.severity import SEV_WARNING
 
 ECHO_INDEX = 65535           # ArduPilot echoes sets and reads by name with index 65535
@@ -56,9 +58,8 @@ def handle_PARAM_REQUEST_READ(ctx: Context, msg: Message) -> list[Message]:
         else:
             name = decode_text(msg.param_id)
             params.spec(name)
-    except UnknownParameterError as exc:
-        ctx.fw.statustext(SEV_WARNING, f"Param read: {exc}")
-        return []
+    except UnknownParameterError:
+        return []                              # as GCS_Param's param_io_timer: no such parameter, no reply
     # as GCS_Param.cpp: the reply carries the index asked for (-1, sent as 65535, for a read by name)
     return [param_value_msg(ctx.fw, name, msg.param_index if msg.param_index >= 0 else ECHO_INDEX)]
 
@@ -67,18 +68,9 @@ def handle_PARAM_SET(ctx: Context, msg: Message) -> list[Message]:
     fw = ctx.fw
     name = decode_text(msg.param_id)
     try:
-        spec = fw.params.spec(name)
-    except UnknownParameterError:
-        fw.statustext(SEV_WARNING, f"Param set: unknown parameter {name}")
-        return []
-    value = msg.param_value
-    if spec.is_integer and value == value and abs(value) != float("inf") and value == int(value):
-        value = int(value)                     # C-cast integer encoding
-    try:
-        stored = spec.coerce(value)
-    except ParameterValueError as exc:
-        fw.statustext(SEV_WARNING, f"Param {name}: {exc.reason}")
-        return [param_value_msg(fw, name, ECHO_INDEX)]
+        stored = fw.params.spec(name).coerce(msg.param_value)
+    except (UnknownParameterError, NonFiniteValueError):
+        return []                              # GCS_MAVLINK::handle_param_set: ignored, no reply
     if stored == fw.params[name] and not fw.param_pending(name):
         return [param_value_msg(fw, name, ECHO_INDEX)]        # unchanged: nothing to save, echoed at once
     channel = ctx.channel
@@ -86,7 +78,7 @@ def handle_PARAM_SET(ctx: Context, msg: Message) -> list[Message]:
     def saved(error: str | None) -> None:
         if error is None:
             ctx.gcs.broadcast(param_value_msg(fw, name, ECHO_INDEX))
-        else:                                  # not durable: memory unchanged, the echo says so
+        else:                                  # not durable: back to the disk's value, the echo says so
             fw.statustext(SEV_WARNING, f"Param {name}: not saved ({error})")
             channel.send(param_value_msg(fw, name, ECHO_INDEX))
 

@@ -30,6 +30,7 @@ from autopilot.layout import Layout
 from autopilot.mavlink import wire
 from autopilot.mavlink.codec import COMPONENT_ID, Message, mavlink
 from autopilot.mavlink.wire import pack_frame
+from autopilot.rc import mapped_channel
 from autopilot.rotation import euler_to_quat
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -443,7 +444,7 @@ def sync_view(fw: VehicleView, tv: Any) -> None:
     if tv[V_PARAMS] != p.version:              # (what the parameters give, read again when they change)
         tv[V_PARAMS] = p.version
         tv[V_PWM_MIN], tv[V_PWM_MAX] = p["MOT_PWM_MIN"], p["MOT_PWM_MAX"]
-        throttle = int(p["RCMAP_THROTTLE"])
+        throttle = mapped_channel(p, "throttle")
         tv[V_RC_DEFAULT:V_RC_DEFAULT + 18] = [
             (p[f"RC{ch}_MIN"] if ch == throttle else p[f"RC{ch}_TRIM"]) if ch <= 8 else 1500 for ch in range(1, 19)]
     tv[V_SERVO:V_SERVO + 16] = fw.servo_pwm

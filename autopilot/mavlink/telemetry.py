@@ -89,8 +89,8 @@ def msg_SYS_STATUS(fw: VehicleView) -> Message:
     if b.failsafe:
         health &= ~S_BATTERY
     return mavlink.MAVLink_sys_status_message(
-        SENSORS_PRESENT, enabled, health, 150, int(b.voltage * 1000), int(b.current * 100),
-        int(round(b.remaining_fraction(fw.params) * 100)), 0, 0, 0, 0, 0, 0)
+        SENSORS_PRESENT, enabled, health, 150, saturate(b.voltage * 1000, 16, signed=False),
+        saturate(b.current * 100, 16), saturate(b.remaining_fraction(fw.params) * 100, 8), 0, 0, 0, 0, 0, 0)
 
 
 def msg_FENCE_STATUS(fw: VehicleView) -> Message:
@@ -120,9 +120,12 @@ CHARGE_STATES = (mavlink.MAV_BATTERY_CHARGE_STATE_OK, mavlink.MAV_BATTERY_CHARGE
 
 def msg_BATTERY_STATUS(fw: VehicleView) -> Message:
     b = fw.battery
-    cells = int(fw.params["BATT_CELLS"])
-    per_cell = int(b.voltage * 1000 / cells)
-    voltages = [per_cell] * min(cells, 10) + [65535] * (10 - min(cells, 10))
+    cells = min(int(fw.params["BATT_CELLS"]), 10)
+    if cells < 1:                    # no cells to share it: the pack's voltage first, as ArduPilot's default
+        cells, per_cell = 1, min(65534, saturate(b.voltage * 1000, 16, signed=False))
+    else:
+        per_cell = min(65534, saturate(b.voltage * 1000 / int(fw.params["BATT_CELLS"]), 16, signed=False))
+    voltages = [per_cell] * cells + [65535] * (10 - cells)
     return mavlink.MAVLink_battery_status_message(
         0, mavlink.MAV_BATTERY_FUNCTION_ALL, mavlink.MAV_BATTERY_TYPE_LIPO, 32767, voltages,
         saturate(b.current * 100, 16), saturate(b.consumed_mah, 32), -1,

@@ -16,6 +16,8 @@ from dataclasses import dataclass, field
 
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
+from autopilot.params import to_float32
+
 _INT_RANGES = {
     "uint8_t": (0, 255), "int8_t": (-128, 127), "uint16_t": (0, 65535), "int16_t": (-32768, 32767),
     "uint32_t": (0, 2**32 - 1), "int32_t": (-2**31, 2**31 - 1), "uint64_t": (0, 2**64 - 1),
@@ -142,20 +144,25 @@ def _finite(h) -> bool:
 
 
 def unexplained_change(before, after, sent, replies) -> str | None:
-    """Why a stored change is not the acknowledged effect of a message sent in the same tick (None: it is)."""
+    """Why a stored change is not the acknowledged effect of a message sent in the same tick (None: it is).
+    ``sent``: that tick's messages and the previous tick's (a PARAM_SET of RALLY_TOTAL resizes the rally points
+    when the firmware next applies its parameters)."""
     params0, missions0, key0 = before
     params1, missions1, key1 = after
     names = {k for k in set(params0) | set(params1) if params0.get(k) != params1.get(k)}
     set_names = {m.param_id for m in sent if m.get_type() == "PARAM_SET"}
+    if any(m.get_type().startswith("MISSION_") for m in sent):      # a plan's upload or clear sets its total
+        set_names |= {"RALLY_TOTAL", "FENCE_TOTAL"}
     echoes = {(m.param_id, m.param_value) for m in replies if m.get_type() == "PARAM_VALUE"}
     for name in sorted(names):
         if name not in set_names:
             return f"{name} changed on disk without a PARAM_SET"
-        if name in params1 and (name, params1[name]) not in echoes:
+        if name in params1 and (name, to_float32(float(params1[name]))) not in echoes:   # (as it travels)
             return f"{name} saved as {params1[name]} without its echo"
-    if missions0 != missions1 and not any(m.get_type() == "MISSION_ACK" and m.type == mavlink.MAV_MISSION_ACCEPTED
-                                          for m in replies):
-        return "missions changed without an ACCEPTED MISSION_ACK"
+    totals_set = {"RALLY_TOTAL", "FENCE_TOTAL"} & {m.param_id for m in sent if m.get_type() == "PARAM_SET"}
+    if missions0 != missions1 and not totals_set and not any(
+            m.get_type() == "MISSION_ACK" and m.type == mavlink.MAV_MISSION_ACCEPTED for m in replies):
+        return "missions changed without an ACCEPTED MISSION_ACK (or a PARAM_SET of RALLY_TOTAL, FENCE_TOTAL)"
     key_of = lambda stored: stored[0] if stored else None       # noqa: E731 - the timestamp is saved every 30 s
     if key_of(key0) != key_of(key1) and not any(m.get_type() == "SETUP_SIGNING" for m in sent):
         return "signing key changed without a SETUP_SIGNING"
@@ -205,6 +212,7 @@ def fuzz_lockstep(seed: int, frames: int, fly: bool = True, max_problems: int = 
     report = FuzzReport()
     start_us = h.time_us
     periods = 0
+    previous: list = []
     for i in range(frames):
         data = fz.datagram()
         decoder.clear()
@@ -213,6 +221,7 @@ def fuzz_lockstep(seed: int, frames: int, fly: bool = True, max_problems: int = 
         while (got := decoder.next()) is not None:
             sent.append(got[0])
         before = _stored(storage)
+        recent, previous = previous + sent, sent
         link.deliver(data)
         periods += h.advance(4)         # its period, and the quiet ones after it in the flight core
         replies = [m for out in link.drain() for m in (parser.parse_buffer(out) or [])]
@@ -223,7 +232,7 @@ def fuzz_lockstep(seed: int, frames: int, fly: bool = True, max_problems: int = 
         after = _stored(storage)
         if after != before:
             report.stored_changes += 1
-            why = unexplained_change(before, after, sent, replies)
+            why = unexplained_change(before, after, recent, replies)
             if why:
                 report.problems.append(f"frame {i}: {why} ({[m.get_type() for m in sent]})")
         if i % 25 == 0 and not _finite(h):

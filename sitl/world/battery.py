@@ -41,7 +41,9 @@ class SimBattery:
             self.full_v, self.capacity_ah = full, capacity
             self.used_ah = 0.0
             self.voltage = full
-        self.efficiency, self.idle_w, self.resistance = p["SIM_BATT_EFF"], p["SIM_BATT_IDLE_W"], p["SIM_BATT_RESIST"]
+        # (an efficiency at or below 0 would give no power or negative power: the smallest one that is physical)
+        self.efficiency = max(0.01, p["SIM_BATT_EFF"])
+        self.idle_w, self.resistance = p["SIM_BATT_IDLE_W"], p["SIM_BATT_RESIST"]
 
     def update(self, rotor_speed: Sequence[float], moment_coefficient: float, dt: float) -> None:
         w0, w1, w2, w3 = rotor_speed

@@ -46,10 +46,11 @@ class Wind:
         self._calm: tuple[object, tuple[float, float, float], int, int] | None = None
 
     def configure(self, speed: float, from_deg: float, turbulence: float) -> None:
-        """Steady wind ``speed`` [m/s] from ``from_deg`` [deg], gusts of ``turbulence`` [m/s] (std)."""
-        if not (speed >= 0.0 and turbulence >= 0.0 and math.isfinite(from_deg)):
-            raise ValueError(f"wind needs speed >= 0, turbulence >= 0 and a direction, got "
-                             f"{speed!r}, {turbulence!r}, {from_deg!r}")
+        """Steady wind ``speed`` [m/s] from ``from_deg`` [deg], gusts of ``turbulence`` [m/s] (std).  As SITL's
+        SIM_WIND_SPD, a negative speed blows the other way; the turbulence is a magnitude."""
+        if not (math.isfinite(speed) and math.isfinite(turbulence) and math.isfinite(from_deg)):
+            raise ValueError(f"wind needs finite values, got {speed!r}, {turbulence!r}, {from_deg!r}")
+        turbulence = abs(turbulence)
         self.mean_ned = wind_ned(speed, from_deg)
         self.turbulence = turbulence
         if turbulence == 0.0:

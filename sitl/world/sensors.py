@@ -177,8 +177,8 @@ class Sensors:
     def _gps_timing(self, lag_ms: float, hz: float) -> None:
         w = self.w
         dt = w[sk.W_DT]
-        w[sk.W_GPS_LAG] = min(sk.RING_N - 1, round(lag_ms * 1e-3 / dt))
-        w[sk.W_GPS_DIV] = max(1, round(1.0 / (hz * dt)))
+        w[sk.W_GPS_LAG] = min(sk.RING_N - 1, max(0, round(lag_ms * 1e-3 / dt)))      # SIM_GPS1_LAG_MS: 0 or more
+        w[sk.W_GPS_DIV] = max(1, round(1.0 / (max(1.0, hz) * dt)))        # SIM_GPS1_HZ: at least 1 Hz
 
     def sense_flat(self, vehicle: Vehicle, rd, t) -> None:
         """This loop period's flat readings of ``vehicle`` (the simulator's state, then the sensors: one row of
