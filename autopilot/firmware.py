@@ -150,6 +150,7 @@ class Firmware:
         self.wake = WakeTable(self, CORE_TASKS)
         self._ekf_ready = -1                 # the parameters' version ekf_ready was last found true with
         self.mode = self.boot_mode = self._boot_mode()
+        self.cascade.vertical.use_pilot_speeds(self.mode.pilot_climb)
         self.armed = False
         self.land_complete = True
         self.time_us = 0
@@ -187,6 +188,7 @@ class Firmware:
         self._param_subscriptions = [self.params.subscribe(self._configure_cascade),
                                      self.params.subscribe(self._configure_filter),
                                      self.params.subscribe(self.fence.configure),
+                                     self.params.subscribe(self.saved.follow_point_totals),
                                      *self.gcs.param_subscriptions()]
         self.apply_param_changes()
         self.targets.hold((0.0, 0.0, 0.0), 0.0)
@@ -199,8 +201,8 @@ class Firmware:
         return self.saved.param_pending(name)
 
     def set_param_durably(self, name: str, value: float | int, done: Done) -> None:
-        """Save ``name = value`` (already validated) and only then apply it; ``done(error)`` runs after,
-        with None when the value is applied, or why it was not saved (memory then stays unchanged)."""
+        """Apply ``name = value`` (already validated) at once and save it; ``done(error)`` runs after, with
+        None once it is durable, or why it was not saved (memory then back to the disk's value)."""
         self.saved.set_params_durably({name: value}, done)
 
     def set_params_durably(self, values: Mapping[str, float | int], done: Done) -> None:
@@ -374,6 +376,7 @@ class Firmware:
         """The mode entered (its ``enter`` done) takes over: the old one exits (ArduCopter's exit_mode)."""
         self.mode.exit(self)
         self.mode = mode
+        self.cascade.vertical.use_pilot_speeds(mode.pilot_climb)
         self.logger.mode(self)
 
     def takeoff(self, alt_above_home: float) -> tuple[bool, str | None]:
@@ -489,6 +492,7 @@ class Firmware:
 
     def set_home(self, location: Location) -> None:
         self.home = location
+        self.missions.home_written = True
         self.home_ned = global_to_ned(self.origin, location.lat_deg, location.lon_deg, location.alt_amsl)
         self.statustext(SEV_INFO, f"Home set to {location.lat_deg:.7f} {location.lon_deg:.7f} "
                                   f"{location.alt_amsl:.2f} m")

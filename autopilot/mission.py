@@ -80,6 +80,14 @@ class MissionItem:
         return self.command in NAV_COMMANDS
 
 
+def rally_item(seq: int, lat_e7: int, lng_e7: int, alt_m: float, break_alt_m: float = 0.0, land_dir_cd: float = 0.0,
+               flags: float = 0.0) -> MissionItem:
+    """A rally point as stored: RallyLocation's break altitude, landing direction and flags kept in param1-3
+    (a mission download shows them as 0, as ArduPilot's MissionItemProtocol_Rally)."""
+    return MissionItem(seq, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT, mavlink.MAV_CMD_NAV_RALLY_POINT, 0, 0,
+                       break_alt_m, land_dir_cd, flags, 0.0, lat_e7, lng_e7, alt_m, RALLY)
+
+
 def from_float_item(msg: Any) -> MissionItem:
     """A legacy MISSION_ITEM (float degrees / metres) in MISSION_ITEM_INT form."""
     frame = msg.frame
@@ -236,6 +244,9 @@ class MissionStore:
         self.current = 0          # seq of the current mission item (0 = none yet)
         self.version = 0          # bumps on every change (AUTO restarts from the new plan)
         self.warnings: list[str] = []
+        # AP_Mission's item 0 is home, written when home is set (at boot here, at arming, by DO_SET_HOME):
+        # a cleared mission counts 0 items until then, as ArduCopter's MISSION_COUNT after MISSION_CLEAR_ALL
+        self.home_written = True
         if storage is not None:
             self._load()
 

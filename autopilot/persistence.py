@@ -1,11 +1,13 @@
-"""Durable changes: a parameter or a flight plan is acknowledged only once it is saved.
+"""Durable changes: a parameter or a flight plan is applied at once and acknowledged once it is saved.
 
 The HAL's stores (:class:`autopilot.hal.Storage`, :class:`autopilot.hal.MissionStorage`) either save at
 once (``asynchronous`` false: :class:`autopilot.hal.MemoryStorage`, raising OSError when they cannot) or
 in the background (the simulator's files: they report ``(token, error)`` from ``finished()``).  Either way
 the caller's ``done(error)`` runs in the firmware loop, after the save, with ``None`` or why it failed:
-only then is the change applied and acknowledged, so a value the ground station saw accepted survives a
-restart, and one it saw refused never reaches memory.
+only then is the change acknowledged, so a value the ground station saw accepted survives a restart.  The
+change itself is in memory from the message that made it (as AP_Param and AP_Mission, whose storage
+writes catch up in the background), so a request that follows always sees it; a change the disk refused
+goes back to what the disk holds.
 """
 
 from __future__ import annotations

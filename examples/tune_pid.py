@@ -58,14 +58,18 @@ def attitude_q(roll: float, pitch: float, yaw: float) -> list[float]:
 
 
 def roll_step(yaw: float) -> list[tuple[float, float]]:
-    """Level for 0.5 s, then STEP_DEG of roll for STEP_S; returns (t [s] from the step, roll [deg])."""
-    samples, t0, resend = [], None, 0.0
+    """Level for 0.5 s, then STEP_DEG of roll until STEP_S after the roll has answered (passed 10 % of the
+    step: a script that reads its telemetry late sends the step late in the vehicle's time, so the window
+    is counted from the answer, not from the send); returns (t [s] from the step, roll [deg])."""
+    samples, t0, answered, resend = [], None, None, 0.0
     while True:
         a = m.recv_match(type="ATTITUDE", blocking=True)
         t = a.time_boot_ms * 1e-3
         if t0 is None:
             t0 = t + 0.5
-        if t >= t0 + STEP_S:
+        if answered is None and t >= t0 and math.degrees(a.roll) >= 0.1 * STEP_DEG:
+            answered = t
+        if (answered is not None and t >= answered + STEP_S) or t >= t0 + 10 * STEP_S:
             return samples
         if t >= resend:                   # a fresh setpoint every 0.1 s of vehicle time (GUID_TIMEOUT is 3 s)
             roll = math.radians(STEP_DEG) if t >= t0 else 0.0
@@ -77,8 +81,10 @@ def roll_step(yaw: float) -> list[tuple[float, float]]:
 
 
 def metrics(samples):
-    rise_start = next(t for t, r in samples if r >= 0.1 * STEP_DEG)
-    rise_end = next(t for t, r in samples if r >= 0.9 * STEP_DEG)
+    rise_start = next((t for t, r in samples if r >= 0.1 * STEP_DEG), None)
+    rise_end = next((t for t, r in samples if r >= 0.9 * STEP_DEG), None)
+    if rise_start is None or rise_end is None:
+        raise SystemExit(f"the roll never reached 90 % of the {STEP_DEG:g} degree step")
     peak = max(r for _, r in samples)
     return rise_end - rise_start, max(0.0, peak - STEP_DEG) / STEP_DEG * 100
 

@@ -146,7 +146,11 @@ def test_clear_all_count_zero_and_fence_rally_types():
     upload(c, plan(c))
     c.send(C.MAVLink_mission_clear_all_message(1, 1, 0))
     assert c.wait("MISSION_ACK", 0.01).type == C.MAV_MISSION_ACCEPTED
-    assert len(download(c)) == 1                               # home only
+    # as ArduCopter SITL (asked): count 0 after a clear, until home is written again (DO_SET_HOME, arming)
+    assert download(c) == []
+    c.send(C.MAVLink_command_long_message(1, 1, C.MAV_CMD_DO_SET_HOME, 0, 1, 0, 0, 0, 0, 0, 0))
+    assert c.wait("COMMAND_ACK", 0.01).result == C.MAV_RESULT_ACCEPTED
+    assert [i.seq for i in download(c)] == [0]                  # home only
     fence = [item(c, i, C.MAV_CMD_NAV_FENCE_POLYGON_VERTEX_INCLUSION, n, e, 0, p1=4, mtype=1)
              for i, (n, e) in enumerate([(50, 50), (50, -50), (-50, -50), (-50, 50)])]
     assert upload(c, fence, mtype=1).type == C.MAV_MISSION_ACCEPTED

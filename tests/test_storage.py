@@ -178,14 +178,23 @@ def test_a_parameter_file_that_is_not_utf8_names_the_file_and_is_kept(tmp_path):
     assert (tmp_path / "eeprom-0.parm.bad-1").exists()
 
 
-def test_a_saved_value_out_of_range_sets_the_file_aside_and_starts_at_defaults(tmp_path):
+def test_a_saved_value_that_is_not_finite_sets_the_file_aside_and_starts_at_defaults(tmp_path):
     path = tmp_path / "eeprom-0.parm"
-    path.write_text("ATC_ANG_RLL_P 7.5\nARMING_CHECK 9\n")
+    path.write_text("ATC_ANG_RLL_P 7.5\nARMING_CHECK nan\n")
     st = FileStorage(path)
     c = Client(Harness(storage=st))
     assert c.fw.params["ATC_ANG_RLL_P"] == c.fw.params.spec("ATC_ANG_RLL_P").default
     assert any("ARMING_CHECK" in w and "defaults" in w for w in st.warnings)
-    assert (tmp_path / "eeprom-0.parm.bad-1").read_text() == "ATC_ANG_RLL_P 7.5\nARMING_CHECK 9\n"
+    assert (tmp_path / "eeprom-0.parm.bad-1").read_text() == "ATC_ANG_RLL_P 7.5\nARMING_CHECK nan\n"
+
+
+def test_a_saved_value_beyond_its_documented_range_is_kept_as_arducopter_keeps_it(tmp_path):
+    path = tmp_path / "eeprom-0.parm"
+    path.write_text("ATC_ANG_RLL_P 7.5\nARMING_CHECK 9\nFLTMODE1 300\n")
+    st = FileStorage(path)
+    c = Client(Harness(storage=st))
+    assert (c.fw.params["ATC_ANG_RLL_P"], c.fw.params["ARMING_CHECK"], c.fw.params["FLTMODE1"]) == (7.5, 9, 127)
+    assert not st.warnings
 
 
 def test_temporary_files_of_a_killed_save_are_removed_at_start(tmp_path):
@@ -195,3 +204,72 @@ def test_temporary_files_of_a_killed_save_are_removed_at_start(tmp_path):
     st, mf = FileStorage(tmp_path / "eeprom-0.parm"), MissionFile(tmp_path / "mission-0.json")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["other.tmp"]
     assert len(st.warnings) == 1 and len(mf.warnings) == 1
+
+
+class SlowDisk(MemoryStorage):
+    """A disk whose background writes finish only when :meth:`release` says (``fail``: with an error)."""
+
+    asynchronous = True
+
+    def __init__(self):
+        super().__init__()
+        self.queued, self.done = [], []
+
+    def save(self, values, token):
+        self.queued.append((token, lambda: MemoryStorage.save(self, values)))
+
+    def save_missions(self, missions, token):
+        self.queued.append((token, lambda: MemoryStorage.save_missions(self, missions)))
+
+    def release(self, fail=None):
+        for token, write in self.queued:
+            if fail is None:
+                write()
+            self.done.append((token, fail))
+        self.queued = []
+
+    def finished(self):
+        done, self.done = self.done, []
+        return done
+
+
+def test_a_request_right_after_a_change_sees_it_and_the_ack_waits_for_the_disk():
+    """As ArduCopter (an unchanged tutorial script): MISSION_CLEAR_ALL then at once MISSION_REQUEST_LIST reads
+    count 0, and PARAM_SET then PARAM_REQUEST_READ reads the new value, while the saves are still under way."""
+    disk = SlowDisk()
+    c = Client(Harness(storage=disk, mission_storage=disk))
+    upload(c, 6)
+    disk.release()
+    c.step(2)
+    assert c.of_type("MISSION_ACK")[-1].type == mavlink.MAV_MISSION_ACCEPTED
+    n_acks = len(c.of_type("MISSION_ACK"))
+    c.send(mavlink.MAVLink_mission_clear_all_message(1, 1, 0))
+    c.send(mavlink.MAVLink_mission_request_list_message(1, 1, 0))
+    param_set(c, "ATC_ANG_RLL_P", 7.5)
+    c.send(mavlink.MAVLink_param_request_read_message(1, 1, b"ATC_ANG_RLL_P", -1))
+    c.step(3)
+    assert disk.queued                                        # the saves are not durable yet ...
+    assert c.of_type("MISSION_COUNT")[-1].count == 0          # ... and the requests see the changes
+    reads = [m for m in c.of_type("PARAM_VALUE") if m.param_id == "ATC_ANG_RLL_P"]
+    assert [m.param_value for m in reads] == [7.5] and reads[0].param_index == 65535
+    assert len(c.of_type("MISSION_ACK")) == n_acks            # the acknowledgements wait for the disk
+    disk.release()
+    c.step(2)
+    assert c.of_type("MISSION_ACK")[-1].type == mavlink.MAV_MISSION_ACCEPTED
+    assert [m.param_value for m in c.of_type("PARAM_VALUE") if m.param_id == "ATC_ANG_RLL_P"] == [7.5, 7.5]
+    assert disk.load()["ATC_ANG_RLL_P"] == 7.5 and disk.load_missions()["0"] == []
+
+
+def test_a_change_the_disk_refuses_in_the_background_goes_back_to_the_disk():
+    disk = SlowDisk()
+    c = Client(Harness(storage=disk, mission_storage=disk))
+    before = c.fw.params["ATC_ANG_RLL_P"]
+    param_set(c, "ATC_ANG_RLL_P", 7.5)
+    upload(c, 3)
+    assert c.fw.params["ATC_ANG_RLL_P"] == 7.5 and c.fw.missions.count(MISSION) == 3
+    disk.release(fail="No space left on device")
+    c.step(2)
+    assert c.fw.params["ATC_ANG_RLL_P"] == before and c.fw.missions.count(MISSION) == 0
+    assert c.of_type("PARAM_VALUE")[-1].param_value == before
+    assert c.of_type("MISSION_ACK")[-1].type == mavlink.MAV_MISSION_ERROR
+    assert any("not saved" in t and "No space left" in t for t in c.texts())

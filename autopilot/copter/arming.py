@@ -96,6 +96,7 @@ class Arming:
         if fw.land_complete:
             fw.home = fw.location()
             fw.home_ned = (est.x, est.y, est.z)
+            fw.missions.home_written = True
         if fw.params["SRTL_POINTS"] > 0:
             fw.breadcrumbs.start((est.x, est.y, est.z))
         fw.targets.hold((est.x, est.y, est.z), est.yaw)

@@ -1,5 +1,5 @@
 """Parameters.cpp and AP_Param's saving: the saved parameters loaded at boot (validated as a PARAM_SET),
-values saved before they are applied (PARAM_SET's durability), flight plans saved before they become current,
+values applied at once and acknowledged once saved (PARAM_SET's durability), flight plans likewise,
 and the MAVLink signing key kept with its timestamp (GCS_Signing)."""
 
 from __future__ import annotations
@@ -8,8 +8,8 @@ from collections.abc import Mapping
 
 from autopilot.copter.vehicle import Copter
 from autopilot.mavlink import signing
-from autopilot.mission import MissionItem
-from autopilot.params import ParameterError
+from autopilot.mission import FENCE, MISSION, RALLY, MissionItem, rally_item
+from autopilot.params import ParameterError, ParamReader
 from autopilot.persistence import Done, reject_stored
 from autopilot.severity import SEV_WARNING
 
@@ -19,9 +19,10 @@ class SavedState:
 
     def __init__(self, fw: Copter) -> None:
         self.fw = fw
-        self._param_pending: dict[str, float | int] = {}      # validated, being saved, not yet applied
+        self._param_pending: dict[str, float | int] = {}      # applied, being saved
         self._plan_pending: dict[int, list[MissionItem]] = {}              # mission type -> items being saved
         self._saved_view: dict[str, float | int] = {}         # what the eeprom holds (loaded, then saved)
+        self._fence_total: int | None = None                  # FENCE_TOTAL as last followed (None: not yet)
 
     # --- parameters -----------------------------------------------------------
     def load_params(self) -> None:
@@ -61,22 +62,28 @@ class SavedState:
         return name in self._param_pending
 
     def set_params_durably(self, values: Mapping[str, float | int], done: Done) -> None:
-        """Save the values (validated here, all or none: one save) and only then apply them; ``done(error)``
-        runs after, with None when they are applied, or why they were not saved (memory then unchanged)."""
+        """Apply the values at once (validated here, all or none) and save them (one save); ``done(error)``
+        runs once the save is durable (None) or has failed (why).  As AP_Param's set_and_save: a request
+        that follows sees the new values whatever the disk's speed; the acknowledgement waits for the
+        disk, and a value the disk refused goes back to what it holds."""
         fw = self.fw
         values = {name: fw.params.spec(name).coerce(v) for name, v in values.items()}
+        before = {name: fw.params[name] for name in values}
         self._param_pending.update(values)
+        fw.params.update(values)
+        for name in values:
+            fw.logger.param(fw, name)
 
         def finished(error: str | None) -> None:
             for name, value in values.items():
                 if self._param_pending.get(name) == value:
                     del self._param_pending[name]
-            if error is None:
-                for name, value in values.items():
-                    fw.params.set(name, value)
-                    self._saved_view[name] = value
-                    fw.logger.param(fw, name)
-            else:
+                    if error is None:
+                        self._saved_view[name] = value
+                    elif fw.params[name] == value:          # not overtaken by a later set: back to the disk's
+                        fw.params.set(name, self._saved_view.get(name, before[name]))
+                        fw.logger.param(fw, name)
+            if error is not None:
                 self.save_params(lambda e: None)     # the disk must not keep what memory refused (said once)
             done(error)
 
@@ -84,13 +91,19 @@ class SavedState:
 
     # --- flight plans -----------------------------------------------------------
     def store_plans(self, plans: dict[int, list[MissionItem]], done: Done) -> None:
-        """Save flight plans (mission type -> items) and only then make them current; ``done(error)``."""
+        """Make flight plans (mission type -> items) current at once and save them; ``done(error)`` once
+        durable or failed.  As AP_Mission over StorageManager: a request that follows (MISSION_REQUEST_LIST
+        after MISSION_CLEAR_ALL) sees the new plan; a plan the disk refused gives way to the stored one."""
         fw = self.fw
         missions = fw.missions
         store = missions.storage
+        before = {t: list(missions.items[t]) for t in plans}
+        home_before = missions.home_written
+        for t, items in plans.items():
+            missions.replace(t, items)
+        if plans.get(MISSION) == []:
+            missions.home_written = False             # cleared: no home item until home is written again
         if store is None:
-            for t, items in plans.items():
-                missions.replace(t, items)
             done(None)
             return
         self._plan_pending.update(plans)
@@ -99,13 +112,36 @@ class SavedState:
             for t, items in plans.items():
                 if self._plan_pending.get(t) is items:
                     del self._plan_pending[t]
-                if error is None:
-                    missions.replace(t, items)
+                    if error is not None:
+                        missions.replace(t, before[t])
+                        if t == MISSION:
+                            missions.home_written = home_before
             if error is not None:
-                fw.persistence.save(store, "save_missions", missions.snapshot(self._plan_pending), lambda e: None)
+                fw.persistence.save(store, "save_missions", missions.snapshot(), lambda e: None)
             done(error)
 
-        fw.persistence.save(store, "save_missions", missions.snapshot(self._plan_pending), finished)
+        fw.persistence.save(store, "save_missions", missions.snapshot(), finished)
+
+    def follow_point_totals(self, params: ParamReader) -> None:
+        """RALLY_TOTAL and FENCE_TOTAL as AP_Rally and AC_PolyFence_loader keep them (a parameter
+        subscription): RALLY_TOTAL set truncates the rally points or adds unset ones (latitude and longitude 0,
+        which RALLY_POINT then writes); FENCE_TOTAL set to 0 from another value clears the fence.  At boot the
+        stored rally points set RALLY_TOTAL (a plan saved before it existed keeps its points)."""
+        fw = self.fw
+        rally_total, fence_total = max(0, int(params["RALLY_TOTAL"])), int(params["FENCE_TOTAL"])
+        rally = fw.missions.items[RALLY]
+        if self._fence_total is None:                        # the first call, at boot
+            self._fence_total = fence_total
+            if rally_total != len(rally):
+                fw.set_params_durably({"RALLY_TOTAL": len(rally)}, lambda error: None)
+            return
+        if rally_total != len(rally):
+            extra = [rally_item(seq, 0, 0, 0.0) for seq in range(len(rally), rally_total)]
+            self.store_plans({RALLY: list(rally[:rally_total]) + extra}, lambda error: None)
+        if fence_total != self._fence_total:
+            self._fence_total = fence_total
+            if fence_total == 0 and fw.missions.items[FENCE]:
+                self.store_plans({FENCE: []}, lambda error: None)
 
     # --- MAVLink signing ------------------------------------------------------------
     def load_signing_key(self, given: bytes | None) -> None:

@@ -20,14 +20,16 @@ of that type are DENIED until it ends, and clearing it fails with MAV_MISSION_ER
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from autopilot.fence import FenceError, zones_from_items
 from autopilot.interfaces import Vehicle
+from autopilot.mavlink import points
 from autopilot.mavlink.channel import Channel
 from autopilot.mavlink.codec import Message, Sender, mavlink
 from autopilot.mavlink.command_args import Command, location_ned
 from autopilot.mavlink.context import Context
+from autopilot.mavlink.parameters import ECHO_INDEX, param_value_msg
 from autopilot.mavlink.telemetry import msg_MISSION_CURRENT
 from autopilot.mission import (
     FENCE,
@@ -187,6 +189,15 @@ def _store(ctx: Context, plans: dict[int, list[MissionItem]], partner: Sender, m
             channel.send(_ack(partner, mtype, mavlink.MAV_MISSION_ERROR))
 
     fw.store_plans(plans, saved)
+    # RALLY_TOTAL and FENCE_TOTAL follow (AP_Rally, AC_PolyFence_loader: set_and_save, echoed to every GCS)
+    totals = {name: v for name, v in points.totals_of(plans).items() if fw.params[name] != v}
+    if totals:
+        def echoed(error: str | None) -> None:
+            if error is None:
+                for name in totals:
+                    ctx.gcs.broadcast(param_value_msg(fw, name, ECHO_INDEX))
+
+        fw.set_params_durably(totals, echoed)
     return []
 
 
@@ -244,18 +255,21 @@ def handle_MISSION_REQUEST_LIST(ctx: Context, msg: Message) -> list[Message]:
 
 
 def download_count(fw: Vehicle, mtype: int) -> int:
-    """Items a download of plan ``mtype`` holds: the mission's item 0, home, is always there."""
+    """Items a download of plan ``mtype`` holds: the mission's item 0, home, is there once home was written
+    (:attr:`autopilot.mission.MissionStore.home_written`)."""
     count = fw.missions.count(mtype)
-    return max(1, count) if mtype == MISSION else count
+    return max(1, count) if mtype == MISSION and fw.missions.home_written else count
 
 
 def item_at(fw: Vehicle, mtype: int, seq: int) -> MissionItem | None:
     items = fw.missions.items[mtype]
-    if mtype == MISSION and seq == 0 and (not items or fw.missions.first_seq() == 1):
+    if mtype == MISSION and seq == 0 and ((not items and fw.missions.home_written) or fw.missions.first_seq() == 1):
         h = fw.home
         return MissionItem(0, mavlink.MAV_FRAME_GLOBAL_INT, mavlink.MAV_CMD_NAV_WAYPOINT, 0, 1, 0, 0, 0, 0,
                            int(round(h.lat_deg * 1e7)), int(round(h.lon_deg * 1e7)), h.alt_amsl, MISSION)
     if 0 <= seq < len(items):
+        if mtype == RALLY:             # MissionItemProtocol_Rally::get_item: the location only
+            return replace(items[seq], param1=0.0, param2=0.0, param3=0.0, param4=0.0)
         return items[seq]
     return None
 
