@@ -41,7 +41,13 @@ _EXCLUSION_CIRCLE = mavlink.MAV_CMD_NAV_FENCE_CIRCLE_EXCLUSION
 
 
 class FenceError(ValueError):
-    """The uploaded fence items do not describe valid zones."""
+    """The uploaded fence items do not describe valid zones.  ``load_text``: what AC_PolyFence_loader says
+    when the stored fence cannot be loaded for this reason (a polygon of 1 or 2 vertices the legacy
+    FENCE_POINT protocol is still writing), else the message prefixed ``Fence:``."""
+
+    def __init__(self, message: str, load_text: str | None = None) -> None:
+        super().__init__(message)
+        self.load_text = load_text if load_text is not None else f"Fence: {message}"
 
 
 def kind_names(kinds: int) -> str:
@@ -112,7 +118,8 @@ def zones_from_items(items: Sequence[MissionItem], origin: Location) -> Zones:
         if item.command in (_INCLUSION_VERTEX, _EXCLUSION_VERTEX):
             n = item.param1
             if n != int(n) or n < 3:
-                raise FenceError(f"fence item {item.seq}: a polygon needs 3 or more vertices (param1 = {n:g})")
+                raise FenceError(f"fence item {item.seq}: a polygon needs 3 or more vertices (param1 = {n:g})",
+                                 f"AC_Fence: invalid polygon vertex count {int(n)}" if n == int(n) else None)
             run = items[i:i + int(n)]
             if len(run) < n or any(v.command != item.command or v.param1 != n for v in run):
                 raise FenceError(f"fence item {item.seq}: polygon of {int(n)} vertices is cut short")
@@ -161,12 +168,14 @@ class Fence:
             self.breaches = 0
 
     def load(self, items: Sequence[MissionItem], origin: Location) -> str | None:
-        """Take the uploaded FENCE items; returns why they are unusable (the zones are then empty)."""
+        """Take the uploaded FENCE items; returns what to say when they are unusable (the zones are then
+        empty: :attr:`FenceError.load_text`)."""
         try:
             self.zones, self.zones_error = zones_from_items(items, origin), None
+            return None
         except FenceError as exc:
             self.zones, self.zones_error = Zones(), str(exc)
-        return self.zones_error
+            return exc.load_text
 
     # --- state --------------------------------------------------------------------
     def present(self) -> bool:

@@ -5,7 +5,8 @@ velocity PID -> NED acceleration, limited by the lean-angle limit, -> desired
 roll and pitch after rotating by the current yaw from the inertial into the
 heading frame (the paper's "conversion from the inertial frame to body frame").
 
-Vertical: altitude error -> climb-rate target (P, limited by WPNAV_SPEED_UP/DN)
+Vertical: altitude error -> climb-rate target (P, limited by WPNAV_SPEED_UP/DN, or in the modes flown
+from the sticks by PILOT_SPEED_UP/DN, as those modes' set_max_speed_accel_U_cm)
 -> velocity PID -> vertical acceleration target -> acceleration PID on the
 measured acceleration -> throttle, as AC_PosControl: ``throttle = hover +
 0.001 * PID(accel target, accel measured)`` in cm/s^2 (PSC_ACCZ_* in
@@ -86,9 +87,18 @@ class HorizontalController:
         return self.fast.f[core.H_LIMITED] != 0.0
 
 
+def pilot_speeds(params: ParamSource) -> tuple[float, float]:
+    """The pilot's climb and descent rate limits [m/s] (Mode::get_pilot_speed_dn: PILOT_SPEED_DN 0 is
+    PILOT_SPEED_UP)."""
+    up = abs(params.scaled("PILOT_SPEED_UP"))
+    return up, abs(params.scaled("PILOT_SPEED_DN")) or up
+
+
 class VerticalController:
     def __init__(self, fast: core.FastLoop) -> None:
         self.fast = fast
+        self._limits = {False: (0.0, 0.0), True: (0.0, 0.0)}   # (up, down) [m/s]: WPNAV's, the pilot's
+        self._pilot = False
 
     def configure(self, params: ParamSource) -> None:
         fast = self.fast
@@ -96,8 +106,17 @@ class VerticalController:
         fast.configure(core.G_VPID_VEL, _gains(params, "PSC_VELZ", accel_max * CM))
         fast.configure(core.G_VPID_ACC, _gains(params, "PSC_ACCZ"))
         g = fast.g
-        g[core.G_VPOS_P], g[core.G_SPEED_UP] = params["PSC_POSZ_P"], params.scaled("WPNAV_SPEED_UP")
-        g[core.G_SPEED_DN], g[core.G_ACC_FILTER] = params.scaled("WPNAV_SPEED_DN"), params["PSC_ACCZ_FLTE"]
+        g[core.G_VPOS_P], g[core.G_ACC_FILTER] = params["PSC_POSZ_P"], params["PSC_ACCZ_FLTE"]
+        self._limits = {False: (params.scaled("WPNAV_SPEED_UP"), params.scaled("WPNAV_SPEED_DN")),
+                        True: pilot_speeds(params)}
+        self.use_pilot_speeds(self._pilot)
+
+    def use_pilot_speeds(self, pilot: bool) -> None:
+        """Limit the climb rate by PILOT_SPEED_UP/DN (the modes flown from the sticks, CIRCLE) or by
+        WPNAV_SPEED_UP/DN (the rest): what each mode's init sets in AC_PosControl."""
+        self._pilot = pilot
+        g = self.fast.g
+        g[core.G_SPEED_UP], g[core.G_SPEED_DN] = self._limits[pilot]
 
     def reset(self, accel_meas: float = 0.0) -> None:
         core.vertical_reset(self.fast.f, accel_meas)

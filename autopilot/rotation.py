@@ -62,10 +62,13 @@ def frd_to_ned(r: Rows, v_frd: tuple[float, float, float]) -> tuple[float, float
             r[2][0] * x + r[2][1] * y + r[2][2] * z)
 
 
-def attitude_error(roll_t: float, pitch_t: float, yaw_t: float, roll: float, pitch: float, yaw: float) -> float:
-    """The angle [rad] of the rotation from one attitude to another (AC_AttitudeControl's
-    get_att_error_angle_deg, in radians): 2 acos |q_target . q|."""
-    a = euler_to_quat(roll_t, pitch_t, yaw_t)
-    b = euler_to_quat(roll, pitch, yaw)
-    dot = abs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3])
-    return 2.0 * math.acos(min(1.0, dot))
+def thrust_error_angle(roll_t: float, pitch_t: float, yaw_t: float, roll: float, pitch: float, yaw: float) -> float:
+    """The angle [rad] between the target's thrust vector and the vehicle's (their body z axes):
+    AC_AttitudeControl's get_att_error_angle_deg (``_thrust_error_angle``), in radians."""
+    def z_axis(r: float, p: float, y: float) -> tuple[float, float, float]:
+        cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+        return cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr
+
+    a, b = z_axis(roll_t, pitch_t, yaw_t), z_axis(roll, pitch, yaw)
+    dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    return math.acos(max(-1.0, min(1.0, dot)))

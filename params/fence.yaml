@@ -27,3 +27,6 @@ params:
   FENCE_MARGIN:
     {type: REAL32, default: 2.0, min: 1.0, max: 10.0, unit: m,
      description: "distance to keep from the fence (pre-arm checks it against the fence's size)"}
+  FENCE_TOTAL:
+    {type: INT8, default: 0, min: 0, max: 127, unit: "",
+     description: "points of the legacy FENCE_POINT protocol: the return point, the inclusion polygon's vertices and its closing point (uploads set it to their vertices and circles plus 2, 0 below 3); set to 0, it clears the fence"}

@@ -10,3 +10,6 @@ params:
   RALLY_INCL_HOME:
     {type: INT8, default: 1, min: 0, max: 1, unit: "",
      description: "1: RTL goes home when home is closer than every rally point; 0: always to the nearest rally point"}
+  RALLY_TOTAL:
+    {type: INT8, default: 0, min: 0, max: 127, unit: "",
+     description: "rally points stored (AP_Rally): follows the mission protocol's uploads; set, it truncates the rally points or adds unset ones for RALLY_POINT to write"}

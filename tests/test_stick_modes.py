@@ -133,6 +133,46 @@ def test_alt_hold_holds_altitude_centred_and_climbs_on_throttle():
     assert -c.fw.est.vz == pytest.approx(2.5, rel=0.05)          # PILOT_SPEED_UP at full throttle
 
 
+@pytest.mark.parametrize("number,name", [(C.COPTER_MODE_LOITER, "LOITER"), (C.COPTER_MODE_CIRCLE, "CIRCLE"),
+                                         (C.COPTER_MODE_ALT_HOLD, "ALT_HOLD")])
+def test_the_throttle_low_descends_at_pilot_speed_up_when_pilot_speed_dn_is_0(number, name):
+    """Asked of ArduCopter SITL: 2.5 m/s down with the throttle stick low in LOITER and CIRCLE (PILOT_SPEED_DN 0
+    is PILOT_SPEED_UP, 250 cm/s), not WPNAV_SPEED_DN's 1.5 m/s; GUIDED's descent keeps WPNAV_SPEED_DN."""
+    c = Client()
+    airborne(c, number, alt=30.0)
+    hold_rc(c, 4.0, roll=1500, pitch=1500, throttle=1000, yaw=1500)
+    assert c.fw.est.vz == pytest.approx(2.5, abs=0.1), name
+    assert c.fw.params["PILOT_SPEED_DN"] == 0 and c.fw.params["WPNAV_SPEED_DN"] == 150
+
+
+def test_a_vehicle_circle_puts_on_the_ground_is_not_landed_and_rtl_climbs_away():
+    """Asked of ArduCopter SITL: CIRCLE, throttle low to the ground: the circle's lean requests keep its land
+    detector from declaring a landing, so RTL then climbs, returns and lands (it does not disarm there).  (Left
+    on the ground leaning at the limit, the crash check disarms it after 2 s, here as there.)"""
+    c = Client()
+    airborne(c, C.COPTER_MODE_CIRCLE, alt=10.0)
+    for _ in range(100):                                          # down at 2.5 m/s, circling
+        hold_rc(c, 0.1, roll=1500, pitch=1500, throttle=1000, yaw=1500)
+        if -c.h.vehicle.state.z < 0.01:
+            break
+    hold_rc(c, 1.5, roll=1500, pitch=1500, throttle=1000, yaw=1500)   # past the land detector's 1 s
+    assert -c.h.vehicle.state.z < 0.01 and c.fw.armed and not c.fw.land_complete
+    mode(c, C.COPTER_MODE_RTL)
+    hold_rc(c, 8.0, roll=1500, pitch=1500, throttle=1500, yaw=1500)
+    assert c.fw.armed and -c.fw.est.z > 5.0                       # climbing back to RTL_ALT
+
+
+def test_guided_descends_at_wpnav_speed_dn():
+    c = Client()
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(C.MAV_CMD_NAV_TAKEOFF, p7=30)
+    c.run(16.0)
+    c.send(C.MAVLink_set_position_target_local_ned_message(0, 1, 1, C.MAV_FRAME_LOCAL_NED, 0b110111111000,
+                                                           0, 0, -2, 0, 0, 0, 0, 0, 0, 0, 0))
+    c.run(6.0)
+    assert c.fw.est.vz == pytest.approx(1.5, abs=0.1)
+
+
 def test_loiter_flies_stick_velocity_and_holds_when_released():
     c = Client()
     airborne(c, 5)

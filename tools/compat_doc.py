@@ -157,12 +157,20 @@ SERVICES = {
     "Heartbeat": (YES, "", ("HEARTBEAT",)),
     "Commands": (PARTIAL, "the commands above", ("COMMAND_LONG", "COMMAND_INT", "SET_MODE")),
     "Parameters": (YES, "4.5's names, as the version the vehicle reports (4.5.0): 4.7's renamed ones (MAV_SYSID, "
-                        "MAVn_*) are absent, as on a 4.5 vehicle",
+                        "MAVn_*) are absent, as on a 4.5 vehicle; the types are ArduCopter's; PARAM_SET as GCS_Param: "
+                        "a NaN, an infinity or an unknown name ignored without a reply (as a read of an unknown "
+                        "name), a finite value stored as sent, an integer truncated and clamped to its type "
+                        "(ArduCopter SITL aborts on an INT32 set beyond its type: here it is clamped)",
                    ("PARAM_REQUEST_LIST", "PARAM_REQUEST_READ", "PARAM_SET")),
     "Missions, fences, rally": (YES, "uploads stored whole when complete (ArduPilot writes item by item)",
                                 ("MISSION_COUNT", "MISSION_WRITE_PARTIAL_LIST", "MISSION_ITEM", "MISSION_ITEM_INT", "MISSION_REQUEST",
                                  "MISSION_REQUEST_INT", "MISSION_REQUEST_LIST", "MISSION_ACK",
                                  "MISSION_CLEAR_ALL", "MISSION_SET_CURRENT")),
+    "Legacy fence and rally points": (YES, "over FENCE_TOTAL and RALLY_TOTAL, which follow the mission protocol's "
+                                           "uploads; ArduCopter SITL's texts and its 'deprecated' notice; a rally point "
+                                           "added by raising RALLY_TOTAL reads as never written (ArduPilot's storage "
+                                           "would give back the bytes of one removed before)",
+                                      ("FENCE_POINT", "FENCE_FETCH_POINT", "RALLY_POINT", "RALLY_FETCH_POINT")),
     "Offboard setpoints": (YES, "", ("SET_POSITION_TARGET_LOCAL_NED", "SET_POSITION_TARGET_GLOBAL_INT",
                                      "SET_ATTITUDE_TARGET")),
     "RC input": (YES, "simulated receiver (SIM_RC_FAIL) plus overrides", ("RC_CHANNELS_OVERRIDE",
@@ -171,7 +179,9 @@ SERVICES = {
     "Time sync": (YES, "", ("TIMESYNC",)),
     "Signing": (YES, "", ("SETUP_SIGNING",)),
     "MAVLink FTP": (PARTIAL, "@PARAM/param.pck (no defaults) and @MISSION/mission.dat, fence.dat, rally.dat, read-only "
-                                 "(uploads by FTP refused); no @SYS, no log files by FTP (LOG_REQUEST_* serves them)",
+                                 "(uploads by FTP refused); `list /` as ArduCopter SITL's (., .., terrain, @ROMFS, "
+                                 "@SYS), those folders empty: no @SYS files, no log files by FTP (LOG_REQUEST_* "
+                                 "serves them)",
                     ("FILE_TRANSFER_PROTOCOL",)),
     "Log download": (YES, "DataFlash .BIN logs (logs/NNNNNNNN.BIN) with ArduCopter's common records; no EKF, PID or "
                      "vibration records", ("LOG_REQUEST_LIST", "LOG_REQUEST_DATA", "LOG_ERASE", "LOG_REQUEST_END")),
@@ -198,6 +208,9 @@ VEHICLE = {
                           "without a position (level); no landing pause"),
     "Crash check": (YES, "FS_CRASH_CHECK; a touchdown faster than 5 m/s or tilted past 60 deg leaves the simulated "
                          "vehicle on its side"),
+    "Land detector": (PARTIAL, "thrust at its lower limit, the vehicle still, no lean asked of over 15 deg and the "
+                               "thrust within 30 deg of its target for 1 s (land_detector.cpp); no 1 Hz acceleration "
+                               "filter, no weight-on-wheels or rangefinder"),
     "GPS pre-arm checks": (YES, "'GPS 1: Bad fix', 'High GPS HDOP' (GPS_HDOP_GOOD), 'Need Position Estimate', the "
                                 "EKF variances, 'Check mag field', 'Barometer not healthy' (no sample for 500 ms, "
                                 "also SYS_STATUS's pressure bit)"),

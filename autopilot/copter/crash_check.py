@@ -7,7 +7,7 @@ import math
 
 from autopilot import core
 from autopilot.copter.vehicle import Copter
-from autopilot.rotation import attitude_error
+from autopilot.rotation import thrust_error_angle
 from autopilot.severity import SEV_EMERGENCY
 
 CRASH_CHECK_TRIGGER_S = 2.0
@@ -52,7 +52,7 @@ class CrashCheck:
         if abs(c.roll_target - e.roll) + abs(c.pitch_target - e.pitch) <= CRASH_CHECK_ANGLE_RAD:
             self._crash_s = 0.0                 # (the error is no more than that sum: no need to compute it)
             return
-        error = math.degrees(attitude_error(c.roll_target, c.pitch_target, e.yaw, e.roll, e.pitch, e.yaw))
+        error = math.degrees(thrust_error_angle(c.roll_target, c.pitch_target, e.yaw, e.roll, e.pitch, e.yaw))
         if error <= CRASH_CHECK_ANGLE_DEG:
             self._crash_s = 0.0
             return

@@ -32,7 +32,7 @@ class FenceCheck:
             self.plan_version = fw.missions.version
             why = self.fence.load(fw.missions.items[FENCE], fw.origin)
             if why:
-                fw.statustext(SEV_WARNING, f"Fence: {why}")
+                fw.statustext(SEV_WARNING, why)
         return self.fence
 
     def update(self) -> None:

@@ -35,6 +35,7 @@ class Channel:
         self.row = self.tables.open(sysid, STREAM_MESSAGES_PER_TICK)
         self.streams = StreamState(stream_defaults, now_us, STREAM_MESSAGES_PER_TICK, self.tables, self.row)
         self.param_queue: deque[int] = deque()      # parameter indices still to send for a list request
+        self.deprecation_warned: tuple[str, int] | None = None   # (message, time_us) last said deprecated
         self.peers: dict[tuple[int, int], int] = {}   # (sysid, compid) -> time_us last heard
         self.packets_in = 0
         self.rejected_in = 0                          # good frames refused by policy (signing, sender)
@@ -82,7 +83,11 @@ class Channel:
         their error boundary and only then write them.
         """
         enc = self.encoder
-        buf = codec.pack_unsigned(msg, enc)
+        try:
+            buf = codec.pack_unsigned(msg, enc)
+        except OverflowError:            # a float beyond float32: C's cast makes it an infinity, and so do we
+            codec.saturate_floats(msg)
+            buf = codec.pack_unsigned(msg, enc)
         enc.seq = (enc.seq + 1) % 256
         return buf
 

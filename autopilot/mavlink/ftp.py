@@ -1,6 +1,7 @@
 """MAVLink FTP, as ArduPilot's GCS_FTP serves it: the @PARAM and @MISSION virtual filesystems.
 
-Read-only: OpenFileRO, ReadFile, BurstReadFile, ListDirectory (``@PARAM``),
+Read-only: OpenFileRO, ReadFile, BurstReadFile, ListDirectory (``/``, as ArduPilot SITL lists it, and
+``@PARAM``),
 TerminateSession and ResetSessions.  ``@PARAM/param.pck`` is AP_Filesystem_Param's
 packed parameter list (libraries/AP_Filesystem/README.md): a header (magic
 0x671b, parameters in the file, parameters in all), then per parameter a type
@@ -238,14 +239,34 @@ def _read(server: FtpServer, request: FtpRequest, now: int, burst: bool) -> list
     return out
 
 
+#: ``list /`` of ArduPilot SITL (asked of the binary): its working folder's entries and the virtual folders;
+#: the folders list as empty here (their files -- @SYS's task lists, @ROMFS's scripts -- are not emulated)
+ROOT_ENTRIES = ("D.", "D..", "Dterrain", "D@ROMFS", "D@SYS")
+EMPTY_FOLDERS = ("terrain", "@ROMFS", "@SYS")
+
+
 def _list(server: FtpServer, request: FtpRequest, path: str, ctx: Context) -> list[int]:
-    if path.rstrip("/") != "@PARAM":
+    folder = path.strip("/")
+    if folder == "@PARAM":
+        params = ctx.fw.params
+        size = len(server.packed(*server.capture(params, 0, len(params.names())), MAX_DATA))
+        entries: tuple[str, ...] = (f"F{PARAM_FILE.split('/')[1]}\t{size}",)
+    elif path.startswith("/") and folder == "":
+        entries = ROOT_ENTRIES
+    elif folder in EMPTY_FOLDERS:
+        entries = ("D.", "D..")
+    else:
         return _nak(request, ERR_FILE_NOT_FOUND)
-    if request[7] > 0:
+    # as GCS_FTP's list: the entries from the offset (an entry index), as many as fit, each NUL-terminated
+    data = b""
+    for entry in entries[request[7]:]:
+        raw = entry.encode("ascii") + b"\0"
+        if len(data) + len(raw) > MAX_DATA:
+            break
+        data += raw
+    if not data:
         return _nak(request, ERR_EOF)
-    params = ctx.fw.params
-    size = len(server.packed(*server.capture(params, 0, len(params.names())), MAX_DATA))
-    return _reply(request, OP_ACK, f"F{PARAM_FILE.split('/')[1]}\t{size}\0".encode("ascii"))
+    return _reply(request, OP_ACK, data)
 
 
 def handle_FILE_TRANSFER_PROTOCOL(ctx: Context, msg: Message) -> list[Message]:

@@ -22,6 +22,7 @@ from autopilot.mavlink import (
     log_transfer,
     missions,
     parameters,
+    points,
     rc_input,
     setpoints,
     signing,
@@ -41,8 +42,8 @@ from autopilot.severity import SEV_ERROR
 
 #: message type -> handler, gathered from the microservice modules
 HANDLERS = {}
-for _module in (heartbeat, parameters, commands, setpoints, stream_requests, timesync, ftp, missions, rc_input,
-                signing, terrain, log_transfer, follow):
+for _module in (heartbeat, parameters, commands, setpoints, stream_requests, timesync, ftp, missions, points,
+                rc_input, signing, terrain, log_transfer, follow):
     HANDLERS.update(_module.HANDLERS)
 
 #: the microservices' states, one of each for all channels (Context.gcs.service gives a handler its own)

@@ -71,6 +71,7 @@ class Mode:
     accepts_position_targets = False  # SET_POSITION_TARGET_* and DO_REPOSITION fly it (GUIDED)
     accepts_attitude_targets = False  # SET_ATTITUDE_TARGET flies it (GUIDED, GUIDED_NOGPS)
     accepts_yaw_targets = False       # CONDITION_YAW and DO_SET_ROI steer its heading (AutoYaw's modes)
+    pilot_climb = False         # the climb rate is limited by PILOT_SPEED_UP/DN (the stick modes), else WPNAV's
     #: the path the mode flies now (a straight line or a circle), if any: its end is the mode's waypoint
     path: StraightLinePath | CirclePath | None = None
 

@@ -14,6 +14,7 @@ from autopilot.navigation import CirclePath
 
 
 class Circle(Mode):
+    pilot_climb = True          # ModeCircle::init: set_max_speed_accel_U_cm(-get_pilot_speed_dn(), pilot_speed_up)
     """CIRCLE (7), as ArduCopter: circle a centre CIRCLE_RADIUS ahead of the vehicle at CIRCLE_RATE,
     facing the centre (radius 0: turn on the spot); the throttle stick climbs or descends (centred, or
     no RC: hold the altitude).  Speeds within WPNAV_SPEED and WPNAV_ACCEL.  Not an arming mode."""

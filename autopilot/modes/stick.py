@@ -9,6 +9,8 @@ import math
 from autopilot.attitude import wrap_pi
 from autopilot.control import XY, Z
 from autopilot.modes.base import Mode, ModeVehicle
+from autopilot.position import pilot_speeds
+from autopilot.rc import mapped_channel
 
 
 def pilot_yaw_rate(fw: ModeVehicle) -> float:
@@ -39,10 +41,10 @@ def pilot_climb_rate(fw: ModeVehicle) -> float:
     if not fw.rc.throttle_present(p):
         return 0.0
     thr = fw.rc.stick(p, "throttle")
-    span = fw.params[f"RC{int(p['RCMAP_THROTTLE'])}_MAX"] - fw.params[f"RC{int(p['RCMAP_THROTTLE'])}_MIN"]
+    ch = mapped_channel(p, "throttle")
+    span = p[f"RC{ch}_MAX"] - p[f"RC{ch}_MIN"]
     dz = p["THR_DZ"] / max(1.0, span)
-    up = p.scaled("PILOT_SPEED_UP")
-    down = (p["PILOT_SPEED_DN"] or p["PILOT_SPEED_UP"]) * 0.01
+    up, down = pilot_speeds(p)
     if thr > 0.5 + dz:
         return up * (thr - 0.5 - dz) / (0.5 - dz)
     if thr < 0.5 - dz:
@@ -61,6 +63,7 @@ def pilot_throttle(fw: ModeVehicle, mid: float) -> float:
 
 class StickMode(Mode):
     allows_arming = True
+    pilot_climb = True
     hold_xy: tuple[float, float] | None = None   # the horizontal position held (LOITER, POSHOLD)
     hold: float | None = None                     # the altitude held with the throttle centred [m, down]
     idle_when_landed = True       # disarmed: no throttle takes off (the modes that filter sticks say False)
