@@ -55,10 +55,13 @@ class StraightLinePath:
     __slots__ = ("q",)
 
     def __init__(self, start: Vec3, end: Vec3, speed_xy: float, speed_up: float, speed_dn: float, accel_xy: float,
-                 accel_z: float, initial_speed: float = 0.0, p: float = 2.0, end_speed: float = 0.0):
+                 accel_z: float, initial_speed: float = 0.0, p: float = 2.0, end_speed: float = 0.0,
+                 jerk_xy: float = 0.0):
         """``start``/``end`` NED [m]; speeds [m/s] and accelerations [m/s^2] > 0; ``p`` [1/s] is the
         square-root controller's gain (the time constant of the final approach is 1/p); ``end_speed``
-        [m/s] is the speed to pass the end at (waypoints flown through), 0 to stop there."""
+        [m/s] is the speed to pass the end at (waypoints flown through), 0 to stop there; ``jerk_xy``
+        [m/s^3], above 0, shapes a line with a horizontal part jerk-limited (GUIDED's position targets:
+        PSC_JERK_XY), ``p`` then the jerk over the acceleration, as AC_PosControl's."""
         q = self.q = [0.0] * core.PATH_LEN
         d = (end[0] - start[0], end[1] - start[1], end[2] - start[2])
         length = math.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
@@ -71,6 +74,9 @@ class StraightLinePath:
             q[core.Q_UNIT:core.Q_UNIT + 3] = unit
             q[core.Q_SPEED_MAX] = component_limit(unit, speed_xy, speed_up, speed_dn)
             q[core.Q_ACCEL_MAX] = component_limit(unit, accel_xy, accel_z, accel_z)
+            if jerk_xy > 0.0 and accel_xy > 0.0 and math.hypot(unit[0], unit[1]) > 0.1:   # (vertical: thrust follows)
+                q[core.Q_JERK] = jerk_xy
+                q[core.Q_P] = jerk_xy / accel_xy
         speed_max = q[core.Q_SPEED_MAX]
         q[core.Q_END_SPEED] = min(max(0.0, end_speed), speed_max)
         q[core.Q_V] = max(0.0, min(initial_speed, speed_max))

@@ -41,6 +41,9 @@ params:
   PSC_POSZ_P:
     {type: REAL32, default: 2.42988, min: 0.0, max: 50.0, unit: 1/s,
      description: "vertical position P gain, altitude error [m] to climb-rate target [m/s]"}
+  PSC_JERK_XY:
+    {type: REAL32, default: 5.0, min: 1.0, max: 20.0, unit: m/s/s/s,
+     description: "jerk limit of GUIDED's shaped position targets (AC_PosControl's input shaping, with WPNAV_ACCEL)"}
   PSC_ACCZ_FLTE:
     {type: REAL32, default: 20.0, min: 0.0, max: 200.0, unit: Hz,
      description: "low-pass cut-off of the measured vertical acceleration, 0 = unfiltered"}

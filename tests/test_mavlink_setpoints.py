@@ -45,6 +45,27 @@ def test_position_target_flies_a_square_without_overshoot():
         assert worst <= 0.05 * 10.0
 
 
+@pytest.mark.parametrize("axis", [0, 1])
+def test_a_1_m_position_step_from_the_estimate_overshoots_under_5_percent_and_settles_in_3_s(axis):
+    """The issue's probe over MAVLink (lockstep): hover at 10 m, then LOCAL_POSITION_NED + 1 m north or east
+    by SET_POSITION_TARGET_LOCAL_NED; the truth's peak and its settling into the 2 % band (ArduCopter's default
+    tune: 4.5 %; this vehicle's unjerked shaping of before: 18.7 %)."""
+    c = flying(10.0)
+    c.run(10.0)
+    e = c.fw.est
+    target = [e.x, e.y, e.z]
+    target[axis] += 1.0
+    start = (c.h.vehicle.state.x, c.h.vehicle.state.y)[axis]
+    local(c, mavlink.MAV_FRAME_LOCAL_NED, POS_ONLY, *target)
+    trace = []
+    for _ in range(6 * 400):
+        c.step(1)
+        trace.append((c.h.vehicle.state.x, c.h.vehicle.state.y)[axis] - start)
+    assert max(trace) - 1.0 <= 0.05
+    last_out = max((i for i, v in enumerate(trace) if abs(v - 1.0) > 0.02), default=0)
+    assert (last_out + 1) / 400 <= 3.0
+
+
 def test_long_moves_are_flown_at_the_speed_limit():
     c = flying(10.0)
     c.fw.params.set("WPNAV_SPEED", 800)

@@ -87,6 +87,18 @@ def test_default_gains_meet_the_targets(axis, nominal_runs):
     assert run.saturated_steps <= 0.005 * len(run.t)            # the tuner's goal: a limit <= 0.5 % of the time
 
 
+@pytest.mark.parametrize("axis", AXES)
+def test_the_steps_flown_as_users_command_them_meet_the_targets(axis):
+    """A GUIDED position target 1 m from the estimate (what SET_POSITION_TARGET_LOCAL_NED does), through
+    GUIDED's jerk-limited shaping, on the default sensors and navigation filter: the same goals as the
+    paper's steps (the unshaped path of before overshot x and y by 18 %, ArduCopter's default tune 4.5 %)."""
+    run = run_step(axis, flown=True)
+    m = run.metrics
+    assert m.settle_s <= LIMITS[axis]
+    assert m.overshoot_pct <= 5.0
+    assert m.sse_pct < 1.0
+
+
 def test_we_beat_the_paper(nominal_runs):
     from sitl.analysis.step_response import PAPER_TABLE2
     for axis, run in nominal_runs.items():

@@ -18,10 +18,13 @@ def run_tool(*args, check=True):
 def test_step_response_json_rows():
     out = run_tool("tools/step_response.py", "--json", "--duration", "8").stdout
     rows = json.loads(out)
-    assert [r["axis"] for r in rows] == ["altitude", "x", "y", "heading"]
-    for r in rows:
+    assert [r["axis"] for r in rows] == ["altitude", "x", "y", "heading"] * 2
+    for r in rows[:4]:
         assert set(r) == {"axis", "rise_s", "settle_s", "overshoot_pct", "sse_pct"}
         assert 0 < r["rise_s"] < r["settle_s"] < 8
+    for r in rows[4:]:                      # the same steps flown as users command them (GUIDED, shaped)
+        assert r.pop("flown") is True and set(r) == {"axis", "rise_s", "settle_s", "overshoot_pct", "sse_pct"}
+        assert 0 < r["rise_s"] < r["settle_s"] < 8 and r["overshoot_pct"] <= 5.0
 
 
 def test_step_response_table_has_table2_layout_and_the_paper_figures(tmp_path):
@@ -29,6 +32,7 @@ def test_step_response_table_has_table2_layout_and_the_paper_figures(tmp_path):
     out = run_tool("tools/step_response.py", "--geometry", "plus", "--fidelity", "paper",
                    "--duration", "6", "--plot", str(png)).stdout
     assert "Settling Time [sec]" in out and "Over-shooting" in out and "Rising Time [sec]" in out
+    assert "flown as users command them" in out
     assert "geometry plus, fidelity paper" in out
     # our columns are what the experiment measured (the same run as JSON), beside the paper's Table 2
     measured = json.loads(run_tool("tools/step_response.py", "--geometry", "plus", "--fidelity", "paper",

@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
 """The paper's experiment: four step responses from hover, in Table 2's layout.
 
-    python tools/step_response.py                 # table: ours beside the paper's
-    python tools/step_response.py --json          # the same as JSON
+    python tools/step_response.py                 # tables: ours beside the paper's, stepped and flown
+    python tools/step_response.py --json          # the same as JSON (the flown rows with "flown": true)
     python tools/step_response.py --plot out.png  # Figs. 13-16 (needs the `plot` extra)
 
+Two tables: the paper's steps (the raw target handed to the position controller) and the same steps
+flown as users command them (a GUIDED position target 1 m from the estimate, through GUIDED's shaping,
+with the default sensors and navigation filter: what SET_POSITION_TARGET_LOCAL_NED does).
 Lockstep simulation: the figures are deterministic and independent of the machine.
 """
 
@@ -35,6 +38,20 @@ LABEL = {"altitude": "Altitude", "x": "X-Position", "y": "Y-Position", "heading"
 
 def _fmt(v: float, spec: str) -> str:
     return "inf" if math.isinf(v) else format(v, spec)
+
+
+def flown_table(runs) -> str:
+    """The flown steps against the flight-quality goals (sitl.analysis.tuning.GOALS, 5 % overshoot)."""
+    from sitl.analysis.tuning import GOALS, OVERSHOOT_GOAL_PCT
+    head = f"{'':12s} {'Desired':>8s} | {'Settling [sec]':^18s} | {'Over-shooting':^18s} | {'Rising [sec]':>12s}"
+    sub = f"{'':12s} {'value':>8s} | {'flown':>8s} {'goal':>9s} | {'flown':>8s} {'goal':>8s} | {'flown':>12s}"
+    lines = [head, sub, "-" * len(head)]
+    for r in runs:
+        m, p = r.metrics, PAPER_TABLE2[r.axis]
+        lines.append(f"{LABEL[r.axis]:12s} {p['step']:>8s} | {_fmt(m.settle_s, '8.2f')} {'<= ' + format(GOALS[r.axis], 'g'):>9s} | "
+                     f"{_fmt(m.overshoot_pct, '7.1f')}% {'<= ' + format(OVERSHOOT_GOAL_PCT, 'g') + '%':>8s} | "
+                     f"{_fmt(m.rise_s, '12.2f')}")
+    return "\n".join(lines)
 
 
 def table(runs, params: ParameterRegistry) -> str:
@@ -111,17 +128,21 @@ def main(argv=None) -> int:
 
         params()  # validate the overrides once, before flying
         runs = [run_step(axis, airframe, params(), duration=args.duration) for axis in AXES]
+        flown = [run_step(axis, airframe, params(), duration=args.duration, flown=True) for axis in AXES]
     except (AirframeError, ParameterError, OSError) as exc:
         print(f"step_response: {exc}", file=sys.stderr)
         return 2
     if args.json:
-        print(json.dumps([r.row() for r in runs], indent=2))
+        print(json.dumps([r.row() for r in runs] + [{**r.row(), "flown": True} for r in flown], indent=2))
     else:
         print(f"Step responses from hover: airframe {airframe.name}, geometry {airframe.geometry}, "
               f"fidelity {airframe.fidelity}, lockstep at 400 Hz\n")
         shown = params()
         from sitl.app.harness import firmware_params_for
         print(table(runs, firmware_params_for(airframe, shown)))
+        print("\nThe same steps flown as users command them (GUIDED position targets from the estimate, "
+              "shaped;\nthe default sensors and navigation filter):\n")
+        print(flown_table(flown))
     if args.plot:
         plot(runs, args.plot, f"xquad-sitl step responses ({airframe.name}, {airframe.geometry}, {airframe.fidelity})")
         if not args.json:

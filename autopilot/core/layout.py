@@ -45,6 +45,7 @@ Q_END = PATH.field("Q_END", 3)               # NED [m]
 Q_UNIT = PATH.field("Q_UNIT", 3)             # the unit vector along it
 Q_LENGTH, Q_SPEED_MAX, Q_ACCEL_MAX, Q_P, Q_END_SPEED, Q_PAUSED = PATH.fields_of(
     "Q_LENGTH", "Q_SPEED_MAX", "Q_ACCEL_MAX", "Q_P", "Q_END_SPEED", "Q_PAUSED")
+Q_JERK = PATH.field("Q_JERK")                # the reference's jerk limit [m/s^3]; 0: none (see path_advance)
 Q_S, Q_V, Q_A = PATH.fields_of("Q_S", "Q_V", "Q_A")   # the reference: distance along [m], speed [m/s], accel [m/s^2]
 Q_POS = PATH.field("Q_POS", 3)               # the reference NED: position, velocity, acceleration
 Q_VEL = PATH.field("Q_VEL", 3)

@@ -47,6 +47,7 @@ from autopilot.core.layout import (
     Q_ACCEL_MAX,
     Q_END,
     Q_END_SPEED,
+    Q_JERK,
     Q_LENGTH,
     Q_P,
     Q_PAUSED,
@@ -68,8 +69,11 @@ ARRIVED_MPS = 0.01
 def path_advance(q: Floats, b: int, dt: float) -> None:
     """StraightLinePath.advance of the path whose values start at ``q[b]`` (Q_*): the reference moves by
     ``dt`` -- its speed along the line ArduPilot's square-root controller on the remaining distance (or
-    towards the end speed), within the speed limit, accelerating at most at the limit (braking twice it);
-    paused it slows to a stop -- and the position, velocity and acceleration it gives are written."""
+    towards the end speed), within the speed limit; paused it slows to a stop -- and the position, velocity
+    and acceleration it gives are written.  Without a jerk limit (``Q_JERK`` 0) it accelerates at most at
+    the limit and brakes at twice it; with one it is AP_Math's shape_pos_vel_accel: the speed wanted from
+    the remaining distance at half the gain ``Q_P`` and half the acceleration, the acceleration towards it
+    by the square-root controller at ``Q_P`` within the limit, moving at most by the jerk limit."""
     length, end_speed = q[b + Q_LENGTH], q[b + Q_END_SPEED]
     remaining = length - q[b + Q_S]
     v_old = q[b + Q_V]
@@ -79,6 +83,9 @@ def path_advance(q: Floats, b: int, dt: float) -> None:
             q[b + Q_POS + i] = q[b + Q_END + i]
             q[b + Q_VEL + i] = q[b + Q_UNIT + i] * end_speed
             q[b + Q_ACCEL + i] = 0.0
+        return
+    if q[b + Q_JERK] > 0.0:
+        _path_advance_shaped(q, b, dt)
         return
     a_max, speed_max = q[b + Q_ACCEL_MAX], q[b + Q_SPEED_MAX]
     paused = q[b + Q_PAUSED] != 0.0
@@ -99,6 +106,40 @@ def path_advance(q: Floats, b: int, dt: float) -> None:
     a = (v - v_old) / dt
     s = q[b + Q_S] + v * dt
     s = s if s < length else length
+    q[b + Q_V], q[b + Q_A], q[b + Q_S] = v, a, s
+    for i in range(3):
+        u = q[b + Q_UNIT + i]
+        q[b + Q_ACCEL + i] = u * a
+        q[b + Q_POS + i] = q[b + Q_START + i] + u * s
+        q[b + Q_VEL + i] = u * v
+
+
+def _path_advance_shaped(q: Floats, b: int, dt: float) -> None:
+    """path_advance with a jerk limit: a reference a vehicle can follow without overshooting its end (the
+    lean it needs comes at most as fast as the jerk allows; ArduCopter's GUIDED position targets, shaped
+    by AC_PosControl::input_pos_xyz with PSC_JERK_XY, not stepped)."""
+    length, end_speed = q[b + Q_LENGTH], q[b + Q_END_SPEED]
+    remaining = length - q[b + Q_S]
+    v_old, a_old = q[b + Q_V], q[b + Q_A]
+    a_max, speed_max, k_v, jerk = q[b + Q_ACCEL_MAX], q[b + Q_SPEED_MAX], q[b + Q_P], q[b + Q_JERK]
+    if q[b + Q_PAUSED] != 0.0:
+        v_wanted = 0.0
+    elif end_speed > 0.0:
+        v_wanted = math.sqrt(end_speed * end_speed + a_max * remaining)
+    else:
+        v_wanted = sqrt_controller(remaining, 0.5 * k_v, 0.5 * a_max)
+    v_wanted = v_wanted if v_wanted < speed_max else speed_max
+    a_t = sqrt_controller(v_wanted - v_old, k_v, jerk)
+    a_t = a_max if a_t > a_max else -a_max if a_t < -a_max else a_t
+    step = jerk * dt
+    da = a_t - a_old
+    a = a_old + (step if da > step else -step if da < -step else da)
+    v = v_old + a * dt
+    if v < 0.0:
+        v, a = 0.0, 0.0
+    s = q[b + Q_S] + v_old * dt + 0.5 * a * dt * dt
+    if s >= length:                        # at the end: there, at the end speed
+        s, v, a = length, end_speed, 0.0
     q[b + Q_V], q[b + Q_A], q[b + Q_S] = v, a, s
     for i in range(3):
         u = q[b + Q_UNIT + i]
@@ -187,4 +228,4 @@ def path_ended(f: Floats, g: Floats) -> bool:
 
 
 #: the functions of this module compiled into the flight core, callees before callers
-COMPILED = (path_advance, track_advance, attitude_advance, descent_speed, mode_path, path_ended)
+COMPILED = (_path_advance_shaped, path_advance, track_advance, attitude_advance, descent_speed, mode_path, path_ended)

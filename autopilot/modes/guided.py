@@ -129,7 +129,8 @@ class Guided(YawControl, Mode):
             self.track = None
             speeds: NavSpeeds = fw.nav_speeds()
             self.path = StraightLinePath(start, self.target_pos, *speeds,
-                                         initial_speed=speed_towards(fw, start, self.target_pos))
+                                         initial_speed=speed_towards(fw, start, self.target_pos),
+                                         jerk_xy=abs(fw.params["PSC_JERK_XY"]))
         else:
             self.sub = GuidedSub.POSVEL
             self.track = TargetTrack(True, self.target_pos, vel_ned)

@@ -4,6 +4,11 @@ Each run places the vehicle in hover, lets the firmware hold it for
 ``settle_before`` seconds, then steps one target -- altitude +1 m, x +1 m,
 y +1 m or heading +45 deg -- and records the response in lockstep.
 :func:`step_metrics` reduces a response to Table 2's figures.
+
+Two ways of stepping: the paper's (``flown=False``: the raw target handed to the position controller,
+no path shaping) and the way users command it (``flown=True``: booted, armed and taken off in GUIDED
+with the default sensors and navigation filter, then a position target 1 m from where the estimate
+says the vehicle is, through GUIDED's shaping -- what a SET_POSITION_TARGET_LOCAL_NED does).
 """
 
 from __future__ import annotations
@@ -93,30 +98,42 @@ class StepRun:
         return {"axis": self.axis, **(asdict(self.metrics) if self.metrics is not None else {})}
 
 
+GUIDED = 4                   # ArduCopter's mode number
+FLOWN_SETTLE_S = 12.0        # a flown step's hover after the takeoff's climb, before it steps
+
+
 def run_step(axis: str, airframe: Airframe | None = None, params: ParameterRegistry | None = None,
              firmware_airframe: Airframe | None = None, settle_before: float = 5.0,
-             duration: float = 15.0, altitude: float = 10.0) -> StepRun:
-    """Fly one of the paper's step responses in lockstep and measure it."""
+             duration: float = 15.0, altitude: float = 10.0, flown: bool = False) -> StepRun:
+    """Fly one of the paper's step responses in lockstep and measure it (``flown``: as users command it,
+    see the module's docstring)."""
     if axis not in AXES:
         raise ValueError(f"axis must be one of {', '.join(AXES)}, got {axis!r}")
     h = Harness(airframe, params, firmware_airframe=firmware_airframe)
-    start = (0.0, 0.0, -altitude)
-    h.start_hover(start, 0.0)
-    h.run_for(settle_before)
     fw = h.firmware
     size = STEP_SIZE[axis]
-    if axis == "altitude":
-        fw.set_position_target((0.0, 0.0, -altitude - size), 0.0)
-        read = lambda s: -s.z                                          # noqa: E731  altitude up [m]
-    elif axis == "x":
-        fw.set_position_target((size, 0.0, -altitude), 0.0)
-        read = lambda s: s.x                                           # noqa: E731
-    elif axis == "y":
-        fw.set_position_target((0.0, size, -altitude), 0.0)
-        read = lambda s: s.y                                           # noqa: E731
+    read = {"altitude": lambda s: -s.z, "x": lambda s: s.x, "y": lambda s: s.y,       # altitude up [m]
+            "heading": lambda s: math.degrees(s.psi)}[axis]                            # the unwrapped state
+    if flown:
+        h.run_for(0.1)
+        for ok, why in (fw.set_mode(GUIDED), fw.arm(False), fw.takeoff(altitude)):
+            if not ok:
+                raise RuntimeError(f"flown step: {why}")
+        h.run_for(altitude / 2.0 + FLOWN_SETTLE_S)
+        e = fw.est
+        here, yaw = (e.x, e.y, e.z), e.yaw
+        target = {"altitude": (e.x, e.y, e.z - size), "x": (e.x + size, e.y, e.z),
+                  "y": (e.x, e.y + size, e.z), "heading": here}[axis]
+        why = fw.guided_position(target, yaw + math.radians(size) if axis == "heading" else yaw)
+        if why:
+            raise RuntimeError(f"flown step: {why}")
     else:
-        fw.set_position_target(start, math.radians(size))
-        read = lambda s: math.degrees(s.psi)                           # noqa: E731  unwrapped state
+        start = (0.0, 0.0, -altitude)
+        h.start_hover(start, 0.0)
+        h.run_for(settle_before)
+        target = {"altitude": (0.0, 0.0, -altitude - size), "x": (size, 0.0, -altitude),
+                  "y": (0.0, size, -altitude), "heading": start}[axis]
+        fw.set_position_target(target, math.radians(size) if axis == "heading" else 0.0)
     run = StepRun(axis)
     run.y0 = read(h.vehicle.state)
     run.target = run.y0 + size

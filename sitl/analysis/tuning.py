@@ -5,14 +5,16 @@ The robust set (:func:`robust_set`): the default airframe nominal, with its mass
 way (the firmware still set up for the nominal vehicle), in the plus geometry (the firmware set up for it), and
 in a steady wind with gusts -- every one on the default sensor models, flying on the navigation filter
 (:class:`sitl.core.batch.Batch` with ``sensors=True``).  Each member flies the four steps of Table 2 from a hover
-(altitude +1 m, x +1 m, y +1 m, heading +45 deg), one vehicle each, all members and all candidates of a
-generation in one batch.
+(altitude +1 m, x +1 m, y +1 m, heading +45 deg) and the x and y steps flown as users command them (GUIDED
+position targets 1 m from the estimate, shaped: :meth:`sitl.core.batch.Batch.fly_to`), one vehicle each, all
+members and all candidates of a generation in one batch.
 
 The search (:func:`tune`) is a (1+lambda) evolution strategy in the logarithms of the gains of
 :data:`GAINS` (rate, angle, position and altitude loops; the I terms keep their ratio to P): each generation
 flies ``population`` candidates around the best so far, keeps the best if it is better, and widens or narrows
 its steps by the 1/5th rule.  The cost (:func:`cost`) is the worst ratio of a figure to its goal over every
-member and axis -- settling time to :data:`GOALS`, overshoot to 5 %, steady-state error to 2 %, the share
+member and axis (Table 2's four steps and x and y flown as users command them, :data:`FLOWN_AXES`)
+-- settling time to :data:`GOALS`, overshoot to 5 %, steady-state error to 2 %, the share
 of the time the mixer hits a limit to 0.5 % -- plus a
 twentieth of the mean settling ratio (to prefer the faster of two tunes within the goals), the maximum taken
 softly so that the members near the worst count too, plus a hundredth of the gains' mean distance from
@@ -37,6 +39,14 @@ from sitl.core.batch import Batch
 from sitl.world.airframe import Airframe, load_airframe
 
 GOALS = {"altitude": 2.0, "x": 3.0, "y": 3.0, "heading": 1.5}     # settling [s] (the issue's flight quality)
+#: the steps flown as users command them (GUIDED position targets from the estimate, shaped: Batch.fly_to),
+#: held to the same goals; the tuner's axes are Table 2's then these.  (A heading target is not shaped; the
+#: flown altitude step is not here: its reference, a vertical line at the path's gain, alone takes ~1.9 s to
+#: reach the 2 % band, so no gain brings every member of the robust set within 2 s -- tools/step_response.py
+#: shows the nominal vehicle's.)
+FLOWN_AXES = ("x flown", "y flown")
+TUNE_AXES = AXES + FLOWN_AXES
+GOALS.update({name: GOALS[name.split()[0]] for name in FLOWN_AXES})
 OVERSHOOT_GOAL_PCT, SSE_GOAL_PCT = 5.0, 2.0        # (settled in the 2 % band implies the error within 2 %)
 BAND = 0.02                                                      # the settling band: 2 % of the step (Table 2)
 SATURATION_GOAL_PCT = 0.5         # the mixer at a limit for at most 0.5 % of the time after a step
@@ -128,9 +138,9 @@ def response_figures(t: np.ndarray, y: np.ndarray, y0: np.ndarray, step: np.ndar
 
 def _fly(candidates: Sequence[dict], members: Sequence[Member], duration_s: float, settle_before_s: float,
          seed: int) -> tuple:
-    """Every candidate on every member, the four steps each, in one batch: (t, responses (vehicles, samples),
-    start values, steps, failed), the vehicles in candidate, member, axis order."""
-    c, m, a = len(candidates), len(members), len(AXES)
+    """Every candidate on every member, the steps of :data:`TUNE_AXES` each, in one batch: (t, responses
+    (vehicles, samples), start values, steps, failed), the vehicles in candidate, member, axis order."""
+    c, m, a = len(candidates), len(members), len(TUNE_AXES)
     n = c * m * a
     airframes, firmware, params, winds, turb, seeds = [], [], [], [], [], []
     for ci in range(c):
@@ -189,7 +199,7 @@ def evaluate(candidates: Sequence[dict], members: Sequence[Member], duration_s: 
     settle, overshoot, rise, sse = response_figures(t, ys, y0, step)
     for arr in (settle, overshoot, rise, sse):
         arr[failed] = np.inf
-    shape = (len(candidates), len(members), len(AXES))
+    shape = (len(candidates), len(members), len(TUNE_AXES))
     return Figures(settle.reshape(shape), overshoot.reshape(shape), rise.reshape(shape), sse.reshape(shape),
                    failed.reshape(shape), saturated.reshape(shape), duration_s)
 
@@ -203,28 +213,40 @@ def evaluate_traces(gains: dict, member: Member, duration_s: float = 9.0, settle
 
 
 def step_targets(b: Batch, axis_of: np.ndarray) -> tuple[Callable[[np.ndarray], np.ndarray], np.ndarray, np.ndarray]:
-    """Step each vehicle of a batch hovering at 10 m over home on its axis (an index of :data:`AXES`):
+    """Step each vehicle of a batch hovering at 10 m over home on its axis (an index of :data:`TUNE_AXES`):
+    Table 2's as raw targets, the flown ones as GUIDED targets 1 m from the estimate (:meth:`Batch.fly_to`):
     (the reader of the stepped quantities, their values before the step, the steps)."""
     n = len(axis_of)
+    base = [TUNE_AXES[i].split()[0] for i in axis_of]
+    flown = np.array([TUNE_AXES[i] in FLOWN_AXES for i in axis_of])
     targets = np.tile([0.0, 0.0, -10.0], (n, 1))
+    targets[flown] = b.estimated_positions_ned()[flown]
     yaws = np.zeros(n)
-    targets[axis_of == AXES.index("altitude"), 2] -= STEP_SIZE["altitude"]
-    targets[axis_of == AXES.index("x"), 0] += STEP_SIZE["x"]
-    targets[axis_of == AXES.index("y"), 1] += STEP_SIZE["y"]
-    yaws[axis_of == AXES.index("heading")] = math.radians(STEP_SIZE["heading"])
+    for i, axis in enumerate(base):
+        if axis == "altitude":
+            targets[i, 2] -= STEP_SIZE["altitude"]
+        elif axis == "x":
+            targets[i, 0] += STEP_SIZE["x"]
+        elif axis == "y":
+            targets[i, 1] += STEP_SIZE["y"]
+        else:
+            yaws[i] = math.radians(STEP_SIZE["heading"])
     read = _reader(axis_of)
     y0 = read(b.S)
-    b.set_targets(targets, yaws)
+    b.set_targets(targets, yaws)         # (the flown ones' path then moves theirs)
+    if flown.any():
+        b.fly_to(np.flatnonzero(flown), targets[flown])
     b.saturated[:] = 0.0
-    return read, y0, np.array([STEP_SIZE[AXES[i]] for i in axis_of])
+    return read, y0, np.array([STEP_SIZE[axis] for axis in base])
 
 
 def _reader(axis_of: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
     """The stepped quantity of each vehicle from the batch's states: altitude up [m], x, y [m], heading [deg]
     (the state's unwrapped yaw)."""
-    column = np.array([{"altitude": 10, "x": 6, "y": 8, "heading": 4}[AXES[i]] for i in axis_of])
-    sign = np.array([-1.0 if AXES[i] == "altitude" else 1.0 for i in axis_of])
-    scale = np.array([math.degrees(1.0) if AXES[i] == "heading" else 1.0 for i in axis_of])
+    base = [TUNE_AXES[i].split()[0] for i in axis_of]
+    column = np.array([{"altitude": 10, "x": 6, "y": 8, "heading": 4}[axis] for axis in base])
+    sign = np.array([-1.0 if axis == "altitude" else 1.0 for axis in base])
+    scale = np.array([math.degrees(1.0) if axis == "heading" else 1.0 for axis in base])
     rows = np.arange(len(axis_of))
     return lambda S: S[rows, column] * sign * scale
 
@@ -232,7 +254,7 @@ def _reader(axis_of: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
 def ratios(fig: Figures) -> np.ndarray:
     """(candidates, members, axes, 4): each figure over its goal (settling, overshoot, steady-state error, the
     share of the time the mixer hit a limit)."""
-    goal = np.array([GOALS[a] for a in AXES])
+    goal = np.array([GOALS[a] for a in TUNE_AXES])
     sat = fig.saturated_pct / SATURATION_GOAL_PCT
     return np.stack([fig.settle_s / goal, fig.overshoot_pct / OVERSHOOT_GOAL_PCT, fig.sse_pct / SSE_GOAL_PCT,
                      sat], axis=-1)
@@ -249,7 +271,7 @@ def cost(fig: Figures) -> np.ndarray:
     vehicle that blew up, infinitely."""
     r = ratios(fig)
     unsettled = np.isinf(fig.settle_s) & ~fig.failed
-    goal = np.array([GOALS[a] for a in AXES])
+    goal = np.array([GOALS[a] for a in TUNE_AXES])
     late = fig.horizon_s * (1.0 + fig.sse_pct / (BAND * 100.0)) / goal
     r[..., 0] = np.where(unsettled, late, r[..., 0])
     r = r.reshape(r.shape[0], -1)

@@ -34,6 +34,7 @@ import numpy as np
 
 from autopilot import core
 from autopilot.hal import READINGS_LEN
+from autopilot.navigation import StraightLinePath
 from sitl.app.harness import Harness
 from sitl.core import flightcore, jit
 from sitl.world import dynamics
@@ -91,6 +92,7 @@ class Batch:
         self.F = np.array([r["f"] for r in rows])
         self.G = np.array([r["g"] for r in rows])
         self.U = np.array([r["u"] for r in rows])
+        self.nav = [r["nav"] for r in rows]        # each vehicle's GUIDED path limits (NavSpeeds, PSC_JERK_XY)
         self.W = np.array(winds, order="C")
         self.turbulence = np.array(turbulence)
         self.gust = np.zeros((n, 3))
@@ -143,6 +145,28 @@ class Batch:
             if not np.isfinite(vel).all():
                 raise ValueError("velocity feed-forward must be finite")
             g[:, core.G_VEL_FF:core.G_VEL_FF + 3] = vel
+
+    def estimated_positions_ned(self) -> np.ndarray:
+        """(n, 3): where each vehicle's navigation filter says it is, NED [m] (what LOCAL_POSITION_NED says)."""
+        return self.F[:, [core.E_X, core.E_Y, core.E_Z]].copy()
+
+    def fly_to(self, rows, pos_ned) -> None:
+        """GUIDED position targets NED [m] for the vehicles ``rows`` (indices), flown as Guided.set_position
+        flies them: a shaped straight line from where each one's estimate is, at its WPNAV_* limits and
+        PSC_JERK_XY, advanced by the flight core at the mode's rate (what a SET_POSITION_TARGET_LOCAL_NED
+        does; :meth:`set_targets` hands the controller the target itself)."""
+        rows = np.asarray(rows, dtype=int)
+        pos = np.broadcast_to(np.asarray(pos_ned, float), (len(rows), 3))
+        if not np.isfinite(pos).all():
+            raise ValueError("position targets must be finite")
+        for i, target in zip(rows.tolist(), pos.tolist()):
+            f = self.F[i]
+            start = (float(f[core.E_X]), float(f[core.E_Y]), float(f[core.E_Z]))
+            xy, up, dn, accel_xy, accel_z, jerk = self.nav[i]
+            path = StraightLinePath(start, (target[0], target[1], target[2]), xy, up, dn, accel_xy, accel_z,
+                                    jerk_xy=jerk)
+            f[core.PATH0:core.PATH0 + core.PATH_LEN] = path.q
+            self.G[i, core.G_PATH] = core.PATH_LINE
 
     # --- time --------------------------------------------------------------------------------------------
     @property
@@ -304,7 +328,8 @@ class _Templates:
             h.sensors.configure(fw.params, h.airframe.rotor_speed_max)
             state, coefficients = v.arrays(False)
             found = {"s": list(state), "k": list(coefficients),
-                     "f": fw.fast.values(0, core.F_LEN), "g": g, "u": u, "w": h.sensors.w.copy()}
+                     "f": fw.fast.values(0, core.F_LEN), "g": g, "u": u, "w": h.sensors.w.copy(),
+                     "nav": (*fw.nav_speeds(), abs(fw.params["PSC_JERK_XY"]))}
         finally:
             fw.params.update(before)
             fw.apply_param_changes()
