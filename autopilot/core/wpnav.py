@@ -66,6 +66,17 @@ ARRIVED_M = 0.005          # the reference snaps to the end this close, once slo
 ARRIVED_MPS = 0.01
 
 
+def _path_set(q: Floats, b: int, s: float, v: float, a: float) -> None:
+    """The reference at distance ``s`` along the line, speed ``v``, acceleration ``a``: its values and NED
+    position, velocity and acceleration."""
+    q[b + Q_V], q[b + Q_A], q[b + Q_S] = v, a, s
+    for i in range(3):
+        u = q[b + Q_UNIT + i]
+        q[b + Q_ACCEL + i] = u * a
+        q[b + Q_POS + i] = q[b + Q_START + i] + u * s
+        q[b + Q_VEL + i] = u * v
+
+
 def path_advance(q: Floats, b: int, dt: float) -> None:
     """StraightLinePath.advance of the path whose values start at ``q[b]`` (Q_*): the reference moves by
     ``dt`` -- its speed along the line ArduPilot's square-root controller on the remaining distance (or
@@ -106,12 +117,7 @@ def path_advance(q: Floats, b: int, dt: float) -> None:
     a = (v - v_old) / dt
     s = q[b + Q_S] + v * dt
     s = s if s < length else length
-    q[b + Q_V], q[b + Q_A], q[b + Q_S] = v, a, s
-    for i in range(3):
-        u = q[b + Q_UNIT + i]
-        q[b + Q_ACCEL + i] = u * a
-        q[b + Q_POS + i] = q[b + Q_START + i] + u * s
-        q[b + Q_VEL + i] = u * v
+    _path_set(q, b, s, v, a)
 
 
 def _path_advance_shaped(q: Floats, b: int, dt: float) -> None:
@@ -140,12 +146,7 @@ def _path_advance_shaped(q: Floats, b: int, dt: float) -> None:
     s = q[b + Q_S] + v_old * dt + 0.5 * a * dt * dt
     if s >= length:                        # at the end: there, at the end speed
         s, v, a = length, end_speed, 0.0
-    q[b + Q_V], q[b + Q_A], q[b + Q_S] = v, a, s
-    for i in range(3):
-        u = q[b + Q_UNIT + i]
-        q[b + Q_ACCEL + i] = u * a
-        q[b + Q_POS + i] = q[b + Q_START + i] + u * s
-        q[b + Q_VEL + i] = u * v
+    _path_set(q, b, s, v, a)
 
 
 def track_advance(q: Floats, b: int, posvel: bool, dt: float) -> None:
@@ -228,4 +229,4 @@ def path_ended(f: Floats, g: Floats) -> bool:
 
 
 #: the functions of this module compiled into the flight core, callees before callers
-COMPILED = (_path_advance_shaped, path_advance, track_advance, attitude_advance, descent_speed, mode_path, path_ended)
+COMPILED = (_path_set, _path_advance_shaped, path_advance, track_advance, attitude_advance, descent_speed, mode_path, path_ended)
