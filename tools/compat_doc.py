@@ -203,7 +203,10 @@ VEHICLE = {
                       "and glitch reset, 15 s aiding timeout, status flags, variances and messages; no lanes, no GSF "
                       "yaw, no wind or magnetic-field states; AHRS_EKF_TYPE 10 flies on the simulator's state. "
                       "EKF3's 10 s of GPS checks before it uses the GPS are SIM_EKF_DELAY (0 by default: a departure "
-                      "that lets tests arm at once)"),
+                      "that lets tests arm at once). It holds a hover far stiller than EKF3 (hovering at 10 m: the "
+                      "truth's sigma 0.1-0.5 mm, ArduCopter SITL's 7-13 mm; LOCAL_POSITION_NED 0.1 mm against 3-7 "
+                      "mm), and a GPS1_DELAY_MS 100 ms or more above the receiver's lag makes it oscillate in flight "
+                      "(EKF3 rides it out)"),
     "EKF failsafe": (YES, "FS_EKF_ACTION, FS_EKF_THRESH, 'EKF variance', 'EKF Failsafe: changed to LAND Mode', LAND "
                           "without a position (level); no landing pause"),
     "Crash check": (YES, "FS_CRASH_CHECK; a touchdown faster than 5 m/s or tilted past 60 deg leaves the simulated "
