@@ -16,6 +16,12 @@ EARTH_RADIUS = 6378137.0                              # [m] WGS-84 equatorial ra
 LAT_M_PER_DEG = EARTH_RADIUS * math.pi / 180.0        # [m/deg] (ArduPilot's LOCATION_SCALING_FACTOR ~ 111318.84)
 
 
+def latlng_valid(lat_deg: float, lon_deg: float) -> bool:
+    """AP_Common's check_latlng: a latitude within -90..90 and a longitude within -180..180 degrees (NaN:
+    neither)."""
+    return -90.0 <= lat_deg <= 90.0 and -180.0 <= lon_deg <= 180.0
+
+
 @dataclass(frozen=True, slots=True)
 class Location:
     lat_deg: float

@@ -80,6 +80,11 @@ class MissionItem:
         return self.command in NAV_COMMANDS
 
 
+def plan_not_saved(error: str) -> str:
+    """What the vehicle says of a flight plan the disk refused (it goes back to the stored one)."""
+    return f"Flight plan not saved ({error}); the stored plan is unchanged"
+
+
 def rally_item(seq: int, lat_e7: int, lng_e7: int, alt_m: float, break_alt_m: float = 0.0, land_dir_cd: float = 0.0,
                flags: float = 0.0) -> MissionItem:
     """A rally point as stored: RallyLocation's break altitude, landing direction and flags kept in param1-3

@@ -27,12 +27,13 @@ ANY_POSITION = -1                     # after a reset: whatever position the swi
 #: RCMAP_*'s defaults (RCMapper): a mapping to a channel without RCn_* parameters (here 1..8) falls back to
 #: them (ArduPilot would fail its RC checks at boot: RCMAP_* take effect after a reboot there)
 RCMAP_DEFAULTS = {"roll": 1, "pitch": 2, "throttle": 3, "yaw": 4}
+_RCMAP_NAMES = {axis: f"RCMAP_{axis.upper()}" for axis in RCMAP_DEFAULTS}
 MAPPED_CHANNELS = 8
 
 
 def mapped_channel(params: ParamSource, axis: str) -> int:
     """The channel (1-based) RCMAP_<AXIS> gives ``axis`` ("roll", "pitch", "throttle", "yaw")."""
-    ch = int(params[f"RCMAP_{axis.upper()}"])
+    ch = int(params[_RCMAP_NAMES[axis]])
     return ch if 1 <= ch <= MAPPED_CHANNELS else RCMAP_DEFAULTS[axis]
 
 
@@ -188,7 +189,7 @@ class RCInput:
 
     def stick(self, params: ParamSource, axis: str) -> float:
         """Roll, pitch, yaw in -1..1 (dead zone applied), throttle in 0..1; 0 with no input."""
-        ch = self.map(params)[axis]
+        ch = mapped_channel(params, axis)
         v = self.pwm[ch - 1]
         if not v:
             return 0.0

@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from autopilot.geo import global_to_ned
+from autopilot.geo import global_to_ned, latlng_valid
 from autopilot.mavlink.codec import mavlink
 from autopilot.mavlink.context import Context
 from autopilot.mavlink.setpoints import MAX_ALTITUDE
@@ -48,7 +48,7 @@ def location_ned(ctx: Context, cmd: Command) -> tuple[float, float, float] | str
         frame = mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT
     if not all(math.isfinite(v) for v in (lat, lon, cmd.z)):
         return "non-finite position"
-    if not (-90 <= lat <= 90 and -180 <= lon <= 180):
+    if not latlng_valid(lat, lon):
         return f"latitude/longitude {lat:g}, {lon:g} out of range"
     if frame in (mavlink.MAV_FRAME_GLOBAL, mavlink.MAV_FRAME_GLOBAL_INT):
         alt_amsl = cmd.z

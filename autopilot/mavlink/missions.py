@@ -41,6 +41,7 @@ from autopilot.mission import (
     from_float_item,
     from_int_item,
     int_frame,
+    plan_not_saved,
     validate,
 )
 from autopilot.severity import SEV_INFO, SEV_WARNING
@@ -185,7 +186,7 @@ def _store(ctx: Context, plans: dict[int, list[MissionItem]], partner: Sender, m
                 fw.statustext(SEV_INFO, text)
             channel.send(_ack(partner, mtype, mavlink.MAV_MISSION_ACCEPTED))
         else:
-            fw.statustext(SEV_WARNING, f"Flight plan not saved ({error}); the stored plan is unchanged")
+            fw.statustext(SEV_WARNING, plan_not_saved(error))
             channel.send(_ack(partner, mtype, mavlink.MAV_MISSION_ERROR))
 
     fw.store_plans(plans, saved)

@@ -21,9 +21,11 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from autopilot.fields import saturate
+from autopilot.geo import latlng_valid
 from autopilot.mavlink.codec import Message, mavlink
 from autopilot.mavlink.context import Context
-from autopilot.mission import FENCE, RALLY, MissionItem, rally_item
+from autopilot.mission import FENCE, RALLY, MissionItem, plan_not_saved, rally_item
 from autopilot.params import to_float32
 from autopilot.severity import SEV_INFO, SEV_WARNING
 
@@ -44,10 +46,6 @@ def _deprecated(ctx: Context, name: str) -> None:
     ctx.fw.statustext(SEV_INFO, f"Received message ({name}) is deprecated")
 
 
-def _latlng_ok(lat: float, lng: float) -> bool:
-    return abs(lat) <= 90.0 and abs(lng) <= 180.0
-
-
 def _e7(deg: float) -> int:
     """(int32_t)(deg * 1.0e7f) in float32, as ArduPilot converts FENCE_POINT's degrees."""
     return int(to_float32(to_float32(deg) * to_float32(1.0e7)))
@@ -62,7 +60,7 @@ def _store(ctx: Context, mission_type: int, items: list[MissionItem]) -> None:
 
     def saved(error: str | None) -> None:
         if error is not None:
-            fw.statustext(SEV_WARNING, f"Flight plan not saved ({error}); the stored plan is unchanged")
+            fw.statustext(SEV_WARNING, plan_not_saved(error))
 
     fw.store_plans({mission_type: items}, saved)
 
@@ -78,7 +76,7 @@ def handle_RALLY_POINT(ctx: Context, msg: Message) -> list[Message]:
     if msg.count != total:
         fw.statustext(SEV_WARNING, "Bad rally point count")
         return []
-    if not _latlng_ok(msg.lat * 1e-7, msg.lng * 1e-7):
+    if not latlng_valid(msg.lat * 1e-7, msg.lng * 1e-7):
         return []
     items = list(fw.missions.items[RALLY])
     if msg.idx >= len(items):
@@ -102,12 +100,8 @@ def handle_RALLY_FETCH_POINT(ctx: Context, msg: Message) -> list[Message]:
         return []
     return [mavlink.MAVLink_rally_point_message(
         msg.get_srcSystem(), msg.get_srcComponent(), msg.idx, total, point.x, point.y,
-        _int16(point.z), _int16(point.param1), int(point.param2) & 0xFFFF, int(point.param3) & 0xFF)]
-
-
-def _int16(value: float) -> int:
-    v = int(value)
-    return max(-32768, min(32767, v))
+        saturate(point.z, 16), saturate(point.param1, 16), saturate(point.param2, 16, signed=False),
+        saturate(point.param3, 8, signed=False))]
 
 
 # --- fence points ----------------------------------------------------------------------------------------
@@ -149,7 +143,7 @@ def handle_FENCE_POINT(ctx: Context, msg: Message) -> list[Message]:
     if msg.idx >= total:
         fw.statustext(SEV_WARNING, f"Invalid fence point, index past total ({msg.idx} >= {total})")
         return []
-    if not _latlng_ok(msg.lat, msg.lng):
+    if not latlng_valid(msg.lat, msg.lng):
         fw.statustext(SEV_WARNING, "Invalid fence point, bad lat or lng")
         return []
     stored = fw.missions.items[FENCE]
@@ -171,7 +165,8 @@ def handle_FENCE_POINT(ctx: Context, msg: Message) -> list[Message]:
         points = old + [(0, 0)] * (vertex + 1 - len(old))    # (out of sequence: the vertices between unset)
         points[vertex] = (lat, lng)
         first = where[0] if where else len(items)
-        rest = [it for i, it in enumerate(items) if i not in set(where)]
+        in_polygon = set(where)
+        rest = [it for i, it in enumerate(items) if i not in in_polygon]
         polygon = [_fence_vertex(0, x, y, len(points)) for x, y in points]
         items = rest[:first] + polygon + rest[first:]      # (1 or 2 vertices: the fence's loader says so)
     _store(ctx, FENCE, [replace(it, seq=n) for n, it in enumerate(items)])

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-from autopilot.geo import global_to_ned
+from autopilot.geo import global_to_ned, latlng_valid
 from autopilot.interfaces import Vehicle
 from autopilot.mavlink.codec import Message, mavlink
 from autopilot.mavlink.context import Context
@@ -171,7 +171,7 @@ def handle_SET_POSITION_TARGET_GLOBAL_INT(ctx: Context, msg: Message) -> list[Me
         if use_pos:
             lat, lon = msg.lat_int * 1e-7, msg.lon_int * 1e-7
             _finite(msg.alt)
-            if not (-90 <= lat <= 90 and -180 <= lon <= 180):
+            if not latlng_valid(lat, lon):
                 raise Rejected("latitude/longitude out of range")
             if frame in (mavlink.MAV_FRAME_GLOBAL, mavlink.MAV_FRAME_GLOBAL_INT):
                 alt_amsl = msg.alt

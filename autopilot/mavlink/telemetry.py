@@ -120,11 +120,10 @@ CHARGE_STATES = (mavlink.MAV_BATTERY_CHARGE_STATE_OK, mavlink.MAV_BATTERY_CHARGE
 
 def msg_BATTERY_STATUS(fw: VehicleView) -> Message:
     b = fw.battery
-    cells = min(int(fw.params["BATT_CELLS"]), 10)
-    if cells < 1:                    # no cells to share it: the pack's voltage first, as ArduPilot's default
-        cells, per_cell = 1, min(65534, saturate(b.voltage * 1000, 16, signed=False))
-    else:
-        per_cell = min(65534, saturate(b.voltage * 1000 / int(fw.params["BATT_CELLS"]), 16, signed=False))
+    count = int(fw.params["BATT_CELLS"])
+    # no cells to share it: the pack's voltage in the first, as ArduPilot's default
+    cells, millivolts = (min(count, 10), b.voltage * 1000 / count) if count >= 1 else (1, b.voltage * 1000)
+    per_cell = min(65534, saturate(millivolts, 16, signed=False))
     voltages = [per_cell] * cells + [65535] * (10 - cells)
     return mavlink.MAVLink_battery_status_message(
         0, mavlink.MAV_BATTERY_FUNCTION_ALL, mavlink.MAV_BATTERY_TYPE_LIPO, 32767, voltages,
