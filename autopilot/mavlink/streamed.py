@@ -255,7 +255,7 @@ def build_values(m: int, f: Any, g: Any, tv: Any, time_us: int, v: Any) -> int:
             return 6
         v[3], v[4], v[5] = f[s + R_ACCEL], f[s + R_ACCEL + 1], f[s + R_ACCEL + 2]
         v[6], v[7], v[8] = f[s + R_RATE], f[s + R_RATE + 1], f[s + R_RATE + 2]
-        v[9], v[10] = int(round(lat * 1e7)), int(round(lon * 1e7))
+        v[9], v[10] = int(lat * 1e7), int(lon * 1e7)     # (truncated, as SIM::simstate_send's int32 arguments)
         return 11
     if m == VIBRATION:
         v[0] = time_us

@@ -289,7 +289,7 @@ compiled: dict = {}          # name -> compiled function, once ready: run_chunk,
                              # core functions (for autopilot.core.FastLoop.use_compiled)
 _HELPERS = (core.wrap_pi, *dynamics.COMPILED, sensorkernel.sense, fields.saturate, geo.lon_scale, geo.ned_to_lla,
             rotation.euler_to_quat, *wire.COMPILED, *streamed.COMPILED,
-            atmosphere.isa_pressure, atmosphere.isa_temperature, atmosphere.baro_altitude, sensorkernel.to_body,
+            atmosphere.isa_pressure, atmosphere.isa_temperature, atmosphere.baro_altitude, sensorkernel.to_body, sensorkernel.ubx_integer,
             sensorkernel.sense_sensors,
             *core.COMPILED, truth_row, estimate_sensed)
 EVENT_SIGNATURE = "boolean(float64[::1], float64[::1], int64)"

@@ -29,7 +29,8 @@ The models, per loop period of ``dt`` s at time ``t`` (ArduPilot's, with its nam
 * battery: the voltage and current :class:`sitl.world.battery.SimBattery` gives (set into ``w``).
 * GPS: every 1/SIM_GPS1_HZ s, the state SIM_GPS1_LAG_MS before, in latitude/longitude on the firmware's
   flat-earth scaling (:mod:`autopilot.geo`), plus SIM_GPS1_GLTCH (degrees, degrees, metres), an altitude
-  error SIM_GPS1_NOISE * sin(t_ms * 0.0005), the velocity error SIM_GPS1_VERR * u; a 3D fix with
+  error SIM_GPS1_NOISE * sin(t_ms * 0.0005), the velocity error SIM_GPS1_VERR * u, each then truncated to
+  the integer the receiver's NAV-PVT message carries it in (1e-7 deg, mm, mm/s); a 3D fix with
   SIM_GPS1_NUMSATS satellites and HDOP 1.21 once SIM_GPS1_LCKTIME has passed and if SIM_GPS1_ENABLE, else
   no fix.
 """
@@ -145,6 +146,15 @@ SAMPLE_S = 0.01                    # the compass samples at 100 Hz (AP_Compass_S
 SITL_HDOP = 1.21                   # SIM_GPS's UBLOX backend reports an HDOP of 121 cm
 STANDARD_GRAVITY = 9.80665         # [m/s^2] what an accelerometer is calibrated to read at rest
 SEA_LEVEL_DENSITY = 1.225          # [kg/m^3] ISA (ArduPilot's SSL_AIR_DENSITY)
+
+
+def ubx_integer(value: float, per_unit: float) -> float:
+    """``value`` as a u-blox message's integer field of ``per_unit`` counts per unit carries it (C's conversion:
+    truncated towards zero), in the unit again; a value no integer field holds is passed on as it is."""
+    counts = value * per_unit
+    if not -1e15 < counts < 1e15:   # (not finite or beyond an integer: the firmware's checks refuse it)
+        return value
+    return float(int(counts)) / per_unit
 
 
 def to_body(t, n: float, e: float, d: float) -> tuple[float, float, float]:
@@ -297,9 +307,11 @@ def sense_sensors(s, w, nz, rd, t) -> None:
     rd[R_GPS_FIX] = 3.0 if locked else 1.0
     rd[R_GPS_SATS] = w[W_GPS_SATS]
     rd[R_GPS_HDOP] = w[W_GPS_HDOP]
-    rd[R_GPS_LAT] = w[W_ORIGIN] + w[b + H_POS] / w[W_LAT_M] + w[W_GPS_GLITCH]
-    rd[R_GPS_LON] = w[W_ORIGIN + 1] + w[b + H_POS + 1] / w[W_LON_M] + w[W_GPS_GLITCH + 1]
-    rd[R_GPS_ALT] = (w[W_ORIGIN + 2] - w[b + H_POS + 2] + w[W_GPS_NOISE] * math.sin(time_s * 1000.0 * 0.0005)
-                     + w[W_GPS_GLITCH + 2])
+    # as the receiver's u-blox messages carry them (SIM_GPS_UBLOX's NAV-PVT, which AP_GPS_UBLOX reads): integers
+    # of 1e-7 deg, mm and mm/s, truncated -- 11 mm north here, 9 mm east; a hovering vehicle's fixes step by it
+    rd[R_GPS_LAT] = ubx_integer(w[W_ORIGIN] + w[b + H_POS] / w[W_LAT_M] + w[W_GPS_GLITCH], 1e7)
+    rd[R_GPS_LON] = ubx_integer(w[W_ORIGIN + 1] + w[b + H_POS + 1] / w[W_LON_M] + w[W_GPS_GLITCH + 1], 1e7)
+    rd[R_GPS_ALT] = ubx_integer(w[W_ORIGIN + 2] - w[b + H_POS + 2] + w[W_GPS_NOISE] * math.sin(time_s * 1000.0 * 0.0005)
+                                + w[W_GPS_GLITCH + 2], 1e3)
     for i in range(3):
-        rd[R_GPS_VEL + i] = w[b + H_VEL + i] + w[W_GPS_VERR + i] * (2.0 * nz[N_GPS_VEL + i] - 1.0)
+        rd[R_GPS_VEL + i] = ubx_integer(w[b + H_VEL + i] + w[W_GPS_VERR + i] * (2.0 * nz[N_GPS_VEL + i] - 1.0), 1e3)
