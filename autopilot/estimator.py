@@ -71,12 +71,9 @@ class Estimator:
 
 
 # the attitude filter's gains (no ArduPilot parameter: EKF3 has no such constants, its covariances do this)
-TILT_P = 0.02         # [rad/s per unit] the accelerometer's pull towards gravity
 YAW_P = 0.5           # [rad/s per rad] the compass's pull on the heading
 BIAS_I = 0.01         # the gyro bias's integral gain
-GPS_TILT = 0.7        # the share of the tilt error the GPS shows between two fixes that one fix corrects
 TILT_P_FREE = 0.2     # [rad/s per unit] the accelerometer's pull while no GPS velocity shows the tilt
-BIAS_GPS = 0.1        # the share of the GPS's tilt correction taken as gyro bias
 ACC_BIAS_I = 0.05     # [1/s^3] the vertical accelerometer bias's pull by the height innovation
 RETRY_S = 7.0         # EKF3's gpsRetryTimeNoTAS / posRetryTimeNoVel
 TILT_DRIFT_S = 15.0   # EKF3's tiltDriftTimeMax: no aiding for this long stops it
@@ -109,7 +106,9 @@ def configure_filter(fast: core.FastLoop, p: ParamSource, origin: Location) -> N
         core.G_GPS_LAG: float(round(lag_ms * 1e-3 / dt)) if dt > 0 else 0.0,
         core.G_ORIGIN: origin.lat_deg, core.G_ORIGIN + 1: origin.lon_deg, core.G_ORIGIN + 2: origin.alt_amsl,
         core.G_LAT_M: north, core.G_LON_M: east, core.G_DECL: decl,
-        core.G_TILT_P: TILT_P, core.G_YAW_P: YAW_P, core.G_BIAS_I: BIAS_I, core.G_GPS_TILT: GPS_TILT,
+        core.G_YAW_P: YAW_P, core.G_BIAS_I: BIAS_I,
+        core.G_GYRO_NSE: _within(p["EK3_GYRO_P_NSE"], 0.0001, 0.1), core.G_GBIAS_NSE: _within(p["EK3_GBIAS_P_NSE"], 0.00001, 0.001),
+        core.G_TAU_OUT: _within(0.01 * p["EK3_TAU_OUTPUT"], 0.1, 0.5),     # (EKF3's constrain)
         # EKF3 constrains its noises and takes its gates as at least one standard deviation (NavEKF3_core's
         # constrain_ftype(_gpsHorizVelNoise, 0.05, 5), MAX(0.01 * _gpsVelInnovGate, 1), ...): so may we
         core.G_ACC_NSE: _within(p["EK3_ACC_P_NSE"], 0.01, 1.0),
@@ -120,7 +119,7 @@ def configure_filter(fast: core.FastLoop, p: ParamSource, origin: Location) -> N
         core.G_MAG_NSE: _within(p["EK3_MAG_M_NSE"], 0.01, 0.5), core.G_GLITCH_RAD: float(max(0, p["EK3_GLITCH_RAD"])),
         core.G_NOAID_NSE: _within(p["EK3_NOAID_M_NSE"], 0.5, 50.0), core.G_RETRY_S: RETRY_S,
         core.G_TILT_DRIFT_S: TILT_DRIFT_S,
-        core.G_TILT_P_FREE: TILT_P_FREE, core.G_BIAS_GPS: BIAS_GPS, core.G_ACC_BIAS_I: ACC_BIAS_I,
+        core.G_TILT_P_FREE: TILT_P_FREE, core.G_ACC_BIAS_I: ACC_BIAS_I,
     }
     g = fast.g
     for at, value in values.items():

@@ -205,6 +205,8 @@ def _spec_from_entry(name: str, entry: Mapping[str, Any], origin: str) -> ParamS
             raise ParameterFileError(f"{origin}: {name}: range {lo}..{hi} does not fit {ptype}")
     if not (isinstance(lo, (int, float)) and isinstance(hi, (int, float)) and lo <= hi):
         raise ParameterFileError(f"{origin}: {name}: min {lo!r} must be a number not above max {hi!r}")
+    if ptype == "REAL32":     # (a float's range as float32 holds it, as its values: 0.001 is 0.0010000000475)
+        lo, hi = to_float32(float(lo)), to_float32(float(hi))
     spec = ParamSpec(name, ptype, 0, float(lo), float(hi), str(entry.get("unit", "")), str(entry["description"]))
     try:
         default = spec.coerce(entry["default"])

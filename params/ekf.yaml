@@ -9,6 +9,12 @@ params:
   EK3_ACC_P_NSE:
     {type: REAL32, default: 0.35, min: 0.01, max: 1.0, unit: m/s^2,
      description: "accelerometer noise of the filter's velocity prediction"}
+  EK3_GYRO_P_NSE:
+    {type: REAL32, default: 0.015, min: 0.0001, max: 0.1, unit: rad/s,
+     description: "gyro noise of the filter's attitude prediction: how fast it lets the GPS's velocity correct the tilt"}
+  EK3_GBIAS_P_NSE:
+    {type: REAL32, default: 0.001, min: 0.00001, max: 0.001, unit: rad/s/s,
+     description: "gyro bias process noise: how fast the filter lets the GPS's velocity correct its gyro bias estimate"}
   EK3_VELNE_M_NSE:
     {type: REAL32, default: 0.3, min: 0.05, max: 5.0, unit: m/s,
      description: "GPS horizontal velocity measurement noise"}
@@ -39,6 +45,9 @@ params:
   EK3_GLITCH_RAD:
     {type: INT8, default: 25, min: 10, max: 100, unit: m,
      description: "a GPS position rejected by the innovation gate resets the estimate to the GPS once the estimate's uncertainty exceeds this radius (or after 7 s of rejection)"}
+  EK3_TAU_OUTPUT:
+    {type: INT8, default: 25, min: 10, max: 50, unit: cs,
+     description: "time constant of the output the controllers fly on as it follows the filter's corrections (EKF3's output observer)"}
   EK3_NOAID_M_NSE:
     {type: REAL32, default: 10.0, min: 0.5, max: 50.0, unit: m,
      description: "the position noise assumed while no position source aids the filter (constant position mode)"}

@@ -332,3 +332,64 @@ def test_a_disabled_barometer_is_unhealthy_after_half_a_second_and_refuses_armin
     h.params.set("SIM_BARO_DISABLE", 0)
     h.run_for(0.1)
     assert fw.est.status.baro_healthy() and telemetry.msg_SYS_STATUS(fw).onboard_control_sensors_health & baro
+
+
+def test_gps_fixes_carry_the_receivers_integers_and_simstate_truncates_as_arducopter():
+    """SIM_GPS_UBLOX packs a fix into NAV-PVT's integers (1e-7 deg, mm, mm/s; C truncates towards zero), and
+    SIMSTATE's latitude and longitude are the truth's, truncated to int32 1e-7 deg likewise."""
+    from autopilot.geo import ned_to_lla
+
+    h = Harness()
+    fly_to(h, 5.0, 8.0)
+    fw = h.firmware
+    fix = fw.est.status.gps()
+    assert fix is not None and fix.fix_type == 3
+    for value, per_unit in ((fix.lat_deg, 1e7), (fix.lon_deg, 1e7), (fix.alt_amsl, 1e3), *((v, 1e3) for v in fix.vel_ned)):
+        counts = value * per_unit
+        assert counts == pytest.approx(round(counts), abs=1e-5), (value, per_unit)
+    sim = telemetry.msg_SIMSTATE(fw)
+    s = h.vehicle.state
+    lat, lon, _ = ned_to_lla(fw.origin.lat_deg, fw.origin.lon_deg, fw.origin.alt_amsl, s.x, s.y, s.z)
+    assert (sim.lat, sim.lng) == (int(lat * 1e7), int(lon * 1e7))       # (-35.x: towards zero is up)
+
+
+#: ArduCopter SITL's hover (GUIDED at 10 m, 10 s after reaching it, 20 s windows sampled at 10 Hz): the north
+#: sigma of SIMSTATE (the truth, in its 1e-7 deg integers) and of LOCAL_POSITION_NED (the estimate), and the
+#: distinct GPS_RAW_INT fixes in 100 samples -- issue 25's figures; measured again side by side (2026-12-24,
+#: 4.7.0-dev, five windows over MAVLink): 5.2-5.4 mm, 1.9-2.0 mm, 6 fixes (this vehicle: 5.3-5.4, 1.3-1.8, 4)
+ARDUCOPTER_HOVER = {"simstate_mm": 5.0, "estimate_mm": 2.0, "fixes": 5.0}
+
+
+def test_a_hover_moves_as_arducopters_within_twice_its_figures():
+    """What moves ArduPilot SITL's hovering vehicle is its navigation filter's answer to the GPS's 1 cm steps
+    (SIM_GPS_UBLOX's integers) and to the gyros' drift (SIM_DRIFT_SPEED): with both, this one's hover wanders
+    as ArduCopter's, within twice each of its figures -- not still, as a script that waits for a position
+    to stop changing might assume -- and the same seed gives the same hover."""
+    from autopilot.geo import ned_to_lla
+
+    def hover():
+        h = Harness()
+        fly_to(h, 10.0, 10.0)
+        fw = h.firmware
+        o = fw.origin
+        rows = []
+        for _ in range(600):                                 # three windows of 20 s at 10 Hz
+            h.run_for(0.1)
+            s, fix = h.vehicle.state, fw.est.status.gps()
+            lat, _, _ = ned_to_lla(o.lat_deg, o.lon_deg, o.alt_amsl, s.x, s.y, s.z)
+            rows.append((int(lat * 1e7) * 1e-7 * LAT_M_PER_DEG, fw.est.x, (fix.lat_deg, fix.lon_deg)))
+        return rows
+
+    rows = hover()
+    figures = {"simstate_mm": [], "estimate_mm": [], "fixes": []}
+    for w in range(3):
+        window = rows[200 * w:200 * (w + 1)]
+        for key, column in (("simstate_mm", 0), ("estimate_mm", 1)):
+            values = [r[column] for r in window]
+            mean = sum(values) / len(values)
+            figures[key].append(1e3 * math.sqrt(sum((v - mean) ** 2 for v in values) / len(values)))
+        figures["fixes"].append(len({r[2] for r in window[-100:]}))
+    for key, reference in ARDUCOPTER_HOVER.items():
+        mean = sum(figures[key]) / len(figures[key])
+        assert reference / 2.0 <= mean <= reference * 2.0, (key, figures[key])
+    assert hover() == rows

@@ -198,15 +198,22 @@ VEHICLE = {
                                  "has ArduPilot SITL's barometer); "
                                  "the compass at 100 Hz as AP_Compass_SITL, the barometer every loop period "
                                  "(AP_Baro_SITL's: 100 Hz)"),
-    "EKF3": (PARTIAL, "a smaller navigation filter (complementary attitude with gyro bias, GPS-aided tilt, per-axis "
-                      "Kalman position and velocity) with EKF3's EK3_* noises and gates, lag compensation, 7 s retry "
-                      "and glitch reset, 15 s aiding timeout, status flags, variances and messages; no lanes, no GSF "
-                      "yaw, no wind or magnetic-field states; AHRS_EKF_TYPE 10 flies on the simulator's state. "
-                      "EKF3's 10 s of GPS checks before it uses the GPS are SIM_EKF_DELAY (0 by default: a departure "
-                      "that lets tests arm at once). It holds a hover far stiller than EKF3 (hovering at 10 m: the "
-                      "truth's sigma 0.1-0.5 mm, ArduCopter SITL's 7-13 mm; LOCAL_POSITION_NED 0.1 mm against 3-7 "
-                      "mm), and a GPS1_DELAY_MS 100 ms or more above the receiver's lag makes it oscillate in flight "
-                      "(EKF3 rides it out)"),
+    "EKF3": (PARTIAL, "a smaller navigation filter with EKF3's EK3_* noises and gates: per horizontal axis a Kalman "
+                      "covariance of position, velocity, tilt and gyro bias (EKF3's states for them, its process noises "
+                      'EK3_ACC_P_NSE, EK3_GYRO_P_NSE, EK3_GBIAS_P_NSE at its 12.5 ms step; no coupling of the axes through '
+                      'the heading, which the compass alone corrects), an output observer (EK3_TAU_OUTPUT), lag '
+                      'compensation, 7 s retry and glitch reset, 15 s aiding timeout, status flags, variances and messages;'
+                      " no lanes, no GSF yaw, no wind or magnetic-field states; AHRS_EKF_TYPE 10 flies on the simulator's "
+                      "state. EKF3's 10 s of GPS checks before it uses the GPS are SIM_EKF_DELAY (0 by default: a departure"
+                      " that lets tests arm at once). On ArduPilot SITL's sensors it hovers as EKF3 does (GUIDED at 10 m, "
+                      "north sigma over MAVLink: SIMSTATE 5.3-5.4 mm, LOCAL_POSITION_NED 1.3-1.8 mm, 4 distinct fixes in "
+                      "100 GPS_RAW_INT; ArduCopter SITL side by side 5.2-5.4 mm, 1.9-2.0 mm, 6) and lags the gyros' drift "
+                      "as EKF3 does (the estimated velocity ~1.5 cm/s off in a hover; ArduCopter's 1.3-1.8 cm/s); east it "
+                      "moves less than ArduCopter (SIMSTATE 4.4-6.7 mm against 7.7-9.8, LOCAL_POSITION_NED 1.1-2.3 mm "
+                      "against 2.9-3.6): this vehicle's position gains are stiffer (with ArduCopter's PSC gains its "
+                      "LOCAL_POSITION_NED moves 1.5x more). A GPS1_DELAY_MS well above the receiver's lag misleads its"
+                      ' tilt in manoeuvres (150 ms over it, five minutes of 20 m legs: a 4 deg tilt error, the hover '
+                      'unharmed)'),
     "EKF failsafe": (YES, "FS_EKF_ACTION, FS_EKF_THRESH, 'EKF variance', 'EKF Failsafe: changed to LAND Mode', LAND "
                           "without a position (level); no landing pause"),
     "Crash check": (YES, "FS_CRASH_CHECK; a touchdown faster than 5 m/s or tilted past 60 deg leaves the simulated "

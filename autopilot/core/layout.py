@@ -66,6 +66,12 @@ assert ATTITUDE_TARGET_LEN <= PATH_LEN, "an attitude target takes a path's place
 COV = Layout("an axis's covariance")
 COV_PP, COV_PV, COV_VV = COV.fields_of("COV_PP", "COV_PV", "COV_VV")
 COV_AXIS = COV.size
+# ... and a horizontal axis's (N, E) beyond it: its estimate's acceleration error a [m/s^2] (the tilt, g x its angle) and
+# that error's rate d [m/s^3] (the gyro bias, g x its rate), the states EKF3 has for them
+HCOV = Layout("a horizontal axis's covariance beyond COV's")
+HC_PA, HC_PD, HC_VA, HC_VD, HC_AA, HC_AD, HC_DD = HCOV.fields_of(
+    "HC_PA", "HC_PD", "HC_VA", "HC_VD", "HC_AA", "HC_AD", "HC_DD")
+HCOV_AXIS = HCOV.size
 
 # --- a row of the navigation filter's history ------------------------------------------------------------------
 RING = Layout("a row of the estimate's history")
@@ -109,12 +115,14 @@ PATH0 = F.field("PATH0", PATH_LEN)           # what the flight core flies for th
 K_Q = F.field("K_Q", 4)                      # attitude quaternion, body FRD to NED
 K_BIAS = F.field("K_BIAS", 3)                # gyro bias estimate [rad/s]
 K_COV = F.field("K_COV", 3 * COV_AXIS)       # per axis N, E, D: the position/velocity covariance (a COV block)
+K_HCOV = F.field("K_HCOV", 2 * HCOV_AXIS)    # per axis N, E: the rest of its covariance (an HCOV block)
+K_CORE = F.field("K_CORE", 6)                # the filter's own position and velocity NED, which the output (E_X..E_VZ,
+                                             # what the controllers fly on) follows (EKF3's output observer)
 K_BARO0, K_HGT_OFS = F.fields_of("K_BARO0", "K_HGT_OFS")   # the barometer's reference [Pa]; the height (down) it stands for [m]
 K_TR_VEL, K_TR_POS, K_TR_HGT, K_TR_MAG = F.fields_of("K_TR_VEL", "K_TR_POS", "K_TR_HGT",
                                                      "K_TR_MAG")   # innovation test ratios (EKF3's)
 K_TIME = F.field("K_TIME")                   # the filter's clock [s]
-K_POS_PASS, K_VEL_PASS, K_HGT_PASS, K_GPS_LAST = F.fields_of("K_POS_PASS", "K_VEL_PASS", "K_HGT_PASS",
-                                                             "K_GPS_LAST")   # when each last passed; the last fix [s]
+K_POS_PASS, K_VEL_PASS, K_HGT_PASS = F.fields_of("K_POS_PASS", "K_VEL_PASS", "K_HGT_PASS")   # when each last passed [s]
 K_STATE, K_AID = F.fields_of("K_STATE", "K_AID")   # 0 not aligned, 1 aligned; 0 no aiding (AID_NONE), 1 GPS
 K_POS_TIMEOUT, K_VEL_TIMEOUT, K_HGT_TIMEOUT = F.fields_of("K_POS_TIMEOUT", "K_VEL_TIMEOUT", "K_HGT_TIMEOUT")
 K_CONST_POS = F.field("K_CONST_POS", 2)      # AID_NONE's held position NE [m]
@@ -137,8 +145,6 @@ K_SIM = F.field("K_SIM", SIM_READINGS)       # the simulator's state from the re
 K_EV_ALIGNED, K_EV_GPS, K_EV_NO_AID, K_EV_RESET = F.fields_of("K_EV_ALIGNED", "K_EV_GPS", "K_EV_NO_AID",
                                                               "K_EV_RESET")
 K_RING_HEAD = F.field("K_RING_HEAD")
-K_PREV_GPS_V = F.field("K_PREV_GPS_V", 3)    # the last fix's velocity, and the estimate's at its time
-K_PREV_INS_V = F.field("K_PREV_INS_V", 3)
 K_ACC_BIAS = F.field("K_ACC_BIAS")           # the accelerometer's vertical bias estimate (earth frame) [m/s^2]
 K_BARO_N = F.field("K_BARO_N")               # barometer samples in the ground calibration so far
 K_BARO_T, K_MAG_T = F.fields_of("K_BARO_T", "K_MAG_T")   # when the barometer and the compass last gave a sample [s]
@@ -193,7 +199,9 @@ G_GPS_LAG = G.field("G_GPS_LAG")             # the GPS's lag the filter compensa
 G_ORIGIN = G.field("G_ORIGIN", 3)            # the EKF origin: lat, lon [deg], alt [m]
 G_LAT_M, G_LON_M = G.fields_of("G_LAT_M", "G_LON_M")   # metres per degree
 G_DECL = G.field("G_DECL")                   # the declination [rad] (COMPASS_DEC, or the WMM's)
-G_TILT_P, G_YAW_P, G_BIAS_I, G_GPS_TILT = G.fields_of("G_TILT_P", "G_YAW_P", "G_BIAS_I", "G_GPS_TILT")
+G_YAW_P, G_BIAS_I = G.fields_of("G_YAW_P", "G_BIAS_I")
+G_GYRO_NSE, G_GBIAS_NSE = G.fields_of("G_GYRO_NSE", "G_GBIAS_NSE")   # EK3_GYRO_P_NSE [rad/s], EK3_GBIAS_P_NSE [rad/s^2]
+G_TAU_OUT = G.field("G_TAU_OUT")             # EK3_TAU_OUTPUT [s]: the output's time constant
 G_ACC_NSE, G_VEL_NSE, G_VELD_NSE, G_POS_NSE, G_ALT_NSE = G.fields_of(
     "G_ACC_NSE", "G_VEL_NSE", "G_VELD_NSE", "G_POS_NSE", "G_ALT_NSE")   # EK3_*_NSE
 G_VEL_GATE, G_POS_GATE, G_HGT_GATE, G_MAG_GATE = G.fields_of(
@@ -201,7 +209,7 @@ G_VEL_GATE, G_POS_GATE, G_HGT_GATE, G_MAG_GATE = G.fields_of(
 G_MAG_NSE, G_GLITCH_RAD, G_NOAID_NSE = G.fields_of("G_MAG_NSE", "G_GLITCH_RAD",
                                                    "G_NOAID_NSE")   # EK3_MAG_M_NSE [gauss], EK3_GLITCH_RAD [m], EK3_NOAID_M_NSE
 G_RETRY_S, G_TILT_DRIFT_S = G.fields_of("G_RETRY_S", "G_TILT_DRIFT_S")   # EKF3's retry and tilt drift limits [s]
-G_TILT_P_FREE, G_BIAS_GPS = G.fields_of("G_TILT_P_FREE", "G_BIAS_GPS")   # the accel's pull without GPS; the GPS tilt's bias share
+G_TILT_P_FREE = G.field("G_TILT_P_FREE")     # the accelerometer's pull on the tilt without GPS
 G_ACC_BIAS_I = G.field("G_ACC_BIAS_I")       # the vertical accelerometer bias's integral gain on the height innovation
 G_TWITCH, G_TWITCH_AXIS, G_TWITCH_RATE = G.fields_of("G_TWITCH", "G_TWITCH_AXIS",
                                                      "G_TWITCH_RATE")   # AUTOTUNE's twitch: TWITCH_*; body axis (0-2); [rad/s]

@@ -1,9 +1,10 @@
-"""The navigation filter (AP_NavEKF3 / AP_AHRS, AHRS_EKF_TYPE 3) over the flight core's arrays: a
-complementary attitude filter on the gyro (its bias estimated), corrected towards gravity by the
-accelerometer, in heading by the compass and in tilt by the GPS; position and velocity integrated from the
-accelerometer and corrected by per-axis Kalman updates from the barometer and the GPS, each behind EKF3's
-innovation gates and timeouts -- or, with AHRS_EKF_TYPE 10, the simulator's state (ArduPilot SITL's SIM
-backend).  The estimate lands in ``f``'s ``E_*`` fields, where the control loops read it."""
+"""The navigation filter (AP_NavEKF3 / AP_AHRS, AHRS_EKF_TYPE 3) over the flight core's arrays: the attitude
+integrated from the gyro less its bias, corrected in heading by the compass; position and velocity integrated
+from the accelerometer; per horizontal axis a Kalman filter of position, velocity, tilt and gyro bias (EKF3's
+states for them, with its process noises) updated by the GPS, vertically one of position and velocity updated
+by the barometer, each behind EKF3's innovation gates and timeouts, and the output the controllers fly on
+following it as EKF3's output observer -- or, with AHRS_EKF_TYPE 10, the simulator's state (ArduPilot SITL's
+SIM backend).  The estimate lands in ``f``'s ``E_*`` fields, where the control loops read it."""
 
 from __future__ import annotations
 
@@ -43,14 +44,14 @@ from autopilot.core.layout import (
     G_ACC_NSE,
     G_ACTIVE,
     G_ALT_NSE,
-    G_BIAS_GPS,
     G_BIAS_I,
     G_DECL,
     G_DT,
     G_EKF_TYPE,
+    G_GBIAS_NSE,
     G_GLITCH_RAD,
     G_GPS_LAG,
-    G_GPS_TILT,
+    G_GYRO_NSE,
     G_HGT_GATE,
     G_LAT_M,
     G_LON_M,
@@ -61,14 +62,22 @@ from autopilot.core.layout import (
     G_POS_GATE,
     G_POS_NSE,
     G_RETRY_S,
+    G_TAU_OUT,
     G_TILT_DRIFT_S,
-    G_TILT_P,
     G_TILT_P_FREE,
     G_VEL_GATE,
     G_VEL_NSE,
     G_VELD_NSE,
     G_YAW_P,
     GRAVITY,
+    HC_AA,
+    HC_AD,
+    HC_DD,
+    HC_PA,
+    HC_PD,
+    HC_VA,
+    HC_VD,
+    HCOV_AXIS,
     K_ACC_BIAS,
     K_AID,
     K_BARO0,
@@ -77,6 +86,7 @@ from autopilot.core.layout import (
     K_BIAS,
     K_CONST_POS,
     K_CONST_T,
+    K_CORE,
     K_COV,
     K_EV_ALIGNED,
     K_EV_GPS,
@@ -85,20 +95,18 @@ from autopilot.core.layout import (
     K_GPS_ALT,
     K_GPS_FIX,
     K_GPS_HDOP,
-    K_GPS_LAST,
     K_GPS_LAT,
     K_GPS_LON,
     K_GPS_SATS,
     K_GPS_TIME,
     K_GPS_VEL,
+    K_HCOV,
     K_HGT_OFS,
     K_HGT_PASS,
     K_HGT_TIMEOUT,
     K_MAG_T,
     K_POS_PASS,
     K_POS_TIMEOUT,
-    K_PREV_GPS_V,
-    K_PREV_INS_V,
     K_Q,
     K_RING,
     K_RING_HEAD,
@@ -155,8 +163,15 @@ from autopilot.hal import (
     R_YAW,
 )
 
-VEL_NOISE_S = 0.1                # [s] the velocity's process noise per second is EK3_ACC_P_NSE^2 x this: more than the
-                                 # accelerometer's alone, for the attitude and bias errors EKF3 has states for
+EKF_DT = 0.0125                  # [s] EKF3's prediction interval at a 400 Hz loop (EKF_TARGET_DT, 12 ms, in whole IMU
+                                 # periods): its process noises are (dt x noise)^2 per prediction, noise^2 x EKF_DT
+                                 # per second -- the horizontal axes' here
+VEL_NOISE_S = 0.1                # [s] the vertical velocity's process noise per second is EK3_ACC_P_NSE^2 x this: more
+                                 # than the accelerometer's alone, for the attitude and bias errors EKF3 has states for
+TILT_INIT = 0.02                 # [rad] the tilt's uncertainty when the GPS starts aiding (the accelerometer's alignment)
+GBIAS_INIT = math.radians(2.5)   # [rad/s] the gyro bias's then (EKF3's InitialGyroBiasUncertainty)
+CONVERGED_TILT = 0.002           # [rad] the tilt's uncertainty after a long flight (nav_converged)
+CONVERGED_GBIAS = 1e-4           # [rad/s] the gyro bias's
 BARO_SAMPLES = 8.0               # loop-rate barometer samples per sample EKF3 fuses (its 50 Hz): each is fused with
                                  # EK3_ALT_M_NSE^2 x this, the same information per second
 SAMPLE_GAP_MAX = 10.0            # a compass or barometer sample's correction counts for at most this many periods
@@ -264,6 +279,55 @@ def _fuse_velocity(f: Floats, axis: int, innovation: float, noise_var: float) ->
     return kv * innovation
 
 
+def _predict_horizontal(f: Floats, axis: int, dt: float, qv: float, qa: float, qd: float) -> None:
+    """A horizontal axis's covariance one period on (F P F^T + Q, F the integration of position, velocity,
+    acceleration error a and its rate d; qv, qa, qd the process noises of v, a, d this period)."""
+    c, h = K_COV + COV_AXIS * axis, K_HCOV + HCOV_AXIS * axis
+    pp, pv, vv = f[c + COV_PP], f[c + COV_PV], f[c + COV_VV]
+    pa, pd, va, vd = f[h + HC_PA], f[h + HC_PD], f[h + HC_VA], f[h + HC_VD]
+    aa, ad, dd = f[h + HC_AA], f[h + HC_AD], f[h + HC_DD]
+    f[c + COV_PP] = pp + dt * (2.0 * pv + dt * vv)
+    f[c + COV_PV] = pv + dt * (vv + pa + dt * va)
+    f[h + HC_PA] = pa + dt * (va + pd + dt * vd)
+    f[h + HC_PD] = pd + dt * vd
+    f[c + COV_VV] = vv + dt * (2.0 * va + dt * aa) + qv
+    f[h + HC_VA] = va + dt * (aa + vd + dt * ad)
+    f[h + HC_VD] = vd + dt * ad
+    f[h + HC_AA] = aa + dt * (2.0 * ad + dt * dd) + qa
+    f[h + HC_AD] = ad + dt * dd
+    f[h + HC_DD] = dd + qd
+
+
+def _fuse_horizontal(f: Floats, axis: int, measured: int, innovation: float, noise_var: float) -> tuple[float, float]:
+    """A Kalman update of a horizontal axis (0 N, 1 E) from its position (``measured`` 0) or velocity (1)
+    innovation of variance ``noise_var``: the position and velocity corrected here, the corrections of the
+    acceleration error and its rate returned, for the caller to take into the attitude and the gyro bias."""
+    c, h = K_COV + COV_AXIS * axis, K_HCOV + HCOV_AXIS * axis
+    pp, pv, vv = f[c + COV_PP], f[c + COV_PV], f[c + COV_VV]
+    pa, pd, va, vd = f[h + HC_PA], f[h + HC_PD], f[h + HC_VA], f[h + HC_VD]
+    aa, ad, dd = f[h + HC_AA], f[h + HC_AD], f[h + HC_DD]
+    if measured == 0:
+        c0, c1, c2, c3 = pp, pv, pa, pd        # P H^T: the measured state's column
+    else:
+        c0, c1, c2, c3 = pv, vv, va, vd
+    s = (c0 if measured == 0 else c1) + noise_var
+    f[E_X + axis] += c0 / s * innovation
+    f[E_VX + axis] += c1 / s * innovation
+    f[c + COV_PP], f[c + COV_PV], f[c + COV_VV] = pp - c0 * c0 / s, pv - c0 * c1 / s, vv - c1 * c1 / s
+    f[h + HC_PA], f[h + HC_PD] = pa - c0 * c2 / s, pd - c0 * c3 / s
+    f[h + HC_VA], f[h + HC_VD] = va - c1 * c2 / s, vd - c1 * c3 / s
+    f[h + HC_AA], f[h + HC_AD], f[h + HC_DD] = aa - c2 * c2 / s, ad - c2 * c3 / s, dd - c3 * c3 / s
+    return c2 / s * innovation, c3 / s * innovation
+
+
+def _reset_horizontal(f: Floats, axis: int, pos_var: float, vel_var: float, tilt_var: float, bias_var: float) -> None:
+    """A horizontal axis's covariance set: its states' variances, uncorrelated."""
+    c, h = K_COV + COV_AXIS * axis, K_HCOV + HCOV_AXIS * axis
+    f[c + COV_PP], f[c + COV_PV], f[c + COV_VV] = pos_var, 0.0, vel_var
+    f[h + HC_PA] = f[h + HC_PD] = f[h + HC_VA] = f[h + HC_VD] = f[h + HC_AD] = 0.0
+    f[h + HC_AA], f[h + HC_DD] = tilt_var, bias_var
+
+
 def _set_euler(f: Floats) -> None:
     """The estimate's Euler angles and their trigonometry from its quaternion (K_Q)."""
     q0, q1, q2, q3 = f[K_Q], f[K_Q + 1], f[K_Q + 2], f[K_Q + 3]
@@ -332,8 +396,10 @@ def _nav_align(f: Floats, g: Floats, rd: Floats) -> None:
     _set_euler(f)
     for i in range(3):
         f[K_BIAS + i] = 0.0
-        c = K_COV + COV_AXIS * i
-        f[c + COV_PP], f[c + COV_PV], f[c + COV_VV] = (100.0 if i < 2 else 1.0), 0.0, 1.0
+    for i in range(2):
+        _reset_horizontal(f, i, 100.0, 1.0, (GRAVITY * TILT_INIT) ** 2, (GRAVITY * GBIAS_INIT) ** 2)
+    c = K_COV + 2 * COV_AXIS
+    f[c + COV_PP], f[c + COV_PV], f[c + COV_VV] = 1.0, 0.0, 1.0
     pressure = rd[R_PRESSURE]
     f[K_BARO0] = pressure if math.isfinite(pressure) and pressure > 0.0 else 101325.0
     f[K_BARO_N] = 1.0
@@ -354,10 +420,13 @@ def nav_converged(f: Floats, g: Floats, rd: Floats) -> None:
     _set_quaternion(f, f[E_ROLL], f[E_PITCH], f[E_YAW])
     _set_euler(f)
     record_sensors(f, g, rd)
+    pos_var, vel_var = g[G_POS_NSE] * g[G_POS_NSE], g[G_VEL_NSE] * g[G_VEL_NSE]
     for i in range(3):
         f[K_BIAS + i] = 0.0
-        c = K_COV + COV_AXIS * i
-        f[c + COV_PP], f[c + COV_PV], f[c + COV_VV] = g[G_POS_NSE] * g[G_POS_NSE], 0.0, g[G_VEL_NSE] * g[G_VEL_NSE]
+    for i in range(2):       # (a long flight's tilt and gyro bias: learnt, to a little)
+        _reset_horizontal(f, i, pos_var, vel_var, (GRAVITY * CONVERGED_TILT) ** 2, (GRAVITY * CONVERGED_GBIAS) ** 2)
+    c = K_COV + 2 * COV_AXIS
+    f[c + COV_PP], f[c + COV_PV], f[c + COV_VV] = pos_var, 0.0, vel_var
     # the vertical accelerometer bias learnt: in steady flight all the acceleration the IMU shows is bias
     cr, sr, cp, sp = f[E_CR], f[E_SR], f[E_CP], f[E_SP]
     bias = -sp * rd[R_IMU_ACCEL] + sr * cp * rd[R_IMU_ACCEL + 1] + cr * cp * rd[R_IMU_ACCEL + 2] + GRAVITY
@@ -367,7 +436,7 @@ def nav_converged(f: Floats, g: Floats, rd: Floats) -> None:
     f[K_MAG_T] = f[K_TIME]
     f[K_HGT_OFS] = 0.0
     now = f[K_TIME]
-    f[K_POS_PASS] = f[K_VEL_PASS] = f[K_HGT_PASS] = f[K_GPS_LAST] = now
+    f[K_POS_PASS] = f[K_VEL_PASS] = f[K_HGT_PASS] = now
     f[K_STATE] = f[K_AID] = 1.0
     f[K_EV_ALIGNED] += 1.0
     f[K_EV_GPS] += 1.0
@@ -376,17 +445,54 @@ def nav_converged(f: Floats, g: Floats, rd: Floats) -> None:
         for i in range(3):
             f[b + KR_POS + i] = f[E_X + i]
             f[b + KR_VEL + i] = f[E_VX + i]
-    for i in range(3):
-        f[K_PREV_GPS_V + i] = f[K_PREV_INS_V + i] = f[E_VX + i]
+    for i in range(6):
+        f[K_CORE + i] = f[E_X + i]
 
 
 def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
-    """One period of the navigation filter (AHRS_EKF_TYPE 3): a complementary attitude filter on the gyro
-    (its bias estimated), corrected towards gravity by the accelerometer and in heading by the compass, and
-    in tilt by the GPS velocity's innovations; position and velocity integrated from the accelerometer and
-    corrected by per-axis Kalman updates from the barometer (height) and the GPS (velocity, horizontal
-    position; its lag compensated against the estimate's history), each behind EKF3's innovation gate and
-    timeouts.  False (nothing changed) if the IMU's readings are not finite."""
+    """One period of the navigation filter (:func:`_nav_filter`) and of its output, the position and velocity
+    the controllers fly on (E_X..E_VZ): EKF3's output observer, predicted from the same acceleration and pulled
+    towards the filter's own state (K_CORE) with the time constant EK3_TAU_OUTPUT, so that a GPS fix's
+    correction reaches the controllers smoothly (EKF3's is a PI loop; its integral, 0.1 x the gain squared,
+    only matters for an offset that the shared prediction here cannot build, and is left out).  A reset of
+    the filter's position (the first fix, a reset to the GPS) resets the output with it, as EKF3's do."""
+    if f[K_STATE] == 0.0:
+        ok = _nav_filter(f, g, rd)
+        for i in range(6):
+            f[K_CORE + i] = f[E_X + i]
+        return ok
+    out_p0, out_p1, out_p2 = f[E_X], f[E_Y], f[E_Z]
+    out_v0, out_v1, out_v2 = f[E_VX], f[E_VY], f[E_VZ]
+    resets = f[K_EV_RESET] + f[K_EV_GPS]
+    for i in range(6):
+        f[E_X + i] = f[K_CORE + i]
+    if not _nav_filter(f, g, rd):
+        f[E_X], f[E_Y], f[E_Z], f[E_VX], f[E_VY], f[E_VZ] = out_p0, out_p1, out_p2, out_v0, out_v1, out_v2
+        return False
+    for i in range(6):
+        f[K_CORE + i] = f[E_X + i]
+    if f[K_EV_RESET] + f[K_EV_GPS] != resets:
+        return True                       # (the output reset with the filter)
+    dt = g[G_DT]
+    k = dt / g[G_TAU_OUT] if g[G_TAU_OUT] > dt else 1.0
+    for i in range(3):
+        a = f[E_AX + i]
+        op = out_p0 if i == 0 else out_p1 if i == 1 else out_p2
+        ov = out_v0 if i == 0 else out_v1 if i == 1 else out_v2
+        op += (ov + 0.5 * a * dt) * dt
+        ov += a * dt
+        f[E_X + i] = op + k * (f[K_CORE + i] - op)
+        f[E_VX + i] = ov + k * (f[K_CORE + 3 + i] - ov)
+    return True
+
+
+def _nav_filter(f: Floats, g: Floats, rd: Floats) -> bool:
+    """One period of the navigation filter (AHRS_EKF_TYPE 3), on its own state in E_X..E_VZ: the attitude from
+    the gyro less its bias, corrected in heading by the compass (and towards gravity by the accelerometer only
+    while no GPS aids it); position and velocity integrated from the accelerometer; the Kalman updates from the
+    barometer (height) and the GPS (velocity, horizontal position, and through them the tilt and the gyro
+    bias; its lag compensated against the filter's history), each behind EKF3's innovation gate and timeouts.
+    False (nothing changed) if the IMU's readings are not finite."""
     gx, gy, gz = rd[R_GYRO], rd[R_GYRO + 1], rd[R_GYRO + 2]
     ax, ay, az = rd[R_IMU_ACCEL], rd[R_IMU_ACCEL + 1], rd[R_IMU_ACCEL + 2]
     if not math.isfinite(gx + gy + gz + (0 + ax + ay + az)):
@@ -441,9 +547,14 @@ def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
             periods = (now - f[K_MAG_T]) / dt
             f[K_MAG_T] = now
             yaw_error *= periods if periods < SAMPLE_GAP_MAX else SAMPLE_GAP_MAX
-    kp, ky, ki = g[G_TILT_P], g[G_YAW_P], g[G_BIAS_I]
+    ky, ki = g[G_YAW_P], g[G_BIAS_I]
     if f[K_AID] == 0.0 or now - f[K_VEL_PASS] > 1.0:
         kp = g[G_TILT_P_FREE]           # no GPS velocity to see the tilt by: the accelerometer alone
+    else:
+        # the GPS's Kalman update sees the tilt and its rate (_fuse_gps): as EKF3, no gravity reference -- a
+        # multicopter's accelerometer reads its thrust's direction, which leans whenever it accelerates
+        kp = 0.0
+        ex = ey = ez = 0.0
     f[K_BIAS] = bx - ki * (ex + ky * yaw_error * r20) * dt
     f[K_BIAS + 1] = by - ki * (ey + ky * yaw_error * r21) * dt
     f[K_BIAS + 2] = bz - ki * (ez + ky * yaw_error * r22) * dt
@@ -467,17 +578,23 @@ def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
     ae = cp * sy * ax + (sr * sp * sy + cr * cy) * ay + (cr * sp * sy - sr * cy) * az
     ad = -sp * ax + sr * cp * ay + cr * cp * az + GRAVITY - f[K_ACC_BIAS]
     f[E_AX], f[E_AY], f[E_AZ] = an, ae, ad
-    qv = g[G_ACC_NSE] * g[G_ACC_NSE] * VEL_NOISE_S * dt      # the velocity's process noise
     for i in range(3):
         a = an if i == 0 else ae if i == 1 else ad
         v = f[E_VX + i]
         f[E_X + i] += (v + 0.5 * a * dt) * dt
         f[E_VX + i] = v + a * dt
-        c = K_COV + COV_AXIS * i
-        pp, pv, vv = f[c + COV_PP], f[c + COV_PV], f[c + COV_VV]
-        f[c + COV_PP] = pp + dt * (2.0 * pv + dt * vv)
-        f[c + COV_PV] = pv + dt * vv
-        f[c + COV_VV] = vv + qv
+    # the covariances: horizontally EKF3's process noises (the accelerometer's, EK3_ACC_P_NSE, on the velocity; the
+    # gyro's, EK3_GYRO_P_NSE, on the tilt, as the acceleration error g x tilt; EK3_GBIAS_P_NSE on the bias, as that
+    # error's rate); vertically the accelerometer's, more of it (VEL_NOISE_S) for the errors not modelled there
+    per_s = EKF_DT * dt
+    acc_nse, gyro_nse, gbias_nse = g[G_ACC_NSE], GRAVITY * g[G_GYRO_NSE], GRAVITY * g[G_GBIAS_NSE]
+    _predict_horizontal(f, 0, dt, acc_nse * acc_nse * per_s, gyro_nse * gyro_nse * per_s, gbias_nse * gbias_nse * per_s)
+    _predict_horizontal(f, 1, dt, acc_nse * acc_nse * per_s, gyro_nse * gyro_nse * per_s, gbias_nse * gbias_nse * per_s)
+    c = K_COV + 2 * COV_AXIS
+    pp, pv, vv = f[c + COV_PP], f[c + COV_PV], f[c + COV_VV]
+    f[c + COV_PP] = pp + dt * (2.0 * pv + dt * vv)
+    f[c + COV_PV] = pv + dt * vv
+    f[c + COV_VV] = vv + acc_nse * acc_nse * VEL_NOISE_S * dt
     head = int(f[K_RING_HEAD]) + 1
     if head >= RING_N:
         head = 0
@@ -518,7 +635,7 @@ def nav_update(f: Floats, g: Floats, rd: Floats) -> bool:
         f[K_CONST_T] = now
         var = g[G_NOAID_NSE] * g[G_NOAID_NSE]
         for i in range(2):
-            _fuse_position(f, i, f[K_CONST_POS + i] - f[E_X + i], var)
+            _fuse_horizontal(f, i, 0, f[K_CONST_POS + i] - f[E_X + i], var)   # (no tilt to learn from it)
     # --- timeouts (EKF3's setAidingMode) ----------------------------------------------------------------------
     if f[K_AID] != 0.0:
         retry = g[G_RETRY_S]
@@ -559,11 +676,9 @@ def _fuse_gps(f: Floats, g: Floats, rd: Floats, head: int, now: float) -> None:
         # the first fix (or the first after aiding stopped): the horizontal position and the velocity from it
         dx0, dx1 = yn, ye
         dv0, dv1, dv2 = yv0, yv1, yv2
-        for i in range(3):
-            c = K_COV + COV_AXIS * i
-            if i < 2:
-                f[c + COV_PP] = pos_var
-            f[c + COV_PV], f[c + COV_VV] = 0.0, (vel_var if i < 2 else veld_var)
+        for i in range(2):
+            _reset_horizontal(f, i, pos_var, vel_var, (GRAVITY * TILT_INIT) ** 2, (GRAVITY * GBIAS_INIT) ** 2)
+        f[K_COV + 2 * COV_AXIS + COV_PV], f[K_COV + 2 * COV_AXIS + COV_VV] = 0.0, veld_var
         f[K_AID] = 1.0
         f[K_POS_PASS] = f[K_VEL_PASS] = now
         f[K_TR_VEL] = f[K_TR_POS] = 0.0
@@ -577,32 +692,13 @@ def _fuse_gps(f: Floats, g: Floats, rd: Floats, head: int, now: float) -> None:
         pos_ratio = (yn * yn + ye * ye) / (gate_p * gate_p * sp)
         f[K_TR_VEL], f[K_TR_POS] = vel_ratio, pos_ratio
         x0, x1, x2, v0, v1, v2 = f[E_X], f[E_Y], f[E_Z], f[E_VX], f[E_VY], f[E_VZ]
+        # the acceleration errors' corrections (the tilt, and the gyro bias as the tilt's rate), N and E
+        an = ae = dn = de = 0.0
         if vel_ratio < 1.0 or f[K_VEL_TIMEOUT] != 0.0:
-            _fuse_velocity(f, 0, yv0, vel_var)
-            _fuse_velocity(f, 1, yv1, vel_var)
+            an, dn = _fuse_horizontal(f, 0, 1, yv0, vel_var)
+            ae, de = _fuse_horizontal(f, 1, 1, yv1, vel_var)
             _fuse_velocity(f, 2, yv2, veld_var)
             f[K_VEL_PASS] = now
-            # the velocity the GPS gained since its last fix against what the inertial estimate gained over the
-            # same interval (both at the fixes' times): their difference is the tilt error (g x tilt x time)
-            interval = now - f[K_GPS_LAST]
-            if interval < 1.0:
-                dn = (rd[R_GPS_VEL] - f[K_PREV_GPS_V]) - (f[b + KR_VEL] - f[K_PREV_INS_V])
-                de = (rd[R_GPS_VEL + 1] - f[K_PREV_GPS_V + 1]) - (f[b + KR_VEL + 1] - f[K_PREV_INS_V + 1])
-                k = g[G_GPS_TILT] / (GRAVITY * (interval if interval > g[G_DT] else g[G_DT]))
-                rn, re = k * de, -k * dn
-                _rotate_earth(f, rn, re, 0.0)
-                _set_euler(f)
-                # the gyro bias that turning would have taken, in the body frame (R^T r / interval) -- unless the
-                # vehicle accelerated: then a heading error shows in the velocity as a tilt would (EKF3 tells the
-                # two apart by their covariances; taken as bias, it winds the heading off)
-                ins_dn = f[b + KR_VEL] - f[K_PREV_INS_V]
-                ins_de = f[b + KR_VEL + 1] - f[K_PREV_INS_V + 1]
-                still = ins_dn * ins_dn + ins_de * ins_de <= (ACCEL_STILL * interval) * (ACCEL_STILL * interval)
-                kb = g[G_BIAS_GPS] / (interval if interval > g[G_DT] else g[G_DT]) if still else 0.0
-                cr, sr, cp, sp, cy, sy = f[E_CR], f[E_SR], f[E_CP], f[E_SP], f[E_CY], f[E_SY]
-                f[K_BIAS] -= kb * (cp * cy * rn + cp * sy * re)
-                f[K_BIAS + 1] -= kb * ((sr * sp * cy - cr * sy) * rn + (sr * sp * sy + cr * cy) * re)
-                f[K_BIAS + 2] -= kb * ((cr * sp * cy + sr * sy) * rn + (cr * sp * sy - sr * cy) * re)
         if pos_ratio < 1.0 or f[K_POS_TIMEOUT] != 0.0:
             f[K_POS_PASS] = now
             if (f[K_POS_TIMEOUT] != 0.0
@@ -612,18 +708,33 @@ def _fuse_gps(f: Floats, g: Floats, rd: Floats, head: int, now: float) -> None:
                 f[E_Y] += ye - (f[E_Y] - x1)
                 f[E_VX] += yv0 - (f[E_VX] - v0)
                 f[E_VY] += yv1 - (f[E_VY] - v1)
-                f[K_COV + COV_PP], f[K_COV + COV_PV] = pos_var, 0.0
-                f[K_COV + COV_AXIS + COV_PP], f[K_COV + COV_AXIS + COV_PV] = pos_var, 0.0
+                for i in range(2):
+                    h = K_HCOV + HCOV_AXIS * i
+                    _reset_horizontal(f, i, pos_var, vel_var, f[h + HC_AA], f[h + HC_DD])
+                an = ae = dn = de = 0.0
                 f[K_TR_VEL] = f[K_TR_POS] = 0.0
                 f[K_POS_TIMEOUT] = f[K_VEL_TIMEOUT] = 0.0
                 f[K_EV_RESET] += 1.0
             else:
-                _fuse_position(f, 0, yn, pos_var)
-                _fuse_position(f, 1, ye, pos_var)
+                # (the innovations less what the velocity's fusion already moved the position by)
+                a, d = _fuse_horizontal(f, 0, 0, yn - (f[E_X] - x0), pos_var)
+                an, dn = an + a, dn + d
+                a, d = _fuse_horizontal(f, 1, 0, ye - (f[E_Y] - x1), pos_var)
+                ae, de = ae + a, de + d
+        # the tilt: the acceleration error a is g x the tilt's angle (N: about the east axis, E: about north, the other
+        # way); its rate d the gyro bias's, in the body frame (learnt in every flight, manoeuvres too, as EKF3's)
+        if an != 0.0 or ae != 0.0:
+            _rotate_earth(f, ae / GRAVITY, -an / GRAVITY, 0.0)
+            _set_euler(f)
+        if dn != 0.0 or de != 0.0:
+            rn, re = de / GRAVITY, -dn / GRAVITY
+            cr, sr, cp, sp, cy, sy = f[E_CR], f[E_SR], f[E_CP], f[E_SP], f[E_CY], f[E_SY]
+            f[K_BIAS] -= cp * cy * rn + cp * sy * re
+            f[K_BIAS + 1] -= (sr * sp * cy - cr * sy) * rn + (sr * sp * sy + cr * cy) * re
+            f[K_BIAS + 2] -= (cr * sp * cy + sr * sy) * rn + (cr * sp * sy - sr * cy) * re
         dx0, dx1, dx2 = f[E_X] - x0, f[E_Y] - x1, f[E_Z] - x2
         dv0, dv1, dv2 = f[E_VX] - v0, f[E_VY] - v1, f[E_VZ] - v2
         f[E_X], f[E_Y], f[E_Z], f[E_VX], f[E_VY], f[E_VZ] = x0, x1, x2, v0, v1, v2
-    f[K_GPS_LAST] = now
     # the correction moves the estimate and its history since the fix's time alike
     f[E_X] += dx0
     f[E_Y] += dx1
@@ -631,11 +742,6 @@ def _fuse_gps(f: Floats, g: Floats, rd: Floats, head: int, now: float) -> None:
     f[E_VX] += dv0
     f[E_VY] += dv1
     f[E_VZ] += dv2
-    for i in range(3):
-        f[K_PREV_GPS_V + i] = rd[R_GPS_VEL + i]
-    f[K_PREV_INS_V] = f[b + KR_VEL] + dv0       # (the history's row at the fix's time, corrected as below)
-    f[K_PREV_INS_V + 1] = f[b + KR_VEL + 1] + dv1
-    f[K_PREV_INS_V + 2] = f[b + KR_VEL + 2] + dv2
     i = old
     for _ in range(lag + 1):
         b = K_RING + RING_ROW * i
@@ -651,5 +757,6 @@ def _fuse_gps(f: Floats, g: Floats, rd: Floats, head: int, now: float) -> None:
 
 
 #: the functions of this module compiled into the flight core, callees before callers
-COMPILED = (estimate_trig, estimate_sim, record_sensors, _fuse_position, _fuse_velocity, _set_euler, _set_quaternion,
-            _rotate_earth, _mag_yaw_error, _nav_align, _fuse_gps, nav_update, estimate)
+COMPILED = (estimate_trig, estimate_sim, record_sensors, _fuse_position, _fuse_velocity, _predict_horizontal,
+            _fuse_horizontal, _reset_horizontal, _set_euler, _set_quaternion,
+            _rotate_earth, _mag_yaw_error, _nav_align, _fuse_gps, _nav_filter, nav_update, estimate)

@@ -122,7 +122,10 @@ class Batch:
         s[S_PSI] = yaw
         readings = np.zeros(READINGS_LEN)
         sk.sense(s, self.K[i][dynamics.K_G], readings, np.zeros(dynamics.T_LEN))
-        core.estimate(f, g, readings)  # type: ignore[arg-type]   # (a numpy array, as the compiled core takes)
+        if g[core.G_EKF_TYPE] == core.EKF_TYPE_SIM:
+            core.estimate(f, g, readings)  # type: ignore[arg-type]   # (a numpy array, as the compiled core takes)
+        else:       # the filter converged where the vehicle starts, as Firmware.start_in_flight leaves it (these
+            core.nav_converged(f, g, readings)  # type: ignore[arg-type]   # readings have no IMU: no step on them)
         g[core.G_POS_T:core.G_POS_T + 3] = pos
         g[core.G_YAW_T] = core.wrap_pi(f[core.E_YAW])      # Targets.hold of the estimate's heading
 
@@ -149,6 +152,15 @@ class Batch:
     def estimated_positions_ned(self) -> np.ndarray:
         """(n, 3): where each vehicle's navigation filter says it is, NED [m] (what LOCAL_POSITION_NED says)."""
         return self.F[:, [core.E_X, core.E_Y, core.E_Z]].copy()
+
+    def estimated_yaws(self) -> np.ndarray:
+        """(n,): each vehicle's heading as its filter says it [rad] (what ATTITUDE says)."""
+        return self.F[:, core.E_YAW].copy()
+
+    def fly_on_simulator_state(self, rows) -> None:
+        """The vehicles ``rows`` (indices or a mask) fly on the simulator's state from now on (AHRS_EKF_TYPE 10),
+        the others on their sensors and filter."""
+        self.G[rows, core.G_EKF_TYPE] = core.EKF_TYPE_SIM
 
     def fly_to(self, rows, pos_ned) -> None:
         """GUIDED position targets NED [m] for the vehicles ``rows`` (indices), flown as Guided.set_position
