@@ -5,9 +5,10 @@
     python tools/step_response.py --json          # the same as JSON (the flown rows with "flown": true)
     python tools/step_response.py --plot out.png  # Figs. 13-16 (needs the `plot` extra)
 
-Two tables: the paper's steps (the raw target handed to the position controller) and the same steps
-flown as users command them (a GUIDED position target 1 m from the estimate, through GUIDED's shaping,
-with the default sensors and navigation filter: what SET_POSITION_TARGET_LOCAL_NED does).
+Two tables: the paper's steps (the raw target handed to the position controller, the controllers on the
+simulator's state as the paper's model) and the same steps flown as users command them (a GUIDED position
+target 1 m from the estimate, through GUIDED's shaping, with the default sensors and navigation filter:
+what SET_POSITION_TARGET_LOCAL_NED does), measured on the estimate (LOCAL_POSITION_NED), the truth beside.
 Lockstep simulation: the figures are deterministic and independent of the machine.
 """
 
@@ -43,14 +44,17 @@ def _fmt(v: float, spec: str) -> str:
 def flown_table(runs) -> str:
     """The flown steps against the flight-quality goals (sitl.analysis.tuning.GOALS, 5 % overshoot)."""
     from sitl.analysis.tuning import GOALS, OVERSHOOT_GOAL_PCT
-    head = f"{'':12s} {'Desired':>8s} | {'Settling [sec]':^18s} | {'Over-shooting':^18s} | {'Rising [sec]':>12s}"
-    sub = f"{'':12s} {'value':>8s} | {'flown':>8s} {'goal':>9s} | {'flown':>8s} {'goal':>8s} | {'flown':>12s}"
+    head = (f"{'':12s} {'Desired':>8s} | {'Settling [sec]':^18s} | {'Over-shooting':^18s} | {'Rising [sec]':>12s} | "
+            f"{'truth':^23s}")
+    sub = (f"{'':12s} {'value':>8s} | {'flown':>8s} {'goal':>9s} | {'flown':>8s} {'goal':>8s} | {'flown':>12s} | "
+           f"{'settle':>7s} {'over':>6s} {'SS err':>8s}")
     lines = [head, sub, "-" * len(head)]
     for r in runs:
-        m, p = r.metrics, PAPER_TABLE2[r.axis]
+        m, p, t = r.metrics, PAPER_TABLE2[r.axis], r.truth
         lines.append(f"{LABEL[r.axis]:12s} {p['step']:>8s} | {_fmt(m.settle_s, '8.2f')} {'<= ' + format(GOALS[r.axis], 'g'):>9s} | "
                      f"{_fmt(m.overshoot_pct, '7.1f')}% {'<= ' + format(OVERSHOOT_GOAL_PCT, 'g') + '%':>8s} | "
-                     f"{_fmt(m.rise_s, '12.2f')}")
+                     f"{_fmt(m.rise_s, '12.2f')} | {_fmt(t.settle_s, '7.2f')} {_fmt(t.overshoot_pct, '5.1f')}% "
+                     f"{_fmt(t.sse_pct, '7.2f')}%")
     return "\n".join(lines)
 
 
@@ -141,7 +145,8 @@ def main(argv=None) -> int:
         from sitl.app.harness import firmware_params_for
         print(table(runs, firmware_params_for(airframe, shown)))
         print("\nThe same steps flown as users command them (GUIDED position targets from the estimate, "
-              "shaped;\nthe default sensors and navigation filter):\n")
+              "shaped;\nthe default sensors and navigation filter; measured on the estimate, the truth "
+              "beside):\n")
         print(flown_table(flown))
     if args.plot:
         plot(runs, args.plot, f"xquad-sitl step responses ({airframe.name}, {airframe.geometry}, {airframe.fidelity})")

@@ -6,15 +6,21 @@ y +1 m or heading +45 deg -- and records the response in lockstep.
 :func:`step_metrics` reduces a response to Table 2's figures.
 
 Two ways of stepping: the paper's (``flown=False``: the raw target handed to the position controller,
-no path shaping) and the way users command it (``flown=True``: booted, armed and taken off in GUIDED
-with the default sensors and navigation filter, then a position target 1 m from where the estimate
-says the vehicle is, through GUIDED's shaping -- what a SET_POSITION_TARGET_LOCAL_NED does).
+no path shaping, the controllers flying on the simulator's state -- AHRS_EKF_TYPE 10 -- as the paper's
+model knows its state) and the way users command it (``flown=True``: booted, armed and taken off in
+GUIDED with the default sensors and navigation filter, then a position target 1 m from where the
+estimate says the vehicle is, through GUIDED's shaping -- what a SET_POSITION_TARGET_LOCAL_NED does --
+measured on the estimate, what LOCAL_POSITION_NED shows and the target was given in; the truth's
+figures beside, ``StepRun.truth``: they differ by the navigation error, the GPS's resolution of ~1 cm
+included).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, field
+
+import numpy as np
 
 from autopilot.params import ParameterRegistry
 from sitl.app.harness import Harness
@@ -37,49 +43,67 @@ STEP_SIZE = {"altitude": 1.0, "x": 1.0, "y": 1.0, "heading": 45.0}   # [m] or [d
 
 @dataclass(frozen=True)
 class StepMetrics:
-    rise_s: float          # 10 % -> 90 % of the step
-    settle_s: float        # last exit from the +-2 % band, from the step
-    overshoot_pct: float   # peak beyond the step, in % of the step
-    sse_pct: float         # |final value - target| in % of the step (mean over the last 10 %)
+    rise_s: float          # 10 % -> 90 % of the way to the final value
+    settle_s: float        # last exit from the +-2 % band around the final value, from the step
+    overshoot_pct: float   # peak beyond the final value, in % of the way there
+    sse_pct: float         # |final value - target| in % of the step (the final value: the mean over the last 10 %)
 
 
-def _crossing(t, n, i, level):
-    """Linear interpolation of the time where n crosses ``level`` between samples i-1 and i."""
-    if i == 0:
-        return t[0]
-    t0, t1, n0, n1 = t[i - 1], t[i], n[i - 1], n[i]
-    if n1 == n0:
-        return t1
-    return t0 + (level - n0) * (t1 - t0) / (n1 - n0)
+BAND = 0.02                  # the settling band: 2 % of the step (Table 2)
+ANSWERED = 0.5               # a response that ends short of half its step has not answered it
 
 
-def step_metrics(t, y, y0: float, step: float, band: float = 0.02) -> StepMetrics:
-    """Figures of a step response ``y(t)`` from ``y0`` by ``step`` (t = 0 at the step).
+def response_figures(t, y, y0, step, band: float = BAND) -> tuple:
+    """Table 2's figures of many step responses at once: ``y`` (responses, samples) at times ``t`` from the step,
+    each from ``y0`` by ``step`` (responses,); (settle, overshoot, rise, sse) arrays.
 
-    Rise time 10-90 %, settling time into a +-``band`` band (fraction of the
-    step) counted from t = 0, overshoot and steady-state error in % of the step.
-    """
+    As MATLAB's ``stepinfo`` measures them (the paper's figures): against the response's own final value (the
+    mean over its last 10 %) -- rise time 10 -> 90 % of the way there, settling time the last exit from the
+    +-``band`` band around it (in parts of the way), overshoot beyond it -- and the steady-state error
+    between that final value and the target, in % of the step.  A vehicle flying on its GPS ends within the
+    receiver's resolution of the target (1e-7 deg, ~1 cm), which the steady-state error shows and the others
+    do not.  A response that ends short of half the step is measured against the step itself."""
+    t = np.asarray(t, dtype=float)
+    y = np.atleast_2d(np.asarray(y, dtype=float))
+    n = (y - np.asarray(y0, dtype=float).reshape(-1, 1)) / np.asarray(step, dtype=float).reshape(-1, 1)
+    tail = max(1, n.shape[1] // 10)
+    final = n[:, -tail:].mean(axis=1)
+    sse = np.abs(final - 1.0) * 100.0
+    ref = np.where(final > ANSWERED, final, 1.0)
+    m = n / ref[:, None]                                          # 0 -> 1 at the final value
+    rows = np.arange(m.shape[0])
+    last = m.shape[1] - 1
+
+    def crossing(i: np.ndarray, level: np.ndarray) -> np.ndarray:
+        """The time ``m`` crosses ``level`` between samples i - 1 and i (interpolated)."""
+        j = np.maximum(i - 1, 0)
+        m0, m1 = m[rows, j], m[rows, i]
+        frac = np.divide(level - m0, m1 - m0, out=np.ones_like(m0), where=m1 != m0)
+        return np.where(i == 0, t[0], t[j] + np.clip(frac, 0.0, 1.0) * (t[i] - t[j]))
+
+    def first(level: float) -> np.ndarray:
+        above = m >= level
+        return np.where(above.any(axis=1), crossing(np.argmax(above, axis=1), np.full(len(m), level)), np.inf)
+
+    rise = first(0.9) - first(0.1)
+    outside = np.abs(m - 1.0) > band
+    last_out = np.where(outside.any(axis=1), last - np.argmax(outside[:, ::-1], axis=1), -1)
+    nxt = np.minimum(last_out + 1, last)
+    level = np.where(m[rows, np.maximum(last_out, 0)] > 1.0, 1.0 + band, 1.0 - band)
+    settle = np.where(last_out < 0, t[0], np.where(last_out >= last, np.inf, crossing(nxt, level)))
+    overshoot = np.maximum(0.0, m.max(axis=1) - 1.0) * 100.0
+    return settle, overshoot, rise, sse
+
+
+def step_metrics(t, y, y0: float, step: float, band: float = BAND) -> StepMetrics:
+    """Table 2's figures of one step response ``y(t)`` from ``y0`` by ``step`` (t = 0 at the step):
+    :func:`response_figures`'s."""
     if len(t) != len(y) or len(t) < 2:
         raise ValueError("t and y must have the same length, at least 2")
     if step == 0 or not math.isfinite(step):
         raise ValueError(f"step must be finite and non-zero, got {step!r}")
-    n = [(v - y0) / step for v in y]
-    i10 = next((i for i, v in enumerate(n) if v >= 0.1), None)
-    i90 = next((i for i, v in enumerate(n) if v >= 0.9), None)
-    rise = math.inf if i10 is None or i90 is None else _crossing(t, n, i90, 0.9) - _crossing(t, n, i10, 0.1)
-    last_out = max((i for i, v in enumerate(n) if abs(v - 1.0) > band), default=None)
-    if last_out is None:
-        settle = t[0]
-    elif last_out == len(n) - 1:
-        settle = math.inf
-    else:
-        nxt = last_out + 1
-        level = 1.0 + band if n[last_out] > 1.0 else 1.0 - band
-        settle = _crossing(t, n, nxt, level)
-    overshoot = max(0.0, max(n) - 1.0) * 100.0
-    tail = n[-max(1, len(n) // 10):]
-    sse = abs(sum(tail) / len(tail) - 1.0) * 100.0
-    return StepMetrics(rise, settle, overshoot, sse)
+    settle, overshoot, rise, sse = response_figures(t, [y], [y0], [step], band)
+    return StepMetrics(float(rise[0]), float(settle[0]), float(overshoot[0]), float(sse[0]))
 
 
 @dataclass
@@ -93,6 +117,7 @@ class StepRun:
     rotor_max: float = 0.0                         # highest rotor command [rad/s]
     saturated_steps: int = 0                       # loop periods with any mixer limit active
     metrics: StepMetrics | None = None
+    truth: StepMetrics | None = None               # a flown step's figures on the simulator's truth
 
     def row(self) -> dict:
         return {"axis": self.axis, **(asdict(self.metrics) if self.metrics is not None else {})}
@@ -109,18 +134,27 @@ def run_step(axis: str, airframe: Airframe | None = None, params: ParameterRegis
     see the module's docstring)."""
     if axis not in AXES:
         raise ValueError(f"axis must be one of {', '.join(AXES)}, got {axis!r}")
+    if not flown:
+        own = ParameterRegistry.from_defaults()
+        if params is not None:
+            own.update(params.values())
+        own.set("AHRS_EKF_TYPE", 10)         # (the paper's model knows its state)
+        params = own
     h = Harness(airframe, params, firmware_airframe=firmware_airframe)
     fw = h.firmware
     size = STEP_SIZE[axis]
     read = {"altitude": lambda s: -s.z, "x": lambda s: s.x, "y": lambda s: s.y,       # altitude up [m]
             "heading": lambda s: math.degrees(s.psi)}[axis]                            # the unwrapped state
+    e = fw.est
+    estimated = {"altitude": lambda: -e.z, "x": lambda: e.x, "y": lambda: e.y,
+                 "heading": lambda: math.degrees(e.yaw)}[axis]
+    truth: list = []
     if flown:
         h.run_for(0.1)
         for ok, why in (fw.set_mode(GUIDED), fw.arm(False), fw.takeoff(altitude)):
             if not ok:
                 raise RuntimeError(f"flown step: {why}")
         h.run_for(altitude / 2.0 + FLOWN_SETTLE_S)
-        e = fw.est
         here, yaw = (e.x, e.y, e.z), e.yaw
         target = {"altitude": (e.x, e.y, e.z - size), "x": (e.x + size, e.y, e.z),
                   "y": (e.x, e.y + size, e.z), "heading": here}[axis]
@@ -135,13 +169,23 @@ def run_step(axis: str, airframe: Airframe | None = None, params: ParameterRegis
                   "y": (0.0, size, -altitude), "heading": start}[axis]
         fw.set_position_target(target, math.radians(size) if axis == "heading" else 0.0)
     run = StepRun(axis)
-    run.y0 = read(h.vehicle.state)
+    run.y0 = estimated() if flown else read(h.vehicle.state)
     run.target = run.y0 + size
+    truth0 = read(h.vehicle.state)
     t0 = h.time_us
+    heading = [run.y0]
 
     def record(hh: Harness) -> None:
         run.t.append((hh.time_us - t0) * 1e-6)
-        run.y.append(read(hh.vehicle.state))
+        if flown:
+            y = estimated()
+            if axis == "heading":       # (the estimate's yaw wraps: unwrapped as it goes)
+                y = heading[0] + (y - heading[0] + 180.0) % 360.0 - 180.0
+                heading[0] = y
+            run.y.append(y)
+            truth.append(read(hh.vehicle.state))
+        else:
+            run.y.append(read(hh.vehicle.state))
         speeds = hh.commands.rotor_speed
         run.rotor_min = min(run.rotor_min, min(speeds))
         run.rotor_max = max(run.rotor_max, max(speeds))
@@ -150,6 +194,8 @@ def run_step(axis: str, airframe: Airframe | None = None, params: ParameterRegis
 
     h.run_for(duration, record)
     run.metrics = step_metrics(run.t, run.y, run.y0, size)
+    if flown:
+        run.truth = step_metrics(run.t, truth, truth0, size)
     return run
 
 

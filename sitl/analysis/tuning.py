@@ -3,11 +3,13 @@ robust set of vehicles within the flight-quality goals, in Table 2's four step r
 
 The robust set (:func:`robust_set`): the default airframe nominal, with its mass and inertia 20 % off either
 way (the firmware still set up for the nominal vehicle), in the plus geometry (the firmware set up for it), and
-in a steady wind with gusts -- every one on the default sensor models, flying on the navigation filter
-(:class:`sitl.core.batch.Batch` with ``sensors=True``).  Each member flies the four steps of Table 2 from a hover
-(altitude +1 m, x +1 m, y +1 m, heading +45 deg) and the x and y steps flown as users command them (GUIDED
-position targets 1 m from the estimate, shaped: :meth:`sitl.core.batch.Batch.fly_to`), one vehicle each, all
-members and all candidates of a generation in one batch.
+in a steady wind with gusts.  Each member flies the four steps of Table 2 from a hover (altitude +1 m, x +1 m,
+y +1 m, heading +45 deg; the controllers on the simulator's state, AHRS_EKF_TYPE 10, as the paper's model knows
+its state) and the x and y steps flown as users command them (GUIDED position targets 1 m from the estimate,
+shaped: :meth:`sitl.core.batch.Batch.fly_to`; on the default sensor models and the navigation filter,
+:class:`sitl.core.batch.Batch` with ``sensors=True``, measured on the estimate as LOCAL_POSITION_NED shows
+it), one vehicle each, all members and all candidates of a generation in one batch
+(:mod:`sitl.analysis.step_response` measures the same way).
 
 The search (:func:`tune`) is a (1+lambda) evolution strategy in the logarithms of the gains of
 :data:`GAINS` (rate, angle, position and altitude loops; the I terms keep their ratio to P): each generation
@@ -34,9 +36,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from autopilot.params import ParameterRegistry
-from sitl.analysis.step_response import AXES, STEP_SIZE
+from sitl.analysis.step_response import AXES, BAND, STEP_SIZE, response_figures
 from sitl.core.batch import Batch
 from sitl.world.airframe import Airframe, load_airframe
+from sitl.world.dynamics import S_PSI, S_X, S_Y, S_Z
 
 GOALS = {"altitude": 2.0, "x": 3.0, "y": 3.0, "heading": 1.5}     # settling [s] (the issue's flight quality)
 #: the steps flown as users command them (GUIDED position targets from the estimate, shaped: Batch.fly_to),
@@ -48,7 +51,6 @@ FLOWN_AXES = ("x flown", "y flown")
 TUNE_AXES = AXES + FLOWN_AXES
 GOALS.update({name: GOALS[name.split()[0]] for name in FLOWN_AXES})
 OVERSHOOT_GOAL_PCT, SSE_GOAL_PCT = 5.0, 2.0        # (settled in the 2 % band implies the error within 2 %)
-BAND = 0.02                                                      # the settling band: 2 % of the step (Table 2)
 SATURATION_GOAL_PCT = 0.5         # the mixer at a limit for at most 0.5 % of the time after a step
 SAMPLE_PERIODS = 4                                               # a response sample every 4 loop periods (10 ms)
 
@@ -115,27 +117,6 @@ class Figures:
     horizon_s: float = math.inf          # how long the responses were flown after the step
 
 
-def response_figures(t: np.ndarray, y: np.ndarray, y0: np.ndarray, step: np.ndarray) -> tuple:
-    """:func:`sitl.analysis.step_response.step_metrics` over many responses at once: ``y`` (vehicles, samples) from
-    ``y0`` by ``step`` (vehicles,), samples at times ``t`` from the step; (settle, overshoot, rise, sse)."""
-    n = (y - y0[:, None]) / step[:, None]                       # normalised: 0 -> 1
-    outside = np.abs(n - 1.0) > BAND
-    last_out = np.where(outside.any(axis=1), outside.shape[1] - 1 - np.argmax(outside[:, ::-1], axis=1), -1)
-    settle = np.where(last_out < 0, 0.0, t[np.minimum(last_out + 1, len(t) - 1)])
-    settle = np.where(last_out >= len(t) - 1, np.inf, settle)
-    overshoot = np.maximum(0.0, n.max(axis=1) - 1.0) * 100.0
-
-    def first_time(level: float) -> np.ndarray:
-        above = n >= level
-        idx = np.argmax(above, axis=1)
-        return np.where(above.any(axis=1), t[idx], np.inf)
-
-    rise = first_time(0.9) - first_time(0.1)
-    tail = max(1, len(t) // 10)
-    sse = np.abs(n[:, -tail:].mean(axis=1) - 1.0) * 100.0
-    return settle, overshoot, rise, sse
-
-
 def _fly(candidates: Sequence[dict], members: Sequence[Member], duration_s: float, settle_before_s: float,
          seed: int) -> tuple:
     """Every candidate on every member, the steps of :data:`TUNE_AXES` each, in one batch: (t, responses
@@ -154,8 +135,11 @@ def _fly(candidates: Sequence[dict], members: Sequence[Member], duration_s: floa
                 seeds.append([seed, mi, ai])            # (the same noise and gusts for every candidate)
     b = Batch(n, airframes=airframes, params=params, firmware_airframe=firmware, winds_ned=winds,
               turbulence=turb, seeds=seeds, sensors=True)
+    axis_of = np.tile(np.arange(a), c * m)
+    paper = np.array([TUNE_AXES[i] not in FLOWN_AXES for i in axis_of])
+    b.fly_on_simulator_state(paper)          # (Table 2's steps: on the simulator's state)
     b.run(settle_before_s)
-    r = fly_steps(b, np.tile(np.arange(a), c * m), duration_s)
+    r = fly_steps(b, axis_of, duration_s)
     return r.t, r.ys, r.y0, r.step, r.failed, r.saturated_pct
 
 
@@ -183,7 +167,7 @@ def fly_steps(b: Batch, axis_of: np.ndarray, duration_s: float, tilt: bool = Fal
     max_tilt = np.zeros(n) if tilt else None
     for j in range(samples):
         b.step(SAMPLE_PERIODS)
-        ys[:, j] = read(b.S)
+        ys[:, j] = read(b)
         if max_tilt is not None:
             np.maximum(max_tilt, np.arccos(np.clip(np.cos(b.S[:, 0]) * np.cos(b.S[:, 2]), -1.0, 1.0)),
                        out=max_tilt)
@@ -212,7 +196,7 @@ def evaluate_traces(gains: dict, member: Member, duration_s: float = 9.0, settle
     return t, ys - y0[:, None]
 
 
-def step_targets(b: Batch, axis_of: np.ndarray) -> tuple[Callable[[np.ndarray], np.ndarray], np.ndarray, np.ndarray]:
+def step_targets(b: Batch, axis_of: np.ndarray) -> tuple[Callable[[Batch], np.ndarray], np.ndarray, np.ndarray]:
     """Step each vehicle of a batch hovering at 10 m over home on its axis (an index of :data:`TUNE_AXES`):
     Table 2's as raw targets, the flown ones as GUIDED targets 1 m from the estimate (:meth:`Batch.fly_to`):
     (the reader of the stepped quantities, their values before the step, the steps)."""
@@ -232,7 +216,7 @@ def step_targets(b: Batch, axis_of: np.ndarray) -> tuple[Callable[[np.ndarray], 
         else:
             yaws[i] = math.radians(STEP_SIZE["heading"])
     read = _reader(axis_of)
-    y0 = read(b.S)
+    y0 = read(b)
     b.set_targets(targets, yaws)         # (the flown ones' path then moves theirs)
     if flown.any():
         b.fly_to(np.flatnonzero(flown), targets[flown])
@@ -240,15 +224,23 @@ def step_targets(b: Batch, axis_of: np.ndarray) -> tuple[Callable[[np.ndarray], 
     return read, y0, np.array([STEP_SIZE[axis] for axis in base])
 
 
-def _reader(axis_of: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
-    """The stepped quantity of each vehicle from the batch's states: altitude up [m], x, y [m], heading [deg]
-    (the state's unwrapped yaw)."""
+def _reader(axis_of: np.ndarray) -> Callable[[Batch], np.ndarray]:
+    """The stepped quantity of each vehicle of a batch: altitude up [m], x, y [m], heading [deg] -- Table 2's
+    from the simulator's state (the unwrapped yaw), the flown ones' from the estimate (LOCAL_POSITION_NED's)."""
     base = [TUNE_AXES[i].split()[0] for i in axis_of]
-    column = np.array([{"altitude": 10, "x": 6, "y": 8, "heading": 4}[axis] for axis in base])
+    flown = np.array([TUNE_AXES[i] in FLOWN_AXES for i in axis_of])
+    column = np.array([{"altitude": S_Z, "x": S_X, "y": S_Y, "heading": S_PSI}[axis] for axis in base])
+    estimated = np.array([{"altitude": 2, "x": 0, "y": 1, "heading": 3}[axis] for axis in base])
     sign = np.array([-1.0 if axis == "altitude" else 1.0 for axis in base])
     scale = np.array([math.degrees(1.0) if axis == "heading" else 1.0 for axis in base])
     rows = np.arange(len(axis_of))
-    return lambda S: S[rows, column] * sign * scale
+
+    def read(b: Batch) -> np.ndarray:
+        if not flown.any():
+            return b.S[rows, column] * sign * scale
+        e = np.column_stack([b.estimated_positions_ned(), b.estimated_yaws()])    # (N, E, D, yaw)
+        return np.where(flown, e[rows, estimated], b.S[rows, column]) * sign * scale
+    return read
 
 
 def ratios(fig: Figures) -> np.ndarray:
