@@ -356,7 +356,7 @@ def test_gps_fixes_carry_the_receivers_integers_and_simstate_truncates_as_arduco
 #: ArduCopter SITL's hover (GUIDED at 10 m, 10 s after reaching it, 20 s windows sampled at 10 Hz): the north
 #: sigma of SIMSTATE (the truth, in its 1e-7 deg integers) and of LOCAL_POSITION_NED (the estimate), and the
 #: distinct GPS_RAW_INT fixes in 100 samples -- issue 25's figures; measured again side by side (2026-12-24,
-#: 4.7.0-dev, five windows over MAVLink): 5.2-5.4 mm, 1.9-2.0 mm, 6 fixes (this vehicle: 5.3-5.4, 1.3-1.8, 4)
+#: 4.7.0-dev, five runs over MAVLink): 5.4 mm, 2.0 mm, 5.2 fixes (this vehicle: 5.3, 1.6, 3.9)
 ARDUCOPTER_HOVER = {"simstate_mm": 5.0, "estimate_mm": 2.0, "fixes": 5.0}
 
 

@@ -106,6 +106,10 @@ def test_tune_tool_writes_a_parm_file_and_prints_table_2_for_each_member(tmp_pat
     p = ParameterRegistry.from_defaults()
     apply_param_file(p, str(out))
     assert set(TUNED_NAMES) <= {line.split()[0] for line in out.read_text().splitlines() if not line.startswith("#")}
+    # the header is the command that repeats the run exactly, whatever the budget stopped it at
+    assert out.read_text().splitlines()[0].startswith(
+        "# tools/tune.py --set quick --seed 1 --population 2 --duration 6.0 --settle-before 4.0 --budget inf "
+        "--generations 1: worst ratio to a goal ")
     bad = subprocess.run([sys.executable, "tools/tune.py", "--params", str(tmp_path / "missing.parm")], cwd=ROOT,
                          capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "missing.parm" in bad.stderr

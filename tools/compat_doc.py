@@ -206,12 +206,12 @@ VEHICLE = {
                       " no lanes, no GSF yaw, no wind or magnetic-field states; AHRS_EKF_TYPE 10 flies on the simulator's "
                       "state. EKF3's 10 s of GPS checks before it uses the GPS are SIM_EKF_DELAY (0 by default: a departure"
                       " that lets tests arm at once). On ArduPilot SITL's sensors it hovers as EKF3 does (GUIDED at 10 m, "
-                      "north sigma over MAVLink: SIMSTATE 5.3-5.4 mm, LOCAL_POSITION_NED 1.3-1.8 mm, 4 distinct fixes in "
-                      "100 GPS_RAW_INT; ArduCopter SITL side by side 5.2-5.4 mm, 1.9-2.0 mm, 6) and lags the gyros' drift "
-                      "as EKF3 does (the estimated velocity ~1.5 cm/s off in a hover; ArduCopter's 1.3-1.8 cm/s); east it "
-                      "moves less than ArduCopter (SIMSTATE 4.4-6.7 mm against 7.7-9.8, LOCAL_POSITION_NED 1.1-2.3 mm "
-                      "against 2.9-3.6): this vehicle's position gains are stiffer (with ArduCopter's PSC gains its "
-                      "LOCAL_POSITION_NED moves 1.5x more). A GPS1_DELAY_MS well above the receiver's lag misleads its"
+                      "10 s after reaching it, over MAVLink, five runs each: north sigma of SIMSTATE 5.3 mm (4.1-6.3), of "
+                      "LOCAL_POSITION_NED 1.6 mm (1.1-2.1), 3.9 distinct fixes in 100 GPS_RAW_INT; ArduCopter SITL side "
+                      "by side 5.4 mm (4.3-6.4), 2.0 mm (1.6-2.7), 5.2) and lags the gyros' drift as EKF3 does (the "
+                      "estimated velocity ~1.5 cm/s off in a hover; ArduCopter's 1.3-1.8 cm/s); east it moves less "
+                      "(SIMSTATE 5.5 mm against 8.9, LOCAL_POSITION_NED 1.7 mm against 3.4): ArduCopter's east wanders "
+                      "more than its north, this one's as its north. A GPS1_DELAY_MS well above the receiver's lag misleads its"
                       ' tilt in manoeuvres (150 ms over it, five minutes of 20 m legs: a 4 deg tilt error, the hover '
                       'unharmed)'),
     "EKF failsafe": (YES, "FS_EKF_ACTION, FS_EKF_THRESH, 'EKF variance', 'EKF Failsafe: changed to LAND Mode', LAND "

@@ -162,8 +162,13 @@ def main(argv: list[str] | None = None) -> int:
                   sigma=args.sigma, seed=args.seed, budget_s=args.budget, duration_s=args.duration,
                   settle_before_s=args.settle_before, fixed=fixed, progress=progress)
     print(report(result))
-    header = [f"tools/tune.py --set {args.set} --seed {args.seed}" + (f" --fix {','.join(fixed)}" if fixed else "")
-              + ": worst ratio to a goal "
+    # (the command that repeats the run: its start, its settings, and the generations it reached whatever the budget)
+    settings = "".join(f" --{name.replace('_', '-')} {getattr(args, name)}" for name in ("population", "sigma", "duration",
+                                                                                      "settle_before")
+                       if getattr(args, name) != ap.get_default(name))
+    header = [f"tools/tune.py --set {args.set} --seed {args.seed}" + (f" --params {args.params}" if args.params else "")
+              + (f" --fix {','.join(fixed)}" if fixed else "") + settings
+              + f" --budget inf --generations {result.generations}: worst ratio to a goal "
               f"{ratios(result.best_figures).max():.3f} over {len(result.members)} members"]
     Path(args.out).write_text(parm_text(result.best, header))
     print(f"\nwrote {args.out} ({len(TUNED_NAMES)} parameters)")
