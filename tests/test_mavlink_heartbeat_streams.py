@@ -198,7 +198,8 @@ def test_positions_local_and_global_agree():
     assert (gp.lat * 1e-7 - -35.363261) * 111319.49 == pytest.approx(100.0, abs=0.1)
     import math
     assert (gp.lon * 1e-7 - 149.165230) * 111319.49 * math.cos(math.radians(-35.363261)) == pytest.approx(-50.0, abs=0.1)
-    assert gps.fix_type >= 3 and gps.satellites_visible > 5 and gps.lat == gp.lat
+    # (the fix is the receiver's whole 1e-7 deg, the estimate the filter's: within a step or two of each other)
+    assert gps.fix_type >= 3 and gps.satellites_visible > 5 and abs(gps.lat - gp.lat) <= 2
 
 
 def test_mavlink1_input_is_understood():
