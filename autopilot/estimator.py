@@ -107,7 +107,8 @@ def configure_filter(fast: core.FastLoop, p: ParamSource, origin: Location) -> N
         core.G_ORIGIN: origin.lat_deg, core.G_ORIGIN + 1: origin.lon_deg, core.G_ORIGIN + 2: origin.alt_amsl,
         core.G_LAT_M: north, core.G_LON_M: east, core.G_DECL: decl,
         core.G_YAW_P: YAW_P, core.G_BIAS_I: BIAS_I,
-        core.G_GYRO_NSE: _within(p["EK3_GYRO_P_NSE"], 0.0001, 0.1), core.G_GBIAS_NSE: _within(p["EK3_GBIAS_P_NSE"], 0.00001, 0.001),
+        # (EKF3's constrain_ftype(_gyrNoise, 0, 1) and (_gyroBiasProcessNoise, 0, 1): the documented ranges are metadata)
+        core.G_GYRO_NSE: _within(p["EK3_GYRO_P_NSE"], 0.0, 1.0), core.G_GBIAS_NSE: _within(p["EK3_GBIAS_P_NSE"], 0.0, 1.0),
         core.G_TAU_OUT: _within(0.01 * p["EK3_TAU_OUTPUT"], 0.1, 0.5),     # (EKF3's constrain)
         # EKF3 constrains its noises and takes its gates as at least one standard deviation (NavEKF3_core's
         # constrain_ftype(_gpsHorizVelNoise, 0.05, 5), MAX(0.01 * _gpsVelInnovGate, 1), ...): so may we

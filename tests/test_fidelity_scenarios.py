@@ -393,3 +393,19 @@ def test_a_hover_moves_as_arducopters_within_twice_its_figures():
         mean = sum(figures[key]) / len(figures[key])
         assert reference / 2.0 <= mean <= reference * 2.0, (key, figures[key])
     assert hover() == rows
+
+
+def test_the_filters_process_noises_are_taken_as_ekf3_constrains_them_not_by_their_documented_ranges():
+    """EK3_GYRO_P_NSE and EK3_GBIAS_P_NSE reach the filter as EKF3 constrains them (0..1); their documented ranges
+    are a ground station's metadata, as ArduCopter's (a value past them is stored and flown)."""
+    from autopilot import core
+
+    h = Harness()
+    fw = h.firmware
+    fw.params.update({"EK3_GYRO_P_NSE": 0.5, "EK3_GBIAS_P_NSE": 0.005})
+    fw.apply_param_changes()
+    g = fw.fast.g
+    assert g[core.G_GYRO_NSE] == pytest.approx(0.5) and g[core.G_GBIAS_NSE] == pytest.approx(0.005)
+    fw.params.update({"EK3_GYRO_P_NSE": 3.0, "EK3_GBIAS_P_NSE": -1.0})
+    fw.apply_param_changes()
+    assert (g[core.G_GYRO_NSE], g[core.G_GBIAS_NSE]) == (1.0, 0.0)
