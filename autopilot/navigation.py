@@ -114,16 +114,21 @@ class StraightLinePath:
 
     @property
     def done(self) -> bool:
+        """The reference has reached the end: passed it, or -- a jerk-limited line stopping there, whose
+        reference passes the end and comes back (GUIDED's) -- arrived."""
+        q = self.q
+        if q[core.Q_JERK] > 0.0 and q[core.Q_END_SPEED] <= 0.0:
+            return self.arrived()
         return bool(self.s >= self.length)
 
     def near_end(self) -> bool:
         """The reference is at the end, or so close that the next advance may put it there."""
-        return bool(self.length - self.s <= core.ARRIVED_M)
+        return bool(core.path_arriving(self.q, 0))
 
     def arrived(self) -> bool:
         """The reference is at the end (advance() keeps it there, at the end speed)."""
         q = self.q
-        return self.near_end() and (q[core.Q_V] <= core.ARRIVED_MPS or q[core.Q_END_SPEED] > 0.0)
+        return self.near_end() and (abs(q[core.Q_V]) <= core.ARRIVED_MPS or q[core.Q_END_SPEED] > 0.0)
 
     def advance(self, dt: float) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """Move the reference by ``dt``; return (position NED, velocity NED)."""

@@ -56,6 +56,29 @@ def test_a_line_flown_through_keeps_its_end_speed_and_a_paused_line_stops_on_it(
     assert speeds[-1] < 0.01 and not paused.done and positions[-1][0] < 100.0
 
 
+def test_a_jerk_limited_line_passes_its_end_and_comes_back_as_arducopters_guided_target():
+    """GUIDED's shaped target (AC_PosControl::input_pos_xyz -> shape_pos_vel_accel_xy, PSC_JERK_XY 5 m/s^3,
+    WPNAV_ACCEL 2.5 m/s^2): underdamped as ArduCopter's -- a 1 m move passes the end by ~4 % (ArduCopter 4.7
+    SITL's logged PSCE target: 4.2-4.4 %), turns back smoothly (no jump to the end at speed), and is done
+    only once it arrives at rest on the end."""
+    line = StraightLinePath((0.0, 0.0, -10.0), (1.0, 0.0, -10.0), 5.0, 2.5, 1.5, 2.5, 1.0, jerk_xy=5.0)
+    north, v_north, done = [], [], []
+    for _ in range(int(10.0 / DT)):
+        pos, vel = line.advance(DT)
+        north.append(pos[0])
+        v_north.append(vel[0])
+        done.append(line.done)
+    assert 1.035 <= max(north) <= 1.05 and min(v_north) < -0.02     # past the end, then back towards it
+    passed = next(i for i, n in enumerate(north) if n > 1.0)
+    assert v_north[passed] > 0.05 and not done[passed]               # it crossed the end moving, not snapped
+    steps = [abs(b - a) for a, b in zip(north, north[1:])]
+    assert max(steps) <= 0.7 * DT                                    # no jump anywhere: at most its speed
+    first_done = done.index(True)
+    assert all(done[first_done:]) and abs(north[first_done] - 1.0) <= 0.005    # at rest within 5 mm: done,
+    assert north[first_done + 1] == 1.0 and v_north[first_done + 1] == 0.0    # and on the end from then on
+    assert line.arrived() and north[-1] == 1.0 and v_north[-1] == 0.0
+
+
 def test_a_circle_keeps_its_radius_and_its_rate_within_speed_and_acceleration():
     c = CirclePath((10.0, 5.0), 20.0, math.radians(20.0), 5.0, 1.0, start_angle=0.0)
     for _ in range(int(60 / DT)):

@@ -5,7 +5,8 @@ import math
 
 import pytest
 
-from sitl.analysis.step_response import AXES, run_step, step_metrics
+from sitl.analysis.step_response import AXES, reference_step, run_step, step_metrics
+from sitl.analysis.tuning import FLOWN_TRACKING_S, flown_goal_s
 from sitl.world.airframe import load_airframe
 
 DT = 1e-3
@@ -92,21 +93,31 @@ def test_default_gains_meet_the_targets(axis, nominal_runs):
     assert run.saturated_steps <= 0.005 * len(run.t)            # the tuner's goal: a limit <= 0.5 % of the time
 
 
-#: the flown steps' settling [s]: the goals, but for y -- 3 s missed by ~0.15 s: ArduCopter's navigation error
-#: (its filter's lag behind the gyros' drift holds the estimate ~1 cm off the target, on this vehicle against
-#: y's overshoot; ArduCopter SITL's own estimate takes 7-8 s into the band) -- see the README's compatibility
-FLOWN_LIMITS = {**LIMITS, "y": 3.5}
+def test_guideds_reference_alone_passes_a_1_m_target_and_comes_back_as_arducopters():
+    """The shaped path of a GUIDED position target 1 m off (no vehicle): AP_Math's shape_pos_vel_accel, whose
+    speed loop is twice as fast as its position loop, passes the target by 4.3 % and settles into the 2 %
+    band in ~4.4 s -- ArduCopter 4.7 SITL's logged target (PSCE): 4.2-4.4 % past at 3.4 s -- and no vehicle
+    that follows it settles sooner, so the flown x and y steps are held to it (tuning.flown_goal_s); the
+    vertical one is not jerk-limited and ends in an exponential tail."""
+    for axis in ("x", "y"):
+        ref = reference_step(axis)
+        assert ref is not None and 4.0 <= ref.overshoot_pct <= 4.6 and 4.1 <= ref.settle_s <= 4.6, ref
+        assert flown_goal_s(axis) == pytest.approx(ref.settle_s + FLOWN_TRACKING_S)
+    up = reference_step("altitude")
+    assert up is not None and up.overshoot_pct == 0.0 and flown_goal_s("altitude") == LIMITS["altitude"]
+    assert reference_step("heading") is None and flown_goal_s("heading") == LIMITS["heading"]
 
 
 @pytest.mark.parametrize("axis", AXES)
 def test_the_steps_flown_as_users_command_them_meet_the_targets(axis):
     """A GUIDED position target 1 m from the estimate (what SET_POSITION_TARGET_LOCAL_NED does), through
     GUIDED's jerk-limited shaping, on the default sensors and navigation filter, measured on the estimate
-    (LOCAL_POSITION_NED): the paper's steps' goals (the unshaped path of before overshot x and y by 18 %,
-    ArduCopter's default tune 4.5 %), the truth's overshoot within them too."""
+    (LOCAL_POSITION_NED): within 5 % overshoot (the unshaped path of before overshot x and y by 18 %,
+    ArduCopter's default tune 4.5 %, its reference alone 4.3 %), the truth's overshoot too, and settled
+    within FLOWN_TRACKING_S of the reference (x, y) or Table 2's goals (altitude, heading)."""
     run = run_step(axis, flown=True)
     m = run.metrics
-    assert m.settle_s <= FLOWN_LIMITS[axis]
+    assert m.settle_s <= flown_goal_s(axis)
     assert m.overshoot_pct <= 5.0 and run.truth is not None and run.truth.overshoot_pct <= 5.0
     assert m.sse_pct < 1.0 and run.truth.sse_pct < 2.5           # (the truth: within the GPS's 1 cm steps)
 

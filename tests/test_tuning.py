@@ -12,7 +12,6 @@ from autopilot.params import ParameterRegistry
 from sitl.analysis.step_response import step_metrics
 from sitl.analysis.tuning import (
     GAINS,
-    TUNE_AXES,
     TUNED_NAMES,
     evaluate,
     gains_of,
@@ -56,9 +55,8 @@ def test_the_robust_set_perturbs_mass_inertia_geometry_and_wind():
 def test_from_slow_position_and_heading_gains_it_finds_gains_within_the_goals():
     """Position and velocity P at 0.55x of the shipped gains: x and y settle too slowly on the quick set
     (nominal, and the heavier vehicle in gusty wind); a short search (within its 2x span) brings every step
-    within the goals (the rate loops held, as the shipped tune holds them) -- but the flown y's settling,
-    within 3.5 s of its 3 s (the navigation error of ArduCopter's filter: tests/test_step_response.py's
-    FLOWN_LIMITS) -- and the same seed finds the same gains."""
+    within the goals (the rate loops held, as the shipped tune holds them), and the same seed finds the same
+    gains."""
     p = ParameterRegistry.from_defaults()
     start = {**gains_of(p), "PSC_POSXY_P": p["PSC_POSXY_P"] * 0.55, "PSC_VELXY_P": p["PSC_VELXY_P"] * 0.55}
     members = robust_set("quick")
@@ -68,8 +66,7 @@ def test_from_slow_position_and_heading_gains_it_finds_gains_within_the_goals():
     assert all(result.best[n] == start[n] for n in ("ATC_RAT_RLL_P", "ATC_RAT_PIT_I", "ATC_RAT_YAW_P"))
     assert ratios(result.start_figures).max() > 1.0                   # the start misses the goals...
     worst = ratios(result.best_figures)[0].max(axis=(0, 2))           # ...the tune is within them (per axis)
-    limit = np.array([3.5 / 3.0 if axis == "y flown" else 1.0 for axis in TUNE_AXES])
-    assert (worst <= limit).all() and result.best_cost < result.start_cost, worst
+    assert (worst <= 1.0).all() and result.best_cost < result.start_cost, worst
     assert result.best["PSC_POSXY_P"] > start["PSC_POSXY_P"]
     again = evaluate([result.best], members, 8.0, 5.0, 4)
     assert (again.settle_s == result.best_figures.settle_s).all()       # deterministic

@@ -39,7 +39,9 @@ MODES = {
     "ACRO": (PARTIAL, "body-rate sticks, trainer, expo; no air mode, no ACRO_OPTIONS"),
     "ALT_HOLD": (YES, ""),
     "AUTO": (YES, "the mission items below"),
-    "GUIDED": (YES, "position, velocity, acceleration and attitude targets, takeoff"),
+    "GUIDED": (YES, "position, velocity, acceleration and attitude targets, takeoff; a position target shaped as "
+                    "AC_PosControl::input_pos_xyz shapes it (PSC_JERK_XY, WPNAV_ACCEL): the target passes a 1 m move "
+                    "by 4.3 % and comes back, as ArduCopter's"),
     "LOITER": (PARTIAL, "sticks to velocity; no LOIT_BRK_* braking shape"),
     "RTL": (YES, "rally points; no terrain following"),
     "CIRCLE": (YES, ""),

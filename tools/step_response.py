@@ -23,7 +23,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))   # run from a checkout without installing
 
 from autopilot.params import ParameterError, ParameterRegistry  # noqa: E402
-from sitl.analysis.step_response import AXES, PAPER_TABLE2, STEP_SIZE, run_step  # noqa: E402
+from sitl.analysis.step_response import AXES, PAPER_TABLE2, STEP_SIZE, reference_step, run_step  # noqa: E402
 from sitl.link.paramfile import apply_param_file  # noqa: E402
 from sitl.world.airframe import FIDELITIES, GEOMETRIES, AirframeError, load_airframe  # noqa: E402
 
@@ -41,20 +41,25 @@ def _fmt(v: float, spec: str) -> str:
     return "inf" if math.isinf(v) else format(v, spec)
 
 
-def flown_table(runs) -> str:
-    """The flown steps against the flight-quality goals (sitl.analysis.tuning.GOALS, 5 % overshoot)."""
-    from sitl.analysis.tuning import GOALS, OVERSHOOT_GOAL_PCT
+def flown_table(runs, params: ParameterRegistry | None = None) -> str:
+    """The flown steps against the flight-quality goals (sitl.analysis.tuning.flown_goal_s, 5 % overshoot), their
+    reference's own figures beside (reference_step: the shaped path alone, which no gain outruns), then the
+    truth's."""
+    from sitl.analysis.tuning import OVERSHOOT_GOAL_PCT, flown_goal_s
     head = (f"{'':12s} {'Desired':>8s} | {'Settling [sec]':^18s} | {'Over-shooting':^18s} | {'Rising [sec]':>12s} | "
-            f"{'truth':^23s}")
+            f"{'reference':^14s} | {'truth':^23s}")
     sub = (f"{'':12s} {'value':>8s} | {'flown':>8s} {'goal':>9s} | {'flown':>8s} {'goal':>8s} | {'flown':>12s} | "
-           f"{'settle':>7s} {'over':>6s} {'SS err':>8s}")
+           f"{'settle':>6s} {'over':>7s} | {'settle':>7s} {'over':>6s} {'SS err':>8s}")
     lines = [head, sub, "-" * len(head)]
     for r in runs:
-        m, p, t = r.metrics, PAPER_TABLE2[r.axis], r.truth
-        lines.append(f"{LABEL[r.axis]:12s} {p['step']:>8s} | {_fmt(m.settle_s, '8.2f')} {'<= ' + format(GOALS[r.axis], 'g'):>9s} | "
+        m, p, t, ref = r.metrics, PAPER_TABLE2[r.axis], r.truth, reference_step(r.axis, params)
+        reference = (f"{'-':>6s} {'-':>7s}" if ref is None
+                     else f"{_fmt(ref.settle_s, '6.2f')} {_fmt(ref.overshoot_pct, '6.1f')}%")
+        lines.append(f"{LABEL[r.axis]:12s} {p['step']:>8s} | {_fmt(m.settle_s, '8.2f')} "
+                     f"{'<= ' + format(flown_goal_s(r.axis, params), '.2f'):>9s} | "
                      f"{_fmt(m.overshoot_pct, '7.1f')}% {'<= ' + format(OVERSHOOT_GOAL_PCT, 'g') + '%':>8s} | "
-                     f"{_fmt(m.rise_s, '12.2f')} | {_fmt(t.settle_s, '7.2f')} {_fmt(t.overshoot_pct, '5.1f')}% "
-                     f"{_fmt(t.sse_pct, '7.2f')}%")
+                     f"{_fmt(m.rise_s, '12.2f')} | {reference} | {_fmt(t.settle_s, '7.2f')} "
+                     f"{_fmt(t.overshoot_pct, '5.1f')}% {_fmt(t.sse_pct, '7.2f')}%")
     return "\n".join(lines)
 
 
@@ -145,9 +150,9 @@ def main(argv=None) -> int:
         from sitl.app.harness import firmware_params_for
         print(table(runs, firmware_params_for(airframe, shown)))
         print("\nThe same steps flown as users command them (GUIDED position targets from the estimate, "
-              "shaped;\nthe default sensors and navigation filter; measured on the estimate, the truth "
-              "beside):\n")
-        print(flown_table(flown))
+              "shaped as\nArduCopter shapes them; the default sensors and navigation filter; measured on the "
+              "estimate, the\nshaped reference alone and the truth beside):\n")
+        print(flown_table(flown, shown))
     if args.plot:
         plot(runs, args.plot, f"xquad-sitl step responses ({airframe.name}, {airframe.geometry}, {airframe.fidelity})")
         if not args.json:

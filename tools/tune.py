@@ -9,8 +9,9 @@ goals, searched on the batch core (sitl/analysis/tuning.py), written as an ArduP
     python tools/tune.py --fix ATC_RAT_RLL_P,ATC_RAT_RLL_D,ATC_RAT_YAW_P   # the rate loops left to AUTOTUNE
 
 Prints, for each member of the set, Table 2's figures before and after; the goals are settling <= 2 s
-(altitude), <= 3 s (x, y), <= 1.5 s (heading), overshoot <= 5 %, steady-state error <= 2 %, the mixer at
-a limit for at most 0.5 % of the time.  The .parm is
+(altitude), <= 3 s (x, y), <= 1.5 s (heading) -- the x and y flown as users command them within 0.5 s of
+their GUIDED-shaped reference's own 4.36 s (sitl.analysis.tuning.flown_goal_s) --, overshoot <= 5 %,
+steady-state error <= 2 %, the mixer at a limit for at most 0.5 % of the time.  The .parm is
 read by ``xquad-sitl --params FILE`` and by MAVProxy's ``param load FILE``.  Deterministic generation by
 generation (the same --seed, the same candidates); --budget stops it on wall time, so --budget inf
 --generations N repeats a run exactly.

@@ -384,6 +384,7 @@ from autopilot.core.wpnav import (
     descent_speed,
     mode_path,
     path_advance,
+    path_arriving,
     path_ended,
     track_advance,
 )
@@ -716,6 +717,7 @@ __all__ = [
     "nav_converged",
     "nav_update",
     "path_advance",
+    "path_arriving",
     "path_ended",
     "track_advance",
     "pid_reset",

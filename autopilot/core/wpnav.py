@@ -86,9 +86,8 @@ def path_advance(q: Floats, b: int, dt: float) -> None:
     the remaining distance at half the gain ``Q_P`` and half the acceleration, the acceleration towards it
     by the square-root controller at ``Q_P`` within the limit, moving at most by the jerk limit."""
     length, end_speed = q[b + Q_LENGTH], q[b + Q_END_SPEED]
-    remaining = length - q[b + Q_S]
     v_old = q[b + Q_V]
-    if remaining <= ARRIVED_M and (v_old <= ARRIVED_MPS or end_speed > 0.0):      # arrived: at the end
+    if path_arriving(q, b) and (abs(v_old) <= ARRIVED_MPS or end_speed > 0.0):    # arrived: at the end
         q[b + Q_S], q[b + Q_V], q[b + Q_A] = length, end_speed, 0.0
         for i in range(3):
             q[b + Q_POS + i] = q[b + Q_END + i]
@@ -98,6 +97,7 @@ def path_advance(q: Floats, b: int, dt: float) -> None:
     if q[b + Q_JERK] > 0.0:
         _path_advance_shaped(q, b, dt)
         return
+    remaining = length - q[b + Q_S]
     a_max, speed_max = q[b + Q_ACCEL_MAX], q[b + Q_SPEED_MAX]
     paused = q[b + Q_PAUSED] != 0.0
     if paused:
@@ -120,10 +120,26 @@ def path_advance(q: Floats, b: int, dt: float) -> None:
     _path_set(q, b, s, v, a)
 
 
+def path_arriving(q: Floats, b: int) -> bool:
+    """The reference of the path at ``q[b]`` is at its end or so close that an advance may snap it there:
+    within ARRIVED_M of it -- a jerk-limited line stopping there (GUIDED's) on either side, as its
+    reference overshoots the end and comes back (see _path_advance_shaped), and only once slow."""
+    remaining = q[b + Q_LENGTH] - q[b + Q_S]
+    if q[b + Q_JERK] > 0.0 and q[b + Q_END_SPEED] <= 0.0:
+        return abs(remaining) <= ARRIVED_M and abs(q[b + Q_V]) <= ARRIVED_MPS
+    return remaining <= ARRIVED_M
+
+
 def _path_advance_shaped(q: Floats, b: int, dt: float) -> None:
-    """path_advance with a jerk limit: a reference a vehicle can follow without overshooting its end (the
-    lean it needs comes at most as fast as the jerk allows; ArduCopter's GUIDED position targets, shaped
-    by AC_PosControl::input_pos_xyz with PSC_JERK_XY, not stepped)."""
+    """path_advance with a jerk limit: ArduCopter's GUIDED position target, shaped by AC_PosControl::input_pos_xyz
+    (AP_Math's shape_pos_vel_accel_xy with PSC_JERK_XY) rather than stepped.  Along the line the reference's
+    speed wanted is the square-root controller on the signed distance left at half the gain ``Q_P`` (jerk over
+    acceleration) and half the acceleration; its acceleration goes towards that speed by the square-root
+    controller at ``Q_P`` within the limit and changes at most by the jerk limit; its position and speed are
+    integrated (update_pos_vel_accel_xy).  With the speed loop twice as fast as the position loop the
+    reference is damped at 1/sqrt(2): stopping at the end (``Q_END_SPEED`` 0) it passes the end by ~4 % of a
+    short move and comes back, as ArduCopter's target does (logged PSCN/PSCE on ArduCopter 4.7 SITL: 1 m
+    from a hover, 4.3 % past at 3.4 s).  Flown through (an end speed) it stops at the end."""
     length, end_speed = q[b + Q_LENGTH], q[b + Q_END_SPEED]
     remaining = length - q[b + Q_S]
     v_old, a_old = q[b + Q_V], q[b + Q_A]
@@ -131,21 +147,22 @@ def _path_advance_shaped(q: Floats, b: int, dt: float) -> None:
     if q[b + Q_PAUSED] != 0.0:
         v_wanted = 0.0
     elif end_speed > 0.0:
-        v_wanted = math.sqrt(end_speed * end_speed + a_max * remaining)
+        v_wanted = math.sqrt(end_speed * end_speed + a_max * max(remaining, 0.0))
     else:
         v_wanted = sqrt_controller(remaining, 0.5 * k_v, 0.5 * a_max)
     v_wanted = v_wanted if v_wanted < speed_max else speed_max
+    v_wanted = v_wanted if v_wanted > -speed_max else -speed_max
     a_t = sqrt_controller(v_wanted - v_old, k_v, jerk)
     a_t = a_max if a_t > a_max else -a_max if a_t < -a_max else a_t
     step = jerk * dt
     da = a_t - a_old
     a = a_old + (step if da > step else -step if da < -step else da)
     v = v_old + a * dt
-    if v < 0.0:
-        v, a = 0.0, 0.0
     s = q[b + Q_S] + v_old * dt + 0.5 * a * dt * dt
-    if s >= length:                        # at the end: there, at the end speed
+    if end_speed > 0.0 and s >= length:   # flown through: at the end, at the end speed
         s, v, a = length, end_speed, 0.0
+    elif q[b + Q_PAUSED] != 0.0 and v * v_old <= 0.0:     # paused: stopped on the line
+        v, a = 0.0, 0.0
     _path_set(q, b, s, v, a)
 
 
@@ -225,8 +242,8 @@ def path_ended(f: Floats, g: Floats) -> bool:
     """The straight line the flight core flies (``G_PATH``) is at its end (or so close that the next
     advance snaps there): what follows is the mode's to decide, so a run of quiet periods stops.  (A descent
     ends at touchdown: the land detector's watch stops the run.)"""
-    return g[G_PATH] == PATH_LINE and f[PATH0 + Q_LENGTH] - f[PATH0 + Q_S] <= ARRIVED_M
+    return g[G_PATH] == PATH_LINE and path_arriving(f, PATH0)
 
 
 #: the functions of this module compiled into the flight core, callees before callers
-COMPILED = (_path_set, _path_advance_shaped, path_advance, track_advance, attitude_advance, descent_speed, mode_path, path_ended)
+COMPILED = (_path_set, path_arriving, _path_advance_shaped, path_advance, track_advance, attitude_advance, descent_speed, mode_path, path_ended)

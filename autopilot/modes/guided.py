@@ -127,15 +127,21 @@ class Guided(YawControl, Mode):
         if vel_ned is None:
             self.sub = GuidedSub.POS
             self.track = None
-            speeds: NavSpeeds = fw.nav_speeds()
-            self.path = StraightLinePath(start, self.target_pos, *speeds,
-                                         initial_speed=speed_towards(fw, start, self.target_pos),
-                                         jerk_xy=abs(fw.params["PSC_JERK_XY"]))
+            self.path = self.shaped_path(fw, start, self.target_pos)
         else:
             self.sub = GuidedSub.POSVEL
             self.track = TargetTrack(True, self.target_pos, vel_ned)
             self.path = None
         return None
+
+    @staticmethod
+    def shaped_path(fw: ModeVehicle, start: Vec3, target: Vec3) -> StraightLinePath:
+        """The path a position target is flown along from ``start``: a straight line at the WPNAV_* limits (as
+        DO_CHANGE_SPEED left them), its horizontal part jerk-limited by PSC_JERK_XY, from the vehicle's speed
+        towards it."""
+        speeds: NavSpeeds = fw.nav_speeds()
+        return StraightLinePath(start, target, *speeds, initial_speed=speed_towards(fw, start, target),
+                                jerk_xy=abs(fw.params["PSC_JERK_XY"]))
 
     def set_raw(self, fw: ModeVehicle, pos_ned: Vec3, yaw: float, vel_ned: Vec3 = (0.0, 0.0, 0.0)) -> None:
         """Hand a position target to the controller as it is, without path shaping (experiments)."""

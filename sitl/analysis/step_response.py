@@ -123,6 +123,27 @@ class StepRun:
         return {"axis": self.axis, **(asdict(self.metrics) if self.metrics is not None else {})}
 
 
+def reference_step(axis: str, params: ParameterRegistry | None = None) -> StepMetrics | None:
+    """Table 2's figures of a flown step's reference alone: the path GUIDED shapes a position target 1 m off
+    along (:meth:`Harness.guided_reference`, at the WPNAV_* limits and PSC_JERK_XY of ``params``), which no
+    gain can make a vehicle follow faster than it moves.  ArduCopter's horizontal reference passes the
+    target by ~4 % and settles into the 2 % band in ~4.4 s (shape_pos_vel_accel's damping of 1/sqrt(2)); the
+    vertical one (not jerk-limited) in ~2.1 s.  None for the heading (a yaw target is turned to, not
+    shaped)."""
+    if axis not in AXES:
+        raise ValueError(f"axis must be one of {', '.join(AXES)}, got {axis!r}")
+    if axis == "heading":
+        return None
+    size = STEP_SIZE[axis]
+    along = {"altitude": 2, "x": 0, "y": 1}[axis]
+    offset = [0.0, 0.0, 0.0]
+    offset[along] = -size if axis == "altitude" else size
+    t, pos = Harness(None, params).guided_reference((offset[0], offset[1], offset[2]), REFERENCE_S)
+    sign = -1.0 if axis == "altitude" else 1.0
+    return step_metrics(t, [sign * p[along] for p in pos], 0.0, size)
+
+
+REFERENCE_S = 15.0           # how long reference_step follows the reference [s] (as step_response's duration)
 GUIDED = 4                   # ArduCopter's mode number
 FLOWN_SETTLE_S = 12.0        # a flown step's hover after the takeoff's climb, before it steps
 

@@ -36,20 +36,34 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from autopilot.params import ParameterRegistry
-from sitl.analysis.step_response import AXES, BAND, STEP_SIZE, response_figures
+from sitl.analysis.step_response import AXES, BAND, STEP_SIZE, reference_step, response_figures
 from sitl.core.batch import Batch
 from sitl.world.airframe import Airframe, load_airframe
 from sitl.world.dynamics import S_PSI, S_X, S_Y, S_Z
 
 GOALS = {"altitude": 2.0, "x": 3.0, "y": 3.0, "heading": 1.5}     # settling [s] (the issue's flight quality)
-#: the steps flown as users command them (GUIDED position targets from the estimate, shaped: Batch.fly_to),
-#: held to the same goals; the tuner's axes are Table 2's then these.  (A heading target is not shaped; the
-#: flown altitude step is not here: its reference, a vertical line at the path's gain, alone takes ~1.9 s to
-#: reach the 2 % band, so no gain brings every member of the robust set within 2 s -- tools/step_response.py
-#: shows the nominal vehicle's.)
+#: the steps flown as users command them (GUIDED position targets from the estimate, shaped: Batch.fly_to);
+#: the tuner's axes are Table 2's then these.  Their settling goal is their reference's own settling time
+#: (reference_step: ArduCopter's GUIDED shaping passes a 1 m target by 4.3 % and takes 4.36 s into the 2 %
+#: band, so no gain brings a vehicle that follows it within Table 2's 3 s) plus FLOWN_TRACKING_S for the
+#: vehicle to follow it; the overshoot goal stays 5 %.  (A heading target is not shaped; the flown altitude
+#: step is not here: it is not jerk-limited and the robust set's members do not all follow its reference
+#: within 2 s -- tools/step_response.py shows the nominal vehicle's.)
 FLOWN_AXES = ("x flown", "y flown")
 TUNE_AXES = AXES + FLOWN_AXES
-GOALS.update({name: GOALS[name.split()[0]] for name in FLOWN_AXES})
+FLOWN_TRACKING_S = 0.5           # a flown step settles at most this long after its reference alone [s]
+
+
+def flown_goal_s(axis: str, params: ParameterRegistry | None = None) -> float:
+    """The settling goal [s] of ``axis`` (Table 2's name) flown as users command it: for x and y (jerk-limited
+    references) their reference's settling time plus FLOWN_TRACKING_S, if later than Table 2's goal; for the
+    altitude (whose vehicle meets Table 2's 2 s, overtaking its reference's exponential tail) and the heading
+    (not shaped) Table 2's goal."""
+    ref = reference_step(axis, params) if axis in ("x", "y") else None
+    return GOALS[axis] if ref is None else max(GOALS[axis], ref.settle_s + FLOWN_TRACKING_S)
+
+
+GOALS.update({name: flown_goal_s(name.split()[0]) for name in FLOWN_AXES})
 OVERSHOOT_GOAL_PCT, SSE_GOAL_PCT = 5.0, 2.0        # (settled in the 2 % band implies the error within 2 %)
 SATURATION_GOAL_PCT = 0.5         # the mixer at a limit for at most 0.5 % of the time after a step
 SAMPLE_PERIODS = 4                                               # a response sample every 4 loop periods (10 ms)

@@ -362,6 +362,23 @@ class Harness:
                 self.advance(min(MAX_CHUNK, (end - self.time_us + period - 1) // period), resume=resumed)
                 resumed = True
 
+    def guided_reference(self, offset_ned: tuple[float, float, float], seconds: float) -> tuple[list, list]:
+        """GUIDED's shaped path for a position target ``offset_ned`` [m] from where the vehicle is, alone (the
+        path the mode would fly, advanced at the mode task's rate with no vehicle following it): the times
+        [s] from the target and the reference's offsets NED [m].  Nothing is flown or changed."""
+        fw = self.firmware
+        e = fw.est
+        start = (e.x, e.y, e.z)
+        path = fw.guided.shaped_path(fw, start, (start[0] + offset_ned[0], start[1] + offset_ned[1],
+                                                 start[2] + offset_ned[2]))
+        dt = fw.scheduler.dt("mode")
+        t, pos = [], []
+        for k in range(1, int(round(seconds / dt)) + 1):
+            p, _ = path.advance(dt)
+            t.append(k * dt)
+            pos.append((p[0] - start[0], p[1] - start[1], p[2] - start[2]))
+        return t, pos
+
     def mixer_saturated(self) -> bool:
         """True when the firmware's mixer limited any demand in the last loop period."""
         out = self.firmware.mixer_out
