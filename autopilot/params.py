@@ -26,6 +26,7 @@ they cannot drift from the code.
 
 from __future__ import annotations
 
+import functools
 import math
 import struct
 from collections.abc import Callable, Iterable, Mapping
@@ -287,6 +288,17 @@ def default_spec_files() -> list[tuple[str, str]]:
     )
 
 
+@functools.lru_cache(maxsize=1)
+def shipped_specs() -> tuple[ParamSpec, ...]:
+    """The specs of every shipped ``params/*.yaml`` (:func:`default_spec_files`), parsed once per process: the
+    files do not change while it runs and a spec is frozen, so every registry shares them (a swarm's
+    hundred vehicles would parse them a hundred times, 30 ms each)."""
+    specs: list[ParamSpec] = []
+    for fname, text in default_spec_files():
+        specs.extend(load_specs(f"params/{fname}", text))
+    return tuple(specs)
+
+
 #: the centi-units ArduPilot stores some parameters in, and the unit :meth:`ParameterRegistry.scaled` gives
 CENTI_UNITS = {"cm": "m", "cm/s": "m/s", "cm/s^2": "m/s^2", "cdeg": "deg", "cdeg/s": "deg/s", "cdeg/s^2": "deg/s^2"}
 
@@ -368,10 +380,7 @@ class ParameterRegistry:
 
     @classmethod
     def from_defaults(cls) -> ParameterRegistry:
-        specs: list[ParamSpec] = []
-        for fname, text in default_spec_files():
-            specs.extend(load_specs(f"params/{fname}", text))
-        return cls(specs)
+        return cls(list(shipped_specs()))
 
     # --- lookup -----------------------------------------------------------
     def __contains__(self, name: object) -> bool:
