@@ -11,11 +11,13 @@ application and its Python API, in one folder each --
   in the background of a test, pytest fixtures;
 * :mod:`sitl.analysis` -- step responses, the robust tuner, sweeps, the fuzzer.
 
-The names most scripts need come from here: ``from sitl import Simulator`` (also ``Batch``, ``Harness``,
-``State``, ``load_airframe``, ``running_emulator``), imported when first asked for.
+The names most scripts need come from here: ``from sitl import Simulator`` (also ``Swarm``, ``Batch``,
+``Harness``, ``State``, ``load_airframe``, ``running_emulator``, ``running_swarm``), imported when first
+asked for.
 """
 
-_EXPORTS = {"Simulator": "sitl.api.simulator", "running_emulator": "sitl.api.testing",
+_EXPORTS = {"Simulator": "sitl.api.simulator", "Swarm": "sitl.api.swarm", "running_emulator": "sitl.api.testing",
+            "running_swarm": "sitl.api.testing",
             "Harness": "sitl.app.harness", "Batch": "sitl.core.batch", "State": "sitl.world.dynamics",
             "load_airframe": "sitl.world.airframe"}
 

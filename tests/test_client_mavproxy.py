@@ -17,8 +17,10 @@ MAVPROXY = shutil.which("mavproxy.py") or os.path.join(os.path.dirname(sys.execu
 
 
 class MAVProxy:
-    def __init__(self, master: str, cwd):
-        self.proc = subprocess.Popen([sys.executable, MAVPROXY, "--master", master, "--nowait"], cwd=cwd,
+    def __init__(self, master: str | list[str], cwd):
+        masters = [master] if isinstance(master, str) else master      # (several: one per vehicle of a swarm)
+        args = [a for m in masters for a in ("--master", m)]
+        self.proc = subprocess.Popen([sys.executable, MAVPROXY, *args, "--nowait"], cwd=cwd,
                                      stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                      text=True, bufsize=1, start_new_session=True)
         self.lines: queue.Queue[str] = queue.Queue()

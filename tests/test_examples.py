@@ -102,6 +102,32 @@ def _ports_free(instance: int) -> bool:
     return True
 
 
+def test_a_swarm_in_one_process():
+    first = next(n for n in range(0, 90) if all(_tcp_free(5760 + 10 * (n + k)) for k in range(3)))
+    udp = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    udp.bind(("127.0.0.1", 0))
+    port = udp.getsockname()[1]
+    udp.close()
+    out = run_example("swarm.py", "--speedup", "10", "--port", str(port), "--first-instance", str(first))
+    assert f"shared port {port}: system ids {[first + 1, first + 2, first + 3]}" in out
+    for k in range(first, first + 3):
+        assert f"vehicle {k}: system id {k + 1} on tcp port {5760 + 10 * k}" in out
+        assert f"vehicle {k}: landed and disarmed" in out
+    lons = [float(v) for v in re.findall(r"15 m north of its home, lat -?[\d.]+ lon (-?[\d.]+)", out)]
+    assert len(lons) == 3 and [round((lon - lons[0]) * 1e5 * 0.908) for lon in lons] == [0, 8, 16]   # 8 m apart
+
+
+def _tcp_free(port: int) -> bool:
+    s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    try:
+        s.bind(("127.0.0.1", port))
+        return True
+    except OSError:
+        return False
+    finally:
+        s.close()
+
+
 def test_several_vehicles_with_instances():
     first = next(n for n in range(0, 8) if all(_ports_free(n + k) for k in range(3)))
     out = run_example("several_vehicles.py", "--speedup", "10", "--first-instance", str(first))

@@ -102,12 +102,14 @@ def test_the_readme_python_api_snippets_run(capsys):
     readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
     section = readme.split("## Python API", 1)[1].split("\n## ", 1)[0]
     blocks = [b.split("```", 1)[0] for b in section.split("```python\n")[1:]]
-    assert len(blocks) == 3
+    assert len(blocks) == 4
     spaces = []
     for block in blocks:
         spaces.append({})
         exec(compile(block, "README.md", "exec"), spaces[-1])
     out = capsys.readouterr().out
     assert "State(" in out and "GUIDED" in out and "HEARTBEAT" in out
-    b = spaces[1]["b"]                                   # the batch: 1000 gains, every vehicle on its way
+    swarm = spaces[1]["swarm"]                           # the swarm: three vehicles, each up at 10 m
+    assert len(swarm) == 3 and all(9.5 < -sim.state.z < 10.5 for sim in swarm)
+    b = spaces[2]["b"]                                   # the batch: 1000 gains, every vehicle on its way
     assert b.n == 1000 and not b.failed.any() and (b.positions_ned[:, 0] > 2.0).all()

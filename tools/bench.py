@@ -532,6 +532,85 @@ def _lines_pacing(r: dict) -> list[str]:
             f"({r['error_pct']:+.2f} %)"]
 
 
+def swarm(count: int, seconds: float = 20.0, flown: int = 3) -> dict:
+    """``xquad-sitl --count N`` in this process as the CLI builds it (sitl.app.swarm: the shared UDP output, a
+    TCP server, .tlog and truth log per vehicle, each in its own folder), a ground station draining the shared
+    port: the wall time until every vehicle is ready to arm, then -- all armed and hovering at 10 m in GUIDED,
+    ``flown`` of them sent to a new target 20 m away every 5 s of simulated time -- the real-time factor over
+    ``seconds`` of simulated time, and the resident memory each vehicle adds."""
+    import os
+    import socket
+    import tempfile
+    import threading
+
+    from sitl.api.testing import process_status_mb
+    from sitl.app.emulator import EmulatorConfig
+    from sitl.app.swarm import EmulatorSwarm, line_offsets, swarm_configs
+    jit.start_compiling(wait=True)
+    drain = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    drain.bind(("127.0.0.1", 0))
+    drain.settimeout(0.2)
+    stop = threading.Event()
+
+    def read() -> None:
+        while not stop.is_set():
+            try:
+                drain.recv(65536)
+            except OSError:
+                pass
+
+    reader = threading.Thread(target=read, daemon=True)
+    reader.start()
+    with tempfile.TemporaryDirectory(prefix="xquad-bench-swarm-") as workdir:
+        warm = EmulatorSwarm(swarm_configs(EmulatorConfig(speedup=None, workdir=str(Path(workdir) / "warm"),
+                                                          outs=[drain.getsockname()], serves=[]), 1))
+        warm.step(40)
+        warm.close()
+        rss0 = process_status_mb(os.getpid(), "VmRSS")
+        base = EmulatorConfig(speedup=None, workdir=workdir, log_dir=workdir, outs=[drain.getsockname()],
+                              serves=[("127.0.0.1", 0)])
+        t0 = time.perf_counter()
+        sw = EmulatorSwarm(swarm_configs(base, count, line_offsets(range(count), 90.0, 10.0)))
+        while any(e.firmware.prearm_failure() is not None for e in sw.emulators):
+            sw.step()
+        ready_s = time.perf_counter() - t0
+        try:
+            for e in sw.emulators:
+                fw = e.firmware
+                for ok, why in (fw.set_mode(4), fw.arm(False), fw.takeoff(10.0)):
+                    if not ok:
+                        raise RuntimeError(f"vehicle {fw.sysid}: {why}")
+            while any(-e.harness.vehicle.state.z < 9.5 for e in sw.emulators):
+                sw.step()
+            sim0, t1, leg = sw.time_us, time.perf_counter(), 0
+            while sw.time_us - sim0 < seconds * 1e6:
+                if sw.time_us - sim0 >= leg * 5_000_000:
+                    for e in sw.emulators[:flown]:
+                        est = e.firmware.est
+                        e.firmware.guided_position((est.x + (20.0 if leg % 2 == 0 else -20.0), est.y, -10.0))
+                    leg += 1
+                sw.step()
+            wall = time.perf_counter() - t1
+            rss1 = process_status_mb(os.getpid(), "VmRSS")
+            sim_s = (sw.time_us - sim0) * 1e-6
+        finally:
+            sw.close()
+            stop.set()
+            reader.join(timeout=2)
+            drain.close()
+    return {"vehicles": count, "flown": min(flown, count), "ready_to_arm_s": ready_s, "sim_s": sim_s,
+            "wall_s": wall, "rtf": sim_s / wall, "vehicle_rtf": count * sim_s / wall,
+            "mb_per_vehicle": (rss1 - rss0) / count}
+
+
+def _lines_swarm(r: dict) -> list[str]:
+    return [f"xquad-sitl --count {r['vehicles']} in one process (shared UDP output, a TCP server, .tlog and truth "
+            f"log each): every vehicle ready to arm {r['ready_to_arm_s']:.2f} s wall after start; all hovering at "
+            f"10 m in GUIDED, {r['flown']} flying 20 m legs: {r['sim_s']:.0f} simulated s in {r['wall_s']:.2f} s "
+            f"wall, real-time factor {r['rtf']:.2f}x ({r['vehicle_rtf']:.0f} vehicle-seconds per wall second); "
+            f"{r['mb_per_vehicle']:.1f} MB resident memory per vehicle"]
+
+
 def in_process(duration: float, physics_multiple: int, sizes=(1, 10, 100, 1000, 10000)) -> dict:
     r = fly(duration, physics_multiple)
     r["batch"] = batch(sizes)
@@ -552,6 +631,9 @@ def main(argv=None) -> int:
     ap.add_argument("--process", action="store_true",
                     help="instead: the real xquad-sitl --speedup max process flown from a pymavlink ground station")
     ap.add_argument("--clients", action="store_true", help="instead: the cost of each additional UDP and TCP client")
+    ap.add_argument("--swarm", type=int, metavar="N",
+                    help="instead: N vehicles in one process (xquad-sitl --count N): start-up, real-time factor, "
+                         "memory per vehicle (over --duration simulated seconds; 20 with this option)")
     ap.add_argument("--workloads", nargs="?", const="", metavar="NAMES",
                     help="instead: the ground-station workloads (comma-separated names; all by default) on "
                          "xquad-sitl --speedup max and ArduCopter SITL side by side, and each ratio")
@@ -583,6 +665,9 @@ def main(argv=None) -> int:
         return _emit(args, side_by_side(names, args.seconds), _lines_workloads)
     if args.spiral:
         return _emit(args, spiral(args.spiral), _lines_spiral)
+    if args.swarm:
+        seconds = args.duration if "--duration" in (argv if argv is not None else sys.argv) else 20.0
+        return _emit(args, swarm(args.swarm, seconds), _lines_swarm)
     if args.process:
         return _emit(args, process(), _lines_process)
     if args.clients:

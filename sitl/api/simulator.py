@@ -36,19 +36,21 @@ _MODE_NUMBERS = {name: number for number, name in ARDUCOPTER_MODES.items()}
 class Simulator:
     def __init__(self, airframe: str | Path | Airframe | None = None, params: dict | str | Path | None = None,
                  home: tuple[float, float, float, float] = DEFAULT_HOME, physics_multiple: int = 1,
-                 log_dir: str | Path | None = None, seed: int = 0):
+                 log_dir: str | Path | None = None, seed: int = 0, sysid: int | None = None):
         """``airframe``: a file, a shipped name or an :class:`Airframe`; ``params``: a mapping of
         parameter values or a YAML / ``.parm`` file; ``home``: latitude, longitude [deg], altitude AMSL [m],
         heading [deg]; ``log_dir``: write the ground-truth log (``<date>-truth.f64``, the emulator's format,
         read by ``tools/plot_flight.py`` and :func:`sitl.link.logs.read_truth`) there; close the simulator (or use
         it in a ``with`` block) to flush it; ``seed``: of the numpy Generators behind the simulated sensors' noise and gusts
-        (``SIM_WIND_TURB``), so a flight repeats exactly."""
+        (``SIM_WIND_TURB``), so a flight repeats exactly; ``sysid``: SYSID_THISMAV's default (a swarm's vehicle i + 1)."""
         self.airframe = airframe if isinstance(airframe, Airframe) else load_airframe(airframe)
         registry = firmware_params_for(self.airframe, ParameterRegistry.from_defaults(), as_defaults=True)
         if isinstance(params, (str, Path)):
             apply_param_file(registry, params, as_defaults=True)
         elif params:
             registry.update(params)
+        if sysid is not None:
+            registry.override_defaults({"SYSID_THISMAV": sysid})
         lat, lon, alt, heading = home
         self.harness = Harness(self.airframe, registry, physics_multiple, configure_firmware=False,
                                initial_state=State(psi=math.radians(heading)), origin=Location(lat, lon, alt),

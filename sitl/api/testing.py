@@ -21,6 +21,7 @@ import threading
 from pathlib import Path
 
 from sitl.app.emulator import Emulator, EmulatorConfig
+from sitl.app.swarm import EmulatorSwarm, swarm_configs
 
 
 def process_status_mb(pid: int, field: str) -> float:
@@ -68,21 +69,76 @@ def running_emulator(speedup: float = 10.0, airframe: str | None = None, params_
         config = EmulatorConfig(airframe=airframe, params_file=params_file, sysid=sysid, speedup=speedup,
                                 outs=[("127.0.0.1", udp_port)], serves=[("127.0.0.1", tcp_port)], workdir=workdir)
         emu = Emulator(config, log=lambda text: None)   # (quiet: the caller has the emulator in hand)
-        errors: list[BaseException] = []
-
-        def loop():
-            try:
-                emu.run()
-            except BaseException as exc:  # noqa: BLE001 - reported to the caller at the end
-                errors.append(exc)
-
-        thread = threading.Thread(target=loop, name="xquad-sitl", daemon=True)
-        thread.start()
-        try:
+        with _in_background(emu, "xquad-sitl"):
             yield RunningEmulator(emu, udp_port, tcp_port)
-        finally:
-            emu.stop()
-            thread.join(timeout=10)
-            emu.close()
-        if errors:
-            raise RuntimeError("the emulator loop failed") from errors[0]
+
+
+@contextlib.contextmanager
+def _in_background(runner, name: str):
+    """``runner.run()`` (an Emulator or an EmulatorSwarm) in a daemon thread while the block runs; then stopped,
+    joined and closed, and a failure of its loop raised here."""
+    errors: list[BaseException] = []
+
+    def loop():
+        try:
+            runner.run()
+        except BaseException as exc:  # noqa: BLE001 - reported to the caller at the end
+            errors.append(exc)
+
+    thread = threading.Thread(target=loop, name=name, daemon=True)
+    thread.start()
+    try:
+        yield runner
+    finally:
+        runner.stop()
+        thread.join(timeout=10)
+        runner.close()
+    if errors:
+        raise RuntimeError(f"the {name} loop failed") from errors[0]
+
+
+class RunningSwarm:
+    """A swarm in the background (:func:`running_swarm`): every vehicle sends to ``udp_url`` (one port, each
+    with its system id i + 1); vehicle i also sends to ``own_udp_ports[i]`` (``own_mavsdk_urls[i]``: one
+    MAVSDK ``System`` per vehicle, as MAVSDK's multiple-drones example) and serves ``tcp_urls[i]``."""
+
+    def __init__(self, swarm: EmulatorSwarm, udp_port: int, tcp_ports: list[int], own_udp_ports: list[int]):
+        self.swarm = swarm
+        self.udp_port = udp_port
+        self.udp_url = f"udpin:127.0.0.1:{udp_port}"
+        self.mavsdk_url = f"udpin://0.0.0.0:{udp_port}"
+        self.tcp_ports = tcp_ports
+        self.tcp_urls = [f"tcp:127.0.0.1:{p}" for p in tcp_ports]
+        self.own_udp_ports = own_udp_ports          # vehicle i also sends to own_udp_ports[i] (MAVSDK's shape)
+        self.own_mavsdk_urls = [f"udpin://0.0.0.0:{p}" for p in own_udp_ports]
+
+    def __len__(self) -> int:
+        return len(self.swarm)
+
+    def firmware(self, i: int):
+        """Vehicle i's emulated firmware, for inspection (its state changes under you while it runs)."""
+        return self.swarm[i].firmware
+
+
+@contextlib.contextmanager
+def running_swarm(count: int, speedup: float = 10.0, workdir: str | None = None, spacing_m: float = 10.0,
+                  params_file: str | None = None):
+    """Start ``count`` vehicles (``xquad-sitl --count``) on free loopback ports in a background thread, ``spacing_m``
+    apart east of home; stop them on exit."""
+    from sitl.app.swarm import line_offsets
+    with contextlib.ExitStack() as stack:
+        if workdir is None:
+            workdir = stack.enter_context(tempfile.TemporaryDirectory(prefix="xquad-swarm-"))
+        udp_port = free_port()
+        base = EmulatorConfig(params_file=params_file, speedup=speedup, outs=[("127.0.0.1", udp_port)],
+                              serves=[], workdir=workdir)
+        configs = swarm_configs(base, count, line_offsets(range(count), 90.0, spacing_m))
+        tcp_ports, own_udp = [], []
+        for c in configs:
+            tcp_ports.append(free_port(socket.SOCK_STREAM))
+            own_udp.append(free_port())
+            c.serves = [("127.0.0.1", tcp_ports[-1])]
+            c.outs = [("127.0.0.1", udp_port), ("127.0.0.1", own_udp[-1])]
+        swarm = EmulatorSwarm(configs, log=lambda text: None)
+        with _in_background(swarm, "xquad-swarm"):
+            yield RunningSwarm(swarm, udp_port, tcp_ports, own_udp)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import math
 import signal
 import sys
 from pathlib import Path
@@ -11,6 +12,7 @@ from pathlib import Path
 from autopilot.params import ParameterError
 from sitl.app.console import NORMAL, QUIET, VERBOSE, Console
 from sitl.app.emulator import DEFAULT_HOME, Emulator, EmulatorConfig
+from sitl.app.swarm import EmulatorSwarm, line_offsets, read_swarm_file, swarm_configs
 from sitl.link.network import EndpointError, parse_endpoint, parse_tcp_endpoint
 from sitl.link.storage import signing_key_from_text
 from sitl.world.airframe import AirframeError
@@ -113,6 +115,21 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--signing-exempt", action="append", default=[], metavar="udp:HOST:PORT|tcp:HOST:PORT",
                     help="an endpoint (as given to --out, --in or --serve) that takes unsigned messages even "
                          "with signing on, as ArduPilot's USB channel (repeatable; default: none)")
+    ap.add_argument("--count", type=int, default=1, metavar="N",
+                    help="run N vehicles in this one process and loop, instances --instance .. --instance+N-1: "
+                         "each with system id instance+1, its TCP server on 5760+10*instance and its own folder "
+                         "<workdir>/<instance>, all sending to one UDP port (see --swarm-outputs)")
+    ap.add_argument("--swarm-outputs", choices=("shared", "instance"), default="shared",
+                    help="with --count: `shared` sends every vehicle's telemetry to udp:127.0.0.1:14550 (or the "
+                         "--out endpoints), each with its own system id; `instance` to each one's --instance "
+                         "ports (14550+10N and 14540+N, instances 0..9)")
+    place = ap.add_mutually_exclusive_group()
+    place.add_argument("--auto-offset-line", default=None, metavar="BEARING,DISTANCE",
+                       help="with --count: place the vehicles on a line from --home along BEARING [deg], DISTANCE [m] "
+                            "apart (sim_vehicle.py's option; default: all at --home, as sim_vehicle)")
+    place.add_argument("--swarm", default=None, metavar="FILE",
+                       help="with --count: each vehicle's home offset from --home, sim_vehicle.py's swarminit.txt "
+                            "(INSTANCE=EAST,NORTH,UP[,HEADING] per line, metres and degrees)")
     ap.add_argument("--seed", type=int, default=0, metavar="N",
                     help="seed of the simulated sensors' noise and the wind's gusts: the same seed, the same flight")
     talk = ap.add_mutually_exclusive_group()
@@ -124,6 +141,69 @@ def build_parser() -> argparse.ArgumentParser:
                  "in place; `kill -USR1 <pid>` prints a status report (timing, achieved real-time factor, "
                  "vehicle state), as does stopping with Ctrl-C.")
     return ap
+
+
+def _offset_line(text: str) -> tuple[float, float]:
+    parts = text.split(",")
+    try:
+        bearing, distance = (float(p) for p in parts)
+    except ValueError:
+        raise ValueError(f"--auto-offset-line {text!r}: expected BEARING,DISTANCE (degrees, metres)") from None
+    if not (math.isfinite(bearing) and math.isfinite(distance) and 0.0 <= distance <= 10000.0):
+        raise ValueError(f"--auto-offset-line {text!r}: the distance must be 0..10000 m, both numbers finite")
+    return bearing, distance
+
+
+def _build_swarm(args, config: EmulatorConfig, console: Console) -> EmulatorSwarm:
+    """``--count N``: the swarm's vehicles (sitl.app.swarm), placed as --auto-offset-line or --swarm say."""
+    instances = range(config.instance, config.instance + args.count)
+    offsets = None
+    if args.auto_offset_line is not None:
+        offsets = line_offsets(instances, *_offset_line(args.auto_offset_line))
+    elif args.swarm is not None:
+        offsets = read_swarm_file(args.swarm)
+    return EmulatorSwarm(swarm_configs(config, args.count, offsets, args.swarm_outputs), log=console.info,
+                         warn=console.warning)
+
+
+def _run_swarm(swarm: EmulatorSwarm, config: EmulatorConfig, console: Console) -> int:
+    """Run the swarm until a signal, its vehicles' messages (each after its system id) through the console."""
+    first, last = swarm[0], swarm[len(swarm) - 1]
+    console.info(f"swarm of {len(swarm)} vehicles, system ids {first.firmware.sysid}..{last.firmware.sysid} "
+                 f"({first.airframe.name}), speed-up {'max' if config.speedup is None else f'{config.speedup:g}x'}")
+    for emu in swarm.emulators if len(swarm) <= 10 else (first, last):
+        for text in emu.describe_endpoints():
+            console.info(f"vehicle {emu.firmware.sysid}: MAVLink {text}")
+    return _run_until_stopped(swarm, swarm.emulators, console, lambda e, text: f"[{e.firmware.sysid}] {text}")
+
+
+def _run_until_stopped(runner, vehicles, console: Console, label) -> int:
+    """Run ``runner`` (an Emulator or an EmulatorSwarm) until SIGINT or SIGTERM: the vehicles' STATUSTEXTs
+    (``label(emulator, text)``) and the status line through the console, a report on SIGUSR1 and at the end."""
+    report_requested = []
+    signal.signal(signal.SIGINT, lambda signum, frame: runner.stop())
+    signal.signal(signal.SIGTERM, lambda signum, frame: runner.stop())
+    if hasattr(signal, "SIGUSR1"):
+        signal.signal(signal.SIGUSR1, lambda signum, frame: report_requested.append(True))
+
+    def monitor(_) -> None:
+        for emu in vehicles:
+            for time_us, severity, text in emu.new_events():
+                console.vehicle_text(time_us, severity, label(emu, text))
+        if report_requested:
+            report_requested.clear()
+            console.info(runner.report())
+        if console.status_due():
+            console.status(runner.status_line())
+
+    try:
+        runner.run(monitor=monitor)
+    finally:
+        runner.close()
+        console.close()
+    console.info(f"stopped after {runner.time_us / 1e6:.1f} s of simulated time")
+    console.info(runner.report())
+    return 0
 
 
 #: options whose value may start with '-' (a southern latitude): argparse would take it for an option
@@ -170,29 +250,16 @@ def main(argv=None) -> int:
                                 log_max_mb=args.log_max_mb,
                                 signing_key=None if args.signing_key is None else _signing_key(args.signing_key),
                                 signing_exempt=args.signing_exempt, seed=args.seed)
-        emu = Emulator(config, log=console.info, warn=console.warning)
+        swarm = None
+        if args.count != 1 or args.auto_offset_line is not None or args.swarm is not None:
+            swarm = _build_swarm(args, config, console)
+        else:
+            emu = Emulator(config, log=console.info, warn=console.warning)
     except (AirframeError, ParameterError, EndpointError, OSError, ValueError) as exc:
         console.error(str(exc))
         return 2
-
-    report_requested = []
-
-    def on_signal(signum, frame):
-        emu.stop()
-
-    signal.signal(signal.SIGINT, on_signal)
-    signal.signal(signal.SIGTERM, on_signal)
-    if hasattr(signal, "SIGUSR1"):
-        signal.signal(signal.SIGUSR1, lambda signum, frame: report_requested.append(True))
-
-    def monitor(emu: Emulator) -> None:
-        for time_us, severity, text in emu.new_events():
-            console.vehicle_text(time_us, severity, text)
-        if report_requested:
-            report_requested.clear()
-            console.info(emu.report())
-        if console.status_due():
-            console.status(emu.status_line())
+    if swarm is not None:
+        return _run_swarm(swarm, config, console)
 
     fw = emu.firmware
     console.info(f"vehicle {fw.sysid} ({emu.airframe.name}, {emu.airframe.geometry}, {emu.airframe.fidelity}) at "
@@ -203,14 +270,7 @@ def main(argv=None) -> int:
     if emu.flight_log is not None:
         log = emu.flight_log
         console.info(f"logging to {log.tlog_path} and {log.truth_path.name}")
-    try:
-        emu.run(monitor=monitor)
-    finally:
-        emu.close()
-        console.close()
-    console.info(f"stopped after {emu.harness.time_us / 1e6:.1f} s of simulated time")
-    console.info(emu.report())
-    return 0
+    return _run_until_stopped(emu, [emu], console, lambda e, text: text)
 
 
 if __name__ == "__main__":

@@ -85,10 +85,12 @@ class Emulator:
     MONITOR_STEPS = 40      # run(monitor=...) calls the monitor every 40 loop periods (0.1 s simulated)
 
     def __init__(self, config: EmulatorConfig, log: Callable[[str], None] | None = None,
-                 warn: Callable[[str], None] | None = None):
+                 warn: Callable[[str], None] | None = None, readiness: Readiness | None = None):
         """``log(text)`` receives the emulator's messages (a client connected, ready to arm, ...) and
         ``warn(text)`` its warnings; by default both go to ``logging`` (the logger ``xquad.emulator``, at
-        INFO and WARNING), which the CLI's console shows and a library user configures as any other."""
+        INFO and WARNING), which the CLI's console shows and a library user configures as any other.
+        ``readiness``: a selector shared with other emulators in this process (a swarm's), refreshed by its
+        owner once a round (``step(refresh=False)``) and not closed with this emulator."""
         self.config = config
         self.log = log if log is not None else _log.info
         self.warn = warn if warn is not None else _log.warning
@@ -112,7 +114,8 @@ class Emulator:
         self._check_params()                    # fail early, before any socket is opened
         self.endpoints: list[UdpOut | UdpIn] = []
         self.servers: list[TcpServer] = []
-        self.readiness = Readiness()          # one OS call a tick says which sockets have input
+        self._own_readiness = readiness is None
+        self.readiness = Readiness() if readiness is None else readiness   # one OS call a tick: which have input
         try:
             self.endpoints += [UdpOut(h, p) for h, p in config.out_endpoints()]
             self.endpoints += [UdpIn(h, p) for h, p in config.ins]
@@ -200,6 +203,11 @@ class Emulator:
     def firmware(self):
         return self.harness.firmware
 
+    @property
+    def time_us(self) -> int:
+        """The vehicle's simulated time since its last boot [us]."""
+        return self.harness.time_us
+
     def describe_endpoints(self) -> list[str]:
         return [ep.describe() for ep in self.endpoints] + [s.describe() for s in self.servers]
 
@@ -212,12 +220,14 @@ class Emulator:
         speedup = self.config.speedup
         return MAX_CHUNK if speedup is None else max(1, min(MAX_CHUNK, int(speedup // 10)))
 
-    def step(self, max_steps: int = MAX_CHUNK, resume: bool = False) -> int:
+    def step(self, max_steps: int = MAX_CHUNK, resume: bool = False, refresh: bool = True) -> int:
         """Receive, simulate up to ``max_steps`` loop periods (:meth:`sitl.app.harness.Harness.advance`: the
         firmware's Python where its wake table says, the flight core in between), send.  Returns the loop
-        periods simulated.  ``resume``: nothing but this loop changed the firmware since the last call."""
+        periods simulated.  ``resume``: nothing but this loop changed the firmware since the last call;
+        ``refresh``: ask the OS which sockets have input (False: the owner of a shared selector has)."""
         fw = self.harness.firmware
-        self.readiness.refresh()
+        if refresh:
+            self.readiness.refresh()
         for server in self.servers:
             for client in server.accept():
                 if self.flight_log is not None:
@@ -359,5 +369,5 @@ class Emulator:
         flight_log = getattr(self, "flight_log", None)
         if flight_log is not None:
             flight_log.close()
-        if getattr(self, "readiness", None) is not None:
+        if getattr(self, "readiness", None) is not None and getattr(self, "_own_readiness", True):
             self.readiness.close()

@@ -1,0 +1,259 @@
+"""A swarm in one process: N emulated vehicles, each what ``xquad-sitl --instance i`` runs, in one loop.
+
+Vehicle i (0-based) is instance ``first + i``: system id instance + 1, its own TCP server (5760 + 10 x
+instance), its own folder ``<workdir>/<instance>/`` (eeprom, mission, signing key, onboard logs, .tlog) -- as
+ArduPilot's ``sim_vehicle.py --count N`` gives each instance a folder named by its number -- and its own home,
+offset from the first one's as sim_vehicle's ``--auto-offset-line BEARING,DISTANCE`` or ``--swarm FILE``
+(swarminit.txt: ``INSTANCE=EAST,NORTH,UP,HEADING`` per line, metres and degrees) place them.  Telemetry:
+every vehicle sends to the same UDP port (the default 127.0.0.1:14550, or the ``--out`` endpoints), each with
+its own system id, so one ground station listening there (QGroundControl, MAVProxy, a pymavlink script, a
+MAVSDK ``udpin``) sees them all and its replies reach each vehicle's own socket; or, with
+``outputs="instance"``, each vehicle sends to the ports ``--instance`` would (14550 + 10 i and 14540 + i: for
+instances 0..9 only, as those ports are).
+
+One loop: a round asks the OS once which of all the swarm's sockets have input, then advances every vehicle
+by the same number of loop periods (the flight core runs each one's quiet periods, its Python only where its
+own wake table says), so they stay in step with each other in simulated time, and paces the round against
+the wall clock as one emulator does.  A vehicle's bad input, reboot or full disk touches only that vehicle.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Callable
+from dataclasses import replace
+from pathlib import Path
+
+from autopilot.geo import Location, ned_to_global
+from sitl.app.clock import Pacer
+from sitl.app.emulator import API_PORT, DEFAULT_HOST, GCS_PORT, MAX_DEFAULT_INSTANCE, Emulator, EmulatorConfig
+from sitl.link.network import Readiness
+
+_log = logging.getLogger("xquad.swarm")
+
+#: the shared telemetry output of a swarm by default: the ground stations' port
+SHARED_OUT = (DEFAULT_HOST, GCS_PORT)
+OUTPUTS = ("shared", "instance")
+#: loop periods a round advances every vehicle by at least (10 ms simulated): a round's fixed costs (the
+#: selector, each vehicle's socket polls) are paid once per this much of every vehicle's flight
+MIN_ROUND_PERIODS = 4
+
+
+#: instance -> (east, north, up [m], heading [deg] or None: the first vehicle's): where each one's home is
+Offsets = dict[int, tuple[float, float, float, float | None]]
+
+
+class SwarmError(ValueError):
+    """A swarm that cannot be set up as asked (its ports, ids or homes)."""
+
+
+def read_swarm_file(path: str | Path) -> Offsets:
+    """sim_vehicle.py's swarminit.txt: ``INSTANCE=EAST,NORTH,UP[,HEADING]`` per line (metres, degrees; ``#``
+    starts a comment) -> instance -> (east, north, up, heading or None: the first vehicle's).  A line
+    that is not that form is refused with its number."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SwarmError(f"--swarm {path}: cannot read it: {exc}") from None
+    offsets: Offsets = {}
+    for number, raw in enumerate(text.splitlines(), start=1):
+        line = raw.split("#", 1)[0].strip()
+        if not line:
+            continue
+        try:
+            key, _, value = line.partition("=")
+            instance = int(key)
+            parts = [float(v) for v in value.split(",")]
+        except ValueError:
+            raise SwarmError(f"--swarm {path}:{number}: expected INSTANCE=EAST,NORTH,UP[,HEADING], got {raw!r}") from None
+        if not 3 <= len(parts) <= 4 or not all(math.isfinite(v) for v in parts) or instance < 0:
+            raise SwarmError(f"--swarm {path}:{number}: expected INSTANCE=EAST,NORTH,UP[,HEADING], got {raw!r}")
+        if instance not in offsets:                  # (the first line for an instance wins, as sim_vehicle's)
+            offsets[instance] = (parts[0], parts[1], parts[2], parts[3] if len(parts) == 4 else None)
+    return offsets
+
+
+def line_offsets(instances: range, bearing_deg: float, spacing_m: float) -> Offsets:
+    """sim_vehicle.py's ``--auto-offset-line BEARING,DISTANCE``: vehicle k of the swarm ``spacing_m`` x k
+    from the first along ``bearing_deg`` (east, north, up, heading None)."""
+    b = math.radians(bearing_deg)
+    first = instances.start
+    return {i: (math.sin(b) * spacing_m * (i - first), math.cos(b) * spacing_m * (i - first), 0.0, None)
+            for i in instances}
+
+
+def swarm_configs(base: EmulatorConfig, count: int, offsets: Offsets | None = None,
+                  outputs: str = "shared") -> list[EmulatorConfig]:
+    """The configuration of each of ``count`` vehicles from the first one's (``base``: its instance, home,
+    parameters, speed-up, ...); ``offsets`` (instance -> east, north, up [m], heading [deg] or None) move
+    each one's home from the first one's (sim_vehicle's default for an instance missing there: the same
+    home).  See the module's docstring for ids, ports and folders."""
+    if not 1 <= count <= 1000:
+        raise SwarmError(f"--count {count}: must be 1..1000")
+    if outputs not in OUTPUTS:
+        raise SwarmError(f"swarm outputs must be one of {', '.join(OUTPUTS)}, got {outputs!r}")
+    instances = range(base.instance, base.instance + count)
+    if base.sysid is not None and count > 1:
+        raise SwarmError("--sysid with --count: each vehicle's system id is its instance + 1 (as sim_vehicle's "
+                         "--auto-sysid); drop --sysid or use --instance to move them")
+    if instances.stop > 255:
+        raise SwarmError(f"instances {instances.start}..{instances.stop - 1}: the system ids (instance + 1) "
+                         "must stay within 1..255")
+    if base.ins and count > 1:
+        raise SwarmError("--in with --count: every vehicle would listen on the same port; use the shared "
+                         "--out port or each vehicle's TCP server")
+    if outputs == "instance" and base.outs is None and instances.stop - 1 > MAX_DEFAULT_INSTANCE:
+        raise SwarmError(f"per-instance outputs exist for instances 0..{MAX_DEFAULT_INSTANCE} (14550+10N and "
+                         f"14540+N); {count} vehicles from instance {base.instance} need the shared output")
+    serves = base.serve_endpoints()
+    lat, lon, alt, heading = base.home
+    origin = Location(lat, lon, alt)
+    configs = []
+    for i in instances:
+        east, north, up, hdg = (offsets or {}).get(i, (0.0, 0.0, 0.0, None))
+        here = ned_to_global(origin, north, east, -up)
+        home = (here.lat_deg, here.lon_deg, here.alt_amsl, heading if hdg is None else hdg)
+        if base.outs is not None:
+            outs = list(base.outs)
+        elif outputs == "shared":
+            outs = [SHARED_OUT]
+        else:
+            outs = [(DEFAULT_HOST, GCS_PORT + 10 * i), (DEFAULT_HOST, API_PORT + i)]
+        shift = 10 * (i - base.instance)
+        own_serves = [(h, p + shift if p else 0) for h, p in serves]     # (port 0: each one the OS's pick)
+        if any(p > 65535 for _, p in own_serves):
+            raise SwarmError(f"vehicle {i}: its TCP server port would pass 65535; give fewer vehicles or "
+                             "--serve none")
+        workdir = str(Path(base.workdir) / str(i)) if count > 1 else base.workdir
+        log_dir = None if base.log_dir is None else (str(Path(base.log_dir) / str(i)) if count > 1 else base.log_dir)
+        configs.append(replace(base, instance=i, home=home, outs=outs, serves=own_serves, workdir=workdir,
+                               log_dir=log_dir, sysid=base.sysid if count == 1 else None))
+    return configs
+
+
+def _prefixed(say: Callable[[str], None] | None, prefix: str) -> Callable[[str], None] | None:
+    """``say`` with each text after ``prefix`` (which vehicle said it); None stays None (logging's default)."""
+    if say is None:
+        return None
+    return lambda text: say(prefix + text)
+
+
+
+class EmulatorSwarm:
+    """N emulators stepped together in one loop (see the module's docstring)."""
+
+    MONITOR_ROUNDS_S = 0.1      # run(monitor=...) calls the monitor every 0.1 s of simulated time
+
+    def __init__(self, configs: list[EmulatorConfig], log: Callable[[str], None] | None = None,
+                 warn: Callable[[str], None] | None = None):
+        if not configs:
+            raise SwarmError("a swarm needs at least one vehicle")
+        speeds = {c.speedup for c in configs}
+        if len(speeds) != 1:
+            raise SwarmError("every vehicle of a swarm runs at the same speed-up")
+        self.speedup = configs[0].speedup
+        self.readiness = Readiness()
+        self.emulators: list[Emulator] = []
+        try:
+            for config in configs:
+                prefix = f"[{config.system_id()}] "
+                self.emulators.append(Emulator(config, log=_prefixed(log, prefix), warn=_prefixed(warn, prefix),
+                                               readiness=self.readiness))
+        except Exception:
+            self.close()
+            raise
+        self.pacer = Pacer(self.speedup)
+        self.stop_requested = False
+        self.time_us = 0                   # the swarm's own clock: loop periods advanced x the period
+        self.rounds = 0
+        self.worst_round_s = 0.0
+
+    def __len__(self) -> int:
+        return len(self.emulators)
+
+    def __getitem__(self, i: int) -> Emulator:
+        return self.emulators[i]
+
+    @property
+    def period_us(self) -> int:
+        return self.emulators[0].harness.period_us
+
+    @property
+    def round_periods(self) -> int:
+        """Loop periods a round advances each vehicle by: one emulator's chunk at this speed-up, at least
+        MIN_ROUND_PERIODS."""
+        return max(MIN_ROUND_PERIODS, self.emulators[0].chunk_steps)
+
+    def step(self, periods: int | None = None, resume: bool = True) -> int:
+        """One round: the sockets asked once, then every vehicle advanced by ``periods`` loop periods (default
+        :attr:`round_periods`).  Returns the periods advanced."""
+        n = self.round_periods if periods is None else periods
+        self.readiness.refresh()
+        for emu in self.emulators:
+            left = n
+            first = True
+            while left > 0:
+                done = emu.step(left, resume=resume, refresh=not first)
+                first = False
+                left -= done if done > 0 else left
+        self.time_us += n * self.period_us
+        self.rounds += 1
+        return n
+
+    def run(self, duration: float | None = None, monitor: Callable[[EmulatorSwarm], None] | None = None) -> None:
+        """Run until :meth:`stop` (or for ``duration`` simulated seconds); ``monitor(swarm)`` every 0.1 s of
+        simulated time and once at the end."""
+        left = None if duration is None else int(duration * 1e6) // self.period_us
+        self.pacer.start(self.time_us)
+        every = int(self.MONITOR_ROUNDS_S * 1e6) // self.period_us
+        countdown = every
+        clock = time.perf_counter
+        first = True
+        while not self.stop_requested and (left is None or left > 0):
+            t0 = clock()
+            n = self.round_periods if left is None else min(self.round_periods, left)
+            self.step(n, resume=not first)
+            first = False
+            spent = clock() - t0
+            self.worst_round_s = max(self.worst_round_s, spent)
+            self.pacer.wait(self.time_us)
+            if left is not None:
+                left -= n
+            countdown -= n
+            if countdown <= 0:
+                countdown = every
+                if monitor is not None:
+                    monitor(self)
+        if monitor is not None:
+            monitor(self)
+
+    def stop(self) -> None:
+        self.stop_requested = True
+
+    def close(self) -> None:
+        for emu in self.emulators:
+            try:
+                emu.close()
+            except Exception:                    # one vehicle's failing close must not leak the others'
+                _log.exception("closing a vehicle of the swarm")
+        self.readiness.close()
+
+    def status_line(self) -> str:
+        armed = sum(1 for e in self.emulators if e.firmware.armed)
+        flying = sum(1 for e in self.emulators if not e.harness.vehicle.on_ground)
+        return (f"t {self.time_us / 1e6:7.1f} s {self.pacer.recent_speedup():6.2f}x | {len(self)} vehicles, "
+                f"{armed} armed, {flying} flying")
+
+    def report(self) -> str:
+        target = "as fast as possible (lockstep)" if self.speedup is None else \
+            f"lockstep paced at {self.speedup:g}x real time"
+        first, last = self.emulators[0].firmware.sysid, self.emulators[-1].firmware.sysid
+        return "\n".join((
+            f"swarm of {len(self)} vehicles (system ids {first}..{last})",
+            f"  timing:   {target}; achieved {self.pacer.achieved_speedup():.2f}x over "
+            f"{self.pacer.wall_elapsed():.1f} s of wall time, {self.pacer.recent_speedup():.2f}x recently; "
+            f"{self.rounds} rounds, longest {self.worst_round_s * 1e3:.2f} ms",
+            f"  clock:    simulated {self.time_us / 1e6:.2f} s",
+        ))

@@ -1,0 +1,243 @@
+"""A swarm in one process (``xquad-sitl --count N``, :class:`sitl.Swarm`): each vehicle what ``--instance i``
+runs -- its system id, ports, folder and home -- stepped in one loop, in step with the others, flying as it
+would alone, and a vehicle's bad input or file touching only that vehicle."""
+
+import math
+import subprocess
+import sys
+import time
+
+import pytest
+from pymavlink import mavutil
+
+from autopilot.geo import Location, global_to_ned
+from sitl import Swarm
+from sitl.api.testing import running_swarm
+from sitl.app.emulator import EmulatorConfig
+from sitl.app.swarm import EmulatorSwarm, SwarmError, line_offsets, read_swarm_file, swarm_configs
+
+
+def test_each_vehicle_is_its_instance_with_its_id_ports_folder_and_home(tmp_path):
+    base = EmulatorConfig(instance=2, workdir=str(tmp_path), log_dir=str(tmp_path / "logs"), speedup=None)
+    configs = swarm_configs(base, 3, line_offsets(range(2, 5), 90.0, 10.0))
+    assert [c.instance for c in configs] == [2, 3, 4]
+    assert [c.system_id() for c in configs] == [3, 4, 5]
+    assert [c.serve_endpoints() for c in configs] == [[("127.0.0.1", 5780)], [("127.0.0.1", 5790)],
+                                                      [("127.0.0.1", 5800)]]
+    assert all(c.out_endpoints() == [("127.0.0.1", 14550)] for c in configs)     # one port, every system id
+    assert [c.workdir for c in configs] == [str(tmp_path / n) for n in ("2", "3", "4")]
+    assert [c.log_dir for c in configs] == [str(tmp_path / "logs" / n) for n in ("2", "3", "4")]
+    lat, lon, alt, hdg = base.home
+    origin = Location(lat, lon, alt)
+    for k, c in enumerate(configs):
+        n, e, d = global_to_ned(origin, c.home[0], c.home[1], c.home[2])
+        assert n == pytest.approx(0.0, abs=1e-3) and e == pytest.approx(10.0 * k, abs=1e-3) and c.home[3] == hdg
+    per_instance = swarm_configs(EmulatorConfig(workdir=str(tmp_path)), 2, outputs="instance")
+    assert [c.out_endpoints() for c in per_instance] == [[("127.0.0.1", 14550), ("127.0.0.1", 14540)],
+                                                         [("127.0.0.1", 14560), ("127.0.0.1", 14541)]]
+    alone = swarm_configs(EmulatorConfig(workdir=str(tmp_path), sysid=7), 1)[0]
+    assert alone.workdir == str(tmp_path) and alone.system_id() == 7            # --count 1: --instance itself
+
+
+@pytest.mark.parametrize("kwargs, count, why", [
+    (dict(sysid=5), 2, "--sysid with --count"),
+    (dict(ins=[("127.0.0.1", 14600)]), 2, "--in with --count"),
+    (dict(instance=250), 10, "1..255"),
+    (dict(instance=5), 6, "per-instance outputs"),
+    (dict(), 0, "1..1000"),
+    (dict(), 1001, "1..1000"),
+])
+def test_a_swarm_that_cannot_be_set_up_is_refused_with_why(tmp_path, kwargs, count, why):
+    outputs = "instance" if why == "per-instance outputs" else "shared"
+    with pytest.raises(SwarmError, match=why):
+        swarm_configs(EmulatorConfig(workdir=str(tmp_path), **kwargs), count, outputs=outputs)
+
+
+def test_the_swarm_file_is_sim_vehicles_swarminit(tmp_path):
+    f = tmp_path / "swarminit.txt"
+    f.write_text("# instance=east,north,up,heading\n0=0,0,0,0\n1=5,10,2   # a comment\n1=99,99,99\n2=-3,4,0,90\n")
+    assert read_swarm_file(f) == {0: (0.0, 0.0, 0.0, 0.0), 1: (5.0, 10.0, 2.0, None), 2: (-3.0, 4.0, 0.0, 90.0)}
+    for bad in ("1=5,10", "x=1,2,3", "1=1,2,3,4,5", "1=nan,2,3", "-1=1,2,3", "1 5 10 0"):
+        f.write_text(f"0=0,0,0\n{bad}\n")
+        with pytest.raises(SwarmError, match=r"swarminit.txt:2"):
+            read_swarm_file(f)
+    with pytest.raises(SwarmError, match="cannot read"):
+        read_swarm_file(tmp_path / "missing.txt")
+
+
+def _configs(tmp_path, count):
+    base = EmulatorConfig(outs=[("127.0.0.1", 9)], serves=[], speedup=None, workdir=str(tmp_path), log_dir=None)
+    return swarm_configs(base, count)
+
+
+def test_vehicles_stepped_together_fly_as_each_would_alone(tmp_path):
+    """The same commands to vehicle 1 of a swarm of 3 and to the same instance run alone: bit for bit the same
+    flight (each vehicle's Python runs at its own wake times, its sockets and files its own), and the others
+    stay in step in simulated time."""
+    swarm = EmulatorSwarm(_configs(tmp_path / "swarm", 3))
+    alone = EmulatorSwarm(_configs(tmp_path / "alone", 3)[1:2])
+    try:
+        for sw, emu in ((swarm, swarm[1]), (alone, alone[0])):
+            sw.step(40)
+            fw = emu.firmware
+            assert fw.set_mode(4)[0] and fw.arm(False)[0] and fw.takeoff(5.0)[0]
+            for _ in range(100):                  # 10 s of simulated time in rounds of 0.1 s
+                sw.step(40)
+        a, b = swarm[1].harness.vehicle.state, alone[0].harness.vehicle.state
+        assert (a.x, a.y, a.z, a.psi) == (b.x, b.y, b.z, b.psi) and -a.z > 4.0
+        assert {e.harness.time_us for e in swarm.emulators} == {swarm.time_us}
+        assert swarm[0].harness.vehicle.on_ground and swarm[2].harness.vehicle.on_ground
+        assert [e.firmware.sysid for e in swarm.emulators] == [1, 2, 3]
+    finally:
+        swarm.close()
+        alone.close()
+
+
+def test_a_corrupt_file_in_one_vehicles_folder_touches_only_that_vehicle(tmp_path):
+    configs = _configs(tmp_path, 2)
+    first = EmulatorSwarm(configs)
+    answers: list = []
+    try:
+        for emu in first.emulators:
+            emu.firmware.set_params_durably({"WPNAV_SPEED": 700.0}, answers.append)
+        for _ in range(40):
+            first.step(4)
+            for emu in first.emulators:
+                emu.writer.flush()
+    finally:
+        first.close()
+    assert answers == [None, None]                                   # both saves acknowledged durable
+    saved = [tmp_path / "0" / "eeprom-0.parm", tmp_path / "1" / "eeprom-1.parm"]
+    assert all(p.exists() for p in saved)                            # each in its vehicle's own folder
+    saved[1].write_bytes(b"\x00\xff garbage \x01 WPNAV_SPEED nan\n")
+    warnings: list[str] = []
+    again = EmulatorSwarm(configs, warn=warnings.append)
+    try:
+        again.step(40)
+        assert again[0].firmware.params["WPNAV_SPEED"] == 700.0                    # vehicle 1 untouched
+        assert any(w.startswith("[2] ") for w in warnings) and not any(w.startswith("[1] ") for w in warnings)
+    finally:
+        again.close()
+
+
+def test_one_ground_station_sees_every_vehicle_on_the_shared_port_and_each_on_its_own_tcp_port():
+    with running_swarm(3, speedup=20.0) as sw:
+        m = mavutil.mavlink_connection(sw.udp_url, source_system=255)
+        seen: dict[int, tuple] = {}
+        end = time.monotonic() + 30
+        while len(seen) < 3 and time.monotonic() < end:
+            r = m.recv_match(type="GLOBAL_POSITION_INT", blocking=True, timeout=1)
+            if r is not None:
+                seen[r.get_srcSystem()] = (r.lat, r.lon)
+        assert sorted(seen) == [1, 2, 3]
+        lon_m = 111319.5 * math.cos(math.radians(seen[1][0] * 1e-7)) * 1e-7
+        assert [round((seen[i][1] - seen[1][1]) * lon_m) for i in (1, 2, 3)] == [0, 10, 20]   # 10 m apart east
+        # vehicle 2, commanded on its own TCP link, takes off; its neighbours stay on the ground
+        t = mavutil.mavlink_connection(sw.tcp_urls[1], source_system=255)
+        hb = t.wait_heartbeat(timeout=20)
+        assert hb is not None and hb.get_srcSystem() == 2
+        t.mav.command_long_send(2, 1, mavutil.mavlink.MAV_CMD_DO_SET_MODE, 0, 1, 4, 0, 0, 0, 0, 0)
+        armed = False
+        end = time.monotonic() + 30
+        while not armed and time.monotonic() < end:
+            t.mav.command_long_send(2, 1, mavutil.mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0, 1, 0, 0, 0, 0, 0, 0)
+            ack = t.recv_match(type="COMMAND_ACK", blocking=True, timeout=2)
+            armed = ack is not None and ack.command == 400 and ack.result == 0
+        assert armed
+        t.mav.command_long_send(2, 1, mavutil.mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, 0, 8.0)
+        end = time.monotonic() + 30
+        while time.monotonic() < end and -sw.swarm[1].harness.vehicle.state.z < 7.0:
+            time.sleep(0.1)
+        assert -sw.swarm[1].harness.vehicle.state.z > 7.0
+        assert sw.swarm[0].harness.vehicle.on_ground and sw.swarm[2].harness.vehicle.on_ground
+        t.close()
+        m.close()
+
+
+def test_the_python_swarm_flies_n_vehicles_in_step_each_as_its_own_simulator():
+    with Swarm(3, spacing_m=10.0) as swarm, Swarm(1, offsets=[(10.0, 0.0, 0.0)]) as single:   # (its home)
+        for sim in (swarm[1], single[0]):
+            sim.set_mode("GUIDED")
+            sim.arm()
+            sim.takeoff(6.0)
+        swarm.run(8.0)
+        single.run(8.0)
+        a, b = swarm[1].state, single[0].state
+        assert (a.x, a.y, a.z) == (b.x, b.y, b.z) and -a.z > 5.0        # vehicle 1 flies as it would alone
+        assert swarm[0].on_ground and swarm[2].on_ground and swarm.time_s == pytest.approx(single.time_s)
+        assert [s.firmware.sysid for s in swarm] == [1, 2, 3]
+        assert swarm.run(30.0, until=lambda sw: sw[1].state.z > -1.0) is False     # (never lands by itself)
+    with pytest.raises(ValueError):
+        Swarm(0)
+    with pytest.raises(ValueError):
+        Swarm(2, offsets=[(0.0, 0.0, 0.0)])
+
+
+def test_the_command_line_refuses_a_swarm_it_cannot_run(tmp_path):
+    for args, why in ((["--count", "2", "--sysid", "3"], "--sysid with --count"),
+                      (["--count", "2", "--auto-offset-line", "90"], "--auto-offset-line"),
+                      (["--count", "2", "--swarm", str(tmp_path / "none.txt")], "cannot read")):
+        r = subprocess.run([sys.executable, "-m", "sitl", "--workdir", str(tmp_path), *args],
+                           capture_output=True, text=True, timeout=60)
+        assert r.returncode == 2 and why in r.stderr, (args, r.stderr)
+
+
+def test_mavsdk_flies_two_vehicles_of_a_swarm_one_system_each():
+    """MAVSDK's multiple-drones example shape: one System (its own mavsdk_server) per vehicle, each on the
+    vehicle's own UDP port; both take off and each reports its own system's altitude."""
+    import asyncio
+
+    from emuproc import free_tcp_port
+    from mavsdk_grpc import System
+
+    async def until(gen, pred, timeout=60.0):
+        async def inner():
+            async for value in gen:
+                if pred(value):
+                    return value
+        return await asyncio.wait_for(inner(), timeout)
+
+    async def fly(url: str, altitude: float) -> float:
+        drone = System(port=free_tcp_port())
+        await drone.connect(system_address=url)
+        await until(drone.core.connection_state(), lambda s: s.is_connected)
+        await until(drone.telemetry.health(), lambda h: h.is_armable and h.is_home_position_ok)
+        await drone.action.set_takeoff_altitude(altitude)
+        await drone.action.arm()
+        await drone.action.takeoff()
+        p = await until(drone.telemetry.position(), lambda p: p.relative_altitude_m > altitude - 0.3)
+        drone._stop_mavsdk_server()
+        return p.relative_altitude_m
+
+    with running_swarm(2, speedup=5.0) as sw:
+        async def both():
+            return await asyncio.gather(fly(sw.own_mavsdk_urls[0], 6.0), fly(sw.own_mavsdk_urls[1], 9.0))
+        alt0, alt1 = asyncio.run(both())
+        assert 5.5 < alt0 < 7.5 and 8.5 < alt1 < 10.5
+        assert 5.0 < -sw.swarm[0].harness.vehicle.state.z and 8.0 < -sw.swarm[1].harness.vehicle.state.z
+
+
+def test_mavproxy_with_a_master_per_vehicle_commands_the_vehicle_it_selects(tmp_path):
+    """sim_vehicle's multi-vehicle MAVProxy: a --master per vehicle, `vehicle N` to pick one; the picked one
+    takes off, the other stays on the ground."""
+    from test_client_mavproxy import MAVProxy
+
+    with running_swarm(2, speedup=5.0) as sw:
+        mp = MAVProxy(sw.tcp_urls, tmp_path)
+        try:
+            mp.expect(r"Detected vehicle 2:1|online system 2", timeout=60)
+            mp.send("vehicle 2")
+            end = time.monotonic() + 60
+            while time.monotonic() < end and not sw.firmware(1).armed:
+                mp.send("mode GUIDED")
+                time.sleep(0.5)
+                mp.send("arm throttle")
+                time.sleep(1.0)
+            assert sw.firmware(1).armed and not sw.firmware(0).armed
+            mp.send("takeoff 7")
+            end = time.monotonic() + 60
+            while time.monotonic() < end and -sw.swarm[1].harness.vehicle.state.z < 6.5:
+                time.sleep(0.2)
+            assert -sw.swarm[1].harness.vehicle.state.z > 6.5 and sw.swarm[0].harness.vehicle.on_ground
+        finally:
+            mp.close()
