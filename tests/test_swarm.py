@@ -241,3 +241,35 @@ def test_mavproxy_with_a_master_per_vehicle_commands_the_vehicle_it_selects(tmp_
             assert -sw.swarm[1].harness.vehicle.state.z > 6.5 and sw.swarm[0].harness.vehicle.on_ground
         finally:
             mp.close()
+
+
+def test_a_hovering_vehicle_of_a_swarm_takes_ten_python_rounds_a_second(tmp_path, monkeypatch):
+    """What sets a swarm's speed, counted: hovering in GUIDED with its TCP server, logs and the shared output,
+    a vehicle's telemetry and control run in the flight core and its Python wakes only for its 10 Hz vehicle
+    task -- 10 rounds a simulated second, each the vehicle task's -- however many vehicles share the loop."""
+    base = EmulatorConfig(outs=[("127.0.0.1", 9)], serves=[("127.0.0.1", 0)], speedup=None,
+                          workdir=str(tmp_path), log_dir=str(tmp_path))
+    swarm = EmulatorSwarm(swarm_configs(base, 2, line_offsets(range(2), 90.0, 10.0)))
+    try:
+        swarm.step(40)
+        for emu in swarm.emulators:
+            fw = emu.firmware
+            assert fw.set_mode(4)[0] and fw.arm(False)[0] and fw.takeoff(10.0)[0]
+        while any(-e.harness.vehicle.state.z < 9.8 for e in swarm.emulators):
+            swarm.step()
+        swarm.run(5.0)                                   # (settled at the target)
+        reasons: dict[str, int] = {}
+        fw = swarm[1].firmware
+        tick = fw.scheduler.tick
+
+        def counted(*args, **kwargs):
+            reasons[fw.wake.reason] = reasons.get(fw.wake.reason, 0) + 1
+            return tick(*args, **kwargs)
+
+        monkeypatch.setattr(fw.scheduler, "tick", counted)
+        start = swarm.time_us
+        while swarm.time_us - start < 20_000_000:
+            swarm.step()                                 # (rounds of the loop, nothing changed from outside)
+        assert reasons == {"vehicle": 200}, reasons
+    finally:
+        swarm.close()
