@@ -273,3 +273,43 @@ def test_a_hovering_vehicle_of_a_swarm_takes_ten_python_rounds_a_second(tmp_path
         assert reasons == {"vehicle": 200}, reasons
     finally:
         swarm.close()
+
+
+def test_a_flood_of_garbage_on_one_vehicles_link_leaves_its_neighbours_flight_unchanged(tmp_path):
+    """Datagrams of garbage and of valid commands for the wrong vehicle poured at vehicle 1's UDP link while
+    vehicle 2 takes off: vehicle 2 flies bit for bit as in a quiet swarm, and vehicle 1 stays where it was."""
+    import socket
+
+    def fly(flood: bool, folder) -> tuple:
+        base = EmulatorConfig(outs=[], ins=[], serves=[], speedup=None, workdir=str(folder), log_dir=None)
+        configs = swarm_configs(base, 2)
+        receiver = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        receiver.bind(("127.0.0.1", 0))
+        configs[0].ins = [receiver.getsockname()]
+        receiver.close()
+        swarm = EmulatorSwarm(configs)
+        sender = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        mav = mavutil.mavlink.MAVLink(None, srcSystem=255)
+        arm_other = mav.command_long_encode(2, 1, 400, 0, 1, 0, 0, 0, 0, 0, 0).pack(mav)
+        accepted: list[bytes] = []
+        swarm[0].endpoints[0].link.on_accept = accepted.append      # (what vehicle 1 took of the flood)
+        try:
+            swarm.step(40)
+            fw = swarm[1].firmware
+            assert fw.set_mode(4)[0] and fw.arm(False)[0] and fw.takeoff(6.0)[0]
+            for k in range(200):
+                if flood:
+                    for j in range(50):
+                        sender.sendto(bytes((k * 7 + j * 13 + i) % 256 for i in range(200)) if j % 2
+                                      else arm_other, configs[0].ins[0])
+                swarm.step(20)
+            s = swarm[1].harness.vehicle.state
+            assert bool(accepted) == flood                        # the flood did reach vehicle 1
+            return (s.x, s.y, s.z, s.psi), swarm[0].firmware.armed, swarm[0].harness.vehicle.on_ground
+        finally:
+            sender.close()
+            swarm.close()
+
+    quiet = fly(False, tmp_path / "quiet")
+    flooded = fly(True, tmp_path / "flooded")
+    assert flooded == quiet and -quiet[0][2] > 5.0 and quiet[1:] == (False, True)
