@@ -313,3 +313,26 @@ def test_a_flood_of_garbage_on_one_vehicles_link_leaves_its_neighbours_flight_un
     quiet = fly(False, tmp_path / "quiet")
     flooded = fly(True, tmp_path / "flooded")
     assert flooded == quiet and -quiet[0][2] > 5.0 and quiet[1:] == (False, True)
+
+
+def test_a_reboot_of_one_vehicle_leaves_its_neighbours_flight_unchanged(tmp_path):
+    """Vehicle 1 rebooted (as MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN asks) while vehicle 2 climbs: vehicle 1 boots
+    again on the ground, vehicle 2 flies bit for bit as in a swarm where nothing rebooted."""
+    def fly(reboot: bool, folder) -> tuple:
+        swarm = EmulatorSwarm(_configs(folder, 2))
+        try:
+            swarm.step(40)
+            fw = swarm[1].firmware
+            assert fw.set_mode(4)[0] and fw.arm(False)[0] and fw.takeoff(6.0)[0]
+            for k in range(150):
+                if reboot and k == 50:
+                    swarm[0].firmware.reboot_requested = True
+                swarm.step(20)
+            s = swarm[1].harness.vehicle.state
+            return (s.x, s.y, s.z, s.psi), swarm[0].boots
+        finally:
+            swarm.close()
+
+    quiet, rebooted = fly(False, tmp_path / "quiet"), fly(True, tmp_path / "rebooted")
+    assert rebooted[0] == quiet[0] and -quiet[0][2] > 5.0
+    assert (quiet[1], rebooted[1]) == (1, 2)
