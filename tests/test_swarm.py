@@ -44,8 +44,8 @@ def test_each_vehicle_is_its_instance_with_its_id_ports_folder_and_home(tmp_path
     (dict(ins=[("127.0.0.1", 14600)]), 2, "--in with --count"),
     (dict(instance=250), 10, "1..255"),
     (dict(instance=5), 6, "per-instance outputs"),
-    (dict(), 0, "1..1000"),
-    (dict(), 1001, "1..1000"),
+    (dict(), 0, "1..255"),
+    (dict(), 256, "1..255"),
 ])
 def test_a_swarm_that_cannot_be_set_up_is_refused_with_why(tmp_path, kwargs, count, why):
     outputs = "instance" if why == "per-instance outputs" else "shared"

@@ -33,11 +33,11 @@ class Swarm:
                  home: tuple[float, float, float, float] = DEFAULT_HOME, spacing_m: float = 0.0,
                  bearing_deg: float = 90.0, offsets: Sequence[tuple[float, float, float]] | None = None,
                  seed: int = 0, slice_s: float = SLICE_S):
-        """``count`` vehicles (1..1000); ``spacing_m`` apart along ``bearing_deg`` from ``home`` (sim_vehicle's
-        --auto-offset-line), or at ``offsets`` (east, north, up [m] from home, one per vehicle); ``airframe``,
+        """``count`` vehicles (1..255, SYSID_THISMAV i + 1); ``spacing_m`` apart along ``bearing_deg`` from
+        ``home`` (sim_vehicle's --auto-offset-line), or at ``offsets`` (east, north, up [m] from home, one per vehicle); ``airframe``,
         ``params``, ``seed``: each vehicle's, as :class:`Simulator`'s."""
-        if not 1 <= count <= 1000:
-            raise ValueError(f"count must be 1..1000, got {count!r}")
+        if not 1 <= count <= 255:
+            raise ValueError(f"count must be 1..255 (system ids 1..255), got {count!r}")
         if offsets is not None and len(offsets) != count:
             raise ValueError(f"offsets: one (east, north, up) per vehicle, {count} of them; got {len(offsets)}")
         if not (math.isfinite(spacing_m) and math.isfinite(bearing_deg) and slice_s > 0):

@@ -116,7 +116,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="an endpoint (as given to --out, --in or --serve) that takes unsigned messages even "
                          "with signing on, as ArduPilot's USB channel (repeatable; default: none)")
     ap.add_argument("--count", type=int, default=1, metavar="N",
-                    help="run N vehicles in this one process and loop, instances --instance .. --instance+N-1: "
+                    help="run N vehicles (1..255) in this one process and loop, instances --instance .. --instance+N-1: "
                          "each with system id instance+1, its TCP server on 5760+10*instance and its own folder "
                          "<workdir>/<instance>, all sending to one UDP port (see --swarm-outputs)")
     ap.add_argument("--swarm-outputs", choices=("shared", "instance"), default="shared",

@@ -90,8 +90,9 @@ def swarm_configs(base: EmulatorConfig, count: int, offsets: Offsets | None = No
     parameters, speed-up, ...); ``offsets`` (instance -> east, north, up [m], heading [deg] or None) move
     each one's home from the first one's (sim_vehicle's default for an instance missing there: the same
     home).  See the module's docstring for ids, ports and folders."""
-    if not 1 <= count <= 1000:
-        raise SwarmError(f"--count {count}: must be 1..1000")
+    if not 1 <= count <= 255:
+        raise SwarmError(f"--count {count}: must be 1..255 (each vehicle's system id is its instance + 1, and "
+                         "MAVLink's system id is one byte: sim_vehicle.py refuses the same)")
     if outputs not in OUTPUTS:
         raise SwarmError(f"swarm outputs must be one of {', '.join(OUTPUTS)}, got {outputs!r}")
     instances = range(base.instance, base.instance + count)
