@@ -65,12 +65,12 @@ def running_emulator(speedup: float = 10.0, airframe: str | None = None, params_
     with contextlib.ExitStack() as stack:
         if workdir is None:
             workdir = stack.enter_context(tempfile.TemporaryDirectory(prefix="xquad-"))
-        udp_port, tcp_port = free_port(), free_port(socket.SOCK_STREAM)
+        udp_port = free_port()
         config = EmulatorConfig(airframe=airframe, params_file=params_file, sysid=sysid, speedup=speedup,
-                                outs=[("127.0.0.1", udp_port)], serves=[("127.0.0.1", tcp_port)], workdir=workdir)
+                                outs=[("127.0.0.1", udp_port)], serves=[("127.0.0.1", 0)], workdir=workdir)
         emu = Emulator(config, log=lambda text: None)   # (quiet: the caller has the emulator in hand)
-        with _in_background(emu, "xquad-sitl"):
-            yield RunningEmulator(emu, udp_port, tcp_port)
+        with _in_background(emu, "xquad-sitl"):         # (its TCP port the OS's pick, read back: no race)
+            yield RunningEmulator(emu, udp_port, emu.servers[0].port)
 
 
 @contextlib.contextmanager
@@ -133,12 +133,12 @@ def running_swarm(count: int, speedup: float = 10.0, workdir: str | None = None,
         base = EmulatorConfig(params_file=params_file, speedup=speedup, outs=[("127.0.0.1", udp_port)],
                               serves=[], workdir=workdir)
         configs = swarm_configs(base, count, line_offsets(range(count), 90.0, spacing_m))
-        tcp_ports, own_udp = [], []
+        own_udp = []
         for c in configs:
-            tcp_ports.append(free_port(socket.SOCK_STREAM))
             own_udp.append(free_port())
-            c.serves = [("127.0.0.1", tcp_ports[-1])]
+            c.serves = [("127.0.0.1", 0)]                # (the OS's pick, read back below: no race for it)
             c.outs = [("127.0.0.1", udp_port), ("127.0.0.1", own_udp[-1])]
         swarm = EmulatorSwarm(configs, log=lambda text: None)
+        tcp_ports = [emu.servers[0].port for emu in swarm.emulators]
         with _in_background(swarm, "xquad-swarm"):
             yield RunningSwarm(swarm, udp_port, tcp_ports, own_udp)
