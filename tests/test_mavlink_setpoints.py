@@ -8,7 +8,7 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot.geo import ned_to_global
 from sitl.analysis.step_response import step_metrics
-from sitl.analysis.tuning import flown_goal_s
+from sitl.analysis.tuning import GOALS
 
 POS_ONLY = 3576          # what pymavlink scripts send
 POS_YAW = 2552           # MAVSDK offboard position + yaw
@@ -70,7 +70,7 @@ def test_a_1_m_position_step_from_the_estimate_overshoots_under_5_percent_and_fo
         trace.append((e.x, e.y)[axis])
         truth.append((c.h.vehicle.state.x, c.h.vehicle.state.y)[axis])
     m = step_metrics(t, trace, start, 1.0)
-    assert m.overshoot_pct <= 5.0 and m.settle_s <= flown_goal_s(("x", "y")[axis]) and m.sse_pct <= 2.0, m
+    assert m.overshoot_pct <= 5.0 and m.settle_s <= GOALS[f"{('x', 'y')[axis]} flown"] and m.sse_pct <= 2.0, m
     assert step_metrics(t, truth, truth0, 1.0).overshoot_pct <= 5.0
 
 

@@ -6,7 +6,7 @@ import math
 import pytest
 
 from sitl.analysis.step_response import AXES, reference_step, run_step, step_metrics
-from sitl.analysis.tuning import FLOWN_TRACKING_S, flown_goal_s
+from sitl.analysis.tuning import FLOWN_TRACKING_S, GOALS, flown_goal_s
 from sitl.world.airframe import load_airframe
 
 DT = 1e-3
@@ -102,10 +102,11 @@ def test_guideds_reference_alone_passes_a_1_m_target_and_comes_back_as_arducopte
     for axis in ("x", "y"):
         ref = reference_step(axis)
         assert ref is not None and 4.0 <= ref.overshoot_pct <= 4.6 and 4.1 <= ref.settle_s <= 4.6, ref
-        assert flown_goal_s(axis) == pytest.approx(ref.settle_s + FLOWN_TRACKING_S)
+        assert flown_goal_s(axis, ref) == pytest.approx(ref.settle_s + FLOWN_TRACKING_S)
+        assert GOALS[f"{axis} flown"] == flown_goal_s(axis, ref)             # (the tuner's goal)
     up = reference_step("altitude")
-    assert up is not None and up.overshoot_pct == 0.0 and flown_goal_s("altitude") == LIMITS["altitude"]
-    assert reference_step("heading") is None and flown_goal_s("heading") == LIMITS["heading"]
+    assert up is not None and up.overshoot_pct == 0.0 and flown_goal_s("altitude", up) == LIMITS["altitude"]
+    assert reference_step("heading") is None and flown_goal_s("heading", None) == LIMITS["heading"]
 
 
 @pytest.mark.parametrize("axis", AXES)
@@ -117,7 +118,7 @@ def test_the_steps_flown_as_users_command_them_meet_the_targets(axis):
     within FLOWN_TRACKING_S of the reference (x, y) or Table 2's goals (altitude, heading)."""
     run = run_step(axis, flown=True)
     m = run.metrics
-    assert m.settle_s <= flown_goal_s(axis)
+    assert m.settle_s <= flown_goal_s(axis, reference_step(axis))
     assert m.overshoot_pct <= 5.0 and run.truth is not None and run.truth.overshoot_pct <= 5.0
     assert m.sse_pct < 1.0 and run.truth.sse_pct < 2.5           # (the truth: within the GPS's 1 cm steps)
 

@@ -621,7 +621,8 @@ def in_process(duration: float, physics_multiple: int, sizes=(1, 10, 100, 1000, 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
-    ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds (default 60)")
+    ap.add_argument("--duration", type=float, default=None,
+                    help="simulated seconds (default 60; 20 with --swarm)")
     ap.add_argument("--physics-multiple", type=int, default=1, help="physics steps per firmware loop (default 1)")
     ap.add_argument("--batch-sizes", default="1,10,100,1000,10000", help="batch sizes (default 1,10,100,1000,10000)")
     ap.add_argument("--pacing", type=float, metavar="N",
@@ -633,7 +634,7 @@ def main(argv=None) -> int:
     ap.add_argument("--clients", action="store_true", help="instead: the cost of each additional UDP and TCP client")
     ap.add_argument("--swarm", type=int, metavar="N",
                     help="instead: N vehicles in one process (xquad-sitl --count N): start-up, real-time factor, "
-                         "memory per vehicle (over --duration simulated seconds; 20 with this option)")
+                         "memory per vehicle (over --duration simulated seconds)")
     ap.add_argument("--workloads", nargs="?", const="", metavar="NAMES",
                     help="instead: the ground-station workloads (comma-separated names; all by default) on "
                          "xquad-sitl --speedup max and ArduCopter SITL side by side, and each ratio")
@@ -649,6 +650,7 @@ def main(argv=None) -> int:
                     help="instead: put the results file's table into the README's Benchmark section")
     ap.add_argument("--check", action="store_true", help="with --readme: only check that the README has it")
     args = ap.parse_args(argv)
+    duration = 60.0 if args.duration is None else args.duration
     sizes = tuple(int(v) for v in args.batch_sizes.split(","))
     if args.readme:
         return update_readme(check=args.check)
@@ -666,15 +668,14 @@ def main(argv=None) -> int:
     if args.spiral:
         return _emit(args, spiral(args.spiral), _lines_spiral)
     if args.swarm:
-        seconds = args.duration if "--duration" in (argv if argv is not None else sys.argv) else 20.0
-        return _emit(args, swarm(args.swarm, seconds), _lines_swarm)
+        return _emit(args, swarm(args.swarm, 20.0 if args.duration is None else args.duration), _lines_swarm)
     if args.process:
         return _emit(args, process(), _lines_process)
     if args.clients:
         return _emit(args, [clients(kind="udp"), clients(kind="tcp")], _lines_clients)
     if args.pacing:
-        return _emit(args, dict(pacing(args.pacing, args.duration), duration_s=args.duration), _lines_pacing)
-    return _emit(args, in_process(args.duration, args.physics_multiple, sizes), _lines_in_process)
+        return _emit(args, dict(pacing(args.pacing, duration), duration_s=duration), _lines_pacing)
+    return _emit(args, in_process(duration, args.physics_multiple, sizes), _lines_in_process)
 
 
 if __name__ == "__main__":

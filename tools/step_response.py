@@ -56,7 +56,7 @@ def flown_table(runs, params: ParameterRegistry | None = None) -> str:
         reference = (f"{'-':>6s} {'-':>7s}" if ref is None
                      else f"{_fmt(ref.settle_s, '6.2f')} {_fmt(ref.overshoot_pct, '6.1f')}%")
         lines.append(f"{LABEL[r.axis]:12s} {p['step']:>8s} | {_fmt(m.settle_s, '8.2f')} "
-                     f"{'<= ' + format(flown_goal_s(r.axis, params), '.2f'):>9s} | "
+                     f"{'<= ' + format(flown_goal_s(r.axis, ref), '.2f'):>9s} | "
                      f"{_fmt(m.overshoot_pct, '7.1f')}% {'<= ' + format(OVERSHOOT_GOAL_PCT, 'g') + '%':>8s} | "
                      f"{_fmt(m.rise_s, '12.2f')} | {reference} | {_fmt(t.settle_s, '7.2f')} "
                      f"{_fmt(t.overshoot_pct, '5.1f')}% {_fmt(t.sse_pct, '7.2f')}%")

@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from autopilot.params import ParameterRegistry
-from sitl.analysis.step_response import AXES, BAND, STEP_SIZE, reference_step, response_figures
+from sitl.analysis.step_response import AXES, BAND, STEP_SIZE, StepMetrics, reference_step, response_figures
 from sitl.core.batch import Batch
 from sitl.world.airframe import Airframe, load_airframe
 from sitl.world.dynamics import S_PSI, S_X, S_Y, S_Z
@@ -54,16 +54,17 @@ TUNE_AXES = AXES + FLOWN_AXES
 FLOWN_TRACKING_S = 0.5           # a flown step settles at most this long after its reference alone [s]
 
 
-def flown_goal_s(axis: str, params: ParameterRegistry | None = None) -> float:
-    """The settling goal [s] of ``axis`` (Table 2's name) flown as users command it: for x and y (jerk-limited
-    references) their reference's settling time plus FLOWN_TRACKING_S, if later than Table 2's goal; for the
-    altitude (whose vehicle meets Table 2's 2 s, overtaking its reference's exponential tail) and the heading
-    (not shaped) Table 2's goal."""
-    ref = reference_step(axis, params) if axis in ("x", "y") else None
-    return GOALS[axis] if ref is None else max(GOALS[axis], ref.settle_s + FLOWN_TRACKING_S)
+def flown_goal_s(axis: str, reference: StepMetrics | None) -> float:
+    """The settling goal [s] of ``axis`` (Table 2's name) flown as users command it, from its reference's own
+    figures (:func:`reference_step`'s): for x and y (jerk-limited references) the reference's settling time
+    plus FLOWN_TRACKING_S, if later than Table 2's goal; for the altitude (whose vehicle meets Table 2's 2 s,
+    overtaking its reference's exponential tail) and the heading (not shaped) Table 2's goal."""
+    if axis not in ("x", "y") or reference is None:
+        return GOALS[axis]
+    return max(GOALS[axis], reference.settle_s + FLOWN_TRACKING_S)
 
 
-GOALS.update({name: flown_goal_s(name.split()[0]) for name in FLOWN_AXES})
+GOALS.update({f"{axis} flown": flown_goal_s(axis, reference_step(axis)) for axis in ("x", "y")})
 OVERSHOOT_GOAL_PCT, SSE_GOAL_PCT = 5.0, 2.0        # (settled in the 2 % band implies the error within 2 %)
 SATURATION_GOAL_PCT = 0.5         # the mixer at a limit for at most 0.5 % of the time after a step
 SAMPLE_PERIODS = 4                                               # a response sample every 4 loop periods (10 ms)

@@ -62,12 +62,11 @@ def read_swarm_file(path: str | Path) -> Offsets:
         line = raw.split("#", 1)[0].strip()
         if not line:
             continue
+        key, _, value = line.partition("=")
         try:
-            key, _, value = line.partition("=")
-            instance = int(key)
-            parts = [float(v) for v in value.split(",")]
+            instance, parts = int(key), [float(v) for v in value.split(",")]
         except ValueError:
-            raise SwarmError(f"--swarm {path}:{number}: expected INSTANCE=EAST,NORTH,UP[,HEADING], got {raw!r}") from None
+            instance, parts = -1, []
         if not 3 <= len(parts) <= 4 or not all(math.isfinite(v) for v in parts) or instance < 0:
             raise SwarmError(f"--swarm {path}:{number}: expected INSTANCE=EAST,NORTH,UP[,HEADING], got {raw!r}")
         if instance not in offsets:                  # (the first line for an instance wins, as sim_vehicle's)
@@ -88,8 +87,8 @@ def swarm_configs(base: EmulatorConfig, count: int, offsets: Offsets | None = No
                   outputs: str = "shared") -> list[EmulatorConfig]:
     """The configuration of each of ``count`` vehicles from the first one's (``base``: its instance, home,
     parameters, speed-up, ...); ``offsets`` (instance -> east, north, up [m], heading [deg] or None) move
-    each one's home from the first one's (sim_vehicle's default for an instance missing there: the same
-    home).  See the module's docstring for ids, ports and folders."""
+    each one's home from the first one's (an instance missing there: at the first one's home).  See the
+    module's docstring for ids, ports and folders."""
     if not 1 <= count <= 255:
         raise SwarmError(f"--count {count}: must be 1..255 (each vehicle's system id is its instance + 1, and "
                          "MAVLink's system id is one byte: sim_vehicle.py refuses the same)")
