@@ -7,7 +7,7 @@ Item 0 of the flight plan is home, as in ArduPilot: on upload it is accepted
 and ignored, on download it is the current home.  One departure: an item 0
 that cannot be a home position -- a waypoint above the ground in a relative
 frame -- is what MAVSDK's Mission plugin sends as its first waypoint (MAVSDK
-issue 2023); it is kept and flown first rather than silently dropped.  Everything that cannot be flown is
+GitHub issue 2023); it is kept and flown first rather than silently dropped.  Everything that cannot be flown is
 refused at upload with the MAV_MISSION_RESULT that says why.
 """
 
@@ -35,7 +35,14 @@ NAV_COMMANDS = {
 DO_COMMANDS = {mavlink.MAV_CMD_DO_CHANGE_SPEED, mavlink.MAV_CMD_DO_JUMP, mavlink.MAV_CMD_DO_SET_HOME,
                mavlink.MAV_CMD_DO_SET_SERVO, mavlink.MAV_CMD_DO_SET_RELAY, mavlink.MAV_CMD_DO_SET_ROI,
                mavlink.MAV_CMD_DO_SET_ROI_LOCATION, mavlink.MAV_CMD_DO_SET_ROI_NONE,
-               mavlink.MAV_CMD_DO_REPEAT_SERVO, mavlink.MAV_CMD_DO_REPEAT_RELAY, mavlink.MAV_CMD_DO_LAND_START}
+               mavlink.MAV_CMD_DO_REPEAT_SERVO, mavlink.MAV_CMD_DO_REPEAT_RELAY, mavlink.MAV_CMD_DO_LAND_START,
+               mavlink.MAV_CMD_DO_RETURN_PATH_START, mavlink.MAV_CMD_DO_MOUNT_CONTROL, mavlink.MAV_CMD_DO_WINCH,
+               mavlink.MAV_CMD_DO_GUIDED_LIMITS}
+#: DO items ModeAuto::start_command takes and that change nothing on this vehicle, as on ArduCopter SITL's default
+#: set-up: DO_MOUNT_CONTROL with no mount (MNT1_TYPE 0), DO_WINCH with no winch (WINCH_TYPE 0), DO_GUIDED_LIMITS
+#: (the limits of a NAV_GUIDED_ENABLE, which no item here flies), DO_RETURN_PATH_START (a marker, as DO_LAND_START)
+INERT_DO_COMMANDS = {mavlink.MAV_CMD_DO_RETURN_PATH_START, mavlink.MAV_CMD_DO_MOUNT_CONTROL, mavlink.MAV_CMD_DO_WINCH,
+                     mavlink.MAV_CMD_DO_GUIDED_LIMITS, mavlink.MAV_CMD_DO_LAND_START}
 CONDITION_COMMANDS = {mavlink.MAV_CMD_CONDITION_YAW, mavlink.MAV_CMD_CONDITION_DELAY}
 #: commands that need a position (x, y, z)
 POSITIONAL = NAV_COMMANDS - {mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH}

@@ -309,7 +309,7 @@ def test_dronekit_simple_goto_mission_item_current_2():
 
 
 def test_a_first_waypoint_in_slot_zero_is_flown_not_dropped():
-    """MAVSDK's Mission plugin puts its first waypoint at seq 0 (MAVSDK issue 2023)."""
+    """MAVSDK's Mission plugin puts its first waypoint at seq 0 (MAVSDK's GitHub issue 2023)."""
     c = Client()
     items = [item(c, 0, 16, 0, 20, 10), item(c, 1, 16, 20, 20, 10), item(c, 2, 20)]
     assert upload(c, items).type == C.MAV_MISSION_ACCEPTED
@@ -538,3 +538,24 @@ def test_auto_rtl_flies_the_landing_sequence_nearest_the_vehicle():
     c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
     c.step(2)
     assert c.fw.mode.number == 27 and not c.fw.armed and "Arm: Mode AUTO_RTL not armable" in c.texts()
+
+
+def test_items_for_hardware_the_vehicle_lacks_are_taken_and_flown_past_as_arducopter_sitl():
+    """DO_MOUNT_CONTROL (no mount), DO_WINCH (no winch), DO_GUIDED_LIMITS (no NAV_GUIDED_ENABLE flown) and the
+    DO_RETURN_PATH_START marker: ModeAuto::start_command runs them, changing nothing here; an upload takes
+    them (refusing them would refuse plans ArduCopter flies) and AUTO goes on to the next waypoint."""
+    c = Client()
+    items = [item(c, 0, C.MAV_CMD_NAV_WAYPOINT), item(c, 1, C.MAV_CMD_NAV_TAKEOFF, alt=10),
+             item(c, 2, C.MAV_CMD_DO_MOUNT_CONTROL, p1=-30.0, frame=C.MAV_FRAME_MISSION),
+             item(c, 3, C.MAV_CMD_DO_WINCH, p1=1, p2=1, p3=2.0, frame=C.MAV_FRAME_MISSION),
+             item(c, 4, C.MAV_CMD_DO_GUIDED_LIMITS, p1=30, p2=5, p3=50, p4=100, frame=C.MAV_FRAME_MISSION),
+             item(c, 5, C.MAV_CMD_DO_RETURN_PATH_START, frame=C.MAV_FRAME_MISSION),
+             item(c, 6, C.MAV_CMD_NAV_WAYPOINT, 15, 0, 10), item(c, 7, C.MAV_CMD_NAV_LAND)]
+    assert upload(c, items).type == C.MAV_MISSION_ACCEPTED
+    assert [i.command for i in c.fw.missions.items[0]][2:6] == [205, 42600, 222, 188]
+    c.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.command_long(C.MAV_CMD_MISSION_START)
+    assert run_until_disarmed(c, 90)
+    assert [m.seq for m in c.of_type("MISSION_ITEM_REACHED")] == [1, 6, 7]
+    assert math.hypot(c.fw.est.x - 15, c.fw.est.y) < 1.0
+    assert not any("Mission" in t and "fail" in t.lower() for t in c.texts())

@@ -24,7 +24,7 @@ from autopilot.attitude import wrap_pi
 from autopilot.control import XY, Z
 from autopilot.geo import Location
 from autopilot.hal import Vec3
-from autopilot.mission import MISSION, MissionItem, position_ned
+from autopilot.mission import INERT_DO_COMMANDS, MISSION, MissionItem, position_ned
 from autopilot.modes.base import (
     IDLE,
     LANDED_LANDING,
@@ -255,8 +255,8 @@ class Auto(YawControl, Mode):
     def _do(self, fw: ModeVehicle, item: MissionItem) -> None:
         fw.logger.mission_command(fw, item)
         cmd = item.command
-        if cmd == c.MAV_CMD_DO_LAND_START:
-            return                                   # a marker: where a landing sequence begins
+        if cmd in INERT_DO_COMMANDS:
+            return                                   # markers, and what acts on hardware this vehicle lacks
         if cmd == c.MAV_CMD_DO_CHANGE_SPEED:
             kind = SPEED_KINDS.get(int(item.param1))
             if kind and item.param2 > 0:
