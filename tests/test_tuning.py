@@ -1,4 +1,4 @@
-"""sitl/analysis/tuning.py and tools/tune.py: the robust offline tuner on the batch core (issue 14)."""
+"""sitl/analysis/tuning.py and tools/tune.py: the robust offline tuner on the batch core."""
 
 import math
 import subprocess
@@ -82,14 +82,24 @@ def test_the_parm_file_is_what_the_emulator_and_mavproxy_read(tmp_path):
     assert path.read_text().splitlines()[0] == "# a header"
 
 
-def test_every_searched_gain_is_a_parameter_and_the_shipped_gains_come_from_the_tuner():
+def test_every_searched_gain_is_a_parameter_and_the_shipped_gains_come_from_the_tuner(tmp_path):
     p = ParameterRegistry.from_defaults()
     assert all(name in p for name in TUNED_NAMES) and len(GAINS) >= 10
-    shipped = (ROOT / "docs" / "tuned.parm")
+    shipped = ROOT / "docs" / "tuned.parm"
     registry = ParameterRegistry.from_defaults()
     before = gains_of(registry)
     apply_param_file(registry, str(shipped))
-    assert gains_of(registry) == before            # the defaults are the tuner's output, as the README says
+    assert gains_of(registry) == before            # the defaults are the file's gains
+    # ... and the file is what the tuner run its header records writes: replayed, the same gains to the digit
+    # (a hand-edited gain is not the tuner's: the replay moves it, and this fails)
+    header = shipped.read_text().splitlines()[0]
+    command = header.removeprefix("# tools/tune.py ").split(":")[0].split()
+    assert "--budget" in command and "inf" in command and "--generations" in command, header
+    out = tmp_path / "replayed.parm"
+    r = subprocess.run([sys.executable, "tools/tune.py", *command, "--out", str(out), "--quiet"], cwd=ROOT,
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert out.read_text() == shipped.read_text()
 
 
 def test_tune_tool_writes_a_parm_file_and_prints_table_2_for_each_member(tmp_path):
