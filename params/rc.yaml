@@ -68,34 +68,34 @@ params:
   RC8_DZ:
     {type: INT16, default: 20, min: 0, max: 200, unit: PWM, description: "RC channel 8 dead zone around trim"}
   RC1_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 1 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 1 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
   RC2_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 2 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 2 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
   RC3_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 3 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 3 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
   RC4_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 4 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 4 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
   RC5_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 5 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 5 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
   RC6_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 6 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 6 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
   RC7_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 7 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 7 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
   RC8_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 8 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 8 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
   RC9_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 9 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 9 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
   RC10_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 10 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 10 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
   RC11_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 11 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 11 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
   RC12_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 12 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 12 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
   RC13_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 13 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 13 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
   RC14_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 14 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 14 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
   RC15_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 15 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 15 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
   RC16_OPTION:
-    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 16 auxiliary function (ArduPilot's RCn_OPTION numbers; the README lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}
+    {type: INT16, default: 0, min: 0, max: 400, unit: "", description: "RC channel 16 auxiliary function (ArduPilot's RCn_OPTION numbers; the protocol page's RC input lists those emulated): acted on when its switch moves to low (< 1200), middle or high (> 1800) and stays 200 ms"}

@@ -1,4 +1,4 @@
-"""sitl/core/batch.py: N vehicles on the flight core, each flying the flight it would fly alone (issue 11)."""
+"""sitl/core/batch.py: N vehicles on the flight core, each flying the flight it would fly alone."""
 
 import dataclasses
 

@@ -1,4 +1,4 @@
-"""Signing and exposure end to end: the real process, pymavlink as the client (issue 9)."""
+"""Signing and exposure end to end: the real process, pymavlink as the client."""
 
 import hashlib
 import socket

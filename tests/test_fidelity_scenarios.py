@@ -1,4 +1,4 @@
-"""Issue 13's scenarios, lockstep and deterministic: the firmware flies on its navigation filter over the
+"""The fidelity scenarios, lockstep and deterministic: the firmware flies on its navigation filter over the
 simulated sensors, and faults injected with ArduPilot SITL's SIM_* parameters give ArduCopter's reactions --
 observed as a ground station would see them (modes, STATUSTEXTs, EKF_STATUS_REPORT, positions)."""
 
@@ -355,7 +355,7 @@ def test_gps_fixes_carry_the_receivers_integers_and_simstate_truncates_as_arduco
 
 #: ArduCopter SITL's hover (GUIDED at 10 m, 10 s after reaching it, 20 s windows sampled at 10 Hz): the north
 #: sigma of SIMSTATE (the truth, in its 1e-7 deg integers) and of LOCAL_POSITION_NED (the estimate), and the
-#: distinct GPS_RAW_INT fixes in 100 samples -- issue 25's figures; measured again side by side (2026-12-24,
+#: distinct GPS_RAW_INT fixes in 100 samples -- the figures measured against ArduCopter; measured again side by side (2026-12-24,
 #: 4.7.0-dev, five runs over MAVLink): 5.4 mm, 2.0 mm, 5.2 fixes (this vehicle: 5.3, 1.6, 3.9)
 ARDUCOPTER_HOVER = {"simstate_mm": 5.0, "estimate_mm": 2.0, "fixes": 5.0}
 

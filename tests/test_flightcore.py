@@ -1,5 +1,5 @@
 """sitl/core/flightcore.py + autopilot/core.py: the flight core flies the same flight, bit for bit, as the objects
-stepped one loop period at a time -- plain Python or compiled (issue 11)."""
+stepped one loop period at a time -- plain Python or compiled."""
 
 import math
 

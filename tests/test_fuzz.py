@@ -1,4 +1,4 @@
-"""The fuzz suite (issue 9): every message of the dialect with random and extreme values, mutated frames and
+"""The fuzz suite: every message of the dialect with random and extreme values, mutated frames and
 noise, into a flying vehicle in lockstep.  The loop must live and keep its rate, the state must stay finite,
 no handler may fail internally, and nothing stored may change unless an accepted change was acknowledged.
 ``tools/fuzz.py`` runs the same at 10^6 frames."""

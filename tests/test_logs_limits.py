@@ -1,4 +1,4 @@
-"""Flight logs under a size limit and a full disk: logging stops, the flight goes on (issue 9)."""
+"""Flight logs under a size limit and a full disk: logging stops, the flight goes on."""
 
 import errno
 

@@ -1,4 +1,4 @@
-"""Transport endpoints and framing under bad input (issue 9): loopback sockets on OS-assigned ports."""
+"""Transport endpoints and framing under bad input: loopback sockets on OS-assigned ports."""
 
 import socket
 import time

@@ -1,4 +1,4 @@
-"""Bad input is refused and changes nothing (issue 9): one regression test per case found, socket-free."""
+"""Bad input is refused and changes nothing: one regression test per case found, socket-free."""
 
 import math
 

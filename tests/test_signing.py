@@ -1,4 +1,4 @@
-"""MAVLink 2 signing as ArduPilot's (issue 9): socket-free, with pymavlink's signing as the client."""
+"""MAVLink 2 signing as ArduPilot's: socket-free, with pymavlink's signing as the client."""
 
 import hashlib
 import time

@@ -73,7 +73,7 @@ def test_steady_state_error_and_never_settling():
 
 # --- closed loop -------------------------------------------------------------------------
 
-LIMITS = {"altitude": 2.0, "x": 3.0, "y": 3.0, "heading": 1.5}   # settling [s] (issue 13's goals)
+LIMITS = {"altitude": 2.0, "x": 3.0, "y": 3.0, "heading": 1.5}   # settling [s]: the flight goals
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,4 @@
-"""Durability of what the vehicle acknowledges, and files read back through the upload validators (issue 9)."""
+"""Durability of what the vehicle acknowledges, and files read back through the upload validators."""
 
 import json
 import threading

@@ -1,4 +1,4 @@
-"""sitl/analysis/sweep.py and tools/sweep.py: sweeps on Dask's distributed scheduler (issue 14).  CI runs them on a
+"""sitl/analysis/sweep.py and tools/sweep.py: sweeps on Dask's distributed scheduler.  CI runs them on a
 local cluster of 2 workers."""
 
 import csv

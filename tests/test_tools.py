@@ -112,13 +112,13 @@ def test_bench_readme_table_follows_the_results_file(tmp_path):
     readme.write_text("no markers\n")
     assert bench.update_readme(res, readme) == 2
 
-def test_readme_parameter_table_matches_the_yaml_files():
+def test_the_parameter_page_matches_the_yaml_files():
     r = run_tool("tools/params_doc.py", "--check", check=False)
     assert r.returncode == 0, r.stderr
     from autopilot.params import ParameterRegistry
-    readme = (ROOT / "README.md").read_text()
+    page = (ROOT / "docs" / "parameters.md").read_text()
     for name in ParameterRegistry.from_defaults().names():
-        assert f"| `{name}` |" in readme
+        assert f"| `{name}` |" in page
 
 
 @pytest.fixture(scope="module")
@@ -173,7 +173,7 @@ def test_plot_flight_bad_logs_fail_cleanly(tmp_path, name, content, message):
     assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr
 
 
-def test_readme_compatibility_table_is_generated_and_true_of_the_code(monkeypatch):
+def test_the_compatibility_page_is_generated_and_true_of_the_code(monkeypatch):
     r = run_tool("tools/compat_doc.py", "--check", check=False)
     assert r.returncode == 0, r.stderr
     sys.path.insert(0, str(ROOT / "tools"))
@@ -182,10 +182,43 @@ def test_readme_compatibility_table_is_generated_and_true_of_the_code(monkeypatc
     finally:
         sys.path.remove(str(ROOT / "tools"))
     assert compat_doc.problems() == []
-    monkeypatch.setitem(compat_doc.MODES, "AUTOROTATE", (compat_doc.YES, ""))    # a claim the code does not back
-    monkeypatch.setitem(compat_doc.COMMAND_ROWS, "DO_SET_MODE", (compat_doc.NO, ""))
-    monkeypatch.delitem(compat_doc.MISSION_ROWS, "DO_JUMP")
-    assert set(compat_doc.problems()) == {
+    c = compat_doc
+    monkeypatch.setitem(c.MODES, "AUTOROTATE", (c.YES, ""))           # claims the code does not back ...
+    monkeypatch.setitem(c.MODES, "FLIP", (c.PARTIAL, "refused ('init failed')"))
+    monkeypatch.setitem(c.MODES, "TURTLE", (c.PARTIAL, "refused ('No such mode')"))
+    monkeypatch.setitem(c.COMMAND_ROWS, "DO_SET_MODE", (c.NO, "UNSUPPORTED"))
+    monkeypatch.setitem(c.COMMAND_ROWS, "DO_GRIPPER", (c.YES, ""))
+    monkeypatch.delitem(c.MISSION_ROWS, "DO_JUMP")
+    monkeypatch.delitem(c.MISSION_ROWS, "DO_WINCH")                   # ... a row ArduCopter's start_command needs
+    monkeypatch.setitem(c.MISSION_ROWS, "NAV_DELAY", (c.YES, ""))
+    monkeypatch.setitem(c.MISSION_ROWS, "DO_MOUNT_CONTROL", (c.NO, "MAV_MISSION_UNSUPPORTED"))
+    monkeypatch.setitem(c.VEHICLE, "Crash check", (c.YES, "FS_CRASH_CHEK; no SIM_ENGINE_FAIL"))
+    assert set(c.problems()) == {
         "mode AUTOROTATE: row says ✓, the firmware lacks it",
+        "mode AUTOROTATE: row says ✓, DO_SET_MODE refused it ('No such mode 26')",
+        "mode FLIP: row says refused, DO_SET_MODE entered it",
+        "mode TURTLE: row says 'No such mode', the vehicle said 'Mode change to TURTLE failed: init failed'",
         "command DO_SET_MODE: row says ✗, the handlers have it",
-        "mission item DO_JUMP: accepted, no row"}
+        "command DO_SET_MODE: row says 'UNSUPPORTED', the vehicle answered 0",
+        "command DO_GRIPPER: row says ✓, the handlers lack it",
+        "command DO_GRIPPER: row says ✓, the vehicle answered UNSUPPORTED",
+        "mission item DO_JUMP: accepted, no row",
+        "mission item DO_WINCH: ModeAuto::start_command runs it, no row",
+        "mission item DO_WINCH: accepted, no row",
+        "mission item NAV_DELAY: row says ✓, an upload gets MAV_MISSION_UNSUPPORTED",
+        "mission item DO_MOUNT_CONTROL: row says 'MAV_MISSION_UNSUPPORTED', an upload gets MAV_MISSION_ACCEPTED",
+        "vehicle Crash check: the note names FS_CRASH_CHEK, which is not a parameter",
+        "vehicle Crash check: the note says no SIM_ENGINE_FAIL, the registry has it"}
+
+
+def test_every_mode_row_names_its_aux_switch():
+    sys.path.insert(0, str(ROOT / "tools"))
+    try:
+        import compat_doc
+    finally:
+        sys.path.remove(str(ROOT / "tools"))
+    from autopilot.rc_aux import MODE_FUNCTIONS
+    table = compat_doc.table()
+    flip = next(line for line in table.splitlines() if line.startswith("| mode | FLIP (14)"))
+    assert "RCn_OPTION 2" in flip and "no aux switch" not in table
+    assert MODE_FUNCTIONS[2] == 14

@@ -1,20 +1,32 @@
 #!/usr/bin/env python3
-"""Generate the README's ArduCopter compatibility table, and check it against the code.
+"""Generate the ArduCopter compatibility page of the documentation site, and check it against the code.
 
-    python tools/compat_doc.py           # rewrite the table in README.md
-    python tools/compat_doc.py --check   # exit 1 if README.md is out of date or a row disagrees with the code
+    python tools/compat_doc.py           # rewrite docs/compatibility.md (and README.md's rows that differ)
+    python tools/compat_doc.py --check   # exit 1 if the page is out of date or a row disagrees with the code
 
-Every row says what ArduCopter does and how far the emulator follows it: ✓ (as
-ArduCopter), partial (what differs is said), ✗ (refused: the ACK or STATUSTEXT
-ArduCopter gives for something it lacks).  The status of modes, commands,
-mission items, messages handled and streams is checked against the firmware
-itself: a row claiming support for something the code lacks, or missing
-something the code has, fails the check.
+Every row says what ArduCopter does and how far the emulator follows it: ✓ (as ArduCopter), partial (what
+differs is said), ✗ (refused: the ACK or STATUSTEXT ArduCopter gives for something it lacks).  The check
+(:func:`problems`) holds each cell it can against the firmware's behaviour, not against its tables:
+
+- every mode ArduCopter numbers has a row; a ✓ or partial mode is entered (DO_SET_MODE ACCEPTED) on the
+  ground or, where ArduCopter needs it, flying (AUTOTUNE, FLIP from ALT_HOLD with the throttle up; AUTO and
+  AUTO_RTL with a mission; FOLLOW with FOLL_ENABLE; SYSTEMID with SID_AXIS), a row saying "refused (...)"
+  or ✗ is refused with the quoted text;
+- a ✓ or partial command row is taken by a handler (its COMMAND_LONG is not answered UNSUPPORTED), a ✗ row
+  is answered as its note says (UNSUPPORTED);
+- every command ArduCopter's ``ModeAuto::start_command`` runs has a mission-item row, and each mission row
+  is held against an upload of that item: ✓ and partial accepted, ✗ refused with the MAV_MISSION_RESULT
+  its note names;
+- the messages a microservice row lists are the ones the link layer handles, and the stream rows are the
+  firmware's stream groups (generated);
+- a parameter a note names (``FS_CRASH_CHECK``, ``SIM_ENGINE_FAIL``) exists, and one it says is missing
+  ("no ACRO_OPTIONS") does not; a mode's aux-switch function is generated from the RC aux table.
 """
 
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from pathlib import Path
 
@@ -26,10 +38,14 @@ from readme_section import write_or_check  # noqa: E402
 
 from autopilot import mission  # noqa: E402
 from autopilot.firmware import Firmware  # noqa: E402
+from autopilot.hal import Link  # noqa: E402
 from autopilot.mavlink import gcs, streams  # noqa: E402
 from autopilot.mavlink.commands import COMMANDS  # noqa: E402
 from autopilot.modes.numbers import ARDUCOPTER_MODES  # noqa: E402
+from autopilot.params import ParameterRegistry  # noqa: E402
+from autopilot.rc_aux import MODE_FUNCTIONS  # noqa: E402
 
+PAGE = ROOT / "docs" / "compatibility.md"
 BEGIN, END = "<!-- compat:begin -->", "<!-- compat:end -->"
 YES, PARTIAL, NO = "✓", "partial", "✗"
 
@@ -48,7 +64,7 @@ MODES = {
     "LAND": (YES, "no precision landing"),
     "DRIFT": (YES, ""),
     "SPORT": (YES, "no SIMPLE mode"),
-    "FLIP": (PARTIAL, "roll flips, entered by mode change (no aux switch); pitch flips refused: the Euler model is singular at 90 deg pitch"),
+    "FLIP": (PARTIAL, "roll flips; pitch flips refused: the Euler model is singular at 90 deg pitch"),
     "AUTOTUNE": (PARTIAL, "ArduPilot master's AC_AutoTune_Multi twitch tests (AUTOTUNE_AXES roll, pitch, Yaw(E), "
                           "Yaw(D); _AGGR, _MIN_D, _GMBK), ATUN/ATDE logged, saved on disarm in the mode; Yaw(E)'s "
                           "Rate D steps skipped (no ATC_RAT_YAW_FLTE to tune); tested at 100 Hz; no "
@@ -123,16 +139,33 @@ COMMAND_ROWS = {
     "DO_SET_GLOBAL_ORIGIN": (NO, "UNSUPPORTED"),
 }
 
-#: mission item name -> (status, what differs); checked against what an upload accepts
+#: the commands ArduCopter's ModeAuto::start_command runs (ArduCopter/mode_auto.cpp, master 00132531: each
+#: ``case MAV_CMD_...``); AP_Mission itself runs DO_JUMP and the common DO items (servos, relays, ...)
+START_COMMAND = (
+    "NAV_VTOL_TAKEOFF", "NAV_TAKEOFF", "NAV_WAYPOINT", "NAV_VTOL_LAND", "NAV_LAND", "NAV_LOITER_UNLIM",
+    "NAV_LOITER_TURNS", "NAV_LOITER_TIME", "NAV_LOITER_TO_ALT", "NAV_RETURN_TO_LAUNCH", "NAV_SPLINE_WAYPOINT",
+    "NAV_GUIDED_ENABLE", "NAV_DELAY", "NAV_PAYLOAD_PLACE", "NAV_SCRIPT_TIME", "NAV_ATTITUDE_TIME",
+    "CONDITION_DELAY", "CONDITION_DISTANCE", "CONDITION_YAW", "DO_CHANGE_SPEED", "DO_SET_HOME",
+    "DO_SET_ROI_LOCATION", "DO_SET_ROI_NONE", "DO_SET_ROI", "DO_MOUNT_CONTROL", "DO_GUIDED_LIMITS", "DO_WINCH",
+    "DO_RETURN_PATH_START", "DO_LAND_START",
+)
+
+#: mission item name -> (status, what differs); held against an upload of the item
 MISSION_ROWS = {
     "NAV_WAYPOINT": (YES, "hold time, acceptance radius; altitude 0 keeps the current altitude"),
     "NAV_SPLINE_WAYPOINT": (PARTIAL, "flown as a straight waypoint"),
     "NAV_TAKEOFF": (YES, ""),
+    "NAV_VTOL_TAKEOFF": (NO, "MAV_MISSION_UNSUPPORTED: not built here (ArduCopter flies it as NAV_TAKEOFF: stricter)"),
     "NAV_LAND": (YES, ""),
+    "NAV_VTOL_LAND": (NO, "MAV_MISSION_UNSUPPORTED: not built here (ArduCopter flies it as NAV_LAND: stricter)"),
     "NAV_RETURN_TO_LAUNCH": (YES, ""),
     "NAV_LOITER_TIME": (YES, ""),
     "NAV_LOITER_TURNS": (YES, ""),
     "NAV_LOITER_UNLIM": (YES, ""),
+    "NAV_LOITER_TO_ALT": (NO, "MAV_MISSION_UNSUPPORTED: not built here (ArduCopter SITL takes and runs it: stricter)"),
+    "NAV_GUIDED_ENABLE": (NO, "MAV_MISSION_UNSUPPORTED: not built here (ArduCopter SITL takes it and hands control to GUIDED targets: stricter)"),
+    "NAV_SCRIPT_TIME": (NO, "MAV_MISSION_UNSUPPORTED: no Lua scripting (ArduCopter SITL takes it in an upload: stricter)"),
+    "NAV_ATTITUDE_TIME": (NO, "MAV_MISSION_UNSUPPORTED: not built here (ArduCopter SITL takes and runs it: stricter)"),
     "DO_JUMP": (YES, ""),
     "DO_CHANGE_SPEED": (YES, ""),
     "DO_SET_HOME": (YES, ""),
@@ -141,12 +174,18 @@ MISSION_ROWS = {
     "DO_SET_ROI_LOCATION": (YES, ""),
     "DO_SET_ROI": (YES, ""),
     "DO_SET_ROI_NONE": (YES, ""),
+    "DO_MOUNT_CONTROL": (YES, "accepted and run; no mount is simulated (as ArduCopter SITL's default set-up), so "
+                              "nothing moves"),
+    "DO_WINCH": (YES, "accepted and run; no winch is simulated (as ArduCopter SITL's default set-up), so nothing "
+                      "moves"),
+    "DO_GUIDED_LIMITS": (PARTIAL, "accepted, no effect: its limits bound a NAV_GUIDED_ENABLE, which is refused here"),
     "CONDITION_DELAY": (YES, ""),
     "CONDITION_YAW": (YES, ""),
-    "CONDITION_DISTANCE": (NO, "MAV_MISSION_UNSUPPORTED"),
-    "NAV_DELAY": (NO, "MAV_MISSION_UNSUPPORTED"),
-    "NAV_PAYLOAD_PLACE": (NO, "MAV_MISSION_UNSUPPORTED"),
+    "CONDITION_DISTANCE": (NO, "MAV_MISSION_UNSUPPORTED: not built here (ArduCopter SITL takes and runs it: stricter)"),
+    "NAV_DELAY": (NO, "MAV_MISSION_UNSUPPORTED: not built here (ArduCopter SITL takes and runs it: stricter)"),
+    "NAV_PAYLOAD_PLACE": (NO, "MAV_MISSION_UNSUPPORTED: not built here (ArduCopter SITL takes and runs it: stricter)"),
     "DO_LAND_START": (YES, "marks a landing sequence for AUTO_RTL"),
+    "DO_RETURN_PATH_START": (PARTIAL, "a marker, as ArduCopter's; AUTO_RTL starts from a DO_LAND_START only"),
     "DO_REPEAT_SERVO": (YES, ""),
     "DO_REPEAT_RELAY": (YES, ""),
     "DO_DIGICAM_CONTROL": (NO, "MAV_MISSION_UNSUPPORTED"),
@@ -240,29 +279,181 @@ def _name(prefix: str, number: int) -> str:
     return str(number)
 
 
-def problems() -> list[str]:
-    """Rows that disagree with the code."""
+class _Probe:
+    """A fresh vehicle in lockstep and a socket-free ground station (system 255) on one of its links."""
+
+    def __init__(self, flying: bool = False, params: dict | None = None) -> None:
+        from sitl.app.harness import Harness
+        self.h = Harness()
+        self.fw = self.h.firmware
+        for name, value in (params or {}).items():
+            self.fw.params.set(name, value)
+        self.link = Link("compat")
+        self.fw.gcs.add_link(self.link)
+        self.mav = mavlink.MAVLink(None, srcSystem=255, srcComponent=190)
+        self.parser = mavlink.MAVLink(None)
+        self.received: list = []
+        self.h.run_for(0.1)
+        self.fw.set_mode(4)
+        start, land = _mission_item(1, mavlink.MAV_CMD_NAV_TAKEOFF, alt=10.0), _mission_item(3, mavlink.MAV_CMD_NAV_LAND)
+        self.fw.missions.replace(mission.MISSION, [_mission_item(0, mavlink.MAV_CMD_NAV_WAYPOINT), start,
+                                                  _mission_item(2, mavlink.MAV_CMD_DO_LAND_START), land])
+        if flying:
+            self.fw.arm()
+            self.fw.takeoff(10.0)
+            self.h.run_for(8.0)
+
+    def send(self, msg) -> list:
+        """``msg`` delivered, a tenth of a second flown; the messages the vehicle sent meanwhile."""
+        self.link.deliver(msg.pack(self.mav))
+        new: list = []
+        for _ in range(40):
+            self.h.step()
+            for data in self.link.drain():
+                new.extend(self.parser.parse_buffer(data) or [])
+        self.received.extend(new)
+        return new
+
+    def command(self, command: int, *params: float) -> tuple[int | None, str]:
+        """The COMMAND_ACK's result for a COMMAND_LONG, and the last STATUSTEXT sent with it."""
+        p = (list(params) + [0.0] * 7)[:7]
+        got = self.send(mavlink.MAVLink_command_long_message(1, 1, command, 0, *p))
+        acks = [m.result for m in got if m.get_type() == "COMMAND_ACK" and m.command == command]
+        texts = [m.text for m in got if m.get_type() == "STATUSTEXT"]
+        return (acks[0] if acks else None), (texts[-1] if texts else "")
+
+
+def _mission_item(seq: int, command: int, alt: float = 0.0) -> mission.MissionItem:
+    return mission.MissionItem(seq, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, command, 0, 1, 0.0, 0.0, 0.0, 0.0,
+                               -353632610, 1491652300, alt)
+
+
+def _mode_problems() -> list[str]:
     out = []
-    fw = Firmware()
-    have_modes = {m.name for m in fw.modes.values()}
+    have = {m.name for m in Firmware().modes.values()}
     for name in ARDUCOPTER_MODES.values():
         if name not in MODES:
             out.append(f"mode {name}: no row")
     for name, (status, _) in MODES.items():
-        if (status != NO) != (name in have_modes):
-            out.append(f"mode {name}: row says {status}, the firmware {'has' if name in have_modes else 'lacks'} it")
+        if (status != NO) != (name in have):
+            out.append(f"mode {name}: row says {status}, the firmware {'has' if name in have else 'lacks'} it")
+    # behaviour: each mode entered, or refused as written
+    set_mode = mavlink.MAV_CMD_DO_SET_MODE
+    needs = {"FOLLOW": {"FOLL_ENABLE": 1}, "SYSTEMID": {"SID_AXIS": 1}}
+    for name, (status, note) in MODES.items():
+        number = next(n for n, m in ARDUCOPTER_MODES.items() if m == name)
+        refused = re.match(r"refused \('([^']+)'\)", note)
+        quoted = re.match(r'"([^"]+)"', note)
+        tries = []
+        for flying in (False, True):
+            probe = _Probe(flying, needs.get(name))
+            if flying and name in ("FLIP", "AUTOTUNE"):        # (from a stick mode, the throttle up)
+                probe.send(mavlink.MAVLink_rc_channels_override_message(1, 1, 1500, 1500, 1500, 1500, 0, 0, 0, 0))
+                probe.command(set_mode, 1, 2)
+            tries.append(probe.command(set_mode, 1, number))
+        entered = any(result == mavlink.MAV_RESULT_ACCEPTED for result, _ in tries)
+        if status == NO or refused:
+            match = refused or quoted
+            said = match.group(1) if match is not None else None
+            if entered:
+                out.append(f"mode {name}: row says refused, DO_SET_MODE entered it")
+            elif said is not None and not all(said in text for _, text in tries):
+                out.append(f"mode {name}: row says {said!r}, the vehicle said {tries[0][1]!r}")
+        elif not entered:
+            out.append(f"mode {name}: row says {status}, DO_SET_MODE refused it ({tries[-1][1]!r})")
+    return out
+
+
+#: a command's parameters for the probe where zeros would not be a request ArduCopter takes
+PROBE_PARAMS = {"DO_SET_MODE": (1, 4)}
+
+
+def _command_problems() -> list[str]:
+    out = []
     handled = {_name("MAV_CMD_", c) for c in COMMANDS}
     for name in handled - set(COMMAND_ROWS):
         out.append(f"command {name}: handled, no row")
-    for name, (status, _) in COMMAND_ROWS.items():
+    probe = _Probe()
+    for name, (status, note) in COMMAND_ROWS.items():
         if (status != NO) != (name in handled):
             out.append(f"command {name}: row says {status}, the handlers {'have' if name in handled else 'lack'} it")
+        number = getattr(mavlink, f"MAV_CMD_{name}", None)
+        if number is None or name in ("PREFLIGHT_REBOOT_SHUTDOWN", "DO_FLIGHTTERMINATION"):
+            continue                      # (not in pymavlink's dialect; or zero parameters that would end the probe)
+        if name == "DO_REPOSITION":                         # (COMMAND_INT only, as ArduPilot)
+            got = probe.send(mavlink.MAVLink_command_int_message(
+                1, 1, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, number, 0, 0, -1, 0, 0, 0, -353632610, 1491652300,
+                10.0))
+            result = next((m.result for m in got if m.get_type() == "COMMAND_ACK"), None)
+        else:
+            result, _ = probe.command(number, *PROBE_PARAMS.get(name, ()))
+        unsupported = result == mavlink.MAV_RESULT_UNSUPPORTED
+        if result is None:
+            out.append(f"command {name}: no COMMAND_ACK")
+        elif status == NO and not (unsupported and note.startswith("UNSUPPORTED")):
+            out.append(f"command {name}: row says {note!r}, the vehicle answered {result}")
+        elif status != NO and unsupported:
+            out.append(f"command {name}: row says {status}, the vehicle answered UNSUPPORTED")
+    return out
+
+
+def _mission_problems() -> list[str]:
+    out = [f"mission item {name}: ModeAuto::start_command runs it, no row" for name in START_COMMAND
+           if name not in MISSION_ROWS]
+    for name, (status, note) in MISSION_ROWS.items():
+        command = getattr(mavlink, f"MAV_CMD_{name}")
+        positional = name.startswith("NAV_") and name != "NAV_RETURN_TO_LAUNCH"
+        item = mission.MissionItem(1, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, command, 0, 1, 1.0, 0.0, 0.0, 0.0,
+                                   -353632610 if positional else 0, 1491652300 if positional else 0, 10.0)
+        result = mission.validate(item, 2)
+        said = mavlink.enums["MAV_MISSION_RESULT"][result].name
+        if status == NO and not note.startswith(said if result != mavlink.MAV_MISSION_ACCEPTED else "\0"):
+            out.append(f"mission item {name}: row says {note!r}, an upload gets {said}")
+        elif status != NO and result != mavlink.MAV_MISSION_ACCEPTED:
+            out.append(f"mission item {name}: row says {status}, an upload gets {said}")
     accepted = {_name("MAV_CMD_", c) for c in mission.NAV_COMMANDS | mission.DO_COMMANDS | mission.CONDITION_COMMANDS}
     for name in accepted - set(MISSION_ROWS):
         out.append(f"mission item {name}: accepted, no row")
-    for name, (status, _) in MISSION_ROWS.items():
-        if (status != NO) != (name in accepted):
-            out.append(f"mission item {name}: row says {status}, uploads {'take' if name in accepted else 'refuse'} it")
+    return out
+
+
+#: upper-case words of the notes that are not parameters (messages, commands, results, ...)
+_NOT_PARAMS = re.compile(r"^(MAV_|MAVn_|MISSION_|NAV_|DO_|CONDITION_|COMMAND_|GLOBAL_|LOCAL_|SET_|FILE_|LOG_|"
+                         r"RC_CHANNELS|FOLLOW_TARGET|TERRAIN_|GPS_RAW|ATTITUDE_|SYS_STATUS|PARAM_|FENCE_TOTAL|"
+                         r"RALLY_TOTAL|EXTENDED_|POWER_|NAV_CONTROLLER|POSITION_TARGET|SERVO_OUTPUT|RAW_IMU|"
+                         r"SCALED_|SYSTEM_TIME|BATTERY_STATUS|EKF_STATUS|HOME_POSITION|VFR_HUD|AHRS|SIMSTATE|"
+                         r"LOCAL_POSITION|TEMPORARILY_REJECTED|UNSUPPORTED|HELI_|AP_|AC_|AUTO_RTL|SMART_RTL|"
+                         r"ALT_HOLD|GUIDED_NOGPS|AVOID_ADSB|MANUAL_CONTROL|LOITER_|RTL_|EK3_TAU_OUTPUT$)")
+
+
+#: ArduPilot's parameters a note names as ArduPilot's own (what ArduCopter SITL's default is), not as ours
+ARDUPILOT_ONLY = {"SERVO_DSHOT_ESC"}
+
+
+def _note_parameter_problems() -> list[str]:
+    """A parameter named in a note exists; one the note says is missing ("no X") does not.  A name ending
+    in ``*`` or ``n`` stands for a family (LOIT_BRK_*, SRn_*): it is held by its prefix."""
+    names = ParameterRegistry.from_defaults().names()
+    out = []
+    rows = [("mode", k, v[1]) for k, v in MODES.items()] + [("command", k, v[1]) for k, v in COMMAND_ROWS.items()] \
+        + [("mission item", k, v[1]) for k, v in MISSION_ROWS.items()] \
+        + [("microservice", k, v[1]) for k, v in SERVICES.items()] + [("vehicle", k, v[1]) for k, v in VEHICLE.items()]
+    for kind, row, note in rows:
+        for m in re.finditer(r"(\bno (?:[a-z]+ )?)?(\b[A-Z][A-Z0-9]*(?:_[A-Z0-9]+)+)(?![a-z])(_\*)?", note):
+            word, family = m.group(2), m.group(3) is not None
+            if word in ARDUPILOT_ONLY or _NOT_PARAMS.match(word) and not word.startswith(("EK3_", "LOIT_")):
+                continue
+            present = any(n.startswith(word + "_") for n in names) if family else word in names
+            if m.group(1) and present:
+                out.append(f"{kind} {row}: the note says no {word}, the registry has it")
+            elif not m.group(1) and not present:
+                out.append(f"{kind} {row}: the note names {word}, which is not a parameter")
+    return out
+
+
+def problems() -> list[str]:
+    """Rows that disagree with the code or with the vehicle's behaviour."""
+    out = _mode_problems() + _command_problems() + _mission_problems() + _note_parameter_problems()
     listed = {m for _, _, msgs in SERVICES.values() for m in msgs}
     for name in set(gcs.HANDLERS) - listed:
         out.append(f"message {name}: handled, in no microservice row")
@@ -271,11 +462,14 @@ def problems() -> list[str]:
     return out
 
 
-def table() -> str:
+def table(differences_only: bool = False) -> str:
+    """The compatibility table; ``differences_only``: its partial and ✗ rows (the README's)."""
     lines = ["| Kind | ArduCopter | Here | What differs |", "|---|---|---|---|"]
     for name, (status, note) in MODES.items():
         number = next(n for n, m in ARDUCOPTER_MODES.items() if m == name)
-        lines.append(f"| mode | {name} ({number}) | {status} | {note} |")
+        aux = [f for f, mode in MODE_FUNCTIONS.items() if mode == number]
+        switch = f"aux switch: RCn_OPTION {aux[0]}" if aux else ""
+        lines.append(f"| mode | {name} ({number}) | {status} | {'; '.join(t for t in (note, switch) if t)} |")
     for name, (status, note) in COMMAND_ROWS.items():
         lines.append(f"| command | MAV_CMD_{name} | {status} | {note} |")
     for name, (status, note) in MISSION_ROWS.items():
@@ -287,17 +481,21 @@ def table() -> str:
         lines.append(f"| vehicle | {name} | {status} | {note} |")
     for _stream_id, (suffix, msgs) in streams.STREAM_GROUPS.items():
         lines.append(f"| stream | SRn_{suffix} | {YES if msgs else NO} | {', '.join(msgs) or 'no messages'} |")
+    if differences_only:
+        lines = lines[:2] + [line for line in lines[2:] if f"| {YES} |" not in line]
     return "\n".join(lines)
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--check", action="store_true", help="only check: README.md up to date, rows true of the code")
+    ap.add_argument("--check", action="store_true", help="only check: the page up to date, rows true of the code")
     args = ap.parse_args(argv)
     wrong = problems()
     for line in wrong:
         print(f"compatibility table: {line}", file=sys.stderr)
-    stale = write_or_check(BEGIN, END, table(), args.check, "compatibility table", "compat_doc.py")
+    stale = max(write_or_check(PAGE, BEGIN, END, table(), args.check, "compatibility table", "compat_doc.py"),
+                write_or_check(ROOT / "README.md", BEGIN, END, table(differences_only=True), args.check,
+                               "table of what differs from ArduCopter", "compat_doc.py"))
     return 1 if wrong or stale else 0
 
 

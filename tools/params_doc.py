@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Generate the README's parameter table from params/*.yaml (the registry's own metadata).
+"""Generate the parameter reference page (docs/parameters.md) from params/*.yaml (the registry's own metadata).
 
-    python tools/params_doc.py           # rewrite the table in README.md
-    python tools/params_doc.py --check   # exit 1 if README.md is out of date (the test suite runs this)
+    python tools/params_doc.py           # rewrite the table in docs/parameters.md
+    python tools/params_doc.py --check   # exit 1 if the page is out of date (the test suite runs this)
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ from readme_section import write_or_check  # noqa: E402
 
 from autopilot.params import ParameterRegistry  # noqa: E402
 
+PAGE = ROOT / "docs" / "parameters.md"
 BEGIN, END = "<!-- params:begin -->", "<!-- params:end -->"
 
 
@@ -37,9 +38,9 @@ def table() -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--check", action="store_true", help="only check that README.md is up to date")
+    ap.add_argument("--check", action="store_true", help="only check that the page is up to date")
     args = ap.parse_args(argv)
-    return write_or_check(BEGIN, END, table(), args.check, "parameter table", "params_doc.py")
+    return write_or_check(PAGE, BEGIN, END, table(), args.check, "parameter table", "params_doc.py")
 
 
 if __name__ == "__main__":

@@ -41,7 +41,7 @@ from sitl.core.batch import Batch
 from sitl.world.airframe import Airframe, load_airframe
 from sitl.world.dynamics import S_PSI, S_X, S_Y, S_Z
 
-GOALS = {"altitude": 2.0, "x": 3.0, "y": 3.0, "heading": 1.5}     # settling [s] (the issue's flight quality)
+GOALS = {"altitude": 2.0, "x": 3.0, "y": 3.0, "heading": 1.5}     # settling [s]: the flight goals
 #: the steps flown as users command them (GUIDED position targets from the estimate, shaped: Batch.fly_to);
 #: the tuner's axes are Table 2's then these.  Their settling goal is their reference's own settling time
 #: (reference_step: ArduCopter's GUIDED shaping passes a 1 m target by 4.3 % and takes 4.36 s into the 2 %
