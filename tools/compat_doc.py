@@ -8,10 +8,10 @@ Every row says what ArduCopter does and how far the emulator follows it: ✓ (as
 differs is said), ✗ (refused: the ACK or STATUSTEXT ArduCopter gives for something it lacks).  The check
 (:func:`problems`) holds each cell it can against the firmware's behaviour, not against its tables:
 
-- every mode ArduCopter numbers has a row; a ✓ or partial mode is entered (DO_SET_MODE ACCEPTED) on the
-  ground or, where ArduCopter needs it, flying (AUTOTUNE, FLIP from ALT_HOLD with the throttle up; AUTO and
-  AUTO_RTL with a mission; FOLLOW with FOLL_ENABLE; SYSTEMID with SID_AXIS), a row saying "refused (...)"
-  or ✗ is refused with the quoted text;
+- every mode ArduCopter numbers has a row; a ✓ or partial mode is entered (DO_SET_MODE ACCEPTED) from
+  GUIDED disarmed on the ground or from GUIDED flying at 10 m (AUTOTUNE and FLIP from ALT_HOLD with the
+  throttle up), with a mission holding a DO_LAND_START, FOLL_ENABLE for FOLLOW and SID_AXIS for SYSTEMID;
+  a row saying "refused (...)" or ✗ is refused, both times, with the quoted text;
 - a ✓ or partial command row is taken by a handler (its COMMAND_LONG is not answered UNSUPPORTED), a ✗ row
   is answered as its note says (UNSUPPORTED);
 - every command ArduCopter's ``ModeAuto::start_command`` runs has a mission-item row, and each mission row
