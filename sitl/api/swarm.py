@@ -20,9 +20,9 @@ import math
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
-from autopilot.geo import Location, ned_to_global
 from sitl.api.simulator import Simulator
 from sitl.app.emulator import DEFAULT_HOME
+from sitl.app.swarm import line_offsets, offset_home
 from sitl.world.airframe import Airframe
 
 
@@ -42,17 +42,13 @@ class Swarm:
             raise ValueError(f"offsets: one (east, north, up) per vehicle, {count} of them; got {len(offsets)}")
         if not (math.isfinite(spacing_m) and math.isfinite(bearing_deg) and slice_s > 0):
             raise ValueError("spacing_m and bearing_deg must be finite, slice_s positive")
-        lat, lon, alt, heading = home
-        origin = Location(lat, lon, alt)
-        b = math.radians(bearing_deg)
+        line = line_offsets(range(count), bearing_deg, spacing_m)
         self.slice_s = slice_s
         self.vehicles: list[Simulator] = []
         for i in range(count):
-            east, north, up = offsets[i] if offsets is not None else (math.sin(b) * spacing_m * i,
-                                                                      math.cos(b) * spacing_m * i, 0.0)
-            here = ned_to_global(origin, north, east, -up)
-            self.vehicles.append(Simulator(airframe, params, home=(here.lat_deg, here.lon_deg, here.alt_amsl, heading),
-                                           seed=seed, sysid=i + 1))
+            east, north, up = offsets[i] if offsets is not None else line[i][:3]
+            self.vehicles.append(Simulator(airframe, params, home=offset_home(home, east, north, up), seed=seed,
+                                           sysid=i + 1))
 
     def __len__(self) -> int:
         return len(self.vehicles)

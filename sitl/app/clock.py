@@ -58,6 +58,11 @@ class Pacer:
         elif ahead < -self.RESYNC_S:
             self._wall0, self._sim0 = now, sim_us
 
+    def describe(self) -> str:
+        """The pacing asked for, as the status reports say it."""
+        return "as fast as possible (lockstep)" if self.speedup is None else \
+            f"lockstep paced at {self.speedup:g}x real time"
+
     def achieved_speedup(self) -> float:
         """Simulated seconds per wall second since start."""
         if self._first_wall is None or self._last_wall is None or self._last_wall <= self._first_wall:

@@ -335,8 +335,7 @@ class Emulator:
         fw, h, pacer = self.harness.firmware, self.harness, self.pacer
         s, (north, east, up), heading, speed = self._where()
         here = ned_to_global(self.origin, s.x, s.y, s.z)
-        target = "as fast as possible (lockstep)" if self.config.speedup is None else \
-            f"lockstep paced at {self.config.speedup:g}x real time"
+        target = pacer.describe()
         clients = sum(len(server.clients) for server in self.servers)
         links = ", ".join(self.describe_endpoints()) or "none"
         return "\n".join((

@@ -83,6 +83,15 @@ def line_offsets(instances: range, bearing_deg: float, spacing_m: float) -> Offs
             for i in instances}
 
 
+def offset_home(home: tuple[float, float, float, float], east: float, north: float, up: float,
+                heading: float | None = None) -> tuple[float, float, float, float]:
+    """``home`` (latitude, longitude [deg], altitude AMSL [m], heading [deg]) moved ``east``, ``north`` and
+    ``up`` [m], its heading ``heading`` (None: home's)."""
+    lat, lon, alt, hdg = home
+    here = ned_to_global(Location(lat, lon, alt), north, east, -up)
+    return here.lat_deg, here.lon_deg, here.alt_amsl, hdg if heading is None else heading
+
+
 def swarm_configs(base: EmulatorConfig, count: int, offsets: Offsets | None = None,
                   outputs: str = "shared") -> list[EmulatorConfig]:
     """The configuration of each of ``count`` vehicles from the first one's (``base``: its instance, home,
@@ -108,13 +117,9 @@ def swarm_configs(base: EmulatorConfig, count: int, offsets: Offsets | None = No
         raise SwarmError(f"per-instance outputs exist for instances 0..{MAX_DEFAULT_INSTANCE} (14550+10N and "
                          f"14540+N); {count} vehicles from instance {base.instance} need the shared output")
     serves = base.serve_endpoints()
-    lat, lon, alt, heading = base.home
-    origin = Location(lat, lon, alt)
     configs = []
     for i in instances:
-        east, north, up, hdg = (offsets or {}).get(i, (0.0, 0.0, 0.0, None))
-        here = ned_to_global(origin, north, east, -up)
-        home = (here.lat_deg, here.lon_deg, here.alt_amsl, heading if hdg is None else hdg)
+        home = offset_home(base.home, *(offsets or {}).get(i, (0.0, 0.0, 0.0, None)))
         if base.outs is not None:
             outs = list(base.outs)
         elif outputs == "shared":
@@ -138,7 +143,6 @@ def _prefixed(say: Callable[[str], None] | None, prefix: str) -> Callable[[str],
     if say is None:
         return None
     return lambda text: say(prefix + text)
-
 
 
 class EmulatorSwarm:
@@ -247,8 +251,7 @@ class EmulatorSwarm:
                 f"{armed} armed, {flying} flying")
 
     def report(self) -> str:
-        target = "as fast as possible (lockstep)" if self.speedup is None else \
-            f"lockstep paced at {self.speedup:g}x real time"
+        target = self.pacer.describe()
         first, last = self.emulators[0].firmware.sysid, self.emulators[-1].firmware.sysid
         return "\n".join((
             f"swarm of {len(self)} vehicles (system ids {first}..{last})",
