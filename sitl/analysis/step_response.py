@@ -17,6 +17,7 @@ included).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import asdict, dataclass, field
 
@@ -134,6 +135,17 @@ def reference_step(axis: str, params: ParameterRegistry | None = None) -> StepMe
         raise ValueError(f"axis must be one of {', '.join(AXES)}, got {axis!r}")
     if axis == "heading":
         return None
+    return _shipped_reference(axis) if params is None else _reference(axis, params)
+
+
+@functools.cache
+def _shipped_reference(axis: str) -> StepMetrics:
+    """reference_step with the shipped parameters, once per process (the tuner's goals are made of it at
+    import, the tools and tests ask again; StepMetrics is frozen)."""
+    return _reference(axis, None)
+
+
+def _reference(axis: str, params: ParameterRegistry | None) -> StepMetrics:
     size = STEP_SIZE[axis]
     along = {"altitude": 2, "x": 0, "y": 1}[axis]
     offset = [0.0, 0.0, 0.0]
