@@ -246,7 +246,8 @@ def test_mavproxy_with_a_master_per_vehicle_commands_the_vehicle_it_selects(tmp_
 def test_a_hovering_vehicle_of_a_swarm_takes_ten_python_rounds_a_second(tmp_path, monkeypatch):
     """What sets a swarm's speed, counted: hovering in GUIDED with its TCP server, logs and the shared output,
     a vehicle's telemetry and control run in the flight core and its Python wakes only for its 10 Hz vehicle
-    task -- 10 rounds a simulated second, each the vehicle task's -- however many vehicles share the loop."""
+    task -- 10 rounds a simulated second, each the vehicle task's -- however many vehicles share the loop; and
+    the loop's rounds end where those tasks fall, so each round is one run of the flight core per vehicle."""
     base = EmulatorConfig(outs=[("127.0.0.1", 9)], serves=[("127.0.0.1", 0)], speedup=None,
                           workdir=str(tmp_path), log_dir=str(tmp_path))
     swarm = EmulatorSwarm(swarm_configs(base, 2, line_offsets(range(2), 90.0, 10.0)))
@@ -266,11 +267,20 @@ def test_a_hovering_vehicle_of_a_swarm_takes_ten_python_rounds_a_second(tmp_path
             reasons[fw.wake.reason] = reasons.get(fw.wake.reason, 0) + 1
             return tick(*args, **kwargs)
 
+        harness = swarm[1].harness
+        advance, runs = harness.advance, []
+
+        def run(*args, **kwargs):
+            runs.append(1)
+            return advance(*args, **kwargs)
+
         monkeypatch.setattr(fw.scheduler, "tick", counted)
+        monkeypatch.setattr(harness, "advance", run)
         start = swarm.time_us
         while swarm.time_us - start < 20_000_000:
             swarm.step()                                 # (rounds of the loop, nothing changed from outside)
         assert reasons == {"vehicle": 200}, reasons
+        assert len(runs) == 200
     finally:
         swarm.close()
 

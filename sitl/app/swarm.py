@@ -30,6 +30,7 @@ from autopilot.geo import Location, ned_to_global
 from sitl.app.clock import Pacer
 from sitl.app.emulator import API_PORT, DEFAULT_HOST, GCS_PORT, MAX_DEFAULT_INSTANCE, Emulator, EmulatorConfig
 from sitl.link.network import Readiness
+from sitl.world.battery import UPDATE_PERIODS
 
 _log = logging.getLogger("xquad.swarm")
 
@@ -39,6 +40,10 @@ OUTPUTS = ("shared", "instance")
 #: loop periods a round advances every vehicle by at least (10 ms simulated): a round's fixed costs (the
 #: selector, each vehicle's socket polls) are paid once per this much of every vehicle's flight
 MIN_ROUND_PERIODS = 4
+#: in lockstep a round ends where the 10 Hz work falls (the world's battery update and the firmware's 10 Hz
+#: tasks: every 40 loop periods at 400 Hz), so each vehicle's round is one run of the flight core after its
+#: 10 Hz tasks -- not two, split at that boundary
+ROUND_ALIGN = UPDATE_PERIODS
 
 
 #: instance -> (east, north, up [m], heading [deg] or None: the first vehicle's): where each one's home is
@@ -186,9 +191,13 @@ class EmulatorSwarm:
 
     @property
     def round_periods(self) -> int:
-        """Loop periods a round advances each vehicle by: one emulator's chunk at this speed-up, at least
-        MIN_ROUND_PERIODS."""
-        return max(MIN_ROUND_PERIODS, self.emulators[0].chunk_steps)
+        """Loop periods the next round advances each vehicle by: one emulator's chunk at this speed-up, at
+        least MIN_ROUND_PERIODS; in lockstep (a chunk of ROUND_ALIGN or more), to the next multiple of
+        ROUND_ALIGN of the swarm's clock."""
+        chunk = max(MIN_ROUND_PERIODS, self.emulators[0].chunk_steps)
+        if chunk < ROUND_ALIGN:
+            return chunk
+        return ROUND_ALIGN - (self.time_us // self.period_us) % ROUND_ALIGN
 
     def step(self, periods: int | None = None, resume: bool = True) -> int:
         """One round: the sockets asked once, then every vehicle advanced by ``periods`` loop periods (default
