@@ -22,9 +22,11 @@ import math
 from collections.abc import Callable, Mapping
 
 from autopilot import core, rc_aux
+from autopilot.adsb import Adsb
 from autopilot.battery import Battery
 from autopilot.control import STOPPED, Cascade
 from autopilot.copter.arming import Arming
+from autopilot.copter.avoidance_adsb import CopterAvoidance
 from autopilot.copter.crash_check import CrashCheck
 from autopilot.copter.ekf_check import EkfCheck
 from autopilot.copter.events import Failsafes
@@ -45,6 +47,8 @@ from autopilot.hal import (
     MissionStorage,
     SensorReadings,
     Storage,
+    TrafficReceiver,
+    TrafficReport,
     flat_readings,
 )
 from autopilot.interfaces import Vehicle
@@ -55,7 +59,7 @@ from autopilot.mixer import MixerOutput
 from autopilot.modes.auto import Auto
 from autopilot.modes.base import Mode, ModeVehicle
 from autopilot.modes.guided import Guided, GuidedSub
-from autopilot.modes.numbers import ARDUCOPTER_MODES, ModeNumber
+from autopilot.modes.numbers import ARDUCOPTER_MODES, ModeNumber, ModeReason
 from autopilot.modes.registry import make_modes
 from autopilot.motor_test import MotorTest
 from autopilot.params import ParameterRegistry, ParamSource
@@ -79,6 +83,7 @@ TASKS = (
     ("smart_rtl_cleanup", 100),   # their clean-up, a slice at a time (AP_SmartRTL's background thread)
     ("servo_relay_events", 50),   # DO_REPEAT_SERVO / DO_REPEAT_RELAY toggles
     ("vehicle", 10),        # auto-disarm, battery monitor
+    ("avoidance_adsb", 10),  # the ADS-B traffic heard, and its avoidance (idle with ADSB_TYPE and AVD_ENABLE 0)
     ("logger", 10),         # the onboard log's periodic records (ArduCopter's ten_hz_logging_loop)
     ("gcs_send", 400),      # telemetry streams, parameter lists, queued replies
     # last, so that the compiled flight core can run them with the physics (autopilot/core.py): the tasks
@@ -140,6 +145,8 @@ class Firmware:
         assert isinstance(auto, Auto)
         self.auto: Auto = auto
         self.follow = FollowTarget()       # AP_Follow: the lead vehicle FOLLOW flies after
+        self.adsb = Adsb()                 # AP_ADSB: the traffic the ADS-B receiver hears
+        self.traffic_receiver: TrafficReceiver | None = None    # the HAL's ADS-B receiver (None: no radio)
         # ArduCopter's files (autopilot/copter/): each one's state and checks
         self.arming = Arming(self)
         self.failsafes = Failsafes(self)
@@ -147,8 +154,10 @@ class Firmware:
         self.crash_check = CrashCheck(self)
         self.land_detector = LandDetector(self)
         self.mode_switch = ModeSwitch(self)
+        self.avoidance = CopterAvoidance(self)
         self.wake = WakeTable(self, CORE_TASKS)
         self._ekf_ready = -1                 # the parameters' version ekf_ready was last found true with
+        self.mode_reason = int(ModeReason.UNKNOWN)
         self.mode = self.boot_mode = self._boot_mode()
         self.cascade.vertical.use_pilot_speeds(self.mode.pilot_climb)
         self.armed = False
@@ -339,7 +348,9 @@ class Firmware:
         return self.arming.disarm(reason, force)
 
     # --- modes ------------------------------------------------------------------
-    def set_mode(self, number: int) -> tuple[bool, str | None]:
+    def set_mode(self, number: int, reason: int = ModeReason.UNKNOWN) -> tuple[bool, str | None]:
+        """Enter mode ``number`` (``reason``: ModeReason, logged and kept in :attr:`mode_reason`); returns
+        (entered, why not)."""
         mode = self.modes.get(number)
         if mode is None:
             name = ARDUCOPTER_MODES.get(number)
@@ -349,35 +360,37 @@ class Firmware:
             self.statustext(SEV_WARNING, why)
             return False, why
         if mode is self.mode:
+            self.mode_reason = int(reason)    # (ArduCopter's set_mode: already in it, the reason taken)
             return True, None
         if not self.est.valid or (mode.requires_position and not self.position_ok):
             why = f"Mode change to {mode.name} failed: requires position"     # ArduCopter's Copter::set_mode
             self.statustext(SEV_WARNING, why)
             return False, why
-        reason = mode.enter(self)
-        if reason is not None:
+        refused = mode.enter(self)
+        if refused is not None:
             # Copter::set_mode: a mode whose init fails says why if it does ("" : silent), then
             # "Mode change to X failed: init failed"
-            if reason:
-                self.statustext(SEV_WARNING, reason)
+            if refused:
+                self.statustext(SEV_WARNING, refused)
             if mode.init_failure_is_final:
-                return False, reason
+                return False, refused
             failed = f"Mode change to {mode.name} failed: init failed"
             self.statustext(SEV_WARNING, failed)
-            return False, reason or failed
-        self._switch_to(mode)
+            return False, refused or failed
+        self._switch_to(mode, reason)
         self.statustext(SEV_INFO, f"Mode {mode.name}")
         self.gcs.heartbeat_now()
         # as ArduCopter: any mode change during a breach may be someone flying back, so give them 10 s
         self.fence.manual_recovery_start(self.time_us)
         return True, None
 
-    def _switch_to(self, mode: Mode) -> None:
+    def _switch_to(self, mode: Mode, reason: int = ModeReason.UNKNOWN) -> None:
         """The mode entered (its ``enter`` done) takes over: the old one exits (ArduCopter's exit_mode)."""
         self.mode.exit(self)
         self.mode = mode
+        self.mode_reason = int(reason)
         self.cascade.vertical.use_pilot_speeds(mode.pilot_climb)
-        self.logger.mode(self)
+        self.logger.mode(self, int(reason))
 
     def takeoff(self, alt_above_home: float) -> tuple[bool, str | None]:
         if self.mode is not self.guided:
@@ -512,6 +525,15 @@ class Firmware:
         self.wake.mode_changed()
         self.guided.set_velocity(self, vel_ned, accel_ned, yaw, yaw_rate)
 
+    def traffic_report(self, report: TrafficReport) -> None:
+        """An aircraft an ADSB_VEHICLE reports, to AP_ADSB (kept only when ADSB_TYPE has the receiver on)."""
+        self.adsb.handle_report(report, self.time_us, self.params)
+
+    def guided_mode_velocity(self, mode: Guided, vel_ned: tuple[float, float, float]) -> None:
+        """A velocity target of a mode built on GUIDED's controller (AVOID_ADSB's, from avoidance)."""
+        self.wake.mode_changed()
+        mode.set_velocity(self, vel_ned)
+
     def set_attitude_target(self, roll: float, pitch: float, yaw: float, climb_rate: float,
                             body_rates: tuple[float, float, float] | None = None) -> None:
         """SET_ATTITUDE_TARGET for the current mode, which accepts attitude targets (GUIDED, GUIDED_NOGPS)."""
@@ -642,7 +664,7 @@ class Firmware:
                 "land_detector": self.land_detector.update, "fence": self._task_fence,
                 "smart_rtl": self._task_smart_rtl, "smart_rtl_cleanup": self._task_smart_rtl_cleanup,
                 "servo_relay_events": self._task_servo_relay_events, "vehicle": self._task_vehicle,
-                "logger": self._task_logger, "gcs_send": self._task_gcs_send,
+                "avoidance_adsb": self._task_avoidance_adsb, "logger": self._task_logger, "gcs_send": self._task_gcs_send,
                 "position_xy": self._task_position_xy, "altitude": self._task_altitude,
                 "attitude": self._task_attitude, "rate": self._task_rate}
 
@@ -737,6 +759,10 @@ class Firmware:
 
     def _task_servo_relay_events(self, dt: float) -> None:
         self.servo_events.update(self, self.time_us)
+
+    def _task_avoidance_adsb(self, dt: float) -> None:
+        if not self.avoidance.idle():
+            self.avoidance.update()
 
     def _task_logger(self, dt: float) -> None:
         self.logger.update(self)

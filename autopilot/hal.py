@@ -133,6 +133,38 @@ class ActuatorCommands:
     armed: bool
 
 
+#: ADSB_VEHICLE's flags (MAVLink's ADSB_FLAGS)
+ADSB_VALID_COORDS, ADSB_VALID_ALTITUDE, ADSB_VALID_HEADING, ADSB_VALID_VELOCITY = 1, 2, 4, 8
+ADSB_VALID_CALLSIGN, ADSB_VALID_SQUAWK, ADSB_SIMULATED = 16, 32, 64
+
+
+@dataclass(frozen=True, slots=True)
+class TrafficReport:
+    """One aircraft as an ADS-B receiver reports it: the fields of MAVLink's ADSB_VEHICLE, in its units (what a
+    uAvionix transceiver sends the autopilot, and what AP_ADSB keeps)."""
+
+    icao_address: int          # 24-bit ICAO address
+    lat_e7: int                # [degE7]
+    lon_e7: int                # [degE7]
+    altitude_mm: int           # [mm] (altitude_type: 0 pressure altitude, 1 geometric, GNSS)
+    heading_cdeg: int          # course over ground [cdeg], 0..35999
+    hor_velocity_cms: int      # [cm/s]
+    ver_velocity_cms: int      # [cm/s], positive up
+    flags: int                 # ADSB_VALID_* and ADSB_SIMULATED
+    tslc_s: int = 0            # time since the last communication with the aircraft [s]
+    altitude_type: int = 1
+    callsign: str = ""
+    emitter_type: int = 14     # ADSB_EMITTER_TYPE_UAV
+    squawk: int = 1200
+
+
+@runtime_checkable
+class TrafficReceiver(Protocol):
+    """The ADS-B receiver the firmware reads (AP_ADSB's backend): what it heard since the last call."""
+
+    def reports(self) -> list[TrafficReport]: ...
+
+
 class Link:
     """A byte pipe between the firmware's GCS and one transport endpoint (a UART in ArduPilot's HAL).
 

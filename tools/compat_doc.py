@@ -73,8 +73,9 @@ MODES = {
     "BRAKE": (YES, ""),
     "THROW": (YES, "throw detection, uprighting, height and position hold, THROW_NEXTMODE, THROW_MOT_START, "
                    "THROW_TYPE, THRO logged; SIM_SHOVE_* throws the simulated vehicle"),
-    "AVOID_ADSB": (PARTIAL, "entered from a ground station it holds (GUIDED's controller, GUIDED targets refused); "
-                            "no ADS-B traffic is simulated, so nothing to avoid"),
+    "AVOID_ADSB": (YES, "AP_Avoidance's climb or descend, move horizontally and move perpendicularly (AVD_F_ACTION "
+                        "2-4) at the waypoint speeds, flown on GUIDED's velocity controller; entered from a ground "
+                        "station it holds (GUIDED targets refused)"),
     "GUIDED_NOGPS": (YES, ""),
     "SMART_RTL": (YES, ""),
     "FLOWHOLD": (PARTIAL, "refused ('init failed') as on ArduCopter SITL without a flow sensor; no optical flow "
@@ -227,6 +228,14 @@ SERVICES = {
     "Log download": (YES, "DataFlash .BIN logs (logs/NNNNNNNN.BIN) with ArduCopter's common records; no EKF, PID or "
                      "vibration records", ("LOG_REQUEST_LIST", "LOG_REQUEST_DATA", "LOG_ERASE", "LOG_REQUEST_END")),
     "Follow target": (YES, "the lead's own position reports, for FOLLOW", ("GLOBAL_POSITION_INT", "FOLLOW_TARGET")),
+    "ADS-B traffic": (PARTIAL, "AP_ADSB's list (ADSB_TYPE, ADSB_LIST_MAX, ADSB_LIST_RADIUS, ADSB_LIST_ALT, "
+                               "ADSB_ICAO_ID) from ADSB_VEHICLE on any link and, in a swarm, the other vehicles' ADS-B "
+                               "out; AP_Avoidance (AVD_*) with ArduCopter's actions and recovery, COLLISION once a "
+                               "second to every link, as ArduCopter SITL; its vertical approach is the separation "
+                               "now, as that binary reports it; no ADS-B out (the transceiver's settings), no "
+                               "ADSB_VEHICLE stream (SRn_ADSB), no ADSB log records, no GLOBAL_POSITION_INT avoidance "
+                               "source (DEV_OPTIONS)",
+                      ("ADSB_VEHICLE",)),
     "Terrain": (PARTIAL, "flat terrain at the origin's altitude; TERRAIN_REPORT in EXTRA3", ("TERRAIN_CHECK",)),
 }
 
@@ -423,7 +432,8 @@ _NOT_PARAMS = re.compile(r"^(MAV_|MAVn_|MISSION_|NAV_|DO_|CONDITION_|COMMAND_|GL
                          r"RALLY_TOTAL|EXTENDED_|POWER_|NAV_CONTROLLER|POSITION_TARGET|SERVO_OUTPUT|RAW_IMU|"
                          r"SCALED_|SYSTEM_TIME|BATTERY_STATUS|EKF_STATUS|HOME_POSITION|VFR_HUD|AHRS|SIMSTATE|"
                          r"LOCAL_POSITION|TEMPORARILY_REJECTED|UNSUPPORTED|HELI_|AP_|AC_|AUTO_RTL|SMART_RTL|"
-                         r"ALT_HOLD|GUIDED_NOGPS|AVOID_ADSB|MANUAL_CONTROL|LOITER_|RTL_|EK3_TAU_OUTPUT$)")
+                         r"ALT_HOLD|GUIDED_NOGPS|AVOID_ADSB|MANUAL_CONTROL|LOITER_|RTL_|EK3_TAU_OUTPUT$|ADSB_VEHICLE|ADS-B|"
+                         r"SRn_ADSB|DEV_OPTIONS)")
 
 
 #: ArduPilot's parameters a note names as ArduPilot's own (what ArduCopter SITL's default is), not as ours

@@ -17,6 +17,7 @@ from __future__ import annotations
 from typing import Protocol
 
 from autopilot import core, rc_aux
+from autopilot.copter.avoidance_adsb import CopterAvoidance
 from autopilot.copter.fence import FenceCheck
 from autopilot.copter.land_detector import LandDetector
 from autopilot.copter.switches import ModeSwitch
@@ -31,6 +32,8 @@ from autopilot.rc import RADIO_TIMEOUT_US
 class WakeVehicle(Copter, rc_aux.AuxVehicle, Protocol):
     """The vehicle as the wake table reads it: the Copter's files, and the state of three of them."""
 
+    @property
+    def avoidance(self) -> CopterAvoidance: ...
     @property
     def fence_check(self) -> FenceCheck: ...
     @property
@@ -105,6 +108,8 @@ class WakeTable:
             idle.add("smart_rtl_cleanup")
         if fw.servo_events.idle:
             idle.add("servo_relay_events")
+        if fw.avoidance.idle():
+            idle.add("avoidance_adsb")
         for name, divider in self._turns:
             if name not in idle:
                 table[name] = now + (-now % divider)       # (the task's next turn)

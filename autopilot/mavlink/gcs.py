@@ -15,6 +15,7 @@ from typing import Any, TypeVar
 from autopilot.hal import Link
 from autopilot.interfaces import Vehicle
 from autopilot.mavlink import (
+    adsb,
     commands,
     follow,
     ftp,
@@ -43,7 +44,7 @@ from autopilot.severity import SEV_ERROR
 #: message type -> handler, gathered from the microservice modules
 HANDLERS = {}
 for _module in (heartbeat, parameters, commands, setpoints, stream_requests, timesync, ftp, missions, points,
-                rc_input, signing, terrain, log_transfer, follow):
+                rc_input, signing, terrain, log_transfer, follow, adsb):
     HANDLERS.update(_module.HANDLERS)
 
 #: the microservices' states, one of each for all channels (Context.gcs.service gives a handler its own)

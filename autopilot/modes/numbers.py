@@ -37,3 +37,11 @@ class ModeNumber(IntEnum):
 #: every mode number ArduCopter has, with its name (those not flown here are refused as ArduCopter refuses
 #: a mode it was built without)
 ARDUCOPTER_MODES: dict[int, str] = {int(m): m.name for m in ModeNumber}
+
+
+class ModeReason(IntEnum):
+    """Why the mode changed (ArduPilot's ModeReason, the MODE log record's Rsn): the ones set here."""
+
+    UNKNOWN = 0
+    AVOIDANCE = 14
+    AVOIDANCE_RECOVERY = 15
