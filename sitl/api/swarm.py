@@ -12,6 +12,8 @@ Vehicle i is what ``Simulator(home=...)`` would be with its home moved (``spacin
 (``SYSID_THISMAV``); each has its own state view and the same commands.  :meth:`Swarm.run` advances them
 together in slices of ``slice_s`` of simulated time, so a script that reads one and commands another
 sees them at the same moment to within a slice.  Deterministic: the same calls give the same flights.
+The vehicles hear each other as ADS-B traffic, as ``xquad-sitl --count N``'s do (:mod:`sitl.world.traffic`;
+kept with ADSB_TYPE set, avoided with AVD_ENABLE).
 """
 
 from __future__ import annotations
@@ -20,10 +22,12 @@ import math
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
+from autopilot.geo import Location
 from sitl.api.simulator import Simulator
 from sitl.app.emulator import DEFAULT_HOME
 from sitl.app.swarm import line_offsets, offset_home
 from sitl.world.airframe import Airframe
+from sitl.world.traffic import BROADCAST_US, Airspace, report_of
 
 
 class Swarm:
@@ -45,10 +49,15 @@ class Swarm:
         line = line_offsets(range(count), bearing_deg, spacing_m)
         self.slice_s = slice_s
         self.vehicles: list[Simulator] = []
+        self.homes: list[Location] = []
+        self.airspace = Airspace()
         for i in range(count):
             east, north, up = offsets[i] if offsets is not None else line[i][:3]
-            self.vehicles.append(Simulator(airframe, params, home=offset_home(home, east, north, up), seed=seed,
-                                           sysid=i + 1))
+            lat, lon, alt, hdg = offset_home(home, east, north, up)
+            self.homes.append(Location(lat, lon, alt))
+            sim = Simulator(airframe, params, home=(lat, lon, alt, hdg), seed=seed, sysid=i + 1)
+            sim.firmware.traffic_receiver = self.airspace.receiver(i)
+            self.vehicles.append(sim)
 
     def __len__(self) -> int:
         return len(self.vehicles)
@@ -71,12 +80,20 @@ class Swarm:
         per_slice = max(1, int(round(self.slice_s * 1e6 / period_us)))
         while left > 0:
             n = min(per_slice, left)
+            before = self.vehicles[0].harness.time_us
             for sim in self.vehicles:
                 sim.step(n)
             left -= n
+            if self.vehicles[0].harness.time_us // BROADCAST_US != before // BROADCAST_US:
+                self.broadcast_traffic()
             if until is not None and until(self):
                 return True
         return until is None
+
+    def broadcast_traffic(self) -> None:
+        """Every vehicle's ADS-B report, from where it is now, to the others' receivers."""
+        self.airspace.broadcast([report_of(i, self.homes[i], (s.x, s.y, s.z), (s.vx, s.vy, s.vz))
+                                 for i, sim in enumerate(self.vehicles) for s in (sim.harness.vehicle.state,)])
 
     def close(self) -> None:
         for sim in self.vehicles:

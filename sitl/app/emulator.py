@@ -20,6 +20,7 @@ import numpy as np
 
 from autopilot.firmware import DEFAULT_HOME as FIRMWARE_HOME
 from autopilot.geo import Location, ned_to_global
+from autopilot.hal import TrafficReceiver
 from autopilot.modes.numbers import ARDUCOPTER_MODES
 from autopilot.params import ParameterRegistry
 from autopilot.severity import SEV_WARNING
@@ -133,6 +134,7 @@ class Emulator:
             if config.log_dir else None
         self._log_stop_reported = False
         self._tlog_out_link = None
+        self.traffic_receiver: TrafficReceiver | None = None     # an ADS-B receiver (a swarm's), every boot's
         if self.flight_log is not None:
             for ep in self.endpoints:
                 self._tap(ep.link)
@@ -171,6 +173,7 @@ class Emulator:
                           unix_epoch_us=int(time.time() * 1e6), seed=self.config.seed,
                           rng=np.random.default_rng(self.config.seed))
         fw = harness.firmware
+        fw.traffic_receiver = self.traffic_receiver
         if self.config.sysid is not None and fw.sysid != self.config.sysid:
             fw.params.set("SYSID_THISMAV", self.config.sysid)     # --sysid wins over a saved value
             fw.sysid = self.config.sysid
@@ -187,6 +190,11 @@ class Emulator:
         self.boots += 1
         self._events_seen = 0
         return harness
+
+    def attach_traffic(self, receiver: TrafficReceiver | None) -> None:
+        """The ADS-B receiver this vehicle hears traffic on, now and after every reboot."""
+        self.traffic_receiver = receiver
+        self.harness.firmware.traffic_receiver = receiver
 
     def _tap(self, link) -> None:
         """Log what ``link`` accepted; and what the vehicle sent on it if no other link's output is logged

@@ -15,6 +15,10 @@ One loop: a round asks the OS once which of all the swarm's sockets have input, 
 by the same number of loop periods (the flight core runs each one's quiet periods, its Python only where its
 own wake table says), so they stay in step with each other in simulated time, and paces the round against
 the wall clock as one emulator does.  A vehicle's bad input, reboot or full disk touches only that vehicle.
+
+The vehicles see each other as ADS-B traffic (:mod:`sitl.world.traffic`): every second of simulated time
+each one's position and velocity is broadcast, and every other vehicle's ADS-B receiver hears it -- kept
+with ADSB_TYPE set, avoided with AVD_ENABLE (both 0 by default, as ArduCopter's: then nothing is heard).
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ from sitl.app.clock import Pacer
 from sitl.app.emulator import API_PORT, DEFAULT_HOST, GCS_PORT, MAX_DEFAULT_INSTANCE, Emulator, EmulatorConfig
 from sitl.link.network import Readiness
 from sitl.world.battery import UPDATE_PERIODS
+from sitl.world.traffic import BROADCAST_US, Airspace, report_of
 
 _log = logging.getLogger("xquad.swarm")
 
@@ -173,6 +178,9 @@ class EmulatorSwarm:
         except Exception:
             self.close()
             raise
+        self.airspace = Airspace()         # the vehicles' ADS-B out, heard by the others
+        for emu in self.emulators:
+            emu.attach_traffic(self.airspace.receiver(emu.config.instance))
         self.pacer = Pacer(self.speedup)
         self.stop_requested = False
         self.time_us = 0                   # the swarm's own clock: loop periods advanced x the period
@@ -211,9 +219,18 @@ class EmulatorSwarm:
                 done = emu.step(left, resume=resume, refresh=not first)
                 first = False
                 left -= done if done > 0 else left
+        before = self.time_us
         self.time_us += n * self.period_us
         self.rounds += 1
+        if self.time_us // BROADCAST_US != before // BROADCAST_US:
+            self.broadcast_traffic()
         return n
+
+    def broadcast_traffic(self) -> None:
+        """Every vehicle's ADS-B report, from where it is now, to the others' receivers."""
+        self.airspace.broadcast([
+            report_of(emu.config.instance, emu.origin, (s.x, s.y, s.z), (s.vx, s.vy, s.vz))
+            for emu in self.emulators for s in (emu.harness.vehicle.state,)])
 
     def run(self, duration: float | None = None, monitor: Callable[[EmulatorSwarm], None] | None = None) -> None:
         """Run until :meth:`stop` (or for ``duration`` simulated seconds); ``monitor(swarm)`` every 0.1 s of
