@@ -378,8 +378,7 @@ class Firmware:
             self.statustext(SEV_WARNING, failed)
             return False, refused or failed
         self._switch_to(mode, reason)
-        self.statustext(SEV_INFO, f"Mode {mode.name}")
-        self.gcs.heartbeat_now()
+        self.gcs.heartbeat_now()          # (the heartbeat tells it: ArduCopter's set_mode sends no text)
         # as ArduCopter: any mode change during a breach may be someone flying back, so give them 10 s
         self.fence.manual_recovery_start(self.time_us)
         return True, None
@@ -393,13 +392,12 @@ class Firmware:
         self.logger.mode(self, int(reason))
 
     def takeoff(self, alt_above_home: float) -> tuple[bool, str | None]:
+        """GUIDED's takeoff; returns (started, why not) -- the reason for the caller only: ArduCopter's
+        do_user_takeoff refuses without a text (the COMMAND_ACK's FAILED says it)."""
         if self.mode is not self.guided:
-            why = f"Takeoff: needs GUIDED (in {self.mode.name})"
-            self.statustext(SEV_WARNING, why)
-            return False, why
+            return False, f"Takeoff: needs GUIDED (in {self.mode.name})"
         refused = self.guided.start_takeoff(self, alt_above_home)
         if refused:
-            self.statustext(SEV_WARNING, refused)
             return False, refused
         return True, None
 

@@ -44,6 +44,24 @@ DO_COMMANDS = {mavlink.MAV_CMD_DO_CHANGE_SPEED, mavlink.MAV_CMD_DO_JUMP, mavlink
 INERT_DO_COMMANDS = {mavlink.MAV_CMD_DO_RETURN_PATH_START, mavlink.MAV_CMD_DO_MOUNT_CONTROL, mavlink.MAV_CMD_DO_WINCH,
                      mavlink.MAV_CMD_DO_GUIDED_LIMITS, mavlink.MAV_CMD_DO_LAND_START}
 CONDITION_COMMANDS = {mavlink.MAV_CMD_CONDITION_YAW, mavlink.MAV_CMD_CONDITION_DELAY}
+#: AP_Mission::Mission_Command::type(): each command's name in "Mission: N TYPE", sent as it starts
+COMMAND_TYPES = {
+    mavlink.MAV_CMD_NAV_WAYPOINT: "WP", mavlink.MAV_CMD_NAV_SPLINE_WAYPOINT: "SplineWP",
+    mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH: "RTL", mavlink.MAV_CMD_NAV_LOITER_UNLIM: "LoitUnlim",
+    mavlink.MAV_CMD_NAV_LOITER_TIME: "LoitTime", mavlink.MAV_CMD_NAV_LOITER_TURNS: "LoitTurns",
+    mavlink.MAV_CMD_NAV_TAKEOFF: "Takeoff", mavlink.MAV_CMD_NAV_LAND: "Land",
+    mavlink.MAV_CMD_CONDITION_DELAY: "CondDelay", mavlink.MAV_CMD_CONDITION_YAW: "CondYaw",
+    mavlink.MAV_CMD_DO_CHANGE_SPEED: "ChangeSpeed", mavlink.MAV_CMD_DO_SET_HOME: "SetHome",
+    mavlink.MAV_CMD_DO_SET_SERVO: "SetServo", mavlink.MAV_CMD_DO_SET_RELAY: "SetRelay",
+    mavlink.MAV_CMD_DO_REPEAT_SERVO: "RepeatServo", mavlink.MAV_CMD_DO_REPEAT_RELAY: "RepeatRelay",
+    mavlink.MAV_CMD_DO_SET_ROI: "SetROI", mavlink.MAV_CMD_DO_GUIDED_LIMITS: "GuidedLimits",
+    mavlink.MAV_CMD_DO_LAND_START: "LandStart", mavlink.MAV_CMD_DO_MOUNT_CONTROL: "MountControl",
+    mavlink.MAV_CMD_DO_WINCH: "Winch", mavlink.MAV_CMD_DO_JUMP: "Jump",
+    # (AP_Mission stores these two as DO_SET_ROI; the type() read has no DO_RETURN_PATH_START case, which a SITL
+    # build would panic on: named here as ArduPilot names its commands)
+    mavlink.MAV_CMD_DO_SET_ROI_LOCATION: "SetROI", mavlink.MAV_CMD_DO_SET_ROI_NONE: "SetROI",
+    mavlink.MAV_CMD_DO_RETURN_PATH_START: "ReturnPathStart",
+}
 #: commands that need a position (x, y, z)
 POSITIONAL = NAV_COMMANDS - {mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH}
 FENCE_COMMANDS = {

@@ -114,7 +114,6 @@ def test_mavproxy_detects_flies_tunes_and_runs_a_mission(mavproxy, tmp_path):
     mp.expect(r"^ARMED")
     mp.send("takeoff 10")
     mp.expect(r"Got COMMAND_ACK: NAV_TAKEOFF: ACCEPTED")
-    mp.expect(r"Takeoff complete")
     observe(emu, "GLOBAL_POSITION_INT", lambda p: abs(p.relative_alt - 10_000) < 300)       # at 10 m [mm]
     observe(emu, "HEARTBEAT", lambda h: h.custom_mode == 4 and h.base_mode & 128)            # GUIDED, armed
     mp.send("param set ATC_RAT_RLL_P 0.25")
@@ -161,7 +160,7 @@ def test_mavproxy_fence_enable_a_breach_and_the_flight_log(mavproxy):
     mp.send("arm throttle")
     mp.expect(r"^ARMED")
     mp.send("takeoff 10")
-    mp.expect(r"Takeoff complete")
+    observe(emu, "GLOBAL_POSITION_INT", lambda p: abs(p.relative_alt - 10_000) < 300)       # at 10 m [mm]
     mp.send("rc 3 1800")                                       # the pilot climbs through the ceiling in ALT_HOLD
     mp.send("mode ALT_HOLD")
     mp.expect(r"Fence breached: max altitude", timeout=60)
@@ -181,8 +180,9 @@ def test_mavproxy_fence_enable_a_breach_and_the_flight_log(mavproxy):
     assert len(got) >= size and got == (emu.workdir / "logs" / "00000001.BIN").read_bytes()[:len(got)]
     from pymavlink import DFReader
     log = DFReader.DFReader_binary(str(emu.workdir / "flight.bin"))
-    texts = [m.Message for m in iter(lambda: log.recv_match(type="MSG"), None)]
-    assert "Fence breached: max altitude" in texts and "Mode RTL" in texts
+    records = list(iter(lambda: log.recv_match(type=["MSG", "MODE"]), None))
+    texts = [m.Message for m in records if m.get_type() == "MSG"]
+    assert "Fence breached: max altitude" in texts and 6 in [m.Mode for m in records if m.get_type() == "MODE"]
 
 
 def test_mavproxy_signing_setup_then_unsigned_clients_are_refused(mavproxy):

@@ -69,7 +69,7 @@ def test_mission_upload_and_auto(emu):
     out = run_example("mission.py", f"udpin:127.0.0.1:{emu.port}")
     assert "uploaded 7 items" in out
     assert [int(s) for s in re.findall(r"reached item (\d+)", out)] == [1, 2, 3, 5, 6]   # DO items are not "reached"
-    assert "vehicle says: Mission complete" in out and "landed and disarmed" in out
+    assert "vehicle says: Mission: 1 Takeoff" in out and "landed and disarmed" in out
 
 
 def test_tune_pid_live_changes_the_step_response(emu, tmp_path):

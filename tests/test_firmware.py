@@ -67,7 +67,7 @@ def test_takeoff_from_the_ground_and_hold():
     s = h.vehicle.state
     assert s.z == pytest.approx(-5.0, abs=0.05)
     assert abs(s.x) < 0.05 and abs(s.y) < 0.05
-    assert "Takeoff complete" in [text for _, _, text in fw.events]
+    assert fw.guided.sub.name == "HOLD"                # the takeoff done, holding at its altitude
 
 
 def test_non_finite_sensor_readings_are_ignored():

@@ -248,7 +248,7 @@ def test_idle_python_tasks_leave_long_runs_to_the_flight_core_bit_for_bit():
     core, sizes = _long_flight(True)
     _same(objects, core)
     assert objects.firmware.events[-6:] == core.firmware.events[-6:]
-    assert not core.firmware.armed and "Disarming motors: Landed" in core.firmware.events[-1][2]
+    assert not core.firmware.armed and core.firmware.events[-1][2] == "Disarming motors"
     assert max(sizes) == 40 and sum(s for s in sizes if s >= 20) > 0.3 * sum(sizes)   # the 10 Hz tasks end them
 
 
@@ -265,8 +265,8 @@ def test_the_land_detector_is_never_skipped_into_touchdown():
         end = h.time_us + 8_000_000
         while h.time_us < end:
             h.advance(min(64, (end - h.time_us) // h.period_us)) if advance else h.step()
-        times.append((h.firmware.land_complete, h.firmware.events[-1], tuple(h.vehicle.state)))
-    assert times[0] == times[1] and times[0][0] and times[0][1][2] == "Landed"
+        times.append((h.firmware.land_complete, h.firmware.land_detector.touchdown_us, tuple(h.vehicle.state)))
+    assert times[0] == times[1] and times[0][0] and times[0][1] > 0
 
 
 def _path_flight(advance: bool, compiled: bool, monkeypatch):

@@ -108,7 +108,7 @@ def test_a_store_that_fails_stops_logging_with_a_message_and_the_flight_goes_on(
     fly_and_land(c, 3.0)
     texts = [text for _, _, text in c.fw.events]
     assert texts.count("Logging failed: No space left on device") == 1
-    assert "Landed" in texts
+    assert c.fw.land_detector.touchdown_us > 0 and c.fw.land_complete
 
 
 def test_file_log_store_numbers_logs_as_arducopter_sitl_and_keeps_at_most_max(tmp_path):

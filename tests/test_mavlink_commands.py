@@ -111,7 +111,8 @@ def test_takeoff_is_denied_unless_guided_armed_and_on_the_ground():
     c.command_long(TAKEOFF, p7=5)
     c.step(2)
     assert c.acks(TAKEOFF)[-1].result == mavlink.MAV_RESULT_FAILED          # as ArduCopter's handler
-    assert any("not armed" in t for t in c.texts())
+    # the ACK alone, as ArduCopter SITL (asked 2026-12-24): no text but the EKF's own
+    assert [t for t in c.texts() if not t.startswith("EKF3")] == []
     c = flying_client(5.0)
     c.command_long(TAKEOFF, p7=8)
     c.step(1)
@@ -128,7 +129,7 @@ def test_takeoff_reports_landed_states():
     assert c.of_type("EXTENDED_SYS_STATE")[-1].landed_state == mavlink.MAV_LANDED_STATE_TAKEOFF
     c.run(8.0)
     assert c.of_type("EXTENDED_SYS_STATE")[-1].landed_state == mavlink.MAV_LANDED_STATE_IN_AIR
-    assert "Takeoff complete" in c.texts()
+    assert not any("akeoff" in t for t in c.texts())        # (ArduCopter says nothing of a takeoff)
 
 
 def test_land_descends_detects_touchdown_and_disarms():
@@ -144,8 +145,8 @@ def test_land_descends_detects_touchdown_and_disarms():
     assert not c.fw.armed and c.h.vehicle.on_ground
     hb = c.of_type("HEARTBEAT")[-1]
     assert not hb.base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED
-    # slow final descent: at LAND_SPEED (0.5 m/s) below LAND_ALT_LOW
-    assert "Landed" in c.texts()
+    # the touchdown detected, then "Disarming motors" alone, as ArduCopter SITL says it (asked 2026-12-24)
+    assert c.fw.land_detector.touchdown_us > 0 and c.texts()[-1] == "Disarming motors"
 
 
 def test_rtl_climbs_returns_lands_and_disarms():

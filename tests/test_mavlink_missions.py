@@ -205,7 +205,10 @@ def test_auto_flies_takeoff_waypoints_hold_and_rtl():
     assert closest[2] <= 2.0 and closest[3] <= 1.0           # within each item's acceptance radius
     assert hold_seen / 400 >= 1.5                              # held ~2 s at item 3
     assert math.hypot(c.fw.est.x, c.fw.est.y) < 0.5            # RTL brought it home
-    assert "Mission complete" in c.texts() or any("Reached command #4" in t for t in c.texts())
+    assert "Reached command #4" in c.texts()
+    # AP_Mission::start_command's text as each item starts (ArduCopter SITL, asked 2026-12-24)
+    assert [t for t in c.texts() if t.startswith("Mission: ")][:4] == ["Mission: 1 Takeoff", "Mission: 2 WP",
+                                                                       "Mission: 3 WP", "Mission: 4 RTL"]
 
 
 def test_waypoints_are_passed_through_at_wpnav_speed():
@@ -240,7 +243,7 @@ def test_do_jump_repeats_and_change_speed_and_condition_yaw():
     for _ in range(80 * 400):
         c.step(1)
         vmax = max(vmax, math.hypot(c.fw.est.vx, c.fw.est.vy))
-        if "Mission complete" in c.texts():
+        if c.fw.auto.complete:
             break
     reached = [m.seq for m in c.of_type("MISSION_ITEM_REACHED")]
     assert reached == [1, 3, 5, 3, 5, 7]                      # the jump repeated 3 -> 5 once
@@ -358,11 +361,10 @@ def test_rtl_returns_to_the_nearest_rally_point_and_lands_there(params, expected
             break
     assert not c.fw.armed and c.h.vehicle.on_ground
     assert (c.fw.est.x, c.fw.est.y) == pytest.approx(expected, abs=0.5)
-    texts = c.texts()
     if expected == (0.0, 0.0):
-        assert "RTL: returning home" in texts and peak == pytest.approx(15.0, abs=0.3)   # RTL_ALT
+        assert peak == pytest.approx(15.0, abs=0.3)             # RTL_ALT
     else:
-        assert "RTL: returning to rally point 1" in texts and peak == pytest.approx(25.0, abs=0.3)  # its altitude
+        assert peak == pytest.approx(25.0, abs=0.3)             # the rally point's altitude
 
 
 def test_rtl_goes_home_when_home_is_nearer_than_any_rally_point_unless_told_not_to():
@@ -559,3 +561,32 @@ def test_items_for_hardware_the_vehicle_lacks_are_taken_and_flown_past_as_arduco
     assert [m.seq for m in c.of_type("MISSION_ITEM_REACHED")] == [1, 6, 7]
     assert math.hypot(c.fw.est.x - 15, c.fw.est.y) < 1.0
     assert not any("Mission" in t and "fail" in t.lower() for t in c.texts())
+
+
+def test_the_statustexts_of_a_flight_are_arducopter_sitls():
+    """The texts ArduCopter SITL sent for the same flight (asked 2026-12-24: a mission uploaded, GUIDED, armed,
+    a takeoff to 10 m, RTL until disarmed, then a fence uploaded): no text for a mode change, a takeoff, a
+    touchdown or RTL's stages; "Disarming motors" with no reason."""
+    c = Client(mode=None)
+    upload(c, plan(c))
+    c.command_long(C.MAV_CMD_DO_SET_MODE, 1, 4)
+    c.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    c.step(1)
+    c.command_long(mavlink.MAV_CMD_NAV_TAKEOFF, p7=10)
+    c.run(10.0)
+    c.command_long(mavlink.MAV_CMD_DO_SET_MODE, 1, 6)
+    for _ in range(60):
+        c.run(1.0)
+        if not c.fw.armed:
+            break
+    c.run(1.0)
+    corners = [(20.0, 20.0), (20.0, -20.0), (-20.0, -20.0), (-20.0, 20.0)]
+    fence = []
+    for i, (n, e) in enumerate(corners):
+        loc = ned_to_global(c.fw.origin, n, e, 0.0)
+        fence.append(mavlink.MAVLink_mission_item_int_message(
+            1, 1, i, mavlink.MAV_FRAME_GLOBAL_INT, mavlink.MAV_CMD_NAV_FENCE_POLYGON_VERTEX_INCLUSION, 0, 1, 4, 0, 0,
+            0, int(loc.lat_deg * 1e7), int(loc.lon_deg * 1e7), 0, 1))
+    upload(c, fence, mtype=1)
+    said = [t for t in c.texts() if not t.startswith(("EKF3", "GPS", "PreArm"))]
+    assert said == ["Flight plan received", "Arming motors", "Disarming motors", "Fence Indexed OK"]

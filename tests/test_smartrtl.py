@@ -64,8 +64,6 @@ def test_smart_rtl_retraces_the_path_and_lands_where_it_armed():
     assert not sim.armed and sim.on_ground
     assert math.hypot(sim.state.x, sim.state.y) < 0.5
     assert max(near.values()) < 2.5                             # back through the corners it flew
-    said = [e[2] for e in sim.firmware.events]
-    assert any(t.startswith("SmartRTL: returning along") for t in said) and "SmartRTL: landing" in said
 
 
 def test_without_a_path_smart_rtl_is_refused_and_a_failsafe_falls_back_to_rtl():

@@ -328,4 +328,4 @@ def test_woken_every_period_or_by_the_table_the_same_flight_to_the_bit(seed, key
                 min(len(a), len(b))
             pytest.fail(f"telemetry bytes differ from byte {at} of {len(a)}/{len(b)}")
         assert a == b, name
-    assert len(every[4]) > 50_000 and len(every[3]) > 5       # (a flight that said and sent plenty)
+    assert len(every[4]) > 50_000 and len(every[3]) >= 4      # (a flight that said and sent plenty)

@@ -119,7 +119,7 @@ class Arming:
         self._save_learned_hover()         # AP_MotorsMulticopter::save_params_on_disarm
         for mode in fw.modes.values():   # Copter's disarm: AUTOTUNE saves its gains or forgets its tune
             mode.disarmed(fw, mode is fw.mode)
-        fw.statustext(SEV_INFO, "Disarming motors" + (f": {reason}" if reason else ""))
+        fw.statustext(SEV_INFO, "Disarming motors")      # (AP_Arming's text, whatever the reason)
         fw.gcs.heartbeat_now()
         return True, None
 

@@ -13,7 +13,6 @@ from autopilot.control import XY
 from autopilot.copter.vehicle import Copter
 from autopilot.logger import EV_LAND_COMPLETE
 from autopilot.rotation import thrust_error_angle
-from autopilot.severity import SEV_INFO
 
 LAND_DETECT_S = 1.0        # ArduCopter's LAND_DETECTOR_TRIGGER_SEC
 LARGE_ANGLE_REQUEST_RAD = math.radians(15.0)   # LAND_CHECK_LARGE_ANGLE_CD
@@ -24,6 +23,7 @@ class LandDetector:
     def __init__(self, fw: Copter) -> None:
         self.fw = fw
         self.timer_s = 0.0        # how long the vehicle has looked landed (0: not counting)
+        self.touchdown_us = -1    # when it last declared a touchdown (-1: never)
 
     def update(self, dt: float) -> None:
         """ArduCopter's update_land_detector at 100 Hz."""
@@ -40,8 +40,8 @@ class LandDetector:
             if self.timer_s >= LAND_DETECT_S:
                 fw.land_complete = True
                 self.timer_s = 0.0
-                fw.logger.event(fw, EV_LAND_COMPLETE)
-                fw.statustext(SEV_INFO, "Landed")
+                self.touchdown_us = fw.time_us
+                fw.logger.event(fw, EV_LAND_COMPLETE)      # (logged; ArduCopter sends no text)
         else:
             self.timer_s = 0.0
 

@@ -170,9 +170,10 @@ def _receive_item(ctx: Context, item: MissionItem, sender: Sender) -> list[Messa
         except FenceError as exc:
             ctx.fw.statustext(SEV_WARNING, f"Fence upload refused: {exc}")
             return [_ack(up.partner, up.mission_type, mavlink.MAV_MISSION_INVALID)]
-    name = {MISSION: "mission", FENCE: "fence", RALLY: "rally"}[up.mission_type]
-    return _store(ctx, {up.mission_type: up.items}, up.partner, up.mission_type,
-                  f"Flight plan received: {len(up.items)} {name} items")
+    # ArduCopter SITL's texts (asked 2026-12-24): a mission "Flight plan received" (MissionItemProtocol_Waypoints),
+    # a fence "Fence Indexed OK" (AC_PolyFence_loader indexing it), a rally plan none
+    text = {MISSION: "Flight plan received", FENCE: "Fence Indexed OK", RALLY: ""}[up.mission_type]
+    return _store(ctx, {up.mission_type: up.items}, up.partner, up.mission_type, text)
 
 
 def _store(ctx: Context, plans: dict[int, list[MissionItem]], partner: Sender, mtype: int, text: str) -> list[Message]:

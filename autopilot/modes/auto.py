@@ -24,7 +24,7 @@ from autopilot.attitude import wrap_pi
 from autopilot.control import XY, Z
 from autopilot.geo import Location
 from autopilot.hal import Vec3
-from autopilot.mission import INERT_DO_COMMANDS, MISSION, MissionItem, position_ned
+from autopilot.mission import COMMAND_TYPES, INERT_DO_COMMANDS, MISSION, MissionItem, position_ned
 from autopilot.modes.base import (
     IDLE,
     LANDED_LANDING,
@@ -173,8 +173,14 @@ class Auto(YawControl, Mode):
         self._start_nav(fw, self.nav)
         self._run_commands(fw)
 
-    def _start_nav(self, fw: ModeVehicle, item: MissionItem) -> None:
+    @staticmethod
+    def _command_started(fw: ModeVehicle, item: MissionItem) -> None:
+        """AP_Mission::start_command's text and Copter's CMD record, as each command starts."""
+        fw.statustext(SEV_INFO, f"Mission: {item.seq} {COMMAND_TYPES.get(item.command, '?')}")
         fw.logger.mission_command(fw, item)
+
+    def _start_nav(self, fw: ModeVehicle, item: MissionItem) -> None:
+        self._command_started(fw, item)
         cmd = item.command
         here = (fw.est.x, fw.est.y, fw.est.z)
         start = fw.targets.pos_ned if self.path is not None and not fw.land_complete else here
@@ -186,7 +192,6 @@ class Auto(YawControl, Mode):
             self.stage = AutoStage.TAKEOFF
             if fw.land_complete:
                 fw.land_complete = False
-                fw.statustext(SEV_INFO, f"AUTO: takeoff to {alt:.1f} m")
             self.path = StraightLinePath(here, self.target, *fw.nav_speeds())
             self.yaw_mode, self.yaw_target = AutoYaw.FIXED, fw.est.yaw
         elif cmd == c.MAV_CMD_NAV_RETURN_TO_LAUNCH:
@@ -197,7 +202,6 @@ class Auto(YawControl, Mode):
             if item.x == 0 and item.y == 0:
                 self.stage = AutoStage.LAND
                 self.land_xy = (here[0], here[1])
-                fw.statustext(SEV_INFO, "AUTO: landing")
             else:
                 goal = self._location(fw, item)
                 self.target = (goal[0], goal[1], here[2])
@@ -253,7 +257,7 @@ class Auto(YawControl, Mode):
         return fw.nav_speeds()[0] * max(0.0, cos_turn) ** 2
 
     def _do(self, fw: ModeVehicle, item: MissionItem) -> None:
-        fw.logger.mission_command(fw, item)
+        self._command_started(fw, item)
         cmd = item.command
         if cmd in INERT_DO_COMMANDS:
             return                                   # markers, and what acts on hardware this vehicle lacks
@@ -295,7 +299,7 @@ class Auto(YawControl, Mode):
                 self.set_roi(fw, self._location(fw, item)[:2])
 
     def _start_condition(self, fw: ModeVehicle, item: MissionItem) -> None:
-        fw.logger.mission_command(fw, item)
+        self._command_started(fw, item)
         if item.command == c.MAV_CMD_CONDITION_DELAY:
             self.condition = ("delay", fw.time_us + int(item.param1 * 1e6))
         elif item.command == c.MAV_CMD_CONDITION_YAW:
@@ -361,8 +365,7 @@ class Auto(YawControl, Mode):
     def _finish(self, fw: ModeVehicle) -> None:
         self.complete = True
         self.nav = None
-        self.stage = AutoStage.DONE
-        fw.statustext(SEV_INFO, "Mission complete")
+        self.stage = AutoStage.DONE        # (ArduCopter sends no text for it)
         if fw.land_complete and fw.armed:
             fw.disarm("Mission complete")
         else:
@@ -460,7 +463,6 @@ class Auto(YawControl, Mode):
             if self.line.done and dist < 0.5:
                 self.stage = AutoStage.LAND
                 self.land_xy = (self.target[0], self.target[1])
-                fw.statustext(SEV_INFO, "AUTO: landing")
         elif self.stage is AutoStage.FLY:
             cmd = item.command
             radius = self._radius(fw, item)

@@ -28,7 +28,6 @@ from autopilot.modes.base import (
 )
 from autopilot.modes.numbers import ModeNumber
 from autopilot.navigation import AttitudeTarget, NavSpeeds, StraightLinePath, TargetTrack
-from autopilot.severity import SEV_INFO
 
 
 class GuidedSub(Enum):
@@ -107,7 +106,6 @@ class Guided(YawControl, Mode):
         self.yaw_mode, self.yaw_target = AutoYaw.FIXED, fw.est.yaw
         self.target_pos = end
         self.path = StraightLinePath(start, end, *fw.nav_speeds())
-        fw.statustext(SEV_INFO, f"Takeoff to {alt_above_home:.1f} m")
         return None
 
     def set_position(self, fw: ModeVehicle, pos_ned: Vec3, yaw: float | None = None, yaw_rate: float | None = None,
@@ -243,8 +241,7 @@ class Guided(YawControl, Mode):
             t.xy, t.z = XY.POS, Z.POS
             t.pos_ned, t.vel_ned, t.accel_ne = pos, vel, self.line.accel[:2]
             if self.sub is GuidedSub.TAKEOFF and self.line.done and abs(fw.est.z - self.target_pos[2]) < 0.1:
-                self.sub = GuidedSub.HOLD
-                fw.statustext(SEV_INFO, "Takeoff complete")
+                self.sub = GuidedSub.HOLD          # (ArduCopter says nothing: the altitude tells it)
         elif self.sub is GuidedSub.POSVEL:
             track = self.track
             assert track is not None, "POSVEL without its track"

@@ -16,7 +16,6 @@ from autopilot.modes.base import (
     fly_in_core,
 )
 from autopilot.modes.numbers import ModeNumber
-from autopilot.severity import SEV_INFO
 
 
 class Land(Mode):
@@ -29,8 +28,6 @@ class Land(Mode):
     def enter(self, fw: ModeVehicle) -> str | None:
         self.hold_xy = (fw.est.x, fw.est.y)
         fw.targets.yaw = fw.est.yaw
-        if fw.armed and not fw.land_complete:
-            fw.statustext(SEV_INFO, "Landing")
         return None
 
     def wake(self, fw: ModeVehicle) -> ModeWake:

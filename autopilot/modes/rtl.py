@@ -24,7 +24,6 @@ from autopilot.modes.base import (
 )
 from autopilot.modes.numbers import ModeNumber
 from autopilot.navigation import NavSpeeds, StraightLinePath
-from autopilot.severity import SEV_INFO
 
 
 class ReturnStage(Enum):
@@ -93,7 +92,7 @@ class RTL(Returning):
         p = fw.params
         alt_now = fw.home_ned[2] - fw.est.z
         # home, or the nearest rally point (at its altitude if that is higher), as ArduCopter's return target
-        self.dest, rally_alt, where = fw.rtl_destination()
+        self.dest, rally_alt, _where = fw.rtl_destination()
         self.return_alt = max(alt_now, p.scaled("RTL_ALT"), rally_alt)
         self.final_alt = p.scaled("RTL_ALT_FINAL")
         self.stage = ReturnStage.CLIMB
@@ -101,9 +100,7 @@ class RTL(Returning):
         start = (fw.est.x, fw.est.y, fw.est.z)
         self.path = StraightLinePath(start, (start[0], start[1], fw.home_ned[2] - self.return_alt),
                                      *fw.nav_speeds())
-        self.loiter_until_us = 0
-        if fw.armed and not fw.land_complete:
-            fw.statustext(SEV_INFO, f"RTL: returning {'home' if where == 'home' else 'to ' + where}")
+        self.loiter_until_us = 0          # (ArduCopter's RTL says nothing of where it returns: none here either)
         return None
 
     def wake(self, fw: ModeVehicle) -> ModeWake:
@@ -156,6 +153,5 @@ class RTL(Returning):
                                                  *fw.nav_speeds())
                 else:
                     self.stage = ReturnStage.LAND
-                    fw.statustext(SEV_INFO, "RTL: landing")
         else:
             self._land_or_hold(fw, dt)

@@ -10,7 +10,6 @@ from autopilot.modes.base import ModeVehicle, Stopper, face
 from autopilot.modes.numbers import ModeNumber
 from autopilot.modes.rtl import Returning, ReturnStage
 from autopilot.navigation import NavSpeeds, StraightLinePath
-from autopilot.severity import SEV_INFO
 from autopilot.smartrtl import CLEANUP_SLICES_WAITING
 
 
@@ -46,7 +45,6 @@ class SmartRTL(Returning):
         self.index = -1
         self.stage = ReturnStage.PATH
         self._next_leg(fw, (fw.est.x, fw.est.y, fw.est.z))
-        fw.statustext(SEV_INFO, f"SmartRTL: returning along {len(self.route)} points")
 
     def _next_leg(self, fw: ModeVehicle, start: tuple[float, float, float]) -> None:
         self.index += 1
@@ -95,7 +93,6 @@ class SmartRTL(Returning):
                     self.path = StraightLinePath(end, (end[0], end[1], fw.home_ned[2] - final), *fw.nav_speeds())
                 else:
                     self.stage = ReturnStage.LAND
-                    fw.statustext(SEV_INFO, "SmartRTL: landing")
             else:
                 self.stage = ReturnStage.HOLD
         else:
