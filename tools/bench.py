@@ -635,6 +635,134 @@ def _lines_swarm(r: dict) -> list[str]:
             f"{r['mb_per_vehicle']:.1f} MB resident memory per vehicle"]
 
 
+def swarm_side_by_side(count: int, seconds: float = 20.0) -> dict:
+    """``xquad-sitl --count N --speedup max`` (one process) and N ArduCopter SITL processes (``-s 1000 -I i``,
+    system ids 1..N) one after the other, every vehicle's telemetry to one UDP port and each vehicle asked by its
+    system id for REQUEST_DATA_STREAM(ALL) at 4 Hz, on the ground and disarmed (ArduCopter SITL's speed barely
+    depends on what it does: its README): each vehicle's real-time factor is its ``time_boot_ms`` against the
+    wall clock over ``seconds`` of wall time, from 5 s after the last vehicle was first heard."""
+    import shutil
+    import socket
+    import subprocess
+    import tempfile
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import workloads as w
+    from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
+    jit.start_compiling(wait=True)            # (numba's cache written: the emulator loads it at once)
+    clocks = {mavlink.MAVLINK_MSG_ID_ATTITUDE, mavlink.MAVLINK_MSG_ID_SYSTEM_TIME}
+    enc = mavlink.MAVLink(None, srcSystem=255, srcComponent=190)
+    dec = mavlink.MAVLink(None)
+
+    def fly(start, stop) -> dict:
+        sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        sock.bind(("127.0.0.1", 0))
+        sock.settimeout(0.1)
+        port = sock.getsockname()[1]
+        handle = start(port)
+        addrs: dict[int, tuple] = {}
+        first: dict[int, tuple[float, int]] = {}
+        last: dict[int, tuple[float, int]] = {}
+        asked, t_all, t0 = 0.0, None, time.perf_counter()
+        try:
+            while True:
+                now = time.perf_counter()
+                if now - t0 > 180:
+                    raise RuntimeError(f"only {len(addrs)} of {count} vehicles heard in 180 s")
+                if now - asked > 1.0:
+                    asked = now
+                    for sysid, addr in addrs.items():
+                        sock.sendto(enc.request_data_stream_encode(sysid, 1, 0, 4, 1).pack(enc), addr)
+                if t_all is None and len(last) == count:
+                    t_all = now
+                measuring = t_all is not None and now - t_all > 5.0
+                if measuring and now - t_all > 5.0 + seconds:
+                    break
+                try:
+                    data, addr = sock.recvfrom(65535)
+                except TimeoutError:
+                    continue
+                for msgid, frame in w._frames(data):
+                    sysid = frame[5] if frame[0] == 0xFD else frame[3]
+                    addrs.setdefault(sysid, addr)
+                    if msgid in clocks:
+                        try:
+                            m = dec.decode(bytearray(frame))
+                        except mavlink.MAVError:
+                            continue
+                        sample = (time.perf_counter(), int(m.time_boot_ms))
+                        last[sysid] = sample
+                        if measuring:
+                            first.setdefault(sysid, sample)
+        finally:
+            stop(handle)
+            sock.close()
+        rtfs = [(last[k][1] - first[k][1]) * 1e-3 / (last[k][0] - first[k][0]) for k in first if last[k] != first[k]]
+        return {"rtf": sum(rtfs) / len(rtfs), "min_rtf": min(rtfs), "vehicles_measured": len(rtfs)}
+
+    def start_xquad(port: int):
+        workdir = tempfile.mkdtemp(prefix="bench-swarm-xquad-")
+        proc = subprocess.Popen([sys.executable, "-m", "sitl", "--count", str(count), "--speedup", "max",
+                                 "--workdir", workdir, "--out", f"udp:127.0.0.1:{port}", "--serve", "none"],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=str(ROOT))
+        return proc, workdir
+
+    def stop_xquad(handle) -> None:
+        proc, workdir = handle
+        proc.terminate()
+        try:
+            proc.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+        shutil.rmtree(workdir, ignore_errors=True)
+
+    def start_peers(port: int):
+        import re
+        pids, root = [], tempfile.mkdtemp(prefix="bench-swarm-peer-")
+        script = w.peer_binary()
+        for i in range(count):
+            out = subprocess.run([str(script), "-s", "1000", "-I", str(i), "-d", f"{root}/{i}",
+                                  "-o", f"127.0.0.1:{port}", "--", "--sysid", str(i + 1)],
+                                 capture_output=True, text=True, timeout=60)
+            found = re.search(r"PID=(\d+)", out.stdout)
+            if found is None:
+                raise RuntimeError(f"ArduCopter SITL {i} did not start: {out.stdout} {out.stderr}")
+            pids.append(int(found.group(1)))
+        return pids, root
+
+    def stop_peers(handle) -> None:
+        import os
+        import signal
+        pids, root = handle
+        for pid in pids:
+            try:
+                os.kill(pid, signal.SIGTERM)
+            except ProcessLookupError:
+                pass
+        time.sleep(1.0)
+        shutil.rmtree(root, ignore_errors=True)
+
+    out = {"vehicles": count, "seconds": seconds, "xquad": fly(start_xquad, stop_xquad)}
+    out["arducopter"] = fly(start_peers, stop_peers) if w.peer_binary() is not None else None
+    if out["arducopter"] is not None:
+        out["ratio"] = out["xquad"]["rtf"] / out["arducopter"]["rtf"]
+    return out
+
+
+def _lines_swarm_side_by_side(r: dict) -> list[str]:
+    x, a = r["xquad"], r["arducopter"]
+    lines = [f"{r['vehicles']} vehicles on the ground, REQUEST_DATA_STREAM(ALL) 4 Hz each, {r['seconds']:g} s of "
+             f"wall time: xquad-sitl --count {r['vehicles']} (one process) {x['rtf']:.2f}x real time per vehicle "
+             f"(slowest {x['min_rtf']:.2f}x)"]
+    if a is None:
+        lines.append("ArduCopter SITL: not here (../shared/peer/arducopter-sitl or $ARDUPILOT_SITL)")
+    else:
+        lines.append(f"ArduCopter SITL, {r['vehicles']} processes: {a['rtf']:.2f}x per vehicle (slowest "
+                     f"{a['min_rtf']:.2f}x); ratio {r['ratio']:.1f}x")
+    return lines
+
+
 def in_process(duration: float, physics_multiple: int, sizes=(1, 10, 100, 1000, 10000)) -> dict:
     r = fly(duration, physics_multiple)
     r["batch"] = batch(sizes)
@@ -659,6 +787,10 @@ def main(argv=None) -> int:
     ap.add_argument("--swarm", type=int, metavar="N",
                     help="instead: N vehicles in one process (xquad-sitl --count N): start-up, real-time factor, "
                          "memory per vehicle (over --duration simulated seconds)")
+    ap.add_argument("--swarm-side-by-side", type=int, metavar="N",
+                    help="instead: xquad-sitl --count N (one process) and N ArduCopter SITL processes, on the "
+                         "ground at 4 Hz of every stream each, their real-time factors (over --duration wall "
+                         "seconds, default 20)")
     ap.add_argument("--workloads", nargs="?", const="", metavar="NAMES",
                     help="instead: the ground-station workloads (comma-separated names; all by default) on "
                          "xquad-sitl --speedup max and ArduCopter SITL side by side, and each ratio")
@@ -691,6 +823,9 @@ def main(argv=None) -> int:
         return _emit(args, side_by_side(names, args.seconds), _lines_workloads)
     if args.spiral:
         return _emit(args, spiral(args.spiral), _lines_spiral)
+    if args.swarm_side_by_side:
+        return _emit(args, swarm_side_by_side(args.swarm_side_by_side, 20.0 if args.duration is None else args.duration),
+                     _lines_swarm_side_by_side)
     if args.swarm:
         return _emit(args, swarm(args.swarm, 20.0 if args.duration is None else args.duration), _lines_swarm)
     if args.process:
