@@ -638,9 +638,9 @@ def _lines_swarm(r: dict) -> list[str]:
 def swarm_side_by_side(count: int, seconds: float = 20.0) -> dict:
     """``xquad-sitl --count N --speedup max`` (one process) and N ArduCopter SITL processes (``-s 1000 -I i``,
     system ids 1..N) one after the other, every vehicle's telemetry to one UDP port and each vehicle asked by its
-    system id for REQUEST_DATA_STREAM(ALL) at 4 Hz, on the ground and disarmed (ArduCopter SITL's speed barely
-    depends on what it does: its README): each vehicle's real-time factor is its ``time_boot_ms`` against the
-    wall clock over ``seconds`` of wall time, from 5 s after the last vehicle was first heard."""
+    system id for REQUEST_DATA_STREAM(ALL) at 4 Hz, switched to GUIDED, armed and taken off to 10 m, where it
+    hovers: each vehicle's real-time factor is its ``time_boot_ms`` against the wall clock over ``seconds`` of
+    wall time, from 5 s after the last vehicle reached 9 m."""
     import shutil
     import socket
     import subprocess
@@ -651,7 +651,9 @@ def swarm_side_by_side(count: int, seconds: float = 20.0) -> dict:
     from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
     jit.start_compiling(wait=True)            # (numba's cache written: the emulator loads it at once)
-    clocks = {mavlink.MAVLINK_MSG_ID_ATTITUDE, mavlink.MAVLINK_MSG_ID_SYSTEM_TIME}
+    clocks = {mavlink.MAVLINK_MSG_ID_ATTITUDE, mavlink.MAVLINK_MSG_ID_SYSTEM_TIME,
+              mavlink.MAVLINK_MSG_ID_GLOBAL_POSITION_INT}
+    heartbeat, ack = mavlink.MAVLINK_MSG_ID_HEARTBEAT, mavlink.MAVLINK_MSG_ID_COMMAND_ACK
     enc = mavlink.MAVLink(None, srcSystem=255, srcComponent=190)
     dec = mavlink.MAVLink(None)
 
@@ -664,17 +666,30 @@ def swarm_side_by_side(count: int, seconds: float = 20.0) -> dict:
         addrs: dict[int, tuple] = {}
         first: dict[int, tuple[float, int]] = {}
         last: dict[int, tuple[float, int]] = {}
+        armed: dict[int, bool] = {}
+        up: set[int] = set()
         asked, t_all, t0 = 0.0, None, time.perf_counter()
+
+        def send(addr, msg) -> None:
+            sock.sendto(msg.pack(enc), addr)
+
         try:
             while True:
                 now = time.perf_counter()
-                if now - t0 > 180:
-                    raise RuntimeError(f"only {len(addrs)} of {count} vehicles heard in 180 s")
+                if t_all is None and now - t0 > 600:
+                    raise RuntimeError(f"{len(addrs)} of {count} vehicles heard, {len(up)} at 10 m in 600 s")
                 if now - asked > 1.0:
                     asked = now
                     for sysid, addr in addrs.items():
-                        sock.sendto(enc.request_data_stream_encode(sysid, 1, 0, 4, 1).pack(enc), addr)
-                if t_all is None and len(last) == count:
+                        send(addr, enc.request_data_stream_encode(sysid, 1, 0, 4, 1))
+                        if sysid in up:
+                            continue
+                        if not armed.get(sysid):          # (the takeoff follows the arm's ACK at once: at
+                            send(addr, enc.command_long_encode(sysid, 1, mavlink.MAV_CMD_DO_SET_MODE, 0, 1, 4, 0,
+                                                               0, 0, 0, 0))          # full speed 10 s of
+                            send(addr, enc.command_long_encode(sysid, 1, mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0,
+                                                               1, 0, 0, 0, 0, 0, 0))  # auto-disarm pass quickly)
+                if t_all is None and len(up) == count:
                     t_all = now
                 measuring = t_all is not None and now - t_all > 5.0
                 if measuring and now - t_all > 5.0 + seconds:
@@ -686,11 +701,23 @@ def swarm_side_by_side(count: int, seconds: float = 20.0) -> dict:
                 for msgid, frame in w._frames(data):
                     sysid = frame[5] if frame[0] == 0xFD else frame[3]
                     addrs.setdefault(sysid, addr)
-                    if msgid in clocks:
+                    if msgid in clocks or msgid == heartbeat or msgid == ack:
                         try:
                             m = dec.decode(bytearray(frame))
                         except mavlink.MAVError:
                             continue
+                        if msgid == ack:
+                            if m.command == mavlink.MAV_CMD_COMPONENT_ARM_DISARM and m.result == 0:
+                                armed[sysid] = True
+                                send(addr, enc.command_long_encode(sysid, 1, mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0,
+                                                                   0, 0, 0, 0, 10.0))
+                            continue
+                        if msgid == heartbeat:
+                            if m.get_srcComponent() == 1:
+                                armed[sysid] = bool(m.base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED)
+                            continue
+                        if msgid == mavlink.MAVLINK_MSG_ID_GLOBAL_POSITION_INT and m.relative_alt > 9000:
+                            up.add(sysid)
                         sample = (time.perf_counter(), int(m.time_boot_ms))
                         last[sysid] = sample
                         if measuring:
@@ -752,7 +779,7 @@ def swarm_side_by_side(count: int, seconds: float = 20.0) -> dict:
 
 def _lines_swarm_side_by_side(r: dict) -> list[str]:
     x, a = r["xquad"], r["arducopter"]
-    lines = [f"{r['vehicles']} vehicles on the ground, REQUEST_DATA_STREAM(ALL) 4 Hz each, {r['seconds']:g} s of "
+    lines = [f"{r['vehicles']} vehicles hovering at 10 m in GUIDED, REQUEST_DATA_STREAM(ALL) 4 Hz each, {r['seconds']:g} s of "
              f"wall time: xquad-sitl --count {r['vehicles']} (one process) {x['rtf']:.2f}x real time per vehicle "
              f"(slowest {x['min_rtf']:.2f}x)"]
     if a is None:
@@ -788,9 +815,9 @@ def main(argv=None) -> int:
                     help="instead: N vehicles in one process (xquad-sitl --count N): start-up, real-time factor, "
                          "memory per vehicle (over --duration simulated seconds)")
     ap.add_argument("--swarm-side-by-side", type=int, metavar="N",
-                    help="instead: xquad-sitl --count N (one process) and N ArduCopter SITL processes, on the "
-                         "ground at 4 Hz of every stream each, their real-time factors (over --duration wall "
-                         "seconds, default 20)")
+                    help="instead: xquad-sitl --count N (one process) and N ArduCopter SITL processes, each "
+                         "vehicle hovering at 10 m in GUIDED with every stream at 4 Hz, their real-time factors "
+                         "(over --duration wall seconds, default 20)")
     ap.add_argument("--workloads", nargs="?", const="", metavar="NAMES",
                     help="instead: the ground-station workloads (comma-separated names; all by default) on "
                          "xquad-sitl --speedup max and ArduCopter SITL side by side, and each ratio")
