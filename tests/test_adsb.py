@@ -231,3 +231,21 @@ def test_a_swarm_with_the_defaults_hears_nothing():
         swarm.run(3.0)
         assert all(sim.firmware.adsb.vehicles is None and sim.firmware.avoidance.idle() for sim in swarm)
         assert swarm.airspace.broadcasts == 3 and len(swarm.airspace.reports) == 2
+
+
+def test_adsb_vehicle_at_the_edges_of_its_fields_changes_nothing_it_should_not():
+    """Every field at its type's limits, a flood of addresses: the list keeps at most ADSB_LIST_MAX, nothing
+    raises, and an aircraft beyond the world is not one to avoid (the vehicle keeps its mode)."""
+    c = at_20m(ADSB_TYPE=1, AVD_ENABLE=1, AVD_F_ACTION=2, ADSB_LIST_RADIUS=0)
+    mav = mavlink.MAVLink(None, srcSystem=200, srcComponent=156)
+    edges = [(0x7FFFFFFF, 0x7FFFFFFF, 0x7FFFFFFF), (-0x80000000, -0x80000000, -0x80000000), (900_000_000, 0, 0)]
+    for i in range(300):
+        lat, lon, alt = edges[i % 3]
+        msg = mavlink.MAVLink_adsb_vehicle_message(i, lat, lon, 255, alt, 65535, 65535, -32768 if i % 2 else 32767,
+                                                   b"\xff" * 9, 255, 0, 0xFFFF, 65535)
+        c.link.deliver(msg.pack(mav))
+        c.step(1)
+    c.run(2.0)
+    assert len(c.fw.adsb.vehicles) == c.fw.params["ADSB_LIST_MAX"] == 25
+    assert c.fw.mode.name == "GUIDED" and c.fw.armed
+    assert -c.h.vehicle.state.z == pytest.approx(20.0, abs=0.5)

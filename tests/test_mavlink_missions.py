@@ -590,3 +590,9 @@ def test_the_statustexts_of_a_flight_are_arducopter_sitls():
     upload(c, fence, mtype=1)
     said = [t for t in c.texts() if not t.startswith(("EKF3", "GPS", "PreArm"))]
     assert said == ["Flight plan received", "Arming motors", "Disarming motors", "Fence Indexed OK"]
+
+
+def test_every_command_a_mission_takes_has_its_ap_mission_name():
+    from autopilot import mission
+    taken = mission.NAV_COMMANDS | mission.DO_COMMANDS | mission.CONDITION_COMMANDS
+    assert taken - set(mission.COMMAND_TYPES) == set()

@@ -691,8 +691,9 @@ def swarm_side_by_side(count: int, seconds: float = 20.0) -> dict:
                                                                1, 0, 0, 0, 0, 0, 0))  # auto-disarm pass quickly)
                 if t_all is None and len(up) == count:
                     t_all = now
-                measuring = t_all is not None and now - t_all > 5.0
-                if measuring and now - t_all > 5.0 + seconds:
+                since = -1.0 if t_all is None else now - t_all      # (every vehicle up this long)
+                measuring = since > 5.0
+                if since > 5.0 + seconds:
                     break
                 try:
                     data, addr = sock.recvfrom(65535)
@@ -770,10 +771,11 @@ def swarm_side_by_side(count: int, seconds: float = 20.0) -> dict:
         time.sleep(1.0)
         shutil.rmtree(root, ignore_errors=True)
 
-    out = {"vehicles": count, "seconds": seconds, "xquad": fly(start_xquad, stop_xquad)}
-    out["arducopter"] = fly(start_peers, stop_peers) if w.peer_binary() is not None else None
-    if out["arducopter"] is not None:
-        out["ratio"] = out["xquad"]["rtf"] / out["arducopter"]["rtf"]
+    ours = fly(start_xquad, stop_xquad)
+    theirs = fly(start_peers, stop_peers) if w.peer_binary() is not None else None
+    out: dict = {"vehicles": count, "seconds": seconds, "xquad": ours, "arducopter": theirs}
+    if theirs is not None:
+        out["ratio"] = ours["rtf"] / theirs["rtf"]
     return out
 
 
