@@ -212,3 +212,26 @@ def test_a_corrupt_lastlog_cannot_make_the_next_log_invisible(tmp_path):
         store.finish()
         assert store.logs()[-1][0] == 3 and store.read(len(store.logs()), 0, 3) == b"new"
     assert (logs / "00000006.BIN").exists()                # numbered after the files, as if LASTLOG were absent
+
+
+def test_the_mode_record_gives_arducopters_reason_for_each_change(tmp_path):
+    """MODE.Rsn is ArduPilot's ModeReason: 2 for a ground station's DO_SET_MODE, 10 for a fence breach."""
+    store = MemoryLogStore()
+    c = Client(Harness(log_store=store))
+    c.run(2.0)
+    assert c.fw.arm() == (True, None) and c.fw.takeoff(4.0) == (True, None)
+    c.run(6.0)
+    c.command_long(176, 1, 16)                             # POSHOLD, asked by the ground station
+    c.run(0.5)
+    c.command_long(176, 1, 4)                              # back to GUIDED
+    c.run(0.5)
+    c.fw.params.set("FENCE_ALT_MAX", 3.0)                  # a ceiling below it: the fence's RTL
+    c.fw.params.set("FENCE_ENABLE", 1)
+    for _ in range(20):
+        c.run(1.0)
+        if c.fw.mode.name == "RTL":
+            break
+    c.fw.shutdown()
+    ((size, _),) = store.logs()
+    modes = [(m.Mode, m.Rsn) for m in records(tmp_path, store.read(1, 0, size))["MODE"]]
+    assert modes[-3:] == [(16, 2), (4, 2), (6, 10)]

@@ -4,7 +4,7 @@ FS_EKF_THRESH), and EKF3's news as it tells it (alignment, origin, aiding)."""
 from __future__ import annotations
 
 from autopilot.copter.vehicle import Copter
-from autopilot.modes.numbers import ModeNumber
+from autopilot.modes.numbers import ModeNumber, ModeReason
 from autopilot.severity import SEV_CRITICAL, SEV_INFO
 
 EKF_CHECK_ITERATIONS_MAX = 10          # 1 s of bad checks at 10 Hz is a failure
@@ -95,10 +95,10 @@ class EkfCheck:
             return                          # LAND lands without a position from now on (do_not_use_GPS)
         if action == FS_EKF_REPORT_ONLY or (not fw.mode.requires_position and action != FS_EKF_LAND_ALWAYS):
             return
-        if action == FS_EKF_ALTHOLD and not fw.radio_failsafe and fw.set_mode(ModeNumber.ALT_HOLD)[0]:
+        if action == FS_EKF_ALTHOLD and not fw.radio_failsafe and fw.set_mode(ModeNumber.ALT_HOLD, ModeReason.EKF_FAILSAFE)[0]:
             pass
         else:
-            fw.set_mode(ModeNumber.LAND)
+            fw.set_mode(ModeNumber.LAND, ModeReason.EKF_FAILSAFE)
         self._acted = True
         fw.statustext(SEV_CRITICAL, f"EKF Failsafe: changed to {fw.mode.name} Mode")
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from autopilot.battery import CRITICAL, LEVEL_NAMES
 from autopilot.copter.vehicle import Copter
-from autopilot.modes.numbers import ModeNumber
+from autopilot.modes.numbers import ModeNumber, ModeReason
 from autopilot.rc import mapped_channel
 from autopilot.severity import SEV_CRITICAL, SEV_INFO
 
@@ -43,7 +43,7 @@ class Failsafes:
             elif action == 2 and fw.mode.number == ModeNumber.AUTO:
                 pass                                            # continue the mission
             else:
-                set_mode_or_land(fw, *FS_THR_MODES.get(action, (RTL,)))
+                set_mode_or_land(fw, *FS_THR_MODES.get(action, (RTL,)), reason=ModeReason.RADIO_FAILSAFE)
         elif not lost and self.radio:
             self.radio = False
             fw.statustext(SEV_INFO, "Radio failsafe cleared")
@@ -63,13 +63,13 @@ class Failsafes:
         if fw.land_complete or action == 5:
             fw.disarm("battery failsafe")
         else:
-            set_mode_or_land(fw, *BATT_FS_MODES.get(action, (RTL,)))
+            set_mode_or_land(fw, *BATT_FS_MODES.get(action, (RTL,)), reason=ModeReason.BATTERY_FAILSAFE)
 
 
-def set_mode_or_land(fw: Copter, *numbers: int) -> None:
+def set_mode_or_land(fw: Copter, *numbers: int, reason: int = ModeReason.UNKNOWN) -> None:
     """A failsafe's mode change: the first of ``numbers`` that can be entered, else LAND (ArduCopter's
     set_mode_SmartRTL_or_RTL and friends)."""
     for number in numbers:
-        if number != LAND and fw.set_mode(number)[0]:
+        if number != LAND and fw.set_mode(number, reason)[0]:
             return
-    fw.set_mode(LAND)
+    fw.set_mode(LAND, reason)

@@ -7,7 +7,7 @@ from autopilot.copter.events import set_mode_or_land
 from autopilot.copter.vehicle import Copter
 from autopilot.fence import ALT_MAX, GIVE_UP_DISTANCE, Fence, kind_names
 from autopilot.mission import FENCE
-from autopilot.modes.numbers import ModeNumber
+from autopilot.modes.numbers import ModeNumber, ModeReason
 from autopilot.severity import SEV_CRITICAL, SEV_WARNING
 
 RTL, LAND, BRAKE, SMART_RTL = ModeNumber.RTL, ModeNumber.LAND, ModeNumber.BRAKE, ModeNumber.SMART_RTL
@@ -55,9 +55,9 @@ class FenceCheck:
         if fw.land_complete or manual_idle:
             fw.disarm("fence breach")
         elif fence.breach_distance(new) > GIVE_UP_DISTANCE:
-            set_mode_or_land(fw, LAND)
+            set_mode_or_land(fw, LAND, reason=ModeReason.FENCE_BREACHED)
         else:
-            set_mode_or_land(fw, *FENCE_ACTION_MODES.get(fence.action, (RTL,)))
+            set_mode_or_land(fw, *FENCE_ACTION_MODES.get(fence.action, (RTL,)), reason=ModeReason.FENCE_BREACHED)
 
     def refuses(self, pos_ned: tuple[float, float, float]) -> str | None:
         """Why a GUIDED destination (local NED from the origin) is refused: outside an active fence."""

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from autopilot.copter.vehicle import Copter
+from autopilot.modes.numbers import ModeReason
 from autopilot.rc import SwitchDebounce
 
 MODE_SWITCH_TOPS = (1230, 1360, 1490, 1620, 1749)       # upper PWM of switch positions 1-5 (6 above)
@@ -50,7 +51,7 @@ class ModeSwitch:
             # here the first frame can come after a mode was set (a test harness): that mode then stays
             switch.position = position
             if fw.mode is fw.boot_mode:
-                fw.set_mode(int(fw.params[f"FLTMODE{position + 1}"]))
+                fw.set_mode(int(fw.params[f"FLTMODE{position + 1}"]), ModeReason.RC_COMMAND)
             return
         if switch.settled(position, fw.time_us):
-            fw.set_mode(int(fw.params[f"FLTMODE{position + 1}"]))
+            fw.set_mode(int(fw.params[f"FLTMODE{position + 1}"]), ModeReason.RC_COMMAND)

@@ -30,7 +30,7 @@ from autopilot.mavlink.command_args import MAX_HOME_DISTANCE, Command, location_
 from autopilot.mavlink.context import Context
 from autopilot.mavlink.missions import set_current
 from autopilot.mission import MISSION
-from autopilot.modes.numbers import ModeNumber
+from autopilot.modes.numbers import ModeNumber, ModeReason
 from autopilot.navigation import SPEED_KINDS
 from autopilot.severity import SEV_CRITICAL, SEV_INFO, SEV_WARNING
 from autopilot.version import banner
@@ -81,7 +81,7 @@ def _set_mode_common(ctx: Context, base: float, custom: float) -> int:
         return _refuse(ctx, "Set mode: non-finite parameters", MAV_RESULT_FAILED)
     if not int(base) & mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
         return _refuse(ctx, "Set mode: only custom modes (base_mode bit 1) are supported", MAV_RESULT_UNSUPPORTED)
-    ok, _why = ctx.fw.set_mode(int(custom))
+    ok, _why = ctx.fw.set_mode(int(custom), ModeReason.GCS_COMMAND)
     return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
@@ -101,18 +101,18 @@ def cmd_nav_takeoff(ctx: Context, cmd: Command, out: list[Message]) -> int:
 
 
 def cmd_nav_land(ctx: Context, cmd: Command, out: list[Message]) -> int:
-    ok, _ = ctx.fw.set_mode(ModeNumber.LAND)
+    ok, _ = ctx.fw.set_mode(ModeNumber.LAND, ModeReason.GCS_COMMAND)
     return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
 def cmd_nav_return_to_launch(ctx: Context, cmd: Command, out: list[Message]) -> int:
-    ok, _ = ctx.fw.set_mode(ModeNumber.RTL)
+    ok, _ = ctx.fw.set_mode(ModeNumber.RTL, ModeReason.GCS_COMMAND)
     return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
 def cmd_do_land_start(ctx: Context, cmd: Command, out: list[Message]) -> int:
     """Fly the mission's landing sequence: AUTO_RTL (ArduCopter's jump_to_landing_sequence_auto_RTL)."""
-    ok, _ = ctx.fw.set_mode(ModeNumber.AUTO_RTL)
+    ok, _ = ctx.fw.set_mode(ModeNumber.AUTO_RTL, ModeReason.GCS_COMMAND)
     return MAV_RESULT_ACCEPTED if ok else REFUSED
 
 
@@ -132,7 +132,7 @@ def cmd_do_reposition(ctx: Context, cmd: Command, out: list[Message]) -> int:
     if not fw.mode.accepts_position_targets:
         if not change_mode:
             return _refuse(ctx, "Reposition: not in GUIDED", MAV_RESULT_DENIED)
-        ok, _ = fw.set_mode(ModeNumber.GUIDED)
+        ok, _ = fw.set_mode(ModeNumber.GUIDED, ModeReason.GCS_COMMAND)
         if not ok:
             return REFUSED
     # ArduCopter's handle_command_int_do_reposition reads neither param1 (speed) nor param4 (yaw): the
@@ -404,7 +404,7 @@ def cmd_mission_start(ctx: Context, cmd: Command, out: list[Message]) -> int:
     first = int(cmd.p1) if math.isfinite(cmd.p1) and fw.missions.first_seq() <= cmd.p1 < count and cmd.p1 >= 1 \
         else None
     if fw.mode.number != ModeNumber.AUTO:
-        ok, _ = fw.set_mode(ModeNumber.AUTO)
+        ok, _ = fw.set_mode(ModeNumber.AUTO, ModeReason.GCS_COMMAND)
         if not ok:
             return REFUSED
     if not fw.armed:

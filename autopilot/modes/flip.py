@@ -19,7 +19,7 @@ import math
 
 from autopilot.control import XY, Z
 from autopilot.modes.base import Mode, ModeVehicle
-from autopilot.modes.numbers import ModeNumber
+from autopilot.modes.numbers import ModeNumber, ModeReason
 from autopilot.modes.stick import pilot_throttle
 from autopilot.severity import SEV_WARNING
 
@@ -72,9 +72,9 @@ class Flip(Mode):
         return None
 
     def _back(self, fw: ModeVehicle) -> None:
-        ok, _ = fw.set_mode(self.original)
+        ok, _ = fw.set_mode(self.original, ModeReason.FLIP_COMPLETE)
         if not ok:
-            fw.set_mode(ModeNumber.STABILIZE)
+            fw.set_mode(ModeNumber.STABILIZE, ModeReason.FLIP_COMPLETE)
 
     def run(self, fw: ModeVehicle, dt: float) -> None:
         p, e, t = fw.params, fw.est, fw.targets

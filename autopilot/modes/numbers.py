@@ -43,5 +43,13 @@ class ModeReason(IntEnum):
     """Why the mode changed (ArduPilot's ModeReason, the MODE log record's Rsn): the ones set here."""
 
     UNKNOWN = 0
+    RC_COMMAND = 1
+    GCS_COMMAND = 2
+    RADIO_FAILSAFE = 3
+    BATTERY_FAILSAFE = 4
+    EKF_FAILSAFE = 6
+    FENCE_BREACHED = 10
+    FLIP_COMPLETE = 13
     AVOIDANCE = 14
     AVOIDANCE_RECOVERY = 15
+    THROW_COMPLETE = 16

@@ -19,7 +19,7 @@ from enum import Enum
 from autopilot.control import XY, Z
 from autopilot.estimator import GRAVITY
 from autopilot.modes.base import Mode, ModeVehicle
-from autopilot.modes.numbers import ModeNumber
+from autopilot.modes.numbers import ModeNumber, ModeReason
 from autopilot.severity import SEV_INFO
 
 HIGH_SPEED = 5.0                 # THROW_HIGH_SPEED [m/s]
@@ -131,7 +131,7 @@ class Throw(Mode):
                 self.next_attempted = True
                 nxt = int(fw.params["THROW_NEXTMODE"])
                 if nxt in NEXT_MODES:
-                    fw.set_mode(nxt)
+                    fw.set_mode(nxt, ModeReason.THROW_COMPLETE)
                     if fw.mode is not self:
                         return
         if self.stage in (DISARMED, DETECTING):
