@@ -111,8 +111,8 @@ def test_takeoff_is_denied_unless_guided_armed_and_on_the_ground():
     c.command_long(TAKEOFF, p7=5)
     c.step(2)
     assert c.acks(TAKEOFF)[-1].result == mavlink.MAV_RESULT_FAILED          # as ArduCopter's handler
-    # the ACK alone, as ArduCopter SITL (asked 2026-12-24): no text but the EKF's own
-    assert [t for t in c.texts() if not t.startswith("EKF3")] == []
+    # the ACK alone, as ArduCopter SITL (asked 2026-12-24): no text but the start-up's (EKF, field elevation)
+    assert [t for t in c.texts() if not t.startswith(("EKF3", "Field Elevation"))] == []
     c = flying_client(5.0)
     c.command_long(TAKEOFF, p7=8)
     c.step(1)

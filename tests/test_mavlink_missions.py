@@ -566,7 +566,8 @@ def test_items_for_hardware_the_vehicle_lacks_are_taken_and_flown_past_as_arduco
 def test_the_statustexts_of_a_flight_are_arducopter_sitls():
     """The texts ArduCopter SITL sent for the same flight (asked 2026-12-24: a mission uploaded, GUIDED, armed,
     a takeoff to 10 m, RTL until disarmed, then a fence uploaded): no text for a mode change, a takeoff, a
-    touchdown or RTL's stages; "Disarming motors" with no reason."""
+    touchdown or RTL's stages; "Disarming motors" with no reason; AP_Baro's "Field Elevation Set" when the
+    EKF's origin is set."""
     c = Client(mode=None)
     upload(c, plan(c))
     c.command_long(C.MAV_CMD_DO_SET_MODE, 1, 4)
@@ -589,7 +590,10 @@ def test_the_statustexts_of_a_flight_are_arducopter_sitls():
             0, int(loc.lat_deg * 1e7), int(loc.lon_deg * 1e7), 0, 1))
     upload(c, fence, mtype=1)
     said = [t for t in c.texts() if not t.startswith(("EKF3", "GPS", "PreArm"))]
-    assert said == ["Flight plan received", "Arming motors", "Disarming motors", "Fence Indexed OK"]
+    # (ArduCopter SITL set its field elevation 20 s into its boot, after the upload; here the origin is set
+    # at once, before it)
+    assert said == ["Field Elevation Set: 584m", "Flight plan received", "Arming motors", "Disarming motors",
+                    "Fence Indexed OK"]
 
 
 def test_every_command_a_mission_takes_has_its_ap_mission_name():

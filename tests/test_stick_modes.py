@@ -99,7 +99,7 @@ def test_arming_needs_a_receiver():
     c2.run(0.1)
     c2.command_long(C.MAV_CMD_COMPONENT_ARM_DISARM, 1)
     c2.step(2)
-    texts = [t for t in c2.texts() if not t.startswith("EKF3 ")]          # (the filter's start-up messages apart)
+    texts = [t for t in c2.texts() if not t.startswith(("EKF3 ", "Field Elevation"))]   # (the start-up's apart)
     assert not c2.fw.armed and texts == ["Radio failsafe", "PreArm: Radio failsafe on"]
 
 

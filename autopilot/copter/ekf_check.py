@@ -48,6 +48,8 @@ class EkfCheck:
         if events[1] > seen[1]:
             if seen[1] == 0:
                 say(SEV_INFO, "EKF3 IMU0 origin set")
+                if not self.fw.armed:             # AP_Baro's field elevation, taken from the new origin
+                    say(SEV_INFO, f"Field Elevation Set: {self.fw.origin.alt_amsl:.0f}m")
             say(SEV_INFO, "EKF3 IMU0 is using GPS")
         if events[2] > seen[2]:
             say(SEV_INFO, "EKF3 IMU0 has stopped aiding")
