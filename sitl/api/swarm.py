@@ -27,7 +27,7 @@ from sitl.api.simulator import Simulator
 from sitl.app.emulator import DEFAULT_HOME
 from sitl.app.swarm import line_offsets, offset_home
 from sitl.world.airframe import Airframe
-from sitl.world.traffic import BROADCAST_US, Airspace, report_of
+from sitl.world.traffic import BROADCAST_US, Airspace
 
 
 class Swarm:
@@ -92,8 +92,8 @@ class Swarm:
 
     def broadcast_traffic(self) -> None:
         """Every vehicle's ADS-B report, from where it is now, to the others' receivers."""
-        self.airspace.broadcast([report_of(i, self.homes[i], (s.x, s.y, s.z), (s.vx, s.vy, s.vz))
-                                 for i, sim in enumerate(self.vehicles) for s in (sim.harness.vehicle.state,)])
+        self.airspace.broadcast_states((i, self.homes[i], sim.harness.vehicle.state)
+                                       for i, sim in enumerate(self.vehicles))
 
     def close(self) -> None:
         for sim in self.vehicles:

@@ -35,7 +35,7 @@ from sitl.app.clock import Pacer
 from sitl.app.emulator import API_PORT, DEFAULT_HOST, GCS_PORT, MAX_DEFAULT_INSTANCE, Emulator, EmulatorConfig
 from sitl.link.network import Readiness
 from sitl.world.battery import UPDATE_PERIODS
-from sitl.world.traffic import BROADCAST_US, Airspace, report_of
+from sitl.world.traffic import BROADCAST_US, Airspace
 
 _log = logging.getLogger("xquad.swarm")
 
@@ -228,9 +228,7 @@ class EmulatorSwarm:
 
     def broadcast_traffic(self) -> None:
         """Every vehicle's ADS-B report, from where it is now, to the others' receivers."""
-        self.airspace.broadcast([
-            report_of(emu.config.instance, emu.origin, (s.x, s.y, s.z), (s.vx, s.vy, s.vz))
-            for emu in self.emulators for s in (emu.harness.vehicle.state,)])
+        self.airspace.broadcast_states((e.config.instance, e.origin, e.harness.vehicle.state) for e in self.emulators)
 
     def run(self, duration: float | None = None, monitor: Callable[[EmulatorSwarm], None] | None = None) -> None:
         """Run until :meth:`stop` (or for ``duration`` simulated seconds); ``monitor(swarm)`` every 0.1 s of

@@ -12,6 +12,8 @@ AVD_ENABLE (:mod:`autopilot.adsb`, :mod:`autopilot.avoidance`).  Vehicle i's ICA
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
+from typing import Any
 
 from autopilot.geo import Location, ned_to_lla
 from autopilot.hal import (
@@ -58,6 +60,10 @@ class Airspace:
     def broadcast(self, reports: list[TrafficReport]) -> None:
         self.reports = reports
         self.broadcasts += 1
+
+    def broadcast_states(self, vehicles: Iterable[tuple[int, Location, Any]]) -> None:
+        """Each (instance, origin, state -- x, y, z, vx, vy, vz NED from the origin) as its report."""
+        self.broadcast([report_of(i, origin, (s.x, s.y, s.z), (s.vx, s.vy, s.vz)) for i, origin, s in vehicles])
 
     def receiver(self, instance: int) -> AirspaceReceiver:
         return AirspaceReceiver(self, icao_of(instance))
