@@ -346,3 +346,23 @@ def test_a_reboot_of_one_vehicle_leaves_its_neighbours_flight_unchanged(tmp_path
     quiet, rebooted = fly(False, tmp_path / "quiet"), fly(True, tmp_path / "rebooted")
     assert rebooted[0] == quiet[0] and -quiet[0][2] > 5.0
     assert (quiet[1], rebooted[1]) == (1, 2)
+
+
+def test_the_vehicles_of_xquad_sitl_count_hear_each_other_as_adsb_traffic_even_after_a_reboot(tmp_path):
+    """With ADSB_TYPE set (saved, so it survives the reboot) every vehicle's AP_ADSB keeps the others, by the
+    ICAO address of their instance, from the swarm's once-a-second broadcast; the rebooted one hears them
+    again; with ADSB_TYPE 0 (the third vehicle) nothing is kept."""
+    from sitl.world.traffic import icao_of
+    swarm = EmulatorSwarm(_configs(tmp_path, 3))
+    try:
+        for emu in swarm.emulators[:2]:
+            emu.firmware.set_param_durably("ADSB_TYPE", 1, lambda error: None)     # (as a PARAM_SET)
+        swarm.run(3.0)
+        heard = [sorted(v.report.icao_address for v in e.firmware.adsb.vehicles or []) for e in swarm.emulators]
+        assert heard == [[icao_of(1), icao_of(2)], [icao_of(0), icao_of(2)], []]
+        swarm[0].firmware.reboot_requested = True
+        swarm.run(3.5)
+        assert swarm[0].boots == 2 and swarm[0].firmware.params["ADSB_TYPE"] == 1
+        assert sorted(v.report.icao_address for v in swarm[0].firmware.adsb.vehicles) == [icao_of(1), icao_of(2)]
+    finally:
+        swarm.close()
