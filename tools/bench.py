@@ -745,31 +745,13 @@ def swarm_side_by_side(count: int, seconds: float = 20.0) -> dict:
             proc.kill()
         shutil.rmtree(workdir, ignore_errors=True)
 
-    def start_peers(port: int):
-        import re
-        pids, root = [], tempfile.mkdtemp(prefix="bench-swarm-peer-")
-        script = w.peer_binary()
-        for i in range(count):
-            out = subprocess.run([str(script), "-s", "1000", "-I", str(i), "-d", f"{root}/{i}",
-                                  "-o", f"127.0.0.1:{port}", "--", "--sysid", str(i + 1)],
-                                 capture_output=True, text=True, timeout=60)
-            found = re.search(r"PID=(\d+)", out.stdout)
-            if found is None:
-                raise RuntimeError(f"ArduCopter SITL {i} did not start: {out.stdout} {out.stderr}")
-            pids.append(int(found.group(1)))
-        return pids, root
+    def start_peers(port: int) -> list:
+        # (as sim_vehicle.py --count N starts them, one output each: workloads.Vehicle's start and stop)
+        return [w.Vehicle("arducopter", port, i, spare_output=False) for i in range(count)]
 
-    def stop_peers(handle) -> None:
-        import os
-        import signal
-        pids, root = handle
-        for pid in pids:
-            try:
-                os.kill(pid, signal.SIGTERM)
-            except ProcessLookupError:
-                pass
-        time.sleep(1.0)
-        shutil.rmtree(root, ignore_errors=True)
+    def stop_peers(peers: list) -> None:
+        for peer in peers:
+            peer.stop()
 
     ours = fly(start_xquad, stop_xquad)
     theirs = fly(start_peers, stop_peers) if w.peer_binary() is not None else None

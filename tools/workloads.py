@@ -95,17 +95,18 @@ def _free_port(kind: int = socket.SOCK_DGRAM) -> int:
 
 
 class Vehicle:
-    """A vehicle process under test: ``kind`` "xquad" or "arducopter"; its telemetry comes to ``port``."""
+    """A vehicle process under test: ``kind`` "xquad" or "arducopter"; its telemetry comes to ``port`` (and, with
+    ``spare_output``, to a second port nobody reads, as the default shape's second output)."""
 
-    def __init__(self, kind: str, port: int, instance: int = 0):
+    def __init__(self, kind: str, port: int, instance: int = 0, spare_output: bool = True):
         self.kind = kind
         self.port = port
         self.workdir = tempfile.mkdtemp(prefix=f"bench-{kind}-")
-        spare = _free_port()
+        spare = _free_port() if spare_output else None
         if kind == "xquad":
             tcp = _free_port(socket.SOCK_STREAM)
             args = [sys.executable, "-m", "sitl", "--speedup", "max", "--workdir", self.workdir,
-                    "--out", f"udp:127.0.0.1:{port}", "--out", f"udp:127.0.0.1:{spare}",
+                    "--out", f"udp:127.0.0.1:{port}", *(["--out", f"udp:127.0.0.1:{spare}"] if spare else []),
                     "--serve", f"tcp:127.0.0.1:{tcp}", "--sysid", str(instance + 1)]
             self.proc: subprocess.Popen[str] | None = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                          cwd=str(ROOT))
@@ -114,7 +115,7 @@ class Vehicle:
             script = peer_binary()
             assert script is not None, "no ArduCopter SITL here"
             out = subprocess.run([str(script), "-s", "1000", "-I", str(instance), "-d", self.workdir,
-                                  "-o", f"127.0.0.1:{port}", "-o", f"127.0.0.1:{spare}",
+                                  "-o", f"127.0.0.1:{port}", *(["-o", f"127.0.0.1:{spare}"] if spare else []),
                                   "--", "--sysid", str(instance + 1)],
                                  capture_output=True, text=True, timeout=60)
             m = re.search(r"PID=(\d+)", out.stdout)
