@@ -18,10 +18,9 @@ the list up to 100 ms later -- within the 1 s the swarm's traffic is broadcast a
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
-from autopilot.geo import LAT_M_PER_DEG, Location, lon_scale
+from autopilot.geo import Location, distance_m
 from autopilot.hal import ADSB_VALID_ALTITUDE, ADSB_VALID_COORDS, TrafficReceiver, TrafficReport
 from autopilot.params import ParamSource
 
@@ -41,19 +40,6 @@ class Tracked:
         """(latitude, longitude [deg], altitude [m]) of the report (AP_ADSB::get_location)."""
         r = self.report
         return r.lat_e7 * 1e-7, r.lon_e7 * 1e-7, r.altitude_mm * 1e-3
-
-
-def distance_ne(lat1: float, lon1: float, lat2: float, lon2: float) -> tuple[float, float]:
-    """(north, east) [m] from the first point to the second: Location::get_distance_NE's flat earth (the
-    longitude scaled at the mean of the two latitudes)."""
-    dlon = (lon2 - lon1 + 180.0) % 360.0 - 180.0
-    return (lat2 - lat1) * LAT_M_PER_DEG, dlon * LAT_M_PER_DEG * lon_scale((lat1 + lat2) * 0.5)
-
-
-def distance_m(lat1: float, lon1: float, lat2: float, lon2: float) -> float:
-    """Horizontal distance [m] between two points (Location::get_distance)."""
-    north, east = distance_ne(lat1, lon1, lat2, lon2)
-    return math.hypot(north, east)
 
 
 class Adsb:

@@ -21,8 +21,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from autopilot.adsb import Adsb, distance_m, distance_ne
-from autopilot.geo import Location
+from autopilot.adsb import Adsb
+from autopilot.geo import Location, distance_m, distance_ne
 from autopilot.hal import Vec3
 from autopilot.params import ParamSource
 

@@ -74,3 +74,16 @@ def global_to_ned(origin: Location, lat_deg: float, lon_deg: float, alt_amsl: fl
     north = (lat_deg - origin.lat_deg) * LAT_M_PER_DEG
     east = dlon * LAT_M_PER_DEG * lon_scale(origin.lat_deg)
     return north, east, origin.alt_amsl - alt_amsl
+
+
+def distance_ne(lat1: float, lon1: float, lat2: float, lon2: float) -> tuple[float, float]:
+    """(north, east) [m] from the first point to the second: Location::get_distance_NE's flat earth (the
+    longitude scaled at the mean of the two latitudes)."""
+    dlon = (lon2 - lon1 + 180.0) % 360.0 - 180.0
+    return (lat2 - lat1) * LAT_M_PER_DEG, dlon * LAT_M_PER_DEG * lon_scale((lat1 + lat2) * 0.5)
+
+
+def distance_m(lat1: float, lon1: float, lat2: float, lon2: float) -> float:
+    """Horizontal distance [m] between two points (Location::get_distance)."""
+    north, east = distance_ne(lat1, lon1, lat2, lon2)
+    return math.hypot(north, east)
