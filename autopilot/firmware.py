@@ -520,17 +520,18 @@ class Firmware:
                         accel_ned: tuple[float, float, float] | None = None, yaw: float | None = None,
                         yaw_rate: float | None = None) -> None:
         """GUIDED's velocity (and acceleration) target."""
-        self.wake.mode_changed()
-        self.guided.set_velocity(self, vel_ned, accel_ned, yaw, yaw_rate)
+        self.guided_mode_velocity(self.guided, vel_ned, accel_ned, yaw, yaw_rate)
 
     def traffic_report(self, report: TrafficReport) -> None:
         """An aircraft an ADSB_VEHICLE reports, to AP_ADSB (kept only when ADSB_TYPE has the receiver on)."""
         self.adsb.handle_report(report, self.time_us, self.params)
 
-    def guided_mode_velocity(self, mode: Guided, vel_ned: tuple[float, float, float]) -> None:
-        """A velocity target of a mode built on GUIDED's controller (AVOID_ADSB's, from avoidance)."""
+    def guided_mode_velocity(self, mode: Guided, vel_ned: tuple[float, float, float] | None,
+                             accel_ned: tuple[float, float, float] | None = None, yaw: float | None = None,
+                             yaw_rate: float | None = None) -> None:
+        """A velocity target of a mode built on GUIDED's controller: GUIDED's own, AVOID_ADSB's (avoidance's)."""
         self.wake.mode_changed()
-        mode.set_velocity(self, vel_ned)
+        mode.set_velocity(self, vel_ned, accel_ned, yaw, yaw_rate)
 
     def set_attitude_target(self, roll: float, pitch: float, yaw: float, climb_rate: float,
                             body_rates: tuple[float, float, float] | None = None) -> None:
