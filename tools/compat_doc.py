@@ -198,11 +198,13 @@ MISSION_ROWS = {
 SERVICES = {
     "Heartbeat": (YES, "", ("HEARTBEAT",)),
     "Commands": (PARTIAL, "the commands above", ("COMMAND_LONG", "COMMAND_INT", "SET_MODE")),
-    "Parameters": (YES, "4.5's names, as the version the vehicle reports (4.5.0): 4.7's renamed ones (MAV_SYSID, "
+    "Parameters": (PARTIAL, "4.5's names, as the version the vehicle reports (4.5.0): 4.7's renamed ones (MAV_SYSID, "
                         "MAVn_*) are absent, as on a 4.5 vehicle; the types are ArduCopter's; PARAM_SET as GCS_Param: "
                         "a NaN, an infinity or an unknown name ignored without a reply (as a read of an unknown "
                         "name), a finite value stored as sent, an integer truncated and clamped to its type "
-                        "(ArduCopter SITL aborts on an INT32 set beyond its type: here it is clamped)",
+                        "(ArduCopter SITL aborts on an INT32 set beyond its type: here it is clamped); a group "
+                        "ArduPilot lists only once its switch is on (ADSB_* after ADSB_TYPE, AVD_* after AVD_ENABLE, "
+                        "FOLL_* after FOLL_ENABLE: the list grows, param_count with it) is listed always",
                    ("PARAM_REQUEST_LIST", "PARAM_REQUEST_READ", "PARAM_SET")),
     "Missions, fences, rally": (YES, "uploads stored whole when complete (ArduPilot writes item by item)",
                                 ("MISSION_COUNT", "MISSION_WRITE_PARTIAL_LIST", "MISSION_ITEM", "MISSION_ITEM_INT", "MISSION_REQUEST",
