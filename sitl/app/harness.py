@@ -25,7 +25,7 @@ from autopilot.params import ParameterRegistry
 from sitl.core import flightcore
 from sitl.world import dynamics
 from sitl.world.airframe import Airframe, load_airframe
-from sitl.world.battery import UPDATE_PERIODS, SimBattery
+from sitl.world.battery import UPDATE_PERIODS, SimBattery, battery_tick
 from sitl.world.dynamics import State
 from sitl.world.environment import Wind
 from sitl.world.sensors import RC_FAIL_NEUTRAL, RC_FAIL_NO_PULSES, RC_NEUTRAL, RC_REST_PWM, Sensors, readings_from_flat
@@ -139,18 +139,13 @@ class Harness:
             self._shove_end_us = self.time_us + int(p["SIM_SHOVE_TIME"]) * 1000
 
     def _battery_update(self, dt: float = 0.0) -> None:
-        b = self.battery
-        if dt > 0.0:
-            b.update(self.vehicle.rotor_speed, self.airframe.moment_coefficient, dt)
-        self.vehicle.supply = b.supply
-        self.sensors.set_battery(b.voltage, b.current)
-
-    def _periods_to_battery(self) -> int:
-        """Loop periods from this one to the next the battery is updated in (sitl.world.battery.UPDATE_PERIODS)."""
-        return UPDATE_PERIODS - (self.time_us // self.period_us) % UPDATE_PERIODS
+        v = self.vehicle
+        battery_tick(self.battery.b, v.s, v.k, v.u, self.sensors.w, dt)
 
     def _update_world(self) -> None:
-        if (self.time_us // self.period_us) % UPDATE_PERIODS == 0 and self.time_us > 0:
+        # the battery's update at its period numbers -- unless the flight core sensed this period already (its
+        # run stopped there), having updated the battery before it
+        if (self.time_us // self.period_us) % UPDATE_PERIODS == 0 and self.time_us > 0 and self._ahead == AHEAD_NONE:
             self._battery_update(UPDATE_PERIODS * self.period_us * 1e-6)
         p = self.firmware.params
         if p.version != self._world_version:
@@ -292,7 +287,7 @@ class Harness:
             fw.wake.plan()
         # the periods before the firmware's next wake; the RC frames due meanwhile are taken at once when they
         # repeat the last one (only their time is news), else the next one ends them
-        n = min(max_steps, MAX_CHUNK, self._periods_to_battery(), max(1, fw.wake.tick - tick))
+        n = min(max_steps, MAX_CHUNK, max(1, fw.wake.tick - tick))
         if not self._frames_repeat():
             n = min(n, max(1, -(-(receiver.next_frame_us - self.time_us) // period)))
         wind = self.wind
@@ -314,8 +309,10 @@ class Harness:
         gcs.prepare_streamed()
         done = run(s, k, fast.f, fast.g, rd, u, t, winds, sensors.noise, nz0, sensors.w, n, tick,
                    self.physics_multiple, rows, 0 if truth is None else 1, row0, self.time_us, period,
-                   float(fw.mode.number), 1.0 if fw.armed else 0.0, *gcs.core_arguments(), resumed)
+                   float(fw.mode.number), 1.0 if fw.armed else 0.0, *gcs.core_arguments(), resumed,
+                   self.battery.b, UPDATE_PERIODS * period * 1e-6)
         gcs.collect_streamed()
+        v.supply = float(u[dynamics.U_SUPPLY])      # (the battery's, as the core's last update of it left it)
         ahead = float(t[dynamics.T_AHEAD])
         sensors.cursor = nz0 + done - 1 + (1 if ahead != AHEAD_NONE else 0)
         self._ahead = ahead

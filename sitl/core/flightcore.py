@@ -48,7 +48,8 @@ from autopilot.layout import Layout
 from autopilot.mavlink import streamed, wire
 from autopilot.mavlink.streamed import pack_due
 from sitl.core import jit
-from sitl.world import dynamics, sensorkernel
+from sitl.world import battery, dynamics, sensorkernel
+from sitl.world.battery import UPDATE_PERIODS, battery_tick
 from sitl.world.dynamics import (
     K_G,
     S_P,
@@ -83,7 +84,7 @@ AHEAD_ESTIMATED, AHEAD_BAD = 1.0, 2.0     # t[T_AHEAD]: the next period sensed, 
 #: watches, the mode's path at its end, readings gone bad); stopped for its telemetry to be sent (buffers full)
 STOP_NONE, STOP_EVENT, STOP_ROOM = 0.0, 1.0, 2.0
 
-MAX_CHUNK = 64           # the most loop periods one run_chunk call runs (the 10 Hz tasks end a run at 40)
+MAX_CHUNK = 64           # the most loop periods one run_chunk call runs
 #: a truth-log row (sitl.link.logs.TRUTH_COLUMNS names its columns): time, state, targets, rotor speeds and commands,
 #: mode number, armed
 TRUTH = Layout("a truth-log row")
@@ -105,7 +106,9 @@ SIGNATURE = ("int64(float64[::1], float64[::1], float64[::1], float64[::1], floa
              # the streamed telemetry (autopilot.mavlink.gcs.GCS.core_arguments)
              "float64[::1], int64[:, ::1], int64[:, :, ::1], uint8[:, ::1], int64[:, ::1], int64[:, ::1], "
              "int64[:, ::1], int64[:, ::1], float64[:, ::1], int64[::1], float32[::1], uint8[::1], float64[::1], "
-             "uint8[::1], boolean)")
+             "uint8[::1], boolean, "
+             # the battery (sitl.world.battery.BATTERY) and the time between its updates
+             "float64[::1], float64)")
 SENSE_SIGNATURE = ("boolean(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], "
                    "float64[::1], float64[::1])")
 
@@ -160,7 +163,7 @@ def truth_row(rows, b, time_us, s, f, g, commands, mode_number, armed) -> None:
 
 def run_chunk(s, k, f, g, rd, u, t, winds, nz, nz0, w, n, tick0, multiple, rows, record, row0, time_us, period_us,
               mode_number, armed, tv, chan, sched, buf, ends, times, messages, fields, values, built, s32, b32, s64,
-              b64, resume):
+              b64, resume, bat, battery_dt):
     """``n`` loop periods from number ``tick0`` (its readings sensed and its estimate made already): the first
     from its control tasks on when the firmware ran its other tasks (a round), or -- ``resume`` -- from the
     mode's path on (its events checked by :func:`event_due` beforehand), and every period after it: the
@@ -185,7 +188,9 @@ def run_chunk(s, k, f, g, rd, u, t, winds, nz, nz0, w, n, tick0, multiple, rows,
     (``t[T_AHEAD]`` = :data:`AHEAD_ESTIMATED`; :data:`AHEAD_BAD` if the estimate refused the readings; 0 at
     the mode's path's end, checked before the period is sensed): the firmware's tasks are what it has left.
     With ``record``, a truth-log row per period (:func:`truth_row`) into ``rows`` from row ``row0``:
-    ``time_us`` is when the first period starts, ``mode_number`` and ``armed`` the firmware's."""
+    ``time_us`` is when the first period starts, ``mode_number`` and ``armed`` the firmware's.  ``bat``: the
+    world's battery (:data:`sitl.world.battery.BATTERY`), updated at its period numbers (every
+    :data:`sitl.world.battery.UPDATE_PERIODS`, ``battery_dt`` s apart) before the period is sensed."""
     t[T_AHEAD] = 0.0
     t[T_STOP] = STOP_NONE
     for j in range(n):
@@ -199,6 +204,8 @@ def run_chunk(s, k, f, g, rd, u, t, winds, nz, nz0, w, n, tick0, multiple, rows,
                 if path_ended(f, g):
                     t[T_STOP] = STOP_EVENT
                     return j
+                if tick % UPDATE_PERIODS == 0:
+                    battery_tick(bat, s, k, u, w, battery_dt)
                 sense(s, k[K_G], rd, t)
                 sense_sensors(s, w, nz[nz0 + j - 1], rd, t)
                 if not estimate_sensed(f, g, rd, s, t):
@@ -287,7 +294,7 @@ def run_batch(S, K, F, G, RD, U, T, W, WS, NZ, AIR, ok, sat, n, tick0, multiple)
 
 compiled: dict = {}          # name -> compiled function, once ready: run_chunk, sense_estimate and the firmware's
                              # core functions (for autopilot.core.FastLoop.use_compiled)
-_HELPERS = (core.wrap_pi, *dynamics.COMPILED, sensorkernel.sense, fields.saturate, geo.lon_scale, geo.ned_to_lla,
+_HELPERS = (core.wrap_pi, *dynamics.COMPILED, *battery.COMPILED, sensorkernel.sense, fields.saturate, geo.lon_scale, geo.ned_to_lla,
             rotation.euler_to_quat, *wire.COMPILED, *streamed.COMPILED,
             atmosphere.isa_pressure, atmosphere.isa_temperature, atmosphere.baro_altitude, sensorkernel.to_body, sensorkernel.ubx_integer,
             sensorkernel.sense_sensors,
