@@ -16,6 +16,7 @@ import math
 
 from autopilot import core
 from autopilot.core import GRAVITY
+from autopilot.core.checks import filter_has_position, root
 from autopilot.geo import Location, global_to_ned
 from autopilot.geomag import earth_field
 from autopilot.hal import GpsFix, SensorReadings, flat_readings
@@ -178,8 +179,7 @@ class FilterStatus:
 
     def has_position(self) -> bool:
         """An absolute horizontal position (ArduCopter's ekf_has_absolute_position)."""
-        flags = self.flags()
-        return bool(flags & EKF_POS_HORIZ_ABS) and not flags & EKF_CONST_POS_MODE
+        return self.simulated or bool(filter_has_position(self.fast.f))
 
     def check(self) -> tuple[bool, float, float, float, float]:
         """has_position() and variances() from one read of the filter's state (Copter's ekf_check asks both)."""
@@ -190,12 +190,8 @@ class FilterStatus:
     @classmethod
     def _check(cls, f: core.Floats) -> tuple[bool, float, float, float, float]:
         """:meth:`check` of the filter's state in ``f``."""
-        flags = cls._flags(f)
-        vel, pos, hgt, mag = (float(f[core.K_TR_VEL]), float(f[core.K_TR_POS]), float(f[core.K_TR_HGT]),
-                              float(f[core.K_TR_MAG]))
-        return (bool(flags & EKF_POS_HORIZ_ABS) and not flags & EKF_CONST_POS_MODE,
-                math.sqrt(vel) if vel > 0.0 else 0.0, math.sqrt(pos) if pos > 0.0 else 0.0,
-                math.sqrt(hgt) if hgt > 0.0 else 0.0, math.sqrt(mag) if mag > 0.0 else 0.0)
+        return (bool(filter_has_position(f)), float(root(f[core.K_TR_VEL])), float(root(f[core.K_TR_POS])),
+                float(root(f[core.K_TR_HGT])), float(root(f[core.K_TR_MAG])))
 
     def variances(self) -> tuple[float, float, float, float]:
         """Velocity, horizontal position, height and compass variances (normalised innovations)."""
@@ -247,15 +243,13 @@ class FilterStatus:
         v = self._vector(core.K_VIBE_SQ)
         return math.sqrt(max(0.0, v[0])), math.sqrt(max(0.0, v[1])), math.sqrt(max(0.0, v[2]))
 
-    def vehicle_checks(self) -> tuple[tuple[float, ...], tuple[bool, float, float, float, float], float, float]:
-        """What the firmware's 10 Hz vehicle task asks: :meth:`events` (as floats), :meth:`check`, and
-        :meth:`battery`."""
+    def vehicle_checks(self) -> tuple[tuple[float, ...], tuple[bool, float, float, float, float]]:
+        """What the firmware's 10 Hz vehicle task asks: :meth:`events` (as floats) and :meth:`check`."""
         f = self.fast.f
         events = (float(f[core.K_EV_ALIGNED]), float(f[core.K_EV_GPS]), float(f[core.K_EV_NO_AID]),
                   float(f[core.K_EV_RESET]))
         check = (True, 0.0, 0.0, 0.0, 0.0) if self.simulated else self._check(f)
-        voltage, current = self.battery()
-        return events, check, voltage, current
+        return events, check
 
     def events(self) -> tuple[int, int, int, int]:
         """How often the filter has aligned, started using the GPS, stopped aiding, reset its position."""

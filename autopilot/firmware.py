@@ -34,6 +34,7 @@ from autopilot.copter.fence import FenceCheck
 from autopilot.copter.land_detector import LandDetector
 from autopilot.copter.parameters import SavedState
 from autopilot.copter.switches import ModeSwitch
+from autopilot.copter.vehicle_checks import VehicleChecks
 from autopilot.copter.wake import WakeTable
 from autopilot.estimator import Estimator, configure_filter
 from autopilot.fence import Fence
@@ -152,6 +153,7 @@ class Firmware:
         self.failsafes = Failsafes(self)
         self.ekf_check = EkfCheck(self)
         self.crash_check = CrashCheck(self)
+        self.vehicle_checks = VehicleChecks(self)
         self.land_detector = LandDetector(self)
         self.mode_switch = ModeSwitch(self)
         self.avoidance = CopterAvoidance(self)
@@ -172,7 +174,8 @@ class Firmware:
         self.events: list[tuple[int, int, str]] = []     # (time_us, severity, text), the STATUSTEXT history
         self.events_total = 0                              # STATUSTEXTs ever sent (the history keeps 200)
         self.logger = Logger(log_store)
-        self.battery = Battery()
+        self.logger.bind(self)
+        self.battery = Battery(self.cascade.fast)
         self.servo_pwm = [0] * SERVO_CHANNELS          # outputs 1..16 [us]; 1-4 are the motors (0 = not driven)
         self.relays = [False] * RELAYS
         self.servo_events = ServoRelayEvents()
@@ -190,6 +193,7 @@ class Firmware:
             raise ValueError(f"the task table and the task functions differ: {sorted(set(functions) ^ {n for n, _ in TASKS})}")
         self.scheduler = Scheduler(loop_rate_hz, [Task(name, rate, functions[name]) for name, rate in TASKS])
         self.wake.started()
+        self.vehicle_checks.started(self.scheduler.divider("vehicle"), self.scheduler.dt("vehicle"))
         self.cascade.set_periods(self.scheduler)
         self.params_applied = -1        # the parameters' version the subsystems were last configured with
         # what a parameter change reconfigures: only the subsystems whose names changed (each callback runs
@@ -621,6 +625,7 @@ class Firmware:
         flight core)."""
         sched = self.scheduler
         self.rounds += 1
+        self.logger.catch_up()           # (the log's turns the flight core recorded, before this period's records)
         sched.tick(skip=CORE_TASKS)
         cascade = self.cascade
         cascade.publish()
@@ -770,24 +775,17 @@ class Firmware:
         """Before the process exits or the vehicle reboots: what the log buffered reaches its store."""
         self.logger.finish(self)
 
-    def output_pwm(self) -> list[int]:
-        """Outputs 1-16 [us]: the motors between MOT_PWM_MIN and MOT_PWM_MAX (disarmed: MOT_PWM_MIN), then
-        the servos as DO_SET_SERVO left them."""
+    def output_pwm(self, actuator: tuple[float, ...] | None = None) -> list[int]:
+        """Outputs 1-16 [us]: the motors between MOT_PWM_MIN and MOT_PWM_MAX (disarmed: MOT_PWM_MIN) -- the
+        mixer's outputs now, or ``actuator`` (0..1 each) -- then the servos as DO_SET_SERVO left them."""
         lo, hi = self.params["MOT_PWM_MIN"], self.params["MOT_PWM_MAX"]
-        motors = [int(round(lo + (hi - lo) * a)) for a in self.cascade.out.actuator]
+        act = self.cascade.out.actuator if actuator is None else actuator
+        motors = [int(round(lo + (hi - lo) * a)) for a in act]
         return motors + self.servo_pwm[len(motors):]
 
     def _task_vehicle(self, dt: float) -> None:
-        """ArduCopter's 10 Hz checks: EKF3's messages and ekf_check, crash_check, the battery and its
-        failsafe, the radio failsafe, the auto-disarm."""
-        events, check, voltage, current = self.est.status.vehicle_checks()
-        self.ekf_check.filter_messages(events)
-        self.ekf_check.update(check)
-        self.crash_check.update(dt)
-        self.battery.update(voltage, current, dt)
-        self.failsafes.check_battery(dt)
-        self.failsafes.check_radio()
-        self.arming.auto_disarm_check(dt)
+        """ArduCopter's 10 Hz checks (:class:`autopilot.copter.vehicle_checks.VehicleChecks`)."""
+        self.vehicle_checks.run(dt)
 
 
 def as_vehicle(fw: Firmware) -> tuple[Vehicle, LoggedVehicle, ModeVehicle]:

@@ -25,11 +25,30 @@ import math
 import struct
 from typing import TYPE_CHECKING, Protocol
 
-from autopilot.battery import Battery
+from autopilot.battery import Battery, remaining_fraction
 from autopilot.control import Cascade, Targets, Z
+from autopilot.core.layout import (
+    LOG_N,
+    LOG_ROWS,
+    LOGROW_LEN,
+    LR_ACCEL_FRD,
+    LR_ACT,
+    LR_BAT,
+    LR_EST,
+    LR_HOVER,
+    LR_LEAN_T,
+    LR_POS_T_D,
+    LR_THROTTLE,
+    LR_THROTTLE_OUT,
+    LR_TIME,
+    LR_VEL_T_D,
+    LR_YAW_T,
+)
+from autopilot.core.logrows import log_row
+from autopilot.core.loop import FastLoop
 from autopilot.estimator import Estimator
 from autopilot.fields import saturate
-from autopilot.geo import Location
+from autopilot.geo import Location, ned_to_global
 from autopilot.mission import MissionItem, MissionStore
 from autopilot.params import ParameterRegistry
 from autopilot.rc import RCInput
@@ -74,9 +93,13 @@ class LoggedVehicle(Protocol):
     def missions(self) -> MissionStore: ...
     @property
     def home_ned(self) -> tuple[float, float, float]: ...
+    @property
+    def origin(self) -> Location: ...
+    @property
+    def fast(self) -> FastLoop: ...
 
     def location(self) -> Location: ...
-    def output_pwm(self) -> list[int]: ...
+    def output_pwm(self, actuator: tuple[float, ...] | None = None) -> list[int]: ...
     def statustext(self, severity: int, text: str) -> None: ...
 
 log = logging.getLogger("xquad.logger")
@@ -169,6 +192,11 @@ class Logger:
         self.records_written = 0
         self.records_dropped = 0
         self._erased = False              # erased, and nothing recorded since but the fresh log's header
+        self._vehicle: LoggedVehicle | None = None   # whose flight core records rows for the 10 Hz records
+
+    def bind(self, fw: LoggedVehicle) -> None:
+        """The vehicle whose flight core records the rows of the 10 Hz records (:meth:`catch_up`)."""
+        self._vehicle = fw
 
     # --- lifecycle ----------------------------------------------------------------
     def enabled(self, fw: LoggedVehicle) -> bool:
@@ -180,8 +208,9 @@ class Logger:
         assert self.store is not None, "no log store"
         return self.store
 
-    def _utc(self, fw: LoggedVehicle) -> int:
-        return (fw.unix_epoch_us + fw.time_us) // 1_000_000 if fw.unix_epoch_us else 0
+    def _utc(self, fw: LoggedVehicle, time_us: int | None = None) -> int:
+        now = fw.time_us if time_us is None else time_us
+        return (fw.unix_epoch_us + now) // 1_000_000 if fw.unix_epoch_us else 0
 
     def start(self, fw: LoggedVehicle) -> None:
         """Begin a new log: the formats, every parameter, the banner and the current mode (AP_Logger's
@@ -211,6 +240,7 @@ class Logger:
         self.flush(fw)
 
     def finish(self, fw: LoggedVehicle) -> None:
+        self.catch_up()
         if self.open:
             self.flush(fw)
             self.open = False
@@ -240,13 +270,17 @@ class Logger:
         self._buf.clear()
         fw.statustext(SEV_ERROR, f"Logging failed: {exc.strerror or exc}")
 
-    def flush(self, fw: LoggedVehicle) -> None:
-        self._last_flush_us = fw.time_us
+    def flush(self, fw: LoggedVehicle, time_us: int | None = None) -> None:
+        """The buffered records to the store (at ``time_us``: a recorded turn's time; else now)."""
+        if time_us is None:
+            self.catch_up()
+            time_us = fw.time_us
+        self._last_flush_us = time_us
         if not self.open or not self._buf:
             return
         data, self._buf = bytes(self._buf), bytearray()
         try:
-            self._store.append(data, self._utc(fw))
+            self._store.append(data, self._utc(fw, time_us))
         except OSError as exc:
             try:
                 self._store.finish()
@@ -255,6 +289,9 @@ class Logger:
             self._fail(fw, exc)
 
     def _write(self, name: str, *values: object) -> None:
+        fw = self._vehicle
+        if fw is not None and fw.fast.f[LOG_N]:
+            self.catch_up()                  # (the turns the flight core recorded come first)
         r = _RECORDS[name]
         try:
             packed = r.struct.pack(*values)
@@ -328,39 +365,84 @@ class Logger:
             self.start(fw)
         if not self.open:
             return
-        self._tick += 1
-        if fw.armed or fw.params["LOG_DISARMED"]:
-            self._periodic(fw, int(fw.params["LOG_BITMASK"]))
-        if fw.time_us - self._last_flush_us >= FLUSH_US or len(self._buf) >= FLUSH_BYTES:
-            self.flush(fw)
+        self.catch_up()
+        fast = fw.fast
+        row = [0.0] * LOGROW_LEN
+        log_row(fast.f, fast.g, row, float(fw.time_us))
+        row[LR_POS_T_D], row[LR_YAW_T] = fw.targets.pos_ned[2], fw.targets.yaw   # (the mode's, not yet published)
+        self._turn(fw, row)
 
-    def _periodic(self, fw: LoggedVehicle, mask: int) -> None:
-        now = fw.time_us
-        e, c, t = fw.est, fw.cascade, fw.targets
+    def core_rows(self, fw: LoggedVehicle) -> int | None:
+        """How many of its next turns the flight core may record for the logger (:mod:`autopilot.core.logrows`):
+        None, the turns do nothing (no log open, none to start); 0, the next one is the firmware's (a log to start
+        or to finish); else the rows left."""
+        if not self.enabled(fw):
+            return 0 if self.open else None
+        if not self.open:
+            return 0 if not self.failed and fw.params["LOG_DISARMED"] else None
+        return LOG_ROWS - int(fw.fast.f[LOG_N])
+
+    def catch_up(self) -> None:
+        """The turns the flight core recorded since the last round (their rows), each as the turn would have
+        run: the 10 Hz records, the flush when due -- before anything else is written.  (One thing differs:
+        a store that fails says so at the round, not at the turn that flushed.)"""
+        fw = self._vehicle
+        if fw is None:
+            return
+        fast = fw.fast
+        n = int(fast.f[LOG_N])
+        if not n:
+            return
+        fast.f[LOG_N] = 0
+        rows = fast.log_rows
+        for r in range(n):
+            row = rows[r]
+            self._turn(fw, row if isinstance(row, list) else row.tolist())
+
+    def _turn(self, fw: LoggedVehicle, row: list[float]) -> None:
+        """A turn of the 10 Hz task with a log open, the values of its records in ``row`` (LOGROW)."""
+        self._tick += 1
+        now = int(row[LR_TIME])
+        if fw.armed or fw.params["LOG_DISARMED"]:
+            self._periodic(fw, row, int(fw.params["LOG_BITMASK"]))
+        if now - self._last_flush_us >= FLUSH_US or len(self._buf) >= FLUSH_BYTES:
+            self.flush(fw, now)
+
+    def _periodic(self, fw: LoggedVehicle, row: list[float], mask: int) -> None:
+        now = int(row[LR_TIME])
+        e = LR_EST
+        roll, pitch, yaw, x, y, z = row[e], row[e + 1], row[e + 2], row[e + 6], row[e + 7], row[e + 8]
+        vx, vy, vz = row[e + 9], row[e + 10], row[e + 11]
         if mask & MASK_ATTITUDE_MED:
-            self.attitude(fw)
+            self._write("ATT", now, math.degrees(row[LR_LEAN_T]), math.degrees(roll), math.degrees(row[LR_LEAN_T + 1]),
+                        math.degrees(pitch), _deg360(row[LR_YAW_T]), _deg360(yaw), 3)
         if mask & MASK_CTUN:
-            throttle_in = t.thrust if t.z is Z.THRUST else c.vertical.throttle
-            alt = -e.z
-            self._write("CTUN", now, throttle_in, c.throttle - max(0.0, throttle_in), c.throttle, c.throttle_hover,
-                        -t.pos_ned[2], alt, int(round(alt * 100)), 0.0, 0.0, 0.0,
-                        saturate(-c.vertical.vel_target * 100, 16), saturate(-e.vz * 100, 16))
-        loc = fw.location()
+            t = fw.targets
+            throttle_in = t.thrust if t.z is Z.THRUST else row[LR_THROTTLE]
+            out = row[LR_THROTTLE_OUT]
+            alt = -z
+            self._write("CTUN", now, throttle_in, out - max(0.0, throttle_in), out, row[LR_HOVER],
+                        -row[LR_POS_T_D], alt, int(round(alt * 100)), 0.0, 0.0, 0.0,
+                        saturate(-row[LR_VEL_T_D] * 100, 16), saturate(-vz * 100, 16))
+        loc = ned_to_global(fw.origin, x, y, z)
         lat_e7, lon_e7 = int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7))
         if mask & MASK_NTUN:
-            self._write("POS", now, lat_e7, lon_e7, loc.alt_amsl, fw.home_ned[2] - e.z, -e.z)
+            self._write("POS", now, lat_e7, lon_e7, loc.alt_amsl, fw.home_ned[2] - z, -z)
         if mask & MASK_GPS and self._tick % 2 == 0:
-            gms, gwk = self._gps_time(fw)
-            speed = math.hypot(e.vx, e.vy)
+            gms, gwk = self._gps_time(fw, now)
+            speed = math.hypot(vx, vy)
             self._write("GPS", now, 0, 3, gms, gwk, 10, 121, lat_e7, lon_e7, int(round(loc.alt_amsl * 100)),
-                        speed, _deg360(math.atan2(e.vy, e.vx)) if speed > 0.2 else 0.0, e.vz, 0.0, 1)
+                        speed, _deg360(math.atan2(vy, vx)) if speed > 0.2 else 0.0, vz, 0.0, 1)
         if mask & MASK_IMU:
-            ax, ay, az = e.accel_frd
-            self._write("IMU", now, 0, e.p, e.q, e.r, ax, ay, az, 0, 0, 25.0, 1, 1, 400, 400)
+            a = LR_ACCEL_FRD
+            self._write("IMU", now, 0, row[e + 3], row[e + 4], row[e + 5], row[a], row[a + 1], row[a + 2], 0, 0, 25.0,
+                        1, 1, 400, 400)
         if mask & MASK_CURRENT:
-            b = fw.battery
-            self._write("BAT", now, 0, b.voltage, b.voltage, b.current, b.consumed_mah, b.consumed_wh, 0,
-                        max(0, min(100, int(round(b.remaining_fraction(fw.params) * 100)))))
+            b = LR_BAT
+            voltage, mah = row[b], row[b + 2]
+            remaining = remaining_fraction(mah, fw.params["BATT_CAPACITY"])
+            self._write("BAT", now, 0, voltage, voltage, row[b + 1], mah, row[b + 3], 0,
+                        max(0, min(100, int(round(remaining * 100)))))
         if mask & MASK_RCIN:
             p = fw.params
             key = (fw.rc.pwm, p.version)          # (the channels change with a new frame or a parameter)
@@ -369,10 +451,11 @@ class Logger:
                 self._rcin = tuple(max(0, min(65535, fw.rc.channel_pwm(p, ch))) for ch in range(1, 15))
             self._write("RCIN", now, *self._rcin)
         if mask & MASK_RCOUT:
-            self._write("RCOU", now, *fw.output_pwm()[:14])
+            a = LR_ACT
+            self._write("RCOU", now, *fw.output_pwm((row[a], row[a + 1], row[a + 2], row[a + 3]))[:14])
 
-    def _gps_time(self, fw: LoggedVehicle) -> tuple[int, int]:
+    def _gps_time(self, fw: LoggedVehicle, now: int) -> tuple[int, int]:
         if not fw.unix_epoch_us:
-            return fw.time_us // 1000 % WEEK_MS, 0
-        gps_ms = (fw.unix_epoch_us + fw.time_us) // 1000 - GPS_EPOCH_UNIX_S * 1000 + GPS_LEAP_S * 1000
+            return now // 1000 % WEEK_MS, 0
+        gps_ms = (fw.unix_epoch_us + now) // 1000 - GPS_EPOCH_UNIX_S * 1000 + GPS_LEAP_S * 1000
         return gps_ms % WEEK_MS, gps_ms // WEEK_MS

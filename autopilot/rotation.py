@@ -65,10 +65,12 @@ def frd_to_ned(r: Rows, v_frd: tuple[float, float, float]) -> tuple[float, float
 def thrust_error_angle(roll_t: float, pitch_t: float, yaw_t: float, roll: float, pitch: float, yaw: float) -> float:
     """The angle [rad] between the target's thrust vector and the vehicle's (their body z axes):
     AC_AttitudeControl's get_att_error_angle_deg (``_thrust_error_angle``), in radians."""
-    def z_axis(r: float, p: float, y: float) -> tuple[float, float, float]:
-        cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-        return cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr
-
-    a, b = z_axis(roll_t, pitch_t, yaw_t), z_axis(roll, pitch, yaw)
-    dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    # (each body z axis in NED: cy sp cr + sy sr, sy sp cr - cy sr, cp cr; written out, the flight core compiles it)
+    cr, sr, cp, sp = math.cos(roll_t), math.sin(roll_t), math.cos(pitch_t), math.sin(pitch_t)
+    cy, sy = math.cos(yaw_t), math.sin(yaw_t)
+    a0, a1, a2 = cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr
+    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    b0, b1, b2 = cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr
+    dot = a0 * b0 + a1 * b1 + a2 * b2
     return math.acos(max(-1.0, min(1.0, dot)))

@@ -193,7 +193,7 @@ def test_the_emulator_answers_a_command_in_the_step_that_reads_it(tmp_path):
         _, vehicle = gcs.recvfrom(4096)
         gcs.setblocking(False)
         periods = [emu.step() for _ in range(100)]
-        assert max(periods) == 40 and sum(periods) > 1000     # idle on the ground: runs to the 10 Hz tasks
+        assert max(periods) == flightcore.MAX_CHUNK and sum(periods) > 1000   # idle on the ground: the longest runs there are
         parser = mavutil.mavlink.MAVLink(None)
         while True:
             try:
@@ -249,7 +249,7 @@ def test_idle_python_tasks_leave_long_runs_to_the_flight_core_bit_for_bit():
     _same(objects, core)
     assert objects.firmware.events[-6:] == core.firmware.events[-6:]
     assert not core.firmware.armed and core.firmware.events[-1][2] == "Disarming motors"
-    assert max(sizes) == 40 and sum(s for s in sizes if s >= 20) > 0.3 * sum(sizes)   # the 10 Hz tasks end them
+    assert max(sizes) == flightcore.MAX_CHUNK and sum(s for s in sizes if s >= 20) > 0.3 * sum(sizes)   # (the longest)
 
 
 def test_the_land_detector_is_never_skipped_into_touchdown():

@@ -243,11 +243,13 @@ def test_mavproxy_with_a_master_per_vehicle_commands_the_vehicle_it_selects(tmp_
             mp.close()
 
 
-def test_a_hovering_vehicle_of_a_swarm_takes_ten_python_rounds_a_second(tmp_path, monkeypatch):
+def test_a_hovering_vehicle_of_a_swarm_takes_two_python_rounds_a_second(tmp_path, monkeypatch):
     """What sets a swarm's speed, counted: hovering in GUIDED with its TCP server, logs and the shared output,
-    a vehicle's telemetry and control run in the flight core and its Python wakes only for its 10 Hz vehicle
-    task -- 10 rounds a simulated second, each the vehicle task's -- however many vehicles share the loop; and
-    the loop's rounds end where those tasks fall, so each round is one run of the flight core per vehicle."""
+    a vehicle's control, streamed telemetry, 10 Hz checks and log records run in the flight core, and the
+    receiver's repeated frames are taken without a round, so its Python wakes only for the messages built in
+    Python (SYS_STATUS, BATTERY_STATUS ... of the default streams, at 2 Hz) -- 2 rounds a simulated second,
+    each the GCS's -- however many vehicles share the loop; and each round of the loop is one run of the flight
+    core per vehicle."""
     base = EmulatorConfig(outs=[("127.0.0.1", 9)], serves=[("127.0.0.1", 0)], speedup=None,
                           workdir=str(tmp_path), log_dir=str(tmp_path))
     swarm = EmulatorSwarm(swarm_configs(base, 2, line_offsets(range(2), 90.0, 10.0)))
@@ -279,7 +281,7 @@ def test_a_hovering_vehicle_of_a_swarm_takes_ten_python_rounds_a_second(tmp_path
         start = swarm.time_us
         while swarm.time_us - start < 20_000_000:
             swarm.step()                                 # (rounds of the loop, nothing changed from outside)
-        assert reasons == {"vehicle": 200}, reasons
+        assert reasons == {"gcs": 40}, reasons
         assert len(runs) == 200
     finally:
         swarm.close()

@@ -10,8 +10,9 @@ import pytest
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from autopilot import core
+from autopilot.core.layout import CHECKS_LEN, CK_KEEP, LOG_N
 from autopilot.geo import ned_to_global
-from autopilot.hal import Link
+from autopilot.hal import Link, MemoryLogStore
 from autopilot.mavlink.signing import timestamp_of
 from autopilot.mission import MISSION, MissionItem
 from sitl.app.harness import MAX_CHUNK, Harness
@@ -263,11 +264,20 @@ PLAN_FIELDS = {core.G_LAND_WATCH, core.G_SRTL_WATCH, core.G_SRTL_ACCURACY, *rang
                core.G_YAW_PROGRAM, core.G_YAW_GOAL, core.G_YAW_SLEW, core.G_ROI, core.G_ROI + 1}
 
 
-def _differential_flight(every_period: bool, seed: int, key: bytes | None, plan: list | None = None) -> tuple:
+#: parameters a flight sets: the 10 Hz log records disarmed too, and a battery failsafe part-way (the checks and
+#: the log's turns run in the flight core between the firmware's rounds: their news hands a turn back)
+FAILSAFES = {"LOG_DISARMED": 1, "BATT_CAPACITY": 3300, "BATT_LOW_MAH": 3300 - 12, "BATT_FS_LOW_ACT": 2,
+             "BATT_CRT_VOLT": 12.3, "BATT_LOW_TIMER": 2}
+
+
+def _differential_flight(every_period: bool, seed: int, key: bytes | None, plan: list | None = None,
+                         params: dict | None = None) -> tuple:
     jit.start_compiling(wait=True)
-    h = Harness(seed=seed, signing_key=key, unix_epoch_us=UNIX_US)
-    ground = Ground(h, key=key)
+    store = MemoryLogStore()
+    h = Harness(seed=seed, signing_key=key, unix_epoch_us=UNIX_US, log_store=store)
     fw = h.firmware
+    fw.params.update(params or {})
+    ground = Ground(h, key=key)
     sent = b""
     plan = _workload(seed) if plan is None else plan
     i = 0
@@ -290,9 +300,12 @@ def _differential_flight(every_period: bool, seed: int, key: bytes | None, plan:
         sent += b"".join(ground.link.drain())
     s = h.vehicle
     g = [float(v) for i, v in enumerate(fw.fast.g) if i not in PLAN_FIELDS]
-    f = [float(v) for i, v in enumerate(fw.fast.f) if not core.PATH0 <= i < core.PATH0 + core.PATH_LEN]
+    f = [float(v) for i, v in enumerate(fw.fast.f) if not core.PATH0 <= i < core.PATH0 + core.PATH_LEN
+         and not CK_KEEP <= i < CK_KEEP + CHECKS_LEN and i != LOG_N]   # (scratch; rows not yet formatted)
+    fw.shutdown()                              # (the log's last records to the store)
+    logs = [(store.read(n, 0, size), t) for n, (size, t) in enumerate(store.logs(), start=1)]
     return (tuple(s.values()), tuple(f), tuple(g),
-            [(t, sev, text) for t, sev, text in fw.events], sent, fw.mode.number)
+            [(t, sev, text) for t, sev, text in fw.events], sent, fw.mode.number, logs)
 
 
 def _stale_targets() -> list:
@@ -315,13 +328,14 @@ def _stale_targets() -> list:
     return out
 
 
-@pytest.mark.parametrize("seed,key,plan", [(1, None, None), (2, None, None), (3, bytes(range(32)), None),
+@pytest.mark.parametrize("seed,key,plan", [(1, None, None), (2, None, "failsafes"), (3, bytes(range(32)), None),
                                            (4, None, "stale")])
 def test_woken_every_period_or_by_the_table_the_same_flight_to_the_bit(seed, key, plan):
     targets = _stale_targets() if plan == "stale" else None
-    every = _differential_flight(True, seed, key, targets)
-    table = _differential_flight(False, seed, key, targets)
-    names = ("state", "flight-core state", "configuration", "STATUSTEXTs", "telemetry bytes", "mode")
+    params = FAILSAFES if plan == "failsafes" else None
+    every = _differential_flight(True, seed, key, targets, params)
+    table = _differential_flight(False, seed, key, targets, params)
+    names = ("state", "flight-core state", "configuration", "STATUSTEXTs", "telemetry bytes", "mode", "onboard logs")
     for name, a, b in zip(names, every, table):
         if a != b and name == "telemetry bytes":
             at = next(i for i in range(min(len(a), len(b))) if a[i] != b[i]) if a[:len(b)] != b[:len(a)] else \
@@ -329,3 +343,6 @@ def test_woken_every_period_or_by_the_table_the_same_flight_to_the_bit(seed, key
             pytest.fail(f"telemetry bytes differ from byte {at} of {len(a)}/{len(b)}")
         assert a == b, name
     assert len(every[4]) > 50_000 and len(every[3]) >= 4      # (a flight that said and sent plenty)
+    assert every[6] and len(every[6][-1][0]) > 50_000         # (and logged)
+    if plan == "failsafes":
+        assert any(text.startswith("Battery 1 is low") for _, _, text in every[3])

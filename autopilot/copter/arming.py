@@ -7,6 +7,7 @@ import math
 
 from autopilot.battery import LEVEL_NAMES
 from autopilot.copter.vehicle import Copter
+from autopilot.core.layout import CK0, CK_DISARM_S
 from autopilot.severity import SEV_CRITICAL, SEV_INFO, SEV_WARNING
 
 MAG_FIELD_MIN, MAG_FIELD_MAX = 185, 874   # AP_Arming's COMPASS_MIN_FIELD / COMPASS_MAX_FIELD [mGauss]
@@ -15,7 +16,6 @@ MAG_FIELD_MIN, MAG_FIELD_MAX = 185, 874   # AP_Arming's COMPASS_MIN_FIELD / COMP
 class Arming:
     def __init__(self, fw: Copter) -> None:
         self.fw = fw
-        self._disarm_timer_s = 0.0
 
     def prearm_failure(self) -> str | None:
         """Why arming would fail now, in the current mode (None: it would succeed)."""
@@ -92,7 +92,7 @@ class Arming:
         fw.armed = True
         fw.logger.armed(fw, True, force and reason is not None)
         fw.cascade.reset()
-        self._disarm_timer_s = 0.0
+        fw.fast.f[CK0 + CK_DISARM_S] = 0.0
         if fw.land_complete:
             fw.home = fw.location()
             fw.home_ned = (est.x, est.y, est.z)
@@ -132,12 +132,8 @@ class Arming:
 
     def auto_disarm_check(self, dt: float) -> None:
         """motors.cpp's auto_disarm_check at 10 Hz: armed on the ground for DISARM_DELAY in a mode that
-        disarms (THROW's does not)."""
-        fw = self.fw
-        delay = fw.params["DISARM_DELAY"]
-        if fw.armed and fw.land_complete and delay > 0 and fw.mode.auto_disarm:
-            self._disarm_timer_s += dt
-            if self._disarm_timer_s >= delay:
-                fw.disarm("auto-disarm after landing")
-        else:
-            self._disarm_timer_s = 0.0
+        disarms (THROW's does not): the timer is the flight core's (:func:`autopilot.core.checks.auto_disarm`,
+        configured in ``g`` by the vehicle task)."""
+        fast = self.fw.fast
+        if fast.auto_disarm(fast.f, fast.g, dt):
+            self.fw.disarm("auto-disarm after landing")

@@ -4,23 +4,13 @@ FS_EKF_THRESH), and EKF3's news as it tells it (alignment, origin, aiding)."""
 from __future__ import annotations
 
 from autopilot.copter.vehicle import Copter
+from autopilot.core.checks import ekf_over_threshold
 from autopilot.modes.numbers import ModeNumber, ModeReason
 from autopilot.severity import SEV_CRITICAL, SEV_INFO
 
 EKF_CHECK_ITERATIONS_MAX = 10          # 1 s of bad checks at 10 Hz is a failure
 EKF_CHECK_WARNING_US = 30_000_000      # "EKF variance" at most every 30 s
 FS_EKF_REPORT_ONLY, FS_EKF_LAND, FS_EKF_ALTHOLD, FS_EKF_LAND_ALWAYS = 0, 1, 2, 3    # FS_EKF_ACTION
-
-
-def over_threshold(thresh: float, vel: float, pos: float, mag: float) -> bool:
-    """Copter::ekf_over_threshold: two of compass, velocity and position variances over FS_EKF_THRESH (the
-    velocity over twice counts as two), or the position with one of them."""
-    over = 1 if mag >= thresh else 0
-    if vel >= 2.0 * thresh:
-        over += 2
-    elif vel >= thresh:
-        over += 1
-    return (pos >= thresh and over >= 1) or over >= 2
 
 
 class EkfCheck:
@@ -34,6 +24,20 @@ class EkfCheck:
         self._fail_count = 0
         self._warned_us: int | None = None
         self._events: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)
+
+    @property
+    def events_seen(self) -> tuple[float, ...]:
+        """The filter's event counts its messages have been told for."""
+        return self._events
+
+    def core_watch(self) -> float | None:
+        """How the flight core may run ekf_check's turns (:func:`autopilot.core.checks.vehicle_task`): 0.0,
+        nothing to do (disarmed or FS_EKF_THRESH 0, nothing to clear); 1.0, a passing check does nothing and a
+        failing one is the firmware's; None, the check has state to count down or clear (the firmware's turns).
+        Asked once the EKF is ready (before, the check does nothing but is not watched)."""
+        if not self.fw.armed or self.fw.params["FS_EKF_THRESH"] <= 0.0:
+            return None if self._fail_count or self._bad or self.failsafe else 0.0
+        return 1.0 if self._fail_count == 0 and not self._bad else None
 
     def filter_messages(self, events: tuple[float, ...]) -> None:
         """The navigation filter's news, as EKF3 tells it (``events``: FilterStatus.events' counts)."""
@@ -68,7 +72,7 @@ class EkfCheck:
                 self._failsafe_off()
             return
         has_position, vel, pos, _, mag = check
-        if over_threshold(thresh, vel, pos, mag) or not has_position:
+        if ekf_over_threshold(thresh, vel, pos, mag) or not has_position:
             if not self._bad:
                 self._fail_count += 1
                 if self._fail_count >= EKF_CHECK_ITERATIONS_MAX:

@@ -26,13 +26,11 @@ class Failsafes:
         """ArduCopter's radio failsafe: RC seen, then no new input (receiver or override) or the throttle below
         FS_THR_VALUE."""
         fw = self.fw
-        p = fw.params
-        action = int(p["FS_THR_ENABLE"])
-        if not action or not fw.rc.ever_seen:
+        lost = self._radio_lost()
+        if lost is None:
             self.radio = False
             return
-        throttle = fw.rc.channel_pwm(p, mapped_channel(p, "throttle"))
-        lost = fw.rc.lost() or (fw.rc.throttle_present(p) and throttle < p["FS_THR_VALUE"])
+        action = int(fw.params["FS_THR_ENABLE"])
         if lost and not self.radio:
             self.radio = True
             fw.statustext(SEV_CRITICAL, "Radio failsafe")
@@ -48,11 +46,28 @@ class Failsafes:
             self.radio = False
             fw.statustext(SEV_INFO, "Radio failsafe cleared")
 
+    def _radio_lost(self) -> bool | None:
+        """The radio failsafe's trigger now (None: not checked, FS_THR_ENABLE 0 or no RC ever seen)."""
+        fw = self.fw
+        p = fw.params
+        if not int(p["FS_THR_ENABLE"]) or not fw.rc.ever_seen:
+            return None
+        throttle = fw.rc.channel_pwm(p, mapped_channel(p, "throttle"))
+        return fw.rc.lost() or (fw.rc.throttle_present(p) and throttle < p["FS_THR_VALUE"])
+
+    def radio_idle(self) -> bool:
+        """check_radio would change nothing now -- and, no RC override active, until the receiver's timeout (an
+        entry of the wake table) or a new input (which plans again)."""
+        return not self.fw.rc.overridden() and self.radio == bool(self._radio_lost())
+
     def check_battery(self, dt: float) -> None:
-        """ArduCopter's battery failsafe: warn, then BATT_FS_LOW_ACT / BATT_FS_CRT_ACT once per level."""
+        """ArduCopter's battery failsafe: the monitor's turn (:func:`autopilot.core.checks.battery_monitor`, its
+        configuration in the flight core's ``g`` as the vehicle task left it), then a warning and
+        BATT_FS_LOW_ACT / BATT_FS_CRT_ACT once per level."""
         fw = self.fw
         b = fw.battery
-        level = b.check_failsafe(fw.params, dt)
+        fast = fw.fast
+        level = int(fast.battery_monitor(fast.f, fast.g, dt))
         if not level:
             return
         fw.statustext(SEV_CRITICAL, f"Battery 1 is {LEVEL_NAMES[level]} {b.voltage:.2f}V used "

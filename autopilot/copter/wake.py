@@ -22,6 +22,7 @@ from autopilot.copter.fence import FenceCheck
 from autopilot.copter.land_detector import LandDetector
 from autopilot.copter.switches import ModeSwitch
 from autopilot.copter.vehicle import Copter
+from autopilot.copter.vehicle_checks import VehicleChecks
 from autopilot.mavlink.gcs import INPUT_MESSAGES
 from autopilot.modes.base import IDLE, NEVER_US, RUN_NOW, ModeWake
 from autopilot.modes.numbers import ModeNumber
@@ -30,7 +31,7 @@ from autopilot.rc import RADIO_TIMEOUT_US
 
 
 class WakeVehicle(Copter, rc_aux.AuxVehicle, Protocol):
-    """The vehicle as the wake table reads it: the Copter's files, and the state of three of them."""
+    """The vehicle as the wake table reads it: the Copter's files, and the state of some of them."""
 
     @property
     def avoidance(self) -> CopterAvoidance: ...
@@ -40,12 +41,14 @@ class WakeVehicle(Copter, rc_aux.AuxVehicle, Protocol):
     def land_detector(self) -> LandDetector: ...
     @property
     def mode_switch(self) -> ModeSwitch: ...
+    @property
+    def vehicle_checks(self) -> VehicleChecks: ...
 
 
 #: the tasks whose work is their own entries' (:meth:`WakeTable._input_wakes`), not their turns
-OWN_ENTRIES = frozenset({"gcs_receive", "gcs_send", "mode"})
+OWN_ENTRIES = frozenset({"gcs_receive", "gcs_send", "mode", "vehicle", "logger"})
 #: the entries an input can change (:meth:`WakeTable._input_wakes`)
-INPUT_ENTRIES = ("mode", "rc_receiver", "rc_override", "gcs")
+INPUT_ENTRIES = ("mode", "vehicle", "rc_receiver", "rc_override", "gcs")
 
 
 class WakeTable:
@@ -57,6 +60,9 @@ class WakeTable:
         self._table: dict[str, int] | None = None    # the last plan's table
         self._mode_wake = IDLE          # the mode task's answer (_input_wakes)
         self._mode_divider = 1
+        self._vehicle_divider = 1
+        self._logger_divider = 1
+        self._log_watch = False         # whether the flight core records the logger's turns
         self._turns: list[tuple[str, int]] = []   # (task, its divider) of the tasks whose turns are entries
         self.core_path: CoreProgram | None = None   # what the flight core flies for the mode
         self._core_yaw = False          # and whether it turns the mode's heading (ModeWake.yaw)
@@ -68,6 +74,9 @@ class WakeTable:
         """The task table is up: each task's period (but the flight core's), in table order."""
         sched = self.fw.scheduler
         self._mode_divider = sched.divider("mode")
+        self._vehicle_divider = sched.divider("vehicle")
+        self._logger_divider = sched.divider("logger")
+        self.fw.fast.g[core.G_LOG_DIV] = self._logger_divider
         self._turns = [(task.name, sched.divider(task.name)) for task in sched.tasks
                        if task.name not in self.core_tasks and task.name not in OWN_ENTRIES]
 
@@ -110,6 +119,12 @@ class WakeTable:
             idle.add("servo_relay_events")
         if fw.avoidance.idle():
             idle.add("avoidance_adsb")
+        # the logger: its turns the flight core records, until its rows run out (or none to do, or its next)
+        rows = fw.logger.core_rows(fw)
+        self._log_watch = bool(rows)
+        if rows is not None:
+            first = now + (-now % self._logger_divider)
+            table["logger"] = first + rows * self._logger_divider
         for name, divider in self._turns:
             if name not in idle:
                 table[name] = now + (-now % divider)       # (the task's next turn)
@@ -118,8 +133,9 @@ class WakeTable:
 
     def _input_wakes(self, now: int) -> dict[str, int]:
         """The entries an input can change -- the mode's (its task, a hold that ends; its path and heading for
-        the flight core), the RC input's (a receiver going silent, an override lapsing) and the GCS's -- from
-        loop period ``now`` on."""
+        the flight core), the vehicle task's (its turns, unless the flight core runs them:
+        :meth:`autopilot.copter.vehicle_checks.VehicleChecks.core_runs`), the RC input's (a receiver going
+        silent, an override lapsing) and the GCS's -- from loop period ``now`` on."""
         fw = self.fw
         period = fw.scheduler.period_us
 
@@ -137,6 +153,8 @@ class WakeTable:
             table["mode"] = turn(now)
         elif wake.at_us < NEVER_US:
             table["mode"] = turn(at(wake.at_us))                         # (a hold that ends, a target gone stale)
+        if not fw.vehicle_checks.core_runs():
+            table["vehicle"] = now + (-now % self._vehicle_divider)   # (its next turn; else the core's turns)
         rc = fw.rc
         if rc.receiver_us is not None:
             table["rc_receiver"] = at(rc.receiver_us + RADIO_TIMEOUT_US)      # (it would time out)
@@ -177,6 +195,7 @@ class WakeTable:
         g[core.G_LAND_WATCH] = 1.0 if watched else 0.0
         crumbs = quiet and self._breadcrumb_watch
         g[core.G_SRTL_WATCH] = 1.0 if crumbs else 0.0
+        g[core.G_LOG_WATCH] = 1.0 if self._log_watch else 0.0
         if crumbs:
             g[core.G_SRTL_ACCURACY] = fw.params["SRTL_ACCURACY"]
             fast.configure(core.G_SRTL_LAST, fw.breadcrumbs.points[-1])
@@ -224,19 +243,35 @@ class WakeTable:
             done = fw.gcs.receive(INPUT_MESSAGES)
         finally:
             fw.time_us = last
-        table = self._table
-        if table is None:
+        if self._table is None:
             self.plan()
         elif self._mode_changes != changes or fw.rc.pwm != rc_before or fw.gcs.wake_us() == 0:
             # (only what an input changes is read again: the rest of the table stands; an override refreshed
             # with the same values leaves the plan as it was -- its earlier lapse a wake that finds nothing)
-            table = dict(table)
-            for name in INPUT_ENTRIES:
-                table.pop(name, None)
-            table.update(self._input_wakes(fw.scheduler.ticks))
-            self._table = table
-            self._apply(table)
+            self.inputs_changed()
         return done
+
+    def inputs_changed(self) -> None:
+        """Between the flight core's runs, an input changed (a message taken, a receiver frame delivered): the
+        entries it can change (:data:`INPUT_ENTRIES`) read again, the rest of the table as it stands."""
+        table = self._table
+        if table is None:
+            self.plan()
+            return
+        table = dict(table)
+        for name in INPUT_ENTRIES:
+            table.pop(name, None)
+        table.update(self._input_wakes(self.fw.scheduler.ticks))
+        self._table = table
+        self._apply(table)
+
+    def waits_for_receiver(self) -> bool:
+        """The next loop period is the firmware's only for the receiver's timeout (the ``rc_receiver`` entry):
+        a receiver frame the flight core's runs took since, delivered (:meth:`autopilot.firmware.Firmware.rc_frame`)
+        with :meth:`inputs_changed`, moves that entry on -- the period the flight core's."""
+        fw = self.fw
+        return (self.reason == "rc_receiver" and self._table is not None and fw.scheduler.ticks >= self.tick
+                and fw.params.version == fw.params_applied)
 
     def take_saves(self, time_us: int) -> bool:
         """Between the flight core's runs, before loop period ``time_us``: the saves under way that have

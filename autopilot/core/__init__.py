@@ -36,6 +36,12 @@ from autopilot.core.attitude import (
 from autopilot.core.autoyaw import (
     auto_yaw,
 )
+from autopilot.core.checks import (
+    auto_disarm,
+    battery_monitor,
+    checks_due,
+    crash_check,
+)
 from autopilot.core.control_math import (
     limit,
     slew,
@@ -125,6 +131,8 @@ from autopilot.core.layout import (
     G_LAT_M,
     G_LEAN_MAX,
     G_LEN,
+    G_LOG_DIV,
+    G_LOG_WATCH,
     G_LON_M,
     G_MAG_GATE,
     G_MAG_NSE,
@@ -334,6 +342,11 @@ from autopilot.core.layout import (
     G,
     gain_set,
 )
+from autopilot.core.logrows import (
+    log_full,
+    log_row,
+    log_turn,
+)
 from autopilot.core.loop import (
     COMPILED,
     FAST_FUNCTIONS,
@@ -390,6 +403,15 @@ from autopilot.core.wpnav import (
 )
 
 __all__ = [
+    "G_LOG_DIV",
+    "G_LOG_WATCH",
+    "log_full",
+    "log_row",
+    "log_turn",
+    "auto_disarm",
+    "battery_monitor",
+    "checks_due",
+    "crash_check",
     "AT_ANGLES",
     "AT_CLIMB",
     "AT_LEAN",

@@ -80,8 +80,34 @@ KR_VEL = RING.field("KR_VEL", 3)             # velocity NED [m/s]
 RING_ROW = RING.size
 RING_N = 101                                 # rows (0.25 s at 400 Hz: GPS1_DELAY_MS up to 250)
 
+# --- the 10 Hz vehicle checks' state (autopilot.core.checks), a block inside f ----------------------------------
+CHECKS = Layout("the 10 Hz checks' state")
+CK_ACCEL = CHECKS.field("CK_ACCEL", 3)       # crash_check's 1 Hz filtered acceleration NED [m/s^2]
+CK_CRASH_S, CK_AIRBORNE = CHECKS.fields_of("CK_CRASH_S", "CK_AIRBORNE")   # how long it has looked crashed [s]; 1: airborne
+CK_CRASH_ERR, CK_CRASH_ACC = CHECKS.fields_of("CK_CRASH_ERR", "CK_CRASH_ACC")   # at the crash: error [deg], accel [m/s^2]
+CK_BAT_V, CK_BAT_A, CK_BAT_MAH, CK_BAT_WH = CHECKS.fields_of(
+    "CK_BAT_V", "CK_BAT_A", "CK_BAT_MAH", "CK_BAT_WH")   # the battery monitor: [V], [A], charge and energy used [mAh], [Wh]
+CK_BELOW = CHECKS.field("CK_BELOW", 2)       # how long the voltage has been under the low, the critical level [s]
+CK_BAT_LEVEL = CHECKS.field("CK_BAT_LEVEL")  # the battery failsafe's level (autopilot.battery OK, LOW, CRITICAL)
+CK_DISARM_S = CHECKS.field("CK_DISARM_S")    # how long armed on the ground (the auto-disarm's timer) [s]
+CHECKS_LEN = CHECKS.size
+
 #: the readings the simulator's own state fills (R_ROLL .. R_VEL: SIMSTATE, AHRS2, the SIM backend)
 SIM_READINGS = R_VEL + 3 - R_ROLL
+
+# --- a row of the 10 Hz log records' values (autopilot.core.logrows), recorded by the flight core -----------------
+LOGROW = Layout("a row of the 10 Hz log records")
+LR_TIME = LOGROW.field("LR_TIME")            # the loop period's start [us]
+LR_EST = LOGROW.field("LR_EST", 15)          # the estimate: roll, pitch, yaw, p, q, r, x, y, z, vx, vy, vz, ax, ay, az
+LR_ACCEL_FRD = LOGROW.field("LR_ACCEL_FRD", 3)   # the specific force FRD (E_FX)
+LR_LEAN_T = LOGROW.field("LR_LEAN_T", 2)     # the lean targets (H_ROLL_T, H_PITCH_T) [rad]
+LR_ACT = LOGROW.field("LR_ACT", 4)           # the mixer's actuator outputs 0..1 (O_ACT)
+LR_THROTTLE_OUT, LR_THROTTLE, LR_HOVER, LR_VEL_T_D = LOGROW.fields_of(
+    "LR_THROTTLE_OUT", "LR_THROTTLE", "LR_HOVER", "LR_VEL_T_D")   # O_THROTTLE, V_THROTTLE, HOVER, V_VEL_T
+LR_BAT = LOGROW.field("LR_BAT", 4)           # the battery monitor: voltage, current, mAh, Wh (CK_BAT_V ..)
+LR_POS_T_D, LR_YAW_T = LOGROW.fields_of("LR_POS_T_D", "LR_YAW_T")   # the position target down [m], heading [rad]
+LOGROW_LEN = LOGROW.size
+LOG_ROWS = 64                                # rows the flight core records before the firmware must format them
 
 # --- f: the state ---------------------------------------------------------------------------------------
 F = Layout("the flight core's state f")
@@ -149,6 +175,9 @@ K_ACC_BIAS = F.field("K_ACC_BIAS")           # the accelerometer's vertical bias
 K_BARO_N = F.field("K_BARO_N")               # barometer samples in the ground calibration so far
 K_BARO_T, K_MAG_T = F.fields_of("K_BARO_T", "K_MAG_T")   # when the barometer and the compass last gave a sample [s]
 K_RING = F.field("K_RING", RING_ROW * RING_N)   # the estimate's history, RING rows
+CK0 = F.field("CK0", CHECKS_LEN)             # the 10 Hz vehicle checks' state (a CHECKS block)
+CK_KEEP = F.field("CK_KEEP", CHECKS_LEN)     # ... as it was before the flight core tried a turn of them
+LOG_N = F.field("LOG_N")                     # rows of the 10 Hz log records the flight core has recorded
 F_LEN = F.size
 
 # --- g: the configuration -------------------------------------------------------------------------------
@@ -216,6 +245,16 @@ G_TWITCH, G_TWITCH_AXIS, G_TWITCH_RATE = G.fields_of("G_TWITCH", "G_TWITCH_AXIS"
 G_YAW_PROGRAM, G_YAW_GOAL, G_YAW_SLEW = G.fields_of("G_YAW_PROGRAM", "G_YAW_GOAL",
                                                     "G_YAW_SLEW")   # the mode's heading at its turns: YAW_*; [rad]; [rad/s]
 G_ROI = G.field("G_ROI", 2)                  # YAW_ROI's region of interest NE [m]
+# the 10 Hz vehicle checks (autopilot.core.checks) as the firmware last configured them
+G_CK_WATCH, G_CK_DIV, G_DT_CK = G.fields_of("G_CK_WATCH", "G_CK_DIV", "G_DT_CK")   # 1: the core runs them; divider; dt [s]
+G_ARMED, G_LANDED, G_HOME_D = G.fields_of("G_ARMED", "G_LANDED", "G_HOME_D")   # 1/0, 1/0 (land_complete), home down [m]
+G_CRASH_ON = G.field("G_CRASH_ON")           # 1: FS_CRASH_CHECK set and the mode checks
+G_BATT_CAP, G_BATT_LOW_V, G_BATT_LOW_MAH, G_BATT_CRT_V, G_BATT_CRT_MAH, G_BATT_TIMER = G.fields_of(
+    "G_BATT_CAP", "G_BATT_LOW_V", "G_BATT_LOW_MAH", "G_BATT_CRT_V", "G_BATT_CRT_MAH", "G_BATT_TIMER")   # BATT_*
+G_DISARM_ON, G_DISARM_DELAY = G.fields_of("G_DISARM_ON", "G_DISARM_DELAY")   # 1: the mode auto-disarms; DISARM_DELAY [s]
+G_EKF_WATCH, G_EKF_THRESH = G.fields_of("G_EKF_WATCH", "G_EKF_THRESH")   # 1: a failing ekf_check is news; FS_EKF_THRESH
+G_EV_SEEN = G.field("G_EV_SEEN", 4)          # the filter's event counts its messages were told for (K_EV_*)
+G_LOG_WATCH, G_LOG_DIV = G.fields_of("G_LOG_WATCH", "G_LOG_DIV")   # 1: the core records the logger's turns; its divider
 G_LEN = G.size
 
 # --- what the values of some fields mean ------------------------------------------------------------------------

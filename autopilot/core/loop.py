@@ -11,6 +11,8 @@ from typing import Any
 from autopilot.core.attitude import COMPILED as ATTITUDE_COMPILED
 from autopilot.core.attitude import attitude, rate
 from autopilot.core.autoyaw import COMPILED as AUTOYAW_COMPILED
+from autopilot.core.checks import COMPILED as CHECKS_COMPILED
+from autopilot.core.checks import auto_disarm, battery_monitor, crash_check
 from autopilot.core.control_math import limit, slew, sqrt_controller, wrap_pi
 from autopilot.core.land_detector import COMPILED as LAND_DETECTOR_COMPILED
 from autopilot.core.layout import (
@@ -29,8 +31,11 @@ from autopilot.core.layout import (
     G_XY_DIV,
     G_Z_DIV,
     GRAVITY,
+    LOG_ROWS,
+    LOGROW_LEN,
     Floats,
 )
+from autopilot.core.logrows import COMPILED as LOGROWS_COMPILED
 from autopilot.core.motors import COMPILED as MOTORS_COMPILED
 from autopilot.core.navfilter import COMPILED as NAVFILTER_COMPILED
 from autopilot.core.navfilter import estimate
@@ -75,10 +80,11 @@ def tick_controls(f: Floats, g: Floats, tick: int) -> None:
 #: the flight core's functions in the order numba compiles them, callees before callers
 COMPILED = (wrap_pi, limit, slew, sqrt_controller, lowpass_alpha, pid_update, pid_reset, *NAVFILTER_COMPILED,
             *MOTORS_COMPILED, *ATTITUDE_COMPILED, *POSCONTROL_COMPILED, *AUTOYAW_COMPILED, *WPNAV_COMPILED, *LAND_DETECTOR_COMPILED,
-            *SMARTRTL_COMPILED, core_tasks, tick_controls, fast_tick)
+            *SMARTRTL_COMPILED, *CHECKS_COMPILED, *LOGROWS_COMPILED, core_tasks, tick_controls, fast_tick)
 
 #: what the firmware's tasks call of the flight core (FastLoop attributes: plain, or compiled)
-FAST_FUNCTIONS = ("estimate", "position_xy", "altitude", "attitude", "rate")
+FAST_FUNCTIONS = ("estimate", "position_xy", "altitude", "attitude", "rate", "crash_check", "battery_monitor",
+                  "auto_disarm")
 
 
 class FastLoop:
@@ -93,16 +99,19 @@ class FastLoop:
         f[E_FX + 2] = -GRAVITY
         self.f = f
         self.g = [0.0] * G_LEN
+        self.log_rows: Any = [[0.0] * LOGROW_LEN for _ in range(LOG_ROWS)]   # (autopilot.core.logrows)
         self.estimate, self.position_xy, self.altitude = estimate, position_xy, altitude
         self.attitude, self.rate = attitude, rate
+        self.crash_check, self.battery_monitor, self.auto_disarm = crash_check, battery_monitor, auto_disarm
         self.compiled = False
         self._readings = None
 
-    def use_compiled(self, functions: dict[str, Any], array: Callable[[list[float]], Any]) -> None:
+    def use_compiled(self, functions: dict[str, Any], array: Callable[[list[Any]], Any]) -> None:
         """Run on ``functions`` (name -> compiled function of this module) over ``array(values)`` arrays."""
         self.f = array(self.values(0, F_LEN))
         self.g = array(list(self.g) if not isinstance(self.g, list) else self.g)
         self._readings = array([0.0] * READINGS_LEN)
+        self.log_rows = array([list(row) for row in self.log_rows])
         for name in FAST_FUNCTIONS:
             setattr(self, name, functions[name])
         self.compiled = True

@@ -266,6 +266,9 @@ class Harness:
             fw.wake.now("persistence")             # a save finished: its acknowledgement is the period's
         if fw.gcs.input_pending() and not fw.wake.take_inputs(self.time_us):
             fw.wake.now("input")                   # what is left is the period's round's (gcs_receive)
+        if self._folded is not None and fw.wake.waits_for_receiver():
+            self._deliver_folded_frame()           # (the receiver kept sending: no timeout to wake for)
+            fw.wake.inputs_changed()
         resumed = not fw.wake.needs_round()
         if resumed and (compiled["event_due"] if compiled else flightcore.event_due)(fast.f, fast.g, tick):
             fw.wake.now("event")                   # the firmware sees what this period holds before the core
@@ -310,7 +313,7 @@ class Harness:
         done = run(s, k, fast.f, fast.g, rd, u, t, winds, sensors.noise, nz0, sensors.w, n, tick,
                    self.physics_multiple, rows, 0 if truth is None else 1, row0, self.time_us, period,
                    float(fw.mode.number), 1.0 if fw.armed else 0.0, *gcs.core_arguments(), resumed,
-                   self.battery.b, UPDATE_PERIODS * period * 1e-6)
+                   self.battery.b, UPDATE_PERIODS * period * 1e-6, fast.log_rows)
         gcs.collect_streamed()
         v.supply = float(u[dynamics.U_SUPPLY])      # (the battery's, as the core's last update of it left it)
         ahead = float(t[dynamics.T_AHEAD])

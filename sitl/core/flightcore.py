@@ -34,10 +34,13 @@ from autopilot.core import (
     O_LIMIT_YAW,
     O_ROTOR,
     breadcrumb_trigger,
+    checks_due,
     core_tasks,
     estimate,
     estimate_trig,
     land_trigger,
+    log_full,
+    log_turn,
     mode_path,
     path_ended,
     record_sensors,
@@ -108,7 +111,9 @@ SIGNATURE = ("int64(float64[::1], float64[::1], float64[::1], float64[::1], floa
              "int64[:, ::1], int64[:, ::1], float64[:, ::1], int64[::1], float32[::1], uint8[::1], float64[::1], "
              "uint8[::1], boolean, "
              # the battery (sitl.world.battery.BATTERY) and the time between its updates
-             "float64[::1], float64)")
+             "float64[::1], float64, "
+             # the rows of the 10 Hz log records (autopilot.core.layout.LOGROW)
+             "float64[:, ::1])")
 SENSE_SIGNATURE = ("boolean(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], "
                    "float64[::1], float64[::1])")
 
@@ -163,7 +168,7 @@ def truth_row(rows, b, time_us, s, f, g, commands, mode_number, armed) -> None:
 
 def run_chunk(s, k, f, g, rd, u, t, winds, nz, nz0, w, n, tick0, multiple, rows, record, row0, time_us, period_us,
               mode_number, armed, tv, chan, sched, buf, ends, times, messages, fields, values, built, s32, b32, s64,
-              b64, resume, bat, battery_dt):
+              b64, resume, bat, battery_dt, logrows):
     """``n`` loop periods from number ``tick0`` (its readings sensed and its estimate made already): the first
     from its control tasks on when the firmware ran its other tasks (a round), or -- ``resume`` -- from the
     mode's path on (its events checked by :func:`event_due` beforehand), and every period after it: the
@@ -190,7 +195,8 @@ def run_chunk(s, k, f, g, rd, u, t, winds, nz, nz0, w, n, tick0, multiple, rows,
     With ``record``, a truth-log row per period (:func:`truth_row`) into ``rows`` from row ``row0``:
     ``time_us`` is when the first period starts, ``mode_number`` and ``armed`` the firmware's.  ``bat``: the
     world's battery (:data:`sitl.world.battery.BATTERY`), updated at its period numbers (every
-    :data:`sitl.world.battery.UPDATE_PERIODS`, ``battery_dt`` s apart) before the period is sensed."""
+    :data:`sitl.world.battery.UPDATE_PERIODS`, ``battery_dt`` s apart) before the period is sensed.
+    ``logrows``: the firmware's rows of its 10 Hz log records (:func:`autopilot.core.logrows.log_turn`)."""
     t[T_AHEAD] = 0.0
     t[T_STOP] = STOP_NONE
     for j in range(n):
@@ -212,11 +218,13 @@ def run_chunk(s, k, f, g, rd, u, t, winds, nz, nz0, w, n, tick0, multiple, rows,
                     t[T_AHEAD] = AHEAD_BAD
                     t[T_STOP] = STOP_EVENT
                     return j
-                if land_trigger(f, g, tick) or breadcrumb_trigger(f, g, tick):
+                if land_trigger(f, g, tick) or breadcrumb_trigger(f, g, tick) or log_full(f, g, tick) \
+                        or checks_due(f, g, tick):
                     t[T_AHEAD] = AHEAD_ESTIMATED
                     t[T_STOP] = STOP_EVENT
                     return j
             mode_path(f, g, tick)
+            log_turn(f, g, logrows, tick, now)
             room = pack_due(now, f, g, tv, chan, sched, buf, ends, times, messages, fields, values, built, s32, b32,
                             s64, b64)
             core_tasks(f, g, tick)
@@ -236,8 +244,10 @@ def run_chunk(s, k, f, g, rd, u, t, winds, nz, nz0, w, n, tick0, multiple, rows,
 def event_due(f, g, tick) -> bool:
     """Loop period number ``tick`` (sensed, its estimate made) holds an event the firmware must see before the
     flight core runs it: the end of the mode's path it flies, the land detector about to count, SmartRTL about
-    to record a breadcrumb."""
-    return path_ended(f, g) or land_trigger(f, g, tick) or breadcrumb_trigger(f, g, tick)
+    to record a breadcrumb, a turn of the vehicle task with news (:func:`autopilot.core.checks.checks_due`:
+    else the core has run that turn, so this is asked once per period, before the period is the core's)."""
+    return path_ended(f, g) or land_trigger(f, g, tick) or breadcrumb_trigger(f, g, tick) or log_full(f, g, tick) \
+        or checks_due(f, g, tick)
 
 
 def truth_row_of(rows, b: int, harness) -> None:
@@ -295,7 +305,7 @@ def run_batch(S, K, F, G, RD, U, T, W, WS, NZ, AIR, ok, sat, n, tick0, multiple)
 compiled: dict = {}          # name -> compiled function, once ready: run_chunk, sense_estimate and the firmware's
                              # core functions (for autopilot.core.FastLoop.use_compiled)
 _HELPERS = (core.wrap_pi, *dynamics.COMPILED, *battery.COMPILED, sensorkernel.sense, fields.saturate, geo.lon_scale, geo.ned_to_lla,
-            rotation.euler_to_quat, *wire.COMPILED, *streamed.COMPILED,
+            rotation.euler_to_quat, rotation.thrust_error_angle, *wire.COMPILED, *streamed.COMPILED,
             atmosphere.isa_pressure, atmosphere.isa_temperature, atmosphere.baro_altitude, sensorkernel.to_body, sensorkernel.ubx_integer,
             sensorkernel.sense_sensors,
             *core.COMPILED, truth_row, estimate_sensed)
@@ -305,7 +315,9 @@ _ENTRIES = ((sense_estimate, SENSE_SIGNATURE), (run_chunk, SIGNATURE), (run_batc
 #: autopilot.core.FAST_FUNCTIONS (the firmware's tasks call them one by one) and their signatures
 FAST_SIGNATURES = {"estimate": "boolean(float64[::1], float64[::1], float64[::1])",
                    **{name: "void(float64[::1], float64[::1], float64)"
-                      for name in ("position_xy", "altitude", "attitude", "rate")}}
+                      for name in ("position_xy", "altitude", "attitude", "rate")},
+                   **{name: "boolean(float64[::1], float64[::1], float64)" for name in ("crash_check", "auto_disarm")},
+                   "battery_monitor": "int64(float64[::1], float64[::1], float64)"}
 assert set(FAST_SIGNATURES) == set(core.FAST_FUNCTIONS)
 #: the streamed telemetry's packer, which the firmware calls itself for a period it runs through its objects
 PACK_SIGNATURE = ("boolean(int64, float64[::1], float64[::1], float64[::1], int64[:, ::1], int64[:, :, ::1], "
