@@ -653,6 +653,23 @@ class Firmware:
         self._initialise_yaw()
         return self._run_tasks(controls=False)
 
+    def send_telemetry(self, time_us: int) -> None:
+        """The loop period at ``time_us`` (sensed, its estimate made) whose only Python work is the GCS's timed
+        sends (:meth:`autopilot.copter.wake.WakeTable.only_telemetry_due`): those, as its ``gcs_send`` would
+        make them; the table's entries they change read again; the rest of the period is the flight core's."""
+        last = self.time_us
+        self.time_us = time_us
+        if self.est.time_us != time_us:
+            self.est.take(time_us)
+        self.gcs.begin_period()
+        self.rounds += 1
+        self.logger.catch_up()           # (the log's rows formatted while here: the flight core's never run out)
+        try:
+            self._task_gcs_send(self.scheduler.dt("gcs_send"))
+        finally:
+            self.time_us = last
+        self.wake.inputs_changed()
+
     def run_control_tasks(self) -> None:
         """The control loops of a loop period :meth:`update_sensed` left to its caller, run as tasks."""
         self.scheduler.run_due(CORE_TASKS, self.scheduler.ticks - 1)

@@ -167,6 +167,8 @@ class _Record:
 
 
 _RECORDS = {name: _Record(t, fmt) for name, (t, fmt, _labels) in FORMATS.items() if name != "FMT"}
+#: the records of a 10 Hz turn, by their names in order -> one struct for them all (their prefixes as fields)
+_GROUPS: dict[tuple[str, ...], struct.Struct] = {}
 
 
 def _text(s: str, size: int) -> bytes:
@@ -303,6 +305,28 @@ class Logger:
         self.records_written += 1
         self._erased = False
 
+    def _write_all(self, records: list[tuple[object, ...]]) -> None:
+        """Records in order, each ``(name, *values)`` (the 10 Hz ones: one pack for all, :data:`_GROUPS`);
+        one whose values its fields cannot hold is dropped alone, as :meth:`_write` drops it."""
+        key = tuple(str(r[0]) for r in records)
+        group = _GROUPS.get(key)
+        if group is None:
+            group = _GROUPS[key] = struct.Struct("<" + "".join(f"{len(_RECORDS[n].prefix)}s" +
+                                                               _RECORDS[n].struct.format.lstrip("<") for n in key))
+        values: list[object] = []
+        for r in records:
+            values.append(_RECORDS[str(r[0])].prefix)
+            values.extend(r[1:])
+        try:
+            packed = group.pack(*values)
+        except (struct.error, TypeError, OverflowError):
+            for r in records:
+                self._write(str(r[0]), *r[1:])
+            return
+        self._buf += packed
+        self.records_written += len(records)
+        self._erased = False
+
     # --- events ---------------------------------------------------------------------
     def message(self, time_us: int, text: str) -> None:
         if self.open:
@@ -413,46 +437,49 @@ class Logger:
         e = LR_EST
         roll, pitch, yaw, x, y, z = row[e], row[e + 1], row[e + 2], row[e + 6], row[e + 7], row[e + 8]
         vx, vy, vz = row[e + 9], row[e + 10], row[e + 11]
+        out: list[tuple[object, ...]] = []
         if mask & MASK_ATTITUDE_MED:
-            self._write("ATT", now, math.degrees(row[LR_LEAN_T]), math.degrees(roll), math.degrees(row[LR_LEAN_T + 1]),
-                        math.degrees(pitch), _deg360(row[LR_YAW_T]), _deg360(yaw), 3)
+            out.append(("ATT", now, math.degrees(row[LR_LEAN_T]), math.degrees(roll), math.degrees(row[LR_LEAN_T + 1]),
+                        math.degrees(pitch), _deg360(row[LR_YAW_T]), _deg360(yaw), 3))
         if mask & MASK_CTUN:
             t = fw.targets
             throttle_in = t.thrust if t.z is Z.THRUST else row[LR_THROTTLE]
-            out = row[LR_THROTTLE_OUT]
+            thr_out = row[LR_THROTTLE_OUT]
             alt = -z
-            self._write("CTUN", now, throttle_in, out - max(0.0, throttle_in), out, row[LR_HOVER],
+            out.append(("CTUN", now, throttle_in, thr_out - max(0.0, throttle_in), thr_out, row[LR_HOVER],
                         -row[LR_POS_T_D], alt, int(round(alt * 100)), 0.0, 0.0, 0.0,
-                        saturate(-row[LR_VEL_T_D] * 100, 16), saturate(-vz * 100, 16))
+                        saturate(-row[LR_VEL_T_D] * 100, 16), saturate(-vz * 100, 16)))
         loc = ned_to_global(fw.origin, x, y, z)
         lat_e7, lon_e7 = int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7))
         if mask & MASK_NTUN:
-            self._write("POS", now, lat_e7, lon_e7, loc.alt_amsl, fw.home_ned[2] - z, -z)
+            out.append(("POS", now, lat_e7, lon_e7, loc.alt_amsl, fw.home_ned[2] - z, -z))
         if mask & MASK_GPS and self._tick % 2 == 0:
             gms, gwk = self._gps_time(fw, now)
             speed = math.hypot(vx, vy)
-            self._write("GPS", now, 0, 3, gms, gwk, 10, 121, lat_e7, lon_e7, int(round(loc.alt_amsl * 100)),
-                        speed, _deg360(math.atan2(vy, vx)) if speed > 0.2 else 0.0, vz, 0.0, 1)
+            out.append(("GPS", now, 0, 3, gms, gwk, 10, 121, lat_e7, lon_e7, int(round(loc.alt_amsl * 100)),
+                        speed, _deg360(math.atan2(vy, vx)) if speed > 0.2 else 0.0, vz, 0.0, 1))
         if mask & MASK_IMU:
             a = LR_ACCEL_FRD
-            self._write("IMU", now, 0, row[e + 3], row[e + 4], row[e + 5], row[a], row[a + 1], row[a + 2], 0, 0, 25.0,
-                        1, 1, 400, 400)
+            out.append(("IMU", now, 0, row[e + 3], row[e + 4], row[e + 5], row[a], row[a + 1], row[a + 2], 0, 0, 25.0,
+                        1, 1, 400, 400))
         if mask & MASK_CURRENT:
             b = LR_BAT
             voltage, mah = row[b], row[b + 2]
             remaining = remaining_fraction(mah, fw.params["BATT_CAPACITY"])
-            self._write("BAT", now, 0, voltage, voltage, row[b + 1], mah, row[b + 3], 0,
-                        max(0, min(100, int(round(remaining * 100)))))
+            out.append(("BAT", now, 0, voltage, voltage, row[b + 1], mah, row[b + 3], 0,
+                        max(0, min(100, int(round(remaining * 100))))))
         if mask & MASK_RCIN:
             p = fw.params
             key = (fw.rc.pwm, p.version)          # (the channels change with a new frame or a parameter)
             if self._rcin_key is None or key[0] is not self._rcin_key[0] or key[1] != self._rcin_key[1]:
                 self._rcin_key = key
                 self._rcin = tuple(max(0, min(65535, fw.rc.channel_pwm(p, ch))) for ch in range(1, 15))
-            self._write("RCIN", now, *self._rcin)
+            out.append(("RCIN", now, *self._rcin))
         if mask & MASK_RCOUT:
             a = LR_ACT
-            self._write("RCOU", now, *fw.output_pwm((row[a], row[a + 1], row[a + 2], row[a + 3]))[:14])
+            out.append(("RCOU", now, *fw.output_pwm((row[a], row[a + 1], row[a + 2], row[a + 3]))[:14]))
+        if out:
+            self._write_all(out)
 
     def _gps_time(self, fw: LoggedVehicle, now: int) -> tuple[int, int]:
         if not fw.unix_epoch_us:

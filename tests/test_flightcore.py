@@ -181,7 +181,7 @@ def test_the_emulator_answers_a_command_in_the_step_that_reads_it(tmp_path):
 
     from pymavlink import mavutil
 
-    from sitl.app.emulator import Emulator, EmulatorConfig
+    from sitl.app.emulator import LOCKSTEP_CHUNK, Emulator, EmulatorConfig
     jit.start_compiling(wait=True)
     gcs = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     gcs.bind(("127.0.0.1", 0))
@@ -193,7 +193,7 @@ def test_the_emulator_answers_a_command_in_the_step_that_reads_it(tmp_path):
         _, vehicle = gcs.recvfrom(4096)
         gcs.setblocking(False)
         periods = [emu.step() for _ in range(100)]
-        assert max(periods) == flightcore.MAX_CHUNK and sum(periods) > 1000   # idle on the ground: the longest runs there are
+        assert max(periods) == LOCKSTEP_CHUNK and sum(periods) > 1000    # idle on the ground: a step's most
         parser = mavutil.mavlink.MAVLink(None)
         while True:
             try:
@@ -249,7 +249,7 @@ def test_idle_python_tasks_leave_long_runs_to_the_flight_core_bit_for_bit():
     _same(objects, core)
     assert objects.firmware.events[-6:] == core.firmware.events[-6:]
     assert not core.firmware.armed and core.firmware.events[-1][2] == "Disarming motors"
-    assert max(sizes) == flightcore.MAX_CHUNK and sum(s for s in sizes if s >= 20) > 0.3 * sum(sizes)   # (the longest)
+    assert max(sizes) == 64 and sum(s for s in sizes if s >= 20) > 0.3 * sum(sizes)     # (the most _go asks)
 
 
 def test_the_land_detector_is_never_skipped_into_touchdown():

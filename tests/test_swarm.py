@@ -243,13 +243,15 @@ def test_mavproxy_with_a_master_per_vehicle_commands_the_vehicle_it_selects(tmp_
             mp.close()
 
 
-def test_a_hovering_vehicle_of_a_swarm_takes_two_python_rounds_a_second(tmp_path, monkeypatch):
+def test_a_hovering_vehicle_of_a_swarm_takes_two_light_python_rounds_a_second(tmp_path, monkeypatch):
     """What sets a swarm's speed, counted: hovering in GUIDED with its TCP server, logs and the shared output,
     a vehicle's control, streamed telemetry, 10 Hz checks and log records run in the flight core, and the
     receiver's repeated frames are taken without a round, so its Python wakes only for the messages built in
-    Python (SYS_STATUS, BATTERY_STATUS ... of the default streams, at 2 Hz) -- 2 rounds a simulated second,
-    each the GCS's -- however many vehicles share the loop; and each round of the loop is one run of the flight
-    core per vehicle."""
+    Python (SYS_STATUS, BATTERY_STATUS ... of the default streams, at 2 Hz) -- and then only to send them (no
+    round of every task: Firmware.send_telemetry), however many vehicles share the loop.  Stepped as
+    ``xquad-sitl --count N`` steps it (lazily: a vehicle nothing waits for is left behind and run in one go
+    when the positions are broadcast, once a second), a quiet vehicle's flight core runs a few times a
+    simulated second, not once a round."""
     base = EmulatorConfig(outs=[("127.0.0.1", 9)], serves=[("127.0.0.1", 0)], speedup=None,
                           workdir=str(tmp_path), log_dir=str(tmp_path))
     swarm = EmulatorSwarm(swarm_configs(base, 2, line_offsets(range(2), 90.0, 10.0)))
@@ -263,11 +265,16 @@ def test_a_hovering_vehicle_of_a_swarm_takes_two_python_rounds_a_second(tmp_path
         swarm.run(5.0)                                   # (settled at the target)
         reasons: dict[str, int] = {}
         fw = swarm[1].firmware
-        tick = fw.scheduler.tick
+        tick, send = fw.scheduler.tick, fw.send_telemetry
+        light: list = []
 
         def counted(*args, **kwargs):
             reasons[fw.wake.reason] = reasons.get(fw.wake.reason, 0) + 1
             return tick(*args, **kwargs)
+
+        def sent(*args, **kwargs):
+            light.append(fw.wake.reason)
+            return send(*args, **kwargs)
 
         harness = swarm[1].harness
         advance, runs = harness.advance, []
@@ -277,12 +284,22 @@ def test_a_hovering_vehicle_of_a_swarm_takes_two_python_rounds_a_second(tmp_path
             return advance(*args, **kwargs)
 
         monkeypatch.setattr(fw.scheduler, "tick", counted)
+        monkeypatch.setattr(fw, "send_telemetry", sent)
         monkeypatch.setattr(harness, "advance", run)
+        rounds = fw.rounds
         start = swarm.time_us
         while swarm.time_us - start < 20_000_000:
             swarm.step()                                 # (rounds of the loop, nothing changed from outside)
-        assert reasons == {"gcs": 40}, reasons
-        assert len(runs) == 200
+        assert reasons == {} and light == ["gcs"] * 40, (reasons, light)
+        assert fw.rounds - rounds == 40
+        assert 200 <= len(runs) <= 240, len(runs)        # (stepped every round: a run each, two at a send)
+        runs.clear()
+        start = swarm.time_us
+        while swarm.time_us - start < 20_000_000:
+            swarm.step(lazy=True)                        # (as EmulatorSwarm.run steps it)
+        swarm.sync()
+        assert reasons == {} and len(light) == 80
+        assert len(runs) <= 120, len(runs)               # (left behind, run in one go between its own wakes)
     finally:
         swarm.close()
 

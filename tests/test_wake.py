@@ -328,10 +328,18 @@ def _stale_targets() -> list:
     return out
 
 
+def _late_overrides() -> list:
+    """RC overrides after a quiet stretch, between the flight core's runs: the log's turns the core recorded
+    before them read the channels as they were (RCIN)."""
+    c = mavlink
+    return [(9_370, c.MAVLink_rc_channels_override_message(1, 1, 1500, 1500, 1500, 1500, 1700, 0, 0, 0)),
+            (12_000, c.MAVLink_rc_channels_override_message(1, 1, 1500, 1500, 1400, 1500, 1700, 0, 0, 0))]
+
+
 @pytest.mark.parametrize("seed,key,plan", [(1, None, None), (2, None, "failsafes"), (3, bytes(range(32)), None),
-                                           (4, None, "stale")])
+                                           (4, None, "stale"), (5, None, "overrides")])
 def test_woken_every_period_or_by_the_table_the_same_flight_to_the_bit(seed, key, plan):
-    targets = _stale_targets() if plan == "stale" else None
+    targets = {"stale": _stale_targets, "overrides": _late_overrides}.get(plan, lambda: None)()
     params = FAILSAFES if plan == "failsafes" else None
     every = _differential_flight(True, seed, key, targets, params)
     table = _differential_flight(False, seed, key, targets, params)
@@ -342,7 +350,7 @@ def test_woken_every_period_or_by_the_table_the_same_flight_to_the_bit(seed, key
                 min(len(a), len(b))
             pytest.fail(f"telemetry bytes differ from byte {at} of {len(a)}/{len(b)}")
         assert a == b, name
-    assert len(every[4]) > 50_000 and len(every[3]) >= 4      # (a flight that said and sent plenty)
+    assert len(every[4]) > (50_000 if plan != "overrides" else 5_000) and len(every[3]) >= 4   # (said and sent plenty)
     assert every[6] and len(every[6][-1][0]) > 50_000         # (and logged)
     if plan == "failsafes":
         assert any(text.startswith("Battery 1 is low") for _, _, text in every[3])

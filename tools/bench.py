@@ -609,11 +609,13 @@ def swarm(count: int, seconds: float = 20.0, flown: int = 3) -> dict:
             sim0, t1, leg = sw.time_us, time.perf_counter(), 0
             while sw.time_us - sim0 < seconds * 1e6:
                 if sw.time_us - sim0 >= leg * 5_000_000:
+                    sw.sync()                   # (the vehicles left behind brought up: commanded at the clock)
                     for e in sw.emulators[:flown]:
                         est = e.firmware.est
                         e.firmware.guided_position((est.x + (20.0 if leg % 2 == 0 else -20.0), est.y, -10.0))
                     leg += 1
-                sw.step()
+                sw.step(lazy=True)              # (as xquad-sitl --count N's loop steps it: EmulatorSwarm.run)
+            sw.sync()
             wall = time.perf_counter() - t1
             rss1 = process_status_mb(os.getpid(), "VmRSS")
             sim_s = (sw.time_us - sim0) * 1e-6

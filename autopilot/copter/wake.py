@@ -47,8 +47,8 @@ class WakeVehicle(Copter, rc_aux.AuxVehicle, Protocol):
 
 #: the tasks whose work is their own entries' (:meth:`WakeTable._input_wakes`), not their turns
 OWN_ENTRIES = frozenset({"gcs_receive", "gcs_send", "mode", "vehicle", "logger"})
-#: the entries an input can change (:meth:`WakeTable._input_wakes`)
-INPUT_ENTRIES = ("mode", "vehicle", "rc_receiver", "rc_override", "gcs")
+#: the entries an input can change (:meth:`WakeTable._input_wakes`) -- or the logger's rows formatted between runs
+INPUT_ENTRIES = ("mode", "vehicle", "logger", "rc_receiver", "rc_override", "gcs")
 
 
 class WakeTable:
@@ -119,12 +119,6 @@ class WakeTable:
             idle.add("servo_relay_events")
         if fw.avoidance.idle():
             idle.add("avoidance_adsb")
-        # the logger: its turns the flight core records, until its rows run out (or none to do, or its next)
-        rows = fw.logger.core_rows(fw)
-        self._log_watch = bool(rows)
-        if rows is not None:
-            first = now + (-now % self._logger_divider)
-            table["logger"] = first + rows * self._logger_divider
         for name, divider in self._turns:
             if name not in idle:
                 table[name] = now + (-now % divider)       # (the task's next turn)
@@ -134,8 +128,9 @@ class WakeTable:
     def _input_wakes(self, now: int) -> dict[str, int]:
         """The entries an input can change -- the mode's (its task, a hold that ends; its path and heading for
         the flight core), the vehicle task's (its turns, unless the flight core runs them:
-        :meth:`autopilot.copter.vehicle_checks.VehicleChecks.core_runs`), the RC input's (a receiver going
-        silent, an override lapsing) and the GCS's -- from loop period ``now`` on."""
+        :meth:`autopilot.copter.vehicle_checks.VehicleChecks.core_runs`), the logger's (the turn its rows run
+        out at, unless there is nothing to log), the RC input's (a receiver going silent, an override lapsing)
+        and the GCS's -- from loop period ``now`` on."""
         fw = self.fw
         period = fw.scheduler.period_us
 
@@ -155,6 +150,12 @@ class WakeTable:
             table["mode"] = turn(at(wake.at_us))                         # (a hold that ends, a target gone stale)
         if not fw.vehicle_checks.core_runs():
             table["vehicle"] = now + (-now % self._vehicle_divider)   # (its next turn; else the core's turns)
+        # the logger: its turns the flight core records, until its rows run out (or none to do, or its next)
+        rows = fw.logger.core_rows(fw)
+        self._log_watch = bool(rows)
+        if rows is not None:
+            first = now + (-now % self._logger_divider)
+            table["logger"] = first + rows * self._logger_divider
         rc = fw.rc
         if rc.receiver_us is not None:
             table["rc_receiver"] = at(rc.receiver_us + RADIO_TIMEOUT_US)      # (it would time out)
@@ -228,11 +229,13 @@ class WakeTable:
         """Between the flight core's runs, before loop period ``time_us`` (sensed, its estimate made): the
         messages that only move a target or refresh an input (:data:`autopilot.mavlink.gcs.INPUT_MESSAGES`),
         handled as the period's ``gcs_receive`` would, in order, as long as the next one is such a message --
-        then the table read again, not a round of every task.  True when all input was taken; else the rest
-        is the period's round's."""
-        if self.needs_round():
+        then the table read again, not a round of every task (a period whose only other Python work is the
+        GCS's timed sends takes them as well: :meth:`only_telemetry_due`).  True when all input was taken; else
+        the rest is the period's round's."""
+        if self.needs_round() and not self.only_telemetry_due():
             return False
         fw = self.fw
+        fw.logger.catch_up()                 # (the log's rows before the inputs change what they read: RCIN, ThI)
         last = fw.time_us
         fw.time_us = time_us                 # (the handlers see the period they belong to, as in a round)
         if fw.est.time_us != time_us:
@@ -264,6 +267,20 @@ class WakeTable:
         table.update(self._input_wakes(self.fw.scheduler.ticks))
         self._table = table
         self._apply(table)
+
+    def only_telemetry_due(self) -> bool:
+        """The next loop period is the firmware's only for the GCS's timed sends -- a heartbeat, messages built
+        in Python that a stream has due, the signing timestamp's save (the ``gcs`` entry, with nothing waiting:
+        :meth:`autopilot.mavlink.gcs.GCS.wake_us`) -- every other entry later: the sends alone
+        (:meth:`autopilot.firmware.Firmware.send_telemetry`) are the period's Python; every other task of it
+        would do nothing the flight core does not (the table's premise)."""
+        fw = self.fw
+        table, tick = self._table, self.tick
+        if self.reason != "gcs" or table is None or fw.params.version != fw.params_applied:
+            return False
+        if any(at <= tick for name, at in table.items() if name != "gcs"):
+            return False
+        return fw.gcs.wake_us() != 0
 
     def waits_for_receiver(self) -> bool:
         """The next loop period is the firmware's only for the receiver's timeout (the ``rc_receiver`` entry):

@@ -25,7 +25,7 @@ from autopilot.modes.numbers import ARDUCOPTER_MODES
 from autopilot.params import ParameterRegistry
 from autopilot.severity import SEV_WARNING
 from sitl.app.clock import Pacer
-from sitl.app.harness import MAX_CHUNK, Harness, firmware_params_for
+from sitl.app.harness import Harness, firmware_params_for
 from sitl.link.logs import DEFAULT_MAX_BYTES, FlightLog
 from sitl.link.network import Readiness, TcpServer, UdpIn, UdpOut
 from sitl.link.paramfile import apply_param_file
@@ -43,6 +43,8 @@ DEFAULT_HOME = (FIRMWARE_HOME.lat_deg, FIRMWARE_HOME.lon_deg, FIRMWARE_HOME.alt_
 # N + 1's 14540 + 10 (N + 1) the same port as instance N's 14550 + 10 N: one client would see two vehicles.
 GCS_PORT, API_PORT, DEFAULT_HOST = 14550, 14540, "127.0.0.1"
 MAX_DEFAULT_INSTANCE = 9        # from 10 on, 14540 + N would meet the GCS ports of lower instances
+#: loop periods a step runs in lockstep at most: the sockets are read every 160 ms of simulated time
+LOCKSTEP_CHUNK = 64
 DEFAULT_SERVE = ("127.0.0.1", 5760)
 
 
@@ -221,34 +223,46 @@ class Emulator:
 
     @property
     def chunk_steps(self) -> int:
-        """Loop periods one step may simulate: in lockstep as fast as possible, up to MAX_CHUNK (the flight core
-        runs the quiet ones); paced at N x real time, one up to 20x -- the sockets are read every loop period,
-        as ArduCopter SITL reads them, so a command reaches the vehicle within 2.5 ms of its own time -- then
-        N / 10 (a quarter of a millisecond of wall time)."""
+        """Loop periods one step may simulate: in lockstep as fast as possible, up to LOCKSTEP_CHUNK (the flight
+        core runs the quiet ones; the sockets are read between steps, every 160 ms of simulated time); paced at
+        N x real time, one up to 20x -- the sockets are read every loop period, as ArduCopter SITL reads them,
+        so a command reaches the vehicle within 2.5 ms of its own time -- then N / 10 (a quarter of a
+        millisecond of wall time)."""
         speedup = self.config.speedup
-        return MAX_CHUNK if speedup is None else max(1, min(MAX_CHUNK, int(speedup // 10)))
+        return LOCKSTEP_CHUNK if speedup is None else max(1, min(LOCKSTEP_CHUNK, int(speedup // 10)))
 
-    def step(self, max_steps: int = MAX_CHUNK, resume: bool = False, refresh: bool = True) -> int:
+    def idle(self) -> bool:
+        """Nothing from outside waits for this vehicle: none of its sockets has input (as the shared selector
+        last saw them), none is buffered, no save is under way -- a swarm may leave it behind for a while."""
+        ready = self.readiness.ready
+        if ready:
+            for ep in self.endpoints:
+                if ep.sock in ready:
+                    return False
+            for server in self.servers:
+                if server.sock in ready or any(c.sock in ready for c in server.clients):
+                    return False
+        fw = self.harness.firmware
+        return not fw.gcs.input_pending() and not fw.persistence.busy
+
+    def step(self, max_steps: int = LOCKSTEP_CHUNK, resume: bool = False, refresh: bool = True,
+             receive: bool = True) -> int:
         """Receive, simulate up to ``max_steps`` loop periods (:meth:`sitl.app.harness.Harness.advance`: the
         firmware's Python where its wake table says, the flight core in between), send.  Returns the loop
         periods simulated.  ``resume``: nothing but this loop changed the firmware since the last call;
-        ``refresh``: ask the OS which sockets have input (False: the owner of a shared selector has)."""
+        ``refresh``: ask the OS which sockets have input (False: the owner of a shared selector has);
+        ``receive``: False, read nothing (a swarm catching a vehicle up to the time its input is read at)."""
         fw = self.harness.firmware
         if refresh:
             self.readiness.refresh()
-        for server in self.servers:
-            for client in server.accept():
-                if self.flight_log is not None:
-                    self._tap(client.link)
-                fw.gcs.add_link(client.link)
-                fw.wake.now()               # (a new channel: its streams, its heartbeat)
-                self.log(f"TCP client {client.addr[0]}:{client.addr[1]} connected to port {server.port}")
-            server.poll(self.harness.time_us)
+        if receive:
+            self._accept()
         log = self.flight_log
         if log is not None:
             log.sim_us = self.harness.time_us
-        for ep in self.endpoints:
-            ep.poll(self.harness.time_us)
+        if receive:
+            for ep in self.endpoints:
+                ep.poll(self.harness.time_us)
         truth = log.truth_room(max_steps) if log is not None and log.stopped is None else None
         done = self.harness.advance(max_steps, truth, resume=resume and self._resume)
         self._resume = True
@@ -285,6 +299,18 @@ class Emulator:
             self.ready_announced = False
             self.pacer.start(self.harness.time_us)      # simulated time starts again at boot
         return done
+
+    def _accept(self) -> None:
+        """New TCP clients, and what the TCP clients' sockets have."""
+        fw = self.harness.firmware
+        for server in self.servers:
+            for client in server.accept():
+                if self.flight_log is not None:
+                    self._tap(client.link)
+                fw.gcs.add_link(client.link)
+                fw.wake.now()               # (a new channel: its streams, its heartbeat)
+                self.log(f"TCP client {client.addr[0]}:{client.addr[1]} connected to port {server.port}")
+            server.poll(self.harness.time_us)
 
     def run(self, duration: float | None = None, monitor=None) -> None:
         """Run until :meth:`stop` (or for ``duration`` simulated seconds).

@@ -264,13 +264,23 @@ class Harness:
         tick = self.time_us // period
         if fw.persistence.busy and fw.wake.take_saves(self.time_us):
             fw.wake.now("persistence")             # a save finished: its acknowledgement is the period's
-        if fw.gcs.input_pending() and not fw.wake.take_inputs(self.time_us):
-            fw.wake.now("input")                   # what is left is the period's round's (gcs_receive)
         if self._folded is not None and fw.wake.waits_for_receiver():
             self._deliver_folded_frame()           # (the receiver kept sending: no timeout to wake for)
             fw.wake.inputs_changed()
+        if fw.gcs.input_pending() and not fw.wake.take_inputs(self.time_us):
+            fw.wake.now("input")                   # what is left is the period's round's (gcs_receive)
+        event_due = compiled["event_due"] if compiled else flightcore.event_due
         resumed = not fw.wake.needs_round()
-        if resumed and (compiled["event_due"] if compiled else flightcore.event_due)(fast.f, fast.g, tick):
+        if not resumed and fw.wake.only_telemetry_due():
+            # the period's only Python work is the GCS's timed sends: its events (and its vehicle task's turn,
+            # which comes before them) checked first, then the sends, the rest of the period the core's
+            if event_due(fast.f, fast.g, tick):
+                fw.wake.now("event")
+            else:
+                self._deliver_folded_frame()       # (its time moves the receiver's entry on)
+                fw.send_telemetry(self.time_us)
+                resumed = True
+        elif resumed and event_due(fast.f, fast.g, tick):
             fw.wake.now("event")                   # the firmware sees what this period holds before the core
             resumed = False
         if not resumed:

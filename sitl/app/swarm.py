@@ -14,7 +14,13 @@ instances 0..9 only, as those ports are).
 One loop: a round asks the OS once which of all the swarm's sockets have input, then advances every vehicle
 by the same number of loop periods (the flight core runs each one's quiet periods, its Python only where its
 own wake table says), so they stay in step with each other in simulated time, and paces the round against
-the wall clock as one emulator does.  A vehicle's bad input, reboot or full disk touches only that vehicle.
+the wall clock as one emulator does.  In lockstep (no pacing) a vehicle that nothing from outside waits for
+(:meth:`sitl.app.emulator.Emulator.idle`: no input on its sockets) is left behind, its periods owed, and run
+in one go when it has input -- caught up to the round first, its sockets then read as in every round -- or
+when the vehicles' positions are broadcast (once a simulated second), or at the end of a run
+(:meth:`EmulatorSwarm.sync`): a vehicle's flight is the same either way (its inputs are read at the rounds
+they arrive in), and a quiet vehicle costs a few runs of its flight core a second, not one a round.  A
+vehicle's bad input, reboot or full disk touches only that vehicle.
 
 The vehicles see each other as ADS-B traffic (:mod:`sitl.world.traffic`): every second of simulated time
 each one's position and velocity is broadcast, and every other vehicle's ADS-B receiver hears it -- kept
@@ -184,6 +190,7 @@ class EmulatorSwarm:
         self.pacer = Pacer(self.speedup)
         self.stop_requested = False
         self.time_us = 0                   # the swarm's own clock: loop periods advanced x the period
+        self.owed = [0] * len(self.emulators)   # loop periods each vehicle is behind the clock (lockstep)
         self.rounds = 0
         self.worst_round_s = 0.0
 
@@ -207,24 +214,44 @@ class EmulatorSwarm:
             return chunk
         return ROUND_ALIGN - (self.time_us // self.period_us) % ROUND_ALIGN
 
-    def step(self, periods: int | None = None, resume: bool = True) -> int:
+    def step(self, periods: int | None = None, resume: bool = True, lazy: bool = False) -> int:
         """One round: the sockets asked once, then every vehicle advanced by ``periods`` loop periods (default
-        :attr:`round_periods`).  Returns the periods advanced."""
+        :attr:`round_periods`) -- with ``lazy``, in lockstep, those nothing waits for left behind, as
+        :meth:`run` does (see the module's docstring; :meth:`sync` brings them up).  Returns the periods
+        advanced."""
         n = self.round_periods if periods is None else periods
         self.readiness.refresh()
-        for emu in self.emulators:
+        before = self.time_us
+        self.time_us += n * self.period_us
+        broadcast = self.time_us // BROADCAST_US != before // BROADCAST_US
+        lazy = lazy and self.speedup is None and not broadcast
+        for i, emu in enumerate(self.emulators):
+            if lazy and emu.idle():
+                self.owed[i] += n                  # (left behind: nothing waits for it)
+                continue
+            self._catch_up(i, resume)
             left = n
             first = True
             while left > 0:
                 done = emu.step(left, resume=resume, refresh=not first)
                 first = False
                 left -= done if done > 0 else left
-        before = self.time_us
-        self.time_us += n * self.period_us
         self.rounds += 1
-        if self.time_us // BROADCAST_US != before // BROADCAST_US:
+        if broadcast:
             self.broadcast_traffic()
         return n
+
+    def _catch_up(self, i: int, resume: bool = True) -> None:
+        """Vehicle ``i`` run up to the start of the round, its sockets not read (they are read at the round)."""
+        emu = self.emulators[i]
+        while self.owed[i] > 0:
+            done = emu.step(self.owed[i], resume=resume, refresh=False, receive=False)
+            self.owed[i] -= done if done > 0 else self.owed[i]
+
+    def sync(self) -> None:
+        """Every vehicle run up to the swarm's clock (those left behind: see the module's docstring)."""
+        for i in range(len(self.emulators)):
+            self._catch_up(i)
 
     def broadcast_traffic(self) -> None:
         """Every vehicle's ADS-B report, from where it is now, to the others' receivers."""
@@ -242,7 +269,7 @@ class EmulatorSwarm:
         while not self.stop_requested and (left is None or left > 0):
             t0 = clock()
             n = self.round_periods if left is None else min(self.round_periods, left)
-            self.step(n, resume=not first)
+            self.step(n, resume=not first, lazy=True)
             first = False
             spent = clock() - t0
             self.worst_round_s = max(self.worst_round_s, spent)
@@ -254,6 +281,7 @@ class EmulatorSwarm:
                 countdown = every
                 if monitor is not None:
                     monitor(self)
+        self.sync()
         if monitor is not None:
             monitor(self)
 

@@ -87,7 +87,7 @@ AHEAD_ESTIMATED, AHEAD_BAD = 1.0, 2.0     # t[T_AHEAD]: the next period sensed, 
 #: watches, the mode's path at its end, readings gone bad); stopped for its telemetry to be sent (buffers full)
 STOP_NONE, STOP_EVENT, STOP_ROOM = 0.0, 1.0, 2.0
 
-MAX_CHUNK = 64           # the most loop periods one run_chunk call runs
+MAX_CHUNK = 400          # the most loop periods one run_chunk call runs (1 s at 400 Hz)
 #: a truth-log row (sitl.link.logs.TRUTH_COLUMNS names its columns): time, state, targets, rotor speeds and commands,
 #: mode number, armed
 TRUTH = Layout("a truth-log row")
