@@ -35,7 +35,7 @@ from autopilot.copter.land_detector import LandDetector
 from autopilot.copter.parameters import SavedState
 from autopilot.copter.switches import ModeSwitch
 from autopilot.copter.vehicle_checks import VehicleChecks
-from autopilot.copter.wake import WakeTable
+from autopilot.copter.wake import TELEMETRY_ENTRIES, WakeTable
 from autopilot.estimator import Estimator, configure_filter
 from autopilot.fence import Fence
 from autopilot.follow import FollowTarget
@@ -665,10 +665,10 @@ class Firmware:
         self.rounds += 1
         self.logger.catch_up()           # (the log's rows formatted while here: the flight core's never run out)
         try:
-            self._task_gcs_send(self.scheduler.dt("gcs_send"))
+            self._task_gcs_send(0.0)             # (it takes no dt)
         finally:
             self.time_us = last
-        self.wake.inputs_changed()
+        self.wake.inputs_changed(TELEMETRY_ENTRIES)
 
     def run_control_tasks(self) -> None:
         """The control loops of a loop period :meth:`update_sensed` left to its caller, run as tasks."""

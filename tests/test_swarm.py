@@ -3,6 +3,7 @@ runs -- its system id, ports, folder and home -- stepped in one loop, in step wi
 would alone, and a vehicle's bad input or file touching only that vehicle."""
 
 import math
+import os
 import subprocess
 import sys
 import time
@@ -91,6 +92,38 @@ def test_vehicles_stepped_together_fly_as_each_would_alone(tmp_path):
     finally:
         swarm.close()
         alone.close()
+
+
+def test_a_lazy_swarm_in_two_threads_flies_each_vehicle_as_it_would_alone(tmp_path):
+    """Stepped as ``xquad-sitl --count N`` steps it -- the vehicles nothing waits for left behind and run in one
+    go, two threads each stepping its share (one's flight core running while the other's Python does) -- every
+    vehicle flies bit for bit as it does alone, stepped every round in one thread."""
+    swarm = EmulatorSwarm(_configs(tmp_path / "swarm", 4))
+    alone = [EmulatorSwarm(_configs(tmp_path / f"alone{i}", 4)[i:i + 1]) for i in range(4)]
+    try:
+        assert swarm.workers == min(2, os.cpu_count() or 1)
+        behind = 0
+        for sw, emus in ((swarm, swarm.emulators), *((a, a.emulators) for a in alone)):
+            sw.step(40)
+            for emu in emus:
+                fw = emu.firmware
+                if emu.config.instance in (1, 2):
+                    assert fw.set_mode(4)[0] and fw.arm(False)[0] and fw.takeoff(4.0 + emu.config.instance)[0]
+            for _ in range(120):                  # 12 s of simulated time in rounds of 0.1 s
+                sw.step(40, lazy=sw is swarm)
+                behind = max(behind, max(sw.owed)) if sw is swarm else behind
+            sw.sync()
+        assert behind > 0                          # (vehicles were left behind)
+        for i in range(4):
+            a, b = swarm[i], alone[i][0]
+            assert a.harness.vehicle.values() == b.harness.vehicle.values(), i
+            assert list(a.firmware.fast.f) == list(b.firmware.fast.f), i
+            assert a.harness.time_us == b.harness.time_us == swarm.time_us
+        assert -swarm[2].harness.vehicle.state.z > 5.5 and swarm[0].harness.vehicle.on_ground
+    finally:
+        swarm.close()
+        for a in alone:
+            a.close()
 
 
 def test_a_corrupt_file_in_one_vehicles_folder_touches_only_that_vehicle(tmp_path):

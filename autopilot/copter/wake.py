@@ -49,6 +49,11 @@ class WakeVehicle(Copter, rc_aux.AuxVehicle, Protocol):
 OWN_ENTRIES = frozenset({"gcs_receive", "gcs_send", "mode", "vehicle", "logger"})
 #: the entries an input can change (:meth:`WakeTable._input_wakes`) -- or the logger's rows formatted between runs
 INPUT_ENTRIES = ("mode", "vehicle", "logger", "rc_receiver", "rc_override", "gcs")
+#: those a receiver frame delivered between runs can change (the same frame again: only its time is news)
+FRAME_ENTRIES = ("rc_receiver", "rc_override")
+#: those the GCS's timed sends between runs change (Firmware.send_telemetry: the log's rows formatted, the
+#: receiver's last frame delivered, the sends made)
+TELEMETRY_ENTRIES = ("logger", "rc_receiver", "rc_override", "gcs")
 
 
 class WakeTable:
@@ -125,12 +130,12 @@ class WakeTable:
         table.update(self._input_wakes(now))
         return table
 
-    def _input_wakes(self, now: int) -> dict[str, int]:
+    def _input_wakes(self, now: int, names: tuple[str, ...] = INPUT_ENTRIES) -> dict[str, int]:
         """The entries an input can change -- the mode's (its task, a hold that ends; its path and heading for
         the flight core), the vehicle task's (its turns, unless the flight core runs them:
         :meth:`autopilot.copter.vehicle_checks.VehicleChecks.core_runs`), the logger's (the turn its rows run
         out at, unless there is nothing to log), the RC input's (a receiver going silent, an override lapsing)
-        and the GCS's -- from loop period ``now`` on."""
+        and the GCS's -- from loop period ``now`` on; only those of ``names``."""
         fw = self.fw
         period = fw.scheduler.period_us
 
@@ -143,27 +148,31 @@ class WakeTable:
             return tick + (-tick % self._mode_divider)
 
         table: dict[str, int] = {}
-        wake = self._mode_wake = self._mode_task_wake()
-        if wake.at_us == 0:
-            table["mode"] = turn(now)
-        elif wake.at_us < NEVER_US:
-            table["mode"] = turn(at(wake.at_us))                         # (a hold that ends, a target gone stale)
-        if not fw.vehicle_checks.core_runs():
+        if "mode" in names:
+            wake = self._mode_wake = self._mode_task_wake()
+            if wake.at_us == 0:
+                table["mode"] = turn(now)
+            elif wake.at_us < NEVER_US:
+                table["mode"] = turn(at(wake.at_us))                     # (a hold that ends, a target gone stale)
+        if "vehicle" in names and not fw.vehicle_checks.core_runs():
             table["vehicle"] = now + (-now % self._vehicle_divider)   # (its next turn; else the core's turns)
-        # the logger: its turns the flight core records, until its rows run out (or none to do, or its next)
-        rows = fw.logger.core_rows(fw)
-        self._log_watch = bool(rows)
-        if rows is not None:
-            first = now + (-now % self._logger_divider)
-            table["logger"] = first + rows * self._logger_divider
+        if "logger" in names:
+            # its turns the flight core records, until its rows run out (or none to do, or its next)
+            rows = fw.logger.core_rows(fw)
+            self._log_watch = bool(rows)
+            if rows is not None:
+                first = now + (-now % self._logger_divider)
+                table["logger"] = first + rows * self._logger_divider
         rc = fw.rc
-        if rc.receiver_us is not None:
+        if "rc_receiver" in names and rc.receiver_us is not None:
             table["rc_receiver"] = at(rc.receiver_us + RADIO_TIMEOUT_US)      # (it would time out)
-        expiries = [t for t, pwm in zip(rc.expires_us, rc.override_pwm) if pwm]
-        if expiries:
-            table["rc_override"] = at(min(expiries))                           # (an override would lapse)
-        until = fw.gcs.wake_us()
-        table["gcs"] = now if until == 0 else at(until)
+        if "rc_override" in names:
+            expiries = [t for t, pwm in zip(rc.expires_us, rc.override_pwm) if pwm]
+            if expiries:
+                table["rc_override"] = at(min(expiries))                       # (an override would lapse)
+        if "gcs" in names:
+            until = fw.gcs.wake_us()
+            table["gcs"] = now if until == 0 else at(until)
         return table
 
     def _mode_task_wake(self) -> ModeWake:
@@ -254,17 +263,18 @@ class WakeTable:
             self.inputs_changed()
         return done
 
-    def inputs_changed(self) -> None:
-        """Between the flight core's runs, an input changed (a message taken, a receiver frame delivered): the
-        entries it can change (:data:`INPUT_ENTRIES`) read again, the rest of the table as it stands."""
+    def inputs_changed(self, names: tuple[str, ...] = INPUT_ENTRIES) -> None:
+        """Between the flight core's runs, an input changed (a message taken, a receiver frame delivered, the
+        GCS's timed sends made): the entries it can change (``names``, of :data:`INPUT_ENTRIES`) read again,
+        the rest of the table as it stands."""
         table = self._table
         if table is None:
             self.plan()
             return
         table = dict(table)
-        for name in INPUT_ENTRIES:
+        for name in names:
             table.pop(name, None)
-        table.update(self._input_wakes(self.fw.scheduler.ticks))
+        table.update(self._input_wakes(self.fw.scheduler.ticks, names))
         self._table = table
         self._apply(table)
 

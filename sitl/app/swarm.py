@@ -31,8 +31,10 @@ from __future__ import annotations
 
 import logging
 import math
+import os
 import time
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 
@@ -55,6 +57,9 @@ MIN_ROUND_PERIODS = 4
 #: tasks: every 40 loop periods at 400 Hz), so each vehicle's round is one run of the flight core after its
 #: 10 Hz tasks -- not two, split at that boundary
 ROUND_ALIGN = UPDATE_PERIODS
+#: threads a round of the loop steps its vehicles in (at most the machine's cores): one vehicle's flight core
+#: runs without the GIL while another's Python runs
+WORKERS = 2
 
 
 #: instance -> (east, north, up [m], heading [deg] or None: the first vehicle's): where each one's home is
@@ -191,6 +196,8 @@ class EmulatorSwarm:
         self.stop_requested = False
         self.time_us = 0                   # the swarm's own clock: loop periods advanced x the period
         self.owed = [0] * len(self.emulators)   # loop periods each vehicle is behind the clock (lockstep)
+        self.workers = min(WORKERS, os.cpu_count() or 1)   # threads a lazy round steps the vehicles in
+        self._executor: ThreadPoolExecutor | None = None
         self.rounds = 0
         self.worst_round_s = 0.0
 
@@ -224,22 +231,42 @@ class EmulatorSwarm:
         before = self.time_us
         self.time_us += n * self.period_us
         broadcast = self.time_us // BROADCAST_US != before // BROADCAST_US
-        lazy = lazy and self.speedup is None and not broadcast
+        lazy = lazy and self.speedup is None
+        todo = []
         for i, emu in enumerate(self.emulators):
-            if lazy and emu.idle():
+            if lazy and not broadcast and emu.idle():
                 self.owed[i] += n                  # (left behind: nothing waits for it)
-                continue
+            else:
+                todo.append(i)
+        if lazy and len(todo) > 1 and self.workers > 1:
+            # two threads, each its share of the vehicles: one's Python runs while the other's flight core does
+            # (the core runs without the GIL); each vehicle is one thread's, its flight the same either way
+            shares = [todo[k::self.workers] for k in range(self.workers)]
+            for future in [self._pool().submit(self._bring, share, n, resume) for share in shares]:
+                future.result()
+        else:
+            self._bring(todo, n, resume)
+        self.rounds += 1
+        if broadcast:
+            self.broadcast_traffic()
+        return n
+
+    def _bring(self, vehicles: list[int], n: int, resume: bool) -> None:
+        """Each of ``vehicles`` caught up to the round, then through it (``n`` loop periods, its sockets read)."""
+        for i in vehicles:
             self._catch_up(i, resume)
+            emu = self.emulators[i]
             left = n
             first = True
             while left > 0:
                 done = emu.step(left, resume=resume, refresh=not first)
                 first = False
                 left -= done if done > 0 else left
-        self.rounds += 1
-        if broadcast:
-            self.broadcast_traffic()
-        return n
+
+    def _pool(self) -> ThreadPoolExecutor:
+        if self._executor is None:
+            self._executor = ThreadPoolExecutor(max_workers=self.workers, thread_name_prefix="xquad-swarm")
+        return self._executor
 
     def _catch_up(self, i: int, resume: bool = True) -> None:
         """Vehicle ``i`` run up to the start of the round, its sockets not read (they are read at the round)."""
@@ -289,6 +316,9 @@ class EmulatorSwarm:
         self.stop_requested = True
 
     def close(self) -> None:
+        if self._executor is not None:
+            self._executor.shutdown(wait=True)
+            self._executor = None
         for emu in self.emulators:
             try:
                 emu.close()

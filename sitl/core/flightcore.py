@@ -344,8 +344,8 @@ class _Job(jit.CompileJob):
         for name, signature in FAST_SIGNATURES.items():     # the firmware's tasks call these: ready (and cached)
             done[name].compile(signature)                     # now, not at their first call on the loop thread
         done["pack_due"].compile(PACK_SIGNATURE)
-        for fn, signature in _ENTRIES:
-            done[fn.__name__] = numba.njit(signature, cache=cache, error_model="numpy")(
+        for fn, signature in _ENTRIES:       # (without the GIL: a swarm runs two vehicles' cores at once)
+            done[fn.__name__] = numba.njit(signature, cache=cache, error_model="numpy", nogil=True)(
                 jit.plain_copy(fn, done, digest))
         global compiled
         compiled = done
