@@ -292,10 +292,15 @@ class WakeTable:
             return False
         return fw.gcs.wake_us() != 0
 
+    def frame_delivered(self) -> None:
+        """Between runs, the receiver's last frame delivered (:meth:`autopilot.firmware.Firmware.rc_frame`): its
+        entries read again (the same frame: only its time is news)."""
+        self.inputs_changed(FRAME_ENTRIES)
+
     def waits_for_receiver(self) -> bool:
         """The next loop period is the firmware's only for the receiver's timeout (the ``rc_receiver`` entry):
         a receiver frame the flight core's runs took since, delivered (:meth:`autopilot.firmware.Firmware.rc_frame`)
-        with :meth:`inputs_changed`, moves that entry on -- the period the flight core's."""
+        with :meth:`frame_delivered`, moves that entry on -- the period the flight core's."""
         fw = self.fw
         return (self.reason == "rc_receiver" and self._table is not None and fw.scheduler.ticks >= self.tick
                 and fw.params.version == fw.params_applied)
@@ -329,10 +334,12 @@ class WakeTable:
     def core_done(self, ticks: int) -> None:
         """After the flight core ran ``ticks`` loop periods past the firmware's current one (which the firmware
         ran, or the core continued): the clock moved on, the estimate shown, the mode's path and heading as
-        the core left them."""
+        the core left them, the log's turns it recorded formatted (so that nothing changed between runs -- a
+        command from a script, an input -- reaches the values of a turn before it)."""
         if not ticks:
             return
         fw = self.fw
+        fw.logger.catch_up()
         fw.scheduler.ticks += ticks
         fw.time_us += ticks * fw.scheduler.period_us
         fw.est.take(fw.time_us)

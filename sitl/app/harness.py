@@ -18,7 +18,6 @@ from typing import Any
 import numpy as np
 
 from autopilot.control import HOVER_MAX, HOVER_MIN
-from autopilot.copter.wake import FRAME_ENTRIES
 from autopilot.firmware import Firmware
 from autopilot.hal import READINGS_LEN, ActuatorCommands
 from autopilot.mixer import Motors
@@ -267,7 +266,7 @@ class Harness:
             fw.wake.now("persistence")             # a save finished: its acknowledgement is the period's
         if self._folded is not None and fw.wake.waits_for_receiver():
             self._deliver_folded_frame()           # (the receiver kept sending: no timeout to wake for)
-            fw.wake.inputs_changed(FRAME_ENTRIES)
+            fw.wake.frame_delivered()
         if fw.gcs.input_pending() and not fw.wake.take_inputs(self.time_us):
             fw.wake.now("input")                   # what is left is the period's round's (gcs_receive)
         event_due = compiled["event_due"] if compiled else flightcore.event_due
