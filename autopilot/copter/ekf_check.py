@@ -34,7 +34,7 @@ class EkfCheck:
         """How the flight core may run ekf_check's turns (:func:`autopilot.core.checks.vehicle_task`): 0.0,
         nothing to do (disarmed or FS_EKF_THRESH 0, nothing to clear); 1.0, a passing check does nothing and a
         failing one is the firmware's; None, the check has state to count down or clear (the firmware's turns).
-        Asked once the EKF is ready (before, the check does nothing but is not watched)."""
+        Asked once the EKF is ready, or disarmed (before, an armed vehicle's turns stay the firmware's)."""
         if not self.fw.armed or self.fw.params["FS_EKF_THRESH"] <= 0.0:
             return None if self._fail_count or self._bad or self.failsafe else 0.0
         return 1.0 if self._fail_count == 0 and not self._bad else None

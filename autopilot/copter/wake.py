@@ -49,6 +49,8 @@ class WakeVehicle(Copter, rc_aux.AuxVehicle, Protocol):
 OWN_ENTRIES = frozenset({"gcs_receive", "gcs_send", "mode", "vehicle", "logger"})
 #: the entries an input can change (:meth:`WakeTable._input_wakes`) -- or the logger's rows formatted between runs
 INPUT_ENTRIES = ("mode", "vehicle", "logger", "rc_receiver", "rc_override", "gcs")
+#: those a target or a heartbeat taken between runs can change (not the vehicle task's: no RC input changed)
+TARGET_ENTRIES = tuple(name for name in INPUT_ENTRIES if name != "vehicle")
 #: those a receiver frame delivered between runs can change (the same frame again: only its time is news)
 FRAME_ENTRIES = ("rc_receiver", "rc_override")
 #: those the GCS's timed sends between runs change (Firmware.send_telemetry: the log's rows formatted, the
@@ -250,17 +252,19 @@ class WakeTable:
         if fw.est.time_us != time_us:
             fw.est.take(time_us)
         fw.gcs.begin_period()
-        rc_before, changes = fw.rc.pwm, self._mode_changes
+        rc_before, overridden, changes = fw.rc.pwm, fw.rc.overridden(), self._mode_changes
         try:
             done = fw.gcs.receive(INPUT_MESSAGES)
         finally:
             fw.time_us = last
         if self._table is None:
             self.plan()
-        elif self._mode_changes != changes or fw.rc.pwm != rc_before or fw.gcs.wake_us() == 0:
+        elif fw.rc.pwm != rc_before or fw.rc.overridden() != overridden:
+            self.inputs_changed()              # (the RC input: the radio failsafe's check is read again too)
+        elif self._mode_changes != changes or fw.gcs.wake_us() == 0:
             # (only what an input changes is read again: the rest of the table stands; an override refreshed
             # with the same values leaves the plan as it was -- its earlier lapse a wake that finds nothing)
-            self.inputs_changed()
+            self.inputs_changed(TARGET_ENTRIES)
         return done
 
     def inputs_changed(self, names: tuple[str, ...] = INPUT_ENTRIES) -> None:
