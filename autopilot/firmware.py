@@ -625,7 +625,6 @@ class Firmware:
         flight core)."""
         sched = self.scheduler
         self.rounds += 1
-        self.logger.catch_up()           # (the log's turns the flight core recorded, before this period's records)
         sched.tick(skip=CORE_TASKS)
         cascade = self.cascade
         cascade.publish()
@@ -663,7 +662,6 @@ class Firmware:
             self.est.take(time_us)
         self.gcs.begin_period()
         self.rounds += 1
-        self.logger.catch_up()           # (the log's rows formatted while here: the flight core's never run out)
         try:
             self._task_gcs_send(0.0)             # (it takes no dt)
         finally:

@@ -407,9 +407,10 @@ class Logger:
         return LOG_ROWS - int(fw.fast.f[LOG_N])
 
     def catch_up(self) -> None:
-        """The turns the flight core recorded since the last round (their rows), each as the turn would have
-        run: the 10 Hz records, the flush when due -- before anything else is written.  (One thing differs:
-        a store that fails says so at the round, not at the turn that flushed.)"""
+        """The turns the flight core recorded in its last run (their rows), each as the turn would have run:
+        the 10 Hz records, the flush when due -- at the end of the run (the wake table's ``core_done``), and
+        before anything else is written.  (One thing differs: a store that fails says so after the run, not
+        at the turn that flushed.)"""
         fw = self._vehicle
         if fw is None:
             return

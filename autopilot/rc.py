@@ -76,6 +76,7 @@ class RCInput:
         self._last_frame: tuple[int, ...] | None = None   # the last receiver frame taken (an immutable tuple)
         self.ever_seen = False
         self.time_us = 0
+        self.overrides = 0                     # RC_CHANNELS_OVERRIDE / MANUAL_CONTROL messages taken
 
     def receive(self, frame: Sequence[int], now_us: int) -> None:
         """A receiver frame from the HAL: PWM per channel [us]; empty when the receiver sends nothing."""
@@ -95,6 +96,7 @@ class RCInput:
     def override(self, values: Sequence[int], now_us: int, timeout_us: int) -> None:
         """RC_CHANNELS_OVERRIDE semantics: for channels 1-8, 0 releases and UINT16_MAX ignores;
         for 9-18, 0 and UINT16_MAX ignore and UINT16_MAX - 1 releases."""
+        self.overrides += 1
         for i, v in enumerate(values[:CHANNELS]):
             if i < 8:
                 if v == UINT16_MAX:

@@ -53,8 +53,8 @@ INPUT_ENTRIES = ("mode", "vehicle", "logger", "rc_receiver", "rc_override", "gcs
 TARGET_ENTRIES = tuple(name for name in INPUT_ENTRIES if name != "vehicle")
 #: those a receiver frame delivered between runs can change (the same frame again: only its time is news)
 FRAME_ENTRIES = ("rc_receiver", "rc_override")
-#: those the GCS's timed sends between runs change (Firmware.send_telemetry: the log's rows formatted, the
-#: receiver's last frame delivered, the sends made)
+#: those the GCS's timed sends between runs change (Firmware.send_telemetry: the receiver's last frame
+#: delivered, the sends made; the logger's entry moved on with the clock)
 TELEMETRY_ENTRIES = ("logger", "rc_receiver", "rc_override", "gcs")
 
 
@@ -246,20 +246,19 @@ class WakeTable:
         if self.needs_round() and not self.only_telemetry_due():
             return False
         fw = self.fw
-        fw.logger.catch_up()                 # (the log's rows before the inputs change what they read: RCIN, ThI)
         last = fw.time_us
         fw.time_us = time_us                 # (the handlers see the period they belong to, as in a round)
         if fw.est.time_us != time_us:
             fw.est.take(time_us)
         fw.gcs.begin_period()
-        rc_before, overridden, changes = fw.rc.pwm, fw.rc.overridden(), self._mode_changes
+        rc_before, overrides, changes = fw.rc.pwm, fw.rc.overrides, self._mode_changes
         try:
             done = fw.gcs.receive(INPUT_MESSAGES)
         finally:
             fw.time_us = last
         if self._table is None:
             self.plan()
-        elif fw.rc.pwm != rc_before or fw.rc.overridden() != overridden:
+        elif fw.rc.pwm != rc_before or fw.rc.overrides != overrides:
             self.inputs_changed()              # (the RC input: the radio failsafe's check is read again too)
         elif self._mode_changes != changes or fw.gcs.wake_us() == 0:
             # (only what an input changes is read again: the rest of the table stands; an override refreshed
