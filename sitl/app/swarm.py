@@ -53,9 +53,9 @@ OUTPUTS = ("shared", "instance")
 #: loop periods a round advances every vehicle by at least (10 ms simulated): a round's fixed costs (the
 #: selector, each vehicle's socket polls) are paid once per this much of every vehicle's flight
 MIN_ROUND_PERIODS = 4
-#: in lockstep a round ends where the 10 Hz work falls (the world's battery update and the firmware's 10 Hz
-#: tasks: every 40 loop periods at 400 Hz), so each vehicle's round is one run of the flight core after its
-#: 10 Hz tasks -- not two, split at that boundary
+#: in lockstep a round ends where the 10 Hz work falls (every 40 loop periods at 400 Hz): where a vehicle's
+#: 10 Hz tasks are its Python's (an RC override active, a check counting down), its round is one run of the
+#: flight core after them -- not two, split at that boundary; the sockets are read every 0.1 s simulated
 ROUND_ALIGN = UPDATE_PERIODS
 #: threads a round of the loop steps its vehicles in (at most the machine's cores): one vehicle's flight core
 #: runs without the GIL while another's Python runs
