@@ -174,7 +174,6 @@ class Firmware:
         self.events: list[tuple[int, int, str]] = []     # (time_us, severity, text), the STATUSTEXT history
         self.events_total = 0                              # STATUSTEXTs ever sent (the history keeps 200)
         self.logger = Logger(log_store)
-        self.logger.bind(self)
         self.battery = Battery(self.cascade.fast)
         self.servo_pwm = [0] * SERVO_CHANNELS          # outputs 1..16 [us]; 1-4 are the motors (0 = not driven)
         self.relays = [False] * RELAYS

@@ -29,7 +29,6 @@ from autopilot.battery import Battery, remaining_fraction
 from autopilot.control import Cascade, Targets, Z
 from autopilot.core.layout import (
     LOG_N,
-    LOG_ROWS,
     LOGROW_LEN,
     LR_ACCEL_FRD,
     LR_ACT,
@@ -194,11 +193,6 @@ class Logger:
         self.records_written = 0
         self.records_dropped = 0
         self._erased = False              # erased, and nothing recorded since but the fresh log's header
-        self._vehicle: LoggedVehicle | None = None   # whose flight core records rows for the 10 Hz records
-
-    def bind(self, fw: LoggedVehicle) -> None:
-        """The vehicle whose flight core records the rows of the 10 Hz records (:meth:`catch_up`)."""
-        self._vehicle = fw
 
     # --- lifecycle ----------------------------------------------------------------
     def enabled(self, fw: LoggedVehicle) -> bool:
@@ -242,7 +236,6 @@ class Logger:
         self.flush(fw)
 
     def finish(self, fw: LoggedVehicle) -> None:
-        self.catch_up()
         if self.open:
             self.flush(fw)
             self.open = False
@@ -275,7 +268,6 @@ class Logger:
     def flush(self, fw: LoggedVehicle, time_us: int | None = None) -> None:
         """The buffered records to the store (at ``time_us``: a recorded turn's time; else now)."""
         if time_us is None:
-            self.catch_up()
             time_us = fw.time_us
         self._last_flush_us = time_us
         if not self.open or not self._buf:
@@ -291,9 +283,6 @@ class Logger:
             self._fail(fw, exc)
 
     def _write(self, name: str, *values: object) -> None:
-        fw = self._vehicle
-        if fw is not None and fw.fast.f[LOG_N]:
-            self.catch_up()                  # (the turns the flight core recorded come first)
         r = _RECORDS[name]
         try:
             packed = r.struct.pack(*values)
@@ -389,31 +378,27 @@ class Logger:
             self.start(fw)
         if not self.open:
             return
-        self.catch_up()
         fast = fw.fast
         row = [0.0] * LOGROW_LEN
         log_row(fast.f, fast.g, row, float(fw.time_us))
         row[LR_POS_T_D], row[LR_YAW_T] = fw.targets.pos_ned[2], fw.targets.yaw   # (the mode's, not yet published)
         self._turn(fw, row)
 
-    def core_rows(self, fw: LoggedVehicle) -> int | None:
-        """How many of its next turns the flight core may record for the logger (:mod:`autopilot.core.logrows`):
-        None, the turns do nothing (no log open, none to start); 0, the next one is the firmware's (a log to start
-        or to finish); else the rows left."""
+    def core_records(self, fw: LoggedVehicle) -> bool | None:
+        """Whether the flight core may record the logger's turns (:mod:`autopilot.core.logrows`): None, the
+        turns do nothing (no log open, none to start); False, the next one is the firmware's (a log to start or
+        to finish); True, a log is open (the core records them, the logger formats them after the run)."""
         if not self.enabled(fw):
-            return 0 if self.open else None
+            return False if self.open else None
         if not self.open:
-            return 0 if not self.failed and fw.params["LOG_DISARMED"] else None
-        return LOG_ROWS - int(fw.fast.f[LOG_N])
+            return False if not self.failed and fw.params["LOG_DISARMED"] else None
+        return True
 
-    def catch_up(self) -> None:
-        """The turns the flight core recorded in its last run (their rows), each as the turn would have run:
-        the 10 Hz records, the flush when due -- at the end of the run (the wake table's ``core_done``), and
-        before anything else is written.  (One thing differs: a store that fails says so after the run, not
-        at the turn that flushed.)"""
-        fw = self._vehicle
-        if fw is None:
-            return
+    def catch_up(self, fw: LoggedVehicle) -> None:
+        """The turns the flight core recorded in its run (their rows), each as the turn would have run: the
+        10 Hz records, the flush when due -- at the end of every run (the wake table's ``core_done``), so that
+        nothing changed between runs (a command, an input) reaches a turn before it.  (One thing differs: a
+        store that fails says so after the run, not at the turn that flushed.)"""
         fast = fw.fast
         n = int(fast.f[LOG_N])
         if not n:

@@ -46,16 +46,16 @@ class WakeVehicle(Copter, rc_aux.AuxVehicle, Protocol):
 
 
 #: the tasks whose work is their own entries' (:meth:`WakeTable._input_wakes`), not their turns
-OWN_ENTRIES = frozenset({"gcs_receive", "gcs_send", "mode", "vehicle", "logger"})
-#: the entries an input can change (:meth:`WakeTable._input_wakes`) -- or the logger's rows formatted between runs
-INPUT_ENTRIES = ("mode", "vehicle", "logger", "rc_receiver", "rc_override", "gcs")
+OWN_ENTRIES = frozenset({"gcs_receive", "gcs_send", "mode", "vehicle"})
+#: the entries an input can change (:meth:`WakeTable._input_wakes`)
+INPUT_ENTRIES = ("mode", "vehicle", "rc_receiver", "rc_override", "gcs")
 #: those a target or a heartbeat taken between runs can change (not the vehicle task's: no RC input changed)
 TARGET_ENTRIES = tuple(name for name in INPUT_ENTRIES if name != "vehicle")
 #: those a receiver frame delivered between runs can change (the same frame again: only its time is news)
 FRAME_ENTRIES = ("rc_receiver", "rc_override")
 #: those the GCS's timed sends between runs change (Firmware.send_telemetry: the receiver's last frame
-#: delivered, the sends made; the logger's entry moved on with the clock)
-TELEMETRY_ENTRIES = ("logger", "rc_receiver", "rc_override", "gcs")
+#: delivered, the sends made)
+TELEMETRY_ENTRIES = ("rc_receiver", "rc_override", "gcs")
 
 
 class WakeTable:
@@ -68,7 +68,6 @@ class WakeTable:
         self._mode_wake = IDLE          # the mode task's answer (_input_wakes)
         self._mode_divider = 1
         self._vehicle_divider = 1
-        self._logger_divider = 1
         self._log_watch = False         # whether the flight core records the logger's turns
         self._turns: list[tuple[str, int]] = []   # (task, its divider) of the tasks whose turns are entries
         self.core_path: CoreProgram | None = None   # what the flight core flies for the mode
@@ -82,8 +81,7 @@ class WakeTable:
         sched = self.fw.scheduler
         self._mode_divider = sched.divider("mode")
         self._vehicle_divider = sched.divider("vehicle")
-        self._logger_divider = sched.divider("logger")
-        self.fw.fast.g[core.G_LOG_DIV] = self._logger_divider
+        self.fw.fast.g[core.G_LOG_DIV] = sched.divider("logger")
         self._turns = [(task.name, sched.divider(task.name)) for task in sched.tasks
                        if task.name not in self.core_tasks and task.name not in OWN_ENTRIES]
 
@@ -126,6 +124,12 @@ class WakeTable:
             idle.add("servo_relay_events")
         if fw.avoidance.idle():
             idle.add("avoidance_adsb")
+        # the logger: its turns the flight core records while a log is open (the rows formatted after each
+        # run), or nothing to do; a log to start or to finish is the firmware's, at its next turn
+        records = fw.logger.core_records(fw)
+        self._log_watch = bool(records)
+        if records is not False:
+            idle.add("logger")
         for name, divider in self._turns:
             if name not in idle:
                 table[name] = now + (-now % divider)       # (the task's next turn)
@@ -135,9 +139,8 @@ class WakeTable:
     def _input_wakes(self, now: int, names: tuple[str, ...] = INPUT_ENTRIES) -> dict[str, int]:
         """The entries an input can change -- the mode's (its task, a hold that ends; its path and heading for
         the flight core), the vehicle task's (its turns, unless the flight core runs them:
-        :meth:`autopilot.copter.vehicle_checks.VehicleChecks.core_runs`), the logger's (the turn its rows run
-        out at, unless there is nothing to log), the RC input's (a receiver going silent, an override lapsing)
-        and the GCS's -- from loop period ``now`` on; only those of ``names``."""
+        :meth:`autopilot.copter.vehicle_checks.VehicleChecks.core_runs`), the RC input's (a receiver going
+        silent, an override lapsing) and the GCS's -- from loop period ``now`` on; only those of ``names``."""
         fw = self.fw
         period = fw.scheduler.period_us
 
@@ -158,13 +161,6 @@ class WakeTable:
                 table["mode"] = turn(at(wake.at_us))                     # (a hold that ends, a target gone stale)
         if "vehicle" in names and not fw.vehicle_checks.core_runs():
             table["vehicle"] = now + (-now % self._vehicle_divider)   # (its next turn; else the core's turns)
-        if "logger" in names:
-            # its turns the flight core records, until its rows run out (or none to do, or its next)
-            rows = fw.logger.core_rows(fw)
-            self._log_watch = bool(rows)
-            if rows is not None:
-                first = now + (-now % self._logger_divider)
-                table["logger"] = first + rows * self._logger_divider
         rc = fw.rc
         if "rc_receiver" in names and rc.receiver_us is not None:
             table["rc_receiver"] = at(rc.receiver_us + RADIO_TIMEOUT_US)      # (it would time out)
@@ -342,7 +338,7 @@ class WakeTable:
         if not ticks:
             return
         fw = self.fw
-        fw.logger.catch_up()
+        fw.logger.catch_up(fw)
         fw.scheduler.ticks += ticks
         fw.time_us += ticks * fw.scheduler.period_us
         fw.est.take(fw.time_us)

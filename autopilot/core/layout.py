@@ -107,7 +107,7 @@ LR_THROTTLE_OUT, LR_THROTTLE, LR_HOVER, LR_VEL_T_D = LOGROW.fields_of(
 LR_BAT = LOGROW.field("LR_BAT", 4)           # the battery monitor: voltage, current, mAh, Wh (CK_BAT_V ..)
 LR_POS_T_D, LR_YAW_T = LOGROW.fields_of("LR_POS_T_D", "LR_YAW_T")   # the position target down [m], heading [rad]
 LOGROW_LEN = LOGROW.size
-LOG_ROWS = 64                                # rows the flight core records before the firmware must format them
+LOG_ROWS = 64                                # rows one run of the flight core records at most (formatted after it)
 
 # --- f: the state ---------------------------------------------------------------------------------------
 F = Layout("the flight core's state f")

@@ -1,9 +1,9 @@
 """The 10 Hz log records' values, as the flight core records them: at each turn of the firmware's logger task
 in a quiet loop period, a row (:data:`autopilot.core.layout.LOGROW`) of what ArduCopter's ten_hz_logging_loop
 writes -- the estimate, the targets, the throttles, the outputs, the battery -- which the logger formats into
-its records at its next round (:meth:`autopilot.logger.Logger.catch_up`), as it formats a row it takes itself
-(the same bytes, the same order: every record the firmware writes in a round comes after the rows of the
-periods before it)."""
+its records at the end of the run (:meth:`autopilot.logger.Logger.catch_up`), as it formats a row it takes
+itself (the same bytes, the same order: every record the firmware writes comes after the rows of the periods
+before it)."""
 
 from __future__ import annotations
 
@@ -62,8 +62,8 @@ def log_row(f: Floats, g: Floats, row: Floats, time_us: float) -> None:
 
 def log_full(f: Floats, g: Floats, tick: int) -> bool:
     """Loop period number ``tick`` is a turn of the logger the flight core records (``G_LOG_WATCH``) with
-    no row left: the firmware's (it plans its rounds so that this does not happen; were it to, no record is
-    lost)."""
+    no row left: the firmware's (the rows are formatted after every run, so only a run of more than
+    :data:`autopilot.core.layout.LOG_ROWS` turns stops here -- and loses no record)."""
     return g[G_LOG_WATCH] != 0.0 and tick % int(g[G_LOG_DIV]) == 0 and f[LOG_N] >= LOG_ROWS
 
 

@@ -130,10 +130,6 @@ class Sensors:
         """The steady wind [m/s NED] the barometer's airflow error is reckoned against."""
         self.w[sk.W_WIND:sk.W_WIND + 3] = wind_ned
 
-    def set_battery(self, voltage: float, current: float) -> None:
-        """What the battery monitor's sensors read from now on [V], [A]."""
-        self.w[sk.W_BATTERY], self.w[sk.W_BATTERY + 1] = voltage, current
-
     def rows(self, n: int) -> int:
         """Make ``n`` (at most :data:`NOISE_BLOCK`) rows of random numbers ready from the cursor; returns it."""
         if self.cursor + n > 2 * NOISE_BLOCK:
