@@ -10,7 +10,7 @@ quiet loop period -- runs; :class:`Battery` shows and resets it.
 
 from __future__ import annotations
 
-from autopilot.core.checks import BATT_CRITICAL, BATT_LOW, BATT_OK, battery_levels
+from autopilot.core.checks import BATT_CRITICAL, BATT_LOW, BATT_OK, battery_levels, remaining_fraction
 from autopilot.core.layout import (
     CK0,
     CK_BAT_A,
@@ -104,8 +104,3 @@ class Battery:
 
     def remaining_fraction(self, params: ParamSource) -> float:
         return remaining_fraction(self.consumed_mah, params["BATT_CAPACITY"])
-
-
-def remaining_fraction(consumed_mah: float, capacity_mah: float) -> float:
-    """The charge left of BATT_CAPACITY (1 without one)."""
-    return max(0.0, 1.0 - consumed_mah / capacity_mah) if capacity_mah > 0 else 1.0

@@ -23,31 +23,45 @@ from __future__ import annotations
 import logging
 import math
 import struct
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
-from autopilot.battery import Battery, remaining_fraction
+import numpy as np
+
+from autopilot.battery import Battery
 from autopilot.control import Cascade, Targets, Z
 from autopilot.core.layout import (
+    LK_CAPACITY,
+    LK_DROPPED,
+    LK_HOME_D,
+    LK_MASK,
+    LK_ORIGIN,
+    LK_PWM_MAX,
+    LK_PWM_MIN,
+    LK_RCIN,
+    LK_SERVO,
+    LK_THRUST_IN,
+    LK_TICK,
+    LK_UNIX_US,
+    LK_WRITTEN,
     LOG_N,
+    LOG_ROWS,
+    LOGPACK_LEN,
+    LOGREC,
     LOGROW_LEN,
-    LR_ACCEL_FRD,
-    LR_ACT,
-    LR_BAT,
-    LR_EST,
-    LR_HOVER,
-    LR_LEAN_T,
     LR_POS_T_D,
-    LR_THROTTLE,
-    LR_THROTTLE_OUT,
     LR_TIME,
-    LR_VEL_T_D,
     LR_YAW_T,
+    LRC_FIELD0,
+    LRC_FIELDS,
+    LRC_MASK,
+    LRC_SIZE,
+    LRC_TYPE,
 )
-from autopilot.core.logrows import log_row
+from autopilot.core.logrows import TEN_HZ, log_row
 from autopilot.core.loop import FastLoop
 from autopilot.estimator import Estimator
-from autopilot.fields import saturate
-from autopilot.geo import Location, ned_to_global
+from autopilot.fields import FIELD_ROW, Scratch, saturate, struct_fields
+from autopilot.geo import Location
 from autopilot.mission import MissionItem, MissionStore
 from autopilot.params import ParameterRegistry
 from autopilot.rc import RCInput
@@ -146,9 +160,6 @@ EV_AUTOTUNE_FAILED, EV_AUTOTUNE_REACHED_LIMIT, EV_AUTOTUNE_PILOT_TESTING, EV_AUT
 ARM_METHOD_MAVLINK, ARM_METHOD_UNKNOWN = 1, 100      # AP_Arming::Method
 FLUSH_US = 1_000_000                  # hand the buffered records to the store once a simulated second
 FLUSH_BYTES = 64 * 1024               # or sooner, past this much
-GPS_EPOCH_UNIX_S = 315_964_800        # 1980-01-06
-GPS_LEAP_S = 18                       # GPS - UTC since 2017
-WEEK_MS = 604_800_000
 
 
 def _pack_format(name: str, type_id: int, fmt: str, labels: str) -> bytes:
@@ -166,8 +177,28 @@ class _Record:
 
 
 _RECORDS = {name: _Record(t, fmt) for name, (t, fmt, _labels) in FORMATS.items() if name != "FMT"}
-#: the records of a 10 Hz turn, by their names in order -> one struct for them all (their prefixes as fields)
-_GROUPS: dict[tuple[str, ...], struct.Struct] = {}
+#: the LOG_BITMASK bit of each 10 Hz record
+_TEN_HZ_MASKS = {"ATT": MASK_ATTITUDE_MED, "CTUN": MASK_CTUN, "POS": MASK_NTUN, "GPS": MASK_GPS, "IMU": MASK_IMU,
+                 "BAT": MASK_CURRENT, "RCIN": MASK_RCIN, "RCOU": MASK_RCOUT}
+
+
+def _ten_hz_tables() -> tuple[np.ndarray, np.ndarray, int]:
+    """The 10 Hz records' table (a LOGREC row each, in :data:`autopilot.core.logrows.TEN_HZ`'s order), their
+    fields' table (FIELD_ROW rows) and the bytes of a turn's records at most -- from :data:`FORMATS`."""
+    records = np.zeros((len(TEN_HZ), LOGREC.size), dtype=np.int64)
+    rows: list[tuple[int, int, int]] = []
+    for k, name in enumerate(TEN_HZ):
+        fields, size = struct_fields(_RECORDS[name].struct.format)
+        if any(count != 1 for _, count, _ in fields):
+            raise ValueError(f"{name}: a 10 Hz record of one value a field")
+        records[k, LRC_TYPE], records[k, LRC_FIELD0], records[k, LRC_FIELDS] = FORMATS[name][0], len(rows), len(fields)
+        records[k, LRC_MASK], records[k, LRC_SIZE] = _TEN_HZ_MASKS[name], size
+        rows.extend(fields)
+    table = np.array(rows, dtype=np.int64).reshape(-1, FIELD_ROW.size)
+    return records, table, int((records[:, LRC_SIZE] + len(HEAD) + 1).sum())
+
+
+_TEN_HZ_RECORDS, _TEN_HZ_FIELDS, _TURN_BYTES = _ten_hz_tables()
 
 
 def _text(s: str, size: int) -> bytes:
@@ -176,6 +207,18 @@ def _text(s: str, size: int) -> bytes:
 
 def _deg360(rad: float) -> float:
     return math.degrees(rad) % 360.0
+
+
+class _Packing:
+    """What the logger packs a run's 10 Hz records with (:func:`autopilot.core.logrows.log_pack`)."""
+
+    def __init__(self) -> None:
+        self.lk = np.zeros(LOGPACK_LEN)
+        self.values = np.zeros(16)
+        self.out = np.zeros(LOG_ROWS * _TURN_BYTES, dtype=np.uint8)
+        self.ends = np.zeros(LOG_ROWS, dtype=np.int64)
+        self.scratch = Scratch()
+        self.one = np.zeros((1, LOGROW_LEN))      # a row the firmware took itself
 
 
 class Logger:
@@ -189,7 +232,8 @@ class Logger:
         self._last_flush_us = 0
         self._tick = 0
         self._rcin_key: tuple[object, int] | None = None
-        self._rcin: tuple[int, ...] = ()
+        self._rcin: list[int] = []
+        self._packing: _Packing | None = None
         self.records_written = 0
         self.records_dropped = 0
         self._erased = False              # erased, and nothing recorded since but the fresh log's header
@@ -294,28 +338,6 @@ class Logger:
         self.records_written += 1
         self._erased = False
 
-    def _write_all(self, records: list[tuple[object, ...]]) -> None:
-        """Records in order, each ``(name, *values)`` (the 10 Hz ones: one pack for all, :data:`_GROUPS`);
-        one whose values its fields cannot hold is dropped alone, as :meth:`_write` drops it."""
-        key = tuple(str(r[0]) for r in records)
-        group = _GROUPS.get(key)
-        if group is None:
-            group = _GROUPS[key] = struct.Struct("<" + "".join(f"{len(_RECORDS[n].prefix)}s" +
-                                                               _RECORDS[n].struct.format.lstrip("<") for n in key))
-        values: list[object] = []
-        for r in records:
-            values.append(_RECORDS[str(r[0])].prefix)
-            values.extend(r[1:])
-        try:
-            packed = group.pack(*values)
-        except (struct.error, TypeError, OverflowError):
-            for r in records:
-                self._write(str(r[0]), *r[1:])
-            return
-        self._buf += packed
-        self.records_written += len(records)
-        self._erased = False
-
     # --- events ---------------------------------------------------------------------
     def message(self, time_us: int, text: str) -> None:
         if self.open:
@@ -379,10 +401,11 @@ class Logger:
         if not self.open:
             return
         fast = fw.fast
-        row = [0.0] * LOGROW_LEN
+        rows: Any = self._pack().one if fast.compiled else [[0.0] * LOGROW_LEN]
+        row = rows[0]
         log_row(fast.f, fast.g, row, float(fw.time_us))
         row[LR_POS_T_D], row[LR_YAW_T] = fw.targets.pos_ned[2], fw.targets.yaw   # (the mode's, not yet published)
-        self._turn(fw, row)
+        self._turns(fw, rows, 1)
 
     def core_records(self, fw: LoggedVehicle) -> bool | None:
         """Whether the flight core may record the logger's turns (:mod:`autopilot.core.logrows`): None, the
@@ -404,71 +427,53 @@ class Logger:
         if not n:
             return
         fast.f[LOG_N] = 0
-        rows = fast.log_rows
-        for r in range(n):
-            row = rows[r]
-            self._turn(fw, row if isinstance(row, list) else row.tolist())
+        self._turns(fw, fast.log_rows, n)
 
-    def _turn(self, fw: LoggedVehicle, row: list[float]) -> None:
-        """A turn of the 10 Hz task with a log open, the values of its records in ``row`` (LOGROW)."""
-        self._tick += 1
-        now = int(row[LR_TIME])
-        if fw.armed or fw.params["LOG_DISARMED"]:
-            self._periodic(fw, row, int(fw.params["LOG_BITMASK"]))
-        if now - self._last_flush_us >= FLUSH_US or len(self._buf) >= FLUSH_BYTES:
-            self.flush(fw, now)
+    def _pack(self) -> _Packing:
+        if self._packing is None:
+            self._packing = _Packing()
+        return self._packing
 
-    def _periodic(self, fw: LoggedVehicle, row: list[float], mask: int) -> None:
-        now = int(row[LR_TIME])
-        e = LR_EST
-        roll, pitch, yaw, x, y, z = row[e], row[e + 1], row[e + 2], row[e + 6], row[e + 7], row[e + 8]
-        vx, vy, vz = row[e + 9], row[e + 10], row[e + 11]
-        out: list[tuple[object, ...]] = []
-        if mask & MASK_ATTITUDE_MED:
-            out.append(("ATT", now, math.degrees(row[LR_LEAN_T]), math.degrees(roll), math.degrees(row[LR_LEAN_T + 1]),
-                        math.degrees(pitch), _deg360(row[LR_YAW_T]), _deg360(yaw), 3))
-        if mask & MASK_CTUN:
+    def _turns(self, fw: LoggedVehicle, rows: Any, n: int) -> None:
+        """``n`` turns of the 10 Hz task with a log open, the values of their records in ``rows[0 .. n-1]``
+        (LOGROW): the records packed at once (:func:`autopilot.core.logrows.log_pack`), each turn's flush
+        when due (a simulated second on, or past FLUSH_BYTES), as turn by turn."""
+        p = fw.params
+        tick = self._tick
+        self._tick += n
+        data: Any = b""
+        ends: Any = None
+        if fw.armed or p["LOG_DISARMED"]:
+            pk = self._pack()
+            lk = pk.lk
+            lk[LK_MASK], lk[LK_TICK] = int(p["LOG_BITMASK"]), tick + 1
             t = fw.targets
-            throttle_in = t.thrust if t.z is Z.THRUST else row[LR_THROTTLE]
-            thr_out = row[LR_THROTTLE_OUT]
-            alt = -z
-            out.append(("CTUN", now, throttle_in, thr_out - max(0.0, throttle_in), thr_out, row[LR_HOVER],
-                        -row[LR_POS_T_D], alt, int(round(alt * 100)), 0.0, 0.0, 0.0,
-                        saturate(-row[LR_VEL_T_D] * 100, 16), saturate(-vz * 100, 16)))
-        loc = ned_to_global(fw.origin, x, y, z)
-        lat_e7, lon_e7 = int(round(loc.lat_deg * 1e7)), int(round(loc.lon_deg * 1e7))
-        if mask & MASK_NTUN:
-            out.append(("POS", now, lat_e7, lon_e7, loc.alt_amsl, fw.home_ned[2] - z, -z))
-        if mask & MASK_GPS and self._tick % 2 == 0:
-            gms, gwk = self._gps_time(fw, now)
-            speed = math.hypot(vx, vy)
-            out.append(("GPS", now, 0, 3, gms, gwk, 10, 121, lat_e7, lon_e7, int(round(loc.alt_amsl * 100)),
-                        speed, _deg360(math.atan2(vy, vx)) if speed > 0.2 else 0.0, vz, 0.0, 1))
-        if mask & MASK_IMU:
-            a = LR_ACCEL_FRD
-            out.append(("IMU", now, 0, row[e + 3], row[e + 4], row[e + 5], row[a], row[a + 1], row[a + 2], 0, 0, 25.0,
-                        1, 1, 400, 400))
-        if mask & MASK_CURRENT:
-            b = LR_BAT
-            voltage, mah = row[b], row[b + 2]
-            remaining = remaining_fraction(mah, fw.params["BATT_CAPACITY"])
-            out.append(("BAT", now, 0, voltage, voltage, row[b + 1], mah, row[b + 3], 0,
-                        max(0, min(100, int(round(remaining * 100))))))
-        if mask & MASK_RCIN:
-            p = fw.params
+            lk[LK_THRUST_IN] = t.thrust if t.z is Z.THRUST else math.nan
+            lk[LK_CAPACITY], lk[LK_HOME_D], lk[LK_UNIX_US] = p["BATT_CAPACITY"], fw.home_ned[2], fw.unix_epoch_us
+            o = fw.origin
+            lk[LK_ORIGIN], lk[LK_ORIGIN + 1], lk[LK_ORIGIN + 2] = o.lat_deg, o.lon_deg, o.alt_amsl
+            lk[LK_PWM_MIN], lk[LK_PWM_MAX] = p["MOT_PWM_MIN"], p["MOT_PWM_MAX"]
             key = (fw.rc.pwm, p.version)          # (the channels change with a new frame or a parameter)
             if self._rcin_key is None or key[0] is not self._rcin_key[0] or key[1] != self._rcin_key[1]:
                 self._rcin_key = key
-                self._rcin = tuple(max(0, min(65535, fw.rc.channel_pwm(p, ch))) for ch in range(1, 15))
-            out.append(("RCIN", now, *self._rcin))
-        if mask & MASK_RCOUT:
-            a = LR_ACT
-            out.append(("RCOU", now, *fw.output_pwm((row[a], row[a + 1], row[a + 2], row[a + 3]))[:14]))
-        if out:
-            self._write_all(out)
+                self._rcin = [max(0, min(65535, fw.rc.channel_pwm(p, ch))) for ch in range(1, 15)]
+            lk[LK_RCIN:LK_RCIN + 14] = self._rcin
+            lk[LK_SERVO:LK_SERVO + 10] = fw.output_pwm((0.0, 0.0, 0.0, 0.0))[4:14]
+            sc = pk.scratch
+            size = fw.fast.log_pack(rows, n, lk, _TEN_HZ_RECORDS, _TEN_HZ_FIELDS, pk.values, pk.out, pk.ends,
+                                    sc.f32, sc.b32, sc.f64, sc.b64)
+            if size:
+                data, ends = pk.out[:size].data, pk.ends       # (a memoryview: no copy)
+                self.records_written += int(lk[LK_WRITTEN])
+                self._erased = False
+            self.records_dropped += int(lk[LK_DROPPED])
+        begin = 0
+        for r in range(n):
+            end = int(ends[r]) if ends is not None else 0
+            now = int(rows[r][LR_TIME])
+            if now - self._last_flush_us >= FLUSH_US or len(self._buf) + end - begin >= FLUSH_BYTES:
+                self._buf += data[begin:end]
+                begin = end
+                self.flush(fw, now)
+        self._buf += data[begin:]
 
-    def _gps_time(self, fw: LoggedVehicle, now: int) -> tuple[int, int]:
-        if not fw.unix_epoch_us:
-            return now // 1000 % WEEK_MS, 0
-        gps_ms = (fw.unix_epoch_us + now) // 1000 - GPS_EPOCH_UNIX_S * 1000 + GPS_LEAP_S * 1000
-        return gps_ms % WEEK_MS, gps_ms // WEEK_MS

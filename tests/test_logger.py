@@ -235,3 +235,122 @@ def test_the_mode_record_gives_arducopters_reason_for_each_change(tmp_path):
     ((size, _),) = store.logs()
     modes = [(m.Mode, m.Rsn) for m in records(tmp_path, store.read(1, 0, size))["MODE"]]
     assert modes[-3:] == [(16, 2), (4, 2), (6, 10)]
+
+
+def _expected_turn(row: list, lk: list, turn: int) -> bytes:
+    """The records of one turn as ArduCopter's ten_hz_logging_loop writes them, worked out here with struct
+    from the row (the formulas of Copter's Log_Write_*: an oracle for the flight core's packer)."""
+    import math
+    import struct
+
+    from autopilot import logger as lg
+    from autopilot.core import layout as c
+    from autopilot.geo import ned_to_lla
+
+    def deg360(rad):
+        return math.degrees(rad) % 360.0
+
+    e = c.LR_EST
+    now = int(row[c.LR_TIME])
+    roll, pitch, yaw, x, y, z, vx, vy, vz = (row[e], row[e + 1], row[e + 2], row[e + 6], row[e + 7], row[e + 8],
+                                             row[e + 9], row[e + 10], row[e + 11])
+    thrust = lk[c.LK_THRUST_IN]
+    throttle_in = thrust if thrust == thrust else row[c.LR_THROTTLE]
+    lat, lon, alt_amsl = ned_to_lla(lk[c.LK_ORIGIN], lk[c.LK_ORIGIN + 1], lk[c.LK_ORIGIN + 2], x, y, z)
+    unix = int(lk[c.LK_UNIX_US])
+    gps_ms = (unix + now) // 1000 - 315_964_800_000 + 18_000 if unix else now // 1000
+    speed = math.hypot(vx, vy)
+    cap = lk[c.LK_CAPACITY]
+    mah = row[c.LR_BAT + 2]
+    remaining = max(0.0, 1.0 - mah / cap) if cap > 0 else 1.0
+    lo, hi = lk[c.LK_PWM_MIN], lk[c.LK_PWM_MAX]
+
+    def sat16(v):
+        return 0 if v != v else -32768 if v <= -32768 else 32767 if v >= 32767 else int(round(v))
+
+    recs = {
+        "ATT": lambda: (now, math.degrees(row[c.LR_LEAN_T]), math.degrees(roll), math.degrees(row[c.LR_LEAN_T + 1]),
+                math.degrees(pitch), deg360(row[c.LR_YAW_T]), deg360(yaw), 3),
+        "CTUN": lambda: (now, throttle_in, row[c.LR_THROTTLE_OUT] - max(0.0, throttle_in), row[c.LR_THROTTLE_OUT],
+                 row[c.LR_HOVER], -row[c.LR_POS_T_D], -z, int(round(-z * 100)), 0.0, 0.0, 0.0,
+                 sat16(-row[c.LR_VEL_T_D] * 100), sat16(-vz * 100)),
+        "POS": lambda: (now, int(round(lat * 1e7)), int(round(lon * 1e7)), alt_amsl, lk[c.LK_HOME_D] - z, -z),
+        "GPS": lambda: (now, 0, 3, gps_ms % 604_800_000, gps_ms // 604_800_000 if unix else 0, 10, 121, int(round(lat * 1e7)),
+                int(round(lon * 1e7)), int(round(alt_amsl * 100)), speed,
+                deg360(math.atan2(vy, vx)) if speed > 0.2 else 0.0, vz, 0.0, 1),
+        "IMU": lambda: (now, 0, row[e + 3], row[e + 4], row[e + 5], row[c.LR_ACCEL_FRD], row[c.LR_ACCEL_FRD + 1],
+                row[c.LR_ACCEL_FRD + 2], 0, 0, 25.0, 1, 1, 400, 400),
+        "BAT": lambda: (now, 0, row[c.LR_BAT], row[c.LR_BAT], row[c.LR_BAT + 1], mah, row[c.LR_BAT + 3], 0,
+                max(0, min(100, int(round(remaining * 100))))),
+        "RCIN": lambda: (now, *(int(v) for v in lk[c.LK_RCIN:c.LK_RCIN + 14])),
+        "RCOU": lambda: (now, *(int(round(lo + (hi - lo) * row[c.LR_ACT + i])) for i in range(4)),
+                 *(int(v) for v in lk[c.LK_SERVO:c.LK_SERVO + 10])),
+    }
+    out = b""
+    for name in ("ATT", "CTUN", "POS", "GPS", "IMU", "BAT", "RCIN", "RCOU"):
+        if name == "GPS" and turn % 2:
+            continue
+        if not int(lk[c.LK_MASK]) & lg._TEN_HZ_MASKS[name]:
+            continue
+        r = lg._RECORDS[name]
+        try:
+            out += r.prefix + r.struct.pack(*recs[name]())
+        except (struct.error, OverflowError, ValueError):
+            pass                                         # (a value its field cannot hold: the record dropped)
+    return out
+
+
+@pytest.mark.parametrize("compiled", [False, True])
+def test_the_ten_hz_records_are_packed_as_struct_packs_arducopters_formulas(compiled):
+    """The flight core's packer of the 10 Hz records (autopilot.core.logrows.log_pack), plain and compiled,
+    against the records worked out with struct: random rows, every bitmask bit, with and without a clock,
+    a thrust-only throttle, and rows a field cannot hold (a runaway altitude, NaN) dropping only their record."""
+    import random
+
+    import numpy as np
+
+    from autopilot import logger as lg
+    from autopilot.core import layout as c
+    from autopilot.core.logrows import log_pack
+    from sitl.core import flightcore, jit
+
+    pack = log_pack
+    if compiled:
+        jit.start_compiling(wait=True)
+        pack = flightcore.compiled.get("log_pack")
+        if pack is None:
+            pytest.fail("numba is a dependency: the compiled log_pack must be there")
+    rng = random.Random(3)
+    pk = lg._Packing()
+    dropped_somewhere = False
+    for trial in range(40):
+        n = rng.randint(1, 6)
+        rows = np.zeros((n, c.LOGROW_LEN))
+        for r in range(n):
+            rows[r] = [rng.uniform(-3.0, 3.0) for _ in range(c.LOGROW_LEN)]
+            rows[r, c.LR_TIME] = float(rng.randint(0, 10**10))
+            rows[r, c.LR_EST + 6:c.LR_EST + 9] = [rng.uniform(-5e3, 5e3) for _ in range(3)]
+            rows[r, c.LR_ACT:c.LR_ACT + 4] = [rng.uniform(0.0, 1.0) for _ in range(4)]
+            rows[r, c.LR_BAT:c.LR_BAT + 4] = [rng.uniform(10, 17), rng.uniform(0, 60), rng.uniform(0, 6000), 50.0]
+        if trial % 5 == 4:
+            rows[0, c.LR_EST + 8] = -3e7 if trial % 2 else float("nan")    # beyond CTUN's BAlt, or NaN
+            dropped_somewhere = True
+        lk = pk.lk
+        lk[:] = 0.0
+        lk[c.LK_MASK] = rng.choice([0xFFFF, 0, 1 << 2, rng.randint(0, 0x7FF)])
+        lk[c.LK_TICK] = rng.randint(1, 1000)
+        lk[c.LK_THRUST_IN] = float("nan") if trial % 3 else rng.uniform(0, 1)
+        lk[c.LK_CAPACITY] = rng.choice([0.0, 5000.0])
+        lk[c.LK_HOME_D] = rng.uniform(-5, 5)
+        lk[c.LK_UNIX_US] = 0.0 if trial % 4 == 1 else float(1_798_000_000_000_000 + rng.randint(0, 10**12))
+        lk[c.LK_ORIGIN:c.LK_ORIGIN + 3] = [rng.uniform(-60, 60), rng.uniform(-179, 179), rng.uniform(0, 500)]
+        lk[c.LK_PWM_MIN], lk[c.LK_PWM_MAX] = 1000.0, 2000.0
+        lk[c.LK_RCIN:c.LK_RCIN + 14] = [rng.randint(0, 2200) for _ in range(14)]
+        lk[c.LK_SERVO:c.LK_SERVO + 10] = [rng.randint(0, 2200) for _ in range(10)]
+        expected = b"".join(_expected_turn(list(rows[r]), list(lk), int(lk[c.LK_TICK]) + r) for r in range(n))
+        sc = pk.scratch
+        size = pack(rows if compiled else [list(row) for row in rows], n, lk, lg._TEN_HZ_RECORDS, lg._TEN_HZ_FIELDS,
+                    pk.values, pk.out, pk.ends, sc.f32, sc.b32, sc.f64, sc.b64)
+        assert bytes(pk.out[:size]) == expected, trial
+        assert int(pk.ends[n - 1]) == size
+    assert dropped_somewhere

@@ -5,14 +5,15 @@ import random
 import numpy as np
 import pytest
 
+from autopilot import fields
 from autopilot.mavlink import streamed, wire
 from autopilot.mavlink.codec import mavlink
 from sitl.core import flightcore, jit
 
 #: each type code's range of values
-_RANGES = {wire.T_U8: (0, 255), wire.T_I8: (-128, 127), wire.T_U16: (0, 65535), wire.T_I16: (-32768, 32767),
-           wire.T_U32: (0, 2**32 - 1), wire.T_I32: (-2**31, 2**31 - 1), wire.T_U64: (0, 2**53),
-           wire.T_I64: (-2**53, 2**53)}
+_RANGES = {fields.T_U8: (0, 255), fields.T_I8: (-128, 127), fields.T_U16: (0, 65535), fields.T_I16: (-32768, 32767),
+           fields.T_U32: (0, 2**32 - 1), fields.T_I32: (-2**31, 2**31 - 1), fields.T_U64: (0, 2**53),
+           fields.T_I64: (-2**53, 2**53)}
 
 
 def _values(m: int, rng: random.Random, zeros: bool) -> tuple[list[float], list]:
@@ -22,13 +23,13 @@ def _values(m: int, rng: random.Random, zeros: bool) -> tuple[list[float], list]
     args: list = []
     first = int(streamed.MESSAGES[m, wire.M_FIELD0])
     for i in range(int(streamed.MESSAGES[m, wire.M_FIELDS])):
-        code, count = int(streamed.FIELDS[first + i, wire.FD_TYPE]), int(streamed.FIELDS[first + i, wire.FD_COUNT])
+        code, count = int(streamed.FIELDS[first + i, fields.FD_TYPE]), int(streamed.FIELDS[first + i, fields.FD_COUNT])
         items = []
         for _ in range(count):
             if zeros and rng.random() < 0.8:
                 x: float = 0
-            elif code in (wire.T_F32, wire.T_F64):
-                x = float(np.float32(rng.uniform(-1e4, 1e4))) if code == wire.T_F32 else rng.uniform(-1e9, 1e9)
+            elif code in (fields.T_F32, fields.T_F64):
+                x = float(np.float32(rng.uniform(-1e4, 1e4))) if code == fields.T_F32 else rng.uniform(-1e9, 1e9)
             else:
                 x = rng.randint(*_RANGES[code])
             items.append(x)
@@ -52,7 +53,7 @@ def test_every_streamed_message_packs_as_pymavlink_packs_it(compiled):
         if pack is None:
             pytest.fail("numba is a dependency: the compiled pack_frame must be there")
     rng = random.Random(7)
-    scratch = wire.Scratch()
+    scratch = fields.Scratch()
     out = np.zeros(2 * wire.MAX_FRAME, dtype=np.uint8)
     checked = 0
     for m, name in enumerate(streamed.NAMES):
@@ -70,7 +71,7 @@ def test_every_streamed_message_packs_as_pymavlink_packs_it(compiled):
 def test_a_signed_frame_leaves_room_for_its_signature_over_the_same_bytes():
     """Signed: the incompat flag set, the checksum over that header, 13 bytes left for the link layer."""
     rng = random.Random(3)
-    scratch = wire.Scratch()
+    scratch = fields.Scratch()
     out = np.zeros(wire.MAX_FRAME, dtype=np.uint8)
     m = streamed.ATTITUDE
     flat, args = _values(m, rng, zeros=False)

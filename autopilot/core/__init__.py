@@ -344,6 +344,7 @@ from autopilot.core.layout import (
 )
 from autopilot.core.logrows import (
     log_full,
+    log_pack,
     log_row,
     log_turn,
 )
@@ -406,6 +407,7 @@ __all__ = [
     "G_LOG_DIV",
     "G_LOG_WATCH",
     "log_full",
+    "log_pack",
     "log_row",
     "log_turn",
     "auto_disarm",

@@ -158,6 +158,14 @@ def battery_levels(f: Floats, g: Floats, dt: float) -> int:
     return BATT_OK
 
 
+def remaining_fraction(consumed_mah: float, capacity_mah: float) -> float:
+    """The charge left of BATT_CAPACITY (1 without one), never below 0."""
+    if capacity_mah <= 0.0:
+        return 1.0
+    left = 1.0 - consumed_mah / capacity_mah
+    return left if left > 0.0 else 0.0
+
+
 def battery_monitor(f: Floats, g: Floats, dt: float) -> int:
     """The battery monitor's turn: :func:`battery_read`, then :func:`battery_levels` (its answer)."""
     battery_read(f, dt)
@@ -230,5 +238,5 @@ def checks_due(f: Floats, g: Floats, tick: int) -> bool:
 
 
 #: the functions of this module compiled into the flight core, callees first
-COMPILED = (crash_check, battery_read, battery_levels, battery_monitor, auto_disarm, ekf_over_threshold, filter_has_position, root, vehicle_task,
+COMPILED = (crash_check, battery_read, battery_levels, remaining_fraction, battery_monitor, auto_disarm, ekf_over_threshold, filter_has_position, root, vehicle_task,
             checks_due)

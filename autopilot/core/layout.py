@@ -108,6 +108,21 @@ LR_BAT = LOGROW.field("LR_BAT", 4)           # the battery monitor: voltage, cur
 LR_POS_T_D, LR_YAW_T = LOGROW.fields_of("LR_POS_T_D", "LR_YAW_T")   # the position target down [m], heading [rad]
 LOGROW_LEN = LOGROW.size
 LOG_ROWS = 64                                # rows one run of the flight core records at most (formatted after it)
+#: what the 10 Hz records read beside their rows (the logger fills it before it packs them: autopilot.core.logrows)
+LOGPACK = Layout("what the 10 Hz log records read beside their rows")
+LK_MASK, LK_TICK, LK_THRUST_IN = LOGPACK.fields_of("LK_MASK", "LK_TICK", "LK_THRUST_IN")   # LOG_BITMASK; the first row's turn; NaN: none
+LK_CAPACITY, LK_HOME_D, LK_UNIX_US = LOGPACK.fields_of("LK_CAPACITY", "LK_HOME_D", "LK_UNIX_US")   # [mAh]; home down [m]; RTC at boot
+LK_ORIGIN = LOGPACK.field("LK_ORIGIN", 3)    # the EKF origin: lat, lon [deg], alt AMSL [m]
+LK_PWM_MIN, LK_PWM_MAX = LOGPACK.fields_of("LK_PWM_MIN", "LK_PWM_MAX")   # MOT_PWM_MIN, MOT_PWM_MAX [us]
+LK_RCIN = LOGPACK.field("LK_RCIN", 14)       # what RC channels 1-14 read [us]
+LK_SERVO = LOGPACK.field("LK_SERVO", 10)     # outputs 5-14 as DO_SET_SERVO left them [us]
+LK_WRITTEN, LK_DROPPED = LOGPACK.fields_of("LK_WRITTEN", "LK_DROPPED")   # out: records packed, dropped (a misfit)
+LOGPACK_LEN = LOGPACK.size
+#: a row of the 10 Hz records' table (one per record, in the order a turn writes them)
+LOGREC = Layout("a row of the 10 Hz log records' table")
+LRC_TYPE, LRC_FIELD0, LRC_FIELDS, LRC_MASK, LRC_SIZE = LOGREC.fields_of(
+    "LRC_TYPE", "LRC_FIELD0", "LRC_FIELDS", "LRC_MASK", "LRC_SIZE")   # type id; its fields' rows; LOG_BITMASK bit; bytes
+LOGREC_LEN = LOGREC.size
 
 # --- f: the state ---------------------------------------------------------------------------------------
 F = Layout("the flight core's state f")

@@ -36,6 +36,7 @@ from autopilot.core.layout import (
     Floats,
 )
 from autopilot.core.logrows import COMPILED as LOGROWS_COMPILED
+from autopilot.core.logrows import log_pack
 from autopilot.core.motors import COMPILED as MOTORS_COMPILED
 from autopilot.core.navfilter import COMPILED as NAVFILTER_COMPILED
 from autopilot.core.navfilter import estimate
@@ -84,7 +85,7 @@ COMPILED = (wrap_pi, limit, slew, sqrt_controller, lowpass_alpha, pid_update, pi
 
 #: what the firmware's tasks call of the flight core (FastLoop attributes: plain, or compiled)
 FAST_FUNCTIONS = ("estimate", "position_xy", "altitude", "attitude", "rate", "crash_check", "battery_monitor",
-                  "auto_disarm")
+                  "auto_disarm", "log_pack")
 
 
 class FastLoop:
@@ -103,6 +104,7 @@ class FastLoop:
         self.estimate, self.position_xy, self.altitude = estimate, position_xy, altitude
         self.attitude, self.rate = attitude, rate
         self.crash_check, self.battery_monitor, self.auto_disarm = crash_check, battery_monitor, auto_disarm
+        self.log_pack = log_pack
         self.compiled = False
         self._readings = None
 

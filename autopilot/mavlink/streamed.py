@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from autopilot import fields
 from autopilot.core import layout as c
 from autopilot.fields import saturate
 from autopilot.geo import ned_to_lla
@@ -342,8 +343,8 @@ def message_of(m: int, values: Any) -> Message:
     k = 0
     first = int(MESSAGES[m, wire.M_FIELD0])
     for i in range(int(MESSAGES[m, wire.M_FIELDS])):
-        code, count = int(FIELDS[first + i, wire.FD_TYPE]), int(FIELDS[first + i, wire.FD_COUNT])
-        part = [float(x) if code in (wire.T_F32, wire.T_F64) else int(x) for x in values[k:k + count]]
+        code, count = int(FIELDS[first + i, fields.FD_TYPE]), int(FIELDS[first + i, fields.FD_COUNT])
+        part = [float(x) if code in (fields.T_F32, fields.T_F64) else int(x) for x in values[k:k + count]]
         args.append(part if count > 1 else part[0])
         k += count
     return cls(*args)
@@ -360,7 +361,7 @@ class StreamTables:
         self.values = np.zeros((N_STREAMED, MAX_VALUES))
         self.built = np.zeros(N_STREAMED, dtype=np.int64)
         self.messages, self.fields = MESSAGES, FIELDS
-        self.scratch = wire.Scratch()
+        self.scratch = fields.Scratch()
         self._allocate(channels)
 
     chan: np.ndarray

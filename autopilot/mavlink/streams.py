@@ -174,7 +174,7 @@ class StreamState:
             return []
         next_due = self._next_due
         due = [(t, msgid) for msgid, t in next_due.items() if t <= now_us]
-        if self.per_tick:
+        if self.per_tick and len(due) + streamed.N_STREAMED > self.per_tick:    # (else the cap cannot bind)
             sched = self.tables.sched[self.row]
             waiting = [(int(sched[streamed.SC_NEXT, m]), int(streamed.MESSAGES[m, M_ID]))
                        for m in range(streamed.N_STREAMED)

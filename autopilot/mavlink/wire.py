@@ -16,11 +16,11 @@ message.
 
 from __future__ import annotations
 
-import re
 from typing import Any
 
 import numpy as np
 
+from autopilot.fields import FIELD_ROW, T_CHAR, pack_values, struct_fields
 from autopilot.layout import Layout
 from autopilot.mavlink.codec import mavlink
 
@@ -32,18 +32,10 @@ SIGNED = 0x01                    # MAVLINK_IFLAG_SIGNED
 MAX_PAYLOAD = 255
 MAX_FRAME = HEADER_LEN + MAX_PAYLOAD + CHECKSUM_LEN + SIGNATURE_LEN
 
-#: field type codes (the struct format characters pymavlink uses)
-T_U8, T_I8, T_U16, T_I16, T_U32, T_I32, T_U64, T_I64, T_F32, T_F64, T_CHAR = range(11)
-_CODES = {"B": (T_U8, 1), "b": (T_I8, 1), "H": (T_U16, 2), "h": (T_I16, 2), "I": (T_U32, 4), "i": (T_I32, 4),
-          "Q": (T_U64, 8), "q": (T_I64, 8), "f": (T_F32, 4), "d": (T_F64, 8), "s": (T_CHAR, 1), "c": (T_CHAR, 1)}
-
 #: a message's row of the message table
 MESSAGE_ROW = Layout("a row of the message table")
 M_ID, M_CRC_EXTRA, M_FIELD0, M_FIELDS, M_VALUES, M_PAYLOAD = MESSAGE_ROW.fields_of(
     "M_ID", "M_CRC_EXTRA", "M_FIELD0", "M_FIELDS", "M_VALUES", "M_PAYLOAD")   # first field's row, counts, size
-#: a field's row of the field table
-FIELD_ROW = Layout("a row of the field table")
-FD_TYPE, FD_COUNT, FD_OFFSET = FIELD_ROW.fields_of("FD_TYPE", "FD_COUNT", "FD_OFFSET")
 
 
 def message_class(name: str) -> Any:
@@ -58,14 +50,7 @@ def message_table(names: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
     rows: list[list[int]] = []
     for m, name in enumerate(names):
         cls = message_class(name)
-        codes = re.findall(r"(\d*)([a-zA-Z])", cls.unpacker.format)      # wire order
-        wire = []
-        offset = 0
-        for count_text, char in codes:
-            code, size = _CODES[char]
-            count = int(count_text or 1)
-            wire.append((code, count, offset))
-            offset += size * count
+        wire, offset = struct_fields(cls.unpacker.format)      # wire order
         if offset != cls.unpacker.size:
             raise ValueError(f"{name}: the wire layout read from pymavlink does not add up")
         orders = list(cls.orders)          # declaration index -> wire index
@@ -94,12 +79,6 @@ def crc_accumulate(b: int, crc: int) -> int:
     return ((crc >> 8) ^ (tmp << 8) ^ (tmp << 3) ^ (tmp >> 4)) & 0xFFFF
 
 
-def _put_int(out: Any, at: int, value: int, size: int) -> None:
-    """``value`` as ``size`` little-endian bytes (two's complement) from ``out[at]``."""
-    for k in range(size):
-        out[at + k] = (value >> (8 * k)) & 0xFF
-
-
 def pack_frame(out: Any, pos: int, messages: Any, fields: Any, m: int, values: Any, seq: int, sysid: int,
                compid: int, signed: bool, scratch32: Any, bytes32: Any, scratch64: Any, bytes64: Any) -> int:
     """Message ``m`` of the tables (its values in ``values``) as a MAVLink 2 frame from ``out[pos]``; returns
@@ -110,30 +89,8 @@ def pack_frame(out: Any, pos: int, messages: Any, fields: Any, m: int, values: A
     size = int(messages[m, M_PAYLOAD])
     for k in range(size):
         out[payload + k] = 0
-    v = 0
-    first = int(messages[m, M_FIELD0])
-    for i in range(int(messages[m, M_FIELDS])):
-        row = first + i
-        code, count, at = int(fields[row, FD_TYPE]), int(fields[row, FD_COUNT]), int(fields[row, FD_OFFSET])
-        for c in range(count):
-            x = values[v]
-            v += 1
-            if code == T_F32:
-                scratch32[0] = x
-                for k in range(4):
-                    out[payload + at + 4 * c + k] = bytes32[k]
-            elif code == T_F64:
-                scratch64[0] = x
-                for k in range(8):
-                    out[payload + at + 8 * c + k] = bytes64[k]
-            elif code == T_U8 or code == T_I8:
-                _put_int(out, payload + at + c, int(x), 1)
-            elif code == T_U16 or code == T_I16:
-                _put_int(out, payload + at + 2 * c, int(x), 2)
-            elif code == T_U32 or code == T_I32:
-                _put_int(out, payload + at + 4 * c, int(x), 4)
-            else:
-                _put_int(out, payload + at + 8 * c, int(x), 8)
+    pack_values(out, payload, fields, int(messages[m, M_FIELD0]), int(messages[m, M_FIELDS]), values, scratch32,
+                bytes32, scratch64, bytes64)
     length = size
     while length > 1 and out[payload + length - 1] == 0:     # MAVLink 2 drops trailing zeros (keeps one byte)
         length -= 1
@@ -164,14 +121,4 @@ def pack_frame(out: Any, pos: int, messages: Any, fields: Any, m: int, values: A
 
 
 #: the functions of this module compiled into the flight core, callees before callers
-COMPILED = (crc_accumulate, _put_int, pack_frame)
-
-
-class Scratch:
-    """The float scratch arrays :func:`pack_frame` converts through."""
-
-    def __init__(self) -> None:
-        self.f32 = np.zeros(1, dtype=np.float32)
-        self.b32 = self.f32.view(np.uint8)
-        self.f64 = np.zeros(1, dtype=np.float64)
-        self.b64 = self.f64.view(np.uint8)
+COMPILED = (crc_accumulate, pack_frame)

@@ -304,7 +304,7 @@ def run_batch(S, K, F, G, RD, U, T, W, WS, NZ, AIR, ok, sat, n, tick0, multiple)
 
 compiled: dict = {}          # name -> compiled function, once ready: run_chunk, sense_estimate and the firmware's
                              # core functions (for autopilot.core.FastLoop.use_compiled)
-_HELPERS = (core.wrap_pi, *dynamics.COMPILED, *battery.COMPILED, sensorkernel.sense, fields.saturate, geo.lon_scale, geo.ned_to_lla,
+_HELPERS = (core.wrap_pi, *dynamics.COMPILED, *battery.COMPILED, sensorkernel.sense, *fields.COMPILED, geo.lon_scale, geo.ned_to_lla,
             rotation.euler_to_quat, rotation.thrust_error_angle, *wire.COMPILED, *streamed.COMPILED,
             atmosphere.isa_pressure, atmosphere.isa_temperature, atmosphere.baro_altitude, sensorkernel.to_body, sensorkernel.ubx_integer,
             sensorkernel.sense_sensors,
@@ -317,7 +317,9 @@ FAST_SIGNATURES = {"estimate": "boolean(float64[::1], float64[::1], float64[::1]
                    **{name: "void(float64[::1], float64[::1], float64)"
                       for name in ("position_xy", "altitude", "attitude", "rate")},
                    **{name: "boolean(float64[::1], float64[::1], float64)" for name in ("crash_check", "auto_disarm")},
-                   "battery_monitor": "int64(float64[::1], float64[::1], float64)"}
+                   "battery_monitor": "int64(float64[::1], float64[::1], float64)",
+                   "log_pack": "int64(float64[:, ::1], int64, float64[::1], int64[:, ::1], int64[:, ::1], float64[::1], "
+                               "uint8[::1], int64[::1], float32[::1], uint8[::1], float64[::1], uint8[::1])"}
 assert set(FAST_SIGNATURES) == set(core.FAST_FUNCTIONS)
 #: the streamed telemetry's packer, which the firmware calls itself for a period it runs through its objects
 PACK_SIGNATURE = ("boolean(int64, float64[::1], float64[::1], float64[::1], int64[:, ::1], int64[:, :, ::1], "
