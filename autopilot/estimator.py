@@ -16,7 +16,22 @@ import math
 
 from autopilot import core
 from autopilot.core import GRAVITY
-from autopilot.core.checks import filter_has_position, root
+from autopilot.core.checks import (  # noqa: F401 - the flags' names, as the filter's (tests read them here)
+    EKF_ATTITUDE,
+    EKF_CONST_POS_MODE,
+    EKF_POS_HORIZ_ABS,
+    EKF_POS_HORIZ_REL,
+    EKF_POS_VERT_ABS,
+    EKF_PRED_POS_HORIZ_ABS,
+    EKF_PRED_POS_HORIZ_REL,
+    EKF_UNINITIALIZED,
+    EKF_VELOCITY_HORIZ,
+    EKF_VELOCITY_VERT,
+    SIM_FLAGS,
+    ekf_flags,
+    ekf_variances,
+    filter_has_position,
+)
 from autopilot.geo import Location, global_to_ned
 from autopilot.geomag import earth_field
 from autopilot.hal import GpsFix, SensorReadings, flat_readings
@@ -128,15 +143,6 @@ def configure_filter(fast: core.FastLoop, p: ParamSource, origin: Location) -> N
         g[at] = value
 
 
-# EKF_STATUS_FLAGS (MAVLink), as AP_AHRS's get_filter_status reports them
-EKF_ATTITUDE, EKF_VELOCITY_HORIZ, EKF_VELOCITY_VERT, EKF_POS_HORIZ_REL, EKF_POS_HORIZ_ABS = 1, 2, 4, 8, 16
-EKF_POS_VERT_ABS, EKF_CONST_POS_MODE, EKF_PRED_POS_HORIZ_REL, EKF_PRED_POS_HORIZ_ABS = 32, 128, 256, 512
-EKF_UNINITIALIZED = 1024
-#: what the SIM backend (AHRS_EKF_TYPE 10) reports: converged, GPS in use, no terrain
-SIM_FLAGS = (EKF_ATTITUDE | EKF_VELOCITY_HORIZ | EKF_VELOCITY_VERT | EKF_POS_HORIZ_REL | EKF_POS_HORIZ_ABS
-             | EKF_POS_VERT_ABS | EKF_PRED_POS_HORIZ_REL | EKF_PRED_POS_HORIZ_ABS)
-
-
 class FilterStatus:
     """What the navigation filter says of itself (read from the flight-core state when asked): EKF3's
     filter status flags, its variances (the square roots of the innovation test ratios, as EKF3's
@@ -155,27 +161,7 @@ class FilterStatus:
 
     def flags(self) -> int:
         """EKF_STATUS_FLAGS (EKF3's getFilterStatus)."""
-        if self.simulated:
-            return SIM_FLAGS
-        return self._flags(self.fast.f)
-
-    @staticmethod
-    def _flags(f: core.Floats) -> int:
-        """The flags of the filter's state in ``f``."""
-        if f[core.K_STATE] == 0.0:
-            return EKF_UNINITIALIZED
-        pos_timeout, vel_timeout, hgt_timeout = f[core.K_POS_TIMEOUT], f[core.K_VEL_TIMEOUT], f[core.K_HGT_TIMEOUT]
-        flags = EKF_ATTITUDE
-        aiding = f[core.K_AID] != 0.0
-        if aiding and not (pos_timeout != 0.0 and vel_timeout != 0.0):
-            flags |= EKF_VELOCITY_HORIZ
-        if hgt_timeout == 0.0:
-            flags |= EKF_VELOCITY_VERT | EKF_POS_VERT_ABS
-        if aiding and pos_timeout == 0.0:
-            flags |= EKF_POS_HORIZ_REL | EKF_POS_HORIZ_ABS | EKF_PRED_POS_HORIZ_REL | EKF_PRED_POS_HORIZ_ABS
-        if not aiding:
-            flags |= EKF_CONST_POS_MODE
-        return flags
+        return int(ekf_flags(self.fast.f, self.fast.g))
 
     def has_position(self) -> bool:
         """An absolute horizontal position (ArduCopter's ekf_has_absolute_position)."""
@@ -185,13 +171,8 @@ class FilterStatus:
         """has_position() and variances() from one read of the filter's state (Copter's ekf_check asks both)."""
         if self.simulated:
             return True, 0.0, 0.0, 0.0, 0.0
-        return self._check(self.fast.f)
-
-    @classmethod
-    def _check(cls, f: core.Floats) -> tuple[bool, float, float, float, float]:
-        """:meth:`check` of the filter's state in ``f``."""
-        return (bool(filter_has_position(f)), float(root(f[core.K_TR_VEL])), float(root(f[core.K_TR_POS])),
-                float(root(f[core.K_TR_HGT])), float(root(f[core.K_TR_MAG])))
+        vel, pos, hgt, mag = ekf_variances(self.fast.f, self.fast.g)
+        return bool(filter_has_position(self.fast.f)), float(vel), float(pos), float(hgt), float(mag)
 
     def variances(self) -> tuple[float, float, float, float]:
         """Velocity, horizontal position, height and compass variances (normalised innovations)."""
@@ -248,8 +229,7 @@ class FilterStatus:
         f = self.fast.f
         events = (float(f[core.K_EV_ALIGNED]), float(f[core.K_EV_GPS]), float(f[core.K_EV_NO_AID]),
                   float(f[core.K_EV_RESET]))
-        check = (True, 0.0, 0.0, 0.0, 0.0) if self.simulated else self._check(f)
-        return events, check
+        return events, self.check()
 
     def events(self) -> tuple[int, int, int, int]:
         """How often the filter has aligned, started using the GPS, stopped aiding, reset its position."""

@@ -36,6 +36,7 @@ from autopilot.copter.parameters import SavedState
 from autopilot.copter.switches import ModeSwitch
 from autopilot.copter.vehicle_checks import VehicleChecks
 from autopilot.copter.wake import TELEMETRY_ENTRIES, WakeTable
+from autopilot.core.checks import ekf_ready
 from autopilot.estimator import Estimator, configure_filter
 from autopilot.fence import Fence
 from autopilot.follow import FollowTarget
@@ -268,8 +269,8 @@ class Firmware:
         version = self.params.version
         if self._ekf_ready == version:
             return True
-        ready = (self.est.valid and self.est.status.initialised()
-                 and self.time_us >= self.params["SIM_EKF_DELAY"] * 1e6)
+        fast = self.fast
+        ready = bool(ekf_ready(fast.f, fast.g, self.est.valid, self.params["SIM_EKF_DELAY"] * 1e6, self.time_us))
         self._ekf_ready = version if ready else -1
         return ready
 

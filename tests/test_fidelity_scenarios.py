@@ -8,7 +8,7 @@ import pytest
 
 from autopilot.estimator import EKF_CONST_POS_MODE, EKF_POS_HORIZ_ABS
 from autopilot.geo import LAT_M_PER_DEG
-from autopilot.mavlink import telemetry
+from autopilot.mavlink import streamed, telemetry
 from autopilot.modes.numbers import ModeNumber
 from sitl.app.harness import Harness
 
@@ -320,7 +320,7 @@ def test_a_disabled_barometer_is_unhealthy_after_half_a_second_and_refuses_armin
     fw = h.firmware
     while not fw.ekf_ready:
         h.step()
-    baro = telemetry.S_BARO
+    baro = streamed.S_BARO
     assert telemetry.msg_SYS_STATUS(fw).onboard_control_sensors_health & baro
     h.params.set("SIM_BARO_DISABLE", 1)
     h.run_for(0.4)

@@ -255,7 +255,7 @@ def test_streams_fall_due_on_their_intervals_grid_whenever_they_start():
     """The first message goes when it is due, the next ones on multiples of the interval since boot: the
     streams of channels opened at different times fall due together (and with the 10 Hz tasks)."""
     from autopilot.mavlink.streams import StreamState
-    sys_status = mavlink.MAVLINK_MSG_ID_SYS_STATUS          # (built in Python: StreamState.due gives it)
+    sys_status = mavlink.MAVLINK_MSG_ID_AUTOPILOT_VERSION   # (built in Python: StreamState.due gives it)
     early = StreamState({sys_status: 250_000}, now_us=0)
     late = StreamState({sys_status: 250_000}, now_us=1_235_000)
     sent = {"early": [], "late": []}

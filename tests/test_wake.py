@@ -194,13 +194,13 @@ def _workload(seed: int):
            (9_500, mavlink.MAVLink_rc_channels_override_message(1, 1, 1500, 1500, 1500, 1500, 1700, 0, 0, 0))]
     t = 10_000
     names = [n for n, _ in HIGH_RATE if n not in ("RC_CHANNELS", "SERVO_OUTPUT_RAW")] + [
-        "SYS_STATUS", "GPS_RAW_INT", "AHRS2", "EKF_STATUS_REPORT"]      # (RC_CHANNELS shows every input: kept)
+        "SYS_STATUS", "GPS_RAW_INT", "AHRS2", "EKF_STATUS_REPORT", "AUTOPILOT_VERSION"]   # (RC_CHANNELS shows every input: kept)
     while t < 24_000:
         t += rnd.choice((1, 3, 7, 20, 55, 130, 400))
         kind = rnd.random()
         if kind < 0.2:
             name = rnd.choice(names)
-            python_built = name in ("SYS_STATUS", "EKF_STATUS_REPORT")      # (their rounds would hide the others')
+            python_built = name == "AUTOPILOT_VERSION"      # (its rounds would hide the others')
             msg = mavlink.MAVLink_command_long_message(1, 1, mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, 0,
                                                        getattr(mavlink, f"MAVLINK_MSG_ID_{name}"),
                                                        rnd.choice((100000, 333333, -1) if python_built else
@@ -354,3 +354,51 @@ def test_woken_every_period_or_by_the_table_the_same_flight_to_the_bit(seed, key
     assert every[6] and len(every[6][-1][0]) > 50_000         # (and logged)
     if plan == "failsafes":
         assert any(text.startswith("Battery 1 is low") for _, _, text in every[3])
+
+
+def _disarmed_sys_status(every_period: bool) -> list[tuple[int, int]]:
+    """A vehicle on the ground in GUIDED, disarmed, SYS_STATUS at 20 Hz, its barometer switched off a second
+    into the capture (unhealthy half a second later, inside a run of the flight core: AP_Baro's timeout), on
+    again later: each SYS_STATUS's (time, PREARM bit)."""
+    jit.start_compiling(wait=True)
+    h = Harness(seed=11)
+    fw = h.firmware
+    ground = Ground(h)
+    h.run_for(2.0)
+    assert fw.set_mode(4)[0]
+    ground.interval("SYS_STATUS", 50_000)
+    while fw.prearm_failure() is not None:
+        h.run_for(0.5)
+    decoder = mavlink.MAVLink(None)
+    out = []
+    start, resume = h.time_us, False
+    ground.link.drain()
+    switches = {1_000_000: 0, 3_000_000: 1}
+    while h.time_us < start + 5_000_000:
+        for at, on in list(switches.items()):
+            if h.time_us - start >= at:
+                fw.params.update({"SIM_BARO_DISABLE": 1 - on})
+                del switches[at]
+        if every_period:
+            h.advance(1)
+        else:
+            upto = min([start + at for at in switches] + [start + 5_000_000])
+            h.advance(max(1, min(MAX_CHUNK, (upto - h.time_us) // h.period_us)), resume=resume)
+            resume = True
+        for data in ground.link.drain():
+            for msg in decoder.parse_buffer(data) or []:
+                if msg.get_type() == "SYS_STATUS":
+                    out.append((fw.time_us, msg.onboard_control_sensors_health & mavlink.MAV_SYS_STATUS_PREARM_CHECK))
+    return out
+
+
+def test_disarmed_each_sys_status_carries_the_prearm_checks_answer_at_its_period():
+    """Disarmed, SYS_STATUS's PREARM bit is the pre-arm checks' answer at the message's period, though the
+    flight core packs it and the checks read what the core moves (here the barometer's health, lost half a
+    second after its readings stop): woken every period or by the table, the same bits at the same messages (the firmware wakes at
+    each SYS_STATUS to refresh what the core packs it from: GCS._prearm_due_us)."""
+    every = _disarmed_sys_status(True)
+    table = _disarmed_sys_status(False)
+    bits = [bit for _, bit in every]
+    assert len(every) > 90 and bits[0] and bits[-1] and not all(bits)    # (passed, failed, passed again)
+    assert [bit for _, bit in table] == bits

@@ -37,6 +37,7 @@ from autopilot.core.layout import (
     E_ROLL,
     E_YAW,
     E_Z,
+    EKF_TYPE_SIM,
     G_ARMED,
     G_BATT_CAP,
     G_BATT_CRT_MAH,
@@ -51,6 +52,7 @@ from autopilot.core.layout import (
     G_DISARM_ON,
     G_DT_CK,
     G_EKF_THRESH,
+    G_EKF_TYPE,
     G_EKF_WATCH,
     G_EV_SEEN,
     G_HOME_D,
@@ -59,13 +61,16 @@ from autopilot.core.layout import (
     H_ROLL_T,
     K_AID,
     K_EV_ALIGNED,
+    K_HGT_TIMEOUT,
     K_POS_TIMEOUT,
     K_SNS_BATTERY_A,
     K_SNS_BATTERY_V,
     K_STATE,
+    K_TR_HGT,
     K_TR_MAG,
     K_TR_POS,
     K_TR_VEL,
+    K_VEL_TIMEOUT,
     Floats,
 )
 from autopilot.core.pid import lowpass_alpha
@@ -205,6 +210,50 @@ def root(x: float) -> float:
     return math.sqrt(x) if x > 0.0 else 0.0
 
 
+# EKF_STATUS_FLAGS (MAVLink), as AP_AHRS's get_filter_status reports them
+EKF_ATTITUDE, EKF_VELOCITY_HORIZ, EKF_VELOCITY_VERT, EKF_POS_HORIZ_REL, EKF_POS_HORIZ_ABS = 1, 2, 4, 8, 16
+EKF_POS_VERT_ABS, EKF_CONST_POS_MODE, EKF_PRED_POS_HORIZ_REL, EKF_PRED_POS_HORIZ_ABS = 32, 128, 256, 512
+EKF_UNINITIALIZED = 1024
+#: what the SIM backend (AHRS_EKF_TYPE 10) reports: converged, GPS in use, no terrain
+SIM_FLAGS = (EKF_ATTITUDE | EKF_VELOCITY_HORIZ | EKF_VELOCITY_VERT | EKF_POS_HORIZ_REL | EKF_POS_HORIZ_ABS
+             | EKF_POS_VERT_ABS | EKF_PRED_POS_HORIZ_REL | EKF_PRED_POS_HORIZ_ABS)
+
+
+def ekf_flags(f: Floats, g: Floats) -> int:
+    """EKF_STATUS_FLAGS of the filter's state (EKF3's getFilterStatus; the SIM backend's own)."""
+    if g[G_EKF_TYPE] == EKF_TYPE_SIM:
+        return SIM_FLAGS
+    if f[K_STATE] == 0.0:
+        return EKF_UNINITIALIZED
+    pos_timeout, vel_timeout, hgt_timeout = f[K_POS_TIMEOUT], f[K_VEL_TIMEOUT], f[K_HGT_TIMEOUT]
+    flags = EKF_ATTITUDE
+    aiding = f[K_AID] != 0.0
+    if aiding and not (pos_timeout != 0.0 and vel_timeout != 0.0):
+        flags |= EKF_VELOCITY_HORIZ
+    if hgt_timeout == 0.0:
+        flags |= EKF_VELOCITY_VERT | EKF_POS_VERT_ABS
+    if aiding and pos_timeout == 0.0:
+        flags |= EKF_POS_HORIZ_REL | EKF_POS_HORIZ_ABS | EKF_PRED_POS_HORIZ_REL | EKF_PRED_POS_HORIZ_ABS
+    if not aiding:
+        flags |= EKF_CONST_POS_MODE
+    return flags
+
+
+def ekf_variances(f: Floats, g: Floats) -> tuple[float, float, float, float]:
+    """Velocity, horizontal position, height and compass variances (the square roots of the innovation
+    test ratios, as EKF3's getVariances; the SIM backend's none)."""
+    if g[G_EKF_TYPE] == EKF_TYPE_SIM:
+        return 0.0, 0.0, 0.0, 0.0
+    return root(f[K_TR_VEL]), root(f[K_TR_POS]), root(f[K_TR_HGT]), root(f[K_TR_MAG])
+
+
+def ekf_ready(f: Floats, g: Floats, valid: bool, delay_us: float, time_us: float) -> bool:
+    """The estimate has started (``valid``: the firmware took one; the filter aligned, or the SIM backend)
+    and SIM_EKF_DELAY (``delay_us``) has passed at ``time_us``: what the firmware's checks and its telemetry
+    call the EKF ready."""
+    return valid and (g[G_EKF_TYPE] == EKF_TYPE_SIM or f[K_STATE] != 0.0) and time_us >= delay_us
+
+
 def vehicle_task(f: Floats, g: Floats) -> bool:
     """A turn of the vehicle task in a quiet loop period, if the firmware would find nothing to say or do in
     it: the filter's event counts those its messages were told for; ekf_check passing (when ``G_EKF_WATCH``:
@@ -238,5 +287,6 @@ def checks_due(f: Floats, g: Floats, tick: int) -> bool:
 
 
 #: the functions of this module compiled into the flight core, callees first
-COMPILED = (crash_check, battery_read, battery_levels, remaining_fraction, battery_monitor, auto_disarm, ekf_over_threshold, filter_has_position, root, vehicle_task,
+COMPILED = (crash_check, battery_read, battery_levels, remaining_fraction, battery_monitor, auto_disarm, ekf_over_threshold,
+            filter_has_position, root, ekf_flags, ekf_variances, ekf_ready, vehicle_task,
             checks_due)

@@ -37,6 +37,7 @@ from autopilot.mavlink import (
 from autopilot.mavlink.channel import Channel
 from autopilot.mavlink.codec import COMPONENT_ID, Message, mavlink
 from autopilot.mavlink.context import Context
+from autopilot.mavlink.streamed import NEVER_US
 from autopilot.params import ParamReader, Subscription
 from autopilot.ratelimit import TokenBucket
 from autopilot.severity import SEV_ERROR
@@ -74,6 +75,7 @@ class GCS:
         self.channels: list[Channel] = []
         self._next_heartbeat = 0
         self._heartbeat_now = False
+        self._sent_us = -1                       # the loop period the timed sends last ran in [us]
         self._texts: list[tuple[int, str]] = []
         self._text_id = 0
         self.build_errors = 0
@@ -324,11 +326,32 @@ class GCS:
             due = ch.streams.next_due_us
             if due < until:
                 until = due
+        prearm = self._prearm_due_us()
+        return prearm if prearm < until else until
+
+    def _prearm_due_us(self) -> int:
+        """Disarmed, SYS_STATUS's PREARM bit is the pre-arm checks' answer at the message's period, and they read
+        what the flight core moves (the estimate's lean, the battery): the next SYS_STATUS a channel has due
+        after the period the timed sends last ran in, whose round refreshes the firmware's view before the
+        core packs it (:func:`autopilot.mavlink.streamed.sync_view`).  Armed, none: the bit is set."""
+        if self.fw.armed or not self.channels:
+            return NEVER_US
+        m, sched, sent = streamed.SYS_STATUS, self.tables.sched, self._sent_us
+        until = NEVER_US
+        for ch in self.channels:
+            interval = int(sched[ch.row, streamed.SC_INTERVAL, m])
+            if interval > 0:
+                due = int(sched[ch.row, streamed.SC_NEXT, m])
+                if due <= sent:
+                    due = streamed.next_due(due, interval, sent)
+                if due < until:
+                    until = due
         return until
 
     def send(self) -> None:
         fw = self.fw
         now = fw.time_us
+        self._sent_us = now
         self._update_signing()
         if self._texts:
             self._flush_texts()

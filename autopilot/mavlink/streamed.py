@@ -24,6 +24,9 @@ import numpy as np
 
 from autopilot import fields
 from autopilot.core import layout as c
+from autopilot.core.checks import EKF_UNINITIALIZED, ekf_flags, ekf_ready, ekf_variances, remaining_fraction
+from autopilot.core.navfilter import BARO_TIMEOUT_S
+from autopilot.fence import ALT_MAX, ALT_MIN, CIRCLE, POLYGON
 from autopilot.fields import saturate
 from autopilot.geo import ned_to_lla
 from autopilot.hal import R_ACCEL, R_PITCH, R_POS, R_RATE, R_ROLL, R_YAW
@@ -47,6 +50,10 @@ STREAMED = Layout("the flight core's streamed messages")
     "SERVO_OUTPUT_RAW", "HIGHRES_IMU", "RAW_IMU", "SCALED_IMU", "SCALED_PRESSURE", "RC_CHANNELS", "RC_CHANNELS_RAW",
     "POSITION_TARGET_LOCAL_NED", "POSITION_TARGET_GLOBAL_INT", "NAV_CONTROLLER_OUTPUT", "SYSTEM_TIME", "AHRS2",
     "SIMSTATE", "VIBRATION", "POWER_STATUS", "MEMINFO", "HOME_POSITION")
+(SYS_STATUS, EXTENDED_SYS_STATE, MISSION_CURRENT, FENCE_STATUS, BATTERY_STATUS, EKF_STATUS_REPORT,
+ TERRAIN_REPORT) = STREAMED.fields_of(
+    "SYS_STATUS", "EXTENDED_SYS_STATE", "MISSION_CURRENT", "FENCE_STATUS", "BATTERY_STATUS", "EKF_STATUS_REPORT",
+    "TERRAIN_REPORT")
 NAMES = tuple(STREAMED.fields)
 N_STREAMED = STREAMED.size
 MESSAGES, FIELDS = wire.message_table(NAMES)
@@ -68,6 +75,15 @@ V_SERVO = VIEW.field("V_SERVO", 16)          # outputs 1-16 as DO_SET_SERVO left
 V_RC = VIEW.field("V_RC", 18)                # each RC channel's PWM, its override or the receiver's (0: none)
 V_RC_DEFAULT = VIEW.field("V_RC_DEFAULT", 18)   # what a channel without input reads (trim; throttle: its minimum)
 V_RC_PRESENT = VIEW.field("V_RC_PRESENT")    # 1: the receiver sends or an override is active
+V_EST_VALID = VIEW.field("V_EST_VALID")      # 1: the firmware took an estimate (ekf_ready's first condition)
+V_PREARM = VIEW.field("V_PREARM")            # 1: armed, or the pre-arm checks pass (SYS_STATUS's PREARM bit)
+V_FENCE_ENABLED, V_FENCE_ACTS = VIEW.fields_of("V_FENCE_ENABLED", "V_FENCE_ACTS")   # FENCE_ENABLE; it has zones and an action
+V_FENCE_BREACHES, V_FENCE_COUNT, V_FENCE_TIME_US = VIEW.fields_of(
+    "V_FENCE_BREACHES", "V_FENCE_COUNT", "V_FENCE_TIME_US")   # the fences breached (bits), how often, since when
+V_LANDED = VIEW.field("V_LANDED")            # MAV_LANDED_STATE, as the mode says
+V_MISSION = VIEW.field("V_MISSION", 4)       # MISSION_CURRENT's seq, total, mission_state, mission_mode
+V_EKF_DELAY_US = VIEW.field("V_EKF_DELAY_US")   # SIM_EKF_DELAY [us]
+V_BATT_CELLS, V_BATT_CAPACITY = VIEW.fields_of("V_BATT_CELLS", "V_BATT_CAPACITY")   # BATT_CELLS; BATT_CAPACITY [mAh]
 V_PARAMS = VIEW.field("V_PARAMS")            # the parameters' version the view's values were read at (-1: none)
 VIEW_LEN = VIEW.size
 
@@ -95,6 +111,23 @@ ANGLE_MASK = 0b111111                          # a lean-angle target: no positio
 GPS_NO_FIX = int(mavlink.GPS_FIX_TYPE_NO_FIX)
 HIGHRES_FIELDS = 0x1FFF
 MG = 1000.0 / c.GRAVITY
+VTOL_UNDEFINED = int(mavlink.MAV_VTOL_STATE_UNDEFINED)
+# MAV_SYS_STATUS_SENSOR bits
+S_GYRO, S_ACCEL, S_MAG, S_BARO, S_GPS = 1, 2, 4, 8, 32
+S_RATE_CTRL, S_ATT_CTRL, S_YAW_CTRL, S_Z_CTRL, S_XY_CTRL, S_MOTORS = 0x400, 0x800, 0x1000, 0x2000, 0x4000, 0x8000
+S_GEOFENCE, S_AHRS, S_BATTERY, S_PREARM = 0x100000, 0x200000, 0x2000000, 0x10000000
+SENSORS_PRESENT = (S_GYRO | S_ACCEL | S_MAG | S_BARO | S_GPS | S_RATE_CTRL | S_ATT_CTRL | S_YAW_CTRL | S_Z_CTRL
+                   | S_XY_CTRL | S_MOTORS | S_GEOFENCE | S_AHRS | S_BATTERY | S_PREARM)
+SENSORS_ENABLED = SENSORS_PRESENT & ~S_GEOFENCE      # the geofence bits follow the fence
+GPS_3D = int(mavlink.GPS_FIX_TYPE_3D_FIX)
+CHARGE_OK = int(mavlink.MAV_BATTERY_CHARGE_STATE_OK)   # then LOW, CRITICAL: the failsafe level's order
+assert (int(mavlink.MAV_BATTERY_CHARGE_STATE_LOW), int(mavlink.MAV_BATTERY_CHARGE_STATE_CRITICAL)) == (
+    CHARGE_OK + 1, CHARGE_OK + 2)
+BATTERY_FUNCTION_ALL, BATTERY_TYPE_LIPO = int(mavlink.MAV_BATTERY_FUNCTION_ALL), int(mavlink.MAV_BATTERY_TYPE_LIPO)
+BREACH_NONE, BREACH_MINALT = int(mavlink.FENCE_BREACH_NONE), int(mavlink.FENCE_BREACH_MINALT)
+BREACH_MAXALT, BREACH_BOUNDARY = int(mavlink.FENCE_BREACH_MAXALT), int(mavlink.FENCE_BREACH_BOUNDARY)
+MITIGATE_NONE = int(mavlink.FENCE_MITIGATE_NONE)
+TERRAIN_SPACING_M = 100          # AP_Terrain's TERRAIN_SPACING default (the ground: the plane of the EKF origin)
 
 
 def boot_ms(time_us: int) -> int:
@@ -271,6 +304,79 @@ def build_values(m: int, f: Any, g: Any, tv: Any, time_us: int, v: Any) -> int:
     if m == MEMINFO:
         v[0], v[1], v[2] = 0, 65535, 0
         return 3
+    if m == SYS_STATUS or m == BATTERY_STATUS:
+        voltage, current = f[c.CK0 + c.CK_BAT_V], f[c.CK0 + c.CK_BAT_A]
+        level = int(f[c.CK0 + c.CK_BAT_LEVEL])
+        remaining = saturate(remaining_fraction(f[c.CK0 + c.CK_BAT_MAH], tv[V_BATT_CAPACITY]) * 100.0, 8, True)
+        if m == BATTERY_STATUS:
+            count = int(tv[V_BATT_CELLS])
+            # no cells to share it: the pack's voltage in the first, as ArduPilot's default
+            cells = (count if count < 10 else 10) if count >= 1 else 1
+            per_cell = saturate(voltage * 1000.0 / count if count >= 1 else voltage * 1000.0, 16, False)
+            per_cell = per_cell if per_cell < 65534 else 65534
+            v[0], v[1], v[2], v[3] = 0, BATTERY_FUNCTION_ALL, BATTERY_TYPE_LIPO, 32767
+            for i in range(10):
+                v[4 + i] = per_cell if i < cells else 65535
+            v[14], v[15], v[16] = saturate(current * 100.0, 16, True), saturate(f[c.CK0 + c.CK_BAT_MAH], 32, True), -1
+            v[17], v[18], v[19] = remaining, 0, CHARGE_OK + level
+            v[20] = v[21] = v[22] = v[23] = v[24] = v[25] = 0       # voltages_ext, mode, fault_bitmask
+            return 26
+        health = SENSORS_PRESENT & ~S_PREARM
+        enabled = SENSORS_ENABLED
+        if not ekf_ready(f, g, tv[V_EST_VALID] != 0.0, tv[V_EKF_DELAY_US], float(time_us)):
+            health &= ~S_AHRS
+        if not f[c.K_TIME] - f[c.K_BARO_T] <= BARO_TIMEOUT_S:     # (AP_Baro's health: FilterStatus.baro_healthy)
+            health &= ~S_BARO
+        if (f[c.K_GPS_TIME] == 0.0 and f[c.K_GPS_FIX] == 0.0) or int(f[c.K_GPS_FIX]) < GPS_3D:
+            health &= ~S_GPS
+        if tv[V_PREARM] != 0.0:       # (AP_Arming_Copter::run_pre_arm_checks passes when armed)
+            health |= S_PREARM
+        # geofence: always present (as MAVProxy expects; it reads a missing bit as a breach), enabled when it is
+        # on and acts, unhealthy while breached
+        if tv[V_FENCE_ACTS] != 0.0:
+            enabled |= S_GEOFENCE
+        if tv[V_FENCE_BREACHES] != 0.0:
+            health &= ~S_GEOFENCE
+        if level != 0:
+            health &= ~S_BATTERY
+        v[0], v[1], v[2], v[3] = SENSORS_PRESENT, enabled, health, 150
+        v[4], v[5], v[6] = saturate(voltage * 1000.0, 16, False), saturate(current * 100.0, 16, True), remaining
+        for i in range(7, 16):
+            v[i] = 0                    # drop rate, errors; the extended sensor bits
+        return 16
+    if m == EXTENDED_SYS_STATE:
+        v[0], v[1] = VTOL_UNDEFINED, tv[V_LANDED]
+        return 2
+    if m == MISSION_CURRENT:
+        for i in range(4):
+            v[i] = tv[V_MISSION + i]
+        return 4
+    if m == FENCE_STATUS:
+        if tv[V_FENCE_ENABLED] == 0.0:
+            return 0                    # only while the fence is enabled, as ArduCopter
+        breaches = int(tv[V_FENCE_BREACHES])
+        kind = BREACH_NONE
+        if breaches & ALT_MIN:
+            kind = BREACH_MINALT
+        if breaches & ALT_MAX:
+            kind = BREACH_MAXALT
+        if breaches & (CIRCLE | POLYGON):
+            kind = BREACH_BOUNDARY
+        v[0], v[1], v[2] = 1 if breaches != 0 else 0, tv[V_FENCE_COUNT], kind
+        v[3], v[4] = (int(tv[V_FENCE_TIME_US]) // 1000) & 0xFFFFFFFF, MITIGATE_NONE
+        return 5
+    if m == EKF_STATUS_REPORT:       # the filter's flags and variances (the normalised innovations)
+        ready = ekf_ready(f, g, tv[V_EST_VALID] != 0.0, tv[V_EKF_DELAY_US], float(time_us))
+        v[0] = ekf_flags(f, g) if ready else EKF_UNINITIALIZED
+        v[1], v[2], v[3], v[4] = ekf_variances(f, g)
+        v[5], v[6] = 0.0, 0.0
+        return 7
+    if m == TERRAIN_REPORT:          # the vehicle's height above the flat ground (autopilot.mavlink.terrain)
+        lat, lon, alt = ned_to_lla(g[c.G_ORIGIN], g[c.G_ORIGIN + 1], g[c.G_ORIGIN + 2], f[c.E_X], f[c.E_Y], f[c.E_Z])
+        ground = g[c.G_ORIGIN + 2]
+        v[0], v[1], v[2] = int(round(lat * 1e7)), int(round(lon * 1e7)), TERRAIN_SPACING_M
+        v[3], v[4], v[5], v[6] = ground, alt - ground, 0, 1
+        return 7
     if m == HOME_POSITION:
         v[0], v[1] = int(round(tv[V_HOME] * 1e7)), int(round(tv[V_HOME + 1] * 1e7))
         v[2] = saturate(tv[V_HOME + 2] * 1000.0, 32)
@@ -442,8 +548,19 @@ def sync_view(fw: VehicleView, tv: Any) -> None:
     tv[V_GOAL_VALID] = 0.0 if goal is None else 1.0
     if goal is not None:
         tv[V_GOAL_NED:V_GOAL_NED + 3] = goal
+    tv[V_EST_VALID] = 1.0 if fw.est.valid else 0.0
+    tv[V_PREARM] = 1.0 if fw.armed or fw.prearm_failure() is None else 0.0
+    fence = fw.fence
+    tv[V_FENCE_ENABLED] = 1.0 if fence.enabled else 0.0
+    tv[V_FENCE_ACTS] = 1.0 if fence.enabled and fence.present() and fence.action != 0 else 0.0
+    tv[V_FENCE_BREACHES], tv[V_FENCE_COUNT], tv[V_FENCE_TIME_US] = (fence.breaches, fence.breach_count,
+                                                                    fence.breach_time_us)
+    tv[V_LANDED] = fw.landed_state()
+    tv[V_MISSION:V_MISSION + 4] = mission_current(fw)
     if tv[V_PARAMS] != p.version:              # (what the parameters give, read again when they change)
         tv[V_PARAMS] = p.version
+        tv[V_EKF_DELAY_US] = p["SIM_EKF_DELAY"] * 1e6
+        tv[V_BATT_CELLS], tv[V_BATT_CAPACITY] = p["BATT_CELLS"], p["BATT_CAPACITY"]
         tv[V_PWM_MIN], tv[V_PWM_MAX] = p["MOT_PWM_MIN"], p["MOT_PWM_MAX"]
         throttle = mapped_channel(p, "throttle")
         tv[V_RC_DEFAULT:V_RC_DEFAULT + 18] = [
@@ -452,6 +569,17 @@ def sync_view(fw: VehicleView, tv: Any) -> None:
     rc = fw.rc
     tv[V_RC:V_RC + 18] = rc.pwm
     tv[V_RC_PRESENT] = 1.0 if rc.present(p) else 0.0
+
+
+def mission_current(fw: VehicleView) -> tuple[int, int, int, int]:
+    """MISSION_CURRENT's seq, total, mission_state and mission_mode (1: in AUTO)."""
+    auto = fw.auto
+    total = fw.missions.flight_items()
+    if total == 0:
+        state = int(mavlink.MISSION_STATE_NO_MISSION)
+    else:
+        state = auto.mission_state() if fw.mode is auto else int(mavlink.MISSION_STATE_NOT_STARTED)
+    return fw.missions.current, total, state, int(fw.mode is auto)
 
 
 def new_view() -> np.ndarray:

@@ -305,10 +305,10 @@ def run_batch(S, K, F, G, RD, U, T, W, WS, NZ, AIR, ok, sat, n, tick0, multiple)
 compiled: dict = {}          # name -> compiled function, once ready: run_chunk, sense_estimate and the firmware's
                              # core functions (for autopilot.core.FastLoop.use_compiled)
 _HELPERS = (core.wrap_pi, *dynamics.COMPILED, *battery.COMPILED, sensorkernel.sense, *fields.COMPILED, geo.lon_scale, geo.ned_to_lla,
-            rotation.euler_to_quat, rotation.thrust_error_angle, *wire.COMPILED, *streamed.COMPILED,
+            rotation.euler_to_quat, rotation.thrust_error_angle, *wire.COMPILED,
             atmosphere.isa_pressure, atmosphere.isa_temperature, atmosphere.baro_altitude, sensorkernel.to_body, sensorkernel.ubx_integer,
             sensorkernel.sense_sensors,
-            *core.COMPILED, truth_row, estimate_sensed)
+            *core.COMPILED, *streamed.COMPILED, truth_row, estimate_sensed)   # (the telemetry reads the core's checks)
 EVENT_SIGNATURE = "boolean(float64[::1], float64[::1], int64)"
 _ENTRIES = ((sense_estimate, SENSE_SIGNATURE), (run_chunk, SIGNATURE), (run_batch, BATCH_SIGNATURE),
             (event_due, EVENT_SIGNATURE))
