@@ -419,3 +419,28 @@ def test_the_vehicles_of_xquad_sitl_count_hear_each_other_as_adsb_traffic_even_a
         assert sorted(v.report.icao_address for v in swarm[0].firmware.adsb.vehicles) == [icao_of(1), icao_of(2)]
     finally:
         swarm.close()
+
+
+def test_a_swarm_writes_each_vehicles_tlog_and_its_truth_log_only_when_asked(tmp_path):
+    """``xquad-sitl --count 2``: a .tlog per vehicle in its folder, no ground-truth log (93 kB a simulated second
+    each) unless ``--truth-log``; one vehicle keeps writing both."""
+    import signal
+
+    def run(folder, *extra: str) -> None:
+        proc = subprocess.Popen([sys.executable, "-m", "sitl", "--workdir", str(folder), "--speedup", "max",
+                                 "--serve", "none", "--out", "udp:127.0.0.1:9", *extra],
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        try:
+            time.sleep(4.0)
+        finally:
+            proc.send_signal(signal.SIGINT)
+            out, _ = proc.communicate(timeout=60)
+        assert proc.returncode == 0, out
+
+    run(tmp_path / "swarm", "--count", "2")
+    run(tmp_path / "truth", "--count", "2", "--truth-log")
+    run(tmp_path / "one")
+    for i in (0, 1):
+        assert list((tmp_path / "swarm" / str(i)).glob("*.tlog")) and not list((tmp_path / "swarm" / str(i)).glob("*-truth.f64"))
+        assert list((tmp_path / "truth" / str(i)).glob("*.tlog")) and list((tmp_path / "truth" / str(i)).glob("*-truth.f64"))
+    assert list((tmp_path / "one").glob("*.tlog")) and list((tmp_path / "one").glob("*-truth.f64"))

@@ -558,10 +558,11 @@ def _lines_pacing(r: dict) -> list[str]:
 
 def swarm(count: int, seconds: float = 20.0, flown: int = 3) -> dict:
     """``xquad-sitl --count N`` in this process as the CLI builds it (sitl.app.swarm: the shared UDP output, a
-    TCP server, .tlog and truth log per vehicle, each in its own folder), a ground station draining the shared
-    port: the wall time until every vehicle is ready to arm, then -- all armed and hovering at 10 m in GUIDED,
-    ``flown`` of them sent to a new target 20 m away every 5 s of simulated time -- the real-time factor over
-    ``seconds`` of simulated time, and the resident memory each vehicle adds."""
+    TCP server, a .tlog per vehicle -- no truth log, the default of --count N > 1 -- each in its own folder), a
+    ground station draining the shared port: the wall time until every vehicle is ready to arm, then -- all
+    armed and hovering at 10 m in GUIDED, ``flown`` of them sent to a new target 20 m away every 5 s of
+    simulated time -- the real-time factor over ``seconds`` of simulated time, and the resident memory each
+    vehicle adds."""
     import os
     import socket
     import tempfile
@@ -592,7 +593,7 @@ def swarm(count: int, seconds: float = 20.0, flown: int = 3) -> dict:
         warm.close()
         rss0 = process_status_mb(os.getpid(), "VmRSS")
         base = EmulatorConfig(speedup=None, workdir=workdir, log_dir=workdir, outs=[drain.getsockname()],
-                              serves=[("127.0.0.1", 0)])
+                              serves=[("127.0.0.1", 0)], truth_log=count == 1)   # (the CLI's default)
         t0 = time.perf_counter()
         sw = EmulatorSwarm(swarm_configs(base, count, line_offsets(range(count), 90.0, 10.0)))
         while any(e.firmware.prearm_failure() is not None for e in sw.emulators):
@@ -630,8 +631,8 @@ def swarm(count: int, seconds: float = 20.0, flown: int = 3) -> dict:
 
 
 def _lines_swarm(r: dict) -> list[str]:
-    return [f"xquad-sitl --count {r['vehicles']} in one process (shared UDP output, a TCP server, .tlog and truth "
-            f"log each): every vehicle ready to arm {r['ready_to_arm_s']:.2f} s wall after start; all hovering at "
+    return [f"xquad-sitl --count {r['vehicles']} in one process (shared UDP output, a TCP server, a .tlog "
+            f"each): every vehicle ready to arm {r['ready_to_arm_s']:.2f} s wall after start; all hovering at "
             f"10 m in GUIDED, {r['flown']} flying 20 m legs: {r['sim_s']:.0f} simulated s in {r['wall_s']:.2f} s "
             f"wall, real-time factor {r['rtf']:.2f}x ({r['vehicle_rtf']:.0f} vehicle-seconds per wall second); "
             f"{r['mb_per_vehicle']:.1f} MB resident memory per vehicle"]

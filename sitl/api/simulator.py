@@ -75,7 +75,7 @@ class Simulator:
         """Up to ``max_steps`` loop periods (all but the firmware's wakes in the flight core); returns how many.
         ``resume``: a call of a loop that changed nothing in between (:meth:`sitl.app.harness.Harness.advance`)."""
         log = self.flight_log
-        truth = log.truth_room(max_steps) if log is not None and log.stopped is None else None
+        truth = log.truth_room(max_steps) if log is not None else None
         done = self.harness.advance(max_steps, truth, resume)
         if truth is not None and log is not None:
             log.truth_written(done)

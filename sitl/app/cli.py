@@ -103,9 +103,14 @@ def build_parser() -> argparse.ArgumentParser:
                          "vehicle's onboard DataFlash logs (logs/00000001.BIN ...), created if missing")
     ap.add_argument("--wipe", action="store_true", help="forget saved parameters and mission, start from defaults")
     ap.add_argument("--log", default=None, metavar="DIR",
-                    help="folder of the flight logs, one .tlog and one -truth.f64 per run (default: --workdir)")
+                    help="folder of the flight logs, one .tlog (and one -truth.f64: --truth-log) per run "
+                         "(default: --workdir)")
     ap.add_argument("--no-log", action="store_true",
                     help="write no .tlog or truth log (the onboard .BIN logs follow LOG_BACKEND_TYPE)")
+    ap.add_argument("--truth-log", action=argparse.BooleanOptionalAction, default=None,
+                    help="with the .tlog, write the ground-truth log (-truth.f64: the true state at every loop "
+                         "period, 93 kB a simulated second): default on for one vehicle, off with --count N > 1 "
+                         "(a hundred vehicles at 10x would write 93 MB a second)")
     ap.add_argument("--log-max-mb", type=_positive, default=1000.0, metavar="MB",
                     help="stop logging (the flight goes on) once a run's .tlog and truth log reach this size")
     ap.add_argument("--signing-key", default=None, metavar="KEY|FILE",
@@ -247,6 +252,7 @@ def main(argv=None) -> int:
                                 instance=args.instance, outs=outs, ins=ins, serves=serves, speedup=args.speedup,
                                 workdir=args.workdir, wipe=args.wipe,
                                 log_dir=None if args.no_log else (args.log or args.workdir),
+                                truth_log=args.count == 1 if args.truth_log is None else args.truth_log,
                                 log_max_mb=args.log_max_mb,
                                 signing_key=None if args.signing_key is None else _signing_key(args.signing_key),
                                 signing_exempt=args.signing_exempt, seed=args.seed)
@@ -269,7 +275,7 @@ def main(argv=None) -> int:
         console.info(f"MAVLink {text}")
     if emu.flight_log is not None:
         log = emu.flight_log
-        console.info(f"logging to {log.tlog_path} and {log.truth_path.name}")
+        console.info(f"logging to {log.tlog_path}" + (f" and {log.truth_path.name}" if log.truth_path else ""))
     return _run_until_stopped(emu, [emu], console, lambda e, text: text)
 
 

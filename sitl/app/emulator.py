@@ -62,6 +62,7 @@ class EmulatorConfig:
     workdir: str = "."
     wipe: bool = False
     log_dir: str | None = None                                # None: no flight logs
+    truth_log: bool = True                                    # with the .tlog, the ground-truth log (-truth.f64)
     log_max_mb: float = DEFAULT_MAX_BYTES / 1e6               # both logs of a run together
     signing_key: bytes | None = None                          # sign from boot on with this key
     signing_exempt: list[str] = field(default_factory=list)   # endpoint specs that take unsigned messages
@@ -132,7 +133,7 @@ class Emulator:
         self.boots = 0
         self.worst_step_s = 0.0
         self.flight_log = FlightLog(config.log_dir, max_bytes=int(config.log_max_mb * 1e6),
-                                    mode_names=ARDUCOPTER_MODES) \
+                                    mode_names=ARDUCOPTER_MODES, truth=config.truth_log) \
             if config.log_dir else None
         self._log_stop_reported = False
         self._tlog_out_link = None
@@ -263,7 +264,7 @@ class Emulator:
         if receive:
             for ep in self.endpoints:
                 ep.poll(self.harness.time_us)
-        truth = log.truth_room(max_steps) if log is not None and log.stopped is None else None
+        truth = log.truth_room(max_steps) if log is not None else None
         done = self.harness.advance(max_steps, truth, resume=resume and self._resume)
         self._resume = True
         if truth is not None and log is not None:

@@ -107,8 +107,9 @@ def _read_truth_csv(path: Path, names: list[str]) -> dict:
 
 class FlightLog:
     def __init__(self, directory: str | Path, start_unix: float | None = None, tlog: bool = True,
-                 max_bytes: int = DEFAULT_MAX_BYTES, mode_names: dict[int, str] | None = None):
+                 max_bytes: int = DEFAULT_MAX_BYTES, mode_names: dict[int, str] | None = None, truth: bool = True):
         """``tlog=False``: the ground-truth log only (a socket-free :class:`sitl.Simulator` has no MAVLink);
+        ``truth=False``: the .tlog only (:attr:`truth_path` None; :meth:`truth_room` None);
         ``mode_names``: mode number -> name, for the truth log's readers."""
         self.max_bytes = max_bytes
         self.bytes_written = 0
@@ -118,18 +119,20 @@ class FlightLog:
         self.directory = Path(directory)
         self.directory.mkdir(parents=True, exist_ok=True)
         tlog_path = self._unique(stamp, ".tlog")
-        self.truth_path = tlog_path.with_name(tlog_path.stem + TRUTH_SUFFIX)
+        self.truth_path: Path | None = tlog_path.with_name(tlog_path.stem + TRUTH_SUFFIX) if truth else None
         self._tlog = open(tlog_path, "wb") if tlog else None
         self.tlog_path: Path | None = tlog_path if tlog else None
-        self._truth = open(self.truth_path, "wb", buffering=1 << 16)
-        header = {"format": "after this line, rows of the columns as little-endian float64",
-                  "columns": [list(c) for c in TRUTH_COLUMNS],
-                  "modes": {str(k): v for k, v in sorted((mode_names or {}).items())}}
-        self._truth.write(TRUTH_MAGIC + b" 1 " + json.dumps(header).encode() + b"\n")   # (outside the size budget)
-        self._rows = np.zeros((TRUTH_BATCH + TRUTH_ROOM) * flightcore.TRUTH_LEN, dtype="<f8")
+        self._truth = open(tlog_path.with_name(tlog_path.stem + TRUTH_SUFFIX), "wb", buffering=1 << 16) \
+            if truth else None
+        self._rows = np.zeros((TRUTH_BATCH + TRUTH_ROOM) * flightcore.TRUTH_LEN if truth else 0, dtype="<f8")
         self._n = 0                           # truth rows in the buffer, not yet written
         self.sim_us = 0
         self._stamp_us, self._stamp_bytes = -1, b""
+        if self._truth is not None:
+            header = {"format": "after this line, rows of the columns as little-endian float64",
+                      "columns": [list(c) for c in TRUTH_COLUMNS],
+                      "modes": {str(k): v for k, v in sorted((mode_names or {}).items())}}
+            self._truth.write(TRUTH_MAGIC + b" 1 " + json.dumps(header).encode() + b"\n")   # (outside the budget)
 
     def _unique(self, stamp: str, suffix: str) -> Path:
         path = self.directory / f"{stamp}{suffix}"
@@ -147,7 +150,7 @@ class FlightLog:
         return self._stamp_bytes
 
     def _write(self, f, data) -> None:
-        if self.stopped is not None:
+        if self.stopped is not None or f is None:
             return
         try:
             f.write(data)
@@ -189,9 +192,12 @@ class FlightLog:
         """One packet the vehicle accepted (whole, CRC checked, of a known message; never SETUP_SIGNING)."""
         self._write(self._tlog, self._stamp() + packet)
 
-    def truth_room(self, rows: int) -> tuple[np.ndarray, int]:
+    def truth_room(self, rows: int) -> tuple[np.ndarray, int] | None:
         """Where the next ``rows`` (at most :data:`TRUTH_ROOM`) truth rows go: the flat buffer and the
-        first row, for :meth:`sitl.app.harness.Harness.advance`; then :meth:`truth_written`."""
+        first row, for :meth:`sitl.app.harness.Harness.advance`; then :meth:`truth_written` (None: no truth
+        log, or it stopped)."""
+        if self._truth is None or self.stopped is not None:
+            return None
         if self._n + rows > TRUTH_BATCH + TRUTH_ROOM:
             self._flush_truth()
         return self._rows, self._n
@@ -204,18 +210,19 @@ class FlightLog:
 
     def truth(self, harness) -> None:
         """The truth-log row of the harness as it is now (after a loop period)."""
-        if self.stopped is not None:
+        room = self.truth_room(1)
+        if room is None:
             return
-        rows, row = self.truth_room(1)
+        rows, row = room
         flightcore.truth_row_of(rows, row * flightcore.TRUTH_LEN, harness)
         self.truth_written(1)
 
     def _flush_truth(self) -> None:
         """The buffered rows, written at once."""
         n, self._n = self._n, 0
-        if not n or self.stopped is not None:
+        if not n or self.stopped is not None or self._truth is None:
             return
-        data = self._rows[:n * flightcore.TRUTH_LEN].tobytes()
+        data = self._rows[:n * flightcore.TRUTH_LEN].view(np.uint8).data      # (its bytes, not a copy)
         room = self.max_bytes - self.bytes_written
         if len(data) > room:                  # the limit falls inside the batch: whole rows up to it, then stop
             row_bytes = 8 * flightcore.TRUTH_LEN
