@@ -334,3 +334,31 @@ def test_a_channel_opened_after_an_srn_change_starts_at_the_new_rate():
         for data in b.link.drain():
             b.received.extend(b.parser.parse_buffer(data) or [])
     assert abs(len(b.of_type("ATTITUDE")) - 30) <= 2
+
+
+def test_heartbeats_fall_on_the_one_second_grid_on_every_channel_whenever_it_opened():
+    """Every channel's heartbeat once a second on the 1 s grid since boot (the flight core packs it with the
+    streamed telemetry), a channel opened later from the grid's next point; the extra one at an arming goes
+    at once on every channel and leaves the grid where it was."""
+    from test_wake import Ground
+
+    from sitl.app.harness import Harness
+    h = Harness()
+    links = {"first": Ground(h)}
+    decoders = {"first": mavlink.MAVLink(None), "second": mavlink.MAVLink(None)}
+    seen: dict[str, list[int]] = {"first": [], "second": []}
+    fw = h.firmware
+    while h.time_us < 5_500_000:
+        if "second" not in links and h.time_us >= 2_300_000:
+            links["second"] = Ground(h)
+        if h.time_us == 3_700_000:
+            assert fw.set_mode(4)[0] and fw.arm()[0]
+        period_us = h.time_us
+        h.advance(1)
+        for name, ground in links.items():
+            for data in ground.link.drain():
+                for msg in decoders[name].parse_buffer(data) or []:
+                    if msg.get_type() == "HEARTBEAT":
+                        seen[name].append(period_us)             # (the period it was sent in)
+    assert seen["first"] == [0, 1_000_000, 2_000_000, 3_000_000, 3_700_000, 4_000_000, 5_000_000]
+    assert seen["second"] == [3_000_000, 3_700_000, 4_000_000, 5_000_000]

@@ -276,12 +276,12 @@ def test_mavproxy_with_a_master_per_vehicle_commands_the_vehicle_it_selects(tmp_
             mp.close()
 
 
-def test_a_hovering_vehicle_of_a_swarm_takes_one_light_python_round_a_second(tmp_path, monkeypatch):
+def test_a_hovering_vehicle_of_a_swarm_takes_no_python_round(tmp_path, monkeypatch):
     """What sets a swarm's speed, counted: hovering in GUIDED with its TCP server, logs and the shared output,
     a vehicle's control, streamed telemetry, 10 Hz checks and log records run in the flight core, and the
-    receiver's repeated frames are taken without a round, so its Python wakes only for the heartbeat (1 Hz;
-    every message of the default streams is the flight core's) -- and then only to send it (no round of every
-    task: Firmware.send_telemetry), however many vehicles share the loop.  Stepped as
+    receiver's repeated frames are taken without a round, and every message of the default streams and the
+    heartbeat are the flight core's, so its Python never wakes -- not even for a light round of the timed
+    sends (Firmware.send_telemetry) -- however many vehicles share the loop.  Stepped as
     ``xquad-sitl --count N`` steps it (lazily: a vehicle nothing waits for is left behind and run in one go
     when the positions are broadcast, once a second), a quiet vehicle's flight core runs a few times a
     simulated second, not once a round."""
@@ -323,16 +323,16 @@ def test_a_hovering_vehicle_of_a_swarm_takes_one_light_python_round_a_second(tmp
         start = swarm.time_us
         while swarm.time_us - start < 20_000_000:
             swarm.step()                                 # (rounds of the loop, nothing changed from outside)
-        assert reasons == {} and light == ["gcs"] * 20, (reasons, light)
-        assert fw.rounds - rounds == 20
-        assert 200 <= len(runs) <= 240, len(runs)        # (stepped every round: a run each, two at a send or at
-        #                                                   the receiver's timeout, its frames delivered between)
+        assert reasons == {} and light == [], (reasons, light)
+        assert fw.rounds - rounds == 0
+        assert 200 <= len(runs) <= 240, len(runs)        # (stepped every round: a run each, two at the receiver's
+        #                                                   timeout, its frames delivered between them)
         runs.clear()
         start = swarm.time_us
         while swarm.time_us - start < 20_000_000:
             swarm.step(lazy=True)                        # (as EmulatorSwarm.run steps it)
         swarm.sync()
-        assert reasons == {} and len(light) == 40
+        assert reasons == {} and light == [] and fw.rounds - rounds == 0
         assert len(runs) <= 120, len(runs)               # (left behind, run in one go between its own wakes)
     finally:
         swarm.close()

@@ -2,7 +2,7 @@
 needed, and what the flight core does until then.
 
 Every subsystem says from which loop period it next has work (:meth:`WakeTable.table`): a task's next turn
-unless it is idle, a time (a hold that ends, an RC override that lapses, a heartbeat or stream message due), or
+unless it is idle, a time (a hold that ends, an RC override that lapses, a Python-built message due), or
 a threshold the flight core watches instead (the land detector's touchdown, SmartRTL's next breadcrumb, the end
 of the mode's path), so the core stops where it is crossed.  The run before the first entry is the core's:
 the estimate, the control loops, the streamed telemetry and -- while that is all its run would do -- the
@@ -278,8 +278,10 @@ class WakeTable:
         self._apply(table)
 
     def only_telemetry_due(self) -> bool:
-        """The next loop period is the firmware's only for the GCS's timed sends -- a heartbeat, messages built
-        in Python that a stream has due, the signing timestamp's save (the ``gcs`` entry, with nothing waiting:
+        """The next loop period is the firmware's only for the GCS's timed sends -- messages built in Python
+        that a stream has due (one asked for by SET_MESSAGE_INTERVAL; the default streams and the heartbeat
+        are the flight core's), a disarmed vehicle's SYS_STATUS, the signing timestamp's save (the ``gcs``
+        entry, with nothing waiting:
         :meth:`autopilot.mavlink.gcs.GCS.wake_us`) -- every other entry later: the sends alone
         (:meth:`autopilot.firmware.Firmware.send_telemetry`) are the period's Python; every other task of it
         would do nothing the flight core does not (the table's premise)."""

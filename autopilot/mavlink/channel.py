@@ -32,7 +32,7 @@ class Channel:
         self.decoder = codec.FrameDecoder()
         self.encoder = codec.new_encoder(sysid, link.write)
         self.tables = tables if tables is not None else StreamTables(1)
-        self.row = self.tables.open(sysid, STREAM_MESSAGES_PER_TICK)
+        self.row = self.tables.open(sysid, STREAM_MESSAGES_PER_TICK, now_us)
         self.streams = StreamState(stream_defaults, now_us, STREAM_MESSAGES_PER_TICK, self.tables, self.row)
         self.param_queue: deque[int] = deque()      # parameter indices still to send for a list request
         self.deprecation_warned: tuple[str, int] | None = None   # (message, time_us) last said deprecated

@@ -2,8 +2,10 @@
 
 ``receive()`` (task ``gcs_receive``) decodes what every link delivered and
 hands each message addressed to us to the handler named after it;
-``send()`` (task ``gcs_send``) emits the heartbeat, the due stream messages,
-paced parameter lists and queued status texts.
+``send()`` (task ``gcs_send``) emits the heartbeat a mode change or an arming
+sends at once, the due stream messages built in Python, paced parameter lists
+and queued status texts; the flight core packs every state-only message of the
+streams and the 1 Hz heartbeat (:mod:`autopilot.mavlink.streamed`).
 """
 
 from __future__ import annotations
@@ -55,7 +57,6 @@ S = TypeVar("S")
 
 log = logging.getLogger("xquad.gcs")
 
-HEARTBEAT_INTERVAL_US = 1_000_000
 #: the messages that only move a target or refresh an input: the firmware takes them between the flight core's
 #: runs without a round of its tasks (WakeTable.take_inputs), then plans anew
 INPUT_MESSAGES = frozenset(int(getattr(mavlink, f"MAVLINK_MSG_ID_{name}")) for name in (
@@ -73,8 +74,7 @@ class GCS:
     def __init__(self, fw: Vehicle):
         self.fw = fw
         self.channels: list[Channel] = []
-        self._next_heartbeat = 0
-        self._heartbeat_now = False
+        self._heartbeat_now = False              # the firmware's own heartbeat at once (the 1 Hz one: the core's)
         self._sent_us = -1                       # the loop period the timed sends last ran in [us]
         self._texts: list[tuple[int, str]] = []
         self._text_id = 0
@@ -311,13 +311,13 @@ class GCS:
 
     def wake_us(self) -> int:
         """Until when [us of simulated time] receive() and send() would do nothing: no input waiting, nothing
-        queued or in progress, no heartbeat or stream message due (0: they have work now).  The loop periods
+        queued or in progress, no Python-built stream message due (0: they have work now).  The loop periods
         before it may run in the compiled flight core without the GCS tasks."""
         sign = self.signing
         if (self._texts or self._heartbeat_now or self.mission_uploads or self.log_transfer.channel is not None
                 or sign.key != self._signing_key):
             return 0
-        until = self._next_heartbeat
+        until = NEVER_US                          # (the heartbeat is packed with the streamed telemetry)
         if sign.key is not None and sign.next_save_us < until:
             until = sign.next_save_us                 # (the signing timestamp saved every 30 s)
         for ch in self.channels:
@@ -355,12 +355,10 @@ class GCS:
         self._update_signing()
         if self._texts:
             self._flush_texts()
-        if self._heartbeat_now or now >= self._next_heartbeat:
+        if self._heartbeat_now:                   # (a mode change, an arming: at once; one due now is this one)
             self.broadcast(telemetry.msg_HEARTBEAT(fw))
-            if now >= self._next_heartbeat:
-                self._next_heartbeat += HEARTBEAT_INTERVAL_US
-                if self._next_heartbeat <= now:      # (on the 1 s grid since boot, as the streams' grids)
-                    self._next_heartbeat = (now // HEARTBEAT_INTERVAL_US + 1) * HEARTBEAT_INTERVAL_US
+            for ch in self.channels:
+                self.tables.heartbeat_sent(ch.row, now)
             self._heartbeat_now = False
         if self.mission_uploads:
             missions.update(fw, self.mission_uploads)

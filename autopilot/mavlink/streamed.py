@@ -54,12 +54,14 @@ STREAMED = Layout("the flight core's streamed messages")
  TERRAIN_REPORT) = STREAMED.fields_of(
     "SYS_STATUS", "EXTENDED_SYS_STATE", "MISSION_CURRENT", "FENCE_STATUS", "BATTERY_STATUS", "EKF_STATUS_REPORT",
     "TERRAIN_REPORT")
+HEARTBEAT = STREAMED.field("HEARTBEAT")    # (not a stream: every channel's, once a second -- CH_HB_NEXT)
 NAMES = tuple(STREAMED.fields)
 N_STREAMED = STREAMED.size
 MESSAGES, FIELDS = wire.message_table(NAMES)
 MAX_VALUES = int(MESSAGES[:, wire.M_VALUES].max())
-#: message id -> its row in the tables
-ROW_OF = {int(MESSAGES[m, wire.M_ID]): m for m in range(N_STREAMED)}
+#: message id -> its row in the tables, of the messages a stream sends (the heartbeat keeps its own time)
+ROW_OF = {int(MESSAGES[m, wire.M_ID]): m for m in range(N_STREAMED) if m != HEARTBEAT}
+HEARTBEAT_US = 1_000_000       # every channel's heartbeat, on the 1 s grid since boot (GCS_MAVLINK's 1 Hz)
 
 # --- what they read of the rest of the firmware --------------------------------------------------------------
 VIEW = Layout("the firmware's state the streamed messages read")
@@ -84,6 +86,7 @@ V_LANDED = VIEW.field("V_LANDED")            # MAV_LANDED_STATE, as the mode say
 V_MISSION = VIEW.field("V_MISSION", 4)       # MISSION_CURRENT's seq, total, mission_state, mission_mode
 V_EKF_DELAY_US = VIEW.field("V_EKF_DELAY_US")   # SIM_EKF_DELAY [us]
 V_BATT_CELLS, V_BATT_CAPACITY = VIEW.fields_of("V_BATT_CELLS", "V_BATT_CAPACITY")   # BATT_CELLS; BATT_CAPACITY [mAh]
+V_BASE_MODE, V_CUSTOM_MODE = VIEW.fields_of("V_BASE_MODE", "V_CUSTOM_MODE")   # HEARTBEAT's: the flags; the mode's number
 V_PARAMS = VIEW.field("V_PARAMS")            # the parameters' version the view's values were read at (-1: none)
 VIEW_LEN = VIEW.size
 
@@ -94,6 +97,7 @@ CH_ACTIVE, CH_SEQ, CH_SYSID, CH_COMPID, CH_SIGNED = CHANNEL.fields_of(
 CH_BYTES, CH_FRAMES, CH_EARLIEST = CHANNEL.fields_of("CH_BYTES", "CH_FRAMES", "CH_EARLIEST")   # buffer use; next due [us]
 CH_SPENT, CH_SPENT_US = CHANNEL.fields_of("CH_SPENT", "CH_SPENT_US")   # the Python-built messages sent in a period, its time
 CH_PER_TICK = CHANNEL.field("CH_PER_TICK")   # the channel's messages a loop period at most (0: no cap)
+CH_HB_NEXT = CHANNEL.field("CH_HB_NEXT")     # when its next heartbeat is due [us] (NEVER_US: none)
 CHANNEL_LEN = CHANNEL.size
 SCHEDULE = Layout("a channel's schedule of a message")
 SC_INTERVAL, SC_NEXT, SC_LAST = SCHEDULE.fields_of("SC_INTERVAL", "SC_NEXT", "SC_LAST")   # [us]; 0: not streamed; -1: never sent
@@ -128,6 +132,9 @@ BREACH_NONE, BREACH_MINALT = int(mavlink.FENCE_BREACH_NONE), int(mavlink.FENCE_B
 BREACH_MAXALT, BREACH_BOUNDARY = int(mavlink.FENCE_BREACH_MAXALT), int(mavlink.FENCE_BREACH_BOUNDARY)
 MITIGATE_NONE = int(mavlink.FENCE_MITIGATE_NONE)
 TERRAIN_SPACING_M = 100          # AP_Terrain's TERRAIN_SPACING default (the ground: the plane of the EKF origin)
+QUADROTOR, ARDUPILOTMEGA = int(mavlink.MAV_TYPE_QUADROTOR), int(mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA)
+STATE_BOOT, STATE_STANDBY, STATE_ACTIVE = (int(mavlink.MAV_STATE_BOOT), int(mavlink.MAV_STATE_STANDBY),
+                                           int(mavlink.MAV_STATE_ACTIVE))
 
 
 def boot_ms(time_us: int) -> int:
@@ -304,6 +311,13 @@ def build_values(m: int, f: Any, g: Any, tv: Any, time_us: int, v: Any) -> int:
     if m == MEMINFO:
         v[0], v[1], v[2] = 0, 65535, 0
         return 3
+    if m == HEARTBEAT:
+        if not ekf_ready(f, g, tv[V_EST_VALID] != 0.0, tv[V_EKF_DELAY_US], float(time_us)):
+            status = STATE_BOOT
+        else:
+            status = STATE_ACTIVE if tv[V_ARMED] != 0.0 else STATE_STANDBY
+        v[0], v[1], v[2], v[3], v[4], v[5] = QUADROTOR, ARDUPILOTMEGA, tv[V_BASE_MODE], tv[V_CUSTOM_MODE], status, 3
+        return 6
     if m == SYS_STATUS or m == BATTERY_STATUS:
         voltage, current = f[c.CK0 + c.CK_BAT_V], f[c.CK0 + c.CK_BAT_A]
         level = int(f[c.CK0 + c.CK_BAT_LEVEL])
@@ -398,6 +412,20 @@ def pack_due(time_us: int, f: Any, g: Any, tv: Any, chan: Any, sched: Any, buf: 
     for ch in range(chan.shape[0]):
         if chan[ch, CH_ACTIVE] == 0 or time_us < chan[ch, CH_EARLIEST]:
             continue
+        if chan[ch, CH_HB_NEXT] <= time_us:         # the heartbeat first, outside the per-tick cap
+            chan[ch, CH_HB_NEXT] = next_due(chan[ch, CH_HB_NEXT], HEARTBEAT_US, time_us)
+            m = HEARTBEAT
+            if built[m] < 0:
+                built[m] = build_values(m, f, g, tv, time_us, v[m])
+            n = chan[ch, CH_FRAMES]
+            seq = chan[ch, CH_SEQ]
+            end = pack_frame(buf[ch], chan[ch, CH_BYTES], messages, fields, m, v[m], seq, chan[ch, CH_SYSID],
+                             chan[ch, CH_COMPID], chan[ch, CH_SIGNED] != 0, s32, b32, s64, b64)
+            chan[ch, CH_SEQ] = (seq + 1) & 0xFF
+            chan[ch, CH_BYTES] = end
+            ends[ch, n] = end
+            times[ch, n] = time_us
+            chan[ch, CH_FRAMES] = n + 1
         sent = chan[ch, CH_SPENT] if chan[ch, CH_SPENT_US] == time_us else 0   # (the Python-built ones count)
         cap = chan[ch, CH_PER_TICK] if chan[ch, CH_PER_TICK] > 0 else NEVER_US
         while sent < cap:
@@ -427,7 +455,7 @@ def pack_due(time_us: int, f: Any, g: Any, tv: Any, chan: Any, sched: Any, buf: 
             ends[ch, n] = end
             times[ch, n] = time_us
             chan[ch, CH_FRAMES] = n + 1
-        earliest = NEVER_US
+        earliest = chan[ch, CH_HB_NEXT]
         for m in range(sched.shape[2]):
             if sched[ch, SC_INTERVAL, m] > 0 and sched[ch, SC_NEXT, m] < earliest:
                 earliest = sched[ch, SC_NEXT, m]
@@ -488,9 +516,10 @@ class StreamTables:
             chan[:n], sched[:n], buf[:n], ends[:n], times[:n] = old, self.sched, self.buf, self.ends, self.times
         self.chan, self.sched, self.buf, self.ends, self.times = chan, sched, buf, ends, times
 
-    def open(self, sysid: int, per_tick: int = 0) -> int:
+    def open(self, sysid: int, per_tick: int = 0, heartbeat_us: int | None = None) -> int:
         """A free row for a new channel (its schedule empty, its sequence numbers from 0; ``per_tick``: its
-        messages a loop period at most, 0 for no cap)."""
+        messages a loop period at most, 0 for no cap; ``heartbeat_us``: its heartbeats from the 1 s grid's
+        first point from then on, None: none)."""
         free = [r for r in range(self.chan.shape[0]) if self.chan[r, CH_ACTIVE] == 0]
         if not free:
             free = [self.chan.shape[0]]
@@ -498,8 +527,9 @@ class StreamTables:
         row = free[0]
         self.chan[row] = 0
         self.chan[row, CH_ACTIVE], self.chan[row, CH_SYSID], self.chan[row, CH_COMPID] = 1, sysid, COMPONENT_ID
-        self.chan[row, CH_EARLIEST] = NEVER_US
         self.chan[row, CH_PER_TICK] = per_tick
+        self.chan[row, CH_HB_NEXT] = NEVER_US if heartbeat_us is None else -(-heartbeat_us // HEARTBEAT_US) * HEARTBEAT_US
+        self.chan[row, CH_EARLIEST] = self.chan[row, CH_HB_NEXT]
         self.sched[row] = 0
         self.sched[row, SC_LAST] = -1
         return row
@@ -511,7 +541,16 @@ class StreamTables:
         """The channel's next due time, after its schedule changed."""
         intervals, due = self.sched[row, SC_INTERVAL], self.sched[row, SC_NEXT]
         active = intervals > 0
-        self.chan[row, CH_EARLIEST] = int(due[active].min()) if active.any() else NEVER_US
+        first = int(due[active].min()) if active.any() else NEVER_US
+        heartbeat = int(self.chan[row, CH_HB_NEXT])
+        self.chan[row, CH_EARLIEST] = heartbeat if heartbeat < first else first
+
+    def heartbeat_sent(self, row: int, now_us: int) -> None:
+        """The channel's heartbeat went out now (the firmware's own, at once: a mode change, an arming): one
+        due now or before is that one; the next on the grid."""
+        if self.chan[row, CH_HB_NEXT] <= now_us:
+            self.chan[row, CH_HB_NEXT] = next_due(int(self.chan[row, CH_HB_NEXT]), HEARTBEAT_US, now_us)
+            self.earliest(row)
 
     def frames(self, row: int) -> tuple[bytes, list[int], list[int]]:
         """The channel's frames packed since the last call: (their bytes, where each ends, the period it
@@ -556,6 +595,7 @@ def sync_view(fw: VehicleView, tv: Any) -> None:
     tv[V_FENCE_BREACHES], tv[V_FENCE_COUNT], tv[V_FENCE_TIME_US] = (fence.breaches, fence.breach_count,
                                                                     fence.breach_time_us)
     tv[V_LANDED] = fw.landed_state()
+    tv[V_BASE_MODE], tv[V_CUSTOM_MODE] = base_mode(fw), fw.mode.number
     tv[V_MISSION:V_MISSION + 4] = mission_current(fw)
     if tv[V_PARAMS] != p.version:              # (what the parameters give, read again when they change)
         tv[V_PARAMS] = p.version
@@ -569,6 +609,18 @@ def sync_view(fw: VehicleView, tv: Any) -> None:
     rc = fw.rc
     tv[V_RC:V_RC + 18] = rc.pwm
     tv[V_RC_PRESENT] = 1.0 if rc.present(p) else 0.0
+
+
+def base_mode(fw: VehicleView) -> int:
+    """HEARTBEAT's base_mode: custom modes, stabilised, manual input; guided in an autopilot mode; armed
+    while the motors are (or a motor test runs)."""
+    m = mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | mavlink.MAV_MODE_FLAG_STABILIZE_ENABLED \
+        | mavlink.MAV_MODE_FLAG_MANUAL_INPUT_ENABLED
+    if fw.mode.is_autopilot:
+        m |= mavlink.MAV_MODE_FLAG_GUIDED_ENABLED
+    if fw.motors_armed():
+        m |= mavlink.MAV_MODE_FLAG_SAFETY_ARMED
+    return int(m)
 
 
 def mission_current(fw: VehicleView) -> tuple[int, int, int, int]:

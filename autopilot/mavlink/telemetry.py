@@ -32,25 +32,8 @@ def _cdeg(rad: float) -> int:
     return int(round(math.degrees(rad) * 100.0)) % 36000
 
 
-def base_mode(fw: VehicleView) -> int:
-    m = mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | mavlink.MAV_MODE_FLAG_STABILIZE_ENABLED \
-        | mavlink.MAV_MODE_FLAG_MANUAL_INPUT_ENABLED
-    if fw.mode.is_autopilot:
-        m |= mavlink.MAV_MODE_FLAG_GUIDED_ENABLED
-    if fw.motors_armed():
-        m |= mavlink.MAV_MODE_FLAG_SAFETY_ARMED
-    return int(m)
-
-
-def system_status(fw: VehicleView) -> int:
-    if not fw.ekf_ready:
-        return int(mavlink.MAV_STATE_BOOT)
-    return int(mavlink.MAV_STATE_ACTIVE if fw.armed else mavlink.MAV_STATE_STANDBY)
-
-
 def msg_HEARTBEAT(fw: VehicleView) -> Message:
-    return mavlink.MAVLink_heartbeat_message(mavlink.MAV_TYPE_QUADROTOR, mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA,
-                                             base_mode(fw), fw.mode.number, system_status(fw), 3)
+    return streamed.build_message(streamed.HEARTBEAT, fw)
 
 
 def msg_SYS_STATUS(fw: VehicleView) -> Message:
