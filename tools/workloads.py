@@ -196,15 +196,14 @@ class Client:
                 return
             self._heard(addr)
             now = time.perf_counter()
-            clock = None
-            for msgid, frame in _frames(data):
-                self.messages += 1
-                if msgid in _CLOCKS:
-                    clock = frame
-                elif msgid in _DECODED:
+            frames = list(_frames(data))
+            self.messages += len(frames)
+            last_clock = max((i for i, (msgid, _) in enumerate(frames) if msgid in _CLOCKS), default=-1)
+            for i, (msgid, frame) in enumerate(frames):
+                # in the order sent (a signed link's timestamps only go up: pymavlink refuses one that does not),
+                # the datagram's last clock among them
+                if msgid in _DECODED or i == last_clock:
                     self._decode(frame, now)
-            if clock is not None:
-                self._decode(clock, now)
 
     def _decode(self, frame: bytes, now: float) -> None:
         try:
