@@ -43,15 +43,28 @@ def test_each_vehicle_is_its_instance_with_its_id_ports_folder_and_home(tmp_path
 @pytest.mark.parametrize("kwargs, count, why", [
     (dict(sysid=5), 2, "--sysid with --count"),
     (dict(ins=[("127.0.0.1", 14600)]), 2, "--in with --count"),
-    (dict(instance=250), 10, "1..255"),
     (dict(instance=5), 6, "per-instance outputs"),
-    (dict(), 0, "1..255"),
-    (dict(), 256, "1..255"),
+    (dict(), 0, "1..1020"),
+    (dict(), 1021, "1..1020"),
 ])
 def test_a_swarm_that_cannot_be_set_up_is_refused_with_why(tmp_path, kwargs, count, why):
     outputs = "instance" if why == "per-instance outputs" else "shared"
     with pytest.raises(SwarmError, match=why):
         swarm_configs(EmulatorConfig(workdir=str(tmp_path), **kwargs), count, outputs=outputs)
+
+
+def test_past_255_vehicles_the_system_ids_repeat_each_block_on_its_own_shared_port(tmp_path):
+    """MAVLink's system id is one byte: vehicle instance i has id i % 255 + 1, and each block of 255 sends to
+    its own shared port (14550 + block), so no ground station hears two vehicles with one id; every vehicle
+    keeps its own TCP port and folder."""
+    configs = swarm_configs(EmulatorConfig(workdir=str(tmp_path)), 600)
+    assert [c.system_id() for c in configs[:2]] == [1, 2] and configs[254].system_id() == 255
+    assert [c.system_id() for c in configs[255:257]] == [1, 2] and configs[599].system_id() == 90
+    assert {c.outs[0][1] for c in configs[:255]} == {14550} and {c.outs[0][1] for c in configs[255:510]} == {14551}
+    assert {c.outs[0][1] for c in configs[510:]} == {14552}
+    for block in (configs[:255], configs[255:510], configs[510:]):
+        assert len({c.system_id() for c in block}) == len(block)                # (unique on each port)
+    assert len({c.serve_endpoints()[0][1] for c in configs}) == 600 and len({c.workdir for c in configs}) == 600
 
 
 def test_the_swarm_file_is_sim_vehicles_swarminit(tmp_path):

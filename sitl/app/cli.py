@@ -121,9 +121,10 @@ def build_parser() -> argparse.ArgumentParser:
                     help="an endpoint (as given to --out, --in or --serve) that takes unsigned messages even "
                          "with signing on, as ArduPilot's USB channel (repeatable; default: none)")
     ap.add_argument("--count", type=int, default=1, metavar="N",
-                    help="run N vehicles (1..255) in this one process and loop, instances --instance .. --instance+N-1: "
-                         "each with system id instance+1, its TCP server on 5760+10*instance and its own folder "
-                         "<workdir>/<instance>, all sending to one UDP port (see --swarm-outputs)")
+                    help="run N vehicles (1..1020) in this one process and loop, instances --instance .. "
+                         "--instance+N-1: each with system id instance+1 (past 255: instance%%255+1, each block of "
+                         "255 on its own shared port 14550+instance//255), its TCP server on 5760+10*instance and "
+                         "its own folder <workdir>/<instance>, all sending to one UDP port (see --swarm-outputs)")
     ap.add_argument("--swarm-outputs", choices=("shared", "instance"), default="shared",
                     help="with --count: `shared` sends every vehicle's telemetry to udp:127.0.0.1:14550 (or the "
                          "--out endpoints), each with its own system id; `instance` to each one's --instance "

@@ -1,7 +1,8 @@
 """A swarm in one process: N emulated vehicles, each what ``xquad-sitl --instance i`` runs, in one loop.
 
-Vehicle i (0-based) is instance ``first + i``: system id instance + 1, its own TCP server (5760 + 10 x
-instance), its own folder ``<workdir>/<instance>/`` (eeprom, mission, signing key, onboard logs, .tlog) -- as
+Vehicle i (0-based) is instance ``first + i``: system id instance + 1 (MAVLink's system id is one byte: from
+instance 255 on the ids repeat, instance % 255 + 1, each block of 255 instances on its own shared port, 14550 +
+instance // 255), its own TCP server (5760 + 10 x instance), its own folder ``<workdir>/<instance>/`` (eeprom, mission, signing key, onboard logs, .tlog) -- as
 ArduPilot's ``sim_vehicle.py --count N`` gives each instance a folder named by its number -- and its own home,
 offset from the first one's as sim_vehicle's ``--auto-offset-line BEARING,DISTANCE`` or ``--swarm FILE``
 (swarminit.txt: ``INSTANCE=EAST,NORTH,UP,HEADING`` per line, metres and degrees) place them.  Telemetry:
@@ -47,8 +48,13 @@ from sitl.world.traffic import BROADCAST_US, Airspace
 
 _log = logging.getLogger("xquad.swarm")
 
-#: the shared telemetry output of a swarm by default: the ground stations' port
+#: the shared telemetry output of a swarm by default: the ground stations' port (of the first block of
+#: SYSIDS vehicles; block b's: GCS_PORT + b)
 SHARED_OUT = (DEFAULT_HOST, GCS_PORT)
+#: the system ids one MAVLink network holds (one byte, 0 reserved): vehicle instance i has id i % SYSIDS + 1,
+#: so the ids repeat from the 256th vehicle on, each block of SYSIDS vehicles on its own shared port
+SYSIDS = 255
+MAX_COUNT = 1020               # four blocks of system ids (a TCP server each: 5760 + 10 x instance)
 OUTPUTS = ("shared", "instance")
 #: loop periods a round advances every vehicle by at least (10 ms simulated): a round's fixed costs (the
 #: selector, each vehicle's socket polls) are paid once per this much of every vehicle's flight
@@ -119,18 +125,16 @@ def swarm_configs(base: EmulatorConfig, count: int, offsets: Offsets | None = No
     parameters, speed-up, ...); ``offsets`` (instance -> east, north, up [m], heading [deg] or None) move
     each one's home from the first one's (an instance missing there: at the first one's home).  See the
     module's docstring for ids, ports and folders."""
-    if not 1 <= count <= 255:
-        raise SwarmError(f"--count {count}: must be 1..255 (each vehicle's system id is its instance + 1, and "
-                         "MAVLink's system id is one byte: sim_vehicle.py refuses the same)")
+    if not 1 <= count <= MAX_COUNT:
+        raise SwarmError(f"--count {count}: must be 1..{MAX_COUNT} (each vehicle's system id is its instance + 1; "
+                         f"MAVLink's system id is one byte, so past {SYSIDS} vehicles the ids repeat, each "
+                         f"block of {SYSIDS} on its own shared port)")
     if outputs not in OUTPUTS:
         raise SwarmError(f"swarm outputs must be one of {', '.join(OUTPUTS)}, got {outputs!r}")
     instances = range(base.instance, base.instance + count)
     if base.sysid is not None and count > 1:
         raise SwarmError("--sysid with --count: each vehicle's system id is its instance + 1 (as sim_vehicle's "
                          "--auto-sysid); drop --sysid or use --instance to move them")
-    if instances.stop > 255:
-        raise SwarmError(f"instances {instances.start}..{instances.stop - 1}: the system ids (instance + 1) "
-                         "must stay within 1..255")
     if base.ins and count > 1:
         raise SwarmError("--in with --count: every vehicle would listen on the same port; use the shared "
                          "--out port or each vehicle's TCP server")
@@ -144,7 +148,7 @@ def swarm_configs(base: EmulatorConfig, count: int, offsets: Offsets | None = No
         if base.outs is not None:
             outs = list(base.outs)
         elif outputs == "shared":
-            outs = [SHARED_OUT]
+            outs = [(SHARED_OUT[0], SHARED_OUT[1] + i // SYSIDS)]     # (a block of system ids a port)
         else:
             outs = [(DEFAULT_HOST, GCS_PORT + 10 * i), (DEFAULT_HOST, API_PORT + i)]
         shift = 10 * (i - base.instance)
@@ -155,7 +159,7 @@ def swarm_configs(base: EmulatorConfig, count: int, offsets: Offsets | None = No
         workdir = str(Path(base.workdir) / str(i)) if count > 1 else base.workdir
         log_dir = None if base.log_dir is None else (str(Path(base.log_dir) / str(i)) if count > 1 else base.log_dir)
         configs.append(replace(base, instance=i, home=home, outs=outs, serves=own_serves, workdir=workdir,
-                               log_dir=log_dir, sysid=base.sysid if count == 1 else None))
+                               log_dir=log_dir, sysid=base.sysid if base.sysid is not None else i % SYSIDS + 1))
     return configs
 
 
@@ -183,7 +187,7 @@ class EmulatorSwarm:
         self.emulators: list[Emulator] = []
         try:
             for config in configs:
-                prefix = f"[{config.system_id()}] "
+                prefix = f"[{config.instance + 1}] "      # (its system id, in the first block of them)
                 self.emulators.append(Emulator(config, log=_prefixed(log, prefix), warn=_prefixed(warn, prefix),
                                                readiness=self.readiness))
         except Exception:
