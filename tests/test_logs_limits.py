@@ -74,3 +74,22 @@ def test_the_truth_log_holds_every_loop_period_once_closed(tmp_path):
         emu.close()
     t = read_truth(emu.flight_log.truth_path)["time_s"]
     assert len(t) == 1000 and abs(t[0] - 0.0025) < 1e-12 and abs(t[-1] - 2.5) < 1e-9   # after each step
+
+
+def test_a_block_of_frames_goes_to_the_tlog_each_after_its_own_stamp(tmp_path):
+    """The flight core's frames of a run (FlightLog.outgoing_frames): each one after the big-endian time
+    stamp of the period it describes, in order, as mavlogdump reads a .tlog."""
+    import random
+    import struct
+
+    log = FlightLog(tmp_path, start_unix=1_766_000_000.123456, truth=False)
+    rng = random.Random(1)
+    frames = [bytes(rng.randrange(256) for _ in range(rng.randint(12, 60))) for _ in range(37)]
+    ends = [sum(len(f) for f in frames[:k + 1]) for k in range(len(frames))]
+    times = sorted(rng.randint(0, 10**9) for _ in frames)
+    log.outgoing_frames(b"".join(frames), ends, times)
+    log.outgoing_frames(b"", [], [])
+    log.close()
+    start_us = int(log.start_unix * 1e6)
+    assert log.tlog_path.read_bytes() == b"".join(struct.pack(">Q", start_us + t) + f for f, t in zip(frames, times))
+    assert log.truth_path is None and not list(tmp_path.glob("*-truth.f64"))

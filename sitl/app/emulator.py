@@ -235,16 +235,23 @@ class Emulator:
     def idle(self) -> bool:
         """Nothing from outside waits for this vehicle: none of its sockets has input (as the shared selector
         last saw them), none is buffered, no save is under way -- a swarm may leave it behind for a while."""
+        if self.sockets_ready():
+            return False
+        fw = self.harness.firmware
+        return not fw.gcs.input_pending() and not fw.persistence.busy
+
+    def sockets_ready(self) -> bool:
+        """One of its sockets has input, as the shared selector last saw them (what can change for a vehicle
+        left behind: nothing else of it moves until it is stepped)."""
         ready = self.readiness.ready
         if ready:
             for ep in self.endpoints:
                 if ep.sock in ready:
-                    return False
+                    return True
             for server in self.servers:
                 if server.sock in ready or any(c.sock in ready for c in server.clients):
-                    return False
-        fw = self.harness.firmware
-        return not fw.gcs.input_pending() and not fw.persistence.busy
+                    return True
+        return False
 
     def step(self, max_steps: int = LOCKSTEP_CHUNK, resume: bool = False, refresh: bool = True,
              receive: bool = True) -> int:

@@ -200,6 +200,7 @@ class EmulatorSwarm:
         self.stop_requested = False
         self.time_us = 0                   # the swarm's own clock: loop periods advanced x the period
         self.owed = [0] * len(self.emulators)   # loop periods each vehicle is behind the clock (lockstep)
+        self._quiet = [False] * len(self.emulators)   # found idle and left behind since
         self.workers = min(WORKERS, os.cpu_count() or 1)   # threads a lazy round steps the vehicles in
         self._executor: ThreadPoolExecutor | None = None
         self.rounds = 0
@@ -237,11 +238,16 @@ class EmulatorSwarm:
         broadcast = self.time_us // BROADCAST_US != before // BROADCAST_US
         lazy = lazy and self.speedup is None
         todo = []
+        quiet = self._quiet
         for i, emu in enumerate(self.emulators):
-            if lazy and not broadcast and emu.idle():
+            # (one found idle and left behind since stays so until one of its sockets has input: nothing else
+            # of it moves while it is not stepped)
+            if lazy and not broadcast and (not emu.sockets_ready() if quiet[i] else emu.idle()):
                 self.owed[i] += n                  # (left behind: nothing waits for it)
+                quiet[i] = True
             else:
                 todo.append(i)
+                quiet[i] = False
         if lazy and len(todo) > 1 and self.workers > 1:
             # two threads, each its share of the vehicles: one's Python runs while the other's flight core does
             # (the core runs without the GIL); each vehicle is one thread's, its flight the same either way
@@ -275,6 +281,8 @@ class EmulatorSwarm:
     def _catch_up(self, i: int, resume: bool = True) -> None:
         """Vehicle ``i`` run up to the start of the round, its sockets not read (they are read at the round)."""
         emu = self.emulators[i]
+        if self.owed[i] > 0:
+            self._quiet[i] = False                 # (its Python runs: idle() asks it afresh next round)
         while self.owed[i] > 0:
             done = emu.step(self.owed[i], resume=resume, refresh=False, receive=False)
             self.owed[i] -= done if done > 0 else self.owed[i]
