@@ -57,7 +57,7 @@ from autopilot.core.layout import (
     LRC_SIZE,
     LRC_TYPE,
 )
-from autopilot.core.logrows import TEN_HZ, log_row
+from autopilot.core.logrows import TEN_HZ, deg360, log_row
 from autopilot.core.loop import FastLoop
 from autopilot.estimator import Estimator
 from autopilot.fields import FIELD_ROW, Scratch, saturate, struct_fields
@@ -203,10 +203,6 @@ _TEN_HZ_RECORDS, _TEN_HZ_FIELDS, _TURN_BYTES = _ten_hz_tables()
 
 def _text(s: str, size: int) -> bytes:
     return s.encode("ascii", "replace")[:size]
-
-
-def _deg360(rad: float) -> float:
-    return math.degrees(rad) % 360.0
 
 
 class _Packing:
@@ -370,7 +366,7 @@ class Logger:
         if self.open:
             e, t, h = fw.est, fw.targets, fw.cascade.horizontal
             self._write("ATT", fw.time_us, math.degrees(h.roll_target), math.degrees(e.roll),
-                        math.degrees(h.pitch_target), math.degrees(e.pitch), _deg360(t.yaw), _deg360(e.yaw), 3)
+                        math.degrees(h.pitch_target), math.degrees(e.pitch), deg360(t.yaw), deg360(e.yaw), 3)
 
     def event(self, fw: LoggedVehicle, event_id: int) -> None:
         if self.open:

@@ -401,6 +401,21 @@ def build_values(m: int, f: Any, g: Any, tv: Any, time_us: int, v: Any) -> int:
     return 0
 
 
+def append_frame(ch: int, m: int, time_us: int, chan: Any, buf: Any, ends: Any, times: Any, messages: Any,
+                 fields: Any, v: Any, s32: Any, b32: Any, s64: Any, b64: Any) -> None:
+    """Message ``m`` (its values built in ``v[m]``) packed onto channel ``ch``'s buffer with its next sequence
+    number, the frame's end and period noted."""
+    n = chan[ch, CH_FRAMES]
+    seq = chan[ch, CH_SEQ]
+    end = pack_frame(buf[ch], chan[ch, CH_BYTES], messages, fields, m, v[m], seq, chan[ch, CH_SYSID],
+                     chan[ch, CH_COMPID], chan[ch, CH_SIGNED] != 0, s32, b32, s64, b64)
+    chan[ch, CH_SEQ] = (seq + 1) & 0xFF
+    chan[ch, CH_BYTES] = end
+    ends[ch, n] = end
+    times[ch, n] = time_us
+    chan[ch, CH_FRAMES] = n + 1
+
+
 def pack_due(time_us: int, f: Any, g: Any, tv: Any, chan: Any, sched: Any, buf: Any, ends: Any, times: Any,
              messages: Any, fields: Any, v: Any, built: Any, s32: Any, b32: Any, s64: Any, b64: Any) -> bool:
     """Every streamed message due at ``time_us`` on every active channel, built (once a period, whatever the
@@ -417,15 +432,7 @@ def pack_due(time_us: int, f: Any, g: Any, tv: Any, chan: Any, sched: Any, buf: 
             m = HEARTBEAT
             if built[m] < 0:
                 built[m] = build_values(m, f, g, tv, time_us, v[m])
-            n = chan[ch, CH_FRAMES]
-            seq = chan[ch, CH_SEQ]
-            end = pack_frame(buf[ch], chan[ch, CH_BYTES], messages, fields, m, v[m], seq, chan[ch, CH_SYSID],
-                             chan[ch, CH_COMPID], chan[ch, CH_SIGNED] != 0, s32, b32, s64, b64)
-            chan[ch, CH_SEQ] = (seq + 1) & 0xFF
-            chan[ch, CH_BYTES] = end
-            ends[ch, n] = end
-            times[ch, n] = time_us
-            chan[ch, CH_FRAMES] = n + 1
+            append_frame(ch, m, time_us, chan, buf, ends, times, messages, fields, v, s32, b32, s64, b64)
         sent = chan[ch, CH_SPENT] if chan[ch, CH_SPENT_US] == time_us else 0   # (the Python-built ones count)
         cap = chan[ch, CH_PER_TICK] if chan[ch, CH_PER_TICK] > 0 else NEVER_US
         while sent < cap:
@@ -445,16 +452,7 @@ def pack_due(time_us: int, f: Any, g: Any, tv: Any, chan: Any, sched: Any, buf: 
                 built[m] = build_values(m, f, g, tv, time_us, v[m])
             if built[m] == 0:
                 continue
-            n = chan[ch, CH_FRAMES]
-            pos = chan[ch, CH_BYTES]
-            seq = chan[ch, CH_SEQ]
-            end = pack_frame(buf[ch], pos, messages, fields, m, v[m], seq, chan[ch, CH_SYSID],
-                                  chan[ch, CH_COMPID], chan[ch, CH_SIGNED] != 0, s32, b32, s64, b64)
-            chan[ch, CH_SEQ] = (seq + 1) & 0xFF
-            chan[ch, CH_BYTES] = end
-            ends[ch, n] = end
-            times[ch, n] = time_us
-            chan[ch, CH_FRAMES] = n + 1
+            append_frame(ch, m, time_us, chan, buf, ends, times, messages, fields, v, s32, b32, s64, b64)
         earliest = chan[ch, CH_HB_NEXT]
         for m in range(sched.shape[2]):
             if sched[ch, SC_INTERVAL, m] > 0 and sched[ch, SC_NEXT, m] < earliest:
@@ -466,7 +464,7 @@ def pack_due(time_us: int, f: Any, g: Any, tv: Any, chan: Any, sched: Any, buf: 
 
 
 #: the functions of this module compiled into the flight core, callees before callers
-COMPILED = (boot_ms, cdeg, heading_deg, next_due, build_values, pack_due)
+COMPILED = (boot_ms, cdeg, heading_deg, next_due, build_values, append_frame, pack_due)
 
 
 def message_of(m: int, values: Any) -> Message:
