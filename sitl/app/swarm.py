@@ -347,8 +347,11 @@ class EmulatorSwarm:
     def report(self) -> str:
         target = self.pacer.describe()
         first, last = self.emulators[0].firmware.sysid, self.emulators[-1].firmware.sysid
+        blocks = len({e.config.instance // SYSIDS for e in self.emulators})
+        ids = f"system ids {first}..{last}" if blocks == 1 else \
+            f"system ids from {first}, repeating past {SYSIDS}: {blocks} blocks, each on its own shared port"
         return "\n".join((
-            f"swarm of {len(self)} vehicles (system ids {first}..{last})",
+            f"swarm of {len(self)} vehicles ({ids})",
             f"  timing:   {target}; achieved {self.pacer.achieved_speedup():.2f}x over "
             f"{self.pacer.wall_elapsed():.1f} s of wall time, {self.pacer.recent_speedup():.2f}x recently; "
             f"{self.rounds} rounds, longest {self.worst_round_s * 1e3:.2f} ms",
