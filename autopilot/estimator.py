@@ -32,6 +32,7 @@ from autopilot.core.checks import (  # noqa: F401 - the flags' names, as the fil
     ekf_variances,
     filter_has_position,
 )
+from autopilot.core.navfilter import baro_healthy
 from autopilot.geo import Location, global_to_ned
 from autopilot.geomag import earth_field
 from autopilot.hal import GpsFix, SensorReadings, flat_readings
@@ -207,8 +208,7 @@ class FilterStatus:
 
     def baro_healthy(self) -> bool:
         """AP_Baro's health: a sample within BARO_TIMEOUT_MS (500 ms)."""
-        f = self.fast.f
-        return bool(f[core.K_TIME] - f[core.K_BARO_T] <= core.BARO_TIMEOUT_S)
+        return bool(baro_healthy(self.fast.f))
 
     def gps_age_s(self) -> float:
         f = self.fast.f

@@ -756,7 +756,12 @@ def _fuse_gps(f: Floats, g: Floats, rd: Floats, head: int, now: float) -> None:
             i = 0
 
 
+def baro_healthy(f: Floats) -> bool:
+    """AP_Baro's health: a sample within BARO_TIMEOUT_MS (500 ms)."""
+    return f[K_TIME] - f[K_BARO_T] <= BARO_TIMEOUT_S
+
+
 #: the functions of this module compiled into the flight core, callees before callers
-COMPILED = (estimate_trig, estimate_sim, record_sensors, _fuse_position, _fuse_velocity, _predict_horizontal,
+COMPILED = (baro_healthy, estimate_trig, estimate_sim, record_sensors, _fuse_position, _fuse_velocity, _predict_horizontal,
             _fuse_horizontal, _reset_horizontal, _set_euler, _set_quaternion,
             _rotate_earth, _mag_yaw_error, _nav_align, _fuse_gps, _nav_filter, nav_update, estimate)

@@ -25,7 +25,7 @@ import numpy as np
 from autopilot import fields
 from autopilot.core import layout as c
 from autopilot.core.checks import EKF_UNINITIALIZED, ekf_flags, ekf_ready, ekf_variances, remaining_fraction
-from autopilot.core.navfilter import BARO_TIMEOUT_S
+from autopilot.core.navfilter import baro_healthy
 from autopilot.fence import ALT_MAX, ALT_MIN, CIRCLE, POLYGON
 from autopilot.fields import saturate
 from autopilot.geo import ned_to_lla
@@ -339,7 +339,7 @@ def build_values(m: int, f: Any, g: Any, tv: Any, time_us: int, v: Any) -> int:
         enabled = SENSORS_ENABLED
         if not ekf_ready(f, g, tv[V_EST_VALID] != 0.0, tv[V_EKF_DELAY_US], float(time_us)):
             health &= ~S_AHRS
-        if not f[c.K_TIME] - f[c.K_BARO_T] <= BARO_TIMEOUT_S:     # (AP_Baro's health: FilterStatus.baro_healthy)
+        if not baro_healthy(f):
             health &= ~S_BARO
         if (f[c.K_GPS_TIME] == 0.0 and f[c.K_GPS_FIX] == 0.0) or int(f[c.K_GPS_FIX]) < GPS_3D:
             health &= ~S_GPS
