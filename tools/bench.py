@@ -605,6 +605,7 @@ def swarm(count: int, seconds: float = 20.0, flown: int = 3) -> dict:
                 for ok, why in (fw.set_mode(4), fw.arm(False), fw.takeoff(10.0)):
                     if not ok:
                         raise RuntimeError(f"vehicle {fw.sysid}: {why}")
+                fw.wake.now()
             while any(-e.harness.vehicle.state.z < 9.5 for e in sw.emulators):
                 sw.step()
             sim0, t1, leg = sw.time_us, time.perf_counter(), 0
@@ -614,6 +615,8 @@ def swarm(count: int, seconds: float = 20.0, flown: int = 3) -> dict:
                     for e in sw.emulators[:flown]:
                         est = e.firmware.est
                         e.firmware.guided_position((est.x + (20.0 if leg % 2 == 0 else -20.0), est.y, -10.0))
+                        e.firmware.wake.now()      # (a change from outside, not from a link: the next period is
+                        #                            the firmware's, as after a MAVLink command)
                     leg += 1
                 sw.step(lazy=True)              # (as xquad-sitl --count N's loop steps it: EmulatorSwarm.run)
             sw.sync()

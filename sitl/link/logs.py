@@ -180,17 +180,15 @@ class FlightLog:
         loop period it describes (``times`` [us of simulated time]), written at once."""
         if self._tlog is None or self.stopped is not None or not ends:
             return
-        n = len(ends)
-        end = np.asarray(ends, dtype=np.int64)
-        size = np.diff(end, prepend=0)
-        out = np.empty(len(data) + 8 * n, dtype=np.uint8)
-        # each frame after its stamp: a frame's bytes move 8 x (its index + 1) on, its stamp goes before them
-        frame_of = np.repeat(np.arange(n), size)
-        out[np.arange(len(data)) + 8 * (frame_of + 1)] = np.frombuffer(data, dtype=np.uint8)
-        stamps = (int(self.start_unix * 1e6) + np.asarray(times, dtype=np.int64)).astype(">u8").view(np.uint8)
-        at = (end - size + 8 * np.arange(n))[:, None] + np.arange(8)
-        out[at.ravel()] = stamps
-        self._write(self._tlog, out.data)
+        start_us = int(self.start_unix * 1e6)
+        pack = _STAMP.pack
+        parts = []
+        begin = 0
+        for end, t in zip(ends, times):            # (faster than numpy for a run's few dozen frames)
+            parts.append(pack(start_us + t))
+            parts.append(data[begin:end])
+            begin = end
+        self._write(self._tlog, b"".join(parts))
 
     def incoming(self, packet: bytes) -> None:
         """One packet the vehicle accepted (whole, CRC checked, of a known message; never SETUP_SIGNING)."""
