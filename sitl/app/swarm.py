@@ -1,8 +1,9 @@
 """A swarm in one process: N emulated vehicles, each what ``xquad-sitl --instance i`` runs, in one loop.
 
 Vehicle i (0-based) is instance ``first + i``: system id instance + 1 (MAVLink's system id is one byte: from
-instance 255 on the ids repeat, instance % 255 + 1, each block of 255 instances on its own shared port, 14550 +
-instance // 255), its own TCP server (5760 + 10 x instance), its own folder ``<workdir>/<instance>/`` (eeprom, mission, signing key, onboard logs, .tlog) -- as
+instance 255 on the ids repeat, instance % 255 + 1, each block of 255 instances on its own shared port,
+14550 + instance // 255), its own TCP server (5760 + 10 x instance), its own folder ``<workdir>/<instance>/``
+(eeprom, mission, signing key, onboard logs, .tlog; the truth log with ``--truth-log``) -- as
 ArduPilot's ``sim_vehicle.py --count N`` gives each instance a folder named by its number -- and its own home,
 offset from the first one's as sim_vehicle's ``--auto-offset-line BEARING,DISTANCE`` or ``--swarm FILE``
 (swarminit.txt: ``INSTANCE=EAST,NORTH,UP,HEADING`` per line, metres and degrees) place them.  Telemetry:
