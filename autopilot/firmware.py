@@ -37,6 +37,7 @@ from autopilot.copter.switches import ModeSwitch
 from autopilot.copter.vehicle_checks import VehicleChecks
 from autopilot.copter.wake import TELEMETRY_ENTRIES, WakeTable
 from autopilot.core.checks import ekf_ready
+from autopilot.core.motors import motor_pwm
 from autopilot.estimator import Estimator, configure_filter
 from autopilot.fence import Fence
 from autopilot.follow import FollowTarget
@@ -795,7 +796,7 @@ class Firmware:
         mixer's outputs now, or ``actuator`` (0..1 each) -- then the servos as DO_SET_SERVO left them."""
         lo, hi = self.params["MOT_PWM_MIN"], self.params["MOT_PWM_MAX"]
         act = self.cascade.out.actuator if actuator is None else actuator
-        motors = [int(round(lo + (hi - lo) * a)) for a in act]
+        motors = [int(round(motor_pwm(lo, hi, a))) for a in act]
         return motors + self.servo_pwm[len(motors):]
 
     def _task_vehicle(self, dt: float) -> None:

@@ -111,8 +111,10 @@ class LoggedVehicle(Protocol):
     @property
     def fast(self) -> FastLoop: ...
 
+    @property
+    def servo_pwm(self) -> list[int]: ...
+
     def location(self) -> Location: ...
-    def output_pwm(self, actuator: tuple[float, ...] | None = None) -> list[int]: ...
     def statustext(self, severity: int, text: str) -> None: ...
 
 log = logging.getLogger("xquad.logger")
@@ -210,7 +212,7 @@ class _Packing:
 
     def __init__(self) -> None:
         self.lk = np.zeros(LOGPACK_LEN)
-        self.values = np.zeros(16)
+        self.values = np.zeros(int(_TEN_HZ_RECORDS[:, LRC_FIELDS].max()))   # (a record's values, one a field)
         self.out = np.zeros(LOG_ROWS * _TURN_BYTES, dtype=np.uint8)
         self.ends = np.zeros(LOG_ROWS, dtype=np.int64)
         self.scratch = Scratch()
@@ -454,7 +456,7 @@ class Logger:
                 self._rcin_key = key
                 self._rcin = [max(0, min(65535, fw.rc.channel_pwm(p, ch))) for ch in range(1, 15)]
             lk[LK_RCIN:LK_RCIN + 14] = self._rcin
-            lk[LK_SERVO:LK_SERVO + 10] = fw.output_pwm((0.0, 0.0, 0.0, 0.0))[4:14]
+            lk[LK_SERVO:LK_SERVO + 10] = fw.servo_pwm[4:14]      # (outputs 5-14: the motors' are the core's)
             sc = pk.scratch
             size = fw.fast.log_pack(rows, n, lk, _TEN_HZ_RECORDS, _TEN_HZ_FIELDS, pk.values, pk.out, pk.ends,
                                     sc.f32, sc.b32, sc.f64, sc.b64)

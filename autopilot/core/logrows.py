@@ -61,6 +61,7 @@ from autopilot.core.layout import (
     V_VEL_T,
     Floats,
 )
+from autopilot.core.motors import motor_pwm
 from autopilot.fields import pack_values, saturate, values_fit
 from autopilot.geo import ned_to_lla
 
@@ -163,7 +164,7 @@ def record_values(k: int, row: Any, lk: Any, turn: int, v: Any) -> int:
     if k == R_RCOU:
         lo, hi = lk[LK_PWM_MIN], lk[LK_PWM_MAX]
         for i in range(4):
-            v[1 + i] = whole(lo + (hi - lo) * row[LR_ACT + i])
+            v[1 + i] = whole(motor_pwm(lo, hi, row[LR_ACT + i]))
         for i in range(10):
             v[5 + i] = lk[LK_SERVO + i]
         return 15

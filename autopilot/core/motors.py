@@ -34,6 +34,12 @@ def thrust_curve(thrust: float, expo: float) -> float:
     return ((expo - 1.0) + math.sqrt((1.0 - expo) * (1.0 - expo) + 4.0 * expo * thrust)) / (2.0 * expo)
 
 
+def motor_pwm(pwm_min: float, pwm_max: float, actuator: float) -> float:
+    """A motor's output [us] for its actuator output (0..1) between MOT_PWM_MIN and MOT_PWM_MAX, unrounded
+    (AP_MotorsMulticopter::output_to_pwm: SERVO_OUTPUT_RAW, the RCOU record and the firmware's outputs)."""
+    return pwm_min + (pwm_max - pwm_min) * actuator
+
+
 def _actuator(g: Floats, thrust: float) -> float:
     """Motors.actuator: AP_MotorsMulticopter::thrust_to_actuator."""
     return g[G_SPIN_MIN] + (g[G_SPIN_MAX] - g[G_SPIN_MIN]) * thrust_curve(thrust, g[G_EXPO])
@@ -118,4 +124,4 @@ def mix(f: Floats, g: Floats, roll: float, pitch: float, yaw: float, throttle: f
 
 
 #: the functions of this module compiled into the flight core, callees before callers
-COMPILED = (thrust_curve, _actuator, mix)
+COMPILED = (thrust_curve, motor_pwm, _actuator, mix)

@@ -25,6 +25,7 @@ import numpy as np
 from autopilot import fields
 from autopilot.core import layout as c
 from autopilot.core.checks import EKF_UNINITIALIZED, ekf_flags, ekf_ready, ekf_variances, remaining_fraction
+from autopilot.core.motors import motor_pwm
 from autopilot.core.navfilter import baro_healthy
 from autopilot.fence import ALT_MAX, ALT_MIN, CIRCLE, POLYGON
 from autopilot.fields import saturate
@@ -215,7 +216,7 @@ def build_values(m: int, f: Any, g: Any, tv: Any, time_us: int, v: Any) -> int:
         v[0], v[1] = time_us & 0xFFFFFFFF, 0
         lo, hi = tv[V_PWM_MIN], tv[V_PWM_MAX]
         for i in range(4):
-            v[2 + i] = int(round(lo + (hi - lo) * f[c.O_ACT + i]))
+            v[2 + i] = int(round(motor_pwm(lo, hi, f[c.O_ACT + i])))
         for i in range(4, 16):
             v[2 + i] = tv[V_SERVO + i]
         return 18
