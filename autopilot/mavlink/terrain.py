@@ -9,17 +9,19 @@ EXTRA3, as ArduCopter's MSG_TERRAIN.
 from __future__ import annotations
 
 from autopilot.interfaces import VehicleView
-from autopilot.mavlink.codec import Message, mavlink
+from autopilot.mavlink import streamed
+from autopilot.mavlink.codec import Message
 from autopilot.mavlink.context import Context
-
-TERRAIN_SPACING_M = 100          # AP_Terrain's TERRAIN_SPACING default
 
 
 def terrain_report(fw: VehicleView, lat_e7: int, lon_e7: int) -> Message:
-    """TERRAIN_REPORT for (lat, lon): terrain height AMSL there, and the vehicle's height above the terrain."""
-    ground_amsl = fw.origin.alt_amsl
-    current = fw.location().alt_amsl - ground_amsl
-    return mavlink.MAVLink_terrain_report_message(lat_e7, lon_e7, TERRAIN_SPACING_M, ground_amsl, current, 0, 1)
+    """TERRAIN_REPORT for (lat, lon): terrain height AMSL there (the flat ground's everywhere), and the vehicle's
+    height above the terrain -- the streamed report (:func:`autopilot.mavlink.streamed.build_values`) of
+    the point asked for."""
+    msg = streamed.build_message(streamed.TERRAIN_REPORT, fw)
+    assert msg is not None                  # (a TERRAIN_REPORT always has values: only FENCE_STATUS may not)
+    msg.lat, msg.lon = lat_e7, lon_e7
+    return msg
 
 
 def handle_TERRAIN_CHECK(ctx: Context, msg: Message) -> list[Message]:
